@@ -1,0 +1,69 @@
+cmake_minimum_required(VERSION 3.25)
+project(shadelab LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O2")
+add_compile_options(-Wall -Wextra)
+
+find_package(PkgConfig REQUIRED)
+find_package(OpenMP REQUIRED)
+find_package(OpenImageIO CONFIG REQUIRED)
+# Debian 12's OpenImageIO config names /usr/include/opencv4 even when OpenCV is absent.
+get_target_property(_oiio_inc OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
+list(FILTER _oiio_inc EXCLUDE REGEX "opencv")
+set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_inc}")
+find_package(glm CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(doctest CONFIG REQUIRED)
+pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+
+# --- GL loader, generated at build time by glad2 (Debian's python3-glad) -------------------
+# One merged loader for GL 3.3 core and GLES 3.0: both APIs share the function pointers, and
+# the backend picks gladLoadGL or gladLoadGLES2 for the context it made.
+set(GLAD_DIR ${CMAKE_BINARY_DIR}/glad)
+set(GLAD_EXTENSIONS GL_EXT_color_buffer_float,GL_OES_texture_float_linear,GL_ARB_seamless_cube_map)
+add_custom_command(
+  OUTPUT ${GLAD_DIR}/src/gl.c ${GLAD_DIR}/include/glad/gl.h
+  COMMAND /usr/bin/glad --reproducible --quiet --merge --api gl:core=3.3,gles2=3.0
+          --extensions ${GLAD_EXTENSIONS} --out-path ${GLAD_DIR} c
+  COMMENT "Generating the GL 3.3 core + GLES 3.0 loader with glad2"
+  VERBATIM)
+add_library(glad STATIC ${GLAD_DIR}/src/gl.c)
+target_include_directories(glad PUBLIC ${GLAD_DIR}/include)
+set_target_properties(glad PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# --- layers: core (maths, mappings, scene, images; no GL) -> gl (no technique maths) -> lab -----
+file(GLOB CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp src/mapping/*.cpp src/scene/*.cpp)
+add_library(shadelab_core STATIC ${CORE_SOURCES})
+target_include_directories(shadelab_core PUBLIC src)
+target_link_libraries(shadelab_core PUBLIC glm::glm OpenImageIO::OpenImageIO PkgConfig::TOMLPP
+                      nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+target_compile_definitions(shadelab_core PUBLIC
+  SHADELAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+file(GLOB GL_SOURCES CONFIGURE_DEPENDS src/gl/*.cpp)
+add_library(shadelab_gl STATIC ${GL_SOURCES})
+target_link_libraries(shadelab_gl PUBLIC shadelab_core glad PkgConfig::OSMESA PkgConfig::EGL ${CMAKE_DL_LIBS})
+
+# Techniques and everything above them: every family folder under src/ is picked up, so adding
+# a technique needs no CMake edit.
+file(GLOB LAB_SOURCES CONFIGURE_DEPENDS src/*/*.cpp)
+list(FILTER LAB_SOURCES EXCLUDE REGEX "/src/(core|mapping|scene|gl)/")
+add_library(shadelab_lab STATIC ${LAB_SOURCES})
+target_link_libraries(shadelab_lab PUBLIC shadelab_gl CLI11::CLI11)
+
+add_executable(shadelab app/shadelab.cpp)
+target_link_libraries(shadelab PRIVATE shadelab_lab)
+
+add_executable(shadelab-bench bench/frame_bench.cpp)
+target_link_libraries(shadelab-bench PRIVATE shadelab_lab)
+
+enable_testing()
+add_subdirectory(tests)

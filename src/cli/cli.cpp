@@ -1,0 +1,371 @@
+#include "cli/cli.h"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <omp.h>
+
+#include <chrono>
+#include <optional>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "core/config.h"
+#include "core/diff.h"
+#include "core/error.h"
+#include "render/frame.h"
+#include "technique/registry.h"
+
+namespace shadelab::cli {
+namespace fs = std::filesystem;
+using json = nlohmann::ordered_json;  // keys in the order written
+
+namespace {
+
+TechniqueCatalog catalog() {
+  TechniqueCatalog c;
+  c.specs = [](const std::string& n) -> const std::vector<ParamSpec>* {
+    for (const Technique& t : techniques())
+      if (t.name == n) return &t.params;
+    return nullptr;
+  };
+  for (const Technique& t : techniques()) c.names.push_back(t.name);
+  return c;
+}
+
+std::string defaultConfigPath() { return std::string(SHADELAB_SOURCE_DIR) + "/config/default.toml"; }
+
+// Flags shared by render, compare and eval: a config and the keys a flag may override.
+struct SceneFlags {
+  std::string config = defaultConfigPath();
+  std::string technique, env, backend, size, object;
+  std::vector<std::string> sets;
+
+  void add(CLI::App* app, bool withBackend = true) {
+    app->add_option("--config,-c", config, "TOML config (default: the lab's config/default.toml)");
+    app->add_option("--technique,-t", technique, "technique name, or 'all' (see `shadelab list`)");
+    app->add_option("--env,-e", env, "environment map (equirectangular, 2:1), overrides environment.file");
+    if (withBackend) app->add_option("--backend,-b", backend, "osmesa | egl | egl-gl | cpu");
+    app->add_option("--size,-s", size, "output size WxH, e.g. 1280x720");
+    app->add_option("--object", object, "sphere | plane | torus");
+    app->add_option("--set", sets, "override any config key: --set camera.fov_y=60 (TOML value syntax)");
+  }
+
+  LabConfig load() const {
+    std::vector<std::string> o;
+    auto quote = [](const std::string& s) {
+      std::string q = "'";
+      for (char ch : s) {
+        if (ch == '\'') throw Error("a path with a ' in it cannot be passed on the command line: " + s);
+        q += ch;
+      }
+      return q + "'";
+    };
+    if (!technique.empty()) o.push_back("technique.name = " + quote(technique));
+    if (!env.empty()) o.push_back("environment.file = " + quote(env));
+    if (!backend.empty()) o.push_back("render.backend = " + quote(backend));
+    if (!object.empty()) o.push_back("scene.object = " + quote(object));
+    if (!size.empty()) {
+      int w = 0, h = 0;
+      char x = 0, extra = 0;
+      std::istringstream is(size);
+      if (!(is >> w >> x >> h) || (x != 'x' && x != 'X') || (is >> extra))
+        throw Error("--size " + size + ": expected WxH, e.g. 1280x720");
+      o.push_back("output.width = " + std::to_string(w));
+      o.push_back("output.height = " + std::to_string(h));
+    }
+    o.insert(o.end(), sets.begin(), sets.end());
+    return loadConfig(config, o, catalog());
+  }
+};
+
+std::vector<const Technique*> selected(const LabConfig& c) {
+  std::vector<const Technique*> out;
+  if (c.technique == "all")
+    for (const Technique& t : techniques()) out.push_back(&t);
+  else
+    out.push_back(&findTechnique(c.technique));
+  return out;
+}
+
+RenderJob jobFor(const LabConfig& c, const Technique& t, const Environment& env) {
+  RenderJob j;
+  j.technique = &t;
+  j.params = c.params.at(t.name);
+  j.camera = c.camera;
+  j.object = c.sceneObject();
+  j.width = c.output.width;
+  j.height = c.output.height;
+  j.env = &env;
+  return j;
+}
+
+// Renders with one backend, reusing one GL context for every technique.
+std::vector<Image> renderAll(const LabConfig& c, const std::vector<const Technique*>& ts, const Environment& env,
+                             const std::string& backend, std::string& description) {
+  std::vector<Image> images;
+  std::unique_ptr<GlRenderer> gl;
+  if (isGlBackend(backend)) {
+    gl = std::make_unique<GlRenderer>(backend);
+    description = gl->description();
+  } else if (backend == "cpu") {
+    description = "cpu: C++ twin, " + std::to_string(omp_get_max_threads()) + " OpenMP threads";
+  } else {
+    throw Error("unknown backend '" + backend + "' (known: osmesa, egl, egl-gl, cpu)");
+  }
+  for (const Technique* t : ts) {
+    const RenderJob job = jobFor(c, *t, env);
+    const Precomputed pre = precomputeFor(job);
+    images.push_back(gl ? gl->render(job, pre) : renderCpu(job, pre));
+  }
+  return images;
+}
+
+json vec3Json(glm::vec3 v) { return json::array({v.x, v.y, v.z}); }
+
+glm::vec3 parseVec3(const std::string& s, const std::string& flag) {
+  std::string t = s;
+  for (char& ch : t)
+    if (ch == ',') ch = ' ';
+  std::istringstream is(t);
+  glm::vec3 v;
+  std::string extra;
+  if (!(is >> v.x >> v.y >> v.z) || (is >> extra)) throw Error(flag + " " + s + ": expected three numbers x,y,z");
+  if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z) || glm::length(v) < 1e-12f)
+    throw Error(flag + " " + s + ": expected a finite, non-zero vector");
+  return glm::normalize(v);
+}
+
+// ------------------------------------------------------------------------------ render
+int cmdRender(const SceneFlags& f, const std::string& out) {
+  const LabConfig c = f.load();
+  const auto ts = selected(c);
+  const fs::path o(out);
+  const std::string ext = o.extension().string();
+  const bool single = ext == ".png" || ext == ".exr";
+  if (single && ts.size() != 1) throw Error("-o " + out + ": one file takes one technique; give a folder for 'all'");
+  if (!single && !ext.empty() && !fs::is_directory(o))
+    throw Error("-o " + out + ": expected a folder or a .png/.exr file name");
+  const Environment env = loadEnvironment(c.environment.file, c.environment.rotation, c.environment.exposure);
+  std::string description;
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<Image> images = renderAll(c, ts, env, c.backend, description);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  // Everything rendered: only now are files written.
+  std::vector<std::string> written;
+  for (size_t i = 0; i < ts.size(); ++i) {
+    const std::string stem = (o / (ts[i]->name + "-" + objectKindName(c.object))).string();
+    std::vector<std::string> files;
+    if (single) files.push_back(out);
+    else
+      for (const std::string& fmt : c.output.formats) files.push_back(stem + "." + fmt);
+    for (const std::string& file : files) {
+      if (fs::path(file).extension() == ".exr") writeExr(images[i], file);
+      else writePng(images[i], file, c.output.exposure, c.output.tonemap);
+      written.push_back(file);
+    }
+  }
+  std::printf("rendered %zu technique(s) at %dx%d with %s in %.0f ms\n", ts.size(), c.output.width,
+              c.output.height, description.c_str(), ms);
+  for (const std::string& w : written) std::printf("wrote %s\n", w.c_str());
+  return 0;
+}
+
+// ------------------------------------------------------------------------------ compare
+struct CompareFlags {
+  std::string a = "osmesa", b = "cpu", out;
+  double failRmse = -1, warnRmse = -1, failOutliers = -1;
+  bool json = false;
+};
+
+int cmdCompare(const SceneFlags& f, const CompareFlags& cf) {
+  const LabConfig c = f.load();
+  const auto ts = selected(c);
+  const Environment env = loadEnvironment(c.environment.file, c.environment.rotation, c.environment.exposure);
+  std::string da, db;
+  const std::vector<Image> ia = renderAll(c, ts, env, cf.a, da);
+  const std::vector<Image> ib = renderAll(c, ts, env, cf.b, db);
+  int worst = 0;
+  json results = json::array();
+  for (size_t i = 0; i < ts.size(); ++i) {
+    const Tolerance& tol = ts[i]->tolerance;
+    const double failR = cf.failRmse >= 0 ? cf.failRmse : tol.relRmse;
+    const double warnR = cf.warnRmse >= 0 ? cf.warnRmse : 0.5 * failR;
+    const double failO = cf.failOutliers >= 0 ? cf.failOutliers : tol.outlierFraction;
+    const DiffStats d = diffImages(ia[i], ib[i]);
+    const bool fail = d.nonFinite > 0 || d.relRmse > failR || d.outlierFraction > failO;
+    const int code = fail ? 2 : (d.relRmse > warnR ? 1 : 0);
+    worst = std::max(worst, code);
+    const char* verdict = code == 0 ? "PASS" : code == 1 ? "WARN" : "FAIL";
+    std::string heatmap;
+    if (!cf.out.empty()) {
+      heatmap = (fs::path(cf.out) / (ts[i]->name + "-" + objectKindName(c.object) + "-" + cf.a + "-vs-" + cf.b + "-error.png")).string();
+      writePngDisplay(errorHeatmap(ia[i], ib[i]), heatmap);
+    }
+    json r = {{"technique", ts[i]->name}, {"a", cf.a}, {"b", cf.b}, {"a_device", da}, {"b_device", db},
+              {"width", c.output.width}, {"height", c.output.height},
+              {"rmse", d.rmse}, {"rel_rmse", d.relRmse}, {"max_abs", d.maxAbs}, {"max_pixel", {d.maxX, d.maxY}},
+              {"p99_rel", d.p99Rel}, {"outlier_fraction", d.outlierFraction}, {"non_finite", d.nonFinite},
+              {"fail_rel_rmse", failR}, {"warn_rel_rmse", warnR}, {"fail_outlier_fraction", failO},
+              {"tolerance_reason", tol.reason}, {"verdict", verdict}};
+    if (!heatmap.empty()) r["heatmap"] = heatmap, r["heatmap_scale"] = "log10 relative error, -5 (left) .. 0 (right), Turbo";
+    results.push_back(r);
+    if (!cf.json) {
+      std::printf("%s %s: %s vs %s  RMSE %.3g  rel RMSE %.3g (fail > %.3g)  max %.3g at (%d, %d)  p99 rel %.3g  "
+                  "outliers %.3g%% (fail > %.3g%%)\n",
+                  verdict, ts[i]->name.c_str(), cf.a.c_str(), cf.b.c_str(), d.rmse, d.relRmse, failR, d.maxAbs,
+                  d.maxX, d.maxY, d.p99Rel, 100 * d.outlierFraction, 100 * failO);
+      if (!heatmap.empty()) std::printf("  heatmap %s (log10 relative error -5 .. 0, scale bar at the bottom)\n", heatmap.c_str());
+    }
+  }
+  if (cf.json) std::cout << (results.size() == 1 ? results[0] : results).dump(2) << "\n";
+  return worst;
+}
+
+// ------------------------------------------------------------------------------ eval
+int cmdEval(const SceneFlags& f, const std::string& normal, const std::string& view, const std::string& dirsFile,
+            bool asJson) {
+  const LabConfig c = f.load();
+  if (c.technique == "all") throw Error("eval takes one technique (--technique NAME)");
+  const Technique& t = findTechnique(c.technique);
+  std::vector<glm::vec3> normals;
+  if (!normal.empty()) normals.push_back(parseVec3(normal, "--normal"));
+  if (!dirsFile.empty()) {
+    std::ifstream in(dirsFile);
+    if (!in) throw Error(dirsFile + ": cannot open");
+    std::string line;
+    for (int n = 1; std::getline(in, line); ++n) {
+      if (line.find_first_not_of(" \t\r") == std::string::npos || line[line.find_first_not_of(" \t")] == '#') continue;
+      try {
+        normals.push_back(parseVec3(line, "line"));
+      } catch (const Error& e) {
+        throw Error(dirsFile + ":" + std::to_string(n) + ": expected 'x y z' (a non-zero direction), got '" + line + "'");
+      }
+    }
+  }
+  if (normals.empty()) throw Error("eval needs --normal x,y,z or --dirs FILE");
+  const std::optional<glm::vec3> v = view.empty() ? std::nullopt : std::optional(parseVec3(view, "--view"));
+  const Environment env = loadEnvironment(c.environment.file, c.environment.rotation, c.environment.exposure);
+  RenderJob job = jobFor(c, t, env);
+  const Precomputed pre = precomputeFor(job);
+  const CpuShader shade = t.cpu(ShadeInputs{job.params, pre, env});
+  json results = json::array();
+  for (const glm::vec3& n : normals) {
+    Surface s{};
+    s.position = glm::vec3(0.0f);
+    s.normal = n;
+    s.view = v.value_or(n);  // default: seen head-on
+    const glm::vec3 value = shade(s);
+    results.push_back({{"technique", t.name}, {"quantity", quantityName(t.quantity)}, {"normal", vec3Json(n)},
+                       {"view", vec3Json(s.view)}, {"value", vec3Json(value)}});
+  }
+  if (asJson) {
+    std::cout << (dirsFile.empty() && results.size() == 1 ? results[0] : results).dump(2) << "\n";
+  } else {
+    for (const json& r : results)
+      std::printf("%s %s n=(%g, %g, %g) v=(%g, %g, %g): %g %g %g\n", t.name.c_str(), quantityName(t.quantity),
+                  double(r["normal"][0]), double(r["normal"][1]), double(r["normal"][2]), double(r["view"][0]),
+                  double(r["view"][1]), double(r["view"][2]), double(r["value"][0]), double(r["value"][1]),
+                  double(r["value"][2]));
+  }
+  return 0;
+}
+
+// ------------------------------------------------------------------------------ list
+int cmdList(bool asJson) {
+  if (asJson) {
+    json all = json::array();
+    for (const Technique& t : techniques()) {
+      json ps = json::array();
+      for (const ParamSpec& p : t.params) {
+        json jp = {{"name", p.name}, {"type", paramTypeName(p.type)}, {"default", formatValue(p.def)},
+                   {"range", p.rangeText()}, {"unit", p.unit}, {"help", p.help}};
+        if (p.type == ParamType::Float || p.type == ParamType::Int || p.type == ParamType::Color)
+          jp["min"] = p.min, jp["max"] = p.max;
+        ps.push_back(jp);
+      }
+      all.push_back({{"name", t.name}, {"family", t.family}, {"summary", t.summary}, {"formula", t.formula},
+                     {"quantity", quantityName(t.quantity)}, {"glsl", "glsl/" + t.glsl},
+                     {"precompute", t.precompute != nullptr}, {"parameters", ps},
+                     {"tolerance", {{"rel_rmse", t.tolerance.relRmse}, {"outlier_fraction", t.tolerance.outlierFraction},
+                                    {"reason", t.tolerance.reason}}}});
+    }
+    std::cout << all.dump(2) << "\n";
+    return 0;
+  }
+  for (const Technique& t : techniques()) {
+    std::printf("%-22s %-11s %s\n", t.name.c_str(), t.family.c_str(), t.summary.c_str());
+    std::printf("  %-20s %s\n", "formula", t.formula);
+    std::printf("  %-20s %s%s, glsl/%s\n", "computes", quantityName(t.quantity),
+                t.precompute ? ", with a precompute step" : "", t.glsl.c_str());
+    for (const ParamSpec& p : t.params)
+      std::printf("  %-20s %-9s = %-18s %s; %s\n", p.name.c_str(), paramTypeName(p.type), formatValue(p.def).c_str(),
+                  p.rangeText().c_str(), p.help.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int run(int argc, char** argv) {
+  CLI::App app{"shadelab: a shading lab for area, ambient and environment lighting"};
+  app.require_subcommand(1);
+  app.set_help_all_flag("--help-all", "help for every subcommand");
+
+  SceneFlags rf;
+  std::string out = "out";
+  auto* render = app.add_subcommand("render", "render a config offscreen, write PNG (display) and EXR (linear)");
+  rf.add(render);
+  render->add_option("-o,--output", out, "a folder (one file per technique and format) or a .png/.exr file")
+      ->capture_default_str();
+
+  SceneFlags cmpf;
+  CompareFlags cf;
+  auto* compare = app.add_subcommand("compare", "render on two backends and diff them; exit 0 pass, 1 warn, 2 fail, 3 error");
+  cmpf.add(compare, false);
+  compare->add_option("--a", cf.a, "first backend")->capture_default_str();
+  compare->add_option("--b", cf.b, "second backend, the reference")->capture_default_str();
+  compare->add_option("-o,--output", cf.out, "folder for the false-colour error heatmaps");
+  compare->add_option("--fail-rel-rmse", cf.failRmse, "fail above this relative RMSE (default: the technique's tolerance)");
+  compare->add_option("--warn-rel-rmse", cf.warnRmse, "warn above this relative RMSE (default: half the fail level)");
+  compare->add_option("--fail-outliers", cf.failOutliers, "fail above this share of pixels over 2% error (default: the technique's)");
+  compare->add_flag("--json", cf.json, "print the figures as JSON");
+
+  SceneFlags ef;
+  std::string normal, view, dirs;
+  bool evalJson = false;
+  auto* eval = app.add_subcommand("eval", "evaluate a technique's CPU twin for given directions");
+  ef.add(eval, false);
+  eval->add_option("--normal,-n", normal, "surface normal x,y,z");
+  eval->add_option("--view,-v", view, "view vector x,y,z, towards the eye (default: the normal)");
+  eval->add_option("--dirs", dirs, "file of normals, one 'x y z' per line");
+  eval->add_flag("--json", evalJson, "print JSON");
+
+  bool listJson = false;
+  auto* list = app.add_subcommand("list", "list the technique registry");
+  list->add_flag("--json", listJson, "print JSON");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    if (*render) return cmdRender(rf, out);
+    if (*compare) return cmdCompare(cmpf, cf);
+    if (*eval) return cmdEval(ef, normal, view, dirs, evalJson);
+    if (*list) return cmdList(listJson);
+  } catch (const Error& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return *compare ? 3 : 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return *compare ? 3 : 1;
+  }
+  return 0;
+}
+
+}  // namespace shadelab::cli

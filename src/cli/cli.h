@@ -1,0 +1,10 @@
+// The shadelab command line: render, compare, eval, list.
+#pragma once
+
+namespace shadelab::cli {
+
+// Parses argv and runs the subcommand; returns the process exit code. Errors are one line on
+// stderr ("error: file:line: ...") and a non-zero code, never a crash.
+int run(int argc, char** argv);
+
+}  // namespace shadelab::cli

@@ -1,0 +1,238 @@
+#include "core/config.h"
+
+#include <filesystem>
+#include <set>
+#include <sstream>
+
+#define TOML_EXCEPTIONS 1
+#include <toml++/toml.h>
+
+#include "core/error.h"
+
+namespace shadelab {
+namespace fs = std::filesystem;
+
+namespace {
+
+// "file:line:col" for a node; command-line overrides are named by the flag itself.
+std::string where(const toml::source_region& src) {
+  const std::string p = src.path ? *src.path : "<config>";
+  if (p.rfind("--", 0) == 0) return p;
+  return p + ":" + std::to_string(src.begin.line) + ":" + std::to_string(src.begin.column);
+}
+
+[[noreturn]] void fail(const toml::node& n, const std::string& key, const std::string& what) {
+  throw Error(where(n.source()) + ": " + key + " " + what);
+}
+
+// Checks that a table holds only the given keys.
+void onlyKeys(const toml::table& t, const std::string& prefix, const std::set<std::string>& known) {
+  for (const auto& [k, v] : t) {
+    const std::string key(k.str());
+    if (!known.count(key)) {
+      std::string list;
+      for (const std::string& s : known) list += (list.empty() ? "" : ", ") + s;
+      throw Error(where(k.source()) + ": unknown key '" + prefix + key + "' (known here: " + list + ")");
+    }
+  }
+}
+
+const toml::table* subTable(const toml::table& t, const std::string& key, const std::string& full) {
+  const toml::node* n = t.get(key);
+  if (!n) return nullptr;
+  if (!n->is_table()) fail(*n, full, "must be a table");
+  return n->as_table();
+}
+
+double number(const toml::node& n, const std::string& key) {
+  if (auto i = n.as_integer()) return double(i->get());
+  if (auto f = n.as_floating_point()) return f->get();
+  fail(n, key, "must be a number");
+}
+
+double numberIn(const toml::node& n, const std::string& key, double lo, double hi, const std::string& unit) {
+  const double v = number(n, key);
+  if (!(v >= lo && v <= hi)) {
+    std::ostringstream os;
+    os << "= " << v << " is out of range [" << lo << ", " << hi << "]" << (unit.empty() ? "" : " " + unit);
+    fail(n, key, os.str());
+  }
+  return v;
+}
+
+int integerIn(const toml::node& n, const std::string& key, int lo, int hi) {
+  auto i = n.as_integer();
+  if (!i) fail(n, key, "must be an integer");
+  if (i->get() < lo || i->get() > hi)
+    fail(n, key, "= " + std::to_string(i->get()) + " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return int(i->get());
+}
+
+glm::vec3 vec3Of(const toml::node& n, const std::string& key) {
+  auto a = n.as_array();
+  if (!a || a->size() != 3) fail(n, key, "must be an array of 3 numbers, like [0.0, 1.0, 0.0]");
+  glm::vec3 v;
+  for (int c = 0; c < 3; ++c) v[c] = float(number(*a->get(c), key));
+  return v;
+}
+
+std::string stringOf(const toml::node& n, const std::string& key) {
+  auto s = n.as_string();
+  if (!s) fail(n, key, "must be a string");
+  return s->get();
+}
+
+bool boolOf(const toml::node& n, const std::string& key) {
+  auto b = n.as_boolean();
+  if (!b) fail(n, key, "must be true or false");
+  return b->get();
+}
+
+// A path as written: relative to the config file's folder, or to the cwd when from a flag.
+std::string resolvePath(const toml::node& n, const std::string& configPath) {
+  const fs::path p = stringOf(n, "environment.file");
+  const std::string src = n.source().path ? *n.source().path : "";
+  if (p.is_absolute() || src.rfind("--", 0) == 0) return p.string();
+  return (fs::path(configPath).parent_path() / p).lexically_normal().string();
+}
+
+ParamValue paramValue(const toml::node& n, const std::string& key, const ParamSpec& s) {
+  ParamValue v;
+  switch (s.type) {
+    case ParamType::Float: v = float(number(n, key)); break;
+    case ParamType::Int: {
+      auto i = n.as_integer();
+      if (!i) fail(n, key, "must be an integer");
+      v = int(i->get());
+      break;
+    }
+    case ParamType::Bool: v = boolOf(n, key); break;
+    case ParamType::Color:
+    case ParamType::Direction: v = vec3Of(n, key); break;
+  }
+  if (std::string why = s.check(v); !why.empty()) fail(n, key, "= " + formatValue(v) + " " + why);
+  if (s.type == ParamType::Direction) v = glm::normalize(std::get<glm::vec3>(v));
+  return v;
+}
+
+// Leaves of `over` replace those of `base`, tables merge.
+void merge(toml::table& base, const toml::table& over) {
+  for (const auto& [k, v] : over) {
+    toml::node* b = base.get(k.str());
+    if (b && b->is_table() && v.is_table()) merge(*b->as_table(), *v.as_table());
+    else base.insert_or_assign(k, v);
+  }
+}
+
+void readObject(const toml::table* t, const std::string& name, SceneObject& o) {
+  if (!t) return;
+  const std::string p = "scene." + name + ".";
+  if (o.kind == ObjectKind::Sphere) onlyKeys(*t, p, {"center", "radius"});
+  if (o.kind == ObjectKind::Plane) onlyKeys(*t, p, {"center", "half_extent"});
+  if (o.kind == ObjectKind::Torus) onlyKeys(*t, p, {"center", "major_radius", "minor_radius"});
+  if (auto n = t->get("center")) o.center = vec3Of(*n, p + "center");
+  if (auto n = t->get("radius")) o.radius = float(numberIn(*n, p + "radius", 1e-3, 1e3, "m"));
+  if (auto n = t->get("half_extent")) o.radius = float(numberIn(*n, p + "half_extent", 1e-3, 1e3, "m"));
+  if (auto n = t->get("major_radius")) o.radius = float(numberIn(*n, p + "major_radius", 1e-3, 1e3, "m"));
+  if (auto n = t->get("minor_radius")) o.minorRadius = float(numberIn(*n, p + "minor_radius", 1e-3, 1e3, "m"));
+}
+
+}  // namespace
+
+LabConfig loadConfig(const std::string& path, const std::vector<std::string>& overrides,
+                     const TechniqueCatalog& catalog) {
+  toml::table root;
+  if (!fs::exists(path)) throw Error(path + ": no such config file");
+  try {
+    root = toml::parse_file(path);
+    for (const std::string& o : overrides) merge(root, toml::parse(o, "--set " + o));
+  } catch (const toml::parse_error& e) {
+    throw Error(where(e.source()) + ": " + std::string(e.description()));
+  }
+
+  LabConfig c;
+  c.path = path;
+  c.objects[ObjectKind::Sphere] = SceneObject{ObjectKind::Sphere, {0, 0, 0}, 1.0f, 0.35f};
+  c.objects[ObjectKind::Plane] = SceneObject{ObjectKind::Plane, {0, -1, 0}, 2.0f, 0.0f};
+  c.objects[ObjectKind::Torus] = SceneObject{ObjectKind::Torus, {0, 0, 0}, 0.8f, 0.3f};
+  for (const std::string& name : catalog.names) c.params[name] = ParamValues(*catalog.specs(name));
+
+  onlyKeys(root, "", {"output", "camera", "scene", "environment", "technique", "render", "params"});
+  if (auto t = subTable(root, "output", "output")) {
+    onlyKeys(*t, "output.", {"width", "height", "formats", "exposure", "tonemap"});
+    if (auto n = t->get("width")) c.output.width = integerIn(*n, "output.width", 8, 8192);
+    if (auto n = t->get("height")) c.output.height = integerIn(*n, "output.height", 8, 8192);
+    if (auto n = t->get("exposure")) c.output.exposure = float(numberIn(*n, "output.exposure", -30, 30, "EV"));
+    if (auto n = t->get("tonemap")) {
+      try { c.output.tonemap = parseToneMap(stringOf(*n, "output.tonemap")); }
+      catch (const Error& e) { fail(*n, "output.tonemap", std::string(": ") + e.what()); }
+    }
+    if (auto n = t->get("formats")) {
+      auto a = n->as_array();
+      if (!a || a->empty()) fail(*n, "output.formats", "must be a non-empty array such as [\"png\", \"exr\"]");
+      c.output.formats.clear();
+      for (const toml::node& f : *a) {
+        const std::string s = stringOf(f, "output.formats");
+        if (s != "png" && s != "exr") fail(f, "output.formats", "has '" + s + "' (known: png, exr)");
+        c.output.formats.push_back(s);
+      }
+    }
+  }
+  if (auto t = subTable(root, "camera", "camera")) {
+    onlyKeys(*t, "camera.", {"position", "target", "fov_y"});
+    if (auto n = t->get("position")) c.camera.position = vec3Of(*n, "camera.position");
+    if (auto n = t->get("target")) c.camera.target = vec3Of(*n, "camera.target");
+    if (auto n = t->get("fov_y")) c.camera.fovY = float(numberIn(*n, "camera.fov_y", 1, 170, "degrees"));
+    if (glm::length(c.camera.target - c.camera.position) < 1e-6f)
+      fail(*t, "camera", "has target = position: the view direction is undefined");
+  }
+  if (auto t = subTable(root, "scene", "scene")) {
+    onlyKeys(*t, "scene.", {"object", "sphere", "plane", "torus"});
+    if (auto n = t->get("object")) {
+      try { c.object = parseObjectKind(stringOf(*n, "scene.object")); }
+      catch (const Error& e) { fail(*n, "scene.object", std::string(": ") + e.what()); }
+    }
+    for (const char* name : {"sphere", "plane", "torus"})
+      readObject(subTable(*t, name, std::string("scene.") + name), name, c.objects[parseObjectKind(name)]);
+  }
+  const toml::table* env = subTable(root, "environment", "environment");
+  if (!env || !env->get("file")) throw Error(path + ": environment.file is required (an equirectangular .exr/.hdr)");
+  onlyKeys(*env, "environment.", {"file", "rotation", "exposure"});
+  c.environment.file = resolvePath(*env->get("file"), path);
+  if (auto n = env->get("rotation")) c.environment.rotation = float(numberIn(*n, "environment.rotation", -360, 360, "degrees"));
+  if (auto n = env->get("exposure")) c.environment.exposure = float(numberIn(*n, "environment.exposure", -30, 30, "EV"));
+
+  if (auto t = subTable(root, "render", "render")) {
+    onlyKeys(*t, "render.", {"backend"});
+    if (auto n = t->get("backend")) {
+      c.backend = stringOf(*n, "render.backend");
+      if (c.backend != "osmesa" && c.backend != "egl" && c.backend != "egl-gl" && c.backend != "cpu")
+        fail(*n, "render.backend", "= '" + c.backend + "' is unknown (known: osmesa, egl, egl-gl, cpu)");
+    }
+  }
+  const toml::table* tech = subTable(root, "technique", "technique");
+  if (!tech || !tech->get("name")) throw Error(path + ": technique.name is required");
+  onlyKeys(*tech, "technique.", {"name"});
+  c.technique = stringOf(*tech->get("name"), "technique.name");
+  if (c.technique != "all" && !catalog.specs(c.technique)) {
+    std::string known;
+    for (const std::string& s : catalog.names) known += (known.empty() ? "" : ", ") + s;
+    fail(*tech->get("name"), "technique.name", "= '" + c.technique + "' is unknown (known: " + known + ", or all)");
+  }
+  if (auto t = subTable(root, "params", "params")) {
+    for (const auto& [k, v] : *t) {
+      const std::string name(k.str());
+      const std::vector<ParamSpec>* specs = catalog.specs(name);
+      if (!specs) throw Error(where(k.source()) + ": params." + name + " names no technique (see `shadelab list`)");
+      if (!v.is_table()) fail(v, "params." + name, "must be a table");
+      std::set<std::string> known;
+      for (const ParamSpec& s : *specs) known.insert(s.name);
+      onlyKeys(*v.as_table(), "params." + name + ".", known);
+      for (const ParamSpec& s : *specs)
+        if (auto n = v.as_table()->get(s.name)) c.params[name].set(s.name, paramValue(*n, "params." + name + "." + s.name, s));
+    }
+  }
+  return c;
+}
+
+}  // namespace shadelab

@@ -1,0 +1,54 @@
+// The lab's TOML configuration (toml++). Every key is checked: unknown keys, wrong types and
+// out-of-range values are errors naming file:line:column and the key, before anything renders.
+// Command-line flags become overrides of the same keys, checked the same way.
+#pragma once
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/image.h"
+#include "core/params.h"
+#include "scene/scene.h"
+
+namespace shadelab {
+
+struct OutputSettings {
+  int width = 640, height = 360;
+  std::vector<std::string> formats{"png", "exr"};
+  float exposure = 0.0f;  // EV, display only
+  ToneMap tonemap = ToneMap::Aces;
+};
+
+struct EnvironmentSettings {
+  std::string file;        // resolved: relative to the config file, or to the cwd for flags
+  float rotation = 0.0f;   // degrees about +Y
+  float exposure = 0.0f;   // EV: scales the radiance the techniques see
+};
+
+struct LabConfig {
+  std::string path;
+  OutputSettings output;
+  Camera camera;
+  ObjectKind object = ObjectKind::Sphere;
+  std::map<ObjectKind, SceneObject> objects;  // all three, so that --object switches
+  EnvironmentSettings environment;
+  std::string technique;
+  std::string backend = "osmesa";
+  std::map<std::string, ParamValues> params;  // every technique: defaults, then the config's
+
+  const SceneObject& sceneObject() const { return objects.at(object); }
+};
+
+// The technique parameter specs by name, or null for an unknown technique; and the names.
+struct TechniqueCatalog {
+  std::function<const std::vector<ParamSpec>*(const std::string&)> specs;
+  std::vector<std::string> names;
+};
+
+// overrides: "key.path=value" in TOML syntax (value as in the file), applied over the file.
+// Throws Error "file:line:col: key: what is wrong".
+LabConfig loadConfig(const std::string& path, const std::vector<std::string>& overrides,
+                     const TechniqueCatalog& catalog);
+
+}  // namespace shadelab

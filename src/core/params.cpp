@@ -1,0 +1,102 @@
+#include "core/params.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "core/error.h"
+
+namespace shadelab {
+
+const char* paramTypeName(ParamType t) {
+  switch (t) {
+    case ParamType::Float: return "float";
+    case ParamType::Int: return "int";
+    case ParamType::Bool: return "bool";
+    case ParamType::Color: return "color";
+    case ParamType::Direction: return "direction";
+  }
+  return "?";
+}
+
+ParamSpec ParamSpec::real(std::string n, float d, double lo, double hi, std::string u, std::string h) {
+  return {std::move(n), ParamType::Float, d, lo, hi, std::move(u), std::move(h)};
+}
+ParamSpec ParamSpec::integer(std::string n, int d, int lo, int hi, std::string u, std::string h) {
+  return {std::move(n), ParamType::Int, d, double(lo), double(hi), std::move(u), std::move(h)};
+}
+ParamSpec ParamSpec::flag(std::string n, bool d, std::string h) {
+  return {std::move(n), ParamType::Bool, d, 0, 1, "", std::move(h)};
+}
+ParamSpec ParamSpec::color(std::string n, glm::vec3 d, double lo, double hi, std::string u, std::string h) {
+  return {std::move(n), ParamType::Color, d, lo, hi, std::move(u), std::move(h)};
+}
+ParamSpec ParamSpec::direction(std::string n, glm::vec3 d, std::string h) {
+  return {std::move(n), ParamType::Direction, d, 0, 0, "", std::move(h)};
+}
+
+static std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
+std::string formatValue(const ParamValue& v) {
+  if (auto f = std::get_if<float>(&v)) return num(*f);
+  if (auto i = std::get_if<int>(&v)) return std::to_string(*i);
+  if (auto b = std::get_if<bool>(&v)) return *b ? "true" : "false";
+  const glm::vec3& c = std::get<glm::vec3>(v);
+  return "[" + num(c.x) + ", " + num(c.y) + ", " + num(c.z) + "]";
+}
+
+std::string ParamSpec::rangeText() const {
+  std::string r;
+  switch (type) {
+    case ParamType::Bool: r = "true|false"; break;
+    case ParamType::Direction: r = "any non-zero [x, y, z]"; break;
+    case ParamType::Color: r = "[" + num(min) + ", " + num(max) + "] per channel"; break;
+    default: r = "[" + num(min) + ", " + num(max) + "]"; break;
+  }
+  return unit.empty() ? r : r + " " + unit;
+}
+
+std::string ParamSpec::check(const ParamValue& v) const {
+  auto inRange = [&](double x) { return std::isfinite(x) && x >= min && x <= max; };
+  switch (type) {
+    case ParamType::Float:
+      if (!std::holds_alternative<float>(v)) return "expects a number";
+      return inRange(std::get<float>(v)) ? "" : "is out of range " + rangeText();
+    case ParamType::Int:
+      if (!std::holds_alternative<int>(v)) return "expects an integer";
+      return inRange(std::get<int>(v)) ? "" : "is out of range " + rangeText();
+    case ParamType::Bool:
+      return std::holds_alternative<bool>(v) ? "" : "expects true or false";
+    case ParamType::Color: {
+      if (!std::holds_alternative<glm::vec3>(v)) return "expects [r, g, b]";
+      glm::vec3 c = std::get<glm::vec3>(v);
+      return inRange(c.x) && inRange(c.y) && inRange(c.z) ? "" : "is out of range " + rangeText();
+    }
+    case ParamType::Direction: {
+      if (!std::holds_alternative<glm::vec3>(v)) return "expects [x, y, z]";
+      glm::vec3 d = std::get<glm::vec3>(v);
+      if (!std::isfinite(d.x) || !std::isfinite(d.y) || !std::isfinite(d.z)) return "must be finite";
+      return glm::dot(d, d) > 1e-12f ? "" : "must not be the zero vector";
+    }
+  }
+  return "has an unknown type";
+}
+
+ParamValues::ParamValues(const std::vector<ParamSpec>& specs) {
+  for (const ParamSpec& s : specs) values_[s.name] = s.def;
+}
+
+const ParamValue& ParamValues::get(const std::string& n) const {
+  auto it = values_.find(n);
+  if (it == values_.end()) throw Error("internal: parameter '" + n + "' is not set");
+  return it->second;
+}
+float ParamValues::real(const std::string& n) const { return std::get<float>(get(n)); }
+int ParamValues::integer(const std::string& n) const { return std::get<int>(get(n)); }
+bool ParamValues::flag(const std::string& n) const { return std::get<bool>(get(n)); }
+glm::vec3 ParamValues::vec(const std::string& n) const { return std::get<glm::vec3>(get(n)); }
+
+}  // namespace shadelab

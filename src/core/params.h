@@ -1,0 +1,54 @@
+// Typed technique parameters: what the registry declares (ParamSpec) and what a render uses
+// (ParamValues). The config, the CLI, the GL uniforms and the CPU twins all read these.
+#pragma once
+#include <glm/glm.hpp>
+#include <map>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace shadelab {
+
+enum class ParamType { Float, Int, Bool, Color, Direction };
+const char* paramTypeName(ParamType t);
+
+using ParamValue = std::variant<float, int, bool, glm::vec3>;
+
+struct ParamSpec {
+  std::string name;     // snake_case; the GLSL uniform is "u_" + name
+  ParamType type;
+  ParamValue def;
+  double min = 0, max = 0;  // inclusive; per component for Color; unused for Bool and Direction
+  std::string unit;         // "" for dimensionless
+  std::string help;         // one line
+
+  static ParamSpec real(std::string n, float d, double lo, double hi, std::string unit, std::string help);
+  static ParamSpec integer(std::string n, int d, int lo, int hi, std::string unit, std::string help);
+  static ParamSpec flag(std::string n, bool d, std::string help);
+  static ParamSpec color(std::string n, glm::vec3 d, double lo, double hi, std::string unit, std::string help);
+  // A direction is any non-zero vector; it is normalised when used.
+  static ParamSpec direction(std::string n, glm::vec3 d, std::string help);
+
+  // "" when v is acceptable, else why not (for error messages).
+  std::string check(const ParamValue& v) const;
+  std::string rangeText() const;  // "[0, 1] sr" style, for list and errors
+};
+
+std::string formatValue(const ParamValue& v);
+
+class ParamValues {
+ public:
+  ParamValues() = default;
+  explicit ParamValues(const std::vector<ParamSpec>& specs);  // all defaults
+  void set(const std::string& name, ParamValue v) { values_[name] = v; }
+  const std::map<std::string, ParamValue>& all() const { return values_; }
+  float real(const std::string& n) const;
+  int integer(const std::string& n) const;
+  bool flag(const std::string& n) const;
+  glm::vec3 vec(const std::string& n) const;  // Color or Direction (stored normalised)
+ private:
+  const ParamValue& get(const std::string& n) const;
+  std::map<std::string, ParamValue> values_;
+};
+
+}  // namespace shadelab

@@ -1,0 +1,90 @@
+#include "core/texture.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace shadelab {
+
+Image boxResize(const Image& src, int w, int h) {
+  Image dst(w, h);
+  const double sx = double(src.width) / w, sy = double(src.height) / h;
+  for (int y = 0; y < h; ++y) {
+    const double y0 = y * sy, y1 = (y + 1) * sy;
+    for (int x = 0; x < w; ++x) {
+      const double x0 = x * sx, x1 = (x + 1) * sx;
+      glm::dvec3 sum(0.0);
+      double wsum = 0.0;
+      for (int j = int(y0); j < std::min(int(std::ceil(y1)), src.height); ++j) {
+        const double wy = std::min(y1, j + 1.0) - std::max(y0, double(j));
+        for (int i = int(x0); i < std::min(int(std::ceil(x1)), src.width); ++i) {
+          const double wx = std::min(x1, i + 1.0) - std::max(x0, double(i));
+          sum += glm::dvec3(src.at(i, j)) * (wx * wy);
+          wsum += wx * wy;
+        }
+      }
+      dst.at(x, y) = glm::vec3(sum / wsum);
+    }
+  }
+  return dst;
+}
+
+Texture2D Texture2D::fromImage(Image base, Wrap s, Wrap t, bool mipmapped) {
+  Texture2D tex;
+  tex.wrapS = s;
+  tex.wrapT = t;
+  tex.levels.push_back(std::move(base));
+  while (mipmapped && (tex.levels.back().width > 1 || tex.levels.back().height > 1)) {
+    const Image& prev = tex.levels.back();
+    tex.levels.push_back(boxResize(prev, std::max(1, prev.width / 2), std::max(1, prev.height / 2)));
+  }
+  return tex;
+}
+
+size_t Texture2D::bytes() const {
+  size_t n = 0;
+  for (const Image& l : levels) n += l.pixels.size() * 4 * sizeof(float);
+  return n;
+}
+
+static int wrapIndex(int i, int n, Wrap w) {
+  if (w == Wrap::ClampToEdge) return std::clamp(i, 0, n - 1);
+  i %= n;
+  return i < 0 ? i + n : i;
+}
+
+glm::vec3 Texture2D::texel(int level, int i, int j) const {
+  const Image& l = levels[level];
+  return l.at(wrapIndex(i, l.width, wrapS), wrapIndex(j, l.height, wrapT));
+}
+
+glm::vec3 Texture2D::bilinear(int level, glm::vec2 uv) const {
+  const Image& l = levels[level];
+  // GL: u' = u * w - 0.5, i0 = floor(u'), alpha = frac(u'). REPEAT wraps the coordinate first.
+  float u = uv.x, v = uv.y;
+  if (wrapS == Wrap::Repeat) u -= std::floor(u);
+  if (wrapT == Wrap::Repeat) v -= std::floor(v);
+  const float fu = u * l.width - 0.5f, fv = v * l.height - 0.5f;
+  const float iu = std::floor(fu), iv = std::floor(fv);
+  const float a = fu - iu, b = fv - iv;
+  const int i0 = int(iu), j0 = int(iv);
+  const glm::vec3 t00 = texel(level, i0, j0), t10 = texel(level, i0 + 1, j0);
+  const glm::vec3 t01 = texel(level, i0, j0 + 1), t11 = texel(level, i0 + 1, j0 + 1);
+  return (1 - a) * (1 - b) * t00 + a * (1 - b) * t10 + (1 - a) * b * t01 + a * b * t11;
+}
+
+glm::vec3 Texture2D::sampleLod(glm::vec2 uv, float lod) const {
+  if (!(lod > 0.0f) || levels.size() == 1) return bilinear(0, uv);  // magnification (c = 0)
+  const float d = std::min(lod, float(maxLevel()));
+  const int d1 = int(std::floor(d));
+  const int d2 = std::min(d1 + 1, maxLevel());
+  const float f = d - float(d1);
+  const glm::vec3 a = bilinear(d1, uv);
+  return f > 0.0f ? glm::mix(a, bilinear(d2, uv), f) : a;
+}
+
+float lodFromUvDerivatives(glm::vec2 dx, glm::vec2 dy, glm::vec2 size, int maxLevel) {
+  const float rho = std::max(glm::length(dx * size), glm::length(dy * size));
+  return std::clamp(std::log2(std::max(rho, 1e-8f)), 0.0f, float(maxLevel));
+}
+
+}  // namespace shadelab

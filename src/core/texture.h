@@ -1,0 +1,42 @@
+// A CPU texture that samples the way GL does (OpenGL 4.6 core spec §8.14, "Texture
+// Minification"; the same rules in GL 3.3 and GLES 3.0): texel centres at (i + 0.5) / size,
+// bilinear weights, REPEAT or CLAMP_TO_EDGE wrap, and LINEAR_MIPMAP_LINEAR between the two
+// levels around an explicit LOD. The GL path uploads exactly these levels, so both paths
+// filter the same data.
+#pragma once
+#include <glm/glm.hpp>
+#include <vector>
+
+#include "core/image.h"
+
+namespace shadelab {
+
+enum class Wrap { Repeat, ClampToEdge };
+
+struct Texture2D {
+  std::vector<Image> levels;  // levels[0] is the base; each next is half the size (at least 1)
+  Wrap wrapS = Wrap::Repeat, wrapT = Wrap::ClampToEdge;
+
+  // Builds the mip chain by area-weighted box reduction (exact 2x2 averages for even sizes,
+  // fractional coverage for odd ones), as far as 1x1 when mipmapped.
+  static Texture2D fromImage(Image base, Wrap s, Wrap t, bool mipmapped);
+
+  int width() const { return levels.empty() ? 0 : levels[0].width; }
+  int height() const { return levels.empty() ? 0 : levels[0].height; }
+  int maxLevel() const { return int(levels.size()) - 1; }
+  size_t bytes() const;  // as uploaded: RGBA32F, all levels
+
+  glm::vec3 texel(int level, int i, int j) const;     // with wrap applied
+  glm::vec3 bilinear(int level, glm::vec2 uv) const;  // GL_LINEAR within one level
+  // textureLod(): lod <= 0 magnifies (bilinear level 0), else trilinear between levels.
+  glm::vec3 sampleLod(glm::vec2 uv, float lod) const;
+};
+
+// GL's scale factor rho (spec eq. 8.7, isotropic: the larger of the two footprint axes) for
+// texture-coordinate derivatives, and lambda = log2(rho) clamped to the texture's levels.
+float lodFromUvDerivatives(glm::vec2 dUVdx, glm::vec2 dUVdy, glm::vec2 size, int maxLevel);
+
+// Area-weighted resize of an image to w x h (used for mip levels).
+Image boxResize(const Image& src, int w, int h);
+
+}  // namespace shadelab

@@ -1,0 +1,110 @@
+#include "gl/resources.h"
+
+#include <glad/gl.h>
+
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+
+namespace shadelab::gl {
+
+static GLint glWrap(Wrap w) { return w == Wrap::Repeat ? GL_REPEAT : GL_CLAMP_TO_EDGE; }
+
+GpuTexture::GpuTexture(const Texture2D& tex) {
+  glGenTextures(1, &id_);
+  glBindTexture(GL_TEXTURE_2D, id_);
+  std::vector<float> rgba;
+  for (int l = 0; l <= tex.maxLevel(); ++l) {
+    const Image& img = tex.levels[l];
+    rgba.resize(img.pixels.size() * 4);
+    for (size_t i = 0; i < img.pixels.size(); ++i) {
+      rgba[i * 4 + 0] = img.pixels[i].r;
+      rgba[i * 4 + 1] = img.pixels[i].g;
+      rgba[i * 4 + 2] = img.pixels[i].b;
+      rgba[i * 4 + 3] = 1.0f;
+    }
+    glTexImage2D(GL_TEXTURE_2D, l, GL_RGBA32F, img.width, img.height, 0, GL_RGBA, GL_FLOAT, rgba.data());
+  }
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_BASE_LEVEL, 0);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, tex.maxLevel());
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, tex.maxLevel() > 0 ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, glWrap(tex.wrapS));
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, glWrap(tex.wrapT));
+  if (GLenum e = glGetError(); e != GL_NO_ERROR)
+    throw Error("GL: uploading a " + std::to_string(tex.width()) + "x" + std::to_string(tex.height()) +
+                " RGBA32F texture failed (GL error " + std::to_string(e) + ")");
+}
+
+GpuTexture::~GpuTexture() { glDeleteTextures(1, &id_); }
+
+void GpuTexture::bind(int unit) const {
+  glActiveTexture(GL_TEXTURE0 + unit);
+  glBindTexture(GL_TEXTURE_2D, id_);
+}
+
+FloatTarget::FloatTarget(int width, int height) : w_(width), h_(height) {
+  glGenTextures(1, &color_);
+  glBindTexture(GL_TEXTURE_2D, color_);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, w_, h_, 0, GL_RGBA, GL_FLOAT, nullptr);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glGenFramebuffers(1, &fbo_);
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, color_, 0);
+  const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+  if (status != GL_FRAMEBUFFER_COMPLETE)
+    throw Error("GL: a " + std::to_string(w_) + "x" + std::to_string(h_) +
+                " RGBA32F framebuffer is incomplete (status " + std::to_string(status) + ")");
+}
+
+FloatTarget::~FloatTarget() {
+  glDeleteFramebuffers(1, &fbo_);
+  glDeleteTextures(1, &color_);
+}
+
+void FloatTarget::bind() const {
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
+  glViewport(0, 0, w_, h_);
+}
+
+Image FloatTarget::read() const {
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
+  std::vector<float> rgba(size_t(w_) * h_ * 4);
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  glReadPixels(0, 0, w_, h_, GL_RGBA, GL_FLOAT, rgba.data());
+  if (GLenum e = glGetError(); e != GL_NO_ERROR)
+    throw Error("GL: reading back the float framebuffer failed (GL error " + std::to_string(e) + ")");
+  Image img(w_, h_);
+  for (int y = 0; y < h_; ++y)
+    for (int x = 0; x < w_; ++x) {
+      const float* p = &rgba[(size_t(h_ - 1 - y) * w_ + x) * 4];
+      img.at(x, y) = glm::vec3(p[0], p[1], p[2]);
+    }
+  return img;
+}
+
+FullscreenTriangle::FullscreenTriangle() { glGenVertexArrays(1, &vao_); }
+FullscreenTriangle::~FullscreenTriangle() { glDeleteVertexArrays(1, &vao_); }
+void FullscreenTriangle::draw() const {
+  glBindVertexArray(vao_);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+}
+
+void setUniform(int loc, float v) { if (loc >= 0) glUniform1f(loc, v); }
+void setUniform(int loc, int v) { if (loc >= 0) glUniform1i(loc, v); }
+void setUniform(int loc, glm::vec2 v) { if (loc >= 0) glUniform2f(loc, v.x, v.y); }
+void setUniform(int loc, glm::vec3 v) { if (loc >= 0) glUniform3f(loc, v.x, v.y, v.z); }
+void setUniform(int loc, const glm::mat3& m) { if (loc >= 0) glUniformMatrix3fv(loc, 1, GL_FALSE, &m[0][0]); }
+void setUniform(int loc, const ParamValue& v) {
+  if (auto f = std::get_if<float>(&v)) setUniform(loc, *f);
+  else if (auto i = std::get_if<int>(&v)) setUniform(loc, *i);
+  else if (auto b = std::get_if<bool>(&v)) setUniform(loc, int(*b));
+  else setUniform(loc, std::get<glm::vec3>(v));
+}
+
+void useProgram(unsigned id) { glUseProgram(id); }
+void finish() { glFinish(); }
+
+}  // namespace shadelab::gl

@@ -1,0 +1,64 @@
+// Rendering one frame of a technique, on the CPU twin or a GL backend, from the same job.
+#pragma once
+#include <map>
+#include <memory>
+#include <string>
+
+#include "core/image.h"
+#include "gl/context.h"
+#include "gl/resources.h"
+#include "gl/shader.h"
+#include "scene/environment.h"
+#include "scene/scene.h"
+#include "technique/technique.h"
+
+namespace shadelab {
+
+struct RenderJob {
+  const Technique* technique = nullptr;
+  ParamValues params;
+  Camera camera;
+  SceneObject object;
+  int width = 640, height = 360;
+  const Environment* env = nullptr;
+};
+
+// Runs the technique's precompute step (empty when it has none).
+Precomputed precomputeFor(const RenderJob& job);
+
+// The CPU twin path: the same per-pixel program as glsl/common/frame_fs.glsl, in parallel.
+Image renderCpu(const RenderJob& job, const Precomputed& pre);
+
+// The folder of GLSL sources: $SHADELAB_GLSL_DIR, else the source tree's glsl/.
+std::string defaultGlslRoot();
+
+// A GL backend with its programs, environment texture and render target.
+class GlRenderer {
+ public:
+  explicit GlRenderer(const std::string& backend, const std::string& glslRoot = defaultGlslRoot());
+  ~GlRenderer();
+  gl::ShaderLoader& loader() { return loader_; }
+  const std::string& description() const { return context_->description(); }
+  void clearPrograms() { programs_.clear(); }
+  // Compiles (once per technique) and uploads what the job needs; throws Error on failure.
+  void prepare(const RenderJob& job, const Precomputed& pre);
+  void draw();  // one frame, finished (glFinish)
+  Image read();
+  Image render(const RenderJob& job, const Precomputed& pre);
+ private:
+  gl::Program& program(const Technique& t);
+  std::unique_ptr<gl::Context> context_;
+  gl::ShaderLoader loader_;
+  std::map<std::string, std::unique_ptr<gl::Program>> programs_;
+  const Environment* uploadedEnv_ = nullptr;
+  std::unique_ptr<gl::GpuTexture> envTexture_;
+  std::map<std::string, std::unique_ptr<gl::GpuTexture>> preTextures_;
+  std::unique_ptr<gl::FloatTarget> target_;
+  std::unique_ptr<gl::FullscreenTriangle> triangle_;
+};
+
+// "cpu" or a GL backend name.
+Image renderOn(const std::string& backend, const RenderJob& job);
+bool isGlBackend(const std::string& backend);
+
+}  // namespace shadelab

@@ -1,0 +1,106 @@
+#include <cstdlib>
+
+#include "core/error.h"
+#include "render/frame.h"
+
+namespace shadelab {
+
+std::string defaultGlslRoot() {
+  if (const char* d = std::getenv("SHADELAB_GLSL_DIR"); d && *d) return d;
+  return std::string(SHADELAB_SOURCE_DIR) + "/glsl";
+}
+
+bool isGlBackend(const std::string& b) { return b == "osmesa" || b == "egl" || b == "egl-gl"; }
+
+GlRenderer::GlRenderer(const std::string& backend, const std::string& glslRoot)
+    : context_(gl::createContext(backend)), loader_(glslRoot) {
+  triangle_ = std::make_unique<gl::FullscreenTriangle>();
+}
+
+GlRenderer::~GlRenderer() {
+  context_->makeCurrent();  // GL objects go with their own context
+  programs_.clear();
+  envTexture_.reset();
+  preTextures_.clear();
+  target_.reset();
+  triangle_.reset();
+}
+
+gl::Program& GlRenderer::program(const Technique& t) {
+  auto& p = programs_[t.name];
+  if (!p) {
+    loader_.setAlias("@technique", t.glsl);
+    try {
+      p = std::make_unique<gl::Program>(loader_.load("common/fullscreen_vs.glsl", context_->api()),
+                                        loader_.load("common/frame_fs.glsl", context_->api()));
+    } catch (...) {
+      programs_.erase(t.name);
+      throw;
+    }
+  }
+  return *p;
+}
+
+void GlRenderer::prepare(const RenderJob& job, const Precomputed& pre) {
+  context_->makeCurrent();
+  gl::Program& prog = program(*job.technique);
+  if (uploadedEnv_ != job.env || !envTexture_) {
+    envTexture_ = std::make_unique<gl::GpuTexture>(job.env->map);
+    uploadedEnv_ = job.env;
+  }
+  if (!target_ || target_->width() != job.width || target_->height() != job.height)
+    target_ = std::make_unique<gl::FloatTarget>(job.width, job.height);
+  gl::useProgram(prog.id());
+  auto u = [&](const char* n) { return prog.uniform(n); };
+  const CameraFrame f = cameraFrame(job.camera, job.width, job.height);
+  gl::setUniform(u("u_camOrigin"), f.origin);
+  gl::setUniform(u("u_camRight"), f.right);
+  gl::setUniform(u("u_camUp"), f.up);
+  gl::setUniform(u("u_camForward"), f.forward);
+  gl::setUniform(u("u_tanHalfFov"), f.tanHalfFov);
+  gl::setUniform(u("u_aspect"), f.aspect);
+  gl::setUniform(u("u_resolution"), f.size);
+  gl::setUniform(u("u_objectKind"), int(job.object.kind));
+  gl::setUniform(u("u_objectCenter"), job.object.center);
+  gl::setUniform(u("u_objectRadius"), job.object.radius);
+  gl::setUniform(u("u_objectMinorRadius"), job.object.minorRadius);
+  envTexture_->bind(0);
+  gl::setUniform(u("u_env"), 0);
+  gl::setUniform(u("u_envSize"), glm::vec2(job.env->map.width(), job.env->map.height()));
+  gl::setUniform(u("u_envMaxLevel"), float(job.env->map.maxLevel()));
+  gl::setUniform(u("u_envFromWorld"), job.env->envFromWorld);
+  for (const auto& [name, value] : job.params.all()) gl::setUniform(prog.uniform("u_" + name), value);
+  for (const auto& [name, v] : pre.vec3s) gl::setUniform(prog.uniform(name), v);
+  for (const auto& [name, v] : pre.floats) gl::setUniform(prog.uniform(name), v);
+  preTextures_.clear();
+  int unit = 1;
+  for (const auto& [name, tex] : pre.textures) {
+    auto& t = preTextures_[name] = std::make_unique<gl::GpuTexture>(tex);
+    t->bind(unit);
+    gl::setUniform(prog.uniform(name), unit++);
+  }
+}
+
+void GlRenderer::draw() {
+  target_->bind();
+  triangle_->draw();
+  gl::finish();
+}
+
+Image GlRenderer::read() { return target_->read(); }
+
+Image GlRenderer::render(const RenderJob& job, const Precomputed& pre) {
+  prepare(job, pre);
+  draw();
+  return read();
+}
+
+Image renderOn(const std::string& backend, const RenderJob& job) {
+  const Precomputed pre = precomputeFor(job);
+  if (backend == "cpu") return renderCpu(job, pre);
+  if (!isGlBackend(backend)) throw Error("unknown backend '" + backend + "' (known: osmesa, egl, egl-gl, cpu)");
+  GlRenderer r(backend);
+  return r.render(job, pre);
+}
+
+}  // namespace shadelab

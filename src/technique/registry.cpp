@@ -1,0 +1,49 @@
+#include "technique/registry.h"
+
+#include "core/error.h"
+
+namespace shadelab {
+
+// Each technique's twin lives in src/<family>/<name>.cpp beside glsl/<family>/<name>.glsl.
+#define SHADELAB_TECHNIQUE(ns)                 \
+  namespace twin::ns {                   \
+  extern const char* const kFormula;           \
+  CpuShader cpuTwin(const ShadeInputs&);       \
+  Precomputed precompute(const Environment&, const ParamValues&); \
+  }
+SHADELAB_TECHNIQUE(equirect_mirror)
+SHADELAB_TECHNIQUE(lambert_directional)
+#undef SHADELAB_TECHNIQUE
+
+namespace {
+using P = ParamSpec;
+namespace t = twin;
+
+// Named GPU-vs-CPU tolerances (see tests/test_pixel_diff.cpp, which also proves each one
+// catches a shader that is 3% off).
+constexpr Tolerance kTexturedTolerance{2e-3f, 4e-3f,
+    "texture filtering: llvmpipe's bilinear weights and LOD are fixed-point; silhouettes may differ by a pixel"};
+constexpr Tolerance kAnalyticTolerance{1e-3f, 4e-3f,
+    "float maths only: ulp-level differences, plus a pixel of silhouette where sphere tracing ends differently"};
+
+}  // namespace
+
+const std::vector<Technique>& techniques() {
+  static const std::vector<Technique> table = {
+      // name, family, summary, formula, quantity, parameters, precompute, shader, CPU twin, tolerance
+      {"equirect-mirror", "reflection", "Mirror reflection looked up in the equirectangular environment", t::equirect_mirror::kFormula, Quantity::Radiance, {P::color("reflectance", {1, 1, 1}, 0, 1, "", "mirror reflectance F0 per channel"), P::flag("filtered", true, "mip-mapped lookup with LOD from ray differentials (false: level 0, aliasing)")}, nullptr, "reflection/equirect_mirror.glsl", t::equirect_mirror::cpuTwin, kTexturedTolerance},
+      {"lambert-directional", "lighting", "One directional light on a Lambert surface, plus constant ambient", t::lambert_directional::kFormula, Quantity::Radiance, {P::color("albedo", {0.6f, 0.6f, 0.6f}, 0, 1, "", "diffuse reflectance rho"), P::direction("light_direction", {0.5f, 1.0f, 0.6f}, "towards the light (normalised)"), P::color("light_irradiance", {2.5f, 2.4f, 2.2f}, 0, 1e6, "W/m^2", "E_L, irradiance on a surface facing the light"), P::color("ambient_reflectance", {0.6f, 0.6f, 0.6f}, 0, 1, "", "c_amb, the material's ambient colour (Lambert: R_A = albedo)"), P::color("ambient_radiance", {0.1f, 0.1f, 0.1f}, 0, 1e6, "W/(m^2 sr)", "L_A, used when ambient_from_env is false"), P::flag("ambient_from_env", true, "L_A = the environment's mean radiance (precomputed)")}, t::lambert_directional::precompute, "lighting/lambert_directional.glsl", t::lambert_directional::cpuTwin, kAnalyticTolerance},
+  };
+  return table;
+}
+
+const Technique& findTechnique(const std::string& name) {
+  std::string known;
+  for (const Technique& t : techniques()) {
+    if (t.name == name) return t;
+    known += (known.empty() ? "" : ", ") + t.name;
+  }
+  throw Error("unknown technique '" + name + "' (known: " + known + ")");
+}
+
+}  // namespace shadelab

@@ -1,0 +1,19 @@
+#include "technique/technique.h"
+
+namespace shadelab {
+
+const char* quantityName(Quantity q) { return q == Quantity::Radiance ? "radiance" : "irradiance"; }
+
+size_t Precomputed::bytes() const {
+  size_t n = vec3s.size() * sizeof(glm::vec3) + floats.size() * sizeof(float);
+  for (const auto& [name, tex] : textures) n += tex.bytes();
+  return n;
+}
+
+const ParamSpec* Technique::param(const std::string& n) const {
+  for (const ParamSpec& p : params)
+    if (p.name == n) return &p;
+  return nullptr;
+}
+
+}  // namespace shadelab

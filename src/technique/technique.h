@@ -1,0 +1,57 @@
+// What a technique is: one registry row (registry.cpp) joining its GLSL file and its C++ twin.
+#pragma once
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/params.h"
+#include "core/texture.h"
+#include "scene/environment.h"
+#include "scene/scene.h"
+
+namespace shadelab {
+
+enum class Quantity { Radiance, Irradiance };
+const char* quantityName(Quantity q);
+
+// What a precompute step hands to both paths: textures (GLSL sampler2D uniforms) and values
+// (uniforms), keyed by their GLSL uniform names.
+struct Precomputed {
+  std::map<std::string, Texture2D> textures;
+  std::map<std::string, glm::vec3> vec3s;
+  std::map<std::string, float> floats;
+  size_t bytes() const;  // the representation's size, for the speed/accuracy chart
+};
+
+// Inputs of a CPU twin for one render: read parameters once, then shade every pixel.
+struct ShadeInputs {
+  const ParamValues& params;
+  const Precomputed& pre;
+  const Environment& env;
+};
+using CpuShader = std::function<glm::vec3(const Surface&)>;
+using CpuTwin = CpuShader (*)(const ShadeInputs&);
+using PrecomputeFn = Precomputed (*)(const Environment&, const ParamValues&);
+
+// Allowed GPU-vs-CPU difference for a technique's pixel diff, with the reason for its size.
+struct Tolerance {
+  float relRmse;          // sqrt(mean |a-b|^2) / sqrt(mean |b|^2)
+  float outlierFraction;  // share of pixels allowed over 2% relative error (silhouette pixels)
+  const char* reason;
+};
+
+struct Technique {
+  std::string name, family, summary;
+  const char* formula;  // the seed formula, quoted in the twin's .cpp
+  Quantity quantity;
+  std::vector<ParamSpec> params;
+  PrecomputeFn precompute;  // may be null
+  std::string glsl;         // under glsl/, defines vec3 shade(Surface s)
+  CpuTwin cpu;
+  Tolerance tolerance;
+
+  const ParamSpec* param(const std::string& n) const;
+};
+
+}  // namespace shadelab
