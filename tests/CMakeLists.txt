@@ -1,1 +1,12 @@
-# placeholder
+include(/usr/lib/cmake/doctest/doctest.cmake)
+
+# Unit and integration tests (doctest); each TEST_CASE is its own CTest test.
+file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+add_executable(shadelab-tests ${TEST_SOURCES})
+target_link_libraries(shadelab-tests PRIVATE shadelab_lab doctest::doctest)
+target_compile_definitions(shadelab-tests PRIVATE SHADELAB_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+doctest_discover_tests(shadelab-tests)
+
+# The command line as a user meets it: exit codes, messages, files written or not.
+add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:shadelab>
+         ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli)

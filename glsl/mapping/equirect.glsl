@@ -17,9 +17,12 @@ vec3 equirectUvToDir(vec2 uv) {
   return vec3(s * sin(phi), cos(theta), -s * cos(phi));
 }
 
-// The u wrap at phi = +-pi undone, so the seam gets the LOD of its neighbours (no mip line).
-vec2 equirectUvDelta(vec3 from, vec3 to) {
-  vec2 d = equirectDirToUv(to) - equirectDirToUv(from);
-  d.x -= floor(d.x + 0.5);
-  return d;
+// Jacobian of equirectDirToUv applied to dd (unit d): no wrap at phi = +-pi, so no mip line
+// at the seam, and no atan. |du| capped at 1/2, the most a finite difference can give.
+vec2 equirectUvDifferential(vec3 d, vec3 dd) {
+  float rho2 = max(d.x * d.x + d.z * d.z, 1e-12);
+  float rho = sqrt(rho2);
+  float du = (-d.z * dd.x + d.x * dd.z) / (2.0 * PI * rho2);
+  float dv = (d.y * (d.x * dd.x + d.z * dd.z) / rho - rho * dd.y) / PI;
+  return vec2(clamp(du, -0.5, 0.5), dv);
 }

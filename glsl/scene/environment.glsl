@@ -11,8 +11,8 @@ uniform mat3 u_envFromWorld;
 // Radiance arriving from world direction dir; ddx, ddy: its change to the next pixel.
 vec3 environmentRadiance(vec3 dir, vec3 ddx, vec3 ddy) {
   vec3 d = u_envFromWorld * dir;
-  vec2 uvdx = equirectUvDelta(d, u_envFromWorld * (dir + ddx));
-  vec2 uvdy = equirectUvDelta(d, u_envFromWorld * (dir + ddy));
+  vec2 uvdx = equirectUvDifferential(d, u_envFromWorld * ddx);
+  vec2 uvdy = equirectUvDifferential(d, u_envFromWorld * ddy);
   float lod = lodFromUvDerivatives(uvdx, uvdy, u_envSize, u_envMaxLevel);
   return textureLod(u_env, equirectDirToUv(d), lod).rgb;
 }

@@ -115,12 +115,13 @@ ParamValue paramValue(const toml::node& n, const std::string& key, const ParamSp
   return v;
 }
 
-// Leaves of `over` replace those of `base`, tables merge.
-void merge(toml::table& base, const toml::table& over) {
-  for (const auto& [k, v] : over) {
+// Leaves of `over` replace those of `base`, tables merge. Nodes are moved: a toml++ copy drops
+// the source position that error messages need.
+void merge(toml::table& base, toml::table&& over) {
+  for (auto&& [k, v] : over) {
     toml::node* b = base.get(k.str());
-    if (b && b->is_table() && v.is_table()) merge(*b->as_table(), *v.as_table());
-    else base.insert_or_assign(k, v);
+    if (b && b->is_table() && v.is_table()) merge(*b->as_table(), std::move(*v.as_table()));
+    else base.insert_or_assign(k, std::move(v));
   }
 }
 

@@ -57,19 +57,33 @@ glm::vec3 Texture2D::texel(int level, int i, int j) const {
   return l.at(wrapIndex(i, l.width, wrapS), wrapIndex(j, l.height, wrapT));
 }
 
+// The two neighbouring texel indices along one axis, wrapped. After the coordinate is reduced
+// to [0, 1) for REPEAT, i0 is in [-1, n-1], so a compare replaces the modulo.
+static void axisTexels(float u, int n, Wrap w, int& i0, int& i1, float& frac) {
+  if (w == Wrap::Repeat) u -= std::floor(u);
+  const float f = u * n - 0.5f, fl = std::floor(f);
+  frac = f - fl;
+  i0 = int(fl);
+  i1 = i0 + 1;
+  if (w == Wrap::Repeat) {
+    if (i0 < 0) i0 += n;
+    if (i1 >= n) i1 -= n;
+  } else {
+    i0 = std::clamp(i0, 0, n - 1);
+    i1 = std::clamp(i1, 0, n - 1);
+  }
+}
+
 glm::vec3 Texture2D::bilinear(int level, glm::vec2 uv) const {
+  // GL: u' = u * w - 0.5, i0 = floor(u'), alpha = frac(u'), then wrap each index.
   const Image& l = levels[level];
-  // GL: u' = u * w - 0.5, i0 = floor(u'), alpha = frac(u'). REPEAT wraps the coordinate first.
-  float u = uv.x, v = uv.y;
-  if (wrapS == Wrap::Repeat) u -= std::floor(u);
-  if (wrapT == Wrap::Repeat) v -= std::floor(v);
-  const float fu = u * l.width - 0.5f, fv = v * l.height - 0.5f;
-  const float iu = std::floor(fu), iv = std::floor(fv);
-  const float a = fu - iu, b = fv - iv;
-  const int i0 = int(iu), j0 = int(iv);
-  const glm::vec3 t00 = texel(level, i0, j0), t10 = texel(level, i0 + 1, j0);
-  const glm::vec3 t01 = texel(level, i0, j0 + 1), t11 = texel(level, i0 + 1, j0 + 1);
-  return (1 - a) * (1 - b) * t00 + a * (1 - b) * t10 + (1 - a) * b * t01 + a * b * t11;
+  int i0, i1, j0, j1;
+  float a, b;
+  axisTexels(uv.x, l.width, wrapS, i0, i1, a);
+  axisTexels(uv.y, l.height, wrapT, j0, j1, b);
+  const glm::vec3* r0 = &l.pixels[size_t(j0) * l.width];
+  const glm::vec3* r1 = &l.pixels[size_t(j1) * l.width];
+  return (1 - b) * ((1 - a) * r0[i0] + a * r0[i1]) + b * ((1 - a) * r1[i0] + a * r1[i1]);
 }
 
 glm::vec3 Texture2D::sampleLod(glm::vec2 uv, float lod) const {

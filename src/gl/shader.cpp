@@ -31,6 +31,14 @@ static std::string versionHeader(Api api) {
   return "#version 330 core\n";
 }
 
+// "#line N S" with the file index in the line number as well (S * kLinesPerFile + N): Mesa
+// reports source string 0 for some errors inside included files (undeclared identifiers), so
+// mapDriverLog() reads the file from the line number, which every driver reports faithfully.
+static constexpr int kLinesPerFile = 100000;
+static std::string lineDirective(int index, int line) {
+  return "#line " + std::to_string(index * kLinesPerFile + line) + " " + std::to_string(index) + "\n";
+}
+
 ShaderSource ShaderLoader::load(const std::string& path, Api api) const {
   ShaderSource out;
   out.text = versionHeader(api);
@@ -46,7 +54,7 @@ void ShaderLoader::expand(const std::string& path, std::vector<std::string>& sta
   done.push_back(path);
   const int index = int(out.files.size());
   out.files.push_back((fs::path(root_).filename() / path).string());
-  out.text += "#line 1 " + std::to_string(index) + "\n";
+  out.text += lineDirective(index, 1);
   static const std::regex includeRe(R"(^\s*#\s*include\s*\"([^\"]+)\"\s*$)");
   static const std::regex versionRe(R"(^\s*#\s*version\b)");
   std::istringstream lines(text);
@@ -79,7 +87,7 @@ void ShaderLoader::expand(const std::string& path, std::vector<std::string>& sta
     if (!overrides_.count(target) && !fs::exists(fs::path(root_) / target))
       throw Error(where + ": cannot find include \"" + inc + "\"");
     if (std::find(done.begin(), done.end(), target) == done.end()) expand(target, stack, done, out);
-    out.text += "#line " + std::to_string(lineNo + 1) + " " + std::to_string(index) + "\n";
+    out.text += lineDirective(index, lineNo + 1);
   }
   stack.pop_back();
 }
@@ -91,14 +99,16 @@ std::string mapDriverLog(const std::string& log, const std::vector<std::string>&
   std::string line, out;
   while (std::getline(lines, line)) {
     std::smatch m;
-    auto file = [&](const std::string& n) {
-      const size_t i = std::stoul(n);
-      return i < files.size() ? files[i] : "source " + n;
+    // The file comes from the encoded line number (see lineDirective), not the source number.
+    auto place = [&](const std::string& lineText) {
+      const long l = std::stol(lineText);
+      const size_t i = size_t(l / kLinesPerFile);
+      return (i < files.size() ? files[i] : "source " + std::to_string(i)) + ":" + std::to_string(l % kLinesPerFile);
     };
     if (std::regex_search(line, m, mesaRe))
-      line = file(m[1]) + ":" + m[2].str() + ":" + m[3].str() + m.suffix().str();
+      line = place(m[2]) + ":" + m[3].str() + m.suffix().str();
     else if (std::regex_search(line, m, nvRe))
-      line = file(m[1]) + ":" + m[2].str() + m.suffix().str();
+      line = place(m[2]) + m.suffix().str();
     if (!line.empty()) out += line + "\n";
   }
   return out;

@@ -23,6 +23,7 @@ class ShaderLoader {
   void setAlias(const std::string& name, const std::string& path) { aliases_[name] = path; }
   // Replaces a file's text without touching the disk (tests use it to break a shader).
   void setOverride(const std::string& path, std::string text) { overrides_[path] = std::move(text); }
+  void clearOverrides() { overrides_.clear(); }
   // Throws Error "file:line: ..." for a missing file, missing include or include cycle.
   ShaderSource load(const std::string& path, Api api) const;
   std::string readFile(const std::string& path) const;  // root-relative, overrides applied

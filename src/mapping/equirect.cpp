@@ -21,15 +21,17 @@ glm::vec3 equirectUvToDir(glm::vec2 uv) {
   return {s * std::sin(phi), std::cos(theta), -s * std::cos(phi)};
 }
 
-glm::vec2 equirectUvDelta(glm::vec3 from, glm::vec3 to) {
-  glm::vec2 d = equirectDirToUv(to) - equirectDirToUv(from);
-  d.x -= std::floor(d.x + 0.5f);  // into [-0.5, 0.5): the short way round
-  return d;
+glm::vec2 equirectUvDifferential(glm::vec3 d, glm::vec3 dd) {
+  // u = 1/2 + atan2(x, -z) / 2pi, v = atan2(rho, y) / pi with rho = |(x, z)|, |d| = 1.
+  const float rho2 = std::max(d.x * d.x + d.z * d.z, 1e-12f), rho = std::sqrt(rho2);
+  const float du = (-d.z * dd.x + d.x * dd.z) / (2.0f * kPi * rho2);
+  const float dv = (d.y * (d.x * dd.x + d.z * dd.z) / rho - rho * dd.y) / kPi;
+  return {glm::clamp(du, -0.5f, 0.5f), dv};
 }
 
 double equirectTexelSolidAngle(int j, int w, int h) {
-  const double t0 = double(kPi) * j / h, t1 = double(kPi) * (j + 1) / h;
-  return (2.0 * double(kPi) / w) * (std::cos(t0) - std::cos(t1));
+  const double pi = 3.14159265358979323846, t0 = pi * j / h, t1 = pi * (j + 1) / h;
+  return (2.0 * pi / w) * (std::cos(t0) - std::cos(t1));
 }
 
 }  // namespace shadelab::equirect

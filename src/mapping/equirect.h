@@ -13,9 +13,10 @@ namespace shadelab::equirect {
 glm::vec2 equirectDirToUv(glm::vec3 dir);  // dir need not be unit length; not zero
 glm::vec3 equirectUvToDir(glm::vec2 uv);    // unit vector
 
-// Texture-coordinate derivative between two directions, with the u wrap at the seam undone
-// (a jump of ~1 in u across phi = +-pi is a step of ~0 in angle).
-glm::vec2 equirectUvDelta(glm::vec3 from, glm::vec3 to);
+// Texture-coordinate change for a small change dd of the unit direction d: the Jacobian of
+// equirectDirToUv applied to dd (no wrap at the seam, hence no mip line there; no atan2).
+// |du| is capped at 1/2, the most a finite difference across a pole can give.
+glm::vec2 equirectUvDifferential(glm::vec3 d, glm::vec3 dd);
 
 // Solid angle of texel (i, j) of a w x h map: (2 pi / w) (cos theta0 - cos theta1).
 double equirectTexelSolidAngle(int j, int w, int h);

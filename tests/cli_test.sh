@@ -1,0 +1,99 @@
+#!/usr/bin/env bash
+# The command line as a user meets it: what is written, what is refused, exit codes, messages.
+# Usage: cli_test.sh SHADELAB_BINARY SOURCE_DIR WORK_DIR. Prints "N passed, M failed".
+set -u
+bin=$1 src=$2 work=$3
+rm -rf "$work" && mkdir -p "$work"
+cd "$work" || exit 1
+passed=0 failed=0
+ok() { passed=$((passed + 1)); echo "ok   - $1"; }
+bad() { failed=$((failed + 1)); echo "FAIL - $1"; [ -n "${2:-}" ] && sed 's/^/       /' <<<"$2"; }
+
+# expect_fail NAME EXPECTED_CODE GREP_PATTERN CMD...: exits with the code, stderr's error line
+# matches, and the error is one line.
+expect_fail() {
+  local name=$1 code=$2 pat=$3; shift 3
+  local err rc
+  err=$("$@" 2>&1 >/dev/null); rc=$?
+  local lines; lines=$(grep -c '^error:' <<<"$err")
+  if [ "$rc" -eq "$code" ] && grep -qE "$pat" <<<"$err" && [ "$lines" -eq 1 ]; then ok "$name"
+  else bad "$name (exit $rc, want $code; want one error line matching /$pat/)" "$err"; fi
+}
+expect_ok() {
+  local name=$1; shift
+  local out rc
+  out=$("$@" 2>&1); rc=$?
+  if [ "$rc" -eq 0 ]; then ok "$name"; else bad "$name (exit $rc)" "$out"; fi
+}
+no_files() {  # no_files NAME DIR: nothing was written there
+  if [ -z "$(find "$2" -type f 2>/dev/null)" ]; then ok "$1"; else bad "$1" "$(find "$2" -type f)"; fi
+}
+
+cfg=$src/config/default.toml
+
+# --- the main job on every backend: a PNG and an EXR that read back ------------------------
+for b in osmesa egl egl-gl cpu; do
+  expect_ok "render default config with --backend $b" "$bin" render --config "$cfg" --backend $b --size 160x90 -o "out-$b"
+  for f in out-$b/equirect-mirror-sphere.png out-$b/equirect-mirror-sphere.exr; do
+    if [ -s "$f" ] && iinfo "$f" 2>/dev/null | grep -qE '160 x +90'; then ok "$b wrote $f"; else bad "$b wrote $f"; fi
+  done
+done
+expect_ok "render all techniques on the torus into one folder" "$bin" render -t all --object torus --size 96x54 -o all
+[ "$(ls all | wc -l)" -eq 4 ] && ok "all: 2 techniques x 2 formats" || bad "all: 2 techniques x 2 formats" "$(ls all)"
+expect_ok "render to a single PNG" "$bin" render -t lambert-directional --size 64x36 -o single.png
+[ -s single.png ] && ok "single PNG written" || bad "single PNG written"
+
+# --- compare: the pass/warn/fail exit codes ---------------------------------------------
+for a in osmesa egl; do
+  expect_ok "compare $a vs cpu passes for every technique" "$bin" compare -t all --a $a --b cpu --size 160x90 -o heat
+done
+[ -s heat/equirect-mirror-sphere-osmesa-vs-cpu-error.png ] && ok "compare wrote a heatmap" || bad "compare wrote a heatmap"
+json=$("$bin" compare --size 96x54 --json 2>/dev/null)
+/usr/bin/python3 -c 'import json,sys; d=json.loads(sys.argv[1]); assert d["verdict"]=="PASS" and d["rel_rmse"]<d["fail_rel_rmse"]' "$json" \
+  && ok "compare --json parses, PASS" || bad "compare --json parses" "$json"
+"$bin" compare --size 96x54 --fail-rel-rmse 0 >/dev/null 2>&1; rc=$?
+[ $rc -eq 2 ] && ok "compare exits 2 when over the fail level" || bad "compare exits 2 when over the fail level (got $rc)"
+"$bin" compare --size 96x54 --fail-rel-rmse 1 --warn-rel-rmse 0 >/dev/null 2>&1; rc=$?
+[ $rc -eq 1 ] && ok "compare exits 1 when over the warn level" || bad "compare exits 1 when over the warn level (got $rc)"
+
+# --- eval and list ------------------------------------------------------------------------
+out=$("$bin" eval -t equirect-mirror --normal 0,1,0 --json 2>/dev/null)
+/usr/bin/python3 -c 'import json,sys; d=json.loads(sys.argv[1]); assert d["technique"]=="equirect-mirror" and d["quantity"]=="radiance" and len(d["value"])==3' "$out" \
+  && ok "eval --json prints technique, quantity, value" || bad "eval --json" "$out"
+printf '0 1 0\n# a comment\n1 0 0\n0 0 -1\n' > dirs.txt
+out=$("$bin" eval -t lambert-directional --dirs dirs.txt --json 2>/dev/null)
+/usr/bin/python3 -c 'import json,sys; d=json.loads(sys.argv[1]); assert len(d)==3 and all(len(x["value"])==3 for x in d)' "$out" \
+  && ok "eval --dirs evaluates every line" || bad "eval --dirs" "$out"
+printf '0 1 0\n1 zero 0\n' > baddirs.txt
+expect_fail "eval --dirs names the bad line" 1 'baddirs.txt:2:' "$bin" eval -t lambert-directional --dirs baddirs.txt
+out=$("$bin" list --json)
+/usr/bin/python3 -c 'import json,sys; d=json.loads(sys.argv[1]); assert {t["name"] for t in d} >= {"equirect-mirror","lambert-directional"}' "$out" \
+  && ok "list --json names both techniques" || bad "list --json" "$out"
+for sub in render compare eval list; do
+  "$bin" $sub --help >/dev/null 2>&1 && ok "$sub --help" || bad "$sub --help"
+done
+
+# --- bad input: one clear line, exit != 0, nothing written ----------------------------------
+mkdir -p bad
+printf '[environment]\nfile = "%s/media/world/city.exr"\n[technique]\nname = "equirect-mirror"\n[camera]\nfov_y = "wide"\n' "$src" > bad/type.toml
+expect_fail "broken config: wrong type at file:line:col" 1 'bad/type.toml:6:9: camera.fov_y must be a number' "$bin" render -c bad/type.toml -o bad/out
+printf '[environment]\nfile = "%s/media/world/city.exr"\n[technique]\nname = "equirect-mirror"\n[camera]\nfov = 40\n' "$src" > bad/key.toml
+expect_fail "broken config: unknown key at file:line:col" 1 "bad/key.toml:6:1: unknown key 'camera.fov'" "$bin" render -c bad/key.toml -o bad/out
+expect_fail "broken config: out of range --set" 1 'out of range' "$bin" render --set output.width=0 -o bad/out
+expect_fail "missing env file names it" 1 'nowhere.exr: no such file' "$bin" render --env nowhere.exr -o bad/out
+head -c 4000 "$src/media/world/city.exr" > bad/truncated.exr
+expect_fail "truncated EXR names it" 1 'bad/truncated.exr: ' "$bin" render --env bad/truncated.exr -o bad/out
+head -c 3000 /dev/urandom > bad/corrupt.exr
+expect_fail "corrupt EXR names it" 1 'bad/corrupt.exr: ' "$bin" render --env bad/corrupt.exr -o bad/out
+expect_fail "sphere map as an environment: not 2:1" 1 'twice as wide as high, this one is 512x512' "$bin" render --env "$src/media/matcap/metal_shiny.exr" -o bad/out
+expect_fail "unknown technique" 1 "unknown technique|technique.name = 'nope' is unknown" "$bin" render -t nope -o bad/out
+expect_fail "unknown backend" 1 "render.backend = 'vulkan' is unknown" "$bin" render -b vulkan -o bad/out
+expect_fail "bad --size" 1 'expected WxH' "$bin" render --size 12by4 -o bad/out
+expect_fail "compare error exits 3" 3 'nowhere.exr: no such file' "$bin" compare --env nowhere.exr
+mkdir -p bad/glsl && cp -r "$src/glsl/." bad/glsl/
+sed -i 's/^vec3 shade(Surface s)/vec3 broken() { return nothing_here; }\nvec3 shade(Surface s)/' bad/glsl/reflection/equirect_mirror.glsl
+SHADELAB_GLSL_DIR=$PWD/bad/glsl expect_fail "broken shader: file:line, exit != 0" 1 'equirect_mirror.glsl:[0-9]+:[0-9]+: error' "$bin" render -o bad/out
+no_files "no output written after any failure" bad/out
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]
