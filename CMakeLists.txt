@@ -6,7 +6,9 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
-set(CMAKE_CXX_FLAGS_RELEASE "-O2")
+set(CMAKE_CXX_FLAGS_RELEASE "-O3")
+# errno from sqrt and friends is never read here; without it they inline to single instructions.
+add_compile_options(-fno-math-errno)
 add_compile_options(-Wall -Wextra)
 
 find_package(PkgConfig REQUIRED)

@@ -70,6 +70,25 @@ int main(int argc, char** argv) {
       std::printf("  %-22s %9s %9s %9s %12s %14s\n", "technique", "GL ms", "x trivial", "CPU ms", "CPU/GL time",
                   "CPU Mpix/s");
       std::printf("  %-22s %9.2f %9.2f %9s %12s %14s\n", "(trivial shader)", trivialMs, 1.0, "-", "-", "-");
+      // Baseline 2: the analytic scene's floor, camera rays and the environment behind them
+      // with no object in view (what every technique's frame also pays).
+      {
+        RenderJob job;
+        job.technique = &techniques().front();
+        job.params = ParamValues(job.technique->params);
+        job.object.center = glm::vec3(0, -1e4f, 0);
+        job.width = width;
+        job.height = height;
+        job.env = &environment;
+        gl.prepare(job, precomputeFor(job));
+        for (int i = 0; i < warmup; ++i) gl.draw();
+        const double bgMs = medianMs(frames, [&] { gl.draw(); });
+        const double cpuMs = medianMs(cpuFrames, [&] { renderCpu(job, {}); });
+        std::printf("  %-22s %9.2f %9.2f %9.2f %12.2f %14.1f\n", "(background only)", bgMs, bgMs / trivialMs, cpuMs,
+                    cpuMs / bgMs, width * double(height) / (cpuMs * 1e3));
+        results.push_back({{"backend", backend}, {"technique", "(background only)"}, {"gl_ms", bgMs},
+                           {"trivial_ms", trivialMs}, {"ratio_to_trivial", bgMs / trivialMs}, {"cpu_ms", cpuMs}});
+      }
       for (const Technique& t : techniques()) {
         RenderJob job;
         job.technique = &t;
