@@ -15,13 +15,14 @@ uniform int u_objectKind;
 uniform vec3 u_objectCenter;
 uniform float u_objectRadius;
 uniform float u_objectMinorRadius;
+uniform float u_quantityToRadiance;  // 1 for radiance, 1/pi for irradiance (white Lambert)
 
 out vec4 fragColor;
 
 vec3 renderPixel(CameraFrame f, SceneObject o, vec2 pixel) {
   vec3 rd = cameraRay(f, pixel);
   float t;
-  if (intersectObject(o, f.origin, rd, t)) return shade(surfaceAt(o, f, pixel, rd, t));
+  if (intersectObject(o, f.origin, rd, t)) return u_quantityToRadiance * shade(surfaceAt(o, f, pixel, rd, t));
   vec3 rdx = cameraRay(f, pixel + vec2(1.0, 0.0));
   vec3 rdy = cameraRay(f, pixel + vec2(0.0, 1.0));
   return environmentRadiance(rd, rdx - rd, rdy - rd);

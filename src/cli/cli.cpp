@@ -113,13 +113,17 @@ std::vector<Image> renderAll(const LabConfig& c, const std::vector<const Techniq
     description = gl->description();
   } else if (backend == "cpu") {
     description = "cpu: C++ twin, " + std::to_string(omp_get_max_threads()) + " OpenMP threads";
+  } else if (backend == "reference") {
+    description = "reference: exact integration on the CPU";
   } else {
-    throw Error("unknown backend '" + backend + "' (known: osmesa, egl, egl-gl, cpu)");
+    throw Error("unknown backend '" + backend + "' (known: osmesa, egl, egl-gl, cpu, reference)");
   }
   for (const Technique* t : ts) {
     const RenderJob job = jobFor(c, *t, env);
     const Precomputed pre = precomputeFor(job);
-    images.push_back(gl ? gl->render(job, pre) : renderCpu(job, pre));
+    // An exact technique is its own reference.
+    const bool ref = backend == "reference" && t->reference;
+    images.push_back(gl ? gl->render(job, pre) : renderCpu(job, pre, ref));
   }
   return images;
 }
@@ -327,7 +331,8 @@ int run(int argc, char** argv) {
   auto* compare = app.add_subcommand("compare", "render on two backends and diff them; exit 0 pass, 1 warn, 2 fail, 3 error");
   cmpf.add(compare, false);
   compare->add_option("--a", cf.a, "first backend")->capture_default_str();
-  compare->add_option("--b", cf.b, "second backend, the reference")->capture_default_str();
+  compare->add_option("--b,--against", cf.b, "second backend, taken as the reference: a backend, or 'reference' "
+                      "for the technique's exact integration")->capture_default_str();
   compare->add_option("-o,--output", cf.out, "folder for the false-colour error heatmaps");
   compare->add_option("--fail-rel-rmse", cf.failRmse, "fail above this relative RMSE (default: the technique's tolerance)");
   compare->add_option("--warn-rel-rmse", cf.warnRmse, "warn above this relative RMSE (default: half the fail level)");

@@ -1,5 +1,6 @@
 #include <omp.h>
 
+#include "core/error.h"
 #include "render/frame.h"
 
 namespace shadelab {
@@ -10,23 +11,26 @@ Precomputed precomputeFor(const RenderJob& job) {
 
 // Twin of renderPixel() in glsl/common/frame_fs.glsl.
 static glm::vec3 renderPixel(const CameraFrame& f, const SceneObject& o, const Environment& env,
-                             const CpuShader& shade, glm::vec2 pixel) {
+                             const CpuShader& shade, float toRadiance, glm::vec2 pixel) {
   const glm::vec3 rd = cameraRay(f, pixel);
   float t;
-  if (intersectObject(o, f.origin, rd, t)) return shade(surfaceAt(o, f, pixel, rd, t));
+  if (intersectObject(o, f.origin, rd, t)) return toRadiance * shade(surfaceAt(o, f, pixel, rd, t));
   const glm::vec3 rdx = cameraRay(f, pixel + glm::vec2(1.0f, 0.0f));
   const glm::vec3 rdy = cameraRay(f, pixel + glm::vec2(0.0f, 1.0f));
   return env.environmentRadiance(rd, rdx - rd, rdy - rd);
 }
 
-Image renderCpu(const RenderJob& job, const Precomputed& pre) {
+Image renderCpu(const RenderJob& job, const Precomputed& pre, bool reference) {
+  const Technique& t = *job.technique;
+  if (reference && !t.reference) throw Error("technique '" + t.name + "' is exact: it has no separate reference");
   const CameraFrame f = cameraFrame(job.camera, job.width, job.height);
-  const CpuShader shade = job.technique->cpu(ShadeInputs{job.params, pre, *job.env});
+  const CpuShader shade = (reference ? t.reference : t.cpu)(ShadeInputs{job.params, pre, *job.env});
+  const float toRadiance = quantityToRadiance(t.quantity);
   Image img(job.width, job.height);
 #pragma omp parallel for schedule(dynamic, 4)
   for (int y = 0; y < job.height; ++y)
     for (int x = 0; x < job.width; ++x)
-      img.at(x, y) = renderPixel(f, job.object, *job.env, shade, glm::vec2(x + 0.5f, y + 0.5f));
+      img.at(x, y) = renderPixel(f, job.object, *job.env, shade, toRadiance, glm::vec2(x + 0.5f, y + 0.5f));
   return img;
 }
 

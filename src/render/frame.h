@@ -27,7 +27,8 @@ struct RenderJob {
 Precomputed precomputeFor(const RenderJob& job);
 
 // The CPU twin path: the same per-pixel program as glsl/common/frame_fs.glsl, in parallel.
-Image renderCpu(const RenderJob& job, const Precomputed& pre);
+// reference = true renders the technique's exact reference instead (throws Error if none).
+Image renderCpu(const RenderJob& job, const Precomputed& pre, bool reference = false);
 
 // The folder of GLSL sources: $SHADELAB_GLSL_DIR, else the source tree's glsl/.
 std::string defaultGlslRoot();
@@ -57,7 +58,7 @@ class GlRenderer {
   std::unique_ptr<gl::FullscreenTriangle> triangle_;
 };
 
-// "cpu" or a GL backend name.
+// "cpu", "reference" (the technique's exact reference, CPU) or a GL backend name.
 Image renderOn(const std::string& backend, const RenderJob& job);
 bool isGlBackend(const std::string& backend);
 

@@ -64,6 +64,7 @@ void GlRenderer::prepare(const RenderJob& job, const Precomputed& pre) {
   gl::setUniform(u("u_objectCenter"), job.object.center);
   gl::setUniform(u("u_objectRadius"), job.object.radius);
   gl::setUniform(u("u_objectMinorRadius"), job.object.minorRadius);
+  gl::setUniform(u("u_quantityToRadiance"), quantityToRadiance(job.technique->quantity));
   envTexture_->bind(0);
   gl::setUniform(u("u_env"), 0);
   gl::setUniform(u("u_envSize"), glm::vec2(job.env->map.width(), job.env->map.height()));
@@ -97,7 +98,7 @@ Image GlRenderer::render(const RenderJob& job, const Precomputed& pre) {
 
 Image renderOn(const std::string& backend, const RenderJob& job) {
   const Precomputed pre = precomputeFor(job);
-  if (backend == "cpu") return renderCpu(job, pre);
+  if (backend == "cpu" || backend == "reference") return renderCpu(job, pre, backend == "reference");
   if (!isGlBackend(backend)) throw Error("unknown backend '" + backend + "' (known: osmesa, egl, egl-gl, cpu)");
   GlRenderer r(backend);
   return r.render(job, pre);

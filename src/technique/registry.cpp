@@ -9,6 +9,7 @@ namespace shadelab {
   namespace twin::ns {                   \
   extern const char* const kFormula;           \
   CpuShader cpuTwin(const ShadeInputs&);       \
+  CpuShader reference(const ShadeInputs&);     \
   Precomputed precompute(const Environment&, const ParamValues&); \
   }
 SHADELAB_TECHNIQUE(equirect_mirror)
@@ -21,10 +22,10 @@ namespace t = twin;
 
 // Named GPU-vs-CPU tolerances (see tests/test_pixel_diff.cpp, which also proves each one
 // catches a shader that is 3% off).
-constexpr Tolerance kTexturedTolerance{2e-3f, 4e-3f,
-    "texture filtering: llvmpipe's bilinear weights and LOD are fixed-point; silhouettes may differ by a pixel"};
-constexpr Tolerance kAnalyticTolerance{1e-3f, 4e-3f,
-    "float maths only: ulp-level differences, plus a pixel of silhouette where sphere tracing ends differently"};
+constexpr Tolerance kTexturedTolerance{1e-3f, 1e-3f,
+    "texture filtering: llvmpipe's LOD and bilinear weights are fixed-point (measured 1.6e-4 on city)"};
+constexpr Tolerance kAnalyticTolerance{5e-4f, 1e-3f,
+    "float maths only: ulp-level differences, a pixel of silhouette (measured 7e-5 on city)"};
 
 }  // namespace
 

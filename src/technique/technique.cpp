@@ -3,6 +3,7 @@
 namespace shadelab {
 
 const char* quantityName(Quantity q) { return q == Quantity::Radiance ? "radiance" : "irradiance"; }
+float quantityToRadiance(Quantity q) { return q == Quantity::Radiance ? 1.0f : 1.0f / 3.14159265358979323846f; }
 
 size_t Precomputed::bytes() const {
   size_t n = vec3s.size() * sizeof(glm::vec3) + floats.size() * sizeof(float);

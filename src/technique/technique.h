@@ -12,8 +12,11 @@
 
 namespace shadelab {
 
+// What shade() returns. Frames show radiance: irradiance E is shown as the radiance of a white
+// Lambert surface, E / pi (both paths apply quantityToRadiance()).
 enum class Quantity { Radiance, Irradiance };
 const char* quantityName(Quantity q);
+float quantityToRadiance(Quantity q);
 
 // What a precompute step hands to both paths: textures (GLSL sampler2D uniforms) and values
 // (uniforms), keyed by their GLSL uniform names.
@@ -47,9 +50,12 @@ struct Technique {
   Quantity quantity;
   std::vector<ParamSpec> params;
   PrecomputeFn precompute;  // may be null
-  std::string glsl;         // under glsl/, defines vec3 shade(Surface s)
+  std::string glsl;         // under glsl/, defines vec3 shade(Surface s) returning `quantity`
   CpuTwin cpu;
   Tolerance tolerance;
+  // The exact value this technique approximates (CPU, slow: quadrature, brute force), for
+  // `compare --against reference` and the speed/accuracy figures; null when it is exact.
+  CpuTwin reference = nullptr;
 
   const ParamSpec* param(const std::string& n) const;
 };
