@@ -1,0 +1,195 @@
+#include "mapping/maps.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.h"
+#include "mapping/cubemap.h"
+#include "mapping/equirect.h"
+#include "mapping/isocube.h"
+#include "mapping/sphere2d.h"
+
+namespace shadelab::maps {
+namespace {
+
+bool equirectUv(glm::vec2 uv, glm::vec3& d) {
+  d = equirect::equirectUvToDir(uv);
+  return true;
+}
+double equirectSolidAngle(int, int j, int w, int h) { return equirect::equirectTexelSolidAngle(j, w, h); }
+double cubeFacesSolidAngle(int i, int j, int, int h) { return cube::cubeTexelSolidAngle(i % h, j, h); }
+double isocubeSolidAngle(int, int, int, int h) { return isocube::isocubeTexelSolidAngle(0, 0, h); }
+double octEqualAreaSolidAngle(int, int, int w, int h) { return 4.0 * 3.14159265358979323846 / (double(w) * h); }
+
+}  // namespace
+
+const std::vector<MapSpec>& allMaps() {
+  using namespace sphere2d;
+  static const std::vector<MapSpec> table = {
+      {"equirect", "latitude-longitude", "Blinn & Newell 1976", 2, 1, true, equirect::equirectDirToUv, equirectUv,
+       equirectSolidAngle, Wrap::Repeat, Wrap::ClampToEdge, "poles (texels shrink to sin theta), seam at phi = +-pi"},
+      {"sinusoidal", "sinusoidal equal-area (the seed's Mercator equal area)", "Snyder 1987, Map Projections", 2, 1, true,
+       sinusoidalDirToUv, sinusoidalUvToDir, sinusoidalTexelSolidAngle, Wrap::ClampToEdge, Wrap::ClampToEdge,
+       "edge of the valid area (shear near the poles and far meridians), seam at lambda = +-pi; 21% of texels unused"},
+      {"spheremap", "sphere map / light probe (view dependent)", "OpenGL GL_SPHERE_MAP; Miller & Hoffman 1984", 1, 1, true,
+       sphereMapDirToUv, sphereMapUvToDir, sphereMapTexelSolidAngle, Wrap::ClampToEdge, Wrap::ClampToEdge,
+       "the rim: the direction away from the viewer spreads over the whole circle"},
+      {"angular", "Debevec angular light probe", "Debevec 1998", 1, 1, true, angularDirToUv, angularUvToDir, angularTexelSolidAngle,
+       Wrap::ClampToEdge, Wrap::ClampToEdge, "the rim: the back direction spreads over the circle"},
+      {"cube", "cube map, face list +X -X +Y -Y +Z -Z (6n x n)", "Greene 1986; OpenGL cube maps", 6, 1, true,
+       cube::cubeFacesDirToUv, cube::cubeFacesUvToDir, cubeFacesSolidAngle, Wrap::ClampToEdge, Wrap::ClampToEdge,
+       "face edges and corners (texels 3 sqrt 3 smaller at corners than at centres)"},
+      {"cube-cross", "cube map, horizontal cross (4n x 3n)", "Greene 1986", 4, 3, true, cube::cubeCrossDirToUv,
+       cube::cubeCrossUvToDir, cube::cubeCrossTexelSolidAngle, Wrap::ClampToEdge, Wrap::ClampToEdge, "as cube; half the image unused"},
+      {"isocube", "equal-area cube (face list, warped)", "Wan, Wong & Leung 2007 (warp: inverse CDF, Arvo 2001)", 6, 1,
+       true, isocube::isocubeFacesDirToUv, isocube::isocubeFacesUvToDir, isocubeSolidAngle, Wrap::ClampToEdge,
+       Wrap::ClampToEdge, "face edges (texel rows of adjacent faces do not line up on some edges)"},
+      {"paraboloid", "dual paraboloid, front | back (2n x n)", "Heidrich & Seidel 1998", 2, 1, true, paraboloidDirToUv,
+       paraboloidUvToDir, paraboloidTexelSolidAngle, Wrap::ClampToEdge, Wrap::ClampToEdge,
+       "the rim between the halves (density 4x the centre's); corners unused (21%)"},
+      {"octahedral", "octahedral (square, +Y at the centre)", "Engelhardt & Dachsbacher 2008", 1, 1, true,
+       octahedralDirToUv, octahedralUvToDir, octahedralTexelSolidAngle, Wrap::ClampToEdge, Wrap::ClampToEdge,
+       "the folded lower half's edges and the four octant creases"},
+      {"octahedral-ea", "equal-area octahedral", "Clarberg 2008", 1, 1, true, octahedralEqualAreaDirToUv,
+       octahedralEqualAreaUvToDir, octEqualAreaSolidAngle, Wrap::ClampToEdge, Wrap::ClampToEdge,
+       "the octant creases (shape distortion, equal area)"},
+  };
+  return table;
+}
+
+const MapSpec& findMap(const std::string& name) {
+  std::string known;
+  for (const MapSpec& m : allMaps()) {
+    if (m.name == name) return m;
+    known += (known.empty() ? "" : ", ") + m.name;
+  }
+  throw Error("unknown map '" + name + "' (known: " + known + ")");
+}
+
+void checkSize(const MapSpec& m, int w, int h, const std::string& file) {
+  if (w * m.aspectH != h * m.aspectW || w % m.aspectW != 0)
+    throw Error(file + ": a " + m.name + " map must be " + std::to_string(m.aspectW) + ":" + std::to_string(m.aspectH) +
+                " (" + m.summary + "), this one is " + std::to_string(w) + "x" + std::to_string(h));
+}
+
+// 8-point Gauss-Legendre on [0, 1].
+static constexpr double kGx[8] = {0.0198550717512319, 0.1016667612931866, 0.2372337950418355, 0.4082826787521751,
+                                  0.5917173212478249, 0.7627662049581645, 0.8983332387068134, 0.9801449282487681};
+static constexpr double kGw[8] = {0.0506142681451881, 0.1111905172266872, 0.1568533229389436, 0.1813418916891810,
+                                  0.1813418916891810, 0.1568533229389436, 0.1111905172266872, 0.0506142681451881};
+
+double numericTexelSolidAngle(const MapSpec& m, int i, int j, int w, int h) {
+  const double du = 1.0 / w, dv = 1.0 / h, e = 1e-4;
+  double sum = 0.0;
+  for (int a = 0; a < 8; ++a)
+    for (int b = 0; b < 8; ++b) {
+      const glm::vec2 uv(float((i + kGx[a]) * du), float((j + kGx[b]) * dv));
+      glm::vec3 d, dx0, dx1, dy0, dy1;
+      if (!m.uvToDir(uv, d)) continue;
+      const float he = float(e * du), ve = float(e * dv);
+      m.uvToDir(uv + glm::vec2(he, 0), dx1);
+      m.uvToDir(uv - glm::vec2(he, 0), dx0);
+      m.uvToDir(uv + glm::vec2(0, ve), dy1);
+      m.uvToDir(uv - glm::vec2(0, ve), dy0);
+      const glm::dvec3 ju = glm::dvec3(dx1 - dx0) / (2.0 * e), jv = glm::dvec3(dy1 - dy0) / (2.0 * e);
+      sum += kGw[a] * kGw[b] * glm::length(glm::cross(ju, jv));
+    }
+  return sum;
+}
+
+double texelSolidAngle(const MapSpec& m, int i, int j, int w, int h) {
+  return m.texelSolidAngle ? m.texelSolidAngle(i, j, w, h) : numericTexelSolidAngle(m, i, j, w, h);
+}
+
+Uniformity uniformity(const MapSpec& m, int w, int h) {
+  std::vector<double> sa(size_t(w) * h);
+#pragma omp parallel for schedule(dynamic, 4)
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) sa[size_t(j) * w + i] = texelSolidAngle(m, i, j, w, h);
+  Uniformity u{1e300, 0, 0, 0, 0};
+  size_t used = 0;
+  for (double s : sa) {
+    u.totalSolidAngle += s;
+    if (s > 1e-12 * 4 * 3.14159265358979323846 / sa.size()) {
+      ++used;
+      u.minSolidAngle = std::min(u.minSolidAngle, s);
+      u.maxSolidAngle = std::max(u.maxSolidAngle, s);
+    }
+  }
+  u.ratio = u.maxSolidAngle / u.minSolidAngle;
+  u.usedFraction = double(used) / sa.size();
+  return u;
+}
+
+Image cubeFaceList(const MapSpec& m, const Image& img) {
+  if (m.name != "cube-cross") return img;
+  const int n = img.width / 4;
+  Image list(6 * n, n);
+  for (int f = 0; f < 6; ++f)
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x) {
+        glm::vec3 d = cube::cubeFaceToDir(f, 2.0f * (x + 0.5f) / n - 1.0f, 2.0f * (y + 0.5f) / n - 1.0f);
+        const glm::vec2 uv = cube::cubeCrossDirToUv(d);
+        list.at(f * n + x, y) = img.at(std::min(int(uv.x * img.width), img.width - 1), std::min(int(uv.y * img.height), img.height - 1));
+      }
+  return list;
+}
+
+MapImage makeMapImage(const MapSpec& m, Image img, const std::string& name) {
+  checkSize(m, img.width, img.height, name);
+  MapImage mi;
+  mi.map = &m;
+  if (m.name == "cube" || m.name == "cube-cross" || m.name == "isocube") {
+    mi.cube = cube::CubeTexture::fromFaceList(cubeFaceList(m, img), false);
+    mi.isocubeWarp = m.name == "isocube";
+  }
+  mi.tex = Texture2D::fromImage(std::move(img), m.wrapS, m.wrapT, false);
+  return mi;
+}
+
+glm::vec3 MapImage::lookup(glm::vec3 dir) const {
+  if (cube) return cube->bilinear(0, isocubeWarp ? isocube::isocubeWarpDir(dir) : dir);
+  return tex.bilinear(0, map->dirToUv(dir));
+}
+
+Image resample(const MapImage& src, const MapSpec& to, int w, int h) {
+  checkSize(to, w, h, "convert output");
+  // Samples per texel side: enough that each source texel is visited about twice.
+  const double srcTexel = 4.0 * 3.14159265358979323846 / (double(src.tex.width()) * src.tex.height());
+  const double dstTexel = 4.0 * 3.14159265358979323846 / (double(w) * h);
+  const int k = std::clamp(int(std::ceil(2.0 * std::sqrt(dstTexel / srcTexel))), 2, 32);
+  Image out(w, h);
+#pragma omp parallel for schedule(dynamic, 2)
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      glm::dvec3 sum(0.0);
+      double wsum = 0.0;
+      for (int b = 0; b < k; ++b)
+        for (int a = 0; a < k; ++a) {
+          const glm::vec2 uv(float((i + (a + 0.5) / k) / w), float((j + (b + 0.5) / k) / h));
+          glm::vec3 d;
+          const bool valid = to.uvToDir(uv, d);
+          if (!valid) continue;
+          // Solid-angle weight of this sample: the map's Jacobian, by central differences.
+          const float e = 0.25f / (k * float(std::max(w, h)));
+          glm::vec3 x0, x1, y0, y1;
+          to.uvToDir(uv - glm::vec2(e, 0), x0);
+          to.uvToDir(uv + glm::vec2(e, 0), x1);
+          to.uvToDir(uv - glm::vec2(0, e), y0);
+          to.uvToDir(uv + glm::vec2(0, e), y1);
+          const double wt = glm::length(glm::cross(glm::dvec3(x1 - x0), glm::dvec3(y1 - y0)));
+          sum += glm::dvec3(src.lookup(d)) * wt;
+          wsum += wt;
+        }
+      if (wsum > 0.0) {
+        out.at(i, j) = glm::vec3(sum / wsum);
+      } else {
+        glm::vec3 d;
+        to.uvToDir({(i + 0.5f) / w, (j + 0.5f) / h}, d);  // gutter: nearest valid direction
+        out.at(i, j) = src.lookup(d);
+      }
+    }
+  return out;
+}
+
+}  // namespace shadelab::maps

@@ -1,0 +1,156 @@
+// Every environment map: round trip, texel solid angles summing to 4 pi, the uniformity
+// figures the issue names, finite lookups everywhere the maps are weak, and conversion.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <random>
+
+#include "helpers.h"
+#include "mapping/cubemap.h"
+#include "mapping/equirect.h"
+#include "mapping/isocube.h"
+#include "mapping/maps.h"
+#include "mapping/sphere2d.h"
+#include "scene/environment.h"
+
+using namespace shadelab;
+
+// Dense directions plus every place a map is weak: poles, the phi = +-pi seam, cube face edges
+// and corners, r_z = -1 for the paraboloid, the sphere map's back direction.
+static std::vector<glm::vec3> stressDirections() {
+  std::vector<glm::vec3> d = {{0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}, {1, 0, 0}, {-1, 0, 0},
+                              {1e-7f, 0, 1}, {-1e-7f, 0, 1}, {0, 1, 1e-7f}, {1e-8f, -1, 0}};
+  for (int a = -1; a <= 1; a += 2)
+    for (int b = -1; b <= 1; b += 2)
+      for (int c = -1; c <= 1; c += 2) d.push_back(glm::normalize(glm::vec3(a, b, c)));  // corners
+  for (int k = 0; k < 200; ++k) {  // cube edges
+    const float t = -1.0f + 2.0f * k / 199.0f;
+    for (glm::vec3 e : {glm::vec3(1, 1, t), glm::vec3(1, t, 1), glm::vec3(t, 1, 1), glm::vec3(-1, t, -1), glm::vec3(t, -1, -1)})
+      d.push_back(glm::normalize(e));
+  }
+  std::mt19937 rng(11);
+  std::normal_distribution<float> g;
+  for (int k = 0; k < 20000; ++k) d.push_back(glm::normalize(glm::vec3(g(rng), g(rng), g(rng))));
+  return d;
+}
+
+TEST_CASE("maps: no NaN or Inf from any lookup, weak places included") {
+  const auto dirs = stressDirections();
+  for (const maps::MapSpec& m : maps::allMaps()) {
+    CAPTURE(m.name);
+    size_t bad = 0;
+    for (const glm::vec3& d : dirs) {
+      const glm::vec2 uv = m.dirToUv(d);
+      glm::vec3 back;
+      m.uvToDir(uv, back);
+      if (!std::isfinite(uv.x) || !std::isfinite(uv.y) || !std::isfinite(back.x) || !std::isfinite(back.y) ||
+          !std::isfinite(back.z) || uv.x < 0 || uv.x > 1 || uv.y < 0 || uv.y > 1)
+        ++bad;
+    }
+    CHECK(bad == 0);
+  }
+}
+
+TEST_CASE("maps: direction -> uv -> direction round trip < 1e-5 for every map") {
+  const auto dirs = stressDirections();
+  for (const maps::MapSpec& m : maps::allMaps()) {
+    CAPTURE(m.name);
+    float worst = 0;
+    size_t worstAt = 0;
+    for (size_t k = 0; k < dirs.size(); ++k) {
+      const glm::vec3& d = dirs[k];
+      // The sphere and angular maps' rim is one direction spread over a circle: skip its 1e-3 neighbourhood.
+      if ((m.name == "spheremap") && d.z < -0.999f) continue;
+      if ((m.name == "angular") && d.z < -0.99999f) continue;
+      glm::vec3 back;
+      m.uvToDir(m.dirToUv(d), back);
+      const float e = glm::length(back - d);
+      if (e > worst) worst = e, worstAt = k;
+    }
+    CAPTURE(dirs[worstAt].x);
+    CAPTURE(dirs[worstAt].y);
+    CAPTURE(dirs[worstAt].z);
+    CHECK(worst < 1e-5f);
+  }
+}
+
+TEST_CASE("maps: texel solid angles sum to 4 pi (valid area only); analytic = quadrature") {
+  for (const maps::MapSpec& m : maps::allMaps()) {
+    CAPTURE(m.name);
+    const int n = 48;
+    const int w = m.aspectW * n, h = m.aspectH * n;
+    const maps::Uniformity u = maps::uniformity(m, w, h);
+    CHECK(u.totalSolidAngle == doctest::Approx(4 * M_PI).epsilon(1e-4));
+    if (m.texelSolidAngle)  // the closed form agrees with the Jacobian quadrature inside the map
+      for (auto [i, j] : {std::pair{w / 3, h / 3}, std::pair{w / 2 + 1, h / 5}, std::pair{1, h / 2}})
+        CHECK(m.texelSolidAngle(i, j, w, h) == doctest::Approx(maps::numericTexelSolidAngle(m, i, j, w, h)).epsilon(1e-3));
+  }
+}
+
+TEST_CASE("maps: uniformity: cube 3 sqrt 3 centre/corner, isocube and sinusoidal equal area") {
+  const int n = 256;
+  // Cube: the ratio of the centre texel to the corner texel tends to 3 sqrt 3.
+  const double ratio = cube::cubeTexelSolidAngle(n / 2, n / 2, n) / cube::cubeTexelSolidAngle(0, 0, n);
+  CHECK(ratio == doctest::Approx(3 * std::sqrt(3.0)).epsilon(2e-2));
+  CHECK(maps::uniformity(maps::findMap("isocube"), 6 * 32, 32).ratio == doctest::Approx(1.0));
+  CHECK(maps::numericTexelSolidAngle(maps::findMap("isocube"), 3, 5, 6 * 32, 32) ==
+        doctest::Approx(4 * M_PI / (6 * 32 * 32)).epsilon(1e-4));
+  // Sinusoidal: every texel fully inside the valid area subtends the same solid angle.
+  const maps::MapSpec& s = maps::findMap("sinusoidal");
+  CHECK(s.texelSolidAngle(100, 64, 256, 128) == doctest::Approx(s.texelSolidAngle(128, 10, 256, 128)).epsilon(1e-9));
+  CHECK(maps::uniformity(s, 256, 128).usedFraction == doctest::Approx(2.0 / M_PI).epsilon(3e-2));
+  CHECK(maps::uniformity(maps::findMap("octahedral-ea"), 64, 64).ratio == doctest::Approx(1.0));
+}
+
+TEST_CASE("maps: isocube warp is exactly equal-area and inverts") {
+  for (float x : {-0.9f, -0.3f, 0.0f, 0.4f, 1.0f})
+    for (float y : {-1.0f, -0.2f, 0.5f, 0.95f}) {
+      const glm::vec2 w = isocube::isocubeWarp({x, y});
+      const glm::vec2 back = isocube::isocubeUnwarp(w);
+      CHECK(back.x == doctest::Approx(x).epsilon(1e-5));
+      CHECK(back.y == doctest::Approx(y).epsilon(1e-5));
+    }
+  CHECK(isocube::isocubeWarp({1, 1}).x == doctest::Approx(1.0f));  // face edges stay edges
+  CHECK(isocube::isocubeWarp({1, 1}).y == doctest::Approx(1.0f));
+}
+
+TEST_CASE("maps: cube faces follow GL's table") {
+  CHECK(cube::cubeDirToFace({1, 0, 0}).face == 0);
+  CHECK(cube::cubeDirToFace({0, -1, 0}).face == 3);
+  CHECK(cube::cubeDirToFace({0, 0, -1}).face == 5);
+  // +X face: s grows towards -Z, t towards -Y (the top row is +Y).
+  CHECK(cube::cubeDirToFace(glm::normalize(glm::vec3(1, 0, -0.5f))).st.x > 0.5f);
+  CHECK(cube::cubeDirToFace(glm::normalize(glm::vec3(1, 0.5f, 0))).st.y < 0.5f);
+}
+
+TEST_CASE("maps: convert between every pair and back stays close to the source") {
+  // Smooth source: converting through any map and back must come out within a few 1e-3 of it.
+  Image src(256, 128);
+  for (int y = 0; y < 128; ++y)
+    for (int x = 0; x < 256; ++x) {
+      const glm::vec3 d = equirect::equirectUvToDir({(x + 0.5f) / 256, (y + 0.5f) / 128});
+      src.at(x, y) = glm::vec3(1.5f + d.x, 1.5f + d.y * d.z, 1.2f + d.z * 0.5f);
+    }
+  const maps::MapSpec& eq = maps::findMap("equirect");
+  const maps::MapImage srcMap = maps::makeMapImage(eq, src, "src");
+  for (const maps::MapSpec& m : maps::allMaps()) {
+    CAPTURE(m.name);
+    const int n = 64;
+    const maps::MapImage mid = maps::makeMapImage(m, maps::resample(srcMap, m, m.aspectW * n, m.aspectH * n), "mid");
+    const Image back = maps::resample(mid, eq, 256, 128);
+    double se = 0, sr = 0;
+    for (size_t i = 0; i < src.pixels.size(); ++i) {
+      se += glm::dot(back.pixels[i] - src.pixels[i], back.pixels[i] - src.pixels[i]);
+      sr += glm::dot(src.pixels[i], src.pixels[i]);
+    }
+    CHECK(std::sqrt(se / sr) < 5e-3);
+  }
+}
+
+TEST_CASE("maps: a layout of the wrong shape is refused with the file named") {
+  CHECK(test::errorOf([] { maps::checkSize(maps::findMap("spheremap"), 512, 256, "probe.exr"); }) ==
+        "probe.exr: a spheremap map must be 1:1 (sphere map / light probe (view dependent)), this one is 512x256");
+  CHECK(test::errorOf([] { maps::checkSize(maps::findMap("cube"), 600, 100, "c.exr"); }).empty());
+  CHECK(!test::errorOf([] { maps::checkSize(maps::findMap("cube-cross"), 400, 200, "x.exr"); }).empty());
+  CHECK(test::errorOf([] { maps::findMap("mercator"); }).find("unknown map 'mercator'") == 0);
+}
