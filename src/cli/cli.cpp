@@ -285,7 +285,7 @@ int cmdList(bool asJson) {
     for (const Technique& t : techniques()) {
       json ps = json::array();
       for (const ParamSpec& p : t.params) {
-        json jp = {{"name", p.name}, {"type", paramTypeName(p.type)}, {"default", formatValue(p.def)},
+        json jp = {{"name", p.name}, {"type", paramTypeName(p.type)}, {"default", formatValue(p, p.def)},
                    {"range", p.rangeText()}, {"unit", p.unit}, {"help", p.help}};
         if (p.type == ParamType::Float || p.type == ParamType::Int || p.type == ParamType::Color)
           jp["min"] = p.min, jp["max"] = p.max;
@@ -306,7 +306,7 @@ int cmdList(bool asJson) {
     std::printf("  %-20s %s%s, glsl/%s\n", "computes", quantityName(t.quantity),
                 t.precompute ? ", with a precompute step" : "", t.glsl.c_str());
     for (const ParamSpec& p : t.params)
-      std::printf("  %-20s %-9s = %-18s %s; %s\n", p.name.c_str(), paramTypeName(p.type), formatValue(p.def).c_str(),
+      std::printf("  %-20s %-9s = %-18s %s; %s\n", p.name.c_str(), paramTypeName(p.type), formatValue(p, p.def).c_str(),
                   p.rangeText().c_str(), p.help.c_str());
   }
   return 0;

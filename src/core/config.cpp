@@ -107,6 +107,13 @@ ParamValue paramValue(const toml::node& n, const std::string& key, const ParamSp
       break;
     }
     case ParamType::Bool: v = boolOf(n, key); break;
+    case ParamType::Choice: {
+      const std::string option = stringOf(n, key);
+      const int i = s.choiceIndex(option);
+      if (i < 0) fail(n, key, "= '" + option + "' is not one of " + s.rangeText());
+      v = i;
+      break;
+    }
     case ParamType::Color:
     case ParamType::Direction: v = vec3Of(n, key); break;
   }

@@ -14,6 +14,7 @@ const char* paramTypeName(ParamType t) {
     case ParamType::Bool: return "bool";
     case ParamType::Color: return "color";
     case ParamType::Direction: return "direction";
+    case ParamType::Choice: return "choice";
   }
   return "?";
 }
@@ -33,6 +34,15 @@ ParamSpec ParamSpec::color(std::string n, glm::vec3 d, double lo, double hi, std
 ParamSpec ParamSpec::direction(std::string n, glm::vec3 d, std::string h) {
   return {std::move(n), ParamType::Direction, d, 0, 0, "", std::move(h)};
 }
+ParamSpec ParamSpec::choice(std::string n, std::vector<std::string> options, int d, std::string h) {
+  const double hi = double(options.size()) - 1;
+  return {std::move(n), ParamType::Choice, d, 0, hi, "", std::move(h), std::move(options)};
+}
+int ParamSpec::choiceIndex(const std::string& option) const {
+  for (size_t i = 0; i < choices.size(); ++i)
+    if (choices[i] == option) return int(i);
+  return -1;
+}
 
 static std::string num(double v) {
   char b[32];
@@ -48,11 +58,22 @@ std::string formatValue(const ParamValue& v) {
   return "[" + num(c.x) + ", " + num(c.y) + ", " + num(c.z) + "]";
 }
 
+std::string formatValue(const ParamSpec& spec, const ParamValue& v) {
+  if (spec.type == ParamType::Choice && std::holds_alternative<int>(v)) {
+    const int i = std::get<int>(v);
+    if (i >= 0 && i < int(spec.choices.size())) return "\"" + spec.choices[i] + "\"";
+  }
+  return formatValue(v);
+}
+
 std::string ParamSpec::rangeText() const {
   std::string r;
   switch (type) {
     case ParamType::Bool: r = "true|false"; break;
     case ParamType::Direction: r = "any non-zero [x, y, z]"; break;
+    case ParamType::Choice:
+      for (const std::string& c : choices) r += (r.empty() ? "" : " | ") + c;
+      break;
     case ParamType::Color: r = "[" + num(min) + ", " + num(max) + "] per channel"; break;
     default: r = "[" + num(min) + ", " + num(max) + "]"; break;
   }
@@ -65,6 +86,9 @@ std::string ParamSpec::check(const ParamValue& v) const {
     case ParamType::Float:
       if (!std::holds_alternative<float>(v)) return "expects a number";
       return inRange(std::get<float>(v)) ? "" : "is out of range " + rangeText();
+    case ParamType::Choice:
+      if (!std::holds_alternative<int>(v)) return "expects one of " + rangeText();
+      return inRange(std::get<int>(v)) ? "" : "is not one of " + rangeText();
     case ParamType::Int:
       if (!std::holds_alternative<int>(v)) return "expects an integer";
       return inRange(std::get<int>(v)) ? "" : "is out of range " + rangeText();

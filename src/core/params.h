@@ -9,7 +9,8 @@
 
 namespace shadelab {
 
-enum class ParamType { Float, Int, Bool, Color, Direction };
+// Choice: one of named options; stored (and passed to GLSL) as the option's index.
+enum class ParamType { Float, Int, Bool, Color, Direction, Choice };
 const char* paramTypeName(ParamType t);
 
 using ParamValue = std::variant<float, int, bool, glm::vec3>;
@@ -21,6 +22,7 @@ struct ParamSpec {
   double min = 0, max = 0;  // inclusive; per component for Color; unused for Bool and Direction
   std::string unit;         // "" for dimensionless
   std::string help;         // one line
+  std::vector<std::string> choices;  // Choice only
 
   static ParamSpec real(std::string n, float d, double lo, double hi, std::string unit, std::string help);
   static ParamSpec integer(std::string n, int d, int lo, int hi, std::string unit, std::string help);
@@ -28,6 +30,8 @@ struct ParamSpec {
   static ParamSpec color(std::string n, glm::vec3 d, double lo, double hi, std::string unit, std::string help);
   // A direction is any non-zero vector; it is normalised when used.
   static ParamSpec direction(std::string n, glm::vec3 d, std::string help);
+  static ParamSpec choice(std::string n, std::vector<std::string> options, int d, std::string help);
+  int choiceIndex(const std::string& option) const;  // -1 when not an option
 
   // "" when v is acceptable, else why not (for error messages).
   std::string check(const ParamValue& v) const;
@@ -35,6 +39,7 @@ struct ParamSpec {
 };
 
 std::string formatValue(const ParamValue& v);
+std::string formatValue(const ParamSpec& spec, const ParamValue& v);  // a Choice by its name
 
 class ParamValues {
  public:

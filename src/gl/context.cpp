@@ -48,6 +48,8 @@ void loadAndCheck(const std::string& backend, Api api, GLADloadfunc load, std::s
       throw Error(backend + ": " + want + " (" + glString(GL_RENDERER) + ") lacks " + missing +
                   ", needed for RGBA32F rendering and filtering");
   }
+  // Cube maps filter across faces (GLES 3.0 always does; GL 3.3 only when asked).
+  if (api == Api::Gl33Core) glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
   description = backend + ": " + glString(GL_VERSION) + " on " + glString(GL_RENDERER);
 }
 

@@ -11,20 +11,23 @@ namespace shadelab::gl {
 
 static GLint glWrap(Wrap w) { return w == Wrap::Repeat ? GL_REPEAT : GL_CLAMP_TO_EDGE; }
 
+static std::vector<float> toRgba(const Image& img) {
+  std::vector<float> rgba(img.pixels.size() * 4);
+  for (size_t i = 0; i < img.pixels.size(); ++i) {
+    rgba[i * 4 + 0] = img.pixels[i].r;
+    rgba[i * 4 + 1] = img.pixels[i].g;
+    rgba[i * 4 + 2] = img.pixels[i].b;
+    rgba[i * 4 + 3] = 1.0f;
+  }
+  return rgba;
+}
+
 GpuTexture::GpuTexture(const Texture2D& tex) {
   glGenTextures(1, &id_);
   glBindTexture(GL_TEXTURE_2D, id_);
-  std::vector<float> rgba;
   for (int l = 0; l <= tex.maxLevel(); ++l) {
     const Image& img = tex.levels[l];
-    rgba.resize(img.pixels.size() * 4);
-    for (size_t i = 0; i < img.pixels.size(); ++i) {
-      rgba[i * 4 + 0] = img.pixels[i].r;
-      rgba[i * 4 + 1] = img.pixels[i].g;
-      rgba[i * 4 + 2] = img.pixels[i].b;
-      rgba[i * 4 + 3] = 1.0f;
-    }
-    glTexImage2D(GL_TEXTURE_2D, l, GL_RGBA32F, img.width, img.height, 0, GL_RGBA, GL_FLOAT, rgba.data());
+    glTexImage2D(GL_TEXTURE_2D, l, GL_RGBA32F, img.width, img.height, 0, GL_RGBA, GL_FLOAT, toRgba(img).data());
   }
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_BASE_LEVEL, 0);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, tex.maxLevel());
@@ -38,6 +41,33 @@ GpuTexture::GpuTexture(const Texture2D& tex) {
 }
 
 GpuTexture::~GpuTexture() { glDeleteTextures(1, &id_); }
+
+GpuCubeTexture::GpuCubeTexture(const cube::CubeTexture& tex) {
+  glGenTextures(1, &id_);
+  glBindTexture(GL_TEXTURE_CUBE_MAP, id_);
+  for (int f = 0; f < 6; ++f)
+    for (int l = 0; l <= tex.maxLevel(); ++l) {
+      const Image& img = tex.faces[f].levels[l];
+      glTexImage2D(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f, l, GL_RGBA32F, img.width, img.height, 0, GL_RGBA, GL_FLOAT,
+                   toRgba(img).data());
+    }
+  glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_BASE_LEVEL, 0);
+  glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAX_LEVEL, tex.maxLevel());
+  glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, tex.maxLevel() > 0 ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  for (GLenum w : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})
+    glTexParameteri(GL_TEXTURE_CUBE_MAP, w, GL_CLAMP_TO_EDGE);
+  if (GLenum e = glGetError(); e != GL_NO_ERROR)
+    throw Error("GL: uploading a " + std::to_string(tex.size()) + "^2 RGBA32F cube texture failed (GL error " +
+                std::to_string(e) + ")");
+}
+
+GpuCubeTexture::~GpuCubeTexture() { glDeleteTextures(1, &id_); }
+
+void GpuCubeTexture::bind(int unit) const {
+  glActiveTexture(GL_TEXTURE0 + unit);
+  glBindTexture(GL_TEXTURE_CUBE_MAP, id_);
+}
 
 void GpuTexture::bind(int unit) const {
   glActiveTexture(GL_TEXTURE0 + unit);

@@ -6,6 +6,7 @@
 #include "core/image.h"
 #include "core/params.h"
 #include "core/texture.h"
+#include "mapping/cubemap.h"
 
 namespace shadelab::gl {
 
@@ -16,6 +17,20 @@ class GpuTexture {
   ~GpuTexture();
   GpuTexture(const GpuTexture&) = delete;
   GpuTexture& operator=(const GpuTexture&) = delete;
+  void bind(int unit) const;
+ private:
+  unsigned id_ = 0;
+};
+
+// A GL cube texture: the six faces (GL order +X -X +Y -Y +Z -Z) with every level, RGBA32F.
+// Sampled seamlessly: GL 3.3 contexts enable TEXTURE_CUBE_MAP_SEAMLESS at creation; GLES 3.0
+// is seamless by specification.
+class GpuCubeTexture {
+ public:
+  explicit GpuCubeTexture(const cube::CubeTexture& tex);
+  ~GpuCubeTexture();
+  GpuCubeTexture(const GpuCubeTexture&) = delete;
+  GpuCubeTexture& operator=(const GpuCubeTexture&) = delete;
   void bind(int unit) const;
  private:
   unsigned id_ = 0;

@@ -27,6 +27,7 @@ std::string ShaderLoader::readFile(const std::string& path) const {
 static std::string versionHeader(Api api) {
   if (api == Api::Gles30)
     return "#version 300 es\nprecision highp float;\nprecision highp int;\nprecision highp sampler2D;\n"
+           "precision highp samplerCube;\n"
            "#define SHADELAB_GLES 1\n";
   return "#version 330 core\n";
 }

@@ -49,6 +49,13 @@ double cubeTexelSolidAngle(int i, int j, int n) {
   return areaElement(x0, y0) - areaElement(x0, y1) - areaElement(x1, y0) + areaElement(x1, y1);
 }
 
+float cubeTexelSolidAngleAt(glm::vec3 d, float n) {
+  const glm::vec3 a = glm::abs(d);
+  const float ma = std::max(a.x, std::max(a.y, a.z));
+  const float q = glm::dot(d, d) / (ma * ma);
+  return (4.0f / (n * n)) / (q * std::sqrt(q));
+}
+
 glm::vec2 cubeFacesDirToUv(glm::vec3 d) {
   const FaceCoord f = cubeDirToFace(d);
   // s = 1 would be the next face's s = 0 in the atlas: stay on this face.

@@ -20,6 +20,8 @@ glm::vec3 cubeFaceToDir(int face, float sc, float tc);
 // Solid angle of texel (i, j) of an n x n face: A(x0,y0) - A(x0,y1) - A(x1,y0) + A(x1,y1),
 // A(x, y) = atan2(x y, sqrt(x^2 + y^2 + 1)).
 double cubeTexelSolidAngle(int i, int j, int n);
+// About (2/n)^2 / (1 + x^2 + y^2)^(3/2) where d lands (footprint LOD); twin in cubemap.glsl.
+float cubeTexelSolidAngleAt(glm::vec3 d, float n);
 
 // Face-list atlas: the six faces side by side (6n x n), face f at u in [f/6, (f+1)/6).
 glm::vec2 cubeFacesDirToUv(glm::vec3 d);

@@ -152,7 +152,7 @@ glm::vec3 MapImage::lookup(glm::vec3 dir) const {
   return tex.bilinear(0, map->dirToUv(dir));
 }
 
-Image resample(const MapImage& src, const MapSpec& to, int w, int h) {
+Image resample(const MapImage& src, const MapSpec& to, int w, int h, const glm::mat3& frame) {
   checkSize(to, w, h, "convert output");
   // Samples per texel side: enough that each source texel is visited about twice.
   const double srcTexel = 4.0 * 3.14159265358979323846 / (double(src.tex.width()) * src.tex.height());
@@ -178,7 +178,7 @@ Image resample(const MapImage& src, const MapSpec& to, int w, int h) {
           to.uvToDir(uv - glm::vec2(0, e), y0);
           to.uvToDir(uv + glm::vec2(0, e), y1);
           const double wt = glm::length(glm::cross(glm::dvec3(x1 - x0), glm::dvec3(y1 - y0)));
-          sum += glm::dvec3(src.lookup(d)) * wt;
+          sum += glm::dvec3(src.lookup(frame * d)) * wt;
           wsum += wt;
         }
       if (wsum > 0.0) {
@@ -186,7 +186,7 @@ Image resample(const MapImage& src, const MapSpec& to, int w, int h) {
       } else {
         glm::vec3 d;
         to.uvToDir({(i + 0.5f) / w, (j + 0.5f) / h}, d);  // gutter: nearest valid direction
-        out.at(i, j) = src.lookup(d);
+        out.at(i, j) = src.lookup(frame * d);
       }
     }
   return out;

@@ -61,6 +61,7 @@ MapImage makeMapImage(const MapSpec& m, Image img, const std::string& name);
 // Resamples src into map `to` of w x h texels: each target texel is the solid-angle-weighted
 // mean of k x k samples spread over it (k from the texel size ratio), keeping HDR values. Texels
 // outside the target's valid area get the radiance of the nearest valid direction.
-Image resample(const MapImage& src, const MapSpec& to, int w, int h);
+// frame rotates target-map directions into the source's frame (a sphere map made for a view).
+Image resample(const MapImage& src, const MapSpec& to, int w, int h, const glm::mat3& frame = glm::mat3(1.0f));
 
 }  // namespace shadelab::maps

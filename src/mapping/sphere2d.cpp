@@ -175,6 +175,18 @@ double sphereMapTexelSolidAngle(int i, int j, int w, int h) {
   return 4.0 * discClippedArea(x0, x1, y0, y1);
 }
 
+float paraboloidTexelSolidAngleAt(glm::vec3 d, float n) {
+  const glm::vec3 f = glm::normalize(toFrontFrame(d));
+  const float z = std::abs(f.z), q = (1.0f - z) / (1.0f + z);
+  return 4.0f * (4.0f / (n * n)) / ((1.0f + q) * (1.0f + q));
+}
+
+float octahedralTexelSolidAngleAt(glm::vec3 d, float n) {
+  const glm::vec3 o = d / (std::abs(d.x) + std::abs(d.y) + std::abs(d.z));
+  const float l = glm::length(o);
+  return (4.0f / (n * n)) / (l * l * l);
+}
+
 // ------------------------------------------------------------------- quadrature helpers
 // 8-point Gauss-Legendre on [a, b] of f.
 template <class F>

@@ -48,6 +48,10 @@ double sphereMapTexelSolidAngle(int i, int j, int w, int h);
 // theta the angle from the centre direction. The centre is +z of the map frame, back towards
 // the camera that photographed the ball, as in the sphere map (Debevec's r = acos(D_z) / (pi
 // |D_xy|) puts +z at the centre; formulas.md notes the text and formula disagree).
+// Local texel solid angle where a direction lands (footprint LOD), twins in sphere2d.glsl.
+float paraboloidTexelSolidAngleAt(glm::vec3 d, float n);
+float octahedralTexelSolidAngleAt(glm::vec3 d, float n);
+
 glm::vec2 angularDirToUv(glm::vec3 d);
 bool angularUvToDir(glm::vec2 uv, glm::vec3& d);
 // Density pi sin(pi rho) / rho on the unit disc; iterated Gauss over the disc-clipped texel.

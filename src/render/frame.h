@@ -54,6 +54,7 @@ class GlRenderer {
   const Environment* uploadedEnv_ = nullptr;
   std::unique_ptr<gl::GpuTexture> envTexture_;
   std::map<std::string, std::unique_ptr<gl::GpuTexture>> preTextures_;
+  std::map<std::string, std::unique_ptr<gl::GpuCubeTexture>> preCubes_;
   std::unique_ptr<gl::FloatTarget> target_;
   std::unique_ptr<gl::FullscreenTriangle> triangle_;
 };

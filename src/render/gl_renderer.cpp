@@ -22,6 +22,7 @@ GlRenderer::~GlRenderer() {
   programs_.clear();
   envTexture_.reset();
   preTextures_.clear();
+  preCubes_.clear();
   target_.reset();
   triangle_.reset();
 }
@@ -48,6 +49,10 @@ void GlRenderer::prepare(const RenderJob& job, const Precomputed& pre) {
     envTexture_ = std::make_unique<gl::GpuTexture>(job.env->map);
     uploadedEnv_ = job.env;
   }
+  preTextures_.clear();
+  preCubes_.clear();
+  for (const auto& [name, tex] : pre.textures) preTextures_[name] = std::make_unique<gl::GpuTexture>(tex);
+  for (const auto& [name, tex] : pre.cubes) preCubes_[name] = std::make_unique<gl::GpuCubeTexture>(tex);
   if (!target_ || target_->width() != job.width || target_->height() != job.height)
     target_ = std::make_unique<gl::FloatTarget>(job.width, job.height);
   gl::useProgram(prog.id());
@@ -73,11 +78,14 @@ void GlRenderer::prepare(const RenderJob& job, const Precomputed& pre) {
   for (const auto& [name, value] : job.params.all()) gl::setUniform(prog.uniform("u_" + name), value);
   for (const auto& [name, v] : pre.vec3s) gl::setUniform(prog.uniform(name), v);
   for (const auto& [name, v] : pre.floats) gl::setUniform(prog.uniform(name), v);
-  preTextures_.clear();
+  // Bind only after every upload: creating a texture binds it to the active unit.
   int unit = 1;
-  for (const auto& [name, tex] : pre.textures) {
-    auto& t = preTextures_[name] = std::make_unique<gl::GpuTexture>(tex);
-    t->bind(unit);
+  for (const auto& [name, tex] : preTextures_) {
+    tex->bind(unit);
+    gl::setUniform(prog.uniform(name), unit++);
+  }
+  for (const auto& [name, tex] : preCubes_) {
+    tex->bind(unit);
     gl::setUniform(prog.uniform(name), unit++);
   }
 }

@@ -7,6 +7,7 @@
 
 #include "core/params.h"
 #include "core/texture.h"
+#include "mapping/cubemap.h"
 #include "scene/environment.h"
 #include "scene/scene.h"
 
@@ -21,7 +22,8 @@ float quantityToRadiance(Quantity q);
 // What a precompute step hands to both paths: textures (GLSL sampler2D uniforms) and values
 // (uniforms), keyed by their GLSL uniform names.
 struct Precomputed {
-  std::map<std::string, Texture2D> textures;
+  std::map<std::string, Texture2D> textures;       // sampler2D
+  std::map<std::string, cube::CubeTexture> cubes;  // samplerCube
   std::map<std::string, glm::vec3> vec3s;
   std::map<std::string, float> floats;
   size_t bytes() const;  // the representation's size, for the speed/accuracy chart

@@ -1,0 +1,20 @@
+// Mirror reflection from a cube map. C++ twin: src/reflection/cube_mirror.cpp.
+// Greene 1986, "Environment Mapping and Other Applications of World Projections"; GL cube maps:
+//   L = F0 * L_cube(r), r = 2(n.v)n - v; face = major axis of r, (s, t) = ((sc/|ma| + 1)/2, (tc/|ma| + 1)/2)
+#include "reflection/mirror_common.glsl"
+#include "mapping/cubemap.glsl"
+
+uniform vec3 u_reflectance;
+uniform bool u_filtered;
+uniform int u_size;          // texels per face side / map height (precompute)
+uniform samplerCube u_map;   // precomputed
+
+// Greene 1986, "Environment Mapping and Other Applications of World Projections"; GL cube maps; LOD from the reflected footprint.
+vec3 cubeMirror(Surface s, bool filtered) {
+  Reflection rf = mirrorReflection(s, filtered);
+  vec3 d = u_envFromWorld * rf.r;
+  float lod = footprintLod(rf.footprint, cubeTexelSolidAngleAt(d, float(u_size)), u_mapMaxLevel);
+  return textureLod(u_map, d, lod).rgb;
+}
+
+vec3 shade(Surface s) { return u_reflectance * cubeMirror(s, u_filtered); }

@@ -1,0 +1,32 @@
+// Mirror reflection from a cube map. GLSL twin: glsl/reflection/cube_mirror.glsl.
+#include "mapping/cubemap.h"
+#include "reflection/mirror_common.h"
+
+namespace shadelab::twin::cube_mirror {
+
+// Greene 1986, "Environment Mapping and Other Applications of World Projections"; GL cube maps.
+extern const char* const kFormula = "L = F0 * L_cube(r), r = 2(n.v)n - v; face = major axis of r, (s, t) = ((sc/|ma| + 1)/2, (tc/|ma| + 1)/2)";
+
+// The environment resampled into the map (solid-angle weighted), mipmapped.
+Precomputed precompute(const Environment& env, const ParamValues& p) {
+  return precomputeMap(env, "cube", p.integer("size"), "u_map");
+}
+
+// Greene 1986, "Environment Mapping and Other Applications of World Projections"; GL cube maps; LOD from the reflected footprint (mirror_common.h).
+glm::vec3 cubeMirror(const cube::CubeTexture& map, const Environment& env, const Surface& s, bool filtered, int n) {
+  const Reflection rf = mirrorReflection(s, filtered);
+  const glm::vec3 d = env.envFromWorld * rf.r;
+  const float lod = footprintLod(rf.footprint, cube::cubeTexelSolidAngleAt(d, float(n)), float(map.maxLevel()));
+  return map.sampleLod(d, lod);
+}
+
+CpuShader cpuTwin(const ShadeInputs& in) {
+  const glm::vec3 f0 = in.params.vec("reflectance");
+  const bool filtered = in.params.flag("filtered");
+  const int n = in.params.integer("size");
+  const cube::CubeTexture* map = &in.pre.cubes.at("u_map");
+  const Environment* env = &in.env;
+  return [=](const Surface& s) { return f0 * cubeMirror(*map, *env, s, filtered, n); };
+}
+
+}  // namespace shadelab::twin::cube_mirror

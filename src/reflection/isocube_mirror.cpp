@@ -1,0 +1,32 @@
+// Mirror reflection from an isocube (equal-area cube). GLSL twin: glsl/reflection/isocube_mirror.glsl.
+#include "mapping/isocube.h"
+#include "reflection/mirror_common.h"
+
+namespace shadelab::twin::isocube_mirror {
+
+// Wan, Wong & Leung 2007, "Isocube: Exploiting the Cubemap Hardware" (warp: see mapping/isocube.h).
+extern const char* const kFormula = "L = F0 * L_cube(warp(r)): the equal-area warp of the face coordinates, then the cube hardware";
+
+// The environment resampled into the map (solid-angle weighted), mipmapped.
+Precomputed precompute(const Environment& env, const ParamValues& p) {
+  return precomputeMap(env, "isocube", p.integer("size"), "u_map");
+}
+
+// Wan, Wong & Leung 2007, "Isocube: Exploiting the Cubemap Hardware" (warp: see mapping/isocube.h); LOD from the reflected footprint (mirror_common.h).
+glm::vec3 isocubeMirror(const cube::CubeTexture& map, const Environment& env, const Surface& s, bool filtered, int n) {
+  const Reflection rf = mirrorReflection(s, filtered);
+  const glm::vec3 d = env.envFromWorld * rf.r;
+  const float lod = footprintLod(rf.footprint, 4.0f * 3.14159265f / (6.0f * float(n) * float(n)), float(map.maxLevel()));
+  return map.sampleLod(isocube::isocubeWarpDir(d), lod);
+}
+
+CpuShader cpuTwin(const ShadeInputs& in) {
+  const glm::vec3 f0 = in.params.vec("reflectance");
+  const bool filtered = in.params.flag("filtered");
+  const int n = in.params.integer("size");
+  const cube::CubeTexture* map = &in.pre.cubes.at("u_map");
+  const Environment* env = &in.env;
+  return [=](const Surface& s) { return f0 * isocubeMirror(*map, *env, s, filtered, n); };
+}
+
+}  // namespace shadelab::twin::isocube_mirror

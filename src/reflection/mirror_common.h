@@ -1,0 +1,33 @@
+// What the map mirror techniques share (not a technique): the reflected direction with its
+// pixel footprint, the footprint LOD, and building a map from the environment.
+// GLSL twin: glsl/reflection/mirror_common.glsl.
+#pragma once
+#include <string>
+
+#include "technique/technique.h"
+
+namespace shadelab::twin {
+
+struct Reflection {
+  glm::vec3 r;      // r = 2(n.v)n - v
+  float footprint;  // solid angle the pixel's reflected rays cover, |dR/dx x dR/dy| (sr)
+};
+// Reflection with ray differentials (Igehy 1999); filtered = false gives a zero footprint.
+Reflection mirrorReflection(const Surface& s, bool filtered);
+
+// LOD that matches the footprint to the texel solid angle where r lands (isotropic):
+// 0.5 log2(footprint / texel), clamped to the chain.
+float footprintLod(float footprint, float texelSolidAngle, float maxLevel);
+
+// The environment resampled into `map` (size n: the layout is aspectW n x aspectH n), mipmapped,
+// as Precomputed::textures[uniform] (or cubes[uniform] for cube layouts), with
+// floats["u_mapMaxLevel"].
+// frame: map-frame directions -> environment-map directions (identity but for the sphere map).
+Precomputed precomputeMap(const Environment& env, const std::string& map, int n, const std::string& uniform,
+                          const glm::mat3& frame = glm::mat3(1.0f));
+
+// An orthonormal frame whose +z points back along `view` (the sphere map's camera looks along
+// view): columns x, y, z in world coordinates; world -> map frame is its transpose.
+glm::mat3 viewFrame(glm::vec3 view);
+
+}  // namespace shadelab::twin
