@@ -13,6 +13,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "cli/maps.h"
 #include "core/config.h"
 #include "core/diff.h"
 #include "core/error.h"
@@ -353,6 +354,8 @@ int run(int argc, char** argv) {
   auto* list = app.add_subcommand("list", "list the technique registry");
   list->add_flag("--json", listJson, "print JSON");
 
+  const auto runMapCommand = addMapCommands(app);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -363,6 +366,7 @@ int run(int argc, char** argv) {
     if (*compare) return cmdCompare(cmpf, cf);
     if (*eval) return cmdEval(ef, normal, view, dirs, evalJson);
     if (*list) return cmdList(listJson);
+    if (int rc = runMapCommand(); rc >= 0) return rc;
   } catch (const Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return *compare ? 3 : 1;

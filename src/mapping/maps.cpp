@@ -108,14 +108,21 @@ Uniformity uniformity(const MapSpec& m, int w, int h) {
     for (int i = 0; i < w; ++i) sa[size_t(j) * w + i] = texelSolidAngle(m, i, j, w, h);
   Uniformity u{1e300, 0, 0, 0, 0};
   size_t used = 0;
-  for (double s : sa) {
-    u.totalSolidAngle += s;
-    if (s > 1e-12 * 4 * 3.14159265358979323846 / sa.size()) {
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      const double s = sa[size_t(j) * w + i];
+      u.totalSolidAngle += s;
+      if (s <= 1e-12 * 4 * 3.14159265358979323846 / sa.size()) continue;
       ++used;
+      // Texels cut by the edge of the valid area are slivers: the ratio counts whole texels only.
+      bool whole = true;
+      glm::vec3 d;
+      for (float a : {0.001f, 0.999f})
+        for (float b : {0.001f, 0.999f}) whole = whole && m.uvToDir({(i + a) / w, (j + b) / h}, d);
+      if (!whole) continue;
       u.minSolidAngle = std::min(u.minSolidAngle, s);
       u.maxSolidAngle = std::max(u.maxSolidAngle, s);
     }
-  }
   u.ratio = u.maxSolidAngle / u.minSolidAngle;
   u.usedFraction = double(used) / sa.size();
   return u;

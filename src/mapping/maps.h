@@ -39,7 +39,7 @@ double texelSolidAngle(const MapSpec& m, int i, int j, int w, int h);
 double numericTexelSolidAngle(const MapSpec& m, int i, int j, int w, int h);
 
 struct Uniformity {
-  double minSolidAngle, maxSolidAngle, ratio;  // over used texels
+  double minSolidAngle, maxSolidAngle, ratio;  // over texels wholly inside the valid area
   double usedFraction;                         // texels with any valid area
   double totalSolidAngle;                      // 4 pi for a complete map
 };

@@ -21,6 +21,7 @@ SHADELAB_TECHNIQUE(octahedral_mirror)
 SHADELAB_TECHNIQUE(octahedral_ea_mirror)
 SHADELAB_TECHNIQUE(sinusoidal_mirror)
 SHADELAB_TECHNIQUE(spheremap_mirror)
+SHADELAB_TECHNIQUE(texel_density)
 #undef SHADELAB_TECHNIQUE
 
 namespace {
@@ -31,6 +32,9 @@ namespace t = twin;
 // catches a shader that is 3% off).
 constexpr Tolerance kTexturedTolerance{1e-3f, 1e-3f,
     "texture filtering: llvmpipe's LOD and bilinear weights are fixed-point (measured 1.6e-4 on city)"};
+// The map mirrors' reference: the same reflection looked up in the source map itself.
+const CpuTwin kSourceLookup = twin::equirect_mirror::cpuTwin;
+
 // Parameters every map mirror has.
 std::vector<ParamSpec> mirrorParams(int size, std::vector<ParamSpec> extra = {}) {
   std::vector<ParamSpec> p = {P::color("reflectance", {1, 1, 1}, 0, 1, "", "mirror reflectance F0 per channel"),
@@ -49,13 +53,14 @@ const std::vector<Technique>& techniques() {
       // name, family, summary, formula, quantity, parameters, precompute, shader, CPU twin, tolerance
       {"equirect-mirror", "reflection", "Mirror reflection looked up in the equirectangular environment", t::equirect_mirror::kFormula, Quantity::Radiance, {P::color("reflectance", {1, 1, 1}, 0, 1, "", "mirror reflectance F0 per channel"), P::flag("filtered", true, "mip-mapped lookup with LOD from ray differentials (false: level 0, aliasing)")}, nullptr, "reflection/equirect_mirror.glsl", t::equirect_mirror::cpuTwin, kTexturedTolerance},
       {"lambert-directional", "lighting", "One directional light on a Lambert surface, plus constant ambient", t::lambert_directional::kFormula, Quantity::Radiance, {P::color("albedo", {0.6f, 0.6f, 0.6f}, 0, 1, "", "diffuse reflectance rho"), P::direction("light_direction", {0.5f, 1.0f, 0.6f}, "towards the light (normalised)"), P::color("light_irradiance", {2.5f, 2.4f, 2.2f}, 0, 1e6, "W/m^2", "E_L, irradiance on a surface facing the light"), P::color("ambient_reflectance", {0.6f, 0.6f, 0.6f}, 0, 1, "", "c_amb, the material's ambient colour (Lambert: R_A = albedo)"), P::color("ambient_radiance", {0.1f, 0.1f, 0.1f}, 0, 1e6, "W/(m^2 sr)", "L_A, used when ambient_from_env is false"), P::flag("ambient_from_env", true, "L_A = the environment's mean radiance (precomputed)")}, t::lambert_directional::precompute, "lighting/lambert_directional.glsl", t::lambert_directional::cpuTwin, kAnalyticTolerance},
-      {"cube-mirror", "reflection", "Mirror reflection from a cube map (GL cube texture, seamless)", t::cube_mirror::kFormula, Quantity::Radiance, mirrorParams(256), t::cube_mirror::precompute, "reflection/cube_mirror.glsl", t::cube_mirror::cpuTwin, kTexturedTolerance},
-      {"isocube-mirror", "reflection", "Mirror reflection from an equal-area isocube, through the cube hardware", t::isocube_mirror::kFormula, Quantity::Radiance, mirrorParams(256), t::isocube_mirror::precompute, "reflection/isocube_mirror.glsl", t::isocube_mirror::cpuTwin, kTexturedTolerance},
-      {"paraboloid-mirror", "reflection", "Mirror reflection from a dual paraboloid map", t::paraboloid_mirror::kFormula, Quantity::Radiance, mirrorParams(256), t::paraboloid_mirror::precompute, "reflection/paraboloid_mirror.glsl", t::paraboloid_mirror::cpuTwin, kTexturedTolerance},
-      {"octahedral-mirror", "reflection", "Mirror reflection from an octahedral map", t::octahedral_mirror::kFormula, Quantity::Radiance, mirrorParams(512), t::octahedral_mirror::precompute, "reflection/octahedral_mirror.glsl", t::octahedral_mirror::cpuTwin, kTexturedTolerance},
-      {"octahedral-ea-mirror", "reflection", "Mirror reflection from an equal-area octahedral map", t::octahedral_ea_mirror::kFormula, Quantity::Radiance, mirrorParams(512), t::octahedral_ea_mirror::precompute, "reflection/octahedral_ea_mirror.glsl", t::octahedral_ea_mirror::cpuTwin, kTexturedTolerance},
-      {"sinusoidal-mirror", "reflection", "Mirror reflection from a sinusoidal equal-area map", t::sinusoidal_mirror::kFormula, Quantity::Radiance, mirrorParams(512), t::sinusoidal_mirror::precompute, "reflection/sinusoidal_mirror.glsl", t::sinusoidal_mirror::cpuTwin, kTexturedTolerance},
-      {"spheremap-mirror", "reflection", "Mirror reflection from a sphere map made for one view (view dependent)", t::spheremap_mirror::kFormula, Quantity::Radiance, mirrorParams(512, {P::direction("view", {0, 0, -1}, "the view the sphere map is made for (its camera's direction)")}), t::spheremap_mirror::precompute, "reflection/spheremap_mirror.glsl", t::spheremap_mirror::cpuTwin, kTexturedTolerance},
+      {"cube-mirror", "reflection", "Mirror reflection from a cube map (GL cube texture, seamless)", t::cube_mirror::kFormula, Quantity::Radiance, mirrorParams(256), t::cube_mirror::precompute, "reflection/cube_mirror.glsl", t::cube_mirror::cpuTwin, kTexturedTolerance, kSourceLookup},
+      {"isocube-mirror", "reflection", "Mirror reflection from an equal-area isocube, through the cube hardware", t::isocube_mirror::kFormula, Quantity::Radiance, mirrorParams(256), t::isocube_mirror::precompute, "reflection/isocube_mirror.glsl", t::isocube_mirror::cpuTwin, kTexturedTolerance, kSourceLookup},
+      {"paraboloid-mirror", "reflection", "Mirror reflection from a dual paraboloid map", t::paraboloid_mirror::kFormula, Quantity::Radiance, mirrorParams(256), t::paraboloid_mirror::precompute, "reflection/paraboloid_mirror.glsl", t::paraboloid_mirror::cpuTwin, kTexturedTolerance, kSourceLookup},
+      {"octahedral-mirror", "reflection", "Mirror reflection from an octahedral map", t::octahedral_mirror::kFormula, Quantity::Radiance, mirrorParams(512), t::octahedral_mirror::precompute, "reflection/octahedral_mirror.glsl", t::octahedral_mirror::cpuTwin, kTexturedTolerance, kSourceLookup},
+      {"octahedral-ea-mirror", "reflection", "Mirror reflection from an equal-area octahedral map", t::octahedral_ea_mirror::kFormula, Quantity::Radiance, mirrorParams(512), t::octahedral_ea_mirror::precompute, "reflection/octahedral_ea_mirror.glsl", t::octahedral_ea_mirror::cpuTwin, kTexturedTolerance, kSourceLookup},
+      {"sinusoidal-mirror", "reflection", "Mirror reflection from a sinusoidal equal-area map", t::sinusoidal_mirror::kFormula, Quantity::Radiance, mirrorParams(512), t::sinusoidal_mirror::precompute, "reflection/sinusoidal_mirror.glsl", t::sinusoidal_mirror::cpuTwin, kTexturedTolerance, kSourceLookup},
+      {"spheremap-mirror", "reflection", "Mirror reflection from a sphere map made for one view (view dependent)", t::spheremap_mirror::kFormula, Quantity::Radiance, mirrorParams(512, {P::direction("view", {0, 0, -1}, "the view the sphere map is made for (its camera's direction)")}), t::spheremap_mirror::precompute, "reflection/spheremap_mirror.glsl", t::spheremap_mirror::cpuTwin, kTexturedTolerance, kSourceLookup},
+      {"texel-density", "maps", "Where a map spends its texels: solid angle per texel on the sphere, as a heatmap", t::texel_density::kFormula, Quantity::Radiance, {P::choice("map", {"equirect", "sinusoidal", "spheremap", "cube", "isocube", "paraboloid", "octahedral", "octahedral-ea"}, 3, "the map whose texel density is shown (blue: large texels, red: small)")}, nullptr, "maps/texel_density.glsl", t::texel_density::cpuTwin, kAnalyticTolerance},
   };
   return table;
 }

@@ -1,0 +1,175 @@
+#include "cli/maps.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "core/error.h"
+#include "mapping/maps.h"
+#include "reflection/mirror_common.h"
+
+namespace shadelab::cli {
+namespace fs = std::filesystem;
+using json = nlohmann::ordered_json;
+
+namespace {
+
+// The layout of an input: given, or told by its aspect where that is unambiguous.
+const maps::MapSpec& inputMap(const std::string& given, const Image& img, const std::string& file) {
+  if (!given.empty()) {
+    const maps::MapSpec& m = maps::findMap(given);
+    maps::checkSize(m, img.width, img.height, file);
+    return m;
+  }
+  if (img.width == 2 * img.height) return maps::findMap("equirect");
+  if (img.width == 6 * img.height) return maps::findMap("cube");
+  if (img.width * 3 == img.height * 4) return maps::findMap("cube-cross");
+  if (img.width == img.height)
+    throw Error(file + ": a square image could be a spheremap, angular, octahedral or octahedral-ea map: say which with --from-map");
+  throw Error(file + ": " + std::to_string(img.width) + "x" + std::to_string(img.height) +
+              " fits no map layout (2:1 equirect, 6:1 cube faces, 4:3 cube cross, 1:1 with --from-map)");
+}
+
+glm::vec3 parseDir(const std::string& s) {
+  std::string t = s;
+  for (char& c : t)
+    if (c == ',') c = ' ';
+  std::istringstream is(t);
+  glm::vec3 v;
+  if (!(is >> v.x >> v.y >> v.z) || glm::length(v) < 1e-12f) throw Error("--view " + s + ": expected a non-zero x,y,z");
+  return glm::normalize(v);
+}
+
+// Directions spread evenly over the sphere (Fibonacci lattice).
+std::vector<glm::vec3> fibonacci(int n) {
+  std::vector<glm::vec3> d(n);
+  const double golden = M_PI * (3.0 - std::sqrt(5.0));
+  for (int i = 0; i < n; ++i) {
+    const double y = 1.0 - 2.0 * (i + 0.5) / n, r = std::sqrt(1.0 - y * y), phi = golden * i;
+    d[i] = glm::vec3(float(r * std::cos(phi)), float(y), float(r * std::sin(phi)));
+  }
+  return d;
+}
+
+struct Accuracy {
+  double relRmse, maxRel, p99Rel;
+};
+// Map lookup against the source's own lookup over uniform directions (both bilinear, level 0).
+Accuracy lookupAccuracy(const maps::MapImage& src, const maps::MapImage& map, const std::vector<glm::vec3>& dirs) {
+  std::vector<double> rel(dirs.size());
+  double se = 0, sr = 0, floor = 0;
+  for (const glm::vec3& d : dirs) floor += glm::length(src.lookup(d));
+  floor = 0.01 * floor / dirs.size();
+#pragma omp parallel for reduction(+ : se, sr)
+  for (size_t i = 0; i < dirs.size(); ++i) {
+    const glm::dvec3 a(map.lookup(dirs[i])), b(src.lookup(dirs[i]));
+    se += glm::dot(a - b, a - b);
+    sr += glm::dot(b, b);
+    rel[i] = glm::length(a - b) / (glm::length(b) + floor);
+  }
+  std::vector<double> sorted = rel;
+  std::sort(sorted.begin(), sorted.end());
+  return {std::sqrt(se / sr), sorted.back(), sorted[size_t(0.99 * (sorted.size() - 1))]};
+}
+
+int runConvert(const std::string& from, const std::string& fromMap, const std::string& to, int size,
+               const std::string& out, const std::string& view) {
+  const maps::MapSpec& dst = maps::findMap(to);
+  if (size < 1 || size > 8192) throw Error("--size " + std::to_string(size) + " is out of range [1, 8192]");
+  if (fs::path(out).extension() != ".exr") throw Error("-o " + out + ": convert writes linear HDR .exr files");
+  Image img = readImage(from);
+  const maps::MapSpec& src = inputMap(fromMap, img, from);
+  const maps::MapImage source = maps::makeMapImage(src, std::move(img), from);
+  const glm::mat3 frame = view.empty() ? glm::mat3(1.0f) : twin::viewFrame(parseDir(view));
+  const Image result = maps::resample(source, dst, dst.aspectW * size, dst.aspectH * size, frame);
+  writeExr(result, out);
+  std::printf("converted %s (%s, %dx%d) to %s (%s, %dx%d)\nwrote %s\n", from.c_str(), src.name.c_str(),
+              source.tex.width(), source.tex.height(), dst.name.c_str(), dst.summary, result.width, result.height, out.c_str());
+  return 0;
+}
+
+int runMaps(int size, bool asJson, const std::string& env) {
+  json rows = json::array();
+  std::unique_ptr<maps::MapImage> source;
+  std::vector<glm::vec3> dirs;
+  if (!env.empty()) {
+    Image img = readImage(env);
+    source = std::make_unique<maps::MapImage>(maps::makeMapImage(inputMap("", img, env), std::move(img), env));
+    dirs = fibonacci(200000);
+  }
+  for (const maps::MapSpec& m : maps::allMaps()) {
+    const int w = m.aspectW * size, h = m.aspectH * size;
+    const maps::Uniformity u = maps::uniformity(m, w, h);
+    json r = {{"map", m.name}, {"summary", m.summary}, {"citation", m.citation}, {"width", w}, {"height", h},
+              {"solid_angle_min", u.minSolidAngle}, {"solid_angle_max", u.maxSolidAngle}, {"max_over_min", u.ratio},
+              {"used_fraction", u.usedFraction}, {"total_solid_angle", u.totalSolidAngle},
+              {"solid_angle_formula", m.texelSolidAngle ? "analytic" : "quadrature"}, {"weak_at", m.weakness}};
+    if (m.name == "cube" || m.name == "cube-cross")
+      r["centre_over_corner"] = cube::cubeTexelSolidAngle(size / 2, size / 2, size) / cube::cubeTexelSolidAngle(0, 0, size);
+    if (source) {
+      // Equal memory: every map gets about the texels of a size x size x 6 cube.
+      json acc = json::array();
+      for (int texels : {6 * 32 * 32, 6 * 64 * 64, 6 * 128 * 128, 6 * 256 * 256}) {
+        const int n = std::max(1, int(std::lround(std::sqrt(double(texels) / (m.aspectW * m.aspectH)))));
+        const maps::MapImage mi = maps::makeMapImage(m, maps::resample(*source, m, m.aspectW * n, m.aspectH * n), m.name);
+        const Accuracy a = lookupAccuracy(*source, mi, dirs);
+        acc.push_back({{"texels", m.aspectW * m.aspectH * n * n}, {"bytes_rgba32f", 16 * m.aspectW * m.aspectH * n * n},
+                       {"rel_rmse", a.relRmse}, {"max_rel", a.maxRel}, {"p99_rel", a.p99Rel}});
+      }
+      r["lookup_error_vs_source"] = acc;
+    }
+    rows.push_back(r);
+  }
+  if (asJson) {
+    std::cout << rows.dump(2) << "\n";
+    return 0;
+  }
+  std::printf("%-14s %11s %9s %8s %12s  %s\n", "map", "size", "max/min", "used", "sum (4pi=1)", "weak at");
+  for (const json& r : rows)
+    std::printf("%-14s %5dx%-5d %9.4g %7.1f%% %12.6f  %s\n", r["map"].get<std::string>().c_str(), int(r["width"]),
+                int(r["height"]), double(r["max_over_min"]), 100 * double(r["used_fraction"]),
+                double(r["total_solid_angle"]) / (4 * M_PI), r["weak_at"].get<std::string>().c_str());
+  if (source) {
+    std::printf("\nlookup error against the source over 200000 uniform directions (bilinear, level 0):\n");
+    for (const json& r : rows)
+      for (const json& a : r["lookup_error_vs_source"])
+        std::printf("%-14s %8d texels  rel RMSE %.4f  p99 %.4f  max %.3f\n", r["map"].get<std::string>().c_str(),
+                    int(a["texels"]), double(a["rel_rmse"]), double(a["p99_rel"]), double(a["max_rel"]));
+  }
+  return 0;
+}
+
+}  // namespace
+
+std::function<int()> addMapCommands(CLI::App& app) {
+  struct Flags {
+    std::string from, fromMap, to, out, view, env;
+    int size = 256, tableSize = 128;
+    bool json = false;
+  };
+  auto f = std::make_shared<Flags>();
+  std::string names;
+  for (const maps::MapSpec& m : maps::allMaps()) names += (names.empty() ? "" : " | ") + m.name;
+  auto* convert = app.add_subcommand("convert", "resample an environment into another map, area-weighted, HDR kept");
+  convert->add_option("--from", f->from, "input image")->required();
+  convert->add_option("--from-map", f->fromMap, "input layout when its aspect does not tell: " + names);
+  convert->add_option("--to", f->to, "output map: " + names)->required();
+  convert->add_option("--size", f->size, "n: the output is aspectW*n x aspectH*n texels")->capture_default_str();
+  convert->add_option("--view", f->view, "for a sphere map: the direction its camera looks (default -Z)");
+  convert->add_option("-o,--output", f->out, "output .exr")->required();
+  auto* table = app.add_subcommand("maps", "every map's sampling uniformity; with --env, lookup accuracy at equal memory");
+  table->add_option("--size", f->tableSize, "n for the table (aspectW*n x aspectH*n)")->capture_default_str();
+  table->add_option("--env", f->env, "measure lookup error against this environment");
+  table->add_flag("--json", f->json, "print JSON");
+  return [f, convert, table]() -> int {
+    if (*convert) return runConvert(f->from, f->fromMap, f->to, f->size, f->out, f->view);
+    if (*table) return runMaps(f->tableSize, f->json, f->env);
+    return -1;
+  };
+}
+
+}  // namespace shadelab::cli
