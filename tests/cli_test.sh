@@ -39,7 +39,8 @@ for b in osmesa egl egl-gl cpu; do
   done
 done
 expect_ok "render all techniques on the torus into one folder" "$bin" render -t all --object torus --size 96x54 -o all
-[ "$(ls all | wc -l)" -eq 4 ] && ok "all: 2 techniques x 2 formats" || bad "all: 2 techniques x 2 formats" "$(ls all)"
+ntech=$("$bin" list --json | /usr/bin/python3 -c 'import json,sys; print(len(json.load(sys.stdin)))')
+[ "$(ls all | wc -l)" -eq $((2 * ntech)) ] && ok "all: $ntech techniques x 2 formats" || bad "all: $ntech techniques x 2 formats" "$(ls all)"
 expect_ok "render to a single PNG" "$bin" render -t lambert-directional --size 64x36 -o single.png
 [ -s single.png ] && ok "single PNG written" || bad "single PNG written"
 
@@ -72,6 +73,28 @@ out=$("$bin" list --json)
 for sub in render compare eval list; do
   "$bin" $sub --help >/dev/null 2>&1 && ok "$sub --help" || bad "$sub --help"
 done
+
+# --- maps: convert between layouts, refuse what does not fit ----------------------------------
+for m in cube isocube paraboloid octahedral octahedral-ea sinusoidal spheremap cube-cross; do
+  expect_ok "convert city to $m" "$bin" convert --from "$src/media/world/city.exr" --to $m --size 16 -o conv/$m.exr
+done
+expect_ok "convert a cube back to equirect" "$bin" convert --from conv/cube.exr --to equirect --size 32 -o conv/back.exr
+iinfo conv/back.exr 2>/dev/null | grep -qE '64 x +32' && ok "equirect from cube is 64x32" || bad "equirect from cube is 64x32"
+expect_ok "convert a shipped matcap (sphere map) to equirect" "$bin" convert --from "$src/media/matcap/metal_shiny.exr" --from-map spheremap --to equirect --size 64 -o conv/matcap.exr
+expect_ok "sphere map made for a view" "$bin" convert --from "$src/media/world/city.exr" --to spheremap --view 1,0,0 --size 32 -o conv/side.exr
+expect_fail "a square input needs --from-map" 1 'say which with --from-map' "$bin" convert --from "$src/media/matcap/metal_shiny.exr" --to cube --size 8 -o conv/x.exr
+expect_fail "an equirect that is not 2:1 is refused" 1 'a equirect map must be 2:1|an? equirect map must be 2:1' "$bin" convert --from "$src/media/matcap/metal_shiny.exr" --from-map equirect --to cube --size 8 -o conv/x.exr
+expect_fail "a sphere map that is not square is refused" 1 'spheremap map must be 1:1' "$bin" convert --from "$src/media/world/city.exr" --from-map spheremap --to cube --size 8 -o conv/x.exr
+expect_fail "convert writes .exr only" 1 'writes linear HDR .exr' "$bin" convert --from "$src/media/world/city.exr" --to cube --size 8 -o conv/x.png
+[ ! -e conv/x.exr ] && [ ! -e conv/x.png ] && ok "no output from a refused convert" || bad "no output from a refused convert"
+out=$("$bin" maps --size 32 --json)
+/usr/bin/python3 -c '
+import json,sys,math
+d={r["map"]:r for r in json.loads(sys.argv[1])}
+assert abs(d["cube"]["centre_over_corner_limit"]-3*math.sqrt(3))<1e-5 and 4.5<d["cube"]["centre_over_corner"]<5.2
+assert abs(d["isocube"]["max_over_min"]-1)<1e-6 and abs(d["sinusoidal"]["max_over_min"]-1)<1e-6
+assert all(abs(r["total_solid_angle"]/(4*math.pi)-1)<1e-4 for r in d.values())' "$out" \
+  && ok "maps --json: cube 3 sqrt 3, isocube and sinusoidal 1, every map sums to 4 pi" || bad "maps --json" "$out"
 
 # --- bad input: one clear line, exit != 0, nothing written ----------------------------------
 mkdir -p bad

@@ -154,3 +154,79 @@ TEST_CASE("maps: a layout of the wrong shape is refused with the file named") {
   CHECK(!test::errorOf([] { maps::checkSize(maps::findMap("cube-cross"), 400, 200, "x.exr"); }).empty());
   CHECK(test::errorOf([] { maps::findMap("mercator"); }).find("unknown map 'mercator'") == 0);
 }
+
+// Mean lookup error of a high-frequency pattern after resampling into map m (n per aspect unit),
+// over uniform directions inside and outside a region.
+static std::pair<double, double> regionalError(const maps::MapSpec& m, int n, bool (*inRegion)(glm::vec3)) {
+  auto pattern = [](glm::vec3 d) {
+    return glm::vec3(2.0f + std::sin(23.0f * d.x) * std::sin(19.0f * d.y) * std::sin(17.0f * d.z));
+  };
+  Image src(1024, 512);
+  for (int y = 0; y < 512; ++y)
+    for (int x = 0; x < 1024; ++x) src.at(x, y) = pattern(equirect::equirectUvToDir({(x + 0.5f) / 1024, (y + 0.5f) / 512}));
+  const maps::MapImage mi = maps::makeMapImage(
+      m, maps::resample(maps::makeMapImage(maps::findMap("equirect"), src, "src"), m, m.aspectW * n, m.aspectH * n), "m");
+  std::mt19937 rng(5);
+  std::normal_distribution<float> g;
+  double in = 0, out = 0;
+  int nin = 0, nout = 0;
+  for (int k = 0; k < 200000; ++k) {
+    const glm::vec3 d = glm::normalize(glm::vec3(g(rng), g(rng), g(rng)));
+    const double e = glm::length(mi.lookup(d) - pattern(d));
+    if (inRegion(d)) in += e, ++nin;
+    else out += e, ++nout;
+  }
+  return {in / std::max(nin, 1), out / std::max(nout, 1)};
+}
+
+TEST_CASE("maps: error grows where the seed says each map is weak") {
+  // Sphere map: the directions behind the ball are squeezed into the rim.
+  const auto [rim, restS] = regionalError(maps::findMap("spheremap"), 128, [](glm::vec3 d) { return d.z < -0.9f; });
+  CAPTURE(rim);
+  CAPTURE(restS);
+  CHECK(rim > 3.0 * restS);
+  // Equirect: bilinear lookups are fine at the poles (texels are small there), but a filtered
+  // lookup is not: GL's LOD follows the longest footprint axis, and du explodes as 1/sin(theta),
+  // so the mip chain over-blurs the caps (formulas.md pitfalls; three.js #15390).
+  {
+    auto pattern = [](glm::vec3 d) {
+      return glm::vec3(2.0f + std::sin(23.0f * d.x) * std::sin(19.0f * d.y) * std::sin(17.0f * d.z));
+    };
+    Image img(512, 256);
+    for (int y = 0; y < 256; ++y)
+      for (int x = 0; x < 512; ++x) img.at(x, y) = pattern(equirect::equirectUvToDir({(x + 0.5f) / 512, (y + 0.5f) / 256}));
+    const Environment env = makeEnvironment(img, 0, 0, "pattern");
+    std::mt19937 rng(9);
+    std::normal_distribution<float> g;
+    double pole = 0, rest = 0;
+    int np = 0, nr = 0;
+    const float footprint = 3.14159265f / 256;  // one texel row
+    for (int k = 0; k < 100000; ++k) {
+      const glm::vec3 d = glm::normalize(glm::vec3(g(rng), g(rng), g(rng)));
+      const glm::vec3 t = glm::normalize(glm::cross(d, std::abs(d.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 0, 1)));
+      const glm::vec3 b = glm::cross(d, t);
+      const double e = glm::length(env.environmentRadiance(d, footprint * t, footprint * b) - pattern(d));
+      if (std::abs(d.y) > 0.995f) pole += e, ++np;
+      else rest += e, ++nr;
+    }
+    CAPTURE(pole / np);
+    CAPTURE(rest / nr);
+    CHECK(pole / np > 2.0 * rest / nr);
+  }
+  // Cube: the face centres have the largest texels, so the coarsest sampling.
+  const auto [centre, restC] = regionalError(maps::findMap("cube"), 48, [](glm::vec3 d) {
+    const glm::vec3 a = glm::abs(d);
+    return std::max(a.x, std::max(a.y, a.z)) > 0.98f;
+  });
+  CAPTURE(centre);
+  CAPTURE(restC);
+  CHECK(centre > restC);
+  // The equal-area isocube spreads the error evenly: no region more than 1.5x another.
+  const auto [isoCentre, isoRest] = regionalError(maps::findMap("isocube"), 48, [](glm::vec3 d) {
+    const glm::vec3 a = glm::abs(d);
+    return std::max(a.x, std::max(a.y, a.z)) > 0.98f;
+  });
+  CAPTURE(isoCentre);
+  CAPTURE(isoRest);
+  CHECK(isoCentre < 1.5 * isoRest);
+}

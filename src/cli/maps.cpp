@@ -108,8 +108,11 @@ int runMaps(int size, bool asJson, const std::string& env) {
               {"solid_angle_min", u.minSolidAngle}, {"solid_angle_max", u.maxSolidAngle}, {"max_over_min", u.ratio},
               {"used_fraction", u.usedFraction}, {"total_solid_angle", u.totalSolidAngle},
               {"solid_angle_formula", m.texelSolidAngle ? "analytic" : "quadrature"}, {"weak_at", m.weakness}};
-    if (m.name == "cube" || m.name == "cube-cross")
+    if (m.name == "cube" || m.name == "cube-cross") {
+      // Texels at this size, and the limit for fine texels: the density ratio (1 + 1 + 1)^(3/2).
       r["centre_over_corner"] = cube::cubeTexelSolidAngle(size / 2, size / 2, size) / cube::cubeTexelSolidAngle(0, 0, size);
+      r["centre_over_corner_limit"] = cube::cubeTexelSolidAngleAt({0, 0, 1}, 1.0f) / cube::cubeTexelSolidAngleAt({1, 1, 1}, 1.0f);
+    }
     if (source) {
       // Equal memory: every map gets about the texels of a size x size x 6 cube.
       json acc = json::array();
