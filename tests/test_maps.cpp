@@ -230,3 +230,44 @@ TEST_CASE("maps: error grows where the seed says each map is weak") {
   CAPTURE(isoRest);
   CHECK(isoCentre < 1.5 * isoRest);
 }
+
+TEST_CASE("maps: convert A -> B -> equirect for every pair: within 1% of the source, 2% through a rim map") {
+  // A smooth HDR source (values 0.2 .. 30): the error is resampling's, not the pattern's.
+  Image src(256, 128);
+  for (int y = 0; y < 128; ++y)
+    for (int x = 0; x < 256; ++x) {
+      const glm::vec3 d = equirect::equirectUvToDir({(x + 0.5f) / 256, (y + 0.5f) / 128});
+      src.at(x, y) = glm::vec3(0.2f + 29.8f * std::pow(0.5f + 0.5f * d.y, 4.0f), 1.0f + d.x * d.z, 1.5f + d.z);
+    }
+  const maps::MapSpec& eq = maps::findMap("equirect");
+  const maps::MapImage srcMap = maps::makeMapImage(eq, src, "src");
+  const Image direct = maps::resample(srcMap, eq, 128, 64);
+  double worst = 0, worstRim = 0;
+  std::string worstPair, worstRimPair;
+  for (const maps::MapSpec& a : maps::allMaps()) {
+    const int na = 48;
+    const maps::MapImage ia = maps::makeMapImage(a, maps::resample(srcMap, a, a.aspectW * na, a.aspectH * na), a.name);
+    for (const maps::MapSpec& b : maps::allMaps()) {
+      const int nb = 48;
+      const maps::MapImage ib = maps::makeMapImage(b, maps::resample(ia, b, b.aspectW * nb, b.aspectH * nb), b.name);
+      const Image back = maps::resample(ib, eq, 128, 64);
+      double se = 0, sr = 0;
+      for (size_t i = 0; i < back.pixels.size(); ++i) {
+        const glm::vec3 e = back.pixels[i] - direct.pixels[i];
+        se += glm::dot(e, e);
+        sr += glm::dot(direct.pixels[i], direct.pixels[i]);
+      }
+      const double rel = std::sqrt(se / sr);
+      // The sphere map and angular probe squeeze the back directions into their rim.
+      const bool rim = a.name == "spheremap" || b.name == "spheremap" || a.name == "angular" || b.name == "angular";
+      if (rim && rel > worstRim) worstRim = rel, worstRimPair = a.name + " -> " + b.name;
+      if (!rim && rel > worst) worst = rel, worstPair = a.name + " -> " + b.name;
+    }
+  }
+  CAPTURE(worstPair);
+  CAPTURE(worst);
+  CAPTURE(worstRimPair);
+  CAPTURE(worstRim);
+  CHECK(worst < 0.01);     // the stated error of a double conversion at 48 texels per unit
+  CHECK(worstRim < 0.02);  // through a rim map
+}
