@@ -13,6 +13,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "cli/bench.h"
 #include "cli/maps.h"
 #include "core/config.h"
 #include "core/diff.h"
@@ -355,6 +356,7 @@ int run(int argc, char** argv) {
   list->add_flag("--json", listJson, "print JSON");
 
   const auto runMapCommand = addMapCommands(app);
+  const auto runBenchCommand = addBenchCommands(app);
 
   try {
     app.parse(argc, argv);
@@ -367,6 +369,7 @@ int run(int argc, char** argv) {
     if (*eval) return cmdEval(ef, normal, view, dirs, evalJson);
     if (*list) return cmdList(listJson);
     if (int rc = runMapCommand(); rc >= 0) return rc;
+    if (int rc = runBenchCommand(); rc >= 0) return rc;
   } catch (const Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return *compare ? 3 : 1;

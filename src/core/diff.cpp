@@ -44,6 +44,7 @@ DiffStats diffImages(const Image& a, const Image& b) {
     if (rel[i] > kOutlierRelError) ++outliers;
   }
   const size_t n = std::max<size_t>(d.pixels, 1);
+  d.refRms = std::sqrt(sr / n);
   d.rmse = d.nonFinite ? INFINITY : std::sqrt(se / n);
   d.relRmse = d.nonFinite ? INFINITY : d.rmse / (std::sqrt(sr / n) + 1e-30);
   d.outlierFraction = double(outliers) / n;

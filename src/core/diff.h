@@ -15,6 +15,7 @@ struct DiffStats {
   double p99Rel = 0;      // 99th percentile of the per-pixel relative error
   double outlierFraction = 0;  // share of pixels with relative error > kOutlierRelError
   size_t nonFinite = 0;   // pixels of a that are NaN or Inf
+  double refRms = 0;      // sqrt(mean |b|^2)
 };
 
 // Per-pixel relative error: |a - b| / (|b| + floor), the floor (1% of the reference's RMS

@@ -23,6 +23,14 @@ struct ParamSpec {
   std::string unit;         // "" for dimensionless
   std::string help;         // one line
   std::vector<std::string> choices;  // Choice only
+  // Values `shadelab bench` tries (one parameter varied at a time, the rest at their defaults);
+  // empty: the default only. Meant for representation parameters (size, order, samples).
+  std::vector<ParamValue> sweep;
+  ParamSpec sweeping(std::vector<ParamValue> values) const {
+    ParamSpec s = *this;
+    s.sweep = std::move(values);
+    return s;
+  }
 
   static ParamSpec real(std::string n, float d, double lo, double hi, std::string unit, std::string help);
   static ParamSpec integer(std::string n, int d, int lo, int hi, std::string unit, std::string help);

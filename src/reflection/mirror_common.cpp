@@ -38,6 +38,23 @@ Precomputed precomputeMap(const Environment& env, const std::string& mapName, in
   return p;
 }
 
+CpuShader mirrorReference(const ShadeInputs& in) {
+  const glm::vec3 f0 = in.params.vec("reflectance");
+  const Environment* env = &in.env;
+  return [=](const Surface& s) {
+    constexpr int k = 8;
+    glm::vec3 sum(0.0f);
+    for (int j = 0; j < k; ++j)
+      for (int i = 0; i < k; ++i) {
+        const float a = (i + 0.5f) / k - 0.5f, b = (j + 0.5f) / k - 0.5f;
+        const glm::vec3 v = glm::normalize(s.view + a * s.dVdx + b * s.dVdy);
+        const glm::vec3 n = glm::normalize(s.normal + a * s.dNdx + b * s.dNdy);
+        sum += env->environmentRadiance(glm::reflect(-v, n), glm::vec3(0.0f), glm::vec3(0.0f));
+      }
+    return f0 * sum / float(k * k);
+  };
+}
+
 glm::mat3 viewFrame(glm::vec3 view) {
   const glm::vec3 z = -glm::normalize(view);
   glm::vec3 x = glm::cross(conv::kUp, z);

@@ -26,6 +26,11 @@ float footprintLod(float footprint, float texelSolidAngle, float maxLevel);
 Precomputed precomputeMap(const Environment& env, const std::string& map, int n, const std::string& uniform,
                           const glm::mat3& frame = glm::mat3(1.0f));
 
+// The reference for every mirror technique: the pixel's true mean, a box filter over its
+// footprint: 8 x 8 reflected rays spread with the ray differentials, each looked up in the
+// full-resolution source at level 0 (no mip filtering to approximate).
+CpuShader mirrorReference(const ShadeInputs& in);
+
 // An orthonormal frame whose +z points back along `view` (the sphere map's camera looks along
 // view): columns x, y, z in world coordinates; world -> map frame is its transpose.
 glm::mat3 viewFrame(glm::vec3 view);

@@ -1,6 +1,7 @@
 #include "technique/registry.h"
 
 #include "core/error.h"
+#include "reflection/mirror_common.h"
 
 namespace shadelab {
 
@@ -32,14 +33,15 @@ namespace t = twin;
 // catches a shader that is 3% off).
 constexpr Tolerance kTexturedTolerance{1e-3f, 1e-3f,
     "texture filtering: llvmpipe's LOD and bilinear weights are fixed-point (measured 1.6e-4 on city)"};
-// The map mirrors' reference: the same reflection looked up in the source map itself.
-const CpuTwin kSourceLookup = twin::equirect_mirror::cpuTwin;
+// The mirrors' reference: the pixel's footprint supersampled in the source at level 0.
+const CpuTwin kSourceLookup = twin::mirrorReference;
 
 // Parameters every map mirror has.
 std::vector<ParamSpec> mirrorParams(int size, std::vector<ParamSpec> extra = {}) {
   std::vector<ParamSpec> p = {P::color("reflectance", {1, 1, 1}, 0, 1, "", "mirror reflectance F0 per channel"),
                               P::flag("filtered", true, "mip LOD from the reflected footprint (false: level 0, aliasing)"),
-                              P::integer("size", size, 4, 2048, "texels", "map resolution: face side, or the map's height")};
+                              P::integer("size", size, 4, 2048, "texels", "map resolution: face side, or the map's height")
+                                  .sweeping({16, 32, 64, 128, 256, 512})};
   p.insert(p.end(), extra.begin(), extra.end());
   return p;
 }
@@ -51,7 +53,7 @@ constexpr Tolerance kAnalyticTolerance{5e-4f, 1e-3f,
 const std::vector<Technique>& techniques() {
   static const std::vector<Technique> table = {
       // name, family, summary, formula, quantity, parameters, precompute, shader, CPU twin, tolerance
-      {"equirect-mirror", "reflection", "Mirror reflection looked up in the equirectangular environment", t::equirect_mirror::kFormula, Quantity::Radiance, {P::color("reflectance", {1, 1, 1}, 0, 1, "", "mirror reflectance F0 per channel"), P::flag("filtered", true, "mip-mapped lookup with LOD from ray differentials (false: level 0, aliasing)")}, nullptr, "reflection/equirect_mirror.glsl", t::equirect_mirror::cpuTwin, kTexturedTolerance},
+      {"equirect-mirror", "reflection", "Mirror reflection looked up in the equirectangular environment", t::equirect_mirror::kFormula, Quantity::Radiance, {P::color("reflectance", {1, 1, 1}, 0, 1, "", "mirror reflectance F0 per channel"), P::flag("filtered", true, "mip-mapped lookup with LOD from ray differentials (false: level 0, aliasing)")}, nullptr, "reflection/equirect_mirror.glsl", t::equirect_mirror::cpuTwin, kTexturedTolerance, kSourceLookup},
       {"lambert-directional", "lighting", "One directional light on a Lambert surface, plus constant ambient", t::lambert_directional::kFormula, Quantity::Radiance, {P::color("albedo", {0.6f, 0.6f, 0.6f}, 0, 1, "", "diffuse reflectance rho"), P::direction("light_direction", {0.5f, 1.0f, 0.6f}, "towards the light (normalised)"), P::color("light_irradiance", {2.5f, 2.4f, 2.2f}, 0, 1e6, "W/m^2", "E_L, irradiance on a surface facing the light"), P::color("ambient_reflectance", {0.6f, 0.6f, 0.6f}, 0, 1, "", "c_amb, the material's ambient colour (Lambert: R_A = albedo)"), P::color("ambient_radiance", {0.1f, 0.1f, 0.1f}, 0, 1e6, "W/(m^2 sr)", "L_A, used when ambient_from_env is false"), P::flag("ambient_from_env", true, "L_A = the environment's mean radiance (precomputed)")}, t::lambert_directional::precompute, "lighting/lambert_directional.glsl", t::lambert_directional::cpuTwin, kAnalyticTolerance},
       {"cube-mirror", "reflection", "Mirror reflection from a cube map (GL cube texture, seamless)", t::cube_mirror::kFormula, Quantity::Radiance, mirrorParams(256), t::cube_mirror::precompute, "reflection/cube_mirror.glsl", t::cube_mirror::cpuTwin, kTexturedTolerance, kSourceLookup},
       {"isocube-mirror", "reflection", "Mirror reflection from an equal-area isocube, through the cube hardware", t::isocube_mirror::kFormula, Quantity::Radiance, mirrorParams(256), t::isocube_mirror::precompute, "reflection/isocube_mirror.glsl", t::isocube_mirror::cpuTwin, kTexturedTolerance, kSourceLookup},

@@ -1,0 +1,252 @@
+#include "cli/bench.h"
+
+#include <nlohmann/json.hpp>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "core/config.h"
+#include "core/diff.h"
+#include "core/error.h"
+#include "report/sweep.h"
+
+namespace shadelab::cli {
+namespace fs = std::filesystem;
+using json = nlohmann::ordered_json;
+
+namespace {
+
+TechniqueCatalog registryCatalog() {
+  TechniqueCatalog c;
+  c.specs = [](const std::string& n) -> const std::vector<ParamSpec>* {
+    for (const Technique& t : techniques())
+      if (t.name == n) return &t.params;
+    return nullptr;
+  };
+  for (const Technique& t : techniques()) c.names.push_back(t.name);
+  return c;
+}
+
+json rowJson(const report::Measurement& m) {
+  return {{"technique", m.technique}, {"family", m.family}, {"env", fs::path(m.env).stem().string()},
+          {"param", m.param}, {"value", m.value}, {"precompute_ms", m.precomputeMs},
+          {"frame_ms_osmesa", m.frameMsOsmesa}, {"frame_ms_egl", m.frameMsEgl}, {"cpu_ms", m.cpuMs},
+          {"bytes", m.bytes}, {"rel_rmse", m.relRmse}, {"max_rel", m.maxRel}, {"p99_rel", m.p99Rel},
+          {"exact", m.exact}};
+}
+
+report::Measurement rowFrom(const json& j) {
+  report::Measurement m;
+  m.technique = j["technique"];
+  m.family = j["family"];
+  m.env = j["env"];
+  m.param = j["param"];
+  m.value = j["value"];
+  m.precomputeMs = j["precompute_ms"];
+  m.frameMsOsmesa = j["frame_ms_osmesa"];
+  m.frameMsEgl = j["frame_ms_egl"];
+  m.cpuMs = j["cpu_ms"];
+  m.bytes = j["bytes"];
+  m.relRmse = j["rel_rmse"];
+  m.maxRel = j["max_rel"];
+  m.p99Rel = j["p99_rel"];
+  m.exact = j["exact"];
+  return m;
+}
+
+// "[#####.....] 12/40 sh-irradiance  ETA 1m05s" on a terminal; nothing otherwise.
+struct Progress {
+  bool tty = isatty(2);
+  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+  void operator()(size_t done, size_t total, const std::string& what) {
+    if (!tty) return;
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const int eta = int(done ? s / done * (total - done) : 0);
+    const int fill = int(30.0 * done / std::max<size_t>(total, 1));
+    std::fprintf(stderr, "\r[%s%s] %zu/%zu %-24.24s ETA %dm%02ds", std::string(fill, '#').c_str(),
+                 std::string(30 - fill, '.').c_str(), done, total, what.c_str(), eta / 60, eta % 60);
+    if (done == total) std::fprintf(stderr, "\n");
+  }
+};
+
+struct BenchFlags {
+  std::string config = std::string(SHADELAB_SOURCE_DIR) + "/config/default.toml", out = "out/report";
+  std::vector<std::string> envs, techniques, backends{"osmesa", "egl"};
+  std::string size = "192x108";
+  int frames = 5;
+  bool json = false, noReport = false;
+};
+
+int runBench(const BenchFlags& f) {
+  const LabConfig c = loadConfig(f.config, {}, registryCatalog());
+  report::SweepOptions o;
+  o.envs = f.envs.empty() ? std::vector<std::string>{c.environment.file} : f.envs;
+  o.techniques = f.techniques;
+  o.backends = f.backends;
+  o.frames = f.frames;
+  if (std::sscanf(f.size.c_str(), "%dx%d", &o.width, &o.height) != 2 || o.width < 8 || o.height < 8)
+    throw Error("--size " + f.size + ": expected WxH, at least 8x8");
+  const fs::path out(f.out);
+  fs::create_directories(out / "img");
+  Progress progress;
+  json images = json::array();
+  const auto rows = report::runSweep(c, o, std::ref(progress), [&](const report::Measurement& m, const report::CaseImages& im) {
+    const std::string stem = m.technique + "-" + fs::path(m.env).stem().string();
+    writePng(im.render, (out / "img" / (stem + ".png")).string(), c.output.exposure, c.output.tonemap);
+    writePng(im.reference, (out / "img" / (stem + "-reference.png")).string(), c.output.exposure, c.output.tonemap);
+    writePngDisplay(errorHeatmap(im.render, im.reference), (out / "img" / (stem + "-error.png")).string());
+    images.push_back({{"technique", m.technique}, {"env", fs::path(m.env).stem().string()}, {"render", "img/" + stem + ".png"},
+                      {"reference", "img/" + stem + "-reference.png"}, {"error", "img/" + stem + "-error.png"}});
+  });
+  json doc = {{"size", f.size}, {"frames", o.frames}, {"backends", o.backends},
+              {"error_definition", "against the exact reference (CPU) on the same pixels; rel_rmse = RMS |a-b| / RMS |b|, "
+                                   "max_rel = max |a-b| / RMS |b|, p99_rel = 99th percentile of |a-b| / (|b| + 1% RMS |b|)"},
+              {"heatmap_scale", "log10 relative error, -5 (left) .. 0 (right), Turbo"}};
+  json rs = json::array();
+  for (const auto& m : rows) rs.push_back(rowJson(m));
+  doc["rows"] = rs;
+  json tech = json::object();
+  for (const Technique& t : techniques())
+    tech[t.name] = {{"family", t.family}, {"summary", t.summary}, {"formula", t.formula},
+                    {"tolerance_reason", t.tolerance.reason}, {"has_reference", t.reference != nullptr}};
+  doc["techniques"] = tech;
+  doc["images"] = images;
+  std::ofstream(out / "bench.json") << doc.dump(2) << "\n";
+  std::ofstream csv(out / "bench.csv");
+  csv << "technique,family,env,param,value,precompute_ms,frame_ms_osmesa,frame_ms_egl,cpu_ms,bytes,rel_rmse,max_rel,p99_rel,exact\n";
+  for (const auto& m : rows)
+    csv << m.technique << "," << m.family << "," << fs::path(m.env).stem().string() << "," << m.param << ",\"" << m.value
+        << "\"," << m.precomputeMs << "," << m.frameMsOsmesa << "," << m.frameMsEgl << "," << m.cpuMs << "," << m.bytes
+        << "," << m.relRmse << "," << m.maxRel << "," << m.p99Rel << "," << (m.exact ? 1 : 0) << "\n";
+  csv.close();
+  if (!f.noReport) {
+    // Charts and the HTML page: Debian's matplotlib through Debian's python (not the first on PATH).
+    const std::string cmd = "/usr/bin/python3 '" + std::string(SHADELAB_SOURCE_DIR) + "/bench/report.py' '" + out.string() + "'";
+    if (std::system(cmd.c_str()) != 0) throw Error(out.string() + ": building the charts and report failed (" + cmd + ")");
+  }
+  if (f.json) std::cout << doc["rows"].dump(2) << "\n";
+  else
+    std::printf("measured %zu cases; wrote %s, %s%s\n", rows.size(), (out / "bench.json").c_str(), (out / "bench.csv").c_str(),
+                f.noReport ? "" : (", " + (out / "index.html").string() + " and the charts").c_str());
+  return 0;
+}
+
+// ------------------------------------------------------------------------------ advise
+struct AdviseFlags {
+  std::string env, results, kind, config = std::string(SHADELAB_SOURCE_DIR) + "/config/default.toml";
+  double maxError = -1;
+  bool json = false;
+};
+
+bool kindMatches(const std::string& kind, const std::string& family) {
+  if (kind.empty()) return true;
+  if (kind == "reflection") return family == "reflection";
+  if (kind == "irradiance") return family == "irradiance";
+  if (kind == "glossy") return family == "glossy";
+  if (kind == "lights") return family == "lighting";
+  throw Error("--kind " + kind + ": expected irradiance, reflection, glossy or lights");
+}
+
+int runAdvise(const AdviseFlags& f) {
+  if (!(f.maxError > 0)) throw Error("--max-error must be a relative RMSE above 0 (e.g. 0.01 for 1%)");
+  std::vector<report::Measurement> rows;
+  const std::string envStem = fs::path(f.env).stem().string();
+  if (!f.results.empty()) {
+    std::ifstream in(f.results);
+    if (!in) throw Error(f.results + ": cannot open (run `shadelab bench` first)");
+    json doc;
+    try {
+      doc = json::parse(in);
+    } catch (const std::exception& e) {
+      throw Error(f.results + ": not a bench.json (" + e.what() + ")");
+    }
+    for (const json& r : doc.at("rows"))
+      if (r["env"] == envStem) rows.push_back(rowFrom(r));
+    if (rows.empty()) throw Error(f.results + ": no measurements for environment '" + envStem + "'");
+  } else {
+    BenchFlags b;
+    report::SweepOptions o;
+    o.envs = {f.env};
+    o.backends = {"osmesa"};
+    const LabConfig c = loadConfig(f.config, {}, registryCatalog());
+    Progress progress;
+    rows = report::runSweep(c, o, std::ref(progress), nullptr);
+  }
+  std::vector<report::Measurement> ok, all;
+  for (const auto& m : rows)
+    if (kindMatches(f.kind, m.family) && !m.exact) all.push_back(m);
+  for (const auto& m : all)
+    if (m.relRmse <= f.maxError) ok.push_back(m);
+  json doc = {{"env", envStem}, {"max_error", f.maxError}, {"kind", f.kind.empty() ? "any" : f.kind},
+              {"error", "relative RMSE against the exact reference"}};
+  auto pick = [&](bool byMemory) {
+    std::vector<report::Measurement> s = ok;
+    std::sort(s.begin(), s.end(), [&](const auto& a, const auto& b) {
+      const double ca = byMemory ? double(a.bytes) : report::totalMs(a), cb = byMemory ? double(b.bytes) : report::totalMs(b);
+      return ca != cb ? ca < cb : a.relRmse < b.relRmse;
+    });
+    json picks = json::array();
+    for (size_t i = 0; i < std::min<size_t>(2, s.size()); ++i) {
+      json r = rowJson(s[i]);
+      r["rank"] = i == 0 ? "choice" : "runner-up";
+      picks.push_back(r);
+    }
+    return picks;
+  };
+  doc["by_time"] = pick(false);
+  doc["by_memory"] = pick(true);
+  if (f.json) {
+    std::cout << doc.dump(2) << "\n";
+  } else if (ok.empty()) {
+    std::printf("nothing measured on %s is within rel RMSE %g; the most accurate was:\n", envStem.c_str(), f.maxError);
+    auto best = std::min_element(all.begin(), all.end(), [](auto& a, auto& b) { return a.relRmse < b.relRmse; });
+    if (best != all.end())
+      std::printf("  %s %s=%s: rel RMSE %.4g\n", best->technique.c_str(), best->param.c_str(), best->value.c_str(), best->relRmse);
+  } else {
+    for (const char* by : {"by_time", "by_memory"}) {
+      std::printf("%s (%s):\n", by, envStem.c_str());
+      for (const json& r : doc[by])
+        std::printf("  %-10s %-22s %s%s%s  rel RMSE %.4g  frame %.2f ms  precompute %.1f ms  %zu bytes\n",
+                    r["rank"].get<std::string>().c_str(), r["technique"].get<std::string>().c_str(),
+                    r["param"].get<std::string>().c_str(), r["param"] == "" ? "defaults" : "=",
+                    r["value"].get<std::string>().c_str(), double(r["rel_rmse"]),
+                    report::totalMs(rowFrom(r)), double(r["precompute_ms"]), size_t(r["bytes"]));
+    }
+  }
+  return ok.empty() ? 1 : 0;
+}
+
+}  // namespace
+
+std::function<int()> addBenchCommands(CLI::App& app) {
+  auto b = std::make_shared<BenchFlags>();
+  auto* bench = app.add_subcommand("bench", "speed against accuracy: every technique x sweep x environment; CSV, JSON, charts, HTML report");
+  bench->add_option("--config,-c", b->config, "config for the scene and parameters")->capture_default_str();
+  bench->add_option("--env,-e", b->envs, "environments (default: the config's); repeatable");
+  bench->add_option("--techniques,-t", b->techniques, "technique names (default: all)");
+  bench->add_option("--backends", b->backends, "GL backends to time")->delimiter(',')->capture_default_str();
+  bench->add_option("--size", b->size, "frame size WxH for timing and error")->capture_default_str();
+  bench->add_option("--frames", b->frames, "timed frames per case (median)")->capture_default_str();
+  bench->add_option("--out,-o", b->out, "output folder")->capture_default_str();
+  bench->add_flag("--no-report", b->noReport, "CSV and JSON only, no charts or HTML");
+  bench->add_flag("--json", b->json, "print the rows as JSON");
+  auto a = std::make_shared<AdviseFlags>();
+  auto* advise = app.add_subcommand("advise", "the cheapest technique and parameters whose measured error is within a budget");
+  advise->add_option("--env,-e", a->env, "environment")->required();
+  advise->add_option("--max-error", a->maxError, "relative RMSE budget, e.g. 0.01")->required();
+  advise->add_option("--kind", a->kind, "irradiance | reflection | glossy | lights");
+  advise->add_option("--results", a->results, "a bench.json to choose from (default: measure now)");
+  advise->add_option("--config,-c", a->config, "config for the scene when measuring")->capture_default_str();
+  advise->add_flag("--json", a->json, "print JSON");
+  return [b, a, bench, advise]() -> int {
+    if (*bench) return runBench(*b);
+    if (*advise) return runAdvise(*a);
+    return -1;
+  };
+}
+
+}  // namespace shadelab::cli
