@@ -100,6 +100,7 @@ RenderJob jobFor(const LabConfig& c, const Technique& t, const Environment& env)
   j.width = c.output.width;
   j.height = c.output.height;
   j.env = &env;
+  j.lights = c.lights;
   return j;
 }
 
@@ -255,7 +256,7 @@ int cmdEval(const SceneFlags& f, const std::string& normal, const std::string& v
   const Environment env = loadEnvironment(c.environment.file, c.environment.rotation, c.environment.exposure);
   RenderJob job = jobFor(c, t, env);
   const Precomputed pre = precomputeFor(job);
-  const CpuShader shade = t.cpu(ShadeInputs{job.params, pre, env});
+  const CpuShader shade = t.cpu(ShadeInputs{job.params, pre, env, job.lights});
   json results = json::array();
   for (const glm::vec3& n : normals) {
     Surface s{};

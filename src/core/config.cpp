@@ -1,5 +1,6 @@
 #include "core/config.h"
 
+#include <cmath>
 #include <filesystem>
 #include <set>
 #include <sstream>
@@ -138,6 +139,52 @@ void readObject(const toml::table* t, const std::string& name, SceneObject& o) {
   if (auto n = t->get("minor_radius")) o.minorRadius = float(numberIn(*n, p + "minor_radius", 1e-3, 1e3, "m"));
 }
 
+// One [[lights]] table: the keys its kind uses, each checked.
+Light readLight(const toml::table& t, const std::string& p) {
+  const toml::node* kindNode = t.get("kind");
+  if (!kindNode) fail(t, p.substr(0, p.size() - 1), "needs kind = \"point\" | \"directional\" | \"sphere\" | \"disc\"");
+  Light L;
+  try { L.kind = parseLightKind(stringOf(*kindNode, p + "kind")); }
+  catch (const Error& e) { fail(*kindNode, p + "kind", std::string(": ") + e.what()); }
+  // Strength key and unit by kind: point intensity, directional irradiance, area radiance.
+  const bool area = L.kind == LightKind::Sphere || L.kind == LightKind::Disc;
+  const std::string strength = L.kind == LightKind::Point ? "intensity" : L.kind == LightKind::Directional ? "irradiance" : "radiance";
+  const std::string unit = L.kind == LightKind::Point ? "W/sr" : L.kind == LightKind::Directional ? "W/m^2" : "W/(m^2 sr)";
+  std::set<std::string> keys{"kind", "color", strength};
+  if (L.kind == LightKind::Directional) keys.insert("direction");
+  else keys.insert("position");
+  if (area) keys.insert("radius");
+  if (L.kind == LightKind::Disc) keys.insert("normal");
+  onlyKeys(t, p, keys);
+  for (const char* required : {"position", "direction", "radius", "normal"})
+    if (keys.count(required) && !t.get(required))
+      fail(t, p.substr(0, p.size() - 1), std::string("(a ") + lightKindName(L.kind) + " light) needs " + required);
+  auto finiteVec = [&](const char* key) {
+    const toml::node& n = *t.get(key);
+    const glm::vec3 v = vec3Of(n, p + key);
+    if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) fail(n, p + key, "must be finite");
+    return v;
+  };
+  auto unitVec = [&](const char* key) {
+    const glm::vec3 v = finiteVec(key);
+    if (glm::length(v) < 1e-6f) fail(*t.get(key), p + key, "must be a non-zero vector (it is normalised for you)");
+    return glm::normalize(v);
+  };
+  if (t.get("position")) L.position = finiteVec("position");
+  if (t.get("direction")) L.direction = unitVec("direction");
+  if (t.get("normal")) L.direction = unitVec("normal");
+  if (t.get("radius")) L.radius = float(numberIn(*t.get("radius"), p + "radius", 0, 1e3, "m"));
+  glm::vec3 color(1.0f);
+  if (auto n = t.get("color")) {
+    color = finiteVec("color");
+    for (int c = 0; c < 3; ++c)
+      if (color[c] < 0.0f || color[c] > 1.0f) fail(*n, p + "color", "must lie in [0, 1] per channel (the strength key scales it)");
+  }
+  const float s = t.get(strength) ? float(numberIn(*t.get(strength), p + strength, 0, 1e6, unit)) : 1.0f;
+  L.emission = color * s;
+  return L;
+}
+
 }  // namespace
 
 LabConfig loadConfig(const std::string& path, const std::vector<std::string>& overrides,
@@ -158,7 +205,19 @@ LabConfig loadConfig(const std::string& path, const std::vector<std::string>& ov
   c.objects[ObjectKind::Torus] = SceneObject{ObjectKind::Torus, {0, 0, 0}, 0.8f, 0.3f};
   for (const std::string& name : catalog.names) c.params[name] = ParamValues(*catalog.specs(name));
 
-  onlyKeys(root, "", {"output", "camera", "scene", "environment", "technique", "render", "params"});
+  onlyKeys(root, "", {"output", "camera", "scene", "environment", "technique", "render", "params", "lights"});
+  if (const toml::node* n = root.get("lights")) {
+    const toml::array* a = n->as_array();
+    if (!a) fail(*n, "lights", "must be an array of tables: [[lights]] kind = \"sphere\" ...");
+    if (a->size() > size_t(kMaxLights))
+      fail(*a->get(kMaxLights), "lights", "has " + std::to_string(a->size()) + " entries: at most " + std::to_string(kMaxLights));
+    c.lights.clear();
+    for (size_t i = 0; i < a->size(); ++i) {
+      const std::string p = "lights[" + std::to_string(i) + "].";
+      if (!a->get(i)->is_table()) fail(*a->get(i), p.substr(0, p.size() - 1), "must be a table");
+      c.lights.push_back(readLight(*a->get(i)->as_table(), p));
+    }
+  }
   if (auto t = subTable(root, "output", "output")) {
     onlyKeys(*t, "output.", {"width", "height", "formats", "exposure", "tonemap"});
     if (auto n = t->get("width")) c.output.width = integerIn(*n, "output.width", 8, 8192);

@@ -9,6 +9,7 @@
 
 #include "core/image.h"
 #include "core/params.h"
+#include "scene/lights.h"
 #include "scene/scene.h"
 
 namespace shadelab {
@@ -36,6 +37,8 @@ struct LabConfig {
   std::string technique;
   std::string backend = "osmesa";
   std::map<std::string, ParamValues> params;  // every technique: defaults, then the config's
+  // [[lights]] (at most kMaxLights); defaultLightRig() when the config has no `lights` key.
+  std::vector<Light> lights = defaultLightRig();
 
   const SceneObject& sceneObject() const { return objects.at(object); }
 };

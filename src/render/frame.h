@@ -9,6 +9,7 @@
 #include "gl/resources.h"
 #include "gl/shader.h"
 #include "scene/environment.h"
+#include "scene/lights.h"
 #include "scene/scene.h"
 #include "technique/technique.h"
 
@@ -21,6 +22,7 @@ struct RenderJob {
   SceneObject object;
   int width = 640, height = 360;
   const Environment* env = nullptr;
+  std::vector<Light> lights = defaultLightRig();  // at most kMaxLights; the config's [[lights]]
 };
 
 // Runs the technique's precompute step (empty when it has none).

@@ -26,6 +26,21 @@ GlRenderer::~GlRenderer() {
   triangle_.reset();
 }
 
+// The lights as the uniform arrays of glsl/scene/lights.glsl (absent ones are optimised out).
+static void setLightUniforms(const gl::Program& prog, const std::vector<Light>& lights) {
+  if (lights.size() > size_t(kMaxLights))
+    throw Error(std::to_string(lights.size()) + " lights: at most " + std::to_string(kMaxLights) + " are supported");
+  gl::setUniform(prog.uniform("u_lightCount"), int(lights.size()));
+  for (size_t i = 0; i < lights.size(); ++i) {
+    const std::string at = "[" + std::to_string(i) + "]";
+    gl::setUniform(prog.uniform("u_lightKind" + at), int(lights[i].kind));
+    gl::setUniform(prog.uniform("u_lightPosition" + at), lights[i].position);
+    gl::setUniform(prog.uniform("u_lightDirection" + at), glm::normalize(lights[i].direction));
+    gl::setUniform(prog.uniform("u_lightRadius" + at), lights[i].radius);
+    gl::setUniform(prog.uniform("u_lightEmission" + at), lights[i].emission);
+  }
+}
+
 gl::Program& GlRenderer::program(const Technique& t) {
   auto& p = programs_[t.name];
   if (!p) {
@@ -70,6 +85,7 @@ void GlRenderer::prepare(const RenderJob& job, const Precomputed& pre) {
   gl::setUniform(u("u_envSize"), glm::vec2(job.env->map.width(), job.env->map.height()));
   gl::setUniform(u("u_envMaxLevel"), float(job.env->map.maxLevel()));
   gl::setUniform(u("u_envFromWorld"), job.env->envFromWorld);
+  setLightUniforms(prog, job.lights);
   for (const auto& [name, value] : job.params.all()) gl::setUniform(prog.uniform("u_" + name), value);
   for (const auto& [name, v] : pre.vec3s) gl::setUniform(prog.uniform(name), v);
   for (const auto& [name, v] : pre.floats) gl::setUniform(prog.uniform(name), v);

@@ -14,6 +14,13 @@ namespace shadelab {
   }
 SHADELAB_TECHNIQUE(equirect_mirror)
 SHADELAB_TECHNIQUE(lambert_directional)
+SHADELAB_TECHNIQUE(lambert)
+SHADELAB_TECHNIQUE(phong)
+SHADELAB_TECHNIQUE(blinn_phong)
+SHADELAB_TECHNIQUE(light_vector)
+SHADELAB_TECHNIQUE(wrap_lighting)
+SHADELAB_TECHNIQUE(sphere_light_seed)
+SHADELAB_TECHNIQUE(sphere_light_exact)
 #undef SHADELAB_TECHNIQUE
 
 namespace {
@@ -27,6 +34,18 @@ constexpr Tolerance kTexturedTolerance{1e-3f, 1e-3f,
 constexpr Tolerance kAnalyticTolerance{5e-4f, 1e-3f,
     "float maths only: ulp-level differences, a pixel of silhouette (measured 7e-5 on city)"};
 
+// The BRDF rows' material: albedo, specular lobe, ambient (RTR 4th ed. §10.6).
+std::vector<ParamSpec> brdfParams(bool specular, float exponent) {
+  std::vector<ParamSpec> p{P::color("albedo", {0.5f, 0.5f, 0.5f}, 0, 1, "", "diffuse reflectance rho")};
+  if (specular) {
+    p.push_back(P::color("specular", {0.3f, 0.3f, 0.3f}, 0, 1, "", "rho_s, the specular lobe's reflectance at normal incidence"));
+    p.push_back(P::real("exponent", exponent, 1, 10000, "", "s, the lobe's exponent (sharper when larger)"));
+  }
+  p.push_back(P::color("ambient_reflectance", {0.5f, 0.5f, 0.5f}, 0, 1, "", "c_amb, the material's ambient colour"));
+  p.push_back(P::color("ambient_radiance", {0.03f, 0.03f, 0.03f}, 0, 1e6, "W/(m^2 sr)", "L_A, the constant ambient radiance"));
+  return p;
+}
+
 }  // namespace
 
 const std::vector<Technique>& techniques() {
@@ -34,6 +53,14 @@ const std::vector<Technique>& techniques() {
       // name, family, summary, formula, quantity, parameters, precompute, shader, CPU twin, tolerance
       {"equirect-mirror", "reflection", "Mirror reflection looked up in the equirectangular environment", t::equirect_mirror::kFormula, Quantity::Radiance, {P::color("reflectance", {1, 1, 1}, 0, 1, "", "mirror reflectance F0 per channel"), P::flag("filtered", true, "mip-mapped lookup with LOD from ray differentials (false: level 0, aliasing)")}, nullptr, "reflection/equirect_mirror.glsl", t::equirect_mirror::cpuTwin, kTexturedTolerance},
       {"lambert-directional", "lighting", "One directional light on a Lambert surface, plus constant ambient", t::lambert_directional::kFormula, Quantity::Radiance, {P::color("albedo", {0.6f, 0.6f, 0.6f}, 0, 1, "", "diffuse reflectance rho"), P::direction("light_direction", {0.5f, 1.0f, 0.6f}, "towards the light (normalised)"), P::color("light_irradiance", {2.5f, 2.4f, 2.2f}, 0, 1e6, "W/m^2", "E_L, irradiance on a surface facing the light"), P::color("ambient_reflectance", {0.6f, 0.6f, 0.6f}, 0, 1, "", "c_amb, the material's ambient colour (Lambert: R_A = albedo)"), P::color("ambient_radiance", {0.1f, 0.1f, 0.1f}, 0, 1e6, "W/(m^2 sr)", "L_A, used when ambient_from_env is false"), P::flag("ambient_from_env", true, "L_A = the environment's mean radiance (precomputed)")}, t::lambert_directional::precompute, "lighting/lambert_directional.glsl", t::lambert_directional::cpuTwin, kAnalyticTolerance},
+      // The scene's lights ([[lights]], src/scene/lights.h); references integrate each light's visible solid angle.
+      {"lambert", "lighting", "Lambert surface under the scene's lights (each at its centre), plus ambient", t::lambert::kFormula, Quantity::Radiance, brdfParams(false, 0), nullptr, "lighting/lambert.glsl", t::lambert::cpuTwin, kAnalyticTolerance, t::lambert::reference},
+      {"phong", "lighting", "Normalised Phong (diffuse + lobe) under the scene's lights, plus ambient", t::phong::kFormula, Quantity::Radiance, brdfParams(true, 32), nullptr, "lighting/phong.glsl", t::phong::cpuTwin, kAnalyticTolerance, t::phong::reference},
+      {"blinn-phong", "lighting", "Normalised Blinn-Phong (diffuse + lobe) under the scene's lights, plus ambient", t::blinn_phong::kFormula, Quantity::Radiance, brdfParams(true, 128), nullptr, "lighting/blinn_phong.glsl", t::blinn_phong::cpuTwin, kAnalyticTolerance, t::blinn_phong::reference},
+      {"light-vector", "lighting", "All lights reduced to one light vector e(p) per point, E = n.e", t::light_vector::kFormula, Quantity::Irradiance, {P::flag("per_channel", true, "one vector per colour channel (false: one luminance-weighted vector and a colour)")}, nullptr, "lighting/light_vector.glsl", t::light_vector::cpuTwin, kAnalyticTolerance, t::light_vector::reference},
+      {"wrap-lighting", "lighting", "Wrap lighting: the cosine wrapped past the terminator by c_wrap", t::wrap_lighting::kFormula, Quantity::Irradiance, {P::real("c_wrap", 0.5f, -0.999, 1, "", "how far light wraps past the terminator (0: Lambert; must be > -1)")}, nullptr, "lighting/wrap_lighting.glsl", t::wrap_lighting::cpuTwin, kAnalyticTolerance, t::wrap_lighting::reference},
+      {"sphere-light-seed", "lighting", "Sphere lights as points: E = pi r^2/d^2 L cos (wrong near the horizon)", t::sphere_light_seed::kFormula, Quantity::Irradiance, {}, nullptr, "lighting/sphere_light_seed.glsl", t::sphere_light_seed::cpuTwin, kAnalyticTolerance, t::sphere_light_seed::reference},
+      {"sphere-light-exact", "lighting", "Sphere lights, exact horizon-clipped irradiance (Snyder 1996)", t::sphere_light_exact::kFormula, Quantity::Irradiance, {}, nullptr, "lighting/sphere_light_exact.glsl", t::sphere_light_exact::cpuTwin, kAnalyticTolerance, t::sphere_light_exact::reference},
   };
   return table;
 }

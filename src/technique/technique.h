@@ -2,12 +2,14 @@
 #pragma once
 #include <functional>
 #include <map>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "core/params.h"
 #include "core/texture.h"
 #include "scene/environment.h"
+#include "scene/lights.h"
 #include "scene/scene.h"
 
 namespace shadelab {
@@ -32,6 +34,7 @@ struct ShadeInputs {
   const ParamValues& params;
   const Precomputed& pre;
   const Environment& env;
+  std::span<const Light> lights = {};  // the scene's lights (at most kMaxLights)
 };
 using CpuShader = std::function<glm::vec3(const Surface&)>;
 using CpuTwin = CpuShader (*)(const ShadeInputs&);

@@ -1,0 +1,52 @@
+// The scene's lights (point, directional, sphere, disc) as uniform arrays set by the renderer,
+// and the shared light maths. C++ twin: src/scene/lights.cpp (same names; see lights.h).
+#include "common/constants.glsl"
+
+const int MAX_LIGHTS = 8;  // kMaxLights in src/scene/lights.h
+const int LIGHT_POINT = 0;
+const int LIGHT_DIRECTIONAL = 1;
+const int LIGHT_SPHERE = 2;
+const int LIGHT_DISC = 3;
+
+uniform int u_lightCount;
+uniform int u_lightKind[MAX_LIGHTS];
+uniform vec3 u_lightPosition[MAX_LIGHTS];
+uniform vec3 u_lightDirection[MAX_LIGHTS];  // directional: towards the light; disc: normal (unit)
+uniform float u_lightRadius[MAX_LIGHTS];
+uniform vec3 u_lightEmission[MAX_LIGHTS];   // I (point), E (directional), L (sphere, disc)
+
+struct Light { int kind; vec3 position; vec3 direction; float radius; vec3 emission; };
+
+Light lightAt(int i) {
+  return Light(u_lightKind[i], u_lightPosition[i], u_lightDirection[i], u_lightRadius[i], u_lightEmission[i]);
+}
+
+// RTR 4th ed. §10.1 (sphere: E_L = pi r^2/d^2 L); Frostbite 2014 §4.7.2 (disc, facing form).
+vec3 lightCentreIrradiance(Light L, vec3 p, vec3 n, out vec3 l) {
+  if (L.kind == LIGHT_DIRECTIONAL) {
+    l = L.direction;
+    return L.emission;
+  }
+  vec3 toLight = L.position - p;
+  float d2 = dot(toLight, toLight);
+  l = d2 > 1e-20 ? toLight / sqrt(d2) : n;
+  float r2 = L.radius * L.radius;
+  if (L.kind == LIGHT_POINT) return d2 > 1e-20 ? L.emission / d2 : vec3(0.0);
+  if (L.kind == LIGHT_SPHERE) return PI * L.emission * (d2 > r2 ? r2 / d2 : (r2 > 0.0 ? 1.0 : 0.0));
+  if (L.kind == LIGHT_DISC)
+    return r2 > 0.0 ? PI * L.emission * (r2 / (r2 + d2)) * max(dot(L.direction, -l), 0.0) : vec3(0.0);
+  return vec3(0.0);
+}
+
+// Snyder 1996, "Area light sources for real-time graphics"; Frostbite 2014 §4.7.2 form.
+float sphereIrradianceExact(float sin2Sigma, float cosTheta) {
+  if (!(sin2Sigma > 0.0)) return 0.0;
+  if (sin2Sigma > 1.0) return PI;
+  if (sin2Sigma == 1.0) return PI * (1.0 + cosTheta) / 2.0;
+  if (cosTheta * cosTheta > sin2Sigma) return PI * sin2Sigma * max(cosTheta, 0.0);
+  float sinTheta = sqrt(max(1.0 - cosTheta * cosTheta, 0.0));
+  float x = max(sqrt(1.0 / sin2Sigma - 1.0), 1e-7);
+  float y = clamp(-x * cosTheta / sinTheta, -1.0, 1.0);
+  float s = sinTheta * sqrt(1.0 - y * y);
+  return max((cosTheta * acos(y) - x * s) * sin2Sigma + atan(s / x), 0.0);
+}

@@ -1,0 +1,55 @@
+// Light vector: the scene's lights reduced at each point to one vector e(p) (per colour
+// channel, or one direction and a colour), E(p, n) = max(n.e(p), 0).
+// GLSL twin: glsl/lighting/light_vector.glsl.
+//
+// Coloured variant: per_channel = true (the default) keeps one vector per channel, so that the
+// result equals sum_k E_Lk max(n.l_k, 0) exactly wherever every light is above the horizon
+// (the sum of dot products is linear per channel). per_channel = false keeps one
+// luminance-weighted direction and one colour: cheaper, but two lights of different colours
+// then give the same hue on every normal.
+#include <cmath>
+
+#include "technique/technique.h"
+
+namespace shadelab::twin::light_vector {
+
+// RTR 4th ed. §10.1.
+extern const char* const kFormula = "e(p) = sum_k E_Lk l_k,  E(p, n) = n . e(p)";
+
+const glm::vec3 kLuma(0.2126f, 0.7152f, 0.0722f);  // Rec. 709 luminance weights
+
+// RTR 4th ed. §10.1: the summed light vector per channel (rows: r, g, b), clamped dot.
+glm::vec3 lightVectorIrradiance(glm::vec3 n, glm::vec3 eR, glm::vec3 eG, glm::vec3 eB) {
+  return glm::max(glm::vec3(glm::dot(n, eR), glm::dot(n, eG), glm::dot(n, eB)), glm::vec3(0.0f));
+}
+
+CpuShader cpuTwin(const ShadeInputs& in) {
+  const bool perChannel = in.params.flag("per_channel");
+  const std::vector<Light> lights(in.lights.begin(), in.lights.end());
+  return [=](const Surface& s) {
+    glm::vec3 eR(0.0f), eG(0.0f), eB(0.0f), e(0.0f), colour(0.0f);
+    float luma = 0.0f;
+    for (const Light& L : lights) {
+      glm::vec3 l;
+      const glm::vec3 el = lightCentreIrradiance(L, s.position, s.normal, l);
+      eR += el.r * l;
+      eG += el.g * l;
+      eB += el.b * l;
+      const float y = glm::dot(el, kLuma);
+      e += y * l;
+      colour += el;
+      luma += y;
+    }
+    if (perChannel) return lightVectorIrradiance(s.normal, eR, eG, eB);
+    return (luma > 0.0f ? colour / luma : glm::vec3(0.0f)) * std::max(glm::dot(s.normal, e), 0.0f);
+  };
+}
+
+// Exact: the irradiance integrated over each light's visible solid angle.
+CpuShader reference(const ShadeInputs& in) {
+  const std::vector<Light> lights(in.lights.begin(), in.lights.end());
+  const GaussLegendre rule(kReferenceOrder);
+  return [=](const Surface& s) { return glm::vec3(referenceIrradiance(lights, s.position, s.normal, rule)); };
+}
+
+}  // namespace shadelab::twin::light_vector

@@ -1,0 +1,37 @@
+// Wrap lighting: the cosine "wrapped" past the terminator, for the scene's lights each seen as
+// at its centre. GLSL twin: glsl/lighting/wrap_lighting.glsl. Over all normals it reflects
+// (1 + c_wrap) times the energy of the plain cosine (tests/test_lights.cpp measures it).
+#include <cmath>
+
+#include "technique/technique.h"
+
+namespace shadelab::twin::wrap_lighting {
+
+// RTR 4th ed. §10.1.
+extern const char* const kFormula = "E = sum_k E_Lk max((cos theta_ik + c_wrap) / (1 + c_wrap), 0)";
+
+// RTR 4th ed. §10.1 (wrap lighting, as used for subsurface in GPU Gems ch. 16, Green 2004).
+float wrapCosine(float cosTheta, float cWrap) { return std::max((cosTheta + cWrap) / (1.0f + cWrap), 0.0f); }
+
+CpuShader cpuTwin(const ShadeInputs& in) {
+  const float c = in.params.real("c_wrap");
+  const std::vector<Light> lights(in.lights.begin(), in.lights.end());
+  return [=](const Surface& s) {
+    glm::vec3 sum(0.0f);
+    for (const Light& L : lights) {
+      glm::vec3 l;
+      const glm::vec3 e = lightCentreIrradiance(L, s.position, s.normal, l);
+      sum += e * wrapCosine(glm::dot(s.normal, l), c);
+    }
+    return sum;
+  };
+}
+
+// Exact: the irradiance integrated over each light's visible solid angle.
+CpuShader reference(const ShadeInputs& in) {
+  const std::vector<Light> lights(in.lights.begin(), in.lights.end());
+  const GaussLegendre rule(kReferenceOrder);
+  return [=](const Surface& s) { return glm::vec3(referenceIrradiance(lights, s.position, s.normal, rule)); };
+}
+
+}  // namespace shadelab::twin::wrap_lighting
