@@ -124,23 +124,26 @@ void piecewise(double lo, double hi, std::initializer_list<double> breaks, const
   }
 }
 
-// The spherical cap of directions around unit a with cos(alpha) in [uMin, 1], in (u = cos alpha,
-// phi) with d omega = du dphi; phi from the normal's side t, so the horizon clips phi to [-w, w].
-glm::dvec3 integrateCap(glm::dvec3 a, double uMin, glm::dvec3 n, const GaussLegendre& rule, LightIntegrand f,
+// The spherical cap of directions around unit a out to angle alphaMax, in (alpha, phi) with
+// d omega = sin(alpha) dalpha dphi (smooth in alpha, unlike cos(alpha) at the axis); phi from
+// the normal's side t, so the horizon clips phi to [-w, w].
+glm::dvec3 integrateCap(glm::dvec3 a, double alphaMax, glm::dvec3 n, const GaussLegendre& rule, LightIntegrand f,
                         const void* ctx) {
   const double cosT = std::clamp(glm::dot(n, a), -1.0, 1.0), sinT = std::sqrt(1.0 - cosT * cosT);
   const glm::dvec3 t = sinT > 1e-12 ? (n - cosT * a) / sinT : perpendicular(a), b = glm::cross(a, t);
   glm::dvec3 acc(0.0);
-  // A ring first touches the horizon at u = +-sin(theta): the inner integral has a kink there.
-  piecewise(uMin, 1.0, {sinT, -sinT}, rule, [&](double u) {
-    const double sinA = std::sqrt(std::max(1.0 - u * u, 0.0));
+  // A ring first touches the horizon at alpha = |pi/2 - theta| (and pi - that): the inner
+  // integral has a kink there.
+  const double kink = std::abs(0.5 * kPiD - std::acos(cosT));
+  piecewise(0.0, alphaMax, {kink, kPiD - kink}, rule, [&](double alpha) {
+    const double u = std::cos(alpha), sinA = std::sin(alpha);
     const double w = visibleHalfArc(u * cosT, sinA * sinT);
     glm::dvec3 ring(0.0);
     for (size_t j = 0; j < rule.x.size(); ++j) {
       const double phi = w * rule.x[j];
       ring += f(u * a + sinA * (std::cos(phi) * t + std::sin(phi) * b), ctx) * (w * rule.w[j]);
     }
-    return ring;
+    return ring * sinA;
   }, acc);
   return acc;
 }
@@ -191,11 +194,10 @@ glm::dvec3 integrateLights(std::span<const Light> lights, glm::dvec3 p, glm::dve
         break;
       case LightKind::Sphere: {
         if (!(r > 0.0)) break;
-        // Outside: the cap cos(alpha) >= sqrt(1 - r^2/d^2); on or inside the sphere: a hemisphere
-        // or every direction.
-        const double uMin = d > r ? std::sqrt(1.0 - (r * r) / (d * d)) : (d == r ? 0.0 : -1.0);
+        // Outside: the cap alpha <= asin(r/d); on or inside the sphere: a hemisphere or every direction.
+        const double alphaMax = d > r ? std::asin(r / d) : (d == r ? 0.5 * kPiD : kPiD);
         const glm::dvec3 a = d > 1e-12 ? toLight / d : n;
-        sum += e * integrateCap(a, uMin, n, rule, f, ctx);
+        sum += e * integrateCap(a, alphaMax, n, rule, f, ctx);
         break;
       }
       case LightKind::Disc:
