@@ -340,3 +340,55 @@ TEST_CASE("config: [[lights]] are read and checked; default.toml lists the defau
   for (int i = 0; i < 9; ++i) nine += "[[lights]]\nkind = \"point\"\nposition = [0, 2, 0]\n";
   CHECK(test::errorOf([&] { loadConfig(cfg(nine), {}, cat); }).find("at most 8") != std::string::npos);
 }
+
+TEST_CASE("reference: the BRDF references have converged at kReferenceOrder (against 96 nodes)") {
+  // Sharp lobes (Blinn-Phong s = 128) under the default rig, on the unit sphere seen from +Z.
+  const std::vector<Light> rig = defaultLightRig();
+  const GaussLegendre rule(kReferenceOrder), fine(96);
+  std::mt19937 rng(5);
+  std::normal_distribution<float> g;
+  for (const char* name : {"phong", "blinn-phong"}) {
+    const Technique& t = findTechnique(name);
+    const ParamValues params(t.params);
+    struct Ctx {
+      glm::dvec3 n, v, albedo, specular;
+      double exponent;
+      bool blinn;
+    };
+    const LightIntegrand f = [](const glm::dvec3& w, const void* c) {
+      const Ctx& x = *static_cast<const Ctx*>(c);
+      const double cosN = std::max(glm::dot(x.n, w), 0.0);
+      double lobe;
+      if (x.blinn) {
+        const glm::dvec3 h = glm::normalize(w + x.v);
+        lobe = (x.exponent + 8) / (8 * kPi) * std::pow(std::max(glm::dot(x.n, h), 0.0), x.exponent);
+      } else {
+        const glm::dvec3 r = 2.0 * glm::dot(x.n, x.v) * x.n - x.v;
+        lobe = (x.exponent + 2) / (2 * kPi) * std::pow(std::max(glm::dot(r, w), 0.0), x.exponent);
+      }
+      return (x.albedo / kPi + x.specular * lobe) * cosN;
+    };
+    double worst = 0.0;
+    for (int i = 0; i < 200; ++i) {
+      const glm::dvec3 n = glm::normalize(glm::dvec3(g(rng), g(rng), std::abs(g(rng))));
+      const glm::dvec3 v = glm::normalize(glm::dvec3(0, 0.6, 3.2) - n);
+      const Ctx ctx{n, v, glm::dvec3(params.vec("albedo")), glm::dvec3(params.vec("specular")), params.real("exponent"),
+                    std::string(name) == "blinn-phong"};
+      const glm::dvec3 a = integrateLights(rig, n, n, rule, f, &ctx), b = integrateLights(rig, n, n, fine, f, &ctx);
+      if (b.y > 1e-3) worst = std::max(worst, std::abs(a.y - b.y) / b.y);
+      // The technique's own reference agrees with this independent integrand.
+      Surface s{};
+      s.position = glm::vec3(n);
+      s.normal = glm::vec3(n);
+      s.view = glm::vec3(v);
+      const Environment env = makeEnvironment(Image(8, 4, glm::vec3(0.0f)), 0, 0, "black");
+      const Precomputed pre;
+      const glm::vec3 tech = t.reference(ShadeInputs{params, pre, env, rig})(s) - params.vec("ambient_reflectance") * params.vec("ambient_radiance");
+      CHECK(tech.y == doctest::Approx(a.y).epsilon(1e-5));
+    }
+    MESSAGE(std::string(name) << " reference with " << kReferenceOrder << " nodes vs 96: worst relative difference " << worst);
+    // Measured 1.3e-7 (Phong) and 1.2e-4 (Blinn-Phong, s = 128): three orders below the errors
+    // these references measure (tens of percent, bench/lights_bench.cpp).
+    CHECK(worst < 5e-4);
+  }
+}

@@ -28,7 +28,7 @@ struct Light {
 };
 
 // The rig used when a config gives no [[lights]] (config/default.toml lists the same lights):
-// a warm sphere key light, a cool sphere light low on the right and a disc overhead.
+// a warm sphere key light, a cool sphere light low on the left, sunk into the floor, and a disc overhead.
 std::vector<Light> defaultLightRig();
 
 // Quadrature nodes per piece and dimension used by the techniques' references (convergence

@@ -1,0 +1,143 @@
+// Speed and accuracy of the lighting techniques under the default light rig: each technique
+// with an exact reference, its error against that reference over the object's pixels (relative
+// RMSE, max, p99 relative) and its frame time on a GL backend and on the CPU twin.
+// Run: build/shadelab-lights-bench [--width W --height H --backend osmesa --json out.json]
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+
+#include "core/error.h"
+#include "render/frame.h"
+#include "technique/registry.h"
+
+using namespace shadelab;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double medianMs(int runs, const std::function<void()>& f) {
+  std::vector<double> ms;
+  for (int i = 0; i < runs; ++i) {
+    const auto t0 = Clock::now();
+    f();
+    ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+  }
+  std::nth_element(ms.begin(), ms.begin() + ms.size() / 2, ms.end());
+  return ms[ms.size() / 2];
+}
+
+struct ErrorFigures {
+  double relRmse = 0, maxAbs = 0, p99Rel = 0;
+  size_t pixels = 0;
+};
+
+// Over the pixels that see the object only (the background is not the technique's).
+ErrorFigures errorOnObject(const Image& a, const Image& ref, const RenderJob& job) {
+  const CameraFrame f = cameraFrame(job.camera, job.width, job.height);
+  std::vector<size_t> on;
+  double sumRef2 = 0;
+  for (int y = 0; y < job.height; ++y)
+    for (int x = 0; x < job.width; ++x) {
+      float t;
+      if (!intersectObject(job.object, f.origin, cameraRay(f, {x + 0.5f, y + 0.5f}), t)) continue;
+      const size_t i = size_t(y) * job.width + x;
+      on.push_back(i);
+      sumRef2 += glm::dot(glm::dvec3(ref.pixels[i]), glm::dvec3(ref.pixels[i]));
+    }
+  ErrorFigures e;
+  e.pixels = on.size();
+  if (on.empty()) return e;
+  const double rmsRef = std::sqrt(sumRef2 / on.size()), floor = 0.01 * rmsRef + 1e-12;  // as core/diff.cpp
+  double se = 0;
+  std::vector<double> rel;
+  for (size_t i : on) {
+    const double d = glm::length(glm::dvec3(a.pixels[i]) - glm::dvec3(ref.pixels[i]));
+    se += d * d;
+    e.maxAbs = std::max(e.maxAbs, d);
+    rel.push_back(d / (glm::length(glm::dvec3(ref.pixels[i])) + floor));
+  }
+  e.relRmse = std::sqrt(se / on.size()) / (rmsRef + 1e-30);
+  const size_t k = std::min(rel.size() - 1, size_t(0.99 * rel.size()));
+  std::nth_element(rel.begin(), rel.begin() + k, rel.end());
+  e.p99Rel = rel[k];
+  return e;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"shadelab lighting techniques: error against the exact reference, and frame time"};
+  int width = 320, height = 180, frames = 9, cpuFrames = 3;
+  std::string backend = "osmesa", jsonOut;
+  std::vector<std::string> objects{"sphere", "plane"};
+  app.add_option("--width", width)->capture_default_str();
+  app.add_option("--height", height)->capture_default_str();
+  app.add_option("--frames", frames, "GL frames timed per technique")->capture_default_str();
+  app.add_option("--cpu-frames", cpuFrames, "CPU-twin frames timed per technique")->capture_default_str();
+  app.add_option("--backend", backend, "osmesa | egl | egl-gl")->capture_default_str();
+  app.add_option("--objects", objects)->delimiter(',');
+  app.add_option("--json", jsonOut, "also write the figures to this JSON file");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    // A black environment: the frames hold the technique's light only.
+    const Environment black = makeEnvironment(Image(64, 32, glm::vec3(0.0f)), 0, 0, "black");
+    GlRenderer gl(backend);
+    nlohmann::ordered_json results = nlohmann::ordered_json::array();
+    std::printf("%dx%d, default light rig, %s; medians of %d GL / %d CPU frames, %d OpenMP threads\n", width, height,
+                gl.description().c_str(), frames, cpuFrames, omp_get_max_threads());
+    std::printf("%-8s %-20s %10s %10s %10s %9s %9s %9s\n", "object", "technique", "rel RMSE", "max abs", "p99 rel",
+                "GL ms", "CPU ms", "ref ms");
+    for (const std::string& objectName : objects) {
+      for (const Technique& t : techniques()) {
+        if (!t.reference) continue;
+        RenderJob job;
+        job.technique = &t;
+        job.params = ParamValues(t.params);
+        job.object.kind = parseObjectKind(objectName);
+        if (job.object.kind == ObjectKind::Plane) {
+          job.object.center = glm::vec3(0, -1, 0);
+          job.object.radius = 2.0f;
+          job.camera = Camera{{0, 0.6f, 3.2f}, {0, -0.6f, 0}, 50};
+        }
+        job.width = width;
+        job.height = height;
+        job.env = &black;
+        const Precomputed pre = precomputeFor(job);
+        gl.prepare(job, pre);
+        gl.draw();
+        const double glMs = medianMs(frames, [&] { gl.draw(); });
+        const Image gpu = gl.read();
+        Image cpu;
+        const double cpuMs = medianMs(cpuFrames, [&] { cpu = renderCpu(job, pre); });
+        Image ref;
+        const double refMs = medianMs(1, [&] { ref = renderCpu(job, pre, true); });
+        const ErrorFigures e = errorOnObject(cpu, ref, job);
+        const ErrorFigures g = errorOnObject(gpu, cpu, job);
+        std::printf("%-8s %-20s %10.3g %10.3g %10.3g %9.2f %9.1f %9.0f\n", objectName.c_str(), t.name.c_str(),
+                    e.relRmse, e.maxAbs, e.p99Rel, glMs, cpuMs, refMs);
+        results.push_back({{"object", objectName}, {"technique", t.name}, {"quantity", quantityName(t.quantity)},
+                           {"width", width}, {"height", height}, {"object_pixels", e.pixels},
+                           {"rel_rmse_vs_reference", e.relRmse}, {"max_abs_vs_reference", e.maxAbs},
+                           {"p99_rel_vs_reference", e.p99Rel}, {"gpu_vs_cpu_rel_rmse", g.relRmse},
+                           {"backend", backend}, {"device", gl.description()}, {"gl_ms", glMs}, {"cpu_ms", cpuMs},
+                           {"reference_ms", refMs}, {"cpu_threads", omp_get_max_threads()}});
+      }
+    }
+    if (!jsonOut.empty()) {
+      std::ofstream(jsonOut) << results.dump(2) << "\n";
+      std::printf("wrote %s\n", jsonOut.c_str());
+    }
+  } catch (const Error& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
