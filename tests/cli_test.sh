@@ -39,7 +39,8 @@ for b in osmesa egl egl-gl cpu; do
   done
 done
 expect_ok "render all techniques on the torus into one folder" "$bin" render -t all --object torus --size 96x54 -o all
-[ "$(ls all | wc -l)" -eq 4 ] && ok "all: 2 techniques x 2 formats" || bad "all: 2 techniques x 2 formats" "$(ls all)"
+ntech=$("$bin" list --json | /usr/bin/python3 -c 'import json,sys; print(len(json.load(sys.stdin)))')
+[ "$(ls all | wc -l)" -eq $((2 * ntech)) ] && ok "all: $ntech techniques x 2 formats" || bad "all: $ntech techniques x 2 formats" "$(ls all)"
 expect_ok "render to a single PNG" "$bin" render -t lambert-directional --size 64x36 -o single.png
 [ -s single.png ] && ok "single PNG written" || bad "single PNG written"
 
@@ -55,6 +56,19 @@ json=$("$bin" compare --size 96x54 --json 2>/dev/null)
 [ $rc -eq 2 ] && ok "compare exits 2 when over the fail level" || bad "compare exits 2 when over the fail level (got $rc)"
 "$bin" compare --size 96x54 --fail-rel-rmse 1 --warn-rel-rmse 0 >/dev/null 2>&1; rc=$?
 [ $rc -eq 1 ] && ok "compare exits 1 when over the warn level" || bad "compare exits 1 when over the warn level (got $rc)"
+
+# --- lights: checked like every key; the exact sphere technique matches its quadrature -------
+printf '[[lights]]\nkind = "sphere"\nposition = [0, 2, 0]\nradius = -0.5\nradiance = 1\n[environment]\nfile = "%s"\n[technique]\nname = "lambert"\n' \
+  "$src/media/world/city.exr" > badlight.toml
+expect_fail "a negative light radius names file:line:col" 1 'badlight.toml:4:10: lights\[0\].radius = -0.5 is out of range' \
+  "$bin" render --config badlight.toml -o badlight-out
+no_files "nothing written for a bad light" badlight-out
+expect_fail "c_wrap = -1 is refused" 1 'params.wrap-lighting.c_wrap = -1 is out of range' \
+  "$bin" render -t wrap-lighting --set params.wrap-lighting.c_wrap=-1 -o badwrap-out
+expect_ok "sphere-light-exact matches its reference (quadrature)" "$bin" compare -t sphere-light-exact --a cpu --against reference --size 64x36
+"$bin" compare -t sphere-light-seed --a cpu --against reference --size 64x36 -o refheat >/dev/null 2>&1; rc=$?
+[ $rc -eq 2 ] && [ -s refheat/sphere-light-seed-sphere-cpu-vs-reference-error.png ] \
+  && ok "the seed's sphere formula fails against the reference, with an error map" || bad "seed vs reference (got $rc)"
 
 # --- eval and list ------------------------------------------------------------------------
 out=$("$bin" eval -t equirect-mirror --normal 0,1,0 --json 2>/dev/null)

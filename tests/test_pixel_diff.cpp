@@ -59,6 +59,13 @@ std::string realisticBug(const Technique& t, std::string text) {
   };
   if (t.name == "equirect-mirror") return swap("normalize(s.normal + s.dNdx)", "s.normal");  // LOD ignores curvature
   if (t.name == "lambert-directional") return swap("max(dot(n, l), 0.0)", "abs(dot(n, l))");  // light from behind
+  if (t.name == "lambert") return swap("max(dot(n, l), 0.0)", "abs(dot(n, l))");
+  if (t.name == "phong") return swap("(exponent + 2.0) / (2.0 * PI)", "(exponent + 1.0) / (2.0 * PI)");  // normalisation
+  if (t.name == "blinn-phong") return swap("(exponent + 8.0) / (8.0 * PI)", "(exponent + 2.0) / (2.0 * PI)");  // Phong's
+  if (t.name == "light-vector") return swap("eG += el.g * l;", "eG += el.r * l;");  // channels crossed
+  if (t.name == "wrap-lighting") return swap("(1.0 + cWrap)", "(1.0 + cWrap * cWrap)");
+  if (t.name == "sphere-light-seed") return swap("max(dot(n, l), 0.0)", "abs(dot(n, l))");
+  if (t.name == "sphere-light-exact") return swap("dot(n, toLight) / sqrt(d2)", "dot(n, normalize(toLight + n))");
   return scaled(text, "1.01");
 }
 
