@@ -70,6 +70,13 @@ ErrorFigures errorOnObject(const Image& a, const Image& ref, const RenderJob& jo
   return e;
 }
 
+// Parameter settings measured besides the defaults: a technique's own knobs against accuracy.
+std::vector<std::pair<std::string, ParamValue>> variants(const std::string& technique) {
+  if (technique == "wrap-lighting") return {{"c_wrap", 0.0f}, {"c_wrap", 0.25f}, {"c_wrap", 1.0f}};
+  if (technique == "light-vector") return {{"per_channel", false}};
+  return {};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -129,6 +136,17 @@ int main(int argc, char** argv) {
                            {"p99_rel_vs_reference", e.p99Rel}, {"gpu_vs_cpu_rel_rmse", g.relRmse},
                            {"backend", backend}, {"device", gl.description()}, {"gl_ms", glMs}, {"cpu_ms", cpuMs},
                            {"reference_ms", refMs}, {"cpu_threads", omp_get_max_threads()}});
+        // The same reference against other settings of the technique's parameters.
+        for (const auto& [param, value] : variants(t.name)) {
+          RenderJob v = job;
+          v.params.set(param, value);
+          const ErrorFigures ev = errorOnObject(renderCpu(v, precomputeFor(v)), ref, v);
+          const std::string label = "  " + param + "=" + formatValue(value);
+          std::printf("%-8s %-20s %10.3g %10.3g %10.3g\n", "", label.c_str(), ev.relRmse, ev.maxAbs, ev.p99Rel);
+          results.push_back({{"object", objectName}, {"technique", t.name}, {param, formatValue(value)},
+                             {"rel_rmse_vs_reference", ev.relRmse}, {"max_abs_vs_reference", ev.maxAbs},
+                             {"p99_rel_vs_reference", ev.p99Rel}});
+        }
       }
     }
     if (!jsonOut.empty()) {
