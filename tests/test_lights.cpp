@@ -392,3 +392,23 @@ TEST_CASE("reference: the BRDF references have converged at kReferenceOrder (aga
     CHECK(worst < 5e-4);
   }
 }
+
+TEST_CASE("point, directional and on-axis disc lights: the centre form is exact, twins equal references") {
+  const std::vector<Light> delta{{LightKind::Point, {1, 2, 0.5f}, {0, 1, 0}, 0, {3, 2, 1}},
+                                 {LightKind::Directional, {}, glm::normalize(glm::vec3(-1, 2, 1)), 0, {1, 1, 2}}};
+  const glm::vec3 n = glm::normalize(glm::vec3(0.1f, 1, 0.2f)), v = glm::normalize(glm::vec3(-0.4f, 1, 0.3f));
+  for (const char* name : {"lambert", "phong", "blinn-phong", "light-vector", "wrap-lighting"}) {
+    CAPTURE(name);
+    ParamValues p(findTechnique(name).params);
+    if (std::string(name) == "wrap-lighting") p.set("c_wrap", 0.0f);  // wrap 0 is the cosine
+    const glm::vec3 twin = evalTechnique(name, delta, glm::vec3(0), n, v, false, &p);
+    const glm::vec3 ref = evalTechnique(name, delta, glm::vec3(0), n, v, true, &p);
+    for (int c = 0; c < 3; ++c) CHECK(twin[c] == doctest::Approx(ref[c]).epsilon(1e-5));
+  }
+  // A facing disc on its axis: pi L r^2 / (r^2 + d^2), for the twin's centre form and the quadrature.
+  const std::vector<Light> disc{{LightKind::Disc, {0, 1.5f, 0}, {0, -1, 0}, 0.6f, glm::vec3(2.0f)}};
+  const glm::vec3 up(0, 1, 0);
+  const float want = float(2.0 * kPi * 0.36 / (0.36 + 2.25));
+  CHECK(evalTechnique("light-vector", disc, glm::vec3(0), up, up).x == doctest::Approx(want).epsilon(1e-5));
+  CHECK(evalTechnique("light-vector", disc, glm::vec3(0), up, up, true).x == doctest::Approx(want).epsilon(1e-5));
+}
