@@ -77,6 +77,30 @@ std::vector<std::pair<std::string, ParamValue>> variants(const std::string& tech
   return {};
 }
 
+// The seed's sphere formula against the exact one as the sphere sinks below the horizon:
+// E_seed / E_exact - 1 at angles theta of its centre from the normal.
+void printSeedSweep(nlohmann::ordered_json& results) {
+  const double pi = 3.14159265358979323846;
+  std::printf("\nsphere-light-seed / exact - 1 (theta: angle of the centre from the normal; sigma: angular radius)\n");
+  std::printf("%-10s", "sigma");
+  const double thetas[] = {0, 45, 70, 80, 85, 90, 95, 100, 110};
+  for (double t : thetas) std::printf(" %8.0f", t);
+  std::printf("\n");
+  for (double sigmaDeg : {5.0, 15.0, 30.0, 45.0}) {
+    std::printf("%-10.0f", sigmaDeg);
+    const double s2 = std::pow(std::sin(sigmaDeg * pi / 180), 2);
+    for (double t : thetas) {
+      const double c = std::cos(t * pi / 180), exact = sphereIrradianceExact(s2, c), seed = pi * s2 * std::max(c, 0.0);
+      const double rel = exact > 0 ? seed / exact - 1.0 : (seed > 0 ? INFINITY : 0.0);
+      if (exact > 0) std::printf(" %8.3f", rel);
+      else std::printf(" %8s", "(0)");
+      results.push_back({{"sweep", "sphere-light-seed vs exact"}, {"sigma_deg", sigmaDeg}, {"theta_deg", t},
+                         {"seed_over_exact_minus_1", exact > 0 ? rel : 0.0}, {"exact_over_L", exact}});
+    }
+    std::printf("\n");
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -149,6 +173,7 @@ int main(int argc, char** argv) {
         }
       }
     }
+    printSeedSweep(results);
     if (!jsonOut.empty()) {
       std::ofstream(jsonOut) << results.dump(2) << "\n";
       std::printf("wrote %s\n", jsonOut.c_str());
