@@ -2,6 +2,7 @@
 #pragma once
 #include <functional>
 #include <map>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -9,6 +10,7 @@
 #include "core/texture.h"
 #include "mapping/cubemap.h"
 #include "scene/environment.h"
+#include "scene/lights.h"
 #include "scene/scene.h"
 
 namespace shadelab {
@@ -34,6 +36,7 @@ struct ShadeInputs {
   const ParamValues& params;
   const Precomputed& pre;
   const Environment& env;
+  std::span<const Light> lights = {};  // the scene's lights (at most kMaxLights)
 };
 using CpuShader = std::function<glm::vec3(const Surface&)>;
 using CpuTwin = CpuShader (*)(const ShadeInputs&);
