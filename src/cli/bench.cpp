@@ -91,10 +91,10 @@ int runBench(const BenchFlags& f) {
   if (std::sscanf(f.size.c_str(), "%dx%d", &o.width, &o.height) != 2 || o.width < 8 || o.height < 8)
     throw Error("--size " + f.size + ": expected WxH, at least 8x8");
   const fs::path out(f.out);
-  fs::create_directories(out / "img");
   Progress progress;
   json images = json::array();
   const auto rows = report::runSweep(c, o, std::ref(progress), [&](const report::Measurement& m, const report::CaseImages& im) {
+    fs::create_directories(out / "img");  // only once something is measured: bad input writes nothing
     const std::string stem = m.technique + "-" + fs::path(m.env).stem().string();
     writePng(im.render, (out / "img" / (stem + ".png")).string(), c.output.exposure, c.output.tonemap);
     writePng(im.reference, (out / "img" / (stem + "-reference.png")).string(), c.output.exposure, c.output.tonemap);
@@ -115,6 +115,7 @@ int runBench(const BenchFlags& f) {
                     {"tolerance_reason", t.tolerance.reason}, {"has_reference", t.reference != nullptr}};
   doc["techniques"] = tech;
   doc["images"] = images;
+  fs::create_directories(out);
   std::ofstream(out / "bench.json") << doc.dump(2) << "\n";
   std::ofstream csv(out / "bench.csv");
   csv << "technique,family,env,param,value,precompute_ms,frame_ms_osmesa,frame_ms_egl,cpu_ms,bytes,rel_rmse,max_rel,p99_rel,exact\n";
@@ -210,7 +211,7 @@ int runAdvise(const AdviseFlags& f) {
     for (const char* by : {"by_time", "by_memory"}) {
       std::printf("%s (%s):\n", by, envStem.c_str());
       for (const json& r : doc[by])
-        std::printf("  %-10s %-22s %s%s%s  rel RMSE %.4g  frame %.2f ms  precompute %.1f ms  %zu bytes\n",
+        std::printf("  %-10s %-22s %s%s%s  rel RMSE %.4g  total %.2f ms  precompute %.1f ms  %zu bytes\n",
                     r["rank"].get<std::string>().c_str(), r["technique"].get<std::string>().c_str(),
                     r["param"].get<std::string>().c_str(), r["param"] == "" ? "defaults" : "=",
                     r["value"].get<std::string>().c_str(), double(r["rel_rmse"]),

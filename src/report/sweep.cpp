@@ -29,11 +29,13 @@ std::vector<SweepCase> sweepCases(const Technique& t, const ParamValues& base) {
   return cases;
 }
 
-double totalMs(const Measurement& m) {
+double frameMs(const Measurement& m) {
   if (m.frameMsOsmesa >= 0) return m.frameMsOsmesa;
   if (m.frameMsEgl >= 0) return m.frameMsEgl;
   return m.cpuMs;
 }
+
+double totalMs(const Measurement& m) { return std::max(m.precomputeMs, 0.0) + frameMs(m); }
 
 std::vector<size_t> paretoFront(const std::vector<Measurement>& rows, bool byMemory) {
   std::vector<size_t> front;

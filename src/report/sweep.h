@@ -50,6 +50,7 @@ std::vector<Measurement> runSweep(const LabConfig& c, const SweepOptions& o,
 
 // Pareto front of (time, error): no other row is both faster and more accurate. Indices.
 std::vector<size_t> paretoFront(const std::vector<Measurement>& rows, bool byMemory);
-double totalMs(const Measurement& m);  // the frame time used for ranking: osmesa, else egl, else CPU
+double frameMs(const Measurement& m);  // osmesa, else egl, else the CPU twin
+double totalMs(const Measurement& m);  // precompute + one frame: what ranking and charts use
 
 }  // namespace shadelab::report
