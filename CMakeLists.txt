@@ -42,7 +42,7 @@ target_include_directories(glad PUBLIC ${GLAD_DIR}/include)
 set_target_properties(glad PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # --- layers: core (maths, mappings, scene, images; no GL) -> gl (no technique maths) -> lab -----
-file(GLOB CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp src/mapping/*.cpp src/scene/*.cpp)
+file(GLOB CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp src/mapping/*.cpp src/scene/*.cpp src/sh/*.cpp)
 add_library(shadelab_core STATIC ${CORE_SOURCES})
 target_include_directories(shadelab_core PUBLIC src)
 target_link_libraries(shadelab_core PUBLIC glm::glm OpenImageIO::OpenImageIO PkgConfig::TOMLPP
@@ -57,7 +57,7 @@ target_link_libraries(shadelab_gl PUBLIC shadelab_core glad PkgConfig::OSMESA Pk
 # Techniques and everything above them: every family folder under src/ is picked up, so adding
 # a technique needs no CMake edit.
 file(GLOB LAB_SOURCES CONFIGURE_DEPENDS src/*/*.cpp)
-list(FILTER LAB_SOURCES EXCLUDE REGEX "/src/(core|mapping|scene|gl)/")
+list(FILTER LAB_SOURCES EXCLUDE REGEX "/src/(core|mapping|scene|sh|gl)/")
 add_library(shadelab_lab STATIC ${LAB_SOURCES})
 target_link_libraries(shadelab_lab PUBLIC shadelab_gl CLI11::CLI11)
 

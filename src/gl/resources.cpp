@@ -97,6 +97,9 @@ void setUniform(int loc, int v) { if (loc >= 0) glUniform1i(loc, v); }
 void setUniform(int loc, glm::vec2 v) { if (loc >= 0) glUniform2f(loc, v.x, v.y); }
 void setUniform(int loc, glm::vec3 v) { if (loc >= 0) glUniform3f(loc, v.x, v.y, v.z); }
 void setUniform(int loc, const glm::mat3& m) { if (loc >= 0) glUniformMatrix3fv(loc, 1, GL_FALSE, &m[0][0]); }
+void setUniform(int loc, const std::vector<glm::vec3>& v) {
+  if (loc >= 0 && !v.empty()) glUniform3fv(loc, GLsizei(v.size()), &v[0].x);
+}
 void setUniform(int loc, const ParamValue& v) {
   if (auto f = std::get_if<float>(&v)) setUniform(loc, *f);
   else if (auto i = std::get_if<int>(&v)) setUniform(loc, *i);

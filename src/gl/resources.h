@@ -2,6 +2,7 @@
 // render target read back as linear RGB, a full-screen triangle, and typed uniforms.
 #pragma once
 #include <glm/glm.hpp>
+#include <vector>
 
 #include "core/image.h"
 #include "core/params.h"
@@ -53,6 +54,7 @@ void setUniform(int location, int v);
 void setUniform(int location, glm::vec2 v);
 void setUniform(int location, glm::vec3 v);
 void setUniform(int location, const glm::mat3& m);
+void setUniform(int location, const std::vector<glm::vec3>& v);  // a vec3 array from element 0
 void useProgram(unsigned id);
 void finish();  // glFinish: the frame is done when this returns
 

@@ -73,6 +73,7 @@ void GlRenderer::prepare(const RenderJob& job, const Precomputed& pre) {
   for (const auto& [name, value] : job.params.all()) gl::setUniform(prog.uniform("u_" + name), value);
   for (const auto& [name, v] : pre.vec3s) gl::setUniform(prog.uniform(name), v);
   for (const auto& [name, v] : pre.floats) gl::setUniform(prog.uniform(name), v);
+  for (const auto& [name, v] : pre.vec3Arrays) gl::setUniform(prog.uniform(name), v);
   preTextures_.clear();
   int unit = 1;
   for (const auto& [name, tex] : pre.textures) {

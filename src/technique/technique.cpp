@@ -8,6 +8,7 @@ float quantityToRadiance(Quantity q) { return q == Quantity::Radiance ? 1.0f : 1
 size_t Precomputed::bytes() const {
   size_t n = vec3s.size() * sizeof(glm::vec3) + floats.size() * sizeof(float);
   for (const auto& [name, tex] : textures) n += tex.bytes();
+  for (const auto& [name, a] : vec3Arrays) n += a.size() * sizeof(glm::vec3);
   return n;
 }
 

@@ -24,6 +24,7 @@ struct Precomputed {
   std::map<std::string, Texture2D> textures;
   std::map<std::string, glm::vec3> vec3s;
   std::map<std::string, float> floats;
+  std::map<std::string, std::vector<glm::vec3>> vec3Arrays;  // uniform vec3 name[N]: the first size() set
   size_t bytes() const;  // the representation's size, for the speed/accuracy chart
 };
 

@@ -1,0 +1,31 @@
+// Constant ambient. GLSL twin: glsl/irradiance/constant_ambient.glsl.
+#include <glm/glm.hpp>
+
+#include "core/conventions.h"
+#include "irradiance/ground_truth.h"
+#include "technique/technique.h"
+
+namespace shadelab::twin::constant_ambient {
+
+// RTR 4th ed. §10.6: a material shows c_amb L_A = c_amb E / pi.
+extern const char* const kFormula = "E = pi L_A, L_A = the environment's mean radiance or given";
+
+// L_A = (1 / 4pi) sum L dOmega.
+Precomputed precompute(const Environment& env, const ParamValues&) {
+  Precomputed p;
+  p.vec3s["u_envMeanRadiance"] = irradiance::meanRadiance(env).all;
+  return p;
+}
+
+// RTR 4th ed. §10.6.
+glm::vec3 constantAmbient(glm::vec3 la) { return conv::kPi * la; }
+
+CpuShader cpuTwin(const ShadeInputs& in) {
+  const glm::vec3 e = constantAmbient(in.params.flag("from_env") ? in.pre.vec3s.at("u_envMeanRadiance")
+                                                                  : in.params.vec("ambient_radiance"));
+  return [=](const Surface&) { return e; };
+}
+
+CpuShader reference(const ShadeInputs& in) { return irradiance::groundTruthShader(in.env); }
+
+}  // namespace shadelab::twin::constant_ambient

@@ -1,0 +1,52 @@
+// Irradiance from spherical harmonics. GLSL twin: glsl/irradiance/sh_irradiance.glsl.
+#include <glm/glm.hpp>
+
+#include "irradiance/ground_truth.h"
+#include "sh/sh.h"
+#include "technique/technique.h"
+
+namespace shadelab::twin::sh_irradiance {
+
+// Ramamoorthi & Hanrahan 2001, "An Efficient Representation for Irradiance Environment Maps".
+extern const char* const kFormula =
+    "E(n) = sum_lm A_l w_l L_lm Y_lm(n), L_lm = sum L Y_lm dOmega; order 3: E = n^T M n, n = (x, y, z, 1)";
+
+// Projection with exact texel solid angles, zonal convolution with A_l, the window w_l.
+Precomputed precompute(const Environment& env, const ParamValues& p) {
+  const int order = p.integer("order");
+  const sh::Coeffs radiance = sh::project(env.map.levels[0], order, glm::transpose(env.envFromWorld));
+  const sh::Window window = sh::Window(p.integer("window"));
+  Precomputed pre;
+  auto& e = pre.vec3Arrays["u_shIrradiance"];
+  for (const glm::dvec3& c : sh::irradianceCoeffs(radiance, window)) e.emplace_back(c);
+  if (order == 3) pre.vec3Arrays["u_rhM"] = sh::rhMatrix(sh::applyWindow(radiance, window));
+  return pre;
+}
+
+// R&H 2001 eq. 12.
+glm::vec3 rhQuadratic(const std::vector<glm::vec3>& m, glm::vec3 d) {
+  const glm::vec4 n(d, 1.0f);
+  glm::vec3 e(0.0f);
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) e += (n[i] * n[j]) * m[i * 4 + j];
+  return e;
+}
+
+// Sloan 2008 recurrence (sh::evaluateFloat) or the R&H quadratic form, then the clamp policy.
+glm::vec3 shIrradiance(const Precomputed& pre, glm::vec3 normal, int order, bool clampNegative) {
+  const glm::vec3 e = order == 3 ? rhQuadratic(pre.vec3Arrays.at("u_rhM"), sh::toShAxes(normal))
+                                 : sh::evaluateFloat(pre.vec3Arrays.at("u_shIrradiance").data(), order, normal);
+  return clampNegative ? glm::max(e, glm::vec3(0.0f)) : e;
+}
+
+CpuShader cpuTwin(const ShadeInputs& in) {
+  const int order = in.params.integer("order");
+  const bool clampNegative = in.params.flag("clamp_negative");
+  const Precomputed* pre = &in.pre;
+  return [=](const Surface& s) { return shIrradiance(*pre, s.normal, order, clampNegative); };
+}
+
+// Brute force over every texel (irradiance/ground_truth.h).
+CpuShader reference(const ShadeInputs& in) { return irradiance::groundTruthShader(in.env); }
+
+}  // namespace shadelab::twin::sh_irradiance

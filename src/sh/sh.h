@@ -1,0 +1,78 @@
+// Real spherical harmonics of any order: basis, projection, least-squares fit, zonal
+// convolution with the clamped cosine, windowing and the power spectrum. No GL.
+//
+// Convention (named in every output, kConvention): real, orthonormal on the unit sphere, NO
+// Condon-Shortley phase (Ramamoorthi & Hanrahan 2001, Sloan 2008 "Stupid SH Tricks" without the
+// (-1)^m), index i = l(l+1) + m, bands l = 0 .. order-1 (order 3 = "SH9"):
+//   Y_l^m = sqrt2 K_l^m cos(m phi) P_l^m(cos theta)   (m > 0)
+//   Y_l^0 = K_l^0 P_l(cos theta)
+//   Y_l^m = sqrt2 K_l^|m| sin(|m| phi) P_l^|m|(cos theta)   (m < 0),  K_l^m = sqrt((2l+1)/4pi (l-m)!/(l+m)!)
+// SH axes (x, y, z) = lab (z, x, y): the SH pole z is the lab's up +Y, a proper rotation, so
+// (Y_1^-1, Y_1^0, Y_1^1) = 0.488603 (y, z, x)_sh = 0.488603 (lab x, lab y, lab z).
+#pragma once
+#include <glm/glm.hpp>
+#include <string>
+#include <vector>
+
+#include "core/image.h"
+
+namespace shadelab::sh {
+
+inline constexpr int kMaxOrder = 32;  // bands 0..31; the float recurrence is fine this far
+extern const char* const kConvention;
+
+inline int coeffCount(int order) { return order * order; }
+inline int index(int l, int m) { return l * (l + 1) + m; }
+// Lab direction -> SH axes (x, y, z)_sh = (lab z, lab x, lab y).
+inline glm::dvec3 toShAxes(glm::dvec3 d) { return {d.z, d.x, d.y}; }
+inline glm::vec3 toShAxes(glm::vec3 d) { return {d.z, d.x, d.y}; }
+
+using Coeffs = std::vector<glm::dvec3>;  // RGB per coefficient, index(l, m)
+
+// Fast path: fully normalised associated-Legendre recurrence times Re/Im (x + iy)^m, in float,
+// no trigonometry (the same code as glsl/irradiance/sh_basis.glsl). dir: unit, lab axes.
+void evalBasis(int order, glm::vec3 dir, float* out);
+// sum_i c_i Y_i(dir) with that recurrence, float; twin of shEvaluate() in the GLSL.
+glm::vec3 evaluateFloat(const glm::vec3* c, int order, glm::vec3 dir);
+// Slow reference: std::assoc_legendre (no Condon-Shortley phase in libstdc++) and factorials
+// through lgamma, double, with theta and phi from acos/atan2.
+double basisReference(int l, int m, glm::dvec3 dir);
+glm::dvec3 evaluate(const Coeffs& c, glm::dvec3 dir);  // double, reference basis-free (recurrence in double)
+
+// Projection of a lat-long radiance map (mapping/equirect.h) with each texel's exact solid
+// angle, midpoint rule. worldFromMap: a rotation about +Y (Environment's), directions in world.
+// Separable: per row, sums of L cos(m phi), L sin(m phi), then the row's Legendre values, so a
+// texel costs 3 (2 order - 1) multiply-adds.
+Coeffs project(const Image& latlong, int order, const glm::mat3& worldFromMap = glm::mat3(1.0f));
+// The same with the reference basis at every texel (slow; tests and the benchmark).
+Coeffs projectReference(const Image& latlong, int order, const glm::mat3& worldFromMap = glm::mat3(1.0f));
+
+// Least squares (the seed's "SH solutions"): minimise sum_k w_k |B c - b|^2 with B_ki = Y_i(d_k)
+// the matrix of basis functions and b the matrix of observed values; normal equations solved
+// by Cholesky in double. Throws Error when the samples cannot determine the coefficients.
+Coeffs fitLeastSquares(const std::vector<glm::vec3>& dirs, const std::vector<glm::vec3>& values,
+                       const std::vector<double>& weights, int order);
+
+// Clamped-cosine zonal coefficients A_l (Ramamoorthi & Hanrahan 2001, eq. 8): E_lm = A_l L_lm.
+double clampedCosineA(int l);
+
+enum class Window { None = 0, Hann = 1, Lanczos = 2 };
+Window parseWindow(const std::string& name);  // none | hann | lanczos; throws Error otherwise
+const char* windowName(Window w);
+// Per-band factor for an order-`order` expansion (Sloan 2008): Hann (1 + cos(pi l / order)) / 2,
+// Lanczos sinc(pi l / order); band 0 is always 1, so the white furnace is kept.
+double windowFactor(Window w, int l, int order);
+Coeffs applyWindow(const Coeffs& c, Window w);
+// Irradiance coefficients A_l w_l L_lm.
+Coeffs irradianceCoeffs(const Coeffs& radiance, Window w);
+
+// Power per band per channel: sum over m of c_lm^2 (unchanged by rotations and sign conventions).
+std::vector<glm::dvec3> powerSpectrum(const Coeffs& c);
+
+// The R&H 2001 nine-coefficient irradiance as E = n^T M n, n = (x, y, z, 1) in SH axes (eq. 12),
+// from (windowed) radiance coefficients of order >= 3; M row-major, symmetric, RGB per entry.
+std::vector<glm::vec3> rhMatrix(const Coeffs& radiance);
+
+int orderOf(const Coeffs& c);  // sqrt(size); throws Error unless a square
+
+}  // namespace shadelab::sh

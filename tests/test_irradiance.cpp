@@ -1,0 +1,187 @@
+// Irradiance: the brute-force ground truth against closed forms, and every irradiance technique
+// against it (white furnace, analytic skies, SH ringing on sunrise and its windowing).
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "helpers.h"
+#include "irradiance/ground_truth.h"
+#include "mapping/equirect.h"
+#include "sh/sh.h"
+#include "technique/registry.h"
+
+using namespace shadelab;
+
+namespace {
+
+glm::vec3 evalTwin(const Technique& t, const Environment& env, glm::vec3 n, const ParamValues& p, const Precomputed& pre) {
+  Surface s{};
+  s.normal = glm::normalize(n);
+  s.view = s.normal;
+  return t.cpu(ShadeInputs{p, pre, env})(s);
+}
+
+// Sky L_s above the horizon, ground L_g below (even height: the horizon is a row boundary).
+Environment skyOverGround(glm::vec3 sky, glm::vec3 ground) {
+  Image img(512, 256);
+  for (int j = 0; j < 256; ++j)
+    for (int i = 0; i < 512; ++i) img.at(i, j) = j < 128 ? sky : ground;
+  return makeEnvironment(std::move(img), 0, 0, "sky-over-ground");
+}
+
+// A disc of angular radius sigma about axis, radiance L, texels covered in 8x8 subsamples.
+Environment disc(glm::vec3 axis, double sigma, float L) {
+  const int h = 512, w = 1024, sub = 8;
+  Image img(w, h);
+  const double cosS = std::cos(sigma);
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      int in = 0;
+      for (int a = 0; a < sub; ++a)
+        for (int b = 0; b < sub; ++b)
+          in += glm::dot(equirect::equirectUvToDir({(i + (a + 0.5f) / sub) / w, (j + (b + 0.5f) / sub) / h}), axis) > cosS;
+      img.at(i, j) = glm::vec3(L * float(in) / (sub * sub));
+    }
+  return makeEnvironment(std::move(img), 0, 0, "disc");
+}
+
+std::vector<const Technique*> irradianceTechniques() {
+  std::vector<const Technique*> out;
+  for (const Technique& t : techniques())
+    if (t.quantity == Quantity::Irradiance) out.push_back(&t);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("ground truth: constant sky E = pi L, sky over ground, and a small disc, in closed form") {
+  const irradiance::GroundTruth furnace(makeEnvironment(Image(1024, 512, glm::vec3(0.8f)), 0, 0, "furnace"));
+  for (glm::vec3 n : irradiance::sphereDirections(40)) CHECK(furnace.irradiance(n).x == doctest::Approx(M_PI * 0.8).epsilon(1e-5));
+
+  const glm::vec3 sky(1.0f, 0.8f, 0.6f), ground(0.2f, 0.3f, 0.1f);
+  const irradiance::GroundTruth sg(skyOverGround(sky, ground));
+  for (glm::vec3 n : irradiance::sphereDirections(40)) {
+    const double c = n.y;
+    const glm::dvec3 e = M_PI * (glm::dvec3(sky) * (1 + c) / 2.0 + glm::dvec3(ground) * (1 - c) / 2.0);
+    CHECK(glm::length(sg.irradiance(n) - e) < 1e-4 * glm::length(e));  // midpoint rule, 256 rows
+  }
+
+  // A cap fully above the tangent plane: E = pi sin^2(sigma) L cos(theta) (Snyder 1996).
+  const glm::vec3 axis = glm::normalize(glm::vec3(0.3f, 0.8f, -0.4f));
+  const double sigma = 10.0 * M_PI / 180;
+  const irradiance::GroundTruth d(disc(axis, sigma, 5.0f));
+  for (glm::vec3 n : irradiance::sphereDirections(200)) {
+    const double c = glm::dot(n, axis);
+    if (c < std::sin(sigma) + 0.05) continue;
+    const double e = M_PI * std::sin(sigma) * std::sin(sigma) * 5.0 * c;
+    CHECK(d.irradiance(n).x == doctest::Approx(e).epsilon(2e-3));  // coverage sampled 8x8 per texel
+  }
+  CHECK(d.irradiance(-axis).x == 0.0);
+}
+
+TEST_CASE("irradiance: white furnace, every irradiance technique returns pi L at every normal") {
+  const float L = 0.6f;
+  const Environment furnace = makeEnvironment(Image(256, 128, glm::vec3(L)), 25, 0, "furnace");
+  const auto ts = irradianceTechniques();
+  CHECK(ts.size() >= 6);
+  for (const Technique* t : ts) {
+    for (int order : {1, 3, 8}) {
+      ParamValues p(t->params);
+      if (t->param("order")) p.set("order", order), p.set("window", 1);
+      else if (order != 1) continue;
+      const Precomputed pre = t->precompute ? t->precompute(furnace, p) : Precomputed{};
+      for (glm::vec3 n : irradiance::sphereDirections(60)) {
+        CAPTURE(t->name);
+        CAPTURE(order);
+        CAPTURE(n);
+        const glm::vec3 e = evalTwin(*t, furnace, n, p, pre);
+        // 128 rows: the SH terms of a constant map are ~1e-4 L00 by quadrature, not 0.
+        CHECK(glm::length(e - glm::vec3(M_PI * L)) < 2e-3f * float(M_PI) * L);
+      }
+    }
+  }
+}
+
+TEST_CASE("irradiance: hemisphere-exact and ambient-cube on sky over ground; hemisphere-sine at 0, 90, 180 degrees") {
+  const glm::vec3 sky(1.0f, 0.8f, 0.6f), ground(0.2f, 0.3f, 0.1f);
+  const Environment env = skyOverGround(sky, ground);
+  const irradiance::GroundTruth gt(env);
+  const Technique& exact = findTechnique("hemisphere-exact");
+  const Technique& sine = findTechnique("hemisphere-sine");
+  const Technique& cube = findTechnique("ambient-cube");
+  ParamValues pe(exact.params), ps(sine.params), pc(cube.params);
+  const Precomputed pre = exact.precompute(env, pe), pres = sine.precompute(env, ps), prc = cube.precompute(env, pc);
+  CHECK(glm::length(pre.vec3s.at("u_envSkyRadiance") - sky) < 1e-5f);
+  CHECK(glm::length(pre.vec3s.at("u_envGroundRadiance") - ground) < 1e-5f);
+  for (glm::vec3 n : irradiance::sphereDirections(100)) {
+    const glm::vec3 truth(gt.irradiance(n));
+    CHECK(glm::length(evalTwin(exact, env, n, pe, pre) - truth) < 2e-4f * glm::length(truth));
+    // Sky over ground depends on n.y only; the cube holds E(+-y) exactly and mixes the side
+    // faces, which are (E(+y) + E(-y)) / 2: n_y^2 E(+-y) + (1 - n_y^2) E(side) is then exact
+    // only on the axes; check the axes.
+  }
+  for (glm::vec3 a : {glm::vec3(1, 0, 0), glm::vec3(0, 1, 0), glm::vec3(0, -1, 0), glm::vec3(0, 0, -1)}) {
+    const glm::vec3 truth(gt.irradiance(a));
+    CHECK(glm::length(evalTwin(cube, env, a, pc, prc) - truth) < 1e-5f * glm::length(truth));
+  }
+  for (float deg : {0.0f, 90.0f, 180.0f}) {
+    const glm::vec3 n(std::sin(glm::radians(deg)), std::cos(glm::radians(deg)), 0.0f);
+    const glm::vec3 truth(gt.irradiance(n));
+    CHECK(glm::length(evalTwin(sine, env, n, ps, pres) - truth) < 2e-4f * glm::length(truth));
+  }
+  // In between the sine form departs from the exact one (by up to ~10% of the sky/ground gap).
+  const glm::vec3 n45(std::sin(glm::radians(45.0f)), std::cos(glm::radians(45.0f)), 0.0f);
+  CHECK(std::abs(evalTwin(sine, env, n45, ps, pres).x - evalTwin(exact, env, n45, pe, pre).x) > 0.01f);
+}
+
+TEST_CASE("irradiance: the SH technique's order-3 R&H path equals its general recurrence path") {
+  const Environment env = loadEnvironment(test::mediaPath("world/studio.exr"), 40, 0);
+  const Technique& t = findTechnique("sh-irradiance");
+  ParamValues p(t.params);
+  p.set("order", 3);
+  const Precomputed pre = t.precompute(env, p);
+  for (glm::vec3 n : irradiance::sphereDirections(100)) {
+    const glm::vec3 rh = evalTwin(t, env, n, p, pre);
+    const glm::vec3 loop = sh::evaluateFloat(pre.vec3Arrays.at("u_shIrradiance").data(), 3, n);
+    CHECK(glm::length(rh - loop) < 1e-5f * glm::length(rh) + 1e-6f);
+  }
+}
+
+TEST_CASE("irradiance: SH9 on sunrise rings negative; Hann and Lanczos windows reduce it; no NaN") {
+  const Environment env = loadEnvironment(test::mediaPath("world/sunrise.exr"), 0, 0);
+  const Technique& t = findTechnique("sh-irradiance");
+  const std::vector<glm::vec3> normals = irradiance::sphereDirections(4000);
+  auto minimum = [&](int window, bool clamp) {
+    ParamValues p(t.params);
+    p.set("order", 3), p.set("window", window), p.set("clamp_negative", clamp);
+    const Precomputed pre = t.precompute(env, p);
+    float lo = 1e30f;
+    for (glm::vec3 n : normals) {
+      const glm::vec3 e = evalTwin(t, env, n, p, pre);
+      CHECK(std::isfinite(e.x + e.y + e.z));
+      lo = std::min({lo, e.x, e.y, e.z});
+    }
+    return lo;
+  };
+  const float none = minimum(0, false), hann = minimum(1, false), lanczos = minimum(2, false);
+  MESSAGE("sunrise SH9 min E: none " << none << ", hann " << hann << ", lanczos " << lanczos);
+  CHECK(none < 0.0f);
+  CHECK(hann > none);
+  CHECK(lanczos > none);
+  CHECK(minimum(0, true) == 0.0f);  // the clamp policy
+}
+
+TEST_CASE("irradiance: the irradiance map's SH fast path against its brute-force path") {
+  const Environment env = loadEnvironment(test::mediaPath("world/city.exr"), 0, 0);
+  const Technique& t = findTechnique("irradiance-map");
+  ParamValues fast(t.params), slow(t.params);
+  fast.set("height", 16), slow.set("height", 16), slow.set("fast", false);
+  const Image a = t.precompute(env, fast).textures.at("u_irradianceMap").levels[0];
+  const Image b = t.precompute(env, slow).textures.at("u_irradianceMap").levels[0];
+  double num = 0, den = 0;
+  for (size_t i = 0; i < a.pixels.size(); ++i) {
+    const glm::vec3 d = a.pixels[i] - b.pixels[i];
+    num += glm::dot(d, d), den += glm::dot(b.pixels[i], b.pixels[i]);
+  }
+  CHECK(std::sqrt(num / den) < 5e-3);  // the goal for the fast path
+}
