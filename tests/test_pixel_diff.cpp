@@ -59,6 +59,12 @@ std::string realisticBug(const Technique& t, std::string text) {
   };
   if (t.name == "equirect-mirror") return swap("normalize(s.normal + s.dNdx)", "s.normal");  // LOD ignores curvature
   if (t.name == "lambert-directional") return swap("max(dot(n, l), 0.0)", "abs(dot(n, l))");  // light from behind
+  if (t.name == "irradiance-map") return swap("(uv.y * (h - 1.0) + 0.5) / h", "uv.y");  // rows as the env's
+  if (t.name == "sh-irradiance") return swap("vec3(normal.z, normal.x, normal.y)", "normal");  // SH axes not mapped
+  if (t.name == "hemisphere-exact") return swap("float c = n.y;", "float c = n.z;");  // Z-up seed axes
+  if (t.name == "hemisphere-sine") return swap("PI * (a * sky + (1.0 - a) * ground)", "PI * a * sky + (1.0 - a) * ground");  // the seed's missing pi
+  if (t.name == "ambient-cube") return swap("n.y < 0.0 ? 3 : 2", "n.y < 0.0 ? 2 : 3");  // faces swapped
+  if (t.name == "constant-ambient") return swap("PI * la", "la");  // radiance for irradiance
   return scaled(text, "1.01");
 }
 

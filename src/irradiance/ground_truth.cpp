@@ -47,16 +47,6 @@ std::vector<glm::dvec3> GroundTruth::irradiance(const std::vector<glm::vec3>& no
   return out;
 }
 
-Image irradianceMapBruteForce(const GroundTruth& gt, int w, int h, const glm::mat3& worldFromMap) {
-  std::vector<glm::vec3> normals;
-  for (int j = 0; j < h; ++j)
-    for (int i = 0; i < w; ++i) normals.push_back(worldFromMap * equirect::equirectUvToDir({(i + 0.5f) / w, (j + 0.5f) / h}));
-  const std::vector<glm::dvec3> e = gt.irradiance(normals);
-  Image img(w, h);
-  for (size_t k = 0; k < e.size(); ++k) img.pixels[k] = glm::vec3(e[k]);
-  return img;
-}
-
 CpuShader groundTruthShader(const Environment& env) {
   auto gt = std::make_shared<const GroundTruth>(env);
   return [gt](const Surface& s) { return glm::vec3(gt->irradiance(s.normal)); };

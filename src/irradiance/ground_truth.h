@@ -27,10 +27,6 @@ class GroundTruth {
   std::vector<float> x_, y_, z_, r_, g_, b_;  // direction and L dOmega per texel (SoA for SIMD)
 };
 
-// Lat-long map of E over texel-centre normals (w x h, in the environment map's own frame so that
-// it is looked up like the environment), by brute force.
-Image irradianceMapBruteForce(const GroundTruth& gt, int w, int h, const glm::mat3& worldFromMap);
-
 // The `reference` CpuShader of every irradiance technique: brute force at each normal.
 CpuShader groundTruthShader(const Environment& env);
 

@@ -17,18 +17,35 @@ extern const char* const kFormula =
 // maps (bench/irradiance_bench.cpp measures it).
 constexpr int kFastOrder = 16;
 
+// Row j holds polar angle theta = j pi / (h - 1), so the first and last rows sit on the poles
+// (one value each: no seam in E there); columns are the environment's.
+glm::vec3 mapNormal(int i, int j, int w, int h) {
+  return equirect::equirectUvToDir({(i + 0.5f) / w, float(j) / float(h - 1)});
+}
+// The texture coordinate of a normal: the environment's, with v moved onto those rows.
+glm::vec2 mapUv(glm::vec3 dMap, int h) {
+  const glm::vec2 uv = equirect::equirectDirToUv(dMap);
+  return {uv.x, (uv.y * float(h - 1) + 0.5f) / float(h)};
+}
+
 // Fast: project to SH, convolve with A_l, evaluate at each map texel (Ramamoorthi & Hanrahan
 // 2001). Slow: brute force at each map texel (irradiance/ground_truth.h).
 Image irradianceMapImage(const Environment& env, int height, bool fast) {
   const int w = 2 * height, h = height;
   const glm::mat3 worldFromMap = glm::transpose(env.envFromWorld);
-  if (!fast) return irradiance::irradianceMapBruteForce(irradiance::GroundTruth(env), w, h, worldFromMap);
-  const sh::Coeffs e = sh::irradianceCoeffs(sh::project(env.map.levels[0], kFastOrder, worldFromMap), sh::Window::None);
-  Image img(w, h);
-#pragma omp parallel for
+  std::vector<glm::vec3> normals;
   for (int j = 0; j < h; ++j)
-    for (int i = 0; i < w; ++i)
-      img.at(i, j) = glm::vec3(sh::evaluate(e, worldFromMap * equirect::equirectUvToDir({(i + 0.5f) / w, (j + 0.5f) / h})));
+    for (int i = 0; i < w; ++i) normals.push_back(worldFromMap * mapNormal(i, j, w, h));
+  std::vector<glm::dvec3> e(normals.size());
+  if (fast) {
+    const sh::Coeffs c = sh::irradianceCoeffs(sh::project(env.map.levels[0], kFastOrder, worldFromMap), sh::Window::None);
+#pragma omp parallel for
+    for (size_t k = 0; k < normals.size(); ++k) e[k] = sh::evaluate(c, normals[k]);
+  } else {
+    e = irradiance::GroundTruth(env).irradiance(normals);
+  }
+  Image img(w, h);
+  for (size_t k = 0; k < e.size(); ++k) img.pixels[k] = glm::vec3(e[k]);
   return img;
 }
 
@@ -40,7 +57,7 @@ Precomputed precompute(const Environment& env, const ParamValues& p) {
 }
 
 glm::vec3 irradianceMap(const Texture2D& map, const glm::mat3& envFromWorld, glm::vec3 n) {
-  return map.sampleLod(equirect::equirectDirToUv(envFromWorld * n), 0.0f);
+  return map.sampleLod(mapUv(envFromWorld * n, map.height()), 0.0f);
 }
 
 CpuShader cpuTwin(const ShadeInputs& in) {

@@ -65,7 +65,6 @@ void GlRenderer::prepare(const RenderJob& job, const Precomputed& pre) {
   gl::setUniform(u("u_objectRadius"), job.object.radius);
   gl::setUniform(u("u_objectMinorRadius"), job.object.minorRadius);
   gl::setUniform(u("u_quantityToRadiance"), quantityToRadiance(job.technique->quantity));
-  envTexture_->bind(0);
   gl::setUniform(u("u_env"), 0);
   gl::setUniform(u("u_envSize"), glm::vec2(job.env->map.width(), job.env->map.height()));
   gl::setUniform(u("u_envMaxLevel"), float(job.env->map.maxLevel()));
@@ -81,6 +80,8 @@ void GlRenderer::prepare(const RenderJob& job, const Precomputed& pre) {
     t->bind(unit);
     gl::setUniform(prog.uniform(name), unit++);
   }
+  // Last: creating a texture binds it to the active unit, which would replace the environment.
+  envTexture_->bind(0);
 }
 
 void GlRenderer::draw() {
