@@ -39,7 +39,8 @@ for b in osmesa egl egl-gl cpu; do
   done
 done
 expect_ok "render all techniques on the torus into one folder" "$bin" render -t all --object torus --size 96x54 -o all
-[ "$(ls all | wc -l)" -eq 4 ] && ok "all: 2 techniques x 2 formats" || bad "all: 2 techniques x 2 formats" "$(ls all)"
+ntech=$("$bin" list --json | /usr/bin/python3 -c 'import json,sys; print(len(json.load(sys.stdin)))')
+[ "$(ls all | wc -l)" -eq $((2 * ntech)) ] && ok "all: $ntech techniques x 2 formats" || bad "all: $ntech techniques x 2 formats" "$(ls all)"
 expect_ok "render to a single PNG" "$bin" render -t lambert-directional --size 64x36 -o single.png
 [ -s single.png ] && ok "single PNG written" || bad "single PNG written"
 
@@ -69,7 +70,21 @@ expect_fail "eval --dirs names the bad line" 1 'baddirs.txt:2:' "$bin" eval -t l
 out=$("$bin" list --json)
 /usr/bin/python3 -c 'import json,sys; d=json.loads(sys.argv[1]); assert {t["name"] for t in d} >= {"equirect-mirror","lambert-directional"}' "$out" \
   && ok "list --json names both techniques" || bad "list --json" "$out"
-for sub in render compare eval list; do
+# --- sh: coefficients ordered by l then m, the convention named, the spectrum per band ------
+out=$("$bin" sh --env "$src/media/world/sunrise.exr" --order 4 --window hann --json 2>/dev/null)
+/usr/bin/python3 -c '
+import json,sys
+d=json.loads(sys.argv[1]); c=d["coefficients"]; s=d["spectrum"]
+assert len(c)==16 and all(len(x)==3 for x in c) and len(s)==4 and "Condon-Shortley" in d["convention"] and d["window"]=="hann"
+for l in range(4):
+    for ch in range(3): assert abs(s[l][ch]-sum(c[l*l+k][ch]**2 for k in range(2*l+1)))<=1e-9*(1+s[l][ch])
+' "$out" && ok "sh --json: 16 coefficients, convention, spectrum = sum over m of c^2" || bad "sh --json" "$out"
+out=$("$bin" sh --env "$src/media/world/city.exr" --order 3 --glsl 2>/dev/null)
+grep -q 'const vec3 SH_IRRADIANCE\[9\]' <<<"$out" && grep -q 'vec3 shIrradiance(vec3 n)' <<<"$out" && ok "sh --glsl prints a snippet" || bad "sh --glsl" "$out"
+expect_fail "sh: missing env names it" 1 'nowhere.exr: no such file' "$bin" sh --env nowhere.exr
+expect_fail "sh: order out of range" 1 'order 0: out of range' "$bin" sh --env "$src/media/world/city.exr" --order 0
+expect_fail "sh: unknown window" 1 "unknown SH window 'box'" "$bin" sh --env "$src/media/world/city.exr" --window box
+for sub in render compare eval list sh; do
   "$bin" $sub --help >/dev/null 2>&1 && ok "$sub --help" || bad "$sub --help"
 done
 

@@ -15,6 +15,7 @@
 
 #include "core/config.h"
 #include "core/diff.h"
+#include "cli/sh.h"
 #include "core/error.h"
 #include "render/frame.h"
 #include "technique/registry.h"
@@ -352,6 +353,8 @@ int run(int argc, char** argv) {
   bool listJson = false;
   auto* list = app.add_subcommand("list", "list the technique registry");
   list->add_flag("--json", listJson, "print JSON");
+  ShCommand shc;
+  auto* shcmd = shc.add(app);
 
   try {
     app.parse(argc, argv);
@@ -363,6 +366,7 @@ int run(int argc, char** argv) {
     if (*compare) return cmdCompare(cmpf, cf);
     if (*eval) return cmdEval(ef, normal, view, dirs, evalJson);
     if (*list) return cmdList(listJson);
+    if (*shcmd) return shc.run();
   } catch (const Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return *compare ? 3 : 1;

@@ -1,0 +1,96 @@
+#include "cli/sh.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "core/error.h"
+#include "render/frame.h"
+#include "scene/environment.h"
+#include "sh/sh.h"
+
+namespace shadelab::cli {
+
+CLI::App* ShCommand::add(CLI::App& app) {
+  auto* c = app.add_subcommand("sh", "project an environment onto real spherical harmonics (coefficients, spectrum, GLSL)");
+  c->add_option("--env,-e", env, "environment map (equirectangular, 2:1)")->required();
+  c->add_option("--order,-l", order, "bands 0..order-1 (3 = SH9), 1.." + std::to_string(sh::kMaxOrder))->capture_default_str();
+  c->add_option("--window,-w", window, "none | hann | lanczos (Sloan 2008), applied per band")->capture_default_str();
+  c->add_option("--rotation", rotation, "degrees about +Y, as environment.rotation")->capture_default_str();
+  c->add_flag("--json", json, "print JSON");
+  c->add_flag("--glsl", glsl, "print a GLSL snippet: irradiance coefficients and shIrradiance(n)");
+  return c;
+}
+
+namespace {
+
+std::string vec3Glsl(glm::dvec3 v) {
+  char b[128];
+  std::snprintf(b, sizeof b, "vec3(%.9g, %.9g, %.9g)", v.x, v.y, v.z);
+  return b;
+}
+
+// The recurrence of glsl/irradiance/sh_irradiance.glsl, reading a constant array.
+std::string basisFunctionGlsl() {
+  const gl::ShaderLoader loader(defaultGlslRoot());
+  const std::string text = loader.readFile("irradiance/sh_irradiance.glsl");
+  const size_t a = text.find("vec3 shEvaluate("), b = text.find("\n}\n", a);
+  if (a == std::string::npos || b == std::string::npos)
+    throw Error(loader.root() + "/irradiance/sh_irradiance.glsl: shEvaluate() not found");
+  std::string f = text.substr(a, b + 3 - a);
+  for (size_t p; (p = f.find("u_shIrradiance")) != std::string::npos;) f.replace(p, 14, "SH_IRRADIANCE");
+  return f;
+}
+
+}  // namespace
+
+int ShCommand::run() const {
+  if (order < 1 || order > sh::kMaxOrder)
+    throw Error("--order " + std::to_string(order) + ": out of range [1, " + std::to_string(sh::kMaxOrder) + "]");
+  if (json && glsl) throw Error("--json and --glsl: choose one");
+  const sh::Window w = sh::parseWindow(window);
+  const Environment e = loadEnvironment(env, rotation, 0);
+  const sh::Coeffs radiance = sh::project(e.map.levels[0], order, glm::transpose(e.envFromWorld));
+  const sh::Coeffs windowed = sh::applyWindow(radiance, w);
+  const std::vector<glm::dvec3> spectrum = sh::powerSpectrum(windowed);
+  if (glsl) {
+    const sh::Coeffs irr = sh::irradianceCoeffs(radiance, w);
+    std::ostringstream o;
+    o << "// shadelab sh --env " << env << " --order " << order << " --window " << sh::windowName(w) << "\n"
+      << "// " << sh::kConvention << "\n"
+      << "// E(n) = sum_lm A_l w_l L_lm Y_lm(n) (Ramamoorthi & Hanrahan 2001); n in lab axes, +Y up.\n"
+      << "const vec3 SH_IRRADIANCE[" << irr.size() << "] = vec3[](\n";
+    for (size_t i = 0; i < irr.size(); ++i) o << "    " << vec3Glsl(irr[i]) << (i + 1 < irr.size() ? ",\n" : ");\n");
+    o << "\n" << basisFunctionGlsl() << "\n"
+      << "vec3 shIrradiance(vec3 n) { return shEvaluate(vec3(n.z, n.x, n.y), " << order << "); }\n";
+    std::cout << o.str();
+    return 0;
+  }
+  if (json) {
+    using nlohmann::ordered_json;
+    ordered_json c = ordered_json::array(), s = ordered_json::array();
+    for (const glm::dvec3& v : windowed) c.push_back({v.x, v.y, v.z});
+    for (const glm::dvec3& v : spectrum) s.push_back({v.x, v.y, v.z});
+    const ordered_json out = {{"env", env}, {"width", e.map.width()}, {"height", e.map.height()},
+                              {"rotation_deg", rotation}, {"order", order}, {"window", sh::windowName(w)},
+                              {"convention", sh::kConvention}, {"quantity", "radiance L_lm (window applied)"},
+                              {"ordering", "l = 0 .. order-1, then m = -l .. l; index l(l+1)+m"},
+                              {"coefficients", c}, {"spectrum", s}};
+    std::cout << out.dump(2) << "\n";
+    return 0;
+  }
+  std::printf("%s: %dx%d, order %d, window %s\n%s\n", env.c_str(), e.map.width(), e.map.height(), order,
+              sh::windowName(w), sh::kConvention);
+  for (int l = 0; l < order; ++l) {
+    for (int m = -l; m <= l; ++m) {
+      const glm::dvec3 v = windowed[sh::index(l, m)];
+      std::printf("L_%d,%+d = %.6g %.6g %.6g\n", l, m, v.x, v.y, v.z);
+    }
+    std::printf("  band %d power %.6g %.6g %.6g\n", l, spectrum[l].x, spectrum[l].y, spectrum[l].z);
+  }
+  return 0;
+}
+
+}  // namespace shadelab::cli
