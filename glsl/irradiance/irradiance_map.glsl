@@ -3,7 +3,9 @@
 //   E(n) = sum_texels L(w) max(0, n.w) dOmega, stored per normal, bilinear lookup at level 0
 // Texel rows sit at theta = j pi / (h - 1) (poles included), columns as the environment's.
 uniform int u_height;      // map height in texels (width 2 x height); used on the CPU
-uniform bool u_fast;       // SH-16 fast path (true) or brute force (false); used on the CPU
+uniform int u_method;      // 0 brute force, 1 SH, 2 downsampled brute force; used on the CPU
+uniform int u_source_height;  // method 2's source rows; used on the CPU
+uniform int u_sh_order;    // the fast path's SH order; used on the CPU
 uniform sampler2D u_irradianceMap;  // precomputed, in the environment map's frame
 
 // Rows at theta = j pi / (h - 1): the first and last rows sit on the poles.

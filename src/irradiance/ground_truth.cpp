@@ -24,6 +24,14 @@ GroundTruth::GroundTruth(const Image& img, const glm::mat3& worldFromMap) : w_(i
   }
 }
 
+GroundTruth::GroundTruth(const std::vector<glm::vec3>& dirs, const std::vector<glm::vec3>& flux)
+    : w_(int(dirs.size())), h_(dirs.empty() ? 0 : 1) {
+  for (size_t k = 0; k < dirs.size(); ++k) {
+    x_.push_back(dirs[k].x), y_.push_back(dirs[k].y), z_.push_back(dirs[k].z);
+    r_.push_back(flux[k].r), g_.push_back(flux[k].g), b_.push_back(flux[k].b);
+  }
+}
+
 glm::dvec3 GroundTruth::irradiance(glm::vec3 n) const {
   glm::dvec3 e(0.0);
   for (int j = 0; j < h_; ++j) {

@@ -17,6 +17,8 @@ class GroundTruth {
   // Level 0 of the environment's map, turned into world axes by its rotation.
   explicit GroundTruth(const Environment& env);
   GroundTruth(const Image& latlong, const glm::mat3& worldFromMap);
+  // Point sources: unit world directions and their flux L dOmega (a reduced map, for one).
+  GroundTruth(const std::vector<glm::vec3>& dirs, const std::vector<glm::vec3>& flux);
   // One normal, serial: each row summed in float SIMD (w terms), rows accumulated in double.
   glm::dvec3 irradiance(glm::vec3 n) const;
   // Many normals, in parallel (OpenMP over normals).

@@ -1,5 +1,7 @@
 // Irradiance map: E precomputed over a lat-long grid of normals, looked up by the normal.
 // GLSL twin: glsl/irradiance/irradiance_map.glsl.
+#include <algorithm>
+#include <cmath>
 #include <glm/glm.hpp>
 
 #include "irradiance/ground_truth.h"
@@ -13,10 +15,6 @@ namespace shadelab::twin::irradiance_map {
 extern const char* const kFormula =
     "E(n) = sum_texels L(w) max(0, n.w) dOmega, stored per normal, bilinear lookup at level 0";
 
-// The fast path's SH order: A_l falls as l^-2.5, so 16 bands leave < 0.5% rel RMSE on the lab's
-// maps (bench/irradiance_bench.cpp measures it).
-constexpr int kFastOrder = 16;
-
 // Row j holds polar angle theta = j pi / (h - 1), so the first and last rows sit on the poles
 // (one value each: no seam in E there); columns are the environment's.
 glm::vec3 mapNormal(int i, int j, int w, int h) {
@@ -28,19 +26,57 @@ glm::vec2 mapUv(glm::vec3 dMap, int h) {
   return {uv.x, (uv.y * float(h - 1) + 0.5f) / float(h)};
 }
 
-// Fast: project to SH, convolve with A_l, evaluate at each map texel (Ramamoorthi & Hanrahan
-// 2001). Slow: brute force at each map texel (irradiance/ground_truth.h).
-Image irradianceMapImage(const Environment& env, int height, bool fast) {
+// The source reduced to about `height` rows by whole blocks, each block one point source: its
+// flux sum L dOmega at its flux-weighted mean direction (so a sun keeps its place, not the
+// block's centre; Debevec 2005 "median cut" places lights the same way).
+irradiance::GroundTruth reducedSource(const Image& src, int height, const glm::mat3& worldFromMap) {
+  const int f = std::max(1, src.height / std::max(height, 1)), w = (src.width + f - 1) / f, h = (src.height + f - 1) / f;
+  std::vector<glm::vec3> dirs, flux;
+  // Texel-centre directions (mapping/equirect.h) from per-column and per-row sines.
+  std::vector<double> sinPhi(src.width), cosPhi(src.width);
+  for (int a = 0; a < src.width; ++a) {
+    const double phi = ((a + 0.5) / src.width - 0.5) * 2.0 * 3.14159265358979323846;
+    sinPhi[a] = std::sin(phi), cosPhi[a] = std::cos(phi);
+  }
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      glm::dvec3 sum(0.0), centroid(0.0), centre(0.0);
+      for (int b = j * f; b < std::min((j + 1) * f, src.height); ++b) {
+        const double dw = equirect::equirectTexelSolidAngle(b, src.width, src.height);
+        const double theta = (b + 0.5) / src.height * 3.14159265358979323846, st = std::sin(theta), ct = std::cos(theta);
+        for (int a = i * f; a < std::min((i + 1) * f, src.width); ++a) {
+          const glm::dvec3 d(st * sinPhi[a], ct, -st * cosPhi[a]);
+          const glm::dvec3 l = glm::dvec3(src.at(a, b)) * dw;
+          sum += l, centroid += d * (l.r + l.g + l.b), centre += d * dw;
+        }
+      }
+      const glm::dvec3 d = glm::length(centroid) > 0 ? centroid : centre;
+      dirs.push_back(worldFromMap * glm::vec3(glm::normalize(d)));
+      flux.emplace_back(sum);
+    }
+  return irradiance::GroundTruth(dirs, flux);
+}
+
+enum Method { kBruteForce = 0, kSh = 1, kDownsampled = 2 };
+
+// kSh: project to SH, convolve with A_l, evaluate at each map texel (Ramamoorthi & Hanrahan
+// 2001). kBruteForce: every source texel at each map texel (irradiance/ground_truth.h).
+// kDownsampled: the same brute force over a source reduced to source_height rows.
+Image irradianceMapImage(const Environment& env, int height, int method, int order, int sourceHeight) {
   const int w = 2 * height, h = height;
   const glm::mat3 worldFromMap = glm::transpose(env.envFromWorld);
   std::vector<glm::vec3> normals;
   for (int j = 0; j < h; ++j)
     for (int i = 0; i < w; ++i) normals.push_back(worldFromMap * mapNormal(i, j, w, h));
   std::vector<glm::dvec3> e(normals.size());
-  if (fast) {
-    const sh::Coeffs c = sh::irradianceCoeffs(sh::project(env.map.levels[0], kFastOrder, worldFromMap), sh::Window::None);
+  if (method == kSh) {
+    std::vector<glm::vec3> c;
+    for (const glm::dvec3& v : sh::irradianceCoeffs(sh::project(env.map.levels[0], order, worldFromMap), sh::Window::None))
+      c.emplace_back(v);
 #pragma omp parallel for
-    for (size_t k = 0; k < normals.size(); ++k) e[k] = sh::evaluate(c, normals[k]);
+    for (size_t k = 0; k < normals.size(); ++k) e[k] = sh::evaluateFloat(c.data(), order, normals[k]);
+  } else if (method == kDownsampled) {
+    e = reducedSource(env.map.levels[0], sourceHeight, worldFromMap).irradiance(normals);
   } else {
     e = irradiance::GroundTruth(env).irradiance(normals);
   }
@@ -51,8 +87,9 @@ Image irradianceMapImage(const Environment& env, int height, bool fast) {
 
 Precomputed precompute(const Environment& env, const ParamValues& p) {
   Precomputed pre;
-  pre.textures["u_irradianceMap"] =
-      Texture2D::fromImage(irradianceMapImage(env, p.integer("height"), p.flag("fast")), Wrap::Repeat, Wrap::ClampToEdge, false);
+  const Image map = irradianceMapImage(env, p.integer("height"), p.integer("method"), p.integer("sh_order"),
+                                       p.integer("source_height"));
+  pre.textures["u_irradianceMap"] = Texture2D::fromImage(map, Wrap::Repeat, Wrap::ClampToEdge, false);
   return pre;
 }
 
