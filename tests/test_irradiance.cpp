@@ -195,3 +195,41 @@ TEST_CASE("irradiance: the irradiance map's fast paths (SH-16, downsampled sourc
     }
   }
 }
+
+TEST_CASE("ambient-reflectance: Lambert R_A = albedo, normalised Phong R_A = rho_d + rho_s at normal incidence, table vs hemisphere quadrature") {
+  const Technique& t = findTechnique("ambient-reflectance");
+  const Environment furnace = makeEnvironment(Image(64, 32, glm::vec3(2.0f)), 0, 0, "furnace");
+  auto at = [&](int brdf, float s, glm::vec3 v) {
+    ParamValues p(t.params);
+    p.set("brdf", brdf), p.set("exponent", s), p.set("diffuse", glm::vec3(0.25f)), p.set("specular", glm::vec3(0.5f));
+    const Precomputed pre = t.precompute(furnace, p);
+    Surface x{};
+    x.normal = glm::vec3(0, 1, 0), x.view = glm::normalize(v);
+    return t.cpu(ShadeInputs{p, pre, furnace})(x).x / 2.0f;  // R_A: L_A = 2
+  };
+  CHECK(at(0, 32, {0.7f, 0.3f, 0}) == doctest::Approx(0.25f));
+  for (float s : {1.0f, 10.0f, 100.0f, 1000.0f}) CHECK(at(1, s, {0, 1, 0}) == doctest::Approx(0.75f).epsilon(3e-3));
+  // Independent check: plain midpoint quadrature of f cos over the hemisphere (n = +Y).
+  for (int brdf : {1, 2})
+    for (float s : {4.0f, 32.0f})
+      for (float deg : {0.0f, 40.0f, 75.0f}) {
+        const glm::dvec3 n(0, 1, 0), v(std::sin(glm::radians(double(deg))), std::cos(glm::radians(double(deg))), 0);
+        const int rows = 400, cols = 800;
+        double sum = 0;
+        for (int j = 0; j < rows; ++j) {
+          const double th0 = M_PI / 2 * j / rows, th1 = M_PI / 2 * (j + 1) / rows, th = (th0 + th1) / 2;
+          const double dw = (std::cos(th0) - std::cos(th1)) * 2 * M_PI / cols;
+          for (int i = 0; i < cols; ++i) {
+            const double ph = 2 * M_PI * (i + 0.5) / cols;
+            const glm::dvec3 l(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph));
+            const double lobe = brdf == 1 ? (s + 2) / (2 * M_PI) * std::pow(std::max(0.0, glm::dot(glm::reflect(-v, n), l)), double(s))
+                                          : (s + 8) / (8 * M_PI) * std::pow(std::max(0.0, glm::dot(n, glm::normalize(l + v))), double(s));
+            sum += lobe * l.y * dw;
+          }
+        }
+        CAPTURE(brdf);
+        CAPTURE(s);
+        CAPTURE(deg);
+        CHECK(at(brdf, s, glm::vec3(v)) == doctest::Approx(0.25 + 0.5 * sum).epsilon(5e-3));  // table bilinear in cos, log s
+      }
+}

@@ -20,6 +20,7 @@ SHADELAB_TECHNIQUE(hemisphere_exact)
 SHADELAB_TECHNIQUE(hemisphere_sine)
 SHADELAB_TECHNIQUE(ambient_cube)
 SHADELAB_TECHNIQUE(constant_ambient)
+SHADELAB_TECHNIQUE(ambient_reflectance)
 #undef SHADELAB_TECHNIQUE
 
 namespace {
@@ -53,6 +54,7 @@ const std::vector<Technique>& techniques() {
       {"hemisphere-sine", "irradiance", "Hemisphere lighting, the Orange Book's sine blend", t::hemisphere_sine::kFormula, Quantity::Irradiance, kHemisphereParams, t::hemisphere_sine::precompute, "irradiance/hemisphere_sine.glsl", t::hemisphere_sine::cpuTwin, kAnalyticTolerance, t::hemisphere_sine::reference},
       {"ambient-cube", "irradiance", "Valve's ambient cube: six colours along +-x, +-y, +-z", t::ambient_cube::kFormula, Quantity::Irradiance, {}, t::ambient_cube::precompute, "irradiance/ambient_cube.glsl", t::ambient_cube::cpuTwin, kAnalyticTolerance, t::ambient_cube::reference},
       {"constant-ambient", "irradiance", "Constant ambient irradiance pi L_A", t::constant_ambient::kFormula, Quantity::Irradiance, {P::color("ambient_radiance", {0.5f, 0.5f, 0.5f}, 0, 1e6, "W/(m^2 sr)", "L_A, used when from_env is false"), P::flag("from_env", true, "L_A = the environment's mean radiance (precomputed)")}, t::constant_ambient::precompute, "irradiance/constant_ambient.glsl", t::constant_ambient::cpuTwin, kAnalyticTolerance, t::constant_ambient::reference},
+      {"ambient-reflectance", "irradiance", "View-dependent ambient: R_A(v) L_A for Lambert, Phong, Blinn-Phong (table)", t::ambient_reflectance::kFormula, Quantity::Radiance, {P::integer("brdf", 2, 0, 2, "", "0 Lambert, 1 normalised Phong, 2 normalised Blinn-Phong"), P::color("diffuse", {0.5f, 0.5f, 0.5f}, 0, 1, "", "rho_d"), P::color("specular", {0.5f, 0.5f, 0.5f}, 0, 1, "", "rho_s, the specular lobe's albedo at normal incidence"), P::real("exponent", 32.0f, 0, 4096, "", "Phong / Blinn-Phong exponent s"), P::flag("ambient_from_env", true, "L_A = the environment's mean radiance (precomputed)"), P::color("ambient_radiance", {0.5f, 0.5f, 0.5f}, 0, 1e6, "W/(m^2 sr)", "L_A when ambient_from_env is false")}, t::ambient_reflectance::precompute, "irradiance/ambient_reflectance.glsl", t::ambient_reflectance::cpuTwin, kTexturedTolerance, t::ambient_reflectance::reference},
   };
   return table;
 }

@@ -1,0 +1,104 @@
+// Ambient reflectance R_A(v): the view-dependent ambient term. GLSL twin:
+// glsl/irradiance/ambient_reflectance.glsl.
+#include <algorithm>
+#include <cmath>
+#include <glm/glm.hpp>
+
+#include "core/conventions.h"
+#include "irradiance/ground_truth.h"
+#include "technique/technique.h"
+
+namespace shadelab::twin::ambient_reflectance {
+
+// RTR 4th ed. §10.6 (ambient reflectance); normalised Phong (Lafortune & Willems 1994) and
+// Blinn-Phong ((s + 8) / 8pi, RTR §7.8.1).
+extern const char* const kFormula =
+    "L_o(v) = R_A(v) L_A, R_A(v) = int f(l, v) cos theta_i dw_i = rho_d + rho_s T(n.v, s); T tabulated";
+
+constexpr int kViewCells = 32, kExponentCells = 32;  // table size: cos theta_v x log exponent
+constexpr double kMaxExponent = 4096;
+constexpr double kTwoPi = 6.28318530717958648;
+
+// Table row t in [0, 1] <-> exponent s = (1 + kMaxExponent)^t - 1 (log spacing).
+double exponentOf(double t) { return std::pow(1.0 + kMaxExponent, t) - 1.0; }
+float exponentCoord(float s) { return float(std::log2(1.0 + s) / std::log2(1.0 + kMaxExponent)); }
+
+// T(cos theta_v, s) for the normalised specular lobe, by quadrature importance-sampled on the
+// lobe: cos(alpha) = (1 - u)^(1 / (s + 1)) turns int cos^s(alpha) ... dw into a plain mean.
+// Phong: lobe about r = reflect(-v, n), T = (s + 2)/(s + 1) mean[max(0, n.l)].
+// Blinn-Phong: lobe about n in h, l = reflect(-v, h), dw_l = 4 (v.h) dw_h,
+// T = (s + 8)/(s + 1) mean[max(0, n.l) max(0, v.h)].
+double specularLobeIntegral(bool blinn, double cosV, double s, int n = 48) {
+  const glm::dvec3 nrm(0, 0, 1), v(std::sqrt(std::max(0.0, 1 - cosV * cosV)), 0, cosV);
+  const glm::dvec3 axis = blinn ? nrm : glm::reflect(-v, nrm);
+  // A frame about the lobe axis.
+  const glm::dvec3 t0 = glm::normalize(std::abs(axis.x) < 0.9 ? glm::cross(axis, glm::dvec3(1, 0, 0)) : glm::cross(axis, glm::dvec3(0, 1, 0)));
+  const glm::dvec3 t1 = glm::cross(axis, t0);
+  double sum = 0;
+  for (int a = 0; a < n; ++a) {
+    const double c = std::pow(1.0 - (a + 0.5) / n, 1.0 / (s + 1)), sn = std::sqrt(std::max(0.0, 1 - c * c));
+    for (int b = 0; b < 2 * n; ++b) {
+      const double beta = kTwoPi * (b + 0.5) / (2 * n);
+      const glm::dvec3 d = c * axis + sn * (std::cos(beta) * t0 + std::sin(beta) * t1);
+      if (!blinn) sum += std::max(0.0, d.z);
+      else sum += std::max(0.0, glm::dot(glm::reflect(-v, d), nrm)) * std::max(0.0, glm::dot(v, d));
+    }
+  }
+  return (blinn ? (s + 8) : (s + 2)) / (s + 1) * sum / (2.0 * n * n);
+}
+
+// The table: red = Phong, green = Blinn-Phong; columns cos theta_v in [0, 1], rows log exponent.
+Image lobeTable() {
+  Image img(kViewCells, kExponentCells);
+#pragma omp parallel for
+  for (int j = 0; j < kExponentCells; ++j)
+    for (int i = 0; i < kViewCells; ++i) {
+      const double cosV = double(i) / (kViewCells - 1), s = exponentOf(double(j) / (kExponentCells - 1));
+      img.at(i, j) = glm::vec3(float(specularLobeIntegral(false, cosV, s)), float(specularLobeIntegral(true, cosV, s)), 0.0f);
+    }
+  return img;
+}
+
+Precomputed precompute(const Environment& env, const ParamValues&) {
+  Precomputed p;
+  p.textures["u_lobeTable"] = Texture2D::fromImage(lobeTable(), Wrap::ClampToEdge, Wrap::ClampToEdge, false);
+  p.vec3s["u_envMeanRadiance"] = irradiance::meanRadiance(env).all;
+  return p;
+}
+
+// Texel centres hold the exact grid values: cos theta_v = i / (N - 1).
+glm::vec2 tableUv(float cosV, float exponent) {
+  return {(cosV * (kViewCells - 1) + 0.5f) / kViewCells, (exponentCoord(exponent) * (kExponentCells - 1) + 0.5f) / kExponentCells};
+}
+
+// RTR 4th ed. §10.6: R_A = rho_d + rho_s T for Phong (1) and Blinn-Phong (2), rho_d for Lambert (0).
+glm::vec3 ambientReflectance(const Texture2D& table, int brdf, glm::vec3 diffuse, glm::vec3 specular, float exponent,
+                             glm::vec3 n, glm::vec3 v) {
+  if (brdf == 0) return diffuse;
+  const glm::vec3 t = table.sampleLod(tableUv(std::clamp(glm::dot(n, v), 0.0f, 1.0f), exponent), 0.0f);
+  return diffuse + specular * (brdf == 1 ? t.r : t.g);
+}
+
+CpuShader cpuTwin(const ShadeInputs& in) {
+  const Texture2D* table = &in.pre.textures.at("u_lobeTable");
+  const int brdf = in.params.integer("brdf");
+  const glm::vec3 kd = in.params.vec("diffuse"), ks = in.params.vec("specular");
+  const float s = in.params.real("exponent");
+  const glm::vec3 la = in.params.flag("ambient_from_env") ? in.pre.vec3s.at("u_envMeanRadiance") : in.params.vec("ambient_radiance");
+  return [=](const Surface& x) { return ambientReflectance(*table, brdf, kd, ks, s, x.normal, x.view) * la; };
+}
+
+// The integral at each pixel's own view angle and exponent (no table).
+CpuShader reference(const ShadeInputs& in) {
+  const int brdf = in.params.integer("brdf");
+  const glm::vec3 kd = in.params.vec("diffuse"), ks = in.params.vec("specular");
+  const double s = in.params.real("exponent");
+  const glm::vec3 la = in.params.flag("ambient_from_env") ? irradiance::meanRadiance(in.env).all : in.params.vec("ambient_radiance");
+  return [=](const Surface& x) {
+    if (brdf == 0) return kd * la;
+    const double t = specularLobeIntegral(brdf == 2, std::clamp(double(glm::dot(x.normal, x.view)), 0.0, 1.0), s, 96);
+    return (kd + ks * float(t)) * la;
+  };
+}
+
+}  // namespace shadelab::twin::ambient_reflectance
