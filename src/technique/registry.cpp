@@ -35,7 +35,7 @@ constexpr Tolerance kAnalyticTolerance{5e-4f, 1e-3f,
     "float maths only: ulp-level differences, a pixel of silhouette (measured 7e-5 on city)"};
 
 constexpr Tolerance kShTolerance{5e-4f, 1e-3f,
-    "float sums of up to 100 SH terms in the same order on both paths (measured below 1e-5 on city)"};
+    "float sums of up to 100 SH terms in the same order on both paths (measured 7e-5 on city, background included)"};
 const std::vector<ParamSpec> kHemisphereParams = {
     P::color("sky_radiance", {1.0f, 1.0f, 1.0f}, 0, 1e6, "W/(m^2 sr)", "L_sky, used when from_env is false"),
     P::color("ground_radiance", {0.3f, 0.3f, 0.3f}, 0, 1e6, "W/(m^2 sr)", "L_ground, used when from_env is false"),
