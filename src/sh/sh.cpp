@@ -52,6 +52,27 @@ void forEachBasis(int order, T x, T y, T z, F&& f) {
     }
   }
 }
+// Per row: sum over the row of L * trig_k for every table k, per channel. Plain vertical
+// multiply-adds over 24 lanes (a multiple of 3, so lanes keep their channel); compiled for
+// AVX2 too where the CPU has it (GCC function multiversioning), the scalar-SSE2 build else.
+#if defined(__x86_64__) && defined(__GNUC__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void rowFourierSums(const float* row, const float* trig, int n, int tables, double* out) {
+  for (int k = 0; k < tables; ++k) {
+    const float* t = trig + size_t(k) * n;
+    float acc[24] = {};
+    int q = 0;
+    for (; q + 24 <= n; q += 24)
+      for (int s = 0; s < 24; ++s) acc[s] += row[q + s] * t[q + s];
+    for (; q < n; ++q) acc[q % 24] += row[q] * t[q];
+    for (int c = 0; c < 3; ++c) {
+      double sum = 0;
+      for (int lane = c; lane < 24; lane += 3) sum += acc[lane];
+      out[k * 3 + c] = sum;
+    }
+  }
+}
 }  // namespace
 
 void evalBasis(int order, glm::vec3 dir, float* out) {
@@ -113,21 +134,7 @@ Coeffs project(const Image& img, int order, const glm::mat3& worldFromMap) {
     std::vector<double> rowSum(size_t(nm) * 3);
 #pragma omp for schedule(static)
     for (int j = 0; j < h; ++j) {
-      const float* row = &img.pixels[size_t(j) * w].x;
-      const int n = 3 * w;
-      for (int k = 0; k < nm; ++k) {
-        const float* t = &trig[size_t(k) * n];
-        float acc[24] = {};
-        int q = 0;
-        for (; q + 24 <= n; q += 24)
-          for (int s = 0; s < 24; ++s) acc[s] += row[q + s] * t[q + s];
-        for (; q < n; ++q) acc[q % 24] += row[q] * t[q];  // 24 is a multiple of 3: lanes keep channels
-        for (int c = 0; c < 3; ++c) {
-          double s = 0;
-          for (int lane = c; lane < 24; lane += 3) s += acc[lane];
-          rowSum[k * 3 + c] = s;
-        }
-      }
+      rowFourierSums(&img.pixels[size_t(j) * w].x, trig.data(), 3 * w, nm, rowSum.data());
       const double theta = (j + 0.5) * kPi / h, dw = equirect::equirectTexelSolidAngle(j, w, h);
       // The row's Legendre factors: the recurrence at (x, y) = (sin theta, 0) gives
       // Pbar_l^m sin^m theta (times sqrt2 for m > 0) in its cos slot.
