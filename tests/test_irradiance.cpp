@@ -88,6 +88,7 @@ TEST_CASE("irradiance: white furnace, every irradiance technique returns pi L at
     for (int order : {1, 3, 8}) {
       ParamValues p(t->params);
       if (t->param("order")) p.set("order", order), p.set("window", 1);
+      else if (t->param("method")) p.set("method", order == 1 ? 0 : order == 3 ? 1 : 2);  // every generation path
       else if (order != 1) continue;
       const Precomputed pre = t->precompute ? t->precompute(furnace, p) : Precomputed{};
       for (glm::vec3 n : irradiance::sphereDirections(60)) {
