@@ -37,7 +37,7 @@ glm::vec3 evaluateFloat(const glm::vec3* c, int order, glm::vec3 dir);
 // Slow reference: std::assoc_legendre (no Condon-Shortley phase in libstdc++) and factorials
 // through lgamma, double, with theta and phi from acos/atan2.
 double basisReference(int l, int m, glm::dvec3 dir);
-glm::dvec3 evaluate(const Coeffs& c, glm::dvec3 dir);  // double, reference basis-free (recurrence in double)
+glm::dvec3 evaluate(const Coeffs& c, glm::dvec3 dir);  // sum c_i Y_i(dir), the recurrence in double
 
 // Projection of a lat-long radiance map (mapping/equirect.h) with each texel's exact solid
 // angle, midpoint rule. worldFromMap: a rotation about +Y (Environment's), directions in world.
