@@ -17,6 +17,7 @@
 #include "cli/maps.h"
 #include "core/config.h"
 #include "core/diff.h"
+#include "cli/sh.h"
 #include "core/error.h"
 #include "render/frame.h"
 #include "technique/registry.h"
@@ -355,6 +356,8 @@ int run(int argc, char** argv) {
   bool listJson = false;
   auto* list = app.add_subcommand("list", "list the technique registry");
   list->add_flag("--json", listJson, "print JSON");
+  ShCommand shc;
+  auto* shcmd = shc.add(app);
 
   const auto runMapCommand = addMapCommands(app);
   const auto runBenchCommand = addBenchCommands(app);
@@ -371,6 +374,7 @@ int run(int argc, char** argv) {
     if (*list) return cmdList(listJson);
     if (int rc = runMapCommand(); rc >= 0) return rc;
     if (int rc = runBenchCommand(); rc >= 0) return rc;
+    if (*shcmd) return shc.run();
   } catch (const Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return *compare ? 3 : 1;

@@ -85,7 +85,6 @@ void GlRenderer::prepare(const RenderJob& job, const Precomputed& pre) {
   gl::setUniform(u("u_objectRadius"), job.object.radius);
   gl::setUniform(u("u_objectMinorRadius"), job.object.minorRadius);
   gl::setUniform(u("u_quantityToRadiance"), quantityToRadiance(job.technique->quantity));
-  envTexture_->bind(0);
   gl::setUniform(u("u_env"), 0);
   gl::setUniform(u("u_envSize"), glm::vec2(job.env->map.width(), job.env->map.height()));
   gl::setUniform(u("u_envMaxLevel"), float(job.env->map.maxLevel()));
@@ -94,7 +93,7 @@ void GlRenderer::prepare(const RenderJob& job, const Precomputed& pre) {
   for (const auto& [name, value] : job.params.all()) gl::setUniform(prog.uniform("u_" + name), value);
   for (const auto& [name, v] : pre.vec3s) gl::setUniform(prog.uniform(name), v);
   for (const auto& [name, v] : pre.floats) gl::setUniform(prog.uniform(name), v);
-  // Bind only after every upload: creating a texture binds it to the active unit.
+  for (const auto& [name, v] : pre.vec3Arrays) gl::setUniform(prog.uniform(name), v);
   int unit = 1;
   for (const auto& [name, tex] : preTextures_) {
     tex->bind(unit);
@@ -104,6 +103,8 @@ void GlRenderer::prepare(const RenderJob& job, const Precomputed& pre) {
     tex->bind(unit);
     gl::setUniform(prog.uniform(name), unit++);
   }
+  // Bound after every upload: creating a texture binds it to the active unit.
+  envTexture_->bind(0);
 }
 
 void GlRenderer::draw() {

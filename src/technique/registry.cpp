@@ -30,6 +30,13 @@ SHADELAB_TECHNIQUE(light_vector)
 SHADELAB_TECHNIQUE(wrap_lighting)
 SHADELAB_TECHNIQUE(sphere_light_seed)
 SHADELAB_TECHNIQUE(sphere_light_exact)
+SHADELAB_TECHNIQUE(irradiance_map)
+SHADELAB_TECHNIQUE(sh_irradiance)
+SHADELAB_TECHNIQUE(hemisphere_exact)
+SHADELAB_TECHNIQUE(hemisphere_sine)
+SHADELAB_TECHNIQUE(ambient_cube)
+SHADELAB_TECHNIQUE(constant_ambient)
+SHADELAB_TECHNIQUE(ambient_reflectance)
 #undef SHADELAB_TECHNIQUE
 
 namespace {
@@ -66,6 +73,12 @@ std::vector<ParamSpec> brdfParams(bool specular, float exponent) {
   p.push_back(P::color("ambient_radiance", {0.03f, 0.03f, 0.03f}, 0, 1e6, "W/(m^2 sr)", "L_A, the constant ambient radiance"));
   return p;
 }
+constexpr Tolerance kShTolerance{5e-4f, 1e-3f,
+    "float sums of up to 100 SH terms in the same order on both paths (measured 7e-5 on city, background included)"};
+const std::vector<ParamSpec> kHemisphereParams = {
+    P::color("sky_radiance", {1.0f, 1.0f, 1.0f}, 0, 1e6, "W/(m^2 sr)", "L_sky, used when from_env is false"),
+    P::color("ground_radiance", {0.3f, 0.3f, 0.3f}, 0, 1e6, "W/(m^2 sr)", "L_ground, used when from_env is false"),
+    P::flag("from_env", true, "L_sky, L_ground = mean radiance of the environment's upper, lower hemisphere")};
 
 }  // namespace
 
@@ -90,6 +103,13 @@ const std::vector<Technique>& techniques() {
       {"wrap-lighting", "lighting", "Wrap lighting: the cosine wrapped past the terminator by c_wrap", t::wrap_lighting::kFormula, Quantity::Irradiance, {P::real("c_wrap", 0.5f, -0.999, 1, "", "how far light wraps past the terminator (0: Lambert; must be > -1)")}, nullptr, "lighting/wrap_lighting.glsl", t::wrap_lighting::cpuTwin, kAnalyticTolerance, t::wrap_lighting::reference},
       {"sphere-light-seed", "lighting", "Sphere lights as points: E = pi r^2/d^2 L cos (wrong near the horizon)", t::sphere_light_seed::kFormula, Quantity::Irradiance, {}, nullptr, "lighting/sphere_light_seed.glsl", t::sphere_light_seed::cpuTwin, kAnalyticTolerance, t::sphere_light_seed::reference},
       {"sphere-light-exact", "lighting", "Sphere lights, exact horizon-clipped irradiance (Snyder 1996)", t::sphere_light_exact::kFormula, Quantity::Irradiance, {}, nullptr, "lighting/sphere_light_exact.glsl", t::sphere_light_exact::cpuTwin, kAnalyticTolerance, t::sphere_light_exact::reference},
+      {"irradiance-map", "irradiance", "Lat-long irradiance map of the environment, looked up by the normal", t::irradiance_map::kFormula, Quantity::Irradiance, {P::integer("height", 32, 4, 256, "texels", "map height (width is twice it)"), P::integer("method", 2, 0, 2, "", "generation: 0 brute force over every texel (slow), 1 SH of order sh_order, 2 brute force over a source of source_height rows"), P::integer("sh_order", 16, 2, 32, "bands", "method 1's SH order"), P::integer("source_height", 32, 2, 4096, "texels", "method 2: the source reduced to about this many rows, each block one point light at its flux centroid")}, t::irradiance_map::precompute, "irradiance/irradiance_map.glsl", t::irradiance_map::cpuTwin, kTexturedTolerance, t::irradiance_map::reference},
+      {"sh-irradiance", "irradiance", "Spherical-harmonic irradiance (R&H 2001), any order, windowed", t::sh_irradiance::kFormula, Quantity::Irradiance, {P::integer("order", 3, 1, 10, "bands", "bands 0..order-1; 3 = SH9 through the R&H n^T M n form"), P::integer("window", 0, 0, 2, "", "against ringing (Sloan 2008): 0 none, 1 Hann, 2 Lanczos"), P::flag("clamp_negative", false, "clamp policy: E = max(E, 0) where ringing makes it negative")}, t::sh_irradiance::precompute, "irradiance/sh_irradiance.glsl", t::sh_irradiance::cpuTwin, kShTolerance, t::sh_irradiance::reference},
+      {"hemisphere-exact", "irradiance", "Uniform sky over uniform ground, exact irradiance", t::hemisphere_exact::kFormula, Quantity::Irradiance, kHemisphereParams, t::hemisphere_exact::precompute, "irradiance/hemisphere_exact.glsl", t::hemisphere_exact::cpuTwin, kAnalyticTolerance, t::hemisphere_exact::reference},
+      {"hemisphere-sine", "irradiance", "Hemisphere lighting, the Orange Book's sine blend", t::hemisphere_sine::kFormula, Quantity::Irradiance, kHemisphereParams, t::hemisphere_sine::precompute, "irradiance/hemisphere_sine.glsl", t::hemisphere_sine::cpuTwin, kAnalyticTolerance, t::hemisphere_sine::reference},
+      {"ambient-cube", "irradiance", "Valve's ambient cube: six colours along +-x, +-y, +-z", t::ambient_cube::kFormula, Quantity::Irradiance, {}, t::ambient_cube::precompute, "irradiance/ambient_cube.glsl", t::ambient_cube::cpuTwin, kAnalyticTolerance, t::ambient_cube::reference},
+      {"constant-ambient", "irradiance", "Constant ambient irradiance pi L_A", t::constant_ambient::kFormula, Quantity::Irradiance, {P::color("ambient_radiance", {0.5f, 0.5f, 0.5f}, 0, 1e6, "W/(m^2 sr)", "L_A, used when from_env is false"), P::flag("from_env", true, "L_A = the environment's mean radiance (precomputed)")}, t::constant_ambient::precompute, "irradiance/constant_ambient.glsl", t::constant_ambient::cpuTwin, kAnalyticTolerance, t::constant_ambient::reference},
+      {"ambient-reflectance", "irradiance", "View-dependent ambient: R_A(v) L_A for Lambert, Phong, Blinn-Phong (table)", t::ambient_reflectance::kFormula, Quantity::Radiance, {P::integer("brdf", 2, 0, 2, "", "0 Lambert, 1 normalised Phong, 2 normalised Blinn-Phong"), P::color("diffuse", {0.5f, 0.5f, 0.5f}, 0, 1, "", "rho_d"), P::color("specular", {0.5f, 0.5f, 0.5f}, 0, 1, "", "rho_s, the specular lobe's albedo at normal incidence"), P::real("exponent", 32.0f, 0, 4096, "", "Phong / Blinn-Phong exponent s"), P::flag("ambient_from_env", true, "L_A = the environment's mean radiance (precomputed)"), P::color("ambient_radiance", {0.5f, 0.5f, 0.5f}, 0, 1e6, "W/(m^2 sr)", "L_A when ambient_from_env is false")}, t::ambient_reflectance::precompute, "irradiance/ambient_reflectance.glsl", t::ambient_reflectance::cpuTwin, kTexturedTolerance, t::ambient_reflectance::reference},
   };
   return table;
 }

@@ -9,6 +9,7 @@ size_t Precomputed::bytes() const {
   size_t n = vec3s.size() * sizeof(glm::vec3) + floats.size() * sizeof(float);
   for (const auto& [name, tex] : textures) n += tex.bytes();
   for (const auto& [name, tex] : cubes) n += tex.bytes();
+  for (const auto& [name, a] : vec3Arrays) n += a.size() * sizeof(glm::vec3);
   return n;
 }
 
