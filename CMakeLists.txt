@@ -25,6 +25,8 @@ find_package(doctest CONFIG REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 
 # --- GL loader, generated at build time by glad2 (Debian's python3-glad) -------------------
 # One merged loader for GL 3.3 core and GLES 3.0: both APIs share the function pointers, and
@@ -52,14 +54,22 @@ target_compile_definitions(shadelab_core PUBLIC
 
 file(GLOB GL_SOURCES CONFIGURE_DEPENDS src/gl/*.cpp)
 add_library(shadelab_gl STATIC ${GL_SOURCES})
-target_link_libraries(shadelab_gl PUBLIC shadelab_core glad PkgConfig::OSMESA PkgConfig::EGL ${CMAKE_DL_LIBS})
+target_link_libraries(shadelab_gl PUBLIC shadelab_core glad PkgConfig::OSMESA PkgConfig::EGL PkgConfig::GLFW ${CMAKE_DL_LIBS})
+
+# Dear ImGui's GLFW and OpenGL 3 backends: Debian's libimgui has none, it ships them as sources.
+# The OpenGL 3 backend loads its own few entry points (imgl3w, its own symbols) beside glad.
+set(IMGUI_BACKENDS /usr/share/doc/libimgui-dev/examples/backends)
+add_library(imgui_backends STATIC ${IMGUI_BACKENDS}/imgui_impl_glfw.cpp ${IMGUI_BACKENDS}/imgui_impl_opengl3.cpp)
+target_include_directories(imgui_backends PUBLIC /usr/include/imgui/backends)
+target_link_libraries(imgui_backends PUBLIC PkgConfig::IMGUI PkgConfig::GLFW ${CMAKE_DL_LIBS})
+target_compile_options(imgui_backends PRIVATE -w)
 
 # Techniques and everything above them: every family folder under src/ is picked up, so adding
 # a technique needs no CMake edit.
 file(GLOB LAB_SOURCES CONFIGURE_DEPENDS src/*/*.cpp)
 list(FILTER LAB_SOURCES EXCLUDE REGEX "/src/(core|mapping|scene|gl)/")
 add_library(shadelab_lab STATIC ${LAB_SOURCES})
-target_link_libraries(shadelab_lab PUBLIC shadelab_gl CLI11::CLI11)
+target_link_libraries(shadelab_lab PUBLIC shadelab_gl imgui_backends CLI11::CLI11)
 
 add_executable(shadelab app/shadelab.cpp)
 target_link_libraries(shadelab PRIVATE shadelab_lab)

@@ -15,6 +15,7 @@
 
 #include "core/config.h"
 #include "core/diff.h"
+#include "cli/view.h"
 #include "core/error.h"
 #include "render/frame.h"
 #include "technique/registry.h"
@@ -353,6 +354,7 @@ int run(int argc, char** argv) {
   auto* list = app.add_subcommand("list", "list the technique registry");
   list->add_flag("--json", listJson, "print JSON");
 
+  const Subcommand viewCmd = addViewCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -363,6 +365,7 @@ int run(int argc, char** argv) {
     if (*compare) return cmdCompare(cmpf, cf);
     if (*eval) return cmdEval(ef, normal, view, dirs, evalJson);
     if (*list) return cmdList(listJson);
+    if (*viewCmd.app) return viewCmd.run();
   } catch (const Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return *compare ? 3 : 1;

@@ -31,6 +31,7 @@ class FloatTarget {
   Image read() const;  // top row first (GL's bottom-up rows flipped), RGB
   int width() const { return w_; }
   int height() const { return h_; }
+  unsigned texture() const { return color_; }  // the RGBA32F colour attachment
  private:
   unsigned fbo_ = 0, color_ = 0;
   int w_, h_;

@@ -13,7 +13,12 @@ std::string defaultGlslRoot() {
 bool isGlBackend(const std::string& b) { return b == "osmesa" || b == "egl" || b == "egl-gl"; }
 
 GlRenderer::GlRenderer(const std::string& backend, const std::string& glslRoot)
-    : context_(gl::createContext(backend)), loader_(glslRoot) {
+    : ownedContext_(gl::createContext(backend)), context_(ownedContext_.get()), loader_(glslRoot) {
+  triangle_ = std::make_unique<gl::FullscreenTriangle>();
+}
+
+GlRenderer::GlRenderer(gl::Context& context, const std::string& glslRoot) : context_(&context), loader_(glslRoot) {
+  context_->makeCurrent();
   triangle_ = std::make_unique<gl::FullscreenTriangle>();
 }
 
@@ -41,6 +46,21 @@ gl::Program& GlRenderer::program(const Technique& t) {
   return *p;
 }
 
+void GlRenderer::rebuild(const Technique& t) {
+  context_->makeCurrent();
+  loader_.setAlias("@technique", t.glsl);
+  auto fresh = std::make_unique<gl::Program>(loader_.load("common/fullscreen_vs.glsl", context_->api()),
+                                             loader_.load("common/frame_fs.glsl", context_->api()));
+  programs_[t.name] = std::move(fresh);
+}
+
+std::vector<std::string> GlRenderer::sourceFiles(const Technique& t) {
+  loader_.setAlias("@technique", t.glsl);
+  std::vector<std::string> files = loader_.load("common/fullscreen_vs.glsl", context_->api()).files;
+  for (std::string& f : loader_.load("common/frame_fs.glsl", context_->api()).files) files.push_back(std::move(f));
+  return files;
+}
+
 void GlRenderer::prepare(const RenderJob& job, const Precomputed& pre) {
   context_->makeCurrent();
   gl::Program& prog = program(*job.technique);
@@ -51,6 +71,7 @@ void GlRenderer::prepare(const RenderJob& job, const Precomputed& pre) {
   if (!target_ || target_->width() != job.width || target_->height() != job.height)
     target_ = std::make_unique<gl::FloatTarget>(job.width, job.height);
   gl::useProgram(prog.id());
+  preparedProgram_ = prog.id();
   auto u = [&](const char* n) { return prog.uniform(n); };
   const CameraFrame f = cameraFrame(job.camera, job.width, job.height);
   gl::setUniform(u("u_camOrigin"), f.origin);
@@ -84,6 +105,11 @@ void GlRenderer::prepare(const RenderJob& job, const Precomputed& pre) {
 
 void GlRenderer::draw() {
   target_->bind();
+  gl::useProgram(preparedProgram_);
+  // Bound again: between prepare() and draw() others (the app's views, ImGui) may bind textures.
+  envTexture_->bind(0);
+  int unit = 1;
+  for (const auto& [name, t] : preTextures_) t->bind(unit++);
   triangle_->draw();
   gl::finish();
 }

@@ -1,0 +1,237 @@
+// The classroom app's Dear ImGui panel: every control is generated from the registry (families,
+// techniques, ParamSpec types, ranges, units, defaults), so a new technique needs no app code.
+#include <imgui.h>
+#include <imgui_stdlib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "app/view_app.h"
+#include "core/error.h"
+
+namespace shadelab::app {
+namespace {
+
+const ImVec4 kRed(1.0f, 0.45f, 0.4f, 1.0f), kGreen(0.5f, 0.9f, 0.5f, 1.0f), kDim(0.65f, 0.65f, 0.7f, 1.0f);
+
+std::string label(const ParamSpec& p) { return p.unit.empty() ? p.name : p.name + " (" + p.unit + ")"; }
+
+void tooltip(const ParamSpec& p) {
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("%s\nrange %s, default %s", p.help.c_str(), p.rangeText().c_str(), formatValue(p.def).c_str());
+}
+
+// One control for one parameter, by its type; true when the value changed.
+bool paramControl(const ParamSpec& p, ParamValue& v) {
+  const std::string l = label(p);
+  bool changed = false;
+  switch (p.type) {
+    case ParamType::Float: {
+      float& f = std::get<float>(v);
+      const bool wide = p.max - p.min > 100.0;  // e.g. [0, 1e6] W/m^2: a log slider
+      changed = ImGui::SliderFloat(l.c_str(), &f, float(p.min), float(p.max), "%.4g",
+                                   ImGuiSliderFlags_AlwaysClamp | (wide ? ImGuiSliderFlags_Logarithmic : 0));
+      break;
+    }
+    case ParamType::Int:
+      changed = ImGui::SliderInt(l.c_str(), &std::get<int>(v), int(p.min), int(p.max), "%d", ImGuiSliderFlags_AlwaysClamp);
+      break;
+    case ParamType::Bool: changed = ImGui::Checkbox(l.c_str(), &std::get<bool>(v)); break;
+    case ParamType::Color: {
+      glm::vec3& c = std::get<glm::vec3>(v);
+      const ImGuiColorEditFlags hdr = p.max > 1.0 ? ImGuiColorEditFlags_HDR : 0;
+      changed = ImGui::ColorEdit3(l.c_str(), &c.x, ImGuiColorEditFlags_Float | hdr);
+      c = glm::clamp(c, glm::vec3(float(p.min)), glm::vec3(float(p.max)));
+      break;
+    }
+    case ParamType::Direction: {
+      glm::vec3& d = std::get<glm::vec3>(v);
+      glm::vec3 edit = d;
+      if (ImGui::DragFloat3(l.c_str(), &edit.x, 0.01f, -1.0f, 1.0f, "%.3f") && glm::length(edit) > 1e-4f)
+        d = glm::normalize(edit), changed = true;  // a direction is normalised when used
+      break;
+    }
+  }
+  tooltip(p);
+  return changed;
+}
+
+}  // namespace
+
+void ViewApp::drawPanel() {
+  int fbw = 0, fbh = 0;
+  window_->framebufferSize(fbw, fbh);
+  ImGui::SetNextWindowPos(ImVec2(0, 0));
+  ImGui::SetNextWindowSize(ImVec2(float(panelWidth_), float(fbh)));
+  ImGui::Begin("shadelab", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  ImGui::PushItemWidth(-150);
+  const Technique& t = state_.current();
+
+  // Technique, grouped by family in registry order.
+  if (ImGui::BeginCombo("technique", t.name.c_str())) {
+    std::vector<std::string> families;
+    for (const Technique& x : techniques())
+      if (std::find(families.begin(), families.end(), x.family) == families.end()) families.push_back(x.family);
+    for (const std::string& f : families) {
+      ImGui::TextDisabled("%s", f.c_str());
+      for (size_t i = 0; i < techniques().size(); ++i)
+        if (techniques()[i].family == f) {
+          ImGui::Indent();
+          if (ImGui::Selectable(techniques()[i].name.c_str(), i == state_.technique)) selectTechnique(i);
+          ImGui::Unindent();
+        }
+    }
+    ImGui::EndCombo();
+  }
+  ImGui::TextColored(kDim, "%s  |  %s", t.family.c_str(), quantityName(t.quantity));
+  ImGui::TextWrapped("%s", t.summary.c_str());
+  ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(0.95f, 0.85f, 0.55f, 1.0f));
+  ImGui::TextWrapped("%s", t.formula);
+  ImGui::PopStyleColor();
+
+  for (const std::string* e : {&status_.configError, &status_.shaderError, &status_.envError})
+    if (!e->empty()) {
+      ImGui::PushStyleColor(ImGuiCol_Text, kRed);
+      ImGui::TextWrapped("%s", e->c_str());
+      ImGui::PopStyleColor();
+    }
+
+  if (ImGui::CollapsingHeader("parameters", ImGuiTreeNodeFlags_DefaultOpen)) {
+    ParamValues& values = state_.params.at(t.name);
+    for (const ParamSpec& p : t.params) {
+      ParamValue v = values.all().at(p.name);
+      ImGui::PushID(p.name.c_str());
+      if (paramControl(p, v)) values.set(p.name, v), state_.changed(true);
+      ImGui::PopID();
+    }
+    if (!t.params.empty() && ImGui::Button("defaults")) {
+      values = ParamValues(t.params);
+      state_.changed(true);
+    }
+  }
+
+  if (ImGui::CollapsingHeader("scene", ImGuiTreeNodeFlags_DefaultOpen)) {
+    for (ObjectKind k : {ObjectKind::Sphere, ObjectKind::Plane, ObjectKind::Torus}) {
+      if (k != ObjectKind::Sphere) ImGui::SameLine();
+      if (ImGui::RadioButton(objectKindName(k), state_.object == k)) state_.object = k, state_.changed(false);
+    }
+    if (ImGui::SliderFloat("fov y (degrees)", &state_.fovY, 5, 120, "%.1f")) state_.changed(false);
+    auto tryEnv = [&](const std::string& f, float rot, float ev) {
+      try {
+        state_.loadEnv(f, rot, ev);
+        status_.envError.clear();
+      } catch (const Error& e) {
+        status_.envError = e.what();
+      }
+    };
+    const std::string current = std::filesystem::path(state_.envFile).filename().string();
+    if (ImGui::BeginCombo("environment", current.c_str())) {
+      for (const std::string& f : shippedEnvironments())
+        if (ImGui::Selectable(std::filesystem::path(f).filename().string().c_str(), f == state_.envFile))
+          tryEnv(f, state_.envRotation, state_.envExposure);
+      ImGui::EndCombo();
+    }
+    ImGui::InputText("##envpath", &envPath_);
+    ImGui::SameLine();
+    if (ImGui::Button("load file")) tryEnv(envPath_, state_.envRotation, state_.envExposure);
+    float rot = state_.envRotation, ev = state_.envExposure;
+    ImGui::SliderFloat("env rotation (deg)", &rot, -180, 180, "%.0f");
+    if (ImGui::IsItemDeactivatedAfterEdit()) tryEnv(state_.envFile, rot, state_.envExposure);
+    ImGui::SliderFloat("env exposure (EV)", &ev, -10, 10, "%.1f");
+    if (ImGui::IsItemDeactivatedAfterEdit()) tryEnv(state_.envFile, state_.envRotation, ev);
+  }
+
+  if (ImGui::CollapsingHeader("display and views", ImGuiTreeNodeFlags_DefaultOpen)) {
+    ImGui::SliderFloat("exposure (EV)", &state_.exposure, -10, 10, "%.1f");
+    int tm = int(state_.tonemap);
+    if (ImGui::Combo("tone map", &tm, "clamp\0reinhard\0aces\0")) state_.tonemap = ToneMap(tm);
+    ImGui::Checkbox("reference [R]", &state_.showReference);
+    ImGui::SameLine();
+    ImGui::Checkbox("error [E]", &state_.showError);
+    ImGui::SameLine();
+    if (ImGui::Button("camera [C]")) state_.resetCamera();
+  }
+
+  if (ImGui::CollapsingHeader("figures", ImGuiTreeNodeFlags_DefaultOpen)) {
+    ImGui::Text("technique render %.2f ms (median, glFinish)", status_.renderMs);
+    ImGui::Text("frame %.2f ms  (%.0f fps)", status_.frameMs, status_.frameMs > 0 ? 1000.0 / status_.frameMs : 0.0);
+    ImGui::Text("%dx%d, reference (%s) %.0f ms", state_.width, state_.height,
+                status_.referenceExact ? "exact, CPU" : "CPU twin", status_.referenceMs);
+    if (status_.diff) {
+      const DiffStats& d = *status_.diff;
+      const bool stale = status_.diffVersion != state_.version;
+      ImGui::TextColored(stale ? kDim : ImVec4(1, 1, 1, 1), "vs reference%s:", stale ? " (updating)" : "");
+      ImGui::Text("  rel RMSE %.3g   RMSE %.3g", d.relRmse, d.rmse);
+      ImGui::Text("  max %.3g at (%d, %d)   p99 rel %.3g", d.maxAbs, d.maxX, d.maxY, d.p99Rel);
+      ImGui::Text("  outliers (>2%%) %.3g%%", 100 * d.outlierFraction);
+      if (!status_.referenceExact) {
+        const bool pass = d.nonFinite == 0 && d.relRmse <= t.tolerance.relRmse && d.outlierFraction <= t.tolerance.outlierFraction;
+        ImGui::TextColored(pass ? kGreen : kRed, "  %s: tolerance rel RMSE %.3g, outliers %.3g%%", pass ? "PASS" : "FAIL",
+                           t.tolerance.relRmse, 100 * t.tolerance.outlierFraction);
+      }
+    }
+  }
+  ImGui::Separator();
+  ImGui::TextColored(kDim, "config %s", options_.config.c_str());
+  ImGui::TextColored(kDim, "(saved edits reload; GLSL files recompile)");
+  ImGui::TextColored(kDim, "%s", status_.device.c_str());
+  if (!status_.lastScreenshot.empty()) ImGui::TextColored(kDim, "wrote %s", status_.lastScreenshot.c_str());
+  ImGui::TextColored(kDim, "H or F1: help");
+  ImGui::PopItemWidth();
+  ImGui::End();
+}
+
+void ViewApp::drawHelp() {
+  if (!state_.showHelp) return;
+  const ImGuiIO& io = ImGui::GetIO();
+  ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x * 0.5f + panelWidth_ * 0.5f, io.DisplaySize.y * 0.5f), ImGuiCond_Always,
+                          ImVec2(0.5f, 0.5f));
+  ImGui::SetNextWindowBgAlpha(0.9f);
+  ImGui::Begin("help", &state_.showHelp, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoMove);
+  const char* keys[][2] = {{"N / Right", "next technique"},      {"P / Left", "previous technique"},
+                           {"R", "toggle the reference view"},   {"E", "toggle the error view"},
+                           {"C", "reset the camera to the config's"}, {"S / F12", "screenshot (shadelab-view-N.png)"},
+                           {"left drag", "orbit about the target"}, {"wheel", "zoom"},
+                           {"H / F1", "this help"},               {"Q / Esc", "quit"}};
+  for (const auto& k : keys) {
+    ImGui::TextColored(ImVec4(0.95f, 0.85f, 0.55f, 1), "%-10s", k[0]);
+    ImGui::SameLine(110);
+    ImGui::TextUnformatted(k[1]);
+  }
+  ImGui::Separator();
+  ImGui::TextWrapped("Views: technique (GPU) | reference (%s) | error: Turbo map of log10 relative error, 1e-5 (left "
+                     "of the scale bar) to 1 (right).",
+                     state_.current().reference ? "exact integration on the CPU" : "the C++ twin on the CPU");
+  ImGui::End();
+}
+
+void ViewApp::drawLabels() {
+  ImDrawList* dl = ImGui::GetBackgroundDrawList();
+  const Layout l = layout();
+  const ImU32 white = IM_COL32(235, 235, 235, 255), dim = IM_COL32(160, 160, 170, 255);
+  auto text = [&](const Rect& r, ImU32 c, const std::string& s) {
+    dl->AddText(ImVec2(float(r.x), float(r.y - kLabel + 3)), c, s.c_str());
+  };
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%s (GPU)  %.2f ms%s", state_.current().name.c_str(), status_.renderMs,
+                l.scale < 1 ? "  [scaled]" : "");
+  text(l.technique, white, buf);
+  const bool stale = referenceVersion_ != state_.version;
+  if (state_.showReference) {
+    std::snprintf(buf, sizeof buf, "reference (%s)  %.0f ms%s", status_.referenceExact ? "exact" : "CPU twin",
+                  status_.referenceMs, stale ? "  updating..." : "");
+    text(l.reference, stale ? dim : white, buf);
+  }
+  if (state_.showError) {
+    std::string s = "error: log10 rel. err. -5..0";
+    if (status_.diff) {
+      std::snprintf(buf, sizeof buf, "  rel RMSE %.3g  max %.3g", status_.diff->relRmse, status_.diff->maxAbs);
+      s += buf;
+    }
+    text(l.error, stale ? dim : white, s);
+  }
+}
+
+}  // namespace shadelab::app

@@ -1,0 +1,122 @@
+#include "app/state.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.h"
+
+namespace shadelab::app {
+namespace fs = std::filesystem;
+
+Orbit Orbit::from(const Camera& c) {
+  Orbit o;
+  o.target = c.target;
+  o.start = c.position;
+  const glm::vec3 d = c.position - c.target;
+  o.distance = glm::length(d);
+  o.pitch = std::asin(std::clamp(d.y / o.distance, -1.0f, 1.0f));
+  o.yaw = std::atan2(d.x, d.z);
+  return o;
+}
+
+glm::vec3 Orbit::position() const {
+  if (!moved) return start;
+  const float c = std::cos(pitch);
+  return target + distance * glm::vec3(c * std::sin(yaw), std::sin(pitch), c * std::cos(yaw));
+}
+
+void Orbit::drag(float dx, float dy) {
+  moved = true;
+  yaw -= dx * 0.01f;
+  // Short of the poles: there the camera's up is undefined.
+  pitch = std::clamp(pitch + dy * 0.01f, -1.55f, 1.55f);
+}
+
+void Orbit::zoom(float steps) {
+  moved = true;
+  distance = std::clamp(distance * std::pow(0.9f, steps), 0.05f, 1e3f);
+}
+
+void FileWatch::watch(const std::vector<std::string>& paths) {
+  times_.clear();
+  for (const std::string& p : paths) {
+    std::error_code ec;
+    times_[p] = fs::last_write_time(p, ec);
+  }
+}
+
+bool FileWatch::changed() {
+  const auto now = std::chrono::steady_clock::now();
+  if (now - last_ < interval_) return false;
+  last_ = now;
+  bool any = false;
+  for (auto& [p, t] : times_) {
+    std::error_code ec;
+    const auto m = fs::last_write_time(p, ec);
+    if (!ec && m != t) t = m, any = true;
+  }
+  return any;
+}
+
+TechniqueCatalog registryCatalog() {
+  TechniqueCatalog c;
+  c.specs = [](const std::string& n) -> const std::vector<ParamSpec>* {
+    for (const Technique& t : techniques())
+      if (t.name == n) return &t.params;
+    return nullptr;
+  };
+  for (const Technique& t : techniques()) c.names.push_back(t.name);
+  return c;
+}
+
+void LabState::loadEnv(const std::string& file, float rotation, float exposureEV) {
+  env = std::make_shared<const Environment>(loadEnvironment(file, rotation, exposureEV));
+  envFile = file, envRotation = rotation, envExposure = exposureEV;
+  changed(true);
+}
+
+void LabState::apply(const LabConfig& c) {
+  const EnvironmentSettings& e = c.environment;
+  if (!env || e.file != envFile || e.rotation != envRotation || e.exposure != envExposure)
+    loadEnv(e.file, e.rotation, e.exposure);
+  config = c;
+  if (c.technique != "all")
+    for (size_t i = 0; i < techniques().size(); ++i)
+      if (techniques()[i].name == c.technique) technique = i;
+  params = c.params;
+  object = c.object;
+  exposure = c.output.exposure;
+  tonemap = c.output.tonemap;
+  width = c.output.width, height = c.output.height;
+  resetCamera();
+}
+
+void LabState::resetCamera() {
+  orbit = Orbit::from(config.camera);
+  fovY = config.camera.fovY;
+  changed(false);
+}
+
+RenderJob LabState::job() const {
+  RenderJob j;
+  j.technique = &current();
+  j.params = params.at(current().name);
+  j.camera.position = orbit.position();
+  j.camera.target = orbit.target;
+  j.camera.fovY = fovY;
+  j.object = config.objects.at(object);
+  j.width = width, j.height = height;
+  j.env = env.get();
+  return j;
+}
+
+std::vector<std::string> shippedEnvironments() {
+  std::vector<std::string> out;
+  std::error_code ec;
+  for (const auto& f : fs::directory_iterator(fs::path(SHADELAB_SOURCE_DIR) / "media" / "world", ec))
+    if (f.path().extension() == ".exr" || f.path().extension() == ".hdr") out.push_back(f.path().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace shadelab::app

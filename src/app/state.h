@@ -1,0 +1,75 @@
+// What the classroom app shows, apart from GL: the lab state (config, technique, parameters,
+// orbit camera, environment), and the pollers behind hot reload.
+#pragma once
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/config.h"
+#include "render/frame.h"
+#include "technique/registry.h"
+
+namespace shadelab::app {
+
+// Orbit about the config camera's target: yaw about +Y, pitch from the horizon, distance.
+struct Orbit {
+  glm::vec3 target{0.0f};
+  float yaw = 0, pitch = 0, distance = 3;
+  glm::vec3 start{0.0f};  // the config's position, used exactly until the first drag or zoom
+  bool moved = false;
+  static Orbit from(const Camera& c);
+  glm::vec3 position() const;
+  void drag(float dxPixels, float dyPixels);
+  void zoom(float wheelSteps);
+};
+
+// Files watched by modification time, polled at most every `interval`.
+class FileWatch {
+ public:
+  explicit FileWatch(std::chrono::milliseconds interval = std::chrono::milliseconds(200)) : interval_(interval) {}
+  void watch(const std::vector<std::string>& paths);  // replaces the list, remembers current times
+  bool changed();                                      // true once per edit
+ private:
+  std::chrono::milliseconds interval_;
+  std::chrono::steady_clock::time_point last_{};
+  std::map<std::string, std::filesystem::file_time_type> times_;
+};
+
+TechniqueCatalog registryCatalog();
+
+// Everything a frame depends on. `version` changes whenever the image would; `preVersion`
+// whenever the precompute step's inputs (technique, parameters, environment) do.
+struct LabState {
+  LabConfig config;                // the last config that loaded
+  size_t technique = 0;            // index into techniques()
+  std::map<std::string, ParamValues> params;
+  ObjectKind object = ObjectKind::Sphere;
+  Orbit orbit;
+  float fovY = 45;
+  std::shared_ptr<const Environment> env;
+  std::string envFile;
+  float envRotation = 0, envExposure = 0;
+  float exposure = 0;
+  ToneMap tonemap = ToneMap::Aces;
+  int width = 640, height = 360;
+  bool showReference = true, showError = true, showHelp = false;
+  uint64_t version = 1, preVersion = 1;
+
+  const Technique& current() const { return techniques()[technique]; }
+  void changed(bool affectsPrecompute) { ++version; if (affectsPrecompute) ++preVersion; }
+  // Takes a config that loaded: technique, parameters, camera, object, environment, display.
+  // Throws Error (the environment file) and then leaves the state as it was.
+  void apply(const LabConfig& c);
+  void loadEnv(const std::string& file, float rotation, float exposureEV);  // throws Error, keeps the old one
+  void resetCamera();
+  RenderJob job() const;
+};
+
+// The maps shipped in media/world (the environment chooser's list).
+std::vector<std::string> shippedEnvironments();
+
+}  // namespace shadelab::app

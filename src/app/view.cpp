@@ -1,0 +1,368 @@
+#include "app/view.h"
+
+#include <glad/gl.h>
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+
+#include <algorithm>
+#include <cstdio>
+
+#include "app/view_app.h"
+#include "core/error.h"
+#include "gl/resources.h"
+
+namespace shadelab::app {
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+constexpr int kViewTextureUnit = 15;  // techniques bind units 0 (environment) and 1.. (precomputed)
+
+double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+void pushTime(std::vector<double>& v, double ms) {
+  v.push_back(ms);
+  if (v.size() > 120) v.erase(v.begin());
+}
+
+// A first window that holds the panel and the three views one to one, if the screen allows.
+void fitWindow(int w, int h, int panel, int& ww, int& wh) {
+  int mw = 0, mh = 0;
+  gl::WindowContext::monitorSize(mw, mh);
+  const int oneRowW = panel + 3 * w + 4 * kGap, oneRowH = h + kLabel + 2 * kGap;
+  if (oneRowW <= mw) ww = oneRowW, wh = std::max(oneRowH, 720);
+  else ww = panel + 2 * w + 3 * kGap, wh = std::max(2 * (h + kLabel) + 3 * kGap, 720);
+  ww = std::min(ww, mw), wh = std::min(wh, mh);
+}
+
+}  // namespace
+
+ViewApp::ViewApp(const ViewOptions& o) : options_(o) {
+  state_.apply(loadConfig(o.config, o.overrides, registryCatalog()));
+  int ww = o.windowWidth, wh = o.windowHeight;
+  if (ww <= 0 || wh <= 0) fitWindow(state_.width, state_.height, panelWidth_, ww, wh);
+  window_ = std::make_unique<gl::WindowContext>(ww, wh, "shadelab view");
+  renderer_ = std::make_unique<GlRenderer>(*window_);
+  status_.device = window_->description();
+  const gl::ShaderLoader& loader = renderer_->loader();
+  viewProgram_ = std::make_unique<gl::Program>(loader.load("common/fullscreen_vs.glsl", gl::Api::Gl33Core),
+                                               loader.load("app/view_fs.glsl", gl::Api::Gl33Core));
+  triangle_ = std::make_unique<gl::FullscreenTriangle>();
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini left in the user's folder
+  ImGui::StyleColorsDark();
+  ImGui_ImplGlfw_InitForOpenGL(window_->window(), true);
+  ImGui_ImplOpenGL3_Init("#version 330 core");
+  configWatch_.watch({o.config});
+  watchShaders();
+  lastGood_ = state_.technique;
+}
+
+ViewApp::~ViewApp() {
+  if (reference_.image.valid()) reference_.image.wait();
+  window_->makeCurrent();
+  ImGui_ImplOpenGL3_Shutdown();
+  ImGui_ImplGlfw_Shutdown();
+  ImGui::DestroyContext();
+}
+
+void ViewApp::watchShaders() {
+  try {
+    const fs::path base = fs::path(renderer_->loader().root()).parent_path();
+    std::vector<std::string> paths;
+    for (const std::string& f : renderer_->sourceFiles(state_.current())) paths.push_back((base / f).string());
+    shaderWatch_.watch(paths);
+  } catch (const Error& e) {
+    status_.shaderError = e.what();  // a missing include: shown, the last program stays
+  }
+}
+
+void ViewApp::reloadConfig() {
+  if (!configWatch_.changed()) return;
+  try {
+    state_.apply(loadConfig(options_.config, options_.overrides, registryCatalog()));
+    status_.configError.clear();
+    std::printf("view: config reloaded from %s\n", options_.config.c_str());
+    watchShaders();
+  } catch (const Error& e) {
+    status_.configError = e.what();
+    std::fprintf(stderr, "view: config error, keeping the last good config: %s\n", e.what());
+  }
+  std::fflush(stdout), std::fflush(stderr);
+}
+
+void ViewApp::reloadShaders() {
+  if (!shaderWatch_.changed()) return;
+  try {
+    renderer_->rebuild(state_.current());
+    status_.shaderError.clear();
+    preparedVersion_ = techniqueImageVersion_ = 0;  // new program: uniforms again, new picture
+    std::printf("view: shaders of %s recompiled\n", state_.current().name.c_str());
+  } catch (const Error& e) {
+    status_.shaderError = e.what();
+    std::fprintf(stderr, "view: shader error, keeping the last good program: %s\n", e.what());
+  }
+  watchShaders();
+  std::fflush(stdout), std::fflush(stderr);
+}
+
+void ViewApp::selectTechnique(size_t index) {
+  state_.technique = index % techniques().size();
+  state_.changed(true);
+  watchShaders();
+}
+
+void ViewApp::handleInput() {
+  const ImGuiIO& io = ImGui::GetIO();
+  const size_t n = techniques().size();
+  if (!io.WantCaptureKeyboard) {
+    if (ImGui::IsKeyPressed(GLFW_KEY_N) || ImGui::IsKeyPressed(GLFW_KEY_RIGHT)) selectTechnique(state_.technique + 1);
+    if (ImGui::IsKeyPressed(GLFW_KEY_P) || ImGui::IsKeyPressed(GLFW_KEY_LEFT)) selectTechnique(state_.technique + n - 1);
+    if (ImGui::IsKeyPressed(GLFW_KEY_R, false)) state_.showReference = !state_.showReference;
+    if (ImGui::IsKeyPressed(GLFW_KEY_E, false)) state_.showError = !state_.showError;
+    if (ImGui::IsKeyPressed(GLFW_KEY_C, false)) state_.resetCamera();
+    if (ImGui::IsKeyPressed(GLFW_KEY_S, false) || ImGui::IsKeyPressed(GLFW_KEY_F12, false)) screenshotRequested_ = true;
+    if (ImGui::IsKeyPressed(GLFW_KEY_H, false) || ImGui::IsKeyPressed(GLFW_KEY_F1, false)) state_.showHelp = !state_.showHelp;
+    if (ImGui::IsKeyPressed(GLFW_KEY_Q, false) || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false))
+      glfwSetWindowShouldClose(window_->window(), GLFW_TRUE);
+  }
+  if (!io.WantCaptureMouse) {
+    if (ImGui::IsMouseDragging(ImGuiMouseButton_Left, 0.0f) && (io.MouseDelta.x != 0 || io.MouseDelta.y != 0)) {
+      state_.orbit.drag(io.MouseDelta.x, io.MouseDelta.y);
+      state_.changed(false);
+    }
+    if (io.MouseWheel != 0) {
+      state_.orbit.zoom(io.MouseWheel);
+      state_.changed(false);
+    }
+  }
+}
+
+// Renders the technique into its float target; on a failure (a technique whose shader does not
+// compile) goes back to the last technique that rendered and shows why.
+void ViewApp::renderTechnique() {
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    const RenderJob job = state_.job();
+    try {
+      if (precomputedVersion_ != state_.preVersion) {
+        pre_ = precomputeFor(job);
+        precomputedVersion_ = state_.preVersion;
+      }
+      if (preparedVersion_ != state_.version) {
+        renderer_->prepare(job, pre_);
+        preparedVersion_ = state_.version;
+      }
+      const auto t0 = Clock::now();
+      renderer_->draw();
+      pushTime(renderTimes_, msSince(t0));
+      if (techniqueImageVersion_ != state_.version) {
+        techniqueImage_ = renderer_->read();
+        techniqueImageVersion_ = state_.version;
+        updateDiff();
+      }
+      lastGood_ = state_.technique;
+      return;
+    } catch (const Error& e) {
+      status_.shaderError = e.what();
+      std::fprintf(stderr, "view: %s: %s\n", job.technique->name.c_str(), e.what());
+      if (state_.technique == lastGood_) throw;  // nothing left to fall back on
+      state_.technique = lastGood_;
+      state_.changed(true);
+      watchShaders();
+    }
+  }
+}
+
+void ViewApp::updateDiff() {
+  if (techniqueImage_.empty() || referenceImage_.empty() || techniqueImageVersion_ != referenceVersion_) return;
+  status_.diff = diffImages(techniqueImage_, referenceImage_);
+  status_.diffVersion = referenceVersion_;
+  errorTexture_ = std::make_unique<gl::ImageTexture>(errorHeatmap(techniqueImage_, referenceImage_));
+}
+
+// The reference (the technique's exact one, else its CPU twin) renders in the background; the
+// views show the last one that finished. wait: until the current state's one is done.
+void ViewApp::updateReference(bool wait) {
+  for (;;) {
+    if (reference_.image.valid()) {
+      if (wait) reference_.image.wait();
+      if (reference_.image.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
+      try {
+        referenceImage_ = reference_.image.get();
+        referenceVersion_ = reference_.version;
+        status_.referenceMs = msSince(reference_.started);
+        referenceTexture_ = std::make_unique<gl::ImageTexture>(referenceImage_);
+        updateDiff();
+      } catch (const Error& e) {
+        status_.shaderError = std::string("reference: ") + e.what();
+        referenceVersion_ = reference_.version;  // not again for the same state
+      }
+    }
+    if (referenceVersion_ == state_.version || !(state_.showReference || state_.showError)) return;
+    const Technique& t = state_.current();
+    status_.referenceExact = t.reference != nullptr;
+    reference_.version = state_.version;
+    reference_.started = Clock::now();
+    reference_.image = std::async(std::launch::async, [job = state_.job(), pre = pre_, env = state_.env,
+                                                       exact = status_.referenceExact] {
+      return renderCpu(job, pre, exact);
+    });
+    if (!wait) return;
+  }
+}
+
+Layout ViewApp::layout() const {
+  int fbw = 0, fbh = 0;
+  window_->framebufferSize(fbw, fbh);
+  const int n = 1 + state_.showReference + state_.showError;
+  const int x0 = panelWidth_ + kGap, availW = fbw - x0 - kGap, availH = fbh - kGap;
+  const float w = float(state_.width), h = float(state_.height);
+  Layout best;
+  int bestCols = 1;
+  best.scale = -1;
+  for (int cols = n; cols >= 1; --cols) {
+    const int rows = (n + cols - 1) / cols;
+    const float s = std::min({1.0f, (availW - (cols - 1) * kGap) / (cols * w),
+                              (availH - rows * (kLabel + kGap)) / (rows * h)});
+    if (s > best.scale + 1e-6f) best.scale = s, bestCols = cols;
+  }
+  best.scale = std::max(best.scale, 0.05f);
+  const int sw = std::max(1, int(std::lround(w * best.scale))), sh = std::max(1, int(std::lround(h * best.scale)));
+  auto place = [&](int i) {
+    const int col = i % bestCols, row = i / bestCols;
+    return Rect{x0 + col * (sw + kGap), kGap + row * (kLabel + sh + kGap) + kLabel, sw, sh};
+  };
+  int i = 0;
+  best.technique = place(i++);
+  if (state_.showReference) best.reference = place(i++);
+  if (state_.showError) best.error = place(i++);
+  return best;
+}
+
+void ViewApp::drawView(const Rect& r, unsigned texture, bool linear) {
+  int fbw = 0, fbh = 0;
+  window_->framebufferSize(fbw, fbh);
+  const int y = fbh - r.y - r.h;  // GL's origin is the bottom-left
+  glViewport(r.x, y, r.w, r.h);
+  gl::useProgram(viewProgram_->id());
+  glActiveTexture(GL_TEXTURE0 + kViewTextureUnit);
+  glBindTexture(GL_TEXTURE_2D, texture);
+  gl::setUniform(viewProgram_->uniform("u_image"), kViewTextureUnit);
+  gl::setUniform(viewProgram_->uniform("u_viewOrigin"), glm::vec2(r.x, y));
+  gl::setUniform(viewProgram_->uniform("u_viewSize"), glm::vec2(r.w, r.h));
+  gl::setUniform(viewProgram_->uniform("u_linear"), linear ? 1 : 0);
+  gl::setUniform(viewProgram_->uniform("u_exposure"), state_.exposure);
+  gl::setUniform(viewProgram_->uniform("u_toneMap"), int(state_.tonemap));
+  triangle_->draw();
+  glActiveTexture(GL_TEXTURE0);
+}
+
+void ViewApp::drawViews() {
+  int fbw = 0, fbh = 0;
+  window_->framebufferSize(fbw, fbh);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glViewport(0, 0, fbw, fbh);
+  glClearColor(0.08f, 0.08f, 0.09f, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT);
+  const Layout l = layout();
+  drawView(l.technique, renderer_->targetTexture(), true);
+  if (state_.showReference && referenceTexture_) drawView(l.reference, referenceTexture_->id(), true);
+  if (state_.showError && errorTexture_) drawView(l.error, errorTexture_->id(), false);
+}
+
+void ViewApp::screenshot(const std::string& path, const std::string& region) {
+  int fbw = 0, fbh = 0;
+  window_->framebufferSize(fbw, fbh);
+  Rect r{0, 0, fbw, fbh};
+  if (region == "technique") {
+    const Layout l = layout();
+    if (l.scale < 1.0f)
+      throw Error("--region technique: the window shows the technique at " + std::to_string(l.scale) +
+                  " of its size; give a larger --window or a smaller --size");
+    r = l.technique;
+  }
+  writePngDisplay(gl::readWindowPixels(r.x, r.y, r.w, r.h, fbh), path);
+  status_.lastScreenshot = path;
+  std::printf("view: wrote %s (%s, %dx%d)\n", path.c_str(), region.c_str(), r.w, r.h);
+  std::fflush(stdout);
+}
+
+void ViewApp::frame() {
+  const auto t0 = Clock::now();
+  glfwPollEvents();
+  reloadConfig();
+  reloadShaders();
+  ImGui_ImplOpenGL3_NewFrame();
+  ImGui_ImplGlfw_NewFrame();
+  ImGui::NewFrame();
+  handleInput();
+  drawPanel();
+  drawHelp();
+  renderTechnique();
+  updateReference(false);
+  drawViews();
+  drawLabels();
+  ImGui::Render();
+  int fbw = 0, fbh = 0;
+  window_->framebufferSize(fbw, fbh);
+  glViewport(0, 0, fbw, fbh);
+  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  if (screenshotRequested_) {
+    screenshotRequested_ = false;
+    try {
+      screenshot("shadelab-view-" + std::to_string(++screenshotCount_) + ".png", "window");
+    } catch (const Error& e) {
+      status_.envError = e.what();
+    }
+  }
+  frameStart_ = t0;
+}
+
+int ViewApp::run() {
+  const bool scripted = options_.frames > 0 || options_.seconds > 0;
+  const auto start = Clock::now();
+  int frames = 0;
+  while (!window_->shouldClose()) {
+    frame();
+    ++frames;
+    const bool done = scripted && ((options_.frames > 0 && frames >= options_.frames) ||
+                                   (options_.seconds > 0 && msSince(start) >= 1000 * options_.seconds));
+    if (done) {
+      // The last frame shows the reference and the error map of the state it shows.
+      updateReference(true);
+      frame();
+      ++frames;
+      if (!options_.screenshot.empty()) screenshot(options_.screenshot, options_.region);
+    }
+    window_->swapBuffers();
+    pushTime(frameTimes_, msSince(frameStart_));
+    status_.renderMs = median(renderTimes_);
+    status_.frameMs = median(frameTimes_);
+    if (done) break;
+  }
+  std::printf("view: %d frames of %s at %dx%d; technique render median %.2f ms (glFinish), frame median %.2f ms; %s\n",
+              frames, state_.current().name.c_str(), state_.width, state_.height, median(renderTimes_),
+              median(frameTimes_), status_.device.c_str());
+  // A scripted run that ends with an error on screen says so in its exit code.
+  return scripted && !(status_.configError.empty() && status_.shaderError.empty()) ? 1 : 0;
+}
+
+int runView(const ViewOptions& options) {
+  if (options.region != "window" && options.region != "technique")
+    throw Error("--region " + options.region + ": expected window or technique");
+  ViewApp app(options);
+  return app.run();
+}
+
+}  // namespace shadelab::app

@@ -1,0 +1,97 @@
+// The classroom app's window, renderer and loop (view.cpp) and its ImGui panel (panel.cpp).
+#pragma once
+#include <future>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "app/state.h"
+#include "app/view.h"
+#include "core/diff.h"
+#include "gl/shader.h"
+#include "gl/window.h"
+
+namespace shadelab::app {
+
+inline constexpr int kGap = 8, kLabel = 20;  // pixels between views; a view's label strip
+
+struct Rect {
+  int x = 0, y = 0, w = 0, h = 0;  // window pixels, origin top-left
+};
+
+// Where the views go: technique | reference | error, each under a label strip.
+struct Layout {
+  Rect technique, reference, error;
+  float scale = 1;  // 1: the views show the render's pixels one to one
+};
+
+// A CPU reference frame being rendered in the background, for one state version.
+struct ReferenceRun {
+  uint64_t version = 0;
+  std::future<Image> image;
+  std::chrono::steady_clock::time_point started;
+};
+
+// What the panel shows besides the state: errors, figures, timings.
+struct Status {
+  std::string configError, shaderError, envError;
+  std::optional<DiffStats> diff;     // technique vs reference, for `diffVersion`
+  uint64_t diffVersion = 0;
+  bool referenceExact = false;       // the technique's exact reference, else its CPU twin
+  double referenceMs = 0;
+  double renderMs = 0, frameMs = 0;  // medians of recent frames
+  std::string device;
+  std::string lastScreenshot;
+};
+
+class ViewApp {
+ public:
+  explicit ViewApp(const ViewOptions& o);
+  ~ViewApp();
+  int run();
+
+  // panel.cpp
+  void drawPanel();
+  void drawHelp();
+  void drawLabels();
+
+ private:
+  void reloadConfig();
+  void reloadShaders();
+  void handleInput();
+  void renderTechnique();
+  void updateReference(bool wait);
+  void updateDiff();
+  void frame();
+  void drawViews();
+  void drawView(const Rect& r, unsigned texture, bool linear);
+  Layout layout() const;
+  void screenshot(const std::string& path, const std::string& region);
+  void selectTechnique(size_t index);
+  void watchShaders();
+
+  ViewOptions options_;
+  LabState state_;
+  Status status_;
+  std::unique_ptr<gl::WindowContext> window_;
+  std::unique_ptr<GlRenderer> renderer_;
+  std::unique_ptr<gl::Program> viewProgram_;
+  std::unique_ptr<gl::FullscreenTriangle> triangle_;
+  std::unique_ptr<gl::ImageTexture> referenceTexture_, errorTexture_;
+  Image techniqueImage_;
+  uint64_t techniqueImageVersion_ = 0, preparedVersion_ = 0, precomputedVersion_ = 0;
+  Precomputed pre_;
+  ReferenceRun reference_;
+  Image referenceImage_;
+  uint64_t referenceVersion_ = 0;
+  FileWatch configWatch_, shaderWatch_;
+  std::vector<double> renderTimes_, frameTimes_;
+  size_t lastGood_ = 0;  // the last technique that rendered
+  std::chrono::steady_clock::time_point frameStart_;
+  int panelWidth_ = 380;
+  std::string envPath_;  // the environment chooser's file field
+  int screenshotCount_ = 0;
+  bool screenshotRequested_ = false;
+};
+
+}  // namespace shadelab::app

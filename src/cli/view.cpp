@@ -1,0 +1,72 @@
+#include "cli/view.h"
+
+#include <CLI/CLI.hpp>
+
+#include <memory>
+#include <sstream>
+
+#include "app/view.h"
+#include "core/error.h"
+
+namespace shadelab::cli {
+namespace {
+
+struct ViewFlags {
+  app::ViewOptions o;
+  std::string technique, env, object, size, window;
+};
+
+void parseSize(const std::string& s, const std::string& flag, int& w, int& h) {
+  char x = 0, extra = 0;
+  std::istringstream is(s);
+  if (!(is >> w >> x >> h) || (x != 'x' && x != 'X') || (is >> extra) || w <= 0 || h <= 0)
+    throw Error(flag + " " + s + ": expected WxH, e.g. 1280x720");
+}
+
+std::string tomlString(const std::string& s) {
+  if (s.find('\'') != std::string::npos) throw Error("a path with a ' in it cannot be passed on the command line: " + s);
+  return "'" + s + "'";
+}
+
+int runView(ViewFlags f) {
+  // Flags become config overrides, applied again on every reload of the file.
+  std::vector<std::string> o;
+  if (!f.technique.empty()) o.push_back("technique.name = " + tomlString(f.technique));
+  if (!f.env.empty()) o.push_back("environment.file = " + tomlString(f.env));
+  if (!f.object.empty()) o.push_back("scene.object = " + tomlString(f.object));
+  if (!f.size.empty()) {
+    int w = 0, h = 0;
+    parseSize(f.size, "--size", w, h);
+    o.push_back("output.width = " + std::to_string(w));
+    o.push_back("output.height = " + std::to_string(h));
+  }
+  if (!f.window.empty()) parseSize(f.window, "--window", f.o.windowWidth, f.o.windowHeight);
+  f.o.overrides.insert(f.o.overrides.begin(), o.begin(), o.end());
+  if (!f.o.screenshot.empty() && f.o.frames <= 0 && f.o.seconds <= 0)
+    throw Error("--screenshot is written when a scripted run ends: give --frames N or --seconds S");
+  return app::runView(f.o);
+}
+
+}  // namespace
+
+Subcommand addViewCommand(CLI::App& parent) {
+  auto f = std::make_shared<ViewFlags>();
+  f->o.config = std::string(SHADELAB_SOURCE_DIR) + "/config/default.toml";
+  CLI::App* v = parent.add_subcommand("view", "the classroom app: a window with the technique, its reference and "
+                                              "the error map, a panel, and hot reload of the config and GLSL");
+  v->add_option("--config,-c", f->o.config, "TOML config, reloaded when saved (default: config/default.toml)");
+  v->add_option("--technique,-t", f->technique, "technique to start with (see `shadelab list`)");
+  v->add_option("--env,-e", f->env, "environment map, overrides environment.file");
+  v->add_option("--object", f->object, "sphere | plane | torus");
+  v->add_option("--size,-s", f->size, "render size WxH (output.width/height), shown one to one when it fits");
+  v->add_option("--set", f->o.overrides, "override any config key: --set camera.fov_y=60");
+  v->add_option("--window", f->window, "window size WxH (default: fit the panel and three views to the screen)");
+  v->add_option("--frames", f->o.frames, "scripted run: stop after N frames")->check(CLI::PositiveNumber);
+  v->add_option("--seconds", f->o.seconds, "scripted run: stop after S seconds")->check(CLI::PositiveNumber);
+  v->add_option("--screenshot", f->o.screenshot, "PNG written when a scripted run stops");
+  v->add_option("--region", f->o.region, "what the screenshot holds: window | technique (the technique view, "
+                                         "one to one, comparable to `shadelab render`)")->capture_default_str();
+  return {v, [f] { return runView(*f); }};
+}
+
+}  // namespace shadelab::cli
