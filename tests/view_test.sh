@@ -1,0 +1,88 @@
+#!/usr/bin/env bash
+# The classroom app (`shadelab view`) under Xvfb + Mesa: its technique view matches the offscreen
+# render of the same config, one technique per family; a broken config or shader edit is reported
+# (file:line) while the app keeps running, and the fixed file is taken back.
+# Usage: view_test.sh SHADELAB_BINARY SOURCE_DIR WORK_DIR. Prints "N passed, M failed".
+set -u
+bin=$1 src=$2 work=$3
+rm -rf "$work" && mkdir -p "$work"
+cd "$work" || exit 1
+passed=0 failed=0
+ok() { passed=$((passed + 1)); echo "ok   - $1"; }
+bad() { failed=$((failed + 1)); echo "FAIL - $1"; [ -n "${2:-}" ] && sed 's/^/       /' <<<"$2"; }
+xvfb() { xvfb-run -a -s "-screen 0 1600x900x24" "$@"; }
+
+# Named tolerance kViewTolerance: the window's 8-bit pixels against `render`'s PNG. Both run the
+# same llvmpipe shader; the display transform is GLSL (glsl/common/display.glsl) in the window
+# and C++ in render, so exp2/pow differ by ulps and a value near a rounding boundary may land one
+# 8-bit step away (measured: 1 pixel of 57600 off by 1/255). Allowed: 0.1% of pixels over 2/255,
+# none over 8/255. A display 0.1 EV too bright must fail (checked below).
+tol=(-fail 0.008 -failpercent 0.1 -hardfail 0.032)
+size=320x180
+
+# --- the technique view against the offscreen render, one technique per family ---------------
+firsts=$("$bin" list | awk '/^[^ ]/ { if (!seen[$2]++) print $1 }')
+[ -n "$firsts" ] && ok "one technique per family: $(echo $firsts)" || bad "no techniques listed"
+for t in $firsts; do
+  "$bin" render -t "$t" --size $size -o "off-$t.png" >/dev/null 2>&1 || bad "render $t"
+  out=$(xvfb "$bin" view -t "$t" --size $size --frames 4 --screenshot "view-$t.png" --region technique 2>&1)
+  rc=$?
+  if [ $rc -eq 0 ] && [ -s "view-$t.png" ]; then ok "view $t: 4 frames and a technique screenshot"
+  else bad "view $t (exit $rc)" "$out"; fi
+  d=$(idiff "${tol[@]}" "off-$t.png" "view-$t.png" 2>&1)
+  if grep -qE '^(PASS|WARNING)' <<<"$(tail -1 <<<"$d")"; then ok "view $t matches render $t (kViewTolerance)"
+  else bad "view $t matches render $t (kViewTolerance)" "$d"; fi
+  # The tolerance can fail: the same view with the display 0.1 EV brighter.
+  xvfb "$bin" view -t "$t" --size $size --set output.exposure=-0.9 --frames 2 --screenshot "bright-$t.png" \
+    --region technique >/dev/null 2>&1
+  d=$(idiff "${tol[@]}" "off-$t.png" "bright-$t.png" 2>&1)
+  if grep -q '^FAILURE' <<<"$(tail -1 <<<"$d")"; then ok "kViewTolerance fails a view 0.1 EV too bright ($t)"
+  else bad "kViewTolerance fails a view 0.1 EV too bright ($t)" "$d"; fi
+done
+
+# --- the whole window: panel and split view --------------------------------------------------
+out=$(xvfb "$bin" view --size $size --frames 3 --screenshot window.png 2>&1)
+if [ $? -eq 0 ] && iinfo window.png 2>/dev/null | grep -qE ' x '; then ok "window screenshot"
+else bad "window screenshot" "$out"; fi
+grep -qE 'technique render median [0-9.]+ ms' <<<"$out" && ok "frame time reported" || bad "frame time reported" "$out"
+
+# --- refused before a window opens: one line, exit 1 ------------------------------------------
+printf '[environment]\nfile = "%s/media/world/city.exr"\n[technique]\nname = "equirect-mirror"\n[camera]\nfov_y = "wide"\n' "$src" > type.toml
+err=$(xvfb "$bin" view -c type.toml --frames 1 2>&1 >/dev/null); rc=$?
+[ $rc -eq 1 ] && grep -q 'type.toml:6:9: camera.fov_y must be a number' <<<"$err" && ok "broken config at start: file:line, exit 1" \
+  || bad "broken config at start (exit $rc)" "$err"
+err=$(env -u DISPLAY "$bin" view --frames 1 2>&1); rc=$?
+[ $rc -eq 1 ] && grep -q 'xvfb-run' <<<"$err" && ok "no display: one clear line, exit 1" || bad "no display (exit $rc)" "$err"
+
+# --- hot reload: break the config and a shader while the app runs, then fix them ------------
+sed "s|^file = .*|file = \"$src/media/world/city.exr\"|" "$src/config/default.toml" > live.toml
+cp live.toml good.toml
+mkdir -p glsl && cp -r "$src/glsl/." glsl/
+cp glsl/reflection/equirect_mirror.glsl good.glsl
+SHADELAB_GLSL_DIR=$PWD/glsl xvfb "$bin" view -c live.toml --size $size --seconds 20 --screenshot live.png \
+  >live.out 2>live.err &
+pid=$!
+wait_for() {  # wait_for FILE PATTERN: up to 20 s
+  for _ in $(seq 200); do grep -qE "$2" "$1" 2>/dev/null && return 0; sleep 0.1; done; return 1
+}
+alive() { kill -0 $pid 2>/dev/null; }
+sleep 3  # the first frames
+line=$(grep -n '^fov_y' live.toml | cut -d: -f1)
+sed -i 's/^fov_y = .*/fov_y = "wide"/' live.toml
+if wait_for live.err "config error.*live.toml:$line:[0-9]+: camera.fov_y must be a number"; then ok "broken config edit reported with file:line"
+else bad "broken config edit reported with file:line" "$(cat live.err)"; fi
+alive && ok "app alive after a broken config" || bad "app alive after a broken config" "$(cat live.err)"
+sed 's/^object = .*/object = "torus"/' good.toml > live.toml
+wait_for live.out 'config reloaded' && ok "fixed config reloaded" || bad "fixed config reloaded" "$(cat live.out)"
+sed -i 's/^vec3 shade(Surface s)/vec3 broken() { return nothing_here; }\nvec3 shade(Surface s)/' glsl/reflection/equirect_mirror.glsl
+if wait_for live.err 'shader error.*equirect_mirror.glsl:[0-9]+:[0-9]+: error'; then ok "broken shader edit reported with file:line"
+else bad "broken shader edit reported with file:line" "$(cat live.err)"; fi
+alive && ok "app alive after a broken shader" || bad "app alive after a broken shader"
+cp good.glsl glsl/reflection/equirect_mirror.glsl
+wait_for live.out 'shaders of equirect-mirror recompiled' && ok "fixed shader recompiled" || bad "fixed shader recompiled" "$(cat live.out)"
+wait $pid; rc=$?
+[ $rc -eq 0 ] && [ -s live.png ] && ok "app ran to the end, clean (exit 0) with its screenshot" \
+  || bad "app ran to the end (exit $rc)" "$(cat live.out live.err)"
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]
