@@ -40,6 +40,19 @@ for t in $firsts; do
   else bad "kViewTolerance fails a view 0.1 EV too bright ($t)" "$d"; fi
 done
 
+# --- keys (scripted with --keys, one a frame, through the same actions as the keyboard) -------
+matches() { tail -1 <<<"$(idiff "${tol[@]}" "$1" "$2" 2>&1)" | grep -qE '^(PASS|WARNING)'; }
+first=$("$bin" list | awk '/^[^ ]/ { print $1 }' | sed -n 1p)
+second=$("$bin" list | awk '/^[^ ]/ { print $1 }' | sed -n 2p)
+"$bin" render -t "$first" --size $size -o "off-first.png" >/dev/null 2>&1
+"$bin" render -t "$second" --size $size -o "off-second.png" >/dev/null 2>&1
+for k in n d dc; do
+  xvfb "$bin" view -t "$first" --size $size --keys $k --frames 4 --screenshot "keys-$k.png" --region technique >/dev/null 2>&1
+done
+matches off-second.png keys-n.png && ok "key n: the next technique ($second)" || bad "key n: the next technique ($second)"
+! matches off-first.png keys-d.png && ok "key d: the camera orbits" || bad "key d: the camera orbits"
+matches off-first.png keys-dc.png && ok "key c: the config's camera again" || bad "key c: the config's camera again"
+
 # --- the whole window: panel and split view --------------------------------------------------
 out=$(xvfb "$bin" view --size $size --frames 3 --screenshot window.png 2>&1)
 if [ $? -eq 0 ] && iinfo window.png 2>/dev/null | grep -qE ' x '; then ok "window screenshot"

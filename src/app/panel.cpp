@@ -66,7 +66,7 @@ void ViewApp::drawPanel() {
   ImGui::SetNextWindowPos(ImVec2(0, 0));
   ImGui::SetNextWindowSize(ImVec2(float(panelWidth_), float(fbh)));
   ImGui::Begin("shadelab", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
-  ImGui::PushItemWidth(-150);
+  ImGui::PushItemWidth(200);
   const Technique& t = state_.current();
 
   // Technique, grouped by family in registry order.
@@ -176,7 +176,9 @@ void ViewApp::drawPanel() {
   ImGui::Separator();
   ImGui::TextColored(kDim, "config %s", options_.config.c_str());
   ImGui::TextColored(kDim, "(saved edits reload; GLSL files recompile)");
-  ImGui::TextColored(kDim, "%s", status_.device.c_str());
+  ImGui::PushStyleColor(ImGuiCol_Text, kDim);
+  ImGui::TextWrapped("%s", status_.device.c_str());
+  ImGui::PopStyleColor();
   if (!status_.lastScreenshot.empty()) ImGui::TextColored(kDim, "wrote %s", status_.lastScreenshot.c_str());
   ImGui::TextColored(kDim, "H or F1: help");
   ImGui::PopItemWidth();

@@ -40,8 +40,8 @@ void fitWindow(int w, int h, int panel, int& ww, int& wh) {
   int mw = 0, mh = 0;
   gl::WindowContext::monitorSize(mw, mh);
   const int oneRowW = panel + 3 * w + 4 * kGap, oneRowH = h + kLabel + 2 * kGap;
-  if (oneRowW <= mw) ww = oneRowW, wh = std::max(oneRowH, 720);
-  else ww = panel + 2 * w + 3 * kGap, wh = std::max(2 * (h + kLabel) + 3 * kGap, 720);
+  if (oneRowW <= mw) ww = oneRowW, wh = std::max(oneRowH, 860);
+  else ww = panel + 2 * w + 3 * kGap, wh = std::max(2 * (h + kLabel) + 3 * kGap, 860);
   ww = std::min(ww, mw), wh = std::min(wh, mh);
 }
 
@@ -49,6 +49,7 @@ void fitWindow(int w, int h, int panel, int& ww, int& wh) {
 
 ViewApp::ViewApp(const ViewOptions& o) : options_(o) {
   state_.apply(loadConfig(o.config, o.overrides, registryCatalog()));
+  state_.showHelp = o.showHelp;
   int ww = o.windowWidth, wh = o.windowHeight;
   if (ww <= 0 || wh <= 0) fitWindow(state_.width, state_.height, panelWidth_, ww, wh);
   window_ = std::make_unique<gl::WindowContext>(ww, wh, "shadelab view");
@@ -123,19 +124,37 @@ void ViewApp::selectTechnique(size_t index) {
   watchShaders();
 }
 
+// One key's action; the keyboard and --keys (scripted runs) come through here.
+void ViewApp::keyAction(char key) {
+  const size_t n = techniques().size();
+  switch (key) {
+    case 'n': selectTechnique(state_.technique + 1); break;
+    case 'p': selectTechnique(state_.technique + n - 1); break;
+    case 'r': state_.showReference = !state_.showReference; break;
+    case 'e': state_.showError = !state_.showError; break;
+    case 'c': state_.resetCamera(); break;
+    case 'a': state_.orbit.drag(-26.18f, 0), state_.changed(false); break;  // 15 degrees
+    case 'd': state_.orbit.drag(26.18f, 0), state_.changed(false); break;
+    case '+': state_.orbit.zoom(1), state_.changed(false); break;
+    case '-': state_.orbit.zoom(-1), state_.changed(false); break;
+    case 's': screenshotRequested_ = true; break;
+    case 'h': state_.showHelp = !state_.showHelp; break;
+    case 'q': glfwSetWindowShouldClose(window_->window(), GLFW_TRUE); break;
+    default: throw Error(std::string("--keys: no action for '") + key + "' (known: n p r e c a d + - s h q)");
+  }
+}
+
 void ViewApp::handleInput() {
   const ImGuiIO& io = ImGui::GetIO();
-  const size_t n = techniques().size();
   if (!io.WantCaptureKeyboard) {
-    if (ImGui::IsKeyPressed(GLFW_KEY_N) || ImGui::IsKeyPressed(GLFW_KEY_RIGHT)) selectTechnique(state_.technique + 1);
-    if (ImGui::IsKeyPressed(GLFW_KEY_P) || ImGui::IsKeyPressed(GLFW_KEY_LEFT)) selectTechnique(state_.technique + n - 1);
-    if (ImGui::IsKeyPressed(GLFW_KEY_R, false)) state_.showReference = !state_.showReference;
-    if (ImGui::IsKeyPressed(GLFW_KEY_E, false)) state_.showError = !state_.showError;
-    if (ImGui::IsKeyPressed(GLFW_KEY_C, false)) state_.resetCamera();
-    if (ImGui::IsKeyPressed(GLFW_KEY_S, false) || ImGui::IsKeyPressed(GLFW_KEY_F12, false)) screenshotRequested_ = true;
-    if (ImGui::IsKeyPressed(GLFW_KEY_H, false) || ImGui::IsKeyPressed(GLFW_KEY_F1, false)) state_.showHelp = !state_.showHelp;
-    if (ImGui::IsKeyPressed(GLFW_KEY_Q, false) || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false))
-      glfwSetWindowShouldClose(window_->window(), GLFW_TRUE);
+    const std::pair<int, char> keys[] = {{GLFW_KEY_N, 'n'}, {GLFW_KEY_RIGHT, 'n'}, {GLFW_KEY_P, 'p'}, {GLFW_KEY_LEFT, 'p'},
+                                         {GLFW_KEY_R, 'r'}, {GLFW_KEY_E, 'e'},     {GLFW_KEY_C, 'c'}, {GLFW_KEY_A, 'a'},
+                                         {GLFW_KEY_D, 'd'}, {GLFW_KEY_EQUAL, '+'}, {GLFW_KEY_KP_ADD, '+'},
+                                         {GLFW_KEY_MINUS, '-'}, {GLFW_KEY_KP_SUBTRACT, '-'}, {GLFW_KEY_S, 's'},
+                                         {GLFW_KEY_F12, 's'}, {GLFW_KEY_H, 'h'},   {GLFW_KEY_F1, 'h'}, {GLFW_KEY_Q, 'q'},
+                                         {GLFW_KEY_ESCAPE, 'q'}};
+    for (const auto& [glfwKey, action] : keys)
+      if (ImGui::IsKeyPressed(glfwKey, action == 'n' || action == 'p' || action == 'a' || action == 'd')) keyAction(action);
   }
   if (!io.WantCaptureMouse) {
     if (ImGui::IsMouseDragging(ImGuiMouseButton_Left, 0.0f) && (io.MouseDelta.x != 0 || io.MouseDelta.y != 0)) {
@@ -307,6 +326,8 @@ void ViewApp::frame() {
   ImGui_ImplGlfw_NewFrame();
   ImGui::NewFrame();
   handleInput();
+  if (frameCount_ < options_.keys.size()) keyAction(options_.keys[frameCount_]);  // one scripted key a frame
+  ++frameCount_;
   drawPanel();
   drawHelp();
   renderTechnique();

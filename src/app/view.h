@@ -14,6 +14,8 @@ struct ViewOptions {
   double seconds = 0;                  // > 0: stop after this many seconds (scripted runs)
   std::string screenshot;              // PNG written when a scripted run stops
   std::string region = "window";       // window | technique: what the screenshot holds
+  std::string keys;                    // scripted key presses, one a frame from the first (n p r e c a d + - s h q)
+  bool showHelp = false;                // start with the help overlay open
   int windowWidth = 0, windowHeight = 0;  // 0: fit the views and the panel to the screen
 };
 

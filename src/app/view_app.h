@@ -59,6 +59,7 @@ class ViewApp {
   void reloadConfig();
   void reloadShaders();
   void handleInput();
+  void keyAction(char key);
   void renderTechnique();
   void updateReference(bool wait);
   void updateDiff();
@@ -88,9 +89,10 @@ class ViewApp {
   std::vector<double> renderTimes_, frameTimes_;
   size_t lastGood_ = 0;  // the last technique that rendered
   std::chrono::steady_clock::time_point frameStart_;
-  int panelWidth_ = 380;
+  int panelWidth_ = 420;
   std::string envPath_;  // the environment chooser's file field
   int screenshotCount_ = 0;
+  size_t frameCount_ = 0;
   bool screenshotRequested_ = false;
 };
 

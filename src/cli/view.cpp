@@ -61,6 +61,9 @@ Subcommand addViewCommand(CLI::App& parent) {
   v->add_option("--size,-s", f->size, "render size WxH (output.width/height), shown one to one when it fits");
   v->add_option("--set", f->o.overrides, "override any config key: --set camera.fov_y=60");
   v->add_option("--window", f->window, "window size WxH (default: fit the panel and three views to the screen)");
+  v->add_option("--keys", f->o.keys, "scripted key presses, one a frame: n p (technique), r e (views), c (camera), "
+                                     "a d (orbit 15 degrees), + - (zoom), s (screenshot), h (help), q (quit)");
+  v->add_flag("--show-help", f->o.showHelp, "start with the help overlay open");
   v->add_option("--frames", f->o.frames, "scripted run: stop after N frames")->check(CLI::PositiveNumber);
   v->add_option("--seconds", f->o.seconds, "scripted run: stop after S seconds")->check(CLI::PositiveNumber);
   v->add_option("--screenshot", f->o.screenshot, "PNG written when a scripted run stops");

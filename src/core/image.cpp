@@ -90,6 +90,7 @@ static float srgbEncode(float c) {
   return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
 }
 
+// GLSL twin: glsl/common/display.glsl (the classroom app's views); keep the two in step.
 glm::vec3 displayTransform(glm::vec3 x, float exposureEV, ToneMap op) {
   x = glm::max(x, glm::vec3(0.0f)) * std::exp2(exposureEV);
   switch (op) {
