@@ -4,8 +4,11 @@
 # (file:line) while the app keeps running, and the fixed file is taken back.
 # Usage: view_test.sh SHADELAB_BINARY SOURCE_DIR WORK_DIR. Prints "N passed, M failed".
 set -u
+self=$(readlink -f "$0")
+mode=main
+[ "${1:-}" = live ] && { mode=live; shift; }
 bin=$1 src=$2 work=$3
-rm -rf "$work" && mkdir -p "$work"
+if [ $mode = main ]; then rm -rf "$work" && mkdir -p "$work"; fi
 cd "$work" || exit 1
 passed=0 failed=0
 ok() { passed=$((passed + 1)); echo "ok   - $1"; }
@@ -20,6 +23,44 @@ xvfb() { xvfb-run -a -s "-screen 0 1600x900x24" "$@"; }
 tol=(-fail 0.008 -failpercent 0.1 -hardfail 0.032)
 size=320x180
 
+# --- hot reload: break the config and a shader while the app runs, then fix them ------------
+# Runs inside one xvfb-run (this script with "live" first), so that it knows the app's pid.
+live_reload() {
+  cd "$work" || exit 1
+  sed "s|^file = .*|file = \"$src/media/world/city.exr\"|" "$src/config/default.toml" > live.toml
+  cp live.toml good.toml
+  mkdir -p glsl && cp -r "$src/glsl/." glsl/
+  cp glsl/reflection/equirect_mirror.glsl good.glsl
+  SHADELAB_GLSL_DIR=$PWD/glsl "$bin" view -c live.toml --size $size --seconds 300 --screenshot live.png \
+    >live.out 2>live.err &
+  local pid=$!
+  wait_for() {  # wait_for FILE PATTERN: up to 30 s
+    for _ in $(seq 300); do grep -qE "$2" "$1" 2>/dev/null && return 0; sleep 0.1; done; return 1
+  }
+  alive() { kill -0 $pid 2>/dev/null; }
+  wait_for live.out '^view: running' && ok "app running" || bad "app running" "$(cat live.out live.err)"
+  local line; line=$(grep -n '^fov_y' live.toml | cut -d: -f1)
+  sed -i 's/^fov_y = .*/fov_y = "wide"/' live.toml
+  if wait_for live.err "config error.*live.toml:$line:[0-9]+: camera.fov_y must be a number"; then ok "broken config edit reported with file:line"
+  else bad "broken config edit reported with file:line" "$(cat live.err)"; fi
+  alive && ok "app alive after a broken config" || bad "app alive after a broken config" "$(cat live.err)"
+  sed 's/^object = .*/object = "torus"/' good.toml > live.toml
+  wait_for live.out 'config reloaded' && ok "fixed config reloaded" || bad "fixed config reloaded" "$(cat live.out)"
+  sed -i 's/^vec3 shade(Surface s)/vec3 broken() { return nothing_here; }\nvec3 shade(Surface s)/' glsl/reflection/equirect_mirror.glsl
+  if wait_for live.err 'shader error.*equirect_mirror.glsl:[0-9]+:[0-9]+: error'; then ok "broken shader edit reported with file:line"
+  else bad "broken shader edit reported with file:line" "$(cat live.err)"; fi
+  alive && ok "app alive after a broken shader" || bad "app alive after a broken shader"
+  cp good.glsl glsl/reflection/equirect_mirror.glsl
+  wait_for live.out 'shaders of equirect-mirror recompiled' && ok "fixed shader recompiled" || bad "fixed shader recompiled" "$(cat live.out)"
+  kill -TERM $pid
+  wait $pid; local rc=$?
+  [ $rc -eq 0 ] && [ -s live.png ] && ok "SIGTERM: a clean end (exit 0) with its screenshot" \
+    || bad "SIGTERM: a clean end (exit $rc)" "$(cat live.out live.err)"
+  echo "$passed passed, $failed failed"
+}
+if [ $mode = live ]; then live_reload; [ "$failed" -eq 0 ]; exit; fi
+
+
 # --- the technique view against the offscreen render, one technique per family ---------------
 firsts=$("$bin" list | awk '/^[^ ]/ { if (!seen[$2]++) print $1 }')
 [ -n "$firsts" ] && ok "one technique per family: $(echo $firsts)" || bad "no techniques listed"
@@ -33,10 +74,11 @@ for t in $firsts; do
   if grep -qE '^(PASS|WARNING)' <<<"$(tail -1 <<<"$d")"; then ok "view $t matches render $t (kViewTolerance)"
   else bad "view $t matches render $t (kViewTolerance)" "$d"; fi
   # The tolerance can fail: the same view with the display 0.1 EV brighter.
+  rm -f "bright-$t.png"
   xvfb "$bin" view -t "$t" --size $size --set output.exposure=-0.9 --frames 2 --screenshot "bright-$t.png" \
     --region technique >/dev/null 2>&1
   d=$(idiff "${tol[@]}" "off-$t.png" "bright-$t.png" 2>&1)
-  if grep -q '^FAILURE' <<<"$(tail -1 <<<"$d")"; then ok "kViewTolerance fails a view 0.1 EV too bright ($t)"
+  if [ -s "bright-$t.png" ] && grep -q '^FAILURE' <<<"$(tail -1 <<<"$d")"; then ok "kViewTolerance fails a view 0.1 EV too bright ($t)"
   else bad "kViewTolerance fails a view 0.1 EV too bright ($t)" "$d"; fi
 done
 
@@ -50,7 +92,7 @@ for k in n d dc; do
   xvfb "$bin" view -t "$first" --size $size --keys $k --frames 4 --screenshot "keys-$k.png" --region technique >/dev/null 2>&1
 done
 matches off-second.png keys-n.png && ok "key n: the next technique ($second)" || bad "key n: the next technique ($second)"
-! matches off-first.png keys-d.png && ok "key d: the camera orbits" || bad "key d: the camera orbits"
+[ -s keys-d.png ] && ! matches off-first.png keys-d.png && ok "key d: the camera orbits" || bad "key d: the camera orbits"
 matches off-first.png keys-dc.png && ok "key c: the config's camera again" || bad "key c: the config's camera again"
 
 # --- the whole window: panel and split view --------------------------------------------------
@@ -67,35 +109,11 @@ err=$(xvfb "$bin" view -c type.toml --frames 1 2>&1 >/dev/null); rc=$?
 err=$(env -u DISPLAY "$bin" view --frames 1 2>&1); rc=$?
 [ $rc -eq 1 ] && grep -q 'xvfb-run' <<<"$err" && ok "no display: one clear line, exit 1" || bad "no display (exit $rc)" "$err"
 
-# --- hot reload: break the config and a shader while the app runs, then fix them ------------
-sed "s|^file = .*|file = \"$src/media/world/city.exr\"|" "$src/config/default.toml" > live.toml
-cp live.toml good.toml
-mkdir -p glsl && cp -r "$src/glsl/." glsl/
-cp glsl/reflection/equirect_mirror.glsl good.glsl
-SHADELAB_GLSL_DIR=$PWD/glsl xvfb "$bin" view -c live.toml --size $size --seconds 20 --screenshot live.png \
-  >live.out 2>live.err &
-pid=$!
-wait_for() {  # wait_for FILE PATTERN: up to 20 s
-  for _ in $(seq 200); do grep -qE "$2" "$1" 2>/dev/null && return 0; sleep 0.1; done; return 1
-}
-alive() { kill -0 $pid 2>/dev/null; }
-sleep 3  # the first frames
-line=$(grep -n '^fov_y' live.toml | cut -d: -f1)
-sed -i 's/^fov_y = .*/fov_y = "wide"/' live.toml
-if wait_for live.err "config error.*live.toml:$line:[0-9]+: camera.fov_y must be a number"; then ok "broken config edit reported with file:line"
-else bad "broken config edit reported with file:line" "$(cat live.err)"; fi
-alive && ok "app alive after a broken config" || bad "app alive after a broken config" "$(cat live.err)"
-sed 's/^object = .*/object = "torus"/' good.toml > live.toml
-wait_for live.out 'config reloaded' && ok "fixed config reloaded" || bad "fixed config reloaded" "$(cat live.out)"
-sed -i 's/^vec3 shade(Surface s)/vec3 broken() { return nothing_here; }\nvec3 shade(Surface s)/' glsl/reflection/equirect_mirror.glsl
-if wait_for live.err 'shader error.*equirect_mirror.glsl:[0-9]+:[0-9]+: error'; then ok "broken shader edit reported with file:line"
-else bad "broken shader edit reported with file:line" "$(cat live.err)"; fi
-alive && ok "app alive after a broken shader" || bad "app alive after a broken shader"
-cp good.glsl glsl/reflection/equirect_mirror.glsl
-wait_for live.out 'shaders of equirect-mirror recompiled' && ok "fixed shader recompiled" || bad "fixed shader recompiled" "$(cat live.out)"
-wait $pid; rc=$?
-[ $rc -eq 0 ] && [ -s live.png ] && ok "app ran to the end, clean (exit 0) with its screenshot" \
-  || bad "app ran to the end (exit $rc)" "$(cat live.out live.err)"
+# --- hot reload (live_reload above), inside one xvfb-run ----------------------------------------
+out=$(xvfb bash "$self" live "$bin" "$src" "$work" 2>&1)
+echo "$out" | grep -v 'passed, .* failed'
+passed=$((passed + $(grep -c '^ok   -' <<<"$out"))) failed=$((failed + $(grep -c '^FAIL -' <<<"$out")))
+grep -qE '^[0-9]+ passed, 0 failed' <<<"$out" || bad "the live part ran to its end" "$out"
 
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -8,6 +8,7 @@
 #include <imgui_impl_opengl3.h>
 
 #include <algorithm>
+#include <csignal>
 #include <cstdio>
 
 #include "app/view_app.h"
@@ -44,6 +45,14 @@ void fitWindow(int w, int h, int panel, int& ww, int& wh) {
   else ww = panel + 2 * w + 3 * kGap, wh = std::max(2 * (h + kLabel) + 3 * kGap, 860);
   ww = std::min(ww, mw), wh = std::min(wh, mh);
 }
+
+// SIGINT and SIGTERM end the app as closing its window does (a scripted run still writes its
+// screenshot). A signal handler reaches only a flag with static storage: this is the one.
+volatile std::sig_atomic_t& stopRequested() {
+  static volatile std::sig_atomic_t flag = 0;
+  return flag;
+}
+extern "C" void onStopSignal(int) { stopRequested() = 1; }
 
 }  // namespace
 
@@ -354,11 +363,13 @@ int ViewApp::run() {
   const bool scripted = options_.frames > 0 || options_.seconds > 0;
   const auto start = Clock::now();
   int frames = 0;
+  std::signal(SIGINT, onStopSignal);
+  std::signal(SIGTERM, onStopSignal);
   while (!window_->shouldClose()) {
     frame();
-    ++frames;
-    const bool done = scripted && ((options_.frames > 0 && frames >= options_.frames) ||
-                                   (options_.seconds > 0 && msSince(start) >= 1000 * options_.seconds));
+    if (++frames == 1) std::printf("view: running (first frame after %.0f ms)\n", msSince(start)), std::fflush(stdout);
+    const bool done = stopRequested() || (scripted && ((options_.frames > 0 && frames >= options_.frames) ||
+                                                       (options_.seconds > 0 && msSince(start) >= 1000 * options_.seconds)));
     if (done) {
       // The last frame shows the reference and the error map of the state it shows.
       updateReference(true);
