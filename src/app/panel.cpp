@@ -152,10 +152,12 @@ void ViewApp::drawPanel() {
     ImGui::Checkbox("error [E]", &state_.showError);
     ImGui::SameLine();
     if (ImGui::Button("camera [C]")) state_.resetCamera();
+    ImGui::Checkbox("draw every frame (timing)", &state_.continuous);
   }
 
   if (ImGui::CollapsingHeader("figures", ImGuiTreeNodeFlags_DefaultOpen)) {
-    ImGui::Text("technique render %.2f ms (median, glFinish)", status_.renderMs);
+    if (status_.renderMs > 0) ImGui::Text("technique render %.2f ms (median, glFinish)", status_.renderMs);
+    else ImGui::TextColored(kDim, "technique render: not timed yet (draw every frame)");
     ImGui::Text("frame %.2f ms  (%.0f fps)", status_.frameMs, status_.frameMs > 0 ? 1000.0 / status_.frameMs : 0.0);
     ImGui::Text("%dx%d, reference (%s) %.0f ms", state_.width, state_.height,
                 status_.referenceExact ? "exact, CPU" : "CPU twin", status_.referenceMs);
@@ -216,9 +218,9 @@ void ViewApp::drawLabels() {
   auto text = [&](const Rect& r, ImU32 c, const std::string& s) {
     dl->AddText(ImVec2(float(r.x), float(r.y - kLabel + 3)), c, s.c_str());
   };
-  char buf[256];
-  std::snprintf(buf, sizeof buf, "%s (GPU)  %.2f ms%s", state_.current().name.c_str(), status_.renderMs,
-                l.scale < 1 ? "  [scaled]" : "");
+  char buf[256], ms[32] = "";
+  if (status_.renderMs > 0) std::snprintf(ms, sizeof ms, "%.2f ms", status_.renderMs);
+  std::snprintf(buf, sizeof buf, "%s (GPU)  %s%s", state_.current().name.c_str(), ms, l.scale < 1 ? "  [scaled]" : "");
   text(l.technique, white, buf);
   const bool stale = referenceVersion_ != state_.version;
   if (state_.showReference) {

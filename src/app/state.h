@@ -30,7 +30,7 @@ struct Orbit {
 // Files watched by modification time, polled at most every `interval`.
 class FileWatch {
  public:
-  explicit FileWatch(std::chrono::milliseconds interval = std::chrono::milliseconds(200)) : interval_(interval) {}
+  explicit FileWatch(std::chrono::milliseconds interval = std::chrono::milliseconds(150)) : interval_(interval) {}
   void watch(const std::vector<std::string>& paths);  // replaces the list, remembers current times
   bool changed();                                      // true once per edit
  private:
@@ -57,6 +57,7 @@ struct LabState {
   ToneMap tonemap = ToneMap::Aces;
   int width = 640, height = 360;
   bool showReference = true, showError = true, showHelp = false;
+  bool continuous = false;  // draw the technique every frame (for its timing), not only on changes
   uint64_t version = 1, preVersion = 1;
 
   const Technique& current() const { return techniques()[technique]; }

@@ -59,6 +59,7 @@ extern "C" void onStopSignal(int) { stopRequested() = 1; }
 ViewApp::ViewApp(const ViewOptions& o) : options_(o) {
   state_.apply(loadConfig(o.config, o.overrides, registryCatalog()));
   state_.showHelp = o.showHelp;
+  state_.continuous = o.frames > 0 || o.seconds > 0;  // scripted runs time every frame
   int ww = o.windowWidth, wh = o.windowHeight;
   if (ww <= 0 || wh <= 0) fitWindow(state_.width, state_.height, panelWidth_, ww, wh);
   window_ = std::make_unique<gl::WindowContext>(ww, wh, "shadelab view");
@@ -117,7 +118,8 @@ void ViewApp::reloadShaders() {
   try {
     renderer_->rebuild(state_.current());
     status_.shaderError.clear();
-    preparedVersion_ = techniqueImageVersion_ = 0;  // new program: uniforms again, new picture
+    ++rebuilds_;
+    preparedVersion_ = techniqueImageVersion_ = drawnVersion_ = 0;  // new program: uniforms again, new picture
     std::printf("view: shaders of %s recompiled\n", state_.current().name.c_str());
   } catch (const Error& e) {
     status_.shaderError = e.what();
@@ -191,9 +193,18 @@ void ViewApp::renderTechnique() {
         renderer_->prepare(job, pre_);
         preparedVersion_ = state_.version;
       }
-      const auto t0 = Clock::now();
-      renderer_->draw();
-      pushTime(renderTimes_, msSince(t0));
+      // Drawn again only when something changed, unless timing every frame (scripted runs, or
+      // the panel's checkbox): an idle window leaves the CPU to others.
+      if (state_.continuous || drawnVersion_ != state_.version) {
+        const auto t0 = Clock::now();
+        renderer_->draw();
+        // A program's first draw includes llvmpipe's shader compilation: not a frame time.
+        const std::pair<size_t, int> program{state_.technique, rebuilds_};
+        if (program == timedProgram_) pushTime(renderTimes_, msSince(t0));
+        timedProgram_ = program;
+        drawnVersion_ = state_.version;
+        busy_ = true;
+      }
       if (techniqueImageVersion_ != state_.version) {
         techniqueImage_ = renderer_->read();
         techniqueImageVersion_ = state_.version;
@@ -327,8 +338,13 @@ void ViewApp::screenshot(const std::string& path, const std::string& region) {
 }
 
 void ViewApp::frame() {
+  // Idle (nothing changed last frame, no reference rendering): sleep until an event or 0.2 s,
+  // which still polls the watched files 5 times a second.
+  const bool idle = !state_.continuous && !busy_ && !reference_.image.valid();
+  if (idle) glfwWaitEventsTimeout(0.2);
+  else glfwPollEvents();
+  busy_ = false;
   const auto t0 = Clock::now();
-  glfwPollEvents();
   reloadConfig();
   reloadShaders();
   ImGui_ImplOpenGL3_NewFrame();

@@ -93,6 +93,10 @@ class ViewApp {
   std::string envPath_;  // the environment chooser's file field
   int screenshotCount_ = 0;
   size_t frameCount_ = 0;
+  uint64_t drawnVersion_ = 0;  // what the technique's target holds
+  int rebuilds_ = 0;           // shader reloads so far
+  std::pair<size_t, int> timedProgram_{size_t(-1), -1};  // technique and rebuild of the last draw
+  bool busy_ = true;                                // the last frame changed something
   bool screenshotRequested_ = false;
 };
 
