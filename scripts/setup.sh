@@ -17,6 +17,7 @@ pkgs=(
   libglfw3-dev libimgui-dev                   # classroom window app
   python3-matplotlib                          # charts in bench reports
   xvfb xauth                                  # headless X for the app test
+  xdotool                                     # real key and mouse input in the app test
 )
 missing=()
 for p in "${pkgs[@]}"; do

@@ -22,6 +22,14 @@ xvfb() { xvfb-run -a -s "-screen 0 1600x900x24" "$@"; }
 # none over 8/255. A display 0.1 EV too bright must fail (checked below).
 tol=(-fail 0.008 -failpercent 0.1 -hardfail 0.032)
 size=320x180
+viewX=428 viewY=28  # where the technique view sits in the window (panel 420 + gap 8; gap + label 20)
+matches() { tail -1 <<<"$(idiff "${tol[@]}" "$1" "$2" 2>&1)" | grep -qE '^(PASS|WARNING)'; }
+first=$("$bin" list | awk '/^[^ ]/ { print $1 }' | sed -n 1p)
+second=$("$bin" list | awk '/^[^ ]/ { print $1 }' | sed -n 2p)
+if [ $mode = main ]; then
+  "$bin" render -t "$first" --size $size -o "off-first.png" >/dev/null 2>&1
+  "$bin" render -t "$second" --size $size -o "off-second.png" >/dev/null 2>&1
+fi
 
 # --- hot reload: break the config and a shader while the app runs, then fix them ------------
 # Runs inside one xvfb-run (this script with "live" first), so that it knows the app's pid.
@@ -52,6 +60,21 @@ live_reload() {
   alive && ok "app alive after a broken shader" || bad "app alive after a broken shader"
   cp good.glsl glsl/reflection/equirect_mirror.glsl
   wait_for live.out 'shaders of equirect-mirror recompiled' && ok "fixed shader recompiled" || bad "fixed shader recompiled" "$(cat live.out)"
+  # Real input through X (xdotool): key N, a left drag and the wheel orbit and zoom, key C resets.
+  local win; win=$(xdotool search --name "shadelab view" | head -1)
+  xdotool mousemove --window "$win" 900 150 key --window "$win" n
+  wait_for live.out "technique $second" && ok "X key N: the next technique" || bad "X key N: the next technique" "$(cat live.out)"
+  xdotool mousedown 1; for _ in 1 2 3 4 5 6; do xdotool mousemove_relative 10 4; sleep 0.05; done; xdotool mouseup 1
+  xdotool click 5; sleep 0.5; xdotool key --window "$win" s
+  wait_for live.out 'wrote shadelab-view-1.png' || bad "X key S: a screenshot"
+  xdotool key --window "$win" c; sleep 0.5; xdotool key --window "$win" s
+  wait_for live.out 'wrote shadelab-view-2.png' || bad "X key S: a second screenshot"
+  "$bin" render -c live.toml -t "$second" --size $size -o off-live.png >/dev/null 2>&1
+  local crop="--cut ${size}+$viewX+$viewY"
+  oiiotool shadelab-view-1.png $crop -o dragged.png && oiiotool shadelab-view-2.png $crop -o reset.png
+  [ -s dragged.png ] && ! matches off-live.png dragged.png && ok "X drag and wheel: the camera moved" \
+    || bad "X drag and wheel: the camera moved"
+  matches off-live.png reset.png && ok "X key C: the config's camera again" || bad "X key C: the config's camera again"
   kill -TERM $pid
   wait $pid; local rc=$?
   [ $rc -eq 0 ] && [ -s live.png ] && ok "SIGTERM: a clean end (exit 0) with its screenshot" \
@@ -83,11 +106,6 @@ for t in $firsts; do
 done
 
 # --- keys (scripted with --keys, one a frame, through the same actions as the keyboard) -------
-matches() { tail -1 <<<"$(idiff "${tol[@]}" "$1" "$2" 2>&1)" | grep -qE '^(PASS|WARNING)'; }
-first=$("$bin" list | awk '/^[^ ]/ { print $1 }' | sed -n 1p)
-second=$("$bin" list | awk '/^[^ ]/ { print $1 }' | sed -n 2p)
-"$bin" render -t "$first" --size $size -o "off-first.png" >/dev/null 2>&1
-"$bin" render -t "$second" --size $size -o "off-second.png" >/dev/null 2>&1
 for k in n d dc; do
   xvfb "$bin" view -t "$first" --size $size --keys $k --frames 4 --screenshot "keys-$k.png" --region technique >/dev/null 2>&1
 done

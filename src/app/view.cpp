@@ -8,6 +8,7 @@
 #include <imgui_impl_opengl3.h>
 
 #include <algorithm>
+#include <map>
 #include <csignal>
 #include <cstdio>
 
@@ -73,6 +74,11 @@ ViewApp::ViewApp(const ViewOptions& o) : options_(o) {
   ImGui::CreateContext();
   ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini left in the user's folder
   ImGui::StyleColorsDark();
+  // Ours first: ImGui's GLFW backend chains to a key callback installed before it.
+  glfwSetWindowUserPointer(window_->window(), this);
+  glfwSetKeyCallback(window_->window(), [](GLFWwindow* w, int key, int, int action, int) {
+    static_cast<ViewApp*>(glfwGetWindowUserPointer(w))->onKey(key, action);
+  });
   ImGui_ImplGlfw_InitForOpenGL(window_->window(), true);
   ImGui_ImplOpenGL3_Init("#version 330 core");
   configWatch_.watch({o.config});
@@ -133,6 +139,8 @@ void ViewApp::selectTechnique(size_t index) {
   state_.technique = index % techniques().size();
   state_.changed(true);
   watchShaders();
+  std::printf("view: technique %s\n", state_.current().name.c_str());
+  std::fflush(stdout);
 }
 
 // One key's action; the keyboard and --keys (scripted runs) come through here.
@@ -155,17 +163,29 @@ void ViewApp::keyAction(char key) {
   }
 }
 
+void ViewApp::onKey(int key, int action) {
+  if (action != GLFW_RELEASE) pendingKeys_.push_back({key, action == GLFW_REPEAT});
+}
+
 void ViewApp::handleInput() {
   const ImGuiIO& io = ImGui::GetIO();
+  // Keys come from GLFW's callback (queued: a quick tap that starts and ends between two frames
+  // still counts), unless ImGui has the keyboard (a text field is being edited).
+  std::vector<std::pair<int, bool>> keys;
+  keys.swap(pendingKeys_);
   if (!io.WantCaptureKeyboard) {
-    const std::pair<int, char> keys[] = {{GLFW_KEY_N, 'n'}, {GLFW_KEY_RIGHT, 'n'}, {GLFW_KEY_P, 'p'}, {GLFW_KEY_LEFT, 'p'},
+    const std::map<int, char> actions = {{GLFW_KEY_N, 'n'}, {GLFW_KEY_RIGHT, 'n'}, {GLFW_KEY_P, 'p'}, {GLFW_KEY_LEFT, 'p'},
                                          {GLFW_KEY_R, 'r'}, {GLFW_KEY_E, 'e'},     {GLFW_KEY_C, 'c'}, {GLFW_KEY_A, 'a'},
                                          {GLFW_KEY_D, 'd'}, {GLFW_KEY_EQUAL, '+'}, {GLFW_KEY_KP_ADD, '+'},
                                          {GLFW_KEY_MINUS, '-'}, {GLFW_KEY_KP_SUBTRACT, '-'}, {GLFW_KEY_S, 's'},
                                          {GLFW_KEY_F12, 's'}, {GLFW_KEY_H, 'h'},   {GLFW_KEY_F1, 'h'}, {GLFW_KEY_Q, 'q'},
                                          {GLFW_KEY_ESCAPE, 'q'}};
-    for (const auto& [glfwKey, action] : keys)
-      if (ImGui::IsKeyPressed(glfwKey, action == 'n' || action == 'p' || action == 'a' || action == 'd')) keyAction(action);
+    for (const auto& [key, repeat] : keys) {
+      const auto it = actions.find(key);
+      if (it == actions.end()) continue;
+      const bool repeats = std::string("npad+-").find(it->second) != std::string::npos;
+      if (!repeat || repeats) keyAction(it->second);
+    }
   }
   if (!io.WantCaptureMouse) {
     if (ImGui::IsMouseDragging(ImGuiMouseButton_Left, 0.0f) && (io.MouseDelta.x != 0 || io.MouseDelta.y != 0)) {

@@ -49,6 +49,7 @@ class ViewApp {
   explicit ViewApp(const ViewOptions& o);
   ~ViewApp();
   int run();
+  void onKey(int key, int action);  // GLFW's key callback
 
   // panel.cpp
   void drawPanel();
@@ -93,6 +94,7 @@ class ViewApp {
   std::string envPath_;  // the environment chooser's file field
   int screenshotCount_ = 0;
   size_t frameCount_ = 0;
+  std::vector<std::pair<int, bool>> pendingKeys_;  // GLFW key, is a repeat
   uint64_t drawnVersion_ = 0;  // what the technique's target holds
   int rebuilds_ = 0;           // shader reloads so far
   std::pair<size_t, int> timedProgram_{size_t(-1), -1};  // technique and rebuild of the last draw
