@@ -120,6 +120,10 @@ else bad "window screenshot" "$out"; fi
 grep -qE 'technique render median [0-9.]+ ms' <<<"$out" && ok "frame time reported" || bad "frame time reported" "$out"
 
 # --- refused before a window opens: one line, exit 1 ------------------------------------------
+"$bin" view --help | grep -q -- '--screenshot' && ok "view --help" || bad "view --help"
+err=$(xvfb "$bin" view --screenshot x.png 2>&1); rc=$?
+[ $rc -eq 1 ] && grep -q 'give --frames N or --seconds S' <<<"$err" && [ ! -e x.png ] && ok "--screenshot without a scripted end: refused" \
+  || bad "--screenshot without a scripted end (exit $rc)" "$err"
 printf '[environment]\nfile = "%s/media/world/city.exr"\n[technique]\nname = "equirect-mirror"\n[camera]\nfov_y = "wide"\n' "$src" > type.toml
 err=$(xvfb "$bin" view -c type.toml --frames 1 2>&1 >/dev/null); rc=$?
 [ $rc -eq 1 ] && grep -q 'type.toml:6:9: camera.fov_y must be a number' <<<"$err" && ok "broken config at start: file:line, exit 1" \

@@ -61,10 +61,8 @@ bool paramControl(const ParamSpec& p, ParamValue& v) {
 }  // namespace
 
 void ViewApp::drawPanel() {
-  int fbw = 0, fbh = 0;
-  window_->framebufferSize(fbw, fbh);
   ImGui::SetNextWindowPos(ImVec2(0, 0));
-  ImGui::SetNextWindowSize(ImVec2(float(panelWidth_), float(fbh)));
+  ImGui::SetNextWindowSize(ImVec2(float(panelWidth_), ImGui::GetIO().DisplaySize.y));
   ImGui::Begin("shadelab", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
   ImGui::PushItemWidth(200);
   const Technique& t = state_.current();
@@ -196,7 +194,8 @@ void ViewApp::drawHelp() {
   ImGui::Begin("help", &state_.showHelp, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoMove);
   const char* keys[][2] = {{"N / Right", "next technique"},      {"P / Left", "previous technique"},
                            {"R", "toggle the reference view"},   {"E", "toggle the error view"},
-                           {"C", "reset the camera to the config's"}, {"S / F12", "screenshot (shadelab-view-N.png)"},
+                           {"C", "reset the camera to the config's"}, {"A / D", "orbit 15 degrees"},
+                           {"+ / -", "zoom in / out"}, {"S / F12", "screenshot (shadelab-view-N.png)"},
                            {"left drag", "orbit about the target"}, {"wheel", "zoom"},
                            {"H / F1", "this help"},               {"Q / Esc", "quit"}};
   for (const auto& k : keys) {
@@ -215,8 +214,9 @@ void ViewApp::drawLabels() {
   ImDrawList* dl = ImGui::GetBackgroundDrawList();
   const Layout l = layout();
   const ImU32 white = IM_COL32(235, 235, 235, 255), dim = IM_COL32(160, 160, 170, 255);
+  const float toImGui = 1.0f / pixelScale();  // the layout is in framebuffer pixels
   auto text = [&](const Rect& r, ImU32 c, const std::string& s) {
-    dl->AddText(ImVec2(float(r.x), float(r.y - kLabel + 3)), c, s.c_str());
+    dl->AddText(ImVec2(r.x * toImGui, (r.y - kLabel + 3) * toImGui), c, s.c_str());
   };
   char buf[256], ms[32] = "";
   if (status_.renderMs > 0) std::snprintf(ms, sizeof ms, "%.2f ms", status_.renderMs);

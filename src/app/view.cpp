@@ -281,11 +281,19 @@ void ViewApp::updateReference(bool wait) {
   }
 }
 
+// Framebuffer pixels per window unit (ImGui's unit): 1 on X11, 2 on a HiDPI display that scales.
+float ViewApp::pixelScale() const {
+  int fbw = 0, fbh = 0, ww = 0, wh = 0;
+  window_->framebufferSize(fbw, fbh);
+  glfwGetWindowSize(window_->window(), &ww, &wh);
+  return ww > 0 && fbw > 0 ? float(fbw) / float(ww) : 1.0f;
+}
+
 Layout ViewApp::layout() const {
   int fbw = 0, fbh = 0;
   window_->framebufferSize(fbw, fbh);
   const int n = 1 + state_.showReference + state_.showError;
-  const int x0 = panelWidth_ + kGap, availW = fbw - x0 - kGap, availH = fbh - kGap;
+  const int x0 = int(std::lround(panelWidth_ * pixelScale())) + kGap, availW = fbw - x0 - kGap, availH = fbh - kGap;
   const float w = float(state_.width), h = float(state_.height);
   Layout best;
   int bestCols = 1;

@@ -67,7 +67,8 @@ class ViewApp {
   void frame();
   void drawViews();
   void drawView(const Rect& r, unsigned texture, bool linear);
-  Layout layout() const;
+  Layout layout() const;  // framebuffer pixels
+  float pixelScale() const;
   void screenshot(const std::string& path, const std::string& region);
   void selectTechnique(size_t index);
   void watchShaders();
