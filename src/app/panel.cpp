@@ -65,9 +65,26 @@ void ViewApp::drawPanel() {
   ImGui::SetNextWindowSize(ImVec2(float(panelWidth_), ImGui::GetIO().DisplaySize.y));
   ImGui::Begin("shadelab", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
   ImGui::PushItemWidth(200);
-  const Technique& t = state_.current();
+  panelTechnique();
+  panelParameters();
+  panelScene();
+  panelDisplay();
+  panelFigures();
+  ImGui::Separator();
+  ImGui::TextColored(kDim, "config %s", options_.config.c_str());
+  ImGui::TextColored(kDim, "(saved edits reload; GLSL files recompile)");
+  ImGui::PushStyleColor(ImGuiCol_Text, kDim);
+  ImGui::TextWrapped("%s", status_.device.c_str());
+  ImGui::PopStyleColor();
+  if (!status_.lastScreenshot.empty()) ImGui::TextColored(kDim, "wrote %s", status_.lastScreenshot.c_str());
+  ImGui::TextColored(kDim, "H or F1: help");
+  ImGui::PopItemWidth();
+  ImGui::End();
+}
 
-  // Technique, grouped by family in registry order.
+// The technique chooser (grouped by family, registry order), its summary, formula and errors.
+void ViewApp::panelTechnique() {
+  const Technique& t = state_.current();
   if (ImGui::BeginCombo("technique", t.name.c_str())) {
     std::vector<std::string> families;
     for (const Technique& x : techniques())
@@ -96,6 +113,11 @@ void ViewApp::drawPanel() {
       ImGui::PopStyleColor();
     }
 
+}
+
+// One control per parameter, generated from the technique's ParamSpecs.
+void ViewApp::panelParameters() {
+  const Technique& t = state_.current();
   if (ImGui::CollapsingHeader("parameters", ImGuiTreeNodeFlags_DefaultOpen)) {
     ParamValues& values = state_.params.at(t.name);
     for (const ParamSpec& p : t.params) {
@@ -110,6 +132,9 @@ void ViewApp::drawPanel() {
     }
   }
 
+}
+
+void ViewApp::panelScene() {
   if (ImGui::CollapsingHeader("scene", ImGuiTreeNodeFlags_DefaultOpen)) {
     for (ObjectKind k : {ObjectKind::Sphere, ObjectKind::Plane, ObjectKind::Torus}) {
       if (k != ObjectKind::Sphere) ImGui::SameLine();
@@ -141,6 +166,9 @@ void ViewApp::drawPanel() {
     if (ImGui::IsItemDeactivatedAfterEdit()) tryEnv(state_.envFile, state_.envRotation, ev);
   }
 
+}
+
+void ViewApp::panelDisplay() {
   if (ImGui::CollapsingHeader("display and views", ImGuiTreeNodeFlags_DefaultOpen)) {
     ImGui::SliderFloat("exposure (EV)", &state_.exposure, -10, 10, "%.1f");
     int tm = int(state_.tonemap);
@@ -153,6 +181,10 @@ void ViewApp::drawPanel() {
     ImGui::Checkbox("draw every frame (timing)", &state_.continuous);
   }
 
+}
+
+void ViewApp::panelFigures() {
+  const Technique& t = state_.current();
   if (ImGui::CollapsingHeader("figures", ImGuiTreeNodeFlags_DefaultOpen)) {
     if (status_.renderMs > 0) ImGui::Text("technique render %.2f ms (median, glFinish)", status_.renderMs);
     else ImGui::TextColored(kDim, "technique render: not timed yet (draw every frame)");
@@ -173,16 +205,6 @@ void ViewApp::drawPanel() {
       }
     }
   }
-  ImGui::Separator();
-  ImGui::TextColored(kDim, "config %s", options_.config.c_str());
-  ImGui::TextColored(kDim, "(saved edits reload; GLSL files recompile)");
-  ImGui::PushStyleColor(ImGuiCol_Text, kDim);
-  ImGui::TextWrapped("%s", status_.device.c_str());
-  ImGui::PopStyleColor();
-  if (!status_.lastScreenshot.empty()) ImGui::TextColored(kDim, "wrote %s", status_.lastScreenshot.c_str());
-  ImGui::TextColored(kDim, "H or F1: help");
-  ImGui::PopItemWidth();
-  ImGui::End();
 }
 
 void ViewApp::drawHelp() {

@@ -138,6 +138,7 @@ void ViewApp::reloadShaders() {
 void ViewApp::selectTechnique(size_t index) {
   state_.technique = index % techniques().size();
   state_.changed(true);
+  status_.shaderError.clear();  // another technique's; this one's, if any, shows when it compiles
   watchShaders();
   std::printf("view: technique %s\n", state_.current().name.c_str());
   std::fflush(stdout);

@@ -55,6 +55,11 @@ class ViewApp {
   void drawPanel();
   void drawHelp();
   void drawLabels();
+  void panelTechnique();
+  void panelParameters();
+  void panelScene();
+  void panelDisplay();
+  void panelFigures();
 
  private:
   void reloadConfig();
