@@ -18,6 +18,7 @@
 #include "core/config.h"
 #include "core/diff.h"
 #include "cli/sh.h"
+#include "cli/view.h"
 #include "core/error.h"
 #include "render/frame.h"
 #include "technique/registry.h"
@@ -362,6 +363,7 @@ int run(int argc, char** argv) {
   const auto runMapCommand = addMapCommands(app);
   const auto runBenchCommand = addBenchCommands(app);
 
+  const Subcommand viewCmd = addViewCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -375,6 +377,7 @@ int run(int argc, char** argv) {
     if (int rc = runMapCommand(); rc >= 0) return rc;
     if (int rc = runBenchCommand(); rc >= 0) return rc;
     if (*shcmd) return shc.run();
+    if (*viewCmd.app) return viewCmd.run();
   } catch (const Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return *compare ? 3 : 1;
