@@ -24,7 +24,7 @@ static std::string glslTree() {
   return root;
 }
 
-TEST_CASE("shader loader: version per API, includes once, #line per file") {
+TEST_CASE("shader loader: version per API; includes once; #line per file") {
   gl::ShaderLoader loader(glslTree());
   const gl::ShaderSource core = loader.load("main.glsl", gl::Api::Gl33Core);
   CHECK(core.text.rfind("#version 330 core\n", 0) == 0);
@@ -39,7 +39,7 @@ TEST_CASE("shader loader: version per API, includes once, #line per file") {
   CHECK(core.text.find("#line 4 0\nvoid main()") != std::string::npos);  // back in main
 }
 
-TEST_CASE("shader loader: cycles, missing includes and #version are errors at file:line") {
+TEST_CASE("shader loader: cycles; missing includes and #version are errors at file:line") {
   gl::ShaderLoader loader(glslTree());
   CHECK(errorOf([&] { loader.load("cycle1.glsl", gl::Api::Gl33Core); }) ==
         "glsl/cycle2.glsl:2: include cycle: cycle1.glsl -> cycle2.glsl -> cycle1.glsl");
