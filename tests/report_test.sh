@@ -10,7 +10,7 @@ ok() { passed=$((passed + 1)); echo "ok   - $1"; }
 bad() { failed=$((failed + 1)); echo "FAIL - $1"; [ -n "${2:-}" ] && sed 's/^/       /' <<<"$2"; }
 
 env=$src/media/world/studio.exr
-if out=$("$bin" bench --env "$env" -t cube-mirror -t equirect-mirror -t octahedral-ea-mirror --size 64x36 --frames 2 -o rep 2>&1); then
+if out=$("$bin" bench --env "$env" -t cube-mirror -t equirect-mirror -t octahedral-ea-mirror --size 160x90 --frames 2 -o rep 2>&1); then
   ok "bench runs"
 else
   bad "bench runs" "$out"
@@ -49,7 +49,7 @@ PY
 read -r tech param value < choice.txt
 set_arg=()
 [ -n "${param:-}" ] && [ "$param" != "" ] && set_arg=(--set "params.$tech.$param=$value")
-re=$("$bin" compare -t "$tech" "${set_arg[@]}" --env "$env" --size 64x36 --a osmesa --against reference --fail-rel-rmse 0.5 --json 2>/dev/null)
+re=$("$bin" compare -t "$tech" "${set_arg[@]}" --env "$env" --size 160x90 --a osmesa --against reference --fail-rel-rmse 0.5 --json 2>/dev/null)
 /usr/bin/python3 -c 'import json,sys; d=json.loads(sys.argv[1]); assert d["rel_rmse"] <= 0.5, d["rel_rmse"]' "$re" \
   && ok "advise: the choice meets the budget when re-measured" || bad "advise re-measure" "$re"
 "$bin" advise --env "$env" --max-error 1e-9 --kind reflection --results rep/bench.json >/dev/null 2>&1
