@@ -66,6 +66,8 @@ target_link_libraries(shadelab PRIVATE shadelab_lab)
 
 add_executable(shadelab-bench bench/frame_bench.cpp)
 target_link_libraries(shadelab-bench PRIVATE shadelab_lab)
+add_executable(shadelab-glossy-bench bench/glossy_bench.cpp)
+target_link_libraries(shadelab-glossy-bench PRIVATE shadelab_lab)
 
 enable_testing()
 add_subdirectory(tests)

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "cli/maps.h"
+#include "cli/prefilter.h"
 #include "core/config.h"
 #include "core/diff.h"
 #include "core/error.h"
@@ -355,6 +356,7 @@ int run(int argc, char** argv) {
   list->add_flag("--json", listJson, "print JSON");
 
   const auto runMapCommand = addMapCommands(app);
+  const auto runPrefilter = addPrefilterCommand(app);
 
   try {
     app.parse(argc, argv);
@@ -367,6 +369,7 @@ int run(int argc, char** argv) {
     if (*eval) return cmdEval(ef, normal, view, dirs, evalJson);
     if (*list) return cmdList(listJson);
     if (int rc = runMapCommand(); rc >= 0) return rc;
+    if (int rc = runPrefilter(); rc >= 0) return rc;
   } catch (const Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return *compare ? 3 : 1;

@@ -22,6 +22,7 @@ SHADELAB_TECHNIQUE(octahedral_ea_mirror)
 SHADELAB_TECHNIQUE(sinusoidal_mirror)
 SHADELAB_TECHNIQUE(spheremap_mirror)
 SHADELAB_TECHNIQUE(texel_density)
+SHADELAB_TECHNIQUE(glossy_cube)
 #undef SHADELAB_TECHNIQUE
 
 namespace {
@@ -61,6 +62,7 @@ const std::vector<Technique>& techniques() {
       {"sinusoidal-mirror", "reflection", "Mirror reflection from a sinusoidal equal-area map", t::sinusoidal_mirror::kFormula, Quantity::Radiance, mirrorParams(512), t::sinusoidal_mirror::precompute, "reflection/sinusoidal_mirror.glsl", t::sinusoidal_mirror::cpuTwin, kTexturedTolerance, kSourceLookup},
       {"spheremap-mirror", "reflection", "Mirror reflection from a sphere map made for one view (view dependent)", t::spheremap_mirror::kFormula, Quantity::Radiance, mirrorParams(512, {P::direction("view", {0, 0, -1}, "the view the sphere map is made for (its camera's direction)")}), t::spheremap_mirror::precompute, "reflection/spheremap_mirror.glsl", t::spheremap_mirror::cpuTwin, kTexturedTolerance, kSourceLookup},
       {"texel-density", "maps", "Where a map spends its texels: solid angle per texel on the sphere, as a heatmap", t::texel_density::kFormula, Quantity::Radiance, {P::choice("map", {"equirect", "sinusoidal", "spheremap", "cube", "isocube", "paraboloid", "octahedral", "octahedral-ea"}, 3, "the map whose texel density is shown (blue: large texels, red: small)")}, nullptr, "maps/texel_density.glsl", t::texel_density::cpuTwin, kAnalyticTolerance},
+      {"glossy-cube", "glossy", "Glossy reflection from a cube chain prefiltered with Phong or Gaussian lobes (brute-force reference)", t::glossy_cube::kFormula, Quantity::Radiance, {P::color("reflectance", {1, 1, 1}, 0, 1, "", "specular reflectance F0 per channel"), P::real("exponent", 64, 1, 1e5, "", "lobe exponent e (Phong cos^e; Gauss sigma = 1/sqrt(e) rad); mip = 1 + 0.5 log2(e_1 / e)"), P::choice("lobe", {"gauss", "phong"}, 1, "lobe of the chain and the reference"), P::integer("size", 128, 8, 1024, "texels", "face side of level 0 (the mirror level)"), P::integer("levels", 7, 2, 11, "", "levels in the chain, at most log2(size) + 1"), P::real("top_exponent", 1, 0.01, 1e4, "", "exponent of the last level; level k has e_top 4^(levels-1-k)"), P::flag("seam_fix", true, "filter across cube faces (false: each face alone, seams)"), P::choice("sampling", {"prefiltered", "box-mip"}, 0, "prefiltered lobe chain, or the plain box mip chain at the same LOD (blocky artifacts)")}, t::glossy_cube::precompute, "glossy/glossy_cube.glsl", t::glossy_cube::cpuTwin, kTexturedTolerance, t::glossy_cube::reference},
   };
   return table;
 }

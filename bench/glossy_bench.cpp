@@ -1,0 +1,76 @@
+// Glossy prefilter benchmark: a 256^2 cube, 8 levels, Phong lobes (and Gauss): the fast path's
+// time (median of runs) and its error against brute force over the full-resolution source
+// (relative RMSE at sampled texel centres of levels 1..7); brute force's time for the whole chain
+// is extrapolated from its measured time per texel on those samples (the whole chain would take
+// minutes). Goal (issue 6): fast path under 1 s at under 1% relative RMSE.
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "glossy/prefilter.h"
+#include "mapping/maps.h"
+#include "scene/environment.h"
+
+using namespace shadelab;
+
+int main(int argc, char** argv) {
+  std::string envPath = std::string(SHADELAB_SOURCE_DIR) + "/media/world/city.exr", jsonPath;
+  int samples = 200, runs = 3;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i];
+    if (a == "--env") envPath = argv[i + 1];
+    else if (a == "--json") jsonPath = argv[i + 1];
+    else if (a == "--samples") samples = std::stoi(argv[i + 1]);
+    else if (a == "--runs") runs = std::stoi(argv[i + 1]);
+    else { std::fprintf(stderr, "usage: shadelab-glossy-bench [--env F] [--samples N] [--runs N] [--json OUT]\n"); return 1; }
+  }
+  const Environment env = loadEnvironment(envPath, 0, 0);
+  const maps::MapImage src = maps::makeMapImage(maps::findMap("equirect"), env.map.levels[0], envPath);
+  const cube::CubeTexture box = cube::CubeTexture::fromFaceList(maps::resample(src, maps::findMap("cube"), 6 * 256, 256), true);
+  const glossy::Source full = glossy::equirectSource(env.map.levels[0]);
+  std::printf("%s (%dx%d), 256^2 cube, 8 levels, %d threads, brute force sampled at %d texels per level\n", envPath.c_str(),
+              env.map.width(), env.map.height(), omp_get_max_threads(), samples);
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (glossy::Lobe lobe : {glossy::Lobe::Phong, glossy::Lobe::Gauss}) {
+    const glossy::ChainSpec s{256, 8, lobe, 1.0, true};
+    std::vector<double> times;
+    cube::CubeTexture chain;
+    for (int r = 0; r < runs; ++r) {
+      const auto t0 = std::chrono::steady_clock::now();
+      chain = glossy::prefilterFast(box, s);
+      times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    std::sort(times.begin(), times.end());
+    const std::vector<glossy::LevelError> errs = glossy::compareWithBrute(chain, full, s, samples);
+    double bruteTotal = 0, se = 0, count = 0;
+    for (const glossy::LevelError& e : errs) {
+      const int n = 256 >> e.level;
+      bruteTotal += 6.0 * n * n * e.bruteSecondsPerTexel;
+      se += e.relRmse * e.relRmse;
+      ++count;
+    }
+    const double meanRel = std::sqrt(se / count);
+    // The same against brute force over the 256^2 base cube itself: the filter's own error,
+    // without the resampling of the source into the cube.
+    const glossy::Source base = glossy::cubeSource(box, 0);
+    for (const glossy::LevelError& e : glossy::compareWithBrute(chain, base, s, samples / 4))
+      std::printf("  (vs brute force over the base cube) level %d rel RMSE %.5f\n", e.level, e.relRmse);
+    std::printf("\n%s lobes: fast prefilter %.3f s (median of %d), brute force ~%.0f s (extrapolated), ratio %.0fx\n",
+                glossy::lobeName(lobe), times[times.size() / 2], runs, bruteTotal, bruteTotal / times[times.size() / 2]);
+    nlohmann::ordered_json levels = nlohmann::ordered_json::array();
+    for (const glossy::LevelError& e : errs) {
+      std::printf("  level %d  %3d^2  e %8.1f  rel RMSE %.5f  max rel %.4f\n", e.level, 256 >> e.level, e.exponent, e.relRmse, e.maxRel);
+      levels.push_back({{"level", e.level}, {"exponent", e.exponent}, {"rel_rmse", e.relRmse}, {"max_rel", e.maxRel}});
+    }
+    std::printf("  rms over levels of the rel RMSE: %.5f\n", meanRel);
+    out.push_back({{"lobe", glossy::lobeName(lobe)}, {"fast_seconds_median", times[times.size() / 2]},
+                   {"brute_seconds_extrapolated", bruteTotal}, {"rel_rmse_levels_rms", meanRel}, {"levels", levels}});
+  }
+  if (!jsonPath.empty()) std::ofstream(jsonPath) << out.dump(2) << "\n";
+  return 0;
+}

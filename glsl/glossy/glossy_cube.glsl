@@ -1,0 +1,27 @@
+// Glossy reflection from a prefiltered cube chain. C++ twin: src/glossy/glossy_cube.cpp.
+// Kautz et al. 2000, "A Unified Approach to Prefiltered Environment Maps":
+//   L = F0 * L_k(r), L_k(r) = int L_env(l) D_k(r.l) dl / int D_k(r.l) dl; D = (r.l)^e (Phong) or exp(-theta^2 e / 2) (Gauss); mip k = 1 + 0.5 log2(e_1 / e)
+uniform vec3 u_reflectance;
+uniform float u_exponent;
+uniform int u_lobe;              // 0 gauss, 1 phong (used by the precompute)
+uniform int u_size;              // precompute: face side of level 0
+uniform int u_levels;            // precompute
+uniform float u_top_exponent;    // precompute
+uniform bool u_seam_fix;         // precompute
+uniform int u_sampling;          // precompute: 0 prefiltered, 1 box-mip
+uniform samplerCube u_chain;     // precomputed chain
+uniform float u_levelOneExponent;  // precomputed: e_1
+uniform float u_chainMaxLevel;     // precomputed: levels - 1
+
+// Level for exponent e: exact at e_k = e_1 / 4^(k-1); twin of glossy::lodForExponent.
+float lodForExponent(float e, float levelOneExponent, float maxLevel) {
+  return clamp(1.0 + 0.5 * log2(levelOneExponent / e), 0.0, maxLevel);
+}
+
+// Kautz et al. 2000, "A Unified Approach to Prefiltered Environment Maps"; lod mapping in prefilter.h.
+vec3 glossyCube(Surface s, float e) {
+  vec3 r = reflect(-s.view, s.normal);
+  return textureLod(u_chain, u_envFromWorld * r, lodForExponent(e, u_levelOneExponent, u_chainMaxLevel)).rgb;
+}
+
+vec3 shade(Surface s) { return u_reflectance * glossyCube(s, u_exponent); }

@@ -1,0 +1,91 @@
+#include "cli/prefilter.h"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include "core/error.h"
+#include "glossy/prefilter.h"
+#include "mapping/maps.h"
+#include "scene/environment.h"
+
+namespace shadelab::cli {
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Flags {
+  std::string env, map = "cube", lobe = "phong", out;
+  int size = 256, levels = 8, check = 0;
+  double topExponent = 1;
+  bool noSeamFix = false, brute = false;
+};
+
+// Level k as a face list (6n x n, faces +X -X +Y -Y +Z -Z), the layout `convert` reads.
+Image faceList(const cube::CubeTexture& c, int k) {
+  const int n = c.faces[0].levels[k].width;
+  Image img(6 * n, n);
+  for (int f = 0; f < 6; ++f)
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x) img.at(f * n + x, y) = c.faces[f].levels[k].at(x, y);
+  return img;
+}
+
+int runPrefilter(const Flags& f) {
+  if (f.map != "cube") throw Error("--map " + f.map + ": prefilter writes cube chains only (lat-long and paraboloid are not done yet)");
+  if (f.size < 2 || f.size > 4096 || (f.size & (f.size - 1))) throw Error("--size " + std::to_string(f.size) + ": a power of two in [2, 4096]");
+  if (!(f.topExponent > 0)) throw Error("--top-exponent must be > 0");
+  if (f.check < 0) throw Error("--check must be >= 0");
+  glossy::ChainSpec s{f.size, f.levels, glossy::parseLobe(f.lobe), f.topExponent, !f.noSeamFix};
+  glossy::checkSpec(s);
+  const Environment env = loadEnvironment(f.env, 0.0f, 0.0f);
+  const auto t0 = std::chrono::steady_clock::now();
+  const maps::MapImage src = maps::makeMapImage(maps::findMap("equirect"), env.map.levels[0], f.env);
+  const cube::CubeTexture box =
+      cube::CubeTexture::fromFaceList(maps::resample(src, maps::findMap("cube"), 6 * f.size, f.size), true);
+  const auto t1 = std::chrono::steady_clock::now();
+  const glossy::Source full = glossy::equirectSource(env.map.levels[0]);
+  const cube::CubeTexture chain = f.brute ? glossy::prefilterBrute(box, full, s) : glossy::prefilterFast(box, s);
+  const auto t2 = std::chrono::steady_clock::now();
+  std::printf("%s chain of %s: %d levels from %d, %s lobes, seam fix %s; resample %.3f s, prefilter (%s) %.3f s\n",
+              f.map.c_str(), f.env.c_str(), f.levels, f.size, f.lobe.c_str(), s.seamFix ? "on" : "off",
+              std::chrono::duration<double>(t1 - t0).count(), f.brute ? "brute force" : "fast",
+              std::chrono::duration<double>(t2 - t1).count());
+  const std::string stem = fs::path(f.env).stem().string();
+  fs::create_directories(f.out);
+  for (int k = 0; k < f.levels; ++k) {
+    const std::string path = (fs::path(f.out) / (stem + "-" + f.lobe + "-level" + std::to_string(k) + ".exr")).string();
+    writeExr(faceList(chain, k), path);
+    if (k == 0)
+      std::printf("level 0: %4d^2, the source (mirror)                 wrote %s\n", f.size, path.c_str());
+    else
+      std::printf("level %d: %4d^2, exponent %9.2f, sigma %6.2f deg  wrote %s\n", k, f.size >> k,
+                  glossy::levelExponent(s, k), 180.0 / M_PI / std::sqrt(glossy::levelExponent(s, k)), path.c_str());
+  }
+  if (f.check > 0) {
+    std::printf("against brute force over the %dx%d source, %d texels per level:\n", env.map.width(), env.map.height(), f.check);
+    for (const glossy::LevelError& e : glossy::compareWithBrute(chain, full, s, f.check))
+      std::printf("level %d: rel RMSE %.5f  max rel %.4f  (%d texels)\n", e.level, e.relRmse, e.maxRel, e.samples);
+  }
+  return 0;
+}
+
+}  // namespace
+
+std::function<int()> addPrefilterCommand(CLI::App& app) {
+  auto f = std::make_shared<Flags>();
+  auto* c = app.add_subcommand("prefilter", "write a glossy prefiltered cube chain, one EXR face list (6n x n) per level");
+  c->add_option("--env,-e", f->env, "equirectangular environment (2:1)")->required();
+  c->add_option("--map", f->map, "chain layout: cube")->capture_default_str();
+  c->add_option("--size", f->size, "face side of level 0 (a power of two)")->capture_default_str();
+  c->add_option("--levels", f->levels, "levels; level k is size/2^k with exponent e_top 4^(levels-1-k)")->capture_default_str();
+  c->add_option("--lobe", f->lobe, "gauss | phong")->capture_default_str();
+  c->add_option("--top-exponent", f->topExponent, "exponent of the last level")->capture_default_str();
+  c->add_flag("--no-seam-fix", f->noSeamFix, "filter each face alone (shows the seams)");
+  c->add_flag("--brute", f->brute, "brute force over the full-resolution source instead of the fast path (slow)");
+  c->add_option("--check", f->check, "measure N texels per level against brute force")->capture_default_str();
+  c->add_option("-o,--output", f->out, "output folder; files <env>-<lobe>-level<k>.exr")->required();
+  return [f, c]() -> int { return *c ? runPrefilter(*f) : -1; };
+}
+
+}  // namespace shadelab::cli

@@ -1,0 +1,75 @@
+// Glossy reflection from a prefiltered cube chain. GLSL twin: glsl/glossy/glossy_cube.glsl.
+#include <memory>
+
+#include "glossy/prefilter.h"
+#include "mapping/maps.h"
+#include "technique/technique.h"
+
+namespace shadelab::twin::glossy_cube {
+
+// Kautz et al. 2000, "A Unified Approach to Prefiltered Environment Maps" (the seed's glossy
+// reflections from prefiltered environment maps).
+extern const char* const kFormula = "L = F0 * L_k(r), L_k(r) = int L_env(l) D_k(r.l) dl / int D_k(r.l) dl; D = (r.l)^e (Phong) or exp(-theta^2 e / 2) (Gauss); mip k = 1 + 0.5 log2(e_1 / e)";
+
+glossy::ChainSpec chainSpec(const ParamValues& p) {
+  glossy::ChainSpec s;
+  s.size = p.integer("size");
+  s.levels = p.integer("levels");
+  s.lobe = p.integer("lobe") == 0 ? glossy::Lobe::Gauss : glossy::Lobe::Phong;
+  s.topExponent = p.real("top_exponent");
+  s.seamFix = p.flag("seam_fix");
+  return s;
+}
+
+// The environment resampled into a cube of the base size, then prefiltered (prefilter.h), or
+// its plain box mip chain cut to the same levels (sampling = box-mip: the seed's "artifacts from
+// sampling cube map"). Done in-process; `shadelab prefilter` writes the same chain to files.
+Precomputed precompute(const Environment& env, const ParamValues& p) {
+  const glossy::ChainSpec s = chainSpec(p);
+  glossy::checkSpec(s);
+  const maps::MapSpec& eq = maps::findMap("equirect");
+  const maps::MapSpec& cb = maps::findMap("cube");
+  const maps::MapImage src = maps::makeMapImage(eq, env.map.levels[0], env.path);
+  cube::CubeTexture box = cube::CubeTexture::fromFaceList(maps::resample(src, cb, 6 * s.size, s.size), true);
+  Precomputed out;
+  if (p.integer("sampling") == 1) {
+    for (Texture2D& f : box.faces) f.levels.resize(s.levels);
+    out.cubes["u_chain"] = std::move(box);
+  } else {
+    out.cubes["u_chain"] = glossy::prefilterFast(box, s);
+  }
+  out.floats["u_levelOneExponent"] = float(glossy::levelExponent(s, 1));
+  out.floats["u_chainMaxLevel"] = float(s.levels - 1);
+  return out;
+}
+
+// Kautz et al. 2000, "A Unified Approach to Prefiltered Environment Maps"; lod mapping in prefilter.h.
+glm::vec3 glossyCube(const cube::CubeTexture& chain, const Environment& env, const Surface& s, float e, float e1, float maxLevel) {
+  const glm::vec3 r = glm::reflect(-s.view, s.normal);
+  return chain.sampleLod(env.envFromWorld * r, glossy::lodForExponent(e, e1, maxLevel));
+}
+
+CpuShader cpuTwin(const ShadeInputs& in) {
+  const glm::vec3 f0 = in.params.vec("reflectance");
+  const float e = in.params.real("exponent");
+  const float e1 = in.pre.floats.at("u_levelOneExponent"), maxLevel = in.pre.floats.at("u_chainMaxLevel");
+  const cube::CubeTexture* chain = &in.pre.cubes.at("u_chain");
+  const Environment* env = &in.env;
+  return [=](const Surface& s) { return f0 * glossyCube(*chain, *env, s, e, e1, maxLevel); };
+}
+
+// The exact value: brute-force convolution of the full-resolution source (every texel of the
+// equirect map, double) with the same lobe of exponent `exponent` around r. Slow: small frames.
+CpuShader reference(const ShadeInputs& in) {
+  const glm::vec3 f0 = in.params.vec("reflectance");
+  const double e = in.params.real("exponent");
+  const glossy::Lobe lobe = chainSpec(in.params).lobe;
+  const auto src = std::make_shared<const glossy::Source>(glossy::equirectSource(in.env.map.levels[0]));
+  const glm::mat3 envFromWorld = in.env.envFromWorld;
+  return [=](const Surface& s) {
+    const glm::dvec3 r = glm::normalize(glm::dvec3(envFromWorld * glm::reflect(-s.view, s.normal)));
+    return f0 * glm::vec3(glossy::bruteForce(*src, r, lobe, e));
+  };
+}
+
+}  // namespace shadelab::twin::glossy_cube

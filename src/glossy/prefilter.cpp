@@ -1,0 +1,378 @@
+#include "glossy/prefilter.h"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <random>
+
+#include "core/error.h"
+#include "mapping/equirect.h"
+
+namespace shadelab::glossy {
+
+const char* lobeName(Lobe l) { return l == Lobe::Gauss ? "gauss" : "phong"; }
+
+Lobe parseLobe(const std::string& name) {
+  if (name == "gauss") return Lobe::Gauss;
+  if (name == "phong") return Lobe::Phong;
+  throw Error("unknown lobe '" + name + "' (known: gauss, phong)");
+}
+
+double lobeWeight(Lobe l, double c, double e) {
+  if (l == Lobe::Phong) return c > 0.0 ? std::pow(c, e) : 0.0;
+  const double theta = std::acos(std::clamp(c, -1.0, 1.0));
+  return std::exp(-0.5 * e * theta * theta);
+}
+
+double lobeCutCos(Lobe l, double e, double rel) {
+  if (l == Lobe::Phong) return std::exp(std::log(rel) / e);
+  const double theta = std::sqrt(-2.0 * std::log(rel) / e);
+  return theta >= M_PI ? -2.0 : std::cos(theta);
+}
+
+double levelExponent(const ChainSpec& s, int k) { return s.topExponent * std::pow(4.0, s.levels - 1 - k); }
+
+void checkSpec(const ChainSpec& s) {
+  if (s.size < 2 || (s.size & (s.size - 1)))
+    throw Error("glossy chain: the base size " + std::to_string(s.size) + " is not a power of two");
+  if (s.levels < 2 || (s.size >> (s.levels - 1)) < 1)
+    throw Error("glossy chain: " + std::to_string(s.levels) + " levels do not fit a face of " + std::to_string(s.size) +
+                " texels (at most log2(size) + 1)");
+}
+
+float lodForExponent(float e, float levelOneExponent, float maxLevel) {
+  return std::clamp(1.0f + 0.5f * std::log2(levelOneExponent / e), 0.0f, maxLevel);
+}
+
+Source equirectSource(const Image& img) {
+  Source s;
+  const size_t n = size_t(img.width) * img.height;
+  s.dir.resize(n);
+  s.radiance.resize(n);
+  s.solidAngle.resize(n);
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      const size_t i = size_t(y) * img.width + x;
+      const double u = (x + 0.5) / img.width, v = (y + 0.5) / img.height;
+      // equirect.h: u = 0.5 + atan2(x, -z) / 2pi, v = theta / pi from +Y (in double here).
+      const double phi = (u - 0.5) * 2.0 * M_PI, theta = v * M_PI;
+      s.dir[i] = {std::sin(theta) * std::sin(phi), std::cos(theta), -std::sin(theta) * std::cos(phi)};
+      s.radiance[i] = glm::dvec3(img.at(x, y));
+      s.solidAngle[i] = equirect::equirectTexelSolidAngle(y, img.width, img.height);
+    }
+  return s;
+}
+
+// GL's face table (cubemap.h) in double.
+static glm::dvec3 faceDir(int face, double sc, double tc) {
+  switch (face) {
+    case 0: return {1.0, -tc, -sc};
+    case 1: return {-1.0, -tc, sc};
+    case 2: return {sc, 1.0, tc};
+    case 3: return {sc, -1.0, -tc};
+    case 4: return {sc, -tc, 1.0};
+    default: return {-sc, -tc, -1.0};
+  }
+}
+
+glm::dvec3 texelDir(int face, int i, int j, int n) {
+  return glm::normalize(faceDir(face, 2.0 * (i + 0.5) / n - 1.0, 2.0 * (j + 0.5) / n - 1.0));
+}
+
+Source cubeSource(const cube::CubeTexture& c, int level, int onlyFace) {
+  Source s;
+  for (int f = 0; f < 6; ++f) {
+    if (onlyFace >= 0 && f != onlyFace) continue;
+    const Image& img = c.faces[f].levels[level];
+    for (int j = 0; j < img.height; ++j)
+      for (int i = 0; i < img.width; ++i) {
+        s.dir.push_back(texelDir(f, i, j, img.width));
+        s.radiance.push_back(glm::dvec3(img.at(i, j)));
+        s.solidAngle.push_back(cube::cubeTexelSolidAngle(i, j, img.width));
+      }
+  }
+  return s;
+}
+
+// Kautz et al. 2000, "A Unified Approach to Prefiltered Environment Maps": the lobe-weighted mean.
+glm::dvec3 bruteForce(const Source& src, glm::dvec3 axis, Lobe l, double e) {
+  const double cut = lobeCutCos(l, e);
+  glm::dvec3 sum(0.0);
+  double wsum = 0.0;
+  for (size_t i = 0; i < src.dir.size(); ++i) {
+    const double c = glm::dot(axis, src.dir[i]);
+    if (c <= cut) continue;
+    const double w = lobeWeight(l, c, e) * src.solidAngle[i];
+    sum += w * src.radiance[i];
+    wsum += w;
+  }
+  return wsum > 0.0 ? sum / wsum : glm::dvec3(0.0);
+}
+
+cube::CubeTexture fromLevels(const std::vector<std::vector<Image>>& levels) {
+  cube::CubeTexture c;
+  c.faces.resize(6);
+  for (int f = 0; f < 6; ++f) {
+    c.faces[f].wrapS = c.faces[f].wrapT = Wrap::ClampToEdge;
+    for (const std::vector<Image>& l : levels) {
+      if (l.size() != 6 || l[f].width != l[0].width || l[f].height != l[f].width)
+        throw Error("cube chain: every level needs six square faces of one size");
+      c.faces[f].levels.push_back(l[f]);
+    }
+  }
+  return c;
+}
+
+namespace {
+
+// One coarse level of the source for the fast path: each texel is a 2^m x 2^m block of the base
+// face, with its exact solid angle, its solid-angle-weighted mean radiance (energy kept) and the
+// luminance centroid of its directions, where the lobe is evaluated. The centroid puts a small
+// bright source (a sun) where it is, not at the block's centre, which a plain box mip would do
+// (measured on city: 2% rel RMSE at wide levels with box mips).
+struct LevelTable {
+  int n = 0;
+  std::vector<glm::vec3> dir[6], radiance[6];
+  std::vector<float> solidAngle[6];
+};
+
+LevelTable makeTable(const cube::CubeTexture& box, int m) {
+  LevelTable t;
+  const int base = box.size(), b = 1 << m;
+  t.n = base / b;
+  std::vector<double> omega(size_t(base) * base);
+  for (int j = 0; j < base; ++j)
+    for (int i = 0; i < base; ++i) omega[size_t(j) * base + i] = cube::cubeTexelSolidAngle(i, j, base);
+  for (int f = 0; f < 6; ++f) {
+    const Image& img = box.faces[f].levels[0];
+    t.dir[f].resize(size_t(t.n) * t.n);
+    t.radiance[f].resize(t.dir[f].size());
+    t.solidAngle[f].resize(t.dir[f].size());
+    for (int J = 0; J < t.n; ++J)
+      for (int I = 0; I < t.n; ++I) {
+        glm::dvec3 l(0.0), centroid(0.0), centre(0.0);
+        double w = 0.0;
+        for (int j = J * b; j < (J + 1) * b; ++j)
+          for (int i = I * b; i < (I + 1) * b; ++i) {
+            const double o = omega[size_t(j) * base + i];
+            const glm::dvec3 L(img.at(i, j)), d = texelDir(f, i, j, base);
+            l += o * L;
+            w += o;
+            centroid += (o * (0.2126 * L.x + 0.7152 * L.y + 0.0722 * L.z)) * d;
+            centre += o * d;
+          }
+        const size_t k = size_t(J) * t.n + I;
+        t.dir[f][k] = glm::vec3(glm::normalize(glm::length(centroid) > 1e-30 ? centroid : centre));
+        t.radiance[f][k] = glm::vec3(l / w);
+        t.solidAngle[f][k] = float(w);
+      }
+  }
+  return t;
+}
+
+struct Rect {
+  int i0, i1, j0, j1;  // inclusive; empty when i0 > i1
+};
+
+// The texels of each face that the cone (axis, half-angle theta) can reach: the bounding box of
+// the cap's sample points (centre, 4 rings x 32) that land on the face, one texel of margin. The cap and a face are both convex in the face's gnomonic projection, so the
+// box of their intersection is found to within that spacing (what is missed is a sliver at the
+// cap's rim, where the lobe is under e^-8 of its peak).
+void coneExtents(glm::dvec3 axis, double theta, int n, Rect out[6]) {
+  for (int g = 0; g < 6; ++g) out[g] = Rect{1, 0, 1, 0};
+  if (theta > 1.2) {  // wide lobes reach every face; their source levels are tiny
+    for (int g = 0; g < 6; ++g) out[g] = Rect{0, n - 1, 0, n - 1};
+    return;
+  }
+  // A cone well inside the face its axis is on: the box from the gnomonic stretch, which is at
+  // most 1 + x^2 + y^2 (radially) at face point (x, y), taken at the box's far corner.
+  {
+    const cube::FaceCoord fc = cube::cubeDirToFace(glm::vec3(axis));
+    const double x = 2.0 * fc.st.x - 1.0, y = 2.0 * fc.st.y - 1.0, tn = std::tan(theta);
+    const double d1 = tn * (1.0 + x * x + y * y);
+    const double ax = std::abs(x) + d1, ay = std::abs(y) + d1, d = 1.02 * tn * (1.0 + ax * ax + ay * ay);
+    if (std::abs(x) + d < 1.0 && std::abs(y) + d < 1.0) {
+      auto texel = [n](double c) { return std::clamp(int(std::floor((c + 1.0) * 0.5 * n)), 0, n - 1); };
+      out[fc.face] = {texel(x - d), texel(x + d), texel(y - d), texel(y + d)};
+      return;
+    }
+  }
+  const glm::dvec3 u = glm::normalize(std::abs(axis.x) < 0.9 ? glm::cross(axis, {1, 0, 0}) : glm::cross(axis, {0, 1, 0}));
+  const glm::dvec3 v = glm::cross(axis, u);
+  constexpr int kRings = 4, kRim = 32;
+  double lo[6][2], hi[6][2];
+  bool hit[6] = {};
+  auto add = [&](glm::dvec3 p) {
+    const cube::FaceCoord fc = cube::cubeDirToFace(glm::vec3(p));
+    const int g = fc.face;
+    if (!hit[g]) lo[g][0] = lo[g][1] = 1e30, hi[g][0] = hi[g][1] = -1e30;
+    hit[g] = true;
+    lo[g][0] = std::min(lo[g][0], double(fc.st.x)), hi[g][0] = std::max(hi[g][0], double(fc.st.x));
+    lo[g][1] = std::min(lo[g][1], double(fc.st.y)), hi[g][1] = std::max(hi[g][1], double(fc.st.y));
+  };
+  add(axis);
+  // Ring angles and azimuths are fixed per call; their sines and cosines come from tables.
+  static const std::array<std::array<double, 2>, 2 * kRim> azimuth = [] {
+    std::array<std::array<double, 2>, 2 * kRim> a{};
+    for (int q = 0; q < 2 * kRim; ++q) a[q] = {std::cos(M_PI * q / kRim), std::sin(M_PI * q / kRim)};
+    return a;
+  }();
+  for (int r = 1; r <= kRings; ++r) {
+    const double t = theta * r / kRings, ct = std::cos(t), st = std::sin(t);
+    for (int q = 0; q < kRim; ++q) {
+      const auto& cs = azimuth[2 * q + (r & 1)];  // odd rings offset by half a step
+      add(ct * axis + st * (cs[0] * u + cs[1] * v));
+    }
+  }
+  const int margin = 1;
+  for (int g = 0; g < 6; ++g) {
+    if (!hit[g]) continue;
+    out[g] = {std::max(0, int(std::floor(lo[g][0] * n)) - margin), std::min(n - 1, int(std::floor(hi[g][0] * n)) + margin),
+              std::max(0, int(std::floor(lo[g][1] * n)) - margin), std::min(n - 1, int(std::floor(hi[g][1] * n)) + margin)};
+  }
+}
+
+// lobeWeight in float (the fast path's inner loop).
+inline float fastLobe(Lobe l, float c, float e) {
+  if (l == Lobe::Phong) return std::exp(e * std::log(c));  // c > cos(pi/2) here
+  const float theta = std::acos(std::min(c, 1.0f));
+  return std::exp(-0.5f * e * theta * theta);
+}
+
+// Lobe cone half-angle: 4 sigma (weight e^-8 of the peak), within the Phong hemisphere.
+double coneAngle(Lobe l, double e) {
+  const double theta = 4.0 / std::sqrt(e);
+  return std::min(theta, l == Lobe::Phong ? M_PI / 2 : M_PI);
+}
+
+// Kautz et al. 2000, "A Unified Approach to Prefiltered Environment Maps"; extents as AMD CubeMapGen.
+glm::dvec3 filterTexel(const LevelTable& t, glm::dvec3 axis, int ownFace, Lobe l, double e, bool seamFix) {
+  const double theta = coneAngle(l, e);
+  const float cut = float(std::cos(theta));
+  const glm::vec3 a(axis);
+  const float fe = float(e);
+  glm::dvec3 sum(0.0);
+  double wsum = 0.0;
+  Rect rects[6];
+  coneExtents(axis, theta, t.n, rects);
+  for (int g = 0; g < 6; ++g) {
+    if (!seamFix && g != ownFace) continue;
+    const Rect& r = rects[g];
+    for (int j = r.j0; j <= r.j1; ++j)
+      for (int i = r.i0; i <= r.i1; ++i) {
+        const size_t k = size_t(j) * t.n + i;
+        const float c = glm::dot(a, t.dir[g][k]);
+        if (c < cut) continue;
+        const double w = double(fastLobe(l, c, fe)) * t.solidAngle[g][k];
+        sum += w * glm::dvec3(t.radiance[g][k]);
+        wsum += w;
+      }
+  }
+  return wsum > 0.0 ? sum / wsum : glm::dvec3(0.0);
+}
+
+}  // namespace
+
+cube::CubeTexture prefilterFast(const cube::CubeTexture& box, const ChainSpec& s) {
+  checkSpec(s);
+  if (box.size() != s.size) throw Error("glossy chain: the source cube is not of the chain's base size");
+  std::vector<std::vector<Image>> levels(s.levels);
+  for (int f = 0; f < 6; ++f) levels[0].push_back(box.faces[f].levels[0]);
+  for (int k = 1; k < s.levels; ++k) {
+    const double e = levelExponent(s, k), sigma = 1.0 / std::sqrt(e);
+    // Blocks of the base (2/n wide at a face centre) no wider than sigma / rho.
+    // Two blocks per sigma at levels 1, 2 (the costly ones), four beyond (they are cheap; wide
+    // lobes over few blocks err most).
+    const double rho = k <= 2 ? 2.0 : 4.0;
+    const int m = std::clamp(int(std::floor(std::log2(s.size * sigma / (2.0 * rho)))), 0, box.maxLevel());
+    const LevelTable t = makeTable(box, m);
+    const int n = s.size >> k;
+    levels[k].assign(6, Image(n, n));
+#pragma omp parallel for collapse(2) schedule(dynamic, 1)
+    for (int f = 0; f < 6; ++f)
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i)
+          levels[k][f].at(i, j) = glm::vec3(filterTexel(t, texelDir(f, i, j, n), f, s.lobe, e, s.seamFix));
+  }
+  return fromLevels(levels);
+}
+
+cube::CubeTexture prefilterBrute(const cube::CubeTexture& box, const Source& src, const ChainSpec& s) {
+  checkSpec(s);
+  std::vector<std::vector<Image>> levels(s.levels);
+  for (int f = 0; f < 6; ++f) levels[0].push_back(box.faces[f].levels[0]);
+  for (int k = 1; k < s.levels; ++k) {
+    const int n = s.size >> k;
+    levels[k].assign(6, Image(n, n));
+#pragma omp parallel for collapse(2) schedule(dynamic, 1)
+    for (int f = 0; f < 6; ++f)
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i)
+          levels[k][f].at(i, j) = glm::vec3(bruteForce(src, texelDir(f, i, j, n), s.lobe, levelExponent(s, k)));
+  }
+  return fromLevels(levels);
+}
+
+namespace {
+struct Sampled {
+  std::vector<glm::dvec3> got, want;
+  double seconds;
+};
+Sampled sampleLevel(const cube::CubeTexture& chain, const Source& src, const ChainSpec& s, int k, int samples,
+                    std::mt19937& rng) {
+  const int n = s.size >> k;
+  std::vector<std::array<int, 3>> texels;
+  if (6 * n * n <= samples) {
+    for (int f = 0; f < 6; ++f)
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) texels.push_back({f, i, j});
+  } else {
+    std::uniform_int_distribution<int> face(0, 5), t(0, n - 1);
+    for (int q = 0; q < samples; ++q) texels.push_back({face(rng), t(rng), t(rng)});
+  }
+  Sampled out{std::vector<glm::dvec3>(texels.size()), std::vector<glm::dvec3>(texels.size()), 0.0};
+  const auto t0 = std::chrono::steady_clock::now();
+#pragma omp parallel for schedule(dynamic, 4)
+  for (size_t q = 0; q < texels.size(); ++q) {
+    const auto [f, i, j] = texels[q];
+    out.got[q] = glm::dvec3(chain.faces[f].levels[k].at(i, j));
+    out.want[q] = bruteForce(src, texelDir(f, i, j, n), s.lobe, levelExponent(s, k));
+  }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+}  // namespace
+
+std::vector<LevelError> compareWithBrute(const cube::CubeTexture& chain, const Source& src, const ChainSpec& s,
+                                         int samples, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::vector<LevelError> out;
+  for (int k = 1; k < s.levels; ++k) {
+    const Sampled m = sampleLevel(chain, src, s, k, samples, rng);
+    double se = 0, sr = 0, maxRel = 0;
+    for (size_t q = 0; q < m.got.size(); ++q) {
+      const glm::dvec3 d = m.got[q] - m.want[q];
+      se += glm::dot(d, d);
+      sr += glm::dot(m.want[q], m.want[q]);
+      maxRel = std::max(maxRel, glm::length(d) / std::max(glm::length(m.want[q]), 1e-12));
+    }
+    out.push_back({k, levelExponent(s, k), std::sqrt(se / sr), maxRel, int(m.got.size()), m.seconds / m.got.size()});
+  }
+  return out;
+}
+
+double pooledRelRmse(const cube::CubeTexture& chain, const Source& src, const ChainSpec& s, int samples, unsigned seed) {
+  std::mt19937 rng(seed);
+  double se = 0, sr = 0;
+  for (int k = 1; k < s.levels; ++k) {
+    const Sampled m = sampleLevel(chain, src, s, k, samples, rng);
+    for (size_t q = 0; q < m.got.size(); ++q) {
+      se += glm::dot(m.got[q] - m.want[q], m.got[q] - m.want[q]);
+      sr += glm::dot(m.want[q], m.want[q]);
+    }
+  }
+  return std::sqrt(se / sr);
+}
+
+}  // namespace shadelab::glossy

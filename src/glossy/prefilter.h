@@ -1,0 +1,85 @@
+// Prefiltered environment chains for glossy reflection (not a technique): the lobes, the
+// glossiness -> mip-level mapping, a brute-force convolution (the reference) and a fast prefilter
+// of a cube map. No GL: the chain is a cube::CubeTexture, uploaded by GpuCubeTexture unchanged.
+//
+// The chain (Kautz et al. 2000, "A Unified Approach to Prefiltered Environment Maps"; AMD
+// CubeMapGen): level 0 is the source resampled at the base size (the mirror); level k >= 1 is the
+// source convolved with a lobe of exponent e_k = e_top 4^(levels-1-k), i.e. of width
+// sigma_k = 1/sqrt(e_k) radians, twice the previous level's, on a face half the size.
+// Lookup for a lobe of exponent e: lod = 1 + 0.5 log2(e_1 / e), clamped to [0, levels-1]
+// (exact at the levels' exponents; trilinear between; above e_1 it blends towards the mirror).
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/image.h"
+#include "mapping/cubemap.h"
+
+namespace shadelab::glossy {
+
+// Phong: max(cos theta, 0)^e. Gauss: the angular Gaussian exp(-theta^2 / (2 sigma^2)),
+// sigma = 1/sqrt(e) (the width at which cos^e ~ exp(-e theta^2 / 2) near the peak).
+enum class Lobe { Gauss, Phong };
+const char* lobeName(Lobe l);
+Lobe parseLobe(const std::string& name);  // throws Error listing gauss, phong
+double lobeWeight(Lobe l, double cosTheta, double e);
+// Cosine below which the lobe is under 1e-9 of its peak (the brute force skips those texels).
+double lobeCutCos(Lobe l, double e, double relWeight = 1e-9);
+
+struct ChainSpec {
+  int size = 256;         // face side of level 0
+  int levels = 8;         // level k has face side size / 2^k
+  Lobe lobe = Lobe::Phong;
+  double topExponent = 1; // e of the last level
+  bool seamFix = true;    // filter across faces (false: each face alone, lobe clipped at its edge)
+};
+double levelExponent(const ChainSpec& s, int k);  // k >= 1
+void checkSpec(const ChainSpec& s);               // throws Error when levels do not fit size
+// The documented mapping; twin in glsl/glossy/glossy_cube.glsl.
+float lodForExponent(float e, float levelOneExponent, float maxLevel);
+
+// The source at full resolution as a list of texels (direction, solid angle, radiance), double.
+struct Source {
+  std::vector<glm::dvec3> dir, radiance;
+  std::vector<double> solidAngle;
+};
+Source equirectSource(const Image& equirect);  // equirectTexelSolidAngle weights
+Source cubeSource(const cube::CubeTexture& c, int level, int onlyFace = -1);
+
+// Brute force: sum over every source texel of L w(d . axis) dOmega / sum of w dOmega.
+glm::dvec3 bruteForce(const Source& src, glm::dvec3 axis, Lobe l, double e);
+
+// Cube texture from explicit levels: levels[k][face], each face square, halving.
+cube::CubeTexture fromLevels(const std::vector<std::vector<Image>>& levels);
+
+// Fast prefilter of a cube map (filtering from a downsampled source). `box` is the source cube
+// (its level 0 is used). Level k groups the base into blocks at most sigma_k / 2 wide (exact
+// solid angle, energy-kept mean radiance, lobe evaluated at the block's luminance centroid) and
+// sums the lobe over the blocks inside its cone (4 sigma, or the Phong hemisphere), face by face:
+// the cone's bounding rectangle on each face it reaches comes from samples of the cap
+// (CubeMapGen's "filter extents"). Cost per level ~ constant, about 6 n_1^2 pi 8^2 lobe terms. Filtering is by direction, across faces, so both sides of an edge see the
+// same neighbourhood and the seam disappears at every level; CubeMapGen's "edge fixup" (averaging
+// a band of texels along each edge so non-seamless hardware shows no step) is then unneeded, as
+// GL's seamless cube filtering does the bilinear across edges. seamFix = false filters each face
+// alone (the lobe clipped at the face edge, renormalised): the classic seams.
+cube::CubeTexture prefilterFast(const cube::CubeTexture& box, const ChainSpec& s);
+// The same chain by brute force over `src` at every texel centre (slow: small sizes only).
+cube::CubeTexture prefilterBrute(const cube::CubeTexture& box, const Source& src, const ChainSpec& s);
+// A chain against brute force over the source at texel centres: `samples` random texels per
+// level k >= 1 (all where a level has fewer). relRmse = sqrt(sum |a-b|^2 / sum |b|^2).
+struct LevelError {
+  int level;
+  double exponent, relRmse, maxRel;
+  int samples;
+  double bruteSecondsPerTexel;  // measured on these samples
+};
+std::vector<LevelError> compareWithBrute(const cube::CubeTexture& chain, const Source& src, const ChainSpec& s,
+                                         int samples, unsigned seed = 1);
+// Pooled relative RMSE over every level's samples.
+double pooledRelRmse(const cube::CubeTexture& chain, const Source& src, const ChainSpec& s, int samples, unsigned seed = 1);
+
+// Direction through the centre of texel (i, j) of face `face` of an n x n face, normalised.
+glm::dvec3 texelDir(int face, int i, int j, int n);
+
+}  // namespace shadelab::glossy

@@ -1,0 +1,215 @@
+// Glossy prefiltered chains (src/glossy/): energy, the brute-force reference against closed
+// forms, the fast prefilter against brute force, seams with and without the cross-face fix, and
+// GPU against CPU at glossiness values other than the registry default.
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "core/diff.h"
+#include "glossy/prefilter.h"
+#include "helpers.h"
+#include "mapping/equirect.h"
+#include "mapping/maps.h"
+#include "render/frame.h"
+#include "technique/registry.h"
+
+using namespace shadelab;
+using glossy::Lobe;
+
+namespace {
+
+Image constantEnv(int h, float value) { return Image(2 * h, h, glm::vec3(value)); }
+
+// L(d) = d + 2: the lobe-weighted mean of a linear function has a closed form (below).
+Image directionEnv(int h) {
+  Image img(2 * h, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < 2 * h; ++x)
+      img.at(x, y) = equirect::equirectUvToDir({(x + 0.5f) / (2 * h), (y + 0.5f) / h}) + glm::vec3(2.0f);
+  return img;
+}
+// Mean of cos theta under the normalised Phong lobe cos^e over the hemisphere: (e+1)/(e+2).
+glm::dvec3 phongOfDirectionEnv(glm::dvec3 r, double e) { return r * (e + 1) / (e + 2) + glm::dvec3(2.0); }
+
+cube::CubeTexture boxCube(const Image& equirect, int n) {
+  const maps::MapImage src = maps::makeMapImage(maps::findMap("equirect"), equirect, "test");
+  return cube::CubeTexture::fromFaceList(maps::resample(src, maps::findMap("cube"), 6 * n, n), true);
+}
+
+}  // namespace
+
+TEST_CASE("glossy: white furnace, a constant environment stays constant at every level (1e-4)") {
+  const cube::CubeTexture box = boxCube(constantEnv(64, 0.7f), 32);
+  for (Lobe lobe : {Lobe::Gauss, Lobe::Phong})
+    for (bool seamFix : {true, false}) {
+      const glossy::ChainSpec s{32, 6, lobe, 1.0, seamFix};
+      const cube::CubeTexture chain = glossy::prefilterFast(box, s);
+      double worst = 0;
+      for (int k = 0; k < s.levels; ++k)
+        for (int f = 0; f < 6; ++f)
+          for (const glm::vec3& p : chain.faces[f].levels[k].pixels) worst = std::max(worst, double(std::abs(p.x - 0.7f)) / 0.7);
+      CAPTURE(glossy::lobeName(lobe));
+      CAPTURE(seamFix);
+      CHECK(worst < 1e-4);
+    }
+  // And through the technique at exponents between and beyond the levels.
+  const Technique& t = findTechnique("glossy-cube");
+  const Environment env = makeEnvironment(constantEnv(64, 0.7f), 0, 0, "furnace");
+  ParamValues p(t.params);
+  p.set("size", 32);
+  p.set("levels", 6);
+  const Precomputed pre = t.precompute(env, p);
+  for (float e : {1.0f, 3.0f, 50.0f, 700.0f, 1e5f}) {
+    p.set("exponent", e);
+    Surface s{};
+    s.normal = glm::normalize(glm::vec3(0.3f, 0.8f, -0.2f));
+    s.view = glm::vec3(0, 0, 1);
+    CHECK(t.cpu(ShadeInputs{p, pre, env})(s).y == doctest::Approx(0.7).epsilon(1e-4));
+  }
+}
+
+TEST_CASE("glossy: the brute-force reference matches the closed form for L(d) = d + 2 (Phong)") {
+  const glossy::Source src = glossy::equirectSource(directionEnv(256));
+  for (double e : {1.0, 8.0, 64.0, 512.0})
+    for (glm::dvec3 r : {glm::dvec3(0, 1, 0), glm::normalize(glm::dvec3(1, -2, 0.5)), glm::dvec3(0, 0, -1)}) {
+      const glm::dvec3 got = glossy::bruteForce(src, r, Lobe::Phong, e), want = phongOfDirectionEnv(r, e);
+      CAPTURE(e);
+      CHECK(glm::length(got - want) < 2e-3);  // midpoint quadrature over 0.7 degree texels
+    }
+  // Gauss: symmetric about r, so the mean lies along r and is below 1 + 2.
+  const glm::dvec3 r = glm::normalize(glm::dvec3(1, 1, 1));
+  const glm::dvec3 g = glossy::bruteForce(src, r, Lobe::Gauss, 16.0) - glm::dvec3(2.0);
+  CHECK(glm::length(glm::cross(g, r)) < 1e-3);
+  CHECK(glm::dot(g, r) < 1.0);
+  CHECK(glm::dot(g, r) > 0.9);
+}
+
+TEST_CASE("glossy: lod mapping is exact at the levels' exponents") {
+  const glossy::ChainSpec s{128, 7, Lobe::Phong, 1.0, true};
+  const float e1 = float(glossy::levelExponent(s, 1));
+  for (int k = 1; k < s.levels; ++k)
+    CHECK(glossy::lodForExponent(float(glossy::levelExponent(s, k)), e1, 6.0f) == doctest::Approx(k).epsilon(1e-5));
+  CHECK(glossy::lodForExponent(1e9f, e1, 6.0f) == 0.0f);
+  CHECK(glossy::lodForExponent(1e-3f, e1, 6.0f) == 6.0f);
+}
+
+TEST_CASE("glossy: the fast prefilter against brute force on analytic and real environments") {
+  struct Case {
+    const char* name;
+    Image env;
+    Lobe lobe;
+    double limit;  // relative RMSE pooled over levels 1..5 (measured: see the CHECK's capture)
+  };
+  Case cases[] = {{"direction env, phong", directionEnv(128), Lobe::Phong, 2e-3},
+                  {"direction env, gauss", directionEnv(128), Lobe::Gauss, 2e-3},
+                  {"city, phong", readImage(test::mediaPath("world/city.exr")), Lobe::Phong, 0.02}};
+  for (Case& c : cases) {
+    const glossy::ChainSpec s{64, 6, c.lobe, 2.0, true};
+    const cube::CubeTexture chain = glossy::prefilterFast(boxCube(c.env, 64), s);
+    const double err = glossy::pooledRelRmse(chain, glossy::equirectSource(c.env), s, 150);
+    CAPTURE(c.name);
+    CAPTURE(err);
+    CHECK(err < c.limit);
+  }
+}
+
+TEST_CASE("glossy: seams, face-edge error with the cross-face fix and without it") {
+  // Against the closed form for L(d) = d + 2: clipping the lobe at a face edge pulls the mean
+  // into the face, so without the fix the edge texels are wrong; with it they are as good as
+  // the face centres.
+  const Image env = directionEnv(128);
+  const cube::CubeTexture box = boxCube(env, 64);
+  double edgeErr[2] = {0, 0};
+  for (bool seamFix : {true, false}) {
+    const glossy::ChainSpec s{64, 6, Lobe::Phong, 2.0, seamFix};
+    const cube::CubeTexture chain = glossy::prefilterFast(box, s);
+    double se = 0;
+    int count = 0;
+    for (int k = 2; k < s.levels; ++k) {
+      const int n = 64 >> k;
+      for (int f = 0; f < 6; ++f)
+        for (int j = 0; j < n; ++j)
+          for (int i = 0; i < n; i += (j == 0 || j == n - 1) ? 1 : n - 1) {  // the border ring
+            const glm::dvec3 want = phongOfDirectionEnv(glossy::texelDir(f, i, j, n), glossy::levelExponent(s, k));
+            const glm::dvec3 d = glm::dvec3(chain.faces[f].levels[k].at(i, j)) - want;
+            se += glm::dot(d, d) / glm::dot(want, want);
+            ++count;
+          }
+    }
+    edgeErr[seamFix ? 0 : 1] = std::sqrt(se / count);
+  }
+  CAPTURE(edgeErr[0]);
+  CAPTURE(edgeErr[1]);
+  CHECK(edgeErr[0] < 3e-3);
+  CHECK(edgeErr[1] > 5 * edgeErr[0]);
+}
+
+TEST_CASE("glossy: the box mip chain (sampling = box-mip) is far from the reference; the prefiltered one is close") {
+  const Technique& t = findTechnique("glossy-cube");
+  const Environment env = loadEnvironment(test::mediaPath("world/city.exr"), 0, 0);
+  ParamValues p(t.params);
+  p.set("size", 64);
+  p.set("levels", 6);
+  p.set("top_exponent", 2.0f);
+  p.set("exponent", 32.0f);  // exactly level 3
+  double err[2];
+  for (int sampling : {0, 1}) {
+    p.set("sampling", sampling);
+    const Precomputed pre = t.precompute(env, p);
+    const CpuShader fast = t.cpu(ShadeInputs{p, pre, env}), ref = t.reference(ShadeInputs{p, pre, env});
+    double se = 0, sr = 0;
+    for (int q = 0; q < 64; ++q) {
+      Surface s{};
+      const float a = 0.7f * q, z = 1.0f - 2.0f * (q + 0.5f) / 64;
+      s.normal = glm::normalize(glm::vec3(std::cos(a) * std::sqrt(1 - z * z), z, std::sin(a) * std::sqrt(1 - z * z)));
+      s.view = s.normal;
+      const glm::vec3 d = fast(s) - ref(s), w = ref(s);
+      se += glm::dot(d, d);
+      sr += glm::dot(w, w);
+    }
+    err[sampling] = std::sqrt(se / sr);
+  }
+  CAPTURE(err[0]);
+  CAPTURE(err[1]);
+  CHECK(err[0] < 0.03);
+  CHECK(err[1] > 2 * err[0]);
+}
+
+TEST_CASE("glossy: GPU against CPU at several glossiness values, both lobes, without the seam fix") {
+  const Technique& t = findTechnique("glossy-cube");
+  const Environment env = loadEnvironment(test::mediaPath("world/city.exr"), 30.0f, 0.0f);
+  struct Setting {
+    float exponent;
+    int lobe;
+    bool seamFix;
+    int sampling;
+  };
+  const Setting settings[] = {{1.5f, 1, true, 0}, {10, 1, true, 0}, {300, 0, true, 0}, {5000, 1, false, 0}, {40, 0, true, 1}};
+  for (const char* backend : {"osmesa", "egl"}) {
+    GlRenderer gl(backend);
+    for (const Setting& st : settings) {
+      RenderJob job;
+      job.technique = &t;
+      job.params = ParamValues(t.params);
+      job.params.set("exponent", st.exponent);
+      job.params.set("lobe", st.lobe);
+      job.params.set("seam_fix", st.seamFix);
+      job.params.set("sampling", st.sampling);
+      job.camera = Camera{{0, 0.6f, 3.2f}, {0, 0, 0}, 45};
+      job.object.kind = ObjectKind::Sphere;
+      job.object.center = glm::vec3(0);
+      job.object.radius = 1.0f;
+      job.width = 240;
+      job.height = 135;
+      job.env = &env;
+      const Precomputed pre = precomputeFor(job);
+      const DiffStats d = diffImages(gl.render(job, pre), renderCpu(job, pre));
+      CAPTURE(backend);
+      CAPTURE(st.exponent);
+      CAPTURE(d.relRmse);
+      CHECK(d.nonFinite == 0);
+      CHECK(d.relRmse <= t.tolerance.relRmse);
+      CHECK(d.outlierFraction <= t.tolerance.outlierFraction);
+    }
+  }
+}
