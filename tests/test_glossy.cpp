@@ -102,13 +102,13 @@ TEST_CASE("glossy: the fast prefilter against brute force on analytic and real e
   };
   Case cases[] = {{"direction env, phong", directionEnv(128), Lobe::Phong, 2e-3},
                   {"direction env, gauss", directionEnv(128), Lobe::Gauss, 2e-3},
-                  {"city, phong", readImage(test::mediaPath("world/city.exr")), Lobe::Phong, 0.02}};
+                  {"city, phong", readImage(test::mediaPath("world/city.exr")), Lobe::Phong, 0.01}};
   for (Case& c : cases) {
     const glossy::ChainSpec s{64, 6, c.lobe, 2.0, true};
     const cube::CubeTexture chain = glossy::prefilterFast(boxCube(c.env, 64), s);
     const double err = glossy::pooledRelRmse(chain, glossy::equirectSource(c.env), s, 150);
+    MESSAGE(std::string(c.name) << ": fast vs brute force rel RMSE " << err);
     CAPTURE(c.name);
-    CAPTURE(err);
     CHECK(err < c.limit);
   }
 }
@@ -138,8 +138,7 @@ TEST_CASE("glossy: seams, face-edge error with the cross-face fix and without it
     }
     edgeErr[seamFix ? 0 : 1] = std::sqrt(se / count);
   }
-  CAPTURE(edgeErr[0]);
-  CAPTURE(edgeErr[1]);
+  MESSAGE("face-edge rel RMS error, levels 2-5: with the fix " << edgeErr[0] << ", without " << edgeErr[1]);
   CHECK(edgeErr[0] < 3e-3);
   CHECK(edgeErr[1] > 5 * edgeErr[0]);
 }
@@ -169,8 +168,7 @@ TEST_CASE("glossy: the box mip chain (sampling = box-mip) is far from the refere
     }
     err[sampling] = std::sqrt(se / sr);
   }
-  CAPTURE(err[0]);
-  CAPTURE(err[1]);
+  MESSAGE("city, e = 32, vs reference: prefiltered " << err[0] << ", box mips " << err[1]);
   CHECK(err[0] < 0.03);
   CHECK(err[1] > 2 * err[0]);
 }

@@ -11,17 +11,22 @@ uniform bool u_seam_fix;         // precompute
 uniform int u_sampling;          // precompute: 0 prefiltered, 1 box-mip
 uniform samplerCube u_chain;     // precomputed chain
 uniform float u_levelOneExponent;  // precomputed: e_1
-uniform float u_chainMaxLevel;     // precomputed: levels - 1
+uniform float u_chainMaxLevel;     // precomputed: the chain's last level
 
 // Level for exponent e: exact at e_k = e_1 / 4^(k-1); twin of glossy::lodForExponent.
 float lodForExponent(float e, float levelOneExponent, float maxLevel) {
   return clamp(1.0 + 0.5 * log2(levelOneExponent / e), 0.0, maxLevel);
 }
 
+// The box chain's level with the lobe's blur: a box of width w has the standard deviation
+// w / sqrt(12), so it matches sigma log2(sqrt(12)) levels above the prefiltered chain's level.
+const float kBoxLodOffset = 1.7925;
+
 // Kautz et al. 2000, "A Unified Approach to Prefiltered Environment Maps"; lod mapping in prefilter.h.
-vec3 glossyCube(Surface s, float e) {
+vec3 glossyCube(Surface s, float e, float e1, float maxLevel, bool box) {
   vec3 r = reflect(-s.view, s.normal);
-  return textureLod(u_chain, u_envFromWorld * r, lodForExponent(e, u_levelOneExponent, u_chainMaxLevel)).rgb;
+  float lod = lodForExponent(e, e1, maxLevel) + (box ? kBoxLodOffset : 0.0);
+  return textureLod(u_chain, u_envFromWorld * r, min(lod, maxLevel)).rgb;
 }
 
-vec3 shade(Surface s) { return u_reflectance * glossyCube(s, u_exponent); }
+vec3 shade(Surface s) { return u_reflectance * glossyCube(s, u_exponent, u_levelOneExponent, u_chainMaxLevel, u_sampling == 1); }

@@ -22,7 +22,7 @@ glossy::ChainSpec chainSpec(const ParamValues& p) {
 }
 
 // The environment resampled into a cube of the base size, then prefiltered (prefilter.h), or
-// its plain box mip chain cut to the same levels (sampling = box-mip: the seed's "artifacts from
+// its plain box mip chain (sampling = box-mip: the seed's "artifacts from
 // sampling cube map"). Done in-process; `shadelab prefilter` writes the same chain to files.
 Precomputed precompute(const Environment& env, const ParamValues& p) {
   const glossy::ChainSpec s = chainSpec(p);
@@ -32,30 +32,36 @@ Precomputed precompute(const Environment& env, const ParamValues& p) {
   const maps::MapImage src = maps::makeMapImage(eq, env.map.levels[0], env.path);
   cube::CubeTexture box = cube::CubeTexture::fromFaceList(maps::resample(src, cb, 6 * s.size, s.size), true);
   Precomputed out;
+  out.floats["u_levelOneExponent"] = float(glossy::levelExponent(s, 1));
   if (p.integer("sampling") == 1) {
-    for (Texture2D& f : box.faces) f.levels.resize(s.levels);
+    out.floats["u_chainMaxLevel"] = float(box.maxLevel());
     out.cubes["u_chain"] = std::move(box);
   } else {
+    out.floats["u_chainMaxLevel"] = float(s.levels - 1);
     out.cubes["u_chain"] = glossy::prefilterFast(box, s);
   }
-  out.floats["u_levelOneExponent"] = float(glossy::levelExponent(s, 1));
-  out.floats["u_chainMaxLevel"] = float(s.levels - 1);
   return out;
 }
 
+// The box chain's level with the lobe's blur: a box of width w has the standard deviation
+// w / sqrt(12), so it matches sigma log2(sqrt(12)) levels above the prefiltered chain's level.
+constexpr float kBoxLodOffset = 1.7925f;
+
 // Kautz et al. 2000, "A Unified Approach to Prefiltered Environment Maps"; lod mapping in prefilter.h.
-glm::vec3 glossyCube(const cube::CubeTexture& chain, const Environment& env, const Surface& s, float e, float e1, float maxLevel) {
+glm::vec3 glossyCube(const cube::CubeTexture& chain, const Environment& env, const Surface& s, float e, float e1, float maxLevel, bool box) {
   const glm::vec3 r = glm::reflect(-s.view, s.normal);
-  return chain.sampleLod(env.envFromWorld * r, glossy::lodForExponent(e, e1, maxLevel));
+  const float lod = glossy::lodForExponent(e, e1, maxLevel) + (box ? kBoxLodOffset : 0.0f);
+  return chain.sampleLod(env.envFromWorld * r, std::min(lod, maxLevel));
 }
 
 CpuShader cpuTwin(const ShadeInputs& in) {
   const glm::vec3 f0 = in.params.vec("reflectance");
   const float e = in.params.real("exponent");
   const float e1 = in.pre.floats.at("u_levelOneExponent"), maxLevel = in.pre.floats.at("u_chainMaxLevel");
+  const bool box = in.params.integer("sampling") == 1;
   const cube::CubeTexture* chain = &in.pre.cubes.at("u_chain");
   const Environment* env = &in.env;
-  return [=](const Surface& s) { return f0 * glossyCube(*chain, *env, s, e, e1, maxLevel); };
+  return [=](const Surface& s) { return f0 * glossyCube(*chain, *env, s, e, e1, maxLevel, box); };
 }
 
 // The exact value: brute-force convolution of the full-resolution source (every texel of the

@@ -137,36 +137,66 @@ struct LevelTable {
   std::vector<float> solidAngle[6];
 };
 
-LevelTable makeTable(const cube::CubeTexture& box, int m) {
-  LevelTable t;
-  const int base = box.size(), b = 1 << m;
-  t.n = base / b;
-  std::vector<double> omega(size_t(base) * base);
-  for (int j = 0; j < base; ++j)
-    for (int i = 0; i < base; ++i) omega[size_t(j) * base + i] = cube::cubeTexelSolidAngle(i, j, base);
+// Per-texel sums of a block (solid angle, radiance, luminance-weighted and plain directions);
+// level m + 1 sums 2 x 2 blocks of level m.
+struct BlockSums {
+  int n = 0;
+  std::vector<glm::dvec3> l[6], centroid[6], centre[6];
+  std::vector<double> w[6];
+};
+
+BlockSums baseSums(const cube::CubeTexture& box) {
+  BlockSums s;
+  s.n = box.size();
+#pragma omp parallel for
   for (int f = 0; f < 6; ++f) {
     const Image& img = box.faces[f].levels[0];
-    t.dir[f].resize(size_t(t.n) * t.n);
-    t.radiance[f].resize(t.dir[f].size());
-    t.solidAngle[f].resize(t.dir[f].size());
-    for (int J = 0; J < t.n; ++J)
-      for (int I = 0; I < t.n; ++I) {
-        glm::dvec3 l(0.0), centroid(0.0), centre(0.0);
-        double w = 0.0;
-        for (int j = J * b; j < (J + 1) * b; ++j)
-          for (int i = I * b; i < (I + 1) * b; ++i) {
-            const double o = omega[size_t(j) * base + i];
-            const glm::dvec3 L(img.at(i, j)), d = texelDir(f, i, j, base);
-            l += o * L;
-            w += o;
-            centroid += (o * (0.2126 * L.x + 0.7152 * L.y + 0.0722 * L.z)) * d;
-            centre += o * d;
-          }
-        const size_t k = size_t(J) * t.n + I;
-        t.dir[f][k] = glm::vec3(glm::normalize(glm::length(centroid) > 1e-30 ? centroid : centre));
-        t.radiance[f][k] = glm::vec3(l / w);
-        t.solidAngle[f][k] = float(w);
+    const size_t count = size_t(s.n) * s.n;
+    s.l[f].resize(count), s.centroid[f].resize(count), s.centre[f].resize(count), s.w[f].resize(count);
+    for (int j = 0; j < s.n; ++j)
+      for (int i = 0; i < s.n; ++i) {
+        const size_t k = size_t(j) * s.n + i;
+        const double o = cube::cubeTexelSolidAngle(i, j, s.n);
+        const glm::dvec3 L(img.at(i, j)), d = texelDir(f, i, j, s.n);
+        s.w[f][k] = o;
+        s.l[f][k] = o * L;
+        s.centroid[f][k] = (o * (0.2126 * L.x + 0.7152 * L.y + 0.0722 * L.z)) * d;
+        s.centre[f][k] = o * d;
       }
+  }
+  return s;
+}
+
+BlockSums halve(const BlockSums& a) {
+  BlockSums s;
+  s.n = a.n / 2;
+#pragma omp parallel for
+  for (int f = 0; f < 6; ++f) {
+    const size_t count = size_t(s.n) * s.n;
+    s.l[f].assign(count, glm::dvec3(0.0)), s.centroid[f].assign(count, glm::dvec3(0.0));
+    s.centre[f].assign(count, glm::dvec3(0.0)), s.w[f].assign(count, 0.0);
+    for (int j = 0; j < a.n; ++j)
+      for (int i = 0; i < a.n; ++i) {
+        const size_t from = size_t(j) * a.n + i, to = size_t(j / 2) * s.n + i / 2;
+        s.l[f][to] += a.l[f][from], s.centroid[f][to] += a.centroid[f][from];
+        s.centre[f][to] += a.centre[f][from], s.w[f][to] += a.w[f][from];
+      }
+  }
+  return s;
+}
+
+LevelTable makeTable(const BlockSums& b) {
+  LevelTable t;
+  t.n = b.n;
+  for (int f = 0; f < 6; ++f) {
+    const size_t count = size_t(t.n) * t.n;
+    t.dir[f].resize(count), t.radiance[f].resize(count), t.solidAngle[f].resize(count);
+    for (size_t k = 0; k < count; ++k) {
+      const glm::dvec3 c = glm::length(b.centroid[f][k]) > 1e-30 ? b.centroid[f][k] : b.centre[f][k];
+      t.dir[f][k] = glm::vec3(glm::normalize(c));
+      t.radiance[f][k] = glm::vec3(b.l[f][k] / b.w[f][k]);
+      t.solidAngle[f][k] = float(b.w[f][k]);
+    }
   }
   return t;
 }
@@ -279,6 +309,8 @@ cube::CubeTexture prefilterFast(const cube::CubeTexture& box, const ChainSpec& s
   if (box.size() != s.size) throw Error("glossy chain: the source cube is not of the chain's base size");
   std::vector<std::vector<Image>> levels(s.levels);
   for (int f = 0; f < 6; ++f) levels[0].push_back(box.faces[f].levels[0]);
+  std::vector<BlockSums> sums;
+  sums.push_back(baseSums(box));
   for (int k = 1; k < s.levels; ++k) {
     const double e = levelExponent(s, k), sigma = 1.0 / std::sqrt(e);
     // Blocks of the base (2/n wide at a face centre) no wider than sigma / rho.
@@ -286,7 +318,8 @@ cube::CubeTexture prefilterFast(const cube::CubeTexture& box, const ChainSpec& s
     // lobes over few blocks err most).
     const double rho = k <= 2 ? 2.0 : 4.0;
     const int m = std::clamp(int(std::floor(std::log2(s.size * sigma / (2.0 * rho)))), 0, box.maxLevel());
-    const LevelTable t = makeTable(box, m);
+    while (int(sums.size()) <= m) sums.push_back(halve(sums.back()));
+    const LevelTable t = makeTable(sums[m]);
     const int n = s.size >> k;
     levels[k].assign(6, Image(n, n));
 #pragma omp parallel for collapse(2) schedule(dynamic, 1)
