@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -38,14 +39,17 @@ int main(int argc, char** argv) {
   nlohmann::ordered_json out = nlohmann::ordered_json::array();
   for (glossy::Lobe lobe : {glossy::Lobe::Phong, glossy::Lobe::Gauss}) {
     const glossy::ChainSpec s{256, 8, lobe, 1.0, true};
-    std::vector<double> times;
+    std::vector<double> times, cpu;
     cube::CubeTexture chain;
     for (int r = 0; r < runs; ++r) {
       const auto t0 = std::chrono::steady_clock::now();
+      const std::clock_t c0 = std::clock();
       chain = glossy::prefilterFast(box, s);
       times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      cpu.push_back(double(std::clock() - c0) / CLOCKS_PER_SEC);
     }
     std::sort(times.begin(), times.end());
+    std::sort(cpu.begin(), cpu.end());
     const std::vector<glossy::LevelError> errs = glossy::compareWithBrute(chain, full, s, samples);
     double bruteTotal = 0, se = 0, count = 0;
     for (const glossy::LevelError& e : errs) {
@@ -60,15 +64,15 @@ int main(int argc, char** argv) {
     const glossy::Source base = glossy::cubeSource(box, 0);
     for (const glossy::LevelError& e : glossy::compareWithBrute(chain, base, s, samples / 4))
       std::printf("  (vs brute force over the base cube) level %d rel RMSE %.5f\n", e.level, e.relRmse);
-    std::printf("\n%s lobes: fast prefilter %.3f s (median of %d), brute force ~%.0f s (extrapolated), ratio %.0fx\n",
-                glossy::lobeName(lobe), times[times.size() / 2], runs, bruteTotal, bruteTotal / times[times.size() / 2]);
+    std::printf("\n%s lobes: fast prefilter %.3f s wall (median of %d; %.3f s CPU over all threads), brute force ~%.0f s wall (extrapolated), ratio %.0fx\n",
+                glossy::lobeName(lobe), times[times.size() / 2], runs, cpu[cpu.size() / 2], bruteTotal, bruteTotal / times[times.size() / 2]);
     nlohmann::ordered_json levels = nlohmann::ordered_json::array();
     for (const glossy::LevelError& e : errs) {
       std::printf("  level %d  %3d^2  e %8.1f  rel RMSE %.5f  max rel %.4f\n", e.level, 256 >> e.level, e.exponent, e.relRmse, e.maxRel);
       levels.push_back({{"level", e.level}, {"exponent", e.exponent}, {"rel_rmse", e.relRmse}, {"max_rel", e.maxRel}});
     }
     std::printf("  rms over levels of the rel RMSE: %.5f\n", meanRel);
-    out.push_back({{"lobe", glossy::lobeName(lobe)}, {"fast_seconds_median", times[times.size() / 2]},
+    out.push_back({{"lobe", glossy::lobeName(lobe)}, {"fast_seconds_median", times[times.size() / 2]}, {"fast_cpu_seconds_median", cpu[cpu.size() / 2]},
                    {"brute_seconds_extrapolated", bruteTotal}, {"rel_rmse_levels_rms", meanRel}, {"levels", levels}});
   }
   if (!jsonPath.empty()) std::ofstream(jsonPath) << out.dump(2) << "\n";

@@ -96,6 +96,19 @@ assert abs(d["isocube"]["max_over_min"]-1)<1e-6 and abs(d["sinusoidal"]["max_ove
 assert all(abs(r["total_solid_angle"]/(4*math.pi)-1)<1e-4 for r in d.values())' "$out" \
   && ok "maps --json: cube 3 sqrt 3, isocube and sinusoidal 1, every map sums to 4 pi" || bad "maps --json" "$out"
 
+# --- prefilter: a glossy cube chain, one face list per level; refusals write nothing ----------
+expect_ok "prefilter city, 6 levels from 32" "$bin" prefilter --env "$src/media/world/city.exr" --size 32 --levels 6 --lobe gauss -o pf
+if iinfo pf/city-gauss-level0.exr | grep -qE '192 x +32' && iinfo pf/city-gauss-level5.exr | grep -qE '6 x +1,'; then
+  ok "prefilter wrote level 0 (192x32) .. level 5 (6x1)"; else bad "prefilter level sizes" "$(ls pf)"; fi
+out=$("$bin" prefilter --env "$src/media/world/city.exr" --size 16 --levels 4 --check 20 -o pf2 2>&1)
+grep -qE 'level 3: rel RMSE 0\.00' <<<"$out" && ok "prefilter --check reports error against brute force under 1%" || bad "prefilter --check" "$out"
+expect_fail "prefilter: lat-long chains are refused" 1 'cube chains only' "$bin" prefilter --env "$src/media/world/city.exr" --map equirect -o pfbad
+expect_fail "prefilter: too many levels" 1 'levels do not fit' "$bin" prefilter --env "$src/media/world/city.exr" --size 16 --levels 6 -o pfbad
+expect_fail "prefilter: size not a power of two" 1 'a power of two' "$bin" prefilter --env "$src/media/world/city.exr" --size 48 -o pfbad
+expect_fail "prefilter: unknown lobe" 1 "unknown lobe 'blinn'" "$bin" prefilter --env "$src/media/world/city.exr" --lobe blinn -o pfbad
+expect_fail "prefilter: missing env names it" 1 'nowhere.exr: no such file' "$bin" prefilter --env nowhere.exr -o pfbad
+[ ! -e pfbad ] && ok "no output from a refused prefilter" || bad "no output from a refused prefilter" "$(find pfbad)"
+
 # --- bad input: one clear line, exit != 0, nothing written ----------------------------------
 mkdir -p bad
 printf '[environment]\nfile = "%s/media/world/city.exr"\n[technique]\nname = "equirect-mirror"\n[camera]\nfov_y = "wide"\n' "$src" > bad/type.toml

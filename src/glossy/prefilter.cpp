@@ -148,6 +148,10 @@ struct BlockSums {
 BlockSums baseSums(const cube::CubeTexture& box) {
   BlockSums s;
   s.n = box.size();
+  std::vector<double> omega(size_t(s.n) * s.n);  // the same on every face
+#pragma omp parallel for
+  for (int j = 0; j < s.n; ++j)
+    for (int i = 0; i < s.n; ++i) omega[size_t(j) * s.n + i] = cube::cubeTexelSolidAngle(i, j, s.n);
 #pragma omp parallel for
   for (int f = 0; f < 6; ++f) {
     const Image& img = box.faces[f].levels[0];
@@ -156,7 +160,7 @@ BlockSums baseSums(const cube::CubeTexture& box) {
     for (int j = 0; j < s.n; ++j)
       for (int i = 0; i < s.n; ++i) {
         const size_t k = size_t(j) * s.n + i;
-        const double o = cube::cubeTexelSolidAngle(i, j, s.n);
+        const double o = omega[k];
         const glm::dvec3 L(img.at(i, j)), d = texelDir(f, i, j, s.n);
         s.w[f][k] = o;
         s.l[f][k] = o * L;
@@ -263,11 +267,17 @@ void coneExtents(glm::dvec3 axis, double theta, int n, Rect out[6]) {
   }
 }
 
-// lobeWeight in float (the fast path's inner loop).
-inline float fastLobe(Lobe l, float c, float e) {
-  if (l == Lobe::Phong) return std::exp(e * std::log(c));  // c > cos(pi/2) here
-  const float theta = std::acos(std::min(c, 1.0f));
-  return std::exp(-0.5f * e * theta * theta);
+// The lobe as exp(-e q(x)) of x = 1 - cos theta = |a - d|^2 / 2 (exact in float near the peak,
+// unlike 1 - dot): Phong q = -log(1 - x), Gauss q = theta^2 / 2. Narrow cones (x < 0.02) use
+// their series, which err under 1e-8 relative there: x + x^2/2 + x^3/3 + x^4/4, and
+// x + x^2/6 + 4x^3/45 + 2x^4/35.
+inline float lobeQ(Lobe l, float x, bool series) {
+  if (series)
+    return l == Lobe::Phong ? x * (1.0f + x * (0.5f + x * (1.0f / 3.0f + 0.25f * x)))
+                            : x * (1.0f + x * (1.0f / 6.0f + x * (4.0f / 45.0f + x * (2.0f / 35.0f))));
+  if (l == Lobe::Phong) return -std::log(std::max(1.0f - x, 1e-30f));
+  const float theta = std::acos(std::clamp(1.0f - x, -1.0f, 1.0f));
+  return 0.5f * theta * theta;
 }
 
 // Lobe cone half-angle: 4 sigma (weight e^-8 of the peak), within the Phong hemisphere.
@@ -279,7 +289,8 @@ double coneAngle(Lobe l, double e) {
 // Kautz et al. 2000, "A Unified Approach to Prefiltered Environment Maps"; extents as AMD CubeMapGen.
 glm::dvec3 filterTexel(const LevelTable& t, glm::dvec3 axis, int ownFace, Lobe l, double e, bool seamFix) {
   const double theta = coneAngle(l, e);
-  const float cut = float(std::cos(theta));
+  const float xCut = float(1.0 - std::cos(theta));
+  const bool series = xCut < 0.02f;
   const glm::vec3 a(axis);
   const float fe = float(e);
   glm::dvec3 sum(0.0);
@@ -292,9 +303,10 @@ glm::dvec3 filterTexel(const LevelTable& t, glm::dvec3 axis, int ownFace, Lobe l
     for (int j = r.j0; j <= r.j1; ++j)
       for (int i = r.i0; i <= r.i1; ++i) {
         const size_t k = size_t(j) * t.n + i;
-        const float c = glm::dot(a, t.dir[g][k]);
-        if (c < cut) continue;
-        const double w = double(fastLobe(l, c, fe)) * t.solidAngle[g][k];
+        const glm::vec3 dd = a - t.dir[g][k];
+        const float x = 0.5f * glm::dot(dd, dd);
+        if (x > xCut) continue;
+        const double w = double(std::exp(-fe * lobeQ(l, x, series))) * t.solidAngle[g][k];
         sum += w * glm::dvec3(t.radiance[g][k]);
         wsum += w;
       }
@@ -314,9 +326,9 @@ cube::CubeTexture prefilterFast(const cube::CubeTexture& box, const ChainSpec& s
   for (int k = 1; k < s.levels; ++k) {
     const double e = levelExponent(s, k), sigma = 1.0 / std::sqrt(e);
     // Blocks of the base (2/n wide at a face centre) no wider than sigma / rho.
-    // Two blocks per sigma at levels 1, 2 (the costly ones), four beyond (they are cheap; wide
-    // lobes over few blocks err most).
-    const double rho = k <= 2 ? 2.0 : 4.0;
+    // Blocks per sigma: 1 at level 1 (the costly level; 0.4% rel RMSE on city), 2 at level 2,
+    // 4 beyond (cheap there, and wide lobes over few blocks err most: 0.9% with 2 on city).
+    const double rho = k == 1 ? 1.0 : k == 2 ? 2.0 : 4.0;
     const int m = std::clamp(int(std::floor(std::log2(s.size * sigma / (2.0 * rho)))), 0, box.maxLevel());
     while (int(sums.size()) <= m) sums.push_back(halve(sums.back()));
     const LevelTable t = makeTable(sums[m]);
