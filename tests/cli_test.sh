@@ -100,8 +100,8 @@ assert all(abs(r["total_solid_angle"]/(4*math.pi)-1)<1e-4 for r in d.values())' 
 expect_ok "prefilter city, 6 levels from 32" "$bin" prefilter --env "$src/media/world/city.exr" --size 32 --levels 6 --lobe gauss -o pf
 if iinfo pf/city-gauss-level0.exr | grep -qE '192 x +32' && iinfo pf/city-gauss-level5.exr | grep -qE '6 x +1,'; then
   ok "prefilter wrote level 0 (192x32) .. level 5 (6x1)"; else bad "prefilter level sizes" "$(ls pf)"; fi
-out=$("$bin" prefilter --env "$src/media/world/city.exr" --size 16 --levels 4 --check 20 -o pf2 2>&1)
-grep -qE 'level 3: rel RMSE 0\.00' <<<"$out" && ok "prefilter --check reports error against brute force under 1%" || bad "prefilter --check" "$out"
+out=$("$bin" prefilter --env "$src/media/world/city.exr" --size 64 --levels 6 --check 30 -o pf2 2>&1)
+[ "$(grep -cE 'level [1-5]: rel RMSE 0\.00' <<<"$out")" -eq 5 ] && ok "prefilter --check: every level under 1% rel RMSE against brute force" || bad "prefilter --check" "$out"
 expect_fail "prefilter: lat-long chains are refused" 1 'cube chains only' "$bin" prefilter --env "$src/media/world/city.exr" --map equirect -o pfbad
 expect_fail "prefilter: too many levels" 1 'levels do not fit' "$bin" prefilter --env "$src/media/world/city.exr" --size 16 --levels 6 -o pfbad
 expect_fail "prefilter: size not a power of two" 1 'a power of two' "$bin" prefilter --env "$src/media/world/city.exr" --size 48 -o pfbad

@@ -52,6 +52,18 @@ TEST_CASE("glossy: white furnace, a constant environment stays constant at every
       CAPTURE(seamFix);
       CHECK(worst < 1e-4);
     }
+  // The lat-long and dual paraboloid chains too.
+  for (const char* m : {"equirect", "paraboloid"}) {
+    const maps::MapSpec& map = maps::findMap(m);
+    const Texture2D chain = glossy::prefilterMap(box, {32, 6, Lobe::Phong, 1.0, true}, map, Image(64, 32, glm::vec3(0.7f)));
+    double worst = 0;
+    for (const Image& l : chain.levels)
+      for (const glm::vec3& p : l.pixels) worst = std::max(worst, double(std::abs(p.x - 0.7f)) / 0.7);
+    CAPTURE(m);
+    CHECK(chain.levels.size() == 6);
+    CHECK(chain.levels[5].width == 2);
+    CHECK(worst < 1e-4);
+  }
   // And through the technique at exponents between and beyond the levels.
   const Technique& t = findTechnique("glossy-cube");
   const Environment env = makeEnvironment(constantEnv(64, 0.7f), 0, 0, "furnace");

@@ -1,6 +1,8 @@
 // Glossy reflection from a prefiltered cube chain. C++ twin: src/glossy/glossy_cube.cpp.
 // Kautz et al. 2000, "A Unified Approach to Prefiltered Environment Maps":
 //   L = F0 * L_k(r), L_k(r) = int L_env(l) D_k(r.l) dl / int D_k(r.l) dl; D = (r.l)^e (Phong) or exp(-theta^2 e / 2) (Gauss); mip k = 1 + 0.5 log2(e_1 / e)
+#include "glossy/glossy_lod.glsl"
+
 uniform vec3 u_reflectance;
 uniform float u_exponent;
 uniform int u_lobe;              // 0 gauss, 1 phong (used by the precompute)
@@ -13,10 +15,6 @@ uniform samplerCube u_chain;     // precomputed chain
 uniform float u_levelOneExponent;  // precomputed: e_1
 uniform float u_chainMaxLevel;     // precomputed: the chain's last level
 
-// Level for exponent e: exact at e_k = e_1 / 4^(k-1); twin of glossy::lodForExponent.
-float lodForExponent(float e, float levelOneExponent, float maxLevel) {
-  return clamp(1.0 + 0.5 * log2(levelOneExponent / e), 0.0, maxLevel);
-}
 
 // The box chain's level with the lobe's blur: a box of width w has the standard deviation
 // w / sqrt(12), so it matches sigma log2(sqrt(12)) levels above the prefiltered chain's level.

@@ -4,6 +4,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <random>
 
 #include "core/error.h"
@@ -316,22 +317,31 @@ glm::dvec3 filterTexel(const LevelTable& t, glm::dvec3 axis, int ownFace, Lobe l
 
 }  // namespace
 
+namespace {
+// The block table level k filters from: blocks of the base (2/n wide at a face centre) no wider
+// than sigma_k / rho. Blocks per sigma: 1 at level 1 (the costly level; 0.4% rel RMSE on city),
+// 2 at level 2, 4 beyond (cheap there, and wide lobes over few blocks err most: 0.9% with 2).
+const LevelTable& tableFor(std::vector<BlockSums>& sums, std::map<int, LevelTable>& tables, const ChainSpec& s, int k) {
+  const double sigma = 1.0 / std::sqrt(levelExponent(s, k)), rho = k == 1 ? 1.0 : k == 2 ? 2.0 : 4.0;
+  const int maxM = int(std::log2(double(s.size)) + 0.5);
+  const int m = std::clamp(int(std::floor(std::log2(s.size * sigma / (2.0 * rho)))), 0, maxM);
+  while (int(sums.size()) <= m) sums.push_back(halve(sums.back()));
+  auto it = tables.find(m);
+  if (it == tables.end()) it = tables.emplace(m, makeTable(sums[m])).first;
+  return it->second;
+}
+}  // namespace
+
 cube::CubeTexture prefilterFast(const cube::CubeTexture& box, const ChainSpec& s) {
   checkSpec(s);
   if (box.size() != s.size) throw Error("glossy chain: the source cube is not of the chain's base size");
   std::vector<std::vector<Image>> levels(s.levels);
   for (int f = 0; f < 6; ++f) levels[0].push_back(box.faces[f].levels[0]);
-  std::vector<BlockSums> sums;
-  sums.push_back(baseSums(box));
+  std::vector<BlockSums> sums{baseSums(box)};
+  std::map<int, LevelTable> tables;
   for (int k = 1; k < s.levels; ++k) {
-    const double e = levelExponent(s, k), sigma = 1.0 / std::sqrt(e);
-    // Blocks of the base (2/n wide at a face centre) no wider than sigma / rho.
-    // Blocks per sigma: 1 at level 1 (the costly level; 0.4% rel RMSE on city), 2 at level 2,
-    // 4 beyond (cheap there, and wide lobes over few blocks err most: 0.9% with 2 on city).
-    const double rho = k == 1 ? 1.0 : k == 2 ? 2.0 : 4.0;
-    const int m = std::clamp(int(std::floor(std::log2(s.size * sigma / (2.0 * rho)))), 0, box.maxLevel());
-    while (int(sums.size()) <= m) sums.push_back(halve(sums.back()));
-    const LevelTable t = makeTable(sums[m]);
+    const double e = levelExponent(s, k);
+    const LevelTable& t = tableFor(sums, tables, s, k);
     const int n = s.size >> k;
     levels[k].assign(6, Image(n, n));
 #pragma omp parallel for collapse(2) schedule(dynamic, 1)
@@ -341,6 +351,33 @@ cube::CubeTexture prefilterFast(const cube::CubeTexture& box, const ChainSpec& s
           levels[k][f].at(i, j) = glm::vec3(filterTexel(t, texelDir(f, i, j, n), f, s.lobe, e, s.seamFix));
   }
   return fromLevels(levels);
+}
+
+Texture2D prefilterMap(const cube::CubeTexture& box, const ChainSpec& s, const maps::MapSpec& map, Image level0) {
+  checkSpec(s);
+  if (box.size() != s.size) throw Error("glossy chain: the source cube is not of the chain's base size");
+  Texture2D out;
+  out.wrapS = map.wrapS;
+  out.wrapT = map.wrapT;
+  out.levels.push_back(std::move(level0));
+  std::vector<BlockSums> sums{baseSums(box)};
+  std::map<int, LevelTable> tables;
+  for (int k = 1; k < s.levels; ++k) {
+    const double e = levelExponent(s, k);
+    const LevelTable& t = tableFor(sums, tables, s, k);
+    const int w = map.aspectW * (s.size >> k), h = map.aspectH * (s.size >> k);
+    Image img(w, h);
+#pragma omp parallel for schedule(dynamic, 1)
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        glm::vec3 d;
+        map.uvToDir({(x + 0.5f) / w, (y + 0.5f) / h}, d);  // outside a map's valid area: the nearest direction
+        const glm::dvec3 axis = glm::normalize(glm::dvec3(d));
+        img.at(x, y) = glm::vec3(filterTexel(t, axis, cube::cubeDirToFace(d).face, s.lobe, e, true));
+      }
+    out.levels.push_back(std::move(img));
+  }
+  return out;
 }
 
 cube::CubeTexture prefilterBrute(const cube::CubeTexture& box, const Source& src, const ChainSpec& s) {

@@ -15,6 +15,7 @@
 
 #include "core/image.h"
 #include "mapping/cubemap.h"
+#include "mapping/maps.h"
 
 namespace shadelab::glossy {
 
@@ -64,6 +65,10 @@ cube::CubeTexture fromLevels(const std::vector<std::vector<Image>>& levels);
 // GL's seamless cube filtering does the bilinear across edges. seamFix = false filters each face
 // alone (the lobe clipped at the face edge, renormalised): the classic seams.
 cube::CubeTexture prefilterFast(const cube::CubeTexture& box, const ChainSpec& s);
+// The same filter into a 2D layout (equirect, paraboloid: maps.h), to compare layouts: level k is
+// aspectW n_k x aspectH n_k, n_k = size / 2^k, each texel the lobe around its centre's direction
+// (from the cube's blocks, always across faces); level0 is the source resampled into the map.
+Texture2D prefilterMap(const cube::CubeTexture& box, const ChainSpec& s, const maps::MapSpec& map, Image level0);
 // The same chain by brute force over `src` at every texel centre (slow: small sizes only).
 cube::CubeTexture prefilterBrute(const cube::CubeTexture& box, const Source& src, const ChainSpec& s);
 // A chain against brute force over the source at texel centres: `samples` random texels per

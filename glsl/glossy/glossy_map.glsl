@@ -1,0 +1,26 @@
+// Glossy reflection from a prefiltered lat-long or dual-paraboloid chain. C++ twin: src/glossy/glossy_map.cpp.
+// Kautz et al. 2000, "A Unified Approach to Prefiltered Environment Maps"; maps: Blinn & Newell 1976, Heidrich & Seidel 1998:
+//   L = F0 * L_k(uv(r)), L_k(r) = int L_env(l) D_k(r.l) dl / int D_k(r.l) dl; D = (r.l)^e (Phong) or exp(-theta^2 e / 2) (Gauss); mip k = 1 + 0.5 log2(e_1 / e)
+#include "glossy/glossy_lod.glsl"
+#include "mapping/equirect.glsl"
+#include "mapping/sphere2d.glsl"
+
+uniform vec3 u_reflectance;
+uniform float u_exponent;
+uniform int u_lobe;              // precompute: 0 gauss, 1 phong
+uniform int u_map;               // 0 equirect, 1 paraboloid
+uniform int u_size;              // precompute
+uniform int u_levels;            // precompute
+uniform float u_top_exponent;    // precompute
+uniform sampler2D u_chain;       // precomputed chain
+uniform float u_levelOneExponent;  // precomputed: e_1
+uniform float u_chainMaxLevel;     // precomputed: levels - 1
+
+// Kautz et al. 2000, "A Unified Approach to Prefiltered Environment Maps"; lod mapping in prefilter.h.
+vec3 glossyMap(Surface s, float e, float e1, float maxLevel) {
+  vec3 d = u_envFromWorld * reflect(-s.view, s.normal);
+  vec2 uv = u_map == 0 ? equirectDirToUv(d) : paraboloidDirToUv(d);
+  return textureLod(u_chain, uv, lodForExponent(e, e1, maxLevel)).rgb;
+}
+
+vec3 shade(Surface s) { return u_reflectance * glossyMap(s, u_exponent, u_levelOneExponent, u_chainMaxLevel); }

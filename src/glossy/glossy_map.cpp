@@ -1,0 +1,66 @@
+// Glossy reflection from a prefiltered lat-long or dual-paraboloid chain (to compare with the
+// cube's). GLSL twin: glsl/glossy/glossy_map.glsl.
+#include <memory>
+
+#include "glossy/prefilter.h"
+#include "mapping/maps.h"
+#include "technique/technique.h"
+
+namespace shadelab::twin::glossy_map {
+
+// Kautz et al. 2000, "A Unified Approach to Prefiltered Environment Maps"; maps: Blinn & Newell
+// 1976 (lat-long), Heidrich & Seidel 1998 (dual paraboloid).
+extern const char* const kFormula = "L = F0 * L_k(uv(r)), L_k(r) = int L_env(l) D_k(r.l) dl / int D_k(r.l) dl; D = (r.l)^e (Phong) or exp(-theta^2 e / 2) (Gauss); mip k = 1 + 0.5 log2(e_1 / e)";
+
+const char* mapName(const ParamValues& p) { return p.integer("map") == 0 ? "equirect" : "paraboloid"; }
+
+// Level 0: the environment resampled into the map; levels >= 1 filtered from a cube of the base
+// size (prefilter.h), texel by texel in the map's own layout.
+Precomputed precompute(const Environment& env, const ParamValues& p) {
+  glossy::ChainSpec s;
+  s.size = p.integer("size");
+  s.levels = p.integer("levels");
+  s.lobe = p.integer("lobe") == 0 ? glossy::Lobe::Gauss : glossy::Lobe::Phong;
+  s.topExponent = p.real("top_exponent");
+  glossy::checkSpec(s);
+  const maps::MapSpec& to = maps::findMap(mapName(p));
+  const maps::MapImage src = maps::makeMapImage(maps::findMap("equirect"), env.map.levels[0], env.path);
+  const cube::CubeTexture box =
+      cube::CubeTexture::fromFaceList(maps::resample(src, maps::findMap("cube"), 6 * s.size, s.size), false);
+  Precomputed out;
+  out.textures["u_chain"] = glossy::prefilterMap(box, s, to, maps::resample(src, to, to.aspectW * s.size, to.aspectH * s.size));
+  out.floats["u_levelOneExponent"] = float(glossy::levelExponent(s, 1));
+  out.floats["u_chainMaxLevel"] = float(s.levels - 1);
+  return out;
+}
+
+// Kautz et al. 2000, "A Unified Approach to Prefiltered Environment Maps"; lod mapping in prefilter.h.
+glm::vec3 glossyMap(const Texture2D& chain, const maps::MapSpec& map, const Environment& env, const Surface& s, float e, float e1, float maxLevel) {
+  const glm::vec3 r = glm::reflect(-s.view, s.normal);
+  return chain.sampleLod(map.dirToUv(env.envFromWorld * r), glossy::lodForExponent(e, e1, maxLevel));
+}
+
+CpuShader cpuTwin(const ShadeInputs& in) {
+  const glm::vec3 f0 = in.params.vec("reflectance");
+  const float e = in.params.real("exponent");
+  const float e1 = in.pre.floats.at("u_levelOneExponent"), maxLevel = in.pre.floats.at("u_chainMaxLevel");
+  const Texture2D* chain = &in.pre.textures.at("u_chain");
+  const maps::MapSpec* map = &maps::findMap(mapName(in.params));
+  const Environment* env = &in.env;
+  return [=](const Surface& s) { return f0 * glossyMap(*chain, *map, *env, s, e, e1, maxLevel); };
+}
+
+// The same brute-force reference as glossy-cube's (the lobe over every source texel).
+CpuShader reference(const ShadeInputs& in) {
+  const glm::vec3 f0 = in.params.vec("reflectance");
+  const double e = in.params.real("exponent");
+  const glossy::Lobe lobe = in.params.integer("lobe") == 0 ? glossy::Lobe::Gauss : glossy::Lobe::Phong;
+  const auto src = std::make_shared<const glossy::Source>(glossy::equirectSource(in.env.map.levels[0]));
+  const glm::mat3 envFromWorld = in.env.envFromWorld;
+  return [=](const Surface& s) {
+    const glm::dvec3 r = glm::normalize(glm::dvec3(envFromWorld * glm::reflect(-s.view, s.normal)));
+    return f0 * glm::vec3(glossy::bruteForce(*src, r, lobe, e));
+  };
+}
+
+}  // namespace shadelab::twin::glossy_map
