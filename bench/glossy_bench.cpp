@@ -72,7 +72,19 @@ int main(int argc, char** argv) {
       levels.push_back({{"level", e.level}, {"exponent", e.exponent}, {"rel_rmse", e.relRmse}, {"max_rel", e.maxRel}});
     }
     std::printf("  rms over levels of the rel RMSE: %.5f\n", meanRel);
-    out.push_back({{"lobe", glossy::lobeName(lobe)}, {"fast_seconds_median", times[times.size() / 2]}, {"fast_cpu_seconds_median", cpu[cpu.size() / 2]},
+    // Seams: border texels against brute force, with the cross-face filtering and without it.
+    glossy::ChainSpec perFace = s;
+    perFace.seamFix = false;
+    const cube::CubeTexture noFix = glossy::prefilterFast(box, perFace);
+    const auto edgeFix = glossy::compareWithBrute(chain, full, s, samples / 2, 7, true);
+    const auto edgeNoFix = glossy::compareWithBrute(noFix, full, s, samples / 2, 7, true);
+    nlohmann::ordered_json seams = nlohmann::ordered_json::array();
+    for (size_t q = 0; q < edgeFix.size(); ++q) {
+      std::printf("  face-edge texels, level %d: rel RMSE %.5f with the cross-face filter, %.5f per face\n", edgeFix[q].level,
+                  edgeFix[q].relRmse, edgeNoFix[q].relRmse);
+      seams.push_back({{"level", edgeFix[q].level}, {"rel_rmse_fix", edgeFix[q].relRmse}, {"rel_rmse_per_face", edgeNoFix[q].relRmse}});
+    }
+    out.push_back({{"lobe", glossy::lobeName(lobe)}, {"face_edges", seams}, {"fast_seconds_median", times[times.size() / 2]}, {"fast_cpu_seconds_median", cpu[cpu.size() / 2]},
                    {"brute_seconds_extrapolated", bruteTotal}, {"rel_rmse_levels_rms", meanRel}, {"levels", levels}});
   }
   if (!jsonPath.empty()) std::ofstream(jsonPath) << out.dump(2) << "\n";

@@ -402,16 +402,25 @@ struct Sampled {
   double seconds;
 };
 Sampled sampleLevel(const cube::CubeTexture& chain, const Source& src, const ChainSpec& s, int k, int samples,
-                    std::mt19937& rng) {
+                    std::mt19937& rng, bool edgesOnly) {
   const int n = s.size >> k;
   std::vector<std::array<int, 3>> texels;
+  auto onEdge = [n](int i, int j) { return i == 0 || j == 0 || i == n - 1 || j == n - 1; };
   if (6 * n * n <= samples) {
     for (int f = 0; f < 6; ++f)
       for (int j = 0; j < n; ++j)
-        for (int i = 0; i < n; ++i) texels.push_back({f, i, j});
+        for (int i = 0; i < n; ++i)
+          if (!edgesOnly || onEdge(i, j)) texels.push_back({f, i, j});
   } else {
-    std::uniform_int_distribution<int> face(0, 5), t(0, n - 1);
-    for (int q = 0; q < samples; ++q) texels.push_back({face(rng), t(rng), t(rng)});
+    std::uniform_int_distribution<int> face(0, 5), t(0, n - 1), side(0, 3);
+    for (int q = 0; q < samples; ++q) {
+      int i = t(rng), j = t(rng);
+      if (edgesOnly) {  // move the texel onto one of the four borders
+        const int b = side(rng);
+        (b < 2 ? i : j) = (b % 2) ? n - 1 : 0;
+      }
+      texels.push_back({face(rng), i, j});
+    }
   }
   Sampled out{std::vector<glm::dvec3>(texels.size()), std::vector<glm::dvec3>(texels.size()), 0.0};
   const auto t0 = std::chrono::steady_clock::now();
@@ -427,11 +436,11 @@ Sampled sampleLevel(const cube::CubeTexture& chain, const Source& src, const Cha
 }  // namespace
 
 std::vector<LevelError> compareWithBrute(const cube::CubeTexture& chain, const Source& src, const ChainSpec& s,
-                                         int samples, unsigned seed) {
+                                         int samples, unsigned seed, bool edgesOnly) {
   std::mt19937 rng(seed);
   std::vector<LevelError> out;
   for (int k = 1; k < s.levels; ++k) {
-    const Sampled m = sampleLevel(chain, src, s, k, samples, rng);
+    const Sampled m = sampleLevel(chain, src, s, k, samples, rng, edgesOnly);
     double se = 0, sr = 0, maxRel = 0;
     for (size_t q = 0; q < m.got.size(); ++q) {
       const glm::dvec3 d = m.got[q] - m.want[q];
@@ -448,7 +457,7 @@ double pooledRelRmse(const cube::CubeTexture& chain, const Source& src, const Ch
   std::mt19937 rng(seed);
   double se = 0, sr = 0;
   for (int k = 1; k < s.levels; ++k) {
-    const Sampled m = sampleLevel(chain, src, s, k, samples, rng);
+    const Sampled m = sampleLevel(chain, src, s, k, samples, rng, false);
     for (size_t q = 0; q < m.got.size(); ++q) {
       se += glm::dot(m.got[q] - m.want[q], m.got[q] - m.want[q]);
       sr += glm::dot(m.want[q], m.want[q]);

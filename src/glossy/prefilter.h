@@ -72,7 +72,8 @@ Texture2D prefilterMap(const cube::CubeTexture& box, const ChainSpec& s, const m
 // The same chain by brute force over `src` at every texel centre (slow: small sizes only).
 cube::CubeTexture prefilterBrute(const cube::CubeTexture& box, const Source& src, const ChainSpec& s);
 // A chain against brute force over the source at texel centres: `samples` random texels per
-// level k >= 1 (all where a level has fewer). relRmse = sqrt(sum |a-b|^2 / sum |b|^2).
+// level k >= 1 (all where a level has fewer), or on the faces' border texels only (edgesOnly).
+// relRmse = sqrt(sum |a-b|^2 / sum |b|^2).
 struct LevelError {
   int level;
   double exponent, relRmse, maxRel;
@@ -80,7 +81,7 @@ struct LevelError {
   double bruteSecondsPerTexel;  // measured on these samples
 };
 std::vector<LevelError> compareWithBrute(const cube::CubeTexture& chain, const Source& src, const ChainSpec& s,
-                                         int samples, unsigned seed = 1);
+                                         int samples, unsigned seed = 1, bool edgesOnly = false);
 // Pooled relative RMSE over every level's samples.
 double pooledRelRmse(const cube::CubeTexture& chain, const Source& src, const ChainSpec& s, int samples, unsigned seed = 1);
 
