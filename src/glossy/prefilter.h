@@ -55,15 +55,16 @@ glm::dvec3 bruteForce(const Source& src, glm::dvec3 axis, Lobe l, double e);
 cube::CubeTexture fromLevels(const std::vector<std::vector<Image>>& levels);
 
 // Fast prefilter of a cube map (filtering from a downsampled source). `box` is the source cube
-// (its level 0 is used). Level k groups the base into blocks at most sigma_k / 2 wide (exact
-// solid angle, energy-kept mean radiance, lobe evaluated at the block's luminance centroid) and
-// sums the lobe over the blocks inside its cone (4 sigma, or the Phong hemisphere), face by face:
-// the cone's bounding rectangle on each face it reaches comes from samples of the cap
-// (CubeMapGen's "filter extents"). Cost per level ~ constant, about 6 n_1^2 pi 8^2 lobe terms. Filtering is by direction, across faces, so both sides of an edge see the
-// same neighbourhood and the seam disappears at every level; CubeMapGen's "edge fixup" (averaging
-// a band of texels along each edge so non-seamless hardware shows no step) is then unneeded, as
-// GL's seamless cube filtering does the bilinear across edges. seamFix = false filters each face
-// alone (the lobe clipped at the face edge, renormalised): the classic seams.
+// (its level 0 is used). Level k groups the base into blocks of 1, 2, 4 per sigma_k (levels 1, 2,
+// >= 3), each with its exact solid angle, energy-kept mean radiance and luminance centroid (where
+// the lobe is evaluated), and sums the lobe over the blocks inside its 4-sigma cone (the
+// hemisphere at most for Phong), face by face: the cone's bounding rectangle on each face it
+// reaches comes from samples of the cap (CubeMapGen's "filter extents"). Filtering is by
+// direction, across faces, so both sides of an edge see the same neighbourhood and the seam
+// disappears at every level; CubeMapGen's "edge fixup" (averaging a band of texels along each
+// edge so hardware without seamless filtering shows no step) is then unneeded, as GL's seamless
+// cube filtering does the bilinear across edges. seamFix = false filters each face alone (the
+// lobe clipped at the face edge, renormalised): the classic seams.
 cube::CubeTexture prefilterFast(const cube::CubeTexture& box, const ChainSpec& s);
 // The same filter into a 2D layout (equirect, paraboloid: maps.h), to compare layouts: level k is
 // aspectW n_k x aspectH n_k, n_k = size / 2^k, each texel the lobe around its centre's direction
