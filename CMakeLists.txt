@@ -80,6 +80,8 @@ add_executable(shadelab-lights-bench bench/lights_bench.cpp)
 target_link_libraries(shadelab-lights-bench PRIVATE shadelab_lab)
 add_executable(shadelab-irradiance-bench bench/irradiance_bench.cpp)
 target_link_libraries(shadelab-irradiance-bench PRIVATE shadelab_lab)
+add_executable(shadelab-glossy-bench bench/glossy_bench.cpp)
+target_link_libraries(shadelab-glossy-bench PRIVATE shadelab_lab)
 
 enable_testing()
 add_subdirectory(tests)

@@ -15,6 +15,7 @@
 
 #include "cli/bench.h"
 #include "cli/maps.h"
+#include "cli/prefilter.h"
 #include "core/config.h"
 #include "core/diff.h"
 #include "cli/sh.h"
@@ -362,6 +363,7 @@ int run(int argc, char** argv) {
 
   const auto runMapCommand = addMapCommands(app);
   const auto runBenchCommand = addBenchCommands(app);
+  const auto runPrefilter = addPrefilterCommand(app);
 
   const Subcommand viewCmd = addViewCommand(app);
   try {
@@ -378,6 +380,7 @@ int run(int argc, char** argv) {
     if (int rc = runBenchCommand(); rc >= 0) return rc;
     if (*shcmd) return shc.run();
     if (*viewCmd.app) return viewCmd.run();
+    if (int rc = runPrefilter(); rc >= 0) return rc;
   } catch (const Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return *compare ? 3 : 1;
