@@ -46,9 +46,15 @@ def chart(rows, cost, xlabel, title, path):
     techs = sorted({r["technique"] for r in rows})
     cmap = plt.get_cmap("tab20")
     for i, t in enumerate(techs):
-        pts = sorted([r for r in rows if r["technique"] == t], key=cost)
-        ax.plot([cost(r) for r in pts], [max(r["rel_rmse"], FLOOR) for r in pts], "o-", color=cmap(i % 20),
-                label=t, markersize=4, linewidth=1)
+        mine = [r for r in rows if r["technique"] == t]
+        ax.plot([cost(r) for r in mine], [max(r["rel_rmse"], FLOOR) for r in mine], "o", color=cmap(i % 20),
+                label=t, markersize=4)
+        # One line per swept parameter, through the defaults.
+        base = [r for r in mine if not r["param"]]
+        for p in sorted({r["param"] for r in mine if r["param"]}):
+            pts = sorted(base + [r for r in mine if r["param"] == p], key=cost)
+            ax.plot([cost(r) for r in pts], [max(r["rel_rmse"], FLOOR) for r in pts], "-", color=cmap(i % 20),
+                    linewidth=0.8)
     front = pareto(rows, cost)
     ax.plot([cost(r) for r in front], [max(r["rel_rmse"], FLOOR) for r in front], "k--", linewidth=1.2,
             label="Pareto front", zorder=5)

@@ -2,6 +2,14 @@ include(/usr/lib/cmake/doctest/doctest.cmake)
 
 # Unit and integration tests (doctest); each TEST_CASE is its own CTest test.
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+# A ',' or ';' in a test case's name splits it into CTest tests that run nothing (doctest's
+# filter and CMake's lists both split there): refuse such names.
+foreach(src ${TEST_SOURCES})
+  file(STRINGS ${src} bad REGEX "TEST_CASE\\(\"[^\"]*[,;]")
+  if(bad)
+    message(FATAL_ERROR "${src}: a test case name with ',' or ';' would not run under CTest: ${bad}")
+  endif()
+endforeach()
 add_executable(shadelab-tests ${TEST_SOURCES})
 target_link_libraries(shadelab-tests PRIVATE shadelab_lab doctest::doctest)
 target_compile_definitions(shadelab-tests PRIVATE SHADELAB_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")

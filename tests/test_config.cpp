@@ -33,7 +33,7 @@ TEST_CASE("config: the shipped default config loads") {
   CHECK(c.environment.file.find("media/world/city.exr") != std::string::npos);
 }
 
-TEST_CASE("config: a minimal config gets the registry's defaults; paths are relative to the file") {
+TEST_CASE("config: a minimal config gets the registry's defaults - paths are relative to the file") {
   const std::string p = writeConfig("minimal", kBase);
   const LabConfig c = loadConfig(p, {}, catalog());
   CHECK(c.environment.file == (std::filesystem::path(p).parent_path() / "env.exr").string());
@@ -56,7 +56,7 @@ TEST_CASE("config: wrong type") {
   CHECK(e.find("output.width must be an integer") != std::string::npos);
 }
 
-TEST_CASE("config: out of range; also for technique parameters") {
+TEST_CASE("config: out of range - also for technique parameters") {
   const std::string p = writeConfig("range", kBase + "[camera]\nfov_y = 200.0\n");
   const std::string e = errorOf([&] { loadConfig(p, {}, catalog()); });
   CHECK(e.find(p + ":6:9: camera.fov_y = 200 is out of range [1, 170] degrees") == 0);
@@ -68,7 +68,7 @@ TEST_CASE("config: out of range; also for technique parameters") {
   CHECK(errorOf([&] { loadConfig(p3, {}, catalog()); }).find("must not be the zero vector") != std::string::npos);
 }
 
-TEST_CASE("config: unknown technique; unknown parameter; missing required keys; syntax error") {
+TEST_CASE("config: unknown technique - unknown parameter - missing required keys - syntax error") {
   CHECK(errorOf([&] { loadConfig(writeConfig("t", "[environment]\nfile=\"a.exr\"\n[technique]\nname=\"nope\"\n"), {}, catalog()); })
             .find("technique.name = 'nope' is unknown") != std::string::npos);
   CHECK(errorOf([&] { loadConfig(writeConfig("p", kBase + "[params.equirect-mirror]\nshiny = true\n"), {}, catalog()); })

@@ -16,7 +16,7 @@ static void checkVec(glm::vec3 a, glm::vec3 b, float eps = 1e-6f) {
   CHECK(a.z == doctest::Approx(b.z).epsilon(eps));
 }
 
-TEST_CASE("conventions: right-handed; +Y up; camera looks down -Z") {
+TEST_CASE("conventions: right-handed - +Y up - camera looks down -Z") {
   checkVec(glm::cross(conv::kRight, conv::kUp), conv::kBack);
   const Camera cam{{0, 0, 5}, {0, 0, 0}, 60.0f};
   const CameraFrame f = cameraFrame(cam, 200, 100);
@@ -40,7 +40,7 @@ TEST_CASE("conventions: looking straight down uses -Z as the image's up") {
   CHECK(f.up.z < -0.99f);
 }
 
-TEST_CASE("conventions: seed axes map by a proper rotation; seed -z pole = our +y") {
+TEST_CASE("conventions: seed axes map by a proper rotation - seed -z pole = our +y") {
   const glm::mat3 m(conv::fromSeedAxes({1, 0, 0}), conv::fromSeedAxes({0, 1, 0}), conv::fromSeedAxes({0, 0, 1}));
   CHECK(glm::determinant(m) == doctest::Approx(1.0f));
   checkVec(conv::fromSeedAxes({0, 0, -1}), conv::kUp);
@@ -67,7 +67,7 @@ TEST_CASE("equirect: axes land where the header says") {
   CHECK(equirect::equirectDirToUv({0, -1, 0}).y == doctest::Approx(1.0f));
 }
 
-TEST_CASE("equirect: direction -> uv -> direction round trip < 1e-5; poles and seam included") {
+TEST_CASE("equirect: direction -> uv -> direction round trip < 1e-5 - poles and seam included") {
   std::vector<glm::vec3> dirs = {{0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {1e-7f, 0, 1}, {-1e-7f, 0, 1}, {0, 0, -1}};
   std::mt19937 rng(1);
   std::normal_distribution<float> g;
@@ -82,7 +82,7 @@ TEST_CASE("equirect: direction -> uv -> direction round trip < 1e-5; poles and s
   CHECK(worst < 1e-5f);
 }
 
-TEST_CASE("equirect: texel solid angles sum to 4 pi; the seam delta takes the short way") {
+TEST_CASE("equirect: texel solid angles sum to 4 pi - the seam delta takes the short way") {
   double sum = 0;
   for (int j = 0; j < 256; ++j) sum += 512 * equirect::equirectTexelSolidAngle(j, 512, 256);
   CHECK(sum == doctest::Approx(4 * M_PI).epsilon(1e-10));

@@ -38,7 +38,7 @@ cube::CubeTexture boxCube(const Image& equirect, int n) {
 
 }  // namespace
 
-TEST_CASE("glossy: white furnace, a constant environment stays constant at every level (1e-4)") {
+TEST_CASE("glossy: white furnace - a constant environment stays constant at every level (1e-4)") {
   const cube::CubeTexture box = boxCube(constantEnv(64, 0.7f), 32);
   for (Lobe lobe : {Lobe::Gauss, Lobe::Phong})
     for (bool seamFix : {true, false}) {
@@ -125,7 +125,7 @@ TEST_CASE("glossy: the fast prefilter against brute force on analytic and real e
   }
 }
 
-TEST_CASE("glossy: seams, face-edge error with the cross-face fix and without it") {
+TEST_CASE("glossy: seams - face-edge error with the cross-face fix and without it") {
   // Against the closed form for L(d) = d + 2: clipping the lobe at a face edge pulls the mean
   // into the face, so without the fix the edge texels are wrong; with it they are as good as
   // the face centres.
@@ -155,7 +155,7 @@ TEST_CASE("glossy: seams, face-edge error with the cross-face fix and without it
   CHECK(edgeErr[1] > 5 * edgeErr[0]);
 }
 
-TEST_CASE("glossy: the box mip chain (sampling = box-mip) is far from the reference; the prefiltered one is close") {
+TEST_CASE("glossy: the box mip chain (sampling = box-mip) is far from the reference - the prefiltered one is close") {
   const Technique& t = findTechnique("glossy-cube");
   const Environment env = loadEnvironment(test::mediaPath("world/city.exr"), 0, 0);
   ParamValues p(t.params);
@@ -185,7 +185,7 @@ TEST_CASE("glossy: the box mip chain (sampling = box-mip) is far from the refere
   CHECK(err[1] > 2 * err[0]);
 }
 
-TEST_CASE("glossy: GPU against CPU at several glossiness values, both lobes, without the seam fix") {
+TEST_CASE("glossy: GPU against CPU at several glossiness values - both lobes - without the seam fix") {
   const Technique& t = findTechnique("glossy-cube");
   const Environment env = loadEnvironment(test::mediaPath("world/city.exr"), 30.0f, 0.0f);
   struct Setting {

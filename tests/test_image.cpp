@@ -23,7 +23,7 @@ static std::string writeRawExr(const std::string& path, int w, int h, const std:
   return path;
 }
 
-TEST_CASE("image: missing; corrupt; truncated and unsupported files name the file") {
+TEST_CASE("image: missing - corrupt - truncated and unsupported files name the file") {
   const std::string dir = test::tmpDir("image-errors");
   CHECK(errorOf([&] { readImage(dir + "/missing.exr"); }) == dir + "/missing.exr: no such file");
 
@@ -42,7 +42,7 @@ TEST_CASE("image: missing; corrupt; truncated and unsupported files name the fil
   CHECK(errorOf([&] { readImage(dir); }).find("is a folder") != std::string::npos);
 }
 
-TEST_CASE("image: NaN; Inf and negative texels are counted and replaced by the documented rule") {
+TEST_CASE("image: NaN - Inf and negative texels are counted and replaced by the documented rule") {
   const std::string dir = test::tmpDir("image-sanitize");
   const float inf = INFINITY, nan = NAN;
   const std::vector<float> rgb = {1, 2, 3, nan, 5, -inf, inf, -0.5f, 7, 4, 8, 9};  // 2x2
@@ -64,7 +64,7 @@ TEST_CASE("image: NaN; Inf and negative texels are counted and replaced by the d
   CHECK(r2.negative == 1);
 }
 
-TEST_CASE("image: EXR round trip is exact; writers leave no half-written file") {
+TEST_CASE("image: EXR round trip is exact - writers leave no half-written file") {
   const std::string dir = test::tmpDir("image-write");
   Image img(4, 2, glm::vec3(0.25f, 1000.0f, 3e-5f));
   writeExr(img, dir + "/a.exr");
@@ -79,7 +79,7 @@ TEST_CASE("image: EXR round trip is exact; writers leave no half-written file") 
   CHECK(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()) == 3);
 }
 
-TEST_CASE("image: the display transform is monotonic; ends in [0; 1] and maps 0 to 0") {
+TEST_CASE("image: the display transform is monotonic - ends in [0 - 1] and maps 0 to 0") {
   for (ToneMap op : {ToneMap::Clamp, ToneMap::Reinhard, ToneMap::Aces}) {
     float last = -1;
     for (float x : {0.0f, 0.01f, 0.1f, 0.5f, 1.0f, 4.0f, 100.0f, 33000.0f}) {
@@ -100,7 +100,7 @@ TEST_CASE("environment: an equirectangular map must be 2:1") {
         p + ": an equirectangular map must be twice as wide as high, this one is 4x4");
 }
 
-TEST_CASE("environment: the shipped maps load; sunrise keeps its 33 000-bright sun") {
+TEST_CASE("environment: the shipped maps load - sunrise keeps its 33 000-bright sun") {
   const Environment env = loadEnvironment(test::mediaPath("world/sunrise.exr"), 0, 0);
   float peak = 0;
   for (const glm::vec3& p : env.map.levels[0].pixels) peak = std::max(peak, p.x);

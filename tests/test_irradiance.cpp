@@ -54,7 +54,7 @@ std::vector<const Technique*> irradianceTechniques() {
 
 }  // namespace
 
-TEST_CASE("ground truth: constant sky E = pi L; sky over ground; and a small disc; in closed form") {
+TEST_CASE("ground truth: constant sky E = pi L - sky over ground - and a small disc - in closed form") {
   const irradiance::GroundTruth furnace(makeEnvironment(Image(1024, 512, glm::vec3(0.8f)), 0, 0, "furnace"));
   for (glm::vec3 n : irradiance::sphereDirections(40)) CHECK(furnace.irradiance(n).x == doctest::Approx(M_PI * 0.8).epsilon(1e-5));
 
@@ -79,7 +79,7 @@ TEST_CASE("ground truth: constant sky E = pi L; sky over ground; and a small dis
   CHECK(d.irradiance(-axis).x == 0.0);
 }
 
-TEST_CASE("irradiance: white furnace; every irradiance technique returns pi L at every normal") {
+TEST_CASE("irradiance: white furnace - every irradiance technique returns pi L at every normal") {
   const float L = 0.6f;
   const Environment furnace = makeEnvironment(Image(256, 128, glm::vec3(L)), 25, 0, "furnace");
   const auto ts = irradianceTechniques();
@@ -103,7 +103,7 @@ TEST_CASE("irradiance: white furnace; every irradiance technique returns pi L at
   }
 }
 
-TEST_CASE("irradiance: hemisphere-exact and ambient-cube on sky over ground; hemisphere-sine at 0; 90; 180 degrees") {
+TEST_CASE("irradiance: hemisphere-exact and ambient-cube on sky over ground - hemisphere-sine at 0 - 90 - 180 degrees") {
   const glm::vec3 sky(1.0f, 0.8f, 0.6f), ground(0.2f, 0.3f, 0.1f);
   const Environment env = skyOverGround(sky, ground);
   const irradiance::GroundTruth gt(env);
@@ -148,7 +148,7 @@ TEST_CASE("irradiance: the SH technique's order-3 R&H path equals its general re
   }
 }
 
-TEST_CASE("irradiance: SH9 on sunrise rings negative; Hann and Lanczos windows reduce it; no NaN") {
+TEST_CASE("irradiance: SH9 on sunrise rings negative - Hann and Lanczos windows reduce it - no NaN") {
   const Environment env = loadEnvironment(test::mediaPath("world/sunrise.exr"), 0, 0);
   const Technique& t = findTechnique("sh-irradiance");
   const std::vector<glm::vec3> normals = irradiance::sphereDirections(4000);
@@ -172,7 +172,7 @@ TEST_CASE("irradiance: SH9 on sunrise rings negative; Hann and Lanczos windows r
   CHECK(minimum(0, true) == 0.0f);  // the clamp policy
 }
 
-TEST_CASE("irradiance: the irradiance map's fast paths (SH-16; downsampled source) against brute force") {
+TEST_CASE("irradiance: the irradiance map's fast paths (SH-16 - downsampled source) against brute force") {
   const Technique& t = findTechnique("irradiance-map");
   for (const char* name : {"city", "sunrise"}) {
     const Environment env = loadEnvironment(test::mediaPath(std::string("world/") + name + ".exr"), 0, 0);
@@ -197,7 +197,7 @@ TEST_CASE("irradiance: the irradiance map's fast paths (SH-16; downsampled sourc
   }
 }
 
-TEST_CASE("ambient-reflectance: Lambert R_A = albedo; normalised Phong R_A = rho_d + rho_s at normal incidence; table vs hemisphere quadrature") {
+TEST_CASE("ambient-reflectance: Lambert R_A = albedo - normalised Phong R_A = rho_d + rho_s at normal incidence - table vs hemisphere quadrature") {
   const Technique& t = findTechnique("ambient-reflectance");
   const Environment furnace = makeEnvironment(Image(64, 32, glm::vec3(2.0f)), 0, 0, "furnace");
   auto at = [&](int brdf, float s, glm::vec3 v) {

@@ -74,7 +74,7 @@ double monteCarloIrradiance(const Light& L, glm::dvec3 p, glm::dvec3 n, int samp
 
 }  // namespace
 
-TEST_CASE("sphere light: the closed form equals the quadrature to 1e-5 relative; 0 to past 90 deg + sigma") {
+TEST_CASE("sphere light: the closed form equals the quadrature to 1e-5 relative - 0 to past 90 deg + sigma") {
   const GaussLegendre fine(64);
   for (double sigmaDeg : {1.0, 5.0, 20.0, 45.0, 70.0, 85.0}) {
     const double sigma = sigmaDeg * kPi / 180.0, d = 3.0, r = float(d * std::sin(sigma));  // as the Light holds it
@@ -124,7 +124,7 @@ TEST_CASE("sphere light: the float twins (CPU and the GLSL's arithmetic) stay wi
   CHECK(worst < 2e-5);
 }
 
-TEST_CASE("reference: known closed cases; brute force where the horizon clips; and convergence") {
+TEST_CASE("reference: known closed cases - brute force where the horizon clips - and convergence") {
   const GaussLegendre rule(kReferenceOrder), fine(64);
   const glm::dvec3 p(0.0), up(0, 1, 0);
   // A cap wholly above the horizon: E = pi sin^2(sigma) cos(theta) L (the cap's vector irradiance).
@@ -178,7 +178,7 @@ TEST_CASE("light vector: two equal lights on opposite sides cancel (e = 0) while
   }
 }
 
-TEST_CASE("light vector: exact per channel while every light is above the horizon; the colour variant is not") {
+TEST_CASE("light vector: exact per channel while every light is above the horizon - the colour variant is not") {
   const std::vector<Light> two{{LightKind::Sphere, {1, 3, 0}, {0, 1, 0}, 0.3f, {4, 0.5f, 0.5f}},
                                {LightKind::Sphere, {-1, 3, 0.5f}, {0, 1, 0}, 0.3f, {0.5f, 0.5f, 4}}};
   const Technique& t = findTechnique("light-vector");
@@ -193,7 +193,7 @@ TEST_CASE("light vector: exact per channel while every light is above the horizo
   MESSAGE("colour variant: red " << b.x << " blue " << b.z << " vs exact " << ref.x << ", " << ref.z);
 }
 
-TEST_CASE("sphere lights where methods fail: inside; on the surface; below the horizon; r -> 0; r = 0; L = 0") {
+TEST_CASE("sphere lights where methods fail: inside - on the surface - below the horizon - r -> 0 - r = 0 - L = 0") {
   const glm::vec3 p(0), up(0, 1, 0);
   const std::vector<std::string> names{"sphere-light-seed", "sphere-light-exact", "lambert", "phong", "blinn-phong",
                                        "light-vector", "wrap-lighting"};
@@ -245,7 +245,7 @@ TEST_CASE("sphere lights where methods fail: inside; on the surface; below the h
   }
 }
 
-TEST_CASE("wrap lighting: energy over all normals is (1 + c_wrap) times the cosine's; measured") {
+TEST_CASE("wrap lighting: energy over all normals is (1 + c_wrap) times the cosine's - measured") {
   // One directional light; integrate E over the sphere of normals (Fibonacci points).
   const std::vector<Light> sun{{LightKind::Directional, {}, {0, 1, 0}, 0, glm::vec3(1.0f)}};
   const Technique& t = findTechnique("wrap-lighting");
@@ -270,7 +270,7 @@ TEST_CASE("wrap lighting: energy over all normals is (1 + c_wrap) times the cosi
   }
 }
 
-TEST_CASE("BRDFs: normalised Phong's lobe reflects rho_s at normal incidence; reference -> twin as r -> 0") {
+TEST_CASE("BRDFs: normalised Phong's lobe reflects rho_s at normal incidence - reference -> twin as r -> 0") {
   const GaussLegendre rule(64);
   // A white furnace of directions with rho = 0, rho_s = 1: integrate f cos over the hemisphere.
   for (const char* name : {"phong", "blinn-phong"}) {
@@ -299,7 +299,7 @@ TEST_CASE("BRDFs: normalised Phong's lobe reflects rho_s at normal incidence; re
   }
 }
 
-TEST_CASE("config: [[lights]] are read and checked; default.toml lists the default rig") {
+TEST_CASE("config: [[lights]] are read and checked - default.toml lists the default rig") {
   TechniqueCatalog cat;
   cat.specs = [](const std::string& n) -> const std::vector<ParamSpec>* {
     for (const Technique& t : techniques())
@@ -393,7 +393,7 @@ TEST_CASE("reference: the BRDF references have converged at kReferenceOrder (aga
   }
 }
 
-TEST_CASE("point; directional and on-axis disc lights: the centre form is exact; twins equal references") {
+TEST_CASE("point - directional and on-axis disc lights: the centre form is exact - twins equal references") {
   const std::vector<Light> delta{{LightKind::Point, {1, 2, 0.5f}, {0, 1, 0}, 0, {3, 2, 1}},
                                  {LightKind::Directional, {}, glm::normalize(glm::vec3(-1, 2, 1)), 0, {1, 1, 2}}};
   const glm::vec3 n = glm::normalize(glm::vec3(0.1f, 1, 0.2f)), v = glm::normalize(glm::vec3(-0.4f, 1, 0.3f));

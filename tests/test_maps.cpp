@@ -34,7 +34,7 @@ static std::vector<glm::vec3> stressDirections() {
   return d;
 }
 
-TEST_CASE("maps: no NaN or Inf from any lookup; weak places included") {
+TEST_CASE("maps: no NaN or Inf from any lookup - weak places included") {
   const auto dirs = stressDirections();
   for (const maps::MapSpec& m : maps::allMaps()) {
     CAPTURE(m.name);
@@ -74,7 +74,7 @@ TEST_CASE("maps: direction -> uv -> direction round trip < 1e-5 for every map") 
   }
 }
 
-TEST_CASE("maps: texel solid angles sum to 4 pi (valid area only); analytic = quadrature") {
+TEST_CASE("maps: texel solid angles sum to 4 pi (valid area only) - analytic = quadrature") {
   for (const maps::MapSpec& m : maps::allMaps()) {
     CAPTURE(m.name);
     const int n = 48;
@@ -87,7 +87,7 @@ TEST_CASE("maps: texel solid angles sum to 4 pi (valid area only); analytic = qu
   }
 }
 
-TEST_CASE("maps: uniformity: cube 3 sqrt 3 centre/corner; isocube and sinusoidal equal area") {
+TEST_CASE("maps: uniformity: cube 3 sqrt 3 centre/corner - isocube and sinusoidal equal area") {
   const int n = 256;
   // Cube: the ratio of the centre texel to the corner texel tends to 3 sqrt 3.
   const double ratio = cube::cubeTexelSolidAngle(n / 2, n / 2, n) / cube::cubeTexelSolidAngle(0, 0, n);
@@ -231,7 +231,7 @@ TEST_CASE("maps: error grows where the seed says each map is weak") {
   CHECK(isoCentre < 1.5 * isoRest);
 }
 
-TEST_CASE("maps: convert A -> B -> equirect for every pair: within 1% of the source; 2% through a rim map") {
+TEST_CASE("maps: convert A -> B -> equirect for every pair: within 1% of the source - 2% through a rim map") {
   // A smooth HDR source (values 0.2 .. 30): the error is resampling's, not the pattern's.
   Image src(256, 128);
   for (int y = 0; y < 128; ++y)

@@ -82,7 +82,7 @@ const Environment& cityEnv() {
 
 }  // namespace
 
-TEST_CASE("pixel diff: every technique; GPU vs CPU twin; within its named tolerance") {
+TEST_CASE("pixel diff: every technique - GPU vs CPU twin - within its named tolerance") {
   const Environment& env = cityEnv();
   for (const char* backend : {"osmesa", "egl"}) {
     GlRenderer gl(backend);

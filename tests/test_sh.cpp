@@ -60,7 +60,7 @@ TEST_CASE("sh: the fast recurrence matches the slow reference basis to order 16"
   CHECK(worst < 2e-5);
 }
 
-TEST_CASE("sh: the named convention: R&H 2001 band 0-2 constants; no Condon-Shortley phase; SH z = lab up") {
+TEST_CASE("sh: the named convention: R&H 2001 band 0-2 constants - no Condon-Shortley phase - SH z = lab up") {
   // SH axes (x, y, z) = lab (z, x, y).
   const glm::vec3 lx(1, 0, 0), ly(0, 1, 0), lz(0, 0, 1);
   CHECK(sh::basisReference(0, 0, ly) == doctest::Approx(0.282095).epsilon(1e-6));
@@ -76,7 +76,7 @@ TEST_CASE("sh: the named convention: R&H 2001 band 0-2 constants; no Condon-Shor
   CHECK(sh::basisReference(2, 2, d) == doctest::Approx(0.546274 * (s.x * s.x - s.y * s.y)).epsilon(1e-5));
 }
 
-TEST_CASE("sh: orthonormal under solid-angle quadrature (order 8; 512x256 texels)") {
+TEST_CASE("sh: orthonormal under solid-angle quadrature (order 8 - 512x256 texels)") {
   const int order = 8, k = sh::coeffCount(order), h = 256, w = 512;
   std::vector<double> gram(size_t(k) * k, 0.0);
   std::vector<float> y(k);
@@ -94,7 +94,7 @@ TEST_CASE("sh: orthonormal under solid-angle quadrature (order 8; 512x256 texels
   CHECK(worst < 2e-3);  // midpoint rule, error ~ (l pi / h)^2 / 24 for l = 7
 }
 
-TEST_CASE("sh: white furnace: L00 = 2 sqrt(pi) L; every other coefficient 0; irradiance pi L") {
+TEST_CASE("sh: white furnace: L00 = 2 sqrt(pi) L - every other coefficient 0 - irradiance pi L") {
   const float L = 0.75f;
   const sh::Coeffs c = sh::project(Image(512, 256, glm::vec3(L)), 8);
   CHECK(c[0].x == doctest::Approx(2 * std::sqrt(M_PI) * L).epsilon(1e-6));
@@ -111,7 +111,7 @@ TEST_CASE("sh: the separable projection equals the per-texel reference projectio
   for (size_t i = 0; i < fast.size(); ++i) CHECK(glm::length(fast[i] - slow[i]) < 1e-5);
 }
 
-TEST_CASE("sh: projection and least squares agree; both recover a band-limited function") {
+TEST_CASE("sh: projection and least squares agree - both recover a band-limited function") {
   // A function of order 4 exactly: both fits must return its coefficients.
   const int order = 4;
   sh::Coeffs truth(sh::coeffCount(order));
@@ -145,7 +145,7 @@ TEST_CASE("sh: projection and least squares agree; both recover a band-limited f
             .find("do not determine") != std::string::npos);
 }
 
-TEST_CASE("sh: clamped-cosine A_l (R&H 2001) against numerical integration; and the n^T M n form") {
+TEST_CASE("sh: clamped-cosine A_l (R&H 2001) against numerical integration - and the n^T M n form") {
   CHECK(sh::clampedCosineA(0) == doctest::Approx(M_PI));
   CHECK(sh::clampedCosineA(1) == doctest::Approx(2 * M_PI / 3));
   CHECK(sh::clampedCosineA(2) == doctest::Approx(M_PI / 4));
@@ -174,7 +174,7 @@ TEST_CASE("sh: clamped-cosine A_l (R&H 2001) against numerical integration; and 
   }
 }
 
-TEST_CASE("sh: rotating the environment changes the coefficients; not the power spectrum") {
+TEST_CASE("sh: rotating the environment changes the coefficients - not the power spectrum") {
   const int order = 6;
   const glm::mat3 r = glm::mat3(glm::rotate(glm::mat4(1.0f), 1.1f, glm::normalize(glm::vec3(1, 0.5f, -0.3f))));
   const sh::Coeffs a = sh::project(latlong(256, lobes), order);
@@ -189,7 +189,7 @@ TEST_CASE("sh: rotating the environment changes the coefficients; not the power 
   }
 }
 
-TEST_CASE("sh: windows (Sloan 2008) keep band 0 and taper the rest; names parse") {
+TEST_CASE("sh: windows (Sloan 2008) keep band 0 and taper the rest - names parse") {
   for (sh::Window w : {sh::Window::None, sh::Window::Hann, sh::Window::Lanczos}) {
     CHECK(sh::windowFactor(w, 0, 3) == 1.0);
     CHECK(sh::parseWindow(sh::windowName(w)) == w);

@@ -24,7 +24,7 @@ static std::string glslTree() {
   return root;
 }
 
-TEST_CASE("shader loader: version per API; includes once; #line per file") {
+TEST_CASE("shader loader: version per API - includes once - #line per file") {
   gl::ShaderLoader loader(glslTree());
   const gl::ShaderSource core = loader.load("main.glsl", gl::Api::Gl33Core);
   CHECK(core.text.rfind("#version 330 core\n", 0) == 0);
@@ -39,7 +39,7 @@ TEST_CASE("shader loader: version per API; includes once; #line per file") {
   CHECK(core.text.find("#line 4 0\nvoid main()") != std::string::npos);  // back in main
 }
 
-TEST_CASE("shader loader: cycles; missing includes and #version are errors at file:line") {
+TEST_CASE("shader loader: cycles - missing includes and #version are errors at file:line") {
   gl::ShaderLoader loader(glslTree());
   CHECK(errorOf([&] { loader.load("cycle1.glsl", gl::Api::Gl33Core); }) ==
         "glsl/cycle2.glsl:2: include cycle: cycle1.glsl -> cycle2.glsl -> cycle1.glsl");
@@ -66,7 +66,7 @@ static RenderJob smallJob(const Technique& t, const Environment& env) {
   return j;
 }
 
-TEST_CASE("shader: a compile error names the technique's file and line; nothing renders; the fix renders") {
+TEST_CASE("shader: a compile error names the technique's file and line - nothing renders - the fix renders") {
   const Environment env = makeEnvironment(Image(64, 32, glm::vec3(1.0f)), 0, 0, "flat");
   const Technique& t = findTechnique("equirect-mirror");
   for (const char* backend : {"osmesa", "egl"}) {
@@ -88,7 +88,7 @@ TEST_CASE("shader: a compile error names the technique's file and line; nothing 
   }
 }
 
-TEST_CASE("gl: an unknown backend is named; contexts report API and driver") {
+TEST_CASE("gl: an unknown backend is named - contexts report API and driver") {
   CHECK(errorOf([] { gl::createContext("vulkan"); }).find("unknown GL backend 'vulkan'") == 0);
   for (const char* backend : {"osmesa", "egl", "egl-gl"}) {
     CAPTURE(backend);

@@ -56,7 +56,7 @@ TEST_CASE("equirect-mirror: a rotated environment turns the reflection with it")
   CHECK(glm::length(got - glm::vec3(0, 0, -1)) < 0.02f);
 }
 
-TEST_CASE("lambert-directional: the formula; and the ambient term from a white furnace") {
+TEST_CASE("lambert-directional: the formula - and the ambient term from a white furnace") {
   const Technique& t = findTechnique("lambert-directional");
   const Environment furnace = makeEnvironment(Image(64, 32, glm::vec3(0.5f)), 0, 0, "furnace");
   ParamValues p(t.params);
@@ -77,7 +77,7 @@ TEST_CASE("lambert-directional: the formula; and the ambient term from a white f
   CHECK(evalTwin(t, furnace, {0, -1, 0}, {0, -1, 0}, p).x == 0.0f);
 }
 
-TEST_CASE("registry: every row is complete; its GLSL exists and defines shade(); its twin runs") {
+TEST_CASE("registry: every row is complete - its GLSL exists and defines shade() - its twin runs") {
   for (const Technique& t : techniques()) {
     CAPTURE(t.name);
     CHECK(!t.summary.empty());

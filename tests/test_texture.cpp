@@ -22,7 +22,7 @@ TEST_CASE("texture: bilinear hits texel centres exactly and interpolates between
   CHECK(t.bilinear(0, {1.0f, 1.0f}).x == doctest::Approx(7.0f));
 }
 
-TEST_CASE("texture: REPEAT blends across the seam; as GL does") {
+TEST_CASE("texture: REPEAT blends across the seam - as GL does") {
   const Texture2D t = Texture2D::fromImage(ramp(8, 4), Wrap::Repeat, Wrap::ClampToEdge, false);
   // u = 0: halfway between texel 7 and texel 0.
   CHECK(t.bilinear(0, {0.0f, 1.5f / 4}).x == doctest::Approx(3.5f));
@@ -30,7 +30,7 @@ TEST_CASE("texture: REPEAT blends across the seam; as GL does") {
   CHECK(t.bilinear(0, {-0.75f + 2.5f / 8, 1.5f / 4}).x == doctest::Approx(t.bilinear(0, {0.25f + 2.5f / 8, 1.5f / 4}).x));
 }
 
-TEST_CASE("texture: mip chain is an area average down to 1x1; odd sizes included") {
+TEST_CASE("texture: mip chain is an area average down to 1x1 - odd sizes included") {
   const Texture2D t = Texture2D::fromImage(ramp(8, 4), Wrap::Repeat, Wrap::ClampToEdge, true);
   REQUIRE(t.levels.size() == 4);  // 8x4, 4x2, 2x1, 1x1
   CHECK(t.levels[1].at(0, 0).x == doctest::Approx(0.5f));

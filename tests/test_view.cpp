@@ -69,7 +69,7 @@ float maxDifference(const Image& gpu, const Image& linear, float ev, ToneMap op)
 // round to the same bytes but at boundaries; GPU exp2/pow are within ulps of libm's.
 constexpr float kDisplayTwinTolerance = 1e-4f;
 
-TEST_CASE("view: the GLSL display transform is the twin of displayTransform(); every tone map") {
+TEST_CASE("view: the GLSL display transform is the twin of displayTransform() - every tone map") {
   for (const char* backend : {"osmesa", "egl"}) {
     CAPTURE(backend);
     auto ctx = gl::createContext(backend);
@@ -90,7 +90,7 @@ TEST_CASE("view: the GLSL display transform is the twin of displayTransform(); e
   }
 }
 
-TEST_CASE("view: the orbit keeps the config's camera exactly until moved; and its distance when orbiting") {
+TEST_CASE("view: the orbit keeps the config's camera exactly until moved - and its distance when orbiting") {
   Camera c;
   c.position = {0.3f, 0.6f, 3.2f};
   c.target = {0.1f, -0.2f, 0.0f};
@@ -110,7 +110,7 @@ TEST_CASE("view: the orbit keeps the config's camera exactly until moved; and it
   CHECK(glm::length(o.position() - p) < 1e-4f);
 }
 
-TEST_CASE("view: the file watch reports an edit once; and a missing file as no edit") {
+TEST_CASE("view: the file watch reports an edit once - and a missing file as no edit") {
   const std::string dir = test::tmpDir("watch");
   const std::string f = test::writeFile(dir + "/a.toml", "x = 1\n");
   app::FileWatch w(std::chrono::milliseconds(0));

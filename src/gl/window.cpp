@@ -48,6 +48,7 @@ WindowContext::WindowContext(int width, int height, const std::string& title) {
     glfwTerminate();
     throw Error("window: asked for OpenGL 3.3 core, loading its functions failed");
   }
+  glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);  // as the offscreen GL 3.3 contexts (gl/context.cpp)
   description_ = "window (GLFW " + std::string(glfwGetVersionString()).substr(0, 5) + "): " + glString(GL_VERSION) +
                  " on " + glString(GL_RENDERER);
 }

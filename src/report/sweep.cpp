@@ -104,7 +104,7 @@ std::vector<Measurement> runSweep(const LabConfig& c, const SweepOptions& o,
         auto t0 = Clock::now();
         const Precomputed pre = precomputeFor(job);
         m.precomputeMs = msSince(t0);
-        m.bytes = pre.bytes();
+        m.bytes = pre.bytes() + (t->readsEnvironmentMap ? env.map.bytes() : 0);
         Image shown;
         for (size_t b = 0; b < gls.size(); ++b) {
           gls[b]->prepare(job, pre);

@@ -62,6 +62,8 @@ struct Technique {
   // The exact value this technique approximates (CPU, slow: quadrature, brute force), for
   // `compare --against reference` and the speed/accuracy figures; null when it is exact.
   CpuTwin reference = nullptr;
+  // Shades straight from the environment map (counted in the representation's size).
+  bool readsEnvironmentMap = false;
 
   const ParamSpec* param(const std::string& n) const;
 };
