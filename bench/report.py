@@ -47,15 +47,18 @@ def chart(rows, cost, xlabel, title, path):
     cmap = plt.get_cmap("tab20")
     for i, t in enumerate(techs):
         mine = [r for r in rows if r["technique"] == t]
-        ax.plot([cost(r) for r in mine], [max(r["rel_rmse"], FLOOR) for r in mine], "o", color=cmap(i % 20),
-                label=t, markersize=4)
+        exact = bool(mine) and mine[0]["exact"]
+        ax.plot([cost(r) for r in mine], [max(r["rel_rmse"], FLOOR) for r in mine], "x" if exact else "o",
+                color=cmap(i % 20), label=t + (" (exact)" if exact else ""), markersize=5 if exact else 4)
         # One line per swept parameter, through the defaults.
         base = [r for r in mine if not r["param"]]
         for p in sorted({r["param"] for r in mine if r["param"]}):
             pts = sorted(base + [r for r in mine if r["param"] == p], key=cost)
             ax.plot([cost(r) for r in pts], [max(r["rel_rmse"], FLOOR) for r in pts], "-", color=cmap(i % 20),
                     linewidth=0.8)
-    front = pareto(rows, cost)
+    # Exact techniques are their own reference: their error is the GPU/CPU difference, not an
+    # approximation's, so they are drawn but kept off the front.
+    front = pareto([r for r in rows if not r["exact"]], cost)
     ax.plot([cost(r) for r in front], [max(r["rel_rmse"], FLOOR) for r in front], "k--", linewidth=1.2,
             label="Pareto front", zorder=5)
     for r in front:
