@@ -45,10 +45,12 @@ Environment disc(glm::vec3 axis, double sigma, float L) {
   return makeEnvironment(std::move(img), 0, 0, "disc");
 }
 
+// The environment's irradiance techniques (the lighting family's irradiance comes from the
+// scene's lights, not the environment, so no white furnace applies to it).
 std::vector<const Technique*> irradianceTechniques() {
   std::vector<const Technique*> out;
   for (const Technique& t : techniques())
-    if (t.quantity == Quantity::Irradiance) out.push_back(&t);
+    if (t.quantity == Quantity::Irradiance && t.family == "irradiance") out.push_back(&t);
   return out;
 }
 

@@ -18,10 +18,10 @@ using namespace shadelab;
 
 namespace {
 
-// Runs glsl/app/view_fs.glsl (display.glsl inside) over an image into a float target.
+// Runs glsl/common/view_fs.glsl (display.glsl inside) over an image into a float target.
 Image displayOnGpu(gl::Context& ctx, gl::ShaderLoader& loader, const Image& linear, float ev, ToneMap op) {
   ctx.makeCurrent();
-  gl::Program prog(loader.load("common/fullscreen_vs.glsl", ctx.api()), loader.load("app/view_fs.glsl", ctx.api()));
+  gl::Program prog(loader.load("common/fullscreen_vs.glsl", ctx.api()), loader.load("common/view_fs.glsl", ctx.api()));
   gl::ImageTexture tex(linear);
   gl::FloatTarget target(linear.width, linear.height);
   gl::FullscreenTriangle tri;

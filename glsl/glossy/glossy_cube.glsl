@@ -1,7 +1,7 @@
 // Glossy reflection from a prefiltered cube chain. C++ twin: src/glossy/glossy_cube.cpp.
 // Kautz et al. 2000, "A Unified Approach to Prefiltered Environment Maps":
 //   L = F0 * L_k(r), L_k(r) = int L_env(l) D_k(r.l) dl / int D_k(r.l) dl; D = (r.l)^e (Phong) or exp(-theta^2 e / 2) (Gauss); mip k = 1 + 0.5 log2(e_1 / e)
-#include "glossy/glossy_lod.glsl"
+#include "glossy/prefilter.glsl"
 
 uniform vec3 u_reflectance;
 uniform float u_exponent;

@@ -1,7 +1,7 @@
 // Glossy reflection from a prefiltered lat-long or dual-paraboloid chain. C++ twin: src/glossy/glossy_map.cpp.
 // Kautz et al. 2000, "A Unified Approach to Prefiltered Environment Maps"; maps: Blinn & Newell 1976, Heidrich & Seidel 1998:
 //   L = F0 * L_k(uv(r)), L_k(r) = int L_env(l) D_k(r.l) dl / int D_k(r.l) dl; D = (r.l)^e (Phong) or exp(-theta^2 e / 2) (Gauss); mip k = 1 + 0.5 log2(e_1 / e)
-#include "glossy/glossy_lod.glsl"
+#include "glossy/prefilter.glsl"
 #include "mapping/equirect.glsl"
 #include "mapping/sphere2d.glsl"
 

@@ -68,7 +68,7 @@ ViewApp::ViewApp(const ViewOptions& o) : options_(o) {
   status_.device = window_->description();
   const gl::ShaderLoader& loader = renderer_->loader();
   viewProgram_ = std::make_unique<gl::Program>(loader.load("common/fullscreen_vs.glsl", gl::Api::Gl33Core),
-                                               loader.load("app/view_fs.glsl", gl::Api::Gl33Core));
+                                               loader.load("common/view_fs.glsl", gl::Api::Gl33Core));
   triangle_ = std::make_unique<gl::FullscreenTriangle>();
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
