@@ -96,3 +96,28 @@ TEST_CASE("registry: every row is complete - its GLSL exists and defines shade()
     }
   }
 }
+
+TEST_CASE("registry: every sweep value that shadelab bench tries is accepted by its technique") {
+  // A sweep value can clash with another parameter's default (a chain too deep for a face);
+  // the bench would stop on it, so every case's precompute and twin must run.
+  Image img(64, 32);
+  for (int y = 0; y < 32; ++y)
+    for (int x = 0; x < 64; ++x) img.at(x, y) = glm::vec3(0.5f + 0.5f * float(y) / 32);
+  const Environment env = makeEnvironment(img, 0, 0, "sweep-env");
+  for (const Technique& t : techniques())
+    for (const ParamSpec& p : t.params)
+      for (const ParamValue& v : p.sweep) {
+        CAPTURE(t.name);
+        CAPTURE(p.name);
+        CAPTURE(formatValue(p, v));
+        CHECK(p.check(v).empty());
+        ParamValues pv(t.params);
+        pv.set(p.name, v);
+        CHECK_NOTHROW({
+          const Precomputed pre = t.precompute ? t.precompute(env, pv) : Precomputed{};
+          Surface s{};
+          s.normal = s.view = glm::vec3(0, 1, 0);
+          (void)t.cpu(ShadeInputs{pv, pre, env})(s);
+        });
+      }
+}
