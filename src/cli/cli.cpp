@@ -109,9 +109,16 @@ RenderJob jobFor(const LabConfig& c, const Technique& t, const Environment& env)
   return j;
 }
 
+// Each technique's precompute, run once however many backends render it.
+std::vector<Precomputed> precomputeAll(const LabConfig& c, const std::vector<const Technique*>& ts, const Environment& env) {
+  std::vector<Precomputed> pres;
+  for (const Technique* t : ts) pres.push_back(precomputeFor(jobFor(c, *t, env)));
+  return pres;
+}
+
 // Renders with one backend, reusing one GL context for every technique.
 std::vector<Image> renderAll(const LabConfig& c, const std::vector<const Technique*>& ts, const Environment& env,
-                             const std::string& backend, std::string& description) {
+                             const std::vector<Precomputed>& pres, const std::string& backend, std::string& description) {
   std::vector<Image> images;
   std::unique_ptr<GlRenderer> gl;
   if (isGlBackend(backend)) {
@@ -124,12 +131,11 @@ std::vector<Image> renderAll(const LabConfig& c, const std::vector<const Techniq
   } else {
     throw Error("unknown backend '" + backend + "' (known: osmesa, egl, egl-gl, cpu, reference)");
   }
-  for (const Technique* t : ts) {
-    const RenderJob job = jobFor(c, *t, env);
-    const Precomputed pre = precomputeFor(job);
+  for (size_t i = 0; i < ts.size(); ++i) {
+    const RenderJob job = jobFor(c, *ts[i], env);
     // An exact technique is its own reference.
-    const bool ref = backend == "reference" && t->reference;
-    images.push_back(gl ? gl->render(job, pre) : renderCpu(job, pre, ref));
+    const bool ref = backend == "reference" && ts[i]->reference;
+    images.push_back(gl ? gl->render(job, pres[i]) : renderCpu(job, pres[i], ref));
   }
   return images;
 }
@@ -162,7 +168,7 @@ int cmdRender(const SceneFlags& f, const std::string& out) {
   const Environment env = loadEnvironment(c.environment.file, c.environment.rotation, c.environment.exposure);
   std::string description;
   const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<Image> images = renderAll(c, ts, env, c.backend, description);
+  const std::vector<Image> images = renderAll(c, ts, env, precomputeAll(c, ts, env), c.backend, description);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   // Everything rendered: only now are files written.
   std::vector<std::string> written;
@@ -196,8 +202,9 @@ int cmdCompare(const SceneFlags& f, const CompareFlags& cf) {
   const auto ts = selected(c);
   const Environment env = loadEnvironment(c.environment.file, c.environment.rotation, c.environment.exposure);
   std::string da, db;
-  const std::vector<Image> ia = renderAll(c, ts, env, cf.a, da);
-  const std::vector<Image> ib = renderAll(c, ts, env, cf.b, db);
+  const std::vector<Precomputed> pres = precomputeAll(c, ts, env);
+  const std::vector<Image> ia = renderAll(c, ts, env, pres, cf.a, da);
+  const std::vector<Image> ib = renderAll(c, ts, env, pres, cf.b, db);
   int worst = 0;
   json results = json::array();
   for (size_t i = 0; i < ts.size(); ++i) {

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/conventions.h"
+#include "lighting/brdf_under_lights.h"
 #include "technique/technique.h"
 
 namespace shadelab::twin::blinn_phong {
@@ -20,47 +21,15 @@ V blinnPhongBrdf(V n, V v, V l, V albedo, V specular, S exponent) {
   return albedo / S(conv::kPi) + specular * ((exponent + S(8)) / (S(8) * S(conv::kPi))) * std::pow(nh, exponent);
 }
 
-namespace {
-struct Material {
-  glm::vec3 albedo, specular, ambient;
-  float exponent;
+// The lobe for the shared twin and reference (brdf_under_lights.h).
+struct Lobe {
+  template <class V, class S>
+  static V eval(V n, V v, V l, V albedo, V specular, S exponent) {
+    return blinnPhongBrdf(n, v, l, albedo, specular, exponent);
+  }
 };
-Material material(const ParamValues& p) {
-  return {p.vec("albedo"), p.vec("specular"), p.vec("ambient_reflectance") * p.vec("ambient_radiance"), p.real("exponent")};
-}
-struct RefContext {
-  glm::dvec3 n, v, albedo, specular;
-  double exponent;
-};
-}  // namespace
 
-CpuShader cpuTwin(const ShadeInputs& in) {
-  const Material m = material(in.params);
-  const std::vector<Light> lights(in.lights.begin(), in.lights.end());
-  return [=](const Surface& s) {
-    glm::vec3 sum = m.ambient;
-    for (const Light& L : lights) {
-      glm::vec3 l;
-      const glm::vec3 e = lightCentreIrradiance(L, s.position, s.normal, l);
-      sum += blinnPhongBrdf(s.normal, s.view, l, m.albedo, m.specular, m.exponent) * e * std::max(glm::dot(s.normal, l), 0.0f);
-    }
-    return sum;
-  };
-}
-
-// Exact: the BRDF times the cosine integrated over each light's visible solid angle.
-CpuShader reference(const ShadeInputs& in) {
-  const Material m = material(in.params);
-  const std::vector<Light> lights(in.lights.begin(), in.lights.end());
-  const GaussLegendre rule(kReferenceOrder);
-  return [=](const Surface& s) {
-    const RefContext ctx{s.normal, s.view, m.albedo, m.specular, m.exponent};
-    const LightIntegrand f = [](const glm::dvec3& w, const void* c) {
-      const RefContext& x = *static_cast<const RefContext*>(c);
-      return blinnPhongBrdf(x.n, x.v, w, x.albedo, x.specular, x.exponent) * std::max(glm::dot(x.n, w), 0.0);
-    };
-    return m.ambient + glm::vec3(integrateLights(lights, s.position, s.normal, rule, f, &ctx));
-  };
-}
+CpuShader cpuTwin(const ShadeInputs& in) { return brdfUnderLights<Lobe>(in); }
+CpuShader reference(const ShadeInputs& in) { return brdfUnderLightsReference<Lobe>(in); }
 
 }  // namespace shadelab::twin::blinn_phong

@@ -1,0 +1,58 @@
+// What the BRDF techniques (phong, blinn-phong) share: a lobe under the scene's lights, seen at
+// each light's centre for the twin, and integrated over each light's visible solid angle for the
+// reference (RTR 4th ed. §10.6 for the ambient term). Not a technique.
+#pragma once
+#include <vector>
+
+#include "technique/technique.h"
+
+namespace shadelab::twin {
+
+namespace brdf_detail {
+struct Material {
+  glm::vec3 albedo, specular, ambient;
+  float exponent;
+};
+inline Material material(const ParamValues& p) {
+  return {p.vec("albedo"), p.vec("specular"), p.vec("ambient_reflectance") * p.vec("ambient_radiance"), p.real("exponent")};
+}
+struct RefContext {
+  glm::dvec3 n, v, albedo, specular;
+  double exponent;
+};
+}  // namespace brdf_detail
+
+// Lobe: a type with `template <class V, class S> static V eval(V n, V v, V l, V albedo,
+// V specular, S exponent)`, the BRDF f(l, v) in float (twin) and double (reference).
+template <class Lobe>
+CpuShader brdfUnderLights(const ShadeInputs& in) {
+  const brdf_detail::Material m = brdf_detail::material(in.params);
+  const std::vector<Light> lights(in.lights.begin(), in.lights.end());
+  return [=](const Surface& s) {
+    glm::vec3 sum = m.ambient;
+    for (const Light& L : lights) {
+      glm::vec3 l;
+      const glm::vec3 e = lightCentreIrradiance(L, s.position, s.normal, l);
+      sum += Lobe::eval(s.normal, s.view, l, m.albedo, m.specular, m.exponent) * e * std::max(glm::dot(s.normal, l), 0.0f);
+    }
+    return sum;
+  };
+}
+
+// Exact: the BRDF times the cosine integrated over each light's visible solid angle.
+template <class Lobe>
+CpuShader brdfUnderLightsReference(const ShadeInputs& in) {
+  const brdf_detail::Material m = brdf_detail::material(in.params);
+  const std::vector<Light> lights(in.lights.begin(), in.lights.end());
+  const GaussLegendre rule(kReferenceOrder);
+  return [=](const Surface& s) {
+    const brdf_detail::RefContext ctx{s.normal, s.view, m.albedo, m.specular, m.exponent};
+    const LightIntegrand f = [](const glm::dvec3& w, const void* c) {
+      const brdf_detail::RefContext& x = *static_cast<const brdf_detail::RefContext*>(c);
+      return Lobe::eval(x.n, x.v, w, x.albedo, x.specular, x.exponent) * std::max(glm::dot(x.n, w), 0.0);
+    };
+    return m.ambient + glm::vec3(integrateLights(lights, s.position, s.normal, rule, f, &ctx));
+  };
+}
+
+}  // namespace shadelab::twin
