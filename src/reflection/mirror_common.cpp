@@ -55,6 +55,25 @@ CpuShader mirrorReference(const ShadeInputs& in) {
   };
 }
 
+glm::vec3 atlasMirror(const Texture2D& map, const AtlasMap& m, const glm::mat3& toMap, const Surface& s, bool filtered,
+                      int n) {
+  const Reflection rf = mirrorReflection(s, filtered);
+  const glm::vec3 d = toMap * rf.r;
+  const float lod = footprintLod(rf.footprint, m.texelSolidAngleAt(d, float(n)), float(map.maxLevel()));
+  return map.sampleLod(m.dirToUv(d), lod);
+}
+
+CpuShader atlasMirrorTwin(const ShadeInputs& in, AtlasMirrorFn mirror) {
+  const glm::vec3 f0 = in.params.vec("reflectance");
+  const bool filtered = in.params.flag("filtered");
+  const int n = in.params.integer("size");
+  const Texture2D* map = &in.pre.textures.at("u_map");
+  glm::mat3 toMap = in.env.envFromWorld;
+  if (auto fx = in.pre.vec3s.find("u_mapFrameX"); fx != in.pre.vec3s.end())
+    toMap = glm::transpose(glm::mat3(fx->second, in.pre.vec3s.at("u_mapFrameY"), in.pre.vec3s.at("u_mapFrameZ"))) * toMap;
+  return [=](const Surface& s) { return f0 * mirror(*map, toMap, s, filtered, n); };
+}
+
 glm::mat3 viewFrame(glm::vec3 view) {
   const glm::vec3 z = -glm::normalize(view);
   glm::vec3 x = glm::cross(conv::kUp, z);

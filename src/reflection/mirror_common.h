@@ -31,6 +31,20 @@ Precomputed precomputeMap(const Environment& env, const std::string& map, int n,
 // full-resolution source at level 0 (no mip filtering to approximate).
 CpuShader mirrorReference(const ShadeInputs& in);
 
+// A map stored as one 2D texture: where a direction (in the map's frame) lands, and the texel
+// solid angle there at n texels per unit of the layout.
+struct AtlasMap {
+  glm::vec2 (*dirToUv)(glm::vec3 d);
+  float (*texelSolidAngleAt)(glm::vec3 d, float n);
+};
+// The reflection looked up in such a map; toMap takes world directions into the map's frame.
+glm::vec3 atlasMirror(const Texture2D& map, const AtlasMap& m, const glm::mat3& toMap, const Surface& s, bool filtered,
+                      int n);
+// A map mirror's CPU twin: reads reflectance, filtered, size, u_map (and the precomputed view
+// frame, if any) once per render, then shades every pixel with `mirror`.
+using AtlasMirrorFn = glm::vec3 (*)(const Texture2D& map, const glm::mat3& toMap, const Surface& s, bool filtered, int n);
+CpuShader atlasMirrorTwin(const ShadeInputs& in, AtlasMirrorFn mirror);
+
 // An orthonormal frame whose +z points back along `view` (the sphere map's camera looks along
 // view): columns x, y, z in world coordinates; world -> map frame is its transpose.
 glm::mat3 viewFrame(glm::vec3 view);

@@ -13,20 +13,11 @@ Precomputed precompute(const Environment& env, const ParamValues& p) {
 }
 
 // Heidrich & Seidel 1998, "View-independent Environment Maps"; LOD from the reflected footprint (mirror_common.h).
-glm::vec3 paraboloidMirror(const Texture2D& map, const Environment& env, const Surface& s, bool filtered, int n) {
-  const Reflection rf = mirrorReflection(s, filtered);
-  const glm::vec3 d = env.envFromWorld * rf.r;
-  const float lod = footprintLod(rf.footprint, sphere2d::paraboloidTexelSolidAngleAt(d, float(n)), float(map.maxLevel()));
-  return map.sampleLod(sphere2d::paraboloidDirToUv(d), lod);
+glm::vec3 paraboloidMirror(const Texture2D& map, const glm::mat3& toMap, const Surface& s, bool filtered, int n) {
+  static constexpr AtlasMap kMap{sphere2d::paraboloidDirToUv, sphere2d::paraboloidTexelSolidAngleAt};
+  return atlasMirror(map, kMap, toMap, s, filtered, n);
 }
 
-CpuShader cpuTwin(const ShadeInputs& in) {
-  const glm::vec3 f0 = in.params.vec("reflectance");
-  const bool filtered = in.params.flag("filtered");
-  const int n = in.params.integer("size");
-  const Texture2D* map = &in.pre.textures.at("u_map");
-  const Environment* env = &in.env;
-  return [=](const Surface& s) { return f0 * paraboloidMirror(*map, *env, s, filtered, n); };
-}
+CpuShader cpuTwin(const ShadeInputs& in) { return atlasMirrorTwin(in, paraboloidMirror); }
 
 }  // namespace shadelab::twin::paraboloid_mirror

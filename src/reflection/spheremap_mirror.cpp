@@ -18,22 +18,11 @@ Precomputed precompute(const Environment& env, const ParamValues& p) {
 }
 
 // Miller & Hoffman 1984; OpenGL GL_SPHERE_MAP; LOD from the reflected footprint (mirror_common.h).
-glm::vec3 sphereMapMirror(const Texture2D& map, const Environment& env, const glm::mat3& frame, const Surface& s, bool filtered, int n) {
-  const Reflection rf = mirrorReflection(s, filtered);
-  const glm::vec3 d = glm::transpose(frame) * (env.envFromWorld * rf.r);
-  const float lod = footprintLod(rf.footprint, 16.0f / (float(n) * float(n)), float(map.maxLevel()));
-  return map.sampleLod(sphere2d::sphereMapDirToUv(d), lod);
+glm::vec3 sphereMapMirror(const Texture2D& map, const glm::mat3& toMap, const Surface& s, bool filtered, int n) {
+  static constexpr AtlasMap kMap{sphere2d::sphereMapDirToUv, [](glm::vec3, float n) { return 16.0f / (n * n); }};
+  return atlasMirror(map, kMap, toMap, s, filtered, n);
 }
 
-CpuShader cpuTwin(const ShadeInputs& in) {
-  const glm::vec3 f0 = in.params.vec("reflectance");
-  const bool filtered = in.params.flag("filtered");
-  const int n = in.params.integer("size");
-  const Texture2D* map = &in.pre.textures.at("u_map");
-  const Environment* env = &in.env;
-  const glm::vec3 fx = in.pre.vec3s.at("u_mapFrameX"), fy = in.pre.vec3s.at("u_mapFrameY"), fz = in.pre.vec3s.at("u_mapFrameZ");
-  const glm::mat3 frame(fx, fy, fz);
-  return [=](const Surface& s) { return f0 * sphereMapMirror(*map, *env, frame, s, filtered, n); };
-}
+CpuShader cpuTwin(const ShadeInputs& in) { return atlasMirrorTwin(in, sphereMapMirror); }
 
 }  // namespace shadelab::twin::spheremap_mirror
