@@ -24,7 +24,7 @@ Image renderCpu(const RenderJob& job, const Precomputed& pre, bool reference) {
   const Technique& t = *job.technique;
   if (reference && !t.reference) throw Error("technique '" + t.name + "' is exact: it has no separate reference");
   const CameraFrame f = cameraFrame(job.camera, job.width, job.height);
-  const CpuShader shade = (reference ? t.reference : t.cpu)(ShadeInputs{job.params, pre, *job.env, job.lights});
+  const CpuShader shade = (reference ? t.reference : t.cpu)(ShadeInputs{job.params, pre, *job.env, job.lights, job.referenceQuality});
   const float toRadiance = quantityToRadiance(t.quantity);
   Image img(job.width, job.height);
 #pragma omp parallel for schedule(dynamic, 4)

@@ -24,6 +24,7 @@ struct RenderJob {
   int width = 640, height = 360;
   const Environment* env = nullptr;
   std::vector<Light> lights = defaultLightRig();  // at most kMaxLights; the config's [[lights]]
+  int referenceQuality = 1;  // passed to the reference (ShadeInputs::referenceQuality)
 };
 
 // Runs the technique's precompute step (empty when it has none).

@@ -38,6 +38,9 @@ struct ShadeInputs {
   const Precomputed& pre;
   const Environment& env;
   std::span<const Light> lights = {};  // the scene's lights (at most kMaxLights)
+  // A reference's sample multiplier (1: its default; 4: four times the samples or nodes), so
+  // that its own error can be measured as the difference between quality 1 and 4. Twins ignore it.
+  int referenceQuality = 1;
 };
 using CpuShader = std::function<glm::vec3(const Surface&)>;
 using CpuTwin = CpuShader (*)(const ShadeInputs&);
