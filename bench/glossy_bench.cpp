@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <ctime>
 #include <cstdio>
 #include <fstream>
@@ -51,14 +52,12 @@ int main(int argc, char** argv) {
     std::sort(times.begin(), times.end());
     std::sort(cpu.begin(), cpu.end());
     const std::vector<glossy::LevelError> errs = glossy::compareWithBrute(chain, full, s, samples);
-    double bruteTotal = 0, se = 0, count = 0;
+    double bruteTotal = 0, se = 0;
     for (const glossy::LevelError& e : errs) {
-      const int n = 256 >> e.level;
-      bruteTotal += 6.0 * n * n * e.bruteSecondsPerTexel;
-      se += e.relRmse * e.relRmse;
-      ++count;
+      bruteTotal += 6.0 * (256 >> e.level) * (256 >> e.level) * e.bruteSecondsPerTexel;
+      se += e.relRmse * e.relRmse;  // a summary of the levels' figures (core/diff.h), not another error measure
     }
-    const double meanRel = std::sqrt(se / count);
+    const double meanRel = std::sqrt(se / std::max<size_t>(errs.size(), 1));
     // The same against brute force over the 256^2 base cube itself: the filter's own error,
     // without the resampling of the source into the cube.
     const glossy::Source base = glossy::cubeSource(box, 0);
@@ -68,8 +67,9 @@ int main(int argc, char** argv) {
                 glossy::lobeName(lobe), times[times.size() / 2], runs, cpu[cpu.size() / 2], bruteTotal, bruteTotal / times[times.size() / 2]);
     nlohmann::ordered_json levels = nlohmann::ordered_json::array();
     for (const glossy::LevelError& e : errs) {
-      std::printf("  level %d  %3d^2  e %8.1f  rel RMSE %.5f  max rel %.4f\n", e.level, 256 >> e.level, e.exponent, e.relRmse, e.maxRel);
-      levels.push_back({{"level", e.level}, {"exponent", e.exponent}, {"rel_rmse", e.relRmse}, {"max_rel", e.maxRel}});
+      std::printf("  level %d  %3d^2  e %8.1f  rel RMSE %.5f  p99 rel %.4f  max rel %.4f\n", e.level, 256 >> e.level, e.exponent,
+                  e.relRmse, e.p99Rel, e.maxRel);
+      levels.push_back({{"level", e.level}, {"exponent", e.exponent}, {"rel_rmse", e.relRmse}, {"p99_rel", e.p99Rel}, {"max_rel", e.maxRel}});
     }
     std::printf("  rms over levels of the rel RMSE: %.5f\n", meanRel);
     // Seams: border texels against brute force, with the cross-face filtering and without it.

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <functional>
 
+#include "core/diff.h"
 #include "core/error.h"
 #include "irradiance/ground_truth.h"
 #include "sh/sh.h"
@@ -42,20 +43,16 @@ double medianMs(int runs, const std::function<void()>& f, bool cold = false) {
   return ms[ms.size() / 2];
 }
 
+// The figures of core/diff.h over the normals, and the lowest E component (ringing below 0).
 struct ErrorStats {
-  double relRmse, maxRel, minE;  // maxRel: max |E - E_true| / rms |E_true|
+  DiffStats d;
+  double minE;
 };
 
 ErrorStats errorOf(const std::vector<glm::vec3>& got, const std::vector<glm::dvec3>& truth) {
-  double num = 0, den = 0, worst = 0, lo = 1e300;
-  for (size_t i = 0; i < got.size(); ++i) {
-    const glm::dvec3 d = glm::dvec3(got[i]) - truth[i];
-    num += glm::dot(d, d), den += glm::dot(truth[i], truth[i]);
-    worst = std::max(worst, glm::length(d));
-    lo = std::min({lo, double(got[i].x), double(got[i].y), double(got[i].z)});
-  }
-  const double rms = std::sqrt(den / got.size());
-  return {std::sqrt(num / den), worst / rms, lo};
+  double lo = 1e300;
+  for (const glm::vec3& g : got) lo = std::min({lo, double(g.x), double(g.y), double(g.z)});
+  return {diffValues(got, truth), lo};
 }
 
 std::vector<glm::vec3> evalAll(const Technique& t, const Environment& env, const ParamValues& p,
@@ -109,15 +106,16 @@ int main(int argc, char** argv) {
     const std::vector<glm::vec3> normals = irradiance::sphereDirections(normalsN);
     json out = {{"threads", omp_get_max_threads()}, {"normals", normalsN}};
     json errors = json::array();
-    std::printf("errors over %d normals against brute force (rel RMSE, max |err| / rms E, min E)\n", normalsN);
+    std::printf("errors over %d normals against brute force (core/diff.h figures; min E)\n", normalsN);
     for (const char* name : {"city", "sunrise", "studio"}) {
       const Environment env = loadEnvironment(std::string(SHADELAB_SOURCE_DIR) + "/media/world/" + name + ".exr", 0, 0);
       const std::vector<glm::dvec3> truth = irradiance::GroundTruth(env).irradiance(normals);
       auto report = [&](const std::string& label, const std::vector<glm::vec3>& got) {
         const ErrorStats e = errorOf(got, truth);
-        std::printf("  %-8s %-34s rel RMSE %8.4f%%  max %8.4f%%  min E %9.4f\n", name, label.c_str(), 100 * e.relRmse,
-                    100 * e.maxRel, e.minE);
-        errors.push_back({{"env", name}, {"technique", label}, {"rel_rmse", e.relRmse}, {"max_rel", e.maxRel}, {"min_e", e.minE}});
+        std::printf("  %-8s %-34s rel RMSE %8.4f%%  p99 rel %8.4f%%  max rel %8.4f%%  max/peak %8.4f%%  min E %9.4f\n", name,
+                    label.c_str(), 100 * e.d.relRmse, 100 * e.d.p99Rel, 100 * e.d.maxRel, 100 * e.d.maxAbsOverPeak, e.minE);
+        errors.push_back({{"env", name}, {"technique", label}, {"rel_rmse", e.d.relRmse}, {"p99_rel", e.d.p99Rel},
+                          {"max_rel", e.d.maxRel}, {"max_abs_over_peak", e.d.maxAbsOverPeak}, {"min_e", e.minE}});
       };
       for (const Technique& t : techniques()) {
         if (t.quantity != Quantity::Irradiance) continue;
@@ -190,14 +188,9 @@ int main(int argc, char** argv) {
         Precomputed pf;
         const double fastMs = medianMs(std::max(3, runs / 3), [&] { pf = map.precompute(env, fast); });
         const Image& a = pf.textures.at("u_irradianceMap").levels[0];
-        double num = 0, den = 0, worst = 0;
-        for (size_t i = 0; i < a.pixels.size(); ++i) {
-          const glm::vec3 d = a.pixels[i] - b.pixels[i];
-          num += glm::dot(d, d), den += glm::dot(b.pixels[i], b.pixels[i]);
-          worst = std::max(worst, double(glm::length(d)));
-        }
-        const double rel = std::sqrt(num / den), maxRel = worst / std::sqrt(den / a.pixels.size());
-        std::printf("           %-15s %7.2f ms (1/%.0f of brute force), rel RMSE %.4f%%, max %.4f%% (goal: <= 1/100 at <= 0.5%%)\n",
+        const DiffStats d = diffImages(a, b);  // every texel of the map
+        const double rel = d.relRmse, maxRel = d.maxRel;
+        std::printf("           %-15s %7.2f ms (1/%.0f of brute force), rel RMSE %.4f%%, max rel %.4f%% (goal: <= 1/100 at <= 0.5%%)\n",
                     v.label.c_str(), fastMs, slowMs / fastMs, 100 * rel, 100 * maxRel);
         maps.push_back({{"env", name}, {"width", a.width}, {"height", a.height}, {"fast_path", v.label}, {"brute_force_ms", slowMs},
                         {"fast_ms", fastMs}, {"speedup", slowMs / fastMs}, {"fast_rel_rmse", rel}, {"fast_max_rel", maxRel}});

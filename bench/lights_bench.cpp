@@ -14,7 +14,9 @@
 #include <functional>
 
 #include "core/error.h"
+#include "core/diff.h"
 #include "render/frame.h"
+#include "render/job.h"
 #include "technique/registry.h"
 
 using namespace shadelab;
@@ -33,41 +35,11 @@ double medianMs(int runs, const std::function<void()>& f) {
   return ms[ms.size() / 2];
 }
 
-struct ErrorFigures {
-  double relRmse = 0, maxAbs = 0, p99Rel = 0;
-  size_t pixels = 0;
-};
-
-// Over the pixels that see the object only (the background is not the technique's).
-ErrorFigures errorOnObject(const Image& a, const Image& ref, const RenderJob& job) {
-  const CameraFrame f = cameraFrame(job.camera, job.width, job.height);
-  std::vector<size_t> on;
-  double sumRef2 = 0;
-  for (int y = 0; y < job.height; ++y)
-    for (int x = 0; x < job.width; ++x) {
-      float t;
-      if (!intersectObject(job.object, f.origin, cameraRay(f, {x + 0.5f, y + 0.5f}), t)) continue;
-      const size_t i = size_t(y) * job.width + x;
-      on.push_back(i);
-      sumRef2 += glm::dot(glm::dvec3(ref.pixels[i]), glm::dvec3(ref.pixels[i]));
-    }
-  ErrorFigures e;
-  e.pixels = on.size();
-  if (on.empty()) return e;
-  const double rmsRef = std::sqrt(sumRef2 / on.size()), floor = 0.01 * rmsRef + 1e-12;  // as core/diff.cpp
-  double se = 0;
-  std::vector<double> rel;
-  for (size_t i : on) {
-    const double d = glm::length(glm::dvec3(a.pixels[i]) - glm::dvec3(ref.pixels[i]));
-    se += d * d;
-    e.maxAbs = std::max(e.maxAbs, d);
-    rel.push_back(d / (glm::length(glm::dvec3(ref.pixels[i])) + floor));
-  }
-  e.relRmse = std::sqrt(se / on.size()) / (rmsRef + 1e-30);
-  const size_t k = std::min(rel.size() - 1, size_t(0.99 * rel.size()));
-  std::nth_element(rel.begin(), rel.begin() + k, rel.end());
-  e.p99Rel = rel[k];
-  return e;
+// Over the pixels that see the object only (the background is not the technique's): the
+// figures of core/diff.h.
+DiffStats errorOnObject(const Image& a, const Image& ref, const RenderJob& job) {
+  const PixelMask mask = surfaceMask(job);
+  return diffImages(a, ref, DiffOptions{&mask, DisplaySpec{}});
 }
 
 // Parameter settings measured besides the defaults: a technique's own knobs against accuracy.
@@ -124,7 +96,7 @@ int main(int argc, char** argv) {
     nlohmann::ordered_json results = nlohmann::ordered_json::array();
     std::printf("%dx%d, default light rig, %s; medians of %d GL / %d CPU frames, %d OpenMP threads\n", width, height,
                 gl.description().c_str(), frames, cpuFrames, omp_get_max_threads());
-    std::printf("%-8s %-20s %10s %10s %10s %9s %9s %9s\n", "object", "technique", "rel RMSE", "max abs", "p99 rel",
+    std::printf("%-8s %-20s %10s %10s %10s %9s %9s %9s\n", "object", "technique", "rel RMSE", "max/peak", "p99 rel",
                 "GL ms", "CPU ms", "ref ms");
     for (const std::string& objectName : objects) {
       for (const Technique& t : techniques()) {
@@ -150,23 +122,24 @@ int main(int argc, char** argv) {
         const double cpuMs = medianMs(cpuFrames, [&] { cpu = renderCpu(job, pre); });
         Image ref;
         const double refMs = medianMs(1, [&] { ref = renderCpu(job, pre, true); });
-        const ErrorFigures e = errorOnObject(cpu, ref, job);
-        const ErrorFigures g = errorOnObject(gpu, cpu, job);
+        const DiffStats e = errorOnObject(cpu, ref, job);
+        const DiffStats g = errorOnObject(gpu, cpu, job);
         std::printf("%-8s %-20s %10.3g %10.3g %10.3g %9.2f %9.1f %9.0f\n", objectName.c_str(), t.name.c_str(),
-                    e.relRmse, e.maxAbs, e.p99Rel, glMs, cpuMs, refMs);
+                    e.relRmse, e.maxAbsOverPeak, e.p99Rel, glMs, cpuMs, refMs);
         results.push_back({{"object", objectName}, {"technique", t.name}, {"quantity", quantityName(t.quantity)},
                            {"width", width}, {"height", height}, {"object_pixels", e.pixels},
                            {"rel_rmse_vs_reference", e.relRmse}, {"max_abs_vs_reference", e.maxAbs},
-                           {"p99_rel_vs_reference", e.p99Rel}, {"gpu_vs_cpu_rel_rmse", g.relRmse},
+                           {"max_abs_over_peak_vs_reference", e.maxAbsOverPeak}, {"p99_rel_vs_reference", e.p99Rel},
+                           {"max_rel_vs_reference", e.maxRel}, {"display_rmse_vs_reference", e.displayRmse}, {"gpu_vs_cpu_rel_rmse", g.relRmse},
                            {"backend", backend}, {"device", gl.description()}, {"gl_ms", glMs}, {"cpu_ms", cpuMs},
                            {"reference_ms", refMs}, {"cpu_threads", omp_get_max_threads()}});
         // The same reference against other settings of the technique's parameters.
         for (const auto& [param, value] : variants(t.name)) {
           RenderJob v = job;
           v.params.set(param, value);
-          const ErrorFigures ev = errorOnObject(renderCpu(v, precomputeFor(v)), ref, v);
+          const DiffStats ev = errorOnObject(renderCpu(v, precomputeFor(v)), ref, v);
           const std::string label = "  " + param + "=" + formatValue(value);
-          std::printf("%-8s %-20s %10.3g %10.3g %10.3g\n", "", label.c_str(), ev.relRmse, ev.maxAbs, ev.p99Rel);
+          std::printf("%-8s %-20s %10.3g %10.3g %10.3g\n", "", label.c_str(), ev.relRmse, ev.maxAbsOverPeak, ev.p99Rel);
           results.push_back({{"object", objectName}, {"technique", t.name}, {param, formatValue(value)},
                              {"rel_rmse_vs_reference", ev.relRmse}, {"max_abs_vs_reference", ev.maxAbs},
                              {"p99_rel_vs_reference", ev.p99Rel}});

@@ -2,7 +2,12 @@
 """Charts and the HTML report of a `shadelab bench` run: bench/report.py OUT_DIR.
 
 Reads OUT_DIR/bench.json; writes OUT_DIR/charts/*.png|svg (matplotlib, Debian's python3-matplotlib)
-and OUT_DIR/index.html (static, offline, one folder)."""
+and OUT_DIR/index.html (static, offline, one folder).
+
+Each chart answers one question on one quantity, named in its title: techniques that answer
+different questions are never on one Pareto front. The error axis is display space (8-bit sRGB
+code values after the config's exposure and tone map) for what the eye judges (mirror, glossy,
+lit surfaces) and linear relative RMSE for irradiance; the other measure is drawn too."""
 import html
 import json
 import os
@@ -14,6 +19,29 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 FLOOR = 1e-7  # error axis floor: exact techniques (error ~ float noise) sit here
+
+METRICS = {
+    "display_rmse": ("display RMSE, 8-bit sRGB code values (object pixels)", "ref_display_rmse", "display_near_reference"),
+    "rel_rmse": ("relative RMSE, linear (object pixels)", "ref_rel_rmse", "rel_near_reference"),
+}
+
+SPHERE_LIGHTS = {"sphere-light-seed", "sphere-light-exact", "light-vector", "wrap-lighting"}
+BRDFS = {"lambert", "phong", "blinn-phong"}
+
+# (file key, question (the title; {exponent} from the glossy defaults), which rows, default measure)
+GROUPS = [
+    ("reflection", "mirror reflection: which map and what size", lambda r: r["family"] == "reflection", "display_rmse"),
+    ("glossy", "glossy reflection at exponent e = {exponent}: which chain and what size",
+     lambda r: r["family"] == "glossy", "display_rmse"),
+    ("irradiance", "irradiance from the environment: which representation",
+     lambda r: r["family"] == "irradiance" and r["technique"] != "ambient-reflectance", "rel_rmse"),
+    ("ambient-reflectance", "view-dependent ambient R_A(v) L_A: the table against integration, by exponent",
+     lambda r: r["technique"] == "ambient-reflectance", "display_rmse"),
+    ("sphere-lights", "irradiance from sphere lights: the seed's formula, the exact form, point lights, light vector, wrap",
+     lambda r: r["technique"] in SPHERE_LIGHTS, "rel_rmse"),
+    ("brdf-lights", "BRDFs under area lights: the point-light error, by exponent",
+     lambda r: r["technique"] in BRDFS, "display_rmse"),
+]
 
 
 def frame_ms(r):
@@ -28,11 +56,11 @@ def total_ms(r):
     return max(r["precompute_ms"], 0) + frame_ms(r)
 
 
-def pareto(rows, cost):
+def pareto(rows, cost, metric):
     front = []
     for r in rows:
-        if not any(cost(o) <= cost(r) and o["rel_rmse"] <= r["rel_rmse"] and
-                   (cost(o) < cost(r) or o["rel_rmse"] < r["rel_rmse"]) for o in rows if o is not r):
+        if not any(cost(o) <= cost(r) and o[metric] <= r[metric] and
+                   (cost(o) < cost(r) or o[metric] < r[metric]) for o in rows if o is not r):
             front.append(r)
     return sorted(front, key=cost)
 
@@ -41,34 +69,50 @@ def label(r):
     return r["technique"] + ("" if not r["param"] else " %s=%s" % (r["param"], r["value"]))
 
 
-def chart(rows, cost, xlabel, title, path):
-    fig, ax = plt.subplots(figsize=(8, 5.5))
+def chart(rows, cost, xlabel, title, metric, path):
+    ylabel, ref_key, near_key = METRICS[metric]
+    fig, ax = plt.subplots(figsize=(9, 6))
     techs = sorted({r["technique"] for r in rows})
-    cmap = plt.get_cmap("tab20")
+    cmap = plt.get_cmap("tab10" if len(techs) <= 10 else "tab20")
+    y = lambda r: max(r[metric], FLOOR)  # noqa: E731
     for i, t in enumerate(techs):
         mine = [r for r in rows if r["technique"] == t]
         exact = bool(mine) and mine[0]["exact"]
-        ax.plot([cost(r) for r in mine], [max(r["rel_rmse"], FLOOR) for r in mine], "x" if exact else "o",
-                color=cmap(i % 20), label=t + (" (exact)" if exact else ""), markersize=5 if exact else 4)
-        # One line per swept parameter, through the defaults.
+        col = cmap(i % cmap.N)
+        ax.plot([cost(r) for r in mine], [y(r) for r in mine], "x" if exact else "o",
+                color=col, label=t + (" (exact)" if exact else ""), markersize=5)
+        # A figure not well above the reference's own error: a hollow grey ring around it.
+        near = [r for r in mine if r[near_key]]
+        if near:
+            ax.plot([cost(r) for r in near], [y(r) for r in near], "o", markerfacecolor="none", markeredgecolor="0.4",
+                    markersize=11, zorder=4)
+        # One line per swept parameter, through the defaults, each point named by its value.
         base = [r for r in mine if not r["param"]]
         for p in sorted({r["param"] for r in mine if r["param"]}):
             pts = sorted(base + [r for r in mine if r["param"] == p], key=cost)
-            ax.plot([cost(r) for r in pts], [max(r["rel_rmse"], FLOOR) for r in pts], "-", color=cmap(i % 20),
-                    linewidth=0.8)
+            ax.plot([cost(r) for r in pts], [y(r) for r in pts], "-", color=col, linewidth=0.9)
+            for r in pts:
+                if r["param"] == p:
+                    ax.annotate("%s=%s" % (p, r["value"]), (cost(r), y(r)), fontsize=6, color=col, xytext=(3, -8),
+                                textcoords="offset points")
+    # The reference's own error (against itself at 4x the samples): the floor of what a figure can say.
+    refs = [r[ref_key] for r in rows if not r["exact"]]
+    if refs and max(refs) > 0:
+        ref = max(refs)
+        ax.axhline(ref, color="0.5", linestyle=":", linewidth=1.2, label="reference's own error (max %.2g)" % ref)
     # Exact techniques are their own reference: their error is the GPU/CPU difference, not an
     # approximation's, so they are drawn but kept off the front.
-    front = pareto([r for r in rows if not r["exact"]], cost)
-    ax.plot([cost(r) for r in front], [max(r["rel_rmse"], FLOOR) for r in front], "k--", linewidth=1.2,
-            label="Pareto front", zorder=5)
+    front = pareto([r for r in rows if not r["exact"]], cost, metric)
+    ax.plot([cost(r) for r in front], [y(r) for r in front], "k--", linewidth=1.2, label="Pareto front", zorder=5)
     for r in front:
-        ax.annotate(label(r), (cost(r), max(r["rel_rmse"], FLOOR)), fontsize=7, xytext=(4, 4),
-                    textcoords="offset points")
+        ax.annotate(label(r), (cost(r), y(r)), fontsize=7, xytext=(4, 4), textcoords="offset points")
+    ax.plot([], [], "o", markerfacecolor="none", markeredgecolor="0.4", markersize=11,
+            label="under 3x the reference's own error")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel(xlabel)
-    ax.set_ylabel("relative RMSE against the exact reference")
-    ax.set_title(title)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7, loc="best")
     fig.tight_layout()
@@ -82,41 +126,79 @@ def main(out):
         doc = json.load(f)
     rows = doc["rows"]
     os.makedirs(os.path.join(out, "charts"), exist_ok=True)
-    charts = []
+    exponent = doc["techniques"].get("glossy-cube", {}).get("params", {}).get("exponent", "?")
+    charts = []  # (question, env, default png, other-measure png, memory png)
+    charted = set()
     for env in sorted({r["env"] for r in rows}):
-        for fam in sorted({r["family"] for r in rows}):
-            sel = [r for r in rows if r["env"] == env and r["family"] == fam]
-            if not sel:
+        for key, question, select, metric in GROUPS:
+            sel = [r for r in rows if r["env"] == env and select(r)]
+            if not sel or all(r["exact"] for r in sel):
                 continue
-            base = "%s-%s" % (fam, env)
-            chart(sel, total_ms, "total time: precompute + one frame, ms (osmesa, %s)" % doc["size"],
-                  "%s on %s: error against time" % (fam, env),
-                  os.path.join(out, "charts", base + "-time"))
-            chart(sel, lambda r: max(r["bytes"], 1), "representation size, bytes (1 = none)",
-                  "%s on %s: error against memory" % (fam, env), os.path.join(out, "charts", base + "-memory"))
-            charts += ["charts/%s-time.png" % base, "charts/%s-memory.png" % base]
+            charted |= {r["technique"] for r in sel}
+            title = question.format(exponent=exponent) + " (%s)" % env
+            base = os.path.join(out, "charts", "%s-%s" % (key, env))
+            other = "rel_rmse" if metric == "display_rmse" else "display_rmse"
+            xt = "total time: precompute + one frame, ms (osmesa, %s)" % doc["size"]
+            chart(sel, total_ms, xt, title, metric, base + "-time")
+            chart(sel, total_ms, xt, title, other, base + "-time-" + other)
+            chart(sel, lambda r: max(r["bytes"], 1), "representation size, bytes (1 = none)", title, metric,
+                  base + "-memory")
+            rel = "charts/%s-%s" % (key, env)
+            charts.append((title, rel + "-time.png", rel + "-time-%s.png" % other, rel + "-memory.png", other))
     e = html.escape
+    disp = doc.get("display", {})
     parts = ["<!doctype html><html><head><meta charset='utf-8'><title>shadelab: speed against accuracy</title>",
              "<style>body{font-family:sans-serif;margin:1.5em;max-width:1400px}img{max-width:100%}"
              "table{border-collapse:collapse;font-size:13px}td,th{border:1px solid #ccc;padding:2px 6px}"
              "th{cursor:pointer;background:#eee}.imgs img{width:32%}.bar{height:12px;width:100%;"
              "background:linear-gradient(to right,#30123b,#4686fb,#1ae4b6,#a2fc3c,#fabb39,#e4460a,#7a0403)}"
-             "code{background:#f4f4f4}</style></head><body>",
+             "td.near{background:#ffe9a8}code{background:#f4f4f4}</style></head><body>",
              "<h1>shadelab: speed against accuracy</h1>",
-             "<p>%s. Frames %s, median of %d GL frames per case. Error: %s.</p>" % (
-                 e(", ".join(sorted({r['env'] for r in rows}))), e(doc["size"]), doc["frames"], e(doc["error_definition"])),
-             "<h2>Charts</h2><div>"]
-    parts += ["<a href='%s'><img src='%s' style='width:49%%'></a>" % (c.replace(".png", ".svg"), c) for c in charts]
-    parts.append("</div><h2>All measurements</h2><p>Click a column to sort.</p><table id='t'><thead><tr>")
+             "<p>%s. Frames %s, median of %d GL frames per case. Display: exposure %s EV, %s tone map. "
+             "References at quality %s. Error: %s.</p>" % (
+                 e(", ".join(sorted({r['env'] for r in rows}))), e(doc["size"]), doc["frames"],
+                 e(str(disp.get("exposure_ev", "?"))), e(str(disp.get("tonemap", "?"))),
+                 e(str(doc.get("reference_quality", "?"))), e(doc["error_definition"])),
+             "<p>A figure under %sx the reference's own error is marked (a ring on the charts, a yellow cell in the "
+             "table): it says more about the reference than about the technique.</p>" % doc.get("well_above", 3)]
+    uncharted = sorted({r["technique"] for r in rows} - charted)
+    parts.append("<h2>Charts</h2>")
+    if uncharted:
+        parts.append("<p>Not charted (exact, their figure is the GPU against the CPU twin): %s.</p>" % e(", ".join(uncharted)))
+    for title, png, alt, mem, other in charts:
+        parts.append("<h3>%s</h3><div><a href='%s'><img src='%s' style='width:49%%'></a>"
+                     "<a href='%s'><img src='%s' style='width:49%%'></a></div>"
+                     "<p><small>the same against <a href='%s'>%s</a></small></p>" % (
+                         e(title), png.replace(".png", ".svg"), png, mem.replace(".png", ".svg"), mem, alt, e(other)))
+    # Each reference's own error, per technique and environment.
+    parts.append("<h2>References: their own error</h2><p>Each reference (quality %s) against itself at quality %s, "
+                 "on the object's pixels of every %s-th pixel of every %s-th row, with the same figures.</p><table><tr>"
+                 "<th>technique</th><th>env</th><th>ref rel RMSE</th><th>ref p99 rel</th><th>ref display RMSE</th>"
+                 "<th>pixels</th><th>render ms</th></tr>" % (doc.get("reference_quality", "?"), doc.get("check_quality", "?"),
+                                                              doc.get("check_stride", "?"), doc.get("check_stride", "?")))
+    seen = set()
+    for r in rows:
+        k = (r["technique"], r["env"], r["value"] if r["param"] and r["reference_ms"] > 0 else "")
+        if r["exact"] or k in seen or (r["param"] and r["reference_ms"] == 0):
+            continue
+        seen.add(k)
+        parts.append("<tr><td>%s</td><td>%s</td><td>%.3g</td><td>%.3g</td><td>%.3g</td><td>%d</td><td>%s</td></tr>" % (
+            e(label(r) if r["param"] else r["technique"]), e(r["env"]), r["ref_rel_rmse"], r["ref_p99_rel"],
+            r["ref_display_rmse"], r["ref_pixels"], "cached" if r["reference_cached"] else "%.0f" % r["reference_ms"]))
+    parts.append("</table>")
+    parts.append("<h2>All measurements</h2><p>Click a column to sort.</p><table id='t'><thead><tr>")
     cols = ["technique", "family", "env", "param", "value", "precompute_ms", "frame_ms_osmesa", "frame_ms_egl", "cpu_ms",
-            "bytes", "rel_rmse", "max_rel", "p99_rel"]
+            "bytes", "pixels", "rel_rmse", "ref_rel_rmse", "display_rmse", "ref_display_rmse", "p99_rel", "max_rel",
+            "max_abs_over_peak", "display_max", "frame_rel_rmse"]
+    near = {"rel_rmse": "rel_near_reference", "display_rmse": "display_near_reference"}
     parts += ["<th onclick='sortBy(%d)'>%s</th>" % (i, e(c)) for i, c in enumerate(cols)]
     parts.append("</tr></thead><tbody>")
     for r in rows:
         cells = []
         for c in cols:
             v = r[c]
-            cells.append("<td>%s</td>" % (("%.4g" % v) if isinstance(v, float) else e(str(v))))
+            cls = " class='near'" if c in near and r[near[c]] else ""
+            cells.append("<td%s>%s</td>" % (cls, ("%.4g" % v) if isinstance(v, float) else e(str(v))))
         parts.append("<tr>%s</tr>" % "".join(cells))
     parts.append("</tbody></table><h2>Techniques</h2>")
     for im in doc["images"]:
@@ -127,11 +209,15 @@ def main(out):
         parts.append("<div class='imgs'><img src='%s' title='technique'><img src='%s' title='reference'>"
                      "<img src='%s' title='error'></div>" % (im["render"], im["reference"], im["error"]))
         parts.append("<div style='width:32%;margin-left:66%'><div class='bar'></div>"
-                     "<small>relative error 1e-5 &rarr; 1 (log)</small></div>")
-        ref = "its exact reference" if t["has_reference"] else "its CPU twin (the technique is exact)"
-        parts.append("<p>technique | reference (%s) | error heatmap. rel RMSE %.4g, max %.4g, p99 %.4g; frame %.2f ms "
-                     "(osmesa), %.2f ms (CPU twin); precompute %.1f ms; %d bytes.</p>" % (
-                         e(ref), r["rel_rmse"], r["max_rel"], r["p99_rel"], frame_ms(r), r["cpu_ms"], r["precompute_ms"],
+                     "<small>relative error 1e-5 &rarr; 1 (log); grey: not the object</small></div>")
+        ref = ("its reference at quality %s" % r["reference_quality"]) if t["has_reference"] else \
+            "its CPU twin (the technique is exact)"
+        parts.append("<p>technique | reference (%s) | error heatmap. Over %d object pixels: rel RMSE %.4g (reference's "
+                     "own %.2g), display RMSE %.3g code values (reference's own %.2g), p99 rel %.4g, max rel %.4g; "
+                     "whole frame rel RMSE %.4g; frame %.2f ms (osmesa), %.2f ms (CPU twin); precompute %.1f ms; "
+                     "%d bytes.</p>" % (
+                         e(ref), r["pixels"], r["rel_rmse"], r["ref_rel_rmse"], r["display_rmse"], r["ref_display_rmse"],
+                         r["p99_rel"], r["max_rel"], r["frame_rel_rmse"], frame_ms(r), r["cpu_ms"], r["precompute_ms"],
                          r["bytes"]))
     parts.append("""<script>
 function sortBy(c){const t=document.getElementById('t').tBodies[0];const rows=[...t.rows];

@@ -10,6 +10,9 @@ ok() { passed=$((passed + 1)); echo "ok   - $1"; }
 bad() { failed=$((failed + 1)); echo "FAIL - $1"; [ -n "${2:-}" ] && sed 's/^/       /' <<<"$2"; }
 
 env=$src/media/world/studio.exr
+# Budgets the advisor meets on all three shipped maps (display RMSE, 8-bit code values, 96x54).
+REFLECTION_BUDGET=2
+GLOSSY_BUDGET=2
 if out=$("$bin" bench --env "$env" -t cube-mirror -t equirect-mirror -t octahedral-ea-mirror --size 160x90 --frames 2 -o rep 2>&1); then
   ok "bench runs"
 else
@@ -25,12 +28,49 @@ d = json.load(open(sys.argv[1]))
 rows = d["rows"]
 assert len([r for r in rows if r["technique"] == "cube-mirror"]) == 6, len(rows)  # defaults (256) + 5 other sizes
 for r in rows:
-    assert all(math.isfinite(r[k]) for k in ("rel_rmse", "max_rel", "p99_rel", "precompute_ms", "cpu_ms")), r
+    assert all(math.isfinite(r[k]) for k in ("rel_rmse", "max_rel", "p99_rel", "max_abs_over_peak", "display_rmse",
+                                             "display_max", "frame_rel_rmse", "ref_rel_rmse", "ref_display_rmse",
+                                             "precompute_ms", "cpu_ms")), r
     assert r["frame_ms_osmesa"] > 0 and r["frame_ms_egl"] > 0, r
+    assert 0 < r["pixels"] < 160 * 90 and r["reference_quality"] == 1 and r["exact"] or r["ref_pixels"] > 0, r  # over the object's pixels
+    assert r["rel_near_reference"] == (r["rel_rmse"] < 3 * r["ref_rel_rmse"]), r
 cube = sorted((int(r["value"]), r["rel_rmse"]) for r in rows if r["technique"] == "cube-mirror" and r["param"] == "size")
 assert cube[0][1] > cube[-1][1], cube  # a coarser cube is worse
 PY
+grep -q "reference's own error" rep/index.html && grep -q "mirror reflection: which map and what size" rep/index.html \
+  && ok "report names each chart's question and the references' own error" || bad "report questions and reference errors"
+ls rep/reference-cache/*.ref >/dev/null 2>&1 && ok "bench keeps its converged references" || bad "bench reference cache"
+# A second run reads every reference from the cache, and measures the same.
+if "$bin" bench --env "$env" -t cube-mirror --size 160x90 --frames 1 --backends osmesa --no-report -o rep-again --cache rep/reference-cache --json >again.json 2>/dev/null; then
+  /usr/bin/python3 - again.json rep/bench.json <<'PY' && ok "a second bench reads its references from the cache, same figures" || bad "bench cache reuse"
+import json, sys
+again = json.load(open(sys.argv[1]))
+assert again and all(r["reference_cached"] and r["reference_ms"] == 0 for r in again), again
+PY
+else
+  bad "bench runs again"
+fi
 grep -q "<table id='t'>" rep/index.html && grep -q "sortBy" rep/index.html && ok "report has the sortable table" || bad "report table"
+
+# One config -> job path: bench's figure is compare --against reference's on the same config,
+# with the config's lights; `lights = []` (no lights) included, where lambert is exactly its reference.
+printf 'lights = []\n[environment]\nfile = "%s"\n[technique]\nname = "lambert"\n' "$env" > nolights.toml
+for cfg in nolights.toml "$src/config/default.toml"; do
+  name=$(basename "$cfg" .toml)
+  "$bin" bench -c "$cfg" --env "$env" -t lambert -t phong --size 96x54 --frames 1 --backends osmesa --no-report -o "same-$name" >/dev/null 2>&1
+  for t in lambert phong; do
+    cmp=$("$bin" compare -c "$cfg" --env "$env" -t $t --size 96x54 --a osmesa --against reference --fail-rel-rmse 1 --fail-p99-rel 10 --json 2>/dev/null)
+    /usr/bin/python3 - "$cmp" "same-$name/bench.json" $t $name <<'PY' && ok "bench = compare --against reference ($t, $name)" || bad "bench = compare ($t, $name)" "$cmp"
+import json, sys
+c = json.loads(sys.argv[1]); t, name = sys.argv[3], sys.argv[4]
+b = next(r for r in json.load(open(sys.argv[2]))["rows"] if r["technique"] == t and not r["param"])
+for k in ("rel_rmse", "p99_rel", "display_rmse", "pixels"):
+    assert abs(b[k] - c[k]) <= 1e-6 * max(abs(c[k]), 1e-9), (k, b[k], c[k])
+if name == "nolights" and t == "lambert":
+    assert b["rel_rmse"] < 1e-5, b["rel_rmse"]  # no lights: ambient only, exactly the reference's
+PY
+  done
+done
 
 # Advisor: the cheapest measured case within the budget, on the Pareto front, and within the
 # budget when measured again.
@@ -58,6 +98,31 @@ err=$("$bin" advise --env "$env" --max-error 0.1 --results nowhere.json 2>&1 >/d
 grep -q "nowhere.json: cannot open" <<<"$err" && ok "advise names a missing results file" || bad "advise missing file" "$err"
 err=$("$bin" bench --env nowhere.exr -o rep2 2>&1 >/dev/null)
 grep -q "nowhere.exr: no such file" <<<"$err" && [ ! -e rep2/bench.json ] && ok "bench refuses a missing env, writes nothing" || bad "bench missing env" "$err"
+
+# The advisor for mirror and glossy reflection on every shipped environment: its choice, measured
+# again by compare against the same reference, stays within the budget (the figure plus the
+# reference's own error, as advise counts it).
+for name in city sunrise studio; do
+  e=$src/media/world/$name.exr
+  "$bin" bench --env "$e" -t cube-mirror -t octahedral-ea-mirror -t equirect-mirror -t glossy-cube -t glossy-map \
+    --size 96x54 --frames 1 --backends osmesa --no-report -o "adv-$name" --cache adv-cache >/dev/null 2>&1 || bad "bench on $name"
+  for kb in "reflection $REFLECTION_BUDGET" "glossy $GLOSSY_BUDGET"; do
+    read -r kind budget <<<"$kb"
+    adv=$("$bin" advise --env "$e" --max-error "$budget" --metric display_rmse --kind "$kind" --results "adv-$name/bench.json" --json 2>&1)
+    /usr/bin/python3 - "$adv" <<'PY' >choice.txt || { bad "advise --kind $kind on $name" "$adv"; continue; }
+import json, sys
+c = json.loads(sys.argv[1])["by_time"][0]
+print(c["technique"], c["param"] or "-", c["value"] or "-", c["ref_display_rmse"])
+PY
+    read -r tech param value referr < choice.txt
+    set_arg=()
+    [ "$param" != "-" ] && set_arg=(--set "params.$tech.$param=$value")
+    re=$("$bin" compare -t "$tech" "${set_arg[@]}" --env "$e" --size 96x54 --a osmesa --against reference --fail-rel-rmse 10 --fail-p99-rel 1e9 --fail-outliers 1 --json 2>&1)
+    /usr/bin/python3 -c 'import json,sys; d=json.loads(sys.argv[1]); assert d["display_rmse"] + float(sys.argv[3]) <= float(sys.argv[2]), d["display_rmse"]' \
+      "$re" "$budget" "$referr" && ok "advise --kind $kind on $name: $tech ${param/-/defaults} ${value/-/} within $budget code values when re-measured" \
+      || bad "advise --kind $kind on $name: re-measured" "$re"
+  done
+done
 
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -195,11 +195,15 @@ void ViewApp::panelFigures() {
       const DiffStats& d = *status_.diff;
       const bool stale = status_.diffVersion != state_.version;
       ImGui::TextColored(stale ? kDim : ImVec4(1, 1, 1, 1), "vs reference%s:", stale ? " (updating)" : "");
+      ImGui::Text("  over %zu object pixels", d.pixels);
       ImGui::Text("  rel RMSE %.3g   RMSE %.3g", d.relRmse, d.rmse);
-      ImGui::Text("  max %.3g at (%d, %d)   p99 rel %.3g", d.maxAbs, d.maxX, d.maxY, d.p99Rel);
+      ImGui::Text("  p99 rel %.3g   max rel %.3g", d.p99Rel, d.maxRel);
+      ImGui::Text("  max %.3g at (%d, %d) = %.3g of the peak", d.maxAbs, d.maxX, d.maxY, d.maxAbsOverPeak);
+      ImGui::Text("  display RMSE %.3g, max %.3g (8-bit codes)", d.displayRmse, d.displayMax);
       ImGui::Text("  outliers (>2%%) %.3g%%", 100 * d.outlierFraction);
       if (!status_.referenceExact) {
-        const bool pass = d.nonFinite == 0 && d.relRmse <= t.tolerance.relRmse && d.outlierFraction <= t.tolerance.outlierFraction;
+        const bool pass = verdict(d, FailLevels{t.tolerance.relRmse, t.tolerance.relRmse, t.tolerance.outlierFraction,
+                                                t.tolerance.p99Rel}) == 0;
         ImGui::TextColored(pass ? kGreen : kRed, "  %s: tolerance rel RMSE %.3g, outliers %.3g%%", pass ? "PASS" : "FAIL",
                            t.tolerance.relRmse, 100 * t.tolerance.outlierFraction);
       }

@@ -1,5 +1,7 @@
 #include "app/state.h"
 
+#include "render/job.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -98,15 +100,14 @@ void LabState::resetCamera() {
 }
 
 RenderJob LabState::job() const {
-  RenderJob j;
-  j.technique = &current();
+  // The config's job (render/job.h: its lights included), then what the panel changed.
+  RenderJob j = jobFromConfig(config, current(), *env);
   j.params = params.at(current().name);
   j.camera.position = orbit.position();
   j.camera.target = orbit.target;
   j.camera.fovY = fovY;
   j.object = config.objects.at(object);
   j.width = width, j.height = height;
-  j.env = env.get();
   return j;
 }
 

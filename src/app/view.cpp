@@ -15,6 +15,7 @@
 #include "app/view_app.h"
 #include "core/error.h"
 #include "gl/resources.h"
+#include "render/job.h"
 
 namespace shadelab::app {
 namespace fs = std::filesystem;
@@ -246,9 +247,11 @@ void ViewApp::renderTechnique() {
 
 void ViewApp::updateDiff() {
   if (techniqueImage_.empty() || referenceImage_.empty() || techniqueImageVersion_ != referenceVersion_) return;
-  status_.diff = diffImages(techniqueImage_, referenceImage_);
+  // Over the object's pixels, with the display figures of what the view shows (core/diff.h).
+  const PixelMask mask = surfaceMask(state_.job());
+  status_.diff = diffImages(techniqueImage_, referenceImage_, DiffOptions{&mask, DisplaySpec{state_.exposure, state_.tonemap}});
   status_.diffVersion = referenceVersion_;
-  errorTexture_ = std::make_unique<gl::ImageTexture>(errorHeatmap(techniqueImage_, referenceImage_));
+  errorTexture_ = std::make_unique<gl::ImageTexture>(errorHeatmap(techniqueImage_, referenceImage_, -5.0f, 0.0f, &mask));
 }
 
 // The reference (the technique's exact one, else its CPU twin) renders in the background; the

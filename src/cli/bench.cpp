@@ -12,6 +12,7 @@
 #include "core/config.h"
 #include "core/diff.h"
 #include "core/error.h"
+#include "render/job.h"
 #include "report/sweep.h"
 
 namespace shadelab::cli {
@@ -19,6 +20,15 @@ namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
 
 namespace {
+
+constexpr const char* kErrorDefinition =
+    "over the object's pixels (pixels), against the technique's reference at quality reference_quality (CPU): "
+    "rel_rmse = sqrt(sum |a-b|^2 / sum |b|^2); r = |a-b| / max(|b|, 1e-4 RMS |b|) per pixel, max_rel and p99_rel "
+    "its max and 99th percentile; max_abs_over_peak = max |a-b| / max |b|; display_rmse, display_max = RMS and max "
+    "difference in 8-bit sRGB code values after the display's exposure and tone map; frame_rel_rmse = rel_rmse over "
+    "every pixel; ref_* = the same figures of the reference against itself at check_quality on the ref_pixels object "
+    "pixels of every check_stride-th pixel of every check_stride-th row (its own error); "
+    "*_near_reference: the figure is under well_above times the reference's own";
 
 TechniqueCatalog registryCatalog() {
   TechniqueCatalog c;
@@ -31,31 +41,56 @@ TechniqueCatalog registryCatalog() {
   return c;
 }
 
+// The row's keys, in the order of bench.csv's columns.
 json rowJson(const report::Measurement& m) {
   return {{"technique", m.technique}, {"family", m.family}, {"env", fs::path(m.env).stem().string()},
           {"param", m.param}, {"value", m.value}, {"precompute_ms", m.precomputeMs},
           {"frame_ms_osmesa", m.frameMsOsmesa}, {"frame_ms_egl", m.frameMsEgl}, {"cpu_ms", m.cpuMs},
-          {"bytes", m.bytes}, {"rel_rmse", m.relRmse}, {"max_rel", m.maxRel}, {"p99_rel", m.p99Rel},
-          {"exact", m.exact}};
+          {"bytes", m.bytes}, {"pixels", m.pixels}, {"rel_rmse", m.relRmse}, {"max_rel", m.maxRel}, {"p99_rel", m.p99Rel},
+          {"max_abs_over_peak", m.maxAbsOverPeak}, {"display_rmse", m.displayRmse}, {"display_max", m.displayMax},
+          {"frame_rel_rmse", m.frameRelRmse}, {"reference_quality", m.referenceQuality}, {"ref_pixels", m.refPixels},
+          {"ref_rel_rmse", m.refRelRmse}, {"ref_p99_rel", m.refP99Rel}, {"ref_display_rmse", m.refDisplayRmse},
+          {"rel_near_reference", m.relNearReference}, {"display_near_reference", m.displayNearReference},
+          {"reference_ms", m.referenceMs}, {"reference_cached", m.referenceCached}, {"exact", m.exact}};
 }
 
 report::Measurement rowFrom(const json& j) {
   report::Measurement m;
-  m.technique = j["technique"];
-  m.family = j["family"];
-  m.env = j["env"];
-  m.param = j["param"];
-  m.value = j["value"];
-  m.precomputeMs = j["precompute_ms"];
-  m.frameMsOsmesa = j["frame_ms_osmesa"];
-  m.frameMsEgl = j["frame_ms_egl"];
-  m.cpuMs = j["cpu_ms"];
-  m.bytes = j["bytes"];
-  m.relRmse = j["rel_rmse"];
-  m.maxRel = j["max_rel"];
-  m.p99Rel = j["p99_rel"];
-  m.exact = j["exact"];
+  m.technique = j.at("technique");
+  m.family = j.at("family");
+  m.env = j.at("env");
+  m.param = j.at("param");
+  m.value = j.at("value");
+  m.precomputeMs = j.at("precompute_ms");
+  m.frameMsOsmesa = j.at("frame_ms_osmesa");
+  m.frameMsEgl = j.at("frame_ms_egl");
+  m.cpuMs = j.at("cpu_ms");
+  m.bytes = j.at("bytes");
+  m.pixels = j.at("pixels");
+  m.relRmse = j.at("rel_rmse");
+  m.maxRel = j.at("max_rel");
+  m.p99Rel = j.at("p99_rel");
+  m.maxAbsOverPeak = j.at("max_abs_over_peak");
+  m.displayRmse = j.at("display_rmse");
+  m.displayMax = j.at("display_max");
+  m.frameRelRmse = j.at("frame_rel_rmse");
+  m.referenceQuality = j.at("reference_quality");
+  m.refPixels = j.at("ref_pixels");
+  m.refRelRmse = j.at("ref_rel_rmse");
+  m.refP99Rel = j.at("ref_p99_rel");
+  m.refDisplayRmse = j.at("ref_display_rmse");
+  m.relNearReference = j.at("rel_near_reference");
+  m.displayNearReference = j.at("display_near_reference");
+  m.referenceMs = j.at("reference_ms");
+  m.referenceCached = j.at("reference_cached");
+  m.exact = j.at("exact");
   return m;
+}
+
+std::string csvCell(const json& v) {
+  if (v.is_string()) return "\"" + v.get<std::string>() + "\"";
+  if (v.is_boolean()) return v.get<bool>() ? "1" : "0";
+  return v.dump();
 }
 
 // "[#####.....] 12/40 sh-irradiance  ETA 1m05s" on a terminal; nothing otherwise.
@@ -76,9 +111,9 @@ struct Progress {
 struct BenchFlags {
   std::string config = std::string(SHADELAB_SOURCE_DIR) + "/config/default.toml", out = "out/report";
   std::vector<std::string> envs, techniques, backends{"osmesa", "egl"};
-  std::string size = "192x108";
+  std::string size = "192x108", cache;
   int frames = 5;
-  bool json = false, noReport = false;
+  bool json = false, noReport = false, noCache = false;
 };
 
 int runBench(const BenchFlags& f) {
@@ -91,6 +126,8 @@ int runBench(const BenchFlags& f) {
   if (std::sscanf(f.size.c_str(), "%dx%d", &o.width, &o.height) != 2 || o.width < 8 || o.height < 8)
     throw Error("--size " + f.size + ": expected WxH, at least 8x8");
   const fs::path out(f.out);
+  // Converged references are kept between runs (report/reference_cache.h).
+  o.cacheDir = f.noCache ? "" : (f.cache.empty() ? (out / "reference-cache").string() : f.cache);
   Progress progress;
   json images = json::array();
   const auto rows = report::runSweep(c, o, std::ref(progress), [&](const report::Measurement& m, const report::CaseImages& im) {
@@ -98,31 +135,41 @@ int runBench(const BenchFlags& f) {
     const std::string stem = m.technique + "-" + fs::path(m.env).stem().string();
     writePng(im.render, (out / "img" / (stem + ".png")).string(), c.output.exposure, c.output.tonemap);
     writePng(im.reference, (out / "img" / (stem + "-reference.png")).string(), c.output.exposure, c.output.tonemap);
-    writePngDisplay(errorHeatmap(im.render, im.reference), (out / "img" / (stem + "-error.png")).string());
+    writePngDisplay(errorHeatmap(im.render, im.reference, -5.0f, 0.0f, &im.mask), (out / "img" / (stem + "-error.png")).string());
     images.push_back({{"technique", m.technique}, {"env", fs::path(m.env).stem().string()}, {"render", "img/" + stem + ".png"},
                       {"reference", "img/" + stem + "-reference.png"}, {"error", "img/" + stem + "-error.png"}});
   });
   json doc = {{"size", f.size}, {"frames", o.frames}, {"backends", o.backends},
-              {"error_definition", "against the exact reference (CPU) on the same pixels; rel_rmse = RMS |a-b| / RMS |b|, "
-                                   "max_rel = max |a-b| / RMS |b|, p99_rel = 99th percentile of |a-b| / (|b| + 1% RMS |b|)"},
-              {"heatmap_scale", "log10 relative error, -5 (left) .. 0 (right), Turbo"}};
+              {"display", {{"exposure_ev", c.output.exposure}, {"tonemap", toneMapName(c.output.tonemap)}}},
+              {"reference_quality", kReferenceQuality}, {"check_quality", kCheckQuality}, {"check_stride", kCheckStride},
+              {"well_above", report::kWellAbove},
+              {"error_definition", kErrorDefinition},
+              {"heatmap_scale", "log10 relative error, -5 (left) .. 0 (right), Turbo; grey: not the object"}};
   json rs = json::array();
   for (const auto& m : rows) rs.push_back(rowJson(m));
   doc["rows"] = rs;
   json tech = json::object();
   for (const Technique& t : techniques())
+  {
+    json ps = json::object();  // the config's values: what the defaults case measured
+    for (const ParamSpec& p : t.params) ps[p.name] = formatValue(p, c.params.at(t.name).all().at(p.name));
     tech[t.name] = {{"family", t.family}, {"summary", t.summary}, {"formula", t.formula},
-                    {"tolerance_reason", t.tolerance.reason}, {"has_reference", t.reference != nullptr}};
+                    {"tolerance_reason", t.tolerance.reason}, {"has_reference", t.reference != nullptr}, {"params", ps}};
+  }
   doc["techniques"] = tech;
   doc["images"] = images;
   fs::create_directories(out);
   std::ofstream(out / "bench.json") << doc.dump(2) << "\n";
   std::ofstream csv(out / "bench.csv");
-  csv << "technique,family,env,param,value,precompute_ms,frame_ms_osmesa,frame_ms_egl,cpu_ms,bytes,rel_rmse,max_rel,p99_rel,exact\n";
-  for (const auto& m : rows)
-    csv << m.technique << "," << m.family << "," << fs::path(m.env).stem().string() << "," << m.param << ",\"" << m.value
-        << "\"," << m.precomputeMs << "," << m.frameMsOsmesa << "," << m.frameMsEgl << "," << m.cpuMs << "," << m.bytes
-        << "," << m.relRmse << "," << m.maxRel << "," << m.p99Rel << "," << (m.exact ? 1 : 0) << "\n";
+  const json header = rowJson(report::Measurement{});
+  bool first = true;
+  for (const auto& [k, v] : header.items()) csv << (first ? "" : ",") << k, first = false;
+  csv << "\n";
+  for (const json& r : rs) {
+    first = true;
+    for (const auto& [k, v] : r.items()) csv << (first ? "" : ",") << csvCell(v), first = false;
+    csv << "\n";
+  }
   csv.close();
   if (!f.noReport) {
     // Charts and the HTML page: Debian's matplotlib through Debian's python (not the first on PATH).
@@ -139,6 +186,7 @@ int runBench(const BenchFlags& f) {
 // ------------------------------------------------------------------------------ advise
 struct AdviseFlags {
   std::string env, results, kind, config = std::string(SHADELAB_SOURCE_DIR) + "/config/default.toml";
+  std::string metric = "rel_rmse", cache;
   double maxError = -1;
   bool json = false;
 };
@@ -152,8 +200,15 @@ bool kindMatches(const std::string& kind, const std::string& family) {
   throw Error("--kind " + kind + ": expected irradiance, reflection, glossy or lights");
 }
 
+// The reference's own error in the advisor's measure (the bound the choice's figure carries).
+double refErrorOf(const report::Measurement& m, const std::string& metric) {
+  return metric == "display_rmse" ? m.refDisplayRmse : m.refRelRmse;
+}
+
 int runAdvise(const AdviseFlags& f) {
-  if (!(f.maxError > 0)) throw Error("--max-error must be a relative RMSE above 0 (e.g. 0.01 for 1%)");
+  report::errorOf(report::Measurement{}, f.metric);  // a known measure
+  if (!(f.maxError > 0))
+    throw Error("--max-error must be above 0 (a relative RMSE, e.g. 0.01 for 1%, or code values with --metric display_rmse)");
   std::vector<report::Measurement> rows;
   const std::string envStem = fs::path(f.env).stem().string();
   if (!f.results.empty()) {
@@ -162,33 +217,37 @@ int runAdvise(const AdviseFlags& f) {
     json doc;
     try {
       doc = json::parse(in);
+      for (const json& r : doc.at("rows"))
+        if (r.at("env") == envStem) rows.push_back(rowFrom(r));
     } catch (const std::exception& e) {
-      throw Error(f.results + ": not a bench.json (" + e.what() + ")");
+      throw Error(f.results + ": not a bench.json of this version (" + e.what() + "); run `shadelab bench` again");
     }
-    for (const json& r : doc.at("rows"))
-      if (r["env"] == envStem) rows.push_back(rowFrom(r));
     if (rows.empty()) throw Error(f.results + ": no measurements for environment '" + envStem + "'");
   } else {
-    BenchFlags b;
     report::SweepOptions o;
     o.envs = {f.env};
     o.backends = {"osmesa"};
+    o.cacheDir = f.cache;
     const LabConfig c = loadConfig(f.config, {}, registryCatalog());
+    for (const Technique& t : techniques())
+      if (kindMatches(f.kind, t.family)) o.techniques.push_back(t.name);
     Progress progress;
     rows = report::runSweep(c, o, std::ref(progress), nullptr);
   }
+  // Within budget: the figure plus the reference's own error (the true error is at most their sum).
+  auto err = [&](const report::Measurement& m) { return report::errorOf(m, f.metric); };
   std::vector<report::Measurement> ok, all;
   for (const auto& m : rows)
     if (kindMatches(f.kind, m.family) && !m.exact) all.push_back(m);
   for (const auto& m : all)
-    if (m.relRmse <= f.maxError) ok.push_back(m);
-  json doc = {{"env", envStem}, {"max_error", f.maxError}, {"kind", f.kind.empty() ? "any" : f.kind},
-              {"error", "relative RMSE against the exact reference"}};
+    if (err(m) + refErrorOf(m, f.metric) <= f.maxError) ok.push_back(m);
+  json doc = {{"env", envStem}, {"max_error", f.maxError}, {"kind", f.kind.empty() ? "any" : f.kind}, {"metric", f.metric},
+              {"error", f.metric + " over the object's pixels against the reference, plus the reference's own error"}};
   auto pick = [&](bool byMemory) {
     std::vector<report::Measurement> s = ok;
     std::sort(s.begin(), s.end(), [&](const auto& a, const auto& b) {
       const double ca = byMemory ? double(a.bytes) : report::totalMs(a), cb = byMemory ? double(b.bytes) : report::totalMs(b);
-      return ca != cb ? ca < cb : a.relRmse < b.relRmse;
+      return ca != cb ? ca < cb : err(a) < err(b);
     });
     json picks = json::array();
     for (size_t i = 0; i < std::min<size_t>(2, s.size()); ++i) {
@@ -203,19 +262,20 @@ int runAdvise(const AdviseFlags& f) {
   if (f.json) {
     std::cout << doc.dump(2) << "\n";
   } else if (ok.empty()) {
-    std::printf("nothing measured on %s is within rel RMSE %g; the most accurate was:\n", envStem.c_str(), f.maxError);
-    auto best = std::min_element(all.begin(), all.end(), [](auto& a, auto& b) { return a.relRmse < b.relRmse; });
+    std::printf("nothing measured on %s is within %s %g; the most accurate was:\n", envStem.c_str(), f.metric.c_str(), f.maxError);
+    auto best = std::min_element(all.begin(), all.end(), [&](auto& a, auto& b) { return err(a) < err(b); });
     if (best != all.end())
-      std::printf("  %s %s=%s: rel RMSE %.4g\n", best->technique.c_str(), best->param.c_str(), best->value.c_str(), best->relRmse);
+      std::printf("  %s %s=%s: %s %.4g (reference's own %.2g)\n", best->technique.c_str(), best->param.c_str(),
+                  best->value.c_str(), f.metric.c_str(), err(*best), refErrorOf(*best, f.metric));
   } else {
     for (const char* by : {"by_time", "by_memory"}) {
       std::printf("%s (%s):\n", by, envStem.c_str());
-      for (const json& r : doc[by])
-        std::printf("  %-10s %-22s %s%s%s  rel RMSE %.4g  total %.2f ms  precompute %.1f ms  %zu bytes\n",
-                    r["rank"].get<std::string>().c_str(), r["technique"].get<std::string>().c_str(),
-                    r["param"].get<std::string>().c_str(), r["param"] == "" ? "defaults" : "=",
-                    r["value"].get<std::string>().c_str(), double(r["rel_rmse"]),
-                    report::totalMs(rowFrom(r)), double(r["precompute_ms"]), size_t(r["bytes"]));
+      for (const json& r : doc[by]) {
+        const report::Measurement m = rowFrom(r);
+        std::printf("  %-10s %-22s %s%s%s  %s %.4g (reference's own %.2g)  total %.2f ms  precompute %.1f ms  %zu bytes\n",
+                    r["rank"].get<std::string>().c_str(), m.technique.c_str(), m.param.c_str(), m.param.empty() ? "defaults" : "=",
+                    m.value.c_str(), f.metric.c_str(), err(m), refErrorOf(m, f.metric), report::totalMs(m), m.precomputeMs, m.bytes);
+      }
     }
   }
   return ok.empty() ? 1 : 0;
@@ -235,10 +295,14 @@ std::function<int()> addBenchCommands(CLI::App& app) {
   bench->add_option("--out,-o", b->out, "output folder")->capture_default_str();
   bench->add_flag("--no-report", b->noReport, "CSV and JSON only, no charts or HTML");
   bench->add_flag("--json", b->json, "print the rows as JSON");
+  bench->add_option("--cache", b->cache, "folder for references kept between runs (default: OUT/reference-cache)");
+  bench->add_flag("--no-cache", b->noCache, "render every reference again, keep none");
   auto a = std::make_shared<AdviseFlags>();
   auto* advise = app.add_subcommand("advise", "the cheapest technique and parameters whose measured error is within a budget");
   advise->add_option("--env,-e", a->env, "environment")->required();
-  advise->add_option("--max-error", a->maxError, "relative RMSE budget, e.g. 0.01")->required();
+  advise->add_option("--max-error", a->maxError, "error budget in the --metric's units, e.g. 0.01")->required();
+  advise->add_option("--metric", a->metric, "rel_rmse (linear) | display_rmse (8-bit sRGB code values)")->capture_default_str();
+  advise->add_option("--cache", a->cache, "folder for references kept between runs when measuring now");
   advise->add_option("--kind", a->kind, "irradiance | reflection | glossy | lights");
   advise->add_option("--results", a->results, "a bench.json to choose from (default: measure now)");
   advise->add_option("--config,-c", a->config, "config for the scene when measuring")->capture_default_str();

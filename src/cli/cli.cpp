@@ -22,6 +22,7 @@
 #include "cli/view.h"
 #include "core/error.h"
 #include "render/frame.h"
+#include "render/job.h"
 #include "technique/registry.h"
 
 namespace shadelab::cli {
@@ -96,16 +97,10 @@ std::vector<const Technique*> selected(const LabConfig& c) {
   return out;
 }
 
-RenderJob jobFor(const LabConfig& c, const Technique& t, const Environment& env) {
-  RenderJob j;
-  j.technique = &t;
-  j.params = c.params.at(t.name);
-  j.camera = c.camera;
-  j.object = c.sceneObject();
-  j.width = c.output.width;
-  j.height = c.output.height;
-  j.env = &env;
-  j.lights = c.lights;
+// The one config -> job path (render/job.h), with the reference's quality for this command.
+RenderJob jobFor(const LabConfig& c, const Technique& t, const Environment& env, int referenceQuality = 1) {
+  RenderJob j = jobFromConfig(c, t, env);
+  j.referenceQuality = referenceQuality;
   return j;
 }
 
@@ -118,7 +113,8 @@ std::vector<Precomputed> precomputeAll(const LabConfig& c, const std::vector<con
 
 // Renders with one backend, reusing one GL context for every technique.
 std::vector<Image> renderAll(const LabConfig& c, const std::vector<const Technique*>& ts, const Environment& env,
-                             const std::vector<Precomputed>& pres, const std::string& backend, std::string& description) {
+                             const std::vector<Precomputed>& pres, const std::string& backend, std::string& description,
+                             int referenceQuality = 1) {
   std::vector<Image> images;
   std::unique_ptr<GlRenderer> gl;
   if (isGlBackend(backend)) {
@@ -132,7 +128,7 @@ std::vector<Image> renderAll(const LabConfig& c, const std::vector<const Techniq
     throw Error("unknown backend '" + backend + "' (known: osmesa, egl, egl-gl, cpu, reference)");
   }
   for (size_t i = 0; i < ts.size(); ++i) {
-    const RenderJob job = jobFor(c, *ts[i], env);
+    const RenderJob job = jobFor(c, *ts[i], env, referenceQuality);
     // An exact technique is its own reference.
     const bool ref = backend == "reference" && ts[i]->reference;
     images.push_back(gl ? gl->render(job, pres[i]) : renderCpu(job, pres[i], ref));
@@ -193,8 +189,9 @@ int cmdRender(const SceneFlags& f, const std::string& out) {
 // ------------------------------------------------------------------------------ compare
 struct CompareFlags {
   std::string a = "osmesa", b = "cpu", out;
-  double failRmse = -1, warnRmse = -1, failOutliers = -1;
-  bool json = false;
+  double failRmse = -1, warnRmse = -1, failOutliers = -1, failP99 = -1;
+  int referenceQuality = kReferenceQuality;
+  bool json = false, wholeFrame = false;
 };
 
 int cmdCompare(const SceneFlags& f, const CompareFlags& cf) {
@@ -203,38 +200,44 @@ int cmdCompare(const SceneFlags& f, const CompareFlags& cf) {
   const Environment env = loadEnvironment(c.environment.file, c.environment.rotation, c.environment.exposure);
   std::string da, db;
   const std::vector<Precomputed> pres = precomputeAll(c, ts, env);
-  const std::vector<Image> ia = renderAll(c, ts, env, pres, cf.a, da);
-  const std::vector<Image> ib = renderAll(c, ts, env, pres, cf.b, db);
+  const std::vector<Image> ia = renderAll(c, ts, env, pres, cf.a, da, cf.referenceQuality);
+  const std::vector<Image> ib = renderAll(c, ts, env, pres, cf.b, db, cf.referenceQuality);
   int worst = 0;
   json results = json::array();
   for (size_t i = 0; i < ts.size(); ++i) {
     const Tolerance& tol = ts[i]->tolerance;
-    const double failR = cf.failRmse >= 0 ? cf.failRmse : tol.relRmse;
-    const double warnR = cf.warnRmse >= 0 ? cf.warnRmse : 0.5 * failR;
-    const double failO = cf.failOutliers >= 0 ? cf.failOutliers : tol.outlierFraction;
-    const DiffStats d = diffImages(ia[i], ib[i]);
-    const bool fail = d.nonFinite > 0 || d.relRmse > failR || d.outlierFraction > failO;
-    const int code = fail ? 2 : (d.relRmse > warnR ? 1 : 0);
+    FailLevels lv{cf.failRmse >= 0 ? cf.failRmse : tol.relRmse, 0, cf.failOutliers >= 0 ? cf.failOutliers : tol.outlierFraction,
+                  cf.failP99 >= 0 ? cf.failP99 : tol.p99Rel};
+    lv.warnRelRmse = cf.warnRmse >= 0 ? cf.warnRmse : 0.5 * lv.relRmse;
+    // Over the object's pixels (the background is the environment, not the technique).
+    const PixelMask mask = surfaceMask(jobFor(c, *ts[i], env));
+    const PixelMask* m = cf.wholeFrame ? nullptr : &mask;
+    const DiffStats d = diffImages(ia[i], ib[i], DiffOptions{m, displayOf(c)});
+    const int code = verdict(d, lv);
     worst = std::max(worst, code);
-    const char* verdict = code == 0 ? "PASS" : code == 1 ? "WARN" : "FAIL";
+    const char* verdictName = code == 0 ? "PASS" : code == 1 ? "WARN" : "FAIL";
     std::string heatmap;
     if (!cf.out.empty()) {
       heatmap = (fs::path(cf.out) / (ts[i]->name + "-" + objectKindName(c.object) + "-" + cf.a + "-vs-" + cf.b + "-error.png")).string();
-      writePngDisplay(errorHeatmap(ia[i], ib[i]), heatmap);
+      writePngDisplay(errorHeatmap(ia[i], ib[i], -5.0f, 0.0f, m), heatmap);
     }
     json r = {{"technique", ts[i]->name}, {"a", cf.a}, {"b", cf.b}, {"a_device", da}, {"b_device", db},
-              {"width", c.output.width}, {"height", c.output.height},
-              {"rmse", d.rmse}, {"rel_rmse", d.relRmse}, {"max_abs", d.maxAbs}, {"max_pixel", {d.maxX, d.maxY}},
+              {"width", c.output.width}, {"height", c.output.height}, {"over", cf.wholeFrame ? "frame" : "surface"},
+              {"pixels", d.pixels}, {"rmse", d.rmse}, {"rel_rmse", d.relRmse}, {"max_abs", d.maxAbs},
+              {"max_pixel", {d.maxX, d.maxY}}, {"max_abs_over_peak", d.maxAbsOverPeak}, {"max_rel", d.maxRel},
               {"p99_rel", d.p99Rel}, {"outlier_fraction", d.outlierFraction}, {"non_finite", d.nonFinite},
-              {"fail_rel_rmse", failR}, {"warn_rel_rmse", warnR}, {"fail_outlier_fraction", failO},
-              {"tolerance_reason", tol.reason}, {"verdict", verdict}};
+              {"display_rmse", d.displayRmse}, {"display_max", d.displayMax},
+              {"fail_rel_rmse", lv.relRmse}, {"warn_rel_rmse", lv.warnRelRmse}, {"fail_outlier_fraction", lv.outlierFraction},
+              {"fail_p99_rel", lv.p99Rel}, {"tolerance_reason", tol.reason}, {"verdict", verdictName}};
+    if (cf.b == "reference" || cf.a == "reference") r["reference_quality"] = cf.referenceQuality;
     if (!heatmap.empty()) r["heatmap"] = heatmap, r["heatmap_scale"] = "log10 relative error, -5 (left) .. 0 (right), Turbo";
     results.push_back(r);
     if (!cf.json) {
-      std::printf("%s %s: %s vs %s  RMSE %.3g  rel RMSE %.3g (fail > %.3g)  max %.3g at (%d, %d)  p99 rel %.3g  "
-                  "outliers %.3g%% (fail > %.3g%%)\n",
-                  verdict, ts[i]->name.c_str(), cf.a.c_str(), cf.b.c_str(), d.rmse, d.relRmse, failR, d.maxAbs,
-                  d.maxX, d.maxY, d.p99Rel, 100 * d.outlierFraction, 100 * failO);
+      std::printf("%s %s: %s vs %s over %zu %s pixels  rel RMSE %.3g (fail > %.3g)  p99 rel %.3g (fail > %.3g)  max rel %.3g  "
+                  "max %.3g at (%d, %d) = %.3g of the peak  display RMSE %.3g, max %.3g code values  outliers %.3g%% (fail > %.3g%%)\n",
+                  verdictName, ts[i]->name.c_str(), cf.a.c_str(), cf.b.c_str(), d.pixels, cf.wholeFrame ? "frame" : "surface",
+                  d.relRmse, lv.relRmse, d.p99Rel, lv.p99Rel, d.maxRel, d.maxAbs, d.maxX, d.maxY, d.maxAbsOverPeak,
+                  d.displayRmse, d.displayMax, 100 * d.outlierFraction, 100 * lv.outlierFraction);
       if (!heatmap.empty()) std::printf("  heatmap %s (log10 relative error -5 .. 0, scale bar at the bottom)\n", heatmap.c_str());
     }
   }
@@ -350,6 +353,10 @@ int run(int argc, char** argv) {
   compare->add_option("--fail-rel-rmse", cf.failRmse, "fail above this relative RMSE (default: the technique's tolerance)");
   compare->add_option("--warn-rel-rmse", cf.warnRmse, "warn above this relative RMSE (default: half the fail level)");
   compare->add_option("--fail-outliers", cf.failOutliers, "fail above this share of pixels over 2% error (default: the technique's)");
+  compare->add_option("--fail-p99-rel", cf.failP99, "fail above this 99th percentile of the per-pixel relative error (default: the technique's)");
+  compare->add_option("--reference-quality", cf.referenceQuality, "sample multiplier of 'reference' (bench measures against the same)")
+      ->capture_default_str()->check(CLI::Range(1, 64));
+  compare->add_flag("--whole-frame", cf.wholeFrame, "measure every pixel, background included (default: the object's pixels)");
   compare->add_flag("--json", cf.json, "print the figures as JSON");
 
   SceneFlags ef;

@@ -8,6 +8,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "core/diff.h"
 #include "core/error.h"
 #include "mapping/maps.h"
 #include "reflection/mirror_common.h"
@@ -55,25 +56,13 @@ std::vector<glm::vec3> fibonacci(int n) {
   return d;
 }
 
-struct Accuracy {
-  double relRmse, maxRel, p99Rel;
-};
-// Map lookup against the source's own lookup over uniform directions (both bilinear, level 0).
-Accuracy lookupAccuracy(const maps::MapImage& src, const maps::MapImage& map, const std::vector<glm::vec3>& dirs) {
-  std::vector<double> rel(dirs.size());
-  double se = 0, sr = 0, floor = 0;
-  for (const glm::vec3& d : dirs) floor += glm::length(src.lookup(d));
-  floor = 0.01 * floor / dirs.size();
-#pragma omp parallel for reduction(+ : se, sr)
-  for (size_t i = 0; i < dirs.size(); ++i) {
-    const glm::dvec3 a(map.lookup(dirs[i])), b(src.lookup(dirs[i]));
-    se += glm::dot(a - b, a - b);
-    sr += glm::dot(b, b);
-    rel[i] = glm::length(a - b) / (glm::length(b) + floor);
-  }
-  std::vector<double> sorted = rel;
-  std::sort(sorted.begin(), sorted.end());
-  return {std::sqrt(se / sr), sorted.back(), sorted[size_t(0.99 * (sorted.size() - 1))]};
+// Map lookup against the source's own lookup over uniform directions (both bilinear, level 0),
+// the figures of core/diff.h.
+DiffStats lookupAccuracy(const maps::MapImage& src, const maps::MapImage& map, const std::vector<glm::vec3>& dirs) {
+  std::vector<glm::dvec3> a(dirs.size()), b(dirs.size());
+#pragma omp parallel for
+  for (size_t i = 0; i < dirs.size(); ++i) a[i] = glm::dvec3(map.lookup(dirs[i])), b[i] = glm::dvec3(src.lookup(dirs[i]));
+  return diffValues(a, b);
 }
 
 int runConvert(const std::string& from, const std::string& fromMap, const std::string& to, int size,
@@ -119,9 +108,10 @@ int runMaps(int size, bool asJson, const std::string& env) {
       for (int texels : {6 * 32 * 32, 6 * 64 * 64, 6 * 128 * 128, 6 * 256 * 256}) {
         const int n = std::max(1, int(std::lround(std::sqrt(double(texels) / (m.aspectW * m.aspectH)))));
         const maps::MapImage mi = maps::makeMapImage(m, maps::resample(*source, m, m.aspectW * n, m.aspectH * n), m.name);
-        const Accuracy a = lookupAccuracy(*source, mi, dirs);
+        const DiffStats a = lookupAccuracy(*source, mi, dirs);
         acc.push_back({{"texels", m.aspectW * m.aspectH * n * n}, {"bytes_rgba32f", 16 * m.aspectW * m.aspectH * n * n},
-                       {"rel_rmse", a.relRmse}, {"max_rel", a.maxRel}, {"p99_rel", a.p99Rel}});
+                       {"rel_rmse", a.relRmse}, {"max_rel", a.maxRel}, {"p99_rel", a.p99Rel},
+                       {"max_abs_over_peak", a.maxAbsOverPeak}});
       }
       r["lookup_error_vs_source"] = acc;
     }

@@ -65,7 +65,7 @@ int runPrefilter(const Flags& f) {
   if (f.check > 0) {
     std::printf("against brute force over the %dx%d source, %d texels per level:\n", env.map.width(), env.map.height(), f.check);
     for (const glossy::LevelError& e : glossy::compareWithBrute(chain, full, s, f.check))
-      std::printf("level %d: rel RMSE %.5f  max rel %.4f  (%d texels)\n", e.level, e.relRmse, e.maxRel, e.samples);
+      std::printf("level %d: rel RMSE %.5f  p99 rel %.4f  max rel %.4f  (%d texels)\n", e.level, e.relRmse, e.p99Rel, e.maxRel, e.samples);
   }
   return 0;
 }

@@ -26,9 +26,17 @@ struct ParamSpec {
   // Values `shadelab bench` tries (one parameter varied at a time, the rest at their defaults);
   // empty: the default only. Meant for representation parameters (size, order, samples).
   std::vector<ParamValue> sweep;
+  // The parameter changes what is approximated (a material's exponent), not only how: the bench
+  // renders the reference again for each of its sweep values.
+  bool sweepChangesReference = false;
   ParamSpec sweeping(std::vector<ParamValue> values) const {
     ParamSpec s = *this;
     s.sweep = std::move(values);
+    return s;
+  }
+  ParamSpec sweepingMaterial(std::vector<ParamValue> values) const {
+    ParamSpec s = sweeping(std::move(values));
+    s.sweepChangesReference = true;
     return s;
   }
 

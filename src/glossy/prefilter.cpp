@@ -7,6 +7,7 @@
 #include <map>
 #include <random>
 
+#include "core/diff.h"
 #include "core/error.h"
 #include "mapping/equirect.h"
 
@@ -441,29 +442,21 @@ std::vector<LevelError> compareWithBrute(const cube::CubeTexture& chain, const S
   std::vector<LevelError> out;
   for (int k = 1; k < s.levels; ++k) {
     const Sampled m = sampleLevel(chain, src, s, k, samples, rng, edgesOnly);
-    double se = 0, sr = 0, maxRel = 0;
-    for (size_t q = 0; q < m.got.size(); ++q) {
-      const glm::dvec3 d = m.got[q] - m.want[q];
-      se += glm::dot(d, d);
-      sr += glm::dot(m.want[q], m.want[q]);
-      maxRel = std::max(maxRel, glm::length(d) / std::max(glm::length(m.want[q]), 1e-12));
-    }
-    out.push_back({k, levelExponent(s, k), std::sqrt(se / sr), maxRel, int(m.got.size()), m.seconds / m.got.size()});
+    const DiffStats d = diffValues(m.got, m.want);  // the lab's one error module
+    out.push_back({k, levelExponent(s, k), d.relRmse, d.maxRel, d.p99Rel, int(m.got.size()), m.seconds / m.got.size()});
   }
   return out;
 }
 
 double pooledRelRmse(const cube::CubeTexture& chain, const Source& src, const ChainSpec& s, int samples, unsigned seed) {
   std::mt19937 rng(seed);
-  double se = 0, sr = 0;
+  std::vector<glm::dvec3> got, want;
   for (int k = 1; k < s.levels; ++k) {
     const Sampled m = sampleLevel(chain, src, s, k, samples, rng, false);
-    for (size_t q = 0; q < m.got.size(); ++q) {
-      se += glm::dot(m.got[q] - m.want[q], m.got[q] - m.want[q]);
-      sr += glm::dot(m.want[q], m.want[q]);
-    }
+    got.insert(got.end(), m.got.begin(), m.got.end());
+    want.insert(want.end(), m.want.begin(), m.want.end());
   }
-  return std::sqrt(se / sr);
+  return diffValues(got, want).relRmse;
 }
 
 }  // namespace shadelab::glossy

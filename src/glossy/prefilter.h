@@ -74,10 +74,10 @@ Texture2D prefilterMap(const cube::CubeTexture& box, const ChainSpec& s, const m
 cube::CubeTexture prefilterBrute(const cube::CubeTexture& box, const Source& src, const ChainSpec& s);
 // A chain against brute force over the source at texel centres: `samples` random texels per
 // level k >= 1 (all where a level has fewer), or on the faces' border texels only (edgesOnly).
-// relRmse = sqrt(sum |a-b|^2 / sum |b|^2).
+// The figures of core/diff.h (relRmse = sqrt(sum |a-b|^2 / sum |b|^2), per-texel relative max, p99).
 struct LevelError {
   int level;
-  double exponent, relRmse, maxRel;
+  double exponent, relRmse, maxRel, p99Rel;
   int samples;
   double bruteSecondsPerTexel;  // measured on these samples
 };

@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "render/frame.h"
+#include "render/job.h"
 
 namespace shadelab {
 
@@ -30,6 +31,21 @@ Image renderCpu(const RenderJob& job, const Precomputed& pre, bool reference) {
 #pragma omp parallel for schedule(dynamic, 4)
   for (int y = 0; y < job.height; ++y)
     for (int x = 0; x < job.width; ++x)
+      img.at(x, y) = renderPixel(f, job.object, *job.env, shade, toRadiance, glm::vec2(x + 0.5f, y + 0.5f));
+  return img;
+}
+
+// Declared in render/job.h (the bench's check of a reference's own error).
+Image renderCpuLattice(const RenderJob& job, const Precomputed& pre, bool reference, int stride) {
+  const Technique& t = *job.technique;
+  if (reference && !t.reference) throw Error("technique '" + t.name + "' is exact: it has no separate reference");
+  const CameraFrame f = cameraFrame(job.camera, job.width, job.height);
+  const CpuShader shade = (reference ? t.reference : t.cpu)(ShadeInputs{job.params, pre, *job.env, job.lights, job.referenceQuality});
+  const float toRadiance = quantityToRadiance(t.quantity);
+  Image img(job.width, job.height);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int y = 0; y < job.height; y += stride)
+    for (int x = 0; x < job.width; x += stride)
       img.at(x, y) = renderPixel(f, job.object, *job.env, shade, toRadiance, glm::vec2(x + 0.5f, y + 0.5f));
   return img;
 }

@@ -8,6 +8,8 @@
 #include "core/diff.h"
 #include "core/error.h"
 #include "render/frame.h"
+#include "render/job.h"
+#include "report/reference_cache.h"
 #include "scene/environment.h"
 
 namespace shadelab::report {
@@ -24,7 +26,7 @@ std::vector<SweepCase> sweepCases(const Technique& t, const ParamValues& base) {
       if (v == base.all().at(p.name)) continue;  // the defaults case covers it
       ParamValues pv = base;
       pv.set(p.name, v);
-      cases.push_back({&t, pv, p.name, formatValue(p, v)});
+      cases.push_back({&t, pv, p.name, formatValue(p, v), p.sweepChangesReference});
     }
   return cases;
 }
@@ -37,14 +39,21 @@ double frameMs(const Measurement& m) {
 
 double totalMs(const Measurement& m) { return std::max(m.precomputeMs, 0.0) + frameMs(m); }
 
-std::vector<size_t> paretoFront(const std::vector<Measurement>& rows, bool byMemory) {
+double errorOf(const Measurement& m, const std::string& metric) {
+  if (metric == "rel_rmse") return m.relRmse;
+  if (metric == "display_rmse") return m.displayRmse;
+  throw Error("error measure '" + metric + "': expected rel_rmse or display_rmse");
+}
+
+std::vector<size_t> paretoFront(const std::vector<Measurement>& rows, bool byMemory, const std::string& metric) {
   std::vector<size_t> front;
   auto cost = [&](const Measurement& m) { return byMemory ? double(m.bytes) : totalMs(m); };
+  auto err = [&](size_t i) { return errorOf(rows[i], metric); };
   for (size_t i = 0; i < rows.size(); ++i) {
     bool dominated = false;
     for (size_t j = 0; j < rows.size() && !dominated; ++j)
-      dominated = j != i && cost(rows[j]) <= cost(rows[i]) && rows[j].relRmse <= rows[i].relRmse &&
-                  (cost(rows[j]) < cost(rows[i]) || rows[j].relRmse < rows[i].relRmse);
+      dominated = j != i && cost(rows[j]) <= cost(rows[i]) && err(j) <= err(i) &&
+                  (cost(rows[j]) < cost(rows[i]) || err(j) < err(i));
     if (!dominated) front.push_back(i);
   }
   return front;
@@ -60,6 +69,38 @@ static double medianMs(int runs, const std::function<void()>& f) {
   std::nth_element(ms.begin(), ms.begin() + ms.size() / 2, ms.end());
   return ms[ms.size() / 2];
 }
+
+namespace {
+
+// The reference of one job at kReferenceQuality and its check at kCheckQuality on the lattice,
+// from the cache when it has them. An exact technique's reference is its own twin.
+CachedReference referenceFor(const RenderJob& base, const std::function<Precomputed()>& precompute, const std::string& cacheDir,
+                             bool& cached) {
+  RenderJob job = base;
+  const bool exact = job.technique->reference == nullptr;
+  const std::string key = referenceKey(job);
+  if (auto hit = readCachedReference(cacheDir, key); hit && hit->reference.width == job.width && hit->reference.height == job.height) {
+    cached = true;
+    return *hit;
+  }
+  cached = false;
+  const auto t0 = Clock::now();
+  const Precomputed pre = precompute();
+  CachedReference r;
+  job.referenceQuality = kReferenceQuality;
+  r.reference = renderCpu(job, pre, !exact);
+  if (exact) {
+    r.check = r.reference;
+  } else {
+    job.referenceQuality = kCheckQuality;
+    r.check = renderCpuLattice(job, pre, true, kCheckStride);
+  }
+  r.renderMs = msSince(t0);
+  writeCachedReference(cacheDir, key, r);
+  return r;
+}
+
+}  // namespace
 
 std::vector<Measurement> runSweep(const LabConfig& c, const SweepOptions& o,
                                   const std::function<void(size_t, size_t, const std::string&)>& progress,
@@ -79,19 +120,19 @@ std::vector<Measurement> runSweep(const LabConfig& c, const SweepOptions& o,
   for (const Technique* t : ts) total += sweepCases(*t, c.params.at(t->name)).size() * envs.size();
   size_t done = 0;
   std::vector<Measurement> rows;
+  const DisplaySpec display = displayOf(c);
   for (const Environment& env : envs)
     for (const Technique* t : ts) {
-      RenderJob job;
-      job.technique = t;
-      job.camera = c.camera;
-      job.object = c.sceneObject();
+      // The config's scene (render/job.h: lights included) at the bench's frame size.
+      RenderJob job = jobFromConfig(c, *t, env);
       job.width = o.width;
       job.height = o.height;
-      job.env = &env;
-      // The reference ignores representation parameters: render it once per technique and env.
-      job.params = c.params.at(t->name);
-      const Precomputed basePre = precomputeFor(job);
-      const Image reference = renderCpu(job, basePre, t->reference != nullptr);
+      const PixelMask mask = surfaceMask(job), checked = onLattice(mask, kCheckStride);
+      // Representation parameters leave the reference alone: one per technique and env, unless a
+      // swept parameter changes what is approximated (then one per such case).
+      bool baseCached = false;
+      const CachedReference baseRef = referenceFor(job, [&] { return precomputeFor(job); }, o.cacheDir, baseCached);
+      bool baseTimed = false;
       for (const SweepCase& sc : sweepCases(*t, c.params.at(t->name))) {
         Measurement m;
         m.technique = t->name;
@@ -100,11 +141,19 @@ std::vector<Measurement> runSweep(const LabConfig& c, const SweepOptions& o,
         m.param = sc.param;
         m.value = sc.value;
         m.exact = t->reference == nullptr;
+        m.referenceQuality = kReferenceQuality;
         job.params = sc.params;
         auto t0 = Clock::now();
         const Precomputed pre = precomputeFor(job);
         m.precomputeMs = msSince(t0);
         m.bytes = pre.bytes() + (t->readsEnvironmentMap ? env.map.bytes() : 0);
+        CachedReference ownRef;
+        bool ownCached = false;
+        if (sc.changesReference) ownRef = referenceFor(job, [&] { return pre; }, o.cacheDir, ownCached);
+        const CachedReference& ref = sc.changesReference ? ownRef : baseRef;
+        m.referenceCached = sc.changesReference ? ownCached : baseCached;
+        if (sc.changesReference || !baseTimed) m.referenceMs = m.referenceCached ? 0 : ref.renderMs;
+        baseTimed = baseTimed || !sc.changesReference;
         Image shown;
         for (size_t b = 0; b < gls.size(); ++b) {
           gls[b]->prepare(job, pre);
@@ -117,12 +166,26 @@ std::vector<Measurement> runSweep(const LabConfig& c, const SweepOptions& o,
         Image cpu = renderCpu(job, pre);
         m.cpuMs = msSince(t0);
         if (shown.empty()) shown = std::move(cpu);
-        const DiffStats d = diffImages(shown, reference);
+        const DiffStats d = diffImages(shown, ref.reference, DiffOptions{&mask, display});
+        m.pixels = d.pixels;
         m.relRmse = d.relRmse;
-        m.maxRel = d.maxAbs / std::max(d.refRms, 1e-30);
+        m.maxRel = d.maxRel;
         m.p99Rel = d.p99Rel;
+        m.maxAbsOverPeak = d.maxAbsOverPeak;
+        m.displayRmse = d.displayRmse;
+        m.displayMax = d.displayMax;
+        m.frameRelRmse = diffImages(shown, ref.reference).relRmse;
+        if (!m.exact) {
+          const DiffStats r = diffImages(ref.reference, ref.check, DiffOptions{&checked, display});
+          m.refPixels = r.pixels;
+          m.refRelRmse = r.relRmse;
+          m.refP99Rel = r.p99Rel;
+          m.refDisplayRmse = r.displayRmse;
+          m.relNearReference = m.relRmse < kWellAbove * m.refRelRmse;
+          m.displayNearReference = m.displayRmse < kWellAbove * m.refDisplayRmse;
+        }
         rows.push_back(m);
-        if (sc.param.empty() && onDefaultCase) onDefaultCase(m, CaseImages{shown, reference});
+        if (sc.param.empty() && onDefaultCase) onDefaultCase(m, CaseImages{shown, ref.reference, mask});
         progress(++done, total, t->name);
       }
     }

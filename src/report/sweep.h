@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/config.h"
+#include "core/diff.h"
 #include "core/image.h"
 #include "technique/registry.h"
 
@@ -16,6 +17,7 @@ struct SweepCase {
   const Technique* technique;
   ParamValues params;
   std::string param, value;  // the swept parameter and its value ("" for the defaults)
+  bool changesReference = false;  // ParamSpec::sweepChangesReference
 };
 // The defaults, then one case per sweep value of each parameter that has a sweep.
 std::vector<SweepCase> sweepCases(const Technique& t, const ParamValues& base);
@@ -24,11 +26,24 @@ struct Measurement {
   std::string technique, family, env, param, value;
   double precomputeMs = 0, frameMsOsmesa = -1, frameMsEgl = -1, cpuMs = 0;
   size_t bytes = 0;
-  // Against the exact reference on the same pixels: relative RMSE, max |a - b| over the
-  // reference's RMS radiance, 99th percentile of the per-pixel relative error.
-  double relRmse = 0, maxRel = 0, p99Rel = 0;
-  bool exact = false;                          // the technique is its own reference
+  // Against the technique's reference (at kReferenceQuality, render/job.h) over the object's
+  // pixels, the figures of core/diff.h; display space after the config's exposure and tone map.
+  size_t pixels = 0;
+  double relRmse = 0, maxRel = 0, p99Rel = 0, maxAbsOverPeak = 0, displayRmse = 0, displayMax = 0;
+  double frameRelRmse = 0;  // relative RMSE over the whole frame, background included
+  // The reference's own error: the reference against itself at kCheckQuality on the refPixels
+  // object pixels of the kCheckStride lattice, the same figures (0 for an exact technique, whose
+  // reference is its own twin).
+  int referenceQuality = 1;
+  size_t refPixels = 0;
+  double refRelRmse = 0, refP99Rel = 0, refDisplayRmse = 0;
+  double referenceMs = 0;        // rendering both references (0 when read from the cache)
+  bool referenceCached = false;
+  // A figure under kWellAbove times the reference's own error says little about the technique.
+  bool relNearReference = false, displayNearReference = false;
+  bool exact = false;  // the technique is its own reference
 };
+inline constexpr double kWellAbove = 3.0;
 
 struct SweepOptions {
   std::vector<std::string> envs;        // files
@@ -37,10 +52,12 @@ struct SweepOptions {
   int width = 192, height = 108;  // small: brute-force references are slow
   int frames = 5;                 // timed GL frames per case (after one warm-up)
   bool images = true;             // keep the default case's images for the report
+  std::string cacheDir;           // converged references kept here between runs ("" : none)
 };
 
 struct CaseImages {
   Image render, reference;
+  PixelMask mask;
 };
 
 // Runs the sweep for the config's scene; progress(done, total) after each case.
@@ -48,8 +65,11 @@ std::vector<Measurement> runSweep(const LabConfig& c, const SweepOptions& o,
                                   const std::function<void(size_t, size_t, const std::string&)>& progress,
                                   const std::function<void(const Measurement&, const CaseImages&)>& onDefaultCase);
 
+// The measure a chart or the advisor ranks by: "rel_rmse" or "display_rmse".
+double errorOf(const Measurement& m, const std::string& metric);  // throws Error for another name
+
 // Pareto front of (time, error): no other row is both faster and more accurate. Indices.
-std::vector<size_t> paretoFront(const std::vector<Measurement>& rows, bool byMemory);
+std::vector<size_t> paretoFront(const std::vector<Measurement>& rows, bool byMemory, const std::string& metric = "rel_rmse");
 double frameMs(const Measurement& m);  // osmesa, else egl, else the CPU twin
 double totalMs(const Measurement& m);  // precompute + one frame: what ranking and charts use
 

@@ -51,6 +51,9 @@ struct Tolerance {
   float relRmse;          // sqrt(mean |a-b|^2) / sqrt(mean |b|^2)
   float outlierFraction;  // share of pixels allowed over 2% relative error (silhouette pixels)
   const char* reason;
+  // 99th percentile of the per-pixel relative error over the object's pixels (core/diff.h):
+  // catches a systematic error in a dim region that relRmse, weighted by energy, cannot see.
+  float p99Rel = 1e-3f;
 };
 
 struct Technique {

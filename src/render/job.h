@@ -1,0 +1,36 @@
+// The one path from a config to a render job (render, compare, eval, bench, advise, view), and
+// the pixels an error figure is measured over.
+#pragma once
+#include "core/config.h"
+#include "core/diff.h"
+#include "render/frame.h"
+
+namespace shadelab {
+
+// The sample multiplier of the reference that `bench` and `compare --against reference` measure
+// against, and how `bench` measures that reference's own error: its difference from the
+// reference at kCheckQuality (four times the samples or nodes) on every kCheckStride-th pixel of
+// every kCheckStride-th row (a sixteenth of the pixels: the check costs a quarter of the
+// reference, not four times it).
+inline constexpr int kReferenceQuality = 1;
+inline constexpr int kCheckQuality = 4;
+inline constexpr int kCheckStride = 4;
+
+// renderCpu() on the pixels (x, y) with x and y multiples of stride only; the others are black.
+Image renderCpuLattice(const RenderJob& job, const Precomputed& pre, bool reference, int stride);
+// The pixels of m on that lattice.
+PixelMask onLattice(const PixelMask& m, int stride);
+
+// The config's scene for technique t: its parameters, camera, object, lights, output size and
+// the environment (which must outlive the job). Callers may then change what they own (the
+// bench its frame size, the app its orbit camera and edited parameters).
+RenderJob jobFromConfig(const LabConfig& c, const Technique& t, const Environment& env);
+
+// The pixels whose centre ray hits the object: the CPU ray cast both render paths do
+// (renderPixel() in cpu_renderer.cpp and glsl/common/frame_fs.glsl).
+PixelMask surfaceMask(const RenderJob& job);
+
+// The display a config's PNGs are seen through.
+inline DisplaySpec displayOf(const LabConfig& c) { return {c.output.exposure, c.output.tonemap}; }
+
+}  // namespace shadelab
