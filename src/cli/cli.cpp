@@ -311,6 +311,7 @@ int cmdList(bool asJson) {
                      {"quantity", quantityName(t.quantity)}, {"glsl", "glsl/" + t.glsl},
                      {"precompute", t.precompute != nullptr}, {"parameters", ps},
                      {"tolerance", {{"rel_rmse", t.tolerance.relRmse}, {"outlier_fraction", t.tolerance.outlierFraction},
+                                    {"p99_rel", t.tolerance.p99Rel},
                                     {"reason", t.tolerance.reason}}}});
     }
     std::cout << all.dump(2) << "\n";
