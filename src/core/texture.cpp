@@ -101,4 +101,17 @@ float lodFromUvDerivatives(glm::vec2 dx, glm::vec2 dy, glm::vec2 size, int maxLe
   return std::clamp(std::log2(std::max(rho, 1e-8f)), 0.0f, float(maxLevel));
 }
 
+Image bilinearUpsample(const Texture2D& t, int factor) {
+  if (factor <= 1) return t.levels[0];
+  const int w = t.width() * factor, h = t.height() * factor;
+  Image out(w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) out.at(x, y) = t.bilinear(0, glm::vec2((x + 0.5f) / w, (y + 0.5f) / h));
+  return out;
+}
+
+int referenceUpsampling(int quality) {
+  return std::max(1, int(std::lround(std::sqrt(double(std::max(quality, 1))))));
+}
+
 }  // namespace shadelab

@@ -39,4 +39,12 @@ float lodFromUvDerivatives(glm::vec2 dUVdx, glm::vec2 dUVdy, glm::vec2 size, int
 // Area-weighted resize of an image to w x h (used for mip levels).
 Image boxResize(const Image& src, int w, int h);
 
+// Level 0 of t sampled bilinearly (GL rules, t's wrap) at the centres of a factor x finer grid:
+// the continuous radiance a reference integrates, on more points (factor 1: level 0 itself).
+Image bilinearUpsample(const Texture2D& t, int factor);
+
+// The upsampling factor of a brute-force reference at a sample multiplier `quality`
+// (ShadeInputs::referenceQuality): about sqrt(quality) per axis, at least 1.
+int referenceUpsampling(int quality);
+
 }  // namespace shadelab

@@ -66,11 +66,13 @@ CpuShader cpuTwin(const ShadeInputs& in) {
 
 // The exact value: brute-force convolution of the full-resolution source (every texel of the
 // equirect map, double) with the same lobe of exponent `exponent` around r. Slow: small frames.
+// Exact for a texel-constant source up to float summation; quality q sums the bilinear source
+// on a sqrt(q) x finer grid, so q = 1 against 4 measures the texel discretisation.
 CpuShader reference(const ShadeInputs& in) {
   const glm::vec3 f0 = in.params.vec("reflectance");
   const double e = in.params.real("exponent");
   const glossy::Lobe lobe = chainSpec(in.params).lobe;
-  const auto src = std::make_shared<const glossy::Source>(glossy::equirectSource(in.env.map.levels[0]));
+  const auto src = std::make_shared<const glossy::Source>(glossy::equirectSource(bilinearUpsample(in.env.map, referenceUpsampling(in.referenceQuality))));
   const glm::mat3 envFromWorld = in.env.envFromWorld;
   return [=](const Surface& s) {
     const glm::dvec3 r = glm::normalize(glm::dvec3(envFromWorld * glm::reflect(-s.view, s.normal)));

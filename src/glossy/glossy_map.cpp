@@ -50,12 +50,13 @@ CpuShader cpuTwin(const ShadeInputs& in) {
   return [=](const Surface& s) { return f0 * glossyMap(*chain, *map, *env, s, e, e1, maxLevel); };
 }
 
-// The same brute-force reference as glossy-cube's (the lobe over every source texel).
+// The same brute-force reference as glossy-cube's (the lobe over every source texel; quality q
+// on a sqrt(q) x finer bilinear grid).
 CpuShader reference(const ShadeInputs& in) {
   const glm::vec3 f0 = in.params.vec("reflectance");
   const double e = in.params.real("exponent");
   const glossy::Lobe lobe = in.params.integer("lobe") == 0 ? glossy::Lobe::Gauss : glossy::Lobe::Phong;
-  const auto src = std::make_shared<const glossy::Source>(glossy::equirectSource(in.env.map.levels[0]));
+  const auto src = std::make_shared<const glossy::Source>(glossy::equirectSource(bilinearUpsample(in.env.map, referenceUpsampling(in.referenceQuality))));
   const glm::mat3 envFromWorld = in.env.envFromWorld;
   return [=](const Surface& s) {
     const glm::dvec3 r = glm::normalize(glm::dvec3(envFromWorld * glm::reflect(-s.view, s.normal)));

@@ -33,6 +33,6 @@ CpuShader cpuTwin(const ShadeInputs& in) {
   return [=](const Surface& s) { return ambientCube(c, s.normal); };
 }
 
-CpuShader reference(const ShadeInputs& in) { return irradiance::groundTruthShader(in.env); }
+CpuShader reference(const ShadeInputs& in) { return irradiance::groundTruthShader(in.env, in.referenceQuality); }
 
 }  // namespace shadelab::twin::ambient_cube

@@ -94,9 +94,10 @@ CpuShader reference(const ShadeInputs& in) {
   const glm::vec3 kd = in.params.vec("diffuse"), ks = in.params.vec("specular");
   const double s = in.params.real("exponent");
   const glm::vec3 la = in.params.flag("ambient_from_env") ? irradiance::meanRadiance(in.env).all : in.params.vec("ambient_radiance");
+  const int nodeScale = in.referenceQuality;  // nodes x quality
   return [=](const Surface& x) {
     if (brdf == 0) return kd * la;
-    const double t = specularLobeIntegral(brdf == 2, std::clamp(double(glm::dot(x.normal, x.view)), 0.0, 1.0), s, 96);
+    const double t = specularLobeIntegral(brdf == 2, std::clamp(double(glm::dot(x.normal, x.view)), 0.0, 1.0), s, 96 * std::max(nodeScale, 1));
     return (kd + ks * float(t)) * la;
   };
 }

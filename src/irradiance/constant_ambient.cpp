@@ -26,6 +26,6 @@ CpuShader cpuTwin(const ShadeInputs& in) {
   return [=](const Surface&) { return e; };
 }
 
-CpuShader reference(const ShadeInputs& in) { return irradiance::groundTruthShader(in.env); }
+CpuShader reference(const ShadeInputs& in) { return irradiance::groundTruthShader(in.env, in.referenceQuality); }
 
 }  // namespace shadelab::twin::constant_ambient

@@ -55,8 +55,10 @@ std::vector<glm::dvec3> GroundTruth::irradiance(const std::vector<glm::vec3>& no
   return out;
 }
 
-CpuShader groundTruthShader(const Environment& env) {
-  auto gt = std::make_shared<const GroundTruth>(env);
+CpuShader groundTruthShader(const Environment& env, int quality) {
+  const int f = referenceUpsampling(quality);
+  auto gt = f == 1 ? std::make_shared<const GroundTruth>(env)
+                   : std::make_shared<const GroundTruth>(bilinearUpsample(env.map, f), glm::transpose(env.envFromWorld));
   return [gt](const Surface& s) { return glm::vec3(gt->irradiance(s.normal)); };
 }
 

@@ -29,8 +29,11 @@ class GroundTruth {
   std::vector<float> x_, y_, z_, r_, g_, b_;  // direction and L dOmega per texel (SoA for SIMD)
 };
 
-// The `reference` CpuShader of every irradiance technique: brute force at each normal.
-CpuShader groundTruthShader(const Environment& env);
+// The `reference` CpuShader of every irradiance technique: brute force at each normal. The sum
+// over texel centres is exact for a texel-constant source up to float summation; quality q
+// (ShadeInputs::referenceQuality) sums the bilinear source on a sqrt(q) x finer grid instead, so
+// that q = 1 against q = 4 measures the texel discretisation (the reference's own error).
+CpuShader groundTruthShader(const Environment& env, int quality = 1);
 
 // Mean radiance over the sphere, the upper (+Y) and lower hemispheres, solid-angle weighted
 // (rows split at their centres' polar angle; exact when the height is even).

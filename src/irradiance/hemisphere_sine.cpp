@@ -37,6 +37,6 @@ CpuShader cpuTwin(const ShadeInputs& in) {
   return [=](const Surface& s) { return hemisphereSine(s.normal, sky, ground); };
 }
 
-CpuShader reference(const ShadeInputs& in) { return irradiance::groundTruthShader(in.env); }
+CpuShader reference(const ShadeInputs& in) { return irradiance::groundTruthShader(in.env, in.referenceQuality); }
 
 }  // namespace shadelab::twin::hemisphere_sine

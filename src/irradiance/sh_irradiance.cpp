@@ -47,6 +47,6 @@ CpuShader cpuTwin(const ShadeInputs& in) {
 }
 
 // Brute force over every texel (irradiance/ground_truth.h).
-CpuShader reference(const ShadeInputs& in) { return irradiance::groundTruthShader(in.env); }
+CpuShader reference(const ShadeInputs& in) { return irradiance::groundTruthShader(in.env, in.referenceQuality); }
 
 }  // namespace shadelab::twin::sh_irradiance

@@ -44,7 +44,7 @@ template <class Lobe>
 CpuShader brdfUnderLightsReference(const ShadeInputs& in) {
   const brdf_detail::Material m = brdf_detail::material(in.params);
   const std::vector<Light> lights(in.lights.begin(), in.lights.end());
-  const GaussLegendre rule(kReferenceOrder);
+  const GaussLegendre rule(kReferenceOrder * std::max(in.referenceQuality, 1));
   return [=](const Surface& s) {
     const brdf_detail::RefContext ctx{s.normal, s.view, m.albedo, m.specular, m.exponent};
     const LightIntegrand f = [](const glm::dvec3& w, const void* c) {

@@ -33,7 +33,7 @@ CpuShader reference(const ShadeInputs& in) {
   const glm::vec3 albedo = in.params.vec("albedo");
   const glm::vec3 ambient = in.params.vec("ambient_reflectance") * in.params.vec("ambient_radiance");
   const std::vector<Light> lights(in.lights.begin(), in.lights.end());
-  const GaussLegendre rule(kReferenceOrder);
+  const GaussLegendre rule(kReferenceOrder * std::max(in.referenceQuality, 1));
   return [=](const Surface& s) {
     const glm::dvec3 e = referenceIrradiance(lights, s.position, s.normal, rule);
     return ambient + albedo / conv::kPi * glm::vec3(e);

@@ -32,7 +32,7 @@ CpuShader cpuTwin(const ShadeInputs& in) {
 // Exact: the irradiance integrated over each sphere's visible cap.
 CpuShader reference(const ShadeInputs& in) {
   const std::vector<Light> lights(in.lights.begin(), in.lights.end());
-  const GaussLegendre rule(kReferenceOrder);
+  const GaussLegendre rule(kReferenceOrder * std::max(in.referenceQuality, 1));
   return [=](const Surface& s) {
     return glm::vec3(referenceIrradiance(lights, s.position, s.normal, rule, /*sphereOnly=*/true));
   };
