@@ -37,7 +37,7 @@ TEST_CASE("config: a minimal config gets the registry's defaults - paths are rel
   const std::string p = writeConfig("minimal", kBase);
   const LabConfig c = loadConfig(p, {}, catalog());
   CHECK(c.environment.file == (std::filesystem::path(p).parent_path() / "env.exr").string());
-  CHECK(c.params.at("equirect-mirror").flag("filtered") == true);
+  CHECK(c.params.at("equirect-mirror").integer("filter") == 1);  // trilinear
   CHECK(c.backend == "osmesa");
 }
 
@@ -82,9 +82,9 @@ TEST_CASE("config: unknown technique - unknown parameter - missing required keys
 
 TEST_CASE("config: command-line overrides are checked like the file and named by the flag") {
   const std::string p = writeConfig("over", kBase);
-  const LabConfig c = loadConfig(p, {"camera.fov_y = 60", "params.equirect-mirror.filtered = false", "environment.file = 'x/y.exr'"}, catalog());
+  const LabConfig c = loadConfig(p, {"camera.fov_y = 60", "params.equirect-mirror.filter = 'none'", "environment.file = 'x/y.exr'"}, catalog());
   CHECK(c.camera.fovY == doctest::Approx(60.0f));
-  CHECK(c.params.at("equirect-mirror").flag("filtered") == false);
+  CHECK(c.params.at("equirect-mirror").integer("filter") == 0);  // none
   CHECK(c.environment.file == "x/y.exr");  // relative to the working folder, not the config
   const std::string e = errorOf([&] { loadConfig(p, {"camera.fov_y=0"}, catalog()); });
   CHECK(e.find("--set camera.fov_y=0: camera.fov_y = 0 is out of range") == 0);

@@ -57,7 +57,7 @@ std::string realisticBug(const Technique& t, std::string text) {
     text.replace(at, from.size(), to);
     return text;
   };
-  if (t.name == "equirect-mirror") return swap("normalize(s.normal + s.dNdx)", "s.normal");  // LOD ignores curvature
+  if (t.name == "equirect-mirror") return swap("environmentRadiance(r, dx, dy)", "environmentRadiance(r, 0.5 * dx, 0.5 * dy)");  // LOD from half a pixel
   if (t.name == "lambert-directional") return swap("max(dot(n, l), 0.0)", "abs(dot(n, l))");  // light from behind
   if (t.name == "lambert") return swap("max(dot(n, l), 0.0)", "abs(dot(n, l))");
   if (t.name == "phong") return swap("(exponent + 2.0) / (2.0 * PI)", "(exponent + 1.0) / (2.0 * PI)");  // normalisation

@@ -5,16 +5,18 @@
 #include "mapping/cubemap.glsl"
 
 uniform vec3 u_reflectance;
-uniform bool u_filtered;
+uniform int u_filter;     // FILTER_* (mirror_common.glsl)
+uniform int u_taps;
 uniform int u_size;          // texels per face side / map height (precompute)
 uniform samplerCube u_map;   // precomputed
 
 // Greene 1986, "Environment Mapping and Other Applications of World Projections"; GL cube maps; LOD from the reflected footprint.
-vec3 cubeMirror(Surface s, bool filtered) {
-  Reflection rf = mirrorReflection(s, filtered);
-  vec3 d = u_envFromWorld * rf.r;
-  float lod = footprintLod(rf.footprint, cubeTexelSolidAngleAt(d, float(u_size)), u_mapMaxLevel);
+vec3 cubeMirror(vec3 r, vec3 dx, vec3 dy) {
+  vec3 d = u_envFromWorld * r;
+  float lod = footprintLod(length(cross(dx, dy)), cubeTexelSolidAngleAt(d, float(u_size)), u_mapMaxLevel);
   return textureLod(u_map, d, lod).rgb;
 }
 
-vec3 shade(Surface s) { return u_reflectance * cubeMirror(s, u_filtered); }
+vec3 mirrorLookup(vec3 r, vec3 dx, vec3 dy) { return cubeMirror(r, dx, dy); }
+
+vec3 shade(Surface s) { return u_reflectance * filteredMirror(s, u_filter, u_taps); }

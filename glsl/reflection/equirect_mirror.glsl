@@ -1,15 +1,15 @@
 // Mirror reflection from an equirectangular map. C++ twin: src/reflection/equirect_mirror.cpp.
 // Blinn & Newell 1976; RTR 4th ed. §10.4.1:
 //   L = F0 * L_env(r), r = 2(n.v)n - v; seed lat-long: rho = arccos(-r_z), phi = atan2(r_y, r_x)
+#include "reflection/mirror_common.glsl"
+
 uniform vec3 u_reflectance;
-uniform bool u_filtered;
+uniform int u_filter;     // FILTER_* (mirror_common.glsl)
+uniform int u_taps;
 
-vec3 equirectMirror(Surface s, bool filtered) {
-  vec3 r = reflect(-s.view, s.normal);
-  if (!filtered) return environmentRadiance(r, vec3(0.0), vec3(0.0));
-  vec3 rx = reflect(-(s.view + s.dVdx), normalize(s.normal + s.dNdx));
-  vec3 ry = reflect(-(s.view + s.dVdy), normalize(s.normal + s.dNdy));
-  return environmentRadiance(r, rx - r, ry - r);
-}
+// The environment towards r, its LOD from the footprint's edges dx, dy (GL's isotropic rule).
+vec3 equirectMirror(vec3 r, vec3 dx, vec3 dy) { return environmentRadiance(r, dx, dy); }
 
-vec3 shade(Surface s) { return u_reflectance * equirectMirror(s, u_filtered); }
+vec3 mirrorLookup(vec3 r, vec3 dx, vec3 dy) { return equirectMirror(r, dx, dy); }
+
+vec3 shade(Surface s) { return u_reflectance * filteredMirror(s, u_filter, u_taps); }

@@ -5,7 +5,8 @@
 #include "mapping/sphere2d.glsl"
 
 uniform vec3 u_reflectance;
-uniform bool u_filtered;
+uniform int u_filter;     // FILTER_* (mirror_common.glsl)
+uniform int u_taps;
 uniform int u_size;          // texels per face side / map height (precompute)
 uniform vec3 u_view;        // the view the map was made for (precompute)
 uniform vec3 u_mapFrameX;   // precomputed frame of that view
@@ -14,11 +15,12 @@ uniform vec3 u_mapFrameZ;
 uniform sampler2D u_map;   // precomputed
 
 // Miller & Hoffman 1984; OpenGL GL_SPHERE_MAP; LOD from the reflected footprint.
-vec3 sphereMapMirror(Surface s, bool filtered) {
-  Reflection rf = mirrorReflection(s, filtered);
-  vec3 d = transpose(mat3(u_mapFrameX, u_mapFrameY, u_mapFrameZ)) * (u_envFromWorld * rf.r);
-  float lod = footprintLod(rf.footprint, 16.0 / (float(u_size) * float(u_size)), u_mapMaxLevel);
+vec3 sphereMapMirror(vec3 r, vec3 dx, vec3 dy) {
+  vec3 d = transpose(mat3(u_mapFrameX, u_mapFrameY, u_mapFrameZ)) * (u_envFromWorld * r);
+  float lod = footprintLod(length(cross(dx, dy)), 16.0 / (float(u_size) * float(u_size)), u_mapMaxLevel);
   return textureLod(u_map, sphereMapDirToUv(d), lod).rgb;
 }
 
-vec3 shade(Surface s) { return u_reflectance * sphereMapMirror(s, u_filtered); }
+vec3 mirrorLookup(vec3 r, vec3 dx, vec3 dy) { return sphereMapMirror(r, dx, dy); }
+
+vec3 shade(Surface s) { return u_reflectance * filteredMirror(s, u_filter, u_taps); }

@@ -1,7 +1,5 @@
 // Mirror reflection from an equirectangular map. GLSL twin: glsl/reflection/equirect_mirror.glsl.
-#include <glm/glm.hpp>
-
-#include "technique/technique.h"
+#include "reflection/mirror_common.h"
 
 namespace shadelab::twin::equirect_mirror {
 
@@ -9,20 +7,18 @@ namespace shadelab::twin::equirect_mirror {
 extern const char* const kFormula =
     "L = F0 * L_env(r), r = 2(n.v)n - v; seed lat-long: rho = arccos(-r_z), phi = atan2(r_y, r_x)";
 
-// r and its change to the next pixel; the neighbour's reflection uses its own normal and view.
-glm::vec3 equirectMirror(const Environment& env, const Surface& s, bool filtered) {
-  const glm::vec3 r = glm::reflect(-s.view, s.normal);
-  if (!filtered) return env.environmentRadiance(r, glm::vec3(0.0f), glm::vec3(0.0f));
-  const glm::vec3 rx = glm::reflect(-(s.view + s.dVdx), glm::normalize(s.normal + s.dNdx));
-  const glm::vec3 ry = glm::reflect(-(s.view + s.dVdy), glm::normalize(s.normal + s.dNdy));
-  return env.environmentRadiance(r, rx - r, ry - r);
+// The environment towards r, its LOD from the footprint's edges dx, dy (GL's isotropic rule).
+glm::vec3 equirectMirror(const Environment& env, glm::vec3 r, glm::vec3 dx, glm::vec3 dy) {
+  return env.environmentRadiance(r, dx, dy);
 }
 
 CpuShader cpuTwin(const ShadeInputs& in) {
   const glm::vec3 f0 = in.params.vec("reflectance");
-  const bool filtered = in.params.flag("filtered");
+  const MirrorFiltering filter = mirrorFiltering(in.params);
   const Environment* env = &in.env;
-  return [=](const Surface& s) { return f0 * equirectMirror(*env, s, filtered); };
+  return [=](const Surface& s) {
+    return f0 * filteredMirror(s, filter, [&](glm::vec3 r, glm::vec3 dx, glm::vec3 dy) { return equirectMirror(*env, r, dx, dy); });
+  };
 }
 
 }  // namespace shadelab::twin::equirect_mirror

@@ -52,12 +52,22 @@ constexpr Tolerance kTexturedTolerance{1e-3f, 1e-3f,
 // The mirrors' reference: the pixel's footprint supersampled in the source at level 0.
 const CpuTwin kSourceLookup = twin::mirrorReference;
 
+// Reflectance and footprint filtering, for every mirror (mirror_common.h: MirrorFilter). The
+// filter sweep shows, at the default size, how much of the error is the filter's.
+std::vector<ParamSpec> mirrorFilterParams() {
+  return {P::color("reflectance", {1, 1, 1}, 0, 1, "", "mirror reflectance F0 per channel"),
+          P::choice("filter", {"none", "trilinear", "anisotropic", "supersample"}, 1,
+                    "over the pixel's footprint: none (level 0, aliasing), trilinear (isotropic mip LOD from the "
+                    "footprint), anisotropic (taps lookups along its major axis, GL's rule), supersample (taps x taps rays)")
+              .sweeping({0, 2, 3}),
+          P::integer("taps", 4, 1, 16, "", "anisotropic: lookups along the major axis; supersample: rays per side")};
+}
+
 // Parameters every map mirror has.
 std::vector<ParamSpec> mirrorParams(int size, std::vector<ParamSpec> extra = {}) {
-  std::vector<ParamSpec> p = {P::color("reflectance", {1, 1, 1}, 0, 1, "", "mirror reflectance F0 per channel"),
-                              P::flag("filtered", true, "mip LOD from the reflected footprint (false: level 0, aliasing)"),
-                              P::integer("size", size, 4, 2048, "texels", "map resolution: face side, or the map's height")
-                                  .sweeping({16, 32, 64, 128, 256, 512})};
+  std::vector<ParamSpec> p = mirrorFilterParams();
+  p.push_back(P::integer("size", size, 4, 2048, "texels", "map resolution: face side, or the map's height")
+                  .sweeping({16, 32, 64, 128, 256, 512}));
   p.insert(p.end(), extra.begin(), extra.end());
   return p;
 }
@@ -87,7 +97,7 @@ const std::vector<ParamSpec> kHemisphereParams = {
 const std::vector<Technique>& techniques() {
   static const std::vector<Technique> table = {
       // name, family, summary, formula, quantity, parameters, precompute, shader, CPU twin, tolerance
-      {"equirect-mirror", "reflection", "Mirror reflection looked up in the equirectangular environment", t::equirect_mirror::kFormula, Quantity::Radiance, {P::color("reflectance", {1, 1, 1}, 0, 1, "", "mirror reflectance F0 per channel"), P::flag("filtered", true, "mip-mapped lookup with LOD from ray differentials (false: level 0, aliasing)")}, nullptr, "reflection/equirect_mirror.glsl", t::equirect_mirror::cpuTwin, kTexturedTolerance, kSourceLookup, true},
+      {"equirect-mirror", "reflection", "Mirror reflection looked up in the equirectangular environment", t::equirect_mirror::kFormula, Quantity::Radiance, mirrorFilterParams(), nullptr, "reflection/equirect_mirror.glsl", t::equirect_mirror::cpuTwin, kTexturedTolerance, kSourceLookup, true},
       {"lambert-directional", "lighting", "One directional light on a Lambert surface, plus constant ambient", t::lambert_directional::kFormula, Quantity::Radiance, {P::color("albedo", {0.6f, 0.6f, 0.6f}, 0, 1, "", "diffuse reflectance rho"), P::direction("light_direction", {0.5f, 1.0f, 0.6f}, "towards the light (normalised)"), P::color("light_irradiance", {2.5f, 2.4f, 2.2f}, 0, 1e6, "W/m^2", "E_L, irradiance on a surface facing the light"), P::color("ambient_reflectance", {0.6f, 0.6f, 0.6f}, 0, 1, "", "c_amb, the material's ambient colour (Lambert: R_A = albedo)"), P::color("ambient_radiance", {0.1f, 0.1f, 0.1f}, 0, 1e6, "W/(m^2 sr)", "L_A, used when ambient_from_env is false"), P::flag("ambient_from_env", true, "L_A = the environment's mean radiance (precomputed)")}, t::lambert_directional::precompute, "lighting/lambert_directional.glsl", t::lambert_directional::cpuTwin, kAnalyticTolerance},
       {"cube-mirror", "reflection", "Mirror reflection from a cube map (GL cube texture, seamless)", t::cube_mirror::kFormula, Quantity::Radiance, mirrorParams(256), t::cube_mirror::precompute, "reflection/cube_mirror.glsl", t::cube_mirror::cpuTwin, kTexturedTolerance, kSourceLookup},
       {"isocube-mirror", "reflection", "Mirror reflection from an equal-area isocube, through the cube hardware", t::isocube_mirror::kFormula, Quantity::Radiance, mirrorParams(256), t::isocube_mirror::precompute, "reflection/isocube_mirror.glsl", t::isocube_mirror::cpuTwin, kTexturedTolerance, kSourceLookup},
