@@ -162,9 +162,10 @@ TEST_CASE("references: the mirror reference has converged where a small sun lies
 TEST_CASE("references: each family's reference at quality 1 against 4 (own error) - studio included") {
   // One technique per reference kind; the figures are printed for the report, and held small.
   struct Row { const char* technique; double limit; };
-  // Limits: a few times what was measured at 96 x 54 (mirror 1.1e-3, lights 1.5e-8, brute-force
-  // irradiance 1.2e-4, the ambient-reflectance table integral 7.2e-5).
-  const Row rows[] = {{"cube-mirror", 3e-3}, {"sphere-light-exact", 1e-6}, {"phong", 1e-6}, {"sh-irradiance", 5e-4},
+  // Limits: a few times what was measured at this frame (mirror 2.7e-3: a tiny frame's footprints
+  // are large, 5e-4 at the bench's; lights 1.5e-8; brute-force irradiance 3.2e-5; the
+  // ambient-reflectance lobe integral 7.2e-5; glossy brute force 3.5e-4).
+  const Row rows[] = {{"cube-mirror", 1e-2}, {"sphere-light-exact", 1e-6}, {"phong", 1e-6}, {"sh-irradiance", 5e-4},
                       {"ambient-reflectance", 3e-4}, {"glossy-cube", 1e-3}};
   for (const char* name : {"city", "sunrise", "studio"})
     for (const Row& r : rows) {
