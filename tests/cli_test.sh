@@ -45,19 +45,11 @@ expect_ok "render to a single PNG" "$bin" render -t lambert-directional --size 6
 [ -s single.png ] && ok "single PNG written" || bad "single PNG written"
 
 # --- compare: the pass/warn/fail exit codes ---------------------------------------------
-# Known until the GL sphere-light-exact terminator fix (issue 11, branch issue11b) is merged: its
-# shader undershoots where E is small, which the per-pixel relative error (floor 1e-4 of the RMS)
-# now sees. Printed as xfail with its figures; once it passes, the list below can go.
-known_gl_fail="sphere-light-exact"
 for a in osmesa egl; do
   json=$("$bin" compare -t all --a $a --b cpu --size 160x90 -o heat --json 2>&1)
-  /usr/bin/python3 - "$json" "$known_gl_fail" <<'PY' && ok "compare $a vs cpu passes for every technique" || bad "compare $a vs cpu passes for every technique" "$json"
+  /usr/bin/python3 - "$json" <<'PY' && ok "compare $a vs cpu passes for every technique" || bad "compare $a vs cpu passes for every technique" "$json"
 import json, sys
-known = sys.argv[2].split()
 for r in json.loads(sys.argv[1]):
-    if r["verdict"] == "FAIL" and r["technique"] in known:
-        print("xfail - %s: p99 rel %.3g, outliers %.3g (known, issue 11b)" % (r["technique"], r["p99_rel"], r["outlier_fraction"]))
-        continue
     assert r["verdict"] != "FAIL", (r["technique"], r["rel_rmse"], r["p99_rel"], r["outlier_fraction"])
 PY
 done

@@ -97,13 +97,6 @@ TEST_CASE("pixel diff: every technique - GPU vs CPU twin - within its named tole
         CAPTURE(d.relRmse);
         CAPTURE(d.outlierFraction);
         CAPTURE(t.tolerance.reason);
-        // Known: the GL sphere-light-exact undershoots near the terminator (issue 11; the fix is on
-        // branch issue11b). The per-pixel relative error's floor (1e-4 of the RMS, was 1% of it)
-        // now shows it. Reported, not hidden; remove the entry once the fix is merged.
-        if (t.name == "sphere-light-exact" && !within(d, t.tolerance)) {
-          WARN_MESSAGE(false, "known GL failure (issue 11b): sphere-light-exact, outliers " << d.outlierFraction);
-          continue;
-        }
         CHECK(within(d, t.tolerance));
       }
   }
