@@ -19,4 +19,16 @@ const ParamSpec* Technique::param(const std::string& n) const {
   return nullptr;
 }
 
+const Tolerance& Technique::toleranceFor(const ParamValues& values) const {
+  for (const BranchTolerance& b : branchTolerances) {
+    const ParamSpec* spec = param(b.param);
+    const auto v = values.all().find(b.param);
+    if (!spec || v == values.all().end()) continue;
+    std::string text = formatValue(*spec, v->second);  // a choice comes quoted
+    if (text.size() >= 2 && text.front() == '"') text = text.substr(1, text.size() - 2);
+    if (text == b.value) return b.tolerance;
+  }
+  return tolerance;
+}
+
 }  // namespace shadelab

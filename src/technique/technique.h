@@ -53,6 +53,14 @@ struct Tolerance {
   const char* reason;
 };
 
+// A branch that needs another tolerance than its technique's (a named constant beside the row,
+// with its measured reason): applies where parameter `param` has the value `value`, written as
+// formatValue(spec, v) writes it, a choice unquoted ("box-mip", "true", "64").
+struct BranchTolerance {
+  std::string param, value;
+  Tolerance tolerance;
+};
+
 struct Technique {
   std::string name, family, summary;
   const char* formula;  // the seed formula, quoted in the twin's .cpp
@@ -67,8 +75,12 @@ struct Technique {
   CpuTwin reference = nullptr;
   // Shades straight from the environment map (counted in the representation's size).
   bool readsEnvironmentMap = false;
+  // Tolerances for branches that need their own (the first that matches applies).
+  std::vector<BranchTolerance> branchTolerances = {};
 
   const ParamSpec* param(const std::string& n) const;
+  // The tolerance of a render with these values: a matching branch's, else `tolerance`.
+  const Tolerance& toleranceFor(const ParamValues& values) const;
 };
 
 }  // namespace shadelab
