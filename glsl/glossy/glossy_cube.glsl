@@ -14,16 +14,13 @@ uniform int u_sampling;          // precompute: 0 prefiltered, 1 box-mip
 uniform samplerCube u_chain;     // precomputed chain
 uniform float u_levelOneExponent;  // precomputed: e_1
 uniform float u_chainMaxLevel;     // precomputed: the chain's last level
-
-
-// The box chain's level with the lobe's blur: a box of width w has the standard deviation
-// w / sqrt(12), so it matches sigma log2(sqrt(12)) levels above the prefiltered chain's level.
-const float kBoxLodOffset = 1.7925;
+// Precomputed: the box chain's level offset for the lobe's blur (kBoxLodOffset in the twin).
+uniform float u_boxLodOffset;
 
 // Kautz et al. 2000, "A Unified Approach to Prefiltered Environment Maps"; lod mapping in prefilter.h.
 vec3 glossyCube(Surface s, float e, float e1, float maxLevel, bool box) {
   vec3 r = reflect(-s.view, s.normal);
-  float lod = lodForExponent(e, e1, maxLevel) + (box ? kBoxLodOffset : 0.0);
+  float lod = lodForExponent(e, e1, maxLevel) + (box ? u_boxLodOffset : 0.0);
   return textureLod(u_chain, u_envFromWorld * r, min(lod, maxLevel)).rgb;
 }
 

@@ -10,12 +10,13 @@ uniform bool u_ambient_from_env;
 uniform vec3 u_ambient_radiance;
 uniform vec3 u_envMeanRadiance;  // precomputed
 uniform sampler2D u_lobeTable;   // precomputed: r Phong, g Blinn-Phong; cos theta_v x log2(1 + s)
+uniform float u_lobeMaxExponent; // precomputed: the table's last row (kMaxExponent in the twin)
 
-const float kViewCells = 32.0, kExponentCells = 32.0, kMaxExponent = 4096.0;
-
+// The table's cells are its texture size and its last row a uniform: both come from the twin.
 vec2 tableUv(float cosV, float exponent) {
-  float t = log2(1.0 + exponent) / log2(1.0 + kMaxExponent);
-  return vec2((cosV * (kViewCells - 1.0) + 0.5) / kViewCells, (t * (kExponentCells - 1.0) + 0.5) / kExponentCells);
+  vec2 cells = vec2(textureSize(u_lobeTable, 0));
+  float t = log2(1.0 + exponent) / log2(1.0 + u_lobeMaxExponent);
+  return vec2((cosV * (cells.x - 1.0) + 0.5) / cells.x, (t * (cells.y - 1.0) + 0.5) / cells.y);
 }
 
 vec3 ambientReflectance(int brdf, vec3 diffuse, vec3 specular, float exponent, vec3 n, vec3 v) {

@@ -21,6 +21,11 @@ glossy::ChainSpec chainSpec(const ParamValues& p) {
   return s;
 }
 
+// The box chain's level with the lobe's blur: a box of width w has the standard deviation
+// w / sqrt(12), so it matches sigma log2(sqrt(12)) levels above the prefiltered chain's level.
+// The shader gets it as u_boxLodOffset.
+constexpr float kBoxLodOffset = 1.7925f;
+
 // The environment resampled into a cube of the base size, then prefiltered (prefilter.h), or
 // its plain box mip chain (sampling = box-mip: the seed's "artifacts from
 // sampling cube map"). Done in-process; `shadelab prefilter` writes the same chain to files.
@@ -33,6 +38,7 @@ Precomputed precompute(const Environment& env, const ParamValues& p) {
   cube::CubeTexture box = cube::CubeTexture::fromFaceList(maps::resample(src, cb, 6 * s.size, s.size), true);
   Precomputed out;
   out.floats["u_levelOneExponent"] = float(glossy::levelExponent(s, 1));
+  out.floats["u_boxLodOffset"] = kBoxLodOffset;
   if (p.integer("sampling") == 1) {
     out.floats["u_chainMaxLevel"] = float(box.maxLevel());
     out.cubes["u_chain"] = std::move(box);
@@ -42,10 +48,6 @@ Precomputed precompute(const Environment& env, const ParamValues& p) {
   }
   return out;
 }
-
-// The box chain's level with the lobe's blur: a box of width w has the standard deviation
-// w / sqrt(12), so it matches sigma log2(sqrt(12)) levels above the prefiltered chain's level.
-constexpr float kBoxLodOffset = 1.7925f;
 
 // Kautz et al. 2000, "A Unified Approach to Prefiltered Environment Maps"; lod mapping in prefilter.h.
 glm::vec3 glossyCube(const cube::CubeTexture& chain, const Environment& env, const Surface& s, float e, float e1, float maxLevel, bool box) {

@@ -15,6 +15,7 @@ namespace shadelab::twin::ambient_reflectance {
 extern const char* const kFormula =
     "L_o(v) = R_A(v) L_A, R_A(v) = int f(l, v) cos theta_i dw_i = rho_d + rho_s T(n.v, s); T tabulated";
 
+// The table's size and range; the shader reads them from the texture's size and u_lobeMaxExponent.
 constexpr int kViewCells = 32, kExponentCells = 32;  // table size: cos theta_v x log exponent
 constexpr double kMaxExponent = 4096;
 constexpr double kTwoPi = 6.28318530717958648;
@@ -62,6 +63,7 @@ Image lobeTable() {
 Precomputed precompute(const Environment& env, const ParamValues&) {
   Precomputed p;
   p.textures["u_lobeTable"] = Texture2D::fromImage(lobeTable(), Wrap::ClampToEdge, Wrap::ClampToEdge, false);
+  p.floats["u_lobeMaxExponent"] = float(kMaxExponent);
   p.vec3s["u_envMeanRadiance"] = irradiance::meanRadiance(env).all;
   return p;
 }
