@@ -1,8 +1,18 @@
 // Every registered technique: GPU (osmesa, egl) against its CPU twin within the technique's
-// named tolerance, on every object, and proof that the tolerance catches an altered shader.
+// named tolerance on every branch a user can reach (tests/branch_cases.h: the defaults on every
+// object, each sweep value, choice option and flag), and proof that the tolerances catch an
+// altered shader. One CTest test per technique, registered from the registry at start-up.
 #include <doctest/doctest.h>
 
+#include <cstdlib>
+#include <deque>
+#include <memory>
+#include <sstream>
+#include <utility>
+
+#include "branch_cases.h"
 #include "core/diff.h"
+#include "glsl_uniforms.h"
 #include "helpers.h"
 #include "render/frame.h"
 #include "technique/registry.h"
@@ -20,6 +30,16 @@ const Scene kScenes[] = {
     {ObjectKind::Torus, Camera{{0, 2.0f, 2.2f}, {0, 0, 0}, 45}},
     {ObjectKind::Plane, Camera{{0, 0.6f, 3.2f}, {0, -0.6f, 0}, 50}},
 };
+const Scene& sceneOf(ObjectKind k) {
+  for (const Scene& s : kScenes)
+    if (s.kind == k) return s;
+  FAIL("no test scene for object " << objectKindName(k));
+  return kScenes[0];
+}
+
+// The branch cases' frame: small, so that every branch of every technique fits the suite's time
+// (a 96x54 sphere still spans ~1700 pixels, every normal facing the camera).
+constexpr int kBranchWidth = 96, kBranchHeight = 54;
 
 RenderJob jobFor(const Technique& t, const Scene& s, const Environment& env) {
   RenderJob j;
@@ -80,27 +100,135 @@ const Environment& cityEnv() {
   return env;
 }
 
-}  // namespace
+// The GL backends the branch cases run on: $SHADELAB_TEST_BACKENDS ("osmesa,egl" when unset;
+// scripts/mutate.py narrows it to one for speed).
+std::vector<std::string> testBackends() {
+  const char* e = std::getenv("SHADELAB_TEST_BACKENDS");
+  std::stringstream in(e && *e ? e : "osmesa,egl");
+  std::vector<std::string> out;
+  for (std::string b; std::getline(in, b, ',');)
+    if (!b.empty()) out.push_back(b);
+  return out;
+}
 
-TEST_CASE("pixel diff: every technique - GPU vs CPU twin - within its named tolerance") {
+// SHADELAB_TEST_PRINT_DIFFS=1 prints every branch's figures (to measure a tolerance's reason).
+bool printDiffs() {
+  const char* e = std::getenv("SHADELAB_TEST_PRINT_DIFFS");
+  return e && *e && std::string(e) != "0";
+}
+
+// Every value a precompute hands to the shader is a uniform it declares, of the same type, and
+// an array long enough (glUniform ignores a name the shader lacks, or a wrong type: silently 0).
+void checkDeclared(const std::map<std::string, test::GlslUniform>& u, const Precomputed& pre) {
+  auto declared = [&](const std::string& name, const std::string& type, size_t count) {
+    const auto it = u.find(name);
+    if (it == u.end()) {
+      FAIL_CHECK("the precompute sets " << name << ", which the shader does not declare");
+      return;
+    }
+    CHECK_MESSAGE(it->second.type == type, name << " is " << it->second.type << " in GLSL, " << type << " in C++");
+    if (count) CHECK_MESSAGE(it->second.arrayLength >= int(count), name << "[" << it->second.arrayLength << "] gets " << count);
+  };
+  for (const auto& [n, v] : pre.floats) declared(n, "float", 0);
+  for (const auto& [n, v] : pre.vec3s) declared(n, "vec3", 0);
+  for (const auto& [n, v] : pre.vec3Arrays) declared(n, "vec3", v.size());
+  for (const auto& [n, v] : pre.textures) declared(n, "sampler2D", 0);
+  for (const auto& [n, v] : pre.cubes) declared(n, "samplerCube", 0);
+}
+
+// Every branch case of technique `index`: precomputed and rendered on the CPU once, then drawn
+// on each backend (contexts made once per technique). A branch tolerance also has to catch the
+// shader 1% off on its branch.
+void checkBranches(size_t index) {
+  const Technique& t = techniques().at(index);
   const Environment& env = cityEnv();
-  for (const char* backend : {"osmesa", "egl"}) {
-    GlRenderer gl(backend);
-    for (const Technique& t : techniques())
-      for (const Scene& s : kScenes) {
-        CAPTURE(backend);
-        CAPTURE(t.name);
-        CAPTURE(objectKindName(s.kind));
-        const RenderJob job = jobFor(t, s, env);
-        const Precomputed pre = precomputeFor(job);
-        const DiffStats d = diffImages(gl.render(job, pre), renderCpu(job, pre));
-        CAPTURE(d.relRmse);
-        CAPTURE(d.outlierFraction);
-        CAPTURE(t.tolerance.reason);
-        CHECK(within(d, t.tolerance));
-      }
+  std::vector<std::unique_ptr<GlRenderer>> gls;
+  for (const std::string& b : testBackends()) gls.push_back(std::make_unique<GlRenderer>(b));
+  REQUIRE(!gls.empty());
+  gl::ShaderLoader loader(defaultGlslRoot());
+  loader.setAlias("@technique", t.glsl);
+  const auto uniforms = test::glslUniforms(loader.load("common/frame_fs.glsl", gl::Api::Gl33Core).text);
+  const std::vector<test::BranchCase> cases = test::branchCases(t);
+  for (const test::BranchCase& c : cases) {
+    RenderJob job = jobFor(t, sceneOf(c.object), env);
+    job.width = kBranchWidth;
+    job.height = kBranchHeight;
+    job.params = c.params;
+    const Precomputed pre = precomputeFor(job);
+    CAPTURE(c.label);
+    checkDeclared(uniforms, pre);
+    const Image cpu = renderCpu(job, pre);
+    const Tolerance& tol = t.toleranceFor(job.params);
+    for (const auto& gl : gls) {
+      CAPTURE(gl->description());
+      const DiffStats d = diffImages(gl->render(job, pre), cpu);
+      CAPTURE(d.relRmse);
+      CAPTURE(d.outlierFraction);
+      CAPTURE(tol.reason);
+      CHECK(within(d, tol));
+      if (printDiffs())
+        MESSAGE(t.name << " " << c.label << " " << gl->description() << ": rel RMSE " << d.relRmse << ", outliers "
+                       << d.outlierFraction << " (tolerance " << tol.relRmse << ", " << tol.outlierFraction << ")");
+    }
+  }
+  // Each branch tolerance bites on its own branch.
+  for (const BranchTolerance& b : t.branchTolerances) {
+    const ParamSpec* spec = t.param(b.param);
+    REQUIRE_MESSAGE(spec, t.name << ": branch tolerance for unknown parameter " << b.param);
+    bool found = false;
+    for (const test::BranchCase& c : cases) {
+      if (c.label != b.param + "=" + b.value) continue;
+      found = true;
+      RenderJob job = jobFor(t, sceneOf(c.object), env);
+      job.width = kBranchWidth;
+      job.height = kBranchHeight;
+      job.params = c.params;
+      const Precomputed pre = precomputeFor(job);
+      const Image cpu = renderCpu(job, pre);
+      GlRenderer& gl = *gls.front();
+      gl.loader().setOverride(t.glsl, scaled(gl.loader().readFile(t.glsl), "1.01"));
+      gl.clearPrograms();
+      const DiffStats d = diffImages(gl.render(job, pre), cpu);
+      gl.loader().clearOverrides();
+      gl.clearPrograms();
+      CAPTURE(c.label);
+      CAPTURE(d.relRmse);
+      CHECK_FALSE(within(d, t.toleranceFor(job.params)));
+    }
+    CHECK_MESSAGE(found, t.name << ": branch tolerance " << b.param << "=" << b.value << " matches no branch case");
   }
 }
+
+// One doctest (so one CTest) test per technique, named from the registry: a technique added
+// later gets its test without an edit here. Test functions take no arguments, hence one
+// template instance per registry index. Registered from main (tests/test_main.cpp), not at
+// static initialisation, when the registry's own statics may not be made yet.
+constexpr size_t kTechniqueSlots = 96;
+template <size_t I>
+void branchTest() { checkBranches(I); }
+void tooManyTechniques() { FAIL("more techniques than tests/test_pixel_diff.cpp's kTechniqueSlots: raise it"); }
+
+template <size_t... I>
+int registerBranchTests(std::index_sequence<I...>) {
+  static std::deque<std::string> names;  // doctest keeps the name's pointer
+  using Fn = void (*)();
+  const Fn fns[] = {&branchTest<I>...};
+  auto add = [&](Fn f, std::string name) {
+    names.push_back(std::move(name));
+    doctest::detail::regTest(doctest::detail::TestCase(f, __FILE__, __LINE__, doctest_detail_test_suite_ns::getCurrentTestSuite()) *
+                             names.back().c_str());
+  };
+  const std::vector<Technique>& ts = techniques();
+  for (size_t i = 0; i < ts.size() && i < kTechniqueSlots; ++i)
+    add(fns[i], "pixel diff branches: " + ts[i].name + " - GPU vs CPU twin on every branch within its named tolerance");
+  if (ts.size() > kTechniqueSlots) add(&tooManyTechniques, "pixel diff branches: every technique has a test");
+  return 0;
+}
+}  // namespace
+
+namespace shadelab::test {
+void registerBranchTests() { ::registerBranchTests(std::make_index_sequence<kTechniqueSlots>{}); }
+}  // namespace shadelab::test
 
 TEST_CASE("pixel diff: each tolerance catches a shader 1% off and a realistic slip") {
   const Environment& env = cityEnv();
@@ -143,4 +271,32 @@ TEST_CASE("pixel diff: the seam and the poles of the equirect map match the twin
       CHECK(d.p99Rel < 0.01);
     }
   }
+}
+
+TEST_CASE("pixel diff: branch cases cover each sweep value - choice - flag and enum-like integer") {
+  Technique t;
+  t.name = "synthetic";
+  t.params = {ParamSpec::integer("size", 64, 4, 2048, "texels", "").sweeping({32, 64, 128}),
+              ParamSpec::choice("map", {"a", "b", "c"}, 1, ""), ParamSpec::flag("on", true, ""),
+              ParamSpec::integer("method", 2, 0, 2, "", ""), ParamSpec::real("gain", 1, 0, 10, "", "")};
+  std::vector<std::string> labels;
+  for (const test::BranchCase& c : test::branchCases(t)) labels.push_back(c.label);
+  const std::vector<std::string> expected = {"defaults on sphere", "defaults on plane", "defaults on torus",
+                                             "size=32", "size=128", "map=a", "map=c", "on=false", "method=0", "method=1"};
+  CHECK(labels == expected);
+  // Each case varies one parameter from the defaults.
+  const test::BranchCase c = test::branchCases(t)[5];
+  CHECK(c.params.integer("map") == 0);
+  CHECK(c.params.integer("size") == 64);
+  CHECK(c.object == ObjectKind::Sphere);
+
+  const Tolerance base{1e-3f, 1e-3f, "base"}, box{2e-3f, 1e-3f, "box"};
+  t.tolerance = base;
+  t.branchTolerances = {{"map", "c", box}};
+  ParamValues v(t.params);
+  CHECK(t.toleranceFor(v).reason == base.reason);
+  v.set("map", 2);
+  CHECK(t.toleranceFor(v).reason == box.reason);
+  v.set("map", 0);
+  CHECK(t.toleranceFor(v).reason == base.reason);
 }
