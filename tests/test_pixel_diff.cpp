@@ -111,6 +111,25 @@ std::vector<std::string> testBackends() {
   return out;
 }
 
+// The pixels where the object is (ray-cast on the CPU, as both paths do), so that the figure is
+// the object's: over the whole frame the background, the same on both paths, dilutes it.
+std::vector<size_t> objectPixels(const RenderJob& job) {
+  const CameraFrame f = cameraFrame(job.camera, job.width, job.height);
+  std::vector<size_t> out;
+  for (int y = 0; y < job.height; ++y)
+    for (int x = 0; x < job.width; ++x) {
+      float t;
+      if (intersectObject(job.object, f.origin, cameraRay(f, glm::vec2(x + 0.5f, y + 0.5f)), t))
+        out.push_back(size_t(y) * job.width + x);
+    }
+  return out;
+}
+Image gather(const Image& img, const std::vector<size_t>& at) {
+  Image out(int(at.size()), 1);
+  for (size_t i = 0; i < at.size(); ++i) out.pixels[i] = img.pixels[at[i]];
+  return out;
+}
+
 // SHADELAB_TEST_PRINT_DIFFS=1 prints every branch's figures (to measure a tolerance's reason).
 bool printDiffs() {
   const char* e = std::getenv("SHADELAB_TEST_PRINT_DIFFS");
@@ -148,27 +167,35 @@ void checkBranches(size_t index) {
   gl::ShaderLoader loader(defaultGlslRoot());
   loader.setAlias("@technique", t.glsl);
   const auto uniforms = test::glslUniforms(loader.load("common/frame_fs.glsl", gl::Api::Gl33Core).text);
-  const std::vector<test::BranchCase> cases = test::branchCases(t);
+  const std::vector<test::BranchCase> cases = test::branchCases(t, uniforms.count("u_lightCount") > 0);
   for (const test::BranchCase& c : cases) {
     RenderJob job = jobFor(t, sceneOf(c.object), env);
     job.width = kBranchWidth;
     job.height = kBranchHeight;
     job.params = c.params;
+    if (c.hardLights) job.lights = test::hardLightRig();
     const Precomputed pre = precomputeFor(job);
     CAPTURE(c.label);
     checkDeclared(uniforms, pre);
     const Image cpu = renderCpu(job, pre);
+    const std::vector<size_t> object = objectPixels(job);
+    REQUIRE(object.size() > size_t(job.width * job.height / 10));
     const Tolerance& tol = t.toleranceFor(job.params);
     for (const auto& gl : gls) {
       CAPTURE(gl->description());
-      const DiffStats d = diffImages(gl->render(job, pre), cpu);
+      const Image img = gl->render(job, pre);
+      const DiffStats d = diffImages(img, cpu), o = diffImages(gather(img, object), gather(cpu, object));
       CAPTURE(d.relRmse);
       CAPTURE(d.outlierFraction);
+      CAPTURE(o.relRmse);
+      CAPTURE(o.outlierFraction);
       CAPTURE(tol.reason);
-      CHECK(within(d, tol));
+      CHECK(within(d, tol));  // the frame
+      CHECK(within(o, tol));  // the object alone
       if (printDiffs())
         MESSAGE(t.name << " " << c.label << " " << gl->description() << ": rel RMSE " << d.relRmse << ", outliers "
-                       << d.outlierFraction << " (tolerance " << tol.relRmse << ", " << tol.outlierFraction << ")");
+                       << d.outlierFraction << "; object " << o.relRmse << ", " << o.outlierFraction << " (tolerance "
+                       << tol.relRmse << ", " << tol.outlierFraction << ")");
     }
   }
   // Each branch tolerance bites on its own branch.
@@ -199,6 +226,29 @@ void checkBranches(size_t index) {
   }
 }
 
+// Technique `index`'s tolerance catches its shader 1% off and a realistic slip, on each backend
+// (at the defaults on the sphere, 320x180).
+void checkCatches(size_t index) {
+  const Technique& t = techniques().at(index);
+  const Environment& env = cityEnv();
+  const RenderJob job = jobFor(t, kScenes[0], env);
+  const Precomputed pre = precomputeFor(job);
+  const Image cpu = renderCpu(job, pre);
+  for (const char* backend : {"osmesa", "egl"}) {
+    GlRenderer gl(backend);
+    CAPTURE(backend);
+    const std::string original = gl.loader().readFile(t.glsl);
+    for (const std::string& altered : {scaled(original, "1.01"), realisticBug(t, original)}) {
+      gl.loader().setOverride(t.glsl, altered);
+      gl.clearPrograms();
+      const DiffStats d = diffImages(gl.render(job, pre), cpu);
+      CAPTURE(d.relRmse);
+      CAPTURE(d.outlierFraction);
+      CHECK_FALSE(within(d, t.tolerance));
+    }
+  }
+}
+
 // One doctest (so one CTest) test per technique, named from the registry: a technique added
 // later gets its test without an edit here. Test functions take no arguments, hence one
 // template instance per registry index. Registered from main (tests/test_main.cpp), not at
@@ -206,21 +256,25 @@ void checkBranches(size_t index) {
 constexpr size_t kTechniqueSlots = 96;
 template <size_t I>
 void branchTest() { checkBranches(I); }
+template <size_t I>
+void catchesTest() { checkCatches(I); }
 void tooManyTechniques() { FAIL("more techniques than tests/test_pixel_diff.cpp's kTechniqueSlots: raise it"); }
 
 template <size_t... I>
 int registerBranchTests(std::index_sequence<I...>) {
   static std::deque<std::string> names;  // doctest keeps the name's pointer
   using Fn = void (*)();
-  const Fn fns[] = {&branchTest<I>...};
+  const Fn branches[] = {&branchTest<I>...}, catches[] = {&catchesTest<I>...};
   auto add = [&](Fn f, std::string name) {
     names.push_back(std::move(name));
     doctest::detail::regTest(doctest::detail::TestCase(f, __FILE__, __LINE__, doctest_detail_test_suite_ns::getCurrentTestSuite()) *
                              names.back().c_str());
   };
   const std::vector<Technique>& ts = techniques();
-  for (size_t i = 0; i < ts.size() && i < kTechniqueSlots; ++i)
-    add(fns[i], "pixel diff branches: " + ts[i].name + " - GPU vs CPU twin on every branch within its named tolerance");
+  for (size_t i = 0; i < ts.size() && i < kTechniqueSlots; ++i) {
+    add(branches[i], "pixel diff branches: " + ts[i].name + " - GPU vs CPU twin on every branch within its named tolerance");
+    add(catches[i], "pixel diff tolerance: " + ts[i].name + " - catches a shader 1% off and a realistic slip");
+  }
   if (ts.size() > kTechniqueSlots) add(&tooManyTechniques, "pixel diff branches: every technique has a test");
   return 0;
 }
@@ -230,29 +284,6 @@ namespace shadelab::test {
 void registerBranchTests() { ::registerBranchTests(std::make_index_sequence<kTechniqueSlots>{}); }
 }  // namespace shadelab::test
 
-TEST_CASE("pixel diff: each tolerance catches a shader 1% off and a realistic slip") {
-  const Environment& env = cityEnv();
-  for (const char* backend : {"osmesa", "egl"}) {
-    GlRenderer gl(backend);
-    for (const Technique& t : techniques()) {
-      CAPTURE(backend);
-      CAPTURE(t.name);
-      const std::string original = gl.loader().readFile(t.glsl);
-      for (const std::string& altered : {scaled(original, "1.01"), realisticBug(t, original)}) {
-        const RenderJob job = jobFor(t, kScenes[0], env);
-        const Precomputed pre = precomputeFor(job);
-        gl.loader().setOverride(t.glsl, altered);
-        gl.clearPrograms();
-        const DiffStats d = diffImages(gl.render(job, pre), renderCpu(job, pre));
-        CAPTURE(d.relRmse);
-        CAPTURE(d.outlierFraction);
-        CHECK_FALSE(within(d, t.tolerance));
-      }
-      gl.loader().clearOverrides();
-      gl.clearPrograms();
-    }
-  }
-}
 
 TEST_CASE("pixel diff: the seam and the poles of the equirect map match the twin (no mip line)") {
   // Looking along the seam (phi = +-pi is +Z in the map): a mip-selection line would show as a
@@ -282,7 +313,8 @@ TEST_CASE("pixel diff: branch cases cover each sweep value - choice - flag and e
   std::vector<std::string> labels;
   for (const test::BranchCase& c : test::branchCases(t)) labels.push_back(c.label);
   const std::vector<std::string> expected = {"defaults on sphere", "defaults on plane", "defaults on torus",
-                                             "size=32", "size=128", "map=a", "map=c", "on=false", "method=0", "method=1"};
+                                             "size=32", "size=128", "map=a", "map=c", "on=false", "method=0", "method=1",
+                                             "gain=0", "gain=10"};
   CHECK(labels == expected);
   // Each case varies one parameter from the defaults.
   const test::BranchCase c = test::branchCases(t)[5];
