@@ -77,6 +77,11 @@ std::vector<ParamSpec> brdfParams(bool specular, float exponent) {
 }
 constexpr Tolerance kShTolerance{5e-4f, 1e-3f,
     "float sums of up to 100 SH terms in the same order on both paths (measured 7e-5 on city, background included)"};
+// pow(n.h, s) at the top of the exponent's range: one float ulp of n.h near 1 (6e-8) moves the lobe
+// by s x 6e-8 = 6e-4 relative, and llvmpipe's pow is exp2(s log2 x). Measured 4.7e-4 over the object
+// (96x54, city, the default rig) against kAnalyticTolerance's 5e-4; s = 32 to 128 stay at 4e-5.
+const BranchTolerance kSharpBlinnPhongTolerance{"exponent", "10000", {2e-3f, 1e-3f,
+    "pow(n.h, 1e4) in float: an ulp of n.h near 1 is 6e-4 of the lobe (measured 4.7e-4 over the object)"}};
 const std::vector<ParamSpec> kHemisphereParams = {
     P::color("sky_radiance", {1.0f, 1.0f, 1.0f}, 0, 1e6, "W/(m^2 sr)", "L_sky, used when from_env is false"),
     P::color("ground_radiance", {0.3f, 0.3f, 0.3f}, 0, 1e6, "W/(m^2 sr)", "L_ground, used when from_env is false"),
@@ -100,7 +105,7 @@ const std::vector<Technique>& techniques() {
       // The scene's lights ([[lights]], src/scene/lights.h); references integrate each light's visible solid angle.
       {"lambert", "lighting", "Lambert surface under the scene's lights (each at its centre), plus ambient", t::lambert::kFormula, Quantity::Radiance, brdfParams(false, 0), nullptr, "lighting/lambert.glsl", t::lambert::cpuTwin, kAnalyticTolerance, t::lambert::reference},
       {"phong", "lighting", "Normalised Phong (diffuse + lobe) under the scene's lights, plus ambient", t::phong::kFormula, Quantity::Radiance, brdfParams(true, 32), nullptr, "lighting/phong.glsl", t::phong::cpuTwin, kAnalyticTolerance, t::phong::reference},
-      {"blinn-phong", "lighting", "Normalised Blinn-Phong (diffuse + lobe) under the scene's lights, plus ambient", t::blinn_phong::kFormula, Quantity::Radiance, brdfParams(true, 128), nullptr, "lighting/blinn_phong.glsl", t::blinn_phong::cpuTwin, kAnalyticTolerance, t::blinn_phong::reference},
+      {"blinn-phong", "lighting", "Normalised Blinn-Phong (diffuse + lobe) under the scene's lights, plus ambient", t::blinn_phong::kFormula, Quantity::Radiance, brdfParams(true, 128), nullptr, "lighting/blinn_phong.glsl", t::blinn_phong::cpuTwin, kAnalyticTolerance, t::blinn_phong::reference, false, {kSharpBlinnPhongTolerance}},
       {"light-vector", "lighting", "All lights reduced to one light vector e(p) per point, E = n.e", t::light_vector::kFormula, Quantity::Irradiance, {P::flag("per_channel", true, "one vector per colour channel (false: one luminance-weighted vector and a colour)")}, nullptr, "lighting/light_vector.glsl", t::light_vector::cpuTwin, kAnalyticTolerance, t::light_vector::reference},
       {"wrap-lighting", "lighting", "Wrap lighting: the cosine wrapped past the terminator by c_wrap", t::wrap_lighting::kFormula, Quantity::Irradiance, {P::real("c_wrap", 0.5f, -0.999, 1, "", "how far light wraps past the terminator (0: Lambert; must be > -1)")}, nullptr, "lighting/wrap_lighting.glsl", t::wrap_lighting::cpuTwin, kAnalyticTolerance, t::wrap_lighting::reference},
       {"sphere-light-seed", "lighting", "Sphere lights as points: E = pi r^2/d^2 L cos (wrong near the horizon)", t::sphere_light_seed::kFormula, Quantity::Irradiance, {}, nullptr, "lighting/sphere_light_seed.glsl", t::sphere_light_seed::cpuTwin, kAnalyticTolerance, t::sphere_light_seed::reference},
