@@ -208,7 +208,7 @@ int cmdCompare(const SceneFlags& f, const CompareFlags& cf) {
   int worst = 0;
   json results = json::array();
   for (size_t i = 0; i < ts.size(); ++i) {
-    const Tolerance& tol = ts[i]->tolerance;
+    const Tolerance& tol = ts[i]->toleranceFor(c.params.at(ts[i]->name));  // a branch may name its own
     const double failR = cf.failRmse >= 0 ? cf.failRmse : tol.relRmse;
     const double warnR = cf.warnRmse >= 0 ? cf.warnRmse : 0.5 * failR;
     const double failO = cf.failOutliers >= 0 ? cf.failOutliers : tol.outlierFraction;
