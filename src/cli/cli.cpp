@@ -205,7 +205,7 @@ int cmdCompare(const SceneFlags& f, const CompareFlags& cf) {
   int worst = 0;
   json results = json::array();
   for (size_t i = 0; i < ts.size(); ++i) {
-    const Tolerance& tol = ts[i]->tolerance;
+    const Tolerance& tol = ts[i]->toleranceFor(c.params.at(ts[i]->name));  // a branch may name its own
     FailLevels lv{cf.failRmse >= 0 ? cf.failRmse : tol.relRmse, 0, cf.failOutliers >= 0 ? cf.failOutliers : tol.outlierFraction,
                   cf.failP99 >= 0 ? cf.failP99 : tol.p99Rel};
     lv.warnRelRmse = cf.warnRmse >= 0 ? cf.warnRmse : 0.5 * lv.relRmse;
