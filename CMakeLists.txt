@@ -10,6 +10,10 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3")
 # errno from sqrt and friends is never read here; without it they inline to single instructions.
 add_compile_options(-fno-math-errno)
 add_compile_options(-Wall -Wextra)
+# The lab's archives also go into the plug-ins (shadelab-view.so), so everything is built as
+# position-independent code; no interposition keeps calls within a library as direct as in -fPIE.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+add_compile_options(-fno-semantic-interposition)
 
 find_package(PkgConfig REQUIRED)
 find_package(OpenMP REQUIRED)
@@ -18,11 +22,14 @@ find_package(OpenImageIO CONFIG REQUIRED)
 get_target_property(_oiio_inc OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
 list(FILTER _oiio_inc EXCLUDE REGEX "opencv")
 set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_inc}")
+find_package(OpenEXR CONFIG REQUIRED)
+find_package(PNG REQUIRED)
 find_package(glm CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(doctest CONFIG REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
@@ -47,14 +54,27 @@ set_target_properties(glad PROPERTIES POSITION_INDEPENDENT_CODE ON)
 file(GLOB CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp src/mapping/*.cpp src/scene/*.cpp src/sh/*.cpp)
 add_library(shadelab_core STATIC ${CORE_SOURCES})
 target_include_directories(shadelab_core PUBLIC src)
-target_link_libraries(shadelab_core PUBLIC glm::glm OpenImageIO::OpenImageIO PkgConfig::TOMLPP
-                      nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+# Images: OpenEXR, libpng and stb_image (HDR) are linked; OpenImageIO, for every other format, is
+# the plug-in shadelab-oiio.so, opened only when such a file is read (core/image_codec.h).
+target_link_libraries(shadelab_core PUBLIC glm::glm OpenEXR::OpenEXR PNG::PNG PkgConfig::STB PkgConfig::TOMLPP
+                      nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS})
 target_compile_definitions(shadelab_core PUBLIC
-  SHADELAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  SHADELAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}" SHADELAB_PLUGIN_BUILD_DIR="${CMAKE_BINARY_DIR}")
 
+# Plug-ins sit beside the binaries in the build folder (core/plugin.h finds them there).
+add_library(shadelab-oiio MODULE app/oiio_plugin.cpp)
+target_include_directories(shadelab-oiio PRIVATE src)
+target_link_libraries(shadelab-oiio PRIVATE OpenImageIO::OpenImageIO)
+set_target_properties(shadelab-oiio PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
+                      CXX_VISIBILITY_PRESET hidden)
+
+# OSMesa and EGL are opened with dlopen when a context is made (gl/context.cpp): only their
+# headers are used here. The window (GLFW) goes with the classroom app below.
 file(GLOB GL_SOURCES CONFIGURE_DEPENDS src/gl/*.cpp)
+list(FILTER GL_SOURCES EXCLUDE REGEX "/src/gl/window\\.cpp$")
 add_library(shadelab_gl STATIC ${GL_SOURCES})
-target_link_libraries(shadelab_gl PUBLIC shadelab_core glad PkgConfig::OSMESA PkgConfig::EGL PkgConfig::GLFW ${CMAKE_DL_LIBS})
+target_include_directories(shadelab_gl PRIVATE ${OSMESA_INCLUDE_DIRS} ${EGL_INCLUDE_DIRS})
+target_link_libraries(shadelab_gl PUBLIC shadelab_core glad ${CMAKE_DL_LIBS})
 
 # Dear ImGui's GLFW and OpenGL 3 backends: Debian's libimgui has none, it ships them as sources.
 # The OpenGL 3 backend loads its own few entry points (imgl3w, its own symbols) beside glad.
@@ -67,12 +87,24 @@ target_compile_options(imgui_backends PRIVATE -w)
 # Techniques and everything above them: every family folder under src/ is picked up, so adding
 # a technique needs no CMake edit.
 file(GLOB LAB_SOURCES CONFIGURE_DEPENDS src/*/*.cpp)
-list(FILTER LAB_SOURCES EXCLUDE REGEX "/src/(core|mapping|scene|sh|gl)/")
+list(FILTER LAB_SOURCES EXCLUDE REGEX "/src/(core|mapping|scene|sh|gl|app)/")
 add_library(shadelab_lab STATIC ${LAB_SOURCES})
-target_link_libraries(shadelab_lab PUBLIC shadelab_gl imgui_backends CLI11::CLI11)
+target_link_libraries(shadelab_lab PUBLIC shadelab_gl CLI11::CLI11)
+
+# The classroom app (GLFW window, ImGui panel): the plug-in shadelab-view.so that `shadelab view`
+# opens, with its own copy of the lab (its symbols kept local), so no other command maps GLFW/X11.
+file(GLOB APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
+add_library(shadelab_app STATIC ${APP_SOURCES} src/gl/window.cpp)
+target_link_libraries(shadelab_app PUBLIC shadelab_lab imgui_backends PkgConfig::GLFW)
+add_library(shadelab-view MODULE app/view_plugin.cpp)
+target_link_libraries(shadelab-view PRIVATE shadelab_app)
+target_link_options(shadelab-view PRIVATE -Wl,--exclude-libs,ALL -Wl,-Bsymbolic)
+set_target_properties(shadelab-view PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
+                      CXX_VISIBILITY_PRESET hidden)
 
 add_executable(shadelab app/shadelab.cpp)
 target_link_libraries(shadelab PRIVATE shadelab_lab)
+add_dependencies(shadelab shadelab-oiio shadelab-view)
 
 add_executable(shadelab-bench bench/frame_bench.cpp)
 target_link_libraries(shadelab-bench PRIVATE shadelab_lab)
@@ -80,6 +112,11 @@ add_executable(shadelab-lights-bench bench/lights_bench.cpp)
 target_link_libraries(shadelab-lights-bench PRIVATE shadelab_lab)
 add_executable(shadelab-irradiance-bench bench/irradiance_bench.cpp)
 target_link_libraries(shadelab-irradiance-bench PRIVATE shadelab_lab)
+# Start-up time and memory per command against a C program that does nothing (bench/noop.c).
+add_executable(shadelab-noop bench/noop.c)
+add_executable(shadelab-startup-bench bench/startup_bench.cpp)
+target_link_libraries(shadelab-startup-bench PRIVATE shadelab_core CLI11::CLI11)
+add_dependencies(shadelab-startup-bench shadelab shadelab-noop)
 add_executable(shadelab-glossy-bench bench/glossy_bench.cpp)
 target_link_libraries(shadelab-glossy-bench PRIVATE shadelab_lab)
 

@@ -9,7 +9,8 @@ pkgs=(
   libgl-dev                                   # GL headers/libGL for the windowed app
   python3-glad                                # glad2: GL loader generated at build time
   libglm-dev                                  # vector maths shared by CPU twin and scene
-  libopenimageio-dev openimageio-tools        # EXR/HDR/PNG I/O, resampling
+  libopenexr-dev libpng-dev libstb-dev        # EXR, PNG and HDR read/write, linked (light at start-up)
+  libopenimageio-dev openimageio-tools        # every other image format, in the dlopen'd plug-in
   libtomlplusplus-dev                         # config files with file:line:column errors
   libcli11-dev                                # command line
   nlohmann-json3-dev                          # JSON output (--json) and bench results

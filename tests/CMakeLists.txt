@@ -11,7 +11,9 @@ foreach(src ${TEST_SOURCES})
   endif()
 endforeach()
 add_executable(shadelab-tests ${TEST_SOURCES})
-target_link_libraries(shadelab-tests PRIVATE shadelab_lab doctest::doctest)
+# The tests link the app and OpenImageIO directly (they write odd files with it).
+target_link_libraries(shadelab-tests PRIVATE shadelab_app OpenImageIO::OpenImageIO doctest::doctest)
+add_dependencies(shadelab-tests shadelab-oiio)
 target_compile_definitions(shadelab-tests PRIVATE SHADELAB_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 doctest_discover_tests(shadelab-tests)
 

@@ -7,6 +7,7 @@
 
 #include "app/view.h"
 #include "core/error.h"
+#include "core/plugin.h"
 
 namespace shadelab::cli {
 namespace {
@@ -44,7 +45,14 @@ int runView(ViewFlags f) {
   f.o.overrides.insert(f.o.overrides.begin(), o.begin(), o.end());
   if (!f.o.screenshot.empty() && f.o.frames <= 0 && f.o.seconds <= 0)
     throw Error("--screenshot is written when a scripted run ends: give --frames N or --seconds S");
-  return app::runView(f.o);
+  // The app and its libraries (GLFW, X11, ImGui) live in a plug-in that only this command opens.
+  const char* so = "shadelab-view.so";
+  using Entry = int (*)(const app::ViewOptions*, char*, size_t);
+  const auto entry = reinterpret_cast<Entry>(pluginSymbol(openPlugin(so), so, "shadelab_view_main"));
+  char err[4096] = "";
+  const int rc = entry(&f.o, err, sizeof err);
+  if (rc < 0) throw Error(err);
+  return rc;
 }
 
 }  // namespace

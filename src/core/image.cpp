@@ -1,21 +1,21 @@
 #include "core/image.h"
 
-#include <OpenImageIO/imageio.h>
-
 #include <algorithm>
+#include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <functional>
 #include <limits>
 
 #include "core/error.h"
+#include "core/image_codec.h"
 
 namespace shadelab {
 namespace fs = std::filesystem;
-using OIIO::ImageInput;
-using OIIO::ImageOutput;
-using OIIO::ImageSpec;
-using OIIO::TypeDesc;
 
 SanitizeReport sanitize(Image& img) {
   SanitizeReport rep;
@@ -35,31 +35,31 @@ SanitizeReport sanitize(Image& img) {
   return rep;
 }
 
+std::unique_ptr<codec::Decoder> codec::openDecoder(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw Error(path + ": cannot open (" + std::strerror(errno) + ")");
+  unsigned char m[10] = {};
+  f.read(reinterpret_cast<char*>(m), sizeof m);
+  const size_t got = size_t(f.gcount());
+  auto starts = [&](const char* magic, size_t n) { return got >= n && std::memcmp(m, magic, n) == 0; };
+  if (starts("\x76\x2f\x31\x01", 4)) return openExr(path);
+  if (starts("\x89PNG\r\n\x1a\n", 8)) return openPng(path);
+  if (starts("#?RADIANCE", 10) || starts("#?RGBE", 6)) return openHdr(path);
+  return openOiio(path);  // TIFF, JPEG, OpenEXR's cousins...: OpenImageIO, loaded now
+}
+
 Image readImage(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw Error(path + ": no such file");
   if (fs::is_directory(path, ec)) throw Error(path + ": is a folder, not an image");
-  auto in = ImageInput::open(path);
-  if (!in) {
-    std::string why = OIIO::geterror();
-    throw Error(path + ": cannot read as an image (" + (why.empty() ? "unknown or unsupported format" : why) + ")");
-  }
-  const ImageSpec& spec = in->spec();
-  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
-    throw Error(path + ": image has no pixels");
-  if (spec.depth > 1) throw Error(path + ": volume images are not supported");
-  const int nc = spec.nchannels;
-  std::vector<float> buf(size_t(spec.width) * spec.height * nc);
-  if (!in->read_image(0, 0, 0, nc, TypeDesc::FLOAT, buf.data())) {
-    std::string why = in->geterror();
-    throw Error(path + ": corrupt or truncated image data (" + (why.empty() ? "read failed" : why) + ")");
-  }
-  in->close();
-  Image img(spec.width, spec.height);
-  for (size_t i = 0; i < img.pixels.size(); ++i) {
-    const float* s = &buf[i * nc];
-    img.pixels[i] = nc >= 3 ? glm::vec3(s[0], s[1], s[2]) : glm::vec3(s[0]);
-  }
+  const std::unique_ptr<codec::Decoder> dec = codec::openDecoder(path);
+  // The header is known here, before any pixel is allocated: size limits belong at this point.
+  const codec::Header& h = dec->header();
+  if (h.width <= 0 || h.height <= 0 || h.channels <= 0) throw Error(path + ": image has no pixels");
+  if (h.depth > 1) throw Error(path + ": volume images are not supported");
+  Image img(h.width, h.height);
+  static_assert(sizeof(glm::vec3) == 3 * sizeof(float), "Image pixels are packed float RGB");
+  dec->readRgb(reinterpret_cast<float*>(img.pixels.data()));
   SanitizeReport rep = sanitize(img);
   if (rep.total() > 0)
     std::fprintf(stderr,
@@ -103,8 +103,15 @@ glm::vec3 displayTransform(glm::vec3 x, float exposureEV, ToneMap op) {
   return {srgbEncode(x.r), srgbEncode(x.g), srgbEncode(x.b)};
 }
 
+static std::string lowerExtension(const fs::path& p) {
+  std::string e = p.extension().string();
+  for (char& c : e) c = char(std::tolower((unsigned char)c));
+  return e;
+}
+
 // Writes through "<dir>/.<name>.partial.<ext>" then renames: no half-written file on failure.
-static void writeAtomically(const std::string& path, const ImageSpec& spec, const void* data) {
+// `encode` writes the whole file at the path it is given.
+static void writeAtomically(const std::string& path, const std::function<void(const std::string&)>& encode) {
   fs::path target(path);
   if (target.has_parent_path()) {
     std::error_code ec;
@@ -112,14 +119,12 @@ static void writeAtomically(const std::string& path, const ImageSpec& spec, cons
     if (ec) throw Error(path + ": cannot create folder " + target.parent_path().string() + " (" + ec.message() + ")");
   }
   fs::path tmp = target.parent_path() / ("." + target.stem().string() + ".partial" + target.extension().string());
-  auto out = ImageOutput::create(path);
-  if (!out) throw Error(path + ": no writer for this file type (" + OIIO::geterror() + ")");
-  bool ok = out->open(tmp.string(), spec) && out->write_image(spec.format, data) && out->close();
-  if (!ok) {
-    std::string why = out->geterror();
+  try {
+    encode(tmp.string());
+  } catch (...) {
     std::error_code ec;
     fs::remove(tmp, ec);
-    throw Error(path + ": cannot write (" + why + ")");
+    throw;
   }
   std::error_code ec;
   fs::rename(tmp, target, ec);
@@ -130,9 +135,11 @@ static void writeAtomically(const std::string& path, const ImageSpec& spec, cons
 }
 
 void writeExr(const Image& img, const std::string& path) {
-  ImageSpec spec(img.width, img.height, 3, TypeDesc::FLOAT);
-  spec.attribute("compression", "zip");
-  writeAtomically(path, spec, img.pixels.data());
+  const float* rgb = reinterpret_cast<const float*>(img.pixels.data());
+  writeAtomically(path, [&](const std::string& file) {
+    if (lowerExtension(path) == ".exr") codec::writeExrRgb(file, path, img.width, img.height, rgb);
+    else codec::writeOiio(file, path, img.width, img.height, true, rgb);
+  });
 }
 
 static void writeBytes(const Image& img, const std::string& path, auto&& toDisplay) {
@@ -141,8 +148,10 @@ static void writeBytes(const Image& img, const std::string& path, auto&& toDispl
     glm::vec3 d = toDisplay(img.pixels[i]);
     for (int c = 0; c < 3; ++c) bytes[i * 3 + c] = (unsigned char)std::lround(std::clamp(d[c], 0.0f, 1.0f) * 255.0f);
   }
-  ImageSpec spec(img.width, img.height, 3, TypeDesc::UINT8);
-  writeAtomically(path, spec, bytes.data());
+  writeAtomically(path, [&](const std::string& file) {
+    if (lowerExtension(path) == ".png") codec::writePngRgb8(file, path, img.width, img.height, bytes.data());
+    else codec::writeOiio(file, path, img.width, img.height, false, bytes.data());
+  });
 }
 
 void writePng(const Image& img, const std::string& path, float exposureEV, ToneMap op) {

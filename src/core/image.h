@@ -1,4 +1,5 @@
-// Float RGB images and their files (OpenImageIO): reading any format OIIO knows, writing linear
+// Float RGB images and their files: EXR, PNG and HDR by light decoders, any other format OpenImageIO
+// knows through its plug-in (core/image_codec.h); writing linear
 // EXR and display PNG. Every failure names the file.
 #pragma once
 #include <glm/glm.hpp>

@@ -6,6 +6,8 @@
 #include <EGL/eglext.h>
 #include <GL/osmesa.h>
 
+#include <dlfcn.h>
+
 #include <cstring>
 #include <string>
 #include <vector>
@@ -14,6 +16,71 @@
 
 namespace shadelab::gl {
 namespace {
+
+// OSMesa and EGL are opened when a context is first made, not linked: OSMesa maps LLVM
+// (~0.16 s at load), and the commands that do not draw should not pay for it.
+void* openLibrary(const char* backend, const char* soname, const char* package) {
+  void* h = dlopen(soname, RTLD_NOW | RTLD_LOCAL);
+  if (!h) {
+    const char* why = dlerror();
+    throw Error(std::string(backend) + ": cannot load " + soname + " (" + (why ? why : "dlopen failed") +
+                "); it comes with Debian's " + package);
+  }
+  return h;
+}
+
+template <typename F>
+F symbol(void* lib, const char* backend, const char* soname, const char* name) {
+  void* s = dlsym(lib, name);
+  if (!s) throw Error(std::string(backend) + ": " + soname + " lacks " + name);
+  return reinterpret_cast<F>(s);
+}
+
+struct OsMesaApi {
+  decltype(&OSMesaCreateContextAttribs) createContextAttribs;
+  decltype(&OSMesaMakeCurrent) makeCurrent;
+  decltype(&OSMesaDestroyContext) destroyContext;
+  decltype(&OSMesaGetProcAddress) getProcAddress;
+};
+
+const OsMesaApi& osmesa() {
+  static const OsMesaApi api = [] {
+    const char* so = "libOSMesa.so.8";
+    void* h = openLibrary("osmesa", so, "libosmesa6");
+#define SYM(field, name) symbol<decltype(OsMesaApi::field)>(h, "osmesa", so, #name)
+    return OsMesaApi{SYM(createContextAttribs, OSMesaCreateContextAttribs), SYM(makeCurrent, OSMesaMakeCurrent),
+                     SYM(destroyContext, OSMesaDestroyContext), SYM(getProcAddress, OSMesaGetProcAddress)};
+#undef SYM
+  }();
+  return api;
+}
+
+struct EglApi {
+  decltype(&eglQueryString) queryString;
+  decltype(&eglGetProcAddress) getProcAddress;
+  decltype(&eglGetError) getError;
+  decltype(&eglInitialize) initialize;
+  decltype(&eglBindAPI) bindApi;
+  decltype(&eglChooseConfig) chooseConfig;
+  decltype(&eglCreateContext) createContext;
+  decltype(&eglCreatePbufferSurface) createPbufferSurface;
+  decltype(&eglMakeCurrent) makeCurrent;
+  decltype(&eglDestroySurface) destroySurface;
+  decltype(&eglDestroyContext) destroyContext;
+};
+
+const EglApi& egl() {
+  static const EglApi api = [] {
+    const char* so = "libEGL.so.1";
+    void* h = openLibrary("egl", so, "libegl1");
+#define SYM(name) symbol<decltype(&name)>(h, "egl", so, #name)
+    return EglApi{SYM(eglQueryString), SYM(eglGetProcAddress), SYM(eglGetError), SYM(eglInitialize),
+                  SYM(eglBindAPI), SYM(eglChooseConfig), SYM(eglCreateContext), SYM(eglCreatePbufferSurface),
+                  SYM(eglMakeCurrent), SYM(eglDestroySurface), SYM(eglDestroyContext)};
+#undef SYM
+  }();
+  return api;
+}
 
 std::string glString(GLenum e) {
   const GLubyte* s = glGetString(e);
@@ -60,18 +127,18 @@ class OsMesaContext final : public Context {
     const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_STENCIL_BITS, 0,
                            OSMESA_PROFILE, OSMESA_CORE_PROFILE, OSMESA_CONTEXT_MAJOR_VERSION, 3,
                            OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
-    ctx_ = OSMesaCreateContextAttribs(attribs, nullptr);
+    ctx_ = osmesa().createContextAttribs(attribs, nullptr);
     if (!ctx_)
       throw Error("osmesa: cannot create an OpenGL 3.3 core context (OSMesaCreateContextAttribs "
                   "returned NULL; Mesa prints its reason above when LIBGL_DEBUG=verbose is set)");
     makeCurrent();
-    loadAndCheck("osmesa", Api::Gl33Core, reinterpret_cast<GLADloadfunc>(OSMesaGetProcAddress), description_);
+    loadAndCheck("osmesa", Api::Gl33Core, reinterpret_cast<GLADloadfunc>(osmesa().getProcAddress), description_);
   }
-  ~OsMesaContext() override { OSMesaDestroyContext(ctx_); }
+  ~OsMesaContext() override { osmesa().destroyContext(ctx_); }
   Api api() const override { return Api::Gl33Core; }
   void makeCurrent() override {
     // The lab renders into its own framebuffer object; the window buffer is a 1x1 stand-in.
-    if (!OSMesaMakeCurrent(ctx_, pixel_, GL_UNSIGNED_BYTE, 1, 1))
+    if (!osmesa().makeCurrent(ctx_, pixel_, GL_UNSIGNED_BYTE, 1, 1))
       throw Error("osmesa: OSMesaMakeCurrent failed for the OpenGL 3.3 core context");
   }
  private:
@@ -106,67 +173,67 @@ class EglContext final : public Context {
     const char* want = api == Api::Gles30 ? "OpenGL ES 3.0" : "OpenGL 3.3 core";
     auto fail = [&](const std::string& what) {
       throw Error(backend + ": cannot create an " + std::string(want) + " context: " + what + " (" +
-                  eglErrorName(eglGetError()) + ")");
+                  eglErrorName(egl().getError()) + ")");
     };
-    const char* clientExt = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
+    const char* clientExt = egl().queryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
     auto getPlatformDisplay =
-        reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
+        reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(egl().getProcAddress("eglGetPlatformDisplayEXT"));
     if (!getPlatformDisplay) fail("EGL has no eglGetPlatformDisplayEXT");
     std::string platform;
     // Mesa: the surfaceless platform. A real GPU driver (NVIDIA) offers the device platform.
     if (hasToken(clientExt, "EGL_MESA_platform_surfaceless")) {
       dpy_ = getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
-      if (dpy_ != EGL_NO_DISPLAY && !eglInitialize(dpy_, nullptr, nullptr)) dpy_ = EGL_NO_DISPLAY;
+      if (dpy_ != EGL_NO_DISPLAY && !egl().initialize(dpy_, nullptr, nullptr)) dpy_ = EGL_NO_DISPLAY;
       platform = "surfaceless";
     }
     if (dpy_ == EGL_NO_DISPLAY && hasToken(clientExt, "EGL_EXT_platform_device")) {
-      auto queryDevices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
+      auto queryDevices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(egl().getProcAddress("eglQueryDevicesEXT"));
       EGLDeviceEXT devices[16];
       EGLint count = 0;
       if (queryDevices && queryDevices(16, devices, &count))
         for (EGLint i = 0; i < count && dpy_ == EGL_NO_DISPLAY; ++i) {
           dpy_ = getPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr);
-          if (dpy_ != EGL_NO_DISPLAY && !eglInitialize(dpy_, nullptr, nullptr)) dpy_ = EGL_NO_DISPLAY;
+          if (dpy_ != EGL_NO_DISPLAY && !egl().initialize(dpy_, nullptr, nullptr)) dpy_ = EGL_NO_DISPLAY;
           platform = "device " + std::to_string(i);
         }
     }
     if (dpy_ == EGL_NO_DISPLAY)
       fail(std::string("no EGL display on the surfaceless or device platform (client extensions: ") +
            (clientExt ? clientExt : "none") + ")");
-    if (!eglBindAPI(api == Api::Gles30 ? EGL_OPENGL_ES_API : EGL_OPENGL_API)) fail("eglBindAPI refused the API");
+    if (!egl().bindApi(api == Api::Gles30 ? EGL_OPENGL_ES_API : EGL_OPENGL_API)) fail("eglBindAPI refused the API");
     const EGLint cfgAttribs[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE,
                                  api == Api::Gles30 ? EGL_OPENGL_ES3_BIT : EGL_OPENGL_BIT, EGL_NONE};
     EGLConfig cfg = nullptr;
     EGLint n = 0;
-    if (!eglChooseConfig(dpy_, cfgAttribs, &cfg, 1, &n) || n == 0) {
+    if (!egl().chooseConfig(dpy_, cfgAttribs, &cfg, 1, &n) || n == 0) {
       const EGLint anyAttribs[] = {EGL_RENDERABLE_TYPE, api == Api::Gles30 ? EGL_OPENGL_ES3_BIT : EGL_OPENGL_BIT, EGL_NONE};
-      if (!eglChooseConfig(dpy_, anyAttribs, &cfg, 1, &n) || n == 0) fail("no matching EGLConfig");
+      if (!egl().chooseConfig(dpy_, anyAttribs, &cfg, 1, &n) || n == 0) fail("no matching EGLConfig");
     }
     std::vector<EGLint> ctxAttribs = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, api == Api::Gles30 ? 0 : 3};
     if (api == Api::Gl33Core)
       ctxAttribs.insert(ctxAttribs.end(), {EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT});
     ctxAttribs.push_back(EGL_NONE);
-    ctx_ = eglCreateContext(dpy_, cfg, EGL_NO_CONTEXT, ctxAttribs.data());
+    ctx_ = egl().createContext(dpy_, cfg, EGL_NO_CONTEXT, ctxAttribs.data());
     if (ctx_ == EGL_NO_CONTEXT) fail("eglCreateContext failed on the " + platform + " platform");
     // Surfaceless contexts need EGL_KHR_surfaceless_context; else a 1x1 pbuffer stands in.
-    if (!hasToken(eglQueryString(dpy_, EGL_EXTENSIONS), "EGL_KHR_surfaceless_context")) {
+    if (!hasToken(egl().queryString(dpy_, EGL_EXTENSIONS), "EGL_KHR_surfaceless_context")) {
       const EGLint pb[] = {EGL_WIDTH, 1, EGL_HEIGHT, 1, EGL_NONE};
-      surface_ = eglCreatePbufferSurface(dpy_, cfg, pb);
+      surface_ = egl().createPbufferSurface(dpy_, cfg, pb);
       if (surface_ == EGL_NO_SURFACE) fail("no EGL_KHR_surfaceless_context and no pbuffer");
     }
     makeCurrent();
-    loadAndCheck(backend + " (EGL " + platform + ")", api, reinterpret_cast<GLADloadfunc>(eglGetProcAddress), description_);
+    loadAndCheck(backend + " (EGL " + platform + ")", api, reinterpret_cast<GLADloadfunc>(egl().getProcAddress), description_);
   }
   ~EglContext() override {
-    eglMakeCurrent(dpy_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-    if (surface_ != EGL_NO_SURFACE) eglDestroySurface(dpy_, surface_);
-    if (ctx_ != EGL_NO_CONTEXT) eglDestroyContext(dpy_, ctx_);
+    egl().makeCurrent(dpy_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    if (surface_ != EGL_NO_SURFACE) egl().destroySurface(dpy_, surface_);
+    if (ctx_ != EGL_NO_CONTEXT) egl().destroyContext(dpy_, ctx_);
     // The display is left initialised: eglTerminate would end other contexts on it.
   }
   Api api() const override { return api_; }
   void makeCurrent() override {
-    if (!eglMakeCurrent(dpy_, surface_, surface_, ctx_))
-      throw Error("egl: eglMakeCurrent failed (" + eglErrorName(eglGetError()) + ")");
+    if (!egl().makeCurrent(dpy_, surface_, surface_, ctx_))
+      throw Error("egl: eglMakeCurrent failed (" + eglErrorName(egl().getError()) + ")");
   }
  private:
   Api api_;
