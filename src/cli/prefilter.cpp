@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 #include "core/error.h"
 #include "glossy/prefilter.h"
@@ -17,7 +18,7 @@ namespace {
 struct Flags {
   std::string env, map = "cube", lobe = "phong", out;
   int size = 256, levels = 8, check = 0;
-  double topExponent = 1;
+  double topExponent = 1, maxError = 0;
   bool noSeamFix = false, brute = false;
 };
 
@@ -38,15 +39,38 @@ int runPrefilter(const Flags& f) {
   if (f.check < 0) throw Error("--check must be >= 0");
   glossy::ChainSpec s{f.size, f.levels, glossy::parseLobe(f.lobe), f.topExponent, !f.noSeamFix};
   glossy::checkSpec(s);
-  const Environment env = loadEnvironment(f.env, 0.0f, 0.0f);
+  // Memory: the decoded source, its cube and the chain are what must be held; the environment
+  // (and its texel list, 56 bytes a texel) is kept only for --brute and --check.
+  if (f.maxError < 0 || (f.maxError > 0 && f.brute)) throw Error("--max-error: a relative RMSE > 0, for the fast path (not with --brute)");
+  const bool needSource = f.brute || f.check > 0 || f.maxError > 0;
+  std::optional<Environment> env = loadEnvironment(f.env, 0.0f, 0.0f);
+  const int envW = env->map.width(), envH = env->map.height();
   const auto t0 = std::chrono::steady_clock::now();
-  const maps::MapImage src = maps::makeMapImage(maps::findMap("equirect"), env.map.levels[0], f.env);
-  const cube::CubeTexture box =
-      cube::CubeTexture::fromFaceList(maps::resample(src, maps::findMap("cube"), 6 * f.size, f.size), true);
+  cube::CubeTexture box;
+  {
+    const maps::MapImage src = maps::makeMapImage(maps::findMap("equirect"),
+                                                  needSource ? env->map.levels[0] : std::move(env->map.levels[0]), f.env);
+    if (!needSource) env.reset();
+    box = cube::CubeTexture::fromFaceList(maps::resample(src, maps::findMap("cube"), 6 * f.size, f.size), false);
+  }
   const auto t1 = std::chrono::steady_clock::now();
-  const glossy::Source full = glossy::equirectSource(env.map.levels[0]);
-  const cube::CubeTexture chain = f.brute ? glossy::prefilterBrute(box, full, s) : glossy::prefilterFast(box, s);
+  std::optional<glossy::Source> full;
+  if (needSource) full = glossy::equirectSource(env->map.levels[0]);
+  std::optional<glossy::TunedChain> tuned;
+  if (f.maxError > 0) tuned = glossy::prefilterToError(box, *full, s, f.maxError, f.check > 0 ? f.check : 400);
+  const cube::CubeTexture chain = tuned ? std::move(tuned->chain) : f.brute ? glossy::prefilterBrute(box, *full, s) : glossy::prefilterFast(box, s);
   const auto t2 = std::chrono::steady_clock::now();
+  if (tuned) {
+    std::printf("--max-error %g: per level, each fast-path setting (blocks per lobe sigma) timed and measured against "
+                "brute force on the same texels; * = the cheapest that meets it\n", f.maxError);
+    for (const glossy::LevelChoice& c : tuned->levels) {
+      std::printf("level %d (exponent %.4g, %d texels, brute force %.3f ms/texel):", c.level, c.exponent, c.samples,
+                  1e3 * c.bruteSecondsPerTexel);
+      for (size_t i = 0; i < c.seconds.size(); ++i)
+        std::printf("  %s%g/sigma %.3f s %.5f", int(i) == c.chosen ? "*" : " ", c.blocksPerSigma[i], c.seconds[i], c.relRmse[i]);
+      std::printf("%s\n", c.met ? "" : "  (none meets it: the most accurate is used)");
+    }
+  }
   std::printf("%s chain of %s: %d levels from %d, %s lobes, seam fix %s; resample %.3f s, prefilter (%s) %.3f s\n",
               f.map.c_str(), f.env.c_str(), f.levels, f.size, f.lobe.c_str(), s.seamFix ? "on" : "off",
               std::chrono::duration<double>(t1 - t0).count(), f.brute ? "brute force" : "fast",
@@ -63,8 +87,8 @@ int runPrefilter(const Flags& f) {
                   glossy::levelExponent(s, k), 180.0 / M_PI / std::sqrt(glossy::levelExponent(s, k)), path.c_str());
   }
   if (f.check > 0) {
-    std::printf("against brute force over the %dx%d source, %d texels per level:\n", env.map.width(), env.map.height(), f.check);
-    for (const glossy::LevelError& e : glossy::compareWithBrute(chain, full, s, f.check))
+    std::printf("against brute force over the %dx%d source, %d texels per level:\n", envW, envH, f.check);
+    for (const glossy::LevelError& e : glossy::compareWithBrute(chain, *full, s, f.check))
       std::printf("level %d: rel RMSE %.5f  max rel %.4f  (%d texels)\n", e.level, e.relRmse, e.maxRel, e.samples);
   }
   return 0;
@@ -84,6 +108,8 @@ std::function<int()> addPrefilterCommand(CLI::App& app) {
   c->add_flag("--no-seam-fix", f->noSeamFix, "filter each face alone (shows the seams)");
   c->add_flag("--brute", f->brute, "brute force over the full-resolution source instead of the fast path (slow)");
   c->add_option("--check", f->check, "measure N texels per level against brute force")->capture_default_str();
+  c->add_option("--max-error", f->maxError, "per level, the cheapest fast-path setting whose rel RMSE against brute force "
+                                            "(on --check texels, default 400) is within this, e.g. 0.005");
   c->add_option("-o,--output", f->out, "output folder; files <env>-<lobe>-level<k>.exr")->required();
   return [f, c]() -> int { return *c ? runPrefilter(*f) : -1; };
 }

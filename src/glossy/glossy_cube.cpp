@@ -29,8 +29,10 @@ Precomputed precompute(const Environment& env, const ParamValues& p) {
   glossy::checkSpec(s);
   const maps::MapSpec& eq = maps::findMap("equirect");
   const maps::MapSpec& cb = maps::findMap("cube");
-  const maps::MapImage src = maps::makeMapImage(eq, env.map.levels[0], env.path);
-  cube::CubeTexture box = cube::CubeTexture::fromFaceList(maps::resample(src, cb, 6 * s.size, s.size), true);
+  cube::CubeTexture box = [&] {  // the resampling source is freed before the chain is made
+    const maps::MapImage src = maps::makeMapImage(eq, env.map.levels[0], env.path);
+    return cube::CubeTexture::fromFaceList(maps::resample(src, cb, 6 * s.size, s.size), true);
+  }();
   Precomputed out;
   out.floats["u_levelOneExponent"] = float(glossy::levelExponent(s, 1));
   if (p.integer("sampling") == 1) {

@@ -112,14 +112,18 @@ glm::dvec3 bruteForce(const Source& src, glm::dvec3 axis, Lobe l, double e) {
 }
 
 cube::CubeTexture fromLevels(const std::vector<std::vector<Image>>& levels) {
+  return fromLevels(std::vector<std::vector<Image>>(levels));
+}
+
+cube::CubeTexture fromLevels(std::vector<std::vector<Image>>&& levels) {
   cube::CubeTexture c;
   c.faces.resize(6);
   for (int f = 0; f < 6; ++f) {
     c.faces[f].wrapS = c.faces[f].wrapT = Wrap::ClampToEdge;
-    for (const std::vector<Image>& l : levels) {
+    for (std::vector<Image>& l : levels) {
       if (l.size() != 6 || l[f].width != l[0].width || l[f].height != l[f].width)
         throw Error("cube chain: every level needs six square faces of one size");
-      c.faces[f].levels.push_back(l[f]);
+      c.faces[f].levels.push_back(std::move(l[f]));  // the chain is not held twice
     }
   }
   return c;
@@ -138,72 +142,47 @@ struct LevelTable {
   std::vector<float> solidAngle[6];
 };
 
-// Per-texel sums of a block (solid angle, radiance, luminance-weighted and plain directions);
-// level m + 1 sums 2 x 2 blocks of level m.
-struct BlockSums {
-  int n = 0;
-  std::vector<glm::dvec3> l[6], centroid[6], centre[6];
-  std::vector<double> w[6];
-};
-
-BlockSums baseSums(const cube::CubeTexture& box) {
-  BlockSums s;
-  s.n = box.size();
-  std::vector<double> omega(size_t(s.n) * s.n);  // the same on every face
-#pragma omp parallel for
-  for (int j = 0; j < s.n; ++j)
-    for (int i = 0; i < s.n; ++i) omega[size_t(j) * s.n + i] = cube::cubeTexelSolidAngle(i, j, s.n);
-#pragma omp parallel for
-  for (int f = 0; f < 6; ++f) {
-    const Image& img = box.faces[f].levels[0];
-    const size_t count = size_t(s.n) * s.n;
-    s.l[f].resize(count), s.centroid[f].resize(count), s.centre[f].resize(count), s.w[f].resize(count);
-    for (int j = 0; j < s.n; ++j)
-      for (int i = 0; i < s.n; ++i) {
-        const size_t k = size_t(j) * s.n + i;
-        const double o = omega[k];
-        const glm::dvec3 L(img.at(i, j)), d = texelDir(f, i, j, s.n);
-        s.w[f][k] = o;
-        s.l[f][k] = o * L;
-        s.centroid[f][k] = (o * (0.2126 * L.x + 0.7152 * L.y + 0.0722 * L.z)) * d;
-        s.centre[f][k] = o * d;
-      }
-  }
-  return s;
-}
-
-BlockSums halve(const BlockSums& a) {
-  BlockSums s;
-  s.n = a.n / 2;
-#pragma omp parallel for
-  for (int f = 0; f < 6; ++f) {
-    const size_t count = size_t(s.n) * s.n;
-    s.l[f].assign(count, glm::dvec3(0.0)), s.centroid[f].assign(count, glm::dvec3(0.0));
-    s.centre[f].assign(count, glm::dvec3(0.0)), s.w[f].assign(count, 0.0);
-    for (int j = 0; j < a.n; ++j)
-      for (int i = 0; i < a.n; ++i) {
-        const size_t from = size_t(j) * a.n + i, to = size_t(j / 2) * s.n + i / 2;
-        s.l[f][to] += a.l[f][from], s.centroid[f][to] += a.centroid[f][from];
-        s.centre[f][to] += a.centre[f][from], s.w[f][to] += a.w[f][from];
-      }
-  }
-  return s;
-}
-
-LevelTable makeTable(const BlockSums& b) {
+// The table of 2^m x 2^m blocks, summed in double straight from the base faces (solid angle,
+// radiance, luminance-weighted and plain directions): no full-resolution table of sums is held
+// (one in double cost 80 bytes a base texel, 31 MB for a 256^2 cube). omega: the base texel
+// solid angles, the same on every face.
+LevelTable blockTable(const cube::CubeTexture& box, const std::vector<double>& omega, int m) {
+  const int n0 = box.size(), b = 1 << m;
   LevelTable t;
-  t.n = b.n;
-  for (int f = 0; f < 6; ++f) {
-    const size_t count = size_t(t.n) * t.n;
-    t.dir[f].resize(count), t.radiance[f].resize(count), t.solidAngle[f].resize(count);
-    for (size_t k = 0; k < count; ++k) {
-      const glm::dvec3 c = glm::length(b.centroid[f][k]) > 1e-30 ? b.centroid[f][k] : b.centre[f][k];
-      t.dir[f][k] = glm::vec3(glm::normalize(c));
-      t.radiance[f][k] = glm::vec3(b.l[f][k] / b.w[f][k]);
-      t.solidAngle[f][k] = float(b.w[f][k]);
+  t.n = n0 >> m;
+  const size_t count = size_t(t.n) * t.n;
+  for (int f = 0; f < 6; ++f) t.dir[f].resize(count), t.radiance[f].resize(count), t.solidAngle[f].resize(count);
+#pragma omp parallel for collapse(2) schedule(static)
+  for (int f = 0; f < 6; ++f)
+    for (int bj = 0; bj < t.n; ++bj) {
+      const Image& img = box.faces[f].levels[0];
+      for (int bi = 0; bi < t.n; ++bi) {
+        double w = 0;
+        glm::dvec3 l(0.0), centroid(0.0), centre(0.0);
+        for (int j = bj * b; j < (bj + 1) * b; ++j)
+          for (int i = bi * b; i < (bi + 1) * b; ++i) {
+            const double o = omega[size_t(j) * n0 + i];
+            const glm::dvec3 L(img.at(i, j)), d = texelDir(f, i, j, n0);
+            w += o;
+            l += o * L;
+            centroid += (o * (0.2126 * L.x + 0.7152 * L.y + 0.0722 * L.z)) * d;
+            centre += o * d;
+          }
+        const size_t k = size_t(bj) * t.n + bi;
+        t.dir[f][k] = glm::vec3(glm::normalize(glm::length(centroid) > 1e-30 ? centroid : centre));
+        t.radiance[f][k] = glm::vec3(l / w);
+        t.solidAngle[f][k] = float(w);
+      }
     }
-  }
   return t;
+}
+
+std::vector<double> baseSolidAngles(int n) {
+  std::vector<double> omega(size_t(n) * n);
+#pragma omp parallel for
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) omega[size_t(j) * n + i] = cube::cubeTexelSolidAngle(i, j, n);
+  return omega;
 }
 
 struct Rect {
@@ -321,36 +300,117 @@ namespace {
 // The block table level k filters from: blocks of the base (2/n wide at a face centre) no wider
 // than sigma_k / rho. Blocks per sigma: 1 at level 1 (the costly level; 0.4% rel RMSE on city),
 // 2 at level 2, 4 beyond (cheap there, and wide lobes over few blocks err most: 0.9% with 2).
-const LevelTable& tableFor(std::vector<BlockSums>& sums, std::map<int, LevelTable>& tables, const ChainSpec& s, int k) {
-  const double sigma = 1.0 / std::sqrt(levelExponent(s, k)), rho = k == 1 ? 1.0 : k == 2 ? 2.0 : 4.0;
+// Levels go in order and their block size never shrinks, so one table is held at a time.
+struct Tables {
+  explicit Tables(const cube::CubeTexture& b) : box(b), omega(baseSolidAngles(b.size())) {}
+  const cube::CubeTexture& box;
+  std::vector<double> omega;
+  LevelTable current;
+  int m = -1;
+};
+
+const LevelTable& tableFor(Tables& tables, const ChainSpec& s, int k, double rho = 0) {
+  const double sigma = 1.0 / std::sqrt(levelExponent(s, k));
+  if (rho <= 0) rho = defaultBlocksPerSigma(k);
   const int maxM = int(std::log2(double(s.size)) + 0.5);
   const int m = std::clamp(int(std::floor(std::log2(s.size * sigma / (2.0 * rho)))), 0, maxM);
-  while (int(sums.size()) <= m) sums.push_back(halve(sums.back()));
-  auto it = tables.find(m);
-  if (it == tables.end()) it = tables.emplace(m, makeTable(sums[m])).first;
-  return it->second;
+  if (m != tables.m) {
+    tables.current = LevelTable();  // freed before the next is made
+    tables.current = blockTable(tables.box, tables.omega, m);
+    tables.m = m;
+  }
+  return tables.current;
 }
 }  // namespace
+
+namespace {
+// Level k's six faces from table t.
+std::vector<Image> filterLevel(const LevelTable& t, const ChainSpec& s, int k) {
+  const double e = levelExponent(s, k);
+  const int n = s.size >> k;
+  std::vector<Image> faces(6, Image(n, n));
+#pragma omp parallel for collapse(2) schedule(dynamic, 1)
+  for (int f = 0; f < 6; ++f)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) faces[f].at(i, j) = glm::vec3(filterTexel(t, texelDir(f, i, j, n), f, s.lobe, e, s.seamFix));
+  return faces;
+}
+}  // namespace
+
+double defaultBlocksPerSigma(int k) { return k == 1 ? 1.0 : k == 2 ? 2.0 : 4.0; }
 
 cube::CubeTexture prefilterFast(const cube::CubeTexture& box, const ChainSpec& s) {
   checkSpec(s);
   if (box.size() != s.size) throw Error("glossy chain: the source cube is not of the chain's base size");
   std::vector<std::vector<Image>> levels(s.levels);
   for (int f = 0; f < 6; ++f) levels[0].push_back(box.faces[f].levels[0]);
-  std::vector<BlockSums> sums{baseSums(box)};
-  std::map<int, LevelTable> tables;
+  Tables tables(box);
+  for (int k = 1; k < s.levels; ++k) levels[k] = filterLevel(tableFor(tables, s, k), s, k);
+  return fromLevels(std::move(levels));
+}
+
+TunedChain prefilterToError(const cube::CubeTexture& box, const Source& src, const ChainSpec& s, double maxError,
+                            int samples, unsigned seed) {
+  checkSpec(s);
+  if (box.size() != s.size) throw Error("glossy chain: the source cube is not of the chain's base size");
+  if (!(maxError > 0)) throw Error("--max-error must be > 0");
+  TunedChain out;
+  std::vector<std::vector<Image>> levels(s.levels);
+  for (int f = 0; f < 6; ++f) levels[0].push_back(box.faces[f].levels[0]);
+  std::mt19937 rng(seed);
   for (int k = 1; k < s.levels; ++k) {
-    const double e = levelExponent(s, k);
-    const LevelTable& t = tableFor(sums, tables, s, k);
     const int n = s.size >> k;
-    levels[k].assign(6, Image(n, n));
-#pragma omp parallel for collapse(2) schedule(dynamic, 1)
-    for (int f = 0; f < 6; ++f)
-      for (int j = 0; j < n; ++j)
-        for (int i = 0; i < n; ++i)
-          levels[k][f].at(i, j) = glm::vec3(filterTexel(t, texelDir(f, i, j, n), f, s.lobe, e, s.seamFix));
+    const double e = levelExponent(s, k);
+    // The same texels for every candidate; brute force once.
+    std::vector<std::array<int, 3>> texels;
+    if (6 * n * n <= samples) {
+      for (int f = 0; f < 6; ++f)
+        for (int j = 0; j < n; ++j)
+          for (int i = 0; i < n; ++i) texels.push_back({f, i, j});
+    } else {
+      std::uniform_int_distribution<int> face(0, 5), t(0, n - 1);
+      for (int q = 0; q < samples; ++q) {
+        const int f = face(rng), i = t(rng), j = t(rng);
+        texels.push_back({f, i, j});
+      }
+    }
+    std::vector<glm::dvec3> want(texels.size());
+    const auto b0 = std::chrono::steady_clock::now();
+#pragma omp parallel for schedule(dynamic, 4)
+    for (size_t q = 0; q < texels.size(); ++q)
+      want[q] = bruteForce(src, texelDir(texels[q][0], texels[q][1], texels[q][2], n), s.lobe, e);
+    LevelChoice c;
+    c.level = k;
+    c.exponent = e;
+    c.bruteSecondsPerTexel = std::chrono::duration<double>(std::chrono::steady_clock::now() - b0).count() / texels.size();
+    std::vector<std::vector<Image>> candidates;
+    for (double rho : kBlocksPerSigmaChoices) {
+      Tables tables(box);
+      const auto t0 = std::chrono::steady_clock::now();
+      std::vector<Image> faces = filterLevel(tableFor(tables, s, k, rho), s, k);
+      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      double se = 0, sr = 0;
+      for (size_t q = 0; q < texels.size(); ++q) {
+        const glm::dvec3 d = glm::dvec3(faces[texels[q][0]].at(texels[q][1], texels[q][2])) - want[q];
+        se += glm::dot(d, d), sr += glm::dot(want[q], want[q]);
+      }
+      c.blocksPerSigma.push_back(rho), c.seconds.push_back(seconds), c.relRmse.push_back(std::sqrt(se / sr));
+      candidates.push_back(std::move(faces));
+    }
+    // The cheapest that meets the budget; where none does, the most accurate.
+    int best = -1;
+    for (size_t i = 0; i < c.seconds.size(); ++i)
+      if (c.relRmse[i] <= maxError && (best < 0 || c.seconds[i] < c.seconds[best])) best = int(i);
+    c.met = best >= 0;
+    if (best < 0)
+      best = int(std::min_element(c.relRmse.begin(), c.relRmse.end()) - c.relRmse.begin());
+    c.chosen = best;
+    c.samples = int(texels.size());
+    levels[k] = std::move(candidates[best]);
+    out.levels.push_back(c);
   }
-  return fromLevels(levels);
+  out.chain = fromLevels(std::move(levels));
+  return out;
 }
 
 Texture2D prefilterMap(const cube::CubeTexture& box, const ChainSpec& s, const maps::MapSpec& map, Image level0) {
@@ -360,11 +420,10 @@ Texture2D prefilterMap(const cube::CubeTexture& box, const ChainSpec& s, const m
   out.wrapS = map.wrapS;
   out.wrapT = map.wrapT;
   out.levels.push_back(std::move(level0));
-  std::vector<BlockSums> sums{baseSums(box)};
-  std::map<int, LevelTable> tables;
+  Tables tables(box);
   for (int k = 1; k < s.levels; ++k) {
     const double e = levelExponent(s, k);
-    const LevelTable& t = tableFor(sums, tables, s, k);
+    const LevelTable& t = tableFor(tables, s, k);
     const int w = map.aspectW * (s.size >> k), h = map.aspectH * (s.size >> k);
     Image img(w, h);
 #pragma omp parallel for schedule(dynamic, 1)
@@ -393,7 +452,7 @@ cube::CubeTexture prefilterBrute(const cube::CubeTexture& box, const Source& src
         for (int i = 0; i < n; ++i)
           levels[k][f].at(i, j) = glm::vec3(bruteForce(src, texelDir(f, i, j, n), s.lobe, levelExponent(s, k)));
   }
-  return fromLevels(levels);
+  return fromLevels(std::move(levels));
 }
 
 namespace {

@@ -53,6 +53,7 @@ glm::dvec3 bruteForce(const Source& src, glm::dvec3 axis, Lobe l, double e);
 
 // Cube texture from explicit levels: levels[k][face], each face square, halving.
 cube::CubeTexture fromLevels(const std::vector<std::vector<Image>>& levels);
+cube::CubeTexture fromLevels(std::vector<std::vector<Image>>&& levels);  // moves the images in
 
 // Fast prefilter of a cube map (filtering from a downsampled source). `box` is the source cube
 // (its level 0 is used). Level k groups the base into blocks of 1, 2, 4 per sigma_k (levels 1, 2,
@@ -66,6 +67,26 @@ cube::CubeTexture fromLevels(const std::vector<std::vector<Image>>& levels);
 // cube filtering does the bilinear across edges. seamFix = false filters each face alone (the
 // lobe clipped at the face edge, renormalised): the classic seams.
 cube::CubeTexture prefilterFast(const cube::CubeTexture& box, const ChainSpec& s);
+// Blocks per sigma_k of the table level k filters from (the fast path's one accuracy knob: 1 at
+// level 1, 2 at level 2, 4 beyond) and the settings --max-error chooses among.
+double defaultBlocksPerSigma(int k);
+inline constexpr double kBlocksPerSigmaChoices[] = {0.5, 1, 2, 4, 8};
+// Per level, each setting's time and relative RMSE against brute force on the same texels, and
+// the cheapest that meets maxError (met = false: none did, the most accurate is taken).
+struct LevelChoice {
+  int level = 0;
+  double exponent = 0;
+  std::vector<double> blocksPerSigma, seconds, relRmse;
+  int chosen = 0, samples = 0;
+  bool met = false;
+  double bruteSecondsPerTexel = 0;
+};
+struct TunedChain {
+  cube::CubeTexture chain;
+  std::vector<LevelChoice> levels;  // 1 .. levels-1
+};
+TunedChain prefilterToError(const cube::CubeTexture& box, const Source& src, const ChainSpec& s, double maxError,
+                            int samples = 400, unsigned seed = 1);
 // The same filter into a 2D layout (equirect, paraboloid: maps.h), to compare layouts: level k is
 // aspectW n_k x aspectH n_k, n_k = size / 2^k, each texel the lobe around its centre's direction
 // (from the cube's blocks, always across faces); level0 is the source resampled into the map.
