@@ -67,6 +67,7 @@ std::string realisticBug(const Technique& t, std::string text) {
   if (t.name == "sphere-light-seed") return swap("max(dot(n, l), 0.0)", "abs(dot(n, l))");
   if (t.name == "sphere-light-exact") return swap("dot(n, toLight) / sqrt(d2)", "dot(n, normalize(toLight + n))");
   if (t.name == "irradiance-map") return swap("(uv.y * (h - 1.0) + 0.5) / h", "uv.y");  // rows as the env's
+  if (t.name == "irradiance-cube") return swap("u_envFromWorld * n", "n");  // the environment's turn ignored
   if (t.name == "sh-irradiance") return swap("vec3(normal.z, normal.x, normal.y)", "normal");  // SH axes not mapped
   if (t.name == "hemisphere-exact") return swap("float c = n.y;", "float c = n.z;");  // Z-up seed axes
   if (t.name == "hemisphere-sine") return swap("PI * (a * sky + (1.0 - a) * ground)", "PI * a * sky + (1.0 - a) * ground");  // the seed's missing pi

@@ -1,0 +1,72 @@
+// Irradiance cube: E precomputed for the normal through each texel of a 6 x n^2 cube, looked up
+// by the normal with seamless cube filtering; beside the lat-long irradiance map, the same
+// quantity in the layout a GPU filters across without a seam or pole.
+// GLSL twin: glsl/irradiance/irradiance_cube.glsl.
+#include <glm/glm.hpp>
+
+#include "irradiance/ground_truth.h"
+#include "mapping/cubemap.h"
+#include "sh/sh.h"
+#include "technique/technique.h"
+
+namespace shadelab::twin::irradiance_cube {
+
+// Greene 1986 (cube environment maps); Miller & Hoffman 1984; RTR 4th ed. §10.6.1.
+extern const char* const kFormula =
+    "E(n) = sum_texels L(w) max(0, n.w) dOmega, stored per cube texel centre (6 n^2), seamless bilinear lookup";
+
+enum Method { kBruteForce = 0, kSh = 1 };
+
+// The normal through texel (i, j) of face f, in the environment map's frame.
+glm::vec3 cubeNormal(int f, int i, int j, int n) {
+  return glm::normalize(cube::cubeFaceToDir(f, 2.0f * (i + 0.5f) / n - 1.0f, 2.0f * (j + 0.5f) / n - 1.0f));
+}
+
+// kBruteForce: every source texel at each cube texel (irradiance/ground_truth.h). kSh: project
+// to SH, convolve with A_l, evaluate at each texel (Ramamoorthi & Hanrahan 2001).
+cube::CubeTexture irradianceCube(const Environment& env, int n, int method, int order) {
+  const glm::mat3 worldFromMap = glm::transpose(env.envFromWorld);
+  std::vector<glm::vec3> normals;  // world directions, face by face, rows top down
+  for (int f = 0; f < 6; ++f)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) normals.push_back(worldFromMap * cubeNormal(f, i, j, n));
+  std::vector<glm::dvec3> e(normals.size());
+  if (method == kSh) {
+    std::vector<glm::vec3> c;
+    for (const glm::dvec3& v : sh::irradianceCoeffs(sh::project(env.map.levels[0], order, worldFromMap), sh::Window::None))
+      c.emplace_back(v);
+#pragma omp parallel for
+    for (size_t k = 0; k < normals.size(); ++k) e[k] = sh::evaluateFloat(c.data(), order, normals[k]);
+  } else {
+    e = irradiance::GroundTruth(env).irradiance(normals);
+  }
+  cube::CubeTexture out;
+  out.faces.resize(6);
+  for (int f = 0; f < 6; ++f) {
+    Image img(n, n);
+    for (size_t k = 0; k < img.pixels.size(); ++k) img.pixels[k] = glm::vec3(e[size_t(f) * n * n + k]);
+    out.faces[f].wrapS = out.faces[f].wrapT = Wrap::ClampToEdge;
+    out.faces[f].levels.push_back(std::move(img));
+  }
+  return out;
+}
+
+Precomputed precompute(const Environment& env, const ParamValues& p) {
+  Precomputed pre;
+  pre.cubes["u_irradianceCube"] = irradianceCube(env, p.integer("size"), p.integer("method"), p.integer("sh_order"));
+  return pre;
+}
+
+glm::vec3 irradianceCubeLookup(const cube::CubeTexture& c, const glm::mat3& envFromWorld, glm::vec3 n) {
+  return c.sampleLod(envFromWorld * n, 0.0f);
+}
+
+CpuShader cpuTwin(const ShadeInputs& in) {
+  const cube::CubeTexture* c = &in.pre.cubes.at("u_irradianceCube");
+  const glm::mat3 envFromWorld = in.env.envFromWorld;
+  return [=](const Surface& s) { return irradianceCubeLookup(*c, envFromWorld, s.normal); };
+}
+
+CpuShader reference(const ShadeInputs& in) { return irradiance::groundTruthShader(in.env); }
+
+}  // namespace shadelab::twin::irradiance_cube
