@@ -61,7 +61,7 @@ int runPrefilter(const Flags& f) {
   const cube::CubeTexture chain = tuned ? std::move(tuned->chain) : f.brute ? glossy::prefilterBrute(box, *full, s) : glossy::prefilterFast(box, s);
   const auto t2 = std::chrono::steady_clock::now();
   if (tuned) {
-    std::printf("--max-error %g: per level, each fast-path setting (blocks per lobe sigma) timed and measured against "
+    std::printf("--max-error %g: per level, each fast-path setting (blocks per lobe sigma) timed (CPU s) and measured against "
                 "brute force on the same texels; * = the cheapest that meets it\n", f.maxError);
     for (const glossy::LevelChoice& c : tuned->levels) {
       std::printf("level %d (exponent %.4g, %d texels, brute force %.3f ms/texel):", c.level, c.exponent, c.samples,

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 #include <random>
+#include <time.h>
 
 #include "core/error.h"
 #include "mapping/equirect.h"
@@ -337,6 +338,14 @@ std::vector<Image> filterLevel(const LevelTable& t, const ChainSpec& s, int k) {
 }
 }  // namespace
 
+namespace {
+double processSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+}  // namespace
+
 double defaultBlocksPerSigma(int k) { return k == 1 ? 1.0 : k == 2 ? 2.0 : 4.0; }
 
 cube::CubeTexture prefilterFast(const cube::CubeTexture& box, const ChainSpec& s) {
@@ -386,9 +395,10 @@ TunedChain prefilterToError(const cube::CubeTexture& box, const Source& src, con
     std::vector<std::vector<Image>> candidates;
     for (double rho : kBlocksPerSigmaChoices) {
       Tables tables(box);
-      const auto t0 = std::chrono::steady_clock::now();
+      // Process CPU time: what the setting costs, not how long a shared machine made it wait.
+      const double t0 = processSeconds();
       std::vector<Image> faces = filterLevel(tableFor(tables, s, k, rho), s, k);
-      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double seconds = processSeconds() - t0;
       double se = 0, sr = 0;
       for (size_t q = 0; q < texels.size(); ++q) {
         const glm::dvec3 d = glm::dvec3(faces[texels[q][0]].at(texels[q][1], texels[q][2])) - want[q];

@@ -71,8 +71,8 @@ cube::CubeTexture prefilterFast(const cube::CubeTexture& box, const ChainSpec& s
 // level 1, 2 at level 2, 4 beyond) and the settings --max-error chooses among.
 double defaultBlocksPerSigma(int k);
 inline constexpr double kBlocksPerSigmaChoices[] = {0.5, 1, 2, 4, 8};
-// Per level, each setting's time and relative RMSE against brute force on the same texels, and
-// the cheapest that meets maxError (met = false: none did, the most accurate is taken).
+// Per level, each setting's time (process CPU seconds) and relative RMSE against brute force on
+// the same texels, and the cheapest that meets maxError (met = false: none did, the most accurate is taken).
 struct LevelChoice {
   int level = 0;
   double exponent = 0;
