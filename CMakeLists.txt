@@ -24,6 +24,9 @@ list(FILTER _oiio_inc EXCLUDE REGEX "opencv")
 set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_inc}")
 find_package(OpenEXR CONFIG REQUIRED)
 find_package(PNG REQUIRED)
+# Eigen (header-only) for its FFT module in sh/sh.cpp: KISS FFT in double, MPL-2.0; included as
+# <eigen3/unsupported/Eigen/FFT>, which needs no include path.
+find_package(Eigen3 CONFIG REQUIRED)
 find_package(glm CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
@@ -117,6 +120,9 @@ add_executable(shadelab-noop bench/noop.c)
 add_executable(shadelab-startup-bench bench/startup_bench.cpp)
 target_link_libraries(shadelab-startup-bench PRIVATE shadelab_core CLI11::CLI11)
 add_dependencies(shadelab-startup-bench shadelab shadelab-noop)
+# SH projection: time against order, direct sums against the FFT, against streaming the texels.
+add_executable(shadelab-sh-bench bench/sh_bench.cpp)
+target_link_libraries(shadelab-sh-bench PRIVATE shadelab_core CLI11::CLI11)
 add_executable(shadelab-glossy-bench bench/glossy_bench.cpp)
 target_link_libraries(shadelab-glossy-bench PRIVATE shadelab_lab)
 

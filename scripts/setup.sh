@@ -11,6 +11,7 @@ pkgs=(
   libglm-dev                                  # vector maths shared by CPU twin and scene
   libopenexr-dev libpng-dev libstb-dev        # EXR, PNG and HDR read/write, linked (light at start-up)
   libopenimageio-dev openimageio-tools        # every other image format, in the dlopen'd plug-in
+  libeigen3-dev                               # FFT module (KISS FFT in double) for the SH transform
   libtomlplusplus-dev                         # config files with file:line:column errors
   libcli11-dev                                # command line
   nlohmann-json3-dev                          # JSON output (--json) and bench results

@@ -1,7 +1,12 @@
 #include "sh/sh.h"
 
+#include <eigen3/unsupported/Eigen/FFT>
+
 #include <algorithm>
 #include <cmath>
+#include <complex>
+#include <cstring>
+#include <memory>
 
 #include "core/error.h"
 #include "mapping/equirect.h"
@@ -52,27 +57,115 @@ void forEachBasis(int order, T x, T y, T z, F&& f) {
     }
   }
 }
-// Per row: sum over the row of L * trig_k for every table k, per channel. Plain vertical
-// multiply-adds over 24 lanes (a multiple of 3, so lanes keep their channel); compiled for
-// AVX2 too where the CPU has it (GCC function multiversioning), the scalar-SSE2 build else.
+// Per row, the direct sums in float: sum_i L_c(i) t_k(i) for every table k and channel c, on
+// the interleaved row itself (3w floats) against tables repeated over the three channels, 24
+// floats (8 texels, 3 vectors) at a time, so lane s of vector v always holds channel (8v+s) % 3.
+// Tables go three at a time: 9 accumulators, 3 texel vectors and a table vector stay in
+// registers, each texel is loaded once per three tables. (A first version de-interleaved each
+// row into planes: the scalar shuffle cost more than the sums.) Compiled for Haswell (AVX2 +
+// FMA) too where the CPU has it (GCC function multiversioning), the SSE2 build else.
+// (Inlined into each clone, so the AVX2 one is AVX2 throughout; -Wpsabi only notes that a v8f
+// passed by value would change ABI without AVX, and none is passed across a call.)
+#pragma GCC diagnostic ignored "-Wpsabi"
+typedef float v8f __attribute__((vector_size(32)));
+
+__attribute__((always_inline)) inline v8f load8(const float* p) {
+  v8f v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+template <int G>
+__attribute__((always_inline)) inline void tableGroup(const float* row, const float* trig, int n, double* out) {
+  v8f acc[G][3] = {};
+  int q = 0;
+  for (; q + 24 <= n; q += 24) {
+    const v8f a = load8(row + q), b = load8(row + q + 8), c = load8(row + q + 16);
+    for (int k = 0; k < G; ++k) {
+      const float* t = trig + size_t(k) * n + q;
+      acc[k][0] += a * load8(t);
+      acc[k][1] += b * load8(t + 8);
+      acc[k][2] += c * load8(t + 16);
+    }
+  }
+  for (int k = 0; k < G; ++k) {
+    double sum[3] = {0, 0, 0};
+    for (int v = 0; v < 3; ++v)
+      for (int lane = 0; lane < 8; ++lane) sum[(8 * v + lane) % 3] += acc[k][v][lane];
+    for (int r = q; r < n; ++r) sum[r % 3] += double(row[r]) * trig[size_t(k) * n + r];
+    for (int c = 0; c < 3; ++c) out[k * 3 + c] = sum[c];
+  }
+}
+
 #if defined(__x86_64__) && defined(__GNUC__)
-__attribute__((target_clones("avx2", "default")))
+__attribute__((target_clones("arch=haswell", "default")))
 #endif
-void rowFourierSums(const float* row, const float* trig, int n, int tables, double* out) {
-  for (int k = 0; k < tables; ++k) {
-    const float* t = trig + size_t(k) * n;
-    float acc[24] = {};
-    int q = 0;
-    for (; q + 24 <= n; q += 24)
-      for (int s = 0; s < 24; ++s) acc[s] += row[q + s] * t[q + s];
-    for (; q < n; ++q) acc[q % 24] += row[q] * t[q];
-    for (int c = 0; c < 3; ++c) {
-      double sum = 0;
-      for (int lane = c; lane < 24; lane += 3) sum += acc[lane];
-      out[k * 3 + c] = sum;
+void rowSumsFloat(const float* row, const float* trig, int n, int tables, double* out) {
+  int k = 0;
+  for (; k + 3 <= tables; k += 3) tableGroup<3>(row, trig + size_t(k) * n, n, out + k * 3);
+  if (tables - k == 2) tableGroup<2>(row, trig + size_t(k) * n, n, out + k * 3);
+  if (tables - k == 1) tableGroup<1>(row, trig + size_t(k) * n, n, out + k * 3);
+}
+
+// The azimuth of column i is phi_0 + step i, step = +-2 pi / w (the map's columns are equally
+// spaced; worldFromMap turns about the pole, a mirror flips the sign).
+struct Azimuths {
+  double phi0 = 0, step = 0;
+};
+
+Azimuths azimuths(int w, const glm::mat3& worldFromMap) {
+  auto phi = [&](int i) {
+    const glm::dvec3 d = toShAxes(glm::dvec3(worldFromMap * equirect::equirectUvToDir({(i + 0.5f) / w, 0.5f})));
+    return std::atan2(d.y, d.x);
+  };
+  Azimuths a;
+  a.phi0 = phi(0);
+  double d = phi(1) - a.phi0;
+  d -= 2 * kPi * std::round(d / (2 * kPi));
+  a.step = (d >= 0 ? 2 : -2) * kPi / w;
+  return a;
+}
+
+// The sums table of one row: k = 0 -> m 0; odd k -> cos m; even k -> sin m, per channel.
+void rowSumsDouble(const float* rgb, int w, int order, const Azimuths& az, double* out) {
+  const int nm = 2 * order - 1;
+  std::fill(out, out + nm * 3, 0.0);
+  for (int i = 0; i < w; ++i) {
+    const double phi = az.phi0 + az.step * i;
+    const glm::dvec3 L(rgb[3 * i], rgb[3 * i + 1], rgb[3 * i + 2]);
+    for (int c = 0; c < 3; ++c) out[c] += L[c];
+    for (int m = 1; m < order; ++m) {
+      const double cm = std::cos(m * phi), sm = std::sin(m * phi);
+      for (int c = 0; c < 3; ++c) out[(2 * m - 1) * 3 + c] += L[c] * cm, out[2 * m * 3 + c] += L[c] * sm;
     }
   }
 }
+
+// The same by a real FFT: X_m = sum_i L_i e^{-2 pi i m i / w}; with phi_i = phi_0 + s 2 pi i / w,
+// sum_i L_i e^{i m phi_i} = e^{i m phi_0} (s < 0 ? X_m : conj(X_m)).
+struct RowFft {
+  Eigen::FFT<double> fft;
+  std::vector<double> in;
+  std::vector<std::complex<double>> spectrum;
+  RowFft() { fft.SetFlag(Eigen::FFT<double>::HalfSpectrum); }
+
+  void sums(const float* rgb, int w, int order, const Azimuths& az, double* out) {
+    in.resize(w);
+    spectrum.resize(w / 2 + 1);
+    for (int c = 0; c < 3; ++c) {
+      for (int i = 0; i < w; ++i) in[i] = rgb[3 * i + c];
+      fft.fwd(spectrum.data(), in.data(), w);
+      out[c] = spectrum[0].real();
+      for (int m = 1; m < order; ++m) {
+        std::complex<double> x = spectrum[m];
+        if (az.step > 0) x = std::conj(x);
+        const std::complex<double> s = std::polar(1.0, m * az.phi0) * x;
+        out[(2 * m - 1) * 3 + c] = s.real();
+        out[2 * m * 3 + c] = s.imag();
+      }
+    }
+  }
+};
 }  // namespace
 
 void evalBasis(int order, glm::vec3 dir, float* out) {
@@ -112,19 +205,40 @@ int orderOf(const Coeffs& c) {
   return order;
 }
 
-Coeffs project(const Image& img, int order, const glm::mat3& worldFromMap) {
-  checkOrder(order);
+const char* azimuthalName(Azimuthal a) {
+  switch (a) {
+    case Azimuthal::Auto: return "auto";
+    case Azimuthal::Direct: return "direct";
+    case Azimuthal::DirectDouble: return "direct-double";
+    case Azimuthal::Fft: return "fft";
+  }
+  return "?";
+}
+
+// Measured (bench/sh_bench.cpp, one thread, CPU time): on 1024x512 and 4096x2048 the FFT
+// (KISS FFT in double, ~O(w log w) per row and channel) overtakes the float direct sums between
+// orders 24 and 32 on both widths.
+int fftCrossoverOrder(int /*width*/) { return 32; }
+
+Coeffs project(const Image& img, int order, const glm::mat3& worldFromMap, Azimuthal how) {
+  if (order < 1 || order > kMaxProjectOrder)
+    throw Error("SH order " + std::to_string(order) + " out of range [1, " + std::to_string(kMaxProjectOrder) + "]");
   const int w = img.width, h = img.height, nm = 2 * order - 1;
-  // Per column: cos(m phi), sin(m phi) of the SH azimuth in world axes, each repeated over the
-  // three channels so that the row sums below are plain vertical multiply-adds.
-  std::vector<float> trig(size_t(nm) * 3 * w);
-  for (int i = 0; i < w; ++i) {
-    const glm::vec3 d = toShAxes(worldFromMap * equirect::equirectUvToDir({(i + 0.5f) / w, 0.5f}));
-    const double phi = std::atan2(double(d.y), double(d.x));
-    for (int k = 0; k < nm; ++k) {
-      const int m = (k + 1) / 2;  // k: 0 -> m 0; odd -> cos m; even -> sin m
-      const float v = float(k == 0 ? 1.0 : (k % 2 ? std::cos(m * phi) : std::sin(m * phi)));
-      for (int c = 0; c < 3; ++c) trig[(size_t(k) * w + i) * 3 + c] = v;
+  if (how == Azimuthal::Auto) how = order >= fftCrossoverOrder(w) ? Azimuthal::Fft : Azimuthal::Direct;
+  if (how == Azimuthal::Fft && order > w / 2)
+    throw Error("SH order " + std::to_string(order) + " needs a map wider than " + std::to_string(2 * order) + " texels");
+  const Azimuths az = azimuths(w, worldFromMap);
+  // Direct: per column, cos(m phi), sin(m phi) in float, repeated over the three channels.
+  std::vector<float> trig;
+  if (how == Azimuthal::Direct) {
+    trig.resize(size_t(nm) * 3 * w);
+    for (int i = 0; i < w; ++i) {
+      const double phi = az.phi0 + az.step * i;
+      for (int k = 0; k < nm; ++k) {
+        const int m = (k + 1) / 2;
+        const float v = float(k == 0 ? 1.0 : (k % 2 ? std::cos(m * phi) : std::sin(m * phi)));
+        for (int c = 0; c < 3; ++c) trig[(size_t(k) * w + i) * 3 + c] = v;
+      }
     }
   }
   Coeffs out(coeffCount(order), glm::dvec3(0.0));
@@ -132,20 +246,27 @@ Coeffs project(const Image& img, int order, const glm::mat3& worldFromMap) {
   {
     Coeffs local(out.size(), glm::dvec3(0.0));
     std::vector<double> rowSum(size_t(nm) * 3);
+    std::unique_ptr<RowFft> fft = how == Azimuthal::Fft ? std::make_unique<RowFft>() : nullptr;
 #pragma omp for schedule(static)
     for (int j = 0; j < h; ++j) {
-      rowFourierSums(&img.pixels[size_t(j) * w].x, trig.data(), 3 * w, nm, rowSum.data());
+      const float* row = &img.pixels[size_t(j) * w].x;
+      if (how == Azimuthal::Direct) {
+        rowSumsFloat(row, trig.data(), 3 * w, nm, rowSum.data());
+      } else if (how == Azimuthal::Fft) {
+        fft->sums(row, w, order, az, rowSum.data());
+      } else {
+        rowSumsDouble(row, w, order, az, rowSum.data());
+      }
       const double theta = (j + 0.5) * kPi / h, dw = equirect::equirectTexelSolidAngle(j, w, h);
       // The row's Legendre factors: the recurrence at (x, y) = (sin theta, 0) gives
       // Pbar_l^m sin^m theta (times sqrt2 for m > 0) in its cos slot.
       forEachBasis<double>(order, std::sin(theta), 0.0, std::cos(theta), [&](int l, int m, double v) {
         if (m < 0) return;
-        const glm::dvec3 cs(rowSum[(m == 0 ? 0 : 2 * m - 1) * 3], rowSum[(m == 0 ? 0 : 2 * m - 1) * 3 + 1],
-                            rowSum[(m == 0 ? 0 : 2 * m - 1) * 3 + 2]);
-        local[index(l, m)] += dw * v * cs;
+        const double* cs = &rowSum[size_t(m == 0 ? 0 : 2 * m - 1) * 3];
+        local[index(l, m)] += dw * v * glm::dvec3(cs[0], cs[1], cs[2]);
         if (m > 0) {
-          const glm::dvec3 sn(rowSum[2 * m * 3], rowSum[2 * m * 3 + 1], rowSum[2 * m * 3 + 2]);
-          local[index(l, -m)] += dw * v * sn;
+          const double* sn = &rowSum[size_t(2 * m) * 3];
+          local[index(l, -m)] += dw * v * glm::dvec3(sn[0], sn[1], sn[2]);
         }
       });
     }

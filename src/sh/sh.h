@@ -19,6 +19,7 @@
 namespace shadelab::sh {
 
 inline constexpr int kMaxOrder = 32;  // bands 0..31; the float recurrence is fine this far
+inline constexpr int kMaxProjectOrder = 64;  // project(): the Legendre factors are in double
 extern const char* const kConvention;
 
 inline int coeffCount(int order) { return order * order; }
@@ -39,11 +40,25 @@ glm::vec3 evaluateFloat(const glm::vec3* c, int order, glm::vec3 dir);
 double basisReference(int l, int m, glm::dvec3 dir);
 glm::dvec3 evaluate(const Coeffs& c, glm::dvec3 dir);  // sum c_i Y_i(dir), the recurrence in double
 
+// How project() forms each row's azimuthal sums sum_i L_i cos(m phi_i), sum_i L_i sin(m phi_i):
+//   Direct       : multiply-adds in float, 3 (2 order - 1) a texel (vectorised, AVX2 where present)
+//   DirectDouble : the same in double (the reference the FFT is tested against)
+//   Fft          : one real FFT per row and channel, O(w log w) whatever the order (Eigen's FFT
+//                  module, KISS FFT in double); the columns are equally spaced in phi, so the
+//                  m-th bin times e^{i m phi_0} is the m-th sum (Rokhlin & Tygert 2005: the
+//                  azimuthal half of a fast SH transform)
+//   Auto         : Direct below fftCrossoverOrder(width), Fft from there on
+enum class Azimuthal { Auto, Direct, DirectDouble, Fft };
+const char* azimuthalName(Azimuthal a);
+// The order from which the FFT beats the direct sums (measured by bench/sh_bench.cpp).
+int fftCrossoverOrder(int width);
+
 // Projection of a lat-long radiance map (mapping/equirect.h) with each texel's exact solid
 // angle, midpoint rule. worldFromMap: a rotation about +Y (Environment's), directions in world.
-// Separable: per row, sums of L cos(m phi), L sin(m phi), then the row's Legendre values, so a
-// texel costs 3 (2 order - 1) multiply-adds.
-Coeffs project(const Image& latlong, int order, const glm::mat3& worldFromMap = glm::mat3(1.0f));
+// Separable: per row, the azimuthal sums (above), then the row's Legendre values (double).
+// Order 1 .. kMaxProjectOrder.
+Coeffs project(const Image& latlong, int order, const glm::mat3& worldFromMap = glm::mat3(1.0f),
+               Azimuthal how = Azimuthal::Auto);
 // The same with the reference basis at every texel (slow; tests and the benchmark).
 Coeffs projectReference(const Image& latlong, int order, const glm::mat3& worldFromMap = glm::mat3(1.0f));
 
