@@ -50,7 +50,7 @@ expect_ok "render to a single PNG" "$bin" render -t lambert-directional --size 6
 # now sees. Printed as xfail with its figures; once it passes, the list below can go.
 known_gl_fail="sphere-light-exact"
 for a in osmesa egl; do
-  json=$("$bin" compare -t all --a $a --b cpu --size 160x90 -o heat --json 2>&1)
+  json=$("$bin" compare -t all --a $a --b cpu --size 160x90 -o heat --json 2>/dev/null)
   /usr/bin/python3 - "$json" "$known_gl_fail" <<'PY' && ok "compare $a vs cpu passes for every technique" || bad "compare $a vs cpu passes for every technique" "$json"
 import json, sys
 known = sys.argv[2].split()
