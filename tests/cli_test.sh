@@ -46,7 +46,7 @@ expect_ok "render to a single PNG" "$bin" render -t lambert-directional --size 6
 
 # --- compare: the pass/warn/fail exit codes ---------------------------------------------
 for a in osmesa egl; do
-  json=$("$bin" compare -t all --a $a --b cpu --size 160x90 -o heat --json 2>&1)
+  json=$("$bin" compare -t all --a $a --b cpu --size 160x90 -o heat --json 2>/dev/null)
   /usr/bin/python3 - "$json" <<'PY' && ok "compare $a vs cpu passes for every technique" || bad "compare $a vs cpu passes for every technique" "$json"
 import json, sys
 for r in json.loads(sys.argv[1]):
