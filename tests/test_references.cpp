@@ -110,15 +110,19 @@ TEST_CASE("references: the mirror reference has converged where a small sun lies
     RenderJob old = job;
     old.technique = &plain;
     const double oldError = maskedRelRmse(renderCpu(old, {}, true), q4, mask);
-    // The smallest error charted against it: every mirror at its largest swept size, and the
-    // equirect mirror (the source itself) with each filter.
+    // The smallest error charted against it: every mirror at its largest swept size, trilinear
+    // and supersampled, and the equirect mirror (the source itself) with each filter.
     double smallest = 1e30;
     std::string best;
     for (const char* t : kMapMirrors) {
       RenderJob tj = sphereJob(t, env, 192, 108);
       tj.params.set("size", 512);
-      const double err = maskedRelRmse(renderCpu(tj, precomputeFor(tj)), q4, mask);
-      if (err < smallest) smallest = err, best = t;
+      const Precomputed pre = precomputeFor(tj);
+      for (int filter : {1, 3}) {
+        tj.params.set("filter", filter);
+        const double err = maskedRelRmse(renderCpu(tj, pre), q4, mask);
+        if (err < smallest) smallest = err, best = std::string(t) + " filter " + std::to_string(filter);
+      }
     }
     for (int filter : {1, 2, 3}) {
       RenderJob tj = sphereJob("equirect-mirror", env, 192, 108);
@@ -246,9 +250,10 @@ TEST_CASE("mirrors: every filter renders on osmesa and egl like its twin - and m
         CHECK(d.nonFinite == 0);
         CHECK(d.relRmse <= tol.relRmse);
         CHECK(d.outlierFraction <= tol.outlierFraction);
-        line << " " << j.technique->param("filter")->choices[filter] << ":" << maskedRelRmse(cpu, ref, mask);
+        line << " " << j.technique->param("filter")->choices[filter] << ": " << maskedDisplayRms(cpu, ref, mask) << " ("
+             << maskedRelRmse(cpu, ref, mask) << ")";
       }
-      if (std::string(backend) == "osmesa") MESSAGE("city " << std::string(t) << " size default, error vs reference by filter:" << line.str());
+      if (std::string(backend) == "osmesa") MESSAGE("city " << std::string(t) << " at its default size, error vs the reference by filter, display RMS in 8-bit codes (linear rel RMSE):" << line.str());
     }
   }
 }
