@@ -23,7 +23,7 @@ done
 import json, math, sys
 d = json.load(open(sys.argv[1]))
 rows = d["rows"]
-assert len([r for r in rows if r["technique"] == "cube-mirror"]) == 6, len(rows)  # defaults (256) + 5 other sizes
+assert len([r for r in rows if r["technique"] == "cube-mirror"]) == 9, len(rows)  # defaults (256) + 5 other sizes + 3 other filters
 for r in rows:
     assert all(math.isfinite(r[k]) for k in ("rel_rmse", "max_rel", "p99_rel", "precompute_ms", "cpu_ms")), r
     assert r["frame_ms_osmesa"] > 0 and r["frame_ms_egl"] > 0, r
