@@ -16,6 +16,7 @@ Bounded: --per-shader mutants per shader, --timeout seconds per mutant.
 
   /usr/bin/python3 scripts/mutate.py                         # every technique, 6 mutants each
   /usr/bin/python3 scripts/mutate.py -t sh-irradiance -t glossy-cube --per-shader 12
+  /usr/bin/python3 scripts/mutate.py --includes     # also the shared files they include
 """
 import argparse
 import json
@@ -111,7 +112,7 @@ def pick(all_sites, n, rng):
         for k in kinds:
             if by_kind[k] and len(chosen) < n:
                 chosen.append(by_kind[k].pop())
-    return sorted(chosen, key=lambda s: s[1])
+    return chosen  # in pick order: the first n of pick(2 n) are pick(n)
 
 
 def describe(text, site):
@@ -123,6 +124,17 @@ def describe(text, site):
     before = text[ls:le].strip()
     after = (text[ls:a] + new + text[b:le]).strip()
     return line_no, before, after
+
+
+def includes(root, rel):
+    """The files rel includes directly, root-relative (the loader's rule: beside it, else the root)."""
+    with open(os.path.join(root, rel)) as f:
+        text = f.read()
+    out = []
+    for inc in re.findall(r'^\s*#\s*include\s+"([^"@][^"]*)"', text, re.M):
+        local = os.path.normpath(os.path.join(os.path.dirname(rel), inc))
+        out.append(local if os.path.exists(os.path.join(root, local)) else os.path.normpath(inc))
+    return out
 
 
 def mutant_id(path, before, after):
@@ -172,6 +184,8 @@ def main():
     ap.add_argument("--seed", type=int, default=17, help="which sites are picked (default 17)")
     ap.add_argument("--equivalent", default=os.path.join(ROOT, "scripts", "mutate_equivalent.txt"),
                     help="accepted equivalent mutants (default scripts/mutate_equivalent.txt)")
+    ap.add_argument("--includes", action="store_true",
+                    help="also mutate the files each shader includes (not common/ and scene/), each once")
     ap.add_argument("--json", help="write the results here")
     a = ap.parse_args()
 
@@ -196,43 +210,51 @@ def main():
     results, totals = [], {"made": 0, "caught": 0, "equivalent": 0, "survived": 0, "invalid": 0, "timeout": 0}
     t0 = time.time()
     try:
+        mutated_files = set()
         for t in chosen:
             rel = t["glsl"][len("glsl/"):] if t["glsl"].startswith("glsl/") else t["glsl"]
-            path = os.path.join(glsl, rel)
-            with open(path) as f:
-                original = f.read()
+            targets = [rel]
+            if a.includes:  # the files its shader includes (each once, under the first technique)
+                targets += [i for i in includes(glsl, rel) if not i.startswith(("common/", "scene/"))]
+            targets = [x for x in targets if x not in mutated_files]
+            mutated_files.update(targets)
             base, secs, out = run_test(tests_bin, t["name"], glsl, a.backends, a.timeout * 3)
             if base != "pass":
                 print("%-22s baseline %s: skipped\n%s" % (t["name"], base, out[-2000:]))
                 results.append({"technique": t["name"], "baseline": base})
                 continue
-            rng = random.Random("%d/%s" % (a.seed, t["name"]))
             row = {"technique": t["name"], "glsl": t["glsl"], "baseline_s": round(secs, 1), "mutants": []}
-            valid = 0
-            # Up to twice as many sites as wanted: one that does not compile is replaced.
-            for site in pick(sites(original), 2 * a.per_shader, rng):
-                if valid >= a.per_shader:
-                    break
-                line, before, after = describe(original, site)
-                mutated = original[: site[1]] + site[3] + original[site[2]:]
-                with open(path, "w") as f:
-                    f.write(mutated)
-                verdict, secs, out = run_test(tests_bin, t["name"], glsl, a.backends, a.timeout)
-                with open(path, "w") as f:
-                    f.write(original)
-                mid = mutant_id(t["glsl"], before, after)
-                status = {"fail": "caught", "timeout": "timeout", "invalid": "invalid", "no test": "invalid"}.get(verdict)
-                if verdict == "pass":
-                    status = "equivalent" if mid in equivalents else "survived"
-                totals[status] += 1
-                if status != "invalid":
-                    totals["made"] += 1
-                    valid += 1
-                row["mutants"].append({"kind": site[0], "line": line, "before": before, "after": after,
-                                       "status": status, "seconds": round(secs, 1), "id": mid,
-                                       "reason": equivalents.get(mid, "")})
-                print("  %-10s %-10s %s:%d  %s   ->   %s  (%.0f s)" % (status, site[0], t["glsl"], line, before, after, secs),
-                      flush=True)
+            for target in targets:
+                path = os.path.join(glsl, target)
+                shown = "glsl/" + target
+                with open(path) as f:
+                    original = f.read()
+                rng = random.Random("%d/%s" % (a.seed, t["name"] if target == rel else target))
+                valid = 0
+                # Up to twice as many sites as wanted: one that does not compile is replaced.
+                for site in pick(sites(original), 2 * a.per_shader, rng):
+                    if valid >= a.per_shader:
+                        break
+                    line, before, after = describe(original, site)
+                    mutated = original[: site[1]] + site[3] + original[site[2]:]
+                    with open(path, "w") as f:
+                        f.write(mutated)
+                    verdict, secs, out = run_test(tests_bin, t["name"], glsl, a.backends, a.timeout)
+                    with open(path, "w") as f:
+                        f.write(original)
+                    mid = mutant_id(shown, before, after)
+                    status = {"fail": "caught", "timeout": "timeout", "invalid": "invalid", "no test": "invalid"}.get(verdict)
+                    if verdict == "pass":
+                        status = "equivalent" if mid in equivalents else "survived"
+                    totals[status] += 1
+                    if status != "invalid":
+                        totals["made"] += 1
+                        valid += 1
+                    row["mutants"].append({"kind": site[0], "file": shown, "line": line, "before": before, "after": after,
+                                           "status": status, "seconds": round(secs, 1), "id": mid,
+                                           "reason": equivalents.get(mid, "")})
+                    print("  %-10s %-10s %s:%d  %s   ->   %s  (%.0f s)" % (status, site[0], shown, line, before, after, secs),
+                          flush=True)
             m = [x for x in row["mutants"] if x["status"] != "invalid"]
             caught = sum(x["status"] in ("caught", "timeout") for x in m)
             eq = sum(x["status"] == "equivalent" for x in m)
