@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -9,6 +10,7 @@
 #include <toml++/toml.h>
 
 #include "core/error.h"
+#include "core/limits.h"
 
 namespace shadelab {
 namespace fs = std::filesystem;
@@ -33,7 +35,7 @@ void onlyKeys(const toml::table& t, const std::string& prefix, const std::set<st
     if (!known.count(key)) {
       std::string list;
       for (const std::string& s : known) list += (list.empty() ? "" : ", ") + s;
-      throw Error(where(k.source()) + ": unknown key '" + prefix + key + "' (known here: " + list + ")");
+      throw Error(where(k.source()) + ": unknown key '" + limits::echo(prefix + key) + "' (known here: " + list + ")");
     }
   }
 }
@@ -49,6 +51,17 @@ double number(const toml::node& n, const std::string& key) {
   if (auto i = n.as_integer()) return double(i->get());
   if (auto f = n.as_floating_point()) return f->get();
   fail(n, key, "must be a number");
+}
+
+// A number stored as a float: finite as a float too (1e39 would become +Inf).
+double finiteNumber(const toml::node& n, const std::string& key) {
+  const double v = number(n, key);
+  if (!std::isfinite(v) || std::fabs(v) > double(std::numeric_limits<float>::max())) {
+    std::ostringstream os;
+    os << "= " << v << " must be a finite number";
+    fail(n, key, os.str());
+  }
+  return v;
 }
 
 double numberIn(const toml::node& n, const std::string& key, double lo, double hi, const std::string& unit) {
@@ -73,7 +86,14 @@ glm::vec3 vec3Of(const toml::node& n, const std::string& key) {
   auto a = n.as_array();
   if (!a || a->size() != 3) fail(n, key, "must be an array of 3 numbers, like [0.0, 1.0, 0.0]");
   glm::vec3 v;
-  for (int c = 0; c < 3; ++c) v[c] = float(number(*a->get(c), key));
+  for (int c = 0; c < 3; ++c) v[c] = float(finiteNumber(*a->get(c), key));
+  return v;
+}
+
+// A point in the scene: finite and within limits::kMaxCoordinate per axis.
+glm::vec3 positionOf(const toml::node& n, const std::string& key) {
+  const glm::vec3 v = vec3Of(n, key);
+  if (std::string why = limits::positionProblem(v); !why.empty()) fail(n, key, why);
   return v;
 }
 
@@ -91,7 +111,10 @@ bool boolOf(const toml::node& n, const std::string& key) {
 
 // A path as written: relative to the config file's folder, or to the cwd when from a flag.
 std::string resolvePath(const toml::node& n, const std::string& configPath) {
-  const fs::path p = stringOf(n, "environment.file");
+  const std::string s = stringOf(n, "environment.file");
+  if (s.empty()) fail(n, "environment.file", "must not be empty");
+  if (s.size() > 4096) fail(n, "environment.file", "is a path of " + std::to_string(s.size()) + " characters (at most 4096)");
+  const fs::path p = s;
   const std::string src = n.source().path ? *n.source().path : "";
   if (p.is_absolute() || src.rfind("--", 0) == 0) return p.string();
   return (fs::path(configPath).parent_path() / p).lexically_normal().string();
@@ -104,6 +127,9 @@ ParamValue paramValue(const toml::node& n, const std::string& key, const ParamSp
     case ParamType::Int: {
       auto i = n.as_integer();
       if (!i) fail(n, key, "must be an integer");
+      // Checked as 64-bit before narrowing: 4294967299 must not wrap into range.
+      if (double(i->get()) < s.min || double(i->get()) > s.max)
+        fail(n, key, "= " + std::to_string(i->get()) + " is out of range " + s.rangeText());
       v = int(i->get());
       break;
     }
@@ -111,7 +137,7 @@ ParamValue paramValue(const toml::node& n, const std::string& key, const ParamSp
     case ParamType::Choice: {
       const std::string option = stringOf(n, key);
       const int i = s.choiceIndex(option);
-      if (i < 0) fail(n, key, "= '" + option + "' is not one of " + s.rangeText());
+      if (i < 0) fail(n, key, "= '" + limits::echo(option) + "' is not one of " + s.rangeText());
       v = i;
       break;
     }
@@ -119,7 +145,11 @@ ParamValue paramValue(const toml::node& n, const std::string& key, const ParamSp
     case ParamType::Direction: v = vec3Of(n, key); break;
   }
   if (std::string why = s.check(v); !why.empty()) fail(n, key, "= " + formatValue(v) + " " + why);
-  if (s.type == ParamType::Direction) v = glm::normalize(std::get<glm::vec3>(v));
+  if (s.type == ParamType::Direction) {
+    glm::vec3 d;
+    if (!limits::normalizeDirection(std::get<glm::vec3>(v), d)) fail(n, key, "must be a finite, non-zero vector");
+    v = d;
+  }
   return v;
 }
 
@@ -139,7 +169,7 @@ void readObject(const toml::table* t, const std::string& name, SceneObject& o) {
   if (o.kind == ObjectKind::Sphere) onlyKeys(*t, p, {"center", "radius"});
   if (o.kind == ObjectKind::Plane) onlyKeys(*t, p, {"center", "half_extent"});
   if (o.kind == ObjectKind::Torus) onlyKeys(*t, p, {"center", "major_radius", "minor_radius"});
-  if (auto n = t->get("center")) o.center = vec3Of(*n, p + "center");
+  if (auto n = t->get("center")) o.center = positionOf(*n, p + "center");
   if (auto n = t->get("radius")) o.radius = float(numberIn(*n, p + "radius", 1e-3, 1e3, "m"));
   if (auto n = t->get("half_extent")) o.radius = float(numberIn(*n, p + "half_extent", 1e-3, 1e3, "m"));
   if (auto n = t->get("major_radius")) o.radius = float(numberIn(*n, p + "major_radius", 1e-3, 1e3, "m"));
@@ -168,16 +198,16 @@ Light readLight(const toml::table& t, const std::string& p) {
       fail(t, p.substr(0, p.size() - 1), std::string("(a ") + lightKindName(L.kind) + " light) needs " + required);
   auto finiteVec = [&](const char* key) {
     const toml::node& n = *t.get(key);
-    const glm::vec3 v = vec3Of(n, p + key);
-    if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) fail(n, p + key, "must be finite");
-    return v;
+    return vec3Of(n, p + key);
   };
   auto unitVec = [&](const char* key) {
     const glm::vec3 v = finiteVec(key);
-    if (glm::length(v) < 1e-6f) fail(*t.get(key), p + key, "must be a non-zero vector (it is normalised for you)");
-    return glm::normalize(v);
+    glm::vec3 d;
+    if (!limits::normalizeDirection(v, d) || glm::length(glm::dvec3(v)) < 1e-6)
+      fail(*t.get(key), p + key, "must be a non-zero vector (it is normalised for you)");
+    return d;
   };
-  if (t.get("position")) L.position = finiteVec("position");
+  if (t.get("position")) L.position = positionOf(*t.get("position"), p + "position");
   if (t.get("direction")) L.direction = unitVec("direction");
   if (t.get("normal")) L.direction = unitVec("normal");
   if (t.get("radius")) L.radius = float(numberIn(*t.get("radius"), p + "radius", 0, 1e3, "m"));
@@ -197,10 +227,14 @@ Light readLight(const toml::table& t, const std::string& p) {
 LabConfig loadConfig(const std::string& path, const std::vector<std::string>& overrides,
                      const TechniqueCatalog& catalog) {
   toml::table root;
-  if (!fs::exists(path)) throw Error(path + ": no such config file");
+  if (!fs::exists(path)) throw Error(limits::echo(path) + ": no such config file");
+  limits::checkFileSize(path, limits::kMaxConfigBytes, "a config file");
+  for (const std::string& o : overrides)
+    if (o.size() > limits::kMaxOverrideBytes)
+      throw Error("--set " + limits::echo(o) + ": longer than " + std::to_string(limits::kMaxOverrideBytes) + " characters");
   try {
     root = toml::parse_file(path);
-    for (const std::string& o : overrides) merge(root, toml::parse(o, "--set " + o));
+    for (const std::string& o : overrides) merge(root, toml::parse(o, "--set " + limits::echo(o)));
   } catch (const toml::parse_error& e) {
     throw Error(where(e.source()) + ": " + std::string(e.description()));
   }
@@ -240,15 +274,15 @@ LabConfig loadConfig(const std::string& path, const std::vector<std::string>& ov
       c.output.formats.clear();
       for (const toml::node& f : *a) {
         const std::string s = stringOf(f, "output.formats");
-        if (s != "png" && s != "exr") fail(f, "output.formats", "has '" + s + "' (known: png, exr)");
+        if (s != "png" && s != "exr") fail(f, "output.formats", "has '" + limits::echo(s) + "' (known: png, exr)");
         c.output.formats.push_back(s);
       }
     }
   }
   if (auto t = subTable(root, "camera", "camera")) {
     onlyKeys(*t, "camera.", {"position", "target", "fov_y"});
-    if (auto n = t->get("position")) c.camera.position = vec3Of(*n, "camera.position");
-    if (auto n = t->get("target")) c.camera.target = vec3Of(*n, "camera.target");
+    if (auto n = t->get("position")) c.camera.position = positionOf(*n, "camera.position");
+    if (auto n = t->get("target")) c.camera.target = positionOf(*n, "camera.target");
     if (auto n = t->get("fov_y")) c.camera.fovY = float(numberIn(*n, "camera.fov_y", 1, 170, "degrees"));
     if (glm::length(c.camera.target - c.camera.position) < 1e-6f)
       fail(*t, "camera", "has target = position: the view direction is undefined");
@@ -274,7 +308,7 @@ LabConfig loadConfig(const std::string& path, const std::vector<std::string>& ov
     if (auto n = t->get("backend")) {
       c.backend = stringOf(*n, "render.backend");
       if (c.backend != "osmesa" && c.backend != "egl" && c.backend != "egl-gl" && c.backend != "cpu")
-        fail(*n, "render.backend", "= '" + c.backend + "' is unknown (known: osmesa, egl, egl-gl, cpu)");
+        fail(*n, "render.backend", "= '" + limits::echo(c.backend) + "' is unknown (known: osmesa, egl, egl-gl, cpu)");
     }
   }
   const toml::table* tech = subTable(root, "technique", "technique");
@@ -284,13 +318,13 @@ LabConfig loadConfig(const std::string& path, const std::vector<std::string>& ov
   if (c.technique != "all" && !catalog.specs(c.technique)) {
     std::string known;
     for (const std::string& s : catalog.names) known += (known.empty() ? "" : ", ") + s;
-    fail(*tech->get("name"), "technique.name", "= '" + c.technique + "' is unknown (known: " + known + ", or all)");
+    fail(*tech->get("name"), "technique.name", "= '" + limits::echo(c.technique) + "' is unknown (known: " + known + ", or all)");
   }
   if (auto t = subTable(root, "params", "params")) {
     for (const auto& [k, v] : *t) {
       const std::string name(k.str());
       const std::vector<ParamSpec>* specs = catalog.specs(name);
-      if (!specs) throw Error(where(k.source()) + ": params." + name + " names no technique (see `shadelab list`)");
+      if (!specs) throw Error(where(k.source()) + ": params." + limits::echo(name) + " names no technique (see `shadelab list`)");
       if (!v.is_table()) fail(v, "params." + name, "must be a table");
       std::set<std::string> known;
       for (const ParamSpec& s : *specs) known.insert(s.name);

@@ -7,8 +7,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <atomic>
+#include <unistd.h>
 
 #include "core/error.h"
+#include "core/limits.h"
 
 namespace shadelab {
 namespace fs = std::filesystem;
@@ -45,8 +48,7 @@ Image readImage(const std::string& path) {
     throw Error(path + ": cannot read as an image (" + (why.empty() ? "unknown or unsupported format" : why) + ")");
   }
   const ImageSpec& spec = in->spec();
-  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
-    throw Error(path + ": image has no pixels");
+  limits::checkImageSize(path, spec.width, spec.height, spec.nchannels);  // before any pixel is read
   if (spec.depth > 1) throw Error(path + ": volume images are not supported");
   const int nc = spec.nchannels;
   std::vector<float> buf(size_t(spec.width) * spec.height * nc);
@@ -60,12 +62,7 @@ Image readImage(const std::string& path) {
     const float* s = &buf[i * nc];
     img.pixels[i] = nc >= 3 ? glm::vec3(s[0], s[1], s[2]) : glm::vec3(s[0]);
   }
-  SanitizeReport rep = sanitize(img);
-  if (rep.total() > 0)
-    std::fprintf(stderr,
-                 "warning: %s: replaced %zu NaN, %zu +Inf, %zu -Inf and %zu negative texel values "
-                 "(NaN/-Inf/negative -> 0, +Inf -> largest finite value of the channel)\n",
-                 path.c_str(), rep.nan, rep.posInf, rep.negInf, rep.negative);
+  limits::sanitizeAndReport(img, path);
   return img;
 }
 
@@ -111,7 +108,12 @@ static void writeAtomically(const std::string& path, const ImageSpec& spec, cons
     fs::create_directories(target.parent_path(), ec);
     if (ec) throw Error(path + ": cannot create folder " + target.parent_path().string() + " (" + ec.message() + ")");
   }
-  fs::path tmp = target.parent_path() / ("." + target.stem().string() + ".partial" + target.extension().string());
+  std::error_code dirEc;
+  if (fs::is_directory(target, dirEc)) throw Error(path + ": is a folder; give a file name");
+  // Unique per process and call: concurrent writers of one path never share a temporary.
+  static std::atomic<unsigned> counter{0};
+  fs::path tmp = target.parent_path() / ("." + target.stem().string() + ".partial." + std::to_string(getpid()) + "." +
+                                         std::to_string(counter++) + target.extension().string());
   auto out = ImageOutput::create(path);
   if (!out) throw Error(path + ": no writer for this file type (" + OIIO::geterror() + ")");
   bool ok = out->open(tmp.string(), spec) && out->write_image(spec.format, data) && out->close();

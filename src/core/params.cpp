@@ -81,7 +81,11 @@ std::string ParamSpec::rangeText() const {
 }
 
 std::string ParamSpec::check(const ParamValue& v) const {
-  auto inRange = [&](double x) { return std::isfinite(x) && x >= min && x <= max; };
+  // A float value is compared with the bounds as floats: -0.999 in a file is -0.999f, which
+  // lies below the double -0.999, and the documented minimum must be accepted.
+  const bool asFloat = type == ParamType::Float || type == ParamType::Color;
+  const double lo = asFloat ? double(float(min)) : min, hi = asFloat ? double(float(max)) : max;
+  auto inRange = [&](double x) { return std::isfinite(x) && x >= lo && x <= hi; };
   switch (type) {
     case ParamType::Float:
       if (!std::holds_alternative<float>(v)) return "expects a number";

@@ -60,8 +60,11 @@ glm::vec3 Texture2D::texel(int level, int i, int j) const {
 // The two neighbouring texel indices along one axis, wrapped. After the coordinate is reduced
 // to [0, 1) for REPEAT, i0 is in [-1, n-1], so a compare replaces the modulo.
 static void axisTexels(float u, int n, Wrap w, int& i0, int& i1, float& frac) {
+  // Last line of defence (inputs are validated where they enter): a NaN or infinite coordinate
+  // samples texel 0 instead of indexing outside the image, and the clamp keeps int() defined.
+  if (!std::isfinite(u)) u = 0.0f;
   if (w == Wrap::Repeat) u -= std::floor(u);
-  const float f = u * n - 0.5f, fl = std::floor(f);
+  const float f = std::clamp(u * n - 0.5f, -1.0f, float(n)), fl = std::floor(f);
   frac = f - fl;
   i0 = int(fl);
   i1 = i0 + 1;

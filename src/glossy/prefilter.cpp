@@ -37,7 +37,8 @@ double levelExponent(const ChainSpec& s, int k) { return s.topExponent * std::po
 void checkSpec(const ChainSpec& s) {
   if (s.size < 2 || (s.size & (s.size - 1)))
     throw Error("glossy chain: the base size " + std::to_string(s.size) + " is not a power of two");
-  if (s.levels < 2 || (s.size >> (s.levels - 1)) < 1)
+  // levels > 31 made the shift undefined (x86 wraps it: 34 levels passed for size 256).
+  if (s.levels < 2 || s.levels > 31 || (s.size >> (s.levels - 1)) < 1)
     throw Error("glossy chain: " + std::to_string(s.levels) + " levels do not fit a face of " + std::to_string(s.size) +
                 " texels (at most log2(size) + 1)");
 }

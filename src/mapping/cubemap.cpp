@@ -135,7 +135,9 @@ glm::vec3 CubeTexture::seamlessTexel(int level, int face, int i, int j) const {
 }
 
 glm::vec3 CubeTexture::bilinear(int level, glm::vec3 dir) const {
-  const FaceCoord fc = cubeDirToFace(dir);
+  FaceCoord fc = cubeDirToFace(dir);
+  // Last line of defence: a non-finite direction samples a face centre, never out of bounds.
+  if (!std::isfinite(fc.st.x) || !std::isfinite(fc.st.y)) fc.st = glm::vec2(0.5f);
   const int n = faces[fc.face].levels[level].width;
   const float fu = fc.st.x * n - 0.5f, fv = fc.st.y * n - 0.5f;
   const float iu = std::floor(fu), iv = std::floor(fv);

@@ -4,6 +4,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "core/error.h"
+#include "core/limits.h"
 #include "mapping/equirect.h"
 
 namespace shadelab {
@@ -20,9 +21,15 @@ Environment makeEnvironment(Image img, float rotationDeg, float exposureEV, std:
   if (img.width != 2 * img.height)
     throw Error(name + ": an equirectangular map must be twice as wide as high, this one is " +
                 std::to_string(img.width) + "x" + std::to_string(img.height));
+  // A row per hemisphere and a mip chain need a few texels (2x1 left the upper half empty).
+  if (img.width < limits::kMinEnvWidth || img.height < limits::kMinEnvHeight)
+    throw Error(name + ": an environment map must be at least " + std::to_string(limits::kMinEnvWidth) + "x" +
+                std::to_string(limits::kMinEnvHeight) + ", this one is " + std::to_string(img.width) + "x" + std::to_string(img.height));
+  limits::number(name + ": rotation", rotationDeg, -360, 360, "degrees");
+  limits::number(name + ": exposure", exposureEV, -30, 30, "EV");
   const float scale = std::exp2(exposureEV);
   if (scale != 1.0f)
-    for (glm::vec3& p : img.pixels) p *= scale;
+    for (glm::vec3& p : img.pixels) p = glm::min(p * scale, glm::vec3(limits::kMaxTexel));  // the texel limit holds after exposure too
   Environment env;
   env.path = std::move(name);
   env.rotationDeg = rotationDeg;

@@ -1,0 +1,198 @@
+#include "core/limits.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace shadelab::limits {
+namespace fs = std::filesystem;
+
+namespace {
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+std::string mib(std::uintmax_t bytes) { return num(double(bytes) / (1u << 20)) + " MiB"; }
+}  // namespace
+
+void checkImageSize(const std::string& path, long long w, long long h, long long channels) {
+  const std::string dims = std::to_string(w) + "x" + std::to_string(h) + " with " + std::to_string(channels) + " channel(s)";
+  if (w <= 0 || h <= 0 || channels <= 0) throw Error(path + ": image has no pixels (" + dims + ")");
+  if (w > kMaxImageSide || h > kMaxImageSide || w * h > kMaxImagePixels || w * h * channels > kMaxImageValues)
+    throw Error(path + ": declares " + dims + ", larger than the limit for an input image (at most " +
+                std::to_string(kMaxImageSide) + " per side, " + std::to_string(kMaxImagePixels) + " pixels, " +
+                std::to_string(kMaxImageValues) + " values; README \"Limits\")");
+}
+
+void checkOutputSize(const std::string& what, long long w, long long h) {
+  if (w <= 0 || h <= 0 || w > kMaxImageSide * 8 || h > kMaxImageSide * 8 || w * h > kMaxOutputPixels)
+    throw Error(what + ": an output of " + std::to_string(w) + "x" + std::to_string(h) +
+                " is outside the limit (at least 1x1, at most " + std::to_string(kMaxOutputPixels) + " pixels)");
+}
+
+void checkFileSize(const std::string& path, std::uintmax_t limit, const std::string& what) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw Error(path + ": no such file");
+  if (fs::is_directory(path, ec)) throw Error(path + ": is a folder, not " + what);
+  const std::uintmax_t n = fs::file_size(path, ec);
+  if (ec) throw Error(path + ": cannot read (" + ec.message() + ")");
+  if (n > limit)
+    throw Error(path + ": " + std::to_string(n) + " bytes, larger than the " + mib(limit) + " limit for " + what);
+}
+
+void sanitizeAndReport(Image& img, const std::string& name) {
+  const SanitizeReport rep = sanitize(img);
+  size_t clamped = 0;
+  for (glm::vec3& p : img.pixels)
+    for (int c = 0; c < 3; ++c)
+      if (p[c] > kMaxTexel) p[c] = kMaxTexel, ++clamped;
+  if (rep.total() + clamped == 0) return;
+  std::string huge;
+  if (clamped) huge = ", clamped " + std::to_string(clamped) + " above the limit of " + num(kMaxTexel);
+  std::fprintf(stderr,
+               "warning: %s: replaced %zu NaN, %zu +Inf, %zu -Inf and %zu negative texel values%s "
+               "(NaN/-Inf/negative -> 0, +Inf -> largest finite value of the channel)\n",
+               name.c_str(), rep.nan, rep.posInf, rep.negInf, rep.negative, huge.c_str());
+}
+
+double number(const std::string& what, double v, double lo, double hi, const std::string& unit) {
+  if (!(v >= lo && v <= hi))
+    throw Error(what + " = " + num(v) + " is out of range [" + num(lo) + ", " + num(hi) + "]" + (unit.empty() ? "" : " " + unit));
+  return v;
+}
+
+std::string positionProblem(glm::vec3 v) {
+  for (int c = 0; c < 3; ++c) {
+    if (!std::isfinite(v[c])) return "must be finite";
+    if (std::fabs(v[c]) > kMaxCoordinate) return "must lie within " + num(kMaxCoordinate) + " m of the origin per axis";
+  }
+  return "";
+}
+
+glm::vec3 position(const std::string& what, glm::vec3 v) {
+  if (std::string why = positionProblem(v); !why.empty())
+    throw Error(what + " = [" + num(v.x) + ", " + num(v.y) + ", " + num(v.z) + "] " + why);
+  return v;
+}
+
+bool normalizeDirection(glm::vec3 v, glm::vec3& out) {
+  const glm::dvec3 d(v);
+  if (!std::isfinite(d.x) || !std::isfinite(d.y) || !std::isfinite(d.z)) return false;
+  const double m = std::max({std::fabs(d.x), std::fabs(d.y), std::fabs(d.z)});
+  if (!(m > 1e-30)) return false;
+  const glm::dvec3 s = d / m;  // scaled first: no overflow or underflow in the length
+  const double len = std::sqrt(glm::dot(s, s));
+  out = glm::vec3(s / len);
+  return true;
+}
+
+glm::vec3 direction(const std::string& what, glm::vec3 v) {
+  glm::vec3 n;
+  if (!normalizeDirection(v, n)) throw Error(what + ": expected a finite, non-zero direction");
+  return n;
+}
+
+glm::vec3 parseVec3(const std::string& text, const std::string& what) {
+  std::string t = text.substr(0, std::min<size_t>(text.size(), kMaxOverrideBytes));
+  for (char& ch : t)
+    if (ch == ',') ch = ' ';
+  std::istringstream is(t);
+  double x, y, z;
+  std::string extra;
+  if (text.size() > kMaxOverrideBytes || !(is >> x >> y >> z) || (is >> extra))
+    throw Error(what + " '" + echo(text) + "': expected three numbers x,y,z");
+  const float lim = std::numeric_limits<float>::max();
+  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z) || std::fabs(x) > lim || std::fabs(y) > lim || std::fabs(z) > lim)
+    throw Error(what + " '" + echo(text) + "': expected finite numbers");
+  return glm::vec3(float(x), float(y), float(z));
+}
+
+std::vector<glm::vec3> parseDirs(const std::string& text, const std::string& name) {
+  std::vector<glm::vec3> out;
+  std::istringstream in(text);
+  std::string line;
+  for (long long n = 1; std::getline(in, line); ++n) {
+    const size_t first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    if (static_cast<long long>(out.size()) >= kMaxDirs)
+      throw Error(name + ":" + std::to_string(n) + ": more than " + std::to_string(kMaxDirs) + " directions (the limit)");
+    glm::vec3 d;
+    try {
+      if (!normalizeDirection(parseVec3(line, "line"), d)) throw Error("zero");
+    } catch (const Error&) {
+      throw Error(name + ":" + std::to_string(n) + ": expected 'x y z' (a finite, non-zero direction), got '" + echo(line) + "'");
+    }
+    out.push_back(d);
+  }
+  return out;
+}
+
+std::string readTextFile(const std::string& path, std::uintmax_t limit, const std::string& what) {
+  checkFileSize(path, limit, what);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path + ": cannot open");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<glm::vec3> readDirsFile(const std::string& path) {
+  return parseDirs(readTextFile(path, kMaxDirsBytes, "a --dirs file"), path);
+}
+
+void checkFinite(const Image& img, const std::string& what) {
+  size_t bad = 0;
+  for (const glm::vec3& p : img.pixels)
+    for (int c = 0; c < 3; ++c) bad += !std::isfinite(p[c]);
+  if (bad) throw Error(what + ": " + std::to_string(bad) + " non-finite values computed; nothing written (please report this)");
+}
+
+void checkFinite(const std::vector<glm::dvec3>& values, const std::string& what) {
+  size_t bad = 0;
+  for (const glm::dvec3& v : values)
+    for (int c = 0; c < 3; ++c) bad += !std::isfinite(v[c]) || std::fabs(v[c]) > std::numeric_limits<float>::max();
+  if (bad) throw Error(what + ": " + std::to_string(bad) + " non-finite values computed; nothing printed (please report this)");
+}
+
+std::string echo(const std::string& value) {
+  std::string s;
+  for (size_t i = 0; i < value.size() && s.size() < kMaxEcho; ++i) {
+    const unsigned char c = value[i];
+    s += (c < 0x20 || c == 0x7f) ? '?' : char(c);
+  }
+  if (value.size() > kMaxEcho) s += "... (" + std::to_string(value.size()) + " characters)";
+  return s;
+}
+
+std::string oneLine(const std::string& message) {
+  constexpr size_t kMaxLine = 600, kMaxRun = 200;
+  std::string s;
+  size_t run = 0;  // characters since the last space
+  for (size_t i = 0; i < message.size(); ++i) {
+    unsigned char c = message[i];
+    if (c < 0x20 || c == 0x7f) c = ' ';
+    if (c == ' ') {
+      if (!s.empty() && s.back() == ' ') continue;
+      run = 0;
+    } else if (++run > kMaxRun) {
+      if (run == kMaxRun + 1) s += "...";
+      continue;
+    }
+    s += char(c);
+    if (s.size() >= kMaxLine) {
+      s += "... (" + std::to_string(message.size()) + " characters in all)";
+      break;
+    }
+  }
+  while (!s.empty() && s.back() == ' ') s.pop_back();
+  return s;
+}
+
+}  // namespace shadelab::limits

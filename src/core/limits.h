@@ -1,0 +1,85 @@
+// The lab's stated input limits and the one validation layer every source goes through: the
+// config, `--set`, flags and files. Sizes and counts are checked before anything is allocated;
+// vectors and numbers must be finite and in range; each failure is one Error line naming the
+// file or key. README "Limits" lists the same numbers.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "core/image.h"
+
+namespace shadelab::limits {
+
+// Images read (environments, convert inputs): the read buffer is at most 1 GiB of floats.
+inline constexpr long long kMaxImageSide = 16384;
+inline constexpr long long kMaxImagePixels = 8192LL * 8192;      // 64 Mi texels
+inline constexpr long long kMaxImageValues = kMaxImagePixels * 4; // width x height x channels
+// Images written (render, convert, prefilter): at most 64 Mi pixels.
+inline constexpr long long kMaxOutputPixels = 8192LL * 8192;
+// An environment needs a row per hemisphere and a mip chain: at least 8x4.
+inline constexpr int kMinEnvWidth = 8, kMinEnvHeight = 4;
+// Finite texels above this are clamped to it (and counted): sums of squares over a whole map
+// then stay finite in float. 1e12 is far above any real sky (the sun is ~1.6e9 W/(m^2 sr)).
+inline constexpr float kMaxTexel = 1e12f;
+// Positions, centres and targets: |component| <= 1e4 m (objects are at most 1e3 m).
+inline constexpr double kMaxCoordinate = 1e4;
+// Text inputs.
+inline constexpr std::uintmax_t kMaxConfigBytes = 1u << 20;     // a config file, 1 MiB
+inline constexpr std::size_t kMaxOverrideBytes = 4096;          // one --set or flag value
+inline constexpr std::uintmax_t kMaxDirsBytes = 64u << 20;      // an eval --dirs file
+inline constexpr long long kMaxDirs = 1000000;                  // directions in it
+inline constexpr std::uintmax_t kMaxResultsBytes = 64u << 20;   // an advise --results file
+// Sizes of maps made by flags.
+inline constexpr int kMaxMapsTableSize = 2048;  // shadelab maps --size n
+inline constexpr int kMaxConvertSize = 8192;    // shadelab convert --size n (and the output limit)
+// An error line shows at most this many characters of any value it echoes.
+inline constexpr std::size_t kMaxEcho = 60;
+
+// Throws "PATH: WxH with C channels is larger than ..." before any pixel is read.
+void checkImageSize(const std::string& path, long long w, long long h, long long channels);
+// Throws "WHAT: WxH is larger than ..." for an output image.
+void checkOutputSize(const std::string& what, long long w, long long h);
+// Throws "PATH: N bytes, larger than the LIMIT-byte limit for WHAT"; also for a missing file.
+void checkFileSize(const std::string& path, std::uintmax_t limit, const std::string& what);
+
+// NaN, Inf and negative texels as sanitize() (image.h), then finite values above kMaxTexel
+// clamped; one warning line on stderr naming `name` when anything was replaced.
+void sanitizeAndReport(Image& img, const std::string& name);
+
+// A number from a flag or file: finite and in [lo, hi], else "WHAT = V is out of range [lo, hi]".
+double number(const std::string& what, double v, double lo, double hi, const std::string& unit = "");
+// A point: every component finite and within kMaxCoordinate.
+glm::vec3 position(const std::string& what, glm::vec3 v);
+// "" when v is a valid position, else why not.
+std::string positionProblem(glm::vec3 v);
+// A direction: finite, non-zero; normalised in double (float length overflows for 1e20).
+glm::vec3 direction(const std::string& what, glm::vec3 v);
+// Normalised in double; false when v is not finite or is (nearly) zero.
+bool normalizeDirection(glm::vec3 v, glm::vec3& out);
+
+// Parses "x,y,z" or "x y z" (a flag value or a line of a file): three finite numbers.
+glm::vec3 parseVec3(const std::string& text, const std::string& what);
+// An `eval --dirs` file's text: one "x y z" direction per line, '#' comments and blank lines
+// skipped; each normalised. Throws "NAME:LINE: ..." for a bad line or too many of them.
+std::vector<glm::vec3> parseDirs(const std::string& text, const std::string& name);
+// Reads and parses a --dirs file, its size checked first.
+std::vector<glm::vec3> readDirsFile(const std::string& path);
+// Reads a whole text file whose size was checked against `limit`.
+std::string readTextFile(const std::string& path, std::uintmax_t limit, const std::string& what);
+
+// The count of non-finite values in an image; throws "WHAT: N non-finite values ..." if any,
+// so that no NaN or Inf is ever written out.
+void checkFinite(const Image& img, const std::string& what);
+void checkFinite(const std::vector<glm::dvec3>& values, const std::string& what);
+
+// A value as an error line may echo it: at most kMaxEcho characters, control characters shown
+// as '?', a long value cut with "..." and its length.
+std::string echo(const std::string& value);
+// The line a user sees: one line (newlines and control characters become spaces), and any
+// run longer than kMaxEcho shortened as echo() does; at most a few hundred characters.
+std::string oneLine(const std::string& message);
+
+}  // namespace shadelab::limits
