@@ -8,10 +8,15 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <cmath>
+#include <sstream>
 
 #include "core/config.h"
 #include "core/diff.h"
 #include "core/error.h"
+#include "core/limits.h"
+#include "core/output_set.h"
+#include "report/results.h"
 #include "report/sweep.h"
 
 namespace shadelab::cli {
@@ -39,6 +44,7 @@ json rowJson(const report::Measurement& m) {
           {"exact", m.exact}};
 }
 
+// A row as written by rowJson (advise's own picks); files go through report::parseBenchResults.
 report::Measurement rowFrom(const json& j) {
   report::Measurement m;
   m.technique = j["technique"];
@@ -81,24 +87,43 @@ struct BenchFlags {
   bool json = false, noReport = false;
 };
 
+// "WxH" with both in [8, 8192]; strict (sscanf's %d overflowed on 99999999999).
+void parseBenchSize(const std::string& s, int& w, int& h) {
+  long long W = 0, H = 0;
+  char x = 0, extra = 0;
+  std::istringstream is(s);
+  if (!(is >> W >> x >> H) || (x != 'x' && x != 'X') || (is >> extra) || W < 8 || H < 8 || W > 8192 || H > 8192)
+    throw Error("--size " + limits::echo(s) + ": expected WxH, each in [8, 8192]");
+  w = int(W), h = int(H);
+}
+
 int runBench(const BenchFlags& f) {
+  if (f.frames < 1 || f.frames > 1000) throw Error("--frames " + std::to_string(f.frames) + " is out of range [1, 1000]");
+  if (f.out.empty()) throw Error("-o was given an empty value");
+  for (const std::string& e : f.envs)
+    if (e.empty()) throw Error("--env was given an empty value");
+  for (const std::string& t : f.techniques)
+    if (t.empty()) throw Error("--techniques was given an empty value");
+  if (f.backends.empty()) throw Error("--backends needs at least one GL backend");
   const LabConfig c = loadConfig(f.config, {}, registryCatalog());
   report::SweepOptions o;
   o.envs = f.envs.empty() ? std::vector<std::string>{c.environment.file} : f.envs;
   o.techniques = f.techniques;
   o.backends = f.backends;
   o.frames = f.frames;
-  if (std::sscanf(f.size.c_str(), "%dx%d", &o.width, &o.height) != 2 || o.width < 8 || o.height < 8)
-    throw Error("--size " + f.size + ": expected WxH, at least 8x8");
+  parseBenchSize(f.size, o.width, o.height);
   const fs::path out(f.out);
+  // The whole report is one transaction: written into a staging folder, moved into `out` at the
+  // end; an interrupted or failed run leaves `out` as it was.
+  OutputSet set(f.out);
+  const fs::path stage = set.stagingFolder();
   Progress progress;
   json images = json::array();
   const auto rows = report::runSweep(c, o, std::ref(progress), [&](const report::Measurement& m, const report::CaseImages& im) {
-    fs::create_directories(out / "img");  // only once something is measured: bad input writes nothing
     const std::string stem = m.technique + "-" + fs::path(m.env).stem().string();
-    writePng(im.render, (out / "img" / (stem + ".png")).string(), c.output.exposure, c.output.tonemap);
-    writePng(im.reference, (out / "img" / (stem + "-reference.png")).string(), c.output.exposure, c.output.tonemap);
-    writePngDisplay(errorHeatmap(im.render, im.reference), (out / "img" / (stem + "-error.png")).string());
+    writePng(im.render, set.stage("img/" + stem + ".png"), c.output.exposure, c.output.tonemap);
+    writePng(im.reference, set.stage("img/" + stem + "-reference.png"), c.output.exposure, c.output.tonemap);
+    writePngDisplay(errorHeatmap(im.render, im.reference), set.stage("img/" + stem + "-error.png"));
     images.push_back({{"technique", m.technique}, {"env", fs::path(m.env).stem().string()}, {"render", "img/" + stem + ".png"},
                       {"reference", "img/" + stem + "-reference.png"}, {"error", "img/" + stem + "-error.png"}});
   });
@@ -115,20 +140,24 @@ int runBench(const BenchFlags& f) {
                     {"tolerance_reason", t.tolerance.reason}, {"has_reference", t.reference != nullptr}};
   doc["techniques"] = tech;
   doc["images"] = images;
-  fs::create_directories(out);
-  std::ofstream(out / "bench.json") << doc.dump(2) << "\n";
-  std::ofstream csv(out / "bench.csv");
+  for (const auto& m : rows)
+    for (double v : {m.precomputeMs, m.frameMsOsmesa, m.frameMsEgl, m.cpuMs, m.relRmse, m.maxRel, m.p99Rel})
+      if (!std::isfinite(v)) throw Error(m.technique + " on " + m.env + ": a non-finite figure was measured; nothing written (please report this)");
+  std::ofstream(set.stage("bench.json")) << doc.dump(2) << "\n";
+  std::ofstream csv(set.stage("bench.csv"));
   csv << "technique,family,env,param,value,precompute_ms,frame_ms_osmesa,frame_ms_egl,cpu_ms,bytes,rel_rmse,max_rel,p99_rel,exact\n";
   for (const auto& m : rows)
     csv << m.technique << "," << m.family << "," << fs::path(m.env).stem().string() << "," << m.param << ",\"" << m.value
         << "\"," << m.precomputeMs << "," << m.frameMsOsmesa << "," << m.frameMsEgl << "," << m.cpuMs << "," << m.bytes
         << "," << m.relRmse << "," << m.maxRel << "," << m.p99Rel << "," << (m.exact ? 1 : 0) << "\n";
   csv.close();
+  if (!csv) throw Error((out / "bench.csv").string() + ": cannot write");
   if (!f.noReport) {
     // Charts and the HTML page: Debian's matplotlib through Debian's python (not the first on PATH).
-    const std::string cmd = "/usr/bin/python3 '" + std::string(SHADELAB_SOURCE_DIR) + "/bench/report.py' '" + out.string() + "'";
+    const std::string cmd = "/usr/bin/python3 '" + std::string(SHADELAB_SOURCE_DIR) + "/bench/report.py' '" + stage.string() + "'";
     if (std::system(cmd.c_str()) != 0) throw Error(out.string() + ": building the charts and report failed (" + cmd + ")");
   }
+  set.commit();
   if (f.json) std::cout << doc["rows"].dump(2) << "\n";
   else
     std::printf("measured %zu cases; wrote %s, %s%s\n", rows.size(), (out / "bench.json").c_str(), (out / "bench.csv").c_str(),
@@ -153,21 +182,12 @@ bool kindMatches(const std::string& kind, const std::string& family) {
 }
 
 int runAdvise(const AdviseFlags& f) {
-  if (!(f.maxError > 0)) throw Error("--max-error must be a relative RMSE above 0 (e.g. 0.01 for 1%)");
+  if (!(f.maxError > 0) || !std::isfinite(f.maxError)) throw Error("--max-error must be a finite relative RMSE above 0 (e.g. 0.01 for 1%)");
+  if (f.env.empty()) throw Error("--env was given an empty value");
   std::vector<report::Measurement> rows;
   const std::string envStem = fs::path(f.env).stem().string();
   if (!f.results.empty()) {
-    std::ifstream in(f.results);
-    if (!in) throw Error(f.results + ": cannot open (run `shadelab bench` first)");
-    json doc;
-    try {
-      doc = json::parse(in);
-    } catch (const std::exception& e) {
-      throw Error(f.results + ": not a bench.json (" + e.what() + ")");
-    }
-    for (const json& r : doc.at("rows"))
-      if (r["env"] == envStem) rows.push_back(rowFrom(r));
-    if (rows.empty()) throw Error(f.results + ": no measurements for environment '" + envStem + "'");
+    rows = report::readBenchResults(f.results, envStem);
   } else {
     BenchFlags b;
     report::SweepOptions o;

@@ -21,6 +21,8 @@
 #include "cli/sh.h"
 #include "cli/view.h"
 #include "core/error.h"
+#include "core/limits.h"
+#include "core/output_set.h"
 #include "render/frame.h"
 #include "technique/registry.h"
 
@@ -48,23 +50,31 @@ struct SceneFlags {
   std::string config = defaultConfigPath();
   std::string technique, env, backend, size, object;
   std::vector<std::string> sets;
+  std::vector<std::pair<const char*, CLI::Option*>> given;  // flags whose value must not be empty
 
   void add(CLI::App* app, bool withBackend = true) {
-    app->add_option("--config,-c", config, "TOML config (default: the lab's config/default.toml)");
-    app->add_option("--technique,-t", technique, "technique name, or 'all' (see `shadelab list`)");
-    app->add_option("--env,-e", env, "environment map (equirectangular, 2:1), overrides environment.file");
-    if (withBackend) app->add_option("--backend,-b", backend, "osmesa | egl | egl-gl | cpu");
-    app->add_option("--size,-s", size, "output size WxH, e.g. 1280x720");
-    app->add_option("--object", object, "sphere | plane | torus");
+    given.emplace_back("--config", app->add_option("--config,-c", config, "TOML config (default: the lab's config/default.toml)"));
+    given.emplace_back("--technique", app->add_option("--technique,-t", technique, "technique name, or 'all' (see `shadelab list`)"));
+    given.emplace_back("--env", app->add_option("--env,-e", env, "environment map (equirectangular, 2:1), overrides environment.file"));
+    if (withBackend) given.emplace_back("--backend", app->add_option("--backend,-b", backend, "osmesa | egl | egl-gl | cpu"));
+    given.emplace_back("--size", app->add_option("--size,-s", size, "output size WxH, e.g. 1280x720"));
+    given.emplace_back("--object", app->add_option("--object", object, "sphere | plane | torus"));
     app->add_option("--set", sets, "override any config key: --set camera.fov_y=60 (TOML value syntax)");
   }
 
   LabConfig load() const {
+    // A flag given with an empty value is an error, not "use the config's" (-t '' rendered the default).
+    for (const auto& [name, opt] : given)
+      for (const std::string& r : opt->results())
+        if (r.find_first_not_of(" \t") == std::string::npos) throw Error(std::string(name) + " was given an empty value");
     std::vector<std::string> o;
     auto quote = [](const std::string& s) {
+      if (s.size() > limits::kMaxOverrideBytes)
+        throw Error("a flag value of " + std::to_string(s.size()) + " characters: at most " + std::to_string(limits::kMaxOverrideBytes));
       std::string q = "'";
       for (char ch : s) {
-        if (ch == '\'') throw Error("a path with a ' in it cannot be passed on the command line: " + s);
+        if (ch == '\'') throw Error("a path with a ' in it cannot be passed on the command line: " + limits::echo(s));
+        if ((unsigned char)ch < 0x20) throw Error("a flag value with a control character: '" + limits::echo(s) + "'");
         q += ch;
       }
       return q + "'";
@@ -78,7 +88,7 @@ struct SceneFlags {
       char x = 0, extra = 0;
       std::istringstream is(size);
       if (!(is >> w >> x >> h) || (x != 'x' && x != 'X') || (is >> extra))
-        throw Error("--size " + size + ": expected WxH, e.g. 1280x720");
+        throw Error("--size " + limits::echo(size) + ": expected WxH, e.g. 1280x720");
       o.push_back("output.width = " + std::to_string(w));
       o.push_back("output.height = " + std::to_string(h));
     }
@@ -143,22 +153,19 @@ std::vector<Image> renderAll(const LabConfig& c, const std::vector<const Techniq
 json vec3Json(glm::vec3 v) { return json::array({v.x, v.y, v.z}); }
 
 glm::vec3 parseVec3(const std::string& s, const std::string& flag) {
-  std::string t = s;
-  for (char& ch : t)
-    if (ch == ',') ch = ' ';
-  std::istringstream is(t);
-  glm::vec3 v;
-  std::string extra;
-  if (!(is >> v.x >> v.y >> v.z) || (is >> extra)) throw Error(flag + " " + s + ": expected three numbers x,y,z");
-  if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z) || glm::length(v) < 1e-12f)
-    throw Error(flag + " " + s + ": expected a finite, non-zero vector");
-  return glm::normalize(v);
+  return limits::direction(flag + " " + limits::echo(s), limits::parseVec3(s, flag));
+}
+
+// A level given by a flag: finite and >= 0 (a NaN level passed every comparison).
+void checkLevel(const CLI::Option* opt, double v) {
+  if (opt && opt->count() > 0) limits::number(opt->get_name(), v, 0, 1e30);
 }
 
 // ------------------------------------------------------------------------------ render
 int cmdRender(const SceneFlags& f, const std::string& out) {
   const LabConfig c = f.load();
   const auto ts = selected(c);
+  if (out.empty()) throw Error("-o was given an empty value");
   const fs::path o(out);
   const std::string ext = o.extension().string();
   const bool single = ext == ".png" || ext == ".exr";
@@ -170,20 +177,22 @@ int cmdRender(const SceneFlags& f, const std::string& out) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<Image> images = renderAll(c, ts, env, precomputeAll(c, ts, env), c.backend, description);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  // Everything rendered: only now are files written.
-  std::vector<std::string> written;
+  // Everything rendered: only now are files written, all or none (OutputSet).
+  for (size_t i = 0; i < ts.size(); ++i) limits::checkFinite(images[i], ts[i]->name);
+  OutputSet set(single ? o.parent_path().string() : out);
   for (size_t i = 0; i < ts.size(); ++i) {
-    const std::string stem = (o / (ts[i]->name + "-" + objectKindName(c.object))).string();
     std::vector<std::string> files;
-    if (single) files.push_back(out);
+    if (single) files.push_back(o.filename().string());
     else
-      for (const std::string& fmt : c.output.formats) files.push_back(stem + "." + fmt);
+      for (const std::string& fmt : c.output.formats) files.push_back(ts[i]->name + "-" + objectKindName(c.object) + "." + fmt);
     for (const std::string& file : files) {
-      if (fs::path(file).extension() == ".exr") writeExr(images[i], file);
-      else writePng(images[i], file, c.output.exposure, c.output.tonemap);
-      written.push_back(file);
+      const std::string staged = set.stage(file);
+      if (fs::path(file).extension() == ".exr") writeExr(images[i], staged);
+      else writePng(images[i], staged, c.output.exposure, c.output.tonemap);
     }
   }
+  std::vector<std::string> written = set.commit();
+  if (single) written = {out};
   std::printf("rendered %zu technique(s) at %dx%d with %s in %.0f ms\n", ts.size(), c.output.width,
               c.output.height, description.c_str(), ms);
   for (const std::string& w : written) std::printf("wrote %s\n", w.c_str());
@@ -195,9 +204,13 @@ struct CompareFlags {
   std::string a = "osmesa", b = "cpu", out;
   double failRmse = -1, warnRmse = -1, failOutliers = -1;
   bool json = false;
+  std::vector<const CLI::Option*> levels;
 };
 
 int cmdCompare(const SceneFlags& f, const CompareFlags& cf) {
+  checkLevel(cf.levels[0], cf.failRmse);
+  checkLevel(cf.levels[1], cf.warnRmse);
+  checkLevel(cf.levels[2], cf.failOutliers);
   const LabConfig c = f.load();
   const auto ts = selected(c);
   const Environment env = loadEnvironment(c.environment.file, c.environment.rotation, c.environment.exposure);
@@ -207,6 +220,8 @@ int cmdCompare(const SceneFlags& f, const CompareFlags& cf) {
   const std::vector<Image> ib = renderAll(c, ts, env, pres, cf.b, db);
   int worst = 0;
   json results = json::array();
+  std::unique_ptr<OutputSet> heatmaps;
+  if (!cf.out.empty()) heatmaps = std::make_unique<OutputSet>(cf.out);
   for (size_t i = 0; i < ts.size(); ++i) {
     const Tolerance& tol = ts[i]->tolerance;
     const double failR = cf.failRmse >= 0 ? cf.failRmse : tol.relRmse;
@@ -219,8 +234,9 @@ int cmdCompare(const SceneFlags& f, const CompareFlags& cf) {
     const char* verdict = code == 0 ? "PASS" : code == 1 ? "WARN" : "FAIL";
     std::string heatmap;
     if (!cf.out.empty()) {
-      heatmap = (fs::path(cf.out) / (ts[i]->name + "-" + objectKindName(c.object) + "-" + cf.a + "-vs-" + cf.b + "-error.png")).string();
-      writePngDisplay(errorHeatmap(ia[i], ib[i]), heatmap);
+      const std::string name = ts[i]->name + "-" + objectKindName(c.object) + "-" + cf.a + "-vs-" + cf.b + "-error.png";
+      heatmap = (fs::path(cf.out) / name).string();
+      writePngDisplay(errorHeatmap(ia[i], ib[i]), heatmaps->stage(name));
     }
     json r = {{"technique", ts[i]->name}, {"a", cf.a}, {"b", cf.b}, {"a_device", da}, {"b_device", db},
               {"width", c.output.width}, {"height", c.output.height},
@@ -238,6 +254,7 @@ int cmdCompare(const SceneFlags& f, const CompareFlags& cf) {
       if (!heatmap.empty()) std::printf("  heatmap %s (log10 relative error -5 .. 0, scale bar at the bottom)\n", heatmap.c_str());
     }
   }
+  if (heatmaps) heatmaps->commit();
   if (cf.json) std::cout << (results.size() == 1 ? results[0] : results).dump(2) << "\n";
   return worst;
 }
@@ -251,17 +268,8 @@ int cmdEval(const SceneFlags& f, const std::string& normal, const std::string& v
   std::vector<glm::vec3> normals;
   if (!normal.empty()) normals.push_back(parseVec3(normal, "--normal"));
   if (!dirsFile.empty()) {
-    std::ifstream in(dirsFile);
-    if (!in) throw Error(dirsFile + ": cannot open");
-    std::string line;
-    for (int n = 1; std::getline(in, line); ++n) {
-      if (line.find_first_not_of(" \t\r") == std::string::npos || line[line.find_first_not_of(" \t")] == '#') continue;
-      try {
-        normals.push_back(parseVec3(line, "line"));
-      } catch (const Error& e) {
-        throw Error(dirsFile + ":" + std::to_string(n) + ": expected 'x y z' (a non-zero direction), got '" + line + "'");
-      }
-    }
+    const std::vector<glm::vec3> d = limits::readDirsFile(dirsFile);
+    normals.insert(normals.end(), d.begin(), d.end());
   }
   if (normals.empty()) throw Error("eval needs --normal x,y,z or --dirs FILE");
   const std::optional<glm::vec3> v = view.empty() ? std::nullopt : std::optional(parseVec3(view, "--view"));
@@ -276,6 +284,7 @@ int cmdEval(const SceneFlags& f, const std::string& normal, const std::string& v
     s.normal = n;
     s.view = v.value_or(n);  // default: seen head-on
     const glm::vec3 value = shade(s);
+    limits::checkFinite(std::vector<glm::dvec3>{glm::dvec3(value)}, t.name + " at n = " + vec3Json(n).dump());
     results.push_back({{"technique", t.name}, {"quantity", quantityName(t.quantity)}, {"normal", vec3Json(n)},
                        {"view", vec3Json(s.view)}, {"value", vec3Json(value)}});
   }
@@ -347,9 +356,9 @@ int run(int argc, char** argv) {
   compare->add_option("--b,--against", cf.b, "second backend, taken as the reference: a backend, or 'reference' "
                       "for the technique's exact integration")->capture_default_str();
   compare->add_option("-o,--output", cf.out, "folder for the false-colour error heatmaps");
-  compare->add_option("--fail-rel-rmse", cf.failRmse, "fail above this relative RMSE (default: the technique's tolerance)");
-  compare->add_option("--warn-rel-rmse", cf.warnRmse, "warn above this relative RMSE (default: half the fail level)");
-  compare->add_option("--fail-outliers", cf.failOutliers, "fail above this share of pixels over 2% error (default: the technique's)");
+  cf.levels.push_back(compare->add_option("--fail-rel-rmse", cf.failRmse, "fail above this relative RMSE (default: the technique's tolerance)"));
+  cf.levels.push_back(compare->add_option("--warn-rel-rmse", cf.warnRmse, "warn above this relative RMSE (default: half the fail level)"));
+  cf.levels.push_back(compare->add_option("--fail-outliers", cf.failOutliers, "fail above this share of pixels over 2% error (default: the technique's)"));
   compare->add_flag("--json", cf.json, "print the figures as JSON");
 
   SceneFlags ef;
@@ -375,8 +384,14 @@ int run(int argc, char** argv) {
   const Subcommand viewCmd = addViewCommand(app);
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
+  } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    // One line, like every other error (CLI11's own print adds a second).
+    std::fprintf(stderr, "error: %s (see --help)\n", limits::oneLine(e.what()).c_str());
+    return e.get_exit_code();
   }
   try {
     if (*render) return cmdRender(rf, out);
@@ -389,10 +404,13 @@ int run(int argc, char** argv) {
     if (*viewCmd.app) return viewCmd.run();
     if (int rc = runPrefilter(); rc >= 0) return rc;
   } catch (const Error& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
+    std::fprintf(stderr, "error: %s\n", limits::oneLine(e.what()).c_str());
+    return *compare ? 3 : 1;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "error: out of memory (inputs are bounded by the limits in README \"Limits\"; please report this)\n");
     return *compare ? 3 : 1;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
+    std::fprintf(stderr, "error: %s\n", limits::oneLine(e.what()).c_str());
     return *compare ? 3 : 1;
   }
   return 0;

@@ -9,6 +9,8 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/limits.h"
+#include "core/output_set.h"
 #include "mapping/maps.h"
 #include "reflection/mirror_common.h"
 
@@ -35,13 +37,8 @@ const maps::MapSpec& inputMap(const std::string& given, const Image& img, const 
 }
 
 glm::vec3 parseDir(const std::string& s) {
-  std::string t = s;
-  for (char& c : t)
-    if (c == ',') c = ' ';
-  std::istringstream is(t);
-  glm::vec3 v;
-  if (!(is >> v.x >> v.y >> v.z) || glm::length(v) < 1e-12f) throw Error("--view " + s + ": expected a non-zero x,y,z");
-  return glm::normalize(v);
+  // Normalised in double: a float length of (1e20, 0, 0) overflows and the frame went NaN.
+  return limits::direction("--view " + limits::echo(s), limits::parseVec3(s, "--view"));
 }
 
 // Directions spread evenly over the sphere (Fibonacci lattice).
@@ -79,20 +76,29 @@ Accuracy lookupAccuracy(const maps::MapImage& src, const maps::MapImage& map, co
 int runConvert(const std::string& from, const std::string& fromMap, const std::string& to, int size,
                const std::string& out, const std::string& view) {
   const maps::MapSpec& dst = maps::findMap(to);
-  if (size < 1 || size > 8192) throw Error("--size " + std::to_string(size) + " is out of range [1, 8192]");
-  if (fs::path(out).extension() != ".exr") throw Error("-o " + out + ": convert writes linear HDR .exr files");
+  if (size < 1 || size > limits::kMaxConvertSize)
+    throw Error("--size " + std::to_string(size) + " is out of range [1, " + std::to_string(limits::kMaxConvertSize) + "]");
+  limits::checkOutputSize("--size " + std::to_string(size) + " (" + dst.name + ")", (long long)dst.aspectW * size, (long long)dst.aspectH * size);
+  if (fs::path(out).extension() != ".exr") throw Error("-o " + limits::echo(out) + ": convert writes linear HDR .exr files");
+  if (fs::is_directory(out)) throw Error("-o " + out + ": is a folder; give a .exr file name");
   Image img = readImage(from);
   const maps::MapSpec& src = inputMap(fromMap, img, from);
   const maps::MapImage source = maps::makeMapImage(src, std::move(img), from);
   const glm::mat3 frame = view.empty() ? glm::mat3(1.0f) : twin::viewFrame(parseDir(view));
   const Image result = maps::resample(source, dst, dst.aspectW * size, dst.aspectH * size, frame);
-  writeExr(result, out);
+  limits::checkFinite(result, out);
+  OutputSet set(fs::path(out).parent_path().string());
+  writeExr(result, set.stage(fs::path(out).filename().string()));
+  set.commit();
   std::printf("converted %s (%s, %dx%d) to %s (%s, %dx%d)\nwrote %s\n", from.c_str(), src.name.c_str(),
               source.tex.width(), source.tex.height(), dst.name.c_str(), dst.summary, result.width, result.height, out.c_str());
   return 0;
 }
 
 int runMaps(int size, bool asJson, const std::string& env) {
+  // 0 gave NaN figures and 100000 ran out of memory.
+  if (size < 1 || size > limits::kMaxMapsTableSize)
+    throw Error("--size " + std::to_string(size) + " is out of range [1, " + std::to_string(limits::kMaxMapsTableSize) + "]");
   json rows = json::array();
   std::unique_ptr<maps::MapImage> source;
   std::vector<glm::vec3> dirs;

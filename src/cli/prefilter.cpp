@@ -5,6 +5,8 @@
 #include <filesystem>
 
 #include "core/error.h"
+#include "core/limits.h"
+#include "core/output_set.h"
 #include "glossy/prefilter.h"
 #include "mapping/maps.h"
 #include "scene/environment.h"
@@ -34,8 +36,15 @@ Image faceList(const cube::CubeTexture& c, int k) {
 int runPrefilter(const Flags& f) {
   if (f.map != "cube") throw Error("--map " + f.map + ": prefilter writes cube chains only (lat-long and paraboloid are not done yet)");
   if (f.size < 2 || f.size > 4096 || (f.size & (f.size - 1))) throw Error("--size " + std::to_string(f.size) + ": a power of two in [2, 4096]");
-  if (!(f.topExponent > 0)) throw Error("--top-exponent must be > 0");
-  if (f.check < 0) throw Error("--check must be >= 0");
+  // The registry's range for top_exponent; a NaN passed "> 0" before.
+  limits::number("--top-exponent", f.topExponent, 0.01, 1e4);
+  int maxLevels = 1;
+  while ((f.size >> maxLevels) >= 1) ++maxLevels;
+  if (f.levels < 2 || f.levels > maxLevels)  // checked before any work: 34 levels wrote four files, then failed
+    throw Error("--levels " + std::to_string(f.levels) + " is out of range [2, " + std::to_string(maxLevels) +
+                "] for --size " + std::to_string(f.size) + " (at most log2(size) + 1)");
+  if (f.check < 0 || f.check > 100000) throw Error("--check " + std::to_string(f.check) + " is out of range [0, 100000]");
+  if (f.out.empty()) throw Error("-o was given an empty value");
   glossy::ChainSpec s{f.size, f.levels, glossy::parseLobe(f.lobe), f.topExponent, !f.noSeamFix};
   glossy::checkSpec(s);
   const Environment env = loadEnvironment(f.env, 0.0f, 0.0f);
@@ -52,16 +61,20 @@ int runPrefilter(const Flags& f) {
               std::chrono::duration<double>(t1 - t0).count(), f.brute ? "brute force" : "fast",
               std::chrono::duration<double>(t2 - t1).count());
   const std::string stem = fs::path(f.env).stem().string();
-  fs::create_directories(f.out);
+  OutputSet set(f.out);  // every level or none
   for (int k = 0; k < f.levels; ++k) {
-    const std::string path = (fs::path(f.out) / (stem + "-" + f.lobe + "-level" + std::to_string(k) + ".exr")).string();
-    writeExr(faceList(chain, k), path);
+    const std::string name = stem + "-" + f.lobe + "-level" + std::to_string(k) + ".exr";
+    const std::string path = (fs::path(f.out) / name).string();
+    const Image level = faceList(chain, k);
+    limits::checkFinite(level, path);
+    writeExr(level, set.stage(name));
     if (k == 0)
       std::printf("level 0: %4d^2, the source (mirror)                 wrote %s\n", f.size, path.c_str());
     else
       std::printf("level %d: %4d^2, exponent %9.2f, sigma %6.2f deg  wrote %s\n", k, f.size >> k,
                   glossy::levelExponent(s, k), 180.0 / M_PI / std::sqrt(glossy::levelExponent(s, k)), path.c_str());
   }
+  set.commit();
   if (f.check > 0) {
     std::printf("against brute force over the %dx%d source, %d texels per level:\n", env.map.width(), env.map.height(), f.check);
     for (const glossy::LevelError& e : glossy::compareWithBrute(chain, full, s, f.check))

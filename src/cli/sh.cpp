@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/limits.h"
 #include "render/frame.h"
 #include "scene/environment.h"
 #include "sh/sh.h"
@@ -50,13 +51,19 @@ int ShCommand::run() const {
   if (order < 1 || order > sh::kMaxOrder)
     throw Error("--order " + std::to_string(order) + ": out of range [1, " + std::to_string(sh::kMaxOrder) + "]");
   if (json && glsl) throw Error("--json and --glsl: choose one");
+  if (env.empty()) throw Error("--env was given an empty value");
+  limits::number("--rotation", rotation, -360, 360, "degrees");  // NaN gave null coefficients
   const sh::Window w = sh::parseWindow(window);
   const Environment e = loadEnvironment(env, rotation, 0);
   const sh::Coeffs radiance = sh::project(e.map.levels[0], order, glm::transpose(e.envFromWorld));
   const sh::Coeffs windowed = sh::applyWindow(radiance, w);
   const std::vector<glm::dvec3> spectrum = sh::powerSpectrum(windowed);
+  // Never print a non-finite (or float-overflowing) coefficient as if it were a result.
+  limits::checkFinite(radiance, env + ": SH coefficients");
+  limits::checkFinite(spectrum, env + ": SH power spectrum");
   if (glsl) {
     const sh::Coeffs irr = sh::irradianceCoeffs(radiance, w);
+    limits::checkFinite(irr, env + ": SH irradiance coefficients");
     std::ostringstream o;
     o << "// shadelab sh --env " << env << " --order " << order << " --window " << sh::windowName(w) << "\n"
       << "// " << sh::kConvention << "\n"
