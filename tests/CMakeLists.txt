@@ -25,3 +25,17 @@ add_test(NAME report COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh $<T
 # The classroom app under Xvfb: screenshots against offscreen renders, hot reload of bad edits.
 add_test(NAME view COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view_test.sh $<TARGET_FILE:shadelab>
          ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/view)
+
+# Hostile input by class (issue 12): no crash, no NaN out, no half-written file, one clear line.
+add_test(NAME hostile COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile_test.sh $<TARGET_FILE:shadelab>
+         ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/hostile)
+# Outputs as one transaction: real runs killed by SIGINT/SIGTERM at several moments.
+add_test(NAME signals COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/signal_test.sh $<TARGET_FILE:shadelab>
+         ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/signals)
+# The fuzz harnesses (tests/fuzz/, run by scripts/fuzz.sh under libFuzzer) built with this
+# compiler and replayed over their corpus, crashes found included: a few seconds.
+foreach(h config dirs results image)
+  add_executable(fuzz-replay-${h} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_${h}.cpp ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/replay_main.cpp)
+  target_link_libraries(fuzz-replay-${h} PRIVATE shadelab_lab)
+  add_test(NAME fuzz-replay-${h} COMMAND fuzz-replay-${h} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${h})
+endforeach()

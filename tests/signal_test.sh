@@ -1,0 +1,93 @@
+#!/usr/bin/env bash
+# Outputs as one transaction (issue 12): real runs killed with SIGINT or SIGTERM at several
+# moments leave the output folder as it was (no staging folder, no .partial file, no new file);
+# finished runs leave the whole set; concurrent runs on one output path each leave whole files.
+# Usage: signal_test.sh SHADELAB_BINARY SOURCE_DIR WORK_DIR
+set -u
+bin=$1 src=$2 work=$3
+rm -rf "$work" && mkdir -p "$work"
+cd "$work" || exit 1
+passed=0 failed=0
+ok() { passed=$((passed + 1)); echo "ok   - $1"; }
+bad() { failed=$((failed + 1)); echo "FAIL - $1"; [ -n "${2:-}" ] && sed 's/^/       /' <<<"$2"; }
+env=$src/media/world/city.exr
+listing() { find "$1" -mindepth 1 2>/dev/null | sort; }
+
+# kill_at NAME SIGNAL WHEN DIR CMD...: starts CMD, sends SIGNAL after WHEN seconds, or, when
+# WHEN is a path pattern, as soon as a file matching it exists (a moment in the write phase);
+# then DIR holds either exactly what it held before (killed) or the complete set (finished first).
+kill_at() {
+  local name=$1 sig=$2 when=$3 dir=$4 full=$5; shift 5
+  local before; before=$(listing "$dir")
+  "$@" >/dev/null 2>&1 &
+  local pid=$!
+  if [[ $when =~ ^[0-9.]+$ ]]; then sleep "$when"
+  else
+    for _ in $(seq 3000); do
+      [ -n "$(find . -path "$when" -print -quit 2>/dev/null)" ] && break
+      kill -0 $pid 2>/dev/null || break
+      sleep 0.01
+    done
+  fi
+  kill -"$sig" $pid 2>/dev/null
+  wait $pid; local rc=$?
+  local after; after=$(listing "$dir")
+  local stray; stray=$(find . -name '.shadelab-staging-*' -o -name '*.partial*' 2>/dev/null)
+  if [ -n "$stray" ]; then bad "$name: temporaries left" "$stray"; return; fi
+  if [ $rc -eq 0 ]; then
+    ok "$name (finished before the signal)"; return
+  fi
+  local new; new=$(comm -13 <(echo "$before") <(echo "$after") | grep -c .)
+  if [ "$before" = "$after" ]; then ok "$name (killed, exit $rc, folder as it was)"
+  elif [ "$new" -eq "$full" ]; then ok "$name (killed, exit $rc, during the moves: the whole set of $full)"
+  else bad "$name: killed (exit $rc) and $new of $full files are new" "$(diff <(echo "$before") <(echo "$after"))"; fi
+}
+
+# render -t all into a folder: killed early (precompute), mid (rendering) and late (writing).
+ntech=$("$bin" list --json | /usr/bin/python3 -c 'import json,sys; print(len(json.load(sys.stdin)))')
+mkdir -p r && echo old > r/keep.txt
+for d in 0.3 2 '*/.shadelab-staging-*' '*/.shadelab-staging-*/*.png' '*/.shadelab-staging-*/*-torus.*'; do
+  for s in INT TERM; do
+    kill_at "render -t all, SIG$s at $d" $s "$d" r $((2 * ntech)) "$bin" render -t all -b cpu --object torus --size 320x180 -o r
+    rm -f r/*.png r/*.exr
+  done
+done
+"$bin" render -t all -b cpu --size 64x36 -o r >/dev/null 2>&1 && [ "$(ls r | grep -c png)" -eq "$(ls r | grep -c exr)" ] \
+  && [ "$(ls r | grep -c png)" -gt 10 ] && ok "render -t all completes the whole set" || bad "render -t all completes the whole set"
+
+# convert and prefilter, killed while they work.
+mkdir -p c p
+for d in 0.3 1 '*/.shadelab-staging-*'; do
+  kill_at "convert, SIGTERM at $d" TERM "$d" c 1 "$bin" convert --from "$env" --to cube --size 1024 -o c/city.exr
+  kill_at "prefilter, SIGINT at $d" INT "$d" p 8 "$bin" prefilter -e "$env" --size 256 --levels 8 -o p
+  kill_at "prefilter, SIGTERM at $d" TERM "$d" p 8 "$bin" prefilter -e "$env" --size 256 --levels 8 -o p
+  rm -rf c/* p/*
+done
+
+# bench into a folder holding an older report: killed at several moments, the report is
+# either the old one or the new one, never a mix (bench.json's size is every image's size).
+studio=$src/media/world/studio.exr
+bench=("$bin" bench -t constant-ambient -t sh-irradiance -e "$studio" --backends osmesa --frames 1 -o b)
+"${bench[@]}" --size 16x16 >/dev/null 2>&1 || bad "bench writes a report"
+consistent() {
+  local sz; sz=$(/usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["size"])' b/bench.json 2>/dev/null) || return 1
+  [ -s b/index.html ] || return 1
+  local f; for f in b/img/*.png; do iinfo "$f" | grep -qE "${sz/x/ x +}" || return 1; done
+}
+sizes=(48x27 40x24 32x18 56x32)
+k=0
+for d in 0.5 '*/.shadelab-staging-*/img/*.png' '*/.shadelab-staging-*/bench.csv' '*/.shadelab-staging-*/charts'; do
+  kill_at "bench, SIGTERM at $d" TERM "$d" b 0 "${bench[@]}" --size ${sizes[$k]}
+  consistent && ok "bench report is one run's after SIGTERM at $d" || bad "bench report is one run's after SIGTERM at $d" "$(ls -R b | head)"
+  k=$((k + 1))
+done
+
+# Concurrent runs on one output path: every file is whole (reads back) and no temporaries stay.
+for i in 1 2 3 4; do "$bin" render -t equirect-mirror -b cpu --size 256x144 -o same >/dev/null 2>&1 & done
+wait
+stray=$(find same -name '.*' 2>/dev/null)
+if [ -z "$stray" ] && iinfo -v same/equirect-mirror-sphere.exr >/dev/null 2>&1 && iinfo same/equirect-mirror-sphere.png >/dev/null 2>&1; then
+  ok "4 concurrent renders to one folder: whole files, no temporaries"; else bad "4 concurrent renders to one folder" "$stray"; fi
+
+echo "$passed passed, $failed failed"
+[ $failed -eq 0 ]
