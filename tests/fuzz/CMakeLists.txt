@@ -1,0 +1,39 @@
+# libFuzzer harnesses (issue 12), a project of its own built with clang-14 by scripts/fuzz.sh:
+#   CXX=clang++-14 cmake -S tests/fuzz -B build-fuzz && cmake --build build-fuzz
+# The lab's no-GL layers (core, mapping, scene, sh) and the bench.json reader are compiled
+# with AddressSanitizer and UBSan; each harness links libFuzzer's main.
+cmake_minimum_required(VERSION 3.25)
+project(shadelab_fuzz LANGUAGES C CXX)
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "the fuzz harnesses need clang (libFuzzer): CXX=clang++-14 cmake -S tests/fuzz -B build-fuzz")
+endif()
+set(ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../..)
+
+find_package(PkgConfig REQUIRED)
+find_package(OpenMP REQUIRED)
+find_package(OpenImageIO CONFIG REQUIRED)
+get_target_property(_oiio_inc OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
+list(FILTER _oiio_inc EXCLUDE REGEX "opencv")
+set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_inc}")
+find_package(glm CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+
+set(SAN -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+file(GLOB CORE_SOURCES CONFIGURE_DEPENDS ${ROOT}/src/core/*.cpp ${ROOT}/src/mapping/*.cpp
+     ${ROOT}/src/scene/*.cpp ${ROOT}/src/sh/*.cpp)
+add_library(fuzz_core STATIC ${CORE_SOURCES} ${ROOT}/src/report/results.cpp)
+target_include_directories(fuzz_core PUBLIC ${ROOT}/src)
+target_compile_options(fuzz_core PUBLIC -g -O1 ${SAN} -fsanitize=fuzzer-no-link)
+target_link_options(fuzz_core PUBLIC ${SAN})
+target_compile_definitions(fuzz_core PUBLIC SHADELAB_SOURCE_DIR="${ROOT}")
+target_link_libraries(fuzz_core PUBLIC glm::glm OpenImageIO::OpenImageIO PkgConfig::TOMLPP
+                      nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+
+foreach(h config dirs results image)
+  add_executable(fuzz_${h} fuzz_${h}.cpp)
+  target_link_libraries(fuzz_${h} PRIVATE fuzz_core)
+  target_link_options(fuzz_${h} PRIVATE -fsanitize=fuzzer)
+endforeach()
