@@ -10,6 +10,13 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3")
 # errno from sqrt and friends is never read here; without it they inline to single instructions.
 add_compile_options(-fno-math-errno)
 add_compile_options(-Wall -Wextra)
+# AddressSanitizer + UBSan over everything, tests included (README "Sanitizers"):
+#   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSHADELAB_SANITIZE=ON
+option(SHADELAB_SANITIZE "build with -fsanitize=address,undefined" OFF)
+if(SHADELAB_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(PkgConfig REQUIRED)
 find_package(OpenMP REQUIRED)
