@@ -177,7 +177,7 @@ std::vector<std::string> OutputSet::commit() {
     }
     const fs::path target = fs::path(root_) / *r;
     if (fs::is_directory(target, ec)) throw Error(target.string() + ": is a folder; nothing was written");
-    for (fs::path d = target.parent_path(); !d.empty(); d = d.parent_path())
+    for (fs::path d = target.parent_path(); !d.empty() && d != d.parent_path(); d = d.parent_path())
       if (fs::exists(d, ec) && !fs::is_directory(d, ec)) throw Error(target.string() + ": " + d.string() + " is a file; nothing was written");
     ++r;
   }
