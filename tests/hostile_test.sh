@@ -16,9 +16,9 @@ want() { case "$only" in "  ") return 0 ;; *" $1 "*) return 0 ;; esac; return 1;
 note() { failed[$cur]=$((failed[$cur] + 1)); echo "FAIL [$cur] $1"; [ -n "${2:-}" ] && head -c 600 <<<"$2" | sed 's/^/       /'; }
 
 # Finite-ness of files an ok case wrote (EXR via oiiotool's stats; PNG is 8-bit, always finite).
-nonfinite_files() {
+nonfinite_files() {  # the EXR files this case wrote (newer than the marker)
   local f
-  for f in $(find "$1" -type f -name '*.exr' 2>/dev/null); do
+  for f in $(find "$1" -type f -name '*.exr' -newer marker 2>/dev/null); do
     oiiotool "$f" --printstats 2>/dev/null | grep -E 'NanCount|InfCount' | grep -qvE ':\s*(0 ?)+$' && echo "$f"
   done
 }
@@ -30,6 +30,7 @@ run() {
   tried[$cur]=$((tried[$cur] + 1))
   local before after out err rc
   before=$(cd o && find . -mindepth 1 | sort)
+  touch marker; sleep 0.01
   # Address space capped (HOSTILE_VMEM_KB, 0: none) so that a missing limit fails here, not the machine.
   out=$(cd o && { [ "${HOSTILE_VMEM_KB:-8000000}" = 0 ] || ulimit -v "${HOSTILE_VMEM_KB:-8000000}"; } && timeout 120 "$@" 2>../err); rc=$?
   err=$(cat err)
@@ -203,6 +204,8 @@ for t in json.load(sys.stdin):
             for v in (p["min"], p["max"]):
                 s = repr(float(v)) if p["type"] == "float" else str(int(v))
                 print(t["name"], p["name"], s)' > params.txt
+# HOSTILE_QUICK=1 (CTest): the issue's two examples and one integer only; the full sweep by hand.
+[ "${HOSTILE_QUICK:-0}" = 1 ] && grep -E '^(wrap-lighting c_wrap|glossy-cube top_exponent|sh-irradiance order) ' params.txt > p2.txt && mv p2.txt params.txt
 while read -r t p v; do
   # levels' maximum needs a larger size (at most log2(size) + 1): refused, with that reason.
   mode=ok; [ "$p" = levels ] && mode=any

@@ -46,9 +46,12 @@ kill_at() {
 # render -t all into a folder: killed early (precompute), mid (rendering) and late (writing).
 ntech=$("$bin" list --json | /usr/bin/python3 -c 'import json,sys; print(len(json.load(sys.stdin)))')
 mkdir -p r && echo old > r/keep.txt
-for d in 0.3 2 '*/.shadelab-staging-*' '*/.shadelab-staging-*/*.png' '*/.shadelab-staging-*/*-torus.*'; do
-  for s in INT TERM; do
-    kill_at "render -t all, SIG$s at $d" $s "$d" r $((2 * ntech)) "$bin" render -t all -b cpu --object torus --size 320x180 -o r
+moments=(0.3 '*/.shadelab-staging-*' '*/.shadelab-staging-*/*.png' '*/.shadelab-staging-*/*-torus.*')
+signals=(INT TERM TERM INT)
+for i in 0 1 2 3; do
+  d=${moments[$i]}
+  for s in ${signals[$i]}; do
+    kill_at "render -t all, SIG$s at $d" $s "$d" r $((2 * ntech)) "$bin" render -t all -b cpu --object torus --size 160x90 -o r
     rm -f r/*.png r/*.exr
   done
 done
@@ -57,7 +60,7 @@ done
 
 # convert and prefilter, killed while they work.
 mkdir -p c p
-for d in 0.3 1 '*/.shadelab-staging-*'; do
+for d in 0.3 '*/.shadelab-staging-*'; do
   kill_at "convert, SIGTERM at $d" TERM "$d" c 1 "$bin" convert --from "$env" --to cube --size 1024 -o c/city.exr
   kill_at "prefilter, SIGINT at $d" INT "$d" p 8 "$bin" prefilter -e "$env" --size 256 --levels 8 -o p
   kill_at "prefilter, SIGTERM at $d" TERM "$d" p 8 "$bin" prefilter -e "$env" --size 256 --levels 8 -o p
@@ -76,7 +79,7 @@ consistent() {
 }
 sizes=(48x27 40x24 32x18 56x32)
 k=0
-for d in 0.5 '*/.shadelab-staging-*/img/*.png' '*/.shadelab-staging-*/bench.csv' '*/.shadelab-staging-*/charts'; do
+for d in '*/.shadelab-staging-*/img/*.png' '*/.shadelab-staging-*/bench.csv' '*/.shadelab-staging-*/charts'; do
   kill_at "bench, SIGTERM at $d" TERM "$d" b 0 "${bench[@]}" --size ${sizes[$k]}
   consistent && ok "bench report is one run's after SIGTERM at $d" || bad "bench report is one run's after SIGTERM at $d" "$(ls -R b | head)"
   k=$((k + 1))

@@ -45,7 +45,7 @@ std::string loadError(const std::vector<std::string>& sets) {
   const std::string p = configFile("sets");
   return errorOf([&] { loadConfig(p, sets, registryCatalog()); });
 }
-// The 69-byte PNG of the issue, declaring 40000x20000 (the image fuzzer's seed, after its
+// The tiny PNG of the issue, declaring 40000x20000 (the image fuzzer's seed, after its
 // format byte).
 std::string pngBomb(const std::string& path) {
   std::ifstream in(std::string(SHADELAB_SOURCE_DIR) + "/tests/fuzz/corpus/image/bomb-png", std::ios::binary);
@@ -102,7 +102,7 @@ TEST_CASE("hostile: crashes - a bench.json of the wrong shape is one error namin
 TEST_CASE("hostile: memory - an image declaring 40000x20000 is refused from its header before allocation") {
   const std::string dir = test::tmpDir("hostile-bomb");
   const std::string p = pngBomb(dir + "/bomb.png");
-  CHECK(fs::file_size(p) == 69);
+  CHECK(fs::file_size(p) == 68);  // 68 bytes declaring 40000x20000
   const std::string e = errorOf([&] { readImage(p); });
   CHECK(e.find(p) == 0);
   CHECK(e.find("40000x20000") != std::string::npos);

@@ -41,8 +41,8 @@ int runPrefilter(const Flags& f) {
   int maxLevels = 1;
   while ((f.size >> maxLevels) >= 1) ++maxLevels;
   if (f.levels < 2 || f.levels > maxLevels)  // checked before any work: 34 levels wrote four files, then failed
-    throw Error("--levels " + std::to_string(f.levels) + " is out of range [2, " + std::to_string(maxLevels) +
-                "] for --size " + std::to_string(f.size) + " (at most log2(size) + 1)");
+    throw Error("--levels " + std::to_string(f.levels) + ": " + std::to_string(f.levels) + " levels do not fit --size " +
+                std::to_string(f.size) + " (2 to log2(size) + 1 = " + std::to_string(maxLevels) + ")");
   if (f.check < 0 || f.check > 100000) throw Error("--check " + std::to_string(f.check) + " is out of range [0, 100000]");
   if (f.out.empty()) throw Error("-o was given an empty value");
   glossy::ChainSpec s{f.size, f.levels, glossy::parseLobe(f.lobe), f.topExponent, !f.noSeamFix};
