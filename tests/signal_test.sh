@@ -4,6 +4,8 @@
 # finished runs leave the whole set; concurrent runs on one output path each leave whole files.
 # Usage: signal_test.sh SHADELAB_BINARY SOURCE_DIR WORK_DIR
 set -u
+# Job control on: background jobs of a script otherwise start with SIGINT ignored.
+set -m
 bin=$1 src=$2 work=$3
 rm -rf "$work" && mkdir -p "$work"
 cd "$work" || exit 1
