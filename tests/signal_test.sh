@@ -77,7 +77,10 @@ bench=("$bin" bench -t constant-ambient -t sh-irradiance -e "$studio" --backends
 consistent() {
   local sz; sz=$(/usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["size"])' b/bench.json 2>/dev/null) || return 1
   [ -s b/index.html ] || return 1
-  local f; for f in b/img/*.png; do iinfo "$f" | grep -qE "${sz/x/ x +}" || return 1; done
+  # Renders and references are WxH (an -error.png has a scale bar below: its width only).
+  local f; for f in b/img/*.png; do
+    case $f in *-error.png) iinfo "$f" | grep -qE ":  *${sz%x*} x" || return 1 ;; *) iinfo "$f" | grep -qE "${sz/x/ x +}" || return 1 ;; esac
+  done
 }
 sizes=(48x27 40x24 32x18 56x32)
 k=0
