@@ -42,7 +42,10 @@ std::vector<Measurement> parseBenchResults(const std::string& text, const std::s
   try {
     doc = json::parse(text);
   } catch (const std::exception& e) {
-    throw Error(name + ": not a bench.json (" + limits::oneLine(e.what()) + ")");
+    // nlohmann's "[json.exception.parse_error.101] " prefix says nothing to a user.
+    std::string why = e.what();
+    if (why.rfind("[json.exception.", 0) == 0 && why.find("] ") != std::string::npos) why = why.substr(why.find("] ") + 2);
+    throw Error(name + ": not a bench.json (" + limits::oneLine(why) + ")");
   }
   if (!doc.is_object() || !doc.contains("rows") || !doc["rows"].is_array())
     throw Error(name + ": not a bench.json (expected an object with a \"rows\" array)");
