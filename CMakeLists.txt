@@ -14,6 +14,13 @@ add_compile_options(-Wall -Wextra)
 # position-independent code; no interposition keeps calls within a library as direct as in -fPIE.
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 add_compile_options(-fno-semantic-interposition)
+# AddressSanitizer + UBSan over everything, tests included (README "Sanitizers"):
+#   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSHADELAB_SANITIZE=ON
+option(SHADELAB_SANITIZE "build with -fsanitize=address,undefined" OFF)
+if(SHADELAB_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(PkgConfig REQUIRED)
 find_package(OpenMP REQUIRED)

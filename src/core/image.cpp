@@ -10,9 +10,12 @@
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <atomic>
+#include <unistd.h>
 
 #include "core/error.h"
 #include "core/image_codec.h"
+#include "core/limits.h"
 
 namespace shadelab {
 namespace fs = std::filesystem;
@@ -53,19 +56,15 @@ Image readImage(const std::string& path) {
   if (!fs::exists(path, ec)) throw Error(path + ": no such file");
   if (fs::is_directory(path, ec)) throw Error(path + ": is a folder, not an image");
   const std::unique_ptr<codec::Decoder> dec = codec::openDecoder(path);
-  // The header is known here, before any pixel is allocated: size limits belong at this point.
+  // The header is known here, before any pixel is allocated: the size limits apply now.
   const codec::Header& h = dec->header();
   if (h.width <= 0 || h.height <= 0 || h.channels <= 0) throw Error(path + ": image has no pixels");
+  limits::checkImageSize(path, h.width, h.height, h.channels);
   if (h.depth > 1) throw Error(path + ": volume images are not supported");
   Image img(h.width, h.height);
   static_assert(sizeof(glm::vec3) == 3 * sizeof(float), "Image pixels are packed float RGB");
   dec->readRgb(reinterpret_cast<float*>(img.pixels.data()));
-  SanitizeReport rep = sanitize(img);
-  if (rep.total() > 0)
-    std::fprintf(stderr,
-                 "warning: %s: replaced %zu NaN, %zu +Inf, %zu -Inf and %zu negative texel values "
-                 "(NaN/-Inf/negative -> 0, +Inf -> largest finite value of the channel)\n",
-                 path.c_str(), rep.nan, rep.posInf, rep.negInf, rep.negative);
+  limits::sanitizeAndReport(img, path);
   return img;
 }
 
@@ -118,7 +117,12 @@ static void writeAtomically(const std::string& path, const std::function<void(co
     fs::create_directories(target.parent_path(), ec);
     if (ec) throw Error(path + ": cannot create folder " + target.parent_path().string() + " (" + ec.message() + ")");
   }
-  fs::path tmp = target.parent_path() / ("." + target.stem().string() + ".partial" + target.extension().string());
+  std::error_code dirEc;
+  if (fs::is_directory(target, dirEc)) throw Error(path + ": is a folder; give a file name");
+  // Unique per process and call: concurrent writers of one path never share a temporary.
+  static std::atomic<unsigned> counter{0};
+  fs::path tmp = target.parent_path() / ("." + target.stem().string() + ".partial." + std::to_string(getpid()) + "." +
+                                         std::to_string(counter++) + target.extension().string());
   try {
     encode(tmp.string());
   } catch (...) {
