@@ -71,6 +71,8 @@ std::string realisticBug(const Technique& t, std::string text) {
   if (t.name == "hemisphere-exact") return swap("float c = n.y;", "float c = n.z;");  // Z-up seed axes
   if (t.name == "hemisphere-sine") return swap("PI * (a * sky + (1.0 - a) * ground)", "PI * a * sky + (1.0 - a) * ground");  // the seed's missing pi
   if (t.name == "ambient-cube") return swap("n.y < 0.0 ? 3 : 2", "n.y < 0.0 ? 2 : 3");  // faces swapped
+  if (t.name == "sh-basis") return swap("vec3(normal.z, normal.x, normal.y)", "normal");  // SH axes not mapped
+  if (t.name == "matcap") return swap("0.5 - 0.5 * dot(n, y)", "0.5 + 0.5 * dot(n, y)");  // image rows upside down
   if (t.name == "constant-ambient") return swap("PI * la", "la");  // radiance for irradiance
   return scaled(text, "1.01");
 }

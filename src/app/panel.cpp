@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "app/view_app.h"
+#include "core/colormap.h"
 #include "core/error.h"
 
 namespace shadelab::app {
@@ -44,6 +45,15 @@ bool paramControl(const ParamSpec& p, ParamValue& v) {
       const ImGuiColorEditFlags hdr = p.max > 1.0 ? ImGuiColorEditFlags_HDR : 0;
       changed = ImGui::ColorEdit3(l.c_str(), &c.x, ImGuiColorEditFlags_Float | hdr);
       c = glm::clamp(c, glm::vec3(float(p.min)), glm::vec3(float(p.max)));
+      break;
+    }
+    case ParamType::Choice: {
+      int& i = std::get<int>(v);
+      if (ImGui::BeginCombo(l.c_str(), p.choices.at(size_t(std::clamp(i, 0, int(p.choices.size()) - 1))).c_str())) {
+        for (int k = 0; k < int(p.choices.size()); ++k)
+          if (ImGui::Selectable(p.choices[size_t(k)].c_str(), k == i)) i = k, changed = true;
+        ImGui::EndCombo();
+      }
       break;
     }
     case ParamType::Direction: {
@@ -154,6 +164,23 @@ void ViewApp::panelScene() {
       for (const std::string& f : shippedEnvironments())
         if (ImGui::Selectable(std::filesystem::path(f).filename().string().c_str(), f == state_.envFile))
           tryEnv(f, state_.envRotation, state_.envExposure);
+    // A signed colour map's legend (sh-basis: blue -max |Y| .. white 0 .. red +max |Y|).
+    if (const auto it = pre_.floats.find("u_shMax"); it != pre_.floats.end()) {
+      const float scale = values.all().count("scale") ? std::get<float>(values.all().at("scale")) : 0.0f;
+      const float range = scale > 0 ? scale : it->second;
+      ImDrawList* dl = ImGui::GetWindowDrawList();
+      const ImVec2 at = ImGui::GetCursorScreenPos();
+      const float w = 300, h = 14;
+      for (int i = 0; i < 60; ++i) {
+        const glm::vec3 a = divergingSrgb(-1.0f + 2.0f * i / 60.0f), b = divergingSrgb(-1.0f + 2.0f * (i + 1) / 60.0f);
+        dl->AddRectFilledMultiColor(ImVec2(at.x + w * i / 60, at.y), ImVec2(at.x + w * (i + 1) / 60, at.y + h),
+                                    ImGui::GetColorU32(ImVec4(a.r, a.g, a.b, 1)), ImGui::GetColorU32(ImVec4(b.r, b.g, b.b, 1)),
+                                    ImGui::GetColorU32(ImVec4(b.r, b.g, b.b, 1)), ImGui::GetColorU32(ImVec4(a.r, a.g, a.b, 1)));
+      }
+      ImGui::Dummy(ImVec2(w, h));
+      ImGui::Text("%-+10.4g %12s %+18.4g", -range, "0", range);
+      ImGui::TextColored(kDim, "legend: the signed value (eval prints it); tonemap clamp, EV 0 shows it exactly");
+    }
       ImGui::EndCombo();
     }
     ImGui::InputText("##envpath", &envPath_);

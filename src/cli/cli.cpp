@@ -268,7 +268,8 @@ int cmdEval(const SceneFlags& f, const std::string& normal, const std::string& v
   const Environment env = loadEnvironment(c.environment.file, c.environment.rotation, c.environment.exposure);
   RenderJob job = jobFor(c, t, env);
   const Precomputed pre = precomputeFor(job);
-  const CpuShader shade = t.cpu(ShadeInputs{job.params, pre, env, job.lights});
+  // A visualisation (sh-basis) reports its signed value, not the colour it shows.
+  const CpuShader shade = (t.value ? t.value : t.cpu)(ShadeInputs{job.params, pre, env, job.lights});
   json results = json::array();
   for (const glm::vec3& n : normals) {
     Surface s{};
@@ -276,14 +277,14 @@ int cmdEval(const SceneFlags& f, const std::string& normal, const std::string& v
     s.normal = n;
     s.view = v.value_or(n);  // default: seen head-on
     const glm::vec3 value = shade(s);
-    results.push_back({{"technique", t.name}, {"quantity", quantityName(t.quantity)}, {"normal", vec3Json(n)},
+    results.push_back({{"technique", t.name}, {"quantity", t.value ? "value" : quantityName(t.quantity)}, {"normal", vec3Json(n)},
                        {"view", vec3Json(s.view)}, {"value", vec3Json(value)}});
   }
   if (asJson) {
     std::cout << (dirsFile.empty() && results.size() == 1 ? results[0] : results).dump(2) << "\n";
   } else {
     for (const json& r : results)
-      std::printf("%s %s n=(%g, %g, %g) v=(%g, %g, %g): %g %g %g\n", t.name.c_str(), quantityName(t.quantity),
+      std::printf("%s %s n=(%g, %g, %g) v=(%g, %g, %g): %g %g %g\n", t.name.c_str(), r["quantity"].get<std::string>().c_str(),
                   double(r["normal"][0]), double(r["normal"][1]), double(r["normal"][2]), double(r["view"][0]),
                   double(r["view"][1]), double(r["view"][2]), double(r["value"][0]), double(r["value"][1]),
                   double(r["value"][2]));

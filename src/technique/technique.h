@@ -67,6 +67,9 @@ struct Technique {
   CpuTwin reference = nullptr;
   // Shades straight from the environment map (counted in the representation's size).
   bool readsEnvironmentMap = false;
+  // What `eval` reports when it is not the shaded colour (a visualisation's signed value, as
+  // sh-basis's Y_l^m); null: eval reports shade().
+  CpuTwin value = nullptr;
 
   const ParamSpec* param(const std::string& n) const;
 };

@@ -1,0 +1,92 @@
+// One spherical harmonic Y_l^m on the object, as a signed (diverging) colour map. GLSL twin:
+// glsl/maps/sh_basis.glsl. Convention of src/sh/sh.h (no Condon-Shortley phase, SH axes
+// (x, y, z) = lab (z, x, y)); `eval` reports the signed value (valueTwin), not the colour.
+#include <algorithm>
+#include <cmath>
+
+#include "core/colormap.h"
+#include "technique/technique.h"
+
+namespace shadelab::twin::sh_basis {
+
+extern const char* const kFormula =
+    "Y_l^m = sqrt2 K_l^|m| P_l^|m|(cos theta) {cos m phi (m > 0), sin |m| phi (m < 0)}, Y_l^0 = K_l^0 P_l(cos theta); "
+    "complex: K_l^|m| P_l^|m|(cos theta) e^(i m phi)";
+
+// K_l^|m| P_l^|m|(cos theta) times (cos, sin)(|m| phi), d in SH axes: the fully normalised
+// associated-Legendre recurrence times Re/Im (x + iy)^|m| (Sloan 2008), as forEachBasis() in
+// src/sh/sh.cpp; stable in float to l = 32 (tests/test_sh_basis.cpp against std::assoc_legendre).
+template <class T>
+glm::vec<2, T> shComplexPart(glm::vec<3, T> d, int l, int am) {
+  T cm = 1, sm = 0;
+  T pmm = T(0.282094791773878143);
+  for (int k = 1; k <= am; ++k) {
+    const T c = cm * d.x - sm * d.y;
+    sm = cm * d.y + sm * d.x;
+    cm = c;
+    pmm *= std::sqrt(T(2 * k + 1) / T(2 * k));
+  }
+  T p = pmm;
+  if (l > am) {
+    T p2 = pmm;
+    p = std::sqrt(T(2 * am + 3)) * d.z * pmm;
+    for (int k = am + 2; k <= l; ++k) {
+      const T a = std::sqrt(T(4 * k * k - 1) / T(k * k - am * am));
+      const T b = std::sqrt(T((k - 1) * (k - 1) - am * am) / T(4 * (k - 1) * (k - 1) - 1));
+      const T pn = a * (d.z * p - b * p2);
+      p2 = p;
+      p = pn;
+    }
+  }
+  return p * glm::vec<2, T>(cm, sm);
+}
+
+// The signed value shown: the real SH (part 0), or the real (1) or imaginary (2) part of the
+// complex one. normal in lab axes.
+float shBasisValue(glm::vec3 normal, int l, int m, int part) {
+  const int am = std::abs(m);
+  if (am > l) return 0.0f;
+  const glm::vec2 c = shComplexPart(glm::normalize(glm::vec3(normal.z, normal.x, normal.y)), l, am);
+  if (part == 1) return c.x;
+  if (part == 2) return m < 0 ? -c.y : c.y;
+  if (m == 0) return c.x;
+  return 1.41421356237309505f * (m > 0 ? c.x : c.y);
+}
+
+namespace {
+int shownM(const ParamValues& p) { return p.flag("zonal") ? 0 : p.integer("m"); }
+}  // namespace
+
+// max |Y| over the sphere, for the automatic colour range: |K P_l^|m|| over 8192 polar angles
+// (in double, the same recurrence) times the azimuthal factor's maximum.
+Precomputed precompute(const Environment&, const ParamValues& p) {
+  const int l = p.integer("l"), m = shownM(p), part = p.integer("part"), am = std::abs(m);
+  double peak = 0;
+  if (am <= l && !(part == 2 && m == 0)) {
+    const int n = 8192;
+    for (int i = 0; i <= n; ++i) {
+      const double theta = 3.14159265358979323846 * i / n;
+      const glm::dvec2 c = shComplexPart(glm::dvec3(std::sin(theta), 0.0, std::cos(theta)), l, am);
+      peak = std::max(peak, std::abs(c.x));
+    }
+    if (part == 0 && m != 0) peak *= std::sqrt(2.0);
+  }
+  Precomputed pre;
+  pre.floats["u_shMax"] = peak > 0 ? float(peak) : 1.0f;  // Y = 0 everywhere: any range
+  return pre;
+}
+
+CpuShader cpuTwin(const ShadeInputs& in) {
+  const int l = in.params.integer("l"), m = shownM(in.params), part = in.params.integer("part");
+  const float scale = in.params.real("scale");
+  const float range = scale > 0 ? scale : in.pre.floats.at("u_shMax");
+  return [=](const Surface& s) { return divergingColor(shBasisValue(s.normal, l, m, part) / range); };
+}
+
+// What `eval` prints: Y itself, in all three channels.
+CpuShader valueTwin(const ShadeInputs& in) {
+  const int l = in.params.integer("l"), m = shownM(in.params), part = in.params.integer("part");
+  return [=](const Surface& s) { return glm::vec3(shBasisValue(s.normal, l, m, part)); };
+}
+
+}  // namespace shadelab::twin::sh_basis
