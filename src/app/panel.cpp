@@ -215,6 +215,15 @@ void ViewApp::panelFigures() {
   if (ImGui::CollapsingHeader("figures", ImGuiTreeNodeFlags_DefaultOpen)) {
     if (status_.renderMs > 0) ImGui::Text("technique render %.2f ms (median, glFinish)", status_.renderMs);
     else ImGui::TextColored(kDim, "technique render: not timed yet (draw every frame)");
+    // Band limit (scene/band_limit.h): the map as its SH reconstruction, background and mirrors.
+    int order = state_.envShOrder, window = int(state_.envShWindow);
+    ImGui::SliderInt("env SH order (0: off)", &order, 0, sh::kMaxOrder);
+    const bool orderEdited = ImGui::IsItemDeactivatedAfterEdit();
+    const bool windowEdited = ImGui::Combo("env SH window", &window, "none\0hann\0lanczos\0");
+    if (orderEdited || windowEdited) {
+      state_.envShOrder = order, state_.envShWindow = sh::Window(window);
+      tryEnv(state_.envFile, state_.envRotation, state_.envExposure);
+    }
     ImGui::Text("frame %.2f ms  (%.0f fps)", status_.frameMs, status_.frameMs > 0 ? 1000.0 / status_.frameMs : 0.0);
     ImGui::Text("%dx%d, reference (%s) %.0f ms", state_.width, state_.height,
                 status_.referenceExact ? "exact, CPU" : "CPU twin", status_.referenceMs);

@@ -1,4 +1,5 @@
 #include "app/state.h"
+#include "scene/band_limit.h"
 
 #include <algorithm>
 #include <cmath>
@@ -70,15 +71,22 @@ TechniqueCatalog registryCatalog() {
 }
 
 void LabState::loadEnv(const std::string& file, float rotation, float exposureEV) {
-  env = std::make_shared<const Environment>(loadEnvironment(file, rotation, exposureEV));
-  envFile = file, envRotation = rotation, envExposure = exposureEV;
+  EnvironmentSettings s;
+  s.file = file, s.rotation = rotation, s.exposure = exposureEV, s.shOrder = envShOrder, s.shWindow = envShWindow;
+  loadEnv(s);
+}
+
+void LabState::loadEnv(const EnvironmentSettings& s) {
+  env = std::make_shared<const Environment>(loadEnvironment(s));
+  envFile = s.file, envRotation = s.rotation, envExposure = s.exposure, envShOrder = s.shOrder, envShWindow = s.shWindow;
   changed(true);
 }
 
 void LabState::apply(const LabConfig& c) {
   const EnvironmentSettings& e = c.environment;
-  if (!env || e.file != envFile || e.rotation != envRotation || e.exposure != envExposure)
-    loadEnv(e.file, e.rotation, e.exposure);
+  if (!env || e.file != envFile || e.rotation != envRotation || e.exposure != envExposure || e.shOrder != envShOrder ||
+      e.shWindow != envShWindow)
+    loadEnv(e);
   config = c;
   if (c.technique != "all")
     for (size_t i = 0; i < techniques().size(); ++i)

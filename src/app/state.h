@@ -53,6 +53,10 @@ struct LabState {
   std::shared_ptr<const Environment> env;
   std::string envFile;
   float envRotation = 0, envExposure = 0;
+  std::vector<Light> lights;                 // the scene's lights (the config's, then the panel's edits)
+  bool drawLights = false;                   // as emissive shapes in the picture
+  int envShOrder = 0;                        // band limit (scene/band_limit.h): 0 none
+  sh::Window envShWindow = sh::Window::None;
   float exposure = 0;
   ToneMap tonemap = ToneMap::Aces;
   int width = 640, height = 360;
@@ -71,6 +75,7 @@ struct LabState {
 };
 
 // The maps shipped in media/world (the environment chooser's list).
+  void loadEnv(const EnvironmentSettings& s);  // the same with the band limit
 std::vector<std::string> shippedEnvironments();
 
 }  // namespace shadelab::app

@@ -22,6 +22,7 @@
 #include "cli/view.h"
 #include "core/error.h"
 #include "render/frame.h"
+#include "scene/band_limit.h"
 #include "technique/registry.h"
 
 namespace shadelab::cli {
@@ -165,7 +166,7 @@ int cmdRender(const SceneFlags& f, const std::string& out) {
   if (single && ts.size() != 1) throw Error("-o " + out + ": one file takes one technique; give a folder for 'all'");
   if (!single && !ext.empty() && !fs::is_directory(o))
     throw Error("-o " + out + ": expected a folder or a .png/.exr file name");
-  const Environment env = loadEnvironment(c.environment.file, c.environment.rotation, c.environment.exposure);
+  const Environment env = loadEnvironment(c.environment);
   std::string description;
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<Image> images = renderAll(c, ts, env, precomputeAll(c, ts, env), c.backend, description);
@@ -200,7 +201,7 @@ struct CompareFlags {
 int cmdCompare(const SceneFlags& f, const CompareFlags& cf) {
   const LabConfig c = f.load();
   const auto ts = selected(c);
-  const Environment env = loadEnvironment(c.environment.file, c.environment.rotation, c.environment.exposure);
+  const Environment env = loadEnvironment(c.environment);
   std::string da, db;
   const std::vector<Precomputed> pres = precomputeAll(c, ts, env);
   const std::vector<Image> ia = renderAll(c, ts, env, pres, cf.a, da);
@@ -265,7 +266,7 @@ int cmdEval(const SceneFlags& f, const std::string& normal, const std::string& v
   }
   if (normals.empty()) throw Error("eval needs --normal x,y,z or --dirs FILE");
   const std::optional<glm::vec3> v = view.empty() ? std::nullopt : std::optional(parseVec3(view, "--view"));
-  const Environment env = loadEnvironment(c.environment.file, c.environment.rotation, c.environment.exposure);
+  const Environment env = loadEnvironment(c.environment);
   RenderJob job = jobFor(c, t, env);
   const Precomputed pre = precomputeFor(job);
   // A visualisation (sh-basis) reports its signed value, not the colour it shows.

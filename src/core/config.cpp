@@ -264,11 +264,27 @@ LabConfig loadConfig(const std::string& path, const std::vector<std::string>& ov
   }
   const toml::table* env = subTable(root, "environment", "environment");
   if (!env || !env->get("file")) throw Error(path + ": environment.file is required (an equirectangular .exr/.hdr)");
-  onlyKeys(*env, "environment.", {"file", "rotation", "exposure"});
+  onlyKeys(*env, "environment.", {"file", "rotation", "exposure", "sh_order", "sh_window"});
   c.environment.file = resolvePath(*env->get("file"), path);
   if (auto n = env->get("rotation")) c.environment.rotation = float(numberIn(*n, "environment.rotation", -360, 360, "degrees"));
   if (auto n = env->get("exposure")) c.environment.exposure = float(numberIn(*n, "environment.exposure", -30, 30, "EV"));
 
+  if (auto n = env->get("sh_order")) {
+    auto i = n->as_integer();
+    if (!i || i->get() < 0 || i->get() > sh::kMaxOrder)
+      fail(*n, "environment.sh_order", "must be an integer in [0, " + std::to_string(sh::kMaxOrder) + "] (0: the map as is)");
+    c.environment.shOrder = int(i->get());
+  }
+  if (auto n = env->get("sh_window")) {
+    try { c.environment.shWindow = sh::parseWindow(stringOf(*n, "environment.sh_window")); }
+    catch (const Error& e) { fail(*n, "environment.sh_window", std::string(": ") + e.what()); }
+  }
+
+  if (auto t = subTable(root, "lesson", "lesson")) {
+    onlyKeys(*t, "lesson.", {"title", "caption"});
+    if (auto n = t->get("title")) c.lesson.title = stringOf(*n, "lesson.title");
+    if (auto n = t->get("caption")) c.lesson.caption = stringOf(*n, "lesson.caption");
+  }
   if (auto t = subTable(root, "render", "render")) {
     onlyKeys(*t, "render.", {"backend"});
     if (auto n = t->get("backend")) {

@@ -8,6 +8,7 @@
 #include "core/diff.h"
 #include "core/error.h"
 #include "render/frame.h"
+#include "scene/band_limit.h"
 #include "scene/environment.h"
 
 namespace shadelab::report {
@@ -71,7 +72,11 @@ std::vector<Measurement> runSweep(const LabConfig& c, const SweepOptions& o,
     for (const std::string& n : o.techniques) ts.push_back(&findTechnique(n));
   // Every environment is read (and refused) before anything is measured.
   std::vector<Environment> envs;
-  for (const std::string& e : o.envs) envs.push_back(loadEnvironment(e, c.environment.rotation, c.environment.exposure));
+  for (const std::string& e : o.envs) {
+    EnvironmentSettings s = c.environment;  // rotation, exposure and band limit of the config
+    s.file = e;
+    envs.push_back(loadEnvironment(s));
+  }
   std::vector<std::unique_ptr<GlRenderer>> gls;
   for (const std::string& b : o.backends) gls.push_back(std::make_unique<GlRenderer>(b));
 

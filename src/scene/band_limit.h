@@ -1,0 +1,24 @@
+// A band-limited environment: the map replaced by its SH reconstruction of order L (bands
+// 0..L-1), optionally windowed (Hann, Lanczos; Sloan 2008), so that the background and every
+// mirror, on both render paths, show the same band-limited radiance and its ringing.
+#pragma once
+#include "core/config.h"
+#include "scene/environment.h"
+#include "sh/sh.h"
+
+namespace shadelab {
+
+// Projects env's map (exact texel solid angles, sh::project), windows the coefficients, and
+// returns a lat-long map of height max(128, 16 order) (the reconstruction is smooth: 16 rows per
+// band) holding sum_lm w_l L_lm Y_lm at each texel centre. Negative radiance (ringing below
+// zero) is kept in `negativeTexels` and clamped to 0, as every loaded map's negative texels are.
+struct BandLimited {
+  Image map;
+  int negativeTexels = 0;
+};
+BandLimited bandLimitedMap(const Image& latlong, int order, sh::Window window);
+
+// The config's environment: loaded, rotated, exposed, then band-limited when sh_order > 0.
+Environment loadEnvironment(const EnvironmentSettings& s);
+
+}  // namespace shadelab
