@@ -2,6 +2,7 @@
 // technique's shade(). C++ twin: renderPixel() in src/render/cpu_renderer.cpp.
 #include "scene/scene.glsl"
 #include "scene/environment.glsl"
+#include "scene/light_shapes.glsl"
 #include "@technique"
 
 uniform vec3 u_camOrigin;
@@ -15,6 +16,7 @@ uniform int u_objectKind;
 uniform vec3 u_objectCenter;
 uniform float u_objectRadius;
 uniform float u_objectMinorRadius;
+uniform bool u_drawLights;           // the sphere and disc lights as emissive shapes
 uniform float u_quantityToRadiance;  // 1 for radiance, 1/pi for irradiance (white Lambert)
 
 out vec4 fragColor;
@@ -22,7 +24,10 @@ out vec4 fragColor;
 vec3 renderPixel(CameraFrame f, SceneObject o, vec2 pixel) {
   vec3 rd = cameraRay(f, pixel);
   float t;
-  if (intersectObject(o, f.origin, rd, t)) return u_quantityToRadiance * shade(surfaceAt(o, f, pixel, rd, t));
+  bool hit = intersectObject(o, f.origin, rd, t);
+  vec3 light;
+  if (u_drawLights && nearestLightSurface(f.origin, rd, hit ? t : 1e30, light)) return light;
+  if (hit) return u_quantityToRadiance * shade(surfaceAt(o, f, pixel, rd, t));
   vec3 rdx = cameraRay(f, pixel + vec2(1.0, 0.0));
   vec3 rdy = cameraRay(f, pixel + vec2(0.0, 1.0));
   return environmentRadiance(rd, rdx - rd, rdy - rd);

@@ -107,6 +107,7 @@ RenderJob jobFor(const LabConfig& c, const Technique& t, const Environment& env)
   j.height = c.output.height;
   j.env = &env;
   j.lights = c.lights;
+  j.drawLights = c.drawLights;
   return j;
 }
 

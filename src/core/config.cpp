@@ -254,7 +254,8 @@ LabConfig loadConfig(const std::string& path, const std::vector<std::string>& ov
       fail(*t, "camera", "has target = position: the view direction is undefined");
   }
   if (auto t = subTable(root, "scene", "scene")) {
-    onlyKeys(*t, "scene.", {"object", "sphere", "plane", "torus"});
+    onlyKeys(*t, "scene.", {"object", "sphere", "plane", "torus", "draw_lights"});
+    if (auto n = t->get("draw_lights")) c.drawLights = boolOf(*n, "scene.draw_lights");
     if (auto n = t->get("object")) {
       try { c.object = parseObjectKind(stringOf(*n, "scene.object")); }
       catch (const Error& e) { fail(*n, "scene.object", std::string(": ") + e.what()); }

@@ -49,6 +49,8 @@ struct LabConfig {
   std::map<std::string, ParamValues> params;  // every technique: defaults, then the config's
   // [[lights]] (at most kMaxLights); defaultLightRig() when the config has no `lights` key.
   std::vector<Light> lights = defaultLightRig();
+  LessonSettings lesson;  // [lesson]; empty outside config/lessons
+  bool drawLights = false;  // scene.draw_lights: the sphere and disc lights drawn as emissive shapes
 
   const SceneObject& sceneObject() const { return objects.at(object); }
 };

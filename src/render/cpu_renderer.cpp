@@ -2,6 +2,8 @@
 
 #include "core/error.h"
 #include "render/frame.h"
+#include "render/cpu_frame.h"
+#include "scene/light_shapes.h"
 
 namespace shadelab {
 
@@ -11,10 +13,13 @@ Precomputed precomputeFor(const RenderJob& job) {
 
 // Twin of renderPixel() in glsl/common/frame_fs.glsl.
 static glm::vec3 renderPixel(const CameraFrame& f, const SceneObject& o, const Environment& env,
-                             const CpuShader& shade, float toRadiance, glm::vec2 pixel) {
+                             const CpuShader& shade, float toRadiance, glm::vec2 pixel, std::span<const Light> drawn) {
   const glm::vec3 rd = cameraRay(f, pixel);
   float t;
-  if (intersectObject(o, f.origin, rd, t)) return toRadiance * shade(surfaceAt(o, f, pixel, rd, t));
+  const bool hit = intersectObject(o, f.origin, rd, t);
+  glm::vec3 light;
+  if (!drawn.empty() && nearestLightSurface(drawn, f.origin, rd, hit ? t : 1e30f, light)) return light;
+  if (hit) return toRadiance * shade(surfaceAt(o, f, pixel, rd, t));
   const glm::vec3 rdx = cameraRay(f, pixel + glm::vec2(1.0f, 0.0f));
   const glm::vec3 rdy = cameraRay(f, pixel + glm::vec2(0.0f, 1.0f));
   return env.environmentRadiance(rd, rdx - rd, rdy - rd);
@@ -26,12 +31,25 @@ Image renderCpu(const RenderJob& job, const Precomputed& pre, bool reference) {
   const CameraFrame f = cameraFrame(job.camera, job.width, job.height);
   const CpuShader shade = (reference ? t.reference : t.cpu)(ShadeInputs{job.params, pre, *job.env, job.lights, job.referenceQuality});
   const float toRadiance = quantityToRadiance(t.quantity);
+  const std::span<const Light> drawn = job.drawLights ? std::span<const Light>(job.lights) : std::span<const Light>();
   Image img(job.width, job.height);
 #pragma omp parallel for schedule(dynamic, 4)
   for (int y = 0; y < job.height; ++y)
     for (int x = 0; x < job.width; ++x)
-      img.at(x, y) = renderPixel(f, job.object, *job.env, shade, toRadiance, glm::vec2(x + 0.5f, y + 0.5f));
+      img.at(x, y) = renderPixel(f, job.object, *job.env, shade, toRadiance, glm::vec2(x + 0.5f, y + 0.5f), drawn);
   return img;
+}
+
+CpuFrame::CpuFrame(const RenderJob& job, const Precomputed& pre, bool reference)
+    : job_(job), frame_(cameraFrame(job.camera, job.width, job.height)), toRadiance_(quantityToRadiance(job.technique->quantity)) {
+  const Technique& t = *job.technique;
+  if (reference && !t.reference) throw Error("technique '" + t.name + "' is exact: it has no separate reference");
+  shade_ = (reference ? t.reference : t.cpu)(ShadeInputs{job.params, pre, *job.env, job.lights, job.referenceQuality});
+}
+
+glm::vec3 CpuFrame::pixel(int x, int y) const {
+  const std::span<const Light> drawn = job_.drawLights ? std::span<const Light>(job_.lights) : std::span<const Light>();
+  return renderPixel(frame_, job_.object, *job_.env, shade_, toRadiance_, glm::vec2(x + 0.5f, y + 0.5f), drawn);
 }
 
 }  // namespace shadelab

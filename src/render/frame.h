@@ -25,6 +25,7 @@ struct RenderJob {
   const Environment* env = nullptr;
   std::vector<Light> lights = defaultLightRig();  // at most kMaxLights; the config's [[lights]]
   int referenceQuality = 1;  // passed to the reference (ShadeInputs::referenceQuality)
+  bool drawLights = false;   // draw the sphere and disc lights as emissive shapes (scene/light_shapes.h)
 };
 
 // Runs the technique's precompute step (empty when it has none).

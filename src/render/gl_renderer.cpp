@@ -106,6 +106,7 @@ void GlRenderer::prepare(const RenderJob& job, const Precomputed& pre) {
   gl::setUniform(u("u_objectRadius"), job.object.radius);
   gl::setUniform(u("u_objectMinorRadius"), job.object.minorRadius);
   gl::setUniform(u("u_quantityToRadiance"), quantityToRadiance(job.technique->quantity));
+  gl::setUniform(u("u_drawLights"), int(job.drawLights));
   gl::setUniform(u("u_env"), 0);
   gl::setUniform(u("u_envSize"), glm::vec2(job.env->map.width(), job.env->map.height()));
   gl::setUniform(u("u_envMaxLevel"), float(job.env->map.maxLevel()));
