@@ -25,3 +25,6 @@ add_test(NAME report COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh $<T
 # The classroom app under Xvfb: screenshots against offscreen renders, hot reload of bad edits.
 add_test(NAME view COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view_test.sh $<TARGET_FILE:shadelab>
          ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/view)
+# Every lesson offscreen and in the app (Xvfb), the lesson keys, A|B and the light keys.
+add_test(NAME lessons COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lessons_test.sh $<TARGET_FILE:shadelab>
+         ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/lessons)

@@ -75,9 +75,12 @@ void ViewApp::drawPanel() {
   ImGui::SetNextWindowSize(ImVec2(float(panelWidth_), ImGui::GetIO().DisplaySize.y));
   ImGui::Begin("shadelab", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
   ImGui::PushItemWidth(200);
+  panelLesson();
   panelTechnique();
   panelParameters();
+  panelAB();
   panelScene();
+  panelLights();
   panelDisplay();
   panelFigures();
   ImGui::Separator();
@@ -125,6 +128,27 @@ void ViewApp::panelTechnique() {
 
 }
 
+// A|B: technique B beside A, with its own parameters (B = A: one technique, two parameter sets).
+void ViewApp::panelAB() {
+  if (!ImGui::CollapsingHeader("A|B comparison", state_.abMode ? ImGuiTreeNodeFlags_DefaultOpen : 0)) return;
+  if (ImGui::Checkbox("A|B: B in the reference view, A - B in the error view", &state_.abMode)) state_.changed(false);
+  if (!state_.abMode) return;
+  const Technique& b = state_.currentB();
+  if (ImGui::BeginCombo("technique B", b.name.c_str())) {
+    for (size_t i = 0; i < techniques().size(); ++i)
+      if (ImGui::Selectable(techniques()[i].name.c_str(), i == state_.techniqueB)) state_.techniqueB = i, state_.changed(false);
+    ImGui::EndCombo();
+  }
+  ParamValues& values = state_.paramsB.at(b.name);
+  for (const ParamSpec& p : b.params) {
+    ParamValue v = values.all().at(p.name);
+    ImGui::PushID(("B." + p.name).c_str());
+    if (paramControl(p, v)) values.set(p.name, v), state_.changed(false);
+    ImGui::PopID();
+  }
+  if (ImGui::Button("B = A's parameters")) values = state_.params.at(b.name), state_.changed(false);
+}
+
 // One control per parameter, generated from the technique's ParamSpecs.
 void ViewApp::panelParameters() {
   const Technique& t = state_.current();
@@ -139,6 +163,23 @@ void ViewApp::panelParameters() {
     if (!t.params.empty() && ImGui::Button("defaults")) {
       values = ParamValues(t.params);
       state_.changed(true);
+    }
+    // A signed colour map's legend (sh-basis: blue -max |Y| .. white 0 .. red +max |Y|).
+    if (const auto it = pre_.floats.find("u_shMax"); it != pre_.floats.end()) {
+      const float scale = values.all().count("scale") ? std::get<float>(values.all().at("scale")) : 0.0f;
+      const float range = scale > 0 ? scale : it->second;
+      ImDrawList* dl = ImGui::GetWindowDrawList();
+      const ImVec2 at = ImGui::GetCursorScreenPos();
+      const float w = 300, h = 14;
+      for (int i = 0; i < 60; ++i) {
+        const glm::vec3 a = divergingSrgb(-1.0f + 2.0f * i / 60.0f), b = divergingSrgb(-1.0f + 2.0f * (i + 1) / 60.0f);
+        dl->AddRectFilledMultiColor(ImVec2(at.x + w * i / 60, at.y), ImVec2(at.x + w * (i + 1) / 60, at.y + h),
+                                    ImGui::GetColorU32(ImVec4(a.r, a.g, a.b, 1)), ImGui::GetColorU32(ImVec4(b.r, b.g, b.b, 1)),
+                                    ImGui::GetColorU32(ImVec4(b.r, b.g, b.b, 1)), ImGui::GetColorU32(ImVec4(a.r, a.g, a.b, 1)));
+      }
+      ImGui::Dummy(ImVec2(w, h));
+      ImGui::Text("%-+10.4g %12s %+18.4g", -range, "0", range);
+      ImGui::TextColored(kDim, "legend: the signed value (eval prints it); tonemap clamp, EV 0 shows it exactly");
     }
   }
 
@@ -164,23 +205,6 @@ void ViewApp::panelScene() {
       for (const std::string& f : shippedEnvironments())
         if (ImGui::Selectable(std::filesystem::path(f).filename().string().c_str(), f == state_.envFile))
           tryEnv(f, state_.envRotation, state_.envExposure);
-    // A signed colour map's legend (sh-basis: blue -max |Y| .. white 0 .. red +max |Y|).
-    if (const auto it = pre_.floats.find("u_shMax"); it != pre_.floats.end()) {
-      const float scale = values.all().count("scale") ? std::get<float>(values.all().at("scale")) : 0.0f;
-      const float range = scale > 0 ? scale : it->second;
-      ImDrawList* dl = ImGui::GetWindowDrawList();
-      const ImVec2 at = ImGui::GetCursorScreenPos();
-      const float w = 300, h = 14;
-      for (int i = 0; i < 60; ++i) {
-        const glm::vec3 a = divergingSrgb(-1.0f + 2.0f * i / 60.0f), b = divergingSrgb(-1.0f + 2.0f * (i + 1) / 60.0f);
-        dl->AddRectFilledMultiColor(ImVec2(at.x + w * i / 60, at.y), ImVec2(at.x + w * (i + 1) / 60, at.y + h),
-                                    ImGui::GetColorU32(ImVec4(a.r, a.g, a.b, 1)), ImGui::GetColorU32(ImVec4(b.r, b.g, b.b, 1)),
-                                    ImGui::GetColorU32(ImVec4(b.r, b.g, b.b, 1)), ImGui::GetColorU32(ImVec4(a.r, a.g, a.b, 1)));
-      }
-      ImGui::Dummy(ImVec2(w, h));
-      ImGui::Text("%-+10.4g %12s %+18.4g", -range, "0", range);
-      ImGui::TextColored(kDim, "legend: the signed value (eval prints it); tonemap clamp, EV 0 shows it exactly");
-    }
       ImGui::EndCombo();
     }
     ImGui::InputText("##envpath", &envPath_);
@@ -191,6 +215,15 @@ void ViewApp::panelScene() {
     if (ImGui::IsItemDeactivatedAfterEdit()) tryEnv(state_.envFile, rot, state_.envExposure);
     ImGui::SliderFloat("env exposure (EV)", &ev, -10, 10, "%.1f");
     if (ImGui::IsItemDeactivatedAfterEdit()) tryEnv(state_.envFile, state_.envRotation, ev);
+    // Band limit (scene/band_limit.h): the map as its SH reconstruction, background and mirrors.
+    int order = state_.envShOrder, window = int(state_.envShWindow);
+    ImGui::SliderInt("env SH order (0: off)", &order, 0, sh::kMaxOrder);
+    const bool orderEdited = ImGui::IsItemDeactivatedAfterEdit();
+    const bool windowEdited = ImGui::Combo("env SH window", &window, "none\0hann\0lanczos\0");
+    if (orderEdited || windowEdited) {
+      state_.envShOrder = order, state_.envShWindow = sh::Window(window);
+      tryEnv(state_.envFile, state_.envRotation, state_.envExposure);
+    }
   }
 
 }
@@ -215,26 +248,22 @@ void ViewApp::panelFigures() {
   if (ImGui::CollapsingHeader("figures", ImGuiTreeNodeFlags_DefaultOpen)) {
     if (status_.renderMs > 0) ImGui::Text("technique render %.2f ms (median, glFinish)", status_.renderMs);
     else ImGui::TextColored(kDim, "technique render: not timed yet (draw every frame)");
-    // Band limit (scene/band_limit.h): the map as its SH reconstruction, background and mirrors.
-    int order = state_.envShOrder, window = int(state_.envShWindow);
-    ImGui::SliderInt("env SH order (0: off)", &order, 0, sh::kMaxOrder);
-    const bool orderEdited = ImGui::IsItemDeactivatedAfterEdit();
-    const bool windowEdited = ImGui::Combo("env SH window", &window, "none\0hann\0lanczos\0");
-    if (orderEdited || windowEdited) {
-      state_.envShOrder = order, state_.envShWindow = sh::Window(window);
-      tryEnv(state_.envFile, state_.envRotation, state_.envExposure);
-    }
     ImGui::Text("frame %.2f ms  (%.0f fps)", status_.frameMs, status_.frameMs > 0 ? 1000.0 / status_.frameMs : 0.0);
     ImGui::Text("%dx%d, reference (%s) %.0f ms", state_.width, state_.height,
                 status_.referenceExact ? "exact, CPU" : "CPU twin", status_.referenceMs);
+    const Progress& p = refProgress_;
+    if (p.passes > 0)
+      ImGui::Text("  %s pass %d/%d: %zu of %zu pixels%s", p.done ? "done," : "refining,", p.pass, p.passes, p.pixelsDone,
+                  p.pixels, p.done || p.estRelError < 0 ? "" : (", preview est. rel. err " + std::to_string(p.estRelError).substr(0, 7)).c_str());
     if (status_.diff) {
       const DiffStats& d = *status_.diff;
       const bool stale = status_.diffVersion != state_.version;
-      ImGui::TextColored(stale ? kDim : ImVec4(1, 1, 1, 1), "vs reference%s:", stale ? " (updating)" : "");
+      ImGui::TextColored(stale ? kDim : ImVec4(1, 1, 1, 1), "%s%s:", state_.abMode ? ("A vs B (" + state_.currentB().name + ")").c_str() : "vs reference",
+                         stale ? " (updating)" : !refProgress_.done ? " (preview)" : "");
       ImGui::Text("  rel RMSE %.3g   RMSE %.3g", d.relRmse, d.rmse);
       ImGui::Text("  max %.3g at (%d, %d)   p99 rel %.3g", d.maxAbs, d.maxX, d.maxY, d.p99Rel);
       ImGui::Text("  outliers (>2%%) %.3g%%", 100 * d.outlierFraction);
-      if (!status_.referenceExact) {
+      if (!status_.referenceExact && !state_.abMode) {
         const bool pass = d.nonFinite == 0 && d.relRmse <= t.tolerance.relRmse && d.outlierFraction <= t.tolerance.outlierFraction;
         ImGui::TextColored(pass ? kGreen : kRed, "  %s: tolerance rel RMSE %.3g, outliers %.3g%%", pass ? "PASS" : "FAIL",
                            t.tolerance.relRmse, 100 * t.tolerance.outlierFraction);
@@ -255,6 +284,7 @@ void ViewApp::drawHelp() {
                            {"C", "reset the camera to the config's"}, {"A / D", "orbit 15 degrees"},
                            {"+ / -", "zoom in / out"}, {"S / F12", "screenshot (shadelab-view-N.png)"},
                            {"left drag", "orbit about the target"}, {"wheel", "zoom"},
+                           {"] / PgDn", "next lesson (config/lessons)"}, {"[ / PgUp", "previous lesson"},
                            {"H / F1", "this help"},               {"Q / Esc", "quit"}};
   for (const auto& k : keys) {
     ImGui::TextColored(ImVec4(0.95f, 0.85f, 0.55f, 1), "%-10s", k[0]);
@@ -281,13 +311,23 @@ void ViewApp::drawLabels() {
   std::snprintf(buf, sizeof buf, "%s (GPU)  %s%s", state_.current().name.c_str(), ms, l.scale < 1 ? "  [scaled]" : "");
   text(l.technique, white, buf);
   const bool stale = referenceVersion_ != state_.version;
+  // The progressive reference: its pass, pixels computed and the preview's estimated error.
+  char prog[160] = "";
+  const Progress& p = refProgress_;
+  if (p.passes > 0 && !p.done)
+    std::snprintf(prog, sizeof prog, "  pass %d/%d, %zu/%zu px%s", p.pass, p.passes, p.pixelsDone, p.pixels,
+                  p.estRelError >= 0 ? (", est. err " + std::to_string(p.estRelError).substr(0, 6)).c_str() : "");
   if (state_.showReference) {
-    std::snprintf(buf, sizeof buf, "reference (%s)  %.0f ms%s", status_.referenceExact ? "exact" : "CPU twin",
-                  status_.referenceMs, stale ? "  updating..." : "");
+    if (state_.abMode)
+      std::snprintf(buf, sizeof buf, "B: %s (CPU twin)  %.0f ms%s%s", state_.currentB().name.c_str(), status_.referenceMs, prog,
+                    stale ? "  updating..." : "");
+    else
+      std::snprintf(buf, sizeof buf, "reference (%s)  %.0f ms%s%s", status_.referenceExact ? "exact" : "CPU twin",
+                    status_.referenceMs, prog, stale ? "  updating..." : "");
     text(l.reference, stale ? dim : white, buf);
   }
   if (state_.showError) {
-    std::string s = "error: log10 rel. err. -5..0";
+    std::string s = state_.abMode ? "A vs B: log10 rel. diff. -5..0" : "error: log10 rel. err. -5..0";
     if (status_.diff) {
       std::snprintf(buf, sizeof buf, "  rel RMSE %.3g  max %.3g", status_.diff->relRmse, status_.diff->maxAbs);
       s += buf;

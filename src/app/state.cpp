@@ -92,6 +92,9 @@ void LabState::apply(const LabConfig& c) {
     for (size_t i = 0; i < techniques().size(); ++i)
       if (techniques()[i].name == c.technique) technique = i;
   params = c.params;
+  paramsB = c.params;
+  lights = c.lights;
+  drawLights = c.drawLights;
   object = c.object;
   exposure = c.output.exposure;
   tonemap = c.output.tonemap;
@@ -115,6 +118,15 @@ RenderJob LabState::job() const {
   j.object = config.objects.at(object);
   j.width = width, j.height = height;
   j.env = env.get();
+  j.lights = lights;
+  j.drawLights = drawLights;
+  return j;
+}
+
+RenderJob LabState::jobB() const {
+  RenderJob j = job();
+  j.technique = &currentB();
+  j.params = paramsB.at(currentB().name);
   return j;
 }
 

@@ -61,6 +61,11 @@ struct LabState {
   ToneMap tonemap = ToneMap::Aces;
   int width = 640, height = 360;
   bool showReference = true, showError = true, showHelp = false;
+  // A|B: the reference view shows technique B (its CPU twin) with its own parameters, and the
+  // error view the difference of A (the technique) against B.
+  bool abMode = false;
+  size_t techniqueB = 0;
+  std::map<std::string, ParamValues> paramsB;
   bool continuous = false;  // draw the technique every frame (for its timing), not only on changes
   uint64_t version = 1, preVersion = 1;
 
@@ -70,12 +75,14 @@ struct LabState {
   // Throws Error (the environment file) and then leaves the state as it was.
   void apply(const LabConfig& c);
   void loadEnv(const std::string& file, float rotation, float exposureEV);  // throws Error, keeps the old one
+  void loadEnv(const EnvironmentSettings& s);  // the same with the band limit
   void resetCamera();
   RenderJob job() const;
+  RenderJob jobB() const;  // the same scene with technique B and its parameters
+  const Technique& currentB() const { return techniques()[techniqueB]; }
 };
 
 // The maps shipped in media/world (the environment chooser's list).
-  void loadEnv(const EnvironmentSettings& s);  // the same with the band limit
 std::vector<std::string> shippedEnvironments();
 
 }  // namespace shadelab::app

@@ -60,6 +60,11 @@ extern "C" void onStopSignal(int) { stopRequested() = 1; }
 ViewApp::ViewApp(const ViewOptions& o) : options_(o) {
   state_.apply(loadConfig(o.config, o.overrides, registryCatalog()));
   state_.showHelp = o.showHelp;
+  if (!o.abTechnique.empty()) {
+    const Technique& b = findTechnique(o.abTechnique);  // throws naming the known ones
+    state_.abMode = true;
+    state_.techniqueB = size_t(&b - techniques().data());
+  }
   state_.continuous = o.frames > 0 || o.seconds > 0;  // scripted runs time every frame
   int ww = o.windowWidth, wh = o.windowHeight;
   if (ww <= 0 || wh <= 0) fitWindow(state_.width, state_.height, panelWidth_, ww, wh);
@@ -87,7 +92,7 @@ ViewApp::ViewApp(const ViewOptions& o) : options_(o) {
 }
 
 ViewApp::~ViewApp() {
-  if (reference_.image.valid()) reference_.image.wait();
+  progressive_.cancel();
   window_->makeCurrent();
   ImGui_ImplOpenGL3_Shutdown();
   ImGui_ImplGlfw_Shutdown();
@@ -160,7 +165,11 @@ void ViewApp::keyAction(char key) {
     case 's': screenshotRequested_ = true; break;
     case 'h': state_.showHelp = !state_.showHelp; break;
     case 'q': glfwSetWindowShouldClose(window_->window(), GLFW_TRUE); break;
-    default: throw Error(std::string("--keys: no action for '") + key + "' (known: n p r e c a d + - s h q)");
+    case ']': stepLesson(+1); break;
+    case '.': moveSelectedLightOnArc(+5.0f); break;
+    case ',': moveSelectedLightOnArc(-5.0f); break;
+    case '[': stepLesson(-1); break;
+    default: throw Error(std::string("--keys: no action for '") + key + "' (known: n p r e c a d + - s h q ] [ , .)");
   }
 }
 
@@ -180,11 +189,13 @@ void ViewApp::handleInput() {
                                          {GLFW_KEY_D, 'd'}, {GLFW_KEY_EQUAL, '+'}, {GLFW_KEY_KP_ADD, '+'},
                                          {GLFW_KEY_MINUS, '-'}, {GLFW_KEY_KP_SUBTRACT, '-'}, {GLFW_KEY_S, 's'},
                                          {GLFW_KEY_F12, 's'}, {GLFW_KEY_H, 'h'},   {GLFW_KEY_F1, 'h'}, {GLFW_KEY_Q, 'q'},
-                                         {GLFW_KEY_ESCAPE, 'q'}};
+                                         {GLFW_KEY_ESCAPE, 'q'}, {GLFW_KEY_RIGHT_BRACKET, ']'},
+                                         {GLFW_KEY_PAGE_DOWN, ']'}, {GLFW_KEY_LEFT_BRACKET, '['}, {GLFW_KEY_PAGE_UP, '['},
+                                         {GLFW_KEY_PERIOD, '.'}, {GLFW_KEY_COMMA, ','}};
     for (const auto& [key, repeat] : keys) {
       const auto it = actions.find(key);
       if (it == actions.end()) continue;
-      const bool repeats = std::string("npad+-").find(it->second) != std::string::npos;
+      const bool repeats = std::string("npad+-.,").find(it->second) != std::string::npos;
       if (!repeat || repeats) keyAction(it->second);
     }
   }
@@ -193,6 +204,8 @@ void ViewApp::handleInput() {
       state_.orbit.drag(io.MouseDelta.x, io.MouseDelta.y);
       state_.changed(false);
     }
+    if (ImGui::IsMouseDragging(ImGuiMouseButton_Right, 0.0f) && (io.MouseDelta.x != 0 || io.MouseDelta.y != 0))
+      dragSelectedLight(io.MouseDelta.x, io.MouseDelta.y);
     if (io.MouseWheel != 0) {
       state_.orbit.zoom(io.MouseWheel);
       state_.changed(false);
@@ -254,31 +267,33 @@ void ViewApp::updateDiff() {
 // The reference (the technique's exact one, else its CPU twin) renders in the background; the
 // views show the last one that finished. wait: until the current state's one is done.
 void ViewApp::updateReference(bool wait) {
-  for (;;) {
-    if (reference_.image.valid()) {
-      if (wait) reference_.image.wait();
-      if (reference_.image.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
-      try {
-        referenceImage_ = reference_.image.get();
-        referenceVersion_ = reference_.version;
-        status_.referenceMs = msSince(reference_.started);
-        referenceTexture_ = std::make_unique<gl::ImageTexture>(referenceImage_);
-        updateDiff();
-      } catch (const Error& e) {
-        status_.shaderError = std::string("reference: ") + e.what();
-        referenceVersion_ = reference_.version;  // not again for the same state
-      }
-    }
-    if (referenceVersion_ == state_.version || !(state_.showReference || state_.showError)) return;
-    const Technique& t = state_.current();
-    status_.referenceExact = t.reference != nullptr;
-    reference_.version = state_.version;
-    reference_.started = Clock::now();
-    reference_.image = std::async(std::launch::async, [job = state_.job(), pre = pre_, env = state_.env,
-                                                       exact = status_.referenceExact] {
-      return renderCpu(job, pre, exact);
-    });
-    if (!wait) return;
+  // A new state starts its run at once; the one before is cancelled, not waited for.
+  if (referenceStarted_ != state_.version && (state_.showReference || state_.showError)) {
+    const bool ab = state_.abMode;
+    status_.referenceExact = !ab && state_.current().reference != nullptr;
+    progressive_.start(ab ? state_.jobB() : state_.job(), ab ? Precomputed{} : pre_, state_.env, status_.referenceExact,
+                       state_.version, ab);
+    referenceStarted_ = state_.version;
+    status_.referenceError.clear();
+  }
+  if (wait) progressive_.wait();
+  Image preview;
+  Progress p;
+  if (progressive_.take(preview, p)) {
+    referenceImage_ = std::move(preview);
+    referenceVersion_ = p.version;
+    refProgress_ = p;
+    status_.referenceMs = p.ms;
+    if (p.pass == 1 || p.done)
+      std::printf("view: %s pass %d/%d of %s after %.0f ms (%zu of %zu pixels)\n", state_.abMode ? "B" : "reference", p.pass,
+                  p.passes, (state_.abMode ? state_.currentB() : state_.current()).name.c_str(), p.ms, p.pixelsDone, p.pixels),
+          std::fflush(stdout);
+    referenceTexture_ = std::make_unique<gl::ImageTexture>(referenceImage_);
+    updateDiff();
+  }
+  if (status_.referenceError.empty() && !progressive_.error().empty()) {
+    status_.referenceError = progressive_.error();
+    status_.shaderError = std::string("reference: ") + status_.referenceError;
   }
 }
 
@@ -369,7 +384,7 @@ void ViewApp::screenshot(const std::string& path, const std::string& region) {
 void ViewApp::frame() {
   // Idle (nothing changed last frame, no reference rendering): sleep until an event or 0.2 s,
   // which still polls the watched files 5 times a second.
-  const bool idle = !state_.continuous && !busy_ && !reference_.image.valid();
+  const bool idle = !state_.continuous && !busy_ && !progressive_.running();
   if (idle) glfwWaitEventsTimeout(0.2);
   else glfwPollEvents();
   busy_ = false;

@@ -16,6 +16,7 @@ struct ViewOptions {
   std::string region = "window";       // window | technique: what the screenshot holds
   std::string keys;                    // scripted key presses, one a frame from the first (n p r e c a d + - s h q)
   bool showHelp = false;                // start with the help overlay open
+  std::string abTechnique;              // A|B from the start: technique B (A is the technique)
   int windowWidth = 0, windowHeight = 0;  // 0: fit the views and the panel to the screen
 };
 

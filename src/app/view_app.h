@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "app/progressive.h"
 #include "app/state.h"
 #include "app/view.h"
 #include "core/diff.h"
@@ -25,16 +26,9 @@ struct Layout {
   float scale = 1;  // 1: the views show the render's pixels one to one
 };
 
-// A CPU reference frame being rendered in the background, for one state version.
-struct ReferenceRun {
-  uint64_t version = 0;
-  std::future<Image> image;
-  std::chrono::steady_clock::time_point started;
-};
-
 // What the panel shows besides the state: errors, figures, timings.
 struct Status {
-  std::string configError, shaderError, envError;
+  std::string configError, shaderError, envError, referenceError;
   std::optional<DiffStats> diff;     // technique vs reference, for `diffVersion`
   uint64_t diffVersion = 0;
   bool referenceExact = false;       // the technique's exact reference, else its CPU twin
@@ -60,6 +54,13 @@ class ViewApp {
   void panelScene();
   void panelDisplay();
   void panelFigures();
+  void panelLesson();  // lessons.cpp
+
+  void stepLesson(int delta);  // lessons.cpp: the next (+1) or previous (-1) lesson
+  void panelLights();          // panel_lights.cpp
+  void panelAB();
+  void moveSelectedLightOnArc(float deltaDeg);
+  void dragSelectedLight(float dxPixels, float dyPixels);
 
  private:
   void reloadConfig();
@@ -89,7 +90,9 @@ class ViewApp {
   Image techniqueImage_;
   uint64_t techniqueImageVersion_ = 0, preparedVersion_ = 0, precomputedVersion_ = 0;
   Precomputed pre_;
-  ReferenceRun reference_;
+  ProgressiveRender progressive_;  // the reference (or A|B's B), coarse to fine
+  Progress refProgress_;
+  uint64_t referenceStarted_ = 0;  // the state version the running reference is for
   Image referenceImage_;
   uint64_t referenceVersion_ = 0;
   FileWatch configWatch_, shaderWatch_;
@@ -106,6 +109,8 @@ class ViewApp {
   std::pair<size_t, int> timedProgram_{size_t(-1), -1};  // technique and rebuild of the last draw
   bool busy_ = true;                                // the last frame changed something
   bool screenshotRequested_ = false;
+  int selectedLight_ = 0;       // the light the panel, the arc keys and right drag move
+  bool lightsEdited_ = false;   // edits not yet saved into the config
 };
 
 }  // namespace shadelab::app

@@ -5,6 +5,7 @@
 #include <memory>
 #include <sstream>
 
+#include "app/lessons.h"
 #include "app/view.h"
 #include "core/error.h"
 
@@ -13,7 +14,7 @@ namespace {
 
 struct ViewFlags {
   app::ViewOptions o;
-  std::string technique, env, object, size, window;
+  std::string technique, env, object, size, window, lesson, a, b;
 };
 
 void parseSize(const std::string& s, const std::string& flag, int& w, int& h) {
@@ -29,6 +30,9 @@ std::string tomlString(const std::string& s) {
 }
 
 int runView(ViewFlags f) {
+  if (!f.lesson.empty()) f.o.config = app::lessonPath(f.lesson);
+  if (!f.a.empty()) f.technique = f.a;
+  if (!f.b.empty()) f.o.abTechnique = f.b;
   // Flags become config overrides, applied again on every reload of the file.
   std::vector<std::string> o;
   if (!f.technique.empty()) o.push_back("technique.name = " + tomlString(f.technique));
@@ -55,6 +59,11 @@ Subcommand addViewCommand(CLI::App& parent) {
   CLI::App* v = parent.add_subcommand("view", "the classroom app: a window with the technique, its reference and "
                                               "the error map, a panel, and hot reload of the config and GLSL");
   v->add_option("--config,-c", f->o.config, "TOML config, reloaded when saved (default: config/default.toml)");
+  v->add_option("--lesson,-l", f->lesson, "start with a lesson of config/lessons (its name, e.g. 16-sh-basis, or its "
+                                         "number); ] and [ step through them")->excludes(v->get_option("--config"));
+  v->add_option("--a", f->a, "A|B mode: technique A (as --technique)");
+  v->add_option("--b", f->b, "A|B mode: technique B, shown beside A (its CPU twin) with the difference map "
+                              "(the same as A: two parameter sets, B's edited in the panel)");
   v->add_option("--technique,-t", f->technique, "technique to start with (see `shadelab list`)");
   v->add_option("--env,-e", f->env, "environment map, overrides environment.file");
   v->add_option("--object", f->object, "sphere | plane | torus");

@@ -212,7 +212,7 @@ LabConfig loadConfig(const std::string& path, const std::vector<std::string>& ov
   c.objects[ObjectKind::Torus] = SceneObject{ObjectKind::Torus, {0, 0, 0}, 0.8f, 0.3f};
   for (const std::string& name : catalog.names) c.params[name] = ParamValues(*catalog.specs(name));
 
-  onlyKeys(root, "", {"output", "camera", "scene", "environment", "technique", "render", "params", "lights"});
+  onlyKeys(root, "", {"output", "camera", "scene", "environment", "technique", "render", "params", "lights", "lesson"});
   if (const toml::node* n = root.get("lights")) {
     const toml::array* a = n->as_array();
     if (!a) fail(*n, "lights", "must be an array of tables: [[lights]] kind = \"sphere\" ...");
@@ -269,7 +269,6 @@ LabConfig loadConfig(const std::string& path, const std::vector<std::string>& ov
   c.environment.file = resolvePath(*env->get("file"), path);
   if (auto n = env->get("rotation")) c.environment.rotation = float(numberIn(*n, "environment.rotation", -360, 360, "degrees"));
   if (auto n = env->get("exposure")) c.environment.exposure = float(numberIn(*n, "environment.exposure", -30, 30, "EV"));
-
   if (auto n = env->get("sh_order")) {
     auto i = n->as_integer();
     if (!i || i->get() < 0 || i->get() > sh::kMaxOrder)
@@ -286,6 +285,7 @@ LabConfig loadConfig(const std::string& path, const std::vector<std::string>& ov
     if (auto n = t->get("title")) c.lesson.title = stringOf(*n, "lesson.title");
     if (auto n = t->get("caption")) c.lesson.caption = stringOf(*n, "lesson.caption");
   }
+
   if (auto t = subTable(root, "render", "render")) {
     onlyKeys(*t, "render.", {"backend"});
     if (auto n = t->get("backend")) {
