@@ -100,6 +100,7 @@ void LabState::apply(const LabConfig& c) {
   tonemap = c.output.tonemap;
   width = c.output.width, height = c.output.height;
   resetCamera();
+  changed(true);  // technique and parameters may differ with the same environment: precompute again
 }
 
 void LabState::resetCamera() {
