@@ -25,6 +25,7 @@
 #include "core/output_set.h"
 #include "render/frame.h"
 #include "render/job.h"
+#include "scene/band_limit.h"
 #include "technique/registry.h"
 
 namespace shadelab::cli {
@@ -168,7 +169,7 @@ int cmdRender(const SceneFlags& f, const std::string& out) {
   if (single && ts.size() != 1) throw Error("-o " + out + ": one file takes one technique; give a folder for 'all'");
   if (!single && !ext.empty() && !fs::is_directory(o))
     throw Error("-o " + out + ": expected a folder or a .png/.exr file name");
-  const Environment env = loadEnvironment(c.environment.file, c.environment.rotation, c.environment.exposure);
+  const Environment env = loadEnvironment(c.environment);
   std::string description;
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<Image> images = renderAll(c, ts, env, precomputeAll(c, ts, env), c.backend, description);
@@ -211,7 +212,7 @@ int cmdCompare(const SceneFlags& f, const CompareFlags& cf) {
   checkLevel(cf.levels[3], cf.failP99);
   const LabConfig c = f.load();
   const auto ts = selected(c);
-  const Environment env = loadEnvironment(c.environment.file, c.environment.rotation, c.environment.exposure);
+  const Environment env = loadEnvironment(c.environment);
   std::string da, db;
   const std::vector<Precomputed> pres = precomputeAll(c, ts, env);
   const std::vector<Image> ia = renderAll(c, ts, env, pres, cf.a, da, cf.referenceQuality);
@@ -277,10 +278,11 @@ int cmdEval(const SceneFlags& f, const std::string& normal, const std::string& v
   }
   if (normals.empty()) throw Error("eval needs --normal x,y,z or --dirs FILE");
   const std::optional<glm::vec3> v = view.empty() ? std::nullopt : std::optional(parseVec3(view, "--view"));
-  const Environment env = loadEnvironment(c.environment.file, c.environment.rotation, c.environment.exposure);
+  const Environment env = loadEnvironment(c.environment);
   RenderJob job = jobFor(c, t, env);
   const Precomputed pre = precomputeFor(job);
-  const CpuShader shade = t.cpu(ShadeInputs{job.params, pre, env, job.lights});
+  // A visualisation (sh-basis) reports its signed value, not the colour it shows.
+  const CpuShader shade = (t.value ? t.value : t.cpu)(ShadeInputs{job.params, pre, env, job.lights});
   json results = json::array();
   for (const glm::vec3& n : normals) {
     Surface s{};
@@ -289,14 +291,14 @@ int cmdEval(const SceneFlags& f, const std::string& normal, const std::string& v
     s.view = v.value_or(n);  // default: seen head-on
     const glm::vec3 value = shade(s);
     limits::checkFinite(std::vector<glm::dvec3>{glm::dvec3(value)}, t.name + " at n = " + vec3Json(n).dump());
-    results.push_back({{"technique", t.name}, {"quantity", quantityName(t.quantity)}, {"normal", vec3Json(n)},
+    results.push_back({{"technique", t.name}, {"quantity", t.value ? "value" : quantityName(t.quantity)}, {"normal", vec3Json(n)},
                        {"view", vec3Json(s.view)}, {"value", vec3Json(value)}});
   }
   if (asJson) {
     std::cout << (dirsFile.empty() && results.size() == 1 ? results[0] : results).dump(2) << "\n";
   } else {
     for (const json& r : results)
-      std::printf("%s %s n=(%g, %g, %g) v=(%g, %g, %g): %g %g %g\n", t.name.c_str(), quantityName(t.quantity),
+      std::printf("%s %s n=(%g, %g, %g) v=(%g, %g, %g): %g %g %g\n", t.name.c_str(), r["quantity"].get<std::string>().c_str(),
                   double(r["normal"][0]), double(r["normal"][1]), double(r["normal"][2]), double(r["view"][0]),
                   double(r["view"][1]), double(r["view"][2]), double(r["value"][0]), double(r["value"][1]),
                   double(r["value"][2]));

@@ -246,7 +246,7 @@ LabConfig loadConfig(const std::string& path, const std::vector<std::string>& ov
   c.objects[ObjectKind::Torus] = SceneObject{ObjectKind::Torus, {0, 0, 0}, 0.8f, 0.3f};
   for (const std::string& name : catalog.names) c.params[name] = ParamValues(*catalog.specs(name));
 
-  onlyKeys(root, "", {"output", "camera", "scene", "environment", "technique", "render", "params", "lights"});
+  onlyKeys(root, "", {"output", "camera", "scene", "environment", "technique", "render", "params", "lights", "lesson"});
   if (const toml::node* n = root.get("lights")) {
     const toml::array* a = n->as_array();
     if (!a) fail(*n, "lights", "must be an array of tables: [[lights]] kind = \"sphere\" ...");
@@ -288,7 +288,8 @@ LabConfig loadConfig(const std::string& path, const std::vector<std::string>& ov
       fail(*t, "camera", "has target = position: the view direction is undefined");
   }
   if (auto t = subTable(root, "scene", "scene")) {
-    onlyKeys(*t, "scene.", {"object", "sphere", "plane", "torus"});
+    onlyKeys(*t, "scene.", {"object", "sphere", "plane", "torus", "draw_lights"});
+    if (auto n = t->get("draw_lights")) c.drawLights = boolOf(*n, "scene.draw_lights");
     if (auto n = t->get("object")) {
       try { c.object = parseObjectKind(stringOf(*n, "scene.object")); }
       catch (const Error& e) { fail(*n, "scene.object", std::string(": ") + e.what()); }
@@ -298,10 +299,26 @@ LabConfig loadConfig(const std::string& path, const std::vector<std::string>& ov
   }
   const toml::table* env = subTable(root, "environment", "environment");
   if (!env || !env->get("file")) throw Error(path + ": environment.file is required (an equirectangular .exr/.hdr)");
-  onlyKeys(*env, "environment.", {"file", "rotation", "exposure"});
+  onlyKeys(*env, "environment.", {"file", "rotation", "exposure", "sh_order", "sh_window"});
   c.environment.file = resolvePath(*env->get("file"), path);
   if (auto n = env->get("rotation")) c.environment.rotation = float(numberIn(*n, "environment.rotation", -360, 360, "degrees"));
   if (auto n = env->get("exposure")) c.environment.exposure = float(numberIn(*n, "environment.exposure", -30, 30, "EV"));
+  if (auto n = env->get("sh_order")) {
+    auto i = n->as_integer();
+    if (!i || i->get() < 0 || i->get() > sh::kMaxOrder)
+      fail(*n, "environment.sh_order", "must be an integer in [0, " + std::to_string(sh::kMaxOrder) + "] (0: the map as is)");
+    c.environment.shOrder = int(i->get());
+  }
+  if (auto n = env->get("sh_window")) {
+    try { c.environment.shWindow = sh::parseWindow(stringOf(*n, "environment.sh_window")); }
+    catch (const Error& e) { fail(*n, "environment.sh_window", std::string(": ") + e.what()); }
+  }
+
+  if (auto t = subTable(root, "lesson", "lesson")) {
+    onlyKeys(*t, "lesson.", {"title", "caption"});
+    if (auto n = t->get("title")) c.lesson.title = stringOf(*n, "lesson.title");
+    if (auto n = t->get("caption")) c.lesson.caption = stringOf(*n, "lesson.caption");
+  }
 
   if (auto t = subTable(root, "render", "render")) {
     onlyKeys(*t, "render.", {"backend"});

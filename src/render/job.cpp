@@ -12,6 +12,7 @@ RenderJob jobFromConfig(const LabConfig& c, const Technique& t, const Environmen
   j.height = c.output.height;
   j.env = &env;
   j.lights = c.lights;
+  j.drawLights = c.drawLights;
   return j;
 }
 

@@ -80,6 +80,9 @@ struct Technique {
   bool readsEnvironmentMap = false;
   // Tolerances for branches that need their own (the first that matches applies).
   std::vector<BranchTolerance> branchTolerances = {};
+  // What `eval` reports when it is not the shaded colour (a visualisation's signed value, as
+  // sh-basis's Y_l^m); null: eval reports shade().
+  CpuTwin value = nullptr;
 
   const ParamSpec* param(const std::string& n) const;
   // The tolerance of a render with these values: a matching branch's, else `tolerance`.
