@@ -9,7 +9,7 @@
 #include <iterator>
 #include <thread>
 
-#include "app/lessons.h"
+#include "core/lessons.h"
 #include "core/config.h"
 #include "app/lights_edit.h"
 #include "app/progressive.h"
@@ -167,7 +167,7 @@ TEST_CASE("progressive reference: coarse first - the last pass is the full rende
 }
 
 TEST_CASE("lessons: every lesson config loads - has a title and caption - and is found by name or number") {
-  const std::vector<std::string> files = app::lessonFiles();
+  const std::vector<std::string> files = lessonFiles();
   CHECK(files.size() >= 17);
   for (const std::string& f : files) {
     CAPTURE(f);
@@ -175,7 +175,7 @@ TEST_CASE("lessons: every lesson config loads - has a title and caption - and is
     CHECK(!c.lesson.title.empty());
     CHECK(!c.lesson.caption.empty());
   }
-  CHECK(app::lessonPath("16-sh-basis") == files[15]);
-  CHECK(app::lessonPath("16") == files[15]);
-  CHECK(test::errorOf([] { app::lessonPath("nope"); }).find("known: 01-radiometry") != std::string::npos);
+  CHECK(lessonPath("16-sh-basis") == files[15]);
+  CHECK(lessonPath("16") == files[15]);
+  CHECK(test::errorOf([] { lessonPath("nope"); }).find("known: 01-radiometry") != std::string::npos);
 }

@@ -1,4 +1,4 @@
-#include "app/lessons.h"
+#include "core/lessons.h"
 
 #include <imgui.h>
 
@@ -11,26 +11,6 @@
 
 namespace shadelab::app {
 namespace fs = std::filesystem;
-
-std::vector<std::string> lessonFiles() {
-  std::vector<std::string> out;
-  std::error_code ec;
-  for (const auto& f : fs::directory_iterator(fs::path(SHADELAB_SOURCE_DIR) / "config" / "lessons", ec))
-    if (f.path().extension() == ".toml") out.push_back(f.path().string());
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
-std::string lessonPath(const std::string& name) {
-  if (fs::exists(name) && fs::is_regular_file(name)) return name;
-  std::string known;
-  for (const std::string& f : lessonFiles()) {
-    const std::string stem = fs::path(f).stem().string();
-    if (stem == name || stem.substr(0, stem.find('-')) == name || stem.substr(stem.find('-') + 1) == name) return f;
-    known += (known.empty() ? "" : ", ") + stem;
-  }
-  throw Error("--lesson " + name + ": no such lesson (known: " + known + ")");
-}
 
 // The next or previous lesson after the config shown (the first when it is none of them): it
 // becomes the watched config, loaded now; an error keeps the current one and is shown.

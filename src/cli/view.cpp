@@ -5,7 +5,7 @@
 #include <memory>
 #include <sstream>
 
-#include "app/lessons.h"
+#include "core/lessons.h"
 #include "app/view.h"
 #include "core/error.h"
 #include "core/plugin.h"
@@ -31,7 +31,7 @@ std::string tomlString(const std::string& s) {
 }
 
 int runView(ViewFlags f) {
-  if (!f.lesson.empty()) f.o.config = app::lessonPath(f.lesson);
+  if (!f.lesson.empty()) f.o.config = lessonPath(f.lesson);
   if (!f.a.empty()) f.technique = f.a;
   if (!f.b.empty()) f.o.abTechnique = f.b;
   // Flags become config overrides, applied again on every reload of the file.
