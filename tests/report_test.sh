@@ -98,7 +98,7 @@ re=$("$bin" compare -t "$tech" "${set_arg[@]}" --env "$env" --size 160x90 --a os
 "$bin" advise --env "$env" --max-error 1e-9 --kind reflection --results rep/bench.json >/dev/null 2>&1
 [ $? -eq 1 ] && ok "advise exits 1 when nothing meets the budget" || bad "advise exits 1 when nothing meets the budget"
 err=$("$bin" advise --env "$env" --max-error 0.1 --results nowhere.json 2>&1 >/dev/null)
-grep -q "nowhere.json: cannot open" <<<"$err" && ok "advise names a missing results file" || bad "advise missing file" "$err"
+grep -q "nowhere.json: no such file" <<<"$err" && ok "advise names a missing results file" || bad "advise missing file" "$err"
 err=$("$bin" bench --env nowhere.exr -o rep2 2>&1 >/dev/null)
 grep -q "nowhere.exr: no such file" <<<"$err" && [ ! -e rep2/bench.json ] && ok "bench refuses a missing env, writes nothing" || bad "bench missing env" "$err"
 

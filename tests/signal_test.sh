@@ -13,7 +13,9 @@ passed=0 failed=0
 ok() { passed=$((passed + 1)); echo "ok   - $1"; }
 bad() { failed=$((failed + 1)); echo "FAIL - $1"; [ -n "${2:-}" ] && sed 's/^/       /' <<<"$2"; }
 env=$src/media/world/city.exr
-listing() { find "$1" -mindepth 1 2>/dev/null | sort; }
+# The reference cache (OUT/reference-cache) is not an output: a killed bench may leave the
+# references it finished, each file whole (written under a unique name, then renamed).
+listing() { find "$1" -mindepth 1 -not -path '*/reference-cache*' 2>/dev/null | sort; }
 
 # kill_at NAME SIGNAL WHEN DIR CMD...: starts CMD, sends SIGNAL after WHEN seconds, or, when
 # WHEN is a path pattern, as soon as a file matching it exists (a moment in the write phase);

@@ -1,5 +1,7 @@
 #include "report/reference_cache.h"
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -77,7 +79,7 @@ void writeCachedReference(const std::string& dir, const std::string& key, const 
   if (dir.empty()) return;
   std::error_code ec;
   fs::create_directories(dir, ec);
-  const fs::path target = fs::path(dir) / (key + ".ref"), partial = fs::path(dir) / ("." + key + ".partial");
+  const fs::path target = fs::path(dir) / (key + ".ref"), partial = fs::path(dir) / ("." + key + ".partial." + std::to_string(getpid()));  // concurrent runs
   {
     std::ofstream out(partial, std::ios::binary);
     const int32_t wh[2] = {r.reference.width, r.reference.height};
