@@ -131,8 +131,10 @@ def main(out):
     charted = set()
     for env in sorted({r["env"] for r in rows}):
         for key, question, select, metric in GROUPS:
-            sel = [r for r in rows if r["env"] == env and select(r)]
-            if not sel or all(r["exact"] for r in sel):
+            # An exact technique's figure is its GPU image against its own twin: it answers no
+            # question of accuracy, so it is listed under "Not charted", not drawn at float noise.
+            sel = [r for r in rows if r["env"] == env and select(r) and not r["exact"]]
+            if not sel:
                 continue
             charted |= {r["technique"] for r in sel}
             title = question.format(exponent=exponent) + " (%s)" % env
