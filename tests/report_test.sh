@@ -11,10 +11,10 @@ bad() { failed=$((failed + 1)); echo "FAIL - $1"; [ -n "${2:-}" ] && sed 's/^/  
 
 env=$src/media/world/studio.exr
 # Budgets the advisor meets on all three shipped maps (display RMSE, 8-bit code values, 96x54).
-# Mirrors: measured 6.7 (sunrise), 11.6 (city), 28.2 (studio) at best against the mirror reference
-# of this branch (8x8 rays per pixel at level 0, not converged on a small bright light): tighten
-# once the converged mirror reference (issue 11, branch issue11b) is in.
-REFLECTION_BUDGET=30
+# Mirrors against the converged reference: a supersampled filter reaches 2-5 code values, the
+# trilinear floor is 9-18 (studio the highest; one parameter varies at a time, so studio reaches
+# 6-10 with the filter at the default size): 10 needs the filter the chart points to.
+REFLECTION_BUDGET=10
 GLOSSY_BUDGET=2
 if out=$("$bin" bench --env "$env" -t cube-mirror -t equirect-mirror -t octahedral-ea-mirror --size 160x90 --frames 2 -o rep 2>&1); then
   ok "bench runs"
