@@ -13,10 +13,9 @@ set(ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../..)
 
 find_package(PkgConfig REQUIRED)
 find_package(OpenMP REQUIRED)
-find_package(OpenImageIO CONFIG REQUIRED)
-get_target_property(_oiio_inc OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
-list(FILTER _oiio_inc EXCLUDE REGEX "opencv")
-set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_inc}")
+find_package(OpenEXR CONFIG REQUIRED)
+find_package(PNG REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_package(glm CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
@@ -28,9 +27,11 @@ add_library(fuzz_core STATIC ${CORE_SOURCES} ${ROOT}/src/report/results.cpp)
 target_include_directories(fuzz_core PUBLIC ${ROOT}/src)
 target_compile_options(fuzz_core PUBLIC -g -O1 ${SAN} -fsanitize=fuzzer-no-link)
 target_link_options(fuzz_core PUBLIC ${SAN})
-target_compile_definitions(fuzz_core PUBLIC SHADELAB_SOURCE_DIR="${ROOT}")
-target_link_libraries(fuzz_core PUBLIC glm::glm OpenImageIO::OpenImageIO PkgConfig::TOMLPP
-                      nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+# The image harness fuzzes the lab's own decoders (OpenEXR, libpng, stb_image), as the CLI reads
+# EXR, PNG and HDR; other formats would open the OpenImageIO plug-in, which is not built here.
+target_compile_definitions(fuzz_core PUBLIC SHADELAB_SOURCE_DIR="${ROOT}" SHADELAB_PLUGIN_BUILD_DIR="${CMAKE_BINARY_DIR}")
+target_link_libraries(fuzz_core PUBLIC glm::glm OpenEXR::OpenEXR PNG::PNG PkgConfig::STB PkgConfig::TOMLPP
+                      nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS})
 
 foreach(h config dirs results image)
   add_executable(fuzz_${h} fuzz_${h}.cpp)
