@@ -83,13 +83,7 @@ TEST_CASE("band limit: ringing at a step - less with a Hann window than without"
 }
 
 TEST_CASE("band limit: environment.sh_order and sh_window are read and checked") {
-  TechniqueCatalog cat;
-  cat.specs = [](const std::string& n) -> const std::vector<ParamSpec>* {
-    for (const Technique& t : techniques())
-      if (t.name == n) return &t.params;
-    return nullptr;
-  };
-  for (const Technique& t : techniques()) cat.names.push_back(t.name);
+  const TechniqueCatalog cat = registryCatalog();
   const std::string dir = test::tmpDir("band-limit-config");
   const std::string good = test::writeFile(dir + "/good.toml", "[environment]\nfile = \"e.exr\"\nsh_order = 8\nsh_window = \"hann\"\n[technique]\nname = \"equirect-mirror\"\n");
   const LabConfig c = loadConfig(good, {}, cat);

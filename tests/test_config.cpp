@@ -8,16 +8,6 @@
 using namespace shadelab;
 using test::errorOf;
 
-static TechniqueCatalog catalog() {
-  TechniqueCatalog c;
-  c.specs = [](const std::string& n) -> const std::vector<ParamSpec>* {
-    for (const Technique& t : techniques())
-      if (t.name == n) return &t.params;
-    return nullptr;
-  };
-  for (const Technique& t : techniques()) c.names.push_back(t.name);
-  return c;
-}
 
 static const std::string kBase =
     "[environment]\nfile = \"env.exr\"\n[technique]\nname = \"equirect-mirror\"\n";
@@ -27,7 +17,7 @@ static std::string writeConfig(const std::string& name, const std::string& text)
 }
 
 TEST_CASE("config: the shipped default config loads") {
-  const LabConfig c = loadConfig(std::string(SHADELAB_SOURCE_DIR) + "/config/default.toml", {}, catalog());
+  const LabConfig c = loadConfig(std::string(SHADELAB_SOURCE_DIR) + "/config/default.toml", {}, registryCatalog());
   CHECK(c.technique == "equirect-mirror");
   CHECK(c.output.width == 640);
   CHECK(c.environment.file.find("media/world/city.exr") != std::string::npos);
@@ -35,7 +25,7 @@ TEST_CASE("config: the shipped default config loads") {
 
 TEST_CASE("config: a minimal config gets the registry's defaults - paths are relative to the file") {
   const std::string p = writeConfig("minimal", kBase);
-  const LabConfig c = loadConfig(p, {}, catalog());
+  const LabConfig c = loadConfig(p, {}, registryCatalog());
   CHECK(c.environment.file == (std::filesystem::path(p).parent_path() / "env.exr").string());
   CHECK(c.params.at("equirect-mirror").integer("filter") == 1);  // trilinear
   CHECK(c.backend == "osmesa");
@@ -43,7 +33,7 @@ TEST_CASE("config: a minimal config gets the registry's defaults - paths are rel
 
 TEST_CASE("config: unknown key names file:line:col and the key") {
   const std::string p = writeConfig("unknown", kBase + "[camera]\nfovy = 30\n");
-  const std::string e = errorOf([&] { loadConfig(p, {}, catalog()); });
+  const std::string e = errorOf([&] { loadConfig(p, {}, registryCatalog()); });
   CHECK(e.find(p + ":6:1") == 0);
   CHECK(e.find("unknown key 'camera.fovy'") != std::string::npos);
   CHECK(e.find("fov_y") != std::string::npos);  // says what is known
@@ -51,41 +41,41 @@ TEST_CASE("config: unknown key names file:line:col and the key") {
 
 TEST_CASE("config: wrong type") {
   const std::string p = writeConfig("type", kBase + "[output]\nwidth = \"wide\"\n");
-  const std::string e = errorOf([&] { loadConfig(p, {}, catalog()); });
+  const std::string e = errorOf([&] { loadConfig(p, {}, registryCatalog()); });
   CHECK(e.find(p + ":6:9") == 0);
   CHECK(e.find("output.width must be an integer") != std::string::npos);
 }
 
 TEST_CASE("config: out of range - also for technique parameters") {
   const std::string p = writeConfig("range", kBase + "[camera]\nfov_y = 200.0\n");
-  const std::string e = errorOf([&] { loadConfig(p, {}, catalog()); });
+  const std::string e = errorOf([&] { loadConfig(p, {}, registryCatalog()); });
   CHECK(e.find(p + ":6:9: camera.fov_y = 200 is out of range [1, 170] degrees") == 0);
   const std::string p2 = writeConfig("prange", kBase + "[params.equirect-mirror]\nreflectance = [1.0, 2.0, 0.5]\n");
-  const std::string e2 = errorOf([&] { loadConfig(p2, {}, catalog()); });
+  const std::string e2 = errorOf([&] { loadConfig(p2, {}, registryCatalog()); });
   CHECK(e2.find(p2 + ":6:15: params.equirect-mirror.reflectance") == 0);
   CHECK(e2.find("out of range") != std::string::npos);
   const std::string p3 = writeConfig("dir0", kBase + "[params.lambert-directional]\nlight_direction = [0, 0, 0]\n");
-  CHECK(errorOf([&] { loadConfig(p3, {}, catalog()); }).find("must not be the zero vector") != std::string::npos);
+  CHECK(errorOf([&] { loadConfig(p3, {}, registryCatalog()); }).find("must not be the zero vector") != std::string::npos);
 }
 
 TEST_CASE("config: unknown technique - unknown parameter - missing required keys - syntax error") {
-  CHECK(errorOf([&] { loadConfig(writeConfig("t", "[environment]\nfile=\"a.exr\"\n[technique]\nname=\"nope\"\n"), {}, catalog()); })
+  CHECK(errorOf([&] { loadConfig(writeConfig("t", "[environment]\nfile=\"a.exr\"\n[technique]\nname=\"nope\"\n"), {}, registryCatalog()); })
             .find("technique.name = 'nope' is unknown") != std::string::npos);
-  CHECK(errorOf([&] { loadConfig(writeConfig("p", kBase + "[params.equirect-mirror]\nshiny = true\n"), {}, catalog()); })
+  CHECK(errorOf([&] { loadConfig(writeConfig("p", kBase + "[params.equirect-mirror]\nshiny = true\n"), {}, registryCatalog()); })
             .find("unknown key 'params.equirect-mirror.shiny'") != std::string::npos);
-  CHECK(errorOf([&] { loadConfig(writeConfig("noenv", "[technique]\nname=\"all\"\n"), {}, catalog()); })
+  CHECK(errorOf([&] { loadConfig(writeConfig("noenv", "[technique]\nname=\"all\"\n"), {}, registryCatalog()); })
             .find("environment.file is required") != std::string::npos);
   const std::string p = writeConfig("syntax", kBase + "[camera\n");
-  CHECK(errorOf([&] { loadConfig(p, {}, catalog()); }).find(p + ":5:") == 0);
-  CHECK(errorOf([&] { loadConfig("/nonexistent/c.toml", {}, catalog()); }).find("/nonexistent/c.toml: no such config file") == 0);
+  CHECK(errorOf([&] { loadConfig(p, {}, registryCatalog()); }).find(p + ":5:") == 0);
+  CHECK(errorOf([&] { loadConfig("/nonexistent/c.toml", {}, registryCatalog()); }).find("/nonexistent/c.toml: no such config file") == 0);
 }
 
 TEST_CASE("config: command-line overrides are checked like the file and named by the flag") {
   const std::string p = writeConfig("over", kBase);
-  const LabConfig c = loadConfig(p, {"camera.fov_y = 60", "params.equirect-mirror.filter = 'none'", "environment.file = 'x/y.exr'"}, catalog());
+  const LabConfig c = loadConfig(p, {"camera.fov_y = 60", "params.equirect-mirror.filter = 'none'", "environment.file = 'x/y.exr'"}, registryCatalog());
   CHECK(c.camera.fovY == doctest::Approx(60.0f));
   CHECK(c.params.at("equirect-mirror").integer("filter") == 0);  // none
   CHECK(c.environment.file == "x/y.exr");  // relative to the working folder, not the config
-  const std::string e = errorOf([&] { loadConfig(p, {"camera.fov_y=0"}, catalog()); });
+  const std::string e = errorOf([&] { loadConfig(p, {"camera.fov_y=0"}, registryCatalog()); });
   CHECK(e.find("--set camera.fov_y=0: camera.fov_y = 0 is out of range") == 0);
 }

@@ -27,16 +27,6 @@ using test::errorOf;
 namespace fs = std::filesystem;
 
 namespace {
-TechniqueCatalog registryCatalog() {
-  TechniqueCatalog c;
-  c.specs = [](const std::string& n) -> const std::vector<ParamSpec>* {
-    for (const Technique& t : techniques())
-      if (t.name == n) return &t.params;
-    return nullptr;
-  };
-  for (const Technique& t : techniques()) c.names.push_back(t.name);
-  return c;
-}
 const std::string kBase = "[environment]\nfile = \"env.exr\"\n[technique]\nname = \"equirect-mirror\"\n";
 std::string configFile(const std::string& name, const std::string& text = kBase) {
   return test::writeFile(test::tmpDir("hostile-" + name) + "/c.toml", text);

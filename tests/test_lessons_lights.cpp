@@ -21,16 +21,6 @@
 using namespace shadelab;
 
 namespace {
-TechniqueCatalog catalog() {
-  TechniqueCatalog c;
-  c.specs = [](const std::string& n) -> const std::vector<ParamSpec>* {
-    for (const Technique& t : techniques())
-      if (t.name == n) return &t.params;
-    return nullptr;
-  };
-  for (const Technique& t : techniques()) c.names.push_back(t.name);
-  return c;
-}
 
 const Environment& cityEnv() {
   static const Environment env = loadEnvironment(test::mediaPath("world/city.exr"), 0.0f, 0.0f);
@@ -105,10 +95,10 @@ TEST_CASE("lights saved into the config: read back the same - other lines kept")
     text.replace(text.find(from), from.size(), "\"" + test::mediaPath("world/city.exr") + "\"");
     std::ofstream(path) << text;
   }
-  const LabConfig before = loadConfig(path, {}, catalog());
+  const LabConfig before = loadConfig(path, {}, registryCatalog());
   std::vector<Light> lights = litJob(findTechnique("lambert")).lights;
   app::saveLightsToConfig(path, lights);
-  const LabConfig after = loadConfig(path, {}, catalog());
+  const LabConfig after = loadConfig(path, {}, registryCatalog());
   REQUIRE(after.lights.size() == 2);
   for (size_t i = 0; i < 2; ++i) {
     CHECK(after.lights[i].kind == lights[i].kind);
@@ -120,7 +110,7 @@ TEST_CASE("lights saved into the config: read back the same - other lines kept")
   CHECK(after.technique == before.technique);
   CHECK(after.camera.fovY == before.camera.fovY);
   app::saveLightsToConfig(path, {});
-  CHECK(loadConfig(path, {}, catalog()).lights.empty());  // none, not the default rig
+  CHECK(loadConfig(path, {}, registryCatalog()).lights.empty());  // none, not the default rig
 }
 
 TEST_CASE("lights on an arc: theta moves by the step - the distance stays") {
@@ -171,7 +161,7 @@ TEST_CASE("lessons: every lesson config loads - has a title and caption - and is
   CHECK(files.size() >= 17);
   for (const std::string& f : files) {
     CAPTURE(f);
-    const LabConfig c = loadConfig(f, {}, catalog());
+    const LabConfig c = loadConfig(f, {}, registryCatalog());
     CHECK(!c.lesson.title.empty());
     CHECK(!c.lesson.caption.empty());
   }

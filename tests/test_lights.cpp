@@ -300,13 +300,7 @@ TEST_CASE("BRDFs: normalised Phong's lobe reflects rho_s at normal incidence - r
 }
 
 TEST_CASE("config: [[lights]] are read and checked - default.toml lists the default rig") {
-  TechniqueCatalog cat;
-  cat.specs = [](const std::string& n) -> const std::vector<ParamSpec>* {
-    for (const Technique& t : techniques())
-      if (t.name == n) return &t.params;
-    return nullptr;
-  };
-  for (const Technique& t : techniques()) cat.names.push_back(t.name);
+  const TechniqueCatalog cat = registryCatalog();
   const LabConfig def = loadConfig(std::string(SHADELAB_SOURCE_DIR) + "/config/default.toml", {}, cat);
   const std::vector<Light> rig = defaultLightRig();
   REQUIRE(def.lights.size() == rig.size());

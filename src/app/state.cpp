@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "technique/registry.h"
 
 namespace shadelab::app {
 namespace fs = std::filesystem;
@@ -61,16 +62,6 @@ bool FileWatch::changed() {
   return any;
 }
 
-TechniqueCatalog registryCatalog() {
-  TechniqueCatalog c;
-  c.specs = [](const std::string& n) -> const std::vector<ParamSpec>* {
-    for (const Technique& t : techniques())
-      if (t.name == n) return &t.params;
-    return nullptr;
-  };
-  for (const Technique& t : techniques()) c.names.push_back(t.name);
-  return c;
-}
 
 void LabState::loadEnv(const std::string& file, float rotation, float exposureEV) {
   EnvironmentSettings s;

@@ -39,7 +39,6 @@ class FileWatch {
   std::map<std::string, std::filesystem::file_time_type> times_;
 };
 
-TechniqueCatalog registryCatalog();
 
 // Everything a frame depends on. `version` changes whenever the image would; `preVersion`
 // whenever the precompute step's inputs (technique, parameters, environment) do.

@@ -14,6 +14,7 @@
 #include "core/config.h"
 #include "core/diff.h"
 #include "core/error.h"
+#include "technique/registry.h"
 #include "core/limits.h"
 #include "core/output_set.h"
 #include "render/job.h"
@@ -35,16 +36,6 @@ constexpr const char* kErrorDefinition =
     "pixels of every check_stride-th pixel of every check_stride-th row (its own error); "
     "*_near_reference: the figure is under well_above times the reference's own";
 
-TechniqueCatalog registryCatalog() {
-  TechniqueCatalog c;
-  c.specs = [](const std::string& n) -> const std::vector<ParamSpec>* {
-    for (const Technique& t : techniques())
-      if (t.name == n) return &t.params;
-    return nullptr;
-  };
-  for (const Technique& t : techniques()) c.names.push_back(t.name);
-  return c;
-}
 
 // The row's keys, in the order of bench.csv's columns.
 json rowJson(const report::Measurement& m) {

@@ -34,16 +34,6 @@ using json = nlohmann::ordered_json;  // keys in the order written
 
 namespace {
 
-TechniqueCatalog catalog() {
-  TechniqueCatalog c;
-  c.specs = [](const std::string& n) -> const std::vector<ParamSpec>* {
-    for (const Technique& t : techniques())
-      if (t.name == n) return &t.params;
-    return nullptr;
-  };
-  for (const Technique& t : techniques()) c.names.push_back(t.name);
-  return c;
-}
 
 std::string defaultConfigPath() { return std::string(SHADELAB_SOURCE_DIR) + "/config/default.toml"; }
 
@@ -95,7 +85,7 @@ struct SceneFlags {
       o.push_back("output.height = " + std::to_string(h));
     }
     o.insert(o.end(), sets.begin(), sets.end());
-    return loadConfig(config, o, catalog());
+    return loadConfig(config, o, registryCatalog());
   }
 };
 

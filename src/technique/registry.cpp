@@ -161,4 +161,15 @@ const Technique& findTechnique(const std::string& name) {
   throw Error("unknown technique '" + name + "' (known: " + known + ")");
 }
 
+TechniqueCatalog registryCatalog() {
+  TechniqueCatalog c;
+  c.specs = [](const std::string& n) -> const std::vector<ParamSpec>* {
+    for (const Technique& t : techniques())
+      if (t.name == n) return &t.params;
+    return nullptr;
+  };
+  for (const Technique& t : techniques()) c.names.push_back(t.name);
+  return c;
+}
+
 }  // namespace shadelab

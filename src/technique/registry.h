@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "core/config.h"
 #include "technique/technique.h"
 
 namespace shadelab {
@@ -10,5 +11,8 @@ namespace shadelab {
 const std::vector<Technique>& techniques();
 // Throws Error naming the known techniques when there is no such name.
 const Technique& findTechnique(const std::string& name);
+// The registry as the config loader sees it (parameter specs by name, the names): the one
+// adapter every command, the app and the tests load configs with.
+TechniqueCatalog registryCatalog();
 
 }  // namespace shadelab
