@@ -60,8 +60,9 @@ add_library(glad STATIC ${GLAD_DIR}/src/gl.c)
 target_include_directories(glad PUBLIC ${GLAD_DIR}/include)
 set_target_properties(glad PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-# --- layers: core (maths, mappings, scene, images; no GL) -> gl (no technique maths) -> lab -----
-file(GLOB CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp src/mapping/*.cpp src/scene/*.cpp src/sh/*.cpp)
+# --- layers (scripts/layers.py holds their order; the test `layers` checks every include) ------
+# core, mapping, sh, scene, config (no GL) -> gl (no technique maths) -> lab
+file(GLOB CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp src/mapping/*.cpp src/sh/*.cpp src/scene/*.cpp src/config/*.cpp)
 add_library(shadelab_core STATIC ${CORE_SOURCES})
 target_include_directories(shadelab_core PUBLIC src)
 # Images: OpenEXR, libpng and stb_image (HDR) are linked; OpenImageIO, for every other format, is
@@ -97,13 +98,13 @@ target_compile_options(imgui_backends PRIVATE -w)
 # Techniques and everything above them: every family folder under src/ is picked up, so adding
 # a technique needs no CMake edit.
 file(GLOB LAB_SOURCES CONFIGURE_DEPENDS src/*/*.cpp)
-list(FILTER LAB_SOURCES EXCLUDE REGEX "/src/(core|mapping|scene|sh|gl|app)/")
+list(FILTER LAB_SOURCES EXCLUDE REGEX "/src/(core|mapping|sh|scene|config|gl|classroom)/")
 add_library(shadelab_lab STATIC ${LAB_SOURCES})
 target_link_libraries(shadelab_lab PUBLIC shadelab_gl CLI11::CLI11)
 
 # The classroom app (GLFW window, ImGui panel): the plug-in shadelab-view.so that `shadelab view`
 # opens, with its own copy of the lab (its symbols kept local), so no other command maps GLFW/X11.
-file(GLOB APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
+file(GLOB APP_SOURCES CONFIGURE_DEPENDS src/classroom/*.cpp)
 add_library(shadelab_app STATIC ${APP_SOURCES} src/gl/window.cpp)
 target_link_libraries(shadelab_app PUBLIC shadelab_lab imgui_backends PkgConfig::GLFW)
 add_library(shadelab-view MODULE app/view_plugin.cpp)

@@ -32,8 +32,8 @@ int main(int argc, char** argv) {
     else { std::fprintf(stderr, "usage: shadelab-glossy-bench [--env F] [--samples N] [--runs N] [--json OUT]\n"); return 1; }
   }
   const Environment env = loadEnvironment(envPath, 0, 0);
-  const maps::MapImage src = maps::makeMapImage(maps::findMap("equirect"), env.map.levels[0], envPath);
-  const cube::CubeTexture box = cube::CubeTexture::fromFaceList(maps::resample(src, maps::findMap("cube"), 6 * 256, 256), true);
+  const mapping::MapImage src = mapping::makeMapImage(mapping::findMap("equirect"), env.map.levels[0], envPath);
+  const CubeTexture box = CubeTexture::fromFaceList(mapping::resample(src, mapping::findMap("cube"), 6 * 256, 256), true);
   const glossy::Source full = glossy::equirectSource(env.map.levels[0]);
   std::printf("%s (%dx%d), 256^2 cube, 8 levels, %d threads, brute force sampled at %d texels per level\n", envPath.c_str(),
               env.map.width(), env.map.height(), omp_get_max_threads(), samples);
@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
   for (glossy::Lobe lobe : {glossy::Lobe::Phong, glossy::Lobe::Gauss}) {
     const glossy::ChainSpec s{256, 8, lobe, 1.0, true};
     std::vector<double> times, cpu;
-    cube::CubeTexture chain;
+    CubeTexture chain;
     for (int r = 0; r < runs; ++r) {
       const auto t0 = std::chrono::steady_clock::now();
       const std::clock_t c0 = std::clock();
@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
     // Seams: border texels against brute force, with the cross-face filtering and without it.
     glossy::ChainSpec perFace = s;
     perFace.seamFix = false;
-    const cube::CubeTexture noFix = glossy::prefilterFast(box, perFace);
+    const CubeTexture noFix = glossy::prefilterFast(box, perFace);
     const auto edgeFix = glossy::compareWithBrute(chain, full, s, samples / 2, 7, true);
     const auto edgeNoFix = glossy::compareWithBrute(noFix, full, s, samples / 2, 7, true);
     nlohmann::ordered_json seams = nlohmann::ordered_json::array();

@@ -45,3 +45,7 @@ endforeach()
 # Every lesson offscreen and in the app (Xvfb), the lesson keys, A|B and the light keys.
 add_test(NAME lessons COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lessons_test.sh $<TARGET_FILE:shadelab>
          ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/lessons)
+# The layers (scripts/layers.py holds their order): no #include under src/, app/, bench/, tests/
+# runs back up a layer or across to the other side; the selftest proves the check catches one.
+add_test(NAME layers COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/layers.py ${CMAKE_SOURCE_DIR})
+add_test(NAME layers-selftest COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/layers.py --selftest)

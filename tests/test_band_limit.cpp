@@ -20,7 +20,7 @@ template <class F>
 Image latlong(int h, F&& f) {
   Image img(2 * h, h);
   for (int j = 0; j < h; ++j)
-    for (int i = 0; i < 2 * h; ++i) img.at(i, j) = f(equirect::equirectUvToDir({(i + 0.5f) / (2 * h), (j + 0.5f) / h}));
+    for (int i = 0; i < 2 * h; ++i) img.at(i, j) = f(mapping::equirectUvToDir({(i + 0.5f) / (2 * h), (j + 0.5f) / h}));
   return img;
 }
 
@@ -30,7 +30,7 @@ glm::vec3 cap(glm::vec3 d) {
 }
 
 glm::vec3 texelDir(const Image& m, int i, int j) {
-  return equirect::equirectUvToDir({(i + 0.5f) / m.width, (j + 0.5f) / m.height});
+  return mapping::equirectUvToDir({(i + 0.5f) / m.width, (j + 0.5f) / m.height});
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
 // Config errors name file:line:column and the key; nothing is silently defaulted.
 #include <doctest/doctest.h>
 
-#include "core/config.h"
+#include "config/config.h"
 #include "helpers.h"
 #include "technique/registry.h"
 

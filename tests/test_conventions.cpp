@@ -54,17 +54,17 @@ TEST_CASE("equirect: the seed's formula in seed axes equals ours") {
     const glm::vec3 d = glm::normalize(glm::vec3(g(rng), g(rng), g(rng)));
     const glm::vec3 s = conv::toSeedAxes(d);
     const float rho = std::acos(-s.z), phi = std::atan2(s.y, s.x);  // the seed's lat-long
-    const glm::vec2 uv = equirect::equirectDirToUv(d);
+    const glm::vec2 uv = mapping::equirectDirToUv(d);
     CHECK(uv.y == doctest::Approx(rho / conv::kPi).epsilon(1e-5));
     CHECK(uv.x == doctest::Approx(0.5f + phi / (2 * conv::kPi)).epsilon(1e-5));
   }
 }
 
 TEST_CASE("equirect: axes land where the header says") {
-  CHECK(equirect::equirectDirToUv({0, 0, -1}).x == doctest::Approx(0.5f));
-  CHECK(equirect::equirectDirToUv({1, 0, 0}).x == doctest::Approx(0.75f));
-  CHECK(equirect::equirectDirToUv({0, 1, 0}).y == doctest::Approx(0.0f));
-  CHECK(equirect::equirectDirToUv({0, -1, 0}).y == doctest::Approx(1.0f));
+  CHECK(mapping::equirectDirToUv({0, 0, -1}).x == doctest::Approx(0.5f));
+  CHECK(mapping::equirectDirToUv({1, 0, 0}).x == doctest::Approx(0.75f));
+  CHECK(mapping::equirectDirToUv({0, 1, 0}).y == doctest::Approx(0.0f));
+  CHECK(mapping::equirectDirToUv({0, -1, 0}).y == doctest::Approx(1.0f));
 }
 
 TEST_CASE("equirect: direction -> uv -> direction round trip < 1e-5 - poles and seam included") {
@@ -74,24 +74,24 @@ TEST_CASE("equirect: direction -> uv -> direction round trip < 1e-5 - poles and 
   for (int i = 0; i < 20000; ++i) dirs.push_back(glm::normalize(glm::vec3(g(rng), g(rng), g(rng))));
   float worst = 0;
   for (const glm::vec3& d : dirs) {
-    const glm::vec2 uv = equirect::equirectDirToUv(d);
+    const glm::vec2 uv = mapping::equirectDirToUv(d);
     CHECK(std::isfinite(uv.x));
     CHECK(std::isfinite(uv.y));
-    worst = std::max(worst, glm::length(equirect::equirectUvToDir(uv) - d));
+    worst = std::max(worst, glm::length(mapping::equirectUvToDir(uv) - d));
   }
   CHECK(worst < 1e-5f);
 }
 
 TEST_CASE("equirect: texel solid angles sum to 4 pi - the seam delta takes the short way") {
   double sum = 0;
-  for (int j = 0; j < 256; ++j) sum += 512 * equirect::equirectTexelSolidAngle(j, 512, 256);
+  for (int j = 0; j < 256; ++j) sum += 512 * mapping::equirectTexelSolidAngle(j, 512, 256);
   CHECK(sum == doctest::Approx(4 * M_PI).epsilon(1e-10));
   // The differential agrees with a finite difference away from the seam, and is small across it.
   const glm::vec3 a = glm::normalize(glm::vec3(0.3f, 0.4f, -0.8f)), b = glm::normalize(a + glm::vec3(1e-3f, -2e-3f, 1e-3f));
-  const glm::vec2 fd = equirect::equirectDirToUv(b) - equirect::equirectDirToUv(a);
-  const glm::vec2 an = equirect::equirectUvDifferential(a, b - a);
+  const glm::vec2 fd = mapping::equirectDirToUv(b) - mapping::equirectDirToUv(a);
+  const glm::vec2 an = mapping::equirectUvDifferential(a, b - a);
   CHECK(glm::length(fd - an) < 1e-2f * glm::length(fd));
   const glm::vec3 s0 = glm::normalize(glm::vec3(-0.001f, 0, 1)), s1 = glm::normalize(glm::vec3(0.001f, 0, 1));
-  CHECK(std::abs(equirect::equirectUvDifferential(s0, s1 - s0).x) < 1e-3f);
-  CHECK(std::isfinite(equirect::equirectUvDifferential({0, 1, 0}, {1e-3f, 0, 0}).x));  // at the pole
+  CHECK(std::abs(mapping::equirectUvDifferential(s0, s1 - s0).x) < 1e-3f);
+  CHECK(std::isfinite(mapping::equirectUvDifferential({0, 1, 0}, {1e-3f, 0, 0}).x));  // at the pole
 }

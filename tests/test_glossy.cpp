@@ -25,25 +25,25 @@ Image directionEnv(int h) {
   Image img(2 * h, h);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < 2 * h; ++x)
-      img.at(x, y) = equirect::equirectUvToDir({(x + 0.5f) / (2 * h), (y + 0.5f) / h}) + glm::vec3(2.0f);
+      img.at(x, y) = mapping::equirectUvToDir({(x + 0.5f) / (2 * h), (y + 0.5f) / h}) + glm::vec3(2.0f);
   return img;
 }
 // Mean of cos theta under the normalised Phong lobe cos^e over the hemisphere: (e+1)/(e+2).
 glm::dvec3 phongOfDirectionEnv(glm::dvec3 r, double e) { return r * (e + 1) / (e + 2) + glm::dvec3(2.0); }
 
-cube::CubeTexture boxCube(const Image& equirect, int n) {
-  const maps::MapImage src = maps::makeMapImage(maps::findMap("equirect"), equirect, "test");
-  return cube::CubeTexture::fromFaceList(maps::resample(src, maps::findMap("cube"), 6 * n, n), true);
+CubeTexture boxCube(const Image& equirect, int n) {
+  const mapping::MapImage src = mapping::makeMapImage(mapping::findMap("equirect"), equirect, "test");
+  return CubeTexture::fromFaceList(mapping::resample(src, mapping::findMap("cube"), 6 * n, n), true);
 }
 
 }  // namespace
 
 TEST_CASE("glossy: white furnace - a constant environment stays constant at every level (1e-4)") {
-  const cube::CubeTexture box = boxCube(constantEnv(64, 0.7f), 32);
+  const CubeTexture box = boxCube(constantEnv(64, 0.7f), 32);
   for (Lobe lobe : {Lobe::Gauss, Lobe::Phong})
     for (bool seamFix : {true, false}) {
       const glossy::ChainSpec s{32, 6, lobe, 1.0, seamFix};
-      const cube::CubeTexture chain = glossy::prefilterFast(box, s);
+      const CubeTexture chain = glossy::prefilterFast(box, s);
       double worst = 0;
       for (int k = 0; k < s.levels; ++k)
         for (int f = 0; f < 6; ++f)
@@ -54,7 +54,7 @@ TEST_CASE("glossy: white furnace - a constant environment stays constant at ever
     }
   // The lat-long and dual paraboloid chains too.
   for (const char* m : {"equirect", "paraboloid"}) {
-    const maps::MapSpec& map = maps::findMap(m);
+    const mapping::MapSpec& map = mapping::findMap(m);
     const Texture2D chain = glossy::prefilterMap(box, {32, 6, Lobe::Phong, 1.0, true}, map, Image(64, 32, glm::vec3(0.7f)));
     double worst = 0;
     for (const Image& l : chain.levels)
@@ -117,7 +117,7 @@ TEST_CASE("glossy: the fast prefilter against brute force on analytic and real e
                   {"city, phong", readImage(test::mediaPath("world/city.exr")), Lobe::Phong, 0.01}};
   for (Case& c : cases) {
     const glossy::ChainSpec s{64, 6, c.lobe, 2.0, true};
-    const cube::CubeTexture chain = glossy::prefilterFast(boxCube(c.env, 64), s);
+    const CubeTexture chain = glossy::prefilterFast(boxCube(c.env, 64), s);
     const double err = glossy::pooledRelRmse(chain, glossy::equirectSource(c.env), s, 150);
     MESSAGE(std::string(c.name) << ": fast vs brute force rel RMSE " << err);
     CAPTURE(c.name);
@@ -130,11 +130,11 @@ TEST_CASE("glossy: seams - face-edge error with the cross-face fix and without i
   // into the face, so without the fix the edge texels are wrong; with it they are as good as
   // the face centres.
   const Image env = directionEnv(128);
-  const cube::CubeTexture box = boxCube(env, 64);
+  const CubeTexture box = boxCube(env, 64);
   double edgeErr[2] = {0, 0};
   for (bool seamFix : {true, false}) {
     const glossy::ChainSpec s{64, 6, Lobe::Phong, 2.0, seamFix};
-    const cube::CubeTexture chain = glossy::prefilterFast(box, s);
+    const CubeTexture chain = glossy::prefilterFast(box, s);
     double se = 0;
     int count = 0;
     for (int k = 2; k < s.levels; ++k) {

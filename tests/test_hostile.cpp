@@ -12,7 +12,7 @@
 #include <filesystem>
 #include <limits>
 
-#include "core/config.h"
+#include "config/config.h"
 #include "core/limits.h"
 #include "core/output_set.h"
 #include "core/texture.h"

@@ -39,7 +39,7 @@ Environment disc(glm::vec3 axis, double sigma, float L) {
       int in = 0;
       for (int a = 0; a < sub; ++a)
         for (int b = 0; b < sub; ++b)
-          in += glm::dot(equirect::equirectUvToDir({(i + (a + 0.5f) / sub) / w, (j + (b + 0.5f) / sub) / h}), axis) > cosS;
+          in += glm::dot(mapping::equirectUvToDir({(i + (a + 0.5f) / sub) / w, (j + (b + 0.5f) / sub) / h}), axis) > cosS;
       img.at(i, j) = glm::vec3(L * float(in) / (sub * sub));
     }
   return makeEnvironment(std::move(img), 0, 0, "disc");

@@ -10,9 +10,9 @@
 #include <thread>
 
 #include "core/lessons.h"
-#include "core/config.h"
-#include "app/lights_edit.h"
-#include "app/progressive.h"
+#include "config/config.h"
+#include "classroom/lights_edit.h"
+#include "classroom/progressive.h"
 #include "core/diff.h"
 #include "helpers.h"
 #include "render/frame.h"
@@ -97,7 +97,7 @@ TEST_CASE("lights saved into the config: read back the same - other lines kept")
   }
   const LabConfig before = loadConfig(path, {}, registryCatalog());
   std::vector<Light> lights = litJob(findTechnique("lambert")).lights;
-  app::saveLightsToConfig(path, lights);
+  classroom::saveLightsToConfig(path, lights);
   const LabConfig after = loadConfig(path, {}, registryCatalog());
   REQUIRE(after.lights.size() == 2);
   for (size_t i = 0; i < 2; ++i) {
@@ -109,7 +109,7 @@ TEST_CASE("lights saved into the config: read back the same - other lines kept")
   }
   CHECK(after.technique == before.technique);
   CHECK(after.camera.fovY == before.camera.fovY);
-  app::saveLightsToConfig(path, {});
+  classroom::saveLightsToConfig(path, {});
   CHECK(loadConfig(path, {}, registryCatalog()).lights.empty());  // none, not the default rig
 }
 
@@ -117,13 +117,13 @@ TEST_CASE("lights on an arc: theta moves by the step - the distance stays") {
   Light L;
   L.position = glm::vec3(0, 1, 0) + 2.0f * glm::vec3(std::sin(0.7854f), std::cos(0.7854f), 0);
   const glm::vec3 p(0, 1, 0), n(0, 1, 0);
-  CHECK(app::arcPlace(L, p, n).thetaDeg == doctest::Approx(45.0f).epsilon(1e-4));
-  for (int i = 0; i < 8; ++i) app::moveOnArc(L, p, n, 5.0f);
-  CHECK(app::arcPlace(L, p, n).thetaDeg == doctest::Approx(85.0f).epsilon(1e-4));
-  CHECK(app::arcPlace(L, p, n).distance == doctest::Approx(2.0f).epsilon(1e-5));
+  CHECK(classroom::arcPlace(L, p, n).thetaDeg == doctest::Approx(45.0f).epsilon(1e-4));
+  for (int i = 0; i < 8; ++i) classroom::moveOnArc(L, p, n, 5.0f);
+  CHECK(classroom::arcPlace(L, p, n).thetaDeg == doctest::Approx(85.0f).epsilon(1e-4));
+  CHECK(classroom::arcPlace(L, p, n).distance == doctest::Approx(2.0f).epsilon(1e-5));
   CHECK(L.position.z == doctest::Approx(0.0f).scale(1.0f));  // in the light's vertical plane
-  for (int i = 0; i < 40; ++i) app::moveOnArc(L, p, n, 5.0f);
-  CHECK(app::arcPlace(L, p, n).thetaDeg == doctest::Approx(180.0f).epsilon(1e-3));
+  for (int i = 0; i < 40; ++i) classroom::moveOnArc(L, p, n, 5.0f);
+  CHECK(classroom::arcPlace(L, p, n).thetaDeg == doctest::Approx(180.0f).epsilon(1e-3));
 }
 
 TEST_CASE("progressive reference: coarse first - the last pass is the full render - cancel does not wait") {
@@ -131,11 +131,11 @@ TEST_CASE("progressive reference: coarse first - the last pass is the full rende
   RenderJob job = litJob(t);
   job.width = 100, job.height = 60;
   auto env = std::make_shared<const Environment>(cityEnv());
-  app::ProgressiveRender r;
+  classroom::ProgressiveRender r;
   r.start(job, {}, env, true, 7);
   REQUIRE(r.wait());
   Image img;
-  app::Progress p;
+  classroom::Progress p;
   REQUIRE(r.take(img, p));
   CHECK(p.done);
   CHECK(p.version == 7);

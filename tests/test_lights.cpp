@@ -5,7 +5,7 @@
 #include <cmath>
 #include <random>
 
-#include "core/config.h"
+#include "config/config.h"
 #include "helpers.h"
 #include "technique/registry.h"
 

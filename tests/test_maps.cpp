@@ -36,7 +36,7 @@ static std::vector<glm::vec3> stressDirections() {
 
 TEST_CASE("maps: no NaN or Inf from any lookup - weak places included") {
   const auto dirs = stressDirections();
-  for (const maps::MapSpec& m : maps::allMaps()) {
+  for (const mapping::MapSpec& m : mapping::allMaps()) {
     CAPTURE(m.name);
     size_t bad = 0;
     for (const glm::vec3& d : dirs) {
@@ -53,7 +53,7 @@ TEST_CASE("maps: no NaN or Inf from any lookup - weak places included") {
 
 TEST_CASE("maps: direction -> uv -> direction round trip < 1e-5 for every map") {
   const auto dirs = stressDirections();
-  for (const maps::MapSpec& m : maps::allMaps()) {
+  for (const mapping::MapSpec& m : mapping::allMaps()) {
     CAPTURE(m.name);
     float worst = 0;
     size_t worstAt = 0;
@@ -75,52 +75,52 @@ TEST_CASE("maps: direction -> uv -> direction round trip < 1e-5 for every map") 
 }
 
 TEST_CASE("maps: texel solid angles sum to 4 pi (valid area only) - analytic = quadrature") {
-  for (const maps::MapSpec& m : maps::allMaps()) {
+  for (const mapping::MapSpec& m : mapping::allMaps()) {
     CAPTURE(m.name);
     const int n = 48;
     const int w = m.aspectW * n, h = m.aspectH * n;
-    const maps::Uniformity u = maps::uniformity(m, w, h);
+    const mapping::Uniformity u = mapping::uniformity(m, w, h);
     CHECK(u.totalSolidAngle == doctest::Approx(4 * M_PI).epsilon(1e-4));
     if (m.texelSolidAngle)  // the closed form agrees with the Jacobian quadrature inside the map
       for (auto [i, j] : {std::pair{w / 3, h / 3}, std::pair{w / 2 + 1, h / 5}, std::pair{1, h / 2}})
-        CHECK(m.texelSolidAngle(i, j, w, h) == doctest::Approx(maps::numericTexelSolidAngle(m, i, j, w, h)).epsilon(1e-3));
+        CHECK(m.texelSolidAngle(i, j, w, h) == doctest::Approx(mapping::numericTexelSolidAngle(m, i, j, w, h)).epsilon(1e-3));
   }
 }
 
 TEST_CASE("maps: uniformity: cube 3 sqrt 3 centre/corner - isocube and sinusoidal equal area") {
   const int n = 256;
   // Cube: the ratio of the centre texel to the corner texel tends to 3 sqrt 3.
-  const double ratio = cube::cubeTexelSolidAngle(n / 2, n / 2, n) / cube::cubeTexelSolidAngle(0, 0, n);
+  const double ratio = mapping::cubeTexelSolidAngle(n / 2, n / 2, n) / mapping::cubeTexelSolidAngle(0, 0, n);
   CHECK(ratio == doctest::Approx(3 * std::sqrt(3.0)).epsilon(2e-2));
-  CHECK(maps::uniformity(maps::findMap("isocube"), 6 * 32, 32).ratio == doctest::Approx(1.0));
-  CHECK(maps::numericTexelSolidAngle(maps::findMap("isocube"), 3, 5, 6 * 32, 32) ==
+  CHECK(mapping::uniformity(mapping::findMap("isocube"), 6 * 32, 32).ratio == doctest::Approx(1.0));
+  CHECK(mapping::numericTexelSolidAngle(mapping::findMap("isocube"), 3, 5, 6 * 32, 32) ==
         doctest::Approx(4 * M_PI / (6 * 32 * 32)).epsilon(1e-4));
   // Sinusoidal: every texel fully inside the valid area subtends the same solid angle.
-  const maps::MapSpec& s = maps::findMap("sinusoidal");
+  const mapping::MapSpec& s = mapping::findMap("sinusoidal");
   CHECK(s.texelSolidAngle(100, 64, 256, 128) == doctest::Approx(s.texelSolidAngle(128, 10, 256, 128)).epsilon(1e-9));
-  CHECK(maps::uniformity(s, 256, 128).usedFraction == doctest::Approx(2.0 / M_PI).epsilon(3e-2));
-  CHECK(maps::uniformity(maps::findMap("octahedral-ea"), 64, 64).ratio == doctest::Approx(1.0));
+  CHECK(mapping::uniformity(s, 256, 128).usedFraction == doctest::Approx(2.0 / M_PI).epsilon(3e-2));
+  CHECK(mapping::uniformity(mapping::findMap("octahedral-ea"), 64, 64).ratio == doctest::Approx(1.0));
 }
 
 TEST_CASE("maps: isocube warp is exactly equal-area and inverts") {
   for (float x : {-0.9f, -0.3f, 0.0f, 0.4f, 1.0f})
     for (float y : {-1.0f, -0.2f, 0.5f, 0.95f}) {
-      const glm::vec2 w = isocube::isocubeWarp({x, y});
-      const glm::vec2 back = isocube::isocubeUnwarp(w);
+      const glm::vec2 w = mapping::isocubeWarp({x, y});
+      const glm::vec2 back = mapping::isocubeUnwarp(w);
       CHECK(back.x == doctest::Approx(x).epsilon(1e-5));
       CHECK(back.y == doctest::Approx(y).epsilon(1e-5));
     }
-  CHECK(isocube::isocubeWarp({1, 1}).x == doctest::Approx(1.0f));  // face edges stay edges
-  CHECK(isocube::isocubeWarp({1, 1}).y == doctest::Approx(1.0f));
+  CHECK(mapping::isocubeWarp({1, 1}).x == doctest::Approx(1.0f));  // face edges stay edges
+  CHECK(mapping::isocubeWarp({1, 1}).y == doctest::Approx(1.0f));
 }
 
 TEST_CASE("maps: cube faces follow GL's table") {
-  CHECK(cube::cubeDirToFace({1, 0, 0}).face == 0);
-  CHECK(cube::cubeDirToFace({0, -1, 0}).face == 3);
-  CHECK(cube::cubeDirToFace({0, 0, -1}).face == 5);
+  CHECK(cubeDirToFace({1, 0, 0}).face == 0);
+  CHECK(cubeDirToFace({0, -1, 0}).face == 3);
+  CHECK(cubeDirToFace({0, 0, -1}).face == 5);
   // +X face: s grows towards -Z, t towards -Y (the top row is +Y).
-  CHECK(cube::cubeDirToFace(glm::normalize(glm::vec3(1, 0, -0.5f))).st.x > 0.5f);
-  CHECK(cube::cubeDirToFace(glm::normalize(glm::vec3(1, 0.5f, 0))).st.y < 0.5f);
+  CHECK(cubeDirToFace(glm::normalize(glm::vec3(1, 0, -0.5f))).st.x > 0.5f);
+  CHECK(cubeDirToFace(glm::normalize(glm::vec3(1, 0.5f, 0))).st.y < 0.5f);
 }
 
 TEST_CASE("maps: convert between every pair and back stays close to the source") {
@@ -128,16 +128,16 @@ TEST_CASE("maps: convert between every pair and back stays close to the source")
   Image src(256, 128);
   for (int y = 0; y < 128; ++y)
     for (int x = 0; x < 256; ++x) {
-      const glm::vec3 d = equirect::equirectUvToDir({(x + 0.5f) / 256, (y + 0.5f) / 128});
+      const glm::vec3 d = mapping::equirectUvToDir({(x + 0.5f) / 256, (y + 0.5f) / 128});
       src.at(x, y) = glm::vec3(1.5f + d.x, 1.5f + d.y * d.z, 1.2f + d.z * 0.5f);
     }
-  const maps::MapSpec& eq = maps::findMap("equirect");
-  const maps::MapImage srcMap = maps::makeMapImage(eq, src, "src");
-  for (const maps::MapSpec& m : maps::allMaps()) {
+  const mapping::MapSpec& eq = mapping::findMap("equirect");
+  const mapping::MapImage srcMap = mapping::makeMapImage(eq, src, "src");
+  for (const mapping::MapSpec& m : mapping::allMaps()) {
     CAPTURE(m.name);
     const int n = 64;
-    const maps::MapImage mid = maps::makeMapImage(m, maps::resample(srcMap, m, m.aspectW * n, m.aspectH * n), "mid");
-    const Image back = maps::resample(mid, eq, 256, 128);
+    const mapping::MapImage mid = mapping::makeMapImage(m, mapping::resample(srcMap, m, m.aspectW * n, m.aspectH * n), "mid");
+    const Image back = mapping::resample(mid, eq, 256, 128);
     double se = 0, sr = 0;
     for (size_t i = 0; i < src.pixels.size(); ++i) {
       se += glm::dot(back.pixels[i] - src.pixels[i], back.pixels[i] - src.pixels[i]);
@@ -148,24 +148,24 @@ TEST_CASE("maps: convert between every pair and back stays close to the source")
 }
 
 TEST_CASE("maps: a layout of the wrong shape is refused with the file named") {
-  CHECK(test::errorOf([] { maps::checkSize(maps::findMap("spheremap"), 512, 256, "probe.exr"); }) ==
+  CHECK(test::errorOf([] { mapping::checkSize(mapping::findMap("spheremap"), 512, 256, "probe.exr"); }) ==
         "probe.exr: a spheremap map must be 1:1 (sphere map / light probe (view dependent)), this one is 512x256");
-  CHECK(test::errorOf([] { maps::checkSize(maps::findMap("cube"), 600, 100, "c.exr"); }).empty());
-  CHECK(!test::errorOf([] { maps::checkSize(maps::findMap("cube-cross"), 400, 200, "x.exr"); }).empty());
-  CHECK(test::errorOf([] { maps::findMap("mercator"); }).find("unknown map 'mercator'") == 0);
+  CHECK(test::errorOf([] { mapping::checkSize(mapping::findMap("cube"), 600, 100, "c.exr"); }).empty());
+  CHECK(!test::errorOf([] { mapping::checkSize(mapping::findMap("cube-cross"), 400, 200, "x.exr"); }).empty());
+  CHECK(test::errorOf([] { mapping::findMap("mercator"); }).find("unknown map 'mercator'") == 0);
 }
 
 // Mean lookup error of a high-frequency pattern after resampling into map m (n per aspect unit),
 // over uniform directions inside and outside a region.
-static std::pair<double, double> regionalError(const maps::MapSpec& m, int n, bool (*inRegion)(glm::vec3)) {
+static std::pair<double, double> regionalError(const mapping::MapSpec& m, int n, bool (*inRegion)(glm::vec3)) {
   auto pattern = [](glm::vec3 d) {
     return glm::vec3(2.0f + std::sin(23.0f * d.x) * std::sin(19.0f * d.y) * std::sin(17.0f * d.z));
   };
   Image src(1024, 512);
   for (int y = 0; y < 512; ++y)
-    for (int x = 0; x < 1024; ++x) src.at(x, y) = pattern(equirect::equirectUvToDir({(x + 0.5f) / 1024, (y + 0.5f) / 512}));
-  const maps::MapImage mi = maps::makeMapImage(
-      m, maps::resample(maps::makeMapImage(maps::findMap("equirect"), src, "src"), m, m.aspectW * n, m.aspectH * n), "m");
+    for (int x = 0; x < 1024; ++x) src.at(x, y) = pattern(mapping::equirectUvToDir({(x + 0.5f) / 1024, (y + 0.5f) / 512}));
+  const mapping::MapImage mi = mapping::makeMapImage(
+      m, mapping::resample(mapping::makeMapImage(mapping::findMap("equirect"), src, "src"), m, m.aspectW * n, m.aspectH * n), "m");
   std::mt19937 rng(5);
   std::normal_distribution<float> g;
   double in = 0, out = 0;
@@ -181,7 +181,7 @@ static std::pair<double, double> regionalError(const maps::MapSpec& m, int n, bo
 
 TEST_CASE("maps: error grows where the seed says each map is weak") {
   // Sphere map: the directions behind the ball are squeezed into the rim.
-  const auto [rim, restS] = regionalError(maps::findMap("spheremap"), 128, [](glm::vec3 d) { return d.z < -0.9f; });
+  const auto [rim, restS] = regionalError(mapping::findMap("spheremap"), 128, [](glm::vec3 d) { return d.z < -0.9f; });
   CAPTURE(rim);
   CAPTURE(restS);
   CHECK(rim > 3.0 * restS);
@@ -194,7 +194,7 @@ TEST_CASE("maps: error grows where the seed says each map is weak") {
     };
     Image img(512, 256);
     for (int y = 0; y < 256; ++y)
-      for (int x = 0; x < 512; ++x) img.at(x, y) = pattern(equirect::equirectUvToDir({(x + 0.5f) / 512, (y + 0.5f) / 256}));
+      for (int x = 0; x < 512; ++x) img.at(x, y) = pattern(mapping::equirectUvToDir({(x + 0.5f) / 512, (y + 0.5f) / 256}));
     const Environment env = makeEnvironment(img, 0, 0, "pattern");
     std::mt19937 rng(9);
     std::normal_distribution<float> g;
@@ -214,7 +214,7 @@ TEST_CASE("maps: error grows where the seed says each map is weak") {
     CHECK(pole / np > 2.0 * rest / nr);
   }
   // Cube: the face centres have the largest texels, so the coarsest sampling.
-  const auto [centre, restC] = regionalError(maps::findMap("cube"), 48, [](glm::vec3 d) {
+  const auto [centre, restC] = regionalError(mapping::findMap("cube"), 48, [](glm::vec3 d) {
     const glm::vec3 a = glm::abs(d);
     return std::max(a.x, std::max(a.y, a.z)) > 0.98f;
   });
@@ -222,7 +222,7 @@ TEST_CASE("maps: error grows where the seed says each map is weak") {
   CAPTURE(restC);
   CHECK(centre > restC);
   // The equal-area isocube spreads the error evenly: no region more than 1.5x another.
-  const auto [isoCentre, isoRest] = regionalError(maps::findMap("isocube"), 48, [](glm::vec3 d) {
+  const auto [isoCentre, isoRest] = regionalError(mapping::findMap("isocube"), 48, [](glm::vec3 d) {
     const glm::vec3 a = glm::abs(d);
     return std::max(a.x, std::max(a.y, a.z)) > 0.98f;
   });
@@ -236,21 +236,21 @@ TEST_CASE("maps: convert A -> B -> equirect for every pair: within 1% of the sou
   Image src(256, 128);
   for (int y = 0; y < 128; ++y)
     for (int x = 0; x < 256; ++x) {
-      const glm::vec3 d = equirect::equirectUvToDir({(x + 0.5f) / 256, (y + 0.5f) / 128});
+      const glm::vec3 d = mapping::equirectUvToDir({(x + 0.5f) / 256, (y + 0.5f) / 128});
       src.at(x, y) = glm::vec3(0.2f + 29.8f * std::pow(0.5f + 0.5f * d.y, 4.0f), 1.0f + d.x * d.z, 1.5f + d.z);
     }
-  const maps::MapSpec& eq = maps::findMap("equirect");
-  const maps::MapImage srcMap = maps::makeMapImage(eq, src, "src");
-  const Image direct = maps::resample(srcMap, eq, 128, 64);
+  const mapping::MapSpec& eq = mapping::findMap("equirect");
+  const mapping::MapImage srcMap = mapping::makeMapImage(eq, src, "src");
+  const Image direct = mapping::resample(srcMap, eq, 128, 64);
   double worst = 0, worstRim = 0;
   std::string worstPair, worstRimPair;
-  for (const maps::MapSpec& a : maps::allMaps()) {
+  for (const mapping::MapSpec& a : mapping::allMaps()) {
     const int na = 48;
-    const maps::MapImage ia = maps::makeMapImage(a, maps::resample(srcMap, a, a.aspectW * na, a.aspectH * na), a.name);
-    for (const maps::MapSpec& b : maps::allMaps()) {
+    const mapping::MapImage ia = mapping::makeMapImage(a, mapping::resample(srcMap, a, a.aspectW * na, a.aspectH * na), a.name);
+    for (const mapping::MapSpec& b : mapping::allMaps()) {
       const int nb = 48;
-      const maps::MapImage ib = maps::makeMapImage(b, maps::resample(ia, b, b.aspectW * nb, b.aspectH * nb), b.name);
-      const Image back = maps::resample(ib, eq, 128, 64);
+      const mapping::MapImage ib = mapping::makeMapImage(b, mapping::resample(ia, b, b.aspectW * nb, b.aspectH * nb), b.name);
+      const Image back = mapping::resample(ib, eq, 128, 64);
       double se = 0, sr = 0;
       for (size_t i = 0; i < back.pixels.size(); ++i) {
         const glm::vec3 e = back.pixels[i] - direct.pixels[i];

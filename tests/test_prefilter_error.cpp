@@ -9,16 +9,16 @@
 using namespace shadelab;
 
 namespace {
-cube::CubeTexture boxCube(const Image& equirect, int n) {
-  const maps::MapImage src = maps::makeMapImage(maps::findMap("equirect"), equirect, "test");
-  return cube::CubeTexture::fromFaceList(maps::resample(src, maps::findMap("cube"), 6 * n, n), false);
+CubeTexture boxCube(const Image& equirect, int n) {
+  const mapping::MapImage src = mapping::makeMapImage(mapping::findMap("equirect"), equirect, "test");
+  return CubeTexture::fromFaceList(mapping::resample(src, mapping::findMap("cube"), 6 * n, n), false);
 }
 }  // namespace
 
 TEST_CASE("prefilter max-error: each level meets the budget with its cheapest setting - or says none does") {
   const Image city = readImage(test::mediaPath("world/city.exr"));
   const glossy::ChainSpec s{32, 5, glossy::Lobe::Phong, 2.0, true};
-  const cube::CubeTexture box = boxCube(city, 32);
+  const CubeTexture box = boxCube(city, 32);
   const glossy::Source src = glossy::equirectSource(city);
   // A budget the finer settings meet (measured: 1e-3 .. 1e-2 at 8 blocks per sigma on city).
   const glossy::TunedChain loose = glossy::prefilterToError(box, src, s, 0.05, 120);

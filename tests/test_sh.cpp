@@ -34,7 +34,7 @@ template <class F>
 Image latlong(int h, F&& f) {
   Image img(2 * h, h);
   for (int j = 0; j < h; ++j)
-    for (int i = 0; i < 2 * h; ++i) img.at(i, j) = f(equirect::equirectUvToDir({(i + 0.5f) / (2 * h), (j + 0.5f) / h}));
+    for (int i = 0; i < 2 * h; ++i) img.at(i, j) = f(mapping::equirectUvToDir({(i + 0.5f) / (2 * h), (j + 0.5f) / h}));
   return img;
 }
 
@@ -81,9 +81,9 @@ TEST_CASE("sh: orthonormal under solid-angle quadrature (order 8 - 512x256 texel
   std::vector<double> gram(size_t(k) * k, 0.0);
   std::vector<float> y(k);
   for (int j = 0; j < h; ++j) {
-    const double dw = equirect::equirectTexelSolidAngle(j, w, h);
+    const double dw = mapping::equirectTexelSolidAngle(j, w, h);
     for (int i = 0; i < w; ++i) {
-      sh::evalBasis(order, equirect::equirectUvToDir({(i + 0.5f) / w, (j + 0.5f) / h}), y.data());
+      sh::evalBasis(order, mapping::equirectUvToDir({(i + 0.5f) / w, (j + 0.5f) / h}), y.data());
       for (int a = 0; a < k; ++a)
         for (int b = 0; b <= a; ++b) gram[size_t(a) * k + b] += dw * y[a] * y[b];
     }
@@ -135,9 +135,9 @@ TEST_CASE("sh: projection and least squares agree - both recover a band-limited 
   std::vector<double> cw;
   for (int j = 0; j < city.height; ++j)
     for (int i = 0; i < city.width; ++i) {
-      cd.push_back(equirect::equirectUvToDir({(i + 0.5f) / city.width, (j + 0.5f) / city.height}));
+      cd.push_back(mapping::equirectUvToDir({(i + 0.5f) / city.width, (j + 0.5f) / city.height}));
       cv.push_back(city.at(i, j));
-      cw.push_back(equirect::equirectTexelSolidAngle(j, city.width, city.height));
+      cw.push_back(mapping::equirectTexelSolidAngle(j, city.width, city.height));
     }
   const sh::Coeffs p = sh::project(city, 3), q = sh::fitLeastSquares(cd, cv, cw, 3);
   for (size_t i = 0; i < p.size(); ++i) CHECK(glm::length(p[i] - q[i]) < 1e-3 * glm::length(p[0]));

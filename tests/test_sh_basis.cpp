@@ -1,4 +1,4 @@
-// sh-basis (src/maps/sh_basis.cpp): its signed value against the slow SH reference in
+// sh-basis (src/inspect/sh_basis.cpp): its signed value against the slow SH reference in
 // src/sh/sh.h at every degree to 32 and every order, the complex parts, the zonal option and the
 // automatic colour range. GL against the twin: tests/test_pixel_diff.cpp.
 #include <doctest/doctest.h>

@@ -2,7 +2,7 @@
 // driver messages mapped back to file:line; a broken program never renders.
 #include <doctest/doctest.h>
 
-#include "core/config.h"
+#include "config/config.h"
 #include "gl/shader.h"
 #include "helpers.h"
 #include "render/frame.h"

@@ -18,7 +18,7 @@ static Environment directionEnv(int h) {
   Image img(2 * h, h);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < 2 * h; ++x)
-      img.at(x, y) = equirect::equirectUvToDir({(x + 0.5f) / (2 * h), (y + 0.5f) / h}) + glm::vec3(2.0f);
+      img.at(x, y) = mapping::equirectUvToDir({(x + 0.5f) / (2 * h), (y + 0.5f) / h}) + glm::vec3(2.0f);
   return makeEnvironment(std::move(img), 0, 0, "direction-env");
 }
 

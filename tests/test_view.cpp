@@ -6,7 +6,7 @@
 #include <cmath>
 #include <thread>
 
-#include "app/state.h"
+#include "classroom/state.h"
 #include "core/image.h"
 #include "gl/resources.h"
 #include "gl/shader.h"
@@ -94,7 +94,7 @@ TEST_CASE("view: the orbit keeps the config's camera exactly until moved - and i
   Camera c;
   c.position = {0.3f, 0.6f, 3.2f};
   c.target = {0.1f, -0.2f, 0.0f};
-  app::Orbit o = app::Orbit::from(c);
+  classroom::Orbit o = classroom::Orbit::from(c);
   CHECK(o.position() == c.position);  // the view test compares the window with `render`
   const float d = glm::length(c.position - c.target);
   o.drag(40, -25);
@@ -113,7 +113,7 @@ TEST_CASE("view: the orbit keeps the config's camera exactly until moved - and i
 TEST_CASE("view: the file watch reports an edit once - and a missing file as no edit") {
   const std::string dir = test::tmpDir("watch");
   const std::string f = test::writeFile(dir + "/a.toml", "x = 1\n");
-  app::FileWatch w(std::chrono::milliseconds(0));
+  classroom::FileWatch w(std::chrono::milliseconds(0));
   w.watch({f, dir + "/missing.toml"});
   CHECK_FALSE(w.changed());
   std::filesystem::last_write_time(f, std::filesystem::last_write_time(f) + std::chrono::seconds(2));

@@ -11,7 +11,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "core/config.h"
+#include "config/config.h"
 #include "core/diff.h"
 #include "core/error.h"
 #include "technique/registry.h"

@@ -16,7 +16,7 @@
 #include "cli/bench.h"
 #include "cli/maps.h"
 #include "cli/prefilter.h"
-#include "core/config.h"
+#include "config/config.h"
 #include "core/diff.h"
 #include "cli/sh.h"
 #include "cli/view.h"

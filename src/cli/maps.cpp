@@ -22,15 +22,15 @@ using json = nlohmann::ordered_json;
 namespace {
 
 // The layout of an input: given, or told by its aspect where that is unambiguous.
-const maps::MapSpec& inputMap(const std::string& given, const Image& img, const std::string& file) {
+const mapping::MapSpec& inputMap(const std::string& given, const Image& img, const std::string& file) {
   if (!given.empty()) {
-    const maps::MapSpec& m = maps::findMap(given);
-    maps::checkSize(m, img.width, img.height, file);
+    const mapping::MapSpec& m = mapping::findMap(given);
+    mapping::checkSize(m, img.width, img.height, file);
     return m;
   }
-  if (img.width == 2 * img.height) return maps::findMap("equirect");
-  if (img.width == 6 * img.height) return maps::findMap("cube");
-  if (img.width * 3 == img.height * 4) return maps::findMap("cube-cross");
+  if (img.width == 2 * img.height) return mapping::findMap("equirect");
+  if (img.width == 6 * img.height) return mapping::findMap("cube");
+  if (img.width * 3 == img.height * 4) return mapping::findMap("cube-cross");
   if (img.width == img.height)
     throw Error(file + ": a square image could be a spheremap, angular, octahedral or octahedral-ea map: say which with --from-map");
   throw Error(file + ": " + std::to_string(img.width) + "x" + std::to_string(img.height) +
@@ -55,7 +55,7 @@ std::vector<glm::vec3> fibonacci(int n) {
 
 // Map lookup against the source's own lookup over uniform directions (both bilinear, level 0),
 // the figures of core/diff.h.
-DiffStats lookupAccuracy(const maps::MapImage& src, const maps::MapImage& map, const std::vector<glm::vec3>& dirs) {
+DiffStats lookupAccuracy(const mapping::MapImage& src, const mapping::MapImage& map, const std::vector<glm::vec3>& dirs) {
   std::vector<glm::dvec3> a(dirs.size()), b(dirs.size());
 #pragma omp parallel for
   for (size_t i = 0; i < dirs.size(); ++i) a[i] = glm::dvec3(map.lookup(dirs[i])), b[i] = glm::dvec3(src.lookup(dirs[i]));
@@ -64,17 +64,17 @@ DiffStats lookupAccuracy(const maps::MapImage& src, const maps::MapImage& map, c
 
 int runConvert(const std::string& from, const std::string& fromMap, const std::string& to, int size,
                const std::string& out, const std::string& view) {
-  const maps::MapSpec& dst = maps::findMap(to);
+  const mapping::MapSpec& dst = mapping::findMap(to);
   if (size < 1 || size > limits::kMaxConvertSize)
     throw Error("--size " + std::to_string(size) + " is out of range [1, " + std::to_string(limits::kMaxConvertSize) + "]");
   limits::checkOutputSize("--size " + std::to_string(size) + " (" + dst.name + ")", (long long)dst.aspectW * size, (long long)dst.aspectH * size);
   if (fs::path(out).extension() != ".exr") throw Error("-o " + limits::echo(out) + ": convert writes linear HDR .exr files");
   if (fs::is_directory(out)) throw Error("-o " + out + ": is a folder; give a .exr file name");
   Image img = readImage(from);
-  const maps::MapSpec& src = inputMap(fromMap, img, from);
-  const maps::MapImage source = maps::makeMapImage(src, std::move(img), from);
+  const mapping::MapSpec& src = inputMap(fromMap, img, from);
+  const mapping::MapImage source = mapping::makeMapImage(src, std::move(img), from);
   const glm::mat3 frame = view.empty() ? glm::mat3(1.0f) : twin::viewFrame(parseDir(view));
-  const Image result = maps::resample(source, dst, dst.aspectW * size, dst.aspectH * size, frame);
+  const Image result = mapping::resample(source, dst, dst.aspectW * size, dst.aspectH * size, frame);
   limits::checkFinite(result, out);
   OutputSet set(fs::path(out).parent_path().string());
   writeExr(result, set.stage(fs::path(out).filename().string()));
@@ -89,31 +89,31 @@ int runMaps(int size, bool asJson, const std::string& env) {
   if (size < 1 || size > limits::kMaxMapsTableSize)
     throw Error("--size " + std::to_string(size) + " is out of range [1, " + std::to_string(limits::kMaxMapsTableSize) + "]");
   json rows = json::array();
-  std::unique_ptr<maps::MapImage> source;
+  std::unique_ptr<mapping::MapImage> source;
   std::vector<glm::vec3> dirs;
   if (!env.empty()) {
     Image img = readImage(env);
-    source = std::make_unique<maps::MapImage>(maps::makeMapImage(inputMap("", img, env), std::move(img), env));
+    source = std::make_unique<mapping::MapImage>(mapping::makeMapImage(inputMap("", img, env), std::move(img), env));
     dirs = fibonacci(200000);
   }
-  for (const maps::MapSpec& m : maps::allMaps()) {
+  for (const mapping::MapSpec& m : mapping::allMaps()) {
     const int w = m.aspectW * size, h = m.aspectH * size;
-    const maps::Uniformity u = maps::uniformity(m, w, h);
+    const mapping::Uniformity u = mapping::uniformity(m, w, h);
     json r = {{"map", m.name}, {"summary", m.summary}, {"citation", m.citation}, {"width", w}, {"height", h},
               {"solid_angle_min", u.minSolidAngle}, {"solid_angle_max", u.maxSolidAngle}, {"max_over_min", u.ratio},
               {"used_fraction", u.usedFraction}, {"total_solid_angle", u.totalSolidAngle},
               {"solid_angle_formula", m.texelSolidAngle ? "analytic" : "quadrature"}, {"weak_at", m.weakness}};
     if (m.name == "cube" || m.name == "cube-cross") {
       // Texels at this size, and the limit for fine texels: the density ratio (1 + 1 + 1)^(3/2).
-      r["centre_over_corner"] = cube::cubeTexelSolidAngle(size / 2, size / 2, size) / cube::cubeTexelSolidAngle(0, 0, size);
-      r["centre_over_corner_limit"] = cube::cubeTexelSolidAngleAt({0, 0, 1}, 1.0f) / cube::cubeTexelSolidAngleAt({1, 1, 1}, 1.0f);
+      r["centre_over_corner"] = mapping::cubeTexelSolidAngle(size / 2, size / 2, size) / mapping::cubeTexelSolidAngle(0, 0, size);
+      r["centre_over_corner_limit"] = mapping::cubeTexelSolidAngleAt({0, 0, 1}, 1.0f) / mapping::cubeTexelSolidAngleAt({1, 1, 1}, 1.0f);
     }
     if (source) {
       // Equal memory: every map gets about the texels of a size x size x 6 cube.
       json acc = json::array();
       for (int texels : {6 * 32 * 32, 6 * 64 * 64, 6 * 128 * 128, 6 * 256 * 256}) {
         const int n = std::max(1, int(std::lround(std::sqrt(double(texels) / (m.aspectW * m.aspectH)))));
-        const maps::MapImage mi = maps::makeMapImage(m, maps::resample(*source, m, m.aspectW * n, m.aspectH * n), m.name);
+        const mapping::MapImage mi = mapping::makeMapImage(m, mapping::resample(*source, m, m.aspectW * n, m.aspectH * n), m.name);
         const DiffStats a = lookupAccuracy(*source, mi, dirs);
         acc.push_back({{"texels", m.aspectW * m.aspectH * n * n}, {"bytes_rgba32f", 16 * m.aspectW * m.aspectH * n * n},
                        {"rel_rmse", a.relRmse}, {"max_rel", a.maxRel}, {"p99_rel", a.p99Rel},
@@ -152,7 +152,7 @@ std::function<int()> addMapCommands(CLI::App& app) {
   };
   auto f = std::make_shared<Flags>();
   std::string names;
-  for (const maps::MapSpec& m : maps::allMaps()) names += (names.empty() ? "" : " | ") + m.name;
+  for (const mapping::MapSpec& m : mapping::allMaps()) names += (names.empty() ? "" : " | ") + m.name;
   auto* convert = app.add_subcommand("convert", "resample an environment into another map, area-weighted, HDR kept");
   convert->add_option("--from", f->from, "input image")->required();
   convert->add_option("--from-map", f->fromMap, "input layout when its aspect does not tell: " + names);

@@ -25,7 +25,7 @@ struct Flags {
 };
 
 // Level k as a face list (6n x n, faces +X -X +Y -Y +Z -Z), the layout `convert` reads.
-Image faceList(const cube::CubeTexture& c, int k) {
+Image faceList(const CubeTexture& c, int k) {
   const int n = c.faces[0].levels[k].width;
   Image img(6 * n, n);
   for (int f = 0; f < 6; ++f)
@@ -55,19 +55,19 @@ int runPrefilter(const Flags& f) {
   std::optional<Environment> env = loadEnvironment(f.env, 0.0f, 0.0f);
   const int envW = env->map.width(), envH = env->map.height();
   const auto t0 = std::chrono::steady_clock::now();
-  cube::CubeTexture box;
+  CubeTexture box;
   {
-    const maps::MapImage src = maps::makeMapImage(maps::findMap("equirect"),
+    const mapping::MapImage src = mapping::makeMapImage(mapping::findMap("equirect"),
                                                   needSource ? env->map.levels[0] : std::move(env->map.levels[0]), f.env);
     if (!needSource) env.reset();
-    box = cube::CubeTexture::fromFaceList(maps::resample(src, maps::findMap("cube"), 6 * f.size, f.size), false);
+    box = CubeTexture::fromFaceList(mapping::resample(src, mapping::findMap("cube"), 6 * f.size, f.size), false);
   }
   const auto t1 = std::chrono::steady_clock::now();
   std::optional<glossy::Source> full;
   if (needSource) full = glossy::equirectSource(env->map.levels[0]);
   std::optional<glossy::TunedChain> tuned;
   if (f.maxError > 0) tuned = glossy::prefilterToError(box, *full, s, f.maxError, f.check > 0 ? f.check : 400);
-  const cube::CubeTexture chain = tuned ? std::move(tuned->chain) : f.brute ? glossy::prefilterBrute(box, *full, s) : glossy::prefilterFast(box, s);
+  const CubeTexture chain = tuned ? std::move(tuned->chain) : f.brute ? glossy::prefilterBrute(box, *full, s) : glossy::prefilterFast(box, s);
   const auto t2 = std::chrono::steady_clock::now();
   if (tuned) {
     std::printf("--max-error %g: per level, each fast-path setting (blocks per lobe sigma) timed (CPU s) and measured against "

@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "core/lessons.h"
-#include "app/view.h"
+#include "classroom/view.h"
 #include "core/error.h"
 #include "core/plugin.h"
 
@@ -14,7 +14,7 @@ namespace shadelab::cli {
 namespace {
 
 struct ViewFlags {
-  app::ViewOptions o;
+  classroom::ViewOptions o;
   std::string technique, env, object, size, window, lesson, a, b;
 };
 
@@ -51,7 +51,7 @@ int runView(ViewFlags f) {
     throw Error("--screenshot is written when a scripted run ends: give --frames N or --seconds S");
   // The app and its libraries (GLFW, X11, ImGui) live in a plug-in that only this command opens.
   const char* so = "shadelab-view.so";
-  using Entry = int (*)(const app::ViewOptions*, char*, size_t);
+  using Entry = int (*)(const classroom::ViewOptions*, char*, size_t);
   const auto entry = reinterpret_cast<Entry>(pluginSymbol(openPlugin(so), so, "shadelab_view_main"));
   char err[4096] = "";
   const int rc = entry(&f.o, err, sizeof err);

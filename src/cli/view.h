@@ -1,4 +1,4 @@
-// `shadelab view`: registers the classroom app's subcommand (the app itself is src/app/).
+// `shadelab view`: registers the classroom app's subcommand (the app itself is src/classroom/).
 #pragma once
 #include <functional>
 

@@ -42,7 +42,7 @@ GpuTexture::GpuTexture(const Texture2D& tex) {
 
 GpuTexture::~GpuTexture() { glDeleteTextures(1, &id_); }
 
-GpuCubeTexture::GpuCubeTexture(const cube::CubeTexture& tex) {
+GpuCubeTexture::GpuCubeTexture(const CubeTexture& tex) {
   glGenTextures(1, &id_);
   glBindTexture(GL_TEXTURE_CUBE_MAP, id_);
   for (int f = 0; f < 6; ++f)

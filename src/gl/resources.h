@@ -7,7 +7,7 @@
 #include "core/image.h"
 #include "core/params.h"
 #include "core/texture.h"
-#include "mapping/cubemap.h"
+#include "core/cube_texture.h"
 
 namespace shadelab::gl {
 
@@ -28,7 +28,7 @@ class GpuTexture {
 // is seamless by specification.
 class GpuCubeTexture {
  public:
-  explicit GpuCubeTexture(const cube::CubeTexture& tex);
+  explicit GpuCubeTexture(const CubeTexture& tex);
   ~GpuCubeTexture();
   GpuCubeTexture(const GpuCubeTexture&) = delete;
   GpuCubeTexture& operator=(const GpuCubeTexture&) = delete;

@@ -32,11 +32,11 @@ constexpr float kBoxLodOffset = 1.7925f;
 Precomputed precompute(const Environment& env, const ParamValues& p) {
   const glossy::ChainSpec s = chainSpec(p);
   glossy::checkSpec(s);
-  const maps::MapSpec& eq = maps::findMap("equirect");
-  const maps::MapSpec& cb = maps::findMap("cube");
-  cube::CubeTexture box = [&] {  // the resampling source is freed before the chain is made
-    const maps::MapImage src = maps::makeMapImage(eq, env.map.levels[0], env.path);
-    return cube::CubeTexture::fromFaceList(maps::resample(src, cb, 6 * s.size, s.size), true);
+  const mapping::MapSpec& eq = mapping::findMap("equirect");
+  const mapping::MapSpec& cb = mapping::findMap("cube");
+  CubeTexture box = [&] {  // the resampling source is freed before the chain is made
+    const mapping::MapImage src = mapping::makeMapImage(eq, env.map.levels[0], env.path);
+    return CubeTexture::fromFaceList(mapping::resample(src, cb, 6 * s.size, s.size), true);
   }();
   Precomputed out;
   out.floats["u_levelOneExponent"] = float(glossy::levelExponent(s, 1));
@@ -52,7 +52,7 @@ Precomputed precompute(const Environment& env, const ParamValues& p) {
 }
 
 // Kautz et al. 2000, "A Unified Approach to Prefiltered Environment Maps"; lod mapping in prefilter.h.
-glm::vec3 glossyCube(const cube::CubeTexture& chain, const Environment& env, const Surface& s, float e, float e1, float maxLevel, bool box) {
+glm::vec3 glossyCube(const CubeTexture& chain, const Environment& env, const Surface& s, float e, float e1, float maxLevel, bool box) {
   const glm::vec3 r = glm::reflect(-s.view, s.normal);
   const float lod = glossy::lodForExponent(e, e1, maxLevel) + (box ? kBoxLodOffset : 0.0f);
   return chain.sampleLod(env.envFromWorld * r, std::min(lod, maxLevel));
@@ -63,7 +63,7 @@ CpuShader cpuTwin(const ShadeInputs& in) {
   const float e = in.params.real("exponent");
   const float e1 = in.pre.floats.at("u_levelOneExponent"), maxLevel = in.pre.floats.at("u_chainMaxLevel");
   const bool box = in.params.integer("sampling") == 1;
-  const cube::CubeTexture* chain = &in.pre.cubes.at("u_chain");
+  const CubeTexture* chain = &in.pre.cubes.at("u_chain");
   const Environment* env = &in.env;
   return [=](const Surface& s) { return f0 * glossyCube(*chain, *env, s, e, e1, maxLevel, box); };
 }

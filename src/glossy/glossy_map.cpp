@@ -23,19 +23,19 @@ Precomputed precompute(const Environment& env, const ParamValues& p) {
   s.lobe = p.integer("lobe") == 0 ? glossy::Lobe::Gauss : glossy::Lobe::Phong;
   s.topExponent = p.real("top_exponent");
   glossy::checkSpec(s);
-  const maps::MapSpec& to = maps::findMap(mapName(p));
-  const maps::MapImage src = maps::makeMapImage(maps::findMap("equirect"), env.map.levels[0], env.path);
-  const cube::CubeTexture box =
-      cube::CubeTexture::fromFaceList(maps::resample(src, maps::findMap("cube"), 6 * s.size, s.size), false);
+  const mapping::MapSpec& to = mapping::findMap(mapName(p));
+  const mapping::MapImage src = mapping::makeMapImage(mapping::findMap("equirect"), env.map.levels[0], env.path);
+  const CubeTexture box =
+      CubeTexture::fromFaceList(mapping::resample(src, mapping::findMap("cube"), 6 * s.size, s.size), false);
   Precomputed out;
-  out.textures["u_chain"] = glossy::prefilterMap(box, s, to, maps::resample(src, to, to.aspectW * s.size, to.aspectH * s.size));
+  out.textures["u_chain"] = glossy::prefilterMap(box, s, to, mapping::resample(src, to, to.aspectW * s.size, to.aspectH * s.size));
   out.floats["u_levelOneExponent"] = float(glossy::levelExponent(s, 1));
   out.floats["u_chainMaxLevel"] = float(s.levels - 1);
   return out;
 }
 
 // Kautz et al. 2000, "A Unified Approach to Prefiltered Environment Maps"; lod mapping in prefilter.h.
-glm::vec3 glossyMap(const Texture2D& chain, const maps::MapSpec& map, const Environment& env, const Surface& s, float e, float e1, float maxLevel) {
+glm::vec3 glossyMap(const Texture2D& chain, const mapping::MapSpec& map, const Environment& env, const Surface& s, float e, float e1, float maxLevel) {
   const glm::vec3 r = glm::reflect(-s.view, s.normal);
   return chain.sampleLod(map.dirToUv(env.envFromWorld * r), glossy::lodForExponent(e, e1, maxLevel));
 }
@@ -45,7 +45,7 @@ CpuShader cpuTwin(const ShadeInputs& in) {
   const float e = in.params.real("exponent");
   const float e1 = in.pre.floats.at("u_levelOneExponent"), maxLevel = in.pre.floats.at("u_chainMaxLevel");
   const Texture2D* chain = &in.pre.textures.at("u_chain");
-  const maps::MapSpec* map = &maps::findMap(mapName(in.params));
+  const mapping::MapSpec* map = &mapping::findMap(mapName(in.params));
   const Environment* env = &in.env;
   return [=](const Surface& s) { return f0 * glossyMap(*chain, *map, *env, s, e, e1, maxLevel); };
 }

@@ -63,7 +63,7 @@ Source equirectSource(const Image& img) {
       const double phi = (u - 0.5) * 2.0 * M_PI, theta = v * M_PI;
       s.dir[i] = {std::sin(theta) * std::sin(phi), std::cos(theta), -std::sin(theta) * std::cos(phi)};
       s.radiance[i] = glm::dvec3(img.at(x, y));
-      s.solidAngle[i] = equirect::equirectTexelSolidAngle(y, img.width, img.height);
+      s.solidAngle[i] = mapping::equirectTexelSolidAngle(y, img.width, img.height);
     }
   return s;
 }
@@ -84,7 +84,7 @@ glm::dvec3 texelDir(int face, int i, int j, int n) {
   return glm::normalize(faceDir(face, 2.0 * (i + 0.5) / n - 1.0, 2.0 * (j + 0.5) / n - 1.0));
 }
 
-Source cubeSource(const cube::CubeTexture& c, int level, int onlyFace) {
+Source cubeSource(const CubeTexture& c, int level, int onlyFace) {
   Source s;
   for (int f = 0; f < 6; ++f) {
     if (onlyFace >= 0 && f != onlyFace) continue;
@@ -93,7 +93,7 @@ Source cubeSource(const cube::CubeTexture& c, int level, int onlyFace) {
       for (int i = 0; i < img.width; ++i) {
         s.dir.push_back(texelDir(f, i, j, img.width));
         s.radiance.push_back(glm::dvec3(img.at(i, j)));
-        s.solidAngle.push_back(cube::cubeTexelSolidAngle(i, j, img.width));
+        s.solidAngle.push_back(mapping::cubeTexelSolidAngle(i, j, img.width));
       }
   }
   return s;
@@ -114,12 +114,12 @@ glm::dvec3 bruteForce(const Source& src, glm::dvec3 axis, Lobe l, double e) {
   return wsum > 0.0 ? sum / wsum : glm::dvec3(0.0);
 }
 
-cube::CubeTexture fromLevels(const std::vector<std::vector<Image>>& levels) {
+CubeTexture fromLevels(const std::vector<std::vector<Image>>& levels) {
   return fromLevels(std::vector<std::vector<Image>>(levels));
 }
 
-cube::CubeTexture fromLevels(std::vector<std::vector<Image>>&& levels) {
-  cube::CubeTexture c;
+CubeTexture fromLevels(std::vector<std::vector<Image>>&& levels) {
+  CubeTexture c;
   c.faces.resize(6);
   for (int f = 0; f < 6; ++f) {
     c.faces[f].wrapS = c.faces[f].wrapT = Wrap::ClampToEdge;
@@ -149,7 +149,7 @@ struct LevelTable {
 // radiance, luminance-weighted and plain directions): no full-resolution table of sums is held
 // (one in double cost 80 bytes a base texel, 31 MB for a 256^2 cube). omega: the base texel
 // solid angles, the same on every face.
-LevelTable blockTable(const cube::CubeTexture& box, const std::vector<double>& omega, int m) {
+LevelTable blockTable(const CubeTexture& box, const std::vector<double>& omega, int m) {
   const int n0 = box.size(), b = 1 << m;
   LevelTable t;
   t.n = n0 >> m;
@@ -184,7 +184,7 @@ std::vector<double> baseSolidAngles(int n) {
   std::vector<double> omega(size_t(n) * n);
 #pragma omp parallel for
   for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) omega[size_t(j) * n + i] = cube::cubeTexelSolidAngle(i, j, n);
+    for (int i = 0; i < n; ++i) omega[size_t(j) * n + i] = mapping::cubeTexelSolidAngle(i, j, n);
   return omega;
 }
 
@@ -205,7 +205,7 @@ void coneExtents(glm::dvec3 axis, double theta, int n, Rect out[6]) {
   // A cone well inside the face its axis is on: the box from the gnomonic stretch, which is at
   // most 1 + x^2 + y^2 (radially) at face point (x, y), taken at the box's far corner.
   {
-    const cube::FaceCoord fc = cube::cubeDirToFace(glm::vec3(axis));
+    const FaceCoord fc = cubeDirToFace(glm::vec3(axis));
     const double x = 2.0 * fc.st.x - 1.0, y = 2.0 * fc.st.y - 1.0, tn = std::tan(theta);
     const double d1 = tn * (1.0 + x * x + y * y);
     const double ax = std::abs(x) + d1, ay = std::abs(y) + d1, d = 1.02 * tn * (1.0 + ax * ax + ay * ay);
@@ -221,7 +221,7 @@ void coneExtents(glm::dvec3 axis, double theta, int n, Rect out[6]) {
   double lo[6][2], hi[6][2];
   bool hit[6] = {};
   auto add = [&](glm::dvec3 p) {
-    const cube::FaceCoord fc = cube::cubeDirToFace(glm::vec3(p));
+    const FaceCoord fc = cubeDirToFace(glm::vec3(p));
     const int g = fc.face;
     if (!hit[g]) lo[g][0] = lo[g][1] = 1e30, hi[g][0] = hi[g][1] = -1e30;
     hit[g] = true;
@@ -305,8 +305,8 @@ namespace {
 // 2 at level 2, 4 beyond (cheap there, and wide lobes over few blocks err most: 0.9% with 2).
 // Levels go in order and their block size never shrinks, so one table is held at a time.
 struct Tables {
-  explicit Tables(const cube::CubeTexture& b) : box(b), omega(baseSolidAngles(b.size())) {}
-  const cube::CubeTexture& box;
+  explicit Tables(const CubeTexture& b) : box(b), omega(baseSolidAngles(b.size())) {}
+  const CubeTexture& box;
   std::vector<double> omega;
   LevelTable current;
   int m = -1;
@@ -350,7 +350,7 @@ double processSeconds() {
 
 double defaultBlocksPerSigma(int k) { return k == 1 ? 1.0 : k == 2 ? 2.0 : 4.0; }
 
-cube::CubeTexture prefilterFast(const cube::CubeTexture& box, const ChainSpec& s) {
+CubeTexture prefilterFast(const CubeTexture& box, const ChainSpec& s) {
   checkSpec(s);
   if (box.size() != s.size) throw Error("glossy chain: the source cube is not of the chain's base size");
   std::vector<std::vector<Image>> levels(s.levels);
@@ -360,7 +360,7 @@ cube::CubeTexture prefilterFast(const cube::CubeTexture& box, const ChainSpec& s
   return fromLevels(std::move(levels));
 }
 
-TunedChain prefilterToError(const cube::CubeTexture& box, const Source& src, const ChainSpec& s, double maxError,
+TunedChain prefilterToError(const CubeTexture& box, const Source& src, const ChainSpec& s, double maxError,
                             int samples, unsigned seed) {
   checkSpec(s);
   if (box.size() != s.size) throw Error("glossy chain: the source cube is not of the chain's base size");
@@ -425,7 +425,7 @@ TunedChain prefilterToError(const cube::CubeTexture& box, const Source& src, con
   return out;
 }
 
-Texture2D prefilterMap(const cube::CubeTexture& box, const ChainSpec& s, const maps::MapSpec& map, Image level0) {
+Texture2D prefilterMap(const CubeTexture& box, const ChainSpec& s, const mapping::MapSpec& map, Image level0) {
   checkSpec(s);
   if (box.size() != s.size) throw Error("glossy chain: the source cube is not of the chain's base size");
   Texture2D out;
@@ -444,14 +444,14 @@ Texture2D prefilterMap(const cube::CubeTexture& box, const ChainSpec& s, const m
         glm::vec3 d;
         map.uvToDir({(x + 0.5f) / w, (y + 0.5f) / h}, d);  // outside a map's valid area: the nearest direction
         const glm::dvec3 axis = glm::normalize(glm::dvec3(d));
-        img.at(x, y) = glm::vec3(filterTexel(t, axis, cube::cubeDirToFace(d).face, s.lobe, e, true));
+        img.at(x, y) = glm::vec3(filterTexel(t, axis, cubeDirToFace(d).face, s.lobe, e, true));
       }
     out.levels.push_back(std::move(img));
   }
   return out;
 }
 
-cube::CubeTexture prefilterBrute(const cube::CubeTexture& box, const Source& src, const ChainSpec& s) {
+CubeTexture prefilterBrute(const CubeTexture& box, const Source& src, const ChainSpec& s) {
   checkSpec(s);
   std::vector<std::vector<Image>> levels(s.levels);
   for (int f = 0; f < 6; ++f) levels[0].push_back(box.faces[f].levels[0]);
@@ -472,7 +472,7 @@ struct Sampled {
   std::vector<glm::dvec3> got, want;
   double seconds;
 };
-Sampled sampleLevel(const cube::CubeTexture& chain, const Source& src, const ChainSpec& s, int k, int samples,
+Sampled sampleLevel(const CubeTexture& chain, const Source& src, const ChainSpec& s, int k, int samples,
                     std::mt19937& rng, bool edgesOnly) {
   const int n = s.size >> k;
   std::vector<std::array<int, 3>> texels;
@@ -506,7 +506,7 @@ Sampled sampleLevel(const cube::CubeTexture& chain, const Source& src, const Cha
 }
 }  // namespace
 
-std::vector<LevelError> compareWithBrute(const cube::CubeTexture& chain, const Source& src, const ChainSpec& s,
+std::vector<LevelError> compareWithBrute(const CubeTexture& chain, const Source& src, const ChainSpec& s,
                                          int samples, unsigned seed, bool edgesOnly) {
   std::mt19937 rng(seed);
   std::vector<LevelError> out;
@@ -518,7 +518,7 @@ std::vector<LevelError> compareWithBrute(const cube::CubeTexture& chain, const S
   return out;
 }
 
-double pooledRelRmse(const cube::CubeTexture& chain, const Source& src, const ChainSpec& s, int samples, unsigned seed) {
+double pooledRelRmse(const CubeTexture& chain, const Source& src, const ChainSpec& s, int samples, unsigned seed) {
   std::mt19937 rng(seed);
   std::vector<glm::dvec3> got, want;
   for (int k = 1; k < s.levels; ++k) {

@@ -1,6 +1,6 @@
 // Prefiltered environment chains for glossy reflection (not a technique): the lobes, the
 // glossiness -> mip-level mapping, a brute-force convolution (the reference) and a fast prefilter
-// of a cube map. No GL: the chain is a cube::CubeTexture, uploaded by GpuCubeTexture unchanged.
+// of a cube map. No GL: the chain is a CubeTexture, uploaded by GpuCubeTexture unchanged.
 //
 // The chain (Kautz et al. 2000, "A Unified Approach to Prefiltered Environment Maps"; AMD
 // CubeMapGen): level 0 is the source resampled at the base size (the mirror); level k >= 1 is the
@@ -46,14 +46,14 @@ struct Source {
   std::vector<double> solidAngle;
 };
 Source equirectSource(const Image& equirect);  // equirectTexelSolidAngle weights
-Source cubeSource(const cube::CubeTexture& c, int level, int onlyFace = -1);
+Source cubeSource(const CubeTexture& c, int level, int onlyFace = -1);
 
 // Brute force: sum over every source texel of L w(d . axis) dOmega / sum of w dOmega.
 glm::dvec3 bruteForce(const Source& src, glm::dvec3 axis, Lobe l, double e);
 
 // Cube texture from explicit levels: levels[k][face], each face square, halving.
-cube::CubeTexture fromLevels(const std::vector<std::vector<Image>>& levels);
-cube::CubeTexture fromLevels(std::vector<std::vector<Image>>&& levels);  // moves the images in
+CubeTexture fromLevels(const std::vector<std::vector<Image>>& levels);
+CubeTexture fromLevels(std::vector<std::vector<Image>>&& levels);  // moves the images in
 
 // Fast prefilter of a cube map (filtering from a downsampled source). `box` is the source cube
 // (its level 0 is used). Level k groups the base into blocks of 1, 2, 4 per sigma_k (levels 1, 2,
@@ -66,7 +66,7 @@ cube::CubeTexture fromLevels(std::vector<std::vector<Image>>&& levels);  // move
 // edge so hardware without seamless filtering shows no step) is then unneeded, as GL's seamless
 // cube filtering does the bilinear across edges. seamFix = false filters each face alone (the
 // lobe clipped at the face edge, renormalised): the classic seams.
-cube::CubeTexture prefilterFast(const cube::CubeTexture& box, const ChainSpec& s);
+CubeTexture prefilterFast(const CubeTexture& box, const ChainSpec& s);
 // Blocks per sigma_k of the table level k filters from (the fast path's one accuracy knob: 1 at
 // level 1, 2 at level 2, 4 beyond) and the settings --max-error chooses among.
 double defaultBlocksPerSigma(int k);
@@ -82,17 +82,17 @@ struct LevelChoice {
   double bruteSecondsPerTexel = 0;
 };
 struct TunedChain {
-  cube::CubeTexture chain;
+  CubeTexture chain;
   std::vector<LevelChoice> levels;  // 1 .. levels-1
 };
-TunedChain prefilterToError(const cube::CubeTexture& box, const Source& src, const ChainSpec& s, double maxError,
+TunedChain prefilterToError(const CubeTexture& box, const Source& src, const ChainSpec& s, double maxError,
                             int samples = 400, unsigned seed = 1);
 // The same filter into a 2D layout (equirect, paraboloid: maps.h), to compare layouts: level k is
 // aspectW n_k x aspectH n_k, n_k = size / 2^k, each texel the lobe around its centre's direction
 // (from the cube's blocks, always across faces); level0 is the source resampled into the map.
-Texture2D prefilterMap(const cube::CubeTexture& box, const ChainSpec& s, const maps::MapSpec& map, Image level0);
+Texture2D prefilterMap(const CubeTexture& box, const ChainSpec& s, const mapping::MapSpec& map, Image level0);
 // The same chain by brute force over `src` at every texel centre (slow: small sizes only).
-cube::CubeTexture prefilterBrute(const cube::CubeTexture& box, const Source& src, const ChainSpec& s);
+CubeTexture prefilterBrute(const CubeTexture& box, const Source& src, const ChainSpec& s);
 // A chain against brute force over the source at texel centres: `samples` random texels per
 // level k >= 1 (all where a level has fewer), or on the faces' border texels only (edgesOnly).
 // The figures of core/diff.h (relRmse = sqrt(sum |a-b|^2 / sum |b|^2), per-texel relative max, p99).
@@ -102,10 +102,10 @@ struct LevelError {
   int samples;
   double bruteSecondsPerTexel;  // measured on these samples
 };
-std::vector<LevelError> compareWithBrute(const cube::CubeTexture& chain, const Source& src, const ChainSpec& s,
+std::vector<LevelError> compareWithBrute(const CubeTexture& chain, const Source& src, const ChainSpec& s,
                                          int samples, unsigned seed = 1, bool edgesOnly = false);
 // Pooled relative RMSE over every level's samples.
-double pooledRelRmse(const cube::CubeTexture& chain, const Source& src, const ChainSpec& s, int samples, unsigned seed = 1);
+double pooledRelRmse(const CubeTexture& chain, const Source& src, const ChainSpec& s, int samples, unsigned seed = 1);
 
 // Direction through the centre of texel (i, j) of face `face` of an n x n face, normalised.
 glm::dvec3 texelDir(int face, int i, int j, int n);

@@ -13,10 +13,10 @@ GroundTruth::GroundTruth(const Image& img, const glm::mat3& worldFromMap) : w_(i
   const size_t n = size_t(w_) * h_;
   for (auto* v : {&x_, &y_, &z_, &r_, &g_, &b_}) v->resize(n);
   for (int j = 0; j < h_; ++j) {
-    const double dw = equirect::equirectTexelSolidAngle(j, w_, h_);
+    const double dw = mapping::equirectTexelSolidAngle(j, w_, h_);
     for (int i = 0; i < w_; ++i) {
       const size_t k = size_t(j) * w_ + i;
-      const glm::vec3 d = worldFromMap * equirect::equirectUvToDir({(i + 0.5f) / w_, (j + 0.5f) / h_});
+      const glm::vec3 d = worldFromMap * mapping::equirectUvToDir({(i + 0.5f) / w_, (j + 0.5f) / h_});
       const glm::dvec3 l = glm::dvec3(img.at(i, j)) * dw;
       x_[k] = d.x, y_[k] = d.y, z_[k] = d.z;
       r_[k] = float(l.r), g_[k] = float(l.g), b_[k] = float(l.b);
@@ -67,7 +67,7 @@ MeanRadiance meanRadiance(const Environment& env) {
   glm::dvec3 up(0.0), down(0.0);
   double wUp = 0, wDown = 0;
   for (int j = 0; j < img.height; ++j) {
-    const double dw = equirect::equirectTexelSolidAngle(j, img.width, img.height);
+    const double dw = mapping::equirectTexelSolidAngle(j, img.width, img.height);
     glm::dvec3 row(0.0);
     for (int i = 0; i < img.width; ++i) row += glm::dvec3(img.at(i, j));
     // Rotation about +Y keeps each row in its hemisphere.

@@ -19,12 +19,12 @@ enum Method { kBruteForce = 0, kSh = 1 };
 
 // The normal through texel (i, j) of face f, in the environment map's frame.
 glm::vec3 cubeNormal(int f, int i, int j, int n) {
-  return glm::normalize(cube::cubeFaceToDir(f, 2.0f * (i + 0.5f) / n - 1.0f, 2.0f * (j + 0.5f) / n - 1.0f));
+  return glm::normalize(cubeFaceToDir(f, 2.0f * (i + 0.5f) / n - 1.0f, 2.0f * (j + 0.5f) / n - 1.0f));
 }
 
 // kBruteForce: every source texel at each cube texel (irradiance/ground_truth.h). kSh: project
 // to SH, convolve with A_l, evaluate at each texel (Ramamoorthi & Hanrahan 2001).
-cube::CubeTexture irradianceCube(const Environment& env, int n, int method, int order) {
+CubeTexture irradianceCube(const Environment& env, int n, int method, int order) {
   const glm::mat3 worldFromMap = glm::transpose(env.envFromWorld);
   std::vector<glm::vec3> normals;  // world directions, face by face, rows top down
   for (int f = 0; f < 6; ++f)
@@ -40,7 +40,7 @@ cube::CubeTexture irradianceCube(const Environment& env, int n, int method, int 
   } else {
     e = irradiance::GroundTruth(env).irradiance(normals);
   }
-  cube::CubeTexture out;
+  CubeTexture out;
   out.faces.resize(6);
   for (int f = 0; f < 6; ++f) {
     Image img(n, n);
@@ -57,12 +57,12 @@ Precomputed precompute(const Environment& env, const ParamValues& p) {
   return pre;
 }
 
-glm::vec3 irradianceCubeLookup(const cube::CubeTexture& c, const glm::mat3& envFromWorld, glm::vec3 n) {
+glm::vec3 irradianceCubeLookup(const CubeTexture& c, const glm::mat3& envFromWorld, glm::vec3 n) {
   return c.sampleLod(envFromWorld * n, 0.0f);
 }
 
 CpuShader cpuTwin(const ShadeInputs& in) {
-  const cube::CubeTexture* c = &in.pre.cubes.at("u_irradianceCube");
+  const CubeTexture* c = &in.pre.cubes.at("u_irradianceCube");
   const glm::mat3 envFromWorld = in.env.envFromWorld;
   return [=](const Surface& s) { return irradianceCubeLookup(*c, envFromWorld, s.normal); };
 }

@@ -18,11 +18,11 @@ extern const char* const kFormula =
 // Row j holds polar angle theta = j pi / (h - 1), so the first and last rows sit on the poles
 // (one value each: no seam in E there); columns are the environment's.
 glm::vec3 mapNormal(int i, int j, int w, int h) {
-  return equirect::equirectUvToDir({(i + 0.5f) / w, float(j) / float(h - 1)});
+  return mapping::equirectUvToDir({(i + 0.5f) / w, float(j) / float(h - 1)});
 }
 // The texture coordinate of a normal: the environment's, with v moved onto those rows.
 glm::vec2 mapUv(glm::vec3 dMap, int h) {
-  const glm::vec2 uv = equirect::equirectDirToUv(dMap);
+  const glm::vec2 uv = mapping::equirectDirToUv(dMap);
   return {uv.x, (uv.y * float(h - 1) + 0.5f) / float(h)};
 }
 
@@ -42,7 +42,7 @@ irradiance::GroundTruth reducedSource(const Image& src, int height, const glm::m
     for (int i = 0; i < w; ++i) {
       glm::dvec3 sum(0.0), centroid(0.0), centre(0.0);
       for (int b = j * f; b < std::min((j + 1) * f, src.height); ++b) {
-        const double dw = equirect::equirectTexelSolidAngle(b, src.width, src.height);
+        const double dw = mapping::equirectTexelSolidAngle(b, src.width, src.height);
         const double theta = (b + 0.5) / src.height * 3.14159265358979323846, st = std::sin(theta), ct = std::cos(theta);
         for (int a = i * f; a < std::min((i + 1) * f, src.width); ++a) {
           const glm::dvec3 d(st * sinPhi[a], ct, -st * cosPhi[a]);

@@ -23,7 +23,7 @@ Precomputed precompute(const Environment& env, const ParamValues&) {
   glm::dvec3 sum(0.0);
   double omega = 0.0;
   for (int j = 0; j < img.height; ++j) {
-    const double dw = equirect::equirectTexelSolidAngle(j, img.width, img.height);
+    const double dw = mapping::equirectTexelSolidAngle(j, img.width, img.height);
     glm::dvec3 row(0.0);
     for (int i = 0; i < img.width; ++i) row += glm::dvec3(img.at(i, j));
     sum += row * dw;

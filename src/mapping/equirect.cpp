@@ -4,7 +4,7 @@
 
 #include "core/conventions.h"
 
-namespace shadelab::equirect {
+namespace shadelab::mapping {
 using conv::kPi;
 
 glm::vec2 equirectDirToUv(glm::vec3 d) {
@@ -34,4 +34,4 @@ double equirectTexelSolidAngle(int j, int w, int h) {
   return (2.0 * pi / w) * (std::cos(t0) - std::cos(t1));
 }
 
-}  // namespace shadelab::equirect
+}  // namespace shadelab::mapping

@@ -8,7 +8,7 @@
 #pragma once
 #include <glm/glm.hpp>
 
-namespace shadelab::equirect {
+namespace shadelab::mapping {
 
 glm::vec2 equirectDirToUv(glm::vec3 dir);  // dir need not be unit length; not zero
 glm::vec3 equirectUvToDir(glm::vec2 uv);    // unit vector
@@ -21,4 +21,4 @@ glm::vec2 equirectUvDifferential(glm::vec3 d, glm::vec3 dd);
 // Solid angle of texel (i, j) of a w x h map: (2 pi / w) (cos theta0 - cos theta1).
 double equirectTexelSolidAngle(int j, int w, int h);
 
-}  // namespace shadelab::equirect
+}  // namespace shadelab::mapping

@@ -4,7 +4,7 @@
 
 #include "mapping/cubemap.h"
 
-namespace shadelab::isocube {
+namespace shadelab::mapping {
 
 static constexpr double kPi = 3.14159265358979323846;
 
@@ -24,26 +24,26 @@ glm::vec2 isocubeUnwarp(glm::vec2 w) {
 }
 
 glm::vec3 isocubeWarpDir(glm::vec3 d) {
-  const cube::FaceCoord f = cube::cubeDirToFace(d);
+  const FaceCoord f = cubeDirToFace(d);
   const glm::vec2 w = isocubeWarp(2.0f * f.st - 1.0f);
-  return glm::normalize(cube::cubeFaceToDir(f.face, w.x, w.y));
+  return glm::normalize(cubeFaceToDir(f.face, w.x, w.y));
 }
 
 glm::vec3 isocubeUnwarpDir(glm::vec3 wd) {
-  const cube::FaceCoord f = cube::cubeDirToFace(wd);
+  const FaceCoord f = cubeDirToFace(wd);
   const glm::vec2 p = isocubeUnwarp(2.0f * f.st - 1.0f);
-  return glm::normalize(cube::cubeFaceToDir(f.face, p.x, p.y));
+  return glm::normalize(cubeFaceToDir(f.face, p.x, p.y));
 }
 
 double isocubeTexelSolidAngle(int, int, int n) { return 4.0 * kPi / (6.0 * n * n); }
 
-glm::vec2 isocubeFacesDirToUv(glm::vec3 d) { return cube::cubeFacesDirToUv(isocubeWarpDir(d)); }
+glm::vec2 isocubeFacesDirToUv(glm::vec3 d) { return mapping::cubeFacesDirToUv(isocubeWarpDir(d)); }
 
 bool isocubeFacesUvToDir(glm::vec2 uv, glm::vec3& d) {
   glm::vec3 w;
-  cube::cubeFacesUvToDir(uv, w);
+  mapping::cubeFacesUvToDir(uv, w);
   d = isocubeUnwarpDir(w);
   return true;
 }
 
-}  // namespace shadelab::isocube
+}  // namespace shadelab::mapping

@@ -11,7 +11,7 @@
 #pragma once
 #include <glm/glm.hpp>
 
-namespace shadelab::isocube {
+namespace shadelab::mapping {
 
 glm::vec2 isocubeWarp(glm::vec2 faceXY);    // cube face coords -> equal-area coords
 glm::vec2 isocubeUnwarp(glm::vec2 warped);  // and back
@@ -24,4 +24,4 @@ double isocubeTexelSolidAngle(int i, int j, int n);
 glm::vec2 isocubeFacesDirToUv(glm::vec3 d);  // 6n x n face list, warped
 bool isocubeFacesUvToDir(glm::vec2 uv, glm::vec3& d);
 
-}  // namespace shadelab::isocube
+}  // namespace shadelab::mapping

@@ -9,24 +9,24 @@
 #include "mapping/isocube.h"
 #include "mapping/sphere2d.h"
 
-namespace shadelab::maps {
+namespace shadelab::mapping {
 namespace {
 
 bool equirectUv(glm::vec2 uv, glm::vec3& d) {
-  d = equirect::equirectUvToDir(uv);
+  d = mapping::equirectUvToDir(uv);
   return true;
 }
-double equirectSolidAngle(int, int j, int w, int h) { return equirect::equirectTexelSolidAngle(j, w, h); }
-double cubeFacesSolidAngle(int i, int j, int, int h) { return cube::cubeTexelSolidAngle(i % h, j, h); }
-double isocubeSolidAngle(int, int, int, int h) { return isocube::isocubeTexelSolidAngle(0, 0, h); }
+double equirectSolidAngle(int, int j, int w, int h) { return mapping::equirectTexelSolidAngle(j, w, h); }
+double cubeFacesSolidAngle(int i, int j, int, int h) { return mapping::cubeTexelSolidAngle(i % h, j, h); }
+double isocubeSolidAngle(int, int, int, int h) { return mapping::isocubeTexelSolidAngle(0, 0, h); }
 double octEqualAreaSolidAngle(int, int, int w, int h) { return 4.0 * 3.14159265358979323846 / (double(w) * h); }
 
 }  // namespace
 
 const std::vector<MapSpec>& allMaps() {
-  using namespace sphere2d;
+
   static const std::vector<MapSpec> table = {
-      {"equirect", "latitude-longitude", "Blinn & Newell 1976", 2, 1, true, equirect::equirectDirToUv, equirectUv,
+      {"equirect", "latitude-longitude", "Blinn & Newell 1976", 2, 1, true, mapping::equirectDirToUv, equirectUv,
        equirectSolidAngle, Wrap::Repeat, Wrap::ClampToEdge, "poles (texels shrink to sin theta), seam at phi = +-pi"},
       {"sinusoidal", "sinusoidal equal-area (the seed's Mercator equal area)", "Snyder 1987, Map Projections", 2, 1, true,
        sinusoidalDirToUv, sinusoidalUvToDir, sinusoidalTexelSolidAngle, Wrap::ClampToEdge, Wrap::ClampToEdge,
@@ -37,12 +37,12 @@ const std::vector<MapSpec>& allMaps() {
       {"angular", "Debevec angular light probe", "Debevec 1998", 1, 1, true, angularDirToUv, angularUvToDir, angularTexelSolidAngle,
        Wrap::ClampToEdge, Wrap::ClampToEdge, "the rim: the back direction spreads over the circle"},
       {"cube", "cube map, face list +X -X +Y -Y +Z -Z (6n x n)", "Greene 1986; OpenGL cube maps", 6, 1, true,
-       cube::cubeFacesDirToUv, cube::cubeFacesUvToDir, cubeFacesSolidAngle, Wrap::ClampToEdge, Wrap::ClampToEdge,
+       mapping::cubeFacesDirToUv, mapping::cubeFacesUvToDir, cubeFacesSolidAngle, Wrap::ClampToEdge, Wrap::ClampToEdge,
        "face edges and corners (texels 3 sqrt 3 smaller at corners than at centres)"},
-      {"cube-cross", "cube map, horizontal cross (4n x 3n)", "Greene 1986", 4, 3, true, cube::cubeCrossDirToUv,
-       cube::cubeCrossUvToDir, cube::cubeCrossTexelSolidAngle, Wrap::ClampToEdge, Wrap::ClampToEdge, "as cube; half the image unused"},
+      {"cube-cross", "cube map, horizontal cross (4n x 3n)", "Greene 1986", 4, 3, true, mapping::cubeCrossDirToUv,
+       mapping::cubeCrossUvToDir, mapping::cubeCrossTexelSolidAngle, Wrap::ClampToEdge, Wrap::ClampToEdge, "as cube; half the image unused"},
       {"isocube", "equal-area cube (face list, warped)", "Wan, Wong & Leung 2007 (warp: inverse CDF, Arvo 2001)", 6, 1,
-       true, isocube::isocubeFacesDirToUv, isocube::isocubeFacesUvToDir, isocubeSolidAngle, Wrap::ClampToEdge,
+       true, mapping::isocubeFacesDirToUv, mapping::isocubeFacesUvToDir, isocubeSolidAngle, Wrap::ClampToEdge,
        Wrap::ClampToEdge, "face edges (texel rows of adjacent faces do not line up on some edges)"},
       {"paraboloid", "dual paraboloid, front | back (2n x n)", "Heidrich & Seidel 1998", 2, 1, true, paraboloidDirToUv,
        paraboloidUvToDir, paraboloidTexelSolidAngle, Wrap::ClampToEdge, Wrap::ClampToEdge,
@@ -135,8 +135,8 @@ Image cubeFaceList(const MapSpec& m, const Image& img) {
   for (int f = 0; f < 6; ++f)
     for (int y = 0; y < n; ++y)
       for (int x = 0; x < n; ++x) {
-        glm::vec3 d = cube::cubeFaceToDir(f, 2.0f * (x + 0.5f) / n - 1.0f, 2.0f * (y + 0.5f) / n - 1.0f);
-        const glm::vec2 uv = cube::cubeCrossDirToUv(d);
+        glm::vec3 d = cubeFaceToDir(f, 2.0f * (x + 0.5f) / n - 1.0f, 2.0f * (y + 0.5f) / n - 1.0f);
+        const glm::vec2 uv = mapping::cubeCrossDirToUv(d);
         list.at(f * n + x, y) = img.at(std::min(int(uv.x * img.width), img.width - 1), std::min(int(uv.y * img.height), img.height - 1));
       }
   return list;
@@ -147,7 +147,7 @@ MapImage makeMapImage(const MapSpec& m, Image img, const std::string& name) {
   MapImage mi;
   mi.map = &m;
   if (m.name == "cube" || m.name == "cube-cross" || m.name == "isocube") {
-    mi.cube = cube::CubeTexture::fromFaceList(cubeFaceList(m, img), false);
+    mi.cube = CubeTexture::fromFaceList(cubeFaceList(m, img), false);
     mi.isocubeWarp = m.name == "isocube";
   }
   mi.tex = Texture2D::fromImage(std::move(img), m.wrapS, m.wrapT, false);
@@ -155,7 +155,7 @@ MapImage makeMapImage(const MapSpec& m, Image img, const std::string& name) {
 }
 
 glm::vec3 MapImage::lookup(glm::vec3 dir) const {
-  if (cube) return cube->bilinear(0, isocubeWarp ? isocube::isocubeWarpDir(dir) : dir);
+  if (cube) return cube->bilinear(0, isocubeWarp ? mapping::isocubeWarpDir(dir) : dir);
   return tex.bilinear(0, map->dirToUv(dir));
 }
 
@@ -199,4 +199,4 @@ Image resample(const MapImage& src, const MapSpec& to, int w, int h, const glm::
   return out;
 }
 
-}  // namespace shadelab::maps
+}  // namespace shadelab::mapping

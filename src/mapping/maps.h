@@ -12,7 +12,7 @@
 #include "core/texture.h"
 #include "mapping/cubemap.h"
 
-namespace shadelab::maps {
+namespace shadelab::mapping {
 
 struct MapSpec {
   std::string name;
@@ -50,7 +50,7 @@ Uniformity uniformity(const MapSpec& m, int w, int h);
 struct MapImage {
   const MapSpec* map = nullptr;
   Texture2D tex;
-  std::optional<cube::CubeTexture> cube;
+  std::optional<CubeTexture> cube;
   bool isocubeWarp = false;
   glm::vec3 lookup(glm::vec3 dir) const;
 };
@@ -64,4 +64,4 @@ MapImage makeMapImage(const MapSpec& m, Image img, const std::string& name);
 // frame rotates target-map directions into the source's frame (a sphere map made for a view).
 Image resample(const MapImage& src, const MapSpec& to, int w, int h, const glm::mat3& frame = glm::mat3(1.0f));
 
-}  // namespace shadelab::maps
+}  // namespace shadelab::mapping

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <vector>
 
-namespace shadelab::sphere2d {
+namespace shadelab::mapping {
 
 static constexpr float kPi = 3.14159265358979323846f;
 static constexpr double kPiD = 3.14159265358979323846;
@@ -320,4 +320,4 @@ bool angularUvToDir(glm::vec2 uv, glm::vec3& d) {
   return valid;
 }
 
-}  // namespace shadelab::sphere2d
+}  // namespace shadelab::mapping

@@ -4,7 +4,7 @@
 #pragma once
 #include <glm/glm.hpp>
 
-namespace shadelab::sphere2d {
+namespace shadelab::mapping {
 
 // Dual paraboloid (Heidrich & Seidel 1998): two hemispheres side by side in a 2:1 image, front
 // (+z of the map frame = our -Z, the default view) left, back right. Per half, with
@@ -57,4 +57,4 @@ bool angularUvToDir(glm::vec2 uv, glm::vec3& d);
 // Density pi sin(pi rho) / rho on the unit disc; iterated Gauss over the disc-clipped texel.
 double angularTexelSolidAngle(int i, int j, int w, int h);
 
-}  // namespace shadelab::sphere2d
+}  // namespace shadelab::mapping

@@ -13,9 +13,9 @@ Precomputed precompute(const Environment& env, const ParamValues& p) {
 }
 
 // Greene 1986, "Environment Mapping and Other Applications of World Projections"; GL cube maps; LOD from the reflected footprint (mirror_common.h).
-glm::vec3 cubeMirror(const cube::CubeTexture& map, const Environment& env, glm::vec3 r, glm::vec3 dx, glm::vec3 dy, int n) {
+glm::vec3 cubeMirror(const CubeTexture& map, const Environment& env, glm::vec3 r, glm::vec3 dx, glm::vec3 dy, int n) {
   const glm::vec3 d = env.envFromWorld * r;
-  const float lod = footprintLod(glm::length(glm::cross(dx, dy)), cube::cubeTexelSolidAngleAt(d, float(n)), float(map.maxLevel()));
+  const float lod = footprintLod(glm::length(glm::cross(dx, dy)), mapping::cubeTexelSolidAngleAt(d, float(n)), float(map.maxLevel()));
   return map.sampleLod(d, lod);
 }
 
@@ -23,11 +23,14 @@ CpuShader cpuTwin(const ShadeInputs& in) {
   const glm::vec3 f0 = in.params.vec("reflectance");
   const MirrorFiltering filter = mirrorFiltering(in.params);
   const int n = in.params.integer("size");
-  const cube::CubeTexture* map = &in.pre.cubes.at("u_map");
+  const CubeTexture* map = &in.pre.cubes.at("u_map");
   const Environment* env = &in.env;
   return [=](const Surface& s) {
     return f0 * filteredMirror(s, filter, [&](glm::vec3 r, glm::vec3 dx, glm::vec3 dy) { return cubeMirror(*map, *env, r, dx, dy, n); });
   };
 }
+
+// The pixel's true mean: its footprint supersampled in the source at level 0 (mirror_common.h).
+CpuShader reference(const ShadeInputs& in) { return mirrorReference(in); }
 
 }  // namespace shadelab::twin::cube_mirror

@@ -21,4 +21,7 @@ CpuShader cpuTwin(const ShadeInputs& in) {
   };
 }
 
+// The pixel's true mean: its footprint supersampled in the source at level 0 (mirror_common.h).
+CpuShader reference(const ShadeInputs& in) { return mirrorReference(in); }
+
 }  // namespace shadelab::twin::equirect_mirror

@@ -13,21 +13,24 @@ Precomputed precompute(const Environment& env, const ParamValues& p) {
 }
 
 // Wan, Wong & Leung 2007, "Isocube: Exploiting the Cubemap Hardware" (warp: see mapping/isocube.h); LOD from the reflected footprint (mirror_common.h).
-glm::vec3 isocubeMirror(const cube::CubeTexture& map, const Environment& env, glm::vec3 r, glm::vec3 dx, glm::vec3 dy, int n) {
+glm::vec3 isocubeMirror(const CubeTexture& map, const Environment& env, glm::vec3 r, glm::vec3 dx, glm::vec3 dy, int n) {
   const glm::vec3 d = env.envFromWorld * r;
   const float lod = footprintLod(glm::length(glm::cross(dx, dy)), 4.0f * 3.14159265f / (6.0f * float(n) * float(n)), float(map.maxLevel()));
-  return map.sampleLod(isocube::isocubeWarpDir(d), lod);
+  return map.sampleLod(mapping::isocubeWarpDir(d), lod);
 }
 
 CpuShader cpuTwin(const ShadeInputs& in) {
   const glm::vec3 f0 = in.params.vec("reflectance");
   const MirrorFiltering filter = mirrorFiltering(in.params);
   const int n = in.params.integer("size");
-  const cube::CubeTexture* map = &in.pre.cubes.at("u_map");
+  const CubeTexture* map = &in.pre.cubes.at("u_map");
   const Environment* env = &in.env;
   return [=](const Surface& s) {
     return f0 * filteredMirror(s, filter, [&](glm::vec3 r, glm::vec3 dx, glm::vec3 dy) { return isocubeMirror(*map, *env, r, dx, dy, n); });
   };
 }
+
+// The pixel's true mean: its footprint supersampled in the source at level 0 (mirror_common.h).
+CpuShader reference(const ShadeInputs& in) { return mirrorReference(in); }
 
 }  // namespace shadelab::twin::isocube_mirror

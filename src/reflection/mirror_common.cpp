@@ -23,14 +23,14 @@ float footprintLod(float footprint, float texelSolidAngle, float maxLevel) {
 
 Precomputed precomputeMap(const Environment& env, const std::string& mapName, int n, const std::string& uniform,
                           const glm::mat3& frame) {
-  const maps::MapSpec& eq = maps::findMap("equirect");
-  const maps::MapSpec& to = maps::findMap(mapName);
+  const mapping::MapSpec& eq = mapping::findMap("equirect");
+  const mapping::MapSpec& to = mapping::findMap(mapName);
   // Rotation is applied at lookup time by the frame; the map holds the unrotated environment.
-  const maps::MapImage src = maps::makeMapImage(eq, env.map.levels[0], env.path);
-  Image img = maps::resample(src, to, to.aspectW * n, to.aspectH * n, frame);
+  const mapping::MapImage src = mapping::makeMapImage(eq, env.map.levels[0], env.path);
+  Image img = mapping::resample(src, to, to.aspectW * n, to.aspectH * n, frame);
   Precomputed p;
   if (mapName == "cube" || mapName == "isocube") {
-    p.cubes[uniform] = cube::CubeTexture::fromFaceList(img, true);
+    p.cubes[uniform] = CubeTexture::fromFaceList(img, true);
     p.floats["u_mapMaxLevel"] = float(p.cubes[uniform].maxLevel());
   } else {
     p.textures[uniform] = Texture2D::fromImage(std::move(img), to.wrapS, to.wrapT, true);
@@ -85,12 +85,12 @@ SplitSource splitSource(const Texture2D& map, size_t maxBright) {
       bright.pixels[k] = src.pixels[k] - kept;
       // The texel's bilinear weight is non-zero within one texel of its centre (GL rules).
       const glm::vec2 c((i + 0.5f) / w, (j + 0.5f) / h);
-      const glm::vec3 d = equirect::equirectUvToDir(c);
+      const glm::vec3 d = mapping::equirectUvToDir(c);
       float reach = 0.0f;
       for (int dj = -1; dj <= 1; ++dj)
         for (int di = -1; di <= 1; ++di) {
           const glm::vec2 q(c.x + di / float(w), std::clamp(c.y + dj / float(h), 0.0f, 1.0f));
-          reach = std::max(reach, std::acos(std::clamp(glm::dot(d, equirect::equirectUvToDir(q)), -1.0f, 1.0f)));
+          reach = std::max(reach, std::acos(std::clamp(glm::dot(d, mapping::equirectUvToDir(q)), -1.0f, 1.0f)));
         }
       s.dirs.push_back(d);
       s.chords.push_back(chordOf(1.1f * reach + 1e-5f));
@@ -125,7 +125,7 @@ CpuShader mirrorReference(const ShadeInputs& in) {
     glm::vec3 rest(0.0f);
     for (int j = 0; j < k; ++j)
       for (int i = 0; i < k; ++i)
-        rest += sp.rest.bilinear(0, equirect::equirectDirToUv(dirAt((i + 0.5f) / k - 0.5f, (j + 0.5f) / k - 0.5f)));
+        rest += sp.rest.bilinear(0, mapping::equirectDirToUv(dirAt((i + 0.5f) / k - 0.5f, (j + 0.5f) / k - 0.5f)));
     rest /= float(k * k);
     if (sp.dirs.empty()) return f0 * rest;
     // The bright texels whose support can meet the footprint (a cone through 5 x 5 of its points).
@@ -152,7 +152,7 @@ CpuShader mirrorReference(const ShadeInputs& in) {
         if (!hit) continue;
         for (int j = 0; j < sub; ++j)
           for (int i = 0; i < sub; ++i)
-            bright += sp.bright.bilinear(0, equirect::equirectDirToUv(dirAt(a0 + (i + 0.5f) * cw / sub, b0 + (j + 0.5f) * cw / sub)));
+            bright += sp.bright.bilinear(0, mapping::equirectDirToUv(dirAt(a0 + (i + 0.5f) * cw / sub, b0 + (j + 0.5f) * cw / sub)));
       }
     return f0 * (rest + bright / float(cells * cells * sub * sub));
   };

@@ -14,10 +14,13 @@ Precomputed precompute(const Environment& env, const ParamValues& p) {
 
 // Clarberg 2008, "Fast Equal-Area Mapping of the (Hemi)Sphere using SIMD"; LOD from the reflected footprint (mirror_common.h).
 glm::vec3 octahedralEqualAreaMirror(const Texture2D& map, const glm::mat3& toMap, glm::vec3 r, glm::vec3 dx, glm::vec3 dy, int n) {
-  static constexpr AtlasMap kMap{sphere2d::octahedralEqualAreaDirToUv, [](glm::vec3, float n) { return 4.0f * 3.14159265f / (n * n); }};
+  static constexpr AtlasMap kMap{mapping::octahedralEqualAreaDirToUv, [](glm::vec3, float n) { return 4.0f * 3.14159265f / (n * n); }};
   return atlasMirror(map, kMap, toMap, r, dx, dy, n);
 }
 
 CpuShader cpuTwin(const ShadeInputs& in) { return atlasMirrorTwin(in, octahedralEqualAreaMirror); }
+
+// The pixel's true mean: its footprint supersampled in the source at level 0 (mirror_common.h).
+CpuShader reference(const ShadeInputs& in) { return mirrorReference(in); }
 
 }  // namespace shadelab::twin::octahedral_ea_mirror

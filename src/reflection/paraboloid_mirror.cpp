@@ -14,10 +14,13 @@ Precomputed precompute(const Environment& env, const ParamValues& p) {
 
 // Heidrich & Seidel 1998, "View-independent Environment Maps"; LOD from the reflected footprint (mirror_common.h).
 glm::vec3 paraboloidMirror(const Texture2D& map, const glm::mat3& toMap, glm::vec3 r, glm::vec3 dx, glm::vec3 dy, int n) {
-  static constexpr AtlasMap kMap{sphere2d::paraboloidDirToUv, sphere2d::paraboloidTexelSolidAngleAt};
+  static constexpr AtlasMap kMap{mapping::paraboloidDirToUv, mapping::paraboloidTexelSolidAngleAt};
   return atlasMirror(map, kMap, toMap, r, dx, dy, n);
 }
 
 CpuShader cpuTwin(const ShadeInputs& in) { return atlasMirrorTwin(in, paraboloidMirror); }
+
+// The pixel's true mean: its footprint supersampled in the source at level 0 (mirror_common.h).
+CpuShader reference(const ShadeInputs& in) { return mirrorReference(in); }
 
 }  // namespace shadelab::twin::paraboloid_mirror

@@ -1,7 +1,7 @@
 // The one path from a config to a render job (render, compare, eval, bench, advise, view), and
 // the pixels an error figure is measured over.
 #pragma once
-#include "core/config.h"
+#include "config/config.h"
 #include "core/diff.h"
 #include "render/frame.h"
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "core/config.h"
+#include "config/config.h"
 #include "core/diff.h"
 #include "core/image.h"
 #include "technique/registry.h"

@@ -16,13 +16,13 @@ BandLimited bandLimitedMap(const Image& latlong, int order, sh::Window window) {
   BandLimited out{Image(w, h), 0};
   std::vector<double> cosT(size_t(w) * order), sinT(size_t(w) * order);
   for (int i = 0; i < w; ++i) {
-    const glm::vec3 d = equirect::equirectUvToDir({(i + 0.5f) / w, 0.5f});
+    const glm::vec3 d = mapping::equirectUvToDir({(i + 0.5f) / w, 0.5f});
     const double phi = std::atan2(double(d.x), double(d.z));  // SH x = lab z, SH y = lab x
     for (int m = 0; m < order; ++m) cosT[size_t(i) * order + m] = std::cos(m * phi), sinT[size_t(i) * order + m] = std::sin(m * phi);
   }
 #pragma omp parallel for schedule(dynamic, 4)
   for (int j = 0; j < h; ++j) {
-    const double y = equirect::equirectUvToDir({0.5f / w, (j + 0.5f) / h}).y;
+    const double y = mapping::equirectUvToDir({0.5f / w, (j + 0.5f) / h}).y;
     // The basis at phi = 0 (lab (0, cos theta, sin theta)): Q_l,m for m >= 0, in double.
     const double st = std::sqrt(std::max(0.0, 1.0 - y * y));
     std::vector<float> q(n);

@@ -2,11 +2,23 @@
 // 0..L-1), optionally windowed (Hann, Lanczos; Sloan 2008), so that the background and every
 // mirror, on both render paths, show the same band-limited radiance and its ringing.
 #pragma once
-#include "core/config.h"
+#include <string>
+
 #include "scene/environment.h"
 #include "sh/sh.h"
 
 namespace shadelab {
+
+// The config's [environment] (config/config.h reads it).
+struct EnvironmentSettings {
+  std::string file;        // resolved: relative to the config file, or to the cwd for flags
+  float rotation = 0.0f;   // degrees about +Y
+  float exposure = 0.0f;   // EV: scales the radiance the techniques see
+  // Band-limited: 0 the map as is, else its SH reconstruction
+  // of this order (1..32) with the window, for the background and every technique.
+  int shOrder = 0;
+  sh::Window shWindow = sh::Window::None;
+};
 
 // Projects env's map (exact texel solid angles, sh::project), windows the coefficients, and
 // returns a lat-long map of height max(128, 16 order) (the reconstruction is smooth: 16 rows per

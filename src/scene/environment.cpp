@@ -11,10 +11,10 @@ namespace shadelab {
 
 glm::vec3 Environment::environmentRadiance(glm::vec3 dir, glm::vec3 ddx, glm::vec3 ddy) const {
   const glm::vec3 d = envFromWorld * dir;
-  const glm::vec2 uvdx = equirect::equirectUvDifferential(d, envFromWorld * ddx);
-  const glm::vec2 uvdy = equirect::equirectUvDifferential(d, envFromWorld * ddy);
+  const glm::vec2 uvdx = mapping::equirectUvDifferential(d, envFromWorld * ddx);
+  const glm::vec2 uvdy = mapping::equirectUvDifferential(d, envFromWorld * ddy);
   const float lod = lodFromUvDerivatives(uvdx, uvdy, glm::vec2(map.width(), map.height()), map.maxLevel());
-  return map.sampleLod(equirect::equirectDirToUv(d), lod);
+  return map.sampleLod(mapping::equirectDirToUv(d), lod);
 }
 
 Environment makeEnvironment(Image img, float rotationDeg, float exposureEV, std::string name) {

@@ -115,7 +115,7 @@ struct Azimuths {
 
 Azimuths azimuths(int w, const glm::mat3& worldFromMap) {
   auto phi = [&](int i) {
-    const glm::dvec3 d = toShAxes(glm::dvec3(worldFromMap * equirect::equirectUvToDir({(i + 0.5f) / w, 0.5f})));
+    const glm::dvec3 d = toShAxes(glm::dvec3(worldFromMap * mapping::equirectUvToDir({(i + 0.5f) / w, 0.5f})));
     return std::atan2(d.y, d.x);
   };
   Azimuths a;
@@ -257,7 +257,7 @@ Coeffs project(const Image& img, int order, const glm::mat3& worldFromMap, Azimu
       } else {
         rowSumsDouble(row, w, order, az, rowSum.data());
       }
-      const double theta = (j + 0.5) * kPi / h, dw = equirect::equirectTexelSolidAngle(j, w, h);
+      const double theta = (j + 0.5) * kPi / h, dw = mapping::equirectTexelSolidAngle(j, w, h);
       // The row's Legendre factors: the recurrence at (x, y) = (sin theta, 0) gives
       // Pbar_l^m sin^m theta (times sqrt2 for m > 0) in its cos slot.
       forEachBasis<double>(order, std::sin(theta), 0.0, std::cos(theta), [&](int l, int m, double v) {
@@ -280,9 +280,9 @@ Coeffs projectReference(const Image& img, int order, const glm::mat3& worldFromM
   checkOrder(order);
   Coeffs out(coeffCount(order), glm::dvec3(0.0));
   for (int j = 0; j < img.height; ++j) {
-    const double dw = equirect::equirectTexelSolidAngle(j, img.width, img.height);
+    const double dw = mapping::equirectTexelSolidAngle(j, img.width, img.height);
     for (int i = 0; i < img.width; ++i) {
-      const glm::dvec3 d = worldFromMap * equirect::equirectUvToDir({(i + 0.5f) / img.width, (j + 0.5f) / img.height});
+      const glm::dvec3 d = worldFromMap * mapping::equirectUvToDir({(i + 0.5f) / img.width, (j + 0.5f) / img.height});
       for (int l = 0; l < order; ++l)
         for (int m = -l; m <= l; ++m) out[index(l, m)] += dw * basisReference(l, m, d) * glm::dvec3(img.at(i, j));
     }

@@ -8,7 +8,7 @@
 
 #include "core/params.h"
 #include "core/texture.h"
-#include "mapping/cubemap.h"
+#include "core/cube_texture.h"
 #include "scene/environment.h"
 #include "scene/lights.h"
 #include "scene/scene.h"
@@ -25,7 +25,7 @@ float quantityToRadiance(Quantity q);
 // (uniforms), keyed by their GLSL uniform names.
 struct Precomputed {
   std::map<std::string, Texture2D> textures;       // sampler2D
-  std::map<std::string, cube::CubeTexture> cubes;  // samplerCube
+  std::map<std::string, CubeTexture> cubes;  // samplerCube
   std::map<std::string, glm::vec3> vec3s;
   std::map<std::string, float> floats;
   std::map<std::string, std::vector<glm::vec3>> vec3Arrays;  // uniform vec3 name[N]: the first size() set

@@ -1,4 +1,4 @@
-// libFuzzer harness: the config loader with --set overrides (core/config.cpp). Input: a TOML
+// libFuzzer harness: the config loader with --set overrides (config/config.cpp). Input: a TOML
 // file, then optionally "\n%%\n" and one override per line. Any Error is a clean refusal; any
 // other exception, a crash, or a loaded config with a non-finite or out-of-range value is a bug.
 #include <cmath>
@@ -9,7 +9,7 @@
 #include <string>
 #include <unistd.h>
 
-#include "core/config.h"
+#include "config/config.h"
 #include "core/error.h"
 #include "core/limits.h"
 

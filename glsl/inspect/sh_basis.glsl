@@ -1,5 +1,5 @@
 // One spherical harmonic Y_l^m on the object, as a signed (diverging) colour map. C++ twin:
-// src/maps/sh_basis.cpp. Convention of src/sh/sh.h: real orthonormal SH, no Condon-Shortley
+// src/inspect/sh_basis.cpp. Convention of src/sh/sh.h: real orthonormal SH, no Condon-Shortley
 // phase, SH axes (x, y, z) = lab (z, x, y) (the SH pole is the lab's up):
 //   Y_l^m = sqrt2 K_l^|m| P_l^|m|(cos theta) {cos m phi (m > 0), sin |m| phi (m < 0)}, Y_l^0 = K_l^0 P_l(cos theta); complex: K_l^|m| P_l^|m|(cos theta) e^(i m phi)
 #include "common/colormap.glsl"

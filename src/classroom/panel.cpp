@@ -8,11 +8,11 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "app/view_app.h"
+#include "classroom/view_app.h"
 #include "core/colormap.h"
 #include "core/error.h"
 
-namespace shadelab::app {
+namespace shadelab::classroom {
 namespace {
 
 const ImVec4 kRed(1.0f, 0.45f, 0.4f, 1.0f), kGreen(0.5f, 0.9f, 0.5f, 1.0f), kDim(0.65f, 0.65f, 0.7f, 1.0f);
@@ -340,4 +340,4 @@ void ViewApp::drawLabels() {
   }
 }
 
-}  // namespace shadelab::app
+}  // namespace shadelab::classroom

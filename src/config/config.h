@@ -9,9 +9,9 @@
 
 #include "core/image.h"
 #include "core/params.h"
+#include "scene/band_limit.h"
 #include "scene/lights.h"
 #include "scene/scene.h"
-#include "sh/sh.h"
 
 namespace shadelab {
 
@@ -20,16 +20,6 @@ struct OutputSettings {
   std::vector<std::string> formats{"png", "exr"};
   float exposure = 0.0f;  // EV, display only
   ToneMap tonemap = ToneMap::Aces;
-};
-
-struct EnvironmentSettings {
-  std::string file;        // resolved: relative to the config file, or to the cwd for flags
-  float rotation = 0.0f;   // degrees about +Y
-  float exposure = 0.0f;   // EV: scales the radiance the techniques see
-  // Band-limited environment (scene/band_limit.h): 0 the map as is, else its SH reconstruction
-  // of this order (1..32) with the window, for the background and every technique.
-  int shOrder = 0;
-  sh::Window shWindow = sh::Window::None;
 };
 
 // A lesson (config/lessons/*.toml): a slide's title and the caption the app shows with it.

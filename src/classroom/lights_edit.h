@@ -7,7 +7,7 @@
 
 #include "scene/lights.h"
 
-namespace shadelab::app {
+namespace shadelab::classroom {
 
 // [[lights]] tables as config/default.toml writes them: color in [0, 1] times the strength.
 std::string lightsToml(const std::vector<Light>& lights);
@@ -23,4 +23,4 @@ ArcPlace arcPlace(const Light& L, glm::vec3 p, glm::vec3 n);
 // Moves L along its arc about p: the same distance and azimuth, theta + deltaDeg (kept in [0, 180]).
 void moveOnArc(Light& L, glm::vec3 p, glm::vec3 n, float deltaDeg);
 
-}  // namespace shadelab::app
+}  // namespace shadelab::classroom

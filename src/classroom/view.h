@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-namespace shadelab::app {
+namespace shadelab::classroom {
 
 struct ViewOptions {
   std::string config;                  // the TOML config, watched for edits
@@ -24,4 +24,4 @@ struct ViewOptions {
 // Error when it cannot start (no display, unreadable config, no GL 3.3).
 int runView(const ViewOptions& options);
 
-}  // namespace shadelab::app
+}  // namespace shadelab::classroom

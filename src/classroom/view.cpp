@@ -1,4 +1,4 @@
-#include "app/view.h"
+#include "classroom/view.h"
 
 #include <glad/gl.h>
 #define GLFW_INCLUDE_NONE
@@ -12,12 +12,12 @@
 #include <csignal>
 #include <cstdio>
 
-#include "app/view_app.h"
+#include "classroom/view_app.h"
 #include "core/error.h"
 #include "gl/resources.h"
 #include "render/job.h"
 
-namespace shadelab::app {
+namespace shadelab::classroom {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
@@ -460,4 +460,4 @@ int runView(const ViewOptions& options) {
   return app.run();
 }
 
-}  // namespace shadelab::app
+}  // namespace shadelab::classroom

@@ -1,6 +1,6 @@
 // Texel density of a map on the sphere, as a heatmap: how much solid angle one texel covers
 // where the normal points, against the map's mean (4 pi / texels). GLSL twin:
-// glsl/maps/texel_density.glsl.
+// glsl/inspect/texel_density.glsl.
 #include <cmath>
 
 #include "core/diff.h"

@@ -1,4 +1,4 @@
-#include "app/state.h"
+#include "classroom/state.h"
 #include "scene/band_limit.h"
 
 #include "render/job.h"
@@ -9,7 +9,7 @@
 #include "core/error.h"
 #include "technique/registry.h"
 
-namespace shadelab::app {
+namespace shadelab::classroom {
 namespace fs = std::filesystem;
 
 Orbit Orbit::from(const Camera& c) {
@@ -132,4 +132,4 @@ std::vector<std::string> shippedEnvironments() {
   return out;
 }
 
-}  // namespace shadelab::app
+}  // namespace shadelab::classroom

@@ -1,4 +1,4 @@
-#include "app/lights_edit.h"
+#include "classroom/lights_edit.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +10,7 @@
 
 #include "core/error.h"
 
-namespace shadelab::app {
+namespace shadelab::classroom {
 namespace {
 std::string vec(glm::vec3 v) {
   char b[128];
@@ -85,4 +85,4 @@ void moveOnArc(Light& L, glm::vec3 p, glm::vec3 n, float deltaDeg) {
   L.position = p + d * (std::cos(theta) * n + std::sin(theta) * h);
 }
 
-}  // namespace shadelab::app
+}  // namespace shadelab::classroom

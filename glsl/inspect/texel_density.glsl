@@ -1,4 +1,4 @@
-// Texel density of a map on the sphere, as a heatmap. C++ twin: src/maps/texel_density.cpp.
+// Texel density of a map on the sphere, as a heatmap. C++ twin: src/inspect/texel_density.cpp.
 //   colour = turbo((log2(dOmega_texel(n) / (4 pi / texels)) + 2) / 4), as linear radiance
 uniform int u_map;  // equirect, sinusoidal, spheremap, cube, isocube, paraboloid, octahedral, octahedral-ea
 

@@ -7,11 +7,11 @@
 #include <cmath>
 #include <cstdio>
 
-#include "app/lights_edit.h"
-#include "app/view_app.h"
+#include "classroom/lights_edit.h"
+#include "classroom/view_app.h"
 #include "core/error.h"
 
-namespace shadelab::app {
+namespace shadelab::classroom {
 
 // The point the arc figures are for: the object's top (normal +Y), where the seed is taught.
 static void arcPoint(const LabState& s, glm::vec3& p, glm::vec3& n) {
@@ -125,4 +125,4 @@ void ViewApp::panelLights() {
   }
 }
 
-}  // namespace shadelab::app
+}  // namespace shadelab::classroom

@@ -9,11 +9,11 @@
 #include <string>
 #include <vector>
 
-#include "core/config.h"
+#include "config/config.h"
 #include "render/frame.h"
 #include "technique/registry.h"
 
-namespace shadelab::app {
+namespace shadelab::classroom {
 
 // Orbit about the config camera's target: yaw about +Y, pitch from the horizon, distance.
 struct Orbit {
@@ -84,4 +84,4 @@ struct LabState {
 // The maps shipped in media/world (the environment chooser's list).
 std::vector<std::string> shippedEnvironments();
 
-}  // namespace shadelab::app
+}  // namespace shadelab::classroom

@@ -1,4 +1,4 @@
-#include "app/progressive.h"
+#include "classroom/progressive.h"
 
 #include <cmath>
 #include <condition_variable>
@@ -7,7 +7,7 @@
 #include "core/error.h"
 #include "render/cpu_frame.h"
 
-namespace shadelab::app {
+namespace shadelab::classroom {
 
 struct ProgressiveRender::Shared {
   RenderJob job;
@@ -140,4 +140,4 @@ std::string ProgressiveRender::error() const {
   return run_->error;
 }
 
-}  // namespace shadelab::app
+}  // namespace shadelab::classroom

@@ -6,10 +6,10 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "app/view_app.h"
+#include "classroom/view_app.h"
 #include "core/error.h"
 
-namespace shadelab::app {
+namespace shadelab::classroom {
 namespace fs = std::filesystem;
 
 // The next or previous lesson after the config shown (the first when it is none of them): it
@@ -52,4 +52,4 @@ void ViewApp::panelLesson() {
   ImGui::Separator();
 }
 
-}  // namespace shadelab::app
+}  // namespace shadelab::classroom

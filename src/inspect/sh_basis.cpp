@@ -1,5 +1,5 @@
 // One spherical harmonic Y_l^m on the object, as a signed (diverging) colour map. GLSL twin:
-// glsl/maps/sh_basis.glsl. Convention of src/sh/sh.h (no Condon-Shortley phase, SH axes
+// glsl/inspect/sh_basis.glsl. Convention of src/sh/sh.h (no Condon-Shortley phase, SH axes
 // (x, y, z) = lab (z, x, y)); `eval` reports the signed value (valueTwin), not the colour.
 #include <algorithm>
 #include <cmath>

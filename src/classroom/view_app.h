@@ -5,14 +5,14 @@
 #include <optional>
 #include <string>
 
-#include "app/progressive.h"
-#include "app/state.h"
-#include "app/view.h"
+#include "classroom/progressive.h"
+#include "classroom/state.h"
+#include "classroom/view.h"
 #include "core/diff.h"
 #include "gl/shader.h"
 #include "gl/window.h"
 
-namespace shadelab::app {
+namespace shadelab::classroom {
 
 inline constexpr int kGap = 8, kLabel = 20;  // pixels between views; a view's label strip
 
@@ -113,4 +113,4 @@ class ViewApp {
   bool lightsEdited_ = false;   // edits not yet saved into the config
 };
 
-}  // namespace shadelab::app
+}  // namespace shadelab::classroom

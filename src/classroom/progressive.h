@@ -14,7 +14,7 @@
 
 #include "render/frame.h"
 
-namespace shadelab::app {
+namespace shadelab::classroom {
 
 struct Progress {
   uint64_t version = 0;           // the state version it renders
@@ -49,4 +49,4 @@ class ProgressiveRender {
   std::vector<std::shared_ptr<Shared>> retired_;  // cancelled, maybe still finishing a row
 };
 
-}  // namespace shadelab::app
+}  // namespace shadelab::classroom
