@@ -79,3 +79,32 @@ TEST_CASE("image codecs: truncated PNG and HDR - and writes through the plug-in 
   CHECK(errorOf([&] { writeExr(img, dir + "/x.nosuchformat"); }).find(dir + "/x.nosuchformat: ") == 0);
   CHECK(!std::filesystem::exists(dir + "/.x.partial.nosuchformat"));
 }
+
+TEST_CASE("image codecs: packed half and float (the browser build's maps) - round trip, truncated, out of range") {
+  const std::string dir = test::tmpDir("image-packed");
+  Image img(3, 2);
+  for (int i = 0; i < 6; ++i) img.pixels[size_t(i)] = glm::vec3(0.25f * i, 1000.0f + i, 1.0f / (i + 1));
+  writeExr(img, dir + "/a.slf");
+  writeExr(img, dir + "/a.slh");
+  const Image f = readImage(dir + "/a.slf"), h = readImage(dir + "/a.slh");
+  REQUIRE(f.width == 3);
+  REQUIRE(h.height == 2);
+  for (size_t i = 0; i < 6; ++i)
+    for (int c = 0; c < 3; ++c) {
+      CHECK(f.pixels[i][c] == img.pixels[i][c]);                                              // exact
+      CHECK(std::fabs(h.pixels[i][c] - img.pixels[i][c]) <= img.pixels[i][c] * 0x1p-11f);  // half: 11 bits
+    }
+  // Half-float EXR texels pack losslessly (the shipped maps are half floats).
+  const Image city = readImage(std::string(SHADELAB_SOURCE_DIR) + "/media/world/studio.exr");
+  writeExr(city, dir + "/studio.slh");
+  const Image packed = readImage(dir + "/studio.slh");
+  CHECK(packed.pixels == city.pixels);
+  const std::string bytes = fileBytes(dir + "/a.slh");
+  std::ofstream(dir + "/short.slh", std::ios::binary) << bytes.substr(0, bytes.size() - 2);
+  CHECK(errorOf([&] { readImage(dir + "/short.slh"); }).find("short.slh: truncated packed image") != std::string::npos);
+  std::ofstream(dir + "/head.slh", std::ios::binary) << bytes.substr(0, 9);
+  CHECK(errorOf([&] { readImage(dir + "/head.slh"); }).find("head.slh: truncated packed image header") != std::string::npos);
+  Image big(1, 1);
+  big.pixels[0] = glm::vec3(1e6f);
+  CHECK(errorOf([&] { writeExr(big, dir + "/big.slh"); }).find("exceeds the half-float range") != std::string::npos);
+}

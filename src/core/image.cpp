@@ -48,6 +48,7 @@ std::unique_ptr<codec::Decoder> codec::openDecoder(const std::string& path) {
   if (starts("\x76\x2f\x31\x01", 4)) return openExr(path);
   if (starts("\x89PNG\r\n\x1a\n", 8)) return openPng(path);
   if (starts("#?RADIANCE", 10) || starts("#?RGBE", 6)) return openHdr(path);
+  if (starts("SLH1", 4) || starts("SLF1", 4)) return openPacked(path);
   return openOiio(path);  // TIFF, JPEG, OpenEXR's cousins...: OpenImageIO, loaded now
 }
 
@@ -141,7 +142,9 @@ static void writeAtomically(const std::string& path, const std::function<void(co
 void writeExr(const Image& img, const std::string& path) {
   const float* rgb = reinterpret_cast<const float*>(img.pixels.data());
   writeAtomically(path, [&](const std::string& file) {
-    if (lowerExtension(path) == ".exr") codec::writeExrRgb(file, path, img.width, img.height, rgb);
+    const std::string ext = lowerExtension(path);
+    if (ext == ".exr") codec::writeExrRgb(file, path, img.width, img.height, rgb);
+    else if (ext == ".slh" || ext == ".slf") codec::writePackedRgb(file, path, img.width, img.height, rgb, ext == ".slh");
     else codec::writeOiio(file, path, img.width, img.height, true, rgb);
   });
 }

@@ -35,11 +35,15 @@ std::unique_ptr<Decoder> openExr(const std::string& path);
 std::unique_ptr<Decoder> openPng(const std::string& path);
 std::unique_ptr<Decoder> openHdr(const std::string& path);
 std::unique_ptr<Decoder> openOiio(const std::string& path);  // the plug-in
+// The lab's packed half/float RGB (core/image_packed.cpp), what the browser build loads.
+std::unique_ptr<Decoder> openPacked(const std::string& path);
 
 // Encoders write the whole file at `file`; `name` is the path the user asked for (named in
 // errors, and its extension picks OpenImageIO's writer). They throw Error on failure.
 void writeExrRgb(const std::string& file, const std::string& name, int w, int h, const float* rgb);
 void writePngRgb8(const std::string& file, const std::string& name, int w, int h, const uint8_t* rgb);
+// Packed RGB (.slh half floats, .slf 32-bit floats); throws when a texel exceeds the half range.
+void writePackedRgb(const std::string& file, const std::string& name, int w, int h, const float* rgb, bool half);
 // Any format OpenImageIO writes, through the plug-in: float data (exr-like) or 8-bit.
 void writeOiio(const std::string& file, const std::string& name, int w, int h, bool isFloat, const void* rgb);
 
