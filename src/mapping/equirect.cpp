@@ -1,5 +1,6 @@
 #include "mapping/equirect.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/conventions.h"

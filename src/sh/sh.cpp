@@ -188,12 +188,32 @@ glm::dvec3 evaluate(const Coeffs& c, glm::dvec3 dir) {
   return e;
 }
 
+// P_l^m(x) without the Condon-Shortley phase, as libstdc++'s std::assoc_legendre; libc++ (the
+// browser build's) has no C++17 special functions, so there the textbook recurrence in m, then l
+// (Press et al., Numerical Recipes 6.8).
+static double assocLegendre(unsigned l, unsigned m, double x) {
+#if defined(__GLIBCXX__)
+  return std::assoc_legendre(l, m, x);
+#else
+  double pmm = 1, f = 1;
+  const double s = std::sqrt((1 - x) * (1 + x));
+  for (unsigned i = 1; i <= m; ++i) pmm *= f * s, f += 2;
+  if (l == m) return pmm;
+  double pm1 = x * (2 * m + 1) * pmm;
+  for (unsigned k = m + 2; k <= l; ++k) {
+    const double p = (x * (2 * k - 1) * pm1 - (k + m - 1) * pmm) / (k - m);
+    pmm = pm1, pm1 = p;
+  }
+  return pm1;
+#endif
+}
+
 double basisReference(int l, int m, glm::dvec3 dir) {
   const glm::dvec3 d = toShAxes(glm::normalize(dir));
   const double theta = std::acos(std::clamp(d.z, -1.0, 1.0)), phi = std::atan2(d.y, d.x);
   const int am = std::abs(m);
   const double k = std::sqrt((2 * l + 1) / (4 * kPi) * std::exp(std::lgamma(l - am + 1.0) - std::lgamma(l + am + 1.0)));
-  const double p = std::assoc_legendre(unsigned(l), unsigned(am), std::cos(theta));
+  const double p = assocLegendre(unsigned(l), unsigned(am), std::cos(theta));
   if (m == 0) return k * p;
   return std::sqrt(2.0) * k * p * (m > 0 ? std::cos(am * phi) : std::sin(am * phi));
 }
