@@ -73,8 +73,8 @@ ViewApp::ViewApp(const ViewOptions& o) : options_(o) {
   renderer_ = std::make_unique<GlRenderer>(*window_);
   status_.device = window_->description();
   const gl::ShaderLoader& loader = renderer_->loader();
-  viewProgram_ = std::make_unique<gl::Program>(loader.load("common/fullscreen_vs.glsl", gl::Api::Gl33Core),
-                                               loader.load("common/view_fs.glsl", gl::Api::Gl33Core));
+  viewProgram_ = std::make_unique<gl::Program>(loader.load("common/fullscreen_vs.glsl", window_->api()),
+                                               loader.load("common/view_fs.glsl", window_->api()));
   triangle_ = std::make_unique<gl::FullscreenTriangle>();
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
@@ -86,7 +86,7 @@ ViewApp::ViewApp(const ViewOptions& o) : options_(o) {
     static_cast<ViewApp*>(glfwGetWindowUserPointer(w))->onKey(key, action);
   });
   ImGui_ImplGlfw_InitForOpenGL(window_->window(), true);
-  ImGui_ImplOpenGL3_Init("#version 330 core");
+  ImGui_ImplOpenGL3_Init(window_->api() == gl::Api::Gles30 ? "#version 300 es" : "#version 330 core");
   configWatch_.watch({o.config});
   watchShaders();
   lastGood_ = state_.technique;
@@ -388,14 +388,20 @@ void ViewApp::frame() {
   // Idle (nothing changed last frame, no reference rendering): sleep until an event or 0.2 s,
   // which still polls the watched files 5 times a second.
   const bool idle = !state_.continuous && !busy_ && !progressive_.running();
+#ifdef __EMSCRIPTEN__
+  (void)idle;  // the browser's timer paces the frames (app/web/web_main.cpp)
+#else
   if (idle) glfwWaitEventsTimeout(0.2);
   else glfwPollEvents();
+#endif
   busy_ = false;
   const auto t0 = Clock::now();
   reloadConfig();
   reloadShaders();
   ImGui_ImplOpenGL3_NewFrame();
   ImGui_ImplGlfw_NewFrame();
+  // A clock that stands still (headless Chromium's virtual time) gives ImGui no time step.
+  if (ImGui::GetIO().DeltaTime <= 0) ImGui::GetIO().DeltaTime = 1.0f / 60.0f;
   ImGui::NewFrame();
   handleInput();
   if (frameCount_ < options_.keys.size()) keyAction(options_.keys[frameCount_]);  // one scripted key a frame
@@ -420,6 +426,14 @@ void ViewApp::frame() {
     }
   }
   frameStart_ = t0;
+}
+
+void ViewApp::step() {
+  frame();
+  window_->swapBuffers();
+  pushTime(frameTimes_, msSince(frameStart_));
+  status_.renderMs = median(renderTimes_);
+  status_.frameMs = median(frameTimes_);
 }
 
 int ViewApp::run() {

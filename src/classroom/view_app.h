@@ -43,6 +43,15 @@ class ViewApp {
   explicit ViewApp(const ViewOptions& o);
   ~ViewApp();
   int run();
+  // One frame of run()'s loop without blocking: the browser build's timer calls it (app/web).
+  void step();
+  // What the browser build's test mode reads back: the technique's float image, and whether it
+  // shows the current state.
+  const Image& techniqueImage() const { return techniqueImage_; }
+  bool techniqueImageCurrent() const { return techniqueImageVersion_ == state_.version; }
+  const LabState& state() const { return state_; }
+  gl::ShaderLoader& shaderLoader() { return renderer_->loader(); }
+  void selectTechnique(size_t index);
   void onKey(int key, int action);  // GLFW's key callback
 
   // panel.cpp
@@ -76,7 +85,6 @@ class ViewApp {
   Layout layout() const;  // framebuffer pixels
   float pixelScale() const;
   void screenshot(const std::string& path, const std::string& region);
-  void selectTechnique(size_t index);
   void watchShaders();
 
   ViewOptions options_;

@@ -12,9 +12,13 @@ namespace shadelab::gl {
 namespace {
 
 std::string glfwReason() {
+#ifdef __EMSCRIPTEN__
+  return "the browser gave no WebGL 2 context";  // emscripten's GLFW has no glfwGetError
+#else
   const char* d = nullptr;
   const int code = glfwGetError(&d);
   return code == GLFW_NO_ERROR ? "no reason given" : (d ? d : "GLFW error " + std::to_string(code));
+#endif
 }
 
 std::string glString(GLenum e) {
@@ -28,6 +32,17 @@ WindowContext::WindowContext(int width, int height, const std::string& title) {
   if (!glfwInit())
     throw Error("window: cannot start GLFW (" + glfwReason() +
                 "); is there a display? Without one, run under xvfb-run");
+#ifdef __EMSCRIPTEN__
+  // The browser build (app/web): GLFW on a canvas with a WebGL 2 context, i.e. OpenGL ES 3.0,
+  // whose functions emscripten links directly (no loader).
+  api_ = Api::Gles30;
+  glfwWindowHint(GLFW_CLIENT_API, GLFW_OPENGL_ES_API);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 0);
+  window_ = glfwCreateWindow(width, height, title.c_str(), nullptr, nullptr);
+  if (!window_) throw Error("window: cannot open a WebGL 2 canvas (" + glfwReason() + ")");
+  makeCurrent();
+#else
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
@@ -49,6 +64,7 @@ WindowContext::WindowContext(int width, int height, const std::string& title) {
     throw Error("window: asked for OpenGL 3.3 core, loading its functions failed");
   }
   glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);  // as the offscreen GL 3.3 contexts (gl/context.cpp)
+#endif
   description_ = "window (GLFW " + std::string(glfwGetVersionString()).substr(0, 5) + "): " + glString(GL_VERSION) +
                  " on " + glString(GL_RENDERER);
 }

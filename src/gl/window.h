@@ -1,4 +1,4 @@
-// A window's GL 3.3 core context (GLFW), so that GlRenderer renders inside the classroom app,
+// A window's GL 3.3 core context (GLFW; in the browser build a WebGL 2 = GLES 3.0 canvas), so that GlRenderer renders inside the classroom app,
 // and the GL pieces the app shows with: float images as textures, the window's pixels read back.
 #pragma once
 #include <memory>
@@ -20,7 +20,7 @@ class WindowContext final : public Context {
   ~WindowContext() override;
   WindowContext(const WindowContext&) = delete;
   WindowContext& operator=(const WindowContext&) = delete;
-  Api api() const override { return Api::Gl33Core; }
+  Api api() const override { return api_; }
   void makeCurrent() override;
   GLFWwindow* window() const { return window_; }
   bool shouldClose() const;
@@ -30,6 +30,7 @@ class WindowContext final : public Context {
   static void monitorSize(int& w, int& h);
  private:
   GLFWwindow* window_ = nullptr;
+  Api api_ = Api::Gl33Core;
 };
 
 // An RGB float image as a GL texture (nearest filtering, the image's top row at the top).
