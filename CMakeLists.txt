@@ -22,6 +22,13 @@ if(SHADELAB_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# The classroom app in a browser tab (README "Web"): configured with emcmake, it builds the core,
+# GL, technique and app libraries below with emscripten and the page in app/web; the native-only
+# dependencies are replaced there by the browser's (app/web/deps.cmake).
+option(SHADELAB_WEB "build the WebGL 2 page with emscripten (emcmake cmake ...)" OFF)
+if(SHADELAB_WEB)
+  include(app/web/deps.cmake)
+else()
 find_package(PkgConfig REQUIRED)
 find_package(OpenMP REQUIRED)
 find_package(OpenImageIO CONFIG REQUIRED)
@@ -44,12 +51,14 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+endif()
 
 # --- GL loader, generated at build time by glad2 (Debian's python3-glad) -------------------
 # One merged loader for GL 3.3 core and GLES 3.0: both APIs share the function pointers, and
 # the backend picks gladLoadGL or gladLoadGLES2 for the context it made.
 set(GLAD_DIR ${CMAKE_BINARY_DIR}/glad)
 set(GLAD_EXTENSIONS GL_EXT_color_buffer_float,GL_OES_texture_float_linear,GL_ARB_seamless_cube_map)
+if(NOT SHADELAB_WEB)
 add_custom_command(
   OUTPUT ${GLAD_DIR}/src/gl.c ${GLAD_DIR}/include/glad/gl.h
   COMMAND /usr/bin/glad --reproducible --quiet --merge --api gl:core=3.3,gles2=3.0
@@ -59,10 +68,19 @@ add_custom_command(
 add_library(glad STATIC ${GLAD_DIR}/src/gl.c)
 target_include_directories(glad PUBLIC ${GLAD_DIR}/include)
 set_target_properties(glad PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()
 
 # --- layers (scripts/layers.py holds their order; the test `layers` checks every include) ------
 # core, mapping, sh, scene, config (no GL) -> gl (no technique maths) -> lab
 file(GLOB CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp src/mapping/*.cpp src/sh/*.cpp src/scene/*.cpp src/config/*.cpp)
+if(SHADELAB_WEB)  # no OpenEXR, libpng or plug-ins in the page (it reads the packed maps); no CLI outputs
+  list(FILTER CORE_SOURCES EXCLUDE REGEX "/src/core/(image_(exr|png|oiio)|output_set)\\.cpp$")
+  list(APPEND CORE_SOURCES app/web/codecs_web.cpp)
+endif()
+# Where glsl/, media/ and config/ are found: the source tree, or the page's packed file system.
+if(NOT SHADELAB_DATA_DIR)
+  set(SHADELAB_DATA_DIR ${CMAKE_SOURCE_DIR})
+endif()
 add_library(shadelab_core STATIC ${CORE_SOURCES})
 target_include_directories(shadelab_core PUBLIC src)
 # Images: OpenEXR, libpng and stb_image (HDR) are linked; OpenImageIO, for every other format, is
@@ -70,19 +88,25 @@ target_include_directories(shadelab_core PUBLIC src)
 target_link_libraries(shadelab_core PUBLIC glm::glm OpenEXR::OpenEXR PNG::PNG PkgConfig::STB PkgConfig::TOMLPP
                       nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS})
 target_compile_definitions(shadelab_core PUBLIC
-  SHADELAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}" SHADELAB_PLUGIN_BUILD_DIR="${CMAKE_BINARY_DIR}")
+  SHADELAB_SOURCE_DIR="${SHADELAB_DATA_DIR}" SHADELAB_PLUGIN_BUILD_DIR="${CMAKE_BINARY_DIR}")
 
 # Plug-ins sit beside the binaries in the build folder (core/plugin.h finds them there).
+if(NOT SHADELAB_WEB)
 add_library(shadelab-oiio MODULE app/oiio_plugin.cpp)
 target_include_directories(shadelab-oiio PRIVATE src)
 target_link_libraries(shadelab-oiio PRIVATE OpenImageIO::OpenImageIO)
 set_target_properties(shadelab-oiio PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
                       CXX_VISIBILITY_PRESET hidden)
+endif()
 
 # OSMesa and EGL are opened with dlopen when a context is made (gl/context.cpp): only their
 # headers are used here. The window (GLFW) goes with the classroom app below.
 file(GLOB GL_SOURCES CONFIGURE_DEPENDS src/gl/*.cpp)
 list(FILTER GL_SOURCES EXCLUDE REGEX "/src/gl/window\\.cpp$")
+if(SHADELAB_WEB)  # the page's one context is its canvas (gl/window.cpp)
+  list(FILTER GL_SOURCES EXCLUDE REGEX "/src/gl/context\\.cpp$")
+  list(APPEND GL_SOURCES app/web/context_web.cpp)
+endif()
 add_library(shadelab_gl STATIC ${GL_SOURCES})
 target_include_directories(shadelab_gl PRIVATE ${OSMESA_INCLUDE_DIRS} ${EGL_INCLUDE_DIRS})
 target_link_libraries(shadelab_gl PUBLIC shadelab_core glad ${CMAKE_DL_LIBS})
@@ -99,6 +123,9 @@ target_compile_options(imgui_backends PRIVATE -w)
 # a technique needs no CMake edit.
 file(GLOB LAB_SOURCES CONFIGURE_DEPENDS src/*/*.cpp)
 list(FILTER LAB_SOURCES EXCLUDE REGEX "/src/(core|mapping|sh|scene|config|gl|classroom)/")
+if(SHADELAB_WEB)  # the page has no command line or reports: not compiled (minutes on 2 cores)
+  list(FILTER LAB_SOURCES EXCLUDE REGEX "/src/(cli|report)/")
+endif()
 add_library(shadelab_lab STATIC ${LAB_SOURCES})
 target_link_libraries(shadelab_lab PUBLIC shadelab_gl CLI11::CLI11)
 
@@ -107,6 +134,10 @@ target_link_libraries(shadelab_lab PUBLIC shadelab_gl CLI11::CLI11)
 file(GLOB APP_SOURCES CONFIGURE_DEPENDS src/classroom/*.cpp)
 add_library(shadelab_app STATIC ${APP_SOURCES} src/gl/window.cpp)
 target_link_libraries(shadelab_app PUBLIC shadelab_lab imgui_backends PkgConfig::GLFW)
+if(SHADELAB_WEB)
+  add_subdirectory(app/web)
+  return()
+endif()
 add_library(shadelab-view MODULE app/view_plugin.cpp)
 target_link_libraries(shadelab-view PRIVATE shadelab_app)
 target_link_options(shadelab-view PRIVATE -Wl,--exclude-libs,ALL -Wl,-Bsymbolic)
@@ -131,6 +162,10 @@ add_dependencies(shadelab-startup-bench shadelab shadelab-noop)
 # SH projection: time against order, direct sums against the FFT, against streaming the texels.
 add_executable(shadelab-sh-bench bench/sh_bench.cpp)
 target_link_libraries(shadelab-sh-bench PRIVATE shadelab_core CLI11::CLI11)
+# The browser build's native half: packs the shipped maps, diffs the page's read-backs (app/web).
+add_executable(shadelab-web-tool app/web/web_tool.cpp)
+target_link_libraries(shadelab-web-tool PRIVATE shadelab_lab)
+add_dependencies(shadelab shadelab-web-tool)
 add_executable(shadelab-glossy-bench bench/glossy_bench.cpp)
 target_link_libraries(shadelab-glossy-bench PRIVATE shadelab_lab)
 

@@ -1,7 +1,11 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages shadelab needs, only those missing (idempotent; run as root).
 # Each package's reason is in README.md ("Dependencies").
+#   bash scripts/setup.sh --web   also the browser build's (README "Web"): emscripten, headless
+#                                 Chromium, and Dear ImGui's sources (Debian's imgui source package)
 set -euo pipefail
+web=0
+[ "${1:-}" = "--web" ] && web=1
 pkgs=(
   build-essential cmake pkg-config            # compiler and build (a bare Debian 12 lacks them)
   libosmesa6-dev                              # OSMesa offscreen GL 3.3 core (backend osmesa)
@@ -25,16 +29,44 @@ missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+if [ "$web" -eq 1 ]; then
+  for p in emscripten chromium-headless-shell; do  # wasm compiler; WebGL 2 (SwiftShader) for the web test
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+fi
 if [ "${#missing[@]}" -eq 0 ]; then
   echo "setup: all ${#pkgs[@]} packages present"
+elif [ "$(id -u)" -ne 0 ]; then
+  echo "setup: missing packages (${missing[*]}); run this script as root" >&2
+  exit 1
+else
+  echo "setup: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+  echo "setup: done"
+fi
+[ "$web" -eq 1 ] || exit 0
+
+# Dear ImGui's core .cpp files: libimgui-dev ships an x86-64 library only, so the page compiles
+# them from Debian's source package, fetched once into /opt/shadelab-web (app/web/deps.cmake).
+imgui_dir=/opt/shadelab-web/imgui-1.86
+if [ -f "$imgui_dir/imgui.cpp" ]; then
+  echo "setup: Dear ImGui sources present ($imgui_dir)"
   exit 0
 fi
 if [ "$(id -u)" -ne 0 ]; then
-  echo "setup: missing packages (${missing[*]}); run this script as root" >&2
+  echo "setup: Dear ImGui sources missing ($imgui_dir); run this script as root" >&2
   exit 1
 fi
-echo "setup: installing ${missing[*]}"
-export DEBIAN_FRONTEND=noninteractive
-apt-get update -qq
-apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
-echo "setup: done"
+# A deb-src entry for the mirror apt already uses, if there is none.
+if ! grep -rqs "deb-src" /etc/apt/sources.list /etc/apt/sources.list.d/; then
+  uri=$(grep -hm1 '^URIs:' /etc/apt/sources.list.d/debian.sources 2>/dev/null | awk '{print $2}')
+  printf 'Types: deb-src\nURIs: %s\nSuites: bookworm\nComponents: main\nSigned-By: %s\n' \
+    "${uri:-http://deb.debian.org/debian}" /usr/share/keyrings/debian-archive-keyring.gpg \
+    > /etc/apt/sources.list.d/shadelab-src.sources
+  apt-get update -qq
+fi
+mkdir -p /opt/shadelab-web
+(cd /opt/shadelab-web && apt-get source -qq --download-only imgui=1.86+ds-1 && tar xf imgui_1.86+ds.orig.tar.xz)
+echo "setup: Dear ImGui sources in $imgui_dir"

@@ -1,0 +1,55 @@
+// shadelab-web-tool: the native half of the browser build (app/web).
+//   pack IN OUT           an image (the shipped EXRs) as a packed .slh (half) or .slf file
+//   diff CONFIG WEB NATIVE [--set k=v]...
+//                         the page's read-back against `shadelab render`'s EXR of the same config,
+//                         over the object's pixels (render/job.h), one JSON line of figures
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+#include "core/image.h"
+#include "render/job.h"
+#include "scene/band_limit.h"
+#include "technique/registry.h"
+
+using namespace shadelab;
+
+static int usage() {
+  std::fprintf(stderr, "usage: shadelab-web-tool pack IN OUT | diff CONFIG WEB_IMAGE NATIVE_IMAGE [--set key=value]...\n");
+  return 2;
+}
+
+int main(int argc, char** argv) {
+  const std::vector<std::string> a(argv + 1, argv + argc);
+  try {
+    if (a.size() == 3 && a[0] == "pack") {
+      writeExr(readImage(a[1]), a[2]);  // the extension (.slh/.slf) picks the packed codec
+      return 0;
+    }
+    if (a.size() >= 4 && a[0] == "diff") {
+      std::vector<std::string> sets;
+      for (size_t i = 4; i < a.size(); ++i) {
+        if (a[i] != "--set" || i + 1 >= a.size()) return usage();
+        sets.push_back(a[++i]);
+      }
+      const LabConfig c = loadConfig(a[1], sets, registryCatalog());
+      const Environment env = loadEnvironment(c.environment);
+      const RenderJob job = jobFromConfig(c, findTechnique(c.technique), env);
+      const Image web = readImage(a[2]), native = readImage(a[3]);
+      if (web.width != native.width || web.height != native.height)
+        throw Error(a[2] + ": " + std::to_string(web.width) + "x" + std::to_string(web.height) + ", " + a[3] + " is " +
+                    std::to_string(native.width) + "x" + std::to_string(native.height));
+      const PixelMask mask = surfaceMask(job);
+      const DiffStats d = diffImages(web, native, DiffOptions{&mask, displayOf(c)});
+      std::printf("{\"technique\": \"%s\", \"pixels\": %zu, \"rel_rmse\": %.6g, \"max_rel\": %.6g, \"p99_rel\": %.6g, "
+                  "\"display_rmse\": %.6g, \"display_max\": %.6g}\n",
+                  c.technique.c_str(), d.pixels, d.relRmse, d.maxRel, d.p99Rel, d.displayRmse, d.displayMax);
+      return 0;
+    }
+    return usage();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "shadelab-web-tool: %s\n", e.what());
+    return 1;
+  }
+}
