@@ -49,3 +49,10 @@ add_test(NAME lessons COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lessons_test.sh $
 # runs back up a layer or across to the other side; the selftest proves the check catches one.
 add_test(NAME layers COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/layers.py ${CMAKE_SOURCE_DIR})
 add_test(NAME layers-selftest COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/layers.py --selftest)
+# The browser build (app/web, README "Web") in headless Chromium: every technique's read-back
+# against `shadelab render`, and a shader 1% off caught. SKIPPED, saying why, where emscripten or
+# chromium-headless-shell is missing (scripts/setup.sh --web) or the page is not built.
+set(SHADELAB_WEB_SITE ${CMAKE_SOURCE_DIR}/build-web/site CACHE PATH "the built page the web test opens")
+add_test(NAME web COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/web_test.py $<TARGET_FILE:shadelab>
+         $<TARGET_FILE:shadelab-web-tool> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/web ${SHADELAB_WEB_SITE})
+set_tests_properties(web PROPERTIES SKIP_RETURN_CODE 77)
