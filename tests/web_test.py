@@ -77,7 +77,7 @@ def make_handler(site, results, out_dir):
                                 f.write(b"SLF1" + struct.pack("<III", w, h, 3) + body)
                             results.items[name] = path
                 elif url.path == "/timing":
-                    results.timing = float(q["first_frame_ms"])
+                    results.timing = {k: float(v) for k, v in q.items()}
                 elif url.path == "/done":
                     results.done, results.error = True, bool(q.get("error"))
                 results.lock.notify_all()
@@ -148,8 +148,10 @@ def main():
     results, elapsed, url = run_page(site, query, os.path.join(work, "page"), timeout=600)
     print(f"page: {url}")
     sizes = {f: os.path.getsize(os.path.join(site, f)) for f in os.listdir(site)}
-    print(f"page: first frame {results.timing if results.timing is not None else float('nan'):.0f} ms after load "
-          f"began; {len(results.items)} techniques in {elapsed:.1f} s; download "
+    t = results.timing or {}
+    print(f"page: first frame {t.get('first_frame_ms', float('nan')):.0f} ms after the page began to load (main() "
+          f"entered at {t.get('main_ms', float('nan')):.0f} ms: wasm compiled, data loaded; the app made at "
+          f"{t.get('ready_ms', float('nan')):.0f} ms); {len(results.items)} techniques in {elapsed:.1f} s; download "
           + ", ".join(f"{f} {b / 1e6:.2f} MB" for f, b in sorted(sizes.items())) + f"; total {sum(sizes.values()) / 1e6:.2f} MB")
     if not results.done or results.error:
         print("FAIL - the page did not finish (see page/chromium.log)")

@@ -51,6 +51,7 @@ struct Page {
   size_t next = 0;     // test mode: the technique whose read-back is awaited
   int waited = 0;      // frames spent on it
   int frames = 0;
+  double mainMs = 0, readyMs = 0;  // since the page began to load: main() entered, the app made
 };
 Page page;
 
@@ -66,9 +67,12 @@ void tick(void*) {
   }
   if (++page.frames == 1) {
     const double ms = emscripten_get_now();  // since the page began to load
-    std::printf("web: first frame %.0f ms after the page began to load\n", ms);
+    std::printf("web: first frame %.0f ms after the page began to load (main %.0f, app made %.0f)\n", ms, page.mainMs,
+                page.readyMs);
     web_status(("first frame after " + std::to_string(int(ms)) + " ms").c_str());
-    if (page.test) post("/timing?first_frame_ms=" + std::to_string(ms));
+    if (page.test)
+      post("/timing?first_frame_ms=" + std::to_string(ms) + "&main_ms=" + std::to_string(page.mainMs) +
+           "&ready_ms=" + std::to_string(page.readyMs));
   }
   if (page.test) {
     const classroom::LabState& s = page.app->state();
@@ -99,6 +103,7 @@ void tick(void*) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  page.mainMs = emscripten_get_now();  // the wasm compiled and the data package in its file system
   classroom::ViewOptions o;
   o.config = std::string(SHADELAB_SOURCE_DIR) + "/config/default.toml";
   double gain = 1;
@@ -126,6 +131,7 @@ int main(int argc, char** argv) {
   o.windowWidth = std::max(640, web_window_width()), o.windowHeight = std::max(480, web_window_height());
   try {
     page.app = std::make_unique<classroom::ViewApp>(o);
+    page.readyMs = emscripten_get_now();
     if (gain != 1) {
       // A patched copy of the frame shader, its output scaled: the CTest's proof that a shader
       // 1% off fails the comparison.
