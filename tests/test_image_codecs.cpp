@@ -80,7 +80,7 @@ TEST_CASE("image codecs: truncated PNG and HDR - and writes through the plug-in 
   CHECK(!std::filesystem::exists(dir + "/.x.partial.nosuchformat"));
 }
 
-TEST_CASE("image codecs: packed half and float (the browser build's maps) - round trip, truncated, out of range") {
+TEST_CASE("image codecs: packed half and float (the browser build's maps) - round trip - truncated - out of range") {
   const std::string dir = test::tmpDir("image-packed");
   Image img(3, 2);
   for (int i = 0; i < 6; ++i) img.pixels[size_t(i)] = glm::vec3(0.25f * i, 1000.0f + i, 1.0f / (i + 1));
