@@ -85,6 +85,16 @@ out=$("$bin" eval -t lambert-directional --dirs dirs.txt --json 2>/dev/null)
   && ok "eval --dirs evaluates every line" || bad "eval --dirs" "$out"
 printf '0 1 0\n1 zero 0\n' > baddirs.txt
 expect_fail "eval --dirs names the bad line" 1 'baddirs.txt:2:' "$bin" eval -t lambert-directional --dirs baddirs.txt
+# eval opens the environment only when the technique reads it (the registry's EnvironmentUse):
+# a missing file does not matter to an analytic one, and is one clear error for one that reads it.
+expect_ok "eval of an analytic technique (lambert) does not open the environment" \
+  "$bin" eval -t lambert --normal 0,1,0 --env no-such-env.exr
+expect_ok "eval lambert-directional with ambient_from_env=false does not open the environment" \
+  "$bin" eval -t lambert-directional --set params.lambert-directional.ambient_from_env=false --normal 0,1,0 --env no-such-env.exr
+expect_fail "eval lambert-directional (ambient from the environment) names the missing file" 1 'no-such-env.exr' \
+  "$bin" eval -t lambert-directional --normal 0,1,0 --env no-such-env.exr
+expect_fail "eval equirect-mirror names the missing file" 1 'no-such-env.exr' \
+  "$bin" eval -t equirect-mirror --normal 0,1,0 --env no-such-env.exr
 # sh-basis: eval prints the signed Y_l^m, not its colour (Y_1^0 = 0.488603 z_sh, z_sh = lab y).
 out=$("$bin" eval -t sh-basis --set params.sh-basis.l=1 --set params.sh-basis.m=0 --normal 0,-1,0 --json 2>/dev/null)
 /usr/bin/python3 -c 'import json,sys; d=json.loads(sys.argv[1]); assert d["quantity"]=="value" and abs(d["value"][0]+0.488603)<1e-5, d' "$out" \

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "core/conventions.h"
+#include "core/config.h"
 #include "mapping/equirect.h"
 #include "technique/registry.h"
 
@@ -95,6 +96,67 @@ TEST_CASE("registry: every row is complete - its GLSL exists and defines shade()
       CHECK(text.find("u_" + p.name) != std::string::npos);  // every parameter reaches the shader
     }
   }
+}
+
+// The registry's EnvironmentUse is what `eval` trusts to leave the file alone: a row that says its
+// precompute and twin read no environment (or not with its flag off) must give the same values
+// under two different maps, and the placeholder (NaN texels) must not reach them; a row that says
+// they read one must change with it (else the data says more than the code needs).
+TEST_CASE("registry: a row's environment use is what its precompute - twin - reference read") {
+  const Environment a = directionEnv(32);
+  Image flat(64, 32);
+  for (glm::vec3& p : flat.pixels) p = glm::vec3(0.2f, 0.7f, 1.5f);
+  const Environment b = makeEnvironment(flat, 0, 0, "flat-env");
+  const Environment none = placeholderEnvironment("test");
+  const LabConfig c = loadConfig(std::string(SHADELAB_SOURCE_DIR) + "/config/default.toml", {}, registryCatalog());
+  std::vector<glm::vec3> normals;
+  for (int i = 0; i < 12; ++i) {
+    const float z = -1 + (i + 0.5f) / 6, r = std::sqrt(1 - z * z), p = 2.4f * i;
+    normals.push_back({r * std::cos(p), z, r * std::sin(p)});
+  }
+  auto values = [&](const Technique& t, const ParamValues& pv, const Environment& env, bool withReference) {
+    const Precomputed pre = t.precompute ? t.precompute(env, pv) : Precomputed{};
+    const ShadeInputs in{pv, pre, env, c.lights};
+    const CpuShader twin = t.cpu(in);
+    const CpuShader ref = withReference && t.reference ? t.reference(in) : CpuShader{};
+    std::vector<glm::vec3> out;
+    for (const glm::vec3& n : normals) {
+      Surface s{};
+      s.position = n;  // on the unit sphere, where the lights are outside
+      s.normal = s.view = n;
+      out.push_back(twin(s));
+      if (ref) out.push_back(ref(s));
+    }
+    return out;
+  };
+  int never = 0, flagged = 0;
+  for (const Technique& t : techniques()) {
+    CAPTURE(t.name);
+    std::vector<ParamValues> cases{ParamValues(t.params)};
+    if (t.environment.kind == EnvironmentUse::Kind::WhenFlag) {
+      REQUIRE(t.param(t.environment.flag));
+      cases[0].set(t.environment.flag, true);
+      cases.push_back(cases[0]);
+      cases[1].set(t.environment.flag, false);
+      ++flagged;
+    }
+    never += t.environment.kind == EnvironmentUse::Kind::Never;
+    for (const ParamValues& pv : cases) {
+      const bool needed = t.environment.needed(pv);
+      CAPTURE(needed);
+      // A row that never reads the map: its reference neither. (References of the others
+      // integrate the map, the flagged ambients' whatever the flag: eval does not run them.)
+      const bool ref = t.environment.kind == EnvironmentUse::Kind::Never;
+      const std::vector<glm::vec3> va = values(t, pv, a, ref), vb = values(t, pv, b, ref);
+      bool same = true;
+      for (size_t i = 0; i < va.size(); ++i) same = same && va[i] == vb[i];
+      CHECK(same == !needed);
+      if (!needed)
+        for (const glm::vec3& v : values(t, pv, none, ref)) CHECK(std::isfinite(v.x + v.y + v.z));
+    }
+  }
+  CHECK(never >= 8);    // the lights' BRDFs, texel-density, sh-basis, matcap
+  CHECK(flagged >= 4);  // the *_from_env ambients
 }
 
 TEST_CASE("registry: every sweep value that shadelab bench tries is accepted by its technique") {

@@ -268,7 +268,8 @@ int cmdEval(const SceneFlags& f, const std::string& normal, const std::string& v
   }
   if (normals.empty()) throw Error("eval needs --normal x,y,z or --dirs FILE");
   const std::optional<glm::vec3> v = view.empty() ? std::nullopt : std::optional(parseVec3(view, "--view"));
-  const Environment env = loadEnvironment(c.environment);
+  // The file is opened only when the technique reads it (an analytic one starts in milliseconds).
+  const Environment env = t.environment.needed(c.params.at(t.name)) ? loadEnvironment(c.environment) : placeholderEnvironment(t.name);
   RenderJob job = jobFor(c, t, env);
   const Precomputed pre = precomputeFor(job);
   // A visualisation (sh-basis) reports its signed value, not the colour it shows.

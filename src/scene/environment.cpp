@@ -1,6 +1,7 @@
 #include "scene/environment.h"
 
 #include <cmath>
+#include <limits>
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "core/error.h"
@@ -38,6 +39,12 @@ Environment makeEnvironment(Image img, float rotationDeg, float exposureEV, std:
   env.envFromWorld = glm::mat3(glm::rotate(glm::mat4(1.0f), glm::radians(-rotationDeg), glm::vec3(0, 1, 0)));
   env.map = Texture2D::fromImage(std::move(img), Wrap::Repeat, Wrap::ClampToEdge, true);
   return env;
+}
+
+Environment placeholderEnvironment(const std::string& technique) {
+  Image img(limits::kMinEnvWidth, limits::kMinEnvHeight);
+  for (glm::vec3& p : img.pixels) p = glm::vec3(std::numeric_limits<float>::quiet_NaN());
+  return makeEnvironment(std::move(img), 0.0f, 0.0f, "(no environment: " + technique + " reads none)");
 }
 
 Environment loadEnvironment(const std::string& path, float rotationDeg, float exposureEV) {

@@ -22,6 +22,10 @@ struct Environment {
 // rotationDeg turns the environment about +Y (positive: counter-clockwise seen from above);
 // exposureEV scales its radiance by 2^EV.
 Environment loadEnvironment(const std::string& path, float rotationDeg, float exposureEV);
+// What a command hands a technique that reads no environment (EnvironmentUse) instead of
+// opening the file: the smallest map, every texel NaN, so that a technique whose registry row
+// wrongly says it reads none gives a non-finite value (an error) rather than a plausible one.
+Environment placeholderEnvironment(const std::string& technique);
 // The same from an image in memory (tests, analytic environments).
 Environment makeEnvironment(Image img, float rotationDeg, float exposureEV, std::string name);
 

@@ -19,6 +19,10 @@ const ParamSpec* Technique::param(const std::string& n) const {
   return nullptr;
 }
 
+bool EnvironmentUse::needed(const ParamValues& values) const {
+  return kind == Kind::Always || (kind == Kind::WhenFlag && values.flag(flag));
+}
+
 const Tolerance& Technique::toleranceFor(const ParamValues& values) const {
   for (const BranchTolerance& b : branchTolerances) {
     const ParamSpec* spec = param(b.param);

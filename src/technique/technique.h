@@ -64,6 +64,16 @@ struct BranchTolerance {
   Tolerance tolerance;
 };
 
+// Whether a technique's precompute and CPU twin (what `eval` runs) read the environment map:
+// always, never (the reference neither), or when one of its flag parameters is true (the
+// reference may still integrate the map: the ambients' exact irradiance). Registry data, checked
+// by tests/test_techniques.cpp against two environments; `eval` opens the file only when needed.
+struct EnvironmentUse {
+  enum class Kind { Always, Never, WhenFlag } kind = Kind::Always;
+  std::string flag;  // WhenFlag: the parameter
+  bool needed(const ParamValues& values) const;
+};
+
 struct Technique {
   std::string name, family, summary;
   const char* formula;  // the seed formula, quoted in the twin's .cpp
@@ -83,6 +93,8 @@ struct Technique {
   // What `eval` reports when it is not the shaded colour (a visualisation's signed value, as
   // sh-basis's Y_l^m); null: eval reports shade().
   CpuTwin value = nullptr;
+  // Set by the registry's noEnvironment() / environmentWhen(); the default is the safe one.
+  EnvironmentUse environment = {};
 
   const ParamSpec* param(const std::string& n) const;
   // The tolerance of a render with these values: a matching branch's, else `tolerance`.
