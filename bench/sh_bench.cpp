@@ -1,6 +1,7 @@
 // SH projection speed: time against order (1 .. 64) for the direct float sums, the direct double
 // sums and the FFT azimuthal sums, on a 1024x512 and a 4096x2048 map, against streaming the
-// same texels once (in cache, and from memory after evicting the caches), all in one run.
+// same texels once (sh::streamSum: the same vector code, flags and OpenMP rows as the
+// projection; in cache, and from memory after evicting the caches), all in one run.
 // Run: build/shadelab-sh-bench [--runs 5] [--orders 1,2,3,...]. Medians; ratios from one run.
 #include <CLI/CLI.hpp>
 #include <omp.h>
@@ -49,21 +50,6 @@ double medianMs(int runs, const std::function<void()>& f, bool cold = false) {
   return ms[ms.size() / 2];
 }
 
-// The floor: every texel read once and summed (the same row loop shape as the projection).
-double streamOnce(const Image& img) {
-  double total = 0;
-#pragma omp parallel for reduction(+ : total) schedule(static)
-  for (int j = 0; j < img.height; ++j) {
-    const float* row = &img.pixels[size_t(j) * img.width].x;
-    float acc[24] = {};
-    const int n = 3 * img.width;
-    for (int q = 0; q + 24 <= n; q += 24)
-      for (int s = 0; s < 24; ++s) acc[s] += row[q + s];
-    for (float a : acc) total += a;
-  }
-  return total;
-}
-
 Image upsample(const Image& src, int factor) {
   Image out(src.width * factor, src.height * factor);
   for (int j = 0; j < out.height; ++j)
@@ -95,13 +81,13 @@ int main(int argc, char** argv) {
     std::printf("Auto = direct float below order %d, FFT from there (sh::fftCrossoverOrder)\n",
                 sh::fftCrossoverOrder(small.width));
     for (const Image* img : {&small, &big}) {
-      const double warm = medianMs(runs, [&] { sink = sink + streamOnce(*img); });
-      const double cold = medianMs(runs, [&] { sink = sink + streamOnce(*img); }, true);
+      const double warm = medianMs(runs, [&] { sink = sink + sh::streamSum(*img); });
+      const double cold = medianMs(runs, [&] { sink = sink + sh::streamSum(*img); }, true);
       const double sh9 = medianMs(runs, [&] { sink = sink + sh::project(*img, 3)[0].x; });
       const double sh9Cold = medianMs(runs, [&] { sink = sink + sh::project(*img, 3)[0].x; }, true);
-      std::printf("\n%dx%d (%.0f MB): stream texels once %.2f ms in cache, %.2f ms from memory\n", img->width,
+      std::printf("\n%dx%d (%.0f MB): stream texels once %.2f ms warm (just read: in cache as far as it fits), %.2f ms cold (caches evicted)\n", img->width,
                   img->height, img->pixels.size() * 12.0 / 1e6, warm, cold);
-      std::printf("  SH9 (order 3): %.2f ms in cache (%.2fx stream), %.2f ms from memory (%.2fx stream; goal <= 2x)\n",
+      std::printf("  SH9 (order 3): %.2f ms warm (%.2fx stream), %.2f ms cold (%.2fx stream; goal <= 2x)\n",
                   sh9, sh9 / warm, sh9Cold, sh9Cold / cold);
       std::printf("  %5s | %10s %10s %10s | %10s %10s\n", "order", "direct f32", "direct f64", "FFT f64", "auto", "auto/stream");
       for (int order : orders) {

@@ -61,11 +61,12 @@ TEST_CASE("sh fft: a mirrored map (azimuth decreasing with the column) - the FFT
   CHECK(relDiff(sh::project(img, 12, mirror, sh::Azimuthal::Fft), sh::project(img, 12, mirror, sh::Azimuthal::DirectDouble)) < 1e-10);
 }
 
-// Tolerance 1e-5: the float path sums rows of up to 256 texels in 8-lane float partial sums.
+// Tolerance 1e-5: the float path sums half rows (folded) of up to 128 texels in 8- or 16-lane float partial sums.
 TEST_CASE("sh fft: the float direct sums - and Auto on either side of the crossover - match the double ones") {
   const Image img = testMap(256, 128);
-  const int cross = sh::fftCrossoverOrder(img.width);
-  for (int order : {1, 2, 3, 5, 8, cross - 1, cross, 40}) {
+  // The crossover is past the last order where the direct sums are AVX-512 (Auto: always direct).
+  const int cross = std::min(sh::fftCrossoverOrder(img.width), sh::kMaxProjectOrder);
+  for (int order : {1, 2, 3, 4, 5, 8, cross - 1, cross, 40, 64}) {
     CAPTURE(order);
     const sh::Coeffs ref = sh::project(img, order, turn(-80.0f), sh::Azimuthal::DirectDouble);
     CHECK(relDiff(sh::project(img, order, turn(-80.0f), sh::Azimuthal::Direct), ref) < 1e-5);

@@ -58,53 +58,145 @@ void forEachBasis(int order, T x, T y, T z, F&& f) {
   }
 }
 // Per row, the direct sums in float: sum_i L_c(i) t_k(i) for every table k and channel c, on
-// the interleaved row itself (3w floats) against tables repeated over the three channels, 24
-// floats (8 texels, 3 vectors) at a time, so lane s of vector v always holds channel (8v+s) % 3.
-// Tables go three at a time: 9 accumulators, 3 texel vectors and a table vector stay in
-// registers, each texel is loaded once per three tables. (A first version de-interleaved each
-// row into planes: the scalar shuffle cost more than the sums.) Compiled for Haswell (AVX2 +
-// FMA) too where the CPU has it (GCC function multiversioning), the SSE2 build else.
-// (Inlined into each clone, so the AVX2 one is AVX2 throughout; -Wpsabi only notes that a v8f
-// passed by value would change ABI without AVX, and none is passed across a call.)
+// the interleaved row itself (3w floats) against tables repeated over the three channels, three
+// vectors (W texels) at a time, so lane s of vector v always holds channel (W v + s) % 3. (A
+// first version de-interleaved each row into planes: the scalar shuffle cost more than the
+// sums.) The row is folded at half a turn first: column i + w/2 is phi_i + pi, where cos and sin
+// of m phi change sign with odd m, so the even m see a_i = L_i + L_{i+w/2} and the odd m
+// d_i = L_i - L_{i+w/2} over half the row, halving the multiply-adds and the tables. Tables go
+// three at a time (9 accumulators, 3 texel vectors and a table vector stay in registers); each
+// group reads the row again, but from L1/L2: memory sees the row once. Built for AVX-512,
+// AVX2 + FMA and SSE2 and chosen by the CPU (rowKernels); the benchmark's stream (streamSum) is
+// the same build. (Everything is inlined into the per-target functions, so each is that target
+// throughout; -Wpsabi only notes that a vector passed by value would change ABI, and none is
+// passed across a call.)
 #pragma GCC diagnostic ignored "-Wpsabi"
-typedef float v8f __attribute__((vector_size(32)));
+template <int W>
+using vf __attribute__((vector_size(4 * W))) = float;
 
-__attribute__((always_inline)) inline v8f load8(const float* p) {
-  v8f v;
+template <int W>
+__attribute__((always_inline)) inline vf<W> loadv(const float* p) {
+  vf<W> v;
   std::memcpy(&v, p, sizeof v);
   return v;
 }
 
-template <int G>
-__attribute__((always_inline)) inline void tableGroup(const float* row, const float* trig, int n, double* out) {
-  v8f acc[G][3] = {};
-  int q = 0;
-  for (; q + 24 <= n; q += 24) {
-    const v8f a = load8(row + q), b = load8(row + q + 8), c = load8(row + q + 16);
+// Tables k of one parity: p, q the two half rows (n floats each), trig[k * n + r]; W lanes a
+// vector, 3 vectors (W texels) a step, so lane s of vector v holds channel (W v + s) % 3.
+template <int W, int G, bool Odd>
+__attribute__((always_inline)) inline void tableGroup(const float* p, const float* q, const float* trig, int n, double* out) {
+  vf<W> acc[G][3] = {};
+  int r = 0;
+  for (; r + 3 * W <= n; r += 3 * W) {
+    vf<W> a = loadv<W>(p + r), b = loadv<W>(p + r + W), c = loadv<W>(p + r + 2 * W);
+    const vf<W> a2 = loadv<W>(q + r), b2 = loadv<W>(q + r + W), c2 = loadv<W>(q + r + 2 * W);
+    if (Odd) a -= a2, b -= b2, c -= c2;
+    else a += a2, b += b2, c += c2;
     for (int k = 0; k < G; ++k) {
-      const float* t = trig + size_t(k) * n + q;
-      acc[k][0] += a * load8(t);
-      acc[k][1] += b * load8(t + 8);
-      acc[k][2] += c * load8(t + 16);
+      const float* t = trig + size_t(k) * n + r;
+      acc[k][0] += a * loadv<W>(t);
+      acc[k][1] += b * loadv<W>(t + W);
+      acc[k][2] += c * loadv<W>(t + 2 * W);
     }
   }
   for (int k = 0; k < G; ++k) {
     double sum[3] = {0, 0, 0};
     for (int v = 0; v < 3; ++v)
-      for (int lane = 0; lane < 8; ++lane) sum[(8 * v + lane) % 3] += acc[k][v][lane];
-    for (int r = q; r < n; ++r) sum[r % 3] += double(row[r]) * trig[size_t(k) * n + r];
+      for (int lane = 0; lane < W; ++lane) sum[(W * v + lane) % 3] += acc[k][v][lane];
+    for (int i = r; i < n; ++i) sum[i % 3] += (Odd ? double(p[i]) - q[i] : double(p[i]) + q[i]) * trig[size_t(k) * n + i];
     for (int c = 0; c < 3; ++c) out[k * 3 + c] = sum[c];
   }
 }
 
-#if defined(__x86_64__) && defined(__GNUC__)
-__attribute__((target_clones("arch=haswell", "default")))
-#endif
-void rowSumsFloat(const float* row, const float* trig, int n, int tables, double* out) {
+template <int W, bool Odd>
+__attribute__((always_inline)) inline void tableGroups(const float* p, const float* q, const float* trig, int n, int tables, double* out) {
   int k = 0;
-  for (; k + 3 <= tables; k += 3) tableGroup<3>(row, trig + size_t(k) * n, n, out + k * 3);
-  if (tables - k == 2) tableGroup<2>(row, trig + size_t(k) * n, n, out + k * 3);
-  if (tables - k == 1) tableGroup<1>(row, trig + size_t(k) * n, n, out + k * 3);
+  for (; k + 3 <= tables; k += 3) tableGroup<W, 3, Odd>(p, q, trig + size_t(k) * n, n, out + k * 3);
+  if (tables - k == 2) tableGroup<W, 2, Odd>(p, q, trig + size_t(k) * n, n, out + k * 3);
+  if (tables - k == 1) tableGroup<W, 1, Odd>(p, q, trig + size_t(k) * n, n, out + k * 3);
+}
+
+// Orders 1 to 3 (SH9) in one pass: the even tables (the first, m = 0, is ones: no load) and the
+// odd ones together, so each texel vector and each table vector is loaded once (18 loads per
+// 6 texel vectors against 27 in two passes; 15 accumulators fit AVX-512's 32 registers).
+template <int W, int GE, int GO>
+__attribute__((always_inline)) inline void fusedLow(const float* p, const float* q, const float* trig, int n, double* out) {
+  vf<W> acc[GE + GO][3] = {};
+  int r = 0;
+  for (; r + 3 * W <= n; r += 3 * W) {
+    for (int v = 0; v < 3; ++v) {
+      const vf<W> x = loadv<W>(p + r + v * W), y = loadv<W>(q + r + v * W);
+      const vf<W> a = x + y, d = x - y;
+      acc[0][v] += a;
+      for (int k = 1; k < GE; ++k) acc[k][v] += a * loadv<W>(trig + size_t(k) * n + r + v * W);
+      for (int k = 0; k < GO; ++k) acc[GE + k][v] += d * loadv<W>(trig + size_t(GE + k) * n + r + v * W);
+    }
+  }
+  for (int k = 0; k < GE + GO; ++k) {
+    double sum[3] = {0, 0, 0};
+    for (int v = 0; v < 3; ++v)
+      for (int lane = 0; lane < W; ++lane) sum[(W * v + lane) % 3] += acc[k][v][lane];
+    for (int i = r; i < n; ++i) sum[i % 3] += (k < GE ? double(p[i]) + q[i] : double(p[i]) - q[i]) * trig[size_t(k) * n + i];
+    for (int c = 0; c < 3; ++c) out[k * 3 + c] = sum[c];
+  }
+}
+
+// row: 3w floats, w even; trig: the even tables, then the odd ones, n = 3w/2 floats each.
+template <int W>
+__attribute__((always_inline)) inline void rowSumsFoldedW(const float* row, const float* trig, int n, int evenTables, int oddTables, double* out) {
+  if (evenTables == 1 && oddTables == 0) return fusedLow<W, 1, 0>(row, row + n, trig, n, out);
+  if (evenTables == 1 && oddTables == 2) return fusedLow<W, 1, 2>(row, row + n, trig, n, out);
+  if (evenTables == 3 && oddTables == 2) return fusedLow<W, 3, 2>(row, row + n, trig, n, out);
+  tableGroups<W, false>(row, row + n, trig, n, evenTables, out);
+  tableGroups<W, true>(row, row + n, trig + size_t(evenTables) * n, n, oddTables, out + evenTables * 3);
+}
+
+// Every float of a row summed: six vectors in flight, so that the adds' latency does not bound it.
+template <int W>
+__attribute__((always_inline)) inline double rowStreamW(const float* row, int n) {
+  vf<W> acc[6] = {};
+  int r = 0;
+  for (; r + 6 * W <= n; r += 6 * W)
+    for (int v = 0; v < 6; ++v) acc[v] += loadv<W>(row + r + W * v);
+  double sum = 0;
+  for (int v = 0; v < 6; ++v)
+    for (int lane = 0; lane < W; ++lane) sum += acc[v][lane];
+  for (; r < n; ++r) sum += row[r];
+  return sum;
+}
+
+// One build per instruction set, chosen once by the CPU: AVX-512 (16 lanes), AVX2 + FMA (8),
+// the baseline SSE2 (8 lanes as two halves). The stream and the sums always take the same one.
+struct RowKernels {
+  void (*sums)(const float*, const float*, int, int, int, double*);
+  double (*stream)(const float*, int);
+  int lanes;
+};
+#if defined(__x86_64__) && defined(__GNUC__)
+__attribute__((target("avx512f,avx512vl,avx512bw,avx512dq,avx2,fma"))) void sums512(const float* r, const float* t, int n, int e, int o, double* out) {
+  rowSumsFoldedW<16>(r, t, n, e, o, out);
+}
+__attribute__((target("avx512f,avx512vl,avx512bw,avx512dq,avx2,fma"))) double stream512(const float* r, int n) { return rowStreamW<16>(r, n); }
+__attribute__((target("avx2,fma"))) void sums256(const float* r, const float* t, int n, int e, int o, double* out) {
+  rowSumsFoldedW<8>(r, t, n, e, o, out);
+}
+__attribute__((target("avx2,fma"))) double stream256(const float* r, int n) { return rowStreamW<8>(r, n); }
+#endif
+void sumsBase(const float* r, const float* t, int n, int e, int o, double* out) { rowSumsFoldedW<8>(r, t, n, e, o, out); }
+double streamBase(const float* r, int n) { return rowStreamW<8>(r, n); }
+
+const RowKernels& rowKernels() {
+  static const RowKernels k = [] {
+#if defined(__x86_64__) && defined(__GNUC__)
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw") &&
+        __builtin_cpu_supports("avx512dq"))
+      return RowKernels{sums512, stream512, 16};
+    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return RowKernels{sums256, stream256, 8};
+#endif
+    return RowKernels{sumsBase, streamBase, 8};
+  }();
+  return k;
 }
 
 // The azimuth of column i is phi_0 + step i, step = +-2 pi / w (the map's columns are equally
@@ -215,10 +307,13 @@ const char* azimuthalName(Azimuthal a) {
   return "?";
 }
 
-// Measured (bench/sh_bench.cpp, one thread, CPU time): on 1024x512 and 4096x2048 the FFT
-// (KISS FFT in double, ~O(w log w) per row and channel) overtakes the float direct sums between
-// orders 24 and 32 on both widths.
-int fftCrossoverOrder(int /*width*/) { return 32; }
+// Measured (bench/sh_bench.cpp, one thread, CPU time, this lab's AMD EPYC): with the folded
+// AVX-512 sums the float direct path stays ahead of the FFT (KISS FFT in double, ~O(w log w) per
+// row and channel) through order 64 on 1024x512 (10.5 against 16.5 ms) and 4096x2048 (164
+// against 247 ms), so Auto keeps it to kMaxProjectOrder there. The 8-lane builds do each
+// multiply-add at half the rate: from about order 48 the FFT is ahead (estimated from those
+// figures; before the fold, with AVX2, it was ahead from between orders 24 and 32).
+int fftCrossoverOrder(int /*width*/) { return rowKernels().lanes == 16 ? kMaxProjectOrder + 1 : 48; }
 
 Coeffs project(const Image& img, int order, const glm::mat3& worldFromMap, Azimuthal how) {
   if (order < 1 || order > kMaxProjectOrder)
@@ -228,52 +323,102 @@ Coeffs project(const Image& img, int order, const glm::mat3& worldFromMap, Azimu
   if (how == Azimuthal::Fft && order > w / 2)
     throw Error("SH order " + std::to_string(order) + " needs a map wider than " + std::to_string(2 * order) + " texels");
   const Azimuths az = azimuths(w, worldFromMap);
-  // Direct: per column, cos(m phi), sin(m phi) in float, repeated over the three channels.
+  // The folded float sums need the half-turn pair of every column: an even width (every 2:1
+  // map has one); an odd one takes the double sums.
+  if (how == Azimuthal::Direct && w % 2) how = Azimuthal::DirectDouble;
+  // Direct: for the columns of half a row, cos(m phi), sin(m phi) in float, repeated over the
+  // three channels; even m first (m = 0 a table of ones), then odd m. cos and sin of m phi by
+  // the angle-addition recurrence in double from one cos, sin per column (m ulps at most).
+  const int half = w / 2, n = 3 * half, evenTables = 1 + 2 * ((order - 1) / 2), oddTables = nm - evenTables;
   std::vector<float> trig;
+  std::vector<int> slot;  // table position -> rowSum's k (0: m 0; 2m - 1: cos m; 2m: sin m)
   if (how == Azimuthal::Direct) {
-    trig.resize(size_t(nm) * 3 * w);
-    for (int i = 0; i < w; ++i) {
-      const double phi = az.phi0 + az.step * i;
-      for (int k = 0; k < nm; ++k) {
-        const int m = (k + 1) / 2;
-        const float v = float(k == 0 ? 1.0 : (k % 2 ? std::cos(m * phi) : std::sin(m * phi)));
-        for (int c = 0; c < 3; ++c) trig[(size_t(k) * w + i) * 3 + c] = v;
+    slot.push_back(0);
+    for (int m = 2; m < order; m += 2) slot.push_back(2 * m - 1), slot.push_back(2 * m);
+    for (int m = 1; m < order; m += 2) slot.push_back(2 * m - 1), slot.push_back(2 * m);
+    std::vector<int> tableOf(nm);
+    for (int t = 0; t < nm; ++t) tableOf[slot[t]] = t;
+    trig.resize(size_t(nm) * n);
+    for (int i = 0; i < half; ++i) {
+      const double phi = az.phi0 + az.step * i, c1 = std::cos(phi), s1 = std::sin(phi);
+      double cm = 1, sm = 0;
+      for (int m = 0; m < order; ++m) {
+        if (m > 0) {
+          const double c = cm * c1 - sm * s1;
+          sm = sm * c1 + cm * s1;
+          cm = c;
+        }
+        for (int k : {m == 0 ? 0 : 2 * m - 1, m == 0 ? -1 : 2 * m}) {
+          if (k < 0) continue;
+          float* t = &trig[size_t(tableOf[k]) * n + 3 * size_t(i)];
+          t[0] = t[1] = t[2] = float(k == 0 ? 1.0 : k % 2 ? cm : sm);
+        }
       }
     }
   }
+  // The Legendre recurrence's factors (forEachBasis's), once per call rather than per row.
+  std::vector<double> ra, rb, rmm(order, 1.0);
+  for (int m = 1; m < order; ++m) rmm[m] = std::sqrt(double(2 * m + 1) / double(2 * m));
+  for (int m = 0; m < order; ++m)
+    for (int l = m + 2; l < order; ++l) {
+      ra.push_back(std::sqrt(double(4 * l * l - 1) / double(l * l - m * m)));
+      rb.push_back(std::sqrt(double((l - 1) * (l - 1) - m * m) / double(4 * (l - 1) * (l - 1) - 1)));
+    }
+  const RowKernels& kernels = rowKernels();
   Coeffs out(coeffCount(order), glm::dvec3(0.0));
 #pragma omp parallel
   {
     Coeffs local(out.size(), glm::dvec3(0.0));
-    std::vector<double> rowSum(size_t(nm) * 3);
+    std::vector<double> rowSum(size_t(nm) * 3), folded(size_t(nm) * 3);
     std::unique_ptr<RowFft> fft = how == Azimuthal::Fft ? std::make_unique<RowFft>() : nullptr;
 #pragma omp for schedule(static)
     for (int j = 0; j < h; ++j) {
       const float* row = &img.pixels[size_t(j) * w].x;
       if (how == Azimuthal::Direct) {
-        rowSumsFloat(row, trig.data(), 3 * w, nm, rowSum.data());
+        kernels.sums(row, trig.data(), n, evenTables, oddTables, folded.data());
+        for (int t = 0; t < nm; ++t)
+          for (int c = 0; c < 3; ++c) rowSum[size_t(slot[t]) * 3 + c] = folded[size_t(t) * 3 + c];
       } else if (how == Azimuthal::Fft) {
         fft->sums(row, w, order, az, rowSum.data());
       } else {
         rowSumsDouble(row, w, order, az, rowSum.data());
       }
       const double theta = (j + 0.5) * kPi / h, dw = mapping::equirectTexelSolidAngle(j, w, h);
-      // The row's Legendre factors: the recurrence at (x, y) = (sin theta, 0) gives
-      // Pbar_l^m sin^m theta (times sqrt2 for m > 0) in its cos slot.
-      forEachBasis<double>(order, std::sin(theta), 0.0, std::cos(theta), [&](int l, int m, double v) {
-        if (m < 0) return;
+      // The row's Legendre factors: forEachBasis's recurrence at (x, y, z) = (sin theta, 0,
+      // cos theta), Pbar_l^m sin^m theta (times sqrt2 for m > 0), with the factors above.
+      const double x = std::sin(theta), z = std::cos(theta), sqrt2 = 1.41421356237309505;
+      double pmm = 0.282094791773878143, xm = 1;  // Pbar_0^0, sin^m theta
+      size_t q = 0;
+      for (int m = 0; m < order; ++m) {
+        if (m > 0) pmm *= rmm[m], xm *= x;
         const double* cs = &rowSum[size_t(m == 0 ? 0 : 2 * m - 1) * 3];
-        local[index(l, m)] += dw * v * glm::dvec3(cs[0], cs[1], cs[2]);
-        if (m > 0) {
-          const double* sn = &rowSum[size_t(2 * m) * 3];
-          local[index(l, -m)] += dw * v * glm::dvec3(sn[0], sn[1], sn[2]);
+        const double* sn = &rowSum[size_t(2 * m) * 3];
+        const glm::dvec3 cv(cs[0], cs[1], cs[2]), sv = m > 0 ? glm::dvec3(sn[0], sn[1], sn[2]) : glm::dvec3(0.0);
+        const double f = dw * xm * (m > 0 ? sqrt2 : 1.0);
+        double p2 = 0, p1 = pmm;
+        for (int l = m; l < order; ++l) {
+          double p;
+          if (l == m) p = pmm;
+          else if (l == m + 1) p = std::sqrt(double(2 * m + 3)) * z * pmm;
+          else p = ra[q] * (z * p1 - rb[q] * p2), ++q;
+          if (l > m) p2 = p1, p1 = p;
+          local[index(l, m)] += f * p * cv;
+          if (m > 0) local[index(l, -m)] += f * p * sv;
         }
-      });
+      }
     }
 #pragma omp critical
     for (size_t i = 0; i < out.size(); ++i) out[i] += local[i];
   }
   return out;
+}
+
+double streamSum(const Image& img) {
+  const RowKernels& kernels = rowKernels();
+  double total = 0;
+#pragma omp parallel for reduction(+ : total) schedule(static)
+  for (int j = 0; j < img.height; ++j) total += kernels.stream(&img.pixels[size_t(j) * img.width].x, 3 * img.width);
+  return total;
 }
 
 Coeffs projectReference(const Image& img, int order, const glm::mat3& worldFromMap) {

@@ -41,7 +41,9 @@ double basisReference(int l, int m, glm::dvec3 dir);
 glm::dvec3 evaluate(const Coeffs& c, glm::dvec3 dir);  // sum c_i Y_i(dir), the recurrence in double
 
 // How project() forms each row's azimuthal sums sum_i L_i cos(m phi_i), sum_i L_i sin(m phi_i):
-//   Direct       : multiply-adds in float, 3 (2 order - 1) a texel (vectorised, AVX2 where present)
+//   Direct       : multiply-adds in float on the row folded at half a turn (the even m on
+//                  L_i + L_{i+w/2}, the odd m on the difference): 3 (order + 1/2) a texel and 3
+//                  adds, vectorised (AVX2 where present); an odd width takes DirectDouble
 //   DirectDouble : the same in double (the reference the FFT is tested against)
 //   Fft          : one real FFT per row and channel, O(w log w) whatever the order (Eigen's FFT
 //                  module, KISS FFT in double); the columns are equally spaced in phi, so the
@@ -50,7 +52,8 @@ glm::dvec3 evaluate(const Coeffs& c, glm::dvec3 dir);  // sum c_i Y_i(dir), the 
 //   Auto         : Direct below fftCrossoverOrder(width), Fft from there on
 enum class Azimuthal { Auto, Direct, DirectDouble, Fft };
 const char* azimuthalName(Azimuthal a);
-// The order from which the FFT beats the direct sums (measured by bench/sh_bench.cpp).
+// The order from which the FFT beats the direct sums (measured by bench/sh_bench.cpp; above
+// kMaxProjectOrder where the direct sums run on AVX-512: Auto is then always Direct).
 int fftCrossoverOrder(int width);
 
 // Projection of a lat-long radiance map (mapping/equirect.h) with each texel's exact solid
@@ -59,6 +62,10 @@ int fftCrossoverOrder(int width);
 // Order 1 .. kMaxProjectOrder.
 Coeffs project(const Image& latlong, int order, const glm::mat3& worldFromMap = glm::mat3(1.0f),
                Azimuthal how = Azimuthal::Auto);
+// Every float of the map read once and summed (float partial sums per row, double across rows),
+// with the same vector code, compiler flags and OpenMP rows as project(): the floor that the
+// benchmark holds the projection against ("stream the texels once").
+double streamSum(const Image& latlong);
 // The same with the reference basis at every texel (slow; tests and the benchmark).
 Coeffs projectReference(const Image& latlong, int order, const glm::mat3& worldFromMap = glm::mat3(1.0f));
 
