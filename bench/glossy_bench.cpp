@@ -2,7 +2,8 @@
 // time (median of runs) and its error against brute force over the full-resolution source
 // (relative RMSE at sampled texel centres of levels 1..7); brute force's time for the whole chain
 // is extrapolated from its measured time per texel on those samples (the whole chain would take
-// minutes). Goal (issue 6): fast path under 1 s at under 1% relative RMSE.
+// minutes). Goal (issue 6): fast path under 1 s at under 1% relative RMSE. Then per level every
+// fast-path setting's time against its brute-force error (the table `prefilter --max-error` prints).
 #include <omp.h>
 
 #include <algorithm>
@@ -19,6 +20,8 @@
 #include "scene/environment.h"
 
 using namespace shadelab;
+
+constexpr double kMaxError = 0.005;  // the budget the table marks its choice for (README's example)
 
 int main(int argc, char** argv) {
   std::string envPath = std::string(SHADELAB_SOURCE_DIR) + "/media/world/city.exr", jsonPath;
@@ -72,6 +75,9 @@ int main(int argc, char** argv) {
       levels.push_back({{"level", e.level}, {"exponent", e.exponent}, {"rel_rmse", e.relRmse}, {"p99_rel", e.p99Rel}, {"max_rel", e.maxRel}});
     }
     std::printf("  rms over levels of the rel RMSE: %.5f\n", meanRel);
+    // Time against brute-force error per level: every fast-path setting (glossy/prefilter.h).
+    const glossy::TunedChain tuned = glossy::prefilterToError(box, full, s, kMaxError, samples);
+    std::fputs(glossy::levelChoiceTable(tuned, kMaxError).c_str(), stdout);
     // Seams: border texels against brute force, with the cross-face filtering and without it.
     glossy::ChainSpec perFace = s;
     perFace.seamFix = false;

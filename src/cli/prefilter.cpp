@@ -69,17 +69,7 @@ int runPrefilter(const Flags& f) {
   if (f.maxError > 0) tuned = glossy::prefilterToError(box, *full, s, f.maxError, f.check > 0 ? f.check : 400);
   const CubeTexture chain = tuned ? std::move(tuned->chain) : f.brute ? glossy::prefilterBrute(box, *full, s) : glossy::prefilterFast(box, s);
   const auto t2 = std::chrono::steady_clock::now();
-  if (tuned) {
-    std::printf("--max-error %g: per level, each fast-path setting (blocks per lobe sigma) timed (CPU s) and measured against "
-                "brute force on the same texels; * = the cheapest that meets it\n", f.maxError);
-    for (const glossy::LevelChoice& c : tuned->levels) {
-      std::printf("level %d (exponent %.4g, %d texels, brute force %.3f ms/texel):", c.level, c.exponent, c.samples,
-                  1e3 * c.bruteSecondsPerTexel);
-      for (size_t i = 0; i < c.seconds.size(); ++i)
-        std::printf("  %s%g/sigma %.3f s %.5f", int(i) == c.chosen ? "*" : " ", c.blocksPerSigma[i], c.seconds[i], c.relRmse[i]);
-      std::printf("%s\n", c.met ? "" : "  (none meets it: the most accurate is used)");
-    }
-  }
+  if (tuned) std::fputs(glossy::levelChoiceTable(*tuned, f.maxError).c_str(), stdout);
   std::printf("%s chain of %s: %d levels from %d, %s lobes, seam fix %s; resample %.3f s, prefilter (%s) %.3f s\n",
               f.map.c_str(), f.env.c_str(), f.levels, f.size, f.lobe.c_str(), s.seamFix ? "on" : "off",
               std::chrono::duration<double>(t1 - t0).count(), f.brute ? "brute force" : "fast",

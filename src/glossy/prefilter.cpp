@@ -4,6 +4,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <random>
 #include <time.h>
@@ -358,6 +359,27 @@ CubeTexture prefilterFast(const CubeTexture& box, const ChainSpec& s) {
   Tables tables(box);
   for (int k = 1; k < s.levels; ++k) levels[k] = filterLevel(tableFor(tables, s, k), s, k);
   return fromLevels(std::move(levels));
+}
+
+std::string levelChoiceTable(const TunedChain& t, double maxError) {
+  std::string out;
+  char b[256];
+  std::snprintf(b, sizeof b, "--max-error %g: per level, each fast-path setting (blocks per lobe sigma) timed (CPU s) and measured "
+                "against brute force on the same texels; * = the cheapest that meets it, d = the default\n", maxError);
+  out += b;
+  for (const LevelChoice& c : t.levels) {
+    std::snprintf(b, sizeof b, "level %d (exponent %.4g, %d texels, brute force %.3f ms/texel):", c.level, c.exponent, c.samples,
+                  1e3 * c.bruteSecondsPerTexel);
+    out += b;
+    for (size_t i = 0; i < c.seconds.size(); ++i) {
+      const bool isDefault = c.blocksPerSigma[i] == defaultBlocksPerSigma(c.level);
+      std::snprintf(b, sizeof b, "  %s%s%g/sigma %.3f s %.5f", int(i) == c.chosen ? "*" : " ", isDefault ? "d" : " ",
+                    c.blocksPerSigma[i], c.seconds[i], c.relRmse[i]);
+      out += b;
+    }
+    out += c.met ? "\n" : "  (none meets it: the most accurate is used)\n";
+  }
+  return out;
 }
 
 TunedChain prefilterToError(const CubeTexture& box, const Source& src, const ChainSpec& s, double maxError,

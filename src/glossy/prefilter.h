@@ -87,6 +87,10 @@ struct TunedChain {
 };
 TunedChain prefilterToError(const CubeTexture& box, const Source& src, const ChainSpec& s, double maxError,
                             int samples = 400, unsigned seed = 1);
+// Time against brute-force error per level: each setting's CPU seconds and relative RMSE, * at
+// the one chosen for maxError, d at the default (defaultBlocksPerSigma); one line per level.
+// Printed by `prefilter --max-error` and by the glossy benchmark.
+std::string levelChoiceTable(const TunedChain& t, double maxError);
 // The same filter into a 2D layout (equirect, paraboloid: maps.h), to compare layouts: level k is
 // aspectW n_k x aspectH n_k, n_k = size / 2^k, each texel the lobe around its centre's direction
 // (from the cube's blocks, always across faces); level0 is the source resampled into the map.
