@@ -80,7 +80,7 @@ int runConvert(const std::string& from, const std::string& fromMap, const std::s
   writeExr(result, set.stage(fs::path(out).filename().string()));
   set.commit();
   std::printf("converted %s (%s, %dx%d) to %s (%s, %dx%d)\nwrote %s\n", from.c_str(), src.name.c_str(),
-              source.tex.width(), source.tex.height(), dst.name.c_str(), dst.summary, result.width, result.height, out.c_str());
+              source.texture().width(), source.texture().height(), dst.name.c_str(), dst.summary, result.width, result.height, out.c_str());
   return 0;
 }
 

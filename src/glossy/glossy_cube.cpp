@@ -35,7 +35,7 @@ Precomputed precompute(const Environment& env, const ParamValues& p) {
   const mapping::MapSpec& eq = mapping::findMap("equirect");
   const mapping::MapSpec& cb = mapping::findMap("cube");
   CubeTexture box = [&] {  // the resampling source is freed before the chain is made
-    const mapping::MapImage src = mapping::makeMapImage(eq, env.map.levels[0], env.path);
+    const mapping::MapImage src = mapping::viewMapImage(eq, env.map, env.path);
     return CubeTexture::fromFaceList(mapping::resample(src, cb, 6 * s.size, s.size), true);
   }();
   Precomputed out;

@@ -24,7 +24,7 @@ Precomputed precompute(const Environment& env, const ParamValues& p) {
   s.topExponent = p.real("top_exponent");
   glossy::checkSpec(s);
   const mapping::MapSpec& to = mapping::findMap(mapName(p));
-  const mapping::MapImage src = mapping::makeMapImage(mapping::findMap("equirect"), env.map.levels[0], env.path);
+  const mapping::MapImage src = mapping::viewMapImage(mapping::findMap("equirect"), env.map, env.path);
   const CubeTexture box =
       CubeTexture::fromFaceList(mapping::resample(src, mapping::findMap("cube"), 6 * s.size, s.size), false);
   Precomputed out;

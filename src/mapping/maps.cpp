@@ -154,15 +154,26 @@ MapImage makeMapImage(const MapSpec& m, Image img, const std::string& name) {
   return mi;
 }
 
+MapImage viewMapImage(const MapSpec& m, const Texture2D& tex, const std::string& name) {
+  if (m.name == "cube" || m.name == "cube-cross" || m.name == "isocube" || tex.levels.empty() || tex.wrapS != m.wrapS ||
+      tex.wrapT != m.wrapT)
+    throw Error(name + ": viewMapImage takes a 2D layout's texture with its wrap modes");
+  checkSize(m, tex.width(), tex.height(), name);
+  MapImage mi;
+  mi.map = &m;
+  mi.view = &tex;
+  return mi;
+}
+
 glm::vec3 MapImage::lookup(glm::vec3 dir) const {
   if (cube) return cube->bilinear(0, isocubeWarp ? mapping::isocubeWarpDir(dir) : dir);
-  return tex.bilinear(0, map->dirToUv(dir));
+  return texture().bilinear(0, map->dirToUv(dir));
 }
 
 Image resample(const MapImage& src, const MapSpec& to, int w, int h, const glm::mat3& frame) {
   checkSize(to, w, h, "convert output");
   // Samples per texel side: enough that each source texel is visited about twice.
-  const double srcTexel = 4.0 * 3.14159265358979323846 / (double(src.tex.width()) * src.tex.height());
+  const double srcTexel = 4.0 * 3.14159265358979323846 / (double(src.texture().width()) * src.texture().height());
   const double dstTexel = 4.0 * 3.14159265358979323846 / (double(w) * h);
   const int k = std::clamp(int(std::ceil(2.0 * std::sqrt(dstTexel / srcTexel))), 2, 32);
   Image out(w, h);

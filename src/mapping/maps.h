@@ -52,11 +52,16 @@ struct MapImage {
   Texture2D tex;
   std::optional<CubeTexture> cube;
   bool isocubeWarp = false;
+  const Texture2D* view = nullptr;  // viewMapImage(): a texture owned elsewhere, read in place of tex
+  const Texture2D& texture() const { return view ? *view : tex; }
   glm::vec3 lookup(glm::vec3 dir) const;
 };
 // The six faces (6n x n face list) of a cube or isocube layout, or of a cross.
 Image cubeFaceList(const MapSpec& m, const Image& img);
 MapImage makeMapImage(const MapSpec& m, Image img, const std::string& name);
+// The same for a 2D layout without a copy: reads tex's level 0 (with the map's wrap modes), which
+// must outlive the result. (A precompute from the environment copied its 6 MB map before.)
+MapImage viewMapImage(const MapSpec& m, const Texture2D& tex, const std::string& name);
 
 // Resamples src into map `to` of w x h texels: each target texel is the solid-angle-weighted
 // mean of k x k samples spread over it (k from the texel size ratio), keeping HDR values. Texels

@@ -26,7 +26,7 @@ Precomputed precomputeMap(const Environment& env, const std::string& mapName, in
   const mapping::MapSpec& eq = mapping::findMap("equirect");
   const mapping::MapSpec& to = mapping::findMap(mapName);
   // Rotation is applied at lookup time by the frame; the map holds the unrotated environment.
-  const mapping::MapImage src = mapping::makeMapImage(eq, env.map.levels[0], env.path);
+  const mapping::MapImage src = mapping::viewMapImage(eq, env.map, env.path);
   Image img = mapping::resample(src, to, to.aspectW * n, to.aspectH * n, frame);
   Precomputed p;
   if (mapName == "cube" || mapName == "isocube") {
