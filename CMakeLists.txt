@@ -113,7 +113,7 @@ target_link_options(shadelab-view PRIVATE -Wl,--exclude-libs,ALL -Wl,-Bsymbolic)
 set_target_properties(shadelab-view PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
                       CXX_VISIBILITY_PRESET hidden)
 
-add_executable(shadelab app/shadelab.cpp)
+add_executable(shadelab app/shadelab.cpp app/large_pages.cpp)  # large_pages: the binary's operator new (huge pages)
 target_link_libraries(shadelab PRIVATE shadelab_lab)
 add_dependencies(shadelab shadelab-oiio shadelab-view)
 

@@ -7,6 +7,19 @@ namespace shadelab {
 
 Image boxResize(const Image& src, int w, int h) {
   Image dst(w, h);
+  if (src.width == 2 * w && src.height == 2 * h) {
+    // A mip step: the general loop below when every weight is 1 (sum, in its order, over 4),
+    // so the result is the same to the bit at a fraction of the cost.
+    for (int y = 0; y < h; ++y) {
+      const glm::vec3* r0 = &src.pixels[size_t(2 * y) * src.width];
+      const glm::vec3* r1 = r0 + src.width;
+      for (int x = 0; x < w; ++x) {
+        const glm::dvec3 sum = glm::dvec3(r0[2 * x]) + glm::dvec3(r0[2 * x + 1]) + glm::dvec3(r1[2 * x]) + glm::dvec3(r1[2 * x + 1]);
+        dst.pixels[size_t(y) * w + x] = glm::vec3(sum / 4.0);
+      }
+    }
+    return dst;
+  }
   const double sx = double(src.width) / w, sy = double(src.height) / h;
   for (int y = 0; y < h; ++y) {
     const double y0 = y * sy, y1 = (y + 1) * sy;

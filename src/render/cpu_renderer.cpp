@@ -12,6 +12,9 @@ Precomputed precomputeFor(const RenderJob& job) {
   return job.technique->precompute ? job.technique->precompute(*job.env, job.params) : Precomputed{};
 }
 
+// Frames of at least this many pixels are shaded by the OpenMP team (a 128x128 frame).
+constexpr size_t kParallelPixels = 16384;
+
 // Twin of renderPixel() in glsl/common/frame_fs.glsl.
 static glm::vec3 renderPixel(const CameraFrame& f, const SceneObject& o, const Environment& env,
                              const CpuShader& shade, float toRadiance, glm::vec2 pixel, std::span<const Light> drawn) {
@@ -34,7 +37,11 @@ Image renderCpu(const RenderJob& job, const Precomputed& pre, bool reference) {
   const float toRadiance = quantityToRadiance(t.quantity);
   const std::span<const Light> drawn = job.drawLights ? std::span<const Light>(job.lights) : std::span<const Light>();
   Image img(job.width, job.height);
-#pragma omp parallel for schedule(dynamic, 4)
+  // A small frame of a twin (a 64x36 preview: ~1 ms on one core) is done before a second
+  // thread would start: on a loaded machine the team's start and its spinning barrier cost
+  // tens of ms (measured: 46 ms with 2 threads against 1 ms with one, at a load of 10).
+  const bool parallel = reference || size_t(job.width) * job.height >= kParallelPixels;
+#pragma omp parallel for schedule(dynamic, 4) if (parallel)
   for (int y = 0; y < job.height; ++y)
     for (int x = 0; x < job.width; ++x)
       img.at(x, y) = renderPixel(f, job.object, *job.env, shade, toRadiance, glm::vec2(x + 0.5f, y + 0.5f), drawn);
