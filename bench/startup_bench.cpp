@@ -97,6 +97,8 @@ int main(int argc, char** argv) {
     const std::vector<Cmd> cmds = {
         {"--help", {"--help"}},
         {"list", {"list"}},
+        // lambert reads no environment (its registry row): eval leaves the file alone.
+        {"eval lambert (analytic)", {"eval", "-t", "lambert", "--normal", "0,1,0", "--env", env}},
         {"eval lambert-directional", {"eval", "-t", "lambert-directional", "--normal", "0,1,0", "--env", env}},
         {"render 64x36 cpu", {"render", "-t", "equirect-mirror", "--size", "64x36", "--backend", "cpu", "--env", env, "-o", out + "/cpu.png"}},
         {"render 64x36 osmesa", {"render", "-t", "equirect-mirror", "--size", "64x36", "--backend", "osmesa", "--env", env, "-o", out + "/gl.png"}},
@@ -159,10 +161,18 @@ int main(int argc, char** argv) {
     double cubeChain = 0, mapChain = 0;
     for (int k = 0; k < 8; ++k) cubeChain += 6.0 * (256 >> k) * (256 >> k), mapChain += 2.0 * (256 >> k) * (256 >> k);
     cubeChain *= sizeof(glm::vec3) / 1048576.0, mapChain *= sizeof(glm::vec3) / 1048576.0;
+    // `bench` of a glossy technique also holds its reference's texel list (glossy::Source, 56
+    // bytes a texel) over the map upsampled 2x for the reference's own check (quality 4), with
+    // that upsampled map: 4 W H (56 + 12) bytes; its largest chain is its sweep's 256^2 at 7 levels.
+    const double checkListMb = 4.0 * srcImg.pixels.size() * (56 + 12) / 1048576.0;
+    double cubeSweep = 0, mapSweep = 0;
+    for (int k = 0; k < 7; ++k) cubeSweep += 6.0 * (256 >> k) * (256 >> k), mapSweep += 2.0 * (256 >> k) * (256 >> k);
+    cubeSweep *= sizeof(glm::vec3) / 1048576.0, mapSweep *= sizeof(glm::vec3) / 1048576.0;
     struct MemCmd {
       std::string label;
       std::vector<std::string> args;
-      double chainMb;
+      double chainMb, extraMb = 0;  // held = source + chain + extra
+      int runs = 0;                 // 0: memRuns
     };
     const std::vector<MemCmd> mem = {
         {"prefilter 256^2 x 8 (fast)", {"prefilter", "--env", env, "--size", "256", "--levels", "8", "-o", out + "/pf"}, cubeChain},
@@ -172,9 +182,16 @@ int main(int argc, char** argv) {
                                          "--set", "params.glossy-map.size=256", "--set", "params.glossy-map.levels=8", "-o", out + "/gm.png"}, mapChain},
         {"render glossy-cube osmesa 64x36", {"render", "-t", "glossy-cube", "--backend", "osmesa", "--size", "64x36", "--env", env,
                                              "--set", "params.glossy-cube.size=256", "--set", "params.glossy-cube.levels=8", "-o", out + "/gc2.png"}, cubeChain},
+        {"render glossy-map osmesa 64x36", {"render", "-t", "glossy-map", "--backend", "osmesa", "--size", "64x36", "--env", env,
+                                            "--set", "params.glossy-map.size=256", "--set", "params.glossy-map.levels=8", "-o", out + "/gm2.png"}, mapChain},
+        {"bench glossy-cube 64x36 (+ref list)", {"bench", "-t", "glossy-cube", "--backends", "osmesa", "--size", "64x36", "--frames", "1",
+                                                 "--no-report", "--no-cache", "--env", env, "-o", out + "/bc"}, cubeSweep, checkListMb, 1},
+        {"bench glossy-map 64x36 (+ref list)", {"bench", "-t", "glossy-map", "--backends", "osmesa", "--size", "64x36", "--frames", "1",
+                                                "--no-report", "--no-cache", "--env", env, "-o", out + "/bm"}, mapSweep, checkListMb, 1},
     };
     const int memRuns = std::max(3, runs / 3);
-    std::printf("\npeak memory, median time of %d runs; held = decoded source (%.1f MB) + chain\n", memRuns, srcMb);
+    std::printf("\npeak memory, median time of %d runs (bench: 1); held = decoded source (%.1f MB) + chain (+ the reference's\n"
+                "texel list for bench); GL rows include the driver (llvmpipe maps LLVM: ~85 MB)\n", memRuns, srcMb);
     std::printf("%-32s", "command");
     for (size_t b = 0; b < bins.size(); ++b) std::printf(" | %-6s ms   MB  x held", bins.size() > 1 && b == 0 ? "before" : "after");
     std::printf("\n");
@@ -185,13 +202,13 @@ int main(int argc, char** argv) {
         a.insert(a.end(), m.args.begin(), m.args.end());
         std::vector<double> t;
         long peak = 0;
-        for (int r = 0; r < memRuns; ++r) {
+        for (int r = 0; r < (m.runs > 0 ? m.runs : memRuns); ++r) {
           const Sample x = runOnce(a);
           t.push_back(x.ms), peak = std::max(peak, x.rssKb);
         }
-        std::printf(" | %6.0f %6.1f %5.2fx", median(t), peak / 1024.0, peak / 1024.0 / (srcMb + m.chainMb));
+        std::printf(" | %6.0f %6.1f %5.2fx", median(t), peak / 1024.0, peak / 1024.0 / (srcMb + m.chainMb + m.extraMb));
       }
-      std::printf("   (chain %.1f MB)\n", m.chainMb);
+      std::printf("   (chain %.1f MB%s)\n", m.chainMb, m.extraMb > 0 ? (", reference list " + std::to_string(int(m.extraMb + 0.5)) + " MB").c_str() : "");
     }
     fs::remove_all(out);
   } catch (const std::exception& e) {
