@@ -8,7 +8,7 @@
 #include <fstream>
 
 #include "core/conventions.h"
-#include "core/config.h"
+#include "config/config.h"
 #include "mapping/equirect.h"
 #include "technique/registry.h"
 
