@@ -32,7 +32,7 @@ run() {
   before=$(cd o && find . -mindepth 1 | sort)
   touch marker; sleep 0.01
   # Address space capped (HOSTILE_VMEM_KB, 0: none) so that a missing limit fails here, not the machine.
-  out=$(cd o && { [ "${HOSTILE_VMEM_KB:-8000000}" = 0 ] || ulimit -v "${HOSTILE_VMEM_KB:-8000000}"; } && timeout 120 "$@" 2>../err); rc=$?
+  out=$(cd o && { [ "${HOSTILE_VMEM_KB:-8000000}" = 0 ] || ulimit -v "${HOSTILE_VMEM_KB:-8000000}"; } && timeout "${HOSTILE_TIMEOUT:-120}" "$@" 2>../err); rc=$?
   err=$(cat err)
   after=$(cd o && find . -mindepth 1 | sort)
   if [ $rc -ge 124 ]; then note "$desc: crashed or hung (exit $rc)" "$err"; return; fi
@@ -210,6 +210,13 @@ while read -r t p v; do
   # levels' maximum needs a larger size (at most log2(size) + 1): refused, with that reason.
   mode=ok; [ "$p" = levels ] && mode=any
   run $mode "eval -t $t $p=$v (the documented bound)" "$bin" eval -t $t -e "$e" --normal 0,1,0 --set "params.$t.$p=$v"
+  # A chain's smallest face holds as many levels as it has (levels' range says so): the minimum
+  # size is refused with that reason at the default depth, and works with a chain that fits.
+  if [ "$p" = size ] && grep -q "^$t levels " params.txt; then
+    fit=$(awk -v v="$v" 'BEGIN { n = 1; while (2 ^ n <= v) n++; print (n < 2 ? 2 : n) }')
+    run ok "eval -t $t size=$v levels=$fit (the documented bound, a chain that fits)" "$bin" eval -t $t -e "$e" --normal 0,1,0 \
+      --set "params.$t.$p=$v" --set "params.$t.levels=$fit"
+  fi
 done < params.txt
 run ok "prefilter --top-exponent 0.01" "$bin" prefilter -e "$e" --size 8 --levels 2 --top-exponent 0.01 -o pf
 for v in 4294967299 -4294967295 9223372036854775807; do

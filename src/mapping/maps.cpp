@@ -161,10 +161,13 @@ glm::vec3 MapImage::lookup(glm::vec3 dir) const {
 
 Image resample(const MapImage& src, const MapSpec& to, int w, int h, const glm::mat3& frame) {
   checkSize(to, w, h, "convert output");
-  // Samples per texel side: enough that each source texel is visited about twice.
+  // Samples per texel side: enough that each source texel is visited about twice. Where a target
+  // texel is at most half a source texel across (magnification), one bilinear sample at its centre
+  // is that mean to second order, and needs no Jacobian: 20x less work for the large map sizes.
   const double srcTexel = 4.0 * 3.14159265358979323846 / (double(src.tex.width()) * src.tex.height());
   const double dstTexel = 4.0 * 3.14159265358979323846 / (double(w) * h);
-  const int k = std::clamp(int(std::ceil(2.0 * std::sqrt(dstTexel / srcTexel))), 2, 32);
+  const double perSide = 2.0 * std::sqrt(dstTexel / srcTexel);
+  const int k = perSide <= 1.0 ? 1 : std::clamp(int(std::ceil(perSide)), 2, 32);
   Image out(w, h);
 #pragma omp parallel for schedule(dynamic, 2)
   for (int j = 0; j < h; ++j)
@@ -177,6 +180,11 @@ Image resample(const MapImage& src, const MapSpec& to, int w, int h, const glm::
           glm::vec3 d;
           const bool valid = to.uvToDir(uv, d);
           if (!valid) continue;
+          if (k == 1) {
+            sum = glm::dvec3(src.lookup(frame * d));
+            wsum = 1.0;
+            continue;
+          }
           // Solid-angle weight of this sample: the map's Jacobian, by central differences.
           const float e = 0.25f / (k * float(std::max(w, h)));
           glm::vec3 x0, x1, y0, y1;
