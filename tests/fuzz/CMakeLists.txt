@@ -1,6 +1,6 @@
 # libFuzzer harnesses (issue 12), a project of its own built with clang-14 by scripts/fuzz.sh:
 #   CXX=clang++-14 cmake -S tests/fuzz -B build-fuzz && cmake --build build-fuzz
-# The lab's no-GL layers (core, mapping, scene, sh) and the bench.json reader are compiled
+# The lab's no-GL layers (core, mapping, sh, scene, config) and the bench.json reader are compiled
 # with AddressSanitizer and UBSan; each harness links libFuzzer's main.
 cmake_minimum_required(VERSION 3.25)
 project(shadelab_fuzz LANGUAGES C CXX)
@@ -21,7 +21,7 @@ find_package(nlohmann_json CONFIG REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 
 set(SAN -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
-file(GLOB CORE_SOURCES CONFIGURE_DEPENDS ${ROOT}/src/core/*.cpp ${ROOT}/src/mapping/*.cpp
+file(GLOB CORE_SOURCES CONFIGURE_DEPENDS ${ROOT}/src/core/*.cpp ${ROOT}/src/mapping/*.cpp ${ROOT}/src/config/*.cpp
      ${ROOT}/src/scene/*.cpp ${ROOT}/src/sh/*.cpp)
 add_library(fuzz_core STATIC ${CORE_SOURCES} ${ROOT}/src/report/results.cpp)
 target_include_directories(fuzz_core PUBLIC ${ROOT}/src)
