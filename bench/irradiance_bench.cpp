@@ -57,7 +57,7 @@ ErrorStats errorOf(const std::vector<glm::vec3>& got, const std::vector<glm::dve
 
 std::vector<glm::vec3> evalAll(const Technique& t, const Environment& env, const ParamValues& p,
                                const std::vector<glm::vec3>& normals) {
-  const Precomputed pre = t.precompute ? t.precompute(env, p) : Precomputed{};
+  const Precomputed pre = t.prepare(env, p);
   const CpuShader shade = t.cpu(ShadeInputs{p, pre, env});
   std::vector<glm::vec3> out;
   for (glm::vec3 n : normals) {

@@ -18,6 +18,7 @@
 #include "render/frame.h"
 #include "render/job.h"
 #include "technique/registry.h"
+#include "core/conventions.h"
 
 using namespace shadelab;
 using Clock = std::chrono::steady_clock;
@@ -42,17 +43,23 @@ DiffStats errorOnObject(const Image& a, const Image& ref, const RenderJob& job) 
   return diffImages(a, ref, DiffOptions{&mask, DisplaySpec{}});
 }
 
-// Parameter settings measured besides the defaults: a technique's own knobs against accuracy.
-std::vector<std::pair<std::string, ParamValue>> variants(const std::string& technique) {
-  if (technique == "wrap-lighting") return {{"c_wrap", 0.0f}, {"c_wrap", 0.25f}, {"c_wrap", 1.0f}};
-  if (technique == "light-vector") return {{"per_channel", false}};
-  return {};
+// Parameter settings measured besides the defaults: the registry's sweep of each parameter
+// (ParamSpec::sweep), the same lists `shadelab bench` uses, against the default's reference; a
+// material sweep (sweepChangesReference) changes the reference itself and is left to `bench`;
+// the other families, here under no environment light, are left to `bench` too.
+std::vector<std::pair<std::string, ParamValue>> variants(const Technique& t) {
+  std::vector<std::pair<std::string, ParamValue>> out;
+  if (t.family != "lighting") return out;
+  for (const ParamSpec& p : t.params)
+    if (!p.sweepChangesReference)
+      for (const ParamValue& v : p.sweep) out.emplace_back(p.name, v);
+  return out;
 }
 
 // The seed's sphere formula against the exact one as the sphere sinks below the horizon:
 // E_seed / E_exact - 1 at angles theta of its centre from the normal.
 void printSeedSweep(nlohmann::ordered_json& results) {
-  const double pi = 3.14159265358979323846;
+  const double pi = conv::kPiD;
   std::printf("\nsphere-light-seed / exact - 1 (theta: angle of the centre from the normal; sigma: angular radius)\n");
   std::printf("%-10s", "sigma");
   const double thetas[] = {0, 45, 70, 80, 85, 90, 95, 100, 110};
@@ -134,7 +141,7 @@ int main(int argc, char** argv) {
                            {"backend", backend}, {"device", gl.description()}, {"gl_ms", glMs}, {"cpu_ms", cpuMs},
                            {"reference_ms", refMs}, {"cpu_threads", omp_get_max_threads()}});
         // The same reference against other settings of the technique's parameters.
-        for (const auto& [param, value] : variants(t.name)) {
+        for (const auto& [param, value] : variants(t)) {
           RenderJob v = job;
           v.params.set(param, value);
           const DiffStats ev = errorOnObject(renderCpu(v, precomputeFor(v)), ref, v);

@@ -79,3 +79,41 @@ TEST_CASE("config: command-line overrides are checked like the file and named by
   const std::string e = errorOf([&] { loadConfig(p, {"camera.fov_y=0"}, registryCatalog()); });
   CHECK(e.find("--set camera.fov_y=0: camera.fov_y = 0 is out of range") == 0);
 }
+
+// config/default.toml repeats the registry's defaults for the student to read and edit; this
+// keeps the copy honest: every value it sets equals the registry row's default, so a default
+// changed in one place only fails here (a technique without a [params] block is fine).
+static std::vector<std::string> driftFromRegistry(const LabConfig& c) {
+  std::vector<std::string> drift;
+  for (const Technique& t : techniques()) {
+    const ParamValues defaults(t.params);
+    const auto loaded = c.params.find(t.name);
+    if (loaded == c.params.end()) {
+      drift.push_back(t.name + ": no parameters loaded");
+      continue;
+    }
+    for (const ParamSpec& p : t.params) {
+      const ParamValue& want = defaults.all().at(p.name);
+      const ParamValue& got = loaded->second.all().at(p.name);
+      const bool same = p.type == ParamType::Direction  // the loader stores a direction normalised
+                            ? glm::length(std::get<glm::vec3>(got) - glm::normalize(std::get<glm::vec3>(want))) < 1e-6f
+                            : got == want;
+      if (!same)
+        drift.push_back("params." + t.name + "." + p.name + " = " + formatValue(p, got) + ", the registry's default is " +
+                        formatValue(p, want));
+    }
+  }
+  return drift;
+}
+
+TEST_CASE("config: default.toml agrees with every registry default - and a drift is caught") {
+  const std::string path = std::string(SHADELAB_SOURCE_DIR) + "/config/default.toml";
+  const std::vector<std::string> drift = driftFromRegistry(loadConfig(path, {}, registryCatalog()));
+  for (const std::string& d : drift) MESSAGE("config/default.toml: " << d);
+  CHECK(drift.empty());
+  // The check can fail: one value moved off its default is named.
+  const std::vector<std::string> moved =
+      driftFromRegistry(loadConfig(path, {"params.phong.exponent = 33.0"}, registryCatalog()));
+  REQUIRE(moved.size() == 1);
+  CHECK(moved[0].find("params.phong.exponent") == 0);
+}

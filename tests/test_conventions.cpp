@@ -85,7 +85,7 @@ TEST_CASE("equirect: direction -> uv -> direction round trip < 1e-5 - poles and 
 TEST_CASE("equirect: texel solid angles sum to 4 pi - the seam delta takes the short way") {
   double sum = 0;
   for (int j = 0; j < 256; ++j) sum += 512 * mapping::equirectTexelSolidAngle(j, 512, 256);
-  CHECK(sum == doctest::Approx(4 * M_PI).epsilon(1e-10));
+  CHECK(sum == doctest::Approx(4 * conv::kPiD).epsilon(1e-10));
   // The differential agrees with a finite difference away from the seam, and is small across it.
   const glm::vec3 a = glm::normalize(glm::vec3(0.3f, 0.4f, -0.8f)), b = glm::normalize(a + glm::vec3(1e-3f, -2e-3f, 1e-3f));
   const glm::vec2 fd = mapping::equirectDirToUv(b) - mapping::equirectDirToUv(a);

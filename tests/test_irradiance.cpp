@@ -9,6 +9,7 @@
 #include "mapping/equirect.h"
 #include "sh/sh.h"
 #include "technique/registry.h"
+#include "core/conventions.h"
 
 using namespace shadelab;
 
@@ -58,24 +59,24 @@ std::vector<const Technique*> irradianceTechniques() {
 
 TEST_CASE("ground truth: constant sky E = pi L - sky over ground - and a small disc - in closed form") {
   const irradiance::GroundTruth furnace(makeEnvironment(Image(1024, 512, glm::vec3(0.8f)), 0, 0, "furnace"));
-  for (glm::vec3 n : irradiance::sphereDirections(40)) CHECK(furnace.irradiance(n).x == doctest::Approx(M_PI * 0.8).epsilon(1e-5));
+  for (glm::vec3 n : irradiance::sphereDirections(40)) CHECK(furnace.irradiance(n).x == doctest::Approx(conv::kPiD * 0.8).epsilon(1e-5));
 
   const glm::vec3 sky(1.0f, 0.8f, 0.6f), ground(0.2f, 0.3f, 0.1f);
   const irradiance::GroundTruth sg(skyOverGround(sky, ground));
   for (glm::vec3 n : irradiance::sphereDirections(40)) {
     const double c = n.y;
-    const glm::dvec3 e = M_PI * (glm::dvec3(sky) * (1 + c) / 2.0 + glm::dvec3(ground) * (1 - c) / 2.0);
+    const glm::dvec3 e = conv::kPiD * (glm::dvec3(sky) * (1 + c) / 2.0 + glm::dvec3(ground) * (1 - c) / 2.0);
     CHECK(glm::length(sg.irradiance(n) - e) < 1e-4 * glm::length(e));  // midpoint rule, 256 rows
   }
 
   // A cap fully above the tangent plane: E = pi sin^2(sigma) L cos(theta) (Snyder 1996).
   const glm::vec3 axis = glm::normalize(glm::vec3(0.3f, 0.8f, -0.4f));
-  const double sigma = 10.0 * M_PI / 180;
+  const double sigma = 10.0 * conv::kPiD / 180;
   const irradiance::GroundTruth d(disc(axis, sigma, 5.0f));
   for (glm::vec3 n : irradiance::sphereDirections(200)) {
     const double c = glm::dot(n, axis);
     if (c < std::sin(sigma) + 0.05) continue;
-    const double e = M_PI * std::sin(sigma) * std::sin(sigma) * 5.0 * c;
+    const double e = conv::kPiD * std::sin(sigma) * std::sin(sigma) * 5.0 * c;
     CHECK(d.irradiance(n).x == doctest::Approx(e).epsilon(2e-3));  // coverage sampled 8x8 per texel
   }
   CHECK(d.irradiance(-axis).x == 0.0);
@@ -92,14 +93,14 @@ TEST_CASE("irradiance: white furnace - every irradiance technique returns pi L a
       if (t->param("order")) p.set("order", order), p.set("window", 1);
       else if (t->param("method")) p.set("method", order == 1 ? 0 : order == 3 ? 1 : 2);  // every generation path
       else if (order != 1) continue;
-      const Precomputed pre = t->precompute ? t->precompute(furnace, p) : Precomputed{};
+      const Precomputed pre = t->prepare(furnace, p);
       for (glm::vec3 n : irradiance::sphereDirections(60)) {
         CAPTURE(t->name);
         CAPTURE(order);
         CAPTURE(n);
         const glm::vec3 e = evalTwin(*t, furnace, n, p, pre);
         // 128 rows: the SH terms of a constant map are ~1e-4 L00 by quadrature, not 0.
-        CHECK(glm::length(e - glm::vec3(M_PI * L)) < 2e-3f * float(M_PI) * L);
+        CHECK(glm::length(e - glm::vec3(conv::kPiD * L)) < 2e-3f * float(conv::kPiD) * L);
       }
     }
   }
@@ -220,13 +221,13 @@ TEST_CASE("ambient-reflectance: Lambert R_A = albedo - normalised Phong R_A = rh
         const int rows = 400, cols = 800;
         double sum = 0;
         for (int j = 0; j < rows; ++j) {
-          const double th0 = M_PI / 2 * j / rows, th1 = M_PI / 2 * (j + 1) / rows, th = (th0 + th1) / 2;
-          const double dw = (std::cos(th0) - std::cos(th1)) * 2 * M_PI / cols;
+          const double th0 = conv::kPiD / 2 * j / rows, th1 = conv::kPiD / 2 * (j + 1) / rows, th = (th0 + th1) / 2;
+          const double dw = (std::cos(th0) - std::cos(th1)) * 2 * conv::kPiD / cols;
           for (int i = 0; i < cols; ++i) {
-            const double ph = 2 * M_PI * (i + 0.5) / cols;
+            const double ph = 2 * conv::kPiD * (i + 0.5) / cols;
             const glm::dvec3 l(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph));
-            const double lobe = brdf == 1 ? (s + 2) / (2 * M_PI) * std::pow(std::max(0.0, glm::dot(glm::reflect(-v, n), l)), double(s))
-                                          : (s + 8) / (8 * M_PI) * std::pow(std::max(0.0, glm::dot(n, glm::normalize(l + v))), double(s));
+            const double lobe = brdf == 1 ? (s + 2) / (2 * conv::kPiD) * std::pow(std::max(0.0, glm::dot(glm::reflect(-v, n), l)), double(s))
+                                          : (s + 8) / (8 * conv::kPiD) * std::pow(std::max(0.0, glm::dot(n, glm::normalize(l + v))), double(s));
             sum += lobe * l.y * dw;
           }
         }

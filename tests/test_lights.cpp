@@ -8,12 +8,13 @@
 #include "config/config.h"
 #include "helpers.h"
 #include "technique/registry.h"
+#include "core/conventions.h"
 
 using namespace shadelab;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = conv::kPiD;
 
 Light sphereLight(glm::vec3 c, float r, float radiance = 1.0f) {
   return Light{LightKind::Sphere, c, {0, 1, 0}, r, glm::vec3(radiance)};
@@ -73,6 +74,16 @@ double monteCarloIrradiance(const Light& L, glm::dvec3 p, glm::dvec3 n, int samp
 }
 
 }  // namespace
+
+// The techniques under the scene's [[lights]], from the registry: the lighting family's with a
+// reference (lambert-directional has its own light and is exact), so a new one is tested here
+// without an edit.
+static std::vector<std::string> sceneLightTechniques() {
+  std::vector<std::string> out;
+  for (const Technique& t : techniques())
+    if (t.family == "lighting" && t.reference) out.push_back(t.name);
+  return out;
+}
 
 TEST_CASE("sphere light: the closed form equals the quadrature to 1e-5 relative - 0 to past 90 deg + sigma") {
   const GaussLegendre fine(64);
@@ -195,8 +206,8 @@ TEST_CASE("light vector: exact per channel while every light is above the horizo
 
 TEST_CASE("sphere lights where methods fail: inside - on the surface - below the horizon - r -> 0 - r = 0 - L = 0") {
   const glm::vec3 p(0), up(0, 1, 0);
-  const std::vector<std::string> names{"sphere-light-seed", "sphere-light-exact", "lambert", "phong", "blinn-phong",
-                                       "light-vector", "wrap-lighting"};
+  const std::vector<std::string> names = sceneLightTechniques();
+  CHECK(names.size() >= 7);
   struct Case {
     const char* what;
     Light light;
@@ -391,10 +402,11 @@ TEST_CASE("point - directional and on-axis disc lights: the centre form is exact
   const std::vector<Light> delta{{LightKind::Point, {1, 2, 0.5f}, {0, 1, 0}, 0, {3, 2, 1}},
                                  {LightKind::Directional, {}, glm::normalize(glm::vec3(-1, 2, 1)), 0, {1, 1, 2}}};
   const glm::vec3 n = glm::normalize(glm::vec3(0.1f, 1, 0.2f)), v = glm::normalize(glm::vec3(-0.4f, 1, 0.3f));
-  for (const char* name : {"lambert", "phong", "blinn-phong", "light-vector", "wrap-lighting"}) {
+  // Every technique under the scene's lights (the sphere-light ones see none of these: 0 = 0).
+  for (const std::string& name : sceneLightTechniques()) {
     CAPTURE(name);
     ParamValues p(findTechnique(name).params);
-    if (std::string(name) == "wrap-lighting") p.set("c_wrap", 0.0f);  // wrap 0 is the cosine
+    if (name == "wrap-lighting") p.set("c_wrap", 0.0f);  // wrap 0 is the cosine
     const glm::vec3 twin = evalTechnique(name, delta, glm::vec3(0), n, v, false, &p);
     const glm::vec3 ref = evalTechnique(name, delta, glm::vec3(0), n, v, true, &p);
     for (int c = 0; c < 3; ++c) CHECK(twin[c] == doctest::Approx(ref[c]).epsilon(1e-5));

@@ -12,6 +12,7 @@
 #include "mapping/maps.h"
 #include "mapping/sphere2d.h"
 #include "scene/environment.h"
+#include "core/conventions.h"
 
 using namespace shadelab;
 
@@ -80,7 +81,7 @@ TEST_CASE("maps: texel solid angles sum to 4 pi (valid area only) - analytic = q
     const int n = 48;
     const int w = m.aspectW * n, h = m.aspectH * n;
     const mapping::Uniformity u = mapping::uniformity(m, w, h);
-    CHECK(u.totalSolidAngle == doctest::Approx(4 * M_PI).epsilon(1e-4));
+    CHECK(u.totalSolidAngle == doctest::Approx(4 * conv::kPiD).epsilon(1e-4));
     if (m.texelSolidAngle)  // the closed form agrees with the Jacobian quadrature inside the map
       for (auto [i, j] : {std::pair{w / 3, h / 3}, std::pair{w / 2 + 1, h / 5}, std::pair{1, h / 2}})
         CHECK(m.texelSolidAngle(i, j, w, h) == doctest::Approx(mapping::numericTexelSolidAngle(m, i, j, w, h)).epsilon(1e-3));
@@ -94,11 +95,11 @@ TEST_CASE("maps: uniformity: cube 3 sqrt 3 centre/corner - isocube and sinusoida
   CHECK(ratio == doctest::Approx(3 * std::sqrt(3.0)).epsilon(2e-2));
   CHECK(mapping::uniformity(mapping::findMap("isocube"), 6 * 32, 32).ratio == doctest::Approx(1.0));
   CHECK(mapping::numericTexelSolidAngle(mapping::findMap("isocube"), 3, 5, 6 * 32, 32) ==
-        doctest::Approx(4 * M_PI / (6 * 32 * 32)).epsilon(1e-4));
+        doctest::Approx(4 * conv::kPiD / (6 * 32 * 32)).epsilon(1e-4));
   // Sinusoidal: every texel fully inside the valid area subtends the same solid angle.
   const mapping::MapSpec& s = mapping::findMap("sinusoidal");
   CHECK(s.texelSolidAngle(100, 64, 256, 128) == doctest::Approx(s.texelSolidAngle(128, 10, 256, 128)).epsilon(1e-9));
-  CHECK(mapping::uniformity(s, 256, 128).usedFraction == doctest::Approx(2.0 / M_PI).epsilon(3e-2));
+  CHECK(mapping::uniformity(s, 256, 128).usedFraction == doctest::Approx(2.0 / conv::kPiD).epsilon(3e-2));
   CHECK(mapping::uniformity(mapping::findMap("octahedral-ea"), 64, 64).ratio == doctest::Approx(1.0));
 }
 
@@ -200,7 +201,7 @@ TEST_CASE("maps: error grows where the seed says each map is weak") {
     std::normal_distribution<float> g;
     double pole = 0, rest = 0;
     int np = 0, nr = 0;
-    const float footprint = 3.14159265f / 256;  // one texel row
+    const float footprint = conv::kPi / 256;  // one texel row
     for (int k = 0; k < 100000; ++k) {
       const glm::vec3 d = glm::normalize(glm::vec3(g(rng), g(rng), g(rng)));
       const glm::vec3 t = glm::normalize(glm::cross(d, std::abs(d.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 0, 1)));

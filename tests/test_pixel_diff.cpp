@@ -15,6 +15,7 @@
 #include "glsl_uniforms.h"
 #include "helpers.h"
 #include "render/frame.h"
+#include "render/job.h"
 #include "technique/registry.h"
 
 using namespace shadelab;
@@ -114,25 +115,6 @@ std::vector<std::string> testBackends() {
   return out;
 }
 
-// The pixels where the object is (ray-cast on the CPU, as both paths do), so that the figure is
-// the object's: over the whole frame the background, the same on both paths, dilutes it.
-std::vector<size_t> objectPixels(const RenderJob& job) {
-  const CameraFrame f = cameraFrame(job.camera, job.width, job.height);
-  std::vector<size_t> out;
-  for (int y = 0; y < job.height; ++y)
-    for (int x = 0; x < job.width; ++x) {
-      float t;
-      if (intersectObject(job.object, f.origin, cameraRay(f, glm::vec2(x + 0.5f, y + 0.5f)), t))
-        out.push_back(size_t(y) * job.width + x);
-    }
-  return out;
-}
-Image gather(const Image& img, const std::vector<size_t>& at) {
-  Image out(int(at.size()), 1);
-  for (size_t i = 0; i < at.size(); ++i) out.pixels[i] = img.pixels[at[i]];
-  return out;
-}
-
 // SHADELAB_TEST_PRINT_DIFFS=1 prints every branch's figures (to measure a tolerance's reason).
 bool printDiffs() {
   const char* e = std::getenv("SHADELAB_TEST_PRINT_DIFFS");
@@ -181,13 +163,15 @@ void checkBranches(size_t index) {
     CAPTURE(c.label);
     checkDeclared(uniforms, pre);
     const Image cpu = renderCpu(job, pre);
-    const std::vector<size_t> object = objectPixels(job);
-    REQUIRE(object.size() > size_t(job.width * job.height / 10));
+    // The object's pixels (the mask every error figure uses): over the whole frame the
+    // background, the same on both paths, dilutes the figure.
+    const PixelMask object = surfaceMask(job);
+    REQUIRE(object.count() > size_t(job.width * job.height / 10));
     const Tolerance& tol = t.toleranceFor(job.params);
     for (const auto& gl : gls) {
       CAPTURE(gl->description());
       const Image img = gl->render(job, pre);
-      const DiffStats d = diffImages(img, cpu), o = diffImages(gather(img, object), gather(cpu, object));
+      const DiffStats d = diffImages(img, cpu), o = diffImages(img, cpu, {.mask = &object});
       CAPTURE(d.relRmse);
       CAPTURE(d.outlierFraction);
       CAPTURE(o.relRmse);

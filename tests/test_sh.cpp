@@ -13,6 +13,7 @@
 #include "scene/environment.h"
 #include "core/texture.h"
 #include "sh/sh.h"
+#include "core/conventions.h"
 
 using namespace shadelab;
 
@@ -97,11 +98,11 @@ TEST_CASE("sh: orthonormal under solid-angle quadrature (order 8 - 512x256 texel
 TEST_CASE("sh: white furnace: L00 = 2 sqrt(pi) L - every other coefficient 0 - irradiance pi L") {
   const float L = 0.75f;
   const sh::Coeffs c = sh::project(Image(512, 256, glm::vec3(L)), 8);
-  CHECK(c[0].x == doctest::Approx(2 * std::sqrt(M_PI) * L).epsilon(1e-6));
+  CHECK(c[0].x == doctest::Approx(2 * std::sqrt(conv::kPiD) * L).epsilon(1e-6));
   // midpoint rule on 256 rows: ~(l pi / h)^2 / 24 of L00 for the zonal terms up to l = 7
   for (size_t i = 1; i < c.size(); ++i) CHECK(glm::length(c[i]) < 3e-4);
   const sh::Coeffs e = sh::irradianceCoeffs(c, sh::Window::Hann);
-  for (glm::vec3 d : randomDirs(50, 2)) CHECK(sh::evaluate(e, d).y == doctest::Approx(M_PI * L).epsilon(2e-4));
+  for (glm::vec3 d : randomDirs(50, 2)) CHECK(sh::evaluate(e, d).y == doctest::Approx(conv::kPiD * L).epsilon(2e-4));
 }
 
 TEST_CASE("sh: the separable projection equals the per-texel reference projection") {
@@ -146,11 +147,11 @@ TEST_CASE("sh: projection and least squares agree - both recover a band-limited 
 }
 
 TEST_CASE("sh: clamped-cosine A_l (R&H 2001) against numerical integration - and the n^T M n form") {
-  CHECK(sh::clampedCosineA(0) == doctest::Approx(M_PI));
-  CHECK(sh::clampedCosineA(1) == doctest::Approx(2 * M_PI / 3));
-  CHECK(sh::clampedCosineA(2) == doctest::Approx(M_PI / 4));
+  CHECK(sh::clampedCosineA(0) == doctest::Approx(conv::kPiD));
+  CHECK(sh::clampedCosineA(1) == doctest::Approx(2 * conv::kPiD / 3));
+  CHECK(sh::clampedCosineA(2) == doctest::Approx(conv::kPiD / 4));
   CHECK(sh::clampedCosineA(3) == 0.0);
-  CHECK(sh::clampedCosineA(4) == doctest::Approx(-M_PI / 24));
+  CHECK(sh::clampedCosineA(4) == doctest::Approx(-conv::kPiD / 24));
   // A_l = 2 pi int_0^1 P_l(t) t dt, by midpoint rule with std::legendre.
   for (int l = 0; l <= 12; ++l) {
     double s = 0;
@@ -159,7 +160,7 @@ TEST_CASE("sh: clamped-cosine A_l (R&H 2001) against numerical integration - and
       const double t = (k + 0.5) / n;
       s += std::legendre(l, t) * t / n;
     }
-    CHECK(sh::clampedCosineA(l) == doctest::Approx(2 * M_PI * s).epsilon(1e-6));
+    CHECK(sh::clampedCosineA(l) == doctest::Approx(2 * conv::kPiD * s).epsilon(1e-6));
   }
   // The quadratic form equals the order-3 sum with A_l.
   const sh::Coeffs c = sh::project(latlong(64, lobes), 3);
@@ -196,6 +197,6 @@ TEST_CASE("sh: windows (Sloan 2008) keep band 0 and taper the rest - names parse
   }
   CHECK(sh::windowFactor(sh::Window::Hann, 1, 3) == doctest::Approx(0.75));
   CHECK(sh::windowFactor(sh::Window::Hann, 2, 3) == doctest::Approx(0.25));
-  CHECK(sh::windowFactor(sh::Window::Lanczos, 1, 3) == doctest::Approx(std::sin(M_PI / 3) / (M_PI / 3)));
+  CHECK(sh::windowFactor(sh::Window::Lanczos, 1, 3) == doctest::Approx(std::sin(conv::kPiD / 3) / (conv::kPiD / 3)));
   CHECK(test::errorOf([] { sh::parseWindow("hamming"); }).find("known: none, hann, lanczos") != std::string::npos);
 }

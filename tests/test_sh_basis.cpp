@@ -9,6 +9,7 @@
 #include "helpers.h"
 #include "sh/sh.h"
 #include "technique/registry.h"
+#include "core/conventions.h"
 
 using namespace shadelab;
 
@@ -103,7 +104,7 @@ TEST_CASE("sh-basis: the automatic colour range is max |Y| over the sphere") {
   Precomputed pre;
   ParamValues p;
   valueOf(1, 0, 0, false, anyEnv(), pre, p);
-  CHECK(pre.floats.at("u_shMax") == doctest::Approx(std::sqrt(3.0 / (4.0 * 3.14159265358979))).epsilon(1e-6));
+  CHECK(pre.floats.at("u_shMax") == doctest::Approx(std::sqrt(3.0 / (4.0 * conv::kPiD))).epsilon(1e-6));
   const CpuShader y = valueOf(20, 20, 0, false, anyEnv(), pre, p);
   Surface s{};
   s.normal = {0, 0, 1};  // lab +Z = SH x: on the equator, phi = 0

@@ -24,7 +24,7 @@ static Environment directionEnv(int h) {
 
 static glm::vec3 evalTwin(const Technique& t, const Environment& env, glm::vec3 n, glm::vec3 v,
                           const ParamValues& params) {
-  const Precomputed pre = t.precompute ? t.precompute(env, params) : Precomputed{};
+  const Precomputed pre = t.prepare(env, params);
   Surface s{};
   s.normal = glm::normalize(n);
   s.view = glm::normalize(v);
@@ -67,9 +67,9 @@ TEST_CASE("lambert-directional: the formula - and the ambient term from a white 
   p.set("ambient_from_env", true);
   // Mean radiance of a constant environment is that constant.
   const glm::vec3 facing = evalTwin(t, furnace, {0, 1, 0}, {0, 1, 0}, p);
-  CHECK(facing.x == doctest::Approx(0.25 * 0.5 + 0.5 / M_PI * 2.0).epsilon(1e-6));
+  CHECK(facing.x == doctest::Approx(0.25 * 0.5 + 0.5 / conv::kPiD * 2.0).epsilon(1e-6));
   const glm::vec3 tilted = evalTwin(t, furnace, {0, 0.5f, std::sqrt(0.75f)}, {0, 0, 1}, p);
-  CHECK(tilted.x == doctest::Approx(0.25 * 0.5 + 0.5 / M_PI * 2.0 * 0.5).epsilon(1e-6));
+  CHECK(tilted.x == doctest::Approx(0.25 * 0.5 + 0.5 / conv::kPiD * 2.0 * 0.5).epsilon(1e-6));
   const glm::vec3 behind = evalTwin(t, furnace, {0, -1, 0}, {0, -1, 0}, p);
   CHECK(behind.x == doctest::Approx(0.25 * 0.5).epsilon(1e-6));
   p.set("ambient_from_env", false);
@@ -114,7 +114,7 @@ TEST_CASE("registry: every sweep value that shadelab bench tries is accepted by 
         ParamValues pv(t.params);
         pv.set(p.name, v);
         CHECK_NOTHROW({
-          const Precomputed pre = t.precompute ? t.precompute(env, pv) : Precomputed{};
+          const Precomputed pre = t.prepare(env, pv);
           Surface s{};
           s.normal = s.view = glm::vec3(0, 1, 0);
           (void)t.cpu(ShadeInputs{pv, pre, env})(s);

@@ -13,6 +13,7 @@
 #include "gl/window.h"
 #include "helpers.h"
 #include "render/frame.h"
+#include "core/conventions.h"
 
 using namespace shadelab;
 
@@ -106,7 +107,7 @@ TEST_CASE("view: the orbit keeps the config's camera exactly until moved - and i
   CHECK(glm::length(o.position() - c.target) == doctest::Approx(0.9 * d).epsilon(1e-5));
   o.drag(0, -1e5f);  // back down, then the same drag yaw once round is the same place
   const glm::vec3 p = o.position();
-  o.drag(float(2 * M_PI / 0.01), 0);
+  o.drag(float(2 * conv::kPiD / 0.01), 0);
   CHECK(glm::length(o.position() - p) < 1e-4f);
 }
 

@@ -1,5 +1,9 @@
 #include "cli/bench.h"
 
+#include <CLI/CLI.hpp>
+
+#include <memory>
+
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
@@ -294,7 +298,7 @@ int runAdvise(const AdviseFlags& f) {
 
 }  // namespace
 
-std::function<int()> addBenchCommands(CLI::App& app) {
+void addBenchCommands(CLI::App& app, Subcommands& out) {
   auto b = std::make_shared<BenchFlags>();
   auto* bench = app.add_subcommand("bench", "speed against accuracy: every technique x sweep x environment; CSV, JSON, charts, HTML report");
   bench->add_option("--config,-c", b->config, "config for the scene and parameters")->capture_default_str();
@@ -318,11 +322,8 @@ std::function<int()> addBenchCommands(CLI::App& app) {
   advise->add_option("--results", a->results, "a bench.json to choose from (default: measure now)");
   advise->add_option("--config,-c", a->config, "config for the scene when measuring")->capture_default_str();
   advise->add_flag("--json", a->json, "print JSON");
-  return [b, a, bench, advise]() -> int {
-    if (*bench) return runBench(*b);
-    if (*advise) return runAdvise(*a);
-    return -1;
-  };
+  out.push_back({bench, [b] { return runBench(*b); }});
+  out.push_back({advise, [a] { return runAdvise(*a); }});
 }
 
 }  // namespace shadelab::cli

@@ -1,11 +1,10 @@
 // `shadelab bench` (the speed/accuracy sweep, CSV/JSON, charts and an HTML report) and
 // `shadelab advise` (the cheapest technique whose measured error is within a budget).
 #pragma once
-#include <CLI/CLI.hpp>
-#include <functional>
+#include "cli/subcommand.h"
 
 namespace shadelab::cli {
 
-std::function<int()> addBenchCommands(CLI::App& app);
+void addBenchCommands(CLI::App& app, Subcommands& out);
 
 }  // namespace shadelab::cli

@@ -48,7 +48,7 @@ struct SceneFlags {
     given.emplace_back("--config", app->add_option("--config,-c", config, "TOML config (default: the lab's config/default.toml)"));
     given.emplace_back("--technique", app->add_option("--technique,-t", technique, "technique name, or 'all' (see `shadelab list`)"));
     given.emplace_back("--env", app->add_option("--env,-e", env, "environment map (equirectangular, 2:1), overrides environment.file"));
-    if (withBackend) given.emplace_back("--backend", app->add_option("--backend,-b", backend, "osmesa | egl | egl-gl | cpu"));
+    if (withBackend) given.emplace_back("--backend", app->add_option("--backend,-b", backend, backendNames(Backends::Config, " | ")));
     given.emplace_back("--size", app->add_option("--size,-s", size, "output size WxH, e.g. 1280x720"));
     given.emplace_back("--object", app->add_option("--object", object, "sphere | plane | torus"));
     app->add_option("--set", sets, "override any config key: --set camera.fov_y=60 (TOML value syntax)");
@@ -59,31 +59,7 @@ struct SceneFlags {
     for (const auto& [name, opt] : given)
       for (const std::string& r : opt->results())
         if (r.find_first_not_of(" \t") == std::string::npos) throw Error(std::string(name) + " was given an empty value");
-    std::vector<std::string> o;
-    auto quote = [](const std::string& s) {
-      if (s.size() > limits::kMaxOverrideBytes)
-        throw Error("a flag value of " + std::to_string(s.size()) + " characters: at most " + std::to_string(limits::kMaxOverrideBytes));
-      std::string q = "'";
-      for (char ch : s) {
-        if (ch == '\'') throw Error("a path with a ' in it cannot be passed on the command line: " + limits::echo(s));
-        if ((unsigned char)ch < 0x20) throw Error("a flag value with a control character: '" + limits::echo(s) + "'");
-        q += ch;
-      }
-      return q + "'";
-    };
-    if (!technique.empty()) o.push_back("technique.name = " + quote(technique));
-    if (!env.empty()) o.push_back("environment.file = " + quote(env));
-    if (!backend.empty()) o.push_back("render.backend = " + quote(backend));
-    if (!object.empty()) o.push_back("scene.object = " + quote(object));
-    if (!size.empty()) {
-      int w = 0, h = 0;
-      char x = 0, extra = 0;
-      std::istringstream is(size);
-      if (!(is >> w >> x >> h) || (x != 'x' && x != 'X') || (is >> extra))
-        throw Error("--size " + limits::echo(size) + ": expected WxH, e.g. 1280x720");
-      o.push_back("output.width = " + std::to_string(w));
-      o.push_back("output.height = " + std::to_string(h));
-    }
+    std::vector<std::string> o = flagOverrides({technique, env, backend, object, size});
     o.insert(o.end(), sets.begin(), sets.end());
     return loadConfig(config, o, registryCatalog());
   }
@@ -126,7 +102,7 @@ std::vector<Image> renderAll(const LabConfig& c, const std::vector<const Techniq
   } else if (backend == "reference") {
     description = "reference: exact integration on the CPU";
   } else {
-    throw Error("unknown backend '" + backend + "' (known: osmesa, egl, egl-gl, cpu, reference)");
+    throw Error("unknown backend '" + backend + "' (known: " + backendNames(Backends::All) + ")");
   }
   for (size_t i = 0; i < ts.size(); ++i) {
     const RenderJob job = jobFor(c, *ts[i], env, referenceQuality);
@@ -338,12 +314,14 @@ int run(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "help for every subcommand");
 
+  Subcommands subs;  // every subcommand, in the order --help lists them
   SceneFlags rf;
   std::string out = "out";
   auto* render = app.add_subcommand("render", "render a config offscreen, write PNG (display) and EXR (linear)");
   rf.add(render);
   render->add_option("-o,--output", out, "a folder (one file per technique and format) or a .png/.exr file")
       ->capture_default_str();
+  subs.push_back({render, [&] { return cmdRender(rf, out); }});
 
   SceneFlags cmpf;
   CompareFlags cf;
@@ -361,6 +339,7 @@ int run(int argc, char** argv) {
       ->capture_default_str()->check(CLI::Range(1, 64));
   compare->add_flag("--whole-frame", cf.wholeFrame, "measure every pixel, background included (default: the object's pixels)");
   compare->add_flag("--json", cf.json, "print the figures as JSON");
+  subs.push_back({compare, [&] { return cmdCompare(cmpf, cf); }});
 
   SceneFlags ef;
   std::string normal, view, dirs;
@@ -371,18 +350,18 @@ int run(int argc, char** argv) {
   eval->add_option("--view,-v", view, "view vector x,y,z, towards the eye (default: the normal)");
   eval->add_option("--dirs", dirs, "file of normals, one 'x y z' per line");
   eval->add_flag("--json", evalJson, "print JSON");
+  subs.push_back({eval, [&] { return cmdEval(ef, normal, view, dirs, evalJson); }});
 
   bool listJson = false;
   auto* list = app.add_subcommand("list", "list the technique registry");
   list->add_flag("--json", listJson, "print JSON");
-  ShCommand shc;
-  auto* shcmd = shc.add(app);
+  subs.push_back({list, [&] { return cmdList(listJson); }});
+  addShCommand(app, subs);
 
-  const auto runMapCommand = addMapCommands(app);
-  const auto runBenchCommand = addBenchCommands(app);
-  const auto runPrefilter = addPrefilterCommand(app);
-
-  const Subcommand viewCmd = addViewCommand(app);
+  addMapCommands(app, subs);
+  addBenchCommands(app, subs);
+  addPrefilterCommand(app, subs);
+  addViewCommand(app, subs);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -395,18 +374,14 @@ int run(int argc, char** argv) {
     return e.get_exit_code();
   }
   try {
-    if (*render) return cmdRender(rf, out);
-    if (*compare) return cmdCompare(cmpf, cf);
-    if (*eval) return cmdEval(ef, normal, view, dirs, evalJson);
-    if (*list) return cmdList(listJson);
-    if (int rc = runMapCommand(); rc >= 0) return rc;
-    if (int rc = runBenchCommand(); rc >= 0) return rc;
-    if (*shcmd) return shc.run();
-    if (*viewCmd.app) return viewCmd.run();
-    if (int rc = runPrefilter(); rc >= 0) return rc;
+    for (const Subcommand& s : subs)
+      if (*s.app) return s.run();
   } catch (const Error& e) {
     std::fprintf(stderr, "error: %s\n", limits::oneLine(e.what()).c_str());
     return *compare ? 3 : 1;
+  } catch (const InternalError& e) {
+    std::fprintf(stderr, "error: %s (a bug in shadelab: please report it)\n", limits::oneLine(e.what()).c_str());
+    return 70;  // EX_SOFTWARE
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "error: out of memory (inputs are bounded by the limits in README \"Limits\"; please report this)\n");
     return *compare ? 3 : 1;

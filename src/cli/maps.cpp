@@ -1,5 +1,9 @@
 #include "cli/maps.h"
 
+#include <CLI/CLI.hpp>
+
+#include <memory>
+
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -14,6 +18,7 @@
 #include "core/output_set.h"
 #include "mapping/maps.h"
 #include "reflection/mirror_common.h"
+#include "core/conventions.h"
 
 namespace shadelab::cli {
 namespace fs = std::filesystem;
@@ -45,7 +50,7 @@ glm::vec3 parseDir(const std::string& s) {
 // Directions spread evenly over the sphere (Fibonacci lattice).
 std::vector<glm::vec3> fibonacci(int n) {
   std::vector<glm::vec3> d(n);
-  const double golden = M_PI * (3.0 - std::sqrt(5.0));
+  const double golden = conv::kPiD * (3.0 - std::sqrt(5.0));
   for (int i = 0; i < n; ++i) {
     const double y = 1.0 - 2.0 * (i + 0.5) / n, r = std::sqrt(1.0 - y * y), phi = golden * i;
     d[i] = glm::vec3(float(r * std::cos(phi)), float(y), float(r * std::sin(phi)));
@@ -131,7 +136,7 @@ int runMaps(int size, bool asJson, const std::string& env) {
   for (const json& r : rows)
     std::printf("%-14s %5dx%-5d %9.4g %7.1f%% %12.6f  %s\n", r["map"].get<std::string>().c_str(), int(r["width"]),
                 int(r["height"]), double(r["max_over_min"]), 100 * double(r["used_fraction"]),
-                double(r["total_solid_angle"]) / (4 * M_PI), r["weak_at"].get<std::string>().c_str());
+                double(r["total_solid_angle"]) / (4 * conv::kPiD), r["weak_at"].get<std::string>().c_str());
   if (source) {
     std::printf("\nlookup error against the source over 200000 uniform directions (bilinear, level 0):\n");
     for (const json& r : rows)
@@ -144,7 +149,7 @@ int runMaps(int size, bool asJson, const std::string& env) {
 
 }  // namespace
 
-std::function<int()> addMapCommands(CLI::App& app) {
+void addMapCommands(CLI::App& app, Subcommands& out) {
   struct Flags {
     std::string from, fromMap, to, out, view, env;
     int size = 256, tableSize = 128;
@@ -164,11 +169,8 @@ std::function<int()> addMapCommands(CLI::App& app) {
   table->add_option("--size", f->tableSize, "n for the table (aspectW*n x aspectH*n)")->capture_default_str();
   table->add_option("--env", f->env, "measure lookup error against this environment");
   table->add_flag("--json", f->json, "print JSON");
-  return [f, convert, table]() -> int {
-    if (*convert) return runConvert(f->from, f->fromMap, f->to, f->size, f->out, f->view);
-    if (*table) return runMaps(f->tableSize, f->json, f->env);
-    return -1;
-  };
+  out.push_back({convert, [f] { return runConvert(f->from, f->fromMap, f->to, f->size, f->out, f->view); }});
+  out.push_back({table, [f] { return runMaps(f->tableSize, f->json, f->env); }});
 }
 
 }  // namespace shadelab::cli

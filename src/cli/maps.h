@@ -1,10 +1,10 @@
 // `shadelab convert` (any map to any map) and `shadelab maps` (uniformity and accuracy tables).
 #pragma once
-#include <CLI/CLI.hpp>
+#include "cli/subcommand.h"
 
 namespace shadelab::cli {
 
 // Adds both subcommands; the returned function runs whichever was chosen (0 if neither).
-std::function<int()> addMapCommands(CLI::App& app);
+void addMapCommands(CLI::App& app, Subcommands& out);
 
 }  // namespace shadelab::cli

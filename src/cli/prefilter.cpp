@@ -1,5 +1,9 @@
 #include "cli/prefilter.h"
 
+#include <CLI/CLI.hpp>
+
+#include <memory>
+
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -11,6 +15,7 @@
 #include "glossy/prefilter.h"
 #include "mapping/maps.h"
 #include "scene/environment.h"
+#include "core/conventions.h"
 
 namespace shadelab::cli {
 namespace fs = std::filesystem;
@@ -96,7 +101,7 @@ int runPrefilter(const Flags& f) {
       std::printf("level 0: %4d^2, the source (mirror)                 wrote %s\n", f.size, path.c_str());
     else
       std::printf("level %d: %4d^2, exponent %9.2f, sigma %6.2f deg  wrote %s\n", k, f.size >> k,
-                  glossy::levelExponent(s, k), 180.0 / M_PI / std::sqrt(glossy::levelExponent(s, k)), path.c_str());
+                  glossy::levelExponent(s, k), 180.0 / conv::kPiD / std::sqrt(glossy::levelExponent(s, k)), path.c_str());
   }
   set.commit();
   if (f.check > 0) {
@@ -109,7 +114,7 @@ int runPrefilter(const Flags& f) {
 
 }  // namespace
 
-std::function<int()> addPrefilterCommand(CLI::App& app) {
+void addPrefilterCommand(CLI::App& app, Subcommands& out) {
   auto f = std::make_shared<Flags>();
   auto* c = app.add_subcommand("prefilter", "write a glossy prefiltered cube chain, one EXR face list (6n x n) per level");
   c->add_option("--env,-e", f->env, "equirectangular environment (2:1)")->required();
@@ -124,7 +129,7 @@ std::function<int()> addPrefilterCommand(CLI::App& app) {
   c->add_option("--max-error", f->maxError, "per level, the cheapest fast-path setting whose rel RMSE against brute force "
                                             "(on --check texels, default 400) is within this, e.g. 0.005");
   c->add_option("-o,--output", f->out, "output folder; files <env>-<lobe>-level<k>.exr")->required();
-  return [f, c]() -> int { return *c ? runPrefilter(*f) : -1; };
+  out.push_back({c, [f] { return runPrefilter(*f); }});
 }
 
 }  // namespace shadelab::cli

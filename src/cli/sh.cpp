@@ -1,8 +1,11 @@
 #include "cli/sh.h"
 
+#include <CLI/CLI.hpp>
+
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
+#include <memory>
 #include <iostream>
 #include <sstream>
 
@@ -13,6 +16,17 @@
 #include "sh/sh.h"
 
 namespace shadelab::cli {
+
+namespace {
+struct ShCommand {
+  std::string env, window = "none";
+  int order = 3;
+  float rotation = 0;
+  bool json = false, glsl = false;
+  CLI::App* add(CLI::App& app);  // registers the subcommand
+  int run() const;               // throws Error on bad input
+};
+}  // namespace
 
 CLI::App* ShCommand::add(CLI::App& app) {
   auto* c = app.add_subcommand("sh", "project an environment onto real spherical harmonics (coefficients, spectrum, GLSL)");
@@ -98,6 +112,12 @@ int ShCommand::run() const {
     std::printf("  band %d power %.6g %.6g %.6g\n", l, spectrum[l].x, spectrum[l].y, spectrum[l].z);
   }
   return 0;
+}
+
+void addShCommand(CLI::App& app, Subcommands& out) {
+  auto c = std::make_shared<ShCommand>();
+  CLI::App* a = c->add(app);
+  out.push_back({a, [c] { return c->run(); }});
 }
 
 }  // namespace shadelab::cli

@@ -3,11 +3,11 @@
 #include <CLI/CLI.hpp>
 
 #include <memory>
-#include <sstream>
 
-#include "core/lessons.h"
 #include "classroom/view.h"
+#include "config/config.h"
 #include "core/error.h"
+#include "core/lessons.h"
 #include "core/plugin.h"
 
 namespace shadelab::cli {
@@ -18,34 +18,15 @@ struct ViewFlags {
   std::string technique, env, object, size, window, lesson, a, b;
 };
 
-void parseSize(const std::string& s, const std::string& flag, int& w, int& h) {
-  char x = 0, extra = 0;
-  std::istringstream is(s);
-  if (!(is >> w >> x >> h) || (x != 'x' && x != 'X') || (is >> extra) || w <= 0 || h <= 0)
-    throw Error(flag + " " + s + ": expected WxH, e.g. 1280x720");
-}
-
-std::string tomlString(const std::string& s) {
-  if (s.find('\'') != std::string::npos) throw Error("a path with a ' in it cannot be passed on the command line: " + s);
-  return "'" + s + "'";
-}
-
 int runView(ViewFlags f) {
   if (!f.lesson.empty()) f.o.config = lessonPath(f.lesson);
   if (!f.a.empty()) f.technique = f.a;
   if (!f.b.empty()) f.o.abTechnique = f.b;
   // Flags become config overrides, applied again on every reload of the file.
-  std::vector<std::string> o;
-  if (!f.technique.empty()) o.push_back("technique.name = " + tomlString(f.technique));
-  if (!f.env.empty()) o.push_back("environment.file = " + tomlString(f.env));
-  if (!f.object.empty()) o.push_back("scene.object = " + tomlString(f.object));
-  if (!f.size.empty()) {
-    int w = 0, h = 0;
-    parseSize(f.size, "--size", w, h);
-    o.push_back("output.width = " + std::to_string(w));
-    o.push_back("output.height = " + std::to_string(h));
-  }
-  if (!f.window.empty()) parseSize(f.window, "--window", f.o.windowWidth, f.o.windowHeight);
+  int w = 0, h = 0;
+  if (!f.size.empty()) parseSizeFlag(f.size, "--size", w, h, /*positive=*/true);
+  const std::vector<std::string> o = flagOverrides({f.technique, f.env, "", f.object, f.size});
+  if (!f.window.empty()) parseSizeFlag(f.window, "--window", f.o.windowWidth, f.o.windowHeight, /*positive=*/true);
   f.o.overrides.insert(f.o.overrides.begin(), o.begin(), o.end());
   if (!f.o.screenshot.empty() && f.o.frames <= 0 && f.o.seconds <= 0)
     throw Error("--screenshot is written when a scripted run ends: give --frames N or --seconds S");
@@ -61,7 +42,7 @@ int runView(ViewFlags f) {
 
 }  // namespace
 
-Subcommand addViewCommand(CLI::App& parent) {
+void addViewCommand(CLI::App& parent, Subcommands& out) {
   auto f = std::make_shared<ViewFlags>();
   f->o.config = std::string(SHADELAB_SOURCE_DIR) + "/config/default.toml";
   CLI::App* v = parent.add_subcommand("view", "the classroom app: a window with the technique, its reference and "
@@ -86,7 +67,7 @@ Subcommand addViewCommand(CLI::App& parent) {
   v->add_option("--screenshot", f->o.screenshot, "PNG written when a scripted run stops");
   v->add_option("--region", f->o.region, "what the screenshot holds: window | technique (the technique view, "
                                          "one to one, comparable to `shadelab render`)")->capture_default_str();
-  return {v, [f] { return runView(*f); }};
+  out.push_back({v, [f] { return runView(*f); }});
 }
 
 }  // namespace shadelab::cli

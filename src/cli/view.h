@@ -1,15 +1,9 @@
 // `shadelab view`: registers the classroom app's subcommand (the app itself is src/classroom/).
 #pragma once
-#include <functional>
-
-namespace CLI { class App; }
+#include "cli/subcommand.h"
 
 namespace shadelab::cli {
 
-struct Subcommand {
-  CLI::App* app;
-  std::function<int()> run;  // throws Error, as the other subcommands
-};
-Subcommand addViewCommand(CLI::App& parent);
+void addViewCommand(CLI::App& app, Subcommands& out);
 
 }  // namespace shadelab::cli

@@ -9,6 +9,7 @@
 #define TOML_EXCEPTIONS 1
 #include <toml++/toml.h>
 
+#include "core/backends.h"
 #include "core/error.h"
 #include "core/limits.h"
 
@@ -324,8 +325,9 @@ LabConfig loadConfig(const std::string& path, const std::vector<std::string>& ov
     onlyKeys(*t, "render.", {"backend"});
     if (auto n = t->get("backend")) {
       c.backend = stringOf(*n, "render.backend");
-      if (c.backend != "osmesa" && c.backend != "egl" && c.backend != "egl-gl" && c.backend != "cpu")
-        fail(*n, "render.backend", "= '" + limits::echo(c.backend) + "' is unknown (known: osmesa, egl, egl-gl, cpu)");
+      const BackendSpec* b = findBackend(c.backend);
+      if (!b || !b->inConfig)
+        fail(*n, "render.backend", "= '" + limits::echo(c.backend) + "' is unknown (known: " + backendNames(Backends::Config) + ")");
     }
   }
   const toml::table* tech = subTable(root, "technique", "technique");
@@ -351,6 +353,39 @@ LabConfig loadConfig(const std::string& path, const std::vector<std::string>& ov
     }
   }
   return c;
+}
+
+void parseSizeFlag(const std::string& s, const std::string& flag, int& w, int& h, bool positive) {
+  char x = 0, extra = 0;
+  std::istringstream is(s);
+  if (!(is >> w >> x >> h) || (x != 'x' && x != 'X') || (is >> extra) || (positive && (w <= 0 || h <= 0)))
+    throw Error(flag + " " + limits::echo(s) + ": expected WxH, e.g. 1280x720");
+}
+
+std::vector<std::string> flagOverrides(const SceneFlagValues& f) {
+  auto quote = [](const std::string& s) {
+    if (s.size() > limits::kMaxOverrideBytes)
+      throw Error("a flag value of " + std::to_string(s.size()) + " characters: at most " + std::to_string(limits::kMaxOverrideBytes));
+    std::string q = "'";
+    for (char ch : s) {
+      if (ch == '\'') throw Error("a path with a ' in it cannot be passed on the command line: " + limits::echo(s));
+      if ((unsigned char)ch < 0x20) throw Error("a flag value with a control character: '" + limits::echo(s) + "'");
+      q += ch;
+    }
+    return q + "'";
+  };
+  std::vector<std::string> o;
+  if (!f.technique.empty()) o.push_back("technique.name = " + quote(f.technique));
+  if (!f.env.empty()) o.push_back("environment.file = " + quote(f.env));
+  if (!f.backend.empty()) o.push_back("render.backend = " + quote(f.backend));
+  if (!f.object.empty()) o.push_back("scene.object = " + quote(f.object));
+  if (!f.size.empty()) {
+    int w = 0, h = 0;
+    parseSizeFlag(f.size, "--size", w, h);
+    o.push_back("output.width = " + std::to_string(w));
+    o.push_back("output.height = " + std::to_string(h));
+  }
+  return o;
 }
 
 }  // namespace shadelab

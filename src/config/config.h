@@ -56,4 +56,15 @@ struct TechniqueCatalog {
 LabConfig loadConfig(const std::string& path, const std::vector<std::string>& overrides,
                      const TechniqueCatalog& catalog);
 
+// The flags every scene command has (render, compare, eval, view), empty when not given, as
+// overrides of their keys: technique.name, environment.file, render.backend, scene.object, and
+// output.width / output.height from --size WxH. Values are quoted as TOML strings and checked
+// (length, no ' or control character); throws Error naming the flag or the value.
+struct SceneFlagValues {
+  std::string technique, env, backend, object, size;
+};
+std::vector<std::string> flagOverrides(const SceneFlagValues& f);
+// "WxH" (or "WXH"): throws Error "<flag> <s>: expected WxH, e.g. 1280x720"; positive: both > 0.
+void parseSizeFlag(const std::string& s, const std::string& flag, int& w, int& h, bool positive = false);
+
 }  // namespace shadelab

@@ -11,6 +11,7 @@
 //   seed (x, y, z) = ours (-z, x, -y), a proper rotation (det = +1): the seed's -z pole is our +y.
 #pragma once
 #include <glm/glm.hpp>
+#include <numbers>
 
 namespace shadelab::conv {
 
@@ -23,6 +24,8 @@ inline constexpr glm::vec3 kCameraForward{0.0f, 0.0f, -1.0f};
 inline glm::vec3 fromSeedAxes(glm::vec3 s) { return {s.y, -s.z, -s.x}; }
 inline glm::vec3 toSeedAxes(glm::vec3 o) { return {-o.z, o.x, -o.y}; }
 
-inline constexpr float kPi = 3.14159265358979323846f;
+// The one pi of the C++ side (GLSL: PI in glsl/common/constants.glsl, checked against this one).
+inline constexpr float kPi = std::numbers::pi_v<float>;
+inline constexpr double kPiD = std::numbers::pi;
 
 }  // namespace shadelab::conv

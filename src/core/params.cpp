@@ -119,7 +119,7 @@ ParamValues::ParamValues(const std::vector<ParamSpec>& specs) {
 
 const ParamValue& ParamValues::get(const std::string& n) const {
   auto it = values_.find(n);
-  if (it == values_.end()) throw Error("internal: parameter '" + n + "' is not set");
+  SHADELAB_ASSERT(it != values_.end(), "parameter '" + n + "' is not set (not in the technique's registry row)");
   return it->second;
 }
 float ParamValues::real(const std::string& n) const { return std::get<float>(get(n)); }

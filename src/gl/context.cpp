@@ -1,5 +1,7 @@
 #include "gl/context.h"
 
+#include "core/backends.h"
+
 #include <glad/gl.h>
 #define EGL_EGL_PROTOTYPES 1
 #include <EGL/egl.h>
@@ -248,7 +250,7 @@ std::unique_ptr<Context> createContext(const std::string& backend) {
   if (backend == "osmesa") return std::make_unique<OsMesaContext>();
   if (backend == "egl") return std::make_unique<EglContext>("egl", Api::Gles30);
   if (backend == "egl-gl") return std::make_unique<EglContext>("egl-gl", Api::Gl33Core);
-  throw Error("unknown GL backend '" + backend + "' (known: osmesa, egl, egl-gl)");
+  throw Error("unknown GL backend '" + backend + "' (known: " + backendNames(Backends::Gl) + ")");
 }
 
 }  // namespace shadelab::gl

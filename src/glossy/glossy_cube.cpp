@@ -61,9 +61,9 @@ glm::vec3 glossyCube(const CubeTexture& chain, const Environment& env, const Sur
 CpuShader cpuTwin(const ShadeInputs& in) {
   const glm::vec3 f0 = in.params.vec("reflectance");
   const float e = in.params.real("exponent");
-  const float e1 = in.pre.floats.at("u_levelOneExponent"), maxLevel = in.pre.floats.at("u_chainMaxLevel");
+  const float e1 = in.pre.real("u_levelOneExponent"), maxLevel = in.pre.real("u_chainMaxLevel");
   const bool box = in.params.integer("sampling") == 1;
-  const CubeTexture* chain = &in.pre.cubes.at("u_chain");
+  const CubeTexture* chain = &in.pre.cube("u_chain");
   const Environment* env = &in.env;
   return [=](const Surface& s) { return f0 * glossyCube(*chain, *env, s, e, e1, maxLevel, box); };
 }

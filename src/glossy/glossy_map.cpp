@@ -43,8 +43,8 @@ glm::vec3 glossyMap(const Texture2D& chain, const mapping::MapSpec& map, const E
 CpuShader cpuTwin(const ShadeInputs& in) {
   const glm::vec3 f0 = in.params.vec("reflectance");
   const float e = in.params.real("exponent");
-  const float e1 = in.pre.floats.at("u_levelOneExponent"), maxLevel = in.pre.floats.at("u_chainMaxLevel");
-  const Texture2D* chain = &in.pre.textures.at("u_chain");
+  const float e1 = in.pre.real("u_levelOneExponent"), maxLevel = in.pre.real("u_chainMaxLevel");
+  const Texture2D* chain = &in.pre.texture("u_chain");
   const mapping::MapSpec* map = &mapping::findMap(mapName(in.params));
   const Environment* env = &in.env;
   return [=](const Surface& s) { return f0 * glossyMap(*chain, *map, *env, s, e, e1, maxLevel); };

@@ -11,6 +11,7 @@
 #include "core/diff.h"
 #include "core/error.h"
 #include "mapping/equirect.h"
+#include "core/conventions.h"
 
 namespace shadelab::glossy {
 
@@ -31,7 +32,7 @@ double lobeWeight(Lobe l, double c, double e) {
 double lobeCutCos(Lobe l, double e, double rel) {
   if (l == Lobe::Phong) return std::exp(std::log(rel) / e);
   const double theta = std::sqrt(-2.0 * std::log(rel) / e);
-  return theta >= M_PI ? -2.0 : std::cos(theta);
+  return theta >= conv::kPiD ? -2.0 : std::cos(theta);
 }
 
 double levelExponent(const ChainSpec& s, int k) { return s.topExponent * std::pow(4.0, s.levels - 1 - k); }
@@ -60,7 +61,7 @@ Source equirectSource(const Image& img) {
       const size_t i = size_t(y) * img.width + x;
       const double u = (x + 0.5) / img.width, v = (y + 0.5) / img.height;
       // equirect.h: u = 0.5 + atan2(x, -z) / 2pi, v = theta / pi from +Y (in double here).
-      const double phi = (u - 0.5) * 2.0 * M_PI, theta = v * M_PI;
+      const double phi = (u - 0.5) * 2.0 * conv::kPiD, theta = v * conv::kPiD;
       s.dir[i] = {std::sin(theta) * std::sin(phi), std::cos(theta), -std::sin(theta) * std::cos(phi)};
       s.radiance[i] = glm::dvec3(img.at(x, y));
       s.solidAngle[i] = mapping::equirectTexelSolidAngle(y, img.width, img.height);
@@ -232,7 +233,7 @@ void coneExtents(glm::dvec3 axis, double theta, int n, Rect out[6]) {
   // Ring angles and azimuths are fixed per call; their sines and cosines come from tables.
   static const std::array<std::array<double, 2>, 2 * kRim> azimuth = [] {
     std::array<std::array<double, 2>, 2 * kRim> a{};
-    for (int q = 0; q < 2 * kRim; ++q) a[q] = {std::cos(M_PI * q / kRim), std::sin(M_PI * q / kRim)};
+    for (int q = 0; q < 2 * kRim; ++q) a[q] = {std::cos(conv::kPiD * q / kRim), std::sin(conv::kPiD * q / kRim)};
     return a;
   }();
   for (int r = 1; r <= kRings; ++r) {
@@ -266,7 +267,7 @@ inline float lobeQ(Lobe l, float x, bool series) {
 // Lobe cone half-angle: 4 sigma (weight e^-8 of the peak), within the Phong hemisphere.
 double coneAngle(Lobe l, double e) {
   const double theta = 4.0 / std::sqrt(e);
-  return std::min(theta, l == Lobe::Phong ? M_PI / 2 : M_PI);
+  return std::min(theta, l == Lobe::Phong ? conv::kPiD / 2 : conv::kPiD);
 }
 
 // Kautz et al. 2000, "A Unified Approach to Prefiltered Environment Maps"; extents as AMD CubeMapGen.

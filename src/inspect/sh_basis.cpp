@@ -6,6 +6,7 @@
 
 #include "core/colormap.h"
 #include "technique/technique.h"
+#include "core/conventions.h"
 
 namespace shadelab::twin::sh_basis {
 
@@ -65,7 +66,7 @@ Precomputed precompute(const Environment&, const ParamValues& p) {
   if (am <= l && !(part == 2 && m == 0)) {
     const int n = 8192;
     for (int i = 0; i <= n; ++i) {
-      const double theta = 3.14159265358979323846 * i / n;
+      const double theta = conv::kPiD * i / n;
       const glm::dvec2 c = shComplexPart(glm::dvec3(std::sin(theta), 0.0, std::cos(theta)), l, am);
       peak = std::max(peak, std::abs(c.x));
     }
@@ -79,7 +80,7 @@ Precomputed precompute(const Environment&, const ParamValues& p) {
 CpuShader cpuTwin(const ShadeInputs& in) {
   const int l = in.params.integer("l"), m = shownM(in.params), part = in.params.integer("part");
   const float scale = in.params.real("scale");
-  const float range = scale > 0 ? scale : in.pre.floats.at("u_shMax");
+  const float range = scale > 0 ? scale : in.pre.real("u_shMax");
   return [=](const Surface& s) { return divergingColor(shBasisValue(s.normal, l, m, part) / range); };
 }
 

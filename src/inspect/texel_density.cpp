@@ -5,6 +5,7 @@
 
 #include "core/diff.h"
 #include "technique/technique.h"
+#include "core/conventions.h"
 
 namespace shadelab::twin::texel_density {
 
@@ -15,7 +16,7 @@ extern const char* const kFormula = "colour = turbo((log2(dOmega_texel(n) / (4 p
 // 8 / (pi (1+|p|^2)^2); octahedral 1 / (pi |o|^3); the equal-area maps 1).
 float texelDensity(int map, glm::vec3 d) {
   d = glm::normalize(d);
-  const float pi = 3.14159265f;
+  const float pi = conv::kPi;
   switch (map) {
     case 0: return 0.5f * pi * std::sqrt(std::max(0.0f, 1.0f - d.y * d.y));  // equirect
     case 3: {                                                                 // cube

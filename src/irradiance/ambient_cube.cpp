@@ -29,7 +29,7 @@ glm::vec3 ambientCube(const std::vector<glm::vec3>& c, glm::vec3 n) {
 }
 
 CpuShader cpuTwin(const ShadeInputs& in) {
-  const std::vector<glm::vec3> c = in.pre.vec3Arrays.at("u_ambientCube");
+  const std::vector<glm::vec3> c = in.pre.vec3Array("u_ambientCube");
   return [=](const Surface& s) { return ambientCube(c, s.normal); };
 }
 

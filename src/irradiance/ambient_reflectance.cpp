@@ -82,11 +82,11 @@ glm::vec3 ambientReflectance(const Texture2D& table, int brdf, glm::vec3 diffuse
 }
 
 CpuShader cpuTwin(const ShadeInputs& in) {
-  const Texture2D* table = &in.pre.textures.at("u_lobeTable");
+  const Texture2D* table = &in.pre.texture("u_lobeTable");
   const int brdf = in.params.integer("brdf");
   const glm::vec3 kd = in.params.vec("diffuse"), ks = in.params.vec("specular");
   const float s = in.params.real("exponent");
-  const glm::vec3 la = in.params.flag("ambient_from_env") ? in.pre.vec3s.at("u_envMeanRadiance") : in.params.vec("ambient_radiance");
+  const glm::vec3 la = in.params.flag("ambient_from_env") ? in.pre.vec3("u_envMeanRadiance") : in.params.vec("ambient_radiance");
   return [=](const Surface& x) { return ambientReflectance(*table, brdf, kd, ks, s, x.normal, x.view) * la; };
 }
 

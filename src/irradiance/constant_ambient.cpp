@@ -21,7 +21,7 @@ Precomputed precompute(const Environment& env, const ParamValues&) {
 glm::vec3 constantAmbient(glm::vec3 la) { return conv::kPi * la; }
 
 CpuShader cpuTwin(const ShadeInputs& in) {
-  const glm::vec3 e = constantAmbient(in.params.flag("from_env") ? in.pre.vec3s.at("u_envMeanRadiance")
+  const glm::vec3 e = constantAmbient(in.params.flag("from_env") ? in.pre.vec3("u_envMeanRadiance")
                                                                   : in.params.vec("ambient_radiance"));
   return [=](const Surface&) { return e; };
 }

@@ -3,6 +3,8 @@
 #include <cmath>
 
 #include "mapping/equirect.h"
+#include "core/conventions.h"
+#include "sh/sh.h"
 
 namespace shadelab::irradiance {
 
@@ -79,12 +81,36 @@ MeanRadiance meanRadiance(const Environment& env) {
 
 std::vector<glm::vec3> sphereDirections(int n) {
   std::vector<glm::vec3> d;
-  const double golden = 3.14159265358979323846 * (3.0 - std::sqrt(5.0));
+  const double golden = conv::kPiD * (3.0 - std::sqrt(5.0));
   for (int i = 0; i < n; ++i) {
     const double y = 1.0 - (i + 0.5) * 2.0 / n, r = std::sqrt(1.0 - y * y), phi = golden * i;
     d.emplace_back(float(r * std::cos(phi)), float(y), float(r * std::sin(phi)));
   }
   return d;
+}
+
+std::vector<glm::dvec3> shIrradiance(const Environment& env, int order, const std::vector<glm::vec3>& normals) {
+  const glm::mat3 worldFromMap = glm::transpose(env.envFromWorld);
+  std::vector<glm::vec3> c;
+  for (const glm::dvec3& v : sh::irradianceCoeffs(sh::project(env.map.levels[0], order, worldFromMap), sh::Window::None))
+    c.emplace_back(v);
+  std::vector<glm::dvec3> e(normals.size());
+#pragma omp parallel for
+  for (size_t k = 0; k < normals.size(); ++k) e[k] = sh::evaluateFloat(c.data(), order, normals[k]);
+  return e;
+}
+
+Precomputed hemisphereMeans(const Environment& env) {
+  const MeanRadiance m = meanRadiance(env);
+  Precomputed p;
+  p.vec3s["u_envSkyRadiance"] = m.upper;
+  p.vec3s["u_envGroundRadiance"] = m.lower;
+  return p;
+}
+
+SkyGround skyAndGround(const ShadeInputs& in) {
+  if (!in.params.flag("from_env")) return {in.params.vec("sky_radiance"), in.params.vec("ground_radiance")};
+  return {in.pre.vec3("u_envSkyRadiance"), in.pre.vec3("u_envGroundRadiance")};
 }
 
 }  // namespace shadelab::irradiance

@@ -35,12 +35,26 @@ class GroundTruth {
 // that q = 1 against q = 4 measures the texel discretisation (the reference's own error).
 CpuShader groundTruthShader(const Environment& env, int quality = 1);
 
+// E at each world normal from the environment's SH projection of `order` bands convolved with
+// the clamped cosine (Ramamoorthi & Hanrahan 2001), evaluated in float: the SH method of the
+// irradiance map and cube.
+std::vector<glm::dvec3> shIrradiance(const Environment& env, int order, const std::vector<glm::vec3>& normals);
+
 // Mean radiance over the sphere, the upper (+Y) and lower hemispheres, solid-angle weighted
 // (rows split at their centres' polar angle; exact when the height is even).
 struct MeanRadiance {
   glm::vec3 all, upper, lower;
 };
 MeanRadiance meanRadiance(const Environment& env);
+
+// The hemisphere techniques' sky and ground radiance: precomputed as the environment's upper and
+// lower means (u_envSkyRadiance, u_envGroundRadiance), used when from_env, else the parameters
+// sky_radiance and ground_radiance.
+Precomputed hemisphereMeans(const Environment& env);
+struct SkyGround {
+  glm::vec3 sky, ground;
+};
+SkyGround skyAndGround(const ShadeInputs& in);
 
 // Unit vectors spread evenly over the sphere (Fibonacci lattice), for error figures.
 std::vector<glm::vec3> sphereDirections(int n);

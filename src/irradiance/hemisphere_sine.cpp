@@ -13,14 +13,7 @@ namespace shadelab::twin::hemisphere_sine {
 // term; pi multiplies both terms here, as the white furnace (E = pi L) needs.
 extern const char* const kFormula = "a = 1 - sin(theta)/2 (theta <= 90 deg), sin(theta)/2 beyond; E = pi (a L_sky + (1 - a) L_ground)";
 
-// Sky and ground radiance from the environment: mean radiance of its upper and lower halves.
-Precomputed precompute(const Environment& env, const ParamValues&) {
-  const irradiance::MeanRadiance m = irradiance::meanRadiance(env);
-  Precomputed p;
-  p.vec3s["u_envSkyRadiance"] = m.upper;
-  p.vec3s["u_envGroundRadiance"] = m.lower;
-  return p;
-}
+Precomputed precompute(const Environment& env, const ParamValues&) { return irradiance::hemisphereMeans(env); }
 
 // Orange Book §12.1 (Boyd, Baker and Taylor). The seed's second line leaves pi off the ground
 // term; pi multiplies both terms here, as the white furnace (E = pi L) needs.
@@ -31,10 +24,8 @@ glm::vec3 hemisphereSine(glm::vec3 n, glm::vec3 sky, glm::vec3 ground) {
 }
 
 CpuShader cpuTwin(const ShadeInputs& in) {
-  const bool env = in.params.flag("from_env");
-  const glm::vec3 sky = env ? in.pre.vec3s.at("u_envSkyRadiance") : in.params.vec("sky_radiance");
-  const glm::vec3 ground = env ? in.pre.vec3s.at("u_envGroundRadiance") : in.params.vec("ground_radiance");
-  return [=](const Surface& s) { return hemisphereSine(s.normal, sky, ground); };
+  const irradiance::SkyGround h = irradiance::skyAndGround(in);
+  return [=](const Surface& s) { return hemisphereSine(s.normal, h.sky, h.ground); };
 }
 
 CpuShader reference(const ShadeInputs& in) { return irradiance::groundTruthShader(in.env, in.referenceQuality); }

@@ -6,7 +6,6 @@
 
 #include "irradiance/ground_truth.h"
 #include "mapping/cubemap.h"
-#include "sh/sh.h"
 #include "technique/technique.h"
 
 namespace shadelab::twin::irradiance_cube {
@@ -32,11 +31,7 @@ CubeTexture irradianceCube(const Environment& env, int n, int method, int order)
       for (int i = 0; i < n; ++i) normals.push_back(worldFromMap * cubeNormal(f, i, j, n));
   std::vector<glm::dvec3> e(normals.size());
   if (method == kSh) {
-    std::vector<glm::vec3> c;
-    for (const glm::dvec3& v : sh::irradianceCoeffs(sh::project(env.map.levels[0], order, worldFromMap), sh::Window::None))
-      c.emplace_back(v);
-#pragma omp parallel for
-    for (size_t k = 0; k < normals.size(); ++k) e[k] = sh::evaluateFloat(c.data(), order, normals[k]);
+    e = irradiance::shIrradiance(env, order, normals);
   } else {
     e = irradiance::GroundTruth(env).irradiance(normals);
   }
@@ -62,7 +57,7 @@ glm::vec3 irradianceCubeLookup(const CubeTexture& c, const glm::mat3& envFromWor
 }
 
 CpuShader cpuTwin(const ShadeInputs& in) {
-  const CubeTexture* c = &in.pre.cubes.at("u_irradianceCube");
+  const CubeTexture* c = &in.pre.cube("u_irradianceCube");
   const glm::mat3 envFromWorld = in.env.envFromWorld;
   return [=](const Surface& s) { return irradianceCubeLookup(*c, envFromWorld, s.normal); };
 }

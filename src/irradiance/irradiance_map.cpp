@@ -6,8 +6,8 @@
 
 #include "irradiance/ground_truth.h"
 #include "mapping/equirect.h"
-#include "sh/sh.h"
 #include "technique/technique.h"
+#include "core/conventions.h"
 
 namespace shadelab::twin::irradiance_map {
 
@@ -35,7 +35,7 @@ irradiance::GroundTruth reducedSource(const Image& src, int height, const glm::m
   // Texel-centre directions (mapping/equirect.h) from per-column and per-row sines.
   std::vector<double> sinPhi(src.width), cosPhi(src.width);
   for (int a = 0; a < src.width; ++a) {
-    const double phi = ((a + 0.5) / src.width - 0.5) * 2.0 * 3.14159265358979323846;
+    const double phi = ((a + 0.5) / src.width - 0.5) * 2.0 * conv::kPiD;
     sinPhi[a] = std::sin(phi), cosPhi[a] = std::cos(phi);
   }
   for (int j = 0; j < h; ++j)
@@ -43,7 +43,7 @@ irradiance::GroundTruth reducedSource(const Image& src, int height, const glm::m
       glm::dvec3 sum(0.0), centroid(0.0), centre(0.0);
       for (int b = j * f; b < std::min((j + 1) * f, src.height); ++b) {
         const double dw = mapping::equirectTexelSolidAngle(b, src.width, src.height);
-        const double theta = (b + 0.5) / src.height * 3.14159265358979323846, st = std::sin(theta), ct = std::cos(theta);
+        const double theta = (b + 0.5) / src.height * conv::kPiD, st = std::sin(theta), ct = std::cos(theta);
         for (int a = i * f; a < std::min((i + 1) * f, src.width); ++a) {
           const glm::dvec3 d(st * sinPhi[a], ct, -st * cosPhi[a]);
           const glm::dvec3 l = glm::dvec3(src.at(a, b)) * dw;
@@ -70,11 +70,7 @@ Image irradianceMapImage(const Environment& env, int height, int method, int ord
     for (int i = 0; i < w; ++i) normals.push_back(worldFromMap * mapNormal(i, j, w, h));
   std::vector<glm::dvec3> e(normals.size());
   if (method == kSh) {
-    std::vector<glm::vec3> c;
-    for (const glm::dvec3& v : sh::irradianceCoeffs(sh::project(env.map.levels[0], order, worldFromMap), sh::Window::None))
-      c.emplace_back(v);
-#pragma omp parallel for
-    for (size_t k = 0; k < normals.size(); ++k) e[k] = sh::evaluateFloat(c.data(), order, normals[k]);
+    e = irradiance::shIrradiance(env, order, normals);
   } else if (method == kDownsampled) {
     e = reducedSource(env.map.levels[0], sourceHeight, worldFromMap).irradiance(normals);
   } else {
@@ -98,7 +94,7 @@ glm::vec3 irradianceMap(const Texture2D& map, const glm::mat3& envFromWorld, glm
 }
 
 CpuShader cpuTwin(const ShadeInputs& in) {
-  const Texture2D* map = &in.pre.textures.at("u_irradianceMap");
+  const Texture2D* map = &in.pre.texture("u_irradianceMap");
   const glm::mat3 envFromWorld = in.env.envFromWorld;
   return [=](const Surface& s) { return irradianceMap(*map, envFromWorld, s.normal); };
 }

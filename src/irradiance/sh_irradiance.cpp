@@ -34,8 +34,8 @@ glm::vec3 rhQuadratic(const std::vector<glm::vec3>& m, glm::vec3 d) {
 
 // Sloan 2008 recurrence (sh::evaluateFloat) or the R&H quadratic form, then the clamp policy.
 glm::vec3 shIrradiance(const Precomputed& pre, glm::vec3 normal, int order, bool clampNegative) {
-  const glm::vec3 e = order == 3 ? rhQuadratic(pre.vec3Arrays.at("u_rhM"), sh::toShAxes(normal))
-                                 : sh::evaluateFloat(pre.vec3Arrays.at("u_shIrradiance").data(), order, normal);
+  const glm::vec3 e = order == 3 ? rhQuadratic(pre.vec3Array("u_rhM"), sh::toShAxes(normal))
+                                 : sh::evaluateFloat(pre.vec3Array("u_shIrradiance").data(), order, normal);
   return clampNegative ? glm::max(e, glm::vec3(0.0f)) : e;
 }
 

@@ -1,6 +1,7 @@
-// What the BRDF techniques (phong, blinn-phong) share: a lobe under the scene's lights, seen at
-// each light's centre for the twin, and integrated over each light's visible solid angle for the
-// reference (RTR 4th ed. §10.6 for the ambient term). Not a technique.
+// What the techniques under the scene's lights share: the irradiance reference (integrated over
+// each light's visible solid angle), and for the BRDF techniques (phong, blinn-phong) a lobe seen
+// at each light's centre for the twin and integrated the same way for the reference (RTR 4th
+// ed. §10.6 for the ambient term). Not a technique.
 #pragma once
 #include <vector>
 
@@ -21,6 +22,14 @@ struct RefContext {
   double exponent;
 };
 }  // namespace brdf_detail
+
+// The reference of every irradiance technique under the scene's lights: E integrated over each
+// light's visible solid angle (sphereOnly: over the sphere lights only).
+inline CpuShader lightIrradianceReference(const ShadeInputs& in, bool sphereOnly = false) {
+  const std::vector<Light> lights(in.lights.begin(), in.lights.end());
+  const GaussLegendre rule(kReferenceOrder * std::max(in.referenceQuality, 1));
+  return [=](const Surface& s) { return glm::vec3(referenceIrradiance(lights, s.position, s.normal, rule, sphereOnly)); };
+}
 
 // Lobe: a type with `template <class V, class S> static V eval(V n, V v, V l, V albedo,
 // V specular, S exponent)`, the BRDF f(l, v) in float (twin) and double (reference).

@@ -37,7 +37,7 @@ Precomputed precompute(const Environment& env, const ParamValues&) {
 CpuShader cpuTwin(const ShadeInputs& in) {
   const glm::vec3 albedo = in.params.vec("albedo"), l = in.params.vec("light_direction");
   const glm::vec3 el = in.params.vec("light_irradiance"), camb = in.params.vec("ambient_reflectance");
-  const glm::vec3 la = in.params.flag("ambient_from_env") ? in.pre.vec3s.at("u_envMeanRadiance")
+  const glm::vec3 la = in.params.flag("ambient_from_env") ? in.pre.vec3("u_envMeanRadiance")
                                                           : in.params.vec("ambient_radiance");
   return [=](const Surface& s) { return lambertDirectional(s.normal, l, albedo, el, camb, la); };
 }

@@ -9,6 +9,7 @@
 // then give the same hue on every normal.
 #include <cmath>
 
+#include "lighting/brdf_under_lights.h"
 #include "technique/technique.h"
 
 namespace shadelab::twin::light_vector {
@@ -46,10 +47,6 @@ CpuShader cpuTwin(const ShadeInputs& in) {
 }
 
 // Exact: the irradiance integrated over each light's visible solid angle.
-CpuShader reference(const ShadeInputs& in) {
-  const std::vector<Light> lights(in.lights.begin(), in.lights.end());
-  const GaussLegendre rule(kReferenceOrder * std::max(in.referenceQuality, 1));
-  return [=](const Surface& s) { return glm::vec3(referenceIrradiance(lights, s.position, s.normal, rule)); };
-}
+CpuShader reference(const ShadeInputs& in) { return lightIrradianceReference(in); }
 
 }  // namespace shadelab::twin::light_vector

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/conventions.h"
+#include "lighting/brdf_under_lights.h"
 #include "technique/technique.h"
 
 namespace shadelab::twin::sphere_light_exact {
@@ -33,12 +34,6 @@ CpuShader cpuTwin(const ShadeInputs& in) {
 }
 
 // Exact by another route: the irradiance integrated over each sphere's visible cap.
-CpuShader reference(const ShadeInputs& in) {
-  const std::vector<Light> lights(in.lights.begin(), in.lights.end());
-  const GaussLegendre rule(kReferenceOrder * std::max(in.referenceQuality, 1));
-  return [=](const Surface& s) {
-    return glm::vec3(referenceIrradiance(lights, s.position, s.normal, rule, /*sphereOnly=*/true));
-  };
-}
+CpuShader reference(const ShadeInputs& in) { return lightIrradianceReference(in, /*sphereOnly=*/true); }
 
 }  // namespace shadelab::twin::sphere_light_exact

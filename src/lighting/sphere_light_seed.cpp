@@ -5,6 +5,7 @@
 // past it): compare it with sphere-light-exact or its reference.
 #include <cmath>
 
+#include "lighting/brdf_under_lights.h"
 #include "technique/technique.h"
 
 namespace shadelab::twin::sphere_light_seed {
@@ -30,12 +31,6 @@ CpuShader cpuTwin(const ShadeInputs& in) {
 }
 
 // Exact: the irradiance integrated over each sphere's visible cap.
-CpuShader reference(const ShadeInputs& in) {
-  const std::vector<Light> lights(in.lights.begin(), in.lights.end());
-  const GaussLegendre rule(kReferenceOrder * std::max(in.referenceQuality, 1));
-  return [=](const Surface& s) {
-    return glm::vec3(referenceIrradiance(lights, s.position, s.normal, rule, /*sphereOnly=*/true));
-  };
-}
+CpuShader reference(const ShadeInputs& in) { return lightIrradianceReference(in, /*sphereOnly=*/true); }
 
 }  // namespace shadelab::twin::sphere_light_seed

@@ -3,6 +3,7 @@
 // (1 + c_wrap) times the energy of the plain cosine (tests/test_lights.cpp measures it).
 #include <cmath>
 
+#include "lighting/brdf_under_lights.h"
 #include "technique/technique.h"
 
 namespace shadelab::twin::wrap_lighting {
@@ -28,10 +29,6 @@ CpuShader cpuTwin(const ShadeInputs& in) {
 }
 
 // Exact: the irradiance integrated over each light's visible solid angle.
-CpuShader reference(const ShadeInputs& in) {
-  const std::vector<Light> lights(in.lights.begin(), in.lights.end());
-  const GaussLegendre rule(kReferenceOrder * std::max(in.referenceQuality, 1));
-  return [=](const Surface& s) { return glm::vec3(referenceIrradiance(lights, s.position, s.normal, rule)); };
-}
+CpuShader reference(const ShadeInputs& in) { return lightIrradianceReference(in); }
 
 }  // namespace shadelab::twin::wrap_lighting

@@ -30,7 +30,7 @@ glm::vec2 equirectUvDifferential(glm::vec3 d, glm::vec3 dd) {
 }
 
 double equirectTexelSolidAngle(int j, int w, int h) {
-  const double pi = 3.14159265358979323846, t0 = pi * j / h, t1 = pi * (j + 1) / h;
+  const double pi = conv::kPiD, t0 = pi * j / h, t1 = pi * (j + 1) / h;
   return (2.0 * pi / w) * (std::cos(t0) - std::cos(t1));
 }
 

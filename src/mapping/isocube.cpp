@@ -3,10 +3,11 @@
 #include <cmath>
 
 #include "mapping/cubemap.h"
+#include "core/conventions.h"
 
 namespace shadelab::mapping {
 
-static constexpr double kPi = 3.14159265358979323846;
+static constexpr double kPi = conv::kPiD;
 
 glm::vec2 isocubeWarp(glm::vec2 p) {
   const double x = p.x, y = p.y;

@@ -8,6 +8,7 @@
 #include "mapping/equirect.h"
 #include "mapping/isocube.h"
 #include "mapping/sphere2d.h"
+#include "core/conventions.h"
 
 namespace shadelab::mapping {
 namespace {
@@ -19,7 +20,7 @@ bool equirectUv(glm::vec2 uv, glm::vec3& d) {
 double equirectSolidAngle(int, int j, int w, int h) { return mapping::equirectTexelSolidAngle(j, w, h); }
 double cubeFacesSolidAngle(int i, int j, int, int h) { return mapping::cubeTexelSolidAngle(i % h, j, h); }
 double isocubeSolidAngle(int, int, int, int h) { return mapping::isocubeTexelSolidAngle(0, 0, h); }
-double octEqualAreaSolidAngle(int, int, int w, int h) { return 4.0 * 3.14159265358979323846 / (double(w) * h); }
+double octEqualAreaSolidAngle(int, int, int w, int h) { return 4.0 * conv::kPiD / (double(w) * h); }
 
 }  // namespace
 
@@ -112,7 +113,7 @@ Uniformity uniformity(const MapSpec& m, int w, int h) {
     for (int i = 0; i < w; ++i) {
       const double s = sa[size_t(j) * w + i];
       u.totalSolidAngle += s;
-      if (s <= 1e-12 * 4 * 3.14159265358979323846 / sa.size()) continue;
+      if (s <= 1e-12 * 4 * conv::kPiD / sa.size()) continue;
       ++used;
       // Texels cut by the edge of the valid area are slivers: the ratio counts whole texels only.
       bool whole = true;
@@ -162,8 +163,8 @@ glm::vec3 MapImage::lookup(glm::vec3 dir) const {
 Image resample(const MapImage& src, const MapSpec& to, int w, int h, const glm::mat3& frame) {
   checkSize(to, w, h, "convert output");
   // Samples per texel side: enough that each source texel is visited about twice.
-  const double srcTexel = 4.0 * 3.14159265358979323846 / (double(src.tex.width()) * src.tex.height());
-  const double dstTexel = 4.0 * 3.14159265358979323846 / (double(w) * h);
+  const double srcTexel = 4.0 * conv::kPiD / (double(src.tex.width()) * src.tex.height());
+  const double dstTexel = 4.0 * conv::kPiD / (double(w) * h);
   const int k = std::clamp(int(std::ceil(2.0 * std::sqrt(dstTexel / srcTexel))), 2, 32);
   Image out(w, h);
 #pragma omp parallel for schedule(dynamic, 2)

@@ -1,4 +1,5 @@
 #include "mapping/sphere2d.h"
+#include "core/conventions.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,8 +7,8 @@
 
 namespace shadelab::mapping {
 
-static constexpr float kPi = 3.14159265358979323846f;
-static constexpr double kPiD = 3.14159265358979323846;
+using conv::kPi;
+using conv::kPiD;
 
 // Our axes -> a map frame whose +z is our -Z (the default view), +x ours +X, +y ours +Y... for
 // the hemisphere maps the "front" is the view direction.
@@ -144,12 +145,12 @@ bool sphereMapUvToDir(glm::vec2 uv, glm::vec3& r) {
   return valid;
 }
 
-// Area of [x0, x1] x [y0, y1] inside the unit disc: integral of the clipped chord, split where
-// sqrt(1 - x^2) crosses |y0| or |y1|; G is the antiderivative of sqrt(1 - x^2).
-static double discClippedArea(double x0, double x1, double y0, double y1) {
-  auto G = [](double x) { return 0.5 * (x * std::sqrt(std::max(0.0, 1.0 - x * x)) + std::asin(std::clamp(x, -1.0, 1.0))); };
+// The x range of [x0, x1] x [y0, y1] inside the unit disc, split where the disc's edge
+// sqrt(1 - x^2) crosses y0 or y1, so that the clipped chord is smooth on each piece; sorted,
+// empty when the range misses the disc.
+static std::vector<double> discCuts(double x0, double x1, double y0, double y1) {
   std::vector<double> cuts = {std::max(x0, -1.0), std::min(x1, 1.0)};
-  if (cuts[0] >= cuts[1]) return 0.0;
+  if (cuts[0] >= cuts[1]) return {};
   for (double y : {y0, y1})
     if (std::abs(y) < 1.0)
       for (double s : {-1.0, 1.0}) {
@@ -157,6 +158,14 @@ static double discClippedArea(double x0, double x1, double y0, double y1) {
         if (x > cuts[0] && x < cuts[1]) cuts.push_back(x);
       }
   std::sort(cuts.begin(), cuts.end());
+  return cuts;
+}
+
+// Area of [x0, x1] x [y0, y1] inside the unit disc: the clipped chord integrated exactly on each
+// piece of discCuts(); G is the antiderivative of sqrt(1 - x^2).
+static double discClippedArea(double x0, double x1, double y0, double y1) {
+  auto G = [](double x) { return 0.5 * (x * std::sqrt(std::max(0.0, 1.0 - x * x)) + std::asin(std::clamp(x, -1.0, 1.0))); };
+  const std::vector<double> cuts = discCuts(x0, x1, y0, y1);
   double sum = 0.0;
   for (size_t k = 0; k + 1 < cuts.size(); ++k) {
     const double a = cuts[k], b = cuts[k + 1], mid = 0.5 * (a + b), g = std::sqrt(std::max(0.0, 1.0 - mid * mid));
@@ -201,19 +210,10 @@ static double gauss8(double a, double b, F&& f) {
 }
 
 // Integral over the part of [x0, x1] x [y0, y1] inside the unit disc of a radial density, as
-// integral over x of inner(x, lo(x), hi(x)); x is split where the disc edge crosses y0 or y1 so
-// that the integrand is smooth on each piece.
+// integral over x of inner(x, lo(x), hi(x)), by Gauss-Legendre on each piece of discCuts().
 template <class Inner>
 static double discIntegral(double x0, double x1, double y0, double y1, Inner&& inner) {
-  std::vector<double> cuts = {std::max(x0, -1.0), std::min(x1, 1.0)};
-  if (cuts[0] >= cuts[1]) return 0.0;
-  for (double y : {y0, y1})
-    if (std::abs(y) < 1.0)
-      for (double s : {-1.0, 1.0}) {
-        const double x = s * std::sqrt(1.0 - y * y);
-        if (x > cuts[0] && x < cuts[1]) cuts.push_back(x);
-      }
-  std::sort(cuts.begin(), cuts.end());
+  const std::vector<double> cuts = discCuts(x0, x1, y0, y1);
   double sum = 0.0;
   for (size_t k = 0; k + 1 < cuts.size(); ++k)
     sum += gauss8(cuts[k], cuts[k + 1], [&](double x) {

@@ -23,7 +23,7 @@ CpuShader cpuTwin(const ShadeInputs& in) {
   const glm::vec3 f0 = in.params.vec("reflectance");
   const MirrorFiltering filter = mirrorFiltering(in.params);
   const int n = in.params.integer("size");
-  const CubeTexture* map = &in.pre.cubes.at("u_map");
+  const CubeTexture* map = &in.pre.cube("u_map");
   const Environment* env = &in.env;
   return [=](const Surface& s) {
     return f0 * filteredMirror(s, filter, [&](glm::vec3 r, glm::vec3 dx, glm::vec3 dy) { return cubeMirror(*map, *env, r, dx, dy, n); });

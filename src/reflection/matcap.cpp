@@ -34,7 +34,7 @@ glm::vec2 matcapUv(glm::vec3 n, glm::vec3 view) {
 
 CpuShader cpuTwin(const ShadeInputs& in) {
   const glm::vec3 tint = in.params.vec("tint");
-  const Texture2D* map = &in.pre.textures.at("u_map");
+  const Texture2D* map = &in.pre.texture("u_map");
   return [=](const Surface& s) { return tint * map->bilinear(0, matcapUv(s.normal, s.view)); };
 }
 

@@ -169,10 +169,10 @@ CpuShader atlasMirrorTwin(const ShadeInputs& in, AtlasMirrorFn mirror) {
   const glm::vec3 f0 = in.params.vec("reflectance");
   const MirrorFiltering filter = mirrorFiltering(in.params);
   const int n = in.params.integer("size");
-  const Texture2D* map = &in.pre.textures.at("u_map");
+  const Texture2D* map = &in.pre.texture("u_map");
   glm::mat3 toMap = in.env.envFromWorld;
   if (auto fx = in.pre.vec3s.find("u_mapFrameX"); fx != in.pre.vec3s.end())
-    toMap = glm::transpose(glm::mat3(fx->second, in.pre.vec3s.at("u_mapFrameY"), in.pre.vec3s.at("u_mapFrameZ"))) * toMap;
+    toMap = glm::transpose(glm::mat3(fx->second, in.pre.vec3("u_mapFrameY"), in.pre.vec3("u_mapFrameZ"))) * toMap;
   return [=](const Surface& s) {
     return f0 * filteredMirror(s, filter, [&](glm::vec3 r, glm::vec3 dx, glm::vec3 dy) { return mirror(*map, toMap, r, dx, dy, n); });
   };

@@ -1,6 +1,7 @@
 // Mirror reflection from an equal-area octahedral map. GLSL twin: glsl/reflection/octahedral_ea_mirror.glsl.
 #include "mapping/sphere2d.h"
 #include "reflection/mirror_common.h"
+#include "core/conventions.h"
 
 namespace shadelab::twin::octahedral_ea_mirror {
 
@@ -14,7 +15,7 @@ Precomputed precompute(const Environment& env, const ParamValues& p) {
 
 // Clarberg 2008, "Fast Equal-Area Mapping of the (Hemi)Sphere using SIMD"; LOD from the reflected footprint (mirror_common.h).
 glm::vec3 octahedralEqualAreaMirror(const Texture2D& map, const glm::mat3& toMap, glm::vec3 r, glm::vec3 dx, glm::vec3 dy, int n) {
-  static constexpr AtlasMap kMap{mapping::octahedralEqualAreaDirToUv, [](glm::vec3, float n) { return 4.0f * 3.14159265f / (n * n); }};
+  static constexpr AtlasMap kMap{mapping::octahedralEqualAreaDirToUv, [](glm::vec3, float n) { return 4.0f * conv::kPi / (n * n); }};
   return atlasMirror(map, kMap, toMap, r, dx, dy, n);
 }
 

@@ -1,6 +1,7 @@
 // Mirror reflection from a sinusoidal equal-area map. GLSL twin: glsl/reflection/sinusoidal_mirror.glsl.
 #include "mapping/sphere2d.h"
 #include "reflection/mirror_common.h"
+#include "core/conventions.h"
 
 namespace shadelab::twin::sinusoidal_mirror {
 
@@ -14,7 +15,7 @@ Precomputed precompute(const Environment& env, const ParamValues& p) {
 
 // Snyder 1987, "Map Projections: A Working Manual" (sinusoidal projection); LOD from the reflected footprint (mirror_common.h).
 glm::vec3 sinusoidalMirror(const Texture2D& map, const glm::mat3& toMap, glm::vec3 r, glm::vec3 dx, glm::vec3 dy, int n) {
-  static constexpr AtlasMap kMap{mapping::sinusoidalDirToUv, [](glm::vec3, float n) { return 3.14159265f * 3.14159265f / (n * n); }};
+  static constexpr AtlasMap kMap{mapping::sinusoidalDirToUv, [](glm::vec3, float n) { return conv::kPi * conv::kPi / (n * n); }};
   return atlasMirror(map, kMap, toMap, r, dx, dy, n);
 }
 

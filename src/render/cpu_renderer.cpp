@@ -9,7 +9,7 @@
 namespace shadelab {
 
 Precomputed precomputeFor(const RenderJob& job) {
-  return job.technique->precompute ? job.technique->precompute(*job.env, job.params) : Precomputed{};
+  return job.technique->prepare(*job.env, job.params);
 }
 
 // Twin of renderPixel() in glsl/common/frame_fs.glsl.

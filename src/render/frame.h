@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/backends.h"
 #include "core/image.h"
 #include "gl/context.h"
 #include "gl/resources.h"
@@ -73,8 +74,7 @@ class GlRenderer {
   unsigned preparedProgram_ = 0;  // draw() uses it: others (the app's views) may change the program
 };
 
-// "cpu", "reference" (the technique's exact reference, CPU) or a GL backend name.
+// Any backend of core/backends.h: "cpu", "reference" (the technique's exact reference, CPU) or a GL one.
 Image renderOn(const std::string& backend, const RenderJob& job);
-bool isGlBackend(const std::string& backend);
 
 }  // namespace shadelab

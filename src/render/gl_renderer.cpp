@@ -10,7 +10,6 @@ std::string defaultGlslRoot() {
   return std::string(SHADELAB_SOURCE_DIR) + "/glsl";
 }
 
-bool isGlBackend(const std::string& b) { return b == "osmesa" || b == "egl" || b == "egl-gl"; }
 
 GlRenderer::GlRenderer(const std::string& backend, const std::string& glslRoot)
     : ownedContext_(gl::createContext(backend)), context_(ownedContext_.get()), loader_(glslRoot) {
@@ -152,7 +151,7 @@ Image GlRenderer::render(const RenderJob& job, const Precomputed& pre) {
 Image renderOn(const std::string& backend, const RenderJob& job) {
   const Precomputed pre = precomputeFor(job);
   if (backend == "cpu" || backend == "reference") return renderCpu(job, pre, backend == "reference");
-  if (!isGlBackend(backend)) throw Error("unknown backend '" + backend + "' (known: osmesa, egl, egl-gl, cpu)");
+  if (!isGlBackend(backend)) throw Error("unknown backend '" + backend + "' (known: " + backendNames(Backends::All) + ")");
   GlRenderer r(backend);
   return r.render(job, pre);
 }

@@ -9,7 +9,7 @@
 namespace shadelab {
 
 namespace {
-constexpr double kPiD = 3.14159265358979323846;
+using conv::kPiD;
 }
 
 LightKind parseLightKind(const std::string& s) {

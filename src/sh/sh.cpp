@@ -10,6 +10,7 @@
 
 #include "core/error.h"
 #include "mapping/equirect.h"
+#include "core/conventions.h"
 
 namespace shadelab::sh {
 
@@ -18,7 +19,7 @@ extern const char* const kConvention =
     "SH axes (x, y, z) = lab (z, x, y) with SH z = lab up +Y";
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = conv::kPiD;
 
 void checkOrder(int order) {
   if (order < 1 || order > kMaxOrder)

@@ -1,9 +1,10 @@
 #include "technique/technique.h"
+#include "core/conventions.h"
 
 namespace shadelab {
 
 const char* quantityName(Quantity q) { return q == Quantity::Radiance ? "radiance" : "irradiance"; }
-float quantityToRadiance(Quantity q) { return q == Quantity::Radiance ? 1.0f : 1.0f / 3.14159265358979323846f; }
+float quantityToRadiance(Quantity q) { return q == Quantity::Radiance ? 1.0f : 1.0f / conv::kPi; }
 
 size_t Precomputed::bytes() const {
   size_t n = vec3s.size() * sizeof(glm::vec3) + floats.size() * sizeof(float);
@@ -11,6 +12,12 @@ size_t Precomputed::bytes() const {
   for (const auto& [name, tex] : cubes) n += tex.bytes();
   for (const auto& [name, a] : vec3Arrays) n += a.size() * sizeof(glm::vec3);
   return n;
+}
+
+Precomputed Technique::prepare(const Environment& env, const ParamValues& values) const {
+  Precomputed p = precompute ? precompute(env, values) : Precomputed{};
+  p.technique = name;
+  return p;
 }
 
 const ParamSpec* Technique::param(const std::string& n) const {

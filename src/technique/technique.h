@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/error.h"
 #include "core/params.h"
 #include "core/texture.h"
 #include "core/cube_texture.h"
@@ -22,14 +23,32 @@ const char* quantityName(Quantity q);
 float quantityToRadiance(Quantity q);
 
 // What a precompute step hands to both paths: textures (GLSL sampler2D uniforms) and values
-// (uniforms), keyed by their GLSL uniform names.
+// (uniforms), keyed by their GLSL uniform names. Twins read them through the checked lookups
+// (texture(), cube(), ...): a key the precompute did not set is a programmer's error that names
+// the technique and the key (SHADELAB_ASSERT), not a bare "map::at".
 struct Precomputed {
+  std::string technique;  // set by Technique::prepare(), for the lookups' messages
   std::map<std::string, Texture2D> textures;       // sampler2D
   std::map<std::string, CubeTexture> cubes;  // samplerCube
   std::map<std::string, glm::vec3> vec3s;
   std::map<std::string, float> floats;
   std::map<std::string, std::vector<glm::vec3>> vec3Arrays;  // uniform vec3 name[N]: the first size() set
   size_t bytes() const;  // the representation's size, for the speed/accuracy chart
+
+  const Texture2D& texture(const std::string& key) const { return lookup(textures, key, "sampler2D"); }
+  const CubeTexture& cube(const std::string& key) const { return lookup(cubes, key, "samplerCube"); }
+  glm::vec3 vec3(const std::string& key) const { return lookup(vec3s, key, "vec3"); }
+  float real(const std::string& key) const { return lookup(floats, key, "float"); }
+  const std::vector<glm::vec3>& vec3Array(const std::string& key) const { return lookup(vec3Arrays, key, "vec3[]"); }
+
+ private:
+  template <class M>
+  const typename M::mapped_type& lookup(const M& m, const std::string& key, const char* kind) const {
+    const auto it = m.find(key);
+    SHADELAB_ASSERT(it != m.end(), "technique '" + (technique.empty() ? std::string("?") : technique) + "': no precomputed " +
+                                       kind + " '" + key + "' (its precompute does not set it)");
+    return it->second;
+  }
 };
 
 // Inputs of a CPU twin for one render: read parameters once, then shade every pixel.
@@ -69,7 +88,7 @@ struct Technique {
   const char* formula;  // the seed formula, quoted in the twin's .cpp
   Quantity quantity;
   std::vector<ParamSpec> params;
-  PrecomputeFn precompute;  // may be null
+  PrecomputeFn precompute = nullptr;  // may be null
   std::string glsl;         // under glsl/, defines vec3 shade(Surface s) returning `quantity`
   CpuTwin cpu;
   Tolerance tolerance;
@@ -85,6 +104,8 @@ struct Technique {
   CpuTwin value = nullptr;
 
   const ParamSpec* param(const std::string& n) const;
+  // Runs precompute (an empty Precomputed when there is none), stamped with the technique's name.
+  Precomputed prepare(const Environment& env, const ParamValues& values) const;
   // The tolerance of a render with these values: a matching branch's, else `tolerance`.
   const Tolerance& toleranceFor(const ParamValues& values) const;
 };

@@ -1,0 +1,17 @@
+// How every `shadelab` subcommand is registered: its adder (cli/<name>.cpp) adds the CLI11
+// subcommand with its flags and appends what runs it once parsed; cli.cpp runs the one given.
+#pragma once
+#include <functional>
+#include <vector>
+
+namespace CLI { class App; }
+
+namespace shadelab::cli {
+
+struct Subcommand {
+  CLI::App* app;
+  std::function<int()> run;  // the exit code; throws Error on bad input
+};
+using Subcommands = std::vector<Subcommand>;
+
+}  // namespace shadelab::cli
