@@ -31,6 +31,7 @@ SHADELAB_TECHNIQUE(sphere_light_seed)
 SHADELAB_TECHNIQUE(sphere_light_exact)
 SHADELAB_TECHNIQUE(irradiance_map)
 SHADELAB_TECHNIQUE(irradiance_cube)
+SHADELAB_TECHNIQUE(irradiance_octahedral)
 SHADELAB_TECHNIQUE(sh_irradiance)
 SHADELAB_TECHNIQUE(hemisphere_exact)
 SHADELAB_TECHNIQUE(hemisphere_sine)
@@ -469,6 +470,19 @@ const std::vector<Technique>& techniques() {
        .glsl = "reflection/matcap.glsl",
        .cpu = t::matcap::cpuTwin,
        .tolerance = kTexturedTolerance},
+      {.name = "irradiance-octahedral",
+       .family = "irradiance",
+       .summary = "Octahedral irradiance map (n x n) of the environment, looked up by the normal (bilinear)",
+       .formula = t::irradiance_octahedral::kFormula,
+       .quantity = Quantity::Irradiance,
+       .params = {P::integer("size", 16, 2, 256, "texels", "map side n (n^2 texels)").sweeping({8, 32, 64}),
+                  P::integer("method", 1, 0, 1, "", "generation: 0 brute force over every texel (slow), 1 SH of order sh_order"),
+                  P::integer("sh_order", 16, 2, 32, "bands", "method 1's SH order")},
+       .precompute = t::irradiance_octahedral::precompute,
+       .glsl = "irradiance/irradiance_octahedral.glsl",
+       .cpu = t::irradiance_octahedral::cpuTwin,
+       .tolerance = kTexturedTolerance,
+       .reference = t::irradiance_octahedral::reference},
   };
   return table;
 }
