@@ -9,7 +9,7 @@
 namespace shadelab {
 
 Precomputed precomputeFor(const RenderJob& job) {
-  return job.technique->precompute ? job.technique->precompute(*job.env, job.params) : Precomputed{};
+  return job.technique->prepare(*job.env, job.params);
 }
 
 // Frames of at least this many pixels are shaded by the OpenMP team (a 128x128 frame).
