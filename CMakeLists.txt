@@ -116,8 +116,12 @@ target_link_libraries(shadelab_gl PUBLIC shadelab_core glad ${CMAKE_DL_LIBS})
 set(IMGUI_BACKENDS /usr/share/doc/libimgui-dev/examples/backends)
 add_library(imgui_backends STATIC ${IMGUI_BACKENDS}/imgui_impl_glfw.cpp ${IMGUI_BACKENDS}/imgui_impl_opengl3.cpp)
 target_include_directories(imgui_backends PUBLIC /usr/include/imgui/backends)
-target_link_libraries(imgui_backends PUBLIC PkgConfig::IMGUI PkgConfig::GLFW ${CMAKE_DL_LIBS})
-target_compile_options(imgui_backends PRIVATE -w)
+target_link_libraries(imgui_backends PUBLIC PkgConfig::IMGUI PkgConfig::GLFW glad ${CMAKE_DL_LIBS})
+# The GL functions come from our glad loader (loaded when the window's context is made), not from
+# the backend's embedded gl3w: Debian's imgui_impl_opengl3_loader.h lists 54 names for a 53-entry
+# table and writes past it (UBSan: "index 53 out of bounds", found by the sanitizer suite).
+target_compile_definitions(imgui_backends PRIVATE IMGUI_IMPL_OPENGL_LOADER_CUSTOM)
+target_compile_options(imgui_backends PRIVATE -w -include glad/gl.h)
 
 # Techniques and everything above them: every family folder under src/ is picked up, so adding
 # a technique needs no CMake edit.

@@ -30,7 +30,13 @@ add_test(NAME view COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view_test.sh $<TARGE
 
 # Hostile input by class (issue 12): no crash, no NaN out, no half-written file, one clear line.
 # HOSTILE_QUICK: every parameter at its bounds is the slow part; CTest tries the issue's examples.
-add_test(NAME hostile COMMAND env HOSTILE_QUICK=1 bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile_test.sh $<TARGET_FILE:shadelab>
+# Under ASan the address-space cap cannot hold (its shadow reserves ~15 TB of virtual memory); the
+# limits are then checked by ASan's own allocator instead.
+set(HOSTILE_VMEM "")
+if(SHADELAB_SANITIZE)
+  set(HOSTILE_VMEM HOSTILE_VMEM_KB=0)
+endif()
+add_test(NAME hostile COMMAND env HOSTILE_QUICK=1 ${HOSTILE_VMEM} bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile_test.sh $<TARGET_FILE:shadelab>
          ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/hostile)
 # Outputs as one transaction: real runs killed by SIGINT/SIGTERM at several moments.
 add_test(NAME signals COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/signal_test.sh $<TARGET_FILE:shadelab>

@@ -207,8 +207,10 @@ for t in json.load(sys.stdin):
 # HOSTILE_QUICK=1 (CTest): the issue's two examples and one integer only; the full sweep by hand.
 [ "${HOSTILE_QUICK:-0}" = 1 ] && grep -E '^(wrap-lighting c_wrap|glossy-cube top_exponent|sh-irradiance order) ' params.txt > p2.txt && mv p2.txt params.txt
 while read -r t p v; do
-  # levels' maximum needs a larger size (at most log2(size) + 1): refused, with that reason.
+  # levels' maximum needs a larger size, and size's minimum fewer levels than the default (levels'
+  # range says: at most log2(size) + 1): either is refused with that reason, or works.
   mode=ok; [ "$p" = levels ] && mode=any
+  [ "$p" = size ] && grep -q "^$t levels " params.txt && mode=any
   run $mode "eval -t $t $p=$v (the documented bound)" "$bin" eval -t $t -e "$e" --normal 0,1,0 --set "params.$t.$p=$v"
   # A chain's smallest face holds as many levels as it has (levels' range says so): the minimum
   # size is refused with that reason at the default depth, and works with a chain that fits.
