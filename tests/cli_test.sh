@@ -3,11 +3,9 @@
 # Usage: cli_test.sh SHADELAB_BINARY SOURCE_DIR WORK_DIR. Prints "N passed, M failed".
 set -u
 bin=$1 src=$2 work=$3
+. "$(dirname "$0")/harness.sh"
 rm -rf "$work" && mkdir -p "$work"
 cd "$work" || exit 1
-passed=0 failed=0
-ok() { passed=$((passed + 1)); echo "ok   - $1"; }
-bad() { failed=$((failed + 1)); echo "FAIL - $1"; [ -n "${2:-}" ] && sed 's/^/       /' <<<"$2"; }
 
 # expect_fail NAME EXPECTED_CODE GREP_PATTERN CMD...: exits with the code, stderr's error line
 # matches, and the error is one line.

@@ -5,10 +5,8 @@
 # Usage: lessons_test.sh SHADELAB_BINARY SOURCE_DIR WORK_DIR. Prints "N passed, M failed".
 set -u
 bin=$1 src=$2 work=$3
+. "$(dirname "$0")/harness.sh"
 rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
-passed=0 failed=0
-ok() { passed=$((passed + 1)); echo "ok   - $1"; }
-bad() { failed=$((failed + 1)); echo "FAIL - $1"; [ -n "${2:-}" ] && sed 's/^/       /' <<<"$2"; }
 xvfb() { xvfb-run -a -s "-screen 0 1600x900x24" "$@"; }
 size=160x90
 

@@ -4,10 +4,8 @@
 # Usage: report_test.sh SHADELAB_BINARY SOURCE_DIR WORK_DIR. Prints "N passed, M failed".
 set -u
 bin=$1 src=$2 work=$3
+. "$(dirname "$0")/harness.sh"
 rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
-passed=0 failed=0
-ok() { passed=$((passed + 1)); echo "ok   - $1"; }
-bad() { failed=$((failed + 1)); echo "FAIL - $1"; [ -n "${2:-}" ] && sed 's/^/       /' <<<"$2"; }
 
 env=$src/media/world/studio.exr
 # Budgets the advisor meets on all three shipped maps (display RMSE, 8-bit code values, 96x54).

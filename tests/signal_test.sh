@@ -7,11 +7,9 @@ set -u
 # Job control on: background jobs of a script otherwise start with SIGINT ignored.
 set -m
 bin=$1 src=$2 work=$3
+. "$(dirname "$0")/harness.sh"
 rm -rf "$work" && mkdir -p "$work"
 cd "$work" || exit 1
-passed=0 failed=0
-ok() { passed=$((passed + 1)); echo "ok   - $1"; }
-bad() { failed=$((failed + 1)); echo "FAIL - $1"; [ -n "${2:-}" ] && sed 's/^/       /' <<<"$2"; }
 env=$src/media/world/city.exr
 # The reference cache (OUT/reference-cache) is not an output: a killed bench may leave the
 # references it finished, each file whole (written under a unique name, then renamed).

@@ -9,10 +9,8 @@ mode=main
 [ "${1:-}" = live ] && { mode=live; shift; }
 bin=$1 src=$2 work=$3
 if [ $mode = main ]; then rm -rf "$work" && mkdir -p "$work"; fi
+. "$(dirname "$0")/harness.sh"
 cd "$work" || exit 1
-passed=0 failed=0
-ok() { passed=$((passed + 1)); echo "ok   - $1"; }
-bad() { failed=$((failed + 1)); echo "FAIL - $1"; [ -n "${2:-}" ] && sed 's/^/       /' <<<"$2"; }
 xvfb() { xvfb-run -a -s "-screen 0 1600x900x24" "$@"; }
 
 # Named tolerance kViewTolerance: the window's 8-bit pixels against `render`'s PNG. Both run the
