@@ -14,6 +14,8 @@
 #include "core/error.h"
 #include "gl/resources.h"
 #include "render/frame.h"
+#include "render/gl_renderer.h"
+#include "render/cpu_renderer.h"
 #include "technique/registry.h"
 
 using namespace shadelab;

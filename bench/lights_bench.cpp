@@ -16,6 +16,7 @@
 #include "core/error.h"
 #include "core/diff.h"
 #include "render/frame.h"
+#include "render/gl_renderer.h"
 #include "render/job.h"
 #include "technique/registry.h"
 #include "core/conventions.h"

@@ -8,7 +8,8 @@
 #include "core/diff.h"
 #include "helpers.h"
 #include "mapping/equirect.h"
-#include "render/frame.h"
+#include "render/gl_renderer.h"
+#include "render/cpu_renderer.h"
 #include "scene/band_limit.h"
 #include "technique/registry.h"
 

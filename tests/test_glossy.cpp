@@ -11,6 +11,8 @@
 #include "mapping/equirect.h"
 #include "mapping/maps.h"
 #include "render/frame.h"
+#include "render/gl_renderer.h"
+#include "render/cpu_renderer.h"
 #include "technique/registry.h"
 
 using namespace shadelab;

@@ -10,7 +10,7 @@
 #include "core/conventions.h"
 #include "gl/shader.h"
 #include "glsl_uniforms.h"
-#include "render/frame.h"
+#include "render/gl_renderer.h"
 #include "technique/registry.h"
 
 using namespace shadelab;

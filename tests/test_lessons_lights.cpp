@@ -16,6 +16,8 @@
 #include "core/diff.h"
 #include "helpers.h"
 #include "render/frame.h"
+#include "render/gl_renderer.h"
+#include "render/cpu_renderer.h"
 #include "technique/registry.h"
 
 using namespace shadelab;

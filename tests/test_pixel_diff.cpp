@@ -15,6 +15,7 @@
 #include "glsl_uniforms.h"
 #include "helpers.h"
 #include "render/frame.h"
+#include "render/gl_renderer.h"
 #include "render/job.h"
 #include "technique/registry.h"
 

@@ -13,6 +13,8 @@
 #include "helpers.h"
 #include "reflection/mirror_common.h"
 #include "render/frame.h"
+#include "render/gl_renderer.h"
+#include "render/cpu_renderer.h"
 #include "technique/registry.h"
 
 using namespace shadelab;

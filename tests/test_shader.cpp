@@ -5,7 +5,7 @@
 #include "config/config.h"
 #include "gl/shader.h"
 #include "helpers.h"
-#include "render/frame.h"
+#include "render/gl_renderer.h"
 #include "technique/registry.h"
 
 using namespace shadelab;

@@ -12,7 +12,7 @@
 #include "gl/shader.h"
 #include "gl/window.h"
 #include "helpers.h"
-#include "render/frame.h"
+#include "render/gl_renderer.h"
 #include "core/conventions.h"
 
 using namespace shadelab;

@@ -5,7 +5,8 @@
 #include <thread>
 
 #include "core/error.h"
-#include "render/cpu_frame.h"
+#include "render/frame.h"
+#include "render/cpu_renderer.h"
 
 namespace shadelab::classroom {
 

@@ -11,6 +11,7 @@
 #include "core/diff.h"
 #include "gl/shader.h"
 #include "gl/window.h"
+#include "render/gl_renderer.h"
 
 namespace shadelab::classroom {
 

@@ -24,6 +24,7 @@
 #include "core/limits.h"
 #include "core/output_set.h"
 #include "render/frame.h"
+#include "render/gl_renderer.h"
 #include "render/job.h"
 #include "scene/band_limit.h"
 #include "technique/registry.h"

@@ -11,7 +11,7 @@
 
 #include "core/error.h"
 #include "core/limits.h"
-#include "render/frame.h"
+#include "render/gl_renderer.h"
 #include "scene/environment.h"
 #include "sh/sh.h"
 

@@ -1,16 +1,11 @@
 #include <omp.h>
 
 #include "core/error.h"
-#include "render/frame.h"
+#include "render/cpu_renderer.h"
 #include "render/job.h"
-#include "render/cpu_frame.h"
 #include "scene/light_shapes.h"
 
 namespace shadelab {
-
-Precomputed precomputeFor(const RenderJob& job) {
-  return job.technique->prepare(*job.env, job.params);
-}
 
 // Frames of at least this many pixels are shaded by the OpenMP team (a 128x128 frame).
 constexpr size_t kParallelPixels = 16384;

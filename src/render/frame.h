@@ -1,15 +1,12 @@
-// Rendering one frame of a technique, on the CPU twin or a GL backend, from the same job.
+// One frame of a technique: the job (technique, parameters, scene, size) that both render paths
+// take, its precompute step, and rendering it on any backend of core/backends.h. The paths
+// themselves: render/cpu_renderer.h (the CPU twin) and render/gl_renderer.h (a GL backend).
 #pragma once
-#include <map>
-#include <memory>
 #include <string>
 #include <vector>
 
 #include "core/backends.h"
 #include "core/image.h"
-#include "gl/context.h"
-#include "gl/resources.h"
-#include "gl/shader.h"
 #include "scene/environment.h"
 #include "scene/lights.h"
 #include "scene/scene.h"
@@ -31,48 +28,6 @@ struct RenderJob {
 
 // Runs the technique's precompute step (empty when it has none).
 Precomputed precomputeFor(const RenderJob& job);
-
-// The CPU twin path: the same per-pixel program as glsl/common/frame_fs.glsl, in parallel.
-// reference = true renders the technique's exact reference instead (throws Error if none).
-Image renderCpu(const RenderJob& job, const Precomputed& pre, bool reference = false);
-
-// The folder of GLSL sources: $SHADELAB_GLSL_DIR, else the source tree's glsl/.
-std::string defaultGlslRoot();
-
-// A GL backend with its programs, environment texture and render target.
-class GlRenderer {
- public:
-  explicit GlRenderer(const std::string& backend, const std::string& glslRoot = defaultGlslRoot());
-  // Renders inside a context someone else owns (the classroom app's window); it must outlive this.
-  explicit GlRenderer(gl::Context& context, const std::string& glslRoot = defaultGlslRoot());
-  ~GlRenderer();
-  gl::ShaderLoader& loader() { return loader_; }
-  const std::string& description() const { return context_->description(); }
-  void clearPrograms() { programs_.clear(); }
-  // Recompiles t's program from the files on disk; on failure throws Error and keeps the old one.
-  void rebuild(const Technique& t);
-  // The files t's program is built from (for watching them), as the loader names them.
-  std::vector<std::string> sourceFiles(const Technique& t);
-  unsigned targetTexture() const { return target_ ? target_->texture() : 0; }
-  // Compiles (once per technique) and uploads what the job needs; throws Error on failure.
-  void prepare(const RenderJob& job, const Precomputed& pre);
-  void draw();  // one frame, finished (glFinish)
-  Image read();
-  Image render(const RenderJob& job, const Precomputed& pre);
- private:
-  gl::Program& program(const Technique& t);
-  std::unique_ptr<gl::Context> ownedContext_;
-  gl::Context* context_;
-  gl::ShaderLoader loader_;
-  std::map<std::string, std::unique_ptr<gl::Program>> programs_;
-  const Environment* uploadedEnv_ = nullptr;
-  std::unique_ptr<gl::GpuTexture> envTexture_;
-  std::map<std::string, std::unique_ptr<gl::GpuTexture>> preTextures_;
-  std::map<std::string, std::unique_ptr<gl::GpuCubeTexture>> preCubes_;
-  std::unique_ptr<gl::FloatTarget> target_;
-  std::unique_ptr<gl::FullscreenTriangle> triangle_;
-  unsigned preparedProgram_ = 0;  // draw() uses it: others (the app's views) may change the program
-};
 
 // Any backend of core/backends.h: "cpu", "reference" (the technique's exact reference, CPU) or a GL one.
 Image renderOn(const std::string& backend, const RenderJob& job);

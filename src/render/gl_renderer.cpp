@@ -1,7 +1,7 @@
 #include <cstdlib>
 
 #include "core/error.h"
-#include "render/frame.h"
+#include "render/gl_renderer.h"
 
 namespace shadelab {
 
@@ -146,14 +146,6 @@ Image GlRenderer::render(const RenderJob& job, const Precomputed& pre) {
   prepare(job, pre);
   draw();
   return read();
-}
-
-Image renderOn(const std::string& backend, const RenderJob& job) {
-  const Precomputed pre = precomputeFor(job);
-  if (backend == "cpu" || backend == "reference") return renderCpu(job, pre, backend == "reference");
-  if (!isGlBackend(backend)) throw Error("unknown backend '" + backend + "' (known: " + backendNames(Backends::All) + ")");
-  GlRenderer r(backend);
-  return r.render(job, pre);
 }
 
 }  // namespace shadelab

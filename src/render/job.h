@@ -3,7 +3,7 @@
 #pragma once
 #include "config/config.h"
 #include "core/diff.h"
-#include "render/frame.h"
+#include "render/cpu_renderer.h"
 
 namespace shadelab {
 
@@ -16,8 +16,6 @@ inline constexpr int kReferenceQuality = 1;
 inline constexpr int kCheckQuality = 4;
 inline constexpr int kCheckStride = 4;
 
-// renderCpu() on the pixels (x, y) with x and y multiples of stride only; the others are black.
-Image renderCpuLattice(const RenderJob& job, const Precomputed& pre, bool reference, int stride);
 // The pixels of m on that lattice.
 PixelMask onLattice(const PixelMask& m, int stride);
 

@@ -8,6 +8,7 @@
 #include "core/diff.h"
 #include "core/error.h"
 #include "render/frame.h"
+#include "render/gl_renderer.h"
 #include "render/job.h"
 #include "report/reference_cache.h"
 #include "scene/band_limit.h"
