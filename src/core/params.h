@@ -29,9 +29,17 @@ struct ParamSpec {
   // The parameter changes what is approximated (a material's exponent), not only how: the bench
   // renders the reference again for each of its sweep values.
   bool sweepChangesReference = false;
+  // Settings each sweep value needs besides itself (a parameter only one method reads: SH order
+  // under method 1): every case of the sweep sets these too, and its label says so.
+  std::vector<std::pair<std::string, ParamValue>> sweepWith;
   ParamSpec sweeping(std::vector<ParamValue> values) const {
     ParamSpec s = *this;
     s.sweep = std::move(values);
+    return s;
+  }
+  ParamSpec sweepingWith(std::vector<ParamValue> values, std::string param, ParamValue value) const {
+    ParamSpec s = sweeping(std::move(values));
+    s.sweepWith.emplace_back(std::move(param), value);
     return s;
   }
   ParamSpec sweepingMaterial(std::vector<ParamValue> values) const {

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <map>
 #include <memory>
+#include <type_traits>
+#include <variant>
 
 #include "core/diff.h"
 #include "core/error.h"
@@ -25,12 +27,54 @@ std::vector<SweepCase> sweepCases(const Technique& t, const ParamValues& base) {
   std::vector<SweepCase> cases = {{&t, base, "", ""}};
   for (const ParamSpec& p : t.params)
     for (const ParamValue& v : p.sweep) {
-      if (v == base.all().at(p.name)) continue;  // the defaults case covers it
       ParamValues pv = base;
       pv.set(p.name, v);
-      cases.push_back({&t, pv, p.name, formatValue(p, v), p.sweepChangesReference});
+      std::string value = formatValue(p, v), also;
+      for (const auto& [name, w] : p.sweepWith) {
+        pv.set(name, w);
+        also += (also.empty() ? "" : ", ") + name + "=" + formatValue(*t.param(name), w);
+      }
+      if (pv.all() == base.all()) continue;  // the defaults case covers it
+      cases.push_back({&t, pv, p.name, also.empty() ? value : value + " (" + also + ")", p.sweepChangesReference});
     }
   return cases;
+}
+
+std::vector<SweepCase> sweepGrid(const Technique& t, const ParamValues& base, const std::string& a, const std::string& b) {
+  auto values = [&](const std::string& name) {
+    const ParamSpec* p = t.param(name);
+    if (!p) throw Error(t.name + " has no parameter '" + name + "' to sweep");
+    std::vector<ParamValue> v = {base.all().at(name)};
+    for (const ParamValue& x : p->sweep)
+      if (std::find(v.begin(), v.end(), x) == v.end()) v.push_back(x);
+    // In increasing order (a colour or direction keeps the registry's order).
+    auto key = [](const ParamValue& x) {
+      return std::visit([](const auto& y) -> double {
+        if constexpr (std::is_arithmetic_v<std::decay_t<decltype(y)>>) return double(y);
+        else return 0.0;
+      }, x);
+    };
+    std::stable_sort(v.begin(), v.end(), [&](const ParamValue& l, const ParamValue& r) { return key(l) < key(r); });
+    return std::pair{p, v};
+  };
+  const auto [pa, va] = values(a);
+  const auto [pb, vb] = values(b);
+  std::vector<SweepCase> cases;
+  for (const ParamValue& x : va)
+    for (const ParamValue& y : vb) {
+      ParamValues pv = base;
+      pv.set(a, x), pv.set(b, y);
+      cases.push_back({&t, pv, a + "," + b, formatValue(*pa, x) + "," + formatValue(*pb, y),
+                       pa->sweepChangesReference || pb->sweepChangesReference});
+    }
+  return cases;
+}
+
+std::string SweepCase::label() const {
+  if (param.empty()) return "defaults";
+  const size_t ca = param.find(','), cb = value.find(',');
+  if (ca == std::string::npos || cb == std::string::npos) return param + "=" + value;
+  return param.substr(0, ca) + "=" + value.substr(0, cb) + " " + param.substr(ca + 1) + "=" + value.substr(cb + 1);
 }
 
 double frameMs(const Measurement& m) {

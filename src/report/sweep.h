@@ -16,11 +16,17 @@ namespace shadelab::report {
 struct SweepCase {
   const Technique* technique;
   ParamValues params;
-  std::string param, value;  // the swept parameter and its value ("" for the defaults)
+  // The swept parameter and its value ("" for the defaults); a value that needs other settings
+  // (ParamSpec::sweepWith) names them: "8 (method=1)". A grid's: "order,window" and "4,hann".
+  std::string param, value;
   bool changesReference = false;  // ParamSpec::sweepChangesReference
+  std::string label() const;      // "defaults", "order=4", "order=4 window=hann"
 };
 // The defaults, then one case per sweep value of each parameter that has a sweep.
 std::vector<SweepCase> sweepCases(const Technique& t, const ParamValues& base);
+// Every combination of the base value and the sweep values of parameters a and b (the rest at
+// base): e.g. SH order x window, the ringing table. Throws Error for a parameter t does not have.
+std::vector<SweepCase> sweepGrid(const Technique& t, const ParamValues& base, const std::string& a, const std::string& b);
 
 struct Measurement {
   std::string technique, family, env, param, value;
