@@ -152,26 +152,13 @@ add_executable(shadelab app/shadelab.cpp app/large_pages.cpp)  # large_pages: th
 target_link_libraries(shadelab PRIVATE shadelab_lab)
 add_dependencies(shadelab shadelab-oiio shadelab-view)
 
-add_executable(shadelab-bench bench/frame_bench.cpp)
-target_link_libraries(shadelab-bench PRIVATE shadelab_lab)
-add_executable(shadelab-lights-bench bench/lights_bench.cpp)
-target_link_libraries(shadelab-lights-bench PRIVATE shadelab_lab)
-add_executable(shadelab-irradiance-bench bench/irradiance_bench.cpp)
-target_link_libraries(shadelab-irradiance-bench PRIVATE shadelab_lab)
-# Start-up time and memory per command against a C program that does nothing (bench/noop.c).
+# `shadelab bench startup` times every command against a C program that does nothing.
 add_executable(shadelab-noop bench/noop.c)
-add_executable(shadelab-startup-bench bench/startup_bench.cpp)
-target_link_libraries(shadelab-startup-bench PRIVATE shadelab_core CLI11::CLI11)
-add_dependencies(shadelab-startup-bench shadelab shadelab-noop)
-# SH projection: time against order, direct sums against the FFT, against streaming the texels.
-add_executable(shadelab-sh-bench bench/sh_bench.cpp)
-target_link_libraries(shadelab-sh-bench PRIVATE shadelab_core CLI11::CLI11)
+add_dependencies(shadelab shadelab-noop)
 # The browser build's native half: packs the shipped maps, diffs the page's read-backs (app/web).
 add_executable(shadelab-web-tool app/web/web_tool.cpp)
 target_link_libraries(shadelab-web-tool PRIVATE shadelab_lab)
 add_dependencies(shadelab shadelab-web-tool)
-add_executable(shadelab-glossy-bench bench/glossy_bench.cpp)
-target_link_libraries(shadelab-glossy-bench PRIVATE shadelab_lab)
 
 enable_testing()
 add_subdirectory(tests)

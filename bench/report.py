@@ -140,7 +140,7 @@ def main(out):
             title = question.format(exponent=exponent) + " (%s)" % env
             base = os.path.join(out, "charts", "%s-%s" % (key, env))
             other = "rel_rmse" if metric == "display_rmse" else "display_rmse"
-            xt = "total time: precompute + one frame, ms (osmesa, %s)" % doc["size"]
+            xt = "total time: precompute + one frame, ms (osmesa, %s)" % doc["settings"]["size"]
             chart(sel, total_ms, xt, title, metric, base + "-time")
             chart(sel, total_ms, xt, title, other, base + "-time-" + other)
             chart(sel, lambda r: max(r["bytes"], 1), "representation size, bytes (1 = none)", title, metric,
@@ -158,7 +158,7 @@ def main(out):
              "<h1>shadelab: speed against accuracy</h1>",
              "<p>%s. Frames %s, median of %d GL frames per case. Display: exposure %s EV, %s tone map. "
              "References at quality %s. Error: %s.</p>" % (
-                 e(", ".join(sorted({r['env'] for r in rows}))), e(doc["size"]), doc["frames"],
+                 e(", ".join(sorted({r['env'] for r in rows}))), e(doc["settings"]["size"]), doc["settings"]["frames"],
                  e(str(disp.get("exposure_ev", "?"))), e(str(disp.get("tonemap", "?"))),
                  e(str(doc.get("reference_quality", "?"))), e(doc["error_definition"])),
              "<p>A figure under %sx the reference's own error is marked (a ring on the charts, a yellow cell in the "

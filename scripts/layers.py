@@ -27,10 +27,10 @@ LAYERS = [
     ["src/technique"],   # what a technique is, and the registry
     ["src/reflection", "src/lighting", "src/irradiance", "src/glossy", "src/inspect"],  # families
     ["src/render"],      # the GL and CPU render paths, the config -> job path
-    ["src/report"],      # the speed/accuracy sweep, reference cache, results
+    ["src/report"],      # every benchmark (the sweep and `bench <name>`), their schema, reference cache, results
     ["src/classroom"],   # the classroom app (shadelab view)
     ["src/cli"],         # the command line
-    ["app", "bench"],    # thin mains and plug-in entry points; benchmarks
+    ["app", "bench"],    # thin mains and plug-in entry points; the sweep's charts, the no-op baseline
     ["tests"],
 ]
 # The two sides: a folder of one never includes a folder of the other (whatever their layers).

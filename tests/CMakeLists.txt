@@ -24,6 +24,9 @@ add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_
 # shadelab bench / advise: report files, charts, and the advisor's choice re-measured.
 add_test(NAME report COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh $<TARGET_FILE:shadelab>
          ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report)
+# Every `shadelab bench <name>` at its smallest, in the one JSON schema (report/bench_doc.h).
+add_test(NAME benchmarks COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks_test.sh $<TARGET_FILE:shadelab>
+         ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/benchmarks)
 # The classroom app under Xvfb: screenshots against offscreen renders, hot reload of bad edits.
 add_test(NAME view COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view_test.sh $<TARGET_FILE:shadelab>
          ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/view)

@@ -234,6 +234,25 @@ run error "render -o ''" "$bin" render -t constant-ambient -b cpu -e "$e" --size
 run error "compare -t ''" "$bin" compare -t '' --a cpu --b cpu -e "$e" --size 8x8
 run error "eval -e ''" "$bin" eval -t constant-ambient -e '' --normal 0,1,0
 run error "bench -e ''" "$bin" bench -e '' --size 8x8 --no-report -o rep
+# The benchmarks (`bench <name>`): bad files, counts and names refused in one line, no JSON left.
+for f in "$work/in/trunc.exr" "$work/in/square.exr" "$work/in/missing.exr"; do
+  run error "bench sh -e $(basename "$f")" "$bin" bench sh --runs 1 --orders 1 -e "$f" --json b.json
+  run error "bench glossy -e $(basename "$f")" "$bin" bench glossy --size 16 --levels 2 --samples 4 --runs 1 -e "$f" --json b.json
+  run error "bench frame -e $(basename "$f")" "$bin" bench frame --width 8 --height 8 --frames 1 --backends osmesa -e "$f" --json b.json
+done
+run error "bench frame --width 0" "$bin" bench frame --width 0 --json b.json
+run error "bench frame --backends nope" "$bin" bench frame --width 8 --height 8 --frames 1 --backends nope -e "$e" --json b.json
+run error "bench lights --objects cube" "$bin" bench lights --width 8 --height 8 --frames 1 --objects cube --json b.json
+run error "bench lights --backend ''" "$bin" bench lights --width 8 --height 8 --frames 1 --backend '' --json b.json
+run error "bench irradiance --envs nosuch" "$bin" bench irradiance --normals 4 --runs 1 --envs nosuch --json b.json
+run error "bench irradiance -t nosuch" "$bin" bench irradiance --normals 4 --runs 1 -t nosuch --json b.json
+run error "bench irradiance --grid sh-irradiance:order" "$bin" bench irradiance --normals 4 --runs 1 --envs studio -t sh-irradiance --grid sh-irradiance:order --no-generation --json b.json
+run error "bench irradiance --grid nosuch:order,window" "$bin" bench irradiance --normals 4 --runs 1 --envs studio --grid nosuch:order,window --json b.json
+run error "bench irradiance --grid sh-irradiance:order,nope" "$bin" bench irradiance --normals 4 --runs 1 --envs studio -t sh-irradiance --grid sh-irradiance:order,nope --no-generation --json b.json
+run error "bench sh --orders 0" "$bin" bench sh --runs 1 --orders 0 -e "$e" --json b.json
+run error "bench startup --runs 0" "$bin" bench startup --runs 0 --json b.json
+run error "bench sh --json ''" "$bin" bench sh --runs 1 --orders 1 -e "$e" --json ''
+run error "bench sh --json into a file" "$bin" bench sh --runs 1 --orders 1 -e "$e" --json "$work/in/env.exr/b.json"
 for v in nan inf -1 -inf; do
   run error "compare --fail-rel-rmse $v" "$bin" compare -t constant-ambient --a cpu --b cpu -e "$e" --size 8x8 --fail-rel-rmse $v
   run error "compare --warn-rel-rmse $v" "$bin" compare -t constant-ambient --a cpu --b cpu -e "$e" --size 8x8 --warn-rel-rmse $v

@@ -193,7 +193,7 @@ TEST_CASE("irradiance: the irradiance map's fast paths (SH-16 - downsampled sour
       }
       CAPTURE(name);
       CAPTURE(method);
-      // SH-16 leaves ~0.8% on sunrise's sun (measured, bench/irradiance_bench.cpp); the
+      // SH-16 leaves ~0.8% on sunrise's sun (measured, shadelab bench irradiance); the
       // downsampled source meets the issue's 0.5% goal.
       CHECK(std::sqrt(num / den) < (method == 1 ? 1e-2 : 5e-3));
     }

@@ -393,7 +393,7 @@ TEST_CASE("reference: the BRDF references have converged at kReferenceOrder (aga
     }
     MESSAGE(std::string(name) << " reference with " << kReferenceOrder << " nodes vs 96: worst relative difference " << worst);
     // Measured 1.3e-7 (Phong) and 1.2e-4 (Blinn-Phong, s = 128): three orders below the errors
-    // these references measure (tens of percent, bench/lights_bench.cpp).
+    // these references measure (tens of percent, shadelab bench lights).
     CHECK(worst < 5e-4);
   }
 }

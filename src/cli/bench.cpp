@@ -16,12 +16,15 @@
 #include <sstream>
 
 #include "config/config.h"
+#include "core/backends.h"
 #include "core/diff.h"
 #include "core/error.h"
 #include "technique/registry.h"
 #include "core/limits.h"
 #include "core/output_set.h"
 #include "render/job.h"
+#include "report/bench_doc.h"
+#include "report/benchmarks.h"
 #include "report/results.h"
 #include "report/sweep.h"
 
@@ -159,15 +162,17 @@ int runBench(const BenchFlags& f) {
     images.push_back({{"technique", m.technique}, {"env", fs::path(m.env).stem().string()}, {"render", "img/" + stem + ".png"},
                       {"reference", "img/" + stem + "-reference.png"}, {"error", "img/" + stem + "-error.png"}});
   });
-  json doc = {{"size", f.size}, {"frames", o.frames}, {"backends", o.backends},
-              {"display", {{"exposure_ev", c.output.exposure}, {"tonemap", toneMapName(c.output.tonemap)}}},
-              {"reference_quality", kReferenceQuality}, {"check_quality", kCheckQuality}, {"check_stride", kCheckStride},
-              {"well_above", report::kWellAbove},
-              {"error_definition", kErrorDefinition},
-              {"heatmap_scale", "log10 relative error, -5 (left) .. 0 (right), Turbo; grey: not the object"}};
-  json rs = json::array();
-  for (const auto& m : rows) rs.push_back(rowJson(m));
-  doc["rows"] = rs;
+  report::BenchDoc doc("sweep", "what each technique and setting costs against how far it is from its reference");
+  doc.settings() = {{"config", f.config}, {"envs", o.envs}, {"techniques", f.techniques}, {"backends", o.backends},
+                    {"size", f.size}, {"frames", o.frames}};
+  doc.set("display", {{"exposure_ev", c.output.exposure}, {"tonemap", toneMapName(c.output.tonemap)}});
+  doc.set("reference_quality", kReferenceQuality);
+  doc.set("check_quality", kCheckQuality);
+  doc.set("check_stride", kCheckStride);
+  doc.set("well_above", report::kWellAbove);
+  doc.set("error_definition", kErrorDefinition);
+  doc.set("heatmap_scale", "log10 relative error, -5 (left) .. 0 (right), Turbo; grey: not the object");
+  for (const auto& m : rows) doc.add("sweep", rowJson(m));
   json tech = json::object();
   for (const Technique& t : techniques())
   {
@@ -176,18 +181,17 @@ int runBench(const BenchFlags& f) {
     tech[t.name] = {{"family", t.family}, {"summary", t.summary}, {"formula", t.formula},
                     {"tolerance_reason", t.tolerance.reason}, {"has_reference", t.reference != nullptr}, {"params", ps}};
   }
-  doc["techniques"] = tech;
-  doc["images"] = images;
-  for (const auto& m : rows)
-    for (double v : {m.precomputeMs, m.frameMsOsmesa, m.frameMsEgl, m.cpuMs, m.relRmse, m.maxRel, m.p99Rel, m.displayRmse, m.refRelRmse})
-      if (!std::isfinite(v)) throw Error(m.technique + " on " + m.env + ": a non-finite figure was measured; nothing written (please report this)");
-  std::ofstream(set.stage("bench.json")) << doc.dump(2) << "\n";
+  doc.set("techniques", tech);
+  doc.set("images", images);
+  const json written = doc.toJson();  // refuses a non-finite figure: nothing written
+  std::ofstream(set.stage("bench.json")) << written.dump(2) << "\n";
   std::ofstream csv(set.stage("bench.csv"));
   const json header = rowJson(report::Measurement{});
   bool first = true;
   for (const auto& [k, v] : header.items()) csv << (first ? "" : ",") << k, first = false;
   csv << "\n";
-  for (const json& r : rs) {
+  for (const report::Measurement& m : rows) {
+    const json r = rowJson(m);
     first = true;
     for (const auto& [k, v] : r.items()) csv << (first ? "" : ",") << csvCell(v), first = false;
     csv << "\n";
@@ -200,7 +204,7 @@ int runBench(const BenchFlags& f) {
     if (std::system(cmd.c_str()) != 0) throw Error(out.string() + ": building the charts and report failed (" + cmd + ")");
   }
   set.commit();
-  if (f.json) std::cout << doc["rows"].dump(2) << "\n";
+  if (f.json) std::cout << written["rows"].dump(2) << "\n";
   else
     std::printf("measured %zu cases; wrote %s, %s%s\n", rows.size(), (out / "bench.json").c_str(), (out / "bench.csv").c_str(),
                 f.noReport ? "" : (", " + (out / "index.html").string() + " and the charts").c_str());
@@ -296,6 +300,78 @@ int runAdvise(const AdviseFlags& f) {
   return ok.empty() ? 1 : 0;
 }
 
+
+// `shadelab bench <name>`: the benchmarks of report/benchmarks.h, each a CLI11 subcommand of
+// `bench` with its options' defaults as the registry or the benchmark states them.
+void addBenchmarks(CLI::App& bench, Subcommands& out) {
+  const char* jsonHelp = "also write the figures to this JSON file (the schema of report/bench_doc.h)";
+  const CLI::Validator nonEmpty([](std::string& v) { return v.empty() ? std::string("was given an empty value") : std::string(); }, "FILE");
+  auto fr = std::make_shared<report::FrameBenchOptions>();
+  auto* frame = bench.add_subcommand("frame", "each technique's GL frame against a trivial shader and the background, and its CPU twin");
+  frame->add_option("--width", fr->width)->capture_default_str()->check(CLI::Range(8, 8192));
+  frame->add_option("--height", fr->height)->capture_default_str()->check(CLI::Range(8, 8192));
+  frame->add_option("--frames", fr->frames, "GL frames timed per technique (median)")->capture_default_str()->check(CLI::Range(1, 1000));
+  frame->add_option("--cpu-frames", fr->cpuFrames, "CPU-twin frames timed per technique")->capture_default_str()->check(CLI::Range(1, 1000));
+  frame->add_option("--warmup", fr->warmup, "GL frames drawn before timing")->capture_default_str()->check(CLI::Range(0, 1000));
+  frame->add_option("--backends", fr->backends, "GL backends")->delimiter(',')->capture_default_str();
+  frame->add_option("--env,-e", fr->env, "environment")->capture_default_str();
+  frame->add_option("--json", fr->json, jsonHelp)->check(nonEmpty);
+  out.push_back({frame, [fr] { return report::runFrameBench(*fr); }});
+
+  auto li = std::make_shared<report::LightsBenchOptions>();
+  auto* lights = bench.add_subcommand("lights", "the rig-lit techniques against their exact reference at each sweep value; frame times");
+  lights->add_option("--width", li->width)->capture_default_str()->check(CLI::Range(8, 8192));
+  lights->add_option("--height", li->height)->capture_default_str()->check(CLI::Range(8, 8192));
+  lights->add_option("--frames", li->frames, "GL frames timed per technique (median)")->capture_default_str()->check(CLI::Range(1, 1000));
+  lights->add_option("--cpu-frames", li->cpuFrames, "CPU-twin frames timed per technique")->capture_default_str()->check(CLI::Range(1, 1000));
+  lights->add_option("--backend", li->backend, backendNames(Backends::Gl, " | "))->capture_default_str();
+  lights->add_option("--objects", li->objects, "sphere, plane, torus")->delimiter(',')->capture_default_str();
+  lights->add_option("--json", li->json, jsonHelp)->check(nonEmpty);
+  out.push_back({lights, [li] { return report::runLightsBench(*li); }});
+
+  auto ir = std::make_shared<report::IrradianceBenchOptions>();
+  auto* irr = bench.add_subcommand("irradiance", "irradiance techniques against brute force at each sweep value; SH projection and map generation times");
+  irr->add_option("--normals", ir->normals, "normals (Fibonacci sphere) for the error figures")->capture_default_str()->check(CLI::Range(1, 1000000));
+  irr->add_option("--runs", ir->runs, "timed runs per fast measurement (median)")->capture_default_str()->check(CLI::Range(1, 1000));
+  irr->add_option("--threads", ir->threads, "OpenMP threads for the timings (1: steadiest on a shared machine)")->capture_default_str()->check(CLI::Range(1, 1024));
+  irr->add_option("--envs", ir->envs, "media/world/<name>.exr")->delimiter(',')->capture_default_str();
+  irr->add_option("--techniques,-t", ir->techniques, "irradiance techniques (default: all)")->delimiter(',');
+  irr->add_option("--grid", ir->grids, "TECHNIQUE:A,B: cross the registry sweeps of A and B")->capture_default_str();
+  irr->add_flag("!--no-generation", ir->generation, "skip the brute-force generation table (minutes)");
+  irr->add_option("--json", ir->json, jsonHelp)->check(nonEmpty);
+  out.push_back({irr, [ir] { return report::runIrradianceBench(*ir); }});
+
+  auto sh = std::make_shared<report::ShBenchOptions>();
+  auto* shb = bench.add_subcommand("sh", "SH projection time against order: direct float/double and FFT sums, against streaming the texels");
+  shb->add_option("--runs", sh->runs, "runs per figure (median)")->capture_default_str()->check(CLI::Range(1, 1000));
+  shb->add_option("--orders", sh->orders, "SH orders to time")->delimiter(',')->capture_default_str();
+  shb->add_option("--threads", sh->threads, "OpenMP threads (default: all)")->check(CLI::Range(0, 1024));
+  shb->add_flag("--cpu-time", sh->cpuTime, "time by process CPU time instead of wall time");
+  shb->add_option("--env,-e", sh->env, "the map (and it upsampled to 4096 wide)")->capture_default_str();
+  shb->add_option("--json", sh->json, jsonHelp)->check(nonEmpty);
+  out.push_back({shb, [sh] { return report::runShBench(*sh); }});
+
+  auto gl = std::make_shared<report::GlossyBenchOptions>();
+  auto* glossy = bench.add_subcommand("glossy", "the glossy prefilter's fast path: time, and error against brute force per level");
+  glossy->add_option("--size", gl->size, "face side of level 0")->capture_default_str()->check(CLI::Range(4, 2048));
+  glossy->add_option("--levels", gl->levels, "levels of the chain")->capture_default_str()->check(CLI::Range(1, 12));
+  glossy->add_option("--samples", gl->samples, "texels per level checked against brute force")->capture_default_str()->check(CLI::Range(4, 100000));
+  glossy->add_option("--runs", gl->runs, "timed runs (median)")->capture_default_str()->check(CLI::Range(1, 1000));
+  glossy->add_option("--max-error", gl->maxError, "the budget the level table marks its choice for")->capture_default_str()->check(CLI::PositiveNumber);
+  glossy->add_option("--env,-e", gl->env, "environment")->capture_default_str();
+  glossy->add_option("--json", gl->json, jsonHelp)->check(nonEmpty);
+  out.push_back({glossy, [gl] { return report::runGlossyBench(*gl); }});
+
+  auto st = std::make_shared<report::StartupBenchOptions>();
+  auto* startup = bench.add_subcommand("startup", "each command's start-up and peak memory against a program that does nothing");
+  startup->add_option("--runs", st->runs, "fresh processes per command (median)")->capture_default_str()->check(CLI::Range(1, 1000));
+  startup->add_option("--before", st->before, "another shadelab binary to time in the same run (e.g. main's)");
+  startup->add_option("--env,-e", st->env, "environment for eval/render and the decode figure")->capture_default_str();
+  startup->add_flag("!--no-memory", st->memory, "skip the glossy commands' peak-memory table");
+  startup->add_option("--json", st->json, jsonHelp)->check(nonEmpty);
+  out.push_back({startup, [st] { return report::runStartupBench(*st); }});
+}
+
 }  // namespace
 
 void addBenchCommands(CLI::App& app, Subcommands& out) {
@@ -322,6 +398,8 @@ void addBenchCommands(CLI::App& app, Subcommands& out) {
   advise->add_option("--results", a->results, "a bench.json to choose from (default: measure now)");
   advise->add_option("--config,-c", a->config, "config for the scene when measuring")->capture_default_str();
   advise->add_flag("--json", a->json, "print JSON");
+  addBenchmarks(*bench, out);  // `bench <name>`: before `bench` itself, which runs when none is named
+  bench->require_subcommand(0, 1);
   out.push_back({bench, [b] { return runBench(*b); }});
   out.push_back({advise, [a] { return runAdvise(*a); }});
 }

@@ -1,0 +1,73 @@
+#include <omp.h>
+
+#include <cstdio>
+
+#include "gl/resources.h"
+#include "render/cpu_renderer.h"
+#include "render/gl_renderer.h"
+#include "report/bench_doc.h"
+#include "report/benchmarks.h"
+#include "report/timing.h"
+#include "technique/registry.h"
+
+namespace shadelab::report {
+
+int runFrameBench(const FrameBenchOptions& o) {
+  const Environment environment = loadEnvironment(o.env, 0, 0);
+  BenchDoc doc("frame", "how long one frame of each technique takes on each GL backend and on its CPU twin");
+  doc.settings() = {{"width", o.width}, {"height", o.height}, {"frames", o.frames}, {"cpu_frames", o.cpuFrames},
+                    {"warmup", o.warmup}, {"backends", o.backends}, {"env", o.env}};
+  std::printf("frame %dx%d, median of %d GL frames (after %d warm-up) and %d CPU frames, %d OpenMP threads\n", o.width,
+              o.height, o.frames, o.warmup, o.cpuFrames, omp_get_max_threads());
+  const double mpix = o.width * double(o.height) / 1e6;
+  for (const std::string& backend : o.backends) {
+    GlRenderer gl(backend);
+    std::printf("\n%s\n", gl.description().c_str());
+    // The floor of any full-screen pass: one multiply-add per pixel.
+    gl.loader().setOverride("bench/trivial_fs.glsl", "out vec4 c;\nvoid main() { c = vec4(gl_FragCoord.xy * 1e-3, 0.5, 1.0); }\n");
+    const gl::Api api = backend == "egl" ? gl::Api::Gles30 : gl::Api::Gl33Core;
+    gl::Program trivial(gl.loader().load("common/fullscreen_vs.glsl", api), gl.loader().load("bench/trivial_fs.glsl", api));
+    gl::FloatTarget target(o.width, o.height);
+    gl::FullscreenTriangle tri;
+    auto trivialFrame = [&] {
+      target.bind();
+      gl::useProgram(trivial.id());
+      tri.draw();
+      gl::finish();
+    };
+    for (int i = 0; i < o.warmup; ++i) trivialFrame();
+    const double trivialMs = medianMs(o.frames, trivialFrame);
+    std::printf("  %-22s %9s %9s %9s %12s %14s\n", "technique", "GL ms", "x trivial", "CPU ms", "CPU/GL time", "CPU Mpix/s");
+    std::printf("  %-22s %9.2f %9.2f %9s %12s %14s\n", "(trivial shader)", trivialMs, 1.0, "-", "-", "-");
+    auto measure = [&](const std::string& label, RenderJob job) {
+      const Precomputed pre = precomputeFor(job);
+      gl.prepare(job, pre);
+      for (int i = 0; i < o.warmup; ++i) gl.draw();
+      const double glMs = medianMs(o.frames, [&] { gl.draw(); });
+      const double cpuMs = medianMs(o.cpuFrames, [&] { renderCpu(job, pre); });
+      std::printf("  %-22s %9.2f %9.2f %9.2f %12.2f %14.1f\n", label.c_str(), glMs, glMs / trivialMs, cpuMs, cpuMs / glMs,
+                  mpix / (cpuMs * 1e-3));
+      doc.add("frames", {{"technique", label}, {"backend", backend}, {"device", gl.description()}, {"width", o.width},
+                         {"height", o.height}, {"gl_ms", glMs}, {"trivial_ms", trivialMs}, {"over_trivial", glMs / trivialMs},
+                         {"cpu_ms", cpuMs}, {"cpu_over_gl", cpuMs / glMs}, {"cpu_mpix_per_s", mpix / (cpuMs * 1e-3)}});
+    };
+    auto jobOf = [&](const Technique& t) {
+      RenderJob job;
+      job.technique = &t;
+      job.params = ParamValues(t.params);
+      job.width = o.width, job.height = o.height;
+      job.env = &environment;
+      return job;
+    };
+    // The analytic scene's floor: camera rays and the environment behind them, no object in view
+    // (what every technique's frame also pays).
+    RenderJob background = jobOf(techniques().front());
+    background.object.center = glm::vec3(0, -1e4f, 0);
+    measure("(background only)", background);
+    for (const Technique& t : techniques()) measure(t.name, jobOf(t));
+  }
+  if (!o.json.empty()) doc.write(o.json), std::printf("\nwrote %s\n", o.json.c_str());
+  return 0;
+}
+
+}  // namespace shadelab::report

@@ -1,0 +1,84 @@
+#include <omp.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "core/error.h"
+#include "glossy/prefilter.h"
+#include "mapping/maps.h"
+#include "report/bench_doc.h"
+#include "report/benchmarks.h"
+#include "report/timing.h"
+#include "scene/environment.h"
+
+namespace shadelab::report {
+
+int runGlossyBench(const GlossyBenchOptions& o) {
+  if (o.samples < 4 || o.runs < 1) throw Error("--samples must be >= 4 and --runs >= 1");
+  const Environment env = loadEnvironment(o.env, 0, 0);
+  const mapping::MapImage src = mapping::makeMapImage(mapping::findMap("equirect"), env.map.levels[0], o.env);
+  const CubeTexture box = CubeTexture::fromFaceList(mapping::resample(src, mapping::findMap("cube"), 6 * o.size, o.size), true);
+  const glossy::Source full = glossy::equirectSource(env.map.levels[0]);
+  BenchDoc doc("glossy", "how fast the glossy prefilter's fast path is and how far each level is from brute force");
+  doc.settings() = {{"size", o.size}, {"levels", o.levels}, {"samples", o.samples}, {"runs", o.runs},
+                    {"max_error", o.maxError}, {"env", o.env}};
+  std::printf("%s (%dx%d), %d^2 cube, %d levels, %d threads, brute force sampled at %d texels per level\n", o.env.c_str(),
+              env.map.width(), env.map.height(), o.size, o.levels, omp_get_max_threads(), o.samples);
+  for (glossy::Lobe lobe : {glossy::Lobe::Phong, glossy::Lobe::Gauss}) {
+    const glossy::ChainSpec s{o.size, o.levels, lobe, 1.0, true};
+    glossy::checkSpec(s);
+    const char* lobeName = glossy::lobeName(lobe);
+    CubeTexture chain;
+    const double wall = medianMs(o.runs, [&] { chain = glossy::prefilterFast(box, s); });
+    const double cpu = medianMs(o.runs, [&] { chain = glossy::prefilterFast(box, s); }, {.cpuTime = true});
+    const std::vector<glossy::LevelError> errs = glossy::compareWithBrute(chain, full, s, o.samples);
+    double bruteMs = 0, se = 0;
+    for (const glossy::LevelError& e : errs) {
+      bruteMs += 6.0 * (o.size >> e.level) * (o.size >> e.level) * e.bruteSecondsPerTexel * 1e3;
+      se += e.relRmse * e.relRmse;  // a summary of the levels' figures (core/diff.h), not another error measure
+    }
+    const double levelsRms = std::sqrt(se / std::max<size_t>(errs.size(), 1));
+    // Against brute force over the base cube itself: the filter's own error, without the
+    // resampling of the source into the cube.
+    const glossy::Source base = glossy::cubeSource(box, 0);
+    for (const glossy::LevelError& e : glossy::compareWithBrute(chain, base, s, std::max(4, o.samples / 4))) {
+      std::printf("  (vs brute force over the base cube) level %d rel RMSE %.5f\n", e.level, e.relRmse);
+      doc.add("levels", {{"lobe", lobeName}, {"level", e.level}, {"exponent", e.exponent}, {"pixels", e.samples},
+                         {"against", "brute force over the base cube"}, {"rel_rmse", e.relRmse}, {"p99_rel", e.p99Rel},
+                         {"max_rel", e.maxRel}});
+    }
+    std::printf("\n%s lobes: fast prefilter %.3f s wall (median of %d; %.3f s CPU over all threads), brute force ~%.0f s wall "
+                "(extrapolated), ratio %.0fx\n", lobeName, wall / 1e3, o.runs, cpu / 1e3, bruteMs / 1e3, bruteMs / wall);
+    doc.add("prefilter", {{"lobe", lobeName}, {"method", "glossy::prefilterFast"}, {"ms", wall}, {"process_cpu_ms", cpu},
+                          {"brute_force_ms", bruteMs}, {"extrapolated", true}, {"speedup", bruteMs / wall},
+                          {"against", "brute force over the full-resolution source"}, {"levels_rms_rel_rmse", levelsRms}});
+    for (const glossy::LevelError& e : errs) {
+      std::printf("  level %d  %3d^2  e %8.1f  rel RMSE %.5f  p99 rel %.4f  max rel %.4f\n", e.level, o.size >> e.level,
+                  e.exponent, e.relRmse, e.p99Rel, e.maxRel);
+      doc.add("levels", {{"lobe", lobeName}, {"level", e.level}, {"exponent", e.exponent}, {"pixels", e.samples},
+                         {"against", "brute force over the full-resolution source"}, {"rel_rmse", e.relRmse},
+                         {"p99_rel", e.p99Rel}, {"max_rel", e.maxRel}});
+    }
+    std::printf("  rms over levels of the rel RMSE: %.5f\n", levelsRms);
+    // Time against brute-force error per level: every fast-path setting (glossy/prefilter.h).
+    const glossy::TunedChain tuned = glossy::prefilterToError(box, full, s, o.maxError, o.samples);
+    std::fputs(glossy::levelChoiceTable(tuned, o.maxError).c_str(), stdout);
+    // Seams: border texels against brute force, with the cross-face filtering and without it.
+    glossy::ChainSpec perFace = s;
+    perFace.seamFix = false;
+    const CubeTexture noFix = glossy::prefilterFast(box, perFace);
+    const auto edgeFix = glossy::compareWithBrute(chain, full, s, std::max(4, o.samples / 2), 7, true);
+    const auto edgeNoFix = glossy::compareWithBrute(noFix, full, s, std::max(4, o.samples / 2), 7, true);
+    for (size_t q = 0; q < edgeFix.size(); ++q) {
+      std::printf("  face-edge texels, level %d: rel RMSE %.5f with the cross-face filter, %.5f per face\n", edgeFix[q].level,
+                  edgeFix[q].relRmse, edgeNoFix[q].relRmse);
+      for (const auto& [how, e] : {std::pair{"cross-face filter", edgeFix[q]}, std::pair{"each face alone", edgeNoFix[q]}})
+        doc.add("face_edges", {{"lobe", lobeName}, {"level", e.level}, {"case", how}, {"pixels", e.samples},
+                               {"against", "brute force over the full-resolution source"}, {"rel_rmse", e.relRmse}});
+    }
+  }
+  if (!o.json.empty()) doc.write(o.json), std::printf("wrote %s\n", o.json.c_str());
+  return 0;
+}
+
+}  // namespace shadelab::report

@@ -1,0 +1,193 @@
+#include <omp.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <map>
+
+#include "core/error.h"
+#include "irradiance/ground_truth.h"
+#include "report/bench_doc.h"
+#include "report/benchmarks.h"
+#include "report/sweep.h"
+#include "report/timing.h"
+#include "sh/sh.h"
+#include "technique/registry.h"
+
+namespace shadelab::report {
+
+namespace {
+
+bool selected(const IrradianceBenchOptions& o, const Technique& t) {
+  return o.techniques.empty() || std::find(o.techniques.begin(), o.techniques.end(), t.name) != o.techniques.end();
+}
+
+std::vector<glm::vec3> evalAll(const SweepCase& c, const Environment& env, const std::vector<glm::vec3>& normals) {
+  const Precomputed pre = c.technique->prepare(env, c.params);
+  const CpuShader shade = c.technique->cpu(ShadeInputs{c.params, pre, env});
+  std::vector<glm::vec3> out;
+  for (glm::vec3 n : normals) {
+    Surface s{};
+    s.normal = n, s.view = n;
+    out.push_back(shade(s));
+  }
+  return out;
+}
+
+struct Grid {
+  const Technique* technique;
+  std::string a, b;
+};
+
+// "technique:a,b", both parameters of the technique (throws Error naming the flag otherwise).
+Grid parseGrid(const std::string& g) {
+  const size_t colon = g.find(':'), comma = g.find(',', colon == std::string::npos ? 0 : colon);
+  if (colon == std::string::npos || comma == std::string::npos)
+    throw Error("--grid " + g + ": expected TECHNIQUE:PARAM,PARAM (e.g. sh-irradiance:order,window)");
+  Grid out{&findTechnique(g.substr(0, colon)), g.substr(colon + 1, comma - colon - 1), g.substr(comma + 1)};
+  for (const std::string& p : {out.a, out.b})
+    if (!out.technique->param(p)) throw Error("--grid " + g + ": " + out.technique->name + " has no parameter '" + p + "'");
+  return out;
+}
+
+// The registry's sweep of t, or the grid named for it.
+std::vector<SweepCase> casesOf(const Technique& t, const std::vector<Grid>& grids) {
+  const ParamValues base(t.params);
+  for (const Grid& g : grids)
+    if (g.technique == &t) return sweepGrid(t, base, g.a, g.b);
+  return sweepCases(t, base);
+}
+
+// Every level-0 texel the precompute made (its maps and cube faces), for a texel-by-texel diff.
+std::vector<glm::vec3> texels(const Precomputed& p) {
+  std::vector<glm::vec3> out;
+  for (const auto& [k, tex] : p.textures) out.insert(out.end(), tex.levels[0].pixels.begin(), tex.levels[0].pixels.end());
+  for (const auto& [k, cube] : p.cubes)
+    for (const Texture2D& f : cube.faces) out.insert(out.end(), f.levels[0].pixels.begin(), f.levels[0].pixels.end());
+  return out;
+}
+
+std::string key(const ParamValues& p) {
+  std::string k;
+  for (const auto& [name, v] : p.all()) k += name + "=" + formatValue(v) + ";";
+  return k;
+}
+
+void errorTable(const IrradianceBenchOptions& o, const std::vector<Grid>& grids, BenchDoc& doc, const std::vector<glm::vec3>& normals) {
+  std::printf("errors over %d normals against brute force (core/diff.h figures; min E)\n", o.normals);
+  for (const std::string& name : o.envs) {
+    const Environment env = loadEnvironment(mediaFile("world/" + name + ".exr"), 0, 0);
+    const std::vector<glm::dvec3> truth = irradiance::GroundTruth(env).irradiance(normals);
+    for (const Technique& t : techniques()) {
+      if (t.quantity != Quantity::Irradiance || !t.environment.needed(ParamValues(t.params)) || !selected(o, t)) continue;
+      for (const SweepCase& c : casesOf(t, grids)) {
+        const std::vector<glm::vec3> got = evalAll(c, env, normals);
+        const DiffStats d = diffValues(got, truth);
+        double lo = 1e300;
+        for (const glm::vec3& g : got) lo = std::min({lo, double(g.x), double(g.y), double(g.z)});
+        std::printf("  %-8s %-22s %-28s rel RMSE %8.4f%%  p99 rel %8.4f%%  max rel %8.4f%%  max/peak %8.4f%%  min E %9.4f\n",
+                    name.c_str(), t.name.c_str(), c.label().c_str(), 100 * d.relRmse, 100 * d.p99Rel, 100 * d.maxRel,
+                    100 * d.maxAbsOverPeak, lo);
+        Json row = {{"env", name}, {"technique", t.name}, {"param", c.param}, {"value", c.value},
+                    {"against", "brute force over every texel (irradiance/ground_truth.h)"}};
+        row.update(diffFields(d));
+        row["min_e"] = lo;
+        doc.add("errors", row);
+      }
+    }
+  }
+}
+
+void projectionTable(const IrradianceBenchOptions& o, BenchDoc& doc) {
+  const Environment city = loadEnvironment(mediaFile("world/city.exr"), 0, 0);
+  const Image& img = city.map.levels[0];
+  volatile double sink = 0;
+  const double stream = medianMs(o.runs, [&] { sink = sink + sh::streamSum(img); });
+  const double sh9 = medianMs(o.runs, [&] { sink = sink + sh::project(img, 3)[0].x; });
+  const double streamCold = medianMs(o.runs, [&] { sink = sink + sh::streamSum(img); }, {.cold = true});
+  const double sh9Cold = medianMs(o.runs, [&] { sink = sink + sh::project(img, 3)[0].x; }, {.cold = true});
+  const double sh16 = medianMs(std::max(3, o.runs / 3), [&] { sink = sink + sh::project(img, 16)[0].x; });
+  const double ref = medianMs(1, [&] { sink = sink + sh::projectReference(img, 3)[0].x; });
+  std::printf("\n%dx%d map, %d OpenMP threads (machine shared with other agents)\n", img.width, img.height, omp_get_max_threads());
+  std::printf("  map in cache:   stream texels once %8.3f ms, SH9 projection %8.3f ms (%.2fx)\n", stream, sh9, sh9 / stream);
+  std::printf("  map from memory: stream texels once %8.3f ms, SH9 projection %8.3f ms (%.2fx; goal <= 2x)\n", streamCold,
+              sh9Cold, sh9Cold / streamCold);
+  std::printf("  SH order-16 projection %8.2f ms; SH9 per-texel reference projection %8.2f ms\n", sh16, ref);
+  auto row = [&](const char* method, int order, const char* cache, double ms, double over) {
+    Json r = {{"env", "city"}, {"width", img.width}, {"height", img.height}, {"method", method}, {"cache", cache}, {"ms", ms}};
+    if (order > 0) r["order"] = order;
+    if (over > 0) r["over_stream"] = over;
+    doc.add("projection", r);
+  };
+  row("stream texels once (sh::streamSum)", 0, "warm", stream, 1);
+  row("sh::project", 3, "warm", sh9, sh9 / stream);
+  row("stream texels once (sh::streamSum)", 0, "cold", streamCold, 1);
+  row("sh::project", 3, "cold", sh9Cold, sh9Cold / streamCold);
+  row("sh::project", 16, "warm", sh16, sh16 / stream);
+  row("sh::projectReference (per texel)", 3, "warm", ref, ref / stream);
+}
+
+// Each technique with a generation `method` (0: brute force over every texel, the registry's
+// convention) at each case of its sweep, against its own brute force at the same settings.
+void generationTable(const IrradianceBenchOptions& o, BenchDoc& doc) {
+  for (const std::string& name : o.envs) {
+    const Environment env = loadEnvironment(mediaFile("world/" + name + ".exr"), 0, 0);
+    for (const Technique& t : techniques()) {
+      if (t.quantity != Quantity::Irradiance || !t.param("method") || !selected(o, t)) continue;
+      const ParamValues base(t.params);
+      std::map<std::string, std::pair<std::vector<glm::vec3>, double>> brute;  // by settings
+      for (const SweepCase& c : sweepCases(t, base)) {
+        if (c.params.integer("method") == 0) continue;
+        // Its brute force: the case's settings but those only a method reads (ParamSpec::sweepWith).
+        ParamValues slow = base;
+        std::string at;
+        for (const ParamSpec& p : t.params)
+          if (p.sweepWith.empty() && p.name != "method" && !(c.params.all().at(p.name) == base.all().at(p.name))) {
+            slow.set(p.name, c.params.all().at(p.name));
+            at += " " + p.name + "=" + formatValue(p, c.params.all().at(p.name));
+          }
+        slow.set("method", 0);
+        auto& [truth, slowMs] = brute[key(slow)];
+        if (truth.empty()) {
+          Precomputed ps;
+          slowMs = medianMs(1, [&] { ps = t.prepare(env, slow); });
+          truth = texels(ps);
+          std::printf("  %-8s %s%s: brute force %8.1f ms\n", name.c_str(), t.name.c_str(), at.c_str(), slowMs);
+        }
+        Precomputed pf;
+        const double fastMs = medianMs(std::max(3, o.runs / 3), [&] { pf = t.prepare(env, c.params); });
+        const std::vector<glm::vec3> got = texels(pf);
+        SHADELAB_ASSERT(got.size() == truth.size(), t.name + ": the brute-force map has another size");
+        std::vector<glm::dvec3> truthD(truth.begin(), truth.end());
+        const DiffStats d = diffValues(got, truthD);  // every texel of the map
+        std::printf("           %-32s %7.2f ms (1/%.0f of brute force), rel RMSE %.4f%%, max rel %.4f%% (goal: <= 1/100 at <= 0.5%%)\n",
+                    c.label().c_str(), fastMs, slowMs / fastMs, 100 * d.relRmse, 100 * d.maxRel);
+        Json row = {{"env", name}, {"technique", t.name}, {"param", c.param}, {"value", c.value}, {"against", "the same map made by brute force (method 0)"},
+                    {"ms", fastMs}, {"brute_force_ms", slowMs}, {"speedup", slowMs / fastMs}};
+        row.update(diffFields(d));
+        doc.add("generation", row);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+int runIrradianceBench(const IrradianceBenchOptions& o) {
+  if (o.normals < 1 || o.runs < 1) throw Error("--normals and --runs must be >= 1");
+  for (const std::string& t : o.techniques) findTechnique(t);  // a known name
+  std::vector<Grid> grids;
+  for (const std::string& g : o.grids) grids.push_back(parseGrid(g));
+  BenchDoc doc("irradiance", "how far each irradiance technique and setting is from brute force, and what SH projection "
+                             "and map generation cost");
+  doc.settings() = {{"normals", o.normals}, {"runs", o.runs}, {"threads", o.threads},
+                    {"envs", o.envs}, {"techniques", o.techniques}, {"grids", o.grids}, {"generation", o.generation}};
+  const std::vector<glm::vec3> normals = irradiance::sphereDirections(o.normals);
+  errorTable(o, grids, doc, normals);
+  omp_set_num_threads(o.threads);  // the timings: one thread is the steadiest on a shared machine
+  projectionTable(o, doc);
+  if (o.generation) generationTable(o, doc);
+  if (!o.json.empty()) doc.write(o.json), std::printf("wrote %s\n", o.json.c_str());
+  return 0;
+}
+
+}  // namespace shadelab::report

@@ -1,0 +1,119 @@
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "core/conventions.h"
+#include "render/gl_renderer.h"
+#include "render/job.h"
+#include "report/bench_doc.h"
+#include "report/benchmarks.h"
+#include "report/sweep.h"
+#include "report/timing.h"
+#include "technique/registry.h"
+
+namespace shadelab::report {
+
+namespace {
+
+// Over the pixels that see the object only (the background is not the technique's).
+DiffStats errorOnObject(const Image& a, const Image& ref, const RenderJob& job) {
+  const PixelMask mask = surfaceMask(job);
+  return diffImages(a, ref, DiffOptions{&mask, DisplaySpec{}});
+}
+
+// The seed's sphere formula against the exact one as the sphere sinks below the horizon:
+// E_seed / E_exact - 1 at angles theta of its centre from the normal.
+void seedSweep(BenchDoc& doc) {
+  const double pi = conv::kPiD;
+  std::printf("\nsphere-light-seed / exact - 1 (theta: angle of the centre from the normal; sigma: angular radius)\n");
+  std::printf("%-10s", "sigma");
+  const double thetas[] = {0, 45, 70, 80, 85, 90, 95, 100, 110};
+  for (double t : thetas) std::printf(" %8.0f", t);
+  std::printf("\n");
+  for (double sigmaDeg : {5.0, 15.0, 30.0, 45.0}) {
+    std::printf("%-10.0f", sigmaDeg);
+    const double s2 = std::pow(std::sin(sigmaDeg * pi / 180), 2);
+    for (double t : thetas) {
+      const double c = std::cos(t * pi / 180), exact = sphereIrradianceExact(s2, c), seed = pi * s2 * std::max(c, 0.0);
+      const double rel = exact > 0 ? seed / exact - 1.0 : 0.0;
+      if (exact > 0) std::printf(" %8.3f", rel);
+      else std::printf(" %8s", "(0)");
+      doc.add("sphere_seed", {{"technique", "sphere-light-seed"}, {"against", "sphere-light-exact"}, {"sigma_deg", sigmaDeg},
+                              {"theta_deg", t}, {"seed_over_exact_minus_1", rel}, {"exact_over_radiance", exact}});
+    }
+    std::printf("\n");
+  }
+}
+
+}  // namespace
+
+int runLightsBench(const LightsBenchOptions& o) {
+  // A black environment: the frames hold the technique's light only.
+  const Environment black = makeEnvironment(Image(64, 32, glm::vec3(0.0f)), 0, 0, "black");
+  GlRenderer gl(o.backend);
+  BenchDoc doc("lights", "how far each lighting technique is from its exact reference, and what its frame costs");
+  doc.settings() = {{"width", o.width}, {"height", o.height}, {"frames", o.frames}, {"cpu_frames", o.cpuFrames},
+                    {"backend", o.backend}, {"objects", o.objects}, {"env", "black"}, {"lights", "the default rig"}};
+  std::printf("%dx%d, default light rig, %s; medians of %d GL / %d CPU frames, %d OpenMP threads\n", o.width, o.height,
+              gl.description().c_str(), o.frames, o.cpuFrames, omp_get_max_threads());
+  std::printf("%-8s %-20s %10s %10s %10s %9s %9s %9s\n", "object", "technique", "rel RMSE", "max/peak", "p99 rel", "GL ms",
+              "CPU ms", "ref ms");
+  for (const std::string& objectName : o.objects) {
+    const ObjectKind kind = parseObjectKind(objectName);
+    for (const Technique& t : techniques()) {
+      // Techniques lit by the rig alone (their registry row: no environment at the defaults); the
+      // others are measured under an environment by the sweep (`shadelab bench`).
+      if (!t.reference || t.environment.needed(ParamValues(t.params))) continue;
+      RenderJob job;
+      job.technique = &t;
+      job.params = ParamValues(t.params);
+      job.object.kind = kind;
+      if (kind == ObjectKind::Plane) {
+        job.object.center = glm::vec3(0, -1, 0);
+        job.object.radius = 2.0f;
+        job.camera = Camera{{0, 0.6f, 3.2f}, {0, -0.6f, 0}, 50};
+      }
+      job.width = o.width, job.height = o.height;
+      job.env = &black;
+      const Precomputed pre = precomputeFor(job);
+      gl.prepare(job, pre);
+      gl.draw();
+      const double glMs = medianMs(o.frames, [&] { gl.draw(); });
+      const Image gpu = gl.read();
+      Image cpu, ref;
+      const double cpuMs = medianMs(o.cpuFrames, [&] { cpu = renderCpu(job, pre); });
+      const double refMs = medianMs(1, [&] { ref = renderCpu(job, pre, true); });
+      const DiffStats e = errorOnObject(cpu, ref, job), g = errorOnObject(gpu, cpu, job);
+      std::printf("%-8s %-20s %10.3g %10.3g %10.3g %9.2f %9.1f %9.0f\n", objectName.c_str(), t.name.c_str(), e.relRmse,
+                  e.maxAbsOverPeak, e.p99Rel, glMs, cpuMs, refMs);
+      Json row = {{"object", objectName}, {"technique", t.name}, {"param", ""}, {"value", ""},
+                  {"quantity", quantityName(t.quantity)}, {"against", "the technique's exact reference (CPU)"},
+                  {"width", o.width}, {"height", o.height}};
+      row.update(diffFields(e));
+      row.update(Json{{"gl_vs_cpu_rel_rmse", g.relRmse}, {"backend", o.backend}, {"device", gl.description()},
+                      {"gl_ms", glMs}, {"cpu_ms", cpuMs}, {"reference_ms", refMs}});
+      doc.add("errors", row);
+      // The same reference against the registry's sweep of each parameter (the sweep's own cases);
+      // a material sweep changes the reference itself and is left to `shadelab bench`.
+      for (const SweepCase& sc : sweepCases(t, job.params)) {
+        if (sc.param.empty() || sc.changesReference) continue;
+        RenderJob v = job;
+        v.params = sc.params;
+        const DiffStats ev = errorOnObject(renderCpu(v, precomputeFor(v)), ref, v);
+        const std::string label = "  " + sc.param + "=" + sc.value;
+        std::printf("%-8s %-20s %10.3g %10.3g %10.3g\n", "", label.c_str(), ev.relRmse, ev.maxAbsOverPeak, ev.p99Rel);
+        Json vr = {{"object", objectName}, {"technique", t.name}, {"param", sc.param}, {"value", sc.value},
+                   {"quantity", quantityName(t.quantity)}, {"against", "the technique's exact reference (CPU)"}};
+        vr.update(diffFields(ev));
+        doc.add("errors", vr);
+      }
+    }
+  }
+  seedSweep(doc);
+  if (!o.json.empty()) doc.write(o.json), std::printf("wrote %s\n", o.json.c_str());
+  return 0;
+}
+
+}  // namespace shadelab::report

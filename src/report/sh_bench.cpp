@@ -1,0 +1,91 @@
+#include <omp.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <string>
+
+#include "core/error.h"
+#include "report/bench_doc.h"
+#include "report/benchmarks.h"
+#include "report/timing.h"
+#include "scene/environment.h"
+#include "sh/sh.h"
+
+namespace shadelab::report {
+
+namespace {
+
+Image upsample(const Image& src, int factor) {
+  Image out(src.width * factor, src.height * factor);
+  for (int j = 0; j < out.height; ++j)
+    for (int i = 0; i < out.width; ++i) out.at(i, j) = src.at(i / factor, j / factor);
+  return out;
+}
+
+}  // namespace
+
+int runShBench(const ShBenchOptions& o) {
+  if (o.runs < 1) throw Error("--runs must be >= 1");
+  for (int order : o.orders)
+    if (order < 1 || order > 64) throw Error("--orders: " + std::to_string(order) + " is out of range [1, 64]");
+  if (o.threads > 0) omp_set_num_threads(o.threads);
+  const Image small = loadEnvironment(o.env, 0, 0).map.levels[0];
+  if (small.width > 4096) throw Error(o.env + ": wider than 4096 texels; the benchmark upsamples it to 4096");
+  const Image big = upsample(small, std::max(1, 4096 / small.width));
+  BenchDoc doc("sh", "how SH projection time grows with the order, for each way of summing, against streaming the texels once");
+  doc.settings() = {{"runs", o.runs}, {"orders", o.orders}, {"threads", omp_get_max_threads()},
+                    {"time", o.cpuTime ? "process CPU time" : "wall"}, {"env", o.env}};
+  const TimingMode warmMode{.cpuTime = o.cpuTime}, coldMode{.cold = true, .cpuTime = o.cpuTime};
+  const char* timeKey = o.cpuTime ? "process_cpu_ms" : "ms";
+  volatile double sink = 0;
+  std::printf("SH projection, %d OpenMP threads, medians of %d, %s (machine shared; ratios from this run)\n",
+              omp_get_max_threads(), o.runs, o.cpuTime ? "process CPU time" : "wall time");
+  std::printf("Auto = direct float below order %d, FFT from there (sh::fftCrossoverOrder)\n", sh::fftCrossoverOrder(small.width));
+  for (const Image* img : {&small, &big}) {
+    auto row = [&](const std::string& method, int order, const char* cache, double ms, double over) {
+      Json r = {{"width", img->width}, {"height", img->height}, {"method", method}, {"cache", cache}, {timeKey, ms}};
+      if (order > 0) r["order"] = order;
+      r["over_stream"] = over;
+      doc.add("projection", r);
+    };
+    const double warm = medianMs(o.runs, [&] { sink = sink + sh::streamSum(*img); }, warmMode);
+    const double cold = medianMs(o.runs, [&] { sink = sink + sh::streamSum(*img); }, coldMode);
+    const double sh9 = medianMs(o.runs, [&] { sink = sink + sh::project(*img, 3)[0].x; }, warmMode);
+    const double sh9Cold = medianMs(o.runs, [&] { sink = sink + sh::project(*img, 3)[0].x; }, coldMode);
+    std::printf("\n%dx%d (%.0f MB): stream texels once %.2f ms warm (just read: in cache as far as it fits), %.2f ms cold (caches evicted)\n",
+                img->width, img->height, img->pixels.size() * 12.0 / 1e6, warm, cold);
+    std::printf("  SH9 (order 3): %.2f ms warm (%.2fx stream), %.2f ms cold (%.2fx stream; goal <= 2x)\n", sh9, sh9 / warm,
+                sh9Cold, sh9Cold / cold);
+    row("stream texels once (sh::streamSum)", 0, "warm", warm, 1);
+    row("stream texels once (sh::streamSum)", 0, "cold", cold, 1);
+    row("auto", 3, "warm", sh9, sh9 / warm);
+    row("auto", 3, "cold", sh9Cold, sh9Cold / cold);
+    std::printf("  %5s | %10s %10s %10s | %10s %10s\n", "order", "direct f32", "direct f64", "FFT f64", "auto", "auto/stream");
+    for (int order : o.orders) {
+      const int r = img == &big && order > 16 ? std::max(1, o.runs / 2) : o.runs;
+      auto time = [&](sh::Azimuthal a, int runs) {
+        return medianMs(runs, [&] { sink = sink + sh::project(*img, order, glm::mat3(1.0f), a)[0].x; }, warmMode);
+      };
+      const double d = time(sh::Azimuthal::Direct, r);
+      const bool doubles = order <= 8 || (img == &small && order <= 32);
+      const double dd = doubles ? time(sh::Azimuthal::DirectDouble, std::max(1, r / 2)) : -1;
+      // The FFT's cost hardly depends on the order: timed from order 8 on the large map.
+      const double f = img == &big && order < 8 ? -1 : time(sh::Azimuthal::Fft, r);
+      const double a = order >= sh::fftCrossoverOrder(img->width) ? f : d;
+      auto cell = [](double v) {
+        char b[32];
+        std::snprintf(b, sizeof b, v < 0 ? "-" : "%.2f", v);
+        return std::string(b);
+      };
+      std::printf("  %5d | %10.2f %10s %10s | %10s %10sx\n", order, d, cell(dd).c_str(), cell(f).c_str(), cell(a).c_str(),
+                  cell(a < 0 ? -1 : a / warm).c_str());
+      row("direct f32", order, "warm", d, d / warm);
+      if (dd >= 0) row("direct f64", order, "warm", dd, dd / warm);
+      if (f >= 0) row("fft f64", order, "warm", f, f / warm);
+    }
+  }
+  if (!o.json.empty()) doc.write(o.json), std::printf("wrote %s\n", o.json.c_str());
+  return 0;
+}
+
+}  // namespace shadelab::report

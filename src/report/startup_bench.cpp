@@ -1,0 +1,222 @@
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "core/error.h"
+#include "core/image.h"
+#include "report/bench_doc.h"
+#include "report/benchmarks.h"
+#include "report/timing.h"
+
+extern char** environ;
+
+namespace shadelab::report {
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Sample {
+  double ms = 0, cpuMs = 0;  // wall; user + system (what a shared machine's load does not inflate)
+  long rssKb = 0;
+};
+
+// One fresh process, stdout and stderr to /dev/null; throws when it fails.
+Sample runOnce(const std::vector<std::string>& argv) {
+  std::vector<char*> a;
+  for (const std::string& s : argv) a.push_back(const_cast<char*>(s.c_str()));
+  a.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+  pid_t pid = 0;
+  const double t0 = wallMs();
+  const int rc = posix_spawn(&pid, a[0], &fa, nullptr, a.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) throw Error(argv[0] + ": cannot start (" + std::strerror(rc) + ")");
+  int status = 0;
+  rusage ru{};
+  wait4(pid, &status, 0, &ru);
+  const double ms = wallMs() - t0;
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    std::string cmd;
+    for (const std::string& s : argv) cmd += s + " ";
+    throw Error("command failed (status " + std::to_string(status) + "): " + cmd);
+  }
+  const double cpu = (ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) * 1e3 + (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) / 1e3;
+  return {ms, cpu, ru.ru_maxrss};
+}
+
+double selfCpuMs() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return (ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) * 1e3 + (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) / 1e3;
+}
+
+double chainMb(int size, int levels, int faces) {
+  double texels = 0;
+  for (int k = 0; k < levels; ++k) texels += double(faces) * (size >> k) * (size >> k);
+  return texels * sizeof(glm::vec3) / 1048576.0;
+}
+
+struct Cmd {
+  std::string label;
+  std::vector<std::string> args;
+};
+
+struct MemCmd {
+  std::string label;
+  std::vector<std::string> args;
+  double chainMb, extraMb = 0;  // held = source + chain + extra
+  int runs = 0;                 // 0: memRuns
+};
+
+}  // namespace
+
+int runStartupBench(const StartupBenchOptions& o) {
+  if (o.runs < 1) throw Error("--runs must be >= 1");
+  const fs::path here = fs::read_symlink("/proc/self/exe").parent_path();
+  const std::string after = (here / "shadelab").string(), noop = (here / "shadelab-noop").string();
+  if (!fs::exists(noop)) throw Error(noop + ": not built (cmake --build build --target shadelab-noop)");
+  const std::string out = (fs::temp_directory_path() / ("shadelab-startup-" + std::to_string(getpid()))).string();
+  fs::create_directories(out);
+  struct Cleanup {
+    std::string dir;
+    ~Cleanup() { std::error_code ec; fs::remove_all(dir, ec); }
+  } cleanup{out};
+  const std::string& env = o.env;
+  const std::vector<Cmd> cmds = {
+      {"--help", {"--help"}},
+      {"list", {"list"}},
+      // lambert reads no environment (its registry row): eval leaves the file alone.
+      {"eval lambert (analytic)", {"eval", "-t", "lambert", "--normal", "0,1,0", "--env", env}},
+      {"eval lambert-directional", {"eval", "-t", "lambert-directional", "--normal", "0,1,0", "--env", env}},
+      {"render 64x36 cpu", {"render", "-t", "equirect-mirror", "--size", "64x36", "--backend", "cpu", "--env", env, "-o", out + "/cpu.png"}},
+      {"render 64x36 osmesa", {"render", "-t", "equirect-mirror", "--size", "64x36", "--backend", "osmesa", "--env", env, "-o", out + "/gl.png"}},
+  };
+  std::vector<std::string> bins = {after};
+  if (!o.before.empty()) bins.insert(bins.begin(), o.before);
+  auto binName = [&](size_t b) { return bins.size() > 1 && b == 0 ? "before" : "after"; };
+  BenchDoc doc("startup", "how long each command takes to start and finish, and how much memory it holds, against doing nothing");
+  doc.settings() = {{"runs", o.runs}, {"before", o.before}, {"env", env}, {"memory", o.memory}};
+  // samples[bin][cmd]; the noop separately. Round-robin so that load changes hit all alike.
+  std::vector<std::vector<std::vector<double>>> ms(bins.size(), std::vector<std::vector<double>>(cmds.size()));
+  std::vector<std::vector<std::vector<double>>> cpuMs = ms;
+  std::vector<std::vector<long>> rss(bins.size(), std::vector<long>(cmds.size(), 0));
+  std::vector<double> noopMs, noopCpu;
+  long noopRss = 0;
+  for (int r = 0; r < o.runs + 1; ++r) {  // run 0 warms the page cache and is dropped
+    const Sample n = runOnce({noop});
+    if (r > 0) noopMs.push_back(n.ms), noopCpu.push_back(n.cpuMs), noopRss = std::max(noopRss, n.rssKb);
+    for (size_t b = 0; b < bins.size(); ++b)
+      for (size_t c = 0; c < cmds.size(); ++c) {
+        std::vector<std::string> a = {bins[b]};
+        a.insert(a.end(), cmds[c].args.begin(), cmds[c].args.end());
+        const Sample s = runOnce(a);
+        if (r > 0) ms[b][c].push_back(s.ms), cpuMs[b][c].push_back(s.cpuMs), rss[b][c] = std::max(rss[b][c], s.rssKb);
+      }
+  }
+  // The environment's decode, in this process (the codec the binary uses).
+  std::vector<double> dec, decCpu;
+  for (int r = 0; r < o.runs; ++r) {
+    const double c0 = selfCpuMs(), t0 = wallMs();
+    const Image img = readImage(env);
+    dec.push_back(wallMs() - t0);
+    decCpu.push_back(selfCpuMs() - c0);
+  }
+  const double decodeMs = median(dec), decodeCpu = median(decCpu), noopMed = median(noopMs);
+  std::printf("start-up: median of %d fresh processes each, peak RSS (wait4 ru_maxrss); %ld online CPUs\n", o.runs,
+              sysconf(_SC_NPROCESSORS_ONLN));
+  std::printf("baseline: a C program that does nothing: %.2f ms wall, %.2f ms CPU, %.1f MB\n", noopMed, median(noopCpu),
+              noopRss / 1024.0);
+  std::printf("decode %s in-process (OpenEXR): %.2f ms wall, %.2f ms CPU\n\n", env.c_str(), decodeMs, decodeCpu);
+  doc.add("baseline", {{"case", "a C program that does nothing (bench/noop.c)"}, {"ms", noopMed},
+                       {"process_cpu_ms", median(noopCpu)}, {"peak_rss_mb", noopRss / 1024.0}});
+  doc.add("baseline", {{"case", "decoding the environment in-process"}, {"env", fs::path(env).stem().string()},
+                       {"ms", decodeMs}, {"process_cpu_ms", decodeCpu}});
+  std::printf("%-26s", "command");
+  for (size_t b = 0; b < bins.size(); ++b) std::printf(" | %-6s wall ms  cpu ms     MB", binName(b));
+  std::printf(" | after/noop | after/decode (wall, CPU)\n");
+  for (size_t c = 0; c < cmds.size(); ++c) {
+    std::printf("%-26s", cmds[c].label.c_str());
+    for (size_t b = 0; b < bins.size(); ++b) {
+      const double w = median(ms[b][c]), cpu = median(cpuMs[b][c]);
+      std::printf(" | %14.1f %7.1f %6.1f", w, cpu, rss[b][c] / 1024.0);
+      doc.add("startup", {{"command", cmds[c].label}, {"binary", binName(b)}, {"ms", w}, {"process_cpu_ms", cpu},
+                          {"peak_rss_mb", rss[b][c] / 1024.0}, {"over_noop", w / noopMed}, {"over_decode", w / decodeMs},
+                          {"over_decode_cpu", cpu / decodeCpu}});
+    }
+    const double a = median(ms.back()[c]), ac = median(cpuMs.back()[c]);
+    std::printf(" | %9.1fx | %6.2fx %6.2fx\n", a / noopMed, a / decodeMs, ac / decodeCpu);
+  }
+
+  if (o.memory) {
+    // Peak memory of the glossy chain makers against what they must hold: the decoded source and
+    // the chain (256^2 base, 8 levels). `bench` of a glossy technique also holds its reference's
+    // texel list (glossy::Source, 56 bytes a texel) over the map upsampled 2x for the reference's
+    // own check (quality 4), with that map: 4 W H (56 + 12) bytes; its largest chain is its
+    // sweep's 256^2 at 7 levels.
+    const Image srcImg = readImage(env);
+    const double srcMb = srcImg.pixels.size() * sizeof(glm::vec3) / 1048576.0;
+    const double cubeChain = chainMb(256, 8, 6), mapChain = chainMb(256, 8, 2);
+    const double cubeSweep = chainMb(256, 7, 6), mapSweep = chainMb(256, 7, 2);
+    const double checkListMb = 4.0 * srcImg.pixels.size() * (56 + 12) / 1048576.0;
+    auto glossyRender = [&](const std::string& t, const std::string& backend, const std::string& file) {
+      return std::vector<std::string>{"render", "-t", t, "--backend", backend, "--size", "64x36", "--env", env, "--set",
+                                      "params." + t + ".size=256", "--set", "params." + t + ".levels=8", "-o", out + "/" + file};
+    };
+    auto glossyBench = [&](const std::string& t, const std::string& dir) {
+      return std::vector<std::string>{"bench", "-t", t, "--backends", "osmesa", "--size", "64x36", "--frames", "1",
+                                      "--no-report", "--no-cache", "--env", env, "-o", out + "/" + dir};
+    };
+    const std::vector<MemCmd> mem = {
+        {"prefilter 256^2 x 8 (fast)", {"prefilter", "--env", env, "--size", "256", "--levels", "8", "-o", out + "/pf"}, cubeChain},
+        {"render glossy-cube cpu 64x36", glossyRender("glossy-cube", "cpu", "gc.png"), cubeChain},
+        {"render glossy-map cpu 64x36", glossyRender("glossy-map", "cpu", "gm.png"), mapChain},
+        {"render glossy-cube osmesa 64x36", glossyRender("glossy-cube", "osmesa", "gc2.png"), cubeChain},
+        {"render glossy-map osmesa 64x36", glossyRender("glossy-map", "osmesa", "gm2.png"), mapChain},
+        {"bench glossy-cube 64x36 (+ref list)", glossyBench("glossy-cube", "bc"), cubeSweep, checkListMb, 1},
+        {"bench glossy-map 64x36 (+ref list)", glossyBench("glossy-map", "bm"), mapSweep, checkListMb, 1},
+    };
+    const int memRuns = std::max(3, o.runs / 3);
+    std::printf("\npeak memory, median time of %d runs (bench: 1); held = decoded source (%.1f MB) + chain (+ the reference's\n"
+                "texel list for bench); GL rows include the driver (llvmpipe maps LLVM: ~85 MB)\n", memRuns, srcMb);
+    std::printf("%-32s", "command");
+    for (size_t b = 0; b < bins.size(); ++b) std::printf(" | %-6s ms   MB  x held", binName(b));
+    std::printf("\n");
+    for (const MemCmd& m : mem) {
+      std::printf("%-32s", m.label.c_str());
+      const double held = srcMb + m.chainMb + m.extraMb;
+      for (size_t b = 0; b < bins.size(); ++b) {
+        std::vector<std::string> a = {bins[b]};
+        a.insert(a.end(), m.args.begin(), m.args.end());
+        std::vector<double> t;
+        long peak = 0;
+        for (int r = 0; r < (m.runs > 0 ? m.runs : memRuns); ++r) {
+          const Sample x = runOnce(a);
+          t.push_back(x.ms), peak = std::max(peak, x.rssKb);
+        }
+        std::printf(" | %6.0f %6.1f %5.2fx", median(t), peak / 1024.0, peak / 1024.0 / held);
+        doc.add("memory", {{"command", m.label}, {"binary", binName(b)}, {"ms", median(t)}, {"peak_rss_mb", peak / 1024.0},
+                           {"held_mb", held}, {"over_held", peak / 1024.0 / held}});
+      }
+      std::printf("   (chain %.1f MB%s)\n", m.chainMb,
+                  m.extraMb > 0 ? (", reference list " + std::to_string(int(m.extraMb + 0.5)) + " MB").c_str() : "");
+    }
+  }
+  if (!o.json.empty()) doc.write(o.json), std::printf("wrote %s\n", o.json.c_str());
+  return 0;
+}
+
+}  // namespace shadelab::report

@@ -1,0 +1,45 @@
+#include "report/timing.h"
+
+#include <time.h>
+
+#include <algorithm>
+#include <chrono>
+#include <memory>
+
+namespace shadelab::report {
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double wallMs() {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+double processCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
+}
+
+void evictCaches() {
+  constexpr size_t kBytes = size_t(256) << 20;  // above any last-level cache here
+  static const std::unique_ptr<char[]> junk(new char[kBytes]());
+  for (size_t i = 0; i < kBytes; i += 64) junk[i] = char(junk[i] + 1);
+}
+
+double medianMs(int runs, const std::function<void()>& f, TimingMode mode) {
+  std::vector<double> ms;
+  for (int i = 0; i < std::max(runs, 1); ++i) {
+    if (mode.cold) evictCaches();
+    const double t0 = mode.cpuTime ? processCpuMs() : wallMs();
+    f();
+    ms.push_back((mode.cpuTime ? processCpuMs() : wallMs()) - t0);
+  }
+  return median(ms);
+}
+
+}  // namespace shadelab::report
