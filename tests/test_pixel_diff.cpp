@@ -4,6 +4,8 @@
 // altered shader. One CTest test per technique, registered from the registry at start-up.
 #include <doctest/doctest.h>
 
+#include <algorithm>
+
 #include <cstdlib>
 #include <deque>
 #include <memory>
@@ -71,33 +73,47 @@ std::string scaled(std::string text, const char* factor) {
   return text + "\nvec3 shade(Surface s) { return shade_unaltered(s) * " + factor + "; }\n";
 }
 
-// One realistic slip per technique (a technique added later falls back to the scaled one).
+// One realistic slip per technique: its shader text, the edit, and the mistake it stands for. A
+// technique with none (one added later) gets the scaled shader twice; a row naming no registered
+// technique fails "pixel diff: every realistic slip names a technique" (a rename cannot drop one).
+struct Slip {
+  const char *technique, *from, *to, *mistake;
+};
+constexpr Slip kSlips[] = {
+    {"equirect-mirror", "environmentRadiance(r, dx, dy)", "environmentRadiance(r, 0.5 * dx, 0.5 * dy)", "LOD from half a pixel"},
+    {"lambert-directional", "max(dot(n, l), 0.0)", "abs(dot(n, l))", "light from behind"},
+    {"lambert", "max(dot(n, l), 0.0)", "abs(dot(n, l))", "light from behind"},
+    {"phong", "(exponent + 2.0) / (2.0 * PI)", "(exponent + 1.0) / (2.0 * PI)", "normalisation"},
+    {"blinn-phong", "(exponent + 8.0) / (8.0 * PI)", "(exponent + 2.0) / (2.0 * PI)", "Phong's normalisation"},
+    {"light-vector", "eG += el.g * l;", "eG += el.r * l;", "channels crossed"},
+    {"wrap-lighting", "(1.0 + cWrap)", "(1.0 + cWrap * cWrap)", "energy factor"},
+    {"sphere-light-seed", "max(dot(n, l), 0.0)", "abs(dot(n, l))", "light from behind"},
+    {"sphere-light-exact", "dot(n, toLight) / sqrt(d2)", "dot(n, normalize(toLight + n))", "wrong cosine"},
+    {"irradiance-map", "(uv.y * (h - 1.0) + 0.5) / h", "uv.y", "rows as the environment's"},
+    {"irradiance-cube", "u_envFromWorld * n", "n", "the environment's turn ignored"},
+    {"sh-irradiance", "vec3(normal.z, normal.x, normal.y)", "normal", "SH axes not mapped"},
+    {"hemisphere-exact", "float c = n.y;", "float c = n.z;", "Z-up seed axes"},
+    {"hemisphere-sine", "PI * (a * sky + (1.0 - a) * ground)", "PI * a * sky + (1.0 - a) * ground", "the seed's missing pi"},
+    {"ambient-cube", "n.y < 0.0 ? 3 : 2", "n.y < 0.0 ? 2 : 3", "faces swapped"},
+    {"sh-basis", "vec3(normal.z, normal.x, normal.y)", "normal", "SH axes not mapped"},
+    {"matcap", "0.5 - 0.5 * dot(n, y)", "0.5 + 0.5 * dot(n, y)", "image rows upside down"},
+    {"constant-ambient", "PI * la", "la", "radiance for irradiance"},
+};
+
 std::string realisticBug(const Technique& t, std::string text) {
-  auto swap = [&](const std::string& from, const std::string& to) {
-    const size_t at = text.find(from);
-    REQUIRE_MESSAGE(at != std::string::npos, "mutation target not found in " << t.glsl << ": " << from);
-    text.replace(at, from.size(), to);
-    return text;
-  };
-  if (t.name == "equirect-mirror") return swap("environmentRadiance(r, dx, dy)", "environmentRadiance(r, 0.5 * dx, 0.5 * dy)");  // LOD from half a pixel
-  if (t.name == "lambert-directional") return swap("max(dot(n, l), 0.0)", "abs(dot(n, l))");  // light from behind
-  if (t.name == "lambert") return swap("max(dot(n, l), 0.0)", "abs(dot(n, l))");
-  if (t.name == "phong") return swap("(exponent + 2.0) / (2.0 * PI)", "(exponent + 1.0) / (2.0 * PI)");  // normalisation
-  if (t.name == "blinn-phong") return swap("(exponent + 8.0) / (8.0 * PI)", "(exponent + 2.0) / (2.0 * PI)");  // Phong's
-  if (t.name == "light-vector") return swap("eG += el.g * l;", "eG += el.r * l;");  // channels crossed
-  if (t.name == "wrap-lighting") return swap("(1.0 + cWrap)", "(1.0 + cWrap * cWrap)");
-  if (t.name == "sphere-light-seed") return swap("max(dot(n, l), 0.0)", "abs(dot(n, l))");
-  if (t.name == "sphere-light-exact") return swap("dot(n, toLight) / sqrt(d2)", "dot(n, normalize(toLight + n))");
-  if (t.name == "irradiance-map") return swap("(uv.y * (h - 1.0) + 0.5) / h", "uv.y");  // rows as the env's
-  if (t.name == "irradiance-cube") return swap("u_envFromWorld * n", "n");  // the environment's turn ignored
-  if (t.name == "sh-irradiance") return swap("vec3(normal.z, normal.x, normal.y)", "normal");  // SH axes not mapped
-  if (t.name == "hemisphere-exact") return swap("float c = n.y;", "float c = n.z;");  // Z-up seed axes
-  if (t.name == "hemisphere-sine") return swap("PI * (a * sky + (1.0 - a) * ground)", "PI * a * sky + (1.0 - a) * ground");  // the seed's missing pi
-  if (t.name == "ambient-cube") return swap("n.y < 0.0 ? 3 : 2", "n.y < 0.0 ? 2 : 3");  // faces swapped
-  if (t.name == "sh-basis") return swap("vec3(normal.z, normal.x, normal.y)", "normal");  // SH axes not mapped
-  if (t.name == "matcap") return swap("0.5 - 0.5 * dot(n, y)", "0.5 + 0.5 * dot(n, y)");  // image rows upside down
-  if (t.name == "constant-ambient") return swap("PI * la", "la");  // radiance for irradiance
+  for (const Slip& s : kSlips) {
+    if (t.name != s.technique) continue;
+    const size_t at = text.find(s.from);
+    REQUIRE_MESSAGE(at != std::string::npos, "mutation target not found in " << t.glsl << ": " << s.from);
+    return text.replace(at, std::string(s.from).size(), s.to);
+  }
   return scaled(text, "1.01");
+}
+
+TEST_CASE("pixel diff: every realistic slip names a technique") {
+  for (const Slip& s : kSlips)
+    CHECK_MESSAGE(std::any_of(techniques().begin(), techniques().end(), [&](const Technique& t) { return t.name == s.technique; }),
+                  s.technique);
 }
 
 const Environment& cityEnv() {
