@@ -75,7 +75,7 @@ studio=$src/media/world/studio.exr
 bench=("$bin" bench -t constant-ambient -t sh-irradiance -e "$studio" --backends osmesa --frames 1 -o b)
 "${bench[@]}" --size 16x16 >/dev/null 2>&1 || bad "bench writes a report"
 consistent() {
-  local sz; sz=$(/usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["size"])' b/bench.json 2>/dev/null) || return 1
+  local sz; sz=$(/usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["settings"]["size"])' b/bench.json 2>/dev/null) || return 1
   [ -s b/index.html ] || return 1
   # Renders and references are WxH (an -error.png has a scale bar below: its width only).
   local f; for f in b/img/*.png; do

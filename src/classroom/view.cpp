@@ -14,6 +14,7 @@
 
 #include "classroom/view_app.h"
 #include "core/error.h"
+#include "core/timing.h"
 #include "gl/resources.h"
 #include "render/job.h"
 
@@ -26,12 +27,6 @@ namespace {
 constexpr int kViewTextureUnit = 15;  // techniques bind units 0 (environment) and 1.. (precomputed)
 
 double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
 
 void pushTime(std::vector<double>& v, double ms) {
   v.push_back(ms);

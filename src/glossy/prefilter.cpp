@@ -7,9 +7,9 @@
 #include <cstdio>
 #include <map>
 #include <random>
-#include <time.h>
 
 #include "core/diff.h"
+#include "core/timing.h"
 #include "core/error.h"
 #include "mapping/equirect.h"
 #include "core/conventions.h"
@@ -342,14 +342,6 @@ std::vector<Image> filterLevel(const LevelTable& t, const ChainSpec& s, int k) {
 }
 }  // namespace
 
-namespace {
-double processSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return ts.tv_sec + ts.tv_nsec * 1e-9;
-}
-}  // namespace
-
 double defaultBlocksPerSigma(int k) { return k == 1 ? 1.0 : k == 2 ? 2.0 : 4.0; }
 
 CubeTexture prefilterFast(const CubeTexture& box, const ChainSpec& s) {
@@ -421,9 +413,9 @@ TunedChain prefilterToError(const CubeTexture& box, const Source& src, const Cha
     for (double rho : kBlocksPerSigmaChoices) {
       Tables tables(box);
       // Process CPU time: what the setting costs, not how long a shared machine made it wait.
-      const double t0 = processSeconds();
+      const double t0 = processCpuMs();
       std::vector<Image> faces = filterLevel(tableFor(tables, s, k, rho), s, k);
-      const double seconds = processSeconds() - t0;
+      const double seconds = (processCpuMs() - t0) * 1e-3;
       double se = 0, sr = 0;
       for (size_t q = 0; q < texels.size(); ++q) {
         const glm::dvec3 d = glm::dvec3(faces[texels[q][0]].at(texels[q][1], texels[q][2])) - want[q];

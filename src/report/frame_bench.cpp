@@ -2,12 +2,12 @@
 
 #include <cstdio>
 
+#include "core/timing.h"
 #include "gl/resources.h"
 #include "render/cpu_renderer.h"
 #include "render/gl_renderer.h"
 #include "report/bench_doc.h"
 #include "report/benchmarks.h"
-#include "report/timing.h"
 #include "technique/registry.h"
 
 namespace shadelab::report {

@@ -3,12 +3,12 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/timing.h"
 #include "core/error.h"
 #include "glossy/prefilter.h"
 #include "mapping/maps.h"
 #include "report/bench_doc.h"
 #include "report/benchmarks.h"
-#include "report/timing.h"
 #include "scene/environment.h"
 
 namespace shadelab::report {

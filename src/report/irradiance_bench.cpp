@@ -4,12 +4,12 @@
 #include <cstdio>
 #include <map>
 
+#include "core/timing.h"
 #include "core/error.h"
 #include "irradiance/ground_truth.h"
 #include "report/bench_doc.h"
 #include "report/benchmarks.h"
 #include "report/sweep.h"
-#include "report/timing.h"
 #include "sh/sh.h"
 #include "technique/registry.h"
 

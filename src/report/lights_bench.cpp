@@ -4,13 +4,13 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/timing.h"
 #include "core/conventions.h"
 #include "render/gl_renderer.h"
 #include "render/job.h"
 #include "report/bench_doc.h"
 #include "report/benchmarks.h"
 #include "report/sweep.h"
-#include "report/timing.h"
 #include "technique/registry.h"
 
 namespace shadelab::report {

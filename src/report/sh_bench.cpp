@@ -4,10 +4,10 @@
 #include <cstdio>
 #include <string>
 
+#include "core/timing.h"
 #include "core/error.h"
 #include "report/bench_doc.h"
 #include "report/benchmarks.h"
-#include "report/timing.h"
 #include "scene/environment.h"
 #include "sh/sh.h"
 

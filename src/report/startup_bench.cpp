@@ -13,11 +13,11 @@
 
 #include <glm/glm.hpp>
 
+#include "core/timing.h"
 #include "core/error.h"
 #include "core/image.h"
 #include "report/bench_doc.h"
 #include "report/benchmarks.h"
-#include "report/timing.h"
 
 extern char** environ;
 

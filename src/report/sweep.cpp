@@ -9,6 +9,7 @@
 
 #include "core/diff.h"
 #include "core/error.h"
+#include "core/timing.h"
 #include "render/frame.h"
 #include "render/gl_renderer.h"
 #include "render/job.h"
@@ -17,11 +18,6 @@
 #include "scene/environment.h"
 
 namespace shadelab::report {
-using Clock = std::chrono::steady_clock;
-
-static double msSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 std::vector<SweepCase> sweepCases(const Technique& t, const ParamValues& base) {
   std::vector<SweepCase> cases = {{&t, base, "", ""}};
@@ -105,17 +101,6 @@ std::vector<size_t> paretoFront(const std::vector<Measurement>& rows, bool byMem
   return front;
 }
 
-static double medianMs(int runs, const std::function<void()>& f) {
-  std::vector<double> ms;
-  for (int i = 0; i < runs; ++i) {
-    const auto t0 = Clock::now();
-    f();
-    ms.push_back(msSince(t0));
-  }
-  std::nth_element(ms.begin(), ms.begin() + ms.size() / 2, ms.end());
-  return ms[ms.size() / 2];
-}
-
 namespace {
 
 // The reference of one job at kReferenceQuality and its check at kCheckQuality on the lattice,
@@ -130,7 +115,7 @@ CachedReference referenceFor(const RenderJob& base, const std::function<Precompu
     return *hit;
   }
   cached = false;
-  const auto t0 = Clock::now();
+  const double t0 = wallMs();
   const Precomputed pre = precompute();
   CachedReference r;
   job.referenceQuality = kReferenceQuality;
@@ -141,7 +126,7 @@ CachedReference referenceFor(const RenderJob& base, const std::function<Precompu
     job.referenceQuality = kCheckQuality;
     r.check = renderCpuLattice(job, pre, true, kCheckStride);
   }
-  r.renderMs = msSince(t0);
+  r.renderMs = wallMs() - t0;
   writeCachedReference(cacheDir, key, r);
   return r;
 }
@@ -193,9 +178,9 @@ std::vector<Measurement> runSweep(const LabConfig& c, const SweepOptions& o,
         m.exact = t->reference == nullptr;
         m.referenceQuality = kReferenceQuality;
         job.params = sc.params;
-        auto t0 = Clock::now();
+        double t0 = wallMs();
         const Precomputed pre = precomputeFor(job);
-        m.precomputeMs = msSince(t0);
+        m.precomputeMs = wallMs() - t0;
         m.bytes = pre.bytes() + (t->readsEnvironmentMap ? env.map.bytes() : 0);
         CachedReference ownRef;
         bool ownCached = false;
@@ -212,9 +197,9 @@ std::vector<Measurement> runSweep(const LabConfig& c, const SweepOptions& o,
           const double ms = medianMs(o.frames, [&] { gls[b]->draw(); });
           (o.backends[b] == "egl" ? m.frameMsEgl : m.frameMsOsmesa) = ms;
         }
-        t0 = Clock::now();
+        t0 = wallMs();
         Image cpu = renderCpu(job, pre);
-        m.cpuMs = msSince(t0);
+        m.cpuMs = wallMs() - t0;
         if (shown.empty()) shown = std::move(cpu);
         const DiffStats d = diffImages(shown, ref.reference, DiffOptions{&mask, display});
         m.pixels = d.pixels;

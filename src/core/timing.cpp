@@ -1,4 +1,4 @@
-#include "report/timing.h"
+#include "core/timing.h"
 
 #include <time.h>
 
@@ -6,7 +6,7 @@
 #include <chrono>
 #include <memory>
 
-namespace shadelab::report {
+namespace shadelab {
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
@@ -42,4 +42,4 @@ double medianMs(int runs, const std::function<void()>& f, TimingMode mode) {
   return median(ms);
 }
 
-}  // namespace shadelab::report
+}  // namespace shadelab

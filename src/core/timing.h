@@ -1,11 +1,11 @@
-// How every benchmark times: the median of several runs, wall clock or the process's CPU time
+// How the lab times (every benchmark, the sweep, the app's frame times): the median of several runs, wall clock or the process's CPU time
 // (on a machine shared with others, what the work costs rather than how long the scheduler made
 // it wait), optionally after evicting the caches (a map read from memory, not from cache).
 #pragma once
 #include <functional>
 #include <vector>
 
-namespace shadelab::report {
+namespace shadelab {
 
 struct TimingMode {
   bool cold = false;     // evict the caches before each run (evictCaches)
@@ -19,4 +19,4 @@ double processCpuMs();  // user + system time of this process, in ms
 // Writes a buffer larger than the last-level cache, so that the next run reads its data from memory.
 void evictCaches();
 
-}  // namespace shadelab::report
+}  // namespace shadelab
