@@ -90,7 +90,7 @@ constexpr BenchField kFields[] = {
     {"held_mb", "what the command must hold: decoded source + chain (+ the reference's texel list), MiB"},
     {"over_held", "peak_rss_mb / held_mb"},
     {"over_noop", "ms / a C program that does nothing"},
-    {"over_decode", "ms / decoding the environment in-process (wall)"},
+    {"over_decode", "ms / decoding the environment in a fresh child process (wall)"},
     {"over_decode_cpu", "process_cpu_ms / the decode's CPU time"},
 };
 

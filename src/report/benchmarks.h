@@ -64,7 +64,7 @@ struct GlossyBenchOptions {
 int runGlossyBench(const GlossyBenchOptions& o);
 
 // Each command's start-up (fresh processes: wall, CPU, peak memory) against a C program that
-// does nothing and against decoding the environment in-process; optionally another binary in the
+// does nothing and against decoding the environment in a fresh child; optionally another binary in the
 // same run; then the glossy chain makers' peak memory against what they must hold.
 struct StartupBenchOptions {
   int runs = 15;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <string>
@@ -56,12 +57,6 @@ Sample runOnce(const std::vector<std::string>& argv) {
   }
   const double cpu = (ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) * 1e3 + (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) / 1e3;
   return {ms, cpu, ru.ru_maxrss};
-}
-
-double selfCpuMs() {
-  rusage ru{};
-  getrusage(RUSAGE_SELF, &ru);
-  return (ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) * 1e3 + (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) / 1e3;
 }
 
 double chainMb(int size, int levels, int faces) {
@@ -127,23 +122,38 @@ int runStartupBench(const StartupBenchOptions& o) {
         if (r > 0) ms[b][c].push_back(s.ms), cpuMs[b][c].push_back(s.cpuMs), rss[b][c] = std::max(rss[b][c], s.rssKb);
       }
   }
-  // The environment's decode, in this process (the codec the binary uses).
+  // The environment's decode as a fresh process pays it: in a forked child each run (this
+  // process has decoded nothing, so the child's heap has no warm block to reuse; a decode
+  // repeated in one process skips the page faults and reads 4x faster), wall and the child's CPU.
   std::vector<double> dec, decCpu;
   for (int r = 0; r < o.runs; ++r) {
-    const double c0 = selfCpuMs(), t0 = wallMs();
-    const Image img = readImage(env);
+    const double t0 = wallMs();
+    const pid_t pid = fork();
+    if (pid < 0) throw Error(std::string("cannot fork for the decode (") + std::strerror(errno) + ")");
+    if (pid == 0) {
+      try {
+        readImage(env);
+        _exit(0);
+      } catch (...) {
+        _exit(1);
+      }
+    }
+    int status = 0;
+    rusage ru{};
+    wait4(pid, &status, 0, &ru);
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) throw Error(env + ": cannot be decoded");
     dec.push_back(wallMs() - t0);
-    decCpu.push_back(selfCpuMs() - c0);
+    decCpu.push_back((ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) * 1e3 + (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) / 1e3);
   }
   const double decodeMs = median(dec), decodeCpu = median(decCpu), noopMed = median(noopMs);
   std::printf("start-up: median of %d fresh processes each, peak RSS (wait4 ru_maxrss); %ld online CPUs\n", o.runs,
               sysconf(_SC_NPROCESSORS_ONLN));
   std::printf("baseline: a C program that does nothing: %.2f ms wall, %.2f ms CPU, %.1f MB\n", noopMed, median(noopCpu),
               noopRss / 1024.0);
-  std::printf("decode %s in-process (OpenEXR): %.2f ms wall, %.2f ms CPU\n\n", env.c_str(), decodeMs, decodeCpu);
+  std::printf("decode %s in a fresh child (fork; OpenEXR): %.2f ms wall, %.2f ms CPU\n\n", env.c_str(), decodeMs, decodeCpu);
   doc.add("baseline", {{"case", "a C program that does nothing (bench/noop.c)"}, {"ms", noopMed},
                        {"process_cpu_ms", median(noopCpu)}, {"peak_rss_mb", noopRss / 1024.0}});
-  doc.add("baseline", {{"case", "decoding the environment in-process"}, {"env", fs::path(env).stem().string()},
+  doc.add("baseline", {{"case", "decoding the environment in a fresh child (fork)"}, {"env", fs::path(env).stem().string()},
                        {"ms", decodeMs}, {"process_cpu_ms", decodeCpu}});
   std::printf("%-26s", "command");
   for (size_t b = 0; b < bins.size(); ++b) std::printf(" | %-6s wall ms  cpu ms     MB", binName(b));
