@@ -9,6 +9,7 @@
 #include "render/gl_renderer.h"
 #include "render/job.h"
 #include "report/bench_doc.h"
+#include "report/reference_cache.h"
 #include "report/benchmarks.h"
 #include "report/sweep.h"
 #include "technique/registry.h"
@@ -18,8 +19,7 @@ namespace shadelab::report {
 namespace {
 
 // Over the pixels that see the object only (the background is not the technique's).
-DiffStats errorOnObject(const Image& a, const Image& ref, const RenderJob& job) {
-  const PixelMask mask = surfaceMask(job);
+DiffStats errorOnObject(const Image& a, const Image& ref, const PixelMask& mask) {
   return diffImages(a, ref, DiffOptions{&mask, DisplaySpec{}});
 }
 
@@ -58,8 +58,8 @@ int runLightsBench(const LightsBenchOptions& o) {
                     {"backend", o.backend}, {"objects", o.objects}, {"env", "black"}, {"lights", "the default rig"}};
   std::printf("%dx%d, default light rig, %s; medians of %d GL / %d CPU frames, %d OpenMP threads\n", o.width, o.height,
               gl.description().c_str(), o.frames, o.cpuFrames, omp_get_max_threads());
-  std::printf("%-8s %-20s %10s %10s %10s %9s %9s %9s\n", "object", "technique", "rel RMSE", "max/peak", "p99 rel", "GL ms",
-              "CPU ms", "ref ms");
+  std::printf("%-8s %-20s %10s %10s %10s %10s %9s %9s %9s\n", "object", "technique", "rel RMSE", "max/peak", "p99 rel",
+              "ref's own", "GL ms", "CPU ms", "ref ms");
   for (const std::string& objectName : o.objects) {
     const ObjectKind kind = parseObjectKind(objectName);
     for (const Technique& t : techniques()) {
@@ -82,18 +82,25 @@ int runLightsBench(const LightsBenchOptions& o) {
       gl.draw();
       const double glMs = medianMs(o.frames, [&] { gl.draw(); });
       const Image gpu = gl.read();
-      Image cpu, ref;
+      Image cpu;
       const double cpuMs = medianMs(o.cpuFrames, [&] { cpu = renderCpu(job, pre); });
-      const double refMs = medianMs(1, [&] { ref = renderCpu(job, pre, true); });
-      const DiffStats e = errorOnObject(cpu, ref, job), g = errorOnObject(gpu, cpu, job);
-      std::printf("%-8s %-20s %10.3g %10.3g %10.3g %9.2f %9.1f %9.0f\n", objectName.c_str(), t.name.c_str(), e.relRmse,
-                  e.maxAbsOverPeak, e.p99Rel, glMs, cpuMs, refMs);
+      // The reference and its own error, as the sweep measures them (report/reference_cache.h).
+      bool cached = false;
+      const CachedReference r = referenceFor(job, [&] { return pre; }, "", cached);
+      const Image& ref = r.reference;
+      const PixelMask mask = surfaceMask(job);
+      const DiffStats e = errorOnObject(cpu, ref, mask), g = errorOnObject(gpu, cpu, mask);
+      const DiffStats own = referenceOwnError(r, mask, DisplaySpec{});
+      std::printf("%-8s %-20s %10.3g %10.3g %10.3g %10.2g %9.2f %9.1f %9.0f\n", objectName.c_str(), t.name.c_str(), e.relRmse,
+                  e.maxAbsOverPeak, e.p99Rel, own.relRmse, glMs, cpuMs, r.renderMs);
       Json row = {{"object", objectName}, {"technique", t.name}, {"param", ""}, {"value", ""},
                   {"quantity", quantityName(t.quantity)}, {"against", "the technique's exact reference (CPU)"},
                   {"width", o.width}, {"height", o.height}};
       row.update(diffFields(e));
-      row.update(Json{{"gl_vs_cpu_rel_rmse", g.relRmse}, {"backend", o.backend}, {"device", gl.description()},
-                      {"gl_ms", glMs}, {"cpu_ms", cpuMs}, {"reference_ms", refMs}});
+      row.update(Json{{"reference_quality", kReferenceQuality}, {"ref_pixels", own.pixels}, {"ref_rel_rmse", own.relRmse},
+                      {"ref_p99_rel", own.p99Rel}, {"ref_display_rmse", own.displayRmse},
+                      {"gl_vs_cpu_rel_rmse", g.relRmse}, {"backend", o.backend}, {"device", gl.description()},
+                      {"gl_ms", glMs}, {"cpu_ms", cpuMs}, {"reference_ms", r.renderMs}});
       doc.add("errors", row);
       // The same reference against the registry's sweep of each parameter (the sweep's own cases);
       // a material sweep changes the reference itself and is left to `shadelab bench`.
@@ -101,7 +108,7 @@ int runLightsBench(const LightsBenchOptions& o) {
         if (sc.param.empty() || sc.changesReference) continue;
         RenderJob v = job;
         v.params = sc.params;
-        const DiffStats ev = errorOnObject(renderCpu(v, precomputeFor(v)), ref, v);
+        const DiffStats ev = errorOnObject(renderCpu(v, precomputeFor(v)), ref, mask);
         const std::string label = "  " + sc.param + "=" + sc.value;
         std::printf("%-8s %-20s %10.3g %10.3g %10.3g\n", "", label.c_str(), ev.relRmse, ev.maxAbsOverPeak, ev.p99Rel);
         Json vr = {{"object", objectName}, {"technique", t.name}, {"param", sc.param}, {"value", sc.value},

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/timing.h"
 #include "render/job.h"
 
 namespace shadelab::report {
@@ -94,6 +95,37 @@ void writeCachedReference(const std::string& dir, const std::string& key, const 
     }
   }
   fs::rename(partial, target, ec);  // whole or not at all
+}
+
+CachedReference referenceFor(const RenderJob& base, const std::function<Precomputed()>& precompute, const std::string& cacheDir,
+                             bool& cached) {
+  RenderJob job = base;
+  const bool exact = job.technique->reference == nullptr;
+  const std::string key = referenceKey(job);
+  if (auto hit = readCachedReference(cacheDir, key); hit && hit->reference.width == job.width && hit->reference.height == job.height) {
+    cached = true;
+    return *hit;
+  }
+  cached = false;
+  const double t0 = wallMs();
+  const Precomputed pre = precompute();
+  CachedReference r;
+  job.referenceQuality = kReferenceQuality;
+  r.reference = renderCpu(job, pre, !exact);
+  if (exact) {
+    r.check = r.reference;
+  } else {
+    job.referenceQuality = kCheckQuality;
+    r.check = renderCpuLattice(job, pre, true, kCheckStride);
+  }
+  r.renderMs = wallMs() - t0;
+  writeCachedReference(cacheDir, key, r);
+  return r;
+}
+
+DiffStats referenceOwnError(const CachedReference& r, const PixelMask& objectMask, const DisplaySpec& display) {
+  const PixelMask checked = onLattice(objectMask, kCheckStride);
+  return diffImages(r.reference, r.check, DiffOptions{&checked, display});
 }
 
 }  // namespace shadelab::report

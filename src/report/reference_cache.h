@@ -3,9 +3,11 @@
 // named by a hash of all of those (and of the shadelab binary, so a rebuilt reference is never
 // stale). A missing, foreign or damaged file is a miss: it is rendered again and rewritten.
 #pragma once
+#include <functional>
 #include <optional>
 #include <string>
 
+#include "core/diff.h"
 #include "core/image.h"
 #include "render/frame.h"
 
@@ -24,5 +26,13 @@ std::string referenceKey(const RenderJob& job);
 // dir empty: no cache.
 std::optional<CachedReference> readCachedReference(const std::string& dir, const std::string& key);
 void writeCachedReference(const std::string& dir, const std::string& key, const CachedReference& r);  // best effort
+
+// The job's reference at kReferenceQuality and its check at kCheckQuality on the lattice, from
+// the cache in dir when it has them (cached = true); an exact technique's reference is its own
+// twin (and its check the same image). precompute is called only when they are rendered.
+CachedReference referenceFor(const RenderJob& job, const std::function<Precomputed()>& precompute, const std::string& dir,
+                             bool& cached);
+// The reference's own error: it against its check over the object's pixels on the lattice.
+DiffStats referenceOwnError(const CachedReference& r, const PixelMask& objectMask, const DisplaySpec& display);
 
 }  // namespace shadelab::report

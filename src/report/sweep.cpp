@@ -103,33 +103,6 @@ std::vector<size_t> paretoFront(const std::vector<Measurement>& rows, bool byMem
 
 namespace {
 
-// The reference of one job at kReferenceQuality and its check at kCheckQuality on the lattice,
-// from the cache when it has them. An exact technique's reference is its own twin.
-CachedReference referenceFor(const RenderJob& base, const std::function<Precomputed()>& precompute, const std::string& cacheDir,
-                             bool& cached) {
-  RenderJob job = base;
-  const bool exact = job.technique->reference == nullptr;
-  const std::string key = referenceKey(job);
-  if (auto hit = readCachedReference(cacheDir, key); hit && hit->reference.width == job.width && hit->reference.height == job.height) {
-    cached = true;
-    return *hit;
-  }
-  cached = false;
-  const double t0 = wallMs();
-  const Precomputed pre = precompute();
-  CachedReference r;
-  job.referenceQuality = kReferenceQuality;
-  r.reference = renderCpu(job, pre, !exact);
-  if (exact) {
-    r.check = r.reference;
-  } else {
-    job.referenceQuality = kCheckQuality;
-    r.check = renderCpuLattice(job, pre, true, kCheckStride);
-  }
-  r.renderMs = wallMs() - t0;
-  writeCachedReference(cacheDir, key, r);
-  return r;
-}
 
 }  // namespace
 
@@ -162,7 +135,7 @@ std::vector<Measurement> runSweep(const LabConfig& c, const SweepOptions& o,
       RenderJob job = jobFromConfig(c, *t, env);
       job.width = o.width;
       job.height = o.height;
-      const PixelMask mask = surfaceMask(job), checked = onLattice(mask, kCheckStride);
+      const PixelMask mask = surfaceMask(job);
       // Representation parameters leave the reference alone: one per technique and env, unless a
       // swept parameter changes what is approximated (then one per such case).
       bool baseCached = false;
@@ -211,7 +184,7 @@ std::vector<Measurement> runSweep(const LabConfig& c, const SweepOptions& o,
         m.displayMax = d.displayMax;
         m.frameRelRmse = diffImages(shown, ref.reference).relRmse;
         if (!m.exact) {
-          const DiffStats r = diffImages(ref.reference, ref.check, DiffOptions{&checked, display});
+          const DiffStats r = referenceOwnError(ref, mask, display);
           m.refPixels = r.pixels;
           m.refRelRmse = r.relRmse;
           m.refP99Rel = r.p99Rel;
