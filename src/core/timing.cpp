@@ -42,4 +42,15 @@ double medianMs(int runs, const std::function<void()>& f, TimingMode mode) {
   return median(ms);
 }
 
+WallAndCpu medianWallAndCpuMs(int runs, const std::function<void()>& f) {
+  std::vector<double> wall, cpu;
+  for (int i = 0; i < std::max(runs, 1); ++i) {
+    const double w0 = wallMs(), c0 = processCpuMs();
+    f();
+    cpu.push_back(processCpuMs() - c0);
+    wall.push_back(wallMs() - w0);
+  }
+  return {median(wall), median(cpu)};
+}
+
 }  // namespace shadelab

@@ -14,6 +14,11 @@ struct TimingMode {
 
 double median(std::vector<double> v);  // 0 for none; the mean of the middle two for an even count
 double medianMs(int runs, const std::function<void()>& f, TimingMode mode = {});
+// Both clocks over the same runs: the median wall time and the median process CPU time.
+struct WallAndCpu {
+  double wallMs, cpuMs;
+};
+WallAndCpu medianWallAndCpuMs(int runs, const std::function<void()>& f);
 double wallMs();        // a steady clock, in ms
 double processCpuMs();  // user + system time of this process, in ms
 // Writes a buffer larger than the last-level cache, so that the next run reads its data from memory.

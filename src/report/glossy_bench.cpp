@@ -29,8 +29,7 @@ int runGlossyBench(const GlossyBenchOptions& o) {
     glossy::checkSpec(s);
     const char* lobeName = glossy::lobeName(lobe);
     CubeTexture chain;
-    const double wall = medianMs(o.runs, [&] { chain = glossy::prefilterFast(box, s); });
-    const double cpu = medianMs(o.runs, [&] { chain = glossy::prefilterFast(box, s); }, {.cpuTime = true});
+    const auto [wall, cpu] = medianWallAndCpuMs(o.runs, [&] { chain = glossy::prefilterFast(box, s); });
     const std::vector<glossy::LevelError> errs = glossy::compareWithBrute(chain, full, s, o.samples);
     double bruteMs = 0, se = 0;
     for (const glossy::LevelError& e : errs) {

@@ -72,10 +72,24 @@ std::string key(const ParamValues& p) {
   return k;
 }
 
-void errorTable(const IrradianceBenchOptions& o, const std::vector<Grid>& grids, BenchDoc& doc, const std::vector<glm::vec3>& normals) {
+// The shipped environments by name (media/world/<name>.exr), each read once.
+class Environments {
+ public:
+  const Environment& operator()(const std::string& name) {
+    auto it = loaded_.find(name);
+    if (it == loaded_.end()) it = loaded_.emplace(name, loadEnvironment(mediaFile("world/" + name + ".exr"), 0, 0)).first;
+    return it->second;
+  }
+
+ private:
+  std::map<std::string, Environment> loaded_;
+};
+
+void errorTable(const IrradianceBenchOptions& o, const std::vector<Grid>& grids, Environments& envs, BenchDoc& doc,
+                const std::vector<glm::vec3>& normals) {
   std::printf("errors over %d normals against brute force (core/diff.h figures; min E)\n", o.normals);
   for (const std::string& name : o.envs) {
-    const Environment env = loadEnvironment(mediaFile("world/" + name + ".exr"), 0, 0);
+    const Environment& env = envs(name);
     const std::vector<glm::dvec3> truth = irradiance::GroundTruth(env).irradiance(normals);
     for (const Technique& t : techniques()) {
       if (t.quantity != Quantity::Irradiance || !t.environment.needed(ParamValues(t.params)) || !selected(o, t)) continue;
@@ -97,8 +111,8 @@ void errorTable(const IrradianceBenchOptions& o, const std::vector<Grid>& grids,
   }
 }
 
-void projectionTable(const IrradianceBenchOptions& o, BenchDoc& doc) {
-  const Environment city = loadEnvironment(mediaFile("world/city.exr"), 0, 0);
+void projectionTable(const IrradianceBenchOptions& o, Environments& envs, BenchDoc& doc) {
+  const Environment& city = envs("city");
   const Image& img = city.map.levels[0];
   volatile double sink = 0;
   const double stream = medianMs(o.runs, [&] { sink = sink + sh::streamSum(img); });
@@ -128,9 +142,9 @@ void projectionTable(const IrradianceBenchOptions& o, BenchDoc& doc) {
 
 // Each technique with a generation `method` (0: brute force over every texel, the registry's
 // convention) at each case of its sweep, against its own brute force at the same settings.
-void generationTable(const IrradianceBenchOptions& o, BenchDoc& doc) {
+void generationTable(const IrradianceBenchOptions& o, Environments& envs, BenchDoc& doc) {
   for (const std::string& name : o.envs) {
-    const Environment env = loadEnvironment(mediaFile("world/" + name + ".exr"), 0, 0);
+    const Environment& env = envs(name);
     for (const Technique& t : techniques()) {
       if (t.quantity != Quantity::Irradiance || !t.param("method") || !selected(o, t)) continue;
       const ParamValues base(t.params);
@@ -182,10 +196,11 @@ int runIrradianceBench(const IrradianceBenchOptions& o) {
   doc.settings() = {{"normals", o.normals}, {"runs", o.runs}, {"threads", o.threads},
                     {"envs", o.envs}, {"techniques", o.techniques}, {"grids", o.grids}, {"generation", o.generation}};
   const std::vector<glm::vec3> normals = irradiance::sphereDirections(o.normals);
-  errorTable(o, grids, doc, normals);
+  Environments envs;
+  errorTable(o, grids, envs, doc, normals);
   omp_set_num_threads(o.threads);  // the timings: one thread is the steadiest on a shared machine
-  projectionTable(o, doc);
-  if (o.generation) generationTable(o, doc);
+  projectionTable(o, envs, doc);
+  if (o.generation) generationTable(o, envs, doc);
   if (!o.json.empty()) doc.write(o.json), std::printf("wrote %s\n", o.json.c_str());
   return 0;
 }

@@ -32,6 +32,18 @@ struct Sample {
   long rssKb = 0;
 };
 
+// Waits for child pid, started at t0 (wallMs): its wall time, CPU time and peak memory; throws
+// Error "what failed" when it did not exit 0.
+Sample waitFor(pid_t pid, double t0, const std::string& what) {
+  int status = 0;
+  rusage ru{};
+  wait4(pid, &status, 0, &ru);
+  const double ms = wallMs() - t0;
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) throw Error(what + " failed (status " + std::to_string(status) + ")");
+  const double cpu = (ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) * 1e3 + (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) / 1e3;
+  return {ms, cpu, ru.ru_maxrss};
+}
+
 // One fresh process, stdout and stderr to /dev/null; throws when it fails.
 Sample runOnce(const std::vector<std::string>& argv) {
   std::vector<char*> a;
@@ -46,17 +58,25 @@ Sample runOnce(const std::vector<std::string>& argv) {
   const int rc = posix_spawn(&pid, a[0], &fa, nullptr, a.data(), environ);
   posix_spawn_file_actions_destroy(&fa);
   if (rc != 0) throw Error(argv[0] + ": cannot start (" + std::strerror(rc) + ")");
-  int status = 0;
-  rusage ru{};
-  wait4(pid, &status, 0, &ru);
-  const double ms = wallMs() - t0;
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    std::string cmd;
-    for (const std::string& s : argv) cmd += s + " ";
-    throw Error("command failed (status " + std::to_string(status) + "): " + cmd);
+  std::string cmd = "command";
+  for (const std::string& s : argv) cmd += " " + s;
+  return waitFor(pid, t0, cmd);
+}
+
+// Decoding file in a fresh forked child, as a fresh process pays it.
+Sample decodeInChild(const std::string& file) {
+  const double t0 = wallMs();
+  const pid_t pid = fork();
+  if (pid < 0) throw Error(std::string("cannot fork for the decode (") + std::strerror(errno) + ")");
+  if (pid == 0) {
+    try {
+      readImage(file);
+      _exit(0);
+    } catch (...) {
+      _exit(1);
+    }
   }
-  const double cpu = (ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) * 1e3 + (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) / 1e3;
-  return {ms, cpu, ru.ru_maxrss};
+  return waitFor(pid, t0, "decoding " + file);
 }
 
 double chainMb(int size, int levels, int faces) {
@@ -127,23 +147,8 @@ int runStartupBench(const StartupBenchOptions& o) {
   // repeated in one process skips the page faults and reads 4x faster), wall and the child's CPU.
   std::vector<double> dec, decCpu;
   for (int r = 0; r < o.runs; ++r) {
-    const double t0 = wallMs();
-    const pid_t pid = fork();
-    if (pid < 0) throw Error(std::string("cannot fork for the decode (") + std::strerror(errno) + ")");
-    if (pid == 0) {
-      try {
-        readImage(env);
-        _exit(0);
-      } catch (...) {
-        _exit(1);
-      }
-    }
-    int status = 0;
-    rusage ru{};
-    wait4(pid, &status, 0, &ru);
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) throw Error(env + ": cannot be decoded");
-    dec.push_back(wallMs() - t0);
-    decCpu.push_back((ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) * 1e3 + (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) / 1e3);
+    const Sample d = decodeInChild(env);
+    dec.push_back(d.ms), decCpu.push_back(d.cpuMs);
   }
   const double decodeMs = median(dec), decodeCpu = median(decCpu), noopMed = median(noopMs);
   std::printf("start-up: median of %d fresh processes each, peak RSS (wait4 ru_maxrss); %ld online CPUs\n", o.runs,
