@@ -72,7 +72,7 @@ endif()
 
 # --- layers (scripts/layers.py holds their order; the test `layers` checks every include) ------
 # core, mapping, brdf, sh, scene, config (no GL) -> gl (no technique maths) -> lab
-file(GLOB CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp src/mapping/*.cpp src/brdf/*.cpp src/sh/*.cpp src/scene/*.cpp src/config/*.cpp)
+file(GLOB CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp src/mapping/*.cpp src/brdf/*.cpp src/sh/*.cpp src/scene/*.cpp src/scene/lights/*.cpp src/config/*.cpp)
 if(SHADELAB_WEB)  # no OpenEXR, libpng or plug-ins in the page (it reads the packed maps); no CLI outputs
   list(FILTER CORE_SOURCES EXCLUDE REGEX "/src/core/(image_(exr|png|oiio)|output_set)\\.cpp$")
   list(APPEND CORE_SOURCES app/web/codecs_web.cpp)

@@ -18,7 +18,7 @@ using namespace shadelab;
 namespace {
 
 std::string programText(const Technique& t) {
-  gl::ShaderLoader loader(defaultGlslRoot());
+  gl::ShaderLoader loader = labShaderLoader();
   loader.setAlias("@technique", t.glsl);
   return loader.load("common/frame_fs.glsl", gl::Api::Gl33Core).text;
 }
@@ -26,13 +26,16 @@ std::string programText(const Technique& t) {
 }  // namespace
 
 TEST_CASE("glsl constants: compile-time constants equal their C++ counterparts") {
-  gl::ShaderLoader loader(defaultGlslRoot());
+  gl::ShaderLoader loader = labShaderLoader();
   const std::string lights = loader.readFile("scene/lights.glsl");
   CHECK(test::glslConstant(lights, "MAX_LIGHTS") == kMaxLights);
-  CHECK(test::glslConstant(lights, "LIGHT_POINT") == int(LightKind::Point));
-  CHECK(test::glslConstant(lights, "LIGHT_DIRECTIONAL") == int(LightKind::Directional));
-  CHECK(test::glslConstant(lights, "LIGHT_SPHERE") == int(LightKind::Sphere));
-  CHECK(test::glslConstant(lights, "LIGHT_DISC") == int(LightKind::Disc));
+  CHECK(test::glslConstant(lights, "MAX_LIGHT_VERTICES") == kMaxLightVertices);
+  CHECK(test::glslConstant(lights, "LIGHT_VERTEX_SLOTS") == kMaxLights * kMaxLightVertices);
+  // The kinds' constants are generated from the C++ list (scene/light_kinds.glsl).
+  const std::string kinds = loader.readFile("scene/light_kinds.glsl");
+  CHECK(test::glslConstant(kinds, "LIGHT_POINT") == int(LightKind::Point));
+  CHECK(test::glslConstant(kinds, "LIGHT_SPHERE") == int(LightKind::Sphere));
+  CHECK(test::glslConstant(kinds, "LIGHT_DISC") == int(LightKind::Disc));
   const std::string scene = loader.readFile("scene/scene.glsl");
   CHECK(test::glslConstant(scene, "OBJECT_SPHERE") == int(ObjectKind::Sphere));
   CHECK(test::glslConstant(scene, "OBJECT_PLANE") == int(ObjectKind::Plane));
@@ -53,11 +56,14 @@ TEST_CASE("glsl constants: uniform arrays hold the largest the C++ side sends") 
   REQUIRE(cube.count("u_ambientCube"));
   CHECK(cube.at("u_ambientCube").arrayLength == 6);  // +-x, +-y, +-z
   const auto lights = test::glslUniforms(programText(findTechnique("lambert")));
-  for (const char* n : {"u_lightKind", "u_lightPosition", "u_lightDirection", "u_lightRadius", "u_lightEmission"}) {
+  for (const char* n : {"u_lightKind", "u_lightPosition", "u_lightDirection", "u_lightRadius", "u_lightEmission",
+                        "u_lightTwoSided", "u_lightVertexCount"}) {
     CAPTURE(n);
     REQUIRE(lights.count(n));
     CHECK(lights.at(n).arrayLength == -1);  // MAX_LIGHTS, compared with kMaxLights above
   }
+  REQUIRE(lights.count("u_lightVertex"));
+  CHECK(lights.at("u_lightVertex").arrayLength == -1);  // MAX_LIGHTS * MAX_LIGHT_VERTICES
 }
 
 TEST_CASE("glsl constants: every parameter's uniform is declared with its type") {

@@ -75,7 +75,7 @@ TEST_CASE("lights drawn: the tolerance catches a light drawn in the wrong place 
   const Technique& t = findTechnique("sphere-light-exact");
   RenderJob job = litJob(t);
   GlRenderer gl("osmesa");
-  const std::string file = "scene/light_shapes.glsl";
+  const std::string file = "scene/lights/sphere.glsl";
   gl.loader().setOverride(file, [&] {
     std::string s = gl.loader().readFile(file);
     const std::string from = "intersectSphere(ro, rd, L.position, L.radius, t)";

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "scene/lights/sphere.h"
 #include "config/config.h"
 #include "helpers.h"
 #include "technique/registry.h"
@@ -29,7 +30,8 @@ glm::vec3 evalTechnique(const std::string& name, const std::vector<Light>& light
   const ParamValues defaults(t.params);
   const Environment env = makeEnvironment(Image(8, 4, glm::vec3(0.0f)), 0, 0, "black");
   const Precomputed pre;
-  const ShadeInputs in{params ? *params : defaults, pre, env, lights};
+  const std::vector<Light> shaded = t.lights.filter(lights);  // as the render paths hand them (render/frame.h)
+  const ShadeInputs in{params ? *params : defaults, pre, env, shaded};
   Surface s{};
   s.position = p;
   s.normal = glm::normalize(n);

@@ -296,7 +296,7 @@ TEST_CASE("sphere-light-exact: GL matches its twin pixel by pixel near the termi
   RenderJob job = sphereJob("sphere-light-exact", env, 160, 90);
   const std::vector<bool> mask = surfaceMask(job);
   const Image cpu = renderCpu(job, {});
-  const std::string lights = "scene/lights.glsl";
+  const std::string lights = "scene/lights/sphere.glsl";
   for (const char* backend : {"osmesa", "egl"}) {
     GlRenderer gl(backend);
     const Tail fixed = terminatorTail(gl.render(job, {}), cpu, mask);

@@ -1,5 +1,5 @@
 // Sphere lights, exact: the irradiance of each sphere's visible cap, clipped by the horizon,
-// in closed form; the other kinds of light are not drawn by this technique.
+// in closed form; it shades the sphere lights only (its registry row).
 // C++ twin: src/lighting/sphere_light_exact.cpp. Snyder 1996; Frostbite 2014 §4.7.2:
 //   E = L pi sin^2(s) cos(t)   if cos^2(t) > sin^2(s), else
 //   E = L [(cos(t) acos(y) - x sin(t) sqrt(1 - y^2)) sin^2(s) + atan(sin(t) sqrt(1 - y^2) / x)],
@@ -19,8 +19,7 @@ vec3 shade(Surface s) {
   vec3 sum = vec3(0.0);
   for (int i = 0; i < MAX_LIGHTS; ++i) {
     if (i >= u_lightCount) break;
-    Light L = lightAt(i);
-    if (L.kind == LIGHT_SPHERE) sum += sphereLightExact(L, s.position, s.normal);
+    sum += sphereLightExact(lightAt(i), s.position, s.normal);
   }
   return sum;
 }

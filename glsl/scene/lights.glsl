@@ -1,86 +1,31 @@
-// The scene's lights (point, directional, sphere, disc) as uniform arrays set by the renderer,
-// and the shared light maths. C++ twin: src/scene/lights.cpp (same names; see lights.h).
+// The scene's lights as uniform arrays set by the renderer (C++: packLights() in
+// src/scene/lights.cpp), and the dispatch by kind. Each kind's functions are in
+// glsl/scene/lights/<name>.glsl (C++ twin: src/scene/lights/<name>.cpp, same names);
+// scene/light_kinds.glsl is generated from the kinds' list (src/scene/light_kinds.h).
 #include "common/constants.glsl"
 
-const int MAX_LIGHTS = 8;  // kMaxLights in src/scene/lights.h
-const int LIGHT_POINT = 0;
-const int LIGHT_DIRECTIONAL = 1;
-const int LIGHT_SPHERE = 2;
-const int LIGHT_DISC = 3;
+const int MAX_LIGHTS = 8;           // kMaxLights in src/scene/lights.h
+const int MAX_LIGHT_VERTICES = 8;   // kMaxLightVertices
+const int LIGHT_VERTEX_SLOTS = 64;  // MAX_LIGHTS * MAX_LIGHT_VERTICES
 
 uniform int u_lightCount;
 uniform int u_lightKind[MAX_LIGHTS];
 uniform vec3 u_lightPosition[MAX_LIGHTS];
-uniform vec3 u_lightDirection[MAX_LIGHTS];  // directional: towards the light; disc: normal (unit)
+uniform vec3 u_lightDirection[MAX_LIGHTS];  // directional: towards the light; disc, rect, polygon: normal (unit)
 uniform float u_lightRadius[MAX_LIGHTS];
-uniform vec3 u_lightEmission[MAX_LIGHTS];   // I (point), E (directional), L (sphere, disc)
+uniform vec3 u_lightEmission[MAX_LIGHTS];   // I (point), E (directional), L (area lights)
+uniform bool u_lightTwoSided[MAX_LIGHTS];
+uniform int u_lightVertexCount[MAX_LIGHTS];
+uniform vec3 u_lightVertex[LIGHT_VERTEX_SLOTS];  // light i's vertex k at i * MAX_LIGHT_VERTICES + k
 
-struct Light { int kind; vec3 position; vec3 direction; float radius; vec3 emission; };
+struct Light { int kind; vec3 position; vec3 direction; float radius; vec3 emission; bool twoSided; int vertexCount; int index; };
 
 Light lightAt(int i) {
-  return Light(u_lightKind[i], u_lightPosition[i], u_lightDirection[i], u_lightRadius[i], u_lightEmission[i]);
+  return Light(u_lightKind[i], u_lightPosition[i], u_lightDirection[i], u_lightRadius[i], u_lightEmission[i],
+               u_lightTwoSided[i], u_lightVertexCount[i], i);
 }
 
-// RTR 4th ed. §10.1 (sphere: E_L = pi r^2/d^2 L); Frostbite 2014 §4.7.2 (disc, facing form).
-vec3 lightCentreIrradiance(Light L, vec3 p, vec3 n, out vec3 l) {
-  if (L.kind == LIGHT_DIRECTIONAL) {
-    l = L.direction;
-    return L.emission;
-  }
-  vec3 toLight = L.position - p;
-  float d2 = dot(toLight, toLight);
-  l = d2 > 1e-20 ? toLight / sqrt(d2) : n;
-  float r2 = L.radius * L.radius;
-  if (L.kind == LIGHT_POINT) return d2 > 1e-20 ? L.emission / d2 : vec3(0.0);
-  if (L.kind == LIGHT_SPHERE) return PI * L.emission * (d2 > r2 ? r2 / d2 : (r2 > 0.0 ? 1.0 : 0.0));
-  if (L.kind == LIGHT_DISC)
-    return r2 > 0.0 ? PI * L.emission * (r2 / (r2 + d2)) * max(dot(L.direction, -l), 0.0) : vec3(0.0);
-  return vec3(0.0);
-}
+// Vertex k of light L (a polygon's vertices, a rect's corners, a tube's ends).
+vec3 lightVertex(Light L, int k) { return u_lightVertex[L.index * MAX_LIGHT_VERTICES + k]; }
 
-// atan(z) to about 1 ulp relative, for the sphere's terminator: Mesa's atan is a polynomial whose
-// slope at 0 is 0.99998 (2e-5 relative) and its acos is worse (2e-4 near 1); Snyder's form
-// cancels its terms there (E is O(eps^1.5) from O(eps^0.5) terms), which multiplies those
-// errors (up to 100% off where E < 1e-2 of its peak). Reduced to |z| <= tan(pi/8), then the
-// Taylor series to z^19 (remainder < 3e-9 |z|).
-float atanSeries(float z) {
-  float z2 = z * z;
-  float r = -1.0 / 19.0;
-  r = 1.0 / 17.0 + z2 * r;
-  r = -1.0 / 15.0 + z2 * r;
-  r = 1.0 / 13.0 + z2 * r;
-  r = -1.0 / 11.0 + z2 * r;
-  r = 1.0 / 9.0 + z2 * r;
-  r = -1.0 / 7.0 + z2 * r;
-  r = 1.0 / 5.0 + z2 * r;
-  r = -1.0 / 3.0 + z2 * r;
-  r = 1.0 + z2 * r;
-  return z * r;
-}
-float atanAccurate(float z) {
-  float a = abs(z);
-  float q = a > 1.0 ? 1.0 / a : a;
-  float t = q > 0.41421356 ? 0.25 * PI + atanSeries((q - 1.0) / (q + 1.0)) : atanSeries(q);
-  return sign(z) * (a > 1.0 ? 0.5 * PI - t : t);
-}
-// atan(y, x) for y >= 0 (an angle in [0, pi]), through atanAccurate.
-float atan2Accurate(float y, float x) {
-  if (x > 0.0) return atanAccurate(y / x);
-  if (x == 0.0) return 0.5 * PI;
-  return PI - atanAccurate(y / -x);
-}
-
-// Snyder 1996, "Area light sources for real-time graphics"; Frostbite 2014 §4.7.2 form.
-// acos(y) as atan(sqrt((1 - y)(1 + y)), y) and both atans through atanAccurate (see there).
-float sphereIrradianceExact(float sin2Sigma, float cosTheta) {
-  if (!(sin2Sigma > 0.0)) return 0.0;
-  if (sin2Sigma > 1.0) return PI;
-  if (sin2Sigma == 1.0) return PI * (1.0 + cosTheta) / 2.0;
-  if (cosTheta * cosTheta > sin2Sigma) return PI * sin2Sigma * max(cosTheta, 0.0);
-  float sinTheta = sqrt(max(1.0 - cosTheta * cosTheta, 0.0));
-  float x = max(sqrt(1.0 / sin2Sigma - 1.0), 1e-7);
-  float y = clamp(-x * cosTheta / sinTheta, -1.0, 1.0);
-  float q = sqrt((1.0 - y) * (1.0 + y));
-  float s = sinTheta * q;
-  return max((cosTheta * atan2Accurate(q, y) - x * s) * sin2Sigma + atanAccurate(s / x), 0.0);
-}
+#include "scene/light_kinds.glsl"

@@ -22,16 +22,29 @@ std::string vec(glm::vec3 v) {
 std::string lightsToml(const std::vector<Light>& lights) {
   std::ostringstream o;
   for (const Light& L : lights) {
+    const LightKindSpec& spec = lightKindSpec(L.kind);
     const float s = std::max({L.emission.r, L.emission.g, L.emission.b});
     const glm::vec3 color = s > 0 ? L.emission / s : glm::vec3(1.0f);
-    o << "[[lights]]\nkind = \"" << lightKindName(L.kind) << "\"\n";
-    if (L.kind == LightKind::Directional) o << "direction = " << vec(L.direction) << "\n";
-    else o << "position = " << vec(L.position) << "\n";
-    if (L.kind == LightKind::Sphere || L.kind == LightKind::Disc) o << "radius = " << L.radius << "\n";
-    if (L.kind == LightKind::Disc) o << "normal = " << vec(L.direction) << "\n";
+    o << "[[lights]]\nkind = \"" << spec.name << "\"\n";
+    // Each parameter as the config reads it (config/config.cpp: readLight).
+    for (const LightParam& p : spec.params) {
+      o << p.name << " = ";
+      switch (p.type) {
+        case LightParam::Type::Point:
+        case LightParam::Type::Vector:
+        case LightParam::Type::Direction: o << vec(L.*p.vec); break;
+        case LightParam::Type::Length: o << L.*p.real; break;
+        case LightParam::Type::Flag: o << (L.*p.flag ? "true" : "false"); break;
+        case LightParam::Type::Points:
+          o << "[";
+          for (size_t i = 0; i < L.vertices.size(); ++i) o << (i ? ", " : "") << vec(L.vertices[i]);
+          o << "]";
+          break;
+      }
+      o << "\n";
+    }
     o << "color = " << vec(color) << "\n";
-    o << (L.kind == LightKind::Point ? "intensity" : L.kind == LightKind::Directional ? "irradiance" : "radiance") << " = "
-      << s << "\n";
+    o << spec.strength.key << " = " << s << "\n";
   }
   return o.str();
 }
@@ -82,7 +95,7 @@ void moveOnArc(Light& L, glm::vec3 p, glm::vec3 n, float deltaDeg) {
   if (glm::length(h) < 1e-6f * d) h = std::abs(n.x) < 0.9f ? glm::vec3(1, 0, 0) - n.x * n : glm::vec3(0, 0, 1) - n.z * n;
   h = glm::normalize(h);
   const float theta = glm::radians(std::clamp(arcPlace(L, p, n).thetaDeg + deltaDeg, 0.0f, 180.0f));
-  L.position = p + d * (std::cos(theta) * n + std::sin(theta) * h);
+  moveLight(L, p + d * (std::cos(theta) * n + std::sin(theta) * h) - L.position);  // every point of it along
 }
 
 }  // namespace shadelab::classroom

@@ -3,6 +3,8 @@
 // seed's E = pi r^2/d^2 L cos(theta) breaks; saved into the config only on request.
 #include <imgui.h>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -38,10 +40,51 @@ void ViewApp::dragSelectedLight(float dxPixels, float dyPixels) {
   const CameraFrame f = cameraFrame(cam, state_.width, state_.height);
   // One pixel at the light's depth (the views are shown about one to one).
   const float metresPerPixel = glm::length(L.position - f.origin) * 2.0f * f.tanHalfFov / float(state_.height);
-  L.position += metresPerPixel * (dxPixels * f.right - dyPixels * f.up);
+  moveLight(L, metresPerPixel * (dxPixels * f.right - dyPixels * f.up));
   lightsEdited_ = true;
   state_.changed(false);
 }
+
+namespace {
+using Type = LightParam::Type;
+bool hasType(const LightKindSpec& k, std::initializer_list<Type> types) {
+  for (const LightParam& p : k.params)
+    if (std::find(types.begin(), types.end(), p.type) != types.end()) return true;
+  return false;
+}
+
+// One control per parameter of the light's kind (scene/lights.h: LightParam), with its unit and
+// help; the centre (the position) is moved as a whole by the caller's "centre" control.
+bool paramControls(Light& L) {
+  bool changed = false;
+  for (const LightParam& p : lightKindSpec(L.kind).params) {
+    const std::string label = std::string(p.name) + (*p.unit() ? std::string(" (") + p.unit() + ")" : "");
+    switch (p.type) {
+      case Type::Point:
+        if (p.vec == &Light::position) continue;
+        changed |= ImGui::DragFloat3(label.c_str(), &(L.*p.vec).x, 0.02f, -50, 50, "%.3f");
+        break;
+      case Type::Vector: changed |= ImGui::DragFloat3(label.c_str(), &(L.*p.vec).x, 0.01f, -10, 10, "%.3f"); break;
+      case Type::Direction: {
+        glm::vec3 d = L.*p.vec;
+        if (ImGui::DragFloat3(label.c_str(), &d.x, 0.01f, -1, 1, "%.3f") && glm::length(d) > 1e-4f)
+          L.*p.vec = glm::normalize(d), changed = true;
+        break;
+      }
+      case Type::Length:
+        changed |= ImGui::DragFloat(label.c_str(), &(L.*p.real), 0.005f, float(p.min), std::min(float(p.max), 10.0f), "%.3f",
+                                    ImGuiSliderFlags_AlwaysClamp);
+        break;
+      case Type::Flag: changed |= ImGui::Checkbox(label.c_str(), &(L.*p.flag)); break;
+      case Type::Points:
+        ImGui::Text("%s: %zu points (move, turn and resize it below)", p.name, L.vertices.size());
+        break;
+    }
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", p.help);
+  }
+  return changed;
+}
+}  // namespace
 
 void ViewApp::panelLights() {
   if (!ImGui::CollapsingHeader("lights", ImGuiTreeNodeFlags_DefaultOpen)) return;
@@ -55,47 +98,68 @@ void ViewApp::panelLights() {
     if (ImGui::Selectable(name, selectedLight_ == i, 0, ImVec2(80, 0))) selectedLight_ = i;
   }
   if (lights.size() < size_t(kMaxLights)) {
-    if (ImGui::Button("add sphere")) {
-      Light L;
-      L.kind = LightKind::Sphere, L.position = {1.5f, 1.5f, 1.0f}, L.radius = 0.3f, L.emission = glm::vec3(8.0f);
-      lights.push_back(L), selectedLight_ = int(lights.size()) - 1, changed = true;
-    }
-    ImGui::SameLine();
-    if (ImGui::Button("add disc")) {
-      Light L;
-      L.kind = LightKind::Disc, L.position = {0.0f, 2.0f, 0.5f}, L.radius = 0.4f, L.direction = {0, -1, 0};
-      L.emission = glm::vec3(4.0f);
-      lights.push_back(L), selectedLight_ = int(lights.size()) - 1, changed = true;
+    ImGui::TextUnformatted("add:");
+    for (const LightKindSpec* k : lightKinds()) {
+      ImGui::SameLine();
+      if (ImGui::SmallButton(k->name)) {
+        lights.push_back(exampleLight(k->kind)), selectedLight_ = int(lights.size()) - 1, changed = true;
+      }
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", k->summary);
     }
   }
   if (selectedLight_ >= 0 && selectedLight_ < int(lights.size())) {
     Light& L = lights[size_t(selectedLight_)];
-    ImGui::SameLine();
+    const Light before = L;
     if (ImGui::Button("remove")) {
       lights.erase(lights.begin() + selectedLight_);
       selectedLight_ = std::min(selectedLight_, int(lights.size()) - 1);
       changed = true;
     } else {
-      int kind = int(L.kind);
-      if (ImGui::Combo("kind", &kind, "point\0directional\0sphere\0disc\0")) L.kind = LightKind(kind), changed = true;
-      if (L.kind == LightKind::Directional) {
-        glm::vec3 d = L.direction;
-        if (ImGui::DragFloat3("direction (to light)", &d.x, 0.01f, -1, 1, "%.3f") && glm::length(d) > 1e-4f)
-          L.direction = glm::normalize(d), changed = true;
-      } else {
-        changed |= ImGui::DragFloat3("position (m)", &L.position.x, 0.02f, -50, 50, "%.3f");
+      const LightKindSpec& spec = lightKindSpec(L.kind);
+      ImGui::SameLine();
+      ImGui::TextDisabled("%s", spec.summary);
+      bool edited = false;
+      if (hasType(spec, {Type::Point, Type::Points})) {
+        glm::vec3 c = L.position;
+        if (ImGui::DragFloat3("centre (m)", &c.x, 0.02f, -50, 50, "%.3f")) moveLight(L, c - L.position), edited = true;
       }
-      if (L.kind == LightKind::Sphere || L.kind == LightKind::Disc)
-        changed |= ImGui::DragFloat("radius (m)", &L.radius, 0.005f, 0.0f, 10.0f, "%.3f", ImGuiSliderFlags_AlwaysClamp);
-      if (L.kind == LightKind::Disc) {
-        glm::vec3 d = L.direction;
-        if (ImGui::DragFloat3("normal (lit side)", &d.x, 0.01f, -1, 1, "%.3f") && glm::length(d) > 1e-4f)
-          L.direction = glm::normalize(d), changed = true;
+      edited |= paramControls(L);
+      if (hasType(spec, {Type::Vector, Type::Direction, Type::Points})) {
+        const glm::vec3 up(0, 1, 0);
+        const glm::vec3 side = glm::length(glm::cross(up, L.direction)) > 1e-3f ? glm::normalize(glm::cross(up, L.direction))
+                                                                                 : glm::vec3(1, 0, 0);
+        auto turn = [&](glm::vec3 axis, float deg) {
+          rotateLight(L, glm::mat3(glm::rotate(glm::mat4(1.0f), glm::radians(deg), axis)));
+          edited = true;
+        };
+        ImGui::TextUnformatted("turn:");
+        ImGui::SameLine();
+        if (ImGui::SmallButton("yaw -15")) turn(up, -15);
+        ImGui::SameLine();
+        if (ImGui::SmallButton("yaw +15")) turn(up, 15);
+        ImGui::SameLine();
+        if (ImGui::SmallButton("tilt -15")) turn(side, -15);
+        ImGui::SameLine();
+        if (ImGui::SmallButton("tilt +15")) turn(side, 15);
       }
-      const char* unit = L.kind == LightKind::Point ? "intensity (W/sr)" : L.kind == LightKind::Directional ? "irradiance (W/m^2)" : "radiance (W/(m^2 sr))";
-      if (ImGui::DragFloat3(unit, &L.emission.x, 0.05f, 0.0f, 1e6f, "%.3g", ImGuiSliderFlags_AlwaysClamp)) changed = true;
+      if (hasType(spec, {Type::Length, Type::Vector, Type::Points})) {
+        ImGui::TextUnformatted("size:");
+        ImGui::SameLine();
+        if (ImGui::SmallButton("x0.9")) scaleLight(L, 0.9f), edited = true;
+        ImGui::SameLine();
+        if (ImGui::SmallButton("x1.1")) scaleLight(L, 1.1f), edited = true;
+      }
+      const std::string unit = std::string(spec.strength.key) + " (" + spec.strength.unit + ")";
+      edited |= ImGui::DragFloat3(unit.c_str(), &L.emission.x, 0.05f, 0.0f, 1e6f, "%.3g", ImGuiSliderFlags_AlwaysClamp);
+      if (edited) {
+        deriveLight(L);
+        // An edit the kind refuses (scene/lights.h: checkLight) is undone, and said why.
+        if (const std::string why = checkLight(L); !why.empty()) L = before, lightEditError_ = why;
+        else changed = true, lightEditError_.clear();
+      }
+      if (!lightEditError_.empty()) ImGui::TextColored(ImVec4(1.0f, 0.4f, 0.4f, 1.0f), "not applied: %s", lightEditError_.c_str());
       // The seed against the exact irradiance at the object's top, for this light alone.
-      if (L.kind == LightKind::Sphere) {
+      if (L.kind != LightKind::Directional) {
         glm::vec3 p, n, l;
         arcPoint(state_, p, n);
         const ArcPlace a = arcPlace(L, p, n);
@@ -105,9 +169,9 @@ void ViewApp::panelLights() {
         const double exact = referenceIrradiance(one, glm::dvec3(p), glm::dvec3(n), GaussLegendre(kReferenceOrder)).g;
         ImGui::Text("at the top: theta %.1f deg, d %.2f m", a.thetaDeg, a.distance);
         if (exact > 0)
-          ImGui::Text("E seed %.4g, exact %.4g: %+.1f%%", seed, exact, 100.0 * (seed - exact) / exact);
+          ImGui::Text("E as at its centre %.4g, exact %.4g: %+.1f%%", seed, exact, 100.0 * (seed - exact) / exact);
         else
-          ImGui::Text("E seed %.4g, exact 0 (below the horizon)", seed);
+          ImGui::Text("E as at its centre %.4g, exact 0 (below the horizon)", seed);
         ImGui::TextDisabled(", / .: move it along its arc (5 deg); right drag: move it");
       }
     }

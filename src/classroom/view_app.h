@@ -120,6 +120,7 @@ class ViewApp {
   bool screenshotRequested_ = false;
   int selectedLight_ = 0;       // the light the panel, the arc keys and right drag move
   bool lightsEdited_ = false;   // edits not yet saved into the config
+  std::string lightEditError_;  // why the last light edit was refused (checkLight)
 };
 
 }  // namespace shadelab::classroom

@@ -252,7 +252,7 @@ int cmdEval(const SceneFlags& f, const std::string& normal, const std::string& v
   RenderJob job = jobFor(c, t, env);
   const Precomputed pre = precomputeFor(job);
   // A visualisation (sh-basis) reports its signed value, not the colour it shows.
-  const CpuShader shade = (t.value ? t.value : t.cpu)(ShadeInputs{job.params, pre, env, job.lights});
+  const CpuShader shade = (t.value ? t.value : t.cpu)(ShadeInputs{job.params, pre, env, shadedLights(job)});
   json results = json::array();
   for (const glm::vec3& n : normals) {
     Surface s{};
@@ -277,6 +277,65 @@ int cmdEval(const SceneFlags& f, const std::string& normal, const std::string& v
 }
 
 // ------------------------------------------------------------------------------ list
+const char* lightParamTypeName(LightParam::Type t) {
+  switch (t) {
+    case LightParam::Type::Point: return "point";
+    case LightParam::Type::Vector: return "vector";
+    case LightParam::Type::Direction: return "direction";
+    case LightParam::Type::Length: return "length";
+    case LightParam::Type::Flag: return "flag";
+    case LightParam::Type::Points: return "points";
+  }
+  return "?";
+}
+
+std::string lightParamRange(const LightParam& p) {
+  char b[96];
+  switch (p.type) {
+    case LightParam::Type::Point: return "|x|, |y|, |z| <= 1e4 m";
+    case LightParam::Type::Vector: std::snprintf(b, sizeof b, "length %g to %g m", p.min, p.max); return b;
+    case LightParam::Type::Direction: return "non-zero, normalised";
+    case LightParam::Type::Length: std::snprintf(b, sizeof b, "%g to %g m", p.min, p.max); return b;
+    case LightParam::Type::Flag: return "true | false (optional)";
+    case LightParam::Type::Points: std::snprintf(b, sizeof b, "%g to %g points", p.min, p.max); return b;
+  }
+  return "";
+}
+
+// The light kinds (scene/light_kinds.h) as the config takes them, or the GLSL generated from them.
+int cmdListLights(bool asJson, bool glsl) {
+  if (glsl) {
+    std::cout << lightKindsGlsl();
+    return 0;
+  }
+  if (asJson) {
+    json all = json::array();
+    for (const LightKindSpec* k : lightKinds()) {
+      json ps = json::array();
+      for (const LightParam& p : k->params)
+        ps.push_back({{"name", p.name}, {"type", lightParamTypeName(p.type)}, {"range", lightParamRange(p)},
+                      {"unit", p.unit()}, {"required", p.required}, {"help", p.help}});
+      all.push_back({{"kind", k->name}, {"summary", k->summary},
+                     {"strength", {{"key", k->strength.key}, {"unit", k->strength.unit}, {"meaning", k->strength.meaning}}},
+                     {"parameters", ps}, {"glsl", std::string("glsl/") + k->glsl}, {"drawn", k->intersect != nullptr},
+                     {"exact_irradiance", k->exactIrradiance != nullptr}});
+    }
+    std::cout << all.dump(2) << "\n";
+    return 0;
+  }
+  for (const LightKindSpec* k : lightKinds()) {
+    std::printf("%-12s %s\n", k->name, k->summary);
+    for (const LightParam& p : k->params)
+      std::printf("  %-12s %-9s %-26s %s\n", p.name, lightParamTypeName(p.type), lightParamRange(p).c_str(), p.help);
+    std::printf("  %-12s %-9s %-26s colour x strength (%s)\n", "color", "rgb", "[0, 1] per channel", k->strength.key);
+    std::printf("  %-12s %-9s %-26s %s\n", k->strength.key, "number", (std::string("0 to 1e6 ") + k->strength.unit).c_str(),
+                k->strength.meaning);
+    std::printf("  %-12s glsl/%s%s%s\n", "twins", k->glsl, k->intersect ? ", drawn" : "",
+                k->exactIrradiance ? ", exact irradiance" : "");
+  }
+  return 0;
+}
+
 int cmdList(bool asJson) {
   if (asJson) {
     json all = json::array();
@@ -356,10 +415,12 @@ int run(int argc, char** argv) {
   eval->add_flag("--json", evalJson, "print JSON");
   subs.push_back({eval, [&] { return cmdEval(ef, normal, view, dirs, evalJson); }});
 
-  bool listJson = false;
-  auto* list = app.add_subcommand("list", "list the technique registry");
+  bool listJson = false, listLights = false, listGlsl = false;
+  auto* list = app.add_subcommand("list", "list the technique registry (--lights: the light kinds)");
   list->add_flag("--json", listJson, "print JSON");
-  subs.push_back({list, [&] { return cmdList(listJson); }});
+  list->add_flag("--lights", listLights, "the light kinds a config's [[lights]] take, with their parameters");
+  list->add_flag("--glsl", listGlsl, "with --lights: the GLSL generated from them (scene/light_kinds.glsl)")->needs("--lights");
+  subs.push_back({list, [&] { return listLights ? cmdListLights(listJson, listGlsl) : cmdList(listJson); }});
   addShCommand(app, subs);
 
   addMapCommands(app, subs);

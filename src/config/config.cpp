@@ -177,49 +177,74 @@ void readObject(const toml::table* t, const std::string& name, SceneObject& o) {
   if (auto n = t->get("minor_radius")) o.minorRadius = float(numberIn(*n, p + "minor_radius", 1e-3, 1e3, "m"));
 }
 
-// One [[lights]] table: the keys its kind uses, each checked.
+// One [[lights]] table, read by its kind's description (scene/lights.h: LightKindSpec): the
+// keys its parameters name, each checked by its type and range, then the kind's own check.
 Light readLight(const toml::table& t, const std::string& p) {
+  const std::string table = p.substr(0, p.size() - 1);
   const toml::node* kindNode = t.get("kind");
-  if (!kindNode) fail(t, p.substr(0, p.size() - 1), "needs kind = \"point\" | \"directional\" | \"sphere\" | \"disc\"");
-  Light L;
-  try { L.kind = parseLightKind(stringOf(*kindNode, p + "kind")); }
+  if (!kindNode) fail(t, table, "needs kind = one of " + lightKindNames());
+  LightKind kind;
+  try { kind = parseLightKind(stringOf(*kindNode, p + "kind")); }
   catch (const Error& e) { fail(*kindNode, p + "kind", std::string(": ") + e.what()); }
-  // Strength key and unit by kind: point intensity, directional irradiance, area radiance.
-  const bool area = L.kind == LightKind::Sphere || L.kind == LightKind::Disc;
-  const std::string strength = L.kind == LightKind::Point ? "intensity" : L.kind == LightKind::Directional ? "irradiance" : "radiance";
-  const std::string unit = L.kind == LightKind::Point ? "W/sr" : L.kind == LightKind::Directional ? "W/m^2" : "W/(m^2 sr)";
-  std::set<std::string> keys{"kind", "color", strength};
-  if (L.kind == LightKind::Directional) keys.insert("direction");
-  else keys.insert("position");
-  if (area) keys.insert("radius");
-  if (L.kind == LightKind::Disc) keys.insert("normal");
+  const LightKindSpec& spec = lightKindSpec(kind);
+  Light L = spec.example;
+  L.kind = kind;
+  std::set<std::string> keys{"kind", "color", spec.strength.key};
+  for (const LightParam& q : spec.params) keys.insert(q.name);
   onlyKeys(t, p, keys);
-  for (const char* required : {"position", "direction", "radius", "normal"})
-    if (keys.count(required) && !t.get(required))
-      fail(t, p.substr(0, p.size() - 1), std::string("(a ") + lightKindName(L.kind) + " light) needs " + required);
-  auto finiteVec = [&](const char* key) {
-    const toml::node& n = *t.get(key);
-    return vec3Of(n, p + key);
-  };
-  auto unitVec = [&](const char* key) {
-    const glm::vec3 v = finiteVec(key);
-    glm::vec3 d;
-    if (!limits::normalizeDirection(v, d) || glm::length(glm::dvec3(v)) < 1e-6)
-      fail(*t.get(key), p + key, "must be a non-zero vector (it is normalised for you)");
-    return d;
-  };
-  if (t.get("position")) L.position = positionOf(*t.get("position"), p + "position");
-  if (t.get("direction")) L.direction = unitVec("direction");
-  if (t.get("normal")) L.direction = unitVec("normal");
-  if (t.get("radius")) L.radius = float(numberIn(*t.get("radius"), p + "radius", 0, 1e3, "m"));
+  for (const LightParam& q : spec.params) {
+    const toml::node* n = t.get(q.name);
+    if (!n) {
+      if (q.required) fail(t, table, std::string("(a ") + spec.name + " light) needs " + q.name);
+      continue;
+    }
+    const std::string key = p + q.name;
+    switch (q.type) {
+      case LightParam::Type::Point: L.*q.vec = positionOf(*n, key); break;
+      case LightParam::Type::Vector: {
+        const glm::vec3 v = vec3Of(*n, key);
+        const double len = glm::length(glm::dvec3(v));
+        if (!(len >= q.min && len <= q.max)) {
+          std::ostringstream os;
+          os << "has length " << len << ": it must lie in [" << q.min << ", " << q.max << "] m";
+          fail(*n, key, os.str());
+        }
+        L.*q.vec = v;
+        break;
+      }
+      case LightParam::Type::Direction: {
+        const glm::vec3 v = vec3Of(*n, key);
+        glm::vec3 d;
+        if (!limits::normalizeDirection(v, d) || glm::length(glm::dvec3(v)) < 1e-6)
+          fail(*n, key, "must be a non-zero vector (it is normalised for you)");
+        L.*q.vec = d;
+        break;
+      }
+      case LightParam::Type::Length: L.*q.real = float(numberIn(*n, key, q.min, q.max, "m")); break;
+      case LightParam::Type::Flag: L.*q.flag = boolOf(*n, key); break;
+      case LightParam::Type::Points: {
+        const toml::array* a = n->as_array();
+        if (!a) fail(*n, key, "must be an array of points, like [[0, 1, 0], [1, 1, 0], [0, 1, 1]]");
+        if (double(a->size()) < q.min || double(a->size()) > q.max)
+          fail(*n, key, "has " + std::to_string(a->size()) + " points: it needs " + std::to_string(int(q.min)) + " to " +
+                            std::to_string(int(q.max)));
+        L.vertices.clear();
+        for (size_t i = 0; i < a->size(); ++i) L.vertices.push_back(positionOf(*a->get(i), key + "[" + std::to_string(i) + "]"));
+        break;
+      }
+    }
+  }
   glm::vec3 color(1.0f);
   if (auto n = t.get("color")) {
-    color = finiteVec("color");
+    color = vec3Of(*n, p + "color");
     for (int c = 0; c < 3; ++c)
       if (color[c] < 0.0f || color[c] > 1.0f) fail(*n, p + "color", "must lie in [0, 1] per channel (the strength key scales it)");
   }
-  const float s = t.get(strength) ? float(numberIn(*t.get(strength), p + strength, 0, 1e6, unit)) : 1.0f;
+  const toml::node* strength = t.get(spec.strength.key);
+  const float s = strength ? float(numberIn(*strength, p + spec.strength.key, 0, 1e6, spec.strength.unit)) : 1.0f;
   L.emission = color * s;
+  deriveLight(L);
+  if (const std::string why = checkLight(L); !why.empty()) fail(t, table, std::string("(a ") + spec.name + " light): " + why);
   return L;
 }
 

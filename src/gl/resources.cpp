@@ -130,6 +130,12 @@ void setUniform(int loc, const glm::mat3& m) { if (loc >= 0) glUniformMatrix3fv(
 void setUniform(int loc, const std::vector<glm::vec3>& v) {
   if (loc >= 0 && !v.empty()) glUniform3fv(loc, GLsizei(v.size()), &v[0].x);
 }
+void setUniform(int loc, const std::vector<float>& v) {
+  if (loc >= 0 && !v.empty()) glUniform1fv(loc, GLsizei(v.size()), v.data());
+}
+void setUniform(int loc, const std::vector<int>& v) {
+  if (loc >= 0 && !v.empty()) glUniform1iv(loc, GLsizei(v.size()), v.data());
+}
 void setUniform(int loc, const ParamValue& v) {
   if (auto f = std::get_if<float>(&v)) setUniform(loc, *f);
   else if (auto i = std::get_if<int>(&v)) setUniform(loc, *i);

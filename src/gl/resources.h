@@ -71,6 +71,8 @@ void setUniform(int location, glm::vec2 v);
 void setUniform(int location, glm::vec3 v);
 void setUniform(int location, const glm::mat3& m);
 void setUniform(int location, const std::vector<glm::vec3>& v);  // a vec3 array from element 0
+void setUniform(int location, const std::vector<float>& v);      // a float array from element 0
+void setUniform(int location, const std::vector<int>& v);        // an int (or bool) array from element 0
 void useProgram(unsigned id);
 void finish();  // glFinish: the frame is done when this returns
 

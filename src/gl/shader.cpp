@@ -17,11 +17,16 @@ ShaderLoader::ShaderLoader(std::string root) : root_(std::move(root)) {}
 
 std::string ShaderLoader::readFile(const std::string& path) const {
   if (auto it = overrides_.find(path); it != overrides_.end()) return it->second;
+  if (auto it = generated_.find(path); it != generated_.end()) return it->second;
   std::ifstream in(fs::path(root_) / path, std::ios::binary);
   if (!in) throw Error((fs::path(root_) / path).string() + ": cannot open shader file");
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+bool ShaderLoader::exists(const std::string& path) const {
+  return overrides_.count(path) || generated_.count(path) || fs::exists(fs::path(root_) / path);
 }
 
 static std::string versionHeader(Api api) {
@@ -78,14 +83,14 @@ void ShaderLoader::expand(const std::string& path, std::vector<std::string>& sta
     }
     // Relative to the including file first, then to the glsl/ root.
     const std::string local = (fs::path(path).parent_path() / inc).lexically_normal().string();
-    const bool localExists = overrides_.count(local) || fs::exists(fs::path(root_) / local);
+    const bool localExists = exists(local);
     const std::string target = localExists ? local : fs::path(inc).lexically_normal().string();
     if (std::find(stack.begin(), stack.end(), target) != stack.end()) {
       std::string cycle;
       for (const std::string& s : stack) cycle += s + " -> ";
       throw Error(where + ": include cycle: " + cycle + target);
     }
-    if (!overrides_.count(target) && !fs::exists(fs::path(root_) / target))
+    if (!exists(target))
       throw Error(where + ": cannot find include \"" + inc + "\"");
     if (std::find(done.begin(), done.end(), target) == done.end()) expand(target, stack, done, out);
     out.text += lineDirective(index, lineNo + 1);

@@ -24,6 +24,9 @@ class ShaderLoader {
   // Replaces a file's text without touching the disk (tests use it to break a shader).
   void setOverride(const std::string& path, std::string text) { overrides_[path] = std::move(text); }
   void clearOverrides() { overrides_.clear(); }
+  // A file made by the program rather than read from glsl/ (a list generated from a C++ table);
+  // an override still replaces it, clearOverrides() leaves it.
+  void setGenerated(const std::string& path, std::string text) { generated_[path] = std::move(text); }
   // Throws Error "file:line: ..." for a missing file, missing include or include cycle.
   ShaderSource load(const std::string& path, Api api) const;
   std::string readFile(const std::string& path) const;  // root-relative, overrides applied
@@ -31,7 +34,8 @@ class ShaderLoader {
   void expand(const std::string& path, std::vector<std::string>& stack, std::vector<std::string>& done,
               ShaderSource& out) const;
   std::string root_;
-  std::map<std::string, std::string> aliases_, overrides_;
+  bool exists(const std::string& path) const;  // an override, a generated file or a file on disk
+  std::map<std::string, std::string> aliases_, overrides_, generated_;
 };
 
 // Rewrites a driver log's "N:LINE(COL)" (Mesa) or "N(LINE)" (NVIDIA) to "file:LINE:COL".

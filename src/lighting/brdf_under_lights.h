@@ -23,12 +23,12 @@ struct RefContext {
 };
 }  // namespace brdf_detail
 
-// The reference of every irradiance technique under the scene's lights: E integrated over each
-// light's visible solid angle (sphereOnly: over the sphere lights only).
-inline CpuShader lightIrradianceReference(const ShadeInputs& in, bool sphereOnly = false) {
+// The reference of every irradiance technique under the lights it shades (Technique::lights):
+// E integrated over each light's visible solid angle.
+inline CpuShader lightIrradianceReference(const ShadeInputs& in) {
   const std::vector<Light> lights(in.lights.begin(), in.lights.end());
   const GaussLegendre rule(kReferenceOrder * std::max(in.referenceQuality, 1));
-  return [=](const Surface& s) { return glm::vec3(referenceIrradiance(lights, s.position, s.normal, rule, sphereOnly)); };
+  return [=](const Surface& s) { return glm::vec3(referenceIrradiance(lights, s.position, s.normal, rule)); };
 }
 
 // Lobe: a type with `template <class V, class S> static V eval(V n, V v, V l, V albedo,

@@ -1,11 +1,12 @@
 // Sphere lights, exact: the irradiance of each sphere's visible cap, clipped by the horizon,
-// in closed form; the other kinds of light are not drawn by this technique.
+// in closed form; it shades the sphere lights only (its registry row).
 // GLSL twin: glsl/lighting/sphere_light_exact.glsl. Its reference is the quadrature over the
 // cap (tests/test_lights.cpp holds the two to 1e-5).
 #include <cmath>
 
 #include "core/conventions.h"
 #include "lighting/brdf_under_lights.h"
+#include "scene/lights/sphere.h"
 #include "technique/technique.h"
 
 namespace shadelab::twin::sphere_light_exact {
@@ -27,13 +28,12 @@ CpuShader cpuTwin(const ShadeInputs& in) {
   const std::vector<Light> lights(in.lights.begin(), in.lights.end());
   return [=](const Surface& s) {
     glm::vec3 sum(0.0f);
-    for (const Light& L : lights)
-      if (L.kind == LightKind::Sphere) sum += sphereLightExact(L, s.position, s.normal);
+    for (const Light& L : lights) sum += sphereLightExact(L, s.position, s.normal);
     return sum;
   };
 }
 
 // Exact by another route: the irradiance integrated over each sphere's visible cap.
-CpuShader reference(const ShadeInputs& in) { return lightIrradianceReference(in, /*sphereOnly=*/true); }
+CpuShader reference(const ShadeInputs& in) { return lightIrradianceReference(in); }
 
 }  // namespace shadelab::twin::sphere_light_exact

@@ -1,6 +1,6 @@
 // Sphere lights by the seed's formula: each sphere as at its centre, E_L = pi (r^2/d^2) L
-// (r^2/d^2 capped at 1 on or inside the sphere), times the clamped cosine; the other kinds of
-// light are not drawn by this technique. GLSL twin: glsl/lighting/sphere_light_seed.glsl.
+// (r^2/d^2 capped at 1 on or inside the sphere), times the clamped cosine; it shades the sphere
+// lights only (its registry row). GLSL twin: glsl/lighting/sphere_light_seed.glsl.
 // Where the sphere dips below the horizon it is wrong (too dark above the terminator, no light
 // past it): compare it with sphere-light-exact or its reference.
 #include <cmath>
@@ -24,13 +24,12 @@ CpuShader cpuTwin(const ShadeInputs& in) {
   const std::vector<Light> lights(in.lights.begin(), in.lights.end());
   return [=](const Surface& s) {
     glm::vec3 sum(0.0f);
-    for (const Light& L : lights)
-      if (L.kind == LightKind::Sphere) sum += sphereLightSeed(L, s.position, s.normal);
+    for (const Light& L : lights) sum += sphereLightSeed(L, s.position, s.normal);
     return sum;
   };
 }
 
 // Exact: the irradiance integrated over each sphere's visible cap.
-CpuShader reference(const ShadeInputs& in) { return lightIrradianceReference(in, /*sphereOnly=*/true); }
+CpuShader reference(const ShadeInputs& in) { return lightIrradianceReference(in); }
 
 }  // namespace shadelab::twin::sphere_light_seed

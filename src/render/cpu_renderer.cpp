@@ -3,7 +3,6 @@
 #include "core/error.h"
 #include "render/cpu_renderer.h"
 #include "render/job.h"
-#include "scene/light_shapes.h"
 
 namespace shadelab {
 
@@ -28,9 +27,10 @@ Image renderCpu(const RenderJob& job, const Precomputed& pre, bool reference) {
   const Technique& t = *job.technique;
   if (reference && !t.reference) throw Error("technique '" + t.name + "' is exact: it has no separate reference");
   const CameraFrame f = cameraFrame(job.camera, job.width, job.height);
-  const CpuShader shade = (reference ? t.reference : t.cpu)(ShadeInputs{job.params, pre, *job.env, job.lights, job.referenceQuality});
+  const std::vector<Light> lights = shadedLights(job);
+  const CpuShader shade = (reference ? t.reference : t.cpu)(ShadeInputs{job.params, pre, *job.env, lights, job.referenceQuality});
   const float toRadiance = quantityToRadiance(t.quantity);
-  const std::span<const Light> drawn = job.drawLights ? std::span<const Light>(job.lights) : std::span<const Light>();
+  const std::span<const Light> drawn = job.drawLights ? std::span<const Light>(lights) : std::span<const Light>();
   Image img(job.width, job.height);
   // A small frame of a twin (a 64x36 preview: ~1 ms on one core) is done before a second
   // thread would start: on a loaded machine the team's start and its spinning barrier cost
@@ -47,11 +47,12 @@ CpuFrame::CpuFrame(const RenderJob& job, const Precomputed& pre, bool reference)
     : job_(job), frame_(cameraFrame(job.camera, job.width, job.height)), toRadiance_(quantityToRadiance(job.technique->quantity)) {
   const Technique& t = *job.technique;
   if (reference && !t.reference) throw Error("technique '" + t.name + "' is exact: it has no separate reference");
-  shade_ = (reference ? t.reference : t.cpu)(ShadeInputs{job.params, pre, *job.env, job.lights, job.referenceQuality});
+  lights_ = shadedLights(job);
+  shade_ = (reference ? t.reference : t.cpu)(ShadeInputs{job.params, pre, *job.env, lights_, job.referenceQuality});
 }
 
 glm::vec3 CpuFrame::pixel(int x, int y) const {
-  const std::span<const Light> drawn = job_.drawLights ? std::span<const Light>(job_.lights) : std::span<const Light>();
+  const std::span<const Light> drawn = job_.drawLights ? std::span<const Light>(lights_) : std::span<const Light>();
   return renderPixel(frame_, job_.object, *job_.env, shade_, toRadiance_, glm::vec2(x + 0.5f, y + 0.5f), drawn);
 }
 

@@ -21,6 +21,7 @@ class CpuFrame {
  private:
   const RenderJob& job_;
   CameraFrame frame_;
+  std::vector<Light> lights_;  // shadedLights(job_)
   CpuShader shade_;
   float toRadiance_;
 };

@@ -11,6 +11,8 @@ Precomputed precomputeFor(const RenderJob& job) {
   return job.technique->prepare(*job.env, job.params);
 }
 
+std::vector<Light> shadedLights(const RenderJob& job) { return job.technique->lights.filter(job.lights); }
+
 Image renderOn(const std::string& backend, const RenderJob& job) {
   const Precomputed pre = precomputeFor(job);
   if (backend == "cpu" || backend == "reference") return renderCpu(job, pre, backend == "reference");

@@ -23,8 +23,12 @@ struct RenderJob {
   const Environment* env = nullptr;
   std::vector<Light> lights = defaultLightRig();  // at most kMaxLights; the config's [[lights]]
   int referenceQuality = 1;  // passed to the reference (ShadeInputs::referenceQuality)
-  bool drawLights = false;   // draw the sphere and disc lights as emissive shapes (scene/light_shapes.h)
+  bool drawLights = false;   // draw the shaded lights as emissive shapes (nearestLightSurface)
 };
+
+// The job's lights that its technique shades (Technique::lights): what both render paths shade,
+// integrate in the reference and draw.
+std::vector<Light> shadedLights(const RenderJob& job);
 
 // Runs the technique's precompute step (empty when it has none).
 Precomputed precomputeFor(const RenderJob& job);

@@ -12,11 +12,12 @@ std::string defaultGlslRoot() {
 
 
 GlRenderer::GlRenderer(const std::string& backend, const std::string& glslRoot)
-    : ownedContext_(gl::createContext(backend)), context_(ownedContext_.get()), loader_(glslRoot) {
+    : ownedContext_(gl::createContext(backend)), context_(ownedContext_.get()), loader_(labShaderLoader(glslRoot)) {
   triangle_ = std::make_unique<gl::FullscreenTriangle>();
 }
 
-GlRenderer::GlRenderer(gl::Context& context, const std::string& glslRoot) : context_(&context), loader_(glslRoot) {
+GlRenderer::GlRenderer(gl::Context& context, const std::string& glslRoot)
+    : context_(&context), loader_(labShaderLoader(glslRoot)) {
   context_->makeCurrent();
   triangle_ = std::make_unique<gl::FullscreenTriangle>();
 }
@@ -31,19 +32,25 @@ GlRenderer::~GlRenderer() {
   triangle_.reset();
 }
 
-// The lights as the uniform arrays of glsl/scene/lights.glsl (absent ones are optimised out).
-static void setLightUniforms(const gl::Program& prog, const std::vector<Light>& lights) {
-  if (lights.size() > size_t(kMaxLights))
-    throw Error(std::to_string(lights.size()) + " lights: at most " + std::to_string(kMaxLights) + " are supported");
-  gl::setUniform(prog.uniform("u_lightCount"), int(lights.size()));
-  for (size_t i = 0; i < lights.size(); ++i) {
-    const std::string at = "[" + std::to_string(i) + "]";
-    gl::setUniform(prog.uniform("u_lightKind" + at), int(lights[i].kind));
-    gl::setUniform(prog.uniform("u_lightPosition" + at), lights[i].position);
-    gl::setUniform(prog.uniform("u_lightDirection" + at), glm::normalize(lights[i].direction));
-    gl::setUniform(prog.uniform("u_lightRadius" + at), lights[i].radius);
-    gl::setUniform(prog.uniform("u_lightEmission" + at), lights[i].emission);
-  }
+gl::ShaderLoader labShaderLoader(const std::string& glslRoot) {
+  gl::ShaderLoader loader(glslRoot);
+  loader.setGenerated("scene/light_kinds.glsl", lightKindsGlsl());
+  return loader;
+}
+
+// The lights as the uniform arrays of glsl/scene/lights.glsl (packLights; absent ones are
+// optimised out). The arrays are set from element 0, so "name[0]" is asked for.
+static void setLightUniforms(const gl::Program& prog, std::span<const Light> lights) {
+  const LightUniforms u = packLights(lights);
+  gl::setUniform(prog.uniform("u_lightCount"), u.count);
+  gl::setUniform(prog.uniform("u_lightKind[0]"), u.kind);
+  gl::setUniform(prog.uniform("u_lightPosition[0]"), u.position);
+  gl::setUniform(prog.uniform("u_lightDirection[0]"), u.direction);
+  gl::setUniform(prog.uniform("u_lightRadius[0]"), u.radius);
+  gl::setUniform(prog.uniform("u_lightEmission[0]"), u.emission);
+  gl::setUniform(prog.uniform("u_lightTwoSided[0]"), u.twoSided);
+  gl::setUniform(prog.uniform("u_lightVertexCount[0]"), u.vertexCount);
+  gl::setUniform(prog.uniform("u_lightVertex[0]"), u.vertex);
 }
 
 gl::Program& GlRenderer::program(const Technique& t) {
@@ -110,7 +117,7 @@ void GlRenderer::prepare(const RenderJob& job, const Precomputed& pre) {
   gl::setUniform(u("u_envSize"), glm::vec2(job.env->map.width(), job.env->map.height()));
   gl::setUniform(u("u_envMaxLevel"), float(job.env->map.maxLevel()));
   gl::setUniform(u("u_envFromWorld"), job.env->envFromWorld);
-  setLightUniforms(prog, job.lights);
+  setLightUniforms(prog, shadedLights(job));
   for (const auto& [name, value] : job.params.all()) gl::setUniform(prog.uniform("u_" + name), value);
   for (const auto& [name, v] : pre.vec3s) gl::setUniform(prog.uniform(name), v);
   for (const auto& [name, v] : pre.floats) gl::setUniform(prog.uniform(name), v);

@@ -14,6 +14,9 @@ namespace shadelab {
 
 // The folder of GLSL sources: $SHADELAB_GLSL_DIR, else the source tree's glsl/.
 std::string defaultGlslRoot();
+// A loader of the lab's GLSL: glsl/ and the files generated from C++ tables
+// (scene/light_kinds.glsl from the light kinds).
+gl::ShaderLoader labShaderLoader(const std::string& glslRoot = defaultGlslRoot());
 
 // A GL backend with its programs, environment texture and render target.
 class GlRenderer {

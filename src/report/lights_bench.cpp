@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "scene/lights/sphere.h"
 #include "core/timing.h"
 #include "core/conventions.h"
 #include "render/gl_renderer.h"

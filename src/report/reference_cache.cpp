@@ -47,10 +47,12 @@ std::string referenceKey(const RenderJob& job) {
   s << job.camera.fovY << "|" << int(job.object.kind) << ";";
   put(s, job.object.center);
   s << job.object.radius << ";" << job.object.minorRadius << "|";
-  for (const Light& l : job.lights) {
-    s << int(l.kind) << ";";
-    put(s, l.position), put(s, l.direction), put(s, l.emission);
-    s << l.radius << "|";
+  for (const Light& l : shadedLights(job)) {
+    s << lightKindName(l.kind) << ";";
+    put(s, l.position), put(s, l.direction), put(s, l.emission), put(s, l.halfU), put(s, l.halfV);
+    s << l.radius << ";" << l.twoSided << ";";
+    for (glm::vec3 v : l.vertices) put(s, v);
+    s << "|";
   }
   s << job.width << "x" << job.height << "|q" << kReferenceQuality << "," << kCheckQuality << "/" << kCheckStride << "|";
   for (const auto& [name, v] : job.params.all()) s << name << "=" << formatValue(v) << ";";

@@ -1,33 +1,130 @@
 #include "scene/lights.h"
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include <algorithm>
 #include <cmath>
 
 #include "core/conventions.h"
 #include "core/error.h"
+#include "core/limits.h"
 
 namespace shadelab {
+
+// Each kind's description, defined in src/scene/lights/<name>.cpp.
+namespace light_kinds {
+#define SHADELAB_LIGHT_DECLARE(E, name) const LightKindSpec& name();
+SHADELAB_LIGHT_KINDS(SHADELAB_LIGHT_DECLARE)
+#undef SHADELAB_LIGHT_DECLARE
+}  // namespace light_kinds
 
 namespace {
 using conv::kPiD;
 }
 
-LightKind parseLightKind(const std::string& s) {
-  if (s == "point") return LightKind::Point;
-  if (s == "directional") return LightKind::Directional;
-  if (s == "sphere") return LightKind::Sphere;
-  if (s == "disc") return LightKind::Disc;
-  throw Error("unknown light kind '" + s + "' (known: point, directional, sphere, disc)");
+LightParam LightParam::point(const char* name, glm::vec3 Light::*f, const char* help) {
+  return {.name = name, .type = Type::Point, .help = help, .vec = f};
+}
+LightParam LightParam::vector(const char* name, glm::vec3 Light::*f, double minLength, double maxLength, const char* help) {
+  return {.name = name, .type = Type::Vector, .help = help, .min = minLength, .max = maxLength, .vec = f};
+}
+LightParam LightParam::direction(const char* name, glm::vec3 Light::*f, const char* help) {
+  return {.name = name, .type = Type::Direction, .help = help, .vec = f};
+}
+LightParam LightParam::length(const char* name, float Light::*f, double lo, double hi, const char* help) {
+  return {.name = name, .type = Type::Length, .help = help, .min = lo, .max = hi, .real = f};
+}
+LightParam LightParam::flagParam(const char* name, bool Light::*f, const char* help) {
+  return {.name = name, .type = Type::Flag, .help = help, .required = false, .flag = f};
+}
+LightParam LightParam::points(const char* name, int minCount, int maxCount, const char* help) {
+  return {.name = name, .type = Type::Points, .help = help, .min = double(minCount), .max = double(maxCount)};
+}
+const char* LightParam::unit() const {
+  return type == Type::Direction || type == Type::Flag ? "" : "m";
 }
 
-const char* lightKindName(LightKind k) {
-  switch (k) {
-    case LightKind::Point: return "point";
-    case LightKind::Directional: return "directional";
-    case LightKind::Sphere: return "sphere";
-    case LightKind::Disc: return "disc";
+const std::vector<const LightKindSpec*>& lightKinds() {
+  static const std::vector<const LightKindSpec*> table = {
+#define SHADELAB_LIGHT_ROW(E, name) &light_kinds::name(),
+      SHADELAB_LIGHT_KINDS(SHADELAB_LIGHT_ROW)
+#undef SHADELAB_LIGHT_ROW
+  };
+  return table;
+}
+
+const LightKindSpec& lightKindSpec(LightKind k) {
+  const LightKindSpec& spec = *lightKinds().at(size_t(k));
+  SHADELAB_ASSERT(spec.kind == k, std::string("light kind '") + spec.name + "' is not at its enumerator's index");
+  return spec;
+}
+
+const char* lightKindName(LightKind k) { return lightKindSpec(k).name; }
+
+std::string lightKindNames() {
+  std::string s;
+  for (const LightKindSpec* k : lightKinds()) s += (s.empty() ? "" : ", ") + std::string(k->name);
+  return s;
+}
+
+LightKind parseLightKind(const std::string& s) {
+  for (const LightKindSpec* k : lightKinds())
+    if (s == k->name) return k->kind;
+  throw Error("unknown light kind '" + limits::echo(s) + "' (known: " + lightKindNames() + ")");
+}
+
+Light exampleLight(LightKind k) {
+  Light L = lightKindSpec(k).example;
+  L.kind = k;
+  deriveLight(L);
+  return L;
+}
+
+void deriveLight(Light& L) {
+  if (const auto derive = lightKindSpec(L.kind).derive) derive(L);
+}
+
+std::string checkLight(const Light& L) {
+  const LightKindSpec& spec = lightKindSpec(L.kind);
+  auto finite = [](glm::vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); };
+  auto inBox = [&](glm::vec3 v) {
+    return finite(v) && std::abs(v.x) <= limits::kMaxCoordinate && std::abs(v.y) <= limits::kMaxCoordinate &&
+           std::abs(v.z) <= limits::kMaxCoordinate;
+  };
+  char range[64];
+  for (const LightParam& p : spec.params) {
+    const std::string name = p.name;
+    std::snprintf(range, sizeof range, "[%g, %g]", p.min, p.max);
+    switch (p.type) {
+      case LightParam::Type::Point:
+        if (!inBox(L.*p.vec)) return name + ": must be finite, each coordinate within +-1e4 m";
+        break;
+      case LightParam::Type::Vector: {
+        const double len = glm::length(glm::dvec3(L.*p.vec));
+        if (!finite(L.*p.vec) || !(len >= p.min) || !(len <= p.max)) return name + ": its length must lie in " + range + " m";
+        break;
+      }
+      case LightParam::Type::Direction:
+        if (!finite(L.*p.vec) || !(glm::length(glm::dvec3(L.*p.vec)) > 1e-6)) return name + ": must be a non-zero vector";
+        break;
+      case LightParam::Type::Length:
+        if (!(L.*p.real >= p.min) || !(L.*p.real <= p.max)) return name + ": must lie in " + range + " m";
+        break;
+      case LightParam::Type::Flag: break;
+      case LightParam::Type::Points:
+        if (double(L.vertices.size()) < p.min || double(L.vertices.size()) > p.max)
+          return name + ": needs " + std::to_string(int(p.min)) + " to " + std::to_string(int(p.max)) + " points, has " +
+                 std::to_string(L.vertices.size());
+        for (glm::vec3 v : L.vertices)
+          if (!inBox(v)) return name + ": every point must be finite, each coordinate within +-1e4 m";
+        break;
+    }
   }
-  return "?";
+  if (!finite(L.emission) || L.emission.r < 0 || L.emission.g < 0 || L.emission.b < 0 ||
+      std::max({L.emission.r, L.emission.g, L.emission.b}) > 1e6f)
+    return std::string(spec.strength.key) + ": must lie in [0, 1e6] " + spec.strength.unit;
+  if (spec.check) return spec.check(L);
+  return "";
 }
 
 std::vector<Light> defaultLightRig() {
@@ -39,37 +136,24 @@ std::vector<Light> defaultLightRig() {
   };
 }
 
-// RTR 4th ed. §10.1 (sphere: E_L = pi r^2/d^2 L); Frostbite 2014 §4.7.2 (disc, facing form).
 glm::vec3 lightCentreIrradiance(const Light& L, glm::vec3 p, glm::vec3 n, glm::vec3& l) {
-  if (L.kind == LightKind::Directional) {
-    l = L.direction;
-    return L.emission;
-  }
-  const glm::vec3 toLight = L.position - p;
-  const float d2 = glm::dot(toLight, toLight);
-  l = d2 > 1e-20f ? toLight / std::sqrt(d2) : n;
-  const float r2 = L.radius * L.radius;
-  switch (L.kind) {
-    case LightKind::Point: return d2 > 1e-20f ? L.emission / d2 : glm::vec3(0.0f);
-    case LightKind::Sphere: return conv::kPi * L.emission * (d2 > r2 ? r2 / d2 : (r2 > 0.0f ? 1.0f : 0.0f));
-    case LightKind::Disc:
-      return r2 > 0.0f ? conv::kPi * L.emission * (r2 / (r2 + d2)) * std::max(glm::dot(L.direction, -l), 0.0f)
-                       : glm::vec3(0.0f);
-    default: return glm::vec3(0.0f);
-  }
+  return lightKindSpec(L.kind).centreIrradiance(L, p, n, l);
 }
 
-// Snyder 1996, "Area light sources for real-time graphics"; Frostbite 2014 §4.7.2 form.
-double sphereIrradianceExact(double sin2Sigma, double cosTheta) {
-  if (!(sin2Sigma > 0.0)) return 0.0;  // zero radius (or NaN): no light
-  if (sin2Sigma > 1.0) return kPiD;    // inside: light from every direction
-  if (sin2Sigma == 1.0) return kPiD * (1.0 + cosTheta) / 2.0;  // on the sphere: a half-space of light
-  if (cosTheta * cosTheta > sin2Sigma) return kPiD * sin2Sigma * std::max(cosTheta, 0.0);  // wholly above or below
-  const double sinTheta = std::sqrt(std::max(1.0 - cosTheta * cosTheta, 0.0));
-  const double x = std::max(std::sqrt(1.0 / sin2Sigma - 1.0), 1e-7);  // 1/s2 may round to 1
-  const double y = std::clamp(-x * cosTheta / sinTheta, -1.0, 1.0);
-  const double s = sinTheta * std::sqrt(1.0 - y * y);
-  return std::max((cosTheta * std::acos(y) - x * s) * sin2Sigma + std::atan(s / x), 0.0);
+bool nearestLightSurface(std::span<const Light> lights, glm::vec3 ro, glm::vec3 rd, float tMax, glm::vec3& radiance) {
+  radiance = glm::vec3(0.0f);
+  bool found = false;
+  for (const Light& L : lights) {
+    const auto intersect = lightKindSpec(L.kind).intersect;
+    float t = 0.0f;
+    glm::vec3 seen;
+    if (intersect && intersect(L, ro, rd, t, seen) && t < tMax) {
+      tMax = t;
+      found = true;
+      radiance = seen;
+    }
+  }
+  return found;
 }
 
 GaussLegendre::GaussLegendre(int n) : x(n), w(n) {
@@ -92,128 +176,104 @@ GaussLegendre::GaussLegendre(int n) : x(n), w(n) {
   }
 }
 
-namespace {
-
-// A unit vector perpendicular to unit a.
-glm::dvec3 perpendicular(glm::dvec3 a) {
-  const glm::dvec3 h = std::abs(a.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
-  return glm::normalize(glm::cross(a, h));
-}
-
-// Half-width of the visible arc of a ring: points g + rA cos(psi) > 0 for psi in [-w, w].
-double visibleHalfArc(double g, double rA) {
-  if (rA <= 1e-300) return g > 0.0 ? kPiD : 0.0;
-  const double c = -g / rA;
-  if (c <= -1.0) return kPiD;
-  if (c >= 1.0) return 0.0;
-  return std::acos(c);
-}
-
-// Integrates over [lo, hi] split at the breakpoints (each piece gets the full rule).
-template <class F>
-void piecewise(double lo, double hi, std::initializer_list<double> breaks, const GaussLegendre& rule, F&& f,
-                 glm::dvec3& acc) {
-  std::vector<double> cuts{lo};
-  for (double b : breaks)
-    if (b > lo && b < hi) cuts.push_back(b);
-  cuts.push_back(hi);
-  std::sort(cuts.begin(), cuts.end());
-  for (size_t k = 0; k + 1 < cuts.size(); ++k) {
-    const double half = 0.5 * (cuts[k + 1] - cuts[k]), mid = 0.5 * (cuts[k + 1] + cuts[k]);
-    for (size_t i = 0; i < rule.x.size(); ++i) acc += f(mid + half * rule.x[i]) * (half * rule.w[i]);
-  }
-}
-
-// The spherical cap of directions around unit a out to angle alphaMax, in (alpha, phi) with
-// d omega = sin(alpha) dalpha dphi (smooth in alpha, unlike cos(alpha) at the axis); phi from
-// the normal's side t, so the horizon clips phi to [-w, w].
-glm::dvec3 integrateCap(glm::dvec3 a, double alphaMax, glm::dvec3 n, const GaussLegendre& rule, LightIntegrand f,
-                        const void* ctx) {
-  const double cosT = std::clamp(glm::dot(n, a), -1.0, 1.0), sinT = std::sqrt(1.0 - cosT * cosT);
-  const glm::dvec3 t = sinT > 1e-12 ? (n - cosT * a) / sinT : perpendicular(a), b = glm::cross(a, t);
-  glm::dvec3 acc(0.0);
-  // A ring first touches the horizon at alpha = |pi/2 - theta| (and pi - that): the inner
-  // integral has a kink there.
-  const double kink = std::abs(0.5 * kPiD - std::acos(cosT));
-  piecewise(0.0, alphaMax, {kink, kPiD - kink}, rule, [&](double alpha) {
-    const double u = std::cos(alpha), sinA = std::sin(alpha);
-    const double w = visibleHalfArc(u * cosT, sinA * sinT);
-    glm::dvec3 ring(0.0);
-    for (size_t j = 0; j < rule.x.size(); ++j) {
-      const double phi = w * rule.x[j];
-      ring += f(u * a + sinA * (std::cos(phi) * t + std::sin(phi) * b), ctx) * (w * rule.w[j]);
-    }
-    return ring * sinA;
-  }, acc);
-  return acc;
-}
-
-// A one-sided disc (centre c, unit normal m, radius R) seen from p, over its area in polar
-// coordinates: d omega = h / |q - p|^3 dA with h = m.(p - c); the horizon is a line on the disc.
-glm::dvec3 integrateDisc(glm::dvec3 c, glm::dvec3 m, double R, glm::dvec3 p, glm::dvec3 n, const GaussLegendre& rule,
-                         LightIntegrand f, const void* ctx) {
-  const double h = glm::dot(m, p - c);
-  if (!(h > 0.0) || !(R > 0.0)) return glm::dvec3(0.0);  // behind the disc or in its plane
-  const double g = glm::dot(n, c - p);
-  const glm::dvec3 nt = n - glm::dot(n, m) * m;
-  const double A = glm::length(nt);
-  const glm::dvec3 t = A > 1e-12 ? nt / A : perpendicular(m), b = glm::cross(m, t);
-  glm::dvec3 acc(0.0);
-  piecewise(0.0, R, {A > 1e-12 ? std::abs(g) / A : -1.0}, rule, [&](double rho) {
-    const double w = visibleHalfArc(g, rho * A);
-    glm::dvec3 ring(0.0);
-    for (size_t j = 0; j < rule.x.size(); ++j) {
-      const double psi = w * rule.x[j];
-      const glm::dvec3 v = c + rho * (std::cos(psi) * t + std::sin(psi) * b) - p;
-      const double len = glm::length(v);
-      ring += f(v / len, ctx) * (h / (len * len * len) * rho * w * rule.w[j]);
-    }
-    return ring;
-  }, acc);
-  return acc;
-}
-
-}  // namespace
-
 glm::dvec3 integrateLights(std::span<const Light> lights, glm::dvec3 p, glm::dvec3 n, const GaussLegendre& rule,
-                           LightIntegrand f, const void* ctx, bool sphereOnly) {
+                           LightIntegrand f, const void* ctx) {
   glm::dvec3 sum(0.0);
-  for (const Light& L : lights) {
-    if (sphereOnly && L.kind != LightKind::Sphere) continue;
-    const glm::dvec3 c(L.position), e(L.emission);
-    const glm::dvec3 toLight = c - p;
-    const double d = glm::length(toLight), r = L.radius;
-    switch (L.kind) {
-      case LightKind::Directional: {
-        const glm::dvec3 l = glm::normalize(glm::dvec3(L.direction));
-        if (glm::dot(n, l) > 0.0) sum += e * f(l, ctx);
-        break;
-      }
-      case LightKind::Point:
-        if (d > 1e-10 && glm::dot(n, toLight) > 0.0) sum += e / (d * d) * f(toLight / d, ctx);
-        break;
-      case LightKind::Sphere: {
-        if (!(r > 0.0)) break;
-        // Outside: the cap alpha <= asin(r/d); on or inside the sphere: a hemisphere or every direction.
-        const double alphaMax = d > r ? std::asin(r / d) : (d == r ? 0.5 * kPiD : kPiD);
-        const glm::dvec3 a = d > 1e-12 ? toLight / d : n;
-        sum += e * integrateCap(a, alphaMax, n, rule, f, ctx);
-        break;
-      }
-      case LightKind::Disc:
-        sum += e * integrateDisc(c, glm::normalize(glm::dvec3(L.direction)), r, p, n, rule, f, ctx);
-        break;
-    }
-  }
+  for (const Light& L : lights) sum += glm::dvec3(L.emission) * lightKindSpec(L.kind).integrate(L, p, n, rule, f, ctx);
   return sum;
 }
 
-glm::dvec3 referenceIrradiance(std::span<const Light> lights, glm::dvec3 p, glm::dvec3 n, const GaussLegendre& rule,
-                               bool sphereOnly) {
+glm::dvec3 referenceIrradiance(std::span<const Light> lights, glm::dvec3 p, glm::dvec3 n, const GaussLegendre& rule) {
   const LightIntegrand cosine = [](const glm::dvec3& w, const void* ctx) {
     return glm::dvec3(std::max(glm::dot(*static_cast<const glm::dvec3*>(ctx), w), 0.0));
   };
-  return integrateLights(lights, p, n, rule, cosine, &n, sphereOnly);
+  return integrateLights(lights, p, n, rule, cosine, &n);
+}
+
+LightUniforms packLights(std::span<const Light> lights) {
+  if (lights.size() > size_t(kMaxLights))
+    throw Error(std::to_string(lights.size()) + " lights: at most " + std::to_string(kMaxLights) + " are supported");
+  LightUniforms u;
+  u.count = int(lights.size());
+  u.vertex.assign(lights.size() * kMaxLightVertices, glm::vec3(0.0f));
+  for (size_t i = 0; i < lights.size(); ++i) {
+    const Light& L = lights[i];
+    if (L.vertices.size() > size_t(kMaxLightVertices))
+      throw Error(std::string("a ") + lightKindName(L.kind) + " light with " + std::to_string(L.vertices.size()) +
+                  " vertices: at most " + std::to_string(kMaxLightVertices));
+    u.kind.push_back(int(L.kind));
+    u.position.push_back(L.position);
+    u.direction.push_back(glm::normalize(L.direction));
+    u.radius.push_back(L.radius);
+    u.emission.push_back(L.emission);
+    u.twoSided.push_back(int(L.twoSided));
+    u.vertexCount.push_back(int(L.vertices.size()));
+    std::copy(L.vertices.begin(), L.vertices.end(), u.vertex.begin() + i * kMaxLightVertices);
+  }
+  return u;
+}
+
+std::string lightKindsGlsl() {
+  auto constant = [](const LightKindSpec& k) {
+    std::string upper = k.name;
+    for (char& c : upper) c = char(std::toupper(static_cast<unsigned char>(c)));
+    return "LIGHT_" + upper;
+  };
+  std::string s =
+      "// Generated from the light kinds (src/scene/light_kinds.h; `shadelab list --lights --glsl` prints it):\n"
+      "// each kind's index, its GLSL file, and the dispatch by kind.\n";
+  for (const LightKindSpec* k : lightKinds()) s += "const int " + constant(*k) + " = " + std::to_string(int(k->kind)) + ";\n";
+  for (const LightKindSpec* k : lightKinds()) s += std::string("#include \"") + k->glsl + "\"\n";
+  s += "\n// The seed's view of light L as if at its centre (RTR 4th ed. §10.1).\n"
+       "vec3 lightCentreIrradiance(Light L, vec3 p, vec3 n, out vec3 l) {\n";
+  for (const LightKindSpec* k : lightKinds())
+    s += "  if (L.kind == " + constant(*k) + ") return " + k->glslPrefix + "CentreIrradiance(L, p, n, l);\n";
+  s += "  l = n;\n  return vec3(0.0);\n}\n\n"
+       "// The drawn shape of light L: the nearest hit along the ray and the radiance seen.\n"
+       "bool lightIntersect(Light L, vec3 ro, vec3 rd, out float t, out vec3 radiance) {\n";
+  for (const LightKindSpec* k : lightKinds())
+    if (k->intersect)
+      s += "  if (L.kind == " + constant(*k) + ") return " + k->glslPrefix + "Intersect(L, ro, rd, t, radiance);\n";
+  s += "  t = 0.0;\n  radiance = vec3(0.0);\n  return false;\n}\n";
+  return s;
+}
+
+namespace {
+// The Light fields a kind's parameters name, by what an edit does to them.
+template <class F>
+void eachPoint(Light& L, F&& f) {
+  for (const LightParam& p : lightKindSpec(L.kind).params) {
+    if (p.type == LightParam::Type::Point) f(L.*p.vec);
+    if (p.type == LightParam::Type::Points)
+      for (glm::vec3& v : L.vertices) f(v);
+  }
+}
+}  // namespace
+
+void moveLight(Light& L, glm::vec3 delta) {
+  eachPoint(L, [&](glm::vec3& v) { v += delta; });
+  deriveLight(L);
+}
+
+void rotateLight(Light& L, const glm::mat3& R) {
+  const glm::vec3 c = L.position;  // stays where it is
+  for (const LightParam& p : lightKindSpec(L.kind).params) {
+    if (p.type == LightParam::Type::Vector || p.type == LightParam::Type::Direction) L.*p.vec = R * (L.*p.vec);
+    if (p.type == LightParam::Type::Points)
+      for (glm::vec3& v : L.vertices) v = c + R * (v - c);
+  }
+  deriveLight(L);
+}
+
+void scaleLight(Light& L, float s) {
+  const glm::vec3 c = L.position;
+  for (const LightParam& p : lightKindSpec(L.kind).params) {
+    if (p.type == LightParam::Type::Length) L.*p.real *= s;
+    if (p.type == LightParam::Type::Vector) L.*p.vec *= s;
+    if (p.type == LightParam::Type::Points)
+      for (glm::vec3& v : L.vertices) v = c + s * (v - c);
+  }
+  deriveLight(L);
 }
 
 }  // namespace shadelab

@@ -1,51 +1,80 @@
-// Light sources of the scene (GL-free): point, directional, sphere and disc lights, the seed's
-// "light at its centre" irradiance E_L, the exact horizon-clipped sphere irradiance, and an
-// exact reference by quadrature over each light's visible solid angle.
-// GLSL twin: glsl/scene/lights.glsl (same names; the reference is CPU only).
+// Light sources of the scene (GL-free). Each kind is described once (src/scene/light_kinds.h
+// lists them; src/scene/lights/<name>.cpp describes one): its typed parameters, strength,
+// checks, the seed's "light at its centre" irradiance E_L, its exact irradiance where one
+// exists, its drawn shape, and its reference integration over the part of it seen above the
+// horizon. What is written here reads those descriptions: config parsing, uniform packing, the
+// GLSL dispatch, drawing, the reference, editing.
+// GLSL twin: glsl/scene/lights.glsl and glsl/scene/lights/<name>.glsl (same names).
 #pragma once
 #include <glm/glm.hpp>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "scene/light_kinds.h"
+
 namespace shadelab {
 
-enum class LightKind { Point = 0, Directional = 1, Sphere = 2, Disc = 3 };
-LightKind parseLightKind(const std::string& s);  // throws Error
-const char* lightKindName(LightKind k);
-
-// The most lights a scene holds: the GLSL uniform arrays have this size (glsl/scene/lights.glsl).
-inline constexpr int kMaxLights = 8;
-
-struct Light {
-  LightKind kind = LightKind::Sphere;
-  glm::vec3 position{0.0f};         // point, sphere, disc: centre (m)
-  glm::vec3 direction{0, 1, 0};     // unit. directional: towards the light; disc: normal, the lit side
-  float radius = 0.0f;              // sphere, disc (m)
-  // colour x strength: point: intensity I (W/sr); directional: irradiance E (W/m^2, facing);
-  // sphere, disc: radiance L (W/(m^2 sr)), constant over the surface.
-  glm::vec3 emission{1.0f};
+enum class LightKind {
+#define SHADELAB_LIGHT_ENUM(E, name) E,
+  SHADELAB_LIGHT_KINDS(SHADELAB_LIGHT_ENUM)
+#undef SHADELAB_LIGHT_ENUM
 };
 
-// The rig used when a config gives no [[lights]] (config/default.toml lists the same lights):
-// a warm sphere key light, a cool sphere light low on the left, sunk into the floor, and a disc overhead.
-std::vector<Light> defaultLightRig();
+// The most lights a scene holds, and vertices a light has: the GLSL uniform arrays' sizes.
+inline constexpr int kMaxLights = 8;
+inline constexpr int kMaxLightVertices = 8;
 
-// Quadrature nodes per piece and dimension used by the techniques' references (convergence
-// measured in tests/test_lights.cpp).
-inline constexpr int kReferenceOrder = 24;
+// A light: what its kind's parameters set (each kind's description names the fields it uses;
+// the others keep these defaults, and are packed as they are).
+struct Light {
+  LightKind kind = LightKind::Sphere;
+  glm::vec3 position{0.0f};      // the centre: given (point, sphere, disc, rect) or derived (polygon, tube)
+  glm::vec3 direction{0, 1, 0};  // unit. directional: towards the light; disc, rect, polygon: the lit side's normal
+  float radius = 0.0f;           // sphere, disc, tube (m)
+  // Colour x strength: point: intensity I (W/sr); directional: irradiance E (W/m^2, facing);
+  // area lights: radiance L (W/(m^2 sr)), constant over the surface.
+  glm::vec3 emission{1.0f};
+  glm::vec3 halfU{0.0f}, halfV{0.0f};  // rect: half-edge vectors from the centre (m)
+  std::vector<glm::vec3> vertices;     // polygon: its vertices; rect: its corners (derived); tube: its ends
+  bool twoSided = false;               // rect, polygon: lit on both sides
+};
 
-// The seed's view of a light as if it sat at its centre: unit l towards it and E_L, the
-// irradiance on a surface facing l (RTR 4th ed. §10.1: E_L = pi (r_L^2 / r^2) L_L for a sphere).
-// point: I/d^2; directional: E; sphere: pi L min(r^2/d^2, 1); disc: pi L r^2/(r^2+d^2) max(m.(-l), 0)
-// (Frostbite 2014 §4.7.2, exact on the disc's axis). At d = 0, l is `n` (the light is all around).
-glm::vec3 lightCentreIrradiance(const Light& L, glm::vec3 p, glm::vec3 n, glm::vec3& l);
+// One parameter of a kind, as the config writes it: typed, with its range, unit and help, and
+// the Light field it sets.
+struct LightParam {
+  enum class Type {
+    Point,      // a position (m), |x|, |y|, |z| <= limits::kMaxCoordinate
+    Vector,     // a displacement (m), length in [min, max]
+    Direction,  // non-zero; normalised when read
+    Length,     // a distance (m) in [min, max]
+    Flag,       // true / false
+    Points,     // a list of positions, count in [min, max] (Light::vertices)
+  };
+  const char* name;
+  Type type;
+  const char* help;
+  double min = 0, max = 0;
+  bool required = true;  // else the kind's example light holds its default
+  glm::vec3 Light::*vec = nullptr;
+  float Light::*real = nullptr;
+  bool Light::*flag = nullptr;
 
-// Exact irradiance / L from a sphere of angular radius sigma (sin2Sigma = sin^2 sigma = r^2/d^2)
-// whose centre is at angle theta from the normal, horizon clipped (Snyder 1996, in the form of
-// Frostbite 2014 §4.7.2). sin2Sigma = 1: on the sphere, a half-space of light, pi (1+cos)/2;
-// > 1: inside, pi (light from every direction); <= 0 (zero radius): 0. Double: the 1e-5 test.
-double sphereIrradianceExact(double sin2Sigma, double cosTheta);
+  static LightParam point(const char* name, glm::vec3 Light::*f, const char* help);
+  static LightParam vector(const char* name, glm::vec3 Light::*f, double minLength, double maxLength, const char* help);
+  static LightParam direction(const char* name, glm::vec3 Light::*f, const char* help);
+  static LightParam length(const char* name, float Light::*f, double lo, double hi, const char* help);
+  static LightParam flagParam(const char* name, bool Light::*f, const char* help);  // optional
+  static LightParam points(const char* name, int minCount, int maxCount, const char* help);
+  const char* unit() const;  // "m", "" (directions, flags)
+};
+
+// What the strength key of a kind means: emission = color (in [0, 1]) x strength.
+struct LightStrength {
+  const char* key;   // "radiance"
+  const char* unit;  // "W/(m^2 sr)"
+  const char* meaning;
+};
 
 // Gauss-Legendre nodes and weights on [-1, 1] (Newton on P_n), for the reference quadrature.
 struct GaussLegendre {
@@ -53,19 +82,94 @@ struct GaussLegendre {
   std::vector<double> x, w;
 };
 
+// Quadrature nodes per piece and dimension used by the techniques' references (convergence
+// measured in tests/test_lights.cpp).
+inline constexpr int kReferenceOrder = 24;
+
 // Integrand of the reference: f(omega) per channel, omega a unit direction from p.
 using LightIntegrand = glm::dvec3 (*)(const glm::dvec3& omega, const void* ctx);
 
+struct LightKindSpec {
+  LightKind kind;
+  const char* name;     // the config's kind = "..."
+  const char* summary;  // for `list` and the panel
+  LightStrength strength;
+  std::vector<LightParam> params;
+  Light example;        // the panel's "add", and the defaults of optional parameters
+  const char* glsl;     // under glsl/: defines <prefix>CentreIrradiance, and <prefix>Intersect when drawn
+  const char* glslPrefix;
+  // Geometry the parameters imply (a rect's corners, a polygon's centroid); null: none.
+  void (*derive)(Light&) = nullptr;
+  // What a light of this kind may not be beyond each parameter's range (a polygon neither planar
+  // nor convex); "" when it is fine. Runs after derive.
+  std::string (*check)(const Light&) = nullptr;
+  // The seed's view (RTR 4th ed. §10.1): the light as if at its centre; unit l towards it and
+  // E_L, the irradiance on a surface facing l. At d = 0, l is n.
+  glm::vec3 (*centreIrradiance)(const Light&, glm::vec3 p, glm::vec3 n, glm::vec3& l) = nullptr;
+  // Exact irradiance at p with normal n, horizon clipped, in closed form (double), per unit
+  // emission; null where there is none.
+  double (*exactIrradiance)(const Light&, glm::dvec3 p, glm::dvec3 n) = nullptr;
+  // The drawn shape: the nearest hit along the ray at t > 1e-4 and the radiance seen there (an
+  // unlit back is black); null: nothing to draw (point, directional).
+  bool (*intersect)(const Light&, glm::vec3 ro, glm::vec3 rd, float& t, glm::vec3& radiance) = nullptr;
+  // The reference: the integral of f over the directions from p that reach the light above the
+  // horizon of n (n.omega > 0), per unit emission; a delta light gives f(l) (times 1/d^2 for a point).
+  glm::dvec3 (*integrate)(const Light&, glm::dvec3 p, glm::dvec3 n, const GaussLegendre& rule, LightIntegrand f,
+                          const void* ctx) = nullptr;
+};
+
+// The kinds in light_kinds.h's order (the GLSL constants LIGHT_<NAME> are their indices).
+const std::vector<const LightKindSpec*>& lightKinds();
+const LightKindSpec& lightKindSpec(LightKind k);
+const char* lightKindName(LightKind k);
+// Throws Error naming the known kinds when there is no such name.
+LightKind parseLightKind(const std::string& s);
+std::string lightKindNames();  // "point, directional, ..."
+
+// A light made from its kind's example (the panel's "add").
+Light exampleLight(LightKind k);
+// Runs the kind's derive() (after a light's parameters are set or edited).
+void deriveLight(Light& L);
+// Every parameter's range and the kind's own check; "" when the light is fine, else what is wrong
+// ("radius: ..."), for the config's messages and the panel's edits.
+std::string checkLight(const Light& L);
+
+// The rig used when a config gives no [[lights]] (config/default.toml lists the same lights):
+// a warm sphere key light, a cool sphere light low on the left, sunk into the floor, and a disc overhead.
+std::vector<Light> defaultLightRig();
+
+// The seed's view of a light as if it sat at its centre (the kind's centreIrradiance).
+glm::vec3 lightCentreIrradiance(const Light& L, glm::vec3 p, glm::vec3 n, glm::vec3& l);
+
+// The nearest drawn light along the ray closer than tMax: its radiance.
+bool nearestLightSurface(std::span<const Light> lights, glm::vec3 ro, glm::vec3 rd, float tMax, glm::vec3& radiance);
+
 // The exact reference: sum over the lights of emission * integral of f(omega) over the part of
-// the light seen from p above the horizon of n (n.omega > 0), by Gauss-Legendre quadrature over
-// the spherical cap (sphere) or the disc's area, split where the horizon starts to cut a ring
-// and integrated over the visible arc only, so the integrand is smooth on every piece.
-// f includes the cosine n.omega when irradiance is wanted. Delta lights (point, directional)
-// contribute f(l) * E. rule: nodes per piece and dimension (see tests/test_lights.cpp).
+// the light seen from p above the horizon of n (each kind's integrate). f includes the cosine
+// n.omega when irradiance is wanted. rule: nodes per piece and dimension (tests/test_lights.cpp).
 glm::dvec3 integrateLights(std::span<const Light> lights, glm::dvec3 p, glm::dvec3 n, const GaussLegendre& rule,
-                           LightIntegrand f, const void* ctx, bool sphereOnly = false);
+                           LightIntegrand f, const void* ctx);
 // The exact irradiance E(p, n) from the lights (f = n.omega).
-glm::dvec3 referenceIrradiance(std::span<const Light> lights, glm::dvec3 p, glm::dvec3 n, const GaussLegendre& rule,
-                               bool sphereOnly = false);
+glm::dvec3 referenceIrradiance(std::span<const Light> lights, glm::dvec3 p, glm::dvec3 n, const GaussLegendre& rule);
+
+// The lights as glsl/scene/lights.glsl's uniform arrays, index i of each for light i; vertices
+// at i * kMaxLightVertices + k. Throws Error past kMaxLights.
+struct LightUniforms {
+  int count = 0;
+  std::vector<int> kind, vertexCount, twoSided;
+  std::vector<glm::vec3> position, direction, emission, vertex;
+  std::vector<float> radius;
+};
+LightUniforms packLights(std::span<const Light> lights);
+
+// scene/light_kinds.glsl, made from the kinds: LIGHT_<NAME> constants, each kind's GLSL file,
+// and the dispatch (lightCentreIrradiance, lightIntersect) by kind.
+std::string lightKindsGlsl();
+
+// Edits (the app): move by delta; rotate by R about the light's centre; scale its size about the
+// centre by s (lengths, half edges, vertices). Each runs deriveLight; the caller checks.
+void moveLight(Light& L, glm::vec3 delta);
+void rotateLight(Light& L, const glm::mat3& R);
+void scaleLight(Light& L, float s);
 
 }  // namespace shadelab

@@ -1,4 +1,6 @@
 #include "technique/technique.h"
+#include <algorithm>
+
 #include "core/conventions.h"
 
 namespace shadelab {
@@ -28,6 +30,17 @@ const ParamSpec* Technique::param(const std::string& n) const {
 
 bool EnvironmentUse::needed(const ParamValues& values) const {
   return kind == Kind::Always || (kind == Kind::WhenFlag && values.flag(flag));
+}
+
+bool LightUse::shades(LightKind k) const {
+  return kinds.empty() || std::find(kinds.begin(), kinds.end(), k) != kinds.end();
+}
+
+std::vector<Light> LightUse::filter(std::span<const Light> lights) const {
+  std::vector<Light> out;
+  for (const Light& L : lights)
+    if (shades(L.kind)) out.push_back(L);
+  return out;
 }
 
 const Tolerance& Technique::toleranceFor(const ParamValues& values) const {

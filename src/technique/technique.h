@@ -96,6 +96,16 @@ struct Question {
   const char* measure = nullptr;  // "display_rmse" (what the eye judges) or "rel_rmse" (irradiance)
 };
 
+// Which of the scene's lights a technique shades, and its reference integrates: every kind (the
+// default) or the kinds named. Both render paths hand it only those (render/frame.h:
+// shadedLights()), and draw only those, so its shader and twin loop over what they get.
+struct LightUse {
+  std::vector<LightKind> kinds;  // empty: every kind
+  bool shades(LightKind k) const;
+  std::vector<Light> filter(std::span<const Light> lights) const;  // those it shades, in order
+  static LightUse only(std::vector<LightKind> k) { return {std::move(k)}; }
+};
+
 struct Technique {
   std::string name, family;
   Question question = {};  // the chart it is measured on (bench's report)
@@ -119,6 +129,7 @@ struct Technique {
   CpuTwin value = nullptr;
   // EnvironmentUse::never() / whenFlag("flag") in the registry row; the default is the safe one.
   EnvironmentUse environment = {};
+  LightUse lights = {};  // LightUse::only({LightKind::Sphere}) in the row; the default: every kind
 
   const ParamSpec* param(const std::string& n) const;
   // Runs precompute (an empty Precomputed when there is none), stamped with the technique's name.

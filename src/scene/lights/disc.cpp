@@ -1,0 +1,83 @@
+// A one-sided disc light of constant radiance L: the seed's view at its centre in the facing
+// form exact on its axis (Frostbite 2014 §4.7.2), and the reference over its area above the
+// horizon. GLSL twin: glsl/scene/lights/disc.glsl.
+#include <algorithm>
+#include <cmath>
+
+#include "core/conventions.h"
+#include "scene/lights/quadrature.h"
+
+namespace shadelab {
+using namespace light_quadrature;
+
+// Frostbite 2014 §4.7.2: E_L = pi L r^2/(r^2 + d^2) max(m.(-l), 0), exact on the disc's axis.
+glm::vec3 discCentreIrradiance(const Light& L, glm::vec3 p, glm::vec3 n, glm::vec3& l) {
+  const glm::vec3 toLight = L.position - p;
+  const float d2 = glm::dot(toLight, toLight);
+  l = d2 > 1e-20f ? toLight / std::sqrt(d2) : n;
+  const float r2 = L.radius * L.radius;
+  return r2 > 0.0f ? conv::kPi * L.emission * (r2 / (r2 + d2)) * std::max(glm::dot(L.direction, -l), 0.0f)
+                   : glm::vec3(0.0f);
+}
+
+bool discIntersect(const Light& L, glm::vec3 ro, glm::vec3 rd, float& t, glm::vec3& radiance) {
+  const glm::vec3 m = glm::normalize(L.direction);  // as the renderer uploads it
+  const float dn = glm::dot(rd, m);
+  t = 0.0f;
+  if (!(std::abs(dn) > 1e-8f)) return false;
+  t = glm::dot(L.position - ro, m) / dn;
+  const glm::vec3 q = ro + t * rd - L.position;
+  radiance = dn > 0.0f ? glm::vec3(0.0f) : L.emission;  // the unlit back is black
+  return t > 1e-4f && glm::dot(q, q) <= L.radius * L.radius;
+}
+
+namespace {
+// Over the disc's area in polar coordinates: d omega = h / |q - p|^3 dA with h = m.(p - c); the
+// horizon is a line on the disc.
+glm::dvec3 discIntegrate(const Light& L, glm::dvec3 p, glm::dvec3 n, const GaussLegendre& rule, LightIntegrand f,
+                         const void* ctx) {
+  const glm::dvec3 c(L.position), m = glm::normalize(glm::dvec3(L.direction));
+  const double R = L.radius, h = glm::dot(m, p - c);
+  if (!(h > 0.0) || !(R > 0.0)) return glm::dvec3(0.0);  // behind the disc or in its plane
+  const double g = glm::dot(n, c - p);
+  const glm::dvec3 nt = n - glm::dot(n, m) * m;
+  const double A = glm::length(nt);
+  const glm::dvec3 t = A > 1e-12 ? nt / A : perpendicular(m), b = glm::cross(m, t);
+  glm::dvec3 acc(0.0);
+  piecewise(0.0, R, {A > 1e-12 ? std::abs(g) / A : -1.0}, rule, [&](double rho) {
+    const double w = visibleHalfArc(g, rho * A);
+    glm::dvec3 ring(0.0);
+    for (size_t j = 0; j < rule.x.size(); ++j) {
+      const double psi = w * rule.x[j];
+      const glm::dvec3 v = c + rho * (std::cos(psi) * t + std::sin(psi) * b) - p;
+      const double len = glm::length(v);
+      ring += f(v / len, ctx) * (h / (len * len * len) * rho * w * rule.w[j]);
+    }
+    return ring;
+  }, acc);
+  return acc;
+}
+}  // namespace
+
+namespace light_kinds {
+const LightKindSpec& disc() {
+  static const LightKindSpec k{
+      .kind = LightKind::Disc,
+      .name = "disc",
+      .summary = "a one-sided disc of constant radiance L, lit on the side its normal points to",
+      .strength = {"radiance", "W/(m^2 sr)", "L, constant over the lit side"},
+      .params = {LightParam::point("position", &Light::position, "its centre"),
+                 LightParam::direction("normal", &Light::direction, "the lit side's normal"),
+                 LightParam::length("radius", &Light::radius, 0, 1e3, "its radius")},
+      .example = {LightKind::Disc, {0.0f, 2.0f, 0.5f}, {0, -1, 0}, 0.4f, glm::vec3(4.0f)},
+      .glsl = "scene/lights/disc.glsl",
+      .glslPrefix = "disc",
+      .centreIrradiance = discCentreIrradiance,
+      .intersect = discIntersect,
+      .integrate = discIntegrate,
+  };
+  return k;
+}
+}  // namespace light_kinds
+
+}  // namespace shadelab

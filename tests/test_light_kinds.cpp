@@ -1,0 +1,177 @@
+// The light kinds (src/scene/light_kinds.h): each kind's description is complete and its GLSL
+// defines what the dispatch calls; every kind reaches the config, the TOML the app saves, both
+// render paths and the reference through its description alone; its exact irradiance, where it
+// has one, is its reference's; the app's edits keep it valid. A kind added later is checked here
+// without an edit.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <fstream>
+#include <random>
+
+#include "classroom/lights_edit.h"
+#include "config/config.h"
+#include "frame_check.h"
+#include "helpers.h"
+#include "render/cpu_renderer.h"
+#include "render/gl_renderer.h"
+#include "technique/registry.h"
+
+using namespace shadelab;
+
+namespace {
+std::string glslText(const LightKindSpec& k) {
+  std::ifstream in(std::string(SHADELAB_SOURCE_DIR) + "/glsl/" + k.glsl);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+bool same(const Light& a, const Light& b, float tol) {
+  auto close = [&](glm::vec3 x, glm::vec3 y) { return glm::length(x - y) <= tol * (1.0f + glm::length(y)); };
+  if (a.kind != b.kind || a.twoSided != b.twoSided || a.vertices.size() != b.vertices.size()) return false;
+  for (size_t i = 0; i < a.vertices.size(); ++i)
+    if (!close(a.vertices[i], b.vertices[i])) return false;
+  return close(a.position, b.position) && close(a.direction, b.direction) && close(a.emission, b.emission) &&
+         close(a.halfU, b.halfU) && close(a.halfV, b.halfV) && std::abs(a.radius - b.radius) <= tol * (1 + b.radius);
+}
+
+// Every kind's example, lighting a sphere at the origin from its own place (the examples sit
+// above and beside it).
+std::vector<Light> examples() {
+  std::vector<Light> out;
+  for (const LightKindSpec* k : lightKinds()) out.push_back(exampleLight(k->kind));
+  REQUIRE(out.size() <= size_t(kMaxLights));
+  return out;
+}
+}  // namespace
+
+TEST_CASE("light kinds: every description is complete - its GLSL defines what the dispatch calls") {
+  REQUIRE(!lightKinds().empty());
+  for (size_t i = 0; i < lightKinds().size(); ++i) {
+    const LightKindSpec& k = *lightKinds()[i];
+    CAPTURE(std::string(k.name));
+    CHECK(int(k.kind) == int(i));  // its GLSL constant LIGHT_<NAME> is its index
+    CHECK(&lightKindSpec(k.kind) == &k);
+    CHECK(parseLightKind(k.name) == k.kind);
+    CHECK(std::string(k.summary).size() > 10);
+    CHECK(k.strength.key != nullptr);
+    CHECK(bool(k.centreIrradiance));
+    CHECK(bool(k.integrate));
+    for (const LightParam& p : k.params) {
+      CAPTURE(std::string(p.name));
+      CHECK(std::string(p.help).size() > 3);
+      // Each parameter sets one Light field of its type.
+      const bool vec = p.type == LightParam::Type::Point || p.type == LightParam::Type::Vector ||
+                       p.type == LightParam::Type::Direction;
+      CHECK((p.vec != nullptr) == vec);
+      CHECK((p.real != nullptr) == (p.type == LightParam::Type::Length));
+      CHECK((p.flag != nullptr) == (p.type == LightParam::Type::Flag));
+    }
+    CHECK(checkLight(exampleLight(k.kind)) == "");
+    const std::string text = glslText(k);
+    REQUIRE_MESSAGE(!text.empty(), "glsl/" << k.glsl << " is missing");
+    CHECK(text.find(std::string("vec3 ") + k.glslPrefix + "CentreIrradiance(Light L") != std::string::npos);
+    CHECK((text.find(std::string("bool ") + k.glslPrefix + "Intersect(Light L") != std::string::npos) == (k.intersect != nullptr));
+  }
+  CHECK(test::errorOf([] { parseLightKind("spot"); }).find("known: " + lightKindNames()) != std::string::npos);
+}
+
+TEST_CASE("light kinds: each example survives the app's save and the config's read - unknown keys named") {
+  const std::string dir = test::tmpDir("light-kinds");
+  const std::vector<Light> lights = examples();
+  const std::string head = "[environment]\nfile = \"" + test::mediaPath("world/city.exr") + "\"\n[technique]\nname = \"lambert\"\n";
+  const std::string path = test::writeFile(dir + "/c.toml", head);
+  classroom::saveLightsToConfig(path, lights);
+  const LabConfig c = loadConfig(path, {}, registryCatalog());
+  REQUIRE(c.lights.size() == lights.size());
+  for (size_t i = 0; i < lights.size(); ++i) {
+    CAPTURE(lightKindName(lights[i].kind));
+    CHECK(same(c.lights[i], lights[i], 1e-5f));
+  }
+  for (const LightKindSpec* k : lightKinds()) {
+    CAPTURE(std::string(k->name));
+    // A key another kind has is not this kind's: named, with the keys it takes.
+    const std::string body = head + classroom::lightsToml({exampleLight(k->kind)}) + "shininess = 3\n";
+    const std::string e = test::errorOf([&] { loadConfig(test::writeFile(dir + "/k.toml", body), {}, registryCatalog()); });
+    CHECK(e.find("unknown key 'lights[0].shininess'") != std::string::npos);
+    for (const LightParam& p : k->params) CHECK(e.find(p.name) != std::string::npos);
+  }
+}
+
+TEST_CASE("light kinds: GL and the CPU twin shade and draw every kind alike") {
+  // Lambert under one light of each kind, drawn: the centre forms and the drawn shapes.
+  const Environment env = loadEnvironment(test::mediaPath("world/city.exr"), 30.0f, 0.0f);
+  const Technique& t = findTechnique("lambert");
+  RenderJob job;
+  job.technique = &t;
+  job.params = ParamValues(t.params);
+  job.camera = Camera{{0, 1.2f, 4.5f}, {0, 0.6f, 0}, 55};
+  job.width = 192, job.height = 108;
+  job.env = &env;
+  job.lights = examples();
+  job.drawLights = true;
+  for (const char* backend : {"osmesa", "egl"}) {
+    GlRenderer gl(backend);
+    const Image a = gl.render(job, {}), b = renderCpu(job, {});
+    const test::FrameVerdict v = test::judgeFrame(a, b, job, t.tolerance);
+    CAPTURE(backend);
+    CAPTURE(v.why());
+    CHECK(v.accepted());
+  }
+  // Every drawn kind shows up: its light's radiance is somewhere in the CPU frame.
+  const Image img = renderCpu(job, {});
+  for (const Light& L : job.lights) {
+    if (!lightKindSpec(L.kind).intersect) continue;
+    CAPTURE(lightKindName(L.kind));
+    bool seen = false;
+    for (const glm::vec3& px : img.pixels) seen = seen || glm::length(px - L.emission) < 1e-4f;
+    CHECK(seen);
+  }
+}
+
+TEST_CASE("light kinds: the exact irradiance equals the reference integration where a kind has one") {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const GaussLegendre fine(48);
+  const LightIntegrand cosine = [](const glm::dvec3& w, const void* ctx) {
+    return glm::dvec3(std::max(glm::dot(*static_cast<const glm::dvec3*>(ctx), w), 0.0));
+  };
+  for (const LightKindSpec* k : lightKinds()) {
+    if (!k->exactIrradiance) continue;
+    CAPTURE(std::string(k->name));
+    const Light L = exampleLight(k->kind);
+    double worst = 0.0;
+    int lit = 0;
+    for (int i = 0; i < 200; ++i) {
+      // Points about the light's centre, normals all round: straddling, behind, facing.
+      const glm::dvec3 p = glm::dvec3(L.position) + glm::dvec3(u(rng), u(rng) - 1.5, u(rng)) * 1.5;
+      glm::dvec3 n(u(rng), u(rng), u(rng));
+      if (glm::length(n) < 0.1) continue;
+      n = glm::normalize(n);
+      const double exact = k->exactIrradiance(L, p, n), ref = k->integrate(L, p, n, fine, cosine, &n).x;
+      if (exact > 1e-6) ++lit;
+      worst = std::max(worst, std::abs(exact - ref) / std::max(exact, 1e-3));
+    }
+    MESSAGE(std::string(k->name) << ": exact against the reference, worst relative " << worst << " over " << lit << " lit points");
+    CHECK(lit > 40);
+    CHECK(worst < 1e-6);
+  }
+}
+
+TEST_CASE("light kinds: move - turn and resize keep every example valid and move its centre as asked") {
+  for (const LightKindSpec* k : lightKinds()) {
+    CAPTURE(std::string(k->name));
+    Light L = exampleLight(k->kind);
+    const glm::vec3 c = L.position;
+    moveLight(L, {0.5f, -0.25f, 1.0f});
+    CHECK(checkLight(L) == "");
+    const bool hasPlace = std::any_of(k->params.begin(), k->params.end(), [](const LightParam& p) {
+      return p.type == LightParam::Type::Point || p.type == LightParam::Type::Points;
+    });
+    if (hasPlace) CHECK(glm::length(L.position - (c + glm::vec3(0.5f, -0.25f, 1.0f))) < 1e-5f);
+    rotateLight(L, glm::mat3(glm::vec3(0, 0, -1), glm::vec3(0, 1, 0), glm::vec3(1, 0, 0)));  // 90 deg about +Y
+    CHECK(checkLight(L) == "");
+    if (hasPlace) CHECK(glm::length(L.position - (c + glm::vec3(0.5f, -0.25f, 1.0f))) < 1e-5f);
+    scaleLight(L, 1.5f);
+    CHECK(checkLight(L) == "");
+  }
+}
