@@ -10,4 +10,6 @@
   X(Point, point)               \
   X(Directional, directional)   \
   X(Sphere, sphere)             \
-  X(Disc, disc)
+  X(Disc, disc)                 \
+  X(Polygon, polygon)           \
+  X(Rect, rect)
