@@ -58,6 +58,9 @@ add_test(NAME lessons COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lessons_test.sh $
 # runs back up a layer or across to the other side; the selftest proves the check catches one.
 add_test(NAME layers COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/layers.py ${CMAKE_SOURCE_DIR})
 add_test(NAME layers-selftest COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/layers.py --selftest)
+# Every file a comment names exists (scripts/comment_paths.py), and the check can fail.
+add_test(NAME comment-paths COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/comment_paths.py ${CMAKE_SOURCE_DIR})
+add_test(NAME comment-paths-selftest COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/comment_paths.py --selftest)
 # The browser build (app/web, README "Web") in headless Chromium: every technique's read-back
 # against `shadelab render`, and a shader 1% off caught. SKIPPED, saying why, where emscripten or
 # chromium-headless-shell is missing (scripts/setup.sh --web) or the page is not built.

@@ -1,4 +1,5 @@
-// The shadelab command line: render, compare, eval, list.
+// The shadelab command line: every subcommand (`shadelab --help` lists them), one file per group
+// in src/cli/, each registered the same way (cli/subcommand.h).
 #pragma once
 
 namespace shadelab::cli {

@@ -56,7 +56,7 @@ glm::vec3 CpuFrame::pixel(int x, int y) const {
   return renderPixel(frame_, job_.object, *job_.env, shade_, toRadiance_, glm::vec2(x + 0.5f, y + 0.5f), drawn);
 }
 
-// Declared in render/job.h (the bench's check of a reference's own error).
+// Every stride-th pixel only: the bench checks a reference's own error on a lattice.
 Image renderCpuLattice(const RenderJob& job, const Precomputed& pre, bool reference, int stride) {
   const CpuFrame frame(job, pre, reference);
   Image img(job.width, job.height);

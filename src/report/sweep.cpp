@@ -101,11 +101,6 @@ std::vector<size_t> paretoFront(const std::vector<Measurement>& rows, bool byMem
   return front;
 }
 
-namespace {
-
-
-}  // namespace
-
 std::vector<Measurement> runSweep(const LabConfig& c, const SweepOptions& o,
                                   const std::function<void(size_t, size_t, const std::string&)>& progress,
                                   const std::function<void(const Measurement&, const CaseImages&)>& onDefaultCase) {

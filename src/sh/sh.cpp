@@ -328,12 +328,12 @@ const char* azimuthalName(Azimuthal a) {
   return "?";
 }
 
-// Measured (bench/sh_bench.cpp, one thread, CPU time, this lab's AMD EPYC): with the folded
+// Measured (report/sh_bench.cpp, one thread, CPU time, this lab's AMD EPYC): with the folded
 // AVX-512 sums the float direct path stays ahead of the FFT (KISS FFT in double, ~O(w log w) per
 // row and channel) through order 64 on 1024x512 (10.5 against 16.5 ms) and 4096x2048 (164
 // against 247 ms), so Auto keeps it to kMaxProjectOrder there. The 8-lane builds do each
 // multiply-add at half the rate: from about order 48 the FFT is ahead (estimated from those
-// figures; before the fold, with AVX2, it was ahead from between orders 24 and 32).
+// figures).
 int fftCrossoverOrder(int /*width*/) { return rowKernels().lanes == 16 ? kMaxProjectOrder + 1 : 48; }
 
 Coeffs project(const Image& img, int order, const glm::mat3& worldFromMap, Azimuthal how) {

@@ -31,7 +31,7 @@ inline glm::vec3 toShAxes(glm::vec3 d) { return {d.z, d.x, d.y}; }
 using Coeffs = std::vector<glm::dvec3>;  // RGB per coefficient, index(l, m)
 
 // Fast path: fully normalised associated-Legendre recurrence times Re/Im (x + iy)^m, in float,
-// no trigonometry (the same code as glsl/irradiance/sh_basis.glsl). dir: unit, lab axes.
+// no trigonometry (the same code as glsl/inspect/sh_basis.glsl). dir: unit, lab axes.
 void evalBasis(int order, glm::vec3 dir, float* out);
 // sum_i c_i Y_i(dir) with that recurrence, float; twin of shEvaluate() in the GLSL.
 glm::vec3 evaluateFloat(const glm::vec3* c, int order, glm::vec3 dir);
@@ -52,7 +52,7 @@ glm::dvec3 evaluate(const Coeffs& c, glm::dvec3 dir);  // sum c_i Y_i(dir), the 
 //   Auto         : Direct below fftCrossoverOrder(width), Fft from there on
 enum class Azimuthal { Auto, Direct, DirectDouble, Fft };
 const char* azimuthalName(Azimuthal a);
-// The order from which the FFT beats the direct sums (measured by bench/sh_bench.cpp; above
+// The order from which the FFT beats the direct sums (measured by report/sh_bench.cpp; above
 // kMaxProjectOrder where the direct sums run on AVX-512: Auto is then always Direct).
 int fftCrossoverOrder(int width);
 
