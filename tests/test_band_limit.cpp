@@ -11,6 +11,7 @@
 #include "mapping/equirect.h"
 #include "render/gl_renderer.h"
 #include "render/cpu_renderer.h"
+#include "render/frame.h"
 #include "scene/band_limit.h"
 #include "technique/registry.h"
 
@@ -91,12 +92,21 @@ TEST_CASE("band limit: environment.sh_order and sh_window are read and checked")
   const LabConfig c = loadConfig(good, {}, cat);
   CHECK(c.environment.shOrder == 8);
   CHECK(c.environment.shWindow == sh::Window::Hann);
-  const std::string bad = test::writeFile(dir + "/bad.toml", "[environment]\nfile = \"e.exr\"\nsh_order = 40\n[technique]\nname = \"equirect-mirror\"\n");
+  const std::string at64 = test::writeFile(dir + "/at64.toml", "[environment]\nfile = \"e.exr\"\nsh_order = 64\nrotation_axis = [1, 0, 0]\n[technique]\nname = \"equirect-mirror\"\n");
+  CHECK(loadConfig(at64, {}, cat).environment.shOrder == 64);
+  CHECK(loadConfig(at64, {}, cat).environment.rotationAxis == glm::vec3(1, 0, 0));
+  const std::string bad = test::writeFile(dir + "/bad.toml", "[environment]\nfile = \"e.exr\"\nsh_order = 65\n[technique]\nname = \"equirect-mirror\"\n");
   const std::string e = test::errorOf([&] { loadConfig(bad, {}, cat); });
   CHECK(e.find(bad + ":3:") == 0);
   CHECK(e.find("environment.sh_order") != std::string::npos);
   const std::string bad2 = test::writeFile(dir + "/bad2.toml", "[environment]\nfile = \"e.exr\"\nsh_window = \"box\"\n[technique]\nname = \"equirect-mirror\"\n");
   CHECK(test::errorOf([&] { loadConfig(bad2, {}, cat); }).find("unknown SH window 'box'") != std::string::npos);
+  const std::string bad3 = test::writeFile(dir + "/bad3.toml", "[environment]\nfile = \"e.exr\"\nsh_window = \"deringed\"\n[technique]\nname = \"equirect-mirror\"\n");
+  CHECK(test::errorOf([&] { loadConfig(bad3, {}, cat); }).find("a window for irradiance") != std::string::npos);
+  const std::string bad4 = test::writeFile(dir + "/bad4.toml", "[environment]\nfile = \"e.exr\"\nrotation_axis = [0, 0, 0]\n[technique]\nname = \"equirect-mirror\"\n");
+  const std::string e4 = test::errorOf([&] { loadConfig(bad4, {}, cat); });
+  CHECK(e4.find(bad4 + ":3:") == 0);
+  CHECK(e4.find("environment.rotation_axis") != std::string::npos);
 }
 
 TEST_CASE("band limit: GL and the CPU twin show the same band-limited background and mirror") {
@@ -117,4 +127,45 @@ TEST_CASE("band limit: GL and the CPU twin show the same band-limited background
   const test::FrameVerdict v = test::judgeFrame(gl.render(job, {}), renderCpu(job, {}), job, t.tolerance);
   CAPTURE(v.why());
   CHECK(v.accepted());
+}
+
+TEST_CASE("environment turned about a tilted axis: GL and the CPU twin agree - background - mirror - SH - ZH3 - irradiance map") {
+  EnvironmentSettings s;
+  s.file = test::mediaPath("world/city.exr");
+  s.rotation = 50;
+  s.rotationAxis = {1, 0.3f, 0.2f};
+  const Environment env = loadEnvironment(s);
+  GlRenderer gl("osmesa");
+  for (const char* name : {"equirect-mirror", "sh-irradiance", "zh3", "irradiance-map", "hemisphere-exact"}) {
+    const Technique& t = findTechnique(name);
+    RenderJob job;
+    job.technique = &t;
+    job.params = ParamValues(t.params);
+    job.camera = Camera{{0, 0.6f, 3.2f}, {0, 0, 0}, 45};
+    job.width = 160, job.height = 90;
+    job.env = &env;
+    const Precomputed pre = precomputeFor(job);
+    const test::FrameVerdict v = test::judgeFrame(gl.render(job, pre), renderCpu(job, pre), job, t.toleranceFor(job.params));
+    CAPTURE(name);
+    CAPTURE(v.why());
+    CHECK(v.accepted());
+  }
+}
+
+TEST_CASE("band limit: orders to 64 - the grid's own error at the lesson's setting and over the shipped maps") {
+  // The grid (16 rows a band, read bilinearly) against the exact band-limited radiance: what
+  // `shadelab list` and loadEnvironment state.
+  double worst = 0;
+  for (const std::string map : {"city", "studio", "sunrise"})
+    for (int order : {2, 8, 16, 32, 64}) {
+      const Environment e = loadEnvironment(test::mediaPath("world/" + map + ".exr"), 0, 0);
+      const BandLimited b = bandLimitedMap(e.map.levels[0], order, sh::Window::None);
+      CAPTURE(map);
+      CAPTURE(order);
+      CHECK(b.map.height == std::max(128, 16 * order));
+      CHECK(b.gridError > 0);
+      worst = std::max(worst, b.gridError);
+      MESSAGE(map << " order " << order << ": grid error " << b.gridError);
+    }
+  CHECK(worst < kBandLimitGridErrorBound);
 }

@@ -217,7 +217,7 @@ void ViewApp::panelScene() {
     if (ImGui::IsItemDeactivatedAfterEdit()) tryEnv(state_.envFile, state_.envRotation, ev);
     // Band limit (scene/band_limit.h): the map as its SH reconstruction, background and mirrors.
     int order = state_.envShOrder, window = int(state_.envShWindow);
-    ImGui::SliderInt("env SH order (0: off)", &order, 0, sh::kMaxOrder);
+    ImGui::SliderInt("env SH order (0: off)", &order, 0, sh::kMaxProjectOrder);
     const bool orderEdited = ImGui::IsItemDeactivatedAfterEdit();
     const bool windowEdited = ImGui::Combo("env SH window", &window, "none\0hann\0lanczos\0");
     if (orderEdited || windowEdited) {

@@ -66,19 +66,21 @@ bool FileWatch::changed() {
 void LabState::loadEnv(const std::string& file, float rotation, float exposureEV) {
   EnvironmentSettings s;
   s.file = file, s.rotation = rotation, s.exposure = exposureEV, s.shOrder = envShOrder, s.shWindow = envShWindow;
+  s.rotationAxis = envRotationAxis;
   loadEnv(s);
 }
 
 void LabState::loadEnv(const EnvironmentSettings& s) {
   env = std::make_shared<const Environment>(loadEnvironment(s));
   envFile = s.file, envRotation = s.rotation, envExposure = s.exposure, envShOrder = s.shOrder, envShWindow = s.shWindow;
+  envRotationAxis = s.rotationAxis;
   changed(true);
 }
 
 void LabState::apply(const LabConfig& c) {
   const EnvironmentSettings& e = c.environment;
   if (!env || e.file != envFile || e.rotation != envRotation || e.exposure != envExposure || e.shOrder != envShOrder ||
-      e.shWindow != envShWindow)
+      e.shWindow != envShWindow || e.rotationAxis != envRotationAxis)
     loadEnv(e);
   config = c;
   if (c.technique != "all")

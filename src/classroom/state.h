@@ -52,6 +52,7 @@ struct LabState {
   std::shared_ptr<const Environment> env;
   std::string envFile;
   float envRotation = 0, envExposure = 0;
+  glm::vec3 envRotationAxis{0, 1, 0};  // environment.rotation_axis: the panel turns about it
   std::vector<Light> lights;                 // the scene's lights (the config's, then the panel's edits)
   bool drawLights = false;                   // as emissive shapes in the picture
   int envShOrder = 0;                        // band limit (scene/band_limit.h): 0 none

@@ -27,6 +27,7 @@
 #include "render/gl_renderer.h"
 #include "render/job.h"
 #include "scene/band_limit.h"
+#include "sh/sh.h"
 #include "technique/registry.h"
 
 namespace shadelab::cli {
@@ -308,6 +309,16 @@ int cmdList(bool asJson) {
       std::printf("  %-20s %-9s = %-18s %s; %s\n", p.name.c_str(), paramTypeName(p.type), formatValue(p, p.def).c_str(),
                   p.rangeText().c_str(), p.help.c_str());
   }
+  // Settings every technique sees, with what they cost in accuracy.
+  std::printf("\nenvironment settings (the config's [environment], every technique)\n");
+  std::printf("  %-20s %s\n", "rotation", "degrees about rotation_axis (right-handed); SH techniques turn their coefficients by rotation matrices");
+  std::printf("  %-20s %s\n", "rotation_axis", "[x, y, z], default [0, 1, 0]");
+  std::printf("  %-20s int 0..%d: the environment replaced by its SH reconstruction (scene/band_limit.h), rebuilt on a\n"
+              "  %-20s lat-long grid of 16 rows a band (at least 128) and read bilinearly: that grid alone is up to %.0e\n"
+              "  %-20s relative RMSE off the exact band-limited radiance (tests/test_band_limit.cpp, city, studio, sunrise,\n"
+              "  %-20s orders 2..64; the figure for the map in use is printed when it loads)\n",
+              "sh_order", sh::kMaxProjectOrder, "", kBandLimitGridErrorBound, "", "");
+  std::printf("  %-20s %s\n", "sh_window", "none | hann | lanczos, with sh_order");
   return 0;
 }
 

@@ -22,6 +22,7 @@ struct ShCommand {
   std::string env, window = "none";
   int order = 3;
   float rotation = 0;
+  std::vector<float> axis{0, 1, 0};
   bool json = false, glsl = false;
   CLI::App* add(CLI::App& app);  // registers the subcommand
   int run() const;               // throws Error on bad input
@@ -31,9 +32,12 @@ struct ShCommand {
 CLI::App* ShCommand::add(CLI::App& app) {
   auto* c = app.add_subcommand("sh", "project an environment onto real spherical harmonics (coefficients, spectrum, GLSL)");
   c->add_option("--env,-e", env, "environment map (equirectangular, 2:1)")->required();
-  c->add_option("--order,-l", order, "bands 0..order-1 (3 = SH9), 1.." + std::to_string(sh::kMaxOrder))->capture_default_str();
-  c->add_option("--window,-w", window, "none | hann | lanczos (Sloan 2008), applied per band")->capture_default_str();
-  c->add_option("--rotation", rotation, "degrees about +Y, as environment.rotation")->capture_default_str();
+  c->add_option("--order,-l", order, "bands 0..order-1 (3 = SH9), 1.." + std::to_string(sh::kMaxProjectOrder))->capture_default_str();
+  c->add_option("--window,-w", window, "none | hann | lanczos (Sloan 2008) | deringed (Sloan 2017: the smallest window that keeps irradiance >= 0), applied per band")->capture_default_str();
+  c->add_option("--rotate-angle,--rotation", rotation, "degrees about --rotate-axis (right-handed), as environment.rotation")->capture_default_str();
+  c->add_option("--rotate-axis", axis, "X,Y,Z: the axis of --rotate-angle, as environment.rotation_axis (default +Y); "
+                "the coefficients are then turned by SH rotation matrices (Ivanic & Ruedenberg 1996)")
+      ->delimiter(',')->expected(3)->capture_default_str();
   c->add_flag("--json", json, "print JSON");
   c->add_flag("--glsl", glsl, "print a GLSL snippet: irradiance coefficients and shIrradiance(n)");
   return c;
@@ -62,21 +66,27 @@ std::string basisFunctionGlsl() {
 }  // namespace
 
 int ShCommand::run() const {
-  if (order < 1 || order > sh::kMaxOrder)
-    throw Error("--order " + std::to_string(order) + ": out of range [1, " + std::to_string(sh::kMaxOrder) + "]");
+  if (order < 1 || order > sh::kMaxProjectOrder)
+    throw Error("--order " + std::to_string(order) + ": out of range [1, " + std::to_string(sh::kMaxProjectOrder) + "]");
   if (json && glsl) throw Error("--json and --glsl: choose one");
   if (env.empty()) throw Error("--env was given an empty value");
-  limits::number("--rotation", rotation, -360, 360, "degrees");  // NaN gave null coefficients
+  limits::number("--rotate-angle", rotation, -360, 360, "degrees");  // NaN gave null coefficients
+  if (axis.size() != 3) throw Error("--rotate-axis: expected X,Y,Z");
+  for (float a : axis) limits::number("--rotate-axis", a, -1e6, 1e6, "");
+  const glm::vec3 ax(axis[0], axis[1], axis[2]);
+  if (!(glm::length(ax) > 1e-6f)) throw Error("--rotate-axis: must be a non-zero vector X,Y,Z");
   const sh::Window w = sh::parseWindow(window);
-  const Environment e = loadEnvironment(env, rotation, 0);
+  const Environment e = loadEnvironment(env, rotation, 0, ax);
+  // A turn about another axis than +Y: projected in the map's frame, then rotated (sh::project).
   const sh::Coeffs radiance = sh::project(e.map.levels[0], order, glm::transpose(e.envFromWorld));
-  const sh::Coeffs windowed = sh::applyWindow(radiance, w);
+  const std::vector<double> factors = sh::windowFactors(radiance, w);
+  const sh::Coeffs windowed = sh::applyFactors(radiance, factors);
   const std::vector<glm::dvec3> spectrum = sh::powerSpectrum(windowed);
   // Never print a non-finite (or float-overflowing) coefficient as if it were a result.
   limits::checkFinite(radiance, env + ": SH coefficients");
   limits::checkFinite(spectrum, env + ": SH power spectrum");
   if (glsl) {
-    const sh::Coeffs irr = sh::irradianceCoeffs(radiance, w);
+    const sh::Coeffs irr = sh::irradianceCoeffs(windowed, sh::Window::None);
     limits::checkFinite(irr, env + ": SH irradiance coefficients");
     std::ostringstream o;
     o << "// shadelab sh --env " << env << " --order " << order << " --window " << sh::windowName(w) << "\n"
@@ -95,15 +105,17 @@ int ShCommand::run() const {
     for (const glm::dvec3& v : windowed) c.push_back({v.x, v.y, v.z});
     for (const glm::dvec3& v : spectrum) s.push_back({v.x, v.y, v.z});
     const ordered_json out = {{"env", env}, {"width", e.map.width()}, {"height", e.map.height()},
-                              {"rotation_deg", rotation}, {"order", order}, {"window", sh::windowName(w)},
+                              {"rotation_deg", rotation}, {"rotation_axis", {e.rotationAxis.x, e.rotationAxis.y, e.rotationAxis.z}},
+                              {"order", order}, {"window", sh::windowName(w)}, {"window_factors", factors},
                               {"convention", sh::kConvention}, {"quantity", "radiance L_lm (window applied)"},
                               {"ordering", "l = 0 .. order-1, then m = -l .. l; index l(l+1)+m"},
                               {"coefficients", c}, {"spectrum", s}};
     std::cout << out.dump(2) << "\n";
     return 0;
   }
-  std::printf("%s: %dx%d, order %d, window %s\n%s\n", env.c_str(), e.map.width(), e.map.height(), order,
-              sh::windowName(w), sh::kConvention);
+  std::printf("%s: %dx%d, order %d, window %s, turned %g deg about (%g, %g, %g)\n%s\n", env.c_str(), e.map.width(),
+              e.map.height(), order, sh::windowName(w), rotation, e.rotationAxis.x, e.rotationAxis.y, e.rotationAxis.z,
+              sh::kConvention);
   for (int l = 0; l < order; ++l) {
     for (int m = -l; m <= l; ++m) {
       const glm::dvec3 v = windowed[sh::index(l, m)];

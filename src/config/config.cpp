@@ -300,19 +300,27 @@ LabConfig loadConfig(const std::string& path, const std::vector<std::string>& ov
   }
   const toml::table* env = subTable(root, "environment", "environment");
   if (!env || !env->get("file")) throw Error(path + ": environment.file is required (an equirectangular .exr/.hdr)");
-  onlyKeys(*env, "environment.", {"file", "rotation", "exposure", "sh_order", "sh_window"});
+  onlyKeys(*env, "environment.", {"file", "rotation", "rotation_axis", "exposure", "sh_order", "sh_window"});
   c.environment.file = resolvePath(*env->get("file"), path);
   if (auto n = env->get("rotation")) c.environment.rotation = float(numberIn(*n, "environment.rotation", -360, 360, "degrees"));
+  if (auto n = env->get("rotation_axis")) {
+    c.environment.rotationAxis = vec3Of(*n, "environment.rotation_axis");
+    const float len = glm::length(c.environment.rotationAxis);
+    if (!std::isfinite(len) || !(len > 1e-6f)) fail(*n, "environment.rotation_axis", "must be a non-zero vector [x, y, z] (the turn is environment.rotation degrees about it)");
+  }
   if (auto n = env->get("exposure")) c.environment.exposure = float(numberIn(*n, "environment.exposure", -30, 30, "EV"));
   if (auto n = env->get("sh_order")) {
     auto i = n->as_integer();
-    if (!i || i->get() < 0 || i->get() > sh::kMaxOrder)
-      fail(*n, "environment.sh_order", "must be an integer in [0, " + std::to_string(sh::kMaxOrder) + "] (0: the map as is)");
+    if (!i || i->get() < 0 || i->get() > sh::kMaxProjectOrder)
+      fail(*n, "environment.sh_order", "must be an integer in [0, " + std::to_string(sh::kMaxProjectOrder) + "] (0: the map as is)");
     c.environment.shOrder = int(i->get());
   }
   if (auto n = env->get("sh_window")) {
     try { c.environment.shWindow = sh::parseWindow(stringOf(*n, "environment.sh_window")); }
     catch (const Error& e) { fail(*n, "environment.sh_window", std::string(": ") + e.what()); }
+    // The deringed window keeps irradiance non-negative, not the radiance a background shows.
+    if (c.environment.shWindow == sh::Window::Deringed)
+      fail(*n, "environment.sh_window", "\"deringed\" is a window for irradiance (sh-irradiance's window = 3), not for the band-limited environment (known here: none, hann, lanczos)");
   }
 
   if (auto t = subTable(root, "lesson", "lesson")) {

@@ -68,13 +68,24 @@ MeanRadiance meanRadiance(const Environment& env) {
   const Image& img = env.map.levels[0];
   glm::dvec3 up(0.0), down(0.0);
   double wUp = 0, wDown = 0;
+  const glm::mat3 worldFromMap = glm::transpose(env.envFromWorld);
+  const bool aboutY = glm::length(worldFromMap * glm::vec3(0, 1, 0) - glm::vec3(0, 1, 0)) <= 1e-6f;
   for (int j = 0; j < img.height; ++j) {
     const double dw = mapping::equirectTexelSolidAngle(j, img.width, img.height);
-    glm::dvec3 row(0.0);
-    for (int i = 0; i < img.width; ++i) row += glm::dvec3(img.at(i, j));
-    // Rotation about +Y keeps each row in its hemisphere.
-    if (2 * j + 1 < img.height) up += row * dw, wUp += dw * img.width;
-    else down += row * dw, wDown += dw * img.width;
+    if (aboutY) {
+      // A turn about +Y keeps each row in its hemisphere.
+      glm::dvec3 row(0.0);
+      for (int i = 0; i < img.width; ++i) row += glm::dvec3(img.at(i, j));
+      if (2 * j + 1 < img.height) up += row * dw, wUp += dw * img.width;
+      else down += row * dw, wDown += dw * img.width;
+      continue;
+    }
+    // Any other axis: each texel by the world height of its centre.
+    for (int i = 0; i < img.width; ++i) {
+      const glm::vec3 d = worldFromMap * mapping::equirectUvToDir({(i + 0.5f) / img.width, (j + 0.5f) / img.height});
+      if (d.y >= 0) up += glm::dvec3(img.at(i, j)) * dw, wUp += dw;
+      else down += glm::dvec3(img.at(i, j)) * dw, wDown += dw;
+    }
   }
   return {glm::vec3((up + down) / (wUp + wDown)), glm::vec3(up / wUp), glm::vec3(down / wDown)};
 }

@@ -43,6 +43,7 @@ std::string referenceKey(const RenderJob& job) {
   s << "v1|" << fileStamp("/proc/self/exe") << "|" << job.technique->name << "|";
   const Environment& e = *job.env;
   s << fileStamp(e.path) << "|" << e.rotationDeg << "|" << e.exposureEV << "|";
+  if (e.rotationAxis != glm::vec3(0, 1, 0)) put(s, e.rotationAxis);  // keys of +Y turns unchanged
   put(s, job.camera.position), put(s, job.camera.target);
   s << job.camera.fovY << "|" << int(job.object.kind) << ";";
   put(s, job.object.center);

@@ -9,6 +9,7 @@
 #include "report/bench_doc.h"
 #include "report/benchmarks.h"
 #include "scene/environment.h"
+#include "sh/rotation.h"
 #include "sh/sh.h"
 
 namespace shadelab::report {
@@ -83,6 +84,32 @@ int runShBench(const ShBenchOptions& o) {
       if (dd >= 0) row("direct f64", order, "warm", dd, dd / warm);
       if (f >= 0) row("fft f64", order, "warm", f, f / warm);
     }
+  }
+  // Rotation: turning the coefficients by sh::Rotation against projecting the turned map again,
+  // by the separable sums (a turn about +Y, the lab's only one before) and per texel (any axis).
+  const glm::dmat3 turn = sh::axisAngle({0.3, -0.8, 0.5}, 1.234);
+  const glm::mat3 turnY(sh::axisAngle({0, 1, 0}, 1.234));
+  std::printf("\nSH rotation against reprojection, %dx%d map, RGB coefficients, %s\n", small.width, small.height,
+              o.cpuTime ? "process CPU time" : "wall time");
+  std::printf("  %5s | %12s %12s %12s | %16s %16s | %s\n", "order", "build ms", "apply ms", "rotate ms", "reproject +Y ms",
+              "reproject any ms", "reproject any / rotate");
+  for (int order : o.orders) {
+    auto row = [&](const std::string& method, double ms) {
+      doc.add("rotation", {{"width", small.width}, {"height", small.height}, {"method", method}, {"order", order}, {timeKey, ms}});
+    };
+    const sh::Coeffs c = sh::project(small, order);
+    const double build = medianMs(o.runs, [&] { sink = sink + sh::Rotation(turn, order).at(0, 0, 0); }, warmMode);
+    const sh::Rotation rot(turn, order);
+    const double apply = medianMs(o.runs, [&] { sink = sink + rot.apply(c)[0].x; }, warmMode);
+    const double both = medianMs(o.runs, [&] { sink = sink + sh::Rotation(turn, order).apply(c)[0].x; }, warmMode);
+    const double reY = medianMs(o.runs, [&] { sink = sink + sh::project(small, order, turnY)[0].x; }, warmMode);
+    const double reAny = medianMs(order > 16 ? 1 : std::max(1, o.runs / 2), [&] { sink = sink + sh::projectRotated(small, order, turn)[0].x; }, warmMode);
+    std::printf("  %5d | %12.4f %12.4f %12.4f | %16.2f %16.1f | %.0fx\n", order, build, apply, both, reY, reAny, reAny / both);
+    row("sh::Rotation: build the matrices (Ivanic & Ruedenberg)", build);
+    row("sh::Rotation::apply: turn RGB coefficients", apply);
+    row("sh::Rotation: build and apply", both);
+    row("reproject the map turned about +Y (sh::project, separable)", reY);
+    row("reproject the map turned about any axis (sh::projectRotated, per texel)", reAny);
   }
   if (!o.json.empty()) doc.write(o.json), std::printf("wrote %s\n", o.json.c_str());
   return 0;

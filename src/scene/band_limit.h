@@ -12,10 +12,11 @@ namespace shadelab {
 // The config's [environment] (config/config.h reads it).
 struct EnvironmentSettings {
   std::string file;        // resolved: relative to the config file, or to the cwd for flags
-  float rotation = 0.0f;   // degrees about +Y
+  float rotation = 0.0f;   // degrees about rotationAxis
+  glm::vec3 rotationAxis{0, 1, 0};  // environment.rotation_axis (any non-zero vector)
   float exposure = 0.0f;   // EV: scales the radiance the techniques see
   // Band-limited: 0 the map as is, else its SH reconstruction
-  // of this order (1..32) with the window, for the background and every technique.
+  // of this order (1..64) with the window, for the background and every technique.
   int shOrder = 0;
   sh::Window shWindow = sh::Window::None;
 };
@@ -27,8 +28,16 @@ struct EnvironmentSettings {
 struct BandLimited {
   Image map;
   int negativeTexels = 0;
+  double gridError = 0;  // gridError(map, the windowed coefficients)
 };
 BandLimited bandLimitedMap(const Image& latlong, int order, sh::Window window);
+// The grid's own error: the relative RMSE of map's bilinear lookup (level 0) against the exact
+// sum of c at 4096 Fibonacci directions (where the sum is non-negative: clamped texels excepted).
+// Up to 3e-3 at 16 rows a band on the shipped maps (kBandLimitGridErrorBound); stated by loadEnvironment and `shadelab list`.
+double gridError(const Image& map, const sh::Coeffs& c);
+// The bound `shadelab list` states for that grid error: the worst over city, studio and sunrise
+// at orders 2 to 64, measured by tests/test_band_limit.cpp, which fails if a map exceeds it.
+inline constexpr double kBandLimitGridErrorBound = 3e-3;  // measured worst: 2.8e-3
 
 // The config's environment: loaded, rotated, exposed, then band-limited when sh_order > 0.
 Environment loadEnvironment(const EnvironmentSettings& s);

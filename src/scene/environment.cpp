@@ -18,7 +18,7 @@ glm::vec3 Environment::environmentRadiance(glm::vec3 dir, glm::vec3 ddx, glm::ve
   return map.sampleLod(mapping::equirectDirToUv(d), lod);
 }
 
-Environment makeEnvironment(Image img, float rotationDeg, float exposureEV, std::string name) {
+Environment makeEnvironment(Image img, float rotationDeg, float exposureEV, std::string name, glm::vec3 axis) {
   if (img.width != 2 * img.height)
     throw Error(name + ": an equirectangular map must be twice as wide as high, this one is " +
                 std::to_string(img.width) + "x" + std::to_string(img.height));
@@ -28,6 +28,9 @@ Environment makeEnvironment(Image img, float rotationDeg, float exposureEV, std:
                 std::to_string(limits::kMinEnvHeight) + ", this one is " + std::to_string(img.width) + "x" + std::to_string(img.height));
   limits::number(name + ": rotation", rotationDeg, -360, 360, "degrees");
   limits::number(name + ": exposure", exposureEV, -30, 30, "EV");
+  const float axisLength = glm::length(axis);
+  if (!std::isfinite(axisLength) || !(axisLength > 1e-6f))
+    throw Error(name + ": the rotation axis must be a non-zero finite vector");
   const float scale = std::exp2(exposureEV);
   if (scale != 1.0f)
     for (glm::vec3& p : img.pixels) p = glm::min(p * scale, glm::vec3(limits::kMaxTexel));  // the texel limit holds after exposure too
@@ -35,8 +38,9 @@ Environment makeEnvironment(Image img, float rotationDeg, float exposureEV, std:
   env.path = std::move(name);
   env.rotationDeg = rotationDeg;
   env.exposureEV = exposureEV;
-  // World -> map is the inverse of turning the environment by +rotation about +Y.
-  env.envFromWorld = glm::mat3(glm::rotate(glm::mat4(1.0f), glm::radians(-rotationDeg), glm::vec3(0, 1, 0)));
+  env.rotationAxis = axis / axisLength;
+  // World -> map is the inverse of turning the environment by +rotation about the axis.
+  env.envFromWorld = glm::mat3(glm::rotate(glm::mat4(1.0f), glm::radians(-rotationDeg), env.rotationAxis));
   env.map = Texture2D::fromImage(std::move(img), Wrap::Repeat, Wrap::ClampToEdge, true);
   return env;
 }
@@ -47,8 +51,8 @@ Environment placeholderEnvironment(const std::string& technique) {
   return makeEnvironment(std::move(img), 0.0f, 0.0f, "(no environment: " + technique + " reads none)");
 }
 
-Environment loadEnvironment(const std::string& path, float rotationDeg, float exposureEV) {
-  return makeEnvironment(readImage(path), rotationDeg, exposureEV, path);
+Environment loadEnvironment(const std::string& path, float rotationDeg, float exposureEV, glm::vec3 axis) {
+  return makeEnvironment(readImage(path), rotationDeg, exposureEV, path, axis);
 }
 
 }  // namespace shadelab

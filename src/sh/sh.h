@@ -33,6 +33,8 @@ using Coeffs = std::vector<glm::dvec3>;  // RGB per coefficient, index(l, m)
 // Fast path: fully normalised associated-Legendre recurrence times Re/Im (x + iy)^m, in float,
 // no trigonometry (the same code as glsl/irradiance/sh_basis.glsl). dir: unit, lab axes.
 void evalBasis(int order, glm::vec3 dir, float* out);
+// The same recurrence in double, to kMaxProjectOrder (dir normalised here).
+void evalBasis(int order, glm::dvec3 dir, double* out);
 // sum_i c_i Y_i(dir) with that recurrence, float; twin of shEvaluate() in the GLSL.
 glm::vec3 evaluateFloat(const glm::vec3* c, int order, glm::vec3 dir);
 // Slow reference: std::assoc_legendre (no Condon-Shortley phase in libstdc++) and factorials
@@ -78,13 +80,29 @@ Coeffs fitLeastSquares(const std::vector<glm::vec3>& dirs, const std::vector<glm
 // Clamped-cosine zonal coefficients A_l (Ramamoorthi & Hanrahan 2001, eq. 8): E_lm = A_l L_lm.
 double clampedCosineA(int l);
 
-enum class Window { None = 0, Hann = 1, Lanczos = 2 };
-Window parseWindow(const std::string& name);  // none | hann | lanczos; throws Error otherwise
+// Deringed (Sloan 2017, "Deringing Spherical Harmonics"): the Laplacian window of Sloan 2008,
+// w_l = 1 / (1 + lambda l^2 (l+1)^2), with the smallest lambda >= 0 that keeps the irradiance
+// sum A_l w_l L_lm Y_lm non-negative in every direction and channel: it depends on the
+// coefficients (deringLambda), so its factors come from windowFactors(), not windowFactor().
+enum class Window { None = 0, Hann = 1, Lanczos = 2, Deringed = 3 };
+Window parseWindow(const std::string& name);  // none | hann | lanczos | deringed; throws Error otherwise
 const char* windowName(Window w);
 // Per-band factor for an order-`order` expansion (Sloan 2008): Hann (1 + cos(pi l / order)) / 2,
-// Lanczos sinc(pi l / order); band 0 is always 1, so the white furnace is kept.
+// Lanczos sinc(pi l / order); band 0 is always 1, so the white furnace is kept. Not for
+// Deringed (an Error: its factors need the coefficients).
 double windowFactor(Window w, int l, int order);
+// The Laplacian window's factor for band l at lambda.
+double laplacianWindowFactor(int l, double lambda);
+// The smallest lambda (to a relative 1e-3, rounded up) for which the irradiance of `radiance`
+// windowed by laplacianWindowFactor is >= 0 at every direction of a dense set (4096 Fibonacci
+// directions, each negative minimum refined by a local descent): 0 when it is non-negative as it is.
+double deringLambda(const Coeffs& radiance);
+// The lowest irradiance sum A_l w_l L_lm Y_lm over the same search (per channel), for tests.
+glm::dvec3 minimumIrradiance(const Coeffs& radiance, const std::vector<double>& factors);
+// Every band's factor for these coefficients (Deringed: deringLambda's window).
+std::vector<double> windowFactors(const Coeffs& radiance, Window w);
 Coeffs applyWindow(const Coeffs& c, Window w);
+Coeffs applyFactors(const Coeffs& c, const std::vector<double>& factors);
 // Irradiance coefficients A_l w_l L_lm.
 Coeffs irradianceCoeffs(const Coeffs& radiance, Window w);
 
