@@ -103,6 +103,10 @@ constexpr Slip kSlips[] = {
     {"sh-basis", "vec3(normal.z, normal.x, normal.y)", "normal", "SH axes not mapped"},
     {"matcap", "0.5 - 0.5 * dot(n, y)", "0.5 + 0.5 * dot(n, y)", "image rows upside down"},
     {"constant-ambient", "PI * la", "la", "radiance for irradiance"},
+    {"zh3", "(3.0 * t * t - 1.0)", "(3.0 * t * t)", "the zonal harmonic's constant term dropped"},
+    {"l1-nonlinear", "(1.0 - a) * (p + 1.0) * pow(q, p)", "(1.0 - a) * pow(q, p)", "the lobe not normalised to its mean"},
+    {"ambient-dice", "t >= 0.0 ? 2 * i : 2 * i + 1", "t >= 0.0 ? 2 * i + 1 : 2 * i", "each axis' two sides swapped"},
+    {"spherical-gaussians", "(1.0 - exp(-2.0 * lambda))", "1.0", "the lobe's approximate integral 2 pi mu / lambda"},
 };
 
 std::string realisticBug(const Technique& t, std::string text) {

@@ -11,15 +11,19 @@ namespace shadelab::twin::sh_irradiance {
 extern const char* const kFormula =
     "E(n) = sum_lm A_l w_l L_lm Y_lm(n), L_lm = sum L Y_lm dOmega; order 3: E = n^T M n, n = (x, y, z, 1)";
 
-// Projection with exact texel solid angles, zonal convolution with A_l, the window w_l.
+// Projection with exact texel solid angles, zonal convolution with A_l, the window w_l
+// (none; Hann, Lanczos: Sloan 2008; deringed: Sloan 2017, the smallest Laplacian window
+// w_l = 1 / (1 + lambda l^2 (l+1)^2) that keeps E >= 0).
 Precomputed precompute(const Environment& env, const ParamValues& p) {
   const int order = p.integer("order");
   const sh::Coeffs radiance = sh::project(env.map.levels[0], order, glm::transpose(env.envFromWorld));
-  const sh::Window window = sh::Window(p.integer("window"));
+  // Deringed (Sloan 2017): the window depends on the coefficients, found once here.
+  const std::vector<double> w = sh::windowFactors(radiance, sh::Window(p.integer("window")));
+  const sh::Coeffs windowed = sh::applyFactors(radiance, w);
   Precomputed pre;
   auto& e = pre.vec3Arrays["u_shIrradiance"];
-  for (const glm::dvec3& c : sh::irradianceCoeffs(radiance, window)) e.emplace_back(c);
-  if (order == 3) pre.vec3Arrays["u_rhM"] = sh::rhMatrix(sh::applyWindow(radiance, window));
+  for (const glm::dvec3& c : sh::irradianceCoeffs(windowed, sh::Window::None)) e.emplace_back(c);
+  if (order == 3) pre.vec3Arrays["u_rhM"] = sh::rhMatrix(windowed), pre.derived.insert("u_rhM");  // from the 27 above
   return pre;
 }
 

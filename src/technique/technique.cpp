@@ -7,10 +7,13 @@ const char* quantityName(Quantity q) { return q == Quantity::Radiance ? "radianc
 float quantityToRadiance(Quantity q) { return q == Quantity::Radiance ? 1.0f : 1.0f / conv::kPi; }
 
 size_t Precomputed::bytes() const {
-  size_t n = vec3s.size() * sizeof(glm::vec3) + floats.size() * sizeof(float);
-  for (const auto& [name, tex] : textures) n += tex.bytes();
-  for (const auto& [name, tex] : cubes) n += tex.bytes();
-  for (const auto& [name, a] : vec3Arrays) n += a.size() * sizeof(glm::vec3);
+  size_t n = 0;
+  auto counted = [&](const std::string& name) { return !derived.count(name); };
+  for (const auto& [name, v] : vec3s) n += counted(name) ? sizeof(glm::vec3) : 0;
+  for (const auto& [name, v] : floats) n += counted(name) ? sizeof(float) : 0;
+  for (const auto& [name, tex] : textures) n += counted(name) ? tex.bytes() : 0;
+  for (const auto& [name, tex] : cubes) n += counted(name) ? tex.bytes() : 0;
+  for (const auto& [name, a] : vec3Arrays) n += counted(name) ? a.size() * sizeof(glm::vec3) : 0;
   return n;
 }
 

@@ -2,6 +2,7 @@
 #pragma once
 #include <functional>
 #include <map>
+#include <set>
 #include <span>
 #include <string>
 #include <vector>
@@ -34,6 +35,9 @@ struct Precomputed {
   std::map<std::string, glm::vec3> vec3s;
   std::map<std::string, float> floats;
   std::map<std::string, std::vector<glm::vec3>> vec3Arrays;  // uniform vec3 name[N]: the first size() set
+  // Values derived from the others for the shader's speed (R&H's n^T M n from SH9's 27 floats):
+  // handed to both paths, but not part of the representation, so bytes() leaves them out.
+  std::set<std::string> derived;
   size_t bytes() const;  // the representation's size, for the speed/accuracy chart
 
   const Texture2D& texture(const std::string& key) const { return lookup(textures, key, "sampler2D"); }

@@ -1,0 +1,149 @@
+// Spherical Gaussians: a few lobes fitted to the radiance, irradiance by a fitted SG x cosine
+// integral. GLSL twin: glsl/irradiance/spherical_gaussians.glsl.
+#include <algorithm>
+#include <cmath>
+
+#include <eigen3/Eigen/Dense>
+#include <glm/glm.hpp>
+
+#include "core/conventions.h"
+#include "irradiance/ground_truth.h"
+#include "mapping/equirect.h"
+#include "technique/technique.h"
+
+namespace shadelab::twin::spherical_gaussians {
+
+// Wang et al. 2009, "All-frequency rendering of dynamic, spatially-varying reflectance" (SG
+// lobes G(w) = mu e^(lambda (a.w - 1))); Neubelt & Pettineo 2015, "Advanced lighting R&D at Ready
+// At Dawn" (fixed axes and sharpness, amplitudes by least squares); irradiance per lobe by
+// Stephen Hill's fit of the normalised SG x clamped-cosine integral (Pettineo 2016, "SG Series"
+// part 3), scaled by the lobe's exact integral 2 pi mu (1 - e^(-2 lambda)) / lambda.
+extern const char* const kFormula =
+    "L(w) ~ sum_k mu_k e^(lambda (a_k.w - 1)), mu = argmin int |L - sum G|^2; E(n) = sum_k 2 pi mu_k (1 - e^-2lambda)/lambda "
+    "* (s y + b), s = 1 + 2e^-2lambda - 1/lambda, b = (e^-lambda - e^-2lambda)/lambda - e^-2lambda, "
+    "y = (|x0| <= x1) ? (x0 + x1)^2 / x : saturate(a.n), x = sqrt(1 - s), x0 = 0.36 a.n, x1 = x / 1.44";
+
+// The lobes' axes: a Fibonacci lattice of N (irradiance::sphereDirections, the shader's formula).
+// Sharpness: lambda = max(N / 5, 1.2), each lobe at half its peak on the rim of a cap of about
+// 1.7 times its share of the sphere (4 pi / N): wide, since irradiance is smooth. Measured for
+// least squares on city, studio and sunrise (lambda = c N, c from 0.08 to 1, N = 4, 9, 12): the
+// lowest error at c ~ 0.2 for N >= 9 and at lambda ~ 1.2 for N = 4; N ln2 / 2 (c = 0.35) is
+// 1.2 to 1.7 times worse at 9 lobes, and below lambda ~ 1 Hill's fit breaks (4 lobes, c = 0.16:
+// 77% on city). A sharpness given (> 0) overrides the rule.
+float lobeSharpness(int lobes, float given) { return given > 0.0f ? given : std::max(float(lobes) / 5.0f, 1.2f); }
+
+// Lawson & Hanson 1974 (NNLS) on the normal equations g x = b: the active set grows by the
+// most violated gradient component, each subproblem solved by Cholesky on the free set.
+Eigen::VectorXd nonNegative(const Eigen::MatrixXd& g, const Eigen::VectorXd& b) {
+  const int n = int(b.size());
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
+  std::vector<bool> free(n, false);
+  for (int outer = 0; outer < 4 * n; ++outer) {
+    const Eigen::VectorXd grad = b - g * x;
+    int j = -1;
+    for (int i = 0; i < n; ++i)
+      if (!free[i] && grad(i) > 1e-12 * (1.0 + std::abs(b(i))) && (j < 0 || grad(i) > grad(j))) j = i;
+    if (j < 0) break;
+    free[j] = true;
+    for (int inner = 0; inner < 4 * n; ++inner) {
+      std::vector<int> f;
+      for (int i = 0; i < n; ++i)
+        if (free[i]) f.push_back(i);
+      Eigen::MatrixXd gf(f.size(), f.size());
+      Eigen::VectorXd bf(f.size());
+      for (size_t r = 0; r < f.size(); ++r) {
+        bf(r) = b(f[r]);
+        for (size_t c = 0; c < f.size(); ++c) gf(r, c) = g(f[r], f[c]);
+      }
+      const Eigen::VectorXd z = gf.llt().solve(bf);
+      if (z.minCoeff() > 0) {
+        x.setZero();
+        for (size_t r = 0; r < f.size(); ++r) x(f[r]) = z(r);
+        break;
+      }
+      double alpha = 1.0;  // step towards z until the first free value reaches 0
+      for (size_t r = 0; r < f.size(); ++r)
+        if (z(r) <= 0) alpha = std::min(alpha, x(f[r]) / (x(f[r]) - z(r)));
+      for (size_t r = 0; r < f.size(); ++r) {
+        x(f[r]) += alpha * (z(r) - x(f[r]));
+        if (x(f[r]) <= 1e-15) x(f[r]) = 0, free[f[r]] = false;
+      }
+    }
+  }
+  return x;
+}
+
+// Least squares over the sphere: the Gram matrix of two lobes in closed form,
+// int G_j G_k = 4 pi e^(-2 lambda) sinh(|lambda (a_j + a_k)|) / |lambda (a_j + a_k)|, and the
+// moments int L G_k summed over every texel with its exact solid angle, in world axes.
+Precomputed precompute(const Environment& env, const ParamValues& p) {
+  const int n = p.integer("lobes");
+  const double lambda = lobeSharpness(n, float(p.real("sharpness")));
+  const std::vector<glm::vec3> axes = irradiance::sphereDirections(n);
+  Eigen::MatrixXd g(n, n);
+  for (int j = 0; j < n; ++j)
+    for (int k = 0; k < n; ++k) {
+      const double d = lambda * glm::length(glm::dvec3(axes[j]) + glm::dvec3(axes[k]));
+      g(j, k) = 4.0 * conv::kPiD * (d < 1e-8 ? std::exp(-2.0 * lambda) : (std::exp(d - 2.0 * lambda) - std::exp(-d - 2.0 * lambda)) / (2.0 * d));
+    }
+  const Image& img = env.map.levels[0];
+  const glm::mat3 worldFromMap = glm::transpose(env.envFromWorld);
+  Eigen::MatrixXd moments = Eigen::MatrixXd::Zero(n, 3);
+#pragma omp parallel
+  {
+    Eigen::MatrixXd local = Eigen::MatrixXd::Zero(n, 3);
+#pragma omp for schedule(static)
+    for (int j = 0; j < img.height; ++j) {
+      const double dw = mapping::equirectTexelSolidAngle(j, img.width, img.height);
+      for (int i = 0; i < img.width; ++i) {
+        const glm::vec3 w = worldFromMap * mapping::equirectUvToDir({(i + 0.5f) / img.width, (j + 0.5f) / img.height});
+        const glm::dvec3 l = glm::dvec3(img.at(i, j)) * dw;
+        for (int k = 0; k < n; ++k) {
+          const double gk = std::exp(lambda * (double(glm::dot(axes[k], w)) - 1.0));
+          for (int c = 0; c < 3; ++c) local(k, c) += gk * l[c];
+        }
+      }
+    }
+#pragma omp critical
+    moments += local;
+  }
+  Precomputed pre;
+  auto& mu = pre.vec3Arrays["u_sgAmplitude"];
+  mu.assign(n, glm::vec3(0.0f));
+  const bool nonNeg = p.integer("solve") == 1;
+  const auto llt = g.llt();
+  for (int c = 0; c < 3; ++c) {
+    const Eigen::VectorXd x = nonNeg ? nonNegative(g, moments.col(c)) : Eigen::VectorXd(llt.solve(moments.col(c)));
+    for (int k = 0; k < n; ++k) mu[k][c] = float(x(k));
+  }
+  return pre;
+}
+
+// Hill's fit (Pettineo 2016): the irradiance of a unit-integral SG of sharpness lambda at
+// cosine t = a.n between its axis and the normal.
+float sgCosineFit(float lambda, float t) {
+  const float eml = std::exp(-lambda), em2l = eml * eml, rl = 1.0f / lambda;
+  const float s = 1.0f + 2.0f * em2l - rl, b = (eml - em2l) * rl - em2l;
+  const float x = std::sqrt(std::max(1.0f - s, 0.0f)), x0 = 0.36f * t, x1 = x / 1.44f;
+  const float y = std::abs(x0) <= x1 ? (x0 + x1) * (x0 + x1) / x : std::clamp(t, 0.0f, 1.0f);
+  return s * y + b;
+}
+
+glm::vec3 sgIrradiance(const std::vector<glm::vec3>& mu, const std::vector<glm::vec3>& axes, float lambda, glm::vec3 n) {
+  const int count = int(mu.size());
+  const float integral = 2.0f * conv::kPi * (1.0f - std::exp(-2.0f * lambda)) / lambda;
+  glm::vec3 e(0.0f);
+  for (int k = 0; k < count; ++k) e += mu[k] * (integral * sgCosineFit(lambda, glm::dot(axes[k], n)));
+  return e;
+}
+
+CpuShader cpuTwin(const ShadeInputs& in) {
+  const std::vector<glm::vec3> mu = in.pre.vec3Array("u_sgAmplitude");
+  const float lambda = lobeSharpness(in.params.integer("lobes"), float(in.params.real("sharpness")));
+  const std::vector<glm::vec3> axes = irradiance::sphereDirections(int(mu.size()));
+  return [=](const Surface& s) { return sgIrradiance(mu, axes, lambda, s.normal); };
+}
+
+CpuShader reference(const ShadeInputs& in) { return irradiance::groundTruthShader(in.env, in.referenceQuality); }
+
+}  // namespace shadelab::twin::spherical_gaussians
