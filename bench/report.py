@@ -62,7 +62,12 @@ def label(r):
     return r["technique"] + ("" if not r["param"] else " %s=%s" % (r["param"], r["value"]))
 
 
-def chart(rows, cost, xlabel, title, metric, path):
+def floats_of(r):
+    """A representation's size in floats (4 bytes each): what "the fewest numbers" counts."""
+    return max(r["bytes"] / 4.0, 0.5)
+
+
+def chart(rows, cost, xlabel, title, metric, path, xticks=None):
     ylabel, ref_key, near_key = METRICS[metric]
     fig, ax = plt.subplots(figsize=(9, 6))
     techs = sorted({r["technique"] for r in rows})
@@ -103,6 +108,11 @@ def chart(rows, cost, xlabel, title, metric, path):
             label="under 3x the reference's own error")
     ax.set_xscale("log")
     ax.set_yscale("log")
+    if xticks:
+        # Sizes in floats on the axis: each row's own size, so 3, 12, 15, 27 ... read off directly.
+        ax.set_xticks(xticks)
+        ax.set_xticklabels(["%g" % x for x in xticks], fontsize=7, rotation=60)
+        ax.minorticks_off()
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     ax.set_title(title, fontsize=10)
@@ -122,6 +132,7 @@ def main(out):
     exponent = doc["techniques"].get("glossy-cube", {}).get("params", {}).get("exponent", "?")
     charts = []  # (question, env, default png, other-measure png, memory png)
     charted = set()
+    fronts = []  # (env, the irradiance front of floats against error, its measure)
     for env in sorted({r["env"] for r in rows}):
         for key, question, names, metric in questions(doc):
             # An exact technique's figure is its GPU image against its own twin: it answers no
@@ -136,8 +147,15 @@ def main(out):
             xt = "total time: precompute + one frame, ms (osmesa, %s)" % doc["settings"]["size"]
             chart(sel, total_ms, xt, title, metric, base + "-time")
             chart(sel, total_ms, xt, title, other, base + "-time-" + other)
-            chart(sel, lambda r: max(r["bytes"], 1), "representation size, bytes (1 = none)", title, metric,
-                  base + "-memory")
+            if key == "irradiance":
+                # The fewest numbers: sizes in floats, every technique's, on the axis.
+                ticks = sorted({floats_of(r) for r in sel})
+                chart(sel, floats_of, "representation size, floats (4 bytes each)", title + ": error against size", metric,
+                      base + "-memory", xticks=ticks)
+                fronts.append((env, pareto(sel, floats_of, metric), metric))
+            else:
+                chart(sel, lambda r: max(r["bytes"], 1), "representation size, bytes (1 = none)", title, metric,
+                      base + "-memory")
             rel = "charts/%s-%s" % (key, env)
             charts.append((title, rel + "-time.png", rel + "-time-%s.png" % other, rel + "-memory.png", other))
     e = html.escape
@@ -170,6 +188,17 @@ def main(out):
                      "<a href='%s'><img src='%s' style='width:49%%'></a></div>"
                      "<p><small>the same against <a href='%s'>%s</a></small></p>" % (
                          e(title), png.replace(".png", ".svg"), png, mem.replace(".png", ".svg"), mem, alt, e(other)))
+    if fronts:
+        parts.append("<h2>The fewest numbers: irradiance, size against error</h2><p>Per environment, the settings no other "
+                     "setting beats on both size (floats) and error; <code>shadelab advise --kind irradiance --minimise bytes "
+                     "--max-error E</code> names the smallest within a budget.</p>")
+        for env, front, metric in fronts:
+            parts.append("<h3>%s</h3><table><tr><th>floats</th><th>setting</th><th>%s</th><th>reference's own</th></tr>" % (
+                e(env), e(metric)))
+            for r in front:
+                parts.append("<tr><td>%g</td><td>%s</td><td>%.4g</td><td>%.2g</td></tr>" % (
+                    floats_of(r), e(label(r)), r[metric], r[METRICS[metric][1]]))
+            parts.append("</table>")
     # Each reference's own error, per technique and environment.
     parts.append("<h2>References: their own error</h2><p>Each reference (quality %s) against itself at quality %s, "
                  "on the object's pixels of every %s-th pixel of every %s-th row, with the same figures.</p><table><tr>"

@@ -7,7 +7,10 @@
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <chrono>
+#include <map>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -217,7 +220,7 @@ int runBench(const BenchFlags& f) {
 // ------------------------------------------------------------------------------ advise
 struct AdviseFlags {
   std::string env, results, kind, config = std::string(SHADELAB_SOURCE_DIR) + "/config/default.toml";
-  std::string metric = "rel_rmse", cache;
+  std::string metric = "rel_rmse", cache, minimise;
   double maxError = -1;
   bool json = false;
 };
@@ -236,11 +239,155 @@ double refErrorOf(const report::Measurement& m, const std::string& metric) {
   return metric == "display_rmse" ? m.refDisplayRmse : m.refRelRmse;
 }
 
+// ------------------------------------------------------------------------------ advise --minimise
+// "The fewest numbers": per environment (and over a folder of them, each setting by its worst
+// error on any), the smallest (or fastest) setting within the budget, the runner-up (the best of
+// another technique), and the Pareto front of cost against error.
+struct Pick {
+  report::Measurement m;
+  double error = 0, refError = 0;
+};
+
+double costOf(const report::Measurement& m, bool bytes) { return bytes ? double(m.bytes) : report::totalMs(m); }
+
+std::string settingOf(const report::Measurement& m) {
+  return m.technique + " " + (m.param.empty() ? std::string("defaults") : m.param + "=" + m.value);
+}
+
+json pickJson(const Pick& p, const char* rank) {
+  json r = rowJson(p.m);
+  r["rank"] = rank;
+  r["floats"] = p.m.bytes / sizeof(float);
+  r["error_with_reference"] = p.error + p.refError;
+  return r;
+}
+
+// One environment's rows, or the worst over several (same technique and setting).
+std::vector<Pick> picksOf(const std::vector<std::vector<report::Measurement>>& perEnv, const std::string& metric) {
+  std::vector<Pick> out;
+  std::map<std::string, size_t> at;
+  for (const auto& rows : perEnv)
+    for (const report::Measurement& m : rows) {
+      const std::string k = m.technique + "|" + m.param + "|" + m.value;
+      const double e = report::errorOf(m, metric), r = refErrorOf(m, metric);
+      auto it = at.find(k);
+      if (it == at.end()) {
+        at[k] = out.size();
+        out.push_back({m, e, r});
+        continue;
+      }
+      Pick& p = out[it->second];
+      p.m.bytes = std::max(p.m.bytes, m.bytes);
+      p.m.precomputeMs = std::max(p.m.precomputeMs, m.precomputeMs);
+      if (e > p.error) p.error = e, p.m.env = m.env;
+      p.refError = std::max(p.refError, r);
+    }
+  return out;
+}
+
+// Prints (or adds to doc) the choice, runner-up and front of `picks`; true when one is within budget.
+bool minimiseOne(const std::string& where, const std::vector<Pick>& picks, const AdviseFlags& f, bool bytes, json& doc) {
+  std::vector<Pick> ok;
+  for (const Pick& p : picks)
+    if (p.error + p.refError <= f.maxError) ok.push_back(p);
+  std::sort(ok.begin(), ok.end(), [&](const Pick& a, const Pick& b) {
+    const double ca = costOf(a.m, bytes), cb = costOf(b.m, bytes);
+    return ca != cb ? ca < cb : a.error < b.error;
+  });
+  json out = {{"where", where}, {"picks", json::array()}, {"front", json::array()}};
+  std::vector<std::pair<const Pick*, const char*>> chosen;
+  if (!ok.empty()) {
+    chosen.push_back({&ok[0], "choice"});
+    // The runner-up: the smallest of another representation (another technique) within budget.
+    for (size_t i = 1; i < ok.size(); ++i)
+      if (ok[i].m.technique != ok[0].m.technique) {
+        chosen.push_back({&ok[i], "runner-up"});
+        break;
+      }
+  }
+  for (const auto& [p, rank] : chosen) out["picks"].push_back(pickJson(*p, rank));
+  std::vector<report::Measurement> rows;
+  for (const Pick& p : picks) rows.push_back(p.m), rows.back().relRmse = p.error, rows.back().displayRmse = p.error;
+  std::vector<size_t> front = report::paretoFront(rows, bytes, f.metric);
+  std::sort(front.begin(), front.end(), [&](size_t a, size_t b) { return costOf(rows[a], bytes) < costOf(rows[b], bytes); });
+  for (size_t i : front) out["front"].push_back(pickJson(picks[i], "front"));
+  if (!f.json) {
+    const char* unit = bytes ? "floats" : "ms";
+    if (ok.empty()) std::printf("%s: nothing is within %s %g\n", where.c_str(), f.metric.c_str(), f.maxError);
+    else std::printf("%s: the %s within %s %g:\n", where.c_str(), bytes ? "smallest" : "fastest", f.metric.c_str(), f.maxError);
+    for (const auto& [p, rank] : chosen)
+      std::printf("  %-10s %-40s %8.4g %-6s %s %.4g (reference's own %.2g)\n", rank, settingOf(p->m).c_str(),
+                  bytes ? double(p->m.bytes) / sizeof(float) : report::totalMs(p->m), unit, f.metric.c_str(), p->error, p->refError);
+    std::printf("  Pareto front, %s against %s (no other setting is both smaller and more accurate):\n", unit, f.metric.c_str());
+    for (size_t i : front)
+      std::printf("    %8.4g %-6s %-40s %s %.4g\n", bytes ? double(picks[i].m.bytes) / sizeof(float) : report::totalMs(picks[i].m), unit,
+                  settingOf(picks[i].m).c_str(), f.metric.c_str(), picks[i].error);
+  }
+  doc["results"].push_back(out);
+  return !ok.empty();
+}
+
+// The environments of --env: a file, or every .exr and .hdr in a folder (sorted).
+std::vector<std::string> adviseEnvs(const std::string& env) {
+  if (!fs::is_directory(env)) return {env};
+  std::vector<std::string> out;
+  for (const auto& e : fs::directory_iterator(env)) {
+    std::string ext = e.path().extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    if (e.is_regular_file() && (ext == ".exr" || ext == ".hdr")) out.push_back(e.path().string());
+  }
+  std::sort(out.begin(), out.end());
+  if (out.empty()) throw Error(env + ": a folder with no .exr or .hdr environment in it");
+  return out;
+}
+
+int runAdviseMinimise(const AdviseFlags& f) {
+  const bool bytes = f.minimise == "bytes";
+  const std::vector<std::string> envs = adviseEnvs(f.env);
+  std::vector<std::vector<report::Measurement>> perEnv;
+  if (!f.results.empty()) {
+    for (const std::string& e : envs) perEnv.push_back(report::readBenchResults(f.results, fs::path(e).stem().string()));
+  } else {
+    report::SweepOptions o;
+    o.envs = envs;
+    o.backends = {"osmesa"};
+    o.cacheDir = f.cache;
+    const LabConfig c = loadConfig(f.config, {}, registryCatalog());
+    for (const Technique& t : techniques())
+      if (kindMatches(f.kind, t.family)) o.techniques.push_back(t.name);
+    Progress progress;
+    const std::vector<report::Measurement> rows = report::runSweep(c, o, std::ref(progress), nullptr);
+    for (const std::string& e : envs) {
+      perEnv.emplace_back();
+      for (const auto& m : rows)
+        if (m.env == e) perEnv.back().push_back(m);
+    }
+  }
+  for (auto& rows : perEnv)
+    rows.erase(std::remove_if(rows.begin(), rows.end(), [&](const report::Measurement& m) { return !kindMatches(f.kind, m.family) || m.exact; }),
+               rows.end());
+  json doc = {{"env", f.env}, {"max_error", f.maxError}, {"kind", f.kind.empty() ? "any" : f.kind}, {"metric", f.metric},
+              {"minimise", f.minimise}, {"results", json::array()},
+              {"error", f.metric + " over the object's pixels against the reference, plus the reference's own error; over "
+                                   "several environments the worst"}};
+  bool all = true;
+  for (size_t i = 0; i < envs.size(); ++i)
+    all = minimiseOne(fs::path(envs[i]).stem().string(), picksOf({perEnv[i]}, f.metric), f, bytes, doc) && all;
+  if (envs.size() > 1)
+    all = minimiseOne("all " + std::to_string(envs.size()) + " environments (worst of each)", picksOf(perEnv, f.metric), f, bytes, doc) && all;
+  if (f.json) std::cout << doc.dump(2) << "\n";
+  return all ? 0 : 1;
+}
+
 int runAdvise(const AdviseFlags& f) {
   report::errorOf(report::Measurement{}, f.metric);  // a known measure
+  if (!f.minimise.empty() && f.minimise != "bytes" && f.minimise != "time")
+    throw Error("--minimise " + limits::echo(f.minimise) + ": expected bytes or time");
   if (!(f.maxError > 0) || !std::isfinite(f.maxError))
     throw Error("--max-error must be a finite number above 0 (a relative RMSE, e.g. 0.01 for 1%, or code values with --metric display_rmse)");
   if (f.env.empty()) throw Error("--env was given an empty value");
+  kindMatches(f.kind, "");  // a known kind
+  if (!f.minimise.empty()) return runAdviseMinimise(f);
   std::vector<report::Measurement> rows;
   const std::string envStem = fs::path(f.env).stem().string();
   if (!f.results.empty()) {
@@ -345,7 +492,7 @@ void addBenchmarks(CLI::App& bench, Subcommands& out) {
   out.push_back({irr, [ir] { return report::runIrradianceBench(*ir); }});
 
   auto sh = std::make_shared<report::ShBenchOptions>();
-  auto* shb = bench.add_subcommand("sh", "SH projection time against order: direct float/double and FFT sums, against streaming the texels");
+  auto* shb = bench.add_subcommand("sh", "SH projection time against order: direct float/double and FFT sums, against streaming the texels; SH rotation against reprojection");
   shb->add_option("--runs", sh->runs, "runs per figure (median)")->capture_default_str()->check(CLI::Range(1, 1000));
   shb->add_option("--orders", sh->orders, "SH orders to time")->delimiter(',')->capture_default_str();
   shb->add_option("--threads", sh->threads, "OpenMP threads (default: all)")->check(CLI::Range(0, 1024));
@@ -398,6 +545,8 @@ void addBenchCommands(CLI::App& app, Subcommands& out) {
   advise->add_option("--metric", a->metric, "rel_rmse (linear) | display_rmse (8-bit sRGB code values)")->capture_default_str();
   advise->add_option("--cache", a->cache, "folder for references kept between runs when measuring now");
   advise->add_option("--kind", a->kind, "irradiance | reflection | glossy | lights");
+  advise->add_option("--minimise", a->minimise, "bytes | time: the smallest (fastest) setting within the budget, its runner-up "
+                                                "(another technique) and the Pareto front; --env may then be a folder of maps");
   advise->add_option("--results", a->results, "a bench.json to choose from (default: measure now)");
   advise->add_option("--config,-c", a->config, "config for the scene when measuring")->capture_default_str();
   advise->add_flag("--json", a->json, "print JSON");

@@ -48,6 +48,8 @@ constexpr BenchField kFields[] = {
     {"frame_ms_egl", "one frame on egl (-1: not timed)"},
     {"cpu_ms", "one frame of the CPU twin"},
     {"bytes", "size of the precomputed representation"},
+    {"floats", "size of the representation in floats (bytes / 4): what a shader reads per probe"},
+    {"pareto", "the row is on the Pareto front of floats against rel_rmse for its environment"},
     {"pixels", "pixels (or samples) the error figures are over"},
     {"rel_rmse", "relative RMSE: sqrt(sum |a-b|^2 / sum |b|^2) (core/diff.h)"},
     {"max_rel", "largest per-pixel relative error |a-b| / max(|b|, 1e-4 RMS |b|)"},

@@ -21,8 +21,9 @@ bool selected(const IrradianceBenchOptions& o, const Technique& t) {
   return o.techniques.empty() || std::find(o.techniques.begin(), o.techniques.end(), t.name) != o.techniques.end();
 }
 
-std::vector<glm::vec3> evalAll(const SweepCase& c, const Environment& env, const std::vector<glm::vec3>& normals) {
+std::vector<glm::vec3> evalAll(const SweepCase& c, const Environment& env, const std::vector<glm::vec3>& normals, size_t* bytes) {
   const Precomputed pre = c.technique->prepare(env, c.params);
+  *bytes = pre.bytes();
   const CpuShader shade = c.technique->cpu(ShadeInputs{c.params, pre, env});
   std::vector<glm::vec3> out;
   for (glm::vec3 n : normals) {
@@ -91,23 +92,46 @@ void errorTable(const IrradianceBenchOptions& o, const std::vector<Grid>& grids,
   for (const std::string& name : o.envs) {
     const Environment& env = envs(name);
     const std::vector<glm::dvec3> truth = irradiance::GroundTruth(env).irradiance(normals);
+    std::vector<Json> rows;
     for (const Technique& t : techniques()) {
       if (t.quantity != Quantity::Irradiance || !t.environment.needed(ParamValues(t.params)) || !selected(o, t)) continue;
       for (const SweepCase& c : casesOf(t, grids)) {
-        const std::vector<glm::vec3> got = evalAll(c, env, normals);
+        size_t bytes = 0;
+        const std::vector<glm::vec3> got = evalAll(c, env, normals, &bytes);
         const DiffStats d = diffValues(got, truth);
         double lo = 1e300;
         for (const glm::vec3& g : got) lo = std::min({lo, double(g.x), double(g.y), double(g.z)});
-        std::printf("  %-8s %-22s %-28s rel RMSE %8.4f%%  p99 rel %8.4f%%  max rel %8.4f%%  max/peak %8.4f%%  min E %9.4f\n",
-                    name.c_str(), t.name.c_str(), c.label().c_str(), 100 * d.relRmse, 100 * d.p99Rel, 100 * d.maxRel,
-                    100 * d.maxAbsOverPeak, lo);
+        std::printf("  %-8s %-22s %-28s %7zu floats  rel RMSE %8.4f%%  p99 rel %8.4f%%  max rel %8.4f%%  max/peak %8.4f%%  min E %9.4f\n",
+                    name.c_str(), t.name.c_str(), c.label().c_str(), bytes / sizeof(float), 100 * d.relRmse, 100 * d.p99Rel,
+                    100 * d.maxRel, 100 * d.maxAbsOverPeak, lo);
         Json row = {{"env", name}, {"technique", t.name}, {"param", c.param}, {"value", c.value},
-                    {"against", "brute force over every texel (irradiance/ground_truth.h)"}};
+                    {"against", "brute force over every texel (irradiance/ground_truth.h)"}, {"bytes", bytes},
+                    {"floats", bytes / sizeof(float)}};
         row.update(diffFields(d));
         row["min_e"] = lo;
-        doc.add("errors", row);
+        rows.push_back(row);
       }
     }
+    // The fewest numbers: no other setting is both smaller and more accurate.
+    std::printf("  %s: Pareto front of floats against rel RMSE (brute force's own error: float summation, ~1e-6)\n", name.c_str());
+    std::vector<size_t> front;
+    for (size_t i = 0; i < rows.size(); ++i) {
+      bool dominated = false;
+      for (size_t j = 0; j < rows.size() && !dominated; ++j) {
+        const size_t bi = rows[i]["bytes"], bj = rows[j]["bytes"];
+        const double ei = rows[i]["rel_rmse"], ej = rows[j]["rel_rmse"];
+        dominated = j != i && bj <= bi && ej <= ei && (bj < bi || ej < ei);
+      }
+      rows[i]["pareto"] = !dominated;
+      if (!dominated) front.push_back(i);
+    }
+    std::sort(front.begin(), front.end(), [&](size_t a, size_t b) { return rows[a]["bytes"] < rows[b]["bytes"]; });
+    for (size_t i : front)
+      std::printf("    %7zu floats  %-22s %-28s rel RMSE %8.4f%%\n", rows[i]["floats"].get<size_t>(),
+                  rows[i]["technique"].get<std::string>().c_str(),
+                  (rows[i]["param"].get<std::string>().empty() ? std::string("defaults") : rows[i]["param"].get<std::string>() + "=" + rows[i]["value"].get<std::string>()).c_str(),
+                  100 * rows[i]["rel_rmse"].get<double>());
+    for (const Json& r : rows) doc.add("errors", r);
   }
 }
 
