@@ -67,9 +67,14 @@ def floats_of(r):
     return max(r["bytes"] / 4.0, 0.5)
 
 
-def chart(rows, cost, xlabel, title, metric, path, xticks=None):
+MARKERS = "osD^vP*Xhp<>"
+
+
+def chart(rows, cost, xlabel, title, metric, path, xticks=None, xmax=None):
     ylabel, ref_key, near_key = METRICS[metric]
     fig, ax = plt.subplots(figsize=(9, 6))
+    if xmax:
+        rows = [r for r in rows if cost(r) <= xmax]
     techs = sorted({r["technique"] for r in rows})
     cmap = plt.get_cmap("tab10" if len(techs) <= 10 else "tab20")
     y = lambda r: max(r[metric], FLOOR)  # noqa: E731
@@ -77,8 +82,9 @@ def chart(rows, cost, xlabel, title, metric, path, xticks=None):
         mine = [r for r in rows if r["technique"] == t]
         exact = bool(mine) and mine[0]["exact"]
         col = cmap(i % cmap.N)
-        ax.plot([cost(r) for r in mine], [y(r) for r in mine], "x" if exact else "o",
-                color=col, label=t + (" (exact)" if exact else ""), markersize=5)
+        # A marker shape per technique as well as a colour: twelve techniques share one chart.
+        ax.plot([cost(r) for r in mine], [y(r) for r in mine], "x" if exact else MARKERS[i % len(MARKERS)],
+                color=col, label=t + (" (exact)" if exact else ""), markersize=6)
         # A figure not well above the reference's own error: a hollow grey ring around it.
         near = [r for r in mine if r[near_key]]
         if near:
@@ -110,8 +116,9 @@ def chart(rows, cost, xlabel, title, metric, path, xticks=None):
     ax.set_yscale("log")
     if xticks:
         # Sizes in floats on the axis: each row's own size, so 3, 12, 15, 27 ... read off directly.
+        xticks = [x for x in xticks if not xmax or x <= xmax]
         ax.set_xticks(xticks)
-        ax.set_xticklabels(["%g" % x for x in xticks], fontsize=7, rotation=60)
+        ax.set_xticklabels(["%g" % x for x in xticks], fontsize=7, rotation=90)
         ax.minorticks_off()
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
@@ -152,12 +159,19 @@ def main(out):
                 ticks = sorted({floats_of(r) for r in sel})
                 chart(sel, floats_of, "representation size, floats (4 bytes each)", title + ": error against size", metric,
                       base + "-memory", xticks=ticks)
+                # The compact end (a probe's worth: up to 256 floats), where the new representations sit.
+                chart(sel, floats_of, "representation size, floats (4 bytes each)",
+                      title + ": error against size, up to 256 floats", metric, base + "-memory-compact", xticks=ticks,
+                      xmax=256)
                 fronts.append((env, pareto(sel, floats_of, metric), metric))
             else:
                 chart(sel, lambda r: max(r["bytes"], 1), "representation size, bytes (1 = none)", title, metric,
                       base + "-memory")
             rel = "charts/%s-%s" % (key, env)
             charts.append((title, rel + "-time.png", rel + "-time-%s.png" % other, rel + "-memory.png", other))
+            if key == "irradiance":
+                charts.append((title + ": up to 256 floats", rel + "-memory-compact.png", rel + "-time-%s.png" % other,
+                               rel + "-memory-compact.png", other))
     e = html.escape
     disp = doc.get("display", {})
     parts = ["<!doctype html><html><head><meta charset='utf-8'><title>shadelab: speed against accuracy</title>",

@@ -251,3 +251,21 @@ TEST_CASE("registry: each irradiance row that states its size in floats states w
   }
   CHECK(stated >= 9);
 }
+
+TEST_CASE("two opposite lamps (studio's case): L1 cancels - ZH3 and L1 non-linear lose the light - spherical Gaussians and SH9 keep it") {
+  // Two equal small lamps on opposite sides of the horizon over a dim floor: the first moment of
+  // the radiance is about 0, so any L1 axis is noise.
+  const glm::vec3 a = glm::normalize(glm::vec3(1.0f, 0.15f, 0.2f));
+  const Environment two = envOf(256, [&](glm::vec3 d) {
+    const bool lamp = glm::dot(d, a) > std::cos(0.08f) || glm::dot(d, -a) > std::cos(0.08f);
+    return lamp ? glm::vec3(300.0f) : glm::vec3(d.y < 0 ? 0.3f : 0.05f);
+  }, "two-lamps");
+  const Technique &zh3 = findTechnique("zh3"), &l1 = findTechnique("l1-nonlinear"), &sg = findTechnique("spherical-gaussians"),
+                  &sh = findTechnique("sh-irradiance");
+  const double eZh3 = against(zh3, two, ParamValues(zh3.params)).relRmse, eL1 = against(l1, two, ParamValues(l1.params)).relRmse;
+  const double eSg = against(sg, two, ParamValues(sg.params)).relRmse, eSh9 = against(sh, two, ParamValues(sh.params)).relRmse;
+  MESSAGE("two opposite lamps: zh3 " << eZh3 << ", l1-nonlinear " << eL1 << ", spherical-gaussians (9) " << eSg << ", SH9 " << eSh9);
+  CHECK(eSg < 0.6 * eZh3);
+  CHECK(eSh9 < 0.6 * eZh3);
+  CHECK(eSg < 0.6 * eL1);
+}

@@ -5,7 +5,7 @@
 //   * (s y + b), s = 1 + 2e^-2lambda - 1/lambda, b = (e^-lambda - e^-2lambda)/lambda - e^-2lambda,
 //   y = (|x0| <= x1) ? (x0 + x1)^2 / x : saturate(a.n), x = sqrt(1 - s), x0 = 0.36 a.n, x1 = x / 1.44
 uniform int u_lobes;              // N, 4..12
-uniform int u_solve;              // 0 least squares, 1 non-negative (applied on the CPU)
+uniform int u_solve;              // 0 least squares, 1 non-negative (solved on the CPU; sets the default sharpness)
 uniform float u_sharpness;        // lambda; 0: the rule below
 uniform vec3 u_sgAmplitude[12];   // mu_k (precomputed)
 
@@ -17,8 +17,12 @@ vec3 lobeAxis(int k, int count) {
   return vec3(r * cos(phi), y, r * sin(phi));
 }
 
-// lambda = max(N / 5, 1.2): wide lobes, measured (spherical_gaussians.cpp).
-float lobeSharpness(int count) { return u_sharpness > 0.0 ? u_sharpness : max(float(count) / 5.0, 1.2); }
+// lambda = max(N / 5, 1.2) for least squares, 0.6 N for non-negative amplitudes (measured:
+// spherical_gaussians.cpp).
+float lobeSharpness(int count) {
+  if (u_sharpness > 0.0) return u_sharpness;
+  return u_solve == 1 ? 0.6 * float(count) : max(float(count) / 5.0, 1.2);
+}
 
 float sgCosineFit(float lambda, float t) {
   float eml = exp(-lambda), em2l = eml * eml, rl = 1.0 / lambda;

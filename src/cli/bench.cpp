@@ -292,7 +292,9 @@ bool minimiseOne(const std::string& where, const std::vector<Pick>& picks, const
     if (p.error + p.refError <= f.maxError) ok.push_back(p);
   std::sort(ok.begin(), ok.end(), [&](const Pick& a, const Pick& b) {
     const double ca = costOf(a.m, bytes), cb = costOf(b.m, bytes);
-    return ca != cb ? ca < cb : a.error < b.error;
+    if (ca != cb) return ca < cb;
+    if (a.error != b.error) return a.error < b.error;
+    return !a.m.param.empty() < !b.m.param.empty();  // the same figures: the defaults first
   });
   json out = {{"where", where}, {"picks", json::array()}, {"front", json::array()}};
   std::vector<std::pair<const Pick*, const char*>> chosen;

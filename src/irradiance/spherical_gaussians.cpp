@@ -29,8 +29,13 @@ extern const char* const kFormula =
 // least squares on city, studio and sunrise (lambda = c N, c from 0.08 to 1, N = 4, 9, 12): the
 // lowest error at c ~ 0.2 for N >= 9 and at lambda ~ 1.2 for N = 4; N ln2 / 2 (c = 0.35) is
 // 1.2 to 1.7 times worse at 9 lobes, and below lambda ~ 1 Hill's fit breaks (4 lobes, c = 0.16:
-// 77% on city). A sharpness given (> 0) overrides the rule.
-float lobeSharpness(int lobes, float given) { return given > 0.0f ? given : std::max(float(lobes) / 5.0f, 1.2f); }
+// 77% on city). Non-negative amplitudes cannot cancel, so they want sharper lobes: lambda =
+// 0.6 N (lowest at c ~ 0.6 on city and studio, 0.8 on sunrise; at c = 0.2 they are 2 to 4 times
+// worse). A sharpness given (> 0) overrides the rule.
+float lobeSharpness(int lobes, float given, bool nonNegative) {
+  if (given > 0.0f) return given;
+  return nonNegative ? 0.6f * float(lobes) : std::max(float(lobes) / 5.0f, 1.2f);
+}
 
 // Lawson & Hanson 1974 (NNLS) on the normal equations g x = b: the active set grows by the
 // most violated gradient component, each subproblem solved by Cholesky on the free set.
@@ -78,7 +83,7 @@ Eigen::VectorXd nonNegative(const Eigen::MatrixXd& g, const Eigen::VectorXd& b) 
 // moments int L G_k summed over every texel with its exact solid angle, in world axes.
 Precomputed precompute(const Environment& env, const ParamValues& p) {
   const int n = p.integer("lobes");
-  const double lambda = lobeSharpness(n, float(p.real("sharpness")));
+  const double lambda = lobeSharpness(n, float(p.real("sharpness")), p.integer("solve") == 1);
   const std::vector<glm::vec3> axes = irradiance::sphereDirections(n);
   Eigen::MatrixXd g(n, n);
   for (int j = 0; j < n; ++j)
@@ -139,7 +144,7 @@ glm::vec3 sgIrradiance(const std::vector<glm::vec3>& mu, const std::vector<glm::
 
 CpuShader cpuTwin(const ShadeInputs& in) {
   const std::vector<glm::vec3> mu = in.pre.vec3Array("u_sgAmplitude");
-  const float lambda = lobeSharpness(in.params.integer("lobes"), float(in.params.real("sharpness")));
+  const float lambda = lobeSharpness(in.params.integer("lobes"), float(in.params.real("sharpness")), in.params.integer("solve") == 1);
   const std::vector<glm::vec3> axes = irradiance::sphereDirections(int(mu.size()));
   return [=](const Surface& s) { return sgIrradiance(mu, axes, lambda, s.normal); };
 }
