@@ -62,6 +62,6 @@ CpuShader cpuTwin(const ShadeInputs& in) {
   return [=](const Surface& s) { return irradianceCubeLookup(*c, envFromWorld, s.normal); };
 }
 
-CpuShader reference(const ShadeInputs& in) { return irradiance::groundTruthShader(in.env); }
+CpuShader reference(const ShadeInputs& in) { return irradiance::groundTruthShader(in.env, in.referenceQuality); }
 
 }  // namespace shadelab::twin::irradiance_cube
