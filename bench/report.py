@@ -73,13 +73,16 @@ MARKERS = "osD^vP*Xhp<>"
 def chart(rows, cost, xlabel, title, metric, path, xticks=None, xmax=None):
     ylabel, ref_key, near_key = METRICS[metric]
     fig, ax = plt.subplots(figsize=(9, 6))
+    # Colours and markers from every technique before the cut, so the cut chart matches the full one.
+    techs = sorted({r["technique"] for r in rows})
     if xmax:
         rows = [r for r in rows if cost(r) <= xmax]
-    techs = sorted({r["technique"] for r in rows})
     cmap = plt.get_cmap("tab10" if len(techs) <= 10 else "tab20")
     y = lambda r: max(r[metric], FLOOR)  # noqa: E731
     for i, t in enumerate(techs):
         mine = [r for r in rows if r["technique"] == t]
+        if not mine:
+            continue
         exact = bool(mine) and mine[0]["exact"]
         col = cmap(i % cmap.N)
         # A marker shape per technique as well as a colour: twelve techniques share one chart.
