@@ -97,8 +97,8 @@ expect_fail "eval equirect-mirror names the missing file" 1 'no-such-env.exr' \
 out=$("$bin" eval -t sh-basis --set params.sh-basis.l=1 --set params.sh-basis.m=0 --normal 0,-1,0 --json 2>/dev/null)
 /usr/bin/python3 -c 'import json,sys; d=json.loads(sys.argv[1]); assert d["quantity"]=="value" and abs(d["value"][0]+0.488603)<1e-5, d' "$out" \
   && ok "eval sh-basis: the signed value of Y_1^0 (-0.488603 at -Y)" || bad "eval sh-basis" "$out"
-expect_fail "environment.sh_order out of range names the key" 1 'environment.sh_order must be an integer in \[0, 32\]' \
-  "$bin" render --set environment.sh_order=40 -o bad/out
+expect_fail "environment.sh_order out of range names the key" 1 'environment.sh_order must be an integer in \[0, 64\]' \
+  "$bin" render --set environment.sh_order=65 -o bad/out
 out=$("$bin" list --json)
 /usr/bin/python3 -c 'import json,sys; d=json.loads(sys.argv[1]); assert {t["name"] for t in d} >= {"equirect-mirror","lambert-directional"}' "$out" \
   && ok "list --json names both techniques" || bad "list --json" "$out"
