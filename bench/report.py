@@ -62,18 +62,32 @@ def label(r):
     return r["technique"] + ("" if not r["param"] else " %s=%s" % (r["param"], r["value"]))
 
 
-def chart(rows, cost, xlabel, title, metric, path):
+def floats_of(r):
+    """A representation's size in floats (4 bytes each): what "the fewest numbers" counts."""
+    return max(r["bytes"] / 4.0, 0.5)
+
+
+MARKERS = "osD^vP*Xhp<>"
+
+
+def chart(rows, cost, xlabel, title, metric, path, xticks=None, xmax=None):
     ylabel, ref_key, near_key = METRICS[metric]
     fig, ax = plt.subplots(figsize=(9, 6))
+    # Colours and markers from every technique before the cut, so the cut chart matches the full one.
     techs = sorted({r["technique"] for r in rows})
+    if xmax:
+        rows = [r for r in rows if cost(r) <= xmax]
     cmap = plt.get_cmap("tab10" if len(techs) <= 10 else "tab20")
     y = lambda r: max(r[metric], FLOOR)  # noqa: E731
     for i, t in enumerate(techs):
         mine = [r for r in rows if r["technique"] == t]
+        if not mine:
+            continue
         exact = bool(mine) and mine[0]["exact"]
         col = cmap(i % cmap.N)
-        ax.plot([cost(r) for r in mine], [y(r) for r in mine], "x" if exact else "o",
-                color=col, label=t + (" (exact)" if exact else ""), markersize=5)
+        # A marker shape per technique as well as a colour: twelve techniques share one chart.
+        ax.plot([cost(r) for r in mine], [y(r) for r in mine], "x" if exact else MARKERS[i % len(MARKERS)],
+                color=col, label=t + (" (exact)" if exact else ""), markersize=6)
         # A figure not well above the reference's own error: a hollow grey ring around it.
         near = [r for r in mine if r[near_key]]
         if near:
@@ -103,6 +117,12 @@ def chart(rows, cost, xlabel, title, metric, path):
             label="under 3x the reference's own error")
     ax.set_xscale("log")
     ax.set_yscale("log")
+    if xticks:
+        # Sizes in floats on the axis: each row's own size, so 3, 12, 15, 27 ... read off directly.
+        xticks = [x for x in xticks if not xmax or x <= xmax]
+        ax.set_xticks(xticks)
+        ax.set_xticklabels(["%g" % x for x in xticks], fontsize=7, rotation=90)
+        ax.minorticks_off()
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     ax.set_title(title, fontsize=10)
@@ -122,6 +142,7 @@ def main(out):
     exponent = doc["techniques"].get("glossy-cube", {}).get("params", {}).get("exponent", "?")
     charts = []  # (question, env, default png, other-measure png, memory png)
     charted = set()
+    fronts = []  # (env, the irradiance front of floats against error, its measure)
     for env in sorted({r["env"] for r in rows}):
         for key, question, names, metric in questions(doc):
             # An exact technique's figure is its GPU image against its own twin: it answers no
@@ -136,10 +157,24 @@ def main(out):
             xt = "total time: precompute + one frame, ms (osmesa, %s)" % doc["settings"]["size"]
             chart(sel, total_ms, xt, title, metric, base + "-time")
             chart(sel, total_ms, xt, title, other, base + "-time-" + other)
-            chart(sel, lambda r: max(r["bytes"], 1), "representation size, bytes (1 = none)", title, metric,
-                  base + "-memory")
+            if key == "irradiance":
+                # The fewest numbers: sizes in floats, every technique's, on the axis.
+                ticks = sorted({floats_of(r) for r in sel})
+                chart(sel, floats_of, "representation size, floats (4 bytes each)", title + ": error against size", metric,
+                      base + "-memory", xticks=ticks)
+                # The compact end (a probe's worth: up to 256 floats), where the new representations sit.
+                chart(sel, floats_of, "representation size, floats (4 bytes each)",
+                      title + ": error against size, up to 256 floats", metric, base + "-memory-compact", xticks=ticks,
+                      xmax=256)
+                fronts.append((env, pareto(sel, floats_of, metric), metric))
+            else:
+                chart(sel, lambda r: max(r["bytes"], 1), "representation size, bytes (1 = none)", title, metric,
+                      base + "-memory")
             rel = "charts/%s-%s" % (key, env)
             charts.append((title, rel + "-time.png", rel + "-time-%s.png" % other, rel + "-memory.png", other))
+            if key == "irradiance":
+                charts.append((title + ": up to 256 floats", rel + "-memory-compact.png", rel + "-time-%s.png" % other,
+                               rel + "-memory-compact.png", other))
     e = html.escape
     disp = doc.get("display", {})
     parts = ["<!doctype html><html><head><meta charset='utf-8'><title>shadelab: speed against accuracy</title>",
@@ -170,6 +205,17 @@ def main(out):
                      "<a href='%s'><img src='%s' style='width:49%%'></a></div>"
                      "<p><small>the same against <a href='%s'>%s</a></small></p>" % (
                          e(title), png.replace(".png", ".svg"), png, mem.replace(".png", ".svg"), mem, alt, e(other)))
+    if fronts:
+        parts.append("<h2>The fewest numbers: irradiance, size against error</h2><p>Per environment, the settings no other "
+                     "setting beats on both size (floats) and error; <code>shadelab advise --kind irradiance --minimise bytes "
+                     "--max-error E</code> names the smallest within a budget.</p>")
+        for env, front, metric in fronts:
+            parts.append("<h3>%s</h3><table><tr><th>floats</th><th>setting</th><th>%s</th><th>reference's own</th></tr>" % (
+                e(env), e(metric)))
+            for r in front:
+                parts.append("<tr><td>%g</td><td>%s</td><td>%.4g</td><td>%.2g</td></tr>" % (
+                    floats_of(r), e(label(r)), r[metric], r[METRICS[metric][1]]))
+            parts.append("</table>")
     # Each reference's own error, per technique and environment.
     parts.append("<h2>References: their own error</h2><p>Each reference (quality %s) against itself at quality %s, "
                  "on the object's pixels of every %s-th pixel of every %s-th row, with the same figures.</p><table><tr>"
