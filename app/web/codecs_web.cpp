@@ -15,7 +15,7 @@ std::unique_ptr<Decoder> openPng(const std::string& path) { absent(path, "PNG");
 std::unique_ptr<Decoder> openHdr(const std::string& path) { absent(path, "Radiance HDR"); }
 std::unique_ptr<Decoder> openOiio(const std::string& path) { absent(path, "this format"); }
 void writeExrRgb(const std::string&, const std::string& name, int, int, const float*) { absent(name, "OpenEXR"); }
-void writePngRgb8(const std::string&, const std::string& name, int, int, const uint8_t*) { absent(name, "PNG"); }
+void writePngRgb8(const std::string&, const std::string& name, int, int, const std::function<void(int, uint8_t*)>&) { absent(name, "PNG"); }
 void writeOiio(const std::string&, const std::string& name, int, int, bool, const void*) { absent(name, "this format"); }
 
 }  // namespace shadelab::codec

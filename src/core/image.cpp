@@ -53,9 +53,8 @@ std::unique_ptr<codec::Decoder> codec::openDecoder(const std::string& path) {
 }
 
 Image readImage(const std::string& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw Error(path + ": no such file");
-  if (fs::is_directory(path, ec)) throw Error(path + ": is a folder, not an image");
+  // A FIFO or a device (/dev/urandom) is refused before it is opened: it could block or never end.
+  limits::checkInputFile(path, "an image");
   const std::unique_ptr<codec::Decoder> dec = codec::openDecoder(path);
   // The header is known here, before any pixel is allocated: the size limits apply now.
   const codec::Header& h = dec->header();
@@ -120,6 +119,7 @@ static void writeAtomically(const std::string& path, const std::function<void(co
   }
   std::error_code dirEc;
   if (fs::is_directory(target, dirEc)) throw Error(path + ": is a folder; give a file name");
+  limits::checkOutputFile(path);  // a device, FIFO or link is never replaced
   // Unique per process and call: concurrent writers of one path never share a temporary.
   static std::atomic<unsigned> counter{0};
   fs::path tmp = target.parent_path() / ("." + target.stem().string() + ".partial." + std::to_string(getpid()) + "." +
@@ -150,14 +150,21 @@ void writeExr(const Image& img, const std::string& path) {
 }
 
 static void writeBytes(const Image& img, const std::string& path, auto&& toDisplay) {
-  std::vector<unsigned char> bytes(img.pixels.size() * 3);
-  for (size_t i = 0; i < img.pixels.size(); ++i) {
-    glm::vec3 d = toDisplay(img.pixels[i]);
-    for (int c = 0; c < 3; ++c) bytes[i * 3 + c] = (unsigned char)std::lround(std::clamp(d[c], 0.0f, 1.0f) * 255.0f);
-  }
+  auto code = [](float c) { return (unsigned char)std::lround(std::clamp(c, 0.0f, 1.0f) * 255.0f); };
+  auto fill = [&](int y, uint8_t* row) {
+    for (int x = 0; x < img.width; ++x) {
+      const glm::vec3 d = toDisplay(img.at(x, y));
+      for (int c = 0; c < 3; ++c) row[x * 3 + c] = code(d[c]);
+    }
+  };
   writeAtomically(path, [&](const std::string& file) {
-    if (lowerExtension(path) == ".png") codec::writePngRgb8(file, path, img.width, img.height, bytes.data());
-    else codec::writeOiio(file, path, img.width, img.height, false, bytes.data());
+    if (lowerExtension(path) == ".png") {
+      codec::writePngRgb8(file, path, img.width, img.height, fill);  // a row at a time
+      return;
+    }
+    std::vector<unsigned char> bytes(img.pixels.size() * 3);
+    for (int y = 0; y < img.height; ++y) fill(y, bytes.data() + size_t(y) * img.width * 3);
+    codec::writeOiio(file, path, img.width, img.height, false, bytes.data());
   });
 }
 

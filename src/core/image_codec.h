@@ -4,6 +4,7 @@
 // when such a file is met: linked in, its ~270 libraries cost every command ~0.8 s at start-up.
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -41,7 +42,9 @@ std::unique_ptr<Decoder> openPacked(const std::string& path);
 // Encoders write the whole file at `file`; `name` is the path the user asked for (named in
 // errors, and its extension picks OpenImageIO's writer). They throw Error on failure.
 void writeExrRgb(const std::string& file, const std::string& name, int w, int h, const float* rgb);
-void writePngRgb8(const std::string& file, const std::string& name, int w, int h, const uint8_t* rgb);
+// 8-bit sRGB PNG, written a row at a time (row(y, out) fills w * 3 bytes): no whole-image copy.
+void writePngRgb8(const std::string& file, const std::string& name, int w, int h,
+                  const std::function<void(int y, uint8_t* row)>& row);
 // Packed RGB (.slh half floats, .slf 32-bit floats); throws when a texel exceeds the half range.
 void writePackedRgb(const std::string& file, const std::string& name, int w, int h, const float* rgb, bool half);
 // Any format OpenImageIO writes, through the plug-in: float data (exr-like) or 8-bit.

@@ -1,6 +1,8 @@
 #include "core/limits.h"
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -37,10 +39,53 @@ void checkOutputSize(const std::string& what, long long w, long long h) {
                 " is outside the limit (at least 1x1, at most " + std::to_string(kMaxOutputPixels) + " pixels)");
 }
 
-void checkFileSize(const std::string& path, std::uintmax_t limit, const std::string& what) {
+namespace {
+// What a file system entry is, for an error line ("" for a regular file).
+std::string kindOf(fs::file_type t) {
+  switch (t) {
+    case fs::file_type::regular: return "";
+    case fs::file_type::directory: return "a folder";
+    case fs::file_type::symlink: return "a symbolic link";
+    case fs::file_type::block: return "a block device";
+    case fs::file_type::character: return "a character device";
+    case fs::file_type::fifo: return "a FIFO (a named pipe)";
+    case fs::file_type::socket: return "a socket";
+    default: return "not a regular file";
+  }
+}
+}  // namespace
+
+void checkInputFile(const std::string& path, const std::string& what) {
   std::error_code ec;
-  if (!fs::exists(path, ec)) throw Error(path + ": no such file");
-  if (fs::is_directory(path, ec)) throw Error(path + ": is a folder, not " + what);
+  const fs::file_status st = fs::status(path, ec);
+  if (st.type() == fs::file_type::not_found) throw Error(path + ": no such file");
+  if (ec) throw Error(path + ": cannot read (" + ec.message() + ")");
+  if (st.type() == fs::file_type::directory) throw Error(path + ": is a folder, not " + what);
+  if (st.type() != fs::file_type::regular)
+    throw Error(path + ": is " + kindOf(st.type()) + ", not a file; " + what + " is read from a regular file");
+}
+
+void checkOutputFile(const std::string& path) {
+  std::error_code ec;
+  const fs::file_status st = fs::symlink_status(path, ec);
+  if (st.type() == fs::file_type::symlink)
+    throw Error(path + ": is a symbolic link; an output replaces a regular file only, and a link is not followed "
+                "(give the path it points to; nothing was written)");
+  if (st.type() != fs::file_type::not_found && st.type() != fs::file_type::regular)
+    throw Error(path + ": is " + kindOf(st.type()) + "; an output replaces a regular file only (nothing was written)");
+  for (fs::path d = fs::path(path).parent_path(); !d.empty() && d != d.parent_path(); d = d.parent_path()) {
+    const fs::file_status ds = fs::status(d, ec);
+    if (ds.type() == fs::file_type::not_found) continue;
+    if (ds.type() != fs::file_type::directory)
+      throw Error(path + ": " + d.string() + " is " + (ds.type() == fs::file_type::regular ? "a file" : kindOf(ds.type())) +
+                  ", not a folder (nothing was written)");
+    break;  // an existing folder: the rest of the way exists too
+  }
+}
+
+void checkFileSize(const std::string& path, std::uintmax_t limit, const std::string& what) {
+  checkInputFile(path, what);
+  std::error_code ec;
   const std::uintmax_t n = fs::file_size(path, ec);
   if (ec) throw Error(path + ": cannot read (" + ec.message() + ")");
   if (n > limit)
@@ -138,9 +183,20 @@ std::string readTextFile(const std::string& path, std::uintmax_t limit, const st
   checkFileSize(path, limit, what);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path + ": cannot open");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  std::string text(size_t(std::min<std::uintmax_t>(limit, 1u << 20)), '\0');
+  size_t got = 0;
+  while (in) {
+    if (got == text.size()) {
+      if (got > limit) break;
+      text.resize(size_t(std::min<std::uintmax_t>(limit + 1, std::max<size_t>(4096, 2 * text.size()))));
+    }
+    in.read(text.data() + got, std::streamsize(text.size() - got));
+    got += size_t(in.gcount());
+  }
+  if (got > limit) throw Error(path + ": grew past the " + mib(limit) + " limit for " + what + " while it was read");
+  if (in.bad()) throw Error(path + ": cannot read (" + std::strerror(errno) + ")");
+  text.resize(got);
+  return text;
 }
 
 std::vector<glm::vec3> readDirsFile(const std::string& path) {

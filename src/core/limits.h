@@ -13,12 +13,21 @@
 
 namespace shadelab::limits {
 
-// Images read (environments, convert inputs): the read buffer is at most 1 GiB of floats.
+// Peak memory of any command on any input within these limits (a student's laptop with 8 GB):
+// `shadelab bench memory` measures the largest render against it. The limits below are set so
+// that it holds: an 8K environment (384 MiB of float RGB, its mips, and on GL its RGBA32F
+// texture) with a 4096^2 frame (192 MiB, and llvmpipe's 256 MiB RGBA32F target).
+inline constexpr long long kMemoryBudgetMiB = 2048;
+// Images read (environments, convert inputs): an 8K equirect (8192 x 4096) at most.
 inline constexpr long long kMaxImageSide = 16384;
-inline constexpr long long kMaxImagePixels = 8192LL * 8192;      // 64 Mi texels
+inline constexpr long long kMaxImagePixels = 8192LL * 4096;      // 32 Mi texels
 inline constexpr long long kMaxImageValues = kMaxImagePixels * 4; // width x height x channels
-// Images written (render, convert, prefilter): at most 64 Mi pixels.
-inline constexpr long long kMaxOutputPixels = 8192LL * 8192;
+// Images written (render, compare, view, convert): at most 16 Mi pixels (4096 x 4096, or 8192
+// x 2048); the sweep's frames (bench --size) at most 4 Mi (2048 x 2048).
+inline constexpr long long kMaxOutputPixels = 4096LL * 4096;
+inline constexpr long long kMaxBenchPixels = 2048LL * 2048;
+// A prefiltered cube chain's base face (prefilter --size): 6 x 2048^2 texels, 288 MiB.
+inline constexpr int kMaxPrefilterSize = 2048;
 // An environment needs a row per hemisphere and a mip chain: at least 8x4.
 inline constexpr int kMinEnvWidth = 8, kMinEnvHeight = 4;
 // Finite texels above this are clamped to it (and counted): sums of squares over a whole map
@@ -42,8 +51,19 @@ inline constexpr std::size_t kMaxEcho = 60;
 void checkImageSize(const std::string& path, long long w, long long h, long long channels);
 // Throws "WHAT: WxH is larger than ..." for an output image.
 void checkOutputSize(const std::string& what, long long w, long long h);
-// Throws "PATH: N bytes, larger than the LIMIT-byte limit for WHAT"; also for a missing file.
+// Throws "PATH: N bytes, larger than the LIMIT-byte limit for WHAT"; also for a missing file
+// and for anything checkInputFile refuses.
 void checkFileSize(const std::string& path, std::uintmax_t limit, const std::string& what);
+// Inputs are regular files (a symbolic link to one is read through): a FIFO, a character or
+// block device (/dev/urandom, /dev/zero, a terminal), a socket or a folder is refused before it
+// is opened, since reading one could block or never end. Throws "PATH: is a FIFO (a named pipe),
+// not a file; WHAT is read from a regular file", or "PATH: no such file".
+void checkInputFile(const std::string& path, const std::string& what);
+// Outputs are regular files, replaced whole: a path with nothing there or a regular file passes;
+// anything else (a device, FIFO, socket or folder) and a symbolic link are refused (a link is
+// neither followed nor replaced), and so is a path under a file. Throws "PATH: is a character
+// device; an output replaces a regular file only (nothing was written)".
+void checkOutputFile(const std::string& path);
 
 // NaN, Inf and negative texels as sanitize() (image.h), then finite values above kMaxTexel
 // clamped; one warning line on stderr naming `name` when anything was replaced.
@@ -67,7 +87,8 @@ glm::vec3 parseVec3(const std::string& text, const std::string& what);
 std::vector<glm::vec3> parseDirs(const std::string& text, const std::string& name);
 // Reads and parses a --dirs file, its size checked first.
 std::vector<glm::vec3> readDirsFile(const std::string& path);
-// Reads a whole text file whose size was checked against `limit`.
+// Reads a whole text file whose size was checked against `limit`, reading at most limit + 1
+// bytes (a file that grows while it is read is refused, not followed).
 std::string readTextFile(const std::string& path, std::uintmax_t limit, const std::string& what);
 
 // The count of non-finite values in an image; throws "WHAT: N non-finite values ..." if any,

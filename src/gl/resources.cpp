@@ -2,6 +2,7 @@
 
 #include <glad/gl.h>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -11,15 +12,21 @@ namespace shadelab::gl {
 
 static GLint glWrap(Wrap w) { return w == Wrap::Repeat ? GL_REPEAT : GL_CLAMP_TO_EDGE; }
 
-static std::vector<float> toRgba(const Image& img) {
-  std::vector<float> rgba(img.pixels.size() * 4);
-  for (size_t i = 0; i < img.pixels.size(); ++i) {
-    rgba[i * 4 + 0] = img.pixels[i].r;
-    rgba[i * 4 + 1] = img.pixels[i].g;
-    rgba[i * 4 + 2] = img.pixels[i].b;
-    rgba[i * 4 + 3] = 1.0f;
+// Uploads img as level `level` of `target` (RGBA32F, alpha 1): allocated whole, filled in bands
+// of rows, so that no RGBA copy of a large map (1 GiB for 8192^2) sits beside it.
+static void uploadRgba(GLenum target, int level, const Image& img) {
+  glTexImage2D(target, level, GL_RGBA32F, img.width, img.height, 0, GL_RGBA, GL_FLOAT, nullptr);
+  const int band = std::max(1, std::min(img.height, int((8u << 20) / (size_t(std::max(img.width, 1)) * 16))));
+  std::vector<float> rgba(size_t(img.width) * band * 4);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  for (int y0 = 0; y0 < img.height; y0 += band) {
+    const int rows = std::min(band, img.height - y0);
+    for (size_t i = 0; i < size_t(img.width) * rows; ++i) {
+      const glm::vec3& p = img.pixels[size_t(y0) * img.width + i];
+      rgba[i * 4 + 0] = p.r, rgba[i * 4 + 1] = p.g, rgba[i * 4 + 2] = p.b, rgba[i * 4 + 3] = 1.0f;
+    }
+    glTexSubImage2D(target, level, 0, y0, img.width, rows, GL_RGBA, GL_FLOAT, rgba.data());
   }
-  return rgba;
 }
 
 GpuTexture::GpuTexture(const Texture2D& tex) {
@@ -27,7 +34,7 @@ GpuTexture::GpuTexture(const Texture2D& tex) {
   glBindTexture(GL_TEXTURE_2D, id_);
   for (int l = 0; l <= tex.maxLevel(); ++l) {
     const Image& img = tex.levels[l];
-    glTexImage2D(GL_TEXTURE_2D, l, GL_RGBA32F, img.width, img.height, 0, GL_RGBA, GL_FLOAT, toRgba(img).data());
+    uploadRgba(GL_TEXTURE_2D, l, img);
   }
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_BASE_LEVEL, 0);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, tex.maxLevel());
@@ -48,8 +55,7 @@ GpuCubeTexture::GpuCubeTexture(const CubeTexture& tex) {
   for (int f = 0; f < 6; ++f)
     for (int l = 0; l <= tex.maxLevel(); ++l) {
       const Image& img = tex.faces[f].levels[l];
-      glTexImage2D(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f, l, GL_RGBA32F, img.width, img.height, 0, GL_RGBA, GL_FLOAT,
-                   toRgba(img).data());
+      uploadRgba(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f, l, img);
     }
   glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_BASE_LEVEL, 0);
   glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAX_LEVEL, tex.maxLevel());
@@ -101,17 +107,22 @@ void FloatTarget::bind() const {
 
 Image FloatTarget::read() const {
   glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
-  std::vector<float> rgba(size_t(w_) * h_ * 4);
   glPixelStorei(GL_PACK_ALIGNMENT, 4);
-  glReadPixels(0, 0, w_, h_, GL_RGBA, GL_FLOAT, rgba.data());
-  if (GLenum e = glGetError(); e != GL_NO_ERROR)
-    throw Error("GL: reading back the float framebuffer failed (GL error " + std::to_string(e) + ")");
+  // Read in bands of rows: an 8192^2 frame's RGBA copy alone would be 1 GiB beside the image.
   Image img(w_, h_);
-  for (int y = 0; y < h_; ++y)
-    for (int x = 0; x < w_; ++x) {
-      const float* p = &rgba[(size_t(h_ - 1 - y) * w_ + x) * 4];
-      img.at(x, y) = glm::vec3(p[0], p[1], p[2]);
-    }
+  const int band = std::max(1, std::min(h_, int((8u << 20) / (size_t(w_) * 16))));
+  std::vector<float> rgba(size_t(w_) * band * 4);
+  for (int y0 = 0; y0 < h_; y0 += band) {
+    const int rows = std::min(band, h_ - y0);
+    glReadPixels(0, y0, w_, rows, GL_RGBA, GL_FLOAT, rgba.data());  // GL's row 0 is the bottom
+    if (GLenum e = glGetError(); e != GL_NO_ERROR)
+      throw Error("GL: reading back the float framebuffer failed (GL error " + std::to_string(e) + ")");
+    for (int r = 0; r < rows; ++r)
+      for (int x = 0; x < w_; ++x) {
+        const float* p = &rgba[(size_t(r) * w_ + x) * 4];
+        img.at(x, h_ - 1 - (y0 + r)) = glm::vec3(p[0], p[1], p[2]);
+      }
+  }
   return img;
 }
 
