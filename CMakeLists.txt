@@ -74,7 +74,7 @@ endif()
 # core, mapping, brdf, sh, scene, config (no GL) -> gl (no technique maths) -> lab
 file(GLOB CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp src/mapping/*.cpp src/brdf/*.cpp src/sh/*.cpp src/scene/*.cpp src/config/*.cpp)
 if(SHADELAB_WEB)  # no OpenEXR, libpng or plug-ins in the page (it reads the packed maps); no CLI outputs
-  list(FILTER CORE_SOURCES EXCLUDE REGEX "/src/core/(image_(exr|png|oiio)|output_set)\\.cpp$")
+  list(FILTER CORE_SOURCES EXCLUDE REGEX "/src/core/(image_(exr|png|oiio)|output_set|fatal_signals|process)\\.cpp$")
   list(APPEND CORE_SOURCES app/web/codecs_web.cpp)
 endif()
 # Where glsl/, media/ and config/ are found: the source tree, or the page's packed file system.

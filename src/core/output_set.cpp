@@ -1,154 +1,124 @@
 #include "core/output_set.h"
 
-#include <dirent.h>
-#include <fcntl.h>
 #include <signal.h>
-#include <sys/syscall.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <mutex>
 #include <random>
 #include <set>
 
 #include "core/error.h"
+#include "core/fatal_signals.h"
+#include "core/limits.h"
 
 namespace shadelab {
 namespace fs = std::filesystem;
 
 namespace {
 
-// The staging folders alive now, for the signal handler: fixed storage, no allocation there.
-constexpr int kSlots = 8;
-constexpr size_t kPathMax = 4096;
-char g_slots[kSlots][kPathMax];
-volatile sig_atomic_t g_used[kSlots];
-std::mutex g_mutex;
-int g_live = 0;
-struct sigaction g_oldInt, g_oldTerm;
-
-// Deletes a folder tree with async-signal-safe calls only (openat, getdents64, unlinkat).
-void removeTreeAt(int parent, const char* name, int depth) {
-  if (depth > 32) return;
-  const int fd = openat(parent, name, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
-  if (fd < 0) {
-    unlinkat(parent, name, 0);
-    return;
-  }
-  alignas(8) char buf[4096];
-  for (;;) {
-    const long n = syscall(SYS_getdents64, fd, buf, sizeof buf);
-    if (n <= 0) break;
-    for (long off = 0; off < n;) {
-      struct Entry { unsigned long long ino; long long off; unsigned short reclen; unsigned char type; char name[1]; };
-      const Entry* e = reinterpret_cast<const Entry*>(buf + off);
-      off += e->reclen;
-      if (std::strcmp(e->name, ".") == 0 || std::strcmp(e->name, "..") == 0) continue;
-      if (e->type == DT_DIR) removeTreeAt(fd, e->name, depth + 1);
-      else if (unlinkat(fd, e->name, 0) != 0) removeTreeAt(fd, e->name, depth + 1);
-    }
-  }
-  close(fd);
-  unlinkat(parent, name, AT_REMOVEDIR);
-}
-
-extern "C" void onSignal(int sig) {
-  for (int i = 0; i < kSlots; ++i)
-    if (g_used[i]) removeTreeAt(AT_FDCWD, g_slots[i], 0);
-  // Then die of the signal as if there were no handler (exit status 128 + sig).
-  struct sigaction dfl {};
-  dfl.sa_handler = SIG_DFL;
-  sigaction(sig, &dfl, nullptr);
-  raise(sig);
-}
-
-int claimSlot(const std::string& path) {
-  std::lock_guard<std::mutex> lock(g_mutex);
-  if (path.size() + 1 > kPathMax) throw Error(path + ": path too long for a staging folder");
-  for (int i = 0; i < kSlots; ++i) {
-    if (g_used[i]) continue;
-    std::memcpy(g_slots[i], path.c_str(), path.size() + 1);
-    g_used[i] = 1;
-    if (g_live++ == 0) {
-      struct sigaction sa {};
-      sa.sa_handler = onSignal;
-      sigemptyset(&sa.sa_mask);
-      sigaddset(&sa.sa_mask, SIGINT);
-      sigaddset(&sa.sa_mask, SIGTERM);
-      sigaction(SIGINT, &sa, &g_oldInt);
-      sigaction(SIGTERM, &sa, &g_oldTerm);
-    }
-    return i;
-  }
-  throw Error(path + ": too many output sets at once");
-}
-
-void releaseSlot(int i) {
-  std::lock_guard<std::mutex> lock(g_mutex);
-  g_used[i] = 0;
-  if (--g_live == 0) {
-    sigaction(SIGINT, &g_oldInt, nullptr);
-    sigaction(SIGTERM, &g_oldTerm, nullptr);
-  }
-}
-
-// SIGINT and SIGTERM held while the files move, so a set is never half moved.
-struct HoldSignals {
-  sigset_t old;
-  HoldSignals() {
-    sigset_t s;
-    sigemptyset(&s);
-    sigaddset(&s, SIGINT);
-    sigaddset(&s, SIGTERM);
-    pthread_sigmask(SIG_BLOCK, &s, &old);
-  }
-  ~HoldSignals() { pthread_sigmask(SIG_SETMASK, &old, nullptr); }
-};
+constexpr const char* kStagingPrefix = ".shadelab-staging-";
 
 std::string uniqueName() {
   std::random_device rd;
   char b[64];
-  std::snprintf(b, sizeof b, ".shadelab-staging-%d-%08x", int(getpid()), unsigned(rd()));
+  std::snprintf(b, sizeof b, "%s%d-%08x", kStagingPrefix, int(getpid()), unsigned(rd()));
   return b;
+}
+
+// The first folder on the way to p that exists ("." for a relative path with none).
+fs::path existingAncestor(fs::path p) {
+  std::error_code ec;
+  while (!p.empty() && !fs::exists(p, ec)) p = p.parent_path();
+  return p.empty() ? fs::path(".") : p;
+}
+
+bool deviceOf(const fs::path& p, dev_t& dev) {
+  struct stat st {};
+  if (stat(p.c_str(), &st) != 0) return false;
+  dev = st.st_dev;
+  return true;
+}
+
+// A staging folder in `anchor`, watched by the signal handler; throws Error naming `what`.
+std::string makeStaging(const fs::path& anchor, const std::string& what, int& slot) {
+  std::error_code ec;
+  if (!fs::is_directory(anchor, ec)) throw Error(what + ": " + anchor.string() + " is a file, not a folder");
+  removeStaleTemporaries(anchor.string());
+  const std::string s = (anchor / uniqueName()).string();
+  slot = fatal::watchPath(s);
+  if (!fs::create_directory(s, ec) || ec) {
+    const std::string why = ec ? ec.message() : "it exists";
+    fatal::unwatchPath(slot);
+    slot = -1;
+    throw Error(what + ": cannot write in " + anchor.string() + " (" + why + ")");
+  }
+  return s;
+}
+
+// The pid in ".shadelab-staging-<pid>-..." or ".<name>.partial.<pid>...", or 0.
+pid_t pidOfTemporary(const std::string& name) {
+  size_t at = std::string::npos;
+  if (name.rfind(kStagingPrefix, 0) == 0) at = std::strlen(kStagingPrefix);
+  else if (name.size() > 1 && name[0] == '.') {
+    const size_t p = name.find(".partial.", 1);
+    if (p != std::string::npos) at = p + 9;
+  }
+  if (at == std::string::npos || at >= name.size() || !std::isdigit((unsigned char)name[at])) return 0;
+  long long pid = 0;
+  for (size_t i = at; i < name.size() && std::isdigit((unsigned char)name[i]) && pid < (1LL << 31); ++i) pid = pid * 10 + (name[i] - '0');
+  return pid > 0 && pid < (1LL << 31) ? pid_t(pid) : 0;
 }
 
 }  // namespace
 
-OutputSet::OutputSet(std::string root) : root_(root.empty() ? "." : std::move(root)) {}
+void removeStaleTemporaries(const std::string& dir) {
+  std::error_code ec;
+  for (auto it = fs::directory_iterator(dir, ec); !ec && it != fs::directory_iterator(); it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    const pid_t pid = pidOfTemporary(name);
+    if (pid <= 0 || pid == getpid()) continue;
+    if (kill(pid, 0) == 0 || errno != ESRCH) continue;  // alive (or not ours to ask): kept
+    std::error_code rm;
+    fs::remove_all(it->path(), rm);
+  }
+}
+
+OutputSet::OutputSet(std::string root) : root_(root.empty() ? "." : std::move(root)), given_(root_ != ".") {}
 
 OutputSet::~OutputSet() {
-  if (staging_.empty()) return;
   std::error_code ec;
+  for (size_t i = 0; i < extraStaging_.size(); ++i) {
+    fs::remove_all(extraStaging_[i], ec);
+    fatal::unwatchPath(extraSlots_[i]);
+  }
+  if (staging_.empty()) return;
   fs::remove_all(staging_, ec);
-  releaseSlot(slot_);
+  fatal::unwatchPath(slot_);
 }
 
 const std::string& OutputSet::stagingFolder() {
   if (!staging_.empty()) return staging_;
-  // Inside the first folder on the way to root that exists: the same file system as root, and
+  // Inside the first folder on the way to root that exists: the file system of root, and
   // nothing new is made outside the stage before commit.
-  fs::path anchor = fs::path(root_);
-  std::error_code ec;
-  while (!anchor.empty() && !fs::exists(anchor, ec)) anchor = anchor.parent_path();
-  if (anchor.empty()) anchor = ".";
-  if (!fs::is_directory(anchor, ec))
-    throw Error(root_ + ": " + anchor.string() + " is a file, not a folder");
-  const std::string s = (anchor / uniqueName()).string();
-  slot_ = claimSlot(s);
-  staging_ = s;
-  if (!fs::create_directory(staging_, ec) || ec) {
-    const std::string why = ec ? ec.message() : "it exists";
-    releaseSlot(slot_);
-    staging_.clear();
-    throw Error(root_ + ": cannot write in " + anchor.string() + " (" + why + ")");
-  }
+  staging_ = makeStaging(existingAncestor(root_), root_, slot_);
   return staging_;
 }
 
+void OutputSet::checkTarget(const std::string& relative) const {
+  limits::checkOutputFile(shown(relative));
+}
+
+std::string OutputSet::shown(const std::string& relative) const {
+  return given_ ? (fs::path(root_) / relative).string() : relative;
+}
+
 std::string OutputSet::stage(const std::string& relative) {
+  checkTarget(relative);
   const fs::path p = fs::path(stagingFolder()) / relative;
   std::error_code ec;
   fs::create_directories(p.parent_path(), ec);
@@ -169,27 +139,89 @@ std::vector<std::string> OutputSet::commit() {
       if (fs::path(r).filename().string().rfind(".", 0) == 0) continue;
       if (seen.insert(r).second) rel.push_back(r);
     }
-  // Check every target first: then the moves below cannot fail half way for a reason we know.
-  for (auto r = rel.begin(); r != rel.end();) {
-    if (!fs::is_regular_file(fs::path(staging_) / *r, ec)) {
-      r = rel.erase(r);
-      continue;
+  rel.erase(std::remove_if(rel.begin(), rel.end(), [&](const std::string& r) { return !fs::is_regular_file(fs::path(staging_) / r, ec); }),
+            rel.end());
+
+  // Every target checked first, and every file placed on its target's file system: the moves
+  // below are renames within one file system, which fail only for reasons nobody can foresee.
+  struct Move {
+    fs::path from, to, backup;
+    bool existed = false, linked = false, movedAway = false, moved = false;
+  };
+  std::vector<Move> moves;
+  dev_t stageDev = 0;
+  if (!deviceOf(staging_, stageDev)) throw Error(staging_ + ": the staging folder is gone (" + std::strerror(errno) + ")");
+  for (const std::string& r : rel) {
+    Move m;
+    m.from = fs::path(staging_) / r;
+    m.to = fs::path(root_) / r;
+    limits::checkOutputFile(shown(r));
+    const fs::path anchor = existingAncestor(m.to.parent_path().empty() ? fs::path(".") : m.to.parent_path());
+    dev_t dev = stageDev;
+    if (!deviceOf(anchor, dev)) throw Error(m.to.string() + ": cannot reach " + anchor.string() + " (" + std::strerror(errno) + ")");
+    if (dev != stageDev) {
+      int slot = -1;
+      const std::string there = makeStaging(anchor, m.to.string(), slot);
+      extraStaging_.push_back(there);
+      extraSlots_.push_back(slot);
+      const fs::path copy = fs::path(there) / m.to.filename();
+      fs::copy_file(m.from, copy, ec);
+      if (ec) throw Error(m.to.string() + ": cannot copy the finished file to its file system (" + ec.message() + "); nothing was written");
+      m.from = copy;
     }
-    const fs::path target = fs::path(root_) / *r;
-    if (fs::is_directory(target, ec)) throw Error(target.string() + ": is a folder; nothing was written");
-    for (fs::path d = target.parent_path(); !d.empty() && d != d.parent_path(); d = d.parent_path())
-      if (fs::exists(d, ec) && !fs::is_directory(d, ec)) throw Error(target.string() + ": " + d.string() + " is a file; nothing was written");
-    ++r;
+    m.backup = m.from.parent_path() / (".old-" + std::to_string(moves.size()));
+    moves.push_back(std::move(m));
+  }
+  // Folders the targets need, made now; removed again if the set does not go in.
+  std::vector<fs::path> made;
+  auto unmake = [&] {
+    for (auto d = made.rbegin(); d != made.rend(); ++d) {
+      std::error_code e;
+      fs::remove(*d, e);  // only when empty
+    }
+  };
+  for (const Move& m : moves) {
+    std::vector<fs::path> missing;
+    for (fs::path d = m.to.parent_path(); !d.empty() && !fs::exists(d, ec); d = d.parent_path()) missing.push_back(d);
+    for (auto d = missing.rbegin(); d != missing.rend(); ++d) {
+      if (!fs::create_directory(*d, ec) && ec) {
+        unmake();
+        throw Error(m.to.string() + ": cannot create " + d->string() + " (" + ec.message() + "); nothing was written");
+      }
+      made.push_back(*d);
+    }
   }
   {
-    HoldSignals hold;
-    for (const std::string& r : rel) {
-      const fs::path target = fs::path(root_) / r;
-      fs::create_directories(target.parent_path().empty() ? fs::path(".") : target.parent_path(), ec);
-      fs::rename(fs::path(staging_) / r, target, ec);
-      if (ec) throw Error(target.string() + ": cannot move the finished file into place (" + ec.message() + ")");
-      done.push_back(target.string());
+    fatal::Hold hold;  // no signal ends the process half way through the moves
+    size_t i = 0;
+    std::string why;
+    for (; i < moves.size(); ++i) {
+      Move& m = moves[i];
+      m.existed = fs::exists(fs::symlink_status(m.to, ec));
+      // The old file kept (a second name on its file system) until the whole set is in.
+      if (m.existed) {
+        if (link(m.to.c_str(), m.backup.c_str()) == 0) m.linked = true;
+        else if (rename(m.to.c_str(), m.backup.c_str()) == 0) m.movedAway = true;
+        else { why = std::strerror(errno); break; }
+      }
+      if (failAfter_ >= 0 && int(i) >= failAfter_) { why = "failure injected by a test"; break; }
+      if (rename(m.from.c_str(), m.to.c_str()) != 0) { why = std::strerror(errno); break; }
+      m.moved = true;
     }
+    if (i < moves.size()) {
+      // Put back what was replaced, newest first, and take away what was added.
+      for (size_t j = i + 1; j-- > 0;) {
+        const Move& m = moves[j];
+        if (m.linked || m.movedAway) {
+          if (m.moved || m.movedAway) rename(m.backup.c_str(), m.to.c_str());
+        } else if (m.moved) {
+          unlink(m.to.c_str());
+        }
+      }
+      unmake();
+      throw Error(moves[i].to.string() + ": cannot move the finished file into place (" + why + "); the outputs are as they were");
+    }
+    for (const Move& m : moves) done.push_back(m.to.string());
     committed_ = true;
   }
   return done;
