@@ -1,6 +1,8 @@
 #include "config/config.h"
 
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <set>
@@ -17,6 +19,59 @@ namespace shadelab {
 namespace fs = std::filesystem;
 
 namespace {
+
+// A flag's override (flagOverrides) starts with this comment line naming the flag as given.
+constexpr const char* kFlagMark = "# from ";
+
+// The name errors give an override: the flag it came from, else "--set <text>".
+std::string overrideSource(const std::string& o) {
+  if (o.rfind(kFlagMark, 0) == 0) return o.substr(std::strlen(kFlagMark), o.find('\n') - std::strlen(kFlagMark));
+  return "--set " + limits::echo(o);
+}
+
+// toml++ parses nested arrays and inline tables by recursion and frees nested tables (dotted
+// keys: a.a.a... = 1) by recursion too: nesting deep enough overflows the stack (signal 11)
+// well within the 1 MiB limit. The text is scanned first (strings and comments skipped) and
+// nesting deeper than this is refused at its line and column; real configs nest 4 deep.
+constexpr int kMaxNesting = 64;
+
+void checkNesting(const std::string& text, const std::string& name) {
+  int depth = 0, dots = 0, line = 1;
+  size_t lineStart = 0;
+  bool inKey = true;  // before the '=' of a key/value (or in a [table] header): dots nest
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line, lineStart = i + 1, dots = 0, inKey = true;
+    } else if (c == '#') {
+      while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+    } else if (c == '"' || c == '\'') {
+      const bool multi = text.compare(i, 3, std::string(3, c)) == 0;
+      const std::string close = multi ? std::string(3, c) : std::string(1, c);
+      size_t j = i + close.size();
+      for (; j < text.size(); ++j) {
+        if (c == '"' && text[j] == '\\') { ++j; continue; }
+        if (text[j] == '\n') ++line, lineStart = j + 1;
+        if (text.compare(j, close.size(), close) == 0) break;
+      }
+      i = std::min(text.size(), j + close.size()) - 1;
+    } else if (c == '[' || c == '{') {
+      ++depth;
+      if (c == '{') dots = 0, inKey = true;
+    } else if (c == ']' || c == '}') {
+      depth = std::max(0, depth - 1);
+    } else if (c == ',') {
+      dots = 0, inKey = true;
+    } else if (c == '=') {
+      dots = 0, inKey = false;
+    } else if (c == '.' && inKey) {
+      ++dots;
+    }
+    if (depth + dots > kMaxNesting)
+      throw Error(name + ":" + std::to_string(line) + ":" + std::to_string(i - lineStart + 1) + ": nested deeper than " +
+                  std::to_string(kMaxNesting) + " levels (arrays, inline tables and dotted keys together)");
+  }
+}
 
 // "file:line:col" for a node; command-line overrides are named by the flag itself.
 std::string where(const toml::source_region& src) {
@@ -229,13 +284,15 @@ LabConfig loadConfig(const std::string& path, const std::vector<std::string>& ov
                      const TechniqueCatalog& catalog) {
   toml::table root;
   if (!fs::exists(path)) throw Error(limits::echo(path) + ": no such config file");
-  limits::checkFileSize(path, limits::kMaxConfigBytes, "a config file");
+  const std::string text = limits::readTextFile(path, limits::kMaxConfigBytes, "a config file");
+  checkNesting(text, path);
+  for (const std::string& o : overrides) checkNesting(o, overrideSource(o));
   for (const std::string& o : overrides)
-    if (o.size() > limits::kMaxOverrideBytes)
+    if (o.size() - (o.rfind(kFlagMark, 0) == 0 ? o.find('\n') + 1 : 0) > limits::kMaxOverrideBytes)
       throw Error("--set " + limits::echo(o) + ": longer than " + std::to_string(limits::kMaxOverrideBytes) + " characters");
   try {
-    root = toml::parse_file(path);
-    for (const std::string& o : overrides) merge(root, toml::parse(o, "--set " + limits::echo(o)));
+    root = toml::parse(text, path);
+    for (const std::string& o : overrides) merge(root, toml::parse(o, overrideSource(o)));
   } catch (const toml::parse_error& e) {
     throw Error(where(e.source()) + ": " + std::string(e.description()));
   }
@@ -264,6 +321,10 @@ LabConfig loadConfig(const std::string& path, const std::vector<std::string>& ov
     onlyKeys(*t, "output.", {"width", "height", "formats", "exposure", "tonemap"});
     if (auto n = t->get("width")) c.output.width = integerIn(*n, "output.width", 8, 8192);
     if (auto n = t->get("height")) c.output.height = integerIn(*n, "output.height", 8, 8192);
+    if (double(c.output.width) * c.output.height > double(limits::kMaxOutputPixels))
+      fail(*t->get(t->get("height") ? "height" : "width"), "output.width x output.height",
+           "= " + std::to_string(c.output.width) + "x" + std::to_string(c.output.height) + " is over the limit of " +
+               std::to_string(limits::kMaxOutputPixels) + " pixels (4096x4096, or 8192x2048; README \"Limits\")");
     if (auto n = t->get("exposure")) c.output.exposure = float(numberIn(*n, "output.exposure", -30, 30, "EV"));
     if (auto n = t->get("tonemap")) {
       try { c.output.tonemap = parseToneMap(stringOf(*n, "output.tonemap")); }
@@ -363,27 +424,34 @@ void parseSizeFlag(const std::string& s, const std::string& flag, int& w, int& h
 }
 
 std::vector<std::string> flagOverrides(const SceneFlagValues& f) {
+  // A TOML basic string with every quote, backslash and control character escaped: any path
+  // (quotes, newlines) is passed as it is.
   auto quote = [](const std::string& s) {
     if (s.size() > limits::kMaxOverrideBytes)
       throw Error("a flag value of " + std::to_string(s.size()) + " characters: at most " + std::to_string(limits::kMaxOverrideBytes));
-    std::string q = "'";
+    std::string q = "\"";
     for (char ch : s) {
-      if (ch == '\'') throw Error("a path with a ' in it cannot be passed on the command line: " + limits::echo(s));
-      if ((unsigned char)ch < 0x20) throw Error("a flag value with a control character: '" + limits::echo(s) + "'");
-      q += ch;
+      const unsigned char u = (unsigned char)ch;
+      if (ch == '"' || ch == '\\') q += '\\', q += ch;
+      else if (u < 0x20 || u == 0x7f) {
+        char b[8];
+        std::snprintf(b, sizeof b, "\\u%04x", u);
+        q += b;
+      } else q += ch;
     }
-    return q + "'";
+    return q + "\"";
   };
+  // Each override's first line names the flag it came from (loadConfig's errors name it).
+  auto from = [](const char* flag, const std::string& v) { return std::string(kFlagMark) + flag + " " + limits::echo(v) + "\n"; };
   std::vector<std::string> o;
-  if (!f.technique.empty()) o.push_back("technique.name = " + quote(f.technique));
-  if (!f.env.empty()) o.push_back("environment.file = " + quote(f.env));
-  if (!f.backend.empty()) o.push_back("render.backend = " + quote(f.backend));
-  if (!f.object.empty()) o.push_back("scene.object = " + quote(f.object));
+  if (!f.technique.empty()) o.push_back(from("--technique", f.technique) + "technique.name = " + quote(f.technique));
+  if (!f.env.empty()) o.push_back(from("--env", f.env) + "environment.file = " + quote(f.env));
+  if (!f.backend.empty()) o.push_back(from("--backend", f.backend) + "render.backend = " + quote(f.backend));
+  if (!f.object.empty()) o.push_back(from("--object", f.object) + "scene.object = " + quote(f.object));
   if (!f.size.empty()) {
     int w = 0, h = 0;
     parseSizeFlag(f.size, "--size", w, h);
-    o.push_back("output.width = " + std::to_string(w));
-    o.push_back("output.height = " + std::to_string(h));
+    o.push_back(from("--size", f.size) + "output.width = " + std::to_string(w) + "\noutput.height = " + std::to_string(h));
   }
   return o;
 }

@@ -3,6 +3,7 @@
 #pragma once
 #include <glm/glm.hpp>
 #include <map>
+#include <set>
 #include <string>
 #include <variant>
 #include <vector>
@@ -69,7 +70,9 @@ class ParamValues {
  public:
   ParamValues() = default;
   explicit ParamValues(const std::vector<ParamSpec>& specs);  // all defaults
-  void set(const std::string& name, ParamValue v) { values_[name] = v; }
+  void set(const std::string& name, ParamValue v) { values_[name] = v, given_.insert(name); }
+  // Whether `name` was set (from a config, a flag, a sweep, the panel) rather than defaulted.
+  bool given(const std::string& name) const { return given_.count(name) > 0; }
   const std::map<std::string, ParamValue>& all() const { return values_; }
   float real(const std::string& n) const;
   int integer(const std::string& n) const;
@@ -78,6 +81,7 @@ class ParamValues {
  private:
   const ParamValue& get(const std::string& n) const;
   std::map<std::string, ParamValue> values_;
+  std::set<std::string> given_;
 };
 
 }  // namespace shadelab

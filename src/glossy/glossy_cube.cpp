@@ -14,7 +14,7 @@ extern const char* const kFormula = "L = F0 * L_k(r), L_k(r) = int L_env(l) D_k(
 glossy::ChainSpec chainSpec(const ParamValues& p) {
   glossy::ChainSpec s;
   s.size = p.integer("size");
-  s.levels = p.integer("levels");
+  s.levels = glossy::chainLevels(p);
   s.lobe = p.integer("lobe") == 0 ? glossy::Lobe::Gauss : glossy::Lobe::Phong;
   s.topExponent = p.real("top_exponent");
   s.seamFix = p.flag("seam_fix");

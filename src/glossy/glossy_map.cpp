@@ -19,7 +19,7 @@ const char* mapName(const ParamValues& p) { return p.integer("map") == 0 ? "equi
 Precomputed precompute(const Environment& env, const ParamValues& p) {
   glossy::ChainSpec s;
   s.size = p.integer("size");
-  s.levels = p.integer("levels");
+  s.levels = glossy::chainLevels(p);
   s.lobe = p.integer("lobe") == 0 ? glossy::Lobe::Gauss : glossy::Lobe::Phong;
   s.topExponent = p.real("top_exponent");
   glossy::checkSpec(s);

@@ -47,6 +47,14 @@ void checkSpec(const ChainSpec& s) {
                 " texels (at most log2(size) + 1)");
 }
 
+int chainLevels(const ParamValues& p) {
+  const int levels = p.integer("levels");
+  if (p.given("levels")) return levels;
+  int fit = 1;
+  while (fit < 31 && (p.integer("size") >> fit) >= 1) ++fit;
+  return std::min(levels, fit);
+}
+
 float lodForExponent(float e, float levelOneExponent, float maxLevel) {
   return std::clamp(1.0f + 0.5f * std::log2(levelOneExponent / e), 0.0f, maxLevel);
 }
@@ -421,7 +429,7 @@ TunedChain prefilterToError(const CubeTexture& box, const Source& src, const Cha
         const glm::dvec3 d = glm::dvec3(faces[texels[q][0]].at(texels[q][1], texels[q][2])) - want[q];
         se += glm::dot(d, d), sr += glm::dot(want[q], want[q]);
       }
-      c.blocksPerSigma.push_back(rho), c.seconds.push_back(seconds), c.relRmse.push_back(std::sqrt(se / sr));
+      c.blocksPerSigma.push_back(rho), c.seconds.push_back(seconds), c.relRmse.push_back(std::sqrt(se) / std::max(std::sqrt(sr), 1e-30));  // as core/diff.h: a black map is 0, not 0/0
       candidates.push_back(std::move(faces));
     }
     // The cheapest that meets the budget; where none does, the most accurate.

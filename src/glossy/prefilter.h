@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/image.h"
+#include "core/params.h"
 #include "mapping/cubemap.h"
 #include "mapping/maps.h"
 
@@ -37,6 +38,9 @@ struct ChainSpec {
 };
 double levelExponent(const ChainSpec& s, int k);  // k >= 1
 void checkSpec(const ChainSpec& s);               // throws Error when levels do not fit size
+// A chain's levels from a technique's parameters: `levels` as given, or its default lowered to
+// what `size` holds (log2(size) + 1), so that every size in its range works with the default.
+int chainLevels(const ParamValues& p);
 // The documented mapping; twin in glsl/glossy/glossy_cube.glsl.
 float lodForExponent(float e, float levelOneExponent, float maxLevel);
 

@@ -135,7 +135,7 @@ std::vector<ParamSpec> glossyLobeParams() {
 }
 std::vector<ParamSpec> glossyChainParams(const char* sizeHelp) {
   return {P::integer("size", 128, 8, 1024, "texels", sizeHelp).sweeping({64, 256}),
-          P::integer("levels", 7, 2, 11, "", "levels in the chain, at most log2(size) + 1"),
+          P::integer("levels", 7, 2, 11, "", "levels in the chain, at most log2(size) + 1 (when not given: 7, or as many as size holds)"),
           P::real("top_exponent", 1, 0.01, 1e4, "", "exponent of the last level; level k has e_top 4^(levels-1-k)")};
 }
 std::vector<ParamSpec> concat(std::vector<std::vector<ParamSpec>> groups) {
