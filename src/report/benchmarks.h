@@ -69,8 +69,24 @@ int runGlossyBench(const GlossyBenchOptions& o);
 struct StartupBenchOptions {
   int runs = 15;
   bool memory = true;
+  double timeLimitS = 120;  // per child: the slowest command takes ~10 s on a loaded machine
   std::string before, env = mediaFile("world/city.exr"), json;
 };
 int runStartupBench(const StartupBenchOptions& o);
+
+// Peak memory of the largest renders within the limits (README "Limits": a 4096 x 4096 frame of
+// an 8192 x 4096 environment) on each backend, of `compare` at that size, of `render -t all`
+// against one technique at a smaller size, of `bench` at its largest frame and of `prefilter`
+// at its largest chain, each a fresh process, against the stated budget
+// (limits::kMemoryBudgetMiB); optionally another binary in the same run. Fails when a command of
+// this build is over the budget.
+struct MemoryBenchOptions {
+  std::string size = "4096x4096", allSize = "1024x512";
+  std::vector<std::string> backends{"cpu", "osmesa"};
+  double budgetMb = 2048, timeLimitS = 1800;
+  bool full = true;  // also compare, bench and prefilter at their limits
+  std::string before, env, json;  // env empty: an 8192 x 4096 map made for the run
+};
+int runMemoryBench(const MemoryBenchOptions& o);
 
 }  // namespace shadelab::report

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "core/limits.h"
 #include "core/timing.h"
 #include "gl/resources.h"
 #include "render/cpu_renderer.h"
@@ -13,6 +14,7 @@
 namespace shadelab::report {
 
 int runFrameBench(const FrameBenchOptions& o) {
+  limits::checkOutputSize("--width " + std::to_string(o.width) + " --height " + std::to_string(o.height), o.width, o.height);
   const Environment environment = loadEnvironment(o.env, 0, 0);
   BenchDoc doc("frame", "how long one frame of each technique takes on each GL backend and on its CPU twin");
   doc.settings() = {{"width", o.width}, {"height", o.height}, {"frames", o.frames}, {"cpu_frames", o.cpuFrames},

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/limits.h"
 #include "core/timing.h"
 #include "core/conventions.h"
 #include "render/gl_renderer.h"
@@ -50,6 +51,7 @@ void seedSweep(BenchDoc& doc) {
 }  // namespace
 
 int runLightsBench(const LightsBenchOptions& o) {
+  limits::checkOutputSize("--width " + std::to_string(o.width) + " --height " + std::to_string(o.height), o.width, o.height);
   // A black environment: the frames hold the technique's light only.
   const Environment black = makeEnvironment(Image(64, 32, glm::vec3(0.0f)), 0, 0, "black");
   GlRenderer gl(o.backend);

@@ -1,11 +1,7 @@
 #include "report/reference_cache.h"
 
-#include <unistd.h>
-
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 
 #include "core/timing.h"
@@ -15,8 +11,6 @@ namespace shadelab::report {
 namespace fs = std::filesystem;
 
 namespace {
-
-constexpr char kMagic[8] = {'S', 'L', 'R', 'E', 'F', '0', '0', '2'};
 
 std::string fileStamp(const std::string& path) {
   std::error_code ec;
@@ -59,50 +53,12 @@ std::string referenceKey(const RenderJob& job) {
   return std::string(job.technique->name) + "-" + hex;
 }
 
-std::optional<CachedReference> readCachedReference(const std::string& dir, const std::string& key) {
-  if (dir.empty()) return std::nullopt;
-  std::ifstream in(fs::path(dir) / (key + ".ref"), std::ios::binary);
-  if (!in) return std::nullopt;
-  char magic[8];
-  int32_t wh[2];
-  double ms = 0;
-  if (!in.read(magic, 8) || std::memcmp(magic, kMagic, 8) != 0 || !in.read(reinterpret_cast<char*>(wh), sizeof wh) ||
-      !in.read(reinterpret_cast<char*>(&ms), sizeof ms) || wh[0] <= 0 || wh[1] <= 0 || wh[0] > 16384 || wh[1] > 16384)
-    return std::nullopt;
-  CachedReference r{Image(wh[0], wh[1]), Image(wh[0], wh[1]), ms};
-  for (Image* img : {&r.reference, &r.check})
-    if (!in.read(reinterpret_cast<char*>(img->pixels.data()), std::streamsize(img->pixels.size() * sizeof(glm::vec3))))
-      return std::nullopt;
-  return r;
-}
-
-void writeCachedReference(const std::string& dir, const std::string& key, const CachedReference& r) {
-  if (dir.empty()) return;
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  const fs::path target = fs::path(dir) / (key + ".ref"), partial = fs::path(dir) / ("." + key + ".partial." + std::to_string(getpid()));  // concurrent runs
-  {
-    std::ofstream out(partial, std::ios::binary);
-    const int32_t wh[2] = {r.reference.width, r.reference.height};
-    out.write(kMagic, 8);
-    out.write(reinterpret_cast<const char*>(wh), sizeof wh);
-    out.write(reinterpret_cast<const char*>(&r.renderMs), sizeof r.renderMs);
-    for (const Image* img : {&r.reference, &r.check})
-      out.write(reinterpret_cast<const char*>(img->pixels.data()), std::streamsize(img->pixels.size() * sizeof(glm::vec3)));
-    if (!out) {
-      fs::remove(partial, ec);
-      return;
-    }
-  }
-  fs::rename(partial, target, ec);  // whole or not at all
-}
-
 CachedReference referenceFor(const RenderJob& base, const std::function<Precomputed()>& precompute, const std::string& cacheDir,
                              bool& cached) {
   RenderJob job = base;
   const bool exact = job.technique->reference == nullptr;
   const std::string key = referenceKey(job);
-  if (auto hit = readCachedReference(cacheDir, key); hit && hit->reference.width == job.width && hit->reference.height == job.height) {
+  if (auto hit = readCachedReference(cacheDir, key, job.width, job.height)) {
     cached = true;
     return *hit;
   }

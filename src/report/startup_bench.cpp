@@ -1,5 +1,4 @@
 #include <fcntl.h>
-#include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -17,10 +16,10 @@
 #include "core/timing.h"
 #include "core/error.h"
 #include "core/image.h"
+#include "core/limits.h"
+#include "core/process.h"
 #include "report/bench_doc.h"
 #include "report/benchmarks.h"
-
-extern char** environ;
 
 namespace shadelab::report {
 namespace fs = std::filesystem;
@@ -32,8 +31,20 @@ struct Sample {
   long rssKb = 0;
 };
 
-// Waits for child pid, started at t0 (wallMs): its wall time, CPU time and peak memory; throws
-// Error "what failed" when it did not exit 0.
+// One fresh process, stdout and stderr to /dev/null; throws when it fails or runs past the
+// limit (a --before program that never ends is killed and named).
+Sample runOnce(const std::vector<std::string>& argv, double limitS) {
+  const ChildResult r = runChild(argv, ChildOptions{limitS, true, true});
+  if (!r.ok()) {
+    std::string cmd;
+    for (const std::string& s : argv) cmd += (cmd.empty() ? "" : " ") + s;
+    const std::string last = r.lastErrorLine();
+    throw Error(limits::echo(cmd) + ": " + r.status() + (last.empty() ? "" : " (" + last + ")"));
+  }
+  return {r.wallMs, r.cpuMs, r.peakRssKb};
+}
+
+// Waits for a forked child: its wall time since t0, CPU time and peak memory.
 Sample waitFor(pid_t pid, double t0, const std::string& what) {
   int status = 0;
   rusage ru{};
@@ -42,25 +53,6 @@ Sample waitFor(pid_t pid, double t0, const std::string& what) {
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) throw Error(what + " failed (status " + std::to_string(status) + ")");
   const double cpu = (ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) * 1e3 + (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) / 1e3;
   return {ms, cpu, ru.ru_maxrss};
-}
-
-// One fresh process, stdout and stderr to /dev/null; throws when it fails.
-Sample runOnce(const std::vector<std::string>& argv) {
-  std::vector<char*> a;
-  for (const std::string& s : argv) a.push_back(const_cast<char*>(s.c_str()));
-  a.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
-  pid_t pid = 0;
-  const double t0 = wallMs();
-  const int rc = posix_spawn(&pid, a[0], &fa, nullptr, a.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) throw Error(argv[0] + ": cannot start (" + std::strerror(rc) + ")");
-  std::string cmd = "command";
-  for (const std::string& s : argv) cmd += " " + s;
-  return waitFor(pid, t0, cmd);
 }
 
 // Decoding file in a fresh forked child, as a fresh process pays it.
@@ -101,6 +93,10 @@ struct MemCmd {
 
 int runStartupBench(const StartupBenchOptions& o) {
   if (o.runs < 1) throw Error("--runs must be >= 1");
+  if (!o.before.empty()) {
+    limits::checkInputFile(o.before, "--before's program");
+    if (access(o.before.c_str(), X_OK) != 0) throw Error("--before " + limits::echo(o.before) + ": not an executable program");
+  }
   const fs::path here = fs::read_symlink("/proc/self/exe").parent_path();
   const std::string after = (here / "shadelab").string(), noop = (here / "shadelab-noop").string();
   if (!fs::exists(noop)) throw Error(noop + ": not built (cmake --build build --target shadelab-noop)");
@@ -132,13 +128,13 @@ int runStartupBench(const StartupBenchOptions& o) {
   std::vector<double> noopMs, noopCpu;
   long noopRss = 0;
   for (int r = 0; r < o.runs + 1; ++r) {  // run 0 warms the page cache and is dropped
-    const Sample n = runOnce({noop});
+    const Sample n = runOnce({noop}, o.timeLimitS);
     if (r > 0) noopMs.push_back(n.ms), noopCpu.push_back(n.cpuMs), noopRss = std::max(noopRss, n.rssKb);
     for (size_t b = 0; b < bins.size(); ++b)
       for (size_t c = 0; c < cmds.size(); ++c) {
         std::vector<std::string> a = {bins[b]};
         a.insert(a.end(), cmds[c].args.begin(), cmds[c].args.end());
-        const Sample s = runOnce(a);
+        const Sample s = runOnce(a, o.timeLimitS);
         if (r > 0) ms[b][c].push_back(s.ms), cpuMs[b][c].push_back(s.cpuMs), rss[b][c] = std::max(rss[b][c], s.rssKb);
       }
   }
@@ -219,7 +215,7 @@ int runStartupBench(const StartupBenchOptions& o) {
         std::vector<double> t;
         long peak = 0;
         for (int r = 0; r < (m.runs > 0 ? m.runs : memRuns); ++r) {
-          const Sample x = runOnce(a);
+          const Sample x = runOnce(a, o.timeLimitS);
           t.push_back(x.ms), peak = std::max(peak, x.rssKb);
         }
         std::printf(" | %6.0f %6.1f %5.2fx", median(t), peak / 1024.0, peak / 1024.0 / held);
