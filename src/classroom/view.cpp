@@ -64,6 +64,12 @@ ViewApp::ViewApp(const ViewOptions& o) : options_(o) {
   state_.continuous = o.frames > 0 || o.seconds > 0;  // scripted runs time every frame
   int ww = o.windowWidth, wh = o.windowHeight;
   if (ww <= 0 || wh <= 0) fitWindow(state_.width, state_.height, panelWidth_, ww, wh);
+  // X refuses a window's drawable past what it can hold, with a multi-line error of its own and
+  // an exit: a window larger than the screen is refused here, in one line.
+  int sw = 0, sh = 0;
+  if (gl::WindowContext::monitorSize(sw, sh) && (ww > sw || wh > sh))
+    throw Error("--window " + std::to_string(ww) + "x" + std::to_string(wh) + " is larger than the screen (" + std::to_string(sw) +
+                "x" + std::to_string(sh) + ")");
   window_ = std::make_unique<gl::WindowContext>(ww, wh, "shadelab view");
   renderer_ = std::make_unique<GlRenderer>(*window_);
   status_.device = window_->description();

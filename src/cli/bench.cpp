@@ -2,6 +2,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
+#include <map>
 #include <memory>
 
 #include <nlohmann/json.hpp>
@@ -12,7 +14,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <sstream>
 
 #include "config/config.h"
@@ -22,6 +26,7 @@
 #include "technique/registry.h"
 #include "core/limits.h"
 #include "core/output_set.h"
+#include "core/process.h"
 #include "render/job.h"
 #include "report/bench_doc.h"
 #include "report/benchmarks.h"
@@ -44,9 +49,20 @@ constexpr const char* kErrorDefinition =
     "*_near_reference: the figure is under well_above times the reference's own";
 
 
+// The report step's time limit: a full sweep's charts take about a minute on two cores.
+constexpr double kReportTimeLimitS = 900;
+
+// A whole text file, its write checked (a full disk is an error, not a short file).
+void writeText(const std::string& file, const std::string& text, const std::string& name) {
+  std::ofstream o(file, std::ios::binary);
+  o << text;
+  o.close();
+  if (!o) throw Error(name + ": cannot write (" + std::strerror(errno) + ")");
+}
+
 // The row's keys, in the order of bench.csv's columns.
 json rowJson(const report::Measurement& m) {
-  return {{"technique", m.technique}, {"family", m.family}, {"env", fs::path(m.env).stem().string()},
+  return {{"technique", m.technique}, {"family", m.family}, {"env", m.env},
           {"param", m.param}, {"value", m.value}, {"precompute_ms", m.precomputeMs},
           {"frame_ms_osmesa", m.frameMsOsmesa}, {"frame_ms_egl", m.frameMsEgl}, {"cpu_ms", m.cpuMs},
           {"bytes", m.bytes}, {"pixels", m.pixels}, {"rel_rmse", m.relRmse}, {"max_rel", m.maxRel}, {"p99_rel", m.p99Rel},
@@ -55,6 +71,36 @@ json rowJson(const report::Measurement& m) {
           {"ref_rel_rmse", m.refRelRmse}, {"ref_p99_rel", m.refP99Rel}, {"ref_display_rmse", m.refDisplayRmse},
           {"rel_near_reference", m.relNearReference}, {"display_near_reference", m.displayNearReference},
           {"reference_ms", m.referenceMs}, {"reference_cached", m.referenceCached}, {"exact", m.exact}};
+}
+
+// Each environment's name in the report: its file's stem, with as many of its folders as make
+// it differ from the others' (a/city.exr and b/city.exr: "a-city", "b-city"). The same file
+// twice is refused.
+std::map<std::string, std::string> envLabels(const std::vector<std::string>& paths) {
+  std::map<std::string, std::string> out;
+  std::vector<fs::path> norm;
+  for (const std::string& p : paths) {
+    const fs::path n = fs::absolute(p).lexically_normal();
+    if (std::find(norm.begin(), norm.end(), n) != norm.end()) throw Error("--env " + limits::echo(p) + " is given twice");
+    norm.push_back(n);
+  }
+  for (size_t depth = 0;; ++depth) {
+    std::map<std::string, int> count;
+    std::vector<std::string> labels;
+    for (const fs::path& n : norm) {
+      std::string l = n.stem().string();
+      fs::path d = n.parent_path();
+      for (size_t k = 0; k < depth && !d.empty() && d != d.parent_path(); ++k, d = d.parent_path()) l = d.filename().string() + "-" + l;
+      labels.push_back(l);
+      ++count[l];
+    }
+    bool unique = true;
+    for (const auto& [l, c] : count) unique = unique && c == 1;
+    if (unique || depth > 64) {
+      for (size_t i = 0; i < paths.size(); ++i) out[paths[i]] = labels[i];
+      return out;
+    }
+  }
 }
 
 // A row as written by rowJson (advise's own picks); files go through report::parseBenchResults.
@@ -121,13 +167,17 @@ struct BenchFlags {
   bool json = false, noReport = false, noCache = false;
 };
 
-// "WxH" with both in [8, 8192]; strict (sscanf's %d overflowed on 99999999999).
+// "WxH" with both in [8, 8192] and at most kMaxBenchPixels; strict (sscanf's %d overflowed on
+// 99999999999).
 void parseBenchSize(const std::string& s, int& w, int& h) {
   long long W = 0, H = 0;
   char x = 0, extra = 0;
   std::istringstream is(s);
   if (!(is >> W >> x >> H) || (x != 'x' && x != 'X') || (is >> extra) || W < 8 || H < 8 || W > 8192 || H > 8192)
     throw Error("--size " + limits::echo(s) + ": expected WxH, each in [8, 8192]");
+  if (W * H > limits::kMaxBenchPixels)
+    throw Error("--size " + limits::echo(s) + ": over the sweep's limit of " + std::to_string(limits::kMaxBenchPixels) +
+                " pixels (2048x2048; the reference, its check and the frames are held at once)");
   w = int(W), h = int(H);
 }
 
@@ -152,17 +202,20 @@ int runBench(const BenchFlags& f) {
   // The whole report is one transaction: written into a staging folder, moved into `out` at the
   // end; an interrupted or failed run leaves `out` as it was (the reference cache is kept apart).
   OutputSet set(f.out);
+  for (const char* file : {"bench.json", "bench.csv", "index.html"}) set.checkTarget(file);
   const fs::path stage = set.stagingFolder();
   Progress progress;
   json images = json::array();
-  const auto rows = report::runSweep(c, o, std::ref(progress), [&](const report::Measurement& m, const report::CaseImages& im) {
-    const std::string stem = m.technique + "-" + fs::path(m.env).stem().string();
+  const std::map<std::string, std::string> label = envLabels(o.envs);
+  auto rows = report::runSweep(c, o, std::ref(progress), [&](const report::Measurement& m, const report::CaseImages& im) {
+    const std::string stem = m.technique + "-" + label.at(m.env);
     writePng(im.render, set.stage("img/" + stem + ".png"), c.output.exposure, c.output.tonemap);
     writePng(im.reference, set.stage("img/" + stem + "-reference.png"), c.output.exposure, c.output.tonemap);
     writePngDisplay(errorHeatmap(im.render, im.reference, -5.0f, 0.0f, &im.mask), set.stage("img/" + stem + "-error.png"));
-    images.push_back({{"technique", m.technique}, {"env", fs::path(m.env).stem().string()}, {"render", "img/" + stem + ".png"},
+    images.push_back({{"technique", m.technique}, {"env", label.at(m.env)}, {"render", "img/" + stem + ".png"},
                       {"reference", "img/" + stem + "-reference.png"}, {"error", "img/" + stem + "-error.png"}});
   });
+  for (report::Measurement& m : rows) m.env = label.at(m.env);
   report::BenchDoc doc("sweep", "what each technique and setting costs against how far it is from its reference");
   doc.settings() = {{"config", f.config}, {"envs", o.envs}, {"techniques", f.techniques}, {"backends", o.backends},
                     {"size", f.size}, {"frames", o.frames}};
@@ -187,8 +240,8 @@ int runBench(const BenchFlags& f) {
   doc.set("techniques", tech);
   doc.set("images", images);
   const json written = doc.toJson();  // refuses a non-finite figure: nothing written
-  std::ofstream(set.stage("bench.json")) << written.dump(2) << "\n";
-  std::ofstream csv(set.stage("bench.csv"));
+  writeText(set.stage("bench.json"), written.dump(2) + "\n", (out / "bench.json").string());
+  std::ostringstream csv;
   const json header = rowJson(report::Measurement{});
   bool first = true;
   for (const auto& [k, v] : header.items()) csv << (first ? "" : ",") << k, first = false;
@@ -199,12 +252,17 @@ int runBench(const BenchFlags& f) {
     for (const auto& [k, v] : r.items()) csv << (first ? "" : ",") << csvCell(v), first = false;
     csv << "\n";
   }
-  csv.close();
-  if (!csv) throw Error((out / "bench.csv").string() + ": cannot write");
+  writeText(set.stage("bench.csv"), csv.str(), (out / "bench.csv").string());
   if (!f.noReport) {
-    // Charts and the HTML page: Debian's matplotlib through Debian's python (not the first on PATH).
-    const std::string cmd = "/usr/bin/python3 '" + std::string(SHADELAB_SOURCE_DIR) + "/bench/report.py' '" + stage.string() + "'";
-    if (std::system(cmd.c_str()) != 0) throw Error(out.string() + ": building the charts and report failed (" + cmd + ")");
+    // Charts and the HTML page: Debian's matplotlib through Debian's python (not the first on
+    // PATH), started from an argument vector: the paths are never seen by a shell.
+    const std::string script = std::string(SHADELAB_SOURCE_DIR) + "/bench/report.py";
+    const ChildResult r = runChild({"/usr/bin/python3", script, stage.string()}, ChildOptions{kReportTimeLimitS});
+    if (!r.ok()) {
+      const std::string last = r.lastErrorLine();
+      throw Error(out.string() + ": the report step (bench/report.py) " + r.status() + (last.empty() ? "" : ": " + last) +
+                  "; nothing was written");
+    }
   }
   set.commit();
   if (f.json) std::cout << written["rows"].dump(2) << "\n";
@@ -255,6 +313,7 @@ int runAdvise(const AdviseFlags& f) {
       if (kindMatches(f.kind, t.family)) o.techniques.push_back(t.name);
     Progress progress;
     rows = report::runSweep(c, o, std::ref(progress), nullptr);
+    for (report::Measurement& m : rows) m.env = envStem;
   }
   // Within budget: the figure plus the reference's own error (the true error is at most their sum).
   auto err = [&](const report::Measurement& m) { return report::errorOf(m, f.metric); };
@@ -308,7 +367,18 @@ int runAdvise(const AdviseFlags& f) {
 // `bench` with its options' defaults as the registry or the benchmark states them.
 void addBenchmarks(CLI::App& bench, Subcommands& out) {
   const char* jsonHelp = "also write the figures to this JSON file (the schema of report/bench_doc.h)";
-  const CLI::Validator nonEmpty([](std::string& v) { return v.empty() ? std::string("was given an empty value") : std::string(); }, "FILE");
+  // The JSON file is checked before the benchmark runs: a device, FIFO or link is refused now.
+  const CLI::Validator nonEmpty(
+      [](std::string& v) {
+        if (v.empty()) return std::string("was given an empty value");
+        try {
+          limits::checkOutputFile(v);
+        } catch (const Error& e) {
+          return std::string(e.what());
+        }
+        return std::string();
+      },
+      "FILE");
   auto fr = std::make_shared<report::FrameBenchOptions>();
   auto* frame = bench.add_subcommand("frame", "each technique's GL frame against a trivial shader and the background, and its CPU twin");
   frame->add_option("--width", fr->width)->capture_default_str()->check(CLI::Range(8, 8192));
@@ -369,10 +439,26 @@ void addBenchmarks(CLI::App& bench, Subcommands& out) {
   auto* startup = bench.add_subcommand("startup", "each command's start-up and peak memory against a program that does nothing");
   startup->add_option("--runs", st->runs, "fresh processes per command (median)")->capture_default_str()->check(CLI::Range(1, 1000));
   startup->add_option("--before", st->before, "another shadelab binary to time in the same run (e.g. main's)");
+  startup->add_option("--time-limit", st->timeLimitS, "seconds a command may run before it is killed and named")
+      ->capture_default_str()->check(CLI::Range(1.0, 3600.0));
   startup->add_option("--env,-e", st->env, "environment for eval/render and the decode figure")->capture_default_str();
   startup->add_flag("!--no-memory", st->memory, "skip the glossy commands' peak-memory table");
   startup->add_option("--json", st->json, jsonHelp)->check(nonEmpty);
   out.push_back({startup, [st] { return report::runStartupBench(*st); }});
+
+  auto me = std::make_shared<report::MemoryBenchOptions>();
+  me->budgetMb = double(limits::kMemoryBudgetMiB);
+  auto* memory = bench.add_subcommand("memory", "peak memory of the largest renders within the limits against the budget");
+  memory->add_option("--size", me->size, "the largest render, WxH (the limit: 16 Mi pixels)")->capture_default_str();
+  memory->add_option("--all-size", me->allSize, "size of `render -t all` against one technique")->capture_default_str();
+  memory->add_option("--backends", me->backends, "backends of the largest render")->delimiter(',')->capture_default_str();
+  memory->add_option("--before", me->before, "another shadelab binary to measure in the same run (e.g. main's)");
+  memory->add_option("--time-limit", me->timeLimitS, "seconds a command may run before it is killed and named")
+      ->capture_default_str()->check(CLI::Range(1.0, 86400.0));
+  memory->add_option("--env,-e", me->env, "environment (default: an 8192x4096 map made for the run, the largest input)");
+  memory->add_flag("!--quick", me->full, "only the renders (not compare, bench and prefilter at their limits)");
+  memory->add_option("--json", me->json, jsonHelp)->check(nonEmpty);
+  out.push_back({memory, [me] { return report::runMemoryBench(*me); }});
 }
 
 }  // namespace

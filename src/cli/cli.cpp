@@ -5,7 +5,10 @@
 
 #include <omp.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
+#include <system_error>
 #include <optional>
 #include <cstdio>
 #include <filesystem>
@@ -22,7 +25,9 @@
 #include "cli/view.h"
 #include "core/error.h"
 #include "core/limits.h"
+#include "core/fatal_signals.h"
 #include "core/output_set.h"
+#include "core/process.h"
 #include "render/frame.h"
 #include "render/gl_renderer.h"
 #include "render/job.h"
@@ -82,37 +87,28 @@ RenderJob jobFor(const LabConfig& c, const Technique& t, const Environment& env,
   return j;
 }
 
-// Each technique's precompute, run once however many backends render it.
-std::vector<Precomputed> precomputeAll(const LabConfig& c, const std::vector<const Technique*>& ts, const Environment& env) {
-  std::vector<Precomputed> pres;
-  for (const Technique* t : ts) pres.push_back(precomputeFor(jobFor(c, *t, env)));
-  return pres;
-}
-
-// Renders with one backend, reusing one GL context for every technique.
-std::vector<Image> renderAll(const LabConfig& c, const std::vector<const Technique*>& ts, const Environment& env,
-                             const std::vector<Precomputed>& pres, const std::string& backend, std::string& description,
-                             int referenceQuality = 1) {
-  std::vector<Image> images;
+// One backend's renderer: one GL context for every technique, or the CPU.
+struct Renderer {
   std::unique_ptr<GlRenderer> gl;
-  if (isGlBackend(backend)) {
-    gl = std::make_unique<GlRenderer>(backend);
-    description = gl->description();
-  } else if (backend == "cpu") {
-    description = "cpu: C++ twin, " + std::to_string(omp_get_max_threads()) + " OpenMP threads";
-  } else if (backend == "reference") {
-    description = "reference: exact integration on the CPU";
-  } else {
-    throw Error("unknown backend '" + backend + "' (known: " + backendNames(Backends::All) + ")");
+  std::string backend, description;
+  explicit Renderer(const std::string& b) : backend(b) {
+    if (isGlBackend(backend)) {
+      gl = std::make_unique<GlRenderer>(backend);
+      description = gl->description();
+    } else if (backend == "cpu") {
+      description = "cpu: C++ twin, " + std::to_string(omp_get_max_threads()) + " OpenMP threads";
+    } else if (backend == "reference") {
+      description = "reference: exact integration on the CPU";
+    } else {
+      throw Error("unknown backend '" + backend + "' (known: " + backendNames(Backends::All) + ")");
+    }
   }
-  for (size_t i = 0; i < ts.size(); ++i) {
-    const RenderJob job = jobFor(c, *ts[i], env, referenceQuality);
+  Image render(const RenderJob& job, const Technique& t, const Precomputed& pre) {
     // An exact technique is its own reference.
-    const bool ref = backend == "reference" && ts[i]->reference;
-    images.push_back(gl ? gl->render(job, pres[i]) : renderCpu(job, pres[i], ref));
+    const bool ref = backend == "reference" && t.reference;
+    return gl ? gl->render(job, pre) : renderCpu(job, pre, ref);
   }
-  return images;
-}
+};
 
 json vec3Json(glm::vec3 v) { return json::array({v.x, v.y, v.z}); }
 
@@ -136,29 +132,39 @@ int cmdRender(const SceneFlags& f, const std::string& out) {
   if (single && ts.size() != 1) throw Error("-o " + out + ": one file takes one technique; give a folder for 'all'");
   if (!single && !ext.empty() && !fs::is_directory(o))
     throw Error("-o " + out + ": expected a folder or a .png/.exr file name");
-  const Environment env = loadEnvironment(c.environment);
-  std::string description;
-  const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<Image> images = renderAll(c, ts, env, precomputeAll(c, ts, env), c.backend, description);
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  // Everything rendered: only now are files written, all or none (OutputSet).
-  for (size_t i = 0; i < ts.size(); ++i) limits::checkFinite(images[i], ts[i]->name);
+  // Every target is checked before any work (a device or FIFO there is refused now, not after
+  // the render); files are written into the set's stage, all or none.
   OutputSet set(single ? o.parent_path().string() : out);
-  for (size_t i = 0; i < ts.size(); ++i) {
+  auto filesOf = [&](const Technique& t) {
     std::vector<std::string> files;
     if (single) files.push_back(o.filename().string());
     else
-      for (const std::string& fmt : c.output.formats) files.push_back(ts[i]->name + "-" + objectKindName(c.object) + "." + fmt);
-    for (const std::string& file : files) {
+      for (const std::string& fmt : c.output.formats) files.push_back(t.name + "-" + objectKindName(c.object) + "." + fmt);
+    return files;
+  };
+  for (const Technique* t : ts)
+    for (const std::string& file : filesOf(*t)) set.checkTarget(file);
+  const Environment env = loadEnvironment(c.environment);
+  Renderer r(c.backend);
+  double ms = 0;  // precompute and render, not the writes
+  // One technique at a time, its image written and dropped before the next (memory: one frame,
+  // whatever -t all holds).
+  for (const Technique* t : ts) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const RenderJob job = jobFor(c, *t, env);
+    const Image image = r.render(job, *t, precomputeFor(job));
+    ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    limits::checkFinite(image, t->name);
+    for (const std::string& file : filesOf(*t)) {
       const std::string staged = set.stage(file);
-      if (fs::path(file).extension() == ".exr") writeExr(images[i], staged);
-      else writePng(images[i], staged, c.output.exposure, c.output.tonemap);
+      if (fs::path(file).extension() == ".exr") writeExr(image, staged);
+      else writePng(image, staged, c.output.exposure, c.output.tonemap);
     }
   }
   std::vector<std::string> written = set.commit();
   if (single) written = {out};
   std::printf("rendered %zu technique(s) at %dx%d with %s in %.0f ms\n", ts.size(), c.output.width,
-              c.output.height, description.c_str(), ms);
+              c.output.height, r.description.c_str(), ms);
   for (const std::string& w : written) std::printf("wrote %s\n", w.c_str());
   return 0;
 }
@@ -179,16 +185,23 @@ int cmdCompare(const SceneFlags& f, const CompareFlags& cf) {
   checkLevel(cf.levels[3], cf.failP99);
   const LabConfig c = f.load();
   const auto ts = selected(c);
+  std::unique_ptr<OutputSet> heatmaps;
+  auto heatmapName = [&](const Technique& t) { return t.name + "-" + objectKindName(c.object) + "-" + cf.a + "-vs-" + cf.b + "-error.png"; };
+  if (!cf.out.empty()) {
+    heatmaps = std::make_unique<OutputSet>(cf.out);
+    for (const Technique* t : ts) heatmaps->checkTarget(heatmapName(*t));
+  }
   const Environment env = loadEnvironment(c.environment);
-  std::string da, db;
-  const std::vector<Precomputed> pres = precomputeAll(c, ts, env);
-  const std::vector<Image> ia = renderAll(c, ts, env, pres, cf.a, da, cf.referenceQuality);
-  const std::vector<Image> ib = renderAll(c, ts, env, pres, cf.b, db, cf.referenceQuality);
+  Renderer ra(cf.a), rb(cf.b);
+  const std::string& da = ra.description;
+  const std::string& db = rb.description;
   int worst = 0;
   json results = json::array();
-  std::unique_ptr<OutputSet> heatmaps;
-  if (!cf.out.empty()) heatmaps = std::make_unique<OutputSet>(cf.out);
+  // One technique at a time: its two frames are dropped before the next.
   for (size_t i = 0; i < ts.size(); ++i) {
+    const Precomputed pre = precomputeFor(jobFor(c, *ts[i], env));
+    const RenderJob job = jobFor(c, *ts[i], env, cf.referenceQuality);
+    const Image ia = ra.render(job, *ts[i], pre), ib = rb.render(job, *ts[i], pre);
     const Tolerance& tol = ts[i]->toleranceFor(c.params.at(ts[i]->name));  // a branch may name its own
     FailLevels lv{cf.failRmse >= 0 ? cf.failRmse : tol.relRmse, 0, cf.failOutliers >= 0 ? cf.failOutliers : tol.outlierFraction,
                   cf.failP99 >= 0 ? cf.failP99 : tol.p99Rel};
@@ -196,15 +209,15 @@ int cmdCompare(const SceneFlags& f, const CompareFlags& cf) {
     // Over the object's pixels (the background is the environment, not the technique).
     const PixelMask mask = surfaceMask(jobFor(c, *ts[i], env));
     const PixelMask* m = cf.wholeFrame ? nullptr : &mask;
-    const DiffStats d = diffImages(ia[i], ib[i], DiffOptions{m, displayOf(c)});
+    const DiffStats d = diffImages(ia, ib, DiffOptions{m, displayOf(c)});
     const Verdict v = lv.judge(d);
     worst = std::max(worst, int(v.code));
     const char* verdictName = v.name();
     std::string heatmap;
     if (!cf.out.empty()) {
-      const std::string name = ts[i]->name + "-" + objectKindName(c.object) + "-" + cf.a + "-vs-" + cf.b + "-error.png";
+      const std::string name = heatmapName(*ts[i]);
       heatmap = (fs::path(cf.out) / name).string();
-      writePngDisplay(errorHeatmap(ia[i], ib[i], -5.0f, 0.0f, m), heatmaps->stage(name));
+      writePngDisplay(errorHeatmap(ia, ib, -5.0f, 0.0f, m), heatmaps->stage(name));
     }
     json r = {{"technique", ts[i]->name}, {"a", cf.a}, {"b", cf.b}, {"a_device", da}, {"b_device", db},
               {"width", c.output.width}, {"height", c.output.height}, {"over", cf.wholeFrame ? "frame" : "surface"},
@@ -243,6 +256,7 @@ int cmdEval(const SceneFlags& f, const std::string& normal, const std::string& v
   if (!normal.empty()) normals.push_back(parseVec3(normal, "--normal"));
   if (!dirsFile.empty()) {
     const std::vector<glm::vec3> d = limits::readDirsFile(dirsFile);
+    if (d.empty()) throw Error(dirsFile + ": no directions in it (one 'x y z' a line)");
     normals.insert(normals.end(), d.begin(), d.end());
   }
   if (normals.empty()) throw Error("eval needs --normal x,y,z or --dirs FILE");
@@ -313,7 +327,32 @@ int cmdList(bool asJson) {
 
 }  // namespace
 
+// A flag given an empty value is an error in every subcommand (`--cache ''`, `--lesson ''`):
+// never the default, never 0.
+void refuseEmptyValues(const CLI::App& app) {
+  for (const CLI::Option* o : app.get_options()) {
+    if (o->count() == 0 || o->get_type_size_max() == 0) continue;  // not given, or a flag without a value
+    for (const std::string& r : o->results())
+      if (r.find_first_not_of(" \t") == std::string::npos) throw Error(o->get_name() + " was given an empty value");
+  }
+  for (const CLI::App* sub : app.get_subcommands()) refuseEmptyValues(*sub);
+}
+
+// What was printed reaches stdout, or the run fails: `> /dev/full` is an error (one line, exit
+// != 0); a closed pipe ends quietly, as Unix tools do (SIGPIPE, or EPIPE where it is ignored).
+int finishOutput(int rc, bool compare) {
+  std::cout.flush();
+  errno = 0;
+  const bool failed = std::fflush(stdout) != 0 || std::ferror(stdout) || !std::cout;
+  if (!failed) return rc;
+  const int e = errno;
+  if (e == EPIPE) return rc ? rc : 1;
+  std::fprintf(stderr, "error: stdout: cannot write what was printed (%s)\n", e ? std::strerror(e) : "a write failed");
+  return rc ? rc : (compare ? 3 : 1);
+}
+
 int run(int argc, char** argv) {
+  fatal::ignoreFileSizeSignal();  // a file over `ulimit -f` is a failed write (one line), not a core dump
   CLI::App app{"shadelab: a shading lab for area, ambient and environment lighting"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "help for every subcommand");
@@ -366,34 +405,59 @@ int run(int argc, char** argv) {
   addBenchCommands(app, subs);
   addPrefilterCommand(app, subs);
   addViewCommand(app, subs);
+  const bool isCompare = argc > 1 && std::string(argv[1]) == "compare";
   try {
+    // CLI11 says "A subcommand is required" for `shadelab rendr`: the word is named here.
+    if (argc > 1 && argv[1][0] != '-') {
+      std::string known;
+      bool found = false;
+      for (const CLI::App* s : app.get_subcommands([](const CLI::App*) { return true; })) {
+        known += (known.empty() ? "" : ", ") + s->get_name();
+        found = found || s->check_name(argv[1]);
+      }
+      if (!found) {
+        std::fprintf(stderr, "error: unknown subcommand '%s' (known: %s; see --help)\n", limits::echo(argv[1]).c_str(), known.c_str());
+        return int(CLI::ExitCodes::ExtrasError);
+      }
+    }
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
+    return finishOutput(app.exit(e), false);
   } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
+    return finishOutput(app.exit(e), false);
   } catch (const CLI::ParseError& e) {
-    // One line, like every other error (CLI11's own print adds a second).
+    // One line, like every other error (CLI11's own print adds a second). compare's errors are 3.
     std::fprintf(stderr, "error: %s (see --help)\n", limits::oneLine(e.what()).c_str());
-    return e.get_exit_code();
+    return isCompare ? 3 : e.get_exit_code();
   }
+  int rc = 0;
   try {
+    refuseEmptyValues(app);
     for (const Subcommand& s : subs)
-      if (*s.app) return s.run();
+      if (*s.app) {
+        // The CPU work's threads, checked before any work: libgomp would print its own line.
+        if (s.app != list) checkThreadsCanStart(omp_get_max_threads());
+        rc = s.run();
+        break;
+      }
   } catch (const Error& e) {
     std::fprintf(stderr, "error: %s\n", limits::oneLine(e.what()).c_str());
-    return *compare ? 3 : 1;
+    rc = *compare ? 3 : 1;
   } catch (const InternalError& e) {
     std::fprintf(stderr, "error: %s (a bug in shadelab: please report it)\n", limits::oneLine(e.what()).c_str());
-    return 70;  // EX_SOFTWARE
+    rc = 70;  // EX_SOFTWARE
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "error: out of memory (inputs are bounded by the limits in README \"Limits\"; please report this)\n");
-    return *compare ? 3 : 1;
+    rc = *compare ? 3 : 1;
+  } catch (const std::system_error& e) {
+    std::fprintf(stderr, "error: %s (%s)\n", limits::oneLine(e.what()).c_str(),
+                 e.code() == std::errc::resource_unavailable_try_again ? "a thread or process could not be started" : "a system call failed");
+    rc = *compare ? 3 : 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", limits::oneLine(e.what()).c_str());
-    return *compare ? 3 : 1;
+    rc = *compare ? 3 : 1;
   }
-  return 0;
+  return finishOutput(rc, bool(*compare));
 }
 
 }  // namespace shadelab::cli

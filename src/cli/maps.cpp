@@ -26,8 +26,11 @@ using json = nlohmann::ordered_json;
 
 namespace {
 
-// The layout of an input: given, or told by its aspect where that is unambiguous.
-const mapping::MapSpec& inputMap(const std::string& given, const Image& img, const std::string& file) {
+// The layout of an input: given, or told by its aspect where that is unambiguous. convert has
+// --from-map for the rest; maps has none, and advises convert.
+const mapping::MapSpec& inputMap(const std::string& given, const Image& img, const std::string& file, bool canSay = true) {
+  const std::string say = canSay ? "say which with --from-map"
+                                 : "convert it first (shadelab convert --from FILE --from-map NAME --to equirect -o FILE.exr)";
   if (!given.empty()) {
     const mapping::MapSpec& m = mapping::findMap(given);
     mapping::checkSize(m, img.width, img.height, file);
@@ -37,9 +40,9 @@ const mapping::MapSpec& inputMap(const std::string& given, const Image& img, con
   if (img.width == 6 * img.height) return mapping::findMap("cube");
   if (img.width * 3 == img.height * 4) return mapping::findMap("cube-cross");
   if (img.width == img.height)
-    throw Error(file + ": a square image could be a spheremap, angular, octahedral or octahedral-ea map: say which with --from-map");
+    throw Error(file + ": a square image could be a spheremap, angular, octahedral or octahedral-ea map: " + say);
   throw Error(file + ": " + std::to_string(img.width) + "x" + std::to_string(img.height) +
-              " fits no map layout (2:1 equirect, 6:1 cube faces, 4:3 cube cross, 1:1 with --from-map)");
+              " fits no map layout (2:1 equirect, 6:1 cube faces, 4:3 cube cross" + (canSay ? ", 1:1 with --from-map)" : ")"));
 }
 
 glm::vec3 parseDir(const std::string& s) {
@@ -75,13 +78,14 @@ int runConvert(const std::string& from, const std::string& fromMap, const std::s
   limits::checkOutputSize("--size " + std::to_string(size) + " (" + dst.name + ")", (long long)dst.aspectW * size, (long long)dst.aspectH * size);
   if (fs::path(out).extension() != ".exr") throw Error("-o " + limits::echo(out) + ": convert writes linear HDR .exr files");
   if (fs::is_directory(out)) throw Error("-o " + out + ": is a folder; give a .exr file name");
+  OutputSet set(fs::path(out).parent_path().string());
+  set.checkTarget(fs::path(out).filename().string());  // before the work
   Image img = readImage(from);
   const mapping::MapSpec& src = inputMap(fromMap, img, from);
   const mapping::MapImage source = mapping::makeMapImage(src, std::move(img), from);
   const glm::mat3 frame = view.empty() ? glm::mat3(1.0f) : twin::viewFrame(parseDir(view));
   const Image result = mapping::resample(source, dst, dst.aspectW * size, dst.aspectH * size, frame);
   limits::checkFinite(result, out);
-  OutputSet set(fs::path(out).parent_path().string());
   writeExr(result, set.stage(fs::path(out).filename().string()));
   set.commit();
   std::printf("converted %s (%s, %dx%d) to %s (%s, %dx%d)\nwrote %s\n", from.c_str(), src.name.c_str(),
@@ -98,7 +102,7 @@ int runMaps(int size, bool asJson, const std::string& env) {
   std::vector<glm::vec3> dirs;
   if (!env.empty()) {
     Image img = readImage(env);
-    source = std::make_unique<mapping::MapImage>(mapping::makeMapImage(inputMap("", img, env), std::move(img), env));
+    source = std::make_unique<mapping::MapImage>(mapping::makeMapImage(inputMap("", img, env, false), std::move(img), env));
     dirs = fibonacci(200000);
   }
   for (const mapping::MapSpec& m : mapping::allMaps()) {

@@ -41,7 +41,8 @@ Image faceList(const CubeTexture& c, int k) {
 
 int runPrefilter(const Flags& f) {
   if (f.map != "cube") throw Error("--map " + f.map + ": prefilter writes cube chains only (lat-long and paraboloid are not done yet)");
-  if (f.size < 2 || f.size > 4096 || (f.size & (f.size - 1))) throw Error("--size " + std::to_string(f.size) + ": a power of two in [2, 4096]");
+  if (f.size < 2 || f.size > limits::kMaxPrefilterSize || (f.size & (f.size - 1)))
+    throw Error("--size " + std::to_string(f.size) + ": a power of two in [2, " + std::to_string(limits::kMaxPrefilterSize) + "]");
   // The registry's range for top_exponent; a NaN passed "> 0" before.
   limits::number("--top-exponent", f.topExponent, 0.01, 1e4);
   int maxLevels = 1;
@@ -57,6 +58,10 @@ int runPrefilter(const Flags& f) {
   // (and its texel list, 56 bytes a texel) is kept only for --brute and --check.
   if (f.maxError < 0 || (f.maxError > 0 && f.brute)) throw Error("--max-error: a relative RMSE > 0, for the fast path (not with --brute)");
   const bool needSource = f.brute || f.check > 0 || f.maxError > 0;
+  const std::string stem = fs::path(f.env).stem().string();
+  auto levelName = [&](int k) { return stem + "-" + f.lobe + "-level" + std::to_string(k) + ".exr"; };
+  OutputSet set(f.out);  // every level or none; each target checked before the work
+  for (int k = 0; k < f.levels; ++k) set.checkTarget(levelName(k));
   std::optional<Environment> env = loadEnvironment(f.env, 0.0f, 0.0f);
   const int envW = env->map.width(), envH = env->map.height();
   const auto t0 = std::chrono::steady_clock::now();
@@ -79,10 +84,8 @@ int runPrefilter(const Flags& f) {
               f.map.c_str(), f.env.c_str(), f.levels, f.size, f.lobe.c_str(), s.seamFix ? "on" : "off",
               std::chrono::duration<double>(t1 - t0).count(), f.brute ? "brute force" : "fast",
               std::chrono::duration<double>(t2 - t1).count());
-  const std::string stem = fs::path(f.env).stem().string();
-  OutputSet set(f.out);  // every level or none
   for (int k = 0; k < f.levels; ++k) {
-    const std::string name = stem + "-" + f.lobe + "-level" + std::to_string(k) + ".exr";
+    const std::string name = levelName(k);
     const std::string path = (fs::path(f.out) / name).string();
     const Image level = faceList(chain, k);
     limits::checkFinite(level, path);

@@ -79,11 +79,15 @@ bool WindowContext::shouldClose() const { return glfwWindowShouldClose(window_);
 void WindowContext::swapBuffers() { glfwSwapBuffers(window_); }
 void WindowContext::framebufferSize(int& w, int& h) const { glfwGetFramebufferSize(window_, &w, &h); }
 
-void WindowContext::monitorSize(int& w, int& h) {
+bool WindowContext::monitorSize(int& w, int& h) {
   w = 1600, h = 900;
-  if (!glfwInit()) return;
+  if (!glfwInit()) return false;
   if (GLFWmonitor* m = glfwGetPrimaryMonitor())
-    if (const GLFWvidmode* mode = glfwGetVideoMode(m)) w = mode->width, h = mode->height;
+    if (const GLFWvidmode* mode = glfwGetVideoMode(m)) {
+      w = mode->width, h = mode->height;
+      return true;
+    }
+  return false;
 }
 
 ImageTexture::ImageTexture(const Image& img) {

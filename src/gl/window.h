@@ -27,7 +27,7 @@ class WindowContext final : public Context {
   void swapBuffers();
   void framebufferSize(int& w, int& h) const;
   // The largest window the primary monitor shows (for the first layout).
-  static void monitorSize(int& w, int& h);
+  static bool monitorSize(int& w, int& h);  // false (and 1600x900): no display to ask
  private:
   GLFWwindow* window_ = nullptr;
   Api api_ = Api::Gl33Core;
