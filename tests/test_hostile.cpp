@@ -100,8 +100,9 @@ TEST_CASE("hostile: memory - an image declaring 40000x20000 is refused from its 
   CHECK(e.find(p) == 0);
   CHECK(e.find("40000x20000") != std::string::npos);
   CHECK(e.find("limit") != std::string::npos);
-  CHECK(errorOf([] { limits::checkImageSize("a.exr", 8192, 8192, 4); }).empty());
-  CHECK(!errorOf([] { limits::checkImageSize("a.exr", 8192, 8192, 5); }).empty());
+  CHECK(errorOf([] { limits::checkImageSize("a.exr", 8192, 4096, 4); }).empty());  // an 8K map, RGBA
+  CHECK(!errorOf([] { limits::checkImageSize("a.exr", 8192, 4096, 5); }).empty());
+  CHECK(!errorOf([] { limits::checkImageSize("a.exr", 8192, 8192, 3); }).empty());  // over the memory budget's limit
   CHECK(!errorOf([] { limits::checkImageSize("a.exr", 16385, 2, 3); }).empty());
   CHECK(!errorOf([] { limits::checkOutputSize("--size", 6LL * 4000, 4000); }).empty());
 }
@@ -193,8 +194,10 @@ TEST_CASE("hostile: partial - an output set is all or nothing") {
   {
     OutputSet s(dir + "/out");
     test::writeFile(s.stage("a.txt"), "new");
-    test::writeFile(s.stage("c.txt"), "c");
-    const std::string e = errorOf([&] { s.commit(); });
+    const std::string e = errorOf([&] {
+      test::writeFile(s.stage("c.txt"), "c");  // refused here, before the work that would fill it
+      s.commit();
+    });
     CHECK(e.find("is a folder") != std::string::npos);
   }
   std::ifstream a(dir + "/out/a.txt");
@@ -208,6 +211,7 @@ TEST_CASE("hostile: partial - SIGTERM while staging removes the staging folder")
   const pid_t pid = fork();
   REQUIRE(pid >= 0);
   if (pid == 0) {
+    signal(SIGTERM, SIG_DFL);  // as in shadelab (doctest handles it in this process)
     OutputSet s(dir + "/out");
     test::writeFile(s.stage("a.txt"), "a");
     test::writeFile(s.stage("sub/b.txt"), "b");

@@ -41,12 +41,13 @@ TEST_CASE("image codecs: EXR grey (Y) and RGBA - PNG 8 and 16 bit - HDR - TIFF t
   CHECK(grey.at(1, 0) == glm::vec3(7.0f));
   const Image rgba = readImage(writeWithOiio(dir + "/rgba.exr", 1, 1, 4, OIIO::TypeDesc::FLOAT, std::vector<float>{1, 2, 3, 0.5f}));
   CHECK(rgba.at(0, 0) == glm::vec3(1, 2, 3));
-  // PNG: stored values scaled to [0, 1], as OpenImageIO reads them.
+  // PNG: OpenImageIO's file (sRGB) linearised; every chunk's rule is in test_colour_formats.cpp.
+  auto linear = [](float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); };
   const Image p8 = readImage(writeWithOiio(dir + "/p8.png", 2, 1, 3, OIIO::TypeDesc::UINT8, std::vector<uint8_t>{0, 51, 255, 10, 20, 30}));
-  CHECK(p8.at(0, 0).y == doctest::Approx(0.2f));
-  CHECK(p8.at(1, 0).z == doctest::Approx(30 / 255.0f));
+  CHECK(p8.at(0, 0).y == doctest::Approx(linear(0.2f)));
+  CHECK(p8.at(1, 0).z == doctest::Approx(linear(30 / 255.0f)));
   const Image p16 = readImage(writeWithOiio(dir + "/p16.png", 1, 1, 3, OIIO::TypeDesc::UINT16, std::vector<uint16_t>{0, 1000, 65535}));
-  CHECK(p16.at(0, 0).y == doctest::Approx(1000 / 65535.0f).epsilon(1e-6));
+  CHECK(p16.at(0, 0).y == doctest::Approx(linear(1000 / 65535.0f)).epsilon(1e-6));
   CHECK(p16.at(0, 0).z == 1.0f);
   // Radiance HDR (RGBE: 8-bit mantissas, ~1% steps).
   const Image hdr = readImage(writeWithOiio(dir + "/sky.hdr", 2, 1, 3, OIIO::TypeDesc::FLOAT, std::vector<float>{0.5f, 100.0f, 3.0f, 1, 1, 1}));
