@@ -10,7 +10,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 secs=${FUZZ_SECONDS:-60}
 harnesses=("$@")
-[ ${#harnesses[@]} -eq 0 ] && harnesses=(config dirs results image)
+[ ${#harnesses[@]} -eq 0 ] && harnesses=(config dirs results image cache)
 # The optional fuzzing packages (not in scripts/setup.sh's list: the Quick start needs none of them).
 missing=()
 for p in clang-14 libclang-rt-14-dev; do

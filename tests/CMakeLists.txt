@@ -46,7 +46,7 @@ add_test(NAME signals COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/signal_test.sh $<
          ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/signals)
 # The fuzz harnesses (tests/fuzz/, run by scripts/fuzz.sh under libFuzzer) built with this
 # compiler and replayed over their corpus, crashes found included: a few seconds.
-foreach(h config dirs results image)
+foreach(h config dirs results image cache)
   add_executable(fuzz-replay-${h} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_${h}.cpp ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/replay_main.cpp)
   target_link_libraries(fuzz-replay-${h} PRIVATE shadelab_lab)
   add_test(NAME fuzz-replay-${h} COMMAND fuzz-replay-${h} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${h})
