@@ -128,6 +128,11 @@ err=$(xvfb "$bin" view -c type.toml --frames 1 2>&1 >/dev/null); rc=$?
   || bad "broken config at start (exit $rc)" "$err"
 err=$(env -u DISPLAY "$bin" view --frames 1 2>&1); rc=$?
 [ $rc -eq 1 ] && grep -q 'xvfb-run' <<<"$err" && ok "no display: one clear line, exit 1" || bad "no display (exit $rc)" "$err"
+# A window larger than the screen: X's own error was 6 lines and an exit; now one line of ours.
+err=$(xvfb "$bin" view --window 4000x3000 --frames 1 2>&1 >/dev/null); rc=$?
+[ $rc -eq 1 ] && [ "$(grep -c '^error:' <<<"$err")" -eq 1 ] && [ "$(grep -vc '^warning:' <<<"$err")" -eq 1 ] \
+  && grep -q -- '--window 4000x3000 is larger than the screen (1600x900)' <<<"$err" \
+  && ok "a window larger than the screen: one line, exit 1" || bad "a window larger than the screen (exit $rc)" "$err"
 
 # --- hot reload (live_reload above), inside one xvfb-run ----------------------------------------
 out=$(xvfb bash "$self" live "$bin" "$src" "$work" 2>&1)

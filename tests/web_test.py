@@ -14,6 +14,7 @@ import http.server
 import json
 import os
 import shutil
+import signal
 import struct
 import subprocess
 import sys
@@ -97,19 +98,38 @@ def run_page(site, query, out_dir, timeout):
     profile = os.path.join(out_dir, "profile")
     log = open(os.path.join(out_dir, "chromium.log"), "w")
     t0 = time.monotonic()
+    # Its own session: Chromium's zygote, GPU and renderer processes are ended with it (they
+    # outlived a plain terminate() and kept a core busy).
     browser = subprocess.Popen([chromium(), "--no-sandbox", "--enable-unsafe-swiftshader", "--use-angle=swiftshader",
                                 "--window-size=1280,800", f"--user-data-dir={profile}",
-                                "--enable-logging=stderr", "--v=0", url], stdout=log, stderr=log)
-    with results.lock:
-        results.lock.wait_for(lambda: results.done or browser.poll() is not None, timeout=timeout)
-    elapsed = time.monotonic() - t0
-    browser.terminate()
+                                "--enable-logging=stderr", "--v=0", url], stdout=log, stderr=log,
+                               start_new_session=True)
     try:
-        browser.wait(10)
-    except subprocess.TimeoutExpired:
-        browser.kill()
-    server.shutdown()
+        with results.lock:
+            results.lock.wait_for(lambda: results.done or browser.poll() is not None, timeout=timeout)
+        elapsed = time.monotonic() - t0
+    finally:
+        end_group(browser)
+        server.shutdown()
+        log.close()
     return results, elapsed, url
+
+
+def end_group(proc):
+    """SIGTERM to the process and every process of its session, then SIGKILL to what is left."""
+    for sig, wait in ((signal.SIGTERM, 10), (signal.SIGKILL, 5)):
+        try:
+            os.killpg(proc.pid, sig)
+        except ProcessLookupError:
+            return
+        deadline = time.monotonic() + wait
+        while time.monotonic() < deadline:
+            proc.poll()
+            try:
+                os.killpg(proc.pid, 0)  # anyone left in the group?
+            except ProcessLookupError:
+                return
+            time.sleep(0.1)
 
 
 def main():
