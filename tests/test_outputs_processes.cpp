@@ -111,6 +111,24 @@ TEST_CASE("outputs: a move that fails after the first leaves every old output as
   CHECK(readAll(dir + "/out/c.txt") == "old");
 }
 
+// Errors about a staged file name it without the staging folder's name (cli): that path must
+// be the target's, for a root that exists and for one made at commit.
+TEST_CASE("outputs: a staged path less the staging folder's name is the target's path") {
+  const std::string dir = test::tmpDir("outputs-mirror");
+  fs::create_directories(dir + "/have");
+  for (const std::string& root : {dir + "/have", dir + "/new/sub"}) {
+    OutputSet s(root);
+    const std::string staged = s.stage("img/a.png");
+    const size_t at = staged.find("/.shadelab-staging-");
+    REQUIRE(at != std::string::npos);
+    const size_t end = staged.find('/', at + 1);
+    CHECK(staged.substr(0, at) + staged.substr(end) == root + "/img/a.png");
+    test::writeFile(staged, "x");
+    CHECK(s.commit() == std::vector<std::string>{root + "/img/a.png"});
+    CHECK(readAll(root + "/img/a.png") == "x");
+  }
+}
+
 TEST_CASE("outputs: a target on another file system is staged there - the old output stays whole until the set is in") {
   // /dev/shm is a tmpfs on Linux: a link to it makes a subfolder of the output another file system.
   const std::string dir = test::tmpDir("outputs-otherfs");
@@ -251,7 +269,7 @@ TEST_CASE("reference cache: an entry that lies about its size or key or values i
   CHECK(!fs::exists(file));
 }
 
-TEST_CASE("config: nesting deeper than 64 levels is refused at its line and column - it crashed the parser (signal 11)") {
+TEST_CASE("config: nesting deeper than 64 levels is refused at its line and column - the parser recurses") {
   const std::string dir = test::tmpDir("config-nesting");
   const std::string base = "[environment]\nfile = \"env.exr\"\n[technique]\nname = \"lambert\"\n";
   auto errorFor = [&](const std::string& name, const std::string& text) {

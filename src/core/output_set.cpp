@@ -102,11 +102,21 @@ OutputSet::~OutputSet() {
 }
 
 const std::string& OutputSet::stagingFolder() {
-  if (!staging_.empty()) return staging_;
+  if (!staging_.empty()) return stageRoot_;
   // Inside the first folder on the way to root that exists: the file system of root, and
-  // nothing new is made outside the stage before commit.
-  staging_ = makeStaging(existingAncestor(root_), root_, slot_);
-  return staging_;
+  // nothing new is made outside the stage before commit. Within it, root's path from there,
+  // so that a staged path without the staging folder's name is the target's.
+  const fs::path anchor = existingAncestor(root_);
+  staging_ = makeStaging(anchor, root_, slot_);
+  const fs::path rest = fs::path(root_).lexically_relative(anchor);
+  stageRoot_ = staging_;
+  if (!rest.empty() && rest != "." && *rest.begin() != "..") {
+    stageRoot_ = (fs::path(staging_) / rest).string();
+    std::error_code ec;
+    fs::create_directories(stageRoot_, ec);
+    if (ec) throw Error(root_ + ": cannot write in " + anchor.string() + " (" + ec.message() + ")");
+  }
+  return stageRoot_;
 }
 
 void OutputSet::checkTarget(const std::string& relative) const {
@@ -132,14 +142,14 @@ std::vector<std::string> OutputSet::commit() {
   if (staging_.empty()) return done;
   std::error_code ec;
   std::set<std::string> seen(rel.begin(), rel.end());
-  for (auto it = fs::recursive_directory_iterator(staging_, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
+  for (auto it = fs::recursive_directory_iterator(stageRoot_, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
     if (it->is_regular_file()) {
-      const std::string r = fs::relative(it->path(), staging_).string();
+      const std::string r = fs::relative(it->path(), stageRoot_).string();
       // An unfinished temporary of a writer is not an output.
       if (fs::path(r).filename().string().rfind(".", 0) == 0) continue;
       if (seen.insert(r).second) rel.push_back(r);
     }
-  rel.erase(std::remove_if(rel.begin(), rel.end(), [&](const std::string& r) { return !fs::is_regular_file(fs::path(staging_) / r, ec); }),
+  rel.erase(std::remove_if(rel.begin(), rel.end(), [&](const std::string& r) { return !fs::is_regular_file(fs::path(stageRoot_) / r, ec); }),
             rel.end());
 
   // Every target checked first, and every file placed on its target's file system: the moves
@@ -153,7 +163,7 @@ std::vector<std::string> OutputSet::commit() {
   if (!deviceOf(staging_, stageDev)) throw Error(staging_ + ": the staging folder is gone (" + std::strerror(errno) + ")");
   for (const std::string& r : rel) {
     Move m;
-    m.from = fs::path(staging_) / r;
+    m.from = fs::path(stageRoot_) / r;
     m.to = fs::path(root_) / r;
     limits::checkOutputFile(shown(r));
     const fs::path anchor = existingAncestor(m.to.parent_path().empty() ? fs::path(".") : m.to.parent_path());

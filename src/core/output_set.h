@@ -48,7 +48,7 @@ class OutputSet {
  private:
   std::string shown(const std::string& relative) const;  // the target as errors name it
 
-  std::string root_, staging_;
+  std::string root_, staging_, stageRoot_;  // stageRoot_: where root maps, inside staging_
   bool given_ = true;  // false: root was "" (the current folder), and targets are named bare
   std::vector<std::string> staged_;  // relative paths, in order
   std::vector<std::string> extraStaging_;  // on other file systems, made by commit
