@@ -10,6 +10,7 @@
 #include <cstring>
 #include <system_error>
 #include <optional>
+#include <regex>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -325,6 +326,15 @@ int cmdList(bool asJson) {
   return 0;
 }
 
+// An error about a file being written names the file the user asked for: the staging folder
+// (core/output_set.h) and a writer's temporary (".NAME.partial.PID.N.EXT") are taken out.
+std::string userPaths(std::string m) {
+  static const std::regex staging(R"(\.shadelab-staging-[0-9]+-[0-9a-f]+/)");
+  static const std::regex partial(R"((^|[/ "'(])\.([^/ "']+)\.partial\.[0-9]+(\.[0-9]+)?)");
+  m = std::regex_replace(m, staging, "");
+  return std::regex_replace(m, partial, "$1$2");
+}
+
 }  // namespace
 
 // A flag given an empty value is an error in every subcommand (`--cache ''`, `--lesson ''`):
@@ -441,7 +451,7 @@ int run(int argc, char** argv) {
         break;
       }
   } catch (const Error& e) {
-    std::fprintf(stderr, "error: %s\n", limits::oneLine(e.what()).c_str());
+    std::fprintf(stderr, "error: %s\n", limits::oneLine(userPaths(e.what())).c_str());
     rc = *compare ? 3 : 1;
   } catch (const InternalError& e) {
     std::fprintf(stderr, "error: %s (a bug in shadelab: please report it)\n", limits::oneLine(e.what()).c_str());
