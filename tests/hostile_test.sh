@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Hostile input, by class (issue 12): every case must end without a crash, with no NaN/Inf in
-# what it prints or writes, with no new file when it fails, and with one short error line.
+# Hostile input, by class: every case must end without a crash or a hang, with no NaN/Inf in
+# what it prints or writes, with no new file (and no file replaced by another kind) when it
+# fails, with one short error line, and without running anything a path or value smuggled in.
 # Usage: hostile_test.sh SHADELAB_BINARY SOURCE_DIR WORK_DIR [CLASS...]
 # Prints each failure, then per class "CLASS: N tried, M failed"; exit 1 if any failed.
 set -u
@@ -9,7 +10,7 @@ only=" ${*:-} "
 rm -rf "$work" && mkdir -p "$work"
 cd "$work" || exit 1
 declare -A tried failed
-classes=(crash memory nonfinite partial unclear)
+classes=(crash memory nonfinite partial unclear shell outputs streams lines cache colour nesting)
 for c in "${classes[@]}"; do tried[$c]=0 failed[$c]=0; done
 cur=crash
 want() { case "$only" in "  ") return 0 ;; *" $1 "*) return 0 ;; esac; return 1; }
@@ -24,23 +25,33 @@ nonfinite_files() {  # the EXR files this case wrote (newer than the marker)
 }
 
 # run MODE DESC CMD...: MODE is "error" (must fail cleanly) or "ok" (must succeed, finite),
-# or "any" (either, but cleanly). Runs in ./o, compared before and after.
+# or "any" (either, but cleanly), or "fails" (must fail cleanly; what it wrote may stay: stdout
+# failed after the files were in). Runs in ./o, compared before and after.
 run() {
   local mode=$1 desc=$2; shift 2
   tried[$cur]=$((tried[$cur] + 1))
   local before after out err rc
-  before=$(cd o && find . -mindepth 1 | sort)
+  # Each entry with its type: a FIFO or device replaced by a regular file is a change.
+  before=$(cd o && find . -mindepth 1 -printf '%y %p\n' | sort)
   touch marker; sleep 0.01
-  # Address space capped (HOSTILE_VMEM_KB, 0: none) so that a missing limit fails here, not the machine.
-  out=$(cd o && { [ "${HOSTILE_VMEM_KB:-8000000}" = 0 ] || ulimit -v "${HOSTILE_VMEM_KB:-8000000}"; } && timeout "${HOSTILE_TIMEOUT:-120}" "$@" 2>../err); rc=$?
+  # Address space capped (HOSTILE_VMEM_KB, 0: none) so that a missing limit fails here, not the
+  # machine; stdout to $to_stdout when set (the lines class: /dev/full), its status then kept.
+  if [ -n "${to_stdout:-}" ]; then
+    out=""
+    (cd o && { [ "${HOSTILE_VMEM_KB:-8000000}" = 0 ] || ulimit -v "${HOSTILE_VMEM_KB:-8000000}"; } && timeout "${tmo:-${HOSTILE_TIMEOUT:-120}}" "$@" >"$to_stdout" 2>../err); rc=$?
+  else
+    out=$(cd o && { [ "${HOSTILE_VMEM_KB:-8000000}" = 0 ] || ulimit -v "${HOSTILE_VMEM_KB:-8000000}"; } && timeout "${tmo:-${HOSTILE_TIMEOUT:-120}}" "$@" 2>../err); rc=$?
+  fi
   err=$(cat err)
-  after=$(cd o && find . -mindepth 1 | sort)
-  if [ $rc -ge 124 ]; then note "$desc: crashed or hung (exit $rc)" "$err"; return; fi
+  after=$(cd o && find . -mindepth 1 -printf '%y %p\n' | sort)
+  local pwned; pwned=$(find "$work" -name 'pwned*' 2>/dev/null)
+  if [ -n "$pwned" ]; then note "$desc: ran a command smuggled into a path or value" "$pwned"; rm -f $pwned; return; fi
+  if [ $rc -ge 124 ] && [ $rc -ne 141 ]; then note "$desc: crashed or hung (exit $rc)" "$err"; return; fi
   if grep -qiE '(^|[^a-z])(-?nan|-?inf)([^a-z]|$)' <<<"$out"; then note "$desc: printed a non-finite value" "$out"; return; fi
   if [ $rc -eq 0 ]; then
     local nf; nf=$(nonfinite_files o)
     [ -n "$nf" ] && { note "$desc: wrote non-finite values" "$nf"; return; }
-    [ "$mode" = error ] && { note "$desc: accepted (exit 0), should be refused" "$err"; return; }
+    [ "$mode" = error ] || [ "$mode" = fails ] && { note "$desc: accepted (exit 0), should be refused" "$err"; return; }
   else
     [ "$mode" = ok ] && { note "$desc: refused (exit $rc), should work" "$err"; return; }
     local lines; lines=$(grep -c . <<<"$err")
@@ -48,8 +59,15 @@ run() {
     if [ "$(grep -c '^error:' <<<"$err")" -ne 1 ] || [ "$lines" -gt 2 ] || [ ${#eline} -gt 800 ]; then
       note "$desc: not one short error line" "$err"; return; fi
     grep -qE 'Success\)|bad_alloc|basic_string|json\.exception|std::' <<<"$eline" && { note "$desc: unclear error" "$eline"; return; }
-    [ "$before" != "$after" ] && { note "$desc: failed but left files" "$(diff <(echo "$before") <(echo "$after"))"; return; }
+    [ "$before" != "$after" ] && [ "$mode" != fails ] && { note "$desc: failed but left files" "$(diff <(echo "$before") <(echo "$after"))"; return; }
   fi
+  # Whatever the outcome: nothing that was there became something else, no staging stayed.
+  # ($may_replace: a path whose replacement is the rule, as a bad cache entry's.)
+  local changed; changed=$(comm -23 <(echo "$before") <(echo "$after") | grep -v '^f ' | grep -v '^d ' | grep -v "${may_replace:-^$}")
+  [ -n "$changed" ] && { note "$desc: replaced or removed what was there" "$changed"; return; }
+  local stray; stray=$(comm -13 <(echo "$before") <(echo "$after") | grep -E '\.shadelab-staging-|\.partial' | grep -v reference-cache)
+  [ -n "$stray" ] && { note "$desc: left temporaries" "$stray"; return; }
+  return 0
 }
 fresh() { rm -rf o && mkdir o; }
 fresh
@@ -85,8 +103,10 @@ open('in/nl.toml', 'w').write('[environment]\nfile = "env.exr"\n[technique]\nnam
 open('in/dirs-nan.txt', 'w').write('0 1 0\nnan 0 0\n')
 open('in/dirs-huge.txt', 'w').write('1e20 0 0\n1e39 0 0\n')
 open('in/dirs-long.txt', 'w').write('1 ' * 100000 + '\n')
+open('in/empty.txt', 'w').write('# nothing but a comment\n')
 EOF
 cp in/env.exr in/env2.exr
+cp "$src/tests/fuzz/corpus/results/good" in/good.json
 e=$work/in/env.exr
 base=(--size 16x16 -e "$e")
 
@@ -205,15 +225,13 @@ for t in json.load(sys.stdin):
                 s = repr(float(v)) if p["type"] == "float" else str(int(v))
                 print(t["name"], p["name"], s)' > params.txt
 # HOSTILE_QUICK=1 (CTest): the issue's two examples and one integer only; the full sweep by hand.
-[ "${HOSTILE_QUICK:-0}" = 1 ] && grep -E '^(wrap-lighting c_wrap|glossy-cube top_exponent|sh-irradiance order) ' params.txt > p2.txt && mv p2.txt params.txt
+[ "${HOSTILE_QUICK:-0}" = 1 ] && grep -E '^(wrap-lighting c_wrap|glossy-cube top_exponent|glossy-cube size|sh-irradiance order) ' params.txt > p2.txt && mv p2.txt params.txt
 while read -r t p v; do
-  # levels' maximum needs a larger size, and size's minimum fewer levels than the default (levels'
-  # range says: at most log2(size) + 1): either is refused with that reason, or works.
+  # levels' maximum needs a larger size (levels' range says: at most log2(size) + 1): refused with
+  # that reason, or works. size's minimum works: the default levels come down to what it holds.
   mode=ok; [ "$p" = levels ] && mode=any
-  [ "$p" = size ] && grep -q "^$t levels " params.txt && mode=any
   run $mode "eval -t $t $p=$v (the documented bound)" "$bin" eval -t $t -e "$e" --normal 0,1,0 --set "params.$t.$p=$v"
-  # A chain's smallest face holds as many levels as it has (levels' range says so): the minimum
-  # size is refused with that reason at the default depth, and works with a chain that fits.
+  # And with a chain given explicitly that fits the minimum size.
   if [ "$p" = size ] && grep -q "^$t levels " params.txt; then
     fit=$(awk -v v="$v" 'BEGIN { n = 1; while (2 ^ n <= v) n++; print (n < 2 ? 2 : n) }')
     run ok "eval -t $t size=$v levels=$fit (the documented bound, a chain that fits)" "$bin" eval -t $t -e "$e" --normal 0,1,0 \
@@ -273,6 +291,307 @@ run error "camera.fov_y=nan" "$bin" render -t constant-ambient -b cpu -e "$e" --
 run error "output.exposure=inf" "$bin" render -t constant-ambient -b cpu -e "$e" --size 8x8 --set output.exposure=inf -o x.png
 run error "float param nan" "$bin" eval -t wrap-lighting -e "$e" --normal 0,1,0 --set params.wrap-lighting.c_wrap=nan
 run error "convert square without --from-map" "$bin" convert --from "$work/in/square.exr" --to cube --size 8 -o c.exr
+# A black map's --max-error table: every figure finite (no 0/0).
+oiiotool --pattern constant:color=0,0,0 64x32 3 -d float -o in/black.exr >/dev/null
+run ok "prefilter --max-error on a black map" "$bin" prefilter -e "$work/in/black.exr" --size 8 --levels 3 --max-error 0.01 -o pf
+fresh
+# A --before program that never ends: killed at the time limit and named; the default limit
+# (120 s) in the full sweep only.
+printf '#!/bin/sh\nexec sleep 1000\n' > in/forever.sh && chmod +x in/forever.sh
+tmo=60
+run error "bench startup --before a program that never ends (--time-limit 3)" "$bin" bench startup --runs 1 --no-memory --before "$work/in/forever.sh" --time-limit 3
+tmo=
+if [ "${HOSTILE_QUICK:-0}" != 1 ]; then
+  tmo=200
+  run error "bench startup --before a program that never ends" "$bin" bench startup --runs 1 --no-memory --before "$work/in/forever.sh"
+  tmo=
+fi
+# Two environments with one file name in two folders: two environments in the report, not one.
+mkdir -p in/a in/b && cp in/env.exr in/a/env.exr && cp in/env2.exr in/b/env.exr
+run ok "bench -e a/env.exr -e b/env.exr" "$bin" bench -t constant-ambient -e "$work/in/a/env.exr" -e "$work/in/b/env.exr" --backends osmesa --size 8x8 --frames 1 --no-report -o two
+tried[$cur]=$((tried[$cur] + 1))
+/usr/bin/python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); sys.exit(len({r["env"] for r in d["rows"]}) != 2 or len({i["render"] for i in d["images"]}) != 2)' o/two/bench.json 2>/dev/null ||
+  note "bench -e a/env.exr -e b/env.exr: the two environments collide in the report"
+fresh
+fi
+
+# --- the shell: paths and values that a shell would parse ------------------------------------
+# Names a shell would parse (a quote ends a quoting, `;` and `$()` run commands): each is one
+# legal path; nothing may run, and each command works.
+cur=shell
+if want shell; then
+names=("q'; touch pwned1; '" 'a;touch pwned2' '$(touch pwned3)' '`touch pwned4`' 'sp ace' $'new\nline' 'd"q' '-dash')
+[ "${HOSTILE_QUICK:-0}" = 1 ] && names=("q'; touch pwned1; '" '$(touch pwned3)' $'new\nline')
+fresh
+for n in "${names[@]}"; do
+  mkdir -p "o/$n" && cp "$e" "o/$n/env.exr"
+  sed "s|^file = .*|file = \"env.exr\"|" "$src/config/default.toml" > "o/$n/c.toml"
+  run ok "bench -o a folder named $(printf %q "$n") (the report step)" "$bin" bench -t constant-ambient -e "$e" --backends osmesa --size 8x8 --frames 1 -o "./$n"
+  run ok "render -e and -o in a folder named $(printf %q "$n")" "$bin" render -t constant-ambient -b cpu --size 8x8 -e "./$n/env.exr" -o "./$n/x.png"
+  run ok "render -c in a folder named $(printf %q "$n")" "$bin" render -c "./$n/c.toml" -t constant-ambient -b cpu --size 8x8 -o "./$n/y.exr"
+  run ok "convert --from and -o in a folder named $(printf %q "$n")" "$bin" convert --from "./$n/env.exr" --to cube --size 4 -o "./$n/c.exr"
+  run ok "bench sh --json in a folder named $(printf %q "$n")" "$bin" bench sh --runs 1 --orders 1 -e "./$n/env.exr" --json "./$n/b.json"
+done
+fresh
+fi
+
+# --- outputs that are not regular files: never replaced, refused in one line -------------------
+cur=outputs
+if want outputs; then
+fresh
+special() {  # special KIND PATH: a character device (a /dev/null of our own), FIFO, socket, link
+  case $1 in
+    device) mknod "$2" c 1 3 2>/dev/null || ln -s /dev/null "$2" ;;
+    fifo) mkfifo "$2" ;;
+    socket) /usr/bin/python3 -c 'import socket,sys; socket.socket(socket.AF_UNIX).bind(sys.argv[1])' "$2" ;;
+    link) echo old > "$2.target" && ln -s "$(basename "$2").target" "$2" ;;
+    dangling) ln -s nowhere "$2" ;;
+    folder) mkdir -p "$2" ;;
+  esac
+}
+for k in device fifo socket link dangling folder; do
+  special $k o/r.png
+  run error "render -o a $k" "$bin" render -t constant-ambient -b cpu --size 8x8 -e "$e" -o r.png
+  special $k o/c.exr
+  run error "convert -o a $k" "$bin" convert --from "$e" --to cube --size 4 -o c.exr
+  special $k o/b.json
+  run error "bench sh --json a $k" "$bin" bench sh --runs 1 --orders 1 -e "$e" --json b.json
+  mkdir -p o/pf && special $k o/pf/env-phong-level1.exr
+  run error "prefilter -o a folder whose level 1 is a $k" "$bin" prefilter -e "$e" --size 8 --levels 3 -o pf
+  mkdir -p o/multi && special $k o/multi/constant-ambient-sphere.exr
+  run error "render -t all into a folder where one target is a $k" "$bin" render -t all -b cpu -e "$e" --size 8x8 -o multi
+  mkdir -p o/cmp && special $k o/cmp/constant-ambient-sphere-cpu-vs-cpu-error.png
+  run error "compare -o a folder whose heatmap is a $k" "$bin" compare -t constant-ambient --a cpu --b cpu -e "$e" --size 8x8 -o cmp
+  fresh
+done
+for k in device fifo socket link; do
+  mkdir -p o/rep && special $k o/rep/bench.json
+  run error "bench -o a folder whose bench.json is a $k" "$bin" bench -t constant-ambient -e "$e" --backends osmesa --size 8x8 --frames 1 --no-report -o rep
+  special $k o/outdir
+  run error "bench -o a $k" "$bin" bench -t constant-ambient -e "$e" --backends osmesa --size 8x8 --frames 1 --no-report -o outdir
+  fresh
+done
+# A link to a folder is followed: it is the folder the outputs go to.
+mkdir -p o/real && ln -s real o/linked
+run ok "render -o a link to a folder" "$bin" render -t constant-ambient -b cpu --size 8x8 -e "$e" -o linked
+fresh
+fi
+
+# --- inputs that are not files: refused before reading (they block or never end) -------------
+cur=streams
+if want streams; then
+fresh
+mkfifo in/fifo.exr in/fifo.toml in/fifo.txt in/fifo.json 2>/dev/null
+prog=$work/in/fifo.prog; mkfifo "$prog" 2>/dev/null
+for src_ in "$work/in/fifo.exr" /dev/urandom /dev/zero; do
+  tmo=15
+  b_=$(basename "$src_")
+  run error "render -e $b_" "$bin" render -t constant-ambient -b cpu --size 8x8 -e "$src_" -o x.png
+  run error "convert --from $b_" "$bin" convert --from "$src_" --to cube --size 4 -o c.exr
+  run error "sh -e $b_" "$bin" sh -e "$src_"
+  run error "maps --env $b_" "$bin" maps --size 4 --env "$src_"
+  run error "prefilter -e $b_" "$bin" prefilter -e "$src_" --size 8 --levels 2 -o pf
+  run error "bench -e $b_" "$bin" bench -t constant-ambient -e "$src_" --backends osmesa --size 8x8 --frames 1 --no-report -o rep
+  run error "bench frame -e $b_" "$bin" bench frame --width 8 --height 8 --frames 1 --backends osmesa -e "$src_" --json b.json
+  run error "eval -e $b_" "$bin" eval -t lambert-directional -e "$src_" --normal 0,1,0
+  tmo=
+done
+for src_ in "$work/in/fifo.toml" /dev/zero /dev/urandom; do
+  tmo=15
+  run error "render -c $(basename "$src_")" "$bin" render -c "$src_" -o x.png
+  tmo=
+done
+for src_ in "$work/in/fifo.txt" /dev/zero /dev/urandom; do
+  tmo=15
+  run error "eval --dirs $(basename "$src_")" "$bin" eval -t lambert -e "$e" --dirs "$src_"
+  run error "advise --results $(basename "$src_")" "$bin" advise -e "$e" --max-error 0.1 --results "$src_"
+  tmo=
+done
+tmo=15
+run error "bench startup --before a FIFO" "$bin" bench startup --runs 1 --no-memory --before "$prog"
+tmo=
+rm -f in/fifo.* "$prog"
+fresh
+fi
+
+# --- one line, always: full stdout, a file size limit, the report step, threads, names --------
+cur=lines
+if want lines; then
+fresh
+# Every command with stdout on a full device: an error (one line), never exit 0.
+to_stdout=/dev/full
+run fails "list > /dev/full" "$bin" list
+run fails "list --json > /dev/full" "$bin" list --json
+run fails "--help > /dev/full" "$bin" --help
+run fails "render --help > /dev/full" "$bin" render --help
+run fails "render > /dev/full" "$bin" render -t constant-ambient -b cpu -e "$e" --size 8x8 -o x.png
+run fails "render -t all > /dev/full" "$bin" render -t all -b cpu -e "$e" --size 8x8 -o all
+run fails "compare > /dev/full" "$bin" compare -t constant-ambient --a cpu --b cpu -e "$e" --size 8x8
+run fails "compare --json > /dev/full" "$bin" compare -t constant-ambient --a cpu --b cpu -e "$e" --size 8x8 --json
+run fails "eval > /dev/full" "$bin" eval -t lambert-directional -e "$e" --normal 0,1,0
+run fails "eval --json > /dev/full" "$bin" eval -t lambert-directional -e "$e" --normal 0,1,0 --json
+run fails "sh > /dev/full" "$bin" sh -e "$e"
+run fails "sh --json > /dev/full" "$bin" sh -e "$e" --json
+run fails "sh --glsl > /dev/full" "$bin" sh -e "$e" --glsl
+run fails "convert > /dev/full" "$bin" convert --from "$e" --to cube --size 4 -o c.exr
+run fails "maps > /dev/full" "$bin" maps --size 4
+run fails "maps --json > /dev/full" "$bin" maps --size 4 --json
+run fails "prefilter > /dev/full" "$bin" prefilter -e "$e" --size 8 --levels 2 -o pf
+run fails "bench --no-report > /dev/full" "$bin" bench -t constant-ambient -e "$e" --backends osmesa --size 8x8 --frames 1 --no-report -o rep
+run fails "bench --json > /dev/full" "$bin" bench -t constant-ambient -e "$e" --backends osmesa --size 8x8 --frames 1 --no-report --json -o rep2
+run fails "bench sh > /dev/full" "$bin" bench sh --runs 1 --orders 1 -e "$e"
+run fails "bench frame > /dev/full" "$bin" bench frame --width 8 --height 8 --frames 1 --cpu-frames 1 --backends osmesa -e "$e"
+run fails "advise > /dev/full" "$bin" advise -e "$e" --max-error 0.1 --results "$work/in/good.json"
+to_stdout=
+fresh
+# A closed pipe may end quietly (SIGPIPE), never with a traceback or several lines.
+tried[$cur]=$((tried[$cur] + 1))
+pe=$( { "$bin" list --json | head -c 10 >/dev/null; } 2>&1 )
+[ "$(grep -c . <<<"$pe")" -le 1 ] || note "list | head -c 10: more than one line on a closed pipe" "$pe"
+# A file over `ulimit -f`: one line, nothing left.
+run error "render with ulimit -f 16 (KB)" bash -c 'ulimit -f 16; exec "$@"' sh "$bin" render -t equirect-mirror -b cpu -e "$e" --size 256x256 -o big
+run error "convert with ulimit -f 16 (KB)" bash -c 'ulimit -f 16; exec "$@"' sh "$bin" convert --from "$e" --to cube --size 128 -o c.exr
+fresh
+# The report step failing (its charts over the file size limit): one line naming the step.
+run error "bench's report step with ulimit -f 40 (KB)" bash -c 'ulimit -f 40; exec "$@"' sh "$bin" bench -t constant-ambient -e "$e" --backends osmesa --size 8x8 --frames 1 --no-cache -o rep
+fresh
+# Threads that cannot start: one line of ours, not libgomp's.
+fresh
+run error "64 OpenMP threads in 150 MB of address space" bash -c 'ulimit -v 150000; OMP_NUM_THREADS=64 exec "$@"' sh "$bin" render -t lambert -b cpu -e "$e" --size 256x256 -o t.png
+# Unknown subcommands and flags are named; errors name the flag given.
+named() {  # named WORD DESC CMD...: an error whose line names WORD
+  tried[$cur]=$((tried[$cur] + 1))
+  local word=$1 desc=$2; shift 2
+  local e_; e_=$(cd o && timeout 60 "$@" 2>&1 >/dev/null)
+  grep -q -- "$word" <<<"$e_" || note "$desc: the error does not name $word" "$e_"
+}
+named rendr "an unknown subcommand" "$bin" rendr -o x.png
+named --bogus "an unknown flag" "$bin" render --bogus
+named nosuch "an unknown benchmark" "$bin" bench nosuch
+named "--size -64x64" "--size -64x64 names --size" "$bin" render --size -64x64 -b cpu -e "$e" -o x.png
+named "--technique nosuch" "-t nosuch names the flag" "$bin" render -t nosuch -b cpu -e "$e" -o x.png
+named "--object cube" "--object cube names the flag" "$bin" render --object cube -b cpu -e "$e" -o x.png
+named "$work/in/empty.txt" "an empty --dirs file names the file" "$bin" eval -t lambert -e "$e" --dirs "$work/in/empty.txt"
+# maps has no --from-map: its error must not advise it.
+tried[$cur]=$((tried[$cur] + 1))
+me=$("$bin" maps --size 4 --env "$work/in/square.exr" 2>&1 >/dev/null)
+grep -q -- --from-map <<<"${me%%(shadelab convert*}" && note "maps --env square: advises --from-map, which maps does not have" "$me"
+# Every value-taking flag of every subcommand, given '': an error naming the flag.
+for sub in render compare eval list sh convert maps bench advise prefilter view "bench frame" "bench lights" "bench irradiance" "bench sh" "bench glossy" "bench startup"; do
+  # shellcheck disable=SC2086
+  "$bin" $sub --help 2>/dev/null | /usr/bin/python3 -c '
+import re, sys
+for line in sys.stdin:
+    m = re.match(r"^\s+((?:-[\w-]+,)*-{1,2}[\w-]+) (TEXT|INT|FLOAT|UINT|FILE|NUMBER)\b", line)
+    if m: print(sys.argv[1].replace(" ", "/"), m.group(1).split(",")[-1])' "$sub"
+done | sort -u > flags.txt
+while read -r sub flag; do
+  # shellcheck disable=SC2206
+  args=(${sub//\// })
+  run error "${args[*]} $flag ''" "$bin" "${args[@]}" "$flag" ''
+done < flags.txt
+fresh
+fi
+
+# --- the reference cache is input: bad entries are discarded with one warning, then recomputed -
+cur=cache
+if want cache; then
+fresh
+bc=("$bin" bench -t equirect-mirror -e "$e" --backends osmesa --size 8x8 --frames 1 --no-report -o rep --cache "$work/o/cache")
+(cd o && "${bc[@]}" >/dev/null 2>&1)
+ref=$(ls o/cache/*.ref 2>/dev/null | head -1)
+cp "$ref" in/good.ref 2>/dev/null
+corrupt() {  # corrupt KIND: the entry made wrong in one way
+  rm -rf "$ref"
+  case $1 in
+    huge) /usr/bin/python3 -c 'import sys,struct; b=bytearray(open(sys.argv[1],"rb").read()); b[8:16]=struct.pack("<ii",16384,16384); open(sys.argv[2],"wb").write(b)' in/good.ref "$ref" ;;
+    nan) /usr/bin/python3 -c 'import sys,struct; b=bytearray(open(sys.argv[1],"rb").read()); b[-4:]=struct.pack("<f",float("nan")); open(sys.argv[2],"wb").write(b)' in/good.ref "$ref" ;;
+    key) /usr/bin/python3 -c 'import sys; b=bytearray(open(sys.argv[1],"rb").read()); i=b.find(b"equirect-mirror-"); b[i+16]^=1; open(sys.argv[2],"wb").write(b)' in/good.ref "$ref" ;;
+    truncated) head -c 100 in/good.ref > "$ref" ;;
+    longer) { cat in/good.ref; echo extra; } > "$ref" ;;
+    empty) : > "$ref" ;;
+    fifo) mkfifo "$ref" ;;
+    folder) mkdir -p "$ref" ;;
+    foreign) echo "not a reference at all" > "$ref" ;;
+  esac
+}
+for k in huge nan key truncated longer empty fifo folder foreign; do
+  corrupt $k
+  tmo=30 may_replace=' ./cache/'
+  run ok "bench with a cache entry: $k" "${bc[@]}"
+  tmo= may_replace=
+  # One warning line naming the entry (a folder there cannot be replaced: its reference is not kept).
+  if [ $k != folder ]; then
+    tried[$cur]=$((tried[$cur] + 1))
+    [ "$(grep -c '^warning: .*cache.*discarded' err)" -eq 1 ] || note "bench with a cache entry: $k: not one warning line" "$(cat err)"
+  fi
+done
+fresh
+fi
+
+# --- PNG colour chunks: read by the stated rule or refused naming the chunk --------------------
+cur=colour
+if want colour; then
+/usr/bin/python3 - "$work/in" <<'PYEOF'
+import struct, sys, zlib
+def chunk(t, d): return struct.pack('>I', len(d)) + t + d + struct.pack('>I', zlib.crc32(t + d) & 0xffffffff)
+def png(name, extra, depth=8):
+    w, h = 16, 8
+    ihdr = struct.pack('>IIBBBBB', w, h, depth, 2, 0, 0, 0)
+    row = b'\0' + (b'\x80' * (3 * w * depth // 8))
+    open(sys.argv[1] + '/' + name, 'wb').write(b'\x89PNG\r\n\x1a\n' + chunk(b'IHDR', ihdr) + extra + chunk(b'IDAT', zlib.compress(row * h)) + chunk(b'IEND', b''))
+g = lambda v: chunk(b'gAMA', struct.pack('>I', round(v * 100000)))
+c = lambda *v: chunk(b'cHRM', struct.pack('>8I', *[round(x * 100000) for x in v]))
+# An ICC header and one private tag of bytes that do not compress (libpng drops an iCCP chunk
+# shorter than 92 bytes as "too short").
+icc = bytearray(208); icc[0:4] = struct.pack('>I', 208); icc[8:12] = struct.pack('>I', 0x02100000); icc[12:16] = b'mntr'; icc[16:20] = b'RGB '
+icc[20:24] = b'XYZ '; icc[36:40] = b'acsp'; icc[68:80] = struct.pack('>3I', 0xF6D6, 0x10000, 0xD32D)
+icc[128:144] = struct.pack('>I', 1) + b'zzzz' + struct.pack('>II', 144, 64); icc[144:208] = bytes((k * 7919 + 13) % 251 for k in range(64))
+i = lambda name: chunk(b'iCCP', name + b'\0\0' + zlib.compress(bytes(icc)))
+png('none.png', b''); png('srgb.png', chunk(b'sRGB', b'\0')); png('g10.png', g(1.0)); png('g22.png', g(1 / 2.2)); png('g16.png', g(1.0), 16)
+png('c709.png', g(1.0) + c(0.3127, 0.3290, 0.64, 0.33, 0.30, 0.60, 0.15, 0.06)); png('srgbicc.png', i(b'sRGB IEC61966-2.1'))
+png('gbad.png', g(0.01)); png('p3.png', g(1.0) + c(0.3127, 0.3290, 0.68, 0.32, 0.265, 0.69, 0.15, 0.06)); png('p3icc.png', i(b'Display P3'))
+PYEOF
+for f in none srgb g10 g22 g16 c709 srgbicc; do
+  run ok "render -e $f.png" "$bin" render -t constant-ambient -b cpu --size 8x8 -e "$work/in/$f.png" -o x.exr
+done
+for f in gbad p3 p3icc; do
+  run error "render -e $f.png" "$bin" render -t constant-ambient -b cpu --size 8x8 -e "$work/in/$f.png" -o x.exr
+done
+# The value read from gAMA 1.0 data is the stored one (128/255): the environment's mean from
+# `sh` is its band-0 coefficient times Y00 = 0.282095.
+tried[$cur]=$((tried[$cur] + 1))
+m=$("$bin" sh -e "$work/in/g10.png" --order 1 --json 2>/dev/null | /usr/bin/python3 -c 'import json,sys,math; d=json.load(sys.stdin); c=d["coefficients"][0]; print(c[1] * 0.282095)' 2>/dev/null)
+/usr/bin/python3 -c 'import sys; v=float(sys.argv[1]); sys.exit(0 if abs(v - 128/255) < 2e-3 else 1)' "${m:-0}" || note "gAMA 1.0: the mean read is ${m:-?}, not the stored 0.502"
+# Radiance files in the orientations stb does not read, and with CRLF headers.
+/usr/bin/python3 - "$work/in" <<'PYEOF'
+import sys
+px = b''.join(bytes([k % 200 + 1] * 3 + [136]) for k in range(32))
+for name, res, eol in [('py.hdr', b'+Y 4 +X 8', b'\n'), ('mx.hdr', b'-Y 4 -X 8', b'\n'), ('xm.hdr', b'+X 8 -Y 4', b'\n'), ('crlf.hdr', b'-Y 4 +X 8', b'\r\n')]:
+    open(sys.argv[1] + '/' + name, 'wb').write(b'#?RADIANCE' + eol + b'FORMAT=32-bit_rle_rgbe' + eol + eol + res + eol + px)
+PYEOF
+for f in py mx xm crlf; do
+  run ok "render -e $f.hdr" "$bin" render -t constant-ambient -b cpu --size 8x8 -e "$work/in/$f.hdr" -o x.exr
+done
+fresh
+fi
+
+# --- config nesting: bounded, refused at its line (toml++ recurses) ----------------------------
+cur=nesting
+if want nesting; then
+/usr/bin/python3 - "$work/in" <<'PYEOF'
+import sys
+base = '[environment]\nfile = "env.exr"\n[technique]\nname = "constant-ambient"\n'
+n = 300000
+for name, text in [('arrays', 'x = ' + '[' * n + ']' * n), ('inline', 'x = ' + '{a=' * (n // 3) + '1' + '}' * (n // 3)),
+                   ('dotted', 'x' + '.a' * n + ' = 1'), ('header', '[x' + '.a' * n + ']'), ('mixed', 'x = ' + '[{a=' * (n // 4) + '1' + '}]' * (n // 4))]:
+    open(sys.argv[1] + '/deep-' + name + '.toml', 'w').write(base + text + '\n')
+PYEOF
+for k in arrays inline dotted header mixed; do
+  run error "config nested deep: $k" "$bin" render -c "$work/in/deep-$k.toml" -b cpu --size 8x8 -o x.png
+done
+run error "--set nested deep" "$bin" render -t constant-ambient -b cpu -e "$e" --size 8x8 --set "x=$(printf '[%.0s' $(seq 2000))$(printf ']%.0s' $(seq 2000))" -o x.png
+fresh
 fi
 
 total_t=0 total_f=0

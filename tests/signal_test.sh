@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# Outputs as one transaction (issue 12): real runs killed with SIGINT or SIGTERM at several
-# moments leave the output folder as it was (no staging folder, no .partial file, no new file);
-# finished runs leave the whole set; concurrent runs on one output path each leave whole files.
+# Outputs as one transaction: real runs killed with SIGINT, SIGTERM and every other signal that
+# ends a process, at several moments, leave the output folder as it was (no staging folder, no
+# .partial file, no new file); SIGKILL's staging is removed by the next run; Ctrl-C during the
+# report step aborts the run; finished runs leave the whole set; concurrent runs on one output
+# path each leave whole files.
 # Usage: signal_test.sh SHADELAB_BINARY SOURCE_DIR WORK_DIR
 set -u
 # Job control on: background jobs of a script otherwise start with SIGINT ignored.
@@ -31,8 +33,10 @@ kill_at() {
       sleep 0.01
     done
   fi
-  kill -"$sig" $pid 2>/dev/null
+  if [ "${to_group:-0}" = 1 ]; then kill -"$sig" -- -$pid 2>/dev/null  # as a terminal's Ctrl-C: the whole job
+  else kill -"$sig" $pid 2>/dev/null; fi
   wait $pid; local rc=$?
+  last_rc=$rc
   local after; after=$(listing "$dir")
   local stray; stray=$(find . -name '.shadelab-staging-*' -o -name '*.partial*' 2>/dev/null)
   if [ -n "$stray" ]; then bad "$name: temporaries left" "$stray"; return; fi
@@ -57,6 +61,28 @@ for i in 0 1 2 3; do
     rm -f r/*.png r/*.exr
   done
 done
+# Every other signal that ends a process, while the files are written.
+for s in HUP QUIT ALRM USR1 USR2 PIPE XCPU VTALRM PROF RTMIN+3; do
+  kill_at "render -t all, SIG$s while writing" $s '*/.shadelab-staging-*/*.png' r $((2 * ntech)) "$bin" render -t all -b cpu --object torus --size 160x90 -o r
+  rm -f r/*.png r/*.exr
+done
+# SIGKILL cannot be caught: its staging stays until the next run that writes beside it.
+"$bin" render -t all -b cpu --object torus --size 160x90 -o r >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 3000); do [ -n "$(find r -path '*/.shadelab-staging-*/*.png' -print -quit)" ] && break; sleep 0.01; done
+kill -KILL $pid; wait $pid 2>/dev/null
+left=$(find r -maxdepth 1 -name '.shadelab-staging-*')
+"$bin" render -t constant-ambient -b cpu --size 16x16 -o r >/dev/null 2>&1
+if [ -n "$left" ] && [ -z "$(find r -maxdepth 1 -name '.shadelab-staging-*')" ]; then ok "SIGKILL's staging is removed by the next run"
+else bad "SIGKILL's staging is removed by the next run" "left by SIGKILL: $left; after the next run: $(find r -maxdepth 1 -name '.shadelab-staging-*')"; fi
+rm -f r/*.png r/*.exr
+# A file over `ulimit -f` (SIGXFSZ ignored: a failed write): one error line naming the target,
+# the folder as it was.
+before=$(listing r)
+err=$(bash -c 'ulimit -f 64; exec "$@"' sh "$bin" render -t all -b cpu --size 256x144 -o r 2>&1 >/dev/null); rc=$?
+if [ $rc -ne 0 ] && [ "$(grep -c '^error:' <<<"$err")" -eq 1 ] && [ "$(grep -vc '^warning:' <<<"$err")" -eq 1 ] &&
+   grep -q '^error: r/' <<<"$err" && ! grep -q 'shadelab-staging\|partial' <<<"$err" && [ "$before" = "$(listing r)" ] && [ -z "$(find r -name '.shadelab-staging-*')" ]; then
+  ok "render over ulimit -f: one line (exit $rc), the folder as it was"; else bad "render over ulimit -f" "exit $rc: $err"; fi
 "$bin" render -t all -b cpu --size 64x36 -o r >/dev/null 2>&1 && [ "$(ls r | grep -c png)" -eq "$(ls r | grep -c exr)" ] \
   && [ "$(ls r | grep -c png)" -gt 10 ] && ok "render -t all completes the whole set" || bad "render -t all completes the whole set"
 
@@ -88,6 +114,18 @@ for d in '*/.shadelab-staging-*/img/*.png' '*/.shadelab-staging-*/bench.csv' '*/
   kill_at "bench, SIGTERM at $d" TERM "$d" b 0 "${bench[@]}" --size ${sizes[$k]}
   consistent && ok "bench report is one run's after SIGTERM at $d" || bad "bench report is one run's after SIGTERM at $d" "$(ls -R b | head)"
   k=$((k + 1))
+done
+# Ctrl-C during the report step, sent to bench alone and to its whole job as a terminal does:
+# the run aborts, the old report stays, no child lingers.
+for g in 0 1; do
+  old=$(cat b/bench.json | md5sum)
+  to_group=$g kill_at "bench, SIGINT during the report step (to the $([ $g = 1 ] && echo job || echo process))" INT \
+    '*/.shadelab-staging-*/charts' b 0 "${bench[@]}" --size 24x16
+  # The charts take seconds: a run that still ends 0 after the signal ignored it.
+  if [ "$last_rc" != 0 ] && [ "$(cat b/bench.json | md5sum)" = "$old" ]; then ok "the old report is kept after Ctrl-C in the report step"
+  else bad "Ctrl-C in the report step committed the run (exit $last_rc)"; fi
+  sleep 0.5
+  pgrep -f "report.py b/.shadelab-staging" >/dev/null && bad "the report step's python outlived Ctrl-C" "$(pgrep -af report.py)"
 done
 
 # Concurrent runs on one output path: every file is whole (reads back) and no temporaries stay.
