@@ -173,4 +173,10 @@ TEST_CASE("Radiance HDR: all eight orientations put the scanlines in place - CRL
   CHECK(errorOf([&] { readImage(xyz); }).find("only 32-bit_rle_rgbe") != std::string::npos);
   const std::string cut = test::writeFile(dir + "/cut.hdr", rgbe("#?RADIANCE", "+X 3 -Y 2", 6).substr(0, 40));
   CHECK(errorOf([&] { readImage(cut); }).find(cut + ": ") == 0);
+  // An RLE scanline cut short (found by fuzz_image: stb read zeros as runs of 0, for ever).
+  const std::string rle = test::writeFile(dir + "/rle-cut.hdr", std::string("#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 4 +X 8\n"
+                                                                            "\x02\x02\x00\x08\x88\x19\x88\x80", 53));
+  const std::string e = errorOf([&] { readImage(rle); });
+  CHECK(e.find(rle + ": ") == 0);
+  CHECK(e.find("truncated") != std::string::npos);
 }

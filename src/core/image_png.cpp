@@ -224,8 +224,10 @@ class HdrDecoder final : public Decoder {
     header_.channels = 3;
   }
 
-  // stb_image reads zeros past the end of a flat (non-RLE) file instead of failing: the reader
-  // below notes a read that found nothing, i.e. the decoder wanted bytes the file lacks.
+  // stb_image reads zeros past the end of a file instead of failing, and its RLE loop takes a
+  // zero as a run of length 0 and never ends (a cut 8x4 file hung). Past the end the reader
+  // serves 0xFF instead (a run of 127: too long, or progress) and notes that the decoder
+  // wanted bytes the file lacks, which is then an error.
   struct Reader {
     std::FILE* f = nullptr;
     std::string prefix;  // the canonical header, served before the file's pixel data
@@ -239,10 +241,11 @@ class HdrDecoder final : public Decoder {
         std::memcpy(data, r->prefix.data() + r->served, got);
         r->served += got;
       }
-      if (got < size_t(size)) {
-        const size_t more = std::fread(data + got, 1, size_t(size) - got, r->f);
-        if (more == 0 && got == 0) r->wantedMore = true;
-        got += more;
+      if (got < size_t(size)) got += std::fread(data + got, 1, size_t(size) - got, r->f);
+      if (got == 0 && size > 0) {  // a read that found nothing (a short one is stb reading ahead)
+        std::memset(data, 0xFF, size_t(size));
+        r->wantedMore = true;
+        got = size_t(size);
       }
       return int(got);
     }
