@@ -22,8 +22,8 @@ inline FrameVerdict judgeFrame(const Image& gpu, const Image& cpu, const RenderJ
   PixelMask background = object;
   for (uint8_t& on : background.on) on = !on;
   FrameVerdict v;
-  v.object = diffImages(gpu, cpu, {.mask = &object});
-  v.background = diffImages(gpu, cpu, {.mask = &background});
+  v.object = diffImages(gpu, cpu, DiffOptions{&object, std::nullopt});
+  v.background = diffImages(gpu, cpu, DiffOptions{&background, std::nullopt});
   v.objectVerdict = tol.accepts(v.object);
   v.backgroundVerdict = backgroundTolerance().accepts(v.background);
   return v;

@@ -95,7 +95,10 @@ TEST_CASE("lights saved into the config: read back the same - other lines kept")
     std::ifstream in(path);
     std::string text((std::istreambuf_iterator<char>(in)), {});
     const std::string from = "\"../media/world/city.exr\"";
-    text.replace(text.find(from), from.size(), "\"" + test::mediaPath("world/city.exr") + "\"");
+    std::string quoted = "\"";
+    quoted += test::mediaPath("world/city.exr");
+    quoted += '"';
+    text.replace(text.find(from), from.size(), quoted);
     std::ofstream(path) << text;
   }
   const LabConfig before = loadConfig(path, {}, registryCatalog());

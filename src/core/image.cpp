@@ -122,8 +122,10 @@ static void writeAtomically(const std::string& path, const std::function<void(co
   limits::checkOutputFile(path);  // a device, FIFO or link is never replaced
   // Unique per process and call: concurrent writers of one path never share a temporary.
   static std::atomic<unsigned> counter{0};
-  fs::path tmp = target.parent_path() / ("." + target.stem().string() + ".partial." + std::to_string(getpid()) + "." +
-                                         std::to_string(counter++) + target.extension().string());
+  std::string name = ".";
+  name += target.stem().string();
+  name += ".partial." + std::to_string(getpid()) + "." + std::to_string(counter++) + target.extension().string();
+  fs::path tmp = target.parent_path() / name;
   try {
     encode(tmp.string());
   } catch (...) {

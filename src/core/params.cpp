@@ -19,24 +19,35 @@ const char* paramTypeName(ParamType t) {
   return "?";
 }
 
+namespace {
+// Every field named: the ones a kind does not use stay empty (choices, sweep).
+ParamSpec make(std::string n, ParamType t, ParamValue d, double lo, double hi, std::string u, std::string h,
+               std::vector<std::string> choices = {}) {
+  ParamSpec p;
+  p.name = std::move(n), p.type = t, p.def = d, p.min = lo, p.max = hi, p.unit = std::move(u), p.help = std::move(h);
+  p.choices = std::move(choices);
+  return p;
+}
+}  // namespace
+
 ParamSpec ParamSpec::real(std::string n, float d, double lo, double hi, std::string u, std::string h) {
-  return {std::move(n), ParamType::Float, d, lo, hi, std::move(u), std::move(h)};
+  return make(std::move(n), ParamType::Float, d, lo, hi, std::move(u), std::move(h));
 }
 ParamSpec ParamSpec::integer(std::string n, int d, int lo, int hi, std::string u, std::string h) {
-  return {std::move(n), ParamType::Int, d, double(lo), double(hi), std::move(u), std::move(h)};
+  return make(std::move(n), ParamType::Int, d, double(lo), double(hi), std::move(u), std::move(h));
 }
 ParamSpec ParamSpec::flag(std::string n, bool d, std::string h) {
-  return {std::move(n), ParamType::Bool, d, 0, 1, "", std::move(h)};
+  return make(std::move(n), ParamType::Bool, d, 0, 1, "", std::move(h));
 }
 ParamSpec ParamSpec::color(std::string n, glm::vec3 d, double lo, double hi, std::string u, std::string h) {
-  return {std::move(n), ParamType::Color, d, lo, hi, std::move(u), std::move(h)};
+  return make(std::move(n), ParamType::Color, d, lo, hi, std::move(u), std::move(h));
 }
 ParamSpec ParamSpec::direction(std::string n, glm::vec3 d, std::string h) {
-  return {std::move(n), ParamType::Direction, d, 0, 0, "", std::move(h)};
+  return make(std::move(n), ParamType::Direction, d, 0, 0, "", std::move(h));
 }
 ParamSpec ParamSpec::choice(std::string n, std::vector<std::string> options, int d, std::string h) {
   const double hi = double(options.size()) - 1;
-  return {std::move(n), ParamType::Choice, d, 0, hi, "", std::move(h), std::move(options)};
+  return make(std::move(n), ParamType::Choice, d, 0, hi, "", std::move(h), std::move(options));
 }
 int ParamSpec::choiceIndex(const std::string& option) const {
   for (size_t i = 0; i < choices.size(); ++i)

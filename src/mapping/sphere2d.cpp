@@ -232,7 +232,7 @@ static void discTexel(int i, int j, int n, double& x0, double& x1, double& y0, d
   y1 = 1.0 - 2.0 * j / n;
 }
 
-double paraboloidTexelSolidAngle(int i, int j, int w, int h) {
+double paraboloidTexelSolidAngle(int i, int j, int /*w: both halves are h x h*/, int h) {
   const int n = h;
   double x0, x1, y0, y1;
   discTexel(i % n, j, n, x0, x1, y0, y1);

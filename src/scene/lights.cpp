@@ -130,9 +130,9 @@ std::string checkLight(const Light& L) {
 std::vector<Light> defaultLightRig() {
   // Keep in step with the [[lights]] of config/default.toml (tests/test_lights.cpp checks).
   return {
-      {LightKind::Sphere, {1.6f, 1.4f, 1.2f}, {0, 1, 0}, 0.35f, glm::vec3(1.0f, 0.9f, 0.75f) * 10.0f},
-      {LightKind::Sphere, {-1.5f, -0.7f, 0.5f}, {0, 1, 0}, 0.4f, glm::vec3(0.6f, 0.75f, 1.0f) * 6.0f},
-      {LightKind::Disc, {0.0f, 2.2f, 0.3f}, {0, -1, 0}, 0.5f, glm::vec3(1.0f) * 4.0f},
+      {.kind = LightKind::Sphere, .position = {1.6f, 1.4f, 1.2f}, .direction = {0, 1, 0}, .radius = 0.35f, .emission = glm::vec3(1.0f, 0.9f, 0.75f) * 10.0f},
+      {.kind = LightKind::Sphere, .position = {-1.5f, -0.7f, 0.5f}, .direction = {0, 1, 0}, .radius = 0.4f, .emission = glm::vec3(0.6f, 0.75f, 1.0f) * 6.0f},
+      {.kind = LightKind::Disc, .position = {0.0f, 2.2f, 0.3f}, .direction = {0, -1, 0}, .radius = 0.5f, .emission = glm::vec3(1.0f) * 4.0f},
   };
 }
 

@@ -69,7 +69,7 @@ const LightKindSpec& disc() {
       .params = {LightParam::point("position", &Light::position, "its centre"),
                  LightParam::direction("normal", &Light::direction, "the lit side's normal"),
                  LightParam::length("radius", &Light::radius, 0, 1e3, "its radius")},
-      .example = {LightKind::Disc, {0.0f, 2.0f, 0.5f}, {0, -1, 0}, 0.4f, glm::vec3(4.0f)},
+      .example = {.kind = LightKind::Disc, .position = {0.0f, 2.0f, 0.5f}, .direction = {0, -1, 0}, .radius = 0.4f, .emission = glm::vec3(4.0f)},
       .glsl = "scene/lights/disc.glsl",
       .glslPrefix = "disc",
       .centreIrradiance = discCentreIrradiance,

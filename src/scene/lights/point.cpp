@@ -36,7 +36,7 @@ const LightKindSpec& point() {
       .summary = "a point: intensity I in every direction, E = I/d^2 cos(theta)",
       .strength = {"intensity", "W/sr", "I, the same in every direction"},
       .params = {LightParam::point("position", &Light::position, "where it is")},
-      .example = {LightKind::Point, {1.2f, 1.6f, 1.2f}, {0, 1, 0}, 0.0f, glm::vec3(4.0f)},
+      .example = {.kind = LightKind::Point, .position = {1.2f, 1.6f, 1.2f}, .direction = {0, 1, 0}, .radius = 0.0f, .emission = glm::vec3(4.0f)},
       .glsl = "scene/lights/point.glsl",
       .glslPrefix = "point",
       .centreIrradiance = pointCentreIrradiance,

@@ -95,7 +95,7 @@ const LightKindSpec& sphere() {
       .strength = {"radiance", "W/(m^2 sr)", "L, constant over the surface"},
       .params = {LightParam::point("position", &Light::position, "its centre"),
                  LightParam::length("radius", &Light::radius, 0, 1e3, "its radius")},
-      .example = {LightKind::Sphere, {1.5f, 1.5f, 1.0f}, {0, 1, 0}, 0.3f, glm::vec3(8.0f)},
+      .example = {.kind = LightKind::Sphere, .position = {1.5f, 1.5f, 1.0f}, .direction = {0, 1, 0}, .radius = 0.3f, .emission = glm::vec3(8.0f)},
       .glsl = "scene/lights/sphere.glsl",
       .glslPrefix = "sphere",
       .centreIrradiance = sphereCentreIrradiance,
