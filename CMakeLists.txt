@@ -14,7 +14,7 @@ add_compile_options(-Wall -Wextra)
 # position-independent code; no interposition keeps calls within a library as direct as in -fPIE.
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 add_compile_options(-fno-semantic-interposition)
-# AddressSanitizer + UBSan over everything, tests included (README "Sanitizers"):
+# AddressSanitizer + UBSan over everything, tests included (docs/testing.md, "Sanitizers"):
 #   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSHADELAB_SANITIZE=ON
 option(SHADELAB_SANITIZE "build with -fsanitize=address,undefined" OFF)
 if(SHADELAB_SANITIZE)
@@ -22,7 +22,7 @@ if(SHADELAB_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# The classroom app in a browser tab (README "Web"): configured with emcmake, it builds the core,
+# The classroom app in a browser tab (docs/app.md, "The web page"): configured with emcmake, it builds the core,
 # GL, technique and app libraries below with emscripten and the page in app/web; the native-only
 # dependencies are replaced there by the browser's (app/web/deps.cmake).
 option(SHADELAB_WEB "build the WebGL 2 page with emscripten (emcmake cmake ...)" OFF)

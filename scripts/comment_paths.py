@@ -94,7 +94,7 @@ def stale(root):
         for n, c in comments(f, text):
             for m in PATH.finditer(c):
                 p = m.group(1).rstrip(".")
-                if any(ch in p for ch in "<>*") or "..." in p or p in GENERATED or re.search(r"(^|/)[A-Z_]+/", p):
+                if any(ch in p for ch in "<>*") or "..." in p or p in GENERATED or re.search(r"(^|/)[A-Z_]+/", p) or re.match(r"[a-z]/", p):
                     continue
                 if p.startswith(("build/", "out/", "build-web/", "/")) or "{" in c[max(0, m.start() - 1):m.start()]:
                     continue  # outputs of a run, not sources

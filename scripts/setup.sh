@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages shadelab needs, only those missing (idempotent; run as root).
 # Each package's reason is in README.md ("Dependencies").
-#   bash scripts/setup.sh --web   also the browser build's (README "Web"): emscripten, headless
+#   bash scripts/setup.sh --web   also the browser build's (docs/app.md, "The web page"): emscripten, headless
 #                                 Chromium, and Dear ImGui's sources (Debian's imgui source package)
 set -euo pipefail
 web=0

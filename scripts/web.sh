@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The classroom app in a browser tab (README "Web"): builds the page with emscripten into
+# The classroom app in a browser tab (docs/app.md, "The web page"): builds the page with emscripten into
 # build-web/site and serves it on localhost. Needs `bash scripts/setup.sh --web` (as root) once.
 #   bash scripts/web.sh [--build-only] [PORT]
 set -euo pipefail

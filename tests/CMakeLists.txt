@@ -61,7 +61,7 @@ add_test(NAME layers-selftest COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scrip
 # Every file a comment names exists (scripts/comment_paths.py), and the check can fail.
 add_test(NAME comment-paths COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/comment_paths.py ${CMAKE_SOURCE_DIR})
 add_test(NAME comment-paths-selftest COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/comment_paths.py --selftest)
-# The browser build (app/web, README "Web") in headless Chromium: every technique's read-back
+# The browser build (app/web, docs/app.md, "The web page") in headless Chromium: every technique's read-back
 # against `shadelab render`, and a shader 1% off caught. SKIPPED, saying why, where emscripten or
 # chromium-headless-shell is missing (scripts/setup.sh --web) or the page is not built.
 set(SHADELAB_WEB_SITE ${CMAKE_SOURCE_DIR}/build-web/site CACHE PATH "the built page the web test opens")

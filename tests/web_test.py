@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The browser build (app/web) in headless Chromium against `shadelab render`.
 
-The page (build-web/site, README "Web") runs in test mode: every technique of the registry in
+The page (build-web/site, docs/app.md, "The web page") runs in test mode: every technique of the registry in
 turn, each technique's float read-back (its RGBA32F target, read exactly) POSTed here. Each is
 diffed over the object's pixels with the native render of the same config (shadelab-web-tool
 diff, the lab's error module). Then the proof it can fail: the page with its frame shader 1% too

@@ -1,4 +1,4 @@
-# The page (README "Web"): index.html + .js + .wasm, and index.data with glsl/, config/ and the
+# The page (docs/app.md, "The web page"): index.html + .js + .wasm, and index.data with glsl/, config/ and the
 # shipped maps packed as half floats (core/image_packed.cpp) by the native shadelab-web-tool.
 set(SHADELAB_WEB_TOOL ${CMAKE_SOURCE_DIR}/build/shadelab-web-tool CACHE FILEPATH
     "the native build's shadelab-web-tool, which packs the maps")

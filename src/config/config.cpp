@@ -349,7 +349,7 @@ LabConfig loadConfig(const std::string& path, const std::vector<std::string>& ov
     if (double(c.output.width) * c.output.height > double(limits::kMaxOutputPixels))
       fail(*t->get(t->get("height") ? "height" : "width"), "output.width x output.height",
            "= " + std::to_string(c.output.width) + "x" + std::to_string(c.output.height) + " is over the limit of " +
-               std::to_string(limits::kMaxOutputPixels) + " pixels (4096x4096, or 8192x2048; README \"Limits\")");
+               std::to_string(limits::kMaxOutputPixels) + " pixels (4096x4096, or 8192x2048; docs/usage.md \"Limits\")");
     if (auto n = t->get("exposure")) c.output.exposure = float(numberIn(*n, "output.exposure", -30, 30, "EV"));
     if (auto n = t->get("tonemap")) {
       try { c.output.tonemap = parseToneMap(stringOf(*n, "output.tonemap")); }

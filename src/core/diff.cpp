@@ -17,7 +17,7 @@ namespace {
 
 bool finite(glm::dvec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
-// The one set of formulas (README "Error figures"), over samples i in [0, n) with use(i).
+// The one set of formulas (docs/measuring.md, "Error figures"), over samples i in [0, n) with use(i).
 template <class A, class B, class Use>
 DiffStats stats(size_t n, A a, B b, Use use) {
   DiffStats d;

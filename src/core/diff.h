@@ -1,6 +1,6 @@
 // The lab's one error module: the figures `compare`, `bench`, `advise`, the app, `maps`,
 // `prefilter --check` and every benchmark print, and the false-colour error map. The formulas
-// (README, "Error figures") are written here once.
+// (docs/measuring.md, "Error figures") are written here once.
 //
 // Figures are statistics over a set of samples: the pixels of a mask (the pixels where the
 // object is: render/job.h surfaceMask()), every pixel of a frame, or a list of values (texels,

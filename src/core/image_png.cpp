@@ -2,7 +2,7 @@
 // is wrong), and Radiance HDR through stb_image (Debian's libstb), which libpng and OpenEXR do
 // not read.
 //
-// A PNG's samples become linear values by its colour chunks (README "Images"):
+// A PNG's samples become linear values by its colour chunks (docs/usage.md, "Images read"):
 //  - sRGB, or an iCCP profile that is sRGB (one libpng knows, or named "sRGB..."): the sRGB
 //    transfer function is undone (IEC 61966-2-1);
 //  - else gAMA g: linear = stored^(1/g), the PNG specification's meaning (g = 1/2.2: a 2.2

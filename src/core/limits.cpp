@@ -30,7 +30,7 @@ void checkImageSize(const std::string& path, long long w, long long h, long long
   if (w > kMaxImageSide || h > kMaxImageSide || w * h > kMaxImagePixels || w * h * channels > kMaxImageValues)
     throw Error(path + ": declares " + dims + ", larger than the limit for an input image (at most " +
                 std::to_string(kMaxImageSide) + " per side, " + std::to_string(kMaxImagePixels) + " pixels, " +
-                std::to_string(kMaxImageValues) + " values; README \"Limits\")");
+                std::to_string(kMaxImageValues) + " values; docs/usage.md \"Limits\")");
 }
 
 void checkOutputSize(const std::string& what, long long w, long long h) {

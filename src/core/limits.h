@@ -1,7 +1,7 @@
 // The lab's stated input limits and the one validation layer every source goes through: the
 // config, `--set`, flags and files. Sizes and counts are checked before anything is allocated;
 // vectors and numbers must be finite and in range; each failure is one Error line naming the
-// file or key. README "Limits" lists the same numbers.
+// file or key. docs/usage.md "Limits" lists the same numbers.
 #pragma once
 #include <cstdint>
 #include <string>

@@ -58,7 +58,7 @@ int runShBench(const ShBenchOptions& o);
 // texels with and without the cross-face filter; each level's settings, time against error.
 struct GlossyBenchOptions {
   int size = 256, levels = 8, samples = 200, runs = 3;
-  double maxError = 0.005;  // the budget the level table marks its choice for (README's example)
+  double maxError = 0.005;  // the budget the level table marks its choice for (the level table's default)
   std::string env = mediaFile("world/city.exr"), json;
 };
 int runGlossyBench(const GlossyBenchOptions& o);
@@ -74,7 +74,7 @@ struct StartupBenchOptions {
 };
 int runStartupBench(const StartupBenchOptions& o);
 
-// Peak memory of the largest renders within the limits (README "Limits": a 4096 x 4096 frame of
+// Peak memory of the largest renders within the limits (docs/usage.md "Limits": a 4096 x 4096 frame of
 // an 8192 x 4096 environment) on each backend, of `compare` at that size, of `render -t all`
 // against one technique at a smaller size, of `bench` at its largest frame and of `prefilter`
 // at its largest chain, each a fresh process, against the stated budget
