@@ -137,6 +137,12 @@ def includes(root, rel):
     return out
 
 
+def clock(seconds):
+    """1m05s, 42s."""
+    s = int(round(seconds))
+    return "%dm%02ds" % (s // 60, s % 60) if s >= 60 else "%ds" % s
+
+
 def mutant_id(path, before, after):
     return "%s | %s | %s" % (path, before, after)
 
@@ -211,7 +217,8 @@ def main():
     t0 = time.time()
     try:
         mutated_files = set()
-        for t in chosen:
+        spent = {"baselines": 0.0, "mutants": 0.0}
+        for index, t in enumerate(chosen, 1):
             rel = t["glsl"][len("glsl/"):] if t["glsl"].startswith("glsl/") else t["glsl"]
             targets = [rel]
             if a.includes:  # the files its shader includes (each once, under the first technique)
@@ -219,6 +226,7 @@ def main():
             targets = [x for x in targets if x not in mutated_files]
             mutated_files.update(targets)
             base, secs, out = run_test(tests_bin, t["name"], glsl, a.backends, a.timeout * 3)
+            spent["baselines"] += secs
             if base != "pass":
                 print("%-22s baseline %s: skipped\n%s" % (t["name"], base, out[-2000:]))
                 results.append({"technique": t["name"], "baseline": base})
@@ -240,6 +248,7 @@ def main():
                     with open(path, "w") as f:
                         f.write(mutated)
                     verdict, secs, out = run_test(tests_bin, t["name"], glsl, a.backends, a.timeout)
+                    spent["mutants"] += secs
                     with open(path, "w") as f:
                         f.write(original)
                     mid = mutant_id(shown, before, after)
@@ -258,16 +267,20 @@ def main():
             m = [x for x in row["mutants"] if x["status"] != "invalid"]
             caught = sum(x["status"] in ("caught", "timeout") for x in m)
             eq = sum(x["status"] == "equivalent" for x in m)
-            print("%-22s caught %d / %d made (%d equivalent, %d survived, %d did not compile)" % (
-                t["name"], caught, len(m), eq, len(m) - caught - eq, len(row["mutants"]) - len(m)), flush=True)
+            # Technique i of n, elapsed, and the time left if the rest cost what these did on average.
+            took = time.time() - t0
+            print("%-22s caught %d / %d made (%d equivalent, %d survived, %d did not compile)  [%d/%d, %s, ~%s left]" % (
+                t["name"], caught, len(m), eq, len(m) - caught - eq, len(row["mutants"]) - len(m), index, len(chosen),
+                clock(took), clock(took / index * (len(chosen) - index))), flush=True)
             results.append(row)
     finally:
         shutil.rmtree(work, ignore_errors=True)
 
     caught = totals["caught"] + totals["timeout"]
-    print("\nmutants: %d made, %d caught, %d equivalent (listed in %s), %d survived; %d did not compile; %.0f s"
+    print("\nmutants: %d made, %d caught, %d equivalent (listed in %s), %d survived; %d did not compile; %s"
+          " (baselines %s, mutants %s)"
           % (totals["made"], caught, totals["equivalent"], os.path.relpath(a.equivalent, ROOT), totals["survived"],
-             totals["invalid"], time.time() - t0))
+             totals["invalid"], clock(time.time() - t0), clock(spent["baselines"]), clock(spent["mutants"])))
     for r in results:
         for x in r.get("mutants", []):
             if x["status"] == "survived":

@@ -147,18 +147,14 @@ std::string csvCell(const json& v) {
   return v.dump();
 }
 
-// "[#####.....] 12/40 sh-irradiance  ETA 1m05s" on a terminal; nothing otherwise.
+// The sweep's cases on the progress line (core/progress.h): an updating line on a terminal, a
+// line per case otherwise, and where the time went at the end.
 struct Progress {
-  bool tty = isatty(2);
-  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+  ProgressLine line{"bench", 0};
   void operator()(size_t done, size_t total, const std::string& what) {
-    if (!tty) return;
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const int eta = int(done ? s / done * (total - done) : 0);
-    const int fill = int(30.0 * done / std::max<size_t>(total, 1));
-    std::fprintf(stderr, "\r[%s%s] %zu/%zu %-24.24s ETA %dm%02ds", std::string(fill, '#').c_str(),
-                 std::string(30 - fill, '.').c_str(), done, total, what.c_str(), eta / 60, eta % 60);
-    if (done == total) std::fprintf(stderr, "\n");
+    line.setTotal(total);
+    line.step(what);
+    if (done == total) line.finish();
   }
 };
 
@@ -208,6 +204,7 @@ int runBench(const BenchFlags& f) {
   for (const char* file : {"bench.json", "bench.csv", "index.html"}) set.checkTarget(file);
   const fs::path stage = set.stagingFolder();
   Progress progress;
+  o.progressLine = &progress.line;
   json images = json::array();
   const std::map<std::string, std::string> label = envLabels(o.envs);
   auto rows = report::runSweep(c, o, std::ref(progress), [&](const report::Measurement& m, const report::CaseImages& im) {
@@ -461,6 +458,7 @@ int runAdvise(const AdviseFlags& f) {
     for (const Technique& t : techniques())
       if (kindMatches(f.kind, t.family)) o.techniques.push_back(t.name);
     Progress progress;
+    o.progressLine = &progress.line;
     rows = report::runSweep(c, o, std::ref(progress), nullptr);
     for (report::Measurement& m : rows) m.env = envStem;
   }

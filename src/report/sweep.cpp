@@ -4,6 +4,7 @@
 #include <chrono>
 #include <map>
 #include <memory>
+#include <optional>
 #include <type_traits>
 #include <variant>
 
@@ -101,6 +102,21 @@ std::vector<size_t> paretoFront(const std::vector<Measurement>& rows, bool byMem
   return front;
 }
 
+namespace {
+// Times a part of the sweep into the progress line's summary ("references 2m10s (48%)").
+struct Part {
+  ProgressLine* line;
+  const char* name;
+  double t0 = wallMs();
+  Part(ProgressLine* l, const char* n) : line(l), name(n) {}
+  Part(const Part&) = delete;
+  Part& operator=(const Part&) = delete;
+  ~Part() {
+    if (line) line->spend(name, (wallMs() - t0) / 1000.0);
+  }
+};
+}  // namespace
+
 std::vector<Measurement> runSweep(const LabConfig& c, const SweepOptions& o,
                                   const std::function<void(size_t, size_t, const std::string&)>& progress,
                                   const std::function<void(const Measurement&, const CaseImages&)>& onDefaultCase) {
@@ -111,10 +127,13 @@ std::vector<Measurement> runSweep(const LabConfig& c, const SweepOptions& o,
     for (const std::string& n : o.techniques) ts.push_back(&findTechnique(n));
   // Every environment is read (and refused) before anything is measured.
   std::vector<Environment> envs;
-  for (const std::string& e : o.envs) {
-    EnvironmentSettings s = c.environment;  // rotation, exposure and band limit of the config
-    s.file = e;
-    envs.push_back(loadEnvironment(s));
+  {
+    Part loading(o.progressLine, "environments");
+    for (const std::string& e : o.envs) {
+      EnvironmentSettings s = c.environment;  // rotation, exposure and band limit of the config
+      s.file = e;
+      envs.push_back(loadEnvironment(s));
+    }
   }
   std::vector<std::unique_ptr<GlRenderer>> gls;
   for (const std::string& b : o.backends) gls.push_back(std::make_unique<GlRenderer>(b));
@@ -134,7 +153,10 @@ std::vector<Measurement> runSweep(const LabConfig& c, const SweepOptions& o,
       // Representation parameters leave the reference alone: one per technique and env, unless a
       // swept parameter changes what is approximated (then one per such case).
       bool baseCached = false;
-      const CachedReference baseRef = referenceFor(job, [&] { return precomputeFor(job); }, o.cacheDir, baseCached);
+      const CachedReference baseRef = [&] {
+        Part p(o.progressLine, "references");
+        return referenceFor(job, [&] { return precomputeFor(job); }, o.cacheDir, baseCached);
+      }();
       bool baseTimed = false;
       for (const SweepCase& sc : sweepCases(*t, c.params.at(t->name))) {
         Measurement m;
@@ -149,15 +171,20 @@ std::vector<Measurement> runSweep(const LabConfig& c, const SweepOptions& o,
         double t0 = wallMs();
         const Precomputed pre = precomputeFor(job);
         m.precomputeMs = wallMs() - t0;
+        if (o.progressLine) o.progressLine->spend("precomputes", m.precomputeMs / 1000.0);
         m.bytes = pre.bytes() + (t->readsEnvironmentMap ? env.map.bytes() : 0);
         CachedReference ownRef;
         bool ownCached = false;
-        if (sc.changesReference) ownRef = referenceFor(job, [&] { return pre; }, o.cacheDir, ownCached);
+        if (sc.changesReference) {
+          Part p(o.progressLine, "references");
+          ownRef = referenceFor(job, [&] { return pre; }, o.cacheDir, ownCached);
+        }
         const CachedReference& ref = sc.changesReference ? ownRef : baseRef;
         m.referenceCached = sc.changesReference ? ownCached : baseCached;
         if (sc.changesReference || !baseTimed) m.referenceMs = m.referenceCached ? 0 : ref.renderMs;
         baseTimed = baseTimed || !sc.changesReference;
         Image shown;
+        std::optional<Part> frames(std::in_place, o.progressLine, "GL frames");
         for (size_t b = 0; b < gls.size(); ++b) {
           gls[b]->prepare(job, pre);
           gls[b]->draw();  // warm-up (and the image we measure)
@@ -165,9 +192,11 @@ std::vector<Measurement> runSweep(const LabConfig& c, const SweepOptions& o,
           const double ms = medianMs(o.frames, [&] { gls[b]->draw(); });
           (o.backends[b] == "egl" ? m.frameMsEgl : m.frameMsOsmesa) = ms;
         }
+        frames.reset();
         t0 = wallMs();
         Image cpu = renderCpu(job, pre);
         m.cpuMs = wallMs() - t0;
+        if (o.progressLine) o.progressLine->spend("CPU twins", m.cpuMs / 1000.0);
         if (shown.empty()) shown = std::move(cpu);
         else m.twinVerdict = t->toleranceFor(job.params).accepts(diffImages(shown, cpu, DiffOptions{&mask, std::nullopt})).name();
         const DiffStats d = diffImages(shown, ref.reference, DiffOptions{&mask, display});

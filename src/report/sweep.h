@@ -2,6 +2,8 @@
 // measured the same way (src/report/sweep.cpp). It reads the registry, so a technique added
 // later appears without code here.
 #pragma once
+
+#include "core/progress.h"
 #include <functional>
 #include <string>
 #include <vector>
@@ -62,6 +64,7 @@ struct SweepOptions {
   int frames = 5;                 // timed GL frames per case (after one warm-up)
   bool images = true;             // keep the default case's images for the report
   std::string cacheDir;           // converged references kept here between runs ("" : none)
+  ProgressLine* progressLine = nullptr;  // where the time went (references, frames, ...), when given
 };
 
 struct CaseImages {

@@ -1,0 +1,84 @@
+#include "core/progress.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace shadelab {
+
+ProgressLine::ProgressLine(std::string task, size_t total) : ProgressLine(std::move(task), total, isatty(STDERR_FILENO) == 1) {}
+
+ProgressLine::ProgressLine(std::string task, size_t total, bool tty)
+    : task_(std::move(task)), total_(total), tty_(tty), start_(std::chrono::steady_clock::now()) {}
+
+// A run that ends in an error prints no summary: its error is the one line that matters.
+ProgressLine::~ProgressLine() {
+  if (lineOpen_ && !finished_) std::fprintf(stderr, "\n");
+}
+
+double ProgressLine::elapsedSeconds() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+std::string ProgressLine::duration(double s) {
+  char b[32];
+  if (!(s >= 0.0)) s = 0.0;
+  if (s < 10.0) std::snprintf(b, sizeof b, "%.1fs", s);
+  else if (s < 60.0) std::snprintf(b, sizeof b, "%ds", int(std::lround(s)));
+  else if (s < 3600.0) std::snprintf(b, sizeof b, "%dm%02ds", int(s) / 60, int(s) % 60);
+  else std::snprintf(b, sizeof b, "%dh%02dm", int(s) / 3600, int(s) / 60 % 60);
+  return b;
+}
+
+void ProgressLine::step(const std::string& what) {
+  ++done_;
+  const double s = elapsedSeconds();
+  // The estimate assumes the cases left cost what the cases done did on average.
+  const std::string left = done_ < total_ ? ", ~" + duration(s / double(done_) * double(total_ - done_)) + " left" : "";
+  char line[256];
+  std::snprintf(line, sizeof line, "%s %zu/%zu %-28.28s %s%s", task_.c_str(), done_, total_, what.c_str(),
+                duration(s).c_str(), left.c_str());
+  if (tty_) {
+    std::fprintf(stderr, "\r%-100.100s", line);
+    lineOpen_ = true;
+  } else {
+    std::fprintf(stderr, "%s\n", line);
+  }
+  std::fflush(stderr);
+}
+
+void ProgressLine::spend(const std::string& part, double seconds) {
+  for (auto& p : parts_)
+    if (p.first == part) {
+      p.second += seconds;
+      return;
+    }
+  parts_.emplace_back(part, seconds);
+}
+
+std::string ProgressLine::summary() const {
+  const double total = elapsedSeconds();
+  std::string out = task_ + ": " + std::to_string(done_) + (done_ == 1 ? " case" : " cases") + " in " + duration(total);
+  std::vector<std::pair<std::string, double>> parts = parts_;
+  std::stable_sort(parts.begin(), parts.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
+  const char* sep = ": ";
+  for (const auto& [name, s] : parts) {
+    char pct[16];
+    std::snprintf(pct, sizeof pct, " (%d%%)", total > 0 ? int(std::lround(100.0 * s / total)) : 0);
+    out += sep + name + " " + duration(s) + pct;
+    sep = ", ";
+  }
+  return out;
+}
+
+void ProgressLine::finish() {
+  if (finished_) return;
+  finished_ = true;
+  if (lineOpen_) std::fprintf(stderr, "\n");
+  if (done_ > 0) std::fprintf(stderr, "%s\n", summary().c_str());
+  std::fflush(stderr);
+}
+
+}  // namespace shadelab

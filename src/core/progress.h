@@ -1,0 +1,62 @@
+// A long run's progress on stderr, so that no command is silent for minutes: one updating line on
+// a terminal ("bench  12/137  sh-irradiance  1m05s, ~3m20s left"), a plain line per case
+// otherwise (a log or CI keeps every step), and at the end a summary of where the time went
+// ("137 cases in 4m31s: references 2m10s, frames 1m02s, ...").
+#pragma once
+
+#include <chrono>
+#include <cstddef>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace shadelab {
+
+class ProgressLine {
+ public:
+  // tty: an updating line (true) or a line per case (false); by default whether stderr is a terminal.
+  ProgressLine(std::string task, size_t total);
+  ProgressLine(std::string task, size_t total, bool tty);
+  ProgressLine(const ProgressLine&) = delete;
+  ProgressLine& operator=(const ProgressLine&) = delete;
+
+  void setTotal(size_t total) { total_ = total; }
+  // One case done; `what` names it.
+  void step(const std::string& what);
+  // Seconds spent on a part of the work ("references", "frames"), summed for the summary.
+  void spend(const std::string& part, double seconds);
+  // Times a scope into a part: auto t = progress.time("references");
+  class Timer {
+   public:
+    Timer(ProgressLine& p, const char* part) : p_(p), part_(part), start_(std::chrono::steady_clock::now()) {}
+    Timer(const Timer&) = delete;
+    Timer& operator=(const Timer&) = delete;
+    ~Timer() { p_.spend(part_, std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count()); }
+
+   private:
+    ProgressLine& p_;
+    const char* part_;
+    std::chrono::steady_clock::time_point start_;
+  };
+  Timer time(const char* part) { return Timer(*this, part); }
+
+  // "137 cases in 4m31s: references 2m10s (48%), ..." (parts largest first).
+  std::string summary() const;
+  // Ends the updating line and prints the summary (once). Without it (a run ended by an error)
+  // the destructor only ends the line.
+  void finish();
+  ~ProgressLine();
+
+  double elapsedSeconds() const;
+  // "1m05s", "2.4s", "1h02m".
+  static std::string duration(double seconds);
+
+ private:
+  std::string task_;
+  size_t total_ = 0, done_ = 0;
+  bool tty_ = false, finished_ = false, lineOpen_ = false;
+  std::chrono::steady_clock::time_point start_;
+  std::vector<std::pair<std::string, double>> parts_;
+};
+
+}  // namespace shadelab

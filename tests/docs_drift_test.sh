@@ -1,0 +1,26 @@
+#!/bin/bash
+# The generated documents match what the code prints: docs/techniques.md is `shadelab list
+# --markdown` (the registry and the light kinds), docs/cli.md every subcommand's --help. A row,
+# parameter, range or flag changed in the code and not in the file fails here, with the command
+# that regenerates it. Usage: docs_drift_test.sh SHADELAB SOURCE_DIR
+set -u
+bin=$1 src=$2 rc=0
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+"$bin" list --markdown > "$tmp/techniques.md" || { echo "FAIL: shadelab list --markdown exited $?"; exit 1; }
+if ! diff -u "$src/docs/techniques.md" "$tmp/techniques.md" > "$tmp/d1"; then
+  head -40 "$tmp/d1"
+  echo "FAIL: docs/techniques.md differs from the registry: build/shadelab list --markdown > docs/techniques.md"
+  rc=1
+fi
+bash "$src/scripts/cli_doc.sh" "$bin" > "$tmp/cli.md" || { echo "FAIL: scripts/cli_doc.sh exited $?"; exit 1; }
+if ! diff -u "$src/docs/cli.md" "$tmp/cli.md" > "$tmp/d2"; then
+  head -40 "$tmp/d2"
+  echo "FAIL: docs/cli.md differs from the flags: bash scripts/cli_doc.sh build/shadelab > docs/cli.md"
+  rc=1
+fi
+# The check can fail: a changed line is caught.
+sed '0,/^| `/s/^| `/| `x/' "$src/docs/techniques.md" > "$tmp/broken.md"
+if diff -q "$tmp/broken.md" "$tmp/techniques.md" > /dev/null; then echo "FAIL: a changed row went unseen"; rc=1; fi
+[ $rc = 0 ] && echo "PASS: docs/techniques.md and docs/cli.md are what the code prints"
+exit $rc
