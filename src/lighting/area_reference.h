@@ -1,0 +1,32 @@
+// The reference for a sharp BRDF lobe under any light kind: the integral of f over the part of
+// a light seen from p above the horizon, in polar coordinates about the lobe's peak, so that a
+// lobe far narrower than the light (GGX at roughness 0.05: alpha = 0.0025) is resolved where a
+// quadrature laid over the light misses it. Used by the ggx technique's reference and by any
+// technique that shades GGX from area lights (ltc, representative-point). Not a technique.
+//
+// Method: scene/lights/polar.h's quadrature about the mirror direction, graded from the lobe's
+// width; the diffuse part is each kind's own integrate. Own error: quality 1 against 4
+// (tests/test_area_reference.cpp).
+#pragma once
+#include <glm/glm.hpp>
+#include <span>
+
+#include "scene/lights.h"
+
+namespace shadelab {
+
+// The GGX specular (ggx.h: D V F, alpha = roughness^2) times n.omega integrated over L's visible
+// part, per unit emission, about the mirror direction of v. n, v unit, v above the horizon.
+glm::dvec3 ggxSpecularFromLight(const Light& L, glm::dvec3 p, glm::dvec3 n, glm::dvec3 v, glm::dvec3 f0,
+                                double roughness, int quality);
+
+// Lambert diffuse + GGX specular: f = albedo/pi + D V F.
+struct GgxMaterial {
+  glm::dvec3 albedo, f0;
+  double roughness;
+};
+// The exact radiance from the lights: sum_k emission_k (albedo/pi E_k + the specular integral).
+glm::dvec3 ggxUnderLightsReference(std::span<const Light> lights, glm::dvec3 p, glm::dvec3 n, glm::dvec3 v,
+                                   const GgxMaterial& m, int quality);
+
+}  // namespace shadelab

@@ -1,0 +1,180 @@
+// Polar quadrature about a direction over any drawn light's visible part (polar.h).
+#include "scene/lights/polar.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "core/conventions.h"
+
+namespace shadelab {
+namespace {
+using conv::kPiD;
+
+// Nodes per radial piece, azimuths, and marching steps per azimuth, at quality 1.
+constexpr int kRadialNodes = 12, kMarchSteps = 24, kBisections = 34;
+// Adaptive azimuths: each piece's Gauss-Kronrod error estimate, relative to the whole, at quality 1
+// (quality q asks for 1/q^2 of it); above the float drawn shape's noise (~1e-7). Pieces stop at
+// 1/1024 of the range.
+constexpr double kAzimuthTolerance = 1e-5;
+
+glm::dvec3 perpendicularTo(glm::dvec3 a) {
+  const glm::dvec3 h = std::abs(a.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
+  return glm::normalize(glm::cross(a, h));
+}
+
+double angleBetween(glm::dvec3 a, glm::dvec3 b) { return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b)); }
+
+// Whether direction w from p reaches L's lit side above the horizon of n (its drawn shape, at
+// unit emission, so that a one-sided light's back, drawn black, does not count).
+struct Visibility {
+  const LightKindSpec& spec;
+  Light unit;
+  glm::vec3 origin;
+  glm::dvec3 n;
+  bool operator()(glm::dvec3 w) const {
+    if (!(glm::dot(n, w) > 0.0)) return false;
+    float t;
+    glm::vec3 radiance;
+    return spec.intersect(unit, origin, glm::vec3(w), t, radiance) && radiance.x > 0.0f;
+  }
+};
+}  // namespace
+
+glm::dvec3 integrateAbout(const Light& L, glm::dvec3 p, glm::dvec3 n, glm::dvec3 axis, double width, int quality,
+                               LightIntegrand f, const void* ctx) {
+  const LightKindSpec& spec = lightKindSpec(L.kind);
+  const int q = std::max(quality, 1);
+  if (!spec.intersect) return spec.integrate(L, p, n, GaussLegendre(kReferenceOrder * q), f, ctx);  // a delta light
+  Light unit = L;
+  unit.emission = glm::vec3(1.0f);
+  const Visibility visible{spec, unit, glm::vec3(p), n};
+
+  const glm::dvec3 r = glm::dot(n, axis) > 1e-9 ? glm::normalize(axis) : n;
+  const glm::dvec3 e1 = perpendicularTo(r), e2 = glm::cross(r, e1);
+  width = std::clamp(width, 1e-9, kPiD);
+
+  // The light's bounding sphere (its centre, plus its radius and farthest vertex) as a cone seen from p.
+  const glm::dvec3 c(L.position);
+  double R = L.radius;
+  for (const glm::vec3& v : L.vertices) R = std::max(R, double(L.radius) + glm::length(glm::dvec3(v) - c));
+  const glm::dvec3 toC = c - p;
+  const double d = glm::length(toC);
+  double rhoLo = 0.0, rhoHi = kPiD, phiMid = 0.0, phiHalf = kPiD;
+  bool periodic = true;
+  if (d > R * (1.0 + 1e-9)) {
+    const double beta = std::asin(R / d), gamma = angleBetween(r, toC / d);
+    rhoLo = std::max(gamma - beta, 0.0);
+    rhoHi = std::min(gamma + beta, kPiD);
+    if (gamma > beta && gamma + beta < kPiD) {  // r outside the cone: only its azimuths
+      periodic = false;
+      const glm::dvec3 a = toC / d;
+      phiMid = std::atan2(glm::dot(a, e2), glm::dot(a, e1));
+      phiHalf = std::asin(std::min(std::sin(beta) / std::sin(gamma), 1.0));
+    }
+  }
+
+  const GaussLegendre radial(kRadialNodes * q);
+  const int steps = kMarchSteps * q;
+  // The integral along one azimuth: the visible interval of rho, then the graded pieces.
+  const auto alongAzimuth = [&](double phi) {
+    const glm::dvec3 e = std::cos(phi) * e1 + std::sin(phi) * e2;
+    const auto at = [&](double rho) { return std::cos(rho) * r + std::sin(rho) * e; };
+    // The horizon along this great circle: n.w = A cos(rho) + B sin(rho) > 0 for rho < atan2(A, -B).
+    const double hi = std::min(rhoHi, std::atan2(glm::dot(n, r), -glm::dot(n, e)));
+    glm::dvec3 ray(0.0);
+    if (!(hi > rhoLo)) return ray;
+    // March for the first and last sample inside, then bisect each end. Beside the steps, the
+    // point of this great circle nearest the light's centre: inside whenever a sphere's chord is
+    // not empty, so that a chord thinner than a step near a tangent azimuth is not lost.
+    std::vector<double> at0;
+    for (int i = 0; i <= steps; ++i) at0.push_back(rhoLo + (hi - rhoLo) * i / steps);
+    if (d > 0.0) {
+      const double nearest = std::atan2(glm::dot(toC, e), glm::dot(toC, r));
+      if (nearest > rhoLo && nearest < hi) at0.insert(std::upper_bound(at0.begin(), at0.end(), nearest), nearest);
+    }
+    int first = -1, last = -1;
+    for (int i = 0; i < int(at0.size()); ++i) {
+      if (visible(at(at0[size_t(i)]))) {
+        if (first < 0) first = i;
+        last = i;
+      }
+    }
+    if (first < 0) return ray;  // no sample inside: a sliver thinner than a step (its share shrinks with quality)
+    const auto edge = [&](double in, double out) {
+      for (int k = 0; k < kBisections; ++k) {
+        const double mid = 0.5 * (in + out);
+        (visible(at(mid)) ? in : out) = mid;
+      }
+      return 0.5 * (in + out);
+    };
+    const double rho0 = first == 0 ? rhoLo : edge(at0[size_t(first)], at0[size_t(first - 1)]);
+    const double rho1 = last + 1 == int(at0.size()) ? hi : edge(at0[size_t(last)], at0[size_t(last + 1)]);
+    // Radial pieces graded from r: [0, w], [w, 2w], [2w, 4w], ... cut to [rho0, rho1].
+    double a = rho0;
+    for (double cut = width; a < rho1; cut *= 2.0) {
+      if (cut <= a) continue;
+      const double b = std::min(cut, rho1), half = 0.5 * (b - a), mid = 0.5 * (b + a);
+      for (size_t i = 0; i < radial.x.size(); ++i) {
+        const double rho = mid + half * radial.x[i];
+        ray += f(at(rho), ctx) * (std::sin(rho) * half * radial.w[i]);
+      }
+      a = b;
+    }
+    return ray;
+  };
+  // Azimuths: adaptive Gauss-Kronrod (7, 15), so that the kinks of the visible interval's ends
+  // (a polygon's corners, where the horizon cuts the light, a lobe near the light's edge) are
+  // resolved; an interval is accepted when G7 and K15 agree to tol of the whole.
+  struct Piece {
+    double lo, hi;
+    glm::dvec3 k15;
+    double err;
+  };
+  const auto kronrod = [&](double lo, double hi) {
+    static constexpr double xk[8] = {0.991455371120812639, 0.949107912342758525, 0.864864423359769073,
+                                     0.741531185599394440, 0.586087235467691130, 0.405845151377397167,
+                                     0.207784955007898468, 0.0};
+    static constexpr double wk[8] = {0.022935322010529225, 0.063092092629978553, 0.104790010322250184,
+                                     0.140653259715525919, 0.169004726639267903, 0.190350578064785410,
+                                     0.204432940075298892, 0.209482141084727828};
+    static constexpr double wg[4] = {0.129484966168869693, 0.279705391489276668, 0.381830050505118945,
+                                     0.417959183673469388};  // at xk[1], xk[3], xk[5], xk[7]
+    const double half = 0.5 * (hi - lo), mid = 0.5 * (hi + lo);
+    glm::dvec3 k(0.0), g(0.0);
+    for (int i = 0; i < 8; ++i) {
+      const glm::dvec3 y = i == 7 ? alongAzimuth(mid) : alongAzimuth(mid - half * xk[i]) + alongAzimuth(mid + half * xk[i]);
+      k += wk[i] * y;
+      if (i % 2 == 1) g += wg[i / 2] * y;
+    }
+    const glm::dvec3 diff = (k - g) * half;
+    return Piece{lo, hi, k * half, std::max({std::abs(diff.x), std::abs(diff.y), std::abs(diff.z)})};
+  };
+  const double phiLo = periodic ? 0.0 : phiMid - phiHalf, phiHi = periodic ? 2.0 * kPiD : phiMid + phiHalf;
+  const int initial = periodic ? 8 : 4;
+  std::vector<Piece> todo, done;
+  glm::dvec3 estimate(0.0);
+  for (int i = 0; i < initial; ++i) {
+    todo.push_back(kronrod(phiLo + (phiHi - phiLo) * i / initial, phiLo + (phiHi - phiLo) * (i + 1) / initial));
+    estimate += todo.back().k15;
+  }
+  const double scale = std::max({std::abs(estimate.x), std::abs(estimate.y), std::abs(estimate.z)});
+  const double tol = kAzimuthTolerance / double(q * q) * scale, range = phiHi - phiLo;
+  while (!todo.empty()) {
+    const Piece piece = todo.back();
+    todo.pop_back();
+    const double len = piece.hi - piece.lo;
+    if (piece.err <= tol * len / range || len < range / 1024.0) {
+      done.push_back(piece);
+      continue;
+    }
+    const double mid = 0.5 * (piece.lo + piece.hi);
+    todo.push_back(kronrod(piece.lo, mid));
+    todo.push_back(kronrod(mid, piece.hi));
+  }
+  glm::dvec3 total(0.0);
+  for (const Piece& piece : done) total += piece.k15;
+  return total;
+}
+
+}  // namespace shadelab
