@@ -103,6 +103,7 @@ constexpr Slip kSlips[] = {
     {"sh-basis", "vec3(normal.z, normal.x, normal.y)", "normal", "SH axes not mapped"},
     {"matcap", "0.5 - 0.5 * dot(n, y)", "0.5 + 0.5 * dot(n, y)", "image rows upside down"},
     {"constant-ambient", "PI * la", "la", "radiance for irradiance"},
+    {"ggx", "alphaFromRoughness(u_roughness)", "u_roughness", "roughness used as alpha"},
 };
 
 std::string realisticBug(const Technique& t, std::string text) {

@@ -42,6 +42,7 @@ SHADELAB_TECHNIQUE(glossy_cube)
 SHADELAB_TECHNIQUE(glossy_map)
 SHADELAB_TECHNIQUE(sh_basis)
 SHADELAB_TECHNIQUE(matcap)
+SHADELAB_TECHNIQUE(ggx)
 #undef SHADELAB_TECHNIQUE
 namespace twin::sh_basis {
 CpuShader valueTwin(const ShadeInputs&);
@@ -573,6 +574,24 @@ const std::vector<Technique>& techniques() {
        .cpu = t::irradiance_octahedral::cpuTwin,
        .tolerance = kTexturedTolerance,
        .reference = t::irradiance_octahedral::reference},
+      {.name = "ggx",
+       .family = "lighting",
+       .question = kBrdfLightsQuestion,
+       .summary = "Lambert + GGX specular (height-correlated Smith, Schlick) under the scene's lights (each at its centre), plus ambient",
+       .formula = t::ggx::kFormula,
+       .quantity = Quantity::Radiance,
+       .params = {P::color("albedo", {0.5f, 0.5f, 0.5f}, 0, 1, "", "diffuse reflectance rho"),
+                  P::color("specular", {0.04f, 0.04f, 0.04f}, 0, 1, "", "F0, the specular reflectance at normal incidence (Schlick)"),
+                  // Swept for the chart "BRDFs under area lights": the point-light error grows as the lobe sharpens.
+                  P::real("roughness", 0.3f, 0.05, 1, "", "r, perceptual roughness (alpha = r^2; sharper when smaller)")
+                      .sweepingMaterial({0.05f, 0.1f, 0.5f, 1.0f}),
+                  P::color("ambient_reflectance", {0.5f, 0.5f, 0.5f}, 0, 1, "", "c_amb, the material's ambient colour"),
+                  P::color("ambient_radiance", {0.03f, 0.03f, 0.03f}, 0, 1e6, "W/(m^2 sr)", "L_A, the constant ambient radiance")},
+       .glsl = "lighting/ggx.glsl",
+       .cpu = t::ggx::cpuTwin,
+       .tolerance = kAnalyticTolerance,
+       .reference = t::ggx::reference,
+       .environment = EnvironmentUse::never()},
   };
   return table;
 }
