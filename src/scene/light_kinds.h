@@ -10,4 +10,5 @@
   X(Point, point)               \
   X(Directional, directional)   \
   X(Sphere, sphere)             \
-  X(Disc, disc)
+  X(Disc, disc)                 \
+  X(Tube, tube)

@@ -26,17 +26,19 @@ glm::dvec3 perpendicularTo(glm::dvec3 a) {
 double angleBetween(glm::dvec3 a, glm::dvec3 b) { return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b)); }
 
 // Whether direction w from p reaches L's lit side above the horizon of n (its drawn shape, at
-// unit emission, so that a one-sided light's back, drawn black, does not count).
+// unit emission, so that a one-sided light's back, drawn black, does not count). The ray starts
+// at the light's bounding sphere, start = p + s0 w with s0 = d - 1.5 R (no part of the light is
+// nearer), so that the float shape's quadratic does not cancel (r^2 against d^2) far from a small light.
 struct Visibility {
   const LightKindSpec& spec;
   Light unit;
-  glm::vec3 origin;
-  glm::dvec3 n;
+  glm::dvec3 p, n;
+  double s0;
   bool operator()(glm::dvec3 w) const {
     if (!(glm::dot(n, w) > 0.0)) return false;
     float t;
     glm::vec3 radiance;
-    return spec.intersect(unit, origin, glm::vec3(w), t, radiance) && radiance.x > 0.0f;
+    return spec.intersect(unit, glm::vec3(p + s0 * w), glm::vec3(w), t, radiance) && radiance.x > 0.0f;
   }
 };
 }  // namespace
@@ -48,8 +50,6 @@ glm::dvec3 integrateAbout(const Light& L, glm::dvec3 p, glm::dvec3 n, glm::dvec3
   if (!spec.intersect) return spec.integrate(L, p, n, GaussLegendre(kReferenceOrder * q), f, ctx);  // a delta light
   Light unit = L;
   unit.emission = glm::vec3(1.0f);
-  const Visibility visible{spec, unit, glm::vec3(p), n};
-
   const glm::dvec3 r = glm::dot(n, axis) > 1e-9 ? glm::normalize(axis) : n;
   const glm::dvec3 e1 = perpendicularTo(r), e2 = glm::cross(r, e1);
   width = std::clamp(width, 1e-9, kPiD);
@@ -60,6 +60,7 @@ glm::dvec3 integrateAbout(const Light& L, glm::dvec3 p, glm::dvec3 n, glm::dvec3
   for (const glm::vec3& v : L.vertices) R = std::max(R, double(L.radius) + glm::length(glm::dvec3(v) - c));
   const glm::dvec3 toC = c - p;
   const double d = glm::length(toC);
+  const Visibility visible{spec, unit, p, n, std::max(d - 1.5 * R, 0.0)};
   double rhoLo = 0.0, rhoHi = kPiD, phiMid = 0.0, phiHalf = kPiD;
   bool periodic = true;
   if (d > R * (1.0 + 1e-9)) {

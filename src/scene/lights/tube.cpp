@@ -1,0 +1,116 @@
+// A tube light (a capsule: the points within radius r of the segment between its ends) of
+// constant radiance L: the seed's view at its centre by its projected area, its drawn shape, and
+// the reference over its visible part (scene/lights/polar.h about its centre). No closed form.
+// GLSL twin: glsl/scene/lights/tube.glsl.
+#include <algorithm>
+#include <cmath>
+
+#include "core/conventions.h"
+#include "scene/lights/polar.h"
+
+namespace shadelab {
+
+namespace {
+// The unit axis and length of the segment (any unit axis when the ends meet: a sphere).
+glm::vec3 tubeAxis(const Light& L, float& length) {
+  const glm::vec3 ba = L.vertices.size() == 2 ? L.vertices[1] - L.vertices[0] : glm::vec3(0.0f);
+  length = glm::length(ba);
+  return length > 0.0f ? ba / length : glm::vec3(0, 1, 0);
+}
+}  // namespace
+
+// RTR 4th ed. §10.1's E_L = L Omega with the capsule's solid angle seen from afar, its projected
+// area over d^2: (pi r^2 + 2 r len sin psi) / d^2, psi between the axis and l; at most pi (a
+// surface facing a light that fills its hemisphere).
+glm::vec3 tubeCentreIrradiance(const Light& L, glm::vec3 p, glm::vec3 n, glm::vec3& l) {
+  float len;
+  const glm::vec3 u = tubeAxis(L, len);
+  const glm::vec3 toLight = L.position - p;
+  const float d2 = glm::dot(toLight, toLight);
+  l = d2 > 1e-20f ? toLight / std::sqrt(d2) : n;
+  const float area = conv::kPi * L.radius * L.radius + 2.0f * L.radius * len * glm::length(glm::cross(l, u));
+  return L.emission * (d2 > 0.0f ? std::min(area / d2, conv::kPi) : (area > 0.0f ? conv::kPi : 0.0f));
+}
+
+// The nearest of the body's and the caps' roots at t > 1e-4 (from inside, the exit).
+bool tubeIntersect(const Light& L, glm::vec3 ro, glm::vec3 rd, float& t, glm::vec3& radiance) {
+  radiance = L.emission;
+  t = 0.0f;
+  if (L.vertices.size() != 2 || !(L.radius > 0.0f)) return false;
+  float len;
+  const glm::vec3 u = tubeAxis(L, len), a = L.vertices[0];
+  const float r2 = L.radius * L.radius;
+  float best = -1.0f;
+  const auto take = [&](float root, bool onPiece) {
+    if (onPiece && root > 1e-4f && (best < 0.0f || root < best)) best = root;
+  };
+  // The body: |(ro + t rd - a) - ((ro + t rd - a).u) u|^2 = r^2 with 0 <= (.).u <= len.
+  const glm::vec3 oa = ro - a;
+  const float y0 = glm::dot(oa, u), yd = glm::dot(rd, u);
+  const glm::vec3 op = oa - y0 * u, dp = rd - yd * u;
+  const float A = glm::dot(dp, dp), B = glm::dot(op, dp), C = glm::dot(op, op) - r2;
+  if (A > 1e-12f && B * B - A * C >= 0.0f) {
+    const float s = std::sqrt(B * B - A * C);
+    for (float root : {(-B - s) / A, (-B + s) / A}) {
+      const float y = y0 + root * yd;
+      take(root, y >= 0.0f && y <= len);
+    }
+  }
+  // The caps: the half of the sphere at each end that lies beyond the segment.
+  for (int end = 0; end < 2; ++end) {
+    const glm::vec3 oc = ro - L.vertices[size_t(end)];
+    const float b = glm::dot(oc, rd), h = b * b - (glm::dot(oc, oc) - r2);
+    if (h < 0.0f) continue;
+    for (float root : {-b - std::sqrt(h), -b + std::sqrt(h)}) {
+      const float y = glm::dot(oc + root * rd, u);
+      take(root, end == 0 ? y <= 0.0f : y >= 0.0f);
+    }
+  }
+  t = best;
+  return best > 0.0f;
+}
+
+namespace {
+void tubeDerive(Light& L) {
+  if (L.vertices.size() != 2) return;
+  L.position = 0.5f * (L.vertices[0] + L.vertices[1]);
+  float len;
+  L.direction = tubeAxis(L, len);
+}
+
+// About the direction to its centre (or the normal, when that is below the horizon), graded
+// from its angular radius; the rule's size sets the quality (kReferenceOrder per piece at 1).
+glm::dvec3 tubeIntegrate(const Light& L, glm::dvec3 p, glm::dvec3 n, const GaussLegendre& rule, LightIntegrand f,
+                         const void* ctx) {
+  const glm::dvec3 toC = glm::dvec3(L.position) - p;
+  const double d = glm::length(toC);
+  const double reach = double(L.radius) + (L.vertices.size() == 2 ? 0.5 * glm::length(glm::dvec3(L.vertices[1] - L.vertices[0])) : 0.0);
+  const double width = d > reach ? std::asin(reach / d) : 0.5 * conv::kPiD;
+  const int quality = std::max(1, int(rule.x.size()) / kReferenceOrder);
+  return integrateAbout(L, p, n, d > 0.0 ? toC / d : n, width, quality, f, ctx);
+}
+}  // namespace
+
+namespace light_kinds {
+const LightKindSpec& tube() {
+  static const LightKindSpec k{
+      .kind = LightKind::Tube,
+      .name = "tube",
+      .summary = "a tube (capsule: a segment's points within its radius) of constant radiance L",
+      .strength = {"radiance", "W/(m^2 sr)", "L, constant over the surface"},
+      .params = {LightParam::points("ends", 2, 2, "the segment's two ends (equal ends: a sphere)"),
+                 LightParam::length("radius", &Light::radius, 0, 1e3, "its radius")},
+      .example = {LightKind::Tube, {0.0f, 1.8f, 0.8f}, {1, 0, 0}, 0.08f, glm::vec3(6.0f), {}, {},
+                  {{-0.6f, 1.8f, 0.8f}, {0.6f, 1.8f, 0.8f}}},
+      .glsl = "scene/lights/tube.glsl",
+      .glslPrefix = "tube",
+      .derive = tubeDerive,
+      .centreIrradiance = tubeCentreIrradiance,
+      .intersect = tubeIntersect,
+      .integrate = tubeIntegrate,
+  };
+  return k;
+}
+}  // namespace light_kinds
+
+}  // namespace shadelab
