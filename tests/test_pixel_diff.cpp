@@ -107,6 +107,7 @@ constexpr Slip kSlips[] = {
     {"l1-nonlinear", "(1.0 - a) * (p + 1.0) * pow(q, p)", "(1.0 - a) * pow(q, p)", "the lobe not normalised to its mean"},
     {"ambient-dice", "t >= 0.0 ? 2 * i : 2 * i + 1", "t >= 0.0 ? 2 * i + 1 : 2 * i", "each axis' two sides swapped"},
     {"spherical-gaussians", "(1.0 - exp(-2.0 * lambda))", "1.0", "the lobe's approximate integral 2 pi mu / lambda"},
+    {"ggx", "alphaFromRoughness(u_roughness)", "u_roughness", "roughness used as alpha"},
 };
 
 std::string realisticBug(const Technique& t, std::string text) {

@@ -12,4 +12,5 @@
   X(Sphere, sphere)             \
   X(Disc, disc)                 \
   X(Polygon, polygon)           \
-  X(Rect, rect)
+  X(Rect, rect)                 \
+  X(Tube, tube)
