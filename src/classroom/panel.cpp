@@ -157,7 +157,7 @@ void ViewApp::panelParameters() {
     for (const ParamSpec& p : t.params) {
       ParamValue v = values.all().at(p.name);
       ImGui::PushID(p.name.c_str());
-      if (paramControl(p, v)) values.set(p.name, v), state_.changed(true);
+      if (paramControl(p, v)) values.set(p.name, v), state_.changed(!p.shadingOnly);
       ImGui::PopID();
     }
     if (!t.params.empty() && ImGui::Button("defaults")) {

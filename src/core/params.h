@@ -32,6 +32,9 @@ struct ParamSpec {
   // Settings each sweep value needs besides itself (a parameter only one method reads: SH order
   // under method 1): every case of the sweep sets these too, and its label says so.
   std::vector<std::pair<std::string, ParamValue>> sweepWith;
+  // Only the shader and the twin read it, never the precompute: the app moves it (a slider along
+  // a prefiltered chain) without precomputing again.
+  bool shadingOnly = false;
   ParamSpec sweeping(std::vector<ParamValue> values) const {
     ParamSpec s = *this;
     s.sweep = std::move(values);
@@ -40,6 +43,11 @@ struct ParamSpec {
   ParamSpec sweepingWith(std::vector<ParamValue> values, std::string param, ParamValue value) const {
     ParamSpec s = sweeping(std::move(values));
     s.sweepWith.emplace_back(std::move(param), value);
+    return s;
+  }
+  ParamSpec shading() const {
+    ParamSpec s = *this;
+    s.shadingOnly = true;
     return s;
   }
   ParamSpec sweepingMaterial(std::vector<ParamValue> values) const {

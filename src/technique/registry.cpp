@@ -42,6 +42,7 @@ SHADELAB_TECHNIQUE(glossy_cube)
 SHADELAB_TECHNIQUE(glossy_map)
 SHADELAB_TECHNIQUE(sh_basis)
 SHADELAB_TECHNIQUE(matcap)
+SHADELAB_TECHNIQUE(ggx_split_sum)
 #undef SHADELAB_TECHNIQUE
 namespace twin::sh_basis {
 CpuShader valueTwin(const ShadeInputs&);
@@ -129,8 +130,8 @@ const std::vector<ParamSpec> kHemisphereParams = {
 // Both glossy chains: the lobe (reflectance, exponent, its shape), and the chain's levels
 // (sizeHelp: what `size` is in that layout).
 std::vector<ParamSpec> glossyLobeParams() {
-  return {P::color("reflectance", {1, 1, 1}, 0, 1, "", "specular reflectance F0 per channel"),
-          P::real("exponent", 64, 1, 1e5, "", "lobe exponent e (Phong cos^e; Gauss sigma = 1/sqrt(e) rad); mip = 1 + 0.5 log2(e_1 / e)"),
+  return {P::color("reflectance", {1, 1, 1}, 0, 1, "", "specular reflectance F0 per channel").shading(),
+          P::real("exponent", 64, 1, 1e5, "", "lobe exponent e (Phong cos^e; Gauss sigma = 1/sqrt(e) rad); mip = 1 + 0.5 log2(e_1 / e)").shading(),
           P::choice("lobe", {"gauss", "phong"}, 1, "lobe of the chain and the reference")};
 }
 std::vector<ParamSpec> glossyChainParams(const char* sizeHelp) {
@@ -156,6 +157,8 @@ constexpr Question kSphereLightsQuestion{
     "rel_rmse"};
 constexpr Question kBrdfLightsQuestion{"brdf-lights", "BRDFs under area lights: the point-light error, by exponent",
                                        "display_rmse"};
+constexpr Question kSplitSumQuestion{"split-sum", "glossy environment light: where the split-sum's error comes from",
+                                     "rel_rmse"};
 
 }  // namespace
 
@@ -571,6 +574,29 @@ const std::vector<Technique>& techniques() {
        .cpu = t::irradiance_octahedral::cpuTwin,
        .tolerance = kTexturedTolerance,
        .reference = t::irradiance_octahedral::reference},
+      {.name = "ggx-split-sum",
+       .family = "glossy",
+       .question = kSplitSumQuestion,
+       .summary = "GGX environment light by the split sum (Karis 2013): a GGX chain and a DFG table, multiple scattering optional",
+       .formula = t::ggx_split_sum::kFormula,
+       .quantity = Quantity::Radiance,
+       .params = {P::real("roughness", 0.4f, 0.02, 1, "", "perceptual roughness r (alpha = r^2); moves along the chain: lod = L r or L r (2 - r)")
+                      .sweepingMaterial({0.1f, 0.7f}).shading(),
+                  P::color("f0", {0.95f, 0.93f, 0.88f}, 0, 1, "", "Schlick's F0 per channel (silver)").shading(),
+                  P::flag("multiscatter", true, "energy compensation for multiple scattering (Fdez-Aguera 2019), lit by the SH9 irradiance").shading(),
+                  P::choice("prefilter", {"importance", "exact"}, 0, "GGX importance sampling with filtered importance sampling (Krivanek & Colbert 2008, as cmgen), or the exact convolution over every texel of the base cube").sweeping({1}),
+                  P::integer("samples", 64, 1, 4096, "", "importance sampling: samples per texel").sweeping({16, 256}),
+                  P::choice("mip_mapping", {"linear", "quadratic"}, 1, "roughness to mip level: linear L r (glTF-IBL-Sampler) or quadratic L r (2 - r) (filament)").sweeping({0}).shading(),
+                  P::integer("size", 128, 8, 1024, "texels", "face side of level 0 (the mirror)").sweeping({64, 256}),
+                  P::integer("levels", 6, 2, 11, "", "levels of the chain, at most log2(size) + 1; level k holds roughness lod^-1(k)"),
+                  P::choice("dfg", {"table", "karis"}, 0, "the lab's DFG table, or Karis's analytic fit (2014, mobile)").sweeping({1}).shading(),
+                  P::integer("dfg_size", 32, 16, 128, "texels", "side of the DFG table (three.js 32, filament 128)").sweeping({16, 128}),
+                  P::choice("dfg_depth", {"8-bit", "half", "float"}, 1, "storage of the DFG table (glTF-IBL-Sampler 8-bit, filament and three.js half)").sweeping({0, 2})},
+       .precompute = t::ggx_split_sum::precompute,
+       .glsl = "glossy/ggx_split_sum.glsl",
+       .cpu = t::ggx_split_sum::cpuTwin,
+       .tolerance = kTexturedTolerance,  // a trilinear lookup in the chain, a bilinear one in the DFG table
+       .reference = t::ggx_split_sum::reference},
   };
   return table;
 }

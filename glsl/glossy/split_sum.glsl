@@ -1,0 +1,6 @@
+// The GGX chain's level for a roughness. C++ twin: glossy::lodForRoughness (src/glossy/split_sum.cpp).
+// Linear lod = L r (glTF-IBL-Sampler) or quadratic lod = L r (2 - r) (filament), L = levels - 1.
+float lodForRoughness(float roughness, int mapping, float maxLevel) {
+  float r = clamp(roughness, 0.0, 1.0);
+  return maxLevel * (mapping == 0 ? r : r * (2.0 - r));
+}

@@ -1,0 +1,30 @@
+// The split sum's DFG table (Karis 2013), computed by the lab: (A, B) of ggx::splitSumDfg over
+// n.v and the perceptual roughness, stored at the depth an engine ships it (8-bit as
+// glTF-IBL-Sampler, half floats as filament's 128^2 RG16F and three.js's 32^2, or float). Used by
+// the GGX split-sum technique and drawn by the dfg-table inspect technique (their twins look it up
+// the same way); checked against the quadrature by tests/test_split_sum.cpp.
+#pragma once
+#include <string>
+
+#include "core/texture.h"
+
+namespace shadelab::dfg {
+
+enum class Depth { Unorm8, Half, Float };
+const char* depthName(Depth d);
+// The value as a texture of that depth holds it: round(x 255) / 255 clamped to [0, 1] (RG8
+// UNORM), the nearest half float, or x.
+float quantize(float x, Depth d);
+// Bytes per texel of a two-channel texture of that depth (RG8, RG16F, RG32F).
+int bytesPerTexel(Depth d);
+
+// size x size texels; texel (i, j) holds (A, B, 0) at n.v = (i + 0.5) / size (u, columns) and
+// perceptual roughness (j + 0.5) / size (v, rows; alpha = roughness^2), quantised to `depth`;
+// ClampToEdge both ways, one level (a lookup is bilinear at level 0). `nodes`: the quadrature's
+// (ggx::splitSumDfg k).
+Texture2D table(int size, Depth depth, int nodes = 48);
+// The table's texture coordinate of (n.v, roughness): the value itself (texel centres at
+// (i + 0.5) / size), n.v clamped to [0, 1].
+glm::vec2 tableUv(float nv, float roughness);
+
+}  // namespace shadelab::dfg

@@ -1,0 +1,118 @@
+// GGX environment light by the split sum. GLSL twin: glsl/glossy/ggx_split_sum.glsl.
+#include <memory>
+
+#include "brdf/dfg.h"
+#include "brdf/ggx.h"
+#include "glossy/split_sum.h"
+#include "mapping/maps.h"
+#include "sh/sh.h"
+#include "technique/technique.h"
+
+namespace shadelab::twin::ggx_split_sum {
+
+// Karis 2013, "Real Shading in Unreal Engine 4"; multiple scattering: Fdez-Aguera 2019.
+extern const char* const kFormula =
+    "L = P(r, roughness) (F0 A + B) [+ FmsEms E(n) / pi], P = int L D (r.l) dl / int D (r.l) dl from the chain at "
+    "lod(roughness), (A, B) = DFG(n.v, roughness)";
+
+glossy::GgxChainSpec chainSpec(const ParamValues& p) {
+  glossy::GgxChainSpec s;
+  s.size = p.integer("size");
+  s.levels = p.integer("levels");
+  s.mip = p.integer("mip_mapping") == 0 ? glossy::RoughnessMip::Linear : glossy::RoughnessMip::Quadratic;
+  s.method = p.integer("prefilter") == 0 ? glossy::GgxPrefilter::Importance : glossy::GgxPrefilter::Exact;
+  s.samples = p.integer("samples");
+  return s;
+}
+
+dfg::Depth depthOf(const ParamValues& p) { return dfg::Depth(p.integer("dfg_depth")); }
+
+// The environment resampled into a mip-mapped cube of the base size, its GGX chain (split_sum.h),
+// the DFG table at its size and depth, and the order-3 SH irradiance (R&H 2001's matrix) that
+// lights the multiple-scattering term. None of it depends on roughness, F0 or the flags the
+// shader reads, so the roughness slider moves along the chain without precomputing again.
+Precomputed precompute(const Environment& env, const ParamValues& p) {
+  const glossy::GgxChainSpec s = chainSpec(p);
+  glossy::checkSpec(s);
+  CubeTexture box = [&] {
+    const mapping::MapImage src = mapping::viewMapImage(mapping::findMap("equirect"), env.map, env.path);
+    return CubeTexture::fromFaceList(mapping::resample(src, mapping::findMap("cube"), 6 * s.size, s.size), true);
+  }();
+  Precomputed out;
+  out.cubes["u_chain"] = glossy::prefilterGgx(box, s);
+  out.floats["u_chainMaxLevel"] = float(s.levels - 1);
+  out.textures["u_dfgTable"] = dfg::table(p.integer("dfg_size"), depthOf(p));
+  out.vec3Arrays["u_rhM"] = sh::rhMatrix(sh::project(env.map.levels[0], 3, glm::transpose(env.envFromWorld)));
+  return out;
+}
+
+glm::vec3 rhQuadratic(const std::vector<glm::vec3>& m, glm::vec3 d) {
+  const glm::vec4 n(d, 1.0f);
+  glm::vec3 e(0.0f);
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) e += (n[i] * n[j]) * m[i * 4 + j];
+  return e;
+}
+
+glm::vec2 splitSumDfgLookup(const Texture2D& table, bool analytic, float nv, float roughness) {
+  if (analytic) return ggx::karisDfgApprox(roughness, nv);
+  return glm::vec2(table.bilinear(0, dfg::tableUv(nv, roughness)));
+}
+
+struct Inputs {
+  const CubeTexture* chain;
+  const Texture2D* table;
+  const std::vector<glm::vec3>* rhM;
+  glm::mat3 envFromWorld;
+  float maxLevel;
+  glossy::RoughnessMip mip;
+  bool analytic;
+};
+
+glm::vec3 ggxSplitSum(const Inputs& in, const Surface& s, float roughness, glm::vec3 f0, bool multiscatter) {
+  const glm::vec3 r = glm::reflect(-s.view, s.normal);
+  const float nv = std::clamp(glm::dot(s.normal, s.view), 0.0f, 1.0f);
+  const glm::vec3 prefiltered = in.chain->sampleLod(in.envFromWorld * r, glossy::lodForRoughness(roughness, in.mip, in.maxLevel));
+  const glm::vec2 ab = splitSumDfgLookup(*in.table, in.analytic, nv, roughness);
+  glm::vec3 l = prefiltered * (f0 * ab.x + glm::vec3(ab.y));
+  if (multiscatter) {
+    const glm::vec3 e = glm::max(rhQuadratic(*in.rhM, sh::toShAxes(s.normal)), glm::vec3(0.0f));
+    l += ggx::multiscatterWeight(f0, ab.x, ab.y) * e / conv::kPi;
+  }
+  return l;
+}
+
+CpuShader cpuTwin(const ShadeInputs& in) {
+  const Inputs inputs{&in.pre.cube("u_chain"), &in.pre.texture("u_dfgTable"), &in.pre.vec3Array("u_rhM"), in.env.envFromWorld,
+                      in.pre.real("u_chainMaxLevel"), chainSpec(in.params).mip, in.params.integer("dfg") == 1};
+  const float roughness = in.params.real("roughness");
+  const glm::vec3 f0 = in.params.vec("f0");
+  const bool multiscatter = in.params.flag("multiscatter");
+  return [=](const Surface& s) { return ggxSplitSum(inputs, s, roughness, f0, multiscatter); };
+}
+
+// Not split: the per-pixel integral of L f_GGX (n.l) over every texel of the equirect source
+// (glossy::ggxFullIntegral; the texels under the lobe's peak cut finer where it is narrower than
+// 8 texels), with the multiple-scattering term FmsEms E / pi from the exact (A, B) at the pixel's
+// n.v and the exact irradiance (the model the technique approximates, without its table, chain or
+// SH). Quality q sums the bilinear source on a sqrt(q) x finer grid, its peak texels cut sqrt(q) x finer.
+CpuShader reference(const ShadeInputs& in) {
+  const int up = referenceUpsampling(in.referenceQuality);
+  auto field = std::make_shared<const glossy::TexelField>(glossy::TexelField::equirect(bilinearUpsample(in.env.map, up)));
+  const double alpha = ggx::alphaFromRoughness(double(in.params.real("roughness")));
+  const glm::dvec3 f0 = glm::dvec3(in.params.vec("f0"));
+  const bool multiscatter = in.params.flag("multiscatter");
+  const glm::dmat3 envFromWorld = glm::dmat3(in.env.envFromWorld);
+  return [=](const Surface& s) {
+    const glm::dvec3 n = glm::normalize(envFromWorld * glm::dvec3(s.normal)), v = glm::normalize(envFromWorld * glm::dvec3(s.view));
+    const glossy::FullIntegral full = glossy::ggxFullIntegral(*field, n, v, f0, alpha, up);
+    glm::dvec3 l = full.radiance;
+    if (multiscatter) {
+      const glm::dvec2 ab = ggx::splitSumDfg(std::clamp(glm::dot(n, v), 0.0, 1.0), alpha, 96);
+      l += ggx::multiscatterWeight(f0, ab.x, ab.y) * full.irradiance / conv::kPiD;
+    }
+    return glm::vec3(l);
+  };
+}
+
+}  // namespace shadelab::twin::ggx_split_sum

@@ -1,0 +1,104 @@
+// The GGX split sum's first factor (Karis 2013, "Real Shading in Unreal Engine 4"): the
+// environment convolved with the GGX lobe under the assumption n = v = r, stored as a cube chain
+// whose level k holds one roughness, and the per-pixel reference that does not split. No GL.
+//
+// Prefiltered radiance at r for roughness alpha: P(r) = int L(l) D(h) (r.l)+ dl / int D(h) (r.l)+ dl,
+// h = (r + l) / |r + l| (what importance sampling D with n = v = r estimates: its pdf over l is D / 4).
+#pragma once
+#include <vector>
+
+#include <cmath>
+
+#include "core/conventions.h"
+#include "core/cube_texture.h"
+#include "core/image.h"
+#include "glossy/prefilter.h"
+#include "mapping/cubemap.h"
+
+namespace shadelab::glossy {
+
+// Roughness <-> mip level of the chain, L = levels - 1: linear lod = L r (glTF-IBL-Sampler), or
+// quadratic lod = L r (2 - r) (filament: shaders' perceptualRoughnessToLod, cmgen's
+// lodToPerceptualRoughness is its inverse r = 1 - sqrt(1 - lod / L)). GLSL twin: glsl/glossy/split_sum.glsl.
+enum class RoughnessMip { Linear, Quadratic };
+float lodForRoughness(float roughness, RoughnessMip m, float maxLevel);
+double roughnessForLevel(int k, RoughnessMip m, int levels);
+
+// How the levels are made: by GGX importance sampling with filtered importance sampling (Krivanek &
+// Colbert 2008; as cmgen), or by the exact convolution over every texel of the base cube.
+enum class GgxPrefilter { Importance, Exact };
+struct GgxChainSpec {
+  int size = 128, levels = 6;
+  RoughnessMip mip = RoughnessMip::Quadratic;
+  GgxPrefilter method = GgxPrefilter::Importance;
+  int samples = 64;  // importance sampling: samples per texel
+};
+void checkSpec(const GgxChainSpec& s);  // throws Error when levels do not fit size
+// box: the environment resampled into a cube of the chain's size, mip-mapped (the importance
+// sampler reads its levels; the exact convolution sums its level 0). Level 0 is box's level 0
+// (roughness 0: the mirror).
+CubeTexture prefilterGgx(const CubeTexture& box, const GgxChainSpec& s);
+
+// P(r) by FIS from box's mip chain with `samples` Hammersley samples.
+glm::dvec3 ggxPrefilterSampled(const CubeTexture& box, glm::dvec3 r, double alpha, int samples);
+
+// A texel-constant source for the exact integrals: every texel's direction and radiance times
+// solid angle (float, as arrays).
+class TexelField {
+ public:
+  static TexelField equirect(const Image& map);
+  static TexelField cube(const CubeTexture& c, int level);
+  double texelAngle() const { return texelAngle_; }  // the largest texel's angular size, rad
+  size_t size() const { return dx.size(); }
+  std::vector<float> dx, dy, dz, lr, lg, lb, omega;  // direction; radiance x solid angle; solid angle
+  // Texel i cut into m x m sub-texels: f(direction, exact solid angle) at each one's centre.
+  template <class F>
+  void subdivide(size_t i, int m, F&& f) const {
+    if (equirect_) {
+      const int x = int(i % size_t(width_)), y = int(i / size_t(width_));
+      const double dPhi = 2.0 * conv::kPiD / (double(width_) * m), dTheta = conv::kPiD / (double(height_) * m);
+      for (int b = 0; b < m; ++b) {
+        const double t0 = (y * m + b) * dTheta, theta = t0 + 0.5 * dTheta, st = std::sin(theta), ct = std::cos(theta);
+        const double omega = (std::cos(t0) - std::cos(t0 + dTheta)) * dPhi;
+        for (int a = 0; a < m; ++a) {
+          const double phi = (x * m + a + 0.5) * dPhi - conv::kPiD;
+          f(glm::dvec3(st * std::sin(phi), ct, -st * std::cos(phi)), omega);
+        }
+      }
+      return;
+    }
+    const size_t nn = size_t(width_) * width_;
+    const int face = int(i / nn), j = int((i % nn) / width_), ii = int(i % size_t(width_)), fine = width_ * m;
+    for (int b = 0; b < m; ++b)
+      for (int a = 0; a < m; ++a)
+        f(texelDir(face, ii * m + a, j * m + b, fine), mapping::cubeTexelSolidAngle(ii * m + a, j * m + b, fine));
+  }
+
+ private:
+  bool equirect_ = false;
+  int width_ = 0, height_ = 0;
+  double texelAngle_ = 0;
+};
+
+// Exact integrals over a texel field (the source constant over each texel) of GGX kernels, for
+// one direction. Texels are summed at their centres where the kernel is smooth across a texel;
+// where it is not (alpha under 8 texel angles, the texels whose half vector is within 8 texel
+// angles of the axis), each such texel is cut into m x m sub-texels, m = ceil(4 q texel / alpha),
+// summed with their exact solid angles. q grows with quality.
+// P(r) (the prefilter: n = v = r):
+glm::dvec3 ggxPrefilterExact(const TexelField& src, glm::dvec3 r, double alpha, int q = 1);
+// The integral the split sum approximates, int L(l) f_GGX(v, l) (n.l) dl with Schlick's F0, and
+// the irradiance E = int L (n.l)+ dl (the multiple-scattering term's light), in double.
+struct FullIntegral {
+  glm::dvec3 radiance, irradiance;
+};
+FullIntegral ggxFullIntegral(const TexelField& src, glm::dvec3 n, glm::dvec3 v, glm::dvec3 f0, double alpha, int q = 1);
+
+// The seed's Phong exponent for a GGX alpha, to compare the chains at matched roughness: Walter
+// et al. 2007's Blinn-Phong exponent 2 / alpha^2 - 2 for D over the half vector, a quarter of it
+// for the lobe about the reflected direction (its angles are twice the half vector's):
+// e = 1 / (2 alpha^2) - 1/2. (GGX's tail is heavier than any Phong lobe's: the means of cos
+// differ; tests/test_split_sum.cpp.)
+double phongExponentForAlpha(double alpha);
+
+}  // namespace shadelab::glossy

@@ -1,0 +1,259 @@
+// The GGX split sum (src/brdf/dfg.h, src/glossy/split_sum.h, the ggx-split-sum technique): the
+// DFG quadrature against itself at more nodes and against an independent hemisphere quadrature,
+// the table's depths, the white furnace with and without multiple scattering, the prefilter and
+// the per-pixel reference against closed forms, and the Phong exponent matched to a roughness.
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "brdf/dfg.h"
+#include "brdf/ggx.h"
+#include "glossy/split_sum.h"
+#include "helpers.h"
+#include "mapping/equirect.h"
+#include "mapping/maps.h"
+#include "scene/lights.h"
+#include "technique/registry.h"
+
+using namespace shadelab;
+
+namespace {
+
+// L(d) = d + 2: the lobe-weighted mean of a linear function has a closed form.
+Image directionEnv(int h) {
+  Image img(2 * h, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < 2 * h; ++x)
+      img.at(x, y) = mapping::equirectUvToDir({(x + 0.5f) / (2 * h), (y + 0.5f) / h}) + glm::vec3(2.0f);
+  return img;
+}
+
+// The directional albedo int f (n.l) dl with F = 1 by Gauss-Legendre over l about the mirror
+// direction (split where GGX's peak sits), independent of ggx::splitSumDfg's half-vector rule.
+double albedoByQuadrature(double nv, double alpha, int nodes) {
+  const GaussLegendre rule(nodes);
+  const glm::dvec3 n(0, 0, 1), v(std::sqrt(1 - nv * nv), 0, nv);
+  const double th = -std::acos(nv);  // rotates the pole onto r = (-v.x, 0, v.z)
+  const double split = std::max(0.0, 1.0 - 40.0 * alpha * alpha);
+  double acc = 0.0;
+  for (auto [lo, hi] : {std::pair{-1.0, split}, std::pair{split, 1.0}})
+    for (int i = 0; i < nodes; ++i) {
+      const double c = 0.5 * (lo + hi) + 0.5 * (hi - lo) * rule.x[i], s = std::sqrt(std::max(1 - c * c, 0.0));
+      for (int j = 0; j < nodes; ++j) {
+        const double phi = conv::kPiD * (1.0 + rule.x[j]);
+        const glm::dvec3 local(s * std::cos(phi), s * std::sin(phi), c);
+        const glm::dvec3 l(std::cos(th) * local.x + std::sin(th) * local.z, local.y, -std::sin(th) * local.x + std::cos(th) * local.z);
+        if (l.z > 0) acc += ggx::ggxSpecular(n, v, l, glm::dvec3(1.0), alpha).x * l.z * 0.5 * (hi - lo) * rule.w[i] * conv::kPiD * rule.w[j];
+      }
+    }
+  return acc;
+}
+
+// The mean of r.l under the prefilter's kernel D(h) (r.l)+ dl (n = v = r). Over D's inverse
+// transform (u1, u2), D (n.h) dOmega_h = du1 du2 and dOmega_l = 4 (r.h) dOmega_h, so the kernel's
+// measure is 4 (r.l) du1 du2; u1 = 1 - t^2 puts the nodes where the lobe reaches the horizon.
+double prefilterMeanCosine(double alpha) {
+  const double a2 = alpha * alpha;
+  double num = 0.0, den = 0.0;
+  constexpr int kU = 1 << 18;
+  for (int i = 0; i < kU; ++i) {
+    const double t = (i + 0.5) / kU, u1 = 1.0 - t * t, c2 = (1.0 - u1) / (1.0 + (a2 - 1.0) * u1), rl = 2.0 * c2 - 1.0;
+    if (rl > 0.0) num += 2.0 * t * rl * rl, den += 2.0 * t * rl;
+  }
+  return num / den;
+}
+
+}  // namespace
+
+TEST_CASE("split sum: the DFG quadrature converges - 48 nodes against 512 - grazing included") {
+  double worstGrazing = 0, worst = 0;
+  for (double nv : {0.002, 0.005, 0.02, 0.1, 0.3, 0.6, 1.0})
+    for (double r : {0.02, 0.05, 0.1, 0.3, 0.6, 1.0}) {
+      const double a = r * r;
+      const glm::dvec2 fine = ggx::splitSumDfg(nv, a, 512), d = ggx::splitSumDfg(nv, a, 48) - fine;
+      const double e = std::max(std::abs(d.x), std::abs(d.y));
+      (nv < 0.01 ? worstGrazing : worst) = std::max(nv < 0.01 ? worstGrazing : worst, e);
+      CHECK(fine.x >= 0.0);
+      CHECK(fine.y >= 0.0);
+      CHECK(fine.x + fine.y <= 1.0 + 1e-6);  // single scattering loses energy, never gains it
+    }
+  MESSAGE("DFG at 48 nodes against 512: worst abs error " << worst << " (n.v >= 0.02), " << worstGrazing << " (n.v < 0.01)");
+  CHECK(worst < 3e-4);
+  CHECK(worstGrazing < 5e-4);
+}
+
+TEST_CASE("split sum: A + B is the directional albedo by an independent quadrature over l") {
+  for (double nv : {0.15, 0.5, 0.9})
+    for (double r : {0.2, 0.5, 1.0}) {
+      const glm::dvec2 ab = ggx::splitSumDfg(nv, r * r, 128);
+      const double q = albedoByQuadrature(nv, r * r, 300);
+      CAPTURE(nv);
+      CAPTURE(r);
+      CHECK(ab.x + ab.y == doctest::Approx(q).epsilon(2e-4));
+    }
+  // Smooth limits: a mirror keeps all the energy (A + B -> 1 as roughness -> 0), A -> F0 weight 1 at normal incidence.
+  const glm::dvec2 mirror = ggx::splitSumDfg(1.0, 1e-4);
+  CHECK(mirror.x == doctest::Approx(1.0).epsilon(1e-6));
+  CHECK(mirror.y == doctest::Approx(0.0).epsilon(1e-6));
+}
+
+TEST_CASE("split sum: the DFG table holds the quadrature at its texel centres - quantised to its depth") {
+  const Texture2D f = dfg::table(16, dfg::Depth::Float), h = dfg::table(16, dfg::Depth::Half), b = dfg::table(16, dfg::Depth::Unorm8);
+  double worst8 = 0, worstHalf = 0;
+  for (int j = 0; j < 16; ++j)
+    for (int i = 0; i < 16; ++i) {
+      const double nv = (i + 0.5) / 16, r = (j + 0.5) / 16;
+      const glm::dvec2 ab = ggx::splitSumDfg(nv, r * r);
+      const glm::vec3 tf = f.levels[0].at(i, j), th = h.levels[0].at(i, j), tb = b.levels[0].at(i, j);
+      CHECK(tf.x == float(ab.x));
+      CHECK(tf.y == float(ab.y));
+      // 8-bit: a multiple of 1/255, at most half a step off.
+      CHECK(std::abs(tb.x * 255 - std::round(tb.x * 255)) < 1e-4);
+      worst8 = std::max({worst8, std::abs(tb.x - ab.x), std::abs(tb.y - ab.y)});
+      worstHalf = std::max({worstHalf, std::abs(th.x - ab.x) / std::max(ab.x, 1e-3), std::abs(th.y - ab.y) / std::max(ab.y, 1e-3)});
+    }
+  CHECK(worst8 <= 0.5 / 255 + 1e-6);
+  CHECK(worst8 > 0.1 / 255);  // it does round
+  CHECK(worstHalf <= 1.0 / 2048 + 1e-6);
+  CHECK(test::errorOf([] { dfg::table(1, dfg::Depth::Float); }).find("DFG table") != std::string::npos);
+  // A lookup between texels is bilinear in the table's coordinates (n.v, roughness).
+  const glm::vec3 mid = f.bilinear(0, dfg::tableUv(1.0f / 16, 0.5f / 16));
+  CHECK(mid.x == doctest::Approx(0.5 * (f.levels[0].at(0, 0).x + f.levels[0].at(1, 0).x)).epsilon(1e-6));
+}
+
+TEST_CASE("split sum: Karis's analytic DFG holds the published constants - and how far it is from the lab's table") {
+  // By hand from Karis 2014's constants: r = 0.45 c0 + c1 = (0.55, 0.0301, 0.7826, -0.0301), a004 = 0.0310 at n.v = 1.
+  const glm::dvec2 k = glm::dvec2(ggx::karisDfgApprox(0.45, 1.0));
+  CHECK(k.x == doctest::Approx(0.7503).epsilon(1e-3));
+  CHECK(k.y == doctest::Approx(0.00215).epsilon(2e-2));
+  double worst = 0, mean = 0;
+  int count = 0;
+  for (double nv = 0.05; nv <= 1.0; nv += 0.1)
+    for (double r = 0.05; r <= 1.0; r += 0.1) {
+      const glm::dvec2 ab = ggx::splitSumDfg(nv, r * r), kk = glm::dvec2(ggx::karisDfgApprox(r, nv));
+      const double e = std::abs((ab.x + ab.y) - (kk.x + kk.y));
+      worst = std::max(worst, e), mean += e, ++count;
+    }
+  // It was fitted to UE4's table (separable Schlick-Smith G), not to the height-correlated Smith's.
+  MESSAGE("Karis 2014 against the lab's DFG, |E_ss difference|: worst " << worst << ", mean " << mean / count);
+  CHECK(mean / count > 1e-3);
+}
+
+TEST_CASE("split sum: white furnace - F0 = 1 on a white environment returns 1 with multiple scattering and E_ss without") {
+  const Technique& t = findTechnique("ggx-split-sum");
+  const Environment env = makeEnvironment(Image(64, 32, glm::vec3(1.0f)), 0, 0, "white");
+  ParamValues p(t.params);
+  p.set("size", 16);
+  p.set("levels", 5);
+  p.set("f0", glm::vec3(1.0f));
+  p.set("dfg_size", 32);
+  p.set("dfg_depth", 2);
+  const Precomputed pre = t.prepare(env, p);
+  std::string loss;
+  for (float r : {0.02f, 0.1f, 0.25f, 0.5f, 0.75f, 1.0f}) {
+    p.set("roughness", r);
+    for (float nv : {1.0f, 0.5f, 0.1f}) {
+      Surface s{};
+      s.normal = glm::vec3(0, 1, 0);
+      s.view = glm::vec3(std::sqrt(1 - nv * nv), nv, 0);
+      p.set("multiscatter", true);
+      const float with = t.cpu(ShadeInputs{p, pre, env})(s).y;
+      p.set("multiscatter", false);
+      const float without = t.cpu(ShadeInputs{p, pre, env})(s).y;
+      const glm::dvec2 ab = ggx::splitSumDfg(nv, double(r) * r);
+      CAPTURE(r);
+      CAPTURE(nv);
+      const glm::vec3 table = pre.texture("u_dfgTable").bilinear(0, dfg::tableUv(nv, r));
+      CHECK(with == doctest::Approx(1.0).epsilon(2e-4));
+      // Without: the table's E_ss (the chain of a white source is white).
+      CHECK(without == doctest::Approx(table.x + table.y).epsilon(1e-5));
+      if (r == 1.0f && nv == 1.0f) CHECK(without < 0.4);  // a rough surface seen head-on loses most
+      loss += std::to_string(1.0 - (ab.x + ab.y)).substr(0, 5) + (nv == 0.1f ? "\n" : " ");
+    }
+  }
+  MESSAGE("white furnace without multiple scattering, the loss 1 - E_ss by roughness (rows) at n.v = 1, 0.5, 0.1:\n" << loss);
+}
+
+TEST_CASE("split sum: the exact prefilter is the kernel's mean on L(d) = d + 2 - narrow lobes through the cut texels") {
+  const Image img = directionEnv(128);
+  const glossy::TexelField field = glossy::TexelField::equirect(img);
+  for (double r : {0.1, 0.4, 1.0}) {
+    const double alpha = r * r, m = prefilterMeanCosine(alpha);
+    for (glm::dvec3 d : {glm::dvec3(0, 1, 0), glm::normalize(glm::dvec3(1, -2, 0.5))}) {
+      const glm::dvec3 got = glossy::ggxPrefilterExact(field, d, alpha), want = m * d + glm::dvec3(2.0);
+      CAPTURE(r);
+      CHECK(glm::length(got - want) < 3e-3);
+    }
+  }
+  // A lobe far narrower than a texel (roughness 0.03, alpha 0.0009 against 0.025 rad texels) reads
+  // the texel it points into: the source is constant over each texel.
+  const glm::dvec3 centre = glm::dvec3(mapping::equirectUvToDir({(100 + 0.5f) / 256, (40 + 0.5f) / 128}));
+  CHECK(glm::length(glossy::ggxPrefilterExact(field, centre, 0.0009) - glm::dvec3(img.at(100, 40))) < 3e-3);
+  // A constant source returns itself exactly (the rule is normalised by its own kernel sum).
+  const Image white(64, 32, glm::vec3(0.3f));
+  const glossy::TexelField w = glossy::TexelField::equirect(white);
+  CHECK(glossy::ggxPrefilterExact(w, glm::normalize(glm::dvec3(1, 2, 3)), 0.0004).x == doctest::Approx(0.3).epsilon(1e-5));
+}
+
+TEST_CASE("split sum: the per-pixel reference integrates f cos on a white environment to E_ss - narrow and grazing") {
+  const Image white(512, 256, glm::vec3(1.0f));
+  const glossy::TexelField field = glossy::TexelField::equirect(white);
+  const glm::dvec3 n = glm::normalize(glm::dvec3(0.2, 1, -0.3));
+  glm::dvec3 t = glm::normalize(glm::cross(n, glm::dvec3(1, 0, 0)));
+  for (double r : {0.03, 0.1, 0.3, 0.7, 1.0})
+    for (double nv : {1.0, 0.5, 0.15, 0.05}) {
+      const glm::dvec3 v = nv * n + std::sqrt(1 - nv * nv) * t;
+      const glossy::FullIntegral full = glossy::ggxFullIntegral(field, n, v, glm::dvec3(1.0), r * r);
+      const glm::dvec2 ab = ggx::splitSumDfg(nv, r * r, 128);
+      CAPTURE(r);
+      CAPTURE(nv);
+      CHECK(full.radiance.x == doctest::Approx(ab.x + ab.y).epsilon(3e-3));
+      CHECK(full.irradiance.x == doctest::Approx(conv::kPiD).epsilon(1e-3));
+    }
+}
+
+TEST_CASE("split sum: importance sampling with FIS against the exact prefilter on city") {
+  const Image city = readImage(test::mediaPath("world/city.exr"));
+  const mapping::MapImage src = mapping::makeMapImage(mapping::findMap("equirect"), city, "city");
+  const CubeTexture box = CubeTexture::fromFaceList(mapping::resample(src, mapping::findMap("cube"), 6 * 32, 32), true);
+  const glossy::TexelField field = glossy::TexelField::cube(box, 0);
+  for (double r : {0.3, 0.7}) {
+    double se[2] = {0, 0}, sr = 0;
+    for (int q = 0; q < 64; ++q) {
+      const double z = 1.0 - 2.0 * (q + 0.5) / 64, a = 2.39996 * q, s = std::sqrt(1 - z * z);
+      const glm::dvec3 d(s * std::cos(a), z, s * std::sin(a));
+      const glm::dvec3 want = glossy::ggxPrefilterExact(field, d, r * r);
+      for (int k = 0; k < 2; ++k) {
+        const glm::dvec3 e = glossy::ggxPrefilterSampled(box, d, r * r, k == 0 ? 16 : 256) - want;
+        se[k] += glm::dot(e, e);
+      }
+      sr += glm::dot(want, want);
+    }
+    const double e16 = std::sqrt(se[0] / sr), e256 = std::sqrt(se[1] / sr);
+    MESSAGE("FIS against exact, roughness " << r << ": 16 samples " << e16 << ", 256 samples " << e256);
+    // FIS is biased (each sample reads a blurred level): measured 4.4% (0.3) and 4.7% (0.7) at 256
+    // samples on a 32^2 cube of city, under 0.5% at 16384.
+    CHECK(e256 < 0.06);
+    CHECK(e256 < e16 / 4);
+  }
+}
+
+TEST_CASE("split sum: the Phong exponent for a roughness - narrow lobes agree on the mean cosine up to GGX's tail") {
+  CHECK(glossy::phongExponentForAlpha(0.1) == doctest::Approx(49.5));
+  for (double r : {0.1, 0.2, 0.3}) {
+    const double a = r * r, e = glossy::phongExponentForAlpha(a);
+    const double phong = (e + 1) / (e + 2), ggxMean = prefilterMeanCosine(a);
+    CAPTURE(r);
+    // GGX's long tail pulls its mean cosine below the Phong lobe's of the same peak width.
+    CHECK(ggxMean < phong);
+    CHECK(1 - ggxMean < 12 * (1 - phong));
+  }
+}
+
+TEST_CASE("split sum: the roughness-to-mip mappings and their inverses at the levels") {
+  for (auto m : {glossy::RoughnessMip::Linear, glossy::RoughnessMip::Quadratic})
+    for (int k = 0; k < 6; ++k)
+      CHECK(glossy::lodForRoughness(float(glossy::roughnessForLevel(k, m, 6)), m, 5.0f) == doctest::Approx(k).epsilon(1e-5));
+  CHECK(glossy::lodForRoughness(0.5f, glossy::RoughnessMip::Linear, 5.0f) == doctest::Approx(2.5f));
+  CHECK(glossy::lodForRoughness(0.5f, glossy::RoughnessMip::Quadratic, 5.0f) == doctest::Approx(3.75f));
+}
