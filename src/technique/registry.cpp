@@ -43,6 +43,7 @@ SHADELAB_TECHNIQUE(glossy_map)
 SHADELAB_TECHNIQUE(sh_basis)
 SHADELAB_TECHNIQUE(matcap)
 SHADELAB_TECHNIQUE(ggx_split_sum)
+SHADELAB_TECHNIQUE(dfg_table)
 #undef SHADELAB_TECHNIQUE
 namespace twin::sh_basis {
 CpuShader valueTwin(const ShadeInputs&);
@@ -597,6 +598,21 @@ const std::vector<Technique>& techniques() {
        .cpu = t::ggx_split_sum::cpuTwin,
        .tolerance = kTexturedTolerance,  // a trilinear lookup in the chain, a bilinear one in the DFG table
        .reference = t::ggx_split_sum::reference},
+      {.name = "dfg-table",
+       .family = "inspect",
+       .summary = "The split sum's DFG table (A, B) at the pixel's n.v and a roughness, its sum, or its error from size and bit depth",
+       .formula = t::dfg_table::kFormula,
+       .quantity = Quantity::Radiance,
+       .params = {P::real("roughness", 0.5f, 0, 1, "", "perceptual roughness of the table's row shown").shading(),
+                  P::integer("size", 32, 16, 128, "texels", "side of the table").sweeping({16, 128}),
+                  P::choice("depth", {"8-bit", "half", "float"}, 0, "storage of the table"),
+                  P::choice("show", {"A and B", "albedo", "error"}, 0, "red A, green B | E_ss = A + B | table - exact, blue < 0 < red over +-error_scale").shading(),
+                  P::real("error_scale", 0.004f, 1e-5, 1, "", "show = error: the colour range (1/255 = 0.0039, an 8-bit step)").shading()},
+       .precompute = t::dfg_table::precompute,
+       .glsl = "inspect/dfg_table.glsl",
+       .cpu = t::dfg_table::cpuTwin,
+       .tolerance = kTableTolerance,  // bilinear lookups in smooth tables
+       .environment = EnvironmentUse::never()},
   };
   return table;
 }
