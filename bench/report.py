@@ -114,7 +114,53 @@ def chart(rows, cost, xlabel, title, metric, path):
     plt.close(fig)
 
 
+def split_sum_charts(out):
+    """OUT_DIR/split-sum.json (`shadelab bench split-sum --json`): per environment, each stage's rel RMSE
+    against the full integral over roughness, one panel per n.v. Returns [(title, png)]."""
+    path = os.path.join(out, "split-sum.json")
+    if not os.path.exists(path):
+        return []
+    with open(path) as f:
+        doc = json.load(f)
+    rows = [r for r in doc["rows"] if r["table"] == "split_sum"]
+    os.makedirs(os.path.join(out, "charts"), exist_ok=True)
+    made = []
+    for env in sorted({r["env"] for r in rows}):
+        sel = [r for r in rows if r["env"] == env]
+        nvs = sorted({r["nv"] for r in sel}, reverse=True)
+        cases = list(dict.fromkeys(r["case"] for r in sel))
+        fig, axes = plt.subplots(1, len(nvs), figsize=(4 * len(nvs), 4.6), sharey=True, squeeze=False)
+        for ax, nv in zip(axes[0], nvs):
+            for i, c in enumerate(cases):
+                pts = sorted((r["roughness"], max(r["rel_rmse"], FLOOR)) for r in sel if r["nv"] == nv and r["case"] == c)
+                ax.plot([p[0] for p in pts], [p[1] for p in pts], marker="o", ms=3, label=c,
+                        ls="-" if i < 4 else "--" if i < 9 else ":")
+            ref = sorted((r["roughness"], max(r["ref_rel_rmse"], FLOOR)) for r in sel if r["nv"] == nv and r["case"] == cases[0])
+            ax.plot([p[0] for p in ref], [p[1] for p in ref], color="grey", lw=3, alpha=0.4, label="the reference's own error")
+            ax.set_yscale("log")
+            ax.set_xlabel("roughness (n.v = %g)" % nv)
+            ax.grid(True, which="both", alpha=0.3)
+        axes[0][0].set_ylabel("relative RMSE against the full integral (directions)")
+        title = doc["question"] + " (%s)" % env
+        fig.suptitle(title)
+        handles, labels = axes[0][0].get_legend_handles_labels()
+        fig.legend(handles, labels, loc="lower center", ncol=4, fontsize=8)
+        fig.tight_layout(rect=(0, 0.14, 1, 0.95))
+        base = os.path.join(out, "charts", "split-sum-%s" % env)
+        fig.savefig(base + ".png", dpi=90)
+        fig.savefig(base + ".svg")
+        plt.close(fig)
+        made.append((title, "charts/split-sum-%s.png" % env))
+    return made
+
+
 def main(out):
+    split = split_sum_charts(out)
+    if not os.path.exists(os.path.join(out, "bench.json")) and split:
+        with open(os.path.join(out, "index.html"), "w") as f:
+            f.write("<!doctype html><html><body>%s</body></html>" % "".join(
+                "<h3>%s</h3><img src='%s' style='max-width:100%%'>" % (html.escape(t), p) for t, p in split))
+        return
     with open(os.path.join(out, "bench.json")) as f:
         doc = json.load(f)
     rows = doc["rows"]
@@ -170,6 +216,8 @@ def main(out):
                      "<a href='%s'><img src='%s' style='width:49%%'></a></div>"
                      "<p><small>the same against <a href='%s'>%s</a></small></p>" % (
                          e(title), png.replace(".png", ".svg"), png, mem.replace(".png", ".svg"), mem, alt, e(other)))
+    for title, png in split:
+        parts.append("<h3>%s</h3><div><a href='%s'><img src='%s'></a></div>" % (e(title), png.replace(".png", ".svg"), png))
     # Each reference's own error, per technique and environment.
     parts.append("<h2>References: their own error</h2><p>Each reference (quality %s) against itself at quality %s, "
                  "on the object's pixels of every %s-th pixel of every %s-th row, with the same figures.</p><table><tr>"

@@ -360,10 +360,23 @@ void addBenchmarks(CLI::App& bench, Subcommands& out) {
   glossy->add_option("--levels", gl->levels, "levels of the chain")->capture_default_str()->check(CLI::Range(1, 12));
   glossy->add_option("--samples", gl->samples, "texels per level checked against brute force")->capture_default_str()->check(CLI::Range(4, 100000));
   glossy->add_option("--runs", gl->runs, "timed runs (median)")->capture_default_str()->check(CLI::Range(1, 1000));
+  glossy->add_option("--ggx-samples", gl->ggxSamples, "FIS samples per texel of the GGX chain")->capture_default_str()->check(CLI::Range(1, 65536));
   glossy->add_option("--max-error", gl->maxError, "the budget the level table marks its choice for")->capture_default_str()->check(CLI::PositiveNumber);
   glossy->add_option("--env,-e", gl->env, "environment")->capture_default_str();
   glossy->add_option("--json", gl->json, jsonHelp)->check(nonEmpty);
   out.push_back({glossy, [gl] { return report::runGlossyBench(*gl); }});
+
+  auto ss = std::make_shared<report::SplitSumBenchOptions>();
+  auto* split = bench.add_subcommand("split-sum", "the GGX split sum's error against the full integral, stage by stage, over roughness x n.v");
+  split->add_option("--envs", ss->envs, "media/world/<name>.exr")->delimiter(',')->capture_default_str();
+  split->add_option("--roughness", ss->roughness, "perceptual roughness values")->delimiter(',')->capture_default_str();
+  split->add_option("--nv", ss->nv, "n.v values")->delimiter(',')->capture_default_str();
+  split->add_option("--directions", ss->directions, "directions per cell")->capture_default_str()->check(CLI::Range(2, 100000));
+  split->add_option("--size", ss->size, "face side of the chains' level 0")->capture_default_str()->check(CLI::Range(4, 2048));
+  split->add_option("--levels", ss->levels, "levels of the chains")->capture_default_str()->check(CLI::Range(2, 12));
+  split->add_option("--samples", ss->samples, "FIS samples per texel")->capture_default_str()->check(CLI::Range(1, 65536));
+  split->add_option("--json", ss->json, jsonHelp)->check(nonEmpty);
+  out.push_back({split, [ss] { return report::runSplitSumBench(*ss); }});
 
   auto st = std::make_shared<report::StartupBenchOptions>();
   auto* startup = bench.add_subcommand("startup", "each command's start-up and peak memory against a program that does nothing");

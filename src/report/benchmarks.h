@@ -55,13 +55,28 @@ int runShBench(const ShBenchOptions& o);
 
 // The glossy prefilter's fast path (a size^2 cube, levels levels, Phong and Gauss lobes): its time
 // and its error against brute force over the full-resolution source, per level; the face-edge
-// texels with and without the cross-face filter; each level's settings, time against error.
+// texels with and without the cross-face filter; each level's settings, time against error; the
+// GGX chain of the same size by FIS against the exact convolution, in the same run.
 struct GlossyBenchOptions {
-  int size = 256, levels = 8, samples = 200, runs = 3;
+  int size = 256, levels = 8, samples = 200, runs = 3, ggxSamples = 64;
   double maxError = 0.005;  // the budget the level table marks its choice for (README's example)
   std::string env = mediaFile("world/city.exr"), json;
 };
 int runGlossyBench(const GlossyBenchOptions& o);
+
+// The GGX split sum against the full integral over directions (normals on a Fibonacci sphere,
+// the view at each n.v), stage by stage: the split itself (exact prefilter, exact DFG), then
+// FIS, the chain's mip mapping, the DFG table's size and depth, and the seed's Phong chain at
+// the matched exponent (glossy::phongExponentForAlpha).
+struct SplitSumBenchOptions {
+  std::vector<std::string> envs{"city", "sunrise", "studio"};  // media/world/<name>.exr
+  std::vector<double> roughness{0.05, 0.1, 0.2, 0.35, 0.5, 0.75, 1.0};
+  std::vector<double> nv{1.0, 0.7, 0.4, 0.2, 0.05};
+  std::vector<float> f0{0.95f, 0.93f, 0.88f};
+  int directions = 24, size = 128, levels = 6, samples = 64;
+  std::string json;
+};
+int runSplitSumBench(const SplitSumBenchOptions& o);
 
 // Each command's start-up (fresh processes: wall, CPU, peak memory) against a C program that
 // does nothing and against decoding the environment in a fresh child; optionally another binary in the

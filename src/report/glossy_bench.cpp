@@ -5,7 +5,10 @@
 
 #include "core/timing.h"
 #include "core/error.h"
+#include "brdf/ggx.h"
+#include "core/diff.h"
 #include "glossy/prefilter.h"
+#include "glossy/split_sum.h"
 #include "mapping/maps.h"
 #include "report/bench_doc.h"
 #include "report/benchmarks.h"
@@ -24,12 +27,14 @@ int runGlossyBench(const GlossyBenchOptions& o) {
                     {"max_error", o.maxError}, {"env", o.env}};
   std::printf("%s (%dx%d), %d^2 cube, %d levels, %d threads, brute force sampled at %d texels per level\n", o.env.c_str(),
               env.map.width(), env.map.height(), o.size, o.levels, omp_get_max_threads(), o.samples);
+  double phongMs = 0;
   for (glossy::Lobe lobe : {glossy::Lobe::Phong, glossy::Lobe::Gauss}) {
     const glossy::ChainSpec s{o.size, o.levels, lobe, 1.0, true};
     glossy::checkSpec(s);
     const char* lobeName = glossy::lobeName(lobe);
     CubeTexture chain;
     const auto [wall, cpu] = medianWallAndCpuMs(o.runs, [&] { chain = glossy::prefilterFast(box, s); });
+    if (lobe == glossy::Lobe::Phong) phongMs = wall;
     const std::vector<glossy::LevelError> errs = glossy::compareWithBrute(chain, full, s, o.samples);
     double bruteMs = 0, se = 0;
     for (const glossy::LevelError& e : errs) {
@@ -75,6 +80,49 @@ int runGlossyBench(const GlossyBenchOptions& o) {
         doc.add("face_edges", {{"lobe", lobeName}, {"level", e.level}, {"case", how}, {"pixels", e.samples},
                                {"against", "brute force over the full-resolution source"}, {"rel_rmse", e.relRmse}});
     }
+  }
+  // The GGX split sum's chain of the same size and levels (quadratic mip mapping), by FIS, in the
+  // same run: its time, and its levels against the exact convolution over the base cube (the
+  // lab's brute force, timed on the sampled texels and extrapolated).
+  {
+    glossy::GgxChainSpec g;
+    g.size = o.size, g.levels = o.levels, g.samples = o.ggxSamples;
+    glossy::checkSpec(g);
+    CubeTexture chain;
+    const auto [wall, cpu] = medianWallAndCpuMs(o.runs, [&] { chain = glossy::prefilterGgx(box, g); });
+    const glossy::TexelField base = glossy::TexelField::cube(box, 0);
+    double bruteMs = 0;
+    std::printf("\nGGX chain (FIS, %d samples, quadratic mip): %.3f s wall (median of %d; %.3f s CPU over all threads)\n",
+                g.samples, wall / 1e3, o.runs, cpu / 1e3);
+    for (int k = 1; k < g.levels; ++k) {
+      const int n = o.size >> k, count = std::min(o.samples, 6 * n * n);
+      const double alpha = ggx::alphaFromRoughness(glossy::roughnessForLevel(k, g.mip, g.levels));
+      std::vector<glm::vec3> got(count);
+      std::vector<glm::dvec3> want(count);
+      std::vector<glm::vec3> dirs(count);
+      for (int q = 0; q < count; ++q) {
+        const int t = int((q * 7919LL) % (6LL * n * n)), f = t / (n * n), j = (t % (n * n)) / n, i = t % n;
+        dirs[q] = glm::vec3(glossy::texelDir(f, i, j, n));
+        got[q] = chain.faces[f].levels[k].at(i, j);
+      }
+      const auto [ms, cpuMs] = medianWallAndCpuMs(1, [&] {
+#pragma omp parallel for schedule(dynamic, 1)
+        for (int q = 0; q < count; ++q) want[q] = glossy::ggxPrefilterExact(base, glm::dvec3(dirs[q]), alpha);
+      });
+      (void)cpuMs;
+      bruteMs += ms / count * 6.0 * n * n;
+      const DiffStats d = diffValues(std::span<const glm::vec3>(got), std::span<const glm::dvec3>(want));
+      std::printf("  level %d  %3d^2  roughness %.3f  rel RMSE %.5f against the exact convolution (%d texels)\n", k, n,
+                  glossy::roughnessForLevel(k, g.mip, g.levels), d.relRmse, count);
+      doc.add("levels", {{"lobe", "ggx"}, {"level", k}, {"roughness", glossy::roughnessForLevel(k, g.mip, g.levels)},
+                         {"pixels", count}, {"against", "the exact GGX convolution over the base cube"},
+                         {"rel_rmse", d.relRmse}, {"p99_rel", d.p99Rel}, {"max_rel", d.maxRel}});
+    }
+    std::printf("  the exact convolution of every texel: ~%.0f s wall (extrapolated), ratio %.0fx; Phong chain / GGX chain "
+                "time: %.2f\n", bruteMs / 1e3, bruteMs / wall, phongMs / wall);
+    doc.add("prefilter", {{"lobe", "ggx"}, {"method", "glossy::prefilterGgx (FIS)"}, {"ms", wall}, {"process_cpu_ms", cpu},
+                          {"brute_force_ms", bruteMs}, {"extrapolated", true}, {"speedup", bruteMs / wall},
+                          {"against", "the exact GGX convolution over the base cube"}});
   }
   if (!o.json.empty()) doc.write(o.json), std::printf("wrote %s\n", o.json.c_str());
   return 0;

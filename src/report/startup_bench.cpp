@@ -201,6 +201,7 @@ int runStartupBench(const StartupBenchOptions& o) {
         {"render glossy-map cpu 64x36", glossyRender("glossy-map", "cpu", "gm.png"), mapChain},
         {"render glossy-cube osmesa 64x36", glossyRender("glossy-cube", "osmesa", "gc2.png"), cubeChain},
         {"render glossy-map osmesa 64x36", glossyRender("glossy-map", "osmesa", "gm2.png"), mapChain},
+        {"render ggx-split-sum cpu 64x36", glossyRender("ggx-split-sum", "cpu", "gg.png"), cubeChain},
         {"bench glossy-cube 64x36 (+ref list)", glossyBench("glossy-cube", "bc"), cubeSweep, checkListMb, 1},
         {"bench glossy-map 64x36 (+ref list)", glossyBench("glossy-map", "bm"), mapSweep, checkListMb, 1},
     };

@@ -1,0 +1,175 @@
+// `shadelab bench split-sum`: the GGX split sum's error against the full integral, taken apart
+// stage by stage over roughness x n.v on each environment (report/benchmarks.h).
+#include <omp.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "brdf/dfg.h"
+#include "brdf/ggx.h"
+#include "core/diff.h"
+#include "core/error.h"
+#include "glossy/prefilter.h"
+#include "glossy/split_sum.h"
+#include "mapping/maps.h"
+#include "report/bench_doc.h"
+#include "report/benchmarks.h"
+#include "scene/environment.h"
+
+namespace shadelab::report {
+
+namespace {
+struct Stage {
+  std::string name;
+  std::vector<glm::dvec3> values;
+};
+
+// Fibonacci directions on the sphere.
+glm::dvec3 fibonacci(int i, int n) {
+  const double z = 1.0 - 2.0 * (i + 0.5) / n, a = 2.399963229728653 * i, s = std::sqrt(1.0 - z * z);
+  return {s * std::cos(a), z, s * std::sin(a)};
+}
+
+// A view direction at n.v = nv from n, its azimuth turning with i.
+glm::dvec3 viewAt(glm::dvec3 n, double nv, int i) {
+  const glm::dvec3 a = std::abs(n.y) < 0.9 ? glm::dvec3(0, 1, 0) : glm::dvec3(1, 0, 0);
+  const glm::dvec3 t = glm::normalize(glm::cross(n, a)), b = glm::cross(n, t);
+  const double phi = 2.0 * conv::kPiD * (0.61803398875 * i - std::floor(0.61803398875 * i));
+  return glm::normalize(nv * n + std::sqrt(std::max(1.0 - nv * nv, 0.0)) * (std::cos(phi) * t + std::sin(phi) * b));
+}
+}  // namespace
+
+int runSplitSumBench(const SplitSumBenchOptions& o) {
+  if (o.directions < 2) throw Error("--directions must be >= 2");
+  for (double r : o.roughness)
+    if (!(r > 0.0 && r <= 1.0)) throw Error("--roughness: each value must be in (0, 1]");
+  for (double nv : o.nv)
+    if (!(nv > 0.0 && nv <= 1.0)) throw Error("--nv: each value must be in (0, 1]");
+  glossy::GgxChainSpec spec;
+  spec.size = o.size, spec.levels = o.levels, spec.samples = o.samples;
+  glossy::checkSpec(spec);
+  const glossy::ChainSpec phongSpec{o.size, o.levels, glossy::Lobe::Phong, 1.0, true};
+  glossy::checkSpec(phongSpec);
+  if (o.f0.size() != 3) throw Error("--f0: expected three values");
+  const glm::dvec3 f0(o.f0[0], o.f0[1], o.f0[2]);
+  BenchDoc doc("split-sum", "glossy environment light: where the split-sum's error comes from");
+  doc.settings() = {{"envs", o.envs},   {"roughness", o.roughness}, {"nv", o.nv},     {"directions", o.directions},
+                    {"size", o.size},   {"levels", o.levels},       {"samples", o.samples}, {"f0", o.f0}};
+  struct Table {
+    dfg::Depth depth;
+    int size;
+  };
+  const std::vector<Table> tables = {{dfg::Depth::Unorm8, 16}, {dfg::Depth::Half, 32}, {dfg::Depth::Half, 128}, {dfg::Depth::Float, 128}};
+  std::vector<Texture2D> dfgTables;
+  for (const Table& t : tables) dfgTables.push_back(dfg::table(t.size, t.depth));
+  std::printf("split sum against the full integral of L f_GGX cos (every texel of the equirect source), F0 = %.2f %.2f %.2f,\n"
+              "%d directions per cell (Fibonacci normals, view at n.v), chain %d^2 x %d levels (FIS %d samples), "
+              "%d threads; rel RMSE per stage,\neach stage adds one approximation to the one above it\n",
+              f0.x, f0.y, f0.z, o.directions, o.size, o.levels, o.samples, omp_get_max_threads());
+  for (const std::string& name : o.envs) {
+    const std::string path = mediaFile("world/" + name + ".exr");
+    const Environment env = loadEnvironment(path, 0, 0);
+    const Image& map = env.map.levels[0];
+    const glossy::TexelField field = glossy::TexelField::equirect(map);
+    const Image fine = bilinearUpsample(env.map, 2);
+    const glossy::TexelField fineField = glossy::TexelField::equirect(fine);
+    const mapping::MapImage src = mapping::makeMapImage(mapping::findMap("equirect"), map, path);
+    const CubeTexture box = CubeTexture::fromFaceList(mapping::resample(src, mapping::findMap("cube"), 6 * o.size, o.size), true);
+    glossy::GgxChainSpec linearSpec = spec;
+    linearSpec.mip = glossy::RoughnessMip::Linear;
+    const CubeTexture quadratic = glossy::prefilterGgx(box, spec), linear = glossy::prefilterGgx(box, linearSpec);
+    const CubeTexture phong = glossy::prefilterFast(box, phongSpec);
+    const float e1 = float(glossy::levelExponent(phongSpec, 1)), maxLevel = float(o.levels - 1);
+    std::printf("\n%s (%dx%d)\n%5s %5s %9s |", name.c_str(), map.width, map.height, "r", "n.v", "ref own");
+    bool header = false;
+    for (double r : o.roughness)
+      for (double nv : o.nv) {
+        const double alpha = ggx::alphaFromRoughness(r);
+        const int n = o.directions;
+        std::vector<glm::dvec3> ref(n), refCheck, refFine;
+        std::vector<Stage> stages;
+        auto stage = [&](const std::string& s) -> std::vector<glm::dvec3>& {
+          for (Stage& x : stages)
+            if (x.name == s) return x.values;
+          stages.push_back({s, std::vector<glm::dvec3>(n)});
+          return stages.back().values;
+        };
+        const std::string fis = "+ FIS prefilter (" + std::to_string(o.samples) + " samples)";
+        for (const char* s : {"split (exact prefilter, exact DFG)", fis.c_str(), "+ chain, quadratic mip", "+ chain, linear mip"}) stage(s);
+        for (const Table& t : tables) stage("+ quadratic chain, DFG " + std::to_string(t.size) + "^2 " + dfg::depthName(t.depth));
+        stage("+ quadratic chain, Karis analytic DFG");
+        stage("seed Phong chain, e(alpha), x exact DFG");
+        stage("seed as shipped: F0 x Phong chain");
+        const int checks = std::min(n, 4);
+        refCheck.resize(checks), refFine.resize(checks);
+#pragma omp parallel for schedule(dynamic, 1)
+        for (int i = 0; i < n; ++i) {
+          const glm::dvec3 nn = fibonacci(i, n), v = viewAt(nn, nv, i), rr = glm::reflect(-v, nn);
+          const double nvv = std::clamp(glm::dot(nn, v), 0.0, 1.0);
+          ref[i] = glossy::ggxFullIntegral(field, nn, v, f0, alpha).radiance;
+          if (i < checks) refCheck[i] = ref[i], refFine[i] = glossy::ggxFullIntegral(fineField, nn, v, f0, alpha, 2).radiance;
+          const glm::dvec2 ab = ggx::splitSumDfg(nvv, alpha);
+          const glm::dvec3 dfgExact = f0 * ab.x + ab.y;
+          const glm::vec3 rf(rr);
+          size_t k = 0;
+          stages[k++].values[i] = glossy::ggxPrefilterExact(field, rr, alpha) * dfgExact;
+          stages[k++].values[i] = glossy::ggxPrefilterSampled(box, rr, alpha, o.samples) * dfgExact;
+          const glm::dvec3 pq(quadratic.sampleLod(rf, glossy::lodForRoughness(float(r), glossy::RoughnessMip::Quadratic, maxLevel)));
+          stages[k++].values[i] = pq * dfgExact;
+          stages[k++].values[i] =
+              glm::dvec3(linear.sampleLod(rf, glossy::lodForRoughness(float(r), glossy::RoughnessMip::Linear, maxLevel))) * dfgExact;
+          for (const Texture2D& t : dfgTables) {
+            const glm::dvec2 tab(glm::vec2(t.bilinear(0, dfg::tableUv(float(nvv), float(r)))));
+            stages[k++].values[i] = pq * (f0 * tab.x + tab.y);
+          }
+          const glm::dvec2 kar(ggx::karisDfgApprox(float(r), float(nvv)));
+          stages[k++].values[i] = pq * (f0 * kar.x + kar.y);
+          const float e = float(glossy::phongExponentForAlpha(alpha));
+          const glm::dvec3 pp(phong.sampleLod(rf, std::min(glossy::lodForExponent(e, e1, maxLevel), maxLevel)));
+          stages[k++].values[i] = pp * dfgExact;
+          stages[k++].values[i] = pp * f0;
+        }
+        if (!header) {
+          for (size_t s = 0; s < stages.size(); ++s) std::printf(" %6zu", s + 1);
+          std::printf("\n");
+          header = true;
+        }
+        const DiffStats own = diffValues(std::span<const glm::dvec3>(refCheck), std::span<const glm::dvec3>(refFine));
+        std::printf("%5.2f %5.2f %9.2e |", r, nv, own.relRmse);
+        for (const Stage& s : stages) {
+          const DiffStats d = diffValues(std::span<const glm::dvec3>(s.values), std::span<const glm::dvec3>(ref));
+          std::printf(" %6.4f", d.relRmse);
+          doc.add("split_sum", {{"env", name}, {"roughness", r}, {"nv", nv}, {"case", s.name}, {"pixels", n},
+                                {"against", "the full integral over every texel of the source"}, {"rel_rmse", d.relRmse},
+                                {"p99_rel", d.p99Rel}, {"max_rel", d.maxRel}, {"ref_pixels", checks}, {"ref_rel_rmse", own.relRmse}});
+        }
+        // Each approximation alone: a stage against the one it adds to (the split against the
+        // reference; FIS against the exact prefilter; the chains against FIS at the exact
+        // roughness; the tables against the exact DFG on the quadratic chain).
+        std::printf("\n%5s %5s %9s |", "", "", "alone");
+        for (size_t q = 0; q < stages.size(); ++q) {
+          const size_t base = q == 0 ? stages.size() : q == 1 ? 0 : q <= 3 ? 1 : q <= 8 ? 2 : stages.size();
+          if (base == stages.size() && q != 0) {
+            std::printf(" %6s", "-");
+            continue;
+          }
+          const DiffStats d = diffValues(std::span<const glm::dvec3>(stages[q].values),
+                                         std::span<const glm::dvec3>(base == stages.size() ? ref : stages[base].values));
+          std::printf(" %6.4f", d.relRmse);
+          if (q > 0)
+            doc.add("split_sum_alone", {{"env", name}, {"roughness", r}, {"nv", nv}, {"case", stages[q].name}, {"pixels", n},
+                                        {"against", stages[base].name}, {"rel_rmse", d.relRmse}, {"p99_rel", d.p99Rel}});
+        }
+        std::printf("\n");
+        std::fflush(stdout);
+        if (&name == &o.envs.front() && r == o.roughness.front() && nv == o.nv.front())
+          for (size_t s = 0; s < stages.size(); ++s) std::printf("   stage %zu: %s\n", s + 1, stages[s].name.c_str());
+      }
+  }
+  std::printf("ref own: the reference on the source against itself on the source upsampled 2x with its peak texels cut 2x finer, "
+              "over the first %d directions of each cell\n", std::min(o.directions, 4));
+  if (!o.json.empty()) doc.write(o.json), std::printf("wrote %s\n", o.json.c_str());
+  return 0;
+}
+
+}  // namespace shadelab::report
