@@ -47,6 +47,8 @@ SHADELAB_TECHNIQUE(l1_nonlinear)
 SHADELAB_TECHNIQUE(ambient_dice)
 SHADELAB_TECHNIQUE(spherical_gaussians)
 SHADELAB_TECHNIQUE(ggx)
+SHADELAB_TECHNIQUE(ggx_split_sum)
+SHADELAB_TECHNIQUE(dfg_table)
 #undef SHADELAB_TECHNIQUE
 namespace twin::sh_basis {
 CpuShader valueTwin(const ShadeInputs&);
@@ -134,8 +136,8 @@ const std::vector<ParamSpec> kHemisphereParams = {
 // Both glossy chains: the lobe (reflectance, exponent, its shape), and the chain's levels
 // (sizeHelp: what `size` is in that layout).
 std::vector<ParamSpec> glossyLobeParams() {
-  return {P::color("reflectance", {1, 1, 1}, 0, 1, "", "specular reflectance F0 per channel"),
-          P::real("exponent", 64, 1, 1e5, "", "lobe exponent e (Phong cos^e; Gauss sigma = 1/sqrt(e) rad); mip = 1 + 0.5 log2(e_1 / e)"),
+  return {P::color("reflectance", {1, 1, 1}, 0, 1, "", "specular reflectance F0 per channel").shading(),
+          P::real("exponent", 64, 1, 1e5, "", "lobe exponent e (Phong cos^e; Gauss sigma = 1/sqrt(e) rad); mip = 1 + 0.5 log2(e_1 / e)").shading(),
           P::choice("lobe", {"gauss", "phong"}, 1, "lobe of the chain and the reference")};
 }
 std::vector<ParamSpec> glossyChainParams(const char* sizeHelp) {
@@ -161,6 +163,8 @@ constexpr Question kSphereLightsQuestion{
     "rel_rmse"};
 constexpr Question kBrdfLightsQuestion{"brdf-lights", "BRDFs under area lights: the point-light error, by exponent",
                                        "display_rmse"};
+constexpr Question kSplitSumQuestion{"split-sum", "glossy environment light: where the split-sum's error comes from",
+                                     "rel_rmse"};
 
 }  // namespace
 
@@ -646,6 +650,43 @@ const std::vector<Technique>& techniques() {
        .cpu = t::ggx::cpuTwin,
        .tolerance = kAnalyticTolerance,
        .reference = t::ggx::reference,
+      {.name = "ggx-split-sum",
+       .family = "glossy",
+       .question = kSplitSumQuestion,
+       .summary = "GGX environment light by the split sum (Karis 2013): a GGX chain and a DFG table, multiple scattering optional",
+       .formula = t::ggx_split_sum::kFormula,
+       .quantity = Quantity::Radiance,
+       .params = {P::real("roughness", 0.4f, 0.02, 1, "", "perceptual roughness r (alpha = r^2); moves along the chain: lod = L r or L r (2 - r)")
+                      .sweepingMaterial({0.1f, 0.7f}).shading(),
+                  P::color("f0", {0.95f, 0.93f, 0.88f}, 0, 1, "", "Schlick's F0 per channel (silver)").shading(),
+                  P::flag("multiscatter", true, "energy compensation for multiple scattering (Fdez-Aguera 2019), lit by the SH9 irradiance").shading(),
+                  P::choice("prefilter", {"importance", "exact"}, 0, "GGX importance sampling with filtered importance sampling (Krivanek & Colbert 2008, as cmgen), or the exact convolution over every texel of the base cube").sweeping({1}),
+                  P::integer("samples", 64, 1, 4096, "", "importance sampling: samples per texel").sweeping({16, 256}),
+                  P::choice("mip_mapping", {"linear", "quadratic"}, 1, "roughness to mip level: linear L r (glTF-IBL-Sampler) or quadratic L r (2 - r) (filament)").sweeping({0}).shading(),
+                  P::integer("size", 128, 8, 1024, "texels", "face side of level 0 (the mirror)").sweeping({64, 256}),
+                  P::integer("levels", 6, 2, 11, "", "levels of the chain, at most log2(size) + 1; level k holds roughness lod^-1(k)"),
+                  P::choice("dfg", {"table", "karis"}, 0, "the lab's DFG table, or Karis's analytic fit (2014, mobile)").sweeping({1}).shading(),
+                  P::integer("dfg_size", 32, 16, 128, "texels", "side of the DFG table (three.js 32, filament 128)").sweeping({16, 128}),
+                  P::choice("dfg_depth", {"8-bit", "half", "float"}, 1, "storage of the DFG table (glTF-IBL-Sampler 8-bit, filament and three.js half)").sweeping({0, 2})},
+       .precompute = t::ggx_split_sum::precompute,
+       .glsl = "glossy/ggx_split_sum.glsl",
+       .cpu = t::ggx_split_sum::cpuTwin,
+       .tolerance = kTexturedTolerance,  // a trilinear lookup in the chain, a bilinear one in the DFG table
+       .reference = t::ggx_split_sum::reference},
+      {.name = "dfg-table",
+       .family = "inspect",
+       .summary = "The split sum's DFG table (A, B) at the pixel's n.v and a roughness, its sum, or its error from size and bit depth",
+       .formula = t::dfg_table::kFormula,
+       .quantity = Quantity::Radiance,
+       .params = {P::real("roughness", 0.5f, 0, 1, "", "perceptual roughness of the table's row shown").shading(),
+                  P::integer("size", 32, 16, 128, "texels", "side of the table").sweeping({16, 128}),
+                  P::choice("depth", {"8-bit", "half", "float"}, 0, "storage of the table"),
+                  P::choice("show", {"A and B", "albedo", "error"}, 0, "red A, green B | E_ss = A + B | table - exact, blue < 0 < red over +-error_scale").shading(),
+                  P::real("error_scale", 0.004f, 1e-5, 1, "", "show = error: the colour range (1/255 = 0.0039, an 8-bit step)").shading()},
+       .precompute = t::dfg_table::precompute,
+       .glsl = "inspect/dfg_table.glsl",
+       .cpu = t::dfg_table::cpuTwin,
+       .tolerance = kTableTolerance,  // bilinear lookups in smooth tables
        .environment = EnvironmentUse::never()},
   };
   return table;
