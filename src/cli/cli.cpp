@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "cli/bench.h"
+#include "cli/ltc.h"
 #include "cli/maps.h"
 #include "cli/prefilter.h"
 #include "config/config.h"
@@ -426,6 +427,7 @@ int run(int argc, char** argv) {
   addMapCommands(app, subs);
   addBenchCommands(app, subs);
   addPrefilterCommand(app, subs);
+  addLtcCommand(app, subs);
   addViewCommand(app, subs);
   try {
     app.parse(argc, argv);
