@@ -103,6 +103,8 @@ constexpr Slip kSlips[] = {
     {"sh-basis", "vec3(normal.z, normal.x, normal.y)", "normal", "SH axes not mapped"},
     {"matcap", "0.5 - 0.5 * dot(n, y)", "0.5 + 0.5 * dot(n, y)", "image rows upside down"},
     {"constant-ambient", "PI * la", "la", "radiance for irradiance"},
+    {"ltc", "mat3(vec3(abc.x, 0.0, abc.z), vec3(0.0, 1.0, 0.0), vec3(abc.y, 0.0, dnf.x))",
+     "mat3(vec3(abc.x, 0.0, abc.y), vec3(0.0, 1.0, 0.0), vec3(abc.z, 0.0, dnf.x))", "M^-1 transposed"},
 };
 
 std::string realisticBug(const Technique& t, std::string text) {

@@ -42,6 +42,7 @@ SHADELAB_TECHNIQUE(glossy_cube)
 SHADELAB_TECHNIQUE(glossy_map)
 SHADELAB_TECHNIQUE(sh_basis)
 SHADELAB_TECHNIQUE(matcap)
+SHADELAB_TECHNIQUE(ltc)
 #undef SHADELAB_TECHNIQUE
 namespace twin::sh_basis {
 CpuShader valueTwin(const ShadeInputs&);
@@ -156,6 +157,24 @@ constexpr Question kSphereLightsQuestion{
     "rel_rmse"};
 constexpr Question kBrdfLightsQuestion{"brdf-lights", "BRDFs under area lights: the point-light error, by exponent",
                                        "display_rmse"};
+// Specular from rect, polygon, disc and sphere lights: LTC (horizon choices, table size and
+// precision), the representative point, the point light, on one display-error axis.
+constexpr Question kAreaSpecularQuestion{"area-specular", "specular from area lights: which approximation", "display_rmse"};
+
+// The LTC rows' material and choices (lighting/ltc.cpp).
+std::vector<ParamSpec> ltcParams() {
+  return {P::color("albedo", {0.5f, 0.5f, 0.5f}, 0, 1, "", "diffuse reflectance rho (Lambert)"),
+          P::color("f0", {0.04f, 0.04f, 0.04f}, 0, 1, "", "F0, the specular reflectance at normal incidence (Schlick)"),
+          P::real("roughness", 0.3f, 0, 1, "", "r, GGX's perceptual roughness (alpha = r^2)").sweepingMaterial({0.05f, 0.15f, 0.5f, 1.0f}),
+          P::choice("horizon", {"clip", "sphere-table", "sphere-analytic"}, 0,
+                    "the polygon clipped to the horizon (exact), or unclipped and its vector form factor taken for a "
+                    "sphere's: tabulated from Snyder's form, or three.js's fit max((l^2 + F.z)/(l + 1), 0)"),
+          P::choice("table_size", {"32", "64"}, 1, "the fitted table's side (media/ltc/ggx-<n>)"),
+          P::choice("precision", {"float", "half"}, 0, "the table as stored: 32-bit or half floats"),
+          P::integer("disc_sides", 12, 3, 16, "", "a disc light as the regular polygon of its area with this many sides"),
+          P::color("ambient_reflectance", {0.5f, 0.5f, 0.5f}, 0, 1, "", "c_amb, the material's ambient colour"),
+          P::color("ambient_radiance", {0.03f, 0.03f, 0.03f}, 0, 1e6, "W/(m^2 sr)", "L_A, the constant ambient radiance")};
+}
 
 }  // namespace
 
@@ -573,6 +592,20 @@ const std::vector<Technique>& techniques() {
        .cpu = t::irradiance_octahedral::cpuTwin,
        .tolerance = kTexturedTolerance,
        .reference = t::irradiance_octahedral::reference},
+      {.name = "ltc",
+       .family = "lighting",
+       .question = kAreaSpecularQuestion,
+       .summary = "Linearly transformed cosines: GGX specular and Lambert diffuse from rect, polygon and disc lights (the lab's fitted tables)",
+       .formula = t::ltc::kFormula,
+       .quantity = Quantity::Radiance,
+       .params = ltcParams(),
+       .precompute = t::ltc::precompute,
+       .glsl = "lighting/ltc.glsl",
+       .cpu = t::ltc::cpuTwin,
+       .tolerance = kTexturedTolerance,
+       .reference = t::ltc::reference,
+       .environment = EnvironmentUse::never(),
+       .lights = LightUse::only({LightKind::Disc})},
   };
   return table;
 }
