@@ -105,6 +105,7 @@ constexpr Slip kSlips[] = {
     {"constant-ambient", "PI * la", "la", "radiance for irradiance"},
     {"ltc", "mat3(vec3(abc.x, 0.0, abc.z), vec3(0.0, 1.0, 0.0), vec3(abc.y, 0.0, dnf.x))",
      "mat3(vec3(abc.x, 0.0, abc.y), vec3(0.0, 1.0, 0.0), vec3(abc.z, 0.0, dnf.x))", "M^-1 transposed"},
+    {"representative-point", "vec3 r = 2.0 * dot(n, v) * n - v;", "vec3 r = 2.0 * dot(n, v) * n + v;", "the reflected ray with v's sign flipped"},
 };
 
 std::string realisticBug(const Technique& t, std::string text) {

@@ -12,6 +12,14 @@ float ggxD(float nh, float alpha) {
   return a2 / (PI * t * t);
 }
 
+// The same D from n.h and sin^2 theta_h = |n x h|^2, without the cancellation of 1 - (n.h)^2.
+float ggxDFromSin2(float nh, float sin2, float alpha) {
+  if (!(nh > 0.0)) return 0.0;
+  float a2 = alpha * alpha;
+  float t = sin2 + a2 * nh * nh;
+  return a2 / (PI * t * t);
+}
+
 // Height-correlated Smith visibility V = G2 / (4 n.l n.v) (Heitz 2014, eq. 99).
 float smithVisibility(float nl, float nv, float alpha) {
   if (!(nl > 0.0) || !(nv > 0.0)) return 0.0;
@@ -37,5 +45,6 @@ vec3 ggxSpecular(vec3 n, vec3 v, vec3 l, vec3 f0, float alpha) {
   float len = length(hv);
   if (!(len > 1e-12)) return vec3(0.0);
   vec3 h = hv / len;
-  return ggxD(dot(n, h), alpha) * smithVisibility(nl, nv, alpha) * fresnelSchlick(f0, dot(v, h));
+  vec3 c = cross(n, h);
+  return ggxDFromSin2(dot(n, h), dot(c, c), alpha) * smithVisibility(nl, nv, alpha) * fresnelSchlick(f0, dot(v, h));
 }

@@ -27,6 +27,16 @@ S ggxD(S nh, S alpha) {
   return a2 / (S(conv::kPiD) * t * t);
 }
 
+// The same D from n.h and sin^2 theta_h = |n x h|^2: t = sin^2 + a^2 (n.h)^2 without the cancellation
+// of 1 - (n.h)^2 in float, where a sharp lobe's peak (t ~ a^2 = 6e-6 at r = 0.05) lies within a few
+// ulps of n.h = 1.
+template <class S>
+S ggxDFromSin2(S nh, S sin2, S alpha) {
+  if (!(nh > S(0))) return S(0);
+  const S a2 = alpha * alpha, t = sin2 + a2 * nh * nh;
+  return a2 / (S(conv::kPiD) * t * t);
+}
+
 // Height-correlated Smith visibility V = G2 / (4 n.l n.v) (Heitz 2014, eq. 99; in the form of
 // Filament's docs, "Specular G"): V = 0.5 / (n.l sqrt((n.v)^2 (1 - a^2) + a^2) + n.v sqrt((n.l)^2 (1 - a^2) + a^2)).
 template <class S>
@@ -52,8 +62,8 @@ V ggxSpecular(V n, V v, V l, V f0, S alpha) {
   const V hv = v + l;
   const S len = glm::length(hv);
   if (!(len > S(1e-12))) return V(S(0));  // l = -v: no half vector (and n.l, n.v cannot both be > 0)
-  const V h = hv / len;
-  return ggxD(glm::dot(n, h), alpha) * smithVisibility(nl, nv, alpha) * fresnelSchlick(f0, glm::dot(v, h));
+  const V h = hv / len, c = glm::cross(n, h);
+  return ggxDFromSin2(glm::dot(n, h), glm::dot(c, c), alpha) * smithVisibility(nl, nv, alpha) * fresnelSchlick(f0, glm::dot(v, h));
 }
 
 // A half vector drawn from D(h) (n.h) in the frame where n = +z (Walter et al. 2007, eq. 35-36):

@@ -14,11 +14,10 @@
 #include <cmath>
 #include <string>
 
-#include "brdf/ggx.h"
 #include "brdf/ltc.h"
 #include "core/conventions.h"
 #include "core/error.h"
-#include "lighting/brdf_under_lights.h"
+#include "lighting/ggx_lights_reference.h"
 #include "scene/lights/sphere.h"
 #include "technique/technique.h"
 
@@ -187,27 +186,9 @@ CpuShader cpuTwin(const ShadeInputs& in) {
   };
 }
 
-// Exact: Lambert plus GGX (height-correlated Smith, Schlick; alpha = max(r^2, the fit's least)) times
-// the cosine, integrated over each light's visible part (each kind's integrate).
 CpuShader reference(const ShadeInputs& in) {
   const Material mt = materialOf(in.params);
-  const std::vector<Light> lights(in.lights.begin(), in.lights.end());
-  const GaussLegendre rule(kReferenceOrder * std::max(in.referenceQuality, 1));
-  const double alpha = std::max(double(mt.roughness) * mt.roughness, shadelab::ltc::kMinAlpha);
-  struct Ctx {
-    glm::dvec3 n, v, albedo, f0;
-    double alpha;
-  };
-  return [=](const Surface& s) {
-    const Ctx ctx{s.normal, s.view, mt.albedo, mt.f0, alpha};
-    const LightIntegrand f = [](const glm::dvec3& w, const void* c) {
-      const Ctx& x = *static_cast<const Ctx*>(c);
-      const double nl = glm::dot(x.n, w);
-      if (!(nl > 0.0)) return glm::dvec3(0.0);
-      return (x.albedo / conv::kPiD + ggx::ggxSpecular(x.n, x.v, w, x.f0, x.alpha)) * nl;
-    };
-    return mt.ambient + glm::vec3(integrateLights(lights, s.position, s.normal, rule, f, &ctx));
-  };
+  return lambertGgxReference(in, mt.albedo, mt.f0, mt.roughness, mt.ambient);
 }
 
 }  // namespace shadelab::twin::ltc
