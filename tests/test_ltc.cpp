@@ -3,7 +3,9 @@
 // the full 64^2 fit takes minutes); refusals of bad table files.
 #include <doctest/doctest.h>
 
+#include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <fstream>
 
 #include <glm/gtc/packing.hpp>
@@ -12,7 +14,12 @@
 #include "brdf/ltc.h"
 #include "core/error.h"
 #include "core/image_codec.h"
+#include "frame_check.h"
+#include "render/cpu_renderer.h"
+#include "render/frame.h"
+#include "render/gl_renderer.h"
 #include "scene/lights.h"
+#include "technique/registry.h"
 
 using namespace shadelab;
 
@@ -109,4 +116,67 @@ TEST_CASE("ltc: a bad table file is refused with its name") {
     std::ofstream(dir + "/cut.slf", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
   }
   CHECK_THROWS_WITH_AS(ltc::readTableFile(dir + "/cut.slf", 8), doctest::Contains("cut.slf: truncated"), Error);
+}
+
+namespace {
+// Rect and polygon lights where LTC's cases are: a rect above the sphere, a two-sided rect whose
+// back some points see, a pentagon the horizon cuts (straddling), a disc low at the side.
+std::vector<Light> ltcRig() {
+  Light rect = exampleLight(LightKind::Rect);
+  rect.position = {0.3f, 1.8f, 0.8f}, rect.halfU = {0.5f, 0, 0}, rect.halfV = {0, 0, -0.3f};  // u x v = -y: facing down
+  rect.emission = glm::vec3(6.0f, 5.0f, 4.0f);
+  Light back = rect;
+  back.position = {-1.4f, 0.4f, 0.6f}, back.halfU = {0, 0.4f, 0}, back.halfV = {0, 0, 0.3f};  // facing +x, away from the ball
+  back.twoSided = true, back.emission = glm::vec3(2.0f, 3.0f, 4.0f);
+  Light poly = exampleLight(LightKind::Polygon);
+  poly.vertices.clear();
+  const glm::vec3 c(1.25f, -0.2f, 0.5f), u = glm::normalize(glm::vec3(0, 0, 1)), v(0, 1, 0);  // facing -x (u x v)
+  for (int k = 0; k < 5; ++k) {
+    const float a = 2.0f * conv::kPi * k / 5.0f;
+    poly.vertices.push_back(c + 0.5f * (std::cos(a) * u + std::sin(a) * v));
+  }
+  poly.emission = glm::vec3(5.0f);
+  Light disc = exampleLight(LightKind::Disc);
+  disc.position = {-0.2f, -1.3f, 1.2f}, disc.direction = glm::normalize(glm::vec3(0, 1, -0.3f)), disc.radius = 0.4f;
+  disc.emission = glm::vec3(3.0f);
+  std::vector<Light> rig{rect, back, poly, disc};
+  for (Light& L : rig) {
+    deriveLight(L);
+    REQUIRE_MESSAGE(checkLight(L).empty(), checkLight(L));
+  }
+  return rig;
+}
+}  // namespace
+
+TEST_CASE("ltc: GL against the twin under rect - two-sided rect - straddling polygon and disc on every horizon choice") {
+  const Environment env = loadEnvironment(std::string(SHADELAB_SOURCE_DIR) + "/media/world/city.exr", 30.0f, 0.0f);
+  const Technique& t = findTechnique("ltc");
+  RenderJob job;
+  job.technique = &t;
+  job.camera = Camera{{0, 0.6f, 3.2f}, {0, 0, 0}, 45};
+  job.width = 96, job.height = 54;
+  job.env = &env;
+  job.lights = ltcRig();
+  job.drawLights = true;
+  std::vector<std::unique_ptr<GlRenderer>> gls;
+  for (const char* b : {"osmesa", "egl"}) gls.push_back(std::make_unique<GlRenderer>(b));
+  for (const char* horizon : {"clip", "sphere-table", "sphere-analytic"})
+    for (const char* precision : {"float", "half"}) {
+      job.params = ParamValues(t.params);
+      job.params.set("horizon", t.param("horizon")->choiceIndex(horizon));
+      job.params.set("precision", t.param("precision")->choiceIndex(precision));
+      const Precomputed pre = precomputeFor(job);
+      const Image cpu = renderCpu(job, pre);
+      for (const auto& gl : gls) {
+        const test::FrameVerdict v = test::judgeFrame(gl->render(job, pre), cpu, job, t.tolerance);
+        CAPTURE(horizon);
+        CAPTURE(precision);
+        CAPTURE(gl->description());
+        CAPTURE(v.why());
+        CHECK(v.accepted());
+        if (std::getenv("SHADELAB_PRINT_DIFFS"))
+          MESSAGE(horizon << " " << precision << " " << gl->description().substr(0, 6) << ": object rel RMSE " << v.object.relRmse
+                          << ", p99 " << v.object.p99Rel);
+      }
+    }
 }

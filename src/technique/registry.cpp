@@ -606,7 +606,7 @@ const std::vector<Technique>& techniques() {
        .tolerance = kTexturedTolerance,
        .reference = t::ltc::reference,
        .environment = EnvironmentUse::never(),
-       .lights = LightUse::only({LightKind::Disc})},
+       .lights = LightUse::only({LightKind::Rect, LightKind::Polygon, LightKind::Disc})},
       {.name = "representative-point",
        .family = "lighting",
        .question = kAreaSpecularQuestion,
