@@ -19,6 +19,7 @@
 #include <sstream>
 
 #include "cli/bench.h"
+#include "cli/ltc.h"
 #include "cli/maps.h"
 #include "cli/prefilter.h"
 #include "config/config.h"
@@ -553,6 +554,7 @@ int run(int argc, char** argv) {
   addMapCommands(app, subs);
   addBenchCommands(app, subs);
   addPrefilterCommand(app, subs);
+  addLtcCommand(app, subs);
   addViewCommand(app, subs);
   const bool isCompare = argc > 1 && std::string(argv[1]) == "compare";
   try {

@@ -49,6 +49,8 @@ SHADELAB_TECHNIQUE(spherical_gaussians)
 SHADELAB_TECHNIQUE(ggx)
 SHADELAB_TECHNIQUE(ggx_split_sum)
 SHADELAB_TECHNIQUE(dfg_table)
+SHADELAB_TECHNIQUE(ltc)
+SHADELAB_TECHNIQUE(representative_point)
 #undef SHADELAB_TECHNIQUE
 namespace twin::sh_basis {
 CpuShader valueTwin(const ShadeInputs&);
@@ -165,6 +167,24 @@ constexpr Question kBrdfLightsQuestion{"brdf-lights", "BRDFs under area lights: 
                                        "display_rmse"};
 constexpr Question kSplitSumQuestion{"split-sum", "glossy environment light: where the split-sum's error comes from",
                                      "rel_rmse"};
+// Specular from rect, polygon, disc and sphere lights: LTC (horizon choices, table size and
+// precision), the representative point, the point light, on one display-error axis.
+constexpr Question kAreaSpecularQuestion{"area-specular", "specular from area lights: which approximation", "display_rmse"};
+
+// The LTC rows' material and choices (lighting/ltc.cpp).
+std::vector<ParamSpec> ltcParams() {
+  return {P::color("albedo", {0.5f, 0.5f, 0.5f}, 0, 1, "", "diffuse reflectance rho (Lambert)"),
+          P::color("f0", {0.04f, 0.04f, 0.04f}, 0, 1, "", "F0, the specular reflectance at normal incidence (Schlick)"),
+          P::real("roughness", 0.3f, 0, 1, "", "r, GGX's perceptual roughness (alpha = r^2)").sweepingMaterial({0.05f, 0.15f, 0.5f, 1.0f}),
+          P::choice("horizon", {"clip", "sphere-table", "sphere-analytic"}, 0,
+                    "the polygon clipped to the horizon (exact), or unclipped and its vector form factor taken for a "
+                    "sphere's: tabulated from Snyder's form, or three.js's fit max((l^2 + F.z)/(l + 1), 0)"),
+          P::choice("table_size", {"32", "64"}, 1, "the fitted table's side (media/ltc/ggx-<n>)"),
+          P::choice("precision", {"float", "half"}, 0, "the table as stored: 32-bit or half floats"),
+          P::integer("disc_sides", 12, 3, 16, "", "a disc light as the regular polygon of its area with this many sides"),
+          P::color("ambient_reflectance", {0.5f, 0.5f, 0.5f}, 0, 1, "", "c_amb, the material's ambient colour"),
+          P::color("ambient_radiance", {0.03f, 0.03f, 0.03f}, 0, 1e6, "W/(m^2 sr)", "L_A, the constant ambient radiance")};
+}
 
 }  // namespace
 
@@ -688,6 +708,40 @@ const std::vector<Technique>& techniques() {
        .cpu = t::dfg_table::cpuTwin,
        .tolerance = kTableTolerance,  // bilinear lookups in smooth tables
        .environment = EnvironmentUse::never()},
+      {.name = "ltc",
+       .family = "lighting",
+       .question = kAreaSpecularQuestion,
+       .summary = "Linearly transformed cosines: GGX specular and Lambert diffuse from rect, polygon and disc lights (the lab's fitted tables)",
+       .formula = t::ltc::kFormula,
+       .quantity = Quantity::Radiance,
+       .params = ltcParams(),
+       .precompute = t::ltc::precompute,
+       .glsl = "lighting/ltc.glsl",
+       .cpu = t::ltc::cpuTwin,
+       .tolerance = kTexturedTolerance,
+       .reference = t::ltc::reference,
+       .environment = EnvironmentUse::never(),
+       .lights = LightUse::only({LightKind::Rect, LightKind::Polygon, LightKind::Disc})},
+      {.name = "representative-point",
+       .family = "lighting",
+       .question = kAreaSpecularQuestion,
+       .summary = "GGX from sphere lights: Karis's representative point (widened, renormalised) or the point light; diffuse exact",
+       .formula = t::representative_point::kFormula,
+       .quantity = Quantity::Radiance,
+       .params = {P::color("albedo", {0.5f, 0.5f, 0.5f}, 0, 1, "", "diffuse reflectance rho (Lambert)"),
+                  P::color("f0", {0.04f, 0.04f, 0.04f}, 0, 1, "", "F0, the specular reflectance at normal incidence (Schlick)"),
+                  P::real("roughness", 0.3f, 0, 1, "", "r, GGX's perceptual roughness (alpha = r^2)").sweepingMaterial({0.05f, 0.15f, 0.5f, 1.0f}),
+                  P::choice("method", {"karis", "point"}, 0, "the sphere's point nearest the reflected ray (Karis 2013), or its centre as a point light"),
+                  P::choice("widening", {"1/3", "1/2"}, 0, "c in alpha' = alpha + c R/d: 1/3 in Unreal's notes, 1/2 in Bevy"),
+                  P::flag("renormalise", true, "scale the specular by (alpha/alpha')^2 (Karis's energy normalisation)"),
+                  P::color("ambient_reflectance", {0.5f, 0.5f, 0.5f}, 0, 1, "", "c_amb, the material's ambient colour"),
+                  P::color("ambient_radiance", {0.03f, 0.03f, 0.03f}, 0, 1e6, "W/(m^2 sr)", "L_A, the constant ambient radiance")},
+       .glsl = "lighting/representative_point.glsl",
+       .cpu = t::representative_point::cpuTwin,
+       .tolerance = kTerminatorTolerance,
+       .reference = t::representative_point::reference,
+       .environment = EnvironmentUse::never(),
+       .lights = LightUse::only({LightKind::Sphere})},
   };
   return table;
 }
