@@ -82,8 +82,8 @@ live_reload() {
 if [ $mode = live ]; then live_reload; [ "$failed" -eq 0 ]; exit; fi
 
 
-# --- the technique view against the offscreen render, one technique per family ---------------
-firsts=$("$bin" list | awk '/^[^ ]/ { if (!seen[$2]++) print $1 }')
+# --- the technique view against the offscreen render, one technique per family (the table ends at the first blank line) -
+firsts=$("$bin" list | awk '/^$/ { exit } /^[^ ]/ { if (!seen[$2]++) print $1 }')
 [ -n "$firsts" ] && ok "one technique per family: $(echo $firsts)" || bad "no techniques listed"
 for t in $firsts; do
   "$bin" render -t "$t" --size $size -o "off-$t.png" >/dev/null 2>&1 || bad "render $t"
