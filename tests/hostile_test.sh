@@ -224,8 +224,10 @@ for t in json.load(sys.stdin):
             for v in (p["min"], p["max"]):
                 s = repr(float(v)) if p["type"] == "float" else str(int(v))
                 print(t["name"], p["name"], s)' > params.txt
-# HOSTILE_QUICK=1 (CTest): the issue's two examples and one integer only; the full sweep by hand.
-[ "${HOSTILE_QUICK:-0}" = 1 ] && grep -E '^(wrap-lighting c_wrap|glossy-cube top_exponent|glossy-cube size|sh-irradiance order) ' params.txt > p2.txt && mv p2.txt params.txt
+# HOSTILE_QUICK=1 (CTest): two float bounds, one integer and glossy-cube's smallest size (its
+# default levels must fit) only; the full sweep by hand (size 1024 takes minutes on 2 cores).
+[ "${HOSTILE_QUICK:-0}" = 1 ] && awk '$1" "$2 ~ /^(wrap-lighting c_wrap|glossy-cube top_exponent|sh-irradiance order)$/ ||
+  ($1" "$2 == "glossy-cube size" && !small++)' params.txt > p2.txt && mv p2.txt params.txt
 while read -r t p v; do
   # levels' maximum needs a larger size (levels' range says: at most log2(size) + 1): refused with
   # that reason, or works. size's minimum works: the default levels come down to what it holds.
