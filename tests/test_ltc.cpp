@@ -175,7 +175,7 @@ TEST_CASE("ltc: GL against the twin under rect - two-sided rect - straddling pol
         CAPTURE(v.why());
         CHECK(v.accepted());
         if (std::getenv("SHADELAB_PRINT_DIFFS"))
-          MESSAGE(horizon << " " << precision << " " << gl->description().substr(0, 6) << ": object rel RMSE " << v.object.relRmse
+          MESSAGE(std::string(horizon) << " " << std::string(precision) << " " << gl->description().substr(0, 6) << ": object rel RMSE " << v.object.relRmse
                           << ", p99 " << v.object.p99Rel);
       }
     }
