@@ -37,6 +37,7 @@ run lights --width 32 --height 18 --frames 1 --cpu-frames 1 --objects sphere
 run irradiance --normals 64 --runs 1 --threads 2 --envs studio -t sh-irradiance,irradiance-cube,constant-ambient
 run sh --runs 1 --orders 1,3
 run glossy --size 16 --levels 3 --samples 8 --runs 1
+run split-sum --envs studio --roughness 0.5 --nv 1,0.2 --directions 2 --size 8 --levels 3 --samples 4
 run startup --runs 1 --no-memory
 if out=$("$bin" bench -t lambert --size 32x18 --frames 1 --backends osmesa --no-report -o sweep 2>&1) &&
    /usr/bin/python3 check.py sweep/bench.json sweep 2>check.err; then
