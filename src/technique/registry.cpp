@@ -670,6 +670,7 @@ const std::vector<Technique>& techniques() {
        .cpu = t::ggx::cpuTwin,
        .tolerance = kAnalyticTolerance,
        .reference = t::ggx::reference,
+       .environment = EnvironmentUse::never()},
       {.name = "ggx-split-sum",
        .family = "glossy",
        .question = kSplitSumQuestion,
