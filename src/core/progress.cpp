@@ -40,12 +40,11 @@ void ProgressLine::step(const std::string& what) {
   char line[256];
   std::snprintf(line, sizeof line, "%s %zu/%zu %-28.28s %s%s", task_.c_str(), done_, total_, what.c_str(),
                 duration(s).c_str(), left.c_str());
-  if (tty_) {
-    std::fprintf(stderr, "\r%-100.100s", line);
-    lineOpen_ = true;
-  } else {
-    std::fprintf(stderr, "%s\n", line);
-  }
+  // Off a terminal nothing is printed per case: a run that fails there must leave its error as
+  // the one line on stderr (tests/hostile_test.sh, class lines); the summary says what ran.
+  if (!tty_) return;
+  std::fprintf(stderr, "\r%-100.100s", line);
+  lineOpen_ = true;
   std::fflush(stderr);
 }
 

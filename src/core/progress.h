@@ -1,7 +1,7 @@
 // A long run's progress on stderr, so that no command is silent for minutes: one updating line on
-// a terminal ("bench  12/137  sh-irradiance  1m05s, ~3m20s left"), a plain line per case
-// otherwise (a log or CI keeps every step), and at the end a summary of where the time went
-// ("137 cases in 4m31s: references 2m10s, frames 1m02s, ...").
+// a terminal ("bench  12/137  sh-irradiance  1m05s, ~3m20s left"), and at the end of a run that
+// succeeds a summary of where the time went ("137 cases in 4m31s: references 2m10s, ..."), on a
+// terminal or not.
 #pragma once
 
 #include <chrono>
@@ -14,7 +14,7 @@ namespace shadelab {
 
 class ProgressLine {
  public:
-  // tty: an updating line (true) or a line per case (false); by default whether stderr is a terminal.
+  // tty: an updating line (true) or only the summary (false); by default whether stderr is a terminal.
   ProgressLine(std::string task, size_t total);
   ProgressLine(std::string task, size_t total, bool tty);
   ProgressLine(const ProgressLine&) = delete;
