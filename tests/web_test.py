@@ -98,7 +98,7 @@ def run_page(site, query, out_dir, timeout):
     profile = os.path.join(out_dir, "profile")
     log = open(os.path.join(out_dir, "chromium.log"), "w")
     t0 = time.monotonic()
-    # Its own session: Chromium's zygote, GPU and renderer processes are ended with it (they
+    # Its own process group (start_new_session): Chromium's zygote, GPU and renderer processes end with it (they
     # outlived a plain terminate() and kept a core busy).
     browser = subprocess.Popen([chromium(), "--no-sandbox", "--enable-unsafe-swiftshader", "--use-angle=swiftshader",
                                 "--window-size=1280,800", f"--user-data-dir={profile}",
@@ -116,7 +116,7 @@ def run_page(site, query, out_dir, timeout):
 
 
 def end_group(proc):
-    """SIGTERM to the process and every process of its session, then SIGKILL to what is left."""
+    """SIGTERM to the process and every process of its group, then SIGKILL to what is left."""
     for sig, wait in ((signal.SIGTERM, 10), (signal.SIGKILL, 5)):
         try:
             os.killpg(proc.pid, sig)

@@ -145,7 +145,7 @@ void projectionTable(const IrradianceBenchOptions& o, Environments& envs, BenchD
   const double sh9Cold = medianMs(o.runs, [&] { sink = sink + sh::project(img, 3)[0].x; }, {.cold = true});
   const double sh16 = medianMs(std::max(3, o.runs / 3), [&] { sink = sink + sh::project(img, 16)[0].x; });
   const double ref = medianMs(1, [&] { sink = sink + sh::projectReference(img, 3)[0].x; });
-  std::printf("\n%dx%d map, %d OpenMP threads (machine shared with other agents)\n", img.width, img.height, omp_get_max_threads());
+  std::printf("\n%dx%d map, %d OpenMP threads\n", img.width, img.height, omp_get_max_threads());
   std::printf("  map in cache:   stream texels once %8.3f ms, SH9 projection %8.3f ms (%.2fx)\n", stream, sh9, sh9 / stream);
   std::printf("  map from memory: stream texels once %8.3f ms, SH9 projection %8.3f ms (%.2fx; goal <= 2x)\n", streamCold,
               sh9Cold, sh9Cold / streamCold);
