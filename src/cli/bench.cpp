@@ -398,6 +398,20 @@ std::vector<std::string> adviseEnvs(const std::string& env) {
   return out;
 }
 
+// The sweep advise measures when no --results are given: the kind's techniques on osmesa.
+std::vector<report::Measurement> adviseSweep(const AdviseFlags& f, const std::vector<std::string>& envs) {
+  report::SweepOptions o;
+  o.envs = envs;
+  o.backends = {"osmesa"};
+  o.cacheDir = f.cache;
+  const LabConfig c = loadConfig(f.config, {}, registryCatalog());
+  for (const Technique& t : techniques())
+    if (kindMatches(f.kind, t.family)) o.techniques.push_back(t.name);
+  Progress progress;
+  o.progressLine = &progress.line;
+  return report::runSweep(c, o, std::ref(progress), nullptr);
+}
+
 int runAdviseMinimise(const AdviseFlags& f) {
   const bool bytes = f.minimise == "bytes";
   const std::vector<std::string> envs = adviseEnvs(f.env);
@@ -405,15 +419,7 @@ int runAdviseMinimise(const AdviseFlags& f) {
   if (!f.results.empty()) {
     for (const std::string& e : envs) perEnv.push_back(report::readBenchResults(f.results, fs::path(e).stem().string()));
   } else {
-    report::SweepOptions o;
-    o.envs = envs;
-    o.backends = {"osmesa"};
-    o.cacheDir = f.cache;
-    const LabConfig c = loadConfig(f.config, {}, registryCatalog());
-    for (const Technique& t : techniques())
-      if (kindMatches(f.kind, t.family)) o.techniques.push_back(t.name);
-    Progress progress;
-    const std::vector<report::Measurement> rows = report::runSweep(c, o, std::ref(progress), nullptr);
+    const std::vector<report::Measurement> rows = adviseSweep(f, envs);
     for (const std::string& e : envs) {
       perEnv.emplace_back();
       for (const auto& m : rows)
@@ -450,16 +456,7 @@ int runAdvise(const AdviseFlags& f) {
   if (!f.results.empty()) {
     rows = report::readBenchResults(f.results, envStem);
   } else {
-    report::SweepOptions o;
-    o.envs = {f.env};
-    o.backends = {"osmesa"};
-    o.cacheDir = f.cache;
-    const LabConfig c = loadConfig(f.config, {}, registryCatalog());
-    for (const Technique& t : techniques())
-      if (kindMatches(f.kind, t.family)) o.techniques.push_back(t.name);
-    Progress progress;
-    o.progressLine = &progress.line;
-    rows = report::runSweep(c, o, std::ref(progress), nullptr);
+    rows = adviseSweep(f, {f.env});
     for (report::Measurement& m : rows) m.env = envStem;
   }
   // Within budget: the figure plus the reference's own error (the true error is at most their sum).
