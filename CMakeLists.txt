@@ -87,8 +87,9 @@ target_include_directories(shadelab_core PUBLIC src)
 # the plug-in shadelab-oiio.so, opened only when such a file is read (core/image_codec.h).
 target_link_libraries(shadelab_core PUBLIC glm::glm OpenEXR::OpenEXR PNG::PNG PkgConfig::STB PkgConfig::TOMLPP
                       nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS})
-target_compile_definitions(shadelab_core PUBLIC
-  SHADELAB_SOURCE_DIR="${SHADELAB_DATA_DIR}" SHADELAB_PLUGIN_BUILD_DIR="${CMAKE_BINARY_DIR}")
+# Only core/paths.cpp sees where the tree and the build are, so other objects are shared by ccache.
+set_source_files_properties(src/core/paths.cpp PROPERTIES COMPILE_DEFINITIONS
+  "SHADELAB_SOURCE_DIR=\"${SHADELAB_DATA_DIR}\";SHADELAB_PLUGIN_BUILD_DIR=\"${CMAKE_BINARY_DIR}\"")
 
 # Plug-ins sit beside the binaries in the build folder (core/plugin.h finds them there).
 if(NOT SHADELAB_WEB)

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/paths.h"
 
 namespace shadelab::test {
 
@@ -20,7 +21,7 @@ inline std::string writeFile(const std::string& path, const std::string& text) {
   return path;
 }
 
-inline std::string mediaPath(const std::string& rel) { return std::string(SHADELAB_SOURCE_DIR) + "/media/" + rel; }
+inline std::string mediaPath(const std::string& rel) { return shadelab::dataDir() + "/media/" + rel; }
 
 // The message of the Error that f throws ("" when it throws none).
 template <class F>

@@ -4,6 +4,7 @@
 #include "config/config.h"
 #include "helpers.h"
 #include "technique/registry.h"
+#include "core/paths.h"
 
 using namespace shadelab;
 using test::errorOf;
@@ -17,7 +18,7 @@ static std::string writeConfig(const std::string& name, const std::string& text)
 }
 
 TEST_CASE("config: the shipped default config loads") {
-  const LabConfig c = loadConfig(std::string(SHADELAB_SOURCE_DIR) + "/config/default.toml", {}, registryCatalog());
+  const LabConfig c = loadConfig(shadelab::dataDir() + "/config/default.toml", {}, registryCatalog());
   CHECK(c.technique == "equirect-mirror");
   CHECK(c.output.width == 640);
   CHECK(c.environment.file.find("media/world/city.exr") != std::string::npos);
@@ -107,7 +108,7 @@ static std::vector<std::string> driftFromRegistry(const LabConfig& c) {
 }
 
 TEST_CASE("config: default.toml agrees with every registry default - and a drift is caught") {
-  const std::string path = std::string(SHADELAB_SOURCE_DIR) + "/config/default.toml";
+  const std::string path = shadelab::dataDir() + "/config/default.toml";
   const std::vector<std::string> drift = driftFromRegistry(loadConfig(path, {}, registryCatalog()));
   for (const std::string& d : drift) MESSAGE("config/default.toml: " << d);
   CHECK(drift.empty());

@@ -21,6 +21,7 @@
 #include "report/results.h"
 #include "scene/environment.h"
 #include "technique/registry.h"
+#include "core/paths.h"
 
 using namespace shadelab;
 using test::errorOf;
@@ -38,7 +39,7 @@ std::string loadError(const std::vector<std::string>& sets) {
 // The tiny PNG of the issue, declaring 40000x20000 (the image fuzzer's seed, after its
 // format byte).
 std::string pngBomb(const std::string& path) {
-  std::ifstream in(std::string(SHADELAB_SOURCE_DIR) + "/tests/fuzz/corpus/image/bomb-png", std::ios::binary);
+  std::ifstream in(shadelab::dataDir() + "/tests/fuzz/corpus/image/bomb-png", std::ios::binary);
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   return test::writeFile(path, bytes.substr(1));
 }

@@ -11,6 +11,7 @@
 
 #include "core/image.h"
 #include "helpers.h"
+#include "core/paths.h"
 
 using namespace shadelab;
 using test::errorOf;
@@ -96,7 +97,7 @@ TEST_CASE("image codecs: packed half and float (the browser build's maps) - roun
       CHECK(std::fabs(h.pixels[i][c] - img.pixels[i][c]) <= img.pixels[i][c] * 0x1p-11f);  // half: 11 bits
     }
   // Half-float EXR texels pack losslessly (the shipped maps are half floats).
-  const Image city = readImage(std::string(SHADELAB_SOURCE_DIR) + "/media/world/studio.exr");
+  const Image city = readImage(shadelab::dataDir() + "/media/world/studio.exr");
   writeExr(city, dir + "/studio.slh");
   const Image packed = readImage(dir + "/studio.slh");
   CHECK(packed.pixels == city.pixels);

@@ -20,6 +20,7 @@
 #include "render/gl_renderer.h"
 #include "render/cpu_renderer.h"
 #include "technique/registry.h"
+#include "core/paths.h"
 
 using namespace shadelab;
 
@@ -89,7 +90,7 @@ TEST_CASE("lights drawn: the tolerance catches a light drawn in the wrong place 
 TEST_CASE("lights saved into the config: read back the same - other lines kept") {
   const std::string dir = test::tmpDir("lights-save");
   const std::string path = dir + "/c.toml";
-  std::filesystem::copy_file(std::string(SHADELAB_SOURCE_DIR) + "/config/default.toml", path,
+  std::filesystem::copy_file(shadelab::dataDir() + "/config/default.toml", path,
                              std::filesystem::copy_options::overwrite_existing);
   {  // the default config's relative media path, made absolute for the copy
     std::ifstream in(path);

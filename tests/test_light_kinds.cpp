@@ -16,12 +16,13 @@
 #include "render/cpu_renderer.h"
 #include "render/gl_renderer.h"
 #include "technique/registry.h"
+#include "core/paths.h"
 
 using namespace shadelab;
 
 namespace {
 std::string glslText(const LightKindSpec& k) {
-  std::ifstream in(std::string(SHADELAB_SOURCE_DIR) + "/glsl/" + k.glsl);
+  std::ifstream in(shadelab::dataDir() + "/glsl/" + k.glsl);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 

@@ -11,6 +11,7 @@
 #include "helpers.h"
 #include "technique/registry.h"
 #include "core/conventions.h"
+#include "core/paths.h"
 
 using namespace shadelab;
 
@@ -324,7 +325,7 @@ TEST_CASE("BRDFs: normalised Phong's lobe reflects rho_s at normal incidence - r
 
 TEST_CASE("config: [[lights]] are read and checked - default.toml lists the default rig") {
   const TechniqueCatalog cat = registryCatalog();
-  const LabConfig def = loadConfig(std::string(SHADELAB_SOURCE_DIR) + "/config/default.toml", {}, cat);
+  const LabConfig def = loadConfig(shadelab::dataDir() + "/config/default.toml", {}, cat);
   const std::vector<Light> rig = defaultLightRig();
   REQUIRE(def.lights.size() == rig.size());
   for (size_t i = 0; i < rig.size(); ++i) {

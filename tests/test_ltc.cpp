@@ -20,11 +20,12 @@
 #include "render/gl_renderer.h"
 #include "scene/lights.h"
 #include "technique/registry.h"
+#include "core/paths.h"
 
 using namespace shadelab;
 
 namespace {
-std::string shipped(int size, bool half) { return std::string(SHADELAB_SOURCE_DIR) + "/media/ltc/" + ltc::tableFileName(size, half); }
+std::string shipped(int size, bool half) { return shadelab::dataDir() + "/media/ltc/" + ltc::tableFileName(size, half); }
 }  // namespace
 
 TEST_CASE("ltc: a transformed cosine integrates to 1 and its samples follow it") {
@@ -149,7 +150,7 @@ std::vector<Light> ltcRig() {
 }  // namespace
 
 TEST_CASE("ltc: GL against the twin under rect - two-sided rect - straddling polygon and disc on every horizon choice") {
-  const Environment env = loadEnvironment(std::string(SHADELAB_SOURCE_DIR) + "/media/world/city.exr", 30.0f, 0.0f);
+  const Environment env = loadEnvironment(shadelab::dataDir() + "/media/world/city.exr", 30.0f, 0.0f);
   const Technique& t = findTechnique("ltc");
   RenderJob job;
   job.technique = &t;

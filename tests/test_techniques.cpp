@@ -12,6 +12,7 @@
 #include "config/config.h"
 #include "mapping/equirect.h"
 #include "technique/registry.h"
+#include "core/paths.h"
 
 using namespace shadelab;
 
@@ -106,7 +107,7 @@ TEST_CASE("registry: every row is complete - its GLSL exists and defines shade()
     CHECK(t.formula != nullptr);
     CHECK(bool(t.cpu));
     CHECK(t.tolerance.reason != nullptr);
-    const std::string path = std::string(SHADELAB_SOURCE_DIR) + "/glsl/" + t.glsl;
+    const std::string path = shadelab::dataDir() + "/glsl/" + t.glsl;
     REQUIRE(std::filesystem::exists(path));
     std::ifstream in(path);
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -129,7 +130,7 @@ TEST_CASE("registry: a row's environment use is what its precompute - twin - ref
   for (glm::vec3& p : flat.pixels) p = glm::vec3(0.2f, 0.7f, 1.5f);
   const Environment b = makeEnvironment(flat, 0, 0, "flat-env");
   const Environment none = placeholderEnvironment("test");
-  const LabConfig c = loadConfig(std::string(SHADELAB_SOURCE_DIR) + "/config/default.toml", {}, registryCatalog());
+  const LabConfig c = loadConfig(shadelab::dataDir() + "/config/default.toml", {}, registryCatalog());
   std::vector<glm::vec3> normals;
   for (int i = 0; i < 12; ++i) {
     const float z = -1 + (i + 0.5f) / 6, r = std::sqrt(1 - z * z), p = 2.4f * i;

@@ -21,6 +21,7 @@
 #include "classroom/view_app.h"
 #include "core/error.h"
 #include "technique/registry.h"
+#include "core/paths.h"
 
 using namespace shadelab;
 
@@ -105,7 +106,7 @@ void tick(void*) {
 int main(int argc, char** argv) {
   page.mainMs = emscripten_get_now();  // the wasm compiled and the data package in its file system
   classroom::ViewOptions o;
-  o.config = std::string(SHADELAB_SOURCE_DIR) + "/config/default.toml";
+  o.config = shadelab::dataDir() + "/config/default.toml";
   double gain = 1;
   if (argc > 1) {
     std::string q = argv[1];
@@ -119,7 +120,7 @@ int main(int argc, char** argv) {
       if (item.empty() || eq == std::string::npos) continue;
       const std::string k = decode(item.substr(0, eq)), v = decode(item.substr(eq + 1));
       if (k == "technique") o.overrides.push_back("technique.name='" + v + "'");
-      else if (k == "config") o.config = std::string(SHADELAB_SOURCE_DIR) + "/config/" + v;
+      else if (k == "config") o.config = shadelab::dataDir() + "/config/" + v;
       else if (k == "set") o.overrides.push_back(v);
       else if (k == "keys") o.keys = v;
       else if (k == "test") page.test = v == "1";

@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "technique/registry.h"
+#include "core/paths.h"
 
 namespace shadelab::classroom {
 namespace fs = std::filesystem;
@@ -128,7 +129,7 @@ RenderJob LabState::jobB() const {
 std::vector<std::string> shippedEnvironments() {
   std::vector<std::string> out;
   std::error_code ec;
-  for (const auto& f : fs::directory_iterator(fs::path(SHADELAB_SOURCE_DIR) / "media" / "world", ec))
+  for (const auto& f : fs::directory_iterator(fs::path(shadelab::dataDir()) / "media" / "world", ec))
     if (f.path().extension() == ".exr" || f.path().extension() == ".hdr") out.push_back(f.path().string());
   std::sort(out.begin(), out.end());
   return out;

@@ -35,6 +35,7 @@
 #include "report/benchmarks.h"
 #include "report/results.h"
 #include "report/sweep.h"
+#include "core/paths.h"
 
 namespace shadelab::cli {
 namespace fs = std::filesystem;
@@ -159,7 +160,7 @@ struct Progress {
 };
 
 struct BenchFlags {
-  std::string config = std::string(SHADELAB_SOURCE_DIR) + "/config/default.toml", out = "out/report";
+  std::string config = shadelab::dataDir() + "/config/default.toml", out = "out/report";
   std::vector<std::string> envs, techniques, backends{"osmesa", "egl"};
   std::string size = "192x108", cache;
   int frames = 5;
@@ -256,7 +257,7 @@ int runBench(const BenchFlags& f) {
   if (!f.noReport) {
     // Charts and the HTML page: Debian's matplotlib through Debian's python (not the first on
     // PATH), started from an argument vector: the paths are never seen by a shell.
-    const std::string script = std::string(SHADELAB_SOURCE_DIR) + "/bench/report.py";
+    const std::string script = shadelab::dataDir() + "/bench/report.py";
     const ChildResult r = runChild({"/usr/bin/python3", script, stage.string()}, ChildOptions{kReportTimeLimitS});
     if (!r.ok()) {
       const std::string last = r.lastErrorLine();
@@ -274,7 +275,7 @@ int runBench(const BenchFlags& f) {
 
 // ------------------------------------------------------------------------------ advise
 struct AdviseFlags {
-  std::string env, results, kind, config = std::string(SHADELAB_SOURCE_DIR) + "/config/default.toml";
+  std::string env, results, kind, config = shadelab::dataDir() + "/config/default.toml";
   std::string metric = "rel_rmse", cache, minimise;
   double maxError = -1;
   bool json = false;

@@ -38,6 +38,7 @@
 #include "scene/band_limit.h"
 #include "sh/sh.h"
 #include "technique/registry.h"
+#include "core/paths.h"
 
 namespace shadelab::cli {
 namespace fs = std::filesystem;
@@ -46,7 +47,7 @@ using json = nlohmann::ordered_json;  // keys in the order written
 namespace {
 
 
-std::string defaultConfigPath() { return std::string(SHADELAB_SOURCE_DIR) + "/config/default.toml"; }
+std::string defaultConfigPath() { return shadelab::dataDir() + "/config/default.toml"; }
 
 // Flags shared by render, compare and eval: a config and the keys a flag may override.
 struct SceneFlags {

@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "core/lessons.h"
 #include "core/plugin.h"
+#include "core/paths.h"
 
 namespace shadelab::cli {
 namespace {
@@ -44,7 +45,7 @@ int runView(ViewFlags f) {
 
 void addViewCommand(CLI::App& parent, Subcommands& out) {
   auto f = std::make_shared<ViewFlags>();
-  f->o.config = std::string(SHADELAB_SOURCE_DIR) + "/config/default.toml";
+  f->o.config = shadelab::dataDir() + "/config/default.toml";
   CLI::App* v = parent.add_subcommand("view", "the classroom app: a window with the technique, its reference and "
                                               "the error map, a panel, and hot reload of the config and GLSL");
   v->add_option("--config,-c", f->o.config, "TOML config, reloaded when saved (default: config/default.toml)");

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "core/error.h"
+#include "core/paths.h"
 
 namespace shadelab {
 namespace fs = std::filesystem;
@@ -11,7 +12,7 @@ namespace fs = std::filesystem;
 std::vector<std::string> lessonFiles() {
   std::vector<std::string> out;
   std::error_code ec;
-  for (const auto& f : fs::directory_iterator(fs::path(SHADELAB_SOURCE_DIR) / "config" / "lessons", ec))
+  for (const auto& f : fs::directory_iterator(fs::path(shadelab::dataDir()) / "config" / "lessons", ec))
     if (f.path().extension() == ".toml") out.push_back(f.path().string());
   std::sort(out.begin(), out.end());
   return out;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/paths.h"
 
 namespace shadelab {
 namespace fs = std::filesystem;
@@ -23,9 +24,7 @@ void* openPlugin(const std::string& file) {
   std::error_code ec;
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) dirs.push_back(self.parent_path());
-#ifdef SHADELAB_PLUGIN_BUILD_DIR
-  dirs.emplace_back(SHADELAB_PLUGIN_BUILD_DIR);
-#endif
+  if (!pluginBuildDir().empty()) dirs.emplace_back(pluginBuildDir());
   std::string tried;
   for (const fs::path& d : dirs) {
     const fs::path p = d / file;

@@ -20,6 +20,7 @@
 #include "lighting/ggx_lights_reference.h"
 #include "scene/lights/sphere.h"
 #include "technique/technique.h"
+#include "core/paths.h"
 
 namespace shadelab::twin::ltc {
 
@@ -158,7 +159,7 @@ Precomputed precompute(const Environment&, const ParamValues& p) {
   static const int kSizes[] = {32, 64};
   const int size = kSizes[p.integer("table_size")];
   const bool half = p.integer("precision") == 1;
-  const std::string file = std::string(SHADELAB_SOURCE_DIR) + "/media/ltc/" + shadelab::ltc::tableFileName(size, half);
+  const std::string file = shadelab::dataDir() + "/media/ltc/" + shadelab::ltc::tableFileName(size, half);
   const std::vector<float> rgb = shadelab::ltc::readTableFile(file, size);
   Image matrix(size, size), amplitude(size, size);
   for (int j = 0; j < size; ++j)

@@ -4,6 +4,7 @@
 
 #include "core/conventions.h"
 #include "technique/technique.h"
+#include "core/paths.h"
 
 namespace shadelab::twin::matcap {
 
@@ -15,7 +16,7 @@ const char* const kMatcaps[] = {"clay_studio", "metal_shiny"};
 
 // The matcap read once, level 0 only (the normal varies slowly over the object; no mip needed).
 Precomputed precompute(const Environment&, const ParamValues& p) {
-  const std::string file = std::string(SHADELAB_SOURCE_DIR) + "/media/matcap/" + kMatcaps[p.integer("matcap")] + ".exr";
+  const std::string file = shadelab::dataDir() + "/media/matcap/" + kMatcaps[p.integer("matcap")] + ".exr";
   Precomputed pre;
   pre.textures["u_map"] = Texture2D::fromImage(readImage(file), Wrap::ClampToEdge, Wrap::ClampToEdge, false);
   return pre;

@@ -2,12 +2,13 @@
 
 #include "core/error.h"
 #include "render/gl_renderer.h"
+#include "core/paths.h"
 
 namespace shadelab {
 
 std::string defaultGlslRoot() {
   if (const char* d = std::getenv("SHADELAB_GLSL_DIR"); d && *d) return d;
-  return std::string(SHADELAB_SOURCE_DIR) + "/glsl";
+  return shadelab::dataDir() + "/glsl";
 }
 
 

@@ -5,10 +5,11 @@
 #pragma once
 #include <string>
 #include <vector>
+#include "core/paths.h"
 
 namespace shadelab::report {
 
-inline std::string mediaFile(const std::string& relative) { return std::string(SHADELAB_SOURCE_DIR) + "/media/" + relative; }
+inline std::string mediaFile(const std::string& relative) { return shadelab::dataDir() + "/media/" + relative; }
 
 // Every technique's GL frame against a trivial full-screen shader and a background-only frame,
 // and its CPU twin on the same frame.
