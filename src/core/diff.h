@@ -32,7 +32,7 @@ struct DisplaySpec {
 
 struct DiffOptions {
   const PixelMask* mask = nullptr;     // null: the whole frame
-  std::optional<DisplaySpec> display;  // null: no display-space figures
+  std::optional<DisplaySpec> display{};  // null: no display-space figures
 };
 
 struct DiffStats {

@@ -61,12 +61,22 @@ static std::string num(double v) {
   return b;
 }
 
+// "[" + s: GCC 12 warns (-Wrestrict) on the inlined copy of a literal prefixed to a string.
+static std::string bracketed(const std::string& s) {
+  std::string r;
+  r.reserve(s.size() + 2);
+  r += '[';
+  r += s;
+  r += ']';
+  return r;
+}
+
 std::string formatValue(const ParamValue& v) {
   if (auto f = std::get_if<float>(&v)) return num(*f);
   if (auto i = std::get_if<int>(&v)) return std::to_string(*i);
   if (auto b = std::get_if<bool>(&v)) return *b ? "true" : "false";
   const glm::vec3& c = std::get<glm::vec3>(v);
-  return "[" + num(c.x) + ", " + num(c.y) + ", " + num(c.z) + "]";
+  return bracketed(num(c.x) + ", " + num(c.y) + ", " + num(c.z));
 }
 
 std::string formatValue(const ParamSpec& spec, const ParamValue& v) {
@@ -85,8 +95,8 @@ std::string ParamSpec::rangeText() const {
     case ParamType::Choice:
       for (const std::string& c : choices) r += (r.empty() ? "" : " | ") + c;
       break;
-    case ParamType::Color: r = "[" + num(min) + ", " + num(max) + "] per channel"; break;
-    default: r = "[" + num(min) + ", " + num(max) + "]"; break;
+    case ParamType::Color: r = bracketed(num(min) + ", " + num(max)) + " per channel"; break;
+    default: r = bracketed(num(min) + ", " + num(max)); break;
   }
   return unit.empty() ? r : r + " " + unit;
 }

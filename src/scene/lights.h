@@ -36,7 +36,7 @@ struct Light {
   // area lights: radiance L (W/(m^2 sr)), constant over the surface.
   glm::vec3 emission{1.0f};
   glm::vec3 halfU{0.0f}, halfV{0.0f};  // rect: half-edge vectors from the centre (m)
-  std::vector<glm::vec3> vertices;     // polygon: its vertices; rect: its corners (derived); tube: its ends
+  std::vector<glm::vec3> vertices{};   // polygon: its vertices; rect: its corners (derived); tube: its ends
   bool twoSided = false;               // rect, polygon: lit on both sides
 };
 

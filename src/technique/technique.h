@@ -116,7 +116,7 @@ struct Technique {
   std::string summary;
   const char* formula;  // the seed formula, quoted in the twin's .cpp
   Quantity quantity;
-  std::vector<ParamSpec> params;
+  std::vector<ParamSpec> params{};
   PrecomputeFn precompute = nullptr;  // may be null
   std::string glsl;         // under glsl/, defines vec3 shade(Surface s) returning `quantity`
   CpuTwin cpu;
