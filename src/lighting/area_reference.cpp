@@ -39,7 +39,9 @@ glm::dvec3 ggxUnderLightsReference(std::span<const Light> lights, glm::dvec3 p, 
   const GaussLegendre rule(kReferenceOrder * std::max(quality, 1));
   glm::dvec3 sum(0.0);
   for (const Light& L : lights) {
-    const glm::dvec3 irradiance = lightKindSpec(L.kind).integrate(L, p, n, rule, cosine, &n);
+    // A black albedo (a metal, or the specular alone) skips the diffuse integral: it is exactly 0.
+    const bool diffuse = m.albedo != glm::dvec3(0.0);
+    const glm::dvec3 irradiance = diffuse ? lightKindSpec(L.kind).integrate(L, p, n, rule, cosine, &n) : glm::dvec3(0.0);
     sum += glm::dvec3(L.emission) * (m.albedo / kPiD * irradiance + ggxSpecularFromLight(L, p, n, v, m.f0, m.roughness, quality));
   }
   return sum;
