@@ -174,8 +174,77 @@ def split_sum_charts(out):
     return made
 
 
+def area_lights_charts(out):
+    """OUT_DIR/area-lights.json (`shadelab bench area-lights --json`): per light kind and object, each
+    approximation's display RMSE against the exact integral over roughness (median over the views),
+    one panel per elevation; and each approximation's worst display RMSE against its GL frame over
+    a point light's. Returns [(title, png)]."""
+    path = os.path.join(out, "area-lights.json")
+    if not os.path.exists(path):
+        return []
+    with open(path) as f:
+        doc = json.load(f)
+    rows = [r for r in doc["rows"] if r["table"] == "area_lights"]
+    frames = {(r["light"], r["case"]): r["over_point"] for r in doc["rows"] if r["table"] == "area_lights_frame"}
+    os.makedirs(os.path.join(out, "charts"), exist_ok=True)
+    made = []
+    median = lambda v: sorted(v)[len(v) // 2]  # noqa: E731
+    for light in dict.fromkeys(r["light"] for r in rows):
+        for obj in dict.fromkeys(r["object"] for r in rows if r["light"] == light):
+            sel = [r for r in rows if r["light"] == light and r["object"] == obj]
+            elevations = list(dict.fromkeys(r["elevation"] for r in sel))
+            cases = list(dict.fromkeys(r["case"] for r in sel))
+            fig, axes = plt.subplots(1, len(elevations), figsize=(4.2 * len(elevations), 4.6), sharey=True, squeeze=False)
+            for ax, el in zip(axes[0], elevations):
+                for i, c in enumerate(cases):
+                    rs = sorted({r["roughness"] for r in sel})
+                    ys = [median([r["display_rmse"] for r in sel if r["elevation"] == el and r["case"] == c and r["roughness"] == x])
+                          for x in rs]
+                    ax.plot(rs, [max(y, 1e-3) for y in ys], marker=MARKERS[i % len(MARKERS)], ms=4, label=c,
+                            ls="-" if c.startswith(("ltc clip, 64", "karis 1/3, renorm")) else "--")
+                ref = [median([r["ref_display_rmse"] for r in sel if r["elevation"] == el and r["roughness"] == x]) for x in rs]
+                ax.plot(rs, [max(y, 1e-3) for y in ref], color="grey", lw=3, alpha=0.4, label="the reference's own error")
+                ax.set_yscale("log")
+                ax.set_xlabel("roughness (light %s)" % el)
+                ax.grid(True, which="both", alpha=0.3)
+            axes[0][0].set_ylabel("display RMSE, sRGB codes (median over views)")
+            title = doc["question"] + " (%s light, %s)" % (light, obj)
+            fig.suptitle(title)
+            handles, labels = axes[0][0].get_legend_handles_labels()
+            fig.legend(handles, labels, loc="lower center", ncol=4, fontsize=8)
+            fig.tight_layout(rect=(0, 0.14, 1, 0.95))
+            base = os.path.join(out, "charts", "area-lights-%s-%s" % (light, obj))
+            fig.savefig(base + ".png", dpi=90)
+            fig.savefig(base + ".svg")
+            plt.close(fig)
+            made.append((title, "charts/area-lights-%s-%s.png" % (light, obj)))
+    if frames:
+        fig, ax = plt.subplots(figsize=(9, 6))
+        for i, (light, c) in enumerate(frames):
+            worst = [r["display_rmse"] for r in rows if r["light"] == light and r["case"] == c]
+            if not worst:
+                continue
+            x, y = frames[(light, c)], max(worst)
+            ax.plot([x], [y], MARKERS[i % len(MARKERS)], ms=8, label="%s: %s" % (light, c))
+        ax.set_xlabel("GL frame over a point light's (%s, %sx%s, same run)" % (
+            doc["settings"]["backend"], doc["settings"]["time_width"], doc["settings"]["time_height"]))
+        ax.set_ylabel("worst display RMSE over every cell, 8-bit sRGB codes")
+        ax.set_yscale("log")
+        ax.grid(True, which="both", alpha=0.3)
+        title = doc["question"] + ": error against frame cost"
+        ax.set_title(title, fontsize=10)
+        ax.legend(fontsize=7, loc="best")
+        fig.tight_layout()
+        base = os.path.join(out, "charts", "area-lights-cost")
+        fig.savefig(base + ".png", dpi=90)
+        fig.savefig(base + ".svg")
+        plt.close(fig)
+        made.append((title, "charts/area-lights-cost.png"))
+    return made
+
+
 def main(out):
-    split = split_sum_charts(out)
+    split = split_sum_charts(out) + area_lights_charts(out)
     if not os.path.exists(os.path.join(out, "bench.json")) and split:
         with open(os.path.join(out, "index.html"), "w") as f:
             f.write("<!doctype html><html><body>%s</body></html>" % "".join(

@@ -287,7 +287,8 @@ bool kindMatches(const std::string& kind, const std::string& family) {
   if (kind == "irradiance") return family == "irradiance";
   if (kind == "glossy") return family == "glossy";
   if (kind == "lights") return family == "lighting";
-  throw Error("--kind " + kind + ": expected irradiance, reflection, glossy or lights");
+  if (kind == "area-lights") return false;  // its own path: runAdviseAreaLights
+  throw Error("--kind " + kind + ": expected irradiance, reflection, glossy, lights or area-lights");
 }
 
 // The reference's own error in the advisor's measure (the bound the choice's figure carries).
@@ -443,14 +444,98 @@ int runAdviseMinimise(const AdviseFlags& f) {
   return all ? 0 : 1;
 }
 
+// "The cheapest area-light shading within N codes": per light kind, the approximations of `bench
+// area-lights` whose worst error over every cell (plus the reference's own there) is within the
+// budget, cheapest GL frame (over a point light's) first.
+int runAdviseAreaLights(const AdviseFlags& f) {
+  json rows;
+  if (!f.results.empty()) {
+    const std::string text = limits::readTextFile(f.results, limits::kMaxResultsBytes, "a bench area-lights --json file");
+    json doc;
+    try {
+      doc = json::parse(text);
+    } catch (const json::exception& e) {
+      throw Error(f.results + ": not JSON (" + e.what() + ")");
+    }
+    if (!doc.is_object() || doc.value("benchmark", "") != "area-lights" || !doc.contains("rows") || !doc["rows"].is_array())
+      throw Error(f.results + ": not the output of `shadelab bench area-lights --json`");
+    rows = doc["rows"];
+  } else {
+    report::AreaLightsBenchOptions o;
+    o.cache = f.cache;
+    report::runAreaLightsBench(o, &rows);
+  }
+  struct Pick {
+    std::string light, name;
+    double worst = 0, refWorst = 0, overPoint = -1;
+  };
+  std::map<std::string, Pick> picks;  // light|case
+  try {
+    for (const json& r : rows) {
+      const std::string table = r.at("table");
+      if (table == "area_lights") {
+        Pick& p = picks[r.at("light").get<std::string>() + "|" + r.at("case").get<std::string>()];
+        p.light = r.at("light"), p.name = r.at("case");
+        p.worst = std::max(p.worst, r.at(f.metric).get<double>());
+        p.refWorst = std::max(p.refWorst, r.at(f.metric == "display_rmse" ? "ref_display_rmse" : "ref_rel_rmse").get<double>());
+      } else if (table == "area_lights_frame") {
+        picks[r.at("light").get<std::string>() + "|" + r.at("case").get<std::string>()].overPoint = r.at("over_point");
+      }
+    }
+  } catch (const json::exception& e) {
+    throw Error((f.results.empty() ? std::string("the measured rows") : f.results) + ": a row lacks a field (" + e.what() + ")");
+  }
+  std::map<std::string, std::vector<Pick>> byLight;
+  for (const auto& [key, p] : picks) {
+    if (p.name.empty()) continue;
+    if (p.overPoint < 0) throw Error("no GL frame time for " + p.light + " " + p.name + ": measure with a --backend");
+    byLight[p.light].push_back(p);
+  }
+  json doc = {{"kind", "area-lights"}, {"max_error", f.maxError}, {"metric", f.metric},
+              {"error", "the worst " + f.metric + " over every cell of `bench area-lights` (object pixels, against the exact "
+                        "integral over the light), plus the reference's own there"},
+              {"cost", "GL frame over a point light's, same run"}, {"lights", json::object()}};
+  bool all = true;
+  for (auto& [light, list] : byLight) {
+    std::sort(list.begin(), list.end(), [](const Pick& a, const Pick& b) { return a.overPoint < b.overPoint; });
+    json within = json::array();
+    for (const Pick& p : list)
+      if (p.worst + p.refWorst <= f.maxError)
+        within.push_back({{"case", p.name}, {"worst", p.worst}, {"reference_own", p.refWorst}, {"over_point", p.overPoint}});
+    doc["lights"][light] = within;
+    if (f.json) continue;
+    if (within.empty()) {
+      all = false;
+      const Pick& best = *std::min_element(list.begin(), list.end(), [](const Pick& a, const Pick& b) { return a.worst < b.worst; });
+      std::printf("%s light: nothing measured is within %s %g; the most accurate is %s (worst %.3g, %.2fx a point light)\n",
+                  light.c_str(), f.metric.c_str(), f.maxError, best.name.c_str(), best.worst, best.overPoint);
+      continue;
+    }
+    std::printf("%s light, within %s %g over every cell:\n", light.c_str(), f.metric.c_str(), f.maxError);
+    for (size_t i = 0; i < within.size() && i < 2; ++i)
+      std::printf("  %-10s %-34s worst %.3g (reference's own %.2g)  %.2fx a point light's frame\n", i == 0 ? "choice" : "runner-up",
+                  within[i]["case"].get<std::string>().c_str(), within[i]["worst"].get<double>(),
+                  within[i]["reference_own"].get<double>(), within[i]["over_point"].get<double>());
+  }
+  if (f.json) {
+    for (const auto& [light, within] : doc["lights"].items()) all = all && !within.empty();
+    std::cout << doc.dump(2) << "\n";
+  }
+  return all ? 0 : 1;
+}
+
 int runAdvise(const AdviseFlags& f) {
   report::errorOf(report::Measurement{}, f.metric);  // a known measure
   if (!f.minimise.empty() && f.minimise != "bytes" && f.minimise != "time")
     throw Error("--minimise " + limits::echo(f.minimise) + ": expected bytes or time");
   if (!(f.maxError > 0) || !std::isfinite(f.maxError))
     throw Error("--max-error must be a finite number above 0 (a relative RMSE, e.g. 0.01 for 1%, or code values with --metric display_rmse)");
-  if (f.env.empty()) throw Error("--env was given an empty value");
   kindMatches(f.kind, "");  // a known kind
+  if (f.kind == "area-lights") {
+    if (!f.minimise.empty()) throw Error("--minimise: not with --kind area-lights (it chooses by frame time)");
+    return runAdviseAreaLights(f);
+  }
+  if (f.env.empty()) throw Error("--env is required (except with --kind area-lights)");
   if (!f.minimise.empty()) return runAdviseMinimise(f);
   std::vector<report::Measurement> rows;
   const std::string envStem = fs::path(f.env).stem().string();
@@ -593,6 +678,23 @@ void addBenchmarks(CLI::App& bench, Subcommands& out) {
   split->add_option("--json", ss->json, jsonHelp)->check(nonEmpty);
   out.push_back({split, [ss] { return report::runSplitSumBench(*ss); }});
 
+  auto al = std::make_shared<report::AreaLightsBenchOptions>();
+  auto* area = bench.add_subcommand("area-lights", "specular from rect and sphere lights: each approximation against the exact integral, and its frame against a point light's");
+  area->add_option("--roughness", al->roughness, "perceptual roughness values")->delimiter(',')->capture_default_str();
+  area->add_option("--views", al->views, "the camera's elevation over the plane, degrees")->delimiter(',')->capture_default_str();
+  area->add_option("--elevations", al->elevations, "above | grazing | straddling")->delimiter(',')->capture_default_str();
+  area->add_option("--objects", al->objects, "plane | sphere")->delimiter(',')->capture_default_str();
+  area->add_option("--lights", al->lights, "rect | sphere")->delimiter(',')->capture_default_str();
+  area->add_option("--width", al->width, "frame width of the error figures")->capture_default_str()->check(CLI::Range(8, 1024));
+  area->add_option("--height", al->height, "frame height of the error figures")->capture_default_str()->check(CLI::Range(8, 1024));
+  area->add_option("--frames", al->frames, "timed GL frames (median)")->capture_default_str()->check(CLI::Range(1, 1000));
+  area->add_option("--time-width", al->timeWidth, "frame width of the timing")->capture_default_str()->check(CLI::Range(8, 4096));
+  area->add_option("--time-height", al->timeHeight, "frame height of the timing")->capture_default_str()->check(CLI::Range(8, 4096));
+  area->add_option("--backend", al->backend, "GL backend of the timing (none: no frame times)")->capture_default_str();
+  area->add_option("--cache", al->cache, "folder for references kept between runs");
+  area->add_option("--json", al->json, jsonHelp)->check(nonEmpty);
+  out.push_back({area, [al] { return report::runAreaLightsBench(*al); }});
+
   auto st = std::make_shared<report::StartupBenchOptions>();
   auto* startup = bench.add_subcommand("startup", "each command's start-up and peak memory against a program that does nothing");
   startup->add_option("--runs", st->runs, "fresh processes per command (median)")->capture_default_str()->check(CLI::Range(1, 1000));
@@ -637,14 +739,14 @@ void addBenchCommands(CLI::App& app, Subcommands& out) {
   bench->add_flag("--no-cache", b->noCache, "render every reference again, keep none");
   auto a = std::make_shared<AdviseFlags>();
   auto* advise = app.add_subcommand("advise", "the cheapest technique and parameters whose measured error is within a budget");
-  advise->add_option("--env,-e", a->env, "environment")->required();
+  advise->add_option("--env,-e", a->env, "environment (required, except with --kind area-lights)");
   advise->add_option("--max-error", a->maxError, "error budget in the --metric's units, e.g. 0.01")->required();
   advise->add_option("--metric", a->metric, "rel_rmse (linear) | display_rmse (8-bit sRGB code values)")->capture_default_str();
   advise->add_option("--cache", a->cache, "folder for references kept between runs when measuring now");
-  advise->add_option("--kind", a->kind, "irradiance | reflection | glossy | lights");
+  advise->add_option("--kind", a->kind, "irradiance | reflection | glossy | lights | area-lights (the approximations of `bench area-lights`)");
   advise->add_option("--minimise", a->minimise, "bytes | time: the smallest (fastest) setting within the budget, its runner-up "
                                                 "(another technique) and the Pareto front; --env may then be a folder of maps");
-  advise->add_option("--results", a->results, "a bench.json to choose from (default: measure now)");
+  advise->add_option("--results", a->results, "a bench.json (area-lights: a `bench area-lights --json` file) to choose from (default: measure now)");
   advise->add_option("--config,-c", a->config, "config for the scene when measuring")->capture_default_str();
   advise->add_flag("--json", a->json, "print JSON");
   addBenchmarks(*bench, out);  // `bench <name>`: before `bench` itself, which runs when none is named

@@ -100,6 +100,13 @@ constexpr BenchField kFields[] = {
     {"over_noop", "ms / a C program that does nothing"},
     {"over_decode", "ms / decoding the environment in a fresh child process (wall)"},
     {"over_decode_cpu", "process_cpu_ms / the decode's CPU time"},
+    {"light", "the light's kind (shadelab list --lights)"},
+    {"elevation", "where the light sits against the surface's horizon: above | grazing | straddling"},
+    {"view_deg", "the camera's elevation over the plane, degrees (\"default\": the sphere's camera)"},
+    {"point_gl_ms", "one GL frame of a point light at the light's centre, shaded by ggx, in the same run"},
+    {"over_point", "gl_ms / point_gl_ms"},
+    {"max_rel_rmse", "the largest rel_rmse over the cells the row summarises"},
+    {"max_display_rmse", "the largest display_rmse over the cells the row summarises"},
 };
 
 bool finiteNumbers(const Json& j) {

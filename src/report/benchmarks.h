@@ -5,6 +5,8 @@
 #pragma once
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 #include "core/paths.h"
 
 namespace shadelab::report {
@@ -78,6 +80,22 @@ struct SplitSumBenchOptions {
   std::string json;
 };
 int runSplitSumBench(const SplitSumBenchOptions& o);
+
+// GGX specular from one rect or sphere light by each shipped approximation (LTC: exact clip or
+// clipless, 64^2 or 32^2, float or half; Karis at c = 1/3 and 1/2, renormalised or not; the point
+// at the centre) against the exact integral over the light, over roughness x view x elevation on
+// the plane and the sphere; each one's GL frame against a point light's in the same run.
+struct AreaLightsBenchOptions {
+  std::vector<double> roughness{0.05, 0.1, 0.25, 0.5, 1.0};
+  std::vector<double> views{60, 30, 10};  // the camera's elevation over the plane, degrees
+  std::vector<std::string> elevations{"above", "grazing", "straddling"};
+  std::vector<std::string> objects{"plane", "sphere"};
+  std::vector<std::string> lights{"rect", "sphere"};
+  int width = 80, height = 45, frames = 9, timeWidth = 640, timeHeight = 360;
+  std::string backend = "osmesa", cache, json;  // backend "none": no frame times
+};
+// rows (optional): the benchmark's rows, for the advisor (cli/bench.cpp `advise --kind area-lights`).
+int runAreaLightsBench(const AreaLightsBenchOptions& o, nlohmann::ordered_json* rows = nullptr);
 
 // Each command's start-up (fresh processes: wall, CPU, peak memory) against a C program that
 // does nothing and against decoding the environment in a fresh child; optionally another binary in the

@@ -1,0 +1,322 @@
+// `shadelab bench area-lights`: GGX specular from rect and sphere lights by each shipped
+// approximation (LTC with exact clipping or clipless, its tables' size and precision; Karis's
+// representative point at both constants, renormalised or not; the light seen as a point at its
+// centre) against the exact integral over the light (lighting/area_reference.h), over roughness x
+// view angle x light elevation on the plane and the sphere; and each one's GL frame against a
+// point light's in the same run (report/benchmarks.h).
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "core/conventions.h"
+#include "core/error.h"
+#include "core/progress.h"
+#include "core/timing.h"
+#include "render/gl_renderer.h"
+#include "render/job.h"
+#include "report/bench_doc.h"
+#include "report/benchmarks.h"
+#include "report/reference_cache.h"
+#include "technique/registry.h"
+
+namespace shadelab::report {
+
+namespace {
+
+constexpr double kDeg = conv::kPiD / 180.0;
+// A metal: the specular alone (no diffuse, no ambient), bright enough to read in display space.
+const glm::vec3 kF0{0.95f, 0.93f, 0.88f};
+constexpr float kRadiance = 4.0f;
+
+// One approximation: a technique and the parameters that make it that one.
+struct Variant {
+  std::string name;
+  std::string technique;
+  std::vector<std::pair<std::string, ParamValue>> params;
+  std::string alone;  // the variant its own step is measured against ("": none)
+};
+
+std::vector<Variant> variantsFor(LightKind kind) {
+  if (kind == LightKind::Rect)
+    return {{"ltc clip, 64^2 float", "ltc", {{"horizon", 0}, {"table_size", 1}, {"precision", 0}}, ""},
+            {"ltc sphere-table, 64^2 float", "ltc", {{"horizon", 1}, {"table_size", 1}, {"precision", 0}}, "ltc clip, 64^2 float"},
+            {"ltc sphere-analytic, 64^2 float", "ltc", {{"horizon", 2}, {"table_size", 1}, {"precision", 0}}, "ltc clip, 64^2 float"},
+            {"ltc clip, 64^2 half", "ltc", {{"horizon", 0}, {"table_size", 1}, {"precision", 1}}, "ltc clip, 64^2 float"},
+            {"ltc clip, 32^2 float", "ltc", {{"horizon", 0}, {"table_size", 0}, {"precision", 0}}, "ltc clip, 64^2 float"},
+            {"ltc clip, 32^2 half", "ltc", {{"horizon", 0}, {"table_size", 0}, {"precision", 1}}, "ltc clip, 64^2 float"},
+            {"point at the centre (ggx)", "ggx", {}, ""}};
+  return {{"karis 1/3, renormalised", "representative-point", {{"method", 0}, {"widening", 0}, {"renormalise", true}}, ""},
+          {"karis 1/2, renormalised", "representative-point", {{"method", 0}, {"widening", 1}, {"renormalise", true}}, ""},
+          {"karis 1/3, not renormalised", "representative-point", {{"method", 0}, {"widening", 0}, {"renormalise", false}},
+           "karis 1/3, renormalised"},
+          {"point at the centre", "representative-point", {{"method", 1}}, ""}};
+}
+
+// The material of every variant and of the reference: GGX at roughness r over no diffuse.
+ParamValues materialParams(const Technique& t, double roughness) {
+  ParamValues p(t.params);
+  for (const ParamSpec& s : t.params) {
+    if (s.name == "albedo" || s.name == "ambient_radiance") p.set(s.name, glm::vec3(0.0f));
+    if (s.name == "f0" || s.name == "specular") p.set(s.name, kF0);
+    if (s.name == "roughness") p.set(s.name, float(roughness));
+  }
+  return p;
+}
+
+// A rect (0.9 m x 0.4 m) or a sphere (radius 0.3 m) at `centre`, a rect facing `facing`.
+Light areaLight(LightKind kind, glm::vec3 centre, glm::vec3 facing) {
+  Light L;
+  L.kind = kind;
+  L.position = centre;
+  L.emission = glm::vec3(kRadiance);
+  if (kind == LightKind::Sphere) {
+    L.radius = 0.3f;
+  } else {
+    const glm::vec3 n = glm::normalize(facing - centre);
+    const glm::vec3 u = glm::normalize(glm::cross(std::fabs(n.y) < 0.99f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0), n));
+    L.halfU = 0.45f * u, L.halfV = 0.2f * glm::cross(n, u);  // halfU x halfV along n: lit towards `facing`
+    L.direction = n;
+  }
+  deriveLight(L);
+  if (const std::string why = checkLight(L); !why.empty()) throw Error("area-lights: " + why);
+  return L;
+}
+
+struct Cell {
+  std::string object, elevation, view;
+  double roughness;
+  RenderJob job;  // its technique and parameters are set per variant
+};
+
+// The plane (a 4 m square at y = 0) seen from `viewDeg` above it; the light behind the plane's
+// centre from the camera, `elevation` above the plane (above: 45 deg; grazing: 12 deg, wholly
+// above; straddling: its centre level with the plane, half below its horizon). The sphere (radius 1) from the default camera; the
+// light in front and above, behind it (grazing the visible part), or close beside it (straddling
+// the horizon of the points near the terminator).
+RenderJob sceneFor(const std::string& object, LightKind kind, const std::string& elevation, double viewDeg, int w, int h) {
+  RenderJob job;
+  job.width = w, job.height = h;
+  if (object == "plane") {
+    job.object.kind = ObjectKind::Plane;
+    job.object.center = glm::vec3(0.0f);
+    job.object.radius = 2.0f;
+    const float v = float(viewDeg * kDeg);
+    job.camera = Camera{{0.0f, 3.2f * std::sin(v), 3.2f * std::cos(v)}, {0.0f, 0.0f, 0.0f}, 50};
+    const double e = elevation == "above" ? 45.0 : elevation == "grazing" ? 12.0 : 0.0;
+    // Straddling, just past the plane's edge: no shaded point lies inside the light.
+    const double d = elevation == "grazing" ? 2.0 : elevation == "straddling" ? 2.35 : 1.6;
+    const glm::vec3 c(0.0f, float(d * std::sin(e * kDeg)), -float(d * std::cos(e * kDeg)));
+    job.lights = {areaLight(kind, c, glm::vec3(0.0f))};
+  } else {
+    job.object.kind = ObjectKind::Sphere;
+    job.object.center = glm::vec3(0.0f);
+    job.object.radius = 1.0f;
+    job.camera = Camera{{0.0f, 0.6f, 3.2f}, {0.0f, 0.0f, 0.0f}, 45};
+    const glm::vec3 c = elevation == "above"     ? 2.2f * glm::normalize(glm::vec3(0.5f, 1.0f, 0.6f))
+                        : elevation == "grazing" ? 2.4f * glm::normalize(glm::vec3(0.0f, 0.3f, -1.0f))
+                                                 : 1.45f * glm::normalize(glm::vec3(1.0f, 0.4f, 0.3f));
+    job.lights = {areaLight(kind, c, glm::vec3(0.0f))};
+  }
+  return job;
+}
+
+void setVariant(RenderJob& job, const Variant& v, double roughness) {
+  job.technique = &findTechnique(v.technique);
+  job.params = materialParams(*job.technique, roughness);
+  for (const auto& [name, value] : v.params) job.params.set(name, value);
+}
+
+}  // namespace
+
+int runAreaLightsBench(const AreaLightsBenchOptions& o, nlohmann::ordered_json* rows) {
+  for (double r : o.roughness)
+    if (!(r >= 0.05 && r <= 1.0)) throw Error("--roughness: each value must be in [0.05, 1]");
+  for (double v : o.views)
+    if (!(v >= 2.0 && v <= 90.0)) throw Error("--views: each value must be in [2, 90] degrees");
+  for (const std::string& e : o.elevations)
+    if (e != "above" && e != "grazing" && e != "straddling") throw Error("--elevations: above, grazing or straddling, not " + e);
+  for (const std::string& ob : o.objects)
+    if (ob != "plane" && ob != "sphere") throw Error("--objects: plane or sphere, not " + ob);
+  std::vector<LightKind> kinds;
+  for (const std::string& l : o.lights) {
+    if (l != "rect" && l != "sphere") throw Error("--lights: rect or sphere, not " + l);
+    kinds.push_back(parseLightKind(l));
+  }
+  const Environment black = makeEnvironment(Image(64, 32, glm::vec3(0.0f)), 0, 0, "black");
+  const DisplaySpec display{};
+  BenchDoc doc("area-lights", "specular from area lights: which approximation");
+  doc.settings() = {{"roughness", o.roughness}, {"views_deg", o.views},  {"elevations", o.elevations},
+                    {"objects", o.objects},     {"lights", o.lights},    {"width", o.width},
+                    {"height", o.height},       {"frames", o.frames},    {"time_width", o.timeWidth},
+                    {"time_height", o.timeHeight}, {"backend", o.backend}, {"f0", {kF0.x, kF0.y, kF0.z}},
+                    {"radiance", kRadiance}};
+  std::printf("GGX specular (F0 %.2f %.2f %.2f, no diffuse) from one light of radiance %g against the exact integral over\n"
+              "its visible part (lighting/area_reference.h), over the object's pixels at %dx%d; %d OpenMP threads.\n"
+              "rel: relative RMSE; disp: RMS difference in 8-bit sRGB codes (exposure 0, ACES). ref own: the reference\n"
+              "against itself at %dx its nodes. alone: a variant against the one it changes (its own step).\n",
+              kF0.x, kF0.y, kF0.z, kRadiance, o.width, o.height, omp_get_max_threads(), kCheckQuality);
+
+  // Every (object, light, elevation, view, roughness) cell.
+  struct Job {
+    LightKind kind;
+    Cell cell;
+  };
+  std::vector<Job> cells;
+  for (const std::string& object : o.objects)
+    for (LightKind kind : kinds)
+      for (const std::string& elevation : o.elevations)
+        for (double view : object == "plane" ? o.views : std::vector<double>{0.0})
+          for (double r : o.roughness) {
+            Cell c{object, elevation, object == "plane" ? std::to_string(int(view)) : "default", r,
+                   sceneFor(object, kind, elevation, view, o.width, o.height)};
+            c.job.env = &black;
+            cells.push_back({kind, std::move(c)});
+          }
+
+  // Per variant: every cell's rel and display error, to summarise.
+  struct Figures {
+    std::vector<double> rel, disp;
+  };
+  std::map<std::string, std::map<std::string, Figures>> summary;  // light/elevation -> variant -> figures
+  ProgressLine progress("area-lights", cells.size());
+  LightKind shownKind = LightKind::Point;
+  std::string shownObject;
+  for (Job& jb : cells) {
+    Cell& c = jb.cell;
+    const std::vector<Variant> variants = variantsFor(jb.kind);
+    if (jb.kind != shownKind || c.object != shownObject) {
+      shownKind = jb.kind, shownObject = c.object;
+      std::printf("\n%s light on the %s\n%-10s %-7s %5s %8s |", lightKindName(jb.kind), c.object.c_str(), "elevation", "view",
+                  "r", "ref own");
+      for (size_t i = 0; i < variants.size(); ++i) std::printf(" %12zu", i + 1);
+      std::printf("\n");
+      for (size_t i = 0; i < variants.size(); ++i) std::printf("   %zu: %s\n", i + 1, variants[i].name.c_str());
+    }
+    // The reference: ggx's (Lambert + GGX, the exact integral over each light), the same material.
+    RenderJob refJob = c.job;
+    refJob.technique = &findTechnique("ggx");
+    refJob.params = materialParams(*refJob.technique, c.roughness);
+    CachedReference ref;
+    {
+      auto t = progress.time("references");
+      bool cached = false;
+      ref = referenceFor(refJob, [] { return Precomputed{}; }, o.cache, cached);
+    }
+    const PixelMask mask = surfaceMask(refJob);
+    const DiffStats own = referenceOwnError(ref, mask, display);
+    std::map<std::string, Image> images;
+    {
+      auto t = progress.time("twins");
+      for (const Variant& v : variants) {
+        RenderJob j = c.job;
+        setVariant(j, v, c.roughness);
+        images[v.name] = renderCpu(j, precomputeFor(j));
+      }
+    }
+    std::string rel, disp, alone;
+    char buf[64];
+    for (const Variant& v : variants) {
+      const DiffStats d = diffImages(images[v.name], ref.reference, DiffOptions{&mask, display});
+      std::snprintf(buf, sizeof buf, " %12.4f", d.relRmse), rel += buf;
+      std::snprintf(buf, sizeof buf, " %12.2f", d.displayRmse), disp += buf;
+      Figures& f = summary[std::string(lightKindName(jb.kind)) + "|" + c.object + "|" + c.elevation][v.name];
+      f.rel.push_back(d.relRmse), f.disp.push_back(d.displayRmse);
+      Json row = {{"object", c.object}, {"light", lightKindName(jb.kind)}, {"elevation", c.elevation}, {"view_deg", c.view},
+                  {"roughness", c.roughness}, {"case", v.name}, {"technique", v.technique},
+                  {"against", "the exact integral over the light (lighting/area_reference.h)"}};
+      row.update(diffFields(d));
+      row.update(Json{{"display_rmse", d.displayRmse}, {"display_max", d.displayMax}, {"ref_pixels", own.pixels},
+                      {"ref_rel_rmse", own.relRmse}, {"ref_display_rmse", own.displayRmse}, {"reference_quality", kReferenceQuality}});
+      doc.add("area_lights", row);
+      if (!v.alone.empty()) {
+        const DiffStats a = diffImages(images[v.name], images[v.alone], DiffOptions{&mask, display});
+        std::snprintf(buf, sizeof buf, " %12.4f", a.relRmse), alone += buf;
+        doc.add("area_lights_alone", {{"object", c.object}, {"light", lightKindName(jb.kind)}, {"elevation", c.elevation},
+                                      {"view_deg", c.view}, {"roughness", c.roughness}, {"case", v.name}, {"against", v.alone},
+                                      {"rel_rmse", a.relRmse}, {"display_rmse", a.displayRmse}, {"pixels", a.pixels}});
+      } else {
+        alone += "            -";
+      }
+    }
+    std::printf("%-10s %-7s %5.2f %8.1e |%s  rel\n%-10s %-7s %5s %8.2f |%s  disp\n%34s|%s  alone (rel)\n", c.elevation.c_str(),
+                c.view.c_str(), c.roughness, own.relRmse, rel.c_str(), "", "", "", own.displayRmse, disp.c_str(), "", alone.c_str());
+    std::fflush(stdout);
+    progress.step(c.object + " " + lightKindName(jb.kind) + " " + c.elevation);
+  }
+
+  // GL frame time against a point light's, in one run, on one scene per light kind.
+  std::map<std::string, double> overPoint;
+  if (o.backend != "none") {
+    auto t = progress.time("frames");
+    GlRenderer gl(o.backend);
+    std::printf("\nGL frame at %dx%d on %s, median of %d (the plane, the light above, view 30 deg, r = 0.3), "
+                "against a point light at the light's centre shaded by ggx:\n",
+                o.timeWidth, o.timeHeight, gl.description().c_str(), o.frames);
+    auto frame = [&](RenderJob j) {
+      const Precomputed pre = precomputeFor(j);
+      gl.prepare(j, pre);
+      gl.draw();
+      return medianMs(o.frames, [&] { gl.draw(); });
+    };
+    for (LightKind kind : kinds) {
+      RenderJob base = sceneFor("plane", kind, "above", 30.0, o.timeWidth, o.timeHeight);
+      base.env = &black;
+      RenderJob point = base;
+      Light p;
+      p.kind = LightKind::Point;
+      p.position = base.lights[0].position;
+      p.emission = glm::vec3(1.0f);
+      deriveLight(p);
+      point.lights = {p};
+      setVariant(point, Variant{"point light", "ggx", {}, ""}, 0.3);
+      const double pointMs = frame(point);
+      std::printf("  %-6s %-34s %8.2f ms\n", lightKindName(kind), "point light (ggx)", pointMs);
+      for (const Variant& v : variantsFor(kind)) {
+        RenderJob j = base;
+        setVariant(j, v, 0.3);
+        const double ms = frame(j);
+        overPoint[std::string(lightKindName(kind)) + "|" + v.name] = ms / pointMs;
+        std::printf("  %-6s %-34s %8.2f ms  %5.2fx\n", lightKindName(kind), v.name.c_str(), ms, ms / pointMs);
+        doc.add("area_lights_frame", {{"light", lightKindName(kind)}, {"case", v.name}, {"technique", v.technique},
+                                      {"backend", o.backend}, {"device", gl.description()}, {"width", o.timeWidth},
+                                      {"height", o.timeHeight}, {"gl_ms", ms}, {"point_gl_ms", pointMs}, {"over_point", ms / pointMs}});
+      }
+    }
+  }
+
+  // The answer: per light, object and elevation, each approximation's median and worst error
+  // over the views and roughness values, with its frame cost.
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+  };
+  std::printf("\nspecular from area lights: which approximation (median and worst over view x roughness)\n");
+  std::printf("%-6s %-6s %-10s %-34s %9s %9s %9s %9s %9s\n", "light", "object", "elevation", "approximation", "rel med",
+              "rel max", "disp med", "disp max", "x point");
+  for (const auto& [key, byVariant] : summary) {
+    const size_t a = key.find('|'), b = key.rfind('|');
+    const std::string light = key.substr(0, a), object = key.substr(a + 1, b - a - 1), elevation = key.substr(b + 1);
+    for (const Variant& v : variantsFor(parseLightKind(light))) {
+      const auto it = byVariant.find(v.name);
+      if (it == byVariant.end()) continue;
+      const Figures& f = it->second;
+      const auto op = overPoint.find(light + "|" + v.name);
+      const double ratio = op == overPoint.end() ? -1.0 : op->second;
+      const double relMax = *std::max_element(f.rel.begin(), f.rel.end()), dispMax = *std::max_element(f.disp.begin(), f.disp.end());
+      std::printf("%-6s %-6s %-10s %-34s %9.4f %9.4f %9.2f %9.2f %9.2f\n", light.c_str(), object.c_str(), elevation.c_str(),
+                  v.name.c_str(), median(f.rel), relMax, median(f.disp), dispMax, ratio);
+      doc.add("area_lights_summary", {{"light", light}, {"object", object}, {"elevation", elevation}, {"case", v.name},
+                                      {"technique", v.technique}, {"rel_rmse", median(f.rel)}, {"max_rel_rmse", relMax},
+                                      {"display_rmse", median(f.disp)}, {"max_display_rmse", dispMax}, {"over_point", ratio}});
+    }
+  }
+  progress.finish();
+  if (!o.json.empty()) doc.write(o.json), std::printf("wrote %s\n", o.json.c_str());
+  if (rows) *rows = doc.rows();
+  return 0;
+}
+
+}  // namespace shadelab::report
