@@ -51,6 +51,7 @@ SHADELAB_TECHNIQUE(ggx_split_sum)
 SHADELAB_TECHNIQUE(dfg_table)
 SHADELAB_TECHNIQUE(ltc)
 SHADELAB_TECHNIQUE(representative_point)
+SHADELAB_TECHNIQUE(polygon_light_exact)
 #undef SHADELAB_TECHNIQUE
 namespace twin::sh_basis {
 CpuShader valueTwin(const ShadeInputs&);
@@ -103,6 +104,15 @@ constexpr Tolerance kAnalyticTolerance{5e-4f, 1e-3f,
 constexpr Tolerance kTerminatorTolerance{5e-4f, 1e-3f,
     "Snyder's form cancels near the terminator: float rounding differs most where E is small (p99 measured 2.5e-4)",
     6e-4f};
+
+// Lambert's edge sum where the horizon leaves a sliver of a light: its O(1) terms cancel to a small
+// E, so float rounding is a larger share of it there. p99 relative over the object measured 2.3e-4
+// GL against twin (GL and twin each 2e-4 against the double form) on the sphere under the branch
+// cases' area rig at 96x54, 9e-6 under the hard rig, RMS at most 5e-6; acos in place of atan2
+// reads 5.9e-4 (tests/test_polygon_light_exact.cpp).
+constexpr Tolerance kPolygonSliverTolerance{5e-4f, 1e-3f,
+    "Lambert's edge sum cancels where the horizon leaves a sliver of a light (p99 measured 2.3e-4, GL and twin alike against double)",
+    4e-4f};
 
 // The BRDF rows' material: albedo, specular lobe, ambient (RTR 4th ed. §10.6).
 std::vector<ParamSpec> brdfParams(bool specular, float exponent) {
@@ -743,6 +753,22 @@ const std::vector<Technique>& techniques() {
        .reference = t::representative_point::reference,
        .environment = EnvironmentUse::never(),
        .lights = LightUse::only({LightKind::Sphere})},
+      {.name = "polygon-light-exact",
+       .family = "lighting",
+       .question = kSphereLightsQuestion,
+       .summary = "Rect and polygon lights, exact: Lambert's edge formula over the polygon clipped to the horizon (Arvo 1995)",
+       .formula = t::polygon_light_exact::kFormula,
+       .quantity = Quantity::Irradiance,
+       .params = {P::choice("clip", {"exact", "none"}, 0,
+                            "the polygon clipped to the horizon (exact), or whole: its part below the horizon subtracts "
+                            "(too dark where a light straddles the horizon, clamped at 0)")
+                      .sweeping({1})},
+       .glsl = "lighting/polygon_light_exact.glsl",
+       .cpu = t::polygon_light_exact::cpuTwin,
+       .tolerance = kPolygonSliverTolerance,
+       .reference = t::polygon_light_exact::reference,
+       .environment = EnvironmentUse::never(),
+       .lights = LightUse::only({LightKind::Rect, LightKind::Polygon})},
   };
   return table;
 }
