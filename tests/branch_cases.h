@@ -5,8 +5,11 @@
 // value of an integer with at most kEnumLikeValues values (an enumeration spelled as an integer:
 // irradiance-map's method, ambient-reflectance's brdf), and both ends of a real's range (where
 // clamps and limits act: a Phong exponent of 1, a wrap of -0.999). A technique lit by the scene's
-// lights also meets the hard rig below at its defaults.
+// lights also meets the hard rig below at its defaults. A technique that shades none of the
+// default rig's lights (rect and polygon only) meets the area rig below instead of it.
 #pragma once
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -27,12 +30,55 @@ struct BranchCase {
   bool hardLights = false;
 };
 
+namespace rig_detail {
+// A rect light of centre c and half edges u, v (lit on the side u x v), or a polygon light.
+inline Light rect(glm::vec3 c, glm::vec3 u, glm::vec3 v, glm::vec3 radiance, bool twoSided = false) {
+  Light L = exampleLight(LightKind::Rect);
+  L.position = c, L.halfU = u, L.halfV = v, L.emission = radiance, L.twoSided = twoSided;
+  deriveLight(L);
+  return L;
+}
+inline Light polygon(std::vector<glm::vec3> vertices, glm::vec3 radiance, bool twoSided = false) {
+  Light L = exampleLight(LightKind::Polygon);
+  L.vertices = std::move(vertices), L.emission = radiance, L.twoSided = twoSided;
+  deriveLight(L);
+  return L;
+}
+// The regular k-gon of circumradius r about c, counter-clockwise about u x v.
+inline std::vector<glm::vec3> regular(glm::vec3 c, glm::vec3 u, glm::vec3 v, float r, int k) {
+  std::vector<glm::vec3> out;
+  for (int i = 0; i < k; ++i) {
+    const float a = 6.2831853f * float(i) / float(k);
+    out.push_back(c + r * (std::cos(a) * u + std::sin(a) * v));
+  }
+  return out;
+}
+}  // namespace rig_detail
+
+// For the techniques that shade none of defaultLightRig()'s kinds: a rect above the sphere and
+// the plane (facing down), and a pentagon standing in the plane (y = -1) at the side of the
+// sphere, facing it: the plane's horizon cuts it, the sphere's terminator straddles it.
+inline std::vector<Light> areaLightRig() {
+  using namespace rig_detail;
+  return {rect({0.3f, 1.2f, 0.6f}, {0.5f, 0, 0}, {0, 0, 0.3f}, {6.0f, 5.0f, 4.0f}),
+          polygon(regular({-1.3f, -0.9f, -0.2f}, {0, 1, 0}, {0, 0, 1}, 0.5f, 5), {3.0f, 4.0f, 5.0f})};
+}
+
 // Lights where the formulas reach their edge cases, around the unit sphere seen from +Z: a small
 // sphere light 0.08 off the surface, one the surface cuts (points inside it), one half below the
 // horizon, a zero-radius sphere, a point, a directional light from below the front, a disc below
-// and a one-sided disc facing away (kMaxLights in all).
+// and a one-sided disc facing away (kMaxLights in all, what a technique of every kind meets);
+// then rect and polygon lights: a rect 1 mm above the surface, a pentagon the terminator
+// straddles, a 2 cm square 0.6 m off, a 20 m square 1 km away, a two-sided triangle seen from
+// its back, a one-sided rect facing away, and a two-sided rect edge-on to the points at y = 0.3.
 inline std::vector<Light> hardLightRig() {
+  using namespace rig_detail;
   const glm::vec3 front = glm::normalize(glm::vec3(0.0f, 0.18f, 0.984f));
+  const glm::vec3 q = glm::normalize(glm::vec3(0.35f, 0.45f, 0.82f));  // the 1 mm rect's foot on the sphere
+  const glm::vec3 qu = glm::normalize(glm::cross(glm::vec3(0, 1, 0), q)), qv = glm::cross(q, qu);
+  const glm::vec3 tiny = glm::vec3(-0.75f, 0.55f, 1.35f), far = 1000.0f * glm::normalize(glm::vec3(-0.3f, 0.5f, 0.8f));
+  const glm::vec3 tu = glm::normalize(glm::cross(tiny, glm::vec3(0, 1, 0))), tv = glm::cross(tu, glm::normalize(tiny));
+  const glm::vec3 fu = glm::normalize(glm::cross(far, glm::vec3(0, 1, 0))), fv = glm::cross(fu, glm::normalize(far));
   return {
       {LightKind::Sphere, front * 1.08f, {0, 1, 0}, 0.05f, glm::vec3(40.0f, 30.0f, 20.0f)},
       {LightKind::Sphere, {0.6f, 0.2f, 0.85f}, {0, 1, 0}, 0.3f, glm::vec3(2.0f, 3.0f, 4.0f)},
@@ -42,9 +88,27 @@ inline std::vector<Light> hardLightRig() {
       {LightKind::Directional, {0, 0, 0}, glm::normalize(glm::vec3(0.2f, -0.3f, 1.0f)), 0.0f, glm::vec3(0.5f)},
       {LightKind::Disc, {0.0f, -1.4f, 0.8f}, glm::normalize(glm::vec3(0.0f, 1.0f, 0.2f)), 0.4f, glm::vec3(3.0f)},
       {LightKind::Disc, {0.9f, 1.2f, 1.0f}, {0, 1, 0}, 0.4f, glm::vec3(6.0f)},
+      rect(1.001f * q, 0.12f * qv, 0.08f * qu, {8.0f, 7.0f, 6.0f}),  // qv x qu = -q: facing the sphere
+      polygon(regular({1.25f, -0.2f, 0.5f}, {0, 0, 1}, {0, 1, 0}, 0.5f, 5), {5.0f, 5.0f, 5.0f}),  // facing -x
+      rect(tiny, 0.01f * tu, 0.01f * tv, glm::vec3(3000.0f)),  // tu x tv: towards the sphere
+      rect(far, 10.0f * fu, 10.0f * fv, glm::vec3(3000.0f, 2500.0f, 2000.0f)),
+      polygon({{-0.3f, -0.6f, 1.3f}, {0.3f, -0.6f, 1.3f}, {0.0f, -0.1f, 1.3f}}, {2.0f, 3.0f, 4.0f}, true),  // facing +z
+      rect({0.0f, 1.6f, 0.0f}, {0, 0, 0.4f}, {0.4f, 0, 0}, glm::vec3(9.0f)),  // facing up, away
+      rect({0.0f, 0.3f, 1.6f}, {0.4f, 0, 0}, {0, 0, 0.3f}, glm::vec3(4.0f), true),
   };
 }
-static_assert(kMaxLights == 8, "hardLightRig() fills every light slot");
+static_assert(kMaxLights == 8, "hardLightRig()'s first lights fill every light slot");
+
+// The lights t shades of a rig, at most kMaxLights (the first).
+inline std::vector<Light> shadedOf(const Technique& t, const std::vector<Light>& rig) {
+  std::vector<Light> out = t.lights.filter(rig);
+  if (out.size() > size_t(kMaxLights)) out.resize(size_t(kMaxLights));
+  return out;
+}
+// The lights of t's branch cases: defaultLightRig(), or areaLightRig() when t shades none of it.
+inline std::vector<Light> caseLights(const Technique& t) {
+  return t.lights.filter(defaultLightRig()).empty() ? areaLightRig() : defaultLightRig();
+}
 
 // The values other than the default that p's branches take.
 inline std::vector<ParamValue> branchValues(const ParamSpec& p) {

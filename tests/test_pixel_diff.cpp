@@ -58,6 +58,7 @@ RenderJob jobFor(const Technique& t, const Scene& s, const Environment& env) {
   j.width = 320;
   j.height = 180;
   j.env = &env;
+  j.lights = test::caseLights(t);
   return j;
 }
 
@@ -111,6 +112,8 @@ constexpr Slip kSlips[] = {
     {"ltc", "mat3(vec3(abc.x, 0.0, abc.z), vec3(0.0, 1.0, 0.0), vec3(abc.y, 0.0, dnf.x))",
      "mat3(vec3(abc.x, 0.0, abc.y), vec3(0.0, 1.0, 0.0), vec3(abc.z, 0.0, dnf.x))", "M^-1 transposed"},
     {"representative-point", "vec3 r = 2.0 * dot(n, v) * n - v;", "vec3 r = 2.0 * dot(n, v) * n + v;", "the reflected ray with v's sign flipped"},
+    {"polygon-light-exact", "if (entered && exited) sum += exactEdge(c, exitAt, entryAt, entryAt - exitAt, n, R2);", "",
+     "the clipped polygon not closed along the horizon"},
 };
 
 std::string realisticBug(const Technique& t, std::string text) {
@@ -188,7 +191,7 @@ void checkBranches(size_t index) {
     job.width = kBranchWidth;
     job.height = kBranchHeight;
     job.params = c.params;
-    if (c.hardLights) job.lights = test::hardLightRig();
+    if (c.hardLights) job.lights = test::shadedOf(t, test::hardLightRig());
     const Precomputed pre = precomputeFor(job);
     CAPTURE(c.label);
     checkDeclared(uniforms, pre);
@@ -214,7 +217,7 @@ void checkBranches(size_t index) {
       CHECK(v.backgroundVerdict.accepted());
       if (printDiffs())
         MESSAGE(t.name << " " << c.label << " " << gl->description() << ": rel RMSE " << d.relRmse << ", outliers "
-                       << d.outlierFraction << "; object " << o.relRmse << ", " << o.outlierFraction << " (tolerance "
+                       << d.outlierFraction << "; object " << o.relRmse << ", " << o.outlierFraction << ", p99 " << o.p99Rel << " (tolerance "
                        << tol.relRmse << ", " << tol.outlierFraction << ")");
     }
   }
