@@ -70,6 +70,19 @@ Light randomLight(std::mt19937_64& rng, glm::vec3 c, float size, glm::vec3 facin
 // Relative error where the light gives at least 1e-2 of its scale (irradianceScale), and the
 // error as a share of the scale everywhere (where E is small: a light seen edge-on or mostly
 // below the horizon).
+// The plain sum in float, -1/2 sum atan2(|a x e|, a.b) n.(a x e)/|a x e| over a light wholly
+// above the horizon: what exactEdge's centre-relative form improves on for small and far lights.
+float plainSum(const Light& L, glm::vec3 p, glm::vec3 n) {
+  float sum = 0.0f;
+  for (size_t i = 0; i < L.vertices.size(); ++i) {
+    const glm::vec3 v = L.vertices[i], w = L.vertices[(i + 1) % L.vertices.size()];
+    const glm::vec3 a = v - p, axe = glm::cross(a, w - v);
+    const float s = glm::length(axe);
+    if (s > 0.0f) sum += std::atan2(s, glm::dot(a, w - p)) * glm::dot(n, axe) / s;
+  }
+  return -0.5f * sum;
+}
+
 struct Figures {
   double worstRel = 0.0, sumSq = 0.0, worstOfScale = 0.0;
   int count = 0, lit = 0;
@@ -103,11 +116,12 @@ TEST_CASE("polygon-light-exact: the float twin against the double edge formula o
     const char* name;
     double rel, ofScale;  // bounds: the measured worst (the MESSAGE) with room for other compilers' rounding
   };
-  const Class classes[] = {{"above", 1, 1},    {"straddling", 1, 1}, {"behind", 0, 0},  {"grazing", 1, 1},
-                           {"1 mm off", 1, 1}, {"small (1 cm at 1 m)", 1, 1}, {"far (10 m at 1 km)", 1, 1}};
+  const Class classes[] = {{"above", 1e-5, 3e-6},     {"straddling", 1e-4, 3e-6},          {"behind", 0, 0},
+                           {"grazing", 1, 2e-6},       {"1 mm off", 1e-4, 3e-6},            {"small (1 cm at 1 m)", 2e-5, 1e-6},
+                           {"far (10 m at 1 km)", 1e-5, 1e-6}};
   for (const Class& cl : classes) {
     const std::string name = cl.name;
-    Figures f;
+    Figures f, plain;
     for (int i = 0; i < 400; ++i) {
       const glm::vec3 p = 0.8f * u(rng) * unit();
       glm::vec3 n = unit();
@@ -154,12 +168,20 @@ TEST_CASE("polygon-light-exact: the float twin against the double edge formula o
         CHECK(twin == 0.0f);
       }
       f.add(twin, exact, irradianceScale(L, p));
+      bool above = true;
+      for (const glm::vec3& v : L.vertices) above = above && glm::dot(n, v - p) > 0.0f;
+      if (above) plain.add(plainSum(L, p, n), exact, irradianceScale(L, p));
     }
+
     MESSAGE("float twin against double, " << name << ": " << f.text());
     CAPTURE(name);
     CHECK(f.worstRel <= cl.rel);
     CHECK(f.worstOfScale <= cl.ofScale);
     if (name != "behind" && name != "grazing") CHECK(f.lit > 100);  // grazing: all below 1e-2 of the scale
+    if (name.rfind("small", 0) == 0 || name.rfind("far", 0) == 0) {
+      MESSAGE("  the plain sum in float, where the light is wholly above the horizon: " << plain.text());
+      CHECK(plain.worstRel > 30.0 * f.worstRel);
+    }
   }
 }
 
