@@ -1,7 +1,7 @@
 // Rect and polygon lights, exact: Lambert's edge formula over each light's polygon clipped to the
 // horizon of the shaded point; it shades the rect and polygon lights only (its registry row).
 // C++ twin: src/lighting/polygon_light_exact.cpp (the frame and the sign explained there).
-// Lambert 1760; Arvo 1995, eq. 9:
+// Lambert 1760; Arvo 1995:
 //   F = 1/(2 pi) sum_i acos(v_i.v_i+1) n.normalize(v_i x v_i+1), E = pi L F,
 //   v_i the unit vectors from p to the polygon's vertices clipped to the horizon n.v >= 0
 #include "scene/lights.glsl"

@@ -4,9 +4,10 @@
 // polygonIrradiance (scene/lights/polygon.h); the reference integrates over the clipped polygon's
 // area (polygonIntegrate). tests/test_polygon_light_exact.cpp holds the three together.
 //
-// Arvo's frame is any: the formula needs only the shaded point p, its unit normal n and the
-// vertices v_i relative to p, all in world coordinates (core/conventions.h); Arvo's irradiance
-// of a polygon of exitance M = pi L is M times the form factor quoted below, so E = (L/2) sum.
+// The lab's axes (core/conventions.h): the formula has no frame of its own; it needs the shaded
+// point p, its unit normal n (any direction, not Arvo's z) and the vertices v_i relative to p, all
+// in world coordinates. The irradiance of a polygon of exitance M = pi L is M times the form
+// factor quoted below, so E = (L/2) sum.
 // The sum is negative for vertices counter-clockwise seen from the lit side (the lab's rule):
 // E = -(L/2) sum, the sign flipped where p sees a two-sided light's back.
 #include <algorithm>
@@ -17,7 +18,7 @@
 
 namespace shadelab::twin::polygon_light_exact {
 
-// Lambert 1760; Arvo 1995, "Applications of irradiance tensors to the simulation of non-Lambertian phenomena", eq. 9.
+// Lambert 1760; Arvo 1995, "Applications of irradiance tensors to the simulation of non-Lambertian phenomena".
 extern const char* const kFormula =
     "F = 1/(2 pi) sum_i acos(v_i.v_i+1) n.normalize(v_i x v_i+1), E = pi L F, v_i the unit vectors from p "
     "to the polygon's vertices clipped to the horizon n.v >= 0";
@@ -34,9 +35,9 @@ enum class Clip { Exact = 0, None = 1 };
 // - a x b is taken as a x e: for nearly parallel a and b, a x b cancels to rounding, a x e does not;
 // - the sum: for a light of angular size theta its terms are O(theta) and E is O(theta^2), so the
 //   plain sum loses a factor theta (relative error eps/(theta cos)). With a = c + r_a (c the
-//   light's centre from p, r_a the vertex from the centre, each to float's precision) and w = theta/|a x e|,
-//   the term is (w - 1/D) (n x c).e + w n.(r_a x e), D = c.c + R^2 (R the light's radius): both
-//   parts O(theta^2), and w - 1/D = (D - q)/(q D) atan(t)/t + (atan(t)/t - 1)/D, q = a.b,
+//   light's centre from p, r_a the vertex from the centre, each to float's precision) and
+//   w = theta/|a x e|, the term is (w - 1/D) (n x c).e + w n.(r_a x e), D = c.c + R^2 (R the
+//   light's radius): both parts O(theta^2), and w - 1/D = (D - q)/(q D) atan(t)/t + (atan(t)/t - 1)/D, q = a.b,
 //   t = |a x e|/q, D - q = R^2 - c.(r_a + r_b) - r_a.r_b, formed without cancellation (atan(t)/t - 1
 //   by its series) where t < 0.1; elsewhere (a large or near edge) the plain term.
 // Zero for a zero-length edge (a vertex on the horizon gives one).
