@@ -4,7 +4,7 @@
 
 #include "brdf/ggx.h"
 #include "core/conventions.h"
-#include "lighting/area_reference.h"
+#include "lighting/ggx_lights_reference.h"
 #include "technique/technique.h"
 
 namespace shadelab::twin::ggx {
@@ -43,15 +43,10 @@ CpuShader cpuTwin(const ShadeInputs& in) {
   };
 }
 
-// Exact: the BRDF times the cosine over each light's visible part (lighting/area_reference.h).
+// Exact: the BRDF times the cosine over each light's visible part (lighting/ggx_lights_reference.h).
 CpuShader reference(const ShadeInputs& in) {
   const Material m = material(in.params);
-  const GgxMaterial g{glm::dvec3(m.albedo), glm::dvec3(m.f0), double(m.roughness)};
-  const std::vector<Light> lights(in.lights.begin(), in.lights.end());
-  const int quality = in.referenceQuality;
-  return [=](const Surface& s) {
-    return m.ambient + glm::vec3(ggxUnderLightsReference(lights, s.position, s.normal, s.view, g, quality));
-  };
+  return lambertGgxReference(in, m.albedo, m.f0, m.roughness, m.ambient);
 }
 
 }  // namespace shadelab::twin::ggx
