@@ -313,6 +313,9 @@ def main(out):
     unasked = [t for t in uncharted if t not in asked]
     if exact:
         parts.append("<p>Not charted (exact, their figure is the GPU against the CPU twin): %s.</p>" % e(", ".join(exact)))
+    for name, why in sorted(doc.get("not_measured", {}).items()):
+        parts.append("<p>Not measured: %s (%s; <code>shadelab bench area-lights</code> measures the area-light "
+                     "techniques).</p>" % (e(name), e(why)))
     if unasked:
         parts.append("<p>Not charted (they name no question in the registry: visualisations): %s.</p>" % e(", ".join(unasked)))
     for title, png, alt, mem, other in charts:

@@ -206,6 +206,8 @@ int runBench(const BenchFlags& f) {
   const fs::path stage = set.stagingFolder();
   Progress progress;
   o.progressLine = &progress.line;
+  std::vector<std::pair<std::string, std::string>> unmeasured;
+  o.unmeasured = &unmeasured;
   json images = json::array();
   const std::map<std::string, std::string> label = envLabels(o.envs);
   auto rows = report::runSweep(c, o, std::ref(progress), [&](const report::Measurement& m, const report::CaseImages& im) {
@@ -226,6 +228,9 @@ int runBench(const BenchFlags& f) {
   doc.set("check_stride", kCheckStride);
   doc.set("well_above", report::kWellAbove);
   doc.set("error_definition", kErrorDefinition);
+  json skipped = json::object();
+  for (const auto& [name, why] : unmeasured) skipped[name] = why;
+  doc.set("not_measured", skipped);
   doc.set("heatmap_scale", "log10 relative error, -5 (left) .. 0 (right), Turbo; grey: not the object");
   for (const auto& m : rows) doc.add("sweep", rowJson(m));
   json tech = json::object();
@@ -266,10 +271,14 @@ int runBench(const BenchFlags& f) {
     }
   }
   set.commit();
-  if (f.json) std::cout << written["rows"].dump(2) << "\n";
-  else
+  if (f.json) {
+    std::cout << written["rows"].dump(2) << "\n";
+  } else {
     std::printf("measured %zu cases; wrote %s, %s%s\n", rows.size(), (out / "bench.json").c_str(), (out / "bench.csv").c_str(),
                 f.noReport ? "" : (", " + (out / "index.html").string() + " and the charts").c_str());
+    for (const auto& [name, why] : unmeasured)
+      std::printf("not measured: %s (%s; `shadelab bench area-lights` measures the area-light techniques)\n", name.c_str(), why.c_str());
+  }
   return 0;
 }
 

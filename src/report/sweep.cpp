@@ -125,6 +125,15 @@ std::vector<Measurement> runSweep(const LabConfig& c, const SweepOptions& o,
     for (const Technique& t : techniques()) ts.push_back(&t);
   else
     for (const std::string& n : o.techniques) ts.push_back(&findTechnique(n));
+  ts.erase(std::remove_if(ts.begin(), ts.end(),
+                          [&](const Technique* t) {
+                            if (t->lights.kinds.empty() || !t->lights.filter(c.lights).empty()) return false;
+                            std::string kinds;
+                            for (LightKind k : t->lights.kinds) kinds += std::string(kinds.empty() ? "" : " or ") + lightKindName(k);
+                            if (o.unmeasured) o.unmeasured->push_back({t->name, "the config has no " + kinds + " light"});
+                            return true;
+                          }),
+           ts.end());
   // Every environment is read (and refused) before anything is measured.
   std::vector<Environment> envs;
   {

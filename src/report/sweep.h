@@ -65,6 +65,9 @@ struct SweepOptions {
   bool images = true;             // keep the default case's images for the report
   std::string cacheDir;           // converged references kept here between runs ("" : none)
   ProgressLine* progressLine = nullptr;  // where the time went (references, frames, ...), when given
+  // When given: the techniques not measured, each with why (it shades only kinds of light the
+  // config's [[lights]] do not hold: its frame would be black against a black reference).
+  std::vector<std::pair<std::string, std::string>>* unmeasured = nullptr;
 };
 
 struct CaseImages {
