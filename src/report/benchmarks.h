@@ -86,12 +86,12 @@ int runSplitSumBench(const SplitSumBenchOptions& o);
 // at the centre) against the exact integral over the light, over roughness x view x elevation on
 // the plane and the sphere; each one's GL frame against a point light's in the same run.
 struct AreaLightsBenchOptions {
-  std::vector<double> roughness{0.05, 0.1, 0.25, 0.5, 1.0};
-  std::vector<double> views{60, 30, 10};  // the camera's elevation over the plane, degrees
+  std::vector<double> roughness{0.05, 0.15, 0.4, 1.0};
+  std::vector<double> views{45, 10};  // the camera's elevation over the plane, degrees
   std::vector<std::string> elevations{"above", "grazing", "straddling"};
   std::vector<std::string> objects{"plane", "sphere"};
   std::vector<std::string> lights{"rect", "sphere"};
-  int width = 80, height = 45, frames = 9, timeWidth = 640, timeHeight = 360;
+  int width = 64, height = 36, frames = 9, timeWidth = 640, timeHeight = 360;  // the exact integral: ~1 ms a pixel
   std::string backend = "osmesa", cache, json;  // backend "none": no frame times
 };
 // rows (optional): the benchmark's rows, for the advisor (cli/bench.cpp `advise --kind area-lights`).
