@@ -15,7 +15,7 @@ ProgressLine::ProgressLine(std::string task, size_t total, bool tty)
 
 // A run that ends in an error prints no summary: its error is the one line that matters.
 ProgressLine::~ProgressLine() {
-  if (lineOpen_ && !finished_) std::fprintf(stderr, "\n");
+  if (lineOpen_ && !finished_) std::fprintf(stderr, "\r\x1b[K");
 }
 
 double ProgressLine::elapsedSeconds() const {
@@ -43,7 +43,10 @@ void ProgressLine::step(const std::string& what) {
   // Off a terminal nothing is printed per case: a run that fails there must leave its error as
   // the one line on stderr (tests/hostile_test.sh, class lines); the summary says what ran.
   if (!tty_) return;
-  std::fprintf(stderr, "\r%-100.100s", line);
+  // Drawn over a cleared line with the cursor left at its start, so that what the command prints
+  // on stdout next (its tables) writes over it rather than after it.
+  std::fflush(stdout);
+  std::fprintf(stderr, "\r\x1b[K%.100s\r", line);
   lineOpen_ = true;
   std::fflush(stderr);
 }
@@ -75,7 +78,7 @@ std::string ProgressLine::summary() const {
 void ProgressLine::finish() {
   if (finished_) return;
   finished_ = true;
-  if (lineOpen_) std::fprintf(stderr, "\n");
+  if (lineOpen_) std::fprintf(stderr, "\r\x1b[K");
   if (done_ > 0) std::fprintf(stderr, "%s\n", summary().c_str());
   std::fflush(stderr);
 }
