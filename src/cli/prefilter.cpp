@@ -1,3 +1,4 @@
+#include "core/progress.h"
 #include "cli/prefilter.h"
 
 #include <CLI/CLI.hpp>
@@ -64,6 +65,7 @@ int runPrefilter(const Flags& f) {
   for (int k = 0; k < f.levels; ++k) set.checkTarget(levelName(k));
   std::optional<Environment> env = loadEnvironment(f.env, 0.0f, 0.0f);
   const int envW = env->map.width(), envH = env->map.height();
+  ProgressLine progress("prefilter", size_t(f.levels) + 2 + (f.check > 0));  // resample, prefilter, each level, the check
   const auto t0 = std::chrono::steady_clock::now();
   CubeTexture box;
   {
@@ -73,12 +75,16 @@ int runPrefilter(const Flags& f) {
     box = CubeTexture::fromFaceList(mapping::resample(src, mapping::findMap("cube"), 6 * f.size, f.size), false);
   }
   const auto t1 = std::chrono::steady_clock::now();
+  progress.spend("resample", std::chrono::duration<double>(t1 - t0).count());
+  progress.step("resample");
   std::optional<glossy::Source> full;
   if (needSource) full = glossy::equirectSource(env->map.levels[0]);
   std::optional<glossy::TunedChain> tuned;
   if (f.maxError > 0) tuned = glossy::prefilterToError(box, *full, s, f.maxError, f.check > 0 ? f.check : 400);
   const CubeTexture chain = tuned ? std::move(tuned->chain) : f.brute ? glossy::prefilterBrute(box, *full, s) : glossy::prefilterFast(box, s);
   const auto t2 = std::chrono::steady_clock::now();
+  progress.spend("prefilter", std::chrono::duration<double>(t2 - t1).count());
+  progress.step("prefilter");
   if (tuned) std::fputs(glossy::levelChoiceTable(*tuned, f.maxError).c_str(), stdout);
   std::printf("%s chain of %s: %d levels from %d, %s lobes, seam fix %s; resample %.3f s, prefilter (%s) %.3f s\n",
               f.map.c_str(), f.env.c_str(), f.levels, f.size, f.lobe.c_str(), s.seamFix ? "on" : "off",
@@ -89,7 +95,11 @@ int runPrefilter(const Flags& f) {
     const std::string path = (fs::path(f.out) / name).string();
     const Image level = faceList(chain, k);
     limits::checkFinite(level, path);
-    writeExr(level, set.stage(name));
+    {
+      auto t = progress.time("writing");
+      writeExr(level, set.stage(name));
+    }
+    progress.step("level " + std::to_string(k));
     if (k == 0)
       std::printf("level 0: %4d^2, the source (mirror)                 wrote %s\n", f.size, path.c_str());
     else
@@ -99,9 +109,15 @@ int runPrefilter(const Flags& f) {
   set.commit();
   if (f.check > 0) {
     std::printf("against brute force over the %dx%d source, %d texels per level:\n", envW, envH, f.check);
-    for (const glossy::LevelError& e : glossy::compareWithBrute(chain, *full, s, f.check))
+    const auto errors = [&] {
+      auto t = progress.time("check");
+      return glossy::compareWithBrute(chain, *full, s, f.check);
+    }();
+    for (const glossy::LevelError& e : errors)
       std::printf("level %d: rel RMSE %.5f  p99 rel %.4f  max rel %.4f  (%d texels)\n", e.level, e.relRmse, e.p99Rel, e.maxRel, e.samples);
+    progress.step("check");
   }
+  progress.finish();
   return 0;
 }
 

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "core/progress.h"
 #include "core/limits.h"
 #include "core/timing.h"
 #include "gl/resources.h"
@@ -22,6 +23,7 @@ int runFrameBench(const FrameBenchOptions& o) {
   std::printf("frame %dx%d, median of %d GL frames (after %d warm-up) and %d CPU frames, %d OpenMP threads\n", o.width,
               o.height, o.frames, o.warmup, o.cpuFrames, omp_get_max_threads());
   const double mpix = o.width * double(o.height) / 1e6;
+  ProgressLine progress("bench frame", o.backends.size() * (techniques().size() + 1));
   for (const std::string& backend : o.backends) {
     GlRenderer gl(backend);
     std::printf("\n%s\n", gl.description().c_str());
@@ -42,11 +44,22 @@ int runFrameBench(const FrameBenchOptions& o) {
     std::printf("  %-22s %9s %9s %9s %12s %14s\n", "technique", "GL ms", "x trivial", "CPU ms", "CPU/GL time", "CPU Mpix/s");
     std::printf("  %-22s %9.2f %9.2f %9s %12s %14s\n", "(trivial shader)", trivialMs, 1.0, "-", "-", "-");
     auto measure = [&](const std::string& label, RenderJob job) {
-      const Precomputed pre = precomputeFor(job);
-      gl.prepare(job, pre);
-      for (int i = 0; i < o.warmup; ++i) gl.draw();
-      const double glMs = medianMs(o.frames, [&] { gl.draw(); });
-      const double cpuMs = medianMs(o.cpuFrames, [&] { renderCpu(job, pre); });
+      const Precomputed pre = [&] {
+        auto t = progress.time("precomputes");
+        return precomputeFor(job);
+      }();
+      double glMs, cpuMs;
+      {
+        auto t = progress.time("GL frames");
+        gl.prepare(job, pre);
+        for (int i = 0; i < o.warmup; ++i) gl.draw();
+        glMs = medianMs(o.frames, [&] { gl.draw(); });
+      }
+      {
+        auto t = progress.time("CPU frames");
+        cpuMs = medianMs(o.cpuFrames, [&] { renderCpu(job, pre); });
+      }
+      progress.step(backend + " " + label);
       std::printf("  %-22s %9.2f %9.2f %9.2f %12.2f %14.1f\n", label.c_str(), glMs, glMs / trivialMs, cpuMs, cpuMs / glMs,
                   mpix / (cpuMs * 1e-3));
       doc.add("frames", {{"technique", label}, {"backend", backend}, {"device", gl.description()}, {"width", o.width},
@@ -68,6 +81,7 @@ int runFrameBench(const FrameBenchOptions& o) {
     measure("(background only)", background);
     for (const Technique& t : techniques()) measure(t.name, jobOf(t));
   }
+  progress.finish();
   if (!o.json.empty()) doc.write(o.json), std::printf("\nwrote %s\n", o.json.c_str());
   return 0;
 }

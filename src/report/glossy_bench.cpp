@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/progress.h"
 #include "core/timing.h"
 #include "core/error.h"
 #include "brdf/ggx.h"
@@ -28,6 +29,7 @@ int runGlossyBench(const GlossyBenchOptions& o) {
   std::printf("%s (%dx%d), %d^2 cube, %d levels, %d threads, brute force sampled at %d texels per level\n", o.env.c_str(),
               env.map.width(), env.map.height(), o.size, o.levels, omp_get_max_threads(), o.samples);
   double phongMs = 0;
+  ProgressLine progress("bench glossy", 3);  // the Phong chain, the Gauss chain, the GGX chain
   for (glossy::Lobe lobe : {glossy::Lobe::Phong, glossy::Lobe::Gauss}) {
     const glossy::ChainSpec s{o.size, o.levels, lobe, 1.0, true};
     glossy::checkSpec(s);
@@ -80,6 +82,7 @@ int runGlossyBench(const GlossyBenchOptions& o) {
         doc.add("face_edges", {{"lobe", lobeName}, {"level", e.level}, {"case", how}, {"pixels", e.samples},
                                {"against", "brute force over the full-resolution source"}, {"rel_rmse", e.relRmse}});
     }
+    progress.step(std::string(lobeName) + " chain");
   }
   // The GGX split sum's chain of the same size and levels (quadratic mip mapping), by FIS, in the
   // same run: its time, and its levels against the exact convolution over the base cube (the
@@ -123,7 +126,9 @@ int runGlossyBench(const GlossyBenchOptions& o) {
     doc.add("prefilter", {{"lobe", "ggx"}, {"method", "glossy::prefilterGgx (FIS)"}, {"ms", wall}, {"process_cpu_ms", cpu},
                           {"brute_force_ms", bruteMs}, {"extrapolated", true}, {"speedup", bruteMs / wall},
                           {"against", "the exact GGX convolution over the base cube"}});
+    progress.step("ggx chain");
   }
+  progress.finish();
   if (!o.json.empty()) doc.write(o.json), std::printf("wrote %s\n", o.json.c_str());
   return 0;
 }

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <map>
 
+#include "core/progress.h"
 #include "core/timing.h"
 #include "core/error.h"
 #include "irradiance/ground_truth.h"
@@ -87,11 +88,14 @@ class Environments {
 };
 
 void errorTable(const IrradianceBenchOptions& o, const std::vector<Grid>& grids, Environments& envs, BenchDoc& doc,
-                const std::vector<glm::vec3>& normals) {
+                const std::vector<glm::vec3>& normals, ProgressLine& progress) {
   std::printf("errors over %d normals against brute force (core/diff.h figures; min E)\n", o.normals);
   for (const std::string& name : o.envs) {
     const Environment& env = envs(name);
-    const std::vector<glm::dvec3> truth = irradiance::GroundTruth(env).irradiance(normals);
+    const std::vector<glm::dvec3> truth = [&] {
+      auto t = progress.time("brute force");
+      return irradiance::GroundTruth(env).irradiance(normals);
+    }();
     std::vector<Json> rows;
     for (const Technique& t : techniques()) {
       if (t.quantity != Quantity::Irradiance || !t.environment.needed(ParamValues(t.params)) || !selected(o, t)) continue;
@@ -111,6 +115,7 @@ void errorTable(const IrradianceBenchOptions& o, const std::vector<Grid>& grids,
         row["min_e"] = lo;
         rows.push_back(row);
       }
+      progress.step(name + " " + t.name);
     }
     // The fewest numbers: no other setting is both smaller and more accurate.
     std::printf("  %s: Pareto front of floats against rel RMSE (brute force's own error: float summation, ~1e-6)\n", name.c_str());
@@ -166,7 +171,7 @@ void projectionTable(const IrradianceBenchOptions& o, Environments& envs, BenchD
 
 // Each technique with a generation `method` (0: brute force over every texel, the registry's
 // convention) at each case of its sweep, against its own brute force at the same settings.
-void generationTable(const IrradianceBenchOptions& o, Environments& envs, BenchDoc& doc) {
+void generationTable(const IrradianceBenchOptions& o, Environments& envs, BenchDoc& doc, ProgressLine& progress) {
   for (const std::string& name : o.envs) {
     const Environment& env = envs(name);
     for (const Technique& t : techniques()) {
@@ -204,6 +209,7 @@ void generationTable(const IrradianceBenchOptions& o, Environments& envs, BenchD
         row.update(diffFields(d));
         doc.add("generation", row);
       }
+      progress.step(name + " " + t.name + " generation");
     }
   }
 }
@@ -221,10 +227,22 @@ int runIrradianceBench(const IrradianceBenchOptions& o) {
                     {"envs", o.envs}, {"techniques", o.techniques}, {"grids", o.grids}, {"generation", o.generation}};
   const std::vector<glm::vec3> normals = irradiance::sphereDirections(o.normals);
   Environments envs;
-  errorTable(o, grids, envs, doc, normals);
+  size_t errorCases = 0, generationCases = 0;
+  for (const Technique& t : techniques()) {
+    if (t.quantity != Quantity::Irradiance || !selected(o, t)) continue;
+    errorCases += t.environment.needed(ParamValues(t.params));
+    generationCases += t.param("method") != nullptr;
+  }
+  ProgressLine progress("bench irradiance", o.envs.size() * (errorCases + (o.generation ? generationCases : 0)) + 1);
+  errorTable(o, grids, envs, doc, normals, progress);
   omp_set_num_threads(o.threads);  // the timings: one thread is the steadiest on a shared machine
-  projectionTable(o, envs, doc);
-  if (o.generation) generationTable(o, envs, doc);
+  {
+    auto t = progress.time("SH projection timing");
+    projectionTable(o, envs, doc);
+  }
+  progress.step("SH projection timing");
+  if (o.generation) generationTable(o, envs, doc, progress);
+  progress.finish();
   if (!o.json.empty()) doc.write(o.json), std::printf("wrote %s\n", o.json.c_str());
   return 0;
 }

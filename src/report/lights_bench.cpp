@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/progress.h"
 #include "core/limits.h"
 #include "scene/lights/sphere.h"
 #include "core/timing.h"
@@ -63,12 +64,14 @@ int runLightsBench(const LightsBenchOptions& o) {
               gl.description().c_str(), o.frames, o.cpuFrames, omp_get_max_threads());
   std::printf("%-8s %-20s %10s %10s %10s %10s %9s %9s %9s\n", "object", "technique", "rel RMSE", "max/peak", "p99 rel",
               "ref's own", "GL ms", "CPU ms", "ref ms");
+  // Techniques lit by the rig alone (their registry row: no environment at the defaults); the
+  // others are measured under an environment by the sweep (`shadelab bench`).
+  auto measured = [](const Technique& t) { return t.reference && !t.environment.needed(ParamValues(t.params)); };
+  ProgressLine progress("bench lights", o.objects.size() * size_t(std::count_if(techniques().begin(), techniques().end(), measured)));
   for (const std::string& objectName : o.objects) {
     const ObjectKind kind = parseObjectKind(objectName);
     for (const Technique& t : techniques()) {
-      // Techniques lit by the rig alone (their registry row: no environment at the defaults); the
-      // others are measured under an environment by the sweep (`shadelab bench`).
-      if (!t.reference || t.environment.needed(ParamValues(t.params))) continue;
+      if (!measured(t)) continue;
       RenderJob job;
       job.technique = &t;
       job.params = ParamValues(t.params);
@@ -89,7 +92,10 @@ int runLightsBench(const LightsBenchOptions& o) {
       const double cpuMs = medianMs(o.cpuFrames, [&] { cpu = renderCpu(job, pre); });
       // The reference and its own error, as the sweep measures them (report/reference_cache.h).
       bool cached = false;
-      const CachedReference r = referenceFor(job, [&] { return pre; }, "", cached);
+      const CachedReference r = [&] {
+        auto tm = progress.time("references");
+        return referenceFor(job, [&] { return pre; }, "", cached);
+      }();
       const Image& ref = r.reference;
       const PixelMask mask = surfaceMask(job);
       const DiffStats e = errorOnObject(cpu, ref, mask), g = errorOnObject(gpu, cpu, mask);
@@ -119,8 +125,10 @@ int runLightsBench(const LightsBenchOptions& o) {
         vr.update(diffFields(ev));
         doc.add("errors", vr);
       }
+      progress.step(objectName + " " + t.name);
     }
   }
+  progress.finish();
   seedSweep(doc);
   if (!o.json.empty()) doc.write(o.json), std::printf("wrote %s\n", o.json.c_str());
   return 0;

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <string>
 
+#include "core/progress.h"
 #include "core/timing.h"
 #include "core/error.h"
 #include "report/bench_doc.h"
@@ -42,6 +43,7 @@ int runShBench(const ShBenchOptions& o) {
   std::printf("SH projection, %d OpenMP threads, medians of %d, %s (machine shared; ratios from this run)\n",
               omp_get_max_threads(), o.runs, o.cpuTime ? "process CPU time" : "wall time");
   std::printf("Auto = direct float below order %d, FFT from there (sh::fftCrossoverOrder)\n", sh::fftCrossoverOrder(small.width));
+  ProgressLine progress("bench sh", 3 * o.orders.size());
   for (const Image* img : {&small, &big}) {
     auto row = [&](const std::string& method, int order, const char* cache, double ms, double over) {
       Json r = {{"width", img->width}, {"height", img->height}, {"method", method}, {"cache", cache}, {timeKey, ms}};
@@ -83,6 +85,7 @@ int runShBench(const ShBenchOptions& o) {
       row("direct f32", order, "warm", d, d / warm);
       if (dd >= 0) row("direct f64", order, "warm", dd, dd / warm);
       if (f >= 0) row("fft f64", order, "warm", f, f / warm);
+      progress.step("projection " + std::to_string(img->width) + " wide, order " + std::to_string(order));
     }
   }
   // Rotation: turning the coefficients by sh::Rotation against projecting the turned map again,
@@ -110,7 +113,9 @@ int runShBench(const ShBenchOptions& o) {
     row("sh::Rotation: build and apply", both);
     row("reproject the map turned about +Y (sh::project, separable)", reY);
     row("reproject the map turned about any axis (sh::projectRotated, per texel)", reAny);
+    progress.step("rotation, order " + std::to_string(order));
   }
+  progress.finish();
   if (!o.json.empty()) doc.write(o.json), std::printf("wrote %s\n", o.json.c_str());
   return 0;
 }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/progress.h"
 #include "brdf/dfg.h"
 #include "brdf/ggx.h"
 #include "core/diff.h"
@@ -66,6 +67,7 @@ int runSplitSumBench(const SplitSumBenchOptions& o) {
               "%d directions per cell (Fibonacci normals, view at n.v), chain %d^2 x %d levels (FIS %d samples), "
               "%d threads; rel RMSE per stage,\neach stage adds one approximation to the one above it\n",
               f0.x, f0.y, f0.z, o.directions, o.size, o.levels, o.samples, omp_get_max_threads());
+  ProgressLine progress("bench split-sum", o.envs.size() * o.roughness.size() * o.nv.size());
   for (const std::string& name : o.envs) {
     const std::string path = mediaFile("world/" + name + ".exr");
     const Environment env = loadEnvironment(path, 0, 0);
@@ -164,8 +166,12 @@ int runSplitSumBench(const SplitSumBenchOptions& o) {
         std::fflush(stdout);
         if (&name == &o.envs.front() && r == o.roughness.front() && nv == o.nv.front())
           for (size_t s = 0; s < stages.size(); ++s) std::printf("   stage %zu: %s\n", s + 1, stages[s].name.c_str());
+        char what[64];
+        std::snprintf(what, sizeof what, "%s r %.2f n.v %.2f", name.c_str(), r, nv);
+        progress.step(what);
       }
   }
+  progress.finish();
   std::printf("ref own: the reference on the source against itself on the source upsampled 2x with its peak texels cut 2x finer, "
               "over the first %d directions of each cell\n", std::min(o.directions, 4));
   if (!o.json.empty()) doc.write(o.json), std::printf("wrote %s\n", o.json.c_str());

@@ -13,6 +13,7 @@
 
 #include <glm/glm.hpp>
 
+#include "core/progress.h"
 #include "core/timing.h"
 #include "core/error.h"
 #include "core/image.h"
@@ -127,6 +128,7 @@ int runStartupBench(const StartupBenchOptions& o) {
   std::vector<std::vector<long>> rss(bins.size(), std::vector<long>(cmds.size(), 0));
   std::vector<double> noopMs, noopCpu;
   long noopRss = 0;
+  ProgressLine progress("bench startup", size_t(o.runs) + 1);
   for (int r = 0; r < o.runs + 1; ++r) {  // run 0 warms the page cache and is dropped
     const Sample n = runOnce({noop}, o.timeLimitS);
     if (r > 0) noopMs.push_back(n.ms), noopCpu.push_back(n.cpuMs), noopRss = std::max(noopRss, n.rssKb);
@@ -137,7 +139,9 @@ int runStartupBench(const StartupBenchOptions& o) {
         const Sample s = runOnce(a, o.timeLimitS);
         if (r > 0) ms[b][c].push_back(s.ms), cpuMs[b][c].push_back(s.cpuMs), rss[b][c] = std::max(rss[b][c], s.rssKb);
       }
+    progress.step(r == 0 ? "warm-up run" : "run " + std::to_string(r));
   }
+  progress.finish();
   // The environment's decode as a fresh process pays it: in a forked child each run (this
   // process has decoded nothing, so the child's heap has no warm block to reuse; a decode
   // repeated in one process skips the page faults and reads 4x faster), wall and the child's CPU.
