@@ -22,3 +22,6 @@ vec3 isocubeWarpDir(vec3 d) {
   vec2 w = isocubeWarp(vec2(d.z >= 0.0 ? d.x : -d.x, -d.y) / a.z);
   return d.z >= 0.0 ? vec3(w.x, -w.y, 1.0) : vec3(-w.x, -w.y, -1.0);
 }
+
+// Every texel: 4 pi / (6 n^2) (isocubeTexelSolidAngleAt in isocube.h).
+float isocubeTexelSolidAngleAt(vec3 d, float n) { return 4.0 * PI / (6.0 * n * n); }

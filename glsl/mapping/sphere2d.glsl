@@ -36,6 +36,11 @@ float octahedralTexelSolidAngleAt(vec3 d, float n) {
   return (4.0 / (n * n)) / (l * l * l);
 }
 
+// The equal-area maps: the same everywhere (n: the layout's height).
+float octahedralEqualAreaTexelSolidAngleAt(vec3 d, float n) { return 4.0 * PI / (n * n); }
+float sinusoidalTexelSolidAngleAt(vec3 d, float n) { return PI * PI / (n * n); }
+float sphereMapTexelSolidAngleAt(vec3 d, float n) { return 16.0 / (n * n); }
+
 // Equal-area octahedral (Clarberg 2008).
 vec2 octahedralEqualAreaDirToUv(vec3 d) {
   vec3 o = normalize(vec3(d.x, d.z, d.y));

@@ -4,17 +4,12 @@
 #include "reflection/mirror_common.glsl"
 #include "mapping/cubemap.glsl"
 
-uniform vec3 u_reflectance;
-uniform int u_filter;     // FILTER_* (mirror_common.glsl)
-uniform int u_taps;
-uniform int u_size;          // texels per face side / map height (precompute)
 uniform samplerCube u_map;   // precomputed
 
 // Greene 1986, "Environment Mapping and Other Applications of World Projections"; GL cube maps; LOD from the reflected footprint.
 vec3 cubeMirror(vec3 r, vec3 dx, vec3 dy) {
   vec3 d = u_envFromWorld * r;
-  float lod = footprintLod(length(cross(dx, dy)), cubeTexelSolidAngleAt(d, float(u_size)), u_mapMaxLevel);
-  return textureLod(u_map, d, lod).rgb;
+  return mapMirror(u_map, d, cubeTexelSolidAngleAt(d, float(u_size)), dx, dy);
 }
 
 vec3 mirrorLookup(vec3 r, vec3 dx, vec3 dy) { return cubeMirror(r, dx, dy); }

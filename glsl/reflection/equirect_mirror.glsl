@@ -3,10 +3,6 @@
 //   L = F0 * L_env(r), r = 2(n.v)n - v; seed lat-long: rho = arccos(-r_z), phi = atan2(r_y, r_x)
 #include "reflection/mirror_common.glsl"
 
-uniform vec3 u_reflectance;
-uniform int u_filter;     // FILTER_* (mirror_common.glsl)
-uniform int u_taps;
-
 // The environment towards r, its LOD from the footprint's edges dx, dy (GL's isotropic rule).
 vec3 equirectMirror(vec3 r, vec3 dx, vec3 dy) { return environmentRadiance(r, dx, dy); }
 

@@ -1,4 +1,8 @@
 // What the mirror techniques share. C++ twin: src/reflection/mirror_common.h / .cpp.
+uniform vec3 u_reflectance;
+uniform int u_filter;         // FILTER_*
+uniform int u_taps;
+uniform int u_size;           // map mirrors: texels per face side / map height
 uniform float u_mapMaxLevel;  // precomputed: the map's last mip level (map mirrors)
 
 // The `filter` parameter (MirrorFilter in mirror_common.h).
@@ -51,4 +55,13 @@ vec3 filteredMirror(Surface s, int mode, int taps) {  // mode: FILTER_* ("filter
 // 0.5 log2(footprint / texel solid angle), clamped to the chain.
 float footprintLod(float footprint, float texelSolidAngle, float maxLevel) {
   return clamp(0.5 * log2(max(footprint, 1e-20) / texelSolidAngle), 0.0, maxLevel);
+}
+
+// A map mirror's lookup: the map's radiance at `where` (a uv in a 2D layout, or the direction the
+// cube hardware reads), its LOD from the footprint dx, dy against the texel solid angle there.
+vec3 mapMirror(sampler2D map, vec2 where, float texelSolidAngle, vec3 dx, vec3 dy) {
+  return textureLod(map, where, footprintLod(length(cross(dx, dy)), texelSolidAngle, u_mapMaxLevel)).rgb;
+}
+vec3 mapMirror(samplerCube map, vec3 where, float texelSolidAngle, vec3 dx, vec3 dy) {
+  return textureLod(map, where, footprintLod(length(cross(dx, dy)), texelSolidAngle, u_mapMaxLevel)).rgb;
 }

@@ -4,17 +4,12 @@
 #include "reflection/mirror_common.glsl"
 #include "mapping/sphere2d.glsl"
 
-uniform vec3 u_reflectance;
-uniform int u_filter;     // FILTER_* (mirror_common.glsl)
-uniform int u_taps;
-uniform int u_size;          // texels per face side / map height (precompute)
-uniform sampler2D u_map;   // precomputed
+uniform sampler2D u_map;    // precomputed
 
 // Engelhardt & Dachsbacher 2008, "Octahedron Environment Maps"; LOD from the reflected footprint.
 vec3 octahedralMirror(vec3 r, vec3 dx, vec3 dy) {
   vec3 d = u_envFromWorld * r;
-  float lod = footprintLod(length(cross(dx, dy)), octahedralTexelSolidAngleAt(d, float(u_size)), u_mapMaxLevel);
-  return textureLod(u_map, octahedralDirToUv(d), lod).rgb;
+  return mapMirror(u_map, octahedralDirToUv(d), octahedralTexelSolidAngleAt(d, float(u_size)), dx, dy);
 }
 
 vec3 mirrorLookup(vec3 r, vec3 dx, vec3 dy) { return octahedralMirror(r, dx, dy); }

@@ -4,21 +4,16 @@
 #include "reflection/mirror_common.glsl"
 #include "mapping/sphere2d.glsl"
 
-uniform vec3 u_reflectance;
-uniform int u_filter;     // FILTER_* (mirror_common.glsl)
-uniform int u_taps;
-uniform int u_size;          // texels per face side / map height (precompute)
 uniform vec3 u_view;        // the view the map was made for (precompute)
 uniform vec3 u_mapFrameX;   // precomputed frame of that view
 uniform vec3 u_mapFrameY;
 uniform vec3 u_mapFrameZ;
-uniform sampler2D u_map;   // precomputed
+uniform sampler2D u_map;    // precomputed
 
 // Miller & Hoffman 1984; OpenGL GL_SPHERE_MAP; LOD from the reflected footprint.
 vec3 sphereMapMirror(vec3 r, vec3 dx, vec3 dy) {
   vec3 d = transpose(mat3(u_mapFrameX, u_mapFrameY, u_mapFrameZ)) * (u_envFromWorld * r);
-  float lod = footprintLod(length(cross(dx, dy)), 16.0 / (float(u_size) * float(u_size)), u_mapMaxLevel);
-  return textureLod(u_map, sphereMapDirToUv(d), lod).rgb;
+  return mapMirror(u_map, sphereMapDirToUv(d), sphereMapTexelSolidAngleAt(d, float(u_size)), dx, dy);
 }
 
 vec3 mirrorLookup(vec3 r, vec3 dx, vec3 dy) { return sphereMapMirror(r, dx, dy); }

@@ -37,6 +37,7 @@ glm::vec3 isocubeUnwarpDir(glm::vec3 wd) {
 }
 
 double isocubeTexelSolidAngle(int, int, int n) { return 4.0 * kPi / (6.0 * n * n); }
+float isocubeTexelSolidAngleAt(glm::vec3, float n) { return 4.0f * conv::kPi / (6.0f * n * n); }
 
 glm::vec2 isocubeFacesDirToUv(glm::vec3 d) { return mapping::cubeFacesDirToUv(isocubeWarpDir(d)); }
 

@@ -18,8 +18,10 @@ glm::vec2 isocubeUnwarp(glm::vec2 warped);  // and back
 // Direction -> the direction whose plain cube lookup lands on the isocube texel (same face).
 glm::vec3 isocubeWarpDir(glm::vec3 d);
 glm::vec3 isocubeUnwarpDir(glm::vec3 w);
-// Every texel of an n x n face: 4 pi / (6 n^2).
+// Every texel of an n x n face: 4 pi / (6 n^2); the same where any direction lands (footprint
+// LOD; twin in isocube.glsl).
 double isocubeTexelSolidAngle(int i, int j, int n);
+float isocubeTexelSolidAngleAt(glm::vec3 d, float n);
 
 glm::vec2 isocubeFacesDirToUv(glm::vec3 d);  // 6n x n face list, warped
 bool isocubeFacesUvToDir(glm::vec2 uv, glm::vec3& d);

@@ -196,6 +196,10 @@ float octahedralTexelSolidAngleAt(glm::vec3 d, float n) {
   return (4.0f / (n * n)) / (l * l * l);
 }
 
+float octahedralEqualAreaTexelSolidAngleAt(glm::vec3, float n) { return 4.0f * conv::kPi / (n * n); }
+float sinusoidalTexelSolidAngleAt(glm::vec3, float n) { return conv::kPi * conv::kPi / (n * n); }
+float sphereMapTexelSolidAngleAt(glm::vec3, float n) { return 16.0f / (n * n); }
+
 // ------------------------------------------------------------------- quadrature helpers
 // 8-point Gauss-Legendre on [a, b] of f.
 template <class F>

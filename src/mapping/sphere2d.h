@@ -51,6 +51,10 @@ double sphereMapTexelSolidAngle(int i, int j, int w, int h);
 // Local texel solid angle where a direction lands (footprint LOD), twins in sphere2d.glsl.
 float paraboloidTexelSolidAngleAt(glm::vec3 d, float n);
 float octahedralTexelSolidAngleAt(glm::vec3 d, float n);
+// The equal-area maps: the same everywhere (n: the layout's height).
+float octahedralEqualAreaTexelSolidAngleAt(glm::vec3 d, float n);  // 4 pi / n^2
+float sinusoidalTexelSolidAngleAt(glm::vec3 d, float n);           // pi^2 / n^2 (2n x n, lambda x phi)
+float sphereMapTexelSolidAngleAt(glm::vec3 d, float n);            // 16 / n^2 (dOmega = 4 dA on the disc)
 
 glm::vec2 angularDirToUv(glm::vec3 d);
 bool angularUvToDir(glm::vec2 uv, glm::vec3& d);

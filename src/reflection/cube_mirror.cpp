@@ -13,22 +13,12 @@ Precomputed precompute(const Environment& env, const ParamValues& p) {
 }
 
 // Greene 1986, "Environment Mapping and Other Applications of World Projections"; GL cube maps; LOD from the reflected footprint (mirror_common.h).
-glm::vec3 cubeMirror(const CubeTexture& map, const Environment& env, glm::vec3 r, glm::vec3 dx, glm::vec3 dy, int n) {
-  const glm::vec3 d = env.envFromWorld * r;
-  const float lod = footprintLod(glm::length(glm::cross(dx, dy)), mapping::cubeTexelSolidAngleAt(d, float(n)), float(map.maxLevel()));
-  return map.sampleLod(d, lod);
+glm::vec3 cubeMirror(const CubeTexture& map, const glm::mat3& toMap, glm::vec3 r, glm::vec3 dx, glm::vec3 dy, int n) {
+  const glm::vec3 d = toMap * r;
+  return mapMirror(map, d, mapping::cubeTexelSolidAngleAt(d, float(n)), dx, dy);
 }
 
-CpuShader cpuTwin(const ShadeInputs& in) {
-  const glm::vec3 f0 = in.params.vec("reflectance");
-  const MirrorFiltering filter = mirrorFiltering(in.params);
-  const int n = in.params.integer("size");
-  const CubeTexture* map = &in.pre.cube("u_map");
-  const Environment* env = &in.env;
-  return [=](const Surface& s) {
-    return f0 * filteredMirror(s, filter, [&](glm::vec3 r, glm::vec3 dx, glm::vec3 dy) { return cubeMirror(*map, *env, r, dx, dy, n); });
-  };
-}
+CpuShader cpuTwin(const ShadeInputs& in) { return mapMirrorTwin(in, cubeMirror); }
 
 // The pixel's true mean: its footprint supersampled in the source at level 0 (mirror_common.h).
 CpuShader reference(const ShadeInputs& in) { return mirrorReference(in); }

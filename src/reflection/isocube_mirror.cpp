@@ -1,7 +1,6 @@
 // Mirror reflection from an isocube (equal-area cube). GLSL twin: glsl/reflection/isocube_mirror.glsl.
 #include "mapping/isocube.h"
 #include "reflection/mirror_common.h"
-#include "core/conventions.h"
 
 namespace shadelab::twin::isocube_mirror {
 
@@ -14,22 +13,12 @@ Precomputed precompute(const Environment& env, const ParamValues& p) {
 }
 
 // Wan, Wong & Leung 2007, "Isocube: Exploiting the Cubemap Hardware" (warp: see mapping/isocube.h); LOD from the reflected footprint (mirror_common.h).
-glm::vec3 isocubeMirror(const CubeTexture& map, const Environment& env, glm::vec3 r, glm::vec3 dx, glm::vec3 dy, int n) {
-  const glm::vec3 d = env.envFromWorld * r;
-  const float lod = footprintLod(glm::length(glm::cross(dx, dy)), 4.0f * conv::kPi / (6.0f * float(n) * float(n)), float(map.maxLevel()));
-  return map.sampleLod(mapping::isocubeWarpDir(d), lod);
+glm::vec3 isocubeMirror(const CubeTexture& map, const glm::mat3& toMap, glm::vec3 r, glm::vec3 dx, glm::vec3 dy, int n) {
+  const glm::vec3 d = toMap * r;
+  return mapMirror(map, mapping::isocubeWarpDir(d), mapping::isocubeTexelSolidAngleAt(d, float(n)), dx, dy);
 }
 
-CpuShader cpuTwin(const ShadeInputs& in) {
-  const glm::vec3 f0 = in.params.vec("reflectance");
-  const MirrorFiltering filter = mirrorFiltering(in.params);
-  const int n = in.params.integer("size");
-  const CubeTexture* map = &in.pre.cube("u_map");
-  const Environment* env = &in.env;
-  return [=](const Surface& s) {
-    return f0 * filteredMirror(s, filter, [&](glm::vec3 r, glm::vec3 dx, glm::vec3 dy) { return isocubeMirror(*map, *env, r, dx, dy, n); });
-  };
-}
+CpuShader cpuTwin(const ShadeInputs& in) { return mapMirrorTwin(in, isocubeMirror); }
 
 // The pixel's true mean: its footprint supersampled in the source at level 0 (mirror_common.h).
 CpuShader reference(const ShadeInputs& in) { return mirrorReference(in); }

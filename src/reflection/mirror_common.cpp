@@ -158,18 +158,23 @@ CpuShader mirrorReference(const ShadeInputs& in) {
   };
 }
 
-glm::vec3 atlasMirror(const Texture2D& map, const AtlasMap& m, const glm::mat3& toMap, glm::vec3 r, glm::vec3 dx,
-                      glm::vec3 dy, int n) {
-  const glm::vec3 d = toMap * r;
-  const float lod = footprintLod(glm::length(glm::cross(dx, dy)), m.texelSolidAngleAt(d, float(n)), float(map.maxLevel()));
-  return map.sampleLod(m.dirToUv(d), lod);
+glm::vec3 mapMirror(const Texture2D& map, glm::vec2 where, float texelSolidAngle, glm::vec3 dx, glm::vec3 dy) {
+  return map.sampleLod(where, footprintLod(glm::length(glm::cross(dx, dy)), texelSolidAngle, float(map.maxLevel())));
+}
+glm::vec3 mapMirror(const CubeTexture& map, glm::vec3 where, float texelSolidAngle, glm::vec3 dx, glm::vec3 dy) {
+  return map.sampleLod(where, footprintLod(glm::length(glm::cross(dx, dy)), texelSolidAngle, float(map.maxLevel())));
 }
 
-CpuShader atlasMirrorTwin(const ShadeInputs& in, AtlasMirrorFn mirror) {
+namespace {
+const Texture2D& mirrorMap(const Precomputed& pre, const Texture2D*) { return pre.texture("u_map"); }
+const CubeTexture& mirrorMap(const Precomputed& pre, const CubeTexture*) { return pre.cube("u_map"); }
+
+template <class Map>
+CpuShader anyMapMirrorTwin(const ShadeInputs& in, MapMirrorFn<Map> mirror) {
   const glm::vec3 f0 = in.params.vec("reflectance");
   const MirrorFiltering filter = mirrorFiltering(in.params);
   const int n = in.params.integer("size");
-  const Texture2D* map = &in.pre.texture("u_map");
+  const Map* map = &mirrorMap(in.pre, static_cast<const Map*>(nullptr));
   glm::mat3 toMap = in.env.envFromWorld;
   if (auto fx = in.pre.vec3s.find("u_mapFrameX"); fx != in.pre.vec3s.end())
     toMap = glm::transpose(glm::mat3(fx->second, in.pre.vec3("u_mapFrameY"), in.pre.vec3("u_mapFrameZ"))) * toMap;
@@ -177,6 +182,10 @@ CpuShader atlasMirrorTwin(const ShadeInputs& in, AtlasMirrorFn mirror) {
     return f0 * filteredMirror(s, filter, [&](glm::vec3 r, glm::vec3 dx, glm::vec3 dy) { return mirror(*map, toMap, r, dx, dy, n); });
   };
 }
+}  // namespace
+
+CpuShader mapMirrorTwin(const ShadeInputs& in, MapMirrorFn<Texture2D> mirror) { return anyMapMirrorTwin(in, mirror); }
+CpuShader mapMirrorTwin(const ShadeInputs& in, MapMirrorFn<CubeTexture> mirror) { return anyMapMirrorTwin(in, mirror); }
 
 glm::mat3 viewFrame(glm::vec3 view) {
   const glm::vec3 z = -glm::normalize(view);

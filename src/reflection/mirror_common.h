@@ -1,5 +1,7 @@
-// What the map mirror techniques share (not a technique): the reflected direction with its
-// pixel footprint, the footprint LOD, and building a map from the environment.
+// What the mirror techniques share (not a technique): the reflected direction with its pixel
+// footprint, the footprint LOD, building a map from the environment, the lookup in it and the
+// twin; a map mirror's own file holds only its map (where a direction lands, the texel solid
+// angle there).
 // GLSL twin: glsl/reflection/mirror_common.glsl.
 #pragma once
 #include <algorithm>
@@ -80,21 +82,20 @@ Precomputed precomputeMap(const Environment& env, const std::string& map, int n,
 // a footprint is resolved. referenceQuality q multiplies both sample counts by about q.
 CpuShader mirrorReference(const ShadeInputs& in);
 
-// A map stored as one 2D texture: where a direction (in the map's frame) lands, and the texel
-// solid angle there at n texels per unit of the layout.
-struct AtlasMap {
-  glm::vec2 (*dirToUv)(glm::vec3 d);
-  float (*texelSolidAngleAt)(glm::vec3 d, float n);
-};
-// The reflection towards world direction r, footprint dx, dy, looked up in such a map; toMap
-// takes world directions into the map's frame.
-glm::vec3 atlasMirror(const Texture2D& map, const AtlasMap& m, const glm::mat3& toMap, glm::vec3 r, glm::vec3 dx,
-                      glm::vec3 dy, int n);
+// A map mirror's lookup: the map's radiance at `where` (a uv in a 2D layout, or the direction
+// the cube hardware reads), its LOD from the footprint dx, dy against the texel solid angle
+// there (footprintLod). Twins of mapMirror() in glsl/reflection/mirror_common.glsl.
+glm::vec3 mapMirror(const Texture2D& map, glm::vec2 where, float texelSolidAngle, glm::vec3 dx, glm::vec3 dy);
+glm::vec3 mapMirror(const CubeTexture& map, glm::vec3 where, float texelSolidAngle, glm::vec3 dx, glm::vec3 dy);
+
+// A map mirror's function: the reflection towards world direction r, footprint dx, dy, looked up
+// in `map` of size n; toMap takes world directions into the map's frame.
+template <class Map>
+using MapMirrorFn = glm::vec3 (*)(const Map& map, const glm::mat3& toMap, glm::vec3 r, glm::vec3 dx, glm::vec3 dy, int n);
 // A map mirror's CPU twin: reads reflectance, filter, taps, size, u_map (and the precomputed
 // view frame, if any) once per render, then shades every pixel with `mirror` as the lookup.
-using AtlasMirrorFn = glm::vec3 (*)(const Texture2D& map, const glm::mat3& toMap, glm::vec3 r, glm::vec3 dx,
-                                    glm::vec3 dy, int n);
-CpuShader atlasMirrorTwin(const ShadeInputs& in, AtlasMirrorFn mirror);
+CpuShader mapMirrorTwin(const ShadeInputs& in, MapMirrorFn<Texture2D> mirror);
+CpuShader mapMirrorTwin(const ShadeInputs& in, MapMirrorFn<CubeTexture> mirror);
 
 // An orthonormal frame whose +z points back along `view` (the sphere map's camera looks along
 // view): columns x, y, z in world coordinates; world -> map frame is its transpose.

@@ -1,7 +1,6 @@
 // Mirror reflection from an equal-area octahedral map. GLSL twin: glsl/reflection/octahedral_ea_mirror.glsl.
 #include "mapping/sphere2d.h"
 #include "reflection/mirror_common.h"
-#include "core/conventions.h"
 
 namespace shadelab::twin::octahedral_ea_mirror {
 
@@ -15,11 +14,11 @@ Precomputed precompute(const Environment& env, const ParamValues& p) {
 
 // Clarberg 2008, "Fast Equal-Area Mapping of the (Hemi)Sphere using SIMD"; LOD from the reflected footprint (mirror_common.h).
 glm::vec3 octahedralEqualAreaMirror(const Texture2D& map, const glm::mat3& toMap, glm::vec3 r, glm::vec3 dx, glm::vec3 dy, int n) {
-  static constexpr AtlasMap kMap{mapping::octahedralEqualAreaDirToUv, [](glm::vec3, float n) { return 4.0f * conv::kPi / (n * n); }};
-  return atlasMirror(map, kMap, toMap, r, dx, dy, n);
+  const glm::vec3 d = toMap * r;
+  return mapMirror(map, mapping::octahedralEqualAreaDirToUv(d), mapping::octahedralEqualAreaTexelSolidAngleAt(d, float(n)), dx, dy);
 }
 
-CpuShader cpuTwin(const ShadeInputs& in) { return atlasMirrorTwin(in, octahedralEqualAreaMirror); }
+CpuShader cpuTwin(const ShadeInputs& in) { return mapMirrorTwin(in, octahedralEqualAreaMirror); }
 
 // The pixel's true mean: its footprint supersampled in the source at level 0 (mirror_common.h).
 CpuShader reference(const ShadeInputs& in) { return mirrorReference(in); }

@@ -14,11 +14,11 @@ Precomputed precompute(const Environment& env, const ParamValues& p) {
 
 // Engelhardt & Dachsbacher 2008, "Octahedron Environment Maps"; LOD from the reflected footprint (mirror_common.h).
 glm::vec3 octahedralMirror(const Texture2D& map, const glm::mat3& toMap, glm::vec3 r, glm::vec3 dx, glm::vec3 dy, int n) {
-  static constexpr AtlasMap kMap{mapping::octahedralDirToUv, mapping::octahedralTexelSolidAngleAt};
-  return atlasMirror(map, kMap, toMap, r, dx, dy, n);
+  const glm::vec3 d = toMap * r;
+  return mapMirror(map, mapping::octahedralDirToUv(d), mapping::octahedralTexelSolidAngleAt(d, float(n)), dx, dy);
 }
 
-CpuShader cpuTwin(const ShadeInputs& in) { return atlasMirrorTwin(in, octahedralMirror); }
+CpuShader cpuTwin(const ShadeInputs& in) { return mapMirrorTwin(in, octahedralMirror); }
 
 // The pixel's true mean: its footprint supersampled in the source at level 0 (mirror_common.h).
 CpuShader reference(const ShadeInputs& in) { return mirrorReference(in); }

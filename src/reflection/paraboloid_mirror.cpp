@@ -14,11 +14,11 @@ Precomputed precompute(const Environment& env, const ParamValues& p) {
 
 // Heidrich & Seidel 1998, "View-independent Environment Maps"; LOD from the reflected footprint (mirror_common.h).
 glm::vec3 paraboloidMirror(const Texture2D& map, const glm::mat3& toMap, glm::vec3 r, glm::vec3 dx, glm::vec3 dy, int n) {
-  static constexpr AtlasMap kMap{mapping::paraboloidDirToUv, mapping::paraboloidTexelSolidAngleAt};
-  return atlasMirror(map, kMap, toMap, r, dx, dy, n);
+  const glm::vec3 d = toMap * r;
+  return mapMirror(map, mapping::paraboloidDirToUv(d), mapping::paraboloidTexelSolidAngleAt(d, float(n)), dx, dy);
 }
 
-CpuShader cpuTwin(const ShadeInputs& in) { return atlasMirrorTwin(in, paraboloidMirror); }
+CpuShader cpuTwin(const ShadeInputs& in) { return mapMirrorTwin(in, paraboloidMirror); }
 
 // The pixel's true mean: its footprint supersampled in the source at level 0 (mirror_common.h).
 CpuShader reference(const ShadeInputs& in) { return mirrorReference(in); }

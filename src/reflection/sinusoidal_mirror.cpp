@@ -1,7 +1,6 @@
 // Mirror reflection from a sinusoidal equal-area map. GLSL twin: glsl/reflection/sinusoidal_mirror.glsl.
 #include "mapping/sphere2d.h"
 #include "reflection/mirror_common.h"
-#include "core/conventions.h"
 
 namespace shadelab::twin::sinusoidal_mirror {
 
@@ -15,11 +14,11 @@ Precomputed precompute(const Environment& env, const ParamValues& p) {
 
 // Snyder 1987, "Map Projections: A Working Manual" (sinusoidal projection); LOD from the reflected footprint (mirror_common.h).
 glm::vec3 sinusoidalMirror(const Texture2D& map, const glm::mat3& toMap, glm::vec3 r, glm::vec3 dx, glm::vec3 dy, int n) {
-  static constexpr AtlasMap kMap{mapping::sinusoidalDirToUv, [](glm::vec3, float n) { return conv::kPi * conv::kPi / (n * n); }};
-  return atlasMirror(map, kMap, toMap, r, dx, dy, n);
+  const glm::vec3 d = toMap * r;
+  return mapMirror(map, mapping::sinusoidalDirToUv(d), mapping::sinusoidalTexelSolidAngleAt(d, float(n)), dx, dy);
 }
 
-CpuShader cpuTwin(const ShadeInputs& in) { return atlasMirrorTwin(in, sinusoidalMirror); }
+CpuShader cpuTwin(const ShadeInputs& in) { return mapMirrorTwin(in, sinusoidalMirror); }
 
 // The pixel's true mean: its footprint supersampled in the source at level 0 (mirror_common.h).
 CpuShader reference(const ShadeInputs& in) { return mirrorReference(in); }

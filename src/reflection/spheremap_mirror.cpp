@@ -19,11 +19,11 @@ Precomputed precompute(const Environment& env, const ParamValues& p) {
 
 // Miller & Hoffman 1984; OpenGL GL_SPHERE_MAP; LOD from the reflected footprint (mirror_common.h).
 glm::vec3 sphereMapMirror(const Texture2D& map, const glm::mat3& toMap, glm::vec3 r, glm::vec3 dx, glm::vec3 dy, int n) {
-  static constexpr AtlasMap kMap{mapping::sphereMapDirToUv, [](glm::vec3, float n) { return 16.0f / (n * n); }};
-  return atlasMirror(map, kMap, toMap, r, dx, dy, n);
+  const glm::vec3 d = toMap * r;
+  return mapMirror(map, mapping::sphereMapDirToUv(d), mapping::sphereMapTexelSolidAngleAt(d, float(n)), dx, dy);
 }
 
-CpuShader cpuTwin(const ShadeInputs& in) { return atlasMirrorTwin(in, sphereMapMirror); }
+CpuShader cpuTwin(const ShadeInputs& in) { return mapMirrorTwin(in, sphereMapMirror); }
 
 // The pixel's true mean: its footprint supersampled in the source at level 0 (mirror_common.h).
 CpuShader reference(const ShadeInputs& in) { return mirrorReference(in); }
