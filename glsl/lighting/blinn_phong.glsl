@@ -2,13 +2,9 @@
 // centre, plus constant ambient. C++ twin: src/lighting/blinn_phong.cpp. RTR 3rd ed. §7.6, RTR 4th ed. §10.6:
 //   L_o(v) = c_amb L_A + sum_k f(l_k, v) E_Lk max(n.l_k, 0),
 //   f = rho/pi + rho_s (s + 8)/(8 pi) max(n.h, 0)^s,  h = (l + v) / |l + v|
-#include "scene/lights.glsl"
+#include "lighting/brdf_under_lights.glsl"
 
-uniform vec3 u_albedo;
-uniform vec3 u_specular;
 uniform float u_exponent;
-uniform vec3 u_ambient_reflectance;
-uniform vec3 u_ambient_radiance;
 
 // Blinn 1977, normalised as in RTR 3rd ed. §7.6: (s + 8)/(8 pi).
 vec3 blinnPhongBrdf(vec3 n, vec3 v, vec3 l, vec3 albedo, vec3 specular, float exponent) {
@@ -18,13 +14,6 @@ vec3 blinnPhongBrdf(vec3 n, vec3 v, vec3 l, vec3 albedo, vec3 specular, float ex
   return albedo / PI + specular * ((exponent + 8.0) / (8.0 * PI)) * pow(nh, exponent);
 }
 
-vec3 shade(Surface s) {
-  vec3 sum = u_ambient_reflectance * u_ambient_radiance;
-  for (int i = 0; i < MAX_LIGHTS; ++i) {
-    if (i >= u_lightCount) break;
-    vec3 l;
-    vec3 e = lightCentreIrradiance(lightAt(i), s.position, s.normal, l);
-    sum += blinnPhongBrdf(s.normal, s.view, l, u_albedo, u_specular, u_exponent) * e * max(dot(s.normal, l), 0.0);
-  }
-  return sum;
-}
+vec3 brdfAt(vec3 n, vec3 v, vec3 l) { return blinnPhongBrdf(n, v, l, u_albedo, u_specular, u_exponent); }
+
+vec3 shade(Surface s) { return sumOverLights(s, u_ambient_reflectance * u_ambient_radiance); }

@@ -22,14 +22,8 @@ V blinnPhongBrdf(V n, V v, V l, V albedo, V specular, S exponent) {
 }
 
 // The lobe for the shared twin and reference (brdf_under_lights.h).
-struct Lobe {
-  template <class V, class S>
-  static V eval(V n, V v, V l, V albedo, V specular, S exponent) {
-    return blinnPhongBrdf(n, v, l, albedo, specular, exponent);
-  }
-};
-
-CpuShader cpuTwin(const ShadeInputs& in) { return brdfUnderLights<Lobe>(in); }
-CpuShader reference(const ShadeInputs& in) { return brdfUnderLightsReference<Lobe>(in); }
+constexpr auto kLobe = [](auto... a) { return blinnPhongBrdf(a...); };
+CpuShader cpuTwin(const ShadeInputs& in) { return brdfUnderLights(in, kLobe); }
+CpuShader reference(const ShadeInputs& in) { return brdfUnderLightsReference(in, kLobe); }
 
 }  // namespace shadelab::twin::blinn_phong

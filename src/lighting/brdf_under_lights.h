@@ -1,7 +1,7 @@
 // What the techniques under the scene's lights share: the irradiance reference (integrated over
-// each light's visible solid angle), and for the BRDF techniques (phong, blinn-phong) a lobe seen
-// at each light's centre for the twin and integrated the same way for the reference (RTR 4th
-// ed. §10.6 for the ambient term). Not a technique.
+// each light's visible solid angle), the sum over the lights each seen at its centre (phong,
+// blinn-phong, ggx), and for phong and blinn-phong a lobe seen so for the twin and integrated the
+// same way for the reference (RTR 4th ed. §10.6 for the ambient term). Not a technique.
 #pragma once
 #include <vector>
 
@@ -31,26 +31,33 @@ inline CpuShader lightIrradianceReference(const ShadeInputs& in) {
   return [=](const Surface& s) { return glm::vec3(referenceIrradiance(lights, s.position, s.normal, rule)); };
 }
 
-// Lobe: a type with `template <class V, class S> static V eval(V n, V v, V l, V albedo,
-// V specular, S exponent)`, the BRDF f(l, v) in float (twin) and double (reference).
+// ambient + sum_k f(l_k) E_k max(n.l_k, 0) over the lights, each seen at its centre, with f(l)
+// the BRDF at s towards l. Twin of sumOverLights() in glsl/lighting/brdf_under_lights.glsl.
+template <class Brdf>
+glm::vec3 sumOverLights(const std::vector<Light>& lights, const Surface& s, glm::vec3 ambient, Brdf&& f) {
+  glm::vec3 sum = ambient;
+  for (const Light& L : lights) {
+    glm::vec3 l;
+    const glm::vec3 e = lightCentreIrradiance(L, s.position, s.normal, l);
+    sum += f(l) * e * std::max(glm::dot(s.normal, l), 0.0f);
+  }
+  return sum;
+}
+
+// lobe: a captureless generic lambda (n, v, l, albedo, specular, exponent) -> the BRDF f(l, v),
+// called in float (twin) and double (reference).
 template <class Lobe>
-CpuShader brdfUnderLights(const ShadeInputs& in) {
+CpuShader brdfUnderLights(const ShadeInputs& in, Lobe lobe) {
   const brdf_detail::Material m = brdf_detail::material(in.params);
   const std::vector<Light> lights(in.lights.begin(), in.lights.end());
   return [=](const Surface& s) {
-    glm::vec3 sum = m.ambient;
-    for (const Light& L : lights) {
-      glm::vec3 l;
-      const glm::vec3 e = lightCentreIrradiance(L, s.position, s.normal, l);
-      sum += Lobe::eval(s.normal, s.view, l, m.albedo, m.specular, m.exponent) * e * std::max(glm::dot(s.normal, l), 0.0f);
-    }
-    return sum;
+    return sumOverLights(lights, s, m.ambient, [&](glm::vec3 l) { return lobe(s.normal, s.view, l, m.albedo, m.specular, m.exponent); });
   };
 }
 
 // Exact: the BRDF times the cosine integrated over each light's visible solid angle.
 template <class Lobe>
-CpuShader brdfUnderLightsReference(const ShadeInputs& in) {
+CpuShader brdfUnderLightsReference(const ShadeInputs& in, Lobe) {
   const brdf_detail::Material m = brdf_detail::material(in.params);
   const std::vector<Light> lights(in.lights.begin(), in.lights.end());
   const GaussLegendre rule(kReferenceOrder * std::max(in.referenceQuality, 1));
@@ -58,7 +65,7 @@ CpuShader brdfUnderLightsReference(const ShadeInputs& in) {
     const brdf_detail::RefContext ctx{s.normal, s.view, m.albedo, m.specular, m.exponent};
     const LightIntegrand f = [](const glm::dvec3& w, const void* c) {
       const brdf_detail::RefContext& x = *static_cast<const brdf_detail::RefContext*>(c);
-      return Lobe::eval(x.n, x.v, w, x.albedo, x.specular, x.exponent) * std::max(glm::dot(x.n, w), 0.0);
+      return Lobe{}(x.n, x.v, w, x.albedo, x.specular, x.exponent) * std::max(glm::dot(x.n, w), 0.0);
     };
     return m.ambient + glm::vec3(integrateLights(lights, s.position, s.normal, rule, f, &ctx));
   };

@@ -5,6 +5,7 @@
 #include "brdf/ggx.h"
 #include "core/conventions.h"
 #include "lighting/area_reference.h"
+#include "lighting/brdf_under_lights.h"
 #include "technique/technique.h"
 
 namespace shadelab::twin::ggx {
@@ -33,13 +34,7 @@ CpuShader cpuTwin(const ShadeInputs& in) {
   const float alpha = shadelab::ggx::alphaFromRoughness(m.roughness);
   const std::vector<Light> lights(in.lights.begin(), in.lights.end());
   return [=](const Surface& s) {
-    glm::vec3 sum = m.ambient;
-    for (const Light& L : lights) {
-      glm::vec3 l;
-      const glm::vec3 e = lightCentreIrradiance(L, s.position, s.normal, l);
-      sum += ggxBrdf(s.normal, s.view, l, m.albedo, m.f0, alpha) * e * std::max(glm::dot(s.normal, l), 0.0f);
-    }
-    return sum;
+    return sumOverLights(lights, s, m.ambient, [&](glm::vec3 l) { return ggxBrdf(s.normal, s.view, l, m.albedo, m.f0, alpha); });
   };
 }
 
