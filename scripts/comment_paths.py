@@ -20,8 +20,9 @@ EXTS = ("h", "cpp", "c", "glsl", "py", "sh", "toml", "md", "txt", "json", "html"
 PATH = re.compile(r"(?<![\w./<{*-])((?:\.\./)?(?:[\w.-]+/)+[\w.-]+\.(?:%s))(?![\w/])" % "|".join(EXTS))
 BRACES = re.compile(r"\{([^{}]*)\}")
 ROOTS = ("", "src", "glsl", "tests", "media")
-# Files made at run time, not on disk: the GLSL the light-kind list generates (scene/lights.cpp).
-GENERATED = {"scene/light_kinds.glsl", "glsl/scene/light_kinds.glsl"}
+# Files made at run time, not on disk: the GLSL the light-kind list generates (scene/lights.cpp),
+# and the choices' constants of the technique drawn (render/gl_renderer.cpp).
+GENERATED = {"scene/light_kinds.glsl", "glsl/scene/light_kinds.glsl", "technique/choices.glsl", "glsl/technique/choices.glsl"}
 
 
 def comments(path, text):

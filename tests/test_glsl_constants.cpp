@@ -19,7 +19,7 @@ namespace {
 
 std::string programText(const Technique& t) {
   gl::ShaderLoader loader = labShaderLoader();
-  loader.setAlias("@technique", t.glsl);
+  selectTechnique(loader, t);
   return loader.load("common/frame_fs.glsl", gl::Api::Gl33Core).text;
 }
 

@@ -180,7 +180,7 @@ void checkBranches(size_t index) {
   for (const std::string& b : testBackends()) gls.push_back(std::make_unique<GlRenderer>(b));
   REQUIRE(!gls.empty());
   gl::ShaderLoader loader = labShaderLoader();
-  loader.setAlias("@technique", t.glsl);
+  selectTechnique(loader, t);
   const auto uniforms = test::glslUniforms(loader.load("common/frame_fs.glsl", gl::Api::Gl33Core).text);
   const std::vector<test::BranchCase> cases = test::branchCases(t, uniforms.count("u_lightCount") > 0);
   for (const test::BranchCase& c : cases) {

@@ -3,6 +3,7 @@
 #include "scene/scene.glsl"
 #include "scene/environment.glsl"
 #include "scene/light_shapes.glsl"
+#include "technique/choices.glsl"
 #include "@technique"
 
 uniform vec3 u_camOrigin;

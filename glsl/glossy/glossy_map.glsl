@@ -7,8 +7,8 @@
 
 uniform vec3 u_reflectance;
 uniform float u_exponent;
-uniform int u_lobe;              // precompute: 0 gauss, 1 phong
-uniform int u_map;               // 0 equirect, 1 paraboloid
+uniform int u_lobe;              // precompute: LOBE_* (technique/choices.glsl)
+uniform int u_map;               // MAP_EQUIRECT or MAP_PARABOLOID (technique/choices.glsl)
 uniform int u_size;              // precompute
 uniform int u_levels;            // precompute
 uniform float u_top_exponent;    // precompute
@@ -19,7 +19,7 @@ uniform float u_chainMaxLevel;     // precomputed: levels - 1
 // Kautz et al. 2000, "A Unified Approach to Prefiltered Environment Maps"; lod mapping in prefilter.h.
 vec3 glossyMap(Surface s, float e, float e1, float maxLevel) {
   vec3 d = u_envFromWorld * reflect(-s.view, s.normal);
-  vec2 uv = u_map == 0 ? equirectDirToUv(d) : paraboloidDirToUv(d);
+  vec2 uv = u_map == MAP_EQUIRECT ? equirectDirToUv(d) : paraboloidDirToUv(d);
   return textureLod(u_chain, uv, lodForExponent(e, e1, maxLevel)).rgb;
 }
 

@@ -1,27 +1,27 @@
 // Texel density of a map on the sphere, as a heatmap. C++ twin: src/inspect/texel_density.cpp.
 //   colour = turbo((log2(dOmega_texel(n) / (4 pi / texels)) + 2) / 4), as linear radiance
-uniform int u_map;  // equirect, sinusoidal, spheremap, cube, isocube, paraboloid, octahedral, octahedral-ea
+uniform int u_map;  // MAP_* (technique/choices.glsl)
 
 // Texel solid angle where d lands over the map's mean texel solid angle.
 float texelDensity(int map, vec3 d) {
   d = normalize(d);
-  if (map == 0) return 0.5 * PI * sqrt(max(0.0, 1.0 - d.y * d.y));
-  if (map == 3) {
+  if (map == MAP_EQUIRECT) return 0.5 * PI * sqrt(max(0.0, 1.0 - d.y * d.y));
+  if (map == MAP_CUBE) {
     vec3 a = abs(d);
     float ma = max(a.x, max(a.y, a.z));
     float q = 1.0 / (ma * ma);
     return (6.0 / PI) / (q * sqrt(q));
   }
-  if (map == 5) {
+  if (map == MAP_PARABOLOID) {
     float z = abs(d.z);
     float q = (1.0 - z) / (1.0 + z);
     return 8.0 / (PI * (1.0 + q) * (1.0 + q));
   }
-  if (map == 6) {
+  if (map == MAP_OCTAHEDRAL) {
     float l = length(d / (abs(d.x) + abs(d.y) + abs(d.z)));
     return 1.0 / (PI * l * l * l);
   }
-  return 1.0;
+  return 1.0;  // sinusoidal, sphere map, isocube, equal-area octahedral
 }
 
 // Turbo colormap polynomial fit (Mikhailov 2019); twin: turbo() in src/core/diff.cpp.

@@ -5,11 +5,11 @@ uniform int u_taps;
 uniform int u_size;           // map mirrors: texels per face side / map height
 uniform float u_mapMaxLevel;  // precomputed: the map's last mip level (map mirrors)
 
-// The `filter` parameter (MirrorFilter in mirror_common.h).
-const int FILTER_NONE = 0;         // one lookup at level 0 (aliasing)
-const int FILTER_TRILINEAR = 1;    // one lookup, isotropic LOD from the footprint's solid angle
-const int FILTER_ANISOTROPIC = 2;  // `taps` lookups along the major axis (GL's anisotropic rule)
-const int FILTER_SUPERSAMPLE = 3;  // taps x taps reflected rays over the pixel
+// The `filter` parameter (MirrorFilter in mirror_common.h), FILTER_* of technique/choices.glsl:
+//   FILTER_NONE: one lookup at level 0 (aliasing);
+//   FILTER_TRILINEAR: one lookup, isotropic LOD from the footprint's solid angle;
+//   FILTER_ANISOTROPIC: `taps` lookups along the major axis (GL's anisotropic rule);
+//   FILTER_SUPERSAMPLE: taps x taps reflected rays over the pixel.
 
 // Each mirror defines it: the map's radiance towards world direction r for a footprint spanned
 // by the direction changes dx, dy (zero: level 0).

@@ -135,7 +135,18 @@ std::string ParamSpec::check(const ParamValue& v) const {
 }
 
 ParamValues::ParamValues(const std::vector<ParamSpec>& specs) {
-  for (const ParamSpec& s : specs) values_[s.name] = s.def;
+  for (const ParamSpec& s : specs) {
+    values_[s.name] = s.def;
+    if (s.type == ParamType::Choice) options_[s.name] = s.choices;
+  }
+}
+
+const std::string& ParamValues::choice(const std::string& n) const {
+  const auto it = options_.find(n);
+  SHADELAB_ASSERT(it != options_.end(), "parameter '" + n + "' is not a choice of the values' specs");
+  const int i = integer(n);
+  SHADELAB_ASSERT(i >= 0 && size_t(i) < it->second.size(), "parameter '" + n + "': option " + std::to_string(i) + " out of range");
+  return it->second[size_t(i)];
 }
 
 const ParamValue& ParamValues::get(const std::string& n) const {

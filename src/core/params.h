@@ -86,9 +86,13 @@ class ParamValues {
   int integer(const std::string& n) const;
   bool flag(const std::string& n) const;
   glm::vec3 vec(const std::string& n) const;  // Color or Direction (stored normalised)
+  // A Choice's option by name ("cube"), so code binds options by name, never by their index in
+  // the row; the values must have been made from the specs.
+  const std::string& choice(const std::string& n) const;
  private:
   const ParamValue& get(const std::string& n) const;
   std::map<std::string, ParamValue> values_;
+  std::map<std::string, std::vector<std::string>> options_;  // each Choice's options, from its spec
   std::set<std::string> given_;
 };
 

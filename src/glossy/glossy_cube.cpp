@@ -1,6 +1,7 @@
 // Glossy reflection from a prefiltered cube chain. GLSL twin: glsl/glossy/glossy_cube.glsl.
 #include <memory>
 
+#include "glossy/glossy_reference.h"
 #include "glossy/prefilter.h"
 #include "mapping/maps.h"
 #include "technique/technique.h"
@@ -15,7 +16,7 @@ glossy::ChainSpec chainSpec(const ParamValues& p) {
   glossy::ChainSpec s;
   s.size = p.integer("size");
   s.levels = glossy::chainLevels(p);
-  s.lobe = p.integer("lobe") == 0 ? glossy::Lobe::Gauss : glossy::Lobe::Phong;
+  s.lobe = glossy::parseLobe(p.choice("lobe"));
   s.topExponent = p.real("top_exponent");
   s.seamFix = p.flag("seam_fix");
   return s;
@@ -68,20 +69,7 @@ CpuShader cpuTwin(const ShadeInputs& in) {
   return [=](const Surface& s) { return f0 * glossyCube(*chain, *env, s, e, e1, maxLevel, box); };
 }
 
-// The exact value: brute-force convolution of the full-resolution source (every texel of the
-// equirect map, double) with the same lobe of exponent `exponent` around r. Slow: small frames.
-// Exact for a texel-constant source up to float summation; quality q sums the bilinear source
-// on a sqrt(q) x finer grid, so q = 1 against 4 measures the texel discretisation.
-CpuShader reference(const ShadeInputs& in) {
-  const glm::vec3 f0 = in.params.vec("reflectance");
-  const double e = in.params.real("exponent");
-  const glossy::Lobe lobe = chainSpec(in.params).lobe;
-  const auto src = std::make_shared<const glossy::Source>(glossy::equirectSource(bilinearUpsample(in.env.map, referenceUpsampling(in.referenceQuality))));
-  const glm::mat3 envFromWorld = in.env.envFromWorld;
-  return [=](const Surface& s) {
-    const glm::dvec3 r = glm::normalize(glm::dvec3(envFromWorld * glm::reflect(-s.view, s.normal)));
-    return f0 * glm::vec3(glossy::bruteForce(*src, r, lobe, e));
-  };
-}
+// The exact value (glossy_reference.h).
+CpuShader reference(const ShadeInputs& in) { return glossy::glossyReference(in, chainSpec(in.params).lobe); }
 
 }  // namespace shadelab::twin::glossy_cube

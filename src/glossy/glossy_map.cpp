@@ -2,6 +2,7 @@
 // cube's). GLSL twin: glsl/glossy/glossy_map.glsl.
 #include <memory>
 
+#include "glossy/glossy_reference.h"
 #include "glossy/prefilter.h"
 #include "mapping/maps.h"
 #include "technique/technique.h"
@@ -12,7 +13,7 @@ namespace shadelab::twin::glossy_map {
 // 1976 (lat-long), Heidrich & Seidel 1998 (dual paraboloid).
 extern const char* const kFormula = "L = F0 * L_k(uv(r)), L_k(r) = int L_env(l) D_k(r.l) dl / int D_k(r.l) dl; D = (r.l)^e (Phong) or exp(-theta^2 e / 2) (Gauss); mip k = 1 + 0.5 log2(e_1 / e)";
 
-const char* mapName(const ParamValues& p) { return p.integer("map") == 0 ? "equirect" : "paraboloid"; }
+const std::string& mapName(const ParamValues& p) { return p.choice("map"); }  // a mapping::allMaps() name
 
 // Level 0: the environment resampled into the map; levels >= 1 filtered from a cube of the base
 // size (prefilter.h), texel by texel in the map's own layout.
@@ -20,7 +21,7 @@ Precomputed precompute(const Environment& env, const ParamValues& p) {
   glossy::ChainSpec s;
   s.size = p.integer("size");
   s.levels = glossy::chainLevels(p);
-  s.lobe = p.integer("lobe") == 0 ? glossy::Lobe::Gauss : glossy::Lobe::Phong;
+  s.lobe = glossy::parseLobe(p.choice("lobe"));
   s.topExponent = p.real("top_exponent");
   glossy::checkSpec(s);
   const mapping::MapSpec& to = mapping::findMap(mapName(p));
@@ -50,18 +51,7 @@ CpuShader cpuTwin(const ShadeInputs& in) {
   return [=](const Surface& s) { return f0 * glossyMap(*chain, *map, *env, s, e, e1, maxLevel); };
 }
 
-// The same brute-force reference as glossy-cube's (the lobe over every source texel; quality q
-// on a sqrt(q) x finer bilinear grid).
-CpuShader reference(const ShadeInputs& in) {
-  const glm::vec3 f0 = in.params.vec("reflectance");
-  const double e = in.params.real("exponent");
-  const glossy::Lobe lobe = in.params.integer("lobe") == 0 ? glossy::Lobe::Gauss : glossy::Lobe::Phong;
-  const auto src = std::make_shared<const glossy::Source>(glossy::equirectSource(bilinearUpsample(in.env.map, referenceUpsampling(in.referenceQuality))));
-  const glm::mat3 envFromWorld = in.env.envFromWorld;
-  return [=](const Surface& s) {
-    const glm::dvec3 r = glm::normalize(glm::dvec3(envFromWorld * glm::reflect(-s.view, s.normal)));
-    return f0 * glm::vec3(glossy::bruteForce(*src, r, lobe, e));
-  };
-}
+// The same brute-force reference as glossy-cube's (glossy_reference.h).
+CpuShader reference(const ShadeInputs& in) { return glossy::glossyReference(in, glossy::parseLobe(in.params.choice("lobe"))); }
 
 }  // namespace shadelab::twin::glossy_map

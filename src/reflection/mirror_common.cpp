@@ -8,13 +8,20 @@
 #include <vector>
 
 #include "core/conventions.h"
+#include "core/error.h"
 #include "mapping/equirect.h"
 #include "mapping/maps.h"
 
 namespace shadelab::twin {
 
 MirrorFiltering mirrorFiltering(const ParamValues& p) {
-  return {MirrorFilter(p.integer("filter")), p.integer("taps")};
+  const std::string& f = p.choice("filter");
+  const MirrorFilter filter = f == "none"          ? MirrorFilter::None
+                              : f == "trilinear"   ? MirrorFilter::Trilinear
+                              : f == "anisotropic" ? MirrorFilter::Anisotropic
+                                                   : MirrorFilter::Supersample;
+  SHADELAB_ASSERT(filter != MirrorFilter::Supersample || f == "supersample", "mirror filter '" + f + "' unknown");
+  return {filter, p.integer("taps")};
 }
 
 float footprintLod(float footprint, float texelSolidAngle, float maxLevel) {

@@ -12,7 +12,7 @@
 namespace shadelab::twin {
 
 // How a map mirror filters its lookups over the pixel's footprint (the `filter` and `taps`
-// parameters; GLSL: FILTER_* in mirror_common.glsl).
+// parameters; GLSL: FILTER_* of technique/choices.glsl).
 //   none:        one lookup at level 0 (aliasing);
 //   trilinear:   one lookup, isotropic mip LOD from the footprint's solid angle (as GL would
 //                with an isotropic footprint);
@@ -21,12 +21,12 @@ namespace shadelab::twin {
 //                rule, taken explicitly through textureLod so the CPU twin follows it exactly);
 //   supersample: taps x taps reflected rays over the pixel (footprintDirection), each trilinear
 //                over its share of the footprint.
-enum class MirrorFilter { None = 0, Trilinear = 1, Anisotropic = 2, Supersample = 3 };
+enum class MirrorFilter { None, Trilinear, Anisotropic, Supersample };
 struct MirrorFiltering {
   MirrorFilter filter = MirrorFilter::Trilinear;
   int taps = 4;
 };
-MirrorFiltering mirrorFiltering(const ParamValues& p);  // reads `filter` and `taps`
+MirrorFiltering mirrorFiltering(const ParamValues& p);  // reads `filter` (by its options' names) and `taps`
 
 // The reflected direction at (a, b) in [-1/2, 1/2]^2 of the pixel: view and normal moved by
 // the ray differentials (Igehy 1999), then reflected. (0, 0) is the pixel's own reflection.

@@ -1,3 +1,4 @@
+#include <cctype>
 #include <cstdlib>
 
 #include "core/error.h"
@@ -39,6 +40,30 @@ gl::ShaderLoader labShaderLoader(const std::string& glslRoot) {
   return loader;
 }
 
+std::string choiceConstantsGlsl(const Technique& t) {
+  const auto glslName = [](const std::string& s) {
+    std::string out;
+    for (char c : s) {
+      if (std::isalnum(static_cast<unsigned char>(c)))
+        out += char(std::toupper(static_cast<unsigned char>(c)));
+      else if (!out.empty() && out.back() != '_')
+        out += '_';
+    }
+    while (!out.empty() && out.back() == '_') out.pop_back();
+    return out;
+  };
+  std::string text = "// Generated from the registry row of " + t.name + " (render/gl_renderer.cpp: choiceConstantsGlsl).\n";
+  for (const ParamSpec& p : t.params)
+    for (size_t i = 0; i < p.choices.size(); ++i)
+      text += "const int " + glslName(p.name) + "_" + glslName(p.choices[i]) + " = " + std::to_string(i) + ";\n";
+  return text;
+}
+
+void selectTechnique(gl::ShaderLoader& loader, const Technique& t) {
+  loader.setAlias("@technique", t.glsl);
+  loader.setGenerated("technique/choices.glsl", choiceConstantsGlsl(t));
+}
+
 // The lights as the uniform arrays of glsl/scene/lights.glsl (packLights; absent ones are
 // optimised out). The arrays are set from element 0, so "name[0]" is asked for.
 static void setLightUniforms(const gl::Program& prog, std::span<const Light> lights) {
@@ -57,7 +82,7 @@ static void setLightUniforms(const gl::Program& prog, std::span<const Light> lig
 gl::Program& GlRenderer::program(const Technique& t) {
   auto& p = programs_[t.name];
   if (!p) {
-    loader_.setAlias("@technique", t.glsl);
+    selectTechnique(loader_, t);
     try {
       p = std::make_unique<gl::Program>(loader_.load("common/fullscreen_vs.glsl", context_->api()),
                                         loader_.load("common/frame_fs.glsl", context_->api()));
@@ -71,14 +96,14 @@ gl::Program& GlRenderer::program(const Technique& t) {
 
 void GlRenderer::rebuild(const Technique& t) {
   context_->makeCurrent();
-  loader_.setAlias("@technique", t.glsl);
+  selectTechnique(loader_, t);
   auto fresh = std::make_unique<gl::Program>(loader_.load("common/fullscreen_vs.glsl", context_->api()),
                                              loader_.load("common/frame_fs.glsl", context_->api()));
   programs_[t.name] = std::move(fresh);
 }
 
 std::vector<std::string> GlRenderer::sourceFiles(const Technique& t) {
-  loader_.setAlias("@technique", t.glsl);
+  selectTechnique(loader_, t);
   std::vector<std::string> files = loader_.load("common/fullscreen_vs.glsl", context_->api()).files;
   for (std::string& f : loader_.load("common/frame_fs.glsl", context_->api()).files) files.push_back(std::move(f));
   return files;

@@ -17,6 +17,13 @@ std::string defaultGlslRoot();
 // A loader of the lab's GLSL: glsl/ and the files generated from C++ tables
 // (scene/light_kinds.glsl from the light kinds).
 gl::ShaderLoader labShaderLoader(const std::string& glslRoot = defaultGlslRoot());
+// Points `loader` at t's shader: "@technique" names its file, and the generated
+// technique/choices.glsl holds choiceConstantsGlsl(t), so a shader tests a choice by its
+// option's name (u_map == MAP_CUBE) as the twin does (ParamValues::choice), never by an index.
+void selectTechnique(gl::ShaderLoader& loader, const Technique& t);
+// `const int <PARAM>_<OPTION> = i;` for each choice parameter of t and each of its options, the
+// names upper-cased with every run of other characters as one '_' ("octahedral-ea": MAP_OCTAHEDRAL_EA).
+std::string choiceConstantsGlsl(const Technique& t);
 
 // A GL backend with its programs, environment texture and render target.
 class GlRenderer {
