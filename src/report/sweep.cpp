@@ -172,7 +172,7 @@ std::vector<Measurement> runSweep(const LabConfig& c, const SweepOptions& o,
         const Precomputed pre = precomputeFor(job);
         m.precomputeMs = wallMs() - t0;
         if (o.progressLine) o.progressLine->spend("precomputes", m.precomputeMs / 1000.0);
-        m.bytes = pre.bytes() + (t->readsEnvironmentMap ? env.map.bytes() : 0);
+        m.bytes = pre.bytes() + (t->environment.shadesFromMap() ? env.map.bytes() : 0);
         CachedReference ownRef;
         bool ownCached = false;
         if (sc.changesReference) {

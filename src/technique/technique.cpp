@@ -32,7 +32,7 @@ const ParamSpec* Technique::param(const std::string& n) const {
 }
 
 bool EnvironmentUse::needed(const ParamValues& values) const {
-  return kind == Kind::Always || (kind == Kind::WhenFlag && values.flag(flag));
+  return kind == Kind::Always || kind == Kind::Shaded || (kind == Kind::WhenFlag && values.flag(flag));
 }
 
 bool LightUse::shades(LightKind k) const {

@@ -79,13 +79,17 @@ struct BranchTolerance {
 };
 
 // Whether a technique's precompute and CPU twin (what `eval` runs) read the environment map:
-// always, never (the reference neither), or when one of its flag parameters is true (the
-// reference may still integrate the map: the ambients' exact irradiance). Registry data, checked
-// by tests/test_techniques.cpp against two environments; `eval` opens the file only when needed.
+// always (Always: through its precompute; Shaded: its shader looks the map up itself, so the map
+// counts in the representation's size), never (the reference neither), or when one of its flag
+// parameters is true (the reference may still integrate the map: the ambients' exact
+// irradiance). Registry data, checked by tests/test_techniques.cpp against two environments;
+// `eval` opens the file only when needed.
 struct EnvironmentUse {
-  enum class Kind { Always, Never, WhenFlag } kind = Kind::Always;
+  enum class Kind { Always, Shaded, Never, WhenFlag } kind = Kind::Always;
   std::string flag;  // WhenFlag: the parameter
   bool needed(const ParamValues& values) const;
+  bool shadesFromMap() const { return kind == Kind::Shaded; }
+  static EnvironmentUse shaded() { return {Kind::Shaded, ""}; }
   static EnvironmentUse never() { return {Kind::Never, ""}; }
   static EnvironmentUse whenFlag(std::string flag) { return {Kind::WhenFlag, std::move(flag)}; }
 };
@@ -124,14 +128,13 @@ struct Technique {
   // The exact value this technique approximates (CPU, slow: quadrature, brute force), for
   // `compare --against reference` and the speed/accuracy figures; null when it is exact.
   CpuTwin reference = nullptr;
-  // Shades straight from the environment map (counted in the representation's size).
-  bool readsEnvironmentMap = false;
   // Tolerances for branches that need their own (the first that matches applies).
   std::vector<BranchTolerance> branchTolerances = {};
   // What `eval` reports when it is not the shaded colour (a visualisation's signed value, as
   // sh-basis's Y_l^m); null: eval reports shade().
   CpuTwin value = nullptr;
-  // EnvironmentUse::never() / whenFlag("flag") in the registry row; the default is the safe one.
+  // EnvironmentUse::shaded() / never() / whenFlag("flag") in the registry row; the default is the
+  // safe one.
   EnvironmentUse environment = {};
   LightUse lights = {};  // LightUse::only({LightKind::Sphere}) in the row; the default: every kind
 
