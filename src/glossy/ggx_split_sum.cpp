@@ -7,6 +7,7 @@
 #include "mapping/maps.h"
 #include "sh/sh.h"
 #include "technique/technique.h"
+#include "technique/rows.h"
 
 namespace shadelab::twin::ggx_split_sum {
 
@@ -113,6 +114,34 @@ CpuShader reference(const ShadeInputs& in) {
     }
     return glm::vec3(l);
   };
+}
+
+// Its registry row (technique/registry.cpp lists it).
+Technique row() {
+  return {
+      .name = "ggx-split-sum",
+      .family = "glossy",
+      .question = kSplitSumQuestion,
+      .summary = "GGX environment light by the split sum (Karis 2013): a GGX chain and a DFG table, multiple scattering optional",
+      .formula = kFormula,
+      .quantity = Quantity::Radiance,
+      .params = {P::real("roughness", 0.4f, 0.02, 1, "", "perceptual roughness r (alpha = r^2); moves along the chain: lod = L r or L r (2 - r)")
+                     .sweepingMaterial({0.1f, 0.7f}).shading(),
+                 P::color("f0", {0.95f, 0.93f, 0.88f}, 0, 1, "", "Schlick's F0 per channel (silver)").shading(),
+                 P::flag("multiscatter", true, "energy compensation for multiple scattering (Fdez-Aguera 2019), lit by the SH9 irradiance").shading(),
+                 P::choice("prefilter", {"importance", "exact"}, 0, "GGX importance sampling with filtered importance sampling (Krivanek & Colbert 2008, as cmgen), or the exact convolution over every texel of the base cube").sweeping({1}),
+                 P::integer("samples", 64, 1, 4096, "", "importance sampling: samples per texel").sweeping({16, 256}),
+                 P::choice("mip_mapping", {"linear", "quadratic"}, 1, "roughness to mip level: linear L r (glTF-IBL-Sampler) or quadratic L r (2 - r) (filament)").sweeping({0}).shading(),
+                 P::integer("size", 128, 8, 1024, "texels", "face side of level 0 (the mirror)").sweeping({64, 256}),
+                 P::integer("levels", 6, 2, 11, "", "levels of the chain, at most log2(size) + 1; level k holds roughness lod^-1(k)"),
+                 P::choice("dfg", {"table", "karis"}, 0, "the lab's DFG table, or Karis's analytic fit (2014, mobile)").sweeping({1}).shading(),
+                 P::integer("dfg_size", 32, 16, 128, "texels", "side of the DFG table (three.js 32, filament 128)").sweeping({16, 128}),
+                 P::choice("dfg_depth", {"8-bit", "half", "float"}, 1, "storage of the DFG table (glTF-IBL-Sampler 8-bit, filament and three.js half)").sweeping({0, 2})},
+      .precompute = precompute,
+      .glsl = "glossy/ggx_split_sum.glsl",
+      .cpu = cpuTwin,
+      .tolerance = kTexturedTolerance,  // a trilinear lookup in the chain, a bilinear one in the DFG table
+      .reference = reference};
 }
 
 }  // namespace shadelab::twin::ggx_split_sum

@@ -5,6 +5,7 @@
 #include "glossy/prefilter.h"
 #include "mapping/maps.h"
 #include "technique/technique.h"
+#include "technique/rows.h"
 
 namespace shadelab::twin::glossy_cube {
 
@@ -71,5 +72,24 @@ CpuShader cpuTwin(const ShadeInputs& in) {
 
 // The exact value (glossy_reference.h).
 CpuShader reference(const ShadeInputs& in) { return glossy::glossyReference(in, chainSpec(in.params).lobe); }
+
+// Its registry row (technique/registry.cpp lists it).
+Technique row() {
+  return {
+      .name = "glossy-cube",
+      .family = "glossy",
+      .question = kGlossyQuestion,
+      .summary = "Glossy reflection from a cube chain prefiltered with Phong or Gaussian lobes (brute-force reference)",
+      .formula = kFormula,
+      .quantity = Quantity::Radiance,
+      .params = concat({glossyLobeParams(), glossyChainParams("face side of level 0 (the mirror level)"),
+                         {P::flag("seam_fix", true, "filter across cube faces (false: each face alone, seams)"),
+                          P::choice("sampling", {"prefiltered", "box-mip"}, 0, "prefiltered lobe chain, or the plain box mip chain at the level of equal blur (blocky, seams: the seed's cube-map sampling artifacts)").sweeping({1})}}),
+      .precompute = precompute,
+      .glsl = "glossy/glossy_cube.glsl",
+      .cpu = cpuTwin,
+      .tolerance = kTexturedTolerance,
+      .reference = reference};
+}
 
 }  // namespace shadelab::twin::glossy_cube

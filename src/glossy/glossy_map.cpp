@@ -6,6 +6,7 @@
 #include "glossy/prefilter.h"
 #include "mapping/maps.h"
 #include "technique/technique.h"
+#include "technique/rows.h"
 
 namespace shadelab::twin::glossy_map {
 
@@ -53,5 +54,24 @@ CpuShader cpuTwin(const ShadeInputs& in) {
 
 // The same brute-force reference as glossy-cube's (glossy_reference.h).
 CpuShader reference(const ShadeInputs& in) { return glossy::glossyReference(in, glossy::parseLobe(in.params.choice("lobe"))); }
+
+// Its registry row (technique/registry.cpp lists it).
+Technique row() {
+  return {
+      .name = "glossy-map",
+      .family = "glossy",
+      .question = kGlossyQuestion,
+      .summary = "Glossy reflection from a lat-long or dual paraboloid chain, prefiltered like glossy-cube's (to compare)",
+      .formula = kFormula,
+      .quantity = Quantity::Radiance,
+      .params = concat({glossyLobeParams(),
+                         {P::choice("map", {"equirect", "paraboloid"}, 0, "layout of the chain (level k: 2 n_k x n_k)").sweeping({1})},
+                         glossyChainParams("n of level 0 (a power of two)")}),
+      .precompute = precompute,
+      .glsl = "glossy/glossy_map.glsl",
+      .cpu = cpuTwin,
+      .tolerance = kTexturedTolerance,
+      .reference = reference};
+}
 
 }  // namespace shadelab::twin::glossy_map

@@ -6,6 +6,7 @@
 #include "brdf/dfg.h"
 #include "core/colormap.h"
 #include "technique/technique.h"
+#include "technique/rows.h"
 
 namespace shadelab::twin::dfg_table {
 
@@ -40,6 +41,26 @@ CpuShader cpuTwin(const ShadeInputs& in) {
   const float roughness = in.params.real("roughness"), scale = in.params.real("error_scale");
   const int show = in.params.integer("show");
   return [=](const Surface& s) { return dfgTable(*table, *exact, glm::dot(s.normal, s.view), roughness, show, scale); };
+}
+
+// Its registry row (technique/registry.cpp lists it).
+Technique row() {
+  return {
+      .name = "dfg-table",
+      .family = "inspect",
+      .summary = "The split sum's DFG table (A, B) at the pixel's n.v and a roughness, its sum, or its error from size and bit depth",
+      .formula = kFormula,
+      .quantity = Quantity::Radiance,
+      .params = {P::real("roughness", 0.5f, 0, 1, "", "perceptual roughness of the table's row shown").shading(),
+                 P::integer("size", 32, 16, 128, "texels", "side of the table").sweeping({16, 128}),
+                 P::choice("depth", {"8-bit", "half", "float"}, 0, "storage of the table"),
+                 P::choice("show", {"A and B", "albedo", "error"}, 0, "red A, green B | E_ss = A + B | table - exact, blue < 0 < red over +-error_scale").shading(),
+                 P::real("error_scale", 0.004f, 1e-5, 1, "", "show = error: the colour range (1/255 = 0.0039, an 8-bit step)").shading()},
+      .precompute = precompute,
+      .glsl = "inspect/dfg_table.glsl",
+      .cpu = cpuTwin,
+      .tolerance = kTableTolerance,  // bilinear lookups in smooth tables
+      .environment = EnvironmentUse::never()};
 }
 
 }  // namespace shadelab::twin::dfg_table

@@ -7,6 +7,7 @@
 #include "core/colormap.h"
 #include "technique/technique.h"
 #include "core/conventions.h"
+#include "technique/rows.h"
 
 namespace shadelab::twin::sh_basis {
 
@@ -88,6 +89,27 @@ CpuShader cpuTwin(const ShadeInputs& in) {
 CpuShader valueTwin(const ShadeInputs& in) {
   const int l = in.params.integer("l"), m = shownM(in.params), part = in.params.integer("part");
   return [=](const Surface& s) { return glm::vec3(shBasisValue(s.normal, l, m, part)); };
+}
+
+// Its registry row (technique/registry.cpp lists it).
+Technique row() {
+  return {
+      .name = "sh-basis",
+      .family = "inspect",
+      .summary = "One spherical harmonic Y_l^m (real, or the complex one's real or imaginary part) as a signed colour map",
+      .formula = kFormula,
+      .quantity = Quantity::Radiance,
+      .params = {P::integer("l", 20, 0, 32, "", "degree l (bands 0..32)").sweeping({10, 32}),
+                 P::integer("m", 10, -32, 32, "", "order m, -l..l (|m| > l: Y = 0); oscillations gather in theta as m -> l, in phi as m -> 0").sweeping({0, 15, 20, -15}),
+                 P::choice("part", {"real", "complex-re", "complex-im"}, 0, "the real SH of src/sh/sh.h, or the real / imaginary part of the complex K P e^(i m phi)"),
+                 P::flag("zonal", false, "show the zonal Y_l^0 = K_l P_l(cos theta) (m ignored)"),
+                 P::real("scale", 0, 0, 100, "", "colour range: blue -scale .. white 0 .. red +scale; 0: max |Y| of this function")},
+      .precompute = precompute,
+      .glsl = "inspect/sh_basis.glsl",
+      .cpu = cpuTwin,
+      .tolerance = kAnalyticTolerance,
+      .value = valueTwin,
+      .environment = EnvironmentUse::never()};
 }
 
 }  // namespace shadelab::twin::sh_basis

@@ -7,6 +7,7 @@
 #include "core/diff.h"
 #include "technique/technique.h"
 #include "core/conventions.h"
+#include "technique/rows.h"
 
 namespace shadelab::twin::texel_density {
 
@@ -44,6 +45,21 @@ glm::vec3 srgbToLinear(glm::vec3 c) {
 CpuShader cpuTwin(const ShadeInputs& in) {
   const std::string map = in.params.choice("map");
   return [=](const Surface& s) { return srgbToLinear(turbo((std::log2(texelDensity(map, s.normal)) + 2.0f) / 4.0f)); };
+}
+
+// Its registry row (technique/registry.cpp lists it).
+Technique row() {
+  return {
+      .name = "texel-density",
+      .family = "inspect",
+      .summary = "Where a map spends its texels: solid angle per texel on the sphere, as a heatmap",
+      .formula = kFormula,
+      .quantity = Quantity::Radiance,
+      .params = {P::choice("map", {"equirect", "sinusoidal", "spheremap", "cube", "isocube", "paraboloid", "octahedral", "octahedral-ea"}, 3, "the map whose texel density is shown (blue: large texels, red: small)")},
+      .glsl = "inspect/texel_density.glsl",
+      .cpu = cpuTwin,
+      .tolerance = kAnalyticTolerance,
+      .environment = EnvironmentUse::never()};
 }
 
 }  // namespace shadelab::twin::texel_density

@@ -3,6 +3,7 @@
 
 #include "irradiance/ground_truth.h"
 #include "technique/technique.h"
+#include "technique/rows.h"
 
 namespace shadelab::twin::ambient_cube {
 
@@ -34,5 +35,22 @@ CpuShader cpuTwin(const ShadeInputs& in) {
 }
 
 CpuShader reference(const ShadeInputs& in) { return irradiance::groundTruthShader(in.env, in.referenceQuality); }
+
+// Its registry row (technique/registry.cpp lists it).
+Technique row() {
+  return {
+      .name = "ambient-cube",
+      .family = "irradiance",
+      .question = kIrradianceQuestion,
+      .summary = "Valve's ambient cube (McTaggart 2004): six colours along +-x, +-y, +-z; 18 floats",
+      .formula = kFormula,
+      .quantity = Quantity::Irradiance,
+      .params = {},
+      .precompute = precompute,
+      .glsl = "irradiance/ambient_cube.glsl",
+      .cpu = cpuTwin,
+      .tolerance = kAnalyticTolerance,
+      .reference = reference};
+}
 
 }  // namespace shadelab::twin::ambient_cube

@@ -8,6 +8,7 @@
 #include "irradiance/ground_truth.h"
 #include "sh/sh.h"
 #include "technique/technique.h"
+#include "technique/rows.h"
 
 namespace shadelab::twin::ambient_dice {
 
@@ -79,5 +80,22 @@ CpuShader cpuTwin(const ShadeInputs& in) {
 }
 
 CpuShader reference(const ShadeInputs& in) { return irradiance::groundTruthShader(in.env, in.referenceQuality); }
+
+// Its registry row (technique/registry.cpp lists it).
+Technique row() {
+  return {
+      .name = "ambient-dice",
+      .family = "irradiance",
+      .question = kIrradianceQuestion,
+      .summary = "Ambient Dice (Iwanicki & Sloan, EGSR 2017): a colour either side of the icosahedron's six vertex axes, fitted by least squares; 36 floats",
+      .formula = kFormula,
+      .quantity = Quantity::Irradiance,
+      .params = {},
+      .precompute = precompute,
+      .glsl = "irradiance/ambient_dice.glsl",
+      .cpu = cpuTwin,
+      .tolerance = kAnalyticTolerance,
+      .reference = reference};
+}
 
 }  // namespace shadelab::twin::ambient_dice

@@ -7,6 +7,7 @@
 #include "core/conventions.h"
 #include "irradiance/ground_truth.h"
 #include "technique/technique.h"
+#include "technique/rows.h"
 
 namespace shadelab::twin::ambient_reflectance {
 
@@ -102,6 +103,29 @@ CpuShader reference(const ShadeInputs& in) {
     const double t = specularLobeIntegral(brdf == 2, std::clamp(double(glm::dot(x.normal, x.view)), 0.0, 1.0), s, 96 * std::max(nodeScale, 1));
     return (kd + ks * float(t)) * la;
   };
+}
+
+// Its registry row (technique/registry.cpp lists it).
+Technique row() {
+  return {
+      .name = "ambient-reflectance",
+      .family = "irradiance",
+      .question = kAmbientReflectanceQuestion,
+      .summary = "View-dependent ambient: R_A(v) L_A for Lambert, Phong, Blinn-Phong (table)",
+      .formula = kFormula,
+      .quantity = Quantity::Radiance,
+      .params = {P::integer("brdf", 2, 0, 2, "", "0 Lambert, 1 normalised Phong, 2 normalised Blinn-Phong"),
+                 P::color("diffuse", {0.5f, 0.5f, 0.5f}, 0, 1, "", "rho_d"),
+                 P::color("specular", {0.5f, 0.5f, 0.5f}, 0, 1, "", "rho_s, the specular lobe's albedo at normal incidence"),
+                 P::real("exponent", 32.0f, 0, 4096, "", "Phong / Blinn-Phong exponent s").sweepingMaterial({8.0f, 128.0f, 512.0f}),
+                 P::flag("ambient_from_env", true, "L_A = the environment's mean radiance (precomputed)"),
+                 P::color("ambient_radiance", {0.5f, 0.5f, 0.5f}, 0, 1e6, "W/(m^2 sr)", "L_A when ambient_from_env is false")},
+      .precompute = precompute,
+      .glsl = "irradiance/ambient_reflectance.glsl",
+      .cpu = cpuTwin,
+      .tolerance = kTableTolerance,
+      .reference = reference,
+      .environment = EnvironmentUse::whenFlag("ambient_from_env")};
 }
 
 }  // namespace shadelab::twin::ambient_reflectance

@@ -4,6 +4,7 @@
 #include "core/conventions.h"
 #include "irradiance/ground_truth.h"
 #include "technique/technique.h"
+#include "technique/rows.h"
 
 namespace shadelab::twin::constant_ambient {
 
@@ -27,5 +28,24 @@ CpuShader cpuTwin(const ShadeInputs& in) {
 }
 
 CpuShader reference(const ShadeInputs& in) { return irradiance::groundTruthShader(in.env, in.referenceQuality); }
+
+// Its registry row (technique/registry.cpp lists it).
+Technique row() {
+  return {
+      .name = "constant-ambient",
+      .family = "irradiance",
+      .question = kIrradianceQuestion,
+      .summary = "Constant ambient irradiance pi L_A; 3 floats",
+      .formula = kFormula,
+      .quantity = Quantity::Irradiance,
+      .params = {P::color("ambient_radiance", {0.5f, 0.5f, 0.5f}, 0, 1e6, "W/(m^2 sr)", "L_A, used when from_env is false"),
+                 P::flag("from_env", true, "L_A = the environment's mean radiance (precomputed)")},
+      .precompute = precompute,
+      .glsl = "irradiance/constant_ambient.glsl",
+      .cpu = cpuTwin,
+      .tolerance = kAnalyticTolerance,
+      .reference = reference,
+      .environment = EnvironmentUse::whenFlag("from_env")};
+}
 
 }  // namespace shadelab::twin::constant_ambient

@@ -6,6 +6,7 @@
 #include "core/conventions.h"
 #include "irradiance/ground_truth.h"
 #include "technique/technique.h"
+#include "technique/rows.h"
 
 namespace shadelab::twin::hemisphere_exact {
 
@@ -26,5 +27,23 @@ CpuShader cpuTwin(const ShadeInputs& in) {
 }
 
 CpuShader reference(const ShadeInputs& in) { return irradiance::groundTruthShader(in.env, in.referenceQuality); }
+
+// Its registry row (technique/registry.cpp lists it).
+Technique row() {
+  return {
+      .name = "hemisphere-exact",
+      .family = "irradiance",
+      .question = kIrradianceQuestion,
+      .summary = "Uniform sky over uniform ground, exact irradiance; 6 floats",
+      .formula = kFormula,
+      .quantity = Quantity::Irradiance,
+      .params = kHemisphereParams,
+      .precompute = precompute,
+      .glsl = "irradiance/hemisphere_exact.glsl",
+      .cpu = cpuTwin,
+      .tolerance = kAnalyticTolerance,
+      .reference = reference,
+      .environment = EnvironmentUse::whenFlag("from_env")};
+}
 
 }  // namespace shadelab::twin::hemisphere_exact

@@ -6,6 +6,7 @@
 #include "core/conventions.h"
 #include "irradiance/ground_truth.h"
 #include "technique/technique.h"
+#include "technique/rows.h"
 
 namespace shadelab::twin::hemisphere_sine {
 
@@ -29,5 +30,23 @@ CpuShader cpuTwin(const ShadeInputs& in) {
 }
 
 CpuShader reference(const ShadeInputs& in) { return irradiance::groundTruthShader(in.env, in.referenceQuality); }
+
+// Its registry row (technique/registry.cpp lists it).
+Technique row() {
+  return {
+      .name = "hemisphere-sine",
+      .family = "irradiance",
+      .question = kIrradianceQuestion,
+      .summary = "Hemisphere lighting, the Orange Book's sine blend; 6 floats",
+      .formula = kFormula,
+      .quantity = Quantity::Irradiance,
+      .params = kHemisphereParams,
+      .precompute = precompute,
+      .glsl = "irradiance/hemisphere_sine.glsl",
+      .cpu = cpuTwin,
+      .tolerance = kAnalyticTolerance,
+      .reference = reference,
+      .environment = EnvironmentUse::whenFlag("from_env")};
+}
 
 }  // namespace shadelab::twin::hemisphere_sine

@@ -7,6 +7,7 @@
 #include "irradiance/ground_truth.h"
 #include "mapping/cubemap.h"
 #include "technique/technique.h"
+#include "technique/rows.h"
 
 namespace shadelab::twin::irradiance_cube {
 
@@ -63,5 +64,24 @@ CpuShader cpuTwin(const ShadeInputs& in) {
 }
 
 CpuShader reference(const ShadeInputs& in) { return irradiance::groundTruthShader(in.env, in.referenceQuality); }
+
+// Its registry row (technique/registry.cpp lists it).
+Technique row() {
+  return {
+      .name = "irradiance-cube",
+      .family = "irradiance",
+      .question = kIrradianceQuestion,
+      .summary = "Irradiance cube (6 x n^2) of the environment, looked up by the normal with seamless filtering",
+      .formula = kFormula,
+      .quantity = Quantity::Irradiance,
+      .params = {P::integer("size", 16, 2, 256, "texels", "face side n (6 n^2 texels)").sweeping({4, 8, 32}),
+                 P::integer("method", 1, 0, 1, "", "generation: 0 brute force over every texel (slow), 1 SH of order sh_order"),
+                 P::integer("sh_order", 16, 2, 32, "bands", "method 1's SH order")},
+      .precompute = precompute,
+      .glsl = "irradiance/irradiance_cube.glsl",
+      .cpu = cpuTwin,
+      .tolerance = kTexturedTolerance,
+      .reference = reference};
+}
 
 }  // namespace shadelab::twin::irradiance_cube

@@ -8,6 +8,7 @@
 #include "mapping/equirect.h"
 #include "technique/technique.h"
 #include "core/conventions.h"
+#include "technique/rows.h"
 
 namespace shadelab::twin::irradiance_map {
 
@@ -100,5 +101,26 @@ CpuShader cpuTwin(const ShadeInputs& in) {
 }
 
 CpuShader reference(const ShadeInputs& in) { return irradiance::groundTruthShader(in.env, in.referenceQuality); }
+
+// Its registry row (technique/registry.cpp lists it).
+Technique row() {
+  return {
+      .name = "irradiance-map",
+      .family = "irradiance",
+      .question = kIrradianceQuestion,
+      .summary = "Lat-long irradiance map of the environment, looked up by the normal",
+      .formula = kFormula,
+      .quantity = Quantity::Irradiance,
+      .params = {P::integer("height", 32, 4, 256, "texels", "map height (width is twice it)").sweeping({8, 16, 64}),
+                 P::integer("method", 2, 0, 2, "", "generation: 0 brute force over every texel (slow), 1 SH of order sh_order, 2 brute force over a source of source_height rows"),
+                 P::integer("sh_order", 16, 2, 32, "bands", "method 1's SH order").sweepingWith({8, 12, 16}, "method", 1),
+                 P::integer("source_height", 32, 2, 4096, "texels", "method 2: the source reduced to about this many rows, each block one point light at its flux centroid")
+                     .sweepingWith({32, 64, 128}, "method", 2)},
+      .precompute = precompute,
+      .glsl = "irradiance/irradiance_map.glsl",
+      .cpu = cpuTwin,
+      .tolerance = kTexturedTolerance,
+      .reference = reference};
+}
 
 }  // namespace shadelab::twin::irradiance_map

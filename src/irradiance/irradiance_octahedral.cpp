@@ -8,6 +8,7 @@
 #include "mapping/maps.h"
 #include "mapping/sphere2d.h"
 #include "technique/technique.h"
+#include "technique/rows.h"
 
 namespace shadelab::twin::irradiance_octahedral {
 
@@ -55,5 +56,24 @@ CpuShader cpuTwin(const ShadeInputs& in) {
 }
 
 CpuShader reference(const ShadeInputs& in) { return irradiance::groundTruthShader(in.env, in.referenceQuality); }
+
+// Its registry row (technique/registry.cpp lists it).
+Technique row() {
+  return {
+      .name = "irradiance-octahedral",
+      .family = "irradiance",
+      .question = kIrradianceQuestion,
+      .summary = "Octahedral irradiance map (n x n) of the environment, looked up by the normal (bilinear)",
+      .formula = kFormula,
+      .quantity = Quantity::Irradiance,
+      .params = {P::integer("size", 16, 2, 256, "texels", "map side n (n^2 texels)").sweeping({8, 32, 64}),
+                 P::integer("method", 1, 0, 1, "", "generation: 0 brute force over every texel (slow), 1 SH of order sh_order"),
+                 P::integer("sh_order", 16, 2, 32, "bands", "method 1's SH order")},
+      .precompute = precompute,
+      .glsl = "irradiance/irradiance_octahedral.glsl",
+      .cpu = cpuTwin,
+      .tolerance = kTexturedTolerance,
+      .reference = reference};
+}
 
 }  // namespace shadelab::twin::irradiance_octahedral

@@ -8,6 +8,7 @@
 #include "irradiance/ground_truth.h"
 #include "sh/sh.h"
 #include "technique/technique.h"
+#include "technique/rows.h"
 
 namespace shadelab::twin::l1_nonlinear {
 
@@ -53,5 +54,22 @@ CpuShader cpuTwin(const ShadeInputs& in) {
 }
 
 CpuShader reference(const ShadeInputs& in) { return irradiance::groundTruthShader(in.env, in.referenceQuality); }
+
+// Its registry row (technique/registry.cpp lists it).
+Technique row() {
+  return {
+      .name = "l1-nonlinear",
+      .family = "irradiance",
+      .question = kIrradianceQuestion,
+      .summary = "L1 SH with Geomerics' non-linear reconstruction (Hazel & Doran, Enlighten; Hazel 2017): never negative; 12 floats",
+      .formula = kFormula,
+      .quantity = Quantity::Irradiance,
+      .params = {},
+      .precompute = precompute,
+      .glsl = "irradiance/l1_nonlinear.glsl",
+      .cpu = cpuTwin,
+      .tolerance = kAnalyticTolerance,
+      .reference = reference};
+}
 
 }  // namespace shadelab::twin::l1_nonlinear

@@ -4,6 +4,7 @@
 #include "irradiance/ground_truth.h"
 #include "sh/sh.h"
 #include "technique/technique.h"
+#include "technique/rows.h"
 
 namespace shadelab::twin::sh_irradiance {
 
@@ -52,5 +53,24 @@ CpuShader cpuTwin(const ShadeInputs& in) {
 
 // Brute force over every texel (irradiance/ground_truth.h).
 CpuShader reference(const ShadeInputs& in) { return irradiance::groundTruthShader(in.env, in.referenceQuality); }
+
+// Its registry row (technique/registry.cpp lists it).
+Technique row() {
+  return {
+      .name = "sh-irradiance",
+      .family = "irradiance",
+      .question = kIrradianceQuestion,
+      .summary = "Spherical-harmonic irradiance (R&H 2001), any order, windowed (deringed: Sloan 2017); 27 floats at order 3 (3 order^2)",
+      .formula = kFormula,
+      .quantity = Quantity::Irradiance,
+      .params = {P::integer("order", 3, 1, 10, "bands", "bands 0..order-1; 3 = SH9 through the R&H n^T M n form").sweeping({1, 2, 4, 5, 6, 7, 8}),
+                 P::integer("window", 0, 0, 3, "", "against ringing: 0 none, 1 Hann, 2 Lanczos (Sloan 2008), 3 deringed (Sloan 2017: the smallest Laplacian window that keeps E >= 0)").sweeping({1, 2, 3}),
+                 P::flag("clamp_negative", false, "clamp policy: E = max(E, 0) where ringing makes it negative")},
+      .precompute = precompute,
+      .glsl = "irradiance/sh_irradiance.glsl",
+      .cpu = cpuTwin,
+      .tolerance = kShTolerance,
+      .reference = reference};
+}
 
 }  // namespace shadelab::twin::sh_irradiance

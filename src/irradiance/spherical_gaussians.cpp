@@ -10,6 +10,7 @@
 #include "irradiance/ground_truth.h"
 #include "mapping/equirect.h"
 #include "technique/technique.h"
+#include "technique/rows.h"
 
 namespace shadelab::twin::spherical_gaussians {
 
@@ -150,5 +151,24 @@ CpuShader cpuTwin(const ShadeInputs& in) {
 }
 
 CpuShader reference(const ShadeInputs& in) { return irradiance::groundTruthShader(in.env, in.referenceQuality); }
+
+// Its registry row (technique/registry.cpp lists it).
+Technique row() {
+  return {
+      .name = "spherical-gaussians",
+      .family = "irradiance",
+      .question = kIrradianceQuestion,
+      .summary = "Spherical Gaussians fitted to the radiance (Wang et al. 2009; Neubelt & Pettineo 2015), irradiance by Hill's SG x cosine fit; 27 floats at 9 lobes (3 a lobe)",
+      .formula = kFormula,
+      .quantity = Quantity::Irradiance,
+      .params = {P::integer("lobes", 9, 4, 12, "", "N lobes on a Fibonacci lattice").sweeping({4, 6, 8, 10, 12}),
+                 P::choice("solve", {"least-squares", "non-negative"}, 0, "amplitudes: least squares, or non-negative least squares (Lawson & Hanson: no lobe of negative light)").sweeping({1}),
+                 P::real("sharpness", 0, 0, 100, "", "lambda of every lobe; 0: max(N / 5, 1.2) for least squares, 0.6 N for non-negative (each measured: the lowest error on the shipped maps)")},
+      .precompute = precompute,
+      .glsl = "irradiance/spherical_gaussians.glsl",
+      .cpu = cpuTwin,
+      .tolerance = kAnalyticTolerance,
+      .reference = reference};
+}
 
 }  // namespace shadelab::twin::spherical_gaussians

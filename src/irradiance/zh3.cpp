@@ -7,6 +7,7 @@
 #include "irradiance/ground_truth.h"
 #include "sh/sh.h"
 #include "technique/technique.h"
+#include "technique/rows.h"
 
 namespace shadelab::twin::zh3 {
 
@@ -78,5 +79,23 @@ CpuShader cpuTwin(const ShadeInputs& in) {
 }
 
 CpuShader reference(const ShadeInputs& in) { return irradiance::groundTruthShader(in.env, in.referenceQuality); }
+
+// Its registry row (technique/registry.cpp lists it).
+Technique row() {
+  return {
+      .name = "zh3",
+      .family = "irradiance",
+      .question = kIrradianceQuestion,
+      .summary = "ZH3 (Roughton et al., I3D 2024): L1 SH plus one quadratic zonal coefficient along the L1 axis; 15 floats (12 hallucinated)",
+      .formula = kFormula,
+      .quantity = Quantity::Irradiance,
+      .params = {P::choice("zonal", {"stored", "hallucinated"}, 0, "the zonal coefficient: projected and stored (3 floats), or hallucinated from L1 by the paper's curve fit (none)").sweeping({1}),
+                 P::choice("axis", {"luminance", "per-channel"}, 0, "the zonal axis: the luminance-weighted L1 direction (one for all channels, no colour fringes), or each channel's own").sweeping({1})},
+      .precompute = precompute,
+      .glsl = "irradiance/zh3.glsl",
+      .cpu = cpuTwin,
+      .tolerance = kAnalyticTolerance,
+      .reference = reference};
+}
 
 }  // namespace shadelab::twin::zh3

@@ -5,6 +5,7 @@
 #include "core/conventions.h"
 #include "lighting/brdf_under_lights.h"
 #include "technique/technique.h"
+#include "technique/rows.h"
 
 namespace shadelab::twin::blinn_phong {
 
@@ -25,5 +26,23 @@ V blinnPhongBrdf(V n, V v, V l, V albedo, V specular, S exponent) {
 constexpr auto kLobe = [](auto... a) { return blinnPhongBrdf(a...); };
 CpuShader cpuTwin(const ShadeInputs& in) { return brdfUnderLights(in, kLobe); }
 CpuShader reference(const ShadeInputs& in) { return brdfUnderLightsReference(in, kLobe); }
+
+// Its registry row (technique/registry.cpp lists it).
+Technique row() {
+  return {
+      .name = "blinn-phong",
+      .family = "lighting",
+      .question = kBrdfLightsQuestion,
+      .summary = "Normalised Blinn-Phong (diffuse + lobe) under the scene's lights, plus ambient",
+      .formula = kFormula,
+      .quantity = Quantity::Radiance,
+      .params = brdfParams(true, 128),
+      .glsl = "lighting/blinn_phong.glsl",
+      .cpu = cpuTwin,
+      .tolerance = kAnalyticTolerance,
+      .reference = reference,
+      .branchTolerances = {kSharpBlinnPhongTolerance},
+      .environment = EnvironmentUse::never()};
+}
 
 }  // namespace shadelab::twin::blinn_phong

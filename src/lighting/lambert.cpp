@@ -4,6 +4,7 @@
 
 #include "core/conventions.h"
 #include "technique/technique.h"
+#include "technique/rows.h"
 
 namespace shadelab::twin::lambert {
 
@@ -38,6 +39,23 @@ CpuShader reference(const ShadeInputs& in) {
     const glm::dvec3 e = referenceIrradiance(lights, s.position, s.normal, rule);
     return ambient + albedo / conv::kPi * glm::vec3(e);
   };
+}
+
+// The scene's lights ([[lights]], src/scene/lights.h); references integrate each light's visible solid angle.
+Technique row() {
+  return {
+      .name = "lambert",
+      .family = "lighting",
+      .question = kBrdfLightsQuestion,
+      .summary = "Lambert surface under the scene's lights (each at its centre), plus ambient",
+      .formula = kFormula,
+      .quantity = Quantity::Radiance,
+      .params = brdfParams(false, 0),
+      .glsl = "lighting/lambert.glsl",
+      .cpu = cpuTwin,
+      .tolerance = kAnalyticTolerance,
+      .reference = reference,
+      .environment = EnvironmentUse::never()};
 }
 
 }  // namespace shadelab::twin::lambert

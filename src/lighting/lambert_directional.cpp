@@ -6,6 +6,7 @@
 #include "core/conventions.h"
 #include "mapping/equirect.h"
 #include "technique/technique.h"
+#include "technique/rows.h"
 
 namespace shadelab::twin::lambert_directional {
 
@@ -40,6 +41,27 @@ CpuShader cpuTwin(const ShadeInputs& in) {
   const glm::vec3 la = in.params.flag("ambient_from_env") ? in.pre.vec3("u_envMeanRadiance")
                                                           : in.params.vec("ambient_radiance");
   return [=](const Surface& s) { return lambertDirectional(s.normal, l, albedo, el, camb, la); };
+}
+
+// Its registry row (technique/registry.cpp lists it).
+Technique row() {
+  return {
+      .name = "lambert-directional",
+      .family = "lighting",
+      .summary = "One directional light on a Lambert surface, plus constant ambient",
+      .formula = kFormula,
+      .quantity = Quantity::Radiance,
+      .params = {P::color("albedo", {0.6f, 0.6f, 0.6f}, 0, 1, "", "diffuse reflectance rho"),
+                 P::direction("light_direction", {0.5f, 1.0f, 0.6f}, "towards the light (normalised)"),
+                 P::color("light_irradiance", {2.5f, 2.4f, 2.2f}, 0, 1e6, "W/m^2", "E_L, irradiance on a surface facing the light"),
+                 P::color("ambient_reflectance", {0.6f, 0.6f, 0.6f}, 0, 1, "", "c_amb, the material's ambient colour (Lambert: R_A = albedo)"),
+                 P::color("ambient_radiance", {0.1f, 0.1f, 0.1f}, 0, 1e6, "W/(m^2 sr)", "L_A, used when ambient_from_env is false"),
+                 P::flag("ambient_from_env", true, "L_A = the environment's mean radiance (precomputed)")},
+      .precompute = precompute,
+      .glsl = "lighting/lambert_directional.glsl",
+      .cpu = cpuTwin,
+      .tolerance = kAnalyticTolerance,
+      .environment = EnvironmentUse::whenFlag("ambient_from_env")};
 }
 
 }  // namespace shadelab::twin::lambert_directional

@@ -11,6 +11,7 @@
 
 #include "lighting/brdf_under_lights.h"
 #include "technique/technique.h"
+#include "technique/rows.h"
 
 namespace shadelab::twin::light_vector {
 
@@ -48,5 +49,22 @@ CpuShader cpuTwin(const ShadeInputs& in) {
 
 // Exact: the irradiance integrated over each light's visible solid angle.
 CpuShader reference(const ShadeInputs& in) { return lightIrradianceReference(in); }
+
+// Its registry row (technique/registry.cpp lists it).
+Technique row() {
+  return {
+      .name = "light-vector",
+      .family = "lighting",
+      .question = kSphereLightsQuestion,
+      .summary = "All lights reduced to one light vector e(p) per point, E = n.e",
+      .formula = kFormula,
+      .quantity = Quantity::Irradiance,
+      .params = {P::flag("per_channel", true, "one vector per colour channel (false: one luminance-weighted vector and a colour)").sweeping({false})},
+      .glsl = "lighting/light_vector.glsl",
+      .cpu = cpuTwin,
+      .tolerance = kAnalyticTolerance,
+      .reference = reference,
+      .environment = EnvironmentUse::never()};
+}
 
 }  // namespace shadelab::twin::light_vector

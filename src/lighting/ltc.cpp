@@ -21,6 +21,7 @@
 #include "scene/lights/sphere.h"
 #include "technique/technique.h"
 #include "core/paths.h"
+#include "technique/rows.h"
 
 namespace shadelab::twin::ltc {
 
@@ -190,6 +191,40 @@ CpuShader cpuTwin(const ShadeInputs& in) {
 CpuShader reference(const ShadeInputs& in) {
   const Material mt = materialOf(in.params);
   return lambertGgxReference(in, mt.albedo, mt.f0, mt.roughness, mt.ambient);
+}
+
+// The row's material and choices.
+std::vector<ParamSpec> ltcParams() {
+  return {P::color("albedo", {0.5f, 0.5f, 0.5f}, 0, 1, "", "diffuse reflectance rho (Lambert)"),
+          P::color("f0", {0.04f, 0.04f, 0.04f}, 0, 1, "", "F0, the specular reflectance at normal incidence (Schlick)"),
+          P::real("roughness", 0.3f, 0, 1, "", "r, GGX's perceptual roughness (alpha = r^2)").sweepingMaterial({0.05f, 0.15f, 0.5f, 1.0f}),
+          P::choice("horizon", {"clip", "sphere-table", "sphere-analytic"}, 0,
+                    "the polygon clipped to the horizon (exact), or unclipped and its vector form factor taken for a "
+                    "sphere's: tabulated from Snyder's form, or three.js's fit max((l^2 + F.z)/(l + 1), 0)"),
+          P::choice("table_size", {"32", "64"}, 1, "the fitted table's side (media/ltc/ggx-<n>)"),
+          P::choice("precision", {"float", "half"}, 0, "the table as stored: 32-bit or half floats"),
+          P::integer("disc_sides", 12, 3, 16, "", "a disc light as the regular polygon of its area with this many sides"),
+          P::color("ambient_reflectance", {0.5f, 0.5f, 0.5f}, 0, 1, "", "c_amb, the material's ambient colour"),
+          P::color("ambient_radiance", {0.03f, 0.03f, 0.03f}, 0, 1e6, "W/(m^2 sr)", "L_A, the constant ambient radiance")};
+}
+
+// Its registry row (technique/registry.cpp lists it).
+Technique row() {
+  return {
+      .name = "ltc",
+      .family = "lighting",
+      .question = kAreaSpecularQuestion,
+      .summary = "Linearly transformed cosines: GGX specular and Lambert diffuse from rect, polygon and disc lights (the lab's fitted tables)",
+      .formula = kFormula,
+      .quantity = Quantity::Radiance,
+      .params = ltcParams(),
+      .precompute = precompute,
+      .glsl = "lighting/ltc.glsl",
+      .cpu = cpuTwin,
+      .tolerance = kTexturedTolerance,
+      .reference = reference,
+      .environment = EnvironmentUse::never(),
+      .lights = LightUse::only({LightKind::Rect, LightKind::Polygon, LightKind::Disc})};
 }
 
 }  // namespace shadelab::twin::ltc

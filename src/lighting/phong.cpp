@@ -5,6 +5,7 @@
 #include "core/conventions.h"
 #include "lighting/brdf_under_lights.h"
 #include "technique/technique.h"
+#include "technique/rows.h"
 
 namespace shadelab::twin::phong {
 
@@ -24,5 +25,22 @@ V phongBrdf(V n, V v, V l, V albedo, V specular, S exponent) {
 constexpr auto kLobe = [](auto... a) { return phongBrdf(a...); };
 CpuShader cpuTwin(const ShadeInputs& in) { return brdfUnderLights(in, kLobe); }
 CpuShader reference(const ShadeInputs& in) { return brdfUnderLightsReference(in, kLobe); }
+
+// Its registry row (technique/registry.cpp lists it).
+Technique row() {
+  return {
+      .name = "phong",
+      .family = "lighting",
+      .question = kBrdfLightsQuestion,
+      .summary = "Normalised Phong (diffuse + lobe) under the scene's lights, plus ambient",
+      .formula = kFormula,
+      .quantity = Quantity::Radiance,
+      .params = brdfParams(true, 32),
+      .glsl = "lighting/phong.glsl",
+      .cpu = cpuTwin,
+      .tolerance = kAnalyticTolerance,
+      .reference = reference,
+      .environment = EnvironmentUse::never()};
+}
 
 }  // namespace shadelab::twin::phong

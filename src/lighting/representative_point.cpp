@@ -12,6 +12,7 @@
 #include "lighting/ggx_lights_reference.h"
 #include "scene/lights/sphere.h"
 #include "technique/technique.h"
+#include "technique/rows.h"
 
 namespace shadelab::twin::representative_point {
 
@@ -88,6 +89,31 @@ CpuShader cpuTwin(const ShadeInputs& in) {
 CpuShader reference(const ShadeInputs& in) {
   const Material m = materialOf(in.params);
   return lambertGgxReference(in, m.albedo, m.f0, std::sqrt(m.alpha), m.ambient);  // the same alpha
+}
+
+// Its registry row (technique/registry.cpp lists it).
+Technique row() {
+  return {
+      .name = "representative-point",
+      .family = "lighting",
+      .question = kAreaSpecularQuestion,
+      .summary = "GGX from sphere lights: Karis's representative point (widened, renormalised) or the point light; diffuse exact",
+      .formula = kFormula,
+      .quantity = Quantity::Radiance,
+      .params = {P::color("albedo", {0.5f, 0.5f, 0.5f}, 0, 1, "", "diffuse reflectance rho (Lambert)"),
+                 P::color("f0", {0.04f, 0.04f, 0.04f}, 0, 1, "", "F0, the specular reflectance at normal incidence (Schlick)"),
+                 P::real("roughness", 0.3f, 0, 1, "", "r, GGX's perceptual roughness (alpha = r^2)").sweepingMaterial({0.05f, 0.15f, 0.5f, 1.0f}),
+                 P::choice("method", {"karis", "point"}, 0, "the sphere's point nearest the reflected ray (Karis 2013), or its centre as a point light"),
+                 P::choice("widening", {"1/3", "1/2"}, 0, "c in alpha' = alpha + c R/d: 1/3 in Unreal's notes, 1/2 in Bevy"),
+                 P::flag("renormalise", true, "scale the specular by (alpha/alpha')^2 (Karis's energy normalisation)"),
+                 P::color("ambient_reflectance", {0.5f, 0.5f, 0.5f}, 0, 1, "", "c_amb, the material's ambient colour"),
+                 P::color("ambient_radiance", {0.03f, 0.03f, 0.03f}, 0, 1e6, "W/(m^2 sr)", "L_A, the constant ambient radiance")},
+      .glsl = "lighting/representative_point.glsl",
+      .cpu = cpuTwin,
+      .tolerance = kTerminatorTolerance,
+      .reference = reference,
+      .environment = EnvironmentUse::never(),
+      .lights = LightUse::only({LightKind::Sphere})};
 }
 
 }  // namespace shadelab::twin::representative_point

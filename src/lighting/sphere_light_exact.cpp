@@ -8,6 +8,7 @@
 #include "lighting/brdf_under_lights.h"
 #include "scene/lights/sphere.h"
 #include "technique/technique.h"
+#include "technique/rows.h"
 
 namespace shadelab::twin::sphere_light_exact {
 
@@ -35,5 +36,23 @@ CpuShader cpuTwin(const ShadeInputs& in) {
 
 // Exact by another route: the irradiance integrated over each sphere's visible cap.
 CpuShader reference(const ShadeInputs& in) { return lightIrradianceReference(in); }
+
+// Its registry row (technique/registry.cpp lists it).
+Technique row() {
+  return {
+      .name = "sphere-light-exact",
+      .family = "lighting",
+      .question = kSphereLightsQuestion,
+      .summary = "Sphere lights, exact horizon-clipped irradiance (Snyder 1996)",
+      .formula = kFormula,
+      .quantity = Quantity::Irradiance,
+      .params = {},
+      .glsl = "lighting/sphere_light_exact.glsl",
+      .cpu = cpuTwin,
+      .tolerance = kTerminatorTolerance,
+      .reference = reference,
+      .environment = EnvironmentUse::never(),
+      .lights = LightUse::only({LightKind::Sphere})};
+}
 
 }  // namespace shadelab::twin::sphere_light_exact

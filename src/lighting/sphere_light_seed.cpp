@@ -7,6 +7,7 @@
 
 #include "lighting/brdf_under_lights.h"
 #include "technique/technique.h"
+#include "technique/rows.h"
 
 namespace shadelab::twin::sphere_light_seed {
 
@@ -31,5 +32,23 @@ CpuShader cpuTwin(const ShadeInputs& in) {
 
 // Exact: the irradiance integrated over each sphere's visible cap.
 CpuShader reference(const ShadeInputs& in) { return lightIrradianceReference(in); }
+
+// Its registry row (technique/registry.cpp lists it).
+Technique row() {
+  return {
+      .name = "sphere-light-seed",
+      .family = "lighting",
+      .question = kSphereLightsQuestion,
+      .summary = "Sphere lights as points: E = pi r^2/d^2 L cos (wrong near the horizon)",
+      .formula = kFormula,
+      .quantity = Quantity::Irradiance,
+      .params = {},
+      .glsl = "lighting/sphere_light_seed.glsl",
+      .cpu = cpuTwin,
+      .tolerance = kAnalyticTolerance,
+      .reference = reference,
+      .environment = EnvironmentUse::never(),
+      .lights = LightUse::only({LightKind::Sphere})};
+}
 
 }  // namespace shadelab::twin::sphere_light_seed

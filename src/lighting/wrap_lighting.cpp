@@ -5,6 +5,7 @@
 
 #include "lighting/brdf_under_lights.h"
 #include "technique/technique.h"
+#include "technique/rows.h"
 
 namespace shadelab::twin::wrap_lighting {
 
@@ -30,5 +31,22 @@ CpuShader cpuTwin(const ShadeInputs& in) {
 
 // Exact: the irradiance integrated over each light's visible solid angle.
 CpuShader reference(const ShadeInputs& in) { return lightIrradianceReference(in); }
+
+// Its registry row (technique/registry.cpp lists it).
+Technique row() {
+  return {
+      .name = "wrap-lighting",
+      .family = "lighting",
+      .question = kSphereLightsQuestion,
+      .summary = "Wrap lighting: the cosine wrapped past the terminator by c_wrap",
+      .formula = kFormula,
+      .quantity = Quantity::Irradiance,
+      .params = {P::real("c_wrap", 0.5f, -0.999, 1, "", "how far light wraps past the terminator (0: Lambert; must be > -1)").sweeping({0.0f, 0.25f, 1.0f})},
+      .glsl = "lighting/wrap_lighting.glsl",
+      .cpu = cpuTwin,
+      .tolerance = kAnalyticTolerance,
+      .reference = reference,
+      .environment = EnvironmentUse::never()};
+}
 
 }  // namespace shadelab::twin::wrap_lighting

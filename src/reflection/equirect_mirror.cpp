@@ -1,5 +1,6 @@
 // Mirror reflection from an equirectangular map. GLSL twin: glsl/reflection/equirect_mirror.glsl.
 #include "reflection/mirror_common.h"
+#include "technique/rows.h"
 
 namespace shadelab::twin::equirect_mirror {
 
@@ -23,5 +24,23 @@ CpuShader cpuTwin(const ShadeInputs& in) {
 
 // The pixel's true mean: its footprint supersampled in the source at level 0 (mirror_common.h).
 CpuShader reference(const ShadeInputs& in) { return mirrorReference(in); }
+
+// Its registry row (technique/registry.cpp lists it).
+Technique row() {
+  return {
+      .name = "equirect-mirror",
+      .family = "reflection",
+      .question = kMirrorQuestion,
+      .summary = "Mirror reflection looked up in the equirectangular environment",
+      .formula = kFormula,
+      .quantity = Quantity::Radiance,
+      .params = mirrorFilterParams(),
+      .glsl = "reflection/equirect_mirror.glsl",
+      .cpu = cpuTwin,
+      .tolerance = kTexturedTolerance,
+      .reference = reference,
+      .branchTolerances = {kAnisotropicMirrorTolerance},
+      .environment = EnvironmentUse::shaded()};
+}
 
 }  // namespace shadelab::twin::equirect_mirror

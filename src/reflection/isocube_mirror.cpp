@@ -1,6 +1,7 @@
 // Mirror reflection from an isocube (equal-area cube). GLSL twin: glsl/reflection/isocube_mirror.glsl.
 #include "mapping/isocube.h"
 #include "reflection/mirror_common.h"
+#include "technique/rows.h"
 
 namespace shadelab::twin::isocube_mirror {
 
@@ -22,5 +23,23 @@ CpuShader cpuTwin(const ShadeInputs& in) { return mapMirrorTwin(in, isocubeMirro
 
 // The pixel's true mean: its footprint supersampled in the source at level 0 (mirror_common.h).
 CpuShader reference(const ShadeInputs& in) { return mirrorReference(in); }
+
+// Its registry row (technique/registry.cpp lists it).
+Technique row() {
+  return {
+      .name = "isocube-mirror",
+      .family = "reflection",
+      .question = kMirrorQuestion,
+      .summary = "Mirror reflection from an equal-area isocube, through the cube hardware",
+      .formula = kFormula,
+      .quantity = Quantity::Radiance,
+      .params = mirrorParams(256),
+      .precompute = precompute,
+      .glsl = "reflection/isocube_mirror.glsl",
+      .cpu = cpuTwin,
+      .tolerance = kTexturedTolerance,
+      .reference = reference,
+      .branchTolerances = {kAnisotropicMirrorTolerance}};
+}
 
 }  // namespace shadelab::twin::isocube_mirror

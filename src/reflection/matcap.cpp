@@ -5,6 +5,7 @@
 #include "core/conventions.h"
 #include "technique/technique.h"
 #include "core/paths.h"
+#include "technique/rows.h"
 
 namespace shadelab::twin::matcap {
 
@@ -37,6 +38,24 @@ CpuShader cpuTwin(const ShadeInputs& in) {
   const glm::vec3 tint = in.params.vec("tint");
   const Texture2D* map = &in.pre.texture("u_map");
   return [=](const Surface& s) { return tint * map->bilinear(0, matcapUv(s.normal, s.view)); };
+}
+
+// Its registry row (technique/registry.cpp lists it).
+Technique row() {
+  return {
+      .name = "matcap",
+      .family = "reflection",
+      .question = kMirrorQuestion,
+      .summary = "Matcap: a sphere map as a picture of a lit sphere, looked up by the view-space normal (Sloan 2001)",
+      .formula = kFormula,
+      .quantity = Quantity::Radiance,
+      .params = {P::choice("matcap", {"clay_studio", "metal_shiny"}, 0, "the image in media/matcap (Blender's, CC0)"),
+                 P::color("tint", {1, 1, 1}, 0, 1, "", "multiplies the matcap per channel")},
+      .precompute = precompute,
+      .glsl = "reflection/matcap.glsl",
+      .cpu = cpuTwin,
+      .tolerance = kTexturedTolerance,
+      .environment = EnvironmentUse::never()};
 }
 
 }  // namespace shadelab::twin::matcap

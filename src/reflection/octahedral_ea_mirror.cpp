@@ -1,6 +1,7 @@
 // Mirror reflection from an equal-area octahedral map. GLSL twin: glsl/reflection/octahedral_ea_mirror.glsl.
 #include "mapping/sphere2d.h"
 #include "reflection/mirror_common.h"
+#include "technique/rows.h"
 
 namespace shadelab::twin::octahedral_ea_mirror {
 
@@ -22,5 +23,23 @@ CpuShader cpuTwin(const ShadeInputs& in) { return mapMirrorTwin(in, octahedralEq
 
 // The pixel's true mean: its footprint supersampled in the source at level 0 (mirror_common.h).
 CpuShader reference(const ShadeInputs& in) { return mirrorReference(in); }
+
+// Its registry row (technique/registry.cpp lists it).
+Technique row() {
+  return {
+      .name = "octahedral-ea-mirror",
+      .family = "reflection",
+      .question = kMirrorQuestion,
+      .summary = "Mirror reflection from an equal-area octahedral map",
+      .formula = kFormula,
+      .quantity = Quantity::Radiance,
+      .params = mirrorParams(512),
+      .precompute = precompute,
+      .glsl = "reflection/octahedral_ea_mirror.glsl",
+      .cpu = cpuTwin,
+      .tolerance = kTexturedTolerance,
+      .reference = reference,
+      .branchTolerances = {kAnisotropicMirrorTolerance}};
+}
 
 }  // namespace shadelab::twin::octahedral_ea_mirror

@@ -1,6 +1,7 @@
 // Mirror reflection from a sphere map made for one view. GLSL twin: glsl/reflection/spheremap_mirror.glsl.
 #include "mapping/sphere2d.h"
 #include "reflection/mirror_common.h"
+#include "technique/rows.h"
 
 namespace shadelab::twin::spheremap_mirror {
 
@@ -27,5 +28,23 @@ CpuShader cpuTwin(const ShadeInputs& in) { return mapMirrorTwin(in, sphereMapMir
 
 // The pixel's true mean: its footprint supersampled in the source at level 0 (mirror_common.h).
 CpuShader reference(const ShadeInputs& in) { return mirrorReference(in); }
+
+// Its registry row (technique/registry.cpp lists it).
+Technique row() {
+  return {
+      .name = "spheremap-mirror",
+      .family = "reflection",
+      .question = kMirrorQuestion,
+      .summary = "Mirror reflection from a sphere map made for one view (view dependent)",
+      .formula = kFormula,
+      .quantity = Quantity::Radiance,
+      .params = mirrorParams(512, {P::direction("view", {0, 0, -1}, "the view the sphere map is made for (its camera's direction)")}),
+      .precompute = precompute,
+      .glsl = "reflection/spheremap_mirror.glsl",
+      .cpu = cpuTwin,
+      .tolerance = kTexturedTolerance,
+      .reference = reference,
+      .branchTolerances = {kAnisotropicMirrorTolerance}};
+}
 
 }  // namespace shadelab::twin::spheremap_mirror

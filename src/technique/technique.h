@@ -1,4 +1,5 @@
-// What a technique is: one registry row (registry.cpp) joining its GLSL file and its C++ twin.
+// What a technique is: one registry row (its twin's row(), listed in registry.cpp) joining its
+// GLSL file and its C++ twin.
 #pragma once
 #include <functional>
 #include <map>
@@ -96,8 +97,8 @@ struct EnvironmentUse {
 
 // The question a technique's measurements answer: the report draws one chart per question (its
 // title) on one quantity (its measure), so techniques that answer different questions are never
-// on one Pareto front. Named constants beside the rows (registry.cpp); a technique without one
-// (id null) is listed, not charted.
+// on one Pareto front. Named constants (technique/rows.h, defined in registry.cpp); a technique
+// without one (id null) is listed, not charted.
 struct Question {
   const char* id = nullptr;     // the charts' file key: "sphere-lights"
   const char* title = nullptr;  // "irradiance from sphere lights: ..."; {exponent} is the glossy default

@@ -1,0 +1,37 @@
+// What the registry rows share. Each technique's row is defined in its twin's file
+// (src/<family>/<name>.cpp: twin::<name>::row()) and listed in technique/registry.cpp, which
+// defines these: the named GPU-vs-CPU tolerances with their measured reasons, the report's
+// questions (one chart each) and the parameter groups several rows have.
+#pragma once
+#include <vector>
+
+#include "technique/technique.h"
+
+namespace shadelab::twin {
+
+using P = ParamSpec;
+
+// Tolerances (tests/test_pixel_diff.cpp proves each one catches a shader that is 3% off).
+extern const Tolerance kTexturedTolerance;    // texture filtering: llvmpipe's fixed-point LOD and weights
+extern const Tolerance kAnalyticTolerance;    // float maths only
+extern const Tolerance kTerminatorTolerance;  // Snyder's form cancels near the terminator
+extern const Tolerance kShTolerance;          // float sums of many SH terms
+extern const Tolerance kTableTolerance;       // bilinear lookups in smooth tables
+extern const BranchTolerance kAnisotropicMirrorTolerance;  // every map mirror's filter = anisotropic
+extern const BranchTolerance kSharpBlinnPhongTolerance;    // blinn-phong at exponent 1e4
+
+// The report's questions (technique.h: Question).
+extern const Question kMirrorQuestion, kGlossyQuestion, kIrradianceQuestion, kAmbientReflectanceQuestion,
+    kSphereLightsQuestion, kBrdfLightsQuestion, kSplitSumQuestion, kAreaSpecularQuestion;
+
+// Parameter groups.
+std::vector<ParamSpec> mirrorFilterParams();  // reflectance, filter, taps: every mirror
+// mirrorFilterParams(), size (default `size`), then `extra`: every map mirror.
+std::vector<ParamSpec> mirrorParams(int size, std::vector<ParamSpec> extra = {});
+std::vector<ParamSpec> brdfParams(bool specular, float exponent);  // the BRDF rows' material
+extern const std::vector<ParamSpec> kHemisphereParams;              // sky, ground, from_env
+std::vector<ParamSpec> glossyLobeParams();                           // both glossy chains' lobe
+std::vector<ParamSpec> glossyChainParams(const char* sizeHelp);      // both glossy chains' levels
+std::vector<ParamSpec> concat(std::vector<std::vector<ParamSpec>> groups);
+
+}  // namespace shadelab::twin
