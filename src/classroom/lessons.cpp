@@ -24,7 +24,7 @@ void ViewApp::stepLesson(int delta) {
   try {
     state_.apply(loadConfig(next, options_.overrides, registryCatalog()));
     options_.config = next;
-    configWatch_.watch({next});
+    watch_.config.watch({next});
     status_.configError.clear();
     watchShaders();
     std::printf("view: lesson %s\n", next.c_str());

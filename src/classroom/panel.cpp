@@ -72,7 +72,7 @@ bool paramControl(const ParamSpec& p, ParamValue& v) {
 
 void ViewApp::drawPanel() {
   ImGui::SetNextWindowPos(ImVec2(0, 0));
-  ImGui::SetNextWindowSize(ImVec2(float(panelWidth_), ImGui::GetIO().DisplaySize.y));
+  ImGui::SetNextWindowSize(ImVec2(float(ui_.panelWidth), ImGui::GetIO().DisplaySize.y));
   ImGui::Begin("shadelab", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
   ImGui::PushItemWidth(200);
   panelLesson();
@@ -165,7 +165,7 @@ void ViewApp::panelParameters() {
       state_.changed(true);
     }
     // A signed colour map's legend (sh-basis: blue -max |Y| .. white 0 .. red +max |Y|).
-    if (const auto it = pre_.floats.find("u_shMax"); it != pre_.floats.end()) {
+    if (const auto it = shown_.pre.floats.find("u_shMax"); it != shown_.pre.floats.end()) {
       const float scale = values.all().count("scale") ? std::get<float>(values.all().at("scale")) : 0.0f;
       const float range = scale > 0 ? scale : it->second;
       ImDrawList* dl = ImGui::GetWindowDrawList();
@@ -207,9 +207,9 @@ void ViewApp::panelScene() {
           tryEnv(f, state_.envRotation, state_.envExposure);
       ImGui::EndCombo();
     }
-    ImGui::InputText("##envpath", &envPath_);
+    ImGui::InputText("##envpath", &ui_.envPath);
     ImGui::SameLine();
-    if (ImGui::Button("load file")) tryEnv(envPath_, state_.envRotation, state_.envExposure);
+    if (ImGui::Button("load file")) tryEnv(ui_.envPath, state_.envRotation, state_.envExposure);
     float rot = state_.envRotation, ev = state_.envExposure;
     ImGui::SliderFloat("env rotation (deg)", &rot, -180, 180, "%.0f");
     if (ImGui::IsItemDeactivatedAfterEdit()) tryEnv(state_.envFile, rot, state_.envExposure);
@@ -251,7 +251,7 @@ void ViewApp::panelFigures() {
     ImGui::Text("frame %.2f ms  (%.0f fps)", status_.frameMs, status_.frameMs > 0 ? 1000.0 / status_.frameMs : 0.0);
     ImGui::Text("%dx%d, reference (%s) %.0f ms", state_.width, state_.height,
                 status_.referenceExact ? "exact, CPU" : "CPU twin", status_.referenceMs);
-    const Progress& p = refProgress_;
+    const Progress& p = reference_.progress;
     if (p.passes > 0)
       ImGui::Text("  %s pass %d/%d: %zu of %zu pixels%s", p.done ? "done," : "refining,", p.pass, p.passes, p.pixelsDone,
                   p.pixels, p.done || p.estRelError < 0 ? "" : (", preview est. rel. err " + std::to_string(p.estRelError).substr(0, 7)).c_str());
@@ -259,7 +259,7 @@ void ViewApp::panelFigures() {
       const DiffStats& d = *status_.diff;
       const bool stale = status_.diffVersion != state_.version;
       ImGui::TextColored(stale ? kDim : ImVec4(1, 1, 1, 1), "%s%s:", state_.abMode ? ("A vs B (" + state_.currentB().name + ")").c_str() : "vs reference",
-                         stale ? " (updating)" : !refProgress_.done ? " (preview)" : "");
+                         stale ? " (updating)" : !reference_.progress.done ? " (preview)" : "");
       ImGui::Text("  over %zu object pixels", d.pixels);
       ImGui::Text("  rel RMSE %.3g   RMSE %.3g", d.relRmse, d.rmse);
       ImGui::Text("  p99 rel %.3g   max rel %.3g", d.p99Rel, d.maxRel);
@@ -281,7 +281,7 @@ void ViewApp::panelFigures() {
 void ViewApp::drawHelp() {
   if (!state_.showHelp) return;
   const ImGuiIO& io = ImGui::GetIO();
-  ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x * 0.5f + panelWidth_ * 0.5f, io.DisplaySize.y * 0.5f), ImGuiCond_Always,
+  ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x * 0.5f + ui_.panelWidth * 0.5f, io.DisplaySize.y * 0.5f), ImGuiCond_Always,
                           ImVec2(0.5f, 0.5f));
   ImGui::SetNextWindowBgAlpha(0.9f);
   ImGui::Begin("help", &state_.showHelp, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoMove);
@@ -316,10 +316,10 @@ void ViewApp::drawLabels() {
   if (status_.renderMs > 0) std::snprintf(ms, sizeof ms, "%.2f ms", status_.renderMs);
   std::snprintf(buf, sizeof buf, "%s (GPU)  %s%s", state_.current().name.c_str(), ms, l.scale < 1 ? "  [scaled]" : "");
   text(l.technique, white, buf);
-  const bool stale = referenceVersion_ != state_.version;
+  const bool stale = reference_.version != state_.version;
   // The progressive reference: its pass, pixels computed and the preview's estimated error.
   char prog[160] = "";
-  const Progress& p = refProgress_;
+  const Progress& p = reference_.progress;
   if (p.passes > 0 && !p.done)
     std::snprintf(prog, sizeof prog, "  pass %d/%d, %zu/%zu px%s", p.pass, p.passes, p.pixelsDone, p.pixels,
                   p.estRelError >= 0 ? (", est. err " + std::to_string(p.estRelError).substr(0, 6)).c_str() : "");

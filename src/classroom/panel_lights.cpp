@@ -25,23 +25,23 @@ static void arcPoint(const LabState& s, glm::vec3& p, glm::vec3& n) {
 }
 
 void ViewApp::moveSelectedLightOnArc(float deltaDeg) {
-  if (selectedLight_ < 0 || selectedLight_ >= int(state_.lights.size())) return;
+  if (ui_.selectedLight < 0 || ui_.selectedLight >= int(state_.lights.size())) return;
   glm::vec3 p, n;
   arcPoint(state_, p, n);
-  moveOnArc(state_.lights[size_t(selectedLight_)], p, n, deltaDeg);
-  lightsEdited_ = true;
+  moveOnArc(state_.lights[size_t(ui_.selectedLight)], p, n, deltaDeg);
+  ui_.lightsEdited = true;
   state_.changed(false);
 }
 
 void ViewApp::dragSelectedLight(float dxPixels, float dyPixels) {
-  if (selectedLight_ < 0 || selectedLight_ >= int(state_.lights.size())) return;
-  Light& L = state_.lights[size_t(selectedLight_)];
+  if (ui_.selectedLight < 0 || ui_.selectedLight >= int(state_.lights.size())) return;
+  Light& L = state_.lights[size_t(ui_.selectedLight)];
   const Camera cam{state_.orbit.position(), state_.orbit.target, state_.fovY};
   const CameraFrame f = cameraFrame(cam, state_.width, state_.height);
   // One pixel at the light's depth (the views are shown about one to one).
   const float metresPerPixel = glm::length(L.position - f.origin) * 2.0f * f.tanHalfFov / float(state_.height);
   moveLight(L, metresPerPixel * (dxPixels * f.right - dyPixels * f.up));
-  lightsEdited_ = true;
+  ui_.lightsEdited = true;
   state_.changed(false);
 }
 
@@ -95,24 +95,24 @@ void ViewApp::panelLights() {
     char name[64];
     std::snprintf(name, sizeof name, "%d: %s##light%d", i + 1, lightKindName(lights[size_t(i)].kind), i);
     if (i % 4) ImGui::SameLine();
-    if (ImGui::Selectable(name, selectedLight_ == i, 0, ImVec2(80, 0))) selectedLight_ = i;
+    if (ImGui::Selectable(name, ui_.selectedLight == i, 0, ImVec2(80, 0))) ui_.selectedLight = i;
   }
   if (lights.size() < size_t(kMaxLights)) {
     ImGui::TextUnformatted("add:");
     for (const LightKindSpec* k : lightKinds()) {
       ImGui::SameLine();
       if (ImGui::SmallButton(k->name)) {
-        lights.push_back(exampleLight(k->kind)), selectedLight_ = int(lights.size()) - 1, changed = true;
+        lights.push_back(exampleLight(k->kind)), ui_.selectedLight = int(lights.size()) - 1, changed = true;
       }
       if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", k->summary);
     }
   }
-  if (selectedLight_ >= 0 && selectedLight_ < int(lights.size())) {
-    Light& L = lights[size_t(selectedLight_)];
+  if (ui_.selectedLight >= 0 && ui_.selectedLight < int(lights.size())) {
+    Light& L = lights[size_t(ui_.selectedLight)];
     const Light before = L;
     if (ImGui::Button("remove")) {
-      lights.erase(lights.begin() + selectedLight_);
-      selectedLight_ = std::min(selectedLight_, int(lights.size()) - 1);
+      lights.erase(lights.begin() + ui_.selectedLight);
+      ui_.selectedLight = std::min(ui_.selectedLight, int(lights.size()) - 1);
       changed = true;
     } else {
       const LightKindSpec& spec = lightKindSpec(L.kind);
@@ -154,10 +154,10 @@ void ViewApp::panelLights() {
       if (edited) {
         deriveLight(L);
         // An edit the kind refuses (scene/lights.h: checkLight) is undone, and said why.
-        if (const std::string why = checkLight(L); !why.empty()) L = before, lightEditError_ = why;
-        else changed = true, lightEditError_.clear();
+        if (const std::string why = checkLight(L); !why.empty()) L = before, ui_.lightEditError = why;
+        else changed = true, ui_.lightEditError.clear();
       }
-      if (!lightEditError_.empty()) ImGui::TextColored(ImVec4(1.0f, 0.4f, 0.4f, 1.0f), "not applied: %s", lightEditError_.c_str());
+      if (!ui_.lightEditError.empty()) ImGui::TextColored(ImVec4(1.0f, 0.4f, 0.4f, 1.0f), "not applied: %s", ui_.lightEditError.c_str());
       // The seed against the exact irradiance at the object's top, for this light alone.
       if (L.kind != LightKind::Directional) {
         glm::vec3 p, n, l;
@@ -176,12 +176,12 @@ void ViewApp::panelLights() {
       }
     }
   }
-  if (changed) lightsEdited_ = true, state_.changed(false);
-  if (lightsEdited_) ImGui::TextColored(ImVec4(1.0f, 0.8f, 0.4f, 1.0f), "edited (not saved)");
+  if (changed) ui_.lightsEdited = true, state_.changed(false);
+  if (ui_.lightsEdited) ImGui::TextColored(ImVec4(1.0f, 0.8f, 0.4f, 1.0f), "edited (not saved)");
   if (ImGui::Button("save lights to the config")) {
     try {
       saveLightsToConfig(options_.config, lights);
-      lightsEdited_ = false;
+      ui_.lightsEdited = false;
       status_.configError.clear();
     } catch (const Error& e) {
       status_.configError = e.what();

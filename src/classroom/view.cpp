@@ -63,39 +63,39 @@ ViewApp::ViewApp(const ViewOptions& o) : options_(o) {
   }
   state_.continuous = o.frames > 0 || o.seconds > 0;  // scripted runs time every frame
   int ww = o.windowWidth, wh = o.windowHeight;
-  if (ww <= 0 || wh <= 0) fitWindow(state_.width, state_.height, panelWidth_, ww, wh);
+  if (ww <= 0 || wh <= 0) fitWindow(state_.width, state_.height, ui_.panelWidth, ww, wh);
   // X refuses a window's drawable past what it can hold, with a multi-line error of its own and
   // an exit: a window larger than the screen is refused here, in one line.
   int sw = 0, sh = 0;
   if (gl::WindowContext::monitorSize(sw, sh) && (ww > sw || wh > sh))
     throw Error("--window " + std::to_string(ww) + "x" + std::to_string(wh) + " is larger than the screen (" + std::to_string(sw) +
                 "x" + std::to_string(sh) + ")");
-  window_ = std::make_unique<gl::WindowContext>(ww, wh, "shadelab view");
-  renderer_ = std::make_unique<GlRenderer>(*window_);
-  status_.device = window_->description();
-  const gl::ShaderLoader& loader = renderer_->loader();
-  viewProgram_ = std::make_unique<gl::Program>(loader.load("common/fullscreen_vs.glsl", window_->api()),
-                                               loader.load("common/view_fs.glsl", window_->api()));
-  triangle_ = std::make_unique<gl::FullscreenTriangle>();
+  gl_.window = std::make_unique<gl::WindowContext>(ww, wh, "shadelab view");
+  gl_.renderer = std::make_unique<GlRenderer>(*gl_.window);
+  status_.device = gl_.window->description();
+  const gl::ShaderLoader& loader = gl_.renderer->loader();
+  gl_.viewProgram = std::make_unique<gl::Program>(loader.load("common/fullscreen_vs.glsl", gl_.window->api()),
+                                               loader.load("common/view_fs.glsl", gl_.window->api()));
+  gl_.triangle = std::make_unique<gl::FullscreenTriangle>();
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
   ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini left in the user's folder
   ImGui::StyleColorsDark();
   // Ours first: ImGui's GLFW backend chains to a key callback installed before it.
-  glfwSetWindowUserPointer(window_->window(), this);
-  glfwSetKeyCallback(window_->window(), [](GLFWwindow* w, int key, int, int action, int) {
+  glfwSetWindowUserPointer(gl_.window->window(), this);
+  glfwSetKeyCallback(gl_.window->window(), [](GLFWwindow* w, int key, int, int action, int) {
     static_cast<ViewApp*>(glfwGetWindowUserPointer(w))->onKey(key, action);
   });
-  ImGui_ImplGlfw_InitForOpenGL(window_->window(), true);
-  ImGui_ImplOpenGL3_Init(window_->api() == gl::Api::Gles30 ? "#version 300 es" : "#version 330 core");
-  configWatch_.watch({o.config});
+  ImGui_ImplGlfw_InitForOpenGL(gl_.window->window(), true);
+  ImGui_ImplOpenGL3_Init(gl_.window->api() == gl::Api::Gles30 ? "#version 300 es" : "#version 330 core");
+  watch_.config.watch({o.config});
   watchShaders();
-  lastGood_ = state_.technique;
+  shown_.lastGood = state_.technique;
 }
 
 ViewApp::~ViewApp() {
-  progressive_.cancel();
-  window_->makeCurrent();
+  reference_.render.cancel();
+  gl_.window->makeCurrent();
   ImGui_ImplOpenGL3_Shutdown();
   ImGui_ImplGlfw_Shutdown();
   ImGui::DestroyContext();
@@ -103,17 +103,17 @@ ViewApp::~ViewApp() {
 
 void ViewApp::watchShaders() {
   try {
-    const fs::path base = fs::path(renderer_->loader().root()).parent_path();
+    const fs::path base = fs::path(gl_.renderer->loader().root()).parent_path();
     std::vector<std::string> paths;
-    for (const std::string& f : renderer_->sourceFiles(state_.current())) paths.push_back((base / f).string());
-    shaderWatch_.watch(paths);
+    for (const std::string& f : gl_.renderer->sourceFiles(state_.current())) paths.push_back((base / f).string());
+    watch_.shaders.watch(paths);
   } catch (const Error& e) {
     status_.shaderError = e.what();  // a missing include: shown, the last program stays
   }
 }
 
 void ViewApp::reloadConfig() {
-  if (!configWatch_.changed()) return;
+  if (!watch_.config.changed()) return;
   try {
     state_.apply(loadConfig(options_.config, options_.overrides, registryCatalog()));
     status_.configError.clear();
@@ -127,12 +127,12 @@ void ViewApp::reloadConfig() {
 }
 
 void ViewApp::reloadShaders() {
-  if (!shaderWatch_.changed()) return;
+  if (!watch_.shaders.changed()) return;
   try {
-    renderer_->rebuild(state_.current());
+    gl_.renderer->rebuild(state_.current());
     status_.shaderError.clear();
-    ++rebuilds_;
-    preparedVersion_ = techniqueImageVersion_ = drawnVersion_ = 0;  // new program: uniforms again, new picture
+    ++shown_.rebuilds;
+    shown_.preparedVersion = shown_.imageVersion = shown_.drawnVersion = 0;  // new program: uniforms again, new picture
     std::printf("view: shaders of %s recompiled\n", state_.current().name.c_str());
   } catch (const Error& e) {
     status_.shaderError = e.what();
@@ -164,9 +164,9 @@ void ViewApp::keyAction(char key) {
     case 'd': state_.orbit.drag(26.18f, 0), state_.changed(false); break;
     case '+': state_.orbit.zoom(1), state_.changed(false); break;
     case '-': state_.orbit.zoom(-1), state_.changed(false); break;
-    case 's': screenshotRequested_ = true; break;
+    case 's': ui_.screenshotRequested = true; break;
     case 'h': state_.showHelp = !state_.showHelp; break;
-    case 'q': glfwSetWindowShouldClose(window_->window(), GLFW_TRUE); break;
+    case 'q': glfwSetWindowShouldClose(gl_.window->window(), GLFW_TRUE); break;
     case ']': stepLesson(+1); break;
     case '.': moveSelectedLightOnArc(+5.0f); break;
     case ',': moveSelectedLightOnArc(-5.0f); break;
@@ -176,7 +176,7 @@ void ViewApp::keyAction(char key) {
 }
 
 void ViewApp::onKey(int key, int action) {
-  if (action != GLFW_RELEASE) pendingKeys_.push_back({key, action == GLFW_REPEAT});
+  if (action != GLFW_RELEASE) ui_.pendingKeys.push_back({key, action == GLFW_REPEAT});
 }
 
 void ViewApp::handleInput() {
@@ -184,7 +184,7 @@ void ViewApp::handleInput() {
   // Keys come from GLFW's callback (queued: a quick tap that starts and ends between two frames
   // still counts), unless ImGui has the keyboard (a text field is being edited).
   std::vector<std::pair<int, bool>> keys;
-  keys.swap(pendingKeys_);
+  keys.swap(ui_.pendingKeys);
   if (!io.WantCaptureKeyboard) {
     const std::map<int, char> actions = {{GLFW_KEY_N, 'n'}, {GLFW_KEY_RIGHT, 'n'}, {GLFW_KEY_P, 'p'}, {GLFW_KEY_LEFT, 'p'},
                                          {GLFW_KEY_R, 'r'}, {GLFW_KEY_E, 'e'},     {GLFW_KEY_C, 'c'}, {GLFW_KEY_A, 'a'},
@@ -221,38 +221,38 @@ void ViewApp::renderTechnique() {
   for (int attempt = 0; attempt < 2; ++attempt) {
     const RenderJob job = state_.job();
     try {
-      if (precomputedVersion_ != state_.preVersion) {
-        pre_ = precomputeFor(job);
-        precomputedVersion_ = state_.preVersion;
+      if (shown_.precomputedVersion != state_.preVersion) {
+        shown_.pre = precomputeFor(job);
+        shown_.precomputedVersion = state_.preVersion;
       }
-      if (preparedVersion_ != state_.version) {
-        renderer_->prepare(job, pre_);
-        preparedVersion_ = state_.version;
+      if (shown_.preparedVersion != state_.version) {
+        gl_.renderer->prepare(job, shown_.pre);
+        shown_.preparedVersion = state_.version;
       }
       // Drawn again only when something changed, unless timing every frame (scripted runs, or
       // the panel's checkbox): an idle window leaves the CPU to others.
-      if (state_.continuous || drawnVersion_ != state_.version) {
+      if (state_.continuous || shown_.drawnVersion != state_.version) {
         const auto t0 = Clock::now();
-        renderer_->draw();
+        gl_.renderer->draw();
         // A program's first draw includes llvmpipe's shader compilation: not a frame time.
-        const std::pair<size_t, int> program{state_.technique, rebuilds_};
-        if (program == timedProgram_) pushTime(renderTimes_, msSince(t0));
-        timedProgram_ = program;
-        drawnVersion_ = state_.version;
-        busy_ = true;
+        const std::pair<size_t, int> program{state_.technique, shown_.rebuilds};
+        if (program == shown_.timedProgram) pushTime(timing_.renderTimes, msSince(t0));
+        shown_.timedProgram = program;
+        shown_.drawnVersion = state_.version;
+        ui_.busy = true;
       }
-      if (techniqueImageVersion_ != state_.version) {
-        techniqueImage_ = renderer_->read();
-        techniqueImageVersion_ = state_.version;
+      if (shown_.imageVersion != state_.version) {
+        shown_.image = gl_.renderer->read();
+        shown_.imageVersion = state_.version;
         updateDiff();
       }
-      lastGood_ = state_.technique;
+      shown_.lastGood = state_.technique;
       return;
     } catch (const Error& e) {
       status_.shaderError = e.what();
       std::fprintf(stderr, "view: %s: %s\n", job.technique->name.c_str(), e.what());
-      if (state_.technique == lastGood_) throw;  // nothing left to fall back on
-      state_.technique = lastGood_;
+      if (state_.technique == shown_.lastGood) throw;  // nothing left to fall back on
+      state_.technique = shown_.lastGood;
       state_.changed(true);
       watchShaders();
     }
@@ -260,43 +260,43 @@ void ViewApp::renderTechnique() {
 }
 
 void ViewApp::updateDiff() {
-  if (techniqueImage_.empty() || referenceImage_.empty() || techniqueImageVersion_ != referenceVersion_) return;
+  if (shown_.image.empty() || reference_.image.empty() || shown_.imageVersion != reference_.version) return;
   // Over the object's pixels, with the display figures of what the view shows (core/diff.h).
   const PixelMask mask = surfaceMask(state_.job());
-  status_.diff = diffImages(techniqueImage_, referenceImage_, DiffOptions{&mask, DisplaySpec{state_.exposure, state_.tonemap}});
-  status_.diffVersion = referenceVersion_;
-  errorTexture_ = std::make_unique<gl::ImageTexture>(errorHeatmap(techniqueImage_, referenceImage_, -5.0f, 0.0f, &mask));
+  status_.diff = diffImages(shown_.image, reference_.image, DiffOptions{&mask, DisplaySpec{state_.exposure, state_.tonemap}});
+  status_.diffVersion = reference_.version;
+  gl_.errorTexture = std::make_unique<gl::ImageTexture>(errorHeatmap(shown_.image, reference_.image, -5.0f, 0.0f, &mask));
 }
 
 // The reference (the technique's exact one, else its CPU twin) renders in the background; the
 // views show the last one that finished. wait: until the current state's one is done.
 void ViewApp::updateReference(bool wait) {
   // A new state starts its run at once; the one before is cancelled, not waited for.
-  if (referenceStarted_ != state_.version && (state_.showReference || state_.showError)) {
+  if (reference_.startedVersion != state_.version && (state_.showReference || state_.showError)) {
     const bool ab = state_.abMode;
     status_.referenceExact = !ab && state_.current().reference != nullptr;
-    progressive_.start(ab ? state_.jobB() : state_.job(), ab ? Precomputed{} : pre_, state_.env, status_.referenceExact,
+    reference_.render.start(ab ? state_.jobB() : state_.job(), ab ? Precomputed{} : shown_.pre, state_.env, status_.referenceExact,
                        state_.version, ab);
-    referenceStarted_ = state_.version;
+    reference_.startedVersion = state_.version;
     status_.referenceError.clear();
   }
-  if (wait) progressive_.wait();
+  if (wait) reference_.render.wait();
   Image preview;
   Progress p;
-  if (progressive_.take(preview, p)) {
-    referenceImage_ = std::move(preview);
-    referenceVersion_ = p.version;
-    refProgress_ = p;
+  if (reference_.render.take(preview, p)) {
+    reference_.image = std::move(preview);
+    reference_.version = p.version;
+    reference_.progress = p;
     status_.referenceMs = p.ms;
     if (p.pass == 1 || p.done)
       std::printf("view: %s pass %d/%d of %s after %.0f ms (%zu of %zu pixels)\n", state_.abMode ? "B" : "reference", p.pass,
                   p.passes, (state_.abMode ? state_.currentB() : state_.current()).name.c_str(), p.ms, p.pixelsDone, p.pixels),
           std::fflush(stdout);
-    referenceTexture_ = std::make_unique<gl::ImageTexture>(referenceImage_);
+    gl_.referenceTexture = std::make_unique<gl::ImageTexture>(reference_.image);
     updateDiff();
   }
-  if (status_.referenceError.empty() && !progressive_.error().empty()) {
-    status_.referenceError = progressive_.error();
+  if (status_.referenceError.empty() && !reference_.render.error().empty()) {
+    status_.referenceError = reference_.render.error();
     status_.shaderError = std::string("reference: ") + status_.referenceError;
   }
 }
@@ -304,16 +304,16 @@ void ViewApp::updateReference(bool wait) {
 // Framebuffer pixels per window unit (ImGui's unit): 1 on X11, 2 on a HiDPI display that scales.
 float ViewApp::pixelScale() const {
   int fbw = 0, fbh = 0, ww = 0, wh = 0;
-  window_->framebufferSize(fbw, fbh);
-  glfwGetWindowSize(window_->window(), &ww, &wh);
+  gl_.window->framebufferSize(fbw, fbh);
+  glfwGetWindowSize(gl_.window->window(), &ww, &wh);
   return ww > 0 && fbw > 0 ? float(fbw) / float(ww) : 1.0f;
 }
 
 Layout ViewApp::layout() const {
   int fbw = 0, fbh = 0;
-  window_->framebufferSize(fbw, fbh);
+  gl_.window->framebufferSize(fbw, fbh);
   const int n = 1 + state_.showReference + state_.showError;
-  const int x0 = int(std::lround(panelWidth_ * pixelScale())) + kGap, availW = fbw - x0 - kGap, availH = fbh - kGap;
+  const int x0 = int(std::lround(ui_.panelWidth * pixelScale())) + kGap, availW = fbw - x0 - kGap, availH = fbh - kGap;
   const float w = float(state_.width), h = float(state_.height);
   Layout best;
   int bestCols = 1;
@@ -339,38 +339,38 @@ Layout ViewApp::layout() const {
 
 void ViewApp::drawView(const Rect& r, unsigned texture, bool linear) {
   int fbw = 0, fbh = 0;
-  window_->framebufferSize(fbw, fbh);
+  gl_.window->framebufferSize(fbw, fbh);
   const int y = fbh - r.y - r.h;  // GL's origin is the bottom-left
   glViewport(r.x, y, r.w, r.h);
-  gl::useProgram(viewProgram_->id());
+  gl::useProgram(gl_.viewProgram->id());
   glActiveTexture(GL_TEXTURE0 + kViewTextureUnit);
   glBindTexture(GL_TEXTURE_2D, texture);
-  gl::setUniform(viewProgram_->uniform("u_image"), kViewTextureUnit);
-  gl::setUniform(viewProgram_->uniform("u_viewOrigin"), glm::vec2(r.x, y));
-  gl::setUniform(viewProgram_->uniform("u_viewSize"), glm::vec2(r.w, r.h));
-  gl::setUniform(viewProgram_->uniform("u_linear"), linear ? 1 : 0);
-  gl::setUniform(viewProgram_->uniform("u_exposure"), state_.exposure);
-  gl::setUniform(viewProgram_->uniform("u_toneMap"), int(state_.tonemap));
-  triangle_->draw();
+  gl::setUniform(gl_.viewProgram->uniform("u_image"), kViewTextureUnit);
+  gl::setUniform(gl_.viewProgram->uniform("u_viewOrigin"), glm::vec2(r.x, y));
+  gl::setUniform(gl_.viewProgram->uniform("u_viewSize"), glm::vec2(r.w, r.h));
+  gl::setUniform(gl_.viewProgram->uniform("u_linear"), linear ? 1 : 0);
+  gl::setUniform(gl_.viewProgram->uniform("u_exposure"), state_.exposure);
+  gl::setUniform(gl_.viewProgram->uniform("u_toneMap"), int(state_.tonemap));
+  gl_.triangle->draw();
   glActiveTexture(GL_TEXTURE0);
 }
 
 void ViewApp::drawViews() {
   int fbw = 0, fbh = 0;
-  window_->framebufferSize(fbw, fbh);
+  gl_.window->framebufferSize(fbw, fbh);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   glViewport(0, 0, fbw, fbh);
   glClearColor(0.08f, 0.08f, 0.09f, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT);
   const Layout l = layout();
-  drawView(l.technique, renderer_->targetTexture(), true);
-  if (state_.showReference && referenceTexture_) drawView(l.reference, referenceTexture_->id(), true);
-  if (state_.showError && errorTexture_) drawView(l.error, errorTexture_->id(), false);
+  drawView(l.technique, gl_.renderer->targetTexture(), true);
+  if (state_.showReference && gl_.referenceTexture) drawView(l.reference, gl_.referenceTexture->id(), true);
+  if (state_.showError && gl_.errorTexture) drawView(l.error, gl_.errorTexture->id(), false);
 }
 
 void ViewApp::screenshot(const std::string& path, const std::string& region) {
   int fbw = 0, fbh = 0;
-  window_->framebufferSize(fbw, fbh);
+  gl_.window->framebufferSize(fbw, fbh);
   Rect r{0, 0, fbw, fbh};
   if (region == "technique") {
     const Layout l = layout();
@@ -388,14 +388,14 @@ void ViewApp::screenshot(const std::string& path, const std::string& region) {
 void ViewApp::frame() {
   // Idle (nothing changed last frame, no reference rendering): sleep until an event or 0.2 s,
   // which still polls the watched files 5 times a second.
-  const bool idle = !state_.continuous && !busy_ && !progressive_.running();
+  const bool idle = !state_.continuous && !ui_.busy && !reference_.render.running();
 #ifdef __EMSCRIPTEN__
   (void)idle;  // the browser's timer paces the frames (app/web/web_main.cpp)
 #else
   if (idle) glfwWaitEventsTimeout(0.2);
   else glfwPollEvents();
 #endif
-  busy_ = false;
+  ui_.busy = false;
   const auto t0 = Clock::now();
   reloadConfig();
   reloadShaders();
@@ -405,8 +405,8 @@ void ViewApp::frame() {
   if (ImGui::GetIO().DeltaTime <= 0) ImGui::GetIO().DeltaTime = 1.0f / 60.0f;
   ImGui::NewFrame();
   handleInput();
-  if (frameCount_ < options_.keys.size()) keyAction(options_.keys[frameCount_]);  // one scripted key a frame
-  ++frameCount_;
+  if (timing_.frameCount < options_.keys.size()) keyAction(options_.keys[timing_.frameCount]);  // one scripted key a frame
+  ++timing_.frameCount;
   drawPanel();
   drawHelp();
   renderTechnique();
@@ -415,26 +415,26 @@ void ViewApp::frame() {
   drawLabels();
   ImGui::Render();
   int fbw = 0, fbh = 0;
-  window_->framebufferSize(fbw, fbh);
+  gl_.window->framebufferSize(fbw, fbh);
   glViewport(0, 0, fbw, fbh);
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-  if (screenshotRequested_) {
-    screenshotRequested_ = false;
+  if (ui_.screenshotRequested) {
+    ui_.screenshotRequested = false;
     try {
-      screenshot("shadelab-view-" + std::to_string(++screenshotCount_) + ".png", "window");
+      screenshot("shadelab-view-" + std::to_string(++ui_.screenshotCount) + ".png", "window");
     } catch (const Error& e) {
       status_.envError = e.what();
     }
   }
-  frameStart_ = t0;
+  timing_.frameStart = t0;
 }
 
 void ViewApp::step() {
   frame();
-  window_->swapBuffers();
-  pushTime(frameTimes_, msSince(frameStart_));
-  status_.renderMs = median(renderTimes_);
-  status_.frameMs = median(frameTimes_);
+  gl_.window->swapBuffers();
+  pushTime(timing_.frameTimes, msSince(timing_.frameStart));
+  status_.renderMs = median(timing_.renderTimes);
+  status_.frameMs = median(timing_.frameTimes);
 }
 
 int ViewApp::run() {
@@ -443,7 +443,7 @@ int ViewApp::run() {
   int frames = 0;
   std::signal(SIGINT, onStopSignal);
   std::signal(SIGTERM, onStopSignal);
-  while (!window_->shouldClose()) {
+  while (!gl_.window->shouldClose()) {
     frame();
     if (++frames == 1) std::printf("view: running (first frame after %.0f ms)\n", msSince(start)), std::fflush(stdout);
     const bool done = stopRequested() || (scripted && ((options_.frames > 0 && frames >= options_.frames) ||
@@ -455,15 +455,15 @@ int ViewApp::run() {
       ++frames;
       if (!options_.screenshot.empty()) screenshot(options_.screenshot, options_.region);
     }
-    window_->swapBuffers();
-    pushTime(frameTimes_, msSince(frameStart_));
-    status_.renderMs = median(renderTimes_);
-    status_.frameMs = median(frameTimes_);
+    gl_.window->swapBuffers();
+    pushTime(timing_.frameTimes, msSince(timing_.frameStart));
+    status_.renderMs = median(timing_.renderTimes);
+    status_.frameMs = median(timing_.frameTimes);
     if (done) break;
   }
   std::printf("view: %d frames of %s at %dx%d; technique render median %.2f ms (glFinish), frame median %.2f ms; %s\n",
-              frames, state_.current().name.c_str(), state_.width, state_.height, median(renderTimes_),
-              median(frameTimes_), status_.device.c_str());
+              frames, state_.current().name.c_str(), state_.width, state_.height, median(timing_.renderTimes),
+              median(timing_.frameTimes), status_.device.c_str());
   // A scripted run that ends with an error on screen says so in its exit code.
   return scripted && !(status_.configError.empty() && status_.shaderError.empty()) ? 1 : 0;
 }

@@ -48,10 +48,10 @@ class ViewApp {
   void step();
   // What the browser build's test mode reads back: the technique's float image, and whether it
   // shows the current state.
-  const Image& techniqueImage() const { return techniqueImage_; }
-  bool techniqueImageCurrent() const { return techniqueImageVersion_ == state_.version; }
+  const Image& techniqueImage() const { return shown_.image; }
+  bool techniqueImageCurrent() const { return shown_.imageVersion == state_.version; }
   const LabState& state() const { return state_; }
-  gl::ShaderLoader& shaderLoader() { return renderer_->loader(); }
+  gl::ShaderLoader& shaderLoader() { return gl_.renderer->loader(); }
   void selectTechnique(size_t index);
   void onKey(int key, int action);  // GLFW's key callback
 
@@ -88,39 +88,66 @@ class ViewApp {
   void screenshot(const std::string& path, const std::string& region);
   void watchShaders();
 
+  // The inputs. state_.version changes whenever the picture would (it invalidates every
+  // version below that copies it); state_.preVersion when the precompute's inputs change.
   ViewOptions options_;
   LabState state_;
-  Status status_;
-  std::unique_ptr<gl::WindowContext> window_;
-  std::unique_ptr<GlRenderer> renderer_;
-  std::unique_ptr<gl::Program> viewProgram_;
-  std::unique_ptr<gl::FullscreenTriangle> triangle_;
-  std::unique_ptr<gl::ImageTexture> referenceTexture_, errorTexture_;
-  Image techniqueImage_;
-  uint64_t techniqueImageVersion_ = 0, preparedVersion_ = 0, precomputedVersion_ = 0;
-  Precomputed pre_;
-  ProgressiveRender progressive_;  // the reference (or A|B's B), coarse to fine
-  Progress refProgress_;
-  uint64_t referenceStarted_ = 0;  // the state version the running reference is for
-  Image referenceImage_;
-  uint64_t referenceVersion_ = 0;
-  FileWatch configWatch_, shaderWatch_;
-  std::vector<double> renderTimes_, frameTimes_;
-  size_t lastGood_ = 0;  // the last technique that rendered
-  std::chrono::steady_clock::time_point frameStart_;
-  int panelWidth_ = 420;
-  std::string envPath_;  // the environment chooser's file field
-  int screenshotCount_ = 0;
-  size_t frameCount_ = 0;
-  std::vector<std::pair<int, bool>> pendingKeys_;  // GLFW key, is a repeat
-  uint64_t drawnVersion_ = 0;  // what the technique's target holds
-  int rebuilds_ = 0;           // shader reloads so far
-  std::pair<size_t, int> timedProgram_{size_t(-1), -1};  // technique and rebuild of the last draw
-  bool busy_ = true;                                // the last frame changed something
-  bool screenshotRequested_ = false;
-  int selectedLight_ = 0;       // the light the panel, the arc keys and right drag move
-  bool lightsEdited_ = false;   // edits not yet saved into the config
-  std::string lightEditError_;  // why the last light edit was refused (checkLight)
+  Status status_;  // what the panel shows; status_.diffVersion: the reference the figures are for
+
+  // The window and the GL objects, made once (the technique's program: gl_.renderer).
+  struct Gl {
+    std::unique_ptr<gl::WindowContext> window;
+    std::unique_ptr<GlRenderer> renderer;
+    std::unique_ptr<gl::Program> viewProgram;
+    std::unique_ptr<gl::FullscreenTriangle> triangle;
+    std::unique_ptr<gl::ImageTexture> referenceTexture, errorTexture;  // of reference_.image, of the diff
+  } gl_;
+
+  // The technique's picture and what it is made of, each with the state version it holds: a
+  // version behind state_'s means that step runs again (renderTechnique()).
+  struct Shown {
+    Precomputed pre;
+    uint64_t precomputedVersion = 0;  // state_.preVersion of `pre`: the precompute runs again
+    uint64_t preparedVersion = 0;     // state_.version uploaded (uniforms, textures): prepare again
+    uint64_t drawnVersion = 0;        // state_.version the target holds: draw again
+    Image image;                      // the target read back, for the diff and the browser's test
+    uint64_t imageVersion = 0;        // state_.version of `image`: read again, then the diff
+    size_t lastGood = 0;              // the last technique that rendered
+    int rebuilds = 0;                 // shader reloads so far (a reload zeroes the versions above)
+    std::pair<size_t, int> timedProgram{size_t(-1), -1};  // technique and rebuild of the last draw
+  } shown_;
+
+  // The reference (or A|B's B), rendered coarse to fine in the background.
+  struct Reference {
+    ProgressiveRender render;
+    Progress progress;
+    uint64_t startedVersion = 0;  // state_.version the running render is for: start another
+    Image image;                  // the last pass that finished
+    uint64_t version = 0;         // state_.version of `image`: the diff needs shown_.imageVersion equal
+  } reference_;
+
+  struct Watch {
+    FileWatch config, shaders;  // the config file; the technique's shader files
+  } watch_;
+
+  struct Timing {
+    std::vector<double> renderTimes, frameTimes;  // recent frames, for the medians in status_
+    std::chrono::steady_clock::time_point frameStart;
+    size_t frameCount = 0;
+  } timing_;
+
+  // The panel's and the keyboard's own state.
+  struct Ui {
+    int panelWidth = 420;
+    std::string envPath;  // the environment chooser's file field
+    int screenshotCount = 0;
+    bool screenshotRequested = false;
+    std::vector<std::pair<int, bool>> pendingKeys;  // GLFW key, is a repeat
+    bool busy = true;                               // the last frame changed something
+    int selectedLight = 0;       // the light the panel, the arc keys and right drag move
+    bool lightsEdited = false;   // edits not yet saved into the config
+    std::string lightEditError;  // why the last light edit was refused (checkLight)
+  } ui_;
 };
 
 }  // namespace shadelab::classroom
