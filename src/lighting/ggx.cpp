@@ -4,8 +4,10 @@
 
 #include "brdf/ggx.h"
 #include "core/conventions.h"
+#include "lighting/brdf_under_lights.h"
 #include "lighting/ggx_lights_reference.h"
 #include "technique/technique.h"
+#include "technique/rows.h"
 
 namespace shadelab::twin::ggx {
 
@@ -33,13 +35,7 @@ CpuShader cpuTwin(const ShadeInputs& in) {
   const float alpha = shadelab::ggx::alphaFromRoughness(m.roughness);
   const std::vector<Light> lights(in.lights.begin(), in.lights.end());
   return [=](const Surface& s) {
-    glm::vec3 sum = m.ambient;
-    for (const Light& L : lights) {
-      glm::vec3 l;
-      const glm::vec3 e = lightCentreIrradiance(L, s.position, s.normal, l);
-      sum += ggxBrdf(s.normal, s.view, l, m.albedo, m.f0, alpha) * e * std::max(glm::dot(s.normal, l), 0.0f);
-    }
-    return sum;
+    return sumOverLights(lights, s, m.ambient, [&](glm::vec3 l) { return ggxBrdf(s.normal, s.view, l, m.albedo, m.f0, alpha); });
   };
 }
 
@@ -47,6 +43,29 @@ CpuShader cpuTwin(const ShadeInputs& in) {
 CpuShader reference(const ShadeInputs& in) {
   const Material m = material(in.params);
   return lambertGgxReference(in, m.albedo, m.f0, m.roughness, m.ambient);
+}
+
+// Its registry row (technique/registry.cpp lists it).
+Technique row() {
+  return {
+      .name = "ggx",
+      .family = "lighting",
+      .question = kBrdfLightsQuestion,
+      .summary = "Lambert + GGX specular (height-correlated Smith, Schlick) under the scene's lights (each at its centre), plus ambient",
+      .formula = kFormula,
+      .quantity = Quantity::Radiance,
+      .params = {P::color("albedo", {0.5f, 0.5f, 0.5f}, 0, 1, "", "diffuse reflectance rho"),
+                 P::color("specular", {0.04f, 0.04f, 0.04f}, 0, 1, "", "F0, the specular reflectance at normal incidence (Schlick)"),
+                 // Swept for the chart "BRDFs under area lights": the point-light error grows as the lobe sharpens.
+                 P::real("roughness", 0.3f, 0.05, 1, "", "r, perceptual roughness (alpha = r^2; sharper when smaller)")
+                     .sweepingMaterial({0.05f, 0.1f, 0.5f, 1.0f}),
+                 P::color("ambient_reflectance", {0.5f, 0.5f, 0.5f}, 0, 1, "", "c_amb, the material's ambient colour"),
+                 P::color("ambient_radiance", {0.03f, 0.03f, 0.03f}, 0, 1e6, "W/(m^2 sr)", "L_A, the constant ambient radiance")},
+      .glsl = "lighting/ggx.glsl",
+      .cpu = cpuTwin,
+      .tolerance = kAnalyticTolerance,
+      .reference = reference,
+      .environment = EnvironmentUse::never()};
 }
 
 }  // namespace shadelab::twin::ggx

@@ -14,6 +14,7 @@
 #include <cmath>
 
 #include "lighting/brdf_under_lights.h"
+#include "technique/rows.h"
 #include "technique/technique.h"
 
 namespace shadelab::twin::polygon_light_exact {
@@ -110,5 +111,37 @@ CpuShader cpuTwin(const ShadeInputs& in) {
 
 // Exact by another route: the irradiance integrated over each polygon's area above the horizon.
 CpuShader reference(const ShadeInputs& in) { return lightIrradianceReference(in); }
+
+namespace {
+// Lambert's edge sum where the horizon leaves a sliver of a light: its O(1) terms cancel to a small
+// E, so float rounding is a larger share of it there. p99 relative over the object measured 2.3e-4
+// GL against twin (GL and twin each 2e-4 against the double form) on the sphere under the branch
+// cases' area rig at 96x54, 9e-6 under the hard rig, RMS at most 5e-6; acos in place of atan2
+// reads 5.9e-4 (tests/test_polygon_light_exact.cpp).
+constexpr Tolerance kPolygonSliverTolerance{5e-4f, 1e-3f,
+    "Lambert's edge sum cancels where the horizon leaves a sliver of a light (p99 measured 2.3e-4, GL and twin alike against double)",
+    4e-4f};
+}  // namespace
+
+// Its registry row (technique/registry.cpp lists it).
+Technique row() {
+  return {
+      .name = "polygon-light-exact",
+      .family = "lighting",
+      .question = kSphereLightsQuestion,
+      .summary = "Rect and polygon lights, exact: Lambert's edge formula over the polygon clipped to the horizon (Arvo 1995)",
+      .formula = kFormula,
+      .quantity = Quantity::Irradiance,
+      .params = {P::choice("clip", {"exact", "none"}, 0,
+                           "the polygon clipped to the horizon (exact), or whole: its part below the horizon subtracts "
+                           "(too dark where a light straddles the horizon, clamped at 0)")
+                     .sweeping({1})},
+      .glsl = "lighting/polygon_light_exact.glsl",
+      .cpu = cpuTwin,
+      .tolerance = kPolygonSliverTolerance,
+      .reference = reference,
+      .environment = EnvironmentUse::never(),
+      .lights = LightUse::only({LightKind::Rect, LightKind::Polygon})};
+}
 
 }  // namespace shadelab::twin::polygon_light_exact

@@ -1,6 +1,7 @@
 // Mirror reflection from a dual paraboloid map. GLSL twin: glsl/reflection/paraboloid_mirror.glsl.
 #include "mapping/sphere2d.h"
 #include "reflection/mirror_common.h"
+#include "technique/rows.h"
 
 namespace shadelab::twin::paraboloid_mirror {
 
@@ -14,13 +15,31 @@ Precomputed precompute(const Environment& env, const ParamValues& p) {
 
 // Heidrich & Seidel 1998, "View-independent Environment Maps"; LOD from the reflected footprint (mirror_common.h).
 glm::vec3 paraboloidMirror(const Texture2D& map, const glm::mat3& toMap, glm::vec3 r, glm::vec3 dx, glm::vec3 dy, int n) {
-  static constexpr AtlasMap kMap{mapping::paraboloidDirToUv, mapping::paraboloidTexelSolidAngleAt};
-  return atlasMirror(map, kMap, toMap, r, dx, dy, n);
+  const glm::vec3 d = toMap * r;
+  return mapMirror(map, mapping::paraboloidDirToUv(d), mapping::paraboloidTexelSolidAngleAt(d, float(n)), dx, dy);
 }
 
-CpuShader cpuTwin(const ShadeInputs& in) { return atlasMirrorTwin(in, paraboloidMirror); }
+CpuShader cpuTwin(const ShadeInputs& in) { return mapMirrorTwin(in, paraboloidMirror); }
 
 // The pixel's true mean: its footprint supersampled in the source at level 0 (mirror_common.h).
 CpuShader reference(const ShadeInputs& in) { return mirrorReference(in); }
+
+// Its registry row (technique/registry.cpp lists it).
+Technique row() {
+  return {
+      .name = "paraboloid-mirror",
+      .family = "reflection",
+      .question = kMirrorQuestion,
+      .summary = "Mirror reflection from a dual paraboloid map",
+      .formula = kFormula,
+      .quantity = Quantity::Radiance,
+      .params = mirrorParams(256),
+      .precompute = precompute,
+      .glsl = "reflection/paraboloid_mirror.glsl",
+      .cpu = cpuTwin,
+      .tolerance = kTexturedTolerance,
+      .reference = reference,
+      .branchTolerances = {kAnisotropicMirrorTolerance}};
+}
 
 }  // namespace shadelab::twin::paraboloid_mirror
