@@ -253,7 +253,7 @@ TEST_CASE("polygon-light-exact: GL - the twin and the double form agree per pixe
   }
 }
 
-TEST_CASE("polygon-light-exact: against its reference (the integration over the clipped polygon), whose own error is far smaller") {
+TEST_CASE("polygon-light-exact: against its reference (the integration over the clipped polygon) whose own error is far smaller") {
   // The reference at quality 1 against quality 4 bounds its own error; the unclipped formula
   // (clip = none) against the same reference is what the clip buys.
   for (ObjectKind k : {ObjectKind::Sphere, ObjectKind::Plane}) {
