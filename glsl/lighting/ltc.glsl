@@ -3,6 +3,7 @@
 // C++ twin: src/lighting/ltc.cpp (the frame, the table layout and the horizon choices explained there).
 //   L_o = c_amb L_A + sum_k L_k [rho FF(P_k) + (F0 (A - A_F) + A_F) FF(M^-1 P_k)],
 //   FF(P) = -1/(2 pi) sum_edges acos(p_i.p_j) (p_i x p_j / |p_i x p_j|).z over P clipped to z > 0
+#include "brdf/ltc.glsl"
 #include "scene/lights.glsl"
 
 uniform vec3 u_albedo;
@@ -14,8 +15,6 @@ uniform int u_precision;   // half or float table (precompute)
 uniform int u_disc_sides;
 uniform vec3 u_ambient_reflectance;
 uniform vec3 u_ambient_radiance;
-uniform sampler2D u_ltcMatrix;     // (a, b, c) of M^-1
-uniform sampler2D u_ltcAmplitude;  // (d, A, A_F)
 uniform sampler2D u_ltcSphere;     // the sphere's clipped over unclipped form factor
 
 // theta n_hat for the edge (a, b): Lambert's edge term, its angle by atan2 (accurate near 0 and pi).
@@ -99,13 +98,9 @@ vec3 ltcShadeLight(Light L, Surface s) {
   vec3 t1 = s.view - n * dot(n, s.view);
   t1 = dot(t1, t1) > 1e-12 ? normalize(t1) : normalize(cross(abs(n.y) < 0.999 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0), n));
   vec3 t2 = cross(n, t1);
-  float size = float(textureSize(u_ltcMatrix, 0).x);
-  vec2 uv = vec2(u_roughness, sqrt(1.0 - nv)) * ((size - 1.0) / size) + 0.5 / size;
-  vec3 abc = textureLod(u_ltcMatrix, uv, 0.0).rgb;
-  vec3 dnf = textureLod(u_ltcAmplitude, uv, 0.0).rgb;
+  vec3 dnf;
+  mat3 inv = ltcLookup(u_roughness, nv, dnf);
   mat3 frame = transpose(mat3(t1, t2, n));  // world -> (t1, t2, n)
-  // M^-1 = [[a, 0, b], [0, 1, 0], [c, 0, d]] (columns below).
-  mat3 inv = mat3(vec3(abc.x, 0.0, abc.z), vec3(0.0, 1.0, 0.0), vec3(abc.y, 0.0, dnf.x));
   float diffuse = ltcFormFactor(L, count, !front, s.position, frame, u_horizon);
   float specular = ltcFormFactor(L, count, !front, s.position, inv * frame, u_horizon);
   return u_albedo * diffuse + (u_f0 * (dnf.y - dnf.z) + dnf.z) * specular;

@@ -11,6 +11,7 @@
 #include "core/conventions.h"
 #include "core/error.h"
 #include "core/image_codec.h"
+#include "core/paths.h"
 
 namespace shadelab::ltc {
 namespace {
@@ -292,5 +293,28 @@ std::vector<float> readTableFile(const std::string& path, int size) {
   for (size_t k = 0; k < rgb.size(); ++k)
     if (!std::isfinite(rgb[k])) throw Error(path + ": texel " + std::to_string(k / 3) + " is not finite");
   return rgb;
+}
+
+TableTextures loadTableTextures(int size, bool half) {
+  const std::vector<float> rgb = readTableFile(shadelab::dataDir() + "/media/ltc/" + tableFileName(size, half), size);
+  Image matrix(size, size), amplitude(size, size);
+  for (int j = 0; j < size; ++j)
+    for (int i = 0; i < size; ++i) {
+      const float* left = &rgb[(size_t(j) * 2 * size + i) * 3];
+      const float* right = &rgb[(size_t(j) * 2 * size + size + i) * 3];
+      matrix.at(i, j) = glm::vec3(left[0], left[1], left[2]);
+      amplitude.at(i, j) = glm::vec3(right[0], right[1], right[2]);
+    }
+  return {Texture2D::fromImage(std::move(matrix), Wrap::ClampToEdge, Wrap::ClampToEdge, false),
+          Texture2D::fromImage(std::move(amplitude), Wrap::ClampToEdge, Wrap::ClampToEdge, false)};
+}
+
+glm::mat3 ltcLookup(const Texture2D& matrix, const Texture2D& amplitude, float roughness, float nv, glm::vec3& dnf) {
+  const float size = float(matrix.width());
+  const glm::vec2 uv = glm::vec2(roughness, std::sqrt(1.0f - std::clamp(nv, 0.0f, 1.0f))) * ((size - 1.0f) / size) + 0.5f / size;
+  const glm::vec3 abc = matrix.bilinear(0, uv);
+  dnf = amplitude.bilinear(0, uv);
+  // M^-1 = [[a, 0, b], [0, 1, 0], [c, 0, d]] (glm's columns below).
+  return glm::mat3(glm::vec3(abc.x, 0.0f, abc.z), glm::vec3(0.0f, 1.0f, 0.0f), glm::vec3(abc.y, 0.0f, dnf.x));
 }
 }  // namespace shadelab::ltc

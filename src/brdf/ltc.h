@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "core/texture.h"
+
 namespace shadelab::ltc {
 
 // Texel (i, j) of an n x n table: roughness i / (n - 1) and y = j / (n - 1), the view's
@@ -79,4 +81,17 @@ namespace shadelab::ltc {
 // Reads a shipped table (packTable's layout, 2 size x size, half or float): throws Error naming
 // the file when it is missing, of another size, truncated, or holds a NaN or an infinity.
 std::vector<float> readTableFile(const std::string& path, int size);
+
+// The shipped sides, in the order of the techniques' table_size choice.
+inline constexpr int kTableSizes[] = {32, 64};
+// A shipped table (media/ltc/, readTableFile's checks) as the shaders sample it: u_ltcMatrix holds
+// M^-1's (a, b, c), u_ltcAmplitude (d, A, A_F); one texel per fitted texel, bilinear, clamped.
+struct TableTextures {
+  Texture2D matrix, amplitude;
+};
+TableTextures loadTableTextures(int size, bool half);
+// M^-1 (scaled to (y, y) = 1; glm's columns) at (roughness, n.v), and (d, A, A_F) in dnf: the
+// bilinear lookup at u = r (n - 1)/n + 0.5/n, v = sqrt(1 - n.v) likewise. GLSL twin:
+// glsl/brdf/ltc.glsl (same name).
+glm::mat3 ltcLookup(const Texture2D& matrix, const Texture2D& amplitude, float roughness, float nv, glm::vec3& dnf);
 }  // namespace shadelab::ltc

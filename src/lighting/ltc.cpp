@@ -20,7 +20,6 @@
 #include "lighting/ggx_lights_reference.h"
 #include "scene/lights/sphere.h"
 #include "technique/technique.h"
-#include "core/paths.h"
 
 namespace shadelab::twin::ltc {
 
@@ -125,12 +124,9 @@ glm::vec3 ltcShadeLight(const Light& L, const Surface& s, const Material& mt, co
   t1 = glm::dot(t1, t1) > 1e-12f ? glm::normalize(t1)
                                  : glm::normalize(glm::cross(std::fabs(n.y) < 0.999f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0), n));
   const glm::vec3 t2 = glm::cross(n, t1);
-  const float size = float(tb.matrix->width());
-  const glm::vec2 uv = glm::vec2(mt.roughness, std::sqrt(1.0f - nv)) * ((size - 1.0f) / size) + 0.5f / size;
-  const glm::vec3 abc = tb.matrix->bilinear(0, uv), dnf = tb.amplitude->bilinear(0, uv);
+  glm::vec3 dnf;
+  const glm::mat3 inv = shadelab::ltc::ltcLookup(*tb.matrix, *tb.amplitude, mt.roughness, nv, dnf);
   const glm::mat3 frame = glm::transpose(glm::mat3(t1, t2, n));  // world -> (t1, t2, n)
-  // M^-1 = [[a, 0, b], [0, 1, 0], [c, 0, d]] (glm's columns below).
-  const glm::mat3 inv(glm::vec3(abc.x, 0.0f, abc.z), glm::vec3(0.0f, 1.0f, 0.0f), glm::vec3(abc.y, 0.0f, dnf.x));
   const float diffuse = ltcFormFactor(L, count, !front, s.position, frame, mt.horizon, *tb.sphere);
   const float specular = ltcFormFactor(L, count, !front, s.position, inv * frame, mt.horizon, *tb.sphere);
   return mt.albedo * diffuse + (mt.f0 * (dnf.y - dnf.z) + dnf.z) * specular;
@@ -156,22 +152,11 @@ Image sphereTable(int n) {
 }  // namespace
 
 Precomputed precompute(const Environment&, const ParamValues& p) {
-  static const int kSizes[] = {32, 64};
-  const int size = kSizes[p.integer("table_size")];
-  const bool half = p.integer("precision") == 1;
-  const std::string file = shadelab::dataDir() + "/media/ltc/" + shadelab::ltc::tableFileName(size, half);
-  const std::vector<float> rgb = shadelab::ltc::readTableFile(file, size);
-  Image matrix(size, size), amplitude(size, size);
-  for (int j = 0; j < size; ++j)
-    for (int i = 0; i < size; ++i) {
-      const float* left = &rgb[(size_t(j) * 2 * size + i) * 3];
-      const float* right = &rgb[(size_t(j) * 2 * size + size + i) * 3];
-      matrix.at(i, j) = glm::vec3(left[0], left[1], left[2]);
-      amplitude.at(i, j) = glm::vec3(right[0], right[1], right[2]);
-    }
+  const int size = shadelab::ltc::kTableSizes[p.integer("table_size")];
+  shadelab::ltc::TableTextures tables = shadelab::ltc::loadTableTextures(size, p.integer("precision") == 1);
   Precomputed pre;
-  pre.textures["u_ltcMatrix"] = Texture2D::fromImage(std::move(matrix), Wrap::ClampToEdge, Wrap::ClampToEdge, false);
-  pre.textures["u_ltcAmplitude"] = Texture2D::fromImage(std::move(amplitude), Wrap::ClampToEdge, Wrap::ClampToEdge, false);
+  pre.textures["u_ltcMatrix"] = std::move(tables.matrix);
+  pre.textures["u_ltcAmplitude"] = std::move(tables.amplitude);
   pre.textures["u_ltcSphere"] = Texture2D::fromImage(sphereTable(size), Wrap::ClampToEdge, Wrap::ClampToEdge, false);
   return pre;
 }
