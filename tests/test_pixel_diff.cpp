@@ -113,6 +113,7 @@ constexpr Slip kSlips[] = {
     {"representative-point", "vec3 r = 2.0 * dot(n, v) * n - v;", "vec3 r = 2.0 * dot(n, v) * n + v;", "the reflected ray with v's sign flipped"},
     {"polygon-light-exact", "if (entered && exited) sum += exactEdge(c, exitAt, entryAt, entryAt - exitAt, n, R2);", "",
      "the clipped polygon not closed along the horizon"},
+    {"ltc-lobe", "abs(determinant(inv))", "1.0", "the transform's Jacobian |M^-1| left out"},
 };
 
 std::string realisticBug(const Technique& t, std::string text) {

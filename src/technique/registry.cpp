@@ -52,6 +52,7 @@ SHADELAB_TECHNIQUE(dfg_table)
 SHADELAB_TECHNIQUE(ltc)
 SHADELAB_TECHNIQUE(representative_point)
 SHADELAB_TECHNIQUE(polygon_light_exact)
+SHADELAB_TECHNIQUE(ltc_lobe)
 #undef SHADELAB_TECHNIQUE
 namespace twin::sh_basis {
 CpuShader valueTwin(const ShadeInputs&);
@@ -140,6 +141,12 @@ const BranchTolerance kSharpBlinnPhongTolerance{"exponent", "10000", {2e-3f, 1e-
 // a lookup 1% of a texel off (2.8e-4 over the object) fails.
 constexpr Tolerance kTableTolerance{2e-4f, 1e-3f,
     "bilinear lookup in a smooth table: measured 3e-7 over the object, 8e-5 over the frame (the background's environment lookup)"};
+// ltc-lobe: a bilinear lookup in the LTC table and GGX's lobe in float, through the colour map.
+// Measured over the object at 96x54, every branch, osmesa and egl alike: relative RMSE at most
+// 4.9e-6, p99 1.0e-5 (roughness 1); 20x and 10x under it, and a shader 1% off fails.
+constexpr Tolerance kLobeTolerance{1e-4f, 1e-3f,
+    "a table lookup and GGX's lobe in float through a colour map (measured 4.9e-6 RMS, p99 1.0e-5 over the object)",
+    1e-4f};
 const std::vector<ParamSpec> kHemisphereParams = {
     P::color("sky_radiance", {1.0f, 1.0f, 1.0f}, 0, 1e6, "W/(m^2 sr)", "L_sky, used when from_env is false"),
     P::color("ground_radiance", {0.3f, 0.3f, 0.3f}, 0, 1e6, "W/(m^2 sr)", "L_ground, used when from_env is false"),
@@ -769,6 +776,25 @@ const std::vector<Technique>& techniques() {
        .reference = t::polygon_light_exact::reference,
        .environment = EnvironmentUse::never(),
        .lights = LightUse::only({LightKind::Rect, LightKind::Polygon})},
+      {.name = "ltc-lobe",
+       .family = "inspect",
+       .summary = "The lobe LTC fits over the hemisphere of directions (the sphere's normals, n = +Z): GGX's, the lab's fitted LTC, the clamped cosine it transforms, or their difference",
+       .formula = t::ltc_lobe::kFormula,
+       .quantity = Quantity::Radiance,
+       .params = {P::real("roughness", 0.5f, 0.05, 1, "", "r, GGX's perceptual roughness (alpha = r^2)"),
+                  P::real("view_angle", 60.0f, 0, 89, "deg", "theta_v, the view's angle from n (the viewer towards +X)"),
+                  P::choice("show", {"ggx", "ltc", "cosine", "difference"}, 1,
+                            "GGX's f_s cos (F = 1) | the fitted A D(w) | the clamped cosine D_o before the transform | "
+                            "LTC - GGX, blue < 0 < red").shading(),
+                  P::real("range", 1.0f, 0.01, 100, "", "the colour map's top, in GGX lobe peaks (the cosine: in its own peak 1/pi)").shading(),
+                  P::real("error_scale", 0.1f, 1e-4, 1, "", "show = difference: the colour range, +- this many GGX lobe peaks").shading(),
+                  P::choice("table_size", {"32", "64"}, 1, "the fitted table's side (media/ltc/ggx-<n>)"),
+                  P::choice("precision", {"float", "half"}, 0, "the table as stored: 32-bit or half floats")},
+       .precompute = t::ltc_lobe::precompute,
+       .glsl = "inspect/ltc_lobe.glsl",
+       .cpu = t::ltc_lobe::cpuTwin,
+       .tolerance = kLobeTolerance,
+       .environment = EnvironmentUse::never()},
   };
   return table;
 }

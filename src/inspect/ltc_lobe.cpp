@@ -1,0 +1,98 @@
+// The lobe LTC fits, drawn over the hemisphere of directions: each pixel's normal, as a world
+// direction, is a direction w of the lobe's frame (n = +Z, towards the lessons' camera; the view v
+// leans towards +X, so the hemisphere is seen from above the surface with the viewer on the right).
+// Shown: GGX's f_s cos (F = 1), the fitted lobe A D(w) from the lab's table (brdf/ltc.h), the
+// clamped cosine D_o before the transform, or their difference. GLSL twin: glsl/inspect/ltc_lobe.glsl.
+#include <algorithm>
+#include <cmath>
+
+#include "brdf/ggx.h"
+#include "brdf/ltc.h"
+#include "core/colormap.h"
+#include "core/conventions.h"
+#include "technique/technique.h"
+
+namespace shadelab::twin::ltc_lobe {
+
+// Heitz et al. 2016, eq. 1 (brdf/ltc.h): D(w) = D_o(M^-1 w / |M^-1 w|) |M^-1| / |M^-1 w|^3.
+extern const char* const kFormula =
+    "colour = red(f / peak): f = f_GGX(v, w) (n.w) | A D_o(M^-1 w / |M^-1 w|) |M^-1| / |M^-1 w|^3 | D_o(w) = max(w.z, 0) / pi; "
+    "difference: diverging((LTC - GGX) / (scale peak))";
+
+namespace {
+constexpr float kPi = conv::kPi;
+
+// The GGX lobe's peak f_s cos over the plane of incidence (where an isotropic lobe's maximum lies),
+// in double: a grid of 720 steps, then golden-section search about its best step.
+double lobePeak(double roughness, double theta) {
+  const double alpha = ggx::alphaFromRoughness(roughness);
+  const glm::dvec3 n(0, 0, 1), v(std::sin(theta), 0, std::cos(theta));
+  auto f = [&](double phi) {
+    const glm::dvec3 w(std::sin(phi), 0, std::cos(phi));
+    return ggx::ggxSpecular(n, v, w, glm::dvec3(1.0), alpha).x * w.z;
+  };
+  constexpr int kSteps = 720;
+  const double h = conv::kPiD / kSteps;
+  int best = 0;
+  for (int k = 1; k <= kSteps; ++k)
+    if (f(-0.5 * conv::kPiD + k * h) > f(-0.5 * conv::kPiD + best * h)) best = k;
+  double lo = -0.5 * conv::kPiD + (best - 1) * h, hi = lo + 2.0 * h;
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  for (int it = 0; it < 60; ++it) {
+    const double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
+    if (f(a) < f(b)) lo = a;
+    else hi = b;
+  }
+  return f(0.5 * (lo + hi));
+}
+}  // namespace
+
+Precomputed precompute(const Environment&, const ParamValues& p) {
+  const int size = shadelab::ltc::kTableSizes[p.integer("table_size")];
+  shadelab::ltc::TableTextures tables = shadelab::ltc::loadTableTextures(size, p.integer("precision") == 1);
+  Precomputed pre;
+  pre.textures["u_ltcMatrix"] = std::move(tables.matrix);
+  pre.textures["u_ltcAmplitude"] = std::move(tables.amplitude);
+  pre.floats["u_lobePeak"] = float(lobePeak(p.real("roughness"), p.real("view_angle") * conv::kPiD / 180.0));
+  return pre;
+}
+
+// GGX's f_s cos at w (F = 1), the frame's n = +z, v in the x-z plane at n.v.
+float ltcLobeGgx(glm::vec3 w, glm::vec3 v, float alpha) {
+  return ggx::ggxSpecular(glm::vec3(0, 0, 1), v, w, glm::vec3(1.0f), alpha).x * std::max(w.z, 0.0f);
+}
+
+// The fitted lobe A D(w): the clamped cosine at M^-1 w, times the transform's Jacobian.
+float ltcLobeFitted(glm::vec3 w, const glm::mat3& inv, float amplitude) {
+  const glm::vec3 wo = inv * w;
+  const float len = glm::length(wo);
+  if (!(len > 0.0f)) return 0.0f;
+  return amplitude * std::max(wo.z / len, 0.0f) / kPi * std::fabs(glm::determinant(inv)) / (len * len * len);
+}
+
+glm::vec3 ltcLobe(const Texture2D& matrix, const Texture2D& amplitude, glm::vec3 w, float roughness, float viewAngle,
+                  int show, float range, float errorScale, float peak) {
+  const float theta = viewAngle * (kPi / 180.0f);
+  if (show == 2) return divergingColor(std::max(w.z, 0.0f) / range);
+  const glm::vec3 v(std::sin(theta), 0.0f, std::cos(theta));
+  const float ggxValue = ltcLobeGgx(w, v, ggx::alphaFromRoughness(roughness));
+  if (show == 0) return divergingColor(ggxValue / (range * peak));
+  glm::vec3 dnf;
+  const glm::mat3 inv = shadelab::ltc::ltcLookup(matrix, amplitude, roughness, v.z, dnf);
+  const float fitted = ltcLobeFitted(w, inv, dnf.y);
+  if (show == 1) return divergingColor(fitted / (range * peak));
+  return divergingColor((fitted - ggxValue) / (errorScale * peak));
+}
+
+CpuShader cpuTwin(const ShadeInputs& in) {
+  const Texture2D* matrix = &in.pre.texture("u_ltcMatrix");
+  const Texture2D* amplitude = &in.pre.texture("u_ltcAmplitude");
+  const float roughness = in.params.real("roughness"), viewAngle = in.params.real("view_angle");
+  const float range = in.params.real("range"), errorScale = in.params.real("error_scale"), peak = in.pre.real("u_lobePeak");
+  const int show = in.params.integer("show");
+  return [=](const Surface& s) {
+    return ltcLobe(*matrix, *amplitude, s.normal, roughness, viewAngle, show, range, errorScale, peak);
+  };
+}
+
+}  // namespace shadelab::twin::ltc_lobe
