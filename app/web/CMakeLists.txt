@@ -1,5 +1,5 @@
-# The page (docs/app.md, "The web page"): index.html + .js + .wasm, and index.data with glsl/, config/ and the
-# shipped maps packed as half floats (core/image_packed.cpp) by the native shadelab-web-tool.
+# The page (docs/app.md, "The web page"): index.html + .js + .wasm, and index.data with glsl/, config/, the
+# shipped maps packed as half floats (core/image_packed.cpp) by the native shadelab-web-tool, and the LTC tables.
 set(SHADELAB_WEB_TOOL ${CMAKE_SOURCE_DIR}/build/shadelab-web-tool CACHE FILEPATH
     "the native build's shadelab-web-tool, which packs the maps")
 set(SITE ${CMAKE_BINARY_DIR}/site)
@@ -17,7 +17,7 @@ foreach(m ${WEB_MAPS})
   list(APPEND PACKED ${DATA}/${rel}.slh)
 endforeach()
 file(GLOB_RECURSE WEB_TEXT CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/glsl/*.glsl ${CMAKE_SOURCE_DIR}/config/*.toml
-     ${CMAKE_SOURCE_DIR}/media/*/license.txt)
+     ${CMAKE_SOURCE_DIR}/media/*/license.txt ${CMAKE_SOURCE_DIR}/media/ltc/*.slf ${CMAKE_SOURCE_DIR}/media/ltc/*.slh)
 add_custom_command(OUTPUT ${DATA}/stamp
   COMMAND ${CMAKE_COMMAND} -DDATA=${DATA} -DSRC=${CMAKE_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/stage_maps.cmake
   COMMAND ${CMAKE_COMMAND} -E touch ${DATA}/stamp

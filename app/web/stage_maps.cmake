@@ -8,6 +8,9 @@ foreach(p ${packed})
   string(REGEX REPLACE "\\.slh$" "" name ${p})
   configure_file(${DATA}/${p} ${DATA}/stage/${name} COPYONLY)
 endforeach()
+# The fitted LTC tables (read at run time by the techniques that use them) are already in the
+# lab's packed format: copied as they are.
+file(COPY ${SRC}/media/ltc DESTINATION ${DATA}/stage/media FILES_MATCHING PATTERN "*.slf" PATTERN "*.slh")
 file(GLOB licences RELATIVE ${SRC} ${SRC}/media/*/license.txt)
 foreach(l ${licences})
   configure_file(${SRC}/${l} ${DATA}/stage/${l} COPYONLY)
