@@ -110,11 +110,11 @@ constexpr Slip kSlips[] = {
     {"ambient-dice", "t >= 0.0 ? 2 * i : 2 * i + 1", "t >= 0.0 ? 2 * i + 1 : 2 * i", "each axis' two sides swapped"},
     {"spherical-gaussians", "(1.0 - exp(-2.0 * lambda))", "1.0", "the lobe's approximate integral 2 pi mu / lambda"},
     {"ggx", "alphaFromRoughness(u_roughness)", "u_roughness", "roughness used as alpha"},
-    {"ltc", "mat3(vec3(abc.x, 0.0, abc.z), vec3(0.0, 1.0, 0.0), vec3(abc.y, 0.0, dnf.x))",
-     "mat3(vec3(abc.x, 0.0, abc.y), vec3(0.0, 1.0, 0.0), vec3(abc.z, 0.0, dnf.x))", "M^-1 transposed"},
+    {"ltc", "ltcLookup(u_roughness, nv, dnf)", "transpose(ltcLookup(u_roughness, nv, dnf))", "M^-1 transposed"},
     {"representative-point", "vec3 r = 2.0 * dot(n, v) * n - v;", "vec3 r = 2.0 * dot(n, v) * n + v;", "the reflected ray with v's sign flipped"},
     {"polygon-light-exact", "if (entered && exited) sum += exactEdge(c, exitAt, entryAt, entryAt - exitAt, n, R2);", "",
      "the clipped polygon not closed along the horizon"},
+    {"ltc-lobe", "abs(determinant(inv))", "1.0", "the transform's Jacobian |M^-1| left out"},
 };
 
 std::string realisticBug(const Technique& t, std::string text) {

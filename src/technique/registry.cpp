@@ -50,7 +50,8 @@ namespace shadelab {
   X(dfg_table) \
   X(ltc) \
   X(representative_point) \
-  X(polygon_light_exact)
+  X(polygon_light_exact) \
+  X(ltc_lobe)
 
 namespace twin {
 #define SHADELAB_TECHNIQUE_DECLARE(ns) \
