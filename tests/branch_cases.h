@@ -141,6 +141,10 @@ inline std::vector<BranchCase> branchCases(const Technique& t, bool litByLights 
     for (const ParamValue& v : branchValues(p)) {
       ParamValues values(t.params);
       values.set(p.name, v);
+      // A sweep value's companions (ParamSpec::sweepWith), as the bench sets them.
+      for (const ParamValue& swept : p.sweep)
+        if (formatValue(p, swept) == formatValue(p, v))
+          for (const auto& [name, w] : p.sweepWith) values.set(name, w);
       std::string text = formatValue(p, v);
       if (text.size() >= 2 && text.front() == '"') text = text.substr(1, text.size() - 2);
       cases.push_back({values, ObjectKind::Sphere, p.name + "=" + text});

@@ -197,6 +197,7 @@ TEST_CASE("registry: every sweep value that shadelab bench tries is accepted by 
         CHECK(p.check(v).empty());
         ParamValues pv(t.params);
         pv.set(p.name, v);
+        for (const auto& [name, w] : p.sweepWith) pv.set(name, w);  // as the bench sets them
         CHECK_NOTHROW({
           const Precomputed pre = t.prepare(env, pv);
           Surface s{};

@@ -129,7 +129,8 @@ Technique row() {
                      .sweepingMaterial({0.1f, 0.7f}).shading(),
                  P::color("f0", {0.95f, 0.93f, 0.88f}, 0, 1, "", "Schlick's F0 per channel (silver)").shading(),
                  P::flag("multiscatter", true, "energy compensation for multiple scattering (Fdez-Aguera 2019), lit by the SH9 irradiance").shading(),
-                 P::choice("prefilter", {"importance", "exact"}, 0, "GGX importance sampling with filtered importance sampling (Krivanek & Colbert 2008, as cmgen), or the exact convolution over every texel of the base cube").sweeping({1}),
+                 P::choice("prefilter", {"importance", "exact"}, 0, "GGX importance sampling with filtered importance sampling (Krivanek & Colbert 2008, as cmgen), or the exact convolution over every texel of the base cube")
+                     .sweepingWith({1}, "size", 32),  // every texel against every texel: 1/256 of the cost at 128
                  P::integer("samples", 64, 1, 4096, "", "importance sampling: samples per texel").sweeping({16, 256}),
                  P::choice("mip_mapping", {"linear", "quadratic"}, 1, "roughness to mip level: linear L r (glTF-IBL-Sampler) or quadratic L r (2 - r) (filament)").sweeping({0}).shading(),
                  P::integer("size", 128, 8, 1024, "texels", "face side of level 0 (the mirror)").sweeping({64, 256}),
