@@ -94,9 +94,9 @@ struct Cell {
 // The plane (a 4 m square at y = 0) seen from `viewDeg` above it; the light behind the plane's
 // centre from the camera, `elevation` above the plane (above: 45 deg; grazing: 12 deg, wholly
 // above; straddling: its centre level with the plane, half below its horizon). The sphere (radius
-// 1) from its default camera; the light in front and above; behind it to one side, so that the
-// lit crescent at the limb sees it near the horizon (grazing); or close beside it, straddling the
-// horizon of the points near the terminator.
+// 1) from its default camera; the light in front and above; to one side and a little behind, so
+// that the lit crescent sees it from 40 deg at the limb down to the horizon (grazing); or close
+// beside it, straddling the horizon of the points near the terminator.
 RenderJob sceneFor(const std::string& object, LightKind kind, const std::string& elevation, double viewDeg, int w, int h) {
   RenderJob job;
   job.width = w, job.height = h;
@@ -117,7 +117,7 @@ RenderJob sceneFor(const std::string& object, LightKind kind, const std::string&
     job.object.radius = 1.0f;
     job.camera = Camera{{0.0f, 0.6f, 3.2f}, {0.0f, 0.0f, 0.0f}, 45};
     const glm::vec3 c = elevation == "above"     ? 2.2f * glm::normalize(glm::vec3(0.5f, 1.0f, 0.6f))
-                        : elevation == "grazing" ? 2.4f * glm::normalize(glm::vec3(0.6f, 0.25f, -1.0f))
+                        : elevation == "grazing" ? 2.4f * glm::normalize(glm::vec3(1.0f, 0.25f, -0.3f))
                                                  : 1.45f * glm::normalize(glm::vec3(1.0f, 0.4f, 0.3f));
     job.lights = {areaLight(kind, c, glm::vec3(0.0f))};
   }
