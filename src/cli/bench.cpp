@@ -285,7 +285,7 @@ int runBench(const BenchFlags& f) {
 // ------------------------------------------------------------------------------ advise
 struct AdviseFlags {
   std::string env, results, kind, config = shadelab::dataDir() + "/config/default.toml";
-  std::string metric = "rel_rmse", cache, minimise;
+  std::string metric = "rel_rmse", cache, minimise, elevation;
   double maxError = -1;
   bool json = false;
 };
@@ -483,6 +483,7 @@ int runAdviseAreaLights(const AdviseFlags& f) {
     for (const json& r : rows) {
       const std::string table = r.at("table");
       if (table == "area_lights") {
+        if (!f.elevation.empty() && r.at("elevation").get<std::string>() != f.elevation) continue;
         Pick& p = picks[r.at("light").get<std::string>() + "|" + r.at("case").get<std::string>()];
         p.light = r.at("light"), p.name = r.at("case");
         p.worst = std::max(p.worst, r.at(f.metric).get<double>());
@@ -500,7 +501,7 @@ int runAdviseAreaLights(const AdviseFlags& f) {
     if (p.overPoint < 0) throw Error("no GL frame time for " + p.light + " " + p.name + ": measure with a --backend");
     byLight[p.light].push_back(p);
   }
-  json doc = {{"kind", "area-lights"}, {"max_error", f.maxError}, {"metric", f.metric},
+  json doc = {{"kind", "area-lights"}, {"max_error", f.maxError}, {"metric", f.metric}, {"elevation", f.elevation.empty() ? "any" : f.elevation},
               {"error", "the worst " + f.metric + " over every cell of `bench area-lights` (object pixels, against the exact "
                         "integral over the light), plus the reference's own there"},
               {"cost", "GL frame over a point light's, same run"}, {"lights", json::object()}};
@@ -520,7 +521,8 @@ int runAdviseAreaLights(const AdviseFlags& f) {
                   light.c_str(), f.metric.c_str(), f.maxError, best.name.c_str(), best.worst, best.overPoint);
       continue;
     }
-    std::printf("%s light, within %s %g over every cell:\n", light.c_str(), f.metric.c_str(), f.maxError);
+    std::printf("%s light, within %s %g over every cell%s:\n", light.c_str(), f.metric.c_str(), f.maxError,
+                f.elevation.empty() ? "" : (" with the light " + f.elevation).c_str());
     for (size_t i = 0; i < within.size() && i < 2; ++i)
       std::printf("  %-10s %-34s worst %.3g (reference's own %.2g)  %.2fx a point light's frame\n", i == 0 ? "choice" : "runner-up",
                   within[i]["case"].get<std::string>().c_str(), within[i]["worst"].get<double>(),
@@ -542,8 +544,11 @@ int runAdvise(const AdviseFlags& f) {
   kindMatches(f.kind, "");  // a known kind
   if (f.kind == "area-lights") {
     if (!f.minimise.empty()) throw Error("--minimise: not with --kind area-lights (it chooses by frame time)");
+    if (!f.elevation.empty() && f.elevation != "above" && f.elevation != "grazing" && f.elevation != "straddling")
+      throw Error("--elevation " + limits::echo(f.elevation) + ": expected above, grazing or straddling");
     return runAdviseAreaLights(f);
   }
+  if (!f.elevation.empty()) throw Error("--elevation: only with --kind area-lights");
   if (f.env.empty()) throw Error("--env is required (except with --kind area-lights)");
   if (!f.minimise.empty()) return runAdviseMinimise(f);
   std::vector<report::Measurement> rows;
@@ -755,6 +760,7 @@ void addBenchCommands(CLI::App& app, Subcommands& out) {
   advise->add_option("--kind", a->kind, "irradiance | reflection | glossy | lights | area-lights (the approximations of `bench area-lights`)");
   advise->add_option("--minimise", a->minimise, "bytes | time: the smallest (fastest) setting within the budget, its runner-up "
                                                 "(another technique) and the Pareto front; --env may then be a folder of maps");
+  advise->add_option("--elevation", a->elevation, "--kind area-lights: only the cells with the light above | grazing | straddling the horizon");
   advise->add_option("--results", a->results, "a bench.json (area-lights: a `bench area-lights --json` file) to choose from (default: measure now)");
   advise->add_option("--config,-c", a->config, "config for the scene when measuring")->capture_default_str();
   advise->add_flag("--json", a->json, "print JSON");
