@@ -290,10 +290,6 @@ int runAreaLightsBench(const AreaLightsBenchOptions& o, nlohmann::ordered_json* 
 
   // The answer: per light, object and elevation, each approximation's median and worst error
   // over the views and roughness values, with its frame cost.
-  auto median = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v.empty() ? 0.0 : v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-  };
   std::printf("\nspecular from area lights: which approximation (median and worst over view x roughness)\n");
   std::printf("%-6s %-6s %-10s %-34s %9s %9s %9s %9s %9s\n", "light", "object", "elevation", "approximation", "rel med",
               "rel max", "disp med", "disp max", "x point");
