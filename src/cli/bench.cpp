@@ -420,7 +420,13 @@ std::vector<report::Measurement> adviseSweep(const AdviseFlags& f, const std::ve
     if (kindMatches(f.kind, t.family)) o.techniques.push_back(t.name);
   Progress progress;
   o.progressLine = &progress.line;
-  return report::runSweep(c, o, std::ref(progress), nullptr);
+  std::vector<std::pair<std::string, std::string>> unmeasured;
+  o.unmeasured = &unmeasured;
+  std::vector<report::Measurement> rows = report::runSweep(c, o, std::ref(progress), nullptr);
+  // Not a candidate: its frame would be black against a black reference.
+  if (!f.json)
+    for (const auto& [name, why] : unmeasured) std::printf("not measured: %s (%s)\n", name.c_str(), why.c_str());
+  return rows;
 }
 
 int runAdviseMinimise(const AdviseFlags& f) {
