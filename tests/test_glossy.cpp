@@ -267,7 +267,7 @@ TEST_CASE("glossy: the accurate chain's lookup against brute force on city - the
   s.size = 32, s.topExponent = 64;
   s.wideFrom = 4;
   const auto cube = [&](int n) { return CubeTexture::fromFaceList(mapping::resample(map, mapping::findMap("cube"), 6 * n, n), false); };
-  const glossy::LobeChain chain = glossy::prefilterLobeChain(cube(glossy::lobeSourceSize(s)), cube(32), s);
+  const glossy::LobeChain chain = glossy::prefilterLobeChain(cube, cube(32), s);
   const glossy::ChainSpec seedSpec{32, 4, Lobe::Phong, 1.0, true};
   const CubeTexture seed = glossy::prefilterFast(CubeTexture::fromFaceList(mapping::resample(map, mapping::findMap("cube"), 6 * 32, 32), true), seedSpec);
   for (float e : {1.0f, 3.0f, 16.0f, 45.0f}) {

@@ -61,7 +61,7 @@ Precomputed precompute(const Environment& env, const ParamValues& p) {
   if (accurate(p)) {
     const glossy::LobeChainSpec s = lobeSpec(p);
     glossy::checkSpec(s);
-    glossy::LobeChain c = glossy::prefilterLobeChain(resampled(glossy::lobeSourceSize(s), false), resampled(s.size, false), s);
+    glossy::LobeChain c = glossy::prefilterLobeChain([&](int n) { return resampled(n, false); }, resampled(s.size, false), s);
     out.floats["u_lobeTopExponent"] = float(c.topExponent);
     out.floats["u_lobeCount"] = float(c.count);
     out.floats["u_lobeUnscale"] = c.unscale;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "core/error.h"
 #include "core/rgb9e5.h"
@@ -29,9 +30,12 @@ int lobeCount(const LobeChainSpec& s) {
 }
 
 namespace {
-// Blocks of the source per lobe sigma the lobes are filtered from: 4 for the wide lobes (2 read
-// studio at e = 64 2.1% off instead of 1.2%), 2 for the sharp ones, where 4 took 3x the time.
-constexpr double kSharpBlocksPerSigma = 2, kWideBlocksPerSigma = 4;
+// Blocks of the source per lobe sigma the lobes are filtered from, at least: 4 (against brute
+// force over the source, the filter of e = 1024 and 362 alone read studio 1.04% and 0.62% off
+// with 2, 0.03% with 4; the wide lobes read studio at e = 64 2.1% off instead of 1.2%). The sharp
+// lobes use those blocks within kSharpInnerSigmas sigma of each axis and blocks twice as wide
+// beyond: 0.09% and 0.05% off there, in three quarters of the time.
+constexpr double kSharpBlocksPerSigma = 4, kWideBlocksPerSigma = 4, kSharpInnerSigmas = 2.5;
 
 // The first lobe of sub-chain c, and its texels per sigma.
 int firstLobe(const LobeChainSpec& s, int c) { return c < s.interleave ? c : s.wideFrom + c - s.interleave; }
@@ -47,6 +51,11 @@ int lobeSourceSize(const LobeChainSpec& s) {
   for (int c = 0; c < 2 * s.interleave; ++c)
     while (n < subChainTopSize(s, c)) n *= 2;
   return n;
+}
+
+int sharpSourceSize(const LobeChainSpec& s, int c) {
+  const int n = std::max(int(std::ceil(2.0 * kSharpBlocksPerSigma * std::sqrt(lobeExponent(s, firstLobe(s, c))) - 1e-9)), subChainTopSize(s, c));
+  return (n + 3) / 4 * 4;  // blocks of 1, 2 and 4 texels tile it (two levels, each with blocks twice as wide)
 }
 
 size_t LobeChain::bytes() const {
@@ -76,21 +85,28 @@ void quantiseChain(LobeChain& c) {
 }
 }  // namespace
 
-LobeChain prefilterLobeChain(const CubeTexture& box, const CubeTexture& mirror, const LobeChainSpec& s, bool quantise) {
+LobeChain prefilterLobeChain(const std::function<CubeTexture(int)>& sourceAt, const CubeTexture& mirror, const LobeChainSpec& s, bool quantise) {
   checkSpec(s);
-  if (box.size() != lobeSourceSize(s) || mirror.size() != s.size)
-    throw Error("glossy chain: the source cubes are not of the chain's sizes");
+  if (mirror.size() != s.size) throw Error("glossy chain: the mirror cube is not of the chain's size");
   LobeChain out;
   out.topExponent = s.topExponent, out.interleave = s.interleave, out.count = lobeCount(s), out.wideFrom = s.wideFrom;
   std::vector<std::vector<Image>> top(1);
   for (int f = 0; f < 6; ++f) top[0].push_back(mirror.faces[f].levels[0]);
   out.mirror = fromLevels(std::move(top));
+  CubeTexture wideSource;  // made once, for the wide group
   for (int c = 0; c < 2 * s.interleave; ++c) {
+    const bool sharp = c < s.interleave;
+    CubeTexture sharpSource;
+    if (sharp) sharpSource = sourceAt(sharpSourceSize(s, c));
+    else if (wideSource.faces.empty()) wideSource = sourceAt(lobeSourceSize(s));
+    const CubeTexture& box = sharp ? sharpSource : wideSource;
+    if (box.size() != (sharp ? sharpSourceSize(s, c) : lobeSourceSize(s))) throw Error("glossy chain: a source cube is not of the size asked");
     std::vector<std::vector<Image>> levels;
-    const int end = c < s.interleave ? s.wideFrom : out.count;
+    const int end = sharp ? s.wideFrom : out.count;
     int n = subChainTopSize(s, c);
     for (int j = firstLobe(s, c); j < end; j += s.interleave, n = std::max(n / 2, 1))
-      levels.push_back(prefilterLobe(box, s.lobe, lobeExponent(s, j), n, s.seamFix, c < s.interleave ? kSharpBlocksPerSigma : kWideBlocksPerSigma));
+      levels.push_back(sharp ? prefilterLobe(box, s.lobe, lobeExponent(s, j), n, s.seamFix, kSharpBlocksPerSigma, kSharpInnerSigmas)
+                             : prefilterLobe(box, s.lobe, lobeExponent(s, j), n, s.seamFix, kWideBlocksPerSigma));
     if (levels.empty()) throw Error("glossy chain: a sub-chain holds no lobe (too few lobes for the groups)");
     out.sub.push_back(fromLevels(std::move(levels)));
   }

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <map>
 #include <random>
 
@@ -145,14 +146,16 @@ CubeTexture fromLevels(std::vector<std::vector<Image>>&& levels) {
 namespace {
 
 // One coarse level of the source for the fast path: each texel is a 2^m x 2^m block of the base
-// face, with its exact solid angle, its solid-angle-weighted mean radiance (energy kept) and the
+// face, with its exact solid angle, its radiance summed over that solid angle (energy kept) and the
 // luminance centroid of its directions, where the lobe is evaluated. The centroid puts a small
 // bright source (a sun) where it is, not at the block's centre, which a plain box mip would do
 // (measured on city: 2% rel RMSE at wide levels with box mips).
+// Stored a channel an array (the centroid's x, y, z; radiance times solid angle; solid angle), so
+// the filter's inner loop reads each as a stream.
 struct LevelTable {
+  enum Channel { kX, kY, kZ, kR, kG, kB, kOmega, kChannels };
   int n = 0;
-  std::vector<glm::vec3> dir[6], radiance[6];
-  std::vector<float> solidAngle[6];
+  std::vector<float> ch[6][kChannels];
 };
 
 // The table of 2^m x 2^m blocks, summed in double straight from the base faces (solid angle,
@@ -164,14 +167,15 @@ LevelTable blockTable(const CubeTexture& box, const std::vector<double>& omega, 
   LevelTable t;
   t.n = n0 >> m;
   const size_t count = size_t(t.n) * t.n;
-  for (int f = 0; f < 6; ++f) t.dir[f].resize(count), t.radiance[f].resize(count), t.solidAngle[f].resize(count);
+  for (int f = 0; f < 6; ++f)
+    for (std::vector<float>& c : t.ch[f]) c.resize(count);
 #pragma omp parallel for collapse(2) schedule(static)
   for (int f = 0; f < 6; ++f)
     for (int bj = 0; bj < t.n; ++bj) {
       const Image& img = box.faces[f].levels[0];
       for (int bi = 0; bi < t.n; ++bi) {
         double w = 0;
-        glm::dvec3 l(0.0), centroid(0.0), centre(0.0);
+        glm::dvec3 l(0.0), centroid(0.0), centre(0.0);  // l: radiance times solid angle
         for (int j = bj * b; j < (bj + 1) * b; ++j)
           for (int i = bi * b; i < (bi + 1) * b; ++i) {
             const double o = omega[size_t(j) * n0 + i];
@@ -182,9 +186,9 @@ LevelTable blockTable(const CubeTexture& box, const std::vector<double>& omega, 
             centre += o * d;
           }
         const size_t k = size_t(bj) * t.n + bi;
-        t.dir[f][k] = glm::vec3(glm::normalize(glm::length(centroid) > 1e-30 ? centroid : centre));
-        t.radiance[f][k] = glm::vec3(l / w);
-        t.solidAngle[f][k] = float(w);
+        const glm::dvec3 d = glm::normalize(glm::length(centroid) > 1e-30 ? centroid : centre);
+        const float v[LevelTable::kChannels] = {float(d.x), float(d.y), float(d.z), float(l.x), float(l.y), float(l.z), float(w)};
+        for (int c = 0; c < LevelTable::kChannels; ++c) t.ch[f][c][k] = v[c];
       }
     }
   return t;
@@ -198,80 +202,17 @@ std::vector<double> baseSolidAngles(int n) {
   return omega;
 }
 
-struct Rect {
-  int i0, i1, j0, j1;  // inclusive; empty when i0 > i1
-};
-
-// The texels of each face that the cone (axis, half-angle theta) can reach: the bounding box of
-// the cap's sample points (centre, 4 rings x 32) that land on the face, one texel of margin. The cap and a face are both convex in the face's gnomonic projection, so the
-// box of their intersection is found to within that spacing (what is missed is a sliver at the
-// cap's rim, where the lobe is under e^-8 of its peak).
-void coneExtents(glm::dvec3 axis, double theta, int n, Rect out[6]) {
-  for (int g = 0; g < 6; ++g) out[g] = Rect{1, 0, 1, 0};
-  if (theta > 1.2) {  // wide lobes reach every face; their source levels are tiny
-    for (int g = 0; g < 6; ++g) out[g] = Rect{0, n - 1, 0, n - 1};
-    return;
-  }
-  // A cone well inside the face its axis is on: the box from the gnomonic stretch, which is at
-  // most 1 + x^2 + y^2 (radially) at face point (x, y), taken at the box's far corner.
-  {
-    const FaceCoord fc = cubeDirToFace(glm::vec3(axis));
-    const double x = 2.0 * fc.st.x - 1.0, y = 2.0 * fc.st.y - 1.0, tn = std::tan(theta);
-    const double d1 = tn * (1.0 + x * x + y * y);
-    const double ax = std::abs(x) + d1, ay = std::abs(y) + d1, d = 1.02 * tn * (1.0 + ax * ax + ay * ay);
-    if (std::abs(x) + d < 1.0 && std::abs(y) + d < 1.0) {
-      auto texel = [n](double c) { return std::clamp(int(std::floor((c + 1.0) * 0.5 * n)), 0, n - 1); };
-      out[fc.face] = {texel(x - d), texel(x + d), texel(y - d), texel(y + d)};
-      return;
-    }
-  }
-  const glm::dvec3 u = glm::normalize(std::abs(axis.x) < 0.9 ? glm::cross(axis, {1, 0, 0}) : glm::cross(axis, {0, 1, 0}));
-  const glm::dvec3 v = glm::cross(axis, u);
-  constexpr int kRings = 4, kRim = 32;
-  double lo[6][2], hi[6][2];
-  bool hit[6] = {};
-  auto add = [&](glm::dvec3 p) {
-    const FaceCoord fc = cubeDirToFace(glm::vec3(p));
-    const int g = fc.face;
-    if (!hit[g]) lo[g][0] = lo[g][1] = 1e30, hi[g][0] = hi[g][1] = -1e30;
-    hit[g] = true;
-    lo[g][0] = std::min(lo[g][0], double(fc.st.x)), hi[g][0] = std::max(hi[g][0], double(fc.st.x));
-    lo[g][1] = std::min(lo[g][1], double(fc.st.y)), hi[g][1] = std::max(hi[g][1], double(fc.st.y));
-  };
-  add(axis);
-  // Ring angles and azimuths are fixed per call; their sines and cosines come from tables.
-  static const std::array<std::array<double, 2>, 2 * kRim> azimuth = [] {
-    std::array<std::array<double, 2>, 2 * kRim> a{};
-    for (int q = 0; q < 2 * kRim; ++q) a[q] = {std::cos(conv::kPiD * q / kRim), std::sin(conv::kPiD * q / kRim)};
-    return a;
-  }();
-  for (int r = 1; r <= kRings; ++r) {
-    const double t = theta * r / kRings, ct = std::cos(t), st = std::sin(t);
-    for (int q = 0; q < kRim; ++q) {
-      const auto& cs = azimuth[2 * q + (r & 1)];  // odd rings offset by half a step
-      add(ct * axis + st * (cs[0] * u + cs[1] * v));
-    }
-  }
-  const int margin = 1;
-  for (int g = 0; g < 6; ++g) {
-    if (!hit[g]) continue;
-    out[g] = {std::max(0, int(std::floor(lo[g][0] * n)) - margin), std::min(n - 1, int(std::floor(hi[g][0] * n)) + margin),
-              std::max(0, int(std::floor(lo[g][1] * n)) - margin), std::min(n - 1, int(std::floor(hi[g][1] * n)) + margin)};
-  }
+// Four floats in one SSE register (WebAssembly SIMD where enabled), by the GCC and Clang vector
+// extensions: the filter's inner loop runs four blocks at a time without target intrinsics.
+typedef float F4 __attribute__((vector_size(16)));
+typedef int I4 __attribute__((vector_size(16)));
+inline F4 load4(const float* p) {
+  F4 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
 }
-
-// The lobe as exp(-e q(x)) of x = 1 - cos theta = |a - d|^2 / 2 (exact in float near the peak,
-// unlike 1 - dot): Phong q = -log(1 - x), Gauss q = theta^2 / 2. Narrow cones (x < 0.02) use
-// their series, which err under 1e-8 relative there: x + x^2/2 + x^3/3 + x^4/4, and
-// x + x^2/6 + 4x^3/45 + 2x^4/35.
-inline float lobeQ(Lobe l, float x, bool series) {
-  if (series)
-    return l == Lobe::Phong ? x * (1.0f + x * (0.5f + x * (1.0f / 3.0f + 0.25f * x)))
-                            : x * (1.0f + x * (1.0f / 6.0f + x * (4.0f / 45.0f + x * (2.0f / 35.0f))));
-  if (l == Lobe::Phong) return -std::log(std::max(1.0f - x, 1e-30f));
-  const float theta = std::acos(std::clamp(1.0f - x, -1.0f, 1.0f));
-  return 0.5f * theta * theta;
-}
+inline F4 splat(float a) { return F4{a, a, a, a}; }
+inline float sum4(F4 v) { return (v[0] + v[1]) + (v[2] + v[3]); }
 
 // Lobe cone half-angle: 4 sigma (weight e^-8 of the peak), within the Phong hemisphere.
 double coneAngle(Lobe l, double e) {
@@ -279,32 +220,177 @@ double coneAngle(Lobe l, double e) {
   return std::min(theta, l == Lobe::Phong ? conv::kPiD / 2 : conv::kPiD);
 }
 
-// Kautz et al. 2000, "A Unified Approach to Prefiltered Environment Maps"; extents as AMD CubeMapGen.
-glm::dvec3 filterTexel(const LevelTable& t, glm::dvec3 axis, int ownFace, Lobe l, double e, bool seamFix) {
-  const double theta = coneAngle(l, e);
-  const float xCut = float(1.0 - std::cos(theta));
-  const bool series = xCut < 0.02f;
+// The lobe's weight exp(-e q(x)) against x = 1 - cos(angle to the axis) = |a - d|^2 / 2 (exact in
+// float near the peak, unlike 1 - dot): Phong q = -log(1 - x), Gauss q = theta^2 / 2, 0 past the
+// cone. Tabulated once per lobe over the cone and interpolated linearly: across the table it falls
+// about like e^(-8u), so the step's relative error is under h^2 max|f''/f| / 8 = 5e-7 (h = 1/4096).
+struct LobeWeights {
+  static constexpr int kSteps = 4096;
+  double theta = 0;      // the cone's half-angle
+  float scale = 0;       // table steps per unit x (the rim at kSteps)
+  std::vector<float> w;  // the weight and its step to the next, at each step; 0 past the rim
+  // The weight at x >= 0, without a branch: u is clamped where the table is 0.
+  float at(float x) const {
+    const float u = std::min(x * scale, float(kSteps + 1));
+    const int i = int(u);
+    return w[2 * size_t(i)] + (u - float(i)) * w[2 * size_t(i) + 1];
+  }
+  // The same at four x at once: four table reads, the arithmetic four-wide.
+  F4 at(F4 x) const {
+    const F4 u0 = x * scale, top = splat(float(kSteps + 1));
+    const I4 over = u0 > top;
+    const F4 u = F4((over & I4(top)) | (~over & I4(u0)));
+    const I4 i = __builtin_convertvector(u, I4);
+    const F4 t = u - __builtin_convertvector(i, F4);
+    const float *p0 = &w[2 * size_t(i[0])], *p1 = &w[2 * size_t(i[1])], *p2 = &w[2 * size_t(i[2])], *p3 = &w[2 * size_t(i[3])];
+    return F4{p0[0], p1[0], p2[0], p3[0]} + t * F4{p0[1], p1[1], p2[1], p3[1]};
+  }
+};
+
+LobeWeights lobeWeights(Lobe l, double e) {
+  LobeWeights t;
+  t.theta = coneAngle(l, e);
+  const double xCut = 1.0 - std::cos(t.theta);
+  t.scale = float(LobeWeights::kSteps / xCut);
+  std::vector<float> f(LobeWeights::kSteps + 3, 0.0f);
+  for (int i = 0; i <= LobeWeights::kSteps; ++i) {
+    const double x = xCut * i / LobeWeights::kSteps;
+    const double q = l == Lobe::Phong ? (x < 1.0 ? -std::log1p(-x) : HUGE_VAL) : 0.5 * std::pow(std::acos(std::clamp(1.0 - x, -1.0, 1.0)), 2);
+    f[size_t(i)] = float(std::exp(-e * q));
+  }
+  t.w.assign(2 * f.size(), 0.0f);
+  for (size_t i = 0; i + 1 < f.size(); ++i) t.w[2 * i] = f[i], t.w[2 * i + 1] = f[i + 1] - f[i];
+  return t;
+}
+
+// Face g as a plane: its directions are normalize(n + s u + t v), s, t in [-1, 1] (faceDir).
+struct FacePlane {
+  glm::dvec3 n, u, v;
+};
+const std::array<FacePlane, 6>& facePlanes() {
+  static const std::array<FacePlane, 6> planes = [] {
+    std::array<FacePlane, 6> p{};
+    for (int g = 0; g < 6; ++g) {
+      const glm::dvec3 n = faceDir(g, 0, 0);
+      p[size_t(g)] = {n, faceDir(g, 1, 0) - n, faceDir(g, 0, 1) - n};
+    }
+    return p;
+  }();
+  return planes;
+}
+
+// Where the line z of a face plane, p = p0 + z w with |p|^2 = z^2 + k and a.p = az z + b, is
+// inside the convex cone a.p >= c |p| (c = sqrt(c2) > 0): the roots of
+// (az z + b)^2 - c2 (z^2 + k), on the side where a.p >= 0 (squaring adds the opposite cone).
+// The cone and the line are convex, so the answer is one interval; false when it is empty.
+bool coneChord(double az, double b, double k, double c2, double& lo, double& hi) {
+  double alpha = az * az - c2;
+  if (std::abs(alpha) < 1e-9) alpha = 1e-9, c2 = az * az - alpha;  // a hair wider: never the linear case
+  const double beta = az * b, gamma = b * b - c2 * k, disc = beta * beta - alpha * gamma;
+  lo = -HUGE_VAL, hi = HUGE_VAL;
+  if (alpha < 0) {  // a bounded chord, or the opposite cone's
+    if (disc < 0 || az * (-beta / alpha) + b < 0) return false;
+    const double sq = std::sqrt(disc);
+    lo = (-beta + sq) / alpha, hi = (-beta - sq) / alpha;
+    return true;
+  }
+  if (disc >= 0) {  // a half-line: the root on the side where a.p grows
+    const double sq = std::sqrt(disc);
+    if (az > 0) lo = (-beta + sq) / alpha;
+    else hi = (-beta - sq) / alpha;
+  }
+  return true;
+}
+
+// The block indices (centres at (2i + 1) / n - 1) inside [lo, hi]; false when none.
+bool blockRange(double lo, double hi, int n, int& i0, int& i1) {
+  i0 = std::max(0, int(std::ceil((std::max(lo, -2.0) + 1.0) * 0.5 * n - 0.5)));
+  i1 = std::min(n - 1, int(std::floor((std::min(hi, 2.0) + 1.0) * 0.5 * n - 0.5)));
+  return i0 <= i1;
+}
+
+// Adds row j of face g's blocks i0..i1 (table t) weighted by the lobe about a.
+struct Sums {
+  glm::dvec3 l{0.0};
+  double w = 0.0;
+};
+void addRow(const LevelTable& t, int g, int j, int i0, int i1, glm::vec3 a, const LobeWeights& lw, Sums& out) {
+  const size_t row = size_t(j) * t.n;
+  const auto* c = t.ch[g];
+  const float *dx = c[LevelTable::kX].data() + row, *dy = c[LevelTable::kY].data() + row, *dz = c[LevelTable::kZ].data() + row;
+  const float *lr = c[LevelTable::kR].data() + row, *lg = c[LevelTable::kG].data() + row, *lb = c[LevelTable::kB].data() + row;
+  const float* omega = c[LevelTable::kOmega].data() + row;
+  F4 vr = splat(0.0f), vg = vr, vb = vr, vw = vr;
+  int i = i0;
+  for (; i + 3 <= i1; i += 4) {
+    const F4 ex = a.x - load4(dx + i), ey = a.y - load4(dy + i), ez = a.z - load4(dz + i);
+    const F4 w = lw.at(0.5f * (ex * ex + ey * ey + ez * ez));
+    vr += w * load4(lr + i), vg += w * load4(lg + i), vb += w * load4(lb + i), vw += w * load4(omega + i);
+  }
+  float sr = sum4(vr), sg = sum4(vg), sb = sum4(vb), sw = sum4(vw);
+  for (; i <= i1; ++i) {
+    const float ex = a.x - dx[i], ey = a.y - dy[i], ez = a.z - dz[i];
+    const float w = lw.at(0.5f * (ex * ex + ey * ey + ez * ez));
+    sr += w * lr[i], sg += w * lg[i], sb += w * lb[i], sw += w * omega[i];
+  }
+  out.l += glm::dvec3(sr, sg, sb);
+  out.w += sw;
+}
+
+// The rows of a face the cone cos^2 = c2 reaches, as block indices of an n-block face: where a
+// row's chord quadratic has real roots, (1 - an^2 - c2) t^2 + 2 an av t + (1 - av^2 - c2) >= 0.
+bool coneRows(double an, double av, double c2, int n, int& j0, int& j1) {
+  j0 = 0, j1 = n - 1;
+  const double A = 1.0 - an * an - c2, B = an * av, C = 1.0 - av * av - c2;
+  if (A >= 0) return true;
+  const double disc = B * B - A * C;
+  if (disc < 0) return false;
+  const double sq = std::sqrt(disc);
+  return blockRange((-B + sq) / A, (-B - sq) / A, n, j0, j1);
+}
+
+// Kautz et al. 2000, "A Unified Approach to Prefiltered Environment Maps": the lobe-weighted mean of
+// the blocks whose luminance centroid is inside the lobe's cone. The blocks visited are those
+// whose centre is inside the cone widened by a block's half-diagonal (which bounds the angle to
+// any point of the block: projecting a face plane onto the sphere shrinks distances), row by row
+// from the cone's chord of each row, so no block of the cone is missed and few outside are read.
+// With `fine` (the table of blocks half as wide, t's blocks split in four), the blocks of t whose
+// centre is within innerTheta of the axis are read as their four quarters instead: fine blocks
+// where the lobe is high and steep, coarse ones on its tail, a partition of the sphere either way.
+glm::dvec3 filterTexel(const LevelTable& t, const LevelTable* fine, double innerTheta, glm::dvec3 axis, int ownFace,
+                       const LobeWeights& lw, bool seamFix) {
   const glm::vec3 a(axis);
-  const float fe = float(e);
-  glm::dvec3 sum(0.0);
-  double wsum = 0.0;
-  Rect rects[6];
-  coneExtents(axis, theta, t.n, rects);
+  const int n = t.n;
+  const double wide = lw.theta + 1.4143 / n;
+  const bool everywhere = wide >= 0.5 * conv::kPiD;
+  const double c2 = everywhere ? 0.0 : std::pow(std::cos(wide), 2);
+  const bool split = fine && !everywhere && innerTheta < 0.5 * conv::kPiD;
+  const double c2in = split ? std::pow(std::cos(innerTheta), 2) : 0.0;
+  Sums sums;
   for (int g = 0; g < 6; ++g) {
     if (!seamFix && g != ownFace) continue;
-    const Rect& r = rects[g];
-    for (int j = r.j0; j <= r.j1; ++j)
-      for (int i = r.i0; i <= r.i1; ++i) {
-        const size_t k = size_t(j) * t.n + i;
-        const glm::vec3 dd = a - t.dir[g][k];
-        const float x = 0.5f * glm::dot(dd, dd);
-        if (x > xCut) continue;
-        const double w = double(std::exp(-fe * lobeQ(l, x, series))) * t.solidAngle[g][k];
-        sum += w * glm::dvec3(t.radiance[g][k]);
-        wsum += w;
+    const FacePlane& f = facePlanes()[size_t(g)];
+    const double an = glm::dot(axis, f.n), au = glm::dot(axis, f.u), av = glm::dot(axis, f.v);
+    int j0 = 0, j1 = n - 1;
+    if (!everywhere && !coneRows(an, av, c2, n, j0, j1)) continue;
+    for (int j = j0; j <= j1; ++j) {
+      const double tc = 2.0 * (j + 0.5) / n - 1.0;
+      int i0 = 0, i1 = n - 1;
+      double lo, hi;
+      if (!everywhere && (!coneChord(au, an + tc * av, 1.0 + tc * tc, c2, lo, hi) || !blockRange(lo, hi, n, i0, i1))) continue;
+      int s0 = 1, s1 = 0;  // the blocks read as quarters
+      if (split && coneChord(au, an + tc * av, 1.0 + tc * tc, c2in, lo, hi) && blockRange(lo, hi, n, s0, s1))
+        s0 = std::max(s0, i0), s1 = std::min(s1, i1);
+      if (s0 > s1) {
+        addRow(t, g, j, i0, i1, a, lw, sums);
+        continue;
       }
+      if (i0 < s0) addRow(t, g, j, i0, s0 - 1, a, lw, sums);
+      if (s1 < i1) addRow(t, g, j, s1 + 1, i1, a, lw, sums);
+      for (int q = 0; q < 2; ++q) addRow(*fine, g, 2 * j + q, 2 * s0, 2 * s1 + 1, a, lw, sums);
+    }
   }
-  return wsum > 0.0 ? sum / wsum : glm::dvec3(0.0);
+  return sums.w > 0.0 ? sums.l / sums.w : glm::dvec3(0.0);
 }
 
 }  // namespace
@@ -322,11 +408,12 @@ struct Tables {
   int m = -1;
 };
 
-// The table of blocks no wider than sigma / rho (base texels are 2/size wide at a face centre).
+// The table of blocks no wider than sigma / rho (base texels are 2/size wide at a face centre),
+// of 2^m texels that tile the face (a side that is not a power of two takes smaller blocks).
 const LevelTable& tableForSigma(Tables& tables, double sigma, double rho) {
   const int size = tables.box.size();
-  const int maxM = int(std::log2(double(size)) + 0.5);
-  const int m = std::clamp(int(std::floor(std::log2(size * sigma / (2.0 * rho)))), 0, maxM);
+  int m = std::max(0, int(std::floor(std::log2(size * sigma / (2.0 * rho)) + 1e-9)));
+  while (m > 0 && size % (1 << m) != 0) --m;
   if (m != tables.m) {
     tables.current = LevelTable();  // freed before the next is made
     tables.current = blockTable(tables.box, tables.omega, m);
@@ -343,26 +430,35 @@ const LevelTable& tableFor(Tables& tables, const ChainSpec& s, int k, double rho
 namespace {
 // Level k's six faces from table t.
 std::vector<Image> filterLevel(const LevelTable& t, const ChainSpec& s, int k) {
-  const double e = levelExponent(s, k);
+  const LobeWeights lw = lobeWeights(s.lobe, levelExponent(s, k));
   const int n = s.size >> k;
   std::vector<Image> faces(6, Image(n, n));
 #pragma omp parallel for collapse(2) schedule(dynamic, 1)
   for (int f = 0; f < 6; ++f)
     for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) faces[f].at(i, j) = glm::vec3(filterTexel(t, texelDir(f, i, j, n), f, s.lobe, e, s.seamFix));
+      for (int i = 0; i < n; ++i) faces[f].at(i, j) = glm::vec3(filterTexel(t, nullptr, 0.0, texelDir(f, i, j, n), f, lw, s.seamFix));
   return faces;
 }
 }  // namespace
 
-std::vector<Image> prefilterLobe(const CubeTexture& box, Lobe lobe, double e, int n, bool seamFix, double blocksPerSigma) {
+std::vector<Image> prefilterLobe(const CubeTexture& box, Lobe lobe, double e, int n, bool seamFix, double blocksPerSigma,
+                                 double innerSigmas) {
   if (n < 1 || n > box.size()) throw Error("glossy chain: a lobe's face side must be 1 to the source's");
   Tables tables(box);
-  const LevelTable& t = tableForSigma(tables, 1.0 / std::sqrt(e), blocksPerSigma);
+  const LevelTable& t0 = tableForSigma(tables, 1.0 / std::sqrt(e), blocksPerSigma);
+  // Within innerSigmas sigma: the blocks of blocksPerSigma; beyond, blocks twice as wide.
+  LevelTable coarse;
+  const bool split = innerSigmas > 0 && tables.m + 1 <= int(std::log2(double(box.size()))) && box.size() % (2 << tables.m) == 0;
+  if (split) coarse = blockTable(box, tables.omega, tables.m + 1);
+  const LevelTable& t = split ? coarse : t0;
+  const LevelTable* fine = split ? &t0 : nullptr;
+  const double inner = innerSigmas / std::sqrt(e);
+  const LobeWeights lw = lobeWeights(lobe, e);
   std::vector<Image> faces(6, Image(n, n));
 #pragma omp parallel for collapse(2) schedule(dynamic, 1)
   for (int f = 0; f < 6; ++f)
     for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) faces[f].at(i, j) = glm::vec3(filterTexel(t, texelDir(f, i, j, n), f, lobe, e, seamFix));
+      for (int i = 0; i < n; ++i) faces[f].at(i, j) = glm::vec3(filterTexel(t, fine, inner, texelDir(f, i, j, n), f, lw, seamFix));
   return faces;
 }
 
@@ -473,7 +569,7 @@ Texture2D prefilterMap(const CubeTexture& box, const ChainSpec& s, const mapping
   out.levels.push_back(std::move(level0));
   Tables tables(box);
   for (int k = 1; k < s.levels; ++k) {
-    const double e = levelExponent(s, k);
+    const LobeWeights lw = lobeWeights(s.lobe, levelExponent(s, k));
     const LevelTable& t = tableFor(tables, s, k);
     const int w = map.aspectW * (s.size >> k), h = map.aspectH * (s.size >> k);
     Image img(w, h);
@@ -483,7 +579,7 @@ Texture2D prefilterMap(const CubeTexture& box, const ChainSpec& s, const mapping
         glm::vec3 d;
         map.uvToDir({(x + 0.5f) / w, (y + 0.5f) / h}, d);  // outside a map's valid area: the nearest direction
         const glm::dvec3 axis = glm::normalize(glm::dvec3(d));
-        img.at(x, y) = glm::vec3(filterTexel(t, axis, cubeDirToFace(d).face, s.lobe, e, true));
+        img.at(x, y) = glm::vec3(filterTexel(t, nullptr, 0.0, axis, cubeDirToFace(d).face, lw, true));
       }
     out.levels.push_back(std::move(img));
   }

@@ -72,8 +72,10 @@ CubeTexture fromLevels(std::vector<std::vector<Image>>&& levels);  // moves the 
 // lobe clipped at the face edge, renormalised): the classic seams.
 CubeTexture prefilterFast(const CubeTexture& box, const ChainSpec& s);
 // One lobe of exponent e on six faces of side n (at most the source's), filtered like the chain's
-// levels from blocks of the source no wider than sigma / blocksPerSigma.
-std::vector<Image> prefilterLobe(const CubeTexture& box, Lobe lobe, double e, int n, bool seamFix, double blocksPerSigma);
+// levels from blocks of the source no wider than sigma / blocksPerSigma; with innerSigmas > 0 only
+// within that many sigma of each texel's axis, and from blocks twice as wide beyond.
+std::vector<Image> prefilterLobe(const CubeTexture& box, Lobe lobe, double e, int n, bool seamFix, double blocksPerSigma,
+                                 double innerSigmas = 0);
 // Blocks per sigma_k of the table level k filters from (the fast path's one accuracy knob: 1 at
 // level 1, 2 at level 2, 4 beyond) and the settings --max-error chooses among.
 double defaultBlocksPerSigma(int k);

@@ -137,12 +137,11 @@ int runGlossyBench(const GlossyBenchOptions& o) {
     const CubeTexture seedChain = glossy::prefilterFast(box, seed);
     glossy::LobeChainSpec ls;
     ls.size = o.size;
-    const int big = glossy::lobeSourceSize(ls);
     double accurateMs = 0;
     glossy::LobeChain accurate;
     {
-      const CubeTexture fine = CubeTexture::fromFaceList(mapping::resample(src, mapping::findMap("cube"), 6 * big, big), false);
-      accurateMs = medianWallAndCpuMs(1, [&] { accurate = glossy::prefilterLobeChain(fine, box, ls); }).wallMs;
+      const auto sourceAt = [&](int n) { return CubeTexture::fromFaceList(mapping::resample(src, mapping::findMap("cube"), 6 * n, n), false); };
+      accurateMs = medianWallAndCpuMs(1, [&] { accurate = glossy::prefilterLobeChain(sourceAt, box, ls); }).wallMs;
     }
     constexpr int kDirections = 4096;
     std::vector<glm::vec3> dirs(kDirections);
