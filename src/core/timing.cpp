@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <fstream>
 #include <memory>
+#include <string>
 
 namespace shadelab {
 
@@ -51,6 +53,29 @@ WallAndCpu medianWallAndCpuMs(int runs, const std::function<void()>& f) {
     wall.push_back(wallMs() - w0);
   }
   return {median(wall), median(cpu)};
+}
+
+namespace {
+// A "Vm...:  N kB" line of /proc/self/status, in bytes; -1 when absent.
+double procStatusBytes(const char* key) {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  const std::string k = std::string(key) + ":";
+  while (std::getline(in, line))
+    if (line.compare(0, k.size(), k) == 0) return 1024.0 * std::stod(line.substr(k.size()));
+  return -1.0;
+}
+}  // namespace
+
+double peakExtraBytes(const std::function<void()>& f) {
+  const double before = procStatusBytes("VmRSS");
+  std::ofstream reset("/proc/self/clear_refs");
+  const bool canReset = before >= 0 && reset && (reset << "5").flush();
+  reset.close();
+  f();
+  if (!canReset) return -1.0;
+  const double peak = procStatusBytes("VmHWM");
+  return peak < 0 ? -1.0 : std::max(0.0, peak - before);
 }
 
 }  // namespace shadelab

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <tuple>
 
 #include "core/progress.h"
 #include "core/timing.h"
@@ -92,12 +93,29 @@ int runGlossyBench(const GlossyBenchOptions& o) {
     glossy::GgxChainSpec g;
     g.size = o.size, g.levels = o.levels, g.samples = o.ggxSamples;
     glossy::checkSpec(g);
+    // Peak memory first, while nothing else the prefilter makes is held: what it adds at its peak
+    // against the bytes it reads (the source cube) and writes (the chain); the Phong chain's beside it.
     CubeTexture chain;
+    const double ggxPeak = peakExtraBytes([&] { chain = glossy::prefilterGgx(box, g); });
+    const glossy::ChainSpec phongSpec{o.size, o.levels, glossy::Lobe::Phong, 1.0, true};
+    size_t phongBytes = 0;
+    const double phongPeak = peakExtraBytes([&] { phongBytes = glossy::prefilterFast(box, phongSpec).bytes(); });
     const auto [wall, cpu] = medianWallAndCpuMs(o.runs, [&] { chain = glossy::prefilterGgx(box, g); });
     const glossy::TexelField base = glossy::TexelField::cube(box, 0);
     double bruteMs = 0;
     std::printf("\nGGX chain (FIS, %d samples, quadratic mip): %.3f s wall (median of %d; %.3f s CPU over all threads)\n",
                 g.samples, wall / 1e3, o.runs, cpu / 1e3);
+    constexpr double kMiB = 1048576.0;
+    const double sourceMb = box.bytes() / kMiB, ggxMb = chain.bytes() / kMiB, phongMb = phongBytes / kMiB;
+    if (ggxPeak >= 0)
+      std::printf("  peak memory: the GGX prefilter adds %.1f MiB (source %.1f MiB + chain %.1f MiB; (source + peak) / (source + chain) "
+                  "%.2f), the Phong chain's %.1f MiB (chain %.1f MiB; %.2f)\n", ggxPeak / kMiB, sourceMb, ggxMb,
+                  (sourceMb + ggxPeak / kMiB) / (sourceMb + ggxMb), phongPeak / kMiB, phongMb,
+                  (sourceMb + phongPeak / kMiB) / (sourceMb + phongMb));
+    for (const auto& [lobe, peak, mb] : {std::tuple{"ggx", ggxPeak, ggxMb}, std::tuple{"phong", phongPeak, phongMb}})
+      if (peak >= 0)
+        doc.add("memory", {{"lobe", lobe}, {"held_mb", sourceMb + mb}, {"peak_extra_mb", peak / kMiB},
+                           {"over_held", (sourceMb + peak / kMiB) / (sourceMb + mb)}});
     for (int k = 1; k < g.levels; ++k) {
       const int n = o.size >> k, count = std::min(o.samples, 6 * n * n);
       const double alpha = ggx::alphaFromRoughness(glossy::roughnessForLevel(k, g.mip, g.levels));
