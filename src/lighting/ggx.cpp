@@ -54,13 +54,12 @@ Technique row() {
       .summary = "Lambert + GGX specular (height-correlated Smith, Schlick) under the scene's lights (each at its centre), plus ambient",
       .formula = kFormula,
       .quantity = Quantity::Radiance,
-      .params = {P::color("albedo", {0.5f, 0.5f, 0.5f}, 0, 1, "", "diffuse reflectance rho"),
+      .params = concat({{P::color("albedo", {0.5f, 0.5f, 0.5f}, 0, 1, "", "diffuse reflectance rho"),
                  P::color("specular", {0.04f, 0.04f, 0.04f}, 0, 1, "", "F0, the specular reflectance at normal incidence (Schlick)"),
                  // Swept for the chart "BRDFs under area lights": the point-light error grows as the lobe sharpens.
                  P::real("roughness", 0.3f, 0.05, 1, "", "r, perceptual roughness (alpha = r^2; sharper when smaller)")
-                     .sweepingMaterial({0.05f, 0.1f, 0.5f, 1.0f}),
-                 P::color("ambient_reflectance", {0.5f, 0.5f, 0.5f}, 0, 1, "", "c_amb, the material's ambient colour"),
-                 P::color("ambient_radiance", {0.03f, 0.03f, 0.03f}, 0, 1e6, "W/(m^2 sr)", "L_A, the constant ambient radiance")},
+                     .sweepingMaterial({0.05f, 0.1f, 0.5f, 1.0f})},
+                        ambientParams()}),
       .glsl = "lighting/ggx.glsl",
       .cpu = cpuTwin,
       .tolerance = kAnalyticTolerance,

@@ -186,16 +186,13 @@ CpuShader reference(const ShadeInputs& in) {
 // The row's material and choices.
 std::vector<ParamSpec> ltcParams() {
   return concat(
-      {{P::color("albedo", {0.5f, 0.5f, 0.5f}, 0, 1, "", "diffuse reflectance rho (Lambert)"),
-        P::color("f0", {0.04f, 0.04f, 0.04f}, 0, 1, "", "F0, the specular reflectance at normal incidence (Schlick)"),
-        P::real("roughness", 0.3f, 0, 1, "", "r, GGX's perceptual roughness (alpha = r^2)").sweepingMaterial({0.05f, 0.15f, 0.5f, 1.0f}),
-        P::choice("horizon", {"clip", "sphere-table", "sphere-analytic"}, 0,
+      {ggxAreaMaterialParams(),
+       {P::choice("horizon", {"clip", "sphere-table", "sphere-analytic"}, 0,
                   "the polygon clipped to the horizon (exact), or unclipped and its vector form factor taken for a "
                   "sphere's: tabulated from Snyder's form, or three.js's fit max((l^2 + F.z)/(l + 1), 0)")},
        shadelab::ltc::tableParams(),
-       {P::integer("disc_sides", 12, 3, 16, "", "a disc light as the regular polygon of its area with this many sides"),
-        P::color("ambient_reflectance", {0.5f, 0.5f, 0.5f}, 0, 1, "", "c_amb, the material's ambient colour"),
-        P::color("ambient_radiance", {0.03f, 0.03f, 0.03f}, 0, 1e6, "W/(m^2 sr)", "L_A, the constant ambient radiance")}});
+       {P::integer("disc_sides", 12, 3, 16, "", "a disc light as the regular polygon of its area with this many sides")},
+       ambientParams()});
 }
 
 // Its registry row (technique/registry.cpp lists it).

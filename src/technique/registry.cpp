@@ -114,9 +114,21 @@ std::vector<ParamSpec> brdfParams(bool specular, float exponent) {
     p.push_back(P::real("exponent", exponent, 1, 10000, "", "s, the lobe's exponent (sharper when larger)")
                     .sweepingMaterial({8.0f, 32.0f, 128.0f, 512.0f}));
   }
-  p.push_back(P::color("ambient_reflectance", {0.5f, 0.5f, 0.5f}, 0, 1, "", "c_amb, the material's ambient colour"));
-  p.push_back(P::color("ambient_radiance", {0.03f, 0.03f, 0.03f}, 0, 1e6, "W/(m^2 sr)", "L_A, the constant ambient radiance"));
+  for (ParamSpec& a : ambientParams()) p.push_back(std::move(a));
   return p;
+}
+
+// The lit rows' constant ambient, c_amb L_A (RTR 4th ed. §10.6 as brdfParams).
+std::vector<ParamSpec> ambientParams() {
+  return {P::color("ambient_reflectance", {0.5f, 0.5f, 0.5f}, 0, 1, "", "c_amb, the material's ambient colour"),
+          P::color("ambient_radiance", {0.03f, 0.03f, 0.03f}, 0, 1e6, "W/(m^2 sr)", "L_A, the constant ambient radiance")};
+}
+
+// The GGX area-light rows' material (Karis 2013, "Real Shading in Unreal Engine 4": alpha = r^2).
+std::vector<ParamSpec> ggxAreaMaterialParams() {
+  return {P::color("albedo", {0.5f, 0.5f, 0.5f}, 0, 1, "", "diffuse reflectance rho (Lambert)"),
+          P::color("f0", {0.04f, 0.04f, 0.04f}, 0, 1, "", "F0, the specular reflectance at normal incidence (Schlick)"),
+          P::real("roughness", 0.3f, 0, 1, "", "r, GGX's perceptual roughness (alpha = r^2)").sweepingMaterial({0.05f, 0.15f, 0.5f, 1.0f})};
 }
 constexpr Tolerance kShTolerance{5e-4f, 1e-3f,
     "float sums of up to 100 SH terms in the same order on both paths (measured 7e-5 on city, background included)",

@@ -29,6 +29,8 @@ std::vector<ParamSpec> mirrorFilterParams();  // reflectance, filter, taps: ever
 // mirrorFilterParams(), size (default `size`), then `extra`: every map mirror.
 std::vector<ParamSpec> mirrorParams(int size, std::vector<ParamSpec> extra = {});
 std::vector<ParamSpec> brdfParams(bool specular, float exponent);  // the BRDF rows' material
+std::vector<ParamSpec> ambientParams();                              // c_amb, L_A: the lit rows' ambient
+std::vector<ParamSpec> ggxAreaMaterialParams();                      // albedo, f0, roughness: GGX area lights
 extern const std::vector<ParamSpec> kHemisphereParams;              // sky, ground, from_env
 std::vector<ParamSpec> glossyLobeParams();                           // both glossy chains' lobe
 std::vector<ParamSpec> glossyChainParams(const char* sizeHelp);      // both glossy chains' levels
