@@ -177,14 +177,12 @@ void checkDeclared(const std::map<std::string, test::GlslUniform>& u, const Prec
 }
 
 // The precompute of job, shared by the branch cases whose parameters differ only in those the
-// precompute never reads (ParamSpec::shadingOnly) or in their object: a prefiltered chain is
+// precompute does not read (Technique::precomputeKey) or in their object: a prefiltered chain is
 // made once for the defaults on three objects and each shading branch.
 class PrecomputeCache {
  public:
   const Precomputed& get(const RenderJob& job) {
-    std::string key;
-    for (const ParamSpec& p : job.technique->params)
-      if (!p.shadingOnly) key += p.name + "=" + formatValue(p, job.params.all().at(p.name)) + ";";
+    const std::string key = job.technique->precomputeKey(job.params);
     auto it = cache_.find(key);
     if (it == cache_.end()) it = cache_.emplace(key, precomputeFor(job)).first;
     return it->second;

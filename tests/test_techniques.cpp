@@ -10,6 +10,7 @@
 
 #include "core/conventions.h"
 #include "config/config.h"
+#include "branch_cases.h"
 #include "helpers.h"
 #include "render/gl_renderer.h"
 #include "technique/registry.h"
@@ -187,7 +188,8 @@ TEST_CASE("registry: every sweep value that shadelab bench tries is accepted by 
   for (int y = 0; y < 32; ++y)
     for (int x = 0; x < 64; ++x) img.at(x, y) = glm::vec3(0.5f + 0.5f * float(y) / 32);
   const Environment env = makeEnvironment(img, 0, 0, "sweep-env");
-  for (const Technique& t : techniques())
+  for (const Technique& t : techniques()) {
+    std::map<std::string, Precomputed> made;  // one precompute per key (Technique::precomputeKey)
     for (const ParamSpec& p : t.params)
       for (const ParamValue& v : p.sweep) {
         CAPTURE(t.name);
@@ -198,10 +200,51 @@ TEST_CASE("registry: every sweep value that shadelab bench tries is accepted by 
         pv.set(p.name, v);
         for (const auto& [name, w] : p.sweepWith) pv.set(name, w);  // as the bench sets them
         CHECK_NOTHROW({
-          const Precomputed pre = t.prepare(env, pv);
+          const std::string key = t.precomputeKey(pv);
+          if (!made.count(key)) made.emplace(key, t.prepare(env, pv));
           Surface s{};
           s.normal = s.view = glm::vec3(0, 1, 0);
-          (void)t.cpu(ShadeInputs{pv, pre, env})(s);
+          (void)t.cpu(ShadeInputs{pv, made.at(key), env})(s);
         });
       }
+  }
+}
+
+TEST_CASE("registry: a precompute is the same for values its key says are equal (glossy-cube's two chains)") {
+  // Small lobe faces (texels_per_sigma 1) and mirror (size 16) keep each precompute quick.
+  Image img(64, 32);
+  for (int y = 0; y < 32; ++y)
+    for (int x = 0; x < 64; ++x) img.at(x, y) = glm::vec3(0.2f + float(x % 7) / 7, 0.5f, float(y) / 32);
+  const Environment env = makeEnvironment(img, 0, 0, "key-env");
+  const Technique& t = findTechnique("glossy-cube");
+  const auto bytesOf = [](const Precomputed& p) {
+    std::vector<float> all;
+    for (const auto& [name, c] : p.cubes)
+      for (const Texture2D& f : c.faces)
+        for (const Image& l : f.levels)
+          for (const glm::vec3& v : l.pixels) all.insert(all.end(), {v.x, v.y, v.z});
+    for (const auto& [name, v] : p.floats) all.push_back(v);
+    return all;
+  };
+  for (const char* chain : {"accurate", "seed"}) {
+    ParamValues base(t.params);
+    base.set("chain", ParamValue(t.param("chain")->choiceIndex(chain)));
+    base.set("size", ParamValue(16));
+    base.set("levels", ParamValue(4));
+    base.set("texels_per_sigma", ParamValue(1.0f));
+    const std::vector<float> want = bytesOf(t.prepare(env, base));
+    int unread = 0;
+    for (const ParamSpec& p : t.params)
+      for (const ParamValue& v : test::branchValues(p)) {
+        ParamValues other = base;
+        other.set(p.name, v);
+        if (t.precomputeKey(other) != t.precomputeKey(base)) continue;
+        CAPTURE(chain);
+        CAPTURE(p.name);
+        CAPTURE(formatValue(p, v));
+        CHECK(bytesOf(t.prepare(env, other)) == want);
+        ++unread;
+      }
+    CHECK(unread >= 3);  // exponent and reflectance, and the other chain's parameters
+  }
 }

@@ -90,6 +90,12 @@ Precomputed precompute(const Environment& env, const ParamValues& p) {
   return out;
 }
 
+// What precompute reads: each chain its own parameters.
+std::vector<std::string> precomputeReads(const ParamValues& p) {
+  if (accurate(p)) return {"chain", "lobe", "size", "texels_per_sigma", "seam_fix"};
+  return {"chain", "lobe", "size", "levels", "top_exponent", "seam_fix", "sampling"};
+}
+
 // Kautz et al. 2000, "A Unified Approach to Prefiltered Environment Maps"; lod mapping in prefilter.h.
 glm::vec3 glossyCube(const CubeTexture& chain, const Environment& env, const Surface& s, float e, float e1, float maxLevel, bool box) {
   const glm::vec3 r = glm::reflect(-s.view, s.normal);
@@ -132,14 +138,15 @@ Technique row() {
       .params = concat({glossyLobeParams(),
                          {P::choice("chain", {"accurate", "seed"}, 0, "accurate: lobes 4^(1/4) apart in exponent (1 to 1024), each with enough texels across its width, RGB9_E5 (lobe_chain.h); seed: one lobe a mip level, 4x apart").sweeping({1})},
                          glossyChainParams("face side of level 0 (the mirror level)"),
-                         {P::real("texels_per_sigma", 3.1f, 0.5, 8, "texels", "accurate chain: texels across each sharp lobe's width sigma = 1/sqrt(e) at a face centre (lobes e <= 64: 6)"),
+                         {P::real("texels_per_sigma", 3.1f, 0.5, 6, "texels", "accurate chain: texels across each sharp lobe's width sigma = 1/sqrt(e) at a face centre (lobes e <= 64: 6)"),
                           P::flag("seam_fix", true, "filter across cube faces (false: each face alone, seams)"),
                           P::choice("sampling", {"prefiltered", "box-mip"}, 0, "seed chain: prefiltered lobe chain, or the plain box mip chain at the level of equal blur (blocky, seams: the seed's cube-map sampling artifacts)").sweepingWith({1}, "chain", 1)}}),
       .precompute = precompute,
       .glsl = "glossy/glossy_cube.glsl",
       .cpu = cpuTwin,
       .tolerance = kTexturedTolerance,
-      .reference = reference};
+      .reference = reference,
+      .precomputeReads = precomputeReads};
 }
 
 }  // namespace shadelab::twin::glossy_cube

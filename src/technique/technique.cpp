@@ -25,6 +25,21 @@ Precomputed Technique::prepare(const Environment& env, const ParamValues& values
   return p;
 }
 
+std::string Technique::precomputeKey(const ParamValues& values) const {
+  std::vector<std::string> names;
+  if (precomputeReads) names = precomputeReads(values);
+  else
+    for (const ParamSpec& p : params)
+      if (!p.shadingOnly) names.push_back(p.name);
+  std::string key;
+  for (const std::string& n : names) {
+    const ParamSpec* p = param(n);
+    if (!p) throw Error(name + ": precomputeReads names the unknown parameter " + n);
+    key += n + "=" + formatValue(*p, values.all().at(n)) + ";";
+  }
+  return key;
+}
+
 const ParamSpec* Technique::param(const std::string& n) const {
   for (const ParamSpec& p : params)
     if (p.name == n) return &p;

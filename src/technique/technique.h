@@ -138,8 +138,13 @@ struct Technique {
   // safe one.
   EnvironmentUse environment = {};
   LightUse lights = {};  // LightUse::only({LightKind::Sphere}) in the row; the default: every kind
+  // The parameters precompute reads at these values, where a choice picks what it makes (glossy-
+  // cube's chain); null: every parameter that is not shading-only (ParamSpec::shading()).
+  std::function<std::vector<std::string>(const ParamValues&)> precomputeReads = nullptr;
 
   const ParamSpec* param(const std::string& n) const;
+  // The values precompute reads, as text: values with equal keys have equal precomputes.
+  std::string precomputeKey(const ParamValues& values) const;
   // Runs precompute (an empty Precomputed when there is none), stamped with the technique's name.
   Precomputed prepare(const Environment& env, const ParamValues& values) const;
   // The tolerance of a render with these values: a matching branch's, else `tolerance`.
