@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <chrono>
 #include <fstream>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 #include <memory>
 #include <string>
 
@@ -68,6 +71,9 @@ double procStatusBytes(const char* key) {
 }  // namespace
 
 double peakExtraBytes(const std::function<void()>& f) {
+#ifdef __GLIBC__
+  malloc_trim(0);  // freed memory the heap still holds would hide what f allocates
+#endif
   const double before = procStatusBytes("VmRSS");
   std::ofstream reset("/proc/self/clear_refs");
   const bool canReset = before >= 0 && reset && (reset << "5").flush();

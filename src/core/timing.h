@@ -24,7 +24,8 @@ double processCpuMs();  // user + system time of this process, in ms
 // Writes a buffer larger than the last-level cache, so that the next run reads its data from memory.
 void evictCaches();
 // The resident memory f adds at its peak, in bytes: VmHWM after resetting it (writing 5 to
-// /proc/self/clear_refs, proc(5)) less VmRSS before; -1 where /proc does not offer that.
+// /proc/self/clear_refs, proc(5)) less VmRSS before, with the heap's free memory first given back
+// (glibc's malloc_trim); -1 where /proc does not offer that.
 double peakExtraBytes(const std::function<void()>& f);
 
 }  // namespace shadelab
