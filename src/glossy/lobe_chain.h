@@ -32,7 +32,7 @@ inline constexpr int kMaxInterleave = 8;
 inline constexpr int kShaderInterleave = 4;  // the shader's sub-chains a group (kLobeInterleave there)
 
 struct LobeChainSpec {
-  int size = 128;              // the mirror's face side, and the largest lobe face
+  int size = 128;              // the mirror's face side (the lobes' faces follow texelsPerSigma)
   Lobe lobe = Lobe::Phong;
   double topExponent = 1024;   // e_0, the narrowest lobe
   double lowExponent = 1;      // the widest lobe has e <= this
