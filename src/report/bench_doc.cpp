@@ -47,7 +47,7 @@ constexpr BenchField kFields[] = {
     {"height", "frame or map height, pixels or texels"},
     {"quantity", "what the technique computes: radiance | irradiance"},
     // `shadelab bench` (the sweep): see its error_definition.
-    {"precompute_ms", "the technique's precompute step"},
+    {"precompute_ms", "the technique's precompute step (measured once per precompute key: cases that differ only in what it does not read share it)"},
     {"frame_ms_osmesa", "one frame on osmesa (-1: not timed)"},
     {"frame_ms_egl", "one frame on egl (-1: not timed)"},
     {"cpu_ms", "one frame of the CPU twin"},

@@ -159,12 +159,26 @@ std::vector<Measurement> runSweep(const LabConfig& c, const SweepOptions& o,
       job.width = o.width;
       job.height = o.height;
       const PixelMask mask = surfaceMask(job);
+      // One precompute per key (Technique::precomputeKey): cases that differ only in what the
+      // precompute does not read share it, and the time it took.
+      std::map<std::string, std::pair<Precomputed, double>> made;
+      auto precompute = [&]() -> const std::pair<Precomputed, double>& {
+        const std::string key = t->precomputeKey(job.params);
+        auto it = made.find(key);
+        if (it != made.end()) return it->second;
+        const double t0 = wallMs();
+        Precomputed pre = precomputeFor(job);
+        const double ms = wallMs() - t0;
+        if (o.progressLine) o.progressLine->spend("precomputes", ms / 1000.0);
+        return made.emplace(key, std::pair{std::move(pre), ms}).first->second;
+      };
+      precompute();  // the defaults case's, which its reference may need
       // Representation parameters leave the reference alone: one per technique and env, unless a
       // swept parameter changes what is approximated (then one per such case).
       bool baseCached = false;
       const CachedReference baseRef = [&] {
         Part p(o.progressLine, "references");
-        return referenceFor(job, [&] { return precomputeFor(job); }, o.cacheDir, baseCached);
+        return referenceFor(job, [&] { return precompute().first; }, o.cacheDir, baseCached);
       }();
       bool baseTimed = false;
       for (const SweepCase& sc : sweepCases(*t, c.params.at(t->name))) {
@@ -177,10 +191,8 @@ std::vector<Measurement> runSweep(const LabConfig& c, const SweepOptions& o,
         m.exact = t->reference == nullptr;
         m.referenceQuality = kReferenceQuality;
         job.params = sc.params;
-        double t0 = wallMs();
-        const Precomputed pre = precomputeFor(job);
-        m.precomputeMs = wallMs() - t0;
-        if (o.progressLine) o.progressLine->spend("precomputes", m.precomputeMs / 1000.0);
+        const auto& [pre, precomputeMs] = precompute();
+        m.precomputeMs = precomputeMs;
         m.bytes = pre.bytes() + (t->environment.shadesFromMap() ? env.map.bytes() : 0);
         CachedReference ownRef;
         bool ownCached = false;
@@ -202,7 +214,7 @@ std::vector<Measurement> runSweep(const LabConfig& c, const SweepOptions& o,
           (o.backends[b] == "egl" ? m.frameMsEgl : m.frameMsOsmesa) = ms;
         }
         frames.reset();
-        t0 = wallMs();
+        const double t0 = wallMs();
         Image cpu = renderCpu(job, pre);
         m.cpuMs = wallMs() - t0;
         if (o.progressLine) o.progressLine->spend("CPU twins", m.cpuMs / 1000.0);
