@@ -53,8 +53,14 @@ int lobeSourceSize(const LobeChainSpec& s) {
   return n;
 }
 
-int sharpSourceSize(const LobeChainSpec& s, int c) {
-  const int n = std::max(int(std::ceil(2.0 * kSharpBlocksPerSigma * std::sqrt(lobeExponent(s, firstLobe(s, c))) - 1e-9)), subChainTopSize(s, c));
+// One source for the whole sharp group, at kSharpBlocksPerSigma texels across lobe 0's sigma:
+// the other sub-chains' lobes get blocks finer than that. A source per sub-chain at that many
+// texels across its own top lobe's sigma put sunrise's sun on a coarser texel (1.07% off at
+// e = 512, 0.86% with the one source); weighing 2 x 2-texel blocks of a finer source at their
+// luminance centroid instead read studio 1.05% off there (0.69% with the one source).
+int sharpSourceSize(const LobeChainSpec& s) {
+  int n = int(std::ceil(2.0 * kSharpBlocksPerSigma * std::sqrt(lobeExponent(s, 0)) - 1e-9));
+  for (int c = 0; c < s.interleave; ++c) n = std::max(n, subChainTopSize(s, c));
   return (n + 3) / 4 * 4;  // blocks of 1, 2 and 4 texels tile it (two levels, each with blocks twice as wide)
 }
 
@@ -93,14 +99,15 @@ LobeChain prefilterLobeChain(const std::function<CubeTexture(int)>& sourceAt, co
   std::vector<std::vector<Image>> top(1);
   for (int f = 0; f < 6; ++f) top[0].push_back(mirror.faces[f].levels[0]);
   out.mirror = fromLevels(std::move(top));
-  CubeTexture wideSource;  // made once, for the wide group
+  // Each group's source, made once (one for both where their sizes agree).
+  const int sharpN = sharpSourceSize(s), wideN = lobeSourceSize(s);
+  const CubeTexture sharpSource = sourceAt(sharpN);
+  const CubeTexture wideOwn = wideN == sharpN ? CubeTexture() : sourceAt(wideN);
+  const CubeTexture& wideSource = wideN == sharpN ? sharpSource : wideOwn;
+  if (sharpSource.size() != sharpN || wideSource.size() != wideN) throw Error("glossy chain: a source cube is not of the size asked");
   for (int c = 0; c < 2 * s.interleave; ++c) {
     const bool sharp = c < s.interleave;
-    CubeTexture sharpSource;
-    if (sharp) sharpSource = sourceAt(sharpSourceSize(s, c));
-    else if (wideSource.faces.empty()) wideSource = sourceAt(lobeSourceSize(s));
     const CubeTexture& box = sharp ? sharpSource : wideSource;
-    if (box.size() != (sharp ? sharpSourceSize(s, c) : lobeSourceSize(s))) throw Error("glossy chain: a source cube is not of the size asked");
     std::vector<std::vector<Image>> levels;
     const int end = sharp ? s.wideFrom : out.count;
     int n = subChainTopSize(s, c);

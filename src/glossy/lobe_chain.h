@@ -13,10 +13,10 @@
 // two neighbouring lobes (widths sqrt(q) apart); above e_0 lobe 0 with the mirror (the source at
 // `size`), reached at q e_0. A sub-chain's top face has the least side n (any n: GL 3.3 and GLES
 // 3.0 mip non-power-of-two textures, halving with floor) with texelsPerSigma texels (2/n rad each
-// at a face centre) across sigma = 1/sqrt(e). A sharp sub-chain is filtered from a source cube of
-// sharpSourceSize() (4 texels across its top lobe's sigma, so every one of its lobes is filtered
-// from blocks of sigma / 4 near its axis), the wide group from one of lobeSourceSize(), the least power of two
-// at least as fine as every top face.
+// at a face centre) across sigma = 1/sqrt(e). The sharp group is filtered from one source cube of
+// sharpSourceSize() (4 texels across lobe 0's sigma, so every sharp lobe is filtered from blocks
+// of sigma / 4 or finer near its axis), the wide group from one of lobeSourceSize(), the least
+// power of two at least as fine as every top face.
 // Texels are stored as GL's RGB9_E5 (4 bytes, 9-bit mantissas: at most 0.2% off; core/rgb9e5.h),
 // scaled by a power of two when the source exceeds its range.
 #pragma once
@@ -56,10 +56,10 @@ double lobeExponent(const LobeChainSpec& s, int j);
 int lobeCount(const LobeChainSpec& s);
 int subChainTopSize(const LobeChainSpec& s, int c);  // c < 2 interleave
 int lobeSourceSize(const LobeChainSpec& s);
-int sharpSourceSize(const LobeChainSpec& s, int c);  // c < interleave; a multiple of 4
+int sharpSourceSize(const LobeChainSpec& s);  // a multiple of 4
 
-// sourceAt(n): the environment as a cube of side n (level 0 is used), asked for once per sharp
-// sub-chain and once for the wide group; `mirror` at s.size.
+// sourceAt(n): the environment as a cube of side n (level 0 is used), asked for once a group (once
+// in all where both groups' sizes agree); `mirror` at s.size.
 LobeChain prefilterLobeChain(const std::function<CubeTexture(int)>& sourceAt, const CubeTexture& mirror, const LobeChainSpec& s,
                              bool quantise = true);
 
