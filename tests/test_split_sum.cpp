@@ -191,14 +191,17 @@ TEST_CASE("split sum: the per-pixel reference integrates f cos on a white enviro
   const glossy::TexelField field = glossy::TexelField::equirect(white);
   const glm::dvec3 n = glm::normalize(glm::dvec3(0.2, 1, -0.3));
   glm::dvec3 t = glm::normalize(glm::cross(n, glm::dvec3(1, 0, 0)));
-  for (double r : {0.03, 0.1, 0.3, 0.7, 1.0})
+  // Measured under 1e-4 (the sub-texels follow h's turn at grazing v, split_sum.cpp); sub-texels
+  // in a fixed cone about the peak read 0.6% off at roughness 0.2 and 0.3, n.v = 0.05.
+  constexpr double kWhiteRelTol = 5e-4;
+  for (double r : {0.03, 0.1, 0.2, 0.3, 0.7, 1.0})
     for (double nv : {1.0, 0.5, 0.15, 0.05}) {
       const glm::dvec3 v = nv * n + std::sqrt(1 - nv * nv) * t;
       const glossy::FullIntegral full = glossy::ggxFullIntegral(field, n, v, glm::dvec3(1.0), r * r);
       const glm::dvec2 ab = ggx::splitSumDfg(nv, r * r, 128);
       CAPTURE(r);
       CAPTURE(nv);
-      CHECK(full.radiance.x == doctest::Approx(ab.x + ab.y).epsilon(3e-3));
+      CHECK(std::abs(full.radiance.x / (ab.x + ab.y) - 1.0) < kWhiteRelTol);
       CHECK(full.irradiance.x == doctest::Approx(conv::kPiD).epsilon(1e-3));
     }
 }

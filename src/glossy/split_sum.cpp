@@ -135,25 +135,42 @@ TexelField TexelField::cube(const CubeTexture& c, int level) {
 }
 
 namespace {
-// Texels whose half vector lies within thetaC of the kernel's axis are where a kernel narrower
-// than 8 texels varies across one texel: they are integrated on m x m sub-texels (m = 4 q
-// texels / alpha, sub-texels a quarter of alpha wide over q), each with its exact solid angle and
-// its texel's radiance, so the sum stays the exact integral of the texel-constant source.
+// Where the kernel varies across a texel, the texel is integrated on m x m sub-texels, each with
+// its exact solid angle and its texel's radiance, so the sum stays the exact integral of the
+// texel-constant source. A sub-texel is an eighth of the kernel's local width over q wide: of
+// alpha near the peak, of half the half vector's angle theta beyond, where D falls as theta^-4
+// and so changes by the same 1/(4q) across a sub-texel (theta at the texel's nearest point). h
+// turns by up to 1 / |v + l| of l's turn (out of the plane of v and l), so a texel spans
+// delta / |v + l| in h, which grows at grazing v: m > 1 only where that exceeds the width, so
+// texels with theta >= (16 q + 1) delta / |v + l| or alpha |v + l| >= 8 q delta are summed at
+// their centres. Against sub-texels of alpha / 4q in a cone of 8 delta about the peak, used
+// where alpha < 8 delta: on a white environment at n.v = 0.05, roughness 0.2 and 0.3, 0.004% off
+// E_ss where that read 0.6% (1.1% at quality 4, so its own error did not show it); the
+// prefilter's sums on sunrise within 3e-5 of it, in 1/24 to 1/75 of the time at alpha <= 0.01.
 struct Peak {
-  float cosC = 2.0f;  // cos thetaC; > 1: no texel is subdivided
-  int m = 1;
+  float coneK2 = 0, alphaLimit2 = 0;  // the two bounds above, squared: theta |v + l|, alpha |v + l|
+  double alpha = 1, delta = 0;
+  int q = 1;
+  // Whether a texel may need sub-texels: sin^2 theta |v + l|^2 and |v + l|^2 at its centre.
+  bool fine(float sin2TimesLen2, float len2) const { return sin2TimesLen2 < coneK2 && float(alpha * alpha) * len2 < alphaLimit2; }
+  // cosThetaH: n.h at the texel's centre; vPlusL: |v + l| there.
+  int subTexels(double cosThetaH, double vPlusL) const {
+    const double texelH = delta / std::max(vPlusL, 1e-6);  // the texel's extent in h
+    const double theta = std::max(0.0, std::acos(std::clamp(cosThetaH, -1.0, 1.0)) - texelH);
+    const double width = std::max(alpha, 0.5 * theta) / (8.0 * q);
+    return std::clamp(int(std::ceil(texelH / width)), 1, 64 * q);
+  }
 };
 Peak peakOf(const TexelField& src, double alpha, int q) {
-  const double delta = src.texelAngle();
-  if (!(alpha < 8.0 * delta)) return {};
-  return {float(std::cos(8.0 * delta)), std::clamp(int(std::ceil(4.0 * q * delta / std::max(alpha, 1e-6))), 2, 64 * q)};
+  const double delta = src.texelAngle(), k = (16.0 * q + 1.0) * delta;
+  return {float(k * k), float(64.0 * q * q * delta * delta), std::max(alpha, 1e-6), delta, q};
 }
 }  // namespace
 
 glm::dvec3 ggxPrefilterExact(const TexelField& src, glm::dvec3 r, double alpha, int q) {
   const double a2 = alpha * alpha;
   const Peak peak = peakOf(src, alpha, q);
-  const float cosC2 = peak.cosC > 1.0f ? 2.0f : peak.cosC * peak.cosC, fa2m1 = float(a2 - 1.0);
+  const float fa2m1 = float(a2 - 1.0);
   const float rx = float(r.x), ry = float(r.y), rz = float(r.z);
   // Kernel D(h) (r.l): with h = (r + l)/|r + l|, (r.h)^2 = (1 + r.l) / 2; D = a^2 / (pi t^2).
   double sr = 0, sg = 0, sb = 0, sw = 0;
@@ -166,7 +183,8 @@ glm::dvec3 ggxPrefilterExact(const TexelField& src, glm::dvec3 r, double alpha, 
     for (size_t i = b0; i < b1; ++i) {
       const float c = rx * src.dx[i] + ry * src.dy[i] + rz * src.dz[i];
       const float nh2 = 0.5f * (1.0f + c);
-      if (nh2 > cosC2) {
+      // With v = n = r: sin^2 theta |r + l|^2 = 1 - c^2, |r + l|^2 = 2 + 2c.
+      if (c > 0.0f && peak.fine(1.0f - c * c, 2.0f + 2.0f * c)) {
         fine.push_back(i);
         continue;
       }
@@ -181,7 +199,9 @@ glm::dvec3 ggxPrefilterExact(const TexelField& src, glm::dvec3 r, double alpha, 
   double norm = sw;
   for (size_t i : fine) {
     double w = 0.0;
-    src.subdivide(i, peak.m, [&](glm::dvec3 l, double omega) {
+    const double c = glm::dot(r, glm::dvec3(src.dx[i], src.dy[i], src.dz[i]));
+    src.subdivide(i, peak.subTexels(std::sqrt(std::max(0.0, 0.5 * (1.0 + c))), std::sqrt(std::max(0.0, 2.0 + 2.0 * c))),
+                  [&](glm::dvec3 l, double omega) {
       const double c = glm::dot(r, l);
       if (!(c > 0.0)) return;
       const double t = 0.5 * (1.0 + c) * (a2 - 1.0) + 1.0;
@@ -201,7 +221,7 @@ FullIntegral ggxFullIntegral(const TexelField& src, glm::dvec3 n, glm::dvec3 v, 
   FullIntegral out{glm::dvec3(0.0), glm::dvec3(0.0)};
   if (!(nv > 0.0)) return out;
   const float nx = float(n.x), ny = float(n.y), nz = float(n.z), vx = float(v.x), vy = float(v.y), vz = float(v.z);
-  const float fnv = float(nv), fa2 = float(a2), fa2m1 = float(a2 - 1.0), fcosC = peak.cosC;
+  const float fnv = float(nv), fa2 = float(a2), fa2m1 = float(a2 - 1.0);
   const float vis0 = fnv * fnv * (1.0f - fa2) + fa2;
   // S1 = sum D V (n.l) L omega, S5 = the same times (1 - v.h)^5: radiance = F0 S1 + (1 - F0) S5.
   glm::dvec3 s1(0.0), s5(0.0), e(0.0);
@@ -217,7 +237,7 @@ FullIntegral ggxFullIntegral(const TexelField& src, glm::dvec3 n, glm::dvec3 v, 
       const float len2 = 2.0f + 2.0f * vl;
       const float inv = len2 > 1e-12f ? 1.0f / std::sqrt(len2) : 0.0f;
       const float nh = (fnv + nl) * inv, vh = (1.0f + vl) * inv;
-      if (nh > fcosC) {  // the lobe's peak: subdivided below (the horizon may cross it)
+      if (nh > 0.0f && peak.fine((1.0f - std::min(nh * nh, 1.0f)) * len2, len2)) {  // subdivided below (the horizon may cross it)
         fine.push_back(i);
         continue;
       }
@@ -238,7 +258,9 @@ FullIntegral ggxFullIntegral(const TexelField& src, glm::dvec3 n, glm::dvec3 v, 
   for (size_t i : fine) {
     glm::dvec3 f(0.0);
     double cosine = 0.0;
-    src.subdivide(i, peak.m, [&](glm::dvec3 l, double omega) {
+    const glm::dvec3 l0(src.dx[i], src.dy[i], src.dz[i]), h0 = v + l0;
+    const double h0len = glm::length(h0);
+    src.subdivide(i, peak.subTexels(h0len > 1e-12 ? glm::dot(n, h0) / h0len : 1.0, h0len), [&](glm::dvec3 l, double omega) {
       const double nl = glm::dot(n, l);
       if (!(nl > 0.0)) return;
       cosine += omega * nl;
