@@ -176,22 +176,6 @@ void checkDeclared(const std::map<std::string, test::GlslUniform>& u, const Prec
   for (const auto& [n, v] : pre.cubes) declared(n, "samplerCube", 0);
 }
 
-// The precompute of job, shared by the branch cases whose parameters differ only in those the
-// precompute does not read (Technique::precomputeKey) or in their object: a prefiltered chain is
-// made once for the defaults on three objects and each shading branch.
-class PrecomputeCache {
- public:
-  const Precomputed& get(const RenderJob& job) {
-    const std::string key = job.technique->precomputeKey(job.params);
-    auto it = cache_.find(key);
-    if (it == cache_.end()) it = cache_.emplace(key, precomputeFor(job)).first;
-    return it->second;
-  }
-
- private:
-  std::map<std::string, Precomputed> cache_;
-};
-
 // Every branch case of technique `index`: precomputed and rendered on the CPU once, then drawn
 // on each backend (contexts made once per technique). A branch tolerance also has to catch the
 // shader 1% off on its branch.
@@ -205,14 +189,14 @@ void checkBranches(size_t index) {
   selectTechnique(loader, t);
   const auto uniforms = test::glslUniforms(loader.load("common/frame_fs.glsl", gl::Api::Gl33Core).text);
   const std::vector<test::BranchCase> cases = test::branchCases(t, uniforms.count("u_lightCount") > 0);
-  PrecomputeCache precomputes;
+  PrecomputeCache precomputes;  // a chain made once for the defaults on three objects and each shading branch
   for (const test::BranchCase& c : cases) {
     RenderJob job = jobFor(t, sceneOf(c.object), env);
     job.width = kBranchWidth;
     job.height = kBranchHeight;
     job.params = c.params;
     if (c.hardLights) job.lights = test::shadedOf(t, test::hardLightRig());
-    const Precomputed& pre = precomputes.get(job);
+    const Precomputed& pre = precomputes.get(job).pre;
     CAPTURE(c.label);
     checkDeclared(uniforms, pre);
     const Image cpu = renderCpu(job, pre);
@@ -253,7 +237,7 @@ void checkBranches(size_t index) {
       job.width = kBranchWidth;
       job.height = kBranchHeight;
       job.params = c.params;
-      const Precomputed& pre = precomputes.get(job);
+      const Precomputed& pre = precomputes.get(job).pre;
       const Image cpu = renderCpu(job, pre);
       GlRenderer& gl = *gls.front();
       gl.loader().setOverride(t.glsl, scaled(gl.loader().readFile(t.glsl), "1.01"));

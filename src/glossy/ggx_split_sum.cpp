@@ -88,9 +88,8 @@ CpuShader cpuTwin(const ShadeInputs& in) {
 }
 
 // Not split: the per-pixel integral of L f_GGX (n.l) over every texel of the equirect source
-// (glossy::ggxFullIntegral; the texels under the lobe's peak cut finer where it is narrower than
-// 8 texels), with the multiple-scattering term FmsEms E / pi from the exact (A, B) at the pixel's
-// n.v and the exact irradiance (the model the technique approximates, without its table, chain or
+// (glossy::ggxFullIntegral; texels the kernel varies across are cut into sub-texels), with the
+// multiple-scattering term FmsEms E / pi from the exact (A, B) at the pixel's n.v and the exact irradiance (the model the technique approximates, without its table, chain or
 // SH). Quality q sums the bilinear source on a sqrt(q) x finer grid, its peak texels cut sqrt(q) x finer.
 CpuShader reference(const ShadeInputs& in) {
   const int up = referenceUpsampling(in.referenceQuality);

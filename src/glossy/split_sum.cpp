@@ -149,10 +149,11 @@ namespace {
 // prefilter's sums on sunrise within 3e-5 of it, in 1/24 to 1/75 of the time at alpha <= 0.01.
 struct Peak {
   float coneK2 = 0, alphaLimit2 = 0;  // the two bounds above, squared: theta |v + l|, alpha |v + l|
+  float alpha2 = 1;
   double alpha = 1, delta = 0;
   int q = 1;
   // Whether a texel may need sub-texels: sin^2 theta |v + l|^2 and |v + l|^2 at its centre.
-  bool fine(float sin2TimesLen2, float len2) const { return sin2TimesLen2 < coneK2 && float(alpha * alpha) * len2 < alphaLimit2; }
+  bool fine(float sin2TimesLen2, float len2) const { return sin2TimesLen2 < coneK2 && alpha2 * len2 < alphaLimit2; }
   // cosThetaH: n.h at the texel's centre; vPlusL: |v + l| there.
   int subTexels(double cosThetaH, double vPlusL) const {
     const double texelH = delta / std::max(vPlusL, 1e-6);  // the texel's extent in h
@@ -163,7 +164,8 @@ struct Peak {
 };
 Peak peakOf(const TexelField& src, double alpha, int q) {
   const double delta = src.texelAngle(), k = (16.0 * q + 1.0) * delta;
-  return {float(k * k), float(64.0 * q * q * delta * delta), std::max(alpha, 1e-6), delta, q};
+  const double a = std::max(alpha, 1e-6);
+  return {float(k * k), float(64.0 * q * q * delta * delta), float(a * a), a, delta, q};
 }
 }  // namespace
 

@@ -82,9 +82,9 @@ class TexelField {
 
 // Exact integrals over a texel field (the source constant over each texel) of GGX kernels, for
 // one direction. Texels are summed at their centres where the kernel is smooth across a texel;
-// where it is not (alpha under 8 texel angles, the texels whose half vector is within 8 texel
-// angles of the axis), each such texel is cut into m x m sub-texels, finer near the peak
-// (split_sum.cpp), summed with their exact solid angles. q grows with quality.
+// where it is not (near the peak, and wherever a grazing v makes h turn fast), each such texel is
+// cut into m x m sub-texels sized by the kernel's local width (split_sum.cpp), summed with their
+// exact solid angles. q grows with quality.
 // P(r) (the prefilter: n = v = r):
 glm::dvec3 ggxPrefilterExact(const TexelField& src, glm::dvec3 r, double alpha, int q = 1);
 // The integral the split sum approximates, int L(l) f_GGX(v, l) (n.l) dl with Schlick's F0, and

@@ -2,6 +2,7 @@
 
 #include "core/backends.h"
 #include "core/error.h"
+#include "core/timing.h"
 #include "render/cpu_renderer.h"
 #include "render/gl_renderer.h"
 
@@ -9,6 +10,15 @@ namespace shadelab {
 
 Precomputed precomputeFor(const RenderJob& job) {
   return job.technique->prepare(*job.env, job.params);
+}
+
+const PrecomputeCache::Made& PrecomputeCache::get(const RenderJob& job) {
+  const std::string key = job.technique->precomputeKey(job.params);
+  auto it = made_.find(key);
+  if (it != made_.end()) return it->second;
+  const double t0 = wallMs();
+  Precomputed pre = precomputeFor(job);
+  return made_.emplace(key, Made{std::move(pre), wallMs() - t0}).first->second;
 }
 
 std::vector<Light> shadedLights(const RenderJob& job) { return job.technique->lights.filter(job.lights); }

@@ -2,6 +2,7 @@
 // take, its precompute step, and rendering it on any backend of core/backends.h. The paths
 // themselves: render/cpu_renderer.h (the CPU twin) and render/gl_renderer.h (a GL backend).
 #pragma once
+#include <map>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,22 @@ std::vector<Light> shadedLights(const RenderJob& job);
 
 // Runs the technique's precompute step (empty when it has none).
 Precomputed precomputeFor(const RenderJob& job);
+
+// One precompute per key (Technique::precomputeKey) for jobs of one technique and environment:
+// jobs that differ only in what the precompute does not read (or in their scene) share it, and
+// the time it took when it was made.
+class PrecomputeCache {
+ public:
+  struct Made {
+    Precomputed pre;
+    double ms = 0;  // wall time of the precompute when it was made
+  };
+  const Made& get(const RenderJob& job);
+  size_t size() const { return made_.size(); }  // precomputes made so far
+
+ private:
+  std::map<std::string, Made> made_;
+};
 
 // Any backend of core/backends.h: "cpu", "reference" (the technique's exact reference, CPU) or a GL one.
 Image renderOn(const std::string& backend, const RenderJob& job);

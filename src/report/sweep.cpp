@@ -159,18 +159,13 @@ std::vector<Measurement> runSweep(const LabConfig& c, const SweepOptions& o,
       job.width = o.width;
       job.height = o.height;
       const PixelMask mask = surfaceMask(job);
-      // One precompute per key (Technique::precomputeKey): cases that differ only in what the
-      // precompute does not read share it, and the time it took.
-      std::map<std::string, std::pair<Precomputed, double>> made;
-      auto precompute = [&]() -> const std::pair<Precomputed, double>& {
-        const std::string key = t->precomputeKey(job.params);
-        auto it = made.find(key);
-        if (it != made.end()) return it->second;
-        const double t0 = wallMs();
-        Precomputed pre = precomputeFor(job);
-        const double ms = wallMs() - t0;
-        if (o.progressLine) o.progressLine->spend("precomputes", ms / 1000.0);
-        return made.emplace(key, std::pair{std::move(pre), ms}).first->second;
+      // Cases that differ only in what the precompute does not read share it, and its time.
+      PrecomputeCache made;
+      auto precompute = [&]() -> const PrecomputeCache::Made& {
+        const size_t before = made.size();
+        const PrecomputeCache::Made& m = made.get(job);
+        if (o.progressLine && made.size() > before) o.progressLine->spend("precomputes", m.ms / 1000.0);
+        return m;
       };
       precompute();  // the defaults case's, which its reference may need
       // Representation parameters leave the reference alone: one per technique and env, unless a
@@ -178,7 +173,7 @@ std::vector<Measurement> runSweep(const LabConfig& c, const SweepOptions& o,
       bool baseCached = false;
       const CachedReference baseRef = [&] {
         Part p(o.progressLine, "references");
-        return referenceFor(job, [&] { return precompute().first; }, o.cacheDir, baseCached);
+        return referenceFor(job, [&] { return precompute().pre; }, o.cacheDir, baseCached);
       }();
       bool baseTimed = false;
       for (const SweepCase& sc : sweepCases(*t, c.params.at(t->name))) {
@@ -191,8 +186,9 @@ std::vector<Measurement> runSweep(const LabConfig& c, const SweepOptions& o,
         m.exact = t->reference == nullptr;
         m.referenceQuality = kReferenceQuality;
         job.params = sc.params;
-        const auto& [pre, precomputeMs] = precompute();
-        m.precomputeMs = precomputeMs;
+        const PrecomputeCache::Made& shared = precompute();
+        const Precomputed& pre = shared.pre;
+        m.precomputeMs = shared.ms;
         m.bytes = pre.bytes() + (t->environment.shadesFromMap() ? env.map.bytes() : 0);
         CachedReference ownRef;
         bool ownCached = false;
