@@ -441,25 +441,56 @@ std::vector<Image> filterLevel(const LevelTable& t, const ChainSpec& s, int k) {
 }
 }  // namespace
 
+namespace {
+// One lobe's filter from `box`: blocks of blocksPerSigma per sigma, and with innerSigmas > 0 those
+// only within innerSigmas sigma of the axis and blocks twice as wide beyond.
+struct LobeFilter {
+  LobeFilter(const CubeTexture& box, Lobe lobe, double e, double blocksPerSigma, double innerSigmas)
+      : tables(box), lw(lobeWeights(lobe, e)), inner(innerSigmas / std::sqrt(e)) {
+    const LevelTable& t0 = tableForSigma(tables, 1.0 / std::sqrt(e), blocksPerSigma);
+    const bool split = innerSigmas > 0 && tables.m + 1 <= int(std::log2(double(box.size()))) && box.size() % (2 << tables.m) == 0;
+    if (split) coarse = blockTable(box, tables.omega, tables.m + 1);
+    t = split ? &coarse : &t0;
+    fine = split ? &t0 : nullptr;
+  }
+  LobeFilter(const LobeFilter&) = delete;  // t and fine point into its own tables
+  glm::vec3 operator()(glm::dvec3 axis, int ownFace, bool seamFix) const {
+    return glm::vec3(filterTexel(*t, fine, inner, axis, ownFace, lw, seamFix));
+  }
+  Tables tables;
+  LevelTable coarse;
+  const LevelTable* t = nullptr;
+  const LevelTable* fine = nullptr;
+  LobeWeights lw;
+  double inner;
+};
+}  // namespace
+
 std::vector<Image> prefilterLobe(const CubeTexture& box, Lobe lobe, double e, int n, bool seamFix, double blocksPerSigma,
                                  double innerSigmas) {
   if (n < 1 || n > box.size()) throw Error("glossy chain: a lobe's face side must be 1 to the source's");
-  Tables tables(box);
-  const LevelTable& t0 = tableForSigma(tables, 1.0 / std::sqrt(e), blocksPerSigma);
-  // Within innerSigmas sigma: the blocks of blocksPerSigma; beyond, blocks twice as wide.
-  LevelTable coarse;
-  const bool split = innerSigmas > 0 && tables.m + 1 <= int(std::log2(double(box.size()))) && box.size() % (2 << tables.m) == 0;
-  if (split) coarse = blockTable(box, tables.omega, tables.m + 1);
-  const LevelTable& t = split ? coarse : t0;
-  const LevelTable* fine = split ? &t0 : nullptr;
-  const double inner = innerSigmas / std::sqrt(e);
-  const LobeWeights lw = lobeWeights(lobe, e);
+  const LobeFilter filter(box, lobe, e, blocksPerSigma, innerSigmas);
   std::vector<Image> faces(6, Image(n, n));
 #pragma omp parallel for collapse(2) schedule(dynamic, 1)
   for (int f = 0; f < 6; ++f)
     for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) faces[f].at(i, j) = glm::vec3(filterTexel(t, fine, inner, texelDir(f, i, j, n), f, lw, seamFix));
+      for (int i = 0; i < n; ++i) faces[f].at(i, j) = filter(texelDir(f, i, j, n), f, seamFix);
   return faces;
+}
+
+Image prefilterLobeMap(const CubeTexture& box, Lobe lobe, double e, const mapping::MapSpec& map, int w, int h,
+                       double blocksPerSigma, double innerSigmas) {
+  if (w < 1 || h < 1) throw Error("glossy chain: a lobe's map must be at least 1 x 1");
+  const LobeFilter filter(box, lobe, e, blocksPerSigma, innerSigmas);
+  Image img(w, h);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      glm::vec3 d;
+      map.uvToDir({(x + 0.5f) / w, (y + 0.5f) / h}, d);  // outside a map's valid area: the nearest direction
+      img.at(x, y) = filter(glm::normalize(glm::dvec3(d)), cubeDirToFace(d).face, true);
+    }
+  return img;
 }
 
 double defaultBlocksPerSigma(int k) { return k == 1 ? 1.0 : k == 2 ? 2.0 : 4.0; }

@@ -76,6 +76,10 @@ CubeTexture prefilterFast(const CubeTexture& box, const ChainSpec& s);
 // within that many sigma of each texel's axis, and from blocks twice as wide beyond.
 std::vector<Image> prefilterLobe(const CubeTexture& box, Lobe lobe, double e, int n, bool seamFix, double blocksPerSigma,
                                  double innerSigmas = 0);
+// The same lobe at the texel centres of a w x h image in a 2D layout (equirect, paraboloid:
+// maps.h; outside its valid area, at the nearest direction), always across faces.
+Image prefilterLobeMap(const CubeTexture& box, Lobe lobe, double e, const mapping::MapSpec& map, int w, int h,
+                       double blocksPerSigma, double innerSigmas = 0);
 // Blocks per sigma_k of the table level k filters from (the fast path's one accuracy knob: 1 at
 // level 1, 2 at level 2, 4 beyond) and the settings --max-error chooses among.
 double defaultBlocksPerSigma(int k);
