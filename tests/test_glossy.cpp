@@ -10,6 +10,7 @@
 #include <tuple>
 
 #include "frame_check.h"
+#include "core/conventions.h"
 #include "core/diff.h"
 #include "core/rgb9e5.h"
 #include "glossy/lobe_chain.h"
@@ -285,5 +286,113 @@ TEST_CASE("glossy: the accurate chain's lookup against brute force on city - the
     MESSAGE("e " << e << ": accurate " << a << ", seed " << b);
     CHECK(a < 0.01);
     CHECK(b > 2 * a);
+  }
+}
+
+TEST_CASE("glossy: the accurate map chains' lookups against brute force on city - the seed map chains far worse") {
+  // At size 32 and exponents up to 64 (a quick test), both layouts; `shadelab bench glossy`
+  // measures the shipped sizes. Exponents between lobes (3, 45) and on them (1, 16).
+  const Environment env = loadEnvironment(test::mediaPath("world/city.exr"), 0, 0);
+  const Image small = boxResize(env.map.levels[0], 256, 128);
+  const glossy::Source src = glossy::equirectSource(small);
+  const mapping::MapImage map = mapping::makeMapImage(mapping::findMap("equirect"), small, "city");
+  const auto cube = [&](int n) { return CubeTexture::fromFaceList(mapping::resample(map, mapping::findMap("cube"), 6 * n, n), false); };
+  for (const std::string layout : {"equirect", "paraboloid"}) {
+    const mapping::MapSpec& m = mapping::findMap(layout);
+    glossy::LobeChainSpec s;
+    s.size = 32, s.topExponent = 64, s.wideFrom = 4, s.map = &m;
+    s.texelsPerSigma = glossy::kMapTexelsPerSigma, s.wideTexelsPerSigma = glossy::kMapWideTexelsPerSigma;
+    const glossy::LobeChain chain = glossy::prefilterLobeMapChain(cube, mapping::resample(map, m, 64, 32), s);
+    const glossy::ChainSpec seedSpec{32, 4, Lobe::Phong, 1.0, true};
+    const Texture2D seed = glossy::prefilterMap(CubeTexture::fromFaceList(mapping::resample(map, mapping::findMap("cube"), 6 * 32, 32), true),
+                                                seedSpec, m, mapping::resample(map, m, 64, 32));
+    for (float e : {1.0f, 3.0f, 16.0f, 45.0f}) {
+      std::vector<glm::vec3> got, gotSeed;
+      std::vector<glm::dvec3> want;
+      for (int q = 0; q < 256; ++q) {
+        const float z = 1.0f - (q + 0.5f) / 128.0f, r = std::sqrt(1.0f - z * z), phi = 2.39996323f * q;
+        const glm::vec3 d(r * std::cos(phi), z, r * std::sin(phi));
+        got.push_back(glossy::lobeMapLookup(chain, m, d, e));
+        gotSeed.push_back(seed.sampleLod(m.dirToUv(d), glossy::lodForExponent(e, float(glossy::levelExponent(seedSpec, 1)), 3.0f)));
+        want.push_back(glossy::bruteForce(src, glm::dvec3(d), Lobe::Phong, e));
+      }
+      const double a = diffValues(got, want).relRmse, b = diffValues(gotSeed, want).relRmse;
+      CAPTURE(layout);
+      CAPTURE(e);
+      MESSAGE(layout << " e " << e << ": accurate " << a << ", seed " << b);
+      CHECK(a < 0.01);
+      CHECK(b > 2 * a);
+    }
+  }
+}
+
+TEST_CASE("glossy: Catmull-Rom taps on a lat-long continue across the poles - clamping there errs") {
+  // L(d) = 2 + d.x (smooth over the sphere) at the texel centres of a 64 x 32 lat-long, read near
+  // the poles away from the u seam. Across the pole the row continues half a turn round; a
+  // clamped row reads the pole row's value over its last half texel instead.
+  const mapping::MapSpec& m = mapping::findMap("equirect");
+  Texture2D t;
+  t.wrapS = Wrap::Repeat, t.wrapT = Wrap::ClampToEdge;
+  Image img(64, 32);
+  for (int y = 0; y < 32; ++y)
+    for (int x = 0; x < 64; ++x) {
+      glm::vec3 d;
+      m.uvToDir({(x + 0.5f) / 64, (y + 0.5f) / 32}, d);
+      img.at(x, y) = glm::vec3(2.0f + d.x);
+    }
+  t.levels.push_back(img);
+  Texture2D clamped = t;
+  clamped.wrapS = Wrap::ClampToEdge;
+  double worst = 0, worstClamped = 0;
+  for (float v : {0.002f, 0.01f, 0.99f, 0.998f})
+    for (float u = 0.3f; u < 0.7f; u += 0.05f) {
+      glm::vec3 d;
+      m.uvToDir({u, v}, d);
+      const double want = 2.0 + d.x;
+      worst = std::max(worst, std::abs(double(glossy::catmullRomTap(t, 0, {u, v}).x) - want));
+      worstClamped = std::max(worstClamped, std::abs(double(glossy::catmullRomTap(clamped, 0, {u, v}).x) - want));
+    }
+  MESSAGE("worst error near the poles: across them " << worst << ", clamped " << worstClamped);
+  CHECK(worst < 1e-4);  // the cubic's error scale on 32 rows: (pi / 32)^4 = 9e-5
+  CHECK(worstClamped > 100 * worst);
+}
+
+TEST_CASE("glossy: a lat-long's widest texel is pi / n across (mapTexelWidth)") {
+  CHECK(glossy::mapTexelWidth(mapping::findMap("equirect")) == doctest::Approx(conv::kPiD).epsilon(1e-3));
+  // The dual paraboloid's centre texels: 2 / n of uv at 2 radians a unit of uv.
+  CHECK(glossy::mapTexelWidth(mapping::findMap("paraboloid")) == doctest::Approx(4.0).epsilon(2e-3));
+}
+
+TEST_CASE("glossy: GPU against CPU for the accurate map chains at several glossiness values") {
+  // Exponents above the top lobe (the mirror blend), among the sharp lobes, and among the wide.
+  const Technique& t = findTechnique("glossy-map");
+  const Environment env = loadEnvironment(test::mediaPath("world/city.exr"), 30.0f, 0.0f);
+  for (const std::string layout : {"equirect", "paraboloid"}) {
+    RenderJob job;
+    job.technique = &t;
+    job.params = ParamValues(t.params);
+    job.params.set("map", layout == "equirect" ? 0 : 1);
+    job.params.set("chain", 0);
+    job.params.set("size", 64);
+    job.camera = Camera{{0, 0.6f, 3.2f}, {0, 0, 0}, 45};
+    job.object.kind = ObjectKind::Sphere;
+    job.object.center = glm::vec3(0);
+    job.object.radius = 1.0f;
+    job.width = 160;
+    job.height = 90;
+    job.env = &env;
+    const Precomputed pre = precomputeFor(job);
+    for (const std::string backend : {"osmesa", "egl"}) {
+      GlRenderer gl(backend);
+      for (float e : {1.5f, 10.0f, 300.0f, 5000.0f}) {
+        job.params.set("exponent", e);
+        const test::FrameVerdict v = test::judgeFrame(gl.render(job, pre), renderCpu(job, pre), job, t.toleranceFor(job.params));
+        CAPTURE(layout);
+        CAPTURE(backend);
+        CAPTURE(e);
+        CAPTURE(v.why());
+        CHECK(v.accepted());
+      }
+    }
   }
 }

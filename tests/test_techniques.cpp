@@ -210,23 +210,27 @@ TEST_CASE("registry: every sweep value that shadelab bench tries is accepted by 
   }
 }
 
-TEST_CASE("registry: a precompute is the same for values its key says are equal (glossy-cube's two chains)") {
+TEST_CASE("registry: a precompute is the same for values its key says are equal (glossy-cube's and glossy-map's two chains)") {
   // Small lobe faces (texels_per_sigma 1) and mirror (size 16) keep each precompute quick.
   Image img(64, 32);
   for (int y = 0; y < 32; ++y)
     for (int x = 0; x < 64; ++x) img.at(x, y) = glm::vec3(0.2f + float(x % 7) / 7, 0.5f, float(y) / 32);
   const Environment env = makeEnvironment(img, 0, 0, "key-env");
-  const Technique& t = findTechnique("glossy-cube");
   const auto bytesOf = [](const Precomputed& p) {
     std::vector<float> all;
     for (const auto& [name, c] : p.cubes)
       for (const Texture2D& f : c.faces)
         for (const Image& l : f.levels)
           for (const glm::vec3& v : l.pixels) all.insert(all.end(), {v.x, v.y, v.z});
+    for (const auto& [name, t] : p.textures)
+      for (const Image& l : t.levels)
+        for (const glm::vec3& v : l.pixels) all.insert(all.end(), {v.x, v.y, v.z});
     for (const auto& [name, v] : p.floats) all.push_back(v);
     return all;
   };
+  for (const char* technique : {"glossy-cube", "glossy-map"})
   for (const char* chain : {"accurate", "seed"}) {
+    const Technique& t = findTechnique(technique);
     ParamValues base(t.params);
     base.set("chain", ParamValue(t.param("chain")->choiceIndex(chain)));
     base.set("size", ParamValue(16));
@@ -239,7 +243,8 @@ TEST_CASE("registry: a precompute is the same for values its key says are equal 
         ParamValues other = base;
         other.set(p.name, v);
         if (t.precomputeKey(other) != t.precomputeKey(base)) continue;
-        CAPTURE(chain);
+        CAPTURE(std::string(technique));
+        CAPTURE(std::string(chain));
         CAPTURE(p.name);
         CAPTURE(formatValue(p, v));
         CHECK(bytesOf(t.prepare(env, other)) == want);

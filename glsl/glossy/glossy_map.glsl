@@ -4,6 +4,7 @@
 #include "glossy/prefilter.glsl"
 #include "mapping/equirect.glsl"
 #include "mapping/sphere2d.glsl"
+#include "glossy/lobe_map.glsl"
 
 uniform vec3 u_reflectance;
 uniform float u_exponent;
@@ -12,7 +13,9 @@ uniform int u_map;               // MAP_EQUIRECT or MAP_PARABOLOID (technique/ch
 uniform int u_size;              // precompute
 uniform int u_levels;            // precompute
 uniform float u_top_exponent;    // precompute
-uniform sampler2D u_chain;       // precomputed chain
+uniform int u_chain;             // precompute: CHAIN_*
+uniform float u_texels_per_sigma;  // precompute
+uniform sampler2D u_seedChain;   // precomputed: the seed chain
 uniform float u_levelOneExponent;  // precomputed: e_1
 uniform float u_chainMaxLevel;     // precomputed: levels - 1
 
@@ -20,7 +23,8 @@ uniform float u_chainMaxLevel;     // precomputed: levels - 1
 vec3 glossyMap(Surface s, float e, float e1, float maxLevel) {
   vec3 d = u_envFromWorld * reflect(-s.view, s.normal);
   vec2 uv = u_map == MAP_EQUIRECT ? equirectDirToUv(d) : paraboloidDirToUv(d);
-  return textureLod(u_chain, uv, lodForExponent(e, e1, maxLevel)).rgb;
+  if (u_chain == CHAIN_ACCURATE) return lobeMapLookup(uv, e, u_map == MAP_EQUIRECT);
+  return textureLod(u_seedChain, uv, lodForExponent(e, e1, maxLevel)).rgb;
 }
 
 vec3 shade(Surface s) { return u_reflectance * glossyMap(s, u_exponent, u_levelOneExponent, u_chainMaxLevel); }

@@ -41,9 +41,27 @@ constexpr double kSharpBlocksPerSigma = 4, kWideBlocksPerSigma = 4, kSharpInnerS
 int firstLobe(const LobeChainSpec& s, int c) { return c < s.interleave ? c : s.wideFrom + c - s.interleave; }
 }  // namespace
 
+double mapTexelWidth(const mapping::MapSpec& m) {
+  constexpr int n = 64;
+  return std::sqrt(mapping::uniformity(m, m.aspectW * n, m.aspectH * n).maxSolidAngle) * n;
+}
+
+namespace {
+int subChainLevels(const LobeChainSpec& s, int c) {
+  const int end = c < s.interleave ? s.wideFrom : lobeCount(s);
+  return std::max(0, (end - firstLobe(s, c) + s.interleave - 1) / s.interleave);
+}
+}  // namespace
+
 int subChainTopSize(const LobeChainSpec& s, int c) {
   const double rho = c < s.interleave ? s.texelsPerSigma : s.wideTexelsPerSigma;
-  return std::max(1, int(std::ceil(2.0 * rho * std::sqrt(lobeExponent(s, firstLobe(s, c))) - 1e-9)));
+  const double width = s.map ? mapTexelWidth(*s.map) : 2.0;  // a cube face's centre texel: 2 / n
+  const int n = std::max(1, int(std::ceil(width * rho * std::sqrt(lobeExponent(s, firstLobe(s, c))) - 1e-9)));
+  if (!s.map || s.map->wrapS != Wrap::Repeat) return n;
+  // In a lat-long every level halves exactly, so its width is even and the texel across a pole
+  // (u + 1/2) is a texel centre.
+  const int step = 1 << std::max(0, subChainLevels(s, c) - 1);
+  return (n + step - 1) / step * step;
 }
 
 int lobeSourceSize(const LobeChainSpec& s) {
@@ -65,57 +83,105 @@ int sharpSourceSize(const LobeChainSpec& s) {
 }
 
 size_t LobeChain::bytes() const {
-  size_t b = mirror.bytes();
+  size_t b = mirror.bytes() + mirrorMap.bytes();
   for (const CubeTexture& c : sub) b += c.bytes();
+  for (const Texture2D& m : subMaps) b += m.bytes();
   return b;
 }
 
 namespace {
 // Every texel to RGB9_E5 after dividing by the chain's unscale (the least power of two >= 1 that
-// brings the brightest source texel within range; a filtered texel is never brighter).
+// brings the brightest texel within range).
 void quantiseChain(LobeChain& c) {
+  std::vector<Texture2D*> all;
+  for (Texture2D& f : c.mirror.faces) all.push_back(&f);
+  for (CubeTexture& t : c.sub)
+    for (Texture2D& f : t.faces) all.push_back(&f);
+  if (!c.mirrorMap.levels.empty()) all.push_back(&c.mirrorMap);
+  for (Texture2D& m : c.subMaps) all.push_back(&m);
   float peak = 0.0f;
-  for (const Texture2D& f : c.mirror.faces)
-    for (const glm::vec3& p : f.levels[0].pixels) peak = std::max({peak, p.r, p.g, p.b});
+  for (const Texture2D* t : all)
+    for (const Image& l : t->levels)
+      for (const glm::vec3& p : l.pixels) peak = std::max({peak, p.r, p.g, p.b});
   c.unscale = 1.0f;
   while (peak / c.unscale > kRgb9e5Max) c.unscale *= 2.0f;
-  const auto each = [&](CubeTexture& t) {
-    for (Texture2D& f : t.faces) {
-      f.format = TexelFormat::Rgb9e5;
-      for (Image& l : f.levels)
-        for (glm::vec3& p : l.pixels) p = quantiseRgb9e5(p / c.unscale);
-    }
-  };
-  each(c.mirror);
-  for (CubeTexture& t : c.sub) each(t);
+  for (Texture2D* t : all) {
+    t->format = TexelFormat::Rgb9e5;
+    for (Image& l : t->levels)
+      for (glm::vec3& p : l.pixels) p = quantiseRgb9e5(p / c.unscale);
+  }
+}
+
+// Each group's source, made once (one for both where their sizes agree).
+struct Sources {
+  Sources(const std::function<CubeTexture(int)>& sourceAt, const LobeChainSpec& s)
+      : sharpN(sharpSourceSize(s)), wideN(lobeSourceSize(s)), sharp(sourceAt(sharpN)) {
+    if (wideN != sharpN) wideOwn = sourceAt(wideN);
+    if (sharp.size() != sharpN || wide().size() != wideN) throw Error("glossy chain: a source cube is not of the size asked");
+  }
+  const CubeTexture& wide() const { return wideN == sharpN ? sharp : wideOwn; }
+  int sharpN, wideN;
+  CubeTexture sharp, wideOwn;
+};
+
+// Sub-chain c's lobes in order, each made by level(box, e, k, blocksPerSigma, innerSigmas), k its level.
+template <class Level>
+void eachLobe(const LobeChainSpec& s, int count, const Sources& src, int c, Level level) {
+  const bool sharp = c < s.interleave;
+  const CubeTexture& box = sharp ? src.sharp : src.wide();
+  const int end = sharp ? s.wideFrom : count;
+  int k = 0;
+  for (int j = firstLobe(s, c); j < end; j += s.interleave, ++k)
+    sharp ? level(box, lobeExponent(s, j), k, kSharpBlocksPerSigma, kSharpInnerSigmas) : level(box, lobeExponent(s, j), k, kWideBlocksPerSigma, 0.0);
+  if (k == 0) throw Error("glossy chain: a sub-chain holds no lobe (too few lobes for the groups)");
+}
+
+LobeChain emptyChain(const LobeChainSpec& s) {
+  LobeChain out;
+  out.topExponent = s.topExponent, out.interleave = s.interleave, out.count = lobeCount(s), out.wideFrom = s.wideFrom;
+  return out;
 }
 }  // namespace
 
 LobeChain prefilterLobeChain(const std::function<CubeTexture(int)>& sourceAt, const CubeTexture& mirror, const LobeChainSpec& s, bool quantise) {
   checkSpec(s);
+  if (s.map) throw Error("glossy chain: a chain in a 2D layout is made by prefilterLobeMapChain");
   if (mirror.size() != s.size) throw Error("glossy chain: the mirror cube is not of the chain's size");
-  LobeChain out;
-  out.topExponent = s.topExponent, out.interleave = s.interleave, out.count = lobeCount(s), out.wideFrom = s.wideFrom;
+  LobeChain out = emptyChain(s);
   std::vector<std::vector<Image>> top(1);
   for (int f = 0; f < 6; ++f) top[0].push_back(mirror.faces[f].levels[0]);
   out.mirror = fromLevels(std::move(top));
-  // Each group's source, made once (one for both where their sizes agree).
-  const int sharpN = sharpSourceSize(s), wideN = lobeSourceSize(s);
-  const CubeTexture sharpSource = sourceAt(sharpN);
-  const CubeTexture wideOwn = wideN == sharpN ? CubeTexture() : sourceAt(wideN);
-  const CubeTexture& wideSource = wideN == sharpN ? sharpSource : wideOwn;
-  if (sharpSource.size() != sharpN || wideSource.size() != wideN) throw Error("glossy chain: a source cube is not of the size asked");
+  const Sources src(sourceAt, s);
   for (int c = 0; c < 2 * s.interleave; ++c) {
-    const bool sharp = c < s.interleave;
-    const CubeTexture& box = sharp ? sharpSource : wideSource;
     std::vector<std::vector<Image>> levels;
-    const int end = sharp ? s.wideFrom : out.count;
-    int n = subChainTopSize(s, c);
-    for (int j = firstLobe(s, c); j < end; j += s.interleave, n = std::max(n / 2, 1))
-      levels.push_back(sharp ? prefilterLobe(box, s.lobe, lobeExponent(s, j), n, s.seamFix, kSharpBlocksPerSigma, kSharpInnerSigmas)
-                             : prefilterLobe(box, s.lobe, lobeExponent(s, j), n, s.seamFix, kWideBlocksPerSigma));
-    if (levels.empty()) throw Error("glossy chain: a sub-chain holds no lobe (too few lobes for the groups)");
+    const int n = subChainTopSize(s, c);
+    eachLobe(s, out.count, src, c, [&](const CubeTexture& box, double e, int k, double rho, double inner) {
+      levels.push_back(prefilterLobe(box, s.lobe, e, std::max(n >> k, 1), s.seamFix, rho, inner));
+    });
     out.sub.push_back(fromLevels(std::move(levels)));
+  }
+  if (quantise) quantiseChain(out);
+  return out;
+}
+
+LobeChain prefilterLobeMapChain(const std::function<CubeTexture(int)>& sourceAt, Image mirror, const LobeChainSpec& s, bool quantise) {
+  checkSpec(s);
+  if (!s.map) throw Error("glossy chain: prefilterLobeMapChain needs a 2D layout");
+  const mapping::MapSpec& m = *s.map;
+  if (mirror.width != m.aspectW * s.size || mirror.height != m.aspectH * s.size)
+    throw Error("glossy chain: the mirror image is not the layout's at the chain's size");
+  LobeChain out = emptyChain(s);
+  out.mirrorMap.wrapS = m.wrapS, out.mirrorMap.wrapT = m.wrapT;
+  out.mirrorMap.levels.push_back(std::move(mirror));
+  const Sources src(sourceAt, s);
+  for (int c = 0; c < 2 * s.interleave; ++c) {
+    Texture2D t;
+    t.wrapS = m.wrapS, t.wrapT = m.wrapT;
+    const int w = m.aspectW * subChainTopSize(s, c), h = m.aspectH * subChainTopSize(s, c);
+    eachLobe(s, out.count, src, c, [&](const CubeTexture& box, double e, int k, double rho, double inner) {
+      t.levels.push_back(prefilterLobeMap(box, s.lobe, e, m, std::max(w >> k, 1), std::max(h >> k, 1), rho, inner));
+    });
+    out.subMaps.push_back(std::move(t));
   }
   if (quantise) quantiseChain(out);
   return out;
@@ -143,6 +209,48 @@ glm::vec3 lobeChainLookup(const LobeChain& c, glm::vec3 dir, float e) {
   const LobeBlend b = lobeBlend(e, float(c.topExponent), c.interleave, c.count, c.wideFrom);
   const glm::vec3 a = b.sub0 < 0 ? c.mirror.sampleLod(dir, 0.0f) : c.sub[size_t(b.sub0)].sampleLod(dir, b.level0);
   const glm::vec3 z = c.sub[size_t(b.sub1)].sampleLod(dir, b.level1);
+  return (a + b.t * (z - a)) * c.unscale;
+}
+
+namespace {
+// Texel (i, j) of a level; with REPEAT in s (a lat-long) a row past the top or bottom edge is
+// the row across the pole, half a turn round; else the edge is clamped.
+glm::vec3 mapTexel(const Texture2D& t, int level, int i, int j) {
+  const Image& l = t.levels[size_t(level)];
+  const bool poles = t.wrapS == Wrap::Repeat;
+  if (poles && (j < 0 || j >= l.height)) j = j < 0 ? -1 - j : 2 * l.height - 1 - j, i += l.width / 2;
+  i = poles ? ((i % l.width) + l.width) % l.width : std::clamp(i, 0, l.width - 1);
+  return l.at(i, std::clamp(j, 0, l.height - 1));
+}
+
+// Catmull-Rom weights at fraction f: Keys 1981, "Cubic convolution interpolation for digital
+// image processing", a = -1/2.
+glm::vec4 catmullRomWeights(float f) {
+  const float f2 = f * f, f3 = f2 * f;
+  return {-0.5f * f3 + f2 - 0.5f * f, 1.5f * f3 - 2.5f * f2 + 1.0f, -1.5f * f3 + 2.0f * f2 + 0.5f * f, 0.5f * f3 - 0.5f * f2};
+}
+}  // namespace
+
+glm::vec3 catmullRomTap(const Texture2D& t, int level, glm::vec2 uv) {
+  const Image& l = t.levels[size_t(level)];
+  const float x = uv.x * float(l.width) - 0.5f, y = uv.y * float(l.height) - 0.5f;
+  const float fx = std::floor(x), fy = std::floor(y);
+  const int i = int(fx), j = int(fy);
+  const glm::vec4 wx = catmullRomWeights(x - fx), wy = catmullRomWeights(y - fy);
+  glm::vec3 sum(0.0f);
+  for (int b = 0; b < 4; ++b) {
+    glm::vec3 row(0.0f);
+    for (int a = 0; a < 4; ++a) row += wx[a] * mapTexel(t, level, i - 1 + a, j - 1 + b);
+    sum += wy[b] * row;
+  }
+  return glm::max(sum, glm::vec3(0.0f));  // the cubic's overshoot beside a bright texel
+}
+
+glm::vec3 lobeMapLookup(const LobeChain& c, const mapping::MapSpec& map, glm::vec3 dir, float e) {
+  const LobeBlend b = lobeBlend(e, float(c.topExponent), c.interleave, c.count, c.wideFrom);
+  const glm::vec2 uv = map.dirToUv(dir);
+  const glm::vec3 a = b.sub0 < 0 ? catmullRomTap(c.mirrorMap, 0, uv) : catmullRomTap(c.subMaps[size_t(b.sub0)], int(b.level0), uv);
+  const glm::vec3 z = catmullRomTap(c.subMaps[size_t(b.sub1)], int(b.level1), uv);
   return (a + b.t * (z - a)) * c.unscale;
 }
 

@@ -17,6 +17,9 @@
 // sharpSourceSize() (4 texels across lobe 0's sigma, so every sharp lobe is filtered from blocks
 // of sigma / 4 or finer near its axis), the wide group from one of lobeSourceSize(), the least
 // power of two at least as fine as every top face.
+// In a 2D layout (spec.map: equirect, paraboloid) the lobes and the mirror are images of
+// aspectW n x aspectH n, each level GL's floor halving of the one above, and n is the least with
+// texelsPerSigma texels across sigma where the layout's texels are widest (mapTexelWidth()).
 // Texels are stored as GL's RGB9_E5 (4 bytes, 9-bit mantissas: at most 0.2% off; core/rgb9e5.h),
 // scaled by a power of two when the source exceeds its range.
 #pragma once
@@ -25,11 +28,17 @@
 
 #include "core/cube_texture.h"
 #include "glossy/prefilter.h"
+#include "mapping/maps.h"
 
 namespace shadelab::glossy {
 
 inline constexpr int kMaxInterleave = 8;
 inline constexpr int kShaderInterleave = 4;  // the shader's sub-chains a group (kLobeInterleave there)
+// A 2D layout's texels across sigma where its texels are widest, read by Catmull-Rom: sharp and
+// wide lobes. Measured against brute force (4096 directions, size 128): sunrise read 0.84% off at
+// worst (e = 1) with 1.64 and 4.2 in the lat-long, and 0.89% (e = 512, its sun on a paraboloid's
+// coarse centre) with 1.6 and 4; at e = 1, 1.36% with a wide 3 and 0.94% with 4.
+inline constexpr double kMapTexelsPerSigma = 1.6, kMapWideTexelsPerSigma = 4.0;
 
 struct LobeChainSpec {
   int size = 128;              // the mirror's face side (the lobes' faces follow texelsPerSigma)
@@ -41,12 +50,15 @@ struct LobeChainSpec {
   int wideFrom = 8;             // the first wide lobe (e_8 = 64 for e_0 = 1024, m = 4)
   double wideTexelsPerSigma = 6;
   bool seamFix = true;
+  const mapping::MapSpec* map = nullptr;  // a 2D layout for the mirror and the lobes; null: cube faces
 };
 void checkSpec(const LobeChainSpec& s);  // throws Error
 
 struct LobeChain {
   CubeTexture mirror;
   std::vector<CubeTexture> sub;  // 2 interleave sub-chains: the sharp group's, then the wide group's
+  Texture2D mirrorMap;           // in a 2D layout: the mirror and the sub-chains there instead
+  std::vector<Texture2D> subMaps;
   double topExponent = 1024;
   int interleave = 4, count = 0, wideFrom = 8;
   float unscale = 1;  // texels hold radiance / unscale, a power of two that keeps them in RGB9_E5's range
@@ -54,7 +66,10 @@ struct LobeChain {
 };
 double lobeExponent(const LobeChainSpec& s, int j);
 int lobeCount(const LobeChainSpec& s);
-int subChainTopSize(const LobeChainSpec& s, int c);  // c < 2 interleave
+int subChainTopSize(const LobeChainSpec& s, int c);  // c < 2 interleave; in a 2D layout its n
+// Radians across a layout's widest texel (the square root of its largest texel solid angle) times
+// n, for an aspectW n x aspectH n image (pi for equirect: its equator's texels).
+double mapTexelWidth(const mapping::MapSpec& m);
 int lobeSourceSize(const LobeChainSpec& s);
 int sharpSourceSize(const LobeChainSpec& s);  // a multiple of 4
 
@@ -62,6 +77,9 @@ int sharpSourceSize(const LobeChainSpec& s);  // a multiple of 4
 // in all where both groups' sizes agree); `mirror` at s.size.
 LobeChain prefilterLobeChain(const std::function<CubeTexture(int)>& sourceAt, const CubeTexture& mirror, const LobeChainSpec& s,
                              bool quantise = true);
+// In s.map's layout, `mirror` the source there at aspectW size x aspectH size.
+LobeChain prefilterLobeMapChain(const std::function<CubeTexture(int)>& sourceAt, Image mirror, const LobeChainSpec& s,
+                                bool quantise = true);
 
 // Where exponent e is looked up: two lobes (or lobe 0 and the mirror) and the weight of the second.
 struct LobeBlend {
@@ -72,5 +90,13 @@ struct LobeBlend {
 LobeBlend lobeBlend(float e, float topExponent, int interleave, int count, int wideFrom);
 // The lookup; twin in glsl/glossy/lobe_chain.glsl.
 glm::vec3 lobeChainLookup(const LobeChain& c, glm::vec3 dir, float e);
+// The lookup in a 2D layout at the map's uv of dir, each lobe read by catmullRomTap; twin in
+// glsl/glossy/lobe_map.glsl.
+glm::vec3 lobeMapLookup(const LobeChain& c, const mapping::MapSpec& map, glm::vec3 dir, float e);
+// Level `level` of t at uv by Catmull-Rom (4 x 4 texels; negatives to 0). A lat-long's texels
+// are pi / n tall at every latitude: read bilinearly, its lobes at 3.8 texels across sigma took
+// 4.5 MB and read up to 1.08% off on sunrise and studio; the cubic reads within 1% at about 2.
+// With REPEAT in s the rows continue across the poles.
+glm::vec3 catmullRomTap(const Texture2D& t, int level, glm::vec2 uv);
 
 }  // namespace shadelab::glossy
