@@ -147,19 +147,38 @@ int runGlossyBench(const GlossyBenchOptions& o) {
                           {"against", "the exact GGX convolution over the base cube"}});
     progress.step("ggx chain");
   }
-  // The looked-up radiance (what glossy-cube shades with) of the seed's chain and the accurate one
-  // against brute force over the full source, Phong, at directions spread evenly over the sphere
-  // (a Fibonacci lattice: as a mirror sphere's pixels spread them).
+  // The looked-up radiance (what glossy-cube and glossy-map shade with) of the seed's chains and
+  // the accurate ones against brute force over the full source, Phong, at directions spread
+  // evenly over the sphere (a Fibonacci lattice: as a mirror sphere's pixels spread them).
   {
+    struct Chain {
+      std::string name;  // cube, equirect, paraboloid
+      const mapping::MapSpec* map = nullptr;
+      CubeTexture seedCube;
+      Texture2D seedMap;
+      glossy::LobeChain accurate;
+      double accurateMs = 0;
+      size_t seedBytes() const { return map ? seedMap.bytes() : seedCube.bytes(); }
+    };
     const glossy::ChainSpec seed{o.size, o.levels, glossy::Lobe::Phong, 1.0, true};
-    const CubeTexture seedChain = glossy::prefilterFast(box, seed);
-    glossy::LobeChainSpec ls;
-    ls.size = o.size;
-    double accurateMs = 0;
-    glossy::LobeChain accurate;
-    {
-      const auto sourceAt = [&](int n) { return CubeTexture::fromFaceList(mapping::resample(src, mapping::findMap("cube"), 6 * n, n), false); };
-      accurateMs = medianWallAndCpuMs(1, [&] { accurate = glossy::prefilterLobeChain(sourceAt, box, ls); }).wallMs;
+    const auto sourceAt = [&](int n) { return CubeTexture::fromFaceList(mapping::resample(src, mapping::findMap("cube"), 6 * n, n), false); };
+    std::vector<Chain> chains(3);
+    for (size_t k = 0; k < chains.size(); ++k) {
+      Chain& c = chains[k];
+      c.name = k == 0 ? "cube" : k == 1 ? "equirect" : "paraboloid";
+      glossy::LobeChainSpec ls;
+      ls.size = o.size;
+      if (k == 0) {
+        c.seedCube = glossy::prefilterFast(box, seed);
+        c.accurateMs = medianWallAndCpuMs(1, [&] { c.accurate = glossy::prefilterLobeChain(sourceAt, box, ls); }).wallMs;
+        continue;
+      }
+      c.map = &mapping::findMap(c.name);
+      const mapping::MapSpec& m = *c.map;
+      const auto level0 = [&] { return mapping::resample(src, m, m.aspectW * o.size, m.aspectH * o.size); };
+      c.seedMap = glossy::prefilterMap(box, seed, m, level0());
+      ls.map = c.map, ls.texelsPerSigma = glossy::kMapTexelsPerSigma, ls.wideTexelsPerSigma = glossy::kMapWideTexelsPerSigma;
+      c.accurateMs = medianWallAndCpuMs(1, [&] { c.accurate = glossy::prefilterLobeMapChain(sourceAt, level0(), ls); }).wallMs;
     }
     constexpr int kDirections = 4096;
     std::vector<glm::vec3> dirs(kDirections);
@@ -167,25 +186,38 @@ int runGlossyBench(const GlossyBenchOptions& o) {
       const float z = 1.0f - (q + 0.5f) * 2.0f / kDirections, r = std::sqrt(1.0f - z * z), phi = 2.39996323f * q;
       dirs[q] = {r * std::cos(phi), z, r * std::sin(phi)};
     }
-    std::printf("\nchain lookups against brute force (Phong, %d directions over the sphere): seed chain %.2f MB, accurate %.2f MB "
-                "(%d lobes, RGB9_E5; its prefilter %.1f s)\n", kDirections, seedChain.bytes() / 1e6, accurate.bytes() / 1e6,
-                accurate.count, accurateMs / 1e3);
-    doc.add("chains", {{"chain", "seed"}, {"bytes", double(seedChain.bytes())}, {"lobes", o.levels - 1}});
-    doc.add("chains", {{"chain", "accurate"}, {"bytes", double(accurate.bytes())}, {"lobes", accurate.count}, {"ms", accurateMs}});
+    std::printf("\nchain lookups against brute force (Phong, %d directions over the sphere); seed chains %d^2 x %d levels "
+                "RGBA32F, accurate ones RGB9_E5 (cube: bilinear, maps: Catmull-Rom)\n", kDirections, o.size, o.levels);
+    for (const Chain& c : chains) {
+      std::printf("  %-10s seed %.2f MB, accurate %.2f MB (%.2fx; %d lobes, its prefilter %.1f s)\n", c.name.c_str(), c.seedBytes() / 1e6,
+                  c.accurate.bytes() / 1e6, double(c.accurate.bytes()) / double(c.seedBytes()), c.accurate.count, c.accurateMs / 1e3);
+      doc.add("chains", {{"layout", c.name}, {"chain", "seed"}, {"bytes", double(c.seedBytes())}, {"lobes", o.levels - 1}});
+      doc.add("chains", {{"layout", c.name}, {"chain", "accurate"}, {"bytes", double(c.accurate.bytes())}, {"lobes", c.accurate.count}, {"ms", c.accurateMs}});
+    }
+    std::printf("  rel RMSE, seed -> accurate:\n       e");
+    for (const Chain& c : chains) std::printf("  %-19s", c.name.c_str());
+    std::printf("\n");
     for (double e : {1.0, 8.0, 64.0, 512.0, 1000.0}) {
       std::vector<glm::dvec3> want(kDirections);
 #pragma omp parallel for schedule(dynamic, 8)
       for (int q = 0; q < kDirections; ++q) want[q] = glossy::bruteForce(full, glm::dvec3(dirs[q]), glossy::Lobe::Phong, e);
-      std::vector<glm::vec3> gotSeed(kDirections), gotAccurate(kDirections);
       const float lod = glossy::lodForExponent(float(e), float(glossy::levelExponent(seed, 1)), float(o.levels - 1));
-      for (int q = 0; q < kDirections; ++q)
-        gotSeed[q] = seedChain.sampleLod(dirs[q], lod), gotAccurate[q] = glossy::lobeChainLookup(accurate, dirs[q], float(e));
-      const DiffStats a = diffValues(std::span<const glm::vec3>(gotSeed), std::span<const glm::dvec3>(want));
-      const DiffStats b = diffValues(std::span<const glm::vec3>(gotAccurate), std::span<const glm::dvec3>(want));
-      std::printf("  e %6.0f  rel RMSE: seed %.4f  accurate %.4f   (p99 rel %.4f | %.4f)\n", e, a.relRmse, b.relRmse, a.p99Rel, b.p99Rel);
-      for (const auto& [name, d] : {std::pair{"seed", a}, std::pair{"accurate", b}})
-        doc.add("lookups", {{"chain", name}, {"exponent", e}, {"pixels", kDirections}, {"against", "brute force over the full-resolution source"},
-                            {"rel_rmse", d.relRmse}, {"p99_rel", d.p99Rel}, {"max_rel", d.maxRel}});
+      std::printf("  %6.0f", e);
+      for (const Chain& c : chains) {
+        std::vector<glm::vec3> gotSeed(kDirections), gotAccurate(kDirections);
+        for (int q = 0; q < kDirections; ++q) {
+          gotSeed[q] = c.map ? c.seedMap.sampleLod(c.map->dirToUv(dirs[q]), lod) : c.seedCube.sampleLod(dirs[q], lod);
+          gotAccurate[q] = c.map ? glossy::lobeMapLookup(c.accurate, *c.map, dirs[q], float(e)) : glossy::lobeChainLookup(c.accurate, dirs[q], float(e));
+        }
+        const DiffStats a = diffValues(std::span<const glm::vec3>(gotSeed), std::span<const glm::dvec3>(want));
+        const DiffStats b = diffValues(std::span<const glm::vec3>(gotAccurate), std::span<const glm::dvec3>(want));
+        std::printf("  %.4f -> %.4f    ", a.relRmse, b.relRmse);
+        for (const auto& [name, d] : {std::pair{"seed", a}, std::pair{"accurate", b}})
+          doc.add("lookups", {{"layout", c.name}, {"chain", name}, {"exponent", e}, {"pixels", kDirections},
+                              {"against", "brute force over the full-resolution source"},
+                              {"rel_rmse", d.relRmse}, {"p99_rel", d.p99Rel}, {"max_rel", d.maxRel}});
+      }
+      std::printf("\n");
     }
     progress.step("chain lookups");
   }
