@@ -19,7 +19,8 @@
 // power of two at least as fine as every top face.
 // In a 2D layout (spec.map: equirect, paraboloid) the lobes and the mirror are images of
 // aspectW n x aspectH n, each level GL's floor halving of the one above, and n is the least with
-// texelsPerSigma texels across sigma where the layout's texels are widest (mapTexelWidth()).
+// texelsPerSigma texels across sigma where the layout's texels are widest (mapTexelWidth()); a
+// lat-long's n is rounded up so that every level halves exactly.
 // Texels are stored as GL's RGB9_E5 (4 bytes, 9-bit mantissas: at most 0.2% off; core/rgb9e5.h),
 // scaled by a power of two when the source exceeds its range.
 #pragma once
