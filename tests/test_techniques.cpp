@@ -210,46 +210,55 @@ TEST_CASE("registry: every sweep value that shadelab bench tries is accepted by 
   }
 }
 
+namespace {
+// Every texel and float of a precompute, in order.
+std::vector<float> precomputedValues(const Precomputed& p) {
+  std::vector<float> all;
+  for (const auto& [name, c] : p.cubes)
+    for (const Texture2D& f : c.faces)
+      for (const Image& l : f.levels)
+        for (const glm::vec3& v : l.pixels) all.insert(all.end(), {v.x, v.y, v.z});
+  for (const auto& [name, t] : p.textures)
+    for (const Image& l : t.levels)
+      for (const glm::vec3& v : l.pixels) all.insert(all.end(), {v.x, v.y, v.z});
+  for (const auto& [name, v] : p.floats) all.push_back(v);
+  return all;
+}
+
+// Each branch value whose key equals the base's gives the base's precompute; returns how many.
+int checkKeyedPrecomputes(const Technique& t, const ParamValues& base, const Environment& env) {
+  const std::vector<float> want = precomputedValues(t.prepare(env, base));
+  int unread = 0;
+  for (const ParamSpec& p : t.params)
+    for (const ParamValue& v : test::branchValues(p)) {
+      ParamValues other = base;
+      other.set(p.name, v);
+      if (t.precomputeKey(other) != t.precomputeKey(base)) continue;
+      CAPTURE(p.name);
+      CAPTURE(formatValue(p, v));
+      CHECK(precomputedValues(t.prepare(env, other)) == want);
+      ++unread;
+    }
+  return unread;
+}
+}  // namespace
+
 TEST_CASE("registry: a precompute is the same for values its key says are equal (glossy-cube's and glossy-map's two chains)") {
   // Small lobe faces (texels_per_sigma 1) and mirror (size 16) keep each precompute quick.
   Image img(64, 32);
   for (int y = 0; y < 32; ++y)
     for (int x = 0; x < 64; ++x) img.at(x, y) = glm::vec3(0.2f + float(x % 7) / 7, 0.5f, float(y) / 32);
   const Environment env = makeEnvironment(img, 0, 0, "key-env");
-  const auto bytesOf = [](const Precomputed& p) {
-    std::vector<float> all;
-    for (const auto& [name, c] : p.cubes)
-      for (const Texture2D& f : c.faces)
-        for (const Image& l : f.levels)
-          for (const glm::vec3& v : l.pixels) all.insert(all.end(), {v.x, v.y, v.z});
-    for (const auto& [name, t] : p.textures)
-      for (const Image& l : t.levels)
-        for (const glm::vec3& v : l.pixels) all.insert(all.end(), {v.x, v.y, v.z});
-    for (const auto& [name, v] : p.floats) all.push_back(v);
-    return all;
-  };
-  for (const char* technique : {"glossy-cube", "glossy-map"})
-  for (const char* chain : {"accurate", "seed"}) {
-    const Technique& t = findTechnique(technique);
-    ParamValues base(t.params);
-    base.set("chain", ParamValue(t.param("chain")->choiceIndex(chain)));
-    base.set("size", ParamValue(16));
-    base.set("levels", ParamValue(4));
-    base.set("texels_per_sigma", ParamValue(1.0f));
-    const std::vector<float> want = bytesOf(t.prepare(env, base));
-    int unread = 0;
-    for (const ParamSpec& p : t.params)
-      for (const ParamValue& v : test::branchValues(p)) {
-        ParamValues other = base;
-        other.set(p.name, v);
-        if (t.precomputeKey(other) != t.precomputeKey(base)) continue;
-        CAPTURE(std::string(technique));
-        CAPTURE(std::string(chain));
-        CAPTURE(p.name);
-        CAPTURE(formatValue(p, v));
-        CHECK(bytesOf(t.prepare(env, other)) == want);
-        ++unread;
-      }
-    CHECK(unread >= 3);  // exponent and reflectance, and the other chain's parameters
-  }
+  for (const std::string technique : {"glossy-cube", "glossy-map"})
+    for (const std::string chain : {"accurate", "seed"}) {
+      const Technique& t = findTechnique(technique);
+      ParamValues base(t.params);
+      base.set("chain", ParamValue(t.param("chain")->choiceIndex(chain)));
+      base.set("size", ParamValue(16));
+      base.set("levels", ParamValue(4));
+      base.set("texels_per_sigma", ParamValue(1.0f));
+      CAPTURE(technique);
+      CAPTURE(chain);
+      CHECK(checkKeyedPrecomputes(t, base, env) >= 3);  // exponent and reflectance, and the other chain's parameters
+    }
 }
