@@ -17,11 +17,7 @@ extern const char* const kFormula = "L = F0 * L_k(r), L_k(r) = int L_env(l) D_k(
 bool accurate(const ParamValues& p) { return p.choice("chain") == "accurate"; }
 
 glossy::LobeChainSpec lobeSpec(const ParamValues& p) {
-  glossy::LobeChainSpec s;
-  s.size = p.integer("size");
-  s.lobe = glossy::parseLobe(p.choice("lobe"));
-  s.texelsPerSigma = p.real("texels_per_sigma");
-  s.interleave = glossy::kShaderInterleave;
+  glossy::LobeChainSpec s = glossy::lobeChainSpec(p);
   s.seamFix = p.flag("seam_fix");
   return s;
 }

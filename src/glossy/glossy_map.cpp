@@ -21,12 +21,8 @@ bool accurate(const ParamValues& p) { return p.choice("chain") == "accurate"; }
 
 // The `accurate` chain: glossy-cube's lobes (lobe_chain.h) in the map's layout.
 glossy::LobeChainSpec lobeSpec(const ParamValues& p) {
-  glossy::LobeChainSpec s;
-  s.size = p.integer("size");
-  s.lobe = glossy::parseLobe(p.choice("lobe"));
-  s.texelsPerSigma = p.real("texels_per_sigma");
+  glossy::LobeChainSpec s = glossy::lobeChainSpec(p);
   s.wideTexelsPerSigma = glossy::kMapWideTexelsPerSigma;
-  s.interleave = glossy::kShaderInterleave;
   s.map = &mapping::findMap(mapName(p));
   return s;
 }

@@ -21,6 +21,15 @@ void checkSpec(const LobeChainSpec& s) {
   if (lobeCount(s) < 2) throw Error("glossy chain: the top and lowest exponents must span at least two lobes");
 }
 
+LobeChainSpec lobeChainSpec(const ParamValues& p) {
+  LobeChainSpec s;
+  s.size = p.integer("size");
+  s.lobe = parseLobe(p.choice("lobe"));
+  s.texelsPerSigma = p.real("texels_per_sigma");
+  s.interleave = kShaderInterleave;
+  return s;
+}
+
 double lobeExponent(const LobeChainSpec& s, int j) { return s.topExponent * std::pow(4.0, -double(j) / s.interleave); }
 
 int lobeCount(const LobeChainSpec& s) {

@@ -54,6 +54,9 @@ struct LobeChainSpec {
   const mapping::MapSpec* map = nullptr;  // a 2D layout for the mirror and the lobes; null: cube faces
 };
 void checkSpec(const LobeChainSpec& s);  // throws Error
+// The spec of a technique's `accurate` chain from its parameters (size, lobe, texels_per_sigma),
+// with the shader's interleave; each technique adds its layout's own settings.
+LobeChainSpec lobeChainSpec(const ParamValues& p);
 
 struct LobeChain {
   CubeTexture mirror;

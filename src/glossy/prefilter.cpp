@@ -598,22 +598,9 @@ Texture2D prefilterMap(const CubeTexture& box, const ChainSpec& s, const mapping
   out.wrapS = map.wrapS;
   out.wrapT = map.wrapT;
   out.levels.push_back(std::move(level0));
-  Tables tables(box);
-  for (int k = 1; k < s.levels; ++k) {
-    const LobeWeights lw = lobeWeights(s.lobe, levelExponent(s, k));
-    const LevelTable& t = tableFor(tables, s, k);
-    const int w = map.aspectW * (s.size >> k), h = map.aspectH * (s.size >> k);
-    Image img(w, h);
-#pragma omp parallel for schedule(dynamic, 1)
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x) {
-        glm::vec3 d;
-        map.uvToDir({(x + 0.5f) / w, (y + 0.5f) / h}, d);  // outside a map's valid area: the nearest direction
-        const glm::dvec3 axis = glm::normalize(glm::dvec3(d));
-        img.at(x, y) = glm::vec3(filterTexel(t, nullptr, 0.0, axis, cubeDirToFace(d).face, lw, true));
-      }
-    out.levels.push_back(std::move(img));
-  }
+  for (int k = 1; k < s.levels; ++k)
+    out.levels.push_back(prefilterLobeMap(box, s.lobe, levelExponent(s, k), map, map.aspectW * (s.size >> k),
+                                          map.aspectH * (s.size >> k), defaultBlocksPerSigma(k)));
   return out;
 }
 
