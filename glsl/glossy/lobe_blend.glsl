@@ -1,5 +1,5 @@
 // Where the accurate glossy chain looks up exponent e (more lobes than resolutions). C++ twin:
-// glossy::lobeBlend (src/glossy/lobe_chain.cpp); the layout in src/glossy/lobe_chain.h.
+// glossy::lobeBlend (src/glossy/lobe_blend.cpp); the layout in src/glossy/lobe_chain.h.
 // Lobe j (e_j = e_0 4^(-j/4)) is level i / 4 of its group's sub-chain i % 4, i = j - the group's
 // first lobe (sharp group: 0, wide group: u_lobeWideFrom); e between two lobes blends them
 // linearly in log e, above e_0 lobe 0 with the mirror.

@@ -1,6 +1,6 @@
 // The accurate glossy chain's lookup in a 2D layout (equirect, paraboloid) at uv, each lobe read
-// by Catmull-Rom. C++ twin: glossy::lobeMapLookup and glossy::catmullRomTap
-// (src/glossy/lobe_chain.cpp); which lobes: glsl/glossy/lobe_blend.glsl.
+// by Catmull-Rom. C++ twin: glossy::lobeMapLookup and glossy::catmullRomTap (src/glossy/lobe_map.cpp);
+// which lobes: glsl/glossy/lobe_blend.glsl.
 #include "glossy/lobe_blend.glsl"
 
 uniform sampler2D u_mirrorMap;     // precomputed: the source in the layout at the base size

@@ -91,11 +91,11 @@ struct LobeBlend {
   float level0, level1;  // their levels
   float t;               // the second's weight
 };
-LobeBlend lobeBlend(float e, float topExponent, int interleave, int count, int wideFrom);
+LobeBlend lobeBlend(float e, float topExponent, int interleave, int count, int wideFrom);  // lobe_blend.cpp
 // The lookup; twin in glsl/glossy/lobe_chain.glsl.
 glm::vec3 lobeChainLookup(const LobeChain& c, glm::vec3 dir, float e);
-// The lookup in a 2D layout at the map's uv of dir, each lobe read by catmullRomTap; twin in
-// glsl/glossy/lobe_map.glsl.
+// The lookup in a 2D layout at the map's uv of dir, each lobe read by catmullRomTap (both in
+// lobe_map.cpp); twin in glsl/glossy/lobe_map.glsl.
 glm::vec3 lobeMapLookup(const LobeChain& c, const mapping::MapSpec& map, glm::vec3 dir, float e);
 // Level `level` of t at uv by Catmull-Rom (4 x 4 texels; negatives to 0). A lat-long's texels
 // are pi / n tall at every latitude: read bilinearly, its lobes at 3.8 texels across sigma took
