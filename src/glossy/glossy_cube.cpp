@@ -3,6 +3,7 @@
 
 #include "glossy/glossy_reference.h"
 #include "glossy/lobe_chain.h"
+#include "glossy/lobe_uniforms.h"
 #include "glossy/prefilter.h"
 #include "mapping/maps.h"
 #include "technique/technique.h"
@@ -58,10 +59,7 @@ Precomputed precompute(const Environment& env, const ParamValues& p) {
     const glossy::LobeChainSpec s = lobeSpec(p);
     glossy::checkSpec(s);
     glossy::LobeChain c = glossy::prefilterLobeChain([&](int n) { return resampled(n, false); }, resampled(s.size, false), s);
-    out.floats["u_lobeTopExponent"] = float(c.topExponent);
-    out.floats["u_lobeCount"] = float(c.count);
-    out.floats["u_lobeUnscale"] = c.unscale;
-    out.floats["u_lobeWideFrom"] = float(c.wideFrom);
+    glossy::putLobeFloats(c, out);
     out.cubes["u_mirror"] = std::move(c.mirror);
     for (int k = 0; k < 2 * glossy::kShaderInterleave; ++k) out.cubes["u_lobes" + std::to_string(k)] = std::move(c.sub[size_t(k)]);
     out.floats["u_levelOneExponent"] = 1.0f, out.floats["u_chainMaxLevel"] = 0.0f;
@@ -79,8 +77,7 @@ Precomputed precompute(const Environment& env, const ParamValues& p) {
     out.floats["u_chainMaxLevel"] = float(s.levels - 1);
     out.cubes["u_seedChain"] = glossy::prefilterFast(box, s);
   }
-  out.floats["u_lobeTopExponent"] = 1.0f, out.floats["u_lobeCount"] = 2.0f, out.floats["u_lobeUnscale"] = 1.0f;
-  out.floats["u_lobeWideFrom"] = 1.0f;
+  glossy::putUnusedLobeFloats(out);
   out.cubes["u_mirror"] = none();
   for (int k = 0; k < 2 * glossy::kShaderInterleave; ++k) out.cubes["u_lobes" + std::to_string(k)] = none();
   return out;
@@ -103,10 +100,7 @@ CpuShader cpuTwin(const ShadeInputs& in) {
   const glm::vec3 f0 = in.params.vec("reflectance");
   const float e = in.params.real("exponent");
   if (accurate(in.params)) {
-    auto c = std::make_shared<glossy::LobeChain>();
-    c->topExponent = in.pre.real("u_lobeTopExponent"), c->count = int(in.pre.real("u_lobeCount"));
-    c->unscale = in.pre.real("u_lobeUnscale"), c->interleave = glossy::kShaderInterleave;
-    c->wideFrom = int(in.pre.real("u_lobeWideFrom"));
+    auto c = std::make_shared<glossy::LobeChain>(glossy::lobeChainOf(in.pre));
     c->mirror = in.pre.cube("u_mirror");
     for (int k = 0; k < 2 * glossy::kShaderInterleave; ++k) c->sub.push_back(in.pre.cube("u_lobes" + std::to_string(k)));
     const glm::mat3 envFromWorld = in.env.envFromWorld;

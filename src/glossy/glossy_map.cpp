@@ -4,6 +4,7 @@
 
 #include "glossy/glossy_reference.h"
 #include "glossy/lobe_chain.h"
+#include "glossy/lobe_uniforms.h"
 #include "glossy/prefilter.h"
 #include "mapping/maps.h"
 #include "technique/technique.h"
@@ -42,10 +43,7 @@ Precomputed precompute(const Environment& env, const ParamValues& p) {
     const glossy::LobeChainSpec s = lobeSpec(p);
     glossy::checkSpec(s);
     glossy::LobeChain c = glossy::prefilterLobeMapChain(cubeOf, mapping::resample(src, to, to.aspectW * size, to.aspectH * size), s);
-    out.floats["u_lobeTopExponent"] = float(c.topExponent);
-    out.floats["u_lobeCount"] = float(c.count);
-    out.floats["u_lobeUnscale"] = c.unscale;
-    out.floats["u_lobeWideFrom"] = float(c.wideFrom);
+    glossy::putLobeFloats(c, out);
     std::vector<glm::vec3> sizes{{c.mirrorMap.width(), c.mirrorMap.height(), 0}};
     for (const Texture2D& t : c.subMaps) sizes.push_back({t.width(), t.height(), 0});
     out.vec3Arrays["u_lobeMapSizes"] = sizes;
@@ -64,8 +62,7 @@ Precomputed precompute(const Environment& env, const ParamValues& p) {
   out.textures["u_seedChain"] = glossy::prefilterMap(cubeOf(s.size), s, to, mapping::resample(src, to, to.aspectW * s.size, to.aspectH * s.size));
   out.floats["u_levelOneExponent"] = float(glossy::levelExponent(s, 1));
   out.floats["u_chainMaxLevel"] = float(s.levels - 1);
-  out.floats["u_lobeTopExponent"] = 1.0f, out.floats["u_lobeCount"] = 2.0f, out.floats["u_lobeUnscale"] = 1.0f;
-  out.floats["u_lobeWideFrom"] = 1.0f;
+  glossy::putUnusedLobeFloats(out);
   out.vec3Arrays["u_lobeMapSizes"] = std::vector<glm::vec3>(9, glm::vec3(1, 1, 0));
   out.textures["u_mirrorMap"] = none();
   for (int k = 0; k < 2 * glossy::kShaderInterleave; ++k) out.textures["u_lobeMaps" + std::to_string(k)] = none();
@@ -90,10 +87,7 @@ CpuShader cpuTwin(const ShadeInputs& in) {
   const mapping::MapSpec* map = &mapping::findMap(mapName(in.params));
   const Environment* env = &in.env;
   if (accurate(in.params)) {
-    auto c = std::make_shared<glossy::LobeChain>();
-    c->topExponent = in.pre.real("u_lobeTopExponent"), c->count = int(in.pre.real("u_lobeCount"));
-    c->unscale = in.pre.real("u_lobeUnscale"), c->interleave = glossy::kShaderInterleave;
-    c->wideFrom = int(in.pre.real("u_lobeWideFrom"));
+    auto c = std::make_shared<glossy::LobeChain>(glossy::lobeChainOf(in.pre));
     c->mirrorMap = in.pre.texture("u_mirrorMap");
     for (int k = 0; k < 2 * glossy::kShaderInterleave; ++k) c->subMaps.push_back(in.pre.texture("u_lobeMaps" + std::to_string(k)));
     return [=](const Surface& s) { return f0 * glossy::lobeMapLookup(*c, *map, env->envFromWorld * glm::reflect(-s.view, s.normal), e); };
