@@ -30,6 +30,15 @@ LobeChainSpec lobeChainSpec(const ParamValues& p) {
   return s;
 }
 
+LobeChainSpec mapLobeChainSpec(const mapping::MapSpec& m, int size) {
+  LobeChainSpec s;
+  s.size = size;
+  s.map = &m;
+  s.texelsPerSigma = kMapTexelsPerSigma, s.wideTexelsPerSigma = kMapWideTexelsPerSigma;
+  s.interleave = kShaderInterleave;
+  return s;
+}
+
 double lobeExponent(const LobeChainSpec& s, int j) { return s.topExponent * std::pow(4.0, -double(j) / s.interleave); }
 
 int lobeCount(const LobeChainSpec& s) {
@@ -186,7 +195,7 @@ LobeChain prefilterLobeMapChain(const std::function<CubeTexture(int)>& sourceAt,
   for (int c = 0; c < 2 * s.interleave; ++c) {
     Texture2D t;
     t.wrapS = m.wrapS, t.wrapT = m.wrapT;
-    const int w = m.aspectW * subChainTopSize(s, c), h = m.aspectH * subChainTopSize(s, c);
+    const int n = subChainTopSize(s, c), w = m.aspectW * n, h = m.aspectH * n;
     eachLobe(s, out.count, src, c, [&](const CubeTexture& box, double e, int k, double rho, double inner) {
       t.levels.push_back(prefilterLobeMap(box, s.lobe, e, m, std::max(w >> k, 1), std::max(h >> k, 1), rho, inner));
     });

@@ -57,6 +57,8 @@ void checkSpec(const LobeChainSpec& s);  // throws Error
 // The spec of a technique's `accurate` chain from its parameters (size, lobe, texels_per_sigma),
 // with the shader's interleave; each technique adds its layout's own settings.
 LobeChainSpec lobeChainSpec(const ParamValues& p);
+// The chain in layout m at glossy-map's defaults (kMapTexelsPerSigma, kMapWideTexelsPerSigma).
+LobeChainSpec mapLobeChainSpec(const mapping::MapSpec& m, int size);
 
 struct LobeChain {
   CubeTexture mirror;

@@ -166,9 +166,9 @@ int runGlossyBench(const GlossyBenchOptions& o) {
     for (size_t k = 0; k < chains.size(); ++k) {
       Chain& c = chains[k];
       c.name = k == 0 ? "cube" : k == 1 ? "equirect" : "paraboloid";
-      glossy::LobeChainSpec ls;
-      ls.size = o.size;
       if (k == 0) {
+        glossy::LobeChainSpec ls;
+        ls.size = o.size;
         c.seedCube = glossy::prefilterFast(box, seed);
         c.accurateMs = medianWallAndCpuMs(1, [&] { c.accurate = glossy::prefilterLobeChain(sourceAt, box, ls); }).wallMs;
         continue;
@@ -177,7 +177,7 @@ int runGlossyBench(const GlossyBenchOptions& o) {
       const mapping::MapSpec& m = *c.map;
       const auto level0 = [&] { return mapping::resample(src, m, m.aspectW * o.size, m.aspectH * o.size); };
       c.seedMap = glossy::prefilterMap(box, seed, m, level0());
-      ls.map = c.map, ls.texelsPerSigma = glossy::kMapTexelsPerSigma, ls.wideTexelsPerSigma = glossy::kMapWideTexelsPerSigma;
+      const glossy::LobeChainSpec ls = glossy::mapLobeChainSpec(m, o.size);
       c.accurateMs = medianWallAndCpuMs(1, [&] { c.accurate = glossy::prefilterLobeMapChain(sourceAt, level0(), ls); }).wallMs;
     }
     constexpr int kDirections = 4096;
