@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/image.h"
+#include "scene/direction_tree.h"
 #include "scene/environment.h"
 #include "technique/technique.h"
 
@@ -19,14 +20,32 @@ class GroundTruth {
   GroundTruth(const Image& latlong, const glm::mat3& worldFromMap);
   // Point sources: unit world directions and their flux L dOmega (a reduced map, for one).
   GroundTruth(const std::vector<glm::vec3>& dirs, const std::vector<glm::vec3>& flux);
-  // One normal, serial: each row summed in float SIMD (w terms), rows accumulated in double.
+  // One normal, serial: the same sum as the brute force, in another order. On a lat-long map each
+  // row meets n's horizon at two azimuths, so the texels above it are one run of the row, summed
+  // as n . (sum of L d dw) from per-row prefix sums over blocks (the clamped cosine is linear
+  // there); only the texels next to the two crossings are clamped one by one. O(rows) a normal,
+  // not O(texels). Point sources: their cone tree (scene/direction_tree.h).
   glm::dvec3 irradiance(glm::vec3 n) const;
+  // The same by brute force, every texel (the slow check): each row summed in float SIMD, rows
+  // accumulated in double.
+  glm::dvec3 irradianceBrute(glm::vec3 n) const;
   // Many normals, in parallel (OpenMP over normals).
   std::vector<glm::dvec3> irradiance(const std::vector<glm::vec3>& normals) const;
   size_t texels() const { return x_.size(); }
  private:
   int w_ = 0, h_ = 0;
   std::vector<float> x_, y_, z_, r_, g_, b_;  // direction and L dOmega per texel (SoA for SIMD)
+  // Lat-long rows: the map's frame, and per row the block prefix sums of L_c d dw (9 a block).
+  static constexpr int kBlock = 4;
+  bool rows_ = false;
+  glm::dmat3 mapFromWorld_{1.0};
+  int blocks_ = 0;
+  std::vector<double> prefix_;  // h x (blocks + 1) x 9
+  DirectionTree tree_;          // point sources only
+  std::vector<double> cosTheta_, sinTheta_;  // per row, at its centres
+  glm::dvec3 rowSum(int j, glm::dvec3 n, double my, double radial, double psi) const;
+  glm::dvec3 linearSum(int j, int i0, int i1, glm::dvec3 n) const;  // texels [i0, i1) of row j, unclamped
+  glm::dvec3 clampedSum(int j, int i0, int i1, glm::dvec3 n) const;  // the same clamped, i wrapped
 };
 
 // The `reference` CpuShader of every irradiance technique: brute force at each normal. The sum

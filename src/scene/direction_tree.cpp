@@ -1,0 +1,117 @@
+#include "scene/direction_tree.h"
+
+#include <numeric>
+
+namespace shadelab {
+
+namespace {
+
+struct Builder {
+  const std::vector<glm::dvec3>& dirs;
+  const std::vector<glm::vec3>& flux;
+  const std::vector<float>& omega;
+  std::vector<uint32_t> order;
+  std::vector<DirectionTree::Node>& nodes;
+  std::vector<DirectionTree::Moments>& moments;
+
+  // Fills nodes[at] with the texels order[first, first + count) and builds its children.
+  void build(uint32_t at, uint32_t first, uint32_t count) {
+    DirectionTree::Node nd;
+    DirectionTree::Moments& m = moments[at];
+    nd.first = first, nd.count = count;
+    glm::dvec3 sum(0.0), lo(2.0), hi(-2.0);
+    for (uint32_t i = first; i < first + count; ++i) {
+      const uint32_t k = order[i];
+      const glm::dvec3 d(dirs[k]), f(flux[k]);
+      sum += d, lo = glm::min(lo, d), hi = glm::max(hi, d);
+      m.flux += f;
+      const glm::dmat3 dd = glm::outerProduct(d, d);
+      for (int c = 0; c < 3; ++c) m.moment[c] += f[c] * d, m.second[c] += f[c] * dd;
+      m.omega += omega[k];
+      m.omegaMoment += double(omega[k]) * d;
+      m.omegaSecond += double(omega[k]) * dd;
+    }
+    const double len = glm::length(sum);
+    if (len > 1e-9 * count) {
+      const glm::vec3 axis = glm::normalize(glm::vec3(sum / len));
+      nd.axis[0] = axis.x, nd.axis[1] = axis.y, nd.axis[2] = axis.z;
+      double cosMin = 1.0;
+      for (uint32_t i = first; i < first + count; ++i) cosMin = std::min(cosMin, glm::dot(glm::dvec3(axis), dirs[order[i]]));
+      // Widened by the float axis' rounding in a traversal's dot product, so every centre is inside.
+      cosMin -= 1e-6;
+      if (cosMin >= 0.0) nd.cosHalf = float(cosMin), nd.sinHalf = float(std::min(1.0, std::sqrt(std::max(0.0, 1.0 - cosMin * cosMin)) + 1e-6));
+    }
+    if (count > DirectionTree::kLeafTexels) {
+      // Split at the median along the box's widest axis.
+      const glm::dvec3 ext = hi - lo;
+      const int ax = ext.x >= ext.y && ext.x >= ext.z ? 0 : (ext.y >= ext.z ? 1 : 2);
+      const uint32_t half = count / 2;
+      std::nth_element(order.begin() + first, order.begin() + first + half, order.begin() + first + count,
+                       [&](uint32_t a, uint32_t b) { return dirs[a][ax] < dirs[b][ax]; });
+      nd.child = uint32_t(nodes.size());
+      nodes.emplace_back(), nodes.emplace_back();
+      moments.emplace_back(), moments.emplace_back();
+      nodes[at] = nd;
+      build(nd.child, first, half);
+      build(nd.child + 1, first + half, count - half);
+      return;
+    }
+    nodes[at] = nd;
+  }
+};
+
+}  // namespace
+
+DirectionTree::DirectionTree(const std::vector<glm::dvec3>& dirs, const std::vector<glm::vec3>& flux, const std::vector<float>& omega) {
+  const uint32_t n = uint32_t(dirs.size());
+  if (n == 0) return;
+  Builder bld{dirs, flux, omega, std::vector<uint32_t>(n), nodes_, moments_};
+  std::iota(bld.order.begin(), bld.order.end(), 0u);
+  nodes_.reserve(size_t(4) * n / kLeafTexels + 2);
+  moments_.reserve(nodes_.capacity());
+  nodes_.emplace_back();
+  moments_.emplace_back();
+  bld.build(0, 0, n);
+  for (auto* v : {&x, &y, &z}) v->resize(n);
+  for (auto* v : {&r, &g, &b, &w}) v->resize(n);
+  for (uint32_t i = 0; i < n; ++i) {
+    const uint32_t k = bld.order[i];
+    x[i] = dirs[k].x, y[i] = dirs[k].y, z[i] = dirs[k].z;
+    r[i] = flux[k].r, g[i] = flux[k].g, b[i] = flux[k].b;
+    w[i] = omega[k];
+  }
+}
+
+glm::dvec3 clampedCosineSum(const DirectionTree& t, glm::dvec3 n) {
+  glm::dvec3 e(0.0);
+  if (t.nodes().empty()) return e;
+  uint32_t stack[128];
+  int sp = 0;
+  stack[sp++] = 0;
+  while (sp > 0) {
+    const uint32_t at = stack[--sp];
+    const DirectionTree::Node& nd = t.nodes()[at];
+    if (nd.cosHalf >= 0) {
+      const double c = n.x * nd.axis[0] + n.y * nd.axis[1] + n.z * nd.axis[2], s = std::sqrt(std::max(0.0, 1.0 - c * c));
+      if (c * nd.cosHalf - s * nd.sinHalf >= 0.0) {  // every centre above the horizon: linear
+        e += n * t.moments()[at].moment;
+        continue;
+      }
+      if (c * nd.cosHalf + s * nd.sinHalf <= 0.0) continue;  // every centre below
+    }
+    if (nd.child == 0) {
+      double sr = 0, sg = 0, sb = 0;
+      for (uint32_t i = nd.first; i < nd.first + nd.count; ++i) {
+        const double c = std::max(n.x * t.x[i] + n.y * t.y[i] + n.z * t.z[i], 0.0);
+        sr += c * t.r[i], sg += c * t.g[i], sb += c * t.b[i];
+      }
+      e += glm::dvec3(sr, sg, sb);
+      continue;
+    }
+    stack[sp++] = nd.child;
+    stack[sp++] = nd.child + 1;
+  }
+  return e;
+}
+
+}  // namespace shadelab

@@ -1,0 +1,56 @@
+// The fast environment references against the brute force over every texel, their slow check:
+// the clamped cosine (every irradiance reference: GroundTruth's rows), on the shipped maps,
+// rotated, and on small maps built to break it (8 x 4 and 64 x 32, constant and with one hot texel).
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "helpers.h"
+#include "irradiance/ground_truth.h"
+
+using namespace shadelab;
+
+namespace {
+
+// A float sum against a double one over up to 2M texels, in another order: 1e-6 of the whole.
+constexpr double kSummationTolerance = 1e-6;
+
+double relDiff(glm::dvec3 a, glm::dvec3 b, double scale) { return glm::length(a - b) / std::max(scale, 1e-300); }
+
+std::vector<glm::dvec3> directions(int n) {
+  std::vector<glm::dvec3> out;
+  for (const glm::vec3& d : irradiance::sphereDirections(n)) out.emplace_back(d);
+  out.emplace_back(0, 1, 0), out.emplace_back(0, -1, 0), out.emplace_back(1, 0, 0), out.emplace_back(0, 0, -1);
+  return out;
+}
+
+std::vector<Environment> hardMaps() {
+  std::vector<Environment> maps;
+  maps.push_back(makeEnvironment(Image(8, 4, glm::vec3(1.0f)), 0, 0, "ones-8x4"));
+  Image hot(8, 4, glm::vec3(0.01f));
+  hot.at(5, 1) = glm::vec3(1000.0f);
+  maps.push_back(makeEnvironment(std::move(hot), 0, 0, "hot-8x4"));
+  maps.push_back(makeEnvironment(Image(64, 32, glm::vec3(1.0f)), 0, 0, "ones-64x32"));
+  Image hot64(64, 32, glm::vec3(0.02f));
+  hot64.at(40, 9) = glm::vec3(33000.0f);
+  maps.push_back(makeEnvironment(std::move(hot64), 0, 0, "hot-64x32"));
+  return maps;
+}
+
+}  // namespace
+
+TEST_CASE("direction tree: irradiance equals the brute force over every texel on shipped and small maps (rotated)") {
+  std::vector<Environment> maps = hardMaps();
+  for (const char* m : {"city", "sunrise", "studio"})
+    maps.push_back(loadEnvironment(test::mediaPath(std::string("world/") + m + ".exr"), 30.0f, 0.0f, {0.3f, 1.0f, 0.2f}));
+  for (const Environment& env : maps) {
+    const irradiance::GroundTruth gt(env);
+    double worst = 0;
+    for (const glm::dvec3& n : directions(300)) {
+      const glm::dvec3 fast = gt.irradiance(glm::vec3(n)), slow = gt.irradianceBrute(glm::vec3(n));
+      worst = std::max(worst, relDiff(fast, slow, glm::length(gt.irradianceBrute(glm::vec3(0, 1, 0))) + glm::length(slow)));
+    }
+    INFO(env.path << ": worst " << worst);
+    CHECK(worst <= kSummationTolerance);
+  }
+}
