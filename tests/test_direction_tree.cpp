@@ -1,10 +1,13 @@
 // The fast environment references against the brute force over every texel, their slow check:
-// the clamped cosine (every irradiance reference: GroundTruth's rows), on the shipped maps,
-// rotated, and on small maps built to break it (8 x 4 and 64 x 32, constant and with one hot texel).
+// the clamped cosine (every irradiance reference: GroundTruth's rows) and the glossy lobes (the
+// glossy chains' reference: SH by Funk-Hecke and the texels' cone tree), on the shipped maps,
+// rotated, and on small maps built to break them (8 x 4 and 64 x 32, constant and with one hot texel).
 #include <doctest/doctest.h>
 
 #include <cmath>
 
+#include "glossy/glossy_reference.h"
+#include "glossy/prefilter.h"
 #include "helpers.h"
 #include "irradiance/ground_truth.h"
 
@@ -52,5 +55,34 @@ TEST_CASE("direction tree: irradiance equals the brute force over every texel on
     }
     INFO(env.path << ": worst " << worst);
     CHECK(worst <= kSummationTolerance);
+  }
+}
+
+TEST_CASE("direction tree: glossy lobes within their stated tolerance of the brute force from exponent 1 to 1e5") {
+  std::vector<Environment> maps = hardMaps();
+  for (const char* m : {"city", "sunrise"}) maps.push_back(loadEnvironment(test::mediaPath(std::string("world/") + m + ".exr"), 0, 0));
+  for (const Environment& env : maps) {
+    const Image& img = env.map.levels[0];
+    const glossy::Source src = glossy::equirectSource(img);
+    const DirectionTree tree = glossy::equirectTree(img);
+    for (glossy::Lobe lobe : {glossy::Lobe::Phong, glossy::Lobe::Gauss})
+      for (double e : {1.0, 8.0, 64.0, 128.0, 1000.0, 1e5}) {
+        const glossy::LobeConvolution conv(img, lobe, e);
+        double worstTree = 0, worstConv = 0;
+        for (const glm::dvec3& r : directions(40)) {
+          const glm::dvec3 slow = glossy::bruteForce(src, r, lobe, e);
+          const double scale = glm::length(slow) + 1e-3 * glm::length(glossy::bruteForce(src, r, lobe, 1.0));
+          worstTree = std::max(worstTree, relDiff(glossy::lobeMean(tree, r, lobe, e), slow, scale));
+          worstConv = std::max(worstConv, relDiff(conv(r), slow, scale));
+        }
+        INFO(env.path << " " << glossy::lobeName(lobe) << " e = " << e << ": tree " << worstTree << ", SH order " << conv.shOrder()
+                      << ": " << worstConv);
+        // The tree's bound is relTol of this pixel's S and of its W: 2 relTol of their ratio.
+        CHECK(worstTree <= 2 * glossy::kLobeTreeTolerance + kSummationTolerance);
+        // The series' tail is kLobeShTail of lambda_0 times the whole map's flux (S) and solid
+        // angle (W), against this pixel's: a factor 4 pi (mean / local + 1), bounded on these maps
+        // (the 33000-bright texel of hot-64x32 is summed whole: a small map).
+        CHECK(worstConv <= 2 * glossy::kLobeTreeTolerance + kSummationTolerance);
+      }
   }
 }

@@ -1,25 +1,77 @@
-// The reference of both glossy chains (glossy-cube, glossy-map; not a technique): the brute-force
-// convolution (prefilter.h: bruteForce) over every texel of the environment (the equirect map,
-// double) with the same lobe of exponent `exponent` around the reflected direction, times
-// `reflectance`. Slow: small frames. Exact for a texel-constant source up to float summation;
-// quality q sums the bilinear source on a sqrt(q) x finer grid, so q = 1 against 4 measures the
-// texel discretisation.
+// The reference of both glossy chains (glossy-cube, glossy-map; not a technique): the convolution
+// over every texel of the environment (the equirect map) with the same lobe of exponent
+// `exponent` around the reflected direction, normalised by the lobe's own sum, times
+// `reflectance`: the brute force's sums (prefilter.h: bruteForce, the slow check), made by SH or
+// the texels' cone tree within a stated bound (LobeConvolution). Exact for a texel-constant source up to that; quality q sums the bilinear source on a
+// sqrt(q) x finer grid, so q = 1 against 4 measures the texel discretisation.
 #pragma once
 #include <memory>
+#include <vector>
 
 #include "glossy/prefilter.h"
+#include "scene/direction_tree.h"
 #include "technique/technique.h"
 
 namespace shadelab::glossy {
 
+// The tree's bound on the sums' error, relative to the pixel's own sums: far below the texel
+// discretisation that the reference's own error measures (2e-4 on city at the defaults).
+constexpr double kLobeTreeTolerance = 2e-5;
+
+// The lobe as a function of c = axis . d, with its derivatives and a bound on the third, for
+// lobeSum (scene/direction_tree.h).
+struct LobeOfCosine {
+  Lobe lobe;
+  double e, cut;
+  LobeOfCosine(Lobe l, double exponent) : lobe(l), e(exponent), cut(lobeCutCos(l, exponent)) {}
+  double value(double c) const { return lobeWeight(lobe, c, e); }
+  double d1(double c) const;
+  double d2(double c) const;
+  double maxThird(double c0, double c1) const;
+};
+
+// The texels of an equirect map as a cone tree (direction, L dw, dw).
+DirectionTree equirectTree(const Image& equirect);
+// sum L k dw / sum k dw about axis, from the tree (the brute force's answer within the tolerance).
+glm::dvec3 lobeMean(const DirectionTree& t, glm::dvec3 axis, Lobe l, double e, double relTol = kLobeTreeTolerance);
+
+// The lobe's Funk-Hecke factors lambda_l = 2 pi int_cut^1 k(t) P_l(t) dt, l = 0 .. n - 1, so that
+// k(r . d) = sum_l lambda_l sum_m Y_lm(r) Y_lm(d) (the series of the lobe the brute force sums).
+std::vector<double> lobeLegendre(Lobe l, double e, int n);
+// The fewest bands whose series' tail, sum_{l >= order} |lambda_l| (2l + 1) / 4 pi, is within
+// kLobeShTail of lambda_0, or 0 when order 64 (sh::kMaxProjectOrder) does not reach it.
+constexpr double kLobeShTail = 1e-7;
+int lobeShOrder(Lobe l, double e);
+
+// sum_i L_i k(r . d_i) dw_i / sum_i k(r . d_i) dw_i over an equirect map's texels, r in the
+// map's frame: the brute force's sums in another order. A lobe broad enough for SH to order 64
+// is the map's texel-centre projection (sh::project, the same sums) times lambda_l, evaluated at
+// r (Funk-Hecke), within kLobeShTail of the map's whole flux; a sharper one is the cone tree's
+// lobeSum within kLobeTreeTolerance. A small map (at most kSmallMap texels) is summed whole.
+class LobeConvolution {
+ public:
+  static constexpr size_t kSmallMap = 16384;
+  LobeConvolution(const Image& equirect, Lobe l, double e);
+  glm::dvec3 operator()(glm::dvec3 r) const;
+  int shOrder() const { return order_; }  // 0: the tree or the texels
+
+ private:
+  Lobe lobe_;
+  double e_;
+  int order_ = 0;
+  std::vector<double> sh_;  // per coefficient: lambda_l times the map's R, G, B and its solid angle
+  DirectionTree tree_;
+  Source small_;
+};
+
 inline CpuShader glossyReference(const ShadeInputs& in, Lobe lobe) {
   const glm::vec3 f0 = in.params.vec("reflectance");
   const double e = in.params.real("exponent");
-  const auto src = std::make_shared<const Source>(equirectSource(bilinearUpsample(in.env.map, referenceUpsampling(in.referenceQuality))));
+  const auto conv = std::make_shared<const LobeConvolution>(bilinearUpsample(in.env.map, referenceUpsampling(in.referenceQuality)), lobe, e);
   const glm::mat3 envFromWorld = in.env.envFromWorld;
   return [=](const Surface& s) {
     const glm::dvec3 r = glm::normalize(glm::dvec3(envFromWorld * glm::reflect(-s.view, s.normal)));
-    return f0 * glm::vec3(bruteForce(*src, r, lobe, e));
+    return f0 * glm::vec3((*conv)(r));
   };
 }
 
