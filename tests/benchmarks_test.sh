@@ -38,6 +38,7 @@ run irradiance --normals 64 --runs 1 --threads 2 --envs studio -t sh-irradiance,
 run sh --runs 1 --orders 1,3
 run glossy --size 16 --levels 3 --samples 8 --runs 1
 run split-sum --envs studio --roughness 0.5 --nv 1,0.2 --directions 2 --size 8 --levels 3 --samples 4
+run references --width 32 --height 18 --runs 1 -t sh-irradiance,glossy-cube,lambert
 run startup --runs 1 --no-memory
 run memory --size 64x64 --all-size 32x16 --backends cpu --quick -e "$src/media/world/studio.exr"
 if out=$("$bin" bench -t lambert --size 32x18 --frames 1 --backends osmesa --no-report -o sweep 2>&1) &&

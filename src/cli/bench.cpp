@@ -719,6 +719,17 @@ void addBenchmarks(CLI::App& bench, Subcommands& out) {
   area->add_option("--json", al->json, jsonHelp)->check(nonEmpty);
   out.push_back({area, [al] { return report::runAreaLightsBench(*al); }});
 
+  auto rf = std::make_shared<report::ReferencesBenchOptions>();
+  auto* refs = bench.add_subcommand("references", "each kind of reference's cost per object pixel and own error, beside its CPU twin's cost");
+  refs->add_option("--config,-c", rf->config, "config for the scene")->capture_default_str();
+  refs->add_option("--env,-e", rf->env, "environment (default: the config's)");
+  refs->add_option("--techniques,-t", rf->techniques, "techniques with a reference, as configured (default: one per reference kind)")->delimiter(',');
+  refs->add_option("--width", rf->width)->capture_default_str()->check(CLI::Range(limits::kMinFrameSide, limits::kMaxFrameSide));
+  refs->add_option("--height", rf->height)->capture_default_str()->check(CLI::Range(limits::kMinFrameSide, limits::kMaxFrameSide));
+  refs->add_option("--runs", rf->runs, "CPU-twin frames timed (median)")->capture_default_str()->check(CLI::Range(1, 1000));
+  refs->add_option("--json", rf->json, jsonHelp)->check(nonEmpty);
+  out.push_back({refs, [rf] { return report::runReferencesBench(*rf); }});
+
   auto st = std::make_shared<report::StartupBenchOptions>();
   auto* startup = bench.add_subcommand("startup", "each command's start-up and peak memory against a program that does nothing");
   startup->add_option("--runs", st->runs, "fresh processes per command (median)")->capture_default_str()->check(CLI::Range(1, 1000));

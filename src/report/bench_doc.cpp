@@ -109,6 +109,9 @@ constexpr BenchField kFields[] = {
     {"view_deg", "the camera's elevation over the plane, degrees (\"default\": the sphere's camera)"},
     {"point_gl_ms", "one GL frame of a point light at the light's centre, shaded by ggx, in the same run"},
     {"over_point", "gl_ms / point_gl_ms"},
+    {"reference_us_per_pixel", "the reference's wall time per object pixel at quality 1, on every thread, precompute excluded"},
+    {"twin_us_per_pixel", "the CPU twin's wall time per object pixel, the same way"},
+    {"over_twin", "reference_us_per_pixel / twin_us_per_pixel"},
     {"max_rel_rmse", "the largest rel_rmse over the cells the row summarises"},
     {"max_display_rmse", "the largest display_rmse over the cells the row summarises"},
 };

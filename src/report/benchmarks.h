@@ -124,4 +124,15 @@ struct MemoryBenchOptions {
 };
 int runMemoryBench(const MemoryBenchOptions& o);
 
+// Each reference kind's cost and own error in the config's scene at a small frame: µs per
+// object pixel at kReferenceQuality (precompute excluded: what the app waits for a pixel),
+// beside the technique's CPU twin in the same run, and the own error (kCheckQuality on the
+// lattice, as the sweep measures it). The speed goal lives here, not in a timed test.
+struct ReferencesBenchOptions {
+  std::string config = dataDir() + "/config/default.toml", env, json;
+  std::vector<std::string> techniques;  // empty: one technique per reference kind (references_bench.cpp)
+  int width = 192, height = 108, runs = 3;
+};
+int runReferencesBench(const ReferencesBenchOptions& o);
+
 }  // namespace shadelab::report
