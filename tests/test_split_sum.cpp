@@ -88,12 +88,12 @@ TEST_CASE("split sum: A + B is the directional albedo by an independent quadratu
   CHECK(mirror.y == doctest::Approx(0.0).epsilon(1e-6));
 }
 
-TEST_CASE("split sum: the DFG table holds the quadrature at its texel centres - quantised to its depth") {
+TEST_CASE("split sum: the DFG table holds the quadrature at its texel centres (i / (n - 1)) - quantised to its depth") {
   const Texture2D f = dfg::table(16, dfg::Depth::Float), h = dfg::table(16, dfg::Depth::Half), b = dfg::table(16, dfg::Depth::Unorm8);
   double worst8 = 0, worstHalf = 0;
   for (int j = 0; j < 16; ++j)
     for (int i = 0; i < 16; ++i) {
-      const double nv = (i + 0.5) / 16, r = (j + 0.5) / 16;
+      const double nv = i / 15.0, r = j / 15.0;
       const glm::dvec2 ab = ggx::splitSumDfg(nv, r * r);
       const glm::vec3 tf = f.levels[0].at(i, j), th = h.levels[0].at(i, j), tb = b.levels[0].at(i, j);
       CHECK(tf.x == float(ab.x));
@@ -108,8 +108,45 @@ TEST_CASE("split sum: the DFG table holds the quadrature at its texel centres - 
   CHECK(worstHalf <= 1.0 / 2048 + 1e-6);
   CHECK(test::errorOf([] { dfg::table(1, dfg::Depth::Float); }).find("DFG table") != std::string::npos);
   // A lookup between texels is bilinear in the table's coordinates (n.v, roughness).
-  const glm::vec3 mid = f.bilinear(0, dfg::tableUv(1.0f / 16, 0.5f / 16));
+  const glm::vec3 mid = f.bilinear(0, dfg::tableUv(0.5f / 15, 0.0f, 16));
   CHECK(mid.x == doctest::Approx(0.5 * (f.levels[0].at(0, 0).x + f.levels[0].at(1, 0).x)).epsilon(1e-6));
+}
+
+TEST_CASE("split sum: the DFG table is exact at its four corners - every size and depth") {
+  // The corners against the quadrature at 512 nodes: what the lookup returns there is the texel
+  // itself, so only the depth's rounding and the table's own 48 nodes stand between them.
+  // Tolerances: 8-bit half a step (0.5/255); half 2^-11 relative (10-bit mantissa, round to
+  // nearest); float 1e-6 (float storage). Plus kQuadrature, the table's 48 nodes against 512 at
+  // the corners: measured 5.9e-6 at n.v = 0 (splitSumDfg's grazing limit n.v = 1e-6), 5e-9 at 1.
+  constexpr double kQuadrature = 1e-5;
+  std::string report;
+  for (int size : {16, 32, 128}) {
+    double essError[3] = {0, 0, 0};
+    for (dfg::Depth depth : {dfg::Depth::Unorm8, dfg::Depth::Half, dfg::Depth::Float}) {
+      const Texture2D t = dfg::table(size, depth);
+      for (float nv : {0.0f, 1.0f})
+        for (float r : {0.0f, 1.0f}) {
+          const glm::dvec2 exact = ggx::splitSumDfg(nv, double(r) * r, 512);
+          const glm::dvec2 got(glm::vec2(t.bilinear(0, dfg::tableUv(nv, r, size))));
+          CAPTURE(size);
+          const std::string depthName = dfg::depthName(depth);
+          CAPTURE(depthName);
+          CAPTURE(nv);
+          CAPTURE(r);
+          for (int c = 0; c < 2; ++c) {
+            const double tol = kQuadrature + (depth == dfg::Depth::Unorm8 ? 0.5 / 255
+                                              : depth == dfg::Depth::Half ? std::abs(exact[c]) / 2048 : 1e-6);
+            CHECK(std::abs(got[c] - exact[c]) <= tol);
+          }
+          if (nv == 1.0f && r == 1.0f) essError[int(depth)] = std::abs((got.x + got.y) / (exact.x + exact.y) - 1.0);
+        }
+    }
+    report += "\n  " + std::to_string(size) + "^2:";
+    for (dfg::Depth depth : {dfg::Depth::Unorm8, dfg::Depth::Half, dfg::Depth::Float})
+      report += " " + std::string(dfg::depthName(depth)) + " " + std::to_string(essError[int(depth)] * 100) + "%";
+  }
+  MESSAGE("DFG table, E_ss at n.v = 1, roughness 1 (exact " << ggx::splitSumDfg(1.0, 1.0, 512).x + ggx::splitSumDfg(1.0, 1.0, 512).y
+                                                           << "), relative error of the lookup:" << report);
 }
 
 TEST_CASE("split sum: Karis's analytic DFG holds the published constants - and how far it is from the lab's table") {
@@ -154,7 +191,7 @@ TEST_CASE("split sum: white furnace - F0 = 1 on a white environment returns 1 wi
       const glm::dvec2 ab = ggx::splitSumDfg(nv, double(r) * r);
       CAPTURE(r);
       CAPTURE(nv);
-      const glm::vec3 table = pre.texture("u_dfgTable").bilinear(0, dfg::tableUv(nv, r));
+      const glm::vec3 table = pre.texture("u_dfgTable").bilinear(0, dfg::tableUv(nv, r, pre.texture("u_dfgTable").levels[0].width));
       CHECK(with == doctest::Approx(1.0).epsilon(2e-4));
       // Without: the table's E_ss (the chain of a white source is white).
       CHECK(without == doctest::Approx(table.x + table.y).epsilon(1e-5));

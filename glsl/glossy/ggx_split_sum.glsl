@@ -1,6 +1,7 @@
 // GGX environment light by the split sum. C++ twin: src/glossy/ggx_split_sum.cpp.
 // Karis 2013, "Real Shading in Unreal Engine 4"; multiple scattering: Fdez-Aguera 2019:
 //   L = P(r, roughness) (F0 A + B) [+ FmsEms E(n) / pi], P = int L D (r.l) dl / int D (r.l) dl from the chain at lod(roughness), (A, B) = DFG(n.v, roughness)
+#include "brdf/dfg.glsl"
 #include "brdf/ggx.glsl"
 #include "glossy/split_sum.glsl"
 #include "sh/sh.glsl"
@@ -37,7 +38,8 @@ vec3 multiscatterWeight(vec3 f0, float a, float b) {
 }
 
 vec2 splitSumDfgLookup(float nv, float roughness) {
-  return u_dfg == DFG_TABLE ? textureLod(u_dfgTable, vec2(clamp(nv, 0.0, 1.0), roughness), 0.0).rg : karisDfgApprox(roughness, nv);
+  return u_dfg == DFG_TABLE ? textureLod(u_dfgTable, dfgTableUv(nv, roughness, vec2(textureSize(u_dfgTable, 0))), 0.0).rg
+                           : karisDfgApprox(roughness, nv);
 }
 
 vec3 ggxSplitSum(Surface s, float roughness, vec3 f0, bool multiscatter) {

@@ -1,6 +1,7 @@
 // The split sum's DFG table drawn on the object: (A, B) at the pixel's n.v and the chosen roughness.
 // C++ twin: src/inspect/dfg_table.cpp.
 //   colour = (A, B, 0) | (A + B) grey | diverging((table - exact) / scale), (A, B) = DFG(n.v, roughness)
+#include "brdf/dfg.glsl"
 #include "common/colormap.glsl"
 
 uniform float u_roughness;
@@ -12,11 +13,10 @@ uniform sampler2D u_dfgTable;  // precomputed: the table as the split sum reads 
 uniform sampler2D u_dfgExact;  // precomputed: float, 192^2, the quadrature at 48 nodes
 
 vec3 dfgTable(float nv, float roughness, int show, float scale) {
-  vec2 uv = vec2(clamp(nv, 0.0, 1.0), roughness);
-  vec2 ab = textureLod(u_dfgTable, uv, 0.0).rg;
+  vec2 ab = textureLod(u_dfgTable, dfgTableUv(nv, roughness, vec2(textureSize(u_dfgTable, 0))), 0.0).rg;
   if (show == SHOW_A_AND_B) return vec3(ab, 0.0);
   if (show == SHOW_ALBEDO) return vec3(ab.x + ab.y);
-  vec2 exact = textureLod(u_dfgExact, uv, 0.0).rg;
+  vec2 exact = textureLod(u_dfgExact, dfgTableUv(nv, roughness, vec2(textureSize(u_dfgExact, 0))), 0.0).rg;
   // The larger of the two channels' errors, with its sign.
   vec2 d = ab - exact;
   float e = abs(d.x) >= abs(d.y) ? d.x : d.y;

@@ -29,7 +29,7 @@ Texture2D table(int size, Depth depth, int nodes) {
 #pragma omp parallel for collapse(2) schedule(dynamic, 4)
   for (int j = 0; j < size; ++j)
     for (int i = 0; i < size; ++i) {
-      const double nv = (i + 0.5) / size, roughness = (j + 0.5) / size;
+      const double nv = double(i) / (size - 1), roughness = double(j) / (size - 1);
       const glm::dvec2 ab = ggx::splitSumDfg(nv, ggx::alphaFromRoughness(roughness), nodes);
       img.at(i, j) = glm::vec3(quantize(float(ab.x), depth), quantize(float(ab.y), depth), 0.0f);
     }
@@ -39,6 +39,9 @@ Texture2D table(int size, Depth depth, int nodes) {
   return t;
 }
 
-glm::vec2 tableUv(float nv, float roughness) { return {std::clamp(nv, 0.0f, 1.0f), roughness}; }
+glm::vec2 tableUv(float nv, float roughness, int size) {
+  const float cells = float(size);
+  return {(std::clamp(nv, 0.0f, 1.0f) * (cells - 1.0f) + 0.5f) / cells, (std::clamp(roughness, 0.0f, 1.0f) * (cells - 1.0f) + 0.5f) / cells};
+}
 
 }  // namespace shadelab::dfg

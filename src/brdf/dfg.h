@@ -20,13 +20,15 @@ float quantize(float x, Depth d);
 // Bytes per texel of a two-channel texture of that depth (RG8, RG16F, RG32F).
 int bytesPerTexel(Depth d);
 
-// size x size texels; texel (i, j) holds (A, B, 0) at n.v = (i + 0.5) / size (u, columns) and
-// perceptual roughness (j + 0.5) / size (v, rows; alpha = roughness^2), quantised to `depth`;
-// ClampToEdge both ways, one level (a lookup is bilinear at level 0). `nodes`: the quadrature's
+// size x size texels; texel (i, j) holds (A, B, 0) at n.v = i / (size - 1) (u, columns) and
+// perceptual roughness j / (size - 1) (v, rows; alpha = roughness^2), quantised to `depth`: the
+// first and last texels sit on the domain's edges, so its corners are read exactly. ClampToEdge
+// both ways, one level (a lookup is bilinear at level 0). `nodes`: the quadrature's
 // (ggx::splitSumDfg k).
 Texture2D table(int size, Depth depth, int nodes = 48);
-// The table's texture coordinate of (n.v, roughness): the value itself (texel centres at
-// (i + 0.5) / size), n.v clamped to [0, 1].
-glm::vec2 tableUv(float nv, float roughness);
+// The texture coordinate of (n.v, roughness) in a table of `size` texels a side: (x (size - 1) +
+// 0.5) / size, both clamped to [0, 1], so x = 0 and 1 land on the edge texels' centres. GLSL
+// twin: glsl/brdf/dfg.glsl (dfgTableUv).
+glm::vec2 tableUv(float nv, float roughness, int size);
 
 }  // namespace shadelab::dfg

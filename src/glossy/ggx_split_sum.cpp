@@ -51,7 +51,7 @@ Precomputed precompute(const Environment& env, const ParamValues& p) {
 
 glm::vec2 splitSumDfgLookup(const Texture2D& table, bool analytic, float nv, float roughness) {
   if (analytic) return ggx::karisDfgApprox(roughness, nv);
-  return glm::vec2(table.bilinear(0, dfg::tableUv(nv, roughness)));
+  return glm::vec2(table.bilinear(0, dfg::tableUv(nv, roughness, table.levels[0].width)));
 }
 
 struct Inputs {

@@ -29,11 +29,10 @@ Precomputed precompute(const Environment&, const ParamValues& p) {
 enum class Show { AAndB, Albedo, Error };
 
 glm::vec3 dfgTable(const Texture2D& table, const Texture2D& exact, float nv, float roughness, Show show, float scale) {
-  const glm::vec2 uv(std::clamp(nv, 0.0f, 1.0f), roughness);
-  const glm::vec2 ab(table.bilinear(0, uv));
+  const glm::vec2 ab(table.bilinear(0, dfg::tableUv(nv, roughness, table.levels[0].width)));
   if (show == Show::AAndB) return {ab, 0.0f};
   if (show == Show::Albedo) return glm::vec3(ab.x + ab.y);
-  const glm::vec2 d = ab - glm::vec2(exact.bilinear(0, uv));
+  const glm::vec2 d = ab - glm::vec2(exact.bilinear(0, dfg::tableUv(nv, roughness, exact.levels[0].width)));
   const float e = std::abs(d.x) >= std::abs(d.y) ? d.x : d.y;
   return divergingColor(e / scale);
 }

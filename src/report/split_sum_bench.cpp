@@ -121,7 +121,7 @@ int runSplitSumBench(const SplitSumBenchOptions& o) {
           stages[k++].values[i] =
               glm::dvec3(linear.sampleLod(rf, glossy::lodForRoughness(float(r), glossy::RoughnessMip::Linear, maxLevel))) * dfgExact;
           for (const Texture2D& t : dfgTables) {
-            const glm::dvec2 tab(glm::vec2(t.bilinear(0, dfg::tableUv(float(nvv), float(r)))));
+            const glm::dvec2 tab(glm::vec2(t.bilinear(0, dfg::tableUv(float(nvv), float(r), t.levels[0].width))));
             stages[k++].values[i] = pq * (f0 * tab.x + tab.y);
           }
           const glm::dvec2 kar(ggx::karisDfgApprox(float(r), float(nvv)));
