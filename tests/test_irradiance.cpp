@@ -99,11 +99,8 @@ TEST_CASE("irradiance: white furnace - every irradiance technique returns pi L a
         CAPTURE(order);
         CAPTURE(n);
         const glm::vec3 e = evalTwin(*t, furnace, n, p, pre);
-        // 128 rows: the SH terms of a constant map are ~1e-4 L00 by quadrature, not 0. Spherical
-        // Gaussians: a constant is not in the span of N lobes, and Hill's SG x cosine fit is a
-        // few percent off per lobe (test_irradiance_compact.cpp): measured 0.68% at 9 lobes.
-        const float bound = t->name == "spherical-gaussians" ? 1e-2f : 2e-3f;
-        CHECK(glm::length(e - glm::vec3(conv::kPiD * L)) < bound * float(conv::kPiD) * L);
+        // 128 rows: the SH terms of a constant map are ~1e-4 L00 by quadrature, not 0.
+        CHECK(glm::length(e - glm::vec3(conv::kPiD * L)) < 2e-3f * float(conv::kPiD) * L);
       }
     }
   }

@@ -182,6 +182,7 @@ TEST_CASE("spherical-gaussians: Hill's fit against the exact SG x cosine integra
     const std::vector<glm::vec3> axes = irradiance::sphereDirections(lobes);
     mu.assign(lobes, glm::vec3(0.0f));
     mu[0] = glm::vec3(1.0f);
+    pre.vec3s["u_sgConstant"] = glm::vec3(0.0f);
     const double peak = exact(lambda, 1.0);
     for (double c : {1.0, 0.7, 0.3, 0.0, -0.3, -0.6}) {
       const glm::vec3 a = axes[0], perp = glm::normalize(glm::cross(a, glm::vec3(0.3f, 0.1f, 0.9f)));
@@ -200,8 +201,41 @@ TEST_CASE("spherical-gaussians: Hill's fit against the exact SG x cosine integra
   const Precomputed preLs = t.prepare(sun, ls), preNn = t.prepare(sun, nn);
   for (glm::vec3 v : preLs.vec3Array("u_sgAmplitude")) lsMin = std::min({lsMin, v.x, v.y, v.z});
   for (glm::vec3 v : preNn.vec3Array("u_sgAmplitude")) nnMin = std::min({nnMin, v.x, v.y, v.z});
+  // The constant term is one more amplitude of the non-negative solve.
+  const glm::vec3 cLs = preLs.vec3("u_sgConstant"), cNn = preNn.vec3("u_sgConstant");
+  lsMin = std::min({lsMin, cLs.x, cLs.y, cLs.z});
+  nnMin = std::min({nnMin, cNn.x, cNn.y, cNn.z});
   CHECK(lsMin < 0);
   CHECK(nnMin >= 0);
+}
+
+TEST_CASE("spherical-gaussians: white furnace - pi L at every normal for every lobe count - solve - sharpness") {
+  // The constant term makes a constant map its own least-squares fit, at every setting (broad
+  // lobes, sharpness 0.5, nearly constant themselves, included).
+  constexpr double kFurnace = 1e-6;  // relative: float amplitudes and arithmetic (measured 5e-8)
+  const Technique& t = findTechnique("spherical-gaussians");
+  const float L = 0.6f;
+  const Environment furnace = makeEnvironment(Image(128, 64, glm::vec3(L)), 25, 0, "furnace");
+  double worst = 0;
+  for (int lobes = 4; lobes <= 12; ++lobes)
+    for (int solve : {0, 1})
+      for (float sharpness : {0.0f, 0.5f, 3.0f, 20.0f, 100.0f}) {
+        ParamValues p(t.params);
+        p.set("lobes", lobes);
+        p.set("solve", solve);
+        p.set("sharpness", sharpness);
+        const Precomputed pre = t.prepare(furnace, p);
+        for (glm::vec3 n : irradiance::sphereDirections(60)) {
+          const double e = evalAt(t, furnace, p, pre, n).x / (conv::kPiD * L) - 1.0;
+          worst = std::max(worst, std::abs(e));
+          CAPTURE(lobes);
+          CAPTURE(solve);
+          CAPTURE(sharpness);
+          CAPTURE(n);
+          CHECK(std::abs(e) < kFurnace);
+        }
+      }
+  MESSAGE("spherical-gaussians white furnace: worst |E / (pi L) - 1| = " << worst);
 }
 
 TEST_CASE("sh-irradiance deringed: irradiance non-negative on sunrise at SH9 and SH16 - lambda minimal - 0 where nothing rings") {

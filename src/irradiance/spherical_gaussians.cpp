@@ -18,10 +18,14 @@ namespace shadelab::twin::spherical_gaussians {
 // lobes G(w) = mu e^(lambda (a.w - 1))); Neubelt & Pettineo 2015, "Advanced lighting R&D at Ready
 // At Dawn" (fixed axes and sharpness, amplitudes by least squares); irradiance per lobe by
 // Stephen Hill's fit of the normalised SG x clamped-cosine integral (Pettineo 2016, "SG Series"
-// part 3), scaled by the lobe's exact integral 2 pi mu (1 - e^(-2 lambda)) / lambda.
+// part 3), scaled by the lobe's exact integral 2 pi mu (1 - e^(-2 lambda)) / lambda. A constant
+// term c beside the lobes: no sum of N lobes is constant, so without it a constant environment
+// is not in the span and its irradiance comes back off pi L (0.7% at 9 lobes, up to 120% over
+// the sharpnesses); with it a constant is fitted by c alone, and c's irradiance is exactly pi c
+// (Ramamoorthi & Hanrahan 2001, A_0 = pi), as SH's band 0.
 extern const char* const kFormula =
-    "L(w) ~ sum_k mu_k e^(lambda (a_k.w - 1)), mu = argmin int |L - sum G|^2; E(n) = sum_k 2 pi mu_k (1 - e^-2lambda)/lambda "
-    "* (s y + b), s = 1 + 2e^-2lambda - 1/lambda, b = (e^-lambda - e^-2lambda)/lambda - e^-2lambda, "
+    "L(w) ~ c + sum_k mu_k e^(lambda (a_k.w - 1)), c = (1/4pi) int L, mu = argmin int |L - c - sum G|^2 (non-negative: (c, mu) >= 0 jointly); E(n) = pi c + sum_k 2 pi mu_k "
+    "(1 - e^-2lambda)/lambda * (s y + b), s = 1 + 2e^-2lambda - 1/lambda, b = (e^-lambda - e^-2lambda)/lambda - e^-2lambda, "
     "y = (|x0| <= x1) ? (x0 + x1)^2 / x : saturate(a.n), x = sqrt(1 - s), x0 = 0.36 a.n, x1 = x / 1.44";
 
 // The lobes' axes: a Fibonacci lattice of N (irradiance::sphereDirections, the shader's formula).
@@ -84,14 +88,20 @@ Eigen::VectorXd nonNegative(const Eigen::MatrixXd& g, const Eigen::VectorXd& b) 
   return x;
 }
 
-// Least squares over the sphere: the Gram matrix of two lobes in closed form,
-// int G_j G_k = 4 pi e^(-2 lambda) sinh(|lambda (a_j + a_k)|) / |lambda (a_j + a_k)|, and the
-// moments int L G_k summed over every texel with its exact solid angle, in world axes.
+// Least squares over the sphere in the basis (G_1 .. G_N, 1): the lobes' Gram matrix in closed
+// form, int G_j G_k = 4 pi e^(-2 lambda) sinh(|lambda (a_j + a_k)|) / |lambda (a_j + a_k)|; the
+// moments int L G_k and int L summed over every texel with its exact solid angle, in world axes,
+// and the constant's row (int G_k, int 1) by the same sums, so that a constant map's moments are
+// L times that row. Least squares fits the constant first, c = L's mean, and the lobes to
+// L - c (a constant leaves nothing for them; fitted jointly instead, the lobes lose
+// irradiance accuracy: measured 12.3% against 9.4% on studio, 39% against 31% on sunrise).
+// Non-negative: the residual L - mean is negative somewhere, so c is one more amplitude >= 0
+// of the joint solve, which for a constant map is (0, L) (24.8% on studio, 26.4% without c).
 Precomputed precompute(const Environment& env, const ParamValues& p) {
   const int n = p.integer("lobes");
   const double lambda = lobeSharpness(n, float(p.real("sharpness")), nonNegativeSolve(p));
   const std::vector<glm::vec3> axes = irradiance::sphereDirections(n);
-  Eigen::MatrixXd g(n, n);
+  Eigen::MatrixXd g(n + 1, n + 1);
   for (int j = 0; j < n; ++j)
     for (int k = 0; k < n; ++k) {
       const double d = lambda * glm::length(glm::dvec3(axes[j]) + glm::dvec3(axes[k]));
@@ -99,10 +109,12 @@ Precomputed precompute(const Environment& env, const ParamValues& p) {
     }
   const Image& img = env.map.levels[0];
   const glm::mat3 worldFromMap = glm::transpose(env.envFromWorld);
-  Eigen::MatrixXd moments = Eigen::MatrixXd::Zero(n, 3);
+  Eigen::MatrixXd moments = Eigen::MatrixXd::Zero(n + 1, 3);
+  Eigen::VectorXd constantRow = Eigen::VectorXd::Zero(n + 1);
 #pragma omp parallel
   {
-    Eigen::MatrixXd local = Eigen::MatrixXd::Zero(n, 3);
+    Eigen::MatrixXd local = Eigen::MatrixXd::Zero(n + 1, 3);
+    Eigen::VectorXd localRow = Eigen::VectorXd::Zero(n + 1);
 #pragma omp for schedule(static)
     for (int j = 0; j < img.height; ++j) {
       const double dw = mapping::equirectTexelSolidAngle(j, img.width, img.height);
@@ -112,20 +124,34 @@ Precomputed precompute(const Environment& env, const ParamValues& p) {
         for (int k = 0; k < n; ++k) {
           const double gk = std::exp(lambda * (double(glm::dot(axes[k], w)) - 1.0));
           for (int c = 0; c < 3; ++c) local(k, c) += gk * l[c];
+          localRow(k) += gk * dw;
         }
+        for (int c = 0; c < 3; ++c) local(n, c) += l[c];
+        localRow(n) += dw;
       }
     }
 #pragma omp critical
-    moments += local;
+    moments += local, constantRow += localRow;
   }
+  g.row(n) = constantRow.transpose();
+  g.col(n) = constantRow;
   Precomputed pre;
   auto& mu = pre.vec3Arrays["u_sgAmplitude"];
   mu.assign(n, glm::vec3(0.0f));
+  glm::vec3& ambient = pre.vec3s["u_sgConstant"];
   const bool nonNeg = nonNegativeSolve(p);
-  const auto llt = g.llt();
+  const auto llt = g.topLeftCorner(n, n).llt();
   for (int c = 0; c < 3; ++c) {
-    const Eigen::VectorXd x = nonNeg ? nonNegative(g, moments.col(c)) : Eigen::VectorXd(llt.solve(moments.col(c)));
-    for (int k = 0; k < n; ++k) mu[k][c] = float(x(k));
+    if (nonNeg) {
+      const Eigen::VectorXd x = nonNegative(g, moments.col(c));
+      for (int k = 0; k < n; ++k) mu[k][c] = float(x(k));
+      ambient[c] = float(x(n));
+    } else {
+      const double mean = moments(n, c) / constantRow(n);
+      const Eigen::VectorXd x = llt.solve(moments.col(c).head(n) - mean * constantRow.head(n));
+      for (int k = 0; k < n; ++k) mu[k][c] = float(x(k));
+      ambient[c] = float(mean);
+    }
   }
   return pre;
 }
@@ -140,19 +166,20 @@ float sgCosineFit(float lambda, float t) {
   return s * y + b;
 }
 
-glm::vec3 sgIrradiance(const std::vector<glm::vec3>& mu, const std::vector<glm::vec3>& axes, float lambda, glm::vec3 n) {
+glm::vec3 sgIrradiance(glm::vec3 constant, const std::vector<glm::vec3>& mu, const std::vector<glm::vec3>& axes, float lambda, glm::vec3 n) {
   const int count = int(mu.size());
   const float integral = 2.0f * conv::kPi * (1.0f - std::exp(-2.0f * lambda)) / lambda;
-  glm::vec3 e(0.0f);
+  glm::vec3 e = conv::kPi * constant;
   for (int k = 0; k < count; ++k) e += mu[k] * (integral * sgCosineFit(lambda, glm::dot(axes[k], n)));
   return e;
 }
 
 CpuShader cpuTwin(const ShadeInputs& in) {
   const std::vector<glm::vec3> mu = in.pre.vec3Array("u_sgAmplitude");
+  const glm::vec3 constant = in.pre.vec3("u_sgConstant");
   const float lambda = lobeSharpness(in.params.integer("lobes"), float(in.params.real("sharpness")), nonNegativeSolve(in.params));
   const std::vector<glm::vec3> axes = irradiance::sphereDirections(int(mu.size()));
-  return [=](const Surface& s) { return sgIrradiance(mu, axes, lambda, s.normal); };
+  return [=](const Surface& s) { return sgIrradiance(constant, mu, axes, lambda, s.normal); };
 }
 
 CpuShader reference(const ShadeInputs& in) { return irradiance::groundTruthShader(in.env, in.referenceQuality); }
@@ -163,7 +190,7 @@ Technique row() {
       .name = "spherical-gaussians",
       .family = "irradiance",
       .question = kIrradianceQuestion,
-      .summary = "Spherical Gaussians fitted to the radiance (Wang et al. 2009; Neubelt & Pettineo 2015), irradiance by Hill's SG x cosine fit; 27 floats at 9 lobes (3 a lobe)",
+      .summary = "Spherical Gaussians fitted to the radiance (Wang et al. 2009; Neubelt & Pettineo 2015), irradiance by Hill's SG x cosine fit, and a constant term; 30 floats at 9 lobes (3 a lobe, 3 the constant)",
       .formula = kFormula,
       .quantity = Quantity::Irradiance,
       .params = {P::integer("lobes", 9, 4, 12, "", "N lobes on a Fibonacci lattice").sweeping({4, 6, 8, 10, 12}),
