@@ -2,10 +2,12 @@
 // against it (white furnace, analytic skies, SH ringing on sunrise and its windowing).
 #include <doctest/doctest.h>
 
+#include <chrono>
 #include <cmath>
 
 #include "helpers.h"
 #include "irradiance/ground_truth.h"
+#include "irradiance/lobe_integral.h"
 #include "mapping/equirect.h"
 #include "sh/sh.h"
 #include "technique/registry.h"
@@ -197,6 +199,45 @@ TEST_CASE("irradiance: the irradiance map's fast paths (SH-16 - downsampled sour
       // downsampled source meets the issue's 0.5% goal.
       CHECK(std::sqrt(num / den) < (method == 1 ? 1e-2 : 5e-3));
     }
+  }
+}
+
+TEST_CASE("ambient-reflectance: the lobe integral (closed form in the azimuth) against the midpoint grid - n.v 0 to 1 - exponents 0 to 4096 - both lobes") {
+  // The grid's own error at 400 x 800, where it is worst (measured 4.3e-5; 2.1e-4 at 96 x 192:
+  // it falls as the grid grows, below).
+  constexpr double kGrid = 1e-4;
+  const irradiance::LobeQuadrature rule(8), fine(32);
+  double worst = 0, worstSelf = 0, worstCoarse = 0;
+  for (bool blinn : {false, true})
+    for (double s : {0.0, 1.0, 8.0, 128.0, 512.0, 4096.0})
+      for (double nv : {0.0, 0.001, 0.01, 0.05, 0.2, 0.5, 0.8, 0.95, 0.999, 1.0}) {
+        const double t = blinn ? irradiance::blinnPhongLobeIntegral(nv, s, rule) : irradiance::phongLobeIntegral(nv, s, rule);
+        const double tf = blinn ? irradiance::blinnPhongLobeIntegral(nv, s, fine) : irradiance::phongLobeIntegral(nv, s, fine);
+        const double grid = irradiance::lobeIntegralMidpoint(blinn, nv, s, 400), coarse = irradiance::lobeIntegralMidpoint(blinn, nv, s, 96);
+        CAPTURE(blinn);
+        CAPTURE(s);
+        CAPTURE(nv);
+        CAPTURE(t);
+        CAPTURE(grid);
+        worst = std::max(worst, std::abs(t - grid));
+        worstSelf = std::max(worstSelf, std::abs(t - tf));
+        worstCoarse = std::max(worstCoarse, std::abs(coarse - tf));
+        CHECK(std::abs(t - grid) < kGrid);
+      }
+  MESSAGE("lobe integral: 8 nodes a cut against 32: " << worstSelf << "; against the 400 x 800 midpoint grid: " << worst << "; the 96 x 192 grid against 32 nodes: " << worstCoarse);
+  CHECK(worstSelf < 1e-9);
+  CHECK(worst < 0.5 * worstCoarse);  // the grid converges on it
+  // The cost a pixel, printed (not held: the machine's load decides it): the reference's rule at
+  // quality 1 against the 96 x 192 grid it replaces, over n.v in (0, 1) at the default exponent.
+  for (bool blinn : {false, true}) {
+    const auto t0 = std::chrono::steady_clock::now();
+    double acc = 0;
+    for (int i = 0; i < 2000; ++i) acc += blinn ? irradiance::blinnPhongLobeIntegral((i + 0.5) / 2000, 32, rule) : irradiance::phongLobeIntegral((i + 0.5) / 2000, 32, rule);
+    const auto t1 = std::chrono::steady_clock::now();
+    for (int i = 0; i < 20; ++i) acc += irradiance::lobeIntegralMidpoint(blinn, (i + 0.5) / 20, 32, 96);
+    const auto t2 = std::chrono::steady_clock::now();
+    MESSAGE(std::string(blinn ? "Blinn-Phong" : "Phong") << " at s = 32, us a pixel: " << std::chrono::duration<double, std::micro>(t1 - t0).count() / 2000
+                                               << " (the 96 x 192 grid: " << std::chrono::duration<double, std::micro>(t2 - t1).count() / 20 << "); " << acc);
   }
 }
 

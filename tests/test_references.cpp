@@ -171,9 +171,10 @@ TEST_CASE("references: each family's reference at quality 1 against 4 (own error
   struct Row { const char* technique; double limit; };
   // Limits: a few times what was measured at this frame (mirror 2.7e-3: a tiny frame's footprints
   // are large, 5e-4 at the bench's; lights 1.5e-8; brute-force irradiance 3.2e-5; the
-  // ambient-reflectance lobe integral 7.2e-5; glossy brute force 3.5e-4).
+  // ambient-reflectance lobe integral 0, below float: 1.5e-11 from 8 nodes a cut to 32,
+  // tests/test_irradiance.cpp; glossy brute force 3.5e-4).
   const Row rows[] = {{"cube-mirror", 1e-2}, {"sphere-light-exact", 1e-6}, {"phong", 1e-6}, {"sh-irradiance", 5e-4},
-                      {"ambient-reflectance", 3e-4}, {"glossy-cube", 1e-3}};
+                      {"ambient-reflectance", 1e-6}, {"glossy-cube", 1e-3}};
   for (const char* name : {"city", "sunrise", "studio"})
     for (const Row& r : rows) {
       const RenderJob job = sphereJob(r.technique, envNamed(name), 64, 36);

@@ -2,10 +2,12 @@
 // glsl/irradiance/ambient_reflectance.glsl.
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <glm/glm.hpp>
 
 #include "core/conventions.h"
 #include "irradiance/ground_truth.h"
+#include "irradiance/lobe_integral.h"
 #include "technique/technique.h"
 #include "technique/rows.h"
 
@@ -19,44 +21,20 @@ extern const char* const kFormula =
 // The table's size and range; the shader reads them from the texture's size and u_lobeMaxExponent.
 constexpr int kViewCells = 32, kExponentCells = 32;  // table size: cos theta_v x log exponent
 constexpr double kMaxExponent = 4096;
-constexpr double kTwoPi = 6.28318530717958648;
 
 // Table row t in [0, 1] <-> exponent s = (1 + kMaxExponent)^t - 1 (log spacing).
 double exponentOf(double t) { return std::pow(1.0 + kMaxExponent, t) - 1.0; }
 float exponentCoord(float s) { return float(std::log2(1.0 + s) / std::log2(1.0 + kMaxExponent)); }
 
-// T(cos theta_v, s) for the normalised specular lobe, by quadrature importance-sampled on the
-// lobe: cos(alpha) = (1 - u)^(1 / (s + 1)) turns int cos^s(alpha) ... dw into a plain mean.
-// Phong: lobe about r = reflect(-v, n), T = (s + 2)/(s + 1) mean[max(0, n.l)].
-// Blinn-Phong: lobe about n in h, l = reflect(-v, h), dw_l = 4 (v.h) dw_h,
-// T = (s + 8)/(s + 1) mean[max(0, n.l) max(0, v.h)].
-double specularLobeIntegral(bool blinn, double cosV, double s, int n = 48) {
-  const glm::dvec3 nrm(0, 0, 1), v(std::sqrt(std::max(0.0, 1 - cosV * cosV)), 0, cosV);
-  const glm::dvec3 axis = blinn ? nrm : glm::reflect(-v, nrm);
-  // A frame about the lobe axis.
-  const glm::dvec3 t0 = glm::normalize(std::abs(axis.x) < 0.9 ? glm::cross(axis, glm::dvec3(1, 0, 0)) : glm::cross(axis, glm::dvec3(0, 1, 0)));
-  const glm::dvec3 t1 = glm::cross(axis, t0);
-  double sum = 0;
-  for (int a = 0; a < n; ++a) {
-    const double c = std::pow(1.0 - (a + 0.5) / n, 1.0 / (s + 1)), sn = std::sqrt(std::max(0.0, 1 - c * c));
-    for (int b = 0; b < 2 * n; ++b) {
-      const double beta = kTwoPi * (b + 0.5) / (2 * n);
-      const glm::dvec3 d = c * axis + sn * (std::cos(beta) * t0 + std::sin(beta) * t1);
-      if (!blinn) sum += std::max(0.0, d.z);
-      else sum += std::max(0.0, glm::dot(glm::reflect(-v, d), nrm)) * std::max(0.0, glm::dot(v, d));
-    }
-  }
-  return (blinn ? (s + 8) : (s + 2)) / (s + 1) * sum / (2.0 * n * n);
-}
-
-// The table: red = Phong, green = Blinn-Phong; columns cos theta_v in [0, 1], rows log exponent.
+// The table: red = Phong, green = Blinn-Phong; columns cos theta_v in [0, 1], rows log exponent;
+// each texel T(cos theta_v, s) by the midpoint grid at 48 (irradiance/lobe_integral.h).
 Image lobeTable() {
   Image img(kViewCells, kExponentCells);
 #pragma omp parallel for
   for (int j = 0; j < kExponentCells; ++j)
     for (int i = 0; i < kViewCells; ++i) {
       const double cosV = double(i) / (kViewCells - 1), s = exponentOf(double(j) / (kExponentCells - 1));
-      img.at(i, j) = glm::vec3(float(specularLobeIntegral(false, cosV, s)), float(specularLobeIntegral(true, cosV, s)), 0.0f);
+      img.at(i, j) = glm::vec3(float(irradiance::lobeIntegralMidpoint(false, cosV, s, 48)), float(irradiance::lobeIntegralMidpoint(true, cosV, s, 48)), 0.0f);
     }
   return img;
 }
@@ -91,16 +69,18 @@ CpuShader cpuTwin(const ShadeInputs& in) {
   return [=](const Surface& x) { return ambientReflectance(*table, brdf, kd, ks, s, x.normal, x.view) * la; };
 }
 
-// The integral at each pixel's own view angle and exponent (no table).
+// The integral at each pixel's own view angle and exponent (no table): closed form in the
+// azimuth, Gauss-Legendre over the lobe angle (irradiance/lobe_integral.h), 8 x quality nodes a cut.
 CpuShader reference(const ShadeInputs& in) {
   const int brdf = in.params.integer("brdf");
   const glm::vec3 kd = in.params.vec("diffuse"), ks = in.params.vec("specular");
   const double s = in.params.real("exponent");
   const glm::vec3 la = in.params.flag("ambient_from_env") ? irradiance::meanRadiance(in.env).all : in.params.vec("ambient_radiance");
-  const int nodeScale = in.referenceQuality;  // nodes x quality
+  auto rule = std::make_shared<const irradiance::LobeQuadrature>(8 * std::max(in.referenceQuality, 1));
   return [=](const Surface& x) {
     if (brdf == 0) return kd * la;
-    const double t = specularLobeIntegral(brdf == 2, std::clamp(double(glm::dot(x.normal, x.view)), 0.0, 1.0), s, 96 * std::max(nodeScale, 1));
+    const double nv = std::clamp(double(glm::dot(x.normal, x.view)), 0.0, 1.0);
+    const double t = brdf == 2 ? irradiance::blinnPhongLobeIntegral(nv, s, *rule) : irradiance::phongLobeIntegral(nv, s, *rule);
     return (kd + ks * float(t)) * la;
   };
 }
