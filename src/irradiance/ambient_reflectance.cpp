@@ -27,14 +27,15 @@ double exponentOf(double t) { return std::pow(1.0 + kMaxExponent, t) - 1.0; }
 float exponentCoord(float s) { return float(std::log2(1.0 + s) / std::log2(1.0 + kMaxExponent)); }
 
 // The table: red = Phong, green = Blinn-Phong; columns cos theta_v in [0, 1], rows log exponent;
-// each texel T(cos theta_v, s) by the midpoint grid at 48 (irradiance/lobe_integral.h).
+// each texel T(cos theta_v, s) by the reference's integral (irradiance/lobe_integral.h).
 Image lobeTable() {
   Image img(kViewCells, kExponentCells);
+  const irradiance::LobeQuadrature rule(8);
 #pragma omp parallel for
   for (int j = 0; j < kExponentCells; ++j)
     for (int i = 0; i < kViewCells; ++i) {
       const double cosV = double(i) / (kViewCells - 1), s = exponentOf(double(j) / (kExponentCells - 1));
-      img.at(i, j) = glm::vec3(float(irradiance::lobeIntegralMidpoint(false, cosV, s, 48)), float(irradiance::lobeIntegralMidpoint(true, cosV, s, 48)), 0.0f);
+      img.at(i, j) = glm::vec3(float(irradiance::phongLobeIntegral(cosV, s, rule)), float(irradiance::blinnPhongLobeIntegral(cosV, s, rule)), 0.0f);
     }
   return img;
 }
