@@ -16,6 +16,7 @@
 #include "render/cpu_renderer.h"
 #include "render/gl_renderer.h"
 #include "technique/registry.h"
+#include "core/conventions.h"
 #include "core/paths.h"
 
 using namespace shadelab;
@@ -159,5 +160,48 @@ TEST_CASE("light kinds: move - turn and resize keep every example valid and move
     if (hasPlace) CHECK(glm::length(L.position - (c + glm::vec3(0.5f, -0.25f, 1.0f))) < 1e-5f);
     scaleLight(L, 1.5f);
     CHECK(checkLight(L) == "");
+  }
+}
+
+TEST_CASE("light kinds: a closed-form arc is the interval the drawn shape is seen in along the great circle") {
+  // Against the drawn shape sampled at 20001 points of rho in [0, pi]: the arc's ends within two
+  // samples, and nothing seen outside it.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const int samples = 20001;
+  for (const LightKindSpec* k : lightKinds()) {
+    if (!k->arc) continue;
+    int cases = 0;
+    for (int trial = 0; trial < 1000; ++trial) {
+      Light L = k->example;
+      L.position = glm::vec3(float(u(rng)), float(u(rng)), float(u(rng))) * 2.0f;
+      L.radius = float(0.05 + 0.5 * (u(rng) + 1.0));
+      L.direction = glm::normalize(glm::vec3(float(u(rng)), float(u(rng)), float(u(rng))));
+      deriveLight(L);
+      const glm::dvec3 p(u(rng), u(rng), u(rng));
+      const glm::dvec3 r = glm::normalize(glm::dvec3(u(rng), u(rng), u(rng)));
+      const glm::dvec3 e = glm::normalize(glm::cross(r, glm::dvec3(u(rng), u(rng), u(rng))));
+      double a0 = 0, a1 = 0;
+      const bool any = k->arc(L, p, r, e, a0, a1);
+      double lo = 1e9, hi = -1e9;
+      for (int i = 0; i < samples; ++i) {
+        const double rho = conv::kPiD * i / (samples - 1);
+        const glm::dvec3 w = std::cos(rho) * r + std::sin(rho) * e;
+        float t;
+        glm::vec3 radiance;
+        if (k->intersect(L, glm::vec3(p), glm::vec3(w), t, radiance) && radiance.x > 0.0f) lo = std::min(lo, rho), hi = std::max(hi, rho);
+      }
+      const double step = conv::kPiD / (samples - 1);
+      INFO(std::string(k->name) << " trial " << trial << ": arc " << any << " [" << a0 << ", " << a1 << "], drawn [" << lo << ", " << hi << "]");
+      if (lo > hi) {
+        CHECK((!any || a1 - a0 < 2 * step));
+        continue;
+      }
+      ++cases;
+      REQUIRE(any);
+      CHECK(std::abs(a0 - lo) <= 2 * step);
+      CHECK(std::abs(a1 - hi) <= 2 * step);
+    }
+    CHECK(cases > 30);  // the draw saw the light often enough to mean something
   }
 }

@@ -118,6 +118,10 @@ struct LightKindSpec {
   // horizon of n (n.omega > 0), per unit emission; a delta light gives f(l) (times 1/d^2 for a point).
   glm::dvec3 (*integrate)(const Light&, glm::dvec3 p, glm::dvec3 n, const GaussLegendre& rule, LightIntegrand f,
                           const void* ctx) = nullptr;
+  // The directions cos(rho) r + sin(rho) e from p (r, e orthonormal), rho in [0, pi], that reach
+  // the lit side: one interval [rho0, rho1] (a convex light), in closed form; false: none. Null:
+  // polar.h's quadrature finds it by marching the drawn shape and bisecting its ends.
+  bool (*arc)(const Light&, glm::dvec3 p, glm::dvec3 r, glm::dvec3 e, double& rho0, double& rho1) = nullptr;
 };
 
 // The kinds in light_kinds.h's order (the GLSL constants LIGHT_<NAME> are their indices).

@@ -59,6 +59,42 @@ glm::dvec3 discIntegrate(const Light& L, glm::dvec3 p, glm::dvec3 n, const Gauss
 }
 }  // namespace
 
+namespace {
+// Along the great circle u(rho) = cos(rho) r + sin(rho) e, u reaches the disc (centre c, unit
+// normal m, radius R) from p on its lit side when x = u.m < 0 and the hit t u, t = s / x with
+// s = m.(c - p), lies within R of c - p = D: |s u - x D|^2 <= R^2 x^2, i.e.
+// g = s^2 - 2 s x (u.D) + (|D|^2 - R^2) x^2 <= 0, a quadratic form in (cos rho, sin rho), so
+// g = P + Qc cos(2 rho) + Qs sin(2 rho): the cone's two nappes, one interval each per turn;
+// x < 0 picks the front one.
+bool discArc(const Light& L, glm::dvec3 p, glm::dvec3 r, glm::dvec3 e, double& rho0, double& rho1) {
+  const double R = L.radius;
+  if (!(R > 0.0)) return false;
+  const glm::dvec3 m = glm::normalize(glm::dvec3(L.direction)), D = glm::dvec3(L.position) - p;
+  const double s = glm::dot(m, D);
+  if (!(s < 0.0)) return false;  // on the plane or behind it: the unlit back
+  const double X1 = glm::dot(r, m), X2 = glm::dot(e, m), Y1 = glm::dot(r, D), Y2 = glm::dot(e, D);
+  const double k = glm::dot(D, D) - R * R;
+  const double a11 = -2.0 * s * X1 * Y1 + k * X1 * X1, a22 = -2.0 * s * X2 * Y2 + k * X2 * X2;
+  const double a12 = -s * (X1 * Y2 + X2 * Y1) + k * X1 * X2;
+  const double P = s * s + 0.5 * (a11 + a22), Qc = 0.5 * (a11 - a22), Qs = a12, K = std::sqrt(Qc * Qc + Qs * Qs);
+  if (!(K > 1e-300) || -P <= -K) return false;  // g > 0 on the whole circle
+  if (-P >= K) {  // g <= 0 everywhere: p on the disc itself, the front half-circle
+    rho0 = 0.0, rho1 = conv::kPiD;
+    return true;
+  }
+  // g <= 0 where 2 rho - psi lies in [gamma, 2 pi - gamma] (mod 2 pi): rho in I + j pi.
+  const double psi = std::atan2(Qs, Qc), gamma = std::acos(std::clamp(-P / K, -1.0, 1.0));
+  const double lo = 0.5 * (psi + gamma), hi = 0.5 * (psi + 2.0 * conv::kPiD - gamma);
+  for (int j = -3; j <= 3; ++j) {
+    const double a = lo + j * conv::kPiD, b = hi + j * conv::kPiD, mid = 0.5 * (a + b);
+    if (!(X1 * std::cos(mid) + X2 * std::sin(mid) < 0.0)) continue;  // the back nappe
+    rho0 = std::max(a, 0.0), rho1 = std::min(b, conv::kPiD);
+    if (rho1 > rho0) return true;
+  }
+  return false;
+}
+}  // namespace
+
 namespace light_kinds {
 const LightKindSpec& disc() {
   static const LightKindSpec k{
@@ -75,6 +111,7 @@ const LightKindSpec& disc() {
       .centreIrradiance = discCentreIrradiance,
       .intersect = discIntersect,
       .integrate = discIntegrate,
+      .arc = discArc,
   };
   return k;
 }

@@ -86,6 +86,24 @@ glm::dvec3 integrateAbout(const Light& L, glm::dvec3 p, glm::dvec3 n, glm::dvec3
     const double hi = std::min(rhoHi, std::atan2(glm::dot(n, r), -glm::dot(n, e)));
     glm::dvec3 ray(0.0);
     if (!(hi > rhoLo)) return ray;
+    // Radial pieces graded from r: [0, w], [w, 2w], [2w, 4w], ... cut to [rho0, rho1].
+    const auto radialPieces = [&](double rho0, double rho1) {
+      double a = rho0;
+      for (double cut = width; a < rho1; cut *= 2.0) {
+        if (cut <= a) continue;
+        const double b = std::min(cut, rho1), half = 0.5 * (b - a), mid = 0.5 * (b + a);
+        for (size_t i = 0; i < radial.x.size(); ++i) {
+          const double rho = mid + half * radial.x[i];
+          ray += f(at(rho), ctx) * (std::sin(rho) * half * radial.w[i]);
+        }
+        a = b;
+      }
+    };
+    if (spec.arc) {  // the kind's closed-form interval, cut by the cone's range and the horizon
+      double a0 = 0.0, a1 = 0.0;
+      if (spec.arc(unit, p, r, e, a0, a1)) radialPieces(std::max(a0, rhoLo), std::min(a1, hi));
+      return ray;
+    }
     // March for the first and last sample inside, then bisect each end. Beside the steps, the
     // point of this great circle nearest the light's centre: inside whenever a sphere's chord is
     // not empty, so that a chord thinner than a step near a tangent azimuth is not lost.
@@ -125,17 +143,7 @@ glm::dvec3 integrateAbout(const Light& L, glm::dvec3 p, glm::dvec3 n, glm::dvec3
     };
     const double rho0 = first == 0 ? rhoLo : edge(at0[size_t(first)], at0[size_t(first - 1)]);
     const double rho1 = last + 1 == int(at0.size()) ? hi : edge(at0[size_t(last)], at0[size_t(last + 1)]);
-    // Radial pieces graded from r: [0, w], [w, 2w], [2w, 4w], ... cut to [rho0, rho1].
-    double a = rho0;
-    for (double cut = width; a < rho1; cut *= 2.0) {
-      if (cut <= a) continue;
-      const double b = std::min(cut, rho1), half = 0.5 * (b - a), mid = 0.5 * (b + a);
-      for (size_t i = 0; i < radial.x.size(); ++i) {
-        const double rho = mid + half * radial.x[i];
-        ray += f(at(rho), ctx) * (std::sin(rho) * half * radial.w[i]);
-      }
-      a = b;
-    }
+    radialPieces(rho0, rho1);
     return ray;
   };
   // Azimuths: adaptive Gauss-Kronrod (7, 15), so that the kinks of the visible interval's ends

@@ -7,7 +7,8 @@
 // Method: directions w(rho, phi) = cos(rho) r + sin(rho) (cos(phi) e1 + sin(phi) e2) about r,
 // d omega = sin(rho) d rho d phi. Per azimuth the light's visible part is one interval of rho
 // (a convex light seen from outside it, cut by the horizon, is a convex set of directions),
-// found by marching the kind's drawn shape (LightKindSpec::intersect, float: its ends good to
+// in closed form where the kind has one (LightKindSpec::arc), else found by marching the kind's
+// drawn shape (LightKindSpec::intersect, float: its ends good to
 // ~1e-7 rad) and bisecting its ends; rho is integrated by Gauss-Legendre on pieces graded
 // geometrically from width ([0, w], [w, 2w], [2w, 4w], ...), each smooth at its own scale.
 // Azimuths: adaptive Gauss-Kronrod (7, 15) over all of them when r is inside the light's bounding

@@ -84,6 +84,29 @@ glm::dvec3 sphereIntegrate(const Light& L, glm::dvec3 p, glm::dvec3 n, const Gau
   const glm::dvec3 a = d > 1e-12 ? toLight / d : n;
   return integrateCap(a, alphaMax, n, rule, f, ctx);
 }
+// The great circle meets the cap a . w >= cos(beta) where A cos(rho) + B sin(rho) = M cos(rho -
+// rho_c) >= cos(beta): rho within acos(cos(beta) / M) of rho_c.
+bool sphereArc(const Light& L, glm::dvec3 p, glm::dvec3 r, glm::dvec3 e, double& rho0, double& rho1) {
+  const double radius = L.radius;
+  if (!(radius > 0.0)) return false;
+  const glm::dvec3 toLight = glm::dvec3(L.position) - p;
+  const double d = glm::length(toLight);
+  if (!(d > radius)) {  // on or inside the sphere: every direction
+    rho0 = 0.0, rho1 = kPiD;
+    return true;
+  }
+  const glm::dvec3 a = toLight / d;
+  const double cosBeta = std::sqrt(std::max(0.0, 1.0 - (radius / d) * (radius / d)));
+  const double A = glm::dot(r, a), B = glm::dot(e, a), M = std::sqrt(A * A + B * B);
+  if (!(M > cosBeta)) return false;
+  // rho_c in (-pi, pi]: a cap across rho = pi lies at rho_c + 2 pi (half < pi / 2, so one of the two).
+  const double centre = std::atan2(B, A), half = std::acos(std::min(cosBeta / M, 1.0));
+  for (double c : {centre, centre + 2.0 * kPiD}) {
+    rho0 = std::max(c - half, 0.0), rho1 = std::min(c + half, kPiD);
+    if (rho1 > rho0) return true;
+  }
+  return false;
+}
 }  // namespace
 
 namespace light_kinds {
@@ -102,6 +125,7 @@ const LightKindSpec& sphere() {
       .exactIrradiance = sphereExact,
       .intersect = sphereIntersect,
       .integrate = sphereIntegrate,
+      .arc = sphereArc,
   };
   return k;
 }
