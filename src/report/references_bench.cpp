@@ -23,7 +23,7 @@ struct ReferenceCase {
   std::vector<std::string> overrides;
 };
 
-const char* const kRect = "lights=[{kind='rect', position=[1.2, 1.4, 1.5], half_u=[0.5, 0, -0.3], half_v=[0, 0.4, 0], radiance=5.0}]";
+const char* const kRect = "lights=[{kind='rect', position=[1.2, 1.4, 1.5], half_u=[0, 0.4, 0], half_v=[0.5, 0, -0.3], radiance=5.0}]";
 const char* const kSphere = "lights=[{kind='sphere', position=[1.6, 1.4, 1.2], radius=0.35, radiance=10.0}]";
 const char* const kDisc = "lights=[{kind='disc', position=[0.0, 2.2, 0.3], radius=0.5, normal=[0, -1, 0], radiance=4.0}]";
 const char* const kTube = "lights=[{kind='tube', ends=[[-1.2, 1.6, 1.0], [1.2, 1.6, 1.0]], radius=0.1, radiance=5.0}]";

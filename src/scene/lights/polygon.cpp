@@ -193,6 +193,37 @@ std::string polygonCheck(const Light& L) {
 }
 }  // namespace
 
+// The polygon's cone of directions from p is the intersection of the half-spaces s_k m_k . u >= 0
+// of its edges' planes through p (m_k = (v_k - p) x (v_k+1 - p), s_k its sign at the centroid).
+// Along u(rho) = cos(rho) r + sin(rho) e each is a half-circle rho in [c_k - pi/2, c_k + pi/2]
+// (mod 2 pi), so within [0, pi] an interval; the cone's arc is their intersection.
+bool polygonArc(const Light& L, glm::dvec3 p, glm::dvec3 r, glm::dvec3 e, double& rho0, double& rho1) {
+  const size_t k = L.vertices.size();
+  if (k < 3) return false;
+  const glm::dvec3 m = glm::normalize(glm::dvec3(L.direction)), c(L.position);
+  const double side = glm::dot(m, p - c);
+  if (!(side > 0.0) && !(L.twoSided && side < 0.0)) return false;  // the unlit back, or in its plane
+  rho0 = 0.0, rho1 = conv::kPiD;
+  for (size_t i = 0; i < k; ++i) {
+    const glm::dvec3 a = glm::dvec3(L.vertices[i]) - p, b = glm::dvec3(L.vertices[(i + 1) % k]) - p;
+    glm::dvec3 plane = glm::cross(a, b);
+    if (glm::dot(plane, c - p) < 0.0) plane = -plane;
+    const double A = glm::dot(plane, r), B = glm::dot(plane, e);
+    if (A == 0.0 && B == 0.0) continue;  // the circle lies in this edge's plane
+    const double centre = std::atan2(B, A);
+    // The half-circle's part in [0, pi]: one of its copies centre + 2 pi j meets it.
+    double lo = 1.0, hi = 0.0;
+    for (double cc : {centre - 2.0 * conv::kPiD, centre, centre + 2.0 * conv::kPiD}) {
+      const double a0 = std::max(cc - 0.5 * conv::kPiD, 0.0), a1 = std::min(cc + 0.5 * conv::kPiD, conv::kPiD);
+      if (a1 > a0 && a1 - a0 > hi - lo) lo = a0, hi = a1;
+    }
+    if (!(hi > lo)) return false;
+    rho0 = std::max(rho0, lo), rho1 = std::min(rho1, hi);
+    if (!(rho1 > rho0)) return false;
+  }
+  return true;
+}
+
 namespace light_kinds {
 const LightKindSpec& polygon() {
   static const LightKindSpec k{
@@ -214,6 +245,7 @@ const LightKindSpec& polygon() {
       .exactIrradiance = polygonExact,
       .intersect = polygonIntersect,
       .integrate = polygonIntegrate,
+      .arc = polygonArc,
   };
   return k;
 }

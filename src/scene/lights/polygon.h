@@ -26,6 +26,8 @@ glm::vec3 polygonCentreIrradiance(const Light& L, glm::vec3 p, glm::vec3 n, glm:
 bool polygonIntersect(const Light& L, glm::vec3 ro, glm::vec3 rd, float& t, glm::vec3& radiance);
 glm::dvec3 polygonIntegrate(const Light& L, glm::dvec3 p, glm::dvec3 n, const GaussLegendre& rule, LightIntegrand f,
                             const void* ctx);
+// LightKindSpec::arc for a convex polygon: the directions inside every edge's plane through p.
+bool polygonArc(const Light& L, glm::dvec3 p, glm::dvec3 r, glm::dvec3 e, double& rho0, double& rho1);
 // A polygon light's derived geometry from its vertices: centre (area centroid), normal
 // ((v1 - v0) x (v2 - v0), the lit side), radius (of the disc of the same area).
 void derivePolygonGeometry(Light& L);

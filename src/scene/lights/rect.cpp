@@ -57,6 +57,7 @@ const LightKindSpec& rect() {
       .exactIrradiance = polygonLightIrradiance,
       .intersect = rectIntersect,
       .integrate = polygonIntegrate,
+      .arc = polygonArc,
   };
   return k;
 }
