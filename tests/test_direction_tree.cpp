@@ -86,3 +86,24 @@ TEST_CASE("direction tree: glossy lobes within their stated tolerance of the bru
       }
   }
 }
+
+TEST_CASE("glossy reference: a lobe narrower than a texel on small maps returns the map (constant) and converges") {
+  // Texel-centre sums miss such a lobe (no centre within its cut: 0 where the map is 1); the
+  // quadrature over the lobe on the bilinear map returns a constant map exactly.
+  for (int h : {4, 32}) {
+    const Image ones(2 * h, h, glm::vec3(1.0f));
+    for (double e : {1e4, 1e5}) {
+      REQUIRE(glossy::LobeQuadrature::needed(ones, e, 1));
+      for (glossy::Lobe lobe : {glossy::Lobe::Phong, glossy::Lobe::Gauss}) {
+        const glossy::LobeQuadrature q(ones, lobe, e, 1);
+        for (const glm::dvec3& r : directions(20)) CHECK(glm::length(q(r) - glm::dvec3(1.0)) <= 1e-6);
+      }
+    }
+  }
+  // A map with a gradient: quality 1 against 4 agree (the quadrature has converged on the bilinear map).
+  Image ramp(16, 8);
+  for (int j = 0; j < 8; ++j)
+    for (int i = 0; i < 16; ++i) ramp.at(i, j) = glm::vec3(float(i + 1), float(j + 1), float((i * j) % 5 + 1));
+  const glossy::LobeQuadrature q1(ramp, glossy::Lobe::Phong, 1e5, 1), q4(ramp, glossy::Lobe::Phong, 1e5, 4);
+  for (const glm::dvec3& r : directions(20)) CHECK(glm::length(q1(r) - q4(r)) <= 1e-4 * glm::length(q4(r)));
+}

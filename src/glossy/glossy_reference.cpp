@@ -4,6 +4,8 @@
 #include <cmath>
 
 #include "core/conventions.h"
+#include "mapping/equirect.h"
+#include "scene/lights.h"
 #include "sh/sh.h"
 
 namespace shadelab::glossy {
@@ -153,6 +155,48 @@ glm::dvec3 LobeConvolution::operator()(glm::dvec3 r) const {
   for (size_t i = 0; i < y.size(); ++i)
     for (int c = 0; c < 4; ++c) s[c] += y[i] * sh_[4 * i + c];
   return s[3] > 0.0 ? glm::dvec3(s[0], s[1], s[2]) / s[3] : glm::dvec3(0.0);
+}
+
+}  // namespace shadelab::glossy
+
+namespace shadelab::glossy {
+
+bool LobeQuadrature::needed(const Image& map, double e, int quality) {
+  const double texel = conv::kPiD / std::max(map.height, 1) / referenceUpsampling(quality);
+  return e > 0.0 && 1.0 / std::sqrt(e) < 2.0 * texel;
+}
+
+LobeQuadrature::LobeQuadrature(const Image& map, Lobe l, double e, int quality)
+    : map_(Texture2D::fromImage(map, Wrap::Repeat, Wrap::ClampToEdge, false)) {
+  const int f = referenceUpsampling(quality);
+  azimuths_ = 32 * f;
+  const double sigma = 1.0 / std::sqrt(e), top = std::acos(std::max(lobeCutCos(l, e), -1.0));
+  const GaussLegendre rule(8 * f);
+  for (double a = 0.0, b = sigma / 4.0; a < top; a = b, b *= 2.0) {
+    const double hi = std::min(b, top), half = 0.5 * (hi - a), mid = 0.5 * (hi + a);
+    for (size_t i = 0; i < rule.x.size(); ++i) {
+      const double rho = mid + half * rule.x[i];
+      rho_.push_back(rho);
+      weight_.push_back(lobeWeight(l, std::cos(rho), e) * std::sin(rho) * half * rule.w[i]);
+    }
+  }
+}
+
+glm::dvec3 LobeQuadrature::operator()(glm::dvec3 r) const {
+  const glm::dvec3 t = std::abs(r.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
+  const glm::dvec3 e1 = glm::normalize(glm::cross(r, t)), e2 = glm::cross(r, e1);
+  glm::dvec3 s(0.0);
+  double w = 0.0;
+  for (int j = 0; j < azimuths_; ++j) {
+    const double phi = 2.0 * conv::kPiD * (j + 0.5) / azimuths_;
+    const glm::dvec3 e = std::cos(phi) * e1 + std::sin(phi) * e2;
+    for (size_t i = 0; i < rho_.size(); ++i) {
+      const glm::vec3 d(std::cos(rho_[i]) * r + std::sin(rho_[i]) * e);
+      s += weight_[i] * glm::dvec3(map_.bilinear(0, mapping::equirectDirToUv(d)));
+      w += weight_[i];
+    }
+  }
+  return w > 0.0 ? s / w : glm::dvec3(0.0);
 }
 
 }  // namespace shadelab::glossy

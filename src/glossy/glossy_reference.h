@@ -64,11 +64,36 @@ class LobeConvolution {
   Source small_;
 };
 
+// A lobe narrower than a few texels (sigma = 1/sqrt(e) under 2 texels at quality 1): its integral
+// over the bilinear map, the limit the texel sums converge to as quality refines them, by
+// quadrature over the lobe itself (rho graded geometrically from sigma / 4, 8 Gauss-Legendre nodes a
+// piece; 32 azimuths; both times sqrt(quality)). Texel-centre sums would miss such a lobe: on an
+// 8 x 4 map at e = 1e5 no centre lies within its 1e-9 cut.
+class LobeQuadrature {
+ public:
+  LobeQuadrature(const Image& map, Lobe l, double e, int quality);
+  glm::dvec3 operator()(glm::dvec3 r) const;
+  static bool needed(const Image& map, double e, int quality);
+
+ private:
+  Texture2D map_;
+  std::vector<double> rho_, weight_;  // radial nodes and k(cos rho) sin(rho) drho
+  int azimuths_ = 32;
+};
+
 inline CpuShader glossyReference(const ShadeInputs& in, Lobe lobe) {
   const glm::vec3 f0 = in.params.vec("reflectance");
   const double e = in.params.real("exponent");
-  const auto conv = std::make_shared<const LobeConvolution>(bilinearUpsample(in.env.map, referenceUpsampling(in.referenceQuality)), lobe, e);
   const glm::mat3 envFromWorld = in.env.envFromWorld;
+  const Image& base = in.env.map.levels[0];
+  if (LobeQuadrature::needed(base, e, in.referenceQuality)) {
+    const auto quad = std::make_shared<const LobeQuadrature>(base, lobe, e, in.referenceQuality);
+    return [=](const Surface& s) {
+      const glm::dvec3 r = glm::normalize(glm::dvec3(envFromWorld * glm::reflect(-s.view, s.normal)));
+      return f0 * glm::vec3((*quad)(r));
+    };
+  }
+  const auto conv = std::make_shared<const LobeConvolution>(bilinearUpsample(in.env.map, referenceUpsampling(in.referenceQuality)), lobe, e);
   return [=](const Surface& s) {
     const glm::dvec3 r = glm::normalize(glm::dvec3(envFromWorld * glm::reflect(-s.view, s.normal)));
     return f0 * glm::vec3((*conv)(r));
