@@ -104,6 +104,11 @@ open('in/dirs-nan.txt', 'w').write('0 1 0\nnan 0 0\n')
 open('in/dirs-huge.txt', 'w').write('1e20 0 0\n1e39 0 0\n')
 open('in/dirs-long.txt', 'w').write('1 ' * 100000 + '\n')
 open('in/empty.txt', 'w').write('# nothing but a comment\n')
+open('in/no-size.toml', 'w').write('[environment]\nfile = "env.exr"\n[technique]\nname = "ggx"\n'
+  '[[lights]]\nkind = "sphere"\nposition = [1.5, 1.5, 1.0]\nradius = 0.0\nradiance = 5.0\n'
+  '[[lights]]\nkind = "disc"\nposition = [0.0, 2.0, 0.5]\nnormal = [0.0, -1.0, 0.0]\nradius = 0.0\nradiance = 5.0\n'
+  '[[lights]]\nkind = "tube"\nends = [[0.6, 1.8, 0.8], [0.6, 1.8, 0.8]]\nradius = 0.0\nradiance = 5.0\n'
+  '[[lights]]\nkind = "tube"\nends = [[-0.6, 1.8, 0.8], [0.6, 1.8, 0.8]]\nradius = 0.0\nradiance = 5.0\n')
 EOF
 cp in/env.exr in/env2.exr
 cp "$src/tests/fuzz/corpus/results/good" in/good.json
@@ -166,6 +171,18 @@ run error "prefilter --size 1048576" "$bin" prefilter -e "$e" --size 1048576 -o 
 run error "prefilter --levels 34" "$bin" prefilter -e "$e" --size 16 --levels 34 -o pf
 run error "prefilter --check 2147483647" "$bin" prefilter -e "$e" --size 16 --levels 2 --check 2147483647 -o pf
 run error "config of 10 MB (one 10 MB value)" "$bin" render -c "$work/in/big.toml" -o x.png
+# A light of no size (radius 0) gives no light, at once: every command that builds a reference
+# finishes (a hang here was unbounded memory in the GGX references' azimuth loop).
+for l in 'sphere representative-point {kind="sphere",position=[1.5,1.5,1.0],radius=0.0,radiance=5.0}' \
+         'disc ltc {kind="disc",position=[0.0,2.0,0.5],normal=[0.0,-1.0,0.0],radius=0.0,radiance=5.0}' \
+         'disc ggx {kind="disc",position=[0.0,2.0,0.5],normal=[0.0,-1.0,0.0],radius=0.0,radiance=5.0}' \
+         'tube representative-point {kind="tube",ends=[[0.6,1.8,0.8],[0.6,1.8,0.8]],radius=0.0,radiance=5.0}' \
+         'tube ggx {kind="tube",ends=[[-0.6,1.8,0.8],[0.6,1.8,0.8]],radius=0.0,radiance=5.0}'; do
+  read -r kind t light <<<"$l"
+  tmo=30 run ok "compare -t $t, a $kind of radius 0" "$bin" compare -t "$t" --a cpu --against reference -s 8x8 -e "$e" --set "lights=[$light]" -o cmp
+done
+tmo=30 run ok "bench, lights of radius 0" "$bin" bench -c "$work/in/no-size.toml" -t representative-point -t ggx -t ltc --backends osmesa --size 8x8 --frames 1 --no-report -o rep
+tmo=60 run any "advise --kind lights, lights of radius 0" "$bin" advise -e "$e" -c "$work/in/no-size.toml" --max-error 0.5 --kind lights
 fi
 
 # --- NaN/Inf out with exit 0 -------------------------------------------------------------------

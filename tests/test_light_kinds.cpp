@@ -15,6 +15,7 @@
 #include "helpers.h"
 #include "render/cpu_renderer.h"
 #include "render/gl_renderer.h"
+#include "scene/lights/polar.h"
 #include "technique/registry.h"
 #include "core/conventions.h"
 #include "core/paths.h"
@@ -203,5 +204,80 @@ TEST_CASE("light kinds: a closed-form arc is the interval the drawn shape is see
       CHECK(std::abs(a1 - hi) <= 2 * step);
     }
     CHECK(cases > 30);  // the draw saw the light often enough to mean something
+  }
+}
+
+namespace {
+// The irradiance's integrand, counting its calls: a reference that returns at once makes none.
+struct CountedCosine {
+  glm::dvec3 n;
+  mutable long calls = 0;
+};
+glm::dvec3 countedCosine(const glm::dvec3& w, const void* ctx) {
+  const auto* c = static_cast<const CountedCosine*>(ctx);
+  ++c->calls;
+  return glm::dvec3(std::max(glm::dot(c->n, w), 0.0));
+}
+
+// The lights of no size the config accepts: each kind of radius 0 (a tube's ends apart and met).
+std::vector<std::pair<std::string, Light>> noSizeLights() {
+  std::vector<std::pair<std::string, Light>> out;
+  for (LightKind k : {LightKind::Sphere, LightKind::Disc, LightKind::Tube}) {
+    Light L = exampleLight(k);
+    L.radius = 0.0f;
+    out.push_back({std::string(lightKindName(k)) + " of radius 0", L});
+  }
+  Light point = exampleLight(LightKind::Tube);
+  point.vertices = {point.vertices[0], point.vertices[0]};
+  point.radius = 0.0f;
+  deriveLight(point);
+  out.push_back({"tube of radius 0 with equal ends", point});
+  return out;
+}
+}  // namespace
+
+TEST_CASE("light kinds: a light of no size gives no light - every reference returns at once - no technique shades it") {
+  for (const LightKindSpec* k : lightKinds()) CHECK_MESSAGE(!lightHasNoSize(exampleLight(k->kind)), k->name);
+  const Environment env = loadEnvironment(test::mediaPath("world/city.exr"), 30.0f, 0.0f);
+  for (const auto& [what, L] : noSizeLights()) {
+    CAPTURE(what);
+    CHECK(checkLight(L) == "");  // accepted: radius 0 is in range
+    CHECK(lightHasNoSize(L));
+    // The kind's reference and the polar quadrature (the GGX references') are 0 without a node:
+    // seen from outside, beside, below, and from the light's own centre.
+    for (const glm::dvec3 p : {glm::dvec3(0.0), glm::dvec3(L.position) + glm::dvec3(0.3, -0.2, 0.1), glm::dvec3(L.position)})
+      for (const glm::dvec3 n : {glm::dvec3(0, 1, 0), glm::dvec3(1, 0, 0), glm::dvec3(0, -1, 0)}) {
+        const CountedCosine c{n};
+        CHECK(lightKindSpec(L.kind).integrate(L, p, n, GaussLegendre(kReferenceOrder), countedCosine, &c) == glm::dvec3(0.0));
+        CHECK(integrateAbout(L, p, n, n, 1e-3, 1, countedCosine, &c) == glm::dvec3(0.0));
+        CHECK(c.calls == 0);
+      }
+    // Every technique under the lights, on the twin, its reference and GL: the frame is the one
+    // with no lights at all, to the bit.
+    for (const Technique& t : techniques()) {
+      if (t.family != "lighting") continue;
+      CAPTURE(t.name);
+      RenderJob job = test::defaultsJob(t, env, Camera{{0, 1.2f, 4.5f}, {0, 0.6f, 0}, 55}, 24, 16);
+      job.lights = {L};
+      job.drawLights = true;
+      CHECK(shadedLights(job).empty());
+      RenderJob none = job;
+      none.lights = {};
+      const Precomputed pre = precomputeFor(job);
+      CHECK(renderCpu(job, pre).pixels == renderCpu(none, pre).pixels);
+      if (t.reference) CHECK(renderCpu(job, pre, true).pixels == renderCpu(none, pre, true).pixels);
+      GlRenderer gl("osmesa");
+      CHECK(gl.render(job, pre).pixels == gl.render(none, pre).pixels);
+      // A twin handed the light all the same (not through LightUse) stays finite.
+      if (!t.lights.shades(L.kind)) continue;
+      const std::vector<Light> raw{L};
+      const CpuShader shade = t.cpu(ShadeInputs{job.params, pre, env, raw});
+      for (const glm::vec3 n : {glm::vec3(0, 1, 0), glm::vec3(1, 0, 0)}) {
+        Surface s{};
+        s.position = glm::vec3(0.0f), s.normal = n, s.view = glm::normalize(glm::vec3(0, 1, 1));
+        const glm::vec3 c = shade(s);
+        CHECK((std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z)));
+      }
+    }
   }
 }

@@ -239,10 +239,6 @@ TEST_CASE("sphere lights where methods fail: inside - on the surface - below the
         CAPTURE(name);
         const std::vector<Light> L{c.light};
         CHECK(finite(evalTechnique(name, L, p, n, n)));
-        // The GGX references (lighting/area_reference.h: ggx, representative-point) refine their
-        // azimuths for minutes on these degenerate spheres: a known cost, measured on ordinary
-        // lights by test_area_reference.cpp.
-        if (name == "ggx" || name == "representative-point") continue;
         CHECK(finite(evalTechnique(name, L, p, n, n, true)));
       }
   // Documented values: inside, pi L from every side; on the surface, a half-space of light,

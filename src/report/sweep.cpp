@@ -130,7 +130,7 @@ std::vector<Measurement> runSweep(const LabConfig& c, const SweepOptions& o,
                             if (t->lights.kinds.empty() || !t->lights.filter(c.lights).empty()) return false;
                             std::string kinds;
                             for (LightKind k : t->lights.kinds) kinds += std::string(kinds.empty() ? "" : " or ") + lightKindName(k);
-                            if (o.unmeasured) o.unmeasured->push_back({t->name, "the config has no " + kinds + " light"});
+                            if (o.unmeasured) o.unmeasured->push_back({t->name, "the config has no " + kinds + " light of non-zero size"});
                             return true;
                           }),
            ts.end());

@@ -73,6 +73,8 @@ LightKind parseLightKind(const std::string& s) {
   throw Error("unknown light kind '" + limits::echo(s) + "' (known: " + lightKindNames() + ")");
 }
 
+bool lightHasNoSize(const Light& L) { return lightKindSpec(L.kind).intersect && !(L.radius > 0.0f); }
+
 Light exampleLight(LightKind k) {
   Light L = lightKindSpec(k).example;
   L.kind = k;

@@ -132,6 +132,12 @@ const char* lightKindName(LightKind k);
 LightKind parseLightKind(const std::string& s);
 std::string lightKindNames();  // "point, directional, ..."
 
+// An area light (a kind with a drawn shape) of radius 0: a sphere, disc or tube of radius 0
+// (a polygon's radius is its area's, sqrt(A/pi), and its check refuses a zero area). It has no
+// surface, so at its finite radiance it gives no light (a sphere's intensity pi r^2 L -> 0): no
+// technique shades it (LightUse), and every kind's reference gives 0 for it at once.
+bool lightHasNoSize(const Light& L);
+
 // A light made from its kind's example (the panel's "add").
 Light exampleLight(LightKind k);
 // Runs the kind's derive() (after a light's parameters are set or edited).

@@ -57,7 +57,7 @@ bool LightUse::shades(LightKind k) const {
 std::vector<Light> LightUse::filter(std::span<const Light> lights) const {
   std::vector<Light> out;
   for (const Light& L : lights)
-    if (shades(L.kind)) out.push_back(L);
+    if (shades(L.kind) && !lightHasNoSize(L)) out.push_back(L);
   return out;
 }
 

@@ -107,11 +107,12 @@ struct Question {
 
 // Which of the scene's lights a technique shades, and its reference integrates: every kind (the
 // default) or the kinds named. Both render paths hand it only those (render/frame.h:
-// shadedLights()), and draw only those, so its shader and twin loop over what they get.
+// shadedLights()), and draw only those, so its shader and twin loop over what they get. A light
+// of no size (lightHasNoSize) gives no light: none shades it.
 struct LightUse {
   std::vector<LightKind> kinds;  // empty: every kind
   bool shades(LightKind k) const;
-  std::vector<Light> filter(std::span<const Light> lights) const;  // those it shades, in order
+  std::vector<Light> filter(std::span<const Light> lights) const;  // those it shades, in order, less those of no size
   static LightUse only(std::vector<LightKind> k) { return {std::move(k)}; }
 };
 

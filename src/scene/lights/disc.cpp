@@ -104,7 +104,7 @@ const LightKindSpec& disc() {
       .strength = {"radiance", "W/(m^2 sr)", "L, constant over the lit side"},
       .params = {LightParam::point("position", &Light::position, "its centre"),
                  LightParam::direction("normal", &Light::direction, "the lit side's normal"),
-                 LightParam::length("radius", &Light::radius, 0, 1e3, "its radius")},
+                 LightParam::length("radius", &Light::radius, 0, 1e3, "its radius (0: no light)")},
       .example = {.kind = LightKind::Disc, .position = {0.0f, 2.0f, 0.5f}, .direction = {0, -1, 0}, .radius = 0.4f, .emission = glm::vec3(4.0f)},
       .glsl = "scene/lights/disc.glsl",
       .glslPrefix = "disc",

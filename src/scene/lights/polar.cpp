@@ -48,6 +48,7 @@ glm::dvec3 integrateAbout(const Light& L, glm::dvec3 p, glm::dvec3 n, glm::dvec3
   const LightKindSpec& spec = lightKindSpec(L.kind);
   const int q = std::max(quality, 1);
   if (!spec.intersect) return spec.integrate(L, p, n, GaussLegendre(kReferenceOrder * q), f, ctx);  // a delta light
+  if (lightHasNoSize(L)) return glm::dvec3(0.0);
   Light unit = L;
   unit.emission = glm::vec3(1.0f);
   const glm::dvec3 r = glm::dot(n, axis) > 1e-9 ? glm::normalize(axis) : n;
@@ -174,6 +175,9 @@ glm::dvec3 integrateAbout(const Light& L, glm::dvec3 p, glm::dvec3 n, glm::dvec3
     return Piece{lo, hi, k * half, std::max({std::abs(diff.x), std::abs(diff.y), std::abs(diff.z)})};
   };
   const double phiLo = periodic ? 0.0 : phiMid - phiHalf, phiHi = periodic ? 2.0 * kPiD : phiMid + phiHalf;
+  // No azimuths (a light of no size seen from outside it): nothing to integrate, and the
+  // stopping test below, relative to the range, could never pass.
+  if (!(phiHi - phiLo > 0.0)) return glm::dvec3(0.0);
   const int initial = periodic ? 8 : 4;
   std::vector<Piece> todo, done;
   glm::dvec3 estimate(0.0);

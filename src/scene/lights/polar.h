@@ -24,6 +24,7 @@ namespace shadelab {
 
 // Per unit emission. axis (r): unit, above the horizon of n (else n is used); width (rad): the first
 // radial piece, the integrand's finest scale about r. quality: 1 the default, 4 for the own error.
+// A light of no size (lightHasNoSize) gives 0 without a node.
 glm::dvec3 integrateAbout(const Light& L, glm::dvec3 p, glm::dvec3 n, glm::dvec3 axis, double width, int quality,
                           LightIntegrand f, const void* ctx);
 

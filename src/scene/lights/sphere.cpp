@@ -117,7 +117,7 @@ const LightKindSpec& sphere() {
       .summary = "a sphere of constant radiance L (seen as a disc from everywhere outside it)",
       .strength = {"radiance", "W/(m^2 sr)", "L, constant over the surface"},
       .params = {LightParam::point("position", &Light::position, "its centre"),
-                 LightParam::length("radius", &Light::radius, 0, 1e3, "its radius")},
+                 LightParam::length("radius", &Light::radius, 0, 1e3, "its radius (0: no light)")},
       .example = {.kind = LightKind::Sphere, .position = {1.5f, 1.5f, 1.0f}, .direction = {0, 1, 0}, .radius = 0.3f, .emission = glm::vec3(8.0f)},
       .glsl = "scene/lights/sphere.glsl",
       .glslPrefix = "sphere",

@@ -82,6 +82,7 @@ void tubeDerive(Light& L) {
 // from its angular radius; the rule's size sets the quality (kReferenceOrder per piece at 1).
 glm::dvec3 tubeIntegrate(const Light& L, glm::dvec3 p, glm::dvec3 n, const GaussLegendre& rule, LightIntegrand f,
                          const void* ctx) {
+  if (!(L.radius > 0.0f)) return glm::dvec3(0.0);  // a segment: no surface, no light (lightHasNoSize)
   const glm::dvec3 toC = glm::dvec3(L.position) - p;
   const double d = glm::length(toC);
   const double reach = double(L.radius) + (L.vertices.size() == 2 ? 0.5 * glm::length(glm::dvec3(L.vertices[1] - L.vertices[0])) : 0.0);
@@ -99,7 +100,7 @@ const LightKindSpec& tube() {
       .summary = "a tube (capsule: a segment's points within its radius) of constant radiance L",
       .strength = {"radiance", "W/(m^2 sr)", "L, constant over the surface"},
       .params = {LightParam::points("ends", 2, 2, "the segment's two ends (equal ends: a sphere)"),
-                 LightParam::length("radius", &Light::radius, 0, 1e3, "its radius")},
+                 LightParam::length("radius", &Light::radius, 0, 1e3, "its radius (0: no light)")},
       .example = {.kind = LightKind::Tube,
                   .position = {0.0f, 1.8f, 0.8f},
                   .direction = {1, 0, 0},
