@@ -80,6 +80,7 @@ oiiotool --pattern constant:color=3e38,1,1 64x32 3 -d float -o in/huge2.exr >/de
 oiiotool --pattern constant:color=0.5,0.5,0.5 2x1 3 -d float -o in/tiny.exr >/dev/null
 oiiotool --pattern constant:color=0.5,0.5,0.5 4x2 3 -d float -o in/small.exr >/dev/null
 oiiotool --pattern constant:color=0.5,0.5,0.5 64x64 3 -d float -o in/square.exr >/dev/null
+cp "$src/tests/fuzz/corpus/results/good" in/good.json
 /usr/bin/python3 - <<'EOF'
 import struct, zlib
 def chunk(t, d): return struct.pack('>I', len(d)) + t + d + struct.pack('>I', zlib.crc32(t + d) & 0xffffffff)
@@ -91,13 +92,18 @@ open('in/bomb.hdr', 'wb').write(b'#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 30000
 open('in/trunc.exr', 'wb').write(open('in/env.exr', 'rb').read()[:300])
 open('in/wrong1.json', 'w').write('[]')
 open('in/wrong2.json', 'w').write('{"rows": 5}')
-open('in/wrong3.json', 'w').write('{"rows": [{}]}')
-open('in/wrong4.json', 'w').write('{"rows": [{"env": "env", "technique": 3}]}')
-open('in/wrong5.json', 'w').write('{"rows": [{"env": "env", "technique": "a", "family": "irradiance", "param": "", "value": "", "precompute_ms": "x"}]}')
-open('in/wrong6.json', 'w').write('{"rows": [null]}')
+open('in/wrong3.json', 'w').write('{"schema": "shadelab-bench/1", "rows": [{}]}')
+open('in/wrong4.json', 'w').write('{"schema": "shadelab-bench/1", "rows": [{"env": "env", "technique": 3}]}')
+open('in/wrong5.json', 'w').write('{"schema": "shadelab-bench/1", "rows": [{"env": "env", "technique": "sh-irradiance", "family": "irradiance", "param": "", "value": "", "precompute_ms": "x"}]}')
+open('in/wrong6.json', 'w').write('{"schema": "shadelab-bench/1", "rows": [null]}')
 open('in/wrong7.json', 'w').write('"rows"')
-open('in/wrong8.json', 'w').write('{"rows": [{"env": "env", "technique": "a", "family": "irradiance", "param": "", "value": "", "precompute_ms": 1, "frame_ms_osmesa": 1, "frame_ms_egl": 1, "cpu_ms": 1, "bytes": -5, "rel_rmse": 0.001, "max_rel": 1, "p99_rel": 1, "exact": false}]}')
-open('in/wrong9.json', 'w').write('{"rows": [{"env": "env", "technique": "a", "family": "irradiance", "param": "", "value": "", "precompute_ms": 1e400, "frame_ms_osmesa": 1, "frame_ms_egl": 1, "cpu_ms": 1, "bytes": 5, "rel_rmse": 0.001, "max_rel": 1, "p99_rel": 1, "exact": false}]}')
+open('in/wrong8.json', 'w').write('{"schema": "shadelab-bench/1", "rows": [{"env": "env", "technique": "sh-irradiance", "family": "irradiance", "param": "", "value": "", "precompute_ms": 1, "frame_ms_osmesa": 1, "frame_ms_egl": 1, "cpu_ms": 1, "bytes": -5, "rel_rmse": 0.001, "max_rel": 1, "p99_rel": 1, "exact": false}]}')
+open('in/wrong9.json', 'w').write('{"schema": "shadelab-bench/1", "rows": [{"env": "env", "technique": "sh-irradiance", "family": "irradiance", "param": "", "value": "", "precompute_ms": 1e400, "frame_ms_osmesa": 1, "frame_ms_egl": 1, "cpu_ms": 1, "bytes": 5, "rel_rmse": 0.001, "max_rel": 1, "p99_rel": 1, "exact": false}]}')
+good = open('in/good.json').read()
+open('in/wrong10.json', 'w').write(good.replace('"technique": "sh-irradiance"', '"technique": "no-such-technique"', 1))
+open('in/wrong11.json', 'w').write(good.replace('"schema": "shadelab-bench/1"', '"schema": "shadelab-bench/999"', 1))
+open('in/wrong12.json', 'w').write(good.replace('"family": "irradiance"', '"family": "reflection"', 1))
+open('in/wrong13.json', 'w').write(good.replace('"schema": "shadelab-bench/1", ', '', 1))
 open('in/big.toml', 'w').write('[environment]\nfile = "env.exr"\n[technique]\nname = "' + 'a' * (10 << 20) + '"\n')
 open('in/nl.toml', 'w').write('[environment]\nfile = "env.exr"\n[technique]\nname = "a\\nb\\nc"\n')
 open('in/dirs-nan.txt', 'w').write('0 1 0\nnan 0 0\n')
@@ -111,7 +117,6 @@ open('in/no-size.toml', 'w').write('[environment]\nfile = "env.exr"\n[technique]
   '[[lights]]\nkind = "tube"\nends = [[-0.6, 1.8, 0.8], [0.6, 1.8, 0.8]]\nradius = 0.0\nradiance = 5.0\n')
 EOF
 cp in/env.exr in/env2.exr
-cp "$src/tests/fuzz/corpus/results/good" in/good.json
 e=$work/in/env.exr
 base=(--size 16x16 -e "$e")
 
@@ -136,7 +141,7 @@ run error "compare camera.position=1e20" "$bin" compare -t spheremap-mirror --a 
 for n in 0 -3 -2147483648 2147483648 99999999999; do
   run error "bench --frames $n" "$bin" bench --frames "$n" -t lambert-directional -e "$e" --backends osmesa --size 8x8 --no-report -o rep
 done
-for j in 1 2 3 4 5 6 7 8 9; do
+for j in 1 2 3 4 5 6 7 8 9 10 11 12 13; do
   run error "advise --results wrong$j.json" "$bin" advise -e "$e" --max-error 0.1 --results "$work/in/wrong$j.json"
 done
 for f in dirs-nan dirs-huge dirs-long; do

@@ -79,18 +79,35 @@ TEST_CASE("hostile: crashes - a bench.json of the wrong shape is one error namin
     const std::string e = errorOf([&] { report::parseBenchResults(text, "r.json", "env"); });
     CHECK_MESSAGE(e.rfind("r.json", 0) == 0, text, " -> ", e);
   }
-  const std::string row = R"({"technique": "t", "family": "irradiance", "env": "env", "param": "", "value": "",
+  const std::string row = R"({"technique": "sh-irradiance", "family": "irradiance", "env": "env", "param": "", "value": "",
       "precompute_ms": 1, "frame_ms_osmesa": -1, "frame_ms_egl": 2, "cpu_ms": 3, "bytes": 16, "rel_rmse": 0.1,
       "pixels": 100, "max_rel": 1, "p99_rel": 0.5, "max_abs_over_peak": 0.2, "display_rmse": 3, "display_max": 9,
       "frame_rel_rmse": 0.05, "twin_verdict": "PASS", "reference_quality": 1, "ref_pixels": 10, "ref_rel_rmse": 1e-4, "ref_p99_rel": 1e-3,
       "ref_display_rmse": 0.1, "rel_near_reference": false, "display_near_reference": false, "reference_ms": 5,
       "reference_cached": false, "exact": false})";
-  const auto rows = report::parseBenchResults("{\"rows\": [" + row + "]}", "r.json", "env");
+  const auto doc = [](const std::string& r, const std::string& schema = "\"shadelab-bench/1\"") {
+    return "{\"schema\": " + schema + ", \"rows\": [" + r + "]}";
+  };
+  const auto rows = report::parseBenchResults(doc(row), "r.json", "env");
   REQUIRE(rows.size() == 1);
   CHECK(rows[0].bytes == 16);
-  std::string negative = row;
-  negative.replace(negative.find("\"bytes\": 16"), 11, "\"bytes\": -5");
-  CHECK(errorOf([&] { report::parseBenchResults("{\"rows\": [" + negative + "]}", "r.json", "env"); }).find("bytes") != std::string::npos);
+  const auto with = [&](const std::string& from, const std::string& to) {
+    std::string r = row;
+    r.replace(r.find(from), from.size(), to);
+    return r;
+  };
+  CHECK(errorOf([&] { report::parseBenchResults(doc(with("\"bytes\": 16", "\"bytes\": -5")), "r.json", "env"); }).find("bytes") != std::string::npos);
+  // Validated as every other input: a technique this shadelab has, of its family, in a schema it reads.
+  for (const auto& [text, says] : std::vector<std::pair<std::string, std::string>>{
+           {doc(with("\"sh-irradiance\"", "\"no-such-technique\"")), "'no-such-technique' is no technique"},
+           {doc(with("\"irradiance\"", "\"reflection\"")), "is not sh-irradiance's (irradiance)"},
+           {doc(row, "\"shadelab-bench/999\""), "schema 'shadelab-bench/999'"},
+           {doc(row, "1"), "schema 1 is not one"},
+           {"{\"rows\": [" + row + "]}", "no \"schema\""}}) {
+    const std::string e = errorOf([&] { report::parseBenchResults(text, "r.json", "env"); });
+    CHECK_MESSAGE(e.rfind("r.json", 0) == 0, e);
+    CHECK_MESSAGE(e.find(says) != std::string::npos, e);
+  }
 }
 
 TEST_CASE("hostile: memory - an image declaring 40000x20000 is refused from its header before allocation") {

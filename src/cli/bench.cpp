@@ -478,6 +478,9 @@ int runAdviseAreaLights(const AdviseFlags& f) {
     }
     if (!doc.is_object() || doc.value("benchmark", "") != "area-lights" || !doc.contains("rows") || !doc["rows"].is_array())
       throw Error(f.results + ": not the output of `shadelab bench area-lights --json`");
+    if (!doc.contains("schema") || doc["schema"] != report::BenchDoc::kSchema)
+      throw Error(f.results + ": schema " + limits::echo(doc.value("schema", json()).dump()) + " is not one this shadelab reads (" +
+                  report::BenchDoc::kSchema + ")");
     rows = doc["rows"];
   } else {
     report::AreaLightsBenchOptions o;

@@ -78,7 +78,7 @@ std::vector<StatedLimit> statedLimits() {
        bytesText(kMaxConfigBytes) + "; " + std::to_string(kMaxOverrideBytes) + " characters; nested at most " +
            std::to_string(kMaxConfigNesting) + " deep (arrays, inline tables, dotted keys)"},
       {"an `eval --dirs` file", bytesText(kMaxDirsBytes) + " and " + grouped(kMaxDirs) + " directions"},
-      {"an `advise --results` file", bytesText(kMaxResultsBytes) + ", every row's keys, types and figures checked"},
+      {"an `advise --results` file", bytesText(kMaxResultsBytes) + ", its schema, every row's keys, types, figures and technique checked"},
       {"the reference cache (`bench --cache`)",
        "each entry checked (header against the job and the file's size, key, finite values): a bad one is one warning "
        "and rendered again; the folder at most " + bytesText(kMaxReferenceCacheBytes) + ", least recently used removed first"},

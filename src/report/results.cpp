@@ -2,10 +2,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
 #include "core/limits.h"
+#include "report/bench_doc.h"
+#include "technique/registry.h"
 
 namespace shadelab::report {
 using json = nlohmann::json;
@@ -60,6 +63,13 @@ std::vector<Measurement> parseBenchResults(const std::string& text, const std::s
   }
   if (!doc.is_object() || !doc.contains("rows") || !doc["rows"].is_array())
     throw Error(name + ": not a bench.json (expected an object with a \"rows\" array)");
+  // Its schema: a file of another version may mean other things by the same keys.
+  const auto schema = doc.find("schema");
+  if (schema == doc.end())
+    throw Error(name + ": has no \"schema\" (not a bench.json of this version of `shadelab bench`: run it again)");
+  if (!schema->is_string() || schema->get<std::string>() != BenchDoc::kSchema)
+    throw Error(name + ": schema " + (schema->is_string() ? "'" + limits::echo(schema->get<std::string>()) + "'" : limits::echo(schema->dump())) +
+                " is not one this shadelab reads (" + BenchDoc::kSchema + ")");
   std::vector<Measurement> rows;
   const json& rs = doc["rows"];
   for (size_t i = 0; i < rs.size(); ++i) {
@@ -69,6 +79,13 @@ std::vector<Measurement> parseBenchResults(const std::string& text, const std::s
     Measurement m;
     m.technique = r.str("technique");
     m.family = r.str("family");
+    // A technique of this shadelab, of its own family: the advisor recommends it by name and kind.
+    const auto& ts = techniques();
+    const auto t = std::find_if(ts.begin(), ts.end(), [&](const Technique& x) { return x.name == m.technique; });
+    if (t == ts.end())
+      throw Error(r.where + ".technique '" + limits::echo(m.technique) + "' is no technique of this shadelab (`shadelab list` names them)");
+    if (m.family != t->family)
+      throw Error(r.where + ".family '" + limits::echo(m.family) + "' is not " + t->name + "'s (" + t->family + ")");
     m.env = r.str("env");
     m.param = r.str("param");
     m.value = r.str("value");
