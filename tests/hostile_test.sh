@@ -291,6 +291,10 @@ run error "bench irradiance -t nosuch" "$bin" bench irradiance --normals 4 --run
 run error "bench irradiance --grid sh-irradiance:order" "$bin" bench irradiance --normals 4 --runs 1 --envs studio -t sh-irradiance --grid sh-irradiance:order --no-generation --json b.json
 run error "bench irradiance --grid nosuch:order,window" "$bin" bench irradiance --normals 4 --runs 1 --envs studio --grid nosuch:order,window --json b.json
 run error "bench irradiance --grid sh-irradiance:order,nope" "$bin" bench irradiance --normals 4 --runs 1 --envs studio -t sh-irradiance --grid sh-irradiance:order,nope --no-generation --json b.json
+# A grid key once, a technique of the benchmark's kind (each measured nothing, silently, before).
+run error "bench irradiance --grid sh-irradiance:order,order" "$bin" bench irradiance --normals 4 --runs 1 --envs studio -t sh-irradiance --grid sh-irradiance:order,order --no-generation --json b.json
+run error "bench irradiance --grid ltc:roughness,horizon" "$bin" bench irradiance --normals 4 --runs 1 --envs studio --grid ltc:roughness,horizon --no-generation --json b.json
+run error "bench irradiance -t ltc" "$bin" bench irradiance --normals 4 --runs 1 --envs studio -t ltc --no-generation --json b.json
 run error "bench sh --orders 0" "$bin" bench sh --runs 1 --orders 0 -e "$e" --json b.json
 run error "bench startup --runs 0" "$bin" bench startup --runs 0 --json b.json
 run error "bench sh --json ''" "$bin" bench sh --runs 1 --orders 1 -e "$e" --json ''

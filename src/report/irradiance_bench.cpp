@@ -7,6 +7,7 @@
 #include "core/progress.h"
 #include "core/timing.h"
 #include "core/error.h"
+#include "core/limits.h"
 #include "irradiance/ground_truth.h"
 #include "report/bench_doc.h"
 #include "report/benchmarks.h"
@@ -46,8 +47,11 @@ Grid parseGrid(const std::string& g) {
   if (colon == std::string::npos || comma == std::string::npos)
     throw Error("--grid " + g + ": expected TECHNIQUE:PARAM,PARAM (e.g. sh-irradiance:order,window)");
   Grid out{&findTechnique(g.substr(0, colon)), g.substr(colon + 1, comma - colon - 1), g.substr(comma + 1)};
+  if (out.technique->quantity != Quantity::Irradiance)
+    throw Error("--grid " + limits::echo(g) + ": " + out.technique->name + " is not an irradiance technique (bench irradiance measures those)");
   for (const std::string& p : {out.a, out.b})
-    if (!out.technique->param(p)) throw Error("--grid " + g + ": " + out.technique->name + " has no parameter '" + p + "'");
+    if (!out.technique->param(p)) throw Error("--grid " + limits::echo(g) + ": " + out.technique->name + " has no parameter '" + limits::echo(p) + "'");
+  if (out.a == out.b) throw Error("--grid " + limits::echo(g) + ": parameter '" + limits::echo(out.a) + "' is given twice (a grid crosses two)");
   return out;
 }
 
@@ -218,9 +222,16 @@ void generationTable(const IrradianceBenchOptions& o, Environments& envs, BenchD
 
 int runIrradianceBench(const IrradianceBenchOptions& o) {
   if (o.normals < 1 || o.runs < 1) throw Error("--normals and --runs must be >= 1");
-  for (const std::string& t : o.techniques) findTechnique(t);  // a known name
+  for (const std::string& t : o.techniques)
+    if (findTechnique(t).quantity != Quantity::Irradiance)  // a known name, of this benchmark's kind
+      throw Error("--techniques " + limits::echo(t) + ": " + t + " is not an irradiance technique (bench irradiance measures those)");
   std::vector<Grid> grids;
-  for (const std::string& g : o.grids) grids.push_back(parseGrid(g));
+  for (const std::string& g : o.grids) {
+    grids.push_back(parseGrid(g));
+    for (size_t i = 0; i + 1 < grids.size(); ++i)
+      if (grids[i].technique == grids.back().technique)
+        throw Error("--grid " + limits::echo(g) + ": a second grid for " + grids.back().technique->name + " (one grid per technique)");
+  }
   BenchDoc doc("irradiance", "how far each irradiance technique and setting is from brute force, and what SH projection "
                              "and map generation cost");
   doc.settings() = {{"normals", o.normals}, {"runs", o.runs}, {"threads", o.threads},
