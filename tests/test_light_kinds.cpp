@@ -281,3 +281,48 @@ TEST_CASE("light kinds: a light of no size gives no light - every reference retu
     }
   }
 }
+
+TEST_CASE("light kinds: every length and half edge is accepted at each bound as written - a hair past refused - and the app's save reads back") {
+  const std::string dir = test::tmpDir("light-bounds");
+  const std::string head = "[environment]\nfile = \"" + test::mediaPath("world/city.exr") + "\"\n[technique]\nname = \"lambert\"\n";
+  int edges = 0;
+  for (const LightKindSpec* k : lightKinds())
+    for (const LightParam& p : k->params) {
+      if (p.type != LightParam::Type::Length && p.type != LightParam::Type::Vector) continue;
+      const Light example = exampleLight(k->kind);
+      // The example with this parameter at length x (a vector along the example's own).
+      const auto withLength = [&](double x) {
+        std::string body = classroom::lightsToml({example});
+        const size_t at = body.find(std::string("\n") + p.name + " = ") + 1, end = body.find('\n', at);
+        char value[128];
+        if (p.type == LightParam::Type::Length) {
+          std::snprintf(value, sizeof value, "%.17g", x);
+        } else {
+          const glm::dvec3 d = glm::normalize(glm::dvec3(example.*p.vec)) * x;
+          std::snprintf(value, sizeof value, "[%.17g, %.17g, %.17g]", d.x, d.y, d.z);
+        }
+        body.replace(at, end - at, std::string(p.name) + " = " + value);
+        return test::writeFile(dir + "/b.toml", head + body);
+      };
+      for (const double bound : {p.min, p.max}) {
+        CAPTURE(std::string(k->name) + "." + p.name + " = " + std::to_string(bound));
+        ++edges;
+        const LabConfig c = loadConfig(withLength(bound), {}, registryCatalog());
+        REQUIRE(c.lights.size() == 1);
+        CHECK(checkLight(c.lights[0]) == "");  // as the app checks an edit: the float it holds is in
+        // Saved by the app and read again: still accepted.
+        const std::string saved = test::writeFile(dir + "/s.toml", head);
+        classroom::saveLightsToConfig(saved, c.lights);
+        CHECK(loadConfig(saved, {}, registryCatalog()).lights.size() == 1);
+      }
+      // Past each bound by 1e-10 of it (1000.0000001 for 1000), or by 1e-9 m below 0: refused, the
+      // value shown as written.
+      for (const double past : {p.min - std::max(p.min, 1.0) * 1e-9, p.max * (1.0 + 1e-10)}) {
+        CAPTURE(std::string(k->name) + "." + p.name + " = " + std::to_string(past));
+        const std::string e = test::errorOf([&] { loadConfig(withLength(past), {}, registryCatalog()); });
+        CHECK(e.find(std::string("lights[0].") + p.name) != std::string::npos);
+        if (past > 1.0) CHECK_MESSAGE(e.find("1000.0000001") != std::string::npos, e);
+      }
+    }
+  CHECK(edges >= 8);  // radius of sphere, disc, tube; rect's half_u and half_v: at both ends
+}

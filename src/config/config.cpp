@@ -123,7 +123,7 @@ double numberIn(const toml::node& n, const std::string& key, double lo, double h
   const double v = number(n, key);
   if (!(v >= lo && v <= hi)) {
     std::ostringstream os;
-    os << "= " << v << " is out of range [" << lo << ", " << hi << "]" << (unit.empty() ? "" : " " + unit);
+    os << "= " << limits::shortest(v) << " is out of range [" << lo << ", " << hi << "]" << (unit.empty() ? "" : " " + unit);
     fail(n, key, os.str());
   }
   return v;
@@ -137,13 +137,16 @@ int integerIn(const toml::node& n, const std::string& key, int lo, int hi) {
   return int(i->get());
 }
 
-glm::vec3 vec3Of(const toml::node& n, const std::string& key) {
+// Three numbers as written (each finite as a float too); vec3Of stores them as floats.
+glm::dvec3 dvec3Of(const toml::node& n, const std::string& key) {
   auto a = n.as_array();
   if (!a || a->size() != 3) fail(n, key, "must be an array of 3 numbers, like [0.0, 1.0, 0.0]");
-  glm::vec3 v;
-  for (int c = 0; c < 3; ++c) v[c] = float(finiteNumber(*a->get(c), key));
+  glm::dvec3 v;
+  for (int c = 0; c < 3; ++c) v[c] = finiteNumber(*a->get(c), key);
   return v;
 }
+
+glm::vec3 vec3Of(const toml::node& n, const std::string& key) { return glm::vec3(dvec3Of(n, key)); }
 
 // A point in the scene: finite and within limits::kMaxCoordinate per axis.
 glm::vec3 positionOf(const toml::node& n, const std::string& key) {
@@ -256,14 +259,16 @@ Light readLight(const toml::table& t, const std::string& p) {
     switch (q.type) {
       case LightParam::Type::Point: L.*q.vec = positionOf(*n, key); break;
       case LightParam::Type::Vector: {
-        const glm::vec3 v = vec3Of(*n, key);
-        const double len = glm::length(glm::dvec3(v));
-        if (!(len >= q.min && len <= q.max)) {
+        // The length as written, in double: a bound given exactly is in (to the length's own
+        // rounding, a few ulps: [5/13, 12/13] x 1000 comes to 1000 + 1 ulp), a hair past it is out.
+        const glm::dvec3 v = dvec3Of(*n, key);
+        const double len = glm::length(v), ulps = 4.0 * std::numeric_limits<double>::epsilon();
+        if (!(len >= q.min * (1.0 - ulps) && len <= q.max * (1.0 + ulps))) {
           std::ostringstream os;
-          os << "has length " << len << ": it must lie in [" << q.min << ", " << q.max << "] m";
+          os << "has length " << limits::shortest(len) << ": it must lie in [" << q.min << ", " << q.max << "] m";
           fail(*n, key, os.str());
         }
-        L.*q.vec = v;
+        L.*q.vec = glm::vec3(v);
         break;
       }
       case LightParam::Type::Direction: {

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -172,9 +173,23 @@ void sanitizeAndReport(Image& img, const std::string& name) {
                name.c_str(), rep.nan, rep.posInf, rep.negInf, rep.negative, huge.c_str());
 }
 
+std::string shortest(double v) {
+  char b[40];
+  for (int digits = 6; digits <= 17; ++digits) {
+    std::snprintf(b, sizeof b, "%.*g", digits, v);
+    if (std::strtod(b, nullptr) == v) break;
+  }
+  return b;
+}
+
+bool inFloatRange(double v, double lo, double hi) {
+  constexpr double kSlack = 0x1p-22;  // two float roundings, relative
+  return v >= lo - std::abs(lo) * kSlack && v <= hi + std::abs(hi) * kSlack;
+}
+
 double number(const std::string& what, double v, double lo, double hi, const std::string& unit) {
   if (!(v >= lo && v <= hi))
-    throw Error(what + " = " + num(v) + " is out of range [" + num(lo) + ", " + num(hi) + "]" + (unit.empty() ? "" : " " + unit));
+    throw Error(what + " = " + shortest(v) + " is out of range [" + num(lo) + ", " + num(hi) + "]" + (unit.empty() ? "" : " " + unit));
   return v;
 }
 

@@ -91,6 +91,14 @@ void checkOutputFile(const std::string& path);
 // clamped; one warning line on stderr naming `name` when anything was replaced.
 void sanitizeAndReport(Image& img, const std::string& name);
 
+// A number as an error line shows it: the fewest digits (%g, up to 17) that read back as v, so
+// that 1000.0000001 is not shown as the bound 1000 it is past.
+std::string shortest(double v);
+// Whether v, a value held in float (a light's half edge, its length taken in double), lies in
+// [lo, hi] at float precision: each bound widened by two float roundings (the value's and its
+// length's, 2^-22 relative), so that a bound given exactly (1e-4, a float just below it) is in.
+// The config checks what was written, in double, against the bounds themselves.
+bool inFloatRange(double v, double lo, double hi);
 // A number from a flag or file: finite and in [lo, hi], else "WHAT = V is out of range [lo, hi]".
 double number(const std::string& what, double v, double lo, double hi, const std::string& unit = "");
 // A point: every component finite and within kMaxCoordinate.

@@ -103,14 +103,14 @@ std::string checkLight(const Light& L) {
         break;
       case LightParam::Type::Vector: {
         const double len = glm::length(glm::dvec3(L.*p.vec));
-        if (!finite(L.*p.vec) || !(len >= p.min) || !(len <= p.max)) return name + ": its length must lie in " + range + " m";
+        if (!finite(L.*p.vec) || !limits::inFloatRange(len, p.min, p.max)) return name + ": its length must lie in " + range + " m";
         break;
       }
       case LightParam::Type::Direction:
         if (!finite(L.*p.vec) || !(glm::length(glm::dvec3(L.*p.vec)) > 1e-6)) return name + ": must be a non-zero vector";
         break;
       case LightParam::Type::Length:
-        if (!(L.*p.real >= p.min) || !(L.*p.real <= p.max)) return name + ": must lie in " + range + " m";
+        if (!limits::inFloatRange(L.*p.real, p.min, p.max)) return name + ": must lie in " + range + " m";
         break;
       case LightParam::Type::Flag: break;
       case LightParam::Type::Points:
