@@ -291,6 +291,11 @@ run error "bench irradiance -t nosuch" "$bin" bench irradiance --normals 4 --run
 run error "bench irradiance --grid sh-irradiance:order" "$bin" bench irradiance --normals 4 --runs 1 --envs studio -t sh-irradiance --grid sh-irradiance:order --no-generation --json b.json
 run error "bench irradiance --grid nosuch:order,window" "$bin" bench irradiance --normals 4 --runs 1 --envs studio --grid nosuch:order,window --json b.json
 run error "bench irradiance --grid sh-irradiance:order,nope" "$bin" bench irradiance --normals 4 --runs 1 --envs studio -t sh-irradiance --grid sh-irradiance:order,nope --no-generation --json b.json
+# A flag's bound in a few digits (CLI11's PositiveNumber printed DBL_MAX in all of its 309).
+for c in "bench glossy --max-error 0" "bench glossy --max-error -1" "view --seconds 0" "view --frames 0"; do
+  run error "$c" "$bin" $c
+  grep -qE '[0-9]{20}' err && note "$c: a number of 20 digits or more in its message" "$(cat err)"
+done
 # A grid key once, a technique of the benchmark's kind (each measured nothing, silently, before).
 run error "bench irradiance --grid sh-irradiance:order,order" "$bin" bench irradiance --normals 4 --runs 1 --envs studio -t sh-irradiance --grid sh-irradiance:order,order --no-generation --json b.json
 run error "bench irradiance --grid ltc:roughness,horizon" "$bin" bench irradiance --normals 4 --runs 1 --envs studio --grid ltc:roughness,horizon --no-generation --json b.json

@@ -1,4 +1,5 @@
 #include "cli/bench.h"
+#include "cli/validators.h"
 
 #include <CLI/CLI.hpp>
 
@@ -688,7 +689,7 @@ void addBenchmarks(CLI::App& bench, Subcommands& out) {
   glossy->add_option("--samples", gl->samples, "texels per level checked against brute force")->capture_default_str()->check(CLI::Range(4, 100000));
   glossy->add_option("--runs", gl->runs, "timed runs (median)")->capture_default_str()->check(CLI::Range(1, 1000));
   glossy->add_option("--ggx-samples", gl->ggxSamples, "FIS samples per texel of the GGX chain")->capture_default_str()->check(CLI::Range(1, 65536));
-  glossy->add_option("--max-error", gl->maxError, "the budget the level table marks its choice for")->capture_default_str()->check(CLI::PositiveNumber);
+  glossy->add_option("--max-error", gl->maxError, "the budget the level table marks its choice for")->capture_default_str()->check(aboveZero("0.01"));
   glossy->add_option("--env,-e", gl->env, "environment")->capture_default_str();
   glossy->add_option("--json", gl->json, jsonHelp)->check(nonEmpty);
   out.push_back({glossy, [gl] { return report::runGlossyBench(*gl); }});

@@ -1,4 +1,5 @@
 #include "cli/view.h"
+#include "cli/validators.h"
 
 #include <CLI/CLI.hpp>
 
@@ -63,8 +64,8 @@ void addViewCommand(CLI::App& parent, Subcommands& out) {
   v->add_option("--keys", f->o.keys, "scripted key presses, one a frame: n p (technique), r e (views), c (camera), "
                                      "a d (orbit 15 degrees), + - (zoom), s (screenshot), h (help), q (quit)");
   v->add_flag("--show-help", f->o.showHelp, "start with the help overlay open");
-  v->add_option("--frames", f->o.frames, "scripted run: stop after N frames")->check(CLI::PositiveNumber);
-  v->add_option("--seconds", f->o.seconds, "scripted run: stop after S seconds")->check(CLI::PositiveNumber);
+  v->add_option("--frames", f->o.frames, "scripted run: stop after N frames")->check(aboveZero("100"));
+  v->add_option("--seconds", f->o.seconds, "scripted run: stop after S seconds")->check(aboveZero("5"));
   v->add_option("--screenshot", f->o.screenshot, "PNG written when a scripted run stops");
   v->add_option("--region", f->o.region, "what the screenshot holds: window | technique (the technique view, "
                                          "one to one, comparable to `shadelab render`)")->capture_default_str();
