@@ -3,11 +3,14 @@
 // full render), and every lesson config loads.
 #include <doctest/doctest.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <thread>
+
+#include <omp.h>
 
 #include "frame_check.h"
 #include "core/lessons.h"
@@ -139,6 +142,7 @@ TEST_CASE("progressive reference: coarse first - the last pass is the full rende
   REQUIRE(r.take(img, p));
   CHECK(p.done);
   CHECK(p.version == 7);
+  CHECK(classroom::ProgressiveRender::firstStep(100, 60) == 32);  // 4 x 2 pixels first
   CHECK(p.passes == 6);
   CHECK(p.pixelsDone == p.pixels);
   const Image full = renderCpu(job, {}, true);
@@ -154,6 +158,42 @@ TEST_CASE("progressive reference: coarse first - the last pass is the full rende
   REQUIRE(r.wait());
   REQUIRE(r.take(img, p));
   CHECK(p.version == 9);
+}
+
+TEST_CASE("progressive reference: the first pass has at most kFirstPixels pixels") {
+  using classroom::ProgressiveRender;
+  for (const std::array<int, 3>& c : std::vector<std::array<int, 3>>{{640, 360, 128}, {320, 180, 64}, {1, 1, 1}, {4, 4, 1}, {5, 4, 2}, {1920, 1080, 512}}) {
+    const int w = c[0], h = c[1], step = c[2];
+    CAPTURE(w);
+    CAPTURE(h);
+    const int s = ProgressiveRender::firstStep(w, h);
+    CHECK(s == step);
+    CHECK(((w + s - 1) / s) * ((h + s - 1) / s) <= ProgressiveRender::kFirstPixels);
+    if (s > 1) CHECK(((w + s / 2 - 1) / (s / 2)) * ((h + s / 2 - 1) / (s / 2)) > ProgressiveRender::kFirstPixels);  // the smallest such step
+  }
+}
+
+TEST_CASE("progressive reference: a cancel stops the run before its threads' next pixel") {
+  // A slow reference (ggx-split-sum's: tens of ms a pixel), cancelled in a pass whose rows hold
+  // 10 pixels: a check per row would let each thread finish its row; one per pixel lets it
+  // finish only the pixel it is in. Counted, not timed.
+  const Technique& t = findTechnique("ggx-split-sum");
+  RenderJob job = litJob(t);
+  job.width = 160, job.height = 90;  // passes of step 64, 32, 16, ...
+  auto env = std::make_shared<const Environment>(cityEnv());
+  const Precomputed pre = precomputeFor(job);
+  classroom::ProgressiveRender r;
+  r.start(job, pre, env, true, 1);
+  for (;;) {  // into the third pass (step 16), its first pixel done
+    const classroom::LiveProgress l = r.live();
+    REQUIRE(l.running);  // else the reference got too fast for this test: take a slower one
+    if (l.pass >= 3 && l.passDone >= 1) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  const classroom::ProgressiveRender::Stopped st = r.stopAll(60000);
+  CHECK(st.stopped);
+  CHECK(st.pixelsAfterCancel <= size_t(omp_get_max_threads()));
+  CHECK(!r.running());
 }
 
 TEST_CASE("lessons: every lesson config loads - has a title and caption - and is found by name or number") {

@@ -255,6 +255,9 @@ void ViewApp::panelFigures() {
     if (p.passes > 0)
       ImGui::Text("  %s pass %d/%d: %zu of %zu pixels%s", p.done ? "done," : "refining,", p.pass, p.passes, p.pixelsDone,
                   p.pixels, p.done || p.estRelError < 0 ? "" : (", preview est. rel. err " + std::to_string(p.estRelError).substr(0, 7)).c_str());
+    // The pass being computed, counted per pixel: a slow reference's pass takes seconds.
+    if (const LiveProgress l = reference_.render.live(); l.running)
+      ImGui::Text("  computing pass %d/%d: %zu of %zu pixels, %.1f s", l.pass, l.passes, l.passDone, l.passPixels, l.ms / 1000);
     if (status_.diff) {
       const DiffStats& d = *status_.diff;
       const bool stale = status_.diffVersion != state_.version;
@@ -320,7 +323,10 @@ void ViewApp::drawLabels() {
   // The progressive reference: its pass, pixels computed and the preview's estimated error.
   char prog[160] = "";
   const Progress& p = reference_.progress;
-  if (p.passes > 0 && !p.done)
+  const LiveProgress live = reference_.render.live();
+  if (live.running && live.pass > 0 && (p.passes == 0 || stale))  // no estimate of this state yet
+    std::snprintf(prog, sizeof prog, "  computing pass %d/%d: %zu/%zu px", live.pass, live.passes, live.passDone, live.passPixels);
+  else if (p.passes > 0 && !p.done)
     std::snprintf(prog, sizeof prog, "  pass %d/%d, %zu/%zu px%s", p.pass, p.passes, p.pixelsDone, p.pixels,
                   p.estRelError >= 0 ? (", est. err " + std::to_string(p.estRelError).substr(0, 6)).c_str() : "");
   if (state_.showReference) {

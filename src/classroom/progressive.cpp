@@ -1,5 +1,6 @@
 #include "classroom/progressive.h"
 
+#include <algorithm>
 #include <cmath>
 #include <condition_variable>
 #include <thread>
@@ -11,11 +12,13 @@
 namespace shadelab::classroom {
 
 // The passes as a resumable loop, so that a build without threads (the browser's, app/web) can
-// run them a slice of rows at a time between frames; with threads one call runs them all.
+// run them a slice of pixels at a time between frames; with threads one call runs a whole pass.
 struct ProgressivePasses {
   std::unique_ptr<CpuFrame> frame;
   Image computed, preview;
-  int passes = 1, pass = 0, step = ProgressiveRender::kFirstStep, y = 0;
+  int passes = 1, pass = 0, step = 1;
+  std::vector<int> todo;  // the pass's pixels (y * width + x) not computed before
+  size_t next = 0;        // todo[next..] are left
   double change = 0, norm = 0;
 };
 
@@ -25,13 +28,18 @@ struct ProgressiveRender::Shared {
   std::shared_ptr<const Environment> env;
   bool reference = false, precompute = false;
   std::atomic<bool> cancel{false};
+  // The pass being computed, counted per pixel for live().
+  std::atomic<int> livePass{0}, livePasses{0};
+  std::atomic<size_t> livePassDone{0}, livePassPixels{0};
+  std::atomic<size_t> computed{0};  // every pass's pixels so far
+  size_t computedAtCancel = 0;
   mutable std::mutex m;
   std::condition_variable cv;
   Image preview;
   Progress progress;
   bool fresh = false, finished = false;
   std::string error;
-  std::chrono::steady_clock::time_point started;
+  std::chrono::steady_clock::time_point started, cancelled, ended;
 #ifdef __EMSCRIPTEN__
   std::unique_ptr<ProgressivePasses> passes;  // the run, advanced by take() a slice at a time
 #endif
@@ -39,44 +47,61 @@ struct ProgressiveRender::Shared {
 
 namespace {
 
-// Rows [y, y + rows) of the current pass (rows < 0: to its end); true when the run is over.
-bool advance(ProgressiveRender::Shared& s, ProgressivePasses& p, int rows) {
+constexpr int kWebSlicePixels = 8;  // the browser's slice between two clock checks: 80 ms at a slow reference's pixel
+
+using Clock = std::chrono::steady_clock;
+
+double msBetween(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
+
+// The pixels of the pass at `step` (the first pass when `first`): the grid of that step, less
+// the grid of twice it, computed before.
+std::vector<int> passPixels(int w, int h, int step, bool first) {
+  std::vector<int> v;
+  for (int y = 0; y < h; y += step)
+    for (int x = 0; x < w; x += step)
+      if (first || x % (2 * step) != 0 || y % (2 * step) != 0) v.push_back(y * w + x);
+  return v;
+}
+
+// At most maxPixels more pixels of the current pass (< 0: the rest of it); true when the run is over.
+bool advance(ProgressiveRender::Shared& s, ProgressivePasses& p, int maxPixels) {
   const int w = s.job.width, h = s.job.height;
   try {
     if (!p.frame) {
       if (s.precompute) s.pre = precomputeFor(s.job);
+      if (s.cancel) return true;
       p.frame = std::make_unique<CpuFrame>(s.job, s.pre, s.reference);
       p.computed = Image(w, h), p.preview = Image(w, h);
-      for (int step = ProgressiveRender::kFirstStep; step > 1; step /= 2) ++p.passes;
+      p.step = ProgressiveRender::firstStep(w, h);
+      for (int step = p.step; step > 1; step /= 2) ++p.passes;
+      p.todo = passPixels(w, h, p.step, true), p.next = 0;
+      s.livePassPixels = p.todo.size(), s.livePassDone = 0, s.livePasses = p.passes, s.livePass = 1;
       return false;
     }
-    const int step = p.step, pass = p.pass, y1 = rows < 0 ? h : std::min(h, p.y + rows * step);
+    const int step = p.step, pass = p.pass;
+    const int begin = int(p.next), end = maxPixels < 0 ? int(p.todo.size()) : int(std::min(p.todo.size(), p.next + size_t(maxPixels)));
     const CpuFrame& frame = *p.frame;
+    const std::vector<int>& todo = p.todo;
     Image& computed = p.computed;
     const Image& preview = p.preview;
     double change = 0, norm = 0;
-    std::atomic<bool> stop{false};
+    // One pixel at a time, cancellation checked before each: a slow reference's row takes seconds.
 #pragma omp parallel for schedule(dynamic, 1) reduction(+ : change, norm)
-    for (int y = p.y; y < y1; y += step) {
-      if (stop || s.cancel) {
-        stop = true;
-        continue;
+    for (int i = begin; i < end; ++i) {
+      if (s.cancel.load(std::memory_order_relaxed)) continue;
+      const int x = todo[size_t(i)] % w, y = todo[size_t(i)] / w;
+      const glm::vec3 v = frame.pixel(x, y);
+      computed.at(x, y) = v;
+      if (pass > 0) {
+        const glm::vec3 d = v - preview.at(x, y);
+        change += glm::dot(d, d), norm += glm::dot(v, v);
       }
-      for (int x = 0; x < w; x += step) {
-        const bool before = pass > 0 && x % (2 * step) == 0 && y % (2 * step) == 0;
-        if (before) continue;
-        const glm::vec3 v = frame.pixel(x, y);
-        computed.at(x, y) = v;
-        if (pass > 0) {
-          const glm::vec3 d = v - preview.at(x, y);
-          change += glm::dot(d, d), norm += glm::dot(v, v);
-        }
-      }
+      s.livePassDone.fetch_add(1, std::memory_order_relaxed), s.computed.fetch_add(1, std::memory_order_relaxed);
     }
     if (s.cancel) return true;
     p.change += change, p.norm += norm;
-    p.y = y1 + (step - (y1 - p.y) % step) % step;
-    if (p.y < h) return false;
+    p.next = size_t(end);
+    if (p.next < p.todo.size()) return false;
     // The preview: every pixel from the computed one of its step x step block.
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) p.preview.at(x, y) = computed.at(x - x % step, y - y % step);
@@ -88,12 +113,14 @@ bool advance(ProgressiveRender::Shared& s, ProgressivePasses& p, int rows) {
       s.progress.pixelsDone = done, s.progress.pixels = size_t(w) * size_t(h);
       // The change at this pass measures the previous preview's error; this one's is smaller.
       s.progress.estRelError = step == 1 ? 0.0 : pass > 0 && p.norm > 0 ? std::sqrt(p.change / p.norm) : -1.0;
-      s.progress.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - s.started).count();
+      s.progress.ms = msBetween(s.started, Clock::now());
       s.progress.done = step == 1;
       s.fresh = true;
     }
     if (step == 1) return true;
-    p.step /= 2, ++p.pass, p.y = 0, p.change = p.norm = 0;
+    p.step /= 2, ++p.pass, p.change = p.norm = 0;
+    p.todo = passPixels(w, h, p.step, false), p.next = 0;
+    s.livePassPixels = p.todo.size(), s.livePassDone = 0, s.livePass = p.pass + 1;
     return false;
   } catch (const std::exception& e) {
     std::lock_guard<std::mutex> lock(s.m);
@@ -104,7 +131,7 @@ bool advance(ProgressiveRender::Shared& s, ProgressivePasses& p, int rows) {
 
 void finish(ProgressiveRender::Shared& s) {
   std::lock_guard<std::mutex> lock(s.m);
-  s.finished = true;
+  s.finished = true, s.ended = Clock::now();
   s.cv.notify_all();
 }
 
@@ -119,9 +146,15 @@ void renderPasses(const std::shared_ptr<ProgressiveRender::Shared>& s) {
 
 }  // namespace
 
+int ProgressiveRender::firstStep(int w, int h) {
+  int step = 1;
+  while (size_t((w + step - 1) / step) * size_t((h + step - 1) / step) > size_t(kFirstPixels)) step *= 2;
+  return step;
+}
+
 ProgressiveRender::~ProgressiveRender() {
   cancel();
-  for (const auto& r : retired_) {  // each stops at its next row: static data must outlive it
+  for (const auto& r : retired_) {  // each stops at its next pixel: static data must outlive it
     std::unique_lock<std::mutex> lock(r->m);
     r->cv.wait(lock, [&] { return r->finished; });
   }
@@ -135,22 +168,62 @@ void ProgressiveRender::start(const RenderJob& job, const Precomputed& pre, std:
   s->job.env = s->env.get();
   s->precompute = precompute;
   s->progress.version = version;
-  s->started = std::chrono::steady_clock::now();
+  s->started = Clock::now();
   run_ = s;
 #ifdef __EMSCRIPTEN__
   s->passes = std::make_unique<ProgressivePasses>();  // no threads: take() advances it between frames
 #else
-  std::thread([s] { renderPasses(s); }).detach();  // owns what it reads; ends at the next row when cancelled
+  std::thread([s] { renderPasses(s); }).detach();  // owns what it reads; ends at the next pixel when cancelled
 #endif
 }
 
 void ProgressiveRender::cancel() {
-  if (run_) run_->cancel = true, retired_.push_back(run_);
+  if (run_) {
+    std::lock_guard<std::mutex> lock(run_->m);
+    run_->cancel = true, run_->cancelled = Clock::now(), run_->computedAtCancel = run_->computed;
+#ifdef __EMSCRIPTEN__
+    run_->finished = true, run_->ended = run_->cancelled;  // nothing runs between frames
+#endif
+    retired_.push_back(run_);
+  }
   run_.reset();
-  std::erase_if(retired_, [](const std::shared_ptr<Shared>& r) {
+}
+
+namespace {
+
+// Under r.m, r finished.
+ProgressiveRender::Stopped stoppedOf(const ProgressiveRender::Shared& r) {
+  ProgressiveRender::Stopped st;
+  st.ms = std::max(0.0, msBetween(r.cancelled, r.ended));  // 0: it had ended before its cancel
+  st.pixelsAfterCancel = r.computed - r.computedAtCancel;
+  return st;
+}
+
+}  // namespace
+
+std::vector<ProgressiveRender::Stopped> ProgressiveRender::reapStopped() {
+  std::vector<Stopped> out;
+  std::erase_if(retired_, [&](const std::shared_ptr<Shared>& r) {
     std::lock_guard<std::mutex> lock(r->m);
-    return r->finished;
+    if (!r->finished) return false;
+    if (r->ended > r->cancelled) out.push_back(stoppedOf(*r));  // else it had ended before: nothing stopped
+    return true;
   });
+  return out;
+}
+
+ProgressiveRender::Stopped ProgressiveRender::stopAll(double boundMs) {
+  cancel();
+  const auto until = Clock::now() + std::chrono::microseconds(int64_t(boundMs * 1000));
+  Stopped slowest;
+  for (const auto& r : retired_) {
+    std::unique_lock<std::mutex> lock(r->m);
+    if (!r->cv.wait_until(lock, until, [&] { return r->finished; })) return Stopped{false, boundMs, 0};
+    const Stopped st = stoppedOf(*r);
+    if (st.ms >= slowest.ms) slowest = st;
+  }
+  retired_.clear();
+  return slowest;
 }
 
 bool ProgressiveRender::running() const {
@@ -159,13 +232,26 @@ bool ProgressiveRender::running() const {
   return !run_->finished;
 }
 
+LiveProgress ProgressiveRender::live() const {
+  LiveProgress l;
+  if (!run_) return l;
+  {
+    std::lock_guard<std::mutex> lock(run_->m);
+    l.running = !run_->finished;
+  }
+  l.pass = run_->livePass, l.passes = run_->livePasses;
+  l.passDone = run_->livePassDone, l.passPixels = run_->livePassPixels;
+  l.ms = msBetween(run_->started, Clock::now());
+  return l;
+}
+
 bool ProgressiveRender::take(Image& preview, Progress& progress) {
   if (!run_) return false;
 #ifdef __EMSCRIPTEN__
-  // About 30 ms of rows per frame: the page stays responsive while the reference refines.
-  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(30);
-  while (!run_->finished && std::chrono::steady_clock::now() < until)
-    if (advance(*run_, *run_->passes, 4)) finish(*run_);
+  // About 30 ms of pixels per frame: the page stays responsive while the reference refines.
+  const auto until = Clock::now() + std::chrono::milliseconds(30);
+  while (!run_->finished && Clock::now() < until)
+    if (advance(*run_, *run_->passes, kWebSlicePixels)) finish(*run_);
 #endif
   std::lock_guard<std::mutex> lock(run_->m);
   if (!run_->fresh) return false;

@@ -1,9 +1,11 @@
 // The app's reference (or A|B's second image) rendered on the CPU in passes, coarse to fine, on
-// a background thread that never blocks the UI: pass k computes the pixels on a grid of step
-// 32 / 2^k not computed before; the preview fills each pixel from the computed one of its
-// block. After every pass: the pixels computed so far, and an estimate of the preview's error
-// (the relative RMS change of the new pixels from what the previous preview showed there).
-// A new start() cancels the run before it (checked per row) without waiting for it.
+// a background thread that never blocks the UI: the first pass computes a grid of at most
+// kFirstPixels pixels (a slow reference's first estimate in a fraction of a second), each later
+// pass the pixels on the grid of half its step not computed before; the preview fills each pixel
+// from the computed one of its block. After every pass: the pixels computed so far, and an
+// estimate of the preview's error (the relative RMS change of the new pixels from what the
+// previous preview showed there). Cancellation is checked before every pixel: a cancelled run
+// stops within one pixel's time (a slow reference's pixel: ~10 ms).
 #pragma once
 #include <atomic>
 #include <chrono>
@@ -25,28 +27,50 @@ struct Progress {
   bool done = false;              // every pixel computed: the preview is the full image
 };
 
+// The run being computed, as it is now (counted per pixel): what the panel shows between passes.
+struct LiveProgress {
+  bool running = false;
+  int pass = 0, passes = 0;             // the pass being computed (1-based; 0: setting up), of all
+  size_t passDone = 0, passPixels = 0;  // its pixels computed so far, of its pixels
+  double ms = 0;                        // since the start
+};
+
 class ProgressiveRender {
  public:
-  static constexpr int kFirstStep = 32;  // 1/1024 of the pixels first: glossy's 78 s reference -> ~0.1 s
+  static constexpr int kFirstPixels = 16;  // 15 at 640x360 (step 128): 0.15 s at a slow reference's 10 ms a pixel
+  // The first pass's grid step at w x h: the smallest power of two giving at most kFirstPixels.
+  static int firstStep(int w, int h);
   ProgressiveRender() = default;
-  ~ProgressiveRender();  // cancels every run and waits for them to stop (within a row each)
+  ~ProgressiveRender();  // cancels every run and waits for them to stop (within a pixel each)
   // Renders job (its technique's reference when `reference`, else its CPU twin); env is kept alive.
   // precompute: run the technique's precompute on the thread first (A|B's second technique).
   void start(const RenderJob& job, const Precomputed& pre, std::shared_ptr<const Environment> env, bool reference,
              uint64_t version, bool precompute = false);
   void cancel();
   bool running() const;
+  LiveProgress live() const;
   // The preview after the latest pass, when there is one not taken yet.
   bool take(Image& preview, Progress& progress);
   // Blocks until the run is done (or failed); false when there is none.
   bool wait();
   std::string error() const;  // why the last run failed ("" when it did not)
+  // How a cancelled run stopped: the milliseconds from its cancel to its thread's end, and the
+  // pixels finished after the cancel (those in flight: at most one a thread).
+  struct Stopped {
+    bool stopped = true;  // false: a thread still busy (inside a pixel or a precompute) at the bound
+    double ms = 0;
+    size_t pixelsAfterCancel = 0;
+  };
+  // Cancelled runs whose thread has stopped since the last call.
+  std::vector<Stopped> reapStopped();
+  // Cancels every run and waits at most boundMs for their threads to end: the slowest of them.
+  Stopped stopAll(double boundMs);
 
   struct Shared;
 
  private:
   std::shared_ptr<Shared> run_;
-  std::vector<std::shared_ptr<Shared>> retired_;  // cancelled, maybe still finishing a row
+  std::vector<std::shared_ptr<Shared>> retired_;  // cancelled, maybe still finishing a pixel
 };
 
 }  // namespace shadelab::classroom

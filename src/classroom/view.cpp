@@ -11,6 +11,10 @@
 #include <map>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
+#ifndef __EMSCRIPTEN__
+#include <pthread.h>
+#endif
 
 #include "classroom/view_app.h"
 #include "core/error.h"
@@ -44,12 +48,35 @@ void fitWindow(int w, int h, int panel, int& ww, int& wh) {
 }
 
 // SIGINT and SIGTERM end the app as closing its window does (a scripted run still writes its
-// screenshot). A signal handler reaches only a flag with static storage: this is the one.
-volatile std::sig_atomic_t& stopRequested() {
-  static volatile std::sig_atomic_t flag = 0;
-  return flag;
+// screenshot). A signal handler reaches only data with static storage: this is the one.
+struct StopSignal {
+  volatile std::sig_atomic_t requested;
+#ifndef __EMSCRIPTEN__
+  pthread_t mainThread;  // set before the handler is installed
+#endif
+};
+StopSignal& stopSignal() {
+  static StopSignal s;
+  return s;
 }
-extern "C" void onStopSignal(int) { stopRequested() = 1; }
+volatile std::sig_atomic_t& stopRequested() { return stopSignal().requested; }
+extern "C" void onStopSignal(int sig) {
+  StopSignal& s = stopSignal();
+  s.requested = 1;
+#ifndef __EMSCRIPTEN__
+  // Taken by another thread (a reference worker, one of llvmpipe's), the signal would leave the
+  // main thread asleep in glfwWaitEventsTimeout for up to 0.2 s: sent on to it, it ends that
+  // wait (EINTR). pthread_kill and pthread_self are async-signal-safe.
+  if (!pthread_equal(pthread_self(), s.mainThread)) pthread_kill(s.mainThread, sig);
+#else
+  (void)sig;
+#endif
+}
+
+// How long the end waits for a cancelled reference's threads: each stops before its next pixel
+// (a slow reference's pixel: ~10 ms); a thread still busy at the bound (inside a precompute)
+// is not waited for.
+constexpr double kStopBoundMs = 1000;
 
 }  // namespace
 
@@ -269,8 +296,8 @@ void ViewApp::updateDiff() {
 }
 
 // The reference (the technique's exact one, else its CPU twin) renders in the background; the
-// views show the last one that finished. wait: until the current state's one is done.
-void ViewApp::updateReference(bool wait) {
+// views show its latest pass.
+void ViewApp::updateReference() {
   // A new state starts its run at once; the one before is cancelled, not waited for.
   if (reference_.startedVersion != state_.version && (state_.showReference || state_.showError)) {
     const bool ab = state_.abMode;
@@ -280,15 +307,19 @@ void ViewApp::updateReference(bool wait) {
     reference_.startedVersion = state_.version;
     status_.referenceError.clear();
   }
-  if (wait) reference_.render.wait();
+  for (const ProgressiveRender::Stopped& st : reference_.render.reapStopped())
+    std::printf("view: a cancelled reference stopped %.0f ms after its cancel (%zu pixels finished after it)\n", st.ms,
+                st.pixelsAfterCancel),
+        std::fflush(stdout);
   Image preview;
   Progress p;
   if (reference_.render.take(preview, p)) {
+    const bool first = reference_.version != p.version;  // this state's first estimate (a slow frame may skip pass 1)
     reference_.image = std::move(preview);
     reference_.version = p.version;
     reference_.progress = p;
     status_.referenceMs = p.ms;
-    if (p.pass == 1 || p.done)
+    if (first || p.done)
       std::printf("view: %s pass %d/%d of %s after %.0f ms (%zu of %zu pixels)\n", state_.abMode ? "B" : "reference", p.pass,
                   p.passes, (state_.abMode ? state_.currentB() : state_.current()).name.c_str(), p.ms, p.pixelsDone, p.pixels),
           std::fflush(stdout);
@@ -410,7 +441,7 @@ void ViewApp::frame() {
   drawPanel();
   drawHelp();
   renderTechnique();
-  updateReference(false);
+  updateReference();
   drawViews();
   drawLabels();
   ImGui::Render();
@@ -437,10 +468,24 @@ void ViewApp::step() {
   status_.frameMs = median(timing_.frameTimes);
 }
 
+// Cancels the reference and waits for its threads, at most kStopBoundMs; false when one is still busy.
+bool ViewApp::stopReference() {
+  const LiveProgress live = reference_.render.live();
+  const ProgressiveRender::Stopped st = reference_.render.stopAll(kStopBoundMs);
+  if (live.running && st.stopped)
+    std::printf("view: the reference stopped in pass %d/%d, %.0f ms after the end (%zu pixels finished after it)\n", live.pass,
+                live.passes, st.ms, st.pixelsAfterCancel);
+  std::fflush(stdout);
+  return st.stopped;
+}
+
 int ViewApp::run() {
   const bool scripted = options_.frames > 0 || options_.seconds > 0;
   const auto start = Clock::now();
   int frames = 0;
+#ifndef __EMSCRIPTEN__
+  stopSignal().mainThread = pthread_self();
+#endif
   std::signal(SIGINT, onStopSignal);
   std::signal(SIGTERM, onStopSignal);
   while (!gl_.window->shouldClose()) {
@@ -449,8 +494,11 @@ int ViewApp::run() {
     const bool done = stopRequested() || (scripted && ((options_.frames > 0 && frames >= options_.frames) ||
                                                        (options_.seconds > 0 && msSince(start) >= 1000 * options_.seconds)));
     if (done) {
-      // The last frame shows the reference and the error map of the state it shows.
-      updateReference(true);
+      // The last frame shows the reference's latest pass (its label says which) and the error
+      // map against it: the end does not wait for a reference that may take minutes. Its
+      // threads are stopped first, leaving the CPU to the last frame and the screenshot.
+      updateReference();
+      stopReference();
       frame();
       ++frames;
       if (!options_.screenshot.empty()) screenshot(options_.screenshot, options_.region);
@@ -465,7 +513,15 @@ int ViewApp::run() {
               frames, state_.current().name.c_str(), state_.width, state_.height, median(timing_.renderTimes),
               median(timing_.frameTimes), status_.device.c_str());
   // A scripted run that ends with an error on screen says so in its exit code.
-  return scripted && !(status_.configError.empty() && status_.shaderError.empty()) ? 1 : 0;
+  const int rc = scripted && !(status_.configError.empty() && status_.shaderError.empty()) ? 1 : 0;
+  if (!stopReference()) {
+    // Static data (the registry's tables) would be destroyed under the thread still reading it:
+    // the process ends here, its output flushed, without running destructors.
+    std::fprintf(stderr, "view: a reference thread is still busy %.0f ms after the end: exiting without it\n", kStopBoundMs);
+    std::fflush(stderr);
+    std::_Exit(rc);
+  }
+  return rc;
 }
 
 int runView(const ViewOptions& options) {

@@ -78,7 +78,8 @@ class ViewApp {
   void handleInput();
   void keyAction(char key);
   void renderTechnique();
-  void updateReference(bool wait);
+  void updateReference();
+  bool stopReference();
   void updateDiff();
   void frame();
   void drawViews();
