@@ -22,9 +22,7 @@ for f in $lessons; do
 done
 
 # Lessons by name in the app (three: each app start costs seconds), then all of them through ]
-# (one key a frame: every lesson is loaded and its technique drawn in the window). The
-# screenshot waits for the reference's last pass (a tube's GGX reference: ~10 ms a pixel), hence
-# a smaller frame.
+# (one key a frame: every lesson is loaded and its technique drawn in the window).
 for f in $(sed -n '1p;16p;$p' <<<"$lessons"); do
   name=$(basename "$f" .toml)
   out=$(xvfb "$bin" view --lesson "$name" --size 64x36 --frames 3 --screenshot "view-$name.png" --region technique 2>&1)

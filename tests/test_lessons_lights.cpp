@@ -190,10 +190,14 @@ TEST_CASE("progressive reference: a cancel stops the run before its threads' nex
     if (l.pass >= 3 && l.passDone >= 1) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
-  const classroom::ProgressiveRender::Stopped st = r.stopAll(60000);
-  CHECK(st.stopped);
-  CHECK(st.pixelsAfterCancel <= size_t(omp_get_max_threads()));
+  const std::vector<classroom::ProgressiveRender::Stopped> runs = r.stopAll(60000);
+  REQUIRE(runs.size() == 1);
+  CHECK(runs[0].stopped);
+  CHECK(runs[0].atEnd);
+  CHECK(runs[0].pass >= 3);
+  CHECK(runs[0].pixelsAfterCancel <= size_t(omp_get_max_threads()));
   CHECK(!r.running());
+  CHECK(r.stopAll(0).empty());  // nothing left to stop
 }
 
 TEST_CASE("lessons: every lesson config loads - has a title and caption - and is found by name or number") {

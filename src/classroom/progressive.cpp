@@ -28,18 +28,21 @@ struct ProgressiveRender::Shared {
   std::shared_ptr<const Environment> env;
   bool reference = false, precompute = false;
   std::atomic<bool> cancel{false};
+  const std::atomic<bool>* abort = nullptr;  // abortOn()'s flag
   // The pass being computed, counted per pixel for live().
   std::atomic<int> livePass{0}, livePasses{0};
   std::atomic<size_t> livePassDone{0}, livePassPixels{0};
-  std::atomic<size_t> computed{0};  // every pass's pixels so far
-  size_t computedAtCancel = 0;
+  std::atomic<size_t> finishedStopping{0};  // pixels finished with the cancel or the abort flag set
+  int passAtCancel = 0, passesAtCancel = 0;
+  bool cancelledAtEnd = false;
   mutable std::mutex m;
   std::condition_variable cv;
   Image preview;
   Progress progress;
   bool fresh = false, finished = false;
   std::string error;
-  std::chrono::steady_clock::time_point started, cancelled, ended;
+  std::chrono::steady_clock::time_point started, ended;
+  std::chrono::steady_clock::time_point stopFrom;  // what its stop is timed from: its cancel, or stopAll's `since`
 #ifdef __EMSCRIPTEN__
   std::unique_ptr<ProgressivePasses> passes;  // the run, advanced by take() a slice at a time
 #endif
@@ -47,11 +50,17 @@ struct ProgressiveRender::Shared {
 
 namespace {
 
-constexpr int kWebSlicePixels = 8;  // the browser's slice between two clock checks: 80 ms at a slow reference's pixel
+#ifdef __EMSCRIPTEN__
+constexpr int kWebSlicePixels = 4;  // the browser's slice between two clock checks: ~80 ms of a slow reference's pixels
+#endif
 
 using Clock = std::chrono::steady_clock;
 
 double msBetween(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
+
+bool stopping(const ProgressiveRender::Shared& s) {
+  return s.cancel.load(std::memory_order_relaxed) || (s.abort && s.abort->load(std::memory_order_relaxed));
+}
 
 // The pixels of the pass at `step` (the first pass when `first`): the grid of that step, less
 // the grid of twice it, computed before.
@@ -69,7 +78,7 @@ bool advance(ProgressiveRender::Shared& s, ProgressivePasses& p, int maxPixels) 
   try {
     if (!p.frame) {
       if (s.precompute) s.pre = precomputeFor(s.job);
-      if (s.cancel) return true;
+      if (stopping(s)) return true;
       p.frame = std::make_unique<CpuFrame>(s.job, s.pre, s.reference);
       p.computed = Image(w, h), p.preview = Image(w, h);
       p.step = ProgressiveRender::firstStep(w, h);
@@ -88,7 +97,7 @@ bool advance(ProgressiveRender::Shared& s, ProgressivePasses& p, int maxPixels) 
     // One pixel at a time, cancellation checked before each: a slow reference's row takes seconds.
 #pragma omp parallel for schedule(dynamic, 1) reduction(+ : change, norm)
     for (int i = begin; i < end; ++i) {
-      if (s.cancel.load(std::memory_order_relaxed)) continue;
+      if (stopping(s)) continue;
       const int x = todo[size_t(i)] % w, y = todo[size_t(i)] / w;
       const glm::vec3 v = frame.pixel(x, y);
       computed.at(x, y) = v;
@@ -96,9 +105,10 @@ bool advance(ProgressiveRender::Shared& s, ProgressivePasses& p, int maxPixels) 
         const glm::vec3 d = v - preview.at(x, y);
         change += glm::dot(d, d), norm += glm::dot(v, v);
       }
-      s.livePassDone.fetch_add(1, std::memory_order_relaxed), s.computed.fetch_add(1, std::memory_order_relaxed);
+      s.livePassDone.fetch_add(1, std::memory_order_relaxed);
+      if (stopping(s)) s.finishedStopping.fetch_add(1, std::memory_order_relaxed);  // it was in flight
     }
-    if (s.cancel) return true;
+    if (stopping(s)) return true;
     p.change += change, p.norm += norm;
     p.next = size_t(end);
     if (p.next < p.todo.size()) return false;
@@ -167,6 +177,7 @@ void ProgressiveRender::start(const RenderJob& job, const Precomputed& pre, std:
   s->job = job, s->pre = pre, s->env = std::move(env), s->reference = reference;
   s->job.env = s->env.get();
   s->precompute = precompute;
+  s->abort = abort_;
   s->progress.version = version;
   s->started = Clock::now();
   run_ = s;
@@ -180,9 +191,11 @@ void ProgressiveRender::start(const RenderJob& job, const Precomputed& pre, std:
 void ProgressiveRender::cancel() {
   if (run_) {
     std::lock_guard<std::mutex> lock(run_->m);
-    run_->cancel = true, run_->cancelled = Clock::now(), run_->computedAtCancel = run_->computed;
+    run_->cancel = true;
+    if (!run_->cancelledAtEnd) run_->stopFrom = Clock::now();
+    run_->passAtCancel = run_->livePass, run_->passesAtCancel = run_->livePasses;
 #ifdef __EMSCRIPTEN__
-    run_->finished = true, run_->ended = run_->cancelled;  // nothing runs between frames
+    if (!run_->finished) run_->finished = true, run_->ended = Clock::now();  // nothing runs between frames
 #endif
     retired_.push_back(run_);
   }
@@ -191,11 +204,13 @@ void ProgressiveRender::cancel() {
 
 namespace {
 
-// Under r.m, r finished.
+// Under r.m.
 ProgressiveRender::Stopped stoppedOf(const ProgressiveRender::Shared& r) {
   ProgressiveRender::Stopped st;
-  st.ms = std::max(0.0, msBetween(r.cancelled, r.ended));  // 0: it had ended before its cancel
-  st.pixelsAfterCancel = r.computed - r.computedAtCancel;
+  st.stopped = r.finished, st.atEnd = r.cancelledAtEnd;
+  st.pass = r.passAtCancel, st.passes = r.passesAtCancel;
+  st.ms = std::max(0.0, msBetween(r.stopFrom, r.finished ? r.ended : Clock::now()));
+  st.pixelsAfterCancel = r.finishedStopping;
   return st;
 }
 
@@ -206,24 +221,31 @@ std::vector<ProgressiveRender::Stopped> ProgressiveRender::reapStopped() {
   std::erase_if(retired_, [&](const std::shared_ptr<Shared>& r) {
     std::lock_guard<std::mutex> lock(r->m);
     if (!r->finished) return false;
-    if (r->ended > r->cancelled) out.push_back(stoppedOf(*r));  // else it had ended before: nothing stopped
+    if (r->ended > r->stopFrom) out.push_back(stoppedOf(*r));  // else it had ended before: nothing stopped
     return true;
   });
   return out;
 }
 
-ProgressiveRender::Stopped ProgressiveRender::stopAll(double boundMs) {
+std::vector<ProgressiveRender::Stopped> ProgressiveRender::stopAll(double boundMs, std::chrono::steady_clock::time_point since) {
+  if (run_) {
+    std::lock_guard<std::mutex> lock(run_->m);
+    run_->cancelledAtEnd = true, run_->stopFrom = std::min(since, Clock::now());
+  }
   cancel();
   const auto until = Clock::now() + std::chrono::microseconds(int64_t(boundMs * 1000));
-  Stopped slowest;
+  std::vector<Stopped> out;
   for (const auto& r : retired_) {
     std::unique_lock<std::mutex> lock(r->m);
-    if (!r->cv.wait_until(lock, until, [&] { return r->finished; })) return Stopped{false, boundMs, 0};
-    const Stopped st = stoppedOf(*r);
-    if (st.ms >= slowest.ms) slowest = st;
+    r->cv.wait_until(lock, until, [&] { return r->finished; });
+    if (!r->finished || r->ended > r->stopFrom) out.push_back(stoppedOf(*r));
   }
-  retired_.clear();
-  return slowest;
+  // Those still busy stay: the destructor waits for them, unless the process ends first.
+  std::erase_if(retired_, [](const std::shared_ptr<Shared>& r) {
+    std::lock_guard<std::mutex> lock(r->m);
+    return r->finished;
+  });
+  return out;
 }
 
 bool ProgressiveRender::running() const {

@@ -5,7 +5,7 @@
 // from the computed one of its block. After every pass: the pixels computed so far, and an
 // estimate of the preview's error (the relative RMS change of the new pixels from what the
 // previous preview showed there). Cancellation is checked before every pixel: a cancelled run
-// stops within one pixel's time (a slow reference's pixel: ~10 ms).
+// stops within one pixel's time (a slow reference's pixel: tens of ms).
 #pragma once
 #include <atomic>
 #include <chrono>
@@ -37,7 +37,7 @@ struct LiveProgress {
 
 class ProgressiveRender {
  public:
-  static constexpr int kFirstPixels = 16;  // 15 at 640x360 (step 128): 0.15 s at a slow reference's 10 ms a pixel
+  static constexpr int kFirstPixels = 16;  // 15 at 640x360 (step 128): ~0.15 s of ggx-split-sum's ~20 ms a pixel on 2 threads
   // The first pass's grid step at w x h: the smallest power of two giving at most kFirstPixels.
   static int firstStep(int w, int h);
   ProgressiveRender() = default;
@@ -54,22 +54,33 @@ class ProgressiveRender {
   // Blocks until the run is done (or failed); false when there is none.
   bool wait();
   std::string error() const;  // why the last run failed ("" when it did not)
-  // How a cancelled run stopped: the milliseconds from its cancel to its thread's end, and the
-  // pixels finished after the cancel (those in flight: at most one a thread).
+  // Runs also stop, before their next pixel, once *flag is set: a stop signal's handler sets it,
+  // so that the threads stop even while the UI thread is inside a long frame. Lock-free, so
+  // that a signal handler may set it.
+  void abortOn(const std::atomic<bool>* flag) { abort_ = flag; }
+  // How a cancelled run stopped: the milliseconds from its cancel (or stopAll's `since`) to its
+  // thread's end, and the pixels finished after the cancel or the abort flag (those in flight:
+  // at most one a thread).
   struct Stopped {
-    bool stopped = true;  // false: a thread still busy (inside a pixel or a precompute) at the bound
+    bool stopped = true;       // false: a thread still busy (inside a pixel or a precompute) at the bound
+    bool atEnd = false;        // cancelled by stopAll(), else by the start of another run
+    int pass = 0, passes = 0;  // the pass it was computing at the cancel (0: setting up), of all
     double ms = 0;
     size_t pixelsAfterCancel = 0;
   };
-  // Cancelled runs whose thread has stopped since the last call.
+  // The cancelled runs whose thread has stopped since the last call (runs that had ended before
+  // their cancel are left out).
   std::vector<Stopped> reapStopped();
-  // Cancels every run and waits at most boundMs for their threads to end: the slowest of them.
-  Stopped stopAll(double boundMs);
+  // Cancels the run and waits at most boundMs for every cancelled run's thread to end; returns
+  // those not reaped yet, the run cancelled here last (atEnd, its stop timed from `since`: the
+  // moment the end was asked for; left out when it had ended by then).
+  std::vector<Stopped> stopAll(double boundMs, std::chrono::steady_clock::time_point since = std::chrono::steady_clock::now());
 
   struct Shared;
 
  private:
   std::shared_ptr<Shared> run_;
+  const std::atomic<bool>* abort_ = nullptr;
   std::vector<std::shared_ptr<Shared>> retired_;  // cancelled, maybe still finishing a pixel
 };
 

@@ -8,10 +8,12 @@
 #include <imgui_impl_opengl3.h>
 
 #include <algorithm>
+#include <atomic>
 #include <map>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #ifndef __EMSCRIPTEN__
 #include <pthread.h>
 #endif
@@ -48,21 +50,31 @@ void fitWindow(int w, int h, int panel, int& ww, int& wh) {
 }
 
 // SIGINT and SIGTERM end the app as closing its window does (a scripted run still writes its
-// screenshot). A signal handler reaches only data with static storage: this is the one.
+// screenshot). A signal handler reaches only data with static storage: this is the one. The
+// flag is a lock-free atomic (safe in a handler) that the reference's threads read too.
 struct StopSignal {
-  volatile std::sig_atomic_t requested;
+  std::atomic<bool> requested;
+  timespec at;  // CLOCK_MONOTONIC at the signal, written before `requested`
 #ifndef __EMSCRIPTEN__
   pthread_t mainThread;  // set before the handler is installed
 #endif
 };
+static_assert(std::atomic<bool>::is_always_lock_free);
 StopSignal& stopSignal() {
   static StopSignal s;
   return s;
 }
-volatile std::sig_atomic_t& stopRequested() { return stopSignal().requested; }
+bool stopRequested() { return stopSignal().requested.load(); }
+// When the signal came, on steady_clock (CLOCK_MONOTONIC on Linux).
+Clock::time_point stopSignalTime() {
+  const timespec t = stopSignal().at;
+  return Clock::time_point(std::chrono::duration_cast<Clock::duration>(std::chrono::seconds(t.tv_sec) +
+                                                                        std::chrono::nanoseconds(t.tv_nsec)));
+}
 extern "C" void onStopSignal(int sig) {
   StopSignal& s = stopSignal();
-  s.requested = 1;
+  if (!s.requested.load()) clock_gettime(CLOCK_MONOTONIC, &s.at);  // async-signal-safe
+  s.requested.store(true);
 #ifndef __EMSCRIPTEN__
   // Taken by another thread (a reference worker, one of llvmpipe's), the signal would leave the
   // main thread asleep in glfwWaitEventsTimeout for up to 0.2 s: sent on to it, it ends that
@@ -74,9 +86,26 @@ extern "C" void onStopSignal(int sig) {
 }
 
 // How long the end waits for a cancelled reference's threads: each stops before its next pixel
-// (a slow reference's pixel: ~10 ms); a thread still busy at the bound (inside a precompute)
+// (a slow reference's pixel: tens of ms); a thread still busy at the bound (inside a precompute)
 // is not waited for.
 constexpr double kStopBoundMs = 1000;
+
+// One line for each cancelled reference run: how soon its threads stopped.
+void reportStopped(const std::vector<ProgressiveRender::Stopped>& runs) {
+  for (const ProgressiveRender::Stopped& st : runs) {
+    char pass[48] = "while setting up";
+    if (st.pass > 0) std::snprintf(pass, sizeof pass, "in pass %d/%d", st.pass, st.passes);
+    if (!st.stopped)
+      std::printf("view: a reference thread cancelled %s is still busy %.0f ms after its cancel\n", pass, st.ms);
+    else if (st.atEnd)
+      std::printf("view: the reference stopped %s, %.0f ms after the end (%zu pixels finished after it)\n", pass, st.ms,
+                  st.pixelsAfterCancel);
+    else
+      std::printf("view: a cancelled reference stopped %s, %.0f ms after its cancel (%zu pixels finished after it)\n", pass,
+                  st.ms, st.pixelsAfterCancel);
+  }
+  std::fflush(stdout);
+}
 
 }  // namespace
 
@@ -307,10 +336,7 @@ void ViewApp::updateReference() {
     reference_.startedVersion = state_.version;
     status_.referenceError.clear();
   }
-  for (const ProgressiveRender::Stopped& st : reference_.render.reapStopped())
-    std::printf("view: a cancelled reference stopped %.0f ms after its cancel (%zu pixels finished after it)\n", st.ms,
-                st.pixelsAfterCancel),
-        std::fflush(stdout);
+  reportStopped(reference_.render.reapStopped());
   Image preview;
   Progress p;
   if (reference_.render.take(preview, p)) {
@@ -468,15 +494,12 @@ void ViewApp::step() {
   status_.frameMs = median(timing_.frameTimes);
 }
 
-// Cancels the reference and waits for its threads, at most kStopBoundMs; false when one is still busy.
-bool ViewApp::stopReference() {
-  const LiveProgress live = reference_.render.live();
-  const ProgressiveRender::Stopped st = reference_.render.stopAll(kStopBoundMs);
-  if (live.running && st.stopped)
-    std::printf("view: the reference stopped in pass %d/%d, %.0f ms after the end (%zu pixels finished after it)\n", live.pass,
-                live.passes, st.ms, st.pixelsAfterCancel);
-  std::fflush(stdout);
-  return st.stopped;
+// Cancels the reference and waits for its threads, at most kStopBoundMs; false when one is still
+// busy. since: when the end was asked for (the signal, the deadline).
+bool ViewApp::stopReference(Clock::time_point since) {
+  const std::vector<ProgressiveRender::Stopped> runs = reference_.render.stopAll(kStopBoundMs, since);
+  reportStopped(runs);
+  return std::all_of(runs.begin(), runs.end(), [](const ProgressiveRender::Stopped& st) { return st.stopped; });
 }
 
 int ViewApp::run() {
@@ -486,21 +509,22 @@ int ViewApp::run() {
 #ifndef __EMSCRIPTEN__
   stopSignal().mainThread = pthread_self();
 #endif
+  reference_.render.abortOn(&stopSignal().requested);
   std::signal(SIGINT, onStopSignal);
   std::signal(SIGTERM, onStopSignal);
   while (!gl_.window->shouldClose()) {
     frame();
     if (++frames == 1) std::printf("view: running (first frame after %.0f ms)\n", msSince(start)), std::fflush(stdout);
-    const bool done = stopRequested() || (scripted && ((options_.frames > 0 && frames >= options_.frames) ||
-                                                       (options_.seconds > 0 && msSince(start) >= 1000 * options_.seconds)));
+    const bool signalled = stopRequested();
+    const bool late = options_.seconds > 0 && msSince(start) >= 1000 * options_.seconds;
+    const bool done = signalled || (scripted && ((options_.frames > 0 && frames >= options_.frames) || late));
     if (done) {
-      // The last frame shows the reference's latest pass (its label says which) and the error
-      // map against it: the end does not wait for a reference that may take minutes. Its
-      // threads are stopped first, leaving the CPU to the last frame and the screenshot.
-      updateReference();
-      stopReference();
-      frame();
-      ++frames;
+      // The end does not wait for a reference that may take minutes: its threads are stopped,
+      // leaving the CPU to the screenshot of the frame just drawn (the reference's pass it
+      // shows is in its label).
+      const Clock::time_point deadline =
+          start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.seconds));
+      stopReference(signalled ? stopSignalTime() : late ? deadline : Clock::now());
       if (!options_.screenshot.empty()) screenshot(options_.screenshot, options_.region);
     }
     gl_.window->swapBuffers();
@@ -514,7 +538,7 @@ int ViewApp::run() {
               median(timing_.frameTimes), status_.device.c_str());
   // A scripted run that ends with an error on screen says so in its exit code.
   const int rc = scripted && !(status_.configError.empty() && status_.shaderError.empty()) ? 1 : 0;
-  if (!stopReference()) {
+  if (!stopReference(Clock::now())) {
     // Static data (the registry's tables) would be destroyed under the thread still reading it:
     // the process ends here, its output flushed, without running destructors.
     std::fprintf(stderr, "view: a reference thread is still busy %.0f ms after the end: exiting without it\n", kStopBoundMs);

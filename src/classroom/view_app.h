@@ -79,7 +79,7 @@ class ViewApp {
   void keyAction(char key);
   void renderTechnique();
   void updateReference();
-  bool stopReference();
+  bool stopReference(std::chrono::steady_clock::time_point since);
   void updateDiff();
   void frame();
   void drawViews();
