@@ -30,6 +30,9 @@ add_test(NAME benchmarks COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks_tes
 # The classroom app under Xvfb: screenshots against offscreen renders, hot reload of bad edits.
 add_test(NAME view COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view_test.sh $<TARGET_FILE:shadelab>
          ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/view)
+# The app stops a slow reference at once on a busy machine: --seconds, SIGTERM, a key, an edit.
+add_test(NAME view-stop COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view_stop_test.sh $<TARGET_FILE:shadelab>
+         ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/view-stop)
 
 # Hostile input by class (issue 12): no crash, no NaN out, no half-written file, one clear line.
 # HOSTILE_QUICK: every parameter at its bounds is the slow part; CTest tries the issue's examples.
