@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The classroom app stops a slow reference at once, on a busy machine (CPU burners, one a core,
-# run throughout): a scripted end (--seconds) and SIGTERM end the run with its screenshot and
-# exit 0 while the reference is far from done (at 640x360 it needs many minutes); switching the
-# technique and editing a parameter in the config cancel it. A cancelled reference's threads
+# run throughout): a scripted end (--seconds), SIGTERM and SIGINT end the run with its screenshot
+# and exit 0, and key Q ends it, while the reference is far from done (at 640x360 it needs many
+# minutes); switching the technique and editing a parameter in the config cancel it. A cancelled reference's threads
 # finish only the pixels they are in, at most one a thread (`... (N pixels finished after it)`):
 # counted, not timed. The times (signal or deadline to exit, the first estimate) are printed.
 # Usage: view_stop_test.sh SHADELAB_BINARY SOURCE_DIR WORK_DIR. Prints "N passed, M failed".
@@ -15,7 +15,9 @@ if [ $mode = main ]; then rm -rf "$work" && mkdir -p "$work"; fi
 . "$(dirname "$0")/harness.sh"
 cd "$work" || exit 1
 
-lesson=28-split-sum-grazing  # the slowest reference of the lessons (ggx-split-sum's: tens of ms a pixel)
+# One of the slowest references of the lessons (with 27, 29, 34 and 35: in pass 6 of 8 after 20 s
+# at 640x360): ggx-split-sum's, tens of ms a pixel.
+lesson=28-split-sum-grazing
 size=640x360
 threads=${OMP_NUM_THREADS:-$(nproc)}
 # Named bound kGuardS: a run that has not ended this long after its stop is killed and fails.
@@ -24,9 +26,9 @@ guard=30
 now_ms() { echo $(( $(date +%s%N) / 1000000 )); }
 
 # run_until NAME STOP S LOG CMD...: starts CMD (stdout and stderr to LOG), which has --seconds S
-# (its scripted end, S seconds after its first frame). STOP: "seconds" (that end), "term" (SIGTERM
-# once the first estimate is shown and a second has passed), "edit" (rewrites edit.toml once the
-# first estimate is shown) or "key" (presses N in the window then). Sets rc, stop_ms (the
+# (its scripted end, S seconds after its first frame). STOP: "seconds" (that end), "term", "int"
+# or "quit" (SIGTERM, SIGINT or key Q once the first estimate is shown and a second has passed),
+# "edit" (rewrites edit.toml once the first estimate is shown) or "key" (presses N then). Sets rc, stop_ms (the
 # deadline or the signal to the exit) and first_ms (the first estimate's time, from the log); a
 # run still alive kGuardS after its deadline or signal is killed (rc 137).
 run_until() {
@@ -42,7 +44,10 @@ run_until() {
     [ -z "$t_first" ] && grep -q '^view: reference pass ' "$log" && t_first=$t
     if [ -n "$t_first" ] && [ -z "$sent" ]; then
       case $stop in
-        term) if [ $((t - t_first)) -ge 1000 ]; then kill -TERM $pid; t_stop=$(now_ms); sent=1; fi ;;
+        term | int) if [ $((t - t_first)) -ge 1000 ]; then kill -"${stop^^}" $pid; t_stop=$(now_ms); sent=1; fi ;;
+        quit) if [ $((t - t_first)) -ge 1000 ]; then
+                xdotool key --window "$(xdotool search --name 'shadelab view' | head -1)" q; t_stop=$(now_ms); sent=1
+              fi ;;
         edit) sed -i 's/^roughness = 0.6/roughness = 0.5/' edit.toml; sent=1 ;;
         key) xdotool key --window "$(xdotool search --name 'shadelab view' | head -1)" n; sent=1 ;;
       esac
@@ -71,12 +76,20 @@ live_checks() {
     ok "--seconds 8: exit 0 with its screenshot, $stop_ms ms after the deadline; the reference $(grep -o 'stopped in pass [0-9/]*, [0-9]* ms' seconds.log) after it, $n pixels finished after it (first estimate after ${first_ms:-?} ms)"
   else bad "--seconds 8 (exit $rc, $stop_ms ms after the deadline, $n pixels after the end)" "$(tail -5 seconds.log)"; fi
 
-  # SIGTERM while the reference renders.
-  run_until "term" term 300 term.log "$bin" view --lesson $lesson --size $size --seconds 300 --screenshot term.png
-  n=$(stopped_after term.log 'the reference stopped in pass')
-  if [ $rc -eq 0 ] && [ -s term.png ] && [ -n "$n" ] && [ "$n" -le "$threads" ]; then
-    ok "SIGTERM: exit 0 with its screenshot, $stop_ms ms after the signal; the reference $(grep -o 'stopped in pass [0-9/]*, [0-9]* ms' term.log) after it, $n pixels finished after it"
-  else bad "SIGTERM (exit $rc, $stop_ms ms after the signal, $n pixels after the end)" "$(tail -5 term.log)"; fi
+  # SIGTERM and SIGINT while the reference renders, with a screenshot to write; key Q.
+  local sig
+  for sig in term int; do
+    run_until "$sig" $sig 300 $sig.log "$bin" view --lesson $lesson --size $size --seconds 300 --screenshot $sig.png
+    n=$(stopped_after $sig.log 'the reference stopped in pass')
+    if [ $rc -eq 0 ] && [ -s $sig.png ] && [ -n "$n" ] && [ "$n" -le "$threads" ]; then
+      ok "SIG${sig^^}: exit 0 with its screenshot, $stop_ms ms after the signal; the reference $(grep -o 'stopped in pass [0-9/]*, [0-9]* ms' $sig.log) after it, $n pixels finished after it"
+    else bad "SIG${sig^^} (exit $rc, $stop_ms ms after the signal, $n pixels after the end)" "$(tail -5 $sig.log)"; fi
+  done
+  run_until "quit" quit 300 quit.log "$bin" view --lesson $lesson --size $size --seconds 300
+  n=$(stopped_after quit.log 'the reference stopped in pass')
+  if [ $rc -eq 0 ] && [ -n "$n" ] && [ "$n" -le "$threads" ]; then
+    ok "key Q: exit 0, $stop_ms ms after the key; the reference $(grep -o 'stopped in pass [0-9/]*' quit.log), $n pixels finished after it"
+  else bad "key Q (exit $rc, $stop_ms ms after the key, $n pixels after the end)" "$(tail -5 quit.log)"; fi
 
   # Switching the technique: key N through X once the first estimate is shown.
   run_until "switch" key 8 switch.log "$bin" view --lesson $lesson --size $size --seconds 8
