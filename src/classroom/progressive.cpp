@@ -29,6 +29,7 @@ struct ProgressiveRender::Shared {
   bool reference = false, precompute = false;
   std::atomic<bool> cancel{false};
   const std::atomic<bool>* abort = nullptr;  // abortOn()'s flag
+  std::chrono::steady_clock::time_point abortAt = std::chrono::steady_clock::time_point::max();
   // The pass being computed, counted per pixel for live().
   std::atomic<int> livePass{0}, livePasses{0};
   std::atomic<size_t> livePassDone{0}, livePassPixels{0};
@@ -59,7 +60,8 @@ using Clock = std::chrono::steady_clock;
 double msBetween(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
 
 bool stopping(const ProgressiveRender::Shared& s) {
-  return s.cancel.load(std::memory_order_relaxed) || (s.abort && s.abort->load(std::memory_order_relaxed));
+  return s.cancel.load(std::memory_order_relaxed) || (s.abort && s.abort->load(std::memory_order_relaxed)) ||
+         (s.abortAt != Clock::time_point::max() && Clock::now() >= s.abortAt);
 }
 
 // The pixels of the pass at `step` (the first pass when `first`): the grid of that step, less
@@ -177,7 +179,7 @@ void ProgressiveRender::start(const RenderJob& job, const Precomputed& pre, std:
   s->job = job, s->pre = pre, s->env = std::move(env), s->reference = reference;
   s->job.env = s->env.get();
   s->precompute = precompute;
-  s->abort = abort_;
+  s->abort = abort_, s->abortAt = abortAt_;
   s->progress.version = version;
   s->started = Clock::now();
   run_ = s;

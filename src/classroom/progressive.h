@@ -58,6 +58,8 @@ class ProgressiveRender {
   // so that the threads stop even while the UI thread is inside a long frame. Lock-free, so
   // that a signal handler may set it.
   void abortOn(const std::atomic<bool>* flag) { abort_ = flag; }
+  // Runs also stop, before their next pixel, once the clock passes t (a scripted run's deadline).
+  void abortAt(std::chrono::steady_clock::time_point t) { abortAt_ = t; }
   // How a cancelled run stopped: the milliseconds from its cancel (or stopAll's `since`) to its
   // thread's end, and the pixels finished after the cancel or the abort flag (those in flight:
   // at most one a thread).
@@ -81,6 +83,7 @@ class ProgressiveRender {
  private:
   std::shared_ptr<Shared> run_;
   const std::atomic<bool>* abort_ = nullptr;
+  std::chrono::steady_clock::time_point abortAt_ = std::chrono::steady_clock::time_point::max();
   std::vector<std::shared_ptr<Shared>> retired_;  // cancelled, maybe still finishing a pixel
 };
 

@@ -466,6 +466,9 @@ void ViewApp::frame() {
   ++timing_.frameCount;
   drawPanel();
   drawHelp();
+  // A reference of a state gone by is stopped now, not after this frame's precompute (seconds
+  // for some techniques); updateReference() starts the new state's.
+  if (reference_.startedVersion != state_.version) reference_.render.cancel();
   renderTechnique();
   updateReference();
   drawViews();
@@ -510,6 +513,9 @@ int ViewApp::run() {
   stopSignal().mainThread = pthread_self();
 #endif
   reference_.render.abortOn(&stopSignal().requested);
+  const Clock::time_point deadline =
+      start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.seconds));
+  if (options_.seconds > 0) reference_.render.abortAt(deadline);  // its threads stop on time, not a frame later
   std::signal(SIGINT, onStopSignal);
   std::signal(SIGTERM, onStopSignal);
   while (!gl_.window->shouldClose()) {
@@ -522,8 +528,6 @@ int ViewApp::run() {
       // The end does not wait for a reference that may take minutes: its threads are stopped,
       // leaving the CPU to the screenshot of the frame just drawn (the reference's pass it
       // shows is in its label).
-      const Clock::time_point deadline =
-          start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.seconds));
       stopReference(signalled ? stopSignalTime() : late ? deadline : Clock::now());
       if (!options_.screenshot.empty()) screenshot(options_.screenshot, options_.region);
     }
