@@ -28,9 +28,10 @@ now_ms() { echo $(( $(date +%s%N) / 1000000 )); }
 # run_until NAME STOP S LOG CMD...: starts CMD (stdout and stderr to LOG), which has --seconds S
 # (its scripted end, S seconds after its first frame). STOP: "seconds" (that end), "term", "int"
 # or "quit" (SIGTERM, SIGINT or key Q once the first estimate is shown and a second has passed),
-# "edit" (rewrites edit.toml once the first estimate is shown) or "key" (presses N then). Sets rc, stop_ms (the
-# deadline or the signal to the exit) and first_ms (the first estimate's time, from the log); a
-# run still alive kGuardS after its deadline or signal is killed (rc 137).
+# "edit" (rewrites edit.toml once the first estimate is shown) or "key" (presses N then); those
+# two end with SIGTERM once the cancelled reference's stop is logged. Sets rc, stop_ms (the
+# deadline, the signal, the key or the edit to the exit) and first_ms (the first estimate's time,
+# from the log); a run still alive kGuardS after that moment is killed (rc 137).
 run_until() {
   local stop=$2 s=$3 log=$4; shift 4
   "$@" >"$log" 2>&1 &
@@ -48,8 +49,12 @@ run_until() {
         quit) if [ $((t - t_first)) -ge 1000 ]; then
                 xdotool key --window "$(xdotool search --name 'shadelab view' | head -1)" q; t_stop=$(now_ms); sent=1
               fi ;;
-        edit) sed -i 's/^roughness = 0.6/roughness = 0.5/' edit.toml; sent=1 ;;
-        key) xdotool key --window "$(xdotool search --name 'shadelab view' | head -1)" n; sent=1 ;;
+        edit) sed -i 's/^roughness = 0.6/roughness = 0.5/' edit.toml; t_stop=$(now_ms); sent=1 ;;
+        key) xdotool key --window "$(xdotool search --name 'shadelab view' | head -1)" n; t_stop=$(now_ms); sent=1 ;;
+      esac
+    elif [ -n "$sent" ] && [ "$sent" != done ]; then
+      case $stop in
+        edit | key) grep -q '^view: a cancelled reference stopped' "$log" && { kill -TERM $pid; sent=done; } ;;
       esac
     fi
     if [ -n "$t_stop" ] && [ $((t - t_stop)) -gt $((guard * 1000)) ]; then kill -KILL $pid; break; fi
@@ -69,12 +74,12 @@ live_checks() {
   for _ in $(seq "$(nproc)"); do bash -c 'while :; do :; done' & burners+=($!); done
   trap 'kill "${burners[@]}" 2>/dev/null' EXIT
 
-  # The scripted end: --seconds.
-  run_until "seconds" seconds 8 seconds.log "$bin" view --lesson $lesson --size $size --seconds 8 --screenshot seconds.png
+  # The scripted end: --seconds (12: the first frame alone takes seconds on a loaded machine).
+  run_until "seconds" seconds 12 seconds.log "$bin" view --lesson $lesson --size $size --seconds 12 --screenshot seconds.png
   local n; n=$(stopped_after seconds.log 'the reference stopped in pass')
   if [ $rc -eq 0 ] && [ -s seconds.png ] && [ -n "$n" ] && [ "$n" -le "$threads" ]; then
-    ok "--seconds 8: exit 0 with its screenshot, $stop_ms ms after the deadline; the reference $(grep -o 'stopped in pass [0-9/]*, [0-9]* ms' seconds.log) after it, $n pixels finished after it (first estimate after ${first_ms:-?} ms)"
-  else bad "--seconds 8 (exit $rc, $stop_ms ms after the deadline, $n pixels after the end)" "$(tail -5 seconds.log)"; fi
+    ok "--seconds 12: exit 0 with its screenshot, $stop_ms ms after the deadline; the reference $(grep -o 'stopped in pass [0-9/]*, [0-9]* ms' seconds.log) after it, $n pixels finished after it (first estimate after ${first_ms:-?} ms)"
+  else bad "--seconds 12 (exit $rc, $stop_ms ms after the deadline, $n pixels after the end)" "$(tail -5 seconds.log)"; fi
 
   # SIGTERM and SIGINT while the reference renders, with a screenshot to write; key Q.
   local sig
@@ -92,7 +97,7 @@ live_checks() {
   else bad "key Q (exit $rc, $stop_ms ms after the key, $n pixels after the end)" "$(tail -5 quit.log)"; fi
 
   # Switching the technique: key N through X once the first estimate is shown.
-  run_until "switch" key 8 switch.log "$bin" view --lesson $lesson --size $size --seconds 8
+  run_until "switch" key 120 switch.log "$bin" view --lesson $lesson --size $size --seconds 120
   n=$(stopped_after switch.log 'a cancelled reference stopped')
   if [ $rc -eq 0 ] && grep -q '^view: technique ' switch.log && [ -n "$n" ] && [ "$n" -le "$threads" ]; then
     ok "key n: the running reference is cancelled, $n pixels finished after it ($(grep -o 'stopped [^,]*, [0-9]* ms after its cancel' switch.log | head -1))"
@@ -100,7 +105,7 @@ live_checks() {
 
   # Editing a parameter in the config (hot reload).
   sed "s|^file = .*|file = \"$src/media/world/sunrise.exr\"|" "$src/config/lessons/$lesson.toml" > edit.toml
-  run_until "edit" edit 8 edit.log "$bin" view -c edit.toml --size $size --seconds 8
+  run_until "edit" edit 120 edit.log "$bin" view -c edit.toml --size $size --seconds 120
   n=$(stopped_after edit.log 'a cancelled reference stopped')
   if [ $rc -eq 0 ] && grep -q '^view: config reloaded' edit.log && [ -n "$n" ] && [ "$n" -le "$threads" ]; then
     ok "a parameter edited: the running reference is cancelled, $n pixels finished after it ($(grep -o 'stopped [^,]*, [0-9]* ms after its cancel' edit.log | head -1))"
