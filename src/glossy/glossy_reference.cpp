@@ -147,7 +147,7 @@ LobeConvolution::LobeConvolution(const Image& map, Lobe l, double e) : lobe_(l),
 }
 
 glm::dvec3 LobeConvolution::operator()(glm::dvec3 r) const {
-  if (!small_.dir.empty() || tree_.size() == 0 && order_ == 0) return bruteForce(small_, r, lobe_, e_);
+  if (!small_.dir.empty() || (tree_.size() == 0 && order_ == 0)) return bruteForce(small_, r, lobe_, e_);
   if (order_ == 0) return lobeMean(tree_, r, lobe_, e_);
   std::vector<double> y(sh::coeffCount(order_));
   sh::evalBasis(order_, r, y.data());
