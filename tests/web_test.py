@@ -146,8 +146,9 @@ def main():
     os.makedirs(work)
     config = os.path.join(src, "config", "default.toml")
     sets = [f"output.width={SIZE[0]}", f"output.height={SIZE[1]}"]
-    names = [l.split()[0] for l in subprocess.run([shadelab, "list"], capture_output=True, text=True, check=True)
-             .stdout.splitlines() if l and not l[0].isspace()]
+    # The technique names from the machine-readable listing, never from text meant for people.
+    names = [t["name"] for t in json.loads(subprocess.run([shadelab, "list", "--json"], capture_output=True, text=True,
+                                                          check=True).stdout)]
     native = os.path.join(work, "native")
     r = subprocess.run([shadelab, "render", "-c", config, "-t", "all", "--set", "output.formats=['exr']"] +
                        sum((["--set", s] for s in sets), []) + ["-o", native], capture_output=True, text=True)
