@@ -312,8 +312,13 @@ void ViewApp::drawLabels() {
   const Layout l = layout();
   const ImU32 white = IM_COL32(235, 235, 235, 255), dim = IM_COL32(160, 160, 170, 255);
   const float toImGui = 1.0f / pixelScale();  // the layout is in framebuffer pixels
+  // Each label clipped to its view's width, so a long one (a reference's progress) never runs
+  // into the next view's.
   auto text = [&](const Rect& r, ImU32 c, const std::string& s) {
-    dl->AddText(ImVec2(r.x * toImGui, (r.y - kLabel + 3) * toImGui), c, s.c_str());
+    const ImVec2 at(r.x * toImGui, (r.y - kLabel + 3) * toImGui);
+    dl->PushClipRect(ImVec2(at.x, at.y - 2), ImVec2((r.x + r.w - 4) * toImGui, r.y * toImGui), true);
+    dl->AddText(at, c, s.c_str());
+    dl->PopClipRect();
   };
   char buf[256], ms[32] = "";
   if (status_.renderMs > 0) std::snprintf(ms, sizeof ms, "%.2f ms", status_.renderMs);
@@ -325,9 +330,11 @@ void ViewApp::drawLabels() {
   const Progress& p = reference_.progress;
   const LiveProgress live = reference_.render.live();
   if (live.running && live.pass > 0 && (p.passes == 0 || stale))  // no estimate of this state yet
-    std::snprintf(prog, sizeof prog, "  computing pass %d/%d: %zu/%zu px", live.pass, live.passes, live.passDone, live.passPixels);
+    std::snprintf(prog, sizeof prog, "  pass %d/%d: %.0f%%", live.pass, live.passes,
+                  100.0 * double(live.passDone) / double(std::max<size_t>(live.passPixels, 1)));
   else if (p.passes > 0 && !p.done)
-    std::snprintf(prog, sizeof prog, "  pass %d/%d, %zu/%zu px%s", p.pass, p.passes, p.pixelsDone, p.pixels,
+    std::snprintf(prog, sizeof prog, "  pass %d/%d, %.0f%% of pixels%s", p.pass, p.passes,
+                  100.0 * double(p.pixelsDone) / double(std::max<size_t>(p.pixels, 1)),
                   p.estRelError >= 0 ? (", est. err " + std::to_string(p.estRelError).substr(0, 6)).c_str() : "");
   if (state_.showReference) {
     if (state_.abMode)
