@@ -58,6 +58,27 @@ TEST_CASE("direction tree: irradiance equals the brute force over every texel on
   }
 }
 
+TEST_CASE("direction tree: point sources (a reduced map) sum as their brute force - the cone tree's horizon test") {
+  // The irradiance map's reduced source goes through the cone tree (clampedCosineSum), not rows.
+  std::vector<glm::vec3> dirs, flux;
+  int k = 0;
+  for (const glm::vec3& d : irradiance::sphereDirections(5000)) {
+    dirs.push_back(d);
+    flux.push_back(glm::vec3(0.01f + 0.001f * float(k % 7), 0.02f, k == 1234 ? 500.0f : 0.005f));
+    ++k;
+  }
+  const irradiance::GroundTruth gt(dirs, flux);
+  double worst = 0;
+  for (const glm::dvec3& n : directions(300)) {
+    // In double here: the brute force sums its one row of 5000 sources in float (1e-6 off).
+    glm::dvec3 slow(0.0);
+    for (size_t i = 0; i < dirs.size(); ++i) slow += std::max(glm::dot(n, glm::dvec3(dirs[i])), 0.0) * glm::dvec3(flux[i]);
+    worst = std::max(worst, relDiff(gt.irradiance(glm::vec3(n)), slow, glm::length(slow) + 1e-3));
+  }
+  INFO("worst " << worst);
+  CHECK(worst <= kSummationTolerance);
+}
+
 TEST_CASE("direction tree: glossy lobes within their stated tolerance of the brute force from exponent 1 to 1e5") {
   std::vector<Environment> maps = hardMaps();
   for (const char* m : {"city", "sunrise"}) maps.push_back(loadEnvironment(test::mediaPath(std::string("world/") + m + ".exr"), 0, 0));

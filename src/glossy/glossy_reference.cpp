@@ -110,10 +110,9 @@ std::vector<double> lobeLegendre(Lobe l, double e, int n) {
   return out;
 }
 
-int lobeShOrder(Lobe l, double e) {
-  const int n = 256;
-  const std::vector<double> lambda = lobeLegendre(l, e, n);
-  if (!(lambda[0] > 0.0)) return 0;
+int lobeShOrder(const std::vector<double>& lambda) {
+  const int n = int(lambda.size());
+  if (n == 0 || !(lambda[0] > 0.0)) return 0;
   double tail = 0.0;
   for (int k = n - 1; k >= 1; --k) {
     tail += std::abs(lambda[k]) * (2 * k + 1) / (4.0 * conv::kPiD);
@@ -127,7 +126,8 @@ LobeConvolution::LobeConvolution(const Image& map, Lobe l, double e) : lobe_(l),
     small_ = equirectSource(map);
     return;
   }
-  order_ = map.width >= 2 * sh::kMaxProjectOrder ? lobeShOrder(l, e) : 0;
+  const std::vector<double> lambda = lobeLegendre(l, e, 256);
+  order_ = map.width >= 2 * sh::kMaxProjectOrder ? lobeShOrder(lambda) : 0;
   if (order_ == 0) {
     tree_ = equirectTree(map);
     return;
@@ -136,7 +136,6 @@ LobeConvolution::LobeConvolution(const Image& map, Lobe l, double e) : lobe_(l),
   // (a map of ones), in double (the FFT's azimuthal sums).
   const sh::Coeffs radiance = sh::project(map, order_, glm::mat3(1.0f), sh::Azimuthal::Fft);
   const sh::Coeffs ones = sh::project(Image(map.width, map.height, glm::vec3(1.0f)), order_, glm::mat3(1.0f), sh::Azimuthal::Fft);
-  const std::vector<double> lambda = lobeLegendre(l, e, order_);
   sh_.resize(size_t(4) * sh::coeffCount(order_));
   for (int k = 0; k < order_; ++k)
     for (int m = -k; m <= k; ++m) {
@@ -147,7 +146,7 @@ LobeConvolution::LobeConvolution(const Image& map, Lobe l, double e) : lobe_(l),
 }
 
 glm::dvec3 LobeConvolution::operator()(glm::dvec3 r) const {
-  if (!small_.dir.empty() || (tree_.size() == 0 && order_ == 0)) return bruteForce(small_, r, lobe_, e_);
+  if (!small_.dir.empty()) return bruteForce(small_, r, lobe_, e_);
   if (order_ == 0) return lobeMean(tree_, r, lobe_, e_);
   std::vector<double> y(sh::coeffCount(order_));
   sh::evalBasis(order_, r, y.data());

@@ -39,9 +39,10 @@ glm::dvec3 lobeMean(const DirectionTree& t, glm::dvec3 axis, Lobe l, double e, d
 // k(r . d) = sum_l lambda_l sum_m Y_lm(r) Y_lm(d) (the series of the lobe the brute force sums).
 std::vector<double> lobeLegendre(Lobe l, double e, int n);
 // The fewest bands whose series' tail, sum_{l >= order} |lambda_l| (2l + 1) / 4 pi, is within
-// kLobeShTail of lambda_0, or 0 when order 64 (sh::kMaxProjectOrder) does not reach it.
+// kLobeShTail of lambda_0 (lambda: lobeLegendre's, to l = 255), or 0 when order 64
+// (sh::kMaxProjectOrder) does not reach it.
 constexpr double kLobeShTail = 1e-7;
-int lobeShOrder(Lobe l, double e);
+int lobeShOrder(const std::vector<double>& lambda);
 
 // sum_i L_i k(r . d_i) dw_i / sum_i k(r . d_i) dw_i over an equirect map's texels, r in the
 // map's frame: the brute force's sums in another order. A lobe broad enough for SH to order 64

@@ -91,14 +91,13 @@ glm::dvec3 clampedCosineSum(const DirectionTree& t, glm::dvec3 n) {
   while (sp > 0) {
     const uint32_t at = stack[--sp];
     const DirectionTree::Node& nd = t.nodes()[at];
-    if (nd.cosHalf >= 0) {
-      const double c = n.x * nd.axis[0] + n.y * nd.axis[1] + n.z * nd.axis[2], s = std::sqrt(std::max(0.0, 1.0 - c * c));
-      if (c * nd.cosHalf - s * nd.sinHalf >= 0.0) {  // every centre above the horizon: linear
-        e += n * t.moments()[at].moment;
-        continue;
-      }
-      if (c * nd.cosHalf + s * nd.sinHalf <= 0.0) continue;  // every centre below
+    double cmin, cmax;
+    coneRange(nd, n, cmin, cmax);
+    if (cmin >= 0.0) {  // every centre above the horizon: linear
+      e += n * t.moments()[at].moment;
+      continue;
     }
+    if (cmax <= 0.0) continue;  // every centre below
     if (nd.child == 0) {
       double sr = 0, sg = 0, sb = 0;
       for (uint32_t i = nd.first; i < nd.first + nd.count; ++i) {

@@ -55,6 +55,15 @@ class DirectionTree {
   std::vector<Moments> moments_;
 };
 
+// The range [cmin, cmax] of a . d over the node's cone (unit a): [-1, 1] where it has no bound.
+inline void coneRange(const DirectionTree::Node& nd, glm::dvec3 a, double& cmin, double& cmax) {
+  cmin = -1.0, cmax = 1.0;
+  if (nd.cosHalf < 0) return;
+  const double c = a.x * nd.axis[0] + a.y * nd.axis[1] + a.z * nd.axis[2], s = std::sqrt(std::max(0.0, 1.0 - c * c));
+  if (c < nd.cosHalf) cmax = c * nd.cosHalf + s * nd.sinHalf;   // a outside the cone
+  if (c > -nd.cosHalf) cmin = c * nd.cosHalf - s * nd.sinHalf;  // -a outside it
+}
+
 // sum_i L_i max(0, n . d_i) dw_i over every texel, exact up to summation order: nodes wholly
 // above n's horizon add n . M, nodes wholly below nothing, and only the texels of leaves that the
 // horizon crosses are summed one by one.
@@ -84,13 +93,8 @@ LobeSums lobeSum(const DirectionTree& t, glm::dvec3 axis, const K& k, double abs
   while (sp > 0) {
     const uint32_t at = stack[--sp];
     const DirectionTree::Node& nd = t.nodes()[at];
-    double cmin = -1, cmax = 1;
-    if (nd.cosHalf >= 0) {
-      const double c = axis.x * nd.axis[0] + axis.y * nd.axis[1] + axis.z * nd.axis[2];
-      const double s = std::sqrt(std::max(0.0, 1.0 - c * c));
-      cmax = c >= nd.cosHalf ? 1.0 : c * nd.cosHalf + s * nd.sinHalf;
-      cmin = c <= -nd.cosHalf ? -1.0 : c * nd.cosHalf - s * nd.sinHalf;
-    }
+    double cmin, cmax;
+    coneRange(nd, axis, cmin, cmax);
     if (cmax <= cut) continue;
     if (cmin > cut) {
       const double c0 = 0.5 * (cmin + cmax), h = 0.5 * (cmax - cmin);
