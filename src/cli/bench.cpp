@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <map>
 #include <memory>
+#include <set>
 
 #include <nlohmann/json.hpp>
 #include <unistd.h>
@@ -62,6 +63,19 @@ void writeText(const std::string& file, const std::string& text, const std::stri
   o << text;
   o.close();
   if (!o) throw Error(name + ": cannot write (" + std::strerror(errno) + ")");
+}
+
+// A file name's part from a case's parameter and value ("filter=ewa 8 (taps)" -> "filter-ewa-8-taps"):
+// letters, digits, '.', '_' and '-' only, each run of anything else one '-'.
+std::string fileSafe(const std::string& s) {
+  std::string out;
+  for (char ch : s) {
+    const bool keep = std::isalnum(static_cast<unsigned char>(ch)) || ch == '.' || ch == '_' || ch == '-';
+    if (keep) out += ch;
+    else if (!out.empty() && out.back() != '-') out += '-';
+  }
+  while (!out.empty() && out.back() == '-') out.pop_back();
+  return out;
 }
 
 // The row's keys, in the order of bench.csv's columns.
@@ -213,15 +227,27 @@ int runBench(const BenchFlags& f) {
   o.progressLine = &progress.line;
   std::vector<std::pair<std::string, std::string>> unmeasured;
   o.unmeasured = &unmeasured;
-  json images = json::array();
+  json images = json::array(), caseImages = json::array();  // the defaults' images; every case's
   const std::map<std::string, std::string> label = envLabels(o.envs);
+  std::set<std::string> stems;
+  std::string defaultsReference;  // a case whose reference is its defaults' points to that file
   auto rows = report::runSweep(c, o, std::ref(progress), [&](const report::Measurement& m, const report::CaseImages& im) {
-    const std::string stem = m.technique + "-" + label.at(m.env);
+    const std::string base = m.technique + "-" + label.at(m.env) + (m.param.empty() ? "" : "--" + fileSafe(m.param + "-" + m.value));
+    std::string stem = base;
+    for (int k = 2; !stems.insert(stem).second; ++k) stem = base + "-" + std::to_string(k);  // two values, one file name
     writePng(im.render, set.stage("img/" + stem + ".png"), c.output.exposure, c.output.tonemap);
-    writePng(im.reference, set.stage("img/" + stem + "-reference.png"), c.output.exposure, c.output.tonemap);
+    if (m.param.empty() || im.ownReference)
+      writePng(im.reference, set.stage("img/" + stem + "-reference.png"), c.output.exposure, c.output.tonemap);
+    if (m.param.empty()) defaultsReference = "img/" + stem + "-reference.png";
     writePngDisplay(errorHeatmap(im.render, im.reference, -5.0f, 0.0f, &im.mask), set.stage("img/" + stem + "-error.png"));
-    images.push_back({{"technique", m.technique}, {"env", label.at(m.env)}, {"render", "img/" + stem + ".png"},
-                      {"reference", "img/" + stem + "-reference.png"}, {"error", "img/" + stem + "-error.png"}});
+    json entry = {{"technique", m.technique}, {"env", label.at(m.env)}, {"param", m.param}, {"value", m.value},
+                  {"own_reference", im.ownReference}, {"render", "img/" + stem + ".png"},
+                  {"reference", m.param.empty() || im.ownReference ? "img/" + stem + "-reference.png" : defaultsReference},
+                  {"error", "img/" + stem + "-error.png"}};
+    caseImages.push_back(entry);
+    if (m.param.empty())
+      images.push_back({{"technique", m.technique}, {"env", label.at(m.env)}, {"render", entry["render"]},
+                        {"reference", entry["reference"]}, {"error", entry["error"]}});
   });
   for (report::Measurement& m : rows) m.env = label.at(m.env);
   report::BenchDoc doc("sweep", "what each technique and setting costs against how far it is from its reference");
@@ -250,6 +276,7 @@ int runBench(const BenchFlags& f) {
   }
   doc.set("techniques", tech);
   doc.set("images", images);
+  doc.set("case_images", caseImages);
   const json written = doc.toJson();  // refuses a non-finite figure: nothing written
   writeText(set.stage("bench.json"), written.dump(2) + "\n", (out / "bench.json").string());
   std::ostringstream csv;

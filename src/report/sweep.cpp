@@ -119,7 +119,7 @@ struct Part {
 
 std::vector<Measurement> runSweep(const LabConfig& c, const SweepOptions& o,
                                   const std::function<void(size_t, size_t, const std::string&)>& progress,
-                                  const std::function<void(const Measurement&, const CaseImages&)>& onDefaultCase) {
+                                  const std::function<void(const Measurement&, const CaseImages&)>& onCase) {
   std::vector<const Technique*> ts;
   if (o.techniques.empty())
     for (const Technique& t : techniques()) ts.push_back(&t);
@@ -235,7 +235,7 @@ std::vector<Measurement> runSweep(const LabConfig& c, const SweepOptions& o,
           m.displayNearReference = m.displayRmse < kWellAbove * m.refDisplayRmse;
         }
         rows.push_back(m);
-        if (sc.param.empty() && onDefaultCase) onDefaultCase(m, CaseImages{shown, ref.reference, mask});
+        if (onCase) onCase(m, CaseImages{shown, ref.reference, mask, sc.changesReference});
         progress(++done, total, t->name);
       }
     }

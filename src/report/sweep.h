@@ -62,7 +62,7 @@ struct SweepOptions {
   std::vector<std::string> backends{"osmesa", "egl"};
   int width = 192, height = 108;  // small: brute-force references are slow
   int frames = 5;                 // timed GL frames per case (after one warm-up)
-  bool images = true;             // keep the default case's images for the report
+  bool images = true;             // keep each case's images for the report
   std::string cacheDir;           // converged references kept here between runs ("" : none)
   ProgressLine* progressLine = nullptr;  // where the time went (references, frames, ...), when given
   // When given: the techniques not measured, each with why (it shades only kinds of light the
@@ -73,12 +73,14 @@ struct SweepOptions {
 struct CaseImages {
   Image render, reference;
   PixelMask mask;
+  bool ownReference = false;  // the case's own reference (a swept material), not its defaults'
 };
 
-// Runs the sweep for the config's scene; progress(done, total) after each case.
+// Runs the sweep for the config's scene; progress(done, total) after each case, onCase (when
+// given) with each case's images, the defaults case first for each technique and environment.
 std::vector<Measurement> runSweep(const LabConfig& c, const SweepOptions& o,
                                   const std::function<void(size_t, size_t, const std::string&)>& progress,
-                                  const std::function<void(const Measurement&, const CaseImages&)>& onDefaultCase);
+                                  const std::function<void(const Measurement&, const CaseImages&)>& onCase);
 
 // The measure a chart or the advisor ranks by: "rel_rmse" or "display_rmse".
 double errorOf(const Measurement& m, const std::string& metric);  // throws Error for another name
