@@ -22,6 +22,7 @@ pkgs=(
   doctest-dev                                 # unit tests
   libglfw3-dev libimgui-dev                   # classroom window app
   python3-matplotlib                          # charts in bench reports
+  python3-plotly                              # plotly.js for the report's interactive charts
   xvfb xauth                                  # headless X for the app test
   xdotool                                     # real key and mouse input in the app test
 )

@@ -24,6 +24,14 @@ add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_
 # shadelab bench / advise: report files, charts, and the advisor's choice re-measured.
 add_test(NAME report COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh $<TARGET_FILE:shadelab>
          ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report)
+# The report's static charts: no two point labels overlap (the renderer's text boxes), and the check
+# catches a chart drawn the old way (every point named).
+add_test(NAME report-labels COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_labels_test.py ${CMAKE_SOURCE_DIR})
+# The report in headless Chromium, offline: every chart draws, hover and click work, a broken chart
+# data file fails. SKIPPED, saying why, where chromium-headless-shell is missing (scripts/setup.sh --web).
+add_test(NAME report-browser COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_browser_test.py $<TARGET_FILE:shadelab>
+         ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report-browser)
+set_tests_properties(report-browser PROPERTIES SKIP_RETURN_CODE 77)
 # Every `shadelab bench <name>` at its smallest, in the one JSON schema (report/bench_doc.h).
 add_test(NAME benchmarks COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks_test.sh $<TARGET_FILE:shadelab>
          ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/benchmarks)

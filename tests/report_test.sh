@@ -41,6 +41,32 @@ assert cube[0][1] > cube[-1][1], cube  # a coarser cube is worse
 PY
 grep -q "reference's own error" rep/index.html && grep -q "mirror reflection: which map and what size" rep/index.html \
   && ok "report names each chart's question and the references' own error" || bad "report questions and reference errors"
+# The interactive report: plotly.js in the folder (offline), each chart's data, every case's images.
+[ -s rep/plotly.js ] && [ -s rep/charts/reflection-studio.js ] && grep -q "src='plotly.js'" rep/index.html \
+  && ok "report carries plotly.js and each chart's data file" || bad "report plotly.js and chart data"
+/usr/bin/python3 - rep <<'PY' && ok "bench writes every case's images, listed in case_images" || bad "case images"
+import json, os, sys
+d = json.load(open(os.path.join(sys.argv[1], "bench.json")))
+seen = {(i["technique"], i["env"], i["param"], i["value"]) for i in d["case_images"]}
+assert seen == {(r["technique"], r["env"], r["param"], r["value"]) for r in d["rows"]}, "a case without images"
+for i in d["case_images"]:
+    for k in ("render", "reference", "error"):
+        assert os.path.getsize(os.path.join(sys.argv[1], i[k])) > 0, i[k]
+PY
+# The first screen's cheapest mirror within 10 codes is the advisor's choice for that budget.
+adv=$("$bin" advise --env "$env" --max-error 10 --metric display_rmse --kind reflection --results rep/bench.json --json 2>/dev/null)
+/usr/bin/python3 - rep/index.html "$adv" <<'PY' && ok "report's first screen: the cheapest mirror within 10 codes is advise's choice" || bad "report answer against advise" "$adv"
+import html, json, re, sys
+page = open(sys.argv[1]).read()
+cell = re.search(r"<td data-pick='(cheapest[a-z-]*)' data-chart='reflection-studio' data-case='([^']*)'", page)
+assert cell, "no answer for reflection-studio"
+adv = json.loads(sys.argv[2]) if sys.argv[2].strip() else {"by_time": []}
+if cell.group(1) == "cheapest-none":
+    assert not adv["by_time"], "the report finds none, advise finds one"
+else:
+    c = adv["by_time"][0]
+    assert json.loads(html.unescape(cell.group(2))) == [c["technique"], c["param"], c["value"]], (cell.group(2), c)
+PY
 ls rep/reference-cache/*.ref >/dev/null 2>&1 && ok "bench keeps its converged references" || bad "bench reference cache"
 # A second run reads every reference from the cache, and measures the same.
 if "$bin" bench --env "$env" -t cube-mirror --size 160x90 --frames 1 --backends osmesa --no-report -o rep-again --cache rep/reference-cache --json >again.json 2>/dev/null; then
