@@ -370,7 +370,8 @@ def heatmap_figure(title, panels, xlabel, ylabel, zlabel, norm, cols=4):
     n = len(panels)
     cols = min(cols, n)
     nrows = (n + cols - 1) // cols
-    fig, axes = plt.subplots(nrows, cols, figsize=(3.1 * cols + 1.0, 2.5 * nrows + 0.9), dpi=DPI, squeeze=False)
+    pw, ph = (3.1, 2.5) if cols <= 5 else (2.0, 1.8)
+    fig, axes = plt.subplots(nrows, cols, figsize=(pw * cols + 1.0, ph * nrows + 0.9), dpi=DPI, squeeze=False)
     im = None
     for ax, (pt, xs, ys, z) in zip(axes.flat, panels):
         zz = [[max(v, norm.vmin) if v is not None else float("nan") for v in row] for row in z]
@@ -397,7 +398,7 @@ def heatmap_figure(title, panels, xlabel, ylabel, zlabel, norm, cols=4):
     return fig
 
 
-def plotly_heatmaps(chart_id, title, panels, xlabel, ylabel, zlabel, lo, hi, hover):
+def plotly_heatmaps(chart_id, title, panels, xlabel, ylabel, zlabel, lo, hi, hover, per_row=4):
     """The page's heatmaps: one shared log colour scale (log10 of the value), the value and the
     reference's own error on hover. hover(panel index, x, y) -> text."""
     out = []
@@ -412,15 +413,35 @@ def plotly_heatmaps(chart_id, title, panels, xlabel, ylabel, zlabel, lo, hi, hov
         layout = {"title": {"text": e(pt), "font": {"size": 11}}, "xaxis": {"title": {"text": e(xlabel)}, "type": "category"},
                   "yaxis": {"title": {"text": e(ylabel)}, "type": "category"}, "margin": {"l": 50, "r": 10, "t": 30, "b": 40},
                   "height": 230}
+        if per_row > 5:  # small panels: the axis titles once, in the chart's note, and a smaller title
+            layout.update(margin={"l": 32, "r": 4, "t": 26, "b": 24}, height=175)
+            layout["title"]["font"]["size"] = 9
+            layout["xaxis"]["title"] = layout["yaxis"]["title"] = {"text": ""}
+            layout["xaxis"]["tickfont"] = layout["yaxis"]["tickfont"] = {"size": 9}
         out.append({"data": data, "layout": layout})
-    return {"id": chart_id, "title": title, "panels": out, "cases": [], "legend": [], "heatmap": True}
+    return {"id": chart_id, "title": title, "panels": out, "cases": [], "legend": [], "heatmap": True,
+            "basis": max(1180 // per_row - 6, 120)}
 
 
-def log_range(values):
+MAP_TOP = 10.0  # the maps' colour scale ends at 1000% relative error: a larger figure (a point light's where the light is large) is the top colour
+
+
+def log_range(values, top=None):
     v = [x for x in values if x is not None and x > 0]
     if not v:
         return 1e-4, 1.0
-    return 10 ** math.floor(math.log10(min(v))), 10 ** math.ceil(math.log10(max(v)))
+    hi = 10 ** math.ceil(math.log10(max(v)))
+    return 10 ** math.floor(math.log10(min(v))), min(hi, top) if top else hi
+
+
+def short(name):
+    """A map's title in a small panel (its hover keeps the whole name)."""
+    for a, b in (("^2", "\u00b2"), (" float", " f"), (" half", " h"), ("sphere-table", "sph-table"), ("sphere-analytic", "sph-analytic"),
+                 ("point at the centre (ggx)", "point (ggx)"), ("point at the centre", "point"),
+                 ("the reference's own error", "reference's own"), (", light ", " \u00b7 "), ("renormalised", "renorm."),
+                 ("not renorm.", "no renorm.")):
+        name = name.replace(a, b)
+    return name
 
 
 def sub_bench(out, name):
@@ -440,7 +461,9 @@ def area_light_maps(out):
     if doc is None:
         return []
     rows = [r for r in doc["rows"] if r["table"] == "area_lights"]
-    lo, hi = log_range([r["rel_rmse"] for r in rows] + [r["ref_rel_rmse"] for r in rows])
+    # The scale spans the approximations' errors; a reference's own error below it is drawn at its
+    # floor (the note gives its range).
+    lo, hi = log_range([r["rel_rmse"] for r in rows], MAP_TOP)
     norm = LogNorm(lo, hi)
     made = []
     for light in dict.fromkeys(r["light"] for r in rows):
@@ -460,7 +483,7 @@ def area_light_maps(out):
                     xs, ys, z = heat_cells(cs, xkey, "roughness", "rel_rmse")
                     for r in cs:
                         index[(len(panels), str(r[xkey]), r["roughness"])] = r
-                    panels.append(((c if g is None else "%s, light %s" % (c, g)), xs, ys, z))
+                    panels.append((short(c if g is None else "%s, light %s" % (c, g)), xs, ys, z))
                     owns += [r["ref_rel_rmse"] for r in cs]
             xlabel = "camera elevation, degrees" if obj == "plane" else "light's elevation"
             title = "%s light on the %s: relative error of each approximation over roughness x %s" % (
@@ -476,10 +499,12 @@ def area_light_maps(out):
                 return "%s<br>roughness %g, %s %s<br>rel RMSE %.3g, display RMSE %.3g<br>the reference's own: rel %.2g, display %.2g" % (
                     e(panels[k][0]), y, xkey.replace("_deg", " (deg)"), x, r["rel_rmse"], r["display_rmse"], r["ref_rel_rmse"],
                     r["ref_display_rmse"])
-            spec = plotly_heatmaps(stem, title, panels, xlabel, "roughness", "relative RMSE", lo, hi, hover)
-            note = ("Against the exact integral over the light (lighting/area_reference.h), %dx%d, over the object's pixels; "
-                    "the reference's own error (against itself at more nodes): %.2g to %.2g relative." % (
-                        doc["settings"]["width"], doc["settings"]["height"], min(owns), max(owns)))
+            spec = plotly_heatmaps(stem, title, panels, xlabel, "roughness", "relative RMSE", lo, hi, hover, per_row=len(cases) + 1)
+            note = ("Each map: roughness (up) against %s (across); one row per light elevation. Against the exact integral "
+                    "over the light (lighting/area_reference.h), %dx%d, over the object's pixels; colour log10 relative RMSE, "
+                    "%.0e to %.0e for every map (beyond it: its end colour); the reference's own error (against itself at more "
+                    "nodes): %.2g to %.2g relative." % (
+                        xlabel, doc["settings"]["width"], doc["settings"]["height"], lo, hi, min(owns), max(owns)))
             made.append((title, stem, spec, note))
     return made
 
@@ -491,7 +516,7 @@ def split_sum_maps(out):
     if doc is None:
         return []
     rows = [r for r in doc["rows"] if r["table"] == "split_sum"]
-    lo, hi = log_range([r["rel_rmse"] for r in rows] + [r["ref_rel_rmse"] for r in rows])
+    lo, hi = log_range([r["rel_rmse"] for r in rows], MAP_TOP)  # the stages'; a reference's own error below: the floor colour
     norm = LogNorm(lo, hi)
     made = []
     for env in dict.fromkeys(r["env"] for r in rows):
@@ -506,10 +531,10 @@ def split_sum_maps(out):
             xs, ys, z = heat_cells(sorted(cs, key=lambda r: -r["nv"]), "nv", "roughness", "rel_rmse")
             for r in cs:
                 index[(k, str(r["nv"]), r["roughness"])] = r
-            panels.append((("%d. %s" % (k + 1, c)) if not own else c, xs, ys, z))
+            panels.append((short(("%d. %s" % (k + 1, c)) if not own else c), xs, ys, z))
         title = "the split sum taken apart on %s: each stage's relative error over roughness x n.v" % env
         stem = "split-sum-map-%s" % env
-        save(heatmap_figure(title, panels, "n.v", "roughness", "relative RMSE", norm, cols=5), os.path.join(out, "charts", stem))
+        save(heatmap_figure(title, panels, "n.v", "roughness", "relative RMSE", norm, cols=7), os.path.join(out, "charts", stem))
 
         def hover(k, x, y, panels=panels, index=index):
             r = index.get((k, str(x), y))
@@ -517,11 +542,12 @@ def split_sum_maps(out):
                 return "not measured"
             return "%s<br>roughness %g, n.v %s<br>rel RMSE %.3g, p99 rel %.3g<br>the reference's own: rel %.2g" % (
                 e(panels[k][0]), y, x, r["rel_rmse"], r["p99_rel"], r["ref_rel_rmse"])
-        spec = plotly_heatmaps(stem, title, panels, "n.v", "roughness", "relative RMSE", lo, hi, hover)
+        spec = plotly_heatmaps(stem, title, panels, "n.v", "roughness", "relative RMSE", lo, hi, hover, per_row=7)
         owns = [r["ref_rel_rmse"] for r in sel]
-        note = ("Against the full integral of L f_GGX cos over every texel of the source, %d directions a cell; each stage adds "
+        note = ("Each map: roughness (up) against n.v (across), colour log10 relative RMSE, %.0e to %.0e for every map "
+                "(below: the floor colour). Against the full integral of L f_GGX cos over every texel of the source, %d directions a cell; each stage adds "
                 "one approximation to the one above it. The reference's own error (the source against itself upsampled 2x): "
-                "%.2g to %.2g relative." % (doc["settings"]["directions"], min(owns), max(owns)))
+                "%.2g to %.2g relative." % (lo, hi, doc["settings"]["directions"], min(owns), max(owns)))
         made.append((title, stem, spec, note))
     return made
 
@@ -597,6 +623,7 @@ function shadelabChart(spec) {
   const divs = spec.panels.map(() => {
     const div = document.createElement('div');
     div.className = 'panel';
+    if (spec.basis) { div.style.flex = `1 1 ${spec.basis}px`; div.style.minWidth = `${spec.basis - 10}px`; }
     row.appendChild(div);
     return div;
   });

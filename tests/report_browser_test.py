@@ -113,6 +113,9 @@ def check_report(folder, shots=None):
                     break
             check(bool(tipx) and want in tipx, "chart %s: hovering a %s shows its tooltip" % (
                 i, "cell" if heat else "point"), (tipx, p))
+            if shots and not heat and "hover" not in shot_done:
+                shot_done.add("hover")
+                b.screenshot(os.path.join(shots, "hover-%s.png" % i))  # the viewport, the tooltip in it
             if not heat:
                 b.mouse("mousePressed", p["x"], p["y"], button="left", clicks=1)
                 b.mouse("mouseReleased", p["x"], p["y"], button="left", clicks=1)
