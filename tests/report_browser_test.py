@@ -40,7 +40,7 @@ POINT_JS = r"""((id, panel, trace, k) => {
 
 
 def check_report(folder, shots=None):
-    """Loads folder/index.html; returns (passed, failures)."""
+    """Loads the report folder's index.html; returns (passed, failures)."""
     passed, fails = 0, []
 
     def check(ok, what, detail=""):
