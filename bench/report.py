@@ -379,7 +379,7 @@ def heatmap_figure(title, panels, xlabel, ylabel, zlabel, norm, cols=4):
         ax.set_xticks(range(len(xs)))
         ax.set_xticklabels(["%g" % x if isinstance(x, (int, float)) else str(x) for x in xs], fontsize=6)
         ax.set_yticks(range(len(ys)))
-        ax.set_yticklabels(["%g" % y for y in ys], fontsize=6)
+        ax.set_yticklabels(["%.3g" % y for y in ys], fontsize=6)
         ax.set_title(pt, fontsize=7)
         ax.set_xlabel(xlabel, fontsize=7)
         ax.set_ylabel(ylabel, fontsize=7)
@@ -406,7 +406,7 @@ def plotly_heatmaps(chart_id, title, panels, xlabel, ylabel, zlabel, lo, hi, hov
         logz = [[math.log10(max(v, lo)) if v is not None else None for v in row] for row in z]
         text = [[hover(k, x, y) for x in xs] for y in ys]
         xl = ["%g" % x if isinstance(x, (int, float)) else str(x) for x in xs]
-        data = [{"type": "heatmap", "x": xl, "y": ["%g" % y for y in ys], "z": logz, "zmin": math.log10(lo),
+        data = [{"type": "heatmap", "x": xl, "y": ["%.3g" % y for y in ys], "z": logz, "zmin": math.log10(lo),
                  "zmax": math.log10(hi), "colorscale": "Viridis", "text": text, "hovertemplate": "%{text}<extra></extra>",
                  "showscale": k == len(panels) - 1,
                  "colorbar": {"title": {"text": "log10 " + zlabel, "side": "right"}, "thickness": 10}}]
@@ -564,13 +564,14 @@ def ltc_residual_maps(out, media):
         settings.append(lines[0].lstrip("# "))
         rows = [dict(roughness=float(r["roughness"]), cos_theta=float(r["cos_theta"]), residual=float(r["residual"]))
                 for r in csv.DictReader(x for x in lines if not x.startswith("#"))]
-        # The table's every 4th texel on each axis when it is large: a readable map, the worst kept in the note.
+        # One texel in `step` on each axis when the table is large (a readable map); the note's worst is over all.
         step = max(1, size // 16)
         rs = sorted({r["roughness"] for r in rows})[::step]
         cs = sorted({r["cos_theta"] for r in rows})[::step]
         keep = [r for r in rows if r["roughness"] in rs and r["cos_theta"] in cs]
         xs, ys, z = heat_cells(sorted(keep, key=lambda r: r["roughness"]), "roughness", "cos_theta", "residual")
-        panels.append(("%d^2 table (every %s texel)" % (size, "%dth" % step if step > 1 else ""), ["%.2f" % x for x in xs], ys, z))
+        panels.append(("%d^2 table (%s)" % (size, "every %d texels on each axis" % step if step > 1 else "every texel"),
+                       ["%.2f" % x for x in xs], ys, z))
         values += [r["residual"] for r in rows]
     if not panels:
         return []
@@ -591,7 +592,8 @@ def ltc_residual_maps(out, media):
 
 
 # ------------------------------------------------------------------------------ the page
-PAGE_CSS = """body{font-family:sans-serif;margin:0 auto;padding:0 16px;max-width:1240px;line-height:1.35}
+PAGE_CSS = """body{font-family:sans-serif;margin:0 auto;padding:0 16px;max-width:1240px;line-height:1.3}
+h1{font-size:24px;margin:10px 0 4px}.answers td{padding:2px 5px}.answers small{font-size:11px}
 img{max-width:100%;height:auto}table{border-collapse:collapse;font-size:13px}td,th{border:1px solid #ccc;padding:2px 6px}
 th{background:#eee}th.sort{cursor:pointer}.scroll{overflow-x:auto;max-width:100%}code{background:#f4f4f4}
 abbr{text-decoration:underline dotted;cursor:help}nav{background:#f6f6f6;padding:6px 10px;font-size:13px}
@@ -687,7 +689,7 @@ def answers(doc, rows, charts, extra=""):
     """The first screen: per chart, the cheapest case within the error budget (the advisor's rule:
     the figure plus the reference's own error within it, by total time) and the most accurate
     within the frame budget, on the configured material."""
-    out = ["<table class='answers'><tr><th>question (chart)</th><th>error budget</th>"
+    out = ["<table class='answers'><tr><th>question (chart)</th><th>error budget <small>(hover: why)</small></th>"
            "<th>cheapest within it (%s)</th><th>most accurate within %s ms a frame</th></tr>" % (
                tip("total time", "total_ms"), "%g" % FRAME_BUDGET_MS)]
     for c in charts:
@@ -713,8 +715,8 @@ def answers(doc, rows, charts, extra=""):
                     "total %.3g ms (frame %.3g), %d bytes · <a href='#%s'>chart</a>%s</small></td>") % (
                 pick, e(stem), e(json.dumps([r["technique"], r["param"], r["value"]])), e(label(r)), tip(SHORT[metric], metric),
                 r[metric], unit, r[ref_key], total_ms(r), frame_ms(r), r["bytes"], e(stem), img)
-        out.append("<tr><td><a href='#%s'>%s</a></td><td>%s %g%s<br><small>%s</small></td>%s%s</tr>" % (
-            e(stem), e(title), tip(SHORT[metric], metric), budget, unit, e(why),
+        out.append("<tr><td><a href='#%s'>%s</a></td><td>%s <abbr title='%s'>&le; %g%s</abbr></td>%s%s</tr>" % (
+            e(stem), e(title), tip(SHORT[metric], metric), e(why), budget, unit,
             cell("cheapest", ok[0] if ok else None, "nothing within the budget: above, the most accurate", best),
             cell("accurate", fast[0] if fast else None, "no frame within the budget: above, the quickest", quickest)))
     out.append(extra + "</table>")
@@ -746,7 +748,9 @@ def area_light_answers(out):
         ok = sorted([(c, p) for c, p in timed if p["worst"] + p["ref"] <= budget], key=lambda x: x[1]["over"])
         fast = sorted([(c, p) for c, p in timed if p["over"] <= AREA_FRAME_BUDGET], key=lambda x: x[1]["worst"])
 
-        def cell(x, none):
+        def cell(x, none, instead=None):
+            if x is None and instead is not None:
+                return cell(instead, None)[:-5] + "<br><small><i>%s</i></small></td>" % none
             if x is None:
                 return "<td><small>%s</small></td>" % none
             c, p = x
@@ -755,11 +759,14 @@ def area_light_answers(out):
                 e(c), tip("display RMSE", "display_rmse"), p["worst"], p["ref"],
                 "%.2f" % p["over"] if p["over"] is not None else "?", e(light))
         out_rows.append("<tr><td><a href='#area-lights-map-%s-plane'>specular from a %s light: which approximation "
-                        "(<code>bench area-lights</code>)</a></td><td>worst %s %g codes<br><small>%s; frame budget %g x a "
-                        "point light's</small></td>%s%s</tr>" % (
-                            e(light), e(light), tip("display RMSE", "display_rmse"), budget, e(BUDGETS["display_rmse"][1]),
-                            AREA_FRAME_BUDGET, cell(ok[0] if ok else None, "nothing within the budget (or no frame times)"),
-                            cell(fast[0] if fast else None, "no frame within the budget")))
+                        "(<code>bench area-lights</code>)</a></td><td>worst %s <abbr title='%s'>&le; %g codes</abbr><br>"
+                        "<small>frame &le; %g x a point light's</small></td>%s%s</tr>" % (
+                            e(light), e(light), tip("display RMSE", "display_rmse"), e(BUDGETS["display_rmse"][1]), budget,
+                            AREA_FRAME_BUDGET,
+                            cell(ok[0] if ok else None, "nothing within the budget: above, the most accurate",
+                                 min(timed, key=lambda x: x[1]["worst"], default=None)),
+                            cell(fast[0] if fast else None, "no frame within the budget: above, the quickest",
+                                 min(timed, key=lambda x: x[1]["over"], default=None))))
     return "".join(out_rows)
 
 
@@ -840,10 +847,10 @@ def main(out):
         nav += [("refs", "References' own error"), ("all", "All measurements"), ("techniques", "Techniques' images")]
     parts.append("<nav><b>Contents:</b> %s</nav>" % " ".join("<a href='#%s'>%s</a>" % k for k in nav))
     if has_bench:
-        parts.append("<h2 id='answers'>Answers</h2><p>Per question, on the configured material: the cheapest case "
+        parts.append("<h2 id='answers'>Answers</h2><p><small>Per question, on the configured material: the cheapest case "
                      "whose figure plus its reference's own error is within the budget (the rule of <code>shadelab advise"
                      "</code>), and the most accurate whose one GL frame is within %g ms (osmesa, %s). Exact techniques "
-                     "are not ranked (their figure is the GPU against the CPU twin).</p>" % (
+                     "are not ranked (their figure is the GPU against the CPU twin).</small></p>" % (
                          FRAME_BUDGET_MS, e(doc["settings"]["size"])))
         parts.append(answers(doc, rows, charts, area_light_answers(out)))
     if maps:
