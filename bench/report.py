@@ -411,7 +411,7 @@ def plotly_heatmaps(chart_id, title, panels, xlabel, ylabel, zlabel, lo, hi, hov
                  "showscale": k == len(panels) - 1,
                  "colorbar": {"title": {"text": "log10 " + zlabel, "side": "right"}, "thickness": 10}}]
         layout = {"title": {"text": e(pt), "font": {"size": 11}}, "xaxis": {"title": {"text": e(xlabel)}, "type": "category"},
-                  "yaxis": {"title": {"text": e(ylabel)}, "type": "category"}, "margin": {"l": 50, "r": 10, "t": 30, "b": 40},
+                  "yaxis": {"title": {"text": e(ylabel)}, "type": "category"}, "margin": {"l": 78, "r": 10, "t": 30, "b": 40},
                   "height": 230}
         if per_row > 5:  # small panels: the axis titles once, in the chart's note, and a smaller title
             layout.update(margin={"l": 32, "r": 4, "t": 26, "b": 24}, height=175)
