@@ -92,8 +92,13 @@ CpuShader cpuTwin(const ShadeInputs& in) {
 // multiple-scattering term FmsEms E / pi from the exact (A, B) at the pixel's n.v and the exact irradiance (the model the technique approximates, without its table, chain or
 // SH). Quality q sums the bilinear source on a sqrt(q) x finer grid, its peak texels cut sqrt(q) x finer.
 CpuShader reference(const ShadeInputs& in) {
+  // A map of fewer than kReferenceRows rows is resampled (bilinearly, as the technique reads it)
+  // until it has as many: on texels wider than that, a broad lobe's centre sums and the horizon's
+  // cut were 0.1-2% off on an 8 x 4 map, and its quality-4 check moved with them.
+  constexpr int kReferenceRows = 256;
   const int up = referenceUpsampling(in.referenceQuality);
-  auto field = std::make_shared<const glossy::TexelField>(glossy::TexelField::equirect(bilinearUpsample(in.env.map, up)));
+  const int rows = std::max(1, (kReferenceRows + in.env.map.height() - 1) / in.env.map.height());
+  auto field = std::make_shared<const glossy::TexelField>(glossy::TexelField::equirect(bilinearUpsample(in.env.map, up * rows)));
   const double alpha = ggx::alphaFromRoughness(double(in.params.real("roughness")));
   const glm::dvec3 f0 = glm::dvec3(in.params.vec("f0"));
   const bool multiscatter = in.params.flag("multiscatter");

@@ -80,7 +80,7 @@ Source equirectSource(const Image& img) {
 }
 
 // GL's face table (cubemap.h) in double.
-static glm::dvec3 faceDir(int face, double sc, double tc) {
+glm::dvec3 faceDir(int face, double sc, double tc) {
   switch (face) {
     case 0: return {1.0, -tc, -sc};
     case 1: return {-1.0, -tc, sc};

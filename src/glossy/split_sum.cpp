@@ -134,38 +134,79 @@ TexelField TexelField::cube(const CubeTexture& c, int level) {
   return t;
 }
 
+void TexelField::cellEquirect(double x0, double x1, double y0, double y1, glm::dvec3& d, double& omega, double& half) const {
+  const double dPhi = (x1 - x0) / width_ * 2.0 * conv::kPiD, t0 = y0 / height_ * conv::kPiD, t1 = y1 / height_ * conv::kPiD;
+  const double phi = (0.5 * (x0 + x1) / width_ - 0.5) * 2.0 * conv::kPiD, theta = 0.5 * (t0 + t1);
+  d = {std::sin(theta) * std::sin(phi), std::cos(theta), -std::sin(theta) * std::cos(phi)};
+  omega = (std::cos(t0) - std::cos(t1)) * dPhi;
+  const double widest = (t0 <= 0.5 * conv::kPiD && t1 >= 0.5 * conv::kPiD) ? 1.0 : std::max(std::sin(t0), std::sin(t1));
+  half = 0.5 * std::hypot(dPhi * widest, t1 - t0);
+}
+
+void TexelField::cellCube(int face, double s0, double s1, double t0, double t1, glm::dvec3& d, double& omega, double& half) const {
+  d = glm::normalize(faceDir(face, 0.5 * (s0 + s1), 0.5 * (t0 + t1)));
+  omega = mapping::cubeRectSolidAngle(s0, s1, t0, t1);
+  auto angle = [&](double sa, double ta, double sb, double tb) {
+    const double chord = glm::length(glm::normalize(faceDir(face, sa, ta)) - glm::normalize(faceDir(face, sb, tb)));
+    return 2.0 * std::asin(std::min(1.0, 0.5 * chord));
+  };
+  half = 0.5 * std::max(angle(s0, t0, s1, t1), angle(s0, t1, s1, t0));
+}
+
 namespace {
-// Where the kernel varies across a texel, the texel is integrated on m x m sub-texels, each with
-// its exact solid angle and its texel's radiance, so the sum stays the exact integral of the
-// texel-constant source. A sub-texel is an eighth of the kernel's local width over q wide: of
-// alpha near the peak, of half the half vector's angle theta beyond, where D falls as theta^-4
-// and so changes by the same 1/(4q) across a sub-texel (theta at the texel's nearest point). h
-// turns by up to 1 / |v + l| of l's turn (out of the plane of v and l), so a texel spans
-// delta / |v + l| in h, which grows at grazing v: m > 1 only where that exceeds the width, so
-// texels with theta >= (16 q + 1) delta / |v + l| or alpha |v + l| >= 8 q delta are summed at
+// Where the kernel varies across a texel, the texel is integrated on a quadtree of cells
+// (TexelField::refine), each with its exact solid angle and its texel's radiance, so the sum
+// stays the exact integral of the texel-constant source. A cell is cut while it is wider than an
+// eighth of the kernel's local width over q: of alpha near the peak, of half the half vector's
+// angle theta beyond, where D falls as theta^-4 and so changes by the same 1/(4q) across a cell
+// (theta at the cell's nearest point). h turns by up to 1 / |v + l| of l's turn (out of the plane
+// of v and l), so a cell spans its extent / |v + l| in h, which grows at grazing v. Texels with
+// theta >= (16 q + 1) delta / |v + l| or alpha |v + l| >= 8 q delta need no cut and are summed at
 // their centres. Against sub-texels of alpha / 4q in a cone of 8 delta about the peak, used
 // where alpha < 8 delta: on a white environment at n.v = 0.05, roughness 0.2 and 0.3, 0.004% off
 // E_ss where that read 0.6% (1.1% at quality 4, so its own error did not show it); the
 // prefilter's sums on sunrise within 3e-5 of it, in 1/24 to 1/75 of the time at alpha <= 0.01.
+// The cells adapt to the kernel, so a lobe far narrower than a texel (roughness 0.02 on an 8 x 4
+// map: alpha / 8 is 1/16000 of a texel) is resolved too; a fixed m x m grid capped at 64 read
+// it 34% to 99.7% low (tests/test_split_sum.cpp, the small maps).
+// The horizon (n.l = 0) cuts a texel the same way: where texels are wider than kHorizonCell / q,
+// a texel it crosses is cut until its cells are that small, as a centre on either side would
+// take or drop the whole texel (an 8 x 4 map read 2% low at n.v = 0.1 by that).
+constexpr double kHorizonCell = 0.02;  // rad: a 512 x 256 map's texel diagonal (0.017) is left whole
 struct Peak {
   float coneK2 = 0, alphaLimit2 = 0;  // the two bounds above, squared: theta |v + l|, alpha |v + l|
   float alpha2 = 1;
-  double alpha = 1, delta = 0;
+  float straddle = -1;  // a texel centre this close to the horizon (in n.l) may be cut by it; < 0: never
+  double alpha = 1, horizonCell = 0, delta = 0;
   int q = 1;
-  // Whether a texel may need sub-texels: sin^2 theta |v + l|^2 and |v + l|^2 at its centre.
+  // Whether a texel may need cells: sin^2 theta |v + l|^2 and |v + l|^2 at its centre.
   bool fine(float sin2TimesLen2, float len2) const { return sin2TimesLen2 < coneK2 && alpha2 * len2 < alphaLimit2; }
-  // cosThetaH: n.h at the texel's centre; vPlusL: |v + l| there.
-  int subTexels(double cosThetaH, double vPlusL) const {
-    const double texelH = delta / std::max(vPlusL, 1e-6);  // the texel's extent in h
-    const double theta = std::max(0.0, std::acos(std::clamp(cosThetaH, -1.0, 1.0)) - texelH);
-    const double width = std::max(alpha, 0.5 * theta) / (8.0 * q);
-    return std::clamp(int(std::ceil(texelH / width)), 1, 64 * q);
+  bool straddles(float cosine) const { return std::abs(cosine) < straddle; }
+  // Whether a cell (half angular diagonal `half`) is to be cut: cosine, the kernel's horizon
+  // cosine (n.l) at its centre; cosThetaH, n.h there; vPlusL, |v + l| there.
+  bool split(double cosine, double cosThetaH, double vPlusL, double half) const {
+    if (cosine < -half) return false;  // wholly below the horizon
+    if (std::abs(cosine) < half && 2.0 * half > horizonCell) return true;
+    const double cellH = std::sqrt(2.0) * half / std::max(vPlusL, 1e-6);  // the cell's side in h (as a texel's)
+    const double theta = std::max(0.0, std::acos(std::clamp(cosThetaH, -1.0, 1.0)) - cellH);
+    return cellH > std::max(alpha, 0.5 * theta) / (8.0 * q);
   }
+  // The m x m grid a texel of no horizon needs by the same rule (cosThetaH and vPlusL at its
+  // centre), or 0 where m would pass kMaxGrid q: the quadtree is cheaper per cell where m is
+  // small, and only it resolves a lobe far narrower than a texel.
+  int grid(double cosThetaH, double vPlusL) const {
+    const double texelH = delta / std::max(vPlusL, 1e-6);
+    const double theta = std::max(0.0, std::acos(std::clamp(cosThetaH, -1.0, 1.0)) - texelH);
+    const double m = std::ceil(texelH / (std::max(alpha, 0.5 * theta) / (8.0 * q)));
+    return m <= kMaxGrid * q ? std::max(1, int(m)) : 0;
+  }
+  static constexpr int kMaxGrid = 64;
 };
 Peak peakOf(const TexelField& src, double alpha, int q) {
   const double delta = src.texelAngle(), k = (16.0 * q + 1.0) * delta;
-  const double a = std::max(alpha, 1e-6);
-  return {float(k * k), float(64.0 * q * q * delta * delta), float(a * a), a, delta, q};
+  const double a = std::max(alpha, 1e-6), horizonCell = kHorizonCell / q;
+  const float straddle = delta * std::sqrt(2.0) > horizonCell ? float(0.72 * delta) : -1.0f;  // half diagonal, with margin
+  return {float(k * k), float(64.0 * q * q * delta * delta), float(a * a), straddle, a, horizonCell, delta, q};
 }
 }  // namespace
 
@@ -186,7 +227,7 @@ glm::dvec3 ggxPrefilterExact(const TexelField& src, glm::dvec3 r, double alpha, 
       const float c = rx * src.dx[i] + ry * src.dy[i] + rz * src.dz[i];
       const float nh2 = 0.5f * (1.0f + c);
       // With v = n = r: sin^2 theta |r + l|^2 = 1 - c^2, |r + l|^2 = 2 + 2c.
-      if (c > 0.0f && peak.fine(1.0f - c * c, 2.0f + 2.0f * c)) {
+      if ((c > 0.0f && peak.fine(1.0f - c * c, 2.0f + 2.0f * c)) || peak.straddles(c)) {
         fine.push_back(i);
         continue;
       }
@@ -201,14 +242,19 @@ glm::dvec3 ggxPrefilterExact(const TexelField& src, glm::dvec3 r, double alpha, 
   double norm = sw;
   for (size_t i : fine) {
     double w = 0.0;
-    const double c = glm::dot(r, glm::dvec3(src.dx[i], src.dy[i], src.dz[i]));
-    src.subdivide(i, peak.subTexels(std::sqrt(std::max(0.0, 0.5 * (1.0 + c))), std::sqrt(std::max(0.0, 2.0 + 2.0 * c))),
-                  [&](glm::dvec3 l, double omega) {
+    auto add = [&](glm::dvec3 l, double omega) {
       const double c = glm::dot(r, l);
       if (!(c > 0.0)) return;
       const double t = 0.5 * (1.0 + c) * (a2 - 1.0) + 1.0;
       w += omega * c / (t * t);
-    });
+    };
+    const double c0 = glm::dot(r, glm::dvec3(src.dx[i], src.dy[i], src.dz[i]));
+    const int m = peak.straddles(float(c0)) ? 0 : peak.grid(std::sqrt(std::max(0.0, 0.5 * (1.0 + c0))), std::sqrt(std::max(0.0, 2.0 + 2.0 * c0)));
+    if (m > 0) src.subdivide(i, m, add);
+    else src.refine(i, [&](glm::dvec3 l, double half) {
+      const double c = glm::dot(r, l);
+      return peak.split(c, std::sqrt(std::max(0.0, 0.5 * (1.0 + c))), std::sqrt(std::max(0.0, 2.0 + 2.0 * c)), half);
+    }, add);
     sum += w * glm::dvec3(src.lr[i], src.lg[i], src.lb[i]) / double(src.omega[i]);
     norm += w;
   }
@@ -239,7 +285,7 @@ FullIntegral ggxFullIntegral(const TexelField& src, glm::dvec3 n, glm::dvec3 v, 
       const float len2 = 2.0f + 2.0f * vl;
       const float inv = len2 > 1e-12f ? 1.0f / std::sqrt(len2) : 0.0f;
       const float nh = (fnv + nl) * inv, vh = (1.0f + vl) * inv;
-      if (nh > 0.0f && peak.fine((1.0f - std::min(nh * nh, 1.0f)) * len2, len2)) {  // subdivided below (the horizon may cross it)
+      if ((nh > 0.0f && peak.fine((1.0f - std::min(nh * nh, 1.0f)) * len2, len2)) || peak.straddles(nl)) {  // cut below
         fine.push_back(i);
         continue;
       }
@@ -260,14 +306,21 @@ FullIntegral ggxFullIntegral(const TexelField& src, glm::dvec3 n, glm::dvec3 v, 
   for (size_t i : fine) {
     glm::dvec3 f(0.0);
     double cosine = 0.0;
-    const glm::dvec3 l0(src.dx[i], src.dy[i], src.dz[i]), h0 = v + l0;
-    const double h0len = glm::length(h0);
-    src.subdivide(i, peak.subTexels(h0len > 1e-12 ? glm::dot(n, h0) / h0len : 1.0, h0len), [&](glm::dvec3 l, double omega) {
+    auto add = [&](glm::dvec3 l, double omega) {
       const double nl = glm::dot(n, l);
       if (!(nl > 0.0)) return;
       cosine += omega * nl;
       f += omega * nl * ggx::ggxSpecular(n, v, l, f0, alpha);
-    });
+    };
+    const glm::dvec3 l0(src.dx[i], src.dy[i], src.dz[i]), h0 = v + l0;
+    const double h0len = glm::length(h0);
+    const int m = peak.straddles(float(glm::dot(n, l0))) ? 0 : peak.grid(h0len > 1e-12 ? glm::dot(n, h0) / h0len : 1.0, h0len);
+    if (m > 0) src.subdivide(i, m, add);
+    else src.refine(i, [&](glm::dvec3 l, double half) {
+      const glm::dvec3 h = v + l;
+      const double len = glm::length(h);
+      return peak.split(glm::dot(n, l), len > 1e-12 ? glm::dot(n, h) / len : 1.0, len, half);
+    }, add);
     const glm::dvec3 L = glm::dvec3(src.lr[i], src.lg[i], src.lb[i]) / double(src.omega[i]);
     radiance += f * L;
     e += cosine * L;

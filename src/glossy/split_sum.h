@@ -73,8 +73,52 @@ class TexelField {
       for (int a = 0; a < m; ++a)
         f(texelDir(face, ii * m + a, j * m + b, fine), mapping::cubeTexelSolidAngle(ii * m + a, j * m + b, fine));
   }
+  // Texel i as a quadtree of cells, where m x m would not do (a lobe far narrower than a texel): while split(centre, halfExtent) holds (the cell's centre
+  // direction and half its angular diagonal, rad), a cell is cut in four, at most kMaxDepth
+  // times; each cell kept calls f(centre, its exact solid angle) once. The cells tile the texel,
+  // so a kernel summed over them integrates the texel-constant source exactly in the limit.
+  static constexpr int kMaxDepth = 20;
+  template <class S, class F>
+  void refine(size_t i, S&& split, F&& f) const {
+    struct Cell {
+      double a0, a1, b0, b1;
+      int depth;
+    };
+    Cell stack[4 * kMaxDepth + 4];
+    int sp = 0;
+    int face = 0;
+    if (equirect_) {
+      const double x = double(i % size_t(width_)), y = double(i / size_t(width_));
+      stack[sp++] = {x, x + 1.0, y, y + 1.0, 0};
+    } else {
+      const size_t nn = size_t(width_) * width_;
+      face = int(i / nn);
+      const double ii = double(i % size_t(width_)), jj = double((i % nn) / width_), s = 2.0 / width_;
+      stack[sp++] = {ii * s - 1.0, (ii + 1.0) * s - 1.0, jj * s - 1.0, (jj + 1.0) * s - 1.0, 0};
+    }
+    while (sp > 0) {
+      const Cell c = stack[--sp];
+      glm::dvec3 d;
+      double omega, half;
+      if (equirect_) cellEquirect(c.a0, c.a1, c.b0, c.b1, d, omega, half);
+      else cellCube(face, c.a0, c.a1, c.b0, c.b1, d, omega, half);
+      if (c.depth < kMaxDepth && split(d, half)) {
+        const double am = 0.5 * (c.a0 + c.a1), bm = 0.5 * (c.b0 + c.b1);
+        stack[sp++] = {c.a0, am, c.b0, bm, c.depth + 1};
+        stack[sp++] = {am, c.a1, c.b0, bm, c.depth + 1};
+        stack[sp++] = {c.a0, am, bm, c.b1, c.depth + 1};
+        stack[sp++] = {am, c.a1, bm, c.b1, c.depth + 1};
+        continue;
+      }
+      f(d, omega);
+    }
+  }
 
  private:
+  // A cell's centre direction, exact solid angle and half angular diagonal: equirect in texel
+  // units [x0, x1] x [y0, y1]; a cube face in face coordinates [s0, s1] x [t0, t1] of [-1, 1].
+  void cellEquirect(double x0, double x1, double y0, double y1, glm::dvec3& d, double& omega, double& half) const;
+  void cellCube(int face, double s0, double s1, double t0, double t1, glm::dvec3& d, double& omega, double& half) const;
   bool equirect_ = false;
   int width_ = 0, height_ = 0;
   double texelAngle_ = 0;

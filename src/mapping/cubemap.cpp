@@ -7,10 +7,12 @@ namespace shadelab::mapping {
 
 static double areaElement(double x, double y) { return std::atan2(x * y, std::sqrt(x * x + y * y + 1.0)); }
 
-double cubeTexelSolidAngle(int i, int j, int n) {
-  const double x0 = 2.0 * i / n - 1.0, x1 = 2.0 * (i + 1) / n - 1.0;
-  const double y0 = 2.0 * j / n - 1.0, y1 = 2.0 * (j + 1) / n - 1.0;
+double cubeRectSolidAngle(double x0, double x1, double y0, double y1) {
   return areaElement(x0, y0) - areaElement(x0, y1) - areaElement(x1, y0) + areaElement(x1, y1);
+}
+
+double cubeTexelSolidAngle(int i, int j, int n) {
+  return cubeRectSolidAngle(2.0 * i / n - 1.0, 2.0 * (i + 1) / n - 1.0, 2.0 * j / n - 1.0, 2.0 * (j + 1) / n - 1.0);
 }
 
 float cubeTexelSolidAngleAt(glm::vec3 d, float n) {

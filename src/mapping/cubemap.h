@@ -12,6 +12,8 @@ namespace shadelab::mapping {
 // Solid angle of texel (i, j) of an n x n face: A(x0,y0) - A(x0,y1) - A(x1,y0) + A(x1,y1),
 // A(x, y) = atan2(x y, sqrt(x^2 + y^2 + 1)).
 double cubeTexelSolidAngle(int i, int j, int n);
+// The same of the face rectangle [x0, x1] x [y0, y1] in face coordinates.
+double cubeRectSolidAngle(double x0, double x1, double y0, double y1);
 // About (2/n)^2 / (1 + x^2 + y^2)^(3/2) where d lands (footprint LOD); twin in cubemap.glsl.
 float cubeTexelSolidAngleAt(glm::vec3 d, float n);
 
