@@ -43,16 +43,22 @@ glm::dvec3 discIntegrate(const Light& L, glm::dvec3 p, glm::dvec3 n, const Gauss
   const glm::dvec3 nt = n - glm::dot(n, m) * m;
   const double A = glm::length(nt);
   const glm::dvec3 t = A > 1e-12 ? nt / A : perpendicular(m), b = glm::cross(m, t);
+  // The integrand is steep within h of the foot of p (at radius rhoF, angle psiF): rho and psi
+  // are graded about it (quadrature.h: gradedBreaks), besides the horizon's kink at |g| / A.
+  const glm::dvec3 foot = p - h * m - c;
+  const double rhoF = glm::length(foot), psiF = std::atan2(glm::dot(foot, b), glm::dot(foot, t));
+  std::vector<double> rhoBreaks = gradedBreaks(rhoF, h, 0.0, R, true);
+  if (A > 1e-12) rhoBreaks.push_back(std::abs(g) / A);
   glm::dvec3 acc(0.0);
-  piecewise(0.0, R, {A > 1e-12 ? std::abs(g) / A : -1.0}, rule, [&](double rho) {
+  piecewise(0.0, R, rhoBreaks, rule, [&](double rho) {
     const double w = visibleHalfArc(g, rho * A);
     glm::dvec3 ring(0.0);
-    for (size_t j = 0; j < rule.x.size(); ++j) {
-      const double psi = w * rule.x[j];
+    if (!(w > 0.0)) return ring;
+    piecewise(-w, w, gradedBreaks(psiF, h / std::max(rho, 1e-300), -w, w, true), rule, [&](double psi) {
       const glm::dvec3 v = c + rho * (std::cos(psi) * t + std::sin(psi) * b) - p;
       const double len = glm::length(v);
-      ring += f(v / len, ctx) * (h / (len * len * len) * rho * w * rule.w[j]);
-    }
+      return f(v / len, ctx) * (h / (len * len * len) * rho);
+    }, ring);
     return ring;
   }, acc);
   return acc;

@@ -142,11 +142,11 @@ glm::dvec3 polygonIntegrate(const Light& L, glm::dvec3 p, glm::dvec3 n, const Ga
     const glm::dvec3 e = b - a, foot = p - side * m - q;
     const double e2 = glm::dot(e, e);
     glm::dvec3 tri(0.0);
-    light_quadrature::piecewise(0.0, 1.0, {g, 4 * g, 16 * g, 64 * g}, rule, [&](double u) {
+    light_quadrature::piecewise(0.0, 1.0, light_quadrature::gradedBreaks(0.0, g, 0.0, 1.0, false), rule, [&](double u) {
       const double s0 = std::clamp(glm::dot(foot / u - a, e) / e2, 0.0, 1.0);
       const double ws = std::sqrt(h * h + glm::dot(foot - u * (a + s0 * e), foot - u * (a + s0 * e))) / (u * std::sqrt(e2));
       glm::dvec3 line(0.0);
-      light_quadrature::piecewise(0.0, 1.0, {s0, s0 - ws, s0 + ws, s0 - 4 * ws, s0 + 4 * ws, s0 - 16 * ws, s0 + 16 * ws}, rule,
+      light_quadrature::piecewise(0.0, 1.0, light_quadrature::gradedBreaks(s0, ws, 0.0, 1.0, true), rule,
                                   [&](double s) {
                                     const glm::dvec3 v = q + u * (a + s * e) - p;
                                     const double len = glm::length(v);

@@ -29,8 +29,7 @@ inline double visibleHalfArc(double g, double rA) {
 
 // Integrates f over [lo, hi] split at the breakpoints (each piece gets the full rule).
 template <class F>
-void piecewise(double lo, double hi, std::initializer_list<double> breaks, const GaussLegendre& rule, F&& f,
-               glm::dvec3& acc) {
+void piecewise(double lo, double hi, const std::vector<double>& breaks, const GaussLegendre& rule, F&& f, glm::dvec3& acc) {
   std::vector<double> cuts{lo};
   for (double b : breaks)
     if (b > lo && b < hi) cuts.push_back(b);
@@ -40,6 +39,26 @@ void piecewise(double lo, double hi, std::initializer_list<double> breaks, const
     const double half = 0.5 * (cuts[k + 1] - cuts[k]), mid = 0.5 * (cuts[k + 1] + cuts[k]);
     for (size_t i = 0; i < rule.x.size(); ++i) acc += f(mid + half * rule.x[i]) * (half * rule.w[i]);
   }
+}
+template <class F>
+void piecewise(double lo, double hi, std::initializer_list<double> breaks, const GaussLegendre& rule, F&& f,
+               glm::dvec3& acc) {
+  piecewise(lo, hi, std::vector<double>(breaks), rule, std::forward<F>(f), acc);
+}
+
+// x0 and x0 + w 4^k (and x0 - w 4^k where both sides) for k = 0, 1, ... while inside (lo, hi):
+// an integrand steep at scale w about x0 (as h / |x - p|^3 is at p's height above the light) is
+// smooth on each piece at that piece's own scale, however small w is against hi - lo. Cut at a
+// fixed few multiples of w, a rect 1e-6 m above the floor left its last piece four decades wide
+// and the reference 5% off at quality 1 (tests/test_reference_edges.cpp).
+inline std::vector<double> gradedBreaks(double x0, double w, double lo, double hi, bool bothSides) {
+  std::vector<double> b{x0};
+  if (!(w > 0.0)) return b;
+  for (double d = w; d < hi - lo; d *= 4.0) {
+    if (x0 + d < hi) b.push_back(x0 + d);
+    if (bothSides && x0 - d > lo) b.push_back(x0 - d);
+  }
+  return b;
 }
 
 }  // namespace shadelab::light_quadrature
