@@ -42,7 +42,8 @@ Technique row() {
       .tolerance = kAnalyticTolerance,
       .reference = reference,
       .branchTolerances = {kSharpBlinnPhongTolerance},
-      .environment = EnvironmentUse::never()};
+      .environment = EnvironmentUse::never(),
+      .domain = centreDomain};
 }
 
 }  // namespace shadelab::twin::blinn_phong

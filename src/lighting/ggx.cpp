@@ -64,7 +64,8 @@ Technique row() {
       .cpu = cpuTwin,
       .tolerance = kAnalyticTolerance,
       .reference = reference,
-      .environment = EnvironmentUse::never()};
+      .environment = EnvironmentUse::never(),
+      .domain = centreDomain};
 }
 
 }  // namespace shadelab::twin::ggx

@@ -47,6 +47,22 @@ CpuShader cpuTwin(const ShadeInputs& in) {
   };
 }
 
+namespace {
+const DomainCase kBelowHorizon{
+    "below-horizon",
+    "a light below the horizon: the light vector sums n.l before the one clamp, so its negative share subtracts from "
+    "the lights above it; the method's value, marked",
+    false};
+
+// The centre methods' cases, and a light whose centre is below the horizon.
+const DomainCase* domain(const ParamValues& p, const Light& L, const Surface& s) {
+  if (const DomainCase* c = centreDomain(p, L, s)) return c;
+  glm::vec3 l;
+  const glm::vec3 e = lightCentreIrradiance(L, s.position, s.normal, l);
+  return glm::dot(s.normal, l) < 0.0f && glm::dot(e, e) > 0.0f ? &kBelowHorizon : nullptr;
+}
+}  // namespace
+
 // Exact: the irradiance integrated over each light's visible solid angle.
 CpuShader reference(const ShadeInputs& in) { return lightIrradianceReference(in); }
 
@@ -64,7 +80,8 @@ Technique row() {
       .cpu = cpuTwin,
       .tolerance = kAnalyticTolerance,
       .reference = reference,
-      .environment = EnvironmentUse::never()};
+      .environment = EnvironmentUse::never(),
+      .domain = domain};
 }
 
 }  // namespace shadelab::twin::light_vector

@@ -122,6 +122,20 @@ namespace {
 constexpr Tolerance kPolygonSliverTolerance{5e-4f, 1e-3f,
     "Lambert's edge sum cancels where the horizon leaves a sliver of a light (p99 measured 2.3e-4, GL and twin alike against double)",
     4e-4f};
+const DomainCase kBelowHorizon{
+    "below-horizon",
+    "clip = none and part of the light below the horizon: the edge formula assumes the polygon above it, so that part "
+    "subtracts (clamped at 0); the method's value, marked",
+    false};
+
+// In the light's plane (0, the limit), or with clip = none, a vertex below the horizon.
+const DomainCase* domain(const ParamValues& p, const Light& L, const Surface& s) {
+  if (lightPlace(L, s.position) == LightPlace::InPlane) return &kInLightPlane;
+  if (p.choice("clip") != "none") return nullptr;
+  for (const glm::vec3& v : L.vertices)
+    if (glm::dot(s.normal, v - s.position) < 0.0f) return &kBelowHorizon;
+  return nullptr;
+}
 }  // namespace
 
 // Its registry row (technique/registry.cpp lists it).
@@ -142,7 +156,8 @@ Technique row() {
       .tolerance = kPolygonSliverTolerance,
       .reference = reference,
       .environment = EnvironmentUse::never(),
-      .lights = LightUse::only({LightKind::Rect, LightKind::Polygon})};
+      .lights = LightUse::only({LightKind::Rect, LightKind::Polygon}),
+      .domain = domain};
 }
 
 }  // namespace shadelab::twin::polygon_light_exact

@@ -48,7 +48,8 @@ Technique row() {
       .tolerance = kAnalyticTolerance,
       .reference = reference,
       .environment = EnvironmentUse::never(),
-      .lights = LightUse::only({LightKind::Sphere})};
+      .lights = LightUse::only({LightKind::Sphere}),
+      .domain = centreDomain};
 }
 
 }  // namespace shadelab::twin::sphere_light_seed

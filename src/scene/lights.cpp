@@ -75,6 +75,24 @@ LightKind parseLightKind(const std::string& s) {
 
 bool lightHasNoSize(const Light& L) { return lightKindSpec(L.kind).intersect && !(L.radius > 0.0f); }
 
+LightPlace lightPlace(const Light& L, glm::vec3 p) {
+  switch (L.kind) {
+    case LightKind::Sphere: return insideCapsule(L.position - p, glm::vec3(0.0f), L.radius) ? LightPlace::Inside : LightPlace::Apart;
+    case LightKind::Tube:
+      return L.vertices.size() == 2 && insideCapsule(L.vertices[0] - p, L.vertices[1] - L.vertices[0], L.radius) ? LightPlace::Inside
+                                                                                                                 : LightPlace::Apart;
+    case LightKind::Rect:
+    case LightKind::Polygon:
+    case LightKind::Disc: return glm::dot(L.direction, p - L.position) == 0.0f ? LightPlace::InPlane : LightPlace::Apart;
+    case LightKind::Point: {
+      const glm::vec3 d = L.position - p;
+      return glm::dot(d, d) > 1e-20f ? LightPlace::Apart : LightPlace::AtPoint;  // pointCentreIrradiance's test
+    }
+    case LightKind::Directional: break;
+  }
+  return LightPlace::Apart;
+}
+
 Light exampleLight(LightKind k) {
   Light L = lightKindSpec(k).example;
   L.kind = k;

@@ -138,6 +138,18 @@ std::string lightKindNames();  // "point, directional, ..."
 // technique shades it (LightUse), and every kind's reference gives 0 for it at once.
 bool lightHasNoSize(const Light& L);
 
+// Whether the shading point (the origin here) lies strictly within radius of the segment L0 + t Ld,
+// t in [0, 1], L0 its start relative to the point: inside a tube light, or a sphere light where
+// Ld = 0. GLSL twin: glsl/scene/lights/tube.glsl (same name).
+bool insideCapsule(glm::vec3 L0, glm::vec3 Ld, float radius);
+
+// Where p stands towards L where a method may lose its meaning (the rows' domain, technique.h):
+// inside a sphere or tube light (it is on every side), in the plane of a rect, polygon or disc
+// light (seen edge-on: no solid angle), at a point light (1/d^2 unbounded), or apart from it.
+// The same float tests as the twins' branches, so that both name the same points.
+enum class LightPlace { Apart, Inside, InPlane, AtPoint };
+LightPlace lightPlace(const Light& L, glm::vec3 p);
+
 // A light made from its kind's example (the panel's "add").
 Light exampleLight(LightKind k);
 // Runs the kind's derive() (after a light's parameters are set or edited).

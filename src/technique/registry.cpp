@@ -184,6 +184,29 @@ constexpr Question kSplitSumQuestion{"split-sum", "glossy environment light: whe
 // precision), the representative point, the point light, on one display-error axis.
 constexpr Question kAreaSpecularQuestion{"area-specular", "specular from area lights: which approximation", "display_rmse"};
 
+const DomainCase kInsideSeenAtCentre{
+    "inside-light",
+    "the shading point is inside a sphere or tube light, which is then on every side (E = pi L over the hemisphere), "
+    "but the method sees it at its centre (pi L times the cosine towards the centre): the method's value, marked",
+    false};
+const DomainCase kAtPointLight{
+    "at-point-light", "a point light at the shading point: 1/d^2 is unbounded and it has no direction; the lab returns 0, marked",
+    false};
+const DomainCase kInLightPlane{
+    "in-light-plane",
+    "the shading point lies in the plane of a rect, polygon or disc light, which it sees edge-on (no solid angle): "
+    "the lab returns 0, the limit",
+    true};
+
+const DomainCase* centreDomain(const ParamValues&, const Light& L, const Surface& s) {
+  switch (lightPlace(L, s.position)) {
+    case LightPlace::Inside: return &kInsideSeenAtCentre;
+    case LightPlace::AtPoint: return &kAtPointLight;
+    case LightPlace::InPlane: return &kInLightPlane;
+    case LightPlace::Apart: break;
+  }
+  return nullptr;
+}
 
 }  // namespace twin
 

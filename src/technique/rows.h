@@ -36,4 +36,12 @@ std::vector<ParamSpec> glossyLobeParams();                           // both glo
 std::vector<ParamSpec> glossyChainParams(const char* sizeHelp);      // both glossy chains' levels
 std::vector<ParamSpec> concat(std::vector<std::vector<ParamSpec>> groups);
 
+// Domain cases (technique.h: DomainCase) the lit rows share.
+extern const DomainCase kInsideSeenAtCentre;  // inside a sphere or tube light seen at its centre: marked
+extern const DomainCase kAtPointLight;        // a point light at the shading point: 0, marked
+extern const DomainCase kInLightPlane;        // in a planar light's plane: 0, the limit
+// Every light seen at its centre (lightCentreIrradiance: lambert, phong, blinn-phong, ggx,
+// wrap-lighting, sphere-light-seed, light-vector): inside, at a point light, in a light's plane.
+const DomainCase* centreDomain(const ParamValues&, const Light& L, const Surface& s);
+
 }  // namespace shadelab::twin

@@ -46,6 +46,15 @@ const ParamSpec* Technique::param(const std::string& n) const {
   return nullptr;
 }
 
+std::vector<DomainHit> domainHits(const Technique& t, const ParamValues& values, std::span<const Light> lights, const Surface& s) {
+  std::vector<DomainHit> out;
+  if (!t.domain) return out;
+  for (size_t i = 0; i < lights.size(); ++i)
+    if (t.lights.shades(lights[i].kind) && !lightHasNoSize(lights[i]))
+      if (const DomainCase* c = t.domain(values, lights[i], s)) out.push_back({int(i), c});
+  return out;
+}
+
 bool EnvironmentUse::needed(const ParamValues& values) const {
   return kind == Kind::Always || kind == Kind::Shaded || (kind == Kind::WhenFlag && values.flag(flag));
 }

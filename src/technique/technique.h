@@ -116,6 +116,18 @@ struct LightUse {
   static LightUse only(std::vector<LightKind> k) { return {std::move(k)}; }
 };
 
+// A case where a method is used outside its domain (the shading point inside a light, a light in
+// its plane, ...) and what the lab returns there: the defined limit (the physical value), or the
+// method's own value, marked as outside. A row's domain() names its cases; `eval --json` and
+// `compare` report them (domainHits, render/job.h: domainCounts).
+struct DomainCase {
+  const char* id;      // stable: "inside-light", "in-light-plane", "at-point-light", "below-horizon"
+  const char* reason;  // what the method assumes that fails there, and what the lab returns
+  bool limit;          // true: the defined limit is returned; false: the method's own value
+};
+// The case of one light at one shading point, or null where the method is within its domain.
+using DomainFn = const DomainCase* (*)(const ParamValues&, const Light&, const Surface&);
+
 struct Technique {
   std::string name, family;
   Question question = {};  // the chart it is measured on (bench's report)
@@ -142,6 +154,8 @@ struct Technique {
   // The parameters precompute reads at these values, where a choice picks what it makes (glossy-
   // cube's chain); null: every parameter that is not shading-only (ParamSpec::shading()).
   std::function<std::vector<std::string>(const ParamValues&)> precomputeReads = nullptr;
+  // Where it is outside its domain (DomainCase); null: nowhere, under the lights it shades.
+  DomainFn domain = nullptr;
 
   const ParamSpec* param(const std::string& n) const;
   // The values precompute reads, as text: values with equal keys have equal precomputes.
@@ -151,5 +165,14 @@ struct Technique {
   // The tolerance of a render with these values: a matching branch's, else `tolerance`.
   const Tolerance& toleranceFor(const ParamValues& values) const;
 };
+
+// One light where technique t at these values is outside its domain at s: the light's index in
+// `lights` and its case.
+struct DomainHit {
+  int light;
+  const DomainCase* domainCase;
+};
+// Every such light of `lights` (the scene's, in config order) that t shades.
+std::vector<DomainHit> domainHits(const Technique& t, const ParamValues& values, std::span<const Light> lights, const Surface& s);
 
 }  // namespace shadelab

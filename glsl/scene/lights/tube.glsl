@@ -1,6 +1,14 @@
 // A tube light (a capsule). C++ twin: src/scene/lights/tube.cpp (same names). Its ends are
 // vertices 0 and 1; direction is the unit axis (derived).
 
+// Whether the origin lies strictly within radius of the segment L0 + t Ld, t in [0, 1]: inside a
+// tube light (Ld = 0: a sphere light).
+bool insideCapsule(vec3 L0, vec3 Ld, float radius) {
+  float dd = dot(Ld, Ld);
+  vec3 x = L0 + (dd > 0.0 ? clamp(-dot(L0, Ld) / dd, 0.0, 1.0) : 0.0) * Ld;
+  return dot(x, x) < radius * radius;
+}
+
 // RTR 4th ed. §10.1's E_L = L Omega, the capsule's projected area over d^2, at most pi.
 vec3 tubeCentreIrradiance(Light L, vec3 p, vec3 n, out vec3 l) {
   vec3 ba = lightVertex(L, 1) - lightVertex(L, 0);

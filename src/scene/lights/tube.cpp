@@ -10,6 +10,13 @@
 
 namespace shadelab {
 
+// The segment's point nearest the origin, t = -L0.Ld / |Ld|^2 clamped to [0, 1].
+bool insideCapsule(glm::vec3 L0, glm::vec3 Ld, float radius) {
+  const float dd = glm::dot(Ld, Ld);
+  const glm::vec3 x = L0 + (dd > 0.0f ? std::clamp(-glm::dot(L0, Ld) / dd, 0.0f, 1.0f) : 0.0f) * Ld;
+  return glm::dot(x, x) < radius * radius;
+}
+
 namespace {
 // The unit axis and length of the segment (any unit axis when the ends meet: a sphere).
 glm::vec3 tubeAxis(const Light& L, float& length) {
