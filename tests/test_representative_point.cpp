@@ -34,7 +34,7 @@ Light sphereLight(glm::vec3 c, float r, float radiance = 1.0f) {
 
 glm::vec3 shadeTwin(const std::vector<Light>& lights, const ParamValues& p, glm::vec3 pos, glm::vec3 n, glm::vec3 v) {
   const Environment env = makeEnvironment(Image(8, 4, glm::vec3(0.0f)), 0, 0, "black");
-  const Precomputed pre;
+  static const Precomputed pre = technique().prepare(env, p);  // reads no parameter (its precomputeReads)
   const ShadeInputs in{p, pre, env, lights};
   Surface s{};
   s.position = pos, s.normal = n, s.view = v;
@@ -217,11 +217,12 @@ TEST_CASE("pixel diff tolerance: representative-point's tube branch - GL against
       const RenderJob job = jobOn(k);
       const std::string object = objectKindName(k);
       CAPTURE(object);
-      const Image cpu = renderCpu(job, {});
+      const Precomputed pre = precomputeFor(job);
+      const Image cpu = renderCpu(job, pre);
       const PixelMask mask = surfaceMask(job);
       gl.loader().clearOverrides();
       gl.clearPrograms();
-      const DiffStats ok = diffImages(gl.render(job, {}), cpu, {.mask = &mask});
+      const DiffStats ok = diffImages(gl.render(job, pre), cpu, {.mask = &mask});
       MESSAGE(backend << " " << object << ": rel RMSE " << ok.relRmse << ", outliers " << ok.outlierFraction << ", p99 " << ok.p99Rel);
       CHECK(t.tolerance.accepts(ok).accepted());
       for (size_t i = 0; i < std::size(slips); ++i) {
@@ -231,7 +232,7 @@ TEST_CASE("pixel diff tolerance: representative-point's tube branch - GL against
         text.replace(at, std::string(slips[i].from).size(), slips[i].to);
         gl.loader().setOverride(t.glsl, text);
         gl.clearPrograms();
-        const DiffStats d = diffImages(gl.render(job, {}), cpu, {.mask = &mask});
+        const DiffStats d = diffImages(gl.render(job, pre), cpu, {.mask = &mask});
         MESSAGE("  " << std::string(slips[i].mistake) << ": rel RMSE " << d.relRmse << ", p99 " << d.p99Rel);
         if (!t.tolerance.accepts(d).accepted()) ++caught[i];
       }

@@ -1,13 +1,15 @@
 // Karis's representative point (Karis 2013, "Real Shading in Unreal Engine 4", "Sphere lights" and
 // "Tube lights"): GGX specular from sphere and tube lights at the light's point nearest the
 // reflected ray, widened and renormalised; diffuse from Snyder's exact irradiance (a tube: its caps
-// by Snyder, its body as a thin cylinder); or the point-light approximation. C++ twin:
-// src/lighting/representative_point.cpp.
+// by Snyder, its body as a thin cylinder); or the point-light approximation; inside the light,
+// the defined limit. C++ twin: src/lighting/representative_point.cpp.
 //   L_o = c_amb L_A + sum_k [rho/pi E_k + f_s(v, l_k) E_perp (n.l_k) (alpha/alpha')^2],
 //   E_perp = pi L min(R^2/d^2, 1), alpha' = min(alpha + c R/|p_k|, 1), c = 1/3 (UE4) or 1/2 (Bevy);
-//   a tube: the sphere about the segment's point nearest r, E_perp from its projected area, times alpha'/alpha'_line
+//   a tube: the sphere about the segment's point nearest r, E_perp from its projected area, times alpha'/alpha'_line;
+//   inside the light: L (rho + F0 A + B), (A, B) the split sum's DFG
 #include "scene/lights.glsl"
 #include "brdf/ggx.glsl"
+#include "brdf/dfg.glsl"
 
 uniform vec3 u_albedo;
 uniform vec3 u_f0;
@@ -15,8 +17,10 @@ uniform float u_roughness;
 uniform int u_method;      // METHOD_KARIS or METHOD_POINT (technique/choices.glsl)
 uniform int u_widening;    // WIDENING_1_3 or WIDENING_1_2: c = 1/3 or 1/2
 uniform bool u_renormalise;
+uniform int u_domain;      // DOMAIN_LIMIT (the defined limits outside the method's domain) or DOMAIN_METHOD
 uniform vec3 u_ambient_reflectance;
 uniform vec3 u_ambient_radiance;
+uniform sampler2D u_dfgTable;  // precomputed (A, B) over (n.v, roughness)
 
 // Karis 2013 eq. 11: the centre moved towards the reflected ray by at most the radius.
 vec3 representativePoint(vec3 toCentre, vec3 r, float radius) {
@@ -58,6 +62,13 @@ float tubeBodyIrradiance(vec3 L0, vec3 Ld, vec3 n, float radius) {
   return 2.0 * radius / h2 * (a * (0.5 * dPhi + 0.25 * dSin2) + 0.5 * b * h * dSinSq);
 }
 
+// Inside the light: E = pi L and the specular L (F0 A + B), the DFG at (n.v, sqrt(alpha)) (the twin
+// says why).
+vec3 representativePointInside(Light L, Surface s, float alpha) {
+  vec2 ab = textureLod(u_dfgTable, dfgTableUv(dot(s.normal, s.view), sqrt(alpha), vec2(textureSize(u_dfgTable, 0))), 0.0).rg;
+  return L.emission * (u_albedo + u_f0 * ab.x + ab.y);
+}
+
 // Snyder's irradiance / L from a sphere of the given radius at toEnd from p.
 float snyderTowards(vec3 toEnd, vec3 n, float radius) {
   float e2 = dot(toEnd, toEnd);
@@ -70,6 +81,7 @@ vec3 representativePointLight(Light L, Surface s, float alpha) {
   bool tube = L.kind == LIGHT_TUBE && L.vertexCount == 2;
   vec3 L0 = tube ? lightVertex(L, 0) - s.position : L.position - s.position;
   vec3 Ld = tube ? lightVertex(L, 1) - lightVertex(L, 0) : vec3(0.0);
+  if (u_domain == DOMAIN_LIMIT && insideCapsule(L0, Ld, L.radius)) return representativePointInside(L, s, alpha);
   vec3 L1 = L0 + Ld;
   vec3 toCentre = L0 + 0.5 * Ld;
   float d2 = dot(toCentre, toCentre);
@@ -82,7 +94,8 @@ vec3 representativePointLight(Light L, Surface s, float alpha) {
     return (u_albedo / PI + ggxSpecular(n, v, lc, u_f0, alpha)) * ePerp * nl;
   }
   float e = dot(Ld, Ld) > 0.0
-                ? 0.5 * snyderTowards(L0, n, L.radius) + 0.5 * snyderTowards(L1, n, L.radius) + tubeBodyIrradiance(L0, Ld, n, L.radius)
+                ? min(0.5 * snyderTowards(L0, n, L.radius) + 0.5 * snyderTowards(L1, n, L.radius) + tubeBodyIrradiance(L0, Ld, n, L.radius),
+                      u_domain == DOMAIN_LIMIT ? PI : 3.0e38)
                 : snyderTowards(L0, n, L.radius);
   vec3 diffuse = u_albedo / PI * L.emission * e;
   vec3 r = 2.0 * dot(n, v) * n - v;

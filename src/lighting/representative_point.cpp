@@ -2,11 +2,14 @@
 // "Sphere lights" and "Tube lights"): GGX specular from a sphere or tube light evaluated as a point
 // light at the light's point nearest the reflected ray, its lobe widened and the energy
 // renormalised; diffuse from Snyder's exact sphere irradiance (a tube: its caps by Snyder, its body
-// as a thin cylinder). Or the point-light approximation: both at the centre. GLSL twin:
+// as a thin cylinder). Or the point-light approximation: both at the centre. Inside the light,
+// where neither has a meaning, the defined limit (representativePointInside). GLSL twin:
 // glsl/lighting/representative_point.glsl (same names).
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
+#include "brdf/dfg.h"
 #include "brdf/ggx.h"
 #include "brdf/ltc.h"
 #include "core/conventions.h"
@@ -20,12 +23,17 @@ namespace shadelab::twin::representative_point {
 extern const char* const kFormula =
     "L_o = c_amb L_A + sum_k [rho/pi E_k + f_s(v, l_k) E_perp (n.l_k) (alpha/alpha')^2], l_k towards the sphere's point nearest "
     "r = 2 (n.v) n - v, E_perp = pi L min(R^2/d^2, 1), alpha' = min(alpha + c R/|p_k|, 1), c = 1/3 (UE4) or 1/2 (Bevy); "
-    "a tube: the sphere about the segment's point nearest r, E_perp from its projected area, times alpha'/alpha'_line";
+    "a tube: the sphere about the segment's point nearest r, E_perp from its projected area, times alpha'/alpha'_line; "
+    "inside the light: L (rho + F0 A + B), (A, B) the split sum's DFG";
 
 namespace {
 
 // The least alpha, the LTC fit's (a finite lobe at roughness 0).
 constexpr float kMinAlpha = float(ltc::kMinAlpha);
+// The DFG table for the limit inside a light: three.js's side, 32 (float, bilinear), by 24 nodes a
+// dimension: within 2.6e-4 of 96 nodes (at grazing, n.v = 0.03), in a quarter of the time of
+// ggx::splitSumDfg's default 48 (eval waits for it).
+constexpr int kDfgSize = 32, kDfgNodes = 24;
 
 struct Material {
   glm::vec3 albedo, f0, ambient;
@@ -33,12 +41,13 @@ struct Material {
   bool point;  // method = "point": the light at its centre
   float widening;
   bool renormalise;
+  bool limits;  // domain = "limit": the defined limits outside the method's domain (else its own values there)
 };
 
 Material materialOf(const ParamValues& p) {
   return {p.vec("albedo"), p.vec("f0"), p.vec("ambient_reflectance") * p.vec("ambient_radiance"),
           std::max(p.real("roughness") * p.real("roughness"), kMinAlpha), p.choice("method") == "point",
-          p.choice("widening") == "1/2" ? 0.5f : 1.0f / 3.0f, p.flag("renormalise")};
+          p.choice("widening") == "1/2" ? 0.5f : 1.0f / 3.0f, p.flag("renormalise"), p.choice("domain") == "limit"};
 }
 
 // The direction towards the sphere's point nearest the reflected ray r (unnormalised: its length is
@@ -85,6 +94,16 @@ float tubeBodyIrradiance(glm::vec3 L0, glm::vec3 Ld, glm::vec3 n, float radius) 
   return 2.0f * radius / h2 * (a * (0.5f * dPhi + 0.25f * dSin2) + 0.5f * b * h * dSinSq);
 }
 
+// Inside a sphere or tube light the light is on every side: the radiance of the whole hemisphere
+// is L, so E = pi L and the specular is L times GGX's directional albedo, F0 A + B (Karis 2013,
+// eq. 8: the split sum's DFG, from the lab's table at (n.v, sqrt(alpha))). Karis's point (the
+// light's point nearest the ray: behind p or in front of it, as the centre falls) and his
+// widening by R/d (unbounded as the radius grows) have no meaning there: this is their limit.
+glm::vec3 representativePointInside(const Light& L, const Surface& s, const Material& m, const Texture2D& dfgTable) {
+  const glm::vec2 ab(dfgTable.bilinear(0, dfg::tableUv(glm::dot(s.normal, s.view), std::sqrt(m.alpha), dfgTable.levels[0].width)));
+  return L.emission * (m.albedo + m.f0 * ab.x + ab.y);
+}
+
 // Snyder's irradiance / L from a sphere of the given radius at toEnd from p.
 float snyderTowards(glm::vec3 toEnd, glm::vec3 n, float radius) {
   const float e2 = glm::dot(toEnd, toEnd);
@@ -101,11 +120,12 @@ float snyderTowards(glm::vec3 toEnd, glm::vec3 n, float radius) {
 // the sphere's alpha in the same order). Widened from alpha instead, alpha/alpha'_line would go to 0
 // with alpha where the mirror image of the tube is still its radiance (on bench area-lights' tube
 // that order is nearer in relative error and neither is in display error).
-glm::vec3 representativePointLight(const Light& L, const Surface& s, const Material& m) {
+glm::vec3 representativePointLight(const Light& L, const Surface& s, const Material& m, const Texture2D& dfgTable) {
   const glm::vec3 n = s.normal, v = s.view;
   const bool tube = L.kind == LightKind::Tube && L.vertices.size() == 2;
   const glm::vec3 L0 = tube ? L.vertices[0] - s.position : L.position - s.position;
   const glm::vec3 Ld = tube ? L.vertices[1] - L.vertices[0] : glm::vec3(0.0f);
+  if (m.limits && insideCapsule(L0, Ld, L.radius)) return representativePointInside(L, s, m, dfgTable);
   const glm::vec3 L1 = L0 + Ld;
   const glm::vec3 toCentre = L0 + 0.5f * Ld;
   const float d2 = glm::dot(toCentre, toCentre);
@@ -119,9 +139,12 @@ glm::vec3 representativePointLight(const Light& L, const Surface& s, const Mater
     const float nl = std::max(glm::dot(n, lc), 0.0f);
     return (m.albedo / conv::kPi + ggx::ggxSpecular(n, v, lc, m.f0, m.alpha)) * ePerp * nl;
   }
-  // Diffuse: the caps (a sphere: half at each end) by Snyder, the body as a thin cylinder.
-  const float e = glm::dot(Ld, Ld) > 0.0f ? 0.5f * snyderTowards(L0, n, L.radius) + 0.5f * snyderTowards(L1, n, L.radius) +
-                                                tubeBodyIrradiance(L0, Ld, n, L.radius)
+  // Diffuse: the caps (a sphere: half at each end) by Snyder, the body as a thin cylinder; with the
+  // limits, at most pi (a light filling the hemisphere), which the thin cylinder passes beside a
+  // thick tube.
+  const float e = glm::dot(Ld, Ld) > 0.0f ? std::min(0.5f * snyderTowards(L0, n, L.radius) + 0.5f * snyderTowards(L1, n, L.radius) +
+                                                         tubeBodyIrradiance(L0, Ld, n, L.radius),
+                                                     m.limits ? conv::kPi : std::numeric_limits<float>::infinity())
                                           : snyderTowards(L0, n, L.radius);
   const glm::vec3 diffuse = m.albedo / conv::kPi * L.emission * e;
   const glm::vec3 r = 2.0f * glm::dot(n, v) * n - v;
@@ -140,14 +163,41 @@ glm::vec3 representativePointLight(const Light& L, const Surface& s, const Mater
   return diffuse + ggx::ggxSpecular(n, v, l, m.f0, m.alpha) * ePerp * std::max(glm::dot(n, l), 0.0f) * norm;
 }
 
+const DomainCase kInsideLight{
+    "inside-light",
+    "the shading point is inside a sphere or tube light: Karis's representative point (in front of p or behind it, as the "
+    "centre falls) and his widening by R/d (unbounded with the radius) have no meaning there; the lab returns the limit, "
+    "the light on every side: L (rho + F0 A + B)",
+    true};
+
+const DomainCase kInsideMethod{
+    "inside-light",
+    "the shading point is inside a sphere or tube light, where Karis's representative point and his widening by R/d "
+    "(or the light at its centre) have no meaning; domain = method: the method's value, marked (the limit is "
+    "L (rho + F0 A + B))",
+    false};
+
+const DomainCase* domain(const ParamValues& p, const Light& L, const Surface& s) {
+  if (lightPlace(L, s.position) != LightPlace::Inside) return nullptr;
+  return p.choice("domain") == "limit" ? &kInsideLight : &kInsideMethod;
+}
+
 }  // namespace
+
+Precomputed precompute(const Environment&, const ParamValues&) {
+  Precomputed pre;
+  pre.textures["u_dfgTable"] = dfg::table(kDfgSize, dfg::Depth::Float, kDfgNodes);
+  pre.derived.insert("u_dfgTable");  // the limit's table, not Karis's representation (bytes())
+  return pre;
+}
 
 CpuShader cpuTwin(const ShadeInputs& in) {
   const Material m = materialOf(in.params);
+  const Texture2D* dfgTable = &in.pre.texture("u_dfgTable");
   const std::vector<Light> lights(in.lights.begin(), in.lights.end());
   return [=](const Surface& s) {
     glm::vec3 sum = m.ambient;
-    for (const Light& L : lights) sum += representativePointLight(L, s, m);
+    for (const Light& L : lights) sum += representativePointLight(L, s, m, *dfgTable);
     return sum;
   };
 }
@@ -169,14 +219,20 @@ Technique row() {
       .params = concat({ggxAreaMaterialParams(),
                         {P::choice("method", {"karis", "point"}, 0, "the light's point nearest the reflected ray (Karis 2013), or its centre as a point light"),
                          P::choice("widening", {"1/3", "1/2"}, 0, "c in alpha' = alpha + c R/d: 1/3 in Unreal's notes, 1/2 in Bevy"),
-                         P::flag("renormalise", true, "scale the specular by (alpha/alpha')^2, a tube's also by alpha'/alpha'_line (Karis's energy normalisation)")},
+                         P::flag("renormalise", true, "scale the specular by (alpha/alpha')^2, a tube's also by alpha'/alpha'_line (Karis's energy normalisation)"),
+                         P::choice("domain", {"limit", "method"}, 0,
+                                   "outside the method's domain, the defined limits (inside a light: L (rho + F0 A + B); a thick "
+                                   "tube's diffuse at most pi L), or the method's own values there")},
                         ambientParams()}),
+      .precompute = precompute,
       .glsl = "lighting/representative_point.glsl",
       .cpu = cpuTwin,
       .tolerance = kTerminatorTolerance,
       .reference = reference,
       .environment = EnvironmentUse::never(),
-      .lights = LightUse::only({LightKind::Sphere, LightKind::Tube})};
+      .lights = LightUse::only({LightKind::Sphere, LightKind::Tube}),
+      .precomputeReads = [](const ParamValues&) { return std::vector<std::string>{}; },  // the DFG table: no parameter
+      .domain = domain};
 }
 
 }  // namespace shadelab::twin::representative_point
