@@ -89,8 +89,9 @@ float ltcFormFactor(Light L, int count, bool reversed, vec3 p, mat3 toLocal, int
 }
 
 vec3 ltcShadeLight(Light L, Surface s) {
-  bool front = dot(L.direction, s.position - L.position) > 0.0;
-  if (!front && !L.twoSided) return vec3(0.0);
+  float side = dot(L.direction, s.position - L.position);
+  bool front = side > 0.0;
+  if (!front && !(L.twoSided && side < 0.0)) return vec3(0.0);  // its back, or edge-on in its plane: 0 (the twin says why)
   int count = L.kind == LIGHT_DISC ? u_disc_sides : L.vertexCount;
   if (count < 3) return vec3(0.0);
   vec3 n = s.normal;

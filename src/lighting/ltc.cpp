@@ -115,10 +115,13 @@ float ltcFormFactor(const Light& L, int count, bool reversed, glm::vec3 p, const
   return len * sphere.bilinear(0, uv * ((n - 1.0f) / n) + 0.5f / n).x;
 }
 
-// One light's diffuse (rho/pi) and specular (GGX) radiance per unit emission.
+// One light's diffuse (rho/pi) and specular (GGX) radiance per unit emission. In the light's plane
+// it is seen edge-on (no solid angle): 0, the limit, as polygon-light-exact's (its polygon there
+// would be taken as lying on the horizon, and M^-1 lifts it off it).
 glm::vec3 ltcShadeLight(const Light& L, const Surface& s, const Material& mt, const Tables& tb) {
-  const bool front = glm::dot(L.direction, s.position - L.position) > 0.0f;
-  if (!front && !L.twoSided) return glm::vec3(0.0f);
+  const float side = glm::dot(L.direction, s.position - L.position);
+  const bool front = side > 0.0f;
+  if (!front && !(L.twoSided && side < 0.0f)) return glm::vec3(0.0f);
   const int count = L.kind == LightKind::Disc ? mt.sides : int(L.vertices.size());
   if (count < 3) return glm::vec3(0.0f);
   const glm::vec3 n = s.normal;
@@ -153,6 +156,10 @@ Image sphereTable(int n) {
       t.at(i, j) = glm::vec3(float(sphereIrradianceExact(len, z) / (conv::kPiD * len)));
     }
   return t;
+}
+
+const DomainCase* domain(const ParamValues&, const Light& L, const Surface& s) {
+  return lightPlace(L, s.position) == LightPlace::InPlane ? &kInLightPlane : nullptr;
 }
 
 }  // namespace
@@ -211,7 +218,8 @@ Technique row() {
       .tolerance = kTexturedTolerance,
       .reference = reference,
       .environment = EnvironmentUse::never(),
-      .lights = LightUse::only({LightKind::Rect, LightKind::Polygon, LightKind::Disc})};
+      .lights = LightUse::only({LightKind::Rect, LightKind::Polygon, LightKind::Disc}),
+      .domain = domain};
 }
 
 }  // namespace shadelab::twin::ltc
