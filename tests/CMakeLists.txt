@@ -62,6 +62,9 @@ foreach(h config dirs results image cache)
   target_link_libraries(fuzz-replay-${h} PRIVATE shadelab_lab)
   add_test(NAME fuzz-replay-${h} COMMAND fuzz-replay-${h} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${h})
 endforeach()
+# Methods outside their domain: eval --json and compare name each case, and return the limits.
+add_test(NAME domain-eval COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/domain_test.sh $<TARGET_FILE:shadelab>
+         ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/domain)
 # Every lesson offscreen and in the app (Xvfb), the lesson keys, A|B and the light keys.
 add_test(NAME lessons COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lessons_test.sh $<TARGET_FILE:shadelab>
          ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/lessons)

@@ -118,6 +118,13 @@ struct Renderer {
 
 json vec3Json(glm::vec3 v) { return json::array({v.x, v.y, v.z}); }
 
+// A technique outside its domain (technique.h: DomainCase) at light `light` of the scene's, as
+// eval and compare report it: "returns" is "limit" (the defined limit) or "method" (its own value).
+json domainJson(const DomainCase& c, int light, const std::vector<Light>& lights) {
+  return {{"case", c.id}, {"light", light}, {"kind", lightKindName(lights[size_t(light)].kind)},
+          {"returns", c.limit ? "limit" : "method"}, {"reason", c.reason}};
+}
+
 glm::vec3 parseVec3(const std::string& s, const std::string& flag) {
   return limits::direction(flag + " " + limits::echo(s), limits::parseVec3(s, flag));
 }
@@ -230,6 +237,7 @@ int cmdCompare(const SceneFlags& f, const CompareFlags& cf) {
     const PixelMask* m = cf.wholeFrame ? nullptr : &mask;
     const DiffStats d = diffImages(ia, ib, DiffOptions{m, displayOf(c)});
     const Verdict v = lv.judge(d);
+    const std::vector<DomainCount> outside = domainCounts(job, mask);
     worst = std::max(worst, int(v.code));
     const char* verdictName = v.name();
     std::string heatmap;
@@ -247,6 +255,12 @@ int cmdCompare(const SceneFlags& f, const CompareFlags& cf) {
               {"fail_rel_rmse", lv.relRmse}, {"warn_rel_rmse", lv.warnRelRmse}, {"fail_outlier_fraction", lv.outlierFraction},
               {"fail_p99_rel", lv.p99Rel}, {"tolerance_reason", tol.reason}, {"verdict", verdictName},
               {"verdict_reasons", v.reasons}};
+    r["outside_domain"] = json::array();
+    for (const DomainCount& o : outside) {
+      json x = domainJson(*o.domainCase, o.light, job.lights);
+      x["pixels"] = o.pixels;
+      r["outside_domain"].push_back(x);
+    }
     if (cf.b == "reference" || cf.a == "reference") r["reference_quality"] = cf.referenceQuality;
     if (!heatmap.empty()) r["heatmap"] = heatmap, r["heatmap_scale"] = "log10 relative error, -5 (left) .. 0 (right), Turbo";
     results.push_back(r);
@@ -257,6 +271,9 @@ int cmdCompare(const SceneFlags& f, const CompareFlags& cf) {
                   d.relRmse, lv.relRmse, d.p99Rel, lv.p99Rel, d.maxRel, d.maxAbs, d.maxX, d.maxY, d.maxAbsOverPeak,
                   d.displayRmse, d.displayMax, 100 * d.outlierFraction, 100 * lv.outlierFraction);
       if (v.code != Verdict::Pass) std::printf("  %s: %s\n", verdictName, v.why().c_str());
+      for (const DomainCount& o : outside)
+        std::printf("  outside its domain at %zu of %zu surface pixels (light %d, %s): %s: %s\n", o.pixels, mask.count(), o.light,
+                    lightKindName(job.lights[size_t(o.light)].kind), o.domainCase->id, o.domainCase->reason);
       if (!heatmap.empty()) std::printf("  heatmap %s (log10 relative error -5 .. 0, scale bar at the bottom)\n", heatmap.c_str());
     }
   }
@@ -294,17 +311,23 @@ int cmdEval(const SceneFlags& f, const std::string& normal, const std::string& v
     s.view = v.value_or(n);  // default: seen head-on
     const glm::vec3 value = shade(s);
     limits::checkFinite(std::vector<glm::dvec3>{glm::dvec3(value)}, t.name + " at n = " + vec3Json(n).dump());
+    json outside = json::array();
+    for (const DomainHit& h : domainHits(t, job.params, job.lights, s)) outside.push_back(domainJson(*h.domainCase, h.light, job.lights));
     results.push_back({{"technique", t.name}, {"quantity", t.value ? "value" : quantityName(t.quantity)}, {"normal", vec3Json(n)},
-                       {"view", vec3Json(s.view)}, {"value", vec3Json(value)}});
+                       {"view", vec3Json(s.view)}, {"value", vec3Json(value)}, {"outside_domain", outside}});
   }
   if (asJson) {
     std::cout << (dirsFile.empty() && results.size() == 1 ? results[0] : results).dump(2) << "\n";
   } else {
-    for (const json& r : results)
+    for (const json& r : results) {
       std::printf("%s %s n=(%g, %g, %g) v=(%g, %g, %g): %g %g %g\n", t.name.c_str(), r["quantity"].get<std::string>().c_str(),
                   double(r["normal"][0]), double(r["normal"][1]), double(r["normal"][2]), double(r["view"][0]),
                   double(r["view"][1]), double(r["view"][2]), double(r["value"][0]), double(r["value"][1]),
                   double(r["value"][2]));
+      for (const json& o : r["outside_domain"])
+        std::printf("  outside its domain (light %d, %s): %s: %s\n", o["light"].get<int>(), o["kind"].get<std::string>().c_str(),
+                    o["case"].get<std::string>().c_str(), o["reason"].get<std::string>().c_str());
+    }
   }
   return 0;
 }

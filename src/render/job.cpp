@@ -1,5 +1,7 @@
 #include "render/job.h"
 
+#include <algorithm>
+
 namespace shadelab {
 
 RenderJob jobFromConfig(const LabConfig& c, const Technique& t, const Environment& env) {
@@ -26,6 +28,27 @@ PixelMask surfaceMask(const RenderJob& job) {
       m.on[size_t(y) * job.width + x] = intersectObject(job.object, f.origin, cameraRay(f, glm::vec2(x + 0.5f, y + 0.5f)), t);
     }
   return m;
+}
+
+std::vector<DomainCount> domainCounts(const RenderJob& job, const PixelMask& m) {
+  std::vector<DomainCount> out;
+  const Technique& t = *job.technique;
+  if (!t.domain) return out;
+  const CameraFrame f = cameraFrame(job.camera, job.width, job.height);
+  for (int y = 0; y < job.height; ++y)
+    for (int x = 0; x < job.width; ++x) {
+      if (!m.on[size_t(y) * job.width + x]) continue;
+      const glm::vec2 pixel(x + 0.5f, y + 0.5f);
+      const glm::vec3 rd = cameraRay(f, pixel);
+      float hit;
+      if (!intersectObject(job.object, f.origin, rd, hit)) continue;
+      for (const DomainHit& h : domainHits(t, job.params, job.lights, surfaceAt(job.object, f, pixel, rd, hit))) {
+        auto it = std::find_if(out.begin(), out.end(), [&](const DomainCount& c) { return c.light == h.light && c.domainCase == h.domainCase; });
+        if (it == out.end()) out.push_back({h.light, h.domainCase, 1});
+        else ++it->pixels;
+      }
+    }
+  return out;
 }
 
 PixelMask onLattice(const PixelMask& m, int stride) {

@@ -28,6 +28,15 @@ RenderJob jobFromConfig(const LabConfig& c, const Technique& t, const Environmen
 // (renderPixel() in cpu_renderer.cpp and glsl/common/frame_fs.glsl).
 PixelMask surfaceMask(const RenderJob& job);
 
+// Where the technique is outside its domain over the pixels of m (technique.h: DomainCase): per
+// light and case, how many pixels, in the order first met.
+struct DomainCount {
+  int light;
+  const DomainCase* domainCase;
+  size_t pixels;
+};
+std::vector<DomainCount> domainCounts(const RenderJob& job, const PixelMask& m);
+
 // The display a config's PNGs are seen through.
 inline DisplaySpec displayOf(const LabConfig& c) { return {c.output.exposure, c.output.tonemap}; }
 
