@@ -269,6 +269,8 @@ void ViewApp::panelFigures() {
       ImGui::Text("  max %.3g at (%d, %d) = %.3g of the peak", d.maxAbs, d.maxX, d.maxY, d.maxAbsOverPeak);
       ImGui::Text("  display RMSE %.3g, max %.3g (8-bit codes)", d.displayRmse, d.displayMax);
       ImGui::Text("  outliers (>2%%) %.3g%%", 100 * d.outlierFraction);
+      // Where the method has no meaning (technique.h: DomainCase), as compare prints it.
+      for (const auto& [line, limit] : status_.outside) ImGui::TextColored(limit ? kDim : kRed, "%s", line.c_str());
       if (!status_.referenceExact && !state_.abMode) {
         // The one rule (core/diff.h), with the tolerance of the branch being shown.
         const Tolerance& tol = t.toleranceFor(state_.params.at(t.name));

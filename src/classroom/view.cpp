@@ -320,6 +320,14 @@ void ViewApp::updateDiff() {
   // Over the object's pixels, with the display figures of what the view shows (core/diff.h).
   const PixelMask mask = surfaceMask(state_.job());
   status_.diff = diffImages(shown_.image, reference_.image, DiffOptions{&mask, DisplaySpec{state_.exposure, state_.tonemap}});
+  const RenderJob job = state_.job();
+  status_.outside.clear();
+  for (const DomainCount& o : domainCounts(job, mask)) {
+    char line[160];
+    std::snprintf(line, sizeof line, "  outside its domain: %s (%s), %zu px, light %d (%s)", o.domainCase->id,
+                  o.domainCase->limit ? "limit" : "method", o.pixels, o.light, lightKindName(job.lights[size_t(o.light)].kind));
+    status_.outside.emplace_back(line, o.domainCase->limit);
+  }
   status_.diffVersion = reference_.version;
   gl_.errorTexture = std::make_unique<gl::ImageTexture>(errorHeatmap(shown_.image, reference_.image, -5.0f, 0.0f, &mask));
 }

@@ -31,6 +31,9 @@ struct Layout {
 struct Status {
   std::string configError, shaderError, envError, referenceError;
   std::optional<DiffStats> diff;     // technique vs reference, for `diffVersion`
+  // Where the technique is outside its domain over the same pixels (technique.h: DomainCase): a
+  // line each, and whether the lab returns the limit there.
+  std::vector<std::pair<std::string, bool>> outside;
   uint64_t diffVersion = 0;
   bool referenceExact = false;       // the technique's exact reference, else its CPU twin
   double referenceMs = 0;
