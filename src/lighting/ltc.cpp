@@ -116,8 +116,9 @@ float ltcFormFactor(const Light& L, int count, bool reversed, glm::vec3 p, const
 }
 
 // One light's diffuse (rho/pi) and specular (GGX) radiance per unit emission. In the light's plane
-// it is seen edge-on (no solid angle): 0, the limit, as polygon-light-exact's (its polygon there
-// would be taken as lying on the horizon, and M^-1 lifts it off it).
+// it is seen edge-on (no solid angle): 0, the limit, as polygon-light-exact's. Taken as its back
+// there, a two-sided light in the shading plane would keep every edge (all on the horizon, z = 0)
+// and, about a point on it, sum to a whole form factor of 1.
 glm::vec3 ltcShadeLight(const Light& L, const Surface& s, const Material& mt, const Tables& tb) {
   const float side = glm::dot(L.direction, s.position - L.position);
   const bool front = side > 0.0f;
