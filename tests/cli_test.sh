@@ -172,6 +172,20 @@ expect_fail "unknown technique" 1 "unknown technique|technique.name = 'nope' is 
 expect_fail "unknown backend" 1 "render.backend = 'vulkan' is unknown" "$bin" render -b vulkan -o bad/out
 expect_fail "bad --size" 1 'expected WxH' "$bin" render --size 12by4 -o bad/out
 expect_fail "compare error exits 3" 3 'nowhere.exr: no such file' "$bin" compare --env nowhere.exr
+# The command line's own errors exit as every other error (core/exit_codes.h), not with CLI11's
+# codes (104 for a bad number, 105 for one out of range, 109 for an unknown flag, 114 for a missing value).
+expect_fail "an unknown flag exits 1" 1 'not expected: --nope' "$bin" render --nope
+expect_fail "a flag without its value exits 1" 1 '\-\-size' "$bin" render --size
+expect_fail "a value that is not a number exits 1" 1 '\-\-order' "$bin" sh --env "$src/media/world/city.exr" --order many
+expect_fail "a value out of a flag's range exits 1" 1 '\-\-levels' "$bin" bench glossy --levels 0
+expect_fail "an unknown subcommand exits 1" 1 "unknown subcommand 'rendr'" "$bin" rendr
+expect_fail "compare's command-line errors exit 3" 3 'not expected: --nope' "$bin" compare --nope
+out=$("$bin" list --exit-codes --json)
+/usr/bin/python3 -c '
+import json,sys
+codes=[r["code"] for r in json.loads(sys.argv[1])]
+assert codes[:2]==["0","1"] and "70" in codes and "128 + N" in codes and all(not (c.isdigit() and 100<=int(c)<=127) for c in codes), codes' "$out" \
+  && ok "list --exit-codes: 0, 1, 70, 128 + N, none of CLI11's 100-127" || bad "list --exit-codes" "$out"
 mkdir -p bad/glsl && cp -r "$src/glsl/." bad/glsl/
 sed -i 's/^vec3 shade(Surface s)/vec3 broken() { return nothing_here; }\nvec3 shade(Surface s)/' bad/glsl/reflection/equirect_mirror.glsl
 SHADELAB_GLSL_DIR=$PWD/bad/glsl expect_fail "broken shader: file:line, exit != 0" 1 'equirect_mirror.glsl:[0-9]+:[0-9]+: error' "$bin" render -o bad/out

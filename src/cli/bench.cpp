@@ -28,6 +28,7 @@
 #include "core/backends.h"
 #include "core/diff.h"
 #include "core/error.h"
+#include "core/exit_codes.h"
 #include "technique/registry.h"
 #include "core/limits.h"
 #include "core/output_set.h"
@@ -488,7 +489,7 @@ int runAdviseMinimise(const AdviseFlags& f) {
   if (envs.size() > 1)
     all = minimiseOne("all " + std::to_string(envs.size()) + " environments (worst of each)", picksOf(perEnv, f.metric), f, bytes, doc) && all;
   if (f.json) std::cout << doc.dump(2) << "\n";
-  return all ? 0 : 1;
+  return all ? exitcode::kOk.code : exitcode::kAdviseNone.code;
 }
 
 // "The cheapest area-light shading within N codes": per light kind, the approximations of `bench
@@ -573,7 +574,7 @@ int runAdviseAreaLights(const AdviseFlags& f) {
     for (const auto& [light, within] : doc["lights"].items()) all = all && !within.empty();
     std::cout << doc.dump(2) << "\n";
   }
-  return all ? 0 : 1;
+  return all ? exitcode::kOk.code : exitcode::kAdviseNone.code;
 }
 
 int runAdvise(const AdviseFlags& f) {
@@ -644,7 +645,7 @@ int runAdvise(const AdviseFlags& f) {
       }
     }
   }
-  return ok.empty() ? 1 : 0;
+  return ok.empty() ? exitcode::kAdviseNone.code : exitcode::kOk.code;
 }
 
 

@@ -27,6 +27,7 @@
 #include "cli/sh.h"
 #include "cli/view.h"
 #include "core/error.h"
+#include "core/exit_codes.h"
 #include "core/limits.h"
 #include "core/fatal_signals.h"
 #include "core/output_set.h"
@@ -279,6 +280,8 @@ int cmdCompare(const SceneFlags& f, const CompareFlags& cf) {
   }
   if (heatmaps) heatmaps->commit();
   if (cf.json) std::cout << (results.size() == 1 ? results[0] : results).dump(2) << "\n";
+  static_assert(Verdict::Pass == exitcode::kOk.code && Verdict::Warn == exitcode::kCompareWarn.code &&
+                Verdict::Fail == exitcode::kCompareFail.code, "compare's verdicts are its exit codes");
   return worst;
 }
 
@@ -466,6 +469,24 @@ int cmdListLimits(bool asJson, bool markdown) {
   return 0;
 }
 
+// The exit codes (core/exit_codes.h); --markdown: the table of docs/usage.md's "Errors and exit codes".
+int cmdListExitCodes(bool asJson, bool markdown) {
+  const auto codeText = [](const exitcode::ExitCode& c) {
+    return c.code == exitcode::kSignal.code ? std::string("128 + N") : std::to_string(c.code);
+  };
+  if (asJson) {
+    json all = json::array();
+    for (const exitcode::ExitCode& c : exitcode::kAll)
+      all.push_back({{"code", codeText(c)}, {"commands", c.commands}, {"meaning", c.meaning}});
+    std::cout << all.dump(2) << "\n";
+    return exitcode::kOk.code;
+  }
+  if (markdown) std::printf("| exit code | commands | meaning |\n| --- | --- | --- |\n");
+  for (const exitcode::ExitCode& c : exitcode::kAll)
+    std::printf(markdown ? "| %s | %s | %s |\n" : "%-8s %-26s %s\n", codeText(c).c_str(), c.commands, c.meaning);
+  return exitcode::kOk.code;
+}
+
 int cmdList(bool asJson) {
   if (asJson) {
     json all = json::array();
@@ -541,9 +562,9 @@ int finishOutput(int rc, bool compare, bool errorPrinted = false) {
   const bool failed = std::fflush(stdout) != 0 || std::ferror(stdout) || !std::cout;
   if (!failed || errorPrinted) return rc;
   const int e = errno;
-  if (e == EPIPE) return rc ? rc : 1;
+  if (e == EPIPE) return rc ? rc : (compare ? exitcode::kCompareError.code : exitcode::kError.code);
   std::fprintf(stderr, "error: stdout: cannot write what was printed (%s)\n", e ? std::strerror(e) : "a write failed");
-  return rc ? rc : (compare ? 3 : 1);
+  return rc ? rc : (compare ? exitcode::kCompareError.code : exitcode::kError.code);
 }
 
 int run(int argc, char** argv) {
@@ -590,17 +611,20 @@ int run(int argc, char** argv) {
   eval->add_flag("--json", evalJson, "print JSON");
   subs.push_back({eval, [&] { return cmdEval(ef, normal, view, dirs, evalJson); }});
 
-  bool listJson = false, listLights = false, listGlsl = false, listMarkdown = false, listLimits = false;
+  bool listJson = false, listLights = false, listGlsl = false, listMarkdown = false, listLimits = false, listExitCodes = false;
   auto* list = app.add_subcommand("list", "list the technique registry (--lights: the light kinds)");
   list->add_flag("--json", listJson, "print JSON");
   list->add_flag("--lights", listLights, "the light kinds a config's [[lights]] take, with their parameters");
   list->add_flag("--glsl", listGlsl, "with --lights: the GLSL generated from them (scene/light_kinds.glsl)")->needs("--lights");
   list->add_flag("--limits", listLimits, "every input's stated limit (--markdown: docs/limits.md is this output)")
       ->excludes("--lights");
+  list->add_flag("--exit-codes", listExitCodes, "every exit code and what it means (--markdown: the table in docs/usage.md)")
+      ->excludes("--lights")->excludes("--limits");
   list->add_flag("--markdown", listMarkdown, "techniques and light kinds as Markdown (docs/techniques.md is this output)")
       ->excludes("--json")->excludes("--lights");
   subs.push_back({list, [&] {
-                    return listLimits ? cmdListLimits(listJson, listMarkdown)
+                    return listExitCodes ? cmdListExitCodes(listJson, listMarkdown)
+                           : listLimits ? cmdListLimits(listJson, listMarkdown)
                            : listMarkdown ? cmdListMarkdown()
                            : listLights   ? cmdListLights(listJson, listGlsl)
                                           : cmdList(listJson);
@@ -624,7 +648,7 @@ int run(int argc, char** argv) {
       }
       if (!found) {
         std::fprintf(stderr, "error: unknown subcommand '%s' (known: %s; see --help)\n", limits::echo(argv[1]).c_str(), known.c_str());
-        return int(CLI::ExitCodes::ExtrasError);
+        return exitcode::kError.code;
       }
     }
     app.parse(argc, argv);
@@ -633,9 +657,12 @@ int run(int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return finishOutput(app.exit(e), false);
   } catch (const CLI::ParseError& e) {
-    // One line, like every other error (CLI11's own print adds a second). compare's errors are 3.
+    if (e.get_exit_code() == int(CLI::ExitCodes::Success)) return finishOutput(app.exit(e), false);  // --version and the like
+    // One line, like every other error (CLI11's own print adds a second), and the exit code of
+    // every other error: CLI11's own codes (104 for a bad number, 105 for one out of range, 109
+    // for an unknown flag, ...) are not shadelab's (core/exit_codes.h).
     std::fprintf(stderr, "error: %s (see --help)\n", limits::oneLine(e.what()).c_str());
-    return isCompare ? 3 : e.get_exit_code();
+    return isCompare ? exitcode::kCompareError.code : exitcode::kError.code;
   }
   int rc = 0;
   bool errorPrinted = false;  // a failure's one error line is out
@@ -650,24 +677,24 @@ int run(int argc, char** argv) {
       }
   } catch (const Error& e) {
     std::fprintf(stderr, "error: %s\n", limits::oneLine(userPaths(e.what())).c_str());
-    rc = *compare ? 3 : 1;
+    rc = *compare ? exitcode::kCompareError.code : exitcode::kError.code;
     errorPrinted = true;
   } catch (const InternalError& e) {
     std::fprintf(stderr, "error: %s (a bug in shadelab: please report it)\n", limits::oneLine(e.what()).c_str());
-    rc = 70;  // EX_SOFTWARE
+    rc = exitcode::kInternal.code;
     errorPrinted = true;
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "error: out of memory (inputs are bounded by the limits in docs/limits.md; please report this)\n");
-    rc = *compare ? 3 : 1;
+    rc = *compare ? exitcode::kCompareError.code : exitcode::kError.code;
     errorPrinted = true;
   } catch (const std::system_error& e) {
     std::fprintf(stderr, "error: %s (%s)\n", limits::oneLine(e.what()).c_str(),
                  e.code() == std::errc::resource_unavailable_try_again ? "a thread or process could not be started" : "a system call failed");
-    rc = *compare ? 3 : 1;
+    rc = *compare ? exitcode::kCompareError.code : exitcode::kError.code;
     errorPrinted = true;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", limits::oneLine(e.what()).c_str());
-    rc = *compare ? 3 : 1;
+    rc = *compare ? exitcode::kCompareError.code : exitcode::kError.code;
     errorPrinted = true;
   }
   return finishOutput(rc, bool(*compare), errorPrinted);
