@@ -37,6 +37,16 @@ run lights --width 32 --height 18 --frames 1 --cpu-frames 1 --objects sphere
 run irradiance --normals 64 --runs 1 --threads 2 --envs studio -t sh-irradiance,irradiance-cube,constant-ambient
 run sh --runs 1 --orders 1,3
 run glossy --size 16 --levels 3 --samples 8 --runs 1
+# Its chain lookups follow --size and --samples (work, not time): min(4096, 6 size^2, 32 samples)
+# directions, and an accurate chain over the seed's exponents (4 e_1 = 16 here), not 1024 down.
+/usr/bin/python3 - glossy.json <<'PY' && ok "bench glossy: lookups at 256 directions, accurate lobes from e = 16" || bad "bench glossy: lookups follow --size and --samples"
+import json, sys
+rows = json.load(open(sys.argv[1]))["rows"]
+look = [r for r in rows if r["table"] == "lookups"]
+acc = [r for r in rows if r["table"] == "chains" and r["chain"] == "accurate"]
+assert look and all(r["pixels"] == 256 for r in look), {r["pixels"] for r in look}
+assert len(acc) == 3 and all(r["top_exponent"] == 16 for r in acc), acc
+PY
 run split-sum --envs studio --roughness 0.5 --nv 1,0.2 --directions 2 --size 8 --levels 3 --samples 4
 run references --width 32 --height 18 --runs 1 -t sh-irradiance,glossy-cube,lambert
 run startup --runs 1 --no-memory

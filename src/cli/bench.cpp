@@ -714,7 +714,7 @@ void addBenchmarks(CLI::App& bench, Subcommands& out) {
   auto* glossy = bench.add_subcommand("glossy", "the glossy prefilter's fast path: time, and error against brute force per level");
   glossy->add_option("--size", gl->size, "face side of level 0")->capture_default_str()->check(CLI::Range(4, 2048));
   glossy->add_option("--levels", gl->levels, "levels of the chain")->capture_default_str()->check(CLI::Range(1, 12));
-  glossy->add_option("--samples", gl->samples, "texels per level checked against brute force")->capture_default_str()->check(CLI::Range(4, 100000));
+  glossy->add_option("--samples", gl->samples, "texels per level checked against brute force; the chain lookups take 32 directions a sample (at most 6 size^2 and 4096)")->capture_default_str()->check(CLI::Range(4, 100000));
   glossy->add_option("--runs", gl->runs, "timed runs (median)")->capture_default_str()->check(CLI::Range(1, 1000));
   glossy->add_option("--ggx-samples", gl->ggxSamples, "FIS samples per texel of the GGX chain")->capture_default_str()->check(CLI::Range(1, 65536));
   glossy->add_option("--max-error", gl->maxError, "the budget the level table marks its choice for")->capture_default_str()->check(aboveZero("0.01"));

@@ -35,6 +35,7 @@ constexpr BenchField kFields[] = {
     {"lobe", "glossy lobe: phong | gauss | ggx"},
     {"chain", "glossy chain: seed (one lobe a mip level) | accurate (glossy/lobe_chain.h)"},
     {"lobes", "lobes the glossy chain holds"},
+    {"top_exponent", "the exponent of the glossy chain's sharpest lobe"},
     {"layout", "the glossy chain's layout: cube | equirect | paraboloid"},
     {"level", "mip level of the glossy chain (0: the sharpest)"},
     {"exponent", "the lobe exponent of the level, or of the lookup"},

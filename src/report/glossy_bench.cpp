@@ -1,5 +1,6 @@
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <tuple>
@@ -18,6 +19,55 @@
 #include "scene/environment.h"
 
 namespace shadelab::report {
+
+namespace {
+// The lookups' directions: one per texel of the seed chain's level 0 (the chain resolves no
+// finer), kLookupDirectionsPerSample per --samples (so that the default 200 keeps the 4096
+// directions lobe_chain.h's figures were measured with), at most 4096. Each is a brute-force sum
+// over the whole source per exponent: 4096 of them at --size 8 took most of a 52 s run.
+constexpr int kMaxLookupDirections = 4096, kLookupDirectionsPerSample = 32;
+int lookupDirections(const GlossyBenchOptions& o) {
+  const long long perTexel = 6LL * o.size * o.size, perSample = 1LL * kLookupDirectionsPerSample * o.samples;
+  return int(std::min<long long>({kMaxLookupDirections, perTexel, perSample}));
+}
+
+// The accurate chain over the exponents the seed chain spans: up to 4 e_1, where the seed's
+// lookups reach its mirror (level 0), at most the technique's e_0, and at least enough for one
+// lobe in each sub-chain of both groups (2 m lobes); the wide group from e <= 64 on, as in the
+// technique (lobe_chain.h), with m lobes at least in each group. At --size 8 the seed's chain
+// ends at e = 64: lobes up to 1024, each on faces fine enough for its width, took 20 s to
+// compare with a chain of 510 texels.
+constexpr double kWideExponent = 64;
+
+// glossy::bruteForce at several exponents in one pass over the source (each texel's cosine taken
+// once): the same sums, without reading the whole source once per exponent.
+std::vector<glm::dvec3> bruteForceAt(const glossy::Source& src, glm::dvec3 axis, glossy::Lobe l, const std::vector<double>& es) {
+  std::vector<double> cut(es.size()), wsum(es.size(), 0.0);
+  std::vector<glm::dvec3> sum(es.size(), glm::dvec3(0.0));
+  for (size_t k = 0; k < es.size(); ++k) cut[k] = glossy::lobeCutCos(l, es[k]);
+  const double widest = *std::min_element(cut.begin(), cut.end());
+  for (size_t i = 0; i < src.dir.size(); ++i) {
+    const double c = glm::dot(axis, src.dir[i]);
+    if (c <= widest) continue;
+    for (size_t k = 0; k < es.size(); ++k) {
+      if (c <= cut[k]) continue;
+      const double w = glossy::lobeWeight(l, c, es[k]) * src.solidAngle[i];
+      sum[k] += w * src.radiance[i];
+      wsum[k] += w;
+    }
+  }
+  for (size_t k = 0; k < es.size(); ++k) sum[k] = wsum[k] > 0.0 ? sum[k] / wsum[k] : glm::dvec3(0.0);
+  return sum;
+}
+void spanSeed(glossy::LobeChainSpec& ls, const glossy::ChainSpec& seed) {
+  const double fewest = ls.lowExponent * std::pow(4.0, (2.0 * ls.interleave - 1) / ls.interleave) * (1 + 1e-9);
+  ls.topExponent = std::min(ls.topExponent, std::max(fewest, 4.0 * glossy::levelExponent(seed, 1)));
+  int j = 0;
+  while (glossy::lobeExponent(ls, j) > kWideExponent * (1 + 1e-9)) ++j;
+  ls.wideFrom = std::clamp(j, ls.interleave, glossy::lobeCount(ls) - ls.interleave);
+  glossy::checkSpec(ls);
+}
+}  // namespace
 
 int runGlossyBench(const GlossyBenchOptions& o) {
   if (o.samples < 4 || o.runs < 1) throw Error("--samples must be >= 4 and --runs >= 1");
@@ -169,6 +219,7 @@ int runGlossyBench(const GlossyBenchOptions& o) {
       if (k == 0) {
         glossy::LobeChainSpec ls;
         ls.size = o.size;
+        spanSeed(ls, seed);
         c.seedCube = glossy::prefilterFast(box, seed);
         c.accurateMs = medianWallAndCpuMs(1, [&] { c.accurate = glossy::prefilterLobeChain(sourceAt, box, ls); }).wallMs;
         continue;
@@ -177,30 +228,37 @@ int runGlossyBench(const GlossyBenchOptions& o) {
       const mapping::MapSpec& m = *c.map;
       const auto level0 = [&] { return mapping::resample(src, m, m.aspectW * o.size, m.aspectH * o.size); };
       c.seedMap = glossy::prefilterMap(box, seed, m, level0());
-      const glossy::LobeChainSpec ls = glossy::mapLobeChainSpec(m, o.size);
+      glossy::LobeChainSpec ls = glossy::mapLobeChainSpec(m, o.size);
+      spanSeed(ls, seed);
       c.accurateMs = medianWallAndCpuMs(1, [&] { c.accurate = glossy::prefilterLobeMapChain(sourceAt, level0(), ls); }).wallMs;
     }
-    constexpr int kDirections = 4096;
+    const int kDirections = lookupDirections(o);
     std::vector<glm::vec3> dirs(kDirections);
     for (int q = 0; q < kDirections; ++q) {
       const float z = 1.0f - (q + 0.5f) * 2.0f / kDirections, r = std::sqrt(1.0f - z * z), phi = 2.39996323f * q;
       dirs[q] = {r * std::cos(phi), z, r * std::sin(phi)};
     }
     std::printf("\nchain lookups against brute force (Phong, %d directions over the sphere); seed chains %d^2 x %d levels "
-                "RGBA32F, accurate ones RGB9_E5 (cube: bilinear, maps: Catmull-Rom)\n", kDirections, o.size, o.levels);
+                "RGBA32F, accurate ones RGB9_E5 with lobes e = %g down to 1 (cube: bilinear, maps: Catmull-Rom)\n", kDirections,
+                o.size, o.levels, chains[0].accurate.topExponent);
     for (const Chain& c : chains) {
       std::printf("  %-10s seed %.2f MB, accurate %.2f MB (%.2fx; %d lobes, its prefilter %.1f s)\n", c.name.c_str(), c.seedBytes() / 1e6,
                   c.accurate.bytes() / 1e6, double(c.accurate.bytes()) / double(c.seedBytes()), c.accurate.count, c.accurateMs / 1e3);
       doc.add("chains", {{"layout", c.name}, {"chain", "seed"}, {"bytes", double(c.seedBytes())}, {"lobes", o.levels - 1}});
-      doc.add("chains", {{"layout", c.name}, {"chain", "accurate"}, {"bytes", double(c.accurate.bytes())}, {"lobes", c.accurate.count}, {"ms", c.accurateMs}});
+      doc.add("chains", {{"layout", c.name}, {"chain", "accurate"}, {"bytes", double(c.accurate.bytes())}, {"lobes", c.accurate.count},
+                          {"top_exponent", c.accurate.topExponent}, {"ms", c.accurateMs}});
     }
     std::printf("  rel RMSE, seed -> accurate:\n       e");
     for (const Chain& c : chains) std::printf("  %-19s", c.name.c_str());
     std::printf("\n");
-    for (double e : {1.0, 8.0, 64.0, 512.0, 1000.0}) {
-      std::vector<glm::dvec3> want(kDirections);
+    const std::vector<double> exponents{1.0, 8.0, 64.0, 512.0, 1000.0};
+    std::vector<std::vector<glm::dvec3>> wantAt(kDirections);
 #pragma omp parallel for schedule(dynamic, 8)
-      for (int q = 0; q < kDirections; ++q) want[q] = glossy::bruteForce(full, glm::dvec3(dirs[q]), glossy::Lobe::Phong, e);
+    for (int q = 0; q < kDirections; ++q) wantAt[q] = bruteForceAt(full, glm::dvec3(dirs[q]), glossy::Lobe::Phong, exponents);
+    for (size_t k = 0; k < exponents.size(); ++k) {
+      const double e = exponents[k];
+      std::vector<glm::dvec3> want(kDirections);
+      for (int q = 0; q < kDirections; ++q) want[q] = wantAt[q][k];
       const float lod = glossy::lodForExponent(float(e), float(glossy::levelExponent(seed, 1)), float(o.levels - 1));
       std::printf("  %6.0f", e);
       for (const Chain& c : chains) {
