@@ -150,6 +150,10 @@ out=$("$bin" prefilter --env "$src/media/world/city.exr" --size 64 --levels 6 --
 [ "$(grep -cE 'level [1-5]: rel RMSE 0\.00' <<<"$out")" -eq 5 ] && ok "prefilter --check: every level under 1% rel RMSE against brute force" || bad "prefilter --check" "$out"
 expect_fail "prefilter: lat-long chains are refused" 1 'cube chains only' "$bin" prefilter --env "$src/media/world/city.exr" --map equirect -o pfbad
 expect_fail "prefilter: too many levels" 1 'levels do not fit' "$bin" prefilter --env "$src/media/world/city.exr" --size 16 --levels 6 -o pfbad
+# One level is no chain (level 0 is the mirror): refused for that, not as levels that do not fit.
+expect_fail "prefilter: one level is refused as no chain" 1 'needs at least 2 \(level 0 is the mirror' "$bin" prefilter --env "$src/media/world/city.exr" --size 16 --levels 1 -o pfbad
+expect_fail "bench glossy: one level is refused as no chain" 1 '\-\-levels: 1 levels: a glossy chain needs at least 2' "$bin" bench glossy --levels 1
+expect_fail "bench glossy: levels that do not fit --size name both" 1 '\-\-levels 9 with \-\-size 8: 9 levels do not fit' "$bin" bench glossy --size 8 --levels 9
 expect_fail "prefilter: size not a power of two" 1 'a power of two' "$bin" prefilter --env "$src/media/world/city.exr" --size 48 -o pfbad
 expect_fail "prefilter: unknown lobe" 1 "unknown lobe 'blinn'" "$bin" prefilter --env "$src/media/world/city.exr" --lobe blinn -o pfbad
 expect_fail "prefilter: missing env names it" 1 'nowhere.exr: no such file' "$bin" prefilter --env nowhere.exr -o pfbad

@@ -39,12 +39,29 @@
 #include "report/results.h"
 #include "report/sweep.h"
 #include "core/paths.h"
+#include "glossy/prefilter.h"
 
 namespace shadelab::cli {
 namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
 
 namespace {
+
+// A glossy chain's --levels, kMinChainLevels to `most`, refused with the reason
+// (glossy::chainLevelsProblem) rather than a bare range; whether they fit --size is checked
+// with the size, before any work.
+CLI::Validator chainLevelsFlag(int most) {
+  return CLI::Validator(
+      [most](std::string& v) {
+        char* end = nullptr;
+        const long n = std::strtol(v.c_str(), &end, 10);
+        if (v.empty() || *end != '\0') return "expected a whole number (was '" + v.substr(0, 60) + "')";
+        if (n < glossy::kMinChainLevels) return glossy::chainLevelsProblem(int(n), 1 << 30);
+        if (n > most) return v + " levels: at most " + std::to_string(most);
+        return std::string();
+      },
+      "INT in [" + std::to_string(glossy::kMinChainLevels) + " - " + std::to_string(most) + "]");
+}
 
 constexpr const char* kErrorDefinition =
     "over the object's pixels (pixels), against the technique's reference at quality reference_quality (CPU): "
@@ -713,7 +730,7 @@ void addBenchmarks(CLI::App& bench, Subcommands& out) {
   auto gl = std::make_shared<report::GlossyBenchOptions>();
   auto* glossy = bench.add_subcommand("glossy", "the glossy prefilter's fast path: time, and error against brute force per level");
   glossy->add_option("--size", gl->size, "face side of level 0")->capture_default_str()->check(CLI::Range(4, 2048));
-  glossy->add_option("--levels", gl->levels, "levels of the chain")->capture_default_str()->check(CLI::Range(1, 12));
+  glossy->add_option("--levels", gl->levels, "levels of the chain")->capture_default_str()->check(chainLevelsFlag(12));
   glossy->add_option("--samples", gl->samples, "texels per level checked against brute force; the chain lookups take 32 directions a sample (at most 6 size^2 and 4096)")->capture_default_str()->check(CLI::Range(4, 100000));
   glossy->add_option("--runs", gl->runs, "timed runs (median)")->capture_default_str()->check(CLI::Range(1, 1000));
   glossy->add_option("--ggx-samples", gl->ggxSamples, "FIS samples per texel of the GGX chain")->capture_default_str()->check(CLI::Range(1, 65536));

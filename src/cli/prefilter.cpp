@@ -46,11 +46,9 @@ int runPrefilter(const Flags& f) {
     throw Error("--size " + std::to_string(f.size) + ": a power of two in [2, " + std::to_string(limits::kMaxPrefilterSize) + "]");
   // The registry's range for top_exponent; a NaN passed "> 0" before.
   limits::number("--top-exponent", f.topExponent, limits::kMinTopExponent, limits::kMaxTopExponent);
-  int maxLevels = 1;
-  while ((f.size >> maxLevels) >= 1) ++maxLevels;
-  if (f.levels < 2 || f.levels > maxLevels)  // checked before any work: 34 levels wrote four files, then failed
-    throw Error("--levels " + std::to_string(f.levels) + ": " + std::to_string(f.levels) + " levels do not fit --size " +
-                std::to_string(f.size) + " (2 to log2(size) + 1 = " + std::to_string(maxLevels) + ")");
+  // Checked before any work: 34 levels wrote four files, then failed.
+  if (const std::string why = glossy::chainLevelsProblem(f.levels, f.size); !why.empty())
+    throw Error("--levels " + std::to_string(f.levels) + " with --size " + std::to_string(f.size) + ": " + why);
   if (f.check < 0 || f.check > limits::kMaxPrefilterCheck)
     throw Error("--check " + std::to_string(f.check) + " is out of range [0, " + std::to_string(limits::kMaxPrefilterCheck) + "]");
   if (f.out.empty()) throw Error("-o was given an empty value");

@@ -39,13 +39,20 @@ double lobeCutCos(Lobe l, double e, double rel) {
 
 double levelExponent(const ChainSpec& s, int k) { return s.topExponent * std::pow(4.0, s.levels - 1 - k); }
 
+std::string chainLevelsProblem(int levels, int size) {
+  if (levels < kMinChainLevels)
+    return std::to_string(levels) + " levels: a glossy chain needs at least " + std::to_string(kMinChainLevels) +
+           " (level 0 is the mirror, the lobes start at level 1)";
+  // levels > 31 made the shift undefined (x86 wraps it: 34 levels passed for size 256).
+  if (levels > 31 || (size >> (levels - 1)) < 1)
+    return std::to_string(levels) + " levels do not fit a face of " + std::to_string(size) + " texels (at most log2(size) + 1)";
+  return "";
+}
+
 void checkSpec(const ChainSpec& s) {
   if (s.size < 2 || (s.size & (s.size - 1)))
     throw Error("glossy chain: the base size " + std::to_string(s.size) + " is not a power of two");
-  // levels > 31 made the shift undefined (x86 wraps it: 34 levels passed for size 256).
-  if (s.levels < 2 || s.levels > 31 || (s.size >> (s.levels - 1)) < 1)
-    throw Error("glossy chain: " + std::to_string(s.levels) + " levels do not fit a face of " + std::to_string(s.size) +
-                " texels (at most log2(size) + 1)");
+  if (const std::string why = chainLevelsProblem(s.levels, s.size); !why.empty()) throw Error("glossy chain: " + why);
 }
 
 int chainLevels(const ParamValues& p) {

@@ -37,7 +37,13 @@ struct ChainSpec {
   bool seamFix = true;    // filter across faces (false: each face alone, lobe clipped at its edge)
 };
 double levelExponent(const ChainSpec& s, int k);  // k >= 1
-void checkSpec(const ChainSpec& s);               // throws Error when levels do not fit size
+// A chain has level 0, the mirror, and at least level 1, whose exponent places every lobe's
+// lookup (lodForExponent): one level is no glossy chain.
+inline constexpr int kMinChainLevels = 2;
+// Why `levels` is no chain of faces of `size` ("1 levels: a glossy chain needs at least 2 ..."),
+// or "" when it is one.
+std::string chainLevelsProblem(int levels, int size);
+void checkSpec(const ChainSpec& s);               // throws Error "glossy chain: " + chainLevelsProblem
 // A chain's levels from a technique's parameters: `levels` as given, or its default lowered to
 // what `size` holds (log2(size) + 1), so that every size in its range works with the default.
 int chainLevels(const ParamValues& p);

@@ -71,6 +71,9 @@ void spanSeed(glossy::LobeChainSpec& ls, const glossy::ChainSpec& seed) {
 
 int runGlossyBench(const GlossyBenchOptions& o) {
   if (o.samples < 4 || o.runs < 1) throw Error("--samples must be >= 4 and --runs >= 1");
+  // Before any work or output: the chains all have these levels.
+  if (const std::string why = glossy::chainLevelsProblem(o.levels, o.size); !why.empty())
+    throw Error("--levels " + std::to_string(o.levels) + " with --size " + std::to_string(o.size) + ": " + why);
   const Environment env = loadEnvironment(o.env, 0, 0);
   const mapping::MapImage src = mapping::makeMapImage(mapping::findMap("equirect"), env.map.levels[0], o.env);
   const CubeTexture box = CubeTexture::fromFaceList(mapping::resample(src, mapping::findMap("cube"), 6 * o.size, o.size), true);
