@@ -175,6 +175,7 @@ expect_fail "sphere map as an environment: not 2:1" 1 'twice as wide as high, th
 expect_fail "unknown technique" 1 "unknown technique|technique.name = 'nope' is unknown" "$bin" render -t nope -o bad/out
 expect_fail "unknown backend" 1 "render.backend = 'vulkan' is unknown" "$bin" render -b vulkan -o bad/out
 expect_fail "bad --size" 1 'expected WxH' "$bin" render --size 12by4 -o bad/out
+expect_fail "a seed-chain key under the accurate chain names the keys" 1 "params.glossy-cube.levels is not read with params.glossy-cube.chain = 'accurate'" "$bin" render -t glossy-cube --set params.glossy-cube.levels=5 -o bad/out
 expect_fail "compare error exits 3" 3 'nowhere.exr: no such file' "$bin" compare --env nowhere.exr
 # The command line's own errors exit as every other error (core/exit_codes.h), not with CLI11's
 # codes (104 for a bad number, 105 for one out of range, 109 for an unknown flag, 114 for a missing value).

@@ -71,6 +71,22 @@ TEST_CASE("config: unknown technique - unknown parameter - missing required keys
   CHECK(errorOf([&] { loadConfig("/nonexistent/c.toml", {}, registryCatalog()); }).find("/nonexistent/c.toml: no such config file") == 0);
 }
 
+TEST_CASE("config: a setting nothing reads at the others is refused, naming every such key") {
+  // glossy-cube's and glossy-map's accurate chain reads neither levels, top_exponent nor sampling.
+  const std::string p = writeConfig("unread", kBase + "[params.glossy-cube]\nchain = 'accurate'\nlevels = 5\ntop_exponent = 2\n");
+  const std::string e = errorOf([&] { loadConfig(p, {}, registryCatalog()); });
+  CHECK(e.find(p + ":7:") == 0);  // at the first of them
+  CHECK(e.find("params.glossy-cube.levels, params.glossy-cube.top_exponent are not read with params.glossy-cube.chain = "
+               "'accurate': remove them, or set params.glossy-cube.chain = 'seed'") != std::string::npos);
+  CHECK(errorOf([&] { loadConfig(writeConfig("unread-map", kBase + "[params.glossy-map]\nlevels = 5\n"), {}, registryCatalog()); })
+            .find("params.glossy-map.levels is not read with params.glossy-map.chain = 'accurate'") != std::string::npos);
+  CHECK(errorOf([&] { loadConfig(p, {"params.glossy-cube.chain = 'seed'", "params.glossy-cube.texels_per_sigma = 2"}, registryCatalog()); })
+            .find("params.glossy-cube.texels_per_sigma is not read with params.glossy-cube.chain = 'seed'") != std::string::npos);
+  // What each chain reads is accepted: size (the accurate chain's mirror), the seed's own keys.
+  CHECK_NOTHROW(loadConfig(p, {"params.glossy-cube.chain = 'seed'", "params.glossy-cube.sampling = 'box-mip'"}, registryCatalog()));
+  CHECK_NOTHROW(loadConfig(writeConfig("read", kBase + "[params.glossy-map]\nsize = 64\ntexels_per_sigma = 2\n"), {}, registryCatalog()));
+}
+
 TEST_CASE("config: command-line overrides are checked like the file and named by the flag") {
   const std::string p = writeConfig("over", kBase);
   const LabConfig c = loadConfig(p, {"camera.fov_y = 60", "params.equirect-mirror.filter = 'none'", "environment.file = 'x/y.exr'"}, registryCatalog());

@@ -448,6 +448,19 @@ LabConfig loadConfig(const std::string& path, const std::vector<std::string>& ov
       onlyKeys(*v.as_table(), "params." + name + ".", known);
       for (const ParamSpec& s : *specs)
         if (auto n = v.as_table()->get(s.name)) c.params[name].set(s.name, paramValue(*n, "params." + name + "." + s.name, s));
+      // A setting nothing reads at the others (a seed-chain key under chain = 'accurate') is
+      // refused at the first such key, naming them all.
+      if (const UnreadParams u = catalog.unread ? catalog.unread(name, c.params[name]) : UnreadParams{}; !u.names.empty()) {
+        std::string keys;
+        for (const std::string& k : u.names) keys += (keys.empty() ? "" : ", ") + ("params." + name + "." + k);
+        const bool one = u.names.size() == 1;
+        const std::string choice = "params." + name + "." + u.choice;
+        fail(*v.as_table()->get(u.names[0]), keys,
+             std::string(one ? "is" : "are") + " not read" +
+                 (u.choice.empty() ? ": remove " + std::string(one ? "it" : "them")
+                                   : " with " + choice + " = '" + c.params[name].choice(u.choice) + "': remove " +
+                                         (one ? "it" : "them") + ", or set " + choice + " = " + u.readWith));
+      }
     }
   }
   return c;

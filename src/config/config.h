@@ -48,6 +48,8 @@ struct LabConfig {
 // The technique parameter specs by name, or null for an unknown technique; and the names.
 struct TechniqueCatalog {
   std::function<const std::vector<ParamSpec>*(const std::string&)> specs;
+  // The given values nothing reads at the others (Technique::unreadGiven); null: all are read.
+  std::function<UnreadParams(const std::string&, const ParamValues&)> unread;
   std::vector<std::string> names;
 };
 

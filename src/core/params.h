@@ -73,6 +73,14 @@ struct ParamSpec {
   std::string rangeText() const;  // "[0, 1] sr" style, for list and errors
 };
 
+// Given parameters that nothing reads at the other values (a seed-chain setting under
+// chain = 'accurate'), and the choice that decides it: its name and the options under which the
+// first of them is read ("'seed'"); choice "" when none does. names empty: every given one is read.
+struct UnreadParams {
+  std::vector<std::string> names;
+  std::string choice, readWith;
+};
+
 std::string formatValue(const ParamValue& v);
 std::string formatValue(const ParamSpec& spec, const ParamValue& v);  // a Choice by its name
 

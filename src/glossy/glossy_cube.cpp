@@ -127,7 +127,7 @@ Technique row() {
       .quantity = Quantity::Radiance,
       .params = concat({glossyLobeParams(),
                          {P::choice("chain", {"accurate", "seed"}, 0, "accurate: lobes 4^(1/4) apart in exponent (1 to 1024), each with enough texels across its width, RGB9_E5 (lobe_chain.h); seed: one lobe a mip level, 4x apart").sweeping({1})},
-                         glossyChainParams("face side of level 0 (the mirror level)"),
+                         glossyChainParams("face side of level 0, the mirror (accurate chain: the mirror alone, read for e above 1024; its lobes' faces follow texels_per_sigma)"),
                          {P::real("texels_per_sigma", 3.1f, 0.5, 6, "texels", "accurate chain: texels across each sharp lobe's width sigma = 1/sqrt(e) at a face centre (lobes e <= 64: 6)"),
                           P::flag("seam_fix", true, "filter across cube faces (false: each face alone, seams)"),
                           P::choice("sampling", {"prefiltered", "box-mip"}, 0, "seed chain: prefiltered lobe chain, or the plain box mip chain at the level of equal blur (blocky, seams: the seed's cube-map sampling artifacts)").sweepingWith({1}, "chain", 1)}}),

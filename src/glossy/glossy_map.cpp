@@ -112,7 +112,7 @@ Technique row() {
       .params = concat({glossyLobeParams(),
                          {P::choice("map", {"equirect", "paraboloid"}, 0, "layout of the chain (level k: 2 n_k x n_k)").sweeping({1}),
                           P::choice("chain", {"accurate", "seed"}, 0, "accurate: glossy-cube's lobes 4^(1/4) apart in exponent in the map's layout, each with enough texels across its width where the map's texels are widest, RGB9_E5 (lobe_chain.h); seed: one lobe a mip level, 4x apart").sweeping({1})},
-                         glossyChainParams("n of level 0, the mirror level (a power of two)"),
+                         glossyChainParams("n of level 0, the mirror level (a power of two; accurate chain: the mirror alone, read for e above 1024; its lobes' sizes follow texels_per_sigma)"),
                          {P::real("texels_per_sigma", float(glossy::kMapTexelsPerSigma), 0.5, 6, "texels", "accurate chain: texels across each sharp lobe's width sigma = 1/sqrt(e) where the map's texels are widest, read by Catmull-Rom (lobes e <= 64: 4)")}}),
       .precompute = precompute,
       .glsl = "glossy/glossy_map.glsl",

@@ -157,8 +157,8 @@ std::vector<ParamSpec> glossyLobeParams() {
 }
 std::vector<ParamSpec> glossyChainParams(const char* sizeHelp) {
   return {P::integer("size", 128, 8, 1024, "texels", sizeHelp).sweeping({64, 256}),
-          P::integer("levels", 7, 2, 11, "", "levels in the chain, at most log2(size) + 1 (when not given: 7, or as many as size holds)"),
-          P::real("top_exponent", 1, 0.01, 1e4, "", "exponent of the last level; level k has e_top 4^(levels-1-k)")};
+          P::integer("levels", 7, 2, 11, "", "seed chain: levels in the chain, at most log2(size) + 1 (when not given: 7, or as many as size holds)"),
+          P::real("top_exponent", 1, 0.01, 1e4, "", "seed chain: exponent of the last level; level k has e_top 4^(levels-1-k)")};
 }
 std::vector<ParamSpec> concat(std::vector<std::vector<ParamSpec>> groups) {
   std::vector<ParamSpec> all;
@@ -244,6 +244,7 @@ TechniqueCatalog registryCatalog() {
       if (t.name == n) return &t.params;
     return nullptr;
   };
+  c.unread = [](const std::string& n, const ParamValues& v) { return findTechnique(n).unreadGiven(v); };
   for (const Technique& t : techniques()) c.names.push_back(t.name);
   return c;
 }

@@ -40,6 +40,33 @@ std::string Technique::precomputeKey(const ParamValues& values) const {
   return key;
 }
 
+UnreadParams Technique::unreadGiven(const ParamValues& values) const {
+  UnreadParams u;
+  if (!precomputeReads) return u;  // precompute reads every parameter that is not shading-only
+  const auto reads = [&](const ParamValues& v, const std::string& n) {
+    const std::vector<std::string> r = precomputeReads(v);
+    return std::find(r.begin(), r.end(), n) != r.end();
+  };
+  for (const ParamSpec& p : params)
+    if (values.given(p.name) && !p.shadingOnly && !reads(values, p.name)) u.names.push_back(p.name);
+  if (u.names.empty()) return u;
+  // The choice that decides it: another of its options reads the first unread parameter.
+  for (const ParamSpec& c : params) {
+    if (c.type != ParamType::Choice) continue;
+    std::string readWith;
+    for (const std::string& option : c.choices) {
+      ParamValues other = values;
+      other.set(c.name, c.choiceIndex(option));
+      if (option != values.choice(c.name) && reads(other, u.names[0])) readWith += (readWith.empty() ? "'" : " or '") + option + "'";
+    }
+    if (!readWith.empty()) {
+      u.choice = c.name, u.readWith = readWith;
+      break;
+    }
+  }
+  return u;
+}
+
 const ParamSpec* Technique::param(const std::string& n) const {
   for (const ParamSpec& p : params)
     if (p.name == n) return &p;

@@ -160,6 +160,10 @@ struct Technique {
   const ParamSpec* param(const std::string& n) const;
   // The values precompute reads, as text: values with equal keys have equal precomputes.
   std::string precomputeKey(const ParamValues& values) const;
+  // The given parameters that nothing reads at these values (neither precompute, by
+  // precomputeReads, nor the shading, as shading-only ones): a config that sets one is refused
+  // (config.h), never silently ignored.
+  UnreadParams unreadGiven(const ParamValues& values) const;
   // Runs precompute (an empty Precomputed when there is none), stamped with the technique's name.
   Precomputed prepare(const Environment& env, const ParamValues& values) const;
   // The tolerance of a render with these values: a matching branch's, else `tolerance`.
