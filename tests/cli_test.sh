@@ -113,6 +113,13 @@ for l in range(4):
 ' "$out" && ok "sh --json: 16 coefficients, convention, spectrum = sum over m of c^2" || bad "sh --json" "$out"
 out=$("$bin" sh --env "$src/media/world/city.exr" --order 3 --glsl 2>/dev/null)
 grep -q 'const vec3 SH_IRRADIANCE\[9\]' <<<"$out" && grep -q 'vec3 shIrradiance(vec3 n)' <<<"$out" && ok "sh --glsl prints a snippet" || bad "sh --glsl" "$out"
+# The header states the turn its coefficients carry, and its command line gives the same ones.
+out=$("$bin" sh --env "$src/media/world/city.exr" --order 2 --rotate-angle 90 --rotate-axis 0,0,2 --glsl 2>/dev/null)
+again=$("$bin" $(sed -n '1s|^// shadelab ||p' <<<"$out") --glsl 2>/dev/null)
+if grep -q -- '--rotate-angle 90 --rotate-axis 0,0,2$' <<<"$out" && grep -q "carry the environment's turn of 90 deg about (0, 0, 1)" <<<"$out" &&
+   [ "$out" = "$again" ] && ! grep -q 'carry' <<<"$("$bin" sh --env "$src/media/world/city.exr" --order 2 --glsl 2>/dev/null)"; then
+  ok "sh --glsl: the header states the rotation and reproduces the coefficients"
+else bad "sh --glsl: the header states the rotation" "$(head -3 <<<"$out")"; fi
 expect_fail "sh: missing env names it" 1 'nowhere.exr: no such file' "$bin" sh --env nowhere.exr
 expect_fail "sh: order out of range" 1 'order 0: out of range' "$bin" sh --env "$src/media/world/city.exr" --order 0
 expect_fail "sh: unknown window" 1 "unknown SH window 'box'" "$bin" sh --env "$src/media/world/city.exr" --window box

@@ -89,7 +89,17 @@ int ShCommand::run() const {
     const sh::Coeffs irr = sh::irradianceCoeffs(windowed, sh::Window::None);
     limits::checkFinite(irr, env + ": SH irradiance coefficients");
     std::ostringstream o;
-    o << "// shadelab sh --env " << env << " --order " << order << " --window " << sh::windowName(w) << "\n"
+    char turn[256];
+    std::snprintf(turn, sizeof turn, " --rotate-angle %g --rotate-axis %g,%g,%g", rotation, axis[0], axis[1], axis[2]);
+    // The coefficients are of the turned environment: a shader that turns n for it turns it twice.
+    char carried[256];
+    if (rotation == 0.0f)
+      std::snprintf(carried, sizeof carried, "// the coefficients are of the map as stored (no turn)\n");
+    else
+      std::snprintf(carried, sizeof carried,
+                    "// the coefficients carry the environment's turn of %g deg about (%g, %g, %g), right-handed (environment.rotation, "
+                    "rotation_axis): do not turn n for it again\n", rotation, e.rotationAxis.x, e.rotationAxis.y, e.rotationAxis.z);
+    o << "// shadelab sh --env " << env << " --order " << order << " --window " << sh::windowName(w) << turn << "\n" << carried
       << "// " << sh::kConvention << "\n"
       << "// E(n) = sum_lm A_l w_l L_lm Y_lm(n) (Ramamoorthi & Hanrahan 2001); n in lab axes, +Y up.\n"
       << "const vec3 SH_IRRADIANCE[" << irr.size() << "] = vec3[](\n";
