@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <iterator>
+#include <limits>
 
 #include "core/image.h"
 #include "helpers.h"
@@ -62,6 +63,35 @@ TEST_CASE("image: NaN - Inf and negative texels are counted and replaced by the 
   CHECK(r2.posInf == 1);
   CHECK(r2.negInf == 1);
   CHECK(r2.negative == 1);
+}
+
+// Whether any texel of any level is subnormal (above 0, below the least normal float).
+static bool holdsSubnormals(const Texture2D& t, size_t levels = 99) {
+  for (size_t k = 0; k < t.levels.size() && k < levels; ++k)
+    for (const glm::vec3& p : t.levels[k].pixels)
+      for (int c = 0; c < 3; ++c)
+        if (p[c] != 0.0f && std::fpclassify(p[c]) == FP_SUBNORMAL) return true;
+  return false;
+}
+
+TEST_CASE("image: subnormal texels are flushed to 0 as a map is read - and after an exposure") {
+  const std::string dir = test::tmpDir("image-subnormal");
+  const float least = std::numeric_limits<float>::min(), sub = least / 4;  // 2.9e-39: subnormal
+  REQUIRE(std::fpclassify(sub) == FP_SUBNORMAL);
+  // An environment map (8x4) of subnormal values, with one normal texel at the least normal float.
+  std::vector<float> rgb(8 * 4 * 3, sub);
+  rgb[0] = least, rgb[1] = 1e-40f, rgb[2] = 2.0f;
+  const std::string path = writeRawExr(dir + "/subnormal.exr", 8, 4, rgb);
+  const Environment env = loadEnvironment(path, 0, 0);
+  CHECK(!holdsSubnormals(env.map, 1));  // level 0: its mip levels average the least normal float with 0s
+  CHECK(env.map.levels[0].at(0, 0) == glm::vec3(least, 0.0f, 2.0f));  // the flush is to 0; a normal value stays
+  CHECK(env.map.levels[0].at(5, 2) == glm::vec3(0.0f));
+  Image raw(2, 1, glm::vec3(sub));
+  CHECK(sanitize(raw).subnormal == 6);
+  // An exposure that takes normal values below the least normal float: flushed too.
+  const Environment dark = makeEnvironment(Image(8, 4, glm::vec3(1e-30f)), 0, -30, "dark");
+  CHECK(!holdsSubnormals(dark.map));
+  CHECK(dark.map.levels[0].at(3, 1) == glm::vec3(0.0f));
 }
 
 TEST_CASE("image: EXR round trip is exact - writers leave no half-written file") {

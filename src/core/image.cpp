@@ -33,6 +33,7 @@ SanitizeReport sanitize(Image& img) {
       else if (std::isinf(v)) {
         if (v > 0) { ++rep.posInf; v = maxFinite[c]; } else { ++rep.negInf; v = 0.0f; }
       } else if (v < 0.0f) { ++rep.negative; v = 0.0f; }
+      else if (v > 0.0f && v < std::numeric_limits<float>::min()) { ++rep.subnormal; v = 0.0f; }
     }
   }
   return rep;

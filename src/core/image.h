@@ -21,12 +21,15 @@ struct Image {
 
 // What sanitize() found and replaced.
 struct SanitizeReport {
-  size_t nan = 0, posInf = 0, negInf = 0, negative = 0;
-  size_t total() const { return nan + posInf + negInf + negative; }
+  size_t nan = 0, posInf = 0, negInf = 0, negative = 0, subnormal = 0;
+  size_t total() const { return nan + posInf + negInf + negative + subnormal; }
 };
 
 // The documented rule for bad texels: NaN, -Inf and negative values become 0; +Inf becomes the
-// largest finite value of that channel in the image (so a clipped sun stays the brightest texel).
+// largest finite value of that channel in the image (so a clipped sun stays the brightest texel);
+// subnormal values (above 0, below FLT_MIN = 1.2e-38) become 0: every filter over them ran at
+// the speed of subnormal arithmetic (glossy-cube's chain on such a map took 13 s of CPU, not 7),
+// for radiance no display or sum can tell from 0.
 SanitizeReport sanitize(Image& img);
 
 // Reads an image as linear float RGB (grey is replicated, alpha dropped). Throws Error naming the

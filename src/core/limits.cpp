@@ -59,7 +59,7 @@ std::vector<StatedLimit> statedLimits() {
            mebi(kMaxImagePixels) + " pixels, " + mebi(kMaxImageValues) +
            " values (w\u00b7h\u00b7channels), checked from the header before pixels are read; an environment at least " +
            side(kMinEnvWidth, kMinEnvHeight)},
-      {"texel values", "finite, 0 to " + sci(kMaxTexel) + " ([Images read](usage.md#images-read))"},
+      {"texel values", "finite, 0 to " + sci(kMaxTexel) + "; subnormal values (below 1.2e-38) are flushed to 0 when read ([Images read](usage.md#images-read))"},
       {"`output.width`, `output.height`, `--size WxH`",
        frame + " each, at most " + mebi(kMaxOutputPixels) + " pixels; `bench --size` at most " + mebi(kMaxBenchPixels) +
            " pixels; `bench frame`/`lights` `--width`\u00d7`--height` " + mebi(kMaxOutputPixels)},
@@ -168,9 +168,9 @@ void sanitizeAndReport(Image& img, const std::string& name) {
   std::string huge;
   if (clamped) huge = ", clamped " + std::to_string(clamped) + " above the limit of " + num(kMaxTexel);
   std::fprintf(stderr,
-               "warning: %s: replaced %zu NaN, %zu +Inf, %zu -Inf and %zu negative texel values%s "
-               "(NaN/-Inf/negative -> 0, +Inf -> largest finite value of the channel)\n",
-               name.c_str(), rep.nan, rep.posInf, rep.negInf, rep.negative, huge.c_str());
+               "warning: %s: replaced %zu NaN, %zu +Inf, %zu -Inf, %zu negative and %zu subnormal texel values%s "
+               "(NaN/-Inf/negative/subnormal -> 0, +Inf -> largest finite value of the channel)\n",
+               name.c_str(), rep.nan, rep.posInf, rep.negInf, rep.negative, rep.subnormal, huge.c_str());
 }
 
 std::string shortest(double v) {

@@ -32,8 +32,13 @@ Environment makeEnvironment(Image img, float rotationDeg, float exposureEV, std:
   if (!std::isfinite(axisLength) || !(axisLength > 1e-6f))
     throw Error(name + ": the rotation axis must be a non-zero finite vector");
   const float scale = std::exp2(exposureEV);
+  // The texel limit holds after exposure too, and no texel turns subnormal (image.h: sanitize).
   if (scale != 1.0f)
-    for (glm::vec3& p : img.pixels) p = glm::min(p * scale, glm::vec3(limits::kMaxTexel));  // the texel limit holds after exposure too
+    for (glm::vec3& p : img.pixels) {
+      p = glm::min(p * scale, glm::vec3(limits::kMaxTexel));
+      for (int c = 0; c < 3; ++c)
+        if (p[c] < std::numeric_limits<float>::min()) p[c] = 0.0f;
+    }
   Environment env;
   env.path = std::move(name);
   env.rotationDeg = rotationDeg;
