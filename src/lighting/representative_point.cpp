@@ -207,6 +207,13 @@ CpuShader reference(const ShadeInputs& in) {
   return lambertGgxReference(in, m.albedo, m.f0, std::sqrt(m.alpha), m.ambient);  // the same alpha
 }
 
+// Every parameter is read by the shading alone: the precompute (the DFG table of the limit
+// inside a light) reads none, so it is made once, and none is unread (Technique::unreadGiven).
+std::vector<ParamSpec> shadingOnly(std::vector<ParamSpec> ps) {
+  for (ParamSpec& p : ps) p = p.shading();
+  return ps;
+}
+
 // Its registry row (technique/registry.cpp lists it).
 Technique row() {
   return {
@@ -216,14 +223,14 @@ Technique row() {
       .summary = "GGX from sphere and tube lights: Karis's representative point (widened, renormalised) or the point light; diffuse: Snyder's sphere, a tube's body as a thin cylinder",
       .formula = kFormula,
       .quantity = Quantity::Radiance,
-      .params = concat({ggxAreaMaterialParams(),
+      .params = shadingOnly(concat({ggxAreaMaterialParams(),
                         {P::choice("method", {"karis", "point"}, 0, "the light's point nearest the reflected ray (Karis 2013), or its centre as a point light"),
                          P::choice("widening", {"1/3", "1/2"}, 0, "c in alpha' = alpha + c R/d: 1/3 in Unreal's notes, 1/2 in Bevy"),
                          P::flag("renormalise", true, "scale the specular by (alpha/alpha')^2, a tube's also by alpha'/alpha'_line (Karis's energy normalisation)"),
                          P::choice("domain", {"limit", "method"}, 0,
                                    "outside the method's domain, the defined limits (inside a light: L (rho + F0 A + B); a thick "
                                    "tube's diffuse at most pi L), or the method's own values there")},
-                        ambientParams()}),
+                        ambientParams()})),
       .precompute = precompute,
       .glsl = "lighting/representative_point.glsl",
       .cpu = cpuTwin,
@@ -231,7 +238,6 @@ Technique row() {
       .reference = reference,
       .environment = EnvironmentUse::never(),
       .lights = LightUse::only({LightKind::Sphere, LightKind::Tube}),
-      .precomputeReads = [](const ParamValues&) { return std::vector<std::string>{}; },  // the DFG table: no parameter
       .domain = domain};
 }
 
