@@ -71,7 +71,7 @@ TEST_CASE("config: unknown technique - unknown parameter - missing required keys
   CHECK(errorOf([&] { loadConfig("/nonexistent/c.toml", {}, registryCatalog()); }).find("/nonexistent/c.toml: no such config file") == 0);
 }
 
-TEST_CASE("config: a setting nothing reads at the others is refused, naming every such key") {
+TEST_CASE("config: a setting nothing reads at the others is refused and every such key named") {
   // glossy-cube's and glossy-map's accurate chain reads neither levels, top_exponent nor sampling.
   const std::string p = writeConfig("unread", kBase + "[params.glossy-cube]\nchain = 'accurate'\nlevels = 5\ntop_exponent = 2\n");
   const std::string e = errorOf([&] { loadConfig(p, {}, registryCatalog()); });
