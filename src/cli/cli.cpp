@@ -19,6 +19,8 @@
 #include <sstream>
 
 #include "cli/bench.h"
+#include "cli/scene.h"
+#include "cli/scene_flags.h"
 #include "cli/ltc.h"
 #include "cli/maps.h"
 #include "cli/prefilter.h"
@@ -47,36 +49,6 @@ using json = nlohmann::ordered_json;  // keys in the order written
 
 namespace {
 
-
-std::string defaultConfigPath() { return shadelab::dataDir() + "/config/default.toml"; }
-
-// Flags shared by render, compare and eval: a config and the keys a flag may override.
-struct SceneFlags {
-  std::string config = defaultConfigPath();
-  std::string technique, env, backend, size, object;
-  std::vector<std::string> sets;
-  std::vector<std::pair<const char*, CLI::Option*>> given;  // flags whose value must not be empty
-
-  void add(CLI::App* app, bool withBackend = true) {
-    given.emplace_back("--config", app->add_option("--config,-c", config, "TOML config (default: the lab's config/default.toml)"));
-    given.emplace_back("--technique", app->add_option("--technique,-t", technique, "technique name, or 'all' (see `shadelab list`)"));
-    given.emplace_back("--env", app->add_option("--env,-e", env, "environment map (equirectangular, 2:1), overrides environment.file"));
-    if (withBackend) given.emplace_back("--backend", app->add_option("--backend,-b", backend, backendNames(Backends::Config, " | ")));
-    given.emplace_back("--size", app->add_option("--size,-s", size, "output size WxH, e.g. 1280x720"));
-    given.emplace_back("--object", app->add_option("--object", object, "sphere | plane | torus"));
-    app->add_option("--set", sets, "override any config key: --set camera.fov_y=60 (TOML value syntax)");
-  }
-
-  LabConfig load() const {
-    // A flag given with an empty value is an error, not "use the config's" (-t '' rendered the default).
-    for (const auto& [name, opt] : given)
-      for (const std::string& r : opt->results())
-        if (r.find_first_not_of(" \t") == std::string::npos) throw Error(std::string(name) + " was given an empty value");
-    std::vector<std::string> o = flagOverrides({technique, env, backend, object, size});
-    o.insert(o.end(), sets.begin(), sets.end());
-    return loadConfig(config, o, registryCatalog());
-  }
-};
 
 std::vector<const Technique*> selected(const LabConfig& c) {
   std::vector<const Technique*> out;
@@ -630,6 +602,7 @@ int run(int argc, char** argv) {
                                           : cmdList(listJson);
                   }});
   addShCommand(app, subs);
+  addSceneCommand(app, subs);
 
   addMapCommands(app, subs);
   addBenchCommands(app, subs);
