@@ -76,6 +76,7 @@ add_test(NAME layers-selftest COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scrip
 # and docs/cli.md every --help: the generated files cannot drift from the registry, the limits and the flags.
 add_test(NAME docs-techniques COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs_drift_test.sh $<TARGET_FILE:shadelab> ${CMAKE_SOURCE_DIR})
 add_test(NAME scene-docs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scene_doc_test.py $<TARGET_FILE:shadelab> ${CMAKE_SOURCE_DIR})
+add_test(NAME compare-image COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_image_test.sh $<TARGET_FILE:shadelab>)
 # Every file a comment names exists (scripts/comment_paths.py), and the check can fail.
 add_test(NAME comment-paths COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/comment_paths.py ${CMAKE_SOURCE_DIR})
 add_test(NAME comment-paths-selftest COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/comment_paths.py --selftest)

@@ -30,6 +30,7 @@
 #include "cli/view.h"
 #include "core/error.h"
 #include "core/exit_codes.h"
+#include "core/image_codec.h"
 #include "core/limits.h"
 #include "core/fatal_signals.h"
 #include "core/output_set.h"
@@ -171,19 +172,67 @@ int cmdRender(const SceneFlags& f, const std::string& out) {
 // ------------------------------------------------------------------------------ compare
 struct CompareFlags {
   std::string a = "osmesa", b = "cpu", out;
+  std::string image, imageSpace = "linear";  // --image: another renderer's frame in place of --a
+  const CLI::Option* against = nullptr;
   double failRmse = -1, warnRmse = -1, failOutliers = -1, failP99 = -1;
   int referenceQuality = kReferenceQuality;
   bool json = false, wholeFrame = false;
   std::vector<const CLI::Option*> levels;
 };
 
-int cmdCompare(const SceneFlags& f, const CompareFlags& cf) {
+std::string sizeText(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
+
+// Another renderer's frame (compare --image), refused with one line naming what is wrong before
+// anything is measured or written: its size, integer samples taken as linear, a non-finite
+// pixel, an alpha that disagrees with the object's mask (alpha >= 0.5 on the object, < 0.5 off it).
+Image readFrame(const std::string& path, const std::string& space, const LabConfig& c, const PixelMask& mask) {
+  const std::unique_ptr<codec::Decoder> d = codec::openDecoder(path);
+  const codec::Header& h = d->header();
+  if (h.depth > 1) throw Error(path + ": a volume image, not a frame");
+  if (h.width != c.output.width || h.height != c.output.height)
+    throw Error(path + ": " + sizeText(h.width, h.height) + ", but the config's frame is " + sizeText(c.output.width, c.output.height) +
+                " (render it at that size, or give -s " + sizeText(h.width, h.height) + ")");
+  if (space == "linear" && !h.floatSamples)
+    throw Error(path + ": integer samples (an 8- or 16-bit image) are not linear radiance: write a float EXR, or give "
+                "--image-space srgb to decode it by its colour chunks");
+  if (space == "srgb" && h.floatSamples) throw Error(path + ": float samples are linear as stored: --image-space srgb is for integer images");
+  Image img(h.width, h.height);
+  d->readRgb(reinterpret_cast<float*>(img.pixels.data()));
+  size_t bad = 0, first = 0;
+  for (size_t i = 0; i < img.pixels.size(); ++i)
+    if (!std::isfinite(img.pixels[i].x + img.pixels[i].y + img.pixels[i].z) && bad++ == 0) first = i;
+  if (bad > 0)
+    throw Error(path + ": " + std::to_string(bad) + " pixel(s) are NaN or infinite, the first at (" + std::to_string(first % size_t(h.width)) +
+                ", " + std::to_string(first / size_t(h.width)) + ")");
+  if (h.alpha) {
+    std::vector<float> a(img.pixels.size());
+    d->readAlpha(a.data());
+    size_t off = 0;
+    first = 0;
+    for (size_t i = 0; i < a.size(); ++i)
+      if (!(a[i] >= 0.5f) != !mask.on[i] && off++ == 0) first = i;
+    if (off > 0)
+      throw Error(path + ": its alpha disagrees with the object's mask at " + std::to_string(off) + " of " + std::to_string(a.size()) +
+                  " pixels, the first at (" + std::to_string(first % size_t(h.width)) + ", " + std::to_string(first / size_t(h.width)) +
+                  ") (expected alpha >= 0.5 where the pixel's centre ray hits the object, < 0.5 elsewhere)");
+  }
+  return img;
+}
+
+int cmdCompare(const SceneFlags& f, CompareFlags cf) {
   checkLevel(cf.levels[0], cf.failRmse);
   checkLevel(cf.levels[1], cf.warnRmse);
   checkLevel(cf.levels[2], cf.failOutliers);
   checkLevel(cf.levels[3], cf.failP99);
   const LabConfig c = f.load();
   const auto ts = selected(c);
+  const bool fromImage = !cf.image.empty();
+  if (fromImage) {
+    if (ts.size() != 1) throw Error("--image takes one technique (--technique NAME): the frame is one technique's");
+    if (cf.against->count() == 0) cf.b = "reference";  // an image is measured against the exact answer unless told
+    cf.a = "image";
+  }
+  if (cf.imageSpace != "linear" && cf.imageSpace != "srgb") throw Error("--image-space " + cf.imageSpace + ": expected linear or srgb");
   std::unique_ptr<OutputSet> heatmaps;
   auto heatmapName = [&](const Technique& t) { return t.name + "-" + objectKindName(c.object) + "-" + cf.a + "-vs-" + cf.b + "-error.png"; };
   if (!cf.out.empty()) {
@@ -191,8 +240,10 @@ int cmdCompare(const SceneFlags& f, const CompareFlags& cf) {
     for (const Technique* t : ts) heatmaps->checkTarget(heatmapName(*t));
   }
   const Environment env = loadEnvironment(c.environment);
-  Renderer ra(cf.a), rb(cf.b);
-  const std::string& da = ra.description;
+  std::optional<Renderer> raOwn;
+  if (!fromImage) raOwn.emplace(cf.a);
+  Renderer rb(cf.b);
+  const std::string da = fromImage ? cf.image + " (" + cf.imageSpace + ")" : raOwn->description;
   const std::string& db = rb.description;
   int worst = 0;
   json results = json::array();
@@ -200,13 +251,15 @@ int cmdCompare(const SceneFlags& f, const CompareFlags& cf) {
   for (size_t i = 0; i < ts.size(); ++i) {
     const Precomputed pre = precomputeFor(jobFor(c, *ts[i], env));
     const RenderJob job = jobFor(c, *ts[i], env, cf.referenceQuality);
-    const Image ia = ra.render(job, *ts[i], pre), ib = rb.render(job, *ts[i], pre);
+    const PixelMask objectMask = surfaceMask(jobFor(c, *ts[i], env));
+    const Image ia = fromImage ? readFrame(cf.image, cf.imageSpace, c, objectMask) : raOwn->render(job, *ts[i], pre);
+    const Image ib = rb.render(job, *ts[i], pre);
     const Tolerance& tol = ts[i]->toleranceFor(c.params.at(ts[i]->name));  // a branch may name its own
     FailLevels lv{cf.failRmse >= 0 ? cf.failRmse : tol.relRmse, 0, cf.failOutliers >= 0 ? cf.failOutliers : tol.outlierFraction,
                   cf.failP99 >= 0 ? cf.failP99 : tol.p99Rel};
     lv.warnRelRmse = cf.warnRmse >= 0 ? cf.warnRmse : 0.5 * lv.relRmse;
     // Over the object's pixels (the background is the environment, not the technique).
-    const PixelMask mask = surfaceMask(jobFor(c, *ts[i], env));
+    const PixelMask& mask = objectMask;
     const PixelMask* m = cf.wholeFrame ? nullptr : &mask;
     const DiffStats d = diffImages(ia, ib, DiffOptions{m, displayOf(c)});
     const Verdict v = lv.judge(d);
@@ -561,6 +614,11 @@ int run(int argc, char** argv) {
   compare->add_option("--a", cf.a, "first backend")->capture_default_str();
   compare->add_option("--b,--against", cf.b, "second backend, taken as the reference: a backend, or 'reference' "
                       "for the technique's exact integration")->capture_default_str();
+  cf.against = compare->get_option("--b");
+  compare->add_option("--image", cf.image, "measure this frame of another renderer (a linear float EXR of the config's size; "
+                      "`shadelab scene --json` says how to render it) in place of --a, against --against (default: reference)");
+  compare->add_option("--image-space", cf.imageSpace, "how --image's samples are read: linear (float samples as stored) | "
+                      "srgb (an integer image decoded by its colour chunks)")->capture_default_str();
   compare->add_option("-o,--output", cf.out, "folder for the false-colour error heatmaps");
   cf.levels.push_back(compare->add_option("--fail-rel-rmse", cf.failRmse, "fail above this relative RMSE (default: the technique's tolerance)"));
   cf.levels.push_back(compare->add_option("--warn-rel-rmse", cf.warnRmse, "warn above this relative RMSE (default: half the fail level)"));

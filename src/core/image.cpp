@@ -39,6 +39,8 @@ SanitizeReport sanitize(Image& img) {
   return rep;
 }
 
+void codec::Decoder::readAlpha(float*) { throw InternalError("readAlpha: this image has no alpha channel"); }
+
 std::unique_ptr<codec::Decoder> codec::openDecoder(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   if (!f) throw Error(path + ": cannot open (" + std::strerror(errno) + ")");

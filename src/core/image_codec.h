@@ -15,6 +15,10 @@ struct Header {
   int width = 0, height = 0;
   int channels = 0;  // in the file; the decoder delivers RGB whatever this is
   int depth = 1;     // > 1: a volume image (refused)
+  // Samples stored as floats (EXR, Radiance HDR, the packed half/float maps): linear values as
+  // stored. False: integer samples (PNG; OpenImageIO's formats, whose type is not asked).
+  bool floatSamples = false;
+  bool alpha = false;  // an A channel readAlpha() delivers (EXR)
 };
 
 class Decoder {
@@ -24,6 +28,8 @@ class Decoder {
   // Decodes every pixel as linear float RGB, row 0 at the top, into rgb[width * height * 3]
   // (grey replicated, alpha dropped). Throws Error naming the file on corrupt or truncated data.
   virtual void readRgb(float* rgb) = 0;
+  // The A channel into a[width * height] when header().alpha; throws Error otherwise.
+  virtual void readAlpha(float* a);
  protected:
   Header header_;
 };

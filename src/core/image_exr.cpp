@@ -36,6 +36,8 @@ class ExrDecoder final : public Decoder {
       header_.height = dw.max.y - dw.min.y + 1;
       const Imf::ChannelList& ch = file_->header().channels();
       for (auto it = ch.begin(); it != ch.end(); ++it) ++header_.channels;
+      header_.floatSamples = true;  // half, float (or uint, read as float: rare in radiance files)
+      header_.alpha = ch.findChannel("A") != nullptr;
       // R, G, B when there; else Y (grey); else the first channel, as grey.
       if (ch.findChannel("R") && ch.findChannel("G") && ch.findChannel("B")) names_ = {"R", "G", "B"};
       else if (ch.findChannel("Y")) names_ = {"Y"};
@@ -63,6 +65,21 @@ class ExrDecoder final : public Decoder {
     if (names_.size() == 1) {
       const size_t n = w * size_t(header_.height);
       for (size_t i = 0; i < n; ++i) rgb[i * 3 + 1] = rgb[i * 3 + 2] = rgb[i * 3];
+    }
+  }
+
+  void readAlpha(float* a) override {
+    if (!header_.alpha) Decoder::readAlpha(a);
+    const Imath::Box2i dw = file_->header().dataWindow();
+    const size_t w = size_t(header_.width);
+    char* origin = reinterpret_cast<char*>(a) - (ptrdiff_t(dw.min.x) + ptrdiff_t(dw.min.y) * ptrdiff_t(w)) * sizeof(float);
+    try {
+      Imf::FrameBuffer fb;
+      fb.insert("A", Imf::Slice(Imf::FLOAT, origin, sizeof(float), sizeof(float) * w, 1, 1, 1.0));
+      file_->setFrameBuffer(fb);
+      file_->readPixels(dw.min.y, dw.max.y);
+    } catch (const std::exception& e) {
+      throw Error(path_ + ": corrupt or truncated alpha (" + e.what() + ")");
     }
   }
 

@@ -32,6 +32,7 @@ class PackedDecoder final : public Decoder {
     header_.width = int(std::min<uint32_t>(le32(h + 4), 1u << 30));
     header_.height = int(std::min<uint32_t>(le32(h + 8), 1u << 30));
     header_.channels = int(std::min<uint32_t>(le32(h + 12), 1u << 30));
+    header_.floatSamples = true;
     if (header_.channels != 3) throw Error(path + ": packed image with " + std::to_string(header_.channels) + " channels (expected 3)");
   }
   void readRgb(float* rgb) override {

@@ -222,6 +222,7 @@ class HdrDecoder final : public Decoder {
     header_.width = yMajor ? n2_ : n1_;
     header_.height = yMajor ? n1_ : n2_;
     header_.channels = 3;
+    header_.floatSamples = true;  // RGBE: a shared exponent, linear
   }
 
   // stb_image reads zeros past the end of a file instead of failing, and its RLE loop takes a
