@@ -3,9 +3,25 @@
 # Each package's reason is in README.md ("Dependencies").
 #   bash scripts/setup.sh --web   also the browser build's (docs/app.md, "The web page"): emscripten, headless
 #                                 Chromium, and Dear ImGui's sources (Debian's imgui source package)
+#   bash scripts/setup.sh --peers also three.js, the version bench/peers/package-lock.json pins, from the npm
+#                                 registry into bench/peers/node_modules (bench/peers/run.py; no root needed)
 set -euo pipefail
 web=0
-[ "${1:-}" = "--web" ] && web=1
+peers=0
+for a in "$@"; do
+  case "$a" in
+    --web) web=1 ;;
+    --peers) peers=1 ;;
+    *) echo "setup: unknown option '$a' (known: --web, --peers)" >&2; exit 2 ;;
+  esac
+done
+if [ "$peers" -eq 1 ]; then
+  command -v npm >/dev/null || { echo "setup: --peers needs npm (apt-get install npm)" >&2; exit 1; }
+  # npm ci: exactly the lock file's three.js, checked against its integrity hash.
+  peers_dir=$(cd "$(dirname "$0")/../bench/peers" && pwd)
+  (cd "$peers_dir" && npm ci --no-audit --no-fund --silent)
+  echo "setup: three.js $(node -p "require('$peers_dir/node_modules/three/package.json').version") in $peers_dir/node_modules"
+fi
 pkgs=(
   build-essential cmake pkg-config            # compiler and build (a bare Debian 12 lacks them)
   libosmesa6-dev                              # OSMesa offscreen GL 3.3 core (backend osmesa)

@@ -3,12 +3,19 @@
 //   diff CONFIG WEB NATIVE [--set k=v]...
 //                         the page's read-back against `shadelab render`'s EXR of the same config,
 //                         over the object's pixels (render/job.h), one JSON line of figures
+//   reference CONFIG OUT QUALITY [--set k=v]...
+//                         the technique's exact reference (the CPU's, as `compare --against reference`
+//                         at --reference-quality QUALITY) as a linear image: what another renderer's frame
+//                         is diffed with (bench/peers/run.py)
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
 #include "core/error.h"
 #include "core/image.h"
+#include "render/cpu_renderer.h"
+#include "render/frame.h"
 #include "render/job.h"
 #include "scene/band_limit.h"
 #include "technique/registry.h"
@@ -16,7 +23,8 @@
 using namespace shadelab;
 
 static int usage() {
-  std::fprintf(stderr, "usage: shadelab-web-tool pack IN OUT | diff CONFIG WEB_IMAGE NATIVE_IMAGE [--set key=value]...\n");
+  std::fprintf(stderr, "usage: shadelab-web-tool pack IN OUT | diff CONFIG WEB_IMAGE NATIVE_IMAGE [--set key=value]... | "
+                       "reference CONFIG OUT QUALITY [--set key=value]...\n");
   return 2;
 }
 
@@ -27,12 +35,26 @@ int main(int argc, char** argv) {
       writeExr(readImage(a[1]), a[2]);  // the extension (.slh/.slf) picks the packed codec
       return 0;
     }
+    std::vector<std::string> sets;
+    for (size_t i = 4; i < a.size(); ++i) {
+      if (a[i] != "--set" || i + 1 >= a.size()) return usage();
+      sets.push_back(a[++i]);
+    }
+    if (a.size() >= 4 && a[0] == "reference") {
+      const LabConfig c = loadConfig(a[1], sets, registryCatalog());
+      const Technique& t = findTechnique(c.technique);
+      if (!t.reference) throw Error("technique '" + c.technique + "' has no reference (its CPU twin is exact)");
+      const Environment env = loadEnvironment(c.environment);
+      RenderJob job = jobFromConfig(c, t, env);
+      const Precomputed pre = precomputeFor(job);
+      char* end = nullptr;
+      const long q = std::strtol(a[3].c_str(), &end, 10);
+      if (*end != '\0' || q < 1 || q > 64) throw Error("QUALITY '" + a[3] + "': an integer in [1, 64]");
+      job.referenceQuality = int(q);
+      writeExr(renderCpu(job, pre, true), a[2]);
+      return 0;
+    }
     if (a.size() >= 4 && a[0] == "diff") {
-      std::vector<std::string> sets;
-      for (size_t i = 4; i < a.size(); ++i) {
-        if (a[i] != "--set" || i + 1 >= a.size()) return usage();
-        sets.push_back(a[++i]);
-      }
       const LabConfig c = loadConfig(a[1], sets, registryCatalog());
       const Environment env = loadEnvironment(c.environment);
       const RenderJob job = jobFromConfig(c, findTechnique(c.technique), env);
