@@ -88,7 +88,7 @@ add_test(NAME web COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/web_test.
          $<TARGET_FILE:shadelab-web-tool> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/web ${SHADELAB_WEB_SITE})
 set_tests_properties(web PROPERTIES SKIP_RETURN_CODE 77)
 # three.js (bench/peers: the pinned npm copy) in headless Chromium against the lab's reference, one small
-# cell per light (rect, PMREM, SH probe): every figure finite and each frame near its reference. SKIPPED,
+# cell per light (rect, PMREM, SH probe): every figure (three.js, the lab, the reference) finite. SKIPPED,
 # saying why, where chromium-headless-shell (setup.sh --web) or three.js (setup.sh --peers) is missing.
 add_test(NAME peers COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/bench/peers/run.py $<TARGET_FILE:shadelab>
          $<TARGET_FILE:shadelab-web-tool> --check --out ${CMAKE_CURRENT_BINARY_DIR}/peers --size 96x54
