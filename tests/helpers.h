@@ -1,5 +1,6 @@
 // Small helpers shared by the tests.
 #pragma once
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -11,8 +12,10 @@
 
 namespace shadelab::test {
 
+// A fresh folder of this process: CTest runs test cases as separate processes side by side
+// (-j2), and two of them clearing one shared folder failed each other.
 inline std::string tmpDir(const std::string& name) {
-  const std::filesystem::path p = std::filesystem::path(SHADELAB_TEST_TMP) / name;
+  const std::filesystem::path p = std::filesystem::path(SHADELAB_TEST_TMP) / (name + "-" + std::to_string(::getpid()));
   std::filesystem::remove_all(p);
   std::filesystem::create_directories(p);
   return p.string();

@@ -254,12 +254,14 @@ while read -r t p v; do
   # levels' maximum needs a larger size (levels' range says: at most log2(size) + 1): refused with
   # that reason, or works. size's minimum works: the default levels come down to what it holds.
   mode=ok; [ "$p" = levels ] && mode=any
-  run $mode "eval -t $t $p=$v (the documented bound)" "$bin" eval -t $t -e "$e" --normal 0,1,0 --set "params.$t.$p=$v"
+  # The seed chain's own keys are read only with chain = 'seed' (a key nothing reads is refused).
+  chain=(); case "$t $p" in "glossy-cube levels"|"glossy-cube top_exponent"|"glossy-cube sampling"|"glossy-map levels"|"glossy-map top_exponent") chain=(--set "params.$t.chain='seed'");; esac
+  run $mode "eval -t $t $p=$v (the documented bound)" "$bin" eval -t $t -e "$e" --normal 0,1,0 --set "params.$t.$p=$v" "${chain[@]}"
   # And with a chain given explicitly that fits the minimum size.
   if [ "$p" = size ] && grep -q "^$t levels " params.txt; then
     fit=$(awk -v v="$v" 'BEGIN { n = 1; while (2 ^ n <= v) n++; print (n < 2 ? 2 : n) }')
     run ok "eval -t $t size=$v levels=$fit (the documented bound, a chain that fits)" "$bin" eval -t $t -e "$e" --normal 0,1,0 \
-      --set "params.$t.$p=$v" --set "params.$t.levels=$fit"
+      --set "params.$t.$p=$v" --set "params.$t.levels=$fit" --set "params.$t.chain='seed'"
   fi
 done < params.txt
 run ok "prefilter --top-exponent 0.01" "$bin" prefilter -e "$e" --size 8 --levels 2 --top-exponent 0.01 -o pf
