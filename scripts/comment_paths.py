@@ -82,7 +82,8 @@ def stale(root):
     files = [os.path.join(root, "CMakeLists.txt")]
     for top in SOURCES:
         for dirpath, dirs, names in os.walk(os.path.join(root, top)):
-            dirs[:] = [d for d in dirs if d not in ("corpus", "__pycache__")]
+            # node_modules: three.js installed for bench/peers (setup.sh --peers), not the lab's text.
+            dirs[:] = [d for d in dirs if d not in ("corpus", "__pycache__", "node_modules")]
             files += [os.path.join(dirpath, f) for f in names]
     for f in files:
         if not os.path.isfile(f) or os.path.abspath(f) == os.path.abspath(__file__):
