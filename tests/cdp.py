@@ -20,7 +20,7 @@ def chromium():
 
 
 class Browser:
-    """One headless browser with one page attached (flat session). Events are kept in self.events."""
+    """One headless browser with one page attached (flat mode: page messages carry the page's id). Events are kept in self.events."""
 
     def __init__(self, profile, width=1280, height=900, log=None):
         to_child_r, self._to_child = os.pipe()
@@ -44,9 +44,9 @@ class Browser:
         self._buf = b""
         self._id = 0
         self.events = []
-        self.session = None
+        self.page_id = None
         page = next(t for t in self.call("Target.getTargets")["targetInfos"] if t["type"] == "page")
-        self.session = self.call("Target.attachToTarget", targetId=page["targetId"], flatten=True, browser=True)["sessionId"]
+        self.page_id = self.call("Target.attachToTarget", targetId=page["targetId"], flatten=True, browser=True)["sessionId"]
         for domain in ("Page", "Runtime", "Log", "Network"):
             self.call(domain + ".enable")
         self.call("Network.emulateNetworkConditions", offline=True, latency=0, downloadThroughput=-1, uploadThroughput=-1)
@@ -69,8 +69,8 @@ class Browser:
     def call(self, method, timeout=60, browser=False, **params):
         self._id += 1
         msg = {"id": self._id, "method": method, "params": params}
-        if self.session and not browser:
-            msg["sessionId"] = self.session
+        if self.page_id and not browser:
+            msg["sessionId"] = self.page_id  # the DevTools protocol's key for an attached page
         os.write(self._to_child, json.dumps(msg).encode() + b"\0")
         while True:
             m = self._read(timeout)

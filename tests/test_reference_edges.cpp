@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <utility>
 
 #include "brdf/ggx.h"
 #include "core/texture.h"
@@ -99,6 +100,17 @@ glm::dvec3 bilinearSum(const Image& map, int factor, K&& kernel, double& weight)
 
 double relErr(glm::dvec3 a, glm::dvec3 b) { return glm::length(a - b) / std::max(glm::length(b), 1e-300); }
 
+// ggx-split-sum's reference at quality 1 and 4 for roughness r, F0 = 1 and no multiple
+// scattering (so that a constant map gives A + B). It keeps copies of what it reads.
+std::pair<CpuShader, CpuShader> ggxReferences(const Technique& t, const Environment& env, double r) {
+  ParamValues p(t.params);
+  p.set("roughness", float(r));
+  p.set("f0", glm::vec3(1.0f));
+  p.set("multiscatter", false);
+  const Precomputed pre;
+  return {t.reference(ShadeInputs{p, pre, env, {}, 1}), t.reference(ShadeInputs{p, pre, env, {}, 4})};
+}
+
 }  // namespace
 
 TEST_CASE("reference edges: GGX's full integral on 8 x 4 and 64 x 32 maps from roughness 0.02 to 1 - grazing included") {
@@ -108,12 +120,7 @@ TEST_CASE("reference edges: GGX's full integral on 8 x 4 and 64 x 32 maps from r
   for (int h : {4, 32}) {
     const Environment env = makeEnvironment(constantMap(2 * h, h), 0.0f, 0.0f, "ones");
     for (double r : {0.02, 0.1, 0.4, 1.0}) {
-      ParamValues p(t.params);
-      p.set("roughness", float(r));
-      p.set("f0", glm::vec3(1.0f));
-      p.set("multiscatter", false);
-      const Precomputed pre;
-      const CpuShader q1 = t.reference(ShadeInputs{p, pre, env, {}, 1}), q4 = t.reference(ShadeInputs{p, pre, env, {}, 4});
+      const auto [q1, q4] = ggxReferences(t, env, r);
       for (double nv : {1.0, 0.3, 0.05}) {
         const Surface s = surfaceAt(n, nv);
         const glm::dvec2 ab = ggx::splitSumDfg(glm::dot(glm::dvec3(s.normal), glm::dvec3(s.view)), r * r, 256);
@@ -128,12 +135,7 @@ TEST_CASE("reference edges: GGX's full integral on 8 x 4 and 64 x 32 maps from r
   const Image hot = hotTexelMap(8, 4);
   const Environment env = makeEnvironment(hot, 0.0f, 0.0f, "hot");
   for (double r : {0.4, 1.0}) {
-    ParamValues p(t.params);
-    p.set("roughness", float(r));
-    p.set("f0", glm::vec3(1.0f));
-    p.set("multiscatter", false);
-    const Precomputed pre;
-    const CpuShader q1 = t.reference(ShadeInputs{p, pre, env, {}, 1}), q4 = t.reference(ShadeInputs{p, pre, env, {}, 4});
+    const auto [q1, q4] = ggxReferences(t, env, r);
     for (double nv : {1.0, 0.3}) {
       const Surface s = surfaceAt(towardsHot(8, 4, 0.3), nv);
       const glm::dvec3 nn(s.normal), v(s.view);

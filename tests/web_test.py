@@ -22,6 +22,8 @@ import threading
 import time
 import urllib.parse
 
+from cdp import chromium  # tests/cdp.py: where Chromium is
+
 # Named tolerance WEB_REL_RMSE: relative RMSE over the object's pixels, page (SwiftShader's
 # WebGL 2) against `shadelab render` (Mesa llvmpipe). Same GLSL, same float maps; the drivers
 # differ in transcendentals (exp, pow, sin), derivatives and texture LOD/filter arithmetic. A
@@ -35,14 +37,6 @@ FAULT_TECHNIQUES = 3  # the fault run covers the first few techniques (one page 
 def skip(why):
     print(f"SKIP: web test: {why}")
     sys.exit(77)
-
-
-def chromium():
-    for name in ("chromium-headless-shell", "/usr/lib/chromium/chromium-headless-shell"):
-        path = shutil.which(name)
-        if path:
-            return path
-    return None
 
 
 class Results:
