@@ -126,6 +126,8 @@ ViewApp::ViewApp(const ViewOptions& o) : options_(o) {
   if (gl::WindowContext::monitorSize(sw, sh) && (ww > sw || wh > sh))
     throw Error("--window " + std::to_string(ww) + "x" + std::to_string(wh) + " is larger than the screen (" + std::to_string(sw) +
                 "x" + std::to_string(sh) + ")");
+  if (!o.progressJson.empty() && !(reference_.log = std::fopen(o.progressJson.c_str(), "w")))
+    throw Error(o.progressJson + ": cannot write the progress log (--progress-json)");
   gl_.window = std::make_unique<gl::WindowContext>(ww, wh, "shadelab view");
   gl_.renderer = std::make_unique<GlRenderer>(*gl_.window);
   status_.device = gl_.window->description();
@@ -151,6 +153,7 @@ ViewApp::ViewApp(const ViewOptions& o) : options_(o) {
 
 ViewApp::~ViewApp() {
   reference_.render.cancel();
+  if (reference_.log) std::fclose(reference_.log);
   gl_.window->makeCurrent();
   ImGui_ImplOpenGL3_Shutdown();
   ImGui_ImplGlfw_Shutdown();
@@ -353,10 +356,19 @@ void ViewApp::updateReference() {
     reference_.version = p.version;
     reference_.progress = p;
     status_.referenceMs = p.ms;
-    if (first || p.done)
+    if (first || p.done) {
+      const char* name = (state_.abMode ? state_.currentB() : state_.current()).name.c_str();
       std::printf("view: %s pass %d/%d of %s after %.0f ms (%zu of %zu pixels)\n", state_.abMode ? "B" : "reference", p.pass,
-                  p.passes, (state_.abMode ? state_.currentB() : state_.current()).name.c_str(), p.ms, p.pixelsDone, p.pixels),
+                  p.passes, name, p.ms, p.pixelsDone, p.pixels),
           std::fflush(stdout);
+      if (reference_.log)
+        std::fprintf(reference_.log,
+                     "{\"view\":\"%s\",\"technique\":\"%s\",\"exact\":%s,\"event\":\"%s\",\"pass\":%d,\"passes\":%d,"
+                     "\"ms\":%.1f,\"pixels_done\":%zu,\"pixels\":%zu}\n",
+                     state_.abMode ? "B" : "reference", name, status_.referenceExact ? "true" : "false",
+                     p.done ? "converged" : "first", p.pass, p.passes, p.ms, p.pixelsDone, p.pixels),
+            std::fflush(reference_.log);
+    }
     gl_.referenceTexture = std::make_unique<gl::ImageTexture>(reference_.image);
     updateDiff();
   }

@@ -18,6 +18,7 @@ struct ViewOptions {
   bool showHelp = false;                // start with the help overlay open
   std::string abTechnique;              // A|B from the start: technique B (A is the technique)
   int windowWidth = 0, windowHeight = 0;  // 0: fit the views and the panel to the screen
+  std::string progressJson;             // each reference's first estimate and end, a JSON line each
 };
 
 // Runs the app until the window closes or a scripted run ends; returns the exit code. Throws

@@ -1,5 +1,6 @@
 // The classroom app's window, renderer and loop (view.cpp) and its ImGui panel (panel.cpp).
 #pragma once
+#include <cstdio>
 #include <future>
 #include <memory>
 #include <optional>
@@ -128,6 +129,7 @@ class ViewApp {
     uint64_t startedVersion = 0;  // state_.version the running render is for: start another
     Image image;                  // the last pass that finished
     uint64_t version = 0;         // state_.version of `image`: the diff needs shown_.imageVersion equal
+    std::FILE* log = nullptr;     // options_.progressJson, open for the run
   } reference_;
 
   struct Watch {

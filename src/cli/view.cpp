@@ -69,6 +69,8 @@ void addViewCommand(CLI::App& parent, Subcommands& out) {
   v->add_option("--screenshot", f->o.screenshot, "PNG written when a scripted run stops");
   v->add_option("--region", f->o.region, "what the screenshot holds: window | technique (the technique view, "
                                          "one to one, comparable to `shadelab render`)")->capture_default_str();
+  v->add_option("--progress-json", f->o.progressJson, "write each reference's first estimate and its end (ms since "
+                                                     "its state began) as a JSON line to this file: bench/lessons.py");
   out.push_back({v, [f] { return runView(*f); }});
 }
 
