@@ -2,7 +2,7 @@
 """Charts and the HTML report of a `shadelab bench` run: bench/report.py OUT_DIR.
 
 Reads OUT_DIR/bench.json and, when there, OUT_DIR/area-lights.json and OUT_DIR/split-sum.json
-(`shadelab bench area-lights|split-sum --json`); writes OUT_DIR/index.html, OUT_DIR/plotly.js
+(`shadelab bench area-lights|split-sum --json`) and OUT_DIR/peers/peers.json (`shadelab bench peers`); writes OUT_DIR/index.html, OUT_DIR/plotly.js
 (Debian's python3-plotly's copy: the page works offline, from file://), and in OUT_DIR/charts/
 each chart's data for the page (<stem>.js) and its static PNG and SVG (matplotlib), for slides.
 
@@ -591,6 +591,70 @@ def ltc_residual_maps(out, media):
     return [(title, stem, spec, note)]
 
 
+# ------------------------------------------------------------------------------ peers
+PEER_LIGHTS = {"rect": "RectAreaLight (LTC)", "pmrem": "PMREM environment", "probe": "SH LightProbe"}
+
+
+def peers_chart(out):
+    """three.js against the exact answer, beside the lab's technique on the same cells
+    (OUT_DIR/peers/peers.json, `shadelab bench peers`): relative RMSE over the object's pixels,
+    one panel per three.js light, against roughness (the probe: against the camera's elevation).
+    Returns [(title, stem, spec, note)]."""
+    path = os.path.join(out, "peers", "peers.json")
+    if not os.path.exists(path):
+        return []
+    with open(path) as f:
+        doc = json.load(f)
+    rows = doc["rows"]
+    kinds = [k for k in PEER_LIGHTS if any(r["three_light"] == k for r in rows)]
+    title = "how far three.js %s is from the exact answer, beside the lab's technique: relative RMSE" % doc["three_version"]
+    stem = "peers-three"
+    fig, axes = plt.subplots(1, len(kinds), figsize=(4.2 * len(kinds), 3.6), dpi=DPI, squeeze=False)
+    panels = []
+    for ax, k in zip(axes[0], kinds):
+        sel = [r for r in rows if r["three_light"] == k]
+        xkey = "roughness" if len({r["roughness"] for r in sel}) > 1 else "elevation_deg"
+        lab = sel[0]["lab_technique"]
+        data = []
+        for i, el in enumerate(sorted({r["elevation_deg"] for r in sel})):
+            cs = sorted([r for r in sel if r["elevation_deg"] == el or xkey == "elevation_deg"], key=lambda r: r[xkey])
+            if xkey == "elevation_deg" and i > 0:
+                break
+            tag = "" if xkey == "elevation_deg" else ", camera %g deg" % el
+            for who, key, dash, col in (("three.js", "three_rel_rmse", "solid", "#d62728"), (lab, "lab_rel_rmse", "dash", "#1f77b4"),
+                                        ("reference's own", "reference_own_error", "dot", "#888")):
+                xs, ys = [r[xkey] for r in cs], [max(r[key], FLOOR) for r in cs]
+                ax.plot(xs, ys, linestyle={"solid": "-", "dash": "--", "dot": ":"}[dash], color=col,
+                        marker=MARKERS[i % len(MARKERS)], label=who + tag)
+                data.append({"type": "scatter", "mode": "lines+markers", "name": who + tag, "x": xs, "y": ys,
+                             "text": ["%s%s<br>%s %g<br>rel RMSE %.3g (reference's own %.2g), %d px" % (
+                                 e(who), e(tag), xkey.replace("_deg", " (deg)"), r[xkey], r[key], r["reference_own_error"],
+                                 r["pixels"]) for r in cs],
+                             "hovertemplate": "%{text}<extra></extra>",
+                             "line": {"dash": dash, "color": col}, "marker": {"symbol": ["circle", "square", "diamond"][i % 3]}})
+        ptitle = "%s vs the lab's %s" % (PEER_LIGHTS[k], lab)
+        ax.set_yscale("log")
+        ax.set_title(ptitle, fontsize=9)
+        ax.set_xlabel("roughness" if xkey == "roughness" else "camera elevation, degrees", fontsize=8)
+        ax.set_ylabel("relative RMSE, linear (object pixels)", fontsize=8)
+        ax.tick_params(labelsize=7)
+        ax.legend(fontsize=6)
+        panels.append({"data": data, "layout": {
+            "title": {"text": e(ptitle), "font": {"size": 12}},
+            "xaxis": {"title": {"text": "roughness" if xkey == "roughness" else "camera elevation, degrees", "font": {"size": 11}}},
+            "yaxis": {"type": "log", "title": {"text": "relative RMSE (object pixels)", "font": {"size": 11}}},
+            "margin": {"l": 60, "r": 10, "t": 30, "b": 45}, "showlegend": True, "legend": {"font": {"size": 9}},
+            "hovermode": "closest", "height": 360}})
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    save(fig, os.path.join(out, "charts", stem))
+    spec = {"id": stem, "title": title, "panels": panels, "cases": [], "legend": [], "basis": 390}
+    note = ("three.js %s (pinned) in headless Chromium, %dx%d, its MeshStandardMaterial; red: three.js, blue dashed: the "
+            "lab's technique on the same cell, grey dotted: the reference's own error (%s). From `shadelab bench peers`." % (
+                doc["three_version"], doc["size"][0], doc["size"][1], doc.get("measure", "")))
+    return [(title, stem, spec, note)]
+
+
 # ------------------------------------------------------------------------------ the page
 PAGE_CSS = """body{font-family:sans-serif;margin:0 auto;padding:0 16px;max-width:1240px;line-height:1.3}
 h1{font-size:24px;margin:10px 0 4px}.answers td{padding:2px 5px}.answers small{font-size:11px}
@@ -613,7 +677,7 @@ window.shadelabCharts = window.shadelabCharts || {};
 function shadelabChart(spec) {
   const box = document.getElementById(spec.id);
   if (!box) { console.error('shadelab: no place for chart ' + spec.id); return; }
-  const state = {panels: 0, drawn: 0};
+  const state = {panels: 0, drawn: 0, cases: (spec.cases || []).length};  // cases: points a click opens
   window.shadelabCharts[spec.id] = state;
   const row = box.querySelector('.panels');
   const shown = box.querySelector('.shown');
@@ -678,7 +742,7 @@ def static_name(stem):
                       ("-memory", "against size")):
         if stem.endswith(end):
             return name
-    return "the maps"
+    return "the chart" if stem.startswith("peers") else "the maps"
 
 
 def budget_for(key, metric):
@@ -779,6 +843,9 @@ def main(out):
         sys.exit("report.py: %s is missing: install python3-plotly (scripts/setup.sh)" % PLOTLY_JS)
     shutil.copyfile(PLOTLY_JS, os.path.join(out, "plotly.js"))
     maps = area_light_maps(out) + split_sum_maps(out)
+    peers = peers_chart(out)
+    for _, stem, spec, _ in peers:
+        write_chart_data(out, stem, spec)
     has_bench = os.path.exists(os.path.join(out, "bench.json"))
     maps += ltc_residual_maps(out, media) if has_bench or maps else []
     for _, stem, spec, _ in maps:
@@ -843,6 +910,8 @@ def main(out):
                          e(", ".join(sorted({r['env'] for r in rows}))), e(doc["settings"]["size"]), doc["settings"]["frames"],
                          e(disp.get("exposure_ev", "?")), e(disp.get("tonemap", "?")), e(doc.get("reference_quality", "?"))))
     nav = [("answers", "Answers"), ("how", "How to read this"), ("charts", "Charts"), ("maps", "Error maps")]
+    if peers:
+        nav.append(("peers", "Other renderers"))
     if has_bench:
         nav += [("refs", "References' own error"), ("all", "All measurements"), ("techniques", "Techniques' images")]
     parts.append("<nav><b>Contents:</b> %s</nav>" % " ".join("<a href='#%s'>%s</a>" % k for k in nav))
@@ -904,6 +973,10 @@ def main(out):
             parts.append("</table>")
         parts.append("</details>")
 
+    if peers:
+        parts.append("<h2 id='peers'>Other renderers</h2>")
+        for title, stem, _, note in peers:
+            parts.append(chart_box(stem, title, [stem], note))
     parts.append("<h2 id='maps'>Error maps</h2>")
     if not maps:
         parts.append("<p>None in this report.</p>")

@@ -11,6 +11,7 @@ Usage:
   report_browser_test.py --check REPORT_DIR [--shots DIR]   checks a report made elsewhere, taking
                                                         screenshots (first screen, each chart kind)
 Exit 0 pass, 1 fail, 77 skipped (one line saying why: CTest's SKIP_RETURN_CODE)."""
+import json
 import os
 import shutil
 import subprocess
@@ -116,7 +117,7 @@ def check_report(folder, shots=None):
             if shots and not heat and "hover" not in shot_done:
                 shot_done.add("hover")
                 b.screenshot(os.path.join(shots, "hover-%s.png" % i))  # the viewport, the tooltip in it
-            if not heat:
+            if not heat and s.get("cases"):  # a chart without cases (the peers') has no images to open
                 b.mouse("mousePressed", p["x"], p["y"], button="left", clicks=1)
                 b.mouse("mouseReleased", p["x"], p["y"], button="left", clicks=1)
                 imgs = None
@@ -178,6 +179,16 @@ def main():
     run([shadelab, "bench", "area-lights", "--roughness", "0.15,1", "--views", "45,10", "--elevations", "above",
          "--objects", "plane", "--lights", "rect,sphere", "--width", "16", "--height", "9", "--frames", "1", "--time-width", "64",
          "--time-height", "36", "--json", os.path.join(rep, "area-lights.json")], "bench area-lights")
+    # The peers' chart from a peers.json of bench/peers/run.py's schema (three.js itself is not
+    # needed to draw it: `shadelab bench peers` makes the real one where it is installed).
+    os.makedirs(os.path.join(rep, "peers"))
+    cells = [(k, t, r, el) for k, t in (("rect", "ltc"), ("pmrem", "ggx-split-sum")) for r in (0.1, 0.8) for el in (10.0, 45.0)]
+    cells += [("probe", "sh-irradiance", 0.1, el) for el in (10.0, 45.0)]
+    with open(os.path.join(rep, "peers", "peers.json"), "w") as f:
+        json.dump({"three_version": "0.187.0", "size": [32, 18], "measure": "rel RMSE over the object's pixels", "rows": [
+            {"cell": "%s-r%g-e%g" % (k, r, el), "three_light": k, "roughness": r, "elevation_deg": el, "pixels": 100,
+             "three_rel_rmse": 0.2 + r / 10 + el / 1000, "three_p99_rel": 0.5, "lab_technique": t, "lab_rel_rmse": 0.02 + r / 100,
+             "lab_p99_rel": 0.1, "reference_own_error": 1e-4} for k, t, r, el in cells]}, f)
     run(["/usr/bin/python3", os.path.join(src, "bench", "report.py"), rep], "bench/report.py")
     passed, fails = check_report(rep, os.path.join(work, "shots"))
 

@@ -1,4 +1,5 @@
 #include "cli/bench.h"
+#include "cli/bench_peers.h"
 #include "cli/validators.h"
 
 #include <CLI/CLI.hpp>
@@ -803,6 +804,8 @@ void addBenchmarks(CLI::App& bench, Subcommands& out) {
   memory->add_flag("!--quick", me->full, "only the renders (not compare, bench and prefilter at their limits)");
   memory->add_option("--json", me->json, jsonHelp)->check(nonEmpty);
   out.push_back({memory, [me] { return report::runMemoryBench(*me); }});
+
+  addBenchPeersCommand(bench, out);
 }
 
 }  // namespace

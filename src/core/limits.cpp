@@ -84,7 +84,8 @@ std::vector<StatedLimit> statedLimits() {
        "each entry checked (header against the job and the file's size, key, finite values): a bad one is one warning "
        "and rendered again; the folder at most " + bytesText(kMaxReferenceCacheBytes) + ", least recently used removed first"},
       {"children", "the report step " + num(kReportTimeLimitS) + " s; `bench startup --time-limit` (" + num(kStartupTimeLimitS) +
-                       " s), `bench memory --time-limit` (" + num(kMemoryTimeLimitS) + " s) per command"},
+                       " s), `bench memory --time-limit` (" + num(kMemoryTimeLimitS) + " s) per command; `bench peers`' run " +
+                       num(kPeersTimeLimitS) + " s"},
       {"numeric flags (`--fail-rel-rmse`, `--warn-rel-rmse`, `--fail-outliers`, `--max-error`, `--rotation`, ...)",
        "finite and in range; NaN is refused"},
   };

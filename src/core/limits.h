@@ -52,8 +52,9 @@ inline constexpr int kMaxConfigNesting = 64;  // arrays, inline tables and dotte
 // The reference cache's folder (bench --cache), least recently used entries removed beyond it.
 inline constexpr std::uintmax_t kMaxReferenceCacheBytes = std::uintmax_t(2) << 30;
 // Children, killed and named past these: the report step (bench/report.py), and the defaults of
-// bench startup's and bench memory's --time-limit, per command.
+// bench startup's and bench memory's --time-limit, per command; bench peers' run (three.js's grid).
 inline constexpr double kReportTimeLimitS = 900, kStartupTimeLimitS = 120, kMemoryTimeLimitS = 1800;
+inline constexpr double kPeersTimeLimitS = 3600;
 // Sizes of maps made by flags.
 inline constexpr int kMaxMapsTableSize = 2048;  // shadelab maps --size n
 inline constexpr int kMaxConvertSize = 8192;    // shadelab convert --size n (and the output limit)
