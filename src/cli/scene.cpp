@@ -63,7 +63,7 @@ json objectJson(const SceneObject& o) {
   return j;
 }
 
-json environmentJson(const LabConfig& c) {
+json environmentJson(const LabConfig& c, const Technique& t) {
   const EnvironmentSettings& e = c.environment;
   // The same matrix Environment::envFromWorld holds (scene/environment.cpp), from the settings.
   const Environment probe = makeEnvironment(Image(8, 4), e.rotation, 0.0f, "scene", e.rotationAxis);
@@ -84,6 +84,7 @@ json environmentJson(const LabConfig& c) {
            {{"negative", "0"}, {"nan", "0"}, {"negative_infinity", "0"}, {"positive_infinity", "the channel's largest finite texel"},
             {"subnormal", "0 (flushed)"}, {"applied", "once, as the map is read, and again after the exposure"}}},
           {"sh_order", e.shOrder}, {"sh_window", sh::windowName(e.shWindow)},
+          {"shaded_by_technique", t.environment.needed(c.params.at(t.name))},
           {"background", "pixels that miss the object show the environment's radiance along their ray"}};
 }
 
@@ -111,7 +112,9 @@ json lightJson(const Light& L, const Technique& t) {
   const bool planar = L.kind == LightKind::Disc || L.kind == LightKind::Rect || L.kind == LightKind::Polygon;
   j["sides"] = planar ? (L.twoSided ? "two-sided" : "one-sided: the normal's side; the back emits nothing")
               : L.kind == LightKind::Directional ? "parallel light arriving from direction" : "emits to every side";
-  j["shaded_by_technique"] = t.lights.shades(L.kind) && !lightHasNoSize(L);
+  // Only the lighting family's twins and references read the scene's lights (ShadeInputs::lights);
+  // the environment families light by the map alone, whatever their LightUse default says.
+  j["shaded_by_technique"] = t.family == "lighting" && t.lights.shades(L.kind) && !lightHasNoSize(L);
   return j;
 }
 
@@ -156,11 +159,9 @@ json materialJson(const Technique& t, const ParamValues& p) {
   return j;
 }
 
-int runScene(const SceneFlags& f, bool asJson) {
-  if (!asJson) throw Error("scene writes JSON only: give --json");
-  const LabConfig c = f.load();
-  if (c.technique == "all") throw Error("scene takes one technique (--technique NAME): the material is the technique's");
-  const Technique& t = findTechnique(c.technique);
+}  // namespace
+
+json sceneJson(const LabConfig& c, const Technique& t) {
   json j = {{"schema", "shadelab-scene/1"},
             {"config", c.path},
             {"technique", t.name},
@@ -170,13 +171,22 @@ int runScene(const SceneFlags& f, bool asJson) {
                                      {"then", "sRGB"}}}}},
             {"camera", cameraJson(c)},
             {"object", objectJson(c.sceneObject())},
-            {"environment", environmentJson(c)}};
+            {"environment", environmentJson(c, t)}};
   json lights = json::array();
   for (const Light& L : c.lights) lights.push_back(lightJson(L, t));
   j["lights"] = lights;
   j["lights_drawn"] = c.drawLights;
   j["material"] = materialJson(t, c.params.at(t.name));
-  std::cout << j.dump(2) << "\n";
+  return j;
+}
+
+namespace {
+
+int runScene(const SceneFlags& f, bool asJson) {
+  if (!asJson) throw Error("scene writes JSON only: give --json");
+  const LabConfig c = f.load();
+  if (c.technique == "all") throw Error("scene takes one technique (--technique NAME): the material is the technique's");
+  std::cout << sceneJson(c, findTechnique(c.technique)).dump(2) << "\n";
   return 0;
 }
 
