@@ -5,14 +5,17 @@
 #                                 Chromium, and Dear ImGui's sources (Debian's imgui source package)
 #   bash scripts/setup.sh --peers also three.js, the version bench/peers/package-lock.json pins, from the npm
 #                                 registry into bench/peers/node_modules (bench/peers/run.py; no root needed)
+#   bash scripts/setup.sh --blender also Blender (Debian 12: 3.4.1) for the Cycles peer test (docs/blender.md)
 set -euo pipefail
 web=0
 peers=0
+blender=0
 for a in "$@"; do
   case "$a" in
     --web) web=1 ;;
     --peers) peers=1 ;;
-    *) echo "setup: unknown option '$a' (known: --web, --peers)" >&2; exit 2 ;;
+    --blender) blender=1 ;;
+    *) echo "setup: unknown option '$a' (known: --web, --peers, --blender)" >&2; exit 2 ;;
   esac
 done
 if [ "$peers" -eq 1 ]; then
@@ -50,6 +53,10 @@ if [ "$web" -eq 1 ]; then
   for p in emscripten chromium-headless-shell; do  # wasm compiler; WebGL 2 (SwiftShader) for the web test
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
+fi
+if [ "$blender" -eq 1 ]; then
+  # Cycles renders the lab's scene from `shadelab export --blender` (tests/cycles_test.py)
+  dpkg-query -W -f='${Status}' blender 2>/dev/null | grep -q "install ok installed" || missing+=(blender)
 fi
 if [ "${#missing[@]}" -eq 0 ]; then
   echo "setup: all ${#pkgs[@]} packages present"

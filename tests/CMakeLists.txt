@@ -94,3 +94,5 @@ add_test(NAME peers COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/bench/peers/run
          $<TARGET_FILE:shadelab-web-tool> --check --out ${CMAKE_CURRENT_BINARY_DIR}/peers --size 96x54
          --roughness 0.4 --elevation 20)
 set_tests_properties(peers PROPERTIES SKIP_RETURN_CODE 77)
+# docs/blender.md states the Cycles export's conventions as bench/peers/blender_scene.py assigns them.
+add_test(NAME blender-docs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/blender_doc_test.py ${CMAKE_SOURCE_DIR})

@@ -19,6 +19,7 @@
 #include <sstream>
 
 #include "cli/bench.h"
+#include "cli/export_blender.h"
 #include "cli/scene.h"
 #include "cli/scene_flags.h"
 #include "cli/ltc.h"
@@ -661,6 +662,7 @@ int run(int argc, char** argv) {
                   }});
   addShCommand(app, subs);
   addSceneCommand(app, subs);
+  addExportCommand(app, subs);
 
   addMapCommands(app, subs);
   addBenchCommands(app, subs);
