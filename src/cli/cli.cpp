@@ -177,7 +177,7 @@ struct CompareFlags {
   const CLI::Option* against = nullptr;
   double failRmse = -1, warnRmse = -1, failOutliers = -1, failP99 = -1;
   int referenceQuality = kReferenceQuality;
-  bool json = false, wholeFrame = false;
+  bool json = false, wholeFrame = false, frames = false;
   std::vector<const CLI::Option*> levels;
 };
 
@@ -239,7 +239,17 @@ int cmdCompare(const SceneFlags& f, CompareFlags cf) {
   if (!cf.out.empty()) {
     heatmaps = std::make_unique<OutputSet>(cf.out);
     for (const Technique* t : ts) heatmaps->checkTarget(heatmapName(*t));
+  } else if (cf.frames) {
+    throw Error("--frames writes into -o's folder: give -o DIR");
   }
+  // --frames: the two frames measured beside the heatmap, linear EXR and display PNG.
+  auto frameName = [&](const Technique& t, const std::string& side, const char* ext) {
+    return t.name + "-" + objectKindName(c.object) + "-" + side + ext;
+  };
+  if (cf.frames)
+    for (const Technique* t : ts)
+      for (const std::string& side : {cf.a, cf.b})
+        for (const char* ext : {".exr", ".png"}) heatmaps->checkTarget(frameName(*t, side, ext));
   const Environment env = loadEnvironment(c.environment);
   std::optional<Renderer> raOwn;
   if (!fromImage) raOwn.emplace(cf.a);
@@ -272,6 +282,11 @@ int cmdCompare(const SceneFlags& f, CompareFlags cf) {
       const std::string name = heatmapName(*ts[i]);
       heatmap = (fs::path(cf.out) / name).string();
       writePngDisplay(errorHeatmap(ia, ib, -5.0f, 0.0f, m), heatmaps->stage(name));
+      if (cf.frames)
+        for (const auto& [side, im] : {std::pair<const std::string&, const Image&>{cf.a, ia}, {cf.b, ib}}) {
+          writeExr(im, heatmaps->stage(frameName(*ts[i], side, ".exr")));
+          writePng(im, heatmaps->stage(frameName(*ts[i], side, ".png")), c.output.exposure, c.output.tonemap);
+        }
     }
     json r = {{"technique", ts[i]->name}, {"a", cf.a}, {"b", cf.b}, {"a_device", da}, {"b_device", db},
               {"width", c.output.width}, {"height", c.output.height}, {"over", cf.wholeFrame ? "frame" : "surface"},
@@ -629,6 +644,7 @@ int run(int argc, char** argv) {
       ->capture_default_str()->check(CLI::Range(1, 64));
   compare->add_flag("--whole-frame", cf.wholeFrame, "measure every pixel, background included (default: the object's pixels)");
   compare->add_flag("--json", cf.json, "print the figures as JSON");
+  compare->add_flag("--frames", cf.frames, "with -o: also write the two frames measured (linear EXR and display PNG)");
   subs.push_back({compare, [&] { return cmdCompare(cmpf, cf); }});
 
   SceneFlags ef;
