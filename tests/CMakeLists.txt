@@ -94,5 +94,11 @@ add_test(NAME peers COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/bench/peers/run
          $<TARGET_FILE:shadelab-web-tool> --check --out ${CMAKE_CURRENT_BINARY_DIR}/peers --size 96x54
          --roughness 0.4 --elevation 20)
 set_tests_properties(peers PROPERTIES SKIP_RETURN_CODE 77)
+# Cycles (Blender 3.4, setup.sh --blender) renders `shadelab export --blender`'s scripts: irradiance and GGX
+# under the map and Lambert under a rect light, each within Cycles's own noise (two seeds) of the lab's
+# reference, the Smith forms' bias allowed for GGX; the rect light's power in the wrong unit is caught.
+# SKIPPED, saying why, where Blender 3.4 is not installed.
+add_test(NAME cycles COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cycles_test.py $<TARGET_FILE:shadelab> ${CMAKE_SOURCE_DIR})
+set_tests_properties(cycles PROPERTIES SKIP_RETURN_CODE 77)
 # docs/blender.md states the Cycles export's conventions as bench/peers/blender_scene.py assigns them.
 add_test(NAME blender-docs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/blender_doc_test.py ${CMAKE_SOURCE_DIR})
