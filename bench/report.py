@@ -1014,8 +1014,11 @@ def tables(doc, rows):
             "bytes", "pixels", "rel_rmse", "ref_rel_rmse", "display_rmse", "ref_display_rmse", "p99_rel", "max_rel",
             "max_abs_over_peak", "display_max", "frame_rel_rmse", "twin_verdict"]
     near = {"rel_rmse": "rel_near_reference", "display_rmse": "display_near_reference"}
+    # Each column's meaning: the report's own words, else bench.json's "fields" (the one vocabulary,
+    # src/report/bench_doc.cpp, for every key of the row table src/report/measurement_row.cpp).
+    meaning = {**doc.get("fields", {}), **FIELDS}
     parts += ["<th class='sort' onclick='sortBy(%d)'%s>%s</th>" % (
-        i, " title='%s'" % e(FIELDS[c]) if c in FIELDS else "", e(c)) for i, c in enumerate(cols)]
+        i, " title='%s'" % e(meaning[c]) if c in meaning else "", e(c)) for i, c in enumerate(cols)]
     parts.append("</tr></thead><tbody>")
     for r in rows:
         cells = []

@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "report/bench_doc.h"
+#include "report/measurement_row.h"
 #include "report/sweep.h"
 #include "technique/registry.h"
 
@@ -42,6 +43,46 @@ TEST_CASE("bench vocabulary: one meaning a key") {
     CHECK_MESSAGE(keys.insert(f.key).second, "twice: " << f.key);
     CHECK(!f.meaning.empty());
   }
+}
+
+TEST_CASE("sweep row: one table writes - reads back and checks every field - each with a meaning") {
+  report::Measurement m;
+  m.technique = "sh-irradiance", m.family = "irradiance", m.env = "city", m.param = "order", m.value = "4";
+  m.precomputeMs = 1.25, m.frameMsOsmesa = -1, m.frameMsEgl = 0.5, m.cpuMs = 3, m.bytes = 48, m.pixels = 100;
+  m.relRmse = 0.01, m.maxRel = 0.2, m.p99Rel = 0.1, m.maxAbsOverPeak = 0.05, m.displayRmse = 1.5, m.displayMax = 7;
+  m.frameRelRmse = 0.02, m.twinVerdict = "WARN", m.referenceQuality = 2, m.refPixels = 25, m.refRelRmse = 1e-4;
+  m.refP99Rel = 2e-4, m.refDisplayRmse = 0.1, m.referenceMs = 9, m.referenceCached = true, m.relNearReference = true;
+  const report::Json j = report::measurementJson(m);
+  REQUIRE(j.size() == report::measurementFields().size());
+  for (const report::MeasurementField& f : report::measurementFields()) {
+    CAPTURE(f.key);
+    CHECK(report::findBenchField(f.key) != nullptr);  // bench.json's "fields" and the report's tooltips say what it is
+  }
+  CHECK(report::measurementJson(report::measurementFrom(j, "row")) == j);
+  const std::string csv = report::measurementCsv({m});
+  CHECK(csv.substr(0, csv.find('\n')) .find("technique,family,env,param,value,precompute_ms,") == 0);
+  CHECK(csv.find("\"sh-irradiance\",\"irradiance\",\"city\",\"order\",\"4\",1.25,-1.0,0.5,3.0,48,100,") != std::string::npos);
+  const auto errorWith = [&](const char* key, report::Json value) {
+    report::Json bad = j;
+    if (value.is_discarded()) bad.erase(key);
+    else bad[key] = value;
+    try {
+      report::measurementFrom(bad, "f: rows[0]");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  CHECK(errorWith("cpu_ms", report::Json(report::Json::value_t::discarded)).find("f: rows[0] has no \"cpu_ms\"") == 0);
+  CHECK(errorWith("cpu_ms", -1) == "f: rows[0].cpu_ms must be a finite number >= 0");
+  CHECK(errorWith("frame_ms_egl", -2) == "f: rows[0].frame_ms_egl must be a finite number >= -1");
+  CHECK(errorWith("bytes", 1.5) == "f: rows[0].bytes must be a whole number >= 0");
+  CHECK(errorWith("exact", 1) == "f: rows[0].exact must be true or false");
+  CHECK(errorWith("env", 3) == "f: rows[0].env must be a string");
+  CHECK(errorWith("reference_quality", 65) == "f: rows[0].reference_quality must be in [1, 64]");
+  CHECK(errorWith("twin_verdict", "OK") == "f: rows[0].twin_verdict must be \"PASS\", \"WARN\", \"FAIL\" or \"\"");
+  CHECK(errorWith("technique", "nothing").find("is no technique of this shadelab") != std::string::npos);
+  CHECK(errorWith("family", "reflection") == "f: rows[0].family 'reflection' is not sh-irradiance's (irradiance)");
 }
 
 TEST_CASE("sweeps: a value that needs another setting sets and names it and a grid crosses two sweeps") {

@@ -37,6 +37,7 @@
 #include "render/job.h"
 #include "report/bench_doc.h"
 #include "report/benchmarks.h"
+#include "report/measurement_row.h"
 #include "report/results.h"
 #include "report/sweep.h"
 #include "core/paths.h"
@@ -97,19 +98,6 @@ std::string fileSafe(const std::string& s) {
   return out;
 }
 
-// The row's keys, in the order of bench.csv's columns.
-json rowJson(const report::Measurement& m) {
-  return {{"technique", m.technique}, {"family", m.family}, {"env", m.env},
-          {"param", m.param}, {"value", m.value}, {"precompute_ms", m.precomputeMs},
-          {"frame_ms_osmesa", m.frameMsOsmesa}, {"frame_ms_egl", m.frameMsEgl}, {"cpu_ms", m.cpuMs},
-          {"bytes", m.bytes}, {"pixels", m.pixels}, {"rel_rmse", m.relRmse}, {"max_rel", m.maxRel}, {"p99_rel", m.p99Rel},
-          {"max_abs_over_peak", m.maxAbsOverPeak}, {"display_rmse", m.displayRmse}, {"display_max", m.displayMax},
-          {"frame_rel_rmse", m.frameRelRmse}, {"twin_verdict", m.twinVerdict}, {"reference_quality", m.referenceQuality}, {"ref_pixels", m.refPixels},
-          {"ref_rel_rmse", m.refRelRmse}, {"ref_p99_rel", m.refP99Rel}, {"ref_display_rmse", m.refDisplayRmse},
-          {"rel_near_reference", m.relNearReference}, {"display_near_reference", m.displayNearReference},
-          {"reference_ms", m.referenceMs}, {"reference_cached", m.referenceCached}, {"exact", m.exact}};
-}
-
 // Each environment's name in the report: its file's stem, with as many of its folders as make
 // it differ from the others' (a/city.exr and b/city.exr: "a-city", "b-city"). The same file
 // twice is refused.
@@ -138,47 +126,6 @@ std::map<std::string, std::string> envLabels(const std::vector<std::string>& pat
       return out;
     }
   }
-}
-
-// A row as written by rowJson (advise's own picks); files go through report::parseBenchResults.
-report::Measurement rowFrom(const json& j) {
-  report::Measurement m;
-  m.technique = j.at("technique");
-  m.family = j.at("family");
-  m.env = j.at("env");
-  m.param = j.at("param");
-  m.value = j.at("value");
-  m.precomputeMs = j.at("precompute_ms");
-  m.frameMsOsmesa = j.at("frame_ms_osmesa");
-  m.frameMsEgl = j.at("frame_ms_egl");
-  m.cpuMs = j.at("cpu_ms");
-  m.bytes = j.at("bytes");
-  m.pixels = j.at("pixels");
-  m.relRmse = j.at("rel_rmse");
-  m.maxRel = j.at("max_rel");
-  m.p99Rel = j.at("p99_rel");
-  m.maxAbsOverPeak = j.at("max_abs_over_peak");
-  m.displayRmse = j.at("display_rmse");
-  m.displayMax = j.at("display_max");
-  m.frameRelRmse = j.at("frame_rel_rmse");
-  m.twinVerdict = j.at("twin_verdict");
-  m.referenceQuality = j.at("reference_quality");
-  m.refPixels = j.at("ref_pixels");
-  m.refRelRmse = j.at("ref_rel_rmse");
-  m.refP99Rel = j.at("ref_p99_rel");
-  m.refDisplayRmse = j.at("ref_display_rmse");
-  m.relNearReference = j.at("rel_near_reference");
-  m.displayNearReference = j.at("display_near_reference");
-  m.referenceMs = j.at("reference_ms");
-  m.referenceCached = j.at("reference_cached");
-  m.exact = j.at("exact");
-  return m;
-}
-
-std::string csvCell(const json& v) {
-  if (v.is_string()) return "\"" + v.get<std::string>() + "\"";
-  if (v.is_boolean()) return v.get<bool>() ? "1" : "0";
-  return v.dump();
 }
 
 // The sweep's cases on the progress line (core/progress.h): an updating line on a terminal, a
@@ -282,7 +229,7 @@ int runBench(const BenchFlags& f) {
   for (const auto& [name, why] : unmeasured) skipped[name] = why;
   doc.set("not_measured", skipped);
   doc.set("heatmap_scale", "log10 relative error, -5 (left) .. 0 (right), Turbo; grey: not the object");
-  for (const auto& m : rows) doc.add("sweep", rowJson(m));
+  for (const auto& m : rows) doc.add("sweep", report::measurementJson(m));
   json tech = json::object();
   for (const Technique& t : techniques())
   {
@@ -298,18 +245,7 @@ int runBench(const BenchFlags& f) {
   doc.set("case_images", caseImages);
   const json written = doc.toJson();  // refuses a non-finite figure: nothing written
   writeText(set.stage("bench.json"), written.dump(2) + "\n", (out / "bench.json").string());
-  std::ostringstream csv;
-  const json header = rowJson(report::Measurement{});
-  bool first = true;
-  for (const auto& [k, v] : header.items()) csv << (first ? "" : ",") << k, first = false;
-  csv << "\n";
-  for (const report::Measurement& m : rows) {
-    const json r = rowJson(m);
-    first = true;
-    for (const auto& [k, v] : r.items()) csv << (first ? "" : ",") << csvCell(v), first = false;
-    csv << "\n";
-  }
-  writeText(set.stage("bench.csv"), csv.str(), (out / "bench.csv").string());
+  writeText(set.stage("bench.csv"), report::measurementCsv(rows), (out / "bench.csv").string());
   if (!f.noReport) {
     // Charts and the HTML page: Debian's matplotlib through Debian's python (not the first on
     // PATH), started from an argument vector: the paths are never seen by a shell.
@@ -372,7 +308,7 @@ std::string settingOf(const report::Measurement& m) {
 }
 
 json pickJson(const Pick& p, const char* rank) {
-  json r = rowJson(p.m);
+  json r = report::measurementJson(p.m);
   r["rank"] = rank;
   r["floats"] = p.m.bytes / sizeof(float);
   r["error_with_reference"] = p.error + p.refError;
@@ -636,7 +572,7 @@ int runAdvise(const AdviseFlags& f) {
     });
     json picks = json::array();
     for (size_t i = 0; i < std::min<size_t>(2, s.size()); ++i) {
-      json r = rowJson(s[i]);
+      json r = report::measurementJson(s[i]);
       r["rank"] = i == 0 ? "choice" : "runner-up";
       picks.push_back(r);
     }
@@ -655,8 +591,9 @@ int runAdvise(const AdviseFlags& f) {
   } else {
     for (const char* by : {"by_time", "by_memory"}) {
       std::printf("%s (%s):\n", by, envStem.c_str());
-      for (const json& r : doc[by]) {
-        const report::Measurement m = rowFrom(r);
+      for (size_t i = 0; i < doc[by].size(); ++i) {
+        const json& r = doc[by][i];
+        const report::Measurement m = report::measurementFrom(r, std::string(by) + "[" + std::to_string(i) + "]");
         std::printf("  %-10s %-22s %s%s%s  %s %.4g (reference's own %.2g)  total %.2f ms  precompute %.1f ms  %zu bytes\n",
                     r["rank"].get<std::string>().c_str(), m.technique.c_str(), m.param.c_str(), m.param.empty() ? "defaults" : "=",
                     m.value.c_str(), f.metric.c_str(), err(m), refErrorOf(m, f.metric), report::totalMs(m), m.precomputeMs, m.bytes);
