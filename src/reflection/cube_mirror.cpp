@@ -1,7 +1,6 @@
 // Mirror reflection from a cube map. GLSL twin: glsl/reflection/cube_mirror.glsl.
 #include "mapping/cubemap.h"
 #include "reflection/mirror_common.h"
-#include "technique/rows.h"
 
 namespace shadelab::twin::cube_mirror {
 
@@ -21,25 +20,15 @@ glm::vec3 cubeMirror(const CubeTexture& map, const glm::mat3& toMap, glm::vec3 r
 
 CpuShader cpuTwin(const ShadeInputs& in) { return mapMirrorTwin(in, cubeMirror); }
 
-// The pixel's true mean: its footprint supersampled in the source at level 0 (mirror_common.h).
-CpuShader reference(const ShadeInputs& in) { return mirrorReference(in); }
-
-// Its registry row (technique/registry.cpp lists it).
+// Its registry row (technique/registry.cpp lists it): what every map mirror shares (mirror_common.h).
 Technique row() {
-  return {
-      .name = "cube-mirror",
-      .family = "reflection",
-      .question = kMirrorQuestion,
-      .summary = "Mirror reflection from a cube map (GL cube texture, seamless)",
-      .formula = kFormula,
-      .quantity = Quantity::Radiance,
-      .params = mirrorParams(256),
-      .precompute = precompute,
-      .glsl = "reflection/cube_mirror.glsl",
-      .cpu = cpuTwin,
-      .tolerance = kTexturedTolerance,
-      .reference = reference,
-      .branchTolerances = {kAnisotropicMirrorTolerance}};
+  return mapMirrorRow({.name = "cube-mirror",
+                       .summary = "Mirror reflection from a cube map (GL cube texture, seamless)",
+                       .formula = kFormula,
+                       .glsl = "reflection/cube_mirror.glsl",
+                       .size = 256,
+                       .precompute = precompute,
+                       .cpu = cpuTwin});
 }
 
 }  // namespace shadelab::twin::cube_mirror

@@ -1,7 +1,6 @@
 // Mirror reflection from an isocube (equal-area cube). GLSL twin: glsl/reflection/isocube_mirror.glsl.
 #include "mapping/isocube.h"
 #include "reflection/mirror_common.h"
-#include "technique/rows.h"
 
 namespace shadelab::twin::isocube_mirror {
 
@@ -21,25 +20,15 @@ glm::vec3 isocubeMirror(const CubeTexture& map, const glm::mat3& toMap, glm::vec
 
 CpuShader cpuTwin(const ShadeInputs& in) { return mapMirrorTwin(in, isocubeMirror); }
 
-// The pixel's true mean: its footprint supersampled in the source at level 0 (mirror_common.h).
-CpuShader reference(const ShadeInputs& in) { return mirrorReference(in); }
-
-// Its registry row (technique/registry.cpp lists it).
+// Its registry row (technique/registry.cpp lists it): what every map mirror shares (mirror_common.h).
 Technique row() {
-  return {
-      .name = "isocube-mirror",
-      .family = "reflection",
-      .question = kMirrorQuestion,
-      .summary = "Mirror reflection from an equal-area isocube, through the cube hardware",
-      .formula = kFormula,
-      .quantity = Quantity::Radiance,
-      .params = mirrorParams(256),
-      .precompute = precompute,
-      .glsl = "reflection/isocube_mirror.glsl",
-      .cpu = cpuTwin,
-      .tolerance = kTexturedTolerance,
-      .reference = reference,
-      .branchTolerances = {kAnisotropicMirrorTolerance}};
+  return mapMirrorRow({.name = "isocube-mirror",
+                       .summary = "Mirror reflection from an equal-area isocube, through the cube hardware",
+                       .formula = kFormula,
+                       .glsl = "reflection/isocube_mirror.glsl",
+                       .size = 256,
+                       .precompute = precompute,
+                       .cpu = cpuTwin});
 }
 
 }  // namespace shadelab::twin::isocube_mirror

@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "mapping/equirect.h"
 #include "mapping/maps.h"
+#include "technique/rows.h"
 
 namespace shadelab::twin {
 
@@ -200,6 +201,23 @@ glm::mat3 viewFrame(glm::vec3 view) {
   if (glm::dot(x, x) < 1e-10f) x = glm::cross(conv::kBack, z);
   x = glm::normalize(x);
   return glm::mat3(x, glm::cross(z, x), z);
+}
+
+Technique mapMirrorRow(const MapMirrorRow& m) {
+  return {
+      .name = m.name,
+      .family = "reflection",
+      .question = kMirrorQuestion,
+      .summary = m.summary,
+      .formula = m.formula,
+      .quantity = Quantity::Radiance,
+      .params = mirrorParams(m.size, m.extra),
+      .precompute = m.precompute,
+      .glsl = m.glsl,
+      .cpu = m.cpu,
+      .tolerance = kTexturedTolerance,
+      .reference = mirrorReference,
+      .branchTolerances = {kAnisotropicMirrorTolerance}};
 }
 
 }  // namespace shadelab::twin

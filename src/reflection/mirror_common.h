@@ -6,6 +6,7 @@
 #pragma once
 #include <algorithm>
 #include <string>
+#include <vector>
 
 #include "technique/technique.h"
 
@@ -96,6 +97,21 @@ using MapMirrorFn = glm::vec3 (*)(const Map& map, const glm::mat3& toMap, glm::v
 // view frame, if any) once per render, then shades every pixel with `mirror` as the lookup.
 CpuShader mapMirrorTwin(const ShadeInputs& in, MapMirrorFn<Texture2D> mirror);
 CpuShader mapMirrorTwin(const ShadeInputs& in, MapMirrorFn<CubeTexture> mirror);
+
+// A map mirror's registry row: all but its own map (name, summary, formula, shader, default size,
+// precompute and twin; extra parameters after size) is what every map mirror shares: the
+// question, the filter and size parameters, the tolerances and mirrorReference.
+struct MapMirrorRow {
+  const char* name;
+  const char* summary;
+  const char* formula;
+  const char* glsl;
+  int size;
+  PrecomputeFn precompute;
+  CpuTwin cpu;
+  std::vector<ParamSpec> extra = {};
+};
+Technique mapMirrorRow(const MapMirrorRow& m);
 
 // An orthonormal frame whose +z points back along `view` (the sphere map's camera looks along
 // view): columns x, y, z in world coordinates; world -> map frame is its transpose.

@@ -1,7 +1,6 @@
 // Mirror reflection from an octahedral map. GLSL twin: glsl/reflection/octahedral_mirror.glsl.
 #include "mapping/sphere2d.h"
 #include "reflection/mirror_common.h"
-#include "technique/rows.h"
 
 namespace shadelab::twin::octahedral_mirror {
 
@@ -21,25 +20,15 @@ glm::vec3 octahedralMirror(const Texture2D& map, const glm::mat3& toMap, glm::ve
 
 CpuShader cpuTwin(const ShadeInputs& in) { return mapMirrorTwin(in, octahedralMirror); }
 
-// The pixel's true mean: its footprint supersampled in the source at level 0 (mirror_common.h).
-CpuShader reference(const ShadeInputs& in) { return mirrorReference(in); }
-
-// Its registry row (technique/registry.cpp lists it).
+// Its registry row (technique/registry.cpp lists it): what every map mirror shares (mirror_common.h).
 Technique row() {
-  return {
-      .name = "octahedral-mirror",
-      .family = "reflection",
-      .question = kMirrorQuestion,
-      .summary = "Mirror reflection from an octahedral map",
-      .formula = kFormula,
-      .quantity = Quantity::Radiance,
-      .params = mirrorParams(512),
-      .precompute = precompute,
-      .glsl = "reflection/octahedral_mirror.glsl",
-      .cpu = cpuTwin,
-      .tolerance = kTexturedTolerance,
-      .reference = reference,
-      .branchTolerances = {kAnisotropicMirrorTolerance}};
+  return mapMirrorRow({.name = "octahedral-mirror",
+                       .summary = "Mirror reflection from an octahedral map",
+                       .formula = kFormula,
+                       .glsl = "reflection/octahedral_mirror.glsl",
+                       .size = 512,
+                       .precompute = precompute,
+                       .cpu = cpuTwin});
 }
 
 }  // namespace shadelab::twin::octahedral_mirror

@@ -1,7 +1,6 @@
 // Mirror reflection from a dual paraboloid map. GLSL twin: glsl/reflection/paraboloid_mirror.glsl.
 #include "mapping/sphere2d.h"
 #include "reflection/mirror_common.h"
-#include "technique/rows.h"
 
 namespace shadelab::twin::paraboloid_mirror {
 
@@ -21,25 +20,15 @@ glm::vec3 paraboloidMirror(const Texture2D& map, const glm::mat3& toMap, glm::ve
 
 CpuShader cpuTwin(const ShadeInputs& in) { return mapMirrorTwin(in, paraboloidMirror); }
 
-// The pixel's true mean: its footprint supersampled in the source at level 0 (mirror_common.h).
-CpuShader reference(const ShadeInputs& in) { return mirrorReference(in); }
-
-// Its registry row (technique/registry.cpp lists it).
+// Its registry row (technique/registry.cpp lists it): what every map mirror shares (mirror_common.h).
 Technique row() {
-  return {
-      .name = "paraboloid-mirror",
-      .family = "reflection",
-      .question = kMirrorQuestion,
-      .summary = "Mirror reflection from a dual paraboloid map",
-      .formula = kFormula,
-      .quantity = Quantity::Radiance,
-      .params = mirrorParams(256),
-      .precompute = precompute,
-      .glsl = "reflection/paraboloid_mirror.glsl",
-      .cpu = cpuTwin,
-      .tolerance = kTexturedTolerance,
-      .reference = reference,
-      .branchTolerances = {kAnisotropicMirrorTolerance}};
+  return mapMirrorRow({.name = "paraboloid-mirror",
+                       .summary = "Mirror reflection from a dual paraboloid map",
+                       .formula = kFormula,
+                       .glsl = "reflection/paraboloid_mirror.glsl",
+                       .size = 256,
+                       .precompute = precompute,
+                       .cpu = cpuTwin});
 }
 
 }  // namespace shadelab::twin::paraboloid_mirror

@@ -26,25 +26,16 @@ glm::vec3 sphereMapMirror(const Texture2D& map, const glm::mat3& toMap, glm::vec
 
 CpuShader cpuTwin(const ShadeInputs& in) { return mapMirrorTwin(in, sphereMapMirror); }
 
-// The pixel's true mean: its footprint supersampled in the source at level 0 (mirror_common.h).
-CpuShader reference(const ShadeInputs& in) { return mirrorReference(in); }
-
-// Its registry row (technique/registry.cpp lists it).
+// Its registry row (technique/registry.cpp lists it): what every map mirror shares (mirror_common.h).
 Technique row() {
-  return {
-      .name = "spheremap-mirror",
-      .family = "reflection",
-      .question = kMirrorQuestion,
-      .summary = "Mirror reflection from a sphere map made for one view (view dependent)",
-      .formula = kFormula,
-      .quantity = Quantity::Radiance,
-      .params = mirrorParams(512, {P::direction("view", {0, 0, -1}, "the view the sphere map is made for (its camera's direction)")}),
-      .precompute = precompute,
-      .glsl = "reflection/spheremap_mirror.glsl",
-      .cpu = cpuTwin,
-      .tolerance = kTexturedTolerance,
-      .reference = reference,
-      .branchTolerances = {kAnisotropicMirrorTolerance}};
+  return mapMirrorRow({.name = "spheremap-mirror",
+                       .summary = "Mirror reflection from a sphere map made for one view (view dependent)",
+                       .formula = kFormula,
+                       .glsl = "reflection/spheremap_mirror.glsl",
+                       .size = 512,
+                       .precompute = precompute,
+                       .cpu = cpuTwin,
+                       .extra = {P::direction("view", {0, 0, -1}, "the view the sphere map is made for (its camera's direction)")}});
 }
 
 }  // namespace shadelab::twin::spheremap_mirror
