@@ -27,6 +27,9 @@ using glossy::Lobe;
 
 namespace {
 
+// The default object (the unit sphere at the origin) from a little above its equator.
+const Camera kSphereView{{0, 0.6f, 3.2f}, {0, 0, 0}, 45};
+
 Image constantEnv(int h, float value) { return Image(2 * h, h, glm::vec3(value)); }
 
 // Mean of cos theta under the normalised Phong lobe cos^e over the hemisphere: (e+1)/(e+2).
@@ -211,21 +214,12 @@ TEST_CASE("glossy: GPU against CPU at several glossiness values - both lobes - w
   for (const char* backend : {"osmesa", "egl"}) {
     GlRenderer gl(backend);
     for (const Setting& st : settings) {
-      RenderJob job;
-      job.technique = &t;
-      job.params = ParamValues(t.params);
+      RenderJob job = test::defaultsJob(t, env, kSphereView, 240, 135);
       job.params.set("exponent", st.exponent);
       job.params.set("lobe", st.lobe);
       job.params.set("seam_fix", st.seamFix);
       job.params.set("sampling", st.sampling);
       job.params.set("chain", st.chain);
-      job.camera = Camera{{0, 0.6f, 3.2f}, {0, 0, 0}, 45};
-      job.object.kind = ObjectKind::Sphere;
-      job.object.center = glm::vec3(0);
-      job.object.radius = 1.0f;
-      job.width = 240;
-      job.height = 135;
-      job.env = &env;
       const auto key = std::tuple{st.chain, st.lobe, st.seamFix, st.sampling};
       if (!pres.count(key)) pres.emplace(key, precomputeFor(job));
       const Precomputed& pre = pres.at(key);
@@ -368,19 +362,10 @@ TEST_CASE("glossy: GPU against CPU for the accurate map chains at several glossi
   const Technique& t = findTechnique("glossy-map");
   const Environment env = loadEnvironment(test::mediaPath("world/city.exr"), 30.0f, 0.0f);
   for (const std::string layout : {"equirect", "paraboloid"}) {
-    RenderJob job;
-    job.technique = &t;
-    job.params = ParamValues(t.params);
+    RenderJob job = test::defaultsJob(t, env, kSphereView, 160, 90);
     job.params.set("map", layout == "equirect" ? 0 : 1);
     job.params.set("chain", 0);
     job.params.set("size", 64);
-    job.camera = Camera{{0, 0.6f, 3.2f}, {0, 0, 0}, 45};
-    job.object.kind = ObjectKind::Sphere;
-    job.object.center = glm::vec3(0);
-    job.object.radius = 1.0f;
-    job.width = 160;
-    job.height = 90;
-    job.env = &env;
     const Precomputed pre = precomputeFor(job);
     for (const std::string backend : {"osmesa", "egl"}) {
       GlRenderer gl(backend);
