@@ -13,6 +13,7 @@
 #include "render/cpu_renderer.h"
 #include "render/frame.h"
 #include "scene/band_limit.h"
+#include "sh/project.h"
 #include "technique/registry.h"
 
 using namespace shadelab;

@@ -10,6 +10,8 @@
 #include "helpers.h"
 #include "irradiance/ground_truth.h"
 #include "sh/sh.h"
+#include "sh/project.h"
+#include "sh/window.h"
 #include "technique/registry.h"
 
 using namespace shadelab;

@@ -13,6 +13,9 @@
 #include "scene/environment.h"
 #include "core/texture.h"
 #include "sh/sh.h"
+#include "sh/project.h"
+#include "sh/least_squares.h"
+#include "sh/window.h"
 #include "core/conventions.h"
 
 using namespace shadelab;

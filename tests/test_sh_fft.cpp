@@ -10,6 +10,7 @@
 
 #include "helpers.h"
 #include "sh/sh.h"
+#include "sh/project.h"
 
 using namespace shadelab;
 

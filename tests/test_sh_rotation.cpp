@@ -14,6 +14,8 @@
 #include "scene/environment.h"
 #include "sh/rotation.h"
 #include "sh/sh.h"
+#include "sh/project.h"
+#include "sh/window.h"
 
 using namespace shadelab;
 

@@ -14,6 +14,8 @@
 #include "render/gl_renderer.h"
 #include "scene/environment.h"
 #include "sh/sh.h"
+#include "sh/project.h"
+#include "sh/window.h"
 
 namespace shadelab::cli {
 

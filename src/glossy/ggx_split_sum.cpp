@@ -6,6 +6,7 @@
 #include "glossy/split_sum.h"
 #include "mapping/maps.h"
 #include "sh/sh.h"
+#include "sh/project.h"
 #include "technique/technique.h"
 #include "technique/rows.h"
 

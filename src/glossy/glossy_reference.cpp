@@ -7,6 +7,7 @@
 #include "mapping/equirect.h"
 #include "scene/lights.h"
 #include "sh/sh.h"
+#include "sh/project.h"
 
 namespace shadelab::glossy {
 

@@ -6,6 +6,8 @@
 #include "mapping/equirect.h"
 #include "core/conventions.h"
 #include "sh/sh.h"
+#include "sh/project.h"
+#include "sh/window.h"
 
 namespace shadelab::irradiance {
 

@@ -3,6 +3,8 @@
 
 #include "irradiance/ground_truth.h"
 #include "sh/sh.h"
+#include "sh/project.h"
+#include "sh/window.h"
 #include "technique/technique.h"
 #include "technique/rows.h"
 

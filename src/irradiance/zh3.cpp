@@ -6,6 +6,7 @@
 #include "core/conventions.h"
 #include "irradiance/ground_truth.h"
 #include "sh/sh.h"
+#include "sh/project.h"
 #include "technique/technique.h"
 #include "technique/rows.h"
 

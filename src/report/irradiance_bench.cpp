@@ -13,6 +13,7 @@
 #include "report/benchmarks.h"
 #include "report/sweep.h"
 #include "sh/sh.h"
+#include "sh/project.h"
 #include "technique/registry.h"
 
 namespace shadelab::report {

@@ -12,6 +12,7 @@
 #include "scene/environment.h"
 #include "sh/rotation.h"
 #include "sh/sh.h"
+#include "sh/project.h"
 
 namespace shadelab::report {
 

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "mapping/equirect.h"
+#include "sh/project.h"
 
 namespace shadelab {
 

@@ -6,6 +6,7 @@
 
 #include "scene/environment.h"
 #include "sh/sh.h"
+#include "sh/window.h"
 
 namespace shadelab {
 

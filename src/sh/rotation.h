@@ -8,6 +8,7 @@
 #include <glm/glm.hpp>
 #include <vector>
 
+#include "core/image.h"
 #include "sh/sh.h"
 
 namespace shadelab::sh {
