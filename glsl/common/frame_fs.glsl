@@ -17,7 +17,7 @@ uniform int u_objectKind;
 uniform vec3 u_objectCenter;
 uniform float u_objectRadius;
 uniform float u_objectMinorRadius;
-uniform bool u_drawLights;           // the sphere and disc lights as emissive shapes
+uniform bool u_drawLights;           // every light with a shape drawn as emissive (scene/light_shapes.glsl)
 uniform float u_quantityToRadiance;  // 1 for radiance, 1/pi for irradiance (white Lambert)
 
 out vec4 fragColor;

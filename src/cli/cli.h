@@ -1,5 +1,6 @@
-// The shadelab command line: every subcommand (`shadelab --help` lists them), one file per group
-// in src/cli/, each registered the same way (cli/subcommand.h).
+// The shadelab command line: every subcommand (`shadelab --help` lists them) is a CLI11
+// subcommand and what runs it (cli/subcommand.h). render, compare, eval and list are added in
+// cli.cpp's run(); the others each by an adder in their own file of src/cli/ (addShCommand, ...).
 #pragma once
 
 namespace shadelab::cli {

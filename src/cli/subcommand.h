@@ -1,5 +1,6 @@
-// How every `shadelab` subcommand is registered: its adder (cli/<name>.cpp) adds the CLI11
-// subcommand with its flags and appends what runs it once parsed; cli.cpp runs the one given.
+// How every `shadelab` subcommand is registered: its adder (add<Name>Command in cli/<name>.cpp,
+// or cli.cpp's run() for render, compare, eval and list) adds the CLI11 subcommand with its flags
+// and appends what runs it once parsed; cli.cpp runs the one given.
 #pragma once
 #include <functional>
 #include <vector>

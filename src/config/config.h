@@ -40,7 +40,7 @@ struct LabConfig {
   // [[lights]] (at most kMaxLights); defaultLightRig() when the config has no `lights` key.
   std::vector<Light> lights = defaultLightRig();
   LessonSettings lesson;  // [lesson]; empty outside config/lessons
-  bool drawLights = false;  // scene.draw_lights: the sphere and disc lights drawn as emissive shapes
+  bool drawLights = false;  // scene.draw_lights: every light with a shape (its kind has an intersect) drawn as emissive
 
   const SceneObject& sceneObject() const { return objects.at(object); }
 };

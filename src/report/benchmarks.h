@@ -1,7 +1,9 @@
 // The benchmarks beside the speed/accuracy sweep, run as `shadelab bench <name>` (cli/bench.cpp):
 // each prints its tables and, with json set, writes them in the one schema of report/bench_doc.h.
-// Their sweeps come from the registry (ParamSpec::sweep), never from lists of their own; ratios
-// are taken within one run (the machine is shared and noisy); times are medians (core/timing.h).
+// A technique's parameter values come from the registry (ParamSpec::sweep, report/sweep.h); what
+// no parameter holds (SH orders, roughness x n.v, a light's angle or elevation) is an option
+// below with its default, set by a flag. Ratios are taken within one run (the machine is shared
+// and noisy); times are medians (core/timing.h).
 #pragma once
 #include <string>
 #include <vector>

@@ -62,7 +62,7 @@ SHADELAB_TECHNIQUES(SHADELAB_TECHNIQUE_DECLARE)
 #undef SHADELAB_TECHNIQUE_DECLARE
 
 // Named GPU-vs-CPU tolerances (see tests/test_pixel_diff.cpp, which also proves each one
-// catches a shader that is 3% off).
+// catches a shader that is 1% off, and a realistic slip).
 constexpr Tolerance kTexturedTolerance{1e-3f, 1e-3f,
     "texture filtering: llvmpipe's LOD and bilinear weights are fixed-point (measured 1.6e-4 on city)",
     5e-4f};  // p99 relative over the object: measured up to 6e-5 (sinusoidal-mirror, city, 160x90)

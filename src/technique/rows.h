@@ -11,7 +11,7 @@ namespace shadelab::twin {
 
 using P = ParamSpec;
 
-// Tolerances (tests/test_pixel_diff.cpp proves each one catches a shader that is 3% off).
+// Tolerances (tests/test_pixel_diff.cpp proves each one catches a shader 1% off, and a realistic slip).
 extern const Tolerance kTexturedTolerance;    // texture filtering: llvmpipe's fixed-point LOD and weights
 extern const Tolerance kAnalyticTolerance;    // float maths only
 extern const Tolerance kTerminatorTolerance;  // Snyder's form cancels near the terminator
