@@ -22,8 +22,10 @@ tol=(-fail 0.008 -failpercent 0.1 -hardfail 0.032)
 size=320x180
 viewX=428 viewY=28  # where the technique view sits in the window (panel 420 + gap 8; gap + label 20)
 matches() { tail -1 <<<"$(idiff "${tol[@]}" "$1" "$2" 2>&1)" | grep -qE '^(PASS|WARNING)'; }
-first=$("$bin" list | awk '/^[^ ]/ { print $1 }' | sed -n 1p)
-second=$("$bin" list | awk '/^[^ ]/ { print $1 }' | sed -n 2p)
+# The registry's names in its order, from `list --json` (the text is for people and changes).
+listed() { "$bin" list --json | /usr/bin/python3 -c "import json, sys; [print(t['name'], t['family']) for t in json.load(sys.stdin)]"; }
+first=$(listed | awk 'NR == 1 { print $1 }')
+second=$(listed | awk 'NR == 2 { print $1 }')
 if [ $mode = main ]; then
   "$bin" render -t "$first" --size $size -o "off-first.png" >/dev/null 2>&1
   "$bin" render -t "$second" --size $size -o "off-second.png" >/dev/null 2>&1
@@ -82,8 +84,8 @@ live_reload() {
 if [ $mode = live ]; then live_reload; [ "$failed" -eq 0 ]; exit; fi
 
 
-# --- the technique view against the offscreen render, one technique per family (the table ends at the first blank line) -
-firsts=$("$bin" list | awk '/^$/ { exit } /^[^ ]/ { if (!seen[$2]++) print $1 }')
+# --- the technique view against the offscreen render, one technique per family (its first in the registry) -
+firsts=$(listed | awk '!seen[$2]++ { print $1 }')
 [ -n "$firsts" ] && ok "one technique per family: $(echo $firsts)" || bad "no techniques listed"
 for t in $firsts; do
   "$bin" render -t "$t" --size $size -o "off-$t.png" >/dev/null 2>&1 || bad "render $t"
