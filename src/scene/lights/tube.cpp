@@ -1,6 +1,7 @@
 // A tube light (a capsule: the points within radius r of the segment between its ends) of
 // constant radiance L: the seed's view at its centre by its projected area, its drawn shape, and
-// the reference over its visible part (scene/lights/polar.h about its centre). No closed form.
+// the reference over its visible part (scene/lights/polar.h about its centre, its visible arc
+// along each azimuth in closed form). No closed-form irradiance.
 // GLSL twin: glsl/scene/lights/tube.glsl.
 #include <algorithm>
 #include <cmath>
@@ -97,6 +98,75 @@ glm::dvec3 tubeIntegrate(const Light& L, glm::dvec3 p, glm::dvec3 n, const Gauss
   const int quality = std::max(1, int(rule.x.size()) / kReferenceOrder);
   return integrateAbout(L, p, n, d > 0.0 ? toC / d : n, width, quality, f, ctx);
 }
+
+
+// LightKindSpec::arc for the capsule. In the plane through p spanned by r and e the capsule's
+// section is the union of its end spheres' discs and the finite body's section (an ellipse cut
+// by the slab between the ends); that union is convex, so its angular extent from p is the hull
+// of the discs' extents and of the directions tangent to the body's ellipse at points inside the
+// slab (the body's section's other extremes, its corners, lie in the discs). A ray w from p
+// touches the infinite body where (o.w')^2 = |w'|^2 (|o|^2 - r^2), w' and o the parts of w and
+// p - a across the axis: a quadratic form in (cos rho, sin rho), four roots on the circle.
+bool tubeArc(const Light& L, glm::dvec3 p, glm::dvec3 r, glm::dvec3 e, double& rho0, double& rho1) {
+  const double R = L.radius;
+  if (L.vertices.size() != 2 || !(R > 0.0)) return false;
+  const glm::dvec3 a(L.vertices[0]), b(L.vertices[1]);
+  const glm::dvec3 ba = b - a;
+  const double len = glm::length(ba);
+  const glm::dvec3 u = len > 0.0 ? ba / len : glm::dvec3(0, 1, 0);
+  const glm::dvec3 pa = p - a;
+  const double y0 = glm::dot(pa, u);
+  {  // inside: every direction
+    const glm::dvec3 x = pa - std::clamp(y0, 0.0, len) * u;
+    if (glm::dot(x, x) <= R * R) {
+      rho0 = 0.0, rho1 = conv::kPiD;
+      return true;
+    }
+  }
+  // Candidate ends, as angles in the plane (cos rho, sin rho) about r; every one is seen.
+  double ends[8];
+  int count = 0;
+  const glm::dvec3 m = glm::cross(r, e);
+  for (const glm::dvec3& c : {a, b}) {
+    const glm::dvec3 q = c - p;
+    const double h = glm::dot(m, q), cx = glm::dot(r, q), cy = glm::dot(e, q);
+    const double rad2 = R * R - h * h, d2 = cx * cx + cy * cy;
+    if (!(rad2 > 0.0) || !(d2 > rad2)) continue;
+    const double centre = std::atan2(cy, cx), half = std::asin(std::sqrt(rad2 / d2));
+    ends[count++] = centre - half, ends[count++] = centre + half;
+  }
+  const glm::dvec3 o = pa - y0 * u, rp = r - glm::dot(r, u) * u, ep = e - glm::dot(e, u) * u;
+  const double K = glm::dot(o, o) - R * R;
+  if (K > 0.0) {
+    const double al = glm::dot(o, rp), be = glm::dot(o, ep);
+    const double A = al * al - K * glm::dot(rp, rp), B = al * be - K * glm::dot(rp, ep), C = be * be - K * glm::dot(ep, ep);
+    const double P = 0.5 * (A + C), Qc = 0.5 * (A - C), Qm = std::sqrt(Qc * Qc + B * B);
+    if (Qm > 0.0 && std::abs(P) <= Qm) {
+      const double psi = std::atan2(B, Qc), gamma = std::acos(std::clamp(-P / Qm, -1.0, 1.0));
+      for (double twice : {psi + gamma, psi - gamma})
+        for (double rho : {0.5 * twice, 0.5 * twice + conv::kPiD}) {
+          const double cr = std::cos(rho), sr = std::sin(rho);
+          const glm::dvec3 wp = cr * rp + sr * ep;
+          const double ww = glm::dot(wp, wp), ow = glm::dot(o, wp);
+          if (!(ww > 1e-24) || !(ow < 0.0)) continue;  // along the axis (never touched), or the back nappe
+          const double y = y0 + (-ow / ww) * glm::dot(cr * r + sr * e, u);
+          if (y >= 0.0 && y <= len) ends[count++] = rho;
+        }
+    }
+  }
+  if (count == 0) return false;
+  // The extent is less than pi (p outside a convex body): each end within pi of the first.
+  double lo = ends[0], hi = ends[0];
+  for (int i = 1; i < count; ++i) {
+    const double x = ends[0] + std::remainder(ends[i] - ends[0], 2.0 * conv::kPiD);
+    lo = std::min(lo, x), hi = std::max(hi, x);
+  }
+  for (double shift : {-2.0 * conv::kPiD, 0.0, 2.0 * conv::kPiD}) {
+    rho0 = std::max(lo + shift, 0.0), rho1 = std::min(hi + shift, conv::kPiD);
+    if (rho1 > rho0) return true;
+  }
+  return false;
+}
 }  // namespace
 
 namespace light_kinds {
@@ -120,6 +190,7 @@ const LightKindSpec& tube() {
       .centreIrradiance = tubeCentreIrradiance,
       .intersect = tubeIntersect,
       .integrate = tubeIntegrate,
+      .arc = tubeArc,
   };
   return k;
 }
