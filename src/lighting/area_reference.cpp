@@ -16,13 +16,26 @@ glm::dvec3 ggxTimesCosine(const glm::dvec3& omega, const void* lobe) {
   return ggx::ggxSpecular(x.n, x.v, omega, x.f0, x.alpha) * std::max(glm::dot(x.n, omega), 0.0);
 }
 
+namespace {
+GgxLobe lobeOf(glm::dvec3 n, glm::dvec3 v, glm::dvec3 f0, double roughness) {
+  return GgxLobe{n, v, f0, ggx::alphaFromRoughness(roughness)};
+}
+// The lobe is 2 alpha wide in the plane of incidence and 2 alpha n.v across it (|v + l| = 2 n.v).
+double lobeWidth(const GgxLobe& x) { return x.alpha * std::max(glm::dot(x.n, x.v), 0.02); }
+glm::dvec3 mirrorOf(glm::dvec3 n, glm::dvec3 v) { return 2.0 * glm::dot(n, v) * n - v; }
+
+// Per unit emission: the irradiance in closed form where the kind has one, else its quadrature.
+glm::dvec3 irradianceOf(const Light& L, glm::dvec3 p, glm::dvec3 n, const GaussLegendre& rule) {
+  const LightKindSpec& k = lightKindSpec(L.kind);
+  if (k.exactIrradiance) return glm::dvec3(k.exactIrradiance(L, p, n));
+  return k.integrate(L, p, n, rule, clampedCosine, &n);
+}
+}  // namespace
+
 glm::dvec3 ggxSpecularFromLight(const Light& L, glm::dvec3 p, glm::dvec3 n, glm::dvec3 v, glm::dvec3 f0,
                                 double roughness, int quality) {
-  const GgxLobe ctx{n, v, f0, ggx::alphaFromRoughness(roughness)};
-  const glm::dvec3 mirror = 2.0 * glm::dot(n, v) * n - v;
-  // The lobe is 2 alpha wide in the plane of incidence and 2 alpha n.v across it (|v + l| = 2 n.v).
-  const double width = ctx.alpha * std::max(glm::dot(n, v), 0.02);
-  return integrateAbout(L, p, n, mirror, width, quality, ggxTimesCosine, &ctx);
+  const GgxLobe ctx = lobeOf(n, v, f0, roughness);
+  return integrateAbout(L, p, n, mirrorOf(n, v), lobeWidth(ctx), quality, ggxTimesCosine, &ctx);
 }
 
 glm::dvec3 ggxUnderLightsReference(std::span<const Light> lights, glm::dvec3 p, glm::dvec3 n, glm::dvec3 v,
@@ -32,8 +45,36 @@ glm::dvec3 ggxUnderLightsReference(std::span<const Light> lights, glm::dvec3 p, 
   for (const Light& L : lights) {
     // A black albedo (a metal, or the specular alone) skips the diffuse integral: it is exactly 0.
     const bool diffuse = m.albedo != glm::dvec3(0.0);
-    const glm::dvec3 irradiance = diffuse ? lightKindSpec(L.kind).integrate(L, p, n, rule, clampedCosine, &n) : glm::dvec3(0.0);
+    const glm::dvec3 irradiance = diffuse ? irradianceOf(L, p, n, rule) : glm::dvec3(0.0);
     sum += glm::dvec3(L.emission) * (m.albedo / kPiD * irradiance + ggxSpecularFromLight(L, p, n, v, m.f0, m.roughness, quality));
+  }
+  return sum;
+}
+
+glm::dvec3 ggxSpecularFromLightSlow(const Light& L, glm::dvec3 p, glm::dvec3 n, glm::dvec3 v, glm::dvec3 f0,
+                                    double roughness, int quality) {
+  const GgxLobe ctx = lobeOf(n, v, f0, roughness);
+  return integrateAboutSlow(L, p, n, mirrorOf(n, v), lobeWidth(ctx), quality, ggxTimesCosine, &ctx);
+}
+
+glm::dvec3 ggxUnderLightsReferenceSlow(std::span<const Light> lights, glm::dvec3 p, glm::dvec3 n, glm::dvec3 v,
+                                       const GgxMaterial& m, int quality) {
+  const GaussLegendre rule(kReferenceOrder * std::max(quality, 1));
+  glm::dvec3 sum(0.0);
+  for (const Light& L : lights) {
+    glm::dvec3 irradiance(0.0);
+    if (m.albedo != glm::dvec3(0.0)) {
+      if (L.kind == LightKind::Tube && !lightHasNoSize(L)) {
+        // The tube's own quadrature (about its centre, graded from its angular radius), by the slow polar rule.
+        const glm::dvec3 toC = glm::dvec3(L.position) - p;
+        const double d = glm::length(toC), reach = double(L.radius) + 0.5 * glm::length(glm::dvec3(L.vertices[1] - L.vertices[0]));
+        irradiance = integrateAboutSlow(L, p, n, d > 0.0 ? toC / d : n, d > reach ? std::asin(reach / d) : 0.5 * kPiD,
+                                        std::max(quality, 1), clampedCosine, &n);
+      } else {
+        irradiance = lightKindSpec(L.kind).integrate(L, p, n, rule, clampedCosine, &n);
+      }
+    }
+    sum += glm::dvec3(L.emission) * (m.albedo / kPiD * irradiance + ggxSpecularFromLightSlow(L, p, n, v, m.f0, m.roughness, quality));
   }
   return sum;
 }

@@ -34,7 +34,14 @@ struct GgxMaterial {
   double roughness;
 };
 // The exact radiance from the lights: sum_k emission_k (albedo/pi E_k + the specular integral).
+// The diffuse part in closed form where the kind has one (exactIrradiance), else its integrate.
 glm::dvec3 ggxUnderLightsReference(std::span<const Light> lights, glm::dvec3 p, glm::dvec3 n, glm::dvec3 v,
                                    const GgxMaterial& m, int quality);
+
+// The same, as first made: the slow check (integrateAboutSlow; every diffuse part by quadrature).
+glm::dvec3 ggxSpecularFromLightSlow(const Light& L, glm::dvec3 p, glm::dvec3 n, glm::dvec3 v, glm::dvec3 f0,
+                                    double roughness, int quality);
+glm::dvec3 ggxUnderLightsReferenceSlow(std::span<const Light> lights, glm::dvec3 p, glm::dvec3 n, glm::dvec3 v,
+                                       const GgxMaterial& m, int quality);
 
 }  // namespace shadelab
