@@ -38,17 +38,27 @@ glm::dvec3 ggxSpecularFromLight(const Light& L, glm::dvec3 p, glm::dvec3 n, glm:
   return integrateAbout(L, p, n, mirrorOf(n, v), lobeWidth(ctx), quality, ggxTimesCosine, &ctx);
 }
 
+GgxReferenceRules::GgxReferenceRules(int q)
+    : quality(std::max(q, 1)), light(kReferenceOrder * std::max(q, 1)), radial(polarRadialRule(q)) {}
+
 glm::dvec3 ggxUnderLightsReference(std::span<const Light> lights, glm::dvec3 p, glm::dvec3 n, glm::dvec3 v,
-                                   const GgxMaterial& m, int quality) {
-  const GaussLegendre rule(kReferenceOrder * std::max(quality, 1));
+                                   const GgxMaterial& m, const GgxReferenceRules& rules) {
   glm::dvec3 sum(0.0);
   for (const Light& L : lights) {
     // A black albedo (a metal, or the specular alone) skips the diffuse integral: it is exactly 0.
     const bool diffuse = m.albedo != glm::dvec3(0.0);
-    const glm::dvec3 irradiance = diffuse ? irradianceOf(L, p, n, rule) : glm::dvec3(0.0);
-    sum += glm::dvec3(L.emission) * (m.albedo / kPiD * irradiance + ggxSpecularFromLight(L, p, n, v, m.f0, m.roughness, quality));
+    const glm::dvec3 irradiance = diffuse ? irradianceOf(L, p, n, rules.light) : glm::dvec3(0.0);
+    const GgxLobe lobe = lobeOf(n, v, m.f0, m.roughness);
+    const glm::dvec3 specular =
+        integrateAbout(L, p, n, mirrorOf(n, v), lobeWidth(lobe), rules.quality, rules.radial, ggxTimesCosine, &lobe);
+    sum += glm::dvec3(L.emission) * (m.albedo / kPiD * irradiance + specular);
   }
   return sum;
+}
+
+glm::dvec3 ggxUnderLightsReference(std::span<const Light> lights, glm::dvec3 p, glm::dvec3 n, glm::dvec3 v,
+                                   const GgxMaterial& m, int quality) {
+  return ggxUnderLightsReference(lights, p, n, v, m, GgxReferenceRules(quality));
 }
 
 glm::dvec3 ggxSpecularFromLightSlow(const Light& L, glm::dvec3 p, glm::dvec3 n, glm::dvec3 v, glm::dvec3 f0,

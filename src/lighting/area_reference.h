@@ -34,7 +34,16 @@ struct GgxMaterial {
   double roughness;
 };
 // The exact radiance from the lights: sum_k emission_k (albedo/pi E_k + the specular integral).
+// The Gauss-Legendre rules of a reference at quality q, made once per frame (making them costs
+// about as much as a pixel's integrals): the kinds' own integrate's and the polar radial one.
+struct GgxReferenceRules {
+  explicit GgxReferenceRules(int quality);
+  int quality;
+  GaussLegendre light, radial;
+};
 // The diffuse part in closed form where the kind has one (exactIrradiance), else its integrate.
+glm::dvec3 ggxUnderLightsReference(std::span<const Light> lights, glm::dvec3 p, glm::dvec3 n, glm::dvec3 v,
+                                   const GgxMaterial& m, const GgxReferenceRules& rules);
 glm::dvec3 ggxUnderLightsReference(std::span<const Light> lights, glm::dvec3 p, glm::dvec3 n, glm::dvec3 v,
                                    const GgxMaterial& m, int quality);
 

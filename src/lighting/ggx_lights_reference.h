@@ -5,6 +5,7 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <vector>
 
 #include "brdf/ltc.h"
@@ -17,9 +18,9 @@ inline CpuShader lambertGgxReference(const ShadeInputs& in, glm::vec3 albedo, gl
   const std::vector<Light> lights(in.lights.begin(), in.lights.end());
   const double r = std::sqrt(std::max(double(roughness) * roughness, ltc::kMinAlpha));
   const GgxMaterial m{glm::dvec3(albedo), glm::dvec3(f0), r};
-  const int quality = in.referenceQuality;
+  const auto rules = std::make_shared<const GgxReferenceRules>(in.referenceQuality);
   return [=](const Surface& s) {
-    return ambient + glm::vec3(ggxUnderLightsReference(lights, s.position, s.normal, s.view, m, quality));
+    return ambient + glm::vec3(ggxUnderLightsReference(lights, s.position, s.normal, s.view, m, *rules));
   };
 }
 

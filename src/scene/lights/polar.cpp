@@ -296,8 +296,16 @@ glm::dvec3 integrateAboutSlow(const Light& L, glm::dvec3 p, glm::dvec3 n, glm::d
   return total;
 }
 
+GaussLegendre polarRadialRule(int quality) { return GaussLegendre(kRadialNodes * std::max(quality, 1)); }
+
 glm::dvec3 integrateAbout(const Light& L, glm::dvec3 p, glm::dvec3 n, glm::dvec3 axis, double width, int quality,
                           LightIntegrand f, const void* ctx) {
+  if (!lightKindSpec(L.kind).intersect || lightHasNoSize(L)) return integrateAbout(L, p, n, axis, width, quality, GaussLegendre(1), f, ctx);
+  return integrateAbout(L, p, n, axis, width, quality, polarRadialRule(quality), f, ctx);
+}
+
+glm::dvec3 integrateAbout(const Light& L, glm::dvec3 p, glm::dvec3 n, glm::dvec3 axis, double width, int quality,
+                          const GaussLegendre& radial, LightIntegrand f, const void* ctx) {
   const LightKindSpec& spec = lightKindSpec(L.kind);
   const int q = std::max(quality, 1);
   if (!spec.intersect) return spec.integrate(L, p, n, GaussLegendre(kReferenceOrder * q), f, ctx);  // a delta light
@@ -328,7 +336,6 @@ glm::dvec3 integrateAbout(const Light& L, glm::dvec3 p, glm::dvec3 n, glm::dvec3
       phiHalf = std::asin(std::min(std::sin(beta) / std::sin(gamma), 1.0));
     }
   }
-  const GaussLegendre radial(kRadialNodes * q);
   // The radial pieces' cuts width 2^k below pi, and tan of their halves.
   std::vector<double> cutAt, tanHalf;
   for (double cut = width; cut < kPiD; cut *= 2.0) cutAt.push_back(cut), tanHalf.push_back(std::tan(0.5 * cut));

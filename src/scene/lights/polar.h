@@ -28,6 +28,11 @@ namespace shadelab {
 // A light of no size (lightHasNoSize) gives 0 without a node.
 glm::dvec3 integrateAbout(const Light& L, glm::dvec3 p, glm::dvec3 n, glm::dvec3 axis, double width, int quality,
                           LightIntegrand f, const void* ctx);
+// The same with its radial rule made once by the caller (making one costs about as much as a
+// pixel's integrals): polarRadialRule(quality).
+glm::dvec3 integrateAbout(const Light& L, glm::dvec3 p, glm::dvec3 n, glm::dvec3 axis, double width, int quality,
+                          const GaussLegendre& radial, LightIntegrand f, const void* ctx);
+GaussLegendre polarRadialRule(int quality);
 
 // The same integral as it was first made, the slow check of integrateAbout: azimuths by adaptive
 // Gauss-Kronrod over the range with no cuts (it refines about each kink, down to 1/1024 of the
