@@ -24,11 +24,16 @@ GgxLobe lobeOf(glm::dvec3 n, glm::dvec3 v, glm::dvec3 f0, double roughness) {
 double lobeWidth(const GgxLobe& x) { return x.alpha * std::max(glm::dot(x.n, x.v), 0.02); }
 glm::dvec3 mirrorOf(glm::dvec3 n, glm::dvec3 v) { return 2.0 * glm::dot(n, v) * n - v; }
 
-// Per unit emission: the irradiance in closed form where the kind has one, else its quadrature.
-glm::dvec3 irradianceOf(const Light& L, glm::dvec3 p, glm::dvec3 n, const GaussLegendre& rule) {
-  const LightKindSpec& k = lightKindSpec(L.kind);
-  if (k.exactIrradiance) return glm::dvec3(k.exactIrradiance(L, p, n));
-  return k.integrate(L, p, n, rule, clampedCosine, &n);
+// Lambert plus GGX times the cosine, ctx: a LambertGgx (the diffuse part with the specular, over
+// the same nodes, where the kind has no closed-form irradiance).
+struct LambertGgx {
+  GgxLobe lobe;
+  glm::dvec3 diffuse;  // albedo / pi
+};
+glm::dvec3 lambertGgxTimesCosine(const glm::dvec3& omega, const void* ctx) {
+  const LambertGgx& x = *static_cast<const LambertGgx*>(ctx);
+  const double c = std::max(glm::dot(x.lobe.n, omega), 0.0);
+  return (x.diffuse + ggx::ggxSpecular(x.lobe.n, x.lobe.v, omega, x.lobe.f0, x.lobe.alpha)) * c;
 }
 }  // namespace
 
@@ -44,14 +49,22 @@ GgxReferenceRules::GgxReferenceRules(int q)
 glm::dvec3 ggxUnderLightsReference(std::span<const Light> lights, glm::dvec3 p, glm::dvec3 n, glm::dvec3 v,
                                    const GgxMaterial& m, const GgxReferenceRules& rules) {
   glm::dvec3 sum(0.0);
+  const LambertGgx ctx{lobeOf(n, v, m.f0, m.roughness), m.albedo / kPiD};
+  const glm::dvec3 mirror = mirrorOf(n, v);
+  const double width = lobeWidth(ctx.lobe);
   for (const Light& L : lights) {
-    // A black albedo (a metal, or the specular alone) skips the diffuse integral: it is exactly 0.
-    const bool diffuse = m.albedo != glm::dvec3(0.0);
-    const glm::dvec3 irradiance = diffuse ? irradianceOf(L, p, n, rules.light) : glm::dvec3(0.0);
-    const GgxLobe lobe = lobeOf(n, v, m.f0, m.roughness);
-    const glm::dvec3 specular =
-        integrateAbout(L, p, n, mirrorOf(n, v), lobeWidth(lobe), rules.quality, rules.radial, ggxTimesCosine, &lobe);
-    sum += glm::dvec3(L.emission) * (m.albedo / kPiD * irradiance + specular);
+    const LightKindSpec& k = lightKindSpec(L.kind);
+    glm::dvec3 f(0.0);
+    if (k.exactIrradiance || !k.intersect) {
+      // A black albedo (a metal, or the specular alone) skips the diffuse part: it is exactly 0.
+      const bool diffuse = m.albedo != glm::dvec3(0.0);
+      const double e = !diffuse ? 0.0 : k.exactIrradiance ? k.exactIrradiance(L, p, n) : -1.0;
+      const glm::dvec3 irradiance = e >= 0.0 ? glm::dvec3(e) : k.integrate(L, p, n, rules.light, clampedCosine, &n);
+      f = ctx.diffuse * irradiance + integrateAbout(L, p, n, mirror, width, rules.quality, rules.radial, ggxTimesCosine, &ctx.lobe);
+    } else {
+      f = integrateAbout(L, p, n, mirror, width, rules.quality, rules.radial, lambertGgxTimesCosine, &ctx);
+    }
+    sum += glm::dvec3(L.emission) * f;
   }
   return sum;
 }

@@ -41,7 +41,9 @@ struct GgxReferenceRules {
   int quality;
   GaussLegendre light, radial;
 };
-// The diffuse part in closed form where the kind has one (exactIrradiance), else its integrate.
+// The diffuse part in closed form where the kind has one (exactIrradiance), else with the
+// specular over the same polar nodes (a drawn kind: the disc, the tube) or by the kind's
+// integrate (a delta light).
 glm::dvec3 ggxUnderLightsReference(std::span<const Light> lights, glm::dvec3 p, glm::dvec3 n, glm::dvec3 v,
                                    const GgxMaterial& m, const GgxReferenceRules& rules);
 glm::dvec3 ggxUnderLightsReference(std::span<const Light> lights, glm::dvec3 p, glm::dvec3 n, glm::dvec3 v,

@@ -308,7 +308,7 @@ glm::dvec3 integrateAbout(const Light& L, glm::dvec3 p, glm::dvec3 n, glm::dvec3
                           const GaussLegendre& radial, LightIntegrand f, const void* ctx) {
   const LightKindSpec& spec = lightKindSpec(L.kind);
   const int q = std::max(quality, 1);
-  if (!spec.intersect) return spec.integrate(L, p, n, GaussLegendre(kReferenceOrder * q), f, ctx);  // a delta light
+  if (!spec.intersect) return spec.integrate(L, p, n, radial, f, ctx);  // a delta light: its rule unread
   if (lightHasNoSize(L)) return glm::dvec3(0.0);
   if (!spec.arc) return integrateAboutSlow(L, p, n, axis, width, quality, f, ctx);
   Light unit = L;

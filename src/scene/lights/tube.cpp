@@ -143,23 +143,27 @@ bool tubeArc(const Light& L, glm::dvec3 p, glm::dvec3 r, glm::dvec3 e, double& r
     const double P = 0.5 * (A + C), Qc = 0.5 * (A - C), Qm = std::sqrt(Qc * Qc + B * B);
     if (Qm > 0.0 && std::abs(P) <= Qm) {
       const double psi = std::atan2(B, Qc), gamma = std::acos(std::clamp(-P / Qm, -1.0, 1.0));
-      for (double twice : {psi + gamma, psi - gamma})
-        for (double rho : {0.5 * twice, 0.5 * twice + conv::kPiD}) {
-          const double cr = std::cos(rho), sr = std::sin(rho);
-          const glm::dvec3 wp = cr * rp + sr * ep;
-          const double ww = glm::dot(wp, wp), ow = glm::dot(o, wp);
-          if (!(ww > 1e-24) || !(ow < 0.0)) continue;  // along the axis (never touched), or the back nappe
-          const double y = y0 + (-ow / ww) * glm::dot(cr * r + sr * e, u);
-          if (y >= 0.0 && y <= len) ends[count++] = rho;
-        }
+      for (double twice : {psi + gamma, psi - gamma}) {
+        // rho and rho + pi: one on the front nappe (o.w' < 0), the other on the back, unless on the axis.
+        double rho = 0.5 * twice, cr = std::cos(rho), sr = std::sin(rho);
+        glm::dvec3 wp = cr * rp + sr * ep;
+        double ww = glm::dot(wp, wp), ow = glm::dot(o, wp);
+        if (!(ww > 1e-24)) continue;  // along the axis: never touched
+        if (!(ow < 0.0)) rho += conv::kPiD, cr = -cr, sr = -sr, ow = -ow;
+        if (!(ow < 0.0)) continue;
+        const double y = y0 + (-ow / ww) * glm::dot(cr * r + sr * e, u);
+        if (y >= 0.0 && y <= len) ends[count++] = rho;
+      }
     }
   }
   if (count == 0) return false;
   // The extent is less than pi (p outside a convex body): each end within pi of the first.
   double lo = ends[0], hi = ends[0];
   for (int i = 1; i < count; ++i) {
-    const double x = ends[0] + std::remainder(ends[i] - ends[0], 2.0 * conv::kPiD);
-    lo = std::min(lo, x), hi = std::max(hi, x);
+    double x = ends[i] - ends[0];
+    while (x > conv::kPiD) x -= 2.0 * conv::kPiD;
+    while (x < -conv::kPiD) x += 2.0 * conv::kPiD;
+    lo = std::min(lo, ends[0] + x), hi = std::max(hi, ends[0] + x);
   }
   for (double shift : {-2.0 * conv::kPiD, 0.0, 2.0 * conv::kPiD}) {
     rho0 = std::max(lo + shift, 0.0), rho1 = std::min(hi + shift, conv::kPiD);
