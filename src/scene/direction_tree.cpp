@@ -17,19 +17,11 @@ struct Builder {
   // Fills nodes[at] with the texels order[first, first + count) and builds its children.
   void build(uint32_t at, uint32_t first, uint32_t count) {
     DirectionTree::Node nd;
-    DirectionTree::Moments& m = moments[at];
     nd.first = first, nd.count = count;
     glm::dvec3 sum(0.0), lo(2.0), hi(-2.0);
     for (uint32_t i = first; i < first + count; ++i) {
-      const uint32_t k = order[i];
-      const glm::dvec3 d(dirs[k]), f(flux[k]);
+      const glm::dvec3& d = dirs[order[i]];
       sum += d, lo = glm::min(lo, d), hi = glm::max(hi, d);
-      m.flux += f;
-      const glm::dmat3 dd = glm::outerProduct(d, d);
-      for (int c = 0; c < 3; ++c) m.moment[c] += f[c] * d, m.second[c] += f[c] * dd;
-      m.omega += omega[k];
-      m.omegaMoment += double(omega[k]) * d;
-      m.omegaSecond += double(omega[k]) * dd;
     }
     const double len = glm::length(sum);
     if (len > 1e-9 * count) {
@@ -54,9 +46,26 @@ struct Builder {
       nodes[at] = nd;
       build(nd.child, first, half);
       build(nd.child + 1, first + half, count - half);
+      // A node's moments are its children's summed (each texel's products taken once, in its leaf).
+      DirectionTree::Moments& m = moments[at];
+      const DirectionTree::Moments &a = moments[nd.child], &b = moments[nd.child + 1];
+      m.flux = a.flux + b.flux, m.moment = a.moment + b.moment, m.omega = a.omega + b.omega;
+      for (int c = 0; c < 3; ++c) m.second[c] = a.second[c] + b.second[c];
+      m.omegaMoment = a.omegaMoment + b.omegaMoment, m.omegaSecond = a.omegaSecond + b.omegaSecond;
       return;
     }
     nodes[at] = nd;
+    DirectionTree::Moments& m = moments[at];
+    for (uint32_t i = first; i < first + count; ++i) {
+      const uint32_t k = order[i];
+      const glm::dvec3 d(dirs[k]), f(flux[k]);
+      m.flux += f;
+      const glm::dmat3 dd = glm::outerProduct(d, d);
+      for (int c = 0; c < 3; ++c) m.moment[c] += f[c] * d, m.second[c] += f[c] * dd;
+      m.omega += omega[k];
+      m.omegaMoment += double(omega[k]) * d;
+      m.omegaSecond += double(omega[k]) * dd;
+    }
   }
 };
 
@@ -74,6 +83,7 @@ DirectionTree::DirectionTree(const std::vector<glm::dvec3>& dirs, const std::vec
   bld.build(0, 0, n);
   for (auto* v : {&x, &y, &z}) v->resize(n);
   for (auto* v : {&r, &g, &b, &w}) v->resize(n);
+  source = bld.order;
   for (uint32_t i = 0; i < n; ++i) {
     const uint32_t k = bld.order[i];
     x[i] = dirs[k].x, y[i] = dirs[k].y, z[i] = dirs[k].z;

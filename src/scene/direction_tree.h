@@ -47,6 +47,7 @@ class DirectionTree {
   // The texels in tree order (SoA, so a leaf's loop reads streams).
   std::vector<double> x, y, z;  // double: a sharp lobe's c^e needs c to 1e-16 near c = 1
   std::vector<float> r, g, b, w;
+  std::vector<uint32_t> source;  // each texel's index in the constructor's arrays
 
   static constexpr uint32_t kLeafTexels = 32;
 
