@@ -89,7 +89,8 @@ CpuShader cpuTwin(const ShadeInputs& in) {
 }
 
 // Not split: the per-pixel integral of L f_GGX (n.l) over every texel of the equirect source
-// (glossy::ggxFullIntegral; texels the kernel varies across are cut into sub-texels), with the
+// (glossy::GgxFullIntegralTree, whose slow check is glossy::ggxFullIntegral; texels the kernel
+// varies across are cut into sub-texels), with the
 // multiple-scattering term FmsEms E / pi from the exact (A, B) at the pixel's n.v and the exact irradiance (the model the technique approximates, without its table, chain or
 // SH). Quality q sums the bilinear source on a sqrt(q) x finer grid, its peak texels cut sqrt(q) x finer.
 CpuShader reference(const ShadeInputs& in) {
@@ -99,14 +100,14 @@ CpuShader reference(const ShadeInputs& in) {
   constexpr int kReferenceRows = 256;
   const int up = referenceUpsampling(in.referenceQuality);
   const int rows = std::max(1, (kReferenceRows + in.env.map.height() - 1) / in.env.map.height());
-  auto field = std::make_shared<const glossy::TexelField>(glossy::TexelField::equirect(bilinearUpsample(in.env.map, up * rows)));
+  auto tree = std::make_shared<const glossy::GgxFullIntegralTree>(glossy::TexelField::equirect(bilinearUpsample(in.env.map, up * rows)));
   const double alpha = ggx::alphaFromRoughness(double(in.params.real("roughness")));
   const glm::dvec3 f0 = glm::dvec3(in.params.vec("f0"));
   const bool multiscatter = in.params.flag("multiscatter");
   const glm::dmat3 envFromWorld = glm::dmat3(in.env.envFromWorld);
   return [=](const Surface& s) {
     const glm::dvec3 n = glm::normalize(envFromWorld * glm::dvec3(s.normal)), v = glm::normalize(envFromWorld * glm::dvec3(s.view));
-    const glossy::FullIntegral full = glossy::ggxFullIntegral(*field, n, v, f0, alpha, up);
+    const glossy::FullIntegral full = (*tree)(n, v, f0, alpha, up);
     glm::dvec3 l = full.radiance;
     if (multiscatter) {
       const glm::dvec2 ab = ggx::splitSumDfg(std::clamp(glm::dot(n, v), 0.0, 1.0), alpha, 96);

@@ -208,6 +208,31 @@ Peak peakOf(const TexelField& src, double alpha, int q) {
   const float straddle = delta * std::sqrt(2.0) > horizonCell ? float(0.72 * delta) : -1.0f;  // half diagonal, with margin
   return {float(k * k), float(64.0 * q * q * delta * delta), float(a * a), straddle, a, horizonCell, delta, q};
 }
+// Texel i where the kernel varies across it or the horizon may cut it: summed over its
+// m x m sub-texels or its quadtree of cells (Peak), each with its exact solid angle.
+void addCutTexel(const TexelField& src, const Peak& peak, glm::dvec3 n, glm::dvec3 v, glm::dvec3 f0, double alpha, size_t i,
+                 glm::dvec3& radiance, glm::dvec3& e) {
+  glm::dvec3 f(0.0);
+  double cosine = 0.0;
+  auto add = [&](glm::dvec3 l, double omega) {
+    const double nl = glm::dot(n, l);
+    if (!(nl > 0.0)) return;
+    cosine += omega * nl;
+    f += omega * nl * ggx::ggxSpecular(n, v, l, f0, alpha);
+  };
+  const glm::dvec3 l0(src.dx[i], src.dy[i], src.dz[i]), h0 = v + l0;
+  const double h0len = glm::length(h0);
+  const int m = peak.straddles(float(glm::dot(n, l0))) ? 0 : peak.grid(h0len > 1e-12 ? glm::dot(n, h0) / h0len : 1.0, h0len);
+  if (m > 0) src.subdivide(i, m, add);
+  else src.refine(i, [&](glm::dvec3 l, double half) {
+    const glm::dvec3 h = v + l;
+    const double len = glm::length(h);
+    return peak.split(glm::dot(n, l), len > 1e-12 ? glm::dot(n, h) / len : 1.0, len, half);
+  }, add);
+  const glm::dvec3 L = glm::dvec3(src.lr[i], src.lg[i], src.lb[i]) / double(src.omega[i]);
+  radiance += f * L;
+  e += cosine * L;
+}
 }  // namespace
 
 glm::dvec3 ggxPrefilterExact(const TexelField& src, glm::dvec3 r, double alpha, int q) {
@@ -303,30 +328,263 @@ FullIntegral ggxFullIntegral(const TexelField& src, glm::dvec3 n, glm::dvec3 v, 
     s1 += glm::dvec3(a1r, a1g, a1b), s5 += glm::dvec3(a5r, a5g, a5b), e += glm::dvec3(er, eg, eb);
   }
   glm::dvec3 radiance = f0 * s1 + (glm::dvec3(1.0) - f0) * s5;
-  for (size_t i : fine) {
-    glm::dvec3 f(0.0);
-    double cosine = 0.0;
-    auto add = [&](glm::dvec3 l, double omega) {
-      const double nl = glm::dot(n, l);
-      if (!(nl > 0.0)) return;
-      cosine += omega * nl;
-      f += omega * nl * ggx::ggxSpecular(n, v, l, f0, alpha);
-    };
-    const glm::dvec3 l0(src.dx[i], src.dy[i], src.dz[i]), h0 = v + l0;
-    const double h0len = glm::length(h0);
-    const int m = peak.straddles(float(glm::dot(n, l0))) ? 0 : peak.grid(h0len > 1e-12 ? glm::dot(n, h0) / h0len : 1.0, h0len);
-    if (m > 0) src.subdivide(i, m, add);
-    else src.refine(i, [&](glm::dvec3 l, double half) {
-      const glm::dvec3 h = v + l;
-      const double len = glm::length(h);
-      return peak.split(glm::dot(n, l), len > 1e-12 ? glm::dot(n, h) / len : 1.0, len, half);
-    }, add);
-    const glm::dvec3 L = glm::dvec3(src.lr[i], src.lg[i], src.lb[i]) / double(src.omega[i]);
-    radiance += f * L;
-    e += cosine * L;
-  }
+  for (size_t i : fine) addCutTexel(src, peak, n, v, f0, alpha, i, radiance, e);
   out.radiance = radiance;
   out.irradiance = e;
+  return out;
+}
+
+namespace {
+// A value with its first and second partial derivatives in (a, b) = (n.l, v.l).
+struct Jet {
+  double v = 0, a = 0, b = 0, aa = 0, ab = 0, bb = 0;
+};
+Jet operator*(const Jet& x, const Jet& y) {
+  return {x.v * y.v,
+          x.a * y.v + x.v * y.a,
+          x.b * y.v + x.v * y.b,
+          x.aa * y.v + 2.0 * x.a * y.a + x.v * y.aa,
+          x.ab * y.v + x.a * y.b + x.b * y.a + x.v * y.ab,
+          x.bb * y.v + 2.0 * x.b * y.b + x.v * y.bb};
+}
+// g(x) by the chain rule, from g, g' and g'' at x.v.
+Jet apply(const Jet& x, double g0, double g1, double g2) {
+  return {g0, g1 * x.a, g1 * x.b, g2 * x.a * x.a + g1 * x.aa, g2 * x.a * x.b + g1 * x.ab, g2 * x.b * x.b + g1 * x.bb};
+}
+
+// The kernels of S1 and S5 (ggxFullIntegral) as functions of a = n.l and b = v.l, at (a, b):
+// k1 = D(n.h) V(n.l) n.l with n.h = (n.v + a) / sqrt(2 + 2b), k5 = k1 (1 - v.h)^5, v.h = sqrt((1 + b) / 2).
+void kernelJets(double a, double b, double nv, double alpha, Jet& k1, Jet& k5) {
+  const double a2 = alpha * alpha, s = 2.0 + 2.0 * b, rs = 1.0 / std::sqrt(s);
+  const Jet R{rs, 0.0, -rs / s, 0.0, 0.0, 3.0 * rs / (s * s)};  // (2 + 2b)^-1/2
+  const Jet nh = Jet{nv + a, 1.0, 0.0, 0.0, 0.0, 0.0} * R;
+  const Jet nh2 = nh * nh;
+  const double t = nh2.v * (a2 - 1.0) + 1.0;
+  const Jet tj{t, nh2.a * (a2 - 1.0), nh2.b * (a2 - 1.0), nh2.aa * (a2 - 1.0), nh2.ab * (a2 - 1.0), nh2.bb * (a2 - 1.0)};
+  const double it = 1.0 / t, c = a2 / conv::kPiD;
+  const Jet d = apply(tj, c * it * it, -2.0 * c * it * it * it, 6.0 * c * it * it * it * it);
+  // G(a) = a V(a) = 0.5 a / (a c1 + n.v g(a)), g = sqrt((1 - a^2) a^2 + alpha^2) (smithVisibility).
+  const double c1 = std::sqrt(nv * nv * (1.0 - a2) + a2), g = std::sqrt((1.0 - a2) * a * a + a2);
+  const double g1 = (1.0 - a2) * a / g, g2 = (1.0 - a2) * a2 / (g * g * g);
+  const double den = a * c1 + nv * g, den1 = c1 + nv * g1, den2 = nv * g2;
+  const double G = 0.5 * a / den, G1 = 0.5 * (den - a * den1) / (den * den),
+               G2 = 0.5 * (-a * den2 * den - 2.0 * den1 * (den - a * den1)) / (den * den * den);
+  k1 = d * Jet{G, G1, 0.0, G2, 0.0, 0.0};
+  const double vh = std::sqrt(0.5 * (1.0 + b)), vh1 = 0.25 / vh, vh2 = -1.0 / (16.0 * vh * vh * vh), x = 1.0 - vh;
+  const double x2 = x * x, p = x2 * x2 * x, p1 = -5.0 * x2 * x2 * vh1, p2 = 20.0 * x2 * x * vh1 * vh1 - 5.0 * x2 * x2 * vh2;
+  k5 = k1 * Jet{p, 0.0, p1, 0.0, 0.0, p2};
+}
+
+// The brute force's centre sums over n texels (SoA), in float, the texels it cuts (Peak)
+// flagged and left out: acc = S1 rgb, S5 rgb, E rgb; returns how many were flagged. Branch-free
+// (every value taken, then selected) so that it vectorises.
+struct CentreConsts {
+  float nx, ny, nz, vx, vy, vz, nv, a2, coneK2, alphaLimit2, straddle;
+};
+// GCC leaves the loop scalar under -ftrapping-math (a select may not hide an FP exception);
+// the lab never traps, so the function is built without it (the values are the same), and
+// calls only builtins (a std:: helper built with other options would not be inlined); an AVX2
+// clone is picked at load time where the CPU has it (8 lanes).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC push_options
+#pragma GCC optimize("no-trapping-math")
+#endif
+__attribute__((noinline, target_clones("avx2", "default"))) int centreSums(const CentreConsts& k, const float* __restrict X, const float* __restrict Y, const float* __restrict Z,
+               const float* __restrict LR, const float* __restrict LG, const float* __restrict LB, int n, int* __restrict cutFlag,
+               float* acc) {
+  const float nx = k.nx, ny = k.ny, nz = k.nz, vx = k.vx, vy = k.vy, vz = k.vz, fnv = k.nv, fa2 = k.a2, fa2m1 = k.a2 - 1.0f;
+  const float coneK2 = k.coneK2, alphaLimit2 = k.alphaLimit2, straddle = k.straddle;
+  const float sqVis0 = __builtin_sqrtf(fnv * fnv * (1.0f - fa2) + fa2);
+  float s1r = 0, s1g = 0, s1b = 0, s5r = 0, s5g = 0, s5b = 0, er = 0, eg = 0, eb = 0;
+  int cuts = 0;
+#pragma omp simd reduction(+ : s1r, s1g, s1b, s5r, s5g, s5b, er, eg, eb, cuts)
+  for (int j = 0; j < n; ++j) {
+    const float dx = X[j], dy = Y[j], dz = Z[j];
+    const float nl = nx * dx + ny * dy + nz * dz, vl = vx * dx + vy * dy + vz * dz;
+    const float len2 = 2.0f + 2.0f * vl;
+    const float root = 1.0f / __builtin_sqrtf(len2 > 1e-12f ? len2 : 1e-12f);
+    const float inv = len2 > 1e-12f ? root : 0.0f;
+    const float nh = (fnv + nl) * inv, vh = (1.0f + vl) * inv;
+    const float sin2 = (1.0f - (nh * nh < 1.0f ? nh * nh : 1.0f)) * len2;
+    const int cut = ((nh > 0.0f) & (sin2 < coneK2) & (fa2 * len2 < alphaLimit2)) | (__builtin_fabsf(nl) < straddle);
+    cutFlag[j] = cut;
+    cuts += cut;
+    const int lit = (cut == 0) & (nl > 0.0f);
+    const float nlLit = lit ? nl : 0.0f;
+    const float t = nh * nh * fa2m1 + 1.0f;
+    const float d = fa2 / (conv::kPi * t * t);
+    const float vis = 0.5f / (nlLit * sqVis0 + fnv * __builtin_sqrtf(nlLit * nlLit * (1.0f - fa2) + fa2));
+    const float full = d * vis * nl;
+    const float w = (lit & (len2 > 1e-12f) & (vh > 0.0f)) ? full : 0.0f;
+    const float x = 1.0f - vh, x2 = x * x, fc = x2 * x2 * x;
+    const float lr = LR[j], lg = LG[j], lb = LB[j];
+    er += nlLit * lr, eg += nlLit * lg, eb += nlLit * lb;
+    s1r += w * lr, s1g += w * lg, s1b += w * lb;
+    s5r += w * fc * lr, s5g += w * fc * lg, s5b += w * fc * lb;
+  }
+  acc[0] = s1r, acc[1] = s1g, acc[2] = s1b, acc[3] = s5r, acc[4] = s5g, acc[5] = s5b, acc[6] = er, acc[7] = eg, acc[8] = eb;
+  return cuts;
+}
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC pop_options
+#endif
+
+}  // namespace
+
+GgxFullIntegralTree::GgxFullIntegralTree(TexelField src) : src_(std::move(src)) {
+  const size_t n = src_.size();
+  std::vector<glm::dvec3> dirs(n);
+  std::vector<glm::vec3> flux(n);
+  for (size_t i = 0; i < n; ++i) {
+    dirs[i] = glm::dvec3(src_.dx[i], src_.dy[i], src_.dz[i]);
+    flux[i] = glm::vec3(src_.lr[i], src_.lg[i], src_.lb[i]);
+  }
+  tree_ = DirectionTree(dirs, flux, src_.omega);
+  for (const DirectionTree::Moments& m : tree_.moments()) {
+    Central k{};
+    const glm::dvec3 c = m.omega > 0.0 ? m.omegaMoment / m.omega : glm::dvec3(0.0, 1.0, 0.0);
+    for (int i = 0; i < 3; ++i) k.c[i] = float(c[i]);
+    for (int ch = 0; ch < 3; ++ch) {
+      const double F = m.flux[ch];
+      const glm::dvec3 M = m.moment[ch];
+      const glm::dmat3 Q = m.second[ch] - glm::outerProduct(c, M) - glm::outerProduct(M, c) + F * glm::outerProduct(c, c);
+      const glm::dvec3 Mc = M - F * c;
+      k.f[ch] = float(F);
+      for (int i = 0; i < 3; ++i) k.m[ch][i] = float(Mc[i]);
+      const double q[6] = {Q[0][0], Q[1][1], Q[2][2], Q[0][1], Q[0][2], Q[1][2]};
+      for (int i = 0; i < 6; ++i) k.q[ch][i] = float(q[i]);
+    }
+    central_.push_back(k);
+  }
+  for (const DirectionTree::Node& nd : tree_.nodes())
+    halfAngle_.push_back(nd.cosHalf < 0 ? float(conv::kPiD) : float(std::atan2(double(nd.sinHalf), double(nd.cosHalf))));
+  x_.assign(tree_.x.begin(), tree_.x.end()), y_.assign(tree_.y.begin(), tree_.y.end()), z_.assign(tree_.z.begin(), tree_.z.end());
+}
+
+FullIntegral GgxFullIntegralTree::operator()(glm::dvec3 n, glm::dvec3 v, glm::dvec3 f0, double alpha, int q) const {
+  FullIntegral out{glm::dvec3(0.0), glm::dvec3(0.0)};
+  const double nv = glm::dot(n, v);
+  if (!(nv > 0.0) || tree_.nodes().empty()) return out;
+  const Peak peak = peakOf(src_, alpha, q);
+  const double a2 = alpha * alpha, delta = src_.texelAngle();
+  // Nodes below this n.l hold no texel that adds anything (a texel's half diagonal is under
+  // 0.72 delta); above `cut`, none the horizon may cut.
+  const double below = -0.75 * delta, cut = std::max(0.0, double(peak.straddle));
+  const double tol = kTreeTolerance / q;
+  constexpr double kNarrow = 6.0;  // a node's extent in h against the kernel's local width
+  constexpr uint32_t kDirect = 256;  // texels: a node this small costs less summed texel by texel (vectorised) than expanded
+  const auto& nodes = tree_.nodes();
+  const auto& moments = tree_.moments();
+
+  // Whether node nd may be summed from its moments (bmin: its least v.l).
+  auto smooth = [&](uint32_t at, double bmin) {
+    const DirectionTree::Node& nd = nodes[at];
+    const double len2 = 2.0 + 2.0 * bmin;
+    if (nd.cosHalf < 0 || !(len2 > 1e-12)) return false;
+    const glm::dvec3 axis(nd.axis[0], nd.axis[1], nd.axis[2]), hc = v + axis;
+    const double lc = glm::length(hc);
+    if (!(lc > 1e-9)) return false;
+    const double rhoH = double(halfAngle_[at]) / std::sqrt(len2);
+    const double thetaMin = std::max(0.0, std::acos(std::clamp(glm::dot(n, hc) / lc, -1.0, 1.0)) - rhoH);
+    const double s = std::sin(thetaMin);
+    const bool uncut = a2 * len2 >= 1.001 * double(peak.alphaLimit2) || thetaMin >= 0.5 * conv::kPiD ||
+                       s * s * len2 >= 1.001 * double(peak.coneK2);
+    return uncut && rhoH * kNarrow <= std::max(alpha, 0.5 * thetaMin);
+  };
+  // The node's sum by the kernels' expansion about its solid angle's centroid c, in (n.l, v.l).
+  auto expand = [&](uint32_t at) {
+    const Central& k = central_[at];
+    const glm::dvec3 c(k.c[0], k.c[1], k.c[2]);
+    Jet k1, k5;
+    kernelJets(glm::dot(n, c), glm::dot(v, c), nv, alpha, k1, k5);
+    glm::dvec3 r;
+    for (int ch = 0; ch < 3; ++ch) {
+      const float* q = k.q[ch];
+      const double F = k.f[ch], dA = n.x * k.m[ch][0] + n.y * k.m[ch][1] + n.z * k.m[ch][2],
+                   dB = v.x * k.m[ch][0] + v.y * k.m[ch][1] + v.z * k.m[ch][2];
+      // x^T Q y for the symmetric Q.
+      auto form = [&](glm::dvec3 x, glm::dvec3 y) {
+        return x.x * y.x * q[0] + x.y * y.y * q[1] + x.z * y.z * q[2] + (x.x * y.y + x.y * y.x) * q[3] +
+               (x.x * y.z + x.z * y.x) * q[4] + (x.y * y.z + x.z * y.y) * q[5];
+      };
+      const double dAA = form(n, n), dAB = form(n, v), dBB = form(v, v);
+      auto sum = [&](const Jet& j) { return j.v * F + j.a * dA + j.b * dB + 0.5 * j.aa * dAA + j.ab * dAB + 0.5 * j.bb * dBB; };
+      r[ch] = f0[ch] * sum(k1) + (1.0 - f0[ch]) * sum(k5);
+    }
+    return r;
+  };
+  auto l1 = [](glm::dvec3 x) { return std::abs(x.x) + std::abs(x.y) + std::abs(x.z); };
+  // The texels [first, first + count) of the tree's order as the brute force sums them: centre
+  // sums in float (vectorised, the texels it cuts masked off), then each texel it cuts as it cuts it.
+  const CentreConsts consts{float(n.x), float(n.y), float(n.z), float(v.x), float(v.y), float(v.z), float(nv), float(a2), peak.coneK2,
+                            peak.alphaLimit2, peak.straddle};
+  const float *X = x_.data(), *Y = y_.data(), *Z = z_.data(), *LR = tree_.r.data(), *LG = tree_.g.data(), *LB = tree_.b.data();
+  auto direct = [&](uint32_t first, uint32_t count, glm::dvec3& radiance, glm::dvec3& e) {
+    int cutFlag[kDirect];
+    float acc[9];
+    const int cuts = centreSums(consts, X + first, Y + first, Z + first, LR + first, LG + first, LB + first, int(count), cutFlag, acc);
+    const float s1r = acc[0], s1g = acc[1], s1b = acc[2], s5r = acc[3], s5g = acc[4], s5b = acc[5], er = acc[6], eg = acc[7], eb = acc[8];
+    radiance += f0 * glm::dvec3(s1r, s1g, s1b) + (glm::dvec3(1.0) - f0) * glm::dvec3(s5r, s5g, s5b);
+    e += glm::dvec3(er, eg, eb);
+    if (cuts > 0)
+      for (uint32_t j = 0; j < count; ++j)
+        if (cutFlag[j]) addCutTexel(src_, peak, n, v, f0, alpha, tree_.source[first + j], radiance, e);
+  };
+
+  // The first pass (coarse: it reads no texel) sets the scale of the second one's floor.
+  struct Entry {
+    uint32_t at;
+    bool known;
+    glm::dvec3 sum;
+  };
+  std::vector<Entry> stack;
+  stack.reserve(256);
+  double scale = 0.0;
+  for (int pass = 0; pass < 2; ++pass) {
+    const double floorPerSr = tol * scale / (2.0 * conv::kPiD);
+    glm::dvec3 radiance(0.0), e(0.0);
+    stack.clear();
+    stack.push_back({0, false, glm::dvec3(0.0)});
+    while (!stack.empty()) {
+      const Entry en = stack.back();
+      stack.pop_back();
+      const DirectionTree::Node& nd = nodes[en.at];
+      double amin, amax, bmin, bmax;
+      coneRange(nd, n, amin, amax);
+      if (amax <= below) continue;
+      coneRange(nd, v, bmin, bmax);
+      if (pass == 1 && nd.count <= kDirect) {
+        direct(nd.first, nd.count, radiance, e);
+        continue;
+      }
+      const bool ok = amin > cut && smooth(en.at, bmin);
+      if (ok) {
+        const glm::dvec3 own = en.known ? en.sum : expand(en.at);
+        if (pass == 0) {
+          radiance += own;
+          continue;
+        }
+        if (nd.child != 0) {
+          const glm::dvec3 c0 = expand(nd.child), c1 = expand(nd.child + 1);
+          if (l1(own - c0 - c1) <= tol * l1(c0 + c1) + floorPerSr * moments[en.at].omega) {
+            radiance += c0 + c1;
+            const Central& k = central_[en.at];
+            const double nc = n.x * k.c[0] + n.y * k.c[1] + n.z * k.c[2];
+            for (int ch = 0; ch < 3; ++ch) e[ch] += k.f[ch] * nc + n.x * k.m[ch][0] + n.y * k.m[ch][1] + n.z * k.m[ch][2];
+            continue;
+          }
+          stack.push_back({nd.child, true, c0});
+          stack.push_back({nd.child + 1, true, c1});
+          continue;
+        }
+      }
+      if (nd.child == 0 || (pass == 0 && nd.count <= 4 * kDirect)) continue;  // pass 0 reads no texel and stops early: it only sets a scale
+      stack.push_back({nd.child, false, glm::dvec3(0.0)});
+      stack.push_back({nd.child + 1, false, glm::dvec3(0.0)});
+    }
+    scale = radiance.x + radiance.y + radiance.z;
+    out.radiance = radiance, out.irradiance = e;
+  }
   return out;
 }
 

@@ -14,6 +14,7 @@
 #include "core/image.h"
 #include "glossy/prefilter.h"
 #include "mapping/cubemap.h"
+#include "scene/direction_tree.h"
 
 namespace shadelab::glossy {
 
@@ -137,6 +138,39 @@ struct FullIntegral {
   glm::dvec3 radiance, irradiance;
 };
 FullIntegral ggxFullIntegral(const TexelField& src, glm::dvec3 n, glm::dvec3 v, glm::dvec3 f0, double alpha, int q = 1);
+
+// The same integral through a cone tree over the field's texels (scene/direction_tree.h), the
+// brute force above its slow check. A node wholly above the horizon, holding none of the texels
+// the brute force cuts and spanning in h at most a sixth of the kernel's local width (alpha near
+// the peak, half h's angle beyond) is summed by the kernel's second-order Taylor expansion in
+// (n.l, v.l) from the node's moments, where that expansion and its two children's agree within
+// kTreeTolerance / q of the node's share (its own sum, plus the pixel's first estimate per unit
+// solid angle); every other node of at most 256 texels is summed texel by texel as the brute
+// force sums them (the horizon's, the peak's, their cut texels). Adaptive quadrature's error
+// estimate (the children's expansion against the parent's) on lightcuts' tree of clustered
+// emitters (Walter et al. 2005). With a third of the width instead of a sixth, both expansions
+// missed alike and the tree read 1.5e-4 off the brute force on city at roughness 1.
+class GgxFullIntegralTree {
+ public:
+  static constexpr double kTreeTolerance = 5e-5;
+  explicit GgxFullIntegralTree(TexelField src);
+  const TexelField& field() const { return src_; }
+  FullIntegral operator()(glm::dvec3 n, glm::dvec3 v, glm::dvec3 f0, double alpha, int q = 1) const;
+
+ private:
+  TexelField src_;
+  DirectionTree tree_;
+  // What an expansion reads of a node, compact (the tree's moments are 416 bytes a node): its
+  // solid angle's centroid c, and per channel the flux F, sum L (d - c) dw and the six
+  // entries of sum L (d - c)(d - c)^T dw (xx, yy, zz, xy, xz, yz); central, so float holds them.
+  struct Central {
+    float c[3];
+    float f[3], m[3][3], q[3][6];
+  };
+  std::vector<Central> central_;
+  std::vector<float> halfAngle_;          // each node's cone half-angle, rad
+  std::vector<float> x_, y_, z_;          // the texels' directions in tree order, as the brute force reads them
+};
 
 // The seed's Phong exponent for a GGX alpha, to compare the chains at matched roughness: Walter
 // et al. 2007's Blinn-Phong exponent 2 / alpha^2 - 2 for D over the half vector, a quarter of it
