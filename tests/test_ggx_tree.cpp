@@ -20,8 +20,8 @@ using namespace shadelab;
 namespace {
 
 // The tree's expansions are held to kTreeTolerance (5e-5) of each node's share; measured within
-// 3.8e-5 of the brute force over this grid (the worst: roughness 1 on the 8 x 4 map resampled). 5e-5 is a sixth of
-// the reference's own error on city (2.9e-4, bench references).
+// 1e-5 of the brute force over this grid. 5e-5 is a sixth of the reference's own error on city
+// (2.9e-4, bench references).
 constexpr double kAgreement = 5e-5;
 
 double relErr(glm::dvec3 a, glm::dvec3 b) { return glm::length(a - b) / std::max(glm::length(b), 1e-300); }

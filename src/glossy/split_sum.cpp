@@ -112,6 +112,7 @@ TexelField TexelField::equirect(const Image& map) {
   }
   t.equirect_ = true;
   t.texelAngle_ = conv::kPiD / map.height;
+  t.halfDiagonal_ = 0.5 * std::hypot(conv::kPiD / map.height, 2.0 * conv::kPiD / map.width);  // at the equator
   t.width_ = map.width, t.height_ = map.height;
   return t;
 }
@@ -131,6 +132,7 @@ TexelField TexelField::cube(const CubeTexture& c, int level) {
       }
   t.width_ = t.height_ = n;
   t.texelAngle_ = 2.0 / n;  // a face-centre texel
+  t.halfDiagonal_ = 0.5 * std::sqrt(2.0) * t.texelAngle_;
   return t;
 }
 
@@ -466,12 +468,12 @@ FullIntegral GgxFullIntegralTree::operator()(glm::dvec3 n, glm::dvec3 v, glm::dv
   const double nv = glm::dot(n, v);
   if (!(nv > 0.0) || tree_.nodes().empty()) return out;
   const Peak peak = peakOf(src_, alpha, q);
-  const double a2 = alpha * alpha, delta = src_.texelAngle();
-  // Nodes below this n.l hold no texel that adds anything (a texel's half diagonal is under
-  // 0.72 delta); above `cut`, none the horizon may cut.
-  const double below = -0.75 * delta, cut = std::max(0.0, double(peak.straddle));
+  const double a2 = alpha * alpha;
+  // Nodes below this n.l hold no texel that adds anything (no texel reaches further than its
+  // half diagonal from its centre); above `cut`, none the horizon may cut.
+  const double below = -1.01 * src_.halfDiagonal(), cut = std::max(0.0, double(peak.straddle));
   const double tol = kTreeTolerance / q;
-  constexpr double kNarrow = 6.0;  // a node's extent in h against the kernel's local width
+  constexpr double kNarrow = 3.0, kWidest = 0.25;  // a node's extent in h against the kernel's local width (rad), at most
   constexpr uint32_t kDirect = 256;  // texels: a node this small costs less summed texel by texel (vectorised) than expanded
   const auto& nodes = tree_.nodes();
   const auto& moments = tree_.moments();
@@ -489,7 +491,7 @@ FullIntegral GgxFullIntegralTree::operator()(glm::dvec3 n, glm::dvec3 v, glm::dv
     const double s = std::sin(thetaMin);
     const bool uncut = a2 * len2 >= 1.001 * double(peak.alphaLimit2) || thetaMin >= 0.5 * conv::kPiD ||
                        s * s * len2 >= 1.001 * double(peak.coneK2);
-    return uncut && rhoH * kNarrow <= std::max(alpha, 0.5 * thetaMin);
+    return uncut && rhoH * kNarrow <= std::min(std::max(alpha, 0.5 * thetaMin), kWidest);
   };
   // The node's sum by the kernels' expansion about its solid angle's centroid c, in (n.l, v.l).
   auto expand = [&](uint32_t at) {
@@ -526,9 +528,11 @@ FullIntegral GgxFullIntegralTree::operator()(glm::dvec3 n, glm::dvec3 v, glm::dv
     const float s1r = acc[0], s1g = acc[1], s1b = acc[2], s5r = acc[3], s5g = acc[4], s5b = acc[5], er = acc[6], eg = acc[7], eb = acc[8];
     radiance += f0 * glm::dvec3(s1r, s1g, s1b) + (glm::dvec3(1.0) - f0) * glm::dvec3(s5r, s5g, s5b);
     e += glm::dvec3(er, eg, eb);
+    // A cut texel whose centre lies more than its half diagonal below the horizon adds nothing: skipped.
     if (cuts > 0)
       for (uint32_t j = 0; j < count; ++j)
-        if (cutFlag[j]) addCutTexel(src_, peak, n, v, f0, alpha, tree_.source[first + j], radiance, e);
+        if (cutFlag[j] && n.x * X[first + j] + n.y * Y[first + j] + n.z * Z[first + j] > below)
+          addCutTexel(src_, peak, n, v, f0, alpha, tree_.source[first + j], radiance, e);
   };
 
   // The first pass (coarse: it reads no texel) sets the scale of the second one's floor.

@@ -50,6 +50,7 @@ class TexelField {
   static TexelField equirect(const Image& map);
   static TexelField cube(const CubeTexture& c, int level);
   double texelAngle() const { return texelAngle_; }  // the largest texel's angular size, rad
+  double halfDiagonal() const { return halfDiagonal_; }  // a bound on any texel's half angular diagonal, rad
   size_t size() const { return dx.size(); }
   std::vector<float> dx, dy, dz, lr, lg, lb, omega;  // direction; radiance x solid angle; solid angle
   // Texel i cut into m x m sub-texels: f(direction, exact solid angle) at each one's centre.
@@ -122,7 +123,7 @@ class TexelField {
   void cellCube(int face, double s0, double s1, double t0, double t1, glm::dvec3& d, double& omega, double& half) const;
   bool equirect_ = false;
   int width_ = 0, height_ = 0;
-  double texelAngle_ = 0;
+  double texelAngle_ = 0, halfDiagonal_ = 0;
 };
 
 // Exact integrals over a texel field (the source constant over each texel) of GGX kernels, for
@@ -141,15 +142,16 @@ FullIntegral ggxFullIntegral(const TexelField& src, glm::dvec3 n, glm::dvec3 v, 
 
 // The same integral through a cone tree over the field's texels (scene/direction_tree.h), the
 // brute force above its slow check. A node wholly above the horizon, holding none of the texels
-// the brute force cuts and spanning in h at most a sixth of the kernel's local width (alpha near
-// the peak, half h's angle beyond) is summed by the kernel's second-order Taylor expansion in
+// the brute force cuts and spanning in h at most a third of the kernel's local width (alpha near
+// the peak, half h's angle beyond, at most 0.25 rad) is summed by the kernel's second-order Taylor expansion in
 // (n.l, v.l) from the node's moments, where that expansion and its two children's agree within
 // kTreeTolerance / q of the node's share (its own sum, plus the pixel's first estimate per unit
 // solid angle); every other node of at most 256 texels is summed texel by texel as the brute
 // force sums them (the horizon's, the peak's, their cut texels). Adaptive quadrature's error
 // estimate (the children's expansion against the parent's) on lightcuts' tree of clustered
-// emitters (Walter et al. 2005). With a third of the width instead of a sixth, both expansions
-// missed alike and the tree read 1.5e-4 off the brute force on city at roughness 1.
+// emitters (Walter et al. 2005). Without the 0.25 rad cap, broad lobes' nodes were wide enough
+// for both expansions to miss alike (the cosine and Fresnel factors vary there): 1.5e-4 off the
+// brute force at roughness 1.
 class GgxFullIntegralTree {
  public:
   static constexpr double kTreeTolerance = 5e-5;
