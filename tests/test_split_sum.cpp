@@ -9,7 +9,9 @@
 #include "brdf/dfg.h"
 #include "brdf/ggx.h"
 #include "glossy/split_sum.h"
+#include "core/diff.h"
 #include "helpers.h"
+#include "irradiance/ground_truth.h"
 #include "mapping/equirect.h"
 #include "mapping/maps.h"
 #include "scene/lights.h"
@@ -19,9 +21,9 @@ using namespace shadelab;
 
 namespace {
 
-// The directional albedo int f (n.l) dl with F = 1 by Gauss-Legendre over l about the mirror
+// The directional albedo int f (n.l) dl with Schlick's F of f0 (1: F = 1) by Gauss-Legendre over l about the mirror
 // direction (split where GGX's peak sits), independent of ggx::splitSumDfg's half-vector rule.
-double albedoByQuadrature(double nv, double alpha, int nodes) {
+double albedoByQuadrature(double nv, double alpha, int nodes, double f0 = 1.0) {
   const GaussLegendre rule(nodes);
   const glm::dvec3 n(0, 0, 1), v(std::sqrt(1 - nv * nv), 0, nv);
   const double th = -std::acos(nv);  // rotates the pole onto r = (-v.x, 0, v.z)
@@ -34,7 +36,7 @@ double albedoByQuadrature(double nv, double alpha, int nodes) {
         const double phi = conv::kPiD * (1.0 + rule.x[j]);
         const glm::dvec3 local(s * std::cos(phi), s * std::sin(phi), c);
         const glm::dvec3 l(std::cos(th) * local.x + std::sin(th) * local.z, local.y, -std::sin(th) * local.x + std::cos(th) * local.z);
-        if (l.z > 0) acc += ggx::ggxSpecular(n, v, l, glm::dvec3(1.0), alpha).x * l.z * 0.5 * (hi - lo) * rule.w[i] * conv::kPiD * rule.w[j];
+        if (l.z > 0) acc += ggx::ggxSpecular(n, v, l, glm::dvec3(f0), alpha).x * l.z * 0.5 * (hi - lo) * rule.w[i] * conv::kPiD * rule.w[j];
       }
     }
   return acc;
@@ -52,6 +54,49 @@ double prefilterMeanCosine(double alpha) {
     if (rl > 0.0) num += 2.0 * t * rl * rl, den += 2.0 * t * rl;
   }
   return num / den;
+}
+
+// The prefilter integral P(r) = int L D(h) (r.l)+ dl / int D(h) (r.l)+ dl (n = v = r) by brute
+// force over an equirect map constant over each texel, every texel cut into m x m sub-texels of
+// their exact solid angle: independent of the chain, its cube and its filter.
+glm::dvec3 prefilterByBruteForce(const Image& map, glm::dvec3 r, double alpha, int m) {
+  const double a2 = alpha * alpha, dPhi = 2.0 * conv::kPiD / (map.width * m), dTheta = conv::kPiD / (map.height * m);
+  glm::dvec3 sum(0.0);
+  double norm = 0.0;
+  for (int y = 0; y < map.height * m; ++y) {
+    const double t0 = y * dTheta, theta = t0 + 0.5 * dTheta, omega = (std::cos(t0) - std::cos(t0 + dTheta)) * dPhi;
+    for (int x = 0; x < map.width * m; ++x) {
+      const double phi = (x + 0.5) * dPhi - conv::kPiD;  // equirect.h: u = 0.5 + atan2(x, -z) / 2pi
+      const glm::dvec3 l(std::sin(theta) * std::sin(phi), std::cos(theta), -std::sin(theta) * std::cos(phi));
+      const double c = glm::dot(r, l);
+      if (!(c > 0.0)) continue;
+      const double t = 0.5 * (1.0 + c) * (a2 - 1.0) + 1.0, w = omega * c / (t * t);  // D(h) (r.l), (r.h)^2 = (1 + r.l) / 2
+      sum += w * glm::dvec3(map.at(x / m, y / m));
+      norm += w;
+    }
+  }
+  return sum / norm;
+}
+
+// The lab's small synthetic maps (256 x 128): a sun of 3 degrees' radius, 30 degrees up, 200 x a
+// blue sky that brightens towards the horizon over a dim ground; and a checker of 16 x 8 squares, 1 and 0.05.
+Image sunAndSky(float sky = 1.0f) {
+  Image img(256, 128);
+  const glm::dvec3 sun = glm::normalize(glm::dvec3(0.6, std::tan(conv::kPiD / 6), -0.8));
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      const glm::dvec3 d(mapping::equirectUvToDir({(x + 0.5f) / img.width, (y + 0.5f) / img.height}));
+      glm::vec3 l = sky * (d.y > 0 ? glm::vec3(0.3f, 0.5f, 1.0f) * float(0.4 + 0.6 * (1.0 - d.y)) : glm::vec3(0.12f, 0.1f, 0.08f));
+      if (glm::dot(d, sun) > std::cos(3.0 * conv::kPiD / 180)) l = glm::vec3(200.0f, 190.0f, 170.0f);
+      img.at(x, y) = l;
+    }
+  return img;
+}
+Image checker() {
+  Image img(256, 128);
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) img.at(x, y) = glm::vec3(((x / 16 + y / 16) % 2) ? 1.0f : 0.05f);
+  return img;
 }
 
 }  // namespace
@@ -287,4 +332,69 @@ TEST_CASE("split sum: the roughness-to-mip mappings and their inverses at the le
       CHECK(glossy::lodForRoughness(float(glossy::roughnessForLevel(k, m, 6)), m, 5.0f) == doctest::Approx(k).epsilon(1e-5));
   CHECK(glossy::lodForRoughness(0.5f, glossy::RoughnessMip::Linear, 5.0f) == doctest::Approx(2.5f));
   CHECK(glossy::lodForRoughness(0.5f, glossy::RoughnessMip::Quadratic, 5.0f) == doctest::Approx(3.75f));
+}
+
+TEST_CASE("split sum: the chain against the ideal split at n = v - blocks within 5% RMS on a sun and a checker - FIS at 64 samples not") {
+  // The ideal split: the prefilter integral at n = v = r by brute force over the map (4 x 4
+  // sub-texels a texel), times (F0 A + B) by the independent quadrature over l; the technique at
+  // its defaults (the chain, its mip blend, the DFG table) without multiple scattering, at
+  // roughness 0.4 (between levels 3 and 4 of the quadratic mip) and 24 normals over the sphere.
+  // Measured: blocks 0.039 (sun) and 0.0077 (checker); FIS at 64 samples 0.115 and 0.011.
+  constexpr double kIdealRms = 0.05;  // the issue's bound: the chain's lobe blend and bilinear taps, not its filter (0.3% a level)
+  const Technique& t = findTechnique("ggx-split-sum");
+  const double alpha = 0.4 * 0.4;
+  const glm::vec3 f0 = ParamValues(t.params).vec("f0");
+  const glm::dvec3 dfgIdeal(albedoByQuadrature(1.0, alpha, 200, f0.x), albedoByQuadrature(1.0, alpha, 200, f0.y),
+                            albedoByQuadrature(1.0, alpha, 200, f0.z));
+  const std::vector<glm::vec3> normals = irradiance::sphereDirections(24);
+  for (const auto& [name, map] : {std::pair{std::string("sun and sky"), sunAndSky()}, std::pair{std::string("checker"), checker()}}) {
+    const Environment env = makeEnvironment(map, 0, 0, name);
+    std::vector<glm::dvec3> ideal;
+    for (glm::vec3 n : normals) ideal.push_back(prefilterByBruteForce(map, glm::dvec3(n), alpha, 4) * dfgIdeal);
+    double rms[2] = {0, 0};
+    for (int method : {0, 1}) {
+      ParamValues p(t.params);
+      p.set("prefilter", method);  // blocks (the default), importance
+      p.set("multiscatter", false);
+      p.set("roughness", 0.4f);
+      const Precomputed pre = t.prepare(env, p);
+      const CpuShader shade = t.cpu(ShadeInputs{p, pre, env});
+      std::vector<glm::vec3> got;
+      for (glm::vec3 n : normals) {
+        Surface s{};
+        s.normal = s.view = n;
+        got.push_back(shade(s));
+      }
+      rms[method] = diffValues(got, ideal).relRmse;
+    }
+    CAPTURE(name);
+    MESSAGE(name << ": rel RMS against the ideal split at roughness 0.4, n = v: blocks " << rms[0] << ", FIS 64 samples " << rms[1]);
+    CHECK(rms[0] < kIdealRms);
+    if (name == "sun and sky") CHECK(rms[1] > kIdealRms);  // the test can fail: FIS's chain does (on the checker it passes)
+  }
+  // A normal 88 degrees from a sun over a black sky, at level 1's roughness (0.106, where the
+  // lookup reads that level alone): only the kernel's far tail sees the sun.
+  const Image map = sunAndSky(0.0f);
+  const Environment env = makeEnvironment(map, 0, 0, "sun alone");
+  const glm::dvec3 sun = glm::normalize(glm::dvec3(0.6, std::tan(conv::kPiD / 6), -0.8));
+  const glm::dvec3 side = glm::normalize(glm::cross(sun, glm::dvec3(0, 1, 0)));
+  const double far = 88.0 * conv::kPiD / 180;
+  const glm::dvec3 n = std::cos(far) * sun + std::sin(far) * glm::normalize(glm::cross(side, sun));
+  const float r1 = float(glossy::roughnessForLevel(1, glossy::RoughnessMip::Quadratic, 6));
+  const double a1 = double(r1) * r1;
+  const glm::dvec3 ideal = prefilterByBruteForce(map, n, a1, 8) * albedoByQuadrature(1.0, a1, 200, f0.x);
+  double got[2];
+  for (int method : {0, 1}) {
+    ParamValues p(t.params);
+    p.set("prefilter", method);
+    p.set("multiscatter", false);
+    p.set("roughness", r1);
+    const Precomputed pre = t.prepare(env, p);
+    Surface s{};
+    s.normal = s.view = glm::vec3(n);
+    got[method] = t.cpu(ShadeInputs{p, pre, env})(s).x;
+  }
+  MESSAGE("88 degrees from the sun, roughness " << r1 << " (red): ideal " << ideal.x << ", blocks " << got[0] << ", FIS " << got[1]);
+  constexpr double kTailRel = 0.1;  // the tail read bilinearly off level 1's 64^2 faces (measured 4.5% low)
+  CHECK(std::abs(got[0] / ideal.x - 1.0) < kTailRel);
 }

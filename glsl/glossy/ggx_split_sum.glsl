@@ -9,7 +9,7 @@
 uniform float u_roughness;        // perceptual; alpha = roughness^2
 uniform vec3 u_f0;
 uniform bool u_multiscatter;
-uniform int u_prefilter;          // precompute: importance sampling (FIS) or the exact convolution
+uniform int u_prefilter;          // precompute: blocks, importance sampling (FIS) or the exact convolution
 uniform int u_samples;            // precompute
 uniform int u_mip_mapping;        // MIP_MAPPING_LINEAR or MIP_MAPPING_QUADRATIC
 uniform int u_size;               // precompute

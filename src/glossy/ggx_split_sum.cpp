@@ -23,7 +23,8 @@ glossy::GgxChainSpec chainSpec(const ParamValues& p) {
   s.levels = p.integer("levels");
   s.mip = p.choiceAs<glossy::RoughnessMip>("mip_mapping", {{"linear", glossy::RoughnessMip::Linear},
                                                              {"quadratic", glossy::RoughnessMip::Quadratic}});
-  s.method = p.choiceAs<glossy::GgxPrefilter>("prefilter", {{"importance", glossy::GgxPrefilter::Importance},
+  s.method = p.choiceAs<glossy::GgxPrefilter>("prefilter", {{"blocks", glossy::GgxPrefilter::Blocks},
+                                                            {"importance", glossy::GgxPrefilter::Importance},
                                                             {"exact", glossy::GgxPrefilter::Exact}});
   s.samples = p.integer("samples");
   return s;
@@ -130,9 +131,9 @@ Technique row() {
                      .sweepingMaterial({0.1f, 0.7f}).shading(),
                  P::color("f0", {0.95f, 0.93f, 0.88f}, 0, 1, "", "Schlick's F0 per channel (silver)").shading(),
                  P::flag("multiscatter", true, "energy compensation for multiple scattering (Fdez-Aguera 2019), lit by the SH9 irradiance").shading(),
-                 P::choice("prefilter", {"importance", "exact"}, 0, "GGX importance sampling with filtered importance sampling (Krivanek & Colbert 2008, as cmgen), or the exact convolution over every texel of the base cube")
-                     .sweepingWith({1}, "size", 32),  // every texel against every texel: 1/256 of the cost at 128
-                 P::integer("samples", 64, 1, 4096, "", "importance sampling: samples per texel").sweeping({16, 256}),
+                 P::choice("prefilter", {"blocks", "importance", "exact"}, 0, "the kernel D (r.l) at n = v = r summed over blocks of the base cube, fine near r and coarser on its tail; GGX importance sampling with filtered importance sampling (Krivanek & Colbert 2008, as cmgen); or the exact convolution over every texel of the base cube")
+                     .sweepingWith({2}, "size", 32),  // every texel against every texel: 1/256 of the cost at 128
+                 P::integer("samples", 64, 1, 4096, "", "importance sampling: samples per texel").sweepingWith({16, 64, 256}, "prefilter", 1),
                  P::choice("mip_mapping", {"linear", "quadratic"}, 1, "roughness to mip level: linear L r (glTF-IBL-Sampler) or quadratic L r (2 - r) (filament)").sweeping({0}).shading(),
                  P::integer("size", 128, 8, 1024, "texels", "face side of level 0 (the mirror)").sweeping({64, 256}),
                  P::integer("levels", 6, 2, 11, "", "levels of the chain, at most log2(size) + 1; level k holds roughness lod^-1(k)"),

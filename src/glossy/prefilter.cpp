@@ -316,34 +316,6 @@ bool blockRange(double lo, double hi, int n, int& i0, int& i1) {
   return i0 <= i1;
 }
 
-// Adds row j of face g's blocks i0..i1 (table t) weighted by the lobe about a.
-struct Sums {
-  glm::dvec3 l{0.0};
-  double w = 0.0;
-};
-void addRow(const LevelTable& t, int g, int j, int i0, int i1, glm::vec3 a, const LobeWeights& lw, Sums& out) {
-  const size_t row = size_t(j) * t.n;
-  const auto* c = t.ch[g];
-  const float *dx = c[LevelTable::kX].data() + row, *dy = c[LevelTable::kY].data() + row, *dz = c[LevelTable::kZ].data() + row;
-  const float *lr = c[LevelTable::kR].data() + row, *lg = c[LevelTable::kG].data() + row, *lb = c[LevelTable::kB].data() + row;
-  const float* omega = c[LevelTable::kOmega].data() + row;
-  F4 vr = splat(0.0f), vg = vr, vb = vr, vw = vr;
-  int i = i0;
-  for (; i + 3 <= i1; i += 4) {
-    const F4 ex = a.x - load4(dx + i), ey = a.y - load4(dy + i), ez = a.z - load4(dz + i);
-    const F4 w = lw.at(0.5f * (ex * ex + ey * ey + ez * ez));
-    vr += w * load4(lr + i), vg += w * load4(lg + i), vb += w * load4(lb + i), vw += w * load4(omega + i);
-  }
-  float sr = sum4(vr), sg = sum4(vg), sb = sum4(vb), sw = sum4(vw);
-  for (; i <= i1; ++i) {
-    const float ex = a.x - dx[i], ey = a.y - dy[i], ez = a.z - dz[i];
-    const float w = lw.at(0.5f * (ex * ex + ey * ey + ez * ez));
-    sr += w * lr[i], sg += w * lg[i], sb += w * lb[i], sw += w * omega[i];
-  }
-  out.l += glm::dvec3(sr, sg, sb);
-  out.w += sw;
-}
-
 // The rows of a face the cone cos^2 = c2 reaches, as block indices of an n-block face: where a
 // row's chord quadratic has real roots, (1 - an^2 - c2) t^2 + 2 an av t + (1 - av^2 - c2) >= 0.
 bool coneRows(double an, double av, double c2, int n, int& j0, int& j1) {
@@ -356,28 +328,91 @@ bool coneRows(double an, double av, double c2, int n, int& j0, int& j1) {
   return blockRange((-B + sq) / A, (-B - sq) / A, n, j0, j1);
 }
 
-// Kautz et al. 2000, "A Unified Approach to Prefiltered Environment Maps": the lobe-weighted mean of
-// the blocks whose luminance centroid is inside the lobe's cone. The blocks visited are those
-// whose centre is inside the cone widened by a block's half-diagonal (which bounds the angle to
-// any point of the block: projecting a face plane onto the sphere shrinks distances), row by row
-// from the cone's chord of each row, so no block of the cone is missed and few outside are read.
-// With `fine` (the table of blocks half as wide, t's blocks split in four), the blocks of t whose
-// centre is within innerTheta of the axis are read as their four quarters instead: fine blocks
-// where the lobe is high and steep, coarse ones on its tail, a partition of the sphere either way.
-glm::dvec3 filterTexel(const LevelTable& t, const LevelTable* fine, double innerTheta, glm::dvec3 axis, int ownFace,
-                       const LobeWeights& lw, bool seamFix) {
-  const glm::vec3 a(axis);
-  const int n = t.n;
-  const double wide = lw.theta + 1.4143 / n;
+// A table of blocks and where its blocks are read as their four quarters instead: those whose
+// centre is within acos(cosIn) of a lane's axis, from `fine` (the table of blocks half as wide).
+// cosIn > 1: never.
+struct Tier {
+  const LevelTable* table = nullptr;
+  float cosIn = 2.0f;
+};
+
+// GL's face planes in float, for the blocks' centres.
+struct FacePlaneF {
+  glm::vec3 n, u, v;
+};
+const std::array<FacePlaneF, 6>& facePlanesF() {
+  static const std::array<FacePlaneF, 6> planes = [] {
+    std::array<FacePlaneF, 6> p{};
+    for (int g = 0; g < 6; ++g) p[size_t(g)] = {glm::vec3(facePlanes()[size_t(g)].n), glm::vec3(facePlanes()[size_t(g)].u), glm::vec3(facePlanes()[size_t(g)].v)};
+    return p;
+  }();
+  return planes;
+}
+
+inline bool anyLane(I4 m) { return (m[0] | m[1] | m[2] | m[3]) != 0; }
+
+// Kautz et al. 2000, "A Unified Approach to Prefiltered Environment Maps": the kernel-weighted
+// mean of the blocks, for a tile of four axes at once (four neighbouring texels, one a lane): each
+// block's centroid, radiance and solid angle are read once for the four, and every operation is
+// four lanes wide. The kernel W is radial in x = 1 - cos(angle to the axis) = |a - d|^2 / 2 (exact
+// in float near the peak, unlike 1 - dot), evaluated at the block's luminance centroid; it is 0
+// past its cone (W::theta), so reading blocks outside a lane's own cone changes nothing. The
+// blocks read are those of the coarsest tier whose centre is inside the union of the lanes' cones
+// widened by a block's half-diagonal (which bounds the angle to any point of the block: projecting
+// a face plane onto the sphere shrinks distances), row by row from the cone's chord of each row,
+// so no block of a cone is missed. A block of a tier T > 0 near a lane's axis (Tier::cosIn) is
+// read for that lane as its four quarters from tier T - 1, recursively: fine blocks where the
+// kernel is high and steep, coarse ones on its tail, a partition of the sphere for every lane.
+template <class W>
+struct TileFilter {
+  const Tier* tiers;
+  const W& w;
+  F4 ax, ay, az;
+  F4 sr = splat(0.0f), sg = splat(0.0f), sb = splat(0.0f), sw = splat(0.0f);
+
+  void block(int T, int g, int i, int j, I4 mask) {
+    const LevelTable& t = *tiers[T].table;
+    const size_t k = size_t(j) * t.n + i;
+    const auto* c = t.ch[g];
+    const F4 ex = ax - c[LevelTable::kX][k], ey = ay - c[LevelTable::kY][k], ez = az - c[LevelTable::kZ][k];
+    F4 wt = w.at(0.5f * (ex * ex + ey * ey + ez * ez));
+    I4 use = mask;
+    if (T > 0 && tiers[T].cosIn <= 1.0f) {
+      const FacePlaneF& f = facePlanesF()[size_t(g)];
+      const float s = (2.0f * i + 1.0f) / t.n - 1.0f, tc = (2.0f * j + 1.0f) / t.n - 1.0f;
+      const glm::vec3 p = f.n + s * f.u + tc * f.v;
+      const float bound = tiers[T].cosIn * std::sqrt(1.0f + s * s + tc * tc);  // a.p >= cosIn |p|
+      const I4 inner = mask & I4(ax * p.x + ay * p.y + az * p.z >= bound);
+      if (anyLane(inner)) {
+        use = mask & ~inner;
+        for (int q = 0; q < 4; ++q) block(T - 1, g, 2 * i + (q & 1), 2 * j + (q >> 1), inner);
+      }
+    }
+    wt = F4(I4(wt) & use);
+    sr += wt * c[LevelTable::kR][k], sg += wt * c[LevelTable::kG][k], sb += wt * c[LevelTable::kB][k];
+    sw += wt * c[LevelTable::kOmega][k];
+  }
+};
+
+// The four lanes' means: tiers[0 .. top], top the coarsest; seamFix false reads face ownFace alone.
+template <class W>
+void filterTile(const Tier* tiers, int top, const W& w, const glm::dvec3 (&axis)[4], int ownFace, bool seamFix, glm::dvec3 (&out)[4]) {
+  const glm::dvec3 centre = glm::normalize(axis[0] + axis[1] + axis[2] + axis[3]);
+  double spread = 0.0;
+  for (const glm::dvec3& a : axis) spread = std::max(spread, std::acos(std::clamp(glm::dot(a, centre), -1.0, 1.0)));
+  const int n = tiers[top].table->n;
+  const double wide = w.theta + 1.4143 / n + spread + 1e-6;
   const bool everywhere = wide >= 0.5 * conv::kPiD;
   const double c2 = everywhere ? 0.0 : std::pow(std::cos(wide), 2);
-  const bool split = fine && !everywhere && innerTheta < 0.5 * conv::kPiD;
-  const double c2in = split ? std::pow(std::cos(innerTheta), 2) : 0.0;
-  Sums sums;
+  TileFilter<W> tf{tiers, w, F4{float(axis[0].x), float(axis[1].x), float(axis[2].x), float(axis[3].x)},
+                   F4{float(axis[0].y), float(axis[1].y), float(axis[2].y), float(axis[3].y)},
+                   F4{float(axis[0].z), float(axis[1].z), float(axis[2].z), float(axis[3].z)}};
+  double l[4][4] = {};  // per lane: r, g, b, w, summed a row at a time in double
+  const I4 all = I4{-1, -1, -1, -1};
   for (int g = 0; g < 6; ++g) {
     if (!seamFix && g != ownFace) continue;
     const FacePlane& f = facePlanes()[size_t(g)];
-    const double an = glm::dot(axis, f.n), au = glm::dot(axis, f.u), av = glm::dot(axis, f.v);
+    const double an = glm::dot(centre, f.n), au = glm::dot(centre, f.u), av = glm::dot(centre, f.v);
     int j0 = 0, j1 = n - 1;
     if (!everywhere && !coneRows(an, av, c2, n, j0, j1)) continue;
     for (int j = j0; j <= j1; ++j) {
@@ -385,19 +420,33 @@ glm::dvec3 filterTexel(const LevelTable& t, const LevelTable* fine, double inner
       int i0 = 0, i1 = n - 1;
       double lo, hi;
       if (!everywhere && (!coneChord(au, an + tc * av, 1.0 + tc * tc, c2, lo, hi) || !blockRange(lo, hi, n, i0, i1))) continue;
-      int s0 = 1, s1 = 0;  // the blocks read as quarters
-      if (split && coneChord(au, an + tc * av, 1.0 + tc * tc, c2in, lo, hi) && blockRange(lo, hi, n, s0, s1))
-        s0 = std::max(s0, i0), s1 = std::min(s1, i1);
-      if (s0 > s1) {
-        addRow(t, g, j, i0, i1, a, lw, sums);
-        continue;
-      }
-      if (i0 < s0) addRow(t, g, j, i0, s0 - 1, a, lw, sums);
-      if (s1 < i1) addRow(t, g, j, s1 + 1, i1, a, lw, sums);
-      for (int q = 0; q < 2; ++q) addRow(*fine, g, 2 * j + q, 2 * s0, 2 * s1 + 1, a, lw, sums);
+      for (int i = i0; i <= i1; ++i) tf.block(top, g, i, j, all);
+      for (int q = 0; q < 4; ++q) l[q][0] += tf.sr[q], l[q][1] += tf.sg[q], l[q][2] += tf.sb[q], l[q][3] += tf.sw[q];
+      tf.sr = tf.sg = tf.sb = tf.sw = splat(0.0f);
     }
   }
-  return sums.w > 0.0 ? sums.l / sums.w : glm::dvec3(0.0);
+  for (int q = 0; q < 4; ++q) out[q] = l[q][3] > 0.0 ? glm::dvec3(l[q][0], l[q][1], l[q][2]) / l[q][3] : glm::dvec3(0.0);
+}
+
+// Every texel of six n x n faces by tiles of 2 x 2 texels (a face's last row and column, where n
+// is odd, as tiles whose spare lanes repeat a texel).
+template <class W>
+std::vector<Image> filterFaces(const Tier* tiers, int top, const W& w, int n, bool seamFix) {
+  std::vector<Image> faces(6, Image(n, n));
+  const int tiles = (n + 1) / 2;
+#pragma omp parallel for collapse(2) schedule(dynamic, 1)
+  for (int f = 0; f < 6; ++f)
+    for (int tj = 0; tj < tiles; ++tj)
+      for (int ti = 0; ti < tiles; ++ti) {
+        glm::dvec3 axis[4], out[4];
+        for (int q = 0; q < 4; ++q) axis[q] = texelDir(f, std::min(2 * ti + (q & 1), n - 1), std::min(2 * tj + (q >> 1), n - 1), n);
+        filterTile(tiers, top, w, axis, f, seamFix, out);
+        for (int q = 0; q < 4; ++q) {
+          const int i = 2 * ti + (q & 1), j = 2 * tj + (q >> 1);
+          if (i < n && j < n) faces[f].at(i, j) = glm::vec3(out[q]);
+        }
+      }
+  return faces;
 }
 
 }  // namespace
@@ -437,14 +486,8 @@ const LevelTable& tableFor(Tables& tables, const ChainSpec& s, int k, double rho
 namespace {
 // Level k's six faces from table t.
 std::vector<Image> filterLevel(const LevelTable& t, const ChainSpec& s, int k) {
-  const LobeWeights lw = lobeWeights(s.lobe, levelExponent(s, k));
-  const int n = s.size >> k;
-  std::vector<Image> faces(6, Image(n, n));
-#pragma omp parallel for collapse(2) schedule(dynamic, 1)
-  for (int f = 0; f < 6; ++f)
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) faces[f].at(i, j) = glm::vec3(filterTexel(t, nullptr, 0.0, texelDir(f, i, j, n), f, lw, s.seamFix));
-  return faces;
+  const Tier tier{&t};
+  return filterFaces(&tier, 0, lobeWeights(s.lobe, levelExponent(s, k)), s.size >> k, s.seamFix);
 }
 }  // namespace
 
@@ -453,23 +496,22 @@ namespace {
 // only within innerSigmas sigma of the axis and blocks twice as wide beyond.
 struct LobeFilter {
   LobeFilter(const CubeTexture& box, Lobe lobe, double e, double blocksPerSigma, double innerSigmas)
-      : tables(box), lw(lobeWeights(lobe, e)), inner(innerSigmas / std::sqrt(e)) {
+      : tables(box), lw(lobeWeights(lobe, e)) {
     const LevelTable& t0 = tableForSigma(tables, 1.0 / std::sqrt(e), blocksPerSigma);
-    const bool split = innerSigmas > 0 && tables.m + 1 <= int(std::log2(double(box.size()))) && box.size() % (2 << tables.m) == 0;
+    const double inner = innerSigmas / std::sqrt(e);
+    bool split = innerSigmas > 0 && tables.m + 1 <= int(std::log2(double(box.size()))) && box.size() % (2 << tables.m) == 0;
     if (split) coarse = blockTable(box, tables.omega, tables.m + 1);
-    t = split ? &coarse : &t0;
-    fine = split ? &t0 : nullptr;
+    // Where the cone covers the sphere or the inner one passes the hemisphere, all from one table.
+    split = split && lw.theta + 1.4143 / coarse.n < 0.5 * conv::kPiD && inner < 0.5 * conv::kPiD;
+    tiers[0].table = &t0;
+    if (split) tiers[1] = {&coarse, float(std::cos(inner))}, top = 1;
   }
-  LobeFilter(const LobeFilter&) = delete;  // t and fine point into its own tables
-  glm::vec3 operator()(glm::dvec3 axis, int ownFace, bool seamFix) const {
-    return glm::vec3(filterTexel(*t, fine, inner, axis, ownFace, lw, seamFix));
-  }
+  LobeFilter(const LobeFilter&) = delete;  // the tiers point into its own tables
   Tables tables;
   LevelTable coarse;
-  const LevelTable* t = nullptr;
-  const LevelTable* fine = nullptr;
+  Tier tiers[2];
+  int top = 0;
   LobeWeights lw;
-  double inner;
 };
 }  // namespace
 
@@ -477,12 +519,7 @@ std::vector<Image> prefilterLobe(const CubeTexture& box, Lobe lobe, double e, in
                                  double innerSigmas) {
   if (n < 1 || n > box.size()) throw Error("glossy chain: a lobe's face side must be 1 to the source's");
   const LobeFilter filter(box, lobe, e, blocksPerSigma, innerSigmas);
-  std::vector<Image> faces(6, Image(n, n));
-#pragma omp parallel for collapse(2) schedule(dynamic, 1)
-  for (int f = 0; f < 6; ++f)
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) faces[f].at(i, j) = filter(texelDir(f, i, j, n), f, seamFix);
-  return faces;
+  return filterFaces(filter.tiers, filter.top, filter.lw, n, seamFix);
 }
 
 Image prefilterLobeMap(const CubeTexture& box, Lobe lobe, double e, const mapping::MapSpec& map, int w, int h,
@@ -490,17 +527,68 @@ Image prefilterLobeMap(const CubeTexture& box, Lobe lobe, double e, const mappin
   if (w < 1 || h < 1) throw Error("glossy chain: a lobe's map must be at least 1 x 1");
   const LobeFilter filter(box, lobe, e, blocksPerSigma, innerSigmas);
   Image img(w, h);
-#pragma omp parallel for schedule(dynamic, 1)
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      glm::vec3 d;
-      map.uvToDir({(x + 0.5f) / w, (y + 0.5f) / h}, d);  // outside a map's valid area: the nearest direction
-      img.at(x, y) = filter(glm::normalize(glm::dvec3(d)), cubeDirToFace(d).face, true);
+  const int tw = (w + 1) / 2, th = (h + 1) / 2;
+#pragma omp parallel for collapse(2) schedule(dynamic, 1)
+  for (int ty = 0; ty < th; ++ty)
+    for (int tx = 0; tx < tw; ++tx) {
+      glm::dvec3 axis[4], out[4];
+      for (int q = 0; q < 4; ++q) {
+        const int x = std::min(2 * tx + (q & 1), w - 1), y = std::min(2 * ty + (q >> 1), h - 1);
+        glm::vec3 d;
+        map.uvToDir({(x + 0.5f) / w, (y + 0.5f) / h}, d);  // outside a map's valid area: the nearest direction
+        axis[q] = glm::normalize(glm::dvec3(d));
+      }
+      filterTile(filter.tiers, filter.top, filter.lw, axis, 0, true, out);
+      for (int q = 0; q < 4; ++q) {
+        const int x = 2 * tx + (q & 1), y = 2 * ty + (q >> 1);
+        if (x < w && y < h) img.at(x, y) = glm::vec3(out[q]);
+      }
     }
   return img;
 }
 
 double defaultBlocksPerSigma(int k) { return k == 1 ? 1.0 : k == 2 ? 2.0 : 4.0; }
+
+namespace {
+// The GGX split sum's kernel at n = v = r (split_sum.h): D(h) (r.l)+ with (r.h)^2 = (1 + r.l) / 2,
+// so D is proportional to 1 / (a^2 + (1 - a^2) x / 2)^2 at x = 1 - r.l: radial about r, 0 past
+// its hemisphere, evaluated as it stands (no table: its peak is a^-4 and its tail falls as x^-2).
+struct GgxWeights {
+  double theta = 0.5 * conv::kPiD;
+  float a2 = 1, b = 0;
+  F4 at(F4 x) const {
+    const F4 t = a2 + b * x, c = 1.0f - x;
+    return F4(I4(c / (t * t)) & I4(c > 0.0f));
+  }
+};
+}  // namespace
+
+std::vector<Image> prefilterGgxLobe(const CubeTexture& box, double alpha, int n, const GgxBlocks& b) {
+  const int size = box.size();
+  if (n < 1 || n > size) throw Error("GGX chain: a level's face side must be 1 to the source's");
+  if (!(alpha > 0) || !(b.perAlpha > 0) || !(b.ring > 0)) throw Error("GGX chain: alpha and the block settings must be > 0");
+  // The finest blocks no wider than alpha / perAlpha (2 / n0 at a face centre: its peak's width
+  // is about alpha), and no coarser than faces of kTopBlocks; each tier above has blocks twice as
+  // wide, read beyond b.ring of its block widths of the axis (the tail's relative slope there is
+  // 4 / theta, so a block spans 4 / ring of it). The coarsest tier is the last whose ring is
+  // inside the hemisphere.
+  int m = std::max(0, int(std::floor(std::log2(size * alpha / (2.0 * b.perAlpha)) + 1e-9)));
+  while (m > 0 && (size >> m) < kGgxTopBlocks) --m;
+  std::vector<LevelTable> tables;
+  std::vector<Tier> tiers;
+  const std::vector<double> omega = baseSolidAngles(size);
+  tables.reserve(32);
+  for (int t = m; (size >> t) >= 1; ++t) {
+    const double ring = b.ring * 2.0 / (size >> t);
+    if (t > m && (ring >= 0.5 * conv::kPiD || (size >> t) < kGgxTopBlocks)) break;
+    tables.push_back(blockTable(box, omega, t));
+    tiers.push_back({nullptr, t > m ? float(std::cos(ring)) : 2.0f});
+  }
+  for (size_t t = 0; t < tiers.size(); ++t) tiers[t].table = &tables[t];
+  GgxWeights w;
+  w.a2 = float(alpha * alpha), w.b = float(0.5 * (1.0 - alpha * alpha));
+  return filterFaces(tiers.data(), int(tiers.size()) - 1, w, n, true);
+}
 
 CubeTexture prefilterFast(const CubeTexture& box, const ChainSpec& s) {
   checkSpec(s);

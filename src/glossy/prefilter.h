@@ -86,6 +86,15 @@ std::vector<Image> prefilterLobe(const CubeTexture& box, Lobe lobe, double e, in
 // maps.h; outside its valid area, at the nearest direction), always across faces.
 Image prefilterLobeMap(const CubeTexture& box, Lobe lobe, double e, const mapping::MapSpec& map, int w, int h,
                        double blocksPerSigma, double innerSigmas = 0);
+// The GGX split sum's kernel at n = v = r, D(h) (r.l)+ of roughness alpha (split_sum.h), on six
+// faces of side n, by the same filter over tiers of blocks: the finest no wider than alpha /
+// perAlpha near the axis, each tier twice as wide beyond `ring` of its own block widths, the
+// coarsest faces of kGgxTopBlocks at least, so that the kernel's whole hemisphere is summed.
+struct GgxBlocks {
+  double perAlpha = 4, ring = 4;
+};
+inline constexpr int kGgxTopBlocks = 8;
+std::vector<Image> prefilterGgxLobe(const CubeTexture& box, double alpha, int n, const GgxBlocks& blocks = {});
 // Blocks per sigma_k of the table level k filters from (the fast path's one accuracy knob: 1 at
 // level 1, 2 at level 2, 4 beyond) and the settings --max-error chooses among.
 double defaultBlocksPerSigma(int k);

@@ -82,6 +82,10 @@ CubeTexture prefilterGgx(const CubeTexture& box, const GgxChainSpec& s) {
   for (int k = 1; k < s.levels; ++k) {
     const int n = s.size >> k;
     const double alpha = ggx::alphaFromRoughness(roughnessForLevel(k, s.mip, s.levels));
+    if (s.method == GgxPrefilter::Blocks) {
+      levels[k] = prefilterGgxLobe(box, alpha, n);
+      continue;
+    }
     levels[k].assign(6, Image(n, n));
 #pragma omp parallel for collapse(2) schedule(dynamic, 1)
     for (int f = 0; f < 6; ++f)

@@ -25,18 +25,22 @@ enum class RoughnessMip { Linear, Quadratic };
 float lodForRoughness(float roughness, RoughnessMip m, float maxLevel);
 double roughnessForLevel(int k, RoughnessMip m, int levels);
 
-// How the levels are made: by GGX importance sampling with filtered importance sampling (Krivanek &
-// Colbert 2008; as cmgen), or by the exact convolution over every texel of the base cube.
-enum class GgxPrefilter { Importance, Exact };
+// How the levels are made: by the kernel itself over blocks of the base cube (prefilterGgxLobe:
+// at n = v = r it is radial about r, so the Phong chain's filter takes it), by GGX importance
+// sampling with filtered importance sampling (Krivanek & Colbert 2008; as cmgen), or by the exact
+// convolution over every texel of the base cube. Against the exact convolution on city (128^2,
+// 6 levels, 300 texels a level): blocks 0.06% to 0.3% per level, FIS at 64 samples 2.7% to 23%
+// (its blurred taps bring bright texels in from outside the lobe), in about 1.2x FIS's time.
+enum class GgxPrefilter { Blocks, Importance, Exact };
 struct GgxChainSpec {
   int size = 128, levels = 6;
   RoughnessMip mip = RoughnessMip::Quadratic;
-  GgxPrefilter method = GgxPrefilter::Importance;
+  GgxPrefilter method = GgxPrefilter::Blocks;
   int samples = 64;  // importance sampling: samples per texel
 };
 void checkSpec(const GgxChainSpec& s);  // throws Error when levels do not fit size
 // box: the environment resampled into a cube of the chain's size, mip-mapped (the importance
-// sampler reads its levels; the exact convolution sums its level 0). Level 0 is box's level 0
+// sampler reads its levels; the blocks and the exact convolution sum its level 0). Level 0 is box's level 0
 // (roughness 0: the mirror).
 CubeTexture prefilterGgx(const CubeTexture& box, const GgxChainSpec& s);
 

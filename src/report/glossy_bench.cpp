@@ -139,25 +139,29 @@ int runGlossyBench(const GlossyBenchOptions& o) {
     }
     progress.step(std::string(lobeName) + " chain");
   }
-  // The GGX split sum's chain of the same size and levels (quadratic mip mapping), by FIS, in the
-  // same run: its time, and its levels against the exact convolution over the base cube (the
-  // lab's brute force, timed on the sampled texels and extrapolated).
+  // The GGX split sum's chain of the same size and levels (quadratic mip mapping), by blocks (the
+  // default) and by FIS, in the same run: their times, and their levels against the exact
+  // convolution over the base cube (the lab's brute force, timed on the sampled texels and extrapolated).
   {
     glossy::GgxChainSpec g;
     g.size = o.size, g.levels = o.levels, g.samples = o.ggxSamples;
     glossy::checkSpec(g);
+    glossy::GgxChainSpec gFis = g;
+    gFis.method = glossy::GgxPrefilter::Importance;
     // Peak memory first, while nothing else the prefilter makes is held: what it adds at its peak
     // against the bytes it reads (the source cube) and writes (the chain); the Phong chain's beside it.
-    CubeTexture chain;
+    CubeTexture chain, fis;
     const double ggxPeak = peakExtraBytes([&] { chain = glossy::prefilterGgx(box, g); });
     const glossy::ChainSpec phongSpec{o.size, o.levels, glossy::Lobe::Phong, 1.0, true};
     size_t phongBytes = 0;
     const double phongPeak = peakExtraBytes([&] { phongBytes = glossy::prefilterFast(box, phongSpec).bytes(); });
     const auto [wall, cpu] = medianWallAndCpuMs(o.runs, [&] { chain = glossy::prefilterGgx(box, g); });
+    const auto [fisWall, fisCpu] = medianWallAndCpuMs(o.runs, [&] { fis = glossy::prefilterGgx(box, gFis); });
     const glossy::TexelField base = glossy::TexelField::cube(box, 0);
     double bruteMs = 0;
-    std::printf("\nGGX chain (FIS, %d samples, quadratic mip): %.3f s wall (median of %d; %.3f s CPU over all threads)\n",
-                g.samples, wall / 1e3, o.runs, cpu / 1e3);
+    std::printf("\nGGX chain (quadratic mip), by blocks: %.3f s wall (median of %d; %.3f s CPU over all threads); by FIS (%d samples): "
+                "%.3f s wall (%.3f s CPU); blocks / FIS %.2f\n", wall / 1e3, o.runs, cpu / 1e3, g.samples, fisWall / 1e3, fisCpu / 1e3,
+                wall / fisWall);
     constexpr double kMiB = 1048576.0;
     const double sourceMb = box.bytes() / kMiB, ggxMb = chain.bytes() / kMiB, phongMb = phongBytes / kMiB;
     if (ggxPeak >= 0)
@@ -172,13 +176,14 @@ int runGlossyBench(const GlossyBenchOptions& o) {
     for (int k = 1; k < g.levels; ++k) {
       const int n = o.size >> k, count = std::min(o.samples, 6 * n * n);
       const double alpha = ggx::alphaFromRoughness(glossy::roughnessForLevel(k, g.mip, g.levels));
-      std::vector<glm::vec3> got(count);
+      std::vector<glm::vec3> got(count), gotFis(count);
       std::vector<glm::dvec3> want(count);
       std::vector<glm::vec3> dirs(count);
       for (int q = 0; q < count; ++q) {
         const int t = int((q * 7919LL) % (6LL * n * n)), f = t / (n * n), j = (t % (n * n)) / n, i = t % n;
         dirs[q] = glm::vec3(glossy::texelDir(f, i, j, n));
         got[q] = chain.faces[f].levels[k].at(i, j);
+        gotFis[q] = fis.faces[f].levels[k].at(i, j);
       }
       const auto [ms, cpuMs] = medianWallAndCpuMs(1, [&] {
 #pragma omp parallel for schedule(dynamic, 1)
@@ -187,16 +192,21 @@ int runGlossyBench(const GlossyBenchOptions& o) {
       (void)cpuMs;
       bruteMs += ms / count * 6.0 * n * n;
       const DiffStats d = diffValues(std::span<const glm::vec3>(got), std::span<const glm::dvec3>(want));
-      std::printf("  level %d  %3d^2  roughness %.3f  rel RMSE %.5f against the exact convolution (%d texels)\n", k, n,
-                  glossy::roughnessForLevel(k, g.mip, g.levels), d.relRmse, count);
-      doc.add("levels", {{"lobe", "ggx"}, {"level", k}, {"roughness", glossy::roughnessForLevel(k, g.mip, g.levels)},
-                         {"pixels", count}, {"against", "the exact GGX convolution over the base cube"},
-                         {"rel_rmse", d.relRmse}, {"p99_rel", d.p99Rel}, {"max_rel", d.maxRel}});
+      const DiffStats dFis = diffValues(std::span<const glm::vec3>(gotFis), std::span<const glm::dvec3>(want));
+      std::printf("  level %d  %3d^2  roughness %.3f  rel RMSE against the exact convolution (%d texels): blocks %.5f, FIS %.5f\n", k, n,
+                  glossy::roughnessForLevel(k, g.mip, g.levels), count, d.relRmse, dFis.relRmse);
+      for (const auto& [method, e] : {std::pair{"blocks", d}, std::pair{"importance", dFis}})
+        doc.add("levels", {{"lobe", "ggx"}, {"method", method}, {"level", k}, {"roughness", glossy::roughnessForLevel(k, g.mip, g.levels)},
+                           {"pixels", count}, {"against", "the exact GGX convolution over the base cube"},
+                           {"rel_rmse", e.relRmse}, {"p99_rel", e.p99Rel}, {"max_rel", e.maxRel}});
     }
     std::printf("  the exact convolution of every texel: ~%.0f s wall (extrapolated), ratio %.0fx; Phong chain / GGX chain "
                 "time: %.2f\n", bruteMs / 1e3, bruteMs / wall, phongMs / wall);
-    doc.add("prefilter", {{"lobe", "ggx"}, {"method", "glossy::prefilterGgx (FIS)"}, {"ms", wall}, {"process_cpu_ms", cpu},
+    doc.add("prefilter", {{"lobe", "ggx"}, {"method", "glossy::prefilterGgx (blocks)"}, {"ms", wall}, {"process_cpu_ms", cpu},
                           {"brute_force_ms", bruteMs}, {"extrapolated", true}, {"speedup", bruteMs / wall},
+                          {"against", "the exact GGX convolution over the base cube"}});
+    doc.add("prefilter", {{"lobe", "ggx"}, {"method", "glossy::prefilterGgx (FIS)"}, {"ms", fisWall}, {"process_cpu_ms", fisCpu},
+                          {"brute_force_ms", bruteMs}, {"extrapolated", true}, {"speedup", bruteMs / fisWall},
                           {"against", "the exact GGX convolution over the base cube"}});
     progress.step("ggx chain");
   }

@@ -79,7 +79,10 @@ int runSplitSumBench(const SplitSumBenchOptions& o) {
     const CubeTexture box = CubeTexture::fromFaceList(mapping::resample(src, mapping::findMap("cube"), 6 * o.size, o.size), true);
     glossy::GgxChainSpec linearSpec = spec;
     linearSpec.mip = glossy::RoughnessMip::Linear;
+    glossy::GgxChainSpec fisSpec = spec;
+    fisSpec.method = glossy::GgxPrefilter::Importance;
     const CubeTexture quadratic = glossy::prefilterGgx(box, spec), linear = glossy::prefilterGgx(box, linearSpec);
+    const CubeTexture fisChain = glossy::prefilterGgx(box, fisSpec);
     const CubeTexture phong = glossy::prefilterFast(box, phongSpec);
     const float e1 = float(glossy::levelExponent(phongSpec, 1)), maxLevel = float(o.levels - 1);
     std::printf("\n%s (%dx%d)\n%5s %5s %9s |", name.c_str(), map.width, map.height, "r", "n.v", "ref own");
@@ -97,7 +100,10 @@ int runSplitSumBench(const SplitSumBenchOptions& o) {
           return stages.back().values;
         };
         const std::string fis = "+ FIS prefilter (" + std::to_string(o.samples) + " samples)";
-        for (const char* s : {"split (exact prefilter, exact DFG)", fis.c_str(), "+ chain, quadratic mip", "+ chain, linear mip"}) stage(s);
+        const std::string fisChainName = "+ FIS chain (" + std::to_string(o.samples) + " samples), quadratic mip";
+        for (const char* s : {"split (exact prefilter, exact DFG)", fis.c_str(), "+ chain (blocks), quadratic mip", fisChainName.c_str(),
+                              "+ chain (blocks), linear mip"})
+          stage(s);
         for (const Table& t : tables) stage("+ quadratic chain, DFG " + std::to_string(t.size) + "^2 " + dfg::depthName(t.depth));
         stage("+ quadratic chain, Karis analytic DFG");
         stage("seed Phong chain, e(alpha), x exact DFG");
@@ -118,6 +124,8 @@ int runSplitSumBench(const SplitSumBenchOptions& o) {
           stages[k++].values[i] = glossy::ggxPrefilterSampled(box, rr, alpha, o.samples) * dfgExact;
           const glm::dvec3 pq(quadratic.sampleLod(rf, glossy::lodForRoughness(float(r), glossy::RoughnessMip::Quadratic, maxLevel)));
           stages[k++].values[i] = pq * dfgExact;
+          const float lodQ = glossy::lodForRoughness(float(r), glossy::RoughnessMip::Quadratic, maxLevel);
+          stages[k++].values[i] = glm::dvec3(fisChain.sampleLod(rf, lodQ)) * dfgExact;
           stages[k++].values[i] =
               glm::dvec3(linear.sampleLod(rf, glossy::lodForRoughness(float(r), glossy::RoughnessMip::Linear, maxLevel))) * dfgExact;
           for (const Texture2D& t : dfgTables) {
@@ -146,11 +154,11 @@ int runSplitSumBench(const SplitSumBenchOptions& o) {
                                 {"p99_rel", d.p99Rel}, {"max_rel", d.maxRel}, {"ref_pixels", checks}, {"ref_rel_rmse", own.relRmse}});
         }
         // Each approximation alone: a stage against the one it adds to (the split against the
-        // reference; FIS against the exact prefilter; the chains against FIS at the exact
-        // roughness; the tables against the exact DFG on the quadratic chain).
+        // reference; FIS and the chains against the exact prefilter at the exact roughness; the
+        // tables against the exact DFG on the quadratic chain).
         std::printf("\n%5s %5s %9s |", "", "", "alone");
         for (size_t q = 0; q < stages.size(); ++q) {
-          const size_t base = q == 0 ? stages.size() : q == 1 ? 0 : q <= 3 ? 1 : q <= 8 ? 2 : stages.size();
+          const size_t base = q == 0 ? stages.size() : q <= 4 ? 0 : q <= 9 ? 2 : stages.size();
           if (base == stages.size() && q != 0) {
             std::printf(" %6s", "-");
             continue;
