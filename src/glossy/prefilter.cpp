@@ -363,35 +363,62 @@ inline bool anyLane(I4 m) { return (m[0] | m[1] | m[2] | m[3]) != 0; }
 // so no block of a cone is missed. A block of a tier T > 0 near a lane's axis (Tier::cosIn) is
 // read for that lane as its four quarters from tier T - 1, recursively: fine blocks where the
 // kernel is high and steep, coarse ones on its tail, a partition of the sphere for every lane.
+// Running sums of the four lanes: radiance times weight, and weight times solid angle.
+struct Acc4 {
+  F4 r = splat(0.0f), g = splat(0.0f), b = splat(0.0f), w = splat(0.0f);
+};
+
 template <class W>
 struct TileFilter {
   const Tier* tiers;
   const W& w;
   F4 ax, ay, az;
-  F4 sr = splat(0.0f), sg = splat(0.0f), sb = splat(0.0f), sw = splat(0.0f);
 
-  void block(int T, int g, int i, int j, I4 mask) {
-    const LevelTable& t = *tiers[T].table;
-    const size_t k = size_t(j) * t.n + i;
+  // Block k of table t for the lanes in `use`.
+  __attribute__((always_inline)) void add(const LevelTable& t, int g, size_t k, I4 use, Acc4& acc) const {
     const auto* c = t.ch[g];
     const F4 ex = ax - c[LevelTable::kX][k], ey = ay - c[LevelTable::kY][k], ez = az - c[LevelTable::kZ][k];
-    F4 wt = w.at(0.5f * (ex * ex + ey * ey + ez * ez));
+    const F4 wt = F4(I4(w.at(0.5f * (ex * ex + ey * ey + ez * ez))) & use);
+    acc.r += wt * c[LevelTable::kR][k], acc.g += wt * c[LevelTable::kG][k], acc.b += wt * c[LevelTable::kB][k];
+    acc.w += wt * c[LevelTable::kOmega][k];
+  }
+  // The lanes of `mask` for which block (i, j) of tier T > 0 is near the axis: its centre p on the
+  // face plane within acos(cosIn), a.p >= cosIn |p|, squared (no root).
+  __attribute__((always_inline)) I4 inner(int T, int g, int i, int j, I4 mask) const {
+    const float cosIn = tiers[T].cosIn;
+    if (cosIn > 1.0f) return I4{0, 0, 0, 0};
+    const int n = tiers[T].table->n;
+    const FacePlaneF& f = facePlanesF()[size_t(g)];
+    const float s = (2.0f * i + 1.0f) / n - 1.0f, tc = (2.0f * j + 1.0f) / n - 1.0f;
+    const glm::vec3 p = f.n + s * f.u + tc * f.v;
+    const F4 d = ax * p.x + ay * p.y + az * p.z;
+    return mask & I4(d > 0.0f) & I4(d * d >= cosIn * cosIn * (1.0f + s * s + tc * tc));
+  }
+  // Block (i, j) of tier T for the lanes in `mask`: whole where it is far from a lane's axis,
+  // else as its four blocks of tier T - 1.
+  __attribute__((always_inline)) void visit(int T, int g, int i, int j, I4 mask, Acc4& acc) const {
+    const LevelTable& t = *tiers[T].table;
     I4 use = mask;
-    if (T > 0 && tiers[T].cosIn <= 1.0f) {
-      const FacePlaneF& f = facePlanesF()[size_t(g)];
-      const float s = (2.0f * i + 1.0f) / t.n - 1.0f, tc = (2.0f * j + 1.0f) / t.n - 1.0f;
-      const glm::vec3 p = f.n + s * f.u + tc * f.v;
-      const float bound = tiers[T].cosIn * std::sqrt(1.0f + s * s + tc * tc);  // a.p >= cosIn |p|
-      const I4 inner = mask & I4(ax * p.x + ay * p.y + az * p.z >= bound);
-      if (anyLane(inner)) {
-        use = mask & ~inner;
-        for (int q = 0; q < 4; ++q) block(T - 1, g, 2 * i + (q & 1), 2 * j + (q >> 1), inner);
+    if (T > 0) {
+      const I4 in = inner(T, g, i, j, mask);
+      if (anyLane(in)) {
+        use = mask & ~in;
+        if (T == 1) {  // the common case, in registers
+          const LevelTable& f = *tiers[0].table;
+          Acc4 q;
+          for (int b = 0; b < 2; ++b) {
+            const size_t k = size_t(2 * j + b) * f.n + 2 * i;
+            add(f, g, k, in, q), add(f, g, k + 1, in, q);
+          }
+          acc.r += q.r, acc.g += q.g, acc.b += q.b, acc.w += q.w;
+        } else {
+          for (int q = 0; q < 4; ++q) deeper(T - 1, g, 2 * i + (q & 1), 2 * j + (q >> 1), in, acc);
+        }
       }
     }
-    wt = F4(I4(wt) & use);
-    sr += wt * c[LevelTable::kR][k], sg += wt * c[LevelTable::kG][k], sb += wt * c[LevelTable::kB][k];
-    sw += wt * c[LevelTable::kOmega][k];
+    add(t, g, size_t(j) * t.n + i, use, acc);
   }
+  __attribute__((noinline)) void deeper(int T, int g, int i, int j, I4 mask, Acc4& acc) const { visit(T, g, i, j, mask, acc); }
 };
 
 // The four lanes' means: tiers[0 .. top], top the coarsest; seamFix false reads face ownFace alone.
@@ -404,9 +431,9 @@ void filterTile(const Tier* tiers, int top, const W& w, const glm::dvec3 (&axis)
   const double wide = w.theta + 1.4143 / n + spread + 1e-6;
   const bool everywhere = wide >= 0.5 * conv::kPiD;
   const double c2 = everywhere ? 0.0 : std::pow(std::cos(wide), 2);
-  TileFilter<W> tf{tiers, w, F4{float(axis[0].x), float(axis[1].x), float(axis[2].x), float(axis[3].x)},
-                   F4{float(axis[0].y), float(axis[1].y), float(axis[2].y), float(axis[3].y)},
-                   F4{float(axis[0].z), float(axis[1].z), float(axis[2].z), float(axis[3].z)}};
+  const TileFilter<W> tf{tiers, w, F4{float(axis[0].x), float(axis[1].x), float(axis[2].x), float(axis[3].x)},
+                         F4{float(axis[0].y), float(axis[1].y), float(axis[2].y), float(axis[3].y)},
+                         F4{float(axis[0].z), float(axis[1].z), float(axis[2].z), float(axis[3].z)}};
   double l[4][4] = {};  // per lane: r, g, b, w, summed a row at a time in double
   const I4 all = I4{-1, -1, -1, -1};
   for (int g = 0; g < 6; ++g) {
@@ -420,9 +447,9 @@ void filterTile(const Tier* tiers, int top, const W& w, const glm::dvec3 (&axis)
       int i0 = 0, i1 = n - 1;
       double lo, hi;
       if (!everywhere && (!coneChord(au, an + tc * av, 1.0 + tc * tc, c2, lo, hi) || !blockRange(lo, hi, n, i0, i1))) continue;
-      for (int i = i0; i <= i1; ++i) tf.block(top, g, i, j, all);
-      for (int q = 0; q < 4; ++q) l[q][0] += tf.sr[q], l[q][1] += tf.sg[q], l[q][2] += tf.sb[q], l[q][3] += tf.sw[q];
-      tf.sr = tf.sg = tf.sb = tf.sw = splat(0.0f);
+      Acc4 acc;
+      for (int i = i0; i <= i1; ++i) tf.visit(top, g, i, j, all, acc);
+      for (int q = 0; q < 4; ++q) l[q][0] += acc.r[q], l[q][1] += acc.g[q], l[q][2] += acc.b[q], l[q][3] += acc.w[q];
     }
   }
   for (int q = 0; q < 4; ++q) out[q] = l[q][3] > 0.0 ? glm::dvec3(l[q][0], l[q][1], l[q][2]) / l[q][3] : glm::dvec3(0.0);
