@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <memory>
 
 #include "core/error.h"
 #include "core/rgb9e5.h"
@@ -130,23 +131,27 @@ void quantiseChain(LobeChain& c) {
   }
 }
 
-// Each group's source, made once (one for both where their sizes agree).
+// Each group's source, made once (one for both where their sizes agree), with its block tables.
 struct Sources {
   Sources(const std::function<CubeTexture(int)>& sourceAt, const LobeChainSpec& s)
       : sharpN(sharpSourceSize(s)), wideN(lobeSourceSize(s)), sharp(sourceAt(sharpN)) {
     if (wideN != sharpN) wideOwn = sourceAt(wideN);
-    if (sharp.size() != sharpN || wide().size() != wideN) throw Error("glossy chain: a source cube is not of the size asked");
+    if (sharp.size() != sharpN || wideCube().size() != wideN) throw Error("glossy chain: a source cube is not of the size asked");
+    sharpTables = std::make_unique<LobeSource>(sharp);
+    if (wideN != sharpN) wideTables = std::make_unique<LobeSource>(wideOwn);
   }
-  const CubeTexture& wide() const { return wideN == sharpN ? sharp : wideOwn; }
+  const CubeTexture& wideCube() const { return wideN == sharpN ? sharp : wideOwn; }
+  const LobeSource& wide() const { return wideN == sharpN ? *sharpTables : *wideTables; }
   int sharpN, wideN;
   CubeTexture sharp, wideOwn;
+  std::unique_ptr<LobeSource> sharpTables, wideTables;
 };
 
 // Sub-chain c's lobes in order, each made by level(box, e, k, blocksPerSigma, innerSigmas), k its level.
 template <class Level>
 void eachLobe(const LobeChainSpec& s, int count, const Sources& src, int c, Level level) {
   const bool sharp = c < s.interleave;
-  const CubeTexture& box = sharp ? src.sharp : src.wide();
+  const LobeSource& box = sharp ? *src.sharpTables : src.wide();
   const int end = sharp ? s.wideFrom : count;
   int k = 0;
   for (int j = firstLobe(s, c); j < end; j += s.interleave, ++k)
@@ -173,7 +178,7 @@ LobeChain prefilterLobeChain(const std::function<CubeTexture(int)>& sourceAt, co
   for (int c = 0; c < 2 * s.interleave; ++c) {
     std::vector<std::vector<Image>> levels;
     const int n = subChainTopSize(s, c);
-    eachLobe(s, out.count, src, c, [&](const CubeTexture& box, double e, int k, double rho, double inner) {
+    eachLobe(s, out.count, src, c, [&](const LobeSource& box, double e, int k, double rho, double inner) {
       levels.push_back(prefilterLobe(box, s.lobe, e, std::max(n >> k, 1), s.seamFix, rho, inner));
     });
     out.sub.push_back(fromLevels(std::move(levels)));
@@ -196,7 +201,7 @@ LobeChain prefilterLobeMapChain(const std::function<CubeTexture(int)>& sourceAt,
     Texture2D t;
     t.wrapS = m.wrapS, t.wrapT = m.wrapT;
     const int n = subChainTopSize(s, c), w = m.aspectW * n, h = m.aspectH * n;
-    eachLobe(s, out.count, src, c, [&](const CubeTexture& box, double e, int k, double rho, double inner) {
+    eachLobe(s, out.count, src, c, [&](const LobeSource& box, double e, int k, double rho, double inner) {
       t.levels.push_back(prefilterLobeMap(box, s.lobe, e, m, std::max(w >> k, 1), std::max(h >> k, 1), rho, inner));
     });
     out.subMaps.push_back(std::move(t));

@@ -518,24 +518,38 @@ std::vector<Image> filterLevel(const LevelTable& t, const ChainSpec& s, int k) {
 }
 }  // namespace
 
+struct LobeSource::Cache {
+  explicit Cache(int size) : omega(baseSolidAngles(size)) {}
+  std::vector<double> omega;
+  std::map<int, LevelTable> tables;
+};
+
+LobeSource::LobeSource(const CubeTexture& box) : box_(box), cache_(std::make_unique<Cache>(box.size())) {}
+LobeSource::~LobeSource() = default;
+
 namespace {
-// One lobe's filter from `box`: blocks of blocksPerSigma per sigma, and with innerSigmas > 0 those
-// only within innerSigmas sigma of the axis and blocks twice as wide beyond.
+// The table of 2^m x 2^m blocks of src, made the first time it is asked for.
+const LevelTable& cachedTable(const LobeSource& src, int m) {
+  auto& tables = src.cache().tables;
+  auto it = tables.find(m);
+  if (it == tables.end()) it = tables.emplace(m, blockTable(src.box(), src.cache().omega, m)).first;
+  return it->second;
+}
+
+// One lobe's filter from `src`: blocks of blocksPerSigma per sigma (tableForSigma's rule), and
+// with innerSigmas > 0 those only within innerSigmas sigma of the axis and blocks twice as wide beyond.
 struct LobeFilter {
-  LobeFilter(const CubeTexture& box, Lobe lobe, double e, double blocksPerSigma, double innerSigmas)
-      : tables(box), lw(lobeWeights(lobe, e)) {
-    const LevelTable& t0 = tableForSigma(tables, 1.0 / std::sqrt(e), blocksPerSigma);
+  LobeFilter(const LobeSource& src, Lobe lobe, double e, double blocksPerSigma, double innerSigmas) : lw(lobeWeights(lobe, e)) {
+    const int size = src.box().size();
+    int m = std::max(0, int(std::floor(std::log2(size * (1.0 / std::sqrt(e)) / (2.0 * blocksPerSigma)) + 1e-9)));
+    while (m > 0 && size % (1 << m) != 0) --m;
     const double inner = innerSigmas / std::sqrt(e);
-    bool split = innerSigmas > 0 && tables.m + 1 <= int(std::log2(double(box.size()))) && box.size() % (2 << tables.m) == 0;
-    if (split) coarse = blockTable(box, tables.omega, tables.m + 1);
+    bool split = innerSigmas > 0 && m + 1 <= int(std::log2(double(size))) && size % (2 << m) == 0;
     // Where the cone covers the sphere or the inner one passes the hemisphere, all from one table.
-    split = split && lw.theta + 1.4143 / coarse.n < 0.5 * conv::kPiD && inner < 0.5 * conv::kPiD;
-    tiers[0].table = &t0;
-    if (split) tiers[1] = {&coarse, float(std::cos(inner))}, top = 1;
+    split = split && lw.theta + 1.4143 / (size >> (m + 1)) < 0.5 * conv::kPiD && inner < 0.5 * conv::kPiD;
+    tiers[0].table = &cachedTable(src, m);
+    if (split) tiers[1] = {&cachedTable(src, m + 1), float(std::cos(inner))}, top = 1;
   }
-  LobeFilter(const LobeFilter&) = delete;  // the tiers point into its own tables
-  Tables tables;
-  LevelTable coarse;
   Tier tiers[2];
   int top = 0;
   LobeWeights lw;
@@ -544,15 +558,25 @@ struct LobeFilter {
 
 std::vector<Image> prefilterLobe(const CubeTexture& box, Lobe lobe, double e, int n, bool seamFix, double blocksPerSigma,
                                  double innerSigmas) {
-  if (n < 1 || n > box.size()) throw Error("glossy chain: a lobe's face side must be 1 to the source's");
-  const LobeFilter filter(box, lobe, e, blocksPerSigma, innerSigmas);
+  return prefilterLobe(LobeSource(box), lobe, e, n, seamFix, blocksPerSigma, innerSigmas);
+}
+
+std::vector<Image> prefilterLobe(const LobeSource& src, Lobe lobe, double e, int n, bool seamFix, double blocksPerSigma,
+                                 double innerSigmas) {
+  if (n < 1 || n > src.box().size()) throw Error("glossy chain: a lobe's face side must be 1 to the source's");
+  const LobeFilter filter(src, lobe, e, blocksPerSigma, innerSigmas);
   return filterFaces(filter.tiers, filter.top, filter.lw, n, seamFix);
 }
 
 Image prefilterLobeMap(const CubeTexture& box, Lobe lobe, double e, const mapping::MapSpec& map, int w, int h,
                        double blocksPerSigma, double innerSigmas) {
+  return prefilterLobeMap(LobeSource(box), lobe, e, map, w, h, blocksPerSigma, innerSigmas);
+}
+
+Image prefilterLobeMap(const LobeSource& src, Lobe lobe, double e, const mapping::MapSpec& map, int w, int h,
+                       double blocksPerSigma, double innerSigmas) {
   if (w < 1 || h < 1) throw Error("glossy chain: a lobe's map must be at least 1 x 1");
-  const LobeFilter filter(box, lobe, e, blocksPerSigma, innerSigmas);
+  const LobeFilter filter(src, lobe, e, blocksPerSigma, innerSigmas);
   Image img(w, h);
   const int tw = (w + 1) / 2, th = (h + 1) / 2;
 #pragma omp parallel for collapse(2) schedule(dynamic, 1)

@@ -77,14 +77,35 @@ CubeTexture fromLevels(std::vector<std::vector<Image>>&& levels);  // moves the 
 // cube filtering does the bilinear across edges. seamFix = false filters each face alone (the
 // lobe clipped at the face edge, renormalised): the classic seams.
 CubeTexture prefilterFast(const CubeTexture& box, const ChainSpec& s);
+// A source cube for prefilterLobe and prefilterLobeMap, with its block tables (its level 0 in
+// blocks of 2^m x 2^m texels), each made once and kept for every lobe filtered from it: the
+// accurate chain filters 21 lobes from one source cube, and a table of a 256^2 cube took
+// 20 to 65 ms of CPU to make. One thread at a time.
+class LobeSource {
+ public:
+  explicit LobeSource(const CubeTexture& box);
+  ~LobeSource();
+  LobeSource(const LobeSource&) = delete;
+  const CubeTexture& box() const { return box_; }
+  struct Cache;  // prefilter.cpp
+  Cache& cache() const { return *cache_; }
+
+ private:
+  const CubeTexture& box_;
+  std::unique_ptr<Cache> cache_;
+};
 // One lobe of exponent e on six faces of side n (at most the source's), filtered like the chain's
 // levels from blocks of the source no wider than sigma / blocksPerSigma; with innerSigmas > 0 only
 // within that many sigma of each texel's axis, and from blocks twice as wide beyond.
 std::vector<Image> prefilterLobe(const CubeTexture& box, Lobe lobe, double e, int n, bool seamFix, double blocksPerSigma,
                                  double innerSigmas = 0);
+std::vector<Image> prefilterLobe(const LobeSource& src, Lobe lobe, double e, int n, bool seamFix, double blocksPerSigma,
+                                 double innerSigmas = 0);
 // The same lobe at the texel centres of a w x h image in a 2D layout (equirect, paraboloid:
 // maps.h; outside its valid area, at the nearest direction), always across faces.
 Image prefilterLobeMap(const CubeTexture& box, Lobe lobe, double e, const mapping::MapSpec& map, int w, int h,
+                       double blocksPerSigma, double innerSigmas = 0);
+Image prefilterLobeMap(const LobeSource& src, Lobe lobe, double e, const mapping::MapSpec& map, int w, int h,
                        double blocksPerSigma, double innerSigmas = 0);
 // The GGX split sum's kernel at n = v = r, D(h) (r.l)+ of roughness alpha (split_sum.h), on six
 // faces of side n, by the same filter over tiers of blocks: the finest no wider than alpha /
