@@ -102,3 +102,9 @@ add_test(NAME cycles COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cycles
 set_tests_properties(cycles PROPERTIES SKIP_RETURN_CODE 77)
 # docs/blender.md states the Cycles export's conventions as bench/peers/blender_scene.py assigns them.
 add_test(NAME blender-docs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/blender_doc_test.py ${CMAKE_SOURCE_DIR})
+
+# Precomputes are made once a build for every test process (report/precompute_store.h: keyed by
+# the binary, the technique, what its precompute reads and the environment's content): the shell
+# and Python tests render, compare and bench the same techniques on the same maps.
+get_property(SHADELAB_SCRIPT_TESTS DIRECTORY PROPERTY TESTS)
+set_tests_properties(${SHADELAB_SCRIPT_TESTS} PROPERTIES ENVIRONMENT SHADELAB_PRECOMPUTE_CACHE=${CMAKE_CURRENT_BINARY_DIR}/precompute-cache)

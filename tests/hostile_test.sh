@@ -562,6 +562,38 @@ for k in huge nan key truncated longer empty fifo folder foreign; do
   fi
 done
 fresh
+# The precompute cache the same way (its entries carry a checksum of their values as well).
+pc=("$bin" bench -t constant-ambient -e "$e" --backends osmesa --size 8x8 --frames 1 --no-report -o rep --cache "$work/o/cache" --precompute-cache "$work/o/pcache")
+(cd o && "${pc[@]}" >/dev/null 2>&1)
+pre=$(ls o/pcache/*.pre 2>/dev/null | head -1)
+cp "$pre" in/good.pre 2>/dev/null
+[ -n "$pre" ] || note "bench --precompute-cache: no entry kept"
+corrupt_pre() {  # corrupt_pre KIND: the entry made wrong in one way
+  rm -rf "$pre"
+  case $1 in
+    huge) /usr/bin/python3 -c 'import sys,struct; b=bytearray(open(sys.argv[1],"rb").read()); n=struct.unpack("<I",b[8:12])[0]; b[12+n:20+n]=struct.pack("<Q",1<<62); open(sys.argv[2],"wb").write(b)' in/good.pre "$pre" ;;
+    flipped) /usr/bin/python3 -c 'import sys; b=bytearray(open(sys.argv[1],"rb").read()); b[-7]^=0x40; open(sys.argv[2],"wb").write(b)' in/good.pre "$pre" ;;
+    key) /usr/bin/python3 -c 'import sys; b=bytearray(open(sys.argv[1],"rb").read()); i=b.find(b"constant-ambient"); b[i]^=1; open(sys.argv[2],"wb").write(b)' in/good.pre "$pre" ;;
+    truncated) head -c 100 in/good.pre > "$pre" ;;
+    longer) { cat in/good.pre; echo extra; } > "$pre" ;;
+    empty) : > "$pre" ;;
+    fifo) mkfifo "$pre" ;;
+    folder) mkdir -p "$pre" ;;
+    foreign) echo "not a precompute at all" > "$pre" ;;
+  esac
+}
+for k in huge flipped key truncated longer empty fifo folder foreign; do
+  corrupt_pre $k
+  tmo=30 may_replace=' ./pcache/'
+  run ok "bench with a precompute-cache entry: $k" "${pc[@]}"
+  tmo= may_replace=
+  if [ $k != folder ]; then
+    tried[$cur]=$((tried[$cur] + 1))
+    [ "$(grep -c '^warning: .*pcache.*discarded, the precompute is made again' err)" -eq 1 ] || note "bench with a precompute-cache entry: $k: not one warning line" "$(cat err)"
+    [ -f "$pre" ] && [ "$(stat -c %s "$pre")" = "$(stat -c %s in/good.pre)" ] || note "bench with a precompute-cache entry: $k: not made again and kept" "$(ls -l o/pcache)"
+  fi
+done
+fresh
 fi
 
 # --- PNG colour chunks: read by the stated rule or refused naming the chunk --------------------

@@ -38,6 +38,7 @@
 #include "report/bench_doc.h"
 #include "report/benchmarks.h"
 #include "report/measurement_row.h"
+#include "report/precompute_store.h"
 #include "report/results.h"
 #include "report/sweep.h"
 #include "core/paths.h"
@@ -144,7 +145,7 @@ struct Progress {
 struct BenchFlags {
   std::string config = shadelab::dataDir() + "/config/default.toml", out = "out/report";
   std::vector<std::string> envs, techniques, backends{"osmesa", "egl"};
-  std::string size = "192x108", cache;
+  std::string size = "192x108", cache, precomputeCache;
   int frames = 5;
   bool json = false, noReport = false, noCache = false;
 };
@@ -184,6 +185,8 @@ int runBench(const BenchFlags& f) {
   const fs::path out(f.out);
   // Converged references are kept between runs (report/reference_cache.h).
   o.cacheDir = f.noCache ? "" : (f.cache.empty() ? (out / "reference-cache").string() : f.cache);
+  // And precomputes (report/precompute_store.h), in a folder tests share through the variable.
+  o.precomputeCacheDir = f.noCache ? "" : report::precomputeCacheDir(f.precomputeCache, (out / "precompute-cache").string());
   // The whole report is one transaction: written into a staging folder, moved into `out` at the
   // end; an interrupted or failed run leaves `out` as it was (the reference cache is kept apart).
   OutputSet set(f.out);
@@ -402,6 +405,7 @@ std::vector<report::Measurement> adviseSweep(const AdviseFlags& f, const std::ve
   o.envs = envs;
   o.backends = {"osmesa"};
   o.cacheDir = f.cache;
+  o.precomputeCacheDir = report::precomputeCacheDir("", "");
   const LabConfig c = loadConfig(f.config, {}, registryCatalog());
   for (const Technique& t : techniques())
     if (kindMatches(f.kind, t.family)) o.techniques.push_back(t.name);
@@ -760,7 +764,9 @@ void addBenchCommands(CLI::App& app, Subcommands& out) {
   bench->add_flag("--no-report", b->noReport, "CSV and JSON only, no charts or HTML");
   bench->add_flag("--json", b->json, "print the rows as JSON");
   bench->add_option("--cache", b->cache, "folder for references kept between runs (default: OUT/reference-cache)");
-  bench->add_flag("--no-cache", b->noCache, "render every reference again, keep none");
+  bench->add_option("--precompute-cache", b->precomputeCache,
+                    "folder for precomputes kept between runs (default: $SHADELAB_PRECOMPUTE_CACHE, else OUT/precompute-cache)");
+  bench->add_flag("--no-cache", b->noCache, "render every reference and make every precompute again, keep none");
   auto a = std::make_shared<AdviseFlags>();
   auto* advise = app.add_subcommand("advise", "the cheapest technique and parameters whose measured error is within a budget");
   advise->add_option("--env,-e", a->env, "environment (required, except with --kind area-lights)");

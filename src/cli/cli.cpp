@@ -40,6 +40,7 @@
 #include "render/frame.h"
 #include "render/gl_renderer.h"
 #include "render/job.h"
+#include "report/precompute_store.h"
 #include "scene/band_limit.h"
 #include "sh/sh.h"
 #include "technique/registry.h"
@@ -140,10 +141,11 @@ int cmdRender(const SceneFlags& f, const std::string& out) {
   // -t all takes a while: a progress line (core/progress.h) and where the time went.
   std::optional<ProgressLine> progress;
   if (ts.size() > 1) progress.emplace("render", ts.size());
+  report::PrecomputeStore store(report::precomputeCacheDir("", ""));  // $SHADELAB_PRECOMPUTE_CACHE, when set
   for (const Technique* t : ts) {
     const auto t0 = std::chrono::steady_clock::now();
     const RenderJob job = jobFor(c, *t, env);
-    const Precomputed pre = precomputeFor(job);
+    const Precomputed pre = store.get(job).pre;
     const auto t1 = std::chrono::steady_clock::now();
     const Image image = r.render(job, *t, pre);
     const auto t2 = std::chrono::steady_clock::now();
@@ -258,9 +260,10 @@ int cmdCompare(const SceneFlags& f, CompareFlags cf) {
   const std::string& db = rb.description;
   int worst = 0;
   json results = json::array();
+  report::PrecomputeStore store(report::precomputeCacheDir("", ""));  // $SHADELAB_PRECOMPUTE_CACHE, when set
   // One technique at a time: its two frames are dropped before the next.
   for (size_t i = 0; i < ts.size(); ++i) {
-    const Precomputed pre = precomputeFor(jobFor(c, *ts[i], env));
+    const Precomputed pre = store.get(jobFor(c, *ts[i], env)).pre;
     const RenderJob job = jobFor(c, *ts[i], env, cf.referenceQuality);
     const PixelMask objectMask = surfaceMask(jobFor(c, *ts[i], env));
     const Image ia = fromImage ? readFrame(cf.image, cf.imageSpace, c, objectMask) : raOwn->render(job, *ts[i], pre);

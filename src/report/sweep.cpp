@@ -14,6 +14,7 @@
 #include "render/frame.h"
 #include "render/gl_renderer.h"
 #include "render/job.h"
+#include "report/precompute_store.h"
 #include "report/reference_cache.h"
 #include "scene/band_limit.h"
 #include "scene/environment.h"
@@ -151,6 +152,7 @@ std::vector<Measurement> runSweep(const LabConfig& c, const SweepOptions& o,
   for (const Technique* t : ts) total += sweepCases(*t, c.params.at(t->name)).size() * envs.size();
   size_t done = 0;
   std::vector<Measurement> rows;
+  PrecomputeStore store(o.precomputeCacheDir);
   const DisplaySpec display = displayOf(c);
   for (const Environment& env : envs)
     for (const Technique* t : ts) {
@@ -159,13 +161,17 @@ std::vector<Measurement> runSweep(const LabConfig& c, const SweepOptions& o,
       job.width = o.width;
       job.height = o.height;
       const PixelMask mask = surfaceMask(job);
-      // Cases that differ only in what the precompute does not read share it, and its time.
-      PrecomputeCache made;
+      // Cases that differ only in what the precompute does not read share it (Technique::
+      // precomputeKey); its time is the one it took when made, read from the store or not.
+      std::map<std::string, PrecomputeCache::Made> made;
       auto precompute = [&]() -> const PrecomputeCache::Made& {
-        const size_t before = made.size();
-        const PrecomputeCache::Made& m = made.get(job);
-        if (o.progressLine && made.size() > before) o.progressLine->spend("precomputes", m.ms / 1000.0);
-        return m;
+        const std::string key = t->precomputeKey(job.params);
+        auto it = made.find(key);
+        if (it != made.end()) return it->second;
+        const double t0 = wallMs();
+        it = made.emplace(key, store.get(job)).first;
+        if (o.progressLine) o.progressLine->spend("precomputes", (wallMs() - t0) / 1000.0);
+        return it->second;
       };
       precompute();  // the defaults case's, which its reference may need
       // Representation parameters leave the reference alone: one per technique and env, unless a

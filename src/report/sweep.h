@@ -64,6 +64,7 @@ struct SweepOptions {
   int frames = 5;                 // timed GL frames per case (after one warm-up)
   bool images = true;             // keep each case's images for the report
   std::string cacheDir;           // converged references kept here between runs ("" : none)
+  std::string precomputeCacheDir;  // precomputes kept here (report/precompute_store.h; "" : none)
   ProgressLine* progressLine = nullptr;  // where the time went (references, frames, ...), when given
   // When given: the techniques not measured, each with why (it shades only kinds of light the
   // config's [[lights]] do not hold: its frame would be black against a black reference).

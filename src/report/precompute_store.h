@@ -1,0 +1,48 @@
+// Precomputes kept between runs and shared between processes (bench's OUT/precompute-cache, the
+// tests' one folder): a technique's Precomputed and the time it took, in a file named by a hash
+// of everything that decides it: the technique, the values its precompute reads
+// (Technique::precomputeKey), the environment's content (its map's texels, rotation, exposure,
+// band limit) and the shadelab binary (so a changed precompute never reads an old entry). An
+// entry is input like any other: its size, checksum and every value are checked before use; a
+// damaged one is one warning line and is made again, never trusted. The folder is bounded (2 GiB,
+// least recently used first). Precomputes that hold a non-finite value are not kept.
+#pragma once
+#include <map>
+#include <optional>
+#include <string>
+
+#include "render/frame.h"
+
+namespace shadelab::report {
+
+// The environment as a precompute sees it: its map's texels (every level's size and level 0's
+// values), wrap, rotation, exposure and grid error, as a hash.
+std::string environmentContentKey(const Environment& env);
+// The job's key: technique, precomputeKey(params), environmentContentKey and the binary.
+std::string precomputeEntryKey(const RenderJob& job, const std::string& envKey);
+
+// dir empty: no store. A missing entry is a quiet miss; a bad one a warning and a miss.
+std::optional<PrecomputeCache::Made> readStoredPrecompute(const std::string& dir, const std::string& key);
+void writeStoredPrecompute(const std::string& dir, const std::string& key, const PrecomputeCache::Made& m);  // best effort
+
+// The checksum an entry carries of its values (32 hex characters).
+std::string storeChecksum(const std::string& payload);
+
+// The store a command uses: each environment's content key made once.
+class PrecomputeStore {
+ public:
+  explicit PrecomputeStore(std::string dir) : dir_(std::move(dir)) {}
+  // The job's precompute from the folder, else made (and its time taken) and kept there.
+  PrecomputeCache::Made get(const RenderJob& job);
+  const std::string& dir() const { return dir_; }
+
+ private:
+  std::string dir_;
+  std::map<const Environment*, std::string> envKeys_;
+};
+
+// The folder a command keeps precomputes in: flag when given, else $SHADELAB_PRECOMPUTE_CACHE when
+// set, else fallback ("" : none).
+std::string precomputeCacheDir(const std::string& flag, const std::string& fallback);
+
+}  // namespace shadelab::report

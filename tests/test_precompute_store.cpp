@@ -1,0 +1,182 @@
+// The precompute store (report/precompute_store.h): an entry gives back exactly what was made
+// (every kind of field, and the frames rendered from it), its key follows everything that
+// decides the precompute and nothing else, and an entry that lies is discarded and made again.
+#include <doctest/doctest.h>
+
+#include <sys/stat.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include "helpers.h"
+#include "render/cpu_renderer.h"
+#include "render/frame.h"
+#include "report/precompute_store.h"
+#include "technique/registry.h"
+
+using namespace shadelab;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string readAll(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+bool same(const Image& a, const Image& b) {
+  return a.width == b.width && a.height == b.height &&
+         std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(glm::vec3)) == 0;
+}
+bool same(const Texture2D& a, const Texture2D& b) {
+  if (a.wrapS != b.wrapS || a.wrapT != b.wrapT || a.format != b.format || a.levels.size() != b.levels.size()) return false;
+  for (size_t i = 0; i < a.levels.size(); ++i)
+    if (!same(a.levels[i], b.levels[i])) return false;
+  return true;
+}
+// Every field, bit for bit.
+bool same(const Precomputed& a, const Precomputed& b) {
+  if (a.textures.size() != b.textures.size() || a.cubes.size() != b.cubes.size() || a.vec3s != b.vec3s || a.floats != b.floats ||
+      a.vec3Arrays != b.vec3Arrays || a.derived != b.derived)
+    return false;
+  for (const auto& [k, t] : a.textures)
+    if (!b.textures.count(k) || !same(t, b.textures.at(k))) return false;
+  for (const auto& [k, c] : a.cubes) {
+    if (!b.cubes.count(k) || c.faces.size() != b.cubes.at(k).faces.size()) return false;
+    for (size_t f = 0; f < c.faces.size(); ++f)
+      if (!same(c.faces[f], b.cubes.at(k).faces[f])) return false;
+  }
+  return true;
+}
+
+// One of every kind of field, odd sizes and both wraps and formats.
+Precomputed everyField() {
+  Precomputed p;
+  Image base(5, 3);
+  for (size_t i = 0; i < base.pixels.size(); ++i) base.pixels[i] = glm::vec3(float(i), 0.5f, -1.25f);
+  p.textures["map"] = Texture2D::fromImage(base, Wrap::Repeat, Wrap::ClampToEdge, true);
+  p.textures["flat"] = Texture2D::fromImage(Image(2, 2, glm::vec3(3)), Wrap::ClampToEdge, Wrap::ClampToEdge, false);
+  p.textures["flat"].format = TexelFormat::Rgb9e5;
+  p.cubes["cube"] = CubeTexture::fromFaceList(Image(24, 4, glm::vec3(0.25f)), true);
+  p.vec3s["v"] = glm::vec3(1, 2, 3);
+  p.floats["f"] = 0.125f;
+  p.vec3Arrays["a"] = {glm::vec3(1), glm::vec3(2), glm::vec3(3)};
+  p.vec3Arrays["none"] = {};
+  p.derived = {"f"};
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("precompute store: an entry gives back every field bit for bit and its time") {
+  const std::string dir = test::tmpDir("prestore-fields");
+  const PrecomputeCache::Made m{everyField(), 42.5};
+  report::writeStoredPrecompute(dir, "key-1", m);
+  const auto hit = report::readStoredPrecompute(dir, "key-1");
+  REQUIRE(hit);
+  CHECK(same(hit->pre, m.pre));
+  CHECK(hit->ms == 42.5);
+  CHECK(!report::readStoredPrecompute(dir, "key-2"));  // a miss: no file
+  // A precompute holding a non-finite value is not kept (a read would refuse it).
+  PrecomputeCache::Made bad = m;
+  bad.pre.floats["f"] = std::numeric_limits<float>::infinity();
+  report::writeStoredPrecompute(dir, "key-3", bad);
+  CHECK(!report::readStoredPrecompute(dir, "key-3"));
+}
+
+TEST_CASE("precompute store: real precomputes read back give the same frames") {
+  const std::string dir = test::tmpDir("prestore-real");
+  const Environment env = makeEnvironment(test::directionImage(16), 30.0f, 0.5f, "direction-env");
+  for (const char* name : {"sh-irradiance", "cube-mirror", "ambient-cube", "glossy-cube"}) {
+    CAPTURE(name);
+    RenderJob job;
+    job.technique = &findTechnique(name);
+    job.params = ParamValues(job.technique->params);
+    if (std::string(name) == "glossy-cube") job.params.set("chain", job.technique->param("chain")->choiceIndex("seed")), job.params.set("size", 16);
+    job.env = &env;
+    job.width = 24, job.height = 16;
+    report::PrecomputeStore store(dir);
+    const PrecomputeCache::Made made = store.get(job);  // made and kept
+    const PrecomputeCache::Made read = report::PrecomputeStore(dir).get(job);  // another process's view: from the file
+    CHECK(same(made.pre, read.pre));
+    CHECK(read.ms == made.ms);
+    CHECK(read.pre.technique == name);
+    CHECK(same(renderCpu(job, made.pre), renderCpu(job, read.pre)));
+  }
+}
+
+TEST_CASE("precompute store: the key follows the environment's content and the values precompute reads and the technique") {
+  Image img = test::directionImage(8);
+  const Environment env = makeEnvironment(img, 0, 0, "a");
+  const std::string k = report::environmentContentKey(env);
+  CHECK(report::environmentContentKey(makeEnvironment(img, 0, 0, "another-name")) == k);  // content, not the name
+  img.at(3, 2).x += 1e-3f;
+  CHECK(report::environmentContentKey(makeEnvironment(img, 0, 0, "a")) != k);  // one texel
+  CHECK(report::environmentContentKey(makeEnvironment(test::directionImage(8), 0, 1, "a")) != k);   // exposure
+  CHECK(report::environmentContentKey(makeEnvironment(test::directionImage(8), 10, 0, "a")) != k);  // rotation
+  RenderJob job;
+  job.technique = &findTechnique("sh-irradiance");
+  job.params = ParamValues(job.technique->params);
+  job.env = &env;
+  const std::string base = report::precomputeEntryKey(job, k);
+  RenderJob order = job;
+  order.params.set("order", 5);
+  CHECK(report::precomputeEntryKey(order, k) != base);
+  RenderJob shading = job;  // a shading-only parameter leaves the precompute alone
+  for (const ParamSpec& p : job.technique->params)
+    if (p.shadingOnly && p.type == ParamType::Color) shading.params.set(p.name, glm::vec3(0.5f));
+  CHECK(report::precomputeEntryKey(shading, k) == base);
+  RenderJob other = job;
+  other.technique = &findTechnique("ambient-cube");
+  other.params = ParamValues(other.technique->params);
+  CHECK(report::precomputeEntryKey(other, k) != base);
+  CHECK(base.find("/proc/self/exe") != std::string::npos);  // the binary: a rebuilt precompute is never read old
+}
+
+TEST_CASE("precompute store: an entry cut short or too long or of another key or with a wrong checksum or a NaN is discarded - a FIFO is never opened") {
+  const std::string dir = test::tmpDir("prestore-bad");
+  report::writeStoredPrecompute(dir, "the-key", PrecomputeCache::Made{everyField(), 3});
+  std::string file;
+  for (const auto& e : fs::directory_iterator(dir)) file = e.path().string();
+  REQUIRE(fs::path(file).extension() == ".pre");
+  const std::string good = readAll(file);
+  auto damaged = [&](const std::string& bytes) {
+    test::writeFile(file, bytes);
+    const bool missed = !report::readStoredPrecompute(dir, "the-key");
+    return missed && !fs::exists(file);  // discarded
+  };
+  CHECK(damaged(good.substr(0, good.size() - 5)));
+  CHECK(damaged(good.substr(0, 20)));
+  CHECK(damaged(good + "extra"));
+  CHECK(damaged(""));
+  CHECK(damaged("not a precompute at all"));
+  std::string flipped = good;
+  flipped[good.size() - 3] ^= 0x40;  // a value changed: the checksum catches it
+  CHECK(damaged(flipped));
+  std::string other = good;
+  other[good.find("the-key") + 4] = 'K';
+  CHECK(damaged(other));
+  std::string huge = good;  // a payload length far over the file
+  const uint64_t big = uint64_t(1) << 62;
+  std::memcpy(huge.data() + 8 + 4 + 7, &big, 8);
+  CHECK(damaged(huge));
+  // A NaN under a checksum that matches (written by hand): refused value by value.
+  std::string nan = good;
+  const float q = std::numeric_limits<float>::quiet_NaN();
+  const size_t payloadAt = 8 + 4 + 7 + 8 + 32;
+  // The last value of array "a": before array "none" (name and count, 12 bytes) and the derived names (9).
+  std::memcpy(nan.data() + nan.size() - 9 - 12 - 4, &q, 4);
+  const std::string sum = report::storeChecksum(nan.substr(payloadAt));
+  std::memcpy(nan.data() + payloadAt - 32, sum.data(), 32);
+  CHECK(damaged(nan));
+  // The written entry reads back whole again.
+  test::writeFile(file, good);
+  CHECK(report::readStoredPrecompute(dir, "the-key"));
+  fs::remove(file);
+  REQUIRE(mkfifo(file.c_str(), 0644) == 0);
+  CHECK(!report::readStoredPrecompute(dir, "the-key"));
+  CHECK(!fs::exists(file));
+}
