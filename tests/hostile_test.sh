@@ -200,8 +200,11 @@ for f in huge huge2; do
   run any "sh $f --glsl" "$bin" sh -e "$h" --glsl --order 4
   for t in sh-irradiance irradiance-map hemisphere-exact hemisphere-sine ambient-cube constant-ambient ambient-reflectance \
            lambert-directional equirect-mirror glossy-cube; do
-    run any "eval -t $t on $f" "$bin" eval -t $t -e "$h" --normal 0,1,0 --json
-    run any "eval -t $t on $f, exposure 30" "$bin" eval -t $t -e "$h" --normal 0,1,0 --json --set environment.exposure=30
+    # glossy-cube's accurate chain with the fewest texels a lobe: the same sums over the same
+    # texels of 1e38 in a third of the time (7 s of CPU each at its default).
+    fewer=(); [ $t = glossy-cube ] && fewer=(--set params.glossy-cube.texels_per_sigma=0.5)
+    run any "eval -t $t on $f" "$bin" eval -t $t -e "$h" --normal 0,1,0 --json "${fewer[@]}"
+    run any "eval -t $t on $f, exposure 30" "$bin" eval -t $t -e "$h" --normal 0,1,0 --json --set environment.exposure=30 "${fewer[@]}"
   done
   run any "render -t sh-irradiance $f" "$bin" render -t sh-irradiance -b cpu -e "$h" --size 16x16 -o x.exr
   run any "convert $f" "$bin" convert --from "$h" --to octahedral --size 8 -o c.exr
@@ -256,6 +259,8 @@ while read -r t p v; do
   mode=ok; [ "$p" = levels ] && mode=any
   # The seed chain's own keys are read only with chain = 'seed' (a key nothing reads is refused).
   chain=(); case "$t $p" in "glossy-cube levels"|"glossy-cube top_exponent"|"glossy-cube sampling"|"glossy-map levels"|"glossy-map top_exponent") chain=(--set "params.$t.chain='seed'");; esac
+  # glossy-cube's accurate chain at size's bound: with texels_per_sigma at its own (a third of the work).
+  [ "$t $p" = "glossy-cube size" ] && chain=(--set "params.$t.texels_per_sigma=0.5")
   run $mode "eval -t $t $p=$v (the documented bound)" "$bin" eval -t $t -e "$e" --normal 0,1,0 --set "params.$t.$p=$v" "${chain[@]}"
   # And with a chain given explicitly that fits the minimum size.
   if [ "$p" = size ] && grep -q "^$t levels " params.txt; then
