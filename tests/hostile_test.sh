@@ -42,25 +42,31 @@ run() {
   else
     out=$(cd o && { [ "${HOSTILE_VMEM_KB:-8000000}" = 0 ] || ulimit -v "${HOSTILE_VMEM_KB:-8000000}"; } && timeout "${tmo:-${HOSTILE_TIMEOUT:-120}}" "$@" 2>../err); rc=$?
   fi
-  err=$(cat err)
+  err=$(<err)
   after=$(cd o && find . -mindepth 1 -printf '%y %p\n' | sort)
   local pwned; pwned=$(find "$work" -name 'pwned*' 2>/dev/null)
   if [ -n "$pwned" ]; then note "$desc: ran a command smuggled into a path or value" "$pwned"; rm -f $pwned; return; fi
   if [ $rc -ge 124 ] && [ $rc -ne 141 ]; then note "$desc: crashed or hung (exit $rc)" "$err"; return; fi
-  if grep -qiE '(^|[^a-z])(-?nan|-?inf)([^a-z]|$)' <<<"$out"; then note "$desc: printed a non-finite value" "$out"; return; fi
+  # The checks below in bash itself (a case is mostly a fast refusal: forks were half its time).
+  local nonfinite='(^|[^a-z])(-?nan|-?inf)([^a-z]|$)' unclear='Success\)|bad_alloc|basic_string|json\.exception|std::'
+  if [[ ${out,,} =~ $nonfinite ]]; then note "$desc: printed a non-finite value" "$out"; return; fi
   if [ $rc -eq 0 ]; then
     local nf; nf=$(nonfinite_files o)
     [ -n "$nf" ] && { note "$desc: wrote non-finite values" "$nf"; return; }
     [ "$mode" = error ] || [ "$mode" = fails ] && { note "$desc: accepted (exit 0), should be refused" "$err"; return; }
   else
     [ "$mode" = ok ] && { note "$desc: refused (exit $rc), should work" "$err"; return; }
-    local lines; lines=$(grep -c . <<<"$err")
-    local eline; eline=$(grep '^error:' <<<"$err")
-    if [ "$(grep -c '^error:' <<<"$err")" -ne 1 ] || [ "$lines" -gt 2 ] || [ ${#eline} -gt 800 ]; then
+    local lines=0 errors=0 eline="" l
+    while IFS= read -r l; do  # lines that are not empty; the error: lines
+      [ -n "$l" ] && lines=$((lines + 1))
+      [[ $l == error:* ]] && errors=$((errors + 1)) && eline+=${eline:+$'\n'}$l
+    done <<<"$err"
+    if [ "$errors" -ne 1 ] || [ "$lines" -gt 2 ] || [ ${#eline} -gt 800 ]; then
       note "$desc: not one short error line" "$err"; return; fi
-    grep -qE 'Success\)|bad_alloc|basic_string|json\.exception|std::' <<<"$eline" && { note "$desc: unclear error" "$eline"; return; }
+    [[ $eline =~ $unclear ]] && { note "$desc: unclear error" "$eline"; return; }
     [ "$before" != "$after" ] && [ "$mode" != fails ] && { note "$desc: failed but left files" "$(diff <(echo "$before") <(echo "$after"))"; return; }
   fi
+  [ "$before" = "$after" ] && return 0  # nothing replaced or left
   # Whatever the outcome: nothing that was there became something else, no staging stayed.
   # ($may_replace: a path whose replacement is the rule, as a bad cache entry's.)
   local changed; changed=$(comm -23 <(echo "$before") <(echo "$after") | grep -v '^f ' | grep -v '^d ' | grep -v "${may_replace:-^$}")
