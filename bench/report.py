@@ -12,13 +12,16 @@ roughness or exponent changes what is rendered): those are small multiples, one 
 error axis is display space (8-bit sRGB code values after the config's exposure and tone map) for
 what the eye judges and linear relative RMSE for irradiance; the other measure is drawn too."""
 import csv
+import ctypes
 import html
 import json
 import math
 import os
 import shutil
+import signal
 import sys
 import time
+import traceback
 
 import matplotlib
 
@@ -283,6 +286,74 @@ def save(fig, base):
     plt.close(fig)
 
 
+def saved(fig_left, base):
+    """save() for chart_figure's (fig, names left out): returns the names."""
+    save(fig_left[0], base)
+    return fig_left[1]
+
+
+def die_with_parent(parent):
+    """A drawing process ends with the report step (killed, interrupted, timed out): Linux's
+    parent-death signal, and the parent checked once after it is set (it may have gone before)."""
+    try:
+        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+    except (AttributeError, OSError):
+        pass
+    if os.getppid() != parent:
+        os._exit(1)
+
+
+class Drawings:
+    """The static figures to draw, each a function that draws and saves one (and returns what the
+    page needs of it: JSON), drawn at the end side by side in forked processes, one a core:
+    matplotlib draws on one core, and the page waits for every file."""
+
+    def __init__(self):
+        self.jobs = []
+
+    def add(self, draw):
+        self.jobs.append(draw)
+        return len(self.jobs) - 1
+
+    def run(self):
+        n = min(len(self.jobs), len(os.sched_getaffinity(0)))
+        if n <= 1:
+            return [draw() for draw in self.jobs]
+        parent, children = os.getpid(), []
+        for k in range(n):
+            r, w = os.pipe()
+            pid = os.fork()
+            if pid == 0:  # every n-th figure from the k-th on; its results as JSON on the pipe
+                os.close(r)
+                try:
+                    die_with_parent(parent)
+                    out = {i: self.jobs[i]() for i in range(k, len(self.jobs), n)}
+                    with os.fdopen(w, "wb") as f:
+                        f.write(json.dumps(out).encode())
+                    code = 0
+                except KeyboardInterrupt:
+                    code = 130
+                except BaseException:  # noqa: B902 (the child's traceback, then the parent's one line)
+                    traceback.print_exc()
+                    code = 1
+                sys.stderr.flush()
+                os._exit(code)
+            os.close(w)
+            children.append((pid, r))
+        results, failed = {}, 0
+        for pid, r in children:
+            with os.fdopen(r, "rb") as f:
+                data = f.read()
+            _, status = os.waitpid(pid, 0)
+            if status != 0:
+                failed += 1
+            else:
+                results.update({int(i): v for i, v in json.loads(data).items()})
+        if failed:
+            sys.exit("report.py: %d of %d drawing processes failed (above)" % (failed, n))
+        return [results[i] for i in range(len(self.jobs))]
+
+
 # ------------------------------------------------------------------------------ interactive charts
 def hover_of(r, metric, env):
     """A point's tooltip: the case, its parameter values, its figures and the reference's own error."""
@@ -453,7 +524,7 @@ def sub_bench(out, name):
         return json.load(f)
 
 
-def area_light_maps(out):
+def area_light_maps(out, drawings):
     """Each area-light approximation's relative error over roughness x view angle (the plane) or
     x elevation (the sphere), one shared colour scale, the reference's own error as its own map.
     Returns [(title, stem, spec, note)]."""
@@ -489,8 +560,8 @@ def area_light_maps(out):
             title = "%s light on the %s: relative error of each approximation over roughness x %s" % (
                 light, obj, "view" if obj == "plane" else "elevation")
             stem = "area-lights-map-%s-%s" % (light, obj)
-            save(heatmap_figure(title, panels, xlabel, "roughness", "relative RMSE", norm, cols=len(cases) + 1),
-                 os.path.join(out, "charts", stem))
+            drawings.add(lambda a=(title, panels, xlabel, "roughness", "relative RMSE", norm), c=len(cases) + 1, stem=stem:
+                         save(heatmap_figure(*a, cols=c), os.path.join(out, "charts", stem)))
 
             def hover(k, x, y, panels=panels, index=index):
                 r = index.get((k, str(x), y))
@@ -509,7 +580,7 @@ def area_light_maps(out):
     return made
 
 
-def split_sum_maps(out):
+def split_sum_maps(out, drawings):
     """Each split-sum stage's relative error over roughness x n.v, per environment, one shared
     colour scale, the reference's own error as its own map. Returns [(title, stem, spec, note)]."""
     doc = sub_bench(out, "split-sum")
@@ -534,7 +605,8 @@ def split_sum_maps(out):
             panels.append((short(("%d. %s" % (k + 1, c)) if not own else c), xs, ys, z))
         title = "the split sum taken apart on %s: each stage's relative error over roughness x n.v" % env
         stem = "split-sum-map-%s" % env
-        save(heatmap_figure(title, panels, "n.v", "roughness", "relative RMSE", norm, cols=7), os.path.join(out, "charts", stem))
+        drawings.add(lambda a=(title, panels, "n.v", "roughness", "relative RMSE", norm), stem=stem:
+                     save(heatmap_figure(*a, cols=7), os.path.join(out, "charts", stem)))
 
         def hover(k, x, y, panels=panels, index=index):
             r = index.get((k, str(x), y))
@@ -552,7 +624,7 @@ def split_sum_maps(out):
     return made
 
 
-def ltc_residual_maps(out, media):
+def ltc_residual_maps(out, media, drawings):
     """LTC's fit residual over its table (media/ltc/ggx-<size>-residual.csv, `shadelab ltc fit`)."""
     panels, settings, values = [], [], []
     for size in (64, 32):
@@ -579,8 +651,8 @@ def ltc_residual_maps(out, media):
     lo = max(lo, 1e-6)
     title = "LTC's fit residual over its table: the share of the GGX lobe the fitted cosine misplaces"
     stem = "ltc-residual"
-    save(heatmap_figure(title, panels, "roughness", "cos theta (view)", "fit residual", LogNorm(lo, hi), cols=2),
-         os.path.join(out, "charts", stem))
+    drawings.add(lambda: save(heatmap_figure(title, panels, "roughness", "cos theta (view)", "fit residual", LogNorm(lo, hi), cols=2),
+                              os.path.join(out, "charts", stem)))
     spec = plotly_heatmaps(stem, title, panels, "roughness", "cos theta (view)", "fit residual", lo, hi,
                            lambda k, x, y: "roughness %s, cos theta %g" % (x, y))
     for p in spec["panels"]:
@@ -842,12 +914,13 @@ def main(out):
     if not os.path.exists(PLOTLY_JS):
         sys.exit("report.py: %s is missing: install python3-plotly (scripts/setup.sh)" % PLOTLY_JS)
     shutil.copyfile(PLOTLY_JS, os.path.join(out, "plotly.js"))
-    maps = area_light_maps(out) + split_sum_maps(out)
+    drawings = Drawings()  # the static figures, drawn at the end
+    maps = area_light_maps(out, drawings) + split_sum_maps(out, drawings)
     peers = peers_chart(out)
     for _, stem, spec, _ in peers:
         write_chart_data(out, stem, spec)
     has_bench = os.path.exists(os.path.join(out, "bench.json"))
-    maps += ltc_residual_maps(out, media) if has_bench or maps else []
+    maps += ltc_residual_maps(out, media, drawings) if has_bench or maps else []
     for _, stem, spec, _ in maps:
         write_chart_data(out, stem, spec)
     doc = {"rows": [], "techniques": {}, "images": [], "settings": {}}
@@ -875,29 +948,32 @@ def main(out):
             other = "rel_rmse" if metric == "display_rmse" else "display_rmse"
             panels = panels_of(sel, materials)
             xt = "total time: precompute + one frame, ms (osmesa, %s)" % doc["settings"]["size"]
-            fig, left = chart_figure(panels, total_ms, xt, title, metric)
-            save(fig, base + "-time")
-            fig, _ = chart_figure(panels, total_ms, xt, title, other)
-            save(fig, base + "-time-" + other)
+            left = drawings.add(lambda a=(panels, total_ms, xt, title, metric), base=base: saved(chart_figure(*a), base + "-time"))
+            drawings.add(lambda a=(panels, total_ms, xt, title, other), base=base, other=other:
+                         saved(chart_figure(*a), base + "-time-" + other))
             static = [stem + "-time", stem + "-time-" + other, stem + "-memory"]
             if key == "irradiance":
                 ticks = sorted({floats_of(r) for r in sel})
-                fig, _ = chart_figure(panels, floats_of, "representation size, floats (4 bytes each)",
-                                      title + ": error against size", metric, xticks=ticks)
-                save(fig, base + "-memory")
-                fig, _ = chart_figure(panels, floats_of, "representation size, floats (4 bytes each)",
-                                      title + ": error against size, up to 256 floats", metric, xticks=ticks, xmax=256)
-                save(fig, base + "-memory-compact")
+                drawings.add(lambda a=(panels, floats_of, "representation size, floats (4 bytes each)",
+                                       title + ": error against size", metric), ticks=ticks, base=base:
+                             saved(chart_figure(*a, xticks=ticks), base + "-memory"))
+                drawings.add(lambda a=(panels, floats_of, "representation size, floats (4 bytes each)",
+                                       title + ": error against size, up to 256 floats", metric), ticks=ticks, base=base:
+                             saved(chart_figure(*a, xticks=ticks, xmax=256), base + "-memory-compact"))
                 static.append(stem + "-memory-compact")
                 fronts.append((env, pareto(sel, floats_of, metric), metric))
             else:
-                fig, _ = chart_figure(panels, lambda r: max(r["bytes"], 1), "representation size, bytes (1 = none)", title, metric)
-                save(fig, base + "-memory")
+                drawings.add(lambda a=(panels, lambda r: max(r["bytes"], 1), "representation size, bytes (1 = none)", title, metric),
+                             base=base: saved(chart_figure(*a), base + "-memory"))
             spec = plotly_chart(stem, title, panels, total_ms, xt, metric, env, ims)
             write_chart_data(out, stem, spec)
             base_rows = panels[0][1] if panels and panels[0][0].startswith("as configured") else sel
             charts.append({"key": key, "metric": metric, "env": env, "base": base_rows, "stem": stem, "title": title,
                            "static": static, "ims": ims, "left": left, "panels": len(panels)})
+
+    drawn = drawings.run()
+    for c in charts:
+        c["left"] = drawn[c["left"]]
 
     parts = ["<!doctype html><html><head><meta charset='utf-8'><meta name='viewport' content='width=device-width'>"
              "<title>shadelab: speed against accuracy</title><style>%s</style>" % PAGE_CSS,

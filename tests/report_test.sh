@@ -14,7 +14,8 @@ env=$src/media/world/studio.exr
 # 6-10 with the filter at the default size): 10 needs the filter the chart points to.
 REFLECTION_BUDGET=10
 GLOSSY_BUDGET=2
-if out=$("$bin" bench --env "$env" -t cube-mirror -t equirect-mirror -t octahedral-ea-mirror --size 160x90 --frames 2 -o rep 2>&1); then
+# At the advisor's size below (96x54): its bench on studio reads these references from rep's cache.
+if out=$("$bin" bench --env "$env" -t cube-mirror -t equirect-mirror -t octahedral-ea-mirror --size 96x54 --frames 2 -o rep 2>&1); then
   ok "bench runs"
 else
   bad "bench runs" "$out"
@@ -34,7 +35,7 @@ for r in rows:
                                              "precompute_ms", "cpu_ms")), r
     assert r["frame_ms_osmesa"] > 0 and r["frame_ms_egl"] > 0, r
     assert r["twin_verdict"] == "PASS", r  # the GL frame it timed is its twin's (the one rule)
-    assert 0 < r["pixels"] < 160 * 90 and r["reference_quality"] == 1 and r["exact"] or r["ref_pixels"] > 0, r  # over the object's pixels
+    assert 0 < r["pixels"] < 96 * 54 and r["reference_quality"] == 1 and r["exact"] or r["ref_pixels"] > 0, r  # over the object's pixels
     assert r["rel_near_reference"] == (r["rel_rmse"] < 3 * r["ref_rel_rmse"]), r
 cube = sorted((int(r["value"]), r["rel_rmse"]) for r in rows if r["technique"] == "cube-mirror" and r["param"] == "size")
 assert cube[0][1] > cube[-1][1], cube  # a coarser cube is worse
@@ -69,7 +70,7 @@ else:
 PY
 ls rep/reference-cache/*.ref >/dev/null 2>&1 && ok "bench keeps its converged references" || bad "bench reference cache"
 # A second run reads every reference from the cache, and measures the same.
-if "$bin" bench --env "$env" -t cube-mirror --size 160x90 --frames 1 --backends osmesa --no-report -o rep-again --cache rep/reference-cache --json >again.json 2>/dev/null; then
+if "$bin" bench --env "$env" -t cube-mirror --size 96x54 --frames 1 --backends osmesa --no-report -o rep-again --cache rep/reference-cache --json >again.json 2>/dev/null; then
   /usr/bin/python3 - again.json rep/bench.json <<'PY' && ok "a second bench reads its references from the cache, same figures" || bad "bench cache reuse"
 import json, sys
 again = json.load(open(sys.argv[1]))
@@ -117,7 +118,7 @@ PY
 read -r tech param value < choice.txt
 set_arg=()
 [ -n "${param:-}" ] && [ "$param" != "" ] && set_arg=(--set "params.$tech.$param=$value")
-re=$("$bin" compare -t "$tech" "${set_arg[@]}" --env "$env" --size 160x90 --a osmesa --against reference --fail-rel-rmse 0.5 --json 2>/dev/null)
+re=$("$bin" compare -t "$tech" "${set_arg[@]}" --env "$env" --size 96x54 --a osmesa --against reference --fail-rel-rmse 0.5 --json 2>/dev/null)
 /usr/bin/python3 -c 'import json,sys; d=json.loads(sys.argv[1]); assert d["rel_rmse"] <= 0.5, d["rel_rmse"]' "$re" \
   && ok "advise: the choice meets the budget when re-measured" || bad "advise re-measure" "$re"
 "$bin" advise --env "$env" --max-error 1e-9 --kind reflection --results rep/bench.json >/dev/null 2>&1
@@ -132,8 +133,9 @@ grep -q "nowhere.exr: no such file" <<<"$err" && [ ! -e rep2/bench.json ] && ok 
 # reference's own error, as advise counts it).
 for name in city sunrise studio; do
   e=$src/media/world/$name.exr
+  cache=adv-cache; [ $name = studio ] && cache=rep/reference-cache  # the mirrors' references of the first bench
   "$bin" bench --env "$e" -t cube-mirror -t octahedral-ea-mirror -t equirect-mirror -t glossy-cube -t glossy-map \
-    --size 96x54 --frames 1 --backends osmesa --no-report -o "adv-$name" --cache adv-cache >/dev/null 2>&1 || bad "bench on $name"
+    --size 96x54 --frames 1 --backends osmesa --no-report -o "adv-$name" --cache $cache >/dev/null 2>&1 || bad "bench on $name"
   for kb in "reflection $REFLECTION_BUDGET" "glossy $GLOSSY_BUDGET"; do
     read -r kind budget <<<"$kb"
     adv=$("$bin" advise --env "$e" --max-error "$budget" --metric display_rmse --kind "$kind" --results "adv-$name/bench.json" --json 2>&1)
