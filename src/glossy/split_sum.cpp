@@ -395,7 +395,12 @@ struct CentreConsts {
 #pragma GCC push_options
 #pragma GCC optimize("no-trapping-math")
 #endif
-__attribute__((noinline, target_clones("avx2", "default"))) int centreSums(const CentreConsts& k, const float* __restrict X, const float* __restrict Y, const float* __restrict Z,
+#if defined(__x86_64__)
+#define SHADELAB_AVX2_CLONE target_clones("avx2", "default")
+#else  // WebAssembly (the page) and other targets: one plain build
+#define SHADELAB_AVX2_CLONE
+#endif
+__attribute__((noinline, SHADELAB_AVX2_CLONE)) int centreSums(const CentreConsts& k, const float* __restrict X, const float* __restrict Y, const float* __restrict Z,
                const float* __restrict LR, const float* __restrict LG, const float* __restrict LB, int n, int* __restrict cutFlag,
                float* acc) {
   const float nx = k.nx, ny = k.ny, nz = k.nz, vx = k.vx, vy = k.vy, vz = k.vz, fnv = k.nv, fa2 = k.a2, fa2m1 = k.a2 - 1.0f;
