@@ -2,8 +2,10 @@
 #include <doctest/doctest.h>
 
 #include "config/config.h"
+#include "config/config_keys.h"
 #include "helpers.h"
 #include "technique/registry.h"
+#include "core/limits.h"
 #include "core/paths.h"
 
 using namespace shadelab;
@@ -57,6 +59,38 @@ TEST_CASE("config: out of range - also for technique parameters") {
   CHECK(e2.find("out of range") != std::string::npos);
   const std::string p3 = writeConfig("dir0", kBase + "[params.lambert-directional]\nlight_direction = [0, 0, 0]\n");
   CHECK(errorOf([&] { loadConfig(p3, {}, registryCatalog()); }).find("must not be the zero vector") != std::string::npos);
+}
+
+// Each ranged key of the table (config_keys.cpp) is taken at both bounds and refused just past
+// them with the table's range in the message: the checker reads the table, not a range of its own.
+TEST_CASE("config keys: every ranged key is checked by its row - the panel's span lies inside the range") {
+  const std::string p = writeConfig("keys", kBase);
+  int ranged = 0;
+  for (const ConfigKey& k : configKeys()) {
+    CHECK(configKey(k.key).key == k.key);
+    if (!k.hasRange()) continue;
+    ++ranged;
+    CAPTURE(k.key);
+    CHECK(k.min <= k.sliderMin());
+    CHECK(k.sliderMin() < k.sliderMax());
+    CHECK(k.sliderMax() <= k.max);
+    const bool integer = k.type == ConfigKeyType::Integer;
+    // TOML text of v: an integer, or a float with a point or exponent.
+    auto text = [&](double v) {
+      if (integer) return std::to_string(int(v));
+      std::string t = limits::shortest(v);
+      return t.find_first_of(".e") == std::string::npos ? t + ".0" : t;
+    };
+    for (double v : {k.min, k.max}) CHECK_NOTHROW(loadConfig(p, {k.key + " = " + text(v)}, registryCatalog()));
+    const double step = integer ? 1.0 : 1e-3 * (k.max - k.min);
+    for (double v : {k.min - step, k.max + step}) {
+      const std::string e = errorOf([&] { loadConfig(p, {k.key + " = " + text(v)}, registryCatalog()); });
+      CHECK(e.find(k.key) != std::string::npos);
+      CHECK(e.find(k.rangeText()) != std::string::npos);
+    }
+  }
+  CHECK(ranged >= 10);  // width, height, two exposures, fov, rotation, sh order, four object sizes
+  CHECK_THROWS(configKey("camera.fov"));
 }
 
 TEST_CASE("config: unknown technique - unknown parameter - missing required keys - syntax error") {

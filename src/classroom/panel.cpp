@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "classroom/view_app.h"
+#include "config/config_keys.h"
 #include "core/colormap.h"
 #include "core/error.h"
 
@@ -16,6 +17,12 @@ namespace shadelab::classroom {
 namespace {
 
 const ImVec4 kRed(1.0f, 0.45f, 0.4f, 1.0f), kGreen(0.5f, 0.9f, 0.5f, 1.0f), kDim(0.65f, 0.65f, 0.7f, 1.0f);
+
+// A slider over a config key's span (config_keys.cpp: its comfortable span where it states one).
+bool keySlider(const char* label, const std::string& key, float* v, const char* format) {
+  const ConfigKey& k = configKey(key);
+  return ImGui::SliderFloat(label, v, float(k.sliderMin()), float(k.sliderMax()), format);
+}
 
 std::string label(const ParamSpec& p) { return p.unit.empty() ? p.name : p.name + " (" + p.unit + ")"; }
 
@@ -191,7 +198,7 @@ void ViewApp::panelScene() {
       if (k != ObjectKind::Sphere) ImGui::SameLine();
       if (ImGui::RadioButton(objectKindName(k), state_.object == k)) state_.object = k, state_.changed(false);
     }
-    if (ImGui::SliderFloat("fov y (degrees)", &state_.fovY, 5, 120, "%.1f")) state_.changed(false);
+    if (keySlider("fov y (degrees)", "camera.fov_y", &state_.fovY, "%.1f")) state_.changed(false);
     auto tryEnv = [&](const std::string& f, float rot, float ev) {
       try {
         state_.loadEnv(f, rot, ev);
@@ -211,13 +218,14 @@ void ViewApp::panelScene() {
     ImGui::SameLine();
     if (ImGui::Button("load file")) tryEnv(ui_.envPath, state_.envRotation, state_.envExposure);
     float rot = state_.envRotation, ev = state_.envExposure;
-    ImGui::SliderFloat("env rotation (deg)", &rot, -180, 180, "%.0f");
+    keySlider("env rotation (deg)", "environment.rotation", &rot, "%.0f");
     if (ImGui::IsItemDeactivatedAfterEdit()) tryEnv(state_.envFile, rot, state_.envExposure);
-    ImGui::SliderFloat("env exposure (EV)", &ev, -10, 10, "%.1f");
+    keySlider("env exposure (EV)", "environment.exposure", &ev, "%.1f");
     if (ImGui::IsItemDeactivatedAfterEdit()) tryEnv(state_.envFile, state_.envRotation, ev);
     // Band limit (scene/band_limit.h): the map as its SH reconstruction, background and mirrors.
     int order = state_.envShOrder, window = int(state_.envShWindow);
-    ImGui::SliderInt("env SH order (0: off)", &order, 0, sh::kMaxProjectOrder);
+    ImGui::SliderInt("env SH order (0: off)", &order, int(configKey("environment.sh_order").min),
+                     int(configKey("environment.sh_order").max));
     const bool orderEdited = ImGui::IsItemDeactivatedAfterEdit();
     const bool windowEdited = ImGui::Combo("env SH window", &window, "none\0hann\0lanczos\0");
     if (orderEdited || windowEdited) {
@@ -230,7 +238,7 @@ void ViewApp::panelScene() {
 
 void ViewApp::panelDisplay() {
   if (ImGui::CollapsingHeader("display and views", ImGuiTreeNodeFlags_DefaultOpen)) {
-    ImGui::SliderFloat("exposure (EV)", &state_.exposure, -10, 10, "%.1f");
+    keySlider("exposure (EV)", "output.exposure", &state_.exposure, "%.1f");
     int tm = int(state_.tonemap);
     if (ImGui::Combo("tone map", &tm, "clamp\0reinhard\0aces\0")) state_.tonemap = ToneMap(tm);
     ImGui::Checkbox("reference [R]", &state_.showReference);

@@ -1,5 +1,7 @@
 #include "config/config.h"
 
+#include "config/config_keys.h"
+
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -129,11 +131,19 @@ double numberIn(const toml::node& n, const std::string& key, double lo, double h
   return v;
 }
 
-int integerIn(const toml::node& n, const std::string& key, int lo, int hi) {
+// A number checked against its row in config_keys.cpp.
+double numberKey(const toml::node& n, const std::string& key) {
+  const ConfigKey& k = configKey(key);
+  return numberIn(n, key, k.min, k.max, k.unit);
+}
+
+// An integer checked against its row in config_keys.cpp.
+int integerKey(const toml::node& n, const std::string& key) {
+  const ConfigKey& k = configKey(key);
   auto i = n.as_integer();
   if (!i) fail(n, key, "must be an integer");
-  if (i->get() < lo || i->get() > hi)
-    fail(n, key, "= " + std::to_string(i->get()) + " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  if (double(i->get()) < k.min || double(i->get()) > k.max)
+    fail(n, key, "= " + std::to_string(i->get()) + " is out of range " + k.rangeText());
   return int(i->get());
 }
 
@@ -224,14 +234,12 @@ void merge(toml::table& base, toml::table&& over) {
 void readObject(const toml::table* t, const std::string& name, SceneObject& o) {
   if (!t) return;
   const std::string p = "scene." + name + ".";
-  if (o.kind == ObjectKind::Sphere) onlyKeys(*t, p, {"center", "radius"});
-  if (o.kind == ObjectKind::Plane) onlyKeys(*t, p, {"center", "half_extent"});
-  if (o.kind == ObjectKind::Torus) onlyKeys(*t, p, {"center", "major_radius", "minor_radius"});
+  onlyKeys(*t, p, configKeysUnder("scene." + name));
   if (auto n = t->get("center")) o.center = positionOf(*n, p + "center");
-  if (auto n = t->get("radius")) o.radius = float(numberIn(*n, p + "radius", 1e-3, 1e3, "m"));
-  if (auto n = t->get("half_extent")) o.radius = float(numberIn(*n, p + "half_extent", 1e-3, 1e3, "m"));
-  if (auto n = t->get("major_radius")) o.radius = float(numberIn(*n, p + "major_radius", 1e-3, 1e3, "m"));
-  if (auto n = t->get("minor_radius")) o.minorRadius = float(numberIn(*n, p + "minor_radius", 1e-3, 1e3, "m"));
+  // The size's key: radius (sphere), half_extent (plane), major_radius (torus).
+  for (const char* size : {"radius", "half_extent", "major_radius"})
+    if (auto n = t->get(size)) o.radius = float(numberKey(*n, p + size));
+  if (auto n = t->get("minor_radius")) o.minorRadius = float(numberKey(*n, p + "minor_radius"));
 }
 
 // One [[lights]] table, read by its kind's description (scene/lights.h: LightKindSpec): the
@@ -328,12 +336,10 @@ LabConfig loadConfig(const std::string& path, const std::vector<std::string>& ov
 
   LabConfig c;
   c.path = path;
-  c.objects[ObjectKind::Sphere] = SceneObject{ObjectKind::Sphere, {0, 0, 0}, 1.0f, 0.35f};
-  c.objects[ObjectKind::Plane] = SceneObject{ObjectKind::Plane, {0, -1, 0}, 2.0f, 0.0f};
-  c.objects[ObjectKind::Torus] = SceneObject{ObjectKind::Torus, {0, 0, 0}, 0.8f, 0.3f};
+  for (ObjectKind k : {ObjectKind::Sphere, ObjectKind::Plane, ObjectKind::Torus}) c.objects[k] = defaultObject(k);
   for (const std::string& name : catalog.names) c.params[name] = ParamValues(*catalog.specs(name));
 
-  onlyKeys(root, "", {"output", "camera", "scene", "environment", "technique", "render", "params", "lights", "lesson"});
+  onlyKeys(root, "", configKeysUnder(""));
   if (const toml::node* n = root.get("lights")) {
     const toml::array* a = n->as_array();
     if (!a) fail(*n, "lights", "must be an array of tables: [[lights]] kind = \"sphere\" ...");
@@ -347,14 +353,14 @@ LabConfig loadConfig(const std::string& path, const std::vector<std::string>& ov
     }
   }
   if (auto t = subTable(root, "output", "output")) {
-    onlyKeys(*t, "output.", {"width", "height", "formats", "exposure", "tonemap"});
-    if (auto n = t->get("width")) c.output.width = integerIn(*n, "output.width", limits::kMinFrameSide, limits::kMaxFrameSide);
-    if (auto n = t->get("height")) c.output.height = integerIn(*n, "output.height", limits::kMinFrameSide, limits::kMaxFrameSide);
+    onlyKeys(*t, "output.", configKeysUnder("output"));
+    if (auto n = t->get("width")) c.output.width = integerKey(*n, "output.width");
+    if (auto n = t->get("height")) c.output.height = integerKey(*n, "output.height");
     if (double(c.output.width) * c.output.height > double(limits::kMaxOutputPixels))
       fail(*t->get(t->get("height") ? "height" : "width"), "output.width x output.height",
            "= " + std::to_string(c.output.width) + "x" + std::to_string(c.output.height) + " is over the limit of " +
                std::to_string(limits::kMaxOutputPixels) + " pixels (4096x4096, or 8192x2048; docs/limits.md)");
-    if (auto n = t->get("exposure")) c.output.exposure = float(numberIn(*n, "output.exposure", -30, 30, "EV"));
+    if (auto n = t->get("exposure")) c.output.exposure = float(numberKey(*n, "output.exposure"));
     if (auto n = t->get("tonemap")) {
       try { c.output.tonemap = parseToneMap(stringOf(*n, "output.tonemap")); }
       catch (const Error& e) { fail(*n, "output.tonemap", std::string(": ") + e.what()); }
@@ -371,15 +377,15 @@ LabConfig loadConfig(const std::string& path, const std::vector<std::string>& ov
     }
   }
   if (auto t = subTable(root, "camera", "camera")) {
-    onlyKeys(*t, "camera.", {"position", "target", "fov_y"});
+    onlyKeys(*t, "camera.", configKeysUnder("camera"));
     if (auto n = t->get("position")) c.camera.position = positionOf(*n, "camera.position");
     if (auto n = t->get("target")) c.camera.target = positionOf(*n, "camera.target");
-    if (auto n = t->get("fov_y")) c.camera.fovY = float(numberIn(*n, "camera.fov_y", 1, 170, "degrees"));
+    if (auto n = t->get("fov_y")) c.camera.fovY = float(numberKey(*n, "camera.fov_y"));
     if (glm::length(c.camera.target - c.camera.position) < 1e-6f)
       fail(*t, "camera", "has target = position: the view direction is undefined");
   }
   if (auto t = subTable(root, "scene", "scene")) {
-    onlyKeys(*t, "scene.", {"object", "sphere", "plane", "torus", "draw_lights"});
+    onlyKeys(*t, "scene.", configKeysUnder("scene"));
     if (auto n = t->get("draw_lights")) c.drawLights = boolOf(*n, "scene.draw_lights");
     if (auto n = t->get("object")) {
       try { c.object = parseObjectKind(stringOf(*n, "scene.object")); }
@@ -390,19 +396,20 @@ LabConfig loadConfig(const std::string& path, const std::vector<std::string>& ov
   }
   const toml::table* env = subTable(root, "environment", "environment");
   if (!env || !env->get("file")) throw Error(path + ": environment.file is required (an equirectangular .exr/.hdr)");
-  onlyKeys(*env, "environment.", {"file", "rotation", "rotation_axis", "exposure", "sh_order", "sh_window"});
+  onlyKeys(*env, "environment.", configKeysUnder("environment"));
   c.environment.file = resolvePath(*env->get("file"), path);
-  if (auto n = env->get("rotation")) c.environment.rotation = float(numberIn(*n, "environment.rotation", -360, 360, "degrees"));
+  if (auto n = env->get("rotation")) c.environment.rotation = float(numberKey(*n, "environment.rotation"));
   if (auto n = env->get("rotation_axis")) {
     c.environment.rotationAxis = vec3Of(*n, "environment.rotation_axis");
     const float len = glm::length(c.environment.rotationAxis);
     if (!std::isfinite(len) || !(len > 1e-6f)) fail(*n, "environment.rotation_axis", "must be a non-zero vector [x, y, z] (the turn is environment.rotation degrees about it)");
   }
-  if (auto n = env->get("exposure")) c.environment.exposure = float(numberIn(*n, "environment.exposure", -30, 30, "EV"));
+  if (auto n = env->get("exposure")) c.environment.exposure = float(numberKey(*n, "environment.exposure"));
   if (auto n = env->get("sh_order")) {
     auto i = n->as_integer();
-    if (!i || i->get() < 0 || i->get() > sh::kMaxProjectOrder)
-      fail(*n, "environment.sh_order", "must be an integer in [0, " + std::to_string(sh::kMaxProjectOrder) + "] (0: the map as is)");
+    const ConfigKey& k = configKey("environment.sh_order");
+    if (!i || double(i->get()) < k.min || double(i->get()) > k.max)
+      fail(*n, "environment.sh_order", "must be an integer in " + k.rangeText() + " (0: the map as is)");
     c.environment.shOrder = int(i->get());
   }
   if (auto n = env->get("sh_window")) {
@@ -414,13 +421,13 @@ LabConfig loadConfig(const std::string& path, const std::vector<std::string>& ov
   }
 
   if (auto t = subTable(root, "lesson", "lesson")) {
-    onlyKeys(*t, "lesson.", {"title", "caption"});
+    onlyKeys(*t, "lesson.", configKeysUnder("lesson"));
     if (auto n = t->get("title")) c.lesson.title = stringOf(*n, "lesson.title");
     if (auto n = t->get("caption")) c.lesson.caption = stringOf(*n, "lesson.caption");
   }
 
   if (auto t = subTable(root, "render", "render")) {
-    onlyKeys(*t, "render.", {"backend"});
+    onlyKeys(*t, "render.", configKeysUnder("render"));
     if (auto n = t->get("backend")) {
       c.backend = stringOf(*n, "render.backend");
       const BackendSpec* b = findBackend(c.backend);
@@ -430,7 +437,7 @@ LabConfig loadConfig(const std::string& path, const std::vector<std::string>& ov
   }
   const toml::table* tech = subTable(root, "technique", "technique");
   if (!tech || !tech->get("name")) throw Error(path + ": technique.name is required");
-  onlyKeys(*tech, "technique.", {"name"});
+  onlyKeys(*tech, "technique.", configKeysUnder("technique"));
   c.technique = stringOf(*tech->get("name"), "technique.name");
   if (c.technique != "all" && !catalog.specs(c.technique)) {
     std::string known;
@@ -464,6 +471,15 @@ LabConfig loadConfig(const std::string& path, const std::vector<std::string>& ov
     }
   }
   return c;
+}
+
+SceneObject defaultObject(ObjectKind k) {
+  switch (k) {
+    case ObjectKind::Sphere: return SceneObject{ObjectKind::Sphere, {0, 0, 0}, 1.0f, 0.35f};
+    case ObjectKind::Plane: return SceneObject{ObjectKind::Plane, {0, -1, 0}, 2.0f, 0.0f};
+    case ObjectKind::Torus: return SceneObject{ObjectKind::Torus, {0, 0, 0}, 0.8f, 0.3f};
+  }
+  throw Error("defaultObject: unknown object kind");
 }
 
 void parseSizeFlag(const std::string& s, const std::string& flag, int& w, int& h, bool positive) {

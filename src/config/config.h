@@ -53,6 +53,9 @@ struct TechniqueCatalog {
   std::vector<std::string> names;
 };
 
+// The object of kind k before the config's scene.<kind> table (its keys' defaults).
+SceneObject defaultObject(ObjectKind k);
+
 // overrides: "key.path=value" in TOML syntax (value as in the file), applied over the file.
 // Throws Error "file:line:col: key: what is wrong".
 LabConfig loadConfig(const std::string& path, const std::vector<std::string>& overrides,

@@ -1,0 +1,38 @@
+// The config's own keys (output, camera, scene, environment, render, technique, lesson), one row
+// each, as a technique declares its parameters: loadConfig checks by these rows, the app's panel
+// takes its slider ranges from them, and docs/config-keys.md is printed from them
+// (`shadelab list --config-keys --markdown`), so the three cannot disagree.
+#pragma once
+#include <set>
+#include <string>
+#include <vector>
+
+namespace shadelab {
+
+enum class ConfigKeyType { Integer, Number, Bool, String, Choice, Point, Vector, Path, StringList, Table };
+const char* configKeyTypeName(ConfigKeyType t);
+
+struct ConfigKey {
+  std::string key;  // "camera.fov_y"
+  ConfigKeyType type;
+  std::string def;  // the default as written in TOML; "" when the key is required or has none
+  double min = 0, max = 0;  // inclusive; Integer and Number only
+  std::string unit;
+  std::string summary;  // one line
+  // A slider's comfortable span inside [min, max] (the panel's); both 0: the whole range. The
+  // config still takes any value in [min, max].
+  double uiMin = 0, uiMax = 0;
+  bool hasRange() const { return type == ConfigKeyType::Integer || type == ConfigKeyType::Number; }
+  bool hasUiRange() const { return uiMin != 0 || uiMax != 0; }
+  double sliderMin() const { return hasUiRange() ? uiMin : min; }
+  double sliderMax() const { return hasUiRange() ? uiMax : max; }
+  std::string rangeText() const;  // "[1, 170] degrees"; "" without a range
+};
+
+const std::vector<ConfigKey>& configKeys();
+// The row of `key` ("camera.fov_y"); throws Error for a key that has none (a bug, not input).
+const ConfigKey& configKey(const std::string& key);
+// The names directly under `prefix` ("camera" -> position, target, fov_y; "" -> the sections).
+std::set<std::string> configKeysUnder(const std::string& prefix);
+
+}  // namespace shadelab
