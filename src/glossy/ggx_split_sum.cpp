@@ -106,12 +106,16 @@ CpuShader reference(const ShadeInputs& in) {
   const glm::dvec3 f0 = glm::dvec3(in.params.vec("f0"));
   const bool multiscatter = in.params.flag("multiscatter");
   const glm::dmat3 envFromWorld = glm::dmat3(in.env.envFromWorld);
+  // (A, B) at the pixel's n.v: ggx::splitSumDfg is under 1e-5 off its k = 512 value at k = 48
+  // from n.v = 0.002 (tests/test_split_sum.cpp), far under the reference's own error; its k^2
+  // cosines were a quarter of a pixel's cost at k = 96.
+  constexpr int kDfgNodes = 48;
   return [=](const Surface& s) {
     const glm::dvec3 n = glm::normalize(envFromWorld * glm::dvec3(s.normal)), v = glm::normalize(envFromWorld * glm::dvec3(s.view));
     const glossy::FullIntegral full = (*tree)(n, v, f0, alpha, up);
     glm::dvec3 l = full.radiance;
     if (multiscatter) {
-      const glm::dvec2 ab = ggx::splitSumDfg(std::clamp(glm::dot(n, v), 0.0, 1.0), alpha, 96);
+      const glm::dvec2 ab = ggx::splitSumDfg(std::clamp(glm::dot(n, v), 0.0, 1.0), alpha, kDfgNodes);
       l += ggx::multiscatterWeight(f0, ab.x, ab.y) * full.irradiance / conv::kPiD;
     }
     return glm::vec3(l);
