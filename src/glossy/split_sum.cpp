@@ -451,7 +451,13 @@ GgxFullIntegralTree::GgxFullIntegralTree(TexelField src) : src_(std::move(src)) 
     flux[i] = glm::vec3(src_.lr[i], src_.lg[i], src_.lb[i]);
   }
   tree_ = DirectionTree(dirs, flux, src_.omega);
-  for (const DirectionTree::Moments& m : tree_.moments()) {
+  const auto& moments = tree_.moments();
+  const auto& nodes = tree_.nodes();
+  central_.resize(moments.size());
+  halfAngle_.resize(nodes.size());
+#pragma omp parallel for schedule(static)
+  for (size_t at = 0; at < moments.size(); ++at) {
+    const DirectionTree::Moments& m = moments[at];
     Central k{};
     const glm::dvec3 c = m.omega > 0.0 ? m.omegaMoment / m.omega : glm::dvec3(0.0, 1.0, 0.0);
     for (int i = 0; i < 3; ++i) k.c[i] = float(c[i]);
@@ -465,10 +471,10 @@ GgxFullIntegralTree::GgxFullIntegralTree(TexelField src) : src_(std::move(src)) 
       const double q[6] = {Q[0][0], Q[1][1], Q[2][2], Q[0][1], Q[0][2], Q[1][2]};
       for (int i = 0; i < 6; ++i) k.q[ch][i] = float(q[i]);
     }
-    central_.push_back(k);
+    central_[at] = k;
+    const DirectionTree::Node& nd = nodes[at];
+    halfAngle_[at] = nd.cosHalf < 0 ? float(conv::kPiD) : float(std::atan2(double(nd.sinHalf), double(nd.cosHalf)));
   }
-  for (const DirectionTree::Node& nd : tree_.nodes())
-    halfAngle_.push_back(nd.cosHalf < 0 ? float(conv::kPiD) : float(std::atan2(double(nd.sinHalf), double(nd.cosHalf))));
   x_.assign(tree_.x.begin(), tree_.x.end()), y_.assign(tree_.y.begin(), tree_.y.end()), z_.assign(tree_.z.begin(), tree_.z.end());
 }
 

@@ -14,8 +14,17 @@ struct Builder {
   std::vector<DirectionTree::Node>& nodes;
   std::vector<DirectionTree::Moments>& moments;
 
-  // Fills nodes[at] with the texels order[first, first + count) and builds its children.
-  void build(uint32_t at, uint32_t first, uint32_t count) {
+  // How many nodes a node of count texels has below it: the split depends on count alone, so
+  // every subtree's place in the arrays is known before it is built, and the two halves are
+  // built at once (depth first, children in pairs: the layout a serial build gives).
+  static uint32_t below(uint32_t count) {
+    if (count <= DirectionTree::kLeafTexels) return 0;
+    return 2 + below(count / 2) + below(count - count / 2);
+  }
+
+  // Fills nodes[at] with the texels order[first, first + count), its descendants from
+  // nodes[base] on (its children at base and base + 1).
+  void build(uint32_t at, uint32_t first, uint32_t count, uint32_t base) {
     DirectionTree::Node nd;
     nd.first = first, nd.count = count;
     glm::dvec3 sum(0.0), lo(2.0), hi(-2.0);
@@ -40,12 +49,15 @@ struct Builder {
       const uint32_t half = count / 2;
       std::nth_element(order.begin() + first, order.begin() + first + half, order.begin() + first + count,
                        [&](uint32_t a, uint32_t b) { return dirs[a][ax] < dirs[b][ax]; });
-      nd.child = uint32_t(nodes.size());
-      nodes.emplace_back(), nodes.emplace_back();
-      moments.emplace_back(), moments.emplace_back();
+      nd.child = base;
       nodes[at] = nd;
-      build(nd.child, first, half);
-      build(nd.child + 1, first + half, count - half);
+      const uint32_t rightBase = base + 2 + below(half);
+      // Halves of over kTaskTexels texels become tasks (the caller's parallel region's threads).
+      constexpr uint32_t kTaskTexels = 1u << 15;
+#pragma omp task default(shared) if (count > kTaskTexels)
+      build(nd.child, first, half, base + 2);
+      build(nd.child + 1, first + half, count - half, rightBase);
+#pragma omp taskwait
       // A node's moments are its children's summed (each texel's products taken once, in its leaf).
       DirectionTree::Moments& m = moments[at];
       const DirectionTree::Moments &a = moments[nd.child], &b = moments[nd.child + 1];
@@ -76,11 +88,11 @@ DirectionTree::DirectionTree(const std::vector<glm::dvec3>& dirs, const std::vec
   if (n == 0) return;
   Builder bld{dirs, flux, omega, std::vector<uint32_t>(n), nodes_, moments_};
   std::iota(bld.order.begin(), bld.order.end(), 0u);
-  nodes_.reserve(size_t(4) * n / kLeafTexels + 2);
-  moments_.reserve(nodes_.capacity());
-  nodes_.emplace_back();
-  moments_.emplace_back();
-  bld.build(0, 0, n);
+  nodes_.resize(size_t(1) + Builder::below(n));
+  moments_.resize(nodes_.size());
+#pragma omp parallel
+#pragma omp single
+  bld.build(0, 0, n, 1);
   for (auto* v : {&x, &y, &z}) v->resize(n);
   for (auto* v : {&r, &g, &b, &w}) v->resize(n);
   source = bld.order;
