@@ -389,18 +389,18 @@ struct CentreConsts {
 };
 // GCC leaves the loop scalar under -ftrapping-math (a select may not hide an FP exception);
 // the lab never traps, so the function is built without it (the values are the same), and
-// calls only builtins (a std:: helper built with other options would not be inlined); an AVX2
-// clone is picked at load time where the CPU has it (8 lanes).
+// calls only builtins (a std:: helper built with other options would not be inlined); an
+// AVX-512 or AVX2 clone is picked at load time where the CPU has it (16 or 8 lanes).
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC push_options
 #pragma GCC optimize("no-trapping-math")
 #endif
 #if defined(__x86_64__)
-#define SHADELAB_AVX2_CLONE target_clones("avx2", "default")
+#define SHADELAB_SIMD_CLONES target_clones("avx512f", "avx2", "default")
 #else  // WebAssembly (the page) and other targets: one plain build
-#define SHADELAB_AVX2_CLONE
+#define SHADELAB_SIMD_CLONES
 #endif
-__attribute__((noinline, SHADELAB_AVX2_CLONE)) int centreSums(const CentreConsts& k, const float* __restrict X, const float* __restrict Y, const float* __restrict Z,
+__attribute__((noinline, SHADELAB_SIMD_CLONES)) int centreSums(const CentreConsts& k, const float* __restrict X, const float* __restrict Y, const float* __restrict Z,
                const float* __restrict LR, const float* __restrict LG, const float* __restrict LB, int n, int* __restrict cutFlag,
                float* acc) {
   const float nx = k.nx, ny = k.ny, nz = k.nz, vx = k.vx, vy = k.vy, vz = k.vz, fnv = k.nv, fa2 = k.a2, fa2m1 = k.a2 - 1.0f;
