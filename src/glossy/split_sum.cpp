@@ -489,7 +489,7 @@ FullIntegral GgxFullIntegralTree::operator()(glm::dvec3 n, glm::dvec3 v, glm::dv
   const double below = -1.01 * src_.halfDiagonal(), cut = std::max(0.0, double(peak.straddle));
   const double tol = kTreeTolerance / q;
   constexpr double kNarrow = 3.0, kWidest = 0.25;  // a node's extent in h against the kernel's local width (rad), at most
-  constexpr uint32_t kDirect = 256;  // texels: a node this small costs less summed texel by texel (vectorised) than expanded
+  constexpr uint32_t kDirect = 2048;  // texels: a node this small costs less summed texel by texel (vectorised) than expanded
   const auto& nodes = tree_.nodes();
   const auto& moments = tree_.moments();
 

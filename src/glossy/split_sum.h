@@ -150,7 +150,7 @@ FullIntegral ggxFullIntegral(const TexelField& src, glm::dvec3 n, glm::dvec3 v, 
 // the peak, half h's angle beyond, at most 0.25 rad) is summed by the kernel's second-order Taylor expansion in
 // (n.l, v.l) from the node's moments, where that expansion and its two children's agree within
 // kTreeTolerance / q of the node's share (its own sum, plus the pixel's first estimate per unit
-// solid angle); every other node of at most 256 texels is summed texel by texel as the brute
+// solid angle); every other node of at most 2048 texels is summed texel by texel as the brute
 // force sums them (the horizon's, the peak's, their cut texels). Adaptive quadrature's error
 // estimate (the children's expansion against the parent's) on lightcuts' tree of clustered
 // emitters (Walter et al. 2005). Without the 0.25 rad cap, broad lobes' nodes were wide enough
