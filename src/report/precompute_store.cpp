@@ -15,6 +15,7 @@
 #include "core/fatal_signals.h"
 #include "core/limits.h"
 #include "core/output_set.h"
+#include "report/cache_folder.h"
 #include "core/timing.h"
 
 namespace shadelab::report {
@@ -57,14 +58,6 @@ struct Hash {
   }
 };
 
-std::string fileStamp(const std::string& path) {
-  std::error_code ec;
-  const auto size = fs::file_size(path, ec);
-  const auto time = fs::last_write_time(path, ec);
-  std::ostringstream s;
-  s << path << ":" << (ec ? 0 : size) << ":" << (ec ? 0 : time.time_since_epoch().count());
-  return s.str();
-}
 
 // ---- the payload: the Precomputed, field by field ------------------------------------------
 struct Writer {
@@ -232,22 +225,6 @@ PrecomputeCache::Made timedPrecompute(const RenderJob& job) {
   return {std::move(pre), wallMs() - t0};
 }
 
-void trim(const std::string& dir) {
-  std::error_code ec;
-  std::vector<std::pair<fs::file_time_type, fs::path>> entries;
-  std::uintmax_t total = 0;
-  for (auto it = fs::directory_iterator(dir, ec); !ec && it != fs::directory_iterator(); it.increment(ec)) {
-    if (it->path().extension() != kExt || !it->is_regular_file(ec)) continue;
-    total += it->file_size(ec);
-    entries.emplace_back(it->last_write_time(ec), it->path());
-  }
-  std::sort(entries.begin(), entries.end());
-  for (const auto& [t, p] : entries) {
-    if (total <= kMaxStoreBytes) break;
-    const std::uintmax_t n = fs::file_size(p, ec);
-    if (fs::remove(p, ec)) total -= std::min(total, n);
-  }
-}
 
 // The entry: magic, uint32 key length, the key, uint64 payload length, the payload's hash (32
 // hex characters), the payload.
@@ -344,7 +321,7 @@ std::optional<PrecomputeCache::Made> readStoredPrecompute(const std::string& dir
     discard(file, r.why);
     return std::nullopt;
   }
-  fs::last_write_time(file, fs::file_time_type::clock::now(), ec);  // its last use, for trim()
+  fs::last_write_time(file, fs::file_time_type::clock::now(), ec);  // its last use, for the folder's trim (cache_folder.h)
   return m;
 }
 
@@ -355,16 +332,7 @@ void writeStoredPrecompute(const std::string& dir, const std::string& key, const
   Hash kh, ph;
   kh.bytes(key.data(), key.size());
   ph.bytes(payload.data(), payload.size());
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  removeStaleTemporaries(dir);  // what a killed run left
-  const std::string name = kh.hex() + kExt;
-  const fs::path target = fs::path(dir) / name, partial = fs::path(dir) / ("." + name + ".partial." + std::to_string(getpid()));
-  if (fs::symlink_status(target, ec).type() != fs::file_type::not_found && !fs::is_regular_file(fs::symlink_status(target, ec))) return;
-  const int slot = fatal::watchPath(partial.string());
-  bool written = false;
-  {
-    std::ofstream out(partial, std::ios::binary);
+  const std::string why = writeCacheEntry(dir, kh.hex() + kExt, [&](std::ostream& out) {
     const uint32_t keyLength = uint32_t(key.size());
     const uint64_t payloadBytes = payload.size();
     out.write(kMagic, sizeof kMagic);
@@ -373,20 +341,11 @@ void writeStoredPrecompute(const std::string& dir, const std::string& key, const
     out.write(reinterpret_cast<const char*>(&payloadBytes), sizeof payloadBytes);
     out.write(ph.hex().data(), kHashChars);
     out.write(payload.data(), std::streamsize(payload.size()));
-    out.close();
-    written = bool(out);
-  }
-  if (written) fs::rename(partial, target, ec);  // whole or not at all (concurrent runs: each its own partial)
-  if (!written || ec) {
-    static bool warned = false;  // best effort: one line a run
-    if (!warned)
-      std::fprintf(stderr, "warning: %s: cannot keep the precompute there (%s); it is made again next run\n", dir.c_str(),
-                   ec ? ec.message().c_str() : std::strerror(errno));
-    warned = true;
-  }
-  fs::remove(partial, ec);
-  fatal::unwatchPath(slot);
-  trim(dir);
+  }, kExt, kMaxStoreBytes);
+  static bool warned = false;  // best effort: one line a run
+  if (!why.empty() && !warned)
+    std::fprintf(stderr, "warning: %s: cannot keep the precompute there (%s); it is made again next run\n", dir.c_str(), why.c_str());
+  warned = warned || !why.empty();
 }
 
 PrecomputeCache::Made PrecomputeStore::get(const RenderJob& job) {

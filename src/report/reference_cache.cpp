@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/timing.h"
+#include "report/cache_folder.h"
 #include "render/job.h"
 
 namespace shadelab::report {
@@ -12,14 +13,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string fileStamp(const std::string& path) {
-  std::error_code ec;
-  const auto size = fs::file_size(path, ec);
-  const auto time = fs::last_write_time(path, ec);
-  std::ostringstream s;
-  s << path << ":" << (ec ? 0 : size) << ":" << (ec ? 0 : time.time_since_epoch().count());
-  return s.str();
-}
 
 uint64_t fnv1a(const std::string& s) {
   uint64_t h = 1469598103934665603ull;

@@ -13,6 +13,7 @@
 #include "core/fatal_signals.h"
 #include "core/limits.h"
 #include "core/output_set.h"
+#include "report/cache_folder.h"
 
 namespace shadelab::report {
 namespace fs = std::filesystem;
@@ -37,23 +38,6 @@ void discard(const fs::path& file, const std::string& why) {
   fs::remove(file, ec);
 }
 
-// Oldest entries (by last use) removed until the folder holds at most kMaxCacheBytes.
-void trim(const std::string& dir) {
-  std::error_code ec;
-  std::vector<std::pair<fs::file_time_type, fs::path>> entries;
-  std::uintmax_t total = 0;
-  for (auto it = fs::directory_iterator(dir, ec); !ec && it != fs::directory_iterator(); it.increment(ec)) {
-    if (it->path().extension() != ".ref" || !it->is_regular_file(ec)) continue;
-    total += it->file_size(ec);
-    entries.emplace_back(it->last_write_time(ec), it->path());
-  }
-  std::sort(entries.begin(), entries.end());
-  for (const auto& [t, p] : entries) {
-    if (total <= kMaxCacheBytes) break;
-    const std::uintmax_t n = fs::file_size(p, ec);
-    if (fs::remove(p, ec)) total -= std::min(total, n);
-  }
-}
 
 }  // namespace
 
@@ -119,21 +103,13 @@ std::optional<CachedReference> readCachedReference(const std::string& dir, const
         discard(file, "a non-finite pixel");
         return std::nullopt;
       }
-  fs::last_write_time(file, fs::file_time_type::clock::now(), ec);  // its last use, for trim()
+  fs::last_write_time(file, fs::file_time_type::clock::now(), ec);  // its last use, for the folder's trim (cache_folder.h)
   return r;
 }
 
 void writeCachedReference(const std::string& dir, const std::string& key, const CachedReference& r) {
   if (dir.empty()) return;
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  removeStaleTemporaries(dir);  // what a killed run left
-  const fs::path target = fs::path(dir) / (key + ".ref"), partial = fs::path(dir) / ("." + key + ".partial." + std::to_string(getpid()));  // concurrent runs
-  if (fs::symlink_status(target, ec).type() != fs::file_type::not_found && !fs::is_regular_file(fs::symlink_status(target, ec))) return;
-  const int slot = fatal::watchPath(partial.string());
-  bool written = false;
-  {
-    std::ofstream out(partial, std::ios::binary);
+  const std::string why = writeCacheEntry(dir, key + ".ref", [&](std::ostream& out) {
     const int32_t wh[2] = {r.reference.width, r.reference.height};
     const uint32_t keyLength = uint32_t(key.size());
     out.write(kMagic, 8);
@@ -143,20 +119,11 @@ void writeCachedReference(const std::string& dir, const std::string& key, const 
     out.write(key.data(), std::streamsize(key.size()));
     for (const Image* img : {&r.reference, &r.check})
       out.write(reinterpret_cast<const char*>(img->pixels.data()), std::streamsize(img->pixels.size() * sizeof(glm::vec3)));
-    out.close();
-    written = bool(out);
-  }
-  if (written) fs::rename(partial, target, ec);  // whole or not at all
-  if (!written || ec) {
-    static bool warned = false;  // best effort: one line a run
-    if (!warned)
-      std::fprintf(stderr, "warning: %s: cannot keep the reference there (%s); it is rendered again next run\n", dir.c_str(),
-                   ec ? ec.message().c_str() : std::strerror(errno));
-    warned = true;
-  }
-  fs::remove(partial, ec);
-  fatal::unwatchPath(slot);
-  trim(dir);
+  }, ".ref", kMaxCacheBytes);
+  static bool warned = false;  // best effort: one line a run
+  if (!why.empty() && !warned)
+    std::fprintf(stderr, "warning: %s: cannot keep the reference there (%s); it is rendered again next run\n", dir.c_str(), why.c_str());
+  warned = warned || !why.empty();
 }
 
 }  // namespace shadelab::report
