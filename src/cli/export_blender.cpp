@@ -14,6 +14,7 @@
 #include "cli/scene.h"
 #include "cli/scene_flags.h"
 #include "core/image.h"
+#include "core/output_set.h"
 #include "core/paths.h"
 #include "scene/band_limit.h"
 #include "technique/registry.h"
@@ -66,10 +67,12 @@ int runExport(const SceneFlags& f, const std::string& file) {
   const std::string builder = readText(shadelab::dataDir() + "/bench/peers/blender_scene.py");
 
   // The map as the lab holds it (rotation aside): exposed, sanitised, band-limited when sh_order > 0.
-  const fs::path map = script.parent_path() / (script.stem().string() + ".env.exr");
-  writeExr(loadEnvironment(c.environment).map.levels[0], map.string());
-
-  std::ofstream out(script, std::ios::binary);
+  // Both files staged and moved into place together: never one without the other, nor half of one.
+  OutputSet set(dir.string());
+  const fs::path map = dir / (script.stem().string() + ".env.exr");
+  writeExr(loadEnvironment(c.environment).map.levels[0], set.stage(map.filename().string()));
+  const std::string staged = set.stage(script.filename().string());
+  std::ofstream out(staged, std::ios::binary);
   out << "# Written by `shadelab export --blender` from the scene `shadelab scene --json` prints (shadelab-scene/1).\n"
       << "import json\n\n"
       << "SCENE = json.loads(r\"\"\"" << scene.dump(1) << "\"\"\")\n"
@@ -77,6 +80,7 @@ int runExport(const SceneFlags& f, const std::string& file) {
       << builder;
   out.close();
   if (!out) throw Error("--blender " + file + ": cannot write it");
+  set.commit();
   std::cout << script.string() << "\n" << map.string() << "\n";
   return 0;
 }
