@@ -219,3 +219,42 @@ TEST_CASE("light reference fast: the check catches a light 1e-3 of its size too 
   MESSAGE("a light 1e-3 too big caught in " << caught << " of " << tried);
   CHECK(caught == tried);
 }
+
+TEST_CASE("light reference fast: GGX's integrand many at once (SIMD lanes) is the one at a time - every kind - grazing - roughness 0.02") {
+  // The same nodes, f in lanes or one by one: only rounding apart (sums of a few thousand terms).
+  constexpr double kLanesAgree = 1e-12;
+  const glm::dvec3 p(0.0), n(0, 1, 0);
+  int compared = 0;
+  for (const Case& c : cases()) {
+    if (lightHasNoSize(c.light) || !lightKindSpec(c.light.kind).intersect) continue;
+    for (double nv : {1.0, 0.4, 0.03})
+      for (double roughness : {0.02, 0.3, 1.0}) {
+        const glm::dvec3 v = viewAt(nv), mirror = 2.0 * glm::dot(n, v) * n - v;
+        const GgxLobe lobe{n, v, glm::dvec3(0.04, 0.5, 1.0), roughness * roughness};
+        const double width = lobe.alpha * std::max(nv, 0.02);
+        const GaussLegendre radial = polarRadialRule(1);
+        const glm::dvec3 one = integrateAbout(c.light, p, n, mirror, width, 1, radial, ggxTimesCosine, nullptr, &lobe);
+        const glm::dvec3 many = integrateAbout(c.light, p, n, mirror, width, 1, radial, ggxTimesCosine, ggxTimesCosineMany, &lobe);
+        CAPTURE(c.name);
+        CAPTURE(nv);
+        CAPTURE(roughness);
+        CAPTURE(one.z);
+        CAPTURE(many.z);
+        CHECK(maxAbs(one - many) <= kLanesAgree * std::max(maxAbs(one), 1e-300));
+        ++compared;
+      }
+  }
+  CHECK(compared >= 100);
+  // And the reference with a diffuse part (the tube's and disc's with the specular, over the same nodes) is the
+  // specular from ggxSpecularFromLight (one at a time) plus the diffuse, each at its own error.
+  for (const Case& c : cases()) {
+    if (lightHasNoSize(c.light) || c.light.kind != LightKind::Tube) continue;
+    const GgxMaterial metal{glm::dvec3(0.0), glm::dvec3(0.04, 0.5, 1.0), 0.3};
+    const std::vector<Light> lights{c.light};
+    const glm::dvec3 v = viewAt(0.4);
+    const glm::dvec3 ref = ggxUnderLightsReference(lights, p, n, v, metal, 1);
+    const glm::dvec3 spec = glm::dvec3(c.light.emission) * ggxSpecularFromLight(c.light, p, n, v, metal.f0, metal.roughness, 1);
+    CAPTURE(c.name);
+    CHECK(maxAbs(ref - spec) <= kLanesAgree * std::max(maxAbs(spec), 1e-300));
+  }
+}

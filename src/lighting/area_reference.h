@@ -22,6 +22,9 @@ struct GgxLobe {
   double alpha;
 };
 glm::dvec3 ggxTimesCosine(const glm::dvec3& omega, const void* lobe);
+// The same at many directions at once, in SIMD lanes (scene/lights/polar.h: LightIntegrandMany).
+void ggxTimesCosineMany(const double* x, const double* y, const double* z, int count, const void* lobe, double* r, double* g,
+                        double* b);
 
 // The GGX specular (ggx.h: D V F, alpha = roughness^2) times n.omega integrated over L's visible
 // part, per unit emission, about the mirror direction of v. n, v unit, v above the horizon.

@@ -306,6 +306,11 @@ glm::dvec3 integrateAbout(const Light& L, glm::dvec3 p, glm::dvec3 n, glm::dvec3
 
 glm::dvec3 integrateAbout(const Light& L, glm::dvec3 p, glm::dvec3 n, glm::dvec3 axis, double width, int quality,
                           const GaussLegendre& radial, LightIntegrand f, const void* ctx) {
+  return integrateAbout(L, p, n, axis, width, quality, radial, f, nullptr, ctx);
+}
+
+glm::dvec3 integrateAbout(const Light& L, glm::dvec3 p, glm::dvec3 n, glm::dvec3 axis, double width, int quality,
+                          const GaussLegendre& radial, LightIntegrand f, LightIntegrandMany many, const void* ctx) {
   const LightKindSpec& spec = lightKindSpec(L.kind);
   const int q = std::max(quality, 1);
   if (!spec.intersect) return spec.integrate(L, p, n, radial, f, ctx);  // a delta light: its rule unread
@@ -340,13 +345,19 @@ glm::dvec3 integrateAbout(const Light& L, glm::dvec3 p, glm::dvec3 n, glm::dvec3
   std::vector<double> cutAt, tanHalf;
   for (double cut = width; cut < kPiD; cut *= 2.0) cutAt.push_back(cut), tanHalf.push_back(std::tan(0.5 * cut));
   cutAt.push_back(kPiD), tanHalf.push_back(0.0);  // the last piece's tan, never read: it is integrated in rho
-  const auto alongAzimuth = [&](double phi) {
+  // The nodes of the azimuths of one Kronrod piece, gathered so that the integrand runs over them
+  // at once (many: in SIMD lanes); val: f at each, then each azimuth's sum.
+  std::vector<double> nx, ny, nz, nw, vr, vg, vb;
+  const auto node = [&](const glm::dvec3& w, double weight) {
+    nx.push_back(w.x), ny.push_back(w.y), nz.push_back(w.z), nw.push_back(weight);
+  };
+  // The nodes along one azimuth, their weights times scale (the azimuth map's Jacobian).
+  const auto alongAzimuth = [&](double phi, double scale) {
     const double cp = std::cos(phi), sp = std::sin(phi);
     const glm::dvec3 e = cp * e1 + sp * e2;
-    glm::dvec3 ray(0.0);
     const double hi = std::min(rhoHi, std::atan2(glm::dot(n, r), -glm::dot(n, e)));
     double a0 = 0.0, a1 = 0.0;
-    if (!(hi > rhoLo) || !spec.arc(unit, p, r, e, a0, a1)) return ray;
+    if (!(hi > rhoLo) || !spec.arc(unit, p, r, e, a0, a1)) return;
     a0 = std::max(a0, rhoLo), a1 = std::min(a1, hi);
     // Radial pieces graded from r: [0, w], [w, 2w], [2w, 4w], ... cut to [a0, a1]. Below
     // kTanLimit in t = tan(rho / 2), where w = ((1 - t^2) r + 2 t e) / (1 + t^2) and d omega =
@@ -361,18 +372,30 @@ glm::dvec3 integrateAbout(const Light& L, glm::dvec3 p, glm::dvec3 n, glm::dvec3
         const double half = 0.5 * (tb - ta), mid = 0.5 * (tb + ta);
         for (size_t i = 0; i < radial.x.size(); ++i) {
           const double t = mid + half * radial.x[i], tt = t * t, inv = 1.0 / (1.0 + tt);
-          ray += f(((1.0 - tt) * inv) * r + (2.0 * t * inv) * e, ctx) * (4.0 * t * inv * inv * half * radial.w[i]);
+          node(((1.0 - tt) * inv) * r + (2.0 * t * inv) * e, 4.0 * t * inv * inv * half * radial.w[i] * scale);
         }
       } else {
         const double half = 0.5 * (b - a), mid = 0.5 * (b + a);
         for (size_t i = 0; i < radial.x.size(); ++i) {
           const double rho = mid + half * radial.x[i], sr = std::sin(rho);
-          ray += f(std::cos(rho) * r + sr * e, ctx) * (sr * half * radial.w[i]);
+          node(std::cos(rho) * r + sr * e, sr * half * radial.w[i] * scale);
         }
       }
       a = b, ta = tb;
     }
-    return ray;
+  };
+  // f at every gathered node: by many at once where given, else one by one.
+  const auto evaluate = [&]() {
+    const size_t count = nx.size();
+    vr.resize(count), vg.resize(count), vb.resize(count);
+    if (many) {
+      many(nx.data(), ny.data(), nz.data(), int(count), ctx, vr.data(), vg.data(), vb.data());
+      return;
+    }
+    for (size_t i = 0; i < count; ++i) {
+      const glm::dvec3 y = f(glm::dvec3(nx[i], ny[i], nz[i]), ctx);
+      vr[i] = y.x, vg[i] = y.y, vb[i] = y.z;
+    }
   };
 
   // Where the visible interval's ends turn or its length has a square-root end (which adaptive
@@ -403,15 +426,30 @@ glm::dvec3 integrateAbout(const Light& L, glm::dvec3 p, glm::dvec3 n, glm::dvec3
   };
   const auto kronrod = [&](double a, double b, double ulo, double uhi) {
     const double half = 0.5 * (uhi - ulo), mid = 0.5 * (uhi + ulo);
-    glm::dvec3 k(0.0), g(0.0);
+    // The 15 azimuths' nodes: [from[j], from[j + 1]) at u = mid - half x[j] (j < 8), mid + half x[14 - j] (j > 7).
+    size_t from[16];
+    nx.clear(), ny.clear(), nz.clear(), nw.clear();
     const auto at = [&](double u) {
-      if (!mapped) return alongAzimuth(a + (b - a) * u) * (b - a);
-      return alongAzimuth(a + (b - a) * u * u * (3.0 - 2.0 * u)) * ((b - a) * 6.0 * u * (1.0 - u));
+      if (!mapped) return alongAzimuth(a + (b - a) * u, b - a);
+      alongAzimuth(a + (b - a) * u * u * (3.0 - 2.0 * u), (b - a) * 6.0 * u * (1.0 - u));
     };
+    for (int j = 0; j < 15; ++j) {
+      from[j] = nx.size();
+      at(j < 8 ? mid - half * kKronrodX[j] : mid + half * kKronrodX[14 - j]);
+    }
+    from[15] = nx.size();
+    evaluate();
+    glm::dvec3 y[15];
+    for (int j = 0; j < 15; ++j) {
+      double sr = 0.0, sg = 0.0, sb = 0.0;
+      for (size_t i = from[j]; i < from[j + 1]; ++i) sr += nw[i] * vr[i], sg += nw[i] * vg[i], sb += nw[i] * vb[i];
+      y[j] = glm::dvec3(sr, sg, sb);
+    }
+    glm::dvec3 k(0.0), g(0.0);
     for (int i = 0; i < 8; ++i) {
-      const glm::dvec3 y = i == 7 ? at(mid) : at(mid - half * kKronrodX[i]) + at(mid + half * kKronrodX[i]);
-      k += kKronrodW[i] * y;
-      if (i % 2 == 1) g += kGaussW[i / 2] * y;
+      const glm::dvec3 yi = i == 7 ? y[7] : y[i] + y[14 - i];
+      k += kKronrodW[i] * yi;
+      if (i % 2 == 1) g += kGaussW[i / 2] * yi;
     }
     const glm::dvec3 diff = (k - g) * half;
     return Piece{a, b, ulo, uhi, k * half, std::max({std::abs(diff.x), std::abs(diff.y), std::abs(diff.z)})};

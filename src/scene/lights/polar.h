@@ -33,6 +33,12 @@ glm::dvec3 integrateAbout(const Light& L, glm::dvec3 p, glm::dvec3 n, glm::dvec3
 glm::dvec3 integrateAbout(const Light& L, glm::dvec3 p, glm::dvec3 n, glm::dvec3 axis, double width, int quality,
                           const GaussLegendre& radial, LightIntegrand f, const void* ctx);
 GaussLegendre polarRadialRule(int quality);
+// f at many directions at once (f(omega_i), i < count; components apart so that it can run in
+// SIMD lanes): the same integrand as a LightIntegrand, given beside it.
+using LightIntegrandMany = void (*)(const double* x, const double* y, const double* z, int count, const void* ctx, double* r,
+                                    double* g, double* b);
+glm::dvec3 integrateAbout(const Light& L, glm::dvec3 p, glm::dvec3 n, glm::dvec3 axis, double width, int quality,
+                          const GaussLegendre& radial, LightIntegrand f, LightIntegrandMany many, const void* ctx);
 
 // The same integral as it was first made, the slow check of integrateAbout: azimuths by adaptive
 // Gauss-Kronrod over the range with no cuts (it refines about each kink, down to 1/1024 of the
