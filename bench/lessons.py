@@ -1,12 +1,13 @@
 #!/usr/bin/python3
 """The classroom, live: every lesson's reference view, time to its first estimate and to converged.
 
-Runs `shadelab view --lesson L` under Xvfb at the classroom's size for a few seconds each, reads
+Runs `shadelab view --lesson L` (with --techniques: `shadelab view -t T`, the default config, for
+every technique of `shadelab list --json`) under Xvfb at the classroom's size for a few seconds each, reads
 the app's --progress-json log (one JSON line at the first estimate and one when the reference has
 every pixel) and prints a table against the goals (issue 38: a first estimate within 0.3 s, the
 converged answer within 5 s). Times are from the reference's start for the lesson's state.
-Usage: bench/lessons.py [--bin build/shadelab] [--size 640x360] [--seconds 8] [--out DIR] [LESSON...]
-Writes DIR/lessons.json and DIR/<lesson>.png (the window when the run ends).
+Usage: bench/lessons.py [--bin build/shadelab] [--size 640x360] [--seconds 8] [--out DIR] [--techniques] [NAME...]
+Writes DIR/lessons.json (DIR/techniques.json) and DIR/<name>.png (the window when the run ends).
 """
 import argparse
 import json
@@ -19,13 +20,13 @@ FIRST_GOAL_MS = 300     # a first estimate the class sees at once
 CONVERGED_GOAL_MS = 5000  # the converged answer while the teacher still talks about it
 
 
-def run_lesson(args, lesson, out):
+def run_lesson(args, lesson, out, technique=False):
     log = os.path.join(out, lesson + ".progress.json")
     shot = os.path.join(out, lesson + ".png")
     for f in (log, shot):
         if os.path.exists(f):
             os.remove(f)
-    cmd = ["xvfb-run", "-a", "-s", "-screen 0 1920x1080x24", args.bin, "view", "--lesson", lesson, "-s", args.size,
+    cmd = ["xvfb-run", "-a", "-s", "-screen 0 1920x1080x24", args.bin, "view", "-t" if technique else "--lesson", lesson, "-s", args.size,
            "--seconds", str(args.seconds), "--progress-json", log, "--screenshot", shot]
     t0 = time.monotonic()
     p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
@@ -59,16 +60,24 @@ def main():
     ap.add_argument("--size", default="640x360")
     ap.add_argument("--seconds", type=float, default=8.0, help="each lesson's scripted run")
     ap.add_argument("--out", default="out/lessons")
-    ap.add_argument("lessons", nargs="*", help="lesson names (default: every file in config/lessons)")
+    ap.add_argument("--techniques", action="store_true",
+                    help="every technique's reference view with the default config (names: techniques) in place of the lessons")
+    ap.add_argument("lessons", nargs="*", help="lesson names (default: every file in config/lessons), or with --techniques "
+                    "technique names (default: every one of `shadelab list --json`)")
     args = ap.parse_args()
     os.makedirs(args.out, exist_ok=True)
-    src = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "config", "lessons")
-    lessons = args.lessons or sorted(f[:-5] for f in os.listdir(src) if f.endswith(".toml"))
+    what = "techniques" if args.techniques else "lessons"
+    if args.techniques:
+        listed = subprocess.run([args.bin, "list", "--json"], stdout=subprocess.PIPE, check=True, text=True).stdout
+        lessons = args.lessons or [t["name"] for t in json.loads(listed)]
+    else:
+        src = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "config", "lessons")
+        lessons = args.lessons or sorted(f[:-5] for f in os.listdir(src) if f.endswith(".toml"))
     rows = []
-    print("lessons at %s, %g s each, %d cores, load %.1f" % (args.size, args.seconds, os.cpu_count(), os.getloadavg()[0]))
-    print("%-30s %-24s %6s %9s %12s  %s" % ("lesson", "reference of", "exact", "first ms", "converged ms", "goals"))
+    print("%s at %s, %g s each, %d cores, load %.1f, %s" % (what, args.size, args.seconds, os.cpu_count(), os.getloadavg()[0], args.bin))
+    print("%-30s %-24s %6s %9s %12s  %s" % (what[:-1], "reference of", "exact", "first ms", "converged ms", "goals"))
     for lesson in lessons:
-        r = run_lesson(args, lesson, args.out)
+        r = run_lesson(args, lesson, args.out, args.techniques)
         rows.append(r)
         ok_first = r["first_ms"] is not None and r["first_ms"] <= FIRST_GOAL_MS
         ok_done = r["converged_ms"] is not None and r["converged_ms"] <= CONVERGED_GOAL_MS
@@ -78,12 +87,12 @@ def main():
               "first " + ("ok" if ok_first else "LATE") + ", converged " + ("ok" if ok_done else "LATE"),
               "" if r["rc"] == 0 else "  (exit %d: %s)" % (r["rc"], r["tail"].strip().splitlines()[-1] if r["tail"].strip() else "")))
         sys.stdout.flush()
-    with open(os.path.join(args.out, "lessons.json"), "w") as f:
+    with open(os.path.join(args.out, what + ".json"), "w") as f:
         json.dump({"size": args.size, "seconds": args.seconds, "first_goal_ms": FIRST_GOAL_MS,
-                   "converged_goal_ms": CONVERGED_GOAL_MS, "lessons": rows}, f, indent=1)
+                   "converged_goal_ms": CONVERGED_GOAL_MS, what: rows}, f, indent=1)
     late = [r["lesson"] for r in rows if r["converged_ms"] is None or r["converged_ms"] > CONVERGED_GOAL_MS
             or r["first_ms"] is None or r["first_ms"] > FIRST_GOAL_MS]
-    print("%d of %d lessons within both goals%s" % (len(rows) - len(late), len(rows), "; late: " + ", ".join(late) if late else ""))
+    print("%d of %d %s within both goals%s" % (len(rows) - len(late), len(rows), what, "; late: " + ", ".join(late) if late else ""))
     return 1 if any(r["rc"] != 0 for r in rows) else 0
 
 
