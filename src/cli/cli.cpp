@@ -70,29 +70,6 @@ RenderJob jobFor(const LabConfig& c, const Technique& t, const Environment& env,
   return j;
 }
 
-// One backend's renderer: one GL context for every technique, or the CPU.
-struct Renderer {
-  std::unique_ptr<GlRenderer> gl;
-  std::string backend, description;
-  explicit Renderer(const std::string& b) : backend(b) {
-    if (isGlBackend(backend)) {
-      gl = std::make_unique<GlRenderer>(backend);
-      description = gl->description();
-    } else if (backend == "cpu") {
-      description = "cpu: C++ twin, " + std::to_string(omp_get_max_threads()) + " OpenMP threads";
-    } else if (backend == "reference") {
-      description = "reference: exact integration on the CPU";
-    } else {
-      throw Error("unknown backend '" + backend + "' (known: " + backendNames(Backends::All) + ")");
-    }
-  }
-  Image render(const RenderJob& job, const Technique& t, const Precomputed& pre) {
-    // An exact technique is its own reference.
-    const bool ref = backend == "reference" && t.reference;
-    return gl ? gl->render(job, pre) : renderCpu(job, pre, ref);
-  }
-};
-
 json vec3Json(glm::vec3 v) { return json::array({v.x, v.y, v.z}); }
 
 // A technique outside its domain (technique.h: DomainCase) at light `light` of the scene's, as
@@ -148,7 +125,7 @@ int cmdRender(const SceneFlags& f, const std::string& out) {
     const RenderJob job = jobFor(c, *t, env);
     const Precomputed pre = store.get(job).pre;
     const auto t1 = std::chrono::steady_clock::now();
-    const Image image = r.render(job, *t, pre);
+    const Image image = r.render(job, pre);
     const auto t2 = std::chrono::steady_clock::now();
     ms += std::chrono::duration<double, std::milli>(t2 - t0).count();
     limits::checkFinite(image, t->name);
@@ -168,7 +145,7 @@ int cmdRender(const SceneFlags& f, const std::string& out) {
   std::vector<std::string> written = set.commit();
   if (single) written = {out};
   std::printf("rendered %zu technique(s) at %dx%d with %s in %.0f ms\n", ts.size(), c.output.width,
-              c.output.height, r.description.c_str(), ms);
+              c.output.height, r.description().c_str(), ms);
   for (const std::string& w : written) std::printf("wrote %s\n", w.c_str());
   return 0;
 }
@@ -257,8 +234,8 @@ int cmdCompare(const SceneFlags& f, CompareFlags cf) {
   std::optional<Renderer> raOwn;
   if (!fromImage) raOwn.emplace(cf.a);
   Renderer rb(cf.b);
-  const std::string da = fromImage ? cf.image + " (" + cf.imageSpace + ")" : raOwn->description;
-  const std::string& db = rb.description;
+  const std::string da = fromImage ? cf.image + " (" + cf.imageSpace + ")" : raOwn->description();
+  const std::string& db = rb.description();
   int worst = 0;
   json results = json::array();
   report::PrecomputeStore store(report::precomputeCacheDir("", ""));  // $SHADELAB_PRECOMPUTE_CACHE, when set
@@ -267,8 +244,8 @@ int cmdCompare(const SceneFlags& f, CompareFlags cf) {
     const Precomputed pre = store.get(jobFor(c, *ts[i], env)).pre;
     const RenderJob job = jobFor(c, *ts[i], env, cf.referenceQuality);
     const PixelMask objectMask = surfaceMask(jobFor(c, *ts[i], env));
-    const Image ia = fromImage ? readFrame(cf.image, cf.imageSpace, c, objectMask) : raOwn->render(job, *ts[i], pre);
-    const Image ib = rb.render(job, *ts[i], pre);
+    const Image ia = fromImage ? readFrame(cf.image, cf.imageSpace, c, objectMask) : raOwn->render(job, pre);
+    const Image ib = rb.render(job, pre);
     const Tolerance& tol = ts[i]->toleranceFor(c.params.at(ts[i]->name));  // a branch may name its own
     FailLevels lv{cf.failRmse >= 0 ? cf.failRmse : tol.relRmse, 0, cf.failOutliers >= 0 ? cf.failOutliers : tol.outlierFraction,
                   cf.failP99 >= 0 ? cf.failP99 : tol.p99Rel};

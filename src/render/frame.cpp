@@ -1,5 +1,7 @@
 #include "render/frame.h"
 
+#include <omp.h>
+
 #include "core/backends.h"
 #include "core/error.h"
 #include "core/timing.h"
@@ -23,12 +25,25 @@ const PrecomputeCache::Made& PrecomputeCache::get(const RenderJob& job) {
 
 std::vector<Light> shadedLights(const RenderJob& job) { return job.technique->lights.filter(job.lights); }
 
-Image renderOn(const std::string& backend, const RenderJob& job) {
-  const Precomputed pre = precomputeFor(job);
-  if (backend == "cpu" || backend == "reference") return renderCpu(job, pre, backend == "reference");
-  if (!isGlBackend(backend)) throw Error("unknown backend '" + backend + "' (known: " + backendNames(Backends::All) + ")");
-  GlRenderer r(backend);
-  return r.render(job, pre);
+Renderer::Renderer(const std::string& backend) : backend_(backend) {
+  if (isGlBackend(backend_)) {
+    gl_ = std::make_unique<GlRenderer>(backend_);
+    description_ = gl_->description();
+  } else if (backend_ == "cpu") {
+    description_ = "cpu: C++ twin, " + std::to_string(omp_get_max_threads()) + " OpenMP threads";
+  } else if (backend_ == "reference") {
+    description_ = "reference: exact integration on the CPU";
+  } else {
+    throw Error("unknown backend '" + backend_ + "' (known: " + backendNames(Backends::All) + ")");
+  }
+}
+
+Renderer::~Renderer() = default;
+
+Image Renderer::render(const RenderJob& job, const Precomputed& pre) {
+  // An exact technique is its own reference.
+  const bool reference = backend_ == "reference" && job.technique->reference;
+  return gl_ ? gl_->render(job, pre) : renderCpu(job, pre, reference);
 }
 
 }  // namespace shadelab

@@ -1,8 +1,9 @@
 // One frame of a technique: the job (technique, parameters, scene, size) that both render paths
-// take, its precompute step, and rendering it on any backend of core/backends.h. The paths
-// themselves: render/cpu_renderer.h (the CPU twin) and render/gl_renderer.h (a GL backend).
+// take, its precompute step, and rendering it on any backend of core/backends.h (Renderer). The
+// paths themselves: render/cpu_renderer.h (the CPU twin) and render/gl_renderer.h (a GL backend).
 #pragma once
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -50,7 +51,22 @@ class PrecomputeCache {
   std::map<std::string, Made> made_;
 };
 
-// Any backend of core/backends.h: "cpu", "reference" (the technique's exact reference, CPU) or a GL one.
-Image renderOn(const std::string& backend, const RenderJob& job);
+class GlRenderer;
+
+// Frames on one backend of core/backends.h, by name: "cpu" (the C++ twin), "reference" (the
+// technique's exact reference on the CPU; an exact technique is its own) or a GL one, whose one
+// context renders every job given (a context per frame would cost more than most frames).
+class Renderer {
+ public:
+  explicit Renderer(const std::string& backend);  // throws Error for an unknown name, naming the known
+  ~Renderer();
+  Image render(const RenderJob& job, const Precomputed& pre);
+  const std::string& backend() const { return backend_; }
+  const std::string& description() const { return description_; }  // what renders, as render and compare print it
+
+ private:
+  std::string backend_, description_;
+  std::unique_ptr<GlRenderer> gl_;
+};
 
 }  // namespace shadelab
