@@ -617,15 +617,15 @@ void refuseEmptyValues(const CLI::App& app) {
 // What was printed reaches stdout, or the run fails: `> /dev/full` is an error (one line, exit
 // != 0); a closed pipe ends quietly, as Unix tools do (SIGPIPE, or EPIPE where it is ignored).
 // A run that already printed its error line keeps it as the one line.
-int finishOutput(int rc, bool compare, bool errorPrinted = false) {
+int finishOutput(int rc, int errorCode, bool errorPrinted = false) {
   std::cout.flush();
   errno = 0;
   const bool failed = std::fflush(stdout) != 0 || std::ferror(stdout) || !std::cout;
   if (!failed || errorPrinted) return rc;
   const int e = errno;
-  if (e == EPIPE) return rc ? rc : (compare ? exitcode::kCompareError.code : exitcode::kError.code);
+  if (e == EPIPE) return rc ? rc : errorCode;
   std::fprintf(stderr, "error: stdout: cannot write what was printed (%s)\n", e ? std::strerror(e) : "a write failed");
-  return rc ? rc : (compare ? exitcode::kCompareError.code : exitcode::kError.code);
+  return rc ? rc : errorCode;
 }
 
 int run(int argc, char** argv) {
@@ -665,7 +665,7 @@ int run(int argc, char** argv) {
   compare->add_flag("--whole-frame", cf.wholeFrame, "measure every pixel, background included (default: the object's pixels)");
   compare->add_flag("--json", cf.json, "print the figures as JSON");
   compare->add_flag("--frames", cf.frames, "with -o: also write the two frames measured (linear EXR and display PNG)");
-  subs.push_back({compare, [&] { return cmdCompare(cmpf, cf); }});
+  subs.push_back({compare, [&] { return cmdCompare(cmpf, cf); }, exitcode::kCompareError.code});
 
   SceneFlags ef;
   std::string normal, view, dirs;
@@ -699,7 +699,8 @@ int run(int argc, char** argv) {
                            : listMarkdown ? cmdListMarkdown()
                            : listLights   ? cmdListLights(listJson, listGlsl)
                                           : cmdList(listJson);
-                  }});
+                  },
+                  exitcode::kError.code, false});
   addShCommand(app, subs);
   addSceneCommand(app, subs);
   addExportCommand(app, subs);
@@ -709,7 +710,10 @@ int run(int argc, char** argv) {
   addPrefilterCommand(app, subs);
   addLtcCommand(app, subs);
   addViewCommand(app, subs);
-  const bool isCompare = argc > 1 && std::string(argv[1]) == "compare";
+  // A parse error's exit code: that of the subcommand argv[1] names.
+  int parseErrorCode = exitcode::kError.code;
+  for (const Subcommand& s : subs)
+    if (argc > 1 && s.app->get_parent() == &app && s.app->check_name(argv[1])) parseErrorCode = s.errorCode;
   try {
     // CLI11 says "A subcommand is required" for `shadelab rendr`: the word is named here.
     if (argc > 1 && argv[1][0] != '-') {
@@ -726,31 +730,36 @@ int run(int argc, char** argv) {
     }
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
-    return finishOutput(app.exit(e), false);
+    return finishOutput(app.exit(e), exitcode::kError.code);
   } catch (const CLI::CallForAllHelp& e) {
-    return finishOutput(app.exit(e), false);
+    return finishOutput(app.exit(e), exitcode::kError.code);
   } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == int(CLI::ExitCodes::Success)) return finishOutput(app.exit(e), false);  // --version and the like
+    if (e.get_exit_code() == int(CLI::ExitCodes::Success)) return finishOutput(app.exit(e), exitcode::kError.code);  // --version and the like
     // One line, like every other error (CLI11's own print adds a second), and the exit code of
     // every other error: CLI11's own codes (104 for a bad number, 105 for one out of range, 109
     // for an unknown flag, ...) are not shadelab's (core/exit_codes.h).
     std::fprintf(stderr, "error: %s (see --help)\n", limits::oneLine(e.what()).c_str());
-    return isCompare ? exitcode::kCompareError.code : exitcode::kError.code;
+    return parseErrorCode;
   }
+  const Subcommand* chosen = nullptr;
+  for (const Subcommand& s : subs)
+    if (*s.app) {
+      chosen = &s;
+      break;
+    }
+  const int errorCode = chosen ? chosen->errorCode : exitcode::kError.code;
   int rc = 0;
   bool errorPrinted = false;  // a failure's one error line is out
   try {
     refuseEmptyValues(app);
-    for (const Subcommand& s : subs)
-      if (*s.app) {
-        // The CPU work's threads, checked before any work: libgomp would print its own line.
-        if (s.app != list) checkThreadsCanStart(omp_get_max_threads());
-        rc = s.run();
-        break;
-      }
+    if (chosen) {
+      // The CPU work's threads, checked before any work: libgomp would print its own line.
+      if (chosen->startsThreads) checkThreadsCanStart(omp_get_max_threads());
+      rc = chosen->run();
+    }
   } catch (const Error& e) {
     std::fprintf(stderr, "error: %s\n", limits::oneLine(userPaths(e.what())).c_str());
-    rc = *compare ? exitcode::kCompareError.code : exitcode::kError.code;
+    rc = errorCode;
     errorPrinted = true;
   } catch (const InternalError& e) {
     std::fprintf(stderr, "error: %s (a bug in shadelab: please report it)\n", limits::oneLine(e.what()).c_str());
@@ -758,19 +767,19 @@ int run(int argc, char** argv) {
     errorPrinted = true;
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "error: out of memory (inputs are bounded by the limits in docs/limits.md; please report this)\n");
-    rc = *compare ? exitcode::kCompareError.code : exitcode::kError.code;
+    rc = errorCode;
     errorPrinted = true;
   } catch (const std::system_error& e) {
     std::fprintf(stderr, "error: %s (%s)\n", limits::oneLine(e.what()).c_str(),
                  e.code() == std::errc::resource_unavailable_try_again ? "a thread or process could not be started" : "a system call failed");
-    rc = *compare ? exitcode::kCompareError.code : exitcode::kError.code;
+    rc = errorCode;
     errorPrinted = true;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", limits::oneLine(e.what()).c_str());
-    rc = *compare ? exitcode::kCompareError.code : exitcode::kError.code;
+    rc = errorCode;
     errorPrinted = true;
   }
-  return finishOutput(rc, bool(*compare), errorPrinted);
+  return finishOutput(rc, errorCode, errorPrinted);
 }
 
 }  // namespace shadelab::cli

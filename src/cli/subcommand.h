@@ -5,6 +5,8 @@
 #include <functional>
 #include <vector>
 
+#include "core/exit_codes.h"
+
 namespace CLI { class App; }
 
 namespace shadelab::cli {
@@ -12,6 +14,8 @@ namespace shadelab::cli {
 struct Subcommand {
   CLI::App* app;
   std::function<int()> run;  // the exit code; throws Error on bad input
+  int errorCode = exitcode::kError.code;  // its exit code for an error (compare has its own)
+  bool startsThreads = true;  // its OpenMP threads are checked before it runs (libgomp would print its own line)
 };
 using Subcommands = std::vector<Subcommand>;
 
