@@ -11,6 +11,7 @@
 #include "core/backends.h"
 #include "core/error.h"
 #include "core/paths.h"
+#include "render/job.h"
 #include "technique/registry.h"
 
 namespace shadelab::cli {
@@ -43,5 +44,22 @@ struct SceneFlags {
     return loadConfig(config, o, registryCatalog());
   }
 };
+
+// The techniques the config names: its one, or every one for "all".
+inline std::vector<const Technique*> selected(const LabConfig& c) {
+  std::vector<const Technique*> out;
+  if (c.technique == "all")
+    for (const Technique& t : techniques()) out.push_back(&t);
+  else
+    out.push_back(&findTechnique(c.technique));
+  return out;
+}
+
+// The one config -> job path (render/job.h), with the reference's quality for this command.
+inline RenderJob jobFor(const LabConfig& c, const Technique& t, const Environment& env, int referenceQuality = 1) {
+  RenderJob j = jobFromConfig(c, t, env);
+  j.referenceQuality = referenceQuality;
+  return j;
+}
 
 }  // namespace shadelab::cli

@@ -1,0 +1,100 @@
+#include "cli/render_command.h"
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <optional>
+
+#include "cli/scene_flags.h"
+#include "core/error.h"
+#include "core/image_codec.h"
+#include "core/limits.h"
+#include "core/output_set.h"
+#include "core/progress.h"
+#include "render/frame.h"
+#include "render/job.h"
+#include "report/precompute_store.h"
+#include "scene/band_limit.h"
+
+namespace shadelab::cli {
+namespace fs = std::filesystem;
+
+namespace {
+
+int cmdRender(const SceneFlags& f, const std::string& out) {
+  const LabConfig c = f.load();
+  const auto ts = selected(c);
+  if (out.empty()) throw Error("-o was given an empty value");
+  const fs::path o(out);
+  const std::string ext = o.extension().string();
+  const bool single = ext == ".png" || ext == ".exr";
+  if (single && ts.size() != 1) throw Error("-o " + out + ": one file takes one technique; give a folder for 'all'");
+  if (!single && !ext.empty() && !fs::is_directory(o))
+    throw Error("-o " + out + ": expected a folder or a .png/.exr file name");
+  // Every target is checked before any work (a device or FIFO there is refused now, not after
+  // the render); files are written into the set's stage, all or none.
+  OutputSet set(single ? o.parent_path().string() : out);
+  auto filesOf = [&](const Technique& t) {
+    std::vector<std::string> files;
+    if (single) files.push_back(o.filename().string());
+    else
+      for (const std::string& fmt : c.output.formats) files.push_back(t.name + "-" + objectKindName(c.object) + "." + fmt);
+    return files;
+  };
+  for (const Technique* t : ts)
+    for (const std::string& file : filesOf(*t)) set.checkTarget(file);
+  const Environment env = loadEnvironment(c.environment);
+  Renderer r(c.backend);
+  double ms = 0;  // precompute and render, not the writes
+  // One technique at a time, its image written and dropped before the next (memory: one frame,
+  // whatever -t all holds).
+  // -t all takes a while: a progress line (core/progress.h) and where the time went.
+  std::optional<ProgressLine> progress;
+  if (ts.size() > 1) progress.emplace("render", ts.size());
+  report::PrecomputeStore store(report::precomputeCacheDir("", ""));  // $SHADELAB_PRECOMPUTE_CACHE, when set
+  for (const Technique* t : ts) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const RenderJob job = jobFor(c, *t, env);
+    const Precomputed pre = store.get(job).pre;
+    const auto t1 = std::chrono::steady_clock::now();
+    const Image image = r.render(job, pre);
+    const auto t2 = std::chrono::steady_clock::now();
+    ms += std::chrono::duration<double, std::milli>(t2 - t0).count();
+    limits::checkFinite(image, t->name);
+    for (const std::string& file : filesOf(*t)) {
+      const std::string staged = set.stage(file);
+      if (fs::path(file).extension() == ".exr") writeExr(image, staged);
+      else writePng(image, staged, c.output.exposure, c.output.tonemap);
+    }
+    if (progress) {
+      progress->spend("precomputes", std::chrono::duration<double>(t1 - t0).count());
+      progress->spend("frames", std::chrono::duration<double>(t2 - t1).count());
+      progress->spend("writes", std::chrono::duration<double>(std::chrono::steady_clock::now() - t2).count());
+      progress->step(t->name);
+    }
+  }
+  if (progress) progress->finish();
+  std::vector<std::string> written = set.commit();
+  if (single) written = {out};
+  std::printf("rendered %zu technique(s) at %dx%d with %s in %.0f ms\n", ts.size(), c.output.width,
+              c.output.height, r.description().c_str(), ms);
+  for (const std::string& w : written) std::printf("wrote %s\n", w.c_str());
+  return 0;
+}
+
+}  // namespace
+
+void addRenderCommand(CLI::App& app, Subcommands& subs) {
+  auto rf = std::make_shared<SceneFlags>();
+  auto out = std::make_shared<std::string>("out");
+  auto* render = app.add_subcommand("render", "render a config offscreen, write PNG (display) and EXR (linear)");
+  rf->add(render);
+  render->add_option("-o,--output", *out, "a folder (one file per technique and format) or a .png/.exr file")
+      ->capture_default_str();
+  subs.push_back({render, [rf, out] { return cmdRender(*rf, *out); }});
+}
+
+}  // namespace shadelab::cli
