@@ -1,4 +1,4 @@
-#include "cli/view.h"
+#include "cli/view_command.h"
 #include "cli/validators.h"
 
 #include <CLI/CLI.hpp>

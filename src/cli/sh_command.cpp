@@ -1,4 +1,4 @@
-#include "cli/sh.h"
+#include "cli/sh_command.h"
 
 #include <CLI/CLI.hpp>
 

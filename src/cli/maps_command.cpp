@@ -1,4 +1,4 @@
-#include "cli/maps.h"
+#include "cli/maps_command.h"
 
 #include <CLI/CLI.hpp>
 

@@ -1,4 +1,4 @@
-#include "cli/export_blender.h"
+#include "cli/export_command.h"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -11,7 +11,7 @@
 #include <sstream>
 #include <string>
 
-#include "cli/scene.h"
+#include "cli/scene_command.h"
 #include "cli/scene_flags.h"
 #include "core/image.h"
 #include "core/output_set.h"

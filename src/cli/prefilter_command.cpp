@@ -1,5 +1,5 @@
 #include "core/progress.h"
-#include "cli/prefilter.h"
+#include "cli/prefilter_command.h"
 
 #include <CLI/CLI.hpp>
 

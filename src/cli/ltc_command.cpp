@@ -1,4 +1,4 @@
-#include "cli/ltc.h"
+#include "cli/ltc_command.h"
 
 #include <CLI/CLI.hpp>
 

@@ -1,4 +1,4 @@
-#include "cli/scene.h"
+#include "cli/scene_command.h"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
