@@ -1,62 +1,37 @@
 #include "cli/cli.h"
 
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 
 #include <omp.h>
 
-#include <algorithm>
 #include <cerrno>
-#include <chrono>
-#include <cstring>
-#include <system_error>
-#include <optional>
-#include <regex>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
+#include <cstring>
 #include <iostream>
-#include <sstream>
+#include <regex>
+#include <string>
+#include <system_error>
 
 #include "cli/bench.h"
 #include "cli/compare_command.h"
 #include "cli/eval_command.h"
-#include "cli/list_command.h"
-#include "cli/render_command.h"
 #include "cli/export_command.h"
-#include "cli/scene_command.h"
-#include "cli/scene_flags.h"
+#include "cli/list_command.h"
 #include "cli/ltc_command.h"
 #include "cli/maps_command.h"
 #include "cli/prefilter_command.h"
-#include "config/config.h"
-#include "config/config_keys.h"
-#include "core/diff.h"
+#include "cli/render_command.h"
+#include "cli/scene_command.h"
 #include "cli/sh_command.h"
 #include "cli/view_command.h"
 #include "core/error.h"
 #include "core/exit_codes.h"
-#include "core/image_codec.h"
-#include "core/limits.h"
 #include "core/fatal_signals.h"
-#include "core/output_set.h"
-#include "core/progress.h"
+#include "core/limits.h"
 #include "core/process.h"
-#include "render/frame.h"
-#include "render/gl_renderer.h"
-#include "render/job.h"
-#include "report/precompute_store.h"
-#include "scene/band_limit.h"
-#include "sh/sh.h"
-#include "technique/registry.h"
-#include "core/paths.h"
 
 namespace shadelab::cli {
-namespace fs = std::filesystem;
-using json = nlohmann::ordered_json;  // keys in the order written
-
 namespace {
-
 
 // An error about a file being written names the file the user asked for: the staging folder
 // (core/output_set.h) and a writer's temporary (".NAME.partial.PID.N.EXT") are taken out.
@@ -108,7 +83,6 @@ int run(int argc, char** argv) {
   addShCommand(app, subs);
   addSceneCommand(app, subs);
   addExportCommand(app, subs);
-
   addMapCommands(app, subs);
   addBenchCommands(app, subs);
   addPrefilterCommand(app, subs);

@@ -1,6 +1,7 @@
 // The shadelab command line: every subcommand (`shadelab --help` lists them) is a CLI11
-// subcommand and what runs it (cli/subcommand.h). render, compare, eval and list are added in
-// cli.cpp's run(); the others each by an adder in their own file of src/cli/ (addShCommand, ...).
+// subcommand and what runs it (cli/subcommand.h), each added by the adder in its own file,
+// cli/<subcommand>_command.cpp (addRenderCommand, addShCommand, ...; convert is in maps' file and
+// advise in bench's, whose code they share); cli.cpp is the dispatcher.
 #pragma once
 
 namespace shadelab::cli {

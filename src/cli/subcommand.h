@@ -1,6 +1,6 @@
-// How every `shadelab` subcommand is registered: its adder (add<Name>Command in cli/<name>.cpp,
-// or cli.cpp's run() for render, compare, eval and list) adds the CLI11 subcommand with its flags
-// and appends what runs it once parsed; cli.cpp runs the one given.
+// How every `shadelab` subcommand is registered: its file, cli/<subcommand>_command.cpp, has an
+// adder (add<Name>Command, declared in its _command.h) that adds the CLI11 subcommand with its
+// flags and appends what runs it once parsed; cli.cpp calls every adder and runs the one given.
 #pragma once
 #include <functional>
 #include <vector>
