@@ -232,7 +232,7 @@ int runAdviseAreaLights(const AdviseFlags& f) {
   } else {
     report::AreaLightsBenchOptions o;
     o.cache = f.cache;
-    report::runAreaLightsBench(o, &rows);
+    rows = report::runAreaLightsBench(o).rows();  // its tables unprinted: the choice is what advise prints
   }
   struct Pick {
     std::string light, name;

@@ -38,6 +38,7 @@
 #include "core/process.h"
 #include "render/job.h"
 #include "report/bench_doc.h"
+#include "report/bench_printer.h"
 #include "report/benchmarks.h"
 #include "report/measurement_row.h"
 #include "report/precompute_store.h"
@@ -262,12 +263,32 @@ int runBench(const BenchFlags& f) {
 }
 
 
-// `shadelab bench <name>`: the benchmarks of report/benchmarks.h, each a CLI11 subcommand of
-// `bench` with its options' defaults as the registry or the benchmark states them.
-void addBenchmarks(CLI::App& bench, Subcommands& out) {
-  const char* jsonHelp = "also write the figures to this JSON file (the schema of report/bench_doc.h)";
-  // The JSON file is checked before the benchmark runs: a device, FIFO or link is refused now.
-  const CLI::Validator nonEmpty(
+// One flag of a benchmark's table (report/bench_flag.h) on its CLI11 subcommand.
+void bindFlag(CLI::App& app, const report::BenchFlag& f) {
+  using Check = report::BenchFlag::Check;
+  if (bool* const* b = std::get_if<bool*>(&f.target)) {
+    app.add_flag(f.names, **b, f.help);
+    return;
+  }
+  CLI::Option* opt = std::visit([&](auto* target) { return app.add_option(f.names, *target, f.help); }, f.target);
+  const bool list = std::holds_alternative<std::vector<std::string>*>(f.target) || std::holds_alternative<std::vector<int>*>(f.target) ||
+                    std::holds_alternative<std::vector<double>*>(f.target);
+  if (list && f.commaList) opt->delimiter(',');
+  if (f.showDefault) opt->capture_default_str();
+  if (f.check == Check::Range) {
+    if (std::holds_alternative<int*>(f.target)) opt->check(CLI::Range(int(f.lo), int(f.hi)));
+    else opt->check(CLI::Range(f.lo, f.hi));
+  } else if (f.check == Check::ChainLevels) {
+    opt->check(chainLevelsFlag(int(f.hi)));
+  } else if (f.check == Check::AboveZero) {
+    opt->check(aboveZero(f.example));
+  }
+}
+
+// A file a benchmark writes (--json, --csv), checked before it runs: a device, FIFO or link is
+// refused now, not after minutes of measuring.
+CLI::Validator outputFileFlag() {
+  return CLI::Validator(
       [](std::string& v) {
         if (v.empty()) return std::string("was given an empty value");
         try {
@@ -278,128 +299,44 @@ void addBenchmarks(CLI::App& bench, Subcommands& out) {
         return std::string();
       },
       "FILE");
-  auto fr = std::make_shared<report::FrameBenchOptions>();
-  auto* frame = bench.add_subcommand("frame", "each technique's GL frame against a trivial shader and the background, and its CPU twin");
-  frame->add_option("--width", fr->width)->capture_default_str()->check(CLI::Range(limits::kMinFrameSide, limits::kMaxFrameSide));
-  frame->add_option("--height", fr->height)->capture_default_str()->check(CLI::Range(limits::kMinFrameSide, limits::kMaxFrameSide));
-  frame->add_option("--frames", fr->frames, "GL frames timed per technique (median)")->capture_default_str()->check(CLI::Range(1, 1000));
-  frame->add_option("--cpu-frames", fr->cpuFrames, "CPU-twin frames timed per technique")->capture_default_str()->check(CLI::Range(1, 1000));
-  frame->add_option("--warmup", fr->warmup, "GL frames drawn before timing")->capture_default_str()->check(CLI::Range(0, 1000));
-  frame->add_option("--backends", fr->backends, "GL backends")->delimiter(',')->capture_default_str();
-  frame->add_option("--env,-e", fr->env, "environment")->capture_default_str();
-  frame->add_option("--json", fr->json, jsonHelp)->check(nonEmpty);
-  out.push_back({frame, [fr] { return report::runFrameBench(*fr); }});
+}
 
-  auto li = std::make_shared<report::LightsBenchOptions>();
-  auto* lights = bench.add_subcommand("lights", "the rig-lit techniques against their exact reference at each sweep value; frame times");
-  lights->add_option("--width", li->width)->capture_default_str()->check(CLI::Range(limits::kMinFrameSide, limits::kMaxFrameSide));
-  lights->add_option("--height", li->height)->capture_default_str()->check(CLI::Range(limits::kMinFrameSide, limits::kMaxFrameSide));
-  lights->add_option("--frames", li->frames, "GL frames timed per technique (median)")->capture_default_str()->check(CLI::Range(1, 1000));
-  lights->add_option("--cpu-frames", li->cpuFrames, "CPU-twin frames timed per technique")->capture_default_str()->check(CLI::Range(1, 1000));
-  lights->add_option("--backend", li->backend, backendNames(Backends::Gl, " | "))->capture_default_str();
-  lights->add_option("--objects", li->objects, "sphere, plane, torus")->delimiter(',')->capture_default_str();
-  lights->add_option("--json", li->json, jsonHelp)->check(nonEmpty);
-  out.push_back({lights, [li] { return report::runLightsBench(*li); }});
+// `shadelab bench NAME` for a benchmark of report/benchmarks.h: its options' flags from their
+// table, --json and --csv, and one printer for whatever rows it returns (report/bench_printer.h).
+template <class Options>
+void addBenchmark(CLI::App& bench, Subcommands& out, report::BenchDoc (*run)(const Options&)) {
+  auto o = std::make_shared<Options>();
+  auto files = std::make_shared<std::pair<std::string, std::string>>();  // --json, --csv
+  CLI::App* app = bench.add_subcommand(Options::kName, Options::kAbout);
+  for (const report::BenchFlag& f : o->flags()) bindFlag(*app, f);
+  app->add_option("--json", files->first, "also write the figures to this JSON file (the schema of report/bench_doc.h)")
+      ->check(outputFileFlag());
+  app->add_option("--csv", files->second, "also write the rows to this CSV file (a column a key, \"table\" first)")
+      ->check(outputFileFlag());
+  out.push_back({app, [o, files, run] {
+                   const report::BenchDoc doc = run(*o);
+                   std::fputs(report::benchText(doc).c_str(), stdout);
+                   if (!files->first.empty()) doc.write(files->first), std::printf("wrote %s\n", files->first.c_str());
+                   if (!files->second.empty())
+                     report::writeWholeFile(files->second, report::benchCsv(doc)), std::printf("wrote %s\n", files->second.c_str());
+                   if (!doc.failure().empty()) throw Error(doc.failure());
+                   return 0;
+                 }});
+}
 
-  auto ir = std::make_shared<report::IrradianceBenchOptions>();
-  auto* irr = bench.add_subcommand("irradiance", "irradiance techniques against brute force at each sweep value; SH projection and map generation times");
-  irr->add_option("--normals", ir->normals, "normals (Fibonacci sphere) for the error figures")->capture_default_str()->check(CLI::Range(1, 1000000));
-  irr->add_option("--runs", ir->runs, "timed runs per fast measurement (median)")->capture_default_str()->check(CLI::Range(1, 1000));
-  irr->add_option("--threads", ir->threads, "OpenMP threads for the timings (1: steadiest on a shared machine)")->capture_default_str()->check(CLI::Range(1, 1024));
-  irr->add_option("--envs", ir->envs, "media/world/<name>.exr")->delimiter(',')->capture_default_str();
-  irr->add_option("--techniques,-t", ir->techniques, "irradiance techniques (default: all)")->delimiter(',');
-  irr->add_option("--grid", ir->grids, "TECHNIQUE:A,B: cross the registry sweeps of A and B")->capture_default_str();
-  irr->add_flag("!--no-generation", ir->generation, "skip the brute-force generation table (minutes)");
-  irr->add_option("--json", ir->json, jsonHelp)->check(nonEmpty);
-  out.push_back({irr, [ir] { return report::runIrradianceBench(*ir); }});
-
-  auto sh = std::make_shared<report::ShBenchOptions>();
-  auto* shb = bench.add_subcommand("sh", "SH projection time against order: direct float/double and FFT sums, against streaming the texels; SH rotation against reprojection");
-  shb->add_option("--runs", sh->runs, "runs per figure (median)")->capture_default_str()->check(CLI::Range(1, 1000));
-  shb->add_option("--orders", sh->orders, "SH orders to time")->delimiter(',')->capture_default_str();
-  shb->add_option("--threads", sh->threads, "OpenMP threads (default: all)")->check(CLI::Range(0, 1024));
-  shb->add_flag("--cpu-time", sh->cpuTime, "time by process CPU time instead of wall time");
-  shb->add_option("--env,-e", sh->env, "the map (and it upsampled to 4096 wide)")->capture_default_str();
-  shb->add_option("--json", sh->json, jsonHelp)->check(nonEmpty);
-  out.push_back({shb, [sh] { return report::runShBench(*sh); }});
-
-  auto gl = std::make_shared<report::GlossyBenchOptions>();
-  auto* glossy = bench.add_subcommand("glossy", "the glossy prefilter's fast path: time, and error against brute force per level");
-  glossy->add_option("--size", gl->size, "face side of level 0")->capture_default_str()->check(CLI::Range(4, 2048));
-  glossy->add_option("--levels", gl->levels, "levels of the chain")->capture_default_str()->check(chainLevelsFlag(12));
-  glossy->add_option("--samples", gl->samples, "texels per level checked against brute force; the chain lookups take 32 directions a sample (at most 6 size^2 and 4096)")->capture_default_str()->check(CLI::Range(4, 100000));
-  glossy->add_option("--runs", gl->runs, "timed runs (median)")->capture_default_str()->check(CLI::Range(1, 1000));
-  glossy->add_option("--ggx-samples", gl->ggxSamples, "FIS samples per texel of the GGX chain")->capture_default_str()->check(CLI::Range(1, 65536));
-  glossy->add_option("--max-error", gl->maxError, "the budget the level table marks its choice for")->capture_default_str()->check(aboveZero("0.01"));
-  glossy->add_option("--env,-e", gl->env, "environment")->capture_default_str();
-  glossy->add_option("--json", gl->json, jsonHelp)->check(nonEmpty);
-  out.push_back({glossy, [gl] { return report::runGlossyBench(*gl); }});
-
-  auto ss = std::make_shared<report::SplitSumBenchOptions>();
-  auto* split = bench.add_subcommand("split-sum", "the GGX split sum's error against the full integral, stage by stage, over roughness x n.v");
-  split->add_option("--envs", ss->envs, "media/world/<name>.exr")->delimiter(',')->capture_default_str();
-  split->add_option("--roughness", ss->roughness, "perceptual roughness values")->delimiter(',')->capture_default_str();
-  split->add_option("--nv", ss->nv, "n.v values")->delimiter(',')->capture_default_str();
-  split->add_option("--directions", ss->directions, "directions per cell")->capture_default_str()->check(CLI::Range(2, 100000));
-  split->add_option("--size", ss->size, "face side of the chains' level 0")->capture_default_str()->check(CLI::Range(4, 2048));
-  split->add_option("--levels", ss->levels, "levels of the chains")->capture_default_str()->check(CLI::Range(2, 12));
-  split->add_option("--samples", ss->samples, "FIS samples per texel")->capture_default_str()->check(CLI::Range(1, 65536));
-  split->add_option("--json", ss->json, jsonHelp)->check(nonEmpty);
-  out.push_back({split, [ss] { return report::runSplitSumBench(*ss); }});
-
-  auto al = std::make_shared<report::AreaLightsBenchOptions>();
-  auto* area = bench.add_subcommand("area-lights", "specular from rect, sphere and tube lights: each approximation against the exact integral, and its frame against a point light's");
-  area->add_option("--roughness", al->roughness, "perceptual roughness values")->delimiter(',')->capture_default_str();
-  area->add_option("--views", al->views, "the camera's elevation over the plane, degrees")->delimiter(',')->capture_default_str();
-  area->add_option("--elevations", al->elevations, "above | grazing | straddling")->delimiter(',')->capture_default_str();
-  area->add_option("--objects", al->objects, "plane | sphere")->delimiter(',')->capture_default_str();
-  area->add_option("--lights", al->lights, "rect | sphere | tube (tube on request: its reference costs about a rect's)")->delimiter(',')->capture_default_str();
-  area->add_option("--width", al->width, "frame width of the error figures")->capture_default_str()->check(CLI::Range(8, 1024));
-  area->add_option("--height", al->height, "frame height of the error figures")->capture_default_str()->check(CLI::Range(8, 1024));
-  area->add_option("--frames", al->frames, "timed GL frames (median)")->capture_default_str()->check(CLI::Range(1, 1000));
-  area->add_option("--time-width", al->timeWidth, "frame width of the timing")->capture_default_str()->check(CLI::Range(8, 4096));
-  area->add_option("--time-height", al->timeHeight, "frame height of the timing")->capture_default_str()->check(CLI::Range(8, 4096));
-  area->add_option("--backend", al->backend, "GL backend of the timing (none: no frame times)")->capture_default_str();
-  area->add_option("--cache", al->cache, "folder for references kept between runs");
-  area->add_option("--json", al->json, jsonHelp)->check(nonEmpty);
-  out.push_back({area, [al] { return report::runAreaLightsBench(*al); }});
-
-  auto rf = std::make_shared<report::ReferencesBenchOptions>();
-  auto* refs = bench.add_subcommand("references", "each kind of reference's cost per object pixel and own error, beside its CPU twin's cost");
-  refs->add_option("--config,-c", rf->config, "config for the scene")->capture_default_str();
-  refs->add_option("--env,-e", rf->env, "environment (default: the config's)");
-  refs->add_option("--techniques,-t", rf->techniques, "techniques with a reference, as configured (default: one per reference kind)")->delimiter(',');
-  refs->add_option("--width", rf->width)->capture_default_str()->check(CLI::Range(limits::kMinFrameSide, limits::kMaxFrameSide));
-  refs->add_option("--height", rf->height)->capture_default_str()->check(CLI::Range(limits::kMinFrameSide, limits::kMaxFrameSide));
-  refs->add_option("--runs", rf->runs, "CPU-twin frames timed (median)")->capture_default_str()->check(CLI::Range(1, 1000));
-  refs->add_option("--json", rf->json, jsonHelp)->check(nonEmpty);
-  out.push_back({refs, [rf] { return report::runReferencesBench(*rf); }});
-
-  auto st = std::make_shared<report::StartupBenchOptions>();
-  auto* startup = bench.add_subcommand("startup", "each command's start-up and peak memory against a program that does nothing");
-  startup->add_option("--runs", st->runs, "fresh processes per command (median)")->capture_default_str()->check(CLI::Range(1, 1000));
-  startup->add_option("--before", st->before, "another shadelab binary to time in the same run (e.g. main's)");
-  startup->add_option("--time-limit", st->timeLimitS, "seconds a command may run before it is killed and named")
-      ->capture_default_str()->check(CLI::Range(1.0, 3600.0));
-  startup->add_option("--env,-e", st->env, "environment for eval/render and the decode figure")->capture_default_str();
-  startup->add_flag("!--no-memory", st->memory, "skip the glossy commands' peak-memory table");
-  startup->add_option("--json", st->json, jsonHelp)->check(nonEmpty);
-  out.push_back({startup, [st] { return report::runStartupBench(*st); }});
-
-  auto me = std::make_shared<report::MemoryBenchOptions>();
-  me->budgetMb = double(limits::kMemoryBudgetMiB);
-  auto* memory = bench.add_subcommand("memory", "peak memory of the largest renders within the limits against the budget");
-  memory->add_option("--size", me->size, "the largest render, WxH (the limit: 16 Mi pixels)")->capture_default_str();
-  memory->add_option("--all-size", me->allSize, "size of `render -t all` against one technique")->capture_default_str();
-  memory->add_option("--backends", me->backends, "backends of the largest render")->delimiter(',')->capture_default_str();
-  memory->add_option("--before", me->before, "another shadelab binary to measure in the same run (e.g. main's)");
-  memory->add_option("--time-limit", me->timeLimitS, "seconds a command may run before it is killed and named")
-      ->capture_default_str()->check(CLI::Range(1.0, 86400.0));
-  memory->add_option("--env,-e", me->env, "environment (default: an 8192x4096 map made for the run, the largest input)");
-  memory->add_flag("!--quick", me->full, "only the renders (not compare, bench and prefilter at their limits)");
-  memory->add_option("--json", me->json, jsonHelp)->check(nonEmpty);
-  out.push_back({memory, [me] { return report::runMemoryBench(*me); }});
-
+// `shadelab bench <name>`: the benchmarks of report/benchmarks.h, each a CLI11 subcommand of
+// `bench` with its options' defaults as the registry or the benchmark states them.
+void addBenchmarks(CLI::App& bench, Subcommands& out) {
+  addBenchmark(bench, out, &report::runFrameBench);
+  addBenchmark(bench, out, &report::runLightsBench);
+  addBenchmark(bench, out, &report::runIrradianceBench);
+  addBenchmark(bench, out, &report::runShBench);
+  addBenchmark(bench, out, &report::runGlossyBench);
+  addBenchmark(bench, out, &report::runSplitSumBench);
+  addBenchmark(bench, out, &report::runAreaLightsBench);
+  addBenchmark(bench, out, &report::runReferencesBench);
+  addBenchmark(bench, out, &report::runStartupBench);
+  addBenchmark(bench, out, &report::runMemoryBench);
   addBenchPeersCommand(bench, out);
 }
 

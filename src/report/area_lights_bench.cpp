@@ -143,7 +143,7 @@ void setVariant(RenderJob& job, const Variant& v, double roughness) {
 
 }  // namespace
 
-int runAreaLightsBench(const AreaLightsBenchOptions& o, nlohmann::ordered_json* rows) {
+BenchDoc runAreaLightsBench(const AreaLightsBenchOptions& o) {
   for (double r : o.roughness)
     if (!(r >= 0.05 && r <= 1.0)) throw Error("--roughness: each value must be in [0.05, 1]");
   for (double v : o.views)
@@ -322,9 +322,7 @@ int runAreaLightsBench(const AreaLightsBenchOptions& o, nlohmann::ordered_json* 
     }
   }
   progress.finish();
-  if (!o.json.empty()) doc.write(o.json), std::printf("wrote %s\n", o.json.c_str());
-  if (rows) *rows = doc.rows();
-  return 0;
+  return doc;
 }
 
 }  // namespace shadelab::report

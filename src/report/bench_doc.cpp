@@ -3,7 +3,10 @@
 #include <omp.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdarg>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -95,6 +98,10 @@ constexpr BenchField kFields[] = {
     {"extrapolated", "brute_force_ms is extrapolated from its time per texel on sampled texels"},
     {"speedup", "brute_force_ms / ms"},
     {"levels_rms_rel_rmse", "RMS over the chain's levels of their rel_rmse"},
+    {"blocks_per_sigma", "the glossy fast path's setting: box blocks per lobe sigma (glossy/prefilter.h)"},
+    {"meets_max_error", "rel_rmse is within the run's --max-error"},
+    {"chosen", "the setting the fast path takes for --max-error: the cheapest that meets it, else the most accurate"},
+    {"default_setting", "the level's default setting (glossy::defaultBlocksPerSigma)"},
     {"peak_rss_mb", "peak resident memory of the process (wait4 ru_maxrss), MiB"},
     {"held_mb", "what the command must hold: decoded source + chain (+ the reference's texel list), MiB"},
     {"over_held", "peak_rss_mb / held_mb (bench glossy: (the source + peak_extra_mb) / held_mb)"},
@@ -164,9 +171,30 @@ Json BenchDoc::toJson() const {
   return doc;
 }
 
+void BenchDoc::show(std::string table, std::string title, std::vector<std::string> columns) {
+  for (const std::string& k : columns)
+    SHADELAB_ASSERT(findBenchField(k), benchmark_ + " benchmark: column \"" + k + "\" is not in the vocabulary (report/bench_doc.cpp)");
+  layouts_.push_back({std::move(table), std::move(title), std::move(columns)});
+}
+
+void BenchDoc::notef(const char* format, ...) {
+  va_list args, again;
+  va_start(args, format);
+  va_copy(again, args);
+  const int n = std::vsnprintf(nullptr, 0, format, args);
+  va_end(args);
+  std::string line(size_t(std::max(n, 0)), '\0');
+  std::vsnprintf(line.data(), line.size() + 1, format, again);
+  va_end(again);
+  note(std::move(line));
+}
+
 void BenchDoc::write(const std::string& path) const {
   if (path.empty()) throw Error("--json was given an empty value");
-  const std::string text = toJson().dump(2) + "\n";
+  writeWholeFile(path, toJson().dump(2) + "\n");
+}
+
+void writeWholeFile(const std::string& path, const std::string& text) {
   const fs::path p(path);
   OutputSet set(p.has_parent_path() ? p.parent_path().string() : ".");
   std::ofstream out(set.stage(p.filename().string()));

@@ -14,7 +14,7 @@
 
 namespace shadelab::report {
 
-int runFrameBench(const FrameBenchOptions& o) {
+BenchDoc runFrameBench(const FrameBenchOptions& o) {
   limits::checkOutputSize("--width " + std::to_string(o.width) + " --height " + std::to_string(o.height), o.width, o.height);
   const Environment environment = loadEnvironment(o.env, 0, 0);
   BenchDoc doc("frame", "how long one frame of each technique takes on each GL backend and on its CPU twin");
@@ -82,8 +82,7 @@ int runFrameBench(const FrameBenchOptions& o) {
     for (const Technique& t : techniques()) measure(t.name, jobOf(t));
   }
   progress.finish();
-  if (!o.json.empty()) doc.write(o.json), std::printf("\nwrote %s\n", o.json.c_str());
-  return 0;
+  return doc;
 }
 
 }  // namespace shadelab::report

@@ -69,7 +69,7 @@ void spanSeed(glossy::LobeChainSpec& ls, const glossy::ChainSpec& seed) {
 }
 }  // namespace
 
-int runGlossyBench(const GlossyBenchOptions& o) {
+BenchDoc runGlossyBench(const GlossyBenchOptions& o) {
   if (o.samples < 4 || o.runs < 1) throw Error("--samples must be >= 4 and --runs >= 1");
   // Before any work or output: the chains all have these levels.
   if (const std::string why = glossy::chainLevelsProblem(o.levels, o.size); !why.empty())
@@ -293,8 +293,7 @@ int runGlossyBench(const GlossyBenchOptions& o) {
     progress.step("chain lookups");
   }
   progress.finish();
-  if (!o.json.empty()) doc.write(o.json), std::printf("wrote %s\n", o.json.c_str());
-  return 0;
+  return doc;
 }
 
 }  // namespace shadelab::report

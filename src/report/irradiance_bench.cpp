@@ -221,7 +221,7 @@ void generationTable(const IrradianceBenchOptions& o, Environments& envs, BenchD
 
 }  // namespace
 
-int runIrradianceBench(const IrradianceBenchOptions& o) {
+BenchDoc runIrradianceBench(const IrradianceBenchOptions& o) {
   if (o.normals < 1 || o.runs < 1) throw Error("--normals and --runs must be >= 1");
   for (const std::string& t : o.techniques)
     if (findTechnique(t).quantity != Quantity::Irradiance)  // a known name, of this benchmark's kind
@@ -255,8 +255,7 @@ int runIrradianceBench(const IrradianceBenchOptions& o) {
   progress.step("SH projection timing");
   if (o.generation) generationTable(o, envs, doc, progress);
   progress.finish();
-  if (!o.json.empty()) doc.write(o.json), std::printf("wrote %s\n", o.json.c_str());
-  return 0;
+  return doc;
 }
 
 }  // namespace shadelab::report

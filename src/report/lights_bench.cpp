@@ -52,7 +52,7 @@ void seedSweep(BenchDoc& doc) {
 
 }  // namespace
 
-int runLightsBench(const LightsBenchOptions& o) {
+BenchDoc runLightsBench(const LightsBenchOptions& o) {
   limits::checkOutputSize("--width " + std::to_string(o.width) + " --height " + std::to_string(o.height), o.width, o.height);
   // A black environment: the frames hold the technique's light only.
   const Environment black = makeEnvironment(Image(64, 32, glm::vec3(0.0f)), 0, 0, "black");
@@ -130,8 +130,7 @@ int runLightsBench(const LightsBenchOptions& o) {
   }
   progress.finish();
   seedSweep(doc);
-  if (!o.json.empty()) doc.write(o.json), std::printf("wrote %s\n", o.json.c_str());
-  return 0;
+  return doc;
 }
 
 }  // namespace shadelab::report

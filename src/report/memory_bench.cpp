@@ -17,7 +17,7 @@
 namespace shadelab::report {
 namespace fs = std::filesystem;
 
-int runMemoryBench(const MemoryBenchOptions& o) {
+BenchDoc runMemoryBench(const MemoryBenchOptions& o) {
   int w = 0, h = 0, aw = 0, ah = 0;
   parseSizeFlag(o.size, "--size", w, h, true);
   parseSizeFlag(o.allSize, "--all-size", aw, ah, true);
@@ -109,9 +109,8 @@ int runMemoryBench(const MemoryBenchOptions& o) {
     }
     std::printf("\n");
   }
-  if (!o.json.empty()) doc.write(o.json), std::printf("wrote %s\n", o.json.c_str());
-  if (over) throw Error(std::to_string(over) + " command(s) above the " + std::to_string(int(o.budgetMb)) + " MiB budget or failed");
-  return 0;
+  if (over) doc.fail(std::to_string(over) + " command(s) above the " + std::to_string(int(o.budgetMb)) + " MiB budget or failed");
+  return doc;
 }
 
 }  // namespace shadelab::report

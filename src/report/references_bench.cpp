@@ -56,7 +56,7 @@ double medianOf(std::vector<double> v) {
 
 }  // namespace
 
-int runReferencesBench(const ReferencesBenchOptions& o) {
+BenchDoc runReferencesBench(const ReferencesBenchOptions& o) {
   std::vector<ReferenceCase> cases;
   if (o.techniques.empty()) cases = defaultCases();
   for (const std::string& name : o.techniques) {
@@ -107,8 +107,7 @@ int runReferencesBench(const ReferencesBenchOptions& o) {
                            {"ref_p99_rel", own.p99Rel}, {"ref_display_rmse", own.displayRmse}});
     progress.step(std::string(rc.technique) + " (" + rc.kind + ")");
   }
-  if (!o.json.empty()) doc.write(o.json);
-  return 0;
+  return doc;
 }
 
 }  // namespace shadelab::report

@@ -27,7 +27,7 @@ Image upsample(const Image& src, int factor) {
 
 }  // namespace
 
-int runShBench(const ShBenchOptions& o) {
+BenchDoc runShBench(const ShBenchOptions& o) {
   if (o.runs < 1) throw Error("--runs must be >= 1");
   for (int order : o.orders)
     if (order < 1 || order > 64) throw Error("--orders: " + std::to_string(order) + " is out of range [1, 64]");
@@ -117,8 +117,7 @@ int runShBench(const ShBenchOptions& o) {
     progress.step("rotation, order " + std::to_string(order));
   }
   progress.finish();
-  if (!o.json.empty()) doc.write(o.json), std::printf("wrote %s\n", o.json.c_str());
-  return 0;
+  return doc;
 }
 
 }  // namespace shadelab::report

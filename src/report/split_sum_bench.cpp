@@ -40,7 +40,7 @@ glm::dvec3 viewAt(glm::dvec3 n, double nv, int i) {
 }
 }  // namespace
 
-int runSplitSumBench(const SplitSumBenchOptions& o) {
+BenchDoc runSplitSumBench(const SplitSumBenchOptions& o) {
   if (o.directions < 2) throw Error("--directions must be >= 2");
   for (double r : o.roughness)
     if (!(r > 0.0 && r <= 1.0)) throw Error("--roughness: each value must be in (0, 1]");
@@ -182,8 +182,7 @@ int runSplitSumBench(const SplitSumBenchOptions& o) {
   progress.finish();
   std::printf("ref own: the reference on the source against itself on the source upsampled 2x with its peak texels cut 2x finer, "
               "over the first %d directions of each cell\n", std::min(o.directions, 4));
-  if (!o.json.empty()) doc.write(o.json), std::printf("wrote %s\n", o.json.c_str());
-  return 0;
+  return doc;
 }
 
 }  // namespace shadelab::report

@@ -92,7 +92,7 @@ struct MemCmd {
 
 }  // namespace
 
-int runStartupBench(const StartupBenchOptions& o) {
+BenchDoc runStartupBench(const StartupBenchOptions& o) {
   if (o.runs < 1) throw Error("--runs must be >= 1");
   if (!o.before.empty()) {
     limits::checkInputFile(o.before, "--before's program");
@@ -231,8 +231,7 @@ int runStartupBench(const StartupBenchOptions& o) {
                   m.extraMb > 0 ? (", reference list " + std::to_string(int(m.extraMb + 0.5)) + " MB").c_str() : "");
     }
   }
-  if (!o.json.empty()) doc.write(o.json), std::printf("wrote %s\n", o.json.c_str());
-  return 0;
+  return doc;
 }
 
 }  // namespace shadelab::report
