@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <memory>
 #include <vector>
 
 #include "core/conventions.h"
@@ -341,55 +343,77 @@ glm::dvec3 integrateAbout(const Light& L, glm::dvec3 p, glm::dvec3 n, glm::dvec3
       phiHalf = std::asin(std::min(std::sin(beta) / std::sin(gamma), 1.0));
     }
   }
-  // The radial pieces' cuts width 2^k below pi, and tan of their halves.
-  std::vector<double> cutAt, tanHalf;
-  for (double cut = width; cut < kPiD; cut *= 2.0) cutAt.push_back(cut), tanHalf.push_back(std::tan(0.5 * cut));
-  cutAt.push_back(kPiD), tanHalf.push_back(0.0);  // the last piece's tan, never read: it is integrated in rho
+  // The radial pieces' cuts width 2^k below pi, and tan of their halves (pi's: infinite).
+  std::vector<double> tanHalf;
+  for (double cut = width; cut < kPiD; cut *= 2.0) tanHalf.push_back(std::tan(0.5 * cut));
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  tanHalf.push_back(kInf);
   // The nodes of the azimuths of one Kronrod piece, gathered so that the integrand runs over them
-  // at once (many: in SIMD lanes); val: f at each, then each azimuth's sum.
-  std::vector<double> nx, ny, nz, nw, vr, vg, vb;
-  const auto node = [&](const glm::dvec3& w, double weight) {
-    nx.push_back(w.x), ny.push_back(w.y), nz.push_back(w.z), nw.push_back(weight);
-  };
+  // at once (many: in SIMD lanes), then f at each. At most tanHalf.size() radial pieces an
+  // azimuth: room for 15 azimuths' nodes, not initialised.
+  const size_t room = 15 * radial.x.size() * tanHalf.size();
+  const std::unique_ptr<double[]> buffer(new double[7 * room]);
+  double* const nx = buffer.get();
+  double *const ny = nx + room, *const nz = ny + room, *const nw = nz + room, *const vr = nw + room, *const vg = vr + room,
+                *const vb = vg + room;
+  size_t count = 0;
+  // The ends of the radial range as t = tan(rho / 2), monotonic in rho on [0, pi]: every end is
+  // compared in t, so that no azimuth needs an arc tangent.
+  const double tLo = std::tan(0.5 * rhoLo), tHi = rhoHi < kPiD ? std::tan(0.5 * rhoHi) : kInf;
+  const double nr = glm::dot(n, r), ne1 = glm::dot(n, e1), ne2 = glm::dot(n, e2);
+  constexpr double kTanLimitT = 1.7320508075688772;  // tan(kTanLimit / 2) = sqrt(3)
+  constexpr double kTanLimitS = 1.0 / kTanLimitT;     // tan((pi - kTanLimit) / 2)
   // The nodes along one azimuth, their weights times scale (the azimuth map's Jacobian).
   const auto alongAzimuth = [&](double phi, double scale) {
     const double cp = std::cos(phi), sp = std::sin(phi);
     const glm::dvec3 e = cp * e1 + sp * e2;
-    const double hi = std::min(rhoHi, std::atan2(glm::dot(n, r), -glm::dot(n, e)));
+    // The horizon along this great circle: n.w = A cos(rho) + B sin(rho) > 0 for rho < h =
+    // atan2(A, -B), A = n.r > 0; tan(h / 2) = A / (|(A, B)| - B) = (|(A, B)| + B) / A, each
+    // where it does not cancel.
+    const double A = nr, B = cp * ne1 + sp * ne2, len = std::sqrt(A * A + B * B);
+    const double tHorizon = B <= 0.0 ? A / (len - B) : (len + B) / A;
     double a0 = 0.0, a1 = 0.0;
-    if (!(hi > rhoLo) || !spec.arc(unit, p, r, e, a0, a1)) return;
-    a0 = std::max(a0, rhoLo), a1 = std::min(a1, hi);
+    if (!(std::min(tHi, tHorizon) > tLo) || !spec.arc(unit, p, r, e, a0, a1)) return;
+    double ta = a0 > rhoLo ? std::tan(0.5 * a0) : tLo;
+    const double t1 = std::min({a1 < kPiD ? std::tan(0.5 * a1) : kInf, tHi, tHorizon});
     // Radial pieces graded from r: [0, w], [w, 2w], [2w, 4w], ... cut to [a0, a1]. Below
     // kTanLimit in t = tan(rho / 2), where w = ((1 - t^2) r + 2 t e) / (1 + t^2) and d omega =
-    // 4 t / (1 + t^2)^2 dt dphi, no sine or cosine per node; beyond it, in rho.
-    double a = a0, ta = std::tan(0.5 * a0);
-    const double t1 = a1 < kPiD ? std::tan(0.5 * a1) : 0.0;
-    for (size_t k = 0; a < a1; ++k) {
-      if (cutAt[k] <= a) continue;
-      const bool last = cutAt[k] >= a1;
-      const double b = last ? a1 : cutAt[k], tb = last ? t1 : tanHalf[k];
-      if (b <= kTanLimit) {
-        const double half = 0.5 * (tb - ta), mid = 0.5 * (tb + ta);
-        for (size_t i = 0; i < radial.x.size(); ++i) {
-          const double t = mid + half * radial.x[i], tt = t * t, inv = 1.0 / (1.0 + tt);
-          node(((1.0 - tt) * inv) * r + (2.0 * t * inv) * e, 4.0 * t * inv * inv * half * radial.w[i] * scale);
+    // 4 t / (1 + t^2)^2 dt dphi, no sine or cosine per node; beyond pi - kTanLimit in s = 1 / t,
+    // the same about -r; a piece across both (a first piece wider than kTanLimit), in rho.
+    for (size_t k = 0; ta < t1; ++k) {
+      if (tanHalf[k] <= ta) continue;
+      const double tb = std::min(tanHalf[k], t1);
+      if (tb <= kTanLimitT || ta >= kTanLimitS) {
+        const bool near = tb <= kTanLimitT;
+        const double lo = near ? ta : 1.0 / tb, hi = near ? tb : 1.0 / ta;  // 1 / inf = 0: rho = pi
+        const double half = 0.5 * (hi - lo), mid = 0.5 * (hi + lo), rs = near ? 1.0 : -1.0;
+        const double rx = rs * r.x, ry = rs * r.y, rz = rs * r.z, ex = e.x, ey = e.y, ez = e.z, w0 = 4.0 * half * scale;
+        const double *const x = radial.x.data(), *const wt = radial.w.data();
+        double *const X = nx + count, *const Y = ny + count, *const Z = nz + count, *const W = nw + count;
+        const int m = int(radial.x.size());
+#pragma omp simd
+        for (int i = 0; i < m; ++i) {
+          const double t = mid + half * x[i], tt = t * t, inv = 1.0 / (1.0 + tt), c = (1.0 - tt) * inv, sn = 2.0 * t * inv;
+          X[i] = c * rx + sn * ex, Y[i] = c * ry + sn * ey, Z[i] = c * rz + sn * ez, W[i] = w0 * t * inv * inv * wt[i];
         }
+        count += size_t(m);
       } else {
+        const double a = 2.0 * std::atan(ta), b = tb < kInf ? 2.0 * std::atan(tb) : kPiD;
         const double half = 0.5 * (b - a), mid = 0.5 * (b + a);
         for (size_t i = 0; i < radial.x.size(); ++i) {
           const double rho = mid + half * radial.x[i], sr = std::sin(rho);
-          node(std::cos(rho) * r + sr * e, sr * half * radial.w[i] * scale);
+          const glm::dvec3 w = std::cos(rho) * r + sr * e;
+          nx[count] = w.x, ny[count] = w.y, nz[count] = w.z, nw[count] = sr * half * radial.w[i] * scale;
+          ++count;
         }
       }
-      a = b, ta = tb;
+      ta = tb;
     }
   };
   // f at every gathered node: by many at once where given, else one by one.
   const auto evaluate = [&]() {
-    const size_t count = nx.size();
-    vr.resize(count), vg.resize(count), vb.resize(count);
     if (many) {
-      many(nx.data(), ny.data(), nz.data(), int(count), ctx, vr.data(), vg.data(), vb.data());
+      many(nx, ny, nz, int(count), ctx, vr, vg, vb);
       return;
     }
     for (size_t i = 0; i < count; ++i) {
@@ -428,16 +452,16 @@ glm::dvec3 integrateAbout(const Light& L, glm::dvec3 p, glm::dvec3 n, glm::dvec3
     const double half = 0.5 * (uhi - ulo), mid = 0.5 * (uhi + ulo);
     // The 15 azimuths' nodes: [from[j], from[j + 1]) at u = mid - half x[j] (j < 8), mid + half x[14 - j] (j > 7).
     size_t from[16];
-    nx.clear(), ny.clear(), nz.clear(), nw.clear();
+    count = 0;
     const auto at = [&](double u) {
       if (!mapped) return alongAzimuth(a + (b - a) * u, b - a);
       alongAzimuth(a + (b - a) * u * u * (3.0 - 2.0 * u), (b - a) * 6.0 * u * (1.0 - u));
     };
     for (int j = 0; j < 15; ++j) {
-      from[j] = nx.size();
+      from[j] = count;
       at(j < 8 ? mid - half * kKronrodX[j] : mid + half * kKronrodX[14 - j]);
     }
-    from[15] = nx.size();
+    from[15] = count;
     evaluate();
     glm::dvec3 y[15];
     for (int j = 0; j < 15; ++j) {
