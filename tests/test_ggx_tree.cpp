@@ -1,15 +1,15 @@
 // The GGX full integral's cone tree (ggx-split-sum's reference, glossy::GgxFullIntegralTree)
 // against its slow check, the brute force over every texel (glossy::ggxFullIntegral), on the
 // same texel field: roughness 0.02 to 1, n.v 1 to 0.05, the small maps raw (wide texels: the
-// horizon cuts them) and resampled as the reference resamples them, city, and sunrise with its
-// 33 000-bright sun in the lobe and at the horizon. The table is printed.
+// horizon cuts them) and resampled as the reference resamples them, city (texel-constant and
+// bilinear, the reference's source), and sunrise with its 33 000-bright sun in the lobe and at
+// the horizon. The table is printed.
 #include <doctest/doctest.h>
 
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
-#include "core/texture.h"
 #include "glossy/split_sum.h"
 #include "helpers.h"
 #include "mapping/equirect.h"
@@ -55,14 +55,17 @@ std::vector<Field> fields() {
     m.at(h / 2, h / 4) = glm::vec3(1000.0f);  // a hot texel
     const std::string size = std::to_string(2 * h) + "x" + std::to_string(h);
     out.push_back({size + " raw", glossy::TexelField::equirect(m), brightest(m)});
-    // As the reference resamples a map of few rows (ggx_split_sum.cpp: 256 rows at least).
-    const Texture2D t = Texture2D::fromImage(m, Wrap::Repeat, Wrap::ClampToEdge, false);
-    out.push_back({size + " to 256 rows", glossy::TexelField::equirect(bilinearUpsample(t, 256 / h)), brightest(m)});
+    // As the reference sums a map of few rows (ggx_split_sum.cpp: 256 rows at least).
+    out.push_back({size + " to 256 rows", glossy::TexelField::equirect(m, glossy::Reconstruction::Bilinear, 256 / h), brightest(m)});
   }
   for (const char* name : {"city", "sunrise"}) {
     const Environment env = loadEnvironment(test::mediaPath(std::string("world/") + name + ".exr"), 0, 0);
     out.push_back({name, glossy::TexelField::equirect(env.map.levels[0]), brightest(env.map.levels[0])});
   }
+  // The reference's own source: city's bilinear function (texel means, cut cells reading it).
+  const Environment city = loadEnvironment(test::mediaPath("world/city.exr"), 0, 0);
+  out.push_back({"city bilinear", glossy::TexelField::equirect(city.map.levels[0], glossy::Reconstruction::Bilinear),
+                 brightest(city.map.levels[0])});
   return out;
 }
 

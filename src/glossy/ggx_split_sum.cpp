@@ -93,15 +93,18 @@ CpuShader cpuTwin(const ShadeInputs& in) {
 // (glossy::GgxFullIntegralTree, whose slow check is glossy::ggxFullIntegral; texels the kernel
 // varies across are cut into sub-texels), with the
 // multiple-scattering term FmsEms E / pi from the exact (A, B) at the pixel's n.v and the exact irradiance (the model the technique approximates, without its table, chain or
-// SH). Quality q sums the bilinear source on a sqrt(q) x finer grid, its peak texels cut sqrt(q) x finer.
+// SH). The source is the map's bilinear function (as the technique reads it; TexelField's
+// Bilinear): quality q sums it on a sqrt(q) x finer grid of texels, its peak texels cut sqrt(q) x
+// finer, so that q 1 and q 4 integrate one function and their difference is q 1's error.
 CpuShader reference(const ShadeInputs& in) {
-  // A map of fewer than kReferenceRows rows is resampled (bilinearly, as the technique reads it)
-  // until it has as many: on texels wider than that, a broad lobe's centre sums and the horizon's
-  // cut were 0.1-2% off on an 8 x 4 map, and its quality-4 check moved with them.
+  // A map of fewer than kReferenceRows rows is summed on a grid of at least as many: on texels
+  // wider than that, a broad lobe's centre sums and the horizon's cut were 0.1-2% off on an 8 x 4
+  // map, and its quality-4 check moved with them.
   constexpr int kReferenceRows = 256;
   const int up = referenceUpsampling(in.referenceQuality);
   const int rows = std::max(1, (kReferenceRows + in.env.map.height() - 1) / in.env.map.height());
-  auto tree = std::make_shared<const glossy::GgxFullIntegralTree>(glossy::TexelField::equirect(bilinearUpsample(in.env.map, up * rows)));
+  auto tree = std::make_shared<const glossy::GgxFullIntegralTree>(
+      glossy::TexelField::equirect(in.env.map.levels[0], glossy::Reconstruction::Bilinear, up * rows));
   const double alpha = ggx::alphaFromRoughness(double(in.params.real("roughness")));
   const glm::dvec3 f0 = glm::dvec3(in.params.vec("f0"));
   const bool multiscatter = in.params.flag("multiscatter");

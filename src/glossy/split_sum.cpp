@@ -99,25 +99,81 @@ CubeTexture prefilterGgx(const CubeTexture& box, const GgxChainSpec& s) {
   return fromLevels(std::move(levels));
 }
 
-TexelField TexelField::equirect(const Image& map) {
+namespace {
+// The weights of a row's (or column's) n samples in the mean over [a, b] (texel units) of their
+// linear interpolation between sample centres j + 0.5 (u wrapped; v clamped past the end
+// centres), weighted by 1 (u) or by sin(pi u / n) (v: solid angle).
+std::vector<std::pair<int, double>> meanWeights(double a, double b, int n, bool wrap) {
+  const double kappa = conv::kPiD / n;
+  auto i0 = [&](double p, double q) { return wrap ? q - p : (std::cos(kappa * p) - std::cos(kappa * q)) / kappa; };
+  auto i1 = [&](double p, double q) {  // int u w(u) du
+    if (wrap) return 0.5 * (q * q - p * p);
+    auto f = [&](double u) { return (std::sin(kappa * u) - kappa * u * std::cos(kappa * u)) / (kappa * kappa); };
+    return f(q) - f(p);
+  };
+  std::vector<std::pair<int, double>> w;
+  auto add = [&](int j, double x) {
+    j = wrap ? ((j % n) + n) % n : std::clamp(j, 0, n - 1);
+    for (auto& e : w)
+      if (e.first == j) return void(e.second += x);
+    w.push_back({j, x});
+  };
+  double total = 0.0;
+  for (double p = a; p < b;) {
+    const int j = int(std::floor(p - 0.5));  // the piece between centres j + 0.5 and j + 1.5
+    const double q = std::min(b, j + 1.5), c0 = j + 0.5;
+    const double w0 = i0(p, q), w1 = i1(p, q) - c0 * w0;  // int w, int w (u - c0)
+    add(j, w0 - w1), add(j + 1, w1);
+    total += w0;
+    p = q;
+  }
+  for (auto& e : w) e.second /= total;
+  return w;
+}
+}  // namespace
+
+TexelField TexelField::equirect(const Image& map, Reconstruction rec, int factor) {
+  if (rec == Reconstruction::TexelConstant && factor != 1) throw Error("TexelField: a texel-constant source has no finer grid");
+  if (factor < 1) throw Error("TexelField: the grid factor must be >= 1");
   TexelField t;
-  const size_t n = size_t(map.width) * map.height;
+  const bool bilinear = rec == Reconstruction::Bilinear;
+  const int w = map.width * factor, h = map.height * factor;
+  const size_t n = size_t(w) * h;
   for (auto* v : {&t.dx, &t.dy, &t.dz, &t.lr, &t.lg, &t.lb, &t.omega}) v->resize(n);
-  for (int y = 0; y < map.height; ++y) {
-    const double omega = mapping::equirectTexelSolidAngle(y, map.width, map.height);
-    for (int x = 0; x < map.width; ++x) {
-      const size_t i = size_t(y) * map.width + x;
+  // Bilinear: each texel of the factor x finer grid holds the mean of the map's bilinear function
+  // over it (a product of a row's and a column's weights: 1/8, 3/4, 1/8 a side at factor 1).
+  std::vector<std::vector<std::pair<int, double>>> cols(bilinear ? w : 0), rows(bilinear ? h : 0);
+  for (int x = 0; x < int(cols.size()); ++x) cols[x] = meanWeights(double(x) / factor, double(x + 1) / factor, map.width, true);
+  for (int y = 0; y < int(rows.size()); ++y) rows[y] = meanWeights(double(y) / factor, double(y + 1) / factor, map.height, false);
+  for (int y = 0; y < h; ++y) {
+    const double omega = mapping::equirectTexelSolidAngle(y, w, h);
+    for (int x = 0; x < w; ++x) {
+      const size_t i = size_t(y) * w + x;
       // equirect.h: u = 0.5 + atan2(x, -z) / 2pi, v = theta / pi from +Y (in double).
-      const double phi = ((x + 0.5) / map.width - 0.5) * 2.0 * conv::kPiD, theta = (y + 0.5) / map.height * conv::kPiD;
+      const double phi = ((x + 0.5) / w - 0.5) * 2.0 * conv::kPiD, theta = (y + 0.5) / h * conv::kPiD;
       t.dx[i] = float(std::sin(theta) * std::sin(phi)), t.dy[i] = float(std::cos(theta)), t.dz[i] = float(-std::sin(theta) * std::cos(phi));
-      const glm::vec3 l = map.at(x, y);
+      glm::dvec3 l(0.0);
+      if (bilinear) {
+        for (const auto& [r, wr] : rows[y])
+          for (const auto& [c, wc] : cols[x]) l += wr * wc * glm::dvec3(map.at(c, r));
+      } else {
+        l = glm::dvec3(map.at(x, y));
+      }
       t.lr[i] = float(l.x * omega), t.lg[i] = float(l.y * omega), t.lb[i] = float(l.z * omega), t.omega[i] = float(omega);
     }
   }
+  if (bilinear) {
+    t.map_.resize(3 * size_t(map.width) * map.height);
+    for (size_t i = 0; i < map.pixels.size(); ++i) {
+      const glm::vec3& c = map.pixels[i];
+      t.map_[3 * i] = c.x, t.map_[3 * i + 1] = c.y, t.map_[3 * i + 2] = c.z;
+    }
+    t.mapWidth_ = map.width, t.mapHeight_ = map.height, t.factor_ = factor;
+  }
   t.equirect_ = true;
-  t.texelAngle_ = conv::kPiD / map.height;
-  t.halfDiagonal_ = 0.5 * std::hypot(conv::kPiD / map.height, 2.0 * conv::kPiD / map.width);  // at the equator
-  t.width_ = map.width, t.height_ = map.height;
+  t.texelAngle_ = conv::kPiD / h;
+  t.halfDiagonal_ = 0.5 * std::hypot(conv::kPiD / h, 2.0 * conv::kPiD / w);  // at the equator
+  t.width_ = w, t.height_ = h;
   return t;
 }
 
@@ -161,8 +217,8 @@ void TexelField::cellCube(int face, double s0, double s1, double t0, double t1, 
 
 namespace {
 // Where the kernel varies across a texel, the texel is integrated on a quadtree of cells
-// (TexelField::refine), each with its exact solid angle and its texel's radiance, so the sum
-// stays the exact integral of the texel-constant source. A cell is cut while it is wider than an
+// (TexelField::refine), each with its exact solid angle and the source's radiance there (radianceAt),
+// so the sum stays the exact integral of the source. A cell is cut while it is wider than an
 // eighth of the kernel's local width over q: of alpha near the peak, of half the half vector's
 // angle theta beyond, where D falls as theta^-4 and so changes by the same 1/(4q) across a cell
 // (theta at the cell's nearest point). h turns by up to 1 / |v + l| of l's turn (out of the plane
@@ -218,13 +274,13 @@ Peak peakOf(const TexelField& src, double alpha, int q) {
 // m x m sub-texels or its quadtree of cells (Peak), each with its exact solid angle.
 void addCutTexel(const TexelField& src, const Peak& peak, glm::dvec3 n, glm::dvec3 v, glm::dvec3 f0, double alpha, size_t i,
                  glm::dvec3& radiance, glm::dvec3& e) {
-  glm::dvec3 f(0.0);
-  double cosine = 0.0;
-  auto add = [&](glm::dvec3 l, double omega) {
+  glm::dvec3 f(0.0), cosine(0.0);
+  auto add = [&](glm::dvec3 l, double omega, glm::dvec2 at) {
     const double nl = glm::dot(n, l);
     if (!(nl > 0.0)) return;
-    cosine += omega * nl;
-    f += omega * nl * ggx::ggxSpecular(n, v, l, f0, alpha);
+    const glm::dvec3 L = src.radianceAt(i, at);
+    cosine += omega * nl * L;
+    f += omega * nl * ggx::ggxSpecular(n, v, l, f0, alpha) * L;
   };
   const glm::dvec3 l0(src.dx[i], src.dy[i], src.dz[i]), h0 = v + l0;
   const double h0len = glm::length(h0);
@@ -235,9 +291,8 @@ void addCutTexel(const TexelField& src, const Peak& peak, glm::dvec3 n, glm::dve
     const double len = glm::length(h);
     return peak.split(glm::dot(n, l), len > 1e-12 ? glm::dot(n, h) / len : 1.0, len, half);
   }, add);
-  const glm::dvec3 L = glm::dvec3(src.lr[i], src.lg[i], src.lb[i]) / double(src.omega[i]);
-  radiance += f * L;
-  e += cosine * L;
+  radiance += f;
+  e += cosine;
 }
 }  // namespace
 
@@ -273,7 +328,7 @@ glm::dvec3 ggxPrefilterExact(const TexelField& src, glm::dvec3 r, double alpha, 
   double norm = sw;
   for (size_t i : fine) {
     double w = 0.0;
-    auto add = [&](glm::dvec3 l, double omega) {
+    auto add = [&](glm::dvec3 l, double omega, glm::dvec2) {
       const double c = glm::dot(r, l);
       if (!(c > 0.0)) return;
       const double t = 0.5 * (1.0 + c) * (a2 - 1.0) + 1.0;
@@ -412,21 +467,24 @@ __attribute__((noinline, SHADELAB_SIMD_CLONES)) int centreSums(const CentreConst
   for (int j = 0; j < n; ++j) {
     const float dx = X[j], dy = Y[j], dz = Z[j];
     const float nl = nx * dx + ny * dy + nz * dz, vl = vx * dx + vy * dy + vz * dz;
+    // (n.h)^2 = (n.v + n.l)^2 / |v + l|^2 and v.h = |v + l| / 2: one division and two roots a
+    // texel (the brute force's form takes three of each; the same values to float rounding).
     const float len2 = 2.0f + 2.0f * vl;
-    const float root = 1.0f / __builtin_sqrtf(len2 > 1e-12f ? len2 : 1e-12f);
-    const float inv = len2 > 1e-12f ? root : 0.0f;
-    const float nh = (fnv + nl) * inv, vh = (1.0f + vl) * inv;
-    const float sin2 = (1.0f - (nh * nh < 1.0f ? nh * nh : 1.0f)) * len2;
-    const int cut = ((nh > 0.0f) & (sin2 < coneK2) & (fa2 * len2 < alphaLimit2)) | (__builtin_fabsf(nl) < straddle);
+    const int open = len2 > 1e-12f;  // else l = -v: no half vector
+    const float rlen2 = 1.0f / (open ? len2 : 1.0f);
+    const float nvl = fnv + nl, nh2 = open ? nvl * nvl * rlen2 : 0.0f;
+    const float vh = __builtin_sqrtf(open ? 0.25f * len2 : 0.0f);
+    const float sin2 = (1.0f - (nh2 < 1.0f ? nh2 : 1.0f)) * len2;
+    const int cut = ((open & (nvl > 0.0f)) & (sin2 < coneK2) & (fa2 * len2 < alphaLimit2)) | (__builtin_fabsf(nl) < straddle);
     cutFlag[j] = cut;
     cuts += cut;
     const int lit = (cut == 0) & (nl > 0.0f);
     const float nlLit = lit ? nl : 0.0f;
-    const float t = nh * nh * fa2m1 + 1.0f;
-    const float d = fa2 / (conv::kPi * t * t);
-    const float vis = 0.5f / (nlLit * sqVis0 + fnv * __builtin_sqrtf(nlLit * nlLit * (1.0f - fa2) + fa2));
-    const float full = d * vis * nl;
-    const float w = (lit & (len2 > 1e-12f) & (vh > 0.0f)) ? full : 0.0f;
+    const float t = nh2 * fa2m1 + 1.0f;
+    // D V (n.l) = a^2 / (pi t^2) * 0.5 / (n.l sqrt(vis0) + n.v sqrt(...)) * n.l, as one quotient.
+    const float den = conv::kPi * t * t * (nlLit * sqVis0 + fnv * __builtin_sqrtf(nlLit * nlLit * (1.0f - fa2) + fa2));
+    const float full = 0.5f * fa2 * nl / den;
+    const float w = (lit & open) ? full : 0.0f;
     const float x = 1.0f - vh, x2 = x * x, fc = x2 * x2 * x;
     const float lr = LR[j], lg = LG[j], lb = LB[j];
     er += nlLit * lr, eg += nlLit * lg, eb += nlLit * lb;

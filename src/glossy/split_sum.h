@@ -5,9 +5,9 @@
 // Prefiltered radiance at r for roughness alpha: P(r) = int L(l) D(h) (r.l)+ dl / int D(h) (r.l)+ dl,
 // h = (r + l) / |r + l| (what importance sampling D with n = v = r estimates: its pdf over l is D / 4).
 #pragma once
-#include <vector>
-
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "core/conventions.h"
 #include "core/cube_texture.h"
@@ -47,17 +47,41 @@ CubeTexture prefilterGgx(const CubeTexture& box, const GgxChainSpec& s);
 // P(r) by FIS from box's mip chain with `samples` Hammersley samples.
 glm::dvec3 ggxPrefilterSampled(const CubeTexture& box, glm::dvec3 r, double alpha, int samples);
 
-// A texel-constant source for the exact integrals: every texel's direction and radiance times
-// solid angle (float, as arrays).
+// A source for the exact integrals: every texel's direction and radiance times solid angle
+// (float, as arrays). Texel-constant, or (equirect only) the map's bilinear function, as the
+// techniques read it (GL_LINEAR, u repeated, v clamped): each texel then holds that function's
+// mean over the texel (a 3 x 3 filter of the map, weights ~1/8, 3/4, 1/8 a side, its rows
+// weighted by solid angle), and a cell of a cut texel reads the function at its centre
+// (radianceAt). Texel-constant sums of a bilinear map are off by the filter's share: at roughness
+// 0.1 on city (texels 0.006 rad, a lobe ~0.02 rad), 1.7e-2 rel RMSE where a sun's reflection
+// lies within a few texels of the peak.
+enum class Reconstruction { TexelConstant, Bilinear };
 class TexelField {
  public:
-  static TexelField equirect(const Image& map);
+  // Bilinear may take a factor x finer grid of texels over the same function (the reference's
+  // quality and a small map's resampling: the function stays the map's, whatever the grid).
+  static TexelField equirect(const Image& map, Reconstruction r = Reconstruction::TexelConstant, int factor = 1);
   static TexelField cube(const CubeTexture& c, int level);
   double texelAngle() const { return texelAngle_; }  // the largest texel's angular size, rad
   double halfDiagonal() const { return halfDiagonal_; }  // a bound on any texel's half angular diagonal, rad
   size_t size() const { return dx.size(); }
   std::vector<float> dx, dy, dz, lr, lg, lb, omega;  // direction; radiance x solid angle; solid angle
-  // Texel i cut into m x m sub-texels: f(direction, exact solid angle) at each one's centre.
+  // The radiance over texel i at `at` (a cell centre in the texel units subdivide and refine
+  // pass): the bilinear function there, or the texel's constant.
+  glm::dvec3 radianceAt(size_t i, glm::dvec2 at) const {
+    if (map_.empty()) return glm::dvec3(lr[i], lg[i], lb[i]) / double(omega[i]);
+    const double x = at.x / factor_ - 0.5, y = at.y / factor_ - 0.5, x0 = std::floor(x), y0 = std::floor(y), fx = x - x0, fy = y - y0;
+    const int i0 = int(x0), j0 = int(y0);
+    const int ia = ((i0 % mapWidth_) + mapWidth_) % mapWidth_, ib = (ia + 1) % mapWidth_;
+    const int ja = std::clamp(j0, 0, mapHeight_ - 1), jb = std::clamp(j0 + 1, 0, mapHeight_ - 1);
+    auto texel = [&](int u, int v) {
+      const float* p = &map_[3 * (size_t(v) * mapWidth_ + u)];
+      return glm::dvec3(p[0], p[1], p[2]);
+    };
+    return (1.0 - fy) * ((1.0 - fx) * texel(ia, ja) + fx * texel(ib, ja)) + fy * ((1.0 - fx) * texel(ia, jb) + fx * texel(ib, jb));
+  }
+  // Texel i cut into m x m sub-texels: f(direction, exact solid angle, centre in texel units) at
+  // each one's centre (equirect: (x, y) of the map; cube: (i, j) of the face).
   template <class F>
   void subdivide(size_t i, int m, F&& f) const {
     if (equirect_) {
@@ -68,7 +92,7 @@ class TexelField {
         const double omega = (std::cos(t0) - std::cos(t0 + dTheta)) * dPhi;
         for (int a = 0; a < m; ++a) {
           const double phi = (x * m + a + 0.5) * dPhi - conv::kPiD;
-          f(glm::dvec3(st * std::sin(phi), ct, -st * std::cos(phi)), omega);
+          f(glm::dvec3(st * std::sin(phi), ct, -st * std::cos(phi)), omega, glm::dvec2(x + (a + 0.5) / m, y + (b + 0.5) / m));
         }
       }
       return;
@@ -77,11 +101,12 @@ class TexelField {
     const int face = int(i / nn), j = int((i % nn) / width_), ii = int(i % size_t(width_)), fine = width_ * m;
     for (int b = 0; b < m; ++b)
       for (int a = 0; a < m; ++a)
-        f(texelDir(face, ii * m + a, j * m + b, fine), mapping::cubeTexelSolidAngle(ii * m + a, j * m + b, fine));
+        f(texelDir(face, ii * m + a, j * m + b, fine), mapping::cubeTexelSolidAngle(ii * m + a, j * m + b, fine),
+          glm::dvec2(ii + (a + 0.5) / m, j + (b + 0.5) / m));
   }
   // Texel i as a quadtree of cells, where m x m would not do (a lobe far narrower than a texel): while split(centre, halfExtent) holds (the cell's centre
   // direction and half its angular diagonal, rad), a cell is cut in four, at most kMaxDepth
-  // times; each cell kept calls f(centre, its exact solid angle) once. The cells tile the texel,
+  // times; each cell kept calls f(centre, its exact solid angle, its centre in texel units) once. The cells tile the texel,
   // so a kernel summed over them integrates the texel-constant source exactly in the limit.
   static constexpr int kMaxDepth = 20;
   template <class S, class F>
@@ -116,7 +141,8 @@ class TexelField {
         stack[sp++] = {am, c.a1, bm, c.b1, c.depth + 1};
         continue;
       }
-      f(d, omega);
+      f(d, omega, equirect_ ? glm::dvec2(0.5 * (c.a0 + c.a1), 0.5 * (c.b0 + c.b1))
+                            : glm::dvec2((0.5 * (c.a0 + c.a1) + 1.0) * 0.5 * width_, (0.5 * (c.b0 + c.b1) + 1.0) * 0.5 * width_));
     }
   }
 
@@ -127,6 +153,8 @@ class TexelField {
   void cellCube(int face, double s0, double s1, double t0, double t1, glm::dvec3& d, double& omega, double& half) const;
   bool equirect_ = false;
   int width_ = 0, height_ = 0;
+  std::vector<float> map_;  // Bilinear: the map's radiance, RGB a texel, row by row; else empty
+  int mapWidth_ = 0, mapHeight_ = 0, factor_ = 1;  // Bilinear: the map's size; texels a map texel a side
   double texelAngle_ = 0, halfDiagonal_ = 0;
 };
 
