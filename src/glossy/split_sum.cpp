@@ -519,6 +519,7 @@ GgxFullIntegralTree::GgxFullIntegralTree(TexelField src) : src_(std::move(src)) 
     Central k{};
     const glm::dvec3 c = m.omega > 0.0 ? m.omegaMoment / m.omega : glm::dvec3(0.0, 1.0, 0.0);
     for (int i = 0; i < 3; ++i) k.c[i] = float(c[i]);
+    k.omega = float(m.omega);
     for (int ch = 0; ch < 3; ++ch) {
       const double F = m.flux[ch];
       const glm::dvec3 M = m.moment[ch];
@@ -549,7 +550,6 @@ FullIntegral GgxFullIntegralTree::operator()(glm::dvec3 n, glm::dvec3 v, glm::dv
   constexpr double kNarrow = 3.0, kWidest = 0.25;  // a node's extent in h against the kernel's local width (rad), at most
   constexpr uint32_t kDirect = 2048;  // texels: a node this small costs less summed texel by texel (vectorised) than expanded
   const auto& nodes = tree_.nodes();
-  const auto& moments = tree_.moments();
 
   // Whether node nd may be summed from its moments (bmin: its least v.l).
   auto smooth = [&](uint32_t at, double bmin) {
@@ -567,24 +567,25 @@ FullIntegral GgxFullIntegralTree::operator()(glm::dvec3 n, glm::dvec3 v, glm::dv
     return uncut && rhoH * kNarrow <= std::min(std::max(alpha, 0.5 * thetaMin), kWidest);
   };
   // The node's sum by the kernels' expansion about its solid angle's centroid c, in (n.l, v.l).
+  // x^T Q y for the symmetric Q (entries xx, yy, zz, xy, xz, yz) is the dot product of Q's entries
+  // with these, for (x, y) = (n, n), (n, v) and (v, v): once a pixel, not once a node.
+  const double nn6[6] = {n.x * n.x, n.y * n.y, n.z * n.z, 2.0 * n.x * n.y, 2.0 * n.x * n.z, 2.0 * n.y * n.z};
+  const double nv6[6] = {n.x * v.x, n.y * v.y, n.z * v.z, n.x * v.y + n.y * v.x, n.x * v.z + n.z * v.x, n.y * v.z + n.z * v.y};
+  const double vv6[6] = {v.x * v.x, v.y * v.y, v.z * v.z, 2.0 * v.x * v.y, 2.0 * v.x * v.z, 2.0 * v.y * v.z};
   auto expand = [&](uint32_t at) {
     const Central& k = central_[at];
-    const glm::dvec3 c(k.c[0], k.c[1], k.c[2]);
     Jet k1, k5;
-    kernelJets(glm::dot(n, c), glm::dot(v, c), nv, alpha, k1, k5);
+    kernelJets(n.x * k.c[0] + n.y * k.c[1] + n.z * k.c[2], v.x * k.c[0] + v.y * k.c[1] + v.z * k.c[2], nv, alpha, k1, k5);
     glm::dvec3 r;
     for (int ch = 0; ch < 3; ++ch) {
-      const float* q = k.q[ch];
-      const double F = k.f[ch], dA = n.x * k.m[ch][0] + n.y * k.m[ch][1] + n.z * k.m[ch][2],
-                   dB = v.x * k.m[ch][0] + v.y * k.m[ch][1] + v.z * k.m[ch][2];
-      // x^T Q y for the symmetric Q.
-      auto form = [&](glm::dvec3 x, glm::dvec3 y) {
-        return x.x * y.x * q[0] + x.y * y.y * q[1] + x.z * y.z * q[2] + (x.x * y.y + x.y * y.x) * q[3] +
-               (x.x * y.z + x.z * y.x) * q[4] + (x.y * y.z + x.z * y.y) * q[5];
-      };
-      const double dAA = form(n, n), dAB = form(n, v), dBB = form(v, v);
-      auto sum = [&](const Jet& j) { return j.v * F + j.a * dA + j.b * dB + 0.5 * j.aa * dAA + j.ab * dAB + 0.5 * j.bb * dBB; };
-      r[ch] = f0[ch] * sum(k1) + (1.0 - f0[ch]) * sum(k5);
+      const float *q = k.q[ch], *m = k.m[ch];
+      const double dA = n.x * m[0] + n.y * m[1] + n.z * m[2], dB = v.x * m[0] + v.y * m[1] + v.z * m[2];
+      double dAA = 0.0, dAB = 0.0, dBB = 0.0;
+      for (int i = 0; i < 6; ++i) dAA += nn6[i] * q[i], dAB += nv6[i] * q[i], dBB += vv6[i] * q[i];
+      // F0 k1 + (1 - F0) k5, summed against the node's moments.
+      const double g = f0[ch], h = 1.0 - g;
+      r[ch] = (g * k1.v + h * k5.v) * double(k.f[ch]) + (g * k1.a + h * k5.a) * dA + (g * k1.b + h * k5.b) * dB +
+              0.5 * (g * k1.aa + h * k5.aa) * dAA + (g * k1.ab + h * k5.ab) * dAB + 0.5 * (g * k1.bb + h * k5.bb) * dBB;
     }
     return r;
   };
@@ -643,7 +644,7 @@ FullIntegral GgxFullIntegralTree::operator()(glm::dvec3 n, glm::dvec3 v, glm::dv
         }
         if (nd.child != 0) {
           const glm::dvec3 c0 = expand(nd.child), c1 = expand(nd.child + 1);
-          if (l1(own - c0 - c1) <= tol * l1(c0 + c1) + floorPerSr * moments[en.at].omega) {
+          if (l1(own - c0 - c1) <= tol * l1(c0 + c1) + floorPerSr * double(central_[en.at].omega)) {
             radiance += c0 + c1;
             const Central& k = central_[en.at];
             const double nc = n.x * k.c[0] + n.y * k.c[1] + n.z * k.c[2];

@@ -195,10 +195,10 @@ class GgxFullIntegralTree {
   TexelField src_;
   DirectionTree tree_;
   // What an expansion reads of a node, compact (the tree's moments are 416 bytes a node): its
-  // solid angle's centroid c, and per channel the flux F, sum L (d - c) dw and the six
+  // solid angle's centroid c and its solid angle, and per channel the flux F, sum L (d - c) dw and the six
   // entries of sum L (d - c)(d - c)^T dw (xx, yy, zz, xy, xz, yz); central, so float holds them.
   struct Central {
-    float c[3];
+    float c[3], omega;
     float f[3], m[3][3], q[3][6];
   };
   std::vector<Central> central_;
