@@ -123,17 +123,21 @@ bool tubeArc(const Light& L, glm::dvec3 p, glm::dvec3 r, glm::dvec3 e, double& r
       return true;
     }
   }
-  // Candidate ends, as angles in the plane (cos rho, sin rho) about r; every one is seen.
-  double ends[8];
+  // Candidate ends, as directions (x, y) = (cos rho, sin rho) about r, unnormalised; every one is
+  // seen. In directions rather than angles: two arc tangents a call, not eight sines and cosines.
+  double ex[6], ey[6];
   int count = 0;
   const glm::dvec3 m = glm::cross(r, e);
   for (const glm::dvec3& c : {a, b}) {
+    // The end sphere's section, a disc of radius^2 rad2 at (cx, cy): its tangents, (cx, cy) turned by
+    // +-asin(sqrt(rad2 / d2)), each scaled by sqrt(d2).
     const glm::dvec3 q = c - p;
     const double h = glm::dot(m, q), cx = glm::dot(r, q), cy = glm::dot(e, q);
     const double rad2 = R * R - h * h, d2 = cx * cx + cy * cy;
     if (!(rad2 > 0.0) || !(d2 > rad2)) continue;
-    const double centre = std::atan2(cy, cx), half = std::asin(std::sqrt(rad2 / d2));
-    ends[count++] = centre - half, ends[count++] = centre + half;
+    const double co = std::sqrt(d2 - rad2), si = std::sqrt(rad2);
+    ex[count] = cx * co + cy * si, ey[count++] = cy * co - cx * si;
+    ex[count] = cx * co - cy * si, ey[count++] = cy * co + cx * si;
   }
   const glm::dvec3 o = pa - y0 * u, rp = r - glm::dot(r, u) * u, ep = e - glm::dot(e, u) * u;
   const double K = glm::dot(o, o) - R * R;
@@ -142,31 +146,37 @@ bool tubeArc(const Light& L, glm::dvec3 p, glm::dvec3 r, glm::dvec3 e, double& r
     const double A = al * al - K * glm::dot(rp, rp), B = al * be - K * glm::dot(rp, ep), C = be * be - K * glm::dot(ep, ep);
     const double P = 0.5 * (A + C), Qc = 0.5 * (A - C), Qm = std::sqrt(Qc * Qc + B * B);
     if (Qm > 0.0 && std::abs(P) <= Qm) {
-      const double psi = std::atan2(B, Qc), gamma = std::acos(std::clamp(-P / Qm, -1.0, 1.0));
-      for (double twice : {psi + gamma, psi - gamma}) {
+      // The roots 2 rho = psi +- gamma, psi = atan2(B, Qc), cos(gamma) = -P / Qm: cos and sin of
+      // 2 rho by the angle sum, then of rho (either of rho and rho + pi) by the half angle.
+      const double cg = std::clamp(-P / Qm, -1.0, 1.0), sg = std::sqrt(std::max(1.0 - cg * cg, 0.0));
+      const double cpsi = Qc / Qm, spsi = B / Qm;
+      for (double sign : {1.0, -1.0}) {
+        const double c2 = std::clamp(cpsi * cg - sign * spsi * sg, -1.0, 1.0), s2 = spsi * cg + sign * cpsi * sg;
         // rho and rho + pi: one on the front nappe (o.w' < 0), the other on the back, unless on the axis.
-        double rho = 0.5 * twice, cr = std::cos(rho), sr = std::sin(rho);
-        glm::dvec3 wp = cr * rp + sr * ep;
-        double ww = glm::dot(wp, wp), ow = glm::dot(o, wp);
+        double cr = std::sqrt(0.5 * (1.0 + c2)), sr = std::copysign(std::sqrt(0.5 * (1.0 - c2)), s2);
+        const glm::dvec3 wp = cr * rp + sr * ep;
+        const double ww = glm::dot(wp, wp);
+        double ow = glm::dot(o, wp);
         if (!(ww > 1e-24)) continue;  // along the axis: never touched
-        if (!(ow < 0.0)) rho += conv::kPiD, cr = -cr, sr = -sr, ow = -ow;
+        if (!(ow < 0.0)) cr = -cr, sr = -sr, ow = -ow;
         if (!(ow < 0.0)) continue;
         const double y = y0 + (-ow / ww) * glm::dot(cr * r + sr * e, u);
-        if (y >= 0.0 && y <= len) ends[count++] = rho;
+        if (y >= 0.0 && y <= len) ex[count] = cr, ey[count++] = sr;
       }
     }
   }
   if (count == 0) return false;
-  // The extent is less than pi (p outside a convex body): each end within pi of the first.
-  double lo = ends[0], hi = ends[0];
+  // The extent is less than pi (p outside a convex body), so that the sign of a cross product
+  // orders any two ends: the first and last in turn, then their angles.
+  int lo = 0, hi = 0;
   for (int i = 1; i < count; ++i) {
-    double x = ends[i] - ends[0];
-    while (x > conv::kPiD) x -= 2.0 * conv::kPiD;
-    while (x < -conv::kPiD) x += 2.0 * conv::kPiD;
-    lo = std::min(lo, ends[0] + x), hi = std::max(hi, ends[0] + x);
+    if (ex[lo] * ey[i] - ey[lo] * ex[i] < 0.0) lo = i;
+    if (ex[hi] * ey[i] - ey[hi] * ex[i] > 0.0) hi = i;
   }
+  const double first = std::atan2(ey[lo], ex[lo]);
+  const double last = first + std::atan2(ex[lo] * ey[hi] - ey[lo] * ex[hi], ex[lo] * ex[hi] + ey[lo] * ey[hi]);
   for (double shift : {-2.0 * conv::kPiD, 0.0, 2.0 * conv::kPiD}) {
-    rho0 = std::max(lo + shift, 0.0), rho1 = std::min(hi + shift, conv::kPiD);
+    rho0 = std::max(first + shift, 0.0), rho1 = std::min(last + shift, conv::kPiD);
     if (rho1 > rho0) return true;
   }
   return false;
