@@ -40,6 +40,24 @@ CubeTexture boxCube(const Image& equirect, int n) {
   return CubeTexture::fromFaceList(mapping::resample(src, mapping::findMap("cube"), 6 * n, n), true);
 }
 
+// city at 256x128, as brute-force texels and as a map to resample: the chain-against-brute-force
+// tests' source (small, so that 256 brute-force lookups an exponent stay quick).
+struct SmallCity {
+  Image small = boxResize(loadEnvironment(test::mediaPath("world/city.exr"), 0, 0).map.levels[0], 256, 128);
+  glossy::Source src = glossy::equirectSource(small);
+  mapping::MapImage map = mapping::makeMapImage(mapping::findMap("equirect"), small, "city");
+  // Its n x n cube faces, with or without a mip chain.
+  CubeTexture cube(int n, bool mips) const {
+    return CubeTexture::fromFaceList(mapping::resample(map, mapping::findMap("cube"), 6 * n, n), mips);
+  }
+};
+
+// Direction q of 256 on a golden-angle spiral, even over the sphere.
+glm::vec3 spiralDirection(int q) {
+  const float z = 1.0f - (q + 0.5f) / 128.0f, r = std::sqrt(1.0f - z * z), phi = 2.39996323f * q;
+  return {r * std::cos(phi), z, r * std::sin(phi)};
+}
+
 }  // namespace
 
 TEST_CASE("glossy: white furnace - a constant environment stays constant at every level (1e-4)") {
@@ -254,26 +272,22 @@ TEST_CASE("glossy: RGB9_E5 round trip - GL's encoding of EXT_texture_shared_expo
 TEST_CASE("glossy: the accurate chain's lookup against brute force on city - the seed chain's far worse") {
   // At 32^2 faces and exponents up to 64 (a quick test); `shadelab bench glossy` measures the
   // shipped sizes. Exponents between lobes (3, 45) and on them (1, 16).
-  const Environment env = loadEnvironment(test::mediaPath("world/city.exr"), 0, 0);
-  const Image small = boxResize(env.map.levels[0], 256, 128);
-  const glossy::Source src = glossy::equirectSource(small);
-  const mapping::MapImage map = mapping::makeMapImage(mapping::findMap("equirect"), small, "city");
+  const SmallCity city;
   glossy::LobeChainSpec s;
   s.size = 32, s.topExponent = 64;
   s.wideFrom = 4;
-  const auto cube = [&](int n) { return CubeTexture::fromFaceList(mapping::resample(map, mapping::findMap("cube"), 6 * n, n), false); };
+  const auto cube = [&](int n) { return city.cube(n, false); };
   const glossy::LobeChain chain = glossy::prefilterLobeChain(cube, cube(32), s);
   const glossy::ChainSpec seedSpec{32, 4, Lobe::Phong, 1.0, true};
-  const CubeTexture seed = glossy::prefilterFast(CubeTexture::fromFaceList(mapping::resample(map, mapping::findMap("cube"), 6 * 32, 32), true), seedSpec);
+  const CubeTexture seed = glossy::prefilterFast(city.cube(32, true), seedSpec);
   for (float e : {1.0f, 3.0f, 16.0f, 45.0f}) {
     std::vector<glm::vec3> got, gotSeed;
     std::vector<glm::dvec3> want;
     for (int q = 0; q < 256; ++q) {
-      const float z = 1.0f - (q + 0.5f) / 128.0f, r = std::sqrt(1.0f - z * z), phi = 2.39996323f * q;
-      const glm::vec3 d(r * std::cos(phi), z, r * std::sin(phi));
+      const glm::vec3 d = spiralDirection(q);
       got.push_back(glossy::lobeChainLookup(chain, d, e));
       gotSeed.push_back(seed.sampleLod(d, glossy::lodForExponent(e, float(glossy::levelExponent(seedSpec, 1)), 3.0f)));
-      want.push_back(glossy::bruteForce(src, glm::dvec3(d), Lobe::Phong, e));
+      want.push_back(glossy::bruteForce(city.src, glm::dvec3(d), Lobe::Phong, e));
     }
     const double a = diffValues(got, want).relRmse, b = diffValues(gotSeed, want).relRmse;
     CAPTURE(e);
@@ -286,29 +300,24 @@ TEST_CASE("glossy: the accurate chain's lookup against brute force on city - the
 TEST_CASE("glossy: the accurate map chains' lookups against brute force on city - the seed map chains far worse") {
   // At size 32 and exponents up to 64 (a quick test), both layouts; `shadelab bench glossy`
   // measures the shipped sizes. Exponents between lobes (3, 45) and on them (1, 16).
-  const Environment env = loadEnvironment(test::mediaPath("world/city.exr"), 0, 0);
-  const Image small = boxResize(env.map.levels[0], 256, 128);
-  const glossy::Source src = glossy::equirectSource(small);
-  const mapping::MapImage map = mapping::makeMapImage(mapping::findMap("equirect"), small, "city");
-  const auto cube = [&](int n) { return CubeTexture::fromFaceList(mapping::resample(map, mapping::findMap("cube"), 6 * n, n), false); };
+  const SmallCity city;
+  const auto cube = [&](int n) { return city.cube(n, false); };
   for (const std::string layout : {"equirect", "paraboloid"}) {
     const mapping::MapSpec& m = mapping::findMap(layout);
     glossy::LobeChainSpec s;
     s.size = 32, s.topExponent = 64, s.wideFrom = 4, s.map = &m;
     s.texelsPerSigma = glossy::kMapTexelsPerSigma, s.wideTexelsPerSigma = glossy::kMapWideTexelsPerSigma;
-    const glossy::LobeChain chain = glossy::prefilterLobeMapChain(cube, mapping::resample(map, m, 64, 32), s);
+    const glossy::LobeChain chain = glossy::prefilterLobeMapChain(cube, mapping::resample(city.map, m, 64, 32), s);
     const glossy::ChainSpec seedSpec{32, 4, Lobe::Phong, 1.0, true};
-    const Texture2D seed = glossy::prefilterMap(CubeTexture::fromFaceList(mapping::resample(map, mapping::findMap("cube"), 6 * 32, 32), true),
-                                                seedSpec, m, mapping::resample(map, m, 64, 32));
+    const Texture2D seed = glossy::prefilterMap(city.cube(32, true), seedSpec, m, mapping::resample(city.map, m, 64, 32));
     for (float e : {1.0f, 3.0f, 16.0f, 45.0f}) {
       std::vector<glm::vec3> got, gotSeed;
       std::vector<glm::dvec3> want;
       for (int q = 0; q < 256; ++q) {
-        const float z = 1.0f - (q + 0.5f) / 128.0f, r = std::sqrt(1.0f - z * z), phi = 2.39996323f * q;
-        const glm::vec3 d(r * std::cos(phi), z, r * std::sin(phi));
+        const glm::vec3 d = spiralDirection(q);
         got.push_back(glossy::lobeMapLookup(chain, m, d, e));
         gotSeed.push_back(seed.sampleLod(m.dirToUv(d), glossy::lodForExponent(e, float(glossy::levelExponent(seedSpec, 1)), 3.0f)));
-        want.push_back(glossy::bruteForce(src, glm::dvec3(d), Lobe::Phong, e));
+        want.push_back(glossy::bruteForce(city.src, glm::dvec3(d), Lobe::Phong, e));
       }
       const double a = diffValues(got, want).relRmse, b = diffValues(gotSeed, want).relRmse;
       CAPTURE(layout);
