@@ -95,7 +95,7 @@ static std::vector<std::string> sceneLightTechniques() {
   return out;
 }
 
-TEST_CASE("sphere light: the closed form equals the quadrature to 1e-5 relative - 0 to past 90 deg + sigma") {
+TEST_CASE("light kind sphere: the closed form equals the quadrature to 1e-5 relative - 0 to past 90 deg + sigma") {
   const GaussLegendre fine(64);
   for (double sigmaDeg : {1.0, 5.0, 20.0, 45.0, 70.0, 85.0}) {
     const double sigma = sigmaDeg * kPi / 180.0, d = 3.0, r = float(d * std::sin(sigma));  // as the Light holds it
@@ -127,7 +127,7 @@ TEST_CASE("sphere light: the closed form equals the quadrature to 1e-5 relative 
   }
 }
 
-TEST_CASE("sphere light: the float twins (CPU and the GLSL's arithmetic) stay within 2e-5 of the reference") {
+TEST_CASE("sphere-light-exact: its float twins (CPU and the GLSL's arithmetic) stay within 2e-5 of the reference") {
   // The pixel diffs compare GLSL with the CPU twin; this bounds the twin against the integral
   // where the light is more than 1e-3 of its peak (float rounding, measured 1e-6).
   const GaussLegendre fine(64);
@@ -182,7 +182,7 @@ TEST_CASE("reference: known closed cases - brute force where the horizon clips -
   CHECK(worst < 1e-6);
 }
 
-TEST_CASE("light vector: two equal lights on opposite sides cancel (e = 0) while the true irradiance is not 0") {
+TEST_CASE("light-vector: two equal lights on opposite sides cancel (e = 0) while the true irradiance is not 0") {
   const std::vector<Light> pair{sphereLight({-2, 0, 0}, 0.5f, 4.0f), sphereLight({2, 0, 0}, 0.5f, 4.0f)};
   for (glm::vec3 n : {glm::vec3(0, 1, 0), glm::vec3(1, 0, 0), glm::normalize(glm::vec3(1, 1, 0))}) {
     const glm::vec3 lv = evalTechnique("light-vector", pair, glm::vec3(0), n, n);
@@ -199,7 +199,7 @@ TEST_CASE("light vector: two equal lights on opposite sides cancel (e = 0) while
   }
 }
 
-TEST_CASE("light vector: exact per channel while every light is above the horizon - the colour variant is not") {
+TEST_CASE("light-vector: exact per channel while every light is above the horizon - the colour variant is not") {
   const std::vector<Light> two{{LightKind::Sphere, {1, 3, 0}, {0, 1, 0}, 0.3f, {4, 0.5f, 0.5f}},
                                {LightKind::Sphere, {-1, 3, 0.5f}, {0, 1, 0}, 0.3f, {0.5f, 0.5f, 4}}};
   const Technique& t = findTechnique("light-vector");
@@ -214,7 +214,7 @@ TEST_CASE("light vector: exact per channel while every light is above the horizo
   MESSAGE("colour variant: red " << b.x << " blue " << b.z << " vs exact " << ref.x << ", " << ref.z);
 }
 
-TEST_CASE("sphere lights where methods fail: inside - on the surface - below the horizon - r -> 0 - r = 0 - L = 0") {
+TEST_CASE("lit techniques under a sphere light where methods fail: inside - on the surface - below the horizon - r -> 0 - r = 0 - L = 0") {
   const glm::vec3 p(0), up(0, 1, 0);
   const std::vector<std::string> names = sceneLightTechniques();
   CHECK(names.size() >= 7);
@@ -266,7 +266,7 @@ TEST_CASE("sphere lights where methods fail: inside - on the surface - below the
   }
 }
 
-TEST_CASE("wrap lighting: energy over all normals is (1 + c_wrap) times the cosine's - measured") {
+TEST_CASE("wrap-lighting: energy over all normals is (1 + c_wrap) times the cosine's - measured") {
   // One directional light; integrate E over the sphere of normals (Fibonacci points).
   const std::vector<Light> sun{{LightKind::Directional, {}, {0, 1, 0}, 0, glm::vec3(1.0f)}};
   const Technique& t = findTechnique("wrap-lighting");
@@ -408,7 +408,7 @@ TEST_CASE("reference: the BRDF references have converged at kReferenceOrder (aga
   }
 }
 
-TEST_CASE("point - directional and on-axis disc lights: the centre form is exact - twins equal references") {
+TEST_CASE("lit techniques under point - directional and on-axis disc lights: the centre form is exact - twins equal references") {
   const std::vector<Light> delta{{LightKind::Point, {1, 2, 0.5f}, {0, 1, 0}, 0, {3, 2, 1}},
                                  {LightKind::Directional, {}, glm::normalize(glm::vec3(-1, 2, 1)), 0, {1, 1, 2}}};
   const glm::vec3 n = glm::normalize(glm::vec3(0.1f, 1, 0.2f)), v = glm::normalize(glm::vec3(-0.4f, 1, 0.3f));

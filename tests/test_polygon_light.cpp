@@ -61,7 +61,7 @@ std::string configError(const std::string& lights) {
 }
 }  // namespace
 
-TEST_CASE("polygon light: a square parallel above a point gives the closed-form form factor") {
+TEST_CASE("light kind polygon: a square parallel above a point gives the closed-form form factor") {
   // Four corner rectangles (Howell's catalogue, C-11): F = (4/pi) X/sqrt(1+X^2) atan(X/sqrt(1+X^2)),
   // X = a/h, for a square of side 2a centred at height h; E/L = pi F.
   const double a = 0.7, h = 1.3, X = a / h, s = std::sqrt(1.0 + X * X);
@@ -79,7 +79,7 @@ TEST_CASE("polygon light: a square parallel above a point gives the closed-form 
   CHECK(std::abs(lightKindSpec(LightKind::Rect).exactIrradiance(R, glm::dvec3(0.0), glm::dvec3(0, 1, 0)) - E) < 1e-6 * E);
 }
 
-TEST_CASE("polygon light: Lambert's formula with the horizon clip against brute force over the hemisphere") {
+TEST_CASE("light kind polygon: Lambert's formula with the horizon clip against brute force over the hemisphere") {
   // Lights straddling the horizon, wholly above, grazing and wholly below it, and the pentagon a
   // quad becomes when one corner dips under the horizon.
   std::mt19937_64 rng(5);
@@ -119,7 +119,7 @@ TEST_CASE("polygon light: Lambert's formula with the horizon clip against brute 
   CHECK(worst < 1e-3);
 }
 
-TEST_CASE("polygon light: the lit side - two-sided lights - and the reference integration to 1e-6") {
+TEST_CASE("light kind polygon: the lit side - two-sided lights - and the reference integration to 1e-6") {
   // Lit on the side (v1 - v0) x (v2 - v0) points to: counter-clockwise seen from below faces down.
   const Light down = polygonLight({{-0.4f, 1.0f, -0.4f}, {0.4f, 1.0f, -0.4f}, {0.4f, 1.0f, 0.4f}, {-0.4f, 1.0f, 0.4f}});
   CHECK(glm::dot(down.direction, glm::vec3(0, -1, 0)) > 0.999f);
@@ -144,7 +144,7 @@ TEST_CASE("polygon light: the lit side - two-sided lights - and the reference in
   CHECK(worst < 1e-6);
 }
 
-TEST_CASE("polygon light: shapes the formula cannot take are config errors naming the light") {
+TEST_CASE("light kind polygon: shapes the formula cannot take are config errors naming the light") {
   const std::string head = "[[lights]]\nkind = \"polygon\"\nradiance = 2\n";
   const std::string bent = configError(head + "vertices = [[0,2,0], [0,2,1], [1,2,1], [1,2.5,0]]\n");
   CHECK(bent.find("lights[0]") != std::string::npos);

@@ -73,7 +73,7 @@ double monteCarlo(const Light& L, glm::dvec3 p, glm::dvec3 n, int samples, doubl
 
 }  // namespace
 
-TEST_CASE("tube light: ends that meet are Snyder's sphere - above - straddling - below the horizon (1e-5)") {
+TEST_CASE("light kind tube: ends that meet are Snyder's sphere - above - straddling - below the horizon (1e-5)") {
   const glm::dvec3 n(0, 1, 0), p(0.0);
   double worst = 0.0;
   for (double deg : {0.0, 60.0, 85.0, 95.0, 110.0}) {
@@ -89,7 +89,7 @@ TEST_CASE("tube light: ends that meet are Snyder's sphere - above - straddling -
   MESSAGE("tube with meeting ends against Snyder's sphere: worst relative error " << worst);
 }
 
-TEST_CASE("tube light: the reference against brute force (straddling - tilted) and its own error (quality 1 against 4)") {
+TEST_CASE("light kind tube: the reference against brute force (straddling - tilted) and its own error (quality 1 against 4)") {
   const glm::dvec3 n(0, 1, 0);
   struct C {
     const char* name;
@@ -111,7 +111,7 @@ TEST_CASE("tube light: the reference against brute force (straddling - tilted) a
   }
 }
 
-TEST_CASE("tube light: the seed's centre irradiance (projected area / d^2) is the reference far away and facing") {
+TEST_CASE("light kind tube: the seed's centre irradiance (projected area / d^2) is the reference far away and facing") {
   const glm::vec3 n(0, 1, 0);
   for (float d : {10.0f, 30.0f}) {
     const Light L = tube({-0.5f, d, 0.0f}, {0.5f, d, 0.0f}, 0.1f);
@@ -126,7 +126,7 @@ TEST_CASE("tube light: the seed's centre irradiance (projected area / d^2) is th
   CHECK(lightCentreIrradiance(L, L.position, n, l).x == doctest::Approx(conv::kPi));
 }
 
-TEST_CASE("tube light: the drawn capsule - the body - each cap - parallel rays - from inside") {
+TEST_CASE("light kind tube: the drawn capsule - the body - each cap - parallel rays - from inside") {
   const LightKindSpec& k = lightKindSpec(LightKind::Tube);
   const Light L = tube({-1.0f, 0.0f, 0.0f}, {1.0f, 0.0f, 0.0f}, 0.5f);
   float t;
@@ -144,7 +144,7 @@ TEST_CASE("tube light: the drawn capsule - the body - each cap - parallel rays -
   CHECK(radiance == L.emission);
 }
 
-TEST_CASE("tube light: config - ends are required as two points") {
+TEST_CASE("light kind tube: config - ends are required as two points") {
   const auto read = [](const std::string& name, const std::string& lights) {
     const std::string p = test::writeFile(test::tmpDir("tube-" + name) + "/c.toml",
                                           "[environment]\nfile = \"x.exr\"\n[technique]\nname = \"lambert\"\n" + lights);
