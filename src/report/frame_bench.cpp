@@ -10,6 +10,7 @@
 #include "render/gl_renderer.h"
 #include "report/bench_doc.h"
 #include "report/benchmarks.h"
+#include "report/precompute_store.h"
 #include "technique/registry.h"
 
 namespace shadelab::report {
@@ -24,6 +25,9 @@ BenchDoc runFrameBench(const FrameBenchOptions& o) {
               o.height, o.frames, o.warmup, o.cpuFrames, omp_get_max_threads());
   const double mpix = o.width * double(o.height) / 1e6;
   ProgressLine progress("bench frame", o.backends.size() * (techniques().size() + 1));
+  // Only frames are timed here: precomputes come from $SHADELAB_PRECOMPUTE_CACHE when it is set
+  // (the backends, and other commands on the same map, then share them).
+  PrecomputeStore store(precomputeCacheDir("", ""));
   for (const std::string& backend : o.backends) {
     GlRenderer gl(backend);
     std::printf("\n%s\n", gl.description().c_str());
@@ -46,7 +50,7 @@ BenchDoc runFrameBench(const FrameBenchOptions& o) {
     auto measure = [&](const std::string& label, RenderJob job) {
       const Precomputed pre = [&] {
         auto t = progress.time("precomputes");
-        return precomputeFor(job);
+        return store.get(job).pre;
       }();
       double glMs, cpuMs;
       {
