@@ -16,12 +16,26 @@ cur=crash
 want() { case "$only" in "  ") return 0 ;; *" $1 "*) return 0 ;; esac; return 1; }
 note() { failed[$cur]=$((failed[$cur] + 1)); echo "FAIL [$cur] $1"; [ -n "${2:-}" ] && head -c 600 <<<"$2" | sed 's/^/       /'; }
 
-# Finite-ness of files an ok case wrote (EXR via oiiotool's stats; PNG is 8-bit, always finite).
-nonfinite_files() {  # the EXR files this case wrote (newer than the marker)
-  local f
-  for f in $(find "$1" -type f -name '*.exr' -newer marker 2>/dev/null); do
-    oiiotool "$f" --printstats 2>/dev/null | grep -E 'NanCount|InfCount' | grep -qvE ':\s*(0 ?)+$' && echo "$f"
+# The bookkeeping below is bash itself (globs, [[ ]]), not find, sort or touch: most cases are a
+# fast refusal, and the forks around one cost more than the command.
+shopt -s globstar dotglob nullglob
+# listing DIR: each entry under DIR as find -printf '%y ./%P' writes it (the type, then the path).
+listing() {
+  local f t
+  for f in "$1"/**; do
+    [ "$f" = "$1/" ] && continue
+    if [ -L "$f" ]; then t=l; elif [ -d "$f" ]; then t=d; elif [ -f "$f" ]; then t=f; elif [ -p "$f" ]; then t=p
+    elif [ -S "$f" ]; then t=s; elif [ -c "$f" ]; then t=c; else t=b; fi
+    printf '%s ./%s\n' "$t" "${f#"$1"/}"
   done
+}
+# Finite-ness of files an ok case wrote (EXR via OpenImageIO's stats, one call for them all; PNG
+# is 8-bit, always finite).
+nonfinite_files() {  # the EXR files this case wrote (newer than the marker)
+  local f new=()
+  for f in "$1"/**/*.exr; do [ -f "$f" ] && [ ! -L "$f" ] && [ "$f" -nt marker ] && new+=("$f"); done
+  [ ${#new[@]} -eq 0 ] && return
+  iinfo --stats "${new[@]}" 2>/dev/null | grep -E 'NanCount|InfCount' | grep -qvE ':\s*(0 ?)+$' && printf '%s\n' "${new[@]}"
 }
 
 # run MODE DESC CMD...: MODE is "error" (must fail cleanly) or "ok" (must succeed, finite),
@@ -32,8 +46,8 @@ run() {
   tried[$cur]=$((tried[$cur] + 1))
   local before after out err rc
   # Each entry with its type: a FIFO or device replaced by a regular file is a change.
-  before=$(cd o && find . -mindepth 1 -printf '%y %p\n' | sort)
-  touch marker; sleep 0.01
+  before=$(listing o)
+  printf x >marker; sleep 0.01
   # Address space capped (HOSTILE_VMEM_KB, 0: none) so that a missing limit fails here, not the
   # machine; stdout to $to_stdout when set (the lines class: /dev/full), its status then kept.
   if [ -n "${to_stdout:-}" ]; then
@@ -43,9 +57,9 @@ run() {
     out=$(cd o && { [ "${HOSTILE_VMEM_KB:-8000000}" = 0 ] || ulimit -v "${HOSTILE_VMEM_KB:-8000000}"; } && timeout "${tmo:-${HOSTILE_TIMEOUT:-120}}" "$@" 2>../err); rc=$?
   fi
   err=$(<err)
-  after=$(cd o && find . -mindepth 1 -printf '%y %p\n' | sort)
-  local pwned; pwned=$(find "$work" -name 'pwned*' 2>/dev/null)
-  if [ -n "$pwned" ]; then note "$desc: ran a command smuggled into a path or value" "$pwned"; rm -f $pwned; return; fi
+  after=$(listing o)
+  local pwned=("$work"/**/pwned*)
+  if [ ${#pwned[@]} -gt 0 ]; then note "$desc: ran a command smuggled into a path or value" "${pwned[*]}"; rm -f "${pwned[@]}"; return; fi
   if [ $rc -ge 124 ] && [ $rc -ne 141 ]; then note "$desc: crashed or hung (exit $rc)" "$err"; return; fi
   # The checks below in bash itself (a case is mostly a fast refusal: forks were half its time).
   local nonfinite='(^|[^a-z])(-?nan|-?inf)([^a-z]|$)' unclear='Success\)|bad_alloc|basic_string|json\.exception|std::'
@@ -69,9 +83,9 @@ run() {
   [ "$before" = "$after" ] && return 0  # nothing replaced or left
   # Whatever the outcome: nothing that was there became something else, no staging stayed.
   # ($may_replace: a path whose replacement is the rule, as a bad cache entry's.)
-  local changed; changed=$(comm -23 <(echo "$before") <(echo "$after") | grep -v '^f ' | grep -v '^d ' | grep -v "${may_replace:-^$}")
+  local changed; changed=$(comm -23 <(sort <<<"$before") <(sort <<<"$after") | grep -v '^f ' | grep -v '^d ' | grep -v "${may_replace:-^$}")
   [ -n "$changed" ] && { note "$desc: replaced or removed what was there" "$changed"; return; }
-  local stray; stray=$(comm -13 <(echo "$before") <(echo "$after") | grep -E '\.shadelab-staging-|\.partial' | grep -v reference-cache)
+  local stray; stray=$(comm -13 <(sort <<<"$before") <(sort <<<"$after") | grep -E '\.shadelab-staging-|\.partial' | grep -v reference-cache)
   [ -n "$stray" ] && { note "$desc: left temporaries" "$stray"; return; }
   return 0
 }
