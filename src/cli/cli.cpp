@@ -14,6 +14,7 @@
 
 #include "cli/bench.h"
 #include "cli/compare_command.h"
+#include "cli/convert_command.h"
 #include "cli/eval_command.h"
 #include "cli/export_command.h"
 #include "cli/list_command.h"
@@ -83,7 +84,8 @@ int run(int argc, char** argv) {
   addShCommand(app, subs);
   addSceneCommand(app, subs);
   addExportCommand(app, subs);
-  addMapCommands(app, subs);
+  addConvertCommand(app, subs);
+  addMapsCommand(app, subs);
   addBenchCommands(app, subs);
   addPrefilterCommand(app, subs);
   addLtcCommand(app, subs);

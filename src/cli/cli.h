@@ -1,7 +1,7 @@
 // The shadelab command line: every subcommand (`shadelab --help` lists them) is a CLI11
 // subcommand and what runs it (cli/subcommand.h), each added by the adder in its own file,
-// cli/<subcommand>_command.cpp (addRenderCommand, addShCommand, ...; convert is in maps' file and
-// advise in bench's, whose code they share); cli.cpp is the dispatcher.
+// cli/<subcommand>_command.cpp (addRenderCommand, addShCommand, ...; bench's adder adds advise's
+// after it); cli.cpp is the dispatcher.
 #pragma once
 
 namespace shadelab::cli {

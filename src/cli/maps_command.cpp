@@ -1,34 +1,22 @@
 #include "cli/maps_command.h"
 
 #include <CLI/CLI.hpp>
-
-#include <memory>
-
 #include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <iostream>
-#include <sstream>
+#include <memory>
 
+#include "core/conventions.h"
 #include "core/diff.h"
 #include "core/error.h"
 #include "core/limits.h"
-#include "core/output_set.h"
-#include "mapping/maps.h"
-#include "reflection/mirror_common.h"
-#include "core/conventions.h"
 
 namespace shadelab::cli {
-namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
 
-namespace {
-
-// The layout of an input: given, or told by its aspect where that is unambiguous. convert has
-// --from-map for the rest; maps has none, and advises convert.
-const mapping::MapSpec& inputMap(const std::string& given, const Image& img, const std::string& file, bool canSay = true) {
+const mapping::MapSpec& inputMap(const std::string& given, const Image& img, const std::string& file, bool canSay) {
   const std::string say = canSay ? "say which with --from-map"
                                  : "convert it first (shadelab convert --from FILE --from-map NAME --to equirect -o FILE.exr)";
   if (!given.empty()) {
@@ -45,10 +33,13 @@ const mapping::MapSpec& inputMap(const std::string& given, const Image& img, con
               " fits no map layout (2:1 equirect, 6:1 cube faces, 4:3 cube cross" + (canSay ? ", 1:1 with --from-map)" : ")"));
 }
 
-glm::vec3 parseDir(const std::string& s) {
-  // Normalised in double: a float length of (1e20, 0, 0) overflows and the frame went NaN.
-  return limits::direction("--view " + limits::echo(s), limits::parseVec3(s, "--view"));
+std::string mapNames() {
+  std::string names;
+  for (const mapping::MapSpec& m : mapping::allMaps()) names += (names.empty() ? "" : " | ") + m.name;
+  return names;
 }
+
+namespace {
 
 // Directions spread evenly over the sphere (Fibonacci lattice).
 std::vector<glm::vec3> fibonacci(int n) {
@@ -68,29 +59,6 @@ DiffStats lookupAccuracy(const mapping::MapImage& src, const mapping::MapImage& 
 #pragma omp parallel for
   for (size_t i = 0; i < dirs.size(); ++i) a[i] = glm::dvec3(map.lookup(dirs[i])), b[i] = glm::dvec3(src.lookup(dirs[i]));
   return diffValues(a, b);
-}
-
-int runConvert(const std::string& from, const std::string& fromMap, const std::string& to, int size,
-               const std::string& out, const std::string& view) {
-  const mapping::MapSpec& dst = mapping::findMap(to);
-  if (size < 1 || size > limits::kMaxConvertSize)
-    throw Error("--size " + std::to_string(size) + " is out of range [1, " + std::to_string(limits::kMaxConvertSize) + "]");
-  limits::checkOutputSize("--size " + std::to_string(size) + " (" + dst.name + ")", (long long)dst.aspectW * size, (long long)dst.aspectH * size);
-  if (fs::path(out).extension() != ".exr") throw Error("-o " + limits::echo(out) + ": convert writes linear HDR .exr files");
-  if (fs::is_directory(out)) throw Error("-o " + out + ": is a folder; give a .exr file name");
-  OutputSet set(fs::path(out).parent_path().string());
-  set.checkTarget(fs::path(out).filename().string());  // before the work
-  Image img = readImage(from);
-  const mapping::MapSpec& src = inputMap(fromMap, img, from);
-  const mapping::MapImage source = mapping::makeMapImage(src, std::move(img), from);
-  const glm::mat3 frame = view.empty() ? glm::mat3(1.0f) : twin::viewFrame(parseDir(view));
-  const Image result = mapping::resample(source, dst, dst.aspectW * size, dst.aspectH * size, frame);
-  limits::checkFinite(result, out);
-  writeExr(result, set.stage(fs::path(out).filename().string()));
-  set.commit();
-  std::printf("converted %s (%s, %dx%d) to %s (%s, %dx%d)\nwrote %s\n", from.c_str(), src.name.c_str(),
-              source.texture().width(), source.texture().height(), dst.name.c_str(), dst.summary, result.width, result.height, out.c_str());
-  return 0;
 }
 
 int runMaps(int size, bool asJson, const std::string& env) {
@@ -153,27 +121,17 @@ int runMaps(int size, bool asJson, const std::string& env) {
 
 }  // namespace
 
-void addMapCommands(CLI::App& app, Subcommands& out) {
+void addMapsCommand(CLI::App& app, Subcommands& out) {
   struct Flags {
-    std::string from, fromMap, to, out, view, env;
-    int size = 256, tableSize = 128;
+    std::string env;
+    int tableSize = 128;
     bool json = false;
   };
   auto f = std::make_shared<Flags>();
-  std::string names;
-  for (const mapping::MapSpec& m : mapping::allMaps()) names += (names.empty() ? "" : " | ") + m.name;
-  auto* convert = app.add_subcommand("convert", "resample an environment into another map, area-weighted, HDR kept");
-  convert->add_option("--from", f->from, "input image")->required();
-  convert->add_option("--from-map", f->fromMap, "input layout when its aspect does not tell: " + names);
-  convert->add_option("--to", f->to, "output map: " + names)->required();
-  convert->add_option("--size", f->size, "n: the output is aspectW*n x aspectH*n texels")->capture_default_str();
-  convert->add_option("--view", f->view, "for a sphere map: the direction its camera looks (default -Z)");
-  convert->add_option("-o,--output", f->out, "output .exr")->required();
   auto* table = app.add_subcommand("maps", "every map's sampling uniformity; with --env, lookup accuracy at equal memory");
   table->add_option("--size", f->tableSize, "n for the table (aspectW*n x aspectH*n)")->capture_default_str();
   table->add_option("--env", f->env, "measure lookup error against this environment");
   table->add_flag("--json", f->json, "print JSON");
-  out.push_back({convert, [f] { return runConvert(f->from, f->fromMap, f->to, f->size, f->out, f->view); }});
   out.push_back({table, [f] { return runMaps(f->tableSize, f->json, f->env); }});
 }
 
