@@ -101,6 +101,26 @@ Image checker() {
 
 }  // namespace
 
+TEST_CASE("split sum: the reference's DFG over n.v (glossy::DfgOverNv) holds the k = 48 rule between its nodes") {
+  // Measured 1.0e-6 (the rule's own roughness-0.1 wiggle near n.v = 1 is 8e-7); nodes uniform
+  // in sqrt(n.v) instead of (n.v)^(1/4) read 1.2e-4 at roughness 0.02, grazing.
+  constexpr double kTableTol = 3e-6;
+  double worst = 0;
+  for (double r : {0.02, 0.1, 0.4, 0.7, 1.0}) {
+    const glossy::DfgOverNv table(r * r, 48);
+    for (int j = 0; j <= 1000; ++j) {
+      const double nv = std::pow(j / 1000.0, 2.0);  // dense at grazing
+      const glm::dvec2 d = table(nv) - ggx::splitSumDfg(nv, r * r, 48);
+      const double e = std::max(std::abs(d.x), std::abs(d.y));
+      worst = std::max(worst, e);
+      CAPTURE(r);
+      CAPTURE(nv);
+      CHECK(e <= kTableTol);
+    }
+  }
+  MESSAGE("DFG table against the rule: worst abs error " << worst);
+}
+
 TEST_CASE("split sum: the DFG quadrature converges - 48 nodes against 512 - grazing included") {
   double worstGrazing = 0, worst = 0;
   for (double nv : {0.002, 0.005, 0.02, 0.1, 0.3, 0.6, 1.0})

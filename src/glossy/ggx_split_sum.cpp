@@ -92,7 +92,7 @@ CpuShader cpuTwin(const ShadeInputs& in) {
 // Not split: the per-pixel integral of L f_GGX (n.l) over every texel of the equirect source
 // (glossy::GgxFullIntegralTree, whose slow check is glossy::ggxFullIntegral; texels the kernel
 // varies across are cut into sub-texels), with the
-// multiple-scattering term FmsEms E / pi from the exact (A, B) at the pixel's n.v and the exact irradiance (the model the technique approximates, without its table, chain or
+// multiple-scattering term FmsEms E / pi from (A, B) at the pixel's n.v (glossy::DfgOverNv) and the exact irradiance (the model the technique approximates, without its table, chain or
 // SH). The source is the map's bilinear function (as the technique reads it; TexelField's
 // Bilinear): quality q sums it on a sqrt(q) x finer grid of texels, its peak texels cut sqrt(q) x
 // finer, so that q 1 and q 4 integrate one function and their difference is q 1's error.
@@ -111,14 +111,16 @@ CpuShader reference(const ShadeInputs& in) {
   const glm::dmat3 envFromWorld = glm::dmat3(in.env.envFromWorld);
   // (A, B) at the pixel's n.v: ggx::splitSumDfg is under 1e-5 off its k = 512 value at k = 48
   // from n.v = 0.002 (tests/test_split_sum.cpp), far under the reference's own error; its k^2
-  // cosines were a quarter of a pixel's cost at k = 96.
+  // cosines were a quarter of a pixel's cost at k = 96, a fifth at 48, so it is tabulated over
+  // n.v once (glossy::DfgOverNv, within 1.1e-6 of the rule).
   constexpr int kDfgNodes = 48;
+  const auto dfg = multiscatter ? std::make_shared<const glossy::DfgOverNv>(alpha, kDfgNodes) : nullptr;
   return [=](const Surface& s) {
     const glm::dvec3 n = glm::normalize(envFromWorld * glm::dvec3(s.normal)), v = glm::normalize(envFromWorld * glm::dvec3(s.view));
     const glossy::FullIntegral full = (*tree)(n, v, f0, alpha, up);
     glm::dvec3 l = full.radiance;
     if (multiscatter) {
-      const glm::dvec2 ab = ggx::splitSumDfg(std::clamp(glm::dot(n, v), 0.0, 1.0), alpha, kDfgNodes);
+      const glm::dvec2 ab = (*dfg)(glm::dot(n, v));
       l += ggx::multiscatterWeight(f0, ab.x, ab.y) * full.irradiance / conv::kPiD;
     }
     return glm::vec3(l);

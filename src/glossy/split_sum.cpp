@@ -666,6 +666,23 @@ FullIntegral GgxFullIntegralTree::operator()(glm::dvec3 n, glm::dvec3 v, glm::dv
   return out;
 }
 
+DfgOverNv::DfgOverNv(double alpha, int k) : t_(kNodes) {
+#pragma omp parallel for schedule(dynamic, 8)
+  for (int i = 0; i < kNodes; ++i) {
+    const double s = kS0 + (1.0 - kS0) * double(i) / (kNodes - 1), s2 = s * s;
+    t_[i] = ggx::splitSumDfg(s2 * s2, alpha, k);
+  }
+}
+
+glm::dvec2 DfgOverNv::operator()(double nv) const {
+  const double x = (std::sqrt(std::sqrt(std::clamp(nv, kMinNv, 1.0))) - kS0) / (1.0 - kS0) * (kNodes - 1);
+  const int i = std::clamp(int(std::floor(x)) - 1, 0, kNodes - 4);
+  const double u = x - i;  // on nodes i .. i + 3 at u = 0 .. 3
+  const double l0 = -(u - 1.0) * (u - 2.0) * (u - 3.0) / 6.0, l1 = u * (u - 2.0) * (u - 3.0) / 2.0,
+               l2 = -u * (u - 1.0) * (u - 3.0) / 2.0, l3 = u * (u - 1.0) * (u - 2.0) / 6.0;
+  return l0 * t_[i] + l1 * t_[i + 1] + l2 * t_[i + 2] + l3 * t_[i + 3];
+}
+
 double phongExponentForAlpha(double alpha) { return 0.5 / (alpha * alpha) - 0.5; }
 
 }  // namespace shadelab::glossy

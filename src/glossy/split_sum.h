@@ -206,6 +206,23 @@ class GgxFullIntegralTree {
   std::vector<float> x_, y_, z_;          // the texels' directions in tree order, as the brute force reads them
 };
 
+// ggx::splitSumDfg(n.v, alpha, k) for one alpha, made once on kNodes nodes uniform in (n.v)^(1/4)
+// (dense at grazing n.v, where (A, B) turn fastest at small alpha) and read by cubic Lagrange
+// interpolation: within 1.1e-6 of the rule from roughness 0.02 to 1 (tests/test_split_sum.cpp;
+// the rule is 1e-5 off its k = 512 value). The rule costs ~60 us a call at k = 48 (a fifth of
+// the GGX reference's pixel), the table ~15 ms once.
+class DfgOverNv {
+ public:
+  static constexpr int kNodes = 257;
+  DfgOverNv(double alpha, int k);
+  glm::dvec2 operator()(double nv) const;
+
+ private:
+  // The rule holds n.v at 1e-6 and above (ggx::splitSumDfg): the nodes span (1e-6)^(1/4) to 1.
+  static constexpr double kMinNv = 1e-6, kS0 = 0.031622776601683794;
+  std::vector<glm::dvec2> t_;
+};
+
 // The seed's Phong exponent for a GGX alpha, to compare the chains at matched roughness: Walter
 // et al. 2007's Blinn-Phong exponent 2 / alpha^2 - 2 for D over the half vector, a quarter of it
 // for the lobe about the reflected direction (its angles are twice the half vector's):
