@@ -1,16 +1,24 @@
 #include "scene/direction_tree.h"
 
-#include <numeric>
+#include <algorithm>
 
 namespace shadelab {
 
 namespace {
 
+// A texel as the build moves it: its direction and its index in the constructor's arrays. The
+// build permutes these in place (each node's texels contiguous), so its passes over a node read
+// memory in order rather than through an index.
+struct Point {
+  double x, y, z;
+  uint32_t source;
+  double operator[](int a) const { return a == 0 ? x : (a == 1 ? y : z); }
+};
+
 struct Builder {
-  const std::vector<glm::dvec3>& dirs;
+  std::vector<Point>& points;
   const std::vector<glm::vec3>& flux;
   const std::vector<float>& omega;
-  std::vector<uint32_t> order;
   std::vector<DirectionTree::Node>& nodes;
   std::vector<DirectionTree::Moments>& moments;
 
@@ -22,22 +30,24 @@ struct Builder {
     return 2 + below(count / 2) + below(count - count / 2);
   }
 
-  // Fills nodes[at] with the texels order[first, first + count), its descendants from
+  // Fills nodes[at] with the texels points[first, first + count), its descendants from
   // nodes[base] on (its children at base and base + 1).
   void build(uint32_t at, uint32_t first, uint32_t count, uint32_t base) {
     DirectionTree::Node nd;
     nd.first = first, nd.count = count;
+    const Point* p = points.data() + first;
     glm::dvec3 sum(0.0), lo(2.0), hi(-2.0);
-    for (uint32_t i = first; i < first + count; ++i) {
-      const glm::dvec3& d = dirs[order[i]];
+    for (uint32_t i = 0; i < count; ++i) {
+      const glm::dvec3 d(p[i].x, p[i].y, p[i].z);
       sum += d, lo = glm::min(lo, d), hi = glm::max(hi, d);
     }
     const double len = glm::length(sum);
     if (len > 1e-9 * count) {
       const glm::vec3 axis = glm::normalize(glm::vec3(sum / len));
       nd.axis[0] = axis.x, nd.axis[1] = axis.y, nd.axis[2] = axis.z;
+      const double ax = axis.x, ay = axis.y, az = axis.z;
       double cosMin = 1.0;
-      for (uint32_t i = first; i < first + count; ++i) cosMin = std::min(cosMin, glm::dot(glm::dvec3(axis), dirs[order[i]]));
+      for (uint32_t i = 0; i < count; ++i) cosMin = std::min(cosMin, ax * p[i].x + ay * p[i].y + az * p[i].z);
       // Widened by the float axis' rounding in a traversal's dot product, so every centre is inside.
       cosMin -= 1e-6;
       if (cosMin >= 0.0) nd.cosHalf = float(cosMin), nd.sinHalf = float(std::min(1.0, std::sqrt(std::max(0.0, 1.0 - cosMin * cosMin)) + 1e-6));
@@ -47,8 +57,8 @@ struct Builder {
       const glm::dvec3 ext = hi - lo;
       const int ax = ext.x >= ext.y && ext.x >= ext.z ? 0 : (ext.y >= ext.z ? 1 : 2);
       const uint32_t half = count / 2;
-      std::nth_element(order.begin() + first, order.begin() + first + half, order.begin() + first + count,
-                       [&](uint32_t a, uint32_t b) { return dirs[a][ax] < dirs[b][ax]; });
+      std::nth_element(points.begin() + first, points.begin() + first + half, points.begin() + first + count,
+                       [ax](const Point& a, const Point& b) { return a[ax] < b[ax]; });
       nd.child = base;
       nodes[at] = nd;
       const uint32_t rightBase = base + 2 + below(half);
@@ -68,9 +78,9 @@ struct Builder {
     }
     nodes[at] = nd;
     DirectionTree::Moments& m = moments[at];
-    for (uint32_t i = first; i < first + count; ++i) {
-      const uint32_t k = order[i];
-      const glm::dvec3 d(dirs[k]), f(flux[k]);
+    for (uint32_t i = 0; i < count; ++i) {
+      const uint32_t k = p[i].source;
+      const glm::dvec3 d(p[i].x, p[i].y, p[i].z), f(flux[k]);
       m.flux += f;
       const glm::dmat3 dd = glm::outerProduct(d, d);
       for (int c = 0; c < 3; ++c) m.moment[c] += f[c] * d, m.second[c] += f[c] * dd;
@@ -86,8 +96,9 @@ struct Builder {
 DirectionTree::DirectionTree(const std::vector<glm::dvec3>& dirs, const std::vector<glm::vec3>& flux, const std::vector<float>& omega) {
   const uint32_t n = uint32_t(dirs.size());
   if (n == 0) return;
-  Builder bld{dirs, flux, omega, std::vector<uint32_t>(n), nodes_, moments_};
-  std::iota(bld.order.begin(), bld.order.end(), 0u);
+  std::vector<Point> points(n);
+  for (uint32_t i = 0; i < n; ++i) points[i] = {dirs[i].x, dirs[i].y, dirs[i].z, i};
+  Builder bld{points, flux, omega, nodes_, moments_};
   nodes_.resize(size_t(1) + Builder::below(n));
   moments_.resize(nodes_.size());
 #pragma omp parallel
@@ -95,10 +106,11 @@ DirectionTree::DirectionTree(const std::vector<glm::dvec3>& dirs, const std::vec
   bld.build(0, 0, n, 1);
   for (auto* v : {&x, &y, &z}) v->resize(n);
   for (auto* v : {&r, &g, &b, &w}) v->resize(n);
-  source = bld.order;
+  source.resize(n);
   for (uint32_t i = 0; i < n; ++i) {
-    const uint32_t k = bld.order[i];
-    x[i] = dirs[k].x, y[i] = dirs[k].y, z[i] = dirs[k].z;
+    const Point& p = points[i];
+    const uint32_t k = p.source;
+    x[i] = p.x, y[i] = p.y, z[i] = p.z, source[i] = k;
     r[i] = flux[k].r, g[i] = flux[k].g, b[i] = flux[k].b;
     w[i] = omega[k];
   }
