@@ -258,3 +258,29 @@ TEST_CASE("light reference fast: GGX's integrand many at once (SIMD lanes) is th
     CHECK(maxAbs(ref - spec) <= kLanesAgree * std::max(maxAbs(spec), 1e-300));
   }
 }
+
+TEST_CASE("light reference fast: the closed-form irradiance about an axis turned away from the light - its nodes beyond pi / 3 in 1 / tan(rho / 2)") {
+  // The axis just above the horizon on the far side from the light: the light lies 120 to 180 deg
+  // from it, where the radial pieces are integrated about -axis.
+  const glm::dvec3 p(0.0), n(0, 1, 0);
+  int compared = 0;
+  for (const Case& c : cases()) {
+    const LightKindSpec& k = lightKindSpec(c.light.kind);
+    if (!k.exactIrradiance || !k.intersect || lightHasNoSize(c.light)) continue;
+    const glm::dvec3 toC = glm::dvec3(c.light.position) - p, flat(toC.x, 0.0, toC.z);
+    if (!(glm::length(flat) > 1e-6)) continue;
+    const glm::dvec3 axis = glm::normalize(-glm::normalize(flat) + 0.05 * n);
+    const double exact = k.exactIrradiance(c.light, p, n);
+    for (double width : {1e-3, 0.1}) {
+      const double q1 = integrateAbout(c.light, p, n, axis, width, 1, clampedCosine, &n).x;
+      const double q4 = integrateAbout(c.light, p, n, axis, width, 4, clampedCosine, &n).x;
+      CAPTURE(c.name);
+      CAPTURE(width);
+      CAPTURE(q1);
+      CAPTURE(exact);
+      CHECK(std::abs(q1 - exact) <= kBound * std::abs(q1 - q4) + kExactFloor);
+      ++compared;
+    }
+  }
+  CHECK(compared >= 12);
+}
