@@ -35,7 +35,7 @@ def run_lesson(args, lesson, out, technique=False):
     if os.path.exists(log):
         with open(log) as f:
             events = [json.loads(line) for line in f if line.strip()]
-    ref = [e for e in events if e["view"] == "reference"]
+    ref = [e for e in events if e.get("view") == "reference"]
     first = next((e for e in ref if e["event"] == "first"), None)
     done = next((e for e in ref if e["event"] == "converged"), None)
     if first is None and done is not None:

@@ -90,8 +90,30 @@ extern "C" void onStopSignal(int sig) {
 // is not waited for.
 constexpr double kStopBoundMs = 1000;
 
-// One line for each cancelled reference run: how soon its threads stopped.
-void reportStopped(const std::vector<ProgressiveRender::Stopped>& runs) {
+}  // namespace
+
+std::string jsonText(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') out += '\\', out += c;
+    else if (static_cast<unsigned char>(c) < 0x20) {
+      char u[8];
+      std::snprintf(u, sizeof u, "\\u%04x", unsigned(c));
+      out += u;
+    } else out += c;
+  }
+  return out + "\"";
+}
+
+void ViewApp::logEvent(const char* event, const std::string& fields) {
+  if (!reference_.log) return;
+  std::fprintf(reference_.log, "{\"event\":\"%s\"%s}\n", event, fields.c_str());
+  std::fflush(reference_.log);
+}
+
+// One line for each cancelled reference run: how soon its threads stopped ("stopped" events:
+// at_end for the run's own end, stopped false for a thread still busy).
+void ViewApp::reportStopped(const std::vector<ProgressiveRender::Stopped>& runs) {
   for (const ProgressiveRender::Stopped& st : runs) {
     char pass[48] = "while setting up";
     if (st.pass > 0) std::snprintf(pass, sizeof pass, "in pass %d/%d", st.pass, st.passes);
@@ -103,11 +125,13 @@ void reportStopped(const std::vector<ProgressiveRender::Stopped>& runs) {
     else
       std::printf("view: a cancelled reference stopped %s, %.0f ms after its cancel (%zu pixels finished after it)\n", pass,
                   st.ms, st.pixelsAfterCancel);
+    char f[160];
+    std::snprintf(f, sizeof f, ",\"at_end\":%s,\"stopped\":%s,\"pass\":%d,\"passes\":%d,\"ms\":%.1f,\"pixels_after\":%zu",
+                  st.atEnd ? "true" : "false", st.stopped ? "true" : "false", st.pass, st.passes, st.ms, st.pixelsAfterCancel);
+    logEvent("stopped", f);
   }
   std::fflush(stdout);
 }
-
-}  // namespace
 
 ViewApp::ViewApp(const ViewOptions& o) : options_(o) {
   state_.apply(loadConfig(o.config, o.overrides, registryCatalog()));
@@ -177,6 +201,7 @@ void ViewApp::reloadConfig() {
     state_.apply(loadConfig(options_.config, options_.overrides, registryCatalog()));
     status_.configError.clear();
     std::printf("view: config reloaded from %s\n", options_.config.c_str());
+    logEvent("config reloaded", ",\"config\":" + jsonText(options_.config));
     watchShaders();
   } catch (const Error& e) {
     status_.configError = e.what();
@@ -207,6 +232,7 @@ void ViewApp::selectTechnique(size_t index) {
   status_.shaderError.clear();  // another technique's; this one's, if any, shows when it compiles
   watchShaders();
   std::printf("view: technique %s\n", state_.current().name.c_str());
+  logEvent("technique", ",\"technique\":" + jsonText(state_.current().name));
   std::fflush(stdout);
 }
 
@@ -540,7 +566,13 @@ int ViewApp::run() {
   std::signal(SIGTERM, onStopSignal);
   while (!gl_.window->shouldClose()) {
     frame();
-    if (++frames == 1) std::printf("view: running (first frame after %.0f ms)\n", msSince(start)), std::fflush(stdout);
+    if (++frames == 1) {
+      const double ms = msSince(start);
+      std::printf("view: running (first frame after %.0f ms)\n", ms), std::fflush(stdout);
+      char f[32];
+      std::snprintf(f, sizeof f, ",\"ms\":%.1f", ms);
+      logEvent("running", f);
+    }
     const bool signalled = stopRequested();
     const bool late = options_.seconds > 0 && msSince(start) >= 1000 * options_.seconds;
     const bool done = signalled || (scripted && ((options_.frames > 0 && frames >= options_.frames) || late));

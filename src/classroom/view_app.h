@@ -43,6 +43,9 @@ struct Status {
   std::string lastScreenshot;
 };
 
+// S as a JSON string, quoted and escaped (the --progress-json log's paths and names).
+std::string jsonText(const std::string& s);
+
 class ViewApp {
  public:
   explicit ViewApp(const ViewOptions& o);
@@ -92,6 +95,10 @@ class ViewApp {
   float pixelScale() const;
   void screenshot(const std::string& path, const std::string& region);
   void watchShaders();
+  // One line of the --progress-json log, when open: {"event": EVENT FIELDS} (FIELDS: ', "key": value'
+  // pairs, strings through jsonText). What tests and scripts read; the printed lines are for people.
+  void logEvent(const char* event, const std::string& fields = "");
+  void reportStopped(const std::vector<ProgressiveRender::Stopped>& runs);
 
   // The inputs. state_.version changes whenever the picture would (it invalidates every
   // version below that copies it); state_.preVersion when the precompute's inputs change.
@@ -129,7 +136,7 @@ class ViewApp {
     uint64_t startedVersion = 0;  // state_.version the running render is for: start another
     Image image;                  // the last pass that finished
     uint64_t version = 0;         // state_.version of `image`: the diff needs shown_.imageVersion equal
-    std::FILE* log = nullptr;     // options_.progressJson, open for the run
+    std::FILE* log = nullptr;     // options_.progressJson, open for the run (every event, not only the reference's)
   } reference_;
 
   struct Watch {

@@ -69,8 +69,9 @@ void addViewCommand(CLI::App& parent, Subcommands& out) {
   v->add_option("--screenshot", f->o.screenshot, "PNG written when a scripted run stops");
   v->add_option("--region", f->o.region, "what the screenshot holds: window | technique (the technique view, "
                                          "one to one, comparable to `shadelab render`)")->capture_default_str();
-  v->add_option("--progress-json", f->o.progressJson, "write each reference's first estimate and its end (ms since "
-                                                     "its state began) as a JSON line to this file: bench/lessons.py");
+  v->add_option("--progress-json", f->o.progressJson, "write the app's events as JSON lines to this file: the first frame, "
+                                                     "each reference's first estimate, end (ms since its state began) and stop, "
+                                                     "technique, config and lesson changes (tests and bench/lessons.py read it)");
   out.push_back({v, [f] { return runView(*f); }});
 }
 
