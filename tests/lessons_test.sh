@@ -29,14 +29,19 @@ for f in $(sed -n '1p;16p;$p' <<<"$lessons"); do
   rc=$?
   [ $rc -eq 0 ] && [ -s "view-$name.png" ] && ok "view --lesson $name" || bad "view --lesson $name (exit $rc)" "$out"
 done
+# The lessons stepped to, from the app's --progress-json log ("lesson" events), one a line.
 keys=$(printf ']%.0s' $(seq "$n"))
-out=$(xvfb "$bin" view --lesson 01 --size $size --keys "$keys[[" --frames $((n + 4)) --screenshot steps.png 2>&1)
+out=$(xvfb "$bin" view --lesson 01 --size $size --keys "$keys[[" --frames $((n + 4)) --screenshot steps.png --progress-json steps.events 2>&1)
 rc=$?
-steps=$(grep -c '^view: lesson ' <<<"$out")
+/usr/bin/python3 -c 'import json, sys
+for line in open(sys.argv[1]):
+    e = json.loads(line)
+    if e["event"] == "lesson": print(e["config"])' steps.events > steps.txt 2>/dev/null
+steps=$(grep -c . steps.txt)
 [ $rc -eq 0 ] && [ "$steps" -eq $((n + 2)) ] && ok "] and [ step through every lesson ($steps steps, round the list)" \
   || bad "] and [ step through every lesson (exit $rc, $steps steps)" "$out"
-grep -q 'view: lesson .*/01-radiometry.toml' <<<"$(grep '^view: lesson ' <<<"$out" | sed -n "${n}p")" \
-  && ok "] after the last lesson: the first again" || bad "] after the last lesson: the first again" "$out"
+[[ $(sed -n "${n}p" steps.txt) == */01-radiometry.toml ]] \
+  && ok "] after the last lesson: the first again" || bad "] after the last lesson: the first again" "$(cat steps.txt)"
 err=$("$bin" view --lesson nope --frames 1 2>&1); rc=$?
 [ $rc -eq 1 ] && grep -q 'no such lesson (known: 01-radiometry' <<<"$err" && ok "--lesson nope: refused, naming the lessons" \
   || bad "--lesson nope (exit $rc)" "$err"
