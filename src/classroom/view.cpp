@@ -218,6 +218,7 @@ void ViewApp::reloadShaders() {
     ++shown_.rebuilds;
     shown_.preparedVersion = shown_.imageVersion = shown_.drawnVersion = 0;  // new program: uniforms again, new picture
     std::printf("view: shaders of %s recompiled\n", state_.current().name.c_str());
+    logEvent("shaders recompiled", ",\"technique\":" + jsonText(state_.current().name));
   } catch (const Error& e) {
     status_.shaderError = e.what();
     std::fprintf(stderr, "view: shader error, keeping the last good program: %s\n", e.what());
@@ -485,6 +486,7 @@ void ViewApp::screenshot(const std::string& path, const std::string& region) {
   writePngDisplay(gl::readWindowPixels(r.x, r.y, r.w, r.h, fbh), path);
   status_.lastScreenshot = path;
   std::printf("view: wrote %s (%s, %dx%d)\n", path.c_str(), region.c_str(), r.w, r.h);
+  logEvent("screenshot", ",\"file\":" + jsonText(path) + ",\"region\":" + jsonText(region));
   std::fflush(stdout);
 }
 

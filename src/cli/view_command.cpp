@@ -71,7 +71,7 @@ void addViewCommand(CLI::App& parent, Subcommands& out) {
                                          "one to one, comparable to `shadelab render`)")->capture_default_str();
   v->add_option("--progress-json", f->o.progressJson, "write the app's events as JSON lines to this file: the first frame, "
                                                      "each reference's first estimate, end (ms since its state began) and stop, "
-                                                     "technique, config and lesson changes (tests and bench/lessons.py read it)");
+                                                     "technique, shader, config and lesson changes, screenshots (tests and bench/lessons.py read it)");
   out.push_back({v, [f] { return runView(*f); }});
 }
 
