@@ -39,36 +39,38 @@ live_reload() {
   cp live.toml good.toml
   mkdir -p glsl && cp -r "$src/glsl/." glsl/
   cp glsl/reflection/equirect_mirror.glsl good.glsl
+  # What the app did from its --progress-json events (live.events); its errors from stderr, where a
+  # person reads them.
   SHADELAB_GLSL_DIR=$PWD/glsl "$bin" view -c live.toml --size $size --seconds 300 --screenshot live.png \
-    >live.out 2>live.err &
+    --progress-json live.events >live.out 2>live.err &
   local pid=$!
   wait_for() {  # wait_for FILE PATTERN: up to 30 s
     for _ in $(seq 300); do grep -qE "$2" "$1" 2>/dev/null && return 0; sleep 0.1; done; return 1
   }
   alive() { kill -0 $pid 2>/dev/null; }
-  wait_for live.out '^view: running' && ok "app running" || bad "app running" "$(cat live.out live.err)"
+  wait_for live.events '"event":"running"' && ok "app running" || bad "app running" "$(cat live.out live.err)"
   local line; line=$(grep -n '^fov_y' live.toml | cut -d: -f1)
   sed -i 's/^fov_y = .*/fov_y = "wide"/' live.toml
   if wait_for live.err "config error.*live.toml:$line:[0-9]+: camera.fov_y must be a number"; then ok "broken config edit reported with file:line"
   else bad "broken config edit reported with file:line" "$(cat live.err)"; fi
   alive && ok "app alive after a broken config" || bad "app alive after a broken config" "$(cat live.err)"
   sed 's/^object = .*/object = "torus"/' good.toml > live.toml
-  wait_for live.out 'config reloaded' && ok "fixed config reloaded" || bad "fixed config reloaded" "$(cat live.out)"
+  wait_for live.events '"event":"config reloaded"' && ok "fixed config reloaded" || bad "fixed config reloaded" "$(cat live.out)"
   sed -i 's/^vec3 shade(Surface s)/vec3 broken() { return nothing_here; }\nvec3 shade(Surface s)/' glsl/reflection/equirect_mirror.glsl
   if wait_for live.err 'shader error.*equirect_mirror.glsl:[0-9]+:[0-9]+: error'; then ok "broken shader edit reported with file:line"
   else bad "broken shader edit reported with file:line" "$(cat live.err)"; fi
   alive && ok "app alive after a broken shader" || bad "app alive after a broken shader"
   cp good.glsl glsl/reflection/equirect_mirror.glsl
-  wait_for live.out 'shaders of equirect-mirror recompiled' && ok "fixed shader recompiled" || bad "fixed shader recompiled" "$(cat live.out)"
+  wait_for live.events '"event":"shaders recompiled","technique":"equirect-mirror"' && ok "fixed shader recompiled" || bad "fixed shader recompiled" "$(cat live.out)"
   # Real input through X (xdotool): key N, a left drag and the wheel orbit and zoom, key C resets.
   local win; win=$(xdotool search --name "shadelab view" | head -1)
   xdotool mousemove --window "$win" 900 150 key --window "$win" n
-  wait_for live.out "technique $second" && ok "X key N: the next technique" || bad "X key N: the next technique" "$(cat live.out)"
+  wait_for live.events "\"event\":\"technique\",\"technique\":\"$second\"" && ok "X key N: the next technique" || bad "X key N: the next technique" "$(cat live.out)"
   xdotool mousedown 1; for _ in 1 2 3 4 5 6; do xdotool mousemove_relative 10 4; sleep 0.05; done; xdotool mouseup 1
   xdotool click 5; sleep 0.5; xdotool key --window "$win" s
-  wait_for live.out 'wrote shadelab-view-1.png' || bad "X key S: a screenshot"
+  wait_for live.events '"event":"screenshot","file":"shadelab-view-1.png"' || bad "X key S: a screenshot"
   xdotool key --window "$win" c; sleep 0.5; xdotool key --window "$win" s
-  wait_for live.out 'wrote shadelab-view-2.png' || bad "X key S: a second screenshot"
+  wait_for live.events '"event":"screenshot","file":"shadelab-view-2.png"' || bad "X key S: a second screenshot"
   "$bin" render -c live.toml -t "$second" --size $size -o off-live.png >/dev/null 2>&1
   local crop="--cut ${size}+$viewX+$viewY"
   oiiotool shadelab-view-1.png $crop -o dragged.png && oiiotool shadelab-view-2.png $crop -o reset.png
