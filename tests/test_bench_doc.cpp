@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "report/bench_doc.h"
+#include "report/bench_printer.h"
 #include "report/measurement_row.h"
 #include "report/sweep.h"
 #include "technique/registry.h"
@@ -35,6 +36,26 @@ TEST_CASE("bench doc: a key outside the vocabulary is a bug and a non-finite fig
   report::BenchDoc nan("example", "q");
   nan.add("t", {{"rel_rmse", std::nan("")}});
   CHECK_THROWS_AS(nan.toJson(), Error);
+}
+
+TEST_CASE("bench printer: a shown table as text, every table as CSV; a column outside the vocabulary is a bug") {
+  report::BenchDoc doc("example", "q");
+  doc.note("one note");
+  doc.show("t", "the t table", {"technique", "ms", "exact"});
+  doc.add("t", {{"technique", "lambert"}, {"ms", 12.5}, {"exact", true}});
+  doc.add("t", {{"technique", "phong, \"seed\""}, {"ms", 123456.0}});
+  doc.add("u", {{"case", "not shown"}, {"pixels", 4}});
+  const std::string text = report::benchText(doc);
+  CHECK(text == "one note\n"
+                "\nthe t table\n"
+                "  technique         ms exact\n"
+                "  lambert         12.5 yes\n"
+                "  phong, \"seed\" 123456 -\n");
+  CHECK(report::benchCsv(doc) == "table,technique,ms,exact,case,pixels\n"
+                                 "\"t\",\"lambert\",12.5,1,,\n"
+                                 "\"t\",\"phong, \"\"seed\"\"\",123456.0,,,\n"
+                                 "\"u\",,,,\"not shown\",4\n");
+  CHECK_THROWS_AS(doc.show("t", "x", {"rel_rmse_vs_reference"}), InternalError);
 }
 
 TEST_CASE("bench vocabulary: one meaning a key") {

@@ -32,28 +32,43 @@ const glm::vec3 kF0{0.95f, 0.93f, 0.88f};
 constexpr float kRadiance = 4.0f;
 constexpr float kStraddleTilt = float(20.0 * kDeg);  // a tube straddling the horizon
 
-// One approximation: a technique and the parameters that make it that one.
+// One approximation: a technique and the parameters that make it that one, each by its label as
+// the config and `shadelab list` write it (a choice's option, a flag's true or false).
 struct Variant {
   std::string name;
   std::string technique;
-  std::vector<std::pair<std::string, ParamValue>> params;
+  std::vector<std::pair<std::string, std::string>> params;
   std::string alone;  // the variant its own step is measured against ("": none)
 };
 
 std::vector<Variant> variantsFor(LightKind kind) {
   if (kind == LightKind::Rect)
-    return {{"ltc clip, 64^2 float", "ltc", {{"horizon", 0}, {"table_size", 1}, {"precision", 0}}, ""},
-            {"ltc sphere-table, 64^2 float", "ltc", {{"horizon", 1}, {"table_size", 1}, {"precision", 0}}, "ltc clip, 64^2 float"},
-            {"ltc sphere-analytic, 64^2 float", "ltc", {{"horizon", 2}, {"table_size", 1}, {"precision", 0}}, "ltc clip, 64^2 float"},
-            {"ltc clip, 64^2 half", "ltc", {{"horizon", 0}, {"table_size", 1}, {"precision", 1}}, "ltc clip, 64^2 float"},
-            {"ltc clip, 32^2 float", "ltc", {{"horizon", 0}, {"table_size", 0}, {"precision", 0}}, "ltc clip, 64^2 float"},
-            {"ltc clip, 32^2 half", "ltc", {{"horizon", 0}, {"table_size", 0}, {"precision", 1}}, "ltc clip, 64^2 float"},
+    return {{"ltc clip, 64^2 float", "ltc", {{"horizon", "clip"}, {"table_size", "64"}, {"precision", "float"}}, ""},
+            {"ltc sphere-table, 64^2 float", "ltc", {{"horizon", "sphere-table"}, {"table_size", "64"}, {"precision", "float"}},
+             "ltc clip, 64^2 float"},
+            {"ltc sphere-analytic, 64^2 float", "ltc", {{"horizon", "sphere-analytic"}, {"table_size", "64"}, {"precision", "float"}},
+             "ltc clip, 64^2 float"},
+            {"ltc clip, 64^2 half", "ltc", {{"horizon", "clip"}, {"table_size", "64"}, {"precision", "half"}}, "ltc clip, 64^2 float"},
+            {"ltc clip, 32^2 float", "ltc", {{"horizon", "clip"}, {"table_size", "32"}, {"precision", "float"}}, "ltc clip, 64^2 float"},
+            {"ltc clip, 32^2 half", "ltc", {{"horizon", "clip"}, {"table_size", "32"}, {"precision", "half"}}, "ltc clip, 64^2 float"},
             {"point at the centre (ggx)", "ggx", {}, ""}};
-  return {{"karis 1/3, renormalised", "representative-point", {{"method", 0}, {"widening", 0}, {"renormalise", true}}, ""},
-          {"karis 1/2, renormalised", "representative-point", {{"method", 0}, {"widening", 1}, {"renormalise", true}}, ""},
-          {"karis 1/3, not renormalised", "representative-point", {{"method", 0}, {"widening", 0}, {"renormalise", false}},
-           "karis 1/3, renormalised"},
-          {"point at the centre", "representative-point", {{"method", 1}}, ""}};
+  return {{"karis 1/3, renormalised", "representative-point", {{"method", "karis"}, {"widening", "1/3"}, {"renormalise", "true"}}, ""},
+          {"karis 1/2, renormalised", "representative-point", {{"method", "karis"}, {"widening", "1/2"}, {"renormalise", "true"}}, ""},
+          {"karis 1/3, not renormalised", "representative-point",
+           {{"method", "karis"}, {"widening", "1/3"}, {"renormalise", "false"}}, "karis 1/3, renormalised"},
+          {"point at the centre", "representative-point", {{"method", "point"}}, ""}};
+}
+
+// A variant's parameter from its label; a label the technique's row does not have (an option
+// renamed there) is a bug here, named, not another setting measured under this one's name.
+ParamValue valueByLabel(const Technique& t, const std::string& name, const std::string& label) {
+  for (const ParamSpec& p : t.params) {
+    if (p.name != name) continue;
+    if (p.type == ParamType::Choice && p.choiceIndex(label) >= 0) return p.choiceIndex(label);
+    if (p.type == ParamType::Bool && (label == "true" || label == "false")) return label == "true";
+    throw InternalError("area-lights: " + t.name + "." + name + " has no value '" + label + "'");
+  }
+  throw InternalError("area-lights: " + t.name + " has no parameter '" + name + "'");
 }
 
 // The material of every variant and of the reference: GGX at roughness r over no diffuse.
@@ -138,7 +153,136 @@ RenderJob sceneFor(const std::string& object, LightKind kind, const std::string&
 void setVariant(RenderJob& job, const Variant& v, double roughness) {
   job.technique = &findTechnique(v.technique);
   job.params = materialParams(*job.technique, roughness);
-  for (const auto& [name, value] : v.params) job.params.set(name, value);
+  for (const auto& [name, label] : v.params) job.params.set(name, valueByLabel(*job.technique, name, label));
+}
+
+// The tables as the printer shows them (report/bench_printer.h): each cell, each variant against
+// the one it changes, the frames, then the answer.
+void showAreaLightsTables(BenchDoc& doc, const AreaLightsBenchOptions& o) {
+  doc.show("area_lights", "each approximation against the exact integral, cell by cell",
+           {"object", "light", "elevation", "view_deg", "roughness", "case", "rel_rmse", "display_rmse", "ref_rel_rmse", "ref_display_rmse"});
+  doc.show("area_lights_alone", "a variant against the one it changes (its own step)",
+           {"object", "light", "elevation", "view_deg", "roughness", "case", "against", "rel_rmse", "display_rmse"});
+  if (o.backend != "none")
+    doc.show("area_lights_frame", "each approximation's GL frame against a point light's", {"light", "case", "gl_ms", "point_gl_ms", "over_point"});
+  doc.show("area_lights_summary", "specular from area lights: which approximation (median and worst over view x roughness; over_point -1: not timed)",
+           {"light", "object", "elevation", "case", "rel_rmse", "max_rel_rmse", "display_rmse", "max_display_rmse", "over_point"});
+}
+
+// A cell and the light kind it is lit by.
+struct Job {
+  LightKind kind;
+  Cell cell;
+};
+// Per light|object|elevation, per variant: every cell's rel and display error, to summarise.
+struct Figures {
+  std::vector<double> rel, disp;
+};
+using Summary = std::map<std::string, std::map<std::string, Figures>>;
+
+// Every variant of one cell against the exact integral (ggx's reference: Lambert + GGX, the exact
+// integral over each light, the same material), and against the variant it changes.
+void measureCell(const Job& jb, const AreaLightsBenchOptions& o, ProgressLine& progress, BenchDoc& doc, Summary& summary) {
+  const DisplaySpec display{};
+  const Cell& c = jb.cell;
+  const std::vector<Variant> variants = variantsFor(jb.kind);
+  RenderJob refJob = c.job;
+  refJob.technique = &findTechnique("ggx");
+  refJob.params = materialParams(*refJob.technique, c.roughness);
+  CachedReference ref;
+  {
+    auto t = progress.time("references");
+    bool cached = false;
+    ref = referenceFor(refJob, [] { return Precomputed{}; }, o.cache, cached);
+  }
+  const PixelMask mask = surfaceMask(refJob);
+  const DiffStats own = referenceOwnError(ref, mask, display);
+  std::map<std::string, Image> images;
+  {
+    auto t = progress.time("twins");
+    for (const Variant& v : variants) {
+      RenderJob j = c.job;
+      setVariant(j, v, c.roughness);
+      images[v.name] = renderCpu(j, precomputeFor(j));
+    }
+  }
+  for (const Variant& v : variants) {
+    const DiffStats d = diffImages(images[v.name], ref.reference, DiffOptions{&mask, display});
+    Figures& f = summary[std::string(lightKindName(jb.kind)) + "|" + c.object + "|" + c.elevation][v.name];
+    f.rel.push_back(d.relRmse), f.disp.push_back(d.displayRmse);
+    Json row = {{"object", c.object}, {"light", lightKindName(jb.kind)}, {"elevation", c.elevation}, {"view_deg", c.view},
+                {"roughness", c.roughness}, {"case", v.name}, {"technique", v.technique},
+                {"against", "the exact integral over the light (lighting/area_reference.h)"}};
+    row.update(diffFields(d));
+    row.update(Json{{"display_rmse", d.displayRmse}, {"display_max", d.displayMax}, {"ref_pixels", own.pixels},
+                    {"ref_rel_rmse", own.relRmse}, {"ref_display_rmse", own.displayRmse}, {"reference_quality", kReferenceQuality}});
+    doc.add("area_lights", row);
+    if (!v.alone.empty()) {
+      const DiffStats a = diffImages(images[v.name], images[v.alone], DiffOptions{&mask, display});
+      doc.add("area_lights_alone", {{"object", c.object}, {"light", lightKindName(jb.kind)}, {"elevation", c.elevation},
+                                    {"view_deg", c.view}, {"roughness", c.roughness}, {"case", v.name}, {"against", v.alone},
+                                    {"rel_rmse", a.relRmse}, {"display_rmse", a.displayRmse}, {"pixels", a.pixels}});
+    }
+  }
+}
+
+// GL frame time against a point light's, in one run, on one scene per light kind: light|variant -> the ratio.
+std::map<std::string, double> measureFrames(const AreaLightsBenchOptions& o, const std::vector<LightKind>& kinds,
+                                            const Environment& black, ProgressLine& progress, BenchDoc& doc) {
+  std::map<std::string, double> overPoint;
+  auto t = progress.time("frames");
+  GlRenderer gl(o.backend);
+  doc.notef("GL frame at %dx%d on %s, median of %d (the plane, the light above, view 30 deg, r = 0.3), "
+            "against a point light at the light's centre shaded by ggx", o.timeWidth, o.timeHeight, gl.description().c_str(), o.frames);
+  auto frame = [&](RenderJob j) {
+    const Precomputed pre = precomputeFor(j);
+    gl.prepare(j, pre);
+    gl.draw();
+    return medianMs(o.frames, [&] { gl.draw(); });
+  };
+  for (LightKind kind : kinds) {
+    RenderJob base = sceneFor("plane", kind, "above", 30.0, o.timeWidth, o.timeHeight);
+    base.env = &black;
+    RenderJob point = base;
+    Light p;
+    p.kind = LightKind::Point;
+    p.position = base.lights[0].position;
+    p.emission = glm::vec3(1.0f);
+    deriveLight(p);
+    point.lights = {p};
+    setVariant(point, Variant{"point light", "ggx", {}, ""}, 0.3);
+    const double pointMs = frame(point);
+    for (const Variant& v : variantsFor(kind)) {
+      RenderJob j = base;
+      setVariant(j, v, 0.3);
+      const double ms = frame(j);
+      overPoint[std::string(lightKindName(kind)) + "|" + v.name] = ms / pointMs;
+      doc.add("area_lights_frame", {{"light", lightKindName(kind)}, {"case", v.name}, {"technique", v.technique},
+                                    {"backend", o.backend}, {"device", gl.description()}, {"width", o.timeWidth},
+                                    {"height", o.timeHeight}, {"gl_ms", ms}, {"point_gl_ms", pointMs}, {"over_point", ms / pointMs}});
+    }
+  }
+  return overPoint;
+}
+
+// The answer: per light, object and elevation, each approximation's median and worst error
+// over the views and roughness values, with its frame cost (-1: not timed).
+void summarise(const Summary& summary, const std::map<std::string, double>& overPoint, BenchDoc& doc) {
+  for (const auto& [key, byVariant] : summary) {
+    const size_t a = key.find('|'), b = key.rfind('|');
+    const std::string light = key.substr(0, a), object = key.substr(a + 1, b - a - 1), elevation = key.substr(b + 1);
+    for (const Variant& v : variantsFor(parseLightKind(light))) {
+      const auto it = byVariant.find(v.name);
+      if (it == byVariant.end()) continue;
+      const Figures& f = it->second;
+      const auto op = overPoint.find(light + "|" + v.name);
+      const double ratio = op == overPoint.end() ? -1.0 : op->second;
+      const double relMax = *std::max_element(f.rel.begin(), f.rel.end()), dispMax = *std::max_element(f.disp.begin(), f.disp.end());
+      doc.add("area_lights_summary", {{"light", light}, {"object", object}, {"elevation", elevation}, {"case", v.name},
+                                      {"technique", v.technique}, {"rel_rmse", median(f.rel)}, {"max_rel_rmse", relMax},
+                                      {"display_rmse", median(f.disp)}, {"max_display_rmse", dispMax}, {"over_point", ratio}});
+    }
+  }
 }
 
 }  // namespace
@@ -158,24 +302,18 @@ BenchDoc runAreaLightsBench(const AreaLightsBenchOptions& o) {
     kinds.push_back(parseLightKind(l));
   }
   const Environment black = makeEnvironment(Image(64, 32, glm::vec3(0.0f)), 0, 0, "black");
-  const DisplaySpec display{};
   BenchDoc doc("area-lights", "specular from area lights: which approximation");
   doc.settings() = {{"roughness", o.roughness}, {"views_deg", o.views},  {"elevations", o.elevations},
                     {"objects", o.objects},     {"lights", o.lights},    {"width", o.width},
                     {"height", o.height},       {"frames", o.frames},    {"time_width", o.timeWidth},
                     {"time_height", o.timeHeight}, {"backend", o.backend}, {"f0", {kF0.x, kF0.y, kF0.z}},
                     {"radiance", kRadiance}};
-  std::printf("GGX specular (F0 %.2f %.2f %.2f, no diffuse) from one light of radiance %g against the exact integral over\n"
-              "its visible part (lighting/area_reference.h), over the object's pixels at %dx%d; %d OpenMP threads.\n"
-              "rel: relative RMSE; disp: RMS difference in 8-bit sRGB codes (exposure 0, ACES). ref own: the reference\n"
-              "against itself at %dx its nodes. alone: a variant against the one it changes (its own step).\n",
-              kF0.x, kF0.y, kF0.z, kRadiance, o.width, o.height, omp_get_max_threads(), kCheckQuality);
-
+  doc.notef("GGX specular (F0 %.2f %.2f %.2f, no diffuse) from one light of radiance %g against the exact integral over\n"
+            "its visible part (lighting/area_reference.h), over the object's pixels at %dx%d; %d OpenMP threads.\n"
+            "display_rmse in 8-bit sRGB codes (exposure 0, ACES); ref_*: the reference against itself at %dx its nodes.",
+            kF0.x, kF0.y, kF0.z, kRadiance, o.width, o.height, omp_get_max_threads(), kCheckQuality);
+  showAreaLightsTables(doc, o);
   // Every (object, light, elevation, view, roughness) cell.
-  struct Job {
-    LightKind kind;
-    Cell cell;
-  };
   std::vector<Job> cells;
   for (const std::string& object : o.objects)
     for (LightKind kind : kinds)
@@ -187,140 +325,13 @@ BenchDoc runAreaLightsBench(const AreaLightsBenchOptions& o) {
             c.job.env = &black;
             cells.push_back({kind, std::move(c)});
           }
-
-  // Per variant: every cell's rel and display error, to summarise.
-  struct Figures {
-    std::vector<double> rel, disp;
-  };
-  std::map<std::string, std::map<std::string, Figures>> summary;  // light/elevation -> variant -> figures
+  Summary summary;
   ProgressLine progress("area-lights", cells.size());
-  LightKind shownKind = LightKind::Point;
-  std::string shownObject;
-  for (Job& jb : cells) {
-    Cell& c = jb.cell;
-    const std::vector<Variant> variants = variantsFor(jb.kind);
-    if (jb.kind != shownKind || c.object != shownObject) {
-      shownKind = jb.kind, shownObject = c.object;
-      std::printf("\n%s light on the %s\n%-10s %-7s %5s %8s |", lightKindName(jb.kind), c.object.c_str(), "elevation", "view",
-                  "r", "ref own");
-      for (size_t i = 0; i < variants.size(); ++i) std::printf(" %12zu", i + 1);
-      std::printf("\n");
-      for (size_t i = 0; i < variants.size(); ++i) std::printf("   %zu: %s\n", i + 1, variants[i].name.c_str());
-    }
-    // The reference: ggx's (Lambert + GGX, the exact integral over each light), the same material.
-    RenderJob refJob = c.job;
-    refJob.technique = &findTechnique("ggx");
-    refJob.params = materialParams(*refJob.technique, c.roughness);
-    CachedReference ref;
-    {
-      auto t = progress.time("references");
-      bool cached = false;
-      ref = referenceFor(refJob, [] { return Precomputed{}; }, o.cache, cached);
-    }
-    const PixelMask mask = surfaceMask(refJob);
-    const DiffStats own = referenceOwnError(ref, mask, display);
-    std::map<std::string, Image> images;
-    {
-      auto t = progress.time("twins");
-      for (const Variant& v : variants) {
-        RenderJob j = c.job;
-        setVariant(j, v, c.roughness);
-        images[v.name] = renderCpu(j, precomputeFor(j));
-      }
-    }
-    std::string rel, disp, alone;
-    char buf[64];
-    for (const Variant& v : variants) {
-      const DiffStats d = diffImages(images[v.name], ref.reference, DiffOptions{&mask, display});
-      std::snprintf(buf, sizeof buf, " %12.4f", d.relRmse), rel += buf;
-      std::snprintf(buf, sizeof buf, " %12.2f", d.displayRmse), disp += buf;
-      Figures& f = summary[std::string(lightKindName(jb.kind)) + "|" + c.object + "|" + c.elevation][v.name];
-      f.rel.push_back(d.relRmse), f.disp.push_back(d.displayRmse);
-      Json row = {{"object", c.object}, {"light", lightKindName(jb.kind)}, {"elevation", c.elevation}, {"view_deg", c.view},
-                  {"roughness", c.roughness}, {"case", v.name}, {"technique", v.technique},
-                  {"against", "the exact integral over the light (lighting/area_reference.h)"}};
-      row.update(diffFields(d));
-      row.update(Json{{"display_rmse", d.displayRmse}, {"display_max", d.displayMax}, {"ref_pixels", own.pixels},
-                      {"ref_rel_rmse", own.relRmse}, {"ref_display_rmse", own.displayRmse}, {"reference_quality", kReferenceQuality}});
-      doc.add("area_lights", row);
-      if (!v.alone.empty()) {
-        const DiffStats a = diffImages(images[v.name], images[v.alone], DiffOptions{&mask, display});
-        std::snprintf(buf, sizeof buf, " %12.4f", a.relRmse), alone += buf;
-        doc.add("area_lights_alone", {{"object", c.object}, {"light", lightKindName(jb.kind)}, {"elevation", c.elevation},
-                                      {"view_deg", c.view}, {"roughness", c.roughness}, {"case", v.name}, {"against", v.alone},
-                                      {"rel_rmse", a.relRmse}, {"display_rmse", a.displayRmse}, {"pixels", a.pixels}});
-      } else {
-        alone += "            -";
-      }
-    }
-    std::printf("%-10s %-7s %5.2f %8.1e |%s  rel\n%-10s %-7s %5s %8.2f |%s  disp\n%34s|%s  alone (rel)\n", c.elevation.c_str(),
-                c.view.c_str(), c.roughness, own.relRmse, rel.c_str(), "", "", "", own.displayRmse, disp.c_str(), "", alone.c_str());
-    std::fflush(stdout);
-    progress.step(c.object + " " + lightKindName(jb.kind) + " " + c.elevation);
+  for (const Job& jb : cells) {
+    measureCell(jb, o, progress, doc, summary);
+    progress.step(jb.cell.object + " " + lightKindName(jb.kind) + " " + jb.cell.elevation);
   }
-
-  // GL frame time against a point light's, in one run, on one scene per light kind.
-  std::map<std::string, double> overPoint;
-  if (o.backend != "none") {
-    auto t = progress.time("frames");
-    GlRenderer gl(o.backend);
-    std::printf("\nGL frame at %dx%d on %s, median of %d (the plane, the light above, view 30 deg, r = 0.3), "
-                "against a point light at the light's centre shaded by ggx:\n",
-                o.timeWidth, o.timeHeight, gl.description().c_str(), o.frames);
-    auto frame = [&](RenderJob j) {
-      const Precomputed pre = precomputeFor(j);
-      gl.prepare(j, pre);
-      gl.draw();
-      return medianMs(o.frames, [&] { gl.draw(); });
-    };
-    for (LightKind kind : kinds) {
-      RenderJob base = sceneFor("plane", kind, "above", 30.0, o.timeWidth, o.timeHeight);
-      base.env = &black;
-      RenderJob point = base;
-      Light p;
-      p.kind = LightKind::Point;
-      p.position = base.lights[0].position;
-      p.emission = glm::vec3(1.0f);
-      deriveLight(p);
-      point.lights = {p};
-      setVariant(point, Variant{"point light", "ggx", {}, ""}, 0.3);
-      const double pointMs = frame(point);
-      std::printf("  %-6s %-34s %8.2f ms\n", lightKindName(kind), "point light (ggx)", pointMs);
-      for (const Variant& v : variantsFor(kind)) {
-        RenderJob j = base;
-        setVariant(j, v, 0.3);
-        const double ms = frame(j);
-        overPoint[std::string(lightKindName(kind)) + "|" + v.name] = ms / pointMs;
-        std::printf("  %-6s %-34s %8.2f ms  %5.2fx\n", lightKindName(kind), v.name.c_str(), ms, ms / pointMs);
-        doc.add("area_lights_frame", {{"light", lightKindName(kind)}, {"case", v.name}, {"technique", v.technique},
-                                      {"backend", o.backend}, {"device", gl.description()}, {"width", o.timeWidth},
-                                      {"height", o.timeHeight}, {"gl_ms", ms}, {"point_gl_ms", pointMs}, {"over_point", ms / pointMs}});
-      }
-    }
-  }
-
-  // The answer: per light, object and elevation, each approximation's median and worst error
-  // over the views and roughness values, with its frame cost.
-  std::printf("\nspecular from area lights: which approximation (median and worst over view x roughness)\n");
-  std::printf("%-6s %-6s %-10s %-34s %9s %9s %9s %9s %9s\n", "light", "object", "elevation", "approximation", "rel med",
-              "rel max", "disp med", "disp max", "x point");
-  for (const auto& [key, byVariant] : summary) {
-    const size_t a = key.find('|'), b = key.rfind('|');
-    const std::string light = key.substr(0, a), object = key.substr(a + 1, b - a - 1), elevation = key.substr(b + 1);
-    for (const Variant& v : variantsFor(parseLightKind(light))) {
-      const auto it = byVariant.find(v.name);
-      if (it == byVariant.end()) continue;
-      const Figures& f = it->second;
-      const auto op = overPoint.find(light + "|" + v.name);
-      const double ratio = op == overPoint.end() ? -1.0 : op->second;
-      const double relMax = *std::max_element(f.rel.begin(), f.rel.end()), dispMax = *std::max_element(f.disp.begin(), f.disp.end());
-      std::printf("%-6s %-6s %-10s %-34s %9.4f %9.4f %9.2f %9.2f %9.2f\n", light.c_str(), object.c_str(), elevation.c_str(),
-                  v.name.c_str(), median(f.rel), relMax, median(f.disp), dispMax, ratio);
-      doc.add("area_lights_summary", {{"light", light}, {"object", object}, {"elevation", elevation}, {"case", v.name},
-                                      {"technique", v.technique}, {"rel_rmse", median(f.rel)}, {"max_rel_rmse", relMax},
-                                      {"display_rmse", median(f.disp)}, {"max_display_rmse", dispMax}, {"over_point", ratio}});
-    }
-  }
+  summarise(summary, o.backend == "none" ? std::map<std::string, double>{} : measureFrames(o, kinds, black, progress, doc), doc);
   progress.finish();
   return doc;
 }

@@ -1,6 +1,7 @@
 #include <omp.h>
 
 #include <cstdio>
+#include <string>
 
 #include "core/progress.h"
 #include "core/limits.h"
@@ -21,8 +22,10 @@ BenchDoc runFrameBench(const FrameBenchOptions& o) {
   BenchDoc doc("frame", "how long one frame of each technique takes on each GL backend and on its CPU twin");
   doc.settings() = {{"width", o.width}, {"height", o.height}, {"frames", o.frames}, {"cpu_frames", o.cpuFrames},
                     {"warmup", o.warmup}, {"backends", o.backends}, {"env", o.env}};
-  std::printf("frame %dx%d, median of %d GL frames (after %d warm-up) and %d CPU frames, %d OpenMP threads\n", o.width,
-              o.height, o.frames, o.warmup, o.cpuFrames, omp_get_max_threads());
+  doc.notef("frame %dx%d, median of %d GL frames (after %d warm-up) and %d CPU frames, %d OpenMP threads", o.width, o.height,
+            o.frames, o.warmup, o.cpuFrames, omp_get_max_threads());
+  doc.show("frames", "each technique's frame against the trivial shader's (over_trivial) and its CPU twin's",
+           {"backend", "technique", "gl_ms", "trivial_ms", "over_trivial", "cpu_ms", "cpu_over_gl", "cpu_mpix_per_s"});
   const double mpix = o.width * double(o.height) / 1e6;
   ProgressLine progress("bench frame", o.backends.size() * (techniques().size() + 1));
   // Only frames are timed here: precomputes come from $SHADELAB_PRECOMPUTE_CACHE when it is set
@@ -30,7 +33,7 @@ BenchDoc runFrameBench(const FrameBenchOptions& o) {
   PrecomputeStore store(precomputeCacheDir("", ""));
   for (const std::string& backend : o.backends) {
     GlRenderer gl(backend);
-    std::printf("\n%s\n", gl.description().c_str());
+    doc.note(backend + ": " + gl.description());
     // The floor of any full-screen pass: one multiply-add per pixel.
     gl.loader().setOverride("bench/trivial_fs.glsl", "out vec4 c;\nvoid main() { c = vec4(gl_FragCoord.xy * 1e-3, 0.5, 1.0); }\n");
     const gl::Api api = backend == "egl" ? gl::Api::Gles30 : gl::Api::Gl33Core;
@@ -45,8 +48,6 @@ BenchDoc runFrameBench(const FrameBenchOptions& o) {
     };
     for (int i = 0; i < o.warmup; ++i) trivialFrame();
     const double trivialMs = medianMs(o.frames, trivialFrame);
-    std::printf("  %-22s %9s %9s %9s %12s %14s\n", "technique", "GL ms", "x trivial", "CPU ms", "CPU/GL time", "CPU Mpix/s");
-    std::printf("  %-22s %9.2f %9.2f %9s %12s %14s\n", "(trivial shader)", trivialMs, 1.0, "-", "-", "-");
     auto measure = [&](const std::string& label, RenderJob job) {
       const Precomputed pre = [&] {
         auto t = progress.time("precomputes");
@@ -64,8 +65,6 @@ BenchDoc runFrameBench(const FrameBenchOptions& o) {
         cpuMs = medianMs(o.cpuFrames, [&] { renderCpu(job, pre); });
       }
       progress.step(backend + " " + label);
-      std::printf("  %-22s %9.2f %9.2f %9.2f %12.2f %14.1f\n", label.c_str(), glMs, glMs / trivialMs, cpuMs, cpuMs / glMs,
-                  mpix / (cpuMs * 1e-3));
       doc.add("frames", {{"technique", label}, {"backend", backend}, {"device", gl.description()}, {"width", o.width},
                          {"height", o.height}, {"gl_ms", glMs}, {"trivial_ms", trivialMs}, {"over_trivial", glMs / trivialMs},
                          {"cpu_ms", cpuMs}, {"cpu_over_gl", cpuMs / glMs}, {"cpu_mpix_per_s", mpix / (cpuMs * 1e-3)}});

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <tuple>
 
 #include "core/progress.h"
@@ -67,6 +68,229 @@ void spanSeed(glossy::LobeChainSpec& ls, const glossy::ChainSpec& seed) {
   ls.wideFrom = std::clamp(j, ls.interleave, glossy::lobeCount(ls) - ls.interleave);
   glossy::checkSpec(ls);
 }
+std::string shortNumber(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", x);
+  return b;
+}
+
+// The tables as the printer shows them (report/bench_printer.h), in the order they are measured.
+void showGlossyTables(BenchDoc& doc, const GlossyBenchOptions& o) {
+  doc.show("prefilter", "each chain's prefilter against brute force (extrapolated from sampled texels), median of " +
+                            std::to_string(o.runs),
+           {"lobe", "method", "ms", "process_cpu_ms", "brute_force_ms", "speedup", "levels_rms_rel_rmse"});
+  doc.show("levels", "each level against brute force",
+           {"lobe", "method", "level", "exponent", "roughness", "against", "pixels", "rel_rmse", "p99_rel", "max_rel"});
+  doc.show("level_choice", "each fast-path setting per level, timed and against brute force on the same texels (--max-error " +
+                               shortNumber(o.maxError) + ")",
+           {"lobe", "level", "exponent", "pixels", "blocks_per_sigma", "process_cpu_ms", "rel_rmse", "meets_max_error", "chosen",
+            "default_setting"});
+  doc.show("face_edges", "the faces' border texels against brute force, with the cross-face filter and without",
+           {"lobe", "level", "case", "pixels", "rel_rmse"});
+  doc.show("memory", "peak memory of the GGX and Phong prefilters against what they hold", {"lobe", "held_mb", "peak_extra_mb", "over_held"});
+  doc.show("chains", "the lookups' chains: their size, and the accurate ones' prefilter time",
+           {"layout", "chain", "bytes", "lobes", "top_exponent", "ms"});
+  doc.show("lookups", "the chains' lookups against brute force over the full-resolution source",
+           {"layout", "chain", "exponent", "pixels", "rel_rmse", "p99_rel", "max_rel"});
+}
+// What every part reads: the options, the source as a map, it resampled into a --size cube, and
+// the full-resolution source brute force sums over.
+struct GlossyInputs {
+  const GlossyBenchOptions& o;
+  const mapping::MapImage& src;
+  const CubeTexture& box;
+  const glossy::Source& full;
+};
+
+// The Phong or Gauss chain by the fast path: its time and its levels against brute force (over the
+// full-resolution source and over the base cube), each level's settings, and the face edges.
+void measureLobeChain(const GlossyInputs& in, glossy::Lobe lobe, BenchDoc& doc) {
+  const auto& [o, src, box, full] = in;
+  const glossy::ChainSpec s{o.size, o.levels, lobe, 1.0, true};
+  glossy::checkSpec(s);
+  const char* lobeName = glossy::lobeName(lobe);
+  CubeTexture chain;
+  const auto [wall, cpu] = medianWallAndCpuMs(o.runs, [&] { chain = glossy::prefilterFast(box, s); });
+  const std::vector<glossy::LevelError> errs = glossy::compareWithBrute(chain, full, s, o.samples);
+  double bruteMs = 0, se = 0;
+  for (const glossy::LevelError& e : errs) {
+    bruteMs += 6.0 * (o.size >> e.level) * (o.size >> e.level) * e.bruteSecondsPerTexel * 1e3;
+    se += e.relRmse * e.relRmse;  // a summary of the levels' figures (core/diff.h), not another error measure
+  }
+  const double levelsRms = std::sqrt(se / std::max<size_t>(errs.size(), 1));
+  // Against brute force over the base cube itself: the filter's own error, without the
+  // resampling of the source into the cube.
+  const glossy::Source base = glossy::cubeSource(box, 0);
+  for (const glossy::LevelError& e : glossy::compareWithBrute(chain, base, s, std::max(4, o.samples / 4))) {
+    doc.add("levels", {{"lobe", lobeName}, {"level", e.level}, {"exponent", e.exponent}, {"pixels", e.samples},
+                       {"against", "brute force over the base cube"}, {"rel_rmse", e.relRmse}, {"p99_rel", e.p99Rel},
+                       {"max_rel", e.maxRel}});
+  }
+  doc.add("prefilter", {{"lobe", lobeName}, {"method", "glossy::prefilterFast"}, {"ms", wall}, {"process_cpu_ms", cpu},
+                        {"brute_force_ms", bruteMs}, {"extrapolated", true}, {"speedup", bruteMs / wall},
+                        {"against", "brute force over the full-resolution source"}, {"levels_rms_rel_rmse", levelsRms}});
+  for (const glossy::LevelError& e : errs) {
+    doc.add("levels", {{"lobe", lobeName}, {"level", e.level}, {"exponent", e.exponent}, {"pixels", e.samples},
+                       {"against", "brute force over the full-resolution source"}, {"rel_rmse", e.relRmse},
+                       {"p99_rel", e.p99Rel}, {"max_rel", e.maxRel}});
+  }
+  // Time against brute-force error per level: every fast-path setting (glossy/prefilter.h).
+  const glossy::TunedChain tuned = glossy::prefilterToError(box, full, s, o.maxError, o.samples);
+  for (const glossy::LevelChoice& c : tuned.levels)
+    for (size_t i = 0; i < c.seconds.size(); ++i)
+      doc.add("level_choice", {{"lobe", lobeName}, {"level", c.level}, {"exponent", c.exponent}, {"pixels", c.samples},
+                               {"blocks_per_sigma", c.blocksPerSigma[i]}, {"process_cpu_ms", c.seconds[i] * 1e3},
+                               {"against", "brute force over the full-resolution source"}, {"rel_rmse", c.relRmse[i]},
+                               {"meets_max_error", c.relRmse[i] <= o.maxError}, {"chosen", int(i) == c.chosen},
+                               {"default_setting", c.blocksPerSigma[i] == glossy::defaultBlocksPerSigma(c.level)}});
+  // Seams: border texels against brute force, with the cross-face filtering and without it.
+  glossy::ChainSpec perFace = s;
+  perFace.seamFix = false;
+  const CubeTexture noFix = glossy::prefilterFast(box, perFace);
+  const auto edgeFix = glossy::compareWithBrute(chain, full, s, std::max(4, o.samples / 2), 7, true);
+  const auto edgeNoFix = glossy::compareWithBrute(noFix, full, s, std::max(4, o.samples / 2), 7, true);
+  for (size_t q = 0; q < edgeFix.size(); ++q) {
+    for (const auto& [how, e] : {std::pair{"cross-face filter", edgeFix[q]}, std::pair{"each face alone", edgeNoFix[q]}})
+      doc.add("face_edges", {{"lobe", lobeName}, {"level", e.level}, {"case", how}, {"pixels", e.samples},
+                             {"against", "brute force over the full-resolution source"}, {"rel_rmse", e.relRmse}});
+  }
+}
+
+// The GGX split sum's chain of the same size and levels (quadratic mip mapping), by blocks (the
+// default) and by FIS, in the same run: their times, and their levels against the exact
+// convolution over the base cube (the lab's brute force, timed on the sampled texels and extrapolated).
+void measureGgxChain(const GlossyInputs& in, BenchDoc& doc) {
+  const auto& [o, src, box, full] = in;
+  glossy::GgxChainSpec g;
+  g.size = o.size, g.levels = o.levels, g.samples = o.ggxSamples;
+  glossy::checkSpec(g);
+  glossy::GgxChainSpec gFis = g;
+  gFis.method = glossy::GgxPrefilter::Importance;
+  // Peak memory first, while nothing else the prefilter makes is held: what it adds at its peak
+  // against the bytes it reads (the source cube) and writes (the chain); the Phong chain's beside it.
+  CubeTexture chain, fis;
+  const double ggxPeak = peakExtraBytes([&] { chain = glossy::prefilterGgx(box, g); });
+  const glossy::ChainSpec phongSpec{o.size, o.levels, glossy::Lobe::Phong, 1.0, true};
+  size_t phongBytes = 0;
+  const double phongPeak = peakExtraBytes([&] { phongBytes = glossy::prefilterFast(box, phongSpec).bytes(); });
+  const auto [wall, cpu] = medianWallAndCpuMs(o.runs, [&] { chain = glossy::prefilterGgx(box, g); });
+  const auto [fisWall, fisCpu] = medianWallAndCpuMs(o.runs, [&] { fis = glossy::prefilterGgx(box, gFis); });
+  const glossy::TexelField base = glossy::TexelField::cube(box, 0);
+  double bruteMs = 0;
+  constexpr double kMiB = 1048576.0;
+  const double sourceMb = box.bytes() / kMiB, ggxMb = chain.bytes() / kMiB, phongMb = phongBytes / kMiB;
+  for (const auto& [lobe, peak, mb] : {std::tuple{"ggx", ggxPeak, ggxMb}, std::tuple{"phong", phongPeak, phongMb}})
+    if (peak >= 0)
+      doc.add("memory", {{"lobe", lobe}, {"held_mb", sourceMb + mb}, {"peak_extra_mb", peak / kMiB},
+                         {"over_held", (sourceMb + peak / kMiB) / (sourceMb + mb)}});
+  for (int k = 1; k < g.levels; ++k) {
+    const int n = o.size >> k, count = std::min(o.samples, 6 * n * n);
+    const double alpha = ggx::alphaFromRoughness(glossy::roughnessForLevel(k, g.mip, g.levels));
+    std::vector<glm::vec3> got(count), gotFis(count);
+    std::vector<glm::dvec3> want(count);
+    std::vector<glm::vec3> dirs(count);
+    for (int q = 0; q < count; ++q) {
+      const int t = int((q * 7919LL) % (6LL * n * n)), f = t / (n * n), j = (t % (n * n)) / n, i = t % n;
+      dirs[q] = glm::vec3(glossy::texelDir(f, i, j, n));
+      got[q] = chain.faces[f].levels[k].at(i, j);
+      gotFis[q] = fis.faces[f].levels[k].at(i, j);
+    }
+    const auto [ms, cpuMs] = medianWallAndCpuMs(1, [&] {
+#pragma omp parallel for schedule(dynamic, 1)
+      for (int q = 0; q < count; ++q) want[q] = glossy::ggxPrefilterExact(base, glm::dvec3(dirs[q]), alpha);
+    });
+    (void)cpuMs;
+    bruteMs += ms / count * 6.0 * n * n;
+    const DiffStats d = diffValues(std::span<const glm::vec3>(got), std::span<const glm::dvec3>(want));
+    const DiffStats dFis = diffValues(std::span<const glm::vec3>(gotFis), std::span<const glm::dvec3>(want));
+    for (const auto& [method, e] : {std::pair{"blocks", d}, std::pair{"importance", dFis}})
+      doc.add("levels", {{"lobe", "ggx"}, {"method", method}, {"level", k}, {"roughness", glossy::roughnessForLevel(k, g.mip, g.levels)},
+                         {"pixels", count}, {"against", "the exact GGX convolution over the base cube"},
+                         {"rel_rmse", e.relRmse}, {"p99_rel", e.p99Rel}, {"max_rel", e.maxRel}});
+  }
+  doc.add("prefilter", {{"lobe", "ggx"}, {"method", "glossy::prefilterGgx (blocks)"}, {"ms", wall}, {"process_cpu_ms", cpu},
+                        {"brute_force_ms", bruteMs}, {"extrapolated", true}, {"speedup", bruteMs / wall},
+                        {"against", "the exact GGX convolution over the base cube"}});
+  doc.add("prefilter", {{"lobe", "ggx"}, {"method", "glossy::prefilterGgx (FIS)"}, {"ms", fisWall}, {"process_cpu_ms", fisCpu},
+                        {"brute_force_ms", bruteMs}, {"extrapolated", true}, {"speedup", bruteMs / fisWall},
+                        {"against", "the exact GGX convolution over the base cube"}});
+}
+
+// The looked-up radiance (what glossy-cube and glossy-map shade with) of the seed's chains and
+// the accurate ones against brute force over the full source, Phong, at directions spread
+// evenly over the sphere (a Fibonacci lattice: as a mirror sphere's pixels spread them).
+void measureLookups(const GlossyInputs& in, BenchDoc& doc) {
+  const auto& [o, src, box, full] = in;
+  struct Chain {
+    std::string name;  // cube, equirect, paraboloid
+    const mapping::MapSpec* map = nullptr;
+    CubeTexture seedCube;
+    Texture2D seedMap;
+    glossy::LobeChain accurate;
+    double accurateMs = 0;
+    size_t seedBytes() const { return map ? seedMap.bytes() : seedCube.bytes(); }
+  };
+  const glossy::ChainSpec seed{o.size, o.levels, glossy::Lobe::Phong, 1.0, true};
+  const auto sourceAt = [&](int n) { return CubeTexture::fromFaceList(mapping::resample(src, mapping::findMap("cube"), 6 * n, n), false); };
+  std::vector<Chain> chains(3);
+  for (size_t k = 0; k < chains.size(); ++k) {
+    Chain& c = chains[k];
+    c.name = k == 0 ? "cube" : k == 1 ? "equirect" : "paraboloid";
+    if (k == 0) {
+      glossy::LobeChainSpec ls;
+      ls.size = o.size;
+      spanSeed(ls, seed);
+      c.seedCube = glossy::prefilterFast(box, seed);
+      c.accurateMs = medianWallAndCpuMs(1, [&] { c.accurate = glossy::prefilterLobeChain(sourceAt, box, ls); }).wallMs;
+      continue;
+    }
+    c.map = &mapping::findMap(c.name);
+    const mapping::MapSpec& m = *c.map;
+    const auto level0 = [&] { return mapping::resample(src, m, m.aspectW * o.size, m.aspectH * o.size); };
+    c.seedMap = glossy::prefilterMap(box, seed, m, level0());
+    glossy::LobeChainSpec ls = glossy::mapLobeChainSpec(m, o.size);
+    spanSeed(ls, seed);
+    c.accurateMs = medianWallAndCpuMs(1, [&] { c.accurate = glossy::prefilterLobeMapChain(sourceAt, level0(), ls); }).wallMs;
+  }
+  const int kDirections = lookupDirections(o);
+  std::vector<glm::vec3> dirs(kDirections);
+  for (int q = 0; q < kDirections; ++q) {
+    const float z = 1.0f - (q + 0.5f) * 2.0f / kDirections, r = std::sqrt(1.0f - z * z), phi = 2.39996323f * q;
+    dirs[q] = {r * std::cos(phi), z, r * std::sin(phi)};
+  }
+  doc.notef("chain lookups: Phong, %d directions over the sphere; seed chains %d^2 x %d levels RGBA32F, accurate ones "
+            "RGB9_E5 with lobes e = %g down to 1 (cube: bilinear, maps: Catmull-Rom)", kDirections, o.size, o.levels,
+            chains[0].accurate.topExponent);
+  for (const Chain& c : chains) {
+    doc.add("chains", {{"layout", c.name}, {"chain", "seed"}, {"bytes", double(c.seedBytes())}, {"lobes", o.levels - 1}});
+    doc.add("chains", {{"layout", c.name}, {"chain", "accurate"}, {"bytes", double(c.accurate.bytes())}, {"lobes", c.accurate.count},
+                        {"top_exponent", c.accurate.topExponent}, {"ms", c.accurateMs}});
+  }
+  const std::vector<double> exponents{1.0, 8.0, 64.0, 512.0, 1000.0};
+  std::vector<std::vector<glm::dvec3>> wantAt(kDirections);
+#pragma omp parallel for schedule(dynamic, 8)
+  for (int q = 0; q < kDirections; ++q) wantAt[q] = bruteForceAt(full, glm::dvec3(dirs[q]), glossy::Lobe::Phong, exponents);
+  for (size_t k = 0; k < exponents.size(); ++k) {
+    const double e = exponents[k];
+    std::vector<glm::dvec3> want(kDirections);
+    for (int q = 0; q < kDirections; ++q) want[q] = wantAt[q][k];
+    const float lod = glossy::lodForExponent(float(e), float(glossy::levelExponent(seed, 1)), float(o.levels - 1));
+    for (const Chain& c : chains) {
+      std::vector<glm::vec3> gotSeed(kDirections), gotAccurate(kDirections);
+      for (int q = 0; q < kDirections; ++q) {
+        gotSeed[q] = c.map ? c.seedMap.sampleLod(c.map->dirToUv(dirs[q]), lod) : c.seedCube.sampleLod(dirs[q], lod);
+        gotAccurate[q] = c.map ? glossy::lobeMapLookup(c.accurate, *c.map, dirs[q], float(e)) : glossy::lobeChainLookup(c.accurate, dirs[q], float(e));
+      }
+      const DiffStats a = diffValues(std::span<const glm::vec3>(gotSeed), std::span<const glm::dvec3>(want));
+      const DiffStats b = diffValues(std::span<const glm::vec3>(gotAccurate), std::span<const glm::dvec3>(want));
+      for (const auto& [name, d] : {std::pair{"seed", a}, std::pair{"accurate", b}})
+        doc.add("lookups", {{"layout", c.name}, {"chain", name}, {"exponent", e}, {"pixels", kDirections},
+                            {"against", "brute force over the full-resolution source"},
+                            {"rel_rmse", d.relRmse}, {"p99_rel", d.p99Rel}, {"max_rel", d.maxRel}});
+    }
+  }
+}
+
 }  // namespace
 
 BenchDoc runGlossyBench(const GlossyBenchOptions& o) {
@@ -81,217 +305,19 @@ BenchDoc runGlossyBench(const GlossyBenchOptions& o) {
   BenchDoc doc("glossy", "how fast the glossy prefilter's fast path is and how far each level is from brute force");
   doc.settings() = {{"size", o.size}, {"levels", o.levels}, {"samples", o.samples}, {"runs", o.runs},
                     {"max_error", o.maxError}, {"env", o.env}};
-  std::printf("%s (%dx%d), %d^2 cube, %d levels, %d threads, brute force sampled at %d texels per level\n", o.env.c_str(),
-              env.map.width(), env.map.height(), o.size, o.levels, omp_get_max_threads(), o.samples);
-  double phongMs = 0;
+  doc.notef("%s (%dx%d), %d^2 cube, %d levels, %d threads, brute force sampled at %d texels per level", o.env.c_str(),
+            env.map.width(), env.map.height(), o.size, o.levels, omp_get_max_threads(), o.samples);
+  showGlossyTables(doc, o);
   ProgressLine progress("bench glossy", 4);  // the Phong chain, the Gauss chain, the GGX chain, the lookups
+  const GlossyInputs in{o, src, box, full};
   for (glossy::Lobe lobe : {glossy::Lobe::Phong, glossy::Lobe::Gauss}) {
-    const glossy::ChainSpec s{o.size, o.levels, lobe, 1.0, true};
-    glossy::checkSpec(s);
-    const char* lobeName = glossy::lobeName(lobe);
-    CubeTexture chain;
-    const auto [wall, cpu] = medianWallAndCpuMs(o.runs, [&] { chain = glossy::prefilterFast(box, s); });
-    if (lobe == glossy::Lobe::Phong) phongMs = wall;
-    const std::vector<glossy::LevelError> errs = glossy::compareWithBrute(chain, full, s, o.samples);
-    double bruteMs = 0, se = 0;
-    for (const glossy::LevelError& e : errs) {
-      bruteMs += 6.0 * (o.size >> e.level) * (o.size >> e.level) * e.bruteSecondsPerTexel * 1e3;
-      se += e.relRmse * e.relRmse;  // a summary of the levels' figures (core/diff.h), not another error measure
-    }
-    const double levelsRms = std::sqrt(se / std::max<size_t>(errs.size(), 1));
-    // Against brute force over the base cube itself: the filter's own error, without the
-    // resampling of the source into the cube.
-    const glossy::Source base = glossy::cubeSource(box, 0);
-    for (const glossy::LevelError& e : glossy::compareWithBrute(chain, base, s, std::max(4, o.samples / 4))) {
-      std::printf("  (vs brute force over the base cube) level %d rel RMSE %.5f\n", e.level, e.relRmse);
-      doc.add("levels", {{"lobe", lobeName}, {"level", e.level}, {"exponent", e.exponent}, {"pixels", e.samples},
-                         {"against", "brute force over the base cube"}, {"rel_rmse", e.relRmse}, {"p99_rel", e.p99Rel},
-                         {"max_rel", e.maxRel}});
-    }
-    std::printf("\n%s lobes: fast prefilter %.3f s wall (median of %d; %.3f s CPU over all threads), brute force ~%.0f s wall "
-                "(extrapolated), ratio %.0fx\n", lobeName, wall / 1e3, o.runs, cpu / 1e3, bruteMs / 1e3, bruteMs / wall);
-    doc.add("prefilter", {{"lobe", lobeName}, {"method", "glossy::prefilterFast"}, {"ms", wall}, {"process_cpu_ms", cpu},
-                          {"brute_force_ms", bruteMs}, {"extrapolated", true}, {"speedup", bruteMs / wall},
-                          {"against", "brute force over the full-resolution source"}, {"levels_rms_rel_rmse", levelsRms}});
-    for (const glossy::LevelError& e : errs) {
-      std::printf("  level %d  %3d^2  e %8.1f  rel RMSE %.5f  p99 rel %.4f  max rel %.4f\n", e.level, o.size >> e.level,
-                  e.exponent, e.relRmse, e.p99Rel, e.maxRel);
-      doc.add("levels", {{"lobe", lobeName}, {"level", e.level}, {"exponent", e.exponent}, {"pixels", e.samples},
-                         {"against", "brute force over the full-resolution source"}, {"rel_rmse", e.relRmse},
-                         {"p99_rel", e.p99Rel}, {"max_rel", e.maxRel}});
-    }
-    std::printf("  rms over levels of the rel RMSE: %.5f\n", levelsRms);
-    // Time against brute-force error per level: every fast-path setting (glossy/prefilter.h).
-    const glossy::TunedChain tuned = glossy::prefilterToError(box, full, s, o.maxError, o.samples);
-    std::fputs(glossy::levelChoiceTable(tuned, o.maxError).c_str(), stdout);
-    // Seams: border texels against brute force, with the cross-face filtering and without it.
-    glossy::ChainSpec perFace = s;
-    perFace.seamFix = false;
-    const CubeTexture noFix = glossy::prefilterFast(box, perFace);
-    const auto edgeFix = glossy::compareWithBrute(chain, full, s, std::max(4, o.samples / 2), 7, true);
-    const auto edgeNoFix = glossy::compareWithBrute(noFix, full, s, std::max(4, o.samples / 2), 7, true);
-    for (size_t q = 0; q < edgeFix.size(); ++q) {
-      std::printf("  face-edge texels, level %d: rel RMSE %.5f with the cross-face filter, %.5f per face\n", edgeFix[q].level,
-                  edgeFix[q].relRmse, edgeNoFix[q].relRmse);
-      for (const auto& [how, e] : {std::pair{"cross-face filter", edgeFix[q]}, std::pair{"each face alone", edgeNoFix[q]}})
-        doc.add("face_edges", {{"lobe", lobeName}, {"level", e.level}, {"case", how}, {"pixels", e.samples},
-                               {"against", "brute force over the full-resolution source"}, {"rel_rmse", e.relRmse}});
-    }
-    progress.step(std::string(lobeName) + " chain");
+    measureLobeChain(in, lobe, doc);
+    progress.step(std::string(glossy::lobeName(lobe)) + " chain");
   }
-  // The GGX split sum's chain of the same size and levels (quadratic mip mapping), by blocks (the
-  // default) and by FIS, in the same run: their times, and their levels against the exact
-  // convolution over the base cube (the lab's brute force, timed on the sampled texels and extrapolated).
-  {
-    glossy::GgxChainSpec g;
-    g.size = o.size, g.levels = o.levels, g.samples = o.ggxSamples;
-    glossy::checkSpec(g);
-    glossy::GgxChainSpec gFis = g;
-    gFis.method = glossy::GgxPrefilter::Importance;
-    // Peak memory first, while nothing else the prefilter makes is held: what it adds at its peak
-    // against the bytes it reads (the source cube) and writes (the chain); the Phong chain's beside it.
-    CubeTexture chain, fis;
-    const double ggxPeak = peakExtraBytes([&] { chain = glossy::prefilterGgx(box, g); });
-    const glossy::ChainSpec phongSpec{o.size, o.levels, glossy::Lobe::Phong, 1.0, true};
-    size_t phongBytes = 0;
-    const double phongPeak = peakExtraBytes([&] { phongBytes = glossy::prefilterFast(box, phongSpec).bytes(); });
-    const auto [wall, cpu] = medianWallAndCpuMs(o.runs, [&] { chain = glossy::prefilterGgx(box, g); });
-    const auto [fisWall, fisCpu] = medianWallAndCpuMs(o.runs, [&] { fis = glossy::prefilterGgx(box, gFis); });
-    const glossy::TexelField base = glossy::TexelField::cube(box, 0);
-    double bruteMs = 0;
-    std::printf("\nGGX chain (quadratic mip), by blocks: %.3f s wall (median of %d; %.3f s CPU over all threads); by FIS (%d samples): "
-                "%.3f s wall (%.3f s CPU); blocks / FIS %.2f\n", wall / 1e3, o.runs, cpu / 1e3, g.samples, fisWall / 1e3, fisCpu / 1e3,
-                wall / fisWall);
-    constexpr double kMiB = 1048576.0;
-    const double sourceMb = box.bytes() / kMiB, ggxMb = chain.bytes() / kMiB, phongMb = phongBytes / kMiB;
-    if (ggxPeak >= 0)
-      std::printf("  peak memory: the GGX prefilter adds %.1f MiB (source %.1f MiB + chain %.1f MiB; (source + peak) / (source + chain) "
-                  "%.2f), the Phong chain's %.1f MiB (chain %.1f MiB; %.2f)\n", ggxPeak / kMiB, sourceMb, ggxMb,
-                  (sourceMb + ggxPeak / kMiB) / (sourceMb + ggxMb), phongPeak / kMiB, phongMb,
-                  (sourceMb + phongPeak / kMiB) / (sourceMb + phongMb));
-    for (const auto& [lobe, peak, mb] : {std::tuple{"ggx", ggxPeak, ggxMb}, std::tuple{"phong", phongPeak, phongMb}})
-      if (peak >= 0)
-        doc.add("memory", {{"lobe", lobe}, {"held_mb", sourceMb + mb}, {"peak_extra_mb", peak / kMiB},
-                           {"over_held", (sourceMb + peak / kMiB) / (sourceMb + mb)}});
-    for (int k = 1; k < g.levels; ++k) {
-      const int n = o.size >> k, count = std::min(o.samples, 6 * n * n);
-      const double alpha = ggx::alphaFromRoughness(glossy::roughnessForLevel(k, g.mip, g.levels));
-      std::vector<glm::vec3> got(count), gotFis(count);
-      std::vector<glm::dvec3> want(count);
-      std::vector<glm::vec3> dirs(count);
-      for (int q = 0; q < count; ++q) {
-        const int t = int((q * 7919LL) % (6LL * n * n)), f = t / (n * n), j = (t % (n * n)) / n, i = t % n;
-        dirs[q] = glm::vec3(glossy::texelDir(f, i, j, n));
-        got[q] = chain.faces[f].levels[k].at(i, j);
-        gotFis[q] = fis.faces[f].levels[k].at(i, j);
-      }
-      const auto [ms, cpuMs] = medianWallAndCpuMs(1, [&] {
-#pragma omp parallel for schedule(dynamic, 1)
-        for (int q = 0; q < count; ++q) want[q] = glossy::ggxPrefilterExact(base, glm::dvec3(dirs[q]), alpha);
-      });
-      (void)cpuMs;
-      bruteMs += ms / count * 6.0 * n * n;
-      const DiffStats d = diffValues(std::span<const glm::vec3>(got), std::span<const glm::dvec3>(want));
-      const DiffStats dFis = diffValues(std::span<const glm::vec3>(gotFis), std::span<const glm::dvec3>(want));
-      std::printf("  level %d  %3d^2  roughness %.3f  rel RMSE against the exact convolution (%d texels): blocks %.5f, FIS %.5f\n", k, n,
-                  glossy::roughnessForLevel(k, g.mip, g.levels), count, d.relRmse, dFis.relRmse);
-      for (const auto& [method, e] : {std::pair{"blocks", d}, std::pair{"importance", dFis}})
-        doc.add("levels", {{"lobe", "ggx"}, {"method", method}, {"level", k}, {"roughness", glossy::roughnessForLevel(k, g.mip, g.levels)},
-                           {"pixels", count}, {"against", "the exact GGX convolution over the base cube"},
-                           {"rel_rmse", e.relRmse}, {"p99_rel", e.p99Rel}, {"max_rel", e.maxRel}});
-    }
-    std::printf("  the exact convolution of every texel: ~%.0f s wall (extrapolated), ratio %.0fx; Phong chain / GGX chain "
-                "time: %.2f\n", bruteMs / 1e3, bruteMs / wall, phongMs / wall);
-    doc.add("prefilter", {{"lobe", "ggx"}, {"method", "glossy::prefilterGgx (blocks)"}, {"ms", wall}, {"process_cpu_ms", cpu},
-                          {"brute_force_ms", bruteMs}, {"extrapolated", true}, {"speedup", bruteMs / wall},
-                          {"against", "the exact GGX convolution over the base cube"}});
-    doc.add("prefilter", {{"lobe", "ggx"}, {"method", "glossy::prefilterGgx (FIS)"}, {"ms", fisWall}, {"process_cpu_ms", fisCpu},
-                          {"brute_force_ms", bruteMs}, {"extrapolated", true}, {"speedup", bruteMs / fisWall},
-                          {"against", "the exact GGX convolution over the base cube"}});
-    progress.step("ggx chain");
-  }
-  // The looked-up radiance (what glossy-cube and glossy-map shade with) of the seed's chains and
-  // the accurate ones against brute force over the full source, Phong, at directions spread
-  // evenly over the sphere (a Fibonacci lattice: as a mirror sphere's pixels spread them).
-  {
-    struct Chain {
-      std::string name;  // cube, equirect, paraboloid
-      const mapping::MapSpec* map = nullptr;
-      CubeTexture seedCube;
-      Texture2D seedMap;
-      glossy::LobeChain accurate;
-      double accurateMs = 0;
-      size_t seedBytes() const { return map ? seedMap.bytes() : seedCube.bytes(); }
-    };
-    const glossy::ChainSpec seed{o.size, o.levels, glossy::Lobe::Phong, 1.0, true};
-    const auto sourceAt = [&](int n) { return CubeTexture::fromFaceList(mapping::resample(src, mapping::findMap("cube"), 6 * n, n), false); };
-    std::vector<Chain> chains(3);
-    for (size_t k = 0; k < chains.size(); ++k) {
-      Chain& c = chains[k];
-      c.name = k == 0 ? "cube" : k == 1 ? "equirect" : "paraboloid";
-      if (k == 0) {
-        glossy::LobeChainSpec ls;
-        ls.size = o.size;
-        spanSeed(ls, seed);
-        c.seedCube = glossy::prefilterFast(box, seed);
-        c.accurateMs = medianWallAndCpuMs(1, [&] { c.accurate = glossy::prefilterLobeChain(sourceAt, box, ls); }).wallMs;
-        continue;
-      }
-      c.map = &mapping::findMap(c.name);
-      const mapping::MapSpec& m = *c.map;
-      const auto level0 = [&] { return mapping::resample(src, m, m.aspectW * o.size, m.aspectH * o.size); };
-      c.seedMap = glossy::prefilterMap(box, seed, m, level0());
-      glossy::LobeChainSpec ls = glossy::mapLobeChainSpec(m, o.size);
-      spanSeed(ls, seed);
-      c.accurateMs = medianWallAndCpuMs(1, [&] { c.accurate = glossy::prefilterLobeMapChain(sourceAt, level0(), ls); }).wallMs;
-    }
-    const int kDirections = lookupDirections(o);
-    std::vector<glm::vec3> dirs(kDirections);
-    for (int q = 0; q < kDirections; ++q) {
-      const float z = 1.0f - (q + 0.5f) * 2.0f / kDirections, r = std::sqrt(1.0f - z * z), phi = 2.39996323f * q;
-      dirs[q] = {r * std::cos(phi), z, r * std::sin(phi)};
-    }
-    std::printf("\nchain lookups against brute force (Phong, %d directions over the sphere); seed chains %d^2 x %d levels "
-                "RGBA32F, accurate ones RGB9_E5 with lobes e = %g down to 1 (cube: bilinear, maps: Catmull-Rom)\n", kDirections,
-                o.size, o.levels, chains[0].accurate.topExponent);
-    for (const Chain& c : chains) {
-      std::printf("  %-10s seed %.2f MB, accurate %.2f MB (%.2fx; %d lobes, its prefilter %.1f s)\n", c.name.c_str(), c.seedBytes() / 1e6,
-                  c.accurate.bytes() / 1e6, double(c.accurate.bytes()) / double(c.seedBytes()), c.accurate.count, c.accurateMs / 1e3);
-      doc.add("chains", {{"layout", c.name}, {"chain", "seed"}, {"bytes", double(c.seedBytes())}, {"lobes", o.levels - 1}});
-      doc.add("chains", {{"layout", c.name}, {"chain", "accurate"}, {"bytes", double(c.accurate.bytes())}, {"lobes", c.accurate.count},
-                          {"top_exponent", c.accurate.topExponent}, {"ms", c.accurateMs}});
-    }
-    std::printf("  rel RMSE, seed -> accurate:\n       e");
-    for (const Chain& c : chains) std::printf("  %-19s", c.name.c_str());
-    std::printf("\n");
-    const std::vector<double> exponents{1.0, 8.0, 64.0, 512.0, 1000.0};
-    std::vector<std::vector<glm::dvec3>> wantAt(kDirections);
-#pragma omp parallel for schedule(dynamic, 8)
-    for (int q = 0; q < kDirections; ++q) wantAt[q] = bruteForceAt(full, glm::dvec3(dirs[q]), glossy::Lobe::Phong, exponents);
-    for (size_t k = 0; k < exponents.size(); ++k) {
-      const double e = exponents[k];
-      std::vector<glm::dvec3> want(kDirections);
-      for (int q = 0; q < kDirections; ++q) want[q] = wantAt[q][k];
-      const float lod = glossy::lodForExponent(float(e), float(glossy::levelExponent(seed, 1)), float(o.levels - 1));
-      std::printf("  %6.0f", e);
-      for (const Chain& c : chains) {
-        std::vector<glm::vec3> gotSeed(kDirections), gotAccurate(kDirections);
-        for (int q = 0; q < kDirections; ++q) {
-          gotSeed[q] = c.map ? c.seedMap.sampleLod(c.map->dirToUv(dirs[q]), lod) : c.seedCube.sampleLod(dirs[q], lod);
-          gotAccurate[q] = c.map ? glossy::lobeMapLookup(c.accurate, *c.map, dirs[q], float(e)) : glossy::lobeChainLookup(c.accurate, dirs[q], float(e));
-        }
-        const DiffStats a = diffValues(std::span<const glm::vec3>(gotSeed), std::span<const glm::dvec3>(want));
-        const DiffStats b = diffValues(std::span<const glm::vec3>(gotAccurate), std::span<const glm::dvec3>(want));
-        std::printf("  %.4f -> %.4f    ", a.relRmse, b.relRmse);
-        for (const auto& [name, d] : {std::pair{"seed", a}, std::pair{"accurate", b}})
-          doc.add("lookups", {{"layout", c.name}, {"chain", name}, {"exponent", e}, {"pixels", kDirections},
-                              {"against", "brute force over the full-resolution source"},
-                              {"rel_rmse", d.relRmse}, {"p99_rel", d.p99Rel}, {"max_rel", d.maxRel}});
-      }
-      std::printf("\n");
-    }
-    progress.step("chain lookups");
-  }
+  measureGgxChain(in, doc);
+  progress.step("ggx chain");
+  measureLookups(in, doc);
+  progress.step("chain lookups");
   progress.finish();
   return doc;
 }

@@ -94,7 +94,6 @@ class Environments {
 
 void errorTable(const IrradianceBenchOptions& o, const std::vector<Grid>& grids, Environments& envs, BenchDoc& doc,
                 const std::vector<glm::vec3>& normals, ProgressLine& progress) {
-  std::printf("errors over %d normals against brute force (core/diff.h figures; min E)\n", o.normals);
   for (const std::string& name : o.envs) {
     const Environment& env = envs(name);
     const std::vector<glm::dvec3> truth = [&] {
@@ -110,9 +109,6 @@ void errorTable(const IrradianceBenchOptions& o, const std::vector<Grid>& grids,
         const DiffStats d = diffValues(got, truth);
         double lo = 1e300;
         for (const glm::vec3& g : got) lo = std::min({lo, double(g.x), double(g.y), double(g.z)});
-        std::printf("  %-8s %-22s %-28s %7zu floats  rel RMSE %8.4f%%  p99 rel %8.4f%%  max rel %8.4f%%  max/peak %8.4f%%  min E %9.4f\n",
-                    name.c_str(), t.name.c_str(), c.label().c_str(), bytes / sizeof(float), 100 * d.relRmse, 100 * d.p99Rel,
-                    100 * d.maxRel, 100 * d.maxAbsOverPeak, lo);
         Json row = {{"env", name}, {"technique", t.name}, {"param", c.param}, {"value", c.value},
                     {"against", "brute force over every texel (irradiance/ground_truth.h)"}, {"bytes", bytes},
                     {"floats", bytes / sizeof(float)}};
@@ -123,8 +119,6 @@ void errorTable(const IrradianceBenchOptions& o, const std::vector<Grid>& grids,
       progress.step(name + " " + t.name);
     }
     // The fewest numbers: no other setting is both smaller and more accurate.
-    std::printf("  %s: Pareto front of floats against rel RMSE (brute force's own error: float summation, ~1e-6)\n", name.c_str());
-    std::vector<size_t> front;
     for (size_t i = 0; i < rows.size(); ++i) {
       bool dominated = false;
       for (size_t j = 0; j < rows.size() && !dominated; ++j) {
@@ -133,14 +127,7 @@ void errorTable(const IrradianceBenchOptions& o, const std::vector<Grid>& grids,
         dominated = j != i && bj <= bi && ej <= ei && (bj < bi || ej < ei);
       }
       rows[i]["pareto"] = !dominated;
-      if (!dominated) front.push_back(i);
     }
-    std::sort(front.begin(), front.end(), [&](size_t a, size_t b) { return rows[a]["bytes"] < rows[b]["bytes"]; });
-    for (size_t i : front)
-      std::printf("    %7zu floats  %-22s %-28s rel RMSE %8.4f%%\n", rows[i]["floats"].get<size_t>(),
-                  rows[i]["technique"].get<std::string>().c_str(),
-                  (rows[i]["param"].get<std::string>().empty() ? std::string("defaults") : rows[i]["param"].get<std::string>() + "=" + rows[i]["value"].get<std::string>()).c_str(),
-                  100 * rows[i]["rel_rmse"].get<double>());
     for (const Json& r : rows) doc.add("errors", r);
   }
 }
@@ -155,11 +142,7 @@ void projectionTable(const IrradianceBenchOptions& o, Environments& envs, BenchD
   const double sh9Cold = medianMs(o.runs, [&] { sink = sink + sh::project(img, 3)[0].x; }, {.cold = true});
   const double sh16 = medianMs(std::max(3, o.runs / 3), [&] { sink = sink + sh::project(img, 16)[0].x; });
   const double ref = medianMs(1, [&] { sink = sink + sh::projectReference(img, 3)[0].x; });
-  std::printf("\n%dx%d map, %d OpenMP threads\n", img.width, img.height, omp_get_max_threads());
-  std::printf("  map in cache:   stream texels once %8.3f ms, SH9 projection %8.3f ms (%.2fx)\n", stream, sh9, sh9 / stream);
-  std::printf("  map from memory: stream texels once %8.3f ms, SH9 projection %8.3f ms (%.2fx; goal <= 2x)\n", streamCold,
-              sh9Cold, sh9Cold / streamCold);
-  std::printf("  SH order-16 projection %8.2f ms; SH9 per-texel reference projection %8.2f ms\n", sh16, ref);
+  doc.notef("SH projection timed on the %dx%d city map, %d OpenMP threads", img.width, img.height, omp_get_max_threads());
   auto row = [&](const char* method, int order, const char* cache, double ms, double over) {
     Json r = {{"env", "city"}, {"width", img.width}, {"height", img.height}, {"method", method}, {"cache", cache}, {"ms", ms}};
     if (order > 0) r["order"] = order;
@@ -187,19 +170,15 @@ void generationTable(const IrradianceBenchOptions& o, Environments& envs, BenchD
         if (c.params.integer("method") == 0) continue;
         // Its brute force: the case's settings but those only a method reads (ParamSpec::sweepWith).
         ParamValues slow = base;
-        std::string at;
         for (const ParamSpec& p : t.params)
-          if (p.sweepWith.empty() && p.name != "method" && !(c.params.all().at(p.name) == base.all().at(p.name))) {
+          if (p.sweepWith.empty() && p.name != "method" && !(c.params.all().at(p.name) == base.all().at(p.name)))
             slow.set(p.name, c.params.all().at(p.name));
-            at += " " + p.name + "=" + formatValue(p, c.params.all().at(p.name));
-          }
         slow.set("method", 0);
         auto& [truth, slowMs] = brute[key(slow)];
         if (truth.empty()) {
           Precomputed ps;
           slowMs = medianMs(1, [&] { ps = t.prepare(env, slow); });
           truth = texels(ps);
-          std::printf("  %-8s %s%s: brute force %8.1f ms\n", name.c_str(), t.name.c_str(), at.c_str(), slowMs);
         }
         Precomputed pf;
         const double fastMs = medianMs(std::max(3, o.runs / 3), [&] { pf = t.prepare(env, c.params); });
@@ -207,8 +186,6 @@ void generationTable(const IrradianceBenchOptions& o, Environments& envs, BenchD
         SHADELAB_ASSERT(got.size() == truth.size(), t.name + ": the brute-force map has another size");
         std::vector<glm::dvec3> truthD(truth.begin(), truth.end());
         const DiffStats d = diffValues(got, truthD);  // every texel of the map
-        std::printf("           %-32s %7.2f ms (1/%.0f of brute force), rel RMSE %.4f%%, max rel %.4f%% (goal: <= 1/100 at <= 0.5%%)\n",
-                    c.label().c_str(), fastMs, slowMs / fastMs, 100 * d.relRmse, 100 * d.maxRel);
         Json row = {{"env", name}, {"technique", t.name}, {"param", c.param}, {"value", c.value}, {"against", "the same map made by brute force (method 0)"},
                     {"ms", fastMs}, {"brute_force_ms", slowMs}, {"speedup", slowMs / fastMs}};
         row.update(diffFields(d));
@@ -237,6 +214,13 @@ BenchDoc runIrradianceBench(const IrradianceBenchOptions& o) {
                              "and map generation cost");
   doc.settings() = {{"normals", o.normals}, {"runs", o.runs}, {"threads", o.threads},
                     {"envs", o.envs}, {"techniques", o.techniques}, {"grids", o.grids}, {"generation", o.generation}};
+  doc.notef("errors over %d normals against brute force (its own error: float summation, ~1e-6)", o.normals);
+  doc.show("errors", "each technique and setting against brute force (pareto: no other is both smaller and more accurate)",
+           {"env", "technique", "param", "value", "floats", "rel_rmse", "p99_rel", "max_rel", "max_abs_over_peak", "min_e", "pareto"});
+  doc.show("projection", "SH projection against streaming the same texels once (the goal for SH9 cold: over_stream <= 2)",
+           {"env", "method", "cache", "order", "ms", "over_stream"});
+  doc.show("generation", "each generation method against its brute force, method 0 (the goal: speedup >= 100 at rel_rmse <= 0.005)",
+           {"env", "technique", "param", "value", "ms", "brute_force_ms", "speedup", "rel_rmse", "max_rel"});
   const std::vector<glm::vec3> normals = irradiance::sphereDirections(o.normals);
   Environments envs;
   size_t errorCases = 0, generationCases = 0;

@@ -30,23 +30,15 @@ DiffStats errorOnObject(const Image& a, const Image& ref, const PixelMask& mask)
 // E_seed / E_exact - 1 at angles theta of its centre from the normal.
 void seedSweep(BenchDoc& doc) {
   const double pi = conv::kPiD;
-  std::printf("\nsphere-light-seed / exact - 1 (theta: angle of the centre from the normal; sigma: angular radius)\n");
-  std::printf("%-10s", "sigma");
   const double thetas[] = {0, 45, 70, 80, 85, 90, 95, 100, 110};
-  for (double t : thetas) std::printf(" %8.0f", t);
-  std::printf("\n");
   for (double sigmaDeg : {5.0, 15.0, 30.0, 45.0}) {
-    std::printf("%-10.0f", sigmaDeg);
     const double s2 = std::pow(std::sin(sigmaDeg * pi / 180), 2);
     for (double t : thetas) {
       const double c = std::cos(t * pi / 180), exact = sphereIrradianceExact(s2, c), seed = pi * s2 * std::max(c, 0.0);
       const double rel = exact > 0 ? seed / exact - 1.0 : 0.0;
-      if (exact > 0) std::printf(" %8.3f", rel);
-      else std::printf(" %8s", "(0)");
       doc.add("sphere_seed", {{"technique", "sphere-light-seed"}, {"against", "sphere-light-exact"}, {"sigma_deg", sigmaDeg},
                               {"theta_deg", t}, {"seed_over_exact_minus_1", rel}, {"exact_over_radiance", exact}});
     }
-    std::printf("\n");
   }
 }
 
@@ -60,10 +52,14 @@ BenchDoc runLightsBench(const LightsBenchOptions& o) {
   BenchDoc doc("lights", "how far each lighting technique is from its exact reference, and what its frame costs");
   doc.settings() = {{"width", o.width}, {"height", o.height}, {"frames", o.frames}, {"cpu_frames", o.cpuFrames},
                     {"backend", o.backend}, {"objects", o.objects}, {"env", "black"}, {"lights", "the default rig"}};
-  std::printf("%dx%d, default light rig, %s; medians of %d GL / %d CPU frames, %d OpenMP threads\n", o.width, o.height,
-              gl.description().c_str(), o.frames, o.cpuFrames, omp_get_max_threads());
-  std::printf("%-8s %-20s %10s %10s %10s %10s %9s %9s %9s\n", "object", "technique", "rel RMSE", "max/peak", "p99 rel",
-              "ref's own", "GL ms", "CPU ms", "ref ms");
+  doc.notef("%dx%d, default light rig, %s; medians of %d GL / %d CPU frames, %d OpenMP threads", o.width, o.height,
+            gl.description().c_str(), o.frames, o.cpuFrames, omp_get_max_threads());
+  doc.show("errors", "each technique at its defaults (param empty) and at each sweep value against its exact reference",
+           {"object", "technique", "param", "value", "rel_rmse", "max_abs_over_peak", "p99_rel", "ref_rel_rmse", "gl_ms", "cpu_ms",
+            "reference_ms"});
+  doc.show("sphere_seed", "sphere-light-seed against the exact irradiance as the light sinks below the horizon "
+                          "(exact_over_radiance 0: the light wholly below)",
+           {"sigma_deg", "theta_deg", "seed_over_exact_minus_1", "exact_over_radiance"});
   // Techniques lit by the rig alone (their registry row: no environment at the defaults); the
   // others are measured under an environment by the sweep (`shadelab bench`).
   auto measured = [](const Technique& t) { return t.reference && !t.environment.needed(ParamValues(t.params)); };
@@ -100,8 +96,6 @@ BenchDoc runLightsBench(const LightsBenchOptions& o) {
       const PixelMask mask = surfaceMask(job);
       const DiffStats e = errorOnObject(cpu, ref, mask), g = errorOnObject(gpu, cpu, mask);
       const DiffStats own = referenceOwnError(r, mask, DisplaySpec{});
-      std::printf("%-8s %-20s %10.3g %10.3g %10.3g %10.2g %9.2f %9.1f %9.0f\n", objectName.c_str(), t.name.c_str(), e.relRmse,
-                  e.maxAbsOverPeak, e.p99Rel, own.relRmse, glMs, cpuMs, r.renderMs);
       Json row = {{"object", objectName}, {"technique", t.name}, {"param", ""}, {"value", ""},
                   {"quantity", quantityName(t.quantity)}, {"against", "the technique's exact reference (CPU)"},
                   {"width", o.width}, {"height", o.height}};
@@ -118,8 +112,6 @@ BenchDoc runLightsBench(const LightsBenchOptions& o) {
         RenderJob v = job;
         v.params = sc.params;
         const DiffStats ev = errorOnObject(renderCpu(v, precomputeFor(v)), ref, mask);
-        const std::string label = "  " + sc.param + "=" + sc.value;
-        std::printf("%-8s %-20s %10.3g %10.3g %10.3g\n", "", label.c_str(), ev.relRmse, ev.maxAbsOverPeak, ev.p99Rel);
         Json vr = {{"object", objectName}, {"technique", t.name}, {"param", sc.param}, {"value", sc.value},
                    {"quantity", quantityName(t.quantity)}, {"against", "the technique's exact reference (CPU)"}};
         vr.update(diffFields(ev));

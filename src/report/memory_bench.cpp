@@ -80,16 +80,12 @@ BenchDoc runMemoryBench(const MemoryBenchOptions& o) {
   BenchDoc doc("memory", "how much memory the largest renders within the limits hold, against the stated budget");
   doc.settings() = {{"size", o.size}, {"all_size", o.allSize}, {"backends", o.backends}, {"env", o.env.empty() ? "8192x4096, made for the run" : o.env},
                     {"before", o.before}, {"budget_mb", o.budgetMb}, {"full", o.full}};
-  std::printf("peak memory (wait4 ru_maxrss) of one fresh process each, against the budget of %.0f MiB (docs/limits.md)\n",
-              o.budgetMb);
-  std::printf("%-42s %8s", "command", "frame MB");
-  for (size_t b = 0; b < bins.size(); ++b) std::printf(" | %-6s   s   peak MB  budget", binName(b));
-  std::printf("\n");
+  doc.notef("peak memory (wait4 ru_maxrss) of one fresh process each, against the budget of %.0f MiB (docs/limits.md)", o.budgetMb);
+  doc.show("memory", "each command's peak memory against the budget",
+           {"command", "binary", "frame_mb", "ms", "peak_rss_mb", "budget_mb", "within_budget"});
   int over = 0;
   for (const Case& c : cases) {
     const double frameMb = double(c.w) * c.h * 12 / 1048576.0;
-    std::printf("%-42s %8.0f", c.label.c_str(), frameMb);
-    std::fflush(stdout);
     for (size_t b = 0; b < bins.size(); ++b) {
       std::vector<std::string> a = {bins[b]};
       a.insert(a.end(), c.args.begin(), c.args.end());
@@ -97,9 +93,8 @@ BenchDoc runMemoryBench(const MemoryBenchOptions& o) {
       const double peak = r.peakRssKb / 1024.0;
       const bool within = r.ok() && peak <= o.budgetMb;
       if (!within && binName(b) == std::string("after")) ++over;
-      const std::string how = r.ok() ? (within ? "within" : "OVER") : ("failed: " + limits::echo(r.lastErrorLine().empty() ? r.status() : r.lastErrorLine()));
-      std::printf(" | %8.1f %9.1f  %s", r.wallMs / 1e3, peak, how.c_str());
-      std::fflush(stdout);
+      if (!r.ok())
+        doc.note(c.label + " (" + binName(b) + ") failed: " + limits::echo(r.lastErrorLine().empty() ? r.status() : r.lastErrorLine()));
       doc.add("memory", {{"command", c.label}, {"binary", binName(b)}, {"width", c.w}, {"height", c.h}, {"ms", r.wallMs},
                          {"process_cpu_ms", r.cpuMs}, {"peak_rss_mb", peak}, {"frame_mb", frameMb}, {"budget_mb", o.budgetMb},
                          {"within_budget", within}});
@@ -107,7 +102,6 @@ BenchDoc runMemoryBench(const MemoryBenchOptions& o) {
       fs::remove_all(out, ec);
       fs::create_directories(out, ec);
     }
-    std::printf("\n");
   }
   if (over) doc.fail(std::to_string(over) + " command(s) above the " + std::to_string(int(o.budgetMb)) + " MiB budget or failed");
   return doc;

@@ -66,10 +66,10 @@ BenchDoc runReferencesBench(const ReferencesBenchOptions& o) {
   }
   BenchDoc doc("references", "what each kind of reference costs a pixel, and how exact it is");
   doc.settings() = {{"config", o.config}, {"width", o.width}, {"height", o.height}, {"runs", o.runs}};
-  std::printf("references: %dx%d, %s; twin: median of %d runs; %d OpenMP threads; precompute excluded\n", o.width, o.height,
-              o.config.c_str(), o.runs, omp_get_max_threads());
-  std::printf("%-36s %-22s %7s %11s %11s %9s %10s\n", "kind", "technique", "pixels", "ref us/px", "twin us/px", "x twin",
-              "own error");
+  doc.notef("references: %dx%d, %s; twin: median of %d runs; %d OpenMP threads; precompute excluded", o.width, o.height,
+            o.config.c_str(), o.runs, omp_get_max_threads());
+  doc.show("references", "each kind of reference (case) against its technique's CPU twin, and its own error",
+           {"case", "technique", "pixels", "reference_us_per_pixel", "twin_us_per_pixel", "over_twin", "ref_rel_rmse"});
   ProgressLine progress("bench references", cases.size());
   for (const ReferenceCase& rc : cases) {
     std::vector<std::string> overrides = rc.overrides;
@@ -99,8 +99,6 @@ BenchDoc runReferencesBench(const ReferencesBenchOptions& o) {
     const PixelMask lattice = onLattice(mask, kCheckStride);
     const DiffStats own = diffImages(ref, check, DiffOptions{&lattice, displayOf(c)});
     const double refUs = refMs * 1e3 / std::max<size_t>(pixels, 1), twinUs = medianOf(twin) * 1e3 / std::max<size_t>(pixels, 1);
-    std::printf("%-36s %-22s %7zu %11.1f %11.2f %9.0f %10.2e\n", rc.kind, rc.technique, pixels, refUs, twinUs,
-                refUs / std::max(twinUs, 1e-9), own.relRmse);
     doc.add("references", {{"case", rc.kind}, {"technique", rc.technique}, {"pixels", pixels}, {"reference_ms", refMs},
                            {"cpu_ms", medianOf(twin)}, {"reference_us_per_pixel", refUs}, {"twin_us_per_pixel", twinUs},
                            {"over_twin", refUs / std::max(twinUs, 1e-9)}, {"ref_rel_rmse", own.relRmse},

@@ -41,9 +41,14 @@ BenchDoc runShBench(const ShBenchOptions& o) {
   const TimingMode warmMode{.cpuTime = o.cpuTime}, coldMode{.cold = true, .cpuTime = o.cpuTime};
   const char* timeKey = o.cpuTime ? "process_cpu_ms" : "ms";
   volatile double sink = 0;
-  std::printf("SH projection, %d OpenMP threads, medians of %d, %s (machine shared; ratios from this run)\n",
-              omp_get_max_threads(), o.runs, o.cpuTime ? "process CPU time" : "wall time");
-  std::printf("Auto = direct float below order %d, FFT from there (sh::fftCrossoverOrder)\n", sh::fftCrossoverOrder(small.width));
+  doc.notef("SH projection, %d OpenMP threads, medians of %d, %s (machine shared; ratios from this run)", omp_get_max_threads(),
+            o.runs, o.cpuTime ? "process CPU time" : "wall time");
+  doc.notef("auto = direct float below order %d, FFT from there (sh::fftCrossoverOrder); cache warm: just read (in cache as far "
+            "as it fits), cold: the caches evicted first", sh::fftCrossoverOrder(small.width));
+  doc.show("projection", "SH projection against streaming the same texels once (over_stream; the goal for SH9 cold: <= 2)",
+           {"width", "height", "method", "cache", "order", timeKey, "over_stream"});
+  doc.show("rotation", "SH rotation (turning the coefficients) against projecting the turned map again",
+           {"width", "height", "method", "order", timeKey});
   ProgressLine progress("bench sh", 3 * o.orders.size());
   for (const Image* img : {&small, &big}) {
     auto row = [&](const std::string& method, int order, const char* cache, double ms, double over) {
@@ -56,15 +61,10 @@ BenchDoc runShBench(const ShBenchOptions& o) {
     const double cold = medianMs(o.runs, [&] { sink = sink + sh::streamSum(*img); }, coldMode);
     const double sh9 = medianMs(o.runs, [&] { sink = sink + sh::project(*img, 3)[0].x; }, warmMode);
     const double sh9Cold = medianMs(o.runs, [&] { sink = sink + sh::project(*img, 3)[0].x; }, coldMode);
-    std::printf("\n%dx%d (%.0f MB): stream texels once %.2f ms warm (just read: in cache as far as it fits), %.2f ms cold (caches evicted)\n",
-                img->width, img->height, img->pixels.size() * 12.0 / 1e6, warm, cold);
-    std::printf("  SH9 (order 3): %.2f ms warm (%.2fx stream), %.2f ms cold (%.2fx stream; goal <= 2x)\n", sh9, sh9 / warm,
-                sh9Cold, sh9Cold / cold);
     row("stream texels once (sh::streamSum)", 0, "warm", warm, 1);
     row("stream texels once (sh::streamSum)", 0, "cold", cold, 1);
     row("auto", 3, "warm", sh9, sh9 / warm);
     row("auto", 3, "cold", sh9Cold, sh9Cold / cold);
-    std::printf("  %5s | %10s %10s %10s | %10s %10s\n", "order", "direct f32", "direct f64", "FFT f64", "auto", "auto/stream");
     for (int order : o.orders) {
       const int r = img == &big && order > 16 ? std::max(1, o.runs / 2) : o.runs;
       auto time = [&](sh::Azimuthal a, int runs) {
@@ -75,14 +75,6 @@ BenchDoc runShBench(const ShBenchOptions& o) {
       const double dd = doubles ? time(sh::Azimuthal::DirectDouble, std::max(1, r / 2)) : -1;
       // The FFT's cost hardly depends on the order: timed from order 8 on the large map.
       const double f = img == &big && order < 8 ? -1 : time(sh::Azimuthal::Fft, r);
-      const double a = order >= sh::fftCrossoverOrder(img->width) ? f : d;
-      auto cell = [](double v) {
-        char b[32];
-        std::snprintf(b, sizeof b, v < 0 ? "-" : "%.2f", v);
-        return std::string(b);
-      };
-      std::printf("  %5d | %10.2f %10s %10s | %10s %10sx\n", order, d, cell(dd).c_str(), cell(f).c_str(), cell(a).c_str(),
-                  cell(a < 0 ? -1 : a / warm).c_str());
       row("direct f32", order, "warm", d, d / warm);
       if (dd >= 0) row("direct f64", order, "warm", dd, dd / warm);
       if (f >= 0) row("fft f64", order, "warm", f, f / warm);
@@ -93,10 +85,6 @@ BenchDoc runShBench(const ShBenchOptions& o) {
   // by the separable sums (a turn about +Y, the lab's only one before) and per texel (any axis).
   const glm::dmat3 turn = sh::axisAngle({0.3, -0.8, 0.5}, 1.234);
   const glm::mat3 turnY(sh::axisAngle({0, 1, 0}, 1.234));
-  std::printf("\nSH rotation against reprojection, %dx%d map, RGB coefficients, %s\n", small.width, small.height,
-              o.cpuTime ? "process CPU time" : "wall time");
-  std::printf("  %5s | %12s %12s %12s | %16s %16s | %s\n", "order", "build ms", "apply ms", "rotate ms", "reproject +Y ms",
-              "reproject any ms", "reproject any / rotate");
   for (int order : o.orders) {
     auto row = [&](const std::string& method, double ms) {
       doc.add("rotation", {{"width", small.width}, {"height", small.height}, {"method", method}, {"order", order}, {timeKey, ms}});
@@ -108,7 +96,6 @@ BenchDoc runShBench(const ShBenchOptions& o) {
     const double both = medianMs(o.runs, [&] { sink = sink + sh::Rotation(turn, order).apply(c)[0].x; }, warmMode);
     const double reY = medianMs(o.runs, [&] { sink = sink + sh::project(small, order, turnY)[0].x; }, warmMode);
     const double reAny = medianMs(order > 16 ? 1 : std::max(1, o.runs / 2), [&] { sink = sink + sh::projectRotated(small, order, turn)[0].x; }, warmMode);
-    std::printf("  %5d | %12.4f %12.4f %12.4f | %16.2f %16.1f | %.0fx\n", order, build, apply, both, reY, reAny, reAny / both);
     row("sh::Rotation: build the matrices (Ivanic & Ruedenberg)", build);
     row("sh::Rotation::apply: turn RGB coefficients", apply);
     row("sh::Rotation: build and apply", both);

@@ -38,6 +38,99 @@ glm::dvec3 viewAt(glm::dvec3 n, double nv, int i) {
   const double phi = 2.0 * conv::kPiD * (0.61803398875 * i - std::floor(0.61803398875 * i));
   return glm::normalize(nv * n + std::sqrt(std::max(1.0 - nv * nv, 0.0)) * (std::cos(phi) * t + std::sin(phi) * b));
 }
+// The DFG tables measured against the exact DFG: depth and side.
+struct Table {
+  dfg::Depth depth;
+  int size;
+};
+const Table kTables[] = {{dfg::Depth::Unorm8, 16}, {dfg::Depth::Half, 32}, {dfg::Depth::Half, 128}, {dfg::Depth::Float, 128}};
+
+// One environment as every stage reads it: its texels for the full integral (and upsampled 2x for
+// the reference's own error), its --size cube, its chains, the DFG tables and F0.
+struct SplitEnv {
+  std::string name;
+  glossy::TexelField field, fineField;
+  CubeTexture box, quadratic, linear, fisChain, phong;
+  float e1;  // the Phong chain's level-1 exponent
+  std::vector<Texture2D> dfgTables;
+  glm::dvec3 f0;
+};
+
+// One (roughness, n.v) cell on one environment: every stage against the full integral, and each
+// approximation alone against the stage it adds to.
+void measureCell(const SplitEnv& e, const SplitSumBenchOptions& o, double r, double nv, BenchDoc& doc) {
+  const glm::dvec3 f0 = e.f0;
+  const float maxLevel = float(o.levels - 1);
+  const double alpha = ggx::alphaFromRoughness(r);
+  const int n = o.directions;
+  std::vector<glm::dvec3> ref(n), refCheck, refFine;
+  std::vector<Stage> stages;
+  auto stage = [&](const std::string& s) -> std::vector<glm::dvec3>& {
+    for (Stage& x : stages)
+      if (x.name == s) return x.values;
+    stages.push_back({s, std::vector<glm::dvec3>(n)});
+    return stages.back().values;
+  };
+  const std::string fis = "+ FIS prefilter (" + std::to_string(o.samples) + " samples)";
+  const std::string fisChainName = "+ FIS chain (" + std::to_string(o.samples) + " samples), quadratic mip";
+  for (const char* s : {"split (exact prefilter, exact DFG)", fis.c_str(), "+ chain (blocks), quadratic mip", fisChainName.c_str(),
+                        "+ chain (blocks), linear mip"})
+    stage(s);
+  for (const Table& t : kTables) stage("+ quadratic chain, DFG " + std::to_string(t.size) + "^2 " + dfg::depthName(t.depth));
+  stage("+ quadratic chain, Karis analytic DFG");
+  stage("seed Phong chain, e(alpha), x exact DFG");
+  stage("seed as shipped: F0 x Phong chain");
+  const int checks = std::min(n, 4);
+  refCheck.resize(checks), refFine.resize(checks);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int i = 0; i < n; ++i) {
+    const glm::dvec3 nn = fibonacci(i, n), v = viewAt(nn, nv, i), rr = glm::reflect(-v, nn);
+    const double nvv = std::clamp(glm::dot(nn, v), 0.0, 1.0);
+    ref[i] = glossy::ggxFullIntegral(e.field, nn, v, f0, alpha).radiance;
+    if (i < checks) refCheck[i] = ref[i], refFine[i] = glossy::ggxFullIntegral(e.fineField, nn, v, f0, alpha, 2).radiance;
+    const glm::dvec2 ab = ggx::splitSumDfg(nvv, alpha);
+    const glm::dvec3 dfgExact = f0 * ab.x + ab.y;
+    const glm::vec3 rf(rr);
+    size_t k = 0;
+    stages[k++].values[i] = glossy::ggxPrefilterExact(e.field, rr, alpha) * dfgExact;
+    stages[k++].values[i] = glossy::ggxPrefilterSampled(e.box, rr, alpha, o.samples) * dfgExact;
+    const glm::dvec3 pq(e.quadratic.sampleLod(rf, glossy::lodForRoughness(float(r), glossy::RoughnessMip::Quadratic, maxLevel)));
+    stages[k++].values[i] = pq * dfgExact;
+    const float lodQ = glossy::lodForRoughness(float(r), glossy::RoughnessMip::Quadratic, maxLevel);
+    stages[k++].values[i] = glm::dvec3(e.fisChain.sampleLod(rf, lodQ)) * dfgExact;
+    stages[k++].values[i] =
+        glm::dvec3(e.linear.sampleLod(rf, glossy::lodForRoughness(float(r), glossy::RoughnessMip::Linear, maxLevel))) * dfgExact;
+    for (const Texture2D& t : e.dfgTables) {
+      const glm::dvec2 tab(glm::vec2(t.bilinear(0, dfg::tableUv(float(nvv), float(r), t.levels[0].width))));
+      stages[k++].values[i] = pq * (f0 * tab.x + tab.y);
+    }
+    const glm::dvec2 kar(ggx::karisDfgApprox(float(r), float(nvv)));
+    stages[k++].values[i] = pq * (f0 * kar.x + kar.y);
+    const float ep = float(glossy::phongExponentForAlpha(alpha));
+    const glm::dvec3 pp(e.phong.sampleLod(rf, std::min(glossy::lodForExponent(ep, e.e1, maxLevel), maxLevel)));
+    stages[k++].values[i] = pp * dfgExact;
+    stages[k++].values[i] = pp * f0;
+  }
+  const DiffStats own = diffValues(std::span<const glm::dvec3>(refCheck), std::span<const glm::dvec3>(refFine));
+  for (const Stage& s : stages) {
+    const DiffStats d = diffValues(std::span<const glm::dvec3>(s.values), std::span<const glm::dvec3>(ref));
+    doc.add("split_sum", {{"env", e.name}, {"roughness", r}, {"nv", nv}, {"case", s.name}, {"pixels", n},
+                          {"against", "the full integral over every texel of the source"}, {"rel_rmse", d.relRmse},
+                          {"p99_rel", d.p99Rel}, {"max_rel", d.maxRel}, {"ref_pixels", checks}, {"ref_rel_rmse", own.relRmse}});
+  }
+  // Each approximation alone: a stage against the one it adds to (the split against the
+  // reference; FIS and the chains against the exact prefilter at the exact roughness; the
+  // tables against the exact DFG on the quadratic chain).
+  // (The split itself, stage 0, against the reference is its split_sum row.)
+  for (size_t q = 1; q < stages.size(); ++q) {
+    const size_t base = q <= 4 ? 0 : q <= 9 ? 2 : stages.size();
+    if (base == stages.size()) continue;
+    const DiffStats d = diffValues(std::span<const glm::dvec3>(stages[q].values), std::span<const glm::dvec3>(stages[base].values));
+    doc.add("split_sum_alone", {{"env", e.name}, {"roughness", r}, {"nv", nv}, {"case", stages[q].name}, {"pixels", n},
+                                  {"against", stages[base].name}, {"rel_rmse", d.relRmse}, {"p99_rel", d.p99Rel}});
+  }
+}
+
 }  // namespace
 
 BenchDoc runSplitSumBench(const SplitSumBenchOptions& o) {
@@ -56,132 +149,43 @@ BenchDoc runSplitSumBench(const SplitSumBenchOptions& o) {
   BenchDoc doc("split-sum", "glossy environment light: where the split-sum's error comes from");
   doc.settings() = {{"envs", o.envs},   {"roughness", o.roughness}, {"nv", o.nv},     {"directions", o.directions},
                     {"size", o.size},   {"levels", o.levels},       {"samples", o.samples}, {"f0", o.f0}};
-  struct Table {
-    dfg::Depth depth;
-    int size;
-  };
-  const std::vector<Table> tables = {{dfg::Depth::Unorm8, 16}, {dfg::Depth::Half, 32}, {dfg::Depth::Half, 128}, {dfg::Depth::Float, 128}};
   std::vector<Texture2D> dfgTables;
-  for (const Table& t : tables) dfgTables.push_back(dfg::table(t.size, t.depth));
-  std::printf("split sum against the full integral of L f_GGX cos (every texel of the equirect source), F0 = %.2f %.2f %.2f,\n"
-              "%d directions per cell (Fibonacci normals, view at n.v), chain %d^2 x %d levels (FIS %d samples), "
-              "%d threads; rel RMSE per stage,\neach stage adds one approximation to the one above it\n",
-              f0.x, f0.y, f0.z, o.directions, o.size, o.levels, o.samples, omp_get_max_threads());
+  for (const Table& t : kTables) dfgTables.push_back(dfg::table(t.size, t.depth));
+  doc.notef("split sum against the full integral of L f_GGX cos (every texel of the equirect source), F0 = %.2f %.2f %.2f,\n"
+            "%d directions per cell (Fibonacci normals, view at n.v), chain %d^2 x %d levels (FIS %d samples), "
+            "%d threads; each stage (case) adds one approximation to the one above it",
+            f0.x, f0.y, f0.z, o.directions, o.size, o.levels, o.samples, omp_get_max_threads());
+  doc.notef("ref_rel_rmse: the reference on the source against itself on the source upsampled 2x with its peak texels cut 2x "
+            "finer, over the first %d directions of each cell", std::min(o.directions, 4));
+  doc.show("split_sum", "each stage against the full integral",
+           {"env", "roughness", "nv", "case", "pixels", "rel_rmse", "p99_rel", "max_rel", "ref_rel_rmse"});
+  doc.show("split_sum_alone", "each approximation alone: a stage against the one it adds to",
+           {"env", "roughness", "nv", "case", "against", "rel_rmse", "p99_rel"});
   ProgressLine progress("bench split-sum", o.envs.size() * o.roughness.size() * o.nv.size());
   for (const std::string& name : o.envs) {
     const std::string path = mediaFile("world/" + name + ".exr");
     const Environment env = loadEnvironment(path, 0, 0);
     const Image& map = env.map.levels[0];
-    const glossy::TexelField field = glossy::TexelField::equirect(map);
-    const Image fine = bilinearUpsample(env.map, 2);
-    const glossy::TexelField fineField = glossy::TexelField::equirect(fine);
+    SplitEnv e{name, glossy::TexelField::equirect(map), glossy::TexelField::equirect(bilinearUpsample(env.map, 2)), {}, {}, {}, {}, {},
+               float(glossy::levelExponent(phongSpec, 1)), dfgTables, f0};
     const mapping::MapImage src = mapping::makeMapImage(mapping::findMap("equirect"), map, path);
-    const CubeTexture box = CubeTexture::fromFaceList(mapping::resample(src, mapping::findMap("cube"), 6 * o.size, o.size), true);
+    e.box = CubeTexture::fromFaceList(mapping::resample(src, mapping::findMap("cube"), 6 * o.size, o.size), true);
     glossy::GgxChainSpec linearSpec = spec;
     linearSpec.mip = glossy::RoughnessMip::Linear;
     glossy::GgxChainSpec fisSpec = spec;
     fisSpec.method = glossy::GgxPrefilter::Importance;
-    const CubeTexture quadratic = glossy::prefilterGgx(box, spec), linear = glossy::prefilterGgx(box, linearSpec);
-    const CubeTexture fisChain = glossy::prefilterGgx(box, fisSpec);
-    const CubeTexture phong = glossy::prefilterFast(box, phongSpec);
-    const float e1 = float(glossy::levelExponent(phongSpec, 1)), maxLevel = float(o.levels - 1);
-    std::printf("\n%s (%dx%d)\n%5s %5s %9s |", name.c_str(), map.width, map.height, "r", "n.v", "ref own");
-    bool header = false;
+    e.quadratic = glossy::prefilterGgx(e.box, spec), e.linear = glossy::prefilterGgx(e.box, linearSpec);
+    e.fisChain = glossy::prefilterGgx(e.box, fisSpec);
+    e.phong = glossy::prefilterFast(e.box, phongSpec);
     for (double r : o.roughness)
       for (double nv : o.nv) {
-        const double alpha = ggx::alphaFromRoughness(r);
-        const int n = o.directions;
-        std::vector<glm::dvec3> ref(n), refCheck, refFine;
-        std::vector<Stage> stages;
-        auto stage = [&](const std::string& s) -> std::vector<glm::dvec3>& {
-          for (Stage& x : stages)
-            if (x.name == s) return x.values;
-          stages.push_back({s, std::vector<glm::dvec3>(n)});
-          return stages.back().values;
-        };
-        const std::string fis = "+ FIS prefilter (" + std::to_string(o.samples) + " samples)";
-        const std::string fisChainName = "+ FIS chain (" + std::to_string(o.samples) + " samples), quadratic mip";
-        for (const char* s : {"split (exact prefilter, exact DFG)", fis.c_str(), "+ chain (blocks), quadratic mip", fisChainName.c_str(),
-                              "+ chain (blocks), linear mip"})
-          stage(s);
-        for (const Table& t : tables) stage("+ quadratic chain, DFG " + std::to_string(t.size) + "^2 " + dfg::depthName(t.depth));
-        stage("+ quadratic chain, Karis analytic DFG");
-        stage("seed Phong chain, e(alpha), x exact DFG");
-        stage("seed as shipped: F0 x Phong chain");
-        const int checks = std::min(n, 4);
-        refCheck.resize(checks), refFine.resize(checks);
-#pragma omp parallel for schedule(dynamic, 1)
-        for (int i = 0; i < n; ++i) {
-          const glm::dvec3 nn = fibonacci(i, n), v = viewAt(nn, nv, i), rr = glm::reflect(-v, nn);
-          const double nvv = std::clamp(glm::dot(nn, v), 0.0, 1.0);
-          ref[i] = glossy::ggxFullIntegral(field, nn, v, f0, alpha).radiance;
-          if (i < checks) refCheck[i] = ref[i], refFine[i] = glossy::ggxFullIntegral(fineField, nn, v, f0, alpha, 2).radiance;
-          const glm::dvec2 ab = ggx::splitSumDfg(nvv, alpha);
-          const glm::dvec3 dfgExact = f0 * ab.x + ab.y;
-          const glm::vec3 rf(rr);
-          size_t k = 0;
-          stages[k++].values[i] = glossy::ggxPrefilterExact(field, rr, alpha) * dfgExact;
-          stages[k++].values[i] = glossy::ggxPrefilterSampled(box, rr, alpha, o.samples) * dfgExact;
-          const glm::dvec3 pq(quadratic.sampleLod(rf, glossy::lodForRoughness(float(r), glossy::RoughnessMip::Quadratic, maxLevel)));
-          stages[k++].values[i] = pq * dfgExact;
-          const float lodQ = glossy::lodForRoughness(float(r), glossy::RoughnessMip::Quadratic, maxLevel);
-          stages[k++].values[i] = glm::dvec3(fisChain.sampleLod(rf, lodQ)) * dfgExact;
-          stages[k++].values[i] =
-              glm::dvec3(linear.sampleLod(rf, glossy::lodForRoughness(float(r), glossy::RoughnessMip::Linear, maxLevel))) * dfgExact;
-          for (const Texture2D& t : dfgTables) {
-            const glm::dvec2 tab(glm::vec2(t.bilinear(0, dfg::tableUv(float(nvv), float(r), t.levels[0].width))));
-            stages[k++].values[i] = pq * (f0 * tab.x + tab.y);
-          }
-          const glm::dvec2 kar(ggx::karisDfgApprox(float(r), float(nvv)));
-          stages[k++].values[i] = pq * (f0 * kar.x + kar.y);
-          const float e = float(glossy::phongExponentForAlpha(alpha));
-          const glm::dvec3 pp(phong.sampleLod(rf, std::min(glossy::lodForExponent(e, e1, maxLevel), maxLevel)));
-          stages[k++].values[i] = pp * dfgExact;
-          stages[k++].values[i] = pp * f0;
-        }
-        if (!header) {
-          for (size_t s = 0; s < stages.size(); ++s) std::printf(" %6zu", s + 1);
-          std::printf("\n");
-          header = true;
-        }
-        const DiffStats own = diffValues(std::span<const glm::dvec3>(refCheck), std::span<const glm::dvec3>(refFine));
-        std::printf("%5.2f %5.2f %9.2e |", r, nv, own.relRmse);
-        for (const Stage& s : stages) {
-          const DiffStats d = diffValues(std::span<const glm::dvec3>(s.values), std::span<const glm::dvec3>(ref));
-          std::printf(" %6.4f", d.relRmse);
-          doc.add("split_sum", {{"env", name}, {"roughness", r}, {"nv", nv}, {"case", s.name}, {"pixels", n},
-                                {"against", "the full integral over every texel of the source"}, {"rel_rmse", d.relRmse},
-                                {"p99_rel", d.p99Rel}, {"max_rel", d.maxRel}, {"ref_pixels", checks}, {"ref_rel_rmse", own.relRmse}});
-        }
-        // Each approximation alone: a stage against the one it adds to (the split against the
-        // reference; FIS and the chains against the exact prefilter at the exact roughness; the
-        // tables against the exact DFG on the quadratic chain).
-        std::printf("\n%5s %5s %9s |", "", "", "alone");
-        for (size_t q = 0; q < stages.size(); ++q) {
-          const size_t base = q == 0 ? stages.size() : q <= 4 ? 0 : q <= 9 ? 2 : stages.size();
-          if (base == stages.size() && q != 0) {
-            std::printf(" %6s", "-");
-            continue;
-          }
-          const DiffStats d = diffValues(std::span<const glm::dvec3>(stages[q].values),
-                                         std::span<const glm::dvec3>(base == stages.size() ? ref : stages[base].values));
-          std::printf(" %6.4f", d.relRmse);
-          if (q > 0)
-            doc.add("split_sum_alone", {{"env", name}, {"roughness", r}, {"nv", nv}, {"case", stages[q].name}, {"pixels", n},
-                                        {"against", stages[base].name}, {"rel_rmse", d.relRmse}, {"p99_rel", d.p99Rel}});
-        }
-        std::printf("\n");
-        std::fflush(stdout);
-        if (&name == &o.envs.front() && r == o.roughness.front() && nv == o.nv.front())
-          for (size_t s = 0; s < stages.size(); ++s) std::printf("   stage %zu: %s\n", s + 1, stages[s].name.c_str());
+        measureCell(e, o, r, nv, doc);
         char what[64];
         std::snprintf(what, sizeof what, "%s r %.2f n.v %.2f", name.c_str(), r, nv);
         progress.step(what);
       }
   }
   progress.finish();
-  std::printf("ref own: the reference on the source against itself on the source upsampled 2x with its peak texels cut 2x finer, "
-              "over the first %d directions of each cell\n", std::min(o.directions, 4));
   return doc;
 }
 

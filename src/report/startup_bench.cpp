@@ -90,6 +90,59 @@ struct MemCmd {
   int runs = 0;                 // 0: memRuns
 };
 
+// Peak memory of the glossy chain makers against what they must hold: the decoded source and
+// the chain (256^2 base, 8 levels), each command a fresh process of each binary.
+void measureGlossyMemory(const StartupBenchOptions& o, const std::vector<std::string>& bins, const std::string& out, BenchDoc& doc) {
+  const std::string& env = o.env;
+  auto binName = [&](size_t b) { return bins.size() > 1 && b == 0 ? "before" : "after"; };
+  // `bench` of a glossy technique also holds its reference's texel list (glossy::Source, 56 bytes
+  // a texel) over the map upsampled 2x for the reference's own check (quality 4), with that map:
+  // 4 W H (56 + 12) bytes; its largest chain is its sweep's 256^2 at 7 levels.
+  const Image srcImg = readImage(env);
+  const double srcMb = srcImg.pixels.size() * sizeof(glm::vec3) / 1048576.0;
+  const double cubeChain = chainMb(256, 8, 6), mapChain = chainMb(256, 8, 2);
+  const double cubeSweep = chainMb(256, 7, 6), mapSweep = chainMb(256, 7, 2);
+  const double checkListMb = 4.0 * srcImg.pixels.size() * (56 + 12) / 1048576.0;
+  auto glossyRender = [&](const std::string& t, const std::string& backend, const std::string& file) {
+    return std::vector<std::string>{"render", "-t", t, "--backend", backend, "--size", "64x36", "--env", env, "--set",
+                                    "params." + t + ".size=256", "--set", "params." + t + ".levels=8", "-o", out + "/" + file};
+  };
+  auto glossyBench = [&](const std::string& t, const std::string& dir) {
+    return std::vector<std::string>{"bench", "-t", t, "--backends", "osmesa", "--size", "64x36", "--frames", "1",
+                                    "--no-report", "--no-cache", "--env", env, "-o", out + "/" + dir};
+  };
+  const std::vector<MemCmd> mem = {
+      {"prefilter 256^2 x 8 (fast)", {"prefilter", "--env", env, "--size", "256", "--levels", "8", "-o", out + "/pf"}, cubeChain},
+      {"render glossy-cube cpu 64x36", glossyRender("glossy-cube", "cpu", "gc.png"), cubeChain},
+      {"render glossy-map cpu 64x36", glossyRender("glossy-map", "cpu", "gm.png"), mapChain},
+      {"render glossy-cube osmesa 64x36", glossyRender("glossy-cube", "osmesa", "gc2.png"), cubeChain},
+      {"render glossy-map osmesa 64x36", glossyRender("glossy-map", "osmesa", "gm2.png"), mapChain},
+      {"render ggx-split-sum cpu 64x36", glossyRender("ggx-split-sum", "cpu", "gg.png"), cubeChain},
+      {"bench glossy-cube 64x36 (+ref list)", glossyBench("glossy-cube", "bc"), cubeSweep, checkListMb, 1},
+      {"bench glossy-map 64x36 (+ref list)", glossyBench("glossy-map", "bm"), mapSweep, checkListMb, 1},
+  };
+  const int memRuns = std::max(3, o.runs / 3);
+  doc.notef("peak memory, median time of %d runs (bench: 1); held = decoded source (%.1f MB) + chain (+ the reference's "
+            "texel list for bench); GL rows include the driver (llvmpipe maps LLVM: ~85 MB)", memRuns, srcMb);
+  doc.show("memory", "the glossy commands' peak memory against what they must hold",
+           {"command", "binary", "ms", "peak_rss_mb", "held_mb", "over_held"});
+  for (const MemCmd& m : mem) {
+    const double held = srcMb + m.chainMb + m.extraMb;
+    for (size_t b = 0; b < bins.size(); ++b) {
+      std::vector<std::string> a = {bins[b]};
+      a.insert(a.end(), m.args.begin(), m.args.end());
+      std::vector<double> t;
+      long peak = 0;
+      for (int r = 0; r < (m.runs > 0 ? m.runs : memRuns); ++r) {
+        const Sample x = runOnce(a, o.timeLimitS);
+        t.push_back(x.ms), peak = std::max(peak, x.rssKb);
+      }
+      doc.add("memory", {{"command", m.label}, {"binary", binName(b)}, {"ms", median(t)}, {"peak_rss_mb", peak / 1024.0},
+                         {"held_mb", held}, {"over_held", peak / 1024.0 / held}});
+    }
+  }
+}
+
 }  // namespace
 
 BenchDoc runStartupBench(const StartupBenchOptions& o) {
@@ -151,86 +204,25 @@ BenchDoc runStartupBench(const StartupBenchOptions& o) {
     dec.push_back(d.ms), decCpu.push_back(d.cpuMs);
   }
   const double decodeMs = median(dec), decodeCpu = median(decCpu), noopMed = median(noopMs);
-  std::printf("start-up: median of %d fresh processes each, peak RSS (wait4 ru_maxrss); %ld online CPUs\n", o.runs,
-              sysconf(_SC_NPROCESSORS_ONLN));
-  std::printf("baseline: a C program that does nothing: %.2f ms wall, %.2f ms CPU, %.1f MB\n", noopMed, median(noopCpu),
-              noopRss / 1024.0);
-  std::printf("decode %s in a fresh child (fork; OpenEXR): %.2f ms wall, %.2f ms CPU\n\n", env.c_str(), decodeMs, decodeCpu);
+  doc.notef("start-up: median of %d fresh processes each, peak RSS (wait4 ru_maxrss); %ld online CPUs", o.runs,
+            sysconf(_SC_NPROCESSORS_ONLN));
+  doc.show("baseline", "the baselines", {"case", "env", "ms", "process_cpu_ms", "peak_rss_mb"});
+  doc.show("startup", "each command's start-up against the baselines",
+           {"command", "binary", "ms", "process_cpu_ms", "peak_rss_mb", "over_noop", "over_decode", "over_decode_cpu"});
   doc.add("baseline", {{"case", "a C program that does nothing (bench/noop.c)"}, {"ms", noopMed},
                        {"process_cpu_ms", median(noopCpu)}, {"peak_rss_mb", noopRss / 1024.0}});
   doc.add("baseline", {{"case", "decoding the environment in a fresh child (fork)"}, {"env", fs::path(env).stem().string()},
                        {"ms", decodeMs}, {"process_cpu_ms", decodeCpu}});
-  std::printf("%-26s", "command");
-  for (size_t b = 0; b < bins.size(); ++b) std::printf(" | %-6s wall ms  cpu ms     MB", binName(b));
-  std::printf(" | after/noop | after/decode (wall, CPU)\n");
   for (size_t c = 0; c < cmds.size(); ++c) {
-    std::printf("%-26s", cmds[c].label.c_str());
     for (size_t b = 0; b < bins.size(); ++b) {
       const double w = median(ms[b][c]), cpu = median(cpuMs[b][c]);
-      std::printf(" | %14.1f %7.1f %6.1f", w, cpu, rss[b][c] / 1024.0);
       doc.add("startup", {{"command", cmds[c].label}, {"binary", binName(b)}, {"ms", w}, {"process_cpu_ms", cpu},
                           {"peak_rss_mb", rss[b][c] / 1024.0}, {"over_noop", w / noopMed}, {"over_decode", w / decodeMs},
                           {"over_decode_cpu", cpu / decodeCpu}});
     }
-    const double a = median(ms.back()[c]), ac = median(cpuMs.back()[c]);
-    std::printf(" | %9.1fx | %6.2fx %6.2fx\n", a / noopMed, a / decodeMs, ac / decodeCpu);
   }
 
-  if (o.memory) {
-    // Peak memory of the glossy chain makers against what they must hold: the decoded source and
-    // the chain (256^2 base, 8 levels). `bench` of a glossy technique also holds its reference's
-    // texel list (glossy::Source, 56 bytes a texel) over the map upsampled 2x for the reference's
-    // own check (quality 4), with that map: 4 W H (56 + 12) bytes; its largest chain is its
-    // sweep's 256^2 at 7 levels.
-    const Image srcImg = readImage(env);
-    const double srcMb = srcImg.pixels.size() * sizeof(glm::vec3) / 1048576.0;
-    const double cubeChain = chainMb(256, 8, 6), mapChain = chainMb(256, 8, 2);
-    const double cubeSweep = chainMb(256, 7, 6), mapSweep = chainMb(256, 7, 2);
-    const double checkListMb = 4.0 * srcImg.pixels.size() * (56 + 12) / 1048576.0;
-    auto glossyRender = [&](const std::string& t, const std::string& backend, const std::string& file) {
-      return std::vector<std::string>{"render", "-t", t, "--backend", backend, "--size", "64x36", "--env", env, "--set",
-                                      "params." + t + ".size=256", "--set", "params." + t + ".levels=8", "-o", out + "/" + file};
-    };
-    auto glossyBench = [&](const std::string& t, const std::string& dir) {
-      return std::vector<std::string>{"bench", "-t", t, "--backends", "osmesa", "--size", "64x36", "--frames", "1",
-                                      "--no-report", "--no-cache", "--env", env, "-o", out + "/" + dir};
-    };
-    const std::vector<MemCmd> mem = {
-        {"prefilter 256^2 x 8 (fast)", {"prefilter", "--env", env, "--size", "256", "--levels", "8", "-o", out + "/pf"}, cubeChain},
-        {"render glossy-cube cpu 64x36", glossyRender("glossy-cube", "cpu", "gc.png"), cubeChain},
-        {"render glossy-map cpu 64x36", glossyRender("glossy-map", "cpu", "gm.png"), mapChain},
-        {"render glossy-cube osmesa 64x36", glossyRender("glossy-cube", "osmesa", "gc2.png"), cubeChain},
-        {"render glossy-map osmesa 64x36", glossyRender("glossy-map", "osmesa", "gm2.png"), mapChain},
-        {"render ggx-split-sum cpu 64x36", glossyRender("ggx-split-sum", "cpu", "gg.png"), cubeChain},
-        {"bench glossy-cube 64x36 (+ref list)", glossyBench("glossy-cube", "bc"), cubeSweep, checkListMb, 1},
-        {"bench glossy-map 64x36 (+ref list)", glossyBench("glossy-map", "bm"), mapSweep, checkListMb, 1},
-    };
-    const int memRuns = std::max(3, o.runs / 3);
-    std::printf("\npeak memory, median time of %d runs (bench: 1); held = decoded source (%.1f MB) + chain (+ the reference's\n"
-                "texel list for bench); GL rows include the driver (llvmpipe maps LLVM: ~85 MB)\n", memRuns, srcMb);
-    std::printf("%-32s", "command");
-    for (size_t b = 0; b < bins.size(); ++b) std::printf(" | %-6s ms   MB  x held", binName(b));
-    std::printf("\n");
-    for (const MemCmd& m : mem) {
-      std::printf("%-32s", m.label.c_str());
-      const double held = srcMb + m.chainMb + m.extraMb;
-      for (size_t b = 0; b < bins.size(); ++b) {
-        std::vector<std::string> a = {bins[b]};
-        a.insert(a.end(), m.args.begin(), m.args.end());
-        std::vector<double> t;
-        long peak = 0;
-        for (int r = 0; r < (m.runs > 0 ? m.runs : memRuns); ++r) {
-          const Sample x = runOnce(a, o.timeLimitS);
-          t.push_back(x.ms), peak = std::max(peak, x.rssKb);
-        }
-        std::printf(" | %6.0f %6.1f %5.2fx", median(t), peak / 1024.0, peak / 1024.0 / held);
-        doc.add("memory", {{"command", m.label}, {"binary", binName(b)}, {"ms", median(t)}, {"peak_rss_mb", peak / 1024.0},
-                           {"held_mb", held}, {"over_held", peak / 1024.0 / held}});
-      }
-      std::printf("   (chain %.1f MB%s)\n", m.chainMb,
-                  m.extraMb > 0 ? (", reference list " + std::to_string(int(m.extraMb + 0.5)) + " MB").c_str() : "");
-    }
-  }
+  if (o.memory) measureGlossyMemory(o, bins, out, doc);
   return doc;
 }
 
