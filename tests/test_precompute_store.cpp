@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <optional>
+#include <cstdlib>
 
 #include "helpers.h"
 #include "render/cpu_renderer.h"
@@ -179,4 +181,22 @@ TEST_CASE("precompute store: an entry cut short or too long or of another key or
   REQUIRE(mkfifo(file.c_str(), 0644) == 0);
   CHECK(!report::readStoredPrecompute(dir, "the-key"));
   CHECK(!fs::exists(file));
+}
+
+TEST_CASE("precompute store: every command's folder - the flag, else the variable, else the user's cache folder") {
+  // The variables as they were, put back whatever the checks find (other tests read them).
+  const auto was = [](const char* name) { const char* v = std::getenv(name); return v ? std::optional<std::string>(v) : std::nullopt; };
+  const auto put = [](const char* name, const std::optional<std::string>& v) { v ? setenv(name, v->c_str(), 1) : unsetenv(name); };
+  const auto pc = was("SHADELAB_PRECOMPUTE_CACHE"), xdg = was("XDG_CACHE_HOME"), home = was("HOME");
+  setenv("SHADELAB_PRECOMPUTE_CACHE", "/tmp/pc", 1), setenv("XDG_CACHE_HOME", "/tmp/xdg", 1), setenv("HOME", "/tmp/home", 1);
+  CHECK(report::precomputeCacheDir("given") == "given");
+  CHECK(report::precomputeCacheDir() == "/tmp/pc");
+  unsetenv("SHADELAB_PRECOMPUTE_CACHE");
+  CHECK(report::precomputeCacheDir() == "/tmp/xdg/shadelab/precompute-cache");
+  setenv("XDG_CACHE_HOME", "", 1);
+  CHECK(report::precomputeCacheDir() == "/tmp/home/.cache/shadelab/precompute-cache");
+  unsetenv("XDG_CACHE_HOME"), unsetenv("HOME");
+  CHECK(report::precomputeCacheDir().empty());
+  CHECK(report::precomputeCacheDir("given") == "given");
+  put("SHADELAB_PRECOMPUTE_CACHE", pc), put("XDG_CACHE_HOME", xdg), put("HOME", home);
 }

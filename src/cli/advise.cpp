@@ -165,7 +165,7 @@ std::vector<report::Measurement> adviseSweep(const AdviseFlags& f, const std::ve
   o.envs = envs;
   o.backends = {"osmesa"};
   o.cacheDir = f.cache;
-  o.precomputeCacheDir = report::precomputeCacheDir("", "");
+  o.precomputeCacheDir = report::precomputeCacheDir();
   const LabConfig c = loadConfig(f.config, {}, registryCatalog());
   for (const Technique& t : techniques())
     if (kindMatches(f.kind, t.family)) o.techniques.push_back(t.name);

@@ -175,8 +175,8 @@ int runBench(const BenchFlags& f) {
   const fs::path out(f.out);
   // Converged references are kept between runs (report/reference_cache.h).
   o.cacheDir = f.noCache ? "" : (f.cache.empty() ? (out / "reference-cache").string() : f.cache);
-  // And precomputes (report/precompute_store.h), in a folder tests share through the variable.
-  o.precomputeCacheDir = f.noCache ? "" : report::precomputeCacheDir(f.precomputeCache, (out / "precompute-cache").string());
+  // And precomputes (report/precompute_store.h), in the folder render keeps them in.
+  o.precomputeCacheDir = f.noCache ? "" : report::precomputeCacheDir(f.precomputeCache);
   // The whole report is one transaction: written into a staging folder, moved into `out` at the
   // end; an interrupted or failed run leaves `out` as it was (the reference cache is kept apart).
   OutputSet set(f.out);
@@ -357,7 +357,7 @@ void addBenchCommands(CLI::App& app, Subcommands& out) {
   bench->add_flag("--json", b->json, "print the rows as JSON");
   bench->add_option("--cache", b->cache, "folder for references kept between runs (default: OUT/reference-cache)");
   bench->add_option("--precompute-cache", b->precomputeCache,
-                    "folder for precomputes kept between runs (default: $SHADELAB_PRECOMPUTE_CACHE, else OUT/precompute-cache)");
+                    "folder for precomputes kept between runs (default: $SHADELAB_PRECOMPUTE_CACHE, else $XDG_CACHE_HOME/shadelab/precompute-cache or ~/.cache/shadelab/precompute-cache, which render and compare use too)");
   bench->add_flag("--no-cache", b->noCache, "render every reference and make every precompute again, keep none");
   addBenchmarks(*bench, out);  // `bench <name>`: before `bench` itself, which runs when none is named
   bench->require_subcommand(0, 1);

@@ -121,7 +121,7 @@ int cmdCompare(const SceneFlags& f, CompareFlags cf) {
   const std::string& db = rb.description();
   int worst = 0;
   json results = json::array();
-  report::PrecomputeStore store(report::precomputeCacheDir("", ""));  // $SHADELAB_PRECOMPUTE_CACHE, when set
+  report::PrecomputeStore store(report::precomputeCacheDir());  // the folder bench reads too
   // One technique at a time: its two frames are dropped before the next.
   for (size_t i = 0; i < ts.size(); ++i) {
     const Precomputed pre = store.get(jobFor(c, *ts[i], env)).pre;

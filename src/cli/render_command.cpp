@@ -54,7 +54,7 @@ int cmdRender(const SceneFlags& f, const std::string& out) {
   // -t all takes a while: a progress line (core/progress.h) and where the time went.
   std::optional<ProgressLine> progress;
   if (ts.size() > 1) progress.emplace("render", ts.size());
-  report::PrecomputeStore store(report::precomputeCacheDir("", ""));  // $SHADELAB_PRECOMPUTE_CACHE, when set
+  report::PrecomputeStore store(report::precomputeCacheDir());  // the folder bench reads too
   for (const Technique* t : ts) {
     const auto t0 = std::chrono::steady_clock::now();
     const RenderJob job = jobFor(c, *t, env);

@@ -28,9 +28,9 @@ BenchDoc runFrameBench(const FrameBenchOptions& o) {
            {"backend", "technique", "gl_ms", "trivial_ms", "over_trivial", "cpu_ms", "cpu_over_gl", "cpu_mpix_per_s"});
   const double mpix = o.width * double(o.height) / 1e6;
   ProgressLine progress("bench frame", o.backends.size() * (techniques().size() + 1));
-  // Only frames are timed here: precomputes come from $SHADELAB_PRECOMPUTE_CACHE when it is set
+  // Only frames are timed here: precomputes come from the one precompute folder (precomputeCacheDir)
   // (the backends, and other commands on the same map, then share them).
-  PrecomputeStore store(precomputeCacheDir("", ""));
+  PrecomputeStore store(precomputeCacheDir());
   for (const std::string& backend : o.backends) {
     GlRenderer gl(backend);
     doc.note(backend + ": " + gl.description());

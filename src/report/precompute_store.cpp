@@ -362,10 +362,12 @@ PrecomputeCache::Made PrecomputeStore::get(const RenderJob& job) {
   return m;
 }
 
-std::string precomputeCacheDir(const std::string& flag, const std::string& fallback) {
+std::string precomputeCacheDir(const std::string& flag) {
   if (!flag.empty()) return flag;
   if (const char* e = std::getenv("SHADELAB_PRECOMPUTE_CACHE"); e && *e) return e;
-  return fallback;
+  if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) return (fs::path(x) / "shadelab" / "precompute-cache").string();
+  if (const char* h = std::getenv("HOME"); h && *h) return (fs::path(h) / ".cache" / "shadelab" / "precompute-cache").string();
+  return "";
 }
 
 }  // namespace shadelab::report

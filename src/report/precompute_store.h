@@ -1,5 +1,5 @@
-// Precomputes kept between runs and shared between processes (bench's OUT/precompute-cache, the
-// tests' one folder): a technique's Precomputed and the time it took, in a file named by a hash
+// Precomputes kept between runs and shared between processes (the user's cache folder, the
+// tests' one folder: precomputeCacheDir): a technique's Precomputed and the time it took, in a file named by a hash
 // of everything that decides it: the technique, the values its precompute reads
 // (Technique::precomputeKey), the environment's content (its map's texels, rotation, exposure,
 // band limit) and the shadelab binary (so a changed precompute never reads an old entry). An
@@ -41,8 +41,10 @@ class PrecomputeStore {
   std::map<const Environment*, std::string> envKeys_;
 };
 
-// The folder a command keeps precomputes in: flag when given, else $SHADELAB_PRECOMPUTE_CACHE when
-// set, else fallback ("" : none).
-std::string precomputeCacheDir(const std::string& flag, const std::string& fallback);
+// The one folder every command keeps precomputes in (render, compare, bench, advise, so that what
+// `render` made `bench` reads): flag when given, else $SHADELAB_PRECOMPUTE_CACHE when set, else
+// $XDG_CACHE_HOME/shadelab/precompute-cache, else $HOME/.cache/shadelab/precompute-cache ("" where
+// neither is set: none).
+std::string precomputeCacheDir(const std::string& flag = "");
 
 }  // namespace shadelab::report
