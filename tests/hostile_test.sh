@@ -31,9 +31,9 @@ listing() {
 }
 # Finite-ness of files an ok case wrote (EXR via OpenImageIO's stats, one call for them all; PNG
 # is 8-bit, always finite).
-nonfinite_files() {  # the EXR files this case wrote (newer than the marker)
+nonfinite_files() {  # the EXR files this case wrote (not older than the marker: one clock tick holds both)
   local f new=()
-  for f in "$1"/**/*.exr; do [ -f "$f" ] && [ ! -L "$f" ] && [ "$f" -nt marker ] && new+=("$f"); done
+  for f in "$1"/**/*.exr; do [ -f "$f" ] && [ ! -L "$f" ] && ! [ marker -nt "$f" ] && new+=("$f"); done
   [ ${#new[@]} -eq 0 ] && return
   iinfo --stats "${new[@]}" 2>/dev/null | grep -E 'NanCount|InfCount' | grep -qvE ':\s*(0 ?)+$' && printf '%s\n' "${new[@]}"
 }
@@ -47,7 +47,7 @@ run() {
   local before after out err rc
   # Each entry with its type: a FIFO or device replaced by a regular file is a change.
   before=$(listing o)
-  printf x >marker; sleep 0.01
+  printf x >marker
   # Address space capped (HOSTILE_VMEM_KB, 0: none) so that a missing limit fails here, not the
   # machine; stdout to $to_stdout when set (the lines class: /dev/full), its status then kept.
   if [ -n "${to_stdout:-}" ]; then
