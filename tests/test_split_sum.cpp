@@ -267,6 +267,42 @@ TEST_CASE("split sum: white furnace - F0 = 1 on a white environment returns 1 wi
   MESSAGE("white furnace without multiple scattering, the loss 1 - E_ss by roughness (rows) at n.v = 1, 0.5, 0.1:\n" << loss);
 }
 
+TEST_CASE("split sum: a bilinear texel field holds the map's bilinear function - its texel means - its cells' values - a finer grid") {
+  // One hot texel at the equator: its mean is 3/4 x 3/4 of it (1/8 to each side, a little
+  // uneven down the column with sin theta), and the means keep its flux.
+  Image hot(64, 32, glm::vec3(0.0f));
+  hot.at(10, 16) = glm::vec3(1000.0f);
+  const glossy::TexelField f = glossy::TexelField::equirect(hot, glossy::Reconstruction::Bilinear);
+  auto mean = [&](int x, int y) { return double(f.lr[size_t(y) * 64 + x]) / f.omega[size_t(y) * 64 + x]; };
+  CHECK(mean(10, 16) == doctest::Approx(562.5).epsilon(1e-3));
+  CHECK(mean(11, 16) == doctest::Approx(93.75).epsilon(1e-3));
+  CHECK(mean(10, 15) == doctest::Approx(93.75).epsilon(2e-2));
+  CHECK(mean(12, 16) == 0.0);
+  double flux = 0.0;
+  for (size_t i = 0; i < f.size(); ++i) flux += f.lr[i];
+  CHECK(flux == doctest::Approx(1000.0 * mapping::equirectTexelSolidAngle(16, 64, 32)).epsilon(1e-3));
+  // The cells read the function: a texel centre its value, midway between two their mean.
+  CHECK(f.radianceAt(0, {10.5, 16.5}).x == doctest::Approx(1000.0));
+  CHECK(f.radianceAt(0, {11.0, 16.5}).x == doctest::Approx(500.0));
+  CHECK(f.radianceAt(0, {10.5, 17.0}).x == doctest::Approx(500.0));
+  // u repeats: the last column's right half blends into the first.
+  Image edge(8, 4, glm::vec3(0.0f));
+  edge.at(0, 1) = glm::vec3(8.0f);
+  CHECK(glossy::TexelField::equirect(edge, glossy::Reconstruction::Bilinear).radianceAt(0, {8.0, 1.5}).x == doctest::Approx(4.0));
+  // On a grid 4 x finer, a map linear along the row holds the function at the finer centres (a
+  // linear function's mean over a cell is its value at the centre).
+  Image ramp(16, 8, glm::vec3(0.0f));
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 16; ++x) ramp.at(x, y) = glm::vec3(float(x));
+  const glossy::TexelField fine = glossy::TexelField::equirect(ramp, glossy::Reconstruction::Bilinear, 4);
+  REQUIRE(fine.size() == size_t(64 * 32));
+  for (int x = 4; x < 56; ++x) {  // away from the wrap, where the ramp jumps
+    const size_t i = size_t(13) * 64 + x;
+    CHECK(double(fine.lr[i]) / fine.omega[i] == doctest::Approx((x + 0.5) / 4.0 - 0.5).epsilon(1e-5));
+  }
+  CHECK_THROWS(glossy::TexelField::equirect(ramp, glossy::Reconstruction::TexelConstant, 2));
+}
+
 TEST_CASE("split sum: the exact prefilter is the kernel's mean on L(d) = d + 2 - narrow lobes through the cut texels") {
   const Image img = test::directionImage(128);
   const glossy::TexelField field = glossy::TexelField::equirect(img);
