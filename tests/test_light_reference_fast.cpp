@@ -259,9 +259,9 @@ TEST_CASE("light reference fast: GGX's integrand many at once (SIMD lanes) is th
   }
 }
 
-TEST_CASE("light reference fast: the closed-form irradiance about an axis turned away from the light - its nodes beyond pi / 3 in 1 / tan(rho / 2)") {
+TEST_CASE("light reference fast: the closed-form irradiance about an axis turned away from the light - its radial ends compared in tan(rho / 2) up to pi") {
   // The axis just above the horizon on the far side from the light: the light lies 120 to 180 deg
-  // from it, where the radial pieces are integrated about -axis.
+  // from it, where tan(rho / 2) is large (infinite at the last piece's end) and pieces run in rho.
   const glm::dvec3 p(0.0), n(0, 1, 0);
   int compared = 0;
   for (const Case& c : cases()) {

@@ -362,7 +362,6 @@ glm::dvec3 integrateAbout(const Light& L, glm::dvec3 p, glm::dvec3 n, glm::dvec3
   const double tLo = std::tan(0.5 * rhoLo), tHi = rhoHi < kPiD ? std::tan(0.5 * rhoHi) : kInf;
   const double nr = glm::dot(n, r), ne1 = glm::dot(n, e1), ne2 = glm::dot(n, e2);
   constexpr double kTanLimitT = 1.7320508075688772;  // tan(kTanLimit / 2) = sqrt(3)
-  constexpr double kTanLimitS = 1.0 / kTanLimitT;     // tan((pi - kTanLimit) / 2)
   // The nodes along one azimuth, their weights times scale (the azimuth map's Jacobian).
   const auto alongAzimuth = [&](double phi, double scale) {
     const double cp = std::cos(phi), sp = std::sin(phi);
@@ -378,16 +377,13 @@ glm::dvec3 integrateAbout(const Light& L, glm::dvec3 p, glm::dvec3 n, glm::dvec3
     const double t1 = std::min({a1 < kPiD ? std::tan(0.5 * a1) : kInf, tHi, tHorizon});
     // Radial pieces graded from r: [0, w], [w, 2w], [2w, 4w], ... cut to [a0, a1]. Below
     // kTanLimit in t = tan(rho / 2), where w = ((1 - t^2) r + 2 t e) / (1 + t^2) and d omega =
-    // 4 t / (1 + t^2)^2 dt dphi, no sine or cosine per node; beyond pi - kTanLimit in s = 1 / t,
-    // the same about -r; a piece across both (a first piece wider than kTanLimit), in rho.
+    // 4 t / (1 + t^2)^2 dt dphi, no sine or cosine per node; beyond it, in rho.
     for (size_t k = 0; ta < t1; ++k) {
       if (tanHalf[k] <= ta) continue;
       const double tb = std::min(tanHalf[k], t1);
-      if (tb <= kTanLimitT || ta >= kTanLimitS) {
-        const bool near = tb <= kTanLimitT;
-        const double lo = near ? ta : 1.0 / tb, hi = near ? tb : 1.0 / ta;  // 1 / inf = 0: rho = pi
-        const double half = 0.5 * (hi - lo), mid = 0.5 * (hi + lo), rs = near ? 1.0 : -1.0;
-        const double rx = rs * r.x, ry = rs * r.y, rz = rs * r.z, ex = e.x, ey = e.y, ez = e.z, w0 = 4.0 * half * scale;
+      if (tb <= kTanLimitT) {
+        const double half = 0.5 * (tb - ta), mid = 0.5 * (tb + ta);
+        const double rx = r.x, ry = r.y, rz = r.z, ex = e.x, ey = e.y, ez = e.z, w0 = 4.0 * half * scale;
         const double *const x = radial.x.data(), *const wt = radial.w.data();
         double *const X = nx + count, *const Y = ny + count, *const Z = nz + count, *const W = nw + count;
         const int m = int(radial.x.size());

@@ -9,7 +9,7 @@
 // (a convex light seen from outside it, cut by the horizon, is a convex set of directions), in
 // closed form (LightKindSpec::arc); rho is integrated by Gauss-Legendre on pieces graded
 // geometrically from width ([0, w], [w, 2w], [2w, 4w], ...), each smooth at its own scale, in
-// t = tan(rho / 2) below 2 pi / 3 and in 1 / t above pi / 3 (no sine or cosine per node). Azimuths: over a turn when r is
+// t = tan(rho / 2) below 2 pi / 3 (no sine or cosine per node). Azimuths: over a turn when r is
 // inside the light's bounding cone, else over the cone's, cut where the visible interval turns
 // or closes (found in closed form: a polygon's corners, where the outline meets the horizon,
 // where a great circle touches a sphere, a tube's end or a disc's rim, a tube's joins), each
