@@ -12,7 +12,7 @@
 #include <string>
 #include <system_error>
 
-#include "cli/bench.h"
+#include "cli/bench_command.h"
 #include "cli/compare_command.h"
 #include "cli/convert_command.h"
 #include "cli/eval_command.h"

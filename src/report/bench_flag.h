@@ -1,5 +1,5 @@
 // A benchmark's flag, declared in report/benchmarks.h beside the option it sets and bound to the
-// command line by cli/bench.cpp (this layer knows no CLI library): its names as CLI11 spells
+// command line by cli/bench_command.cpp (this layer knows no CLI library): its names as CLI11 spells
 // them ("--env,-e"; "!--no-memory" for a switch that clears its bool), the option, its help, and
 // what a valid value is, checked before the benchmark runs.
 #pragma once

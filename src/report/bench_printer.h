@@ -1,6 +1,6 @@
 // The one printer of every benchmark's rows (a BenchDoc): the tables a person reads, the CSV a
 // spreadsheet reads; the JSON is BenchDoc::toJson(). `shadelab bench <name>` writes all three from
-// what the benchmark returns (cli/bench.cpp), so no benchmark formats a table of its own.
+// what the benchmark returns (cli/bench_command.cpp), so no benchmark formats a table of its own.
 #pragma once
 #include <string>
 

@@ -1,7 +1,7 @@
-// The benchmarks beside the speed/accuracy sweep, run as `shadelab bench <name>` (cli/bench.cpp):
+// The benchmarks beside the speed/accuracy sweep, run as `shadelab bench <name>` (cli/bench_command.cpp):
 // each returns its rows (a BenchDoc, report/bench_doc.h), which one printer writes as text
 // tables, JSON and CSV; each declares its flags beside its options (flags(), report/bench_flag.h),
-// which cli/bench.cpp binds to the command line with --json and --csv.
+// which cli/bench_command.cpp binds to the command line with --json and --csv.
 // A technique's parameter values come from the registry (ParamSpec::sweep, report/sweep.h); what
 // no parameter holds (SH orders, roughness x n.v, a light's angle or elevation) is an option
 // below with its default, set by a flag. Ratios are taken within one run (the machine is shared
@@ -178,7 +178,7 @@ struct AreaLightsBenchOptions {
             BenchFlag{"--cache", &cache, "folder for references kept between runs"}.noDefault()};
   }
 };
-// Its rows are also what `advise --kind area-lights` chooses from (cli/advise.cpp).
+// Its rows are also what `advise --kind area-lights` chooses from (cli/advise_command.cpp).
 BenchDoc runAreaLightsBench(const AreaLightsBenchOptions& o);
 
 // Each command's start-up (fresh processes: wall, CPU, peak memory) against a C program that

@@ -1,4 +1,4 @@
-#include "cli/bench_peers.h"
+#include "cli/bench_peers_command.h"
 #include "cli/validators.h"
 
 #include <CLI/CLI.hpp>

@@ -1,4 +1,4 @@
-#include "cli/advise.h"
+#include "cli/advise_command.h"
 #include "cli/sweep_progress.h"
 
 #include <CLI/CLI.hpp>

@@ -1,6 +1,6 @@
-#include "cli/bench.h"
-#include "cli/advise.h"
-#include "cli/bench_peers.h"
+#include "cli/bench_command.h"
+#include "cli/advise_command.h"
+#include "cli/bench_peers_command.h"
 #include "cli/sweep_progress.h"
 #include "cli/validators.h"
 

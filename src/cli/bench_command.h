@@ -1,5 +1,5 @@
 // `shadelab bench` (the speed/accuracy sweep, CSV/JSON, charts and an HTML report) and its
-// benchmarks, `bench <name>` (report/benchmarks.h); it adds `advise` (cli/advise.h) after `bench`.
+// benchmarks, `bench <name>` (report/benchmarks.h); it adds `advise` (cli/advise_command.h) after `bench`.
 #pragma once
 #include "cli/subcommand.h"
 
