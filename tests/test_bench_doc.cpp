@@ -38,7 +38,7 @@ TEST_CASE("bench doc: a key outside the vocabulary is a bug and a non-finite fig
   CHECK_THROWS_AS(nan.toJson(), Error);
 }
 
-TEST_CASE("bench printer: a shown table as text, every table as CSV; a column outside the vocabulary is a bug") {
+TEST_CASE("bench printer: a shown table as text and every table as CSV - a column outside the vocabulary is a bug") {
   report::BenchDoc doc("example", "q");
   doc.note("one note");
   doc.show("t", "the t table", {"technique", "ms", "exact"});

@@ -183,7 +183,7 @@ TEST_CASE("precompute store: an entry cut short or too long or of another key or
   CHECK(!fs::exists(file));
 }
 
-TEST_CASE("precompute store: every command's folder - the flag, else the variable, else the user's cache folder") {
+TEST_CASE("precompute store: every command's folder - the flag or else the variable or else the user's cache folder") {
   // The variables as they were, put back whatever the checks find (other tests read them).
   const auto was = [](const char* name) { const char* v = std::getenv(name); return v ? std::optional<std::string>(v) : std::nullopt; };
   const auto put = [](const char* name, const std::optional<std::string>& v) { v ? setenv(name, v->c_str(), 1) : unsetenv(name); };
