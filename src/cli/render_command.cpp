@@ -24,7 +24,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-int cmdRender(const SceneFlags& f, const std::string& out) {
+int cmdRender(const SceneFlags& f, const std::string& out, bool noCache) {
   const LabConfig c = f.load();
   const auto ts = selected(c);
   if (out.empty()) throw Error("-o was given an empty value");
@@ -54,7 +54,7 @@ int cmdRender(const SceneFlags& f, const std::string& out) {
   // -t all takes a while: a progress line (core/progress.h) and where the time went.
   std::optional<ProgressLine> progress;
   if (ts.size() > 1) progress.emplace("render", ts.size());
-  report::PrecomputeStore store(report::precomputeCacheDir());  // the folder bench reads too
+  report::PrecomputeStore store(noCache ? "" : report::precomputeCacheDir());  // the folder bench reads too
   for (const Technique* t : ts) {
     const auto t0 = std::chrono::steady_clock::now();
     const RenderJob job = jobFor(c, *t, env);
@@ -94,7 +94,9 @@ void addRenderCommand(CLI::App& app, Subcommands& subs) {
   rf->add(render);
   render->add_option("-o,--output", *out, "a folder (one file per technique and format) or a .png/.exr file")
       ->capture_default_str();
-  subs.push_back({render, [rf, out] { return cmdRender(*rf, *out); }});
+  auto noCache = std::make_shared<bool>(false);
+  render->add_flag("--no-cache", *noCache, "make every precompute again and keep none (default: kept in the folder bench reads too)");
+  subs.push_back({render, [rf, out, noCache] { return cmdRender(*rf, *out, *noCache); }});
 }
 
 }  // namespace shadelab::cli

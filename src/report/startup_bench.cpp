@@ -103,9 +103,13 @@ void measureGlossyMemory(const StartupBenchOptions& o, const std::vector<std::st
   const double cubeChain = chainMb(256, 8, 6), mapChain = chainMb(256, 8, 2);
   const double cubeSweep = chainMb(256, 7, 6), mapSweep = chainMb(256, 7, 2);
   const double checkListMb = 4.0 * srcImg.pixels.size() * (56 + 12) / 1048576.0;
+  // The seed chain for glossy-cube and glossy-map (their accurate default reads no `levels`),
+  // made in the process measured (--no-cache: not read from the precompute folder).
   auto glossyRender = [&](const std::string& t, const std::string& backend, const std::string& file) {
-    return std::vector<std::string>{"render", "-t", t, "--backend", backend, "--size", "64x36", "--env", env, "--set",
-                                    "params." + t + ".size=256", "--set", "params." + t + ".levels=8", "-o", out + "/" + file};
+    std::vector<std::string> cmd{"render", "-t", t, "--backend", backend, "--size", "64x36", "--env", env, "--set",
+                                 "params." + t + ".size=256", "--set", "params." + t + ".levels=8", "--no-cache", "-o", out + "/" + file};
+    if (t != "ggx-split-sum") cmd.insert(cmd.end() - 2, {"--set", "params." + t + ".chain='seed'"});
+    return cmd;
   };
   auto glossyBench = [&](const std::string& t, const std::string& dir) {
     return std::vector<std::string>{"bench", "-t", t, "--backends", "osmesa", "--size", "64x36", "--frames", "1",
