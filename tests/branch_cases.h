@@ -18,6 +18,7 @@
 #include "scene/lights.h"
 #include "scene/scene.h"
 #include "technique/technique.h"
+#include "helpers.h"
 
 namespace shadelab::test {
 
@@ -35,7 +36,8 @@ namespace rig_detail {
 // A rect light of centre c and half edges u, v (lit on the side u x v), or a polygon light.
 inline Light rect(glm::vec3 c, glm::vec3 u, glm::vec3 v, glm::vec3 radiance, bool twoSided = false) {
   Light L = exampleLight(LightKind::Rect);
-  L.position = c, L.halfU = u, L.halfV = v, L.emission = radiance, L.twoSided = twoSided;
+  L.position = c, L.emission = radiance, L.twoSided = twoSided;
+  test::setHalfEdges(L, u, v);
   deriveLight(L);
   return L;
 }

@@ -33,8 +33,10 @@ bool same(const Light& a, const Light& b, float tol) {
   if (a.kind != b.kind || a.twoSided != b.twoSided || a.vertices.size() != b.vertices.size()) return false;
   for (size_t i = 0; i < a.vertices.size(); ++i)
     if (!close(a.vertices[i], b.vertices[i])) return false;
+  for (int i = 0; i < kLightOwnFloats; ++i)
+    if (std::abs(a.own[size_t(i)] - b.own[size_t(i)]) > tol * (1 + std::abs(b.own[size_t(i)]))) return false;
   return close(a.position, b.position) && close(a.direction, b.direction) && close(a.emission, b.emission) &&
-         close(a.halfU, b.halfU) && close(a.halfV, b.halfV) && std::abs(a.radius - b.radius) <= tol * (1 + b.radius);
+         std::abs(a.radius - b.radius) <= tol * (1 + b.radius);
 }
 
 // Every kind's example, lighting a sphere at the origin from its own place (the examples sit
@@ -62,13 +64,30 @@ TEST_CASE("light kinds: every description is complete - its GLSL defines what th
     for (const LightParam& p : k.params) {
       CAPTURE(std::string(p.name));
       CHECK(std::string(p.help).size() > 3);
-      // Each parameter sets one Light field of its type.
+      // Each parameter sets one Light field of its type, or floats of the kind's own state.
       const bool vec = p.type == LightParam::Type::Point || p.type == LightParam::Type::Vector ||
                        p.type == LightParam::Type::Direction;
-      CHECK((p.vec != nullptr) == vec);
-      CHECK((p.real != nullptr) == (p.type == LightParam::Type::Length));
-      CHECK((p.flag != nullptr) == (p.type == LightParam::Type::Flag));
+      CHECK(p.floatCount() == (vec ? 3 : p.type == LightParam::Type::Length ? 1 : 0));
+      if (p.own >= 0) {
+        CHECK(p.floatCount() > 0);
+        CHECK(p.vecField == nullptr);
+        CHECK(p.realField == nullptr);
+      } else {
+        CHECK((p.vecField != nullptr) == vec);
+        CHECK((p.realField != nullptr) == (p.type == LightParam::Type::Length));
+      }
+      CHECK((p.flagField != nullptr) == (p.type == LightParam::Type::Flag));
+      CHECK(&lightParam(k.kind, p.name) == &p);
     }
+    // Its own parameters' floats lie in Light::own, none over another.
+    std::vector<int> owner(kLightOwnFloats, -1);
+    for (size_t i = 0; i < k.params.size(); ++i)
+      for (int f = 0; f < (k.params[i].own >= 0 ? k.params[i].floatCount() : 0); ++f) {
+        const int at = k.params[i].own + f;
+        REQUIRE_MESSAGE((at >= 0 && at < kLightOwnFloats), k.params[i].name << " lies past Light::own");
+        CHECK_MESSAGE(owner[size_t(at)] == -1, k.params[i].name << " overlaps another parameter in Light::own");
+        owner[size_t(at)] = int(i);
+      }
     CHECK(checkLight(exampleLight(k.kind)) == "");
     const std::string text = glslText(k);
     REQUIRE_MESSAGE(!text.empty(), "glsl/" << k.glsl << " is missing");
@@ -298,7 +317,7 @@ TEST_CASE("light kinds: every length and half edge is accepted at each bound as 
         if (p.type == LightParam::Type::Length) {
           std::snprintf(value, sizeof value, "%.17g", x);
         } else {
-          const glm::dvec3 d = glm::normalize(glm::dvec3(example.*p.vec)) * x;
+          const glm::dvec3 d = glm::normalize(glm::dvec3(p.vec(example))) * x;
           std::snprintf(value, sizeof value, "[%.17g, %.17g, %.17g]", d.x, d.y, d.z);
         }
         body.replace(at, end - at, std::string(p.name) + " = " + value);

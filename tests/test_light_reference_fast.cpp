@@ -15,6 +15,7 @@
 #include "lighting/area_reference.h"
 #include "scene/lights/polar.h"
 #include "scene/lights.h"
+#include "helpers.h"
 
 using namespace shadelab;
 
@@ -63,8 +64,7 @@ std::vector<Case> cases() {
       Light L = exampleLight(LightKind::Rect);
       L.position = low ? glm::vec3(0.6f, 0.001f, 0.0f) : glm::vec3(-0.7f, y, 0.2f);
       // Lit side half_u x half_v: -y (towards the floor) when low, else +x (towards p).
-      L.halfU = low ? glm::vec3(0.3f, 0.0f, 0.0f) : glm::vec3(0.0f, 0.3f, 0.0f);
-      L.halfV = glm::vec3(0.0f, 0.0f, 0.4f);
+      test::setHalfEdges(L, low ? glm::vec3(0.3f, 0.0f, 0.0f) : glm::vec3(0.0f, 0.3f, 0.0f), glm::vec3(0.0f, 0.0f, 0.4f));
       out.push_back({"rect " + where, made(L)});
     }
     {
@@ -205,7 +205,7 @@ TEST_CASE("light reference fast: the check catches a light 1e-3 of its size too 
     if (lightHasNoSize(c.light) || c.light.kind == LightKind::Point || c.light.kind == LightKind::Directional) continue;
     Light bigger = c.light;
     if (bigger.kind == LightKind::Rect) {
-      bigger.halfU *= 1.001f, bigger.halfV *= 1.001f;
+      test::setHalfEdges(bigger, test::halfEdge(bigger, "half_u") * 1.001f, test::halfEdge(bigger, "half_v") * 1.001f);
     } else if (bigger.kind == LightKind::Polygon) {
       for (glm::vec3& x : bigger.vertices) x = c.light.position + (x - c.light.position) * 1.001f;
     } else {

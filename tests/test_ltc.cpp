@@ -21,6 +21,7 @@
 #include "scene/lights.h"
 #include "technique/registry.h"
 #include "core/paths.h"
+#include "helpers.h"
 
 using namespace shadelab;
 
@@ -124,10 +125,10 @@ namespace {
 // back some points see, a pentagon the horizon cuts (straddling), a disc low at the side.
 std::vector<Light> ltcRig() {
   Light rect = exampleLight(LightKind::Rect);
-  rect.position = {0.3f, 1.8f, 0.8f}, rect.halfU = {0.5f, 0, 0}, rect.halfV = {0, 0, -0.3f};  // u x v = -y: facing down
+  rect.position = {0.3f, 1.8f, 0.8f}, test::setHalfEdges(rect, {0.5f, 0, 0}, {0, 0, -0.3f});  // u x v = -y: facing down
   rect.emission = glm::vec3(6.0f, 5.0f, 4.0f);
   Light back = rect;
-  back.position = {-1.4f, 0.4f, 0.6f}, back.halfU = {0, 0.4f, 0}, back.halfV = {0, 0, 0.3f};  // facing +x, away from the ball
+  back.position = {-1.4f, 0.4f, 0.6f}, test::setHalfEdges(back, {0, 0.4f, 0}, {0, 0, 0.3f});  // facing +x, away from the ball
   back.twoSided = true, back.emission = glm::vec3(2.0f, 3.0f, 4.0f);
   Light poly = exampleLight(LightKind::Polygon);
   poly.vertices.clear();

@@ -229,6 +229,34 @@ TEST_CASE("children: an argument vector reaches the child as given - status and 
   fs::current_path(cwd);
 }
 
+TEST_CASE("reference cache: the key changes with every parameter of every light kind and its emission") {
+  const Environment env = makeEnvironment(Image(8, 4, glm::vec3(0.0f)), 0, 0, "black");
+  RenderJob job;
+  job.technique = &findTechnique("lambert");  // it shades every kind
+  job.params = ParamValues(job.technique->params);
+  job.env = &env;
+  for (const LightKindSpec* k : lightKinds()) {
+    job.lights = {exampleLight(k->kind)};
+    const std::string key = report::referenceKey(job);
+    std::vector<Light> changed;
+    for (const LightParam& p : k->params) {
+      Light L = job.lights[0];
+      if (p.type == LightParam::Type::Points) L.vertices[0] += glm::vec3(0.01f);
+      else if (p.type == LightParam::Type::Flag) p.setFlag(L, !p.flag(L));
+      else p.floats(L)[0] += 0.01f;
+      changed.push_back(L);
+    }
+    changed.push_back(job.lights[0]);
+    changed.back().emission *= 1.01f;
+    for (const Light& L : changed) {
+      CAPTURE(std::string(k->name));
+      RenderJob other = job;
+      other.lights = {L};
+      CHECK(report::referenceKey(other) != key);
+    }
+  }
+}
+
 TEST_CASE("reference cache: an entry that lies about its size or key or values is discarded and rendered again - a FIFO is never opened") {
   const std::string dir = test::tmpDir("refcache");
   report::CachedReference r{Image(8, 4, glm::vec3(0.5f)), Image(8, 4, glm::vec3(0.25f)), 12.5};

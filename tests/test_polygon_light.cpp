@@ -72,7 +72,7 @@ TEST_CASE("light kind polygon: a square parallel above a point gives the closed-
   CHECK(std::abs(E / conv::kPiD - F) < 1e-12);
   // The rect kind with the same square, seen from below (its lit side): the same.
   Light R = exampleLight(LightKind::Rect);
-  R.position = {0.0f, float(h), 0.0f}, R.halfU = {float(a), 0, 0}, R.halfV = {0, 0, float(a)};
+  R.position = {0.0f, float(h), 0.0f}, test::setHalfEdges(R, {float(a), 0, 0}, {0, 0, float(a)});
   deriveLight(R);
   REQUIRE(checkLight(R) == "");
   CHECK(glm::dot(R.direction, glm::vec3(0, -1, 0)) > 0.999f);

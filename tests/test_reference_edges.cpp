@@ -18,6 +18,7 @@
 #include "scene/environment.h"
 #include "scene/lights.h"
 #include "technique/registry.h"
+#include "helpers.h"
 
 using namespace shadelab;
 
@@ -200,7 +201,7 @@ TEST_CASE("reference edges: lights just above - in - across the surface and of n
   for (double height : {1e-6, 1e-3, 0.1}) {
     Light L = exampleLight(LightKind::Rect);
     L.position = glm::vec3(0.0f, float(height), 0.0f);
-    L.halfU = glm::vec3(0.5f, 0.0f, 0.0f), L.halfV = glm::vec3(0.0f, 0.0f, 0.5f);  // lit side x x z = -y: the floor
+    test::setHalfEdges(L, glm::vec3(0.5f, 0.0f, 0.0f), glm::vec3(0.0f, 0.0f, 0.5f));  // lit side x x z = -y: the floor
     deriveLight(L);
     for (glm::dvec3 p : {glm::dvec3(0.1, 0, 0.2), glm::dvec3(0.49, 0, 0.0), glm::dvec3(0.51, 0, 0.0)})
       cases.push_back({"rect " + std::to_string(height).substr(0, 8) + " m above, p at x " + std::to_string(p.x).substr(0, 4), L, p});
@@ -208,12 +209,12 @@ TEST_CASE("reference edges: lights just above - in - across the surface and of n
   {
     Light L = exampleLight(LightKind::Rect);  // upright, half below the floor: the horizon cuts it
     L.position = glm::vec3(0.0f, 0.0f, -0.3f);
-    L.halfU = glm::vec3(0.5f, 0.0f, 0.0f), L.halfV = glm::vec3(0.0f, 0.4f, 0.0f);  // lit side x x y = +z: towards p
+    test::setHalfEdges(L, glm::vec3(0.5f, 0.0f, 0.0f), glm::vec3(0.0f, 0.4f, 0.0f));  // lit side x x y = +z: towards p
     deriveLight(L);
     cases.push_back({"rect across the floor", L, glm::dvec3(0.1, 0, 0.2)});
     Light T = L;
     T.position = glm::vec3(0.0f, 0.0f, 0.0f);
-    T.halfU = glm::vec3(0.5f, 0.0f, 0.0f), T.halfV = glm::vec3(0.0f, 0.0f, 0.5f);
+    test::setHalfEdges(T, glm::vec3(0.5f, 0.0f, 0.0f), glm::vec3(0.0f, 0.0f, 0.5f));
     deriveLight(T);
     cases.push_back({"rect in the floor's plane (touching)", T, glm::dvec3(0.1, 0, 0.2)});
   }

@@ -7,6 +7,8 @@
 const int MAX_LIGHTS = 8;           // kMaxLights in src/scene/lights.h
 const int MAX_LIGHT_VERTICES = 8;   // kMaxLightVertices
 const int LIGHT_VERTEX_SLOTS = 64;  // MAX_LIGHTS * MAX_LIGHT_VERTICES
+const int LIGHT_OWN_FLOATS = 8;     // kLightOwnFloats
+const int LIGHT_OWN_SLOTS = 64;     // MAX_LIGHTS * LIGHT_OWN_FLOATS
 
 uniform int u_lightCount;
 uniform int u_lightKind[MAX_LIGHTS];
@@ -17,6 +19,7 @@ uniform vec3 u_lightEmission[MAX_LIGHTS];   // I (point), E (directional), L (ar
 uniform bool u_lightTwoSided[MAX_LIGHTS];
 uniform int u_lightVertexCount[MAX_LIGHTS];
 uniform vec3 u_lightVertex[LIGHT_VERTEX_SLOTS];  // light i's vertex k at i * MAX_LIGHT_VERTICES + k
+uniform float u_lightOwn[LIGHT_OWN_SLOTS];       // light i's own parameters (Light::own) at i * LIGHT_OWN_FLOATS
 
 struct Light { int kind; vec3 position; vec3 direction; float radius; vec3 emission; bool twoSided; int vertexCount; int index; };
 
@@ -27,5 +30,9 @@ Light lightAt(int i) {
 
 // Vertex k of light L (a polygon's vertices, a rect's corners, a tube's ends).
 vec3 lightVertex(Light L, int k) { return u_lightVertex[L.index * MAX_LIGHT_VERTICES + k]; }
+
+// Float k of light L's own parameters; read by name through the generated accessors
+// (scene/light_kinds.glsl: <prefix><Name>(L), laid out by the kind's parameters).
+float lightOwn(Light L, int k) { return u_lightOwn[L.index * LIGHT_OWN_FLOATS + k]; }
 
 #include "scene/light_kinds.glsl"

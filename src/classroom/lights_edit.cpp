@@ -32,9 +32,9 @@ std::string lightsToml(const std::vector<Light>& lights) {
       switch (p.type) {
         case LightParam::Type::Point:
         case LightParam::Type::Vector:
-        case LightParam::Type::Direction: o << vec(L.*p.vec); break;
-        case LightParam::Type::Length: o << L.*p.real; break;
-        case LightParam::Type::Flag: o << (L.*p.flag ? "true" : "false"); break;
+        case LightParam::Type::Direction: o << vec(p.vec(L)); break;
+        case LightParam::Type::Length: o << p.real(L); break;
+        case LightParam::Type::Flag: o << (p.flag(L) ? "true" : "false"); break;
         case LightParam::Type::Points:
           o << "[";
           for (size_t i = 0; i < L.vertices.size(); ++i) o << (i ? ", " : "") << vec(L.vertices[i]);

@@ -61,21 +61,25 @@ bool paramControls(Light& L) {
     const std::string label = std::string(p.name) + (*p.unit() ? std::string(" (") + p.unit() + ")" : "");
     switch (p.type) {
       case Type::Point:
-        if (p.vec == &Light::position) continue;
-        changed |= ImGui::DragFloat3(label.c_str(), &(L.*p.vec).x, 0.02f, -50, 50, "%.3f");
+        if (p.sets(&Light::position)) continue;
+        changed |= ImGui::DragFloat3(label.c_str(), p.floats(L), 0.02f, -50, 50, "%.3f");
         break;
-      case Type::Vector: changed |= ImGui::DragFloat3(label.c_str(), &(L.*p.vec).x, 0.01f, -10, 10, "%.3f"); break;
+      case Type::Vector: changed |= ImGui::DragFloat3(label.c_str(), p.floats(L), 0.01f, -10, 10, "%.3f"); break;
       case Type::Direction: {
-        glm::vec3 d = L.*p.vec;
+        glm::vec3 d = p.vec(L);
         if (ImGui::DragFloat3(label.c_str(), &d.x, 0.01f, -1, 1, "%.3f") && glm::length(d) > 1e-4f)
-          L.*p.vec = glm::normalize(d), changed = true;
+          p.setVec(L, glm::normalize(d)), changed = true;
         break;
       }
       case Type::Length:
-        changed |= ImGui::DragFloat(label.c_str(), &(L.*p.real), 0.005f, float(p.min), std::min(float(p.max), 10.0f), "%.3f",
+        changed |= ImGui::DragFloat(label.c_str(), p.floats(L), 0.005f, float(p.min), std::min(float(p.max), 10.0f), "%.3f",
                                     ImGuiSliderFlags_AlwaysClamp);
         break;
-      case Type::Flag: changed |= ImGui::Checkbox(label.c_str(), &(L.*p.flag)); break;
+      case Type::Flag: {
+        bool on = p.flag(L);
+        if (ImGui::Checkbox(label.c_str(), &on)) p.setFlag(L, on), changed = true;
+        break;
+      }
       case Type::Points:
         ImGui::Text("%s: %zu points (move, turn and resize it below)", p.name, L.vertices.size());
         break;
@@ -159,7 +163,7 @@ void ViewApp::panelLights() {
       }
       if (!ui_.lightEditError.empty()) ImGui::TextColored(ImVec4(1.0f, 0.4f, 0.4f, 1.0f), "not applied: %s", ui_.lightEditError.c_str());
       // The seed against the exact irradiance at the object's top, for this light alone.
-      if (L.kind != LightKind::Directional) {
+      if (hasType(spec, {Type::Point, Type::Points})) {  // it has a place to stand apart from
         glm::vec3 p, n, l;
         arcPoint(state_, p, n);
         const ArcPlace a = arcPlace(L, p, n);

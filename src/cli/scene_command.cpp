@@ -97,9 +97,9 @@ json lightJson(const Light& L, const Technique& t) {
       json pts = json::array();
       for (glm::vec3 v : L.vertices) pts.push_back(vec(v));
       j[p.name] = pts;
-    } else if (p.vec) j[p.name] = vec(L.*p.vec);
-    else if (p.real) j[p.name] = num(L.*p.real);
-    else if (p.flag) j[p.name] = L.*p.flag;
+    } else if (p.type == LightParam::Type::Flag) j[p.name] = p.flag(L);
+    else if (p.floatCount() == 3) j[p.name] = vec(p.vec(L));
+    else j[p.name] = num(p.real(L));
   }
   if (L.kind == LightKind::Rect) {
     json corners = json::array();
@@ -110,9 +110,7 @@ json lightJson(const Light& L, const Technique& t) {
   j[k.strength.key] = vec(L.emission);
   j["unit"] = k.strength.unit;
   j["emission"] = k.strength.meaning;
-  const bool planar = L.kind == LightKind::Disc || L.kind == LightKind::Rect || L.kind == LightKind::Polygon;
-  j["sides"] = planar ? (L.twoSided ? "two-sided" : "one-sided: the normal's side; the back emits nothing")
-              : L.kind == LightKind::Directional ? "parallel light arriving from direction" : "emits to every side";
+  j["sides"] = k.sides ? k.sides : L.twoSided ? "two-sided" : "one-sided: the normal's side; the back emits nothing";
   // Only the lighting family's twins and references read the scene's lights (ShadeInputs::lights);
   // the environment families light by the map alone, whatever their LightUse default says.
   j["shaded_by_technique"] = t.family == "lighting" && t.lights.shades(L.kind) && !lightHasNoSize(L);

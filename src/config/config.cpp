@@ -265,7 +265,7 @@ Light readLight(const toml::table& t, const std::string& p) {
     }
     const std::string key = p + q.name;
     switch (q.type) {
-      case LightParam::Type::Point: L.*q.vec = positionOf(*n, key); break;
+      case LightParam::Type::Point: q.setVec(L, positionOf(*n, key)); break;
       case LightParam::Type::Vector: {
         // The length as written, in double: a bound given exactly is in (to the length's own
         // rounding, a few ulps: [5/13, 12/13] x 1000 comes to 1000 + 1 ulp), a hair past it is out.
@@ -276,7 +276,7 @@ Light readLight(const toml::table& t, const std::string& p) {
           os << "has length " << limits::shortest(len) << ": it must lie in [" << q.min << ", " << q.max << "] m";
           fail(*n, key, os.str());
         }
-        L.*q.vec = glm::vec3(v);
+        q.setVec(L, glm::vec3(v));
         break;
       }
       case LightParam::Type::Direction: {
@@ -284,11 +284,11 @@ Light readLight(const toml::table& t, const std::string& p) {
         glm::vec3 d;
         if (!limits::normalizeDirection(v, d) || glm::length(glm::dvec3(v)) < 1e-6)
           fail(*n, key, "must be a non-zero vector (it is normalised for you)");
-        L.*q.vec = d;
+        q.setVec(L, d);
         break;
       }
-      case LightParam::Type::Length: L.*q.real = float(numberIn(*n, key, q.min, q.max, "m")); break;
-      case LightParam::Type::Flag: L.*q.flag = boolOf(*n, key); break;
+      case LightParam::Type::Length: q.setReal(L, float(numberIn(*n, key, q.min, q.max, "m"))); break;
+      case LightParam::Type::Flag: q.setFlag(L, boolOf(*n, key)); break;
       case LightParam::Type::Points: {
         const toml::array* a = n->as_array();
         if (!a) fail(*n, key, "must be an array of points, like [[0, 1, 0], [1, 1, 0], [0, 1, 1]]");

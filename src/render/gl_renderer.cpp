@@ -77,6 +77,7 @@ static void setLightUniforms(const gl::Program& prog, std::span<const Light> lig
   gl::setUniform(prog.uniform("u_lightTwoSided[0]"), u.twoSided);
   gl::setUniform(prog.uniform("u_lightVertexCount[0]"), u.vertexCount);
   gl::setUniform(prog.uniform("u_lightVertex[0]"), u.vertex);
+  gl::setUniform(prog.uniform("u_lightOwn[0]"), u.own);
 }
 
 gl::Program& GlRenderer::program(const Technique& t) {

@@ -82,31 +82,11 @@ ParamValues materialParams(const Technique& t, double roughness) {
   return p;
 }
 
-// A rect (0.9 m x 0.4 m) or a sphere (radius 0.3 m) at `centre`, a rect facing `facing`; or a
-// tube (1.2 m long, radius 0.08 m: the kind's example, a fluorescent tube) across the line to
-// `facing`, level, or tilted by `tilt` out of the level (its ends then on either side of the
-// horizon of a plane through its centre).
+// The kind's benchmark light (its build(): a rect 0.9 m x 0.4 m, a sphere of radius 0.3 m, a
+// tube 1.2 m long) at `centre`, lit towards `facing`, tilted by `tilt`, at kRadiance.
 Light areaLight(LightKind kind, glm::vec3 centre, glm::vec3 facing, float tilt = 0.0f) {
-  Light L;
-  L.kind = kind;
-  L.position = centre;
+  Light L = placeLight(kind, centre, facing, tilt);
   L.emission = glm::vec3(kRadiance);
-  if (kind == LightKind::Sphere) {
-    L.radius = 0.3f;
-  } else if (kind == LightKind::Tube) {
-    const glm::vec3 n = glm::normalize(facing - centre);
-    const glm::vec3 across = glm::normalize(glm::cross(std::fabs(n.y) < 0.99f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0), n));
-    const glm::vec3 axis = std::cos(tilt) * across + std::sin(tilt) * glm::normalize(glm::cross(n, across));
-    L.radius = 0.08f;
-    L.vertices = {centre - 0.6f * axis, centre + 0.6f * axis};
-  } else {
-    const glm::vec3 n = glm::normalize(facing - centre);
-    const glm::vec3 u = glm::normalize(glm::cross(std::fabs(n.y) < 0.99f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0), n));
-    L.halfU = 0.45f * u, L.halfV = 0.2f * glm::cross(n, u);  // halfU x halfV along n: lit towards `facing`
-    L.direction = n;
-  }
-  deriveLight(L);
-  if (const std::string why = checkLight(L); !why.empty()) throw Error("area-lights: " + why);
   return L;
 }
 
@@ -244,12 +224,7 @@ std::map<std::string, double> measureFrames(const AreaLightsBenchOptions& o, con
     RenderJob base = sceneFor("plane", kind, "above", 30.0, o.timeWidth, o.timeHeight);
     base.env = &black;
     RenderJob point = base;
-    Light p;
-    p.kind = LightKind::Point;
-    p.position = base.lights[0].position;
-    p.emission = glm::vec3(1.0f);
-    deriveLight(p);
-    point.lights = {p};
+    point.lights = {placeLight(LightKind::Point, base.lights[0].position, glm::vec3(0.0f))};
     setVariant(point, Variant{"point light", "ggx", {}, ""}, 0.3);
     const double pointMs = frame(point);
     for (const Variant& v : variantsFor(kind)) {

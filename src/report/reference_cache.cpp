@@ -27,7 +27,7 @@ void put(std::ostream& o, glm::vec3 v) { o << v.x << "," << v.y << "," << v.z <<
 std::string referenceKey(const RenderJob& job) {
   std::ostringstream s;
   s.precision(9);
-  s << "v1|" << fileStamp("/proc/self/exe") << "|" << job.technique->name << "|";
+  s << "v2|" << fileStamp("/proc/self/exe") << "|" << job.technique->name << "|";
   const Environment& e = *job.env;
   s << fileStamp(e.path) << "|" << e.rotationDeg << "|" << e.exposureEV << "|";
   if (e.rotationAxis != glm::vec3(0, 1, 0)) put(s, e.rotationAxis);  // keys of +Y turns unchanged
@@ -35,11 +35,20 @@ std::string referenceKey(const RenderJob& job) {
   s << job.camera.fovY << "|" << int(job.object.kind) << ";";
   put(s, job.object.center);
   s << job.object.radius << ";" << job.object.minorRadius << "|";
+  // Each light by its kind's parameters (the rest of it is derived from them) and its emission.
   for (const Light& l : shadedLights(job)) {
     s << lightKindName(l.kind) << ";";
-    put(s, l.position), put(s, l.direction), put(s, l.emission), put(s, l.halfU), put(s, l.halfV);
-    s << l.radius << ";" << l.twoSided << ";";
-    for (glm::vec3 v : l.vertices) put(s, v);
+    for (const LightParam& p : lightKindSpec(l.kind).params) {
+      s << p.name << "=";
+      if (p.type == LightParam::Type::Points)
+        for (glm::vec3 v : l.vertices) put(s, v);
+      else if (p.type == LightParam::Type::Flag) s << p.flag(l) << ";";
+      else {
+        for (int i = 0; i < p.floatCount(); ++i) s << p.floats(l)[i] << ",";
+        s << ";";
+      }
+    }
+    put(s, l.emission);
     s << "|";
   }
   s << job.width << "x" << job.height << "|q" << kReferenceQuality << "," << kCheckQuality << "/" << kCheckStride << "|";

@@ -23,25 +23,66 @@ using conv::kPiD;
 }
 
 LightParam LightParam::point(const char* name, glm::vec3 Light::*f, const char* help) {
-  return {.name = name, .type = Type::Point, .help = help, .vec = f};
+  return {.name = name, .type = Type::Point, .help = help, .vecField = f};
 }
 LightParam LightParam::vector(const char* name, glm::vec3 Light::*f, double minLength, double maxLength, const char* help) {
-  return {.name = name, .type = Type::Vector, .help = help, .min = minLength, .max = maxLength, .vec = f};
+  return {.name = name, .type = Type::Vector, .help = help, .min = minLength, .max = maxLength, .vecField = f};
+}
+LightParam LightParam::vector(const char* name, Own at, double minLength, double maxLength, const char* help) {
+  return {.name = name, .type = Type::Vector, .help = help, .min = minLength, .max = maxLength, .own = at.at};
 }
 LightParam LightParam::direction(const char* name, glm::vec3 Light::*f, const char* help) {
-  return {.name = name, .type = Type::Direction, .help = help, .vec = f};
+  return {.name = name, .type = Type::Direction, .help = help, .vecField = f};
 }
 LightParam LightParam::length(const char* name, float Light::*f, double lo, double hi, const char* help) {
-  return {.name = name, .type = Type::Length, .help = help, .min = lo, .max = hi, .real = f};
+  return {.name = name, .type = Type::Length, .help = help, .min = lo, .max = hi, .realField = f};
+}
+LightParam LightParam::length(const char* name, Own at, double lo, double hi, const char* help) {
+  return {.name = name, .type = Type::Length, .help = help, .min = lo, .max = hi, .own = at.at};
 }
 LightParam LightParam::flagParam(const char* name, bool Light::*f, const char* help) {
-  return {.name = name, .type = Type::Flag, .help = help, .required = false, .flag = f};
+  return {.name = name, .type = Type::Flag, .help = help, .required = false, .flagField = f};
 }
 LightParam LightParam::points(const char* name, int minCount, int maxCount, const char* help) {
   return {.name = name, .type = Type::Points, .help = help, .min = double(minCount), .max = double(maxCount)};
 }
 const char* LightParam::unit() const {
   return type == Type::Direction || type == Type::Flag ? "" : "m";
+}
+int LightParam::floatCount() const {
+  return type == Type::Point || type == Type::Vector || type == Type::Direction ? 3 : type == Type::Length ? 1 : 0;
+}
+float* LightParam::floats(Light& L) const {
+  SHADELAB_ASSERT(floatCount() > 0, std::string("light parameter '") + name + "' holds no floats");
+  if (own >= 0) return &L.own[size_t(own)];
+  return vecField ? &(L.*vecField).x : &(L.*realField);
+}
+const float* LightParam::floats(const Light& L) const { return floats(const_cast<Light&>(L)); }
+glm::vec3 LightParam::vec(const Light& L) const {
+  SHADELAB_ASSERT(floatCount() == 3, std::string("light parameter '") + name + "' is not a vector");
+  const float* f = floats(L);
+  return {f[0], f[1], f[2]};
+}
+float LightParam::real(const Light& L) const {
+  SHADELAB_ASSERT(floatCount() == 1, std::string("light parameter '") + name + "' is not a number");
+  return *floats(L);
+}
+bool LightParam::flag(const Light& L) const {
+  SHADELAB_ASSERT(flagField != nullptr, std::string("light parameter '") + name + "' is not a flag");
+  return L.*flagField;
+}
+void LightParam::setVec(Light& L, glm::vec3 v) const {
+  SHADELAB_ASSERT(floatCount() == 3, std::string("light parameter '") + name + "' is not a vector");
+  float* f = floats(L);
+  f[0] = v.x, f[1] = v.y, f[2] = v.z;
+}
+void LightParam::setReal(Light& L, float v) const {
+  SHADELAB_ASSERT(floatCount() == 1, std::string("light parameter '") + name + "' is not a number");
+  *floats(L) = v;
+}
+void LightParam::setFlag(Light& L, bool v) const {
+  SHADELAB_ASSERT(flagField != nullptr, std::string("light parameter '") + name + "' is not a flag");
+  L.*flagField = v;
 }
 
 const std::vector<const LightKindSpec*>& lightKinds() {
@@ -51,6 +92,12 @@ const std::vector<const LightKindSpec*>& lightKinds() {
 #undef SHADELAB_LIGHT_ROW
   };
   return table;
+}
+
+const LightParam& lightParam(LightKind k, const std::string& name) {
+  for (const LightParam& p : lightKindSpec(k).params)
+    if (name == p.name) return p;
+  throw Error(std::string("a ") + lightKindName(k) + " light has no parameter '" + name + "'");
 }
 
 const LightKindSpec& lightKindSpec(LightKind k) {
@@ -75,22 +122,32 @@ LightKind parseLightKind(const std::string& s) {
 
 bool lightHasNoSize(const Light& L) { return lightKindSpec(L.kind).intersect && !(L.radius > 0.0f); }
 
+LightPlace planarLightPlace(const Light& L, glm::vec3 p) {
+  return glm::dot(L.direction, p - L.position) == 0.0f ? LightPlace::InPlane : LightPlace::Apart;
+}
+
+glm::vec3 levelAcross(glm::vec3 n) {
+  return glm::normalize(glm::cross(std::fabs(n.y) < 0.99f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0), n));
+}
+
 LightPlace lightPlace(const Light& L, glm::vec3 p) {
-  switch (L.kind) {
-    case LightKind::Sphere: return insideCapsule(L.position - p, glm::vec3(0.0f), L.radius) ? LightPlace::Inside : LightPlace::Apart;
-    case LightKind::Tube:
-      return L.vertices.size() == 2 && insideCapsule(L.vertices[0] - p, L.vertices[1] - L.vertices[0], L.radius) ? LightPlace::Inside
-                                                                                                                 : LightPlace::Apart;
-    case LightKind::Rect:
-    case LightKind::Polygon:
-    case LightKind::Disc: return glm::dot(L.direction, p - L.position) == 0.0f ? LightPlace::InPlane : LightPlace::Apart;
-    case LightKind::Point: {
-      const glm::vec3 d = L.position - p;
-      return glm::dot(d, d) > 1e-20f ? LightPlace::Apart : LightPlace::AtPoint;  // pointCentreIrradiance's test
-    }
-    case LightKind::Directional: break;
+  const auto place = lightKindSpec(L.kind).place;
+  return place ? place(L, p) : LightPlace::Apart;
+}
+
+Light placeLight(LightKind k, glm::vec3 centre, glm::vec3 facing, float tilt) {
+  const LightKindSpec& spec = lightKindSpec(k);
+  if (!spec.build) {
+    std::string built;
+    for (const LightKindSpec* s : lightKinds())
+      if (s->build) built += (built.empty() ? "" : ", ") + std::string(s->name);
+    throw Error(std::string("a ") + spec.name + " light has no benchmark placement (kinds with one: " + built + ")");
   }
-  return LightPlace::Apart;
+  Light L = spec.build(centre, facing, tilt);
+  L.kind = k;
+  deriveLight(L);
+  if (const std::string why = checkLight(L); !why.empty()) throw Error(std::string("a placed ") + spec.name + " light: " + why);
+  return L;
 }
 
 Light exampleLight(LightKind k) {
@@ -117,18 +174,18 @@ std::string checkLight(const Light& L) {
     std::snprintf(range, sizeof range, "[%g, %g]", p.min, p.max);
     switch (p.type) {
       case LightParam::Type::Point:
-        if (!inBox(L.*p.vec)) return name + ": must be finite, each coordinate within +-1e4 m";
+        if (!inBox(p.vec(L))) return name + ": must be finite, each coordinate within +-1e4 m";
         break;
       case LightParam::Type::Vector: {
-        const double len = glm::length(glm::dvec3(L.*p.vec));
-        if (!finite(L.*p.vec) || !limits::inFloatRange(len, p.min, p.max)) return name + ": its length must lie in " + range + " m";
+        const double len = glm::length(glm::dvec3(p.vec(L)));
+        if (!finite(p.vec(L)) || !limits::inFloatRange(len, p.min, p.max)) return name + ": its length must lie in " + range + " m";
         break;
       }
       case LightParam::Type::Direction:
-        if (!finite(L.*p.vec) || !(glm::length(glm::dvec3(L.*p.vec)) > 1e-6)) return name + ": must be a non-zero vector";
+        if (!finite(p.vec(L)) || !(glm::length(glm::dvec3(p.vec(L))) > 1e-6)) return name + ": must be a non-zero vector";
         break;
       case LightParam::Type::Length:
-        if (!limits::inFloatRange(L.*p.real, p.min, p.max)) return name + ": must lie in " + range + " m";
+        if (!limits::inFloatRange(p.real(L), p.min, p.max)) return name + ": must lie in " + range + " m";
         break;
       case LightParam::Type::Flag: break;
       case LightParam::Type::Points:
@@ -217,6 +274,7 @@ LightUniforms packLights(std::span<const Light> lights) {
   LightUniforms u;
   u.count = int(lights.size());
   u.vertex.assign(lights.size() * kMaxLightVertices, glm::vec3(0.0f));
+  u.own.reserve(lights.size() * kLightOwnFloats);
   for (size_t i = 0; i < lights.size(); ++i) {
     const Light& L = lights[i];
     if (L.vertices.size() > size_t(kMaxLightVertices))
@@ -230,6 +288,7 @@ LightUniforms packLights(std::span<const Light> lights) {
     u.twoSided.push_back(int(L.twoSided));
     u.vertexCount.push_back(int(L.vertices.size()));
     std::copy(L.vertices.begin(), L.vertices.end(), u.vertex.begin() + i * kMaxLightVertices);
+    u.own.insert(u.own.end(), L.own.begin(), L.own.end());
   }
   return u;
 }
@@ -244,6 +303,22 @@ std::string lightKindsGlsl() {
       "// Generated from the light kinds (src/scene/light_kinds.h; `shadelab list --lights --glsl` prints it):\n"
       "// each kind's index, its GLSL file, and the dispatch by kind.\n";
   for (const LightKindSpec* k : lightKinds()) s += "const int " + constant(*k) + " = " + std::to_string(int(k->kind)) + ";\n";
+  // A kind's own parameters, read from u_lightOwn by name: <prefix><Name>(L) (half_u: rectHalfU).
+  for (const LightKindSpec* k : lightKinds())
+    for (const LightParam& p : k->params) {
+      if (p.own < 0) continue;
+      std::string fn = k->glslPrefix;
+      bool up = true;
+      for (const char* c = p.name; *c; ++c)
+        if (*c == '_') up = true;
+        else fn += up ? char(std::toupper(static_cast<unsigned char>(*c))) : *c, up = false;
+      const std::string at = std::to_string(p.own);
+      if (p.floatCount() == 3)
+        s += "vec3 " + fn + "(Light L) { return vec3(lightOwn(L, " + at + "), lightOwn(L, " + at + " + 1), lightOwn(L, " + at +
+             " + 2)); }  // " + p.name + "\n";
+      else
+        s += "float " + fn + "(Light L) { return lightOwn(L, " + at + "); }  // " + p.name + "\n";
+    }
   for (const LightKindSpec* k : lightKinds()) s += std::string("#include \"") + k->glsl + "\"\n";
   s += "\n// The seed's view of light L as if at its centre (RTR 4th ed. §10.1).\n"
        "vec3 lightCentreIrradiance(Light L, vec3 p, vec3 n, out vec3 l) {\n";
@@ -259,27 +334,19 @@ std::string lightKindsGlsl() {
   return s;
 }
 
-namespace {
-// The Light fields a kind's parameters name, by what an edit does to them.
-template <class F>
-void eachPoint(Light& L, F&& f) {
-  for (const LightParam& p : lightKindSpec(L.kind).params) {
-    if (p.type == LightParam::Type::Point) f(L.*p.vec);
-    if (p.type == LightParam::Type::Points)
-      for (glm::vec3& v : L.vertices) f(v);
-  }
-}
-}  // namespace
-
 void moveLight(Light& L, glm::vec3 delta) {
-  eachPoint(L, [&](glm::vec3& v) { v += delta; });
+  for (const LightParam& p : lightKindSpec(L.kind).params) {
+    if (p.type == LightParam::Type::Point) p.setVec(L, p.vec(L) + delta);
+    if (p.type == LightParam::Type::Points)
+      for (glm::vec3& v : L.vertices) v += delta;
+  }
   deriveLight(L);
 }
 
 void rotateLight(Light& L, const glm::mat3& R) {
   const glm::vec3 c = L.position;  // stays where it is
   for (const LightParam& p : lightKindSpec(L.kind).params) {
-    if (p.type == LightParam::Type::Vector || p.type == LightParam::Type::Direction) L.*p.vec = R * (L.*p.vec);
+    if (p.type == LightParam::Type::Vector || p.type == LightParam::Type::Direction) p.setVec(L, R * p.vec(L));
     if (p.type == LightParam::Type::Points)
       for (glm::vec3& v : L.vertices) v = c + R * (v - c);
   }
@@ -289,8 +356,8 @@ void rotateLight(Light& L, const glm::mat3& R) {
 void scaleLight(Light& L, float s) {
   const glm::vec3 c = L.position;
   for (const LightParam& p : lightKindSpec(L.kind).params) {
-    if (p.type == LightParam::Type::Length) L.*p.real *= s;
-    if (p.type == LightParam::Type::Vector) L.*p.vec *= s;
+    if (p.type == LightParam::Type::Length) p.setReal(L, p.real(L) * s);
+    if (p.type == LightParam::Type::Vector) p.setVec(L, p.vec(L) * s);
     if (p.type == LightParam::Type::Points)
       for (glm::vec3& v : L.vertices) v = c + s * (v - c);
   }

@@ -29,6 +29,7 @@ const LightKindSpec& directional() {
       .kind = LightKind::Directional,
       .name = "directional",
       .summary = "a direction: irradiance E on a surface facing it (the sun)",
+      .sides = "parallel light arriving from direction",
       .strength = {"irradiance", "W/m^2", "E on a surface facing the light"},
       .params = {LightParam::direction("direction", &Light::direction, "towards the light")},
       .example = {.kind = LightKind::Directional, .position = {0, 0, 0}, .direction = glm::normalize(glm::vec3(0.4f, 1.0f, 0.3f)), .radius = 0.0f, .emission = glm::vec3(2.0f)},

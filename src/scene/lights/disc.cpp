@@ -118,6 +118,7 @@ const LightKindSpec& disc() {
       .intersect = discIntersect,
       .integrate = discIntegrate,
       .arc = discArc,
+      .place = planarLightPlace,
   };
   return k;
 }

@@ -28,12 +28,27 @@ glm::dvec3 pointIntegrate(const Light& L, glm::dvec3 p, glm::dvec3 n, const Gaus
 }
 }  // namespace
 
+namespace {
+// At a point light its 1/d^2 is unbounded (pointCentreIrradiance's test).
+LightPlace pointPlace(const Light& L, glm::vec3 p) {
+  const glm::vec3 d = L.position - p;
+  return glm::dot(d, d) > 1e-20f ? LightPlace::Apart : LightPlace::AtPoint;
+}
+// The benchmarks' point light: at `centre`.
+Light pointBuild(glm::vec3 centre, glm::vec3, float) {
+  Light L;
+  L.position = centre;
+  return L;
+}
+}  // namespace
+
 namespace light_kinds {
 const LightKindSpec& point() {
   static const LightKindSpec k{
       .kind = LightKind::Point,
       .name = "point",
       .summary = "a point: intensity I in every direction, E = I/d^2 cos(theta)",
+      .sides = "emits to every side",
       .strength = {"intensity", "W/sr", "I, the same in every direction"},
       .params = {LightParam::point("position", &Light::position, "where it is")},
       .example = {.kind = LightKind::Point, .position = {1.2f, 1.6f, 1.2f}, .direction = {0, 1, 0}, .radius = 0.0f, .emission = glm::vec3(4.0f)},
@@ -42,6 +57,8 @@ const LightKindSpec& point() {
       .centreIrradiance = pointCentreIrradiance,
       .exactIrradiance = pointExact,
       .integrate = pointIntegrate,
+      .place = pointPlace,
+      .build = pointBuild,
   };
   return k;
 }

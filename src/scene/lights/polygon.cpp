@@ -246,6 +246,7 @@ const LightKindSpec& polygon() {
       .intersect = polygonIntersect,
       .integrate = polygonIntegrate,
       .arc = polygonArc,
+      .place = planarLightPlace,
   };
   return k;
 }

@@ -8,21 +8,36 @@
 namespace shadelab {
 
 namespace {
+// Its own state: the half edges, in Light::own (LightParam::Own).
+constexpr int kHalfU = 0, kHalfV = 3;
+
 // The corners, counter-clockwise seen from the lit side: (v1 - v0) x (v2 - v0) = 4 u x v.
 void deriveRect(Light& L) {
-  const glm::vec3 c = L.position, u = L.halfU, v = L.halfV;
+  const glm::vec3 c = L.position, u = ownVec3(L, kHalfU), v = ownVec3(L, kHalfV);
   L.vertices = {c - u - v, c + u - v, c + u + v, c - u + v};
   derivePolygonGeometry(L);
   L.position = c;  // the centre as given (the corners' centroid, without its rounding)
 }
 
 std::string rectCheck(const Light& L) {
-  const double u = glm::length(glm::dvec3(L.halfU)), v = glm::length(glm::dvec3(L.halfV));
-  const double c = glm::dot(glm::dvec3(L.halfU), glm::dvec3(L.halfV)) / (u * v);
+  const glm::dvec3 hu(ownVec3(L, kHalfU)), hv(ownVec3(L, kHalfV));
+  const double u = glm::length(hu), v = glm::length(hv);
+  const double c = glm::dot(hu, hv) / (u * v);
   if (!(std::abs(c) < 1e-3))
     return "half_u and half_v must be perpendicular (cosine " + std::to_string(c) +
            "); a parallelogram is a polygon light: kind = \"polygon\"";
   return "";
+}
+
+// The benchmarks' rect: 0.9 m x 0.4 m, its long edge level, lit towards `facing`.
+Light rectBuild(glm::vec3 centre, glm::vec3 facing, float) {
+  Light L;
+  L.position = centre;
+  const glm::vec3 n = glm::normalize(facing - centre), u = levelAcross(n);
+  setOwnVec3(L, kHalfU, 0.45f * u);
+  setOwnVec3(L, kHalfV, 0.2f * glm::cross(n, u));  // half_u x half_v along n
+  L.direction = n;
+  return L;
 }
 }  // namespace
 
@@ -41,14 +56,13 @@ const LightKindSpec& rect() {
       .summary = "a rectangle of constant radiance L (centre, half edges), lit on the side half_u x half_v points to",
       .strength = {"radiance", "W/(m^2 sr)", "L, constant over the lit side"},
       .params = {LightParam::point("position", &Light::position, "its centre"),
-                 LightParam::vector("half_u", &Light::halfU, 1e-4, 1e3, "half of one edge, from the centre"),
-                 LightParam::vector("half_v", &Light::halfV, 1e-4, 1e3, "half of the other edge, perpendicular to half_u"),
+                 LightParam::vector("half_u", LightParam::Own{kHalfU}, 1e-4, 1e3, "half of one edge, from the centre"),
+                 LightParam::vector("half_v", LightParam::Own{kHalfV}, 1e-4, 1e3, "half of the other edge, perpendicular to half_u"),
                  LightParam::flagParam("two_sided", &Light::twoSided, "lit on both sides")},
       .example = {.kind = LightKind::Rect,
                   .position = {-0.9f, 2.0f, 0.4f},
                   .emission = glm::vec3(6.0f),
-                  .halfU = {0.5f, 0.0f, 0.0f},
-                  .halfV = {0.0f, 0.0f, 0.3f}},
+                  .own = {/* half_u */ 0.5f, 0.0f, 0.0f, /* half_v */ 0.0f, 0.0f, 0.3f}},
       .glsl = "scene/lights/rect.glsl",
       .glslPrefix = "rect",
       .derive = deriveRect,
@@ -58,6 +72,8 @@ const LightKindSpec& rect() {
       .intersect = rectIntersect,
       .integrate = polygonIntegrate,
       .arc = polygonArc,
+      .place = planarLightPlace,
+      .build = rectBuild,
   };
   return k;
 }

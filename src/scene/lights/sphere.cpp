@@ -109,12 +109,26 @@ bool sphereArc(const Light& L, glm::dvec3 p, glm::dvec3 r, glm::dvec3 e, double&
 }
 }  // namespace
 
+namespace {
+LightPlace spherePlace(const Light& L, glm::vec3 p) {
+  return insideCapsule(L.position - p, glm::vec3(0.0f), L.radius) ? LightPlace::Inside : LightPlace::Apart;
+}
+// The benchmarks' sphere: radius 0.3 m.
+Light sphereBuild(glm::vec3 centre, glm::vec3, float) {
+  Light L;
+  L.position = centre;
+  L.radius = 0.3f;
+  return L;
+}
+}  // namespace
+
 namespace light_kinds {
 const LightKindSpec& sphere() {
   static const LightKindSpec k{
       .kind = LightKind::Sphere,
       .name = "sphere",
       .summary = "a sphere of constant radiance L (seen as a disc from everywhere outside it)",
+      .sides = "emits to every side",
       .strength = {"radiance", "W/(m^2 sr)", "L, constant over the surface"},
       .params = {LightParam::point("position", &Light::position, "its centre"),
                  LightParam::length("radius", &Light::radius, 0, 1e3, "its radius (0: no light)")},
@@ -126,6 +140,8 @@ const LightKindSpec& sphere() {
       .intersect = sphereIntersect,
       .integrate = sphereIntegrate,
       .arc = sphereArc,
+      .place = spherePlace,
+      .build = sphereBuild,
   };
   return k;
 }

@@ -183,12 +183,31 @@ bool tubeArc(const Light& L, glm::dvec3 p, glm::dvec3 r, glm::dvec3 e, double& r
 }
 }  // namespace
 
+namespace {
+LightPlace tubePlace(const Light& L, glm::vec3 p) {
+  return L.vertices.size() == 2 && insideCapsule(L.vertices[0] - p, L.vertices[1] - L.vertices[0], L.radius) ? LightPlace::Inside
+                                                                                                             : LightPlace::Apart;
+}
+// The benchmarks' tube: the example's size (1.2 m long, radius 0.08 m: a fluorescent tube)
+// across the line to `facing`, level, or tilted by `tilt` out of the level.
+Light tubeBuild(glm::vec3 centre, glm::vec3 facing, float tilt) {
+  const glm::vec3 n = glm::normalize(facing - centre), across = levelAcross(n);
+  const glm::vec3 axis = std::cos(tilt) * across + std::sin(tilt) * glm::normalize(glm::cross(n, across));
+  Light L;
+  L.position = centre;
+  L.radius = 0.08f;
+  L.vertices = {centre - 0.6f * axis, centre + 0.6f * axis};
+  return L;
+}
+}  // namespace
+
 namespace light_kinds {
 const LightKindSpec& tube() {
   static const LightKindSpec k{
       .kind = LightKind::Tube,
       .name = "tube",
       .summary = "a tube (capsule: a segment's points within its radius) of constant radiance L",
+      .sides = "emits to every side",
       .strength = {"radiance", "W/(m^2 sr)", "L, constant over the surface"},
       .params = {LightParam::points("ends", 2, 2, "the segment's two ends (equal ends: a sphere)"),
                  LightParam::length("radius", &Light::radius, 0, 1e3, "its radius (0: no light)")},
@@ -205,6 +224,8 @@ const LightKindSpec& tube() {
       .intersect = tubeIntersect,
       .integrate = tubeIntegrate,
       .arc = tubeArc,
+      .place = tubePlace,
+      .build = tubeBuild,
   };
   return k;
 }
