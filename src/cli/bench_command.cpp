@@ -1,5 +1,4 @@
 #include "cli/bench_command.h"
-#include "cli/advise_command.h"
 #include "cli/bench_peers_command.h"
 #include "cli/sweep_progress.h"
 #include "cli/validators.h"
@@ -14,10 +13,8 @@
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
-#include <algorithm>
 #include <cctype>
 #include <chrono>
-#include <map>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -342,10 +339,9 @@ void addBenchmarks(CLI::App& bench, Subcommands& out) {
 
 }  // namespace
 
-void addBenchCommands(CLI::App& app, Subcommands& out) {
+void addBenchCommand(CLI::App& app, Subcommands& out) {
   auto b = std::make_shared<BenchFlags>();
   auto* bench = app.add_subcommand("bench", "speed against accuracy: every technique x sweep x environment; CSV, JSON, charts, HTML report");
-  addAdviseCommand(app, out);  // listed after bench in --help, as docs/cli.md has it
   bench->add_option("--config,-c", b->config, "config for the scene and parameters")->capture_default_str();
   bench->add_option("--env,-e", b->envs, "environments (default: the config's); repeatable");
   bench->add_option("--techniques,-t", b->techniques, "technique names (default: all)");

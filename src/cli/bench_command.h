@@ -5,6 +5,6 @@
 
 namespace shadelab::cli {
 
-void addBenchCommands(CLI::App& app, Subcommands& out);
+void addBenchCommand(CLI::App& app, Subcommands& out);
 
 }  // namespace shadelab::cli

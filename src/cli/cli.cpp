@@ -12,6 +12,7 @@
 #include <string>
 #include <system_error>
 
+#include "cli/advise_command.h"
 #include "cli/bench_command.h"
 #include "cli/compare_command.h"
 #include "cli/convert_command.h"
@@ -86,7 +87,8 @@ int run(int argc, char** argv) {
   addExportCommand(app, subs);
   addConvertCommand(app, subs);
   addMapsCommand(app, subs);
-  addBenchCommands(app, subs);
+  addBenchCommand(app, subs);
+  addAdviseCommand(app, subs);
   addPrefilterCommand(app, subs);
   addLtcCommand(app, subs);
   addViewCommand(app, subs);
