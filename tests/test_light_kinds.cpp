@@ -67,7 +67,7 @@ TEST_CASE("light kinds: every description is complete - its GLSL defines what th
       // Each parameter sets one Light field of its type, or floats of the kind's own state.
       const bool vec = p.type == LightParam::Type::Point || p.type == LightParam::Type::Vector ||
                        p.type == LightParam::Type::Direction;
-      CHECK(p.floatCount() == (vec ? 3 : p.type == LightParam::Type::Length ? 1 : 0));
+      CHECK(p.floatCount() == (vec ? 3 : p.type == LightParam::Type::Length || p.type == LightParam::Type::Angle ? 1 : 0));
       if (p.own >= 0) {
         CHECK(p.floatCount() > 0);
         CHECK(p.vecField == nullptr);

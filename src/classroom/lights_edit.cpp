@@ -33,7 +33,8 @@ std::string lightsToml(const std::vector<Light>& lights) {
         case LightParam::Type::Point:
         case LightParam::Type::Vector:
         case LightParam::Type::Direction: o << vec(p.vec(L)); break;
-        case LightParam::Type::Length: o << p.real(L); break;
+        case LightParam::Type::Length:
+        case LightParam::Type::Angle: o << p.real(L); break;
         case LightParam::Type::Flag: o << (p.flag(L) ? "true" : "false"); break;
         case LightParam::Type::Points:
           o << "[";

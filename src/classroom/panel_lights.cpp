@@ -75,6 +75,9 @@ bool paramControls(Light& L) {
         changed |= ImGui::DragFloat(label.c_str(), p.floats(L), 0.005f, float(p.min), std::min(float(p.max), 10.0f), "%.3f",
                                     ImGuiSliderFlags_AlwaysClamp);
         break;
+      case Type::Angle:
+        changed |= ImGui::DragFloat(label.c_str(), p.floats(L), 0.25f, float(p.min), float(p.max), "%.1f", ImGuiSliderFlags_AlwaysClamp);
+        break;
       case Type::Flag: {
         bool on = p.flag(L);
         if (ImGui::Checkbox(label.c_str(), &on)) p.setFlag(L, on), changed = true;

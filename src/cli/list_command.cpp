@@ -34,6 +34,7 @@ const char* lightParamTypeName(LightParam::Type t) {
     case LightParam::Type::Length: return "length";
     case LightParam::Type::Flag: return "flag";
     case LightParam::Type::Points: return "points";
+    case LightParam::Type::Angle: return "angle";
   }
   return "?";
 }
@@ -47,6 +48,7 @@ std::string lightParamRange(const LightParam& p) {
     case LightParam::Type::Length: std::snprintf(b, sizeof b, "%g to %g m", p.min, p.max); return b;
     case LightParam::Type::Flag: return "true | false (optional)";
     case LightParam::Type::Points: std::snprintf(b, sizeof b, "%g to %g points", p.min, p.max); return b;
+    case LightParam::Type::Angle: std::snprintf(b, sizeof b, "%g to %g degrees", p.min, p.max); return b;
   }
   return "";
 }

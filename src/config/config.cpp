@@ -288,6 +288,7 @@ Light readLight(const toml::table& t, const std::string& p) {
         break;
       }
       case LightParam::Type::Length: q.setReal(L, float(numberIn(*n, key, q.min, q.max, "m"))); break;
+      case LightParam::Type::Angle: q.setReal(L, float(numberIn(*n, key, q.min, q.max, "degrees"))); break;
       case LightParam::Type::Flag: q.setFlag(L, boolOf(*n, key)); break;
       case LightParam::Type::Points: {
         const toml::array* a = n->as_array();

@@ -40,6 +40,9 @@ LightParam LightParam::length(const char* name, float Light::*f, double lo, doub
 LightParam LightParam::length(const char* name, Own at, double lo, double hi, const char* help) {
   return {.name = name, .type = Type::Length, .help = help, .min = lo, .max = hi, .own = at.at};
 }
+LightParam LightParam::angle(const char* name, Own at, double loDeg, double hiDeg, const char* help) {
+  return {.name = name, .type = Type::Angle, .help = help, .min = loDeg, .max = hiDeg, .own = at.at};
+}
 LightParam LightParam::flagParam(const char* name, bool Light::*f, const char* help) {
   return {.name = name, .type = Type::Flag, .help = help, .required = false, .flagField = f};
 }
@@ -47,10 +50,10 @@ LightParam LightParam::points(const char* name, int minCount, int maxCount, cons
   return {.name = name, .type = Type::Points, .help = help, .min = double(minCount), .max = double(maxCount)};
 }
 const char* LightParam::unit() const {
-  return type == Type::Direction || type == Type::Flag ? "" : "m";
+  return type == Type::Direction || type == Type::Flag ? "" : type == Type::Angle ? "degrees" : "m";
 }
 int LightParam::floatCount() const {
-  return type == Type::Point || type == Type::Vector || type == Type::Direction ? 3 : type == Type::Length ? 1 : 0;
+  return type == Type::Point || type == Type::Vector || type == Type::Direction ? 3 : type == Type::Length || type == Type::Angle ? 1 : 0;
 }
 float* LightParam::floats(Light& L) const {
   SHADELAB_ASSERT(floatCount() > 0, std::string("light parameter '") + name + "' holds no floats");
@@ -186,6 +189,9 @@ std::string checkLight(const Light& L) {
         break;
       case LightParam::Type::Length:
         if (!limits::inFloatRange(p.real(L), p.min, p.max)) return name + ": must lie in " + range + " m";
+        break;
+      case LightParam::Type::Angle:
+        if (!limits::inFloatRange(p.real(L), p.min, p.max)) return name + ": must lie in " + range + " degrees";
         break;
       case LightParam::Type::Flag: break;
       case LightParam::Type::Points:

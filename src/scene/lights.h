@@ -62,6 +62,7 @@ struct LightParam {
     Length,     // a distance (m) in [min, max]
     Flag,       // true / false
     Points,     // a list of positions, count in [min, max] (Light::vertices)
+    Angle,      // an angle (degrees) in [min, max]; unchanged by a resize
   };
   struct Own {
     int at;  // the first of its floats in Light::own
@@ -82,12 +83,13 @@ struct LightParam {
   static LightParam direction(const char* name, glm::vec3 Light::*f, const char* help);
   static LightParam length(const char* name, float Light::*f, double lo, double hi, const char* help);
   static LightParam length(const char* name, Own at, double lo, double hi, const char* help);
+  static LightParam angle(const char* name, Own at, double loDeg, double hiDeg, const char* help);
   static LightParam flagParam(const char* name, bool Light::*f, const char* help);  // optional
   static LightParam points(const char* name, int minCount, int maxCount, const char* help);
-  const char* unit() const;  // "m", "" (directions, flags)
-  // The floats it sets: 3 (Point, Vector, Direction), 1 (Length), 0 (Flag, Points: vertices).
+  const char* unit() const;  // "m", "degrees", "" (directions, flags)
+  // The floats it sets: 3 (Point, Vector, Direction), 1 (Length, Angle), 0 (Flag, Points: vertices).
   int floatCount() const;
-  // Its value in L, by type (Point, Vector, Direction: vec; Length: real; Flag: flag).
+  // Its value in L, by type (Point, Vector, Direction: vec; Length, Angle: real; Flag: flag).
   glm::vec3 vec(const Light& L) const;
   float real(const Light& L) const;
   bool flag(const Light& L) const;
