@@ -94,7 +94,7 @@ TEST_CASE("light kinds: every description is complete - its GLSL defines what th
     CHECK(text.find(std::string("vec3 ") + k.glslPrefix + "CentreIrradiance(Light L") != std::string::npos);
     CHECK((text.find(std::string("bool ") + k.glslPrefix + "Intersect(Light L") != std::string::npos) == (k.intersect != nullptr));
   }
-  CHECK(test::errorOf([] { parseLightKind("spot"); }).find("known: " + lightKindNames()) != std::string::npos);
+  CHECK(test::errorOf([] { parseLightKind("lantern"); }).find("known: " + lightKindNames()) != std::string::npos);
 }
 
 TEST_CASE("light kinds: each example survives the app's save and the config's read - unknown keys named") {

@@ -13,4 +13,5 @@
   X(Disc, disc)                 \
   X(Polygon, polygon)           \
   X(Rect, rect)                 \
-  X(Tube, tube)
+  X(Tube, tube)                 \
+  X(Spot, spot)
