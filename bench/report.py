@@ -17,6 +17,7 @@ import html
 import json
 import math
 import os
+import re
 import shutil
 import signal
 import sys
@@ -28,6 +29,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.colors import LogNorm  # noqa: E402
+from matplotlib.ticker import LogFormatterSciNotation  # noqa: E402
 
 PLOTLY_JS = "/usr/share/python3-plotly/plotly.js"  # Debian's python3-plotly ships plotly.js itself
 FLOOR = 1e-7  # error axis floor: exact techniques (error ~ float noise) sit here
@@ -226,8 +228,7 @@ def draw_panel(ax, rows, cost, metric, style):
         ax.axhline(max(refs), color="0.5", linestyle=":", linewidth=1.2)
     front = pareto([r for r in rows if not r["exact"]], cost, metric)
     ax.plot([cost(r) for r in front], [y(r) for r in front], "k--", linewidth=1.1, zorder=5)
-    ax.set_xscale("log")
-    ax.set_yscale("log")
+    log_axes(ax)
     ax.grid(True, which="both", alpha=0.3)
     return front
 
@@ -278,6 +279,32 @@ def chart_figure(panels, cost, xlabel, title, metric, xticks=None, xmax=None):
     for ax, front in fronts:
         left += place_labels(fig, ax, [(cost(r), max(r[metric], FLOOR), label(r), "k") for r in front])
     return fig, left
+
+
+SUPERSCRIPT = str.maketrans("0123456789-", "\u2070\u00b9\u00b2\u00b3\u2074\u2075\u2076\u2077\u2078\u2079\u207b")
+
+
+class LogTicks(LogFormatterSciNotation):
+    """Matplotlib's log tick labels (which ticks are named is its choice) as plain text with
+    Unicode superscripts, 10\u207b\u2077: the same label without mathtext, whose parser was a sixth
+    of each chart's drawing time."""
+
+    def __call__(self, x, pos=None):
+        s = super().__call__(x, pos)
+        m = re.fullmatch(r"\$\\mathdefault\{(?:([0-9.]+)\\times)?([0-9.]+)\^\{([-\u2212]?[0-9]+)\}\}\$", s)
+        if not m:
+            return s
+        mant, base, exp = m.groups()
+        return (mant + "\u00d7" if mant else "") + base + exp.replace("\u2212", "-").translate(SUPERSCRIPT)
+
+
+def log_axes(ax, x=True):
+    """Log scale on y (and x), labelled by LogTicks."""
+    for on, axis, scale in ((x, ax.xaxis, ax.set_xscale), (True, ax.yaxis, ax.set_yscale)):
+        if on:
+            scale("log")
+            axis.set_major_formatter(LogTicks())
+            axis.set_minor_formatter(LogTicks(labelOnlyBase=False))
 
 
 def save(fig, base):
@@ -705,7 +732,7 @@ def peers_chart(out):
                              "hovertemplate": "%{text}<extra></extra>",
                              "line": {"dash": dash, "color": col}, "marker": {"symbol": ["circle", "square", "diamond"][i % 3]}})
         ptitle = "%s vs the lab's %s" % (PEER_LIGHTS[k], lab)
-        ax.set_yscale("log")
+        log_axes(ax, x=False)
         ax.set_title(ptitle, fontsize=9)
         ax.set_xlabel("roughness" if xkey == "roughness" else "camera elevation, degrees", fontsize=8)
         ax.set_ylabel("relative RMSE, linear (object pixels)", fontsize=8)
