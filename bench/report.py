@@ -274,7 +274,7 @@ def chart_figure(panels, cost, xlabel, title, metric, xticks=None, xmax=None):
     ncol = 4
     fig.legend(handles=handles, loc="lower center", ncol=ncol, fontsize=7, frameon=False)
     legend_h = (len(handles) + ncol - 1) // ncol * 0.18 + 0.25
-    fig.tight_layout(rect=(0, legend_h / fig.get_figheight(), 1, 0.96))
+    tight_layout(fig, (0, legend_h / fig.get_figheight(), 1, 0.96))
     left = []
     for ax, front in fronts:
         left += place_labels(fig, ax, [(cost(r), max(r[metric], FLOOR), label(r), "k") for r in front])
@@ -305,6 +305,28 @@ def log_axes(ax, x=True):
             scale("log")
             axis.set_major_formatter(LogTicks())
             axis.set_minor_formatter(LogTicks(labelOnlyBase=False))
+
+
+def tight_layout(fig, rect):
+    """fig.tight_layout(rect=rect) with each axes measured once: given a rect, matplotlib lays out
+    twice and measures every axes (its ticks and labels) again in the second pass, at the same
+    positions, so the same boxes; the layout is the same, for half the measuring."""
+    boxes = {}
+
+    def measure_once(ax):
+        def get_tightbbox(*args, **kwargs):
+            key = (id(ax), args, tuple(sorted(kwargs.items())))
+            if key not in boxes:
+                boxes[key] = type(ax).get_tightbbox(ax, *args, **kwargs)
+            return boxes[key]
+        return get_tightbbox
+    for ax in fig.axes:
+        ax.get_tightbbox = measure_once(ax)
+    try:
+        fig.tight_layout(rect=rect)
+    finally:
+        for ax in fig.axes:
+            del ax.get_tightbbox
 
 
 def save(fig, base):
@@ -490,7 +512,7 @@ def heatmap_figure(title, panels, xlabel, ylabel, zlabel, norm, cols=4):
     for ax in list(axes.flat)[n:]:
         ax.set_visible(False)
     fig.suptitle(title, fontsize=9)
-    fig.tight_layout(rect=(0, 0, 0.93, 0.95))
+    tight_layout(fig, (0, 0, 0.93, 0.95))
     cax = fig.add_axes((0.945, 0.15, 0.012, 0.7))
     fig.colorbar(im, cax=cax).set_label(zlabel, fontsize=7)
     return fig
