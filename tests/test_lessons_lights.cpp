@@ -13,7 +13,7 @@
 #include <omp.h>
 
 #include "frame_check.h"
-#include "core/lessons.h"
+#include "core/lesson_list.h"
 #include "config/config.h"
 #include "classroom/lights_edit.h"
 #include "classroom/progressive.h"

@@ -15,7 +15,7 @@
 #include "sh/sh.h"
 #include "sh/project.h"
 #include "sh/least_squares.h"
-#include "sh/window.h"
+#include "sh/ringing_window.h"
 #include "core/conventions.h"
 
 using namespace shadelab;

@@ -1,4 +1,4 @@
-#include "core/lessons.h"
+#include "core/lesson_list.h"
 
 #include <imgui.h>
 

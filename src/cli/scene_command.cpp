@@ -15,7 +15,7 @@
 #include "mapping/equirect.h"
 #include "scene/band_limit.h"
 #include "sh/sh.h"
-#include "sh/window.h"
+#include "sh/ringing_window.h"
 #include "scene/scene.h"
 #include "technique/registry.h"
 

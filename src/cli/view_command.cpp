@@ -8,7 +8,7 @@
 #include "classroom/view.h"
 #include "config/config.h"
 #include "core/error.h"
-#include "core/lessons.h"
+#include "core/lesson_list.h"
 #include "core/plugin.h"
 #include "core/paths.h"
 

@@ -7,7 +7,7 @@
 #include "core/conventions.h"
 #include "sh/sh.h"
 #include "sh/project.h"
-#include "sh/window.h"
+#include "sh/ringing_window.h"
 
 namespace shadelab::irradiance {
 

@@ -4,7 +4,7 @@
 #include "irradiance/ground_truth.h"
 #include "sh/sh.h"
 #include "sh/project.h"
-#include "sh/window.h"
+#include "sh/ringing_window.h"
 #include "technique/technique.h"
 #include "technique/rows.h"
 

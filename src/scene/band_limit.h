@@ -6,7 +6,7 @@
 
 #include "scene/environment.h"
 #include "sh/sh.h"
-#include "sh/window.h"
+#include "sh/ringing_window.h"
 
 namespace shadelab {
 

@@ -1,7 +1,7 @@
 // Real spherical harmonics of any order: the basis and its evaluation, the clamped cosine's zonal
 // coefficients, the power spectrum and the R&H matrix. No GL. Beside it, one header a concept:
 // sh/project.h (a lat-long map's projection: the SIMD row kernels and the FFT behind it),
-// sh/least_squares.h (a fit to samples), sh/window.h (windows and deringing), sh/rotation.h.
+// sh/least_squares.h (a fit to samples), sh/ringing_window.h (windows and deringing), sh/rotation.h.
 //
 // Convention (named in every output, kConvention): real, orthonormal on the unit sphere, NO
 // Condon-Shortley phase (Ramamoorthi & Hanrahan 2001, Sloan 2008 "Stupid SH Tricks" without the

@@ -1,4 +1,4 @@
-#include "sh/window.h"
+#include "sh/ringing_window.h"
 
 #include <algorithm>
 #include <cmath>
