@@ -203,5 +203,10 @@ sed -i 's/^vec3 shade(Surface s)/vec3 broken() { return nothing_here; }\nvec3 sh
 SHADELAB_GLSL_DIR=$PWD/bad/glsl expect_fail "broken shader: file:line, exit != 0" 1 'equirect_mirror.glsl:[0-9]+:[0-9]+: error' "$bin" render -o bad/out
 no_files "no output written after any failure" bad/out
 
+# The precompute folder render shares with bench: an entry kept there by default, none with --no-cache.
+SHADELAB_PRECOMPUTE_CACHE=$PWD/pc-kept expect_ok "render keeps its precompute in the shared folder" "$bin" render -t glossy-map --size 16x9 -o pc-kept.png
+if ls pc-kept/*.pre >/dev/null 2>&1; then ok "render: a precompute entry kept"; else bad "render: no precompute entry kept" "$(ls -la pc-kept 2>&1)"; fi
+SHADELAB_PRECOMPUTE_CACHE=$PWD/pc-none expect_ok "render --no-cache" "$bin" render -t glossy-map --size 16x9 --no-cache -o pc-none.png
+if ls pc-none/*.pre >/dev/null 2>&1; then bad "render --no-cache kept a precompute entry" "$(ls -la pc-none)"; else ok "render --no-cache: no precompute entry"; fi
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]
