@@ -467,23 +467,24 @@ __attribute__((noinline, SHADELAB_SIMD_CLONES)) int centreSums(const CentreConst
   for (int j = 0; j < n; ++j) {
     const float dx = X[j], dy = Y[j], dz = Z[j];
     const float nl = nx * dx + ny * dy + nz * dz, vl = vx * dx + vy * dy + vz * dz;
-    // (n.h)^2 = (n.v + n.l)^2 / |v + l|^2 and v.h = |v + l| / 2: one division and two roots a
-    // texel (the brute force's form takes three of each; the same values to float rounding).
+    // With P = (n.v + n.l)^2 and len2 = |v + l|^2: (n.h)^2 = P / len2, sin^2 theta_h len2 =
+    // len2 - P, t = 1 + (a^2 - 1) (n.h)^2 = T / len2 with T = len2 + (a^2 - 1) P, and v.h =
+    // |v + l| / 2: one division and two roots a texel (the brute force's form takes three of
+    // each; the same values to float rounding).
     const float len2 = 2.0f + 2.0f * vl;
     const int open = len2 > 1e-12f;  // else l = -v: no half vector
-    const float rlen2 = 1.0f / (open ? len2 : 1.0f);
-    const float nvl = fnv + nl, nh2 = open ? nvl * nvl * rlen2 : 0.0f;
+    const float nvl = fnv + nl, P = open ? nvl * nvl : 0.0f;
     const float vh = __builtin_sqrtf(open ? 0.25f * len2 : 0.0f);
-    const float sin2 = (1.0f - (nh2 < 1.0f ? nh2 : 1.0f)) * len2;
+    const float sin2 = len2 - (P < len2 ? P : len2);
     const int cut = ((open & (nvl > 0.0f)) & (sin2 < coneK2) & (fa2 * len2 < alphaLimit2)) | (__builtin_fabsf(nl) < straddle);
     cutFlag[j] = cut;
     cuts += cut;
     const int lit = (cut == 0) & (nl > 0.0f);
     const float nlLit = lit ? nl : 0.0f;
-    const float t = nh2 * fa2m1 + 1.0f;
-    // D V (n.l) = a^2 / (pi t^2) * 0.5 / (n.l sqrt(vis0) + n.v sqrt(...)) * n.l, as one quotient.
-    const float den = conv::kPi * t * t * (nlLit * sqVis0 + fnv * __builtin_sqrtf(nlLit * nlLit * (1.0f - fa2) + fa2));
-    const float full = 0.5f * fa2 * nl / den;
+    const float T = len2 + fa2m1 * P, L = open ? len2 : 1.0f;
+    // D V (n.l) = a^2 len2^2 / (pi T^2) * 0.5 / (n.l sqrt(vis0) + n.v sqrt(...)) * n.l, as one quotient.
+    const float den = conv::kPi * T * T * (nlLit * sqVis0 + fnv * __builtin_sqrtf(nlLit * nlLit * (1.0f - fa2) + fa2));
+    const float full = 0.5f * fa2 * nl * (L * L) / den;
     const float w = (lit & open) ? full : 0.0f;
     const float x = 1.0f - vh, x2 = x * x, fc = x2 * x2 * x;
     const float lr = LR[j], lg = LG[j], lb = LB[j];
@@ -494,9 +495,44 @@ __attribute__((noinline, SHADELAB_SIMD_CLONES)) int centreSums(const CentreConst
   acc[0] = s1r, acc[1] = s1g, acc[2] = s1b, acc[3] = s5r, acc[4] = s5g, acc[5] = s5b, acc[6] = er, acc[7] = eg, acc[8] = eb;
   return cuts;
 }
+// The same sums over texels none of which the brute force cuts (a node whose cone bounds rule
+// out every cut, not opposite v): no flags. n.l is clamped at 0, which zeroes the kernel and E
+// below the horizon (the kernel is n.l times a positive factor there) without a select; with
+// withE false (a node wholly above the horizon) E is left to the node's moments.
+// acc = S1 rgb, S5 rgb, E rgb.
+constexpr float kDenFloor = 1e-37f;
+__attribute__((noinline, SHADELAB_SIMD_CLONES)) void uncutSums(const CentreConsts& k, const float* __restrict X, const float* __restrict Y,
+                                                                        const float* __restrict Z, const float* __restrict LR,
+                                                                        const float* __restrict LG, const float* __restrict LB, int n, bool withE,
+                                                                        float* acc) {
+  const float nx = k.nx, ny = k.ny, nz = k.nz, vx = k.vx, vy = k.vy, vz = k.vz, fnv = k.nv, fa2 = k.a2, fa2m1 = k.a2 - 1.0f;
+  const float sqVis0 = __builtin_sqrtf(fnv * fnv * (1.0f - fa2) + fa2);
+  float s1r = 0, s1g = 0, s1b = 0, s5r = 0, s5g = 0, s5b = 0, er = 0, eg = 0, eb = 0;
+#pragma omp simd reduction(+ : s1r, s1g, s1b, s5r, s5g, s5b, er, eg, eb)
+  for (int j = 0; j < n; ++j) {
+    const float dx = X[j], dy = Y[j], dz = Z[j];
+    const float nlRaw = nx * dx + ny * dy + nz * dz, vl = vx * dx + vy * dy + vz * dz;
+    const float nl = nlRaw > 0.0f ? nlRaw : 0.0f;
+    const float len2 = 2.0f + 2.0f * vl, nvl = fnv + nlRaw, P = nvl * nvl;
+    const float vh = __builtin_sqrtf(0.25f * len2);
+    const float T = len2 + fa2m1 * P;
+    // den > 0 but for T rounded to 0 below the horizon, where the floor keeps 0 / den = 0.
+    const float denRaw = conv::kPi * T * T * (nl * sqVis0 + fnv * __builtin_sqrtf(nl * nl * (1.0f - fa2) + fa2));
+    const float den = denRaw > kDenFloor ? denRaw : kDenFloor;
+    const float w = 0.5f * fa2 * nl * (len2 * len2) / den;
+    const float x = 1.0f - vh, x2 = x * x, fc = x2 * x2 * x;
+    const float lr = LR[j], lg = LG[j], lb = LB[j];
+    er += nl * lr, eg += nl * lg, eb += nl * lb;
+    s1r += w * lr, s1g += w * lg, s1b += w * lb;
+    s5r += w * fc * lr, s5g += w * fc * lg, s5b += w * fc * lb;
+  }
+  acc[0] = s1r, acc[1] = s1g, acc[2] = s1b, acc[3] = s5r, acc[4] = s5g, acc[5] = s5b;
+  acc[6] = withE ? er : 0.0f, acc[7] = withE ? eg : 0.0f, acc[8] = withE ? eb : 0.0f;
+}
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC pop_options
 #endif
+
 
 }  // namespace
 
@@ -551,8 +587,10 @@ FullIntegral GgxFullIntegralTree::operator()(glm::dvec3 n, glm::dvec3 v, glm::dv
   constexpr uint32_t kDirect = 2048;  // texels: a node this small costs less summed texel by texel (vectorised) than expanded
   const auto& nodes = tree_.nodes();
 
-  // Whether node nd may be summed from its moments (bmin: its least v.l).
-  auto smooth = [&](uint32_t at, double bmin) {
+  // Whether node nd may be summed from its moments (bmin: its least v.l); `uncut` is set to
+  // whether its cone bounds rule out every texel the brute force cuts for the peak.
+  auto smooth = [&](uint32_t at, double bmin, bool& uncut) {
+    uncut = false;
     const DirectionTree::Node& nd = nodes[at];
     const double len2 = 2.0 + 2.0 * bmin;
     if (nd.cosHalf < 0 || !(len2 > 1e-12)) return false;
@@ -562,10 +600,10 @@ FullIntegral GgxFullIntegralTree::operator()(glm::dvec3 n, glm::dvec3 v, glm::dv
     const double rhoH = double(halfAngle_[at]) / std::sqrt(len2);
     const double thetaMin = std::max(0.0, std::acos(std::clamp(glm::dot(n, hc) / lc, -1.0, 1.0)) - rhoH);
     const double s = std::sin(thetaMin);
-    const bool uncut = a2 * len2 >= 1.001 * double(peak.alphaLimit2) || thetaMin >= 0.5 * conv::kPiD ||
-                       s * s * len2 >= 1.001 * double(peak.coneK2);
+    uncut = a2 * len2 >= 1.001 * double(peak.alphaLimit2) || thetaMin >= 0.5 * conv::kPiD || s * s * len2 >= 1.001 * double(peak.coneK2);
     return uncut && rhoH * kNarrow <= std::min(std::max(alpha, 0.5 * thetaMin), kWidest);
   };
+  const bool noHorizonCut = peak.straddle < 0.0f;
   // The node's sum by the kernels' expansion about its solid angle's centroid c, in (n.l, v.l).
   // x^T Q y for the symmetric Q (entries xx, yy, zz, xy, xz, yz) is the dot product of Q's entries
   // with these, for (x, y) = (n, n), (n, v) and (v, v): once a pixel, not once a node.
@@ -595,6 +633,25 @@ FullIntegral GgxFullIntegralTree::operator()(glm::dvec3 n, glm::dvec3 v, glm::dv
   const CentreConsts consts{float(n.x), float(n.y), float(n.z), float(v.x), float(v.y), float(v.z), float(nv), float(a2), peak.coneK2,
                             peak.alphaLimit2, peak.straddle};
   const float *X = x_.data(), *Y = y_.data(), *Z = z_.data(), *LR = tree_.r.data(), *LG = tree_.g.data(), *LB = tree_.b.data();
+  // A node none of whose texels the brute force cuts (its cone bounds rule out the peak's cut,
+  // the horizon's cut band does not apply, no texel opposite v): its texels by uncutSums; its E
+  // from its moments, as an expanded node's, where it lies wholly above the horizon (by a
+  // margin over float's rounding of n.l).
+  constexpr double kLitMargin = 1e-5;
+  auto uncutDirect = [&](uint32_t at, bool above, glm::dvec3& radiance, glm::dvec3& e) {
+    const DirectionTree::Node& nd = nodes[at];
+    const uint32_t first = nd.first;
+    float acc[9];
+    uncutSums(consts, X + first, Y + first, Z + first, LR + first, LG + first, LB + first, int(nd.count), !above, acc);
+    radiance += f0 * glm::dvec3(acc[0], acc[1], acc[2]) + (glm::dvec3(1.0) - f0) * glm::dvec3(acc[3], acc[4], acc[5]);
+    if (!above) {
+      e += glm::dvec3(acc[6], acc[7], acc[8]);
+      return;
+    }
+    const Central& k = central_[at];
+    const double nc = n.x * k.c[0] + n.y * k.c[1] + n.z * k.c[2];
+    for (int ch = 0; ch < 3; ++ch) e[ch] += k.f[ch] * nc + n.x * k.m[ch][0] + n.y * k.m[ch][1] + n.z * k.m[ch][2];
+  };
   auto direct = [&](uint32_t first, uint32_t count, glm::dvec3& radiance, glm::dvec3& e) {
     int cutFlag[kDirect];
     float acc[9];
@@ -631,11 +688,14 @@ FullIntegral GgxFullIntegralTree::operator()(glm::dvec3 n, glm::dvec3 v, glm::dv
       coneRange(nd, n, amin, amax);
       if (amax <= below) continue;
       coneRange(nd, v, bmin, bmax);
+      bool uncut = false;
+      const bool ok = smooth(en.at, bmin, uncut) && amin > cut;
       if (pass == 1 && nd.count <= kDirect) {
-        direct(nd.first, nd.count, radiance, e);
+        const bool above = amin > cut + kLitMargin;
+        if (uncut && (above || noHorizonCut) && bmin > -1.0 + kLitMargin) uncutDirect(en.at, above, radiance, e);
+        else direct(nd.first, nd.count, radiance, e);
         continue;
       }
-      const bool ok = amin > cut && smooth(en.at, bmin);
       if (ok) {
         const glm::dvec3 own = en.known ? en.sum : expand(en.at);
         if (pass == 0) {

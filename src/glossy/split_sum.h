@@ -87,13 +87,21 @@ class TexelField {
     if (equirect_) {
       const int x = int(i % size_t(width_)), y = int(i / size_t(width_));
       const double dPhi = 2.0 * conv::kPiD / (double(width_) * m), dTheta = conv::kPiD / (double(height_) * m);
+      // Each column's sin and cos of phi once, not once a row (m <= kMaxGrid q: on the stack below 64 x 4).
+      constexpr int kStack = 256;
+      double sp[kStack], cp[kStack];
+      std::vector<double> heap(m > kStack ? 2 * size_t(m) : 0);
+      double* sinPhi = m > kStack ? heap.data() : sp;
+      double* cosPhi = m > kStack ? heap.data() + m : cp;
+      for (int a = 0; a < m; ++a) {
+        const double phi = (x * m + a + 0.5) * dPhi - conv::kPiD;
+        sinPhi[a] = std::sin(phi), cosPhi[a] = std::cos(phi);
+      }
       for (int b = 0; b < m; ++b) {
         const double t0 = (y * m + b) * dTheta, theta = t0 + 0.5 * dTheta, st = std::sin(theta), ct = std::cos(theta);
         const double omega = (std::cos(t0) - std::cos(t0 + dTheta)) * dPhi;
-        for (int a = 0; a < m; ++a) {
-          const double phi = (x * m + a + 0.5) * dPhi - conv::kPiD;
-          f(glm::dvec3(st * std::sin(phi), ct, -st * std::cos(phi)), omega, glm::dvec2(x + (a + 0.5) / m, y + (b + 0.5) / m));
-        }
+        for (int a = 0; a < m; ++a)
+          f(glm::dvec3(st * sinPhi[a], ct, -st * cosPhi[a]), omega, glm::dvec2(x + (a + 0.5) / m, y + (b + 0.5) / m));
       }
       return;
     }
