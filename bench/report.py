@@ -355,28 +355,44 @@ def die_with_parent(parent):
 class Drawings:
     """The static figures to draw, each a function that draws and saves one (and returns what the
     page needs of it: JSON), drawn at the end side by side in forked processes, one a core:
-    matplotlib draws on one core, and the page waits for every file."""
+    matplotlib draws on one core, and the page waits for every file. Each process takes the next
+    figure when it is done with one, the heaviest (by weight: its panels) first, so that no
+    process is left with a tail of heavy figures while the others wait."""
 
     def __init__(self):
         self.jobs = []
+        self.weights = []
 
-    def add(self, draw):
+    def add(self, draw, weight=1):
         self.jobs.append(draw)
+        self.weights.append(weight)
         return len(self.jobs) - 1
 
     def run(self):
         n = min(len(self.jobs), len(os.sched_getaffinity(0)))
         if n <= 1:
             return [draw() for draw in self.jobs]
+        # The queue: every figure's index as 4 bytes, written before any process starts. A pipe
+        # read of at most PIPE_BUF bytes takes whole records, so no two processes take one figure.
+        order = sorted(range(len(self.jobs)), key=lambda i: -self.weights[i])
+        queue_r, queue_w = os.pipe()
+        os.write(queue_w, b"".join(i.to_bytes(4, "little") for i in order))
+        os.close(queue_w)
         parent, children = os.getpid(), []
-        for k in range(n):
+        for _ in range(n):
             r, w = os.pipe()
             pid = os.fork()
-            if pid == 0:  # every n-th figure from the k-th on; its results as JSON on the pipe
+            if pid == 0:  # figures from the queue until it is empty; their results as JSON on the pipe
                 os.close(r)
                 try:
                     die_with_parent(parent)
-                    out = {i: self.jobs[i]() for i in range(k, len(self.jobs), n)}
+                    out = {}
+                    while True:
+                        record = os.read(queue_r, 4)
+                        if not record:
+                            break
+                        i = int.from_bytes(record, "little")
+                        out[i] = self.jobs[i]()
                     with os.fdopen(w, "wb") as f:
                         f.write(json.dumps(out).encode())
                     code = 0
@@ -389,6 +405,7 @@ class Drawings:
                 os._exit(code)
             os.close(w)
             children.append((pid, r))
+        os.close(queue_r)
         results, failed = {}, 0
         for pid, r in children:
             with os.fdopen(r, "rb") as f:
@@ -610,7 +627,7 @@ def area_light_maps(out, drawings):
                 light, obj, "view" if obj == "plane" else "elevation")
             stem = "area-lights-map-%s-%s" % (light, obj)
             drawings.add(lambda a=(title, panels, xlabel, "roughness", "relative RMSE", norm), c=len(cases) + 1, stem=stem:
-                         save(heatmap_figure(*a, cols=c), os.path.join(out, "charts", stem)))
+                         save(heatmap_figure(*a, cols=c), os.path.join(out, "charts", stem)), weight=len(panels))
 
             def hover(k, x, y, panels=panels, index=index):
                 r = index.get((k, str(x), y))
@@ -655,7 +672,7 @@ def split_sum_maps(out, drawings):
         title = "the split sum taken apart on %s: each stage's relative error over roughness x n.v" % env
         stem = "split-sum-map-%s" % env
         drawings.add(lambda a=(title, panels, "n.v", "roughness", "relative RMSE", norm), stem=stem:
-                     save(heatmap_figure(*a, cols=7), os.path.join(out, "charts", stem)))
+                     save(heatmap_figure(*a, cols=7), os.path.join(out, "charts", stem)), weight=len(panels))
 
         def hover(k, x, y, panels=panels, index=index):
             r = index.get((k, str(x), y))
@@ -701,7 +718,7 @@ def ltc_residual_maps(out, media, drawings):
     title = "LTC's fit residual over its table: the share of the GGX lobe the fitted cosine misplaces"
     stem = "ltc-residual"
     drawings.add(lambda: save(heatmap_figure(title, panels, "roughness", "cos theta (view)", "fit residual", LogNorm(lo, hi), cols=2),
-                              os.path.join(out, "charts", stem)))
+                              os.path.join(out, "charts", stem)), weight=len(panels))
     spec = plotly_heatmaps(stem, title, panels, "roughness", "cos theta (view)", "fit residual", lo, hi,
                            lambda k, x, y: "roughness %s, cos theta %g" % (x, y))
     for p in spec["panels"]:
@@ -997,23 +1014,24 @@ def main(out):
             other = "rel_rmse" if metric == "display_rmse" else "display_rmse"
             panels = panels_of(sel, materials)
             xt = "total time: precompute + one frame, ms (osmesa, %s)" % doc["settings"]["size"]
-            left = drawings.add(lambda a=(panels, total_ms, xt, title, metric), base=base: saved(chart_figure(*a), base + "-time"))
+            left = drawings.add(lambda a=(panels, total_ms, xt, title, metric), base=base: saved(chart_figure(*a), base + "-time"),
+                                weight=len(panels))
             drawings.add(lambda a=(panels, total_ms, xt, title, other), base=base, other=other:
-                         saved(chart_figure(*a), base + "-time-" + other))
+                         saved(chart_figure(*a), base + "-time-" + other), weight=len(panels))
             static = [stem + "-time", stem + "-time-" + other, stem + "-memory"]
             if key == "irradiance":
                 ticks = sorted({floats_of(r) for r in sel})
                 drawings.add(lambda a=(panels, floats_of, "representation size, floats (4 bytes each)",
                                        title + ": error against size", metric), ticks=ticks, base=base:
-                             saved(chart_figure(*a, xticks=ticks), base + "-memory"))
+                             saved(chart_figure(*a, xticks=ticks), base + "-memory"), weight=len(panels))
                 drawings.add(lambda a=(panels, floats_of, "representation size, floats (4 bytes each)",
                                        title + ": error against size, up to 256 floats", metric), ticks=ticks, base=base:
-                             saved(chart_figure(*a, xticks=ticks, xmax=256), base + "-memory-compact"))
+                             saved(chart_figure(*a, xticks=ticks, xmax=256), base + "-memory-compact"), weight=len(panels))
                 static.append(stem + "-memory-compact")
                 fronts.append((env, pareto(sel, floats_of, metric), metric))
             else:
                 drawings.add(lambda a=(panels, lambda r: max(r["bytes"], 1), "representation size, bytes (1 = none)", title, metric),
-                             base=base: saved(chart_figure(*a), base + "-memory"))
+                             base=base: saved(chart_figure(*a), base + "-memory"), weight=len(panels))
             spec = plotly_chart(stem, title, panels, total_ms, xt, metric, env, ims)
             write_chart_data(out, stem, spec)
             base_rows = panels[0][1] if panels and panels[0][0].startswith("as configured") else sel
