@@ -529,6 +529,104 @@ __attribute__((noinline, SHADELAB_SIMD_CLONES)) void uncutSums(const CentreConst
   acc[0] = s1r, acc[1] = s1g, acc[2] = s1b, acc[3] = s5r, acc[4] = s5g, acc[5] = s5b;
   acc[6] = withE ? er : 0.0f, acc[7] = withE ? eg : 0.0f, acc[8] = withE ? eb : 0.0f;
 }
+
+// Leaves summed by the kernels' second-order expansion (as GgxFullIntegralTree's expand, in
+// float and many leaves at once), where a leaf is narrow against the kernel's local width: its
+// extent in h (extent / |v + l|min) times `narrow` at most alpha, or at most half of h's least
+// angle from n (theta_c >= (2 narrow + 1) rho_h, by cos theta_c <= 1 - x^2 / 2 <= cos x), and at
+// most kWidest; and wholly above the horizon. The caller's node holds no cut texel. acc = radiance
+// rgb, E rgb of the leaves taken; taken[l] says which.
+struct LeafConsts {
+  float nx, ny, nz, vx, vy, vz, nv, alpha, a2, c1, narrow, widest, margin;
+  float f0[3];
+  float nn6[6], nv6[6], vv6[6];
+  float nxv[3];  // n x v
+};
+struct LeafArrays {
+  const float *cx, *cy, *cz, *extent, *f[3], *m[9], *q[18];
+};
+__attribute__((noinline, SHADELAB_SIMD_CLONES)) void leafExpansions(const LeafConsts& k, const LeafArrays& lv, int first, int n,
+                                                                     int* __restrict taken, float* acc) {
+  const float nx = k.nx, ny = k.ny, nz = k.nz, vx = k.vx, vy = k.vy, vz = k.vz, nv = k.nv, alpha = k.alpha, a2 = k.a2, c1 = k.c1;
+  const float narrow = k.narrow, widest = k.widest, margin = k.margin, cd = a2 / conv::kPi;
+  const float nn0 = k.nn6[0], nn1 = k.nn6[1], nn2 = k.nn6[2], nn3 = k.nn6[3], nn4 = k.nn6[4], nn5 = k.nn6[5];
+  const float nv0 = k.nv6[0], nv1 = k.nv6[1], nv2 = k.nv6[2], nv3 = k.nv6[3], nv4 = k.nv6[4], nv5 = k.nv6[5];
+  const float vv0 = k.vv6[0], vv1 = k.vv6[1], vv2 = k.vv6[2], vv3 = k.vv6[3], vv4 = k.vv6[4], vv5 = k.vv6[5];
+  const float g0 = k.f0[0], g1 = k.f0[1], g2 = k.f0[2], nxvx = k.nxv[0], nxvy = k.nxv[1], nxvz = k.nxv[2];
+  const float* __restrict CX = lv.cx + first;
+  const float* __restrict CY = lv.cy + first;
+  const float* __restrict CZ = lv.cz + first;
+  const float* __restrict EXT = lv.extent + first;
+  const float *__restrict f0 = lv.f[0] + first, *__restrict f1 = lv.f[1] + first, *__restrict f2 = lv.f[2] + first;
+  const float *__restrict m0x = lv.m[0] + first, *__restrict m0y = lv.m[1] + first, *__restrict m0z = lv.m[2] + first;
+  const float *__restrict m1x = lv.m[3] + first, *__restrict m1y = lv.m[4] + first, *__restrict m1z = lv.m[5] + first;
+  const float *__restrict m2x = lv.m[6] + first, *__restrict m2y = lv.m[7] + first, *__restrict m2z = lv.m[8] + first;
+  const float *__restrict Q00 = lv.q[0] + first, *__restrict Q01 = lv.q[1] + first, *__restrict Q02 = lv.q[2] + first;
+  const float *__restrict Q03 = lv.q[3] + first, *__restrict Q04 = lv.q[4] + first, *__restrict Q05 = lv.q[5] + first;
+  const float *__restrict Q10 = lv.q[6] + first, *__restrict Q11 = lv.q[7] + first, *__restrict Q12 = lv.q[8] + first;
+  const float *__restrict Q13 = lv.q[9] + first, *__restrict Q14 = lv.q[10] + first, *__restrict Q15 = lv.q[11] + first;
+  const float *__restrict Q20 = lv.q[12] + first, *__restrict Q21 = lv.q[13] + first, *__restrict Q22 = lv.q[14] + first;
+  const float *__restrict Q23 = lv.q[15] + first, *__restrict Q24 = lv.q[16] + first, *__restrict Q25 = lv.q[17] + first;
+  float rr = 0, rg = 0, rb = 0, er = 0, eg = 0, eb = 0;
+#pragma omp simd reduction(+ : rr, rg, rb, er, eg, eb)
+  for (int j = 0; j < n; ++j) {
+    const float cx = CX[j], cy = CY[j], cz = CZ[j], ext = EXT[j];
+    const float a = nx * cx + ny * cy + nz * cz, b = vx * cx + vy * cy + vz * cz;
+    const float len2Min = 2.0f + 2.0f * (b - ext), s = 2.0f + 2.0f * b;
+    const float rs = 1.0f / __builtin_sqrtf(s > 1e-6f ? s : 1e-6f);
+    const float rhoH = ext / __builtin_sqrtf(len2Min > 1e-6f ? len2Min : 1e-6f);
+    const float u = nv + a, cosTheta = u * rs, x = (2.0f * narrow + 1.0f) * rhoH;
+    const int take = (a - ext > margin) & (len2Min > 1e-3f) & (narrow * rhoH <= widest) &
+                     ((narrow * rhoH <= alpha) | (cosTheta <= 1.0f - 0.5f * x * x));
+    taken[j] = take;
+    // n.h at c and its derivatives in (a, b) (kernelJets): nh = u R, R = (2 + 2b)^-1/2.
+    const float rs3 = rs / s;
+    const float hv = u * rs, ha = rs, hb = -u * rs3, hab = -rs3, hbb = 3.0f * u * rs3 / s;
+    // t = 1 - (1 - a^2) (n.h)^2 = sin^2 theta_h + a^2 (n.h)^2, sin^2 from |n x (v + c)|^2 / |v + c|^2 (no cancellation near the peak).
+    const float wx = nxvx + (ny * cz - nz * cy), wy = nxvy + (nz * cx - nx * cz), wz = nxvz + (nx * cy - ny * cx);
+    // |n x (v + c)|^2 = |v + c|^2 - u^2 and |v + c|^2 = s - (1 - |c|^2): the centroid lies inside the sphere.
+    const float sin2 = (wx * wx + wy * wy + wz * wz + (1.0f - (cx * cx + cy * cy + cz * cz))) * rs * rs, nh2v = hv * hv;
+    const float t = sin2 + a2 * nh2v;
+    const float am1 = a2 - 1.0f;
+    const float ta = am1 * 2.0f * hv * ha, tb = am1 * 2.0f * hv * hb, taa = am1 * 2.0f * ha * ha;
+    const float tab = am1 * 2.0f * (ha * hb + hv * hab), tbb = am1 * 2.0f * (hb * hb + hv * hbb);
+    const float it = 1.0f / (t > 1e-30f ? t : 1e-30f), D0 = cd * it * it, D1 = -2.0f * D0 * it, D2 = 6.0f * D0 * it * it;
+    const float dv = D0, da = D1 * ta, db = D1 * tb, daa = D2 * ta * ta + D1 * taa, dab = D2 * ta * tb + D1 * tab, dbb = D2 * tb * tb + D1 * tbb;
+    // G(a) = a V(a) = 0.5 a / (a c1 + n.v g(a)), g = sqrt((1 - alpha^2) a^2 + alpha^2).
+    const float gg = __builtin_sqrtf((1.0f - a2) * a * a + a2), gg1 = (1.0f - a2) * a / gg, gg2 = (1.0f - a2) * a2 / (gg * gg * gg);
+    const float den = a * c1 + nv * gg, den1 = c1 + nv * gg1, den2 = nv * gg2, rden = 1.0f / den;
+    const float G = 0.5f * a * rden, G1 = 0.5f * (den - a * den1) * rden * rden,
+                G2 = 0.5f * (-a * den2 * den - 2.0f * den1 * (den - a * den1)) * rden * rden * rden;
+    const float k1v = dv * G, k1a = da * G + dv * G1, k1b = db * G, k1aa = daa * G + 2.0f * da * G1 + dv * G2, k1ab = dab * G + db * G1,
+                k1bb = dbb * G;
+    const float vh = __builtin_sqrtf(0.5f * (1.0f + b)), vh1 = 0.25f / vh, vh2 = -vh1 * vh1 * vh1 * 4.0f;
+    const float xx = 1.0f - vh, x2 = xx * xx, p = x2 * x2 * xx, p1 = -5.0f * x2 * x2 * vh1, p2 = 20.0f * x2 * xx * vh1 * vh1 - 5.0f * x2 * x2 * vh2;
+    const float k5v = k1v * p, k5a = k1a * p, k5b = k1b * p + k1v * p1, k5aa = k1aa * p, k5ab = k1ab * p + k1a * p1,
+                k5bb = k1bb * p + 2.0f * k1b * p1 + k1v * p2;
+    // Per channel: F0 k1 + (1 - F0) k5 against the leaf's moments (written out so that the loop vectorises).
+#define SHADELAB_LEAF_CHANNEL(ch, out, eout)                                                                                             \
+  {                                                                                                                                      \
+    const float F = f##ch[j], mx = m##ch##x[j], my = m##ch##y[j], mz = m##ch##z[j];                                                      \
+    const float dA = nx * mx + ny * my + nz * mz, dB = vx * mx + vy * my + vz * mz;                                                      \
+    const float q0 = Q##ch##0[j], q1 = Q##ch##1[j], q2 = Q##ch##2[j], q3 = Q##ch##3[j], q4 = Q##ch##4[j], q5 = Q##ch##5[j];            \
+    const float dAA = nn0 * q0 + nn1 * q1 + nn2 * q2 + nn3 * q3 + nn4 * q4 + nn5 * q5;                                                   \
+    const float dAB = nv0 * q0 + nv1 * q1 + nv2 * q2 + nv3 * q3 + nv4 * q4 + nv5 * q5;                                                   \
+    const float dBB = vv0 * q0 + vv1 * q1 + vv2 * q2 + vv3 * q3 + vv4 * q4 + vv5 * q5;                                                   \
+    const float g = g##ch, h = 1.0f - g##ch;                                                                                             \
+    out = (g * k1v + h * k5v) * F + (g * k1a + h * k5a) * dA + (g * k1b + h * k5b) * dB + 0.5f * (g * k1aa + h * k5aa) * dAA +            \
+          (g * k1ab + h * k5ab) * dAB + 0.5f * (g * k1bb + h * k5bb) * dBB;                                                               \
+    eout = F * a + dA;                                                                                                                    \
+  }
+    float r0, r1, r2, e0, e1, e2;
+    SHADELAB_LEAF_CHANNEL(0, r0, e0)
+    SHADELAB_LEAF_CHANNEL(1, r1, e1)
+    SHADELAB_LEAF_CHANNEL(2, r2, e2)
+#undef SHADELAB_LEAF_CHANNEL
+    rr += take ? r0 : 0.0f, rg += take ? r1 : 0.0f, rb += take ? r2 : 0.0f;
+    er += take ? e0 : 0.0f, eg += take ? e1 : 0.0f, eb += take ? e2 : 0.0f;
+  }
+  acc[0] = rr, acc[1] = rg, acc[2] = rb, acc[3] = er, acc[4] = eg, acc[5] = eb;
+}
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC pop_options
 #endif
@@ -571,6 +669,41 @@ GgxFullIntegralTree::GgxFullIntegralTree(TexelField src) : src_(std::move(src)) 
     halfAngle_[at] = nd.cosHalf < 0 ? float(conv::kPiD) : float(std::atan2(double(nd.sinHalf), double(nd.cosHalf)));
   }
   x_.assign(tree_.x.begin(), tree_.x.end()), y_.assign(tree_.y.begin(), tree_.y.end()), z_.assign(tree_.z.begin(), tree_.z.end());
+  std::vector<uint32_t> leafNodes;
+  for (uint32_t at = 0; at < nodes.size(); ++at)
+    if (nodes[at].child == 0) leafNodes.push_back(at);
+  std::sort(leafNodes.begin(), leafNodes.end(), [&](uint32_t a, uint32_t b) { return nodes[a].first < nodes[b].first; });
+  const size_t nl = leafNodes.size();
+  Leaves& lv = leaves_;
+  for (auto* a : {&lv.cx, &lv.cy, &lv.cz, &lv.extent}) a->resize(nl);
+  for (auto& a : lv.f) a.resize(nl);
+  for (auto& a : lv.m) a.resize(nl);
+  for (auto& a : lv.q) a.resize(nl);
+  lv.first.resize(nl), lv.count.resize(nl);
+#pragma omp parallel for schedule(static)
+  for (size_t l = 0; l < nl; ++l) {
+    const DirectionTree::Node& nd = nodes[leafNodes[l]];
+    const Central& k = central_[leafNodes[l]];
+    lv.cx[l] = k.c[0], lv.cy[l] = k.c[1], lv.cz[l] = k.c[2];
+    // The widest angle of a texel centre (as the float texels read) from the centroid's direction, widened for rounding.
+    const glm::dvec3 c = glm::normalize(glm::dvec3(k.c[0], k.c[1], k.c[2]));
+    double cosMin = 1.0;
+    for (uint32_t i = nd.first; i < nd.first + nd.count; ++i) cosMin = std::min(cosMin, c.x * x_[i] + c.y * y_[i] + c.z * z_[i]);
+    // |d - c| <= that angle + (1 - |c|): a bound on |n . (d - c)| for any unit n.
+    lv.extent[l] = float(std::acos(std::clamp(cosMin, -1.0, 1.0)) + (1.0 - glm::length(glm::dvec3(k.c[0], k.c[1], k.c[2]))) + 1e-5);
+    for (int ch = 0; ch < 3; ++ch) {
+      lv.f[ch][l] = k.f[ch];
+      for (int i = 0; i < 3; ++i) lv.m[3 * ch + i][l] = k.m[ch][i];
+      for (int i = 0; i < 6; ++i) lv.q[6 * ch + i][l] = k.q[ch][i];
+    }
+    lv.first[l] = nd.first, lv.count[l] = nd.count;
+  }
+  firstLeaf_.resize(nodes.size()), leafCount_.resize(nodes.size());
+  for (uint32_t at = 0; at < nodes.size(); ++at) {
+    const auto lo = std::lower_bound(lv.first.begin(), lv.first.end(), nodes[at].first);
+    const auto hi = std::lower_bound(lv.first.begin(), lv.first.end(), nodes[at].first + nodes[at].count);
+    firstLeaf_[at] = uint32_t(lo - lv.first.begin()), leafCount_[at] = uint32_t(hi - lo);
+  }
 }
 
 FullIntegral GgxFullIntegralTree::operator()(glm::dvec3 n, glm::dvec3 v, glm::dvec3 f0, double alpha, int q) const {
@@ -583,7 +716,11 @@ FullIntegral GgxFullIntegralTree::operator()(glm::dvec3 n, glm::dvec3 v, glm::dv
   // half diagonal from its centre); above `cut`, none the horizon may cut.
   const double below = -1.01 * src_.halfDiagonal(), cut = std::max(0.0, double(peak.straddle));
   const double tol = kTreeTolerance / q;
-  constexpr double kNarrow = 3.0, kWidest = 0.25;  // a node's extent in h against the kernel's local width (rad), at most
+  constexpr double kNarrow = 3.0, kWidest = 0.25;
+  // A leaf's extent in h against the kernel's local width, at most (q 1; q^(1/4) times narrower at
+  // q): on the default view at roughness 0.4 the tree read 1.8e-4 (6), 4e-5 (8) and 1.0e-5 (10,
+  // 12, 24: every leaf summed texel by texel) off the brute force at worst.
+  constexpr double kLeafNarrow = 12.0;  // a node's extent in h against the kernel's local width (rad), at most
   constexpr uint32_t kDirect = 2048;  // texels: a node this small costs less summed texel by texel (vectorised) than expanded
   const auto& nodes = tree_.nodes();
 
@@ -634,23 +771,39 @@ FullIntegral GgxFullIntegralTree::operator()(glm::dvec3 n, glm::dvec3 v, glm::dv
                             peak.alphaLimit2, peak.straddle};
   const float *X = x_.data(), *Y = y_.data(), *Z = z_.data(), *LR = tree_.r.data(), *LG = tree_.g.data(), *LB = tree_.b.data();
   // A node none of whose texels the brute force cuts (its cone bounds rule out the peak's cut,
-  // the horizon's cut band does not apply, no texel opposite v): its texels by uncutSums; its E
-  // from its moments, as an expanded node's, where it lies wholly above the horizon (by a
-  // margin over float's rounding of n.l).
+  // the horizon's cut band does not apply, no texel opposite v), leaf by leaf: each leaf wholly
+  // above the horizon (by a margin over float's rounding of n.l) and narrow enough by its
+  // expansion (leafExpansions), the rest, in runs of neighbouring leaves, by uncutSums.
   constexpr double kLitMargin = 1e-5;
-  auto uncutDirect = [&](uint32_t at, bool above, glm::dvec3& radiance, glm::dvec3& e) {
-    const DirectionTree::Node& nd = nodes[at];
-    const uint32_t first = nd.first;
+  const double narrow = kLeafNarrow * std::sqrt(std::sqrt(double(q)));
+  const glm::dvec3 nxv = glm::cross(n, v);
+  LeafConsts lc{float(n.x), float(n.y), float(n.z), float(v.x), float(v.y), float(v.z), float(nv), float(alpha), float(a2),
+                float(std::sqrt(nv * nv * (1.0 - a2) + a2)), float(narrow), float(kWidest), float(kLitMargin), {}, {}, {}, {}, {}};
+  for (int i = 0; i < 3; ++i) lc.f0[i] = float(f0[i]), lc.nxv[i] = float(nxv[i]);
+  for (int i = 0; i < 6; ++i) lc.nn6[i] = float(nn6[i]), lc.nv6[i] = float(nv6[i]), lc.vv6[i] = float(vv6[i]);
+  LeafArrays la{leaves_.cx.data(), leaves_.cy.data(), leaves_.cz.data(), leaves_.extent.data(), {}, {}, {}};
+  for (int i = 0; i < 3; ++i) la.f[i] = leaves_.f[i].data();
+  for (int i = 0; i < 9; ++i) la.m[i] = leaves_.m[i].data();
+  for (int i = 0; i < 18; ++i) la.q[i] = leaves_.q[i].data();
+  auto leafDirect = [&](uint32_t at, glm::dvec3& radiance, glm::dvec3& e) {
+    const uint32_t l0 = firstLeaf_[at], count = leafCount_[at];
+    int taken[kDirect];
     float acc[9];
-    uncutSums(consts, X + first, Y + first, Z + first, LR + first, LG + first, LB + first, int(nd.count), !above, acc);
-    radiance += f0 * glm::dvec3(acc[0], acc[1], acc[2]) + (glm::dvec3(1.0) - f0) * glm::dvec3(acc[3], acc[4], acc[5]);
-    if (!above) {
+    leafExpansions(lc, la, int(l0), int(count), taken, acc);
+    radiance += glm::dvec3(acc[0], acc[1], acc[2]), e += glm::dvec3(acc[3], acc[4], acc[5]);
+    for (uint32_t l = 0; l < count;) {
+      if (taken[l]) {
+        ++l;
+        continue;
+      }
+      uint32_t end = l + 1;
+      while (end < count && !taken[end]) ++end;
+      const uint32_t first = leaves_.first[l0 + l], texels = leaves_.first[l0 + end - 1] + leaves_.count[l0 + end - 1] - first;
+      uncutSums(consts, X + first, Y + first, Z + first, LR + first, LG + first, LB + first, int(texels), true, acc);
+      radiance += f0 * glm::dvec3(acc[0], acc[1], acc[2]) + (glm::dvec3(1.0) - f0) * glm::dvec3(acc[3], acc[4], acc[5]);
       e += glm::dvec3(acc[6], acc[7], acc[8]);
-      return;
+      l = end;
     }
-    const Central& k = central_[at];
-    const double nc = n.x * k.c[0] + n.y * k.c[1] + n.z * k.c[2];
-    for (int ch = 0; ch < 3; ++ch) e[ch] += k.f[ch] * nc + n.x * k.m[ch][0] + n.y * k.m[ch][1] + n.z * k.m[ch][2];
   };
   auto direct = [&](uint32_t first, uint32_t count, glm::dvec3& radiance, glm::dvec3& e) {
     int cutFlag[kDirect];
@@ -692,7 +845,7 @@ FullIntegral GgxFullIntegralTree::operator()(glm::dvec3 n, glm::dvec3 v, glm::dv
       const bool ok = smooth(en.at, bmin, uncut) && amin > cut;
       if (pass == 1 && nd.count <= kDirect) {
         const bool above = amin > cut + kLitMargin;
-        if (uncut && (above || noHorizonCut) && bmin > -1.0 + kLitMargin) uncutDirect(en.at, above, radiance, e);
+        if (uncut && (above || noHorizonCut) && bmin > -1.0 + kLitMargin) leafDirect(en.at, radiance, e);
         else direct(nd.first, nd.count, radiance, e);
         continue;
       }

@@ -211,6 +211,14 @@ class GgxFullIntegralTree {
   };
   std::vector<Central> central_;
   std::vector<float> halfAngle_;          // each node's cone half-angle, rad
+  // The leaves' Central as arrays (one entry a leaf, in texel order), for expansions many at
+  // once: a leaf's centroid, its texels' widest angle from it (rad), its texels, and per
+  // channel F, M (3) and Q (6) as Central holds them (index ch * 9 + 0..2 for M, ch * 6 + i for Q).
+  struct Leaves {
+    std::vector<float> cx, cy, cz, extent, f[3], m[9], q[18];
+    std::vector<uint32_t> first, count;
+  } leaves_;
+  std::vector<uint32_t> firstLeaf_, leafCount_;  // each node's leaves: [firstLeaf, firstLeaf + leafCount) of leaves_
   std::vector<float> x_, y_, z_;          // the texels' directions in tree order, as the brute force reads them
 };
 
