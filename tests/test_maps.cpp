@@ -103,6 +103,39 @@ TEST_CASE("maps: uniformity: cube 3 sqrt 3 centre/corner - isocube and sinusoida
   CHECK(mapping::uniformity(mapping::findMap("octahedral-ea"), 64, 64).ratio == doctest::Approx(1.0));
 }
 
+TEST_CASE("maps: a map marked equal-area has the same Jacobian everywhere - resample averages its samples") {
+  // The Jacobian |d dir/du x d dir/dv| by central differences in float: its noise at this step.
+  constexpr double kJacobianNoise = 2e-3;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u01(0.02f, 0.98f);
+  int marked = 0;
+  for (const mapping::MapSpec& m : mapping::allMaps()) {
+    CAPTURE(m.name);
+    const mapping::Uniformity un = mapping::uniformity(m, m.aspectW * 32, m.aspectH * 32);
+    if (!m.equalArea) continue;
+    ++marked;
+    CHECK(un.ratio == doctest::Approx(1.0).epsilon(1e-4));
+    std::vector<double> jac;
+    for (int k = 0; k < 400; ++k) {
+      const glm::vec2 uv(u01(rng), u01(rng));
+      const float e = 1e-3f;
+      glm::vec3 d, x0, x1, y0, y1;
+      if (!m.uvToDir(uv, d) || !m.uvToDir(uv - glm::vec2(e, 0), x0) || !m.uvToDir(uv + glm::vec2(e, 0), x1) ||
+          !m.uvToDir(uv - glm::vec2(0, e), y0) || !m.uvToDir(uv + glm::vec2(0, e), y1))
+        continue;
+      // Skip samples whose differences straddle a face or octant edge (a kink, not the Jacobian).
+      const float face = m.aspectW > 1 ? uv.x * m.aspectW : 0.5f;
+      if (std::abs(face - std::round(face)) < 2 * e * m.aspectW) continue;
+      jac.push_back(glm::length(glm::cross(glm::dvec3(x1 - x0), glm::dvec3(y1 - y0))));
+    }
+    REQUIRE(jac.size() > 300);
+    double mean = 0;
+    for (double j : jac) mean += j / jac.size();
+    for (double j : jac) CHECK(j == doctest::Approx(mean).epsilon(kJacobianNoise));
+  }
+  CHECK(marked == 2);  // isocube, octahedral-ea
+}
+
 TEST_CASE("maps: isocube warp is exactly equal-area and inverts") {
   for (float x : {-0.9f, -0.3f, 0.0f, 0.4f, 1.0f})
     for (float y : {-1.0f, -0.2f, 0.5f, 0.95f}) {

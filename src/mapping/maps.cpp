@@ -44,7 +44,7 @@ const std::vector<MapSpec>& allMaps() {
        mapping::cubeCrossUvToDir, mapping::cubeCrossTexelSolidAngle, Wrap::ClampToEdge, Wrap::ClampToEdge, "as cube; half the image unused"},
       {"isocube", "equal-area cube (face list, warped)", "Wan, Wong & Leung 2007 (warp: inverse CDF, Arvo 2001)", 6, 1,
        true, mapping::isocubeFacesDirToUv, mapping::isocubeFacesUvToDir, isocubeSolidAngle, Wrap::ClampToEdge,
-       Wrap::ClampToEdge, "face edges (texel rows of adjacent faces do not line up on some edges)"},
+       Wrap::ClampToEdge, "face edges (texel rows of adjacent faces do not line up on some edges)", true},
       {"paraboloid", "dual paraboloid, front | back (2n x n)", "Heidrich & Seidel 1998", 2, 1, true, paraboloidDirToUv,
        paraboloidUvToDir, paraboloidTexelSolidAngle, Wrap::ClampToEdge, Wrap::ClampToEdge,
        "the rim between the halves (density 4x the centre's); corners unused (21%)"},
@@ -53,7 +53,7 @@ const std::vector<MapSpec>& allMaps() {
        "the folded lower half's edges and the four octant creases"},
       {"octahedral-ea", "equal-area octahedral", "Clarberg 2008", 1, 1, true, octahedralEqualAreaDirToUv,
        octahedralEqualAreaUvToDir, octEqualAreaSolidAngle, Wrap::ClampToEdge, Wrap::ClampToEdge,
-       "the octant creases (shape distortion, equal area)"},
+       "the octant creases (shape distortion, equal area)", true},
   };
   return table;
 }
@@ -176,6 +176,7 @@ Image resample(const MapImage& src, const MapSpec& to, int w, int h, const glm::
   // Samples per texel side: enough that each source texel is visited about twice. Where a target
   // texel is at most half a source texel across (magnification), one bilinear sample at its centre
   // is that mean to second order, and needs no Jacobian: 20x less work for the large map sizes.
+  // An equal-area map needs none either: its samples are averaged (a fifth of the direction work).
   const double srcTexel = 4.0 * conv::kPiD / (double(src.texture().width()) * src.texture().height());
   const double dstTexel = 4.0 * conv::kPiD / (double(w) * h);
   const double perSide = 2.0 * std::sqrt(dstTexel / srcTexel);
@@ -195,6 +196,11 @@ Image resample(const MapImage& src, const MapSpec& to, int w, int h, const glm::
           if (k == 1) {
             sum = glm::dvec3(src.lookup(frame * d));
             wsum = 1.0;
+            continue;
+          }
+          if (to.equalArea) {  // every sample's solid angle is the same: the mean is the plain one
+            sum += glm::dvec3(src.lookup(frame * d));
+            wsum += 1.0;
             continue;
           }
           // Solid-angle weight of this sample: the map's Jacobian, by central differences.

@@ -25,6 +25,9 @@ struct MapSpec {
   double (*texelSolidAngle)(int i, int j, int w, int h);  // null: numerical quadrature
   Wrap wrapS, wrapT;
   const char* weakness;  // where the seed says it is weak: singularities, seams
+  // Every part of the valid area of uv subtends the same solid angle (a constant Jacobian), so
+  // resample weighs its samples equally rather than by a numerical Jacobian.
+  bool equalArea = false;
 };
 
 const std::vector<MapSpec>& allMaps();
