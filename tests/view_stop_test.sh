@@ -2,7 +2,8 @@
 # The classroom app stops a slow reference at once, on a busy machine (CPU burners, one a core,
 # run throughout): a scripted end (--seconds), SIGTERM and SIGINT end the run with its screenshot
 # and exit 0, and key Q ends it, while the reference is far from done (at 640x360 it needs many
-# minutes); switching the technique and editing a parameter in the config cancel it. A cancelled reference's threads
+# minutes); switching the technique and editing a parameter in the config cancel it (the edit's run
+# then ends by SIGTERM while the edited reference renders: one app start for both). A cancelled reference's threads
 # finish only the pixels they are in, at most one a thread (the "stopped" event's pixels_after):
 # counted, not timed. The times (signal or deadline to exit, the first estimate) are printed.
 # What the app did is read from its --progress-json log (one JSON object a line), not from the
@@ -45,20 +46,21 @@ PY
 # has LOG NAME: the log holds an event NAME (polled every 10 ms: grep, the app writes no spaces).
 has() { grep -q "\"event\":\"$2\"" "$1" 2>/dev/null; }
 
-# run_until NAME STOP S LOG CMD...: starts CMD (stdout and stderr to LOG, its events to
+# run_until NAME STOP S LOG END CMD...: starts CMD (stdout and stderr to LOG, its events to
 # LOG.events), which has --seconds S (its scripted end, S seconds after its first frame). STOP:
-# "seconds" (that end), "term", "int" or "quit" (SIGTERM, SIGINT or key Q once the first estimate
-# is shown and a second has passed), "edit" (rewrites edit.toml once the first estimate is shown)
-# or "key" (presses N then); those two end with SIGTERM once the cancelled reference's stop is
-# logged. Sets rc, stop_ms (the deadline, the signal, the key or the edit to the exit) and first_ms
-# (the first estimate's time, from the events); a run still alive kGuardS after that moment is
-# killed (rc 137).
+# "seconds" (that end), "int" or "quit" (SIGINT or key Q once the first estimate is shown and a
+# second has passed), "key" (presses N once the first estimate is shown; ends with SIGTERM once
+# the cancelled reference's stop is logged) or "edit" (rewrites edit.toml then; once the cancelled
+# reference's stop is logged and the edited one's first estimate shown, a second later it sends END:
+# term or int; "-" for the others). Sets rc, stop_ms (the deadline, the signal or the key to the
+# exit) and first_ms (the first estimate's time, from the events); a run still alive kGuardS after
+# that moment is killed (rc 137).
 run_until() {
-  local stop=$2 s=$3 log=$4; shift 4
+  local stop=$2 s=$3 log=$4 end=${5^^}; shift 5
   local ev=$log.events
   rm -f "$ev"
   "$@" --progress-json "$ev" >"$log" 2>&1 &
-  local pid=$! t_run= t_stop= t_first= sent=
+  local pid=$! t_run= t_stop= t_first= t_next= sent=
   while kill -0 $pid 2>/dev/null; do
     local t; t=$(now_ms)
     if [ -z "$t_run" ] && has "$ev" running; then
@@ -69,16 +71,21 @@ run_until() {
     [ -z "$t_first" ] && has "$ev" first && t_first=$t
     if [ -n "$t_first" ] && [ -z "$sent" ]; then
       case $stop in
-        term | int) if [ $((t - t_first)) -ge 1000 ]; then kill -"${stop^^}" $pid; t_stop=$(now_ms); sent=1; fi ;;
+        int) if [ $((t - t_first)) -ge 1000 ]; then kill -INT $pid; t_stop=$(now_ms); sent=1; fi ;;
         quit) if [ $((t - t_first)) -ge 1000 ]; then
                 xdotool key --window "$(xdotool search --name 'shadelab view' | head -1)" q; t_stop=$(now_ms); sent=1
               fi ;;
         edit) sed -i 's/^roughness = 0.6/roughness = 0.5/' edit.toml; t_stop=$(now_ms); sent=1 ;;
         key) xdotool key --window "$(xdotool search --name 'shadelab view' | head -1)" n; t_stop=$(now_ms); sent=1 ;;
       esac
-    elif [ -n "$sent" ] && [ "$sent" != done ]; then
+    elif [ "$sent" = 1 ]; then
+      # The cancelled reference's stop, then the next reference's first estimate (a second event "first").
       case $stop in
-        edit | key) grep -q '"event":"stopped","at_end":false,"stopped":true' "$ev" && { kill -TERM $pid; sent=done; } ;;
+        key) grep -q '"event":"stopped","at_end":false,"stopped":true' "$ev" && { kill -TERM $pid; sent=done; } ;;
+        edit) if [ -z "$t_next" ]; then
+                grep -q '"event":"stopped","at_end":false,"stopped":true' "$ev" &&
+                  [ "$(grep -c '"event":"first"' "$ev")" -ge 2 ] && t_next=$t
+              elif [ $((t - t_next)) -ge 1000 ]; then kill -"$end" $pid; t_stop=$(now_ms); sent=done; fi ;;
       esac
     fi
     if [ -n "$t_stop" ] && [ $((t - t_stop)) -gt $((guard * 1000)) ]; then kill -KILL $pid; break; fi
@@ -107,41 +114,44 @@ live_checks() {
   trap 'kill "${burners[@]}" 2>/dev/null' EXIT
 
   # The scripted end: --seconds (12: the first frame alone takes seconds on a loaded machine).
-  run_until "seconds" seconds 12 seconds.log "$bin" view --lesson $lesson --size $size --seconds 12 --screenshot seconds.png
+  run_until "seconds" seconds 12 seconds.log - "$bin" view --lesson $lesson --size $size --seconds 12 --screenshot seconds.png
   local n; n=$(stopped_after seconds.log true)
   if [ $rc -eq 0 ] && [ -s seconds.png ] && [ -n "$n" ] && [ "$n" -le "$threads" ]; then
     ok "--seconds 12: exit 0 with its screenshot, $stop_ms ms after the deadline; the reference $(stop_text seconds.log true) after it, $n pixels finished after it (first estimate after ${first_ms:-?} ms)"
   else bad "--seconds 12 (exit $rc, $stop_ms ms after the deadline, $n pixels after the end)" "$(tail -5 seconds.log)"; fi
 
-  # SIGTERM and SIGINT while the reference renders, with a screenshot to write; key Q.
-  local sig
-  for sig in term int; do
-    run_until "$sig" $sig 300 $sig.log "$bin" view --lesson $lesson --size $size --seconds 300 --screenshot $sig.png
-    n=$(stopped_after $sig.log true)
-    if [ $rc -eq 0 ] && [ -s $sig.png ] && [ -n "$n" ] && [ "$n" -le "$threads" ]; then
-      ok "SIG${sig^^}: exit 0 with its screenshot, $stop_ms ms after the signal; the reference $(stop_text $sig.log true) after it, $n pixels finished after it"
-    else bad "SIG${sig^^} (exit $rc, $stop_ms ms after the signal, $n pixels after the end)" "$(tail -5 $sig.log)"; fi
-  done
-  run_until "quit" quit 300 quit.log "$bin" view --lesson $lesson --size $size --seconds 300
+  # SIGINT while the reference renders, with a screenshot to write; key Q. (SIGTERM: after the edit below.)
+  run_until "int" int 300 int.log - "$bin" view --lesson $lesson --size $size --seconds 300 --screenshot int.png
+  n=$(stopped_after int.log true)
+  if [ $rc -eq 0 ] && [ -s int.png ] && [ -n "$n" ] && [ "$n" -le "$threads" ]; then
+    ok "SIGINT: exit 0 with its screenshot, $stop_ms ms after the signal; the reference $(stop_text int.log true) after it, $n pixels finished after it"
+  else bad "SIGINT (exit $rc, $stop_ms ms after the signal, $n pixels after the end)" "$(tail -5 int.log)"; fi
+  run_until "quit" quit 300 quit.log - "$bin" view --lesson $lesson --size $size --seconds 300
   n=$(stopped_after quit.log true)
   if [ $rc -eq 0 ] && [ -n "$n" ] && [ "$n" -le "$threads" ]; then
     ok "key Q: exit 0, $stop_ms ms after the key; the reference $(stop_text quit.log true), $n pixels finished after it"
   else bad "key Q (exit $rc, $stop_ms ms after the key, $n pixels after the end)" "$(tail -5 quit.log)"; fi
 
-  # Switching the technique: key N through X once the first estimate is shown.
-  run_until "switch" key 120 switch.log "$bin" view --lesson $lesson --size $size --seconds 120
+  # Switching the technique: key N through X once the first estimate is shown (the next one,
+  # dfg-table, converges within a second: the run ends with SIGTERM once the cancel is logged).
+  run_until "switch" key 120 switch.log - "$bin" view --lesson $lesson --size $size --seconds 120
   n=$(stopped_after switch.log false)
   if [ $rc -eq 0 ] && has switch.log.events technique && [ -n "$n" ] && [ "$n" -le "$threads" ]; then
     ok "key n: the running reference is cancelled, $n pixels finished after it ($(stop_text switch.log false) after its cancel)"
   else bad "key n cancels the running reference (exit $rc, $n pixels after it)" "$(tail -5 switch.log)"; fi
 
-  # Editing a parameter in the config (hot reload).
+  # Editing a parameter in the config (hot reload), then SIGTERM while the edited reference renders,
+  # with a screenshot to write: one app start for both.
   sed "s|^file = .*|file = \"$src/media/world/sunrise.exr\"|" "$src/config/lessons/$lesson.toml" > edit.toml
-  run_until "edit" edit 120 edit.log "$bin" view -c edit.toml --size $size --seconds 120
+  run_until "edit" edit 120 edit.log term "$bin" view -c edit.toml --size $size --seconds 120 --screenshot edit.png
   n=$(stopped_after edit.log false)
   if [ $rc -eq 0 ] && has edit.log.events "config reloaded" && [ -n "$n" ] && [ "$n" -le "$threads" ]; then
     ok "a parameter edited: the running reference is cancelled, $n pixels finished after it ($(stop_text edit.log false) after its cancel)"
   else bad "a parameter edited cancels the running reference (exit $rc, $n pixels after it)" "$(tail -5 edit.log)"; fi
+  n=$(stopped_after edit.log true)
+  if [ $rc -eq 0 ] && [ -s edit.png ] && [ -n "$n" ] && [ "$n" -le "$threads" ]; then
+    ok "SIGTERM after the edit: exit 0 with its screenshot, $stop_ms ms after the signal; the reference $(stop_text edit.log true) after it, $n pixels finished after it"
+  else bad "SIGTERM after the edit (exit $rc, $stop_ms ms after the signal, $n pixels after the end)" "$(tail -5 edit.log)"; fi
 
   local b; for b in "${burners[@]}"; do kill "$b"; done
   wait "${burners[@]}" 2>/dev/null
