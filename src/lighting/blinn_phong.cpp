@@ -19,7 +19,7 @@ V blinnPhongBrdf(V n, V v, V l, V albedo, V specular, S exponent) {
   const V hv = l + v;
   const S len = glm::length(hv);
   const S nh = len > S(1e-12) ? std::max(glm::dot(n, hv / len), S(0)) : S(0);  // l = -v: no half vector
-  return albedo / S(conv::kPi) + specular * ((exponent + S(8)) / (S(8) * S(conv::kPi))) * std::pow(nh, exponent);
+  return albedo / S(conv::kPi) + specular * ((exponent + S(8)) / (S(8) * S(conv::kPi))) * lobePower(nh, exponent);
 }
 
 // The lobe for the shared twin and reference (brdf_under_lights.h).

@@ -3,6 +3,8 @@
 // blinn-phong, ggx), and for phong and blinn-phong a lobe seen so for the twin and integrated the
 // same way for the reference (RTR 4th ed. §10.6 for the ambient term). Not a technique.
 #pragma once
+#include <cmath>
+#include <type_traits>
 #include <vector>
 
 #include "technique/technique.h"
@@ -22,6 +24,22 @@ struct RefContext {
   double exponent;
 };
 }  // namespace brdf_detail
+
+// x^s for a lobe: in double (the references) by squaring where s is a whole number up to 4096
+// (at most 24 products, within about 1e-13 relative of std::pow in a fraction of its time: std::pow
+// was 40% of blinn-phong's reference), else std::pow; in float (the twins) std::pow, as their GLSL.
+template <class S>
+S lobePower(S x, S s) {
+  if constexpr (std::is_same_v<S, double>) {
+    if (s >= 0.0 && s <= 4096.0 && s == std::floor(s)) {
+      double r = 1.0, b = x;
+      for (unsigned k = unsigned(s); k != 0; k >>= 1, b *= b)
+        if (k & 1u) r *= b;
+      return r;
+    }
+  }
+  return std::pow(x, s);
+}
 
 // The reference of every irradiance technique under the lights it shades (Technique::lights):
 // E integrated over each light's visible solid angle.

@@ -18,7 +18,7 @@ template <class V, class S>
 V phongBrdf(V n, V v, V l, V albedo, V specular, S exponent) {
   const V r = S(2) * glm::dot(n, v) * n - v;
   return albedo / S(conv::kPi) + specular * ((exponent + S(2)) / (S(2) * S(conv::kPi))) *
-                                     std::pow(std::max(glm::dot(r, l), S(0)), exponent);
+                                     lobePower(std::max(glm::dot(r, l), S(0)), exponent);
 }
 
 // The lobe for the shared twin and reference (brdf_under_lights.h).
