@@ -30,6 +30,7 @@ struct ProgressiveRender::Shared {
   std::atomic<bool> cancel{false};
   const std::atomic<bool>* abort = nullptr;  // abortOn()'s flag
   std::chrono::steady_clock::time_point abortAt = std::chrono::steady_clock::time_point::max();
+  void (*wake)() = nullptr;  // wakeOn()'s
   // The pass being computed, counted per pixel for live().
   std::atomic<int> livePass{0}, livePasses{0};
   std::atomic<size_t> livePassDone{0}, livePassPixels{0};
@@ -129,6 +130,7 @@ bool advance(ProgressiveRender::Shared& s, ProgressivePasses& p, int maxPixels) 
       s.progress.done = step == 1;
       s.fresh = true;
     }
+    if (s.wake && !stopping(s)) s.wake();
     if (step == 1) return true;
     p.step /= 2, ++p.pass, p.change = p.norm = 0;
     p.todo = passPixels(w, h, p.step, false), p.next = 0;
@@ -153,6 +155,7 @@ void renderPasses(const std::shared_ptr<ProgressiveRender::Shared>& s) {
   while (!advance(*s, p, -1)) {
   }
   finish(*s);
+  if (s->wake && !stopping(*s)) s->wake();  // an error to show
 }
 #endif
 
@@ -179,7 +182,7 @@ void ProgressiveRender::start(const RenderJob& job, const Precomputed& pre, std:
   s->job = job, s->pre = pre, s->env = std::move(env), s->reference = reference;
   s->job.env = s->env.get();
   s->precompute = precompute;
-  s->abort = abort_, s->abortAt = abortAt_;
+  s->abort = abort_, s->abortAt = abortAt_, s->wake = wake_;
   s->progress.version = version;
   s->started = Clock::now();
   run_ = s;

@@ -60,6 +60,9 @@ class ProgressiveRender {
   void abortOn(const std::atomic<bool>* flag) { abort_ = flag; }
   // Runs also stop, before their next pixel, once the clock passes t (a scripted run's deadline).
   void abortAt(std::chrono::steady_clock::time_point t) { abortAt_ = t; }
+  // Called on a run's thread after each pass it publishes and at its end, unless it was stopped:
+  // a UI asleep while the reference computes wakes to show it. Must be safe from any thread.
+  void wakeOn(void (*wake)()) { wake_ = wake; }
   // How a cancelled run stopped: the milliseconds from its cancel (or stopAll's `since`) to its
   // thread's end, and the pixels finished after the cancel or the abort flag (those in flight:
   // at most one a thread).
@@ -84,6 +87,7 @@ class ProgressiveRender {
   std::shared_ptr<Shared> run_;
   const std::atomic<bool>* abort_ = nullptr;
   std::chrono::steady_clock::time_point abortAt_ = std::chrono::steady_clock::time_point::max();
+  void (*wake_)() = nullptr;
   std::vector<std::shared_ptr<Shared>> retired_;  // cancelled, maybe still finishing a pixel
 };
 

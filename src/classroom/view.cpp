@@ -90,6 +90,11 @@ extern "C" void onStopSignal(int sig) {
 // is not waited for.
 constexpr double kStopBoundMs = 1000;
 
+// The longest the UI sleeps while the reference renders with nothing else to do: the panel's live
+// pixel count four times a second (each pass wakes it at once). Each frame redraws the window
+// (llvmpipe, and the X server's copy): at full rate that took a third of the CPU from the reference.
+constexpr double kLiveRefreshS = 0.25;
+
 }  // namespace
 
 std::string jsonText(const std::string& s) {
@@ -316,13 +321,15 @@ void ViewApp::renderTechnique() {
         shown_.preparedVersion = state_.version;
       }
       // Drawn again only when something changed, unless timing every frame (scripted runs, or
-      // the panel's checkbox): an idle window leaves the CPU to others.
-      if (state_.continuous || shown_.drawnVersion != state_.version) {
+      // the panel's checkbox) while no reference renders: an idle window leaves the CPU to
+      // others, and a frame drawn beside the reference's threads would take a core from them
+      // (and time the contention).
+      if ((state_.continuous && !reference_.render.running()) || shown_.drawnVersion != state_.version) {
         const auto t0 = Clock::now();
         gl_.renderer->draw();
         // A program's first draw includes llvmpipe's shader compilation: not a frame time.
         const std::pair<size_t, int> program{state_.technique, shown_.rebuilds};
-        if (program == shown_.timedProgram) pushTime(timing_.renderTimes, msSince(t0));
+        if (program == shown_.timedProgram) pushTime(timing_.renderTimes, msSince(t0)), ++timing_.timedDraws;
         shown_.timedProgram = program;
         shown_.drawnVersion = state_.version;
         ui_.busy = true;
@@ -491,13 +498,18 @@ void ViewApp::screenshot(const std::string& path, const std::string& region) {
 }
 
 void ViewApp::frame() {
-  // Idle (nothing changed last frame, no reference rendering): sleep until an event or 0.2 s,
-  // which still polls the watched files 5 times a second.
-  const bool idle = !state_.continuous && !ui_.busy && !reference_.render.running();
+  // Idle (nothing changed last frame): sleep until an event or 0.2 s, which still polls the
+  // watched files 5 times a second. While the reference renders (timing every frame or not):
+  // until an event, its next pass (which wakes the UI: wakeOn) or kLiveRefreshS, the panel's
+  // live count, so that its threads keep the cores; never past a scripted run's end.
+  const bool rendering = reference_.render.running();
+  const bool idle = !ui_.busy && (!state_.continuous || rendering);
 #ifdef __EMSCRIPTEN__
   (void)idle;  // the browser's timer paces the frames (app/web/web_main.cpp)
 #else
-  if (idle) glfwWaitEventsTimeout(0.2);
+  if (idle && rendering)
+    glfwWaitEventsTimeout(std::clamp(std::chrono::duration<double>(timing_.end - Clock::now()).count(), 0.0, kLiveRefreshS));
+  else if (idle) glfwWaitEventsTimeout(0.2);
   else glfwPollEvents();
 #endif
   ui_.busy = false;
@@ -563,7 +575,10 @@ int ViewApp::run() {
   reference_.render.abortOn(&stopSignal().requested);
   const Clock::time_point deadline =
       start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.seconds));
-  if (options_.seconds > 0) reference_.render.abortAt(deadline);  // its threads stop on time, not a frame later
+  if (options_.seconds > 0) reference_.render.abortAt(deadline), timing_.end = deadline;  // its threads stop on time, not a frame later
+#ifndef __EMSCRIPTEN__
+  reference_.render.wakeOn([] { glfwPostEmptyEvent(); });  // thread-safe in GLFW
+#endif
   std::signal(SIGINT, onStopSignal);
   std::signal(SIGTERM, onStopSignal);
   while (!gl_.window->shouldClose()) {
@@ -591,9 +606,10 @@ int ViewApp::run() {
     status_.frameMs = median(timing_.frameTimes);
     if (done) break;
   }
-  std::printf("view: %d frames of %s at %dx%d; technique render median %.2f ms (glFinish), frame median %.2f ms; %s\n",
+  std::printf("view: %d frames of %s at %dx%d; technique render median %.2f ms (glFinish, %zu draws timed, none while a "
+              "reference renders), frame median %.2f ms; %s\n",
               frames, state_.current().name.c_str(), state_.width, state_.height, median(timing_.renderTimes),
-              median(timing_.frameTimes), status_.device.c_str());
+              timing_.timedDraws, median(timing_.frameTimes), status_.device.c_str());
   // A scripted run that ends with an error on screen says so in its exit code.
   const int rc = scripted && !(status_.configError.empty() && status_.shaderError.empty()) ? 1 : 0;
   if (!stopReference(Clock::now())) {

@@ -146,7 +146,9 @@ class ViewApp {
   struct Timing {
     std::vector<double> renderTimes, frameTimes;  // recent frames, for the medians in status_
     std::chrono::steady_clock::time_point frameStart;
+    std::chrono::steady_clock::time_point end = std::chrono::steady_clock::time_point::max();  // a scripted run's --seconds
     size_t frameCount = 0;
+    size_t timedDraws = 0;  // technique draws timed (renderTimes keeps the latest)
   } timing_;
 
   // The panel's and the keyboard's own state.
