@@ -72,7 +72,9 @@ class TexelField {
     if (map_.empty()) return glm::dvec3(lr[i], lg[i], lb[i]) / double(omega[i]);
     const double x = at.x / factor_ - 0.5, y = at.y / factor_ - 0.5, x0 = std::floor(x), y0 = std::floor(y), fx = x - x0, fy = y - y0;
     const int i0 = int(x0), j0 = int(y0);
-    const int ia = ((i0 % mapWidth_) + mapWidth_) % mapWidth_, ib = (ia + 1) % mapWidth_;
+    // u wraps (i0 is -1 .. width - 1 for a point of the map; the remainder only past it).
+    const int ia = i0 >= 0 && i0 < mapWidth_ ? i0 : (i0 == -1 ? mapWidth_ - 1 : ((i0 % mapWidth_) + mapWidth_) % mapWidth_);
+    const int ib = ia + 1 < mapWidth_ ? ia + 1 : 0;
     const int ja = std::clamp(j0, 0, mapHeight_ - 1), jb = std::clamp(j0 + 1, 0, mapHeight_ - 1);
     auto texel = [&](int u, int v) {
       const float* p = &map_[3 * (size_t(v) * mapWidth_ + u)];
@@ -97,9 +99,11 @@ class TexelField {
         const double phi = (x * m + a + 0.5) * dPhi - conv::kPiD;
         sinPhi[a] = std::sin(phi), cosPhi[a] = std::cos(phi);
       }
+      double cosTop = std::cos(y * m * dTheta);  // each row's upper edge is the one above's lower edge
       for (int b = 0; b < m; ++b) {
         const double t0 = (y * m + b) * dTheta, theta = t0 + 0.5 * dTheta, st = std::sin(theta), ct = std::cos(theta);
-        const double omega = (std::cos(t0) - std::cos(t0 + dTheta)) * dPhi;
+        const double cosBottom = std::cos(t0 + dTheta), omega = (cosTop - cosBottom) * dPhi;
+        cosTop = cosBottom;
         for (int a = 0; a < m; ++a)
           f(glm::dvec3(st * sinPhi[a], ct, -st * cosPhi[a]), omega, glm::dvec2(x + (a + 0.5) / m, y + (b + 0.5) / m));
       }
