@@ -89,82 +89,71 @@ const char* const kMapMirrors[] = {"cube-mirror", "isocube-mirror", "paraboloid-
 
 }  // namespace
 
-TEST_CASE("references: the mirror reference has converged where a small sun lies in a footprint (city - sunrise)") {
-  for (const char* name : {"city", "sunrise"}) {
-    const Environment& env = envNamed(name);
-    const RenderJob job = sphereJob("cube-mirror", env, 192, 108);  // the bench's frame
-    const std::vector<bool> mask = surfaceMask(job);
-    const Image q1 = referenceAt(job, 1), q4 = referenceAt(job, 4);
-    const double own = maskedRelRmse(q1, q4, mask);
-    // A plainer reference: 8 x 8 rays per pixel at level 0, no footprint integral.
-    const Technique plain{.name = "plain", .family = "reflection", .summary = "", .formula = "",
-                          .quantity = Quantity::Radiance, .glsl = "", .cpu = nullptr, .tolerance = {},
-                          .reference = [](const ShadeInputs& in) -> CpuShader {
-                            const Environment* env = &in.env;
-                            return [env](const Surface& s) {
-                              glm::vec3 sum(0.0f);
-                              for (int j = 0; j < 8; ++j)
-                                for (int i = 0; i < 8; ++i)
-                                  sum += env->environmentRadiance(
-                                      twin::footprintDirection(s, (i + 0.5f) / 8 - 0.5f, (j + 0.5f) / 8 - 0.5f), {}, {});
-                              return sum / 64.0f;
-                            };
-                          }};
-    RenderJob old = job;
-    old.technique = &plain;
-    const double oldError = maskedRelRmse(renderCpu(old, {}, true), q4, mask);
-    // The smallest error charted against it: every mirror at its largest swept size, trilinear
-    // and supersampled, and the equirect mirror (the source itself) with each filter.
-    double smallest = 1e30;
-    std::string best;
-    for (const char* t : kMapMirrors) {
-      RenderJob tj = sphereJob(t, env, 192, 108);
-      tj.params.set("size", 512);
-      const Precomputed pre = precomputeFor(tj);
-      for (int filter : {1, 3}) {
-        tj.params.set("filter", filter);
-        const double err = maskedRelRmse(renderCpu(tj, pre), q4, mask);
-        if (err < smallest) smallest = err, best = std::string(t) + " filter " + std::to_string(filter);
-      }
-    }
-    for (int filter : {1, 2, 3}) {
-      RenderJob tj = sphereJob("equirect-mirror", env, 192, 108);
-      tj.params.set("filter", filter);
-      const double err = maskedRelRmse(renderCpu(tj, {}), q4, mask);
-      if (err < smallest) smallest = err, best = "equirect-mirror filter " + std::to_string(filter);
-    }
-    // An independent check of the split: plain rays, 256 x 256 per pixel, at the 16 brightest
-    // surface pixels (where the sun is), against the reference at quality 4.
-    const CameraFrame cf = cameraFrame(job.camera, job.width, job.height);
-    std::vector<size_t> order;
-    for (size_t i = 0; i < mask.size(); ++i)
-      if (mask[i]) order.push_back(i);
-    std::partial_sort(order.begin(), order.begin() + 16, order.end(),
-                      [&](size_t a, size_t b) { return glm::length(q4.pixels[a]) > glm::length(q4.pixels[b]); });
-    double worstBrute = 0.0;
-    for (int k = 0; k < 16; ++k) {
-      const glm::vec2 px(float(order[k] % job.width) + 0.5f, float(order[k] / job.width) + 0.5f);
-      const glm::vec3 rd = cameraRay(cf, px);
-      float tHit;
-      REQUIRE(intersectObject(job.object, cf.origin, rd, tHit));
-      const Surface s = surfaceAt(job.object, cf, px, rd, tHit);
-      glm::dvec3 sum(0.0);
-      constexpr int m = 256;
-      for (int j = 0; j < m; ++j)
-        for (int i = 0; i < m; ++i)
-          sum += glm::dvec3(env.environmentRadiance(twin::footprintDirection(s, (i + 0.5f) / m - 0.5f, (j + 0.5f) / m - 0.5f), {}, {}));
-      const glm::dvec3 brute = sum / double(m * m), want(q4.pixels[order[k]]);
-      worstBrute = std::max(worstBrute, glm::length(brute - want) / glm::length(brute));
-    }
-    MESSAGE(std::string(name) << ": at the 16 brightest pixels, 256 x 256 plain rays vs the reference: worst " << worstBrute);
-    CHECK(worstBrute < 0.01);
-    MESSAGE(std::string(name) << ": mirror reference quality 1 vs 4: " << own << " relative RMSE over the sphere; the old 8x8 rays vs it: "
-                 << oldError << "; smallest technique error: " << smallest << " (" << best << ")");
-    CAPTURE(name);
-    CHECK(own < 0.1 * smallest);
-    CHECK(own < 0.1 * oldError);  // the old reference was not converged: the new one is well below it
+namespace {
+// The mirror reference has converged where a small sun lies in a footprint: JOB is cube-mirror's
+// frame on NAME's map, Q4 its reference at quality 4, OWN quality 1 against it; SMALLEST the
+// least relative RMSE against Q4 of the map mirrors at size 512, trilinear and supersampled
+// (BEST which), from the test below that renders them.
+void checkSunConverged(const char* name, const RenderJob& job, const std::vector<bool>& mask, const Image& q4, double own,
+                       double smallest, std::string best) {
+  const Environment& env = *job.env;
+  // A plainer reference: 8 x 8 rays per pixel at level 0, no footprint integral.
+  const Technique plain{.name = "plain", .family = "reflection", .summary = "", .formula = "",
+                        .quantity = Quantity::Radiance, .glsl = "", .cpu = nullptr, .tolerance = {},
+                        .reference = [](const ShadeInputs& in) -> CpuShader {
+                          const Environment* env = &in.env;
+                          return [env](const Surface& s) {
+                            glm::vec3 sum(0.0f);
+                            for (int j = 0; j < 8; ++j)
+                              for (int i = 0; i < 8; ++i)
+                                sum += env->environmentRadiance(
+                                    twin::footprintDirection(s, (i + 0.5f) / 8 - 0.5f, (j + 0.5f) / 8 - 0.5f), {}, {});
+                            return sum / 64.0f;
+                          };
+                        }};
+  RenderJob old = job;
+  old.technique = &plain;
+  const double oldError = maskedRelRmse(renderCpu(old, {}, true), q4, mask);
+  // The smallest error charted against it: every mirror at its largest swept size, trilinear
+  // and supersampled (SMALLEST), and the equirect mirror (the source itself) with each filter.
+  for (int filter : {1, 2, 3}) {
+    RenderJob tj = sphereJob("equirect-mirror", env, 192, 108);
+    tj.params.set("filter", filter);
+    const double err = maskedRelRmse(renderCpu(tj, {}), q4, mask);
+    if (err < smallest) smallest = err, best = "equirect-mirror filter " + std::to_string(filter);
   }
+  // An independent check of the split: plain rays, 256 x 256 per pixel, at the 16 brightest
+  // surface pixels (where the sun is), against the reference at quality 4.
+  const CameraFrame cf = cameraFrame(job.camera, job.width, job.height);
+  std::vector<size_t> order;
+  for (size_t i = 0; i < mask.size(); ++i)
+    if (mask[i]) order.push_back(i);
+  std::partial_sort(order.begin(), order.begin() + 16, order.end(),
+                    [&](size_t a, size_t b) { return glm::length(q4.pixels[a]) > glm::length(q4.pixels[b]); });
+  double worstBrute = 0.0;
+  for (int k = 0; k < 16; ++k) {
+    const glm::vec2 px(float(order[k] % job.width) + 0.5f, float(order[k] / job.width) + 0.5f);
+    const glm::vec3 rd = cameraRay(cf, px);
+    float tHit;
+    REQUIRE(intersectObject(job.object, cf.origin, rd, tHit));
+    const Surface s = surfaceAt(job.object, cf, px, rd, tHit);
+    glm::dvec3 sum(0.0);
+    constexpr int m = 256;
+    for (int j = 0; j < m; ++j)
+      for (int i = 0; i < m; ++i)
+        sum += glm::dvec3(env.environmentRadiance(twin::footprintDirection(s, (i + 0.5f) / m - 0.5f, (j + 0.5f) / m - 0.5f), {}, {}));
+    const glm::dvec3 brute = sum / double(m * m), want(q4.pixels[order[k]]);
+    worstBrute = std::max(worstBrute, glm::length(brute - want) / glm::length(brute));
+  }
+  MESSAGE(std::string(name) << ": at the 16 brightest pixels, 256 x 256 plain rays vs the reference: worst " << worstBrute);
+  CHECK(worstBrute < 0.01);
+  MESSAGE(std::string(name) << ": mirror reference quality 1 vs 4: " << own << " relative RMSE over the sphere; the old 8x8 rays vs it: "
+               << oldError << "; smallest technique error: " << smallest << " (" << best << ")");
+  CAPTURE(name);
+  CHECK(own < 0.1 * smallest);
+  CHECK(own < 0.1 * oldError);  // the old reference was not converged: the new one is well below it
 }
+}  // namespace
 
 TEST_CASE("references: each family's reference at quality 1 against 4 (own error) - studio included") {
   // One technique per reference kind; the figures are printed for the report, and held small.
@@ -186,7 +175,10 @@ TEST_CASE("references: each family's reference at quality 1 against 4 (own error
     }
 }
 
-TEST_CASE("mirrors: against the converged reference no map gets worse as it grows (city - sunrise - studio)") {
+// One test for both (the references, and every map precompute up to 512, are most of the work):
+// on city and sunrise the reference's convergence where the sun lies (checkSunConverged) reads
+// the same frame, references and size-512 renders.
+TEST_CASE("mirrors: against the converged reference no map gets worse as it grows (city - sunrise - studio) - the reference converged where a small sun lies") {
   // In display space (the default config's exposure -1 and ACES, 8-bit sRGB codes), the figure
   // the eye judges; the linear relative RMSE is printed beside it. On city and sunrise the linear
   // figure is decided by the few pixels where the sun lies in a long rim footprint, and an
@@ -200,6 +192,8 @@ TEST_CASE("mirrors: against the converged reference no map gets worse as it grow
     const Image ref = referenceAt(base, 4);
     const Image ref1 = referenceAt(base, 1);
     const double own = maskedRelRmse(ref1, ref, mask), ownDisplay = maskedDisplayRms(ref1, ref, mask);
+    double smallest = 1e30;  // the least relative RMSE at size 512 (checkSunConverged)
+    std::string best;
     for (const char* t : kMapMirrors) {
       std::ostringstream line[2];
       double previous[2] = {1e30, 1e30};
@@ -210,8 +204,9 @@ TEST_CASE("mirrors: against the converged reference no map gets worse as it grow
         for (int k = 0; k < 2; ++k) {
           j.params.set("filter", k == 0 ? 1 : 3);  // trilinear, supersample
           const Image img = renderCpu(j, pre);
-          const double err = maskedDisplayRms(img, ref, mask);
-          line[k] << " " << n << ": " << err << " (" << maskedRelRmse(img, ref, mask) << ")";
+          const double err = maskedDisplayRms(img, ref, mask), rel = maskedRelRmse(img, ref, mask);
+          line[k] << " " << n << ": " << err << " (" << rel << ")";
+          if (n == 512 && rel < smallest) smallest = rel, best = std::string(t) + " filter " + std::to_string(k == 0 ? 1 : 3);
           CAPTURE(name);
           CAPTURE(t);
           CAPTURE(n);
@@ -225,6 +220,7 @@ TEST_CASE("mirrors: against the converged reference no map gets worse as it grow
       MESSAGE(std::string(name) << " " << std::string(t) << ", display RMS in 8-bit codes (linear rel RMSE); reference's own "
                                 << ownDisplay << " (" << own << "): trilinear" << line[0].str() << " | supersample" << line[1].str());
     }
+    if (std::string(name) != "studio") checkSunConverged(name, base, mask, ref, own, smallest, best);
   }
 }
 
