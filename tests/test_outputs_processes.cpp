@@ -16,13 +16,17 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 
 #include "config/config.h"
+#include "config/config_keys.h"
 #include "core/limits.h"
 #include "core/output_set.h"
 #include "core/process.h"
 #include "helpers.h"
+#include "render/job.h"
 #include "report/reference_cache.h"
+#include "scene/band_limit.h"
 #include "technique/registry.h"
 
 using namespace shadelab;
@@ -255,6 +259,65 @@ TEST_CASE("reference cache: the key changes with every parameter of every light 
       CHECK(report::referenceKey(other) != key);
     }
   }
+}
+
+// A value of row k other than its default, as TOML, by its type; "" for a type this has none for.
+std::string otherValue(const ConfigKey& k, const std::string& otherFile) {
+  switch (k.type) {
+    case ConfigKeyType::Integer:
+    case ConfigKeyType::Number: {
+      const double d = k.def.empty() ? k.min : std::stod(k.def), v = d + 1 <= k.max ? d + 1 : d - 1;
+      return k.type == ConfigKeyType::Integer ? std::to_string(int(v)) : std::to_string(v);
+    }
+    case ConfigKeyType::Bool: return k.def == "true" ? "false" : "true";
+    case ConfigKeyType::Point:
+    case ConfigKeyType::Vector: return "[0.3, 0.7, 2.1]";
+    case ConfigKeyType::Path: return "\"" + otherFile + "\"";
+    default: return "";
+  }
+}
+
+TEST_CASE("reference cache: the key changes with every config key a job holds - the rest say why not") {
+  const std::string dir = test::tmpDir("refkey-config");
+  Image a(16, 8, glm::vec3(0.5f)), b(16, 8, glm::vec3(0.25f));
+  writeExr(a, dir + "/a.exr"), writeExr(b, dir + "/b.exr");
+  const std::string path = test::writeFile(dir + "/c.toml", "[environment]\nfile = \"a.exr\"\n[technique]\nname = \"lambert\"\n");
+  const Technique& t = findTechnique("lambert");
+  auto key = [&](const std::vector<std::string>& overrides) {
+    const LabConfig c = loadConfig(path, overrides, registryCatalog());
+    const Environment env = loadEnvironment(c.environment);
+    return report::referenceKey(jobFromConfig(c, t, env));
+  };
+  // Choices, and keys that change a frame only beside another: the overrides under which the
+  // key is set (first) and the key's own override (last).
+  const std::map<std::string, std::vector<std::string>> special{
+      {"scene.object", {"scene.object = \"torus\""}},
+      {"environment.sh_window", {"environment.sh_order = 2", "environment.sh_window = \"hann\""}}};
+  int read = 0;
+  for (const ConfigKey& k : configKeys()) {
+    CAPTURE(k.key);
+    CHECK(bool(k.jobValue) != !k.notInJob.empty());  // read by a job, or a reason why not
+    if (!k.jobValue) continue;
+    ++read;
+    std::vector<std::string> mine;
+    if (auto it = special.find(k.key); it != special.end()) mine = it->second;
+    else {
+      const std::string v = otherValue(k, dir + "/b.exr");
+      REQUIRE_MESSAGE(!v.empty(), "no other value for " << k.key << " in this test: add it to `special`");
+      mine = {k.key + " = " + v};
+    }
+    // Under some object: a scene.<object> key changes only the frames of that object.
+    bool changed = false;
+    for (const char* object : {"sphere", "plane", "torus"}) {
+      std::vector<std::string> base{std::string("scene.object = \"") + object + "\""};
+      base.insert(base.end(), mine.begin(), mine.end() - 1);
+      std::vector<std::string> other = base;
+      other.push_back(mine.back());
+      changed = changed || key(base) != key(other);
+    }
+    CHECK(changed);
+  }
+  CHECK(read > 10);
 }
 
 TEST_CASE("reference cache: an entry that lies about its size or key or values is discarded and rendered again - a FIFO is never opened") {

@@ -2,6 +2,7 @@
 // the pixels an error figure is measured over.
 #pragma once
 #include "config/config.h"
+#include "config/config_keys.h"
 #include "core/diff.h"
 #include "render/cpu_renderer.h"
 
@@ -23,6 +24,9 @@ PixelMask onLattice(const PixelMask& m, int stride);
 // the environment (which must outlive the job). Callers may then change what they own (the
 // bench its frame size, the app its orbit camera and edited parameters).
 RenderJob jobFromConfig(const LabConfig& c, const Technique& t, const Environment& env);
+
+// What the job holds of the config's own keys (config_keys.h: ConfigKey::jobValue reads it).
+inline JobScene jobScene(const RenderJob& j) { return {j.camera, j.object, *j.env, j.width, j.height, j.drawLights}; }
 
 // The pixels whose centre ray hits the object: the CPU ray cast both render paths do
 // (renderPixel() in cpu_renderer.cpp and glsl/common/frame_fs.glsl).

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "config/config_keys.h"
 #include "core/timing.h"
 #include "report/cache_folder.h"
 #include "render/job.h"
@@ -27,14 +28,16 @@ void put(std::ostream& o, glm::vec3 v) { o << v.x << "," << v.y << "," << v.z <<
 std::string referenceKey(const RenderJob& job) {
   std::ostringstream s;
   s.precision(9);
-  s << "v2|" << fileStamp("/proc/self/exe") << "|" << job.technique->name << "|";
-  const Environment& e = *job.env;
-  s << fileStamp(e.path) << "|" << e.rotationDeg << "|" << e.exposureEV << "|";
-  if (e.rotationAxis != glm::vec3(0, 1, 0)) put(s, e.rotationAxis);  // keys of +Y turns unchanged
-  put(s, job.camera.position), put(s, job.camera.target);
-  s << job.camera.fovY << "|" << int(job.object.kind) << ";";
-  put(s, job.object.center);
-  s << job.object.radius << ";" << job.object.minorRadius << "|";
+  s << "v3|" << fileStamp("/proc/self/exe") << "|" << job.technique->name << "|";
+  // The config's own keys as the job holds them, each by its row (config/config_keys.cpp), a
+  // file by its size and time so that an edited one is rendered again.
+  const JobScene scene = jobScene(job);
+  for (const ConfigKey& k : configKeys()) {
+    if (!k.jobValue) continue;
+    const std::string v = k.jobValue(scene);
+    s << k.key << "=" << (k.type == ConfigKeyType::Path ? fileStamp(v) : v) << ";";
+  }
+  s << "|";
   // Each light by its kind's parameters (the rest of it is derived from them) and its emission.
   for (const Light& l : shadedLights(job)) {
     s << lightKindName(l.kind) << ";";
@@ -51,7 +54,7 @@ std::string referenceKey(const RenderJob& job) {
     put(s, l.emission);
     s << "|";
   }
-  s << job.width << "x" << job.height << "|q" << kReferenceQuality << "," << kCheckQuality << "/" << kCheckStride << "|";
+  s << "q" << kReferenceQuality << "," << kCheckQuality << "/" << kCheckStride << "|";
   for (const auto& [name, v] : job.params.all()) s << name << "=" << formatValue(v) << ";";
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fnv1a(s.str())));

@@ -81,6 +81,7 @@ Environment loadEnvironment(const EnvironmentSettings& s) {
   Environment out = makeEnvironment(b.map, s.rotation, 0.0f, s.file + " (SH order " + std::to_string(s.shOrder) + ", " + sh::windowName(s.shWindow) + ")", s.rotationAxis);
   out.exposureEV = s.exposure;  // already applied to the source
   out.gridError = b.gridError;
+  out.file = s.file, out.shOrder = s.shOrder, out.shWindow = sh::windowName(s.shWindow);
   return out;
 }
 

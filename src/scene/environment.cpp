@@ -40,6 +40,7 @@ Environment makeEnvironment(Image img, float rotationDeg, float exposureEV, std:
         if (p[c] < std::numeric_limits<float>::min()) p[c] = 0.0f;
     }
   Environment env;
+  env.file = name;
   env.path = std::move(name);
   env.rotationDeg = rotationDeg;
   env.exposureEV = exposureEV;

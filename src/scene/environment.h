@@ -11,6 +11,11 @@ namespace shadelab {
 
 struct Environment {
   std::string path;
+  // What its radiance was made from: the file read (before any band limit; for one made in
+  // memory, its name), and the band limit applied to it (scene/band_limit.h; order 0: none).
+  std::string file;
+  int shOrder = 0;
+  std::string shWindow = "none";
   Texture2D map;              // RGB radiance, S repeats (azimuth), T clamps (poles)
   glm::mat3 envFromWorld{1};  // rotation taking world directions into the map's frame
   float rotationDeg = 0, exposureEV = 0;
