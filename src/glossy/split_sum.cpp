@@ -467,24 +467,23 @@ __attribute__((noinline, SHADELAB_SIMD_CLONES)) int centreSums(const CentreConst
   for (int j = 0; j < n; ++j) {
     const float dx = X[j], dy = Y[j], dz = Z[j];
     const float nl = nx * dx + ny * dy + nz * dz, vl = vx * dx + vy * dy + vz * dz;
-    // With P = (n.v + n.l)^2 and len2 = |v + l|^2: (n.h)^2 = P / len2, sin^2 theta_h len2 =
-    // len2 - P, t = 1 + (a^2 - 1) (n.h)^2 = T / len2 with T = len2 + (a^2 - 1) P, and v.h =
-    // |v + l| / 2: one division and two roots a texel (the brute force's form takes three of
-    // each; the same values to float rounding).
+    // (n.h)^2 = (n.v + n.l)^2 / |v + l|^2 and v.h = |v + l| / 2: one division and two roots a
+    // texel (the brute force's form takes three of each; the same values to float rounding).
     const float len2 = 2.0f + 2.0f * vl;
     const int open = len2 > 1e-12f;  // else l = -v: no half vector
-    const float nvl = fnv + nl, P = open ? nvl * nvl : 0.0f;
+    const float rlen2 = 1.0f / (open ? len2 : 1.0f);
+    const float nvl = fnv + nl, nh2 = open ? nvl * nvl * rlen2 : 0.0f;
     const float vh = __builtin_sqrtf(open ? 0.25f * len2 : 0.0f);
-    const float sin2 = len2 - (P < len2 ? P : len2);
+    const float sin2 = (1.0f - (nh2 < 1.0f ? nh2 : 1.0f)) * len2;
     const int cut = ((open & (nvl > 0.0f)) & (sin2 < coneK2) & (fa2 * len2 < alphaLimit2)) | (__builtin_fabsf(nl) < straddle);
     cutFlag[j] = cut;
     cuts += cut;
     const int lit = (cut == 0) & (nl > 0.0f);
     const float nlLit = lit ? nl : 0.0f;
-    const float T = len2 + fa2m1 * P, L = open ? len2 : 1.0f;
-    // D V (n.l) = a^2 len2^2 / (pi T^2) * 0.5 / (n.l sqrt(vis0) + n.v sqrt(...)) * n.l, as one quotient.
-    const float den = conv::kPi * T * T * (nlLit * sqVis0 + fnv * __builtin_sqrtf(nlLit * nlLit * (1.0f - fa2) + fa2));
-    const float full = 0.5f * fa2 * nl * (L * L) / den;
+    const float t = nh2 * fa2m1 + 1.0f;
+    // D V (n.l) = a^2 / (pi t^2) * 0.5 / (n.l sqrt(vis0) + n.v sqrt(...)) * n.l, as one quotient.
+    const float den = conv::kPi * t * t * (nlLit * sqVis0 + fnv * __builtin_sqrtf(nlLit * nlLit * (1.0f - fa2) + fa2));
+    const float full = 0.5f * fa2 * nl / den;
     const float w = (lit & open) ? full : 0.0f;
     const float x = 1.0f - vh, x2 = x * x, fc = x2 * x2 * x;
     const float lr = LR[j], lg = LG[j], lb = LB[j];
@@ -513,13 +512,14 @@ __attribute__((noinline, SHADELAB_SIMD_CLONES)) void uncutSums(const CentreConst
     const float dx = X[j], dy = Y[j], dz = Z[j];
     const float nlRaw = nx * dx + ny * dy + nz * dz, vl = vx * dx + vy * dy + vz * dz;
     const float nl = nlRaw > 0.0f ? nlRaw : 0.0f;
-    const float len2 = 2.0f + 2.0f * vl, nvl = fnv + nlRaw, P = nvl * nvl;
+    // The centre sums' own arithmetic (centreSums), so that a texel reads the same either way.
+    const float len2 = 2.0f + 2.0f * vl, nvl = fnv + nlRaw, nh2 = nvl * nvl * (1.0f / len2);
     const float vh = __builtin_sqrtf(0.25f * len2);
-    const float T = len2 + fa2m1 * P;
-    // den > 0 but for T rounded to 0 below the horizon, where the floor keeps 0 / den = 0.
-    const float denRaw = conv::kPi * T * T * (nl * sqVis0 + fnv * __builtin_sqrtf(nl * nl * (1.0f - fa2) + fa2));
+    const float t = nh2 * fa2m1 + 1.0f;
+    // den > 0 but for t rounded to 0 below the horizon, where the floor keeps 0 / den = 0.
+    const float denRaw = conv::kPi * t * t * (nl * sqVis0 + fnv * __builtin_sqrtf(nl * nl * (1.0f - fa2) + fa2));
     const float den = denRaw > kDenFloor ? denRaw : kDenFloor;
-    const float w = 0.5f * fa2 * nl * (len2 * len2) / den;
+    const float w = 0.5f * fa2 * nl / den;
     const float x = 1.0f - vh, x2 = x * x, fc = x2 * x2 * x;
     const float lr = LR[j], lg = LG[j], lb = LB[j];
     er += nl * lr, eg += nl * lg, eb += nl * lb;
