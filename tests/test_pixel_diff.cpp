@@ -196,8 +196,8 @@ void checkBranches(size_t index) {
     job.height = kBranchHeight;
     job.params = c.params;
     if (c.hardLights) job.lights = test::shadedOf(t, test::hardLightRig());
+    CAPTURE(c.label);  // before the precompute: a branch whose precompute throws is named
     const Precomputed& pre = precomputes.get(job).pre;
-    CAPTURE(c.label);
     checkDeclared(uniforms, pre);
     const Image cpu = renderCpu(job, pre);
     // The object's pixels (the mask every error figure uses): over the whole frame the

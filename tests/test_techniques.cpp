@@ -1,6 +1,7 @@
 // The CPU twins against independent expectations (the GPU is checked against the twins).
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -183,12 +184,17 @@ TEST_CASE("registry: a row's environment use is what its precompute - twin - ref
 
 TEST_CASE("registry: every sweep value that shadelab bench tries is accepted by its technique") {
   // A sweep value can clash with another parameter's default (a chain too deep for a face);
-  // the bench would stop on it, so every case's precompute and twin must run.
+  // the bench would stop on it, so every case's precompute and twin must run. A case that is one
+  // of the branch cases (tests/branch_cases.h) runs both there, on a whole frame, in its
+  // technique's "pixel diff branches" test (a throw fails it, naming the branch): here only the
+  // others (a sweep value equal to the default with companions) are run.
   Image img(64, 32);
   for (int y = 0; y < 32; ++y)
     for (int x = 0; x < 64; ++x) img.at(x, y) = glm::vec3(0.5f + 0.5f * float(y) / 32);
   const Environment env = makeEnvironment(img, 0, 0, "sweep-env");
+  int swept = 0, byBranches = 0;
   for (const Technique& t : techniques()) {
+    const std::vector<test::BranchCase> branches = test::branchCases(t);
     std::map<std::string, Precomputed> made;  // one precompute per key (Technique::precomputeKey)
     for (const ParamSpec& p : t.params)
       for (const ParamValue& v : p.sweep) {
@@ -199,6 +205,11 @@ TEST_CASE("registry: every sweep value that shadelab bench tries is accepted by 
         ParamValues pv(t.params);
         pv.set(p.name, v);
         for (const auto& [name, w] : p.sweepWith) pv.set(name, w);  // as the bench sets them
+        ++swept;
+        if (std::any_of(branches.begin(), branches.end(), [&](const test::BranchCase& c) { return c.params.all() == pv.all(); })) {
+          ++byBranches;
+          continue;
+        }
         CHECK_NOTHROW({
           const std::string key = t.precomputeKey(pv);
           if (!made.count(key)) made.emplace(key, t.prepare(env, pv));
@@ -208,6 +219,8 @@ TEST_CASE("registry: every sweep value that shadelab bench tries is accepted by 
         });
       }
   }
+  MESSAGE(swept << " sweep cases, " << byBranches << " of them branch cases (run by the pixel diff tests)");
+  CHECK(byBranches > swept / 2);  // the branch cases hold the sweeps (a change there that dropped them shows here)
 }
 
 namespace {
