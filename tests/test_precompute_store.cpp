@@ -110,6 +110,33 @@ TEST_CASE("precompute store: real precomputes read back give the same frames") {
   }
 }
 
+TEST_CASE("precompute store: glossy-cube's lobes are one entry for the mirror sizes that share them - each precompute as made without a store") {
+  const std::string dir = test::tmpDir("prestore-parts");
+  const Environment env = makeEnvironment(test::directionImage(16), 30.0f, 0.5f, "direction-env");
+  const Technique& t = findTechnique("glossy-cube");
+  auto jobAt = [&](int size) {
+    RenderJob job;
+    job.technique = &t;
+    job.params = ParamValues(t.params);
+    job.params.set("size", size);
+    job.params.set("texels_per_sigma", 0.5f);  // small sharp lobes: a quick chain
+    job.env = &env;
+    return job;
+  };
+  auto entries = [&] { return std::distance(fs::directory_iterator(dir), fs::directory_iterator()); };
+  const RenderJob a = jobAt(16), b = jobAt(32), c = jobAt(256);
+  const PrecomputeCache::Made madeA = report::PrecomputeStore(dir).get(a);
+  CHECK(entries() == 2);  // the precompute and its lobes
+  const PrecomputeCache::Made madeB = report::PrecomputeStore(dir).get(b);
+  CHECK(entries() == 3);  // the lobes read back, not made again
+  const PrecomputeCache::Made madeC = report::PrecomputeStore(dir).get(c);
+  CHECK(entries() == 5);  // 256 reaches past the others' wide source: lobes of its own
+  CHECK(same(madeA.pre, t.prepare(env, a.params)));
+  CHECK(same(madeB.pre, t.prepare(env, b.params)));
+  CHECK(same(madeC.pre, t.prepare(env, c.params)));
+  CHECK(!same(madeA.pre, madeB.pre));  // the mirrors differ
+}
+
 TEST_CASE("precompute store: the key follows the environment's content and the values precompute reads and the technique") {
   Image img = test::directionImage(8);
   const Environment env = makeEnvironment(img, 0, 0, "a");

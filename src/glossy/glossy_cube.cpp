@@ -44,7 +44,9 @@ constexpr float kBoxLodOffset = 1.7925f;
 // The environment resampled into a cube of the base size, then prefiltered (prefilter.h), or
 // its plain box mip chain (sampling = box-mip: the seed's "artifacts from
 // sampling cube map"). Done in-process; `shadelab prefilter` writes the same chain to files.
-Precomputed precompute(const Environment& env, const ParamValues& p) {
+// The accurate chain's lobes are a shared part: the sizes that give the same sources (64 to 256
+// at the defaults) give the same lobes, and differ only in the mirror.
+Precomputed precomputeShared(const Environment& env, const ParamValues& p, const PrecomputeParts& parts) {
   const mapping::MapSpec& eq = mapping::findMap("equirect");
   const mapping::MapSpec& cb = mapping::findMap("cube");
   const auto resampled = [&](int n, bool mipmapped) {
@@ -58,7 +60,15 @@ Precomputed precompute(const Environment& env, const ParamValues& p) {
   if (accurate(p)) {
     const glossy::LobeChainSpec s = lobeSpec(p);
     glossy::checkSpec(s);
-    glossy::LobeChain c = glossy::prefilterLobeChain([&](int n) { return resampled(n, false); }, resampled(s.size, false), s);
+    Precomputed lobes = parts(glossy::lobesKey(s), [&] {
+      Precomputed l;
+      std::vector<CubeTexture> sub = glossy::prefilterLobes([&](int n) { return resampled(n, false); }, s);
+      for (size_t k = 0; k < sub.size(); ++k) l.cubes["lobes" + std::to_string(k)] = std::move(sub[k]);
+      return l;
+    });
+    std::vector<CubeTexture> sub;
+    for (int k = 0; k < 2 * s.interleave; ++k) sub.push_back(std::move(lobes.cubes.at("lobes" + std::to_string(k))));
+    glossy::LobeChain c = glossy::assembleLobeChain(resampled(s.size, false), std::move(sub), s);
     glossy::putLobeFloats(c, out);
     out.cubes["u_mirror"] = std::move(c.mirror);
     for (int k = 0; k < 2 * glossy::kShaderInterleave; ++k) out.cubes["u_lobes" + std::to_string(k)] = std::move(c.sub[size_t(k)]);
@@ -81,6 +91,11 @@ Precomputed precompute(const Environment& env, const ParamValues& p) {
   out.cubes["u_mirror"] = none();
   for (int k = 0; k < 2 * glossy::kShaderInterleave; ++k) out.cubes["u_lobes" + std::to_string(k)] = none();
   return out;
+}
+
+// Without a store: each part made on the spot.
+Precomputed precompute(const Environment& env, const ParamValues& p) {
+  return precomputeShared(env, p, [](const std::string&, const std::function<Precomputed()>& make) { return make(); });
 }
 
 // What precompute reads: each chain its own parameters.
@@ -132,6 +147,7 @@ Technique row() {
                           P::flag("seam_fix", true, "filter across cube faces (false: each face alone, seams)"),
                           P::choice("sampling", {"prefiltered", "box-mip"}, 0, "seed chain: prefiltered lobe chain, or the plain box mip chain at the level of equal blur (blocky, seams: the seed's cube-map sampling artifacts)").sweepingWith({1}, "chain", 1)}}),
       .precompute = precompute,
+      .precomputeShared = precomputeShared,
       .glsl = "glossy/glossy_cube.glsl",
       .cpu = cpuTwin,
       .tolerance = kTexturedTolerance,

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <memory>
 
@@ -166,25 +167,49 @@ LobeChain emptyChain(const LobeChainSpec& s) {
 }
 }  // namespace
 
-LobeChain prefilterLobeChain(const std::function<CubeTexture(int)>& sourceAt, const CubeTexture& mirror, const LobeChainSpec& s, bool quantise) {
+std::vector<CubeTexture> prefilterLobes(const std::function<CubeTexture(int)>& sourceAt, const LobeChainSpec& s) {
+  checkSpec(s);
+  if (s.map) throw Error("glossy chain: a chain in a 2D layout is made by prefilterLobeMapChain");
+  const int count = lobeCount(s);
+  const Sources src(sourceAt, s);
+  std::vector<CubeTexture> sub;
+  for (int c = 0; c < 2 * s.interleave; ++c) {
+    std::vector<std::vector<Image>> levels;
+    const int n = subChainTopSize(s, c);
+    eachLobe(s, count, src, c, [&](const LobeSource& box, double e, int k, double rho, double inner) {
+      levels.push_back(prefilterLobe(box, s.lobe, e, std::max(n >> k, 1), s.seamFix, rho, inner));
+    });
+    sub.push_back(fromLevels(std::move(levels)));
+  }
+  return sub;
+}
+
+LobeChain assembleLobeChain(const CubeTexture& mirror, std::vector<CubeTexture> sub, const LobeChainSpec& s, bool quantise) {
   checkSpec(s);
   if (s.map) throw Error("glossy chain: a chain in a 2D layout is made by prefilterLobeMapChain");
   if (mirror.size() != s.size) throw Error("glossy chain: the mirror cube is not of the chain's size");
+  if (sub.size() != size_t(2 * s.interleave)) throw Error("glossy chain: the lobes are not the spec's sub-chains");
   LobeChain out = emptyChain(s);
   std::vector<std::vector<Image>> top(1);
   for (int f = 0; f < 6; ++f) top[0].push_back(mirror.faces[f].levels[0]);
   out.mirror = fromLevels(std::move(top));
-  const Sources src(sourceAt, s);
-  for (int c = 0; c < 2 * s.interleave; ++c) {
-    std::vector<std::vector<Image>> levels;
-    const int n = subChainTopSize(s, c);
-    eachLobe(s, out.count, src, c, [&](const LobeSource& box, double e, int k, double rho, double inner) {
-      levels.push_back(prefilterLobe(box, s.lobe, e, std::max(n >> k, 1), s.seamFix, rho, inner));
-    });
-    out.sub.push_back(fromLevels(std::move(levels)));
-  }
+  out.sub = std::move(sub);
   if (quantise) quantiseChain(out);
   return out;
+}
+
+LobeChain prefilterLobeChain(const std::function<CubeTexture(int)>& sourceAt, const CubeTexture& mirror, const LobeChainSpec& s, bool quantise) {
+  checkSpec(s);
+  if (mirror.size() != s.size) throw Error("glossy chain: the mirror cube is not of the chain's size");
+  return assembleLobeChain(mirror, prefilterLobes(sourceAt, s), s, quantise);
+}
+
+std::string lobesKey(const LobeChainSpec& s) {
+  char buf[320];
+  std::snprintf(buf, sizeof buf, "lobes lobe=%d top=%.17g low=%.17g m=%d rho=%.17g wide_from=%d wide_rho=%.17g seam_fix=%d sources=%d,%d",
+                int(s.lobe), s.topExponent, s.lowExponent, s.interleave, s.texelsPerSigma, s.wideFrom, s.wideTexelsPerSigma,
+                int(s.seamFix), sharpSourceSize(s), lobeSourceSize(s));
+  return std::string(buf) + (s.map ? " map=" + s.map->name : "");
 }
 
 LobeChain prefilterLobeMapChain(const std::function<CubeTexture(int)>& sourceAt, Image mirror, const LobeChainSpec& s, bool quantise) {

@@ -25,6 +25,7 @@
 // scaled by a power of two when the source exceeds its range.
 #pragma once
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "core/cube_texture.h"
@@ -83,6 +84,12 @@ int sharpSourceSize(const LobeChainSpec& s);  // a multiple of 4
 // in all where both groups' sizes agree); `mirror` at s.size.
 LobeChain prefilterLobeChain(const std::function<CubeTexture(int)>& sourceAt, const CubeTexture& mirror, const LobeChainSpec& s,
                              bool quantise = true);
+// prefilterLobeChain in two steps: the lobes alone (the unquantised sub-chains), which s.size
+// changes only through the sources' sizes (lobesKey), then the chain of those and the mirror.
+std::vector<CubeTexture> prefilterLobes(const std::function<CubeTexture(int)>& sourceAt, const LobeChainSpec& s);
+LobeChain assembleLobeChain(const CubeTexture& mirror, std::vector<CubeTexture> sub, const LobeChainSpec& s, bool quantise = true);
+// What prefilterLobes reads of s, as text: specs with equal keys have equal lobes.
+std::string lobesKey(const LobeChainSpec& s);
 // In s.map's layout, `mirror` the source there at aspectW size x aspectH size.
 LobeChain prefilterLobeMapChain(const std::function<CubeTexture(int)>& sourceAt, Image mirror, const LobeChainSpec& s,
                                 bool quantise = true);

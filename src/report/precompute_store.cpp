@@ -357,7 +357,28 @@ PrecomputeCache::Made PrecomputeStore::get(const RenderJob& job) {
     hit->pre.technique = job.technique->name;
     return std::move(*hit);
   }
-  PrecomputeCache::Made m = timedPrecompute(job);
+  // Its shared parts are kept beside it, each with the time it took when made. The precompute's
+  // time is what it costs to make: its own, with each part's time when made (a part read back
+  // costs a read here, not what it costs), the store's reads and writes left out.
+  double storeMs = 0, partsMadeMs = 0;
+  const PrecomputeParts parts = [&](const std::string& part, const std::function<Precomputed()>& make) {
+    const std::string partKey = "q1|" + fileStamp("/proc/self/exe") + "|" + job.technique->name + "|" + part + "|" + it->second;
+    const double t0 = wallMs();
+    if (auto hit = readStoredPrecompute(dir_, partKey)) {
+      storeMs += wallMs() - t0;
+      partsMadeMs += hit->ms;
+      return std::move(hit->pre);
+    }
+    PrecomputeCache::Made made{make(), 0.0};
+    made.ms = wallMs() - t0;
+    const double t1 = wallMs();
+    writeStoredPrecompute(dir_, partKey, made);
+    storeMs += wallMs() - t1;
+    return std::move(made.pre);
+  };
+  const double t0 = wallMs();
+  Precomputed pre = job.technique->prepare(*job.env, job.params, &parts);
+  PrecomputeCache::Made m{std::move(pre), wallMs() - t0 - storeMs + partsMadeMs};
   writeStoredPrecompute(dir_, key, m);
   return m;
 }

@@ -5,7 +5,9 @@
 // band limit) and the shadelab binary (so a changed precompute never reads an old entry). An
 // entry is input like any other: its size, checksum and every value are checked before use; a
 // damaged one is one warning line and is made again, never trusted. The folder is bounded (2 GiB,
-// least recently used first). Precomputes that hold a non-finite value are not kept.
+// least recently used first). Precomputes that hold a non-finite value are not kept. A part that
+// precomputes share (Technique::precomputeShared) is an entry of its own, keyed the same way by
+// its part key.
 #pragma once
 #include <map>
 #include <optional>

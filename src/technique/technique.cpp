@@ -19,8 +19,8 @@ size_t Precomputed::bytes() const {
   return n;
 }
 
-Precomputed Technique::prepare(const Environment& env, const ParamValues& values) const {
-  Precomputed p = precompute ? precompute(env, values) : Precomputed{};
+Precomputed Technique::prepare(const Environment& env, const ParamValues& values, const PrecomputeParts* parts) const {
+  Precomputed p = precomputeShared && parts ? precomputeShared(env, values, *parts) : precompute ? precompute(env, values) : Precomputed{};
   p.technique = name;
   return p;
 }

@@ -70,6 +70,12 @@ struct ShadeInputs {
 using CpuShader = std::function<glm::vec3(const Surface&)>;
 using CpuTwin = CpuShader (*)(const ShadeInputs&);
 using PrecomputeFn = Precomputed (*)(const Environment&, const ParamValues&);
+// A part that several precomputes share (glossy-cube's lobes: the same at every mirror size):
+// the part kept under key (which names all the part depends on beside the technique and the
+// environment), else make()'s, kept. A store passes its own (report/precompute_store.h);
+// without one each part is made on the spot.
+using PrecomputeParts = std::function<Precomputed(const std::string& key, const std::function<Precomputed()>& make)>;
+using SharedPrecomputeFn = Precomputed (*)(const Environment&, const ParamValues&, const PrecomputeParts&);
 
 // A branch that needs another tolerance than its technique's (a named constant beside the row,
 // with its measured reason): applies where parameter `param` has the value `value`, written as
@@ -136,6 +142,8 @@ struct Technique {
   Quantity quantity;
   std::vector<ParamSpec> params{};
   PrecomputeFn precompute = nullptr;  // may be null
+  // The same precompute with its shared parts asked of a store (PrecomputeParts); null: none.
+  SharedPrecomputeFn precomputeShared = nullptr;
   std::string glsl;         // under glsl/, defines vec3 shade(Surface s) returning `quantity`
   CpuTwin cpu;
   Tolerance tolerance;
@@ -164,8 +172,9 @@ struct Technique {
   // precomputeReads, nor the shading, as shading-only ones): a config that sets one is refused
   // (config.h), never silently ignored.
   UnreadParams unreadGiven(const ParamValues& values) const;
-  // Runs precompute (an empty Precomputed when there is none), stamped with the technique's name.
-  Precomputed prepare(const Environment& env, const ParamValues& values) const;
+  // Runs precompute (an empty Precomputed when there is none), stamped with the technique's name;
+  // with parts, precomputeShared where the row has one.
+  Precomputed prepare(const Environment& env, const ParamValues& values, const PrecomputeParts* parts = nullptr) const;
   // The tolerance of a render with these values: a matching branch's, else `tolerance`.
   const Tolerance& toleranceFor(const ParamValues& values) const;
 };
