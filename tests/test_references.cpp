@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <sstream>
 
 #include "core/diff.h"
@@ -231,18 +232,21 @@ TEST_CASE("mirrors: every filter renders on osmesa and egl like its twin - and m
   const RenderJob base = sphereJob("cube-mirror", env, 160, 90);
   const std::vector<bool> mask = surfaceMask(base);
   const Image ref = referenceAt(base, 1);
-  for (const char* backend : {"osmesa", "egl"}) {
-    GlRenderer gl(backend);
-    for (const char* t : mirrors) {
-      std::ostringstream line;
-      for (int filter = 0; filter < 4; ++filter) {
-        RenderJob j = sphereJob(t, env, 160, 90);
-        j.params.set("filter", filter);
-        const Precomputed pre = precomputeFor(j);
-        const Image cpu = renderCpu(j, pre);
-        const DiffStats d = diffImages(gl.render(j, pre), cpu);
-        const Tolerance& tol = j.technique->tolerance;
-        CAPTURE(backend);
+  // Both backends' contexts at once: each filter's precompute and twin are made once for both.
+  std::vector<std::unique_ptr<GlRenderer>> gls;
+  for (const char* backend : {"osmesa", "egl"}) gls.push_back(std::make_unique<GlRenderer>(backend));
+  for (const char* t : mirrors) {
+    std::ostringstream line;
+    PrecomputeCache precomputes;  // the filters that the precompute does not read share it
+    for (int filter = 0; filter < 4; ++filter) {
+      RenderJob j = sphereJob(t, env, 160, 90);
+      j.params.set("filter", filter);
+      const Precomputed& pre = precomputes.get(j).pre;
+      const Image cpu = renderCpu(j, pre);
+      const Tolerance& tol = j.technique->tolerance;
+      for (const auto& gl : gls) {
+        const DiffStats d = diffImages(gl->render(j, pre), cpu);
+        CAPTURE(gl->description());
         CAPTURE(t);
         CAPTURE(filter);
         CAPTURE(d.relRmse);
@@ -250,11 +254,11 @@ TEST_CASE("mirrors: every filter renders on osmesa and egl like its twin - and m
         CHECK(d.nonFinite == 0);
         CHECK(d.relRmse <= tol.relRmse);
         CHECK(d.outlierFraction <= tol.outlierFraction);
-        line << " " << j.technique->param("filter")->choices[filter] << ": " << maskedDisplayRms(cpu, ref, mask) << " ("
-             << maskedRelRmse(cpu, ref, mask) << ")";
       }
-      if (std::string(backend) == "osmesa") MESSAGE("city " << std::string(t) << " at its default size, error vs the reference by filter, display RMS in 8-bit codes (linear rel RMSE):" << line.str());
+      line << " " << j.technique->param("filter")->choices[filter] << ": " << maskedDisplayRms(cpu, ref, mask) << " ("
+           << maskedRelRmse(cpu, ref, mask) << ")";
     }
+    MESSAGE("city " << std::string(t) << " at its default size, error vs the reference by filter, display RMS in 8-bit codes (linear rel RMSE):" << line.str());
   }
 }
 
