@@ -40,8 +40,9 @@ POINT_JS = r"""((id, panel, trace, k) => {
 })"""
 
 
-def check_report(folder, shots=None):
-    """Loads the report folder's index.html; returns (passed, failures)."""
+def check_report(folder, shots=None, interact=True):
+    """Loads the report folder's index.html; returns (passed, failures). interact=False: the
+    drawing and the console only (no hovers and clicks)."""
     passed, fails = 0, []
 
     def check(ok, what, detail=""):
@@ -95,7 +96,7 @@ def check_report(folder, shots=None):
             b.pump(0.3)
             b.screenshot(os.path.join(shots, "first-screen.png"))
         shot_done = set()
-        for i in ids:
+        for i in ids if interact else []:
             s = state.get(i)
             if not s or s["drawn"] != s["panels"]:
                 continue
@@ -201,7 +202,8 @@ def main():
     with open(victim, "w") as f:
         f.write(text[:len(text) // 2])
     print("-- the same report with charts/reflection-studio.js cut in half (must fail):")
-    _, broken_fails = check_report(broken)
+    # What the cut breaks shows while the page draws: the hovers and clicks were checked above.
+    _, broken_fails = check_report(broken, interact=False)
     caught = any("reflection-studio renders" in x for x in broken_fails) and any("console error" in x for x in broken_fails)
     print("%s - a broken data file fails the check (%s)" % ("ok  " if caught else "FAIL", "; ".join(broken_fails[:3])))
     passed += caught
