@@ -496,14 +496,12 @@ __attribute__((noinline, SHADELAB_SIMD_CLONES)) int centreSums(const CentreConst
 }
 // The same sums over texels none of which the brute force cuts (a node whose cone bounds rule
 // out every cut, not opposite v): no flags. n.l is clamped at 0, which zeroes the kernel and E
-// below the horizon (the kernel is n.l times a positive factor there) without a select; with
-// withE false (a node wholly above the horizon) E is left to the node's moments.
+// below the horizon (the kernel is n.l times a positive factor there) without a select.
 // acc = S1 rgb, S5 rgb, E rgb.
 constexpr float kDenFloor = 1e-37f;
 __attribute__((noinline, SHADELAB_SIMD_CLONES)) void uncutSums(const CentreConsts& k, const float* __restrict X, const float* __restrict Y,
                                                                         const float* __restrict Z, const float* __restrict LR,
-                                                                        const float* __restrict LG, const float* __restrict LB, int n, bool withE,
-                                                                        float* acc) {
+                                                                        const float* __restrict LG, const float* __restrict LB, int n, float* acc) {
   const float nx = k.nx, ny = k.ny, nz = k.nz, vx = k.vx, vy = k.vy, vz = k.vz, fnv = k.nv, fa2 = k.a2, fa2m1 = k.a2 - 1.0f;
   const float sqVis0 = __builtin_sqrtf(fnv * fnv * (1.0f - fa2) + fa2);
   float s1r = 0, s1g = 0, s1b = 0, s5r = 0, s5g = 0, s5b = 0, er = 0, eg = 0, eb = 0;
@@ -527,7 +525,7 @@ __attribute__((noinline, SHADELAB_SIMD_CLONES)) void uncutSums(const CentreConst
     s5r += w * fc * lr, s5g += w * fc * lg, s5b += w * fc * lb;
   }
   acc[0] = s1r, acc[1] = s1g, acc[2] = s1b, acc[3] = s5r, acc[4] = s5g, acc[5] = s5b;
-  acc[6] = withE ? er : 0.0f, acc[7] = withE ? eg : 0.0f, acc[8] = withE ? eb : 0.0f;
+  acc[6] = er, acc[7] = eg, acc[8] = eb;
 }
 
 // Leaves summed by the kernels' second-order expansion (as GgxFullIntegralTree's expand, in
@@ -799,7 +797,7 @@ FullIntegral GgxFullIntegralTree::operator()(glm::dvec3 n, glm::dvec3 v, glm::dv
       uint32_t end = l + 1;
       while (end < count && !taken[end]) ++end;
       const uint32_t first = leaves_.first[l0 + l], texels = leaves_.first[l0 + end - 1] + leaves_.count[l0 + end - 1] - first;
-      uncutSums(consts, X + first, Y + first, Z + first, LR + first, LG + first, LB + first, int(texels), true, acc);
+      uncutSums(consts, X + first, Y + first, Z + first, LR + first, LG + first, LB + first, int(texels), acc);
       radiance += f0 * glm::dvec3(acc[0], acc[1], acc[2]) + (glm::dvec3(1.0) - f0) * glm::dvec3(acc[3], acc[4], acc[5]);
       e += glm::dvec3(acc[6], acc[7], acc[8]);
       l = end;

@@ -191,7 +191,9 @@ FullIntegral ggxFullIntegral(const TexelField& src, glm::dvec3 n, glm::dvec3 v, 
 // (n.l, v.l) from the node's moments, where that expansion and its two children's agree within
 // kTreeTolerance / q of the node's share (its own sum, plus the pixel's first estimate per unit
 // solid angle); every other node of at most 2048 texels is summed texel by texel as the brute
-// force sums them (the horizon's, the peak's, their cut texels). Adaptive quadrature's error
+// force sums them (the horizon's, the peak's, their cut texels), but where it holds no cut
+// texel its leaves wholly above the horizon and a twelfth of the kernel's local width
+// (kLeafNarrow) are summed by the same expansion, many leaves at once in float. Adaptive quadrature's error
 // estimate (the children's expansion against the parent's) on lightcuts' tree of clustered
 // emitters (Walter et al. 2005). Without the 0.25 rad cap, broad lobes' nodes were wide enough
 // for both expansions to miss alike (the cosine and Fresnel factors vary there): 1.5e-4 off the
