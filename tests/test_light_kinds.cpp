@@ -226,6 +226,48 @@ TEST_CASE("light kinds: a closed-form arc is the interval the drawn shape is see
   }
 }
 
+TEST_CASE("light kinds: an arc in half tangents is the arc's interval as tan(rho / 2) - inside - outside - empty") {
+  // Named tolerance kHalfTanTolerance: the two round differently (angles by arc tangents, or
+  // quotients of the ends' coordinates): compared as angles, 2 atan(t) against rho, 1e-12 rad.
+  constexpr double kHalfTanTolerance = 1e-12;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int kinds = 0;
+  for (const LightKindSpec* k : lightKinds()) {
+    if (!k->arcHalfTan) continue;
+    REQUIRE(bool(k->arc));
+    ++kinds;
+    int found = 0, empty = 0, inside = 0;
+    for (int trial = 0; trial < 20000; ++trial) {
+      Light L = k->example;
+      L.position = glm::vec3(float(u(rng)), float(u(rng)), float(u(rng))) * 2.0f;
+      L.radius = float(0.05 + 0.5 * (u(rng) + 1.0));
+      L.direction = glm::normalize(glm::vec3(float(u(rng)), float(u(rng)), float(u(rng))));
+      deriveLight(L);
+      const glm::dvec3 p(u(rng), u(rng), u(rng));
+      const glm::dvec3 r = glm::normalize(glm::dvec3(u(rng), u(rng), u(rng)));
+      const glm::dvec3 e = glm::normalize(glm::cross(r, glm::dvec3(u(rng), u(rng), u(rng))));
+      double a0 = 0, a1 = 0, t0 = 0, t1 = 0;
+      const bool any = k->arc(L, p, r, e, a0, a1), anyT = k->arcHalfTan(L, p, r, e, t0, t1);
+      INFO(std::string(k->name) << " trial " << trial << ": arc " << any << " [" << a0 << ", " << a1 << "], half tangents "
+                                << anyT << " [" << t0 << ", " << t1 << "]");
+      REQUIRE(any == anyT);
+      if (!any) {
+        ++empty;
+        continue;
+      }
+      (a0 == 0.0 && a1 == conv::kPiD ? inside : found) += 1;
+      const auto near = [&](double t, double a) { return std::abs(2.0 * std::atan(t) - a) <= kHalfTanTolerance; };
+      CHECK(near(t0, a0));
+      CHECK(near(t1, a1));
+    }
+    CHECK(found > 1000);
+    CHECK(empty > 1000);
+    CHECK(inside > 10);
+  }
+  CHECK(kinds >= 1);  // the tube's
+}
+
 namespace {
 // The irradiance's integrand, counting its calls: a reference that returns at once makes none.
 struct CountedCosine {

@@ -164,6 +164,10 @@ struct LightKindSpec {
   // the lit side: one interval [rho0, rho1] (a convex light), in closed form; false: none. Null:
   // polar.h's quadrature finds it by marching the drawn shape and bisecting its ends.
   bool (*arc)(const Light&, glm::dvec3 p, glm::dvec3 r, glm::dvec3 e, double& rho0, double& rho1) = nullptr;
+  // The same interval as t = tan(rho / 2) in [0, infinity] (infinity: rho = pi), found without an
+  // angle (polar.h's quadrature works in t: an arc tangent and a tangent less an azimuth); null:
+  // polar.h takes arc's angles' tangents.
+  bool (*arcHalfTan)(const Light&, glm::dvec3 p, glm::dvec3 r, glm::dvec3 e, double& t0, double& t1) = nullptr;
   // Where p stands towards the light (lightPlace): the same float tests as the twins' branches;
   // null: always Apart (a directional light).
   LightPlace (*place)(const Light&, glm::vec3 p) = nullptr;

@@ -371,10 +371,18 @@ glm::dvec3 integrateAbout(const Light& L, glm::dvec3 p, glm::dvec3 n, glm::dvec3
     // where it does not cancel.
     const double A = nr, B = cp * ne1 + sp * ne2, len = std::sqrt(A * A + B * B);
     const double tHorizon = B <= 0.0 ? A / (len - B) : (len + B) / A;
-    double a0 = 0.0, a1 = 0.0;
-    if (!(std::min(tHi, tHorizon) > tLo) || !spec.arc(unit, p, r, e, a0, a1)) return;
-    double ta = a0 > rhoLo ? std::tan(0.5 * a0) : tLo;
-    const double t1 = std::min({a1 < kPiD ? std::tan(0.5 * a1) : kInf, tHi, tHorizon});
+    if (!(std::min(tHi, tHorizon) > tLo)) return;
+    double ta = 0.0, t1 = 0.0;
+    if (spec.arcHalfTan) {
+      if (!spec.arcHalfTan(unit, p, r, e, ta, t1)) return;
+      ta = std::max(ta, tLo);
+    } else {
+      double a0 = 0.0, a1 = 0.0;
+      if (!spec.arc(unit, p, r, e, a0, a1)) return;
+      ta = a0 > rhoLo ? std::tan(0.5 * a0) : tLo;
+      t1 = a1 < kPiD ? std::tan(0.5 * a1) : kInf;
+    }
+    t1 = std::min({t1, tHi, tHorizon});
     // Radial pieces graded from r: [0, w], [w, 2w], [2w, 4w], ... cut to [a0, a1]. Below
     // kTanLimit in t = tan(rho / 2), where w = ((1 - t^2) r + 2 t e) / (1 + t^2) and d omega =
     // 4 t / (1 + t^2)^2 dt dphi, no sine or cosine per node; beyond it, in rho.

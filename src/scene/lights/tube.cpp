@@ -5,6 +5,7 @@
 // GLSL twin: glsl/scene/lights/tube.glsl.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/conventions.h"
 #include "scene/lights/polar.h"
@@ -100,31 +101,30 @@ glm::dvec3 tubeIntegrate(const Light& L, glm::dvec3 p, glm::dvec3 n, const Gauss
 }
 
 
-// LightKindSpec::arc for the capsule. In the plane through p spanned by r and e the capsule's
+// The ends of LightKindSpec::arc for the capsule. In the plane through p spanned by r and e the capsule's
 // section is the union of its end spheres' discs and the finite body's section (an ellipse cut
 // by the slab between the ends); that union is convex, so its angular extent from p is the hull
 // of the discs' extents and of the directions tangent to the body's ellipse at points inside the
 // slab (the body's section's other extremes, its corners, lie in the discs). A ray w from p
 // touches the infinite body where (o.w')^2 = |w'|^2 (|o|^2 - r^2), w' and o the parts of w and
 // p - a across the axis: a quadratic form in (cos rho, sin rho), four roots on the circle.
-bool tubeArc(const Light& L, glm::dvec3 p, glm::dvec3 r, glm::dvec3 e, double& rho0, double& rho1) {
+// The first and last end in turn as directions (x, y) = (cos rho, sin rho) about r, unnormalised.
+enum class ArcEnds { None, Inside, Found };
+ArcEnds tubeArcEnds(const Light& L, glm::dvec3 p, glm::dvec3 r, glm::dvec3 e, double& x0, double& y0, double& x1, double& y1) {
   const double R = L.radius;
-  if (L.vertices.size() != 2 || !(R > 0.0)) return false;
+  if (L.vertices.size() != 2 || !(R > 0.0)) return ArcEnds::None;
   const glm::dvec3 a(L.vertices[0]), b(L.vertices[1]);
   const glm::dvec3 ba = b - a;
   const double len = glm::length(ba);
   const glm::dvec3 u = len > 0.0 ? ba / len : glm::dvec3(0, 1, 0);
   const glm::dvec3 pa = p - a;
-  const double y0 = glm::dot(pa, u);
+  const double y0p = glm::dot(pa, u);
   {  // inside: every direction
-    const glm::dvec3 x = pa - std::clamp(y0, 0.0, len) * u;
-    if (glm::dot(x, x) <= R * R) {
-      rho0 = 0.0, rho1 = conv::kPiD;
-      return true;
-    }
+    const glm::dvec3 x = pa - std::clamp(y0p, 0.0, len) * u;
+    if (glm::dot(x, x) <= R * R) return ArcEnds::Inside;
   }
   // Candidate ends, as directions (x, y) = (cos rho, sin rho) about r, unnormalised; every one is
-  // seen. In directions rather than angles: two arc tangents a call, not eight sines and cosines.
+  // seen. In directions rather than angles: no sine or cosine.
   double ex[6], ey[6];
   int count = 0;
   const glm::dvec3 m = glm::cross(r, e);
@@ -139,7 +139,7 @@ bool tubeArc(const Light& L, glm::dvec3 p, glm::dvec3 r, glm::dvec3 e, double& r
     ex[count] = cx * co + cy * si, ey[count++] = cy * co - cx * si;
     ex[count] = cx * co - cy * si, ey[count++] = cy * co + cx * si;
   }
-  const glm::dvec3 o = pa - y0 * u, rp = r - glm::dot(r, u) * u, ep = e - glm::dot(e, u) * u;
+  const glm::dvec3 o = pa - y0p * u, rp = r - glm::dot(r, u) * u, ep = e - glm::dot(e, u) * u;
   const double K = glm::dot(o, o) - R * R;
   if (K > 0.0) {
     const double al = glm::dot(o, rp), be = glm::dot(o, ep);
@@ -160,26 +160,62 @@ bool tubeArc(const Light& L, glm::dvec3 p, glm::dvec3 r, glm::dvec3 e, double& r
         if (!(ww > 1e-24)) continue;  // along the axis: never touched
         if (!(ow < 0.0)) cr = -cr, sr = -sr, ow = -ow;
         if (!(ow < 0.0)) continue;
-        const double y = y0 + (-ow / ww) * glm::dot(cr * r + sr * e, u);
+        const double y = y0p + (-ow / ww) * glm::dot(cr * r + sr * e, u);
         if (y >= 0.0 && y <= len) ex[count] = cr, ey[count++] = sr;
       }
     }
   }
-  if (count == 0) return false;
+  if (count == 0) return ArcEnds::None;
   // The extent is less than pi (p outside a convex body), so that the sign of a cross product
-  // orders any two ends: the first and last in turn, then their angles.
+  // orders any two ends: the first and last in turn.
   int lo = 0, hi = 0;
   for (int i = 1; i < count; ++i) {
     if (ex[lo] * ey[i] - ey[lo] * ex[i] < 0.0) lo = i;
     if (ex[hi] * ey[i] - ey[hi] * ex[i] > 0.0) hi = i;
   }
-  const double first = std::atan2(ey[lo], ex[lo]);
-  const double last = first + std::atan2(ex[lo] * ey[hi] - ey[lo] * ex[hi], ex[lo] * ex[hi] + ey[lo] * ey[hi]);
+  x0 = ex[lo], y0 = ey[lo], x1 = ex[hi], y1 = ey[hi];
+  return ArcEnds::Found;
+}
+
+// LightKindSpec::arc: the ends' angles, the first in (-pi, pi], cut to [0, pi].
+bool tubeArc(const Light& L, glm::dvec3 p, glm::dvec3 r, glm::dvec3 e, double& rho0, double& rho1) {
+  double x0 = 0.0, y0 = 0.0, x1 = 0.0, y1 = 0.0;
+  const ArcEnds ends = tubeArcEnds(L, p, r, e, x0, y0, x1, y1);
+  if (ends == ArcEnds::None) return false;
+  if (ends == ArcEnds::Inside) {
+    rho0 = 0.0, rho1 = conv::kPiD;
+    return true;
+  }
+  const double first = std::atan2(y0, x0);
+  const double last = first + std::atan2(x0 * y1 - y0 * x1, x0 * x1 + y0 * y1);
   for (double shift : {-2.0 * conv::kPiD, 0.0, 2.0 * conv::kPiD}) {
     rho0 = std::max(first + shift, 0.0), rho1 = std::min(last + shift, conv::kPiD);
     if (rho1 > rho0) return true;
   }
   return false;
+}
+
+// LightKindSpec::arcHalfTan: the same interval as t = tan(rho / 2), from the ends' directions
+// without an angle: tan(theta / 2) of (x, y) at theta in (-pi, pi] is y / (|(x, y)| + x), or
+// (|(x, y)| - x) / y where x < 0 (neither cancels). The last end lies past pi (t = infinity) where
+// the turn from the first crosses the negative x axis: the first at y >= 0, the last below it.
+bool tubeArcHalfTan(const Light& L, glm::dvec3 p, glm::dvec3 r, glm::dvec3 e, double& t0, double& t1) {
+  double x0 = 0.0, y0 = 0.0, x1 = 0.0, y1 = 0.0;
+  const ArcEnds ends = tubeArcEnds(L, p, r, e, x0, y0, x1, y1);
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  if (ends == ArcEnds::None) return false;
+  if (ends == ArcEnds::Inside) {
+    t0 = 0.0, t1 = kInf;
+    return true;
+  }
+  const auto halfTan = [](double x, double y) {
+    const double l = std::sqrt(x * x + y * y);
+    return x >= 0.0 ? y / (l + x) : (l - x) / y;
+  };
+  const bool pastPi = !std::signbit(y0) && (y1 < 0.0 || (y1 == 0.0 && x1 < 0.0));  // a first end at -0: theta = -pi, as atan2
+  t0 = std::max(halfTan(x0, y0), 0.0);
+  t1 = pastPi ? kInf : halfTan(x1, y1);
+  return t1 > t0;
 }
 }  // namespace
 
@@ -224,6 +260,7 @@ const LightKindSpec& tube() {
       .intersect = tubeIntersect,
       .integrate = tubeIntegrate,
       .arc = tubeArc,
+      .arcHalfTan = tubeArcHalfTan,
       .place = tubePlace,
       .build = tubeBuild,
   };
