@@ -41,22 +41,41 @@ struct Variant {
   std::string alone;  // the variant its own step is measured against ("": none)
 };
 
+// The approximations of one technique, with the baseline each is read against: measured under
+// the kinds that technique shades (its registry row's LightUse).
+struct VariantGroup {
+  std::string technique;
+  std::vector<Variant> variants;
+};
+
+const std::vector<VariantGroup>& variantGroups() {
+  static const std::vector<VariantGroup> groups{
+      {"ltc",
+       {{"ltc clip, 64^2 float", "ltc", {{"horizon", "clip"}, {"table_size", "64"}, {"precision", "float"}}, ""},
+        {"ltc sphere-table, 64^2 float", "ltc", {{"horizon", "sphere-table"}, {"table_size", "64"}, {"precision", "float"}},
+         "ltc clip, 64^2 float"},
+        {"ltc sphere-analytic, 64^2 float", "ltc", {{"horizon", "sphere-analytic"}, {"table_size", "64"}, {"precision", "float"}},
+         "ltc clip, 64^2 float"},
+        {"ltc clip, 64^2 half", "ltc", {{"horizon", "clip"}, {"table_size", "64"}, {"precision", "half"}}, "ltc clip, 64^2 float"},
+        {"ltc clip, 32^2 float", "ltc", {{"horizon", "clip"}, {"table_size", "32"}, {"precision", "float"}}, "ltc clip, 64^2 float"},
+        {"ltc clip, 32^2 half", "ltc", {{"horizon", "clip"}, {"table_size", "32"}, {"precision", "half"}}, "ltc clip, 64^2 float"},
+        {"point at the centre (ggx)", "ggx", {}, ""}}},
+      {"representative-point",
+       {{"karis 1/3, renormalised", "representative-point", {{"method", "karis"}, {"widening", "1/3"}, {"renormalise", "true"}}, ""},
+        {"karis 1/2, renormalised", "representative-point", {{"method", "karis"}, {"widening", "1/2"}, {"renormalise", "true"}}, ""},
+        {"karis 1/3, not renormalised", "representative-point",
+         {{"method", "karis"}, {"widening", "1/3"}, {"renormalise", "false"}}, "karis 1/3, renormalised"},
+        {"point at the centre", "representative-point", {{"method", "point"}}, ""}}},
+  };
+  return groups;
+}
+
+// The variants measured under a light of this kind: those of every group whose technique shades it.
 std::vector<Variant> variantsFor(LightKind kind) {
-  if (kind == LightKind::Rect)
-    return {{"ltc clip, 64^2 float", "ltc", {{"horizon", "clip"}, {"table_size", "64"}, {"precision", "float"}}, ""},
-            {"ltc sphere-table, 64^2 float", "ltc", {{"horizon", "sphere-table"}, {"table_size", "64"}, {"precision", "float"}},
-             "ltc clip, 64^2 float"},
-            {"ltc sphere-analytic, 64^2 float", "ltc", {{"horizon", "sphere-analytic"}, {"table_size", "64"}, {"precision", "float"}},
-             "ltc clip, 64^2 float"},
-            {"ltc clip, 64^2 half", "ltc", {{"horizon", "clip"}, {"table_size", "64"}, {"precision", "half"}}, "ltc clip, 64^2 float"},
-            {"ltc clip, 32^2 float", "ltc", {{"horizon", "clip"}, {"table_size", "32"}, {"precision", "float"}}, "ltc clip, 64^2 float"},
-            {"ltc clip, 32^2 half", "ltc", {{"horizon", "clip"}, {"table_size", "32"}, {"precision", "half"}}, "ltc clip, 64^2 float"},
-            {"point at the centre (ggx)", "ggx", {}, ""}};
-  return {{"karis 1/3, renormalised", "representative-point", {{"method", "karis"}, {"widening", "1/3"}, {"renormalise", "true"}}, ""},
-          {"karis 1/2, renormalised", "representative-point", {{"method", "karis"}, {"widening", "1/2"}, {"renormalise", "true"}}, ""},
-          {"karis 1/3, not renormalised", "representative-point",
-           {{"method", "karis"}, {"widening", "1/3"}, {"renormalise", "false"}}, "karis 1/3, renormalised"},
-          {"point at the centre", "representative-point", {{"method", "point"}}, ""}};
+  std::vector<Variant> out;
+  for (const VariantGroup& g : variantGroups())
+    if (findTechnique(g.technique).lights.shades(kind)) out.insert(out.end(), g.variants.begin(), g.variants.end());
+  return out;
 }
 
 // A variant's parameter from its label; a label the technique's row does not have (an option
@@ -262,6 +281,19 @@ void summarise(const Summary& summary, const std::map<std::string, double>& over
 
 }  // namespace
 
+std::vector<LightKind> areaLightsBenchKinds() {
+  std::vector<LightKind> out;
+  for (const LightKindSpec* k : lightKinds())
+    if (k->build && k->intersect) out.push_back(k->kind);
+  return out;
+}
+
+std::string areaLightsBenchKindNames(const std::string& sep) {
+  std::string out;
+  for (LightKind k : areaLightsBenchKinds()) out += (out.empty() ? "" : sep) + lightKindName(k);
+  return out;
+}
+
 BenchDoc runAreaLightsBench(const AreaLightsBenchOptions& o) {
   for (double r : o.roughness)
     if (!(r >= 0.05 && r <= 1.0)) throw Error("--roughness: each value must be in [0.05, 1]");
@@ -272,9 +304,11 @@ BenchDoc runAreaLightsBench(const AreaLightsBenchOptions& o) {
   for (const std::string& ob : o.objects)
     if (ob != "plane" && ob != "sphere") throw Error("--objects: plane or sphere, not " + ob);
   std::vector<LightKind> kinds;
+  const std::vector<LightKind> known = areaLightsBenchKinds();
   for (const std::string& l : o.lights) {
-    if (l != "rect" && l != "sphere" && l != "tube") throw Error("--lights: rect, sphere or tube, not " + l);
-    kinds.push_back(parseLightKind(l));
+    const auto k = std::find_if(known.begin(), known.end(), [&](LightKind x) { return l == lightKindName(x); });
+    if (k == known.end()) throw Error("--lights: " + areaLightsBenchKindNames(", ") + ", not " + limits::echo(l));
+    kinds.push_back(*k);
   }
   const Environment black = makeEnvironment(Image(64, 32, glm::vec3(0.0f)), 0, 0, "black");
   BenchDoc doc("area-lights", "specular from area lights: which approximation");

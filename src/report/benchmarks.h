@@ -15,6 +15,7 @@
 #include "report/bench_doc.h"
 #include "report/bench_flag.h"
 #include "core/paths.h"
+#include "scene/lights.h"
 
 namespace shadelab::report {
 
@@ -149,6 +150,11 @@ struct SplitSumBenchOptions {
 };
 BenchDoc runSplitSumBench(const SplitSumBenchOptions& o);
 
+// The kinds `bench area-lights` lights by: those with a shape (an intersect) that the benchmarks
+// place (a build), in light_kinds.h's order; and their names joined by sep.
+std::vector<LightKind> areaLightsBenchKinds();
+std::string areaLightsBenchKindNames(const std::string& sep);
+
 // GGX specular from one rect or sphere light by each shipped approximation (LTC: exact clip or
 // clipless, 64^2 or 32^2, float or half; Karis at c = 1/3 and 1/2, renormalised or not; the point
 // at the centre) against the exact integral over the light, over roughness x view x elevation on
@@ -162,13 +168,13 @@ struct AreaLightsBenchOptions {
   int width = 64, height = 36, frames = 9, timeWidth = 640, timeHeight = 360;  // the exact integral: ~1 ms a pixel
   std::string backend = "osmesa", cache;  // backend "none": no frame times
   static constexpr const char* kName = "area-lights";
-  static constexpr const char* kAbout = "specular from rect, sphere and tube lights: each approximation against the exact integral, and its frame against a point light's";
+  static constexpr const char* kAbout = "specular from area lights: each approximation against the exact integral, and its frame against a point light's";
   BenchFlags flags() {
     return {BenchFlag{"--roughness", &roughness, "perceptual roughness values"},
             BenchFlag{"--views", &views, "the camera's elevation over the plane, degrees"},
             BenchFlag{"--elevations", &elevations, "above | grazing | straddling"},
             BenchFlag{"--objects", &objects, "plane | sphere"},
-            BenchFlag{"--lights", &lights, "rect | sphere | tube (tube on request: its reference costs about a rect's)"},
+            BenchFlag{"--lights", &lights, areaLightsBenchKindNames(" | ") + " (each reference costs about a rect's)"},
             BenchFlag{"--width", &width, "frame width of the error figures"}.within(8, 1024),
             BenchFlag{"--height", &height, "frame height of the error figures"}.within(8, 1024),
             BenchFlag{"--frames", &frames, "timed GL frames (median)"}.within(1, 1000),
