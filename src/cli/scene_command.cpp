@@ -92,7 +92,7 @@ json environmentJson(const LabConfig& c, const Technique& t) {
 json lightJson(const Light& L, const Technique& t) {
   const LightKindSpec& k = lightKindSpec(L.kind);
   json j = {{"kind", k.name}};
-  for (const LightParam& p : k.params) {
+  auto put = [&](const LightParam& p) {
     if (p.type == LightParam::Type::Points) {
       json pts = json::array();
       for (glm::vec3 v : L.vertices) pts.push_back(vec(v));
@@ -100,13 +100,10 @@ json lightJson(const Light& L, const Technique& t) {
     } else if (p.type == LightParam::Type::Flag) j[p.name] = p.flag(L);
     else if (p.floatCount() == 3) j[p.name] = vec(p.vec(L));
     else j[p.name] = num(p.real(L));
-  }
-  if (L.kind == LightKind::Rect) {
-    json corners = json::array();
-    for (glm::vec3 v : L.vertices) corners.push_back(vec(v));
-    j["corners"] = corners, j["normal"] = vec(L.direction);
-  }
-  if (L.kind == LightKind::Polygon) j["normal"] = vec(L.direction);
+  };
+  // Its parameters, then the geometry they imply that its kind writes down (a rect's corners).
+  for (const LightParam& p : k.params) put(p);
+  for (const LightParam& p : k.derived) put(p);
   j[k.strength.key] = vec(L.emission);
   j["unit"] = k.strength.unit;
   j["emission"] = k.strength.meaning;

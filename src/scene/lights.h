@@ -139,6 +139,9 @@ struct LightKindSpec {
   const char* sides;
   LightStrength strength;
   std::vector<LightParam> params;
+  // What derive() sets that `shadelab scene` writes after the parameters, read as they are (a
+  // rect's corners and normal); empty: nothing.
+  std::vector<LightParam> derived{};
   Light example;        // the panel's "add", and the defaults of optional parameters
   const char* glsl;     // under glsl/: defines <prefix>CentreIrradiance, and <prefix>Intersect when drawn
   const char* glslPrefix;

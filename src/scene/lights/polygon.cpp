@@ -234,6 +234,7 @@ const LightKindSpec& polygon() {
       .params = {LightParam::points("vertices", 3, kMaxLightVertices,
                                     "3 to 8 coplanar vertices of a convex polygon, counter-clockwise seen from the lit side"),
                  LightParam::flagParam("two_sided", &Light::twoSided, "lit on both sides")},
+      .derived = {LightParam::direction("normal", &Light::direction, "the lit side's normal, along (v1 - v0) x (v2 - v0)")},
       .example = {.kind = LightKind::Polygon,
                   .emission = glm::vec3(5.0f),
                   .vertices = {{1.1f, 2.0f, -0.3f}, {1.5f, 2.0f, 0.4f}, {0.9f, 2.0f, 1.0f}, {0.4f, 2.0f, 0.3f}}},

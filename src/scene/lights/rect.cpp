@@ -59,6 +59,8 @@ const LightKindSpec& rect() {
                  LightParam::vector("half_u", LightParam::Own{kHalfU}, 1e-4, 1e3, "half of one edge, from the centre"),
                  LightParam::vector("half_v", LightParam::Own{kHalfV}, 1e-4, 1e3, "half of the other edge, perpendicular to half_u"),
                  LightParam::flagParam("two_sided", &Light::twoSided, "lit on both sides")},
+      .derived = {LightParam::points("corners", 4, 4, "centre -+ half_u -+ half_v, counter-clockwise seen from the lit side"),
+                  LightParam::direction("normal", &Light::direction, "the lit side's normal, along half_u x half_v")},
       .example = {.kind = LightKind::Rect,
                   .position = {-0.9f, 2.0f, 0.4f},
                   .emission = glm::vec3(6.0f),
