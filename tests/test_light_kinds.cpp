@@ -40,11 +40,14 @@ bool same(const Light& a, const Light& b, float tol) {
 }
 
 // Every kind's example, lighting a sphere at the origin from its own place (the examples sit
-// above and beside it).
-std::vector<Light> examples() {
-  std::vector<Light> out;
-  for (const LightKindSpec* k : lightKinds()) out.push_back(exampleLight(k->kind));
-  REQUIRE(out.size() <= size_t(kMaxLights));
+// above and beside it), in scenes of at most kMaxLights each: a scene holds no more, and the
+// kinds may outnumber it.
+std::vector<std::vector<Light>> exampleScenes() {
+  std::vector<std::vector<Light>> out;
+  for (const LightKindSpec* k : lightKinds()) {
+    if (out.empty() || out.back().size() == size_t(kMaxLights)) out.emplace_back();
+    out.back().push_back(exampleLight(k->kind));
+  }
   return out;
 }
 }  // namespace
@@ -99,15 +102,16 @@ TEST_CASE("light kinds: every description is complete - its GLSL defines what th
 
 TEST_CASE("light kinds: each example survives the app's save and the config's read - unknown keys named") {
   const std::string dir = test::tmpDir("light-kinds");
-  const std::vector<Light> lights = examples();
   const std::string head = "[environment]\nfile = \"" + test::mediaPath("world/city.exr") + "\"\n[technique]\nname = \"lambert\"\n";
-  const std::string path = test::writeFile(dir + "/c.toml", head);
-  classroom::saveLightsToConfig(path, lights);
-  const LabConfig c = loadConfig(path, {}, registryCatalog());
-  REQUIRE(c.lights.size() == lights.size());
-  for (size_t i = 0; i < lights.size(); ++i) {
-    CAPTURE(lightKindName(lights[i].kind));
-    CHECK(same(c.lights[i], lights[i], 1e-5f));
+  for (const std::vector<Light>& lights : exampleScenes()) {
+    const std::string path = test::writeFile(dir + "/c.toml", head);
+    classroom::saveLightsToConfig(path, lights);
+    const LabConfig c = loadConfig(path, {}, registryCatalog());
+    REQUIRE(c.lights.size() == lights.size());
+    for (size_t i = 0; i < lights.size(); ++i) {
+      CAPTURE(lightKindName(lights[i].kind));
+      CHECK(same(c.lights[i], lights[i], 1e-5f));
+    }
   }
   for (const LightKindSpec* k : lightKinds()) {
     CAPTURE(std::string(k->name));
@@ -123,18 +127,20 @@ TEST_CASE("light kinds: GL and the CPU twin shade and draw every kind alike") {
   // Lambert under one light of each kind, drawn: the centre forms and the drawn shapes.
   const Environment env = loadEnvironment(test::mediaPath("world/city.exr"), 30.0f, 0.0f);
   const Technique& t = findTechnique("lambert");
-  RenderJob job = test::defaultsJob(t, env, Camera{{0, 1.2f, 4.5f}, {0, 0.6f, 0}, 55}, 192, 108);
-  job.lights = examples();
-  job.drawLights = true;
-  test::checkGlAgainstTwin(job, t.tolerance);
-  // Every drawn kind shows up: its light's radiance is somewhere in the CPU frame.
-  const Image img = renderCpu(job, {});
-  for (const Light& L : job.lights) {
-    if (!lightKindSpec(L.kind).intersect) continue;
-    CAPTURE(lightKindName(L.kind));
-    bool seen = false;
-    for (const glm::vec3& px : img.pixels) seen = seen || glm::length(px - L.emission) < 1e-4f;
-    CHECK(seen);
+  for (const std::vector<Light>& lights : exampleScenes()) {
+    RenderJob job = test::defaultsJob(t, env, Camera{{0, 1.2f, 4.5f}, {0, 0.6f, 0}, 55}, 192, 108);
+    job.lights = lights;
+    job.drawLights = true;
+    test::checkGlAgainstTwin(job, t.tolerance);
+    // Every drawn kind shows up: its light's radiance is somewhere in the CPU frame.
+    const Image img = renderCpu(job, {});
+    for (const Light& L : job.lights) {
+      if (!lightKindSpec(L.kind).intersect) continue;
+      CAPTURE(lightKindName(L.kind));
+      bool seen = false;
+      for (const glm::vec3& px : img.pixels) seen = seen || glm::length(px - L.emission) < 1e-4f;
+      CHECK(seen);
+    }
   }
 }
 
