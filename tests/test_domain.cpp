@@ -8,8 +8,8 @@
 #include <string>
 
 #include "branch_cases.h"
-#include "brdf/ggx.h"
-#include "brdf/ltc.h"
+#include "brdf/ggx_microfacet.h"
+#include "brdf/ltc_table.h"
 #include "core/conventions.h"
 #include "core/diff.h"
 #include "render/frame.h"
@@ -51,7 +51,7 @@ Light sphere(glm::vec3 c, float r, float radiance) { return Light{LightKind::Sph
 Light tube(glm::vec3 a, glm::vec3 b, float r, float radiance) { return test::rig_detail::tube(a, b, r, glm::vec3(radiance)); }
 
 // L (rho + F0 A + B) + the ambient: Lambert and GGX under radiance L from every direction above
-// the horizon, (A, B) the split sum's DFG by its own quadrature (brdf/ggx.h), at 96 nodes.
+// the horizon, (A, B) the split sum's DFG by its own quadrature (brdf/ggx_microfacet.h), at 96 nodes.
 double physicalInside(const Shade& s, double L, double nv) {
   const double alpha = std::max(double(s.p.real("roughness")) * s.p.real("roughness"), ltc::kMinAlpha);
   const glm::dvec2 ab = ggx::splitSumDfg(nv, alpha, 96);

@@ -1,10 +1,10 @@
-// The one GGX (src/brdf/ggx.h): normalisation of D, the visibility's symmetry and its known
+// The one GGX (src/brdf/ggx_microfacet.h): normalisation of D, the visibility's symmetry and its known
 // closed cases, Schlick's end points, and the sampler's density against D (n.h) / (4 v.h).
 #include <doctest/doctest.h>
 
 #include <random>
 
-#include "brdf/ggx.h"
+#include "brdf/ggx_microfacet.h"
 #include "scene/lights.h"
 
 using namespace shadelab;

@@ -1,4 +1,4 @@
-// The LTC fit (src/brdf/ltc.h): a transformed cosine is a density, the fit beats its seed, and
+// The LTC fit (src/brdf/ltc_table.h): a transformed cosine is a density, the fit beats its seed, and
 // the shipped tables (media/ltc/) are what `shadelab ltc fit` writes (a subset of columns refitted:
 // the full 64^2 fit takes minutes); refusals of bad table files.
 #include <doctest/doctest.h>
@@ -10,8 +10,8 @@
 
 #include <glm/gtc/packing.hpp>
 
-#include "brdf/ggx.h"
-#include "brdf/ltc.h"
+#include "brdf/ggx_microfacet.h"
+#include "brdf/ltc_table.h"
 #include "core/error.h"
 #include "core/image_codec.h"
 #include "frame_check.h"

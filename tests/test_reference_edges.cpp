@@ -12,7 +12,7 @@
 #include <sstream>
 #include <utility>
 
-#include "brdf/ggx.h"
+#include "brdf/ggx_microfacet.h"
 #include "core/texture.h"
 #include "mapping/equirect.h"
 #include "scene/environment.h"

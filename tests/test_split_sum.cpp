@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "brdf/dfg.h"
-#include "brdf/ggx.h"
+#include "brdf/ggx_microfacet.h"
 #include "glossy/split_sum.h"
 #include "core/diff.h"
 #include "helpers.h"

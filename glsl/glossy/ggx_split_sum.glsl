@@ -2,7 +2,7 @@
 // Karis 2013, "Real Shading in Unreal Engine 4"; multiple scattering: Fdez-Aguera 2019:
 //   L = P(r, roughness) (F0 A + B) [+ FmsEms E(n) / pi], P = int L D (r.l) dl / int D (r.l) dl from the chain at lod(roughness), (A, B) = DFG(n.v, roughness)
 #include "brdf/dfg.glsl"
-#include "brdf/ggx.glsl"
+#include "brdf/ggx_microfacet.glsl"
 #include "glossy/split_sum.glsl"
 #include "sh/sh.glsl"
 

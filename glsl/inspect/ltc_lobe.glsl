@@ -2,8 +2,8 @@
 // of the lobe's frame (n = +Z, the view leaning towards +X). C++ twin: src/inspect/ltc_lobe.cpp.
 //   colour = red(f / peak): f = f_GGX(v, w) (n.w) | A D_o(M^-1 w / |M^-1 w|) |M^-1| / |M^-1 w|^3 | D_o(w) = max(w.z, 0) / pi;
 //   difference: diverging((LTC - GGX) / (scale peak))
-#include "brdf/ggx.glsl"
-#include "brdf/ltc.glsl"
+#include "brdf/ggx_microfacet.glsl"
+#include "brdf/ltc_table.glsl"
 #include "common/colormap.glsl"
 
 uniform float u_roughness;

@@ -3,7 +3,7 @@
 // C++ twin: src/lighting/ltc.cpp (the frame, the table layout and the horizon choices explained there).
 //   L_o = c_amb L_A + sum_k L_k [rho FF(P_k) + (F0 (A - A_F) + A_F) FF(M^-1 P_k)],
 //   FF(P) = -1/(2 pi) sum_edges acos(p_i.p_j) (p_i x p_j / |p_i x p_j|).z over P clipped to z > 0
-#include "brdf/ltc.glsl"
+#include "brdf/ltc_table.glsl"
 #include "scene/lights.glsl"
 
 uniform vec3 u_albedo;

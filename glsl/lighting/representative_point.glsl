@@ -8,7 +8,7 @@
 //   a tube: the sphere about the segment's point nearest r, E_perp from its projected area, times alpha'/alpha'_line;
 //   inside the light: L (rho + F0 A + B), (A, B) the split sum's DFG
 #include "scene/lights.glsl"
-#include "brdf/ggx.glsl"
+#include "brdf/ggx_microfacet.glsl"
 #include "brdf/dfg.glsl"
 
 uniform vec3 u_albedo;

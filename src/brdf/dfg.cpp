@@ -2,7 +2,7 @@
 
 #include <glm/gtc/packing.hpp>
 
-#include "brdf/ggx.h"
+#include "brdf/ggx_microfacet.h"
 #include "core/error.h"
 
 namespace shadelab::dfg {

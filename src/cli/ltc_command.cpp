@@ -12,7 +12,7 @@
 #include <fstream>
 #include <memory>
 
-#include "brdf/ltc.h"
+#include "brdf/ltc_table.h"
 #include "core/error.h"
 #include "core/image_codec.h"
 #include "core/output_set.h"

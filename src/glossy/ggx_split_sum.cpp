@@ -2,7 +2,7 @@
 #include <memory>
 
 #include "brdf/dfg.h"
-#include "brdf/ggx.h"
+#include "brdf/ggx_microfacet.h"
 #include "glossy/split_sum.h"
 #include "mapping/maps.h"
 #include "sh/sh.h"

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "brdf/ggx.h"
+#include "brdf/ggx_microfacet.h"
 #include "core/conventions.h"
 #include "core/error.h"
 #include "mapping/cubemap.h"

@@ -1,13 +1,13 @@
 // The lobe LTC fits, drawn over the hemisphere of directions: each pixel's normal, as a world
 // direction, is a direction w of the lobe's frame (n = +Z, towards the lessons' camera; the view v
 // leans towards +X, so the hemisphere is seen from above the surface with the viewer on the right).
-// Shown: GGX's f_s cos (F = 1), the fitted lobe A D(w) from the lab's table (brdf/ltc.h), the
+// Shown: GGX's f_s cos (F = 1), the fitted lobe A D(w) from the lab's table (brdf/ltc_table.h), the
 // clamped cosine D_o before the transform, or their difference. GLSL twin: glsl/inspect/ltc_lobe.glsl.
 #include <algorithm>
 #include <cmath>
 
-#include "brdf/ggx.h"
-#include "brdf/ltc.h"
+#include "brdf/ggx_microfacet.h"
+#include "brdf/ltc_table.h"
 #include "core/colormap.h"
 #include "core/conventions.h"
 #include "technique/rows.h"
@@ -15,7 +15,7 @@
 
 namespace shadelab::twin::ltc_lobe {
 
-// Heitz et al. 2016, eq. 1 (brdf/ltc.h): D(w) = D_o(M^-1 w / |M^-1 w|) |M^-1| / |M^-1 w|^3.
+// Heitz et al. 2016, eq. 1 (brdf/ltc_table.h): D(w) = D_o(M^-1 w / |M^-1 w|) |M^-1| / |M^-1 w|^3.
 extern const char* const kFormula =
     "colour = red(f / peak): f = f_GGX(v, w) (n.w) | A D_o(M^-1 w / |M^-1 w|) |M^-1| / |M^-1 w|^3 | D_o(w) = max(w.z, 0) / pi; "
     "difference: diverging((LTC - GGX) / (scale peak))";

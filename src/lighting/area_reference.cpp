@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "brdf/ggx.h"
+#include "brdf/ggx_microfacet.h"
 #include "core/conventions.h"
 #include "scene/lights/polar.h"
 

@@ -26,7 +26,7 @@ glm::dvec3 ggxTimesCosine(const glm::dvec3& omega, const void* lobe);
 void ggxTimesCosineMany(const double* x, const double* y, const double* z, int count, const void* lobe, double* r, double* g,
                         double* b);
 
-// The GGX specular (ggx.h: D V F, alpha = roughness^2) times n.omega integrated over L's visible
+// The GGX specular (ggx_microfacet.h: D V F, alpha = roughness^2) times n.omega integrated over L's visible
 // part, per unit emission, about the mirror direction of v. n, v unit, v above the horizon.
 glm::dvec3 ggxSpecularFromLight(const Light& L, glm::dvec3 p, glm::dvec3 n, glm::dvec3 v, glm::dvec3 f0,
                                 double roughness, int quality);

@@ -2,7 +2,7 @@
 // lights, each seen as at its centre, plus constant ambient. GLSL twin: glsl/lighting/ggx.glsl.
 #include <cmath>
 
-#include "brdf/ggx.h"
+#include "brdf/ggx_microfacet.h"
 #include "core/conventions.h"
 #include "lighting/brdf_under_lights.h"
 #include "lighting/ggx_lights_reference.h"
@@ -15,7 +15,7 @@ namespace shadelab::twin::ggx {
 extern const char* const kFormula =
     "L_o(v) = c_amb L_A + sum_k f(l_k, v) E_Lk max(n.l_k, 0), f = rho/pi + D(h) V(l, v) F(v.h), alpha = r^2";
 
-// The BRDF: Lambert's rho/pi beside the GGX specular lobe of src/brdf/ggx.h.
+// The BRDF: Lambert's rho/pi beside the GGX specular lobe of src/brdf/ggx_microfacet.h.
 glm::vec3 ggxBrdf(glm::vec3 n, glm::vec3 v, glm::vec3 l, glm::vec3 albedo, glm::vec3 f0, float alpha) {
   return albedo / conv::kPi + shadelab::ggx::ggxSpecular(n, v, l, f0, alpha);
 }

@@ -1,5 +1,5 @@
 // The reference of the GGX techniques under the scene's lights (ggx, ltc, representative-point):
-// Lambert plus GGX (ggx.h: height-correlated Smith, Schlick; alpha = max(r^2, the LTC fit's
+// Lambert plus GGX (ggx_microfacet.h: height-correlated Smith, Schlick; alpha = max(r^2, the LTC fit's
 // least)) times the cosine over each light's visible part above the horizon, the specular about
 // the lobe's peak so that a sharp lobe is resolved (lighting/area_reference.h). Not a technique.
 #pragma once
@@ -8,7 +8,7 @@
 #include <memory>
 #include <vector>
 
-#include "brdf/ltc.h"
+#include "brdf/ltc_table.h"
 #include "lighting/area_reference.h"
 #include "technique/technique.h"
 

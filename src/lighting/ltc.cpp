@@ -1,5 +1,5 @@
 // Linearly transformed cosines (Heitz, Dupuy, Hill, Neubelt 2016): GGX specular and Lambert diffuse
-// from rect, polygon and disc lights, by the lab's own fitted tables (brdf/ltc.h, `shadelab ltc fit`,
+// from rect, polygon and disc lights, by the lab's own fitted tables (brdf/ltc_table.h, `shadelab ltc fit`,
 // media/ltc/). GLSL twin: glsl/lighting/ltc.glsl (same names).
 //
 // In the frame (t1, t2, n) of the view (t1 in the plane of n and v), the light's vertices q are
@@ -14,7 +14,7 @@
 #include <cmath>
 #include <string>
 
-#include "brdf/ltc.h"
+#include "brdf/ltc_table.h"
 #include "core/conventions.h"
 #include "core/error.h"
 #include "lighting/ggx_lights_reference.h"

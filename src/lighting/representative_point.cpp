@@ -10,8 +10,8 @@
 #include <limits>
 
 #include "brdf/dfg.h"
-#include "brdf/ggx.h"
-#include "brdf/ltc.h"
+#include "brdf/ggx_microfacet.h"
+#include "brdf/ltc_table.h"
 #include "core/conventions.h"
 #include "lighting/ggx_lights_reference.h"
 #include "scene/lights/sphere.h"

@@ -9,7 +9,7 @@
 #include "core/progress.h"
 #include "core/timing.h"
 #include "core/error.h"
-#include "brdf/ggx.h"
+#include "brdf/ggx_microfacet.h"
 #include "core/diff.h"
 #include "glossy/lobe_chain.h"
 #include "glossy/prefilter.h"

@@ -7,7 +7,7 @@
 
 #include "core/progress.h"
 #include "brdf/dfg.h"
-#include "brdf/ggx.h"
+#include "brdf/ggx_microfacet.h"
 #include "core/diff.h"
 #include "core/error.h"
 #include "glossy/prefilter.h"

@@ -1,4 +1,4 @@
-// GGX (Trowbridge-Reitz) microfacet specular. C++ twin: src/brdf/ggx.h (same names; the sampling
+// GGX (Trowbridge-Reitz) microfacet specular. C++ twin: src/brdf/ggx_microfacet.h (same names; the sampling
 // helpers are CPU only). n, v, l unit, away from the surface; alpha = roughness^2.
 #include "common/constants.glsl"
 

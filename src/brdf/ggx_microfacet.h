@@ -1,6 +1,6 @@
 // GGX (Trowbridge-Reitz) microfacet specular: the one GGX of the lab, used by the lit techniques,
 // the LTC fit, the split-sum prefilter and the references. Header-only templates, instantiated in
-// float (the twins) and double (the fits and references). GLSL twin: glsl/brdf/ggx.glsl (same names).
+// float (the twins) and double (the fits and references). GLSL twin: glsl/brdf/ggx_microfacet.glsl (same names).
 //
 // Conventions (core/conventions.h): n, v, l unit and pointing away from the surface; h = (v + l)/|v + l|.
 // alpha = roughness^2 (Burley 2012, the perceptual roughness the parameters expose).

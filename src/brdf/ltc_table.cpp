@@ -1,4 +1,4 @@
-#include "brdf/ltc.h"
+#include "brdf/ltc_table.h"
 
 #include <algorithm>
 #include <array>
@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <memory>
 
-#include "brdf/ggx.h"
+#include "brdf/ggx_microfacet.h"
 #include "core/conventions.h"
 #include "core/error.h"
 #include "core/image_codec.h"

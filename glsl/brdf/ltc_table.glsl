@@ -1,5 +1,5 @@
 // The lab's fitted LTC tables (media/ltc/, `shadelab ltc fit`) as the shaders read them.
-// C++ twin: src/brdf/ltc.cpp (ltcLookup; the layout in brdf/ltc.h).
+// C++ twin: src/brdf/ltc_table.cpp (ltcLookup; the layout in brdf/ltc_table.h).
 uniform sampler2D u_ltcMatrix;     // (a, b, c) of M^-1
 uniform sampler2D u_ltcAmplitude;  // (d, A, A_F)
 

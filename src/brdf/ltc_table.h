@@ -1,5 +1,5 @@
 // Linearly transformed cosines (Heitz, Dupuy, Hill, Neubelt 2016, "Real-Time Polygonal-Light
-// Shading with Linearly Transformed Cosines"): the lab's own fit of GGX (ggx.h, F = 1, alpha =
+// Shading with Linearly Transformed Cosines"): the lab's own fit of GGX (ggx_microfacet.h, F = 1, alpha =
 // roughness^2) by a clamped cosine under a 3x3 matrix, per (roughness, view angle) texel, in double,
 // and the tables `shadelab ltc fit` writes and the `ltc` technique reads.
 //
@@ -98,6 +98,6 @@ std::vector<ParamSpec> tableParams();
 TableTextures loadTableTextures(const ParamValues& p);
 // M^-1 (scaled to (y, y) = 1; glm's columns) at (roughness, n.v), and (d, A, A_F) in dnf: the
 // bilinear lookup at u = r (n - 1)/n + 0.5/n, v = sqrt(1 - n.v) likewise. GLSL twin:
-// glsl/brdf/ltc.glsl (same name).
+// glsl/brdf/ltc_table.glsl (same name).
 glm::mat3 ltcLookup(const Texture2D& matrix, const Texture2D& amplitude, float roughness, float nv, glm::vec3& dnf);
 }  // namespace shadelab::ltc
