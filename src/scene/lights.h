@@ -136,7 +136,7 @@ struct LightKindSpec {
   const char* summary;  // for `list` and the panel
   // Which way it sends its light, for `shadelab scene`'s "sides" ("emits to every side"); null:
   // a planar light, to its normal's side or, two-sided, to both.
-  const char* sides;
+  const char* sides = nullptr;
   LightStrength strength;
   std::vector<LightParam> params;
   // What derive() sets that `shadelab scene` writes after the parameters, read as they are (a
