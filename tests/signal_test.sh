@@ -6,6 +6,10 @@
 # path each leave whole files.
 # Usage: signal_test.sh SHADELAB_BINARY SOURCE_DIR WORK_DIR
 set -u
+# An ignore inherited from the caller (a background job of a non-interactive shell) cannot be
+# undone by bash, and every INT/QUIT case would pass as "finished before the signal": start
+# again with both at their defaults.
+[ -n "${SIGNAL_TEST_RESET:-}" ] || SIGNAL_TEST_RESET=1 exec env --default-signal=INT,QUIT bash "$0" "$@"
 # Job control on: background jobs of a script otherwise start with SIGINT ignored.
 set -m
 bin=$1 src=$2 work=$3
