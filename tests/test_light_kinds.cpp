@@ -189,24 +189,39 @@ TEST_CASE("light kinds: move - turn and resize keep every example valid and move
   }
 }
 
+namespace {
+// A light of kind k placed at random about the origin, a point p and a great circle (r, e) through
+// r, for the arc tests.
+struct ArcCase {
+  Light light;
+  glm::dvec3 p, r, e;
+};
+ArcCase randomArcCase(const LightKindSpec& k, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  ArcCase c{k.example, {}, {}, {}};
+  c.light.position = glm::vec3(float(u(rng)), float(u(rng)), float(u(rng))) * 2.0f;
+  c.light.radius = float(0.05 + 0.5 * (u(rng) + 1.0));
+  c.light.direction = glm::normalize(glm::vec3(float(u(rng)), float(u(rng)), float(u(rng))));
+  deriveLight(c.light);
+  c.p = glm::dvec3(u(rng), u(rng), u(rng));
+  c.r = glm::normalize(glm::dvec3(u(rng), u(rng), u(rng)));
+  c.e = glm::normalize(glm::cross(c.r, glm::dvec3(u(rng), u(rng), u(rng))));
+  return c;
+}
+}  // namespace
+
 TEST_CASE("light kinds: a closed-form arc is the interval the drawn shape is seen in along the great circle") {
   // Against the drawn shape sampled at 20001 points of rho in [0, pi]: the arc's ends within two
   // samples, and nothing seen outside it.
   std::mt19937 rng(7);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
   const int samples = 20001;
   for (const LightKindSpec* k : lightKinds()) {
     if (!k->arc) continue;
     int cases = 0;
     for (int trial = 0; trial < 1000; ++trial) {
-      Light L = k->example;
-      L.position = glm::vec3(float(u(rng)), float(u(rng)), float(u(rng))) * 2.0f;
-      L.radius = float(0.05 + 0.5 * (u(rng) + 1.0));
-      L.direction = glm::normalize(glm::vec3(float(u(rng)), float(u(rng)), float(u(rng))));
-      deriveLight(L);
-      const glm::dvec3 p(u(rng), u(rng), u(rng));
-      const glm::dvec3 r = glm::normalize(glm::dvec3(u(rng), u(rng), u(rng)));
-      const glm::dvec3 e = glm::normalize(glm::cross(r, glm::dvec3(u(rng), u(rng), u(rng))));
+      const ArcCase c = randomArcCase(*k, rng);
+      const Light& L = c.light;
+      const glm::dvec3 p = c.p, r = c.r, e = c.e;
       double a0 = 0, a1 = 0;
       const bool any = k->arc(L, p, r, e, a0, a1);
       double lo = 1e9, hi = -1e9;
@@ -237,7 +252,6 @@ TEST_CASE("light kinds: an arc in half tangents is the arc's interval as tan(rho
   // quotients of the ends' coordinates): compared as angles, 2 atan(t) against rho, 1e-12 rad.
   constexpr double kHalfTanTolerance = 1e-12;
   std::mt19937 rng(11);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
   int kinds = 0;
   for (const LightKindSpec* k : lightKinds()) {
     if (!k->arcHalfTan) continue;
@@ -245,14 +259,9 @@ TEST_CASE("light kinds: an arc in half tangents is the arc's interval as tan(rho
     ++kinds;
     int found = 0, empty = 0, inside = 0;
     for (int trial = 0; trial < 20000; ++trial) {
-      Light L = k->example;
-      L.position = glm::vec3(float(u(rng)), float(u(rng)), float(u(rng))) * 2.0f;
-      L.radius = float(0.05 + 0.5 * (u(rng) + 1.0));
-      L.direction = glm::normalize(glm::vec3(float(u(rng)), float(u(rng)), float(u(rng))));
-      deriveLight(L);
-      const glm::dvec3 p(u(rng), u(rng), u(rng));
-      const glm::dvec3 r = glm::normalize(glm::dvec3(u(rng), u(rng), u(rng)));
-      const glm::dvec3 e = glm::normalize(glm::cross(r, glm::dvec3(u(rng), u(rng), u(rng))));
+      const ArcCase c = randomArcCase(*k, rng);
+      const Light& L = c.light;
+      const glm::dvec3 p = c.p, r = c.r, e = c.e;
       double a0 = 0, a1 = 0, t0 = 0, t1 = 0;
       const bool any = k->arc(L, p, r, e, a0, a1), anyT = k->arcHalfTan(L, p, r, e, t0, t1);
       INFO(std::string(k->name) << " trial " << trial << ": arc " << any << " [" << a0 << ", " << a1 << "], half tangents "
