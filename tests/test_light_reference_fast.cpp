@@ -153,6 +153,20 @@ TEST_CASE("light reference fast: agrees with the slow check within their own err
   CHECK(lit > 100);  // the grid sees the lights
 }
 
+namespace {
+// The irradiance integrated about `axis` at quality 1 against its closed form, within kBound times
+// its own error (quality 1 against 4) plus kExactFloor; returns quality 1's value.
+double checkIrradianceAbout(const Light& L, glm::dvec3 p, glm::dvec3 n, glm::dvec3 axis, double width, double exact) {
+  const double q1 = integrateAbout(L, p, n, axis, width, 1, clampedCosine, &n).x;
+  const double q4 = integrateAbout(L, p, n, axis, width, 4, clampedCosine, &n).x;
+  CAPTURE(width);
+  CAPTURE(q1);
+  CAPTURE(exact);
+  CHECK(std::abs(q1 - exact) <= kBound * std::abs(q1 - q4) + kExactFloor);
+  return q1;
+}
+}  // namespace
+
 TEST_CASE("light reference fast: its geometry gives the closed-form irradiance about any axis - a tube of equal ends is the sphere") {
   const glm::dvec3 p(0.0), n(0, 1, 0);
   int compared = 0;
@@ -167,14 +181,9 @@ TEST_CASE("light reference fast: its geometry gives the closed-form irradiance a
     for (double nv : {1.0, 0.4, 0.03}) {
       const glm::dvec3 v = viewAt(nv), mirror = 2.0 * glm::dot(n, v) * n - v;
       for (double width : {1e-3, 0.1}) {
-        const double q1 = integrateAbout(c.light, p, n, mirror, width, 1, clampedCosine, &n).x;
-        const double q4 = integrateAbout(c.light, p, n, mirror, width, 4, clampedCosine, &n).x;
         CAPTURE(c.name);
         CAPTURE(nv);
-        CAPTURE(width);
-        CAPTURE(q1);
-        CAPTURE(exact);
-        CHECK(std::abs(q1 - exact) <= kBound * std::abs(q1 - q4) + kExactFloor);
+        const double q1 = checkIrradianceAbout(c.light, p, n, mirror, width, exact);
         worst = std::max(worst, std::abs(q1 - exact) / std::max(exact, 1e-300));
         ++compared;
       }
@@ -272,13 +281,8 @@ TEST_CASE("light reference fast: the closed-form irradiance about an axis turned
     const glm::dvec3 axis = glm::normalize(-glm::normalize(flat) + 0.05 * n);
     const double exact = k.exactIrradiance(c.light, p, n);
     for (double width : {1e-3, 0.1}) {
-      const double q1 = integrateAbout(c.light, p, n, axis, width, 1, clampedCosine, &n).x;
-      const double q4 = integrateAbout(c.light, p, n, axis, width, 4, clampedCosine, &n).x;
       CAPTURE(c.name);
-      CAPTURE(width);
-      CAPTURE(q1);
-      CAPTURE(exact);
-      CHECK(std::abs(q1 - exact) <= kBound * std::abs(q1 - q4) + kExactFloor);
+      checkIrradianceAbout(c.light, p, n, axis, width, exact);
       ++compared;
     }
   }
