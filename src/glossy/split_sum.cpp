@@ -714,11 +714,11 @@ FullIntegral GgxFullIntegralTree::operator()(glm::dvec3 n, glm::dvec3 v, glm::dv
   // half diagonal from its centre); above `cut`, none the horizon may cut.
   const double below = -1.01 * src_.halfDiagonal(), cut = std::max(0.0, double(peak.straddle));
   const double tol = kTreeTolerance / q;
-  constexpr double kNarrow = 3.0, kWidest = 0.25;
+  constexpr double kNarrow = 3.0, kWidest = 0.25;  // a node's extent in h against the kernel's local width (rad), at most
   // A leaf's extent in h against the kernel's local width, at most (q 1; q^(1/4) times narrower at
   // q): on the default view at roughness 0.4 the tree read 1.8e-4 (6), 4e-5 (8) and 1.0e-5 (10,
   // 12, 24: every leaf summed texel by texel) off the brute force at worst.
-  constexpr double kLeafNarrow = 12.0;  // a node's extent in h against the kernel's local width (rad), at most
+  constexpr double kLeafNarrow = 12.0;
   constexpr uint32_t kDirect = 2048;  // texels: a node this small costs less summed texel by texel (vectorised) than expanded
   const auto& nodes = tree_.nodes();
 
@@ -840,14 +840,14 @@ FullIntegral GgxFullIntegralTree::operator()(glm::dvec3 n, glm::dvec3 v, glm::dv
       if (amax <= below) continue;
       coneRange(nd, v, bmin, bmax);
       bool uncut = false;
-      const bool ok = smooth(en.at, bmin, uncut) && amin > cut;
       if (pass == 1 && nd.count <= kDirect) {
+        smooth(en.at, bmin, uncut);
         const bool above = amin > cut + kLitMargin;
         if (uncut && (above || noHorizonCut) && bmin > -1.0 + kLitMargin) leafDirect(en.at, radiance, e);
         else direct(nd.first, nd.count, radiance, e);
         continue;
       }
-      if (ok) {
+      if (amin > cut && smooth(en.at, bmin, uncut)) {
         const glm::dvec3 own = en.known ? en.sum : expand(en.at);
         if (pass == 0) {
           radiance += own;
