@@ -155,7 +155,7 @@ void renderPasses(const std::shared_ptr<ProgressiveRender::Shared>& s) {
   while (!advance(*s, p, -1)) {
   }
   finish(*s);
-  if (s->wake && !stopping(*s)) s->wake();  // an error to show
+  if (s->wake && !stopping(*s)) s->wake();  // the run has ended (an error to show, or the last pass already shown)
 }
 #endif
 
