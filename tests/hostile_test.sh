@@ -326,6 +326,10 @@ done
 # A grid key once, a technique of the benchmark's kind (each measured nothing, silently, before).
 run error "bench irradiance --grid sh-irradiance:order,order" "$bin" bench irradiance --normals 4 --runs 1 --envs studio -t sh-irradiance --grid sh-irradiance:order,order --no-generation --json b.json
 run error "bench irradiance --grid ltc:roughness,horizon" "$bin" bench irradiance --normals 4 --runs 1 --envs studio --grid ltc:roughness,horizon --no-generation --json b.json
+# A list value given twice (each cell measured twice and counted twice in the medians, before).
+for c in "--lights rect,rect" "--roughness 0.3,0.3" "--objects plane,plane"; do
+  run error "bench area-lights $c" "$bin" bench area-lights --backend none $c --json b.json
+done
 run error "bench irradiance -t ltc" "$bin" bench irradiance --normals 4 --runs 1 --envs studio -t ltc --no-generation --json b.json
 run error "bench sh --orders 0" "$bin" bench sh --runs 1 --orders 0 -e "$e" --json b.json
 run error "bench startup --runs 0" "$bin" bench startup --runs 0 --json b.json

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <sstream>
 
 #include "core/conventions.h"
 #include "core/error.h"
@@ -164,8 +165,11 @@ void showAreaLightsTables(BenchDoc& doc, const AreaLightsBenchOptions& o) {
            {"object", "light", "elevation", "view_deg", "roughness", "case", "against", "rel_rmse", "display_rmse"});
   if (o.backend != "none")
     doc.show("area_lights_frame", "each approximation's GL frame against a point light's", {"light", "case", "gl_ms", "point_gl_ms", "over_point"});
-  doc.show("area_lights_summary", "specular from area lights: which approximation (median and worst over view x roughness; over_point -1: not timed)",
-           {"light", "object", "elevation", "case", "rel_rmse", "max_rel_rmse", "display_rmse", "max_display_rmse", "over_point"});
+  doc.show("area_lights_summary",
+           "specular from area lights: which approximation (median and worst over view x roughness; ref_*: the reference's own "
+           "error, worst over them; over_point -1: not timed)",
+           {"light", "object", "elevation", "case", "rel_rmse", "max_rel_rmse", "display_rmse", "max_display_rmse", "ref_rel_rmse",
+            "ref_display_rmse", "over_point"});
 }
 
 // A cell and the light kind it is lit by.
@@ -176,6 +180,7 @@ struct Job {
 // Per light|object|elevation, per variant: every cell's rel and display error, to summarise.
 struct Figures {
   std::vector<double> rel, disp;
+  double refRel = 0, refDisp = 0;  // the reference's own error, the worst over the cells
 };
 using Summary = std::map<std::string, std::map<std::string, Figures>>;
 
@@ -209,6 +214,7 @@ void measureCell(const Job& jb, const AreaLightsBenchOptions& o, ProgressLine& p
     const DiffStats d = diffImages(images[v.name], ref.reference, DiffOptions{&mask, display});
     Figures& f = summary[std::string(lightKindName(jb.kind)) + "|" + c.object + "|" + c.elevation][v.name];
     f.rel.push_back(d.relRmse), f.disp.push_back(d.displayRmse);
+    f.refRel = std::max(f.refRel, own.relRmse), f.refDisp = std::max(f.refDisp, own.displayRmse);
     Json row = {{"object", c.object}, {"light", lightKindName(jb.kind)}, {"elevation", c.elevation}, {"view_deg", c.view},
                 {"roughness", c.roughness}, {"case", v.name}, {"technique", v.technique},
                 {"against", "the exact integral over the light (lighting/area_reference.h)"}};
@@ -274,7 +280,8 @@ void summarise(const Summary& summary, const std::map<std::string, double>& over
       const double relMax = *std::max_element(f.rel.begin(), f.rel.end()), dispMax = *std::max_element(f.disp.begin(), f.disp.end());
       doc.add("area_lights_summary", {{"light", light}, {"object", object}, {"elevation", elevation}, {"case", v.name},
                                       {"technique", v.technique}, {"rel_rmse", median(f.rel)}, {"max_rel_rmse", relMax},
-                                      {"display_rmse", median(f.disp)}, {"max_display_rmse", dispMax}, {"over_point", ratio}});
+                                      {"display_rmse", median(f.disp)}, {"max_display_rmse", dispMax}, {"ref_rel_rmse", f.refRel},
+                                      {"ref_display_rmse", f.refDisp}, {"over_point", ratio}});
     }
   }
 }
@@ -294,7 +301,24 @@ std::string areaLightsBenchKindNames(const std::string& sep) {
   return out;
 }
 
+namespace {
+// A list flag names each value once: a repeat would measure its cells twice and count them twice
+// in the summary's medians.
+template <class T>
+void refuseRepeats(const char* flag, const std::vector<T>& values) {
+  for (size_t i = 0; i < values.size(); ++i)
+    for (size_t j = 0; j < i; ++j)
+      if (values[i] == values[j]) {
+        std::ostringstream v;
+        v << values[i];
+        throw Error(std::string(flag) + ": " + v.str() + " is given twice");
+      }
+}
+}  // namespace
+
 BenchDoc runAreaLightsBench(const AreaLightsBenchOptions& o) {
+  refuseRepeats("--roughness", o.roughness), refuseRepeats("--views", o.views), refuseRepeats("--elevations", o.elevations),
+      refuseRepeats("--objects", o.objects), refuseRepeats("--lights", o.lights);
   for (double r : o.roughness)
     if (!(r >= 0.05 && r <= 1.0)) throw Error("--roughness: each value must be in [0.05, 1]");
   for (double v : o.views)
