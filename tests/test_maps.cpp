@@ -106,6 +106,8 @@ TEST_CASE("maps: uniformity: cube 3 sqrt 3 centre/corner - isocube and sinusoida
 TEST_CASE("maps: a map marked equal-area has the same Jacobian everywhere - resample averages its samples") {
   // The Jacobian |d dir/du x d dir/dv| by central differences in float: its noise at this step.
   constexpr double kJacobianNoise = 2e-3;
+  // uniformity() sums float texel solid angles at 32 texels a unit: its ratio's rounding.
+  constexpr double kUniformityNoise = 1e-4;
   std::mt19937 rng(5);
   std::uniform_real_distribution<float> u01(0.02f, 0.98f);
   int marked = 0;
@@ -114,7 +116,7 @@ TEST_CASE("maps: a map marked equal-area has the same Jacobian everywhere - resa
     const mapping::Uniformity un = mapping::uniformity(m, m.aspectW * 32, m.aspectH * 32);
     if (!m.equalArea) continue;
     ++marked;
-    CHECK(un.ratio == doctest::Approx(1.0).epsilon(1e-4));
+    CHECK(un.ratio == doctest::Approx(1.0).epsilon(kUniformityNoise));
     std::vector<double> jac;
     for (int k = 0; k < 400; ++k) {
       const glm::vec2 uv(u01(rng), u01(rng));
@@ -123,9 +125,12 @@ TEST_CASE("maps: a map marked equal-area has the same Jacobian everywhere - resa
       if (!m.uvToDir(uv, d) || !m.uvToDir(uv - glm::vec2(e, 0), x0) || !m.uvToDir(uv + glm::vec2(e, 0), x1) ||
           !m.uvToDir(uv - glm::vec2(0, e), y0) || !m.uvToDir(uv + glm::vec2(0, e), y1))
         continue;
-      // Skip samples whose differences straddle a face or octant edge (a kink, not the Jacobian).
+      // Skip samples whose differences straddle a face edge (a cube strip's faces) or an octant's
+      // fold (a square map's axes and its diamond |u| + |v| = 1/2): a kink, not the Jacobian.
       const float face = m.aspectW > 1 ? uv.x * m.aspectW : 0.5f;
       if (std::abs(face - std::round(face)) < 2 * e * m.aspectW) continue;
+      const float cu = std::abs(uv.x - 0.5f), cv = std::abs(uv.y - 0.5f);
+      if (m.aspectW == m.aspectH && (cu < 2 * e || cv < 2 * e || std::abs(cu + cv - 0.5f) < 2 * e)) continue;
       jac.push_back(glm::length(glm::cross(glm::dvec3(x1 - x0), glm::dvec3(y1 - y0))));
     }
     REQUIRE(jac.size() > 300);
