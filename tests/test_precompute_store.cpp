@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <cstdlib>
@@ -215,6 +216,10 @@ TEST_CASE("precompute store: every command's folder - the flag or else the varia
   const auto was = [](const char* name) { const char* v = std::getenv(name); return v ? std::optional<std::string>(v) : std::nullopt; };
   const auto put = [](const char* name, const std::optional<std::string>& v) { v ? setenv(name, v->c_str(), 1) : unsetenv(name); };
   const auto pc = was("SHADELAB_PRECOMPUTE_CACHE"), xdg = was("XDG_CACHE_HOME"), home = was("HOME");
+  struct PutBack {
+    std::function<void()> f;
+    ~PutBack() { f(); }
+  } putBack{[&] { put("SHADELAB_PRECOMPUTE_CACHE", pc), put("XDG_CACHE_HOME", xdg), put("HOME", home); }};
   setenv("SHADELAB_PRECOMPUTE_CACHE", "/tmp/pc", 1), setenv("XDG_CACHE_HOME", "/tmp/xdg", 1), setenv("HOME", "/tmp/home", 1);
   CHECK(report::precomputeCacheDir("given") == "given");
   CHECK(report::precomputeCacheDir() == "/tmp/pc");
@@ -225,5 +230,4 @@ TEST_CASE("precompute store: every command's folder - the flag or else the varia
   unsetenv("XDG_CACHE_HOME"), unsetenv("HOME");
   CHECK(report::precomputeCacheDir().empty());
   CHECK(report::precomputeCacheDir("given") == "given");
-  put("SHADELAB_PRECOMPUTE_CACHE", pc), put("XDG_CACHE_HOME", xdg), put("HOME", home);
 }
