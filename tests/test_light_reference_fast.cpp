@@ -269,8 +269,8 @@ TEST_CASE("light reference fast: GGX's integrand many at once (SIMD lanes) is th
 }
 
 TEST_CASE("light reference fast: the closed-form irradiance about an axis turned away from the light - its radial ends compared in tan(rho / 2) up to pi") {
-  // The axis just above the horizon on the far side from the light: the light lies 120 to 180 deg
-  // from it, where tan(rho / 2) is large (infinite at the last piece's end) and pieces run in rho.
+  // The axis just above the horizon on the far side from the light: the lights' centres lie 113 to
+  // 180 deg from it, where tan(rho / 2) is large (infinite at the last piece's end) and pieces run in rho.
   const glm::dvec3 p(0.0), n(0, 1, 0);
   int compared = 0;
   for (const Case& c : cases()) {
@@ -279,6 +279,7 @@ TEST_CASE("light reference fast: the closed-form irradiance about an axis turned
     const glm::dvec3 toC = glm::dvec3(c.light.position) - p, flat(toC.x, 0.0, toC.z);
     if (!(glm::length(flat) > 1e-6)) continue;
     const glm::dvec3 axis = glm::normalize(-glm::normalize(flat) + 0.05 * n);
+    CHECK(glm::dot(axis, glm::normalize(toC)) < -0.3);  // the light's centre over 107 deg from the axis (113 at the nearest case)
     const double exact = k.exactIrradiance(c.light, p, n);
     for (double width : {1e-3, 0.1}) {
       CAPTURE(c.name);
