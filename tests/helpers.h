@@ -49,7 +49,6 @@ Image latlong(int h, F&& f) {
   return img;
 }
 
-// L(d) = d + 2 (all positive): a linear radiance, whose lobe-weighted means have closed forms.
 // A rect light's half edges: its own state, set by name through its parameters.
 inline void setHalfEdges(Light& L, glm::vec3 u, glm::vec3 v) {
   lightParam(LightKind::Rect, "half_u").setVec(L, u);
@@ -57,6 +56,7 @@ inline void setHalfEdges(Light& L, glm::vec3 u, glm::vec3 v) {
 }
 inline glm::vec3 halfEdge(const Light& L, const char* name) { return lightParam(LightKind::Rect, name).vec(L); }
 
+// L(d) = d + 2 (all positive): a linear radiance, whose lobe-weighted means have closed forms.
 inline Image directionImage(int h) {
   return latlong(h, [](glm::vec3 d) { return d + glm::vec3(2.0f); });
 }

@@ -273,14 +273,16 @@ TEST_CASE("split sum: a bilinear texel field holds the map's bilinear function -
   Image hot(64, 32, glm::vec3(0.0f));
   hot.at(10, 16) = glm::vec3(1000.0f);
   const glossy::TexelField f = glossy::TexelField::equirect(hot, glossy::Reconstruction::Bilinear);
+  // The field is float: kFloatSums covers the rounding of its means and of the flux summed over 2048 texels.
+  constexpr double kFloatSums = 1e-3;
   auto mean = [&](int x, int y) { return double(f.lr[size_t(y) * 64 + x]) / f.omega[size_t(y) * 64 + x]; };
-  CHECK(mean(10, 16) == doctest::Approx(562.5).epsilon(1e-3));
-  CHECK(mean(11, 16) == doctest::Approx(93.75).epsilon(1e-3));
+  CHECK(mean(10, 16) == doctest::Approx(562.5).epsilon(kFloatSums));
+  CHECK(mean(11, 16) == doctest::Approx(93.75).epsilon(kFloatSums));
   CHECK(mean(10, 15) == doctest::Approx(93.75).epsilon(2e-2));
   CHECK(mean(12, 16) == 0.0);
   double flux = 0.0;
   for (size_t i = 0; i < f.size(); ++i) flux += f.lr[i];
-  CHECK(flux == doctest::Approx(1000.0 * mapping::equirectTexelSolidAngle(16, 64, 32)).epsilon(1e-3));
+  CHECK(flux == doctest::Approx(1000.0 * mapping::equirectTexelSolidAngle(16, 64, 32)).epsilon(kFloatSums));
   // The cells read the function: a texel centre its value, midway between two their mean.
   CHECK(f.radianceAt(0, {10.5, 16.5}).x == doctest::Approx(1000.0));
   CHECK(f.radianceAt(0, {11.0, 16.5}).x == doctest::Approx(500.0));
@@ -296,9 +298,10 @@ TEST_CASE("split sum: a bilinear texel field holds the map's bilinear function -
     for (int x = 0; x < 16; ++x) ramp.at(x, y) = glm::vec3(float(x));
   const glossy::TexelField fine = glossy::TexelField::equirect(ramp, glossy::Reconstruction::Bilinear, 4);
   REQUIRE(fine.size() == size_t(64 * 32));
+  constexpr double kRampFloat = 1e-5;  // a float mean of a linear function: rounding only
   for (int x = 4; x < 56; ++x) {  // away from the wrap, where the ramp jumps
     const size_t i = size_t(13) * 64 + x;
-    CHECK(double(fine.lr[i]) / fine.omega[i] == doctest::Approx((x + 0.5) / 4.0 - 0.5).epsilon(1e-5));
+    CHECK(double(fine.lr[i]) / fine.omega[i] == doctest::Approx((x + 0.5) / 4.0 - 0.5).epsilon(kRampFloat));
   }
   CHECK_THROWS(glossy::TexelField::equirect(ramp, glossy::Reconstruction::TexelConstant, 2));
 }

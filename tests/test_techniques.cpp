@@ -220,7 +220,9 @@ TEST_CASE("registry: every sweep value that shadelab bench tries is accepted by 
       }
   }
   MESSAGE(swept << " sweep cases, " << byBranches << " of them branch cases (run by the pixel diff tests)");
-  CHECK(byBranches > swept / 2);  // the branch cases hold the sweeps (a change there that dropped them shows here)
+  // Keeps the saving: a sweep case no branch case holds still runs above, so none goes unchecked
+  // (test_pixel_diff.cpp checks that the branch cases hold every sweep value).
+  CHECK(byBranches > swept / 2);
 }
 
 namespace {
