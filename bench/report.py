@@ -372,8 +372,9 @@ class Drawings:
         n = min(len(self.jobs), len(os.sched_getaffinity(0)))
         if n <= 1:
             return [draw() for draw in self.jobs]
-        # The queue: every figure's index as 4 bytes, written before any process starts. A pipe
-        # read of at most PIPE_BUF bytes takes whole records, so no two processes take one figure.
+        # The queue: every figure's index as 4 bytes, in one write before any process starts (far
+        # under the pipe's 64 KiB). Each process reads exactly 4 bytes at a time, so reads stay on
+        # record boundaries and no two processes take one figure.
         order = sorted(range(len(self.jobs)), key=lambda i: -self.weights[i])
         queue_r, queue_w = os.pipe()
         os.write(queue_w, b"".join(i.to_bytes(4, "little") for i in order))

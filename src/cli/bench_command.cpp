@@ -76,8 +76,6 @@ constexpr const char* kErrorDefinition =
     "*_near_reference: the figure is under well_above times the reference's own";
 
 
-// The report step's time limit: a full sweep's charts take about a minute on two cores.
-
 // A whole text file, its write checked (a full disk is an error, not a short file).
 void writeText(const std::string& file, const std::string& text, const std::string& name) {
   std::ofstream o(file, std::ios::binary);
