@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "glossy/ggx_full_integral.h"
 #include "glossy/split_sum.h"
 #include "helpers.h"
 #include "mapping/equirect.h"

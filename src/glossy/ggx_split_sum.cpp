@@ -3,6 +3,7 @@
 
 #include "brdf/dfg.h"
 #include "brdf/ggx_microfacet.h"
+#include "glossy/ggx_full_integral.h"
 #include "glossy/split_sum.h"
 #include "mapping/maps.h"
 #include "sh/sh.h"

@@ -39,7 +39,7 @@ glm::dvec3 lambertGgxTimesCosine(const glm::dvec3& omega, const void* ctx) {
 // (diffuse + ggx::ggxSpecular) times max(n.omega, 0) at many directions, each step as
 // ggxSpecular's, in SIMD lanes: the polar quadrature's nodes cost most of a reference's time.
 // GCC leaves the loop scalar under -ftrapping-math (a select may not hide an FP exception);
-// the lab never traps, so it is built without it (as glossy/split_sum.cpp's centreSums),
+// the lab never traps, so it is built without it (as glossy/ggx_full_integral.cpp's centreSums),
 // calling builtins only; an AVX-512 or AVX2 clone is picked at load time.
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC push_options
