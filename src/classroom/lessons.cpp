@@ -28,7 +28,7 @@ void ViewApp::stepLesson(int delta) {
     status_.configError.clear();
     watchShaders();
     std::printf("view: lesson %s\n", next.c_str());
-    logEvent("lesson", ",\"config\":" + jsonText(next));
+    logEvent("lesson", {{"config", next}});
   } catch (const Error& e) {
     status_.configError = e.what();
     std::fprintf(stderr, "view: lesson error, keeping the current one: %s\n", e.what());

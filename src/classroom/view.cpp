@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <map>
 #include <csignal>
 #include <cstdio>
@@ -95,25 +96,22 @@ constexpr double kStopBoundMs = 1000;
 // (llvmpipe, and the X server's copy): at full rate that took a third of the CPU from the reference.
 constexpr double kLiveRefreshS = 0.25;
 
+// A time in the log, to 0.1 ms.
+double tenths(double ms) { return std::round(ms * 10) / 10; }
+
 }  // namespace
 
-std::string jsonText(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    if (c == '"' || c == '\\') out += '\\', out += c;
-    else if (static_cast<unsigned char>(c) < 0x20) {
-      char u[8];
-      std::snprintf(u, sizeof u, "\\u%04x", unsigned(c));
-      out += u;
-    } else out += c;
-  }
-  return out + "\"";
+// Paths may hold bytes that are not UTF-8: replaced (U+FFFD), the line stays JSON.
+void ViewApp::logLine(const nlohmann::ordered_json& line) {
+  if (!reference_.log) return;
+  std::fprintf(reference_.log, "%s\n", line.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace).c_str());
+  std::fflush(reference_.log);
 }
 
-void ViewApp::logEvent(const char* event, const std::string& fields) {
-  if (!reference_.log) return;
-  std::fprintf(reference_.log, "{\"event\":\"%s\"%s}\n", event, fields.c_str());
-  std::fflush(reference_.log);
+void ViewApp::logEvent(const char* event, const nlohmann::ordered_json& fields) {
+  nlohmann::ordered_json line{{"event", event}};
+  line.update(fields);
+  logLine(line);
 }
 
 // One line for each cancelled reference run: how soon its threads stopped ("stopped" events:
@@ -130,10 +128,8 @@ void ViewApp::reportStopped(const std::vector<ProgressiveRender::Stopped>& runs)
     else
       std::printf("view: a cancelled reference stopped %s, %.0f ms after its cancel (%zu pixels finished after it)\n", pass,
                   st.ms, st.pixelsAfterCancel);
-    char f[160];
-    std::snprintf(f, sizeof f, ",\"at_end\":%s,\"stopped\":%s,\"pass\":%d,\"passes\":%d,\"ms\":%.1f,\"pixels_after\":%zu",
-                  st.atEnd ? "true" : "false", st.stopped ? "true" : "false", st.pass, st.passes, st.ms, st.pixelsAfterCancel);
-    logEvent("stopped", f);
+    logEvent("stopped", {{"at_end", st.atEnd}, {"stopped", st.stopped}, {"pass", st.pass}, {"passes", st.passes},
+                         {"ms", tenths(st.ms)}, {"pixels_after", st.pixelsAfterCancel}});
   }
   std::fflush(stdout);
 }
@@ -206,7 +202,7 @@ void ViewApp::reloadConfig() {
     state_.apply(loadConfig(options_.config, options_.overrides, registryCatalog()));
     status_.configError.clear();
     std::printf("view: config reloaded from %s\n", options_.config.c_str());
-    logEvent("config reloaded", ",\"config\":" + jsonText(options_.config));
+    logEvent("config reloaded", {{"config", options_.config}});
     watchShaders();
   } catch (const Error& e) {
     status_.configError = e.what();
@@ -223,7 +219,7 @@ void ViewApp::reloadShaders() {
     ++shown_.rebuilds;
     shown_.preparedVersion = shown_.imageVersion = shown_.drawnVersion = 0;  // new program: uniforms again, new picture
     std::printf("view: shaders of %s recompiled\n", state_.current().name.c_str());
-    logEvent("shaders recompiled", ",\"technique\":" + jsonText(state_.current().name));
+    logEvent("shaders recompiled", {{"technique", state_.current().name}});
   } catch (const Error& e) {
     status_.shaderError = e.what();
     std::fprintf(stderr, "view: shader error, keeping the last good program: %s\n", e.what());
@@ -238,7 +234,7 @@ void ViewApp::selectTechnique(size_t index) {
   status_.shaderError.clear();  // another technique's; this one's, if any, shows when it compiles
   watchShaders();
   std::printf("view: technique %s\n", state_.current().name.c_str());
-  logEvent("technique", ",\"technique\":" + jsonText(state_.current().name));
+  logEvent("technique", {{"technique", state_.current().name}});
   std::fflush(stdout);
 }
 
@@ -395,13 +391,9 @@ void ViewApp::updateReference() {
       std::printf("view: %s pass %d/%d of %s after %.0f ms (%zu of %zu pixels)\n", state_.abMode ? "B" : "reference", p.pass,
                   p.passes, name, p.ms, p.pixelsDone, p.pixels),
           std::fflush(stdout);
-      if (reference_.log)
-        std::fprintf(reference_.log,
-                     "{\"view\":\"%s\",\"technique\":\"%s\",\"exact\":%s,\"event\":\"%s\",\"pass\":%d,\"passes\":%d,"
-                     "\"ms\":%.1f,\"pixels_done\":%zu,\"pixels\":%zu}\n",
-                     state_.abMode ? "B" : "reference", name, status_.referenceExact ? "true" : "false",
-                     p.done ? "converged" : "first", p.pass, p.passes, p.ms, p.pixelsDone, p.pixels),
-            std::fflush(reference_.log);
+      logLine({{"view", state_.abMode ? "B" : "reference"}, {"technique", name}, {"exact", status_.referenceExact},
+               {"event", p.done ? "converged" : "first"}, {"pass", p.pass}, {"passes", p.passes}, {"ms", tenths(p.ms)},
+               {"pixels_done", p.pixelsDone}, {"pixels", p.pixels}});
     }
     gl_.referenceTexture = std::make_unique<gl::ImageTexture>(reference_.image);
     updateDiff();
@@ -493,7 +485,7 @@ void ViewApp::screenshot(const std::string& path, const std::string& region) {
   writePngDisplay(gl::readWindowPixels(r.x, r.y, r.w, r.h, fbh), path);
   status_.lastScreenshot = path;
   std::printf("view: wrote %s (%s, %dx%d)\n", path.c_str(), region.c_str(), r.w, r.h);
-  logEvent("screenshot", ",\"file\":" + jsonText(path) + ",\"region\":" + jsonText(region));
+  logEvent("screenshot", {{"file", path}, {"region", region}});
   std::fflush(stdout);
 }
 
@@ -586,9 +578,7 @@ int ViewApp::run() {
     if (++frames == 1) {
       const double ms = msSince(start);
       std::printf("view: running (first frame after %.0f ms)\n", ms), std::fflush(stdout);
-      char f[32];
-      std::snprintf(f, sizeof f, ",\"ms\":%.1f", ms);
-      logEvent("running", f);
+      logEvent("running", {{"ms", tenths(ms)}});
     }
     const bool signalled = stopRequested();
     const bool late = options_.seconds > 0 && msSince(start) >= 1000 * options_.seconds;

@@ -6,6 +6,8 @@
 #include <optional>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "classroom/progressive.h"
 #include "classroom/state.h"
 #include "classroom/view.h"
@@ -42,9 +44,6 @@ struct Status {
   std::string device;
   std::string lastScreenshot;
 };
-
-// S as a JSON string, quoted and escaped (the --progress-json log's paths and names).
-std::string jsonText(const std::string& s);
 
 class ViewApp {
  public:
@@ -95,9 +94,10 @@ class ViewApp {
   float pixelScale() const;
   void screenshot(const std::string& path, const std::string& region);
   void watchShaders();
-  // One line of the --progress-json log, when open: {"event": EVENT FIELDS} (FIELDS: ', "key": value'
-  // pairs, strings through jsonText). What tests and scripts read; the printed lines are for people.
-  void logEvent(const char* event, const std::string& fields = "");
+  // One line of the --progress-json log, when open: {"event": EVENT, then FIELDS' keys in order}.
+  // What tests and scripts read; the printed lines are for people.
+  void logEvent(const char* event, const nlohmann::ordered_json& fields = nlohmann::ordered_json::object());
+  void logLine(const nlohmann::ordered_json& line);  // any line: the reference's passes lead with "view"
   void reportStopped(const std::vector<ProgressiveRender::Stopped>& runs);
 
   // The inputs. state_.version changes whenever the picture would (it invalidates every
