@@ -2,6 +2,8 @@
 // roughness, their sum (the directional albedo E_ss), or the table's error against the exact values
 // (its size and bit depth). GLSL twin: glsl/inspect/dfg_table.glsl.
 #include <algorithm>
+#include <functional>
+#include <string>
 
 #include "brdf/dfg.h"
 #include "core/colormap.h"
@@ -18,11 +20,20 @@ extern const char* const kFormula =
 // (ggx::splitSumDfg at 48 nodes: within 2e-5 of 512 from n.v = 0.02, 1e-4 below; tests/test_split_sum.cpp).
 constexpr int kExactSize = 192, kExactNodes = 48;
 
-Precomputed precompute(const Environment&, const ParamValues& p) {
-  Precomputed out;
+// The exact table is the same at every size and depth: a shared part, made once for them all.
+Precomputed precomputeShared(const Environment&, const ParamValues& p, const PrecomputeParts& parts) {
+  Precomputed out = parts("exact size=" + std::to_string(kExactSize) + " nodes=" + std::to_string(kExactNodes), [] {
+    Precomputed exact;
+    exact.textures["u_dfgExact"] = dfg::table(kExactSize, dfg::Depth::Float, kExactNodes);
+    return exact;
+  });
   out.textures["u_dfgTable"] = dfg::table(p.integer("size"), dfg::parseDepth(p.choice("depth")));
-  out.textures["u_dfgExact"] = dfg::table(kExactSize, dfg::Depth::Float, kExactNodes);
   return out;
+}
+
+// Without a store: the part made on the spot.
+Precomputed precompute(const Environment& env, const ParamValues& p) {
+  return precomputeShared(env, p, [](const std::string&, const std::function<Precomputed()>& make) { return make(); });
 }
 
 // The `show` choice (GLSL: SHOW_* of technique/choices.glsl).
@@ -59,6 +70,7 @@ Technique row() {
                  P::choice("show", {"A and B", "albedo", "error"}, 0, "red A, green B | E_ss = A + B | table - exact, blue < 0 < red over +-error_scale").shading(),
                  P::real("error_scale", 0.004f, 1e-5, 1, "", "show = error: the colour range (1/255 = 0.0039, an 8-bit step)").shading()},
       .precompute = precompute,
+      .precomputeShared = precomputeShared,
       .glsl = "inspect/dfg_table.glsl",
       .cpu = cpuTwin,
       .tolerance = kTableTolerance,  // bilinear lookups in smooth tables
