@@ -1,5 +1,7 @@
 // GGX environment light by the split sum. GLSL twin: glsl/glossy/ggx_split_sum.glsl.
+#include <functional>
 #include <memory>
+#include <string>
 
 #include "brdf/dfg.h"
 #include "brdf/ggx_microfacet.h"
@@ -36,20 +38,32 @@ dfg::Depth depthOf(const ParamValues& p) { return dfg::parseDepth(p.choice("dfg_
 // The environment resampled into a mip-mapped cube of the base size, its GGX chain (split_sum.h),
 // the DFG table at its size and depth, and the order-3 SH irradiance (R&H 2001's matrix) that
 // lights the multiple-scattering term. None of it depends on roughness, F0 or the flags the
-// shader reads, so the roughness slider moves along the chain without precomputing again.
-Precomputed precompute(const Environment& env, const ParamValues& p) {
+// shader reads, so the roughness slider moves along the chain without precomputing again. The
+// chain is a shared part: the DFG table's sizes and depths use the same one.
+Precomputed precomputeShared(const Environment& env, const ParamValues& p, const PrecomputeParts& parts) {
   const glossy::GgxChainSpec s = chainSpec(p);
   glossy::checkSpec(s);
-  CubeTexture box = [&] {
-    const mapping::MapImage src = mapping::viewMapImage(mapping::findMap("equirect"), env.map, env.path);
-    return CubeTexture::fromFaceList(mapping::resample(src, mapping::findMap("cube"), 6 * s.size, s.size), true);
-  }();
-  Precomputed out;
-  out.cubes["u_chain"] = glossy::prefilterGgx(box, s);
+  const std::string chainKey = "chain size=" + std::to_string(s.size) + " levels=" + std::to_string(s.levels) +
+                               " mip=" + std::to_string(int(s.mip)) + " method=" + std::to_string(int(s.method)) +
+                               " samples=" + std::to_string(s.samples);
+  Precomputed out = parts(chainKey, [&] {
+    CubeTexture box = [&] {
+      const mapping::MapImage src = mapping::viewMapImage(mapping::findMap("equirect"), env.map, env.path);
+      return CubeTexture::fromFaceList(mapping::resample(src, mapping::findMap("cube"), 6 * s.size, s.size), true);
+    }();
+    Precomputed chain;
+    chain.cubes["u_chain"] = glossy::prefilterGgx(box, s);
+    return chain;
+  });
   out.floats["u_chainMaxLevel"] = float(s.levels - 1);
   out.textures["u_dfgTable"] = dfg::table(p.integer("dfg_size"), depthOf(p));
   out.vec3Arrays["u_rhM"] = sh::rhMatrix(sh::project(env.map.levels[0], 3, glm::transpose(env.envFromWorld)));
   return out;
+}
+
+// Without a store: the chain made on the spot.
+Precomputed precompute(const Environment& env, const ParamValues& p) {
+  return precomputeShared(env, p, [](const std::string&, const std::function<Precomputed()>& make) { return make(); });
 }
 
 glm::vec2 splitSumDfgLookup(const Texture2D& table, bool analytic, float nv, float roughness) {
@@ -151,6 +165,7 @@ Technique row() {
                  P::integer("dfg_size", 32, 16, 128, "texels", "side of the DFG table (three.js 32, filament 128)").sweeping({16, 128}),
                  P::choice("dfg_depth", {"8-bit", "half", "float"}, 1, "storage of the DFG table (glTF-IBL-Sampler 8-bit, filament and three.js half)").sweeping({0, 2})},
       .precompute = precompute,
+      .precomputeShared = precomputeShared,
       .glsl = "glossy/ggx_split_sum.glsl",
       .cpu = cpuTwin,
       .tolerance = kTexturedTolerance,  // a trilinear lookup in the chain, a bilinear one in the DFG table
