@@ -69,13 +69,16 @@ constexpr Tolerance kTexturedTolerance{1e-3f, 1e-3f,
 
 // Reflectance and footprint filtering, for every mirror (reflection/mirror_common.h: MirrorFilter). The
 // filter sweep shows, at the default size, how much of the error is the filter's.
+// Shading-only: a mirror's precompute is its map (mirror_common.h, precomputeMap), made from the
+// size alone, so the filter's sweep and a reflectance slider share it.
 std::vector<ParamSpec> mirrorFilterParams() {
-  return {P::color("reflectance", {1, 1, 1}, 0, 1, "", "mirror reflectance F0 per channel"),
+  return {P::color("reflectance", {1, 1, 1}, 0, 1, "", "mirror reflectance F0 per channel").shading(),
           P::choice("filter", {"none", "trilinear", "anisotropic", "supersample"}, 1,
                     "over the pixel's footprint: none (level 0, aliasing), trilinear (isotropic mip LOD from the "
                     "footprint), anisotropic (taps lookups along its major axis, GL's rule), supersample (taps x taps rays)")
-              .sweeping({0, 2, 3}),
-          P::integer("taps", 4, 1, 16, "", "anisotropic: lookups along the major axis; supersample: rays per side")};
+              .sweeping({0, 2, 3})
+              .shading(),
+          P::integer("taps", 4, 1, 16, "", "anisotropic: lookups along the major axis; supersample: rays per side").shading()};
 }
 
 // Explicit anisotropic taps (reflection/mirror_common.h) along the footprint's major axis: where the
