@@ -316,11 +316,9 @@ Light readLight(const toml::table& t, const std::string& p) {
   return L;
 }
 
-}  // namespace
-
-LabConfig loadConfig(const std::string& path, const std::vector<std::string>& overrides,
-                     const TechniqueCatalog& catalog) {
-  toml::table root;
+// The file and the overrides as one table. Each text is checked before toml++ reads it (its
+// recursion, an override's length); each override then replaces what it names.
+toml::table parseConfig(const std::string& path, const std::vector<std::string>& overrides) {
   if (!fs::exists(path)) throw Error(limits::echo(path) + ": no such config file");
   const std::string text = limits::readTextFile(path, limits::kMaxConfigBytes, "a config file");
   checkNesting(text, path);
@@ -329,72 +327,86 @@ LabConfig loadConfig(const std::string& path, const std::vector<std::string>& ov
     if (o.size() - (o.rfind(kFlagMark, 0) == 0 ? o.find('\n') + 1 : 0) > limits::kMaxOverrideBytes)
       throw Error("--set " + limits::echo(o) + ": longer than " + std::to_string(limits::kMaxOverrideBytes) + " characters");
   try {
-    root = toml::parse(text, path);
+    toml::table root = toml::parse(text, path);
     for (const std::string& o : overrides) merge(root, toml::parse(o, overrideSource(o)));
+    return root;
   } catch (const toml::parse_error& e) {
     throw Error(where(e.source()) + ": " + std::string(e.description()));
   }
+}
 
-  LabConfig c;
-  c.path = path;
-  for (ObjectKind k : {ObjectKind::Sphere, ObjectKind::Plane, ObjectKind::Torus}) c.objects[k] = defaultObject(k);
-  for (const std::string& name : catalog.names) c.params[name] = ParamValues(*catalog.specs(name));
+// [[lights]]: when given, the config's lights replace the default ones, each read by its kind.
+void readLights(const toml::table& root, LabConfig& c) {
+  const toml::node* n = root.get("lights");
+  if (!n) return;
+  const toml::array* a = n->as_array();
+  if (!a) fail(*n, "lights", "must be an array of tables: [[lights]] kind = \"sphere\" ...");
+  if (a->size() > size_t(kMaxLights))
+    fail(*a->get(kMaxLights), "lights", "has " + std::to_string(a->size()) + " entries: at most " + std::to_string(kMaxLights));
+  c.lights.clear();
+  for (size_t i = 0; i < a->size(); ++i) {
+    const std::string p = "lights[" + std::to_string(i) + "].";
+    if (!a->get(i)->is_table()) fail(*a->get(i), p.substr(0, p.size() - 1), "must be a table");
+    c.lights.push_back(readLight(*a->get(i)->as_table(), p));
+  }
+}
 
-  onlyKeys(root, "", configKeysUnder(""));
-  if (const toml::node* n = root.get("lights")) {
-    const toml::array* a = n->as_array();
-    if (!a) fail(*n, "lights", "must be an array of tables: [[lights]] kind = \"sphere\" ...");
-    if (a->size() > size_t(kMaxLights))
-      fail(*a->get(kMaxLights), "lights", "has " + std::to_string(a->size()) + " entries: at most " + std::to_string(kMaxLights));
-    c.lights.clear();
-    for (size_t i = 0; i < a->size(); ++i) {
-      const std::string p = "lights[" + std::to_string(i) + "].";
-      if (!a->get(i)->is_table()) fail(*a->get(i), p.substr(0, p.size() - 1), "must be a table");
-      c.lights.push_back(readLight(*a->get(i)->as_table(), p));
+// [output]: the frame's size is bounded as a whole (width x height), not only per key.
+void readOutput(const toml::table& root, LabConfig& c) {
+  const toml::table* t = subTable(root, "output", "output");
+  if (!t) return;
+  onlyKeys(*t, "output.", configKeysUnder("output"));
+  if (auto n = t->get("width")) c.output.width = integerKey(*n, "output.width");
+  if (auto n = t->get("height")) c.output.height = integerKey(*n, "output.height");
+  if (double(c.output.width) * c.output.height > double(limits::kMaxOutputPixels))
+    fail(*t->get(t->get("height") ? "height" : "width"), "output.width x output.height",
+         "= " + std::to_string(c.output.width) + "x" + std::to_string(c.output.height) + " is over the limit of " +
+             std::to_string(limits::kMaxOutputPixels) + " pixels (4096x4096, or 8192x2048; docs/limits.md)");
+  if (auto n = t->get("exposure")) c.output.exposure = float(numberKey(*n, "output.exposure"));
+  if (auto n = t->get("tonemap")) {
+    try { c.output.tonemap = parseToneMap(stringOf(*n, "output.tonemap")); }
+    catch (const Error& e) { fail(*n, "output.tonemap", std::string(": ") + e.what()); }
+  }
+  if (auto n = t->get("formats")) {
+    auto a = n->as_array();
+    if (!a || a->empty()) fail(*n, "output.formats", "must be a non-empty array such as [\"png\", \"exr\"]");
+    c.output.formats.clear();
+    for (const toml::node& f : *a) {
+      const std::string s = stringOf(f, "output.formats");
+      if (s != "png" && s != "exr") fail(f, "output.formats", "has '" + limits::echo(s) + "' (known: png, exr)");
+      c.output.formats.push_back(s);
     }
   }
-  if (auto t = subTable(root, "output", "output")) {
-    onlyKeys(*t, "output.", configKeysUnder("output"));
-    if (auto n = t->get("width")) c.output.width = integerKey(*n, "output.width");
-    if (auto n = t->get("height")) c.output.height = integerKey(*n, "output.height");
-    if (double(c.output.width) * c.output.height > double(limits::kMaxOutputPixels))
-      fail(*t->get(t->get("height") ? "height" : "width"), "output.width x output.height",
-           "= " + std::to_string(c.output.width) + "x" + std::to_string(c.output.height) + " is over the limit of " +
-               std::to_string(limits::kMaxOutputPixels) + " pixels (4096x4096, or 8192x2048; docs/limits.md)");
-    if (auto n = t->get("exposure")) c.output.exposure = float(numberKey(*n, "output.exposure"));
-    if (auto n = t->get("tonemap")) {
-      try { c.output.tonemap = parseToneMap(stringOf(*n, "output.tonemap")); }
-      catch (const Error& e) { fail(*n, "output.tonemap", std::string(": ") + e.what()); }
-    }
-    if (auto n = t->get("formats")) {
-      auto a = n->as_array();
-      if (!a || a->empty()) fail(*n, "output.formats", "must be a non-empty array such as [\"png\", \"exr\"]");
-      c.output.formats.clear();
-      for (const toml::node& f : *a) {
-        const std::string s = stringOf(f, "output.formats");
-        if (s != "png" && s != "exr") fail(f, "output.formats", "has '" + limits::echo(s) + "' (known: png, exr)");
-        c.output.formats.push_back(s);
-      }
-    }
+}
+
+// [camera]: a target at the position leaves no view direction.
+void readCamera(const toml::table& root, LabConfig& c) {
+  const toml::table* t = subTable(root, "camera", "camera");
+  if (!t) return;
+  onlyKeys(*t, "camera.", configKeysUnder("camera"));
+  if (auto n = t->get("position")) c.camera.position = positionOf(*n, "camera.position");
+  if (auto n = t->get("target")) c.camera.target = positionOf(*n, "camera.target");
+  if (auto n = t->get("fov_y")) c.camera.fovY = float(numberKey(*n, "camera.fov_y"));
+  if (glm::length(c.camera.target - c.camera.position) < 1e-6f)
+    fail(*t, "camera", "has target = position: the view direction is undefined");
+}
+
+// [scene]: the object shown, and each object's own table (all kept: the app switches between them).
+void readScene(const toml::table& root, LabConfig& c) {
+  const toml::table* t = subTable(root, "scene", "scene");
+  if (!t) return;
+  onlyKeys(*t, "scene.", configKeysUnder("scene"));
+  if (auto n = t->get("draw_lights")) c.drawLights = boolOf(*n, "scene.draw_lights");
+  if (auto n = t->get("object")) {
+    try { c.object = parseObjectKind(stringOf(*n, "scene.object")); }
+    catch (const Error& e) { fail(*n, "scene.object", std::string(": ") + e.what()); }
   }
-  if (auto t = subTable(root, "camera", "camera")) {
-    onlyKeys(*t, "camera.", configKeysUnder("camera"));
-    if (auto n = t->get("position")) c.camera.position = positionOf(*n, "camera.position");
-    if (auto n = t->get("target")) c.camera.target = positionOf(*n, "camera.target");
-    if (auto n = t->get("fov_y")) c.camera.fovY = float(numberKey(*n, "camera.fov_y"));
-    if (glm::length(c.camera.target - c.camera.position) < 1e-6f)
-      fail(*t, "camera", "has target = position: the view direction is undefined");
-  }
-  if (auto t = subTable(root, "scene", "scene")) {
-    onlyKeys(*t, "scene.", configKeysUnder("scene"));
-    if (auto n = t->get("draw_lights")) c.drawLights = boolOf(*n, "scene.draw_lights");
-    if (auto n = t->get("object")) {
-      try { c.object = parseObjectKind(stringOf(*n, "scene.object")); }
-      catch (const Error& e) { fail(*n, "scene.object", std::string(": ") + e.what()); }
-    }
-    for (const char* name : {"sphere", "plane", "torus"})
-      readObject(subTable(*t, name, std::string("scene.") + name), name, c.objects[parseObjectKind(name)]);
-  }
+  for (const char* name : {"sphere", "plane", "torus"})
+    readObject(subTable(*t, name, std::string("scene.") + name), name, c.objects[parseObjectKind(name)]);
+}
+
+// [environment]: required; its file is relative to the config's folder (to the cwd from a flag).
+void readEnvironment(const toml::table& root, const std::string& path, LabConfig& c) {
   const toml::table* env = subTable(root, "environment", "environment");
   if (!env || !env->get("file")) throw Error(path + ": environment.file is required (an equirectangular .exr/.hdr)");
   onlyKeys(*env, "environment.", configKeysUnder("environment"));
@@ -420,22 +432,32 @@ LabConfig loadConfig(const std::string& path, const std::vector<std::string>& ov
     if (c.environment.shWindow == sh::Window::Deringed)
       fail(*n, "environment.sh_window", "\"deringed\" is a window for irradiance (sh-irradiance's window = 3), not for the band-limited environment (known here: none, hann, lanczos)");
   }
+}
 
-  if (auto t = subTable(root, "lesson", "lesson")) {
-    onlyKeys(*t, "lesson.", configKeysUnder("lesson"));
-    if (auto n = t->get("title")) c.lesson.title = stringOf(*n, "lesson.title");
-    if (auto n = t->get("caption")) c.lesson.caption = stringOf(*n, "lesson.caption");
-  }
+// [lesson]: the classroom's title and caption, text only.
+void readLesson(const toml::table& root, LabConfig& c) {
+  const toml::table* t = subTable(root, "lesson", "lesson");
+  if (!t) return;
+  onlyKeys(*t, "lesson.", configKeysUnder("lesson"));
+  if (auto n = t->get("title")) c.lesson.title = stringOf(*n, "lesson.title");
+  if (auto n = t->get("caption")) c.lesson.caption = stringOf(*n, "lesson.caption");
+}
 
-  if (auto t = subTable(root, "render", "render")) {
-    onlyKeys(*t, "render.", configKeysUnder("render"));
-    if (auto n = t->get("backend")) {
-      c.backend = stringOf(*n, "render.backend");
-      const BackendSpec* b = findBackend(c.backend);
-      if (!b || !b->inConfig)
-        fail(*n, "render.backend", "= '" + limits::echo(c.backend) + "' is unknown (known: " + backendNames(Backends::Config) + ")");
-    }
+// [render]: only the backends a config may name (core/backends.h: inConfig).
+void readRender(const toml::table& root, LabConfig& c) {
+  const toml::table* t = subTable(root, "render", "render");
+  if (!t) return;
+  onlyKeys(*t, "render.", configKeysUnder("render"));
+  if (auto n = t->get("backend")) {
+    c.backend = stringOf(*n, "render.backend");
+    const BackendSpec* b = findBackend(c.backend);
+    if (!b || !b->inConfig)
+      fail(*n, "render.backend", "= '" + limits::echo(c.backend) + "' is unknown (known: " + backendNames(Backends::Config) + ")");
   }
+}
+
+// [technique]: required; a name the catalog knows, or all.
+void readTechnique(const toml::table& root, const std::string& path, const TechniqueCatalog& catalog, LabConfig& c) {
   const toml::table* tech = subTable(root, "technique", "technique");
   if (!tech || !tech->get("name")) throw Error(path + ": technique.name is required");
   onlyKeys(*tech, "technique.", configKeysUnder("technique"));
@@ -445,32 +467,63 @@ LabConfig loadConfig(const std::string& path, const std::vector<std::string>& ov
     for (const std::string& s : catalog.names) known += (known.empty() ? "" : ", ") + s;
     fail(*tech->get("name"), "technique.name", "= '" + limits::echo(c.technique) + "' is unknown (known: " + known + ", or all)");
   }
-  if (auto t = subTable(root, "params", "params")) {
-    for (const auto& [k, v] : *t) {
-      const std::string name(k.str());
-      const std::vector<ParamSpec>* specs = catalog.specs(name);
-      if (!specs) throw Error(where(k.source()) + ": params." + limits::echo(name) + " names no technique (see `shadelab list`)");
-      if (!v.is_table()) fail(v, "params." + name, "must be a table");
-      std::set<std::string> known;
-      for (const ParamSpec& s : *specs) known.insert(s.name);
-      onlyKeys(*v.as_table(), "params." + name + ".", known);
-      for (const ParamSpec& s : *specs)
-        if (auto n = v.as_table()->get(s.name)) c.params[name].set(s.name, paramValue(*n, "params." + name + "." + s.name, s));
-      // A setting nothing reads at the others (a seed-chain key under chain = 'accurate') is
-      // refused at the first such key, naming them all.
-      if (const UnreadParams u = catalog.unread ? catalog.unread(name, c.params[name]) : UnreadParams{}; !u.names.empty()) {
-        std::string keys;
-        for (const std::string& k : u.names) keys += (keys.empty() ? "" : ", ") + ("params." + name + "." + k);
-        const bool one = u.names.size() == 1;
-        const std::string choice = "params." + name + "." + u.choice;
-        fail(*v.as_table()->get(u.names[0]), keys,
-             std::string(one ? "is" : "are") + " not read" +
-                 (u.choice.empty() ? ": remove " + std::string(one ? "it" : "them")
-                                   : " with " + choice + " = '" + c.params[name].choice(u.choice) + "': remove " +
-                                         (one ? "it" : "them") + ", or set " + choice + " = " + u.readWith));
-      }
-    }
+}
+
+// A setting nothing reads at the others (a seed-chain key under chain = 'accurate') is refused at
+// the first such key, naming them all: a value that changes nothing would mislead.
+void refuseUnread(const toml::table& t, const std::string& name, const TechniqueCatalog& catalog, const ParamValues& values) {
+  const UnreadParams u = catalog.unread ? catalog.unread(name, values) : UnreadParams{};
+  if (u.names.empty()) return;
+  std::string keys;
+  for (const std::string& k : u.names) keys += (keys.empty() ? "" : ", ") + ("params." + name + "." + k);
+  const bool one = u.names.size() == 1;
+  const std::string choice = "params." + name + "." + u.choice;
+  fail(*t.get(u.names[0]), keys,
+       std::string(one ? "is" : "are") + " not read" +
+           (u.choice.empty() ? ": remove " + std::string(one ? "it" : "them")
+                             : " with " + choice + " = '" + values.choice(u.choice) + "': remove " + (one ? "it" : "them") +
+                                   ", or set " + choice + " = " + u.readWith));
+}
+
+// [params.<technique>]: any technique's, not only the one shown (the app switches between them),
+// each value checked by its technique's spec.
+void readParams(const toml::table& root, const TechniqueCatalog& catalog, LabConfig& c) {
+  const toml::table* t = subTable(root, "params", "params");
+  if (!t) return;
+  for (const auto& [k, v] : *t) {
+    const std::string name(k.str());
+    const std::vector<ParamSpec>* specs = catalog.specs(name);
+    if (!specs) throw Error(where(k.source()) + ": params." + limits::echo(name) + " names no technique (see `shadelab list`)");
+    if (!v.is_table()) fail(v, "params." + name, "must be a table");
+    std::set<std::string> known;
+    for (const ParamSpec& s : *specs) known.insert(s.name);
+    onlyKeys(*v.as_table(), "params." + name + ".", known);
+    for (const ParamSpec& s : *specs)
+      if (auto n = v.as_table()->get(s.name)) c.params[name].set(s.name, paramValue(*n, "params." + name + "." + s.name, s));
+    refuseUnread(*v.as_table(), name, catalog, c.params[name]);
   }
+}
+
+}  // namespace
+
+// The tables in a fixed order: a config with several errors reports the same first one every time.
+LabConfig loadConfig(const std::string& path, const std::vector<std::string>& overrides,
+                     const TechniqueCatalog& catalog) {
+  const toml::table root = parseConfig(path, overrides);
+  LabConfig c;
+  c.path = path;
+  for (ObjectKind k : {ObjectKind::Sphere, ObjectKind::Plane, ObjectKind::Torus}) c.objects[k] = defaultObject(k);
+  for (const std::string& name : catalog.names) c.params[name] = ParamValues(*catalog.specs(name));
+  onlyKeys(root, "", configKeysUnder(""));
+  readLights(root, c);
+  readOutput(root, c);
+  readCamera(root, c);
+  readScene(root, c);
+  readEnvironment(root, path, c);
+  readLesson(root, c);
+  readRender(root, c);
+  readTechnique(root, path, catalog, c);
+  readParams(root, catalog, c);
   return c;
 }
 
