@@ -14,6 +14,7 @@
 #include "core/limits.h"
 #include "render/frame.h"
 #include "render/job.h"
+#include "report/precompute_store.h"
 #include "scene/band_limit.h"
 #include "technique/registry.h"
 
@@ -49,7 +50,7 @@ int cmdEval(const SceneFlags& f, const std::string& normal, const std::string& v
   // The file is opened only when the technique reads it (an analytic one starts in milliseconds).
   const Environment env = t.environment.needed(c.params.at(t.name)) ? loadEnvironment(c.environment) : placeholderEnvironment(t.name);
   RenderJob job = jobFor(c, t, env);
-  const Precomputed pre = precomputeFor(job);
+  const Precomputed pre = report::PrecomputeStore(report::precomputeCacheDir()).get(job).pre;  // the folder render and bench read too
   // A visualisation (sh-basis) reports its signed value, not the colour it shows.
   const CpuShader shade = (t.value ? t.value : t.cpu)(ShadeInputs{job.params, pre, env, shadedLights(job)});
   json results = json::array();

@@ -47,7 +47,7 @@ class PrecomputeStore {
   std::map<const Environment*, std::string> envKeys_;
 };
 
-// The one folder every command keeps precomputes in (render, compare, bench, advise, so that what
+// The one folder every command keeps precomputes in (render, compare, eval, bench, advise, so that what
 // `render` made `bench` reads): flag when given, else $SHADELAB_PRECOMPUTE_CACHE when set, else
 // $XDG_CACHE_HOME/shadelab/precompute-cache, else $HOME/.cache/shadelab/precompute-cache ("" where
 // neither is set: none).
