@@ -164,7 +164,8 @@ struct AreaLightsBenchOptions {
   std::vector<double> views{45, 10};  // the camera's elevation over the plane, degrees
   std::vector<std::string> elevations{"above", "grazing", "straddling"};
   std::vector<std::string> objects{"plane", "sphere"};
-  std::vector<std::string> lights{"rect", "sphere"};
+  // Named by the kinds' registry (scene/light_kinds.h), so a renamed kind renames the default too.
+  std::vector<std::string> lights{lightKindName(LightKind::Rect), lightKindName(LightKind::Sphere)};
   int width = 64, height = 36, frames = 9, timeWidth = 640, timeHeight = 360;  // the exact integral: ~1 ms a pixel
   std::string backend = "osmesa", cache;  // backend "none": no frame times
   static constexpr const char* kName = "area-lights";
