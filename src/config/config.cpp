@@ -351,11 +351,17 @@ void readLights(const toml::table& root, LabConfig& c) {
   }
 }
 
+// A top-level table when given, holding only the keys config_keys.cpp lists under it.
+const toml::table* section(const toml::table& root, const std::string& name) {
+  const toml::table* t = subTable(root, name, name);
+  if (t) onlyKeys(*t, name + ".", configKeysUnder(name));
+  return t;
+}
+
 // [output]: the frame's size is bounded as a whole (width x height), not only per key.
 void readOutput(const toml::table& root, LabConfig& c) {
-  const toml::table* t = subTable(root, "output", "output");
+  const toml::table* t = section(root, "output");
   if (!t) return;
-  onlyKeys(*t, "output.", configKeysUnder("output"));
   if (auto n = t->get("width")) c.output.width = integerKey(*n, "output.width");
   if (auto n = t->get("height")) c.output.height = integerKey(*n, "output.height");
   if (double(c.output.width) * c.output.height > double(limits::kMaxOutputPixels))
@@ -381,9 +387,8 @@ void readOutput(const toml::table& root, LabConfig& c) {
 
 // [camera]: a target at the position leaves no view direction.
 void readCamera(const toml::table& root, LabConfig& c) {
-  const toml::table* t = subTable(root, "camera", "camera");
+  const toml::table* t = section(root, "camera");
   if (!t) return;
-  onlyKeys(*t, "camera.", configKeysUnder("camera"));
   if (auto n = t->get("position")) c.camera.position = positionOf(*n, "camera.position");
   if (auto n = t->get("target")) c.camera.target = positionOf(*n, "camera.target");
   if (auto n = t->get("fov_y")) c.camera.fovY = float(numberKey(*n, "camera.fov_y"));
@@ -393,9 +398,8 @@ void readCamera(const toml::table& root, LabConfig& c) {
 
 // [scene]: the object shown, and each object's own table (all kept: the app switches between them).
 void readScene(const toml::table& root, LabConfig& c) {
-  const toml::table* t = subTable(root, "scene", "scene");
+  const toml::table* t = section(root, "scene");
   if (!t) return;
-  onlyKeys(*t, "scene.", configKeysUnder("scene"));
   if (auto n = t->get("draw_lights")) c.drawLights = boolOf(*n, "scene.draw_lights");
   if (auto n = t->get("object")) {
     try { c.object = parseObjectKind(stringOf(*n, "scene.object")); }
@@ -436,18 +440,16 @@ void readEnvironment(const toml::table& root, const std::string& path, LabConfig
 
 // [lesson]: the classroom's title and caption, text only.
 void readLesson(const toml::table& root, LabConfig& c) {
-  const toml::table* t = subTable(root, "lesson", "lesson");
+  const toml::table* t = section(root, "lesson");
   if (!t) return;
-  onlyKeys(*t, "lesson.", configKeysUnder("lesson"));
   if (auto n = t->get("title")) c.lesson.title = stringOf(*n, "lesson.title");
   if (auto n = t->get("caption")) c.lesson.caption = stringOf(*n, "lesson.caption");
 }
 
 // [render]: only the backends a config may name (core/backends.h: inConfig).
 void readRender(const toml::table& root, LabConfig& c) {
-  const toml::table* t = subTable(root, "render", "render");
+  const toml::table* t = section(root, "render");
   if (!t) return;
-  onlyKeys(*t, "render.", configKeysUnder("render"));
   if (auto n = t->get("backend")) {
     c.backend = stringOf(*n, "render.backend");
     const BackendSpec* b = findBackend(c.backend);
