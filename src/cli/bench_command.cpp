@@ -351,7 +351,7 @@ void addBenchCommand(CLI::App& app, Subcommands& out) {
   bench->add_flag("--json", b->json, "print the rows as JSON");
   bench->add_option("--cache", b->cache, "folder for references kept between runs (default: OUT/reference-cache)");
   bench->add_option("--precompute-cache", b->precomputeCache,
-                    "folder for precomputes kept between runs (default: $SHADELAB_PRECOMPUTE_CACHE, else $XDG_CACHE_HOME/shadelab/precompute-cache or ~/.cache/shadelab/precompute-cache, which render and compare use too)");
+                    "folder for precomputes kept between runs (default: $SHADELAB_PRECOMPUTE_CACHE, else $XDG_CACHE_HOME/shadelab/precompute-cache or ~/.cache/shadelab/precompute-cache, which render, compare and eval use too)");
   bench->add_flag("--no-cache", b->noCache, "render every reference and make every precompute again, keep none");
   addBenchmarks(*bench, out);  // `bench <name>`: before `bench` itself, which runs when none is named
   bench->require_subcommand(0, 1);
