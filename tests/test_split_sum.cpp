@@ -304,6 +304,23 @@ TEST_CASE("split sum: a bilinear texel field holds the map's bilinear function -
     CHECK(double(fine.lr[i]) / fine.omega[i] == doctest::Approx((x + 0.5) / 4.0 - 0.5).epsilon(kRampFloat));
   }
   CHECK_THROWS(glossy::TexelField::equirect(ramp, glossy::Reconstruction::TexelConstant, 2));
+  // gridRadiance is radianceAt at each of subdivide's cell centres, bit for bit (the wrap's and
+  // the poles' texels included; a texel-constant field its constant).
+  Image noise(12, 6, glm::vec3(0.0f));
+  for (int y = 0; y < 6; ++y)
+    for (int x = 0; x < 12; ++x) noise.at(x, y) = glm::vec3(float((x * 7 + y * 13) % 11), float(x + 1), float(y * y));
+  for (const auto& [rec, factor] : {std::pair{glossy::Reconstruction::Bilinear, 1}, std::pair{glossy::Reconstruction::Bilinear, 3},
+                                    std::pair{glossy::Reconstruction::TexelConstant, 1}}) {
+    const glossy::TexelField g = glossy::TexelField::equirect(noise, rec, factor);
+    for (size_t i : {size_t(0), size_t(g.width() - 1), size_t(g.width() + 5), g.size() - 1})
+      for (int m : {1, 2, 3, 7}) {
+        std::vector<glm::dvec3> grid(size_t(m) * m);
+        g.gridRadiance(i, m, grid.data());
+        int cell = 0, same = 0;
+        g.subdivide(i, m, [&](glm::dvec3, double, glm::dvec2 at) { same += g.radianceAt(i, at) == grid[size_t(cell++)]; });
+        CHECK(same == m * m);
+      }
+  }
 }
 
 TEST_CASE("split sum: the exact prefilter is the kernel's mean on L(d) = d + 2 - narrow lobes through the cut texels") {

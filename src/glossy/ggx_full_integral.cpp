@@ -239,6 +239,44 @@ __attribute__((noinline, SHADELAB_SIMD_CLONES)) void leafExpansions(const LeafCo
   }
   acc[0] = rr, acc[1] = rg, acc[2] = rb, acc[3] = er, acc[4] = eg, acc[5] = eb;
 }
+// The cells of cut texels (addCutTexel's, above the horizon), gathered so that their kernels
+// are summed many at once: ggxSpecular's D V F (n.l) in double, as S1 and S5 (ggxFullIntegral),
+// and E. acc = S1 rgb, S5 rgb, E rgb, added to.
+constexpr int kCellBatch = 256;  // at least kTableGrid^2: one texel's grid at once
+struct CellBatch {
+  double x[kCellBatch], y[kCellBatch], z[kCellBatch], w[kCellBatch], r[kCellBatch], g[kCellBatch], b[kCellBatch];
+  int n = 0;
+};
+struct CellConsts {
+  double nx, ny, nz, vx, vy, vz, nv, a2, sqVis0, nxvx, nxvy, nxvz;
+};
+__attribute__((noinline, SHADELAB_SIMD_CLONES)) void cellSums(const CellConsts& k, const CellBatch& c, double* acc) {
+  const double nx = k.nx, ny = k.ny, nz = k.nz, vx = k.vx, vy = k.vy, vz = k.vz, nv = k.nv, a2 = k.a2, sqVis0 = k.sqVis0;
+  const double nxvx = k.nxvx, nxvy = k.nxvy, nxvz = k.nxvz, cd = a2 / conv::kPiD;
+  double s1r = 0, s1g = 0, s1b = 0, s5r = 0, s5g = 0, s5b = 0, er = 0, eg = 0, eb = 0;
+#pragma omp simd reduction(+ : s1r, s1g, s1b, s5r, s5g, s5b, er, eg, eb)
+  for (int j = 0; j < c.n; ++j) {
+    const double dx = c.x[j], dy = c.y[j], dz = c.z[j];
+    const double nl = nx * dx + ny * dy + nz * dz, vl = vx * dx + vy * dy + vz * dz;
+    const double hx = vx + dx, hy = vy + dy, hz = vz + dz, len2 = hx * hx + hy * hy + hz * hz;
+    const int open = len2 > 1e-24;  // |v + l| > 1e-12, as ggxSpecular
+    const double rl2 = 1.0 / (open ? len2 : 1.0), rl = __builtin_sqrt(rl2);
+    // n.h, v.h and |n x h|^2 from v + l (ggxSpecular's h = (v + l) / |v + l|).
+    const double nh = (nv + nl) * rl, vh = (1.0 + vl) * rl;
+    const double cx = nxvx + (ny * dz - nz * dy), cy = nxvy + (nz * dx - nx * dz), cz = nxvz + (nx * dy - ny * dx);
+    const double t = (cx * cx + cy * cy + cz * cz) * rl2 + a2 * nh * nh;
+    const double den = t * t * (nl * sqVis0 + nv * __builtin_sqrt(nl * nl * (1.0 - a2) + a2));
+    const int ok = open & (nh > 0.0) & (nl > 0.0) & (den > 0.0);
+    const double kv = ok ? 0.5 * cd * nl * c.w[j] / (ok ? den : 1.0) : 0.0;
+    const double x0 = 1.0 - vh, x = x0 < 0.0 ? 0.0 : (x0 > 1.0 ? 1.0 : x0), x2 = x * x, fc = x2 * x2 * x;
+    const double ew = nl > 0.0 ? nl * c.w[j] : 0.0;
+    const double lr = c.r[j], lg = c.g[j], lb = c.b[j];
+    s1r += kv * lr, s1g += kv * lg, s1b += kv * lb;
+    s5r += kv * fc * lr, s5g += kv * fc * lg, s5b += kv * fc * lb;
+    er += ew * lr, eg += ew * lg, eb += ew * lb;
+  }
+  acc[0] += s1r, acc[1] += s1g, acc[2] += s1b, acc[3] += s5r, acc[4] += s5g, acc[5] += s5b, acc[6] += er, acc[7] += eg, acc[8] += eb;
+}
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC pop_options
 #endif
@@ -248,6 +286,7 @@ GgxFullIntegralTree::GgxFullIntegralTree(TexelField src) : src_(std::move(src)) 
   const size_t n = src_.size();
   std::vector<glm::dvec3> dirs(n);
   std::vector<glm::vec3> flux(n);
+#pragma omp parallel for schedule(static)
   for (size_t i = 0; i < n; ++i) {
     dirs[i] = glm::dvec3(src_.dx[i], src_.dy[i], src_.dz[i]);
     flux[i] = glm::vec3(src_.lr[i], src_.lg[i], src_.lb[i]);
@@ -307,6 +346,33 @@ GgxFullIntegralTree::GgxFullIntegralTree(TexelField src) : src_(std::move(src)) 
       for (int i = 0; i < 6; ++i) lv.q[6 * ch + i][l] = k.q[ch][i];
     }
     lv.first[l] = nd.first, lv.count[l] = nd.count;
+  }
+  if (src_.isEquirect()) {
+    const int w = src_.width(), h = src_.height();
+    for (int m = 1; m <= kTableGrid; ++m) {
+      // TexelField::subdivide's arithmetic, so that a cell here is the cell there.
+      const double dPhi = 2.0 * conv::kPiD / (double(w) * m), dTheta = conv::kPiD / (double(h) * m);
+      std::vector<double>& col = colTrig_[m];
+      std::vector<double>& row = rowTrig_[m];
+      col.resize(2 * size_t(w) * m), row.resize(3 * size_t(h) * m);
+#pragma omp parallel for schedule(static)
+      for (int x = 0; x < w; ++x)
+        for (int a = 0; a < m; ++a) {
+          const double phi = (x * m + a + 0.5) * dPhi - conv::kPiD;
+          col[2 * (size_t(x) * m + a)] = std::sin(phi), col[2 * (size_t(x) * m + a) + 1] = std::cos(phi);
+        }
+#pragma omp parallel for schedule(static)
+      for (int y = 0; y < h; ++y) {
+        double cosTop = std::cos(y * m * dTheta);
+        for (int b = 0; b < m; ++b) {
+          const double t0 = (y * m + b) * dTheta, theta = t0 + 0.5 * dTheta;
+          const double cosBottom = std::cos(t0 + dTheta);
+          double* r = &row[3 * (size_t(y) * m + b)];
+          r[0] = std::sin(theta), r[1] = std::cos(theta), r[2] = (cosTop - cosBottom) * dPhi;
+          cosTop = cosBottom;
+        }
+      }
+    }
   }
   firstLeaf_.resize(nodes.size()), leafCount_.resize(nodes.size());
   for (uint32_t at = 0; at < nodes.size(); ++at) {
@@ -415,6 +481,46 @@ FullIntegral GgxFullIntegralTree::operator()(glm::dvec3 n, glm::dvec3 v, glm::dv
       l = end;
     }
   };
+  // The cut texels as addCutTexel cuts them, their cells summed in batches (cellSums).
+  static_assert(kCellBatch >= kTableGrid * kTableGrid, "a texel's grid fits a batch");
+  CellBatch cells;
+  double cellAcc[9] = {};
+  const CellConsts cc{n.x, n.y, n.z, v.x, v.y, v.z, nv, a2, std::sqrt(nv * nv * (1.0 - a2) + a2), nxv.x, nxv.y, nxv.z};
+  auto cutTexel = [&](size_t i) {
+    auto add = [&](glm::dvec3 l, double omega, glm::dvec2 at) {
+      if (!(glm::dot(n, l) > 0.0)) return;
+      const glm::dvec3 L = src_.radianceAt(i, at);
+      if (cells.n == kCellBatch) cellSums(cc, cells, cellAcc), cells.n = 0;
+      const int k = cells.n++;
+      cells.x[k] = l.x, cells.y[k] = l.y, cells.z[k] = l.z, cells.w[k] = omega, cells.r[k] = L.x, cells.g[k] = L.y, cells.b[k] = L.z;
+    };
+    const glm::dvec3 l0(src_.dx[i], src_.dy[i], src_.dz[i]), h0 = v + l0;
+    const double h0len = glm::length(h0);
+    const int m = peak.straddles(float(glm::dot(n, l0))) ? 0 : peak.grid(h0len > 1e-12 ? glm::dot(n, h0) / h0len : 1.0, h0len);
+    if (m > 0 && m <= kTableGrid && src_.isEquirect()) {
+      const int x = int(i % size_t(src_.width())), y = int(i / size_t(src_.width()));
+      const double *cs = colTrig_[m].data() + 2 * (size_t(x) * m), *rs = rowTrig_[m].data() + 3 * (size_t(y) * m);
+      glm::dvec3 L[kTableGrid * kTableGrid];
+      src_.gridRadiance(i, m, L);
+      if (cells.n + m * m > kCellBatch) cellSums(cc, cells, cellAcc), cells.n = 0;
+      for (int b = 0; b < m; ++b)
+        for (int a = 0; a < m; ++a) {
+          const double lx = rs[3 * b] * cs[2 * a], ly = rs[3 * b + 1], lz = -rs[3 * b] * cs[2 * a + 1];
+          if (!(n.x * lx + n.y * ly + n.z * lz > 0.0)) continue;
+          const int k = cells.n++;
+          const glm::dvec3& c = L[b * m + a];
+          cells.x[k] = lx, cells.y[k] = ly, cells.z[k] = lz, cells.w[k] = rs[3 * b + 2], cells.r[k] = c.x, cells.g[k] = c.y, cells.b[k] = c.z;
+        }
+    } else if (m > 0) {
+      src_.subdivide(i, m, add);
+    } else {
+      src_.refine(i, [&](glm::dvec3 l, double half) {
+        const glm::dvec3 h = v + l;
+        const double len = glm::length(h);
+        return peak.split(glm::dot(n, l), len > 1e-12 ? glm::dot(n, h) / len : 1.0, len, half);
+      }, add);
+    }
+  };
   auto direct = [&](uint32_t first, uint32_t count, glm::dvec3& radiance, glm::dvec3& e) {
     int cutFlag[kDirect];
     float acc[9];
@@ -425,8 +531,7 @@ FullIntegral GgxFullIntegralTree::operator()(glm::dvec3 n, glm::dvec3 v, glm::dv
     // A cut texel whose centre lies more than its half diagonal below the horizon adds nothing: skipped.
     if (cuts > 0)
       for (uint32_t j = 0; j < count; ++j)
-        if (cutFlag[j] && n.x * X[first + j] + n.y * Y[first + j] + n.z * Z[first + j] > below)
-          addCutTexel(src_, peak, n, v, f0, alpha, tree_.source[first + j], radiance, e);
+        if (cutFlag[j] && n.x * X[first + j] + n.y * Y[first + j] + n.z * Z[first + j] > below) cutTexel(tree_.source[first + j]);
   };
 
   // The first pass (coarse: it reads no texel) sets the scale of the second one's floor.
@@ -483,6 +588,10 @@ FullIntegral GgxFullIntegralTree::operator()(glm::dvec3 n, glm::dvec3 v, glm::dv
       stack.push_back({nd.child, false, glm::dvec3(0.0)});
       stack.push_back({nd.child + 1, false, glm::dvec3(0.0)});
     }
+    if (cells.n > 0) cellSums(cc, cells, cellAcc), cells.n = 0;
+    radiance += f0 * glm::dvec3(cellAcc[0], cellAcc[1], cellAcc[2]) + (glm::dvec3(1.0) - f0) * glm::dvec3(cellAcc[3], cellAcc[4], cellAcc[5]);
+    e += glm::dvec3(cellAcc[6], cellAcc[7], cellAcc[8]);
+    std::fill(cellAcc, cellAcc + 9, 0.0);
     scale = radiance.x + radiance.y + radiance.z;
     out.radiance = radiance, out.irradiance = e;
   }

@@ -51,6 +51,11 @@ class GgxFullIntegralTree {
   } leaves_;
   std::vector<uint32_t> firstLeaf_, leafCount_;  // each node's leaves: [firstLeaf, firstLeaf + leafCount) of leaves_
   std::vector<float> x_, y_, z_;          // the texels' directions in tree order, as the brute force reads them
+  // An equirect field's m x m grids of a texel (m <= kTableGrid), as TexelField::subdivide makes
+  // them, once rather than once a cut texel: per column x and sub-column a, sin and cos of phi at
+  // [2 (x m + a)]; per row y and sub-row b, sin and cos of theta and the solid angle at [3 (y m + b)].
+  static constexpr int kTableGrid = 16;
+  std::vector<double> colTrig_[kTableGrid + 1], rowTrig_[kTableGrid + 1];
 };
 
 }  // namespace shadelab::glossy

@@ -146,6 +146,7 @@ TexelField TexelField::equirect(const Image& map, Reconstruction rec, int factor
   std::vector<std::vector<std::pair<int, double>>> cols(bilinear ? w : 0), rows(bilinear ? h : 0);
   for (int x = 0; x < int(cols.size()); ++x) cols[x] = meanWeights(double(x) / factor, double(x + 1) / factor, map.width, true);
   for (int y = 0; y < int(rows.size()); ++y) rows[y] = meanWeights(double(y) / factor, double(y + 1) / factor, map.height, false);
+#pragma omp parallel for schedule(static)
   for (int y = 0; y < h; ++y) {
     const double omega = mapping::equirectTexelSolidAngle(y, w, h);
     for (int x = 0; x < w; ++x) {

@@ -64,22 +64,36 @@ class TexelField {
   double texelAngle() const { return texelAngle_; }  // the largest texel's angular size, rad
   double halfDiagonal() const { return halfDiagonal_; }  // a bound on any texel's half angular diagonal, rad
   size_t size() const { return dx.size(); }
+  bool isEquirect() const { return equirect_; }
+  int width() const { return width_; }  // texels: the equirect grid's width, or a cube face's side
+  int height() const { return height_; }
   std::vector<float> dx, dy, dz, lr, lg, lb, omega;  // direction; radiance x solid angle; solid angle
   // The radiance over texel i at `at` (a cell centre in the texel units subdivide and refine
   // pass): the bilinear function there, or the texel's constant.
   glm::dvec3 radianceAt(size_t i, glm::dvec2 at) const {
     if (map_.empty()) return glm::dvec3(lr[i], lg[i], lb[i]) / double(omega[i]);
-    const double x = at.x / factor_ - 0.5, y = at.y / factor_ - 0.5, x0 = std::floor(x), y0 = std::floor(y), fx = x - x0, fy = y - y0;
-    const int i0 = int(x0), j0 = int(y0);
-    // u wraps (i0 is -1 .. width - 1 for a point of the map; the remainder only past it).
-    const int ia = i0 >= 0 && i0 < mapWidth_ ? i0 : (i0 == -1 ? mapWidth_ - 1 : ((i0 % mapWidth_) + mapWidth_) % mapWidth_);
-    const int ib = ia + 1 < mapWidth_ ? ia + 1 : 0;
-    const int ja = std::clamp(j0, 0, mapHeight_ - 1), jb = std::clamp(j0 + 1, 0, mapHeight_ - 1);
-    auto texel = [&](int u, int v) {
-      const float* p = &map_[3 * (size_t(v) * mapWidth_ + u)];
-      return glm::dvec3(p[0], p[1], p[2]);
-    };
+    int ia, ib, ja, jb;
+    double fx, fy;
+    tapU(at.x, ia, ib, fx), tapV(at.y, ja, jb, fy);
     return (1.0 - fy) * ((1.0 - fx) * texel(ia, ja) + fx * texel(ib, ja)) + fy * ((1.0 - fx) * texel(ia, jb) + fx * texel(ib, jb));
+  }
+  // radianceAt at the centres of texel i's m x m sub-texels (subdivide's cells, in its order:
+  // out[b m + a]), m <= kGridRadianceMax: each column's and row's taps found once, not once a cell.
+  static constexpr int kGridRadianceMax = 64;
+  void gridRadiance(size_t i, int m, glm::dvec3* out) const {
+    if (map_.empty()) {
+      std::fill(out, out + size_t(m) * m, glm::dvec3(lr[i], lg[i], lb[i]) / double(omega[i]));
+      return;
+    }
+    const int x = int(i % size_t(width_)), y = int(i / size_t(width_));
+    int ia[kGridRadianceMax], ib[kGridRadianceMax], ja[kGridRadianceMax], jb[kGridRadianceMax];
+    double fx[kGridRadianceMax], fy[kGridRadianceMax];
+    for (int a = 0; a < m; ++a) tapU(x + (a + 0.5) / m, ia[a], ib[a], fx[a]);
+    for (int b = 0; b < m; ++b) tapV(y + (b + 0.5) / m, ja[b], jb[b], fy[b]);
+    for (int b = 0; b < m; ++b)
+      for (int a = 0; a < m; ++a)
+        out[b * m + a] = (1.0 - fy[b]) * ((1.0 - fx[a]) * texel(ia[a], ja[b]) + fx[a] * texel(ib[a], ja[b])) +
+                         fy[b] * ((1.0 - fx[a]) * texel(ia[a], jb[b]) + fx[a] * texel(ib[a], jb[b]));
   }
   // Texel i cut into m x m sub-texels: f(direction, exact solid angle, centre in texel units) at
   // each one's centre (equirect: (x, y) of the map; cube: (i, j) of the face).
@@ -158,6 +172,26 @@ class TexelField {
   }
 
  private:
+  // The bilinear function's taps at texel-unit coordinate p (Bilinear): the two map columns (u
+  // wraps: i0 is -1 .. width - 1 for a point of the map; the remainder only past it) or rows
+  // (v clamps) and the second one's weight.
+  void tapU(double p, int& a, int& b, double& f) const {
+    const double x = p / factor_ - 0.5, x0 = std::floor(x);
+    const int i0 = int(x0);
+    f = x - x0;
+    a = i0 >= 0 && i0 < mapWidth_ ? i0 : (i0 == -1 ? mapWidth_ - 1 : ((i0 % mapWidth_) + mapWidth_) % mapWidth_);
+    b = a + 1 < mapWidth_ ? a + 1 : 0;
+  }
+  void tapV(double p, int& a, int& b, double& f) const {
+    const double y = p / factor_ - 0.5, y0 = std::floor(y);
+    const int j0 = int(y0);
+    f = y - y0;
+    a = std::clamp(j0, 0, mapHeight_ - 1), b = std::clamp(j0 + 1, 0, mapHeight_ - 1);
+  }
+  glm::dvec3 texel(int u, int v) const {
+    const float* p = &map_[3 * (size_t(v) * mapWidth_ + u)];
+    return glm::dvec3(p[0], p[1], p[2]);
+  }
   // A cell's centre direction, exact solid angle and half angular diagonal: equirect in texel
   // units [x0, x1] x [y0, y1]; a cube face in face coordinates [s0, s1] x [t0, t1] of [-1, 1].
   void cellEquirect(double x0, double x1, double y0, double y1, glm::dvec3& d, double& omega, double& half) const;
