@@ -54,7 +54,7 @@ class GgxFullIntegralTree {
   // An equirect field's m x m grids of a texel (m <= kTableGrid), as TexelField::subdivide makes
   // them, once rather than once a cut texel: per column x and sub-column a, sin and cos of phi at
   // [2 (x m + a)]; per row y and sub-row b, sin and cos of theta and the solid angle at [3 (y m + b)].
-  static constexpr int kTableGrid = 16;
+  static constexpr int kTableGrid = 8;  // 99% of the cut texels at roughness 0.1 on city (most 2 x 2)
   std::vector<double> colTrig_[kTableGrid + 1], rowTrig_[kTableGrid + 1];
 };
 
