@@ -165,11 +165,9 @@ LobeChain emptyChain(const LobeChainSpec& s) {
   out.topExponent = s.topExponent, out.interleave = s.interleave, out.count = lobeCount(s), out.wideFrom = s.wideFrom;
   return out;
 }
-}  // namespace
 
-std::vector<CubeTexture> prefilterLobes(const std::function<CubeTexture(int)>& sourceAt, const LobeChainSpec& s) {
-  checkSpec(s);
-  if (s.map) throw Error("glossy chain: a chain in a 2D layout is made by prefilterLobeMapChain");
+// prefilterLobes and assembleLobeChain for a spec already checked (checkSpec, cube faces).
+std::vector<CubeTexture> makeLobes(const std::function<CubeTexture(int)>& sourceAt, const LobeChainSpec& s) {
   const int count = lobeCount(s);
   const Sources src(sourceAt, s);
   std::vector<CubeTexture> sub;
@@ -184,9 +182,7 @@ std::vector<CubeTexture> prefilterLobes(const std::function<CubeTexture(int)>& s
   return sub;
 }
 
-LobeChain assembleLobeChain(const CubeTexture& mirror, std::vector<CubeTexture> sub, const LobeChainSpec& s, bool quantise) {
-  checkSpec(s);
-  if (s.map) throw Error("glossy chain: a chain in a 2D layout is made by prefilterLobeMapChain");
+LobeChain assemble(const CubeTexture& mirror, std::vector<CubeTexture> sub, const LobeChainSpec& s, bool quantise) {
   if (mirror.size() != s.size) throw Error("glossy chain: the mirror cube is not of the chain's size");
   if (sub.size() != size_t(2 * s.interleave)) throw Error("glossy chain: the lobes are not the spec's sub-chains");
   LobeChain out = emptyChain(s);
@@ -198,10 +194,27 @@ LobeChain assembleLobeChain(const CubeTexture& mirror, std::vector<CubeTexture> 
   return out;
 }
 
-LobeChain prefilterLobeChain(const std::function<CubeTexture(int)>& sourceAt, const CubeTexture& mirror, const LobeChainSpec& s, bool quantise) {
+void checkCubeSpec(const LobeChainSpec& s) {
   checkSpec(s);
+  if (s.map) throw Error("glossy chain: a chain in a 2D layout is made by prefilterLobeMapChain");
+}
+}  // namespace
+
+std::vector<CubeTexture> prefilterLobes(const std::function<CubeTexture(int)>& sourceAt, const LobeChainSpec& s) {
+  checkCubeSpec(s);
+  return makeLobes(sourceAt, s);
+}
+
+LobeChain assembleLobeChain(const CubeTexture& mirror, std::vector<CubeTexture> sub, const LobeChainSpec& s, bool quantise) {
+  checkCubeSpec(s);
+  return assemble(mirror, std::move(sub), s, quantise);
+}
+
+// The spec checked once, and the mirror's size before the lobes are made.
+LobeChain prefilterLobeChain(const std::function<CubeTexture(int)>& sourceAt, const CubeTexture& mirror, const LobeChainSpec& s, bool quantise) {
+  checkCubeSpec(s);
   if (mirror.size() != s.size) throw Error("glossy chain: the mirror cube is not of the chain's size");
-  return assembleLobeChain(mirror, prefilterLobes(sourceAt, s), s, quantise);
+  return assemble(mirror, makeLobes(sourceAt, s), s, quantise);
 }
 
 std::string lobesKey(const LobeChainSpec& s) {
