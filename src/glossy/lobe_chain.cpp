@@ -222,7 +222,7 @@ std::string lobesKey(const LobeChainSpec& s) {
   std::snprintf(buf, sizeof buf, "lobes lobe=%d top=%.17g low=%.17g m=%d rho=%.17g wide_from=%d wide_rho=%.17g seam_fix=%d sources=%d,%d",
                 int(s.lobe), s.topExponent, s.lowExponent, s.interleave, s.texelsPerSigma, s.wideFrom, s.wideTexelsPerSigma,
                 int(s.seamFix), sharpSourceSize(s), lobeSourceSize(s));
-  return std::string(buf) + (s.map ? " map=" + s.map->name : "");
+  return buf;
 }
 
 LobeChain prefilterLobeMapChain(const std::function<CubeTexture(int)>& sourceAt, Image mirror, const LobeChainSpec& s, bool quantise) {

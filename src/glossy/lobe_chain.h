@@ -88,7 +88,7 @@ LobeChain prefilterLobeChain(const std::function<CubeTexture(int)>& sourceAt, co
 // changes only through the sources' sizes (lobesKey), then the chain of those and the mirror.
 std::vector<CubeTexture> prefilterLobes(const std::function<CubeTexture(int)>& sourceAt, const LobeChainSpec& s);
 LobeChain assembleLobeChain(const CubeTexture& mirror, std::vector<CubeTexture> sub, const LobeChainSpec& s, bool quantise = true);
-// What prefilterLobes reads of s, as text: specs with equal keys have equal lobes.
+// What prefilterLobes reads of s (a cube chain's spec), as text: specs with equal keys have equal lobes.
 std::string lobesKey(const LobeChainSpec& s);
 // In s.map's layout, `mirror` the source there at aspectW size x aspectH size.
 LobeChain prefilterLobeMapChain(const std::function<CubeTexture(int)>& sourceAt, Image mirror, const LobeChainSpec& s,
