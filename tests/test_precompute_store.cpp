@@ -17,6 +17,7 @@
 #include "helpers.h"
 #include "render/cpu_renderer.h"
 #include "render/frame.h"
+#include "glossy/lobe_chain.h"
 #include "report/precompute_store.h"
 #include "technique/registry.h"
 
@@ -136,6 +137,42 @@ TEST_CASE("precompute store: glossy-cube's lobes are one entry for the mirror si
   CHECK(same(madeB.pre, t.prepare(env, b.params)));
   CHECK(same(madeC.pre, t.prepare(env, c.params)));
   CHECK(!same(madeA.pre, madeB.pre));  // the mirrors differ
+}
+
+TEST_CASE("precompute store: a kept glossy-cube lobes part that lacks a cube or holds one of another size is discarded and made again") {
+  const std::string dir = test::tmpDir("prestore-part-damaged");
+  const Environment env = makeEnvironment(test::directionImage(16), 30.0f, 0.5f, "direction-env");
+  const Technique& t = findTechnique("glossy-cube");
+  RenderJob job;
+  job.technique = &t;
+  job.params = ParamValues(t.params);
+  job.params.set("size", 16);
+  job.params.set("texels_per_sigma", 0.5f);  // small sharp lobes: a quick chain
+  job.env = &env;
+  const glossy::LobeChainSpec s = glossy::lobeChainSpec(job.params);
+  const std::string partKey = report::precomputePartKey(job, report::environmentContentKey(env), glossy::lobesKey(s));
+  const Precomputed want = t.prepare(env, job.params);
+  // Well-formed entries under the part's key, their checksums right: one without lobes3, one
+  // whose lobes3 is a cube of another face side.
+  Precomputed lacking, resized;
+  for (int k = 0; k < 2 * s.interleave; ++k) {
+    const CubeTexture c = CubeTexture::fromFaceList(Image(6 * glossy::subChainTopSize(s, k), glossy::subChainTopSize(s, k)), false);
+    if (k != 3) lacking.cubes["lobes" + std::to_string(k)] = c;
+    resized.cubes["lobes" + std::to_string(k)] = k == 3 ? CubeTexture::fromFaceList(Image(6 * 3, 3), false) : c;
+  }
+  for (const Precomputed& bad : {lacking, resized}) {
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    report::writeStoredPrecompute(dir, partKey, PrecomputeCache::Made{bad, 1});
+    REQUIRE(report::readStoredPrecompute(dir, partKey));  // kept, and read back as it stands
+    PrecomputeCache::Made got;
+    CHECK_NOTHROW(got = report::PrecomputeStore(dir).get(job));
+    CHECK(same(got.pre, want));  // made again, not read
+    const auto kept = report::readStoredPrecompute(dir, partKey);  // and kept in its place
+    REQUIRE(kept);
+    CHECK(kept->pre.cubes.count("lobes3") == 1);
+    CHECK(kept->pre.cubes.at("lobes3").size() == glossy::subChainTopSize(s, 3));
+  }
 }
 
 TEST_CASE("precompute store: the key follows the environment's content and the values precompute reads and the technique") {

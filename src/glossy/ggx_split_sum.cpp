@@ -54,6 +54,12 @@ Precomputed precomputeShared(const Environment& env, const ParamValues& p, const
     Precomputed chain;
     chain.cubes["u_chain"] = glossy::prefilterGgx(box, s);
     return chain;
+  }, [&](const Precomputed& part) -> std::string {
+    // A kept part holds the chain at its face side and levels (a store refuses one that does not).
+    const auto c = part.cubes.find("u_chain");
+    if (c == part.cubes.end()) return "the GGX chain part lacks its cube";
+    if (c->second.size() != s.size || c->second.maxLevel() != s.levels - 1) return "the GGX chain is not of its face side and levels";
+    return "";
   });
   out.floats["u_chainMaxLevel"] = float(s.levels - 1);
   out.textures["u_dfgTable"] = dfg::table(p.integer("dfg_size"), depthOf(p));
@@ -63,7 +69,7 @@ Precomputed precomputeShared(const Environment& env, const ParamValues& p, const
 
 // Without a store: the chain made on the spot.
 Precomputed precompute(const Environment& env, const ParamValues& p) {
-  return precomputeShared(env, p, [](const std::string&, const std::function<Precomputed()>& make) { return make(); });
+  return precomputeShared(env, p, [](const std::string&, const std::function<Precomputed()>& make, const PartCheck&) { return make(); });
 }
 
 glm::vec2 splitSumDfgLookup(const Texture2D& table, bool analytic, float nv, float roughness) {

@@ -60,14 +60,24 @@ Precomputed precomputeShared(const Environment& env, const ParamValues& p, const
   if (accurate(p)) {
     const glossy::LobeChainSpec s = lobeSpec(p);
     glossy::checkSpec(s);
+    const auto lobeName = [](int k) { return "lobes" + std::to_string(k); };
+    // A kept part holds every sub-chain at its face side (a store refuses one that does not).
+    const auto lobesProblem = [&](const Precomputed& l) -> std::string {
+      for (int k = 0; k < 2 * s.interleave; ++k) {
+        const auto c = l.cubes.find(lobeName(k));
+        if (c == l.cubes.end()) return "the glossy lobes lack cube " + lobeName(k);
+        if (c->second.size() != glossy::subChainTopSize(s, k)) return "the glossy lobes' cube " + lobeName(k) + " is not of its face side";
+      }
+      return "";
+    };
     Precomputed lobes = parts(glossy::lobesKey(s), [&] {
       Precomputed l;
       std::vector<CubeTexture> sub = glossy::prefilterLobes([&](int n) { return resampled(n, false); }, s);
-      for (size_t k = 0; k < sub.size(); ++k) l.cubes["lobes" + std::to_string(k)] = std::move(sub[k]);
+      for (size_t k = 0; k < sub.size(); ++k) l.cubes[lobeName(int(k))] = std::move(sub[k]);
       return l;
-    });
+    }, lobesProblem);
     std::vector<CubeTexture> sub;
-    for (int k = 0; k < 2 * s.interleave; ++k) sub.push_back(std::move(lobes.cubes.at("lobes" + std::to_string(k))));
+    for (int k = 0; k < 2 * s.interleave; ++k) sub.push_back(std::move(lobes.cubes.at(lobeName(k))));
     glossy::LobeChain c = glossy::assembleLobeChain(resampled(s.size, false), std::move(sub), s);
     glossy::putLobeFloats(c, out);
     out.cubes["u_mirror"] = std::move(c.mirror);
@@ -95,7 +105,7 @@ Precomputed precomputeShared(const Environment& env, const ParamValues& p, const
 
 // Without a store: each part made on the spot.
 Precomputed precompute(const Environment& env, const ParamValues& p) {
-  return precomputeShared(env, p, [](const std::string&, const std::function<Precomputed()>& make) { return make(); });
+  return precomputeShared(env, p, [](const std::string&, const std::function<Precomputed()>& make, const PartCheck&) { return make(); });
 }
 
 // What precompute reads: each chain its own parameters.

@@ -26,6 +26,13 @@ Precomputed precomputeShared(const Environment&, const ParamValues& p, const Pre
     Precomputed exact;
     exact.textures["u_dfgExact"] = dfg::table(kExactSize, dfg::Depth::Float, kExactNodes);
     return exact;
+  }, [](const Precomputed& part) -> std::string {
+    // A kept part holds the table at its size (a store refuses one that does not).
+    const auto t = part.textures.find("u_dfgExact");
+    if (t == part.textures.end()) return "the exact DFG part lacks its table";
+    if (t->second.levels.empty() || t->second.levels[0].width != kExactSize || t->second.levels[0].height != kExactSize)
+      return "the exact DFG table is not " + std::to_string(kExactSize) + " texels square";
+    return "";
   });
   out.textures["u_dfgTable"] = dfg::table(p.integer("size"), dfg::parseDepth(p.choice("depth")));
   return out;
@@ -33,7 +40,7 @@ Precomputed precomputeShared(const Environment&, const ParamValues& p, const Pre
 
 // Without a store: the part made on the spot.
 Precomputed precompute(const Environment& env, const ParamValues& p) {
-  return precomputeShared(env, p, [](const std::string&, const std::function<Precomputed()>& make) { return make(); });
+  return precomputeShared(env, p, [](const std::string&, const std::function<Precomputed()>& make, const PartCheck&) { return make(); });
 }
 
 // The `show` choice (GLSL: SHOW_* of technique/choices.glsl).

@@ -257,7 +257,11 @@ std::string precomputeEntryKey(const RenderJob& job, const std::string& envKey) 
          envKey;
 }
 
-std::optional<PrecomputeCache::Made> readStoredPrecompute(const std::string& dir, const std::string& key) {
+std::string precomputePartKey(const RenderJob& job, const std::string& envKey, const std::string& part) {
+  return "q1|" + fileStamp("/proc/self/exe") + "|" + job.technique->name + "|" + part + "|" + envKey;
+}
+
+std::optional<PrecomputeCache::Made> readStoredPrecompute(const std::string& dir, const std::string& key, const PartCheck& check) {
   if (dir.empty()) return std::nullopt;
   Hash kh;
   kh.bytes(key.data(), key.size());
@@ -321,6 +325,10 @@ std::optional<PrecomputeCache::Made> readStoredPrecompute(const std::string& dir
     discard(file, r.why);
     return std::nullopt;
   }
+  if (const std::string why = check ? check(m.pre) : ""; !why.empty()) {
+    discard(file, why);
+    return std::nullopt;
+  }
   fs::last_write_time(file, fs::file_time_type::clock::now(), ec);  // its last use, for the folder's trim (cache_folder.h)
   return m;
 }
@@ -366,10 +374,10 @@ PrecomputeCache::Made PrecomputeStore::get(const RenderJob& job, const std::func
   // time is what it costs to make: its own, with each part's time when made (a part read back
   // costs a read here, not what it costs), the store's reads and writes left out.
   double storeMs = 0, partsMadeMs = 0;
-  const PrecomputeParts parts = [&](const std::string& part, const std::function<Precomputed()>& make) {
-    const std::string partKey = "q1|" + fileStamp("/proc/self/exe") + "|" + job.technique->name + "|" + part + "|" + it->second;
+  const PrecomputeParts parts = [&](const std::string& part, const std::function<Precomputed()>& make, const PartCheck& check) {
+    const std::string partKey = precomputePartKey(job, it->second, part);
     const double t0 = wallMs();
-    if (auto hit = readStoredPrecompute(dir_, partKey)) {
+    if (auto hit = readStoredPrecompute(dir_, partKey, check)) {
       storeMs += wallMs() - t0;
       partsMadeMs += hit->ms;
       return std::move(hit->pre);

@@ -24,9 +24,14 @@ std::string environmentContentKey(const Environment& env);
 // The job's key: technique, precomputeKey(params), environmentContentKey and the binary.
 std::string precomputeEntryKey(const RenderJob& job, const std::string& envKey);
 
-// dir empty: no store. A missing entry is a quiet miss; a bad one a warning and a miss.
-std::optional<PrecomputeCache::Made> readStoredPrecompute(const std::string& dir, const std::string& key);
+// dir empty: no store. A missing entry is a quiet miss; a bad one a warning and a miss, as is
+// one whose values `check` refuses (it says why; "" where they are what the key's maker gives).
+std::optional<PrecomputeCache::Made> readStoredPrecompute(const std::string& dir, const std::string& key,
+                                                          const PartCheck& check = {});
 void writeStoredPrecompute(const std::string& dir, const std::string& key, const PrecomputeCache::Made& m);  // best effort
+
+// The key a shared part (PrecomputeParts) of the job's precompute is kept under.
+std::string precomputePartKey(const RenderJob& job, const std::string& envKey, const std::string& part);
 
 // The checksum an entry carries of its values (32 hex characters).
 std::string storeChecksum(const std::string& payload);

@@ -72,9 +72,11 @@ using CpuTwin = CpuShader (*)(const ShadeInputs&);
 using PrecomputeFn = Precomputed (*)(const Environment&, const ParamValues&);
 // A part that several precomputes share (glossy-cube's lobes: the same at every mirror size):
 // the part kept under key (which names all the part depends on beside the technique and the
-// environment), else make()'s, kept. A store passes its own (report/precompute_store.h);
-// without one each part is made on the spot.
-using PrecomputeParts = std::function<Precomputed(const std::string& key, const std::function<Precomputed()>& make)>;
+// environment), else make()'s, kept. A kept part is input: check(part) says why it is not one
+// make() gives ("" when it is), and a store discards one that fails as damaged and makes it
+// again. A store passes its own (report/precompute_store.h); without one each part is made on the spot.
+using PartCheck = std::function<std::string(const Precomputed&)>;
+using PrecomputeParts = std::function<Precomputed(const std::string& key, const std::function<Precomputed()>& make, const PartCheck& check)>;
 using SharedPrecomputeFn = Precomputed (*)(const Environment&, const ParamValues&, const PrecomputeParts&);
 
 // A branch that needs another tolerance than its technique's (a named constant beside the row,
