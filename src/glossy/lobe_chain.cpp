@@ -56,6 +56,9 @@ namespace {
 // lobes use those blocks within kSharpInnerSigmas sigma of each axis and blocks twice as wide
 // beyond: 0.09% and 0.05% off there, in three quarters of the time.
 constexpr double kSharpBlocksPerSigma = 4, kWideBlocksPerSigma = 4, kSharpInnerSigmas = 2.5;
+// A lobe filtered from the lobe before reads each of its texels (more blocks per sigma than any
+// face holds).
+constexpr double kCascadeBlocksPerSigma = 1e6;
 
 // The first lobe of sub-chain c, and its texels per sigma.
 int firstLobe(const LobeChainSpec& s, int c) { return c < s.interleave ? c : s.wideFrom + c - s.interleave; }
@@ -175,6 +178,20 @@ std::vector<CubeTexture> makeLobes(const std::function<CubeTexture(int)>& source
     std::vector<std::vector<Image>> levels;
     const int n = subChainTopSize(s, c);
     eachLobe(s, count, src, c, [&](const LobeSource& box, double e, int k, double rho, double inner) {
+      if (k == 0 && c > 0 && c < s.interleave && s.seamFix) {
+        // The sharp group's top lobes after lobe 0 from the lobe before (its top level): that lobe
+        // is smooth at its own width, so its texels sum the kernel of 1 / e_K = 1 / e - 1 / e_before
+        // closely. Against brute force over the full map (200 texels a lobe) sunrise read e = 724,
+        // 512, 362 0.10%, 0.08%, 0.04% off (0.37%, 0.09%, 0.03% from the source's blocks), city
+        // 0.08%, 0.02%, 0.09% (0.35%, 0.05%, 0.13%), in a third of the time. Cascaded on to the
+        // next levels, on faces half as fine, sunrise's e = 90 read 1.35% off: those are filtered as lobe 0 is.
+        const double before = lobeExponent(s, firstLobe(s, c) - 1);
+        std::vector<std::vector<Image>> top(1);
+        for (int f = 0; f < 6; ++f) top[0].push_back(sub.back().faces[f].levels[0]);
+        const CubeTexture prev = fromLevels(std::move(top));
+        levels.push_back(prefilterLobe(LobeSource(prev), s.lobe, 1.0 / (1.0 / e - 1.0 / before), n, true, kCascadeBlocksPerSigma, 0));
+        return;
+      }
       levels.push_back(prefilterLobe(box, s.lobe, e, std::max(n >> k, 1), s.seamFix, rho, inner));
     });
     sub.push_back(fromLevels(std::move(levels)));
