@@ -164,7 +164,7 @@ Technique row() {
                  P::choice("prefilter", {"blocks", "importance", "exact"}, 0, "the kernel D (r.l) at n = v = r summed over blocks of the base cube, fine near r and coarser on its tail; GGX importance sampling with filtered importance sampling (Krivanek & Colbert 2008, as cmgen); or the exact convolution over every texel of the base cube")
                      .sweepingWith({2}, "size", 32),  // every texel against every texel: 1/256 of the cost at 128
                  P::integer("samples", 64, 1, 4096, "", "importance sampling: samples per texel").sweepingWith({16, 64, 256}, "prefilter", 1),
-                 P::choice("mip_mapping", {"linear", "quadratic"}, 1, "roughness to mip level: linear L r (glTF-IBL-Sampler) or quadratic L r (2 - r) (filament)").sweeping({0}).shading(),
+                 P::choice("mip_mapping", {"linear", "quadratic"}, 1, "roughness to mip level: linear L r (glTF-IBL-Sampler) or quadratic L r (2 - r) (filament)").sweeping({0}),
                  P::integer("size", 128, 8, 1024, "texels", "face side of level 0 (the mirror)").sweeping({64, 256}),
                  P::integer("levels", 6, 2, 11, "", "levels of the chain, at most log2(size) + 1; level k holds roughness lod^-1(k)"),
                  P::choice("dfg", {"table", "karis"}, 0, "the lab's DFG table, or Karis's analytic fit (2014, mobile)").sweeping({1}).shading(),
