@@ -142,6 +142,16 @@ ParamValues::ParamValues(const std::vector<ParamSpec>& specs) {
   }
 }
 
+ParamValues ParamValues::only(const std::vector<std::string>& names) const {
+  ParamValues o;
+  for (const std::string& n : names) {
+    o.values_[n] = get(n);
+    if (const auto c = options_.find(n); c != options_.end()) o.options_[n] = c->second;
+    if (given(n)) o.given_.insert(n);
+  }
+  return o;
+}
+
 const std::string& ParamValues::choice(const std::string& n) const {
   const auto it = options_.find(n);
   SHADELAB_ASSERT(it != options_.end(), "parameter '" + n + "' is not a choice of the values' specs");

@@ -92,6 +92,10 @@ class ParamValues {
   // Whether `name` was set (from a config, a flag, a sweep, the panel) rather than defaulted.
   bool given(const std::string& name) const { return given_.count(name) > 0; }
   const std::map<std::string, ParamValue>& all() const { return values_; }
+  // The values of `names` only: what a precompute may read (Technique::prepare), so that one
+  // reading a parameter its key leaves out fails at once rather than a store handing back a
+  // precompute made at another value.
+  ParamValues only(const std::vector<std::string>& names) const;
   float real(const std::string& n) const;
   int integer(const std::string& n) const;
   bool flag(const std::string& n) const;

@@ -20,19 +20,24 @@ size_t Precomputed::bytes() const {
 }
 
 Precomputed Technique::prepare(const Environment& env, const ParamValues& values, const PrecomputeParts* parts) const {
-  Precomputed p = precomputeShared && parts ? precomputeShared(env, values, *parts) : precompute ? precompute(env, values) : Precomputed{};
+  const ParamValues read = values.only(precomputeNames(values));  // no more than its key holds
+  Precomputed p = precomputeShared && parts ? precomputeShared(env, read, *parts) : precompute ? precompute(env, read) : Precomputed{};
   p.technique = name;
   return p;
 }
 
-std::string Technique::precomputeKey(const ParamValues& values) const {
+std::vector<std::string> Technique::precomputeNames(const ParamValues& values) const {
   std::vector<std::string> names;
   if (precomputeReads) names = precomputeReads(values);
   else
     for (const ParamSpec& p : params)
       if (!p.shadingOnly) names.push_back(p.name);
+  return names;
+}
+
+std::string Technique::precomputeKey(const ParamValues& values) const {
   std::string key;
-  for (const std::string& n : names) {
+  for (const std::string& n : precomputeNames(values)) {
     const ParamSpec* p = param(n);
     if (!p) throw Error(name + ": precomputeReads names the unknown parameter " + n);
     key += n + "=" + formatValue(*p, values.all().at(n)) + ";";

@@ -168,6 +168,8 @@ struct Technique {
   DomainFn domain = nullptr;
 
   const ParamSpec* param(const std::string& n) const;
+  // The parameters precompute reads at these values (precomputeReads, else every one not shading-only).
+  std::vector<std::string> precomputeNames(const ParamValues& values) const;
   // The values precompute reads, as text: values with equal keys have equal precomputes.
   std::string precomputeKey(const ParamValues& values) const;
   // The given parameters that nothing reads at these values (neither precompute, by
@@ -175,7 +177,8 @@ struct Technique {
   // (config.h), never silently ignored.
   UnreadParams unreadGiven(const ParamValues& values) const;
   // Runs precompute (an empty Precomputed when there is none), stamped with the technique's name;
-  // with parts, precomputeShared where the row has one.
+  // with parts, precomputeShared where the row has one. It is given only the values its key holds
+  // (precomputeNames): reading another is a bug that fails here, not a stale precompute.
   Precomputed prepare(const Environment& env, const ParamValues& values, const PrecomputeParts* parts = nullptr) const;
   // The tolerance of a render with these values: a matching branch's, else `tolerance`.
   const Tolerance& toleranceFor(const ParamValues& values) const;
