@@ -1,4 +1,5 @@
 #include "cli/bench_command.h"
+#include "cli/background_write.h"
 #include "cli/bench_peers_command.h"
 #include "cli/sweep_progress.h"
 #include "cli/validators.h"
@@ -140,12 +141,6 @@ constexpr size_t kHeldImageBytes = size_t(256) << 20;
 
 class HeldWrites {
  public:
-  HeldWrites() = default;
-  HeldWrites(const HeldWrites&) = delete;
-  HeldWrites& operator=(const HeldWrites&) = delete;
-  ~HeldWrites() {
-    if (thread_.joinable()) thread_.join();
-  }
   // job writes a file from images of `bytes` in all.
   void add(size_t bytes, std::function<void()> job) {
     if (held_ + bytes > kHeldImageBytes) return job();
@@ -153,25 +148,17 @@ class HeldWrites {
     jobs_.push_back(std::move(job));
   }
   void start() {
-    thread_ = std::thread([this] {
-      try {
-        for (const auto& job : jobs_) job();
-      } catch (...) {
-        error_ = std::current_exception();
-      }
+    writing_.start([this] {
+      for (const auto& job : jobs_) job();
     });
   }
   // Waits for the writes; what one threw is thrown here.
-  void finish() {
-    if (thread_.joinable()) thread_.join();
-    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
-  }
+  void finish() { writing_.finish(); }
 
  private:
   std::vector<std::function<void()>> jobs_;
   size_t held_ = 0;
-  std::thread thread_;
-  std::exception_ptr error_;
+  BackgroundWrite writing_;  // declared last: its thread is joined before jobs_ goes
 };
 
 struct BenchFlags {

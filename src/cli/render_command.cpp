@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "cli/background_write.h"
 #include "cli/scene_flags.h"
 #include "core/error.h"
 #include "core/image_codec.h"
@@ -28,37 +29,6 @@ namespace shadelab::cli {
 namespace fs = std::filesystem;
 
 namespace {
-
-// One technique's files written on a thread of their own while the next technique renders: a
-// PNG's zlib is one core's work, and the frames and the EXR's chunks keep the other busy. At most
-// one write is in flight; finish() waits for it and passes on what it threw.
-class BackgroundWrite {
- public:
-  BackgroundWrite() = default;
-  BackgroundWrite(const BackgroundWrite&) = delete;
-  BackgroundWrite& operator=(const BackgroundWrite&) = delete;
-  ~BackgroundWrite() {
-    if (thread_.joinable()) thread_.join();
-  }
-  void start(std::function<void()> work) {
-    finish();
-    thread_ = std::thread([this, w = std::move(work)] {
-      try {
-        w();
-      } catch (...) {
-        error_ = std::current_exception();
-      }
-    });
-  }
-  void finish() {
-    if (thread_.joinable()) thread_.join();
-    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
-  }
-
- private:
-  std::thread thread_;
-  std::exception_ptr error_;
-};
 
 int cmdRender(const SceneFlags& f, const std::string& out, bool noCache) {
   const LabConfig c = f.load();
