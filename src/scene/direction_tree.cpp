@@ -97,6 +97,7 @@ DirectionTree::DirectionTree(const std::vector<glm::dvec3>& dirs, const std::vec
   const uint32_t n = uint32_t(dirs.size());
   if (n == 0) return;
   std::vector<Point> points(n);
+#pragma omp parallel for schedule(static)
   for (uint32_t i = 0; i < n; ++i) points[i] = {dirs[i].x, dirs[i].y, dirs[i].z, i};
   Builder bld{points, flux, omega, nodes_, moments_};
   nodes_.resize(size_t(1) + Builder::below(n));
@@ -104,9 +105,15 @@ DirectionTree::DirectionTree(const std::vector<glm::dvec3>& dirs, const std::vec
 #pragma omp parallel
 #pragma omp single
   bld.build(0, 0, n, 1);
-  for (auto* v : {&x, &y, &z}) v->resize(n);
-  for (auto* v : {&r, &g, &b, &w}) v->resize(n);
-  source.resize(n);
+  // In parallel, each array resized (its fresh pages zeroed) by one thread and then filled by
+  // all: done serially, this took as long as the build itself at 2^19 texels (random flux reads).
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int a = 0; a < 8; ++a) {
+    if (a < 3) (a == 0 ? x : (a == 1 ? y : z)).resize(n);
+    else if (a < 7) (a == 3 ? r : (a == 4 ? g : (a == 5 ? b : w))).resize(n);
+    else source.resize(n);
+  }
+#pragma omp parallel for schedule(static)
   for (uint32_t i = 0; i < n; ++i) {
     const Point& p = points[i];
     const uint32_t k = p.source;
