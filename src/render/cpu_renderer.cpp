@@ -36,7 +36,10 @@ Image renderCpu(const RenderJob& job, const Precomputed& pre, bool reference) {
   // thread would start: on a loaded machine the team's start and its spinning barrier cost
   // tens of ms (measured: 46 ms with 2 threads against 1 ms with one, at a load of 10).
   const bool parallel = reference || size_t(job.width) * job.height >= kParallelPixels;
-#pragma omp parallel for schedule(dynamic, 4) if (parallel)
+  // A reference's rows cost far more across the object's rim than its centre's (or the background's):
+  // a row a chunk, so the last chunks leave less of a thread idle.
+  const int rowsPerChunk = reference ? 1 : 4;
+#pragma omp parallel for schedule(dynamic, rowsPerChunk) if (parallel)
   for (int y = 0; y < job.height; ++y)
     for (int x = 0; x < job.width; ++x)
       img.at(x, y) = renderPixel(f, job.object, *job.env, shade, toRadiance, glm::vec2(x + 0.5f, y + 0.5f), drawn);
