@@ -6,19 +6,18 @@ namespace shadelab {
 
 namespace {
 
-// A texel as the build moves it: its direction and its index in the constructor's arrays. The
-// build permutes these in place (each node's texels contiguous), so its passes over a node read
-// memory in order rather than through an index.
+// A texel as the build moves it: its direction, its index in the constructor's arrays, its flux
+// and solid angle. The build permutes these in place (each node's texels contiguous), so its
+// passes over a node, and a leaf's moments, read memory in order rather than through an index.
 struct Point {
   double x, y, z;
   uint32_t source;
+  float r, g, b, w;
   double operator[](int a) const { return a == 0 ? x : (a == 1 ? y : z); }
 };
 
 struct Builder {
   std::vector<Point>& points;
-  const std::vector<glm::vec3>& flux;
-  const std::vector<float>& omega;
   std::vector<DirectionTree::Node>& nodes;
   std::vector<DirectionTree::Moments>& moments;
 
@@ -79,14 +78,14 @@ struct Builder {
     nodes[at] = nd;
     DirectionTree::Moments& m = moments[at];
     for (uint32_t i = 0; i < count; ++i) {
-      const uint32_t k = p[i].source;
-      const glm::dvec3 d(p[i].x, p[i].y, p[i].z), f(flux[k]);
+      const glm::dvec3 d(p[i].x, p[i].y, p[i].z), f(p[i].r, p[i].g, p[i].b);
+      const double w = p[i].w;
       m.flux += f;
       const glm::dmat3 dd = glm::outerProduct(d, d);
       for (int c = 0; c < 3; ++c) m.moment[c] += f[c] * d, m.second[c] += f[c] * dd;
-      m.omega += omega[k];
-      m.omegaMoment += double(omega[k]) * d;
-      m.omegaSecond += double(omega[k]) * dd;
+      m.omega += w;
+      m.omegaMoment += w * d;
+      m.omegaSecond += w * dd;
     }
   }
 };
@@ -98,15 +97,15 @@ DirectionTree::DirectionTree(const std::vector<glm::dvec3>& dirs, const std::vec
   if (n == 0) return;
   std::vector<Point> points(n);
 #pragma omp parallel for schedule(static)
-  for (uint32_t i = 0; i < n; ++i) points[i] = {dirs[i].x, dirs[i].y, dirs[i].z, i};
-  Builder bld{points, flux, omega, nodes_, moments_};
+  for (uint32_t i = 0; i < n; ++i) points[i] = {dirs[i].x, dirs[i].y, dirs[i].z, i, flux[i].r, flux[i].g, flux[i].b, omega[i]};
+  Builder bld{points, nodes_, moments_};
   nodes_.resize(size_t(1) + Builder::below(n));
   moments_.resize(nodes_.size());
 #pragma omp parallel
 #pragma omp single
   bld.build(0, 0, n, 1);
   // In parallel, each array resized (its fresh pages zeroed) by one thread and then filled by
-  // all: done serially, this took as long as the build itself at 2^19 texels (random flux reads).
+  // all: done serially, this took as long as the build itself at 2^19 texels.
 #pragma omp parallel for schedule(dynamic, 1)
   for (int a = 0; a < 8; ++a) {
     if (a < 3) (a == 0 ? x : (a == 1 ? y : z)).resize(n);
@@ -116,10 +115,8 @@ DirectionTree::DirectionTree(const std::vector<glm::dvec3>& dirs, const std::vec
 #pragma omp parallel for schedule(static)
   for (uint32_t i = 0; i < n; ++i) {
     const Point& p = points[i];
-    const uint32_t k = p.source;
-    x[i] = p.x, y[i] = p.y, z[i] = p.z, source[i] = k;
-    r[i] = flux[k].r, g[i] = flux[k].g, b[i] = flux[k].b;
-    w[i] = omega[k];
+    x[i] = p.x, y[i] = p.y, z[i] = p.z, source[i] = p.source;
+    r[i] = p.r, g[i] = p.g, b[i] = p.b, w[i] = p.w;
   }
 }
 
