@@ -284,8 +284,11 @@ __attribute__((noinline, SHADELAB_SIMD_CLONES)) void cellSums(const CellConsts& 
 
 GgxFullIntegralTree::GgxFullIntegralTree(TexelField src) : src_(std::move(src)) {
   const size_t n = src_.size();
-  std::vector<glm::dvec3> dirs(n);
-  std::vector<glm::vec3> flux(n);
+  // Fresh arrays resized (their pages zeroed) a thread each and filled by all, as DirectionTree's.
+  std::vector<glm::dvec3> dirs;
+  std::vector<glm::vec3> flux;
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int a = 0; a < 2; ++a) a == 0 ? dirs.resize(n) : flux.resize(n);
 #pragma omp parallel for schedule(static)
   for (size_t i = 0; i < n; ++i) {
     dirs[i] = glm::dvec3(src_.dx[i], src_.dy[i], src_.dz[i]);
@@ -317,7 +320,11 @@ GgxFullIntegralTree::GgxFullIntegralTree(TexelField src) : src_(std::move(src)) 
     const DirectionTree::Node& nd = nodes[at];
     halfAngle_[at] = nd.cosHalf < 0 ? float(conv::kPiD) : float(std::atan2(double(nd.sinHalf), double(nd.cosHalf)));
   }
-  x_.assign(tree_.x.begin(), tree_.x.end()), y_.assign(tree_.y.begin(), tree_.y.end()), z_.assign(tree_.z.begin(), tree_.z.end());
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int a = 0; a < 3; ++a) {
+    const std::vector<double>& from = a == 0 ? tree_.x : (a == 1 ? tree_.y : tree_.z);
+    (a == 0 ? x_ : (a == 1 ? y_ : z_)).assign(from.begin(), from.end());
+  }
   std::vector<uint32_t> leafNodes;
   for (uint32_t at = 0; at < nodes.size(); ++at)
     if (nodes[at].child == 0) leafNodes.push_back(at);
