@@ -9,7 +9,6 @@
 // precomputes share (Technique::precomputeShared) is an entry of its own, keyed the same way by
 // its part key.
 #pragma once
-#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -41,10 +40,7 @@ class PrecomputeStore {
  public:
   explicit PrecomputeStore(std::string dir) : dir_(std::move(dir)) {}
   // The job's precompute from the folder, else made (and its time taken) and kept there.
-  // beforeMaking, when given, runs once before a precompute is made and timed (not before a
-  // read): a caller with work of its own in flight ends it there, so that the time is the
-  // precompute's alone.
-  PrecomputeCache::Made get(const RenderJob& job, const std::function<void()>& beforeMaking = {});
+  PrecomputeCache::Made get(const RenderJob& job);
   const std::string& dir() const { return dir_; }
 
  private:
