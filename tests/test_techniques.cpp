@@ -277,3 +277,26 @@ TEST_CASE("registry: a precompute is the same for values its key says are equal 
       CHECK(checkKeyedPrecomputes(t, base, env) >= 3);  // exponent and reflectance, and the other chain's parameters
     }
 }
+
+TEST_CASE("precompute: a technique's precompute sees only the parameters its key holds - reading a shading-only one fails at once") {
+  Technique t;
+  t.name = "probe";
+  t.params = {ParamSpec::real("size", 1.0f, 0.0, 2.0, "", "read by the precompute"),
+              ParamSpec::real("gain", 1.0f, 0.0, 2.0, "", "read by the shading only").shading()};
+  const Environment env = directionEnv(8);
+  const ParamValues values(t.params);
+  t.precompute = [](const Environment&, const ParamValues& p) {
+    Precomputed o;
+    o.floats["u_size"] = p.real("size");
+    return o;
+  };
+  CHECK(t.prepare(env, values).floats.at("u_size") == 1.0f);
+  // A precompute reading a parameter its key leaves out would be handed back by a store at
+  // another value of it: it fails instead.
+  t.precompute = [](const Environment&, const ParamValues& p) {
+    Precomputed o;
+    o.floats["u_gain"] = p.real("gain");
+    return o;
+  };
+  CHECK_THROWS_AS(t.prepare(env, values), InternalError);
+}
