@@ -273,7 +273,8 @@ TEST_CASE("split sum: a bilinear texel field holds the map's bilinear function -
   Image hot(64, 32, glm::vec3(0.0f));
   hot.at(10, 16) = glm::vec3(1000.0f);
   const glossy::TexelField f = glossy::TexelField::equirect(hot, glossy::Reconstruction::Bilinear);
-  // The field is float: kFloatSums covers the rounding of its means and of the flux summed over 2048 texels.
+  // kFloatSums covers the sin theta weighting of the row means (about 7e-5 at the equator) and the
+  // flux's 4e-4 below the texel's own (measured), more than the field's float rounding (about 1e-7).
   constexpr double kFloatSums = 1e-3;
   auto mean = [&](int x, int y) { return double(f.lr[size_t(y) * 64 + x]) / f.omega[size_t(y) * 64 + x]; };
   CHECK(mean(10, 16) == doctest::Approx(562.5).epsilon(kFloatSums));

@@ -138,7 +138,7 @@ TEST_CASE("registry: a row's environment use is what its precompute - twin - ref
     normals.push_back({r * std::cos(p), z, r * std::sin(p)});
   }
   auto values = [&](const Technique& t, const ParamValues& pv, const Environment& env, bool withReference) {
-    const Precomputed pre = t.precompute ? t.precompute(env, pv) : Precomputed{};
+    const Precomputed pre = t.prepare(env, pv);
     const ShadeInputs in{pv, pre, env, c.lights};
     const CpuShader twin = t.cpu(in);
     const CpuShader ref = withReference && t.reference ? t.reference(in) : CpuShader{};

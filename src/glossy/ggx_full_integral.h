@@ -9,8 +9,7 @@
 
 namespace shadelab::glossy {
 
-// The same integral through a cone tree over the field's texels (scene/direction_tree.h), the
-// brute force above its slow check. A node wholly above the horizon, holding none of the texels
+// The same integral through a cone tree over the field's texels (scene/direction_tree.h). A node wholly above the horizon, holding none of the texels
 // the brute force cuts and spanning in h at most a third of the kernel's local width (alpha near
 // the peak, half h's angle beyond, at most 0.25 rad) is summed by the kernel's second-order Taylor expansion in
 // (n.l, v.l) from the node's moments, where that expansion and its two children's agree within
@@ -55,6 +54,7 @@ class GgxFullIntegralTree {
   // them, once rather than once a cut texel: per column x and sub-column a, sin and cos of phi at
   // [2 (x m + a)]; per row y and sub-row b, sin and cos of theta and the solid angle at [3 (y m + b)].
   static constexpr int kTableGrid = 8;  // 99% of the cut texels at roughness 0.1 on city (most 2 x 2)
+  static_assert(kTableGrid <= TexelField::kGridRadianceMax, "gridRadiance's taps hold the tables' grids");
   std::vector<double> colTrig_[kTableGrid + 1], rowTrig_[kTableGrid + 1];
 };
 

@@ -17,7 +17,7 @@
 // sharpSourceSize() (4 texels across lobe 0's sigma, so every sharp lobe is filtered from blocks
 // of sigma / 4 or finer near its axis), the wide group from one of lobeSourceSize(), the least
 // power of two at least as fine as every top face; the sharp group's other top lobes each from
-// the lobe before (lobe_chain.cpp, makeLobes).
+// the lobe before, with the seam fix (lobe_chain.cpp, makeLobes).
 // In a 2D layout (spec.map: equirect, paraboloid) the lobes and the mirror are images of
 // aspectW n x aspectH n, each level GL's floor halving of the one above, and n is the least with
 // texelsPerSigma texels across sigma where the layout's texels are widest (mapTexelWidth()); a

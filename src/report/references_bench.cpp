@@ -81,7 +81,7 @@ BenchDoc runReferencesBench(const ReferencesBenchOptions& o) {
     const Technique& t = findTechnique(rc.technique);
     const Environment env = t.environment.needed(c.params.at(t.name)) ? loadEnvironment(c.environment) : placeholderEnvironment(t.name);
     RenderJob job = jobFromConfig(c, t, env);
-    const Precomputed pre = t.precompute ? t.precompute(env, job.params) : Precomputed{};
+    const Precomputed pre = t.prepare(env, job.params);
     const PixelMask mask = surfaceMask(job);
     const size_t pixels = mask.count();
     std::vector<double> twin;
