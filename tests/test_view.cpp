@@ -120,4 +120,9 @@ TEST_CASE("view: the file watch reports an edit once - and a missing file as no 
   std::filesystem::last_write_time(f, std::filesystem::last_write_time(f) + std::chrono::seconds(2));
   CHECK(w.changed());
   CHECK_FALSE(w.changed());
+  // An edit, then the list watched again before a poll (the app re-watches its shaders on a config
+  // reload): the edit is still reported.
+  std::filesystem::last_write_time(f, std::filesystem::last_write_time(f) + std::chrono::seconds(2));
+  w.watch({f});
+  CHECK(w.changed());
 }

@@ -42,12 +42,16 @@ void Orbit::zoom(float steps) {
   distance = std::clamp(distance * std::pow(0.9f, steps), 0.05f, 1e3f);
 }
 
+// A path watched already keeps the time last seen: an edit made after the last poll (while a
+// config reload re-watches the shaders, say) is still reported.
 void FileWatch::watch(const std::vector<std::string>& paths) {
-  times_.clear();
+  std::map<std::string, fs::file_time_type> times;
   for (const std::string& p : paths) {
+    const auto known = times_.find(p);
     std::error_code ec;
-    times_[p] = fs::last_write_time(p, ec);
+    times[p] = known != times_.end() ? known->second : fs::last_write_time(p, ec);
   }
+  times_.swap(times);
 }
 
 bool FileWatch::changed() {

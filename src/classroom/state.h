@@ -31,7 +31,7 @@ struct Orbit {
 class FileWatch {
  public:
   explicit FileWatch(std::chrono::milliseconds interval = std::chrono::milliseconds(150)) : interval_(interval) {}
-  void watch(const std::vector<std::string>& paths);  // replaces the list, remembers current times
+  void watch(const std::vector<std::string>& paths);  // replaces the list; a new path's time is now
   bool changed();                                      // true once per edit
  private:
   std::chrono::milliseconds interval_;
