@@ -5,6 +5,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -12,6 +13,8 @@
 #include <functional>
 #include <limits>
 #include <optional>
+#include <utility>
+#include <vector>
 #include <cstdlib>
 
 #include "helpers.h"
@@ -139,7 +142,7 @@ TEST_CASE("precompute store: glossy-cube's lobes are one entry for the mirror si
   CHECK(!same(madeA.pre, madeB.pre));  // the mirrors differ
 }
 
-TEST_CASE("precompute store: a kept glossy-cube lobes part that lacks a cube or holds one of another size is discarded and made again") {
+TEST_CASE("precompute store: a kept glossy-cube lobes part that holds a cube of another size is discarded and made again") {
   const std::string dir = test::tmpDir("prestore-part-damaged");
   const Environment env = makeEnvironment(test::directionImage(16), 30.0f, 0.5f, "direction-env");
   const Technique& t = findTechnique("glossy-cube");
@@ -152,15 +155,14 @@ TEST_CASE("precompute store: a kept glossy-cube lobes part that lacks a cube or 
   const glossy::LobeChainSpec s = glossy::lobeChainSpec(job.params);
   const std::string partKey = report::precomputePartKey(job, report::environmentContentKey(env), glossy::lobesKey(s));
   const Precomputed want = t.prepare(env, job.params);
-  // Well-formed entries under the part's key, their checksums right: one without lobes3, one
-  // whose lobes3 is a cube of another face side.
-  Precomputed lacking, resized;
+  // A well-formed entry under the part's key, its checksum right, whose lobes3 is a cube of
+  // another face side (a part lacking its cubes: the test below, for every shared part).
+  Precomputed resized;
   for (int k = 0; k < 2 * s.interleave; ++k) {
     const CubeTexture c = CubeTexture::fromFaceList(Image(6 * glossy::subChainTopSize(s, k), glossy::subChainTopSize(s, k)), false);
-    if (k != 3) lacking.cubes["lobes" + std::to_string(k)] = c;
     resized.cubes["lobes" + std::to_string(k)] = k == 3 ? CubeTexture::fromFaceList(Image(6 * 3, 3), false) : c;
   }
-  for (const Precomputed& bad : {lacking, resized}) {
+  for (const Precomputed& bad : {resized}) {
     fs::remove_all(dir);
     fs::create_directories(dir);
     report::writeStoredPrecompute(dir, partKey, PrecomputeCache::Made{bad, 1});
@@ -173,6 +175,56 @@ TEST_CASE("precompute store: a kept glossy-cube lobes part that lacks a cube or 
     CHECK(kept->pre.cubes.count("lobes3") == 1);
     CHECK(kept->pre.cubes.at("lobes3").size() == glossy::subChainTopSize(s, 3));
   }
+}
+
+TEST_CASE("precompute store: every technique's shared part stored empty is refused by its check and made again") {
+  const std::string dir = test::tmpDir("prestore-part-empty");
+  const Environment env = makeEnvironment(test::directionImage(16), 30.0f, 0.5f, "direction-env");
+  int parts = 0;
+  for (const Technique& t : techniques()) {
+    if (!t.precomputeShared) continue;
+    RenderJob job;
+    job.technique = &t;
+    job.params = ParamValues(t.params);
+    for (const ParamSpec& p : t.params)  // the smallest chain and tables: a quick precompute
+      if (p.name == "size" || p.name == "texels_per_sigma")
+        p.type == ParamType::Int ? job.params.set(p.name, std::max(32, int(p.min))) : job.params.set(p.name, float(p.min));
+    job.env = &env;
+    // The parts this precompute asks for, and what each one's check says of an empty part (a
+    // check may refer to the precompute's locals: called only while its part is asked for).
+    std::vector<std::pair<std::string, std::string>> asked;
+    const PrecomputeParts record = [&](const std::string& key, const std::function<Precomputed()>& make, const PartCheck& check) {
+      asked.emplace_back(key, check ? check(Precomputed{}) : std::string());
+      return make();
+    };
+    const Precomputed want = t.prepare(env, job.params, &record);
+    REQUIRE_MESSAGE(!asked.empty(), t.name << ": precomputeShared asks for no part");
+    const std::string envKey = report::environmentContentKey(env);
+    for (const auto& [part, whyNot] : asked) {
+      ++parts;
+      CAPTURE(t.name);
+      CAPTURE(part);
+      CHECK_FALSE(whyNot.empty());  // an empty part is refused, with a reason
+      fs::remove_all(dir);
+      fs::create_directories(dir);
+      const std::string partKey = report::precomputePartKey(job, envKey, part);
+      report::writeStoredPrecompute(dir, partKey, PrecomputeCache::Made{Precomputed{}, 1});
+      PrecomputeCache::Made got;
+      CHECK_NOTHROW(got = report::PrecomputeStore(dir).get(job));
+      CHECK(same(got.pre, want));  // made again, not read
+      // And kept in its place, good: read back under its check, as the store reads it.
+      bool keptGood = false;
+      const PrecomputeParts readBack = [&](const std::string& key, const std::function<Precomputed()>& make, const PartCheck& check) {
+        if (key != part) return make();
+        auto kept = report::readStoredPrecompute(dir, partKey, check);
+        keptGood = bool(kept);
+        return kept ? std::move(kept->pre) : make();
+      };
+      CHECK(same(t.prepare(env, job.params, &readBack), want));
+      CHECK(keptGood);
+    }
+  }
+  CHECK(parts >= 3);  // glossy-cube's lobes, ggx-split-sum's chain, dfg-table's exact table at least
 }
 
 TEST_CASE("precompute store: the key follows the environment's content and the values precompute reads and the technique") {
