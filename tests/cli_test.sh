@@ -208,5 +208,19 @@ SHADELAB_PRECOMPUTE_CACHE=$PWD/pc-kept expect_ok "render keeps its precompute in
 if ls pc-kept/*.pre >/dev/null 2>&1; then ok "render: a precompute entry kept"; else bad "render: no precompute entry kept" "$(ls -la pc-kept 2>&1)"; fi
 SHADELAB_PRECOMPUTE_CACHE=$PWD/pc-none expect_ok "render --no-cache" "$bin" render -t glossy-map --size 16x9 --no-cache -o pc-none.png
 if ls pc-none/*.pre >/dev/null 2>&1; then bad "render --no-cache kept a precompute entry" "$(ls -la pc-none)"; else ok "render --no-cache: no precompute entry"; fi
+# Every command that makes precomputes takes the folder as a flag, over the variable; eval and
+# compare keep none with --no-cache.
+for cmd in "render -t glossy-map --size 16x9 -o pc-flag.png" "eval -t glossy-map -n 0,1,0" \
+           "compare -t glossy-map --a cpu --b cpu -s 16x9"; do
+  name=${cmd%% *}
+  rm -rf pc-flag pc-var
+  SHADELAB_PRECOMPUTE_CACHE=$PWD/pc-var expect_ok "$name --precompute-cache" "$bin" $cmd --precompute-cache pc-flag
+  if ls pc-flag/*.pre >/dev/null 2>&1 && ! [ -e pc-var ]; then ok "$name --precompute-cache: the entry in the flag's folder"
+  else bad "$name --precompute-cache: the entry not in the flag's folder alone" "$(ls -la pc-flag pc-var 2>&1)"; fi
+  [ "$name" = render ] && continue
+  rm -rf pc-var
+  SHADELAB_PRECOMPUTE_CACHE=$PWD/pc-var expect_ok "$name --no-cache" "$bin" $cmd --no-cache
+  if ls pc-var/*.pre >/dev/null 2>&1; then bad "$name --no-cache kept a precompute entry" "$(ls -la pc-var)"; else ok "$name --no-cache: no precompute entry"; fi
+done
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

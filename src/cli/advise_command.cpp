@@ -1,4 +1,5 @@
 #include "cli/advise_command.h"
+#include "cli/cache_flags.h"
 #include "cli/sweep_progress.h"
 
 #include <CLI/CLI.hpp>
@@ -38,6 +39,7 @@ struct AdviseFlags {
   std::string metric = "rel_rmse", cache, minimise, elevation;
   double maxError = -1;
   bool json = false;
+  PrecomputeCacheFlags precomputes;
 };
 
 bool kindMatches(const std::string& kind, const std::string& family) {
@@ -165,7 +167,7 @@ std::vector<report::Measurement> adviseSweep(const AdviseFlags& f, const std::ve
   o.envs = envs;
   o.backends = {"osmesa"};
   o.cacheDir = f.cache;
-  o.precomputeCacheDir = report::precomputeCacheDir();
+  o.precomputeCacheDir = f.precomputes.folder();
   const LabConfig c = loadConfig(f.config, {}, registryCatalog());
   for (const Technique& t : techniques())
     if (kindMatches(f.kind, t.family)) o.techniques.push_back(t.name);
@@ -383,6 +385,7 @@ void addAdviseCommand(CLI::App& app, Subcommands& out) {
   advise->add_option("--results", a->results, "a bench.json (area-lights: a `bench area-lights --json` file) to choose from (default: measure now)");
   advise->add_option("--config,-c", a->config, "config for the scene when measuring")->capture_default_str();
   advise->add_flag("--json", a->json, "print JSON");
+  a->precomputes.add(advise, "make every precompute again and keep none, when measuring now (references: --cache)");
   out.push_back({advise, [a] { return runAdvise(*a); }});
 }
 

@@ -1,5 +1,6 @@
 #include "cli/bench_command.h"
 #include "cli/bench_peers_command.h"
+#include "cli/cache_flags.h"
 #include "cli/sweep_progress.h"
 #include "cli/validators.h"
 
@@ -130,9 +131,10 @@ std::map<std::string, std::string> envLabels(const std::vector<std::string>& pat
 struct BenchFlags {
   std::string config = shadelab::dataDir() + "/config/default.toml", out = "out/report";
   std::vector<std::string> envs, techniques, backends{"osmesa", "egl"};
-  std::string size = "192x108", cache, precomputeCache;
+  std::string size = "192x108", cache;
   int frames = 5;
-  bool json = false, noReport = false, noCache = false;
+  bool json = false, noReport = false;
+  PrecomputeCacheFlags precomputes;  // its --no-cache keeps no reference either
 };
 
 // "WxH" with both in [8, 8192] and at most kMaxBenchPixels; strict (sscanf's %d overflowed on
@@ -169,9 +171,9 @@ int runBench(const BenchFlags& f) {
   parseBenchSize(f.size, o.width, o.height);
   const fs::path out(f.out);
   // Converged references are kept between runs (report/reference_cache.h).
-  o.cacheDir = f.noCache ? "" : (f.cache.empty() ? (out / "reference-cache").string() : f.cache);
+  o.cacheDir = f.precomputes.none ? "" : (f.cache.empty() ? (out / "reference-cache").string() : f.cache);
   // And precomputes (report/precompute_store.h), in the folder render keeps them in.
-  o.precomputeCacheDir = f.noCache ? "" : report::precomputeCacheDir(f.precomputeCache);
+  o.precomputeCacheDir = f.precomputes.folder();
   // The whole report is one transaction: written into a staging folder, moved into `out` at the
   // end; an interrupted or failed run leaves `out` as it was (the reference cache is kept apart).
   OutputSet set(f.out);
@@ -350,9 +352,7 @@ void addBenchCommand(CLI::App& app, Subcommands& out) {
   bench->add_flag("--no-report", b->noReport, "CSV and JSON only, no charts or HTML");
   bench->add_flag("--json", b->json, "print the rows as JSON");
   bench->add_option("--cache", b->cache, "folder for references kept between runs (default: OUT/reference-cache)");
-  bench->add_option("--precompute-cache", b->precomputeCache,
-                    "folder for precomputes kept between runs (default: $SHADELAB_PRECOMPUTE_CACHE, else $XDG_CACHE_HOME/shadelab/precompute-cache or ~/.cache/shadelab/precompute-cache, which render, compare and eval use too)");
-  bench->add_flag("--no-cache", b->noCache, "render every reference and make every precompute again, keep none");
+  b->precomputes.add(bench, "render every reference and make every precompute again, keep none");
   addBenchmarks(*bench, out);  // `bench <name>`: before `bench` itself, which runs when none is named
   bench->require_subcommand(0, 1);
   out.push_back({bench, [b] { return runBench(*b); }});

@@ -11,6 +11,7 @@
 #include <memory>
 #include <optional>
 
+#include "cli/cache_flags.h"
 #include "cli/domain_json.h"
 #include "cli/scene_flags.h"
 #include "core/diff.h"
@@ -42,6 +43,7 @@ struct CompareFlags {
   int referenceQuality = kReferenceQuality;
   bool json = false, wholeFrame = false, frames = false;
   std::vector<const CLI::Option*> levels;
+  PrecomputeCacheFlags cache;
 };
 
 std::string sizeText(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
@@ -121,7 +123,7 @@ int cmdCompare(const SceneFlags& f, CompareFlags cf) {
   const std::string& db = rb.description();
   int worst = 0;
   json results = json::array();
-  report::PrecomputeStore store(report::precomputeCacheDir());  // the folder bench reads too
+  report::PrecomputeStore store(cf.cache.folder());  // the folder bench reads too
   // One technique at a time: its two frames are dropped before the next.
   for (size_t i = 0; i < ts.size(); ++i) {
     const Precomputed pre = store.get(jobFor(c, *ts[i], env)).pre;
@@ -216,6 +218,7 @@ void addCompareCommand(CLI::App& app, Subcommands& subs) {
   compare->add_flag("--whole-frame", cf.wholeFrame, "measure every pixel, background included (default: the object's pixels)");
   compare->add_flag("--json", cf.json, "print the figures as JSON");
   compare->add_flag("--frames", cf.frames, "with -o: also write the two frames measured (linear EXR and display PNG)");
+  cf.cache.add(compare);
   subs.push_back({compare, [cmpf, f] { return cmdCompare(*cmpf, *f); }, exitcode::kCompareError.code});
 }
 

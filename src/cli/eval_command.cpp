@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 
+#include "cli/cache_flags.h"
 #include "cli/domain_json.h"
 #include "cli/scene_flags.h"
 #include "core/error.h"
@@ -25,6 +26,7 @@ namespace {
 
 struct EvalFlags {
   SceneFlags scene;
+  PrecomputeCacheFlags cache;
   std::string normal, view, dirs;
   bool json = false;
 };
@@ -33,8 +35,10 @@ glm::vec3 parseVec3(const std::string& s, const std::string& flag) {
   return limits::direction(flag + " " + limits::echo(s), limits::parseVec3(s, flag));
 }
 
-int cmdEval(const SceneFlags& f, const std::string& normal, const std::string& view, const std::string& dirsFile,
-            bool asJson) {
+int cmdEval(const EvalFlags& flags) {
+  const SceneFlags& f = flags.scene;
+  const std::string &normal = flags.normal, &view = flags.view, &dirsFile = flags.dirs;
+  const bool asJson = flags.json;
   const LabConfig c = f.load();
   if (c.technique == "all") throw Error("eval takes one technique (--technique NAME)");
   const Technique& t = findTechnique(c.technique);
@@ -50,7 +54,7 @@ int cmdEval(const SceneFlags& f, const std::string& normal, const std::string& v
   // The file is opened only when the technique reads it (an analytic one starts in milliseconds).
   const Environment env = t.environment.needed(c.params.at(t.name)) ? loadEnvironment(c.environment) : placeholderEnvironment(t.name);
   RenderJob job = jobFor(c, t, env);
-  const Precomputed pre = report::PrecomputeStore(report::precomputeCacheDir()).get(job).pre;  // the folder render and bench read too
+  const Precomputed pre = report::PrecomputeStore(flags.cache.folder()).get(job).pre;  // the folder render and bench read too
   // A visualisation (sh-basis) reports its signed value, not the colour it shows.
   const CpuShader shade = (t.value ? t.value : t.cpu)(ShadeInputs{job.params, pre, env, shadedLights(job)});
   json results = json::array();
@@ -93,7 +97,8 @@ void addEvalCommand(CLI::App& app, Subcommands& subs) {
   eval->add_option("--view,-v", f->view, "view vector x,y,z, towards the eye (default: the normal)");
   eval->add_option("--dirs", f->dirs, "file of normals, one 'x y z' per line");
   eval->add_flag("--json", f->json, "print JSON");
-  subs.push_back({eval, [f] { return cmdEval(f->scene, f->normal, f->view, f->dirs, f->json); }});
+  f->cache.add(eval);
+  subs.push_back({eval, [f] { return cmdEval(*f); }});
 }
 
 }  // namespace shadelab::cli

@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 
+#include "cli/cache_flags.h"
 #include "cli/scene_flags.h"
 #include "core/error.h"
 #include "core/image_codec.h"
@@ -24,7 +25,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-int cmdRender(const SceneFlags& f, const std::string& out, bool noCache) {
+int cmdRender(const SceneFlags& f, const std::string& out, const PrecomputeCacheFlags& cache) {
   const LabConfig c = f.load();
   const auto ts = selected(c);
   if (out.empty()) throw Error("-o was given an empty value");
@@ -54,7 +55,7 @@ int cmdRender(const SceneFlags& f, const std::string& out, bool noCache) {
   // -t all takes a while: a progress line (core/progress.h) and where the time went.
   std::optional<ProgressLine> progress;
   if (ts.size() > 1) progress.emplace("render", ts.size());
-  report::PrecomputeStore store(noCache ? "" : report::precomputeCacheDir());  // the folder bench reads too
+  report::PrecomputeStore store(cache.folder());  // the folder bench reads too
   for (const Technique* t : ts) {
     const auto t0 = std::chrono::steady_clock::now();
     const RenderJob job = jobFor(c, *t, env);
@@ -94,9 +95,9 @@ void addRenderCommand(CLI::App& app, Subcommands& subs) {
   rf->add(render);
   render->add_option("-o,--output", *out, "a folder (one file per technique and format) or a .png/.exr file")
       ->capture_default_str();
-  auto noCache = std::make_shared<bool>(false);
-  render->add_flag("--no-cache", *noCache, "make every precompute again and keep none (default: kept in the folder bench reads too)");
-  subs.push_back({render, [rf, out, noCache] { return cmdRender(*rf, *out, *noCache); }});
+  auto cache = std::make_shared<PrecomputeCacheFlags>();
+  cache->add(render);
+  subs.push_back({render, [rf, out, cache] { return cmdRender(*rf, *out, *cache); }});
 }
 
 }  // namespace shadelab::cli

@@ -83,7 +83,7 @@ std::vector<StatedLimit> statedLimits() {
       {"the reference cache (`bench --cache`)",
        "each entry checked (header against the job and the file's size, key, finite values): a bad one is one warning "
        "and rendered again; the folder at most " + bytesText(kMaxReferenceCacheBytes) + ", least recently used removed first"},
-      {"the precompute cache (`bench --precompute-cache`, `$SHADELAB_PRECOMPUTE_CACHE`)",
+      {"the precompute cache (`--precompute-cache`, `$SHADELAB_PRECOMPUTE_CACHE`)",
        "each entry checked (its size against its header, key, checksum, every count against what is left, finite values): "
        "a bad one is one warning and made again; the folder at most " + bytesText(kMaxReferenceCacheBytes) +
            ", least recently used removed first"},
