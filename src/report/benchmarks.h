@@ -166,7 +166,7 @@ struct AreaLightsBenchOptions {
   std::vector<std::string> objects{"plane", "sphere"};
   // Named by the kinds' registry (scene/light_kinds.h), so a renamed kind renames the default too.
   std::vector<std::string> lights{lightKindName(LightKind::Rect), lightKindName(LightKind::Sphere)};
-  int width = 64, height = 36, frames = 9, timeWidth = 640, timeHeight = 360;  // the exact integral: ~1 ms a pixel
+  int width = 64, height = 36, frames = 9, timeWidth = 640, timeHeight = 360;  // small error frames: the cells multiply
   std::string backend = "osmesa", cache;  // backend "none": no frame times
   static constexpr const char* kName = "area-lights";
   static constexpr const char* kAbout = "specular from area lights: each approximation against the exact integral, and its frame against a point light's";
@@ -175,7 +175,7 @@ struct AreaLightsBenchOptions {
             BenchFlag{"--views", &views, "the camera's elevation over the plane, degrees"},
             BenchFlag{"--elevations", &elevations, "above | grazing | straddling"},
             BenchFlag{"--objects", &objects, "plane | sphere"},
-            BenchFlag{"--lights", &lights, areaLightsBenchKindNames(" | ") + " (each reference costs about a rect's)"},
+            BenchFlag{"--lights", &lights, areaLightsBenchKindNames(" | ") + " (each a cell of every other axis)"},
             BenchFlag{"--width", &width, "frame width of the error figures"}.within(8, 1024),
             BenchFlag{"--height", &height, "frame height of the error figures"}.within(8, 1024),
             BenchFlag{"--frames", &frames, "timed GL frames (median)"}.within(1, 1000),
