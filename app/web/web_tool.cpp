@@ -7,6 +7,8 @@
 //                         the technique's exact reference (the CPU's, as `compare --against reference`
 //                         at --reference-quality QUALITY) as a linear image: what another renderer's frame
 //                         is diffed with (bench/peers/run.py)
+#include <nlohmann/json.hpp>
+
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -44,12 +46,12 @@ int main(int argc, char** argv) {
       const LabConfig c = loadConfig(a[1], sets, registryCatalog());
       const Technique& t = findTechnique(c.technique);
       if (!t.reference) throw Error("technique '" + c.technique + "' has no reference (its CPU twin is exact)");
+      char* end = nullptr;  // before the map and the precompute are made
+      const long q = std::strtol(a[3].c_str(), &end, 10);
+      if (*end != '\0' || q < 1 || q > 64) throw Error("QUALITY '" + a[3] + "': an integer in [1, 64]");
       const Environment env = loadEnvironment(c.environment);
       RenderJob job = jobFromConfig(c, t, env);
       const Precomputed pre = precomputeFor(job);
-      char* end = nullptr;
-      const long q = std::strtol(a[3].c_str(), &end, 10);
-      if (*end != '\0' || q < 1 || q > 64) throw Error("QUALITY '" + a[3] + "': an integer in [1, 64]");
       job.referenceQuality = int(q);
       writeExr(renderCpu(job, pre, true), a[2]);
       return 0;
@@ -64,9 +66,10 @@ int main(int argc, char** argv) {
                     std::to_string(native.width) + "x" + std::to_string(native.height));
       const PixelMask mask = surfaceMask(job);
       const DiffStats d = diffImages(web, native, DiffOptions{&mask, displayOf(c)});
-      std::printf("{\"technique\": \"%s\", \"pixels\": %zu, \"rel_rmse\": %.6g, \"max_rel\": %.6g, \"p99_rel\": %.6g, "
-                  "\"display_rmse\": %.6g, \"display_max\": %.6g}\n",
-                  c.technique.c_str(), d.pixels, d.relRmse, d.maxRel, d.p99Rel, d.displayRmse, d.displayMax);
+      const nlohmann::ordered_json figures = {{"technique", c.technique}, {"pixels", d.pixels},         {"rel_rmse", d.relRmse},
+                                              {"max_rel", d.maxRel},        {"p99_rel", d.p99Rel},        {"display_rmse", d.displayRmse},
+                                              {"display_max", d.displayMax}};
+      std::printf("%s\n", figures.dump().c_str());
       return 0;
     }
     return usage();
