@@ -119,6 +119,11 @@ TEST_CASE("config: a setting nothing reads at the others is refused and every su
   // What each chain reads is accepted: size (the accurate chain's mirror), the seed's own keys.
   CHECK_NOTHROW(loadConfig(p, {"params.glossy-cube.chain = 'seed'", "params.glossy-cube.sampling = 'box-mip'"}, registryCatalog()));
   CHECK_NOTHROW(loadConfig(writeConfig("read", kBase + "[params.glossy-map]\nsize = 64\ntexels_per_sigma = 2\n"), {}, registryCatalog()));
+  // ggx-split-sum's samples are importance sampling's alone.
+  const std::string g = writeConfig("unread-ggx", kBase + "[params.ggx-split-sum]\nsamples = 128\n");
+  CHECK(errorOf([&] { loadConfig(g, {}, registryCatalog()); })
+            .find("params.ggx-split-sum.samples is not read with params.ggx-split-sum.prefilter = 'blocks'") != std::string::npos);
+  CHECK_NOTHROW(loadConfig(g, {"params.ggx-split-sum.prefilter = 'importance'"}, registryCatalog()));
 }
 
 TEST_CASE("config: command-line overrides are checked like the file and named by the flag") {

@@ -29,8 +29,16 @@ glossy::GgxChainSpec chainSpec(const ParamValues& p) {
   s.method = p.choiceAs<glossy::GgxPrefilter>("prefilter", {{"blocks", glossy::GgxPrefilter::Blocks},
                                                             {"importance", glossy::GgxPrefilter::Importance},
                                                             {"exact", glossy::GgxPrefilter::Exact}});
-  s.samples = p.integer("samples");
+  if (s.method == glossy::GgxPrefilter::Importance) s.samples = p.integer("samples");
   return s;
+}
+
+// What precompute reads: the chain's parameters (samples only for importance sampling) and the
+// DFG table's.
+std::vector<std::string> precomputeReads(const ParamValues& p) {
+  std::vector<std::string> names = {"prefilter", "mip_mapping", "size", "levels", "dfg_size", "dfg_depth"};
+  if (p.choice("prefilter") == "importance") names.push_back("samples");
+  return names;
 }
 
 dfg::Depth depthOf(const ParamValues& p) { return dfg::parseDepth(p.choice("dfg_depth")); }
@@ -43,9 +51,9 @@ dfg::Depth depthOf(const ParamValues& p) { return dfg::parseDepth(p.choice("dfg_
 Precomputed precomputeShared(const Environment& env, const ParamValues& p, const PrecomputeParts& parts) {
   const glossy::GgxChainSpec s = chainSpec(p);
   glossy::checkSpec(s);
-  const std::string chainKey = "chain size=" + std::to_string(s.size) + " levels=" + std::to_string(s.levels) +
-                               " mip=" + std::to_string(int(s.mip)) + " method=" + std::to_string(int(s.method)) +
-                               " samples=" + std::to_string(s.samples);
+  std::string chainKey = "chain size=" + std::to_string(s.size) + " levels=" + std::to_string(s.levels) +
+                         " mip=" + std::to_string(int(s.mip)) + " method=" + std::to_string(int(s.method));
+  if (s.method == glossy::GgxPrefilter::Importance) chainKey += " samples=" + std::to_string(s.samples);
   Precomputed out = parts(chainKey, [&] {
     CubeTexture box = [&] {
       const mapping::MapImage src = mapping::viewMapImage(mapping::findMap("equirect"), env.map, env.path);
@@ -175,7 +183,8 @@ Technique row() {
       .glsl = "glossy/ggx_split_sum.glsl",
       .cpu = cpuTwin,
       .tolerance = kTexturedTolerance,  // a trilinear lookup in the chain, a bilinear one in the DFG table
-      .reference = reference};
+      .reference = reference,
+      .precomputeReads = precomputeReads};
 }
 
 }  // namespace shadelab::twin::ggx_split_sum
