@@ -15,6 +15,10 @@
 #include "mapping/equirect.h"
 #include "core/conventions.h"
 
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
+
 namespace shadelab::glossy {
 
 const char* lobeName(Lobe l) { return l == Lobe::Gauss ? "gauss" : "phong"; }
@@ -209,18 +213,6 @@ std::vector<double> baseSolidAngles(int n) {
   return omega;
 }
 
-// Four floats in one SSE register (WebAssembly SIMD where enabled), by the GCC and Clang vector
-// extensions: the filter's inner loop runs four blocks at a time without target intrinsics.
-typedef float F4 __attribute__((vector_size(16)));
-typedef int I4 __attribute__((vector_size(16)));
-inline F4 load4(const float* p) {
-  F4 v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-inline F4 splat(float a) { return F4{a, a, a, a}; }
-inline float sum4(F4 v) { return (v[0] + v[1]) + (v[2] + v[3]); }
-
 // Lobe cone half-angle: 4 sigma (weight e^-8 of the peak), within the Phong hemisphere.
 double coneAngle(Lobe l, double e) {
   const double theta = 4.0 / std::sqrt(e);
@@ -236,22 +228,6 @@ struct LobeWeights {
   double theta = 0;      // the cone's half-angle
   float scale = 0;       // table steps per unit x (the rim at kSteps)
   std::vector<float> w;  // the weight and its step to the next, at each step; 0 past the rim
-  // The weight at x >= 0, without a branch: u is clamped where the table is 0.
-  float at(float x) const {
-    const float u = std::min(x * scale, float(kSteps + 1));
-    const int i = int(u);
-    return w[2 * size_t(i)] + (u - float(i)) * w[2 * size_t(i) + 1];
-  }
-  // The same at four x at once: four table reads, the arithmetic four-wide.
-  F4 at(F4 x) const {
-    const F4 u0 = x * scale, top = splat(float(kSteps + 1));
-    const I4 over = u0 > top;
-    const F4 u = F4((over & I4(top)) | (~over & I4(u0)));
-    const I4 i = __builtin_convertvector(u, I4);
-    const F4 t = u - __builtin_convertvector(i, F4);
-    const float *p0 = &w[2 * size_t(i[0])], *p1 = &w[2 * size_t(i[1])], *p2 = &w[2 * size_t(i[2])], *p3 = &w[2 * size_t(i[3])];
-    return F4{p0[0], p1[0], p2[0], p3[0]} + t * F4{p0[1], p1[1], p2[1], p3[1]};
-  }
 };
 
 LobeWeights lobeWeights(Lobe l, double e) {
@@ -349,127 +325,101 @@ const std::array<FacePlaneF, 6>& facePlanesF() {
   return planes;
 }
 
-inline bool anyLane(I4 m) { return (m[0] | m[1] | m[2] | m[3]) != 0; }
+// The GGX split sum's kernel at n = v = r (split_sum.h): D(h) (r.l)+ with (r.h)^2 = (1 + r.l) / 2,
+// so D is proportional to 1 / (a^2 + (1 - a^2) x / 2)^2 at x = 1 - r.l: radial about r, 0 past
+// its hemisphere, evaluated as it stands (no table: its peak is a^-4 and its tail falls as x^-2;
+// prefilter_tile.inc's weightAt).
+struct GgxWeights {
+  double theta = 0.5 * conv::kPiD;
+  float a2 = 1, b = 0;
+};
 
 // Kautz et al. 2000, "A Unified Approach to Prefiltered Environment Maps": the kernel-weighted
-// mean of the blocks, for a tile of four axes at once (four neighbouring texels, one a lane): each
-// block's centroid, radiance and solid angle are read once for the four, and every operation is
-// four lanes wide. The kernel W is radial in x = 1 - cos(angle to the axis) = |a - d|^2 / 2 (exact
-// in float near the peak, unlike 1 - dot), evaluated at the block's luminance centroid; it is 0
-// past its cone (W::theta), so reading blocks outside a lane's own cone changes nothing. The
-// blocks read are those of the coarsest tier whose centre is inside the union of the lanes' cones
-// widened by a block's half-diagonal (which bounds the angle to any point of the block: projecting
-// a face plane onto the sphere shrinks distances), row by row from the cone's chord of each row,
-// so no block of a cone is missed. A block of a tier T > 0 near a lane's axis (Tier::cosIn) is
-// read for that lane as its four quarters from tier T - 1, recursively: fine blocks where the
-// kernel is high and steep, coarse ones on its tail, a partition of the sphere for every lane.
-// Running sums of the four lanes: radiance times weight, and weight times solid angle.
-struct Acc4 {
-  F4 r = splat(0.0f), g = splat(0.0f), b = splat(0.0f), w = splat(0.0f);
+// mean of the blocks, for a tile of axes at once (neighbouring texels, one a lane): each block's
+// centroid, radiance and solid angle are read once for the tile, and every operation is a lane
+// wide. The kernel W is radial in x = 1 - cos(angle to the axis) = |a - d|^2 / 2 (exact in float
+// near the peak, unlike 1 - dot), evaluated at the block's luminance centroid; it is 0 past its
+// cone (W::theta), so reading blocks outside a lane's own cone adds exact zeros and changes
+// nothing: a lane's texel is the same in a tile of any size. The blocks read are those of the
+// coarsest tier whose centre is inside the union of the lanes' cones widened by a block's
+// half-diagonal (which bounds the angle to any point of the block: projecting a face plane onto
+// the sphere shrinks distances), row by row from the cone's chord of each row, so no block of a
+// cone is missed. A block of a tier T > 0 near a lane's axis (Tier::cosIn) is read for that lane
+// as its four quarters from tier T - 1, recursively: fine blocks where the kernel is high and
+// steep, coarse ones on its tail, a partition of the sphere for every lane. One build per
+// instruction set (prefilter_tile.inc), chosen once by the CPU: tiles of 4 x 4 texels with
+// AVX-512, 4 x 2 with AVX2, 2 x 2 otherwise: a wider tile reads each block once for more texels
+// (glossy-cube's accurate chain, rendered on an AMD EPYC: 2.6 s of CPU with 4 x 4 tiles, 3.3 s
+// with 4 x 2, 4.5 s with 2 x 2, its lobes the same to the bit).
+namespace isa4 {
+#define SHADELAB_TILE_LANES 4
+#include "glossy/prefilter_tile.inc"
+#undef SHADELAB_TILE_LANES
+}  // namespace isa4
+#if defined(__x86_64__) && defined(__GNUC__)
+#pragma GCC push_options
+#pragma GCC optimize("fp-contract=off")
+#pragma GCC target("avx2")
+namespace isa8 {
+#define SHADELAB_TILE_LANES 8
+#include "glossy/prefilter_tile.inc"
+#undef SHADELAB_TILE_LANES
+}  // namespace isa8
+#pragma GCC pop_options
+#pragma GCC push_options
+#pragma GCC optimize("fp-contract=off")
+#pragma GCC target("avx512f,avx2")
+namespace isa16 {
+#define SHADELAB_TILE_LANES 16
+#include "glossy/prefilter_tile.inc"
+#undef SHADELAB_TILE_LANES
+}  // namespace isa16
+#pragma GCC pop_options
+#endif
+
+// The CPU's build: its tile (tw x th texels, lane q at (q % tw, q / tw)) and entry points.
+struct TileKernels {
+  int tw, th;
+  decltype(&isa4::tileLobe) lobe;
+  decltype(&isa4::tileGgx) ggx;
+  int lanes() const { return tw * th; }
+  void run(const Tier* t, int top, const LobeWeights& w, const glm::dvec3* a, int f, bool seamFix, glm::dvec3* o) const {
+    lobe(t, top, w, a, f, seamFix, o);
+  }
+  void run(const Tier* t, int top, const GgxWeights& w, const glm::dvec3* a, int f, bool seamFix, glm::dvec3* o) const {
+    ggx(t, top, w, a, f, seamFix, o);
+  }
 };
-
-template <class W>
-struct TileFilter {
-  const Tier* tiers;
-  const W& w;
-  F4 ax, ay, az;
-
-  // Block k of table t for the lanes in `use`.
-  __attribute__((always_inline)) void add(const LevelTable& t, int g, size_t k, I4 use, Acc4& acc) const {
-    const auto* c = t.ch[g];
-    const F4 ex = ax - c[LevelTable::kX][k], ey = ay - c[LevelTable::kY][k], ez = az - c[LevelTable::kZ][k];
-    const F4 wt = F4(I4(w.at(0.5f * (ex * ex + ey * ey + ez * ez))) & use);
-    acc.r += wt * c[LevelTable::kR][k], acc.g += wt * c[LevelTable::kG][k], acc.b += wt * c[LevelTable::kB][k];
-    acc.w += wt * c[LevelTable::kOmega][k];
-  }
-  // The lanes of `mask` for which block (i, j) of tier T > 0 is near the axis: its centre p on the
-  // face plane within acos(cosIn), a.p >= cosIn |p|, squared (no root).
-  __attribute__((always_inline)) I4 inner(int T, int g, int i, int j, I4 mask) const {
-    const float cosIn = tiers[T].cosIn;
-    if (cosIn > 1.0f) return I4{0, 0, 0, 0};
-    const int n = tiers[T].table->n;
-    const FacePlaneF& f = facePlanesF()[size_t(g)];
-    const float s = (2.0f * i + 1.0f) / n - 1.0f, tc = (2.0f * j + 1.0f) / n - 1.0f;
-    const glm::vec3 p = f.n + s * f.u + tc * f.v;
-    const F4 d = ax * p.x + ay * p.y + az * p.z;
-    return mask & I4(d > 0.0f) & I4(d * d >= cosIn * cosIn * (1.0f + s * s + tc * tc));
-  }
-  // Block (i, j) of tier T for the lanes in `mask`: whole where it is far from a lane's axis,
-  // else as its four blocks of tier T - 1.
-  __attribute__((always_inline)) void visit(int T, int g, int i, int j, I4 mask, Acc4& acc) const {
-    const LevelTable& t = *tiers[T].table;
-    I4 use = mask;
-    if (T > 0) {
-      const I4 in = inner(T, g, i, j, mask);
-      if (anyLane(in)) {
-        use = mask & ~in;
-        if (T == 1) {  // the common case, in registers
-          const LevelTable& f = *tiers[0].table;
-          Acc4 q;
-          for (int b = 0; b < 2; ++b) {
-            const size_t k = size_t(2 * j + b) * f.n + 2 * i;
-            add(f, g, k, in, q), add(f, g, k + 1, in, q);
-          }
-          acc.r += q.r, acc.g += q.g, acc.b += q.b, acc.w += q.w;
-        } else {
-          for (int q = 0; q < 4; ++q) deeper(T - 1, g, 2 * i + (q & 1), 2 * j + (q >> 1), in, acc);
-        }
-      }
-    }
-    add(t, g, size_t(j) * t.n + i, use, acc);
-  }
-  __attribute__((noinline)) void deeper(int T, int g, int i, int j, I4 mask, Acc4& acc) const { visit(T, g, i, j, mask, acc); }
-};
-
-// The four lanes' means: tiers[0 .. top], top the coarsest; seamFix false reads face ownFace alone.
-template <class W>
-void filterTile(const Tier* tiers, int top, const W& w, const glm::dvec3 (&axis)[4], int ownFace, bool seamFix, glm::dvec3 (&out)[4]) {
-  const glm::dvec3 centre = glm::normalize(axis[0] + axis[1] + axis[2] + axis[3]);
-  double spread = 0.0;
-  for (const glm::dvec3& a : axis) spread = std::max(spread, std::acos(std::clamp(glm::dot(a, centre), -1.0, 1.0)));
-  const int n = tiers[top].table->n;
-  const double wide = w.theta + 1.4143 / n + spread + 1e-6;
-  const bool everywhere = wide >= 0.5 * conv::kPiD;
-  const double c2 = everywhere ? 0.0 : std::pow(std::cos(wide), 2);
-  const TileFilter<W> tf{tiers, w, F4{float(axis[0].x), float(axis[1].x), float(axis[2].x), float(axis[3].x)},
-                         F4{float(axis[0].y), float(axis[1].y), float(axis[2].y), float(axis[3].y)},
-                         F4{float(axis[0].z), float(axis[1].z), float(axis[2].z), float(axis[3].z)}};
-  double l[4][4] = {};  // per lane: r, g, b, w, summed a row at a time in double
-  const I4 all = I4{-1, -1, -1, -1};
-  for (int g = 0; g < 6; ++g) {
-    if (!seamFix && g != ownFace) continue;
-    const FacePlane& f = facePlanes()[size_t(g)];
-    const double an = glm::dot(centre, f.n), au = glm::dot(centre, f.u), av = glm::dot(centre, f.v);
-    int j0 = 0, j1 = n - 1;
-    if (!everywhere && !coneRows(an, av, c2, n, j0, j1)) continue;
-    for (int j = j0; j <= j1; ++j) {
-      const double tc = 2.0 * (j + 0.5) / n - 1.0;
-      int i0 = 0, i1 = n - 1;
-      double lo, hi;
-      if (!everywhere && (!coneChord(au, an + tc * av, 1.0 + tc * tc, c2, lo, hi) || !blockRange(lo, hi, n, i0, i1))) continue;
-      Acc4 acc;
-      for (int i = i0; i <= i1; ++i) tf.visit(top, g, i, j, all, acc);
-      for (int q = 0; q < 4; ++q) l[q][0] += acc.r[q], l[q][1] += acc.g[q], l[q][2] += acc.b[q], l[q][3] += acc.w[q];
-    }
-  }
-  for (int q = 0; q < 4; ++q) out[q] = l[q][3] > 0.0 ? glm::dvec3(l[q][0], l[q][1], l[q][2]) / l[q][3] : glm::dvec3(0.0);
+constexpr int kMaxLanes = 16;
+const TileKernels& tileKernels() {
+  static const TileKernels k = [] {
+#if defined(__x86_64__) && defined(__GNUC__)
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("avx512f")) return TileKernels{4, 4, isa16::tileLobe, isa16::tileGgx};
+    if (__builtin_cpu_supports("avx2")) return TileKernels{4, 2, isa8::tileLobe, isa8::tileGgx};
+#endif
+    return TileKernels{2, 2, isa4::tileLobe, isa4::tileGgx};
+  }();
+  return k;
 }
 
-// Every texel of six n x n faces by tiles of 2 x 2 texels (a face's last row and column, where n
-// is odd, as tiles whose spare lanes repeat a texel).
+// Every texel of six n x n faces by tiles (a face's last rows and columns, where the tile does
+// not divide n, as tiles whose spare lanes repeat a texel).
 template <class W>
 std::vector<Image> filterFaces(const Tier* tiers, int top, const W& w, int n, bool seamFix) {
+  const TileKernels& k = tileKernels();
   std::vector<Image> faces(6, Image(n, n));
-  const int tiles = (n + 1) / 2;
+  const int tilesX = (n + k.tw - 1) / k.tw, tilesY = (n + k.th - 1) / k.th;
 #pragma omp parallel for collapse(2) schedule(dynamic, 1)
   for (int f = 0; f < 6; ++f)
-    for (int tj = 0; tj < tiles; ++tj)
-      for (int ti = 0; ti < tiles; ++ti) {
-        glm::dvec3 axis[4], out[4];
-        for (int q = 0; q < 4; ++q) axis[q] = texelDir(f, std::min(2 * ti + (q & 1), n - 1), std::min(2 * tj + (q >> 1), n - 1), n);
-        filterTile(tiers, top, w, axis, f, seamFix, out);
-        for (int q = 0; q < 4; ++q) {
-          const int i = 2 * ti + (q & 1), j = 2 * tj + (q >> 1);
+    for (int tj = 0; tj < tilesY; ++tj)
+      for (int ti = 0; ti < tilesX; ++ti) {
+        glm::dvec3 axis[kMaxLanes], out[kMaxLanes];
+        for (int q = 0; q < k.lanes(); ++q)
+          axis[q] = texelDir(f, std::min(k.tw * ti + q % k.tw, n - 1), std::min(k.th * tj + q / k.tw, n - 1), n);
+        k.run(tiers, top, w, axis, f, seamFix, out);
+        for (int q = 0; q < k.lanes(); ++q) {
+          const int i = k.tw * ti + q % k.tw, j = k.th * tj + q / k.tw;
           if (i < n && j < n) faces[f].at(i, j) = glm::vec3(out[q]);
         }
       }
@@ -578,20 +528,21 @@ Image prefilterLobeMap(const LobeSource& src, Lobe lobe, double e, const mapping
   if (w < 1 || h < 1) throw Error("glossy chain: a lobe's map must be at least 1 x 1");
   const LobeFilter filter(src, lobe, e, blocksPerSigma, innerSigmas);
   Image img(w, h);
-  const int tw = (w + 1) / 2, th = (h + 1) / 2;
+  const TileKernels& k = tileKernels();
+  const int tilesX = (w + k.tw - 1) / k.tw, tilesY = (h + k.th - 1) / k.th;
 #pragma omp parallel for collapse(2) schedule(dynamic, 1)
-  for (int ty = 0; ty < th; ++ty)
-    for (int tx = 0; tx < tw; ++tx) {
-      glm::dvec3 axis[4], out[4];
-      for (int q = 0; q < 4; ++q) {
-        const int x = std::min(2 * tx + (q & 1), w - 1), y = std::min(2 * ty + (q >> 1), h - 1);
+  for (int ty = 0; ty < tilesY; ++ty)
+    for (int tx = 0; tx < tilesX; ++tx) {
+      glm::dvec3 axis[kMaxLanes], out[kMaxLanes];
+      for (int q = 0; q < k.lanes(); ++q) {
+        const int x = std::min(k.tw * tx + q % k.tw, w - 1), y = std::min(k.th * ty + q / k.tw, h - 1);
         glm::vec3 d;
         map.uvToDir({(x + 0.5f) / w, (y + 0.5f) / h}, d);  // outside a map's valid area: the nearest direction
         axis[q] = glm::normalize(glm::dvec3(d));
       }
-      filterTile(filter.tiers, filter.top, filter.lw, axis, 0, true, out);
-      for (int q = 0; q < 4; ++q) {
-        const int x = 2 * tx + (q & 1), y = 2 * ty + (q >> 1);
+      k.run(filter.tiers, filter.top, filter.lw, axis, 0, true, out);
+      for (int q = 0; q < k.lanes(); ++q) {
+        const int x = k.tw * tx + q % k.tw, y = k.th * ty + q / k.tw;
         if (x < w && y < h) img.at(x, y) = glm::vec3(out[q]);
       }
     }
@@ -599,20 +550,6 @@ Image prefilterLobeMap(const LobeSource& src, Lobe lobe, double e, const mapping
 }
 
 double defaultBlocksPerSigma(int k) { return k == 1 ? 1.0 : k == 2 ? 2.0 : 4.0; }
-
-namespace {
-// The GGX split sum's kernel at n = v = r (split_sum.h): D(h) (r.l)+ with (r.h)^2 = (1 + r.l) / 2,
-// so D is proportional to 1 / (a^2 + (1 - a^2) x / 2)^2 at x = 1 - r.l: radial about r, 0 past
-// its hemisphere, evaluated as it stands (no table: its peak is a^-4 and its tail falls as x^-2).
-struct GgxWeights {
-  double theta = 0.5 * conv::kPiD;
-  float a2 = 1, b = 0;
-  F4 at(F4 x) const {
-    const F4 t = a2 + b * x, c = 1.0f - x;
-    return F4(I4(c / (t * t)) & I4(c > 0.0f));
-  }
-};
-}  // namespace
 
 std::vector<Image> prefilterGgxLobe(const CubeTexture& box, double alpha, int n, const GgxBlocks& b) {
   const int size = box.size();
