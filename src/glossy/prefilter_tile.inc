@@ -10,9 +10,13 @@ typedef int I __attribute__((vector_size(4 * kLanes)));
 
 inline F splatF(float a) { return F{} + a; }
 inline bool anyLane(I m) {
-  int r = 0;
-  for (int q = 0; q < kLanes; ++q) r |= m[q];
-  return r != 0;
+#if SHADELAB_TILE_LANES == 16
+  return _mm512_test_epi32_mask((__m512i)m, (__m512i)m) != 0;
+#elif SHADELAB_TILE_LANES == 8
+  return !_mm256_testz_si256((__m256i)m, (__m256i)m);
+#else
+  return (m[0] | m[1] | m[2] | m[3]) != 0;
+#endif
 }
 
 // p[2 i] and p[2 i + 1] at every lane's i: with a hardware gather, each pair as one 64-bit
