@@ -55,6 +55,11 @@ __attribute__((always_inline)) inline F weightAt(const LobeWeights& lw, F x) {
   return a + t * b;
 }
 
+// Whether any lane's weight at x may be other than 0 (past the table's end it is exactly 0, so a
+// block no lane reaches is skipped with the sums unchanged).
+__attribute__((always_inline)) inline bool anyWeight(const LobeWeights& lw, F x) { return anyLane(x * lw.scale < float(LobeWeights::kSteps + 1)); }
+__attribute__((always_inline)) inline bool anyWeight(const GgxWeights&, F) { return true; }
+
 __attribute__((always_inline)) inline F weightAt(const GgxWeights& g, F x) {
   const F t = g.a2 + g.b * x, c = 1.0f - x;
   return F(I(c / (t * t)) & I(c > 0.0f));
@@ -87,7 +92,9 @@ struct TileFilter {
   // Block k for the lanes in `use`.
   __attribute__((always_inline)) void add(const FaceBlocks& c, size_t k, I use, Acc& acc) const {
     const F ex = ax - c.x[k], ey = ay - c.y[k], ez = az - c.z[k];
-    const F wt = F(I(weightAt(w, 0.5f * (ex * ex + ey * ey + ez * ez))) & use);
+    const F x = 0.5f * (ex * ex + ey * ey + ez * ez);
+    if (!anyWeight(w, x)) return;
+    const F wt = F(I(weightAt(w, x)) & use);
     acc.r += wt * c.r[k], acc.g += wt * c.g[k], acc.b += wt * c.b[k];
     acc.w += wt * c.o[k];
   }
@@ -165,6 +172,10 @@ __attribute__((always_inline)) inline void filterTileLanes(const Tier* tiers, in
   const double wide = w.theta + 1.4143 / n + spread + 1e-6;
   const bool everywhere = wide >= 0.5 * conv::kPiD;
   const double c2 = everywhere ? 0.0 : std::pow(std::cos(wide), 2);
+  // A face lies within acos(1 / sqrt 3) of its normal: one whose normal is further than that from
+  // the widened cone holds none of its blocks, and its rows are not tried (a hair wider for rounding).
+  const double faceReach = wide + std::acos(1.0 / std::sqrt(3.0)) + 1e-3;
+  const double reachCos = faceReach >= conv::kPiD ? -2.0 : std::cos(faceReach);
   TileFilter<W> tf{tiers, w, F{}, F{}, F{}};
   for (int q = 0; q < kLanes; ++q) tf.ax[q] = float(axis[q].x), tf.ay[q] = float(axis[q].y), tf.az[q] = float(axis[q].z);
   double l[kLanes][4] = {};  // per lane: r, g, b, w, summed a row at a time in double
@@ -172,6 +183,7 @@ __attribute__((always_inline)) inline void filterTileLanes(const Tier* tiers, in
     if (!seamFix && g != ownFace) continue;
     const FacePlane& f = facePlanes()[size_t(g)];
     const double an = glm::dot(centre, f.n), au = glm::dot(centre, f.u), av = glm::dot(centre, f.v);
+    if (!everywhere && an < reachCos) continue;
     int j0 = 0, j1 = n - 1;
     if (!everywhere && !coneRows(an, av, c2, n, j0, j1)) continue;
     for (int j = j0; j <= j1; ++j) {
