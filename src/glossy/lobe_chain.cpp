@@ -122,17 +122,23 @@ void quantiseChain(LobeChain& c) {
     for (Texture2D& f : t.faces) all.push_back(&f);
   if (!c.mirrorMap.levels.empty()) all.push_back(&c.mirrorMap);
   for (Texture2D& m : c.subMaps) all.push_back(&m);
-  float peak = 0.0f;
-  for (const Texture2D* t : all)
-    for (const Image& l : t->levels)
-      for (const glm::vec3& p : l.pixels) peak = std::max({peak, p.r, p.g, p.b});
-  c.unscale = 1.0f;
-  while (peak / c.unscale > kRgb9e5Max) c.unscale *= 2.0f;
+  // Every level's texels as one list of images, shared out among the threads (each texel on its own).
+  std::vector<Image*> images;
   for (Texture2D* t : all) {
     t->format = TexelFormat::Rgb9e5;
-    for (Image& l : t->levels)
-      for (glm::vec3& p : l.pixels) p = quantiseRgb9e5(p / c.unscale);
+    for (Image& l : t->levels) images.push_back(&l);
   }
+  const int count = int(images.size());
+  float peak = 0.0f;
+#pragma omp parallel for reduction(max : peak) schedule(dynamic, 1)
+  for (int i = 0; i < count; ++i)
+    for (const glm::vec3& p : images[size_t(i)]->pixels) peak = std::max({peak, p.r, p.g, p.b});
+  c.unscale = 1.0f;
+  while (peak / c.unscale > kRgb9e5Max) c.unscale *= 2.0f;
+  const float unscale = c.unscale;
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int i = 0; i < count; ++i)
+    for (glm::vec3& p : images[size_t(i)]->pixels) p = quantiseRgb9e5(p / unscale);
 }
 
 // Each group's source, made once (one for both where their sizes agree), with its block tables.
