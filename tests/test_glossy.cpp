@@ -297,6 +297,37 @@ TEST_CASE("glossy: the accurate chain's lookup against brute force on city - the
   }
 }
 
+TEST_CASE("glossy: the tile filter's builds give the same texels to the bit - sharp and split and wide and whole-sphere lobes") {
+  // Odd faces (spare lanes), a lobe split into two tiers, one without the seam fix, and lobes
+  // whose cone covers the hemisphere or the sphere: every build against the baseline's 2 x 2 tiles.
+  const SmallCity city;
+  const CubeTexture box = city.cube(32, false);
+  const std::vector<int> builds = glossy::tileFilterBuilds();
+  MESSAGE("tile filter builds on this CPU (lanes): " << builds.size() << ", the first " << builds.front());
+  REQUIRE(builds.back() == 4);
+  struct Case {
+    Lobe lobe;
+    double e;
+    int n;
+    bool seamFix;
+    double inner;
+  };
+  for (const Case c : {Case{Lobe::Phong, 256, 31, true, 2.5}, Case{Lobe::Gauss, 64, 29, true, 0}, Case{Lobe::Phong, 90, 17, false, 2.5},
+                       Case{Lobe::Phong, 2, 7, true, 0}, Case{Lobe::Gauss, 1, 5, true, 0}}) {
+    const std::vector<Image> base = glossy::prefilterLobeBuild(4, box, c.lobe, c.e, c.n, c.seamFix, 4, c.inner);
+    for (int lanes : builds) {
+      const std::vector<Image> got = glossy::prefilterLobeBuild(lanes, box, c.lobe, c.e, c.n, c.seamFix, 4, c.inner);
+      int differ = 0;
+      for (int f = 0; f < 6; ++f)
+        for (size_t k = 0; k < base[size_t(f)].pixels.size(); ++k) differ += got[size_t(f)].pixels[k] != base[size_t(f)].pixels[k];
+      CAPTURE(lanes);
+      CAPTURE(c.e);
+      CHECK(differ == 0);
+    }
+  }
+  CHECK_THROWS_AS(glossy::prefilterLobeBuild(5, box, Lobe::Phong, 64, 8, true, 4), Error);
+}
+
 TEST_CASE("glossy: the accurate map chains' lookups against brute force on city - the seed map chains far worse") {
   // At size 32 and exponents up to 64 (a quick test), both layouts; `shadelab bench glossy`
   // measures the shipped sizes. Exponents between lobes (3, 45) and on them (1, 16).

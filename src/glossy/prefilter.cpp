@@ -391,23 +391,26 @@ struct TileKernels {
   }
 };
 constexpr int kMaxLanes = 16;
-const TileKernels& tileKernels() {
-  static const TileKernels k = [] {
+// The builds this CPU runs, widest first.
+const std::vector<TileKernels>& tileBuilds() {
+  static const std::vector<TileKernels> k = [] {
+    std::vector<TileKernels> b;
 #if defined(__x86_64__) && defined(__GNUC__)
     __builtin_cpu_init();
-    if (__builtin_cpu_supports("avx512f")) return TileKernels{4, 4, isa16::tileLobe, isa16::tileGgx};
-    if (__builtin_cpu_supports("avx2")) return TileKernels{4, 2, isa8::tileLobe, isa8::tileGgx};
+    if (__builtin_cpu_supports("avx512f")) b.push_back({4, 4, isa16::tileLobe, isa16::tileGgx});
+    if (__builtin_cpu_supports("avx2")) b.push_back({4, 2, isa8::tileLobe, isa8::tileGgx});
 #endif
-    return TileKernels{2, 2, isa4::tileLobe, isa4::tileGgx};
+    b.push_back({2, 2, isa4::tileLobe, isa4::tileGgx});
+    return b;
   }();
   return k;
 }
+const TileKernels& tileKernels() { return tileBuilds().front(); }
 
 // Every texel of six n x n faces by tiles (a face's last rows and columns, where the tile does
-// not divide n, as tiles whose spare lanes repeat a texel).
+// not divide n, as tiles whose spare lanes repeat a texel), by build k.
 template <class W>
-std::vector<Image> filterFaces(const Tier* tiers, int top, const W& w, int n, bool seamFix) {
-  const TileKernels& k = tileKernels();
+std::vector<Image> filterFaces(const Tier* tiers, int top, const W& w, int n, bool seamFix, const TileKernels& k = tileKernels()) {
   std::vector<Image> faces(6, Image(n, n));
   const int tilesX = (n + k.tw - 1) / k.tw, tilesY = (n + k.th - 1) / k.th;
 #pragma omp parallel for collapse(2) schedule(dynamic, 1)
@@ -516,6 +519,24 @@ std::vector<Image> prefilterLobe(const LobeSource& src, Lobe lobe, double e, int
   if (n < 1 || n > src.box().size()) throw Error("glossy chain: a lobe's face side must be 1 to the source's");
   const LobeFilter filter(src, lobe, e, blocksPerSigma, innerSigmas);
   return filterFaces(filter.tiers, filter.top, filter.lw, n, seamFix);
+}
+
+std::vector<int> tileFilterBuilds() {
+  std::vector<int> lanes;
+  for (const TileKernels& k : tileBuilds()) lanes.push_back(k.lanes());
+  return lanes;
+}
+
+std::vector<Image> prefilterLobeBuild(int lanes, const CubeTexture& box, Lobe lobe, double e, int n, bool seamFix,
+                                      double blocksPerSigma, double innerSigmas) {
+  const LobeSource src(box);
+  if (n < 1 || n > box.size()) throw Error("glossy chain: a lobe's face side must be 1 to the source's");
+  for (const TileKernels& k : tileBuilds())
+    if (k.lanes() == lanes) {
+      const LobeFilter filter(src, lobe, e, blocksPerSigma, innerSigmas);
+      return filterFaces(filter.tiers, filter.top, filter.lw, n, seamFix, k);
+    }
+  throw Error("glossy chain: no tile filter build of " + std::to_string(lanes) + " lanes on this CPU");
 }
 
 Image prefilterLobeMap(const CubeTexture& box, Lobe lobe, double e, const mapping::MapSpec& map, int w, int h,

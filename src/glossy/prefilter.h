@@ -101,6 +101,12 @@ std::vector<Image> prefilterLobe(const CubeTexture& box, Lobe lobe, double e, in
                                  double innerSigmas = 0);
 std::vector<Image> prefilterLobe(const LobeSource& src, Lobe lobe, double e, int n, bool seamFix, double blocksPerSigma,
                                  double innerSigmas = 0);
+// The tile filter's builds this CPU runs, by lanes a tile (16: AVX-512, 8: AVX2, 4: the
+// baseline), widest first; the first is the one every prefilter uses. They give the same texels
+// to the bit (a test holds them to it), and prefilterLobeBuild runs one of them.
+std::vector<int> tileFilterBuilds();
+std::vector<Image> prefilterLobeBuild(int lanes, const CubeTexture& box, Lobe lobe, double e, int n, bool seamFix,
+                                      double blocksPerSigma, double innerSigmas = 0);
 // The same lobe at the texel centres of a w x h image in a 2D layout (equirect, paraboloid:
 // maps.h; outside its valid area, at the nearest direction), always across faces.
 Image prefilterLobeMap(const CubeTexture& box, Lobe lobe, double e, const mapping::MapSpec& map, int w, int h,
