@@ -15,7 +15,7 @@
 #include "mapping/equirect.h"
 #include "core/conventions.h"
 
-#if defined(__x86_64__) && defined(__GNUC__)
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)  // the wider builds use #pragma GCC target (GCC)
 #include <immintrin.h>
 #endif
 
@@ -356,7 +356,7 @@ namespace isa4 {
 #include "glossy/prefilter_tile.inc"
 #undef SHADELAB_TILE_LANES
 }  // namespace isa4
-#if defined(__x86_64__) && defined(__GNUC__)
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #pragma GCC push_options
 #pragma GCC optimize("fp-contract=off")
 #pragma GCC target("avx2")
@@ -395,7 +395,7 @@ constexpr int kMaxLanes = 16;
 const std::vector<TileKernels>& tileBuilds() {
   static const std::vector<TileKernels> k = [] {
     std::vector<TileKernels> b;
-#if defined(__x86_64__) && defined(__GNUC__)
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
     __builtin_cpu_init();
     if (__builtin_cpu_supports("avx512f")) b.push_back({4, 4, isa16::tileLobe, isa16::tileGgx});
     if (__builtin_cpu_supports("avx2")) b.push_back({4, 2, isa8::tileLobe, isa8::tileGgx});
