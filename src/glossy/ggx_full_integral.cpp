@@ -147,7 +147,8 @@ __attribute__((noinline, SHADELAB_SIMD_CLONES)) void uncutSums(const CentreConst
 // extent in h (extent / |v + l|min) times `narrow` at most alpha, or at most half of h's least
 // angle from n (theta_c >= (2 narrow + 1) rho_h, by cos theta_c <= 1 - x^2 / 2 <= cos x), and at
 // most kWidest; and wholly above the horizon. The caller's node holds no cut texel. acc = radiance
-// rgb, E rgb of the leaves taken; taken[l] says which.
+// rgb, E rgb of the leaves taken; taken[l] says which (1), or that the leaf is wholly below the
+// horizon (2: nothing to sum).
 struct LeafConsts {
   float nx, ny, nz, vx, vy, vz, nv, alpha, a2, c1, narrow, widest, margin;
   float f0[3];
@@ -190,7 +191,8 @@ __attribute__((noinline, SHADELAB_SIMD_CLONES)) void leafExpansions(const LeafCo
     const float u = nv + a, cosTheta = u * rs, x = (2.0f * narrow + 1.0f) * rhoH;
     const int take = (a - ext > margin) & (len2Min > 1e-3f) & (narrow * rhoH <= widest) &
                      ((narrow * rhoH <= alpha) | (cosTheta <= 1.0f - 0.5f * x * x));
-    taken[j] = take;
+    // 2: every texel centre below the horizon, where the centre sums add 0 (uncutSums clamps n.l).
+    taken[j] = take | ((a + ext < -margin) << 1);
     // n.h at c and its derivatives in (a, b) (kernelJets): nh = u R, R = (2 + 2b)^-1/2.
     const float rs3 = rs / s;
     const float hv = u * rs, ha = rs, hb = -u * rs3, hab = -rs3, hbb = 3.0f * u * rs3 / s;
@@ -474,6 +476,8 @@ FullIntegral GgxFullIntegralTree::operator()(glm::dvec3 n, glm::dvec3 v, glm::dv
     float acc[9];
     leafExpansions(lc, la, int(l0), int(count), taken, acc);
     radiance += glm::dvec3(acc[0], acc[1], acc[2]), e += glm::dvec3(acc[3], acc[4], acc[5]);
+    // The rest in runs of neighbouring leaves, those wholly below the horizon left out (half of a
+    // node the horizon crosses: the most texels uncutSums read on lessons 27 and 28).
     for (uint32_t l = 0; l < count;) {
       if (taken[l]) {
         ++l;
