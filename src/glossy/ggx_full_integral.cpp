@@ -410,8 +410,10 @@ FullIntegral GgxFullIntegralTree::operator()(glm::dvec3 n, glm::dvec3 v, glm::dv
   const auto& nodes = tree_.nodes();
 
   // Whether node nd may be summed from its moments (bmin: its least v.l); `uncut` is set to
-  // whether its cone bounds rule out every texel the brute force cuts for the peak.
-  auto smooth = [&](uint32_t at, double bmin, bool& uncut) {
+  // whether its cone bounds rule out every texel the brute force cuts for the peak. With
+  // uncutOnly, only `uncut` is wanted: where alpha alone rules the cut out, h's angle (an acos)
+  // is not taken.
+  auto smooth = [&](uint32_t at, double bmin, bool& uncut, bool uncutOnly) {
     uncut = false;
     const DirectionTree::Node& nd = nodes[at];
     const double len2 = 2.0 + 2.0 * bmin;
@@ -419,6 +421,10 @@ FullIntegral GgxFullIntegralTree::operator()(glm::dvec3 n, glm::dvec3 v, glm::dv
     const glm::dvec3 axis(nd.axis[0], nd.axis[1], nd.axis[2]), hc = v + axis;
     const double lc = glm::length(hc);
     if (!(lc > 1e-9)) return false;
+    if (uncutOnly && a2 * len2 >= 1.001 * double(peak.alphaLimit2)) {
+      uncut = true;
+      return false;
+    }
     const double rhoH = double(halfAngle_[at]) / std::sqrt(len2);
     const double thetaMin = std::max(0.0, std::acos(std::clamp(glm::dot(n, hc) / lc, -1.0, 1.0)) - rhoH);
     const double s = std::sin(thetaMin);
@@ -569,13 +575,13 @@ FullIntegral GgxFullIntegralTree::operator()(glm::dvec3 n, glm::dvec3 v, glm::dv
       coneRange(nd, v, bmin, bmax);
       bool uncut = false;
       if (pass == 1 && nd.count <= kDirect) {
-        smooth(en.at, bmin, uncut);
+        smooth(en.at, bmin, uncut, true);
         const bool above = amin > cut + kLitMargin;
         if (uncut && (above || noHorizonCut) && bmin > -1.0 + kLitMargin) leafDirect(en.at, radiance, e);
         else direct(nd.first, nd.count, radiance, e);
         continue;
       }
-      if (amin > cut && smooth(en.at, bmin, uncut)) {
+      if (amin > cut && smooth(en.at, bmin, uncut, false)) {
         const glm::dvec3 own = en.known ? en.sum : expand(en.at);
         if (pass == 0) {
           radiance += own;
