@@ -412,7 +412,8 @@ FullIntegral GgxFullIntegralTree::operator()(glm::dvec3 n, glm::dvec3 v, glm::dv
   // Whether node nd may be summed from its moments (bmin: its least v.l); `uncut` is set to
   // whether its cone bounds rule out every texel the brute force cuts for the peak. With
   // uncutOnly, only `uncut` is wanted: where alpha alone rules the cut out, h's angle (an acos)
-  // is not taken.
+  // is not taken; without it, only the answer is (`uncut` then left false where the node is too
+  // wide for any lobe: kWidest, again without the acos).
   auto smooth = [&](uint32_t at, double bmin, bool& uncut, bool uncutOnly) {
     uncut = false;
     const DirectionTree::Node& nd = nodes[at];
@@ -426,6 +427,7 @@ FullIntegral GgxFullIntegralTree::operator()(glm::dvec3 n, glm::dvec3 v, glm::dv
       return false;
     }
     const double rhoH = double(halfAngle_[at]) / std::sqrt(len2);
+    if (!uncutOnly && rhoH * kNarrow > kWidest) return false;
     const double thetaMin = std::max(0.0, std::acos(std::clamp(glm::dot(n, hc) / lc, -1.0, 1.0)) - rhoH);
     const double s = std::sin(thetaMin);
     uncut = a2 * len2 >= 1.001 * double(peak.alphaLimit2) || thetaMin >= 0.5 * conv::kPiD || s * s * len2 >= 1.001 * double(peak.coneK2);
