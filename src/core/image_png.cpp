@@ -346,6 +346,10 @@ bool writeRows(png_structp png, png_infop info, std::FILE* f, int w, int h, png_
                const std::function<void(int, uint8_t*)>& fill) {
   if (setjmp(static_cast<PngJump*>(png_get_error_ptr(png))->jump)) return false;
   png_init_io(png, f);
+  // zlib level 4 rather than libpng's default 6: lossless either way (the same pixels), for less
+  // than half the CPU a write; files about 6% bigger for render's 640x360 frames, 2% for the
+  // bench's 192x108 case images.
+  png_set_compression_level(png, 4);
   png_set_IHDR(png, info, png_uint_32(w), png_uint_32(h), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);  // sRGB, with gAMA and cHRM for old readers
