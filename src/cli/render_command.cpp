@@ -4,10 +4,16 @@
 
 #include <chrono>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
+#include <thread>
+#include <utility>
+#include <vector>
 
+#include "cli/background_write.h"
 #include "cli/cache_flags.h"
 #include "cli/scene_flags.h"
 #include "core/error.h"
@@ -50,34 +56,52 @@ int cmdRender(const SceneFlags& f, const std::string& out, const PrecomputeCache
   const Environment env = loadEnvironment(c.environment);
   Renderer r(c.backend);
   double ms = 0;  // precompute and render, not the writes
-  // One technique at a time, its image written and dropped before the next (memory: one frame,
-  // whatever -t all holds).
+  // One technique at a time, its image written (in the background) and dropped while the next
+  // renders (memory: two frames, whatever -t all holds).
   // -t all takes a while: a progress line (core/progress.h) and where the time went.
   std::optional<ProgressLine> progress;
   if (ts.size() > 1) progress.emplace("render", ts.size());
   report::PrecomputeStore store(cache.folder());  // the folder bench reads too
+  BackgroundWrite writing;
+  double waitS = 0;  // time spent waiting for a write to end: the writes' share not overlapped
+  auto waitForWrite = [&] {
+    const auto w0 = std::chrono::steady_clock::now();
+    writing.finish();
+    waitS += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  };
   for (const Technique* t : ts) {
     const auto t0 = std::chrono::steady_clock::now();
+    const double waited = waitS;
     const RenderJob job = jobFor(c, *t, env);
-    const Precomputed pre = store.get(job).pre;
+    // A precompute made here is timed alone (bench reports the time it took when made): the
+    // write in flight ends first.
+    const Precomputed pre = store.get(job, waitForWrite).pre;
     const auto t1 = std::chrono::steady_clock::now();
-    const Image image = r.render(job, pre);
+    auto image = std::make_shared<const Image>(r.render(job, pre));
     const auto t2 = std::chrono::steady_clock::now();
-    ms += std::chrono::duration<double, std::milli>(t2 - t0).count();
-    limits::checkFinite(image, t->name);
-    for (const std::string& file : filesOf(*t)) {
-      const std::string staged = set.stage(file);
-      if (fs::path(file).extension() == ".exr") writeExr(image, staged);
-      else writePng(image, staged, c.output.exposure, c.output.tonemap);
-    }
+    const double preS = std::chrono::duration<double>(t1 - t0).count() - (waitS - waited);
+    ms += 1000.0 * (preS + std::chrono::duration<double>(t2 - t1).count());
+    limits::checkFinite(*image, t->name);
+    std::vector<std::function<void()>> files;
+    for (const std::string& file : filesOf(*t))
+      files.push_back([image, exr = fs::path(file).extension() == ".exr", staged = set.stage(file),
+                       exposure = c.output.exposure, tonemap = c.output.tonemap] {
+        if (exr) writeExr(*image, staged);
+        else writePng(*image, staged, exposure, tonemap);
+      });
+    waitForWrite();
+    writing.start(std::move(files));
     if (progress) {
-      progress->spend("precomputes", std::chrono::duration<double>(t1 - t0).count());
+      progress->spend("precomputes", preS);
       progress->spend("frames", std::chrono::duration<double>(t2 - t1).count());
-      progress->spend("writes", std::chrono::duration<double>(std::chrono::steady_clock::now() - t2).count());
       progress->step(t->name);
     }
   }
-  if (progress) progress->finish();
+  waitForWrite();
+  if (progress) {
+    progress->spend("waiting for writes", waitS);
+    progress->finish();
+  }
   std::vector<std::string> written = set.commit();
   if (single) written = {out};
   std::printf("rendered %zu technique(s) at %dx%d with %s in %.0f ms\n", ts.size(), c.output.width,

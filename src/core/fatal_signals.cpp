@@ -6,6 +6,7 @@
 #include <sys/syscall.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cstring>
 #include <mutex>
 #include <vector>
@@ -23,8 +24,13 @@ volatile sig_atomic_t g_pathUsed[kPaths];
 volatile pid_t g_children[kChildren];  // 0: free
 std::mutex g_mutex;
 int g_live = 0;  // paths and children watched
-// While a thread holds the signals (its moves), one arriving in another thread waits for it.
-volatile sig_atomic_t g_holding = 0, g_pending = 0;
+// While a thread holds the signals (its moves) or a gated writer writes a file, a signal arriving
+// in another thread waits for them: g_pending, raised by the last to end. g_stopping: a cleanup
+// has begun, so a gated writer starts no file more. Lock-free atomics (async-signal-safe), and
+// sequentially consistent: a writer's enter-then-check and the handler's stop-then-check never
+// both miss each other.
+std::atomic<int> g_holding{0}, g_writing{0}, g_pending{0}, g_stopping{0};
+static_assert(std::atomic<int>::is_always_lock_free);
 
 // The catchable signals whose default action ends the process. The synchronous crash signals
 // (SIGSEGV, SIGBUS, SIGFPE, SIGILL) are left to their defaults and to sanitizers: a handler may
@@ -66,7 +72,8 @@ void removeTreeAt(int parent, const char* name, int depth) {
 }
 
 extern "C" void onFatalSignal(int sig) {
-  if (g_holding > 0) {
+  g_stopping = 1;
+  if (g_holding > 0 || g_writing > 0) {
     g_pending = sig;
     return;
   }
@@ -155,21 +162,42 @@ void unwatchChild(int slot) {
   release();
 }
 
-Hold::Hold() {
+namespace {
+sigset_t covered() {
   sigset_t s;
   sigemptyset(&s);
   for (int sig : coveredSignals()) sigaddset(&s, sig);
+  return s;
+}
+}  // namespace
+
+Hold::Hold() {
+  const sigset_t s = covered();
   pthread_sigmask(SIG_BLOCK, &s, &old_);
-  g_holding = g_holding + 1;
+  ++g_holding;
 }
 
 Hold::~Hold() {
-  g_holding = g_holding - 1;
+  --g_holding;
   pthread_sigmask(SIG_SETMASK, &old_, nullptr);
-  if (const int sig = g_pending; sig != 0 && g_holding == 0) {
-    g_pending = 0;
-    raise(sig);  // what another thread received meanwhile
-  }
+  if (g_holding == 0 && g_writing == 0)
+    if (const int sig = g_pending.exchange(0); sig != 0) raise(sig);  // what another thread received meanwhile
+}
+
+void blockInThisThread() {
+  const sigset_t s = covered();
+  pthread_sigmask(SIG_BLOCK, &s, nullptr);
+}
+
+WriteGate::WriteGate() {
+  ++g_writing;
+  open_ = g_stopping == 0;  // read after the count is up: a cleanup that began before waits or is seen here
+}
+
+WriteGate::~WriteGate() {
+  if (--g_writing == 0 && g_holding == 0)
+    // To the process, not this thread (which blocks the signals): a thread that does not takes it.
+    if (const int sig = g_pending.exchange(0); sig != 0) kill(getpid(), sig);
 }
 
 void ignoreFileSizeSignal() { signal(SIGXFSZ, SIG_IGN); }

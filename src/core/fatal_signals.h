@@ -32,6 +32,25 @@ class Hold {
   sigset_t old_;
 };
 
+// A file written by a thread of one's own (cli/background_write.h) beside the thread a signal
+// lands on: the cleanup waits for the file in flight (the signal is taken again when the gate
+// ends), and once a cleanup has begun no gate opens, so no file is started after it (its
+// writeAtomically would make the removed staging folder again). The writing thread calls
+// blockInThisThread first, so the cleanup never runs on it.
+class WriteGate {
+ public:
+  WriteGate();
+  ~WriteGate();
+  WriteGate(const WriteGate&) = delete;
+  WriteGate& operator=(const WriteGate&) = delete;
+  bool open() const { return open_; }  // false: a cleanup has begun; write nothing
+ private:
+  bool open_;
+};
+
+// Every covered signal blocked in the calling thread for its life (a gated writer's thread).
+void blockInThisThread();
+
 // Called once at start-up: SIGXFSZ (a file over `ulimit -f`) is ignored, so that the write
 // fails with EFBIG and is reported in one line like any other failed write.
 void ignoreFileSizeSignal();

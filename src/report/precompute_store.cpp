@@ -356,8 +356,12 @@ void writeStoredPrecompute(const std::string& dir, const std::string& key, const
   warned = warned || !why.empty();
 }
 
-PrecomputeCache::Made PrecomputeStore::get(const RenderJob& job) {
-  if (dir_.empty() || !job.technique->precompute) return timedPrecompute(job);
+PrecomputeCache::Made PrecomputeStore::get(const RenderJob& job, const std::function<void()>& beforeMaking) {
+  if (!job.technique->precompute) return timedPrecompute(job);  // nothing to make
+  if (dir_.empty()) {
+    if (beforeMaking) beforeMaking();
+    return timedPrecompute(job);
+  }
   auto it = envKeys_.find(job.env);
   if (it == envKeys_.end()) it = envKeys_.emplace(job.env, environmentContentKey(*job.env)).first;
   const std::string key = precomputeEntryKey(job, it->second);
@@ -365,6 +369,7 @@ PrecomputeCache::Made PrecomputeStore::get(const RenderJob& job) {
     hit->pre.technique = job.technique->name;
     return std::move(*hit);
   }
+  if (beforeMaking) beforeMaking();
   // Its shared parts are kept beside it, each with the time it took when made. The precompute's
   // time is what it costs to make: its own, with each part's time when made (a part read back
   // costs a read here, not what it costs), the store's reads and writes left out.

@@ -9,6 +9,7 @@
 // precomputes share (Technique::precomputeShared) is an entry of its own, keyed the same way by
 // its part key.
 #pragma once
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -40,7 +41,10 @@ class PrecomputeStore {
  public:
   explicit PrecomputeStore(std::string dir) : dir_(std::move(dir)) {}
   // The job's precompute from the folder, else made (and its time taken) and kept there.
-  PrecomputeCache::Made get(const RenderJob& job);
+  // beforeMaking, when given, runs once before a precompute is made and timed (not before a
+  // read): a caller with work of its own in flight ends it there, so that the time is the
+  // precompute's alone.
+  PrecomputeCache::Made get(const RenderJob& job, const std::function<void()>& beforeMaking = {});
   const std::string& dir() const { return dir_; }
 
  private:
