@@ -11,15 +11,19 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
+#include <thread>
 
 #include "config/config.h"
 #include "config/config_keys.h"
+#include "core/fatal_signals.h"
 #include "core/limits.h"
 #include "core/output_set.h"
 #include "core/process.h"
@@ -206,6 +210,53 @@ TEST_CASE("outputs: every signal that ends the process removes its staging - a S
   CHECK(!fs::exists(dir + "/.shadelab-staging-" + std::to_string(dead) + "-0badf00d"));
   CHECK(!fs::exists(dir + "/.x.partial." + std::to_string(dead) + ".3.png"));
   CHECK(fs::exists(dir + "/.shadelab-staging-" + std::to_string(getppid()) + "-0badf00d"));
+}
+
+TEST_CASE("outputs: a stop signal's cleanup waits for a gated writer's file in flight - no gate opens after it began") {
+  const std::string dir = test::tmpDir("outputs-gate");
+  int result[2];
+  REQUIRE(pipe(result) == 0);
+  const pid_t pid = fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    close(result[0]);
+    signal(SIGTERM, SIG_DFL);
+    OutputSet s(dir + "/out");
+    test::writeFile(s.stage("first.txt"), "f");  // the staging folder, watched
+    std::atomic<int> inside{0}, go{0};
+    std::thread a([&] {  // a file in flight when the signal comes
+      fatal::blockInThisThread();
+      {
+        const fatal::WriteGate gate;
+        inside = 1;
+        while (!go) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        test::writeFile(s.stage("a.txt"), "a");
+      }
+      for (;;) pause();
+    });
+    while (!inside) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    kill(getpid(), SIGTERM);  // taken by this thread: the cleanup waits for a's file
+    std::thread b([&] {  // a file that would start after the cleanup began
+      fatal::blockInThisThread();
+      const fatal::WriteGate gate;
+      const char c = gate.open() ? 'o' : 'c';
+      (void)!write(result[1], &c, 1);
+    });
+    b.join();
+    go = 1;  // a writes its file; its gate's end hands the signal back: the cleanup, then death
+    for (;;) pause();
+  }
+  close(result[1]);
+  char c = 0;
+  const ssize_t n = read(result[0], &c, 1);
+  close(result[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  CHECK_MESSAGE(n == 1, "the process died before its writer's file ended");
+  CHECK_MESSAGE(c == 'c', "a gate opened after the cleanup began");
+  CHECK(WIFSIGNALED(status));
+  CHECK(WTERMSIG(status) == SIGTERM);
+  CHECK_MESSAGE(fs::is_empty(dir), "the writer's file left staging");
 }
 
 TEST_CASE("children: an argument vector reaches the child as given - status and signal and time limit and stderr's last line") {

@@ -1,4 +1,5 @@
 #include "cli/bench_command.h"
+#include "cli/background_write.h"
 #include "cli/bench_peers_command.h"
 #include "cli/cache_flags.h"
 #include "cli/sweep_progress.h"
@@ -7,9 +8,12 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <functional>
 #include <map>
 #include <memory>
 #include <set>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 #include <unistd.h>
@@ -128,6 +132,30 @@ std::map<std::string, std::string> envLabels(const std::vector<std::string>& pat
   }
 }
 
+// The report's case images (three small PNGs a case) written while bench/report.py draws, on a
+// thread of their own (cli/background_write.h): zlib on a core matplotlib leaves idle, rather
+// than between the timed cases (where a thread would take a core from the frames being timed).
+// Held in memory up to kHeldImageBytes; past it, each is written at once.
+constexpr size_t kHeldImageBytes = size_t(256) << 20;
+
+class HeldWrites {
+ public:
+  // job writes a file from images of `bytes` in all.
+  void add(size_t bytes, std::function<void()> job) {
+    if (held_ + bytes > kHeldImageBytes) return job();
+    held_ += bytes;
+    jobs_.push_back(std::move(job));
+  }
+  void start() { writing_.start(std::move(jobs_)); }
+  // Waits for the writes; what one threw is thrown here.
+  void finish() { writing_.finish(); }
+
+ private:
+  std::vector<std::function<void()>> jobs_;
+  size_t held_ = 0;
+  BackgroundWrite writing_;
+};
+
 struct BenchFlags {
   std::string config = shadelab::dataDir() + "/config/default.toml", out = "out/report";
   std::vector<std::string> envs, techniques, backends{"osmesa", "egl"};
@@ -187,15 +215,24 @@ int runBench(const BenchFlags& f) {
   const std::map<std::string, std::string> label = envLabels(o.envs);
   std::set<std::string> stems;
   std::string defaultsReference;  // a case whose reference is its defaults' points to that file
+  HeldWrites held;
+  const float exposure = c.output.exposure;
+  const ToneMap tonemap = c.output.tonemap;
+  auto writeLater = [&](Image image, const std::string& file, bool display) {
+    auto im = std::make_shared<const Image>(std::move(image));
+    held.add(im->pixels.size() * sizeof(glm::vec3), [im, path = set.stage(file), display, exposure, tonemap] {
+      if (display) writePngDisplay(*im, path);
+      else writePng(*im, path, exposure, tonemap);
+    });
+  };
   auto rows = report::runSweep(c, o, std::ref(progress), [&](const report::Measurement& m, const report::CaseImages& im) {
     const std::string base = m.technique + "-" + label.at(m.env) + (m.param.empty() ? "" : "--" + fileSafe(m.param + "-" + m.value));
     std::string stem = base;
     for (int k = 2; !stems.insert(stem).second; ++k) stem = base + "-" + std::to_string(k);  // two values, one file name
-    writePng(im.render, set.stage("img/" + stem + ".png"), c.output.exposure, c.output.tonemap);
-    if (m.param.empty() || im.ownReference)
-      writePng(im.reference, set.stage("img/" + stem + "-reference.png"), c.output.exposure, c.output.tonemap);
+    writeLater(im.render, "img/" + stem + ".png", false);
+    if (m.param.empty() || im.ownReference) writeLater(im.reference, "img/" + stem + "-reference.png", false);
     if (m.param.empty()) defaultsReference = "img/" + stem + "-reference.png";
-    writePngDisplay(errorHeatmap(im.render, im.reference, -5.0f, 0.0f, &im.mask), set.stage("img/" + stem + "-error.png"));
+    writeLater(errorHeatmap(im.render, im.reference, -5.0f, 0.0f, &im.mask), "img/" + stem + "-error.png", true);
     json entry = {{"technique", m.technique}, {"env", label.at(m.env)}, {"param", m.param}, {"value", m.value},
                   {"own_reference", im.ownReference}, {"render", "img/" + stem + ".png"},
                   {"reference", m.param.empty() || im.ownReference ? "img/" + stem + "-reference.png" : defaultsReference},
@@ -205,6 +242,7 @@ int runBench(const BenchFlags& f) {
       images.push_back({{"technique", m.technique}, {"env", label.at(m.env)}, {"render", entry["render"]},
                         {"reference", entry["reference"]}, {"error", entry["error"]}});
   });
+  held.start();  // the images, while the rest is written and drawn
   for (report::Measurement& m : rows) m.env = label.at(m.env);
   report::BenchDoc doc("sweep", "what each technique and setting costs against how far it is from its reference");
   doc.settings() = {{"config", f.config}, {"envs", o.envs}, {"techniques", f.techniques}, {"backends", o.backends},
@@ -247,6 +285,7 @@ int runBench(const BenchFlags& f) {
                   "; nothing was written");
     }
   }
+  held.finish();
   set.commit();
   if (f.json) {
     std::cout << written["rows"].dump(2) << "\n";
