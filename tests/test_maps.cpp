@@ -310,3 +310,54 @@ TEST_CASE("maps: convert A -> B -> equirect for every pair: within 1% of the sou
   CHECK(worst < 0.01);     // the stated error of a double conversion at 48 texels per unit
   CHECK(worstRim < 0.02);  // through a rim map
 }
+
+// resample's generic supersampled loop (maps.h), written out with the public MapSpec functions:
+// resample's table-driven path for the cube face list must give its texels to the bit.
+static Image resampleByTheDefinition(const mapping::MapImage& src, const mapping::MapSpec& to, int w, int h, int k) {
+  Image out(w, h);
+  const float e = 0.25f / (k * float(std::max(w, h)));
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      glm::dvec3 sum(0.0);
+      double wsum = 0.0;
+      for (int b = 0; b < k; ++b)
+        for (int a = 0; a < k; ++a) {
+          const glm::vec2 uv(float((i + (a + 0.5) / k) / w), float((j + (b + 0.5) / k) / h));
+          glm::vec3 d, x0, x1, y0, y1;
+          to.uvToDir(uv, d);
+          to.uvToDir(uv - glm::vec2(e, 0), x0);
+          to.uvToDir(uv + glm::vec2(e, 0), x1);
+          to.uvToDir(uv - glm::vec2(0, e), y0);
+          to.uvToDir(uv + glm::vec2(0, e), y1);
+          const double wt = glm::length(glm::cross(glm::dvec3(x1 - x0), glm::dvec3(y1 - y0)));
+          sum += glm::dvec3(src.lookup(d)) * wt;
+          wsum += wt;
+        }
+      out.at(i, j) = glm::vec3(sum / wsum);
+    }
+  return out;
+}
+
+TEST_CASE("maps: resample into a cube gives the texels of its definition to the bit - equirect and cube sources") {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u01(0.0f, 4.0f);
+  const mapping::MapSpec& eq = mapping::findMap("equirect");
+  const mapping::MapSpec& cb = mapping::findMap("cube");
+  Image e(64, 32), c(6 * 16, 16);
+  for (glm::vec3& p : e.pixels) p = {u01(rng), u01(rng), u01(rng)};
+  for (glm::vec3& p : c.pixels) p = {u01(rng), u01(rng), u01(rng)};
+  const Texture2D et = Texture2D::fromImage(e, eq.wrapS, eq.wrapT, false);
+  // Texel sizes give k = 3 (equirect, the inline lookup) and k = 4 (cube, the map's lookup).
+  const mapping::MapImage sources[] = {mapping::viewMapImage(eq, et, "equirect"), mapping::makeMapImage(cb, c, "cube")};
+  const int ks[] = {3, 4};
+  const int ns[] = {16, 9};
+  for (int s = 0; s < 2; ++s) {
+    CAPTURE(s);
+    const int n = ns[s];
+    const Image got = mapping::resample(sources[s], cb, 6 * n, n);
+    const Image want = resampleByTheDefinition(sources[s], cb, 6 * n, n, ks[s]);
+    int differ = 0;
+    for (size_t t = 0; t < got.pixels.size(); ++t) differ += got.pixels[t] != want.pixels[t];
+    CHECK(differ == 0);
+  }
+}

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "core/error.h"
 #include "mapping/cubemap.h"
@@ -171,6 +172,125 @@ glm::vec3 MapImage::lookup(glm::vec3 dir) const {
   return texture().bilinear(0, map->dirToUv(dir));
 }
 
+namespace {
+
+// cubeFacesUvToDir's face and face coordinate along one atlas axis, the same float operations.
+struct FaceS {
+  int face;
+  float s;
+};
+FaceS cubeFacesColumn(float u) {
+  const float x = std::clamp(u, 0.0f, 1.0f) * 6.0f;
+  const int face = std::min(int(x), 5);
+  return {face, 2.0f * (x - face) - 1.0f};
+}
+float cubeFacesRow(float v) { return 2.0f * std::clamp(v, 0.0f, 1.0f) - 1.0f; }
+// cubeFaceToDir, here so that it inlines.
+glm::vec3 faceDir(int face, float sc, float tc) {
+  switch (face) {
+    case 0: return {1.0f, -tc, -sc};
+    case 1: return {-1.0f, -tc, sc};
+    case 2: return {sc, 1.0f, tc};
+    case 3: return {sc, -1.0f, -tc};
+    case 4: return {sc, -tc, 1.0f};
+    default: return {-sc, -tc, -1.0f};
+  }
+}
+
+// Texture2D::bilinear's level 0 for an equirect map (u repeats, v clamps) after equirectDirToUv,
+// the same float operations, here so that they inline: a sample's lookup is most of resample's time.
+struct EquirectLookup {
+  const Image& l;
+  glm::mat3 frame;
+  static void taps(float u, int n, bool repeat, int& i0, int& i1, float& frac) {
+    if (!std::isfinite(u)) u = 0.0f;
+    if (repeat) u -= std::floor(u);
+    const float f = std::clamp(u * n - 0.5f, -1.0f, float(n)), fl = std::floor(f);
+    frac = f - fl;
+    i0 = int(fl);
+    i1 = i0 + 1;
+    if (repeat) {
+      if (i0 < 0) i0 += n;
+      if (i1 >= n) i1 -= n;
+    } else {
+      i0 = std::clamp(i0, 0, n - 1);
+      i1 = std::clamp(i1, 0, n - 1);
+    }
+  }
+  glm::vec3 operator()(glm::vec3 dir) const {
+    const glm::vec3 d = frame * dir;
+    const float theta = std::atan2(std::sqrt(d.x * d.x + d.z * d.z), d.y);
+    const float phi = std::atan2(d.x, -d.z);
+    const glm::vec2 uv(0.5f + phi / (2.0f * conv::kPi), theta / conv::kPi);
+    int i0, i1, j0, j1;
+    float a, b;
+    taps(uv.x, l.width, true, i0, i1, a);
+    taps(uv.y, l.height, false, j0, j1, b);
+    const glm::vec3* r0 = &l.pixels[size_t(j0) * l.width];
+    const glm::vec3* r1 = &l.pixels[size_t(j1) * l.width];
+    return (1 - b) * ((1 - a) * r0[i0] + a * r0[i1]) + b * ((1 - a) * r1[i0] + a * r1[i1]);
+  }
+};
+struct MapLookup {
+  const MapImage& src;
+  glm::mat3 frame;
+  glm::vec3 operator()(glm::vec3 dir) const { return src.lookup(frame * dir); }
+};
+
+// resample's supersampled loop for the cube face list, the same texels to the bit: the atlas
+// coordinates of every sample column and row (and of the Jacobian's central differences) are
+// made once rather than per sample, and a row of samples is filtered into a row of texels.
+template <class Lookup>
+void resampleCubeFaces(const Lookup& lookup, int w, int h, int k, Image& out) {
+  const float e = 0.25f / (k * float(std::max(w, h)));
+  struct Column {
+    FaceS c, lo, hi;  // the sample, and the sample -/+ e along u
+  };
+  struct Row {
+    float c, lo, hi;
+  };
+  std::vector<Column> cols(size_t(w) * k);
+  std::vector<Row> rows(size_t(h) * k);
+  for (int i = 0; i < w; ++i)
+    for (int a = 0; a < k; ++a) {
+      const float u = float((i + (a + 0.5) / k) / w);
+      cols[size_t(i) * k + a] = {cubeFacesColumn(u), cubeFacesColumn(u - e), cubeFacesColumn(u + e)};
+    }
+  for (int j = 0; j < h; ++j)
+    for (int b = 0; b < k; ++b) {
+      const float v = float((j + (b + 0.5) / k) / h);
+      rows[size_t(j) * k + b] = {cubeFacesRow(v), cubeFacesRow(v - e), cubeFacesRow(v + e)};
+    }
+#pragma omp parallel
+  {
+    std::vector<glm::dvec3> sum(static_cast<size_t>(w));
+    std::vector<double> wsum(static_cast<size_t>(w));
+#pragma omp for schedule(dynamic, 2)
+    for (int j = 0; j < h; ++j) {
+      std::fill(sum.begin(), sum.end(), glm::dvec3(0.0));
+      std::fill(wsum.begin(), wsum.end(), 0.0);
+      for (int b = 0; b < k; ++b) {
+        const Row& r = rows[size_t(j) * k + b];
+        for (int i = 0; i < w; ++i)
+          for (int a = 0; a < k; ++a) {
+            const Column& c = cols[size_t(i) * k + a];
+            const glm::vec3 d = glm::normalize(faceDir(c.c.face, c.c.s, r.c));
+            const glm::vec3 x0 = glm::normalize(faceDir(c.lo.face, c.lo.s, r.c));
+            const glm::vec3 x1 = glm::normalize(faceDir(c.hi.face, c.hi.s, r.c));
+            const glm::vec3 y0 = glm::normalize(faceDir(c.c.face, c.c.s, r.lo));
+            const glm::vec3 y1 = glm::normalize(faceDir(c.c.face, c.c.s, r.hi));
+            const double wt = glm::length(glm::cross(glm::dvec3(x1 - x0), glm::dvec3(y1 - y0)));
+            sum[size_t(i)] += glm::dvec3(lookup(d)) * wt;
+            wsum[size_t(i)] += wt;
+          }
+      }
+      for (int i = 0; i < w; ++i) out.at(i, j) = glm::vec3(sum[size_t(i)] / wsum[size_t(i)]);
+    }
+  }
+}
+
+}  // namespace
+
 Image resample(const MapImage& src, const MapSpec& to, int w, int h, const glm::mat3& frame) {
   checkSize(to, w, h, "convert output");
   // Samples per texel side: enough that each source texel is visited about twice. Where a target
@@ -182,6 +302,14 @@ Image resample(const MapImage& src, const MapSpec& to, int w, int h, const glm::
   const double perSide = 2.0 * std::sqrt(dstTexel / srcTexel);
   const int k = perSide <= 1.0 ? 1 : std::clamp(int(std::ceil(perSide)), 2, 32);
   Image out(w, h);
+  if (k > 1 && to.uvToDir == mapping::cubeFacesUvToDir) {
+    const Texture2D& t = src.texture();
+    if (!src.cube && src.map->dirToUv == mapping::equirectDirToUv && t.wrapS == Wrap::Repeat && t.wrapT == Wrap::ClampToEdge)
+      resampleCubeFaces(EquirectLookup{t.levels[0], frame}, w, h, k, out);
+    else
+      resampleCubeFaces(MapLookup{src, frame}, w, h, k, out);
+    return out;
+  }
 #pragma omp parallel for schedule(dynamic, 2)
   for (int j = 0; j < h; ++j)
     for (int i = 0; i < w; ++i) {
