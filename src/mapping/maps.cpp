@@ -1,5 +1,9 @@
 #include "mapping/maps.h"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -186,7 +190,7 @@ FaceS cubeFacesColumn(float u) {
 }
 float cubeFacesRow(float v) { return 2.0f * std::clamp(v, 0.0f, 1.0f) - 1.0f; }
 // cubeFaceToDir, here so that it inlines.
-glm::vec3 faceDir(int face, float sc, float tc) {
+inline glm::vec3 faceDir(int face, float sc, float tc) {
   switch (face) {
     case 0: return {1.0f, -tc, -sc};
     case 1: return {-1.0f, -tc, sc};
@@ -237,6 +241,73 @@ struct MapLookup {
   glm::vec3 operator()(glm::vec3 dir) const { return src.lookup(frame * dir); }
 };
 
+// faceDir's (x, y, z) for face F as the (1, sc, tc) component each takes and its sign.
+template <int F>
+struct FaceAxes;
+template <> struct FaceAxes<0> { static constexpr int src[3] = {0, 2, 1}; static constexpr bool neg[3] = {false, true, true}; };
+template <> struct FaceAxes<1> { static constexpr int src[3] = {0, 2, 1}; static constexpr bool neg[3] = {true, true, false}; };
+template <> struct FaceAxes<2> { static constexpr int src[3] = {1, 0, 2}; static constexpr bool neg[3] = {false, false, false}; };
+template <> struct FaceAxes<3> { static constexpr int src[3] = {1, 0, 2}; static constexpr bool neg[3] = {false, true, true}; };
+template <> struct FaceAxes<4> { static constexpr int src[3] = {1, 2, 0}; static constexpr bool neg[3] = {false, true, false}; };
+template <> struct FaceAxes<5> { static constexpr int src[3] = {1, 2, 0}; static constexpr bool neg[3] = {true, true, true}; };
+
+#if defined(__SSE2__)
+struct V4 {
+  __m128 x, y, z;
+};
+// glm::normalize(faceDir(F, sc, tc)) on four lanes: the same IEEE operations in the same order.
+template <int F>
+inline V4 faceDir4(__m128 sc, __m128 tc) {
+  const __m128 in[3] = {_mm_set1_ps(1.0f), sc, tc};
+  const __m128 sign = _mm_set1_ps(-0.0f);
+  __m128 v[3];
+  for (int q = 0; q < 3; ++q) v[q] = FaceAxes<F>::neg[q] ? _mm_xor_ps(in[FaceAxes<F>::src[q]], sign) : in[FaceAxes<F>::src[q]];
+  const __m128 dot = _mm_add_ps(_mm_add_ps(_mm_mul_ps(v[0], v[0]), _mm_mul_ps(v[1], v[1])), _mm_mul_ps(v[2], v[2]));
+  const __m128 inv = _mm_div_ps(_mm_set1_ps(1.0f), _mm_sqrt_ps(dot));
+  return {_mm_mul_ps(v[0], inv), _mm_mul_ps(v[1], inv), _mm_mul_ps(v[2], inv)};
+}
+// glm::length(glm::cross(a, b)) in double, two lanes.
+inline __m128d crossLength2(__m128d ax, __m128d ay, __m128d az, __m128d bx, __m128d by, __m128d bz) {
+  const __m128d cx = _mm_sub_pd(_mm_mul_pd(ay, bz), _mm_mul_pd(by, az));
+  const __m128d cy = _mm_sub_pd(_mm_mul_pd(az, bx), _mm_mul_pd(bz, ax));
+  const __m128d cz = _mm_sub_pd(_mm_mul_pd(ax, by), _mm_mul_pd(bx, ay));
+  return _mm_sqrt_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(cx, cx), _mm_mul_pd(cy, cy)), _mm_mul_pd(cz, cz)));
+}
+#endif
+
+// One row of samples on face F: each sample's direction and its solid-angle weight (the map's
+// Jacobian by central differences, as resample's generic loop), four samples at a time (SSE2,
+// which every x86-64 has, and no FMA: the texels stay those of the scalar loop to the bit).
+template <int F>
+void rowWeights(const float* s, const float* slo, const float* shi, float t, float tlo, float thi, int count, float* dx,
+                float* dy, float* dz, double* wt) {
+  int c = 0;
+#if defined(__SSE2__)  // every x86-64; elsewhere (the browser's wasm) the scalar loop below does it all
+  const __m128 t4 = _mm_set1_ps(t), tlo4 = _mm_set1_ps(tlo), thi4 = _mm_set1_ps(thi);
+  for (; c + 4 <= count; c += 4) {
+    const __m128 s4 = _mm_loadu_ps(s + c);
+    const V4 d = faceDir4<F>(s4, t4);
+    const V4 x0 = faceDir4<F>(_mm_loadu_ps(slo + c), t4), x1 = faceDir4<F>(_mm_loadu_ps(shi + c), t4);
+    const V4 y0 = faceDir4<F>(s4, tlo4), y1 = faceDir4<F>(s4, thi4);
+    _mm_storeu_ps(dx + c, d.x), _mm_storeu_ps(dy + c, d.y), _mm_storeu_ps(dz + c, d.z);
+    const __m128 ax = _mm_sub_ps(x1.x, x0.x), ay = _mm_sub_ps(x1.y, x0.y), az = _mm_sub_ps(x1.z, x0.z);
+    const __m128 bx = _mm_sub_ps(y1.x, y0.x), by = _mm_sub_ps(y1.y, y0.y), bz = _mm_sub_ps(y1.z, y0.z);
+    const auto hi = [](__m128 v) { return _mm_cvtps_pd(_mm_movehl_ps(v, v)); };
+    _mm_storeu_pd(wt + c, crossLength2(_mm_cvtps_pd(ax), _mm_cvtps_pd(ay), _mm_cvtps_pd(az), _mm_cvtps_pd(bx), _mm_cvtps_pd(by), _mm_cvtps_pd(bz)));
+    _mm_storeu_pd(wt + c + 2, crossLength2(hi(ax), hi(ay), hi(az), hi(bx), hi(by), hi(bz)));
+  }
+#endif
+  for (; c < count; ++c) {
+    const glm::vec3 d = glm::normalize(faceDir(F, s[c], t));
+    const glm::vec3 x0 = glm::normalize(faceDir(F, slo[c], t));
+    const glm::vec3 x1 = glm::normalize(faceDir(F, shi[c], t));
+    const glm::vec3 y0 = glm::normalize(faceDir(F, s[c], tlo));
+    const glm::vec3 y1 = glm::normalize(faceDir(F, s[c], thi));
+    dx[c] = d.x, dy[c] = d.y, dz[c] = d.z;
+    wt[c] = glm::length(glm::cross(glm::dvec3(x1 - x0), glm::dvec3(y1 - y0)));
+  }
+}
+
 // resample's supersampled loop for the cube face list, the same texels to the bit: the atlas
 // coordinates of every sample column and row (and of the Jacobian's central differences) are
 // made once rather than per sample, and a row of samples is filtered into a row of texels.
@@ -261,27 +332,42 @@ void resampleCubeFaces(const Lookup& lookup, int w, int h, int k, Image& out) {
       const float v = float((j + (b + 0.5) / k) / h);
       rows[size_t(j) * k + b] = {cubeFacesRow(v), cubeFacesRow(v - e), cubeFacesRow(v + e)};
     }
+  // Struct of arrays per sample column for rowWeights.
+  std::vector<float> sc(cols.size()), slo(cols.size()), shi(cols.size());
+  for (size_t c = 0; c < cols.size(); ++c) sc[c] = cols[c].c.s, slo[c] = cols[c].lo.s, shi[c] = cols[c].hi.s;
+  const int perFace = int(cols.size()) / 6;
+  using Kernel = void (*)(const float*, const float*, const float*, float, float, float, int, float*, float*, float*, double*);
+  static constexpr Kernel kernels[6] = {rowWeights<0>, rowWeights<1>, rowWeights<2>, rowWeights<3>, rowWeights<4>, rowWeights<5>};
 #pragma omp parallel
   {
     std::vector<glm::dvec3> sum(static_cast<size_t>(w));
-    std::vector<double> wsum(static_cast<size_t>(w));
+    std::vector<double> wsum(static_cast<size_t>(w)), wt(cols.size());
+    std::vector<float> dx(cols.size()), dy(cols.size()), dz(cols.size());
 #pragma omp for schedule(dynamic, 2)
     for (int j = 0; j < h; ++j) {
       std::fill(sum.begin(), sum.end(), glm::dvec3(0.0));
       std::fill(wsum.begin(), wsum.end(), 0.0);
       for (int b = 0; b < k; ++b) {
         const Row& r = rows[size_t(j) * k + b];
+        for (int f = 0; f < 6; ++f) {
+          const size_t o = size_t(f) * perFace;
+          kernels[f](&sc[o], &slo[o], &shi[o], r.c, r.lo, r.hi, perFace, &dx[o], &dy[o], &dz[o], &wt[o]);
+        }
+        // A face's first and last columns take a difference across the face edge.
+        for (size_t c = 0; c < cols.size(); ++c) {
+          const Column& cc = cols[c];
+          if (cc.lo.face == cc.c.face && cc.hi.face == cc.c.face) continue;
+          const glm::vec3 x0 = glm::normalize(faceDir(cc.lo.face, cc.lo.s, r.c));
+          const glm::vec3 x1 = glm::normalize(faceDir(cc.hi.face, cc.hi.s, r.c));
+          const glm::vec3 y0 = glm::normalize(faceDir(cc.c.face, cc.c.s, r.lo));
+          const glm::vec3 y1 = glm::normalize(faceDir(cc.c.face, cc.c.s, r.hi));
+          wt[c] = glm::length(glm::cross(glm::dvec3(x1 - x0), glm::dvec3(y1 - y0)));
+        }
         for (int i = 0; i < w; ++i)
           for (int a = 0; a < k; ++a) {
-            const Column& c = cols[size_t(i) * k + a];
-            const glm::vec3 d = glm::normalize(faceDir(c.c.face, c.c.s, r.c));
-            const glm::vec3 x0 = glm::normalize(faceDir(c.lo.face, c.lo.s, r.c));
-            const glm::vec3 x1 = glm::normalize(faceDir(c.hi.face, c.hi.s, r.c));
-            const glm::vec3 y0 = glm::normalize(faceDir(c.c.face, c.c.s, r.lo));
-            const glm::vec3 y1 = glm::normalize(faceDir(c.c.face, c.c.s, r.hi));
-            const double wt = glm::length(glm::cross(glm::dvec3(x1 - x0), glm::dvec3(y1 - y0)));
-            sum[size_t(i)] += glm::dvec3(lookup(d)) * wt;
-            wsum[size_t(i)] += wt;
+            const size_t c = size_t(i) * k + a;
+            sum[size_t(i)] += glm::dvec3(lookup(glm::vec3(dx[c], dy[c], dz[c]))) * wt[c];
+            wsum[size_t(i)] += wt[c];
           }
       }
       for (int i = 0; i < w; ++i) out.at(i, j) = glm::vec3(sum[size_t(i)] / wsum[size_t(i)]);
