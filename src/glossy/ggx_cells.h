@@ -43,19 +43,27 @@ struct Peak {
     if (cosine < -half) return false;  // wholly below the horizon
     if (std::abs(cosine) < half && 2.0 * half > horizonCell) return true;
     const double cellH = std::sqrt(2.0) * half / std::max(vPlusL, 1e-6);  // the cell's side in h (as a texel's)
-    const double theta = std::max(0.0, std::acos(std::clamp(cosThetaH, -1.0, 1.0)) - cellH);
-    return cellH > std::max(alpha, 0.5 * theta) / (8.0 * q);
+    return cellH > width(cosThetaH, cellH) / (8.0 * q);
   }
   // The m x m grid a texel of no horizon needs by the same rule (cosThetaH and vPlusL at its
   // centre), or 0 where m would pass kMaxGrid q: the quadtree is cheaper per cell where m is
   // small, and only it resolves a lobe far narrower than a texel.
   int grid(double cosThetaH, double vPlusL) const {
     const double texelH = delta / std::max(vPlusL, 1e-6);
-    const double theta = std::max(0.0, std::acos(std::clamp(cosThetaH, -1.0, 1.0)) - texelH);
-    const double m = std::ceil(texelH / (std::max(alpha, 0.5 * theta) / (8.0 * q)));
+    const double m = std::ceil(texelH / (width(cosThetaH, texelH) / (8.0 * q)));
     return m <= kMaxGrid * q ? std::max(1, int(m)) : 0;
   }
   static constexpr int kMaxGrid = 64;
+  // The kernel's local width max(alpha, theta / 2), theta = h's angle from n less `side`
+  // (theta_h = acos cosThetaH). Where cosThetaH is above an upper bound on cos(0.99 (2 alpha + side))
+  // (cos x <= 1 - x^2 / 2 + x^4 / 24), theta / 2 < alpha by a margin far over acos' rounding, so
+  // the answer is alpha without the acos (the same value: most cells near the peak).
+  double width(double cosThetaH, double side) const {
+    const double x = 0.99 * (2.0 * alpha + side), x2 = x * x;
+    if (cosThetaH >= 1.0 - 0.5 * x2 + x2 * x2 / 24.0) return alpha;
+    const double theta = std::max(0.0, std::acos(std::clamp(cosThetaH, -1.0, 1.0)) - side);
+    return std::max(alpha, 0.5 * theta);
+  }
 };
 inline Peak peakOf(const TexelField& src, double alpha, int q) {
   const double delta = src.texelAngle(), k = (16.0 * q + 1.0) * delta;
