@@ -60,7 +60,7 @@ struct Peak {
   // the answer is alpha without the acos (the same value: most cells near the peak).
   double width(double cosThetaH, double side) const {
     const double x = 0.99 * (2.0 * alpha + side), x2 = x * x;
-    if (cosThetaH >= 1.0 - 0.5 * x2 + x2 * x2 / 24.0) return alpha;
+    if (cosThetaH >= 1.0 - 0.5 * x2 + x2 * x2 * (1.0 / 24.0)) return alpha;
     const double theta = std::max(0.0, std::acos(std::clamp(cosThetaH, -1.0, 1.0)) - side);
     return std::max(alpha, 0.5 * theta);
   }

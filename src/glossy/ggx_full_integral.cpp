@@ -428,6 +428,11 @@ FullIntegral GgxFullIntegralTree::operator()(glm::dvec3 n, glm::dvec3 v, glm::dv
     }
     const double rhoH = double(halfAngle_[at]) / std::sqrt(len2);
     if (!uncutOnly && rhoH * kNarrow > kWidest) return false;
+    // Narrow against alpha alone and alpha rules the cut out: the answer below, without the acos.
+    if (!uncutOnly && a2 * len2 >= 1.001 * double(peak.alphaLimit2) && rhoH * kNarrow <= std::min(alpha, kWidest)) {
+      uncut = true;
+      return true;
+    }
     const double thetaMin = std::max(0.0, std::acos(std::clamp(glm::dot(n, hc) / lc, -1.0, 1.0)) - rhoH);
     const double s = std::sin(thetaMin);
     uncut = a2 * len2 >= 1.001 * double(peak.alphaLimit2) || thetaMin >= 0.5 * conv::kPiD || s * s * len2 >= 1.001 * double(peak.coneK2);
