@@ -17,10 +17,10 @@ namespace shadelab::glossy {
 // (theta at the cell's nearest point). h turns by up to 1 / |v + l| of l's turn (out of the plane
 // of v and l), so a cell spans its extent / |v + l| in h, which grows at grazing v. Texels with
 // theta >= (16 q + 1) delta / |v + l| or alpha |v + l| >= 8 q delta need no cut and are summed at
-// their centres. Against sub-texels of alpha / 4q in a cone of 8 delta about the peak, used
-// where alpha < 8 delta: on a white environment at n.v = 0.05, roughness 0.2 and 0.3, 0.004% off
-// E_ss where that read 0.6% (1.1% at quality 4, so its own error did not show it); the
-// prefilter's sums on sunrise within 3e-5 of it, in 1/24 to 1/75 of the time at alpha <= 0.01.
+// their centres. On a white environment at n.v = 0.05, roughness 0.2 and 0.3, these cells read
+// E_ss 0.004% off; sub-texels of alpha / 4q in a cone of 8 delta about the peak (for alpha < 8
+// delta) read it 0.6% off, and 1.1% at quality 4, so an own error would not show that. The
+// prefilter's sums on sunrise are within 3e-5 of the cells', in 1/24 to 1/75 of the time at alpha <= 0.01.
 // The cells adapt to the kernel, so a lobe far narrower than a texel (roughness 0.02 on an 8 x 4
 // map: alpha / 8 is 1/16000 of a texel) is resolved too; a fixed m x m grid capped at 64 read
 // it 34% to 99.7% low (tests/test_split_sum.cpp, the small maps).
