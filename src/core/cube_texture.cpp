@@ -30,16 +30,6 @@ FaceCoord cubeDirToFace(glm::vec3 d) {
   return {face, {0.5f * (sc / ma + 1.0f), 0.5f * (tc / ma + 1.0f)}};
 }
 
-glm::vec3 cubeFaceToDir(int face, float sc, float tc) {
-  switch (face) {
-    case 0: return {1.0f, -tc, -sc};
-    case 1: return {-1.0f, -tc, sc};
-    case 2: return {sc, 1.0f, tc};
-    case 3: return {sc, -1.0f, -tc};
-    case 4: return {sc, -tc, 1.0f};
-    default: return {-sc, -tc, -1.0f};
-  }
-}
 
 CubeTexture CubeTexture::fromFaceList(const Image& list, bool mipmapped) {
   const int n = list.height;

@@ -16,7 +16,17 @@ struct FaceCoord {
 };
 FaceCoord cubeDirToFace(glm::vec3 d);
 // Direction (not normalised) through face coordinates sc, tc in [-1, 1] (beyond, for seams).
-glm::vec3 cubeFaceToDir(int face, float sc, float tc);
+// Inline: resample (mapping/maps.cpp) takes several a sample.
+inline glm::vec3 cubeFaceToDir(int face, float sc, float tc) {
+  switch (face) {
+    case 0: return {1.0f, -tc, -sc};
+    case 1: return {-1.0f, -tc, sc};
+    case 2: return {sc, 1.0f, tc};
+    case 3: return {sc, -1.0f, -tc};
+    case 4: return {sc, -tc, 1.0f};
+    default: return {-sc, -tc, -1.0f};
+  }
+}
 
 // Six square faces with mip chains, sampled like GL with TEXTURE_CUBE_MAP_SEAMLESS: a bilinear
 // footprint that leaves a face takes the neighbouring face's texels; at a corner, where only

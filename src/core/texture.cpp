@@ -70,37 +70,8 @@ glm::vec3 Texture2D::texel(int level, int i, int j) const {
   return l.at(wrapIndex(i, l.width, wrapS), wrapIndex(j, l.height, wrapT));
 }
 
-// The two neighbouring texel indices along one axis, wrapped. After the coordinate is reduced
-// to [0, 1) for REPEAT, i0 is in [-1, n-1], so a compare replaces the modulo.
-static void axisTexels(float u, int n, Wrap w, int& i0, int& i1, float& frac) {
-  // Last line of defence (inputs are validated where they enter): a NaN or infinite coordinate
-  // samples texel 0 instead of indexing outside the image, and the clamp keeps int() defined.
-  if (!std::isfinite(u)) u = 0.0f;
-  if (w == Wrap::Repeat) u -= std::floor(u);
-  const float f = std::clamp(u * n - 0.5f, -1.0f, float(n)), fl = std::floor(f);
-  frac = f - fl;
-  i0 = int(fl);
-  i1 = i0 + 1;
-  if (w == Wrap::Repeat) {
-    if (i0 < 0) i0 += n;
-    if (i1 >= n) i1 -= n;
-  } else {
-    i0 = std::clamp(i0, 0, n - 1);
-    i1 = std::clamp(i1, 0, n - 1);
-  }
-}
-
-glm::vec3 Texture2D::bilinear(int level, glm::vec2 uv) const {
-  // GL: u' = u * w - 0.5, i0 = floor(u'), alpha = frac(u'), then wrap each index.
-  const Image& l = levels[level];
-  int i0, i1, j0, j1;
-  float a, b;
-  axisTexels(uv.x, l.width, wrapS, i0, i1, a);
-  axisTexels(uv.y, l.height, wrapT, j0, j1, b);
-  const glm::vec3* r0 = &l.pixels[size_t(j0) * l.width];
-  const glm::vec3* r1 = &l.pixels[size_t(j1) * l.width];
-  return (1 - b) * ((1 - a) * r0[i0] + a * r0[i1]) + b * ((1 - a) * r1[i0] + a * r1[i1]);
-}
+// GL: u' = u * w - 0.5, i0 = floor(u'), alpha = frac(u'), then wrap each index.
+glm::vec3 Texture2D::bilinear(int level, glm::vec2 uv) const { return bilinearAt(levels[level], uv, wrapS, wrapT); }
 
 glm::vec3 Texture2D::sampleLod(glm::vec2 uv, float lod) const {
   if (!(lod > 0.0f) || levels.size() == 1) return bilinear(0, uv);  // magnification (c = 0)

@@ -5,6 +5,9 @@
 // filter the same data.
 #pragma once
 #include <glm/glm.hpp>
+
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "core/image.h"
@@ -15,6 +18,37 @@ enum class Wrap { Repeat, ClampToEdge };
 // How the GL path stores the texels: RGBA32F, or RGB9_E5 (4 bytes; the texels must already be
 // quantised by core/rgb9e5.h, so that both paths hold the same values).
 enum class TexelFormat { Rgba32f, Rgb9e5 };
+
+// The two neighbouring texel indices along one axis and the weight of the second (GL_LINEAR),
+// wrapped. After the coordinate is reduced to [0, 1) for REPEAT, i0 is in [-1, n-1], so a compare
+// replaces the modulo. Inline: resample's lookups (mapping/maps.cpp) are most of its time.
+inline void axisTexels(float u, int n, Wrap w, int& i0, int& i1, float& frac) {
+  // Last line of defence (inputs are validated where they enter): a NaN or infinite coordinate
+  // samples texel 0 instead of indexing outside the image, and the clamp keeps int() defined.
+  if (!std::isfinite(u)) u = 0.0f;
+  if (w == Wrap::Repeat) u -= std::floor(u);
+  const float f = std::clamp(u * n - 0.5f, -1.0f, float(n)), fl = std::floor(f);
+  frac = f - fl;
+  i0 = int(fl);
+  i1 = i0 + 1;
+  if (w == Wrap::Repeat) {
+    if (i0 < 0) i0 += n;
+    if (i1 >= n) i1 -= n;
+  } else {
+    i0 = std::clamp(i0, 0, n - 1);
+    i1 = std::clamp(i1, 0, n - 1);
+  }
+}
+// GL_LINEAR on one image at uv, each axis wrapped its way.
+inline glm::vec3 bilinearAt(const Image& l, glm::vec2 uv, Wrap s, Wrap t) {
+  int i0, i1, j0, j1;
+  float a, b;
+  axisTexels(uv.x, l.width, s, i0, i1, a);
+  axisTexels(uv.y, l.height, t, j0, j1, b);
+  const glm::vec3* r0 = &l.pixels[size_t(j0) * l.width];
+  const glm::vec3* r1 = &l.pixels[size_t(j1) * l.width];
+  return (1 - b) * ((1 - a) * r0[i0] + a * r0[i1]) + b * ((1 - a) * r1[i0] + a * r1[i1]);
+}
 
 struct Texture2D {
   std::vector<Image> levels;  // levels[0] is the base; each next is half the size (at least 1)

@@ -8,14 +8,6 @@
 namespace shadelab::mapping {
 using conv::kPi;
 
-glm::vec2 equirectDirToUv(glm::vec3 d) {
-  // theta = arccos(y) as atan2(|xz|, y): well conditioned at the poles, and the GPU's atan is
-  // more accurate than its acos (llvmpipe's acos is ~1e-4 rad off, 0.013 texels of a 512 map).
-  const float theta = std::atan2(std::sqrt(d.x * d.x + d.z * d.z), d.y);
-  const float phi = std::atan2(d.x, -d.z);
-  return {0.5f + phi / (2.0f * kPi), theta / kPi};
-}
-
 glm::vec3 equirectUvToDir(glm::vec2 uv) {
   const float phi = (uv.x - 0.5f) * 2.0f * kPi, theta = uv.y * kPi;
   const float s = std::sin(theta);

@@ -8,9 +8,20 @@
 #pragma once
 #include <glm/glm.hpp>
 
+#include <cmath>
+
+#include "core/conventions.h"
+
 namespace shadelab::mapping {
 
-glm::vec2 equirectDirToUv(glm::vec3 dir);  // dir need not be unit length; not zero
+// dir need not be unit length; not zero. Inline: resample (maps.cpp) takes one a sample.
+inline glm::vec2 equirectDirToUv(glm::vec3 d) {
+  // theta = arccos(y) as atan2(|xz|, y): well conditioned at the poles, and the GPU's atan is
+  // more accurate than its acos (llvmpipe's acos is ~1e-4 rad off, 0.013 texels of a 512 map).
+  const float theta = std::atan2(std::sqrt(d.x * d.x + d.z * d.z), d.y);
+  const float phi = std::atan2(d.x, -d.z);
+  return {0.5f + phi / (2.0f * conv::kPi), theta / conv::kPi};
+}
 glm::vec3 equirectUvToDir(glm::vec2 uv);    // unit vector
 
 // Texture-coordinate change for a small change dd of the unit direction d: the Jacobian of

@@ -189,51 +189,13 @@ FaceS cubeFacesColumn(float u) {
   return {face, 2.0f * (x - face) - 1.0f};
 }
 float cubeFacesRow(float v) { return 2.0f * std::clamp(v, 0.0f, 1.0f) - 1.0f; }
-// cubeFaceToDir, here so that it inlines.
-inline glm::vec3 faceDir(int face, float sc, float tc) {
-  switch (face) {
-    case 0: return {1.0f, -tc, -sc};
-    case 1: return {-1.0f, -tc, sc};
-    case 2: return {sc, 1.0f, tc};
-    case 3: return {sc, -1.0f, -tc};
-    case 4: return {sc, -tc, 1.0f};
-    default: return {-sc, -tc, -1.0f};
-  }
-}
 
-// Texture2D::bilinear's level 0 for an equirect map (u repeats, v clamps) after equirectDirToUv,
-// the same float operations, here so that they inline: a sample's lookup is most of resample's time.
+// An equirect map's level 0 as its texture samples it (u repeats, v clamps), inlined: a sample's
+// lookup is most of resample's time.
 struct EquirectLookup {
   const Image& l;
   glm::mat3 frame;
-  static void taps(float u, int n, bool repeat, int& i0, int& i1, float& frac) {
-    if (!std::isfinite(u)) u = 0.0f;
-    if (repeat) u -= std::floor(u);
-    const float f = std::clamp(u * n - 0.5f, -1.0f, float(n)), fl = std::floor(f);
-    frac = f - fl;
-    i0 = int(fl);
-    i1 = i0 + 1;
-    if (repeat) {
-      if (i0 < 0) i0 += n;
-      if (i1 >= n) i1 -= n;
-    } else {
-      i0 = std::clamp(i0, 0, n - 1);
-      i1 = std::clamp(i1, 0, n - 1);
-    }
-  }
-  glm::vec3 operator()(glm::vec3 dir) const {
-    const glm::vec3 d = frame * dir;
-    const float theta = std::atan2(std::sqrt(d.x * d.x + d.z * d.z), d.y);
-    const float phi = std::atan2(d.x, -d.z);
-    const glm::vec2 uv(0.5f + phi / (2.0f * conv::kPi), theta / conv::kPi);
-    int i0, i1, j0, j1;
-    float a, b;
-    taps(uv.x, l.width, true, i0, i1, a);
-    taps(uv.y, l.height, false, j0, j1, b);
-    const glm::vec3* r0 = &l.pixels[size_t(j0) * l.width];
-    const glm::vec3* r1 = &l.pixels[size_t(j1) * l.width];
-    return (1 - b) * ((1 - a) * r0[i0] + a * r0[i1]) + b * ((1 - a) * r1[i0] + a * r1[i1]);
-  }
+  glm::vec3 operator()(glm::vec3 dir) const { return bilinearAt(l, equirectDirToUv(frame * dir), Wrap::Repeat, Wrap::ClampToEdge); }
 };
 struct MapLookup {
   const MapImage& src;
@@ -241,7 +203,7 @@ struct MapLookup {
   glm::vec3 operator()(glm::vec3 dir) const { return src.lookup(frame * dir); }
 };
 
-// faceDir's (x, y, z) for face F as the (1, sc, tc) component each takes and its sign.
+// cubeFaceToDir's (x, y, z) for face F as the (1, sc, tc) component each takes and its sign.
 template <int F>
 struct FaceAxes;
 template <> struct FaceAxes<0> { static constexpr int src[3] = {0, 2, 1}; static constexpr bool neg[3] = {false, true, true}; };
@@ -255,7 +217,7 @@ template <> struct FaceAxes<5> { static constexpr int src[3] = {1, 2, 0}; static
 struct V4 {
   __m128 x, y, z;
 };
-// glm::normalize(faceDir(F, sc, tc)) on four lanes: the same IEEE operations in the same order.
+// glm::normalize(cubeFaceToDir(F, sc, tc)) on four lanes: the same IEEE operations in the same order.
 template <int F>
 inline V4 faceDir4(__m128 sc, __m128 tc) {
   const __m128 in[3] = {_mm_set1_ps(1.0f), sc, tc};
@@ -298,11 +260,11 @@ void rowWeights(const float* s, const float* slo, const float* shi, float t, flo
   }
 #endif
   for (; c < count; ++c) {
-    const glm::vec3 d = glm::normalize(faceDir(F, s[c], t));
-    const glm::vec3 x0 = glm::normalize(faceDir(F, slo[c], t));
-    const glm::vec3 x1 = glm::normalize(faceDir(F, shi[c], t));
-    const glm::vec3 y0 = glm::normalize(faceDir(F, s[c], tlo));
-    const glm::vec3 y1 = glm::normalize(faceDir(F, s[c], thi));
+    const glm::vec3 d = glm::normalize(cubeFaceToDir(F, s[c], t));
+    const glm::vec3 x0 = glm::normalize(cubeFaceToDir(F, slo[c], t));
+    const glm::vec3 x1 = glm::normalize(cubeFaceToDir(F, shi[c], t));
+    const glm::vec3 y0 = glm::normalize(cubeFaceToDir(F, s[c], tlo));
+    const glm::vec3 y1 = glm::normalize(cubeFaceToDir(F, s[c], thi));
     dx[c] = d.x, dy[c] = d.y, dz[c] = d.z;
     wt[c] = glm::length(glm::cross(glm::dvec3(x1 - x0), glm::dvec3(y1 - y0)));
   }
@@ -357,10 +319,10 @@ void resampleCubeFaces(const Lookup& lookup, int w, int h, int k, Image& out) {
         for (size_t c = 0; c < cols.size(); ++c) {
           const Column& cc = cols[c];
           if (cc.lo.face == cc.c.face && cc.hi.face == cc.c.face) continue;
-          const glm::vec3 x0 = glm::normalize(faceDir(cc.lo.face, cc.lo.s, r.c));
-          const glm::vec3 x1 = glm::normalize(faceDir(cc.hi.face, cc.hi.s, r.c));
-          const glm::vec3 y0 = glm::normalize(faceDir(cc.c.face, cc.c.s, r.lo));
-          const glm::vec3 y1 = glm::normalize(faceDir(cc.c.face, cc.c.s, r.hi));
+          const glm::vec3 x0 = glm::normalize(cubeFaceToDir(cc.lo.face, cc.lo.s, r.c));
+          const glm::vec3 x1 = glm::normalize(cubeFaceToDir(cc.hi.face, cc.hi.s, r.c));
+          const glm::vec3 y0 = glm::normalize(cubeFaceToDir(cc.c.face, cc.c.s, r.lo));
+          const glm::vec3 y1 = glm::normalize(cubeFaceToDir(cc.c.face, cc.c.s, r.hi));
           wt[c] = glm::length(glm::cross(glm::dvec3(x1 - x0), glm::dvec3(y1 - y0)));
         }
         for (int i = 0; i < w; ++i)
