@@ -266,7 +266,7 @@ const std::array<FacePlane, 6>& facePlanes() {
 // inside the convex cone a.p >= c |p| (c = sqrt(c2) > 0): the roots of
 // (az z + b)^2 - c2 (z^2 + k), on the side where a.p >= 0 (squaring adds the opposite cone).
 // The cone and the line are convex, so the answer is one interval; false when it is empty.
-bool coneChord(double az, double b, double k, double c2, double& lo, double& hi) {
+inline __attribute__((always_inline)) bool coneChord(double az, double b, double k, double c2, double& lo, double& hi) {
   double alpha = az * az - c2;
   if (std::abs(alpha) < 1e-9) alpha = 1e-9, c2 = az * az - alpha;  // a hair wider: never the linear case
   const double beta = az * b, gamma = b * b - c2 * k, disc = beta * beta - alpha * gamma;
@@ -286,7 +286,7 @@ bool coneChord(double az, double b, double k, double c2, double& lo, double& hi)
 }
 
 // The block indices (centres at (2i + 1) / n - 1) inside [lo, hi]; false when none.
-bool blockRange(double lo, double hi, int n, int& i0, int& i1) {
+inline __attribute__((always_inline)) bool blockRange(double lo, double hi, int n, int& i0, int& i1) {
   i0 = std::max(0, int(std::ceil((std::max(lo, -2.0) + 1.0) * 0.5 * n - 0.5)));
   i1 = std::min(n - 1, int(std::floor((std::min(hi, 2.0) + 1.0) * 0.5 * n - 0.5)));
   return i0 <= i1;
@@ -294,7 +294,7 @@ bool blockRange(double lo, double hi, int n, int& i0, int& i1) {
 
 // The rows of a face the cone cos^2 = c2 reaches, as block indices of an n-block face: where a
 // row's chord quadratic has real roots, (1 - an^2 - c2) t^2 + 2 an av t + (1 - av^2 - c2) >= 0.
-bool coneRows(double an, double av, double c2, int n, int& j0, int& j1) {
+inline __attribute__((always_inline)) bool coneRows(double an, double av, double c2, int n, int& j0, int& j1) {
   j0 = 0, j1 = n - 1;
   const double A = 1.0 - an * an - c2, B = an * av, C = 1.0 - av * av - c2;
   if (A >= 0) return true;

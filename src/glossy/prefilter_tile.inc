@@ -129,6 +129,7 @@ struct TileFilter {
           add(f, k, in, q), add(f, k + 1, in, q);
         }
         acc.r += q.r, acc.g += q.g, acc.b += q.b, acc.w += q.w;
+        if (!anyLane(~in)) continue;  // every lane read its quarters: the block's weights would be 0
       }
       add(t, size_t(j) * t.n + i, ~in, acc);
     }
@@ -153,6 +154,7 @@ struct TileFilter {
         } else {
           for (int q = 0; q < 4; ++q) visit(T - 1, g, 2 * i + (q & 1), 2 * j + (q >> 1), in, acc);
         }
+        if (!anyLane(use)) return;  // as in row()
       }
     }
     add(FaceBlocks(t, g), size_t(j) * t.n + i, use, acc);
