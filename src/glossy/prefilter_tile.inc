@@ -180,7 +180,9 @@ __attribute__((always_inline)) inline void filterTileLanes(const Tier* tiers, in
   const double reachCos = faceReach >= conv::kPiD ? -2.0 : std::cos(faceReach);
   TileFilter<W> tf{tiers, w, F{}, F{}, F{}};
   for (int q = 0; q < kLanes; ++q) tf.ax[q] = float(axis[q].x), tf.ay[q] = float(axis[q].y), tf.az[q] = float(axis[q].z);
-  double l[kLanes][4] = {};  // per lane: r, g, b, w, summed a row at a time in double
+  // Per lane: r, g, b, w, summed a row at a time in double (a channel's lanes side by side, so
+  // that a row's sums are added a vector at a time).
+  double lr[kLanes] = {}, lg[kLanes] = {}, lb[kLanes] = {}, lw[kLanes] = {};
   for (int g = 0; g < 6; ++g) {
     if (!seamFix && g != ownFace) continue;
     const FacePlane& f = facePlanes()[size_t(g)];
@@ -201,10 +203,10 @@ __attribute__((always_inline)) inline void filterTileLanes(const Tier* tiers, in
         for (int i = i0; i <= i1; ++i) tf.visit(top, g, i, j, I{} - 1, deep);
         acc = deep;
       }
-      for (int q = 0; q < kLanes; ++q) l[q][0] += acc.r[q], l[q][1] += acc.g[q], l[q][2] += acc.b[q], l[q][3] += acc.w[q];
+      for (int q = 0; q < kLanes; ++q) lr[q] += acc.r[q], lg[q] += acc.g[q], lb[q] += acc.b[q], lw[q] += acc.w[q];
     }
   }
-  for (int q = 0; q < kLanes; ++q) out[q] = l[q][3] > 0.0 ? glm::dvec3(l[q][0], l[q][1], l[q][2]) / l[q][3] : glm::dvec3(0.0);
+  for (int q = 0; q < kLanes; ++q) out[q] = lw[q] > 0.0 ? glm::dvec3(lr[q], lg[q], lb[q]) / lw[q] : glm::dvec3(0.0);
 }
 
 // This build's entry points (TileKernels in prefilter.cpp): axis and out hold kLanes each.
