@@ -160,7 +160,7 @@ struct LeafArrays {
 };
 __attribute__((noinline, SHADELAB_SIMD_CLONES)) void leafExpansions(const LeafConsts& k, const LeafArrays& lv, int first, int n,
                                                                      int* __restrict taken, float* acc) {
-  const float nx = k.nx, ny = k.ny, nz = k.nz, vx = k.vx, vy = k.vy, vz = k.vz, nv = k.nv, alpha = k.alpha, a2 = k.a2, c1 = k.c1;
+  const float nx = k.nx, ny = k.ny, nz = k.nz, vx = k.vx, vy = k.vy, vz = k.vz, nv = k.nv, a2 = k.a2, c1 = k.c1;
   const float narrow = k.narrow, widest = k.widest, margin = k.margin, cd = a2 / conv::kPi;
   const float nn0 = k.nn6[0], nn1 = k.nn6[1], nn2 = k.nn6[2], nn3 = k.nn6[3], nn4 = k.nn6[4], nn5 = k.nn6[5];
   const float nv0 = k.nv6[0], nv1 = k.nv6[1], nv2 = k.nv6[2], nv3 = k.nv6[3], nv4 = k.nv6[4], nv5 = k.nv6[5];
@@ -185,35 +185,41 @@ __attribute__((noinline, SHADELAB_SIMD_CLONES)) void leafExpansions(const LeafCo
   for (int j = 0; j < n; ++j) {
     const float cx = CX[j], cy = CY[j], cz = CZ[j], ext = EXT[j];
     const float a = nx * cx + ny * cy + nz * cz, b = vx * cx + vy * cy + vz * cz;
-    const float len2Min = 2.0f + 2.0f * (b - ext), s = 2.0f + 2.0f * b;
-    const float rs = 1.0f / __builtin_sqrtf(s > 1e-6f ? s : 1e-6f);
-    const float rhoH = ext / __builtin_sqrtf(len2Min > 1e-6f ? len2Min : 1e-6f);
-    const float u = nv + a, cosTheta = u * rs, x = (2.0f * narrow + 1.0f) * rhoH;
-    const int take = (a - ext > margin) & (len2Min > 1e-3f) & (narrow * rhoH <= widest) &
-                     ((narrow * rhoH <= alpha) | (cosTheta <= 1.0f - 0.5f * x * x));
+    const float len2Min = 2.0f + 2.0f * (b - ext), s = 2.0f + 2.0f * b, sc = s > 1e-6f ? s : 1e-6f, sq = __builtin_sqrtf(sc);
+    // rhoH = ext / sqrt(len2Min) is compared squared, times len2Min (> 1e-3 where taken): no root, no division.
+    const float lm = len2Min > 1e-6f ? len2Min : 1e-6f, ext2 = ext * ext, xk = 2.0f * narrow + 1.0f;
+    const float u = nv + a;
+    // t = 1 - (1 - a^2) (n.h)^2 = sin^2 theta_h + a^2 (n.h)^2 at c, times s = |v + c|^2: sin^2 from
+    // |n x (v + c)|^2 (no cancellation near the peak), |v + c|^2 - u^2 = that + (1 - |c|^2): c lies inside the sphere.
+    const float wx = nxvx + (ny * cz - nz * cy), wy = nxvy + (nz * cx - nx * cz), wz = nxvz + (nx * cy - ny * cx);
+    const float ts = wx * wx + wy * wy + wz * wz + (1.0f - (cx * cx + cy * cy + cz * cz)) + a2 * u * u;
+    const float tsc = ts > 1e-30f * sc ? ts : 1e-30f * sc;
+    // G(a) = a V(a) = 0.5 a / (a c1 + n.v g(a)), g = sqrt((1 - alpha^2) a^2 + alpha^2).
+    const float gg = __builtin_sqrtf((1.0f - a2) * a * a + a2), den = a * c1 + nv * gg;
+    // One division for 1 / sqrt(s), 1 / (t s), 1 / g and 1 / den (each the product's reciprocal times the others).
+    const float p01 = sq * tsc, p23 = gg * den, rAll = 1.0f / (p01 * p23), r01 = p23 * rAll, r23 = p01 * rAll;
+    const float rs = tsc * r01, its = sq * r01, rgg = den * r23, rden = gg * r23;
+    const float rs2 = rs * rs;
+    const int take = (a - ext > margin) & (len2Min > 1e-3f) & (narrow * narrow * ext2 <= widest * widest * lm) &
+                     ((narrow * narrow * ext2 <= a2 * lm) | (u * rs * lm <= lm - 0.5f * xk * xk * ext2));
     // 2: every texel centre below the horizon, where the centre sums add 0 (uncutSums clamps n.l).
     taken[j] = take | ((a + ext < -margin) << 1);
     // n.h at c and its derivatives in (a, b) (kernelJets): nh = u R, R = (2 + 2b)^-1/2.
-    const float rs3 = rs / s;
-    const float hv = u * rs, ha = rs, hb = -u * rs3, hab = -rs3, hbb = 3.0f * u * rs3 / s;
-    // t = 1 - (1 - a^2) (n.h)^2 = sin^2 theta_h + a^2 (n.h)^2, sin^2 from |n x (v + c)|^2 / |v + c|^2 (no cancellation near the peak).
-    const float wx = nxvx + (ny * cz - nz * cy), wy = nxvy + (nz * cx - nx * cz), wz = nxvz + (nx * cy - ny * cx);
-    // |n x (v + c)|^2 = |v + c|^2 - u^2 and |v + c|^2 = s - (1 - |c|^2): the centroid lies inside the sphere.
-    const float sin2 = (wx * wx + wy * wy + wz * wz + (1.0f - (cx * cx + cy * cy + cz * cz))) * rs * rs, nh2v = hv * hv;
-    const float t = sin2 + a2 * nh2v;
+    const float rs3 = rs * rs2;
+    const float hv = u * rs, ha = rs, hb = -u * rs3, hab = -rs3, hbb = 3.0f * u * rs3 * rs2;
     const float am1 = a2 - 1.0f;
     const float ta = am1 * 2.0f * hv * ha, tb = am1 * 2.0f * hv * hb, taa = am1 * 2.0f * ha * ha;
     const float tab = am1 * 2.0f * (ha * hb + hv * hab), tbb = am1 * 2.0f * (hb * hb + hv * hbb);
-    const float it = 1.0f / (t > 1e-30f ? t : 1e-30f), D0 = cd * it * it, D1 = -2.0f * D0 * it, D2 = 6.0f * D0 * it * it;
+    const float it = sc * its, D0 = cd * it * it, D1 = -2.0f * D0 * it, D2 = 6.0f * D0 * it * it;
     const float dv = D0, da = D1 * ta, db = D1 * tb, daa = D2 * ta * ta + D1 * taa, dab = D2 * ta * tb + D1 * tab, dbb = D2 * tb * tb + D1 * tbb;
-    // G(a) = a V(a) = 0.5 a / (a c1 + n.v g(a)), g = sqrt((1 - alpha^2) a^2 + alpha^2).
-    const float gg = __builtin_sqrtf((1.0f - a2) * a * a + a2), gg1 = (1.0f - a2) * a / gg, gg2 = (1.0f - a2) * a2 / (gg * gg * gg);
-    const float den = a * c1 + nv * gg, den1 = c1 + nv * gg1, den2 = nv * gg2, rden = 1.0f / den;
+    const float gg1 = (1.0f - a2) * a * rgg, gg2 = (1.0f - a2) * a2 * rgg * rgg * rgg;
+    const float den1 = c1 + nv * gg1, den2 = nv * gg2;
     const float G = 0.5f * a * rden, G1 = 0.5f * (den - a * den1) * rden * rden,
                 G2 = 0.5f * (-a * den2 * den - 2.0f * den1 * (den - a * den1)) * rden * rden * rden;
     const float k1v = dv * G, k1a = da * G + dv * G1, k1b = db * G, k1aa = daa * G + 2.0f * da * G1 + dv * G2, k1ab = dab * G + db * G1,
                 k1bb = dbb * G;
-    const float vh = __builtin_sqrtf(0.5f * (1.0f + b)), vh1 = 0.25f / vh, vh2 = -vh1 * vh1 * vh1 * 4.0f;
+    // v.h = sqrt((1 + b) / 2) = sqrt(s) / 2, its derivative 1 / (4 v.h) = rs / 2.
+    const float vh = 0.5f * sq, vh1 = 0.5f * rs, vh2 = -vh1 * vh1 * vh1 * 4.0f;
     const float xx = 1.0f - vh, x2 = xx * xx, p = x2 * x2 * xx, p1 = -5.0f * x2 * x2 * vh1, p2 = 20.0f * x2 * xx * vh1 * vh1 - 5.0f * x2 * x2 * vh2;
     const float k5v = k1v * p, k5a = k1a * p, k5b = k1b * p + k1v * p1, k5aa = k1aa * p, k5ab = k1ab * p + k1a * p1,
                 k5bb = k1bb * p + 2.0f * k1b * p1 + k1v * p2;
