@@ -489,8 +489,8 @@ FullIntegral GgxFullIntegralTree::operator()(glm::dvec3 n, glm::dvec3 v, glm::dv
   for (int i = 0; i < 3; ++i) la.f[i] = leaves_.f[i].data();
   for (int i = 0; i < 9; ++i) la.m[i] = leaves_.m[i].data();
   for (int i = 0; i < 18; ++i) la.q[i] = leaves_.q[i].data();
-  auto leafDirect = [&](uint32_t at, glm::dvec3& radiance, glm::dvec3& e) {
-    const uint32_t l0 = firstLeaf_[at], count = leafCount_[at];
+  // The leaves [l0, l0 + count): as many neighbouring nodes' at once as fit a batch.
+  auto leafSums = [&](uint32_t l0, uint32_t count, glm::dvec3& radiance, glm::dvec3& e) {
     int taken[kDirect];
     float acc[9];
     leafExpansions(lc, la, int(l0), int(count), taken, acc);
@@ -510,6 +510,22 @@ FullIntegral GgxFullIntegralTree::operator()(glm::dvec3 n, glm::dvec3 v, glm::dv
       e += glm::dvec3(acc[6], acc[7], acc[8]);
       l = end;
     }
+  };
+  // Nodes that leafDirect takes are mostly neighbours in the tree's order (the traversal is depth
+  // first), and most hold few leaves, where a call's set-up and reductions cost more than its
+  // loop: their leaves are summed together (in pass 1 nothing reads the sums before its end).
+  uint32_t pendFirst = 0, pendCount = 0;
+  auto flushLeaves = [&](glm::dvec3& radiance, glm::dvec3& e) {
+    if (pendCount > 0) leafSums(pendFirst, pendCount, radiance, e);
+    pendCount = 0;
+  };
+  auto leafDirect = [&](uint32_t at, glm::dvec3& radiance, glm::dvec3& e) {
+    const uint32_t l0 = firstLeaf_[at], count = leafCount_[at];
+    // The stack takes child + 1 before child: a node's leaves mostly end where the pending ones begin.
+    const bool before = l0 + count == pendFirst, after = pendFirst + pendCount == l0;
+    if (pendCount > 0 && (!(before || after) || pendCount + count > kDirect)) flushLeaves(radiance, e);
+    if (pendCount == 0 || before) pendFirst = l0;
+    pendCount += count;
   };
   // The cut texels as addCutTexel cuts them, their cells summed in batches (cellSums).
   static_assert(kCellBatch >= kTableGrid * kTableGrid, "a texel's grid fits a batch");
@@ -618,6 +634,7 @@ FullIntegral GgxFullIntegralTree::operator()(glm::dvec3 n, glm::dvec3 v, glm::dv
       stack.push_back({nd.child, false, glm::dvec3(0.0)});
       stack.push_back({nd.child + 1, false, glm::dvec3(0.0)});
     }
+    flushLeaves(radiance, e);
     if (cells.n > 0) cellSums(cc, cells, cellAcc), cells.n = 0;
     radiance += f0 * glm::dvec3(cellAcc[0], cellAcc[1], cellAcc[2]) + (glm::dvec3(1.0) - f0) * glm::dvec3(cellAcc[3], cellAcc[4], cellAcc[5]);
     e += glm::dvec3(cellAcc[6], cellAcc[7], cellAcc[8]);
