@@ -575,9 +575,20 @@ FullIntegral GgxFullIntegralTree::operator()(glm::dvec3 n, glm::dvec3 v, glm::dv
     radiance += f0 * glm::dvec3(s1r, s1g, s1b) + (glm::dvec3(1.0) - f0) * glm::dvec3(s5r, s5g, s5b);
     e += glm::dvec3(er, eg, eb);
     // A cut texel whose centre lies more than its half diagonal below the horizon adds nothing: skipped.
-    if (cuts > 0)
-      for (uint32_t j = 0; j < count; ++j)
-        if (cutFlag[j] && n.x * X[first + j] + n.y * Y[first + j] + n.z * Z[first + j] > below) cutTexel(tree_.source[first + j]);
+    // The flags are read 16 at a time (most blocks hold none) and no further than the last one.
+    constexpr uint32_t kBlock = 16;
+    int left = cuts;
+    for (uint32_t j0 = 0; left > 0 && j0 < count; j0 += kBlock) {
+      const uint32_t j1 = std::min(count, j0 + kBlock);
+      int any = 0;
+      for (uint32_t j = j0; j < j1; ++j) any |= cutFlag[j];
+      if (any == 0) continue;
+      for (uint32_t j = j0; j < j1; ++j) {
+        if (!cutFlag[j]) continue;
+        --left;
+        if (n.x * X[first + j] + n.y * Y[first + j] + n.z * Z[first + j] > below) cutTexel(tree_.source[first + j]);
+      }
+    }
   };
 
   // The first pass (coarse: it reads no texel) sets the scale of the second one's floor.
