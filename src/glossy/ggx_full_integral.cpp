@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "brdf/ggx_microfacet.h"
 #include "core/conventions.h"
@@ -489,6 +490,26 @@ FullIntegral GgxFullIntegralTree::operator()(glm::dvec3 n, glm::dvec3 v, glm::dv
   for (int i = 0; i < 3; ++i) la.f[i] = leaves_.f[i].data();
   for (int i = 0; i < 9; ++i) la.m[i] = leaves_.m[i].data();
   for (int i = 0; i < 18; ++i) la.q[i] = leaves_.q[i].data();
+  // Short runs (most hold 17 to 64 texels, where uncutSums' set-up and reductions cost about as
+  // much as its loop) are copied together and summed in one call.
+  constexpr uint32_t kGather = 1024, kShortRun = 256;  // 24 KiB: the copies stay in L1
+  const std::unique_ptr<float[]> gather(new float[6 * size_t(kGather)]);  // not zeroed: only what is copied is read
+  float *GX = gather.get(), *GY = GX + kGather, *GZ = GY + kGather, *GR = GZ + kGather, *GG = GR + kGather, *GB = GG + kGather;
+  uint32_t gathered = 0;
+  auto uncutRun = [&](uint32_t first, uint32_t texels, glm::dvec3& radiance, glm::dvec3& e) {
+    float acc[9];
+    uncutSums(consts, X + first, Y + first, Z + first, LR + first, LG + first, LB + first, int(texels), acc);
+    radiance += f0 * glm::dvec3(acc[0], acc[1], acc[2]) + (glm::dvec3(1.0) - f0) * glm::dvec3(acc[3], acc[4], acc[5]);
+    e += glm::dvec3(acc[6], acc[7], acc[8]);
+  };
+  auto flushGathered = [&](glm::dvec3& radiance, glm::dvec3& e) {
+    if (gathered == 0) return;
+    float acc[9];
+    uncutSums(consts, GX, GY, GZ, GR, GG, GB, int(gathered), acc);
+    radiance += f0 * glm::dvec3(acc[0], acc[1], acc[2]) + (glm::dvec3(1.0) - f0) * glm::dvec3(acc[3], acc[4], acc[5]);
+    e += glm::dvec3(acc[6], acc[7], acc[8]);
+    gathered = 0;
+  };
   // The leaves [l0, l0 + count): as many neighbouring nodes' at once as fit a batch.
   auto leafSums = [&](uint32_t l0, uint32_t count, glm::dvec3& radiance, glm::dvec3& e) {
     int taken[kDirect];
@@ -505,11 +526,18 @@ FullIntegral GgxFullIntegralTree::operator()(glm::dvec3 n, glm::dvec3 v, glm::dv
       uint32_t end = l + 1;
       while (end < count && !taken[end]) ++end;
       const uint32_t first = leaves_.first[l0 + l], texels = leaves_.first[l0 + end - 1] + leaves_.count[l0 + end - 1] - first;
-      uncutSums(consts, X + first, Y + first, Z + first, LR + first, LG + first, LB + first, int(texels), acc);
-      radiance += f0 * glm::dvec3(acc[0], acc[1], acc[2]) + (glm::dvec3(1.0) - f0) * glm::dvec3(acc[3], acc[4], acc[5]);
-      e += glm::dvec3(acc[6], acc[7], acc[8]);
+      if (texels >= kShortRun) {
+        uncutRun(first, texels, radiance, e);
+      } else {
+        if (gathered + texels > kGather) flushGathered(radiance, e);
+        std::copy(X + first, X + first + texels, GX + gathered), std::copy(Y + first, Y + first + texels, GY + gathered);
+        std::copy(Z + first, Z + first + texels, GZ + gathered), std::copy(LR + first, LR + first + texels, GR + gathered);
+        std::copy(LG + first, LG + first + texels, GG + gathered), std::copy(LB + first, LB + first + texels, GB + gathered);
+        gathered += texels;
+      }
       l = end;
     }
+    flushGathered(radiance, e);
   };
   // Nodes that leafDirect takes are mostly neighbours in the tree's order (the traversal is depth
   // first), and most hold few leaves, where a call's set-up and reductions cost more than its
