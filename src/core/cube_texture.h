@@ -16,15 +16,18 @@ struct FaceCoord {
 };
 FaceCoord cubeDirToFace(glm::vec3 d);
 // Direction (not normalised) through face coordinates sc, tc in [-1, 1] (beyond, for seams).
-// Inline: resample (mapping/maps.cpp) takes several a sample.
-inline glm::vec3 cubeFaceToDir(int face, float sc, float tc) {
+// Inline: resample (mapping/maps.cpp) takes several a sample. Float, or double (the glossy
+// prefilter's texel directions).
+template <class T>
+inline glm::vec<3, T, glm::defaultp> cubeFaceToDir(int face, T sc, T tc) {
+  const T one(1);
   switch (face) {
-    case 0: return {1.0f, -tc, -sc};
-    case 1: return {-1.0f, -tc, sc};
-    case 2: return {sc, 1.0f, tc};
-    case 3: return {sc, -1.0f, -tc};
-    case 4: return {sc, -tc, 1.0f};
-    default: return {-sc, -tc, -1.0f};
+    case 0: return {one, -tc, -sc};
+    case 1: return {-one, -tc, sc};
+    case 2: return {sc, one, tc};
+    case 3: return {sc, -one, -tc};
+    case 4: return {sc, -tc, one};
+    default: return {-sc, -tc, -one};
   }
 }
 

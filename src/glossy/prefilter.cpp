@@ -90,20 +90,8 @@ Source equirectSource(const Image& img) {
   return s;
 }
 
-// GL's face table (cubemap.h) in double.
-glm::dvec3 faceDir(int face, double sc, double tc) {
-  switch (face) {
-    case 0: return {1.0, -tc, -sc};
-    case 1: return {-1.0, -tc, sc};
-    case 2: return {sc, 1.0, tc};
-    case 3: return {sc, -1.0, -tc};
-    case 4: return {sc, -tc, 1.0};
-    default: return {-sc, -tc, -1.0};
-  }
-}
-
 glm::dvec3 texelDir(int face, int i, int j, int n) {
-  return glm::normalize(faceDir(face, 2.0 * (i + 0.5) / n - 1.0, 2.0 * (j + 0.5) / n - 1.0));
+  return glm::normalize(cubeFaceToDir(face, 2.0 * (i + 0.5) / n - 1.0, 2.0 * (j + 0.5) / n - 1.0));
 }
 
 Source cubeSource(const CubeTexture& c, int level, int onlyFace) {
@@ -254,8 +242,8 @@ const std::array<FacePlane, 6>& facePlanes() {
   static const std::array<FacePlane, 6> planes = [] {
     std::array<FacePlane, 6> p{};
     for (int g = 0; g < 6; ++g) {
-      const glm::dvec3 n = faceDir(g, 0, 0);
-      p[size_t(g)] = {n, faceDir(g, 1, 0) - n, faceDir(g, 0, 1) - n};
+      const glm::dvec3 n = cubeFaceToDir(g, 0.0, 0.0);
+      p[size_t(g)] = {n, cubeFaceToDir(g, 1.0, 0.0) - n, cubeFaceToDir(g, 0.0, 1.0) - n};
     }
     return p;
   }();

@@ -166,9 +166,8 @@ std::vector<LevelError> compareWithBrute(const CubeTexture& chain, const Source&
 // Pooled relative RMSE over every level's samples.
 double pooledRelRmse(const CubeTexture& chain, const Source& src, const ChainSpec& s, int samples, unsigned seed = 1);
 
-// Direction through the centre of texel (i, j) of face `face` of an n x n face, normalised.
-// GL's face table (cubemap.h) in double, not normalised: face coordinates sc, tc in [-1, 1].
-glm::dvec3 faceDir(int face, double sc, double tc);
+// Direction through the centre of texel (i, j) of face `face` of an n x n face, normalised (GL's
+// face table in double: cubeFaceToDir, core/cube_texture.h).
 glm::dvec3 texelDir(int face, int i, int j, int n);
 
 }  // namespace shadelab::glossy

@@ -208,10 +208,10 @@ void TexelField::cellEquirect(double x0, double x1, double y0, double y1, glm::d
 }
 
 void TexelField::cellCube(int face, double s0, double s1, double t0, double t1, glm::dvec3& d, double& omega, double& half) const {
-  d = glm::normalize(faceDir(face, 0.5 * (s0 + s1), 0.5 * (t0 + t1)));
+  d = glm::normalize(cubeFaceToDir(face, 0.5 * (s0 + s1), 0.5 * (t0 + t1)));
   omega = mapping::cubeRectSolidAngle(s0, s1, t0, t1);
   auto angle = [&](double sa, double ta, double sb, double tb) {
-    const double chord = glm::length(glm::normalize(faceDir(face, sa, ta)) - glm::normalize(faceDir(face, sb, tb)));
+    const double chord = glm::length(glm::normalize(cubeFaceToDir(face, sa, ta)) - glm::normalize(cubeFaceToDir(face, sb, tb)));
     return 2.0 * std::asin(std::min(1.0, 0.5 * chord));
   };
   half = 0.5 * std::max(angle(s0, t0, s1, t1), angle(s0, t1, s1, t0));
